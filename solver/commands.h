@@ -1,0 +1,14 @@
+/* The subcommands of the gyroflume program. Each takes (argc, argv) with argv[0]
+ * the subcommand name, prints its own --help, and returns a process exit code
+ * (see gf_status_exit_code and README "Exit codes"). To add one: write
+ * solver/cmd_NAME.c with gf_cmd_NAME, declare it here and add a row in main.c. */
+#ifndef GF_COMMANDS_H
+#define GF_COMMANDS_H
+
+typedef struct gf_command {
+    const char *name;                  /* as typed: "mesh", "bem", ... */
+    const char *summary;               /* one line for `gyroflume --help` */
+    int (*run)(int argc, char **argv); /* returns the exit code */
+} gf_command;
+
+#endif
