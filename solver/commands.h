@@ -11,4 +11,7 @@ typedef struct gf_command {
     int (*run)(int argc, char **argv); /* returns the exit code */
 } gf_command;
 
+/* One declaration per subcommand (solver/cmd_NAME.c). */
+int gf_cmd_case(int argc, char **argv);
+
 #endif

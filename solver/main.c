@@ -7,6 +7,7 @@
 #include "solver/status.h"
 
 static const gf_command commands[] = {
+    {"case", "check a case file, print its effective keys and hash, list all keys", gf_cmd_case},
     {NULL, NULL, NULL}
 };
 

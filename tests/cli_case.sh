@@ -1,0 +1,21 @@
+#!/bin/sh
+# gyroflume case: valid case passes; bad keys fail with file:line:key; --set overrides change the hash.
+set -u
+g=${1:-build/gyroflume}
+fail() { echo "FAIL: $*"; exit 1; }
+$g case --help | grep -q "usage: gyroflume case" || fail "--help"
+$g case cases/tug.cfg --quiet || fail "tug.cfg is not valid"
+h1=$($g case cases/tug.cfg | sed -n 's/^# sha256 //p')
+h2=$($g case cases/tug.cfg --set mesh.size=1.0 | sed -n 's/^# sha256 //p')
+[ -n "$h1" ] && [ "$h1" != "$h2" ] || fail "--set does not change the hash ($h1 $h2)"
+$g case cases/tug.cfg --set mesh.size=1.0 | grep -q "size = 1.0;" || fail "--set value not in text"
+tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
+printf 'mesh = {\n  size = 0.5;\n  colour = "red";\n};\n' > "$tmp/bad.cfg"
+out=$($g case "$tmp/bad.cfg" 2>&1); rc=$?
+[ $rc -eq 1 ] || fail "bad key exit code $rc"
+echo "$out" | grep -q "bad.cfg:3: unknown key 'mesh.colour'" || fail "message: $out"
+out=$($g case cases/tug.cfg --set waves.hs=abc 2>&1); [ $? -eq 1 ] || fail "bad --set accepted"
+$g case --keys | grep -q "^mesh.size" || fail "--keys"
+$g case --bogus 2>/dev/null; [ $? -eq 2 ] || fail "usage error exit code"
+$g case cases/tug.cfg --json | python3 -c 'import json,sys; d=json.load(sys.stdin); assert len(d["hash"])==64' || fail "--json"
+exit 0
