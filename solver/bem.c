@@ -1,0 +1,895 @@
+/* Frequency-domain BEM: source formulation, extended BIE with an interior lid, symmetry
+ * blocks, LU or GMRES. Equations and conventions are in solver/bem.h. */
+#include "solver/bem.h"
+
+#include <cblas.h>
+#include <math.h>
+#include <omp.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "solver/progress.h"
+
+#define FOUR_PI (4.0 * M_PI)
+
+void gf_bem_options_init(gf_bem_options *opt)
+{
+    memset(opt, 0, sizeof *opt);
+    opt->rho = 1025.0;
+    opt->g = 9.81;
+    opt->depth = INFINITY;
+    opt->limits = 1;
+    opt->lid = GF_BEM_LID_DEFAULT;
+}
+
+void gf_bem_result_free(gf_bem_result **r)
+{
+    if (!r || !*r)
+        return;
+    gf_hydro_free(&(*r)->hydro);
+    gf_mesh_free(&(*r)->mesh);
+    free((*r)->haskind);
+    free((*r)->radiation_potential);
+    free((*r)->diffraction_potential);
+    free(*r);
+    *r = NULL;
+}
+
+double gf_wavenumber(double K, double depth)
+{
+    if (!(K > 0))
+        return 0;
+    if (isinf(depth) || K * depth > 25)
+        return K; /* tanh(kh) = 1 to 1e-21 */
+    /* Newton on f(k) = k tanh(kh) - K from the shallow-water guess, f convex increasing */
+    double k = K > 1 / depth ? K : sqrt(K / depth);
+    for (int it = 0; it < 100; it++) {
+        double t = tanh(k * depth);
+        double f = k * t - K, df = t + k * depth * (1 - t * t);
+        double dk = f / df;
+        k -= dk;
+        if (fabs(dk) <= 1e-15 * k)
+            break;
+    }
+    return k;
+}
+
+/* ---------------------------------------------------------------- geometry */
+
+/* Mirror a mesh: sy = -1 flips y, sx = -1 flips x; an odd number of flips reverses the
+ * vertex order so that normals stay out of the body. */
+static gf_mesh *mirror(const gf_mesh *m, int sx, int sy, gf_error *err)
+{
+    gf_mesh *c = gf_mesh_copy(m, err);
+    if (!c)
+        return NULL;
+    for (int v = 0; v < c->nvertex; v++) {
+        c->vertex[3 * v] *= sx;
+        c->vertex[3 * v + 1] *= sy;
+    }
+    if (sx * sy < 0)
+        for (int p = 0; p < c->npanel; p++) {
+            int *q = c->panel + 4 * p, nv = q[3] < 0 ? 3 : 4;
+            for (int a = 0, b = nv - 1; a < b; a++, b--) {
+                int t = q[a];
+                q[a] = q[b];
+                q[b] = t;
+            }
+        }
+    c->symmetry = GF_SYM_NONE;
+    if (gf_mesh_update_geometry(c, err)) {
+        gf_mesh_free(&c);
+        return NULL;
+    }
+    return c;
+}
+
+/* Concatenate meshes (vertices and panels) with the wetted panels of all first, then the lid ones. */
+static gf_mesh *concat(gf_mesh *const *ms, int n, gf_error *err)
+{
+    int nv = 0, np = 0;
+    for (int k = 0; k < n; k++) {
+        nv += ms[k]->nvertex;
+        np += ms[k]->npanel;
+    }
+    gf_mesh *c = gf_mesh_alloc(nv, np, err);
+    if (!c)
+        return NULL;
+    int vo = 0, po = 0;
+    for (int pass = 0; pass < 2; pass++) {
+        vo = 0;
+        for (int k = 0; k < n; k++) {
+            const gf_mesh *m = ms[k];
+            if (pass == 0)
+                memcpy(c->vertex + 3 * vo, m->vertex, sizeof(double) * 3 * m->nvertex);
+            for (int p = 0; p < m->npanel; p++) {
+                if ((m->part[p] == GF_PART_LID) != pass)
+                    continue;
+                for (int a = 0; a < 4; a++)
+                    c->panel[4 * po + a] = m->panel[4 * p + a] < 0 ? -1 : m->panel[4 * p + a] + vo;
+                c->part[po++] = m->part[p];
+            }
+            vo += m->nvertex;
+        }
+    }
+    c->symmetry = GF_SYM_NONE;
+    snprintf(c->name, sizeof c->name, "%s", ms[0]->name);
+    if (gf_mesh_update_geometry(c, err)) {
+        gf_mesh_free(&c);
+        return NULL;
+    }
+    return c;
+}
+
+static int nimages(int symmetry) { return symmetry == GF_SYM_XY ? 4 : (symmetry == GF_SYM_X || symmetry == GF_SYM_Y) ? 2 : 1; }
+
+/* Mirror signs (sx, sy) of image g for a symmetry. */
+static void image_signs(int symmetry, int g, int *sx, int *sy)
+{
+    *sx = 1;
+    *sy = 1;
+    if (symmetry == GF_SYM_Y)
+        *sy = g ? -1 : 1;
+    else if (symmetry == GF_SYM_X)
+        *sx = g ? -1 : 1;
+    else if (symmetry == GF_SYM_XY) {
+        *sy = (g & 1) ? -1 : 1;
+        *sx = (g & 2) ? -1 : 1;
+    }
+}
+
+/* Character of parity p at image g: parity p has sign (p & 1 ? -1 : 1) under the y flip
+ * and (p & 2 ? -1 : 1) under the x flip (for GF_SYM_X the single flip is x, bit 0). */
+static double chi(int symmetry, int p, int g)
+{
+    int sx, sy;
+    image_signs(symmetry, g, &sx, &sy);
+    double c = 1;
+    if (symmetry == GF_SYM_X) {
+        if ((p & 1) && sx < 0)
+            c = -c;
+    } else {
+        if ((p & 1) && sy < 0)
+            c = -c;
+        if ((p & 2) && sx < 0)
+            c = -c;
+    }
+    return c;
+}
+
+/* ---------------------------------------------------------------- checks */
+
+static int count_lid(const gf_mesh *m)
+{
+    int n = 0;
+    for (int p = 0; p < m->npanel; p++)
+        n += m->part[p] == GF_PART_LID;
+    return n;
+}
+
+int gf_bem_check(const gf_mesh *mesh, const gf_bem_options *opt, gf_error *err)
+{
+    if (!mesh || !opt)
+        return GF_ERROR(err, GF_EINVAL, "bem: need a mesh and options");
+    if (!(opt->rho > 0) || !(opt->g > 0))
+        return GF_ERROR(err, GF_EINVAL, "bem: rho and g must be positive (got %g, %g)", opt->rho, opt->g);
+    if (!(opt->depth > 0))
+        return GF_ERROR(err, GF_EINVAL, "bem: water depth must be positive or inf (got %g)", opt->depth);
+    if (opt->nfreq < 0 || (opt->nfreq > 0 && !opt->omega) || opt->nheading < 0 || (opt->nheading > 0 && !opt->heading))
+        return GF_ERROR(err, GF_EINVAL, "bem: frequency or heading list missing");
+    if (opt->nfreq == 0 && !opt->limits)
+        return GF_ERROR(err, GF_EINVAL, "bem: nothing to solve (no frequencies and no limits)");
+    for (int f = 0; f < opt->nfreq; f++) {
+        if (!(opt->omega[f] > 0) || !isfinite(opt->omega[f]))
+            return GF_ERROR(err, GF_EINVAL,
+                            "bem: frequency %d is %g rad/s; frequencies must be finite and > 0 (the limits w = 0 and "
+                            "w = inf are solved separately)",
+                            f + 1, opt->omega[f]);
+        if (f > 0 && !(opt->omega[f] > opt->omega[f - 1]))
+            return GF_ERROR(err, GF_EINVAL, "bem: frequencies must increase (w[%d] = %g after %g)", f + 1, opt->omega[f],
+                            opt->omega[f - 1]);
+    }
+    for (int b = 0; b < opt->nheading; b++)
+        if (!isfinite(opt->heading[b]))
+            return GF_ERROR(err, GF_EINVAL, "bem: heading %d is not finite", b + 1);
+    if (opt->lid < GF_BEM_LID_DEFAULT || opt->lid > GF_BEM_LID_NONE)
+        return GF_ERROR(err, GF_EINVAL, "bem: unknown lid mode %d", opt->lid);
+    if (mesh->npanel <= 0 || !mesh->normal || !mesh->area)
+        return GF_ERROR(err, GF_EINVAL, "bem: mesh '%s' has no panels", mesh->name);
+    double scale = 0, zmin = INFINITY;
+    for (int v = 0; v < mesh->nvertex; v++)
+        for (int k = 0; k < 3; k++)
+            scale = fmax(scale, fabs(mesh->vertex[3 * v + k]));
+    double tol = 1e-6 * fmax(scale, 1e-3);
+    int nwet = 0;
+    for (int p = 0; p < mesh->npanel; p++) {
+        int nv = gf_mesh_panel_nvertex(mesh, p), lid = mesh->part[p] == GF_PART_LID;
+        if (!(mesh->area[p] > 0))
+            return GF_ERROR(err, GF_EINVAL, "bem: mesh '%s' panel %d has zero area (degenerate)", mesh->name, p + 1);
+        for (int a = 0; a < nv; a++) {
+            double z = mesh->vertex[3 * mesh->panel[4 * p + a] + 2];
+            zmin = fmin(zmin, z);
+            if (z > tol)
+                return GF_ERROR(err, GF_EINVAL,
+                                "bem: mesh '%s' panel %d has a vertex above the free surface (z = %g m); the BEM needs "
+                                "the wetted surface only (z <= 0)",
+                                mesh->name, p + 1, z);
+            if (lid && fabs(z) > tol)
+                return GF_ERROR(err, GF_EINVAL, "bem: mesh '%s' lid panel %d is not on z = 0 (vertex z = %g m)",
+                                mesh->name, p + 1, z);
+        }
+        if (lid && mesh->normal[3 * p + 2] < 0.99)
+            return GF_ERROR(err, GF_EINVAL, "bem: mesh '%s' lid panel %d normal must point up (+z), got n_z = %g",
+                            mesh->name, p + 1, mesh->normal[3 * p + 2]);
+        nwet += !lid;
+    }
+    if (nwet == 0)
+        return GF_ERROR(err, GF_EINVAL, "bem: mesh '%s' has no wetted panels", mesh->name);
+    if (isfinite(opt->depth) && -zmin > opt->depth - tol)
+        return GF_ERROR(err, GF_EINVAL,
+                        "bem: water depth %g m is shallower than the draft %g m of mesh '%s' (the body must not touch "
+                        "the sea bed)",
+                        opt->depth, -zmin, mesh->name);
+    /* Closure and orientation: int x n_x = int y n_y = int z n_z = V > 0 over the wetted
+     * surface of the whole body closed by the waterplane (exact for flat panels). The
+     * half or quarter stored are mirrored by weighting: the x/y flux terms of a symmetric
+     * body double exactly like the volume. */
+    double vol[3] = {0, 0, 0}, wet = 0;
+    for (int p = 0; p < mesh->npanel; p++) {
+        if (mesh->part[p] == GF_PART_LID)
+            continue;
+        for (int k = 0; k < 3; k++)
+            vol[k] += mesh->centroid[3 * p + k] * mesh->normal[3 * p + k] * mesh->area[p];
+        wet += mesh->area[p];
+    }
+    /* For a stored half (y >= 0), the symmetry plane is open: int y n_y misses nothing
+     * there (y = 0), and likewise x n_x on x = 0, so the three fluxes still agree. */
+    double vref = fmax(fabs(vol[2]), 1e-300);
+    if (vol[2] <= 0 || vol[0] <= 0 || vol[1] <= 0)
+        return GF_ERROR(err, GF_EINVAL,
+                        "bem: mesh '%s' encloses a negative or zero volume (int x n_x, y n_y, z n_z = %g, %g, %g m^3): "
+                        "the normals point into the body (inside-out) or the surface is open",
+                        mesh->name, vol[0], vol[1], vol[2]);
+    double spread = fmax(fabs(vol[0] - vol[2]), fabs(vol[1] - vol[2])) / vref;
+    (void)wet;
+    if (spread > 1e-2) /* allowance for non-planar quads */
+        return GF_ERROR(err, GF_EINVAL,
+                        "bem: mesh '%s' is not closed at the waterline: the divergence-theorem volumes int x n_x, "
+                        "y n_y, z n_z = %g, %g, %g m^3 differ by %.2g%% (expected equal for a closed surface; holes, "
+                        "missing panels or flipped normals)",
+                        mesh->name, vol[0], vol[1], vol[2], 100 * spread);
+    return GF_OK;
+}
+
+/* ---------------------------------------------------------------- the solve */
+
+typedef struct job {
+    double omega; /* rad/s; 0 and INFINITY for the limits */
+    double K;     /* w^2 / g */
+    int slot;     /* frequency index, or -1 (w = 0), -2 (w = inf) */
+} job;
+
+typedef struct problem {
+    const gf_bem_options *opt;
+    const gf_bem_kernel *kernel;
+    int symmetry, nimg, nw, nl;   /* stored wetted and lid panels */
+    gf_mesh *img[4];              /* images of the stored working mesh (wetted first, then lid) */
+    gf_mesh *full;                /* concatenation: wetted of all images, then lids */
+    int nfull_w;                  /* wetted panels of the whole body */
+    double (*gnormal)[6];         /* [full wetted][6] generalised normals */
+    int threads_outer, threads_inner;
+    gf_bem_result *res;
+    double *amat;                 /* [nslot][36] complex force coefficients re part bookkeeping */
+} problem;
+
+/* Index in the full mesh of stored panel j (wetted j < nw, else lid) in image g. */
+static int full_index(const problem *P, int g, int j)
+{
+    return j < P->nw ? g * P->nw + j : P->nimg * P->nw + g * P->nl + (j - P->nw);
+}
+
+/* Incident potential (unit amplitude) and its gradient at x. */
+static void incident(double omega, double k, double depth, double g, double beta_deg, const double x[3],
+                     double complex *phi, double complex dphi[3])
+{
+    double b = beta_deg * M_PI / 180, cb = cos(b), sb = sin(b);
+    double complex e = cexp(-I * k * (x[0] * cb + x[1] * sb));
+    double vz, dz; /* cosh k(z+h)/cosh kh and its z-derivative, overflow-free */
+    if (isinf(depth) || k * depth > 350) {
+        vz = exp(k * x[2]);
+        dz = k * vz;
+    } else {
+        double h = depth, z = x[2];
+        vz = exp(k * z) * (1 + exp(-2 * k * (z + h))) / (1 + exp(-2 * k * h));
+        dz = k * exp(k * z) * (1 - exp(-2 * k * (z + h))) / (1 + exp(-2 * k * h));
+    }
+    double complex a = I * g / omega * e;
+    *phi = a * vz;
+    dphi[0] = -I * k * cb * a * vz;
+    dphi[1] = -I * k * sb * a * vz;
+    dphi[2] = a * dz;
+}
+
+static const double (*panel_vertices(const gf_mesh *m, int p, double buf[4][3], int *nv))[3]
+{
+    *nv = gf_mesh_panel_nvertex(m, p);
+    for (int a = 0; a < *nv; a++)
+        memcpy(buf[a], m->vertex + 3 * m->panel[4 * p + a], sizeof(double) * 3);
+    return (const double(*)[3])buf;
+}
+
+/* Solve one job: assemble, factor, solve, fill the coefficients of its slot. */
+static int solve_job(problem *P, const job *J, int inner_threads, double *t_asm, double *t_sol, int *iters,
+                     double *flops, const char **solver_name, gf_error *err)
+{
+    const gf_bem_options *o = P->opt;
+    int limit = J->slot < 0;
+    int nw = P->nw, na = limit ? nw : nw + P->nl; /* unknowns per block: phi on S_B, mu on S_L */
+    int nimg = P->nimg, npar = nimg;
+    int nh = limit ? 0 : o->nheading, nrhs = 6 + nh;
+    size_t NA = (size_t)na, NW = (size_t)nw;
+    double k = limit ? 0 : gf_wavenumber(J->K, o->depth);
+    void *state = NULL;
+    int rc = P->kernel->setup(P->kernel->user, o->depth, J->K, &state, err);
+    if (rc)
+        return rc;
+    int nfw = P->nfull_w;
+    double complex *A = gf_malloc((size_t)npar * NA * NA, sizeof *A, err);     /* [p][na][na] */
+    double complex *Sb = gf_malloc((size_t)npar * NA * NW, sizeof *Sb, err);   /* [p][na][nw] body columns of S */
+    double complex *vn = gf_calloc((size_t)npar * NW * (size_t)nrhs, sizeof *vn, err); /* [p][rhs][nw] */
+    double complex *x = gf_calloc((size_t)npar * NA * (size_t)nrhs, sizeof *x, err);   /* [p][rhs][na] */
+    double complex *vfull = gf_malloc((size_t)nfw * (size_t)nrhs, sizeof *vfull, err); /* [rhs][full wetted] v_n */
+    double complex *phif = gf_malloc((size_t)nfw * (size_t)nrhs, sizeof *phif, err);  /* [rhs][full wetted] phi */
+    double complex *phiI = nh ? gf_malloc((size_t)nfw * (size_t)nh, sizeof *phiI, err) : NULL;
+    gf_linear_solver *ls = NULL;
+    if (!A || !Sb || !vn || !x || !vfull || !phif || (nh && !phiI)) {
+        rc = err->code;
+        goto out;
+    }
+    double t0 = gf_wall_time();
+    int fail = 0;
+    gf_error kerr = {0};
+    /* Assembly, parallel over rows (collocation points of the stored panels) */
+#pragma omp parallel for schedule(dynamic, 8) num_threads(inner_threads)
+    for (int i = 0; i < na; i++) {
+        if (fail)
+            continue;
+        const gf_mesh *m0 = P->img[0];
+        const double *xi = m0->centroid + 3 * i;
+        int body_row = i < nw;
+        for (int j = 0; j < na; j++) {
+            double complex d[4] = {0, 0, 0, 0}, s[4] = {0, 0, 0, 0};
+            for (int g = 0; g < nimg; g++) {
+                const gf_mesh *mg = P->img[g];
+                double vb[4][3];
+                int nv;
+                const double(*v)[3] = panel_vertices(mg, j, vb, &nv);
+                double complex Sv = 0, Dv = 0;
+                gf_error e = {0};
+                if (P->kernel->influence(state, v, nv, mg->normal + 3 * j, mg->centroid + 3 * j, mg->area[j], xi,
+                                         g == 0 && i == j, &Sv, &Dv) != GF_OK ||
+                    !isfinite(creal(Sv)) || !isfinite(cimag(Sv)) || !isfinite(creal(Dv)) || !isfinite(cimag(Dv))) {
+#pragma omp critical(gf_bem_err)
+                    {
+                        if (!fail) {
+                            kerr = e;
+                            if (!kerr.code)
+                                GF_ERROR(&kerr, GF_ENUMERIC,
+                                         "bem: panel influence of panel %d at the centroid of panel %d is not finite "
+                                         "(w = %g rad/s)",
+                                         j + 1, i + 1, J->omega);
+                        }
+                        fail = 1;
+                    }
+                    break;
+                }
+                for (int p = 0; p < npar; p++) {
+                    double c = chi(P->symmetry, p, g);
+                    d[p] += c * Dv;
+                    s[p] += c * Sv;
+                }
+            }
+            for (int p = 0; p < npar; p++) {
+                size_t q = (size_t)p * NA * NA + (size_t)i * NA + (size_t)j;
+                if (j < nw) {
+                    A[q] = (body_row && i == j ? 2 * M_PI : 0.0) - d[p];
+                    Sb[(size_t)p * NA * NW + (size_t)i * NW + (size_t)j] = s[p];
+                } else {
+                    A[q] = s[p]; /* lid column: auxiliary source mu */
+                }
+            }
+        }
+    }
+    if (fail) {
+        rc = GF_ERROR(err, kerr.code ? kerr.code : GF_ENUMERIC, "%s", kerr.message);
+        goto out;
+    }
+    *t_asm += gf_wall_time() - t0;
+    t0 = gf_wall_time();
+    /* Normal velocities on the whole wetted body: radiation n_j, diffraction -dphi_I/dn */
+    const gf_mesh *F = P->full;
+    for (int q = 0; q < nfw; q++) {
+        for (int m = 0; m < 6; m++)
+            vfull[(size_t)m * nfw + q] = P->gnormal[q][m];
+        for (int b = 0; b < nh; b++) {
+            double complex ph, dph[3];
+            incident(J->omega, k, o->depth, o->g, o->heading[b], F->centroid + 3 * q, &ph, dph);
+            const double *n = F->normal + 3 * q;
+            vfull[(size_t)(6 + b) * nfw + q] = -(n[0] * dph[0] + n[1] * dph[1] + n[2] * dph[2]);
+            phiI[(size_t)b * nfw + q] = ph;
+        }
+    }
+    /* project on the parities: v_p(j) = 1/nimg sum_g chi_p(g) v(g(j)) */
+    for (int p = 0; p < npar; p++)
+        for (int r = 0; r < nrhs; r++)
+            for (int j = 0; j < nw; j++) {
+                double complex acc = 0;
+                for (int g = 0; g < nimg; g++)
+                    acc += chi(P->symmetry, p, g) * vfull[(size_t)r * nfw + (size_t)full_index(P, g, j)];
+                vn[((size_t)p * nrhs + r) * NW + j] = acc / nimg;
+            }
+    gf_linear_options lo = o->linear;
+    lo.threads = inner_threads;
+    ls = gf_linear_solver_alloc(na, &lo, err);
+    if (!ls) {
+        rc = err->code;
+        goto out;
+    }
+    *solver_name = gf_linear_solver_name(ls);
+    const double complex mone = -1, zero = 0;
+    for (int p = 0; p < npar; p++) {
+        /* right-hand sides -S_b v_n: [nrhs][na] = -(Sb [na][nw]) v [nrhs][nw] */
+        cblas_zgemm(CblasColMajor, CblasTrans, CblasNoTrans, na, nrhs, nw, &mone, Sb + (size_t)p * NA * NW, nw,
+                    vn + (size_t)p * nrhs * NW, nw, &zero, x + (size_t)p * nrhs * NA, na);
+        if ((rc = gf_linear_solver_factor(ls, A + (size_t)p * NA * NA, NULL, NULL, err)))
+            goto out;
+        if ((rc = gf_linear_solver_solve(ls, x + (size_t)p * nrhs * NA, nrhs, err)))
+            goto out;
+        gf_linear_stats st = gf_linear_solver_stats(ls);
+        *flops += st.factor_flops;
+        if (st.iterations > *iters)
+            *iters = st.iterations;
+    }
+    *t_sol += gf_wall_time() - t0;
+    /* Recombine on the whole body and integrate the pressures */
+    {
+        gf_bem_result *R = P->res;
+        gf_hydro *h = R->hydro;
+        int f = J->slot;
+        for (int r = 0; r < nrhs; r++)
+            for (int g = 0; g < nimg; g++)
+                for (int j = 0; j < nw; j++) {
+                    double complex acc = 0;
+                    for (int p = 0; p < npar; p++)
+                        acc += chi(P->symmetry, p, g) * x[((size_t)p * nrhs + r) * NA + j];
+                    phif[(size_t)r * nfw + (size_t)full_index(P, g, j)] = acc;
+                }
+        double *coef = limit ? (f == -1 ? h->added_mass_zero : h->added_mass_inf) : NULL;
+        for (int i = 0; i < 6; i++)
+            for (int jm = 0; jm < 6; jm++) {
+                double complex acc = 0;
+                for (int q = 0; q < nfw; q++)
+                    acc += phif[(size_t)jm * nfw + q] * P->gnormal[q][i] * F->area[q];
+                if (limit) {
+                    coef[i * 6 + jm] = -o->rho * creal(acc);
+                } else {
+                    h->added_mass[gf_hydro_ij(f, i, jm)] = -o->rho * creal(acc);
+                    h->damping[gf_hydro_ij(f, i, jm)] = J->omega * o->rho * cimag(acc);
+                }
+            }
+        double complex iwr = I * J->omega * o->rho;
+        for (int b = 0; b < nh; b++)
+            for (int i = 0; i < 6; i++) {
+                double complex fk = 0, sc = 0, hk = 0;
+                for (int q = 0; q < nfw; q++) {
+                    double w = P->gnormal[q][i] * F->area[q];
+                    double complex pI = phiI[(size_t)b * nfw + q];
+                    fk += pI * w;
+                    sc += phif[(size_t)(6 + b) * nfw + q] * w;
+                    /* Haskind: phi_I n_i - phi_i dphi_I/dn, and dphi_I/dn = -v_n of the diffraction problem */
+                    hk += pI * w + phif[(size_t)i * nfw + q] * vfull[(size_t)(6 + b) * nfw + q] * F->area[q];
+                }
+                h->froude_krylov[gf_hydro_fhm(h, f, b, i)] = iwr * fk;
+                h->scattering[gf_hydro_fhm(h, f, b, i)] = iwr * sc;
+                h->excitation[gf_hydro_fhm(h, f, b, i)] = iwr * (fk + sc);
+                R->haskind[gf_hydro_fhm(h, f, b, i)] = iwr * hk;
+            }
+        if (o->keep_solution && !limit) {
+            int nfull = F->npanel;
+            for (int r = 0; r < nrhs; r++) {
+                double complex *pot = r < 6 ? R->radiation_potential + ((size_t)f * 6 + r) * nfull
+                                            : R->diffraction_potential + ((size_t)f * nh + (r - 6)) * nfull;
+                for (int q = 0; q < nfw; q++)
+                    pot[q] = phif[(size_t)r * nfw + q];
+                for (int g = 0; g < nimg; g++)
+                    for (int j = nw; j < na; j++) {
+                        double complex acc = 0;
+                        for (int p = 0; p < npar; p++)
+                            acc += chi(P->symmetry, p, g) * x[((size_t)p * nrhs + r) * NA + j];
+                        pot[full_index(P, g, j)] = acc;
+                    }
+            }
+        }
+    }
+out:
+    gf_linear_solver_free(&ls);
+    P->kernel->release(P->kernel->user, state);
+    free(A);
+    free(Sb);
+    free(vn);
+    free(x);
+    free(vfull);
+    free(phif);
+    free(phiI);
+    return rc;
+}
+
+size_t gf_bem_memory_plan(const gf_mesh *mesh, const gf_bem_options *opt, int nlid_stored)
+{
+    int nw = 0;
+    for (int p = 0; p < mesh->npanel; p++)
+        nw += mesh->part[p] != GF_PART_LID;
+    int nimg = nimages(mesh->symmetry);
+    size_t na = (size_t)nw + (size_t)nlid_stored, nrhs = 6 + (size_t)opt->nheading;
+    size_t per = (size_t)nimg * (na * na + (size_t)nw * na) * 16 + 2 * (size_t)nimg * na * nrhs * 16 +
+                 3 * (size_t)nimg * (size_t)nw * nrhs * 16;
+    int method = gf_linear_choose((int)na, &opt->linear);
+    per += gf_linear_memory((int)na, (int)nrhs, method, &opt->linear);
+    size_t nfull = (size_t)nimg * na, nf = (size_t)opt->nfreq;
+    size_t keep = opt->keep_solution ? 2 * nf * nrhs * nfull * 16 : 0;
+    return per + keep + nf * (nrhs * 6 * 16 + 2 * 36 * 8);
+}
+
+int gf_bem_solve(const gf_mesh *mesh, const gf_bem_options *opt, gf_bem_result **out, gf_error *err)
+{
+    gf_error local = {0};
+    if (!err)
+        err = &local;
+    if (!out)
+        return GF_ERROR(err, GF_EINVAL, "bem: no output pointer");
+    *out = NULL;
+    int rc = gf_bem_check(mesh, opt, err);
+    if (rc)
+        return rc;
+    double t_start = gf_wall_time();
+    problem P = {.opt = opt, .symmetry = mesh->symmetry, .nimg = nimages(mesh->symmetry)};
+    P.kernel = opt->kernel ? opt->kernel : gf_bem_default_kernel();
+    if (!P.kernel)
+        return GF_ERROR(err, GF_EUNSUPPORTED,
+                        "bem: no panel-influence kernel in this build (solver/green.h and solver/panel_integrals.h "
+                        "missing)");
+    gf_mesh *work = NULL, *wet = NULL, *fullwet = NULL, *gen = NULL;
+    gf_bem_result *R = NULL;
+    /* The working stored mesh: wetted panels, then the lid panels (mesh's, generated or none). */
+    int nlid_mesh = count_lid(mesh);
+    int use_mesh_lid = (opt->lid == GF_BEM_LID_DEFAULT && nlid_mesh > 0) || opt->lid == GF_BEM_LID_MESH;
+    if (opt->lid == GF_BEM_LID_MESH && nlid_mesh == 0)
+        return GF_ERROR(err, GF_EINVAL, "bem: --lid mesh asked for but mesh '%s' has no lid panels", mesh->name);
+    int generate = (opt->lid == GF_BEM_LID_DEFAULT && nlid_mesh == 0) || opt->lid == GF_BEM_LID_AUTO;
+    {
+        /* copy with the chosen panels only, lids last */
+        gf_mesh *m1 = gf_mesh_copy(mesh, err);
+        if (!m1)
+            return err->code;
+        int np = 0;
+        for (int pass = 0; pass < 2; pass++)
+            for (int p = 0; p < mesh->npanel; p++) {
+                int lid = mesh->part[p] == GF_PART_LID;
+                if (lid != pass || (lid && !use_mesh_lid))
+                    continue;
+                memcpy(m1->panel + 4 * np, mesh->panel + 4 * p, sizeof(int) * 4);
+                m1->part[np++] = mesh->part[p];
+            }
+        m1->npanel = np;
+        if ((rc = gf_mesh_update_geometry(m1, err))) {
+            gf_mesh_free(&m1);
+            return rc;
+        }
+        work = m1;
+    }
+    if (generate) {
+        /* whole-body wetted surface, lid generated on it, the stored sector kept */
+        gf_mesh *imgs[4] = {0};
+        int ok = 1;
+        for (int g = 0; g < P.nimg && ok; g++) {
+            int sx, sy;
+            image_signs(P.symmetry, g, &sx, &sy);
+            ok = (imgs[g] = mirror(work, sx, sy, err)) != NULL;
+        }
+        if (ok)
+            fullwet = concat(imgs, P.nimg, err);
+        for (int g = 0; g < P.nimg; g++)
+            gf_mesh_free(&imgs[g]);
+        if (!fullwet) {
+            rc = err->code;
+            goto fail;
+        }
+        if ((rc = gf_bem_lid_generate(fullwet, opt->lid_size, &gen, err)))
+            goto fail;
+        /* append the generated lid panels in the stored sector (centroid x > 0 / y > 0) */
+        int nadd = 0;
+        int nwetgen = gen->npanel - count_lid(gen);
+        gf_mesh *m2 = gf_mesh_alloc(work->nvertex + gen->nvertex, work->npanel + count_lid(gen), err);
+        if (!m2) {
+            rc = err->code;
+            goto fail;
+        }
+        memcpy(m2->vertex, work->vertex, sizeof(double) * 3 * work->nvertex);
+        memcpy(m2->vertex + 3 * work->nvertex, gen->vertex, sizeof(double) * 3 * gen->nvertex);
+        memcpy(m2->panel, work->panel, sizeof(int) * 4 * work->npanel);
+        memcpy(m2->part, work->part, sizeof(int) * work->npanel);
+        for (int p = nwetgen; p < gen->npanel; p++) {
+            const double *c = gen->centroid + 3 * p;
+            int keep = 1;
+            if (P.symmetry == GF_SYM_Y || P.symmetry == GF_SYM_XY)
+                keep &= c[1] > 0;
+            if (P.symmetry == GF_SYM_X || P.symmetry == GF_SYM_XY)
+                keep &= c[0] > 0;
+            if (!keep)
+                continue;
+            int q = work->npanel + nadd++;
+            for (int a = 0; a < 4; a++)
+                m2->panel[4 * q + a] = gen->panel[4 * p + a] < 0 ? -1 : gen->panel[4 * p + a] + work->nvertex;
+            m2->part[q] = GF_PART_LID;
+        }
+        m2->npanel = work->npanel + nadd;
+        m2->symmetry = work->symmetry;
+        snprintf(m2->name, sizeof m2->name, "%s", work->name);
+        gf_mesh_free(&work);
+        work = m2;
+        if ((rc = gf_mesh_update_geometry(work, err)))
+            goto fail;
+    }
+    P.nl = count_lid(work);
+    P.nw = work->npanel - P.nl;
+    /* Memory plan before the big allocations */
+    int threads = opt->threads > 0 ? opt->threads : omp_get_max_threads();
+    size_t need = gf_bem_memory_plan(work, opt, 0);
+    {
+        gf_bem_options o2 = *opt;
+        need = gf_bem_memory_plan(work, &o2, 0); /* work already holds its lid panels */
+    }
+    int na = P.nw + P.nl;
+    int nslot = opt->nfreq;
+    /* Small problems: frequencies in parallel, one thread each (no BLAS threads) */
+    int freq_par = threads > 1 && na <= 1500 && nslot >= 2 * threads;
+    size_t per_job = need - (opt->keep_solution ? 2 * (size_t)opt->nfreq * (6 + (size_t)opt->nheading) *
+                                                      (size_t)P.nimg * (size_t)na * 16
+                                                : 0);
+    size_t planned = freq_par ? need + (size_t)(threads - 1) * per_job : need;
+    size_t avail = opt->memory_limit ? opt->memory_limit : gf_memory_available();
+    if (avail && planned > avail) {
+        if (freq_par && need <= avail) {
+            freq_par = 0;
+            planned = need;
+        } else {
+            rc = GF_ERROR(err, GF_ENOMEM,
+                          "bem: the problem needs %.2f GiB (%d unknowns per block x %d block%s, %s) but only %.2f GiB "
+                          "is available; use a coarser mesh (--size), symmetry, or --solver gmres",
+                          planned / 1073741824.0, na, P.nimg, P.nimg > 1 ? "s" : "",
+                          gf_linear_method_name(gf_linear_choose(na, &opt->linear)), avail / 1073741824.0);
+            goto fail;
+        }
+    }
+    /* Images of the working mesh and the whole body */
+    for (int g = 0; g < P.nimg; g++) {
+        int sx, sy;
+        image_signs(P.symmetry, g, &sx, &sy);
+        if (!(P.img[g] = mirror(work, sx, sy, err))) {
+            rc = err->code;
+            goto fail;
+        }
+    }
+    if (!(P.full = concat(P.img, P.nimg, err))) {
+        rc = err->code;
+        goto fail;
+    }
+    P.nfull_w = P.nimg * P.nw;
+    P.gnormal = gf_malloc((size_t)P.nfull_w, sizeof *P.gnormal, err);
+    R = gf_calloc(1, sizeof *R, err);
+    if (!P.gnormal || !R) {
+        rc = err->code;
+        goto fail;
+    }
+    P.res = R;
+    for (int q = 0; q < P.nfull_w; q++) {
+        const double *n = P.full->normal + 3 * q, *c = P.full->centroid + 3 * q;
+        double r[3] = {c[0] - opt->ref[0], c[1] - opt->ref[1], c[2] - opt->ref[2]};
+        P.gnormal[q][0] = n[0];
+        P.gnormal[q][1] = n[1];
+        P.gnormal[q][2] = n[2];
+        P.gnormal[q][3] = r[1] * n[2] - r[2] * n[1];
+        P.gnormal[q][4] = r[2] * n[0] - r[0] * n[2];
+        P.gnormal[q][5] = r[0] * n[1] - r[1] * n[0];
+    }
+    int nf = opt->nfreq, nh = opt->nheading, nfull = P.full->npanel;
+    R->hydro = gf_hydro_alloc(nf, nh, err);
+    R->haskind = gf_calloc((size_t)nf * (size_t)nh * 6 + 1, sizeof *R->haskind, err);
+    if (!R->hydro || !R->haskind) {
+        rc = err->code;
+        goto fail;
+    }
+    if (opt->keep_solution) {
+        R->radiation_potential = gf_calloc((size_t)nf * 6 * (size_t)nfull + 1, sizeof(double complex), err);
+        R->diffraction_potential = gf_calloc((size_t)nf * (size_t)nh * (size_t)nfull + 1, sizeof(double complex), err);
+        if (!R->radiation_potential || !R->diffraction_potential) {
+            rc = err->code;
+            goto fail;
+        }
+    }
+    gf_hydro *h = R->hydro;
+    memcpy(h->omega, opt->omega, sizeof(double) * (size_t)nf);
+    if (nh)
+        memcpy(h->heading, opt->heading, sizeof(double) * (size_t)nh);
+    h->rho = opt->rho;
+    h->g = opt->g;
+    h->depth = opt->depth;
+    memcpy(h->ref, opt->ref, sizeof h->ref);
+    memcpy(h->cg, opt->ref, sizeof h->cg);
+    R->nblock = P.nimg;
+    R->nunknown = na;
+    R->nlid = P.nimg * P.nl;
+    R->npanel_wetted = P.nfull_w;
+    R->threads = threads;
+    R->freq_parallel = freq_par;
+    R->memory_planned = planned;
+    R->solver = gf_linear_method_name(gf_linear_choose(na, &opt->linear));
+
+    /* Jobs: the limits first (they are cheaper: no lid, radiation only), then frequencies */
+    int njob = nf + (opt->limits ? 2 : 0);
+    job *jobs = gf_malloc((size_t)njob + 1, sizeof *jobs, err);
+    if (!jobs) {
+        rc = err->code;
+        goto fail;
+    }
+    int nj = 0;
+    if (opt->limits) {
+        jobs[nj++] = (job){.omega = 0, .K = 0, .slot = -1};
+        jobs[nj++] = (job){.omega = INFINITY, .K = INFINITY, .slot = -2};
+    }
+    for (int f = 0; f < nf; f++)
+        jobs[nj++] = (job){.omega = opt->omega[f], .K = opt->omega[f] * opt->omega[f] / opt->g, .slot = f};
+    double t_asm = 0, t_sol = 0, flops = 0;
+    int iters = 0;
+    long done = 0;
+    const char *sname = R->solver;
+    int blas_old = openblas_get_num_threads();
+    if (freq_par) {
+        openblas_set_num_threads(1);
+        int fail = 0;
+        gf_error first = {0};
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads) reduction(+ : t_asm, t_sol)
+        for (int q = 0; q < nj; q++) {
+            if (fail)
+                continue;
+            gf_error e = {0};
+            double ta = 0, ts = 0, fl = 0;
+            int it = 0;
+            const char *nm = NULL;
+            int r = solve_job(&P, &jobs[q], 1, &ta, &ts, &it, &fl, &nm, &e);
+            t_asm += ta;
+            t_sol += ts;
+#pragma omp critical(gf_bem_progress)
+            {
+                if (r && !fail) {
+                    fail = 1;
+                    first = e;
+                }
+                if (it > iters)
+                    iters = it;
+                if (jobs[q].slot == 0)
+                    flops = fl;
+                done++;
+                if (opt->progress && omp_get_thread_num() == 0)
+                    opt->progress(opt->progress_user, done, nj);
+            }
+        }
+        if (fail)
+            rc = GF_ERROR(err, first.code, "%s", first.message);
+    } else {
+        for (int q = 0; q < nj && !rc; q++) {
+            double fl = 0;
+            rc = solve_job(&P, &jobs[q], threads, &t_asm, &t_sol, &iters, &fl, &sname, err);
+            if (jobs[q].slot == 0 || (nf == 0 && q == 0))
+                flops = fl;
+            if (opt->progress)
+                opt->progress(opt->progress_user, q + 1, nj);
+        }
+    }
+    openblas_set_num_threads(blas_old);
+    free(jobs);
+    if (rc)
+        goto fail;
+    h->has_limits = opt->limits;
+    R->solver = sname;
+    R->time_assembly = t_asm;
+    R->time_solve = t_sol;
+    R->factor_flops = flops;
+    R->gmres_iterations = iters;
+    R->mesh = P.full;
+    P.full = NULL;
+    R->time_total = gf_wall_time() - t_start;
+    *out = R;
+    R = NULL;
+fail:
+    gf_bem_result_free(&R);
+    for (int g = 0; g < 4; g++)
+        gf_mesh_free(&P.img[g]);
+    gf_mesh_free(&P.full);
+    free(P.gnormal);
+    gf_mesh_free(&work);
+    gf_mesh_free(&wet);
+    gf_mesh_free(&fullwet);
+    gf_mesh_free(&gen);
+    return rc;
+}
+
+/* ---------------------------------------------------------------- RAOs */
+
+/* Solve the complex 6x6 system M x = b by Gaussian elimination with partial pivoting. */
+static int solve6(double complex M[36], double complex b[6])
+{
+    for (int c = 0; c < 6; c++) {
+        int piv = c;
+        for (int r = c + 1; r < 6; r++)
+            if (cabs(M[r * 6 + c]) > cabs(M[piv * 6 + c]))
+                piv = r;
+        if (cabs(M[piv * 6 + c]) == 0)
+            return -1;
+        if (piv != c) {
+            for (int k = 0; k < 6; k++) {
+                double complex t = M[c * 6 + k];
+                M[c * 6 + k] = M[piv * 6 + k];
+                M[piv * 6 + k] = t;
+            }
+            double complex t = b[c];
+            b[c] = b[piv];
+            b[piv] = t;
+        }
+        for (int r = c + 1; r < 6; r++) {
+            double complex f = M[r * 6 + c] / M[c * 6 + c];
+            for (int k = c; k < 6; k++)
+                M[r * 6 + k] -= f * M[c * 6 + k];
+            b[r] -= f * b[c];
+        }
+    }
+    for (int r = 5; r >= 0; r--) {
+        double complex acc = b[r];
+        for (int k = r + 1; k < 6; k++)
+            acc -= M[r * 6 + k] * b[k];
+        b[r] = acc / M[r * 6 + r];
+    }
+    return 0;
+}
+
+int gf_bem_rao(gf_hydro *h, gf_error *err)
+{
+    if (!h)
+        return GF_ERROR(err, GF_EINVAL, "rao: no hydro");
+    free(h->rao);
+    h->rao = gf_calloc((size_t)h->nfreq * (size_t)h->nheading * 6 + 1, sizeof *h->rao, err);
+    if (!h->rao)
+        return err->code;
+    for (int f = 0; f < h->nfreq; f++) {
+        double w = h->omega[f];
+        double complex M0[36];
+        for (int k = 0; k < 36; k++)
+            M0[k] = -w * w * (h->mass[k] + h->added_mass[(long)f * 36 + k]) +
+                    I * w * (h->damping[(long)f * 36 + k] + h->external_damping[k]) + h->restoring[k];
+        for (int b = 0; b < h->nheading; b++) {
+            double complex M[36], x[6];
+            memcpy(M, M0, sizeof M);
+            for (int m = 0; m < 6; m++)
+                x[m] = h->excitation[gf_hydro_fhm(h, f, b, m)];
+            if (solve6(M, x))
+                return GF_ERROR(err, GF_ENUMERIC,
+                                "rao: the equation of motion is singular at w = %g rad/s (a mode with no mass, "
+                                "restoring or damping?)",
+                                w);
+            for (int m = 0; m < 6; m++)
+                h->rao[gf_hydro_fhm(h, f, b, m)] = x[m];
+        }
+    }
+    return GF_OK;
+}
