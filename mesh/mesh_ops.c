@@ -1,0 +1,241 @@
+#include "mesh/mesh_ops.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+int gf_mesh_expand_symmetry(const gf_mesh *m, double tol, gf_mesh **out, gf_error *err)
+{
+    *out = NULL;
+    const int sym = m->symmetry;
+    if (sym < GF_SYM_NONE || sym > GF_SYM_XY)
+        return GF_ERROR(err, GF_EINVAL, "mesh %s: unknown symmetry %d", m->name, sym);
+    const int ncopy = sym == GF_SYM_NONE ? 1 : sym == GF_SYM_XY ? 4 : 2;
+    gf_mesh *w = gf_mesh_alloc(m->nvertex * ncopy, m->npanel * ncopy, err);
+    if (w == NULL)
+        return err ? err->code : GF_ENOMEM;
+    w->symmetry = GF_SYM_NONE;
+    memcpy(w->name, m->name, sizeof w->name);
+    /* copy c: sign of x and y; c = 0 the stored part, then mirrors. */
+    const int sx[4] = {1, 1, -1, -1};
+    const int sy[4] = {1, -1, 1, -1};
+    int copies[4], nc = 0;
+    copies[nc++] = 0;
+    if (sym & GF_SYM_Y)
+        copies[nc++] = 1;
+    if (sym & GF_SYM_X)
+        copies[nc++] = 2;
+    if (sym == GF_SYM_XY)
+        copies[nc++] = 3;
+    int *map = gf_malloc((size_t)m->nvertex * 4, sizeof(int), err);
+    if (map == NULL) {
+        gf_mesh_free(&w);
+        return err ? err->code : GF_ENOMEM;
+    }
+    int nv = 0, np = 0;
+    for (int k = 0; k < nc; k++) {
+        const int c = copies[k];
+        for (int v = 0; v < m->nvertex; v++) {
+            const double *p = m->vertex + 3 * (size_t)v;
+            /* A vertex on a mirror plane is its own image there: reuse the copy made with
+             * that sign flipped back to +1 (always made before this one). */
+            int csx = sx[c], csy = sy[c];
+            if (fabs(p[0]) <= tol)
+                csx = 1;
+            if (fabs(p[1]) <= tol)
+                csy = 1;
+            const int canon = (csx < 0 ? 2 : 0) + (csy < 0 ? 1 : 0);
+            if (canon != c) {
+                map[(size_t)c * m->nvertex + v] = map[(size_t)canon * m->nvertex + v];
+                continue;
+            }
+            double *o = w->vertex + 3 * (size_t)nv;
+            o[0] = sx[c] * p[0];
+            o[1] = sy[c] * p[1];
+            o[2] = p[2];
+            map[(size_t)c * m->nvertex + v] = nv++;
+        }
+        const int flip = sx[c] * sy[c] < 0;
+        for (int i = 0; i < m->npanel; i++) {
+            const int *pi = m->panel + 4 * (size_t)i;
+            int *po = w->panel + 4 * (size_t)np;
+            const int n = gf_mesh_panel_nvertex(m, i);
+            for (int j = 0; j < n; j++) {
+                int vj = flip ? pi[(n - j) % n] : pi[j];
+                if (vj < 0 || vj >= m->nvertex) {
+                    free(map);
+                    gf_mesh_free(&w);
+                    return GF_ERROR(err, GF_EINVAL, "mesh %s: panel %d: vertex index %d out of range", m->name, i + 1,
+                                    vj);
+                }
+                po[j] = map[(size_t)c * m->nvertex + vj];
+            }
+            po[3] = n == 4 ? po[3] : -1;
+            w->part[np] = m->part[i];
+            np++;
+        }
+    }
+    free(map);
+    w->nvertex = nv;
+    w->npanel = np;
+    int rc = gf_mesh_update_geometry(w, err);
+    if (rc != GF_OK) {
+        gf_mesh_free(&w);
+        return rc;
+    }
+    *out = w;
+    return GF_OK;
+}
+
+typedef struct vkey {
+    long long cell[3];
+    int index;
+} vkey;
+
+static int vkey_cmp(const void *a, const void *b)
+{
+    const vkey *p = a, *q = b;
+    for (int c = 0; c < 3; c++)
+        if (p->cell[c] != q->cell[c])
+            return p->cell[c] < q->cell[c] ? -1 : 1;
+    return (p->index > q->index) - (p->index < q->index);
+}
+
+static int find_root(int *parent, int i)
+{
+    while (parent[i] != i) {
+        parent[i] = parent[parent[i]];
+        i = parent[i];
+    }
+    return i;
+}
+
+int gf_mesh_merge_vertices(gf_mesh *m, double tol, gf_error *err)
+{
+    const int n = m->nvertex;
+    if (n == 0)
+        return GF_OK;
+    if (!(tol > 0))
+        tol = 1e-12 * gf_mesh_length_scale(m);
+    /* Grid of cells of size 2 tol: two vertices within tol lie in the same or neighbouring
+     * cells. Sorting by cell then checking the 27 neighbours by binary search keeps it
+     * O(n log n) and deterministic (the lowest index survives). */
+    vkey *keys = gf_malloc((size_t)n, sizeof *keys, err);
+    int *parent = gf_malloc((size_t)n, sizeof(int), err);
+    int *newid = gf_malloc((size_t)n, sizeof(int), err);
+    if (!keys || !parent || !newid) {
+        free(keys), free(parent), free(newid);
+        return err ? err->code : GF_ENOMEM;
+    }
+    const double h = 2.0 * tol;
+    for (int i = 0; i < n; i++) {
+        for (int c = 0; c < 3; c++)
+            keys[i].cell[c] = (long long)floor(m->vertex[3 * (size_t)i + c] / h);
+        keys[i].index = i;
+        parent[i] = i;
+    }
+    qsort(keys, (size_t)n, sizeof *keys, vkey_cmp);
+    for (int k = 0; k < n; k++) {
+        const int i = keys[k].index;
+        const double *pi = m->vertex + 3 * (size_t)i;
+        for (int dx = -1; dx <= 1; dx++)
+            for (int dy = -1; dy <= 1; dy++)
+                for (int dz = -1; dz <= 1; dz++) {
+                    vkey probe = {{keys[k].cell[0] + dx, keys[k].cell[1] + dy, keys[k].cell[2] + dz}, -1};
+                    /* lower bound of the cell in the sorted keys */
+                    int lo = 0, hi = n;
+                    while (lo < hi) {
+                        int mid = (lo + hi) / 2;
+                        if (vkey_cmp(&keys[mid], &probe) < 0)
+                            lo = mid + 1;
+                        else
+                            hi = mid;
+                    }
+                    for (int q = lo; q < n && keys[q].cell[0] == probe.cell[0] && keys[q].cell[1] == probe.cell[1] &&
+                                     keys[q].cell[2] == probe.cell[2];
+                         q++) {
+                        const int j = keys[q].index;
+                        if (j <= i)
+                            continue;
+                        const double *pj = m->vertex + 3 * (size_t)j;
+                        if (fabs(pi[0] - pj[0]) <= tol && fabs(pi[1] - pj[1]) <= tol && fabs(pi[2] - pj[2]) <= tol) {
+                            int ri = find_root(parent, i), rj = find_root(parent, j);
+                            if (ri < rj)
+                                parent[rj] = ri;
+                            else if (rj < ri)
+                                parent[ri] = rj;
+                        }
+                    }
+                }
+    }
+    free(keys);
+    /* Keep the roots that some panel uses, in index order. */
+    for (int i = 0; i < n; i++)
+        newid[i] = -1;
+    for (size_t k = 0; k < 4 * (size_t)m->npanel; k++)
+        if (m->panel[k] >= 0 && m->panel[k] < n)
+            newid[find_root(parent, m->panel[k])] = 0;
+    int nv = 0;
+    for (int i = 0; i < n; i++)
+        if (newid[i] == 0) {
+            memmove(m->vertex + 3 * (size_t)nv, m->vertex + 3 * (size_t)i, 3 * sizeof(double));
+            newid[i] = nv++;
+        }
+    for (int i = 0; i < m->npanel; i++) {
+        int *p = m->panel + 4 * (size_t)i;
+        for (int j = 0; j < 4; j++)
+            if (p[j] >= 0 && p[j] < n)
+                p[j] = newid[find_root(parent, p[j])];
+        if (p[3] >= 0 && (p[3] == p[2] || p[3] == p[0]))
+            p[3] = -1;
+        else if (p[3] >= 0 && p[2] == p[1]) {
+            p[2] = p[3];
+            p[3] = -1;
+        } else if (p[3] >= 0 && p[1] == p[0]) {
+            p[1] = p[2], p[2] = p[3], p[3] = -1;
+        }
+    }
+    m->nvertex = nv;
+    free(parent);
+    free(newid);
+    return gf_mesh_update_geometry(m, err);
+}
+
+void gf_mesh_part_counts(const gf_mesh *m, int counts[GF_PART_COUNT])
+{
+    for (int k = 0; k < GF_PART_COUNT; k++)
+        counts[k] = 0;
+    for (int i = 0; i < m->npanel; i++) {
+        int p = m->part[i];
+        counts[(p >= 0 && p < GF_PART_COUNT) ? p : GF_PART_OTHER]++;
+    }
+}
+
+void gf_mesh_bbox(const gf_mesh *m, double box[2][3])
+{
+    int any = 0;
+    for (int c = 0; c < 3; c++)
+        box[0][c] = box[1][c] = 0.0;
+    for (size_t k = 0; k < 4 * (size_t)m->npanel; k++) {
+        int v = m->panel[k];
+        if (v < 0 || v >= m->nvertex)
+            continue;
+        const double *p = m->vertex + 3 * (size_t)v;
+        for (int c = 0; c < 3; c++) {
+            if (!any || p[c] < box[0][c])
+                box[0][c] = p[c];
+            if (!any || p[c] > box[1][c])
+                box[1][c] = p[c];
+        }
+        any = 1;
+    }
+}
+
+double gf_mesh_length_scale(const gf_mesh *m)
+{
+    double box[2][3];
+    gf_mesh_bbox(m, box);
+    double d = sqrt((box[1][0] - box[0][0]) * (box[1][0] - box[0][0]) + (box[1][1] - box[0][1]) * (box[1][1] - box[0][1]) +
+                    (box[1][2] - box[0][2]) * (box[1][2] - box[0][2]));
+    return d > 0 ? d : 1.0;
+}

@@ -1,0 +1,28 @@
+/* Operations on whole meshes: mirroring symmetric halves, merging coincident
+ * vertices, counting parts, bounding boxes. Plain functions on gf_mesh, no I/O. */
+#ifndef GF_MESH_OPS_H
+#define GF_MESH_OPS_H
+
+#include "mesh/mesh.h"
+
+/* The whole body of a symmetric mesh: the stored panels plus their mirror images
+ * about y = 0 and/or x = 0 (vertex order reversed so normals stay outward).
+ * Vertices lying on a symmetry plane (|y| or |x| <= tol) are shared, not duplicated.
+ * For GF_SYM_NONE the result is a plain copy. geometry is updated. */
+int gf_mesh_expand_symmetry(const gf_mesh *mesh, double tol, gf_mesh **out, gf_error *err);
+
+/* Merge vertices closer than tol (max-norm) into one, drop unused vertices, and
+ * renumber panels. A panel that then repeats a vertex keeps it (the checks report it);
+ * a quad whose 3rd and 4th index became equal is stored as a triangle. */
+int gf_mesh_merge_vertices(gf_mesh *mesh, double tol, gf_error *err);
+
+/* Panels per part: counts[GF_PART_COUNT]. */
+void gf_mesh_part_counts(const gf_mesh *mesh, int counts[GF_PART_COUNT]);
+
+/* Bounding box of the vertices used by panels: box[0] = min, box[1] = max. */
+void gf_mesh_bbox(const gf_mesh *mesh, double box[2][3]);
+
+/* A typical length for tolerances: the diagonal of the bounding box (1 if empty). */
+double gf_mesh_length_scale(const gf_mesh *mesh);
+
+#endif
