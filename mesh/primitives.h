@@ -1,0 +1,34 @@
+/* Primitive bodies meshed at a chosen panel size, for validation and examples.
+ *
+ * All vertices lie on the exact surface (inscribed polyhedra); panels are quads except
+ * at poles and disc centres (triangles); normals point out of the body. Round bodies
+ * use a number of azimuthal divisions that is a multiple of 4, boxes even counts, so
+ * the planes x = 0 and y = 0 are panel edges and the half (y >= 0) or quarter
+ * (x >= 0, y >= 0) can be output with gf_mesh.symmetry set.
+ * A lid (part GF_PART_LID, normal +z) covers the interior waterplane of surface-piercing
+ * bodies when asked for (irregular-frequency removal). */
+#ifndef GF_PRIMITIVES_H
+#define GF_PRIMITIVES_H
+
+#include "mesh/mesh.h"
+
+typedef struct gf_primitive_options {
+    int symmetry; /* gf_symmetry of the output: GF_SYM_NONE (whole body), GF_SYM_Y, GF_SYM_X, GF_SYM_XY */
+    int lid;      /* 1: add lid panels on z = 0 inside the waterline; 0: wetted surface only */
+} gf_primitive_options;
+
+/* Floating hemisphere, centre at the origin, radius R, below z = 0.
+ * Divisions: n_azimuth = 4 ceil(pi R / (2 size)) (at least 8), n_polar = ceil(pi R / (2 size)) (at least 2);
+ * size = 0.1 R gives 64 x 16 = 1024 panels. */
+int gf_mesh_hemisphere(double radius, double size, const gf_primitive_options *opt, gf_mesh **out, gf_error *err);
+/* Submerged sphere of radius R with its centre at z = -depth (depth > R; no lid). */
+int gf_mesh_sphere(double radius, double depth, double size, const gf_primitive_options *opt, gf_mesh **out,
+                   gf_error *err);
+/* Floating vertical circular cylinder, axis z, radius R, from z = -draft to 0 (side and bottom). */
+int gf_mesh_cylinder(double radius, double draft, double size, const gf_primitive_options *opt, gf_mesh **out,
+                     gf_error *err);
+/* Floating box, x in [-L/2, L/2], y in [-B/2, B/2], z in [-T, 0]. */
+int gf_mesh_box(double length, double breadth, double draft, double size, const gf_primitive_options *opt,
+                gf_mesh **out, gf_error *err);
+
+#endif
