@@ -239,3 +239,67 @@ double gf_mesh_length_scale(const gf_mesh *m)
                     (box[1][2] - box[0][2]) * (box[1][2] - box[0][2]));
     return d > 0 ? d : 1.0;
 }
+
+typedef struct dedge {
+    int a, b, panel, fwd;
+} dedge;
+
+static int dedge_cmp(const void *x, const void *y)
+{
+    const dedge *p = x, *q = y;
+    if (p->a != q->a)
+        return p->a < q->a ? -1 : 1;
+    if (p->b != q->b)
+        return p->b < q->b ? -1 : 1;
+    return (p->panel > q->panel) - (p->panel < q->panel);
+}
+
+int gf_mesh_edges(const gf_mesh *m, gf_mesh_edge **edges, int *nedge, gf_error *err)
+{
+    *edges = NULL;
+    *nedge = 0;
+    size_t nd = 0;
+    dedge *d = gf_malloc((size_t)m->npanel * 4 + 1, sizeof *d, err);
+    if (d == NULL)
+        return err ? err->code : GF_ENOMEM;
+    for (int i = 0; i < m->npanel; i++) {
+        const int *p = m->panel + 4 * (size_t)i;
+        const int n = gf_mesh_panel_nvertex(m, i);
+        for (int k = 0; k < n; k++) {
+            int a = p[k], b = p[(k + 1) % n];
+            if (a == b)
+                continue; /* a repeated vertex: no edge (the checks report the panel) */
+            d[nd].a = a < b ? a : b;
+            d[nd].b = a < b ? b : a;
+            d[nd].fwd = a < b;
+            d[nd].panel = i;
+            nd++;
+        }
+    }
+    qsort(d, nd, sizeof *d, dedge_cmp);
+    gf_mesh_edge *e = gf_malloc(nd + 1, sizeof *e, err);
+    if (e == NULL) {
+        free(d);
+        return err ? err->code : GF_ENOMEM;
+    }
+    int ne = 0;
+    for (size_t k = 0; k < nd;) {
+        size_t j = k;
+        gf_mesh_edge *o = e + ne++;
+        o->v[0] = d[k].a, o->v[1] = d[k].b;
+        o->uses = o->forward = 0;
+        o->panel[0] = o->panel[1] = -1;
+        while (j < nd && d[j].a == d[k].a && d[j].b == d[k].b) {
+            if (o->uses < 2)
+                o->panel[o->uses] = d[j].panel;
+            o->uses++;
+            o->forward += d[j].fwd;
+            j++;
+        }
+        k = j;
+    }
+    free(d);
+    *edges = e;
+    *nedge = ne;
+    return GF_OK;
+}

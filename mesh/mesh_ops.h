@@ -25,4 +25,16 @@ void gf_mesh_bbox(const gf_mesh *mesh, double box[2][3]);
 /* A typical length for tolerances: the diagonal of the bounding box (1 if empty). */
 double gf_mesh_length_scale(const gf_mesh *mesh);
 
+
+
+/* Undirected edges of the panels (lid included): each with the number of panels using it
+ * and how many of them run it from v[0] to v[1] (for consistent orientation, a shared
+ * edge is run once each way). Sorted by (v[0], v[1]); *edges is malloc'ed. */
+typedef struct gf_mesh_edge {
+    int v[2];     /* vertex indices, v[0] < v[1] */
+    int uses;     /* panels using the edge */
+    int forward;  /* of those, how many run it v[0] -> v[1] */
+    int panel[2]; /* the first two panels using it (0-based), -1 if none */
+} gf_mesh_edge;
+int gf_mesh_edges(const gf_mesh *mesh, gf_mesh_edge **edges, int *nedge, gf_error *err);
 #endif

@@ -1,0 +1,530 @@
+/* Mesh file dispatch, shared reader machinery, and the WAMIT GDF and NEMOH formats. */
+#include "mesh/mesh_io.h"
+
+#include <ctype.h>
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "mesh/mesh_io_internal.h"
+#include "mesh/mesh_ops.h"
+
+/* ---------------------------------------------------------------- lexer */
+
+int gf_lexer_open(gf_lexer *lx, const char *path, gf_error *err)
+{
+    memset(lx, 0, sizeof *lx);
+    lx->path = path;
+    lx->line = 1;
+    FILE *f = fopen(path, "rb");
+    if (f == NULL)
+        return GF_ERROR(err, GF_EIO, "cannot open mesh file %s: %s", path, strerror(errno));
+    size_t cap = 1 << 16, n = 0;
+    char *buf = malloc(cap + 1);
+    while (buf) {
+        size_t got = fread(buf + n, 1, cap - n, f);
+        n += got;
+        if (n < cap)
+            break;
+        cap *= 2;
+        char *nb = realloc(buf, cap + 1);
+        if (nb == NULL) {
+            free(buf);
+            buf = NULL;
+        } else
+            buf = nb;
+    }
+    int bad = ferror(f);
+    fclose(f);
+    if (buf == NULL)
+        return GF_ERROR(err, GF_ENOMEM, "out of memory reading %s", path);
+    if (bad) {
+        free(buf);
+        return GF_ERROR(err, GF_EIO, "error reading mesh file %s", path);
+    }
+    buf[n] = '\0';
+    lx->text = buf;
+    lx->len = n;
+    return GF_OK;
+}
+
+void gf_lexer_close(gf_lexer *lx)
+{
+    free(lx->text);
+    lx->text = NULL;
+}
+
+int gf_lexer_next(gf_lexer *lx)
+{
+    const char *s = lx->text;
+    while (lx->pos < lx->len && isspace((unsigned char)s[lx->pos])) {
+        if (s[lx->pos] == '\n')
+            lx->line++;
+        lx->pos++;
+    }
+    lx->tok[0] = '\0';
+    lx->tok_line = lx->line;
+    if (lx->pos >= lx->len)
+        return 0;
+    size_t k = 0;
+    if (s[lx->pos] == '"') {
+        lx->pos++;
+        while (lx->pos < lx->len && s[lx->pos] != '"' && s[lx->pos] != '\n') {
+            if (k + 1 < sizeof lx->tok)
+                lx->tok[k++] = s[lx->pos];
+            lx->pos++;
+        }
+        if (lx->pos < lx->len && s[lx->pos] == '"')
+            lx->pos++;
+    } else {
+        while (lx->pos < lx->len && !isspace((unsigned char)s[lx->pos])) {
+            if (k + 1 < sizeof lx->tok)
+                lx->tok[k++] = s[lx->pos];
+            lx->pos++;
+        }
+    }
+    lx->tok[k] = '\0';
+    return 1;
+}
+
+void gf_lexer_skip_line(gf_lexer *lx)
+{
+    while (lx->pos < lx->len && lx->text[lx->pos] != '\n')
+        lx->pos++;
+    if (lx->pos < lx->len) {
+        lx->pos++;
+        lx->line++;
+    }
+}
+
+int gf_lexer_line_empty(gf_lexer *lx)
+{
+    for (size_t p = lx->pos; p < lx->len && lx->text[p] != '\n'; p++)
+        if (!isspace((unsigned char)lx->text[p]))
+            return 0;
+    return 1;
+}
+
+int gf_parse_double(const char *s, double *v)
+{
+    char buf[256];
+    size_t n = strlen(s);
+    if (n == 0 || n >= sizeof buf)
+        return 0;
+    for (size_t i = 0; i <= n; i++)
+        buf[i] = (s[i] == 'd' || s[i] == 'D') ? 'e' : s[i];
+    char *end;
+    errno = 0;
+    *v = strtod(buf, &end);
+    return *end == '\0' && end != buf;
+}
+
+int gf_lexer_double(gf_lexer *lx, double *v, const char *what, gf_error *err)
+{
+    if (!gf_lexer_next(lx))
+        return GF_ERROR(err, GF_EPARSE, "%s:%d: unexpected end of file, expected %s", lx->path, lx->line, what);
+    if (!gf_parse_double(lx->tok, v))
+        return GF_ERROR(err, GF_EPARSE, "%s:%d: expected %s (a number), got '%s'", lx->path, lx->tok_line, what,
+                        lx->tok);
+    if (!isfinite(*v))
+        return GF_ERROR(err, GF_EPARSE, "%s:%d: %s is not a finite number ('%s')", lx->path, lx->tok_line, what,
+                        lx->tok);
+    return GF_OK;
+}
+
+int gf_lexer_int(gf_lexer *lx, long *v, const char *what, gf_error *err)
+{
+    if (!gf_lexer_next(lx))
+        return GF_ERROR(err, GF_EPARSE, "%s:%d: unexpected end of file, expected %s", lx->path, lx->line, what);
+    char *end;
+    errno = 0;
+    *v = strtol(lx->tok, &end, 10);
+    if (*end != '\0' || end == lx->tok || errno)
+        return GF_ERROR(err, GF_EPARSE, "%s:%d: expected %s (an integer), got '%s'", lx->path, lx->tok_line, what,
+                        lx->tok);
+    return GF_OK;
+}
+
+int gf_lexer_expect(gf_lexer *lx, const char *word, gf_error *err)
+{
+    if (!gf_lexer_next(lx))
+        return GF_ERROR(err, GF_EPARSE, "%s:%d: unexpected end of file, expected '%s'", lx->path, lx->line, word);
+    if (strcasecmp(lx->tok, word) != 0)
+        return GF_ERROR(err, GF_EPARSE, "%s:%d: expected '%s', got '%s'", lx->path, lx->tok_line, word, lx->tok);
+    return GF_OK;
+}
+
+/* ---------------------------------------------------------------- atomic files */
+
+int gf_atomic_open(gf_atomic_file *a, const char *path, gf_error *err)
+{
+    memset(a, 0, sizeof *a);
+    if (snprintf(a->path, sizeof a->path, "%s", path) >= (int)sizeof a->path ||
+        snprintf(a->tmp, sizeof a->tmp, "%s.tmp.XXXXXX", path) >= (int)sizeof a->tmp)
+        return GF_ERROR(err, GF_EIO, "file name too long: %s", path);
+    int fd = mkstemp(a->tmp);
+    if (fd < 0)
+        return GF_ERROR(err, GF_EIO, "cannot create %s: %s", path, strerror(errno));
+    fchmod(fd, 0644); /* mkstemp makes it 0600; output files are for reading by others too */
+    a->f = fdopen(fd, "wb");
+    if (a->f == NULL) {
+        close(fd);
+        unlink(a->tmp);
+        return GF_ERROR(err, GF_EIO, "cannot write %s: %s", path, strerror(errno));
+    }
+    return GF_OK;
+}
+
+int gf_atomic_commit(gf_atomic_file *a, gf_error *err)
+{
+    int bad = ferror(a->f) != 0;
+    if (fclose(a->f) != 0)
+        bad = 1;
+    a->f = NULL;
+    if (bad) {
+        unlink(a->tmp);
+        return GF_ERROR(err, GF_EIO, "error writing %s (disk full?)", a->path);
+    }
+    if (rename(a->tmp, a->path) != 0) {
+        int e = errno;
+        unlink(a->tmp);
+        return GF_ERROR(err, GF_EIO, "cannot rename %s to %s: %s", a->tmp, a->path, strerror(e));
+    }
+    return GF_OK;
+}
+
+void gf_atomic_abort(gf_atomic_file *a)
+{
+    if (a->f) {
+        fclose(a->f);
+        a->f = NULL;
+    }
+    if (a->tmp[0])
+        unlink(a->tmp);
+}
+
+/* ---------------------------------------------------------------- helpers */
+
+int gf_panel_from_indices(const int in[4], const double *vertex, double tol, int out[4])
+{
+    int keep[4], n = 0;
+    for (int k = 0; k < 4; k++) {
+        const int a = in[k], b = in[(k + 1) % 4];
+        const double *pa = vertex + 3 * (size_t)a, *pb = vertex + 3 * (size_t)b;
+        const int same = a == b || (fabs(pa[0] - pb[0]) <= tol && fabs(pa[1] - pb[1]) <= tol && fabs(pa[2] - pb[2]) <= tol);
+        if (!same)
+            keep[n++] = a;
+    }
+    if (n == 3) {
+        out[0] = keep[0], out[1] = keep[1], out[2] = keep[2], out[3] = -1;
+    } else {
+        for (int k = 0; k < 4; k++)
+            out[k] = in[k];
+    }
+    return n;
+}
+
+int gf_part_from_file_name(const char *name)
+{
+    char buf[64];
+    size_t n = 0;
+    for (; name[n] && n + 1 < sizeof buf; n++) {
+        char c = (char)tolower((unsigned char)name[n]);
+        buf[n] = (c == ' ' || c == '-') ? '_' : c;
+    }
+    buf[n] = '\0';
+    if (strcmp(buf, "bilgekeel") == 0 || strcmp(buf, "bilge_keels") == 0)
+        return GF_PART_BILGE_KEEL;
+    int p = gf_part_from_name(buf);
+    return p >= 0 ? p : GF_PART_OTHER;
+}
+
+int gf_mesh_finish_read(gf_mesh *m, const char *path, int tag_lid, double merge_tol, gf_error *err)
+{
+    snprintf(m->name, sizeof m->name, "%s", path);
+    const double scale = gf_mesh_length_scale(m);
+    if (tag_lid) {
+        const double tol = 1e-9 * scale;
+        for (int i = 0; i < m->npanel; i++) {
+            int flat = 1;
+            for (int k = 0; k < gf_mesh_panel_nvertex(m, i); k++)
+                if (fabs(m->vertex[3 * (size_t)m->panel[4 * (size_t)i + k] + 2]) > tol)
+                    flat = 0;
+            if (flat)
+                m->part[i] = GF_PART_LID;
+        }
+    }
+    return gf_mesh_merge_vertices(m, merge_tol > 0 ? merge_tol : 1e-9 * scale, err);
+}
+
+int gf_mesh_format_from_path(const char *path)
+{
+    const char *dot = strrchr(path, '.');
+    const char *slash = strrchr(path, '/');
+    if (dot == NULL || (slash && dot < slash))
+        return GF_MESH_FORMAT_UNKNOWN;
+    dot++;
+    if (strcasecmp(dot, "gdf") == 0)
+        return GF_MESH_FORMAT_GDF;
+    if (strcasecmp(dot, "dat") == 0 || strcasecmp(dot, "nemoh") == 0)
+        return GF_MESH_FORMAT_NEMOH;
+    if (strcasecmp(dot, "stl") == 0)
+        return GF_MESH_FORMAT_STL;
+    if (strcasecmp(dot, "msh") == 0)
+        return GF_MESH_FORMAT_MSH;
+    if (strcasecmp(dot, "vtu") == 0)
+        return GF_MESH_FORMAT_VTU;
+    return GF_MESH_FORMAT_UNKNOWN;
+}
+
+int gf_mesh_read(const char *path, gf_mesh **out, gf_error *err)
+{
+    *out = NULL;
+    switch (gf_mesh_format_from_path(path)) {
+    case GF_MESH_FORMAT_GDF: return gf_mesh_read_gdf(path, out, NULL, err);
+    case GF_MESH_FORMAT_NEMOH: return gf_mesh_read_nemoh(path, out, err);
+    case GF_MESH_FORMAT_STL: return gf_mesh_read_stl(path, 0.0, out, err);
+    case GF_MESH_FORMAT_MSH: return gf_mesh_read_msh(path, out, err);
+    case GF_MESH_FORMAT_VTU: return gf_mesh_read_vtu(path, out, err);
+    default:
+        return GF_ERROR(err, GF_EINVAL, "%s: unknown mesh format (expected .gdf, .dat/.nemoh, .stl, .msh or .vtu)",
+                        path);
+    }
+}
+
+/* ---------------------------------------------------------------- WAMIT GDF (low order)
+ * WAMIT v7 User Manual, sec. 6.1: line 1 a header; line 2 ULEN GRAV; line 3 ISX ISY;
+ * line 4 NPAN; then 4 vertices (x, y, z) per panel, counter-clockwise seen from the
+ * fluid, in free format (numbers may be spread over lines). A triangle repeats a vertex.
+ * Text after the values on lines 2-4 is a comment. */
+
+int gf_mesh_read_gdf(const char *path, gf_mesh **out, gf_gdf_header *header, gf_error *err)
+{
+    *out = NULL;
+    gf_lexer lx;
+    int rc = gf_lexer_open(&lx, path, err);
+    if (rc != GF_OK)
+        return rc;
+    gf_gdf_header h = {0};
+    long isx = 0, isy = 0, npan = 0;
+    gf_mesh *m = NULL;
+    gf_lexer_skip_line(&lx); /* header */
+    if ((rc = gf_lexer_double(&lx, &h.ulen, "ULEN on line 2", err)) ||
+        (rc = gf_lexer_double(&lx, &h.grav, "GRAV on line 2", err)))
+        goto fail;
+    gf_lexer_skip_line(&lx);
+    if ((rc = gf_lexer_int(&lx, &isx, "ISX on line 3", err)) || (rc = gf_lexer_int(&lx, &isy, "ISY on line 3", err)))
+        goto fail;
+    gf_lexer_skip_line(&lx);
+    if ((rc = gf_lexer_int(&lx, &npan, "NPAN on line 4", err)))
+        goto fail;
+    gf_lexer_skip_line(&lx);
+    if (!(h.ulen > 0) || !(h.grav > 0)) {
+        rc = GF_ERROR(err, GF_EPARSE, "%s:2: ULEN (%g) and GRAV (%g) must be positive", path, h.ulen, h.grav);
+        goto fail;
+    }
+    if ((isx != 0 && isx != 1) || (isy != 0 && isy != 1)) {
+        rc = GF_ERROR(err, GF_EPARSE, "%s:3: ISX and ISY must be 0 or 1 (got %ld %ld)", path, isx, isy);
+        goto fail;
+    }
+    if (npan <= 0 || npan > 50000000) {
+        rc = GF_ERROR(err, GF_EPARSE, "%s:4: NPAN must be a positive panel count (got %ld)", path, npan);
+        goto fail;
+    }
+    h.isx = (int)isx, h.isy = (int)isy;
+    m = gf_mesh_alloc(4 * (int)npan, (int)npan, err);
+    if (m == NULL) {
+        rc = err ? err->code : GF_ENOMEM;
+        goto fail;
+    }
+    for (int i = 0; i < npan; i++) {
+        for (int k = 0; k < 4; k++) {
+            for (int c = 0; c < 3; c++) {
+                char what[96];
+                snprintf(what, sizeof what, "%c of vertex %d of panel %d (NPAN = %ld on line 4)", "xyz"[c], k + 1,
+                         i + 1, npan);
+                if ((rc = gf_lexer_double(&lx, &m->vertex[3 * (size_t)(4 * i + k) + c], what, err)))
+                    goto fail;
+            }
+        }
+        const int idx[4] = {4 * i, 4 * i + 1, 4 * i + 2, 4 * i + 3};
+        gf_panel_from_indices(idx, m->vertex, 0.0, m->panel + 4 * (size_t)i);
+    }
+    if (gf_lexer_next(&lx)) {
+        rc = GF_ERROR(err, GF_EPARSE, "%s:%d: NPAN = %ld on line 4, but more data follows ('%s')", path, lx.tok_line,
+                      npan, lx.tok);
+        goto fail;
+    }
+    m->symmetry = (h.isy ? GF_SYM_Y : 0) | (h.isx ? GF_SYM_X : 0);
+    if ((rc = gf_mesh_finish_read(m, path, 1, 0.0, err)))
+        goto fail;
+    gf_lexer_close(&lx);
+    if (header)
+        *header = h;
+    *out = m;
+    return GF_OK;
+fail:
+    gf_lexer_close(&lx);
+    gf_mesh_free(&m);
+    return rc;
+}
+
+int gf_mesh_write_gdf(const gf_mesh *m, const char *path, double grav, gf_error *err)
+{
+    gf_atomic_file a;
+    int rc = gf_atomic_open(&a, path, err);
+    if (rc != GF_OK)
+        return rc;
+    fprintf(a.f, "gyroflume mesh: %s\n", m->name[0] ? m->name : "unnamed");
+    fprintf(a.f, "%.17g %.17g   ULEN GRAV\n", 1.0, grav > 0 ? grav : 9.81);
+    fprintf(a.f, "%d %d   ISX ISY\n", (m->symmetry & GF_SYM_X) ? 1 : 0, (m->symmetry & GF_SYM_Y) ? 1 : 0);
+    fprintf(a.f, "%d   NPAN\n", m->npanel);
+    for (int i = 0; i < m->npanel; i++) {
+        const int *p = m->panel + 4 * (size_t)i;
+        for (int k = 0; k < 4; k++) {
+            int v = p[k] >= 0 ? p[k] : p[2];
+            if (v < 0 || v >= m->nvertex) {
+                gf_atomic_abort(&a);
+                return GF_ERROR(err, GF_EINVAL, "writing %s: panel %d has vertex index %d out of range", path, i + 1,
+                                v);
+            }
+            const double *x = m->vertex + 3 * (size_t)v;
+            fprintf(a.f, "%.17g %.17g %.17g\n", x[0], x[1], x[2]);
+        }
+    }
+    return gf_atomic_commit(&a, err);
+}
+
+/* ---------------------------------------------------------------- NEMOH .dat
+ * Nemoh (v2/v3) mesh file: line 1 "2 ISYM" (ISYM = 1: symmetric about y = 0, only y >= 0
+ * stored); node lines "n x y z" numbered from 1, ended by a line "0 0. 0. 0."; panel
+ * lines "i1 i2 i3 i4" (1-based node numbers, a triangle repeats one), ended by "0 0 0 0". */
+
+int gf_mesh_read_nemoh(const char *path, gf_mesh **out, gf_error *err)
+{
+    *out = NULL;
+    gf_lexer lx;
+    int rc = gf_lexer_open(&lx, path, err);
+    if (rc != GF_OK)
+        return rc;
+    long two = 0, isym = 0;
+    double *xyz = NULL;
+    int *pan = NULL;
+    gf_mesh *m = NULL;
+    size_t nv = 0, capv = 0, np = 0, capp = 0;
+    if ((rc = gf_lexer_int(&lx, &two, "the leading 2 on line 1", err)) ||
+        (rc = gf_lexer_int(&lx, &isym, "the symmetry flag on line 1", err)))
+        goto fail;
+    if (two != 2 || (isym != 0 && isym != 1)) {
+        rc = GF_ERROR(err, GF_EPARSE, "%s:1: expected '2 0' or '2 1' (NEMOH mesh header), got '%ld %ld'", path, two,
+                      isym);
+        goto fail;
+    }
+    for (;;) {
+        long id;
+        double p[3];
+        if ((rc = gf_lexer_int(&lx, &id, "a node number (or the 0 that ends the nodes)", err)))
+            goto fail;
+        const int line = lx.tok_line;
+        for (int c = 0; c < 3; c++)
+            if ((rc = gf_lexer_double(&lx, &p[c], c == 0 ? "node x" : c == 1 ? "node y" : "node z", err)))
+                goto fail;
+        if (id == 0)
+            break;
+        if (id != (long)nv + 1) {
+            rc = GF_ERROR(err, GF_EPARSE, "%s:%d: expected node number %zu, got %ld", path, line, nv + 1, id);
+            goto fail;
+        }
+        if (nv == capv) {
+            capv = capv ? 2 * capv : 1024;
+            double *t = realloc(xyz, sizeof(double) * 3 * capv);
+            if (!t) {
+                rc = GF_ERROR(err, GF_ENOMEM, "out of memory reading %s", path);
+                goto fail;
+            }
+            xyz = t;
+        }
+        memcpy(xyz + 3 * nv, p, sizeof p);
+        nv++;
+    }
+    for (;;) {
+        long q[4];
+        for (int k = 0; k < 4; k++)
+            if ((rc = gf_lexer_int(&lx, &q[k], "a panel's node number (or '0 0 0 0' to end)", err)))
+                goto fail;
+        const int line = lx.tok_line;
+        if (q[0] == 0 && q[1] == 0 && q[2] == 0 && q[3] == 0)
+            break;
+        for (int k = 0; k < 4; k++)
+            if (q[k] < 1 || q[k] > (long)nv) {
+                rc = GF_ERROR(err, GF_EPARSE, "%s:%d: panel %zu: node number %ld out of range 1..%zu", path, line,
+                              np + 1, q[k], nv);
+                goto fail;
+            }
+        if (np == capp) {
+            capp = capp ? 2 * capp : 1024;
+            int *t = realloc(pan, sizeof(int) * 4 * capp);
+            if (!t) {
+                rc = GF_ERROR(err, GF_ENOMEM, "out of memory reading %s", path);
+                goto fail;
+            }
+            pan = t;
+        }
+        for (int k = 0; k < 4; k++)
+            pan[4 * np + k] = (int)q[k] - 1;
+        np++;
+    }
+    if (np == 0) {
+        rc = GF_ERROR(err, GF_EPARSE, "%s: no panels", path);
+        goto fail;
+    }
+    m = gf_mesh_alloc((int)nv, (int)np, err);
+    if (m == NULL) {
+        rc = err ? err->code : GF_ENOMEM;
+        goto fail;
+    }
+    memcpy(m->vertex, xyz, sizeof(double) * 3 * nv);
+    for (size_t i = 0; i < np; i++)
+        gf_panel_from_indices(pan + 4 * i, m->vertex, 0.0, m->panel + 4 * i);
+    m->symmetry = isym ? GF_SYM_Y : GF_SYM_NONE;
+    if ((rc = gf_mesh_finish_read(m, path, 1, 0.0, err)))
+        goto fail;
+    free(xyz);
+    free(pan);
+    gf_lexer_close(&lx);
+    *out = m;
+    return GF_OK;
+fail:
+    free(xyz);
+    free(pan);
+    gf_lexer_close(&lx);
+    gf_mesh_free(&m);
+    return rc;
+}
+
+int gf_mesh_write_nemoh(const gf_mesh *m, const char *path, gf_error *err)
+{
+    if (m->symmetry & GF_SYM_X)
+        return GF_ERROR(err, GF_EUNSUPPORTED,
+                        "writing %s: NEMOH meshes hold only the y = 0 symmetry; this mesh is symmetric about x = 0",
+                        path);
+    gf_atomic_file a;
+    int rc = gf_atomic_open(&a, path, err);
+    if (rc != GF_OK)
+        return rc;
+    fprintf(a.f, "2 %d\n", (m->symmetry & GF_SYM_Y) ? 1 : 0);
+    for (int v = 0; v < m->nvertex; v++)
+        fprintf(a.f, "%d %.17g %.17g %.17g\n", v + 1, m->vertex[3 * (size_t)v], m->vertex[3 * (size_t)v + 1],
+                m->vertex[3 * (size_t)v + 2]);
+    fprintf(a.f, "0 0. 0. 0.\n");
+    for (int i = 0; i < m->npanel; i++) {
+        const int *p = m->panel + 4 * (size_t)i;
+        fprintf(a.f, "%d %d %d %d\n", p[0] + 1, p[1] + 1, p[2] + 1, (p[3] >= 0 ? p[3] : p[2]) + 1);
+    }
+    fprintf(a.f, "0 0 0 0\n");
+    return gf_atomic_commit(&a, err);
+}

@@ -1,0 +1,57 @@
+/* Mesh files: readers and writers at the edge of the program.
+ *
+ * Readers: WAMIT GDF (low order), NEMOH .dat, STL (ASCII and binary), Gmsh .msh 2.2 and
+ * 4.1 (ASCII), and our own VTU. Every parse error names the file, the line (or panel)
+ * and what was expected; non-finite coordinates are errors. Coincident vertices are
+ * merged. Panels lying entirely on z = 0 are tagged GF_PART_LID (interior free surface,
+ * as WAMIT's IRR panels) unless the format names their part (.msh physical groups,
+ * VTU "part" array, STL solid names). Orientation is taken as stored: every format here
+ * stores vertices counter-clockwise seen from the fluid (normal out of the body).
+ *
+ * Writers: GDF, NEMOH, VTU (ASCII or base64). Each writes to a temporary file in the
+ * target folder and renames it on success, so a failed write leaves nothing behind. */
+#ifndef GF_MESH_IO_H
+#define GF_MESH_IO_H
+
+#include "mesh/mesh.h"
+
+typedef enum gf_mesh_format {
+    GF_MESH_FORMAT_UNKNOWN = 0,
+    GF_MESH_FORMAT_GDF,   /* .gdf */
+    GF_MESH_FORMAT_NEMOH, /* .dat, .nemoh */
+    GF_MESH_FORMAT_STL,   /* .stl */
+    GF_MESH_FORMAT_MSH,   /* .msh */
+    GF_MESH_FORMAT_VTU    /* .vtu */
+} gf_mesh_format;
+
+/* Format from the file name's extension (case-insensitive). */
+int gf_mesh_format_from_path(const char *path);
+
+/* What a GDF header carries besides the panels. */
+typedef struct gf_gdf_header {
+    double ulen; /* WAMIT's length scale ULEN (m); coordinates are dimensional regardless */
+    double grav; /* GRAV (m/s^2) */
+    int isx, isy; /* symmetry flags: ISX = 1 symmetric about x = 0, ISY = 1 about y = 0 */
+} gf_gdf_header;
+
+/* Read any supported file, by extension. */
+int gf_mesh_read(const char *path, gf_mesh **out, gf_error *err);
+/* header may be NULL. */
+int gf_mesh_read_gdf(const char *path, gf_mesh **out, gf_gdf_header *header, gf_error *err);
+int gf_mesh_read_nemoh(const char *path, gf_mesh **out, gf_error *err);
+/* tol: vertex merge tolerance (m); <= 0 means 1e-6 of the bounding-box diagonal (STL stores
+ * float32). The surface must be closed except for edges on z = 0, else GF_EPARSE. */
+int gf_mesh_read_stl(const char *path, double tol, gf_mesh **out, gf_error *err);
+int gf_mesh_read_msh(const char *path, gf_mesh **out, gf_error *err);
+int gf_mesh_read_vtu(const char *path, gf_mesh **out, gf_error *err);
+
+/* GDF low order: ULEN 1, the given GRAV, ISX/ISY from mesh->symmetry; triangles repeat
+ * their last vertex. Parts other than the lid are not representable in GDF. */
+int gf_mesh_write_gdf(const gf_mesh *mesh, const char *path, double grav, gf_error *err);
+/* NEMOH .dat; only the y = 0 symmetry exists there (GF_EUNSUPPORTED for x symmetry). */
+int gf_mesh_write_nemoh(const gf_mesh *mesh, const char *path, gf_error *err);
+/* VTK XML UnstructuredGrid with cell data "part" (Int32, gf_part), "normal" (3 x Float64)
+ * and "area" (Float64); binary = 1 writes base64-encoded arrays, 0 ASCII. */
+int gf_mesh_write_vtu(const gf_mesh *mesh, const char *path, int binary, gf_error *err);
+
+#endif

@@ -1,0 +1,61 @@
+/* Shared pieces of the mesh readers and writers (not a public interface). */
+#ifndef GF_MESH_IO_INTERNAL_H
+#define GF_MESH_IO_INTERNAL_H
+
+#include <stdio.h>
+
+#include "mesh/mesh.h"
+
+/* A whole text file in memory, read token by token with line numbers. */
+typedef struct gf_lexer {
+    const char *path; /* file name for messages */
+    char *text;       /* the file (NUL-terminated), owned */
+    size_t len;       /* its length in bytes */
+    size_t pos;       /* read position */
+    int line;         /* line of pos (1-based) */
+    char tok[256];    /* last token (truncated copy) */
+    int tok_line;     /* its line */
+} gf_lexer;
+
+int gf_lexer_open(gf_lexer *lx, const char *path, gf_error *err);
+void gf_lexer_close(gf_lexer *lx);
+/* Next whitespace-separated token into lx->tok; 0 at end of file. A token starting with '"'
+ * runs to the closing quote (quotes removed). */
+int gf_lexer_next(gf_lexer *lx);
+/* Skip to the start of the next line. */
+void gf_lexer_skip_line(gf_lexer *lx);
+/* 1 if the rest of the current line holds only whitespace. */
+int gf_lexer_line_empty(gf_lexer *lx);
+/* Read a finite number / an integer; on failure record "FILE:LINE: expected WHAT, got 'x'". */
+int gf_lexer_double(gf_lexer *lx, double *v, const char *what, gf_error *err);
+int gf_lexer_int(gf_lexer *lx, long *v, const char *what, gf_error *err);
+/* Expect the exact token word (case-insensitive). */
+int gf_lexer_expect(gf_lexer *lx, const char *word, gf_error *err);
+
+/* Parse a number from text (Fortran D exponents accepted); 0 if it is not one entirely. */
+int gf_parse_double(const char *s, double *v);
+
+/* Write to a temporary file next to path, rename on commit; abort removes it. */
+typedef struct gf_atomic_file {
+    FILE *f;
+    char tmp[4096];
+    char path[4096];
+} gf_atomic_file;
+int gf_atomic_open(gf_atomic_file *a, const char *path, gf_error *err);
+int gf_atomic_commit(gf_atomic_file *a, gf_error *err);
+void gf_atomic_abort(gf_atomic_file *a);
+
+/* After reading: tag panels lying on z = 0 (|z| <= tol) as lid if tag_lid, merge vertices
+ * within merge_tol (<= 0: 1e-9 of the size), update geometry, set the name. */
+int gf_mesh_finish_read(gf_mesh *m, const char *path, int tag_lid, double merge_tol, gf_error *err);
+
+/* A panel from up to 4 vertex indices with consecutive repeats removed (a GDF/NEMOH triangle
+ * repeats a vertex): writes 3 or 4 indices into out (out[3] = -1 for 3) and returns the count
+ * of distinct consecutive vertices (< 3: degenerate, the indices are kept as given). */
+int gf_panel_from_indices(const int in[4], const double *vertex, double tol, int out[4]);
+
+/* Part tag from a name as found in files: case-insensitive, ' ' and '-' read as '_';
+ * "lid", "hull", ... ; unknown names map to GF_PART_OTHER. */
+int gf_part_from_file_name(const char *name);
+
+#endif
