@@ -1,0 +1,112 @@
+/* (d) Panel integrals of a complete gf_green: the Rankine terms exactly (images by
+ * reflection), the wave part by adaptive Gauss quadrature (see panel_integrals.h).
+ *
+ * This file needs solver/green.h (the Green function's interface, owned by the green area).
+ * Until that header is on the branch this translation unit is empty and gf_panel_influence /
+ * gf_panel_green_init are not in the library. */
+#if defined(__has_include)
+#if __has_include("solver/green.h")
+#define GF_PANEL_HAVE_GREEN 1
+#endif
+#endif
+
+#ifdef GF_PANEL_HAVE_GREEN
+#include "solver/panel_integrals.h"
+
+#include <math.h>
+#include <string.h>
+
+#include "solver/green.h"
+
+int gf_panel_green_init(gf_panel_green *pg, const gf_green *green, double depth, double K, gf_error *err)
+{
+    memset(pg, 0, sizeof *pg);
+    if (!green) return GF_ERROR(err, GF_EINVAL, "panel integrals: no Green function");
+    if (!(depth > 0.0)) return GF_ERROR(err, GF_EINVAL, "panel integrals: depth %g (expected > 0 or inf)", depth);
+    if (!(K >= 0.0)) return GF_ERROR(err, GF_EINVAL, "panel integrals: K %g (expected >= 0)", K);
+    pg->green = green;
+    pg->depth = depth;
+    pg->K = K;
+    pg->k0 = gf_panel_wavenumber(depth, K);
+    /* The wave part varies on the scale 1/k0 (oscillation and e^{k z} decay) and, in finite
+     * depth, on the scale of the depth (the bed's images). */
+    double len = INFINITY;
+    if (K > 0.0 && isfinite(K)) len = 1.0 / fmax(pg->k0, K);
+    if (isfinite(depth)) len = fmin(len, depth);
+    pg->length = len;
+    pg->tol = 1e-8;
+    pg->max_level = 14;
+    gf_rankine_term terms[GF_PANEL_MAX_TERMS + 1];
+    int n = gf_green_rankine_terms(green, terms, GF_PANEL_MAX_TERMS + 1);
+    if (n < 0 || n > GF_PANEL_MAX_TERMS)
+        return GF_ERROR(err, GF_EUNSUPPORTED, "panel integrals: the Green function has %d Rankine terms (expected 0..%d)",
+                        n, GF_PANEL_MAX_TERMS);
+    pg->nterm = n;
+    for (int k = 0; k < n; k++) {
+        if (!(terms[k].zsign == 1.0 || terms[k].zsign == -1.0))
+            return GF_ERROR(err, GF_EINVAL, "panel integrals: Rankine term %d has zsign %g (expected +1 or -1)", k,
+                            terms[k].zsign);
+        pg->coef[k] = terms[k].coef;
+        pg->zsign[k] = terms[k].zsign;
+        pg->zshift[k] = terms[k].zshift;
+    }
+    return GF_OK;
+}
+
+/* Kernel adapter: the wave part of G and its gradients. grad_xi G comes from reciprocity,
+ * G(x, xi) = G(xi, x), so grad_xi G(x, xi) is the field gradient of G(xi, x). In deep water
+ * the wave part depends on x - xi only through the horizontal distance and on z + zeta, so
+ * grad_xi = (-dG/dx, -dG/dy, +dG/dz) without a second evaluation. */
+static int wave_kernel(void *user, const double x[3], const double xi[3], int need, double complex *G,
+                       double complex dGx[3], double complex dGxi[3], gf_error *err)
+{
+    const gf_panel_green *pg = user;
+    double complex g, dg[3];
+    int rc = gf_green_eval(pg->green, x, xi, GF_GREEN_WAVE, &g, dg);
+    if (rc)
+        return GF_ERROR(err, rc, "panel integrals: Green function failed at x (%g, %g, %g), xi (%g, %g, %g)", x[0],
+                        x[1], x[2], xi[0], xi[1], xi[2]);
+    *G = g;
+    for (int k = 0; k < 3; k++) dGx[k] = dg[k];
+    if (need & GF_PANEL_NEED_D) {
+        if (!isfinite(pg->depth)) {
+            dGxi[0] = -dg[0];
+            dGxi[1] = -dg[1];
+            dGxi[2] = dg[2];
+        } else {
+            double complex g2;
+            rc = gf_green_eval(pg->green, xi, x, GF_GREEN_WAVE, &g2, dGxi);
+            if (rc)
+                return GF_ERROR(err, rc, "panel integrals: Green function failed at x (%g, %g, %g), xi (%g, %g, %g)",
+                                xi[0], xi[1], xi[2], x[0], x[1], x[2]);
+        }
+    }
+    return GF_OK;
+}
+
+int gf_panel_influence(const gf_panel_green *pg, const gf_panel *panel, const double x[3], int need, int side,
+                       gf_panel_influence_result *out, gf_error *err)
+{
+    memset(out, 0, sizeof *out);
+    for (int k = 0; k < pg->nterm; k++) {
+        gf_panel_rankine r;
+        gf_panel_rankine_image(panel, pg->zsign[k], pg->zshift[k], x, need, side, &r);
+        out->S += pg->coef[k] * r.S;
+        out->D += pg->coef[k] * r.D;
+        for (int a = 0; a < 3; a++) out->dS[a] += pg->coef[k] * r.dS[a];
+        out->singular |= r.singular;
+    }
+    /* The wave part: log-singular where r1 -> 0, i.e. at the image of x above z = 0; none at the
+     * limits w = 0 and w = inf of deep water, and no log term when K = 0. */
+    gf_panel_quadrature_rule rule = {pg->length, pg->K > 0.0 && isfinite(pg->K), {x[0], x[1], -x[2]}, pg->tol,
+                                     pg->max_level};
+    gf_panel_influence_result w;
+    int rc = gf_panel_quadrature(panel, x, wave_kernel, (void *)pg, &rule, need, &w, err);
+    if (rc) return rc;
+    out->S += w.S;
+    out->D += w.D;
+    for (int a = 0; a < 3; a++) out->dS[a] += w.dS[a];
+    out->npoint = w.npoint;
+    return GF_OK;
+}
+#endif

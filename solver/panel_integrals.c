@@ -1,0 +1,462 @@
+/* Panel integrals over constant-strength flat panels: exact Rankine parts, image terms,
+ * adaptive Gauss quadrature of smooth or log-singular kernels. Formulas: see panel_integrals.h. */
+#include "solver/panel_integrals.h"
+
+#include <float.h>
+#include <math.h>
+#include <string.h>
+
+/* ---- small vector helpers ----------------------------------------------------------------- */
+static double dot3(const double a[3], const double b[3]) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+static void cross3(const double a[3], const double b[3], double c[3])
+{
+    c[0] = a[1] * b[2] - a[2] * b[1];
+    c[1] = a[2] * b[0] - a[0] * b[2];
+    c[2] = a[0] * b[1] - a[1] * b[0];
+}
+static double norm3(const double a[3]) { return sqrt(dot3(a, a)); }
+
+/* ---- panel set-up ------------------------------------------------------------------------- */
+
+/* Prepare the panel with the plane through `origin` with unit normal n. */
+static int panel_setup(gf_panel *p, const double (*v)[3], int nv, const double n[3],
+                       const double origin[3], gf_error *err)
+{
+    memset(p, 0, sizeof *p);
+    p->nvertex = nv;
+    for (int k = 0; k < 3; k++) p->normal[k] = n[k];
+    /* Project the vertices onto the plane (Hess & Smith: the mean plane of a warped quad). */
+    for (int i = 0; i < nv; i++) {
+        double d[3] = {v[i][0] - origin[0], v[i][1] - origin[1], v[i][2] - origin[2]};
+        double h = dot3(d, n);
+        for (int k = 0; k < 3; k++) p->vertex[i][k] = v[i][k] - h * n[k];
+    }
+    if (nv == 3)
+        for (int k = 0; k < 3; k++) p->vertex[3][k] = p->vertex[2][k];
+    /* In-plane axes: e1 along the first edge, e2 = n x e1. */
+    double e1[3] = {p->vertex[1][0] - p->vertex[0][0], p->vertex[1][1] - p->vertex[0][1],
+                    p->vertex[1][2] - p->vertex[0][2]};
+    double l1 = norm3(e1);
+    if (!(l1 > 0.0)) return GF_ERROR(err, GF_EINVAL, "panel: first edge has zero length (expected distinct vertices)");
+    for (int k = 0; k < 3; k++) e1[k] /= l1;
+    double e2[3];
+    cross3(n, e1, e2);
+    for (int k = 0; k < 3; k++) {
+        p->e1[k] = e1[k];
+        p->e2[k] = e2[k];
+    }
+    /* Local coordinates about the origin, then area and centroid by the shoelace formula. */
+    double X[4], Y[4];
+    for (int i = 0; i < nv; i++) {
+        double d[3] = {p->vertex[i][0] - origin[0], p->vertex[i][1] - origin[1], p->vertex[i][2] - origin[2]};
+        X[i] = dot3(d, e1);
+        Y[i] = dot3(d, e2);
+    }
+    double a2 = 0.0, cx = 0.0, cy = 0.0;
+    for (int i = 0; i < nv; i++) {
+        int j = (i + 1) % nv;
+        double cr = X[i] * Y[j] - X[j] * Y[i];
+        a2 += cr;
+        cx += (X[i] + X[j]) * cr;
+        cy += (Y[i] + Y[j]) * cr;
+    }
+    double scale = 0.0;
+    for (int i = 0; i < nv; i++) scale = fmax(scale, X[i] * X[i] + Y[i] * Y[i]);
+    if (!(a2 > 1e-14 * scale) || !isfinite(a2))
+        return GF_ERROR(err, GF_EINVAL,
+                        "panel: area %.3g m^2 is not positive about its normal (%.3g, %.3g, %.3g) "
+                        "(expected vertices counter-clockwise seen from the side the normal points to)",
+                        0.5 * a2, n[0], n[1], n[2]);
+    p->area = 0.5 * a2;
+    cx /= 3.0 * a2;
+    cy /= 3.0 * a2;
+    for (int k = 0; k < 3; k++) p->centroid[k] = origin[k] + cx * e1[k] + cy * e2[k];
+    p->radius = 0.0;
+    double mxx = 0.0, myy = 0.0, mxy = 0.0;
+    for (int i = 0; i < nv; i++) {
+        X[i] -= cx;
+        Y[i] -= cy;
+        p->local[i][0] = X[i];
+        p->local[i][1] = Y[i];
+        p->radius = fmax(p->radius, sqrt(X[i] * X[i] + Y[i] * Y[i]));
+    }
+    if (nv == 3) {
+        p->local[3][0] = X[2];
+        p->local[3][1] = Y[2];
+    }
+    for (int i = 0; i < nv; i++) {
+        int j = (i + 1) % nv;
+        double dx = X[j] - X[i], dy = Y[j] - Y[i];
+        double len = sqrt(dx * dx + dy * dy);
+        if (!(len > 0.0)) return GF_ERROR(err, GF_EINVAL, "panel: edge %d has zero length (expected distinct vertices)", i);
+        p->edge_length[i] = len;
+        p->edge_tangent[i][0] = dx / len;
+        p->edge_tangent[i][1] = dy / len;
+        /* Second area moments about the centroid (polygon formulas from Green's theorem). */
+        double cr = X[i] * Y[j] - X[j] * Y[i];
+        mxx += cr * (X[i] * X[i] + X[i] * X[j] + X[j] * X[j]) / 12.0;
+        myy += cr * (Y[i] * Y[i] + Y[i] * Y[j] + Y[j] * Y[j]) / 12.0;
+        mxy += cr * (X[i] * Y[j] + 2.0 * X[i] * Y[i] + 2.0 * X[j] * Y[j] + X[j] * Y[i]) / 24.0;
+    }
+    for (int a = 0; a < 3; a++)
+        for (int b = 0; b < 3; b++)
+            p->second_moment[a][b] = mxx * e1[a] * e1[b] + myy * e2[a] * e2[b] + mxy * (e1[a] * e2[b] + e2[a] * e1[b]);
+    return GF_OK;
+}
+
+int gf_panel_init(gf_panel *panel, const double (*vertex)[3], int nvertex, const double normal[3],
+                  gf_error *err)
+{
+    if (nvertex != 3 && nvertex != 4)
+        return GF_ERROR(err, GF_EINVAL, "panel: %d vertices (expected 3 or 4)", nvertex);
+    for (int i = 0; i < nvertex; i++)
+        for (int k = 0; k < 3; k++)
+            if (!isfinite(vertex[i][k])) return GF_ERROR(err, GF_EINVAL, "panel: vertex %d is not finite", i);
+    double a[3], b[3], c[3];
+    const double *p0 = vertex[0], *p1 = vertex[1], *p2 = vertex[2], *p3 = vertex[nvertex == 4 ? 3 : 0];
+    for (int k = 0; k < 3; k++) {
+        a[k] = nvertex == 4 ? p2[k] - p0[k] : p1[k] - p0[k];
+        b[k] = nvertex == 4 ? p3[k] - p1[k] : p2[k] - p0[k];
+    }
+    cross3(a, b, c);
+    double lc = norm3(c);
+    if (!(lc > 0.0)) return GF_ERROR(err, GF_EINVAL, "panel: degenerate (zero area)");
+    double n[3] = {c[0] / lc, c[1] / lc, c[2] / lc};
+    if (normal) {
+        double ln = norm3(normal);
+        if (!(fabs(ln - 1.0) < 1e-6))
+            return GF_ERROR(err, GF_EINVAL, "panel: normal has length %.9g (expected a unit vector)", ln);
+        if (!(dot3(normal, n) > 0.0))
+            return GF_ERROR(err, GF_EINVAL, "panel: normal (%.3g, %.3g, %.3g) is against the vertex order",
+                            normal[0], normal[1], normal[2]);
+        for (int k = 0; k < 3; k++) n[k] = normal[k] / ln;
+    }
+    double mean[3] = {0, 0, 0};
+    for (int i = 0; i < nvertex; i++)
+        for (int k = 0; k < 3; k++) mean[k] += vertex[i][k] / nvertex;
+    return panel_setup(panel, vertex, nvertex, n, mean, err);
+}
+
+int gf_panel_from_mesh(gf_panel *panel, const gf_mesh *mesh, int i, gf_error *err)
+{
+    if (!mesh || i < 0 || i >= mesh->npanel)
+        return GF_ERROR(err, GF_EINVAL, "panel %d: out of range (mesh has %d panels)", i, mesh ? mesh->npanel : 0);
+    int nv = gf_mesh_panel_nvertex(mesh, i);
+    double v[4][3];
+    for (int a = 0; a < nv; a++) {
+        int iv = mesh->panel[4 * i + a];
+        if (iv < 0 || iv >= mesh->nvertex)
+            return GF_ERROR(err, GF_EINVAL, "panel %d: vertex index %d out of range (mesh has %d vertices)", i, iv,
+                            mesh->nvertex);
+        for (int k = 0; k < 3; k++) v[a][k] = mesh->vertex[3 * iv + k];
+    }
+    double n[3] = {mesh->normal[3 * i], mesh->normal[3 * i + 1], mesh->normal[3 * i + 2]};
+    double ln = norm3(n);
+    if (!(ln > 0.0)) return GF_ERROR(err, GF_EINVAL, "panel %d: zero normal (call gf_mesh_update_geometry first)", i);
+    for (int k = 0; k < 3; k++) n[k] /= ln;
+    /* The plane goes through the mesh's centroid, so that a collocation point at the mesh
+     * centroid lies exactly in the panel's plane (self term) even for a warped quad. */
+    int rc = panel_setup(panel, (const double(*)[3])v, nv, n, &mesh->centroid[3 * i], err);
+    if (rc) gf_error_prefix(err, "mesh panel %d", i);
+    return rc;
+}
+
+void gf_panel_reflect(const gf_panel *panel, double zsign, double zshift, gf_panel *image)
+{
+    const gf_panel *p = panel;
+    gf_panel q;
+    int nv = p->nvertex;
+    double v[4][3];
+    for (int a = 0; a < nv; a++) {
+        /* Reversed order (0, n-1, ..., 1) when the reflection flips the orientation. */
+        int src = zsign < 0 ? (nv - a) % nv : a;
+        v[a][0] = p->vertex[src][0];
+        v[a][1] = p->vertex[src][1];
+        v[a][2] = zsign * p->vertex[src][2] + zshift;
+    }
+    double n[3] = {p->normal[0], p->normal[1], zsign * p->normal[2]};
+    double c[3] = {p->centroid[0], p->centroid[1], zsign * p->centroid[2] + zshift};
+    /* Cannot fail: the image of a valid panel is a valid panel. */
+    if (panel_setup(&q, (const double(*)[3])v, nv, n, c, NULL) != GF_OK) memset(&q, 0, sizeof q);
+    *image = q;
+}
+
+/* ---- (a) exact Rankine integrals ---------------------------------------------------------- */
+
+/* Newman (1986) / Hess & Smith (1964), in the robust edge form of panel_integrals.h. */
+void gf_panel_rankine_exact(const gf_panel *p, const double x[3], int need, int side, gf_panel_rankine *out)
+{
+    memset(out, 0, sizeof *out);
+    double d[3] = {x[0] - p->centroid[0], x[1] - p->centroid[1], x[2] - p->centroid[2]};
+    double X = dot3(d, p->e1), Y = dot3(d, p->e2), h = dot3(d, p->normal);
+    /* A point within 1e-12 panel radii of the plane is in the plane: its limit is chosen by side. */
+    if (fabs(h) <= 1e-12 * p->radius) h = 0.0;
+    double sigma = h > 0.0 ? 1.0 : h < 0.0 ? -1.0 : (side > 0 ? 1.0 : side < 0 ? -1.0 : 0.0);
+    double ah = fabs(h), h2 = h * h;
+    int nv = p->nvertex;
+    double omega = 0.0, sum_tL = 0.0, gx = 0.0, gy = 0.0;
+    /* Vertex quantities relative to the projected point P0 = (X, Y). */
+    double dx[4], dy[4], rho2[4], r[4];
+    for (int i = 0; i < nv; i++) {
+        dx[i] = p->local[i][0] - X;
+        dy[i] = p->local[i][1] - Y;
+        rho2[i] = dx[i] * dx[i] + dy[i] * dy[i];
+        r[i] = sqrt(rho2[i] + h2);
+    }
+    for (int i = 0; i < nv; i++) {
+        int j = (i + 1) % nv;
+        double tx = p->edge_tangent[i][0], ty = p->edge_tangent[i][1];
+        double mx = ty, my = -tx; /* outward in-plane normal (tangent x n) */
+        double sa = dx[i] * tx + dy[i] * ty;
+        double sb = dx[j] * tx + dy[j] * ty;
+        double t = dx[i] * mx + dy[i] * my;
+        double perp2 = t * t + h2; /* squared distance from x to the edge's line */
+        /* Solid angle: f(s_b) - f(s_a), f(s) = sigma atan2(s t rho^2, (r + |h|)(t^2 r + |h| s^2)). */
+        if (sigma != 0.0 && t != 0.0) {
+            double fb = atan2(sb * t * rho2[j], (r[j] + ah) * (t * t * r[j] + ah * sb * sb));
+            double fa = atan2(sa * t * rho2[i], (r[i] + ah) * (t * t * r[i] + ah * sa * sa));
+            omega += sigma * (fb - fa);
+        }
+        /* L = int_edge dl / r in a cancellation-free form. */
+        double L;
+        if (perp2 == 0.0 && (sa * sb <= 0.0)) {
+            /* x on the edge itself (or at one of its ends): L diverges; t L -> 0. */
+            out->singular = 1;
+            continue;
+        }
+        if (sa >= 0.0)
+            L = log((sb + r[j]) / (sa + r[i]));
+        else if (sb <= 0.0)
+            L = log((r[i] - sa) / (r[j] - sb));
+        else
+            L = log((sb + r[j]) * (r[i] - sa) / perp2);
+        sum_tL += t * L;
+        gx += mx * L;
+        gy += my * L;
+    }
+    if (need & GF_PANEL_NEED_S) out->S = sum_tL - h * omega;
+    if (need & GF_PANEL_NEED_D) out->D = omega;
+    if (need & GF_PANEL_NEED_GRAD)
+        for (int k = 0; k < 3; k++) out->dS[k] = gx * p->e1[k] + gy * p->e2[k] - omega * p->normal[k];
+    if (!(need & GF_PANEL_NEED_GRAD)) out->singular = 0;
+}
+
+/* Monopole + quadrupole about the area centroid (the dipole moment vanishes there):
+ * 1/|R - xi| = 1/R + R.xi/R^3 + (3 (R.xi)^2 - R^2 xi^2) / (2 R^5) + O(xi^3/R^4). */
+void gf_panel_rankine_multipole(const gf_panel *p, const double x[3], int need, gf_panel_rankine *out)
+{
+    memset(out, 0, sizeof *out);
+    double R[3] = {x[0] - p->centroid[0], x[1] - p->centroid[1], x[2] - p->centroid[2]};
+    double R2 = dot3(R, R), Rn = sqrt(R2);
+    const double(*Q)[3] = p->second_moment;
+    double QR[3];
+    for (int a = 0; a < 3; a++) QR[a] = Q[a][0] * R[0] + Q[a][1] * R[1] + Q[a][2] * R[2];
+    double RQR = dot3(R, QR), trQ = Q[0][0] + Q[1][1] + Q[2][2];
+    double iR = 1.0 / Rn, iR3 = iR * iR * iR, iR5 = iR3 * iR * iR, iR7 = iR5 * iR * iR;
+    double quad = 3.0 * RQR - R2 * trQ;
+    if (need & GF_PANEL_NEED_S) out->S = p->area * iR + 0.5 * quad * iR5;
+    if (need & (GF_PANEL_NEED_GRAD | GF_PANEL_NEED_D)) {
+        double g[3];
+        for (int k = 0; k < 3; k++)
+            g[k] = -p->area * R[k] * iR3 + (3.0 * QR[k] - R[k] * trQ) * iR5 - 2.5 * R[k] * quad * iR7;
+        if (need & GF_PANEL_NEED_GRAD)
+            for (int k = 0; k < 3; k++) out->dS[k] = g[k];
+        /* Flat panel: d/dn_xi (1/r) = -n . grad_x (1/r), so D = -n . grad_x S. */
+        if (need & GF_PANEL_NEED_D) out->D = -dot3(p->normal, g);
+    }
+}
+
+void gf_panel_rankine_eval(const gf_panel *p, const double x[3], int need, int side, gf_panel_rankine *out)
+{
+    double d[3] = {x[0] - p->centroid[0], x[1] - p->centroid[1], x[2] - p->centroid[2]};
+    double lim = GF_PANEL_MULTIPOLE_RATIO * p->radius;
+    if (dot3(d, d) >= lim * lim)
+        gf_panel_rankine_multipole(p, x, need, out);
+    else
+        gf_panel_rankine_exact(p, x, need, side, out);
+}
+
+void gf_panel_rankine_image(const gf_panel *p, double zsign, double zshift, const double x[3], int need,
+                            int side, gf_panel_rankine *out)
+{
+    if (zsign > 0 && zshift == 0.0) {
+        gf_panel_rankine_eval(p, x, need, side, out);
+        return;
+    }
+    gf_panel q;
+    gf_panel_reflect(p, zsign, zshift, &q);
+    /* x approaching P along s n approaches P' from the side s sign(n . n'). */
+    double nn = dot3(p->normal, q.normal);
+    int side_image = nn > 0 ? side : nn < 0 ? -side : 0;
+    gf_panel_rankine_eval(&q, x, need, side_image, out);
+}
+
+/* ---- (c) adaptive Gauss quadrature ---------------------------------------------------------- */
+
+/* Gauss-Legendre nodes and weights on [-1, 1], n = 1..8 (offset n(n-1)/2). */
+static const double gl_x[36] = {
+    0.0,
+    -0.57735026918962573, 0.57735026918962573,
+    -0.7745966692414834, 0.0, 0.7745966692414834,
+    -0.86113631159405257, -0.33998104358485626, 0.33998104358485626, 0.86113631159405257,
+    -0.90617984593866396, -0.53846931010568311, 0.0, 0.53846931010568311, 0.90617984593866396,
+    -0.93246951420315205, -0.66120938646626448, -0.2386191860831969, 0.2386191860831969, 0.66120938646626448,
+    0.93246951420315205,
+    -0.94910791234275849, -0.74153118559939446, -0.40584515137739718, 0.0, 0.40584515137739718,
+    0.74153118559939446, 0.94910791234275849,
+    -0.96028985649753629, -0.79666647741362673, -0.52553240991632899, -0.18343464249564981,
+    0.18343464249564981, 0.52553240991632899, 0.79666647741362673, 0.96028985649753629};
+static const double gl_w[36] = {
+    2.0,
+    1.0, 1.0,
+    0.55555555555555558, 0.88888888888888884, 0.55555555555555558,
+    0.34785484513745385, 0.65214515486254609, 0.65214515486254609, 0.34785484513745385,
+    0.23692688505618908, 0.47862867049936647, 0.56888888888888889, 0.47862867049936647, 0.23692688505618908,
+    0.17132449237917036, 0.36076157304813861, 0.46791393457269104, 0.46791393457269104, 0.36076157304813861,
+    0.17132449237917036,
+    0.1294849661688697, 0.27970539148927664, 0.38183005050511892, 0.4179591836734694, 0.38183005050511892,
+    0.27970539148927664, 0.1294849661688697,
+    0.10122853629037626, 0.22238103445337448, 0.31370664587788727, 0.36268378337836199, 0.36268378337836199,
+    0.31370664587788727, 0.22238103445337448, 0.10122853629037626};
+/* Gauss-Legendre error constant: int_{-1}^{1} f - G_n(f) = c_n 2 f^(2n)(eta) with
+ * c_n = 2^{2n} (n!)^4 / ((2n+1) ((2n)!)^3) (Abramowitz & Stegun 25.4.30, relative to the
+ * interval length 2), and the same times (2n-1)! for a log singularity at distance d
+ * (f^(2n) ~ (2n-1)! / d^(2n)). */
+static const double gl_c_smooth[8] = {1.666667e-01, 3.703704e-03, 3.174603e-05, 1.439729e-07,
+                                      4.039645e-10, 7.704344e-13, 1.063716e-15, 1.112383e-18};
+static const double gl_c_sing[8] = {1.666667e-01, 2.222222e-02, 3.809524e-03, 7.256236e-04,
+                                    1.465906e-04, 3.075328e-05, 6.623783e-06, 1.454635e-06};
+#define GL_NMAX 8
+
+typedef struct quad_ctx {
+    const gf_panel *p;
+    const double *x;
+    gf_panel_kernel kernel;
+    void *user;
+    const gf_panel_quadrature_rule *rule;
+    int need;
+    int kneed; /* what to ask of the kernel */
+    gf_panel_influence_result *out;
+    gf_error *err;
+} quad_ctx;
+
+/* Bilinear map of [-1,1]^2 onto the panel in local (e1, e2) coordinates; Jacobian signed. */
+static void map_local(const gf_panel *p, double u, double v, double *X, double *Y, double *J)
+{
+    double n0 = 0.25 * (1 - u) * (1 - v), n1 = 0.25 * (1 + u) * (1 - v), n2 = 0.25 * (1 + u) * (1 + v),
+           n3 = 0.25 * (1 - u) * (1 + v);
+    const double(*L)[2] = p->local;
+    *X = n0 * L[0][0] + n1 * L[1][0] + n2 * L[2][0] + n3 * L[3][0];
+    *Y = n0 * L[0][1] + n1 * L[1][1] + n2 * L[2][1] + n3 * L[3][1];
+    if (J) {
+        double xu = 0.25 * ((1 - v) * (L[1][0] - L[0][0]) + (1 + v) * (L[2][0] - L[3][0]));
+        double yu = 0.25 * ((1 - v) * (L[1][1] - L[0][1]) + (1 + v) * (L[2][1] - L[3][1]));
+        double xv = 0.25 * ((1 - u) * (L[3][0] - L[0][0]) + (1 + u) * (L[2][0] - L[1][0]));
+        double yv = 0.25 * ((1 - u) * (L[3][1] - L[0][1]) + (1 + u) * (L[2][1] - L[1][1]));
+        *J = xu * yv - xv * yu;
+    }
+}
+
+static void to_global(const gf_panel *p, double X, double Y, double xi[3])
+{
+    for (int k = 0; k < 3; k++) xi[k] = p->centroid[k] + X * p->e1[k] + Y * p->e2[k];
+}
+
+/* Fewest Gauss points per direction whose error estimate is below tol, or 0 if none <= 8. */
+static int gauss_count(double size_over_length, double size_over_dist, double tol)
+{
+    for (int n = 1; n <= GL_NMAX; n++) {
+        double e = gl_c_smooth[n - 1] * pow(size_over_length, 2 * n) +
+                   gl_c_sing[n - 1] * pow(size_over_dist, 2 * n);
+        /* two directions */
+        if (2.0 * e <= tol) return n;
+    }
+    return 0;
+}
+
+static int quad_rec(quad_ctx *q, double u0, double u1, double v0, double v1, int level)
+{
+    const gf_panel *p = q->p;
+    const gf_panel_quadrature_rule *rule = q->rule;
+    double um = 0.5 * (u0 + u1), vm = 0.5 * (v0 + v1), hu = 0.5 * (u1 - u0), hv = 0.5 * (v1 - v0);
+    /* Physical centre and radius of the sub-panel. */
+    double Xc, Yc, c[3];
+    map_local(p, um, vm, &Xc, &Yc, NULL);
+    to_global(p, Xc, Yc, c);
+    double rad = 0.0;
+    const double cu[4] = {u0, u1, u1, u0}, cv[4] = {v0, v0, v1, v1};
+    for (int a = 0; a < 4; a++) {
+        double Xa, Ya;
+        map_local(p, cu[a], cv[a], &Xa, &Ya, NULL);
+        rad = fmax(rad, hypot(Xa - Xc, Ya - Yc));
+    }
+    double over_len = isfinite(rule->length) && rule->length > 0.0 ? rad / rule->length : 0.0;
+    double over_dist = 0.0;
+    if (rule->has_singular) {
+        double ds[3] = {rule->singular[0] - c[0], rule->singular[1] - c[1], rule->singular[2] - c[2]};
+        double dist = norm3(ds);
+        over_dist = dist > 0.0 ? rad / dist : INFINITY;
+    }
+    int n = gauss_count(over_len, over_dist, rule->tol);
+    if (n == 0) {
+        if (level < rule->max_level) {
+            int rc = quad_rec(q, u0, um, v0, vm, level + 1);
+            if (!rc) rc = quad_rec(q, um, u1, v0, vm, level + 1);
+            if (!rc) rc = quad_rec(q, um, u1, vm, v1, level + 1);
+            if (!rc) rc = quad_rec(q, u0, um, vm, v1, level + 1);
+            return rc;
+        }
+        n = GL_NMAX;
+    }
+    const double *gx = gl_x + n * (n - 1) / 2, *gw = gl_w + n * (n - 1) / 2;
+    gf_panel_influence_result *out = q->out;
+    for (int i = 0; i < n; i++) {
+        for (int j = 0; j < n; j++) {
+            double u = um + hu * gx[i], v = vm + hv * gx[j];
+            double X, Y, J, xi[3];
+            map_local(p, u, v, &X, &Y, &J);
+            to_global(p, X, Y, xi);
+            double w = gw[i] * gw[j] * hu * hv * J;
+            if (w == 0.0) continue;
+            double complex G = 0, dGx[3] = {0, 0, 0}, dGxi[3] = {0, 0, 0};
+            int rc = q->kernel(q->user, q->x, xi, q->kneed, &G, dGx, dGxi, q->err);
+            if (rc) return rc;
+            out->npoint++;
+            if (q->need & GF_PANEL_NEED_S) out->S += w * G;
+            if (q->need & GF_PANEL_NEED_GRAD)
+                for (int k = 0; k < 3; k++) out->dS[k] += w * dGx[k];
+            if (q->need & GF_PANEL_NEED_D)
+                out->D += w * (p->normal[0] * dGxi[0] + p->normal[1] * dGxi[1] + p->normal[2] * dGxi[2]);
+        }
+    }
+    return GF_OK;
+}
+
+int gf_panel_quadrature(const gf_panel *panel, const double x[3], gf_panel_kernel kernel, void *user,
+                        const gf_panel_quadrature_rule *rule, int need, gf_panel_influence_result *out,
+                        gf_error *err)
+{
+    memset(out, 0, sizeof *out);
+    if (!(rule->tol > 0.0)) return GF_ERROR(err, GF_EINVAL, "panel quadrature: tol %g (expected > 0)", rule->tol);
+    quad_ctx q = {panel, x, kernel, user, rule, need, need, out, err};
+    return quad_rec(&q, -1.0, 1.0, -1.0, 1.0, 0);
+}
+
+/* ---- (d) the full Green function --------------------------------------------------------- */
+
+double gf_panel_wavenumber(double depth, double K)
+{
+    if (!(K > 0.0) || !isfinite(K) || !isfinite(depth)) return K;
+    /* k tanh(kh) = K: start from the deep or the shallow value, Newton on f = k tanh(kh) - K. */
+    double Kh = K * depth;
+    double y = Kh >= 1.0 ? Kh : sqrt(Kh); /* y = k h */
+    for (int it = 0; it < 100; it++) {
+        double th = tanh(y);
+        double f = y * th - Kh;
+        double df = th + y * (1.0 - th * th);
+        double dy = f / df;
+        y -= dy;
+        if (fabs(dy) <= 1e-15 * y) break;
+    }
+    return y / depth;
+}

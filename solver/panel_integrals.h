@@ -1,0 +1,189 @@
+/* Panel integrals of the Green function over constant-strength flat panels.
+ *
+ * For a flat panel P (3 or 4 vertices, counter-clockwise seen from the side its unit
+ * normal n points to, i.e. from the water) and a field point x:
+ *
+ *     S(x)      = int_P G(x, xi) dS_xi                  (source potential)
+ *     grad_x S  = int_P grad_x G(x, xi) dS_xi           (induced velocity of a unit source density)
+ *     D(x)      = int_P n(xi) . grad_xi G(x, xi) dS_xi  (normal-dipole potential)
+ *
+ * (a) Rankine kernel G = 1/|x - xi|, integrated exactly (Hess & Smith 1964; Newman 1986,
+ *     J. Eng. Math. 20:113-126). In the panel's local frame (x projected to P0 in the plane,
+ *     height h = (x - c) . n), with per edge i its in-plane outward unit normal m_i, the signed
+ *     distance t_i = (V_i - P0) . m_i and L_i = int_edge dl / r (Newman 1986 eq. 2.6):
+ *         D        = Omega                    (the solid angle of P seen from x, signed)
+ *         S        = sum_i t_i L_i - h Omega  (divergence theorem in the plane)
+ *         grad_x S = sum_i m_i L_i - Omega n  (so n . grad_x S = -D exactly)
+ *     Omega = sum_i [f_i(s_b) - f_i(s_a)], f(s) = sigma atan2(s t rho^2, (r+|h|)(t^2 r + |h| s^2)),
+ *     rho^2 = s^2 + t^2, sigma = sign(h): free of cancellation at edges, vertices and in the plane.
+ *
+ *     SIGN CONVENTION. D > 0 for x on the side n points to: D -> +2 pi as x approaches the
+ *     panel's interior from that (fluid) side and -2 pi from the other side; D of a closed
+ *     polyhedron with outward normals, summed over its faces, is -4 pi inside, 0 outside and
+ *     -2 pi on a face. For x exactly in the panel's plane the caller chooses the limit with
+ *     `side`: +1 (the fluid side, the one n points to), -1 (the other side), 0 (the principal
+ *     value, mean of the two). So the self term of a collocation point at the centroid with
+ *     side = +1 is D = +2 pi and grad_x S = sum_i m_i L_i - 2 pi n (the normal velocity of a
+ *     unit source density on the fluid side is -2 pi: G here has no 1/(4 pi)).
+ *     Points exactly on an edge or vertex (in the plane): S and D are exact and finite
+ *     (D = side * interior angle); the in-plane part of grad_x S diverges like log there, so the
+ *     log-divergent term of that edge is left out and `singular` is set.
+ *
+ *     Far away (|x - c| >= GF_PANEL_MULTIPOLE_RATIO * radius) the exact formulas are replaced by
+ *     the monopole + quadrupole expansion about the area centroid (the dipole moment is zero
+ *     there); its truncation error is below 1e-10 relative to |S| and |grad_x S| at that ratio
+ *     (remainder <= sum_{n>=3} (n+1) (radius/R)^n).
+ *
+ * (b) Image terms coef / |x - (xi, eta, zsign*zeta + zshift)| (gf_rankine_term of solver/green.h):
+ *     the integral over P equals the integral of 1/r over the reflected panel P' (vertices
+ *     mapped, order reversed when zsign = -1 so that P' stays counter-clockwise about its
+ *     normal n' = (n_x, n_y, zsign n_z)); D over P uses n(xi) . grad_xi, which maps to n' on P'.
+ *
+ * (c) Any smooth or log-singular kernel (the wave part of a gf_green) by tensor Gauss-Legendre
+ *     points on the bilinear map of the panel (a triangle is a quad with its last vertex
+ *     doubled), adaptively subdivided: a (sub)panel is split in four while it is close to the
+ *     kernel's singular point (for the free-surface Green function: the image of x above the
+ *     free surface, where the wave part behaves like log(r1)) or large against the kernel's length
+ *     scale (1/k); otherwise it gets the fewest points (1..8 per direction) whose Gauss error
+ *     estimate is below the tolerance. See gf_panel_quadrature.
+ *
+ * (d) gf_panel_influence sums (a), (b) and (c) for a gf_green (per frequency set-up in a
+ *     gf_panel_green).
+ *
+ * Everything is reentrant and thread-safe (no global state); no I/O. */
+#ifndef GF_PANEL_INTEGRALS_H
+#define GF_PANEL_INTEGRALS_H
+
+#include <complex.h>
+
+#include "mesh/mesh.h"
+#include "solver/status.h"
+
+/* Beyond this many panel radii the Rankine integrals use the multipole expansion. */
+#define GF_PANEL_MULTIPOLE_RATIO 3500.0
+/* Most image terms a gf_panel_green keeps. */
+#define GF_PANEL_MAX_TERMS 8
+
+/* What to compute (bit flags). */
+enum {
+    GF_PANEL_NEED_S = 1,    /* the source potential S */
+    GF_PANEL_NEED_GRAD = 2, /* grad_x S */
+    GF_PANEL_NEED_D = 4,    /* the normal-dipole potential D */
+    GF_PANEL_NEED_ALL = 7
+};
+
+/* A flat panel prepared once (plain data). */
+typedef struct gf_panel {
+    int nvertex;             /* 3 or 4 */
+    double vertex[4][3];     /* [nvertex][3] vertices projected onto the panel's plane (m); [3] = [2] for a triangle */
+    double normal[3];        /* unit normal n (out of the body into the water) */
+    double centroid[3];      /* area centroid c (m), in the plane */
+    double area;             /* m^2 */
+    double radius;           /* max |vertex - centroid| (m) */
+    double e1[3], e2[3];     /* unit in-plane axes, e1 x e2 = n */
+    double local[4][2];      /* [nvertex][2] vertex coordinates along e1, e2 relative to c (m) */
+    double edge_length[4];   /* [nvertex] length of edge i from vertex i to vertex i+1 (m) */
+    double edge_tangent[4][2]; /* [nvertex][2] unit tangent of edge i in (e1, e2) */
+    double second_moment[3][3]; /* int (xi - c)(xi - c)^T dS (m^4), global axes */
+} gf_panel;
+
+/* Prepare a panel from nvertex (3 or 4) vertices. normal may be NULL (then the normalised
+ * cross product of the diagonals, of two edges for a triangle); if given it must be a unit
+ * vector on the same side as that cross product. Vertices are projected onto the plane through
+ * their mean with that normal (a non-planar quad gets its mean plane, as in Hess & Smith).
+ * Returns GF_EINVAL for a bad count, a degenerate panel or a normal against the vertex order. */
+int gf_panel_init(gf_panel *panel, const double (*vertex)[3], int nvertex, const double normal[3],
+                  gf_error *err);
+/* Panel i of a mesh, with the mesh's normal. */
+int gf_panel_from_mesh(gf_panel *panel, const gf_mesh *mesh, int i, gf_error *err);
+/* The image panel: xi -> (xi, eta, zsign*zeta + zshift), zsign = +1 or -1, orientation kept
+ * consistent (normal (n_x, n_y, zsign n_z), vertex order reversed when zsign = -1). */
+void gf_panel_reflect(const gf_panel *panel, double zsign, double zshift, gf_panel *image);
+
+/* Rankine integrals (real). */
+typedef struct gf_panel_rankine {
+    double S;        /* int_P 1/r dS (m) */
+    double dS[3];    /* grad_x S (dimensionless), global axes */
+    double D;        /* int_P d(1/r)/dn_xi dS (sr): the signed solid angle */
+    int singular;    /* 1 if x lies exactly on an edge or vertex in the panel's plane (grad_x S: finite part) */
+} gf_panel_rankine;
+
+/* int_P 1/|x - xi| dS and friends; exact near, multipole far. side (+1, -1, 0) chooses the
+ * limit when x lies in the panel's plane (see the sign convention above); ignored otherwise.
+ * Fields not asked for in need are set to 0. */
+void gf_panel_rankine_eval(const gf_panel *panel, const double x[3], int need, int side,
+                           gf_panel_rankine *out);
+/* The same, always by the exact formulas / always by the multipole expansion (for tests). */
+void gf_panel_rankine_exact(const gf_panel *panel, const double x[3], int need, int side,
+                            gf_panel_rankine *out);
+void gf_panel_rankine_multipole(const gf_panel *panel, const double x[3], int need,
+                                gf_panel_rankine *out);
+/* int_P 1/|x - (xi, eta, zsign*zeta + zshift)| dS (and gradient, D with n(xi) of P).
+ * side refers to the approach along P's normal n; it is carried to the image panel. */
+void gf_panel_rankine_image(const gf_panel *panel, double zsign, double zshift, const double x[3],
+                            int need, int side, gf_panel_rankine *out);
+
+/* Complex panel integrals. */
+typedef struct gf_panel_influence_result {
+    double complex S;     /* int_P G dS (m) */
+    double complex dS[3]; /* grad_x S (dimensionless) */
+    double complex D;     /* int_P dG/dn_xi dS (dimensionless) */
+    int singular;         /* 1 if a Rankine part had x on an edge/vertex (see gf_panel_rankine) */
+    int npoint;           /* kernel evaluations used by the quadrature part */
+} gf_panel_influence_result;
+
+/* A kernel K(x, xi) for the quadrature: fills *G = K, dGx = grad_x K (if need has
+ * GF_PANEL_NEED_GRAD) and dGxi = grad_xi K (if need has GF_PANEL_NEED_D). Returns GF_OK or a
+ * gf_status (then filling err). */
+typedef int (*gf_panel_kernel)(void *user, const double x[3], const double xi[3], int need,
+                               double complex *G, double complex dGx[3], double complex dGxi[3],
+                               gf_error *err);
+
+/* How to integrate a kernel by quadrature. */
+typedef struct gf_panel_quadrature_rule {
+    double length;        /* m: shortest length on which the kernel varies away from its
+                             singular point (1/k for waves of wavenumber k; INFINITY if none) */
+    int has_singular;     /* 1 if the kernel is singular (at most log) at `singular` */
+    double singular[3];   /* m: that point (for the wave part: x reflected in z = 0) */
+    double tol;           /* target relative error of the Gauss rules (e.g. 1e-8) */
+    int max_level;        /* most subdivision levels (each level halves the size), e.g. 14 */
+} gf_panel_quadrature_rule;
+
+/* out = int_P K dS, grad_x, D = int_P n . grad_xi K dS by adaptive Gauss quadrature.
+ * Errors of the kernel are passed on. out->npoint counts the kernel evaluations. */
+int gf_panel_quadrature(const gf_panel *panel, const double x[3], gf_panel_kernel kernel,
+                        void *user, const gf_panel_quadrature_rule *rule, int need,
+                        gf_panel_influence_result *out, gf_error *err);
+
+/* ---- (d) The full Green function of solver/green.h -------------------------------------- */
+typedef struct gf_green gf_green; /* solver/green.h */
+
+/* Per-frequency set-up of the panel integrals of one gf_green (plain data, read-only after
+ * gf_panel_green_init, shared by all threads). */
+typedef struct gf_panel_green {
+    const gf_green *green; /* the Green function (not owned) */
+    double depth;          /* water depth h (m), INFINITY for deep water */
+    double K;              /* w^2/g (1/m); 0 and INFINITY for the limits */
+    double k0;             /* progressive wavenumber, k0 tanh(k0 h) = K (1/m) (derived) */
+    double length;         /* quadrature length scale of the wave part (m) (derived) */
+    double tol;            /* target relative error of the wave-part quadrature (default 1e-8) */
+    int max_level;         /* most subdivision levels of the wave-part quadrature (default 14) */
+    int nterm;             /* number of Rankine terms (from gf_green_rankine_terms) */
+    double coef[GF_PANEL_MAX_TERMS];   /* [nterm] coefficient of each 1/r term */
+    double zsign[GF_PANEL_MAX_TERMS];  /* [nterm] +1 or -1 */
+    double zshift[GF_PANEL_MAX_TERMS]; /* [nterm] (m) */
+} gf_panel_green;
+
+/* Set up for green (allocated with depth and K). */
+int gf_panel_green_init(gf_panel_green *pg, const gf_green *green, double depth, double K,
+                        gf_error *err);
+
+/* S, grad_x S and D of the complete G (Rankine terms exact + wave part by quadrature) of one
+ * panel at x. need: GF_PANEL_NEED_* flags; side as in gf_panel_rankine_eval. */
+int gf_panel_influence(const gf_panel_green *pg, const gf_panel *panel, const double x[3], int need,
+                       int side, gf_panel_influence_result *out, gf_error *err);
+
+/* Progressive wavenumber k0 with k0 tanh(k0 h) = K (K for deep water), by Newton's method. */
+double gf_panel_wavenumber(double depth, double K);
+
+#endif
