@@ -184,24 +184,58 @@ void gf_panel_reflect(const gf_panel *panel, double zsign, double zshift, gf_pan
 /* ---- (a) exact Rankine integrals ---------------------------------------------------------- */
 
 /* Newman (1986) / Hess & Smith (1964), in the robust edge form of panel_integrals.h. */
+/* Solid angle of the triangle (a, b, c) (vertex positions relative to x) whose doubled area
+ * vector is 2 A n: van Oosterom & Strackee (1983), tan(Omega/2) = a.(b x c) / den, with
+ * a.(b x c) = -2 A h computed without cancellation. Used only when x is outside the sphere of
+ * two panel radii, where every term of den is positive. */
+static double triangle_solid_angle(const double a[3], const double b[3], const double c[3], double two_area_h)
+{
+    double la = norm3(a), lb = norm3(b), lc = norm3(c);
+    double den = la * lb * lc + dot3(a, b) * lc + dot3(a, c) * lb + dot3(b, c) * la;
+    return 2.0 * atan2(two_area_h, den);
+}
+
+/* Newman (1986) / Hess & Smith (1964), in the robust edge form of panel_integrals.h. */
 void gf_panel_rankine_exact(const gf_panel *p, const double x[3], int need, int side, gf_panel_rankine *out)
 {
     memset(out, 0, sizeof *out);
     double d[3] = {x[0] - p->centroid[0], x[1] - p->centroid[1], x[2] - p->centroid[2]};
-    double X = dot3(d, p->e1), Y = dot3(d, p->e2), h = dot3(d, p->normal);
-    /* A point within 1e-12 panel radii of the plane is in the plane: its limit is chosen by side. */
-    if (fabs(h) <= 1e-12 * p->radius) h = 0.0;
+    int nv = p->nvertex;
+    /* Vertex positions relative to x, in the panel's axes, from global differences (exact for
+     * nearby points, however far they are from the centroid); the height from the nearest
+     * vertex. */
+    double dx[4], dy[4], rho2[4], r[4], h = 0.0, best = INFINITY;
+    for (int i = 0; i < nv; i++) {
+        double a[3] = {p->vertex[i][0] - x[0], p->vertex[i][1] - x[1], p->vertex[i][2] - x[2]};
+        dx[i] = dot3(a, p->e1);
+        dy[i] = dot3(a, p->e2);
+        double la = dot3(a, a);
+        if (la < best) {
+            best = la;
+            h = -dot3(a, p->normal);
+        }
+    }
+    /* Within 1e-12 panel radii of the plane (of an edge's line) is on it: in the plane the
+     * limit is chosen by side. */
+    const double snap = 1e-12 * p->radius;
+    if (fabs(h) <= snap) h = 0.0;
     double sigma = h > 0.0 ? 1.0 : h < 0.0 ? -1.0 : (side > 0 ? 1.0 : side < 0 ? -1.0 : 0.0);
     double ah = fabs(h), h2 = h * h;
-    int nv = p->nvertex;
+    int far = dot3(d, d) > 4.0 * p->radius * p->radius;
     double omega = 0.0, sum_tL = 0.0, gx = 0.0, gy = 0.0;
-    /* Vertex quantities relative to the projected point P0 = (X, Y). */
-    double dx[4], dy[4], rho2[4], r[4];
     for (int i = 0; i < nv; i++) {
-        dx[i] = p->local[i][0] - X;
-        dy[i] = p->local[i][1] - Y;
         rho2[i] = dx[i] * dx[i] + dy[i] * dy[i];
         r[i] = sqrt(rho2[i] + h2);
+    }
+    if (far && h != 0.0) {
+        /* Away from the panel: the triangles (0, 1, 2) and (0, 2, 3), accurate to rounding
+         * however small the solid angle is. */
+        for (int t = 0; t < nv - 2; t++) {
+            int i1 = t + 1, i2 = t + 2;
+            double a[3] = {dx[0], dy[0], -h}, b[3] = {dx[i1], dy[i1], -h}, c[3] = {dx[i2], dy[i2], -h};
+            double two_area = (dx[i1] - dx[0]) * (dy[i2] - dy[0]) - (dx[i2] - dx[0]) * (dy[i1] - dy[0]);
+            omega += triangle_solid_angle(a, b, c, two_area * h);
+        }
     }
     for (int i = 0; i < nv; i++) {
         int j = (i + 1) % nv;
@@ -210,34 +244,41 @@ void gf_panel_rankine_exact(const gf_panel *p, const double x[3], int need, int 
         double sa = dx[i] * tx + dy[i] * ty;
         double sb = dx[j] * tx + dy[j] * ty;
         double t = dx[i] * mx + dy[i] * my;
+        if (fabs(t) <= snap) t = 0.0;
         double perp2 = t * t + h2; /* squared distance from x to the edge's line */
         /* Solid angle: f(s_b) - f(s_a), f(s) = sigma atan2(s t rho^2, (r + |h|)(t^2 r + |h| s^2)). */
-        if (sigma != 0.0 && t != 0.0) {
+        if (!(far && h != 0.0) && sigma != 0.0 && t != 0.0) {
             double fb = atan2(sb * t * rho2[j], (r[j] + ah) * (t * t * r[j] + ah * sb * sb));
             double fa = atan2(sa * t * rho2[i], (r[i] + ah) * (t * t * r[i] + ah * sa * sa));
             omega += sigma * (fb - fa);
         }
-        /* L = int_edge dl / r in a cancellation-free form. */
-        double L;
-        if (perp2 == 0.0 && (sa * sb <= 0.0)) {
+        /* L = int_edge dl / r = asinh(s_b / p) - asinh(s_a / p), p the distance to the line, in
+         * cancellation-free forms (log1p of a sum of positive terms when both ends lie on the
+         * same side of the foot point, a sum of two positive asinh otherwise). */
+        if (perp2 == 0.0 && (sa * sb <= 0.0 || fmin(fabs(sa), fabs(sb)) <= snap)) {
             /* x on the edge itself (or at one of its ends): L diverges; t L -> 0. */
             out->singular = 1;
             continue;
         }
+        double L, len = p->edge_length[i], rr = r[i] + r[j];
         if (sa >= 0.0)
-            L = log((sb + r[j]) / (sa + r[i]));
+            L = log1p(len * (rr + sa + sb) / (rr * (sa + r[i])));
         else if (sb <= 0.0)
-            L = log((r[i] - sa) / (r[j] - sb));
-        else
-            L = log((sb + r[j]) * (r[i] - sa) / perp2);
+            L = log1p(len * (rr - sa - sb) / (rr * (r[j] - sb)));
+        else {
+            double pp = sqrt(perp2);
+            L = asinh(sb / pp) + asinh(-sa / pp);
+        }
         sum_tL += t * L;
         gx += mx * L;
         gy += my * L;
     }
     if (need & GF_PANEL_NEED_S) out->S = sum_tL - h * omega;
     if (need & GF_PANEL_NEED_D) out->D = omega;
+    /* grad_x S = -sum_i m_i L_i - Omega n (in-plane: grad_x (1/r) = -grad_xi (1/r), then the
+     * divergence theorem on the panel). */
     if (need & GF_PANEL_NEED_GRAD)
-        for (int k = 0; k < 3; k++) out->dS[k] = gx * p->e1[k] + gy * p->e2[k] - omega * p->normal[k];
+        for (int k = 0; k < 3; k++) out->dS[k] = -gx * p->e1[k] - gy * p->e2[k] - omega * p->normal[k];
     if (!(need & GF_PANEL_NEED_GRAD)) out->singular = 0;
 }
 

@@ -13,9 +13,10 @@
  *     distance t_i = (V_i - P0) . m_i and L_i = int_edge dl / r (Newman 1986 eq. 2.6):
  *         D        = Omega                    (the solid angle of P seen from x, signed)
  *         S        = sum_i t_i L_i - h Omega  (divergence theorem in the plane)
- *         grad_x S = sum_i m_i L_i - Omega n  (so n . grad_x S = -D exactly)
+ *         grad_x S = -sum_i m_i L_i - Omega n (so n . grad_x S = -D exactly)
  *     Omega = sum_i [f_i(s_b) - f_i(s_a)], f(s) = sigma atan2(s t rho^2, (r+|h|)(t^2 r + |h| s^2)),
- *     rho^2 = s^2 + t^2, sigma = sign(h): free of cancellation at edges, vertices and in the plane.
+ *     rho^2 = s^2 + t^2, sigma = sign(h): free of cancellation at edges, vertices and in the plane;
+ *     beyond two panel radii Omega comes from van Oosterom & Strackee's triangle formula instead.
  *
  *     SIGN CONVENTION. D > 0 for x on the side n points to: D -> +2 pi as x approaches the
  *     panel's interior from that (fluid) side and -2 pi from the other side; D of a closed
@@ -23,7 +24,7 @@
  *     -2 pi on a face. For x exactly in the panel's plane the caller chooses the limit with
  *     `side`: +1 (the fluid side, the one n points to), -1 (the other side), 0 (the principal
  *     value, mean of the two). So the self term of a collocation point at the centroid with
- *     side = +1 is D = +2 pi and grad_x S = sum_i m_i L_i - 2 pi n (the normal velocity of a
+ *     side = +1 is D = +2 pi and grad_x S = -sum_i m_i L_i - 2 pi n (the normal velocity of a
  *     unit source density on the fluid side is -2 pi: G here has no 1/(4 pi)).
  *     Points exactly on an edge or vertex (in the plane): S and D are exact and finite
  *     (D = side * interior angle); the in-plane part of grad_x S diverges like log there, so the
