@@ -95,10 +95,12 @@ void gf_gyro_derivative(const gf_gyro_params *g, const double state[GF_GYRO_NSTA
     if (cmd && g->brake_torque > 0.0 && cmd->brake > 0.0)
         tau_b = -g->brake_torque * clamp(cmd->brake, 0.0, 1.0) * tanh(bd / g->brake_rate);
     /* Soft end stops: spring beyond the stop angle, damper while moving deeper in. */
-    double tau_s = 0.0, over = fabs(b) - g->stop_angle;
+    double tau_s = 0.0, tau_spring = 0.0, e_stop = 0.0, over = fabs(b) - g->stop_angle;
     if (over > 0.0) {
         double sgn = b > 0.0 ? 1.0 : -1.0;
-        tau_s = -g->stop_stiffness * over * sgn;
+        tau_spring = -g->stop_stiffness * over * sgn;
+        e_stop = 0.5 * g->stop_stiffness * over * over;
+        tau_s = tau_spring;
         if (bd * sgn > 0.0)
             tau_s -= g->stop_damping * bd;
     }
@@ -135,6 +137,8 @@ void gf_gyro_derivative(const gf_gyro_params *g, const double state[GF_GYRO_NSTA
         out->tau_motor = tau_m;
         out->gyro_torque = gyro_torque;
         out->power_tau = bd * tau;
+        out->stop_energy = e_stop;
+        out->power_nonconservative = bd * (tau - tau_spring);
     }
 }
 

@@ -87,6 +87,8 @@ typedef struct gf_gyro_output {
     double tau_motor;    /* N m: spin motor torque */
     double gyro_torque;  /* N m: gyroscopic driving torque on the gimbal H (p cos b - r sin b) */
     double power_tau;    /* W: b' tau, the power the gimbal torques put into the system (damper < 0) */
+    double stop_energy;  /* J: potential energy stored in the soft-stop springs, 1/2 k (|b| - b_stop)^2 */
+    double power_nonconservative; /* W: b' (tau - stop spring torque): power of damper, brake, stop damper, actuator */
 } gf_gyro_output;
 
 /* Defaults: the paper's flywheel (Table 1: I_s = 1275 kg m^2, 2000 r/min, 5000 kg,
