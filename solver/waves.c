@@ -1,0 +1,470 @@
+#include "solver/waves.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* ---- random numbers -------------------------------------------------------------------- */
+
+/* splitmix64 (Steele, Lea and Flood, "Fast splittable pseudorandom number generators",
+ * OOPSLA 2014): Weyl sequence with the golden-ratio increment, then a 64-bit mix. */
+uint64_t gf_splitmix64(uint64_t *state)
+{
+    uint64_t z = (*state += 0x9E3779B97F4A7C15ULL);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+    return z ^ (z >> 31);
+}
+
+double gf_random_uniform(uint64_t *state)
+{
+    return (double)(gf_splitmix64(state) >> 11) * 0x1.0p-53;
+}
+
+/* ---- spectra --------------------------------------------------------------------------- */
+
+/* Pierson-Moskowitz (ITTC 1978 two-parameter form, DNV-RP-C205 eq. 3.5.5). */
+static double pm_density(const gf_spectrum_params *p, double w)
+{
+    if (!(w > 0.0))
+        return 0.0;
+    double wp = 2.0 * M_PI / p->tp;
+    double r = wp / w, r4 = r * r * r * r;
+    return 5.0 / 16.0 * p->hs * p->hs * r4 / w * exp(-1.25 * r4);
+}
+
+/* JONSWAP shape without normalisation (DNV-RP-C205 eq. 3.5.6 with A_gamma = 1). */
+static double jonswap_shape(double hs, double tp, double gamma, double w)
+{
+    gf_spectrum_params pm = {hs, tp, 0.0, 1.0};
+    double wp = 2.0 * M_PI / tp;
+    double sigma = w <= wp ? 0.07 : 0.09;
+    double d = (w - wp) / (sigma * wp);
+    return pm_density(&pm, w) * pow(gamma, exp(-0.5 * d * d));
+}
+
+/* int_0^inf w^n f(w) dw for a spectrum shape peaked at wp by composite Simpson in
+ * u = wp / w on (0, u_max] (the w -> infinity tail maps to u -> 0 where the integrand
+ * w^(n-5) dw -> u^(3-n) du is smooth for n <= 2) plus w in (0, wp / u_max] where the
+ * spectrum is below exp(-1.25 u_max^4) (negligible). */
+static double shape_moment(double (*f)(const void *, double), const void *ctx, double wp, int n)
+{
+    /* Substitute w = wp / u, dw = -wp / u^2 du. */
+    const int N = 4000; /* even */
+    const double umax = 3.0;
+    double h = umax / N, s = 0.0;
+    for (int i = 0; i <= N; i++) {
+        double u = i * h;
+        double val;
+        if (u == 0.0) {
+            val = 0.0; /* the integrand vanishes at u = 0 for n <= 2 (w^n S ~ w^(n-5)) times wp/u^2 -> u^(3-n) */
+        } else {
+            double w = wp / u;
+            val = pow(w, n) * f(ctx, w) * wp / (u * u);
+        }
+        double wgt = (i == 0 || i == N) ? 1.0 : (i % 2 ? 4.0 : 2.0);
+        s += wgt * val;
+    }
+    return s * h / 3.0;
+}
+
+typedef struct jonswap_ctx {
+    double hs, tp, gamma;
+} jonswap_ctx;
+
+static double jonswap_shape_cb(const void *ctx, double w)
+{
+    const jonswap_ctx *c = ctx;
+    return jonswap_shape(c->hs, c->tp, c->gamma, w);
+}
+
+/* A_gamma so that m0 = Hs^2 / 16 (the shape scales as Hs^2: normalise on Hs = 1). */
+static double jonswap_norm(double tp, double gamma)
+{
+    jonswap_ctx c = {1.0, tp, gamma};
+    return (1.0 / 16.0) / shape_moment(jonswap_shape_cb, &c, 2.0 * M_PI / tp, 0);
+}
+
+static double jonswap_density(const gf_spectrum_params *p, double w)
+{
+    if (!(w > 0.0))
+        return 0.0;
+    double gamma = p->gamma > 0.0 ? p->gamma : 3.3;
+    return jonswap_shape(p->hs, p->tp, gamma, w) * (p->norm > 0.0 ? p->norm : jonswap_norm(p->tp, gamma));
+}
+
+void gf_spectrum_prepare(const gf_wave_spectrum *s, gf_spectrum_params *p)
+{
+    if (s == &gf_spectrum_jonswap)
+        p->norm = jonswap_norm(p->tp, p->gamma > 0.0 ? p->gamma : 3.3);
+    else
+        p->norm = 1.0;
+}
+
+const gf_wave_spectrum gf_spectrum_pierson_moskowitz = {
+    "pm", "Pierson-Moskowitz, ITTC 1978 (Hs, Tp) form, DNV-RP-C205 eq. 3.5.5", pm_density};
+const gf_wave_spectrum gf_spectrum_jonswap = {
+    "jonswap", "JONSWAP (Hasselmann et al. 1973), sigma 0.07/0.09, normalised to Hs exactly", jonswap_density};
+
+const gf_wave_spectrum *gf_wave_spectrum_find(const char *name)
+{
+    if (name == NULL)
+        return NULL;
+    if (strcmp(name, "pm") == 0)
+        return &gf_spectrum_pierson_moskowitz;
+    if (strcmp(name, "jonswap") == 0)
+        return &gf_spectrum_jonswap;
+    return NULL;
+}
+
+int gf_period_type_from_name(const char *name)
+{
+    if (name == NULL)
+        return -1;
+    if (strcmp(name, "peak") == 0)
+        return GF_PERIOD_PEAK;
+    if (strcmp(name, "mean") == 0)
+        return GF_PERIOD_MEAN;
+    if (strcmp(name, "zero") == 0)
+        return GF_PERIOD_ZERO;
+    return -1;
+}
+
+typedef struct spectrum_ctx {
+    const gf_wave_spectrum *s;
+    const gf_spectrum_params *p;
+} spectrum_ctx;
+
+static double spectrum_cb(const void *ctx, double w)
+{
+    const spectrum_ctx *c = ctx;
+    return c->s->density(c->p, w);
+}
+
+double gf_spectrum_moment(const gf_wave_spectrum *s, const gf_spectrum_params *p, int n)
+{
+    spectrum_ctx c = {s, p};
+    return shape_moment(spectrum_cb, &c, 2.0 * M_PI / p->tp, n);
+}
+
+int gf_spectrum_peak_period(const gf_wave_spectrum *s, double gamma, double period, int period_type,
+                            double *tp, gf_error *err)
+{
+    if (!(period > 0.0))
+        return GF_ERROR(err, GF_EINVAL, "wave period must be > 0 s (got %g)", period);
+    if (period_type == GF_PERIOD_PEAK) {
+        *tp = period;
+        return GF_OK;
+    }
+    /* Periods of either type are proportional to Tp for a fixed shape: compute the ratio at Tp = 1. */
+    gf_spectrum_params p = {1.0, 1.0, gamma, 0.0};
+    gf_spectrum_prepare(s, &p);
+    double m0 = gf_spectrum_moment(s, &p, 0);
+    double ratio;
+    if (period_type == GF_PERIOD_MEAN)
+        ratio = 2.0 * M_PI * m0 / gf_spectrum_moment(s, &p, 1);
+    else if (period_type == GF_PERIOD_ZERO)
+        ratio = 2.0 * M_PI * sqrt(m0 / gf_spectrum_moment(s, &p, 2));
+    else
+        return GF_ERROR(err, GF_EINVAL, "unknown period type %d (expected peak, mean or zero)", period_type);
+    *tp = period / ratio;
+    return GF_OK;
+}
+
+/* ---- dispersion ------------------------------------------------------------------------ */
+
+double gf_wavenumber(double omega, double depth, double g)
+{
+    double k0 = omega * omega / g;
+    if (!isfinite(depth) || k0 * depth > 20.0)
+        return k0;
+    /* Newton on f(k) = k tanh(k h) - k0 from the shallow-water guess. */
+    double k = omega / sqrt(g * depth);
+    if (k < k0)
+        k = k0;
+    for (int it = 0; it < 50; it++) {
+        double t = tanh(k * depth);
+        double f = k * t - k0;
+        double df = t + k * depth * (1.0 - t * t);
+        double dk = f / df;
+        k -= dk;
+        if (fabs(dk) < 1e-14 * k)
+            break;
+    }
+    return k;
+}
+
+/* ---- synthesis ------------------------------------------------------------------------- */
+
+static gf_waves *waves_alloc(int n, gf_error *err)
+{
+    gf_waves *w = gf_calloc(1, sizeof *w, err);
+    if (w == NULL)
+        return NULL;
+    w->n = n;
+    w->amplitude = gf_calloc((size_t)n, sizeof(double), err);
+    w->omega = gf_calloc((size_t)n, sizeof(double), err);
+    w->wavenumber = gf_calloc((size_t)n, sizeof(double), err);
+    w->phase = gf_calloc((size_t)n, sizeof(double), err);
+    if (!w->amplitude || !w->omega || !w->wavenumber || !w->phase)
+        gf_waves_free(&w);
+    return w;
+}
+
+void gf_waves_free(gf_waves **pw)
+{
+    if (pw == NULL || *pw == NULL)
+        return;
+    gf_waves *w = *pw;
+    free(w->amplitude);
+    free(w->omega);
+    free(w->wavenumber);
+    free(w->phase);
+    free(w);
+    *pw = NULL;
+}
+
+/* Frequency where the cumulative energy of the spectrum reaches fraction q of m0, by
+ * bisection on the cumulative integral evaluated with the same substitution as the moments. */
+static double energy_quantile(const gf_wave_spectrum *s, const gf_spectrum_params *p, double q)
+{
+    double wp = 2.0 * M_PI / p->tp;
+    /* Tabulate the cumulative energy on a geometric grid from 0.05 wp to 40 wp. */
+    const int N = 8000;
+    double lo = log(0.05 * wp), hi = log(40.0 * wp), h = (hi - lo) / N;
+    double m0 = gf_spectrum_moment(s, p, 0), cum = 0.0;
+    double wprev = exp(lo), fprev = s->density(p, wprev) * wprev;
+    for (int i = 1; i <= N; i++) {
+        double w = exp(lo + i * h);
+        double f = s->density(p, w) * w; /* dw = w d(ln w) */
+        double add = 0.5 * (f + fprev) * h;
+        if (cum + add >= q * m0) {
+            double frac = add > 0.0 ? (q * m0 - cum) / add : 0.0;
+            return wprev + frac * (w - wprev);
+        }
+        cum += add;
+        wprev = w;
+        fprev = f;
+    }
+    return exp(hi);
+}
+
+int gf_waves_synthesise(const gf_wave_params *p, gf_waves **out, gf_error *err)
+{
+    *out = NULL;
+    if (p->spectrum == NULL)
+        return GF_ERROR(err, GF_EINVAL, "waves.spectrum not given (expected regular, pm or jonswap)");
+    if (!(p->hs >= 0.0) || !isfinite(p->hs))
+        return GF_ERROR(err, GF_EINVAL, "waves.hs must be >= 0 m (got %g)", p->hs);
+    if (!(p->period > 0.0) || !isfinite(p->period))
+        return GF_ERROR(err, GF_EINVAL, "waves.period must be > 0 s (got %g)", p->period);
+    if (!(p->g > 0.0))
+        return GF_ERROR(err, GF_EINVAL, "gravity must be > 0 (got %g)", p->g);
+    if (!(p->depth > 0.0))
+        return GF_ERROR(err, GF_EINVAL, "water depth must be > 0 m or infinite (got %g)", p->depth);
+
+    if (strcmp(p->spectrum, "regular") == 0) {
+        gf_waves *w = waves_alloc(1, err);
+        if (w == NULL)
+            return err ? err->code : GF_ENOMEM;
+        w->regular = 1;
+        w->amplitude[0] = 0.5 * p->hs;
+        w->omega[0] = 2.0 * M_PI / p->period;
+        w->wavenumber[0] = gf_wavenumber(w->omega[0], p->depth, p->g);
+        w->phase[0] = 0.0;
+        w->heading = p->heading;
+        w->hs_target = p->hs;
+        w->tp = p->period;
+        w->hs_discrete = p->hs;
+        w->domega = 0.0;
+        w->repeat_period = INFINITY;
+        snprintf(w->spectrum, sizeof w->spectrum, "regular");
+        *out = w;
+        return GF_OK;
+    }
+
+    const gf_wave_spectrum *s = gf_wave_spectrum_find(p->spectrum);
+    if (s == NULL)
+        return GF_ERROR(err, GF_EINVAL, "waves.spectrum '%s' unknown (expected regular, pm or jonswap)",
+                        p->spectrum);
+    if (p->ncomponents < 1 || p->ncomponents > 100000)
+        return GF_ERROR(err, GF_EINVAL, "waves.components must be in 1..100000 (got %d)", p->ncomponents);
+    if (strcmp(s->name, "jonswap") == 0 && !(p->gamma >= 1.0 && p->gamma <= 20.0))
+        return GF_ERROR(err, GF_EINVAL, "waves.gamma must be in [1, 20] (got %g)", p->gamma);
+    double tp;
+    int rc = gf_spectrum_peak_period(s, p->gamma, p->period, p->period_type, &tp, err);
+    if (rc)
+        return rc;
+    gf_spectrum_params sp = {p->hs, tp, p->gamma, 0.0};
+    gf_spectrum_prepare(s, &sp);
+    gf_spectrum_params unit = sp; /* band limits do not depend on Hs (and Hs may be 0) */
+    unit.hs = 1.0;
+    double wlo = p->omega_min > 0.0 ? p->omega_min : energy_quantile(s, &unit, 0.005);
+    double whi = p->omega_max > 0.0 ? p->omega_max : energy_quantile(s, &unit, 0.995);
+    if (!(whi > wlo))
+        return GF_ERROR(err, GF_EINVAL, "wave band [%g, %g] rad/s is empty (waves.omega_min < waves.omega_max expected)",
+                        wlo, whi);
+
+    int n = p->ncomponents;
+    gf_waves *w = waves_alloc(n, err);
+    if (w == NULL)
+        return err ? err->code : GF_ENOMEM;
+    uint64_t state = p->seed;
+    double dw = (whi - wlo) / n, var = 0.0;
+    for (int k = 0; k < n; k++) {
+        double u = gf_random_uniform(&state);
+        double om = wlo + (k + u) * dw;
+        w->omega[k] = om;
+        w->amplitude[k] = sqrt(2.0 * s->density(&sp, om) * dw);
+        w->phase[k] = 2.0 * M_PI * gf_random_uniform(&state);
+        w->wavenumber[k] = gf_wavenumber(om, p->depth, p->g);
+        var += 0.5 * w->amplitude[k] * w->amplitude[k];
+    }
+    w->regular = 0;
+    w->heading = p->heading;
+    w->hs_target = p->hs;
+    w->tp = tp;
+    w->hs_discrete = 4.0 * sqrt(var);
+    w->domega = dw;
+    w->repeat_period = 2.0 * M_PI / dw;
+    snprintf(w->spectrum, sizeof w->spectrum, "%s", s->name);
+    *out = w;
+    return GF_OK;
+}
+
+double gf_waves_elevation(const gf_waves *w, double x, double y, double t)
+{
+    double b = w->heading * M_PI / 180.0, d = x * cos(b) + y * sin(b), eta = 0.0;
+    for (int k = 0; k < w->n; k++)
+        eta += w->amplitude[k] * cos(w->omega[k] * t - w->wavenumber[k] * d + w->phase[k]);
+    return eta;
+}
+
+/* ---- excitation interpolation ---------------------------------------------------------- */
+
+/* Magnitude and phase interpolation between two complex values with weight t in [0, 1];
+ * the phase difference is taken in (-pi, pi] (unwrapping between neighbouring table points). */
+static double complex interp_magphase(double complex a, double complex b, double t)
+{
+    double ma = cabs(a), mb = cabs(b);
+    if (ma == 0.0 && mb == 0.0)
+        return 0.0;
+    double pa = carg(a), pb = carg(b);
+    if (ma == 0.0)
+        pa = pb;
+    if (mb == 0.0)
+        pb = pa;
+    double dp = remainder(pb - pa, 2.0 * M_PI);
+    double m = ma + t * (mb - ma), ph = pa + t * dp;
+    return m * cexp(I * ph);
+}
+
+/* X at table frequency index f for an arbitrary heading. */
+static void excitation_heading(const gf_hydro *h, int f, double heading, double complex out[6])
+{
+    int nh = h->nheading;
+    if (nh == 1) {
+        for (int m = 0; m < 6; m++)
+            out[m] = h->excitation[gf_hydro_fhm(h, f, 0, m)];
+        return;
+    }
+    /* Find the bracketing headings on the circle (table headings increasing, in degrees). */
+    double b = heading;
+    int i0 = -1;
+    double t = 0.0;
+    for (int i = 0; i + 1 < nh; i++) {
+        if (b >= h->heading[i] && b <= h->heading[i + 1]) {
+            i0 = i;
+            double span = h->heading[i + 1] - h->heading[i];
+            t = span > 0.0 ? (b - h->heading[i]) / span : 0.0;
+            break;
+        }
+    }
+    if (i0 < 0) {
+        /* Outside the table: nearest heading (modulo 360). */
+        int best = 0;
+        double bd = INFINITY;
+        for (int i = 0; i < nh; i++) {
+            double d = fabs(remainder(b - h->heading[i], 360.0));
+            if (d < bd) {
+                bd = d;
+                best = i;
+            }
+        }
+        for (int m = 0; m < 6; m++)
+            out[m] = h->excitation[gf_hydro_fhm(h, f, best, m)];
+        return;
+    }
+    for (int m = 0; m < 6; m++)
+        out[m] = interp_magphase(h->excitation[gf_hydro_fhm(h, f, i0, m)],
+                                 h->excitation[gf_hydro_fhm(h, f, i0 + 1, m)], t);
+}
+
+/* Heading b (deg) brought into the table's range by multiples of 360 when possible. */
+static double heading_in_table(const gf_hydro *h, double b)
+{
+    if (h->nheading < 1)
+        return b;
+    double lo = h->heading[0], hi = h->heading[h->nheading - 1];
+    for (int k = -2; k <= 2; k++) {
+        double c = b + 360.0 * k;
+        if (c >= lo - 1e-9 && c <= hi + 1e-9)
+            return c;
+    }
+    return b;
+}
+
+int gf_hydro_excitation_at(const gf_hydro *h, double omega, double heading_deg, double complex out[6],
+                           gf_error *err)
+{
+    if (h == NULL || h->nfreq < 1 || h->nheading < 1)
+        return GF_ERROR(err, GF_EINVAL, "hydro table has no frequencies or headings for the excitation");
+    double b = heading_in_table(h, heading_deg);
+    int nf = h->nfreq;
+    if (omega <= h->omega[0] || nf == 1) {
+        excitation_heading(h, 0, b, out);
+        return GF_OK;
+    }
+    if (omega >= h->omega[nf - 1]) {
+        excitation_heading(h, nf - 1, b, out);
+        return GF_OK;
+    }
+    int lo = 0, hi = nf - 1;
+    while (hi - lo > 1) {
+        int mid = (lo + hi) / 2;
+        if (h->omega[mid] <= omega)
+            lo = mid;
+        else
+            hi = mid;
+    }
+    double t = (omega - h->omega[lo]) / (h->omega[hi] - h->omega[lo]);
+    double complex a[6], c[6];
+    excitation_heading(h, lo, b, a);
+    excitation_heading(h, hi, b, c);
+    for (int m = 0; m < 6; m++)
+        out[m] = interp_magphase(a[m], c[m], t);
+    return GF_OK;
+}
+
+int gf_waves_excitation(const gf_waves *w, const gf_hydro *h, double complex *c, double *outside_fraction,
+                        gf_error *err)
+{
+    double tot = 0.0, outside = 0.0;
+    for (int k = 0; k < w->n; k++) {
+        double complex x[6];
+        int rc = gf_hydro_excitation_at(h, w->omega[k], w->heading, x, err);
+        if (rc)
+            return rc;
+        double complex ph = w->amplitude[k] * cexp(I * w->phase[k]);
+        for (int m = 0; m < 6; m++)
+            c[(long)k * 6 + m] = ph * x[m];
+        double a2 = w->amplitude[k] * w->amplitude[k];
+        tot += a2;
+        if (w->omega[k] < h->omega[0] || w->omega[k] > h->omega[h->nfreq - 1])
+            outside += a2;
+    }
+    if (outside_fraction)
+        *outside_fraction = tot > 0.0 ? outside / tot : 0.0;
+    return GF_OK;
+}
