@@ -1,0 +1,202 @@
+/* Radiation memory against a closed-form case: retardation functions that are sums of damped
+ * second-order terms (solver/td_analytic.h), whose B(w), A(w) and K(t) are known exactly. */
+#include "tests/support/test_support.h"
+
+#include <complex.h>
+#include <stdio.h>
+#include <stdlib.h>
+
+#include <hdf5.h>
+
+#include "solver/radiation_memory.h"
+#include "solver/td_analytic.h"
+
+static gf_analytic_ship ship;
+
+static int setup(void **state)
+{
+    (void)state;
+    gf_analytic_ship_default(&ship);
+    ship.nfreq = 120;
+    ship.omega_min = 0.05;
+    ship.omega_max = 12.0;
+    return 0;
+}
+
+/* K(t) from B(w) (with the tail) against the closed form, for a one-term and a two-term mode. */
+static void test_retardation_closed_form(void **state)
+{
+    (void)state;
+    gf_error err = {0};
+    gf_hydro *h = NULL;
+    assert_int_equal(gf_analytic_hydro(&ship, &h, &err), 0);
+    gf_retardation *r = NULL;
+    assert_int_equal(gf_retardation_compute(h, 40.0, 0.05, &r, &err), 0);
+    int modes[2] = {2, 3};
+    for (int q = 0; q < 2; q++) {
+        int i = modes[q];
+        double kmax = 0.0, emax = 0.0;
+        for (int it = 0; it < r->nt; it++) {
+            double ke = gf_analytic_K(&ship, i, it * r->dt);
+            kmax = fmax(kmax, fabs(ke));
+            if (it * r->dt >= 0.5) /* away from t = 0, where the dropped far tail matters */
+                emax = fmax(emax, fabs(r->K[(long)it * 36 + i * 6 + i] - ke));
+        }
+        print_message("mode %d: max |K - K_exact| / max |K| = %.2e (tail n = %.2f)\n", i + 1, emax / kmax,
+                      r->tail_n[i * 7]);
+        assert_true(emax < 0.01 * kmax);
+        /* Tail exponent: the closed form's own log-log slope over the last table points. */
+        double w1 = h->omega[h->nfreq - 3], w2 = h->omega[h->nfreq - 1];
+        double slope = -log(creal(gf_analytic_K_hat(&ship, i, w2)) / creal(gf_analytic_K_hat(&ship, i, w1))) / log(w2 / w1);
+        gf_assert_close(r->tail_n[i * 7], slope, 0.01);
+    }
+    /* Ogilvie: A(w) and B(w) come back from K(t). */
+    double eA = 1, eB = 1;
+    assert_int_equal(gf_retardation_ogilvie(r, h, NULL, NULL, &eA, &eB, &err), 0);
+    print_message("Ogilvie: max rel error A %.2e, B %.2e\n", eA, eB);
+    assert_true(eA < 0.01);
+    assert_true(eB < 0.01);
+    gf_retardation_free(&r);
+    assert_null(r);
+
+    /* Without the limits, A_inf is estimated through Ogilvie's relation. */
+    h->has_limits = 0;
+    assert_int_equal(gf_retardation_compute(h, 40.0, 0.05, &r, &err), 0);
+    assert_int_equal(r->inf_estimated, 1);
+    gf_assert_rel(r->added_mass_inf[3 * 7], ship.mode[3].added_mass_inf, 0.01);
+    gf_assert_rel(r->added_mass_inf[2 * 7], ship.mode[2].added_mass_inf, 0.01);
+    gf_retardation_free(&r);
+    gf_hydro_free(&h);
+}
+
+/* State space recovers the rational K^(s): order 2 for one term, 4 for two, stable, passive,
+ * impulse response equal to the closed-form K(t). */
+static void test_state_space_closed_form(void **state)
+{
+    (void)state;
+    gf_error err = {0};
+    gf_hydro *h = NULL;
+    assert_int_equal(gf_analytic_hydro(&ship, &h, &err), 0);
+    gf_radiation_ss *ss = NULL;
+    assert_int_equal(gf_radiation_ss_identify(h, h->added_mass_inf, 0.01, 12, &ss, &err), 0);
+    assert_int_equal(ss->order[2 * 7], 2); /* heave: one term */
+    assert_int_equal(ss->order[3 * 7], 4); /* roll: two terms */
+    assert_int_equal(ss->order[0 * 6 + 3], 0); /* no surge-roll coupling */
+    assert_true(ss->passive);
+    for (int i = 0; i < 6; i++) {
+        int p = i * 7, n = ss->order[p];
+        const double *A = ss->A + ss->a_offset[p];
+        for (int k = 0; k < n; k++)
+            assert_true(A[k * n + k] < 0.0); /* real parts of the poles (block-diagonal form) */
+        double kmax = 0.0, emax = 0.0;
+        for (double t = 0.0; t < 30.0; t += 0.05) {
+            double ke = gf_analytic_K(&ship, i, t);
+            kmax = fmax(kmax, fabs(ke));
+            emax = fmax(emax, fabs(gf_radiation_ss_impulse(ss, i, i, t) - ke));
+        }
+        assert_true(emax < 0.01 * kmax);
+        for (double w = 0.1; w < 10.0; w += 0.37) {
+            double complex a = gf_radiation_ss_eval(ss, i, i, w), b = gf_analytic_K_hat(&ship, i, w);
+            assert_true(cabs(a - b) < 0.01 * cabs(b) + 1e-9 * kmax);
+        }
+    }
+    gf_radiation_ss_free(&ss);
+    assert_null(ss);
+    gf_hydro_free(&h);
+}
+
+/* A non-rational, passive B(w) (a Gaussian bump) with A from Kramers-Kronig computed here by
+ * direct quadrature: the fit must still be stable and passive and meet its tolerance. */
+static void test_state_space_passivity(void **state)
+{
+    (void)state;
+    gf_error err = {0};
+    int nf = 80;
+    gf_hydro *h = gf_hydro_alloc(nf, 1, &err);
+    h->has_limits = 1;
+    h->added_mass_inf[21] = 1000.0;
+    for (int f = 0; f < nf; f++) {
+        double w = 0.05 + 0.1 * f;
+        h->omega[f] = w;
+        /* B = b w^2 exp(-(w - 2)^2), so B(0) = 0; A - A_inf = (2/pi) PV int B(u) / (u^2 - w^2) du
+         * (Kramers-Kronig for exp(+i w t)), by midpoint quadrature avoiding the pole symmetrically. */
+        double sum = 0.0, du = 1e-3;
+        for (double u = 0.5 * du; u < 12.0; u += du) {
+            if (fabs(u - w) < 0.5 * du)
+                continue;
+            double bu = 500.0 * u * u * exp(-(u - 2) * (u - 2));
+            double bw = 500.0 * w * w * exp(-(w - 2) * (w - 2));
+            sum += (bu - bw) / (u * u - w * w) * du;
+        }
+        /* The subtracted bw term integrates to bw * (1/(2w)) ln((12 - w)/(12 + w)). */
+        double bw = 500.0 * w * w * exp(-(w - 2) * (w - 2));
+        sum += bw / (2 * w) * log((12.0 - w) / (12.0 + w));
+        h->damping[gf_hydro_ij(f, 3, 3)] = bw;
+        h->added_mass[gf_hydro_ij(f, 3, 3)] = 1000.0 + 2.0 / M_PI * sum;
+    }
+    gf_radiation_ss *ss = NULL;
+    assert_int_equal(gf_radiation_ss_identify(h, h->added_mass_inf, 0.02, 12, &ss, &err), 0);
+    print_message("Gaussian B: order %d, fit error %.3g, min Re %.2e\n", ss->order[21], ss->fit_error[21],
+                  ss->min_real[21]);
+    assert_true(ss->fit_error[21] < 0.02);
+    assert_true(ss->passive);
+    for (double w = 0.0; w < 30.0; w += 0.01)
+        assert_true(creal(gf_radiation_ss_eval(ss, 3, 3, w)) >= -1e-6 * 500.0);
+    gf_radiation_ss_free(&ss);
+    gf_hydro_free(&h);
+}
+
+/* Writing into an existing hydro.h5: the datasets appear with BEMIO's shapes. */
+static void test_write_h5(void **state)
+{
+    (void)state;
+    gf_error err = {0};
+    gf_hydro *h = NULL;
+    assert_int_equal(gf_analytic_hydro(&ship, &h, &err), 0);
+    gf_retardation *r = NULL;
+    gf_radiation_ss *ss = NULL;
+    assert_int_equal(gf_retardation_compute(h, 20.0, 0.1, &r, &err), 0);
+    assert_int_equal(gf_radiation_ss_identify(h, h->added_mass_inf, 0.01, 8, &ss, &err), 0);
+    char path[512];
+    snprintf(path, sizeof path, "%s/hydro.h5", gf_test_tmpdir());
+    hid_t f = H5Fcreate(path, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    H5Fclose(f);
+    assert_int_equal(gf_radiation_write_h5(path, h, r, ss, &err), 0);
+    /* twice: replaces */
+    assert_int_equal(gf_radiation_write_h5(path, h, r, ss, &err), 0);
+    f = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
+    hid_t d = H5Dopen2(f, "/body1/hydro_coeffs/radiation_damping/impulse_response_fun/K", H5P_DEFAULT);
+    assert_true(d >= 0);
+    hid_t sp = H5Dget_space(d);
+    hsize_t dims[3];
+    assert_int_equal(H5Sget_simple_extent_dims(sp, dims, NULL), 3);
+    assert_int_equal((int)dims[2], r->nt);
+    double *K = malloc(sizeof(double) * 36 * r->nt);
+    H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, K);
+    gf_assert_close(K[(long)(3 * 6 + 3) * r->nt + 7], r->K[7 * 36 + 21], 0.0);
+    free(K);
+    H5Sclose(sp);
+    H5Dclose(d);
+    d = H5Dopen2(f, "/body1/hydro_coeffs/radiation_damping/state_space/it", H5P_DEFAULT);
+    double it[36];
+    H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, it);
+    gf_assert_close(it[21], ss->order[21], 0.0);
+    H5Dclose(d);
+    H5Fclose(f);
+    /* A missing file is an I/O error, not a crash. */
+    assert_int_equal(gf_radiation_write_h5("/nonexistent/x.h5", h, r, ss, &err), GF_EIO);
+    gf_retardation_free(&r);
+    gf_radiation_ss_free(&ss);
+    gf_hydro_free(&h);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_retardation_closed_form),
+        cmocka_unit_test(test_state_space_closed_form),
+        cmocka_unit_test(test_state_space_passivity),
+        cmocka_unit_test(test_write_h5),
+    };
+    return cmocka_run_group_tests(tests, setup, NULL);
+}
