@@ -6,27 +6,9 @@
 #include <string.h>
 
 #include "bodies/roll_model.h"
+#include "solver/waves.h"
 
 #define GF_PI 3.14159265358979323846
-
-double gf_wavenumber(double omega, double depth, double g)
-{
-    const double k0 = omega * omega / g;
-    if (!isfinite(depth))
-        return k0;
-    /* Newton on f(k) = g k tanh(k d) - w^2, started from the deep-water value (f convex, k > 0). */
-    double k = k0 > 1.0 / depth ? k0 : omega / sqrt(g * depth);
-    for (int it = 0; it < 100; it++) {
-        double th = tanh(k * depth);
-        double f = g * k * th - omega * omega;
-        double df = g * th + g * k * depth * (1.0 - th * th);
-        double dk = f / df;
-        k -= dk;
-        if (fabs(dk) < 1e-15 * k)
-            break;
-    }
-    return k;
-}
 
 void gf_paper_params_default(gf_paper_params *p)
 {
@@ -117,7 +99,7 @@ void gf_paper_result_free(gf_paper_result *r)
 }
 
 typedef struct pm {
-    double I, K, C, H, F, w, alpha, chi, gamma; /* gamma: held over the step; H = 0 while off */
+    double inertia, K, C, H, F, w, alpha, chi, gamma; /* gamma: held over the step; H = 0 while off */
     int on;
 } pm;
 
@@ -127,7 +109,7 @@ static void pm_rhs(const pm *m, double t, const double *y, double *dy, double *m
     double bd = m->on ? m->gamma * m->alpha * y[1] - m->chi * y[2] : 0.0;
     double M = m->on ? -m->H * bd * cos(y[2]) : 0.0;
     dy[0] = y[1];
-    dy[1] = (m->F * sin(m->w * t) - m->K * y[1] - m->C * y[0] + M) / m->I;
+    dy[1] = (m->F * sin(m->w * t) - m->K * y[1] - m->C * y[0] + M) / m->inertia;
     dy[2] = bd;
     if (moment)
         *moment = M;

@@ -99,7 +99,6 @@ int gf_paper_model_derived(const gf_paper_params *p, double *D, double *alpha_m0
 int gf_paper_model_run(const gf_paper_params *p, gf_paper_result *res, gf_error *err);
 void gf_paper_result_free(gf_paper_result *res);
 
-/* Wavenumber from w^2 = g k tanh(k d) (d = INFINITY: w^2/g); Newton iteration. */
-double gf_wavenumber(double omega, double depth, double g);
+
 
 #endif
