@@ -10,6 +10,7 @@
 #include <string.h>
 
 #include "solver/progress.h"
+#include "solver/waves.h"
 
 #define FOUR_PI (4.0 * M_PI)
 
@@ -34,25 +35,6 @@ void gf_bem_result_free(gf_bem_result **r)
     free((*r)->diffraction_potential);
     free(*r);
     *r = NULL;
-}
-
-double gf_wavenumber(double K, double depth)
-{
-    if (!(K > 0))
-        return 0;
-    if (isinf(depth) || K * depth > 25)
-        return K; /* tanh(kh) = 1 to 1e-21 */
-    /* Newton on f(k) = k tanh(kh) - K from the shallow-water guess, f convex increasing */
-    double k = K > 1 / depth ? K : sqrt(K / depth);
-    for (int it = 0; it < 100; it++) {
-        double t = tanh(k * depth);
-        double f = k * t - K, df = t + k * depth * (1 - t * t);
-        double dk = f / df;
-        k -= dk;
-        if (fabs(dk) <= 1e-15 * k)
-            break;
-    }
-    return k;
 }
 
 /* ---------------------------------------------------------------- geometry */
@@ -278,6 +260,8 @@ typedef struct problem {
     gf_mesh *full;                /* concatenation: wetted of all images, then lids */
     int nfull_w;                  /* wetted panels of the whole body */
     double (*gnormal)[6];         /* [full wetted][6] generalised normals */
+    gf_panel *pan[4];             /* [nimg][nw + nl] prepared panels of each image */
+    double (*fc)[3], (*fn)[3], *fa; /* [full wetted] centroid, normal, area of the prepared panels */
     int threads_outer, threads_inner;
     gf_bem_result *res;
     double *amat;                 /* [nslot][36] complex force coefficients re part bookkeeping */
@@ -311,14 +295,6 @@ static void incident(double omega, double k, double depth, double g, double beta
     dphi[2] = a * dz;
 }
 
-static const double (*panel_vertices(const gf_mesh *m, int p, double buf[4][3], int *nv))[3]
-{
-    *nv = gf_mesh_panel_nvertex(m, p);
-    for (int a = 0; a < *nv; a++)
-        memcpy(buf[a], m->vertex + 3 * m->panel[4 * p + a], sizeof(double) * 3);
-    return (const double(*)[3])buf;
-}
-
 /* Solve one job: assemble, factor, solve, fill the coefficients of its slot. */
 static int solve_job(problem *P, const job *J, int inner_threads, double *t_asm, double *t_sol, int *iters,
                      double *flops, const char **solver_name, gf_error *err)
@@ -329,7 +305,7 @@ static int solve_job(problem *P, const job *J, int inner_threads, double *t_asm,
     int nimg = P->nimg, npar = nimg;
     int nh = limit ? 0 : o->nheading, nrhs = 6 + nh;
     size_t NA = (size_t)na, NW = (size_t)nw;
-    double k = limit ? 0 : gf_wavenumber(J->K, o->depth);
+    double k = limit ? 0 : gf_wavenumber(J->omega, o->depth, o->g);
     void *state = NULL;
     int rc = P->kernel->setup(P->kernel->user, o->depth, J->K, &state, err);
     if (rc)
@@ -355,20 +331,14 @@ static int solve_job(problem *P, const job *J, int inner_threads, double *t_asm,
     for (int i = 0; i < na; i++) {
         if (fail)
             continue;
-        const gf_mesh *m0 = P->img[0];
-        const double *xi = m0->centroid + 3 * i;
+        const double *xi = P->pan[0][i].centroid; /* in the panel's (mean) plane */
         int body_row = i < nw;
         for (int j = 0; j < na; j++) {
             double complex d[4] = {0, 0, 0, 0}, s[4] = {0, 0, 0, 0};
             for (int g = 0; g < nimg; g++) {
-                const gf_mesh *mg = P->img[g];
-                double vb[4][3];
-                int nv;
-                const double(*v)[3] = panel_vertices(mg, j, vb, &nv);
                 double complex Sv = 0, Dv = 0;
                 gf_error e = {0};
-                if (P->kernel->influence(state, v, nv, mg->normal + 3 * j, mg->centroid + 3 * j, mg->area[j], xi,
-                                         g == 0 && i == j, &Sv, &Dv) != GF_OK ||
+                if (P->kernel->influence(state, &P->pan[g][j], xi, g == 0 && i == j, &Sv, &Dv, &e) != GF_OK ||
                     !isfinite(creal(Sv)) || !isfinite(cimag(Sv)) || !isfinite(creal(Dv)) || !isfinite(cimag(Dv))) {
 #pragma omp critical(gf_bem_err)
                     {
@@ -410,12 +380,12 @@ static int solve_job(problem *P, const job *J, int inner_threads, double *t_asm,
     /* Normal velocities on the whole wetted body: radiation n_j, diffraction -dphi_I/dn */
     const gf_mesh *F = P->full;
     for (int q = 0; q < nfw; q++) {
+        const double *n = P->fn[q];
         for (int m = 0; m < 6; m++)
             vfull[(size_t)m * nfw + q] = P->gnormal[q][m];
         for (int b = 0; b < nh; b++) {
             double complex ph, dph[3];
-            incident(J->omega, k, o->depth, o->g, o->heading[b], F->centroid + 3 * q, &ph, dph);
-            const double *n = F->normal + 3 * q;
+            incident(J->omega, k, o->depth, o->g, o->heading[b], P->fc[q], &ph, dph);
             vfull[(size_t)(6 + b) * nfw + q] = -(n[0] * dph[0] + n[1] * dph[1] + n[2] * dph[2]);
             phiI[(size_t)b * nfw + q] = ph;
         }
@@ -470,7 +440,7 @@ static int solve_job(problem *P, const job *J, int inner_threads, double *t_asm,
             for (int jm = 0; jm < 6; jm++) {
                 double complex acc = 0;
                 for (int q = 0; q < nfw; q++)
-                    acc += phif[(size_t)jm * nfw + q] * P->gnormal[q][i] * F->area[q];
+                    acc += phif[(size_t)jm * nfw + q] * P->gnormal[q][i] * P->fa[q];
                 if (limit) {
                     coef[i * 6 + jm] = -o->rho * creal(acc);
                 } else {
@@ -483,12 +453,12 @@ static int solve_job(problem *P, const job *J, int inner_threads, double *t_asm,
             for (int i = 0; i < 6; i++) {
                 double complex fk = 0, sc = 0, hk = 0;
                 for (int q = 0; q < nfw; q++) {
-                    double w = P->gnormal[q][i] * F->area[q];
+                    double w = P->gnormal[q][i] * P->fa[q];
                     double complex pI = phiI[(size_t)b * nfw + q];
                     fk += pI * w;
                     sc += phif[(size_t)(6 + b) * nfw + q] * w;
                     /* Haskind: phi_I n_i - phi_i dphi_I/dn, and dphi_I/dn = -v_n of the diffraction problem */
-                    hk += pI * w + phif[(size_t)i * nfw + q] * vfull[(size_t)(6 + b) * nfw + q] * F->area[q];
+                    hk += pI * w + phif[(size_t)i * nfw + q] * vfull[(size_t)(6 + b) * nfw + q] * P->fa[q];
                 }
                 h->froude_krylov[gf_hydro_fhm(h, f, b, i)] = iwr * fk;
                 h->scattering[gf_hydro_fhm(h, f, b, i)] = iwr * sc;
@@ -693,8 +663,32 @@ int gf_bem_solve(const gf_mesh *mesh, const gf_bem_options *opt, gf_bem_result *
         goto fail;
     }
     P.res = R;
+    P.fc = gf_malloc((size_t)P.nfull_w, sizeof *P.fc, err);
+    P.fn = gf_malloc((size_t)P.nfull_w, sizeof *P.fn, err);
+    P.fa = gf_malloc((size_t)P.nfull_w, sizeof *P.fa, err);
+    if (!P.fc || !P.fn || !P.fa) {
+        rc = err->code;
+        goto fail;
+    }
+    for (int g = 0; g < P.nimg; g++) {
+        if (!(P.pan[g] = gf_malloc((size_t)work->npanel, sizeof(gf_panel), err))) {
+            rc = err->code;
+            goto fail;
+        }
+        for (int j = 0; j < work->npanel; j++)
+            if ((rc = gf_panel_from_mesh(&P.pan[g][j], P.img[g], j, err))) {
+                gf_error_prefix(err, "bem: mesh '%s' panel %d", mesh->name, j + 1);
+                goto fail;
+            }
+        for (int j = 0; j < P.nw; j++) {
+            int q = full_index(&P, g, j);
+            memcpy(P.fc[q], P.pan[g][j].centroid, sizeof P.fc[q]);
+            memcpy(P.fn[q], P.pan[g][j].normal, sizeof P.fn[q]);
+            P.fa[q] = P.pan[g][j].area;
+        }
+    }
     for (int q = 0; q < P.nfull_w; q++) {
-        const double *n = P.full->normal + 3 * q, *c = P.full->centroid + 3 * q;
+        const double *n = P.fn[q], *c = P.fc[q];
         double r[3] = {c[0] - opt->ref[0], c[1] - opt->ref[1], c[2] - opt->ref[2]};
         P.gnormal[q][0] = n[0];
         P.gnormal[q][1] = n[1];
@@ -814,8 +808,13 @@ int gf_bem_solve(const gf_mesh *mesh, const gf_bem_options *opt, gf_bem_result *
     R = NULL;
 fail:
     gf_bem_result_free(&R);
-    for (int g = 0; g < 4; g++)
+    for (int g = 0; g < 4; g++) {
         gf_mesh_free(&P.img[g]);
+        free(P.pan[g]);
+    }
+    free(P.fc);
+    free(P.fn);
+    free(P.fa);
     gf_mesh_free(&P.full);
     free(P.gnormal);
     gf_mesh_free(&work);

@@ -52,6 +52,7 @@
 
 #include "mesh/mesh.h"
 #include "solver/hydro.h"
+#include "solver/panel_integrals.h"
 #include "solver/linear_solver.h"
 #include "solver/status.h"
 
@@ -64,14 +65,13 @@ typedef struct gf_bem_kernel {
     const char *name;
     int (*setup)(void *user, double depth, double K, void **state, gf_error *err); /* K = w^2/g; 0 or INFINITY */
     void (*release)(void *user, void *state);
-    int (*influence)(void *state, const double (*vertex)[3], int nvertex, const double normal[3],
-                     const double centroid[3], double area, const double x[3], int self, double complex *S,
-                     double complex *D);
+    int (*influence)(void *state, const gf_panel *panel, const double x[3], int self, double complex *S,
+                     double complex *D, gf_error *err);
     void *user;
 } gf_bem_kernel;
 
 /* The library's kernel: the Green function of solver/green.h integrated by
- * solver/panel_integrals.h (available when those are built; NULL otherwise). */
+ * gf_panel_influence of solver/panel_integrals.h (NULL in a build without solver/green.h). */
 const gf_bem_kernel *gf_bem_default_kernel(void);
 
 typedef enum gf_bem_lid_mode {
@@ -143,9 +143,6 @@ int gf_bem_solve(const gf_mesh *mesh, const gf_bem_options *opt, gf_bem_result *
 /* Motion RAOs from hydro->mass, ->restoring and ->external_damping:
  * [-w^2 (M + A(w)) + i w (B(w) + B_ext) + C] xi = X; fills hydro->rao (allocated here). */
 int gf_bem_rao(gf_hydro *hydro, gf_error *err);
-
-/* Wavenumber k of k tanh(k h) = K (deep water: k = K). */
-double gf_wavenumber(double K, double depth);
 
 /* Generate lid panels covering the interior waterplane of a whole-body wetted mesh
  * (solver/bem_lid.c): the waterline loops (boundary edges at z = 0) are paved with the

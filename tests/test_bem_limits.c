@@ -105,10 +105,15 @@ static void poly_quad(const double (*v)[3], int nv, const double x[3], double zs
         tri_quad(g, v[k], v[(k + 1) % 4], m, x, zsign, S, dS);
 }
 
-static int tk_influence(void *state, const double (*v)[3], int nv, const double normal[3], const double centroid[3],
-                        double area, const double x[3], int self, double complex *S, double complex *D)
+static int tk_influence(void *state, const gf_panel *panel, const double x[3], int self, double complex *S,
+                        double complex *D, gf_error *err)
 {
+    (void)err;
     tk_state *s = state;
+    const double(*v)[3] = (const double(*)[3])panel->vertex;
+    int nv = panel->nvertex;
+    const double *normal = panel->normal, *centroid = panel->centroid;
+    double area = panel->area;
     double s0 = 0, d0[3] = {0, 0, 0}, s1 = 0, d1[3] = {0, 0, 0};
     if (self)
         s0 = self_inplane(v, nv, normal, x); /* flat panel: PV normal derivative 0, tangential 0 at centroid */
@@ -377,20 +382,9 @@ static void test_bad_input(void **state)
     gf_mesh_free(&m);
 }
 
-static void test_wavenumber(void **state)
-{
-    (void)state;
-    double h = 16, K = 0.05;
-    double k = gf_wavenumber(K, h);
-    gf_assert_close(k * tanh(k * h), K, 1e-14);
-    gf_assert_rel(gf_wavenumber(2.0, INFINITY), 2.0, 0);
-    gf_assert_rel(gf_wavenumber(1e-6, 10), sqrt(1e-6 / 10), 1e-5); /* shallow water: k = w / sqrt(g h) */
-}
-
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_wavenumber),
         cmocka_unit_test(test_bad_input),
         cmocka_unit_test(test_lid_generation),
         cmocka_unit_test(test_hemisphere_heave_limits),
