@@ -45,7 +45,23 @@ static const gf_case_key schema[] = {
     {"mesh.file", GF_KEY_STRING, "\"\"", 0, 0, NULL, "", "mesh file (.gdf .dat .stl .msh) or CAD file (.step .iges .brep)"},
     {"mesh.size", GF_KEY_DOUBLE, "0.5", 0.005, 100, NULL, "m", "target panel size"},
 
-    /* --- bem --- */
+    /* --- bem: frequency-domain radiation/diffraction (solver/bem.h, gyroflume bem) --- */
+    {"bem.omega", GF_KEY_DOUBLES, "[0.2, 3.0, 0.1]", 3, 3, NULL, "rad/s",
+     "circular frequencies as [first, last, step] (used unless bem.periods is set)"},
+    {"bem.periods", GF_KEY_DOUBLES, "[]", 0, 1000, NULL, "s", "wave periods instead of bem.omega"},
+    {"bem.headings", GF_KEY_DOUBLES, "[0.0, 45.0, 90.0, 135.0, 180.0]", 0, 360, NULL, "deg",
+     "wave headings: direction the waves travel, from +x counter-clockwise"},
+    {"bem.limits", GF_KEY_BOOL, "true", 0, 0, NULL, "", "also solve w = 0 and w = inf (A(0), A(inf))"},
+    {"bem.lid", GF_KEY_STRING, "\"default\"", 0, 0, "default|auto|mesh|none", "",
+     "irregular-frequency lid: the mesh's lid if it has one else generated (default), always generated, the "
+     "mesh's, or none"},
+    {"bem.lid_size", GF_KEY_DOUBLE, "0.0", 0, 100, NULL, "m", "panel size of a generated lid; 0 = mean waterline edge"},
+    {"bem.solver", GF_KEY_STRING, "\"auto\"", 0, 0, "auto|lu|gmres", "",
+     "linear solver: dense LU, preconditioned GMRES, or chosen by size"},
+    {"bem.gmres_tol", GF_KEY_DOUBLE, "1e-10", 1e-15, 1e-2, NULL, "", "GMRES relative residual tolerance"},
+    {"bem.threads", GF_KEY_INT, "0", 0, 4096, NULL, "", "OpenMP threads; 0 = all"},
+    {"bem.keep_solution", GF_KEY_BOOL, "true", 0, 0, NULL, "",
+     "store the per-panel potentials of every mode, frequency and heading in hydro.h5"},
 
     /* --- waves --- */
     {"waves.spectrum", GF_KEY_STRING, "\"pm\"", 0, 0, "regular|pm|jonswap", "",

@@ -184,7 +184,7 @@ int gf_bem_check(const gf_mesh *mesh, const gf_bem_options *opt, gf_error *err)
         for (int k = 0; k < 3; k++)
             scale = fmax(scale, fabs(mesh->vertex[3 * v + k]));
     double tol = 1e-6 * fmax(scale, 1e-3);
-    int nwet = 0;
+    int nwet = 0, bad_lid = -1;
     for (int p = 0; p < mesh->npanel; p++) {
         int nv = gf_mesh_panel_nvertex(mesh, p), lid = mesh->part[p] == GF_PART_LID;
         if (!(mesh->area[p] > 0))
@@ -201,9 +201,8 @@ int gf_bem_check(const gf_mesh *mesh, const gf_bem_options *opt, gf_error *err)
                 return GF_ERROR(err, GF_EINVAL, "bem: mesh '%s' lid panel %d is not on z = 0 (vertex z = %g m)",
                                 mesh->name, p + 1, z);
         }
-        if (lid && mesh->normal[3 * p + 2] < 0.99)
-            return GF_ERROR(err, GF_EINVAL, "bem: mesh '%s' lid panel %d normal must point up (+z), got n_z = %g",
-                            mesh->name, p + 1, mesh->normal[3 * p + 2]);
+        if (lid && mesh->normal[3 * p + 2] < 0.99 && bad_lid < 0)
+            bad_lid = p;
         nwet += !lid;
     }
     if (nwet == 0)
@@ -241,6 +240,9 @@ int gf_bem_check(const gf_mesh *mesh, const gf_bem_options *opt, gf_error *err)
                         "y n_y, z n_z = %g, %g, %g m^3 differ by %.2g%% (expected equal for a closed surface; holes, "
                         "missing panels or flipped normals)",
                         mesh->name, vol[0], vol[1], vol[2], 100 * spread);
+    if (bad_lid >= 0 && opt->lid != GF_BEM_LID_NONE && opt->lid != GF_BEM_LID_AUTO)
+        return GF_ERROR(err, GF_EINVAL, "bem: mesh '%s' lid panel %d normal must point up (+z), got n_z = %g",
+                        mesh->name, bad_lid + 1, mesh->normal[3 * bad_lid + 2]);
     return GF_OK;
 }
 

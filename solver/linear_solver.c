@@ -577,10 +577,14 @@ int gf_linear_solver_factor(gf_linear_solver *s, double complex *A, const int *n
     double t0 = gf_wall_time();
     s->A = A;
     s->factored = 0;
-    int old = openblas_get_num_threads();
-    openblas_set_num_threads(s->opt.threads);
+    /* the BLAS thread count is process-wide: only set it outside parallel regions (inside one,
+     * the OpenMP build of OpenBLAS runs single-threaded by itself) */
+    int inpar = omp_in_parallel(), old = inpar ? 0 : openblas_get_num_threads();
+    if (!inpar)
+        openblas_set_num_threads(s->opt.threads);
     int rc = s->m->factor(s, near_rowptr, near_col, err);
-    openblas_set_num_threads(old);
+    if (!inpar)
+        openblas_set_num_threads(old);
     s->factored = rc == GF_OK;
     s->stats.factor_time = gf_wall_time() - t0;
     s->stats.solve_time = 0;
@@ -597,10 +601,12 @@ int gf_linear_solver_solve(gf_linear_solver *s, double complex *b, int nrhs, gf_
     if (nrhs <= 0)
         return GF_OK;
     double t0 = gf_wall_time();
-    int old = openblas_get_num_threads();
-    openblas_set_num_threads(s->opt.threads);
+    int inpar = omp_in_parallel(), old = inpar ? 0 : openblas_get_num_threads();
+    if (!inpar)
+        openblas_set_num_threads(s->opt.threads);
     int rc = s->m->solve(s, b, nrhs, err);
-    openblas_set_num_threads(old);
+    if (!inpar)
+        openblas_set_num_threads(old);
     s->stats.solve_time += gf_wall_time() - t0;
     return rc;
 }

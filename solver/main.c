@@ -8,6 +8,7 @@
 
 static const gf_command commands[] = {
     {"case", "check a case file, print its effective keys and hash, list all keys", gf_cmd_case},
+    {"bem", "frequency-domain radiation and diffraction: A, B, excitation, RAOs -> hydro.h5", gf_cmd_bem},
     {NULL, NULL, NULL}
 };
 
