@@ -56,6 +56,8 @@ static const gf_case_key schema[] = {
      "irregular-frequency lid: the mesh's lid if it has one else generated (default), always generated, the "
      "mesh's, or none"},
     {"bem.lid_size", GF_KEY_DOUBLE, "0.0", 0, 100, NULL, "m", "panel size of a generated lid; 0 = mean waterline edge"},
+    {"bem.lid_gap", GF_KEY_DOUBLE, "0.0", -1, 1000, NULL, "m",
+     "lid panels closer than this to the waterline are left out (partial lid); 0 = 2.5 waterline edges, -1 = none"},
     {"bem.solver", GF_KEY_STRING, "\"auto\"", 0, 0, "auto|lu|gmres", "",
      "linear solver: dense LU, preconditioned GMRES, or chosen by size"},
     {"bem.gmres_tol", GF_KEY_DOUBLE, "1e-10", 1e-15, 1e-2, NULL, "", "GMRES relative residual tolerance"},

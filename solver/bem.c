@@ -613,6 +613,60 @@ int gf_bem_solve(const gf_mesh *mesh, const gf_bem_options *opt, gf_bem_result *
         if ((rc = gf_mesh_update_geometry(work, err)))
             goto fail;
     }
+    double gap_used = 0;
+    int ndropped = 0;
+    if (count_lid(work) > 0 && opt->lid_gap >= 0) {
+        /* the waterline of the whole body */
+        gf_mesh *imgs[4] = {0};
+        gf_mesh *whole = NULL;
+        int ok = 1;
+        for (int g = 0; g < P.nimg && ok; g++) {
+            int sx, sy;
+            image_signs(P.symmetry, g, &sx, &sy);
+            ok = (imgs[g] = mirror(work, sx, sy, err)) != NULL;
+        }
+        if (ok)
+            whole = concat(imgs, P.nimg, err);
+        for (int g = 0; g < P.nimg; g++)
+            gf_mesh_free(&imgs[g]);
+        double *seg = NULL;
+        int nseg = 0;
+        if (!whole || (rc = gf_bem_waterline(whole, &seg, &nseg, err))) {
+            gf_mesh_free(&whole);
+            rc = rc ? rc : err->code;
+            goto fail;
+        }
+        gf_mesh_free(&whole);
+        double mean = 0;
+        for (int s = 0; s < nseg; s++)
+            mean += hypot(seg[4 * s + 2] - seg[4 * s], seg[4 * s + 3] - seg[4 * s + 1]);
+        mean = nseg ? mean / nseg : 0;
+        gap_used = opt->lid_gap > 0 ? opt->lid_gap : 2.5 * mean;
+        int q = 0;
+        for (int p = 0; p < work->npanel; p++) {
+            if (work->part[p] == GF_PART_LID) {
+                const double *c = work->centroid + 3 * p;
+                double d = INFINITY;
+                for (int s = 0; s < nseg; s++) {
+                    const double *e = seg + 4 * s;
+                    double ex = e[2] - e[0], ey = e[3] - e[1], l2 = ex * ex + ey * ey;
+                    double t = l2 > 0 ? ((c[0] - e[0]) * ex + (c[1] - e[1]) * ey) / l2 : 0;
+                    t = t < 0 ? 0 : t > 1 ? 1 : t;
+                    d = fmin(d, hypot(c[0] - e[0] - t * ex, c[1] - e[1] - t * ey));
+                }
+                if (d < gap_used) {
+                    ndropped++;
+                    continue;
+                }
+            }
+            memcpy(work->panel + 4 * q, work->panel + 4 * p, sizeof(int) * 4);
+            work->part[q++] = work->part[p];
+        }
+        work->npanel = q;
+        free(seg);
+        if ((rc = gf_mesh_update_geometry(work, err)))
+            goto fail;
+    }
     P.nl = count_lid(work);
     P.nw = work->npanel - P.nl;
     /* Memory plan before the big allocations */
@@ -726,6 +780,9 @@ int gf_bem_solve(const gf_mesh *mesh, const gf_bem_options *opt, gf_bem_result *
     R->nblock = P.nimg;
     R->nunknown = na;
     R->nlid = P.nimg * P.nl;
+    R->nlid_dropped = P.nimg * ndropped;
+    R->lid_gap = gap_used;
+    R->omega_irregular = P.nl == 0 ? 0 : gap_used > 0 ? sqrt(opt->g * M_PI / gap_used) : INFINITY;
     R->npanel_wetted = P.nfull_w;
     R->threads = threads;
     R->freq_parallel = freq_par;

@@ -27,6 +27,14 @@
  * causes irregular frequencies); then phi = -u_exterior has zero normal derivative on S_B,
  * hence phi = 0, and the lid layer, zero everywhere below z = 0, has mu = 0. The lid is not
  * used for the w = 0 and w = inf limits (no irregular frequencies there).
+ * APPROXIMATION (a partial lid): with constant panels the discrete Green identity is only
+ * O(h) accurate at lid points within about a panel of the waterline, and imposing it there
+ * spoils the damping (hemisphere, 1024 panels: B33 +4 % at ka = 2.5, +13 % at ka = 4 with
+ * the full lid against +1 % / +3 % without those points). So lid panels whose centroid is
+ * within lid_gap (default 2.5 waterline panel edges) of the waterline are left out. The
+ * interior problem then keeps the free-surface condition only on that thin ring, whose
+ * sloshing eigenvalues lie near K = pi / gap: irregular frequencies are pushed above
+ * omega_irregular = sqrt(g pi / gap), reported in the result (tug at 0.5 m: about 5 rad/s).
  *
  * Symmetry: a mesh storing half (y >= 0) or a quarter of a body is solved as 2 or 4
  * independent blocks, one per parity (even/odd under each mirror): the unknowns of parity
@@ -93,6 +101,8 @@ typedef struct gf_bem_options {
     int limits;                /* 1: also solve w = 0 and w = inf (A(0), A(inf)) */
     int lid;                   /* gf_bem_lid_mode */
     double lid_size;           /* generated lid panel size (m); 0: the mean edge of the waterline */
+    double lid_gap;            /* lid panels whose centroid is closer than this to the waterline are left out
+                                  of the extended equations (m); 0: 2.5 x the mean waterline edge; < 0: none */
     gf_linear_options linear;  /* solver choice and GMRES settings */
     int threads;               /* OpenMP threads (0: omp_get_max_threads()) */
     size_t memory_limit;       /* bytes allowed (0: MemAvailable of /proc/meminfo) */
@@ -116,7 +126,11 @@ typedef struct gf_bem_result {
     double complex *diffraction_potential; /* [nfreq][nheading][mesh->npanel] scattered phi per unit amplitude */
     int nblock;                            /* independent symmetry blocks (1, 2 or 4) */
     int nunknown;                          /* unknowns per block (stored wetted + lid panels) */
-    int nlid;                              /* lid panels of the whole body (0 if none) */
+    int nlid;                              /* lid panels of the whole body used (0 if none) */
+    int nlid_dropped;                      /* lid panels of the whole body left out within lid_gap of the waterline */
+    double lid_gap;                        /* the gap used (m) */
+    double omega_irregular;                /* estimated lowest remaining irregular frequency sqrt(g pi / gap) (rad/s);
+                                              INFINITY with no gap, 0 with no lid */
     const char *solver;                    /* "lu" or "gmres" */
     int threads;                           /* OpenMP threads used */
     int freq_parallel;                     /* 1 if frequencies ran in parallel (small problems) */
@@ -150,5 +164,9 @@ int gf_bem_rao(gf_hydro *hydro, gf_error *err);
  * symmetric body gets a symmetric lid), each cell clipped to the loop. Returns a new mesh:
  * the wetted panels of mesh (lid panels dropped) followed by the generated lid panels. */
 int gf_bem_lid_generate(const gf_mesh *mesh, double size, gf_mesh **out, gf_error *err);
+
+/* The waterline of a whole-body mesh: boundary edges of the wetted panels lying on z = 0,
+ * as nseg segments seg[4 * s ..] = (x0, y0, x1, y1) (solver/bem_lid.c). */
+int gf_bem_waterline(const gf_mesh *mesh, double **seg, int *nseg, gf_error *err);
 
 #endif

@@ -34,6 +34,10 @@ static int k_setup(void *user, double depth, double K, void **state, gf_error *e
         free(s);
         return rc;
     }
+    /* Wave-part quadrature to 1e-5 relative: far below the discretisation error of constant
+     * panels (0.1 - 1 %); hemisphere A33, B33 agree to 5 digits with the panel module's default
+     * 1e-8, at a third of the cost. */
+    s->pg.tol = 1e-5;
     *state = s;
     return GF_OK;
 }

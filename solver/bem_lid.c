@@ -124,9 +124,10 @@ static int push_panel(lidbuf *L, const double (*pts)[2], int n, gf_error *err)
     return GF_OK;
 }
 
-int gf_bem_lid_generate(const gf_mesh *mesh, double size, gf_mesh **out, gf_error *err)
+/* Boundary edges of the wetted panels lying on z = 0, directed as the lid runs (opposite to
+ * the wetted panel that owns the edge): pairs[2 s], pairs[2 s + 1] are vertex indices. */
+static int find_waterline(const gf_mesh *mesh, int **pairs_out, int *nb_out, gf_error *err)
 {
-    *out = NULL;
     int nv = mesh->nvertex;
     double scale = 0;
     for (int v = 0; v < 3 * nv; v++)
@@ -136,9 +137,7 @@ int gf_bem_lid_generate(const gf_mesh *mesh, double size, gf_mesh **out, gf_erro
     vkey *keys = gf_malloc((size_t)nv + 1, sizeof *keys, err);
     int *canon = gf_malloc((size_t)nv + 1, sizeof *canon, err);
     edge *edges = NULL;
-    int *next = NULL, *used = NULL;
-    double (*poly)[2] = NULL, (*w1)[2] = NULL, (*w2)[2] = NULL;
-    lidbuf L = {0};
+    int *pairs = NULL;
     int rc = GF_OK;
     if (!keys || !canon) {
         rc = err->code;
@@ -154,13 +153,13 @@ int gf_bem_lid_generate(const gf_mesh *mesh, double size, gf_mesh **out, gf_erro
         int same = a > 0 && !memcmp(keys[a].q, keys[a - 1].q, sizeof keys[a].q);
         canon[keys[a].v] = same ? canon[keys[a - 1].v] : keys[a].v;
     }
-    /* edges of wetted panels */
     int ne = 0;
     for (int p = 0; p < mesh->npanel; p++)
         if (mesh->part[p] != GF_PART_LID)
             ne += gf_mesh_panel_nvertex(mesh, p);
     edges = gf_malloc((size_t)ne + 1, sizeof *edges, err);
-    if (!edges) {
+    pairs = gf_malloc(2 * (size_t)ne + 2, sizeof *pairs, err);
+    if (!edges || !pairs) {
         rc = err->code;
         goto out;
     }
@@ -176,7 +175,67 @@ int gf_bem_lid_generate(const gf_mesh *mesh, double size, gf_mesh **out, gf_erro
         }
     }
     qsort(edges, (size_t)ne, sizeof *edges, cmp_edge);
-    /* boundary edges at z = 0, reversed (the lid runs opposite to the wetted panels) */
+    int nb = 0;
+    for (int a = 0; a < ne;) {
+        int b = a + 1;
+        while (b < ne && cmp_edge(&edges[a], &edges[b]) == 0)
+            b++;
+        if (b - a == 1) {
+            const double *pa = mesh->vertex + 3 * edges[a].a, *pb = mesh->vertex + 3 * edges[a].b;
+            if (fabs(pa[2]) <= 10 * tol && fabs(pb[2]) <= 10 * tol) {
+                pairs[2 * nb] = edges[a].b;
+                pairs[2 * nb + 1] = edges[a].a;
+                nb++;
+            }
+        }
+        a = b;
+    }
+    *pairs_out = pairs;
+    *nb_out = nb;
+    pairs = NULL;
+out:
+    free(keys);
+    free(canon);
+    free(edges);
+    free(pairs);
+    return rc;
+}
+
+int gf_bem_waterline(const gf_mesh *mesh, double **seg, int *nseg, gf_error *err)
+{
+    int *pairs = NULL, nb = 0;
+    int rc = find_waterline(mesh, &pairs, &nb, err);
+    if (rc)
+        return rc;
+    double *s = gf_malloc(4 * (size_t)nb + 4, sizeof *s, err);
+    if (!s) {
+        free(pairs);
+        return err->code;
+    }
+    for (int k = 0; k < nb; k++) {
+        const double *a = mesh->vertex + 3 * pairs[2 * k], *b = mesh->vertex + 3 * pairs[2 * k + 1];
+        s[4 * k] = a[0];
+        s[4 * k + 1] = a[1];
+        s[4 * k + 2] = b[0];
+        s[4 * k + 3] = b[1];
+    }
+    free(pairs);
+    *seg = s;
+    *nseg = nb;
+    return GF_OK;
+}
+
+int gf_bem_lid_generate(const gf_mesh *mesh, double size, gf_mesh **out, gf_error *err)
+{
+    *out = NULL;
+    int nv = mesh->nvertex;
+    int *pairs = NULL, *next = NULL, *used = NULL;
+    double (*poly)[2] = NULL, (*w1)[2] = NULL, (*w2)[2] = NULL;
+    lidbuf L = {0};
+    int nb = 0;
+    int rc = find_waterline(mesh, &pairs, &nb, err);
+    if (rc)
+        return rc;
     next = gf_malloc((size_t)nv + 1, sizeof *next, err);
     used = gf_calloc((size_t)nv + 1, sizeof *used, err);
     if (!next || !used) {
@@ -185,28 +244,18 @@ int gf_bem_lid_generate(const gf_mesh *mesh, double size, gf_mesh **out, gf_erro
     }
     for (int v = 0; v < nv; v++)
         next[v] = -1;
-    int nb = 0;
     double elen = 0;
-    for (int a = 0; a < ne;) {
-        int b = a + 1;
-        while (b < ne && cmp_edge(&edges[a], &edges[b]) == 0)
-            b++;
-        if (b - a == 1) {
-            const double *pa = mesh->vertex + 3 * edges[a].a, *pb = mesh->vertex + 3 * edges[a].b;
-            if (fabs(pa[2]) <= 10 * tol && fabs(pb[2]) <= 10 * tol) {
-                if (next[edges[a].b] >= 0) {
-                    rc = GF_ERROR(err, GF_EINVAL,
-                                  "lid: the waterline of mesh '%s' branches at (%g, %g) (non-manifold edges); give "
-                                  "the lid in the mesh",
-                                  mesh->name, pb[0], pb[1]);
-                    goto out;
-                }
-                next[edges[a].b] = edges[a].a;
-                elen += hypot(pa[0] - pb[0], pa[1] - pb[1]);
-                nb++;
-            }
+    for (int k = 0; k < nb; k++) {
+        int a = pairs[2 * k], b = pairs[2 * k + 1];
+        if (next[a] >= 0) {
+            rc = GF_ERROR(err, GF_EINVAL,
+                          "lid: the waterline of mesh '%s' branches at (%g, %g) (non-manifold edges); give the lid "
+                          "in the mesh",
+                          mesh->name, mesh->vertex[3 * a], mesh->vertex[3 * a + 1]);
+            goto out;
         }
-        a = b;
+        next[a] = b;
+        elen += hypot(mesh->vertex[3 * a] - mesh->vertex[3 * b], mesh->vertex[3 * a + 1] - mesh->vertex[3 * b + 1]);
     }
     if (nb < 3) {
         rc = GF_ERROR(err, GF_EINVAL,
@@ -347,9 +396,7 @@ int gf_bem_lid_generate(const gf_mesh *mesh, double size, gf_mesh **out, gf_erro
         *out = m;
     }
 out:
-    free(keys);
-    free(canon);
-    free(edges);
+    free(pairs);
     free(next);
     free(used);
     free(poly);

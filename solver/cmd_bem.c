@@ -275,6 +275,7 @@ int gf_cmd_bem(int argc, char **argv)
     o.lid = !strcmp(lid, "auto") ? GF_BEM_LID_AUTO : !strcmp(lid, "mesh") ? GF_BEM_LID_MESH
           : !strcmp(lid, "none") ? GF_BEM_LID_NONE : GF_BEM_LID_DEFAULT;
     o.lid_size = gf_case_double(c, "bem.lid_size");
+    o.lid_gap = gf_case_double(c, "bem.lid_gap");
     const char *sol = gf_case_string(c, "bem.solver");
     o.linear.method = !strcmp(sol, "lu") ? GF_LINEAR_LU : !strcmp(sol, "gmres") ? GF_LINEAR_GMRES : GF_LINEAR_AUTO;
     o.linear.tol = gf_case_double(c, "bem.gmres_tol");
@@ -315,8 +316,8 @@ int gf_cmd_bem(int argc, char **argv)
     char opts[512];
     snprintf(opts, sizeof opts,
              "{\"formulation\":\"direct, constant panels\",\"solver\":\"%s\",\"gmres_tol\":%g,\"lid\":\"%s\","
-             "\"lid_panels\":%d,\"blocks\":%d,\"unknowns_per_block\":%d,\"threads\":%d,\"limits\":%s}",
-             res->solver, o.linear.tol, lid, res->nlid, res->nblock, res->nunknown, res->threads,
+             "\"lid_panels\":%d,\"lid_gap\":%g,\"blocks\":%d,\"unknowns_per_block\":%d,\"threads\":%d,\"limits\":%s}",
+             res->solver, o.linear.tol, lid, res->nlid, res->lid_gap, res->nblock, res->nunknown, res->threads,
              o.limits ? "true" : "false");
     gf_hydro_h5_extras ex = {.body_name = gf_case_string(c, "ship.name"),
                              .mesh = res->mesh,
@@ -339,6 +340,8 @@ int gf_cmd_bem(int argc, char **argv)
         gf_json_string(&j, "output", out);
         gf_json_int(&j, "panels", res->npanel_wetted);
         gf_json_int(&j, "lid_panels", res->nlid);
+        gf_json_int(&j, "lid_panels_dropped", res->nlid_dropped);
+        gf_json_number(&j, "omega_irregular_estimate", res->omega_irregular);
         gf_json_int(&j, "blocks", res->nblock);
         gf_json_int(&j, "unknowns", res->nunknown);
         gf_json_int(&j, "frequencies", nf);
