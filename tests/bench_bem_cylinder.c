@@ -5,7 +5,10 @@
  * and pitch (about the origin on the waterplane, as both references), in WAMIT's
  * non-dimensional form (.1: A/rho, B/(rho w); .3: X/(rho g)); the error of each coefficient
  * is taken relative to its largest magnitude over the frequencies compared (so that a
- * coefficient passing through zero is not judged by its zero). Skipped without green.h. */
+ * coefficient passing through zero is not judged by its zero). Skipped without green.h.
+ * A benchmark rather than a test: with the present finite-depth Green function (about 0.5 ms
+ * per evaluation) one frequency of these meshes takes minutes, far beyond the test budget.
+ * It still fails (non-zero exit) when the 2 % criterion is not met. */
 #include "tests/support/test_support.h"
 
 #include <stdio.h>
@@ -100,7 +103,7 @@ static void run_cylinder(const cyl_case *c)
         int i = pairs[q][0], j = pairs[q][1];
         double ours[2][NW], ref[2][NW], scale[2] = {0, 0};
         for (int f = 0; f < NW; f++) {
-            double a, b;
+            double a = 0, b = 0;
             if (!wamit1(p1, c->period[f], i, j, &a, &b))
                 fail_msg("%s: period %g pair %d%d not in %s", c->name, c->period[f], i, j, c->file1);
             ref[0][f] = a;
