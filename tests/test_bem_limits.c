@@ -382,6 +382,80 @@ static void test_bad_input(void **state)
     gf_mesh_free(&m);
 }
 
+/* The memory plan refuses a problem that will not fit, before any work, saying how much. */
+static void test_memory_refusal(void **state)
+{
+    (void)state;
+    gf_mesh *m = hemisphere(1.0, 24, 6, GF_SYM_NONE);
+    gf_bem_options o;
+    gf_bem_options_init(&o);
+    o.kernel = &test_kernel;
+    o.limits = 1;
+    o.lid = GF_BEM_LID_NONE;
+    o.memory_limit = 1 << 16; /* 64 KiB */
+    gf_error err = {0};
+    gf_bem_result *r = NULL;
+    assert_int_equal(gf_bem_solve(m, &o, &r, &err), GF_ENOMEM);
+    assert_null(r);
+    assert_non_null(strstr(err.message, "GiB"));
+    assert_true(gf_bem_memory_plan(m, &o, 0) > (size_t)m->npanel * m->npanel * 16);
+    gf_mesh_free(&m);
+}
+
+/* Same numbers with 1 and 2 threads (deterministic assembly; the LU is OpenBLAS's). */
+static void test_threads_reproducible(void **state)
+{
+    (void)state;
+    gf_mesh *m = hemisphere(1.0, 24, 6, GF_SYM_Y);
+    gf_bem_result *r[2];
+    for (int t = 0; t < 2; t++) {
+        gf_bem_options o;
+        gf_bem_options_init(&o);
+        o.kernel = &test_kernel;
+        o.limits = 1;
+        o.lid = GF_BEM_LID_NONE;
+        o.threads = t + 1;
+        gf_error err = {0};
+        if (gf_bem_solve(m, &o, &r[t], &err) != GF_OK)
+            fail_msg("%s", err.message);
+    }
+    double d = max_rel_diff(r[0]->hydro->added_mass_zero, r[1]->hydro->added_mass_zero, 36);
+    if (!(d <= 1e-13))
+        fail_msg("1 vs 2 threads differ by %.3g", d);
+    gf_bem_result_free(&r[0]);
+    gf_bem_result_free(&r[1]);
+    gf_mesh_free(&m);
+}
+
+/* RAOs: a heave-only system reduces to xi = X / (-w^2 (m + a) + i w (b + b_ext) + c). */
+static void test_rao_single_dof(void **state)
+{
+    (void)state;
+    gf_error err = {0};
+    gf_hydro *h = gf_hydro_alloc(2, 1, &err);
+    h->omega[0] = 0.5;
+    h->omega[1] = 2.0;
+    for (int k = 0; k < 6; k++) {
+        h->mass[k * 6 + k] = 1000;
+        h->restoring[k * 6 + k] = 5000;
+    }
+    h->external_damping[2 * 6 + 2] = 30;
+    for (int f = 0; f < 2; f++) {
+        h->added_mass[gf_hydro_ij(f, 2, 2)] = 400 + 100 * f;
+        h->damping[gf_hydro_ij(f, 2, 2)] = 200 - 50 * f;
+        h->excitation[gf_hydro_fhm(h, f, 0, 2)] = 3000 - 1000 * I;
+    }
+    assert_int_equal(gf_bem_rao(h, &err), GF_OK);
+    for (int f = 0; f < 2; f++) {
+        double w = h->omega[f];
+        double complex x = (3000 - 1000 * I) / (-w * w * (1400 + 100 * f) + I * w * (230 - 50 * f) + 5000);
+        double complex got = h->rao[gf_hydro_fhm(h, f, 0, 2)];
+        gf_assert_close(cabs(got - x), 0, 1e-12 * cabs(x));
+        gf_assert_close(cabs(h->rao[gf_hydro_fhm(h, f, 0, 0)]), 0, 1e-15);
+    }
+    gf_hydro_free(&h);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -389,6 +463,9 @@ int main(void)
         cmocka_unit_test(test_lid_generation),
         cmocka_unit_test(test_hemisphere_heave_limits),
         cmocka_unit_test(test_symmetry_blocks_equal_full),
+        cmocka_unit_test(test_memory_refusal),
+        cmocka_unit_test(test_threads_reproducible),
+        cmocka_unit_test(test_rao_single_dof),
     };
     return cmocka_run_group_tests_name("bem_limits", tests, NULL, NULL);
 }
