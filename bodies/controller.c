@@ -34,15 +34,22 @@
  * period), beta_d = 0.75 x 70 deg; for H = 1275 x 209.44 this gives c = 1.94e4 N m s/rad.
  *
  * Adaptive law (ours). The paper's law throws most of the gyro away in moderate seas
- * (gamma = 0.05 above 0.281 rad/s) and its levels jump. Ours keeps the precession amplitude
- * at a target instead: with b'_cmd = K p - chi_a b and p = p_a sin(w t), the precession
- * amplitude is K p_a / sqrt(w^2 + chi_a^2), so K = beta_target sqrt(w^2 + chi_a^2) / p_a,
- * with p_a the windowed max |p| and w = 2 pi / T_est from the mean interval between
- * zero-upcrossings of p; K is limited to gain_max and follows its target through a first-order
- * filter of time constant tau (no jumps). The end-stop guard scales the command by
- * (stop - |b|) / (stop - guard) when |b| > guard_angle and the command drives b towards the
- * stop (0 at the stop), so the gimbal approaches the stop with vanishing rate instead of
- * hitting it. The rate command is realised by the same servo as the paper's law. */
+ * (gamma = 0.05 above 0.281 rad/s) and its levels jump; the passive damper is sized for one sea
+ * and rides the end stops in bigger ones. Ours uses the whole stroke in every sea without
+ * touching the stops. With b'_cmd = K p - chi_a b and p = p_a sin(w t), a linear precession
+ * would have the amplitude K p_a / sqrt(w^2 + chi_a^2); K is set every sample so that this
+ * linear amplitude is beta_target, K = beta_target sqrt(w^2 + chi_a^2) / p_a, with p_a the
+ * windowed max |p| and w = 2 pi / T_est from the mean interval between zero-upcrossings of p,
+ * and K <= gain_max. K falls at once when its target falls (a growing sea must not overrun the
+ * stops) and rises through a first-order filter of time constant tau. beta_target is ABOVE the
+ * stop angle (default 1.5 x): the end-stop guard then shapes a trapezoidal precession (a fast
+ * flip while |p| is large, a dwell near the stop), which takes more energy out of the roll per
+ * cycle for a given stroke than a sinusoidal one: the work per half cycle is
+ * H int p cos(b) db <= 2 H sin(b_max) max|p|. The guard scales the command by
+ * (b_zero - |b|) / (b_zero - guard_angle), b_zero = stop - guard_margin, when |b| > guard_angle
+ * and the command drives b towards the stop (0 at b_zero), so the gimbal approaches b_zero with
+ * vanishing rate instead of hitting the stop.
+ * The rate command is realised by the same servo as the paper's law. */
 #include "bodies/controller.h"
 
 #include <math.h>
@@ -69,21 +76,25 @@ void gf_controller_params_default(gf_controller_params *p)
     p->gimbal_inertia = 700.0;
     const double H = 1275.0 * 2000.0 * 2.0 * GF_PI / 60.0;
     p->damper = gf_controller_damper_design(H, p->gimbal_inertia, 0.10, 2.0 * GF_PI / 4.0, 0.75 * p->stop_angle);
-    p->beta_target = 0.75 * p->stop_angle;
+    p->beta_target = 1.5 * p->stop_angle;
     p->gain_max = 20.0;
     p->chi_adaptive = 0.3;
-    p->guard_angle = 0.85 * p->stop_angle;
+    p->guard_angle = 0.80 * p->stop_angle;
+    p->guard_margin = 0.05 * p->stop_angle;
     p->roll_period = 4.1;
 }
 
 void gf_controller_params_from_gyro(gf_controller_params *p, const gf_gyro_params *g)
 {
     p->gimbal_inertia = g->gimbal_inertia;
+    /* the stop-related angles keep their fractions of the stop angle */
+    if (p->stop_angle > 0.0 && g->stop_angle != p->stop_angle) {
+        const double s = g->stop_angle / p->stop_angle;
+        p->guard_angle *= s;
+        p->guard_margin *= s;
+        p->beta_target *= s;
+    }
     p->stop_angle = g->stop_angle;
-    if (!(p->guard_angle < p->stop_angle))
-        p->guard_angle = 0.85 * p->stop_angle;
-    if (!(p->beta_target < p->stop_angle))
-        p->beta_target = 0.75 * p->stop_angle;
 }
 
 double gf_controller_damper_design(double H, double gimbal_inertia, double p_design, double w_design,
@@ -260,11 +271,12 @@ static int adaptive_init(const gf_controller_params *p, double *s, gf_error *err
         return GF_ERROR(err, GF_EINVAL,
                         "controller adaptive: window %g s, gain_max %g and roll period %g s must be > 0, chi %g >= 0",
                         p->window, p->gain_max, p->roll_period, p->chi_adaptive);
-    if (!(p->beta_target > 0.0 && p->beta_target < p->stop_angle) ||
-        !(p->guard_angle > 0.0 && p->guard_angle < p->stop_angle))
+    if (!(p->beta_target > 0.0) || !(p->guard_margin >= 0.0) ||
+        !(p->guard_angle > 0.0 && p->guard_angle < p->stop_angle - p->guard_margin))
         return GF_ERROR(err, GF_EINVAL,
-                        "controller adaptive: beta_target %g rad and guard angle %g rad must lie in (0, stop %g rad)",
-                        p->beta_target, p->guard_angle, p->stop_angle);
+                        "controller adaptive: beta_target %g rad must be > 0 and guard angle %g rad in (0, stop %g rad - "
+                        "margin %g rad)",
+                        p->beta_target, p->guard_angle, p->stop_angle, p->guard_margin);
     memset(s, 0, sizeof(double) * (size_t)adaptive_size(p));
     s[AD_K] = 0.0;
     s[AD_TUP] = NAN;
@@ -308,7 +320,8 @@ static void adaptive_step(const gf_controller_params *p, double *s, const gf_con
     /* End-stop guard. */
     double ab = fabs(in->beta);
     if (ab > p->guard_angle && rate_cmd * in->beta > 0.0) {
-        double f = (p->stop_angle - ab) / (p->stop_angle - p->guard_angle);
+        const double zero_at = p->stop_angle - p->guard_margin;
+        double f = (zero_at - ab) / (zero_at - p->guard_angle);
         rate_cmd *= f > 0.0 ? f : 0.0;
     }
     cmd->torque = servo_torque(p, in, rate_cmd);

@@ -49,7 +49,8 @@ typedef struct gf_controller_params {
     double beta_target;     /* rad: precession amplitude the adaptive gain aims at (default 0.75 x stop) */
     double gain_max;        /* -: upper limit of the adaptive gain K (rad/s of b' per rad/s of roll rate) */
     double chi_adaptive;    /* 1/s: centring feedback of the adaptive law */
-    double guard_angle;     /* rad: where the end-stop guard starts cutting the command (default 0.85 x stop) */
+    double guard_angle;     /* rad: where the end-stop guard starts cutting the command (default 0.80 x stop) */
+    double guard_margin;    /* rad: the guard's command reaches zero at stop - margin (default 0.05 x stop) */
     double stop_angle;      /* rad: the gyro's end stop (copied from gf_gyro_params.stop_angle) */
     double roll_period;     /* s: roll natural period estimate (first guess of the adaptive law) */
     /* physical data the servo needs (copied from the gyro) */
@@ -91,7 +92,8 @@ const gf_controller_strategy *const *gf_controller_list(void);
 
 /* Defaults: paper Tables 3-4 (see controller.c for the ordering decision), rate 100 Hz,
  * window 4.5 s (roll period of the tug ~4.1 s), servo 20 rad/s, no torque limit, damper
- * from gf_controller_damper_design for the paper's gyro, adaptive beta_target 0.75 x 70 deg. */
+ * from gf_controller_damper_design for the paper's gyro, adaptive beta_target 1.5 x 70 deg
+ * (a linear amplitude beyond the stops, so the guard shapes a trapezoidal precession). */
 void gf_controller_params_default(gf_controller_params *p);
 /* Fill the fields copied from the gyro (I_g, stop angle). */
 void gf_controller_params_from_gyro(gf_controller_params *p, const gf_gyro_params *g);
