@@ -31,7 +31,7 @@
  * design roll-rate amplitude p_d at frequency w_d precesses to beta_d, c = H p_d / (w_d beta_d),
  * and never below I_g w_d. Default design point: p_d = 0.10 rad/s (Table 4's phi'_1, the
  * largest rate at which the paper uses full gain), w_d = 2 pi / 4 s (the paper's CFD wave
- * period), beta_d = 0.75 x 70 deg; for H = 1275 x 209.44 this gives c = 1.94e4 N m s/rad.
+ * period), beta_d = 0.75 x 70 deg; for H = 1275 x 209.44 this gives c = 1.855e4 N m s/rad.
  *
  * Adaptive law (ours). The paper's law throws most of the gyro away in moderate seas
  * (gamma = 0.05 above 0.281 rad/s) and its levels jump; the passive damper is sized for one sea
