@@ -22,12 +22,23 @@
  *  - alpha_m0, "maximum significant wave slope" of a regular wave of height H and period T:
  *    alpha_m0 = r k H / 2 with k from the linear dispersion relation w^2 = g k tanh(k d)
  *    (deep water k = w^2/g when depth is infinite; at T = 3 s and the paper's 16 m depth the
- *    two agree to 1e-6) and r an effective-slope reduction factor, default 1 (none: the paper
+ *    two agree to 1.2e-6) and r an effective-slope reduction factor, default 1 (none: the paper
  *    names no reduction).
  *  - the amplitude metric of Table 5: the mean of |phi| at every local extremum of phi in
  *    0-100 s (Phi_B, gyro off) and 100-200 s (Phi_A, gyro on); R = (Phi_B - Phi_A) / Phi_B
  *    (Eq. 14). The first interval contains the start-up transient from rest.
- *  - the window tau of Eq. 11: default 1.1 x the model's own roll period. */
+ *  - the window tau of Eq. 11: default 1.1 x the model's own roll period.
+ *
+ * Results against Table 5 (tests/test_paper_model.c; H = 0.5 / 1.5 / 2.5 m):
+ *  printed (rad/s), slope k H/2:    Phi_B 7.49 / 22.5 / 37.4 deg, R 16.9 / 10.4 / 10.4 %
+ *    (the printed slope rolls the ship 2.7x more than Table 5, and above phi'_4 = 0.503 rad/s
+ *    the paper's own level 0 switches the gyro off);
+ *  slope factor r = 0.367 (calibrated so that Phi_B(0.5 m) = 2.75 deg):
+ *    printed (rad/s):               R 45.9 / 16.7 / 12.7 %
+ *    rpm_as_rad_s:                  Phi_A 0.34 / 3.86 / 9.62 deg, R 87.6 / 53.1 / 30.0 %
+ *  Table 5:                         Phi_A 0.47 / 2.57 / 5.45 deg, R 82.9 / 68.6 / 45.3 %.
+ *  Table 5's Phi_B is not linear in H (2.75 / 8.19 / 9.98 deg) although the gyro-off model is,
+ *  so its 2.5 m row cannot be matched by any parameter choice of the printed equations. */
 #ifndef GF_PAPER_MODEL_H
 #define GF_PAPER_MODEL_H
 
