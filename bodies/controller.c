@@ -405,6 +405,22 @@ const gf_controller_strategy *gf_controller_find(const char *name)
     return NULL;
 }
 
+int gf_controller_check_time_step(const gf_controller_params *p, double dt, gf_error *err)
+{
+    if (!(p->rate > 0.0) || !(dt > 0.0))
+        return GF_ERROR(err, GF_EINVAL, "controller rate %g Hz and time step %g s must be positive", p->rate, dt);
+    const double period = 1.0 / p->rate, ratio = period / dt;
+    if (ratio < 1.0 - 1e-6)
+        return GF_ERROR(err, GF_EINVAL,
+                        "time step %g s is larger than the controller period %g s (rate %g Hz): use sim.dt <= %g s",
+                        dt, period, p->rate, period);
+    if (fabs(ratio - floor(ratio + 0.5)) > 1e-6 * ratio)
+        return GF_ERROR(err, GF_EINVAL,
+                        "time step %g s does not divide the controller period %g s (rate %g Hz): use %g s / n", dt,
+                        period, p->rate, period);
+    return GF_OK;
+}
+
 /* ---- instance with zero-order hold ---- */
 
 struct gf_controller {

@@ -108,6 +108,11 @@ int gf_controller_paper_level(const gf_controller_params *p, double roll_rate_ma
 double gf_controller_damper_design(double H, double gimbal_inertia, double p_design,
                                    double w_design, double beta_design);
 
+/* An integrator with a fixed step dt samples the controller at step boundaries: dt must not
+ * exceed the controller period 1/rate and must divide it (to 1e-6 relative), else the
+ * zero-order hold would sample irregularly. Returns GF_EINVAL with a message naming both. */
+int gf_controller_check_time_step(const gf_controller_params *p, double dt, gf_error *err);
+
 /* A controller instance with its memory and the zero-order hold (opaque; for integrators). */
 typedef struct gf_controller gf_controller;
 gf_controller *gf_controller_alloc(const char *name, const gf_controller_params *p, gf_error *err);

@@ -90,13 +90,8 @@ int gf_roll_model_run(const gf_roll_model *m, gf_roll_result *res, gf_error *err
         if (gf_gyro_check(&m->gyro[g], err))
             return err ? err->code : GF_EINVAL;
     const char *cname = m->controller ? m->controller : "free";
-    if (m->ngyro > 0) {
-        double ratio = 1.0 / (m->ctrl.rate * m->dt);
-        if (fabs(ratio - floor(ratio + 0.5)) > 1e-6 || ratio < 0.999)
-            return GF_ERROR(err, GF_EINVAL,
-                            "roll model: time step %g s must divide the controller period %g s (rate %g Hz)", m->dt,
-                            1.0 / m->ctrl.rate, m->ctrl.rate);
-    }
+    if (m->ngyro > 0 && gf_controller_check_time_step(&m->ctrl, m->dt, err))
+        return err ? err->code : GF_EINVAL;
     const long nsteps = (long)floor(m->duration / m->dt + 0.5);
     const int nt = (int)nsteps + 1;
     const int ny = 2 + GF_GYRO_NSTATE * m->ngyro + 2;
