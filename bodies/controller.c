@@ -46,8 +46,9 @@
  * flip while |p| is large, a dwell near the stop), which takes more energy out of the roll per
  * cycle for a given stroke than a sinusoidal one: the work per half cycle is
  * H int p cos(b) db <= 2 H sin(b_max) max|p|. The guard scales the command by
- * (b_zero - |b|) / (b_zero - guard_angle), b_zero = stop - guard_margin, when |b| > guard_angle
- * and the command drives b towards the stop (0 at b_zero), so the gimbal approaches b_zero with
+ * (b_zero - |b_p|) / (b_zero - guard_angle) (never below 0), b_zero = stop - guard_margin, when
+ * |b_p| > guard_angle and the command drives b towards the stop, with b_p = b + b' (1/w_s + 1/rate)
+ * the angle predicted over the servo lag and one sample, so the gimbal approaches b_zero with
  * vanishing rate instead of hitting the stop.
  * The rate command is realised by the same servo as the paper's law. */
 #include "bodies/controller.h"
@@ -317,9 +318,12 @@ static void adaptive_step(const gf_controller_params *p, double *s, const gf_con
         s[AD_K] += (K_target - s[AD_K]) * (dt / (p->window + dt));
     double K = s[AD_K];
     double rate_cmd = K * in->p - p->chi_adaptive * in->beta;
-    /* End-stop guard. */
-    double ab = fabs(in->beta);
-    if (ab > p->guard_angle && rate_cmd * in->beta > 0.0) {
+    /* End-stop guard on the angle predicted one servo time constant plus one sample ahead
+       (the velocity loop lags the command by about 1/w_s, the hold by up to 1/rate). */
+    const double lead = 1.0 / p->servo_bandwidth + 1.0 / p->rate;
+    const double bpred = in->beta + in->beta_dot * lead;
+    double ab = fabs(bpred);
+    if (ab > p->guard_angle && rate_cmd * bpred > 0.0) {
         const double zero_at = p->stop_angle - p->guard_margin;
         double f = (zero_at - ab) / (zero_at - p->guard_angle);
         rate_cmd *= f > 0.0 ? f : 0.0;
