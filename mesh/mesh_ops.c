@@ -1,6 +1,7 @@
 #include "mesh/mesh_ops.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -302,4 +303,42 @@ int gf_mesh_edges(const gf_mesh *m, gf_mesh_edge **edges, int *nedge, gf_error *
     *edges = e;
     *nedge = ne;
     return GF_OK;
+}
+
+gf_mesh *gf_mesh_concat(const gf_mesh *a, const gf_mesh *b, gf_error *err)
+{
+    if (a->symmetry != b->symmetry) {
+        GF_ERROR(err, GF_EINVAL, "cannot join meshes with different symmetry (%s and %s)", gf_symmetry_name(a->symmetry),
+                 gf_symmetry_name(b->symmetry));
+        return NULL;
+    }
+    gf_mesh *m = gf_mesh_alloc(a->nvertex + b->nvertex, a->npanel + b->npanel, err);
+    if (!m)
+        return NULL;
+    memcpy(m->vertex, a->vertex, sizeof(double) * 3 * (size_t)a->nvertex);
+    memcpy(m->vertex + 3 * (size_t)a->nvertex, b->vertex, sizeof(double) * 3 * (size_t)b->nvertex);
+    memcpy(m->panel, a->panel, sizeof(int) * 4 * (size_t)a->npanel);
+    memcpy(m->part, a->part, sizeof(int) * (size_t)a->npanel);
+    memcpy(m->part + a->npanel, b->part, sizeof(int) * (size_t)b->npanel);
+    for (size_t k = 0; k < 4 * (size_t)b->npanel; k++) {
+        int v = b->panel[k];
+        m->panel[4 * (size_t)a->npanel + k] = v < 0 ? -1 : v + a->nvertex;
+    }
+    m->symmetry = a->symmetry;
+    snprintf(m->name, sizeof m->name, "%s + %s", a->name, b->name);
+    if (gf_mesh_update_geometry(m, err) != GF_OK)
+        gf_mesh_free(&m);
+    return m;
+}
+
+void gf_mesh_flip_panel(gf_mesh *m, int i)
+{
+    int *p = m->panel + 4 * (size_t)i;
+    const int n = gf_mesh_panel_nvertex(m, i);
+    /* keep p[0], reverse the rest */
+    int t = p[1];
+    p[1] = p[n - 1];
+    p[n - 1] = t;
+    for (int c = 0; c < 3; c++)
+        m->normal[3 * (size_t)i + c] = -m->normal[3 * (size_t)i + c];
 }

@@ -16,6 +16,13 @@ int gf_mesh_expand_symmetry(const gf_mesh *mesh, double tol, gf_mesh **out, gf_e
  * a quad whose 3rd and 4th index became equal is stored as a triangle. */
 int gf_mesh_merge_vertices(gf_mesh *mesh, double tol, gf_error *err);
 
+/* A new mesh holding the panels of a then those of b (vertices not merged; symmetry of a,
+ * which must equal b's). Geometry is updated. */
+gf_mesh *gf_mesh_concat(const gf_mesh *a, const gf_mesh *b, gf_error *err);
+
+/* Reverse the vertex order (and so the normal) of panel i. */
+void gf_mesh_flip_panel(gf_mesh *mesh, int i);
+
 /* Panels per part: counts[GF_PART_COUNT]. */
 void gf_mesh_part_counts(const gf_mesh *mesh, int counts[GF_PART_COUNT]);
 
