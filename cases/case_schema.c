@@ -44,6 +44,20 @@ static const gf_case_key schema[] = {
      "where the panels come from"},
     {"mesh.file", GF_KEY_STRING, "\"\"", 0, 0, NULL, "", "mesh file (.gdf .dat .stl .msh) or CAD file (.step .iges .brep)"},
     {"mesh.size", GF_KEY_DOUBLE, "0.5", 0.005, 100, NULL, "m", "target panel size"},
+    /* mesh helper: primitives (mesh/primitives.h) and checks (mesh/mesh_check.h) */
+    {"mesh.radius", GF_KEY_DOUBLE, "1.0", 1e-3, 1000, NULL, "m", "hemisphere, sphere and cylinder radius"},
+    {"mesh.depth", GF_KEY_DOUBLE, "2.0", 1e-3, 10000, NULL, "m", "sphere: depth of its centre below z = 0 (> radius)"},
+    {"mesh.draft", GF_KEY_DOUBLE, "1.0", 1e-3, 1000, NULL, "m", "cylinder and box draft"},
+    {"mesh.length", GF_KEY_DOUBLE, "10.0", 1e-3, 10000, NULL, "m", "box length (along x)"},
+    {"mesh.breadth", GF_KEY_DOUBLE, "4.0", 1e-3, 10000, NULL, "m", "box breadth (along y)"},
+    {"mesh.symmetry", GF_KEY_STRING, "\"none\"", 0, 0, "none|y|x|xy", "",
+     "primitives: mesh only the half y >= 0 (y), x >= 0 (x) or the quarter (xy); files carry their own"},
+    {"mesh.lid", GF_KEY_BOOL, "false", 0, 0, NULL, "", "primitives: add lid panels on the interior waterplane z = 0"},
+    {"mesh.wavelength_min", GF_KEY_DOUBLE, "0.0", 0, 1e6, NULL, "m",
+     "checks: shortest wavelength the mesh must resolve; 0 = no panel-size check"},
+    {"mesh.panels_per_wavelength", GF_KEY_DOUBLE, "6.0", 1, 100, NULL, "", "checks: panels required per wavelength"},
+    {"mesh.stl_tolerance", GF_KEY_DOUBLE, "0.0", 0, 1, NULL, "m",
+     "STL files: distance under which vertices are merged; 0 = 1e-6 of the body size"},
 
     /* --- bem --- */
 

@@ -67,9 +67,12 @@ int gf_lexer_next(gf_lexer *lx)
         lx->pos++;
     }
     lx->tok[0] = '\0';
-    lx->tok_line = lx->line;
-    if (lx->pos >= lx->len)
+    if (lx->pos >= lx->len) {
+        if (lx->tok_line == 0)
+            lx->tok_line = 1; /* at end of file tok_line stays the line of the last token */
         return 0;
+    }
+    lx->tok_line = lx->line;
     size_t k = 0;
     if (s[lx->pos] == '"') {
         lx->pos++;
@@ -126,7 +129,7 @@ int gf_parse_double(const char *s, double *v)
 int gf_lexer_double(gf_lexer *lx, double *v, const char *what, gf_error *err)
 {
     if (!gf_lexer_next(lx))
-        return GF_ERROR(err, GF_EPARSE, "%s:%d: unexpected end of file, expected %s", lx->path, lx->line, what);
+        return GF_ERROR(err, GF_EPARSE, "%s:%d: unexpected end of file, expected %s", lx->path, lx->tok_line, what);
     if (!gf_parse_double(lx->tok, v))
         return GF_ERROR(err, GF_EPARSE, "%s:%d: expected %s (a number), got '%s'", lx->path, lx->tok_line, what,
                         lx->tok);
@@ -139,7 +142,7 @@ int gf_lexer_double(gf_lexer *lx, double *v, const char *what, gf_error *err)
 int gf_lexer_int(gf_lexer *lx, long *v, const char *what, gf_error *err)
 {
     if (!gf_lexer_next(lx))
-        return GF_ERROR(err, GF_EPARSE, "%s:%d: unexpected end of file, expected %s", lx->path, lx->line, what);
+        return GF_ERROR(err, GF_EPARSE, "%s:%d: unexpected end of file, expected %s", lx->path, lx->tok_line, what);
     char *end;
     errno = 0;
     *v = strtol(lx->tok, &end, 10);
@@ -152,7 +155,7 @@ int gf_lexer_int(gf_lexer *lx, long *v, const char *what, gf_error *err)
 int gf_lexer_expect(gf_lexer *lx, const char *word, gf_error *err)
 {
     if (!gf_lexer_next(lx))
-        return GF_ERROR(err, GF_EPARSE, "%s:%d: unexpected end of file, expected '%s'", lx->path, lx->line, word);
+        return GF_ERROR(err, GF_EPARSE, "%s:%d: unexpected end of file, expected '%s'", lx->path, lx->tok_line, word);
     if (strcasecmp(lx->tok, word) != 0)
         return GF_ERROR(err, GF_EPARSE, "%s:%d: expected '%s', got '%s'", lx->path, lx->tok_line, word, lx->tok);
     return GF_OK;

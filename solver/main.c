@@ -8,6 +8,7 @@
 
 static const gf_command commands[] = {
     {"case", "check a case file, print its effective keys and hash, list all keys", gf_cmd_case},
+    {"mesh", "make or read a mesh, check it, print its hydrostatics, write mesh.vtu and mesh.gdf", gf_cmd_mesh},
     {NULL, NULL, NULL}
 };
 

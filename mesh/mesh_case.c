@@ -1,0 +1,88 @@
+#include "mesh/mesh_case.h"
+
+#include <math.h>
+#include <string.h>
+
+#include "mesh/mesh_io.h"
+#include "mesh/primitives.h"
+
+static int symmetry_from_name(const char *s)
+{
+    if (strcmp(s, "y") == 0)
+        return GF_SYM_Y;
+    if (strcmp(s, "x") == 0)
+        return GF_SYM_X;
+    if (strcmp(s, "xy") == 0)
+        return GF_SYM_XY;
+    return GF_SYM_NONE;
+}
+
+int gf_mesh_from_case(const gf_case *c, gf_mesh **out, gf_error *err)
+{
+    *out = NULL;
+    const char *source = gf_case_string(c, "mesh.source");
+    const double size = gf_case_double(c, "mesh.size");
+    gf_primitive_options opt = {symmetry_from_name(gf_case_string(c, "mesh.symmetry")), gf_case_bool(c, "mesh.lid")};
+    int rc;
+    if (strcmp(source, "file") == 0) {
+        const char *path = gf_case_string(c, "mesh.file");
+        if (path == NULL || path[0] == '\0')
+            return GF_ERROR(err, GF_EINVAL, "mesh.source = \"file\" needs mesh.file (a .gdf, .dat, .stl or .msh file)");
+        if (gf_mesh_format_from_path(path) == GF_MESH_FORMAT_STL)
+            rc = gf_mesh_read_stl(path, gf_case_double(c, "mesh.stl_tolerance"), out, err);
+        else
+            rc = gf_mesh_read(path, out, err);
+    } else if (strcmp(source, "hemisphere") == 0) {
+        rc = gf_mesh_hemisphere(gf_case_double(c, "mesh.radius"), size, &opt, out, err);
+    } else if (strcmp(source, "sphere") == 0) {
+        rc = gf_mesh_sphere(gf_case_double(c, "mesh.radius"), gf_case_double(c, "mesh.depth"), size, &opt, out, err);
+    } else if (strcmp(source, "cylinder") == 0) {
+        rc = gf_mesh_cylinder(gf_case_double(c, "mesh.radius"), gf_case_double(c, "mesh.draft"), size, &opt, out, err);
+    } else if (strcmp(source, "box") == 0) {
+        rc = gf_mesh_box(gf_case_double(c, "mesh.length"), gf_case_double(c, "mesh.breadth"),
+                         gf_case_double(c, "mesh.draft"), size, &opt, out, err);
+    } else if (strcmp(source, "tug") == 0 || strcmp(source, "cad") == 0) {
+        return GF_ERROR(err, GF_EUNSUPPORTED,
+                        "mesh.source = \"%s\": the tug generator is not in this build yet (use hemisphere, sphere, "
+                        "cylinder, box or file)",
+                        source);
+    } else {
+        return GF_ERROR(err, GF_EINVAL, "mesh.source = \"%s\": expected tug, hemisphere, sphere, cylinder, box, file or cad",
+                        source);
+    }
+    if (rc != GF_OK && strcmp(source, "file") != 0) /* file errors already name the file */
+        gf_error_prefix(err, "mesh.source = \"%s\"", source);
+    return rc;
+}
+
+int gf_mesh_case_stability(const gf_case *c, const gf_hydrostatics *hs, const double *cog_override,
+                           double rho_override, double g_override, int *have_cog, gf_stability *st, double *rho,
+                           double *g, gf_error *err)
+{
+    *have_cog = 0;
+    memset(st, 0, sizeof *st);
+    *rho = rho_override > 0 ? rho_override : gf_case_double(c, "environment.rho");
+    *g = g_override > 0 ? g_override : gf_case_double(c, "environment.g");
+    double cog[3] = {0, 0, 0};
+    gf_case_doubles(c, "ship.cog", cog, 3);
+    const double gm_t = gf_case_double(c, "ship.gm_t");
+    if (cog_override) {
+        memcpy(cog, cog_override, sizeof cog);
+        *have_cog = 1;
+    } else if (gm_t > 0) {
+        /* GM_T = KB + BM_T - KG, heights in one frame: zg = zb + BM_T - GM_T. */
+        cog[2] = hs->cob[2] + hs->bm_t - gm_t;
+        *have_cog = 1;
+    } else if (gf_case_is_set(c, "ship.cog")) {
+        *have_cog = 1;
+    }
+    if (!*have_cog)
+        return GF_OK;
+    double ref[3];
+    const int nref = gf_case_doubles(c, "ship.reference_point", ref, 3);
+    if (nref == 0)
+        memcpy(ref, cog, sizeof ref);
+    else if (nref != 3)
+        return GF_ERROR(err, GF_EINVAL, "ship.reference_point: expected [] or 3 numbers, got %d", nref);
+    return gf_hydrostatics_stability(hs, *rho, *g, gf_case_double(c, "ship.mass"), cog, ref, st, err);
+}

@@ -1,0 +1,92 @@
+#!/bin/sh
+# gyroflume mesh: hydrostatics of files and cases, outputs, and every bad input ending with
+# a non-zero exit, one message naming the file and line or panel, and no files left behind.
+set -u
+g=${1:-build/gyroflume}
+src=$(cd "$(dirname "$0")/.." && pwd)
+cyl="$src/tests/reference/wamit_v72_cylinder_h3m_wecsim/cyl.gdf"
+fail() { echo "FAIL: $*"; exit 1; }
+tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
+py() { python3 -c "import json,sys; d=json.load(open('$1')); $2" || fail "$3"; }
+
+$g mesh --help | grep -q "usage: gyroflume mesh" || fail "--help"
+$g --help | grep -q "^  mesh " || fail "mesh not in gyroflume --help"
+
+# The WAMIT cylinder: whole-body values, WAMIT's VOLZ 0.241762 and C33 0.38375 (rho g = 1).
+$g mesh "$cyl" --json > "$tmp/cyl.json" || fail "cyl.gdf"
+py "$tmp/cyl.json" "assert d['panels']==1344 and d['parts']=={'hull':1008,'lid':336}, d['parts']; \
+assert abs(d['volume']-0.241762)<3e-6 and abs(d['cob'][2]+0.315)<2e-6 and d['closed'] is True; \
+assert 'gm_t' not in d and len(d['bbox'])==2" "cyl.gdf values"
+$g mesh "$cyl" --cog 0,0,0 --rho 1 --g 1 --json > "$tmp/cylc.json" || fail "cyl.gdf --cog"
+py "$tmp/cylc.json" "C=d['restoring']; assert abs(C[2][2]-0.38375)<1e-5 and len(C)==6 and all(len(r)==6 for r in C)" "C33"
+
+# A box barge case: the textbook restoring matrix about the CoG.
+cat > "$tmp/box.cfg" <<EOF
+environment = { rho = 1000.0; g = 10.0; };
+ship = { cog = [0.0, 0.0, -0.5]; };
+mesh = { source = "box"; length = 20.0; breadth = 6.0; draft = 2.0; size = 1.0; symmetry = "y"; lid = true; };
+EOF
+$g mesh "$tmp/box.cfg" --json > "$tmp/box.json" || fail "box case"
+py "$tmp/box.json" "V=240.0; gmt=-1.0+36/24.0+0.5; gml=-1.0+400/24.0+0.5; C=d['restoring']; \
+assert abs(d['volume']-V)<1e-9 and abs(d['gm_t']-gmt)<1e-12 and abs(d['gm_l']-gml)<1e-10; \
+assert abs(C[2][2]-1e4*120)<1e-6 and abs(C[3][3]-1e4*V*gmt)<1e-4 and abs(C[4][4]-1e4*V*gml)<1e-3; \
+assert d['symmetry']=='y' and d['parts']['lid']>0 and d['closed']" "box barge"
+# --size and --set reach the case; ship.gm_t places the CoG.
+$g mesh "$tmp/box.cfg" --size 0.5 --set ship.gm_t=0.8 --json > "$tmp/box2.json" || fail "box --size"
+py "$tmp/box2.json" "assert abs(d['gm_t']-0.8)<1e-12 and d['panels']>$(python3 -c "import json; print(json.load(open('$tmp/box.json'))['panels'])")" "--size/gm_t"
+
+# -o writes mesh.vtu (XML with part/normal/area) and mesh.gdf; the GDF reads back the same.
+$g mesh "$tmp/box.cfg" -o "$tmp/out" --quiet || fail "-o"
+[ -f "$tmp/out/mesh.vtu" ] && [ -f "$tmp/out/mesh.gdf" ] || fail "outputs missing"
+ls "$tmp/out" | grep -q tmp && fail "temporary files left in $tmp/out"
+python3 - "$tmp/out/mesh.vtu" <<'EOF' || fail "mesh.vtu is not a VTK UnstructuredGrid with part/normal/area"
+import sys, xml.etree.ElementTree as ET
+r = ET.parse(sys.argv[1]).getroot()
+assert r.get('type') == 'UnstructuredGrid'
+names = [a.get('Name') for a in r.iter('DataArray')]
+for n in ('part', 'normal', 'area', 'connectivity', 'offsets', 'types'):
+    assert n in names, n
+EOF
+$g mesh "$tmp/out/mesh.gdf" --json > "$tmp/back.json" || fail "read back mesh.gdf"
+py "$tmp/back.json" "assert abs(d['volume']-240.0)<1e-9 and d['symmetry']=='y'" "GDF round trip"
+$g mesh "$tmp/out/mesh.vtu" --json > "$tmp/backv.json" || fail "read back mesh.vtu"
+py "$tmp/backv.json" "assert abs(d['volume']-240.0)<1e-9 and d['parts']['lid']>0" "VTU round trip"
+
+# --check lists the failing panels.
+$g mesh "$cyl" --check --quiet || fail "--check on a good mesh"
+out=$($g mesh "$tmp/box.cfg" --check --set mesh.wavelength_min=3 -o "$tmp/chk" 2>"$tmp/err"); rc=$?
+[ $rc -eq 1 ] || fail "failed check exit code $rc"
+grep -q "panel_size" "$tmp/err" && grep -q "no files written" "$tmp/err" || fail "check message: $(cat "$tmp/err")"
+echo "$out" | grep -q "error:   panel 1 (hull): panel_size" || fail "check listing"
+[ -e "$tmp/chk/mesh.vtu" ] && fail "files written after a failed check"
+
+# Bad inputs: exit code, one line naming file and line/panel, nothing on stdout, no files.
+bad() { # expected-rc pattern args...
+  want=$1; pat=$2; shift 2
+  $g mesh "$@" --json -o "$tmp/bad" > "$tmp/bad.out" 2> "$tmp/bad.err"; rc=$?
+  [ $rc -eq "$want" ] || fail "$*: exit $rc, expected $want: $(cat "$tmp/bad.err")"
+  [ "$(wc -l < "$tmp/bad.err")" -eq 1 ] || fail "$*: not one line: $(cat "$tmp/bad.err")"
+  grep -q "^gyroflume mesh: .*$pat" "$tmp/bad.err" || fail "$*: message '$(cat "$tmp/bad.err")' lacks '$pat'"
+  [ -s "$tmp/bad.out" ] && fail "$*: stdout not empty"
+  [ -e "$tmp/bad/mesh.vtu" ] || [ -e "$tmp/bad/mesh.gdf" ] && fail "$*: output files left behind"
+  return 0
+}
+head -n 100 "$cyl" > "$tmp/trunc.gdf"
+bad 1 "trunc.gdf:100: unexpected end of file, expected .* panel 25 (NPAN = 1344" "$tmp/trunc.gdf"
+sed '4s/1344/1345/' "$cyl" > "$tmp/npan.gdf"
+bad 1 "npan.gdf:5380: unexpected end of file.*panel 1345 (NPAN = 1345" "$tmp/npan.gdf"
+sed '4s/1344/1300/' "$cyl" > "$tmp/npan2.gdf"
+bad 1 "npan2.gdf:5205: NPAN = 1300 on line 4, but more data follows" "$tmp/npan2.gdf"
+sed '10s/.*/  0.04830 NaN 0.00000/' "$cyl" > "$tmp/nan.gdf"
+bad 1 "nan.gdf:10: y of vertex 2 of panel 2 .* is not a finite number" "$tmp/nan.gdf"
+bad 3 "cannot open mesh file .*nothere.gdf" "$tmp/nothere.gdf"
+bad 1 "expected a case file (.cfg) or a mesh file" "$tmp/thing.xyz"
+printf 'mesh = {\n  source = "box";\n  colour = "red";\n};\n' > "$tmp/key.cfg"
+bad 1 "key.cfg:3: unknown key 'mesh.colour'" "$tmp/key.cfg"
+printf 'solid s\nfacet normal 0 0 -1\nouter loop\nvertex 0 0 -1\nvertex 0 1 -1\nvertex 1 0 -1\nendloop\nendfacet\nendsolid s\n' > "$tmp/open.stl"
+bad 1 "open.stl: the surface is not closed.*triangle 1" "$tmp/open.stl"
+bad 6 "tug generator is not in this build" --set mesh.source=tug
+bad 1 "sphere: centre depth 0.5 must exceed the radius 1" --set mesh.source=sphere --set mesh.depth=0.5
+$g mesh --cog 1,2 "$cyl" 2>/dev/null; [ $? -eq 2 ] || fail "--cog with two numbers is not a usage error"
+$g mesh --bogus 2>/dev/null; [ $? -eq 2 ] || fail "unknown option exit code"
+exit 0
