@@ -323,16 +323,23 @@ gf_td *gf_td_alloc(const gf_td_params *pin, const gf_hydro *h, const gf_waves *w
 const gf_td_results *gf_td_get_results(const gf_td *td) { return &td->res; }
 const gf_radiation_ss *gf_td_state_space(const gf_td *td) { return td->ss; }
 
-/* Excitation (6 modes) and elevation at the origin for phasors (zr, zi). */
+/* Excitation (6 modes) and elevation at the origin for phasors (zr, zi). Four partial sums
+ * in a fixed order (deterministic, and independent chains the CPU can overlap). */
 static void excitation_eval(const gf_td *td, const double *zr, const double *zi, double out[7])
 {
-    int n = td->nw;
+    int n = td->nw, n4 = n & ~3;
     for (int m = 0; m < 7; m++) {
         const double *cr = td->cr + (long)m * n, *ci = td->ci + (long)m * n;
-        double s = 0.0;
-        for (int k = 0; k < n; k++)
-            s += cr[k] * zr[k] - ci[k] * zi[k];
-        out[m] = s;
+        double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
+        for (int k = 0; k < n4; k += 4) {
+            s0 += cr[k] * zr[k] - ci[k] * zi[k];
+            s1 += cr[k + 1] * zr[k + 1] - ci[k + 1] * zi[k + 1];
+            s2 += cr[k + 2] * zr[k + 2] - ci[k + 2] * zi[k + 2];
+            s3 += cr[k + 3] * zr[k + 3] - ci[k + 3] * zi[k + 3];
+        }
+        for (int k = n4; k < n; k++)
+            s0 += cr[k] * zr[k] - ci[k] * zi[k];
+        out[m] = (s0 + s1) + (s2 + s3);
     }
 }
 

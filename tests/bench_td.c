@@ -1,0 +1,103 @@
+/* Real-time factor of the time domain: 6-DOF ship (the closed-form model of
+ * solver/td_analytic.h, radiation as state space of every diagonal pair), one gyro
+ * (DESIGN.md physics with a linear precession damper, written here until bodies/gyro.h is
+ * wired), 200 wave components. One thread.
+ * Target: >= 10,000 x real time. */
+#include <stdio.h>
+#include <string.h>
+#include <math.h>
+
+#include "solver/progress.h"
+#include "solver/td.h"
+#include "solver/td_analytic.h"
+
+typedef struct bench_gyro {
+    double H, Ig, c;
+} bench_gyro;
+
+static int bg_nstates(const void *s) { (void)s; return 2; }
+static void bg_initial(const void *s, double *y) { (void)s; y[0] = y[1] = 0.0; }
+static double bg_rate(const void *s) { (void)s; return 20.0; }
+static void bg_sample(void *s, double t, const double *x, const double *v, const double *y)
+{
+    (void)s; (void)t; (void)x; (void)v; (void)y;
+}
+static void bg_force(const void *s, double t, const double *y, const double *v, double F[6])
+{
+    (void)t;
+    const bench_gyro *g = s;
+    double b = y[0], bd = y[1], q = v[4];
+    memset(F, 0, sizeof(double) * 6);
+    F[3] = -g->H * (bd + q) * cos(b);
+    F[4] = g->c * bd;
+    F[5] = g->H * (bd + q) * sin(b);
+}
+static void bg_derivative(const void *s, double t, const double *y, const double *v, const double *a, double *dy)
+{
+    (void)t;
+    const bench_gyro *g = s;
+    dy[0] = y[1];
+    dy[1] = (g->H * (v[3] * cos(y[0]) - v[5] * sin(y[0])) - g->c * y[1]) / g->Ig - a[4];
+}
+static void bg_outputs(const void *s, double t, const double *y, const double *v, double out[GF_TD_ATT_NOUT])
+{
+    (void)t; (void)v;
+    const bench_gyro *g = s;
+    out[0] = y[0];
+    out[1] = y[1];
+    out[2] = 209.4;
+    out[3] = -g->c * y[1];
+    out[4] = 0.0;
+}
+static const gf_td_attachment_ops bg_ops = {bg_nstates, bg_initial, bg_rate, bg_sample, bg_force,
+                                             bg_derivative, bg_outputs, NULL};
+
+int main(void)
+{
+    gf_error err = {0};
+    gf_analytic_ship ship;
+    gf_analytic_ship_default(&ship);
+    gf_hydro *h = NULL;
+    if (gf_analytic_hydro(&ship, &h, &err))
+        return 1;
+    gf_wave_params wp = {"pm", 1.5, 4.0, GF_PERIOD_PEAK, 0, 90.0, 1, 200, 0, 0, 16.0, 9.81};
+    gf_waves *w = NULL;
+    if (gf_waves_synthesise(&wp, &w, &err))
+        return 1;
+    /* Two configurations: (a) dt = 0.01 s (the case default) with a stiff precession damper
+     * (c / I_g = 214 1/s needs dt < 0.013 s with RK4), every step recorded; (b) dt = 0.05 s
+     * with a softer damper (c / I_g = 29 1/s), recorded every 10 steps (0.5 s). */
+    const double dts[2] = {0.01, 0.05}, cs[2] = {1.5e5, 2.0e4};
+    const int every[2] = {1, 10};
+    for (int c = 0; c < 2; c++) {
+        bench_gyro g = {1275.0 * 2000 * M_PI / 30, 700.0, cs[c]};
+        gf_td_attachment att = {&bg_ops, &g};
+        gf_td_params p = {0};
+        p.dt = dts[c];
+        p.duration = 3600.0;
+        p.radiation = GF_TD_RADIATION_STATE_SPACE;
+        p.linear_damping[21] = 53360.0;
+        p.ramp_s = 10.0;
+        p.output_every = every[c];
+        gf_td *td = gf_td_alloc(&p, h, w, &att, 1, &err);
+        if (td == NULL) {
+            fprintf(stderr, "bench_td: %s\n", err.message);
+            return 1;
+        }
+        const gf_radiation_ss *ss = gf_td_state_space(td);
+        double t0 = gf_wall_time();
+        if (gf_td_run(td, NULL, NULL, &err)) {
+            fprintf(stderr, "bench_td: %s\n", err.message);
+            return 1;
+        }
+        double wall = gf_wall_time() - t0, rtf = p.duration / wall;
+        printf("(%c) 6-DOF + 1 gyro (c/I_g %.0f 1/s) + %d radiation states + %d wave components, dt %.3g s, "
+               "recorded every %d steps, %.0f s simulated\n",
+               'a' + c, g.c / g.Ig, ss->nstates, w->n, p.dt, every[c], p.duration);
+        printf("    wall %.4f s, real-time factor %.0f x (target 10000 x, ratio %.2f)\n", wall, rtf, rtf / 10000.0);
+        gf_td_free(&td);
+    }
+    gf_waves_free(&w);
+    gf_hydro_free(&h);
+    return 0;
+}
