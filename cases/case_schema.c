@@ -55,6 +55,17 @@ static const gf_case_key schema[] = {
     {"waves.heading", GF_KEY_DOUBLE, "90.0", -360, 360, NULL, "deg",
      "direction the waves travel, from +x counter-clockwise (90: beam seas from starboard)"},
     {"waves.seed", GF_KEY_INT, "1", 0, 2147483647, NULL, "", "seed of the random wave phases"},
+    /* waves: time-domain helper's rows (solver/waves.h) */
+    {"waves.period_type", GF_KEY_STRING, "\"peak\"", 0, 0, "peak|mean|zero", "",
+     "which period waves.period is: peak Tp (default; the paper's T = 4.0 s of its PM sea read as Tp, "
+     "STAR-CCM+'s PM input), mean T1 = 2 pi m0/m1 or zero-crossing Tz = 2 pi sqrt(m0/m2)"},
+    {"waves.gamma", GF_KEY_DOUBLE, "3.3", 1, 20, NULL, "", "JONSWAP peak enhancement factor"},
+    {"waves.components", GF_KEY_INT, "200", 1, 100000, NULL, "",
+     "number of wave components (random frequency inside each of equal bins)"},
+    {"waves.omega_min", GF_KEY_DOUBLE, "0.0", 0, 100, NULL, "rad/s",
+     "lower end of the component band; 0 = where 0.5 % of the energy lies below"},
+    {"waves.omega_max", GF_KEY_DOUBLE, "0.0", 0, 100, NULL, "rad/s",
+     "upper end of the component band; 0 = where 0.5 % of the energy lies above"},
 
     /* --- gyro --- */
     {"gyro.spin_rpm", GF_KEY_DOUBLE, "2000.0", 0, 100000, NULL, "r/min", "flywheel spin rate"},
@@ -63,6 +74,22 @@ static const gf_case_key schema[] = {
     /* --- sim --- */
     {"sim.duration", GF_KEY_DOUBLE, "600.0", 0, 1e7, NULL, "s", "simulated time"},
     {"sim.dt", GF_KEY_DOUBLE, "0.01", 1e-6, 10, NULL, "s", "time step"},
+    /* sim: time-domain helper's rows (solver/td.h) */
+    {"sim.model", GF_KEY_STRING, "\"cummins\"", 0, 0, "cummins|paper", "",
+     "cummins: 6-DOF Cummins equation on hydro.h5; paper: the seed paper's roll-only model (its Section 4)"},
+    {"sim.hydro", GF_KEY_STRING, "\"\"", 0, 0, NULL, "",
+     "hydro.h5 to read; \"\" = the cached BEM result of `gyroflume run`; \"analytic\" = the closed-form test model of solver/td_analytic.h (not a hull)"},
+    {"sim.radiation", GF_KEY_STRING, "\"state_space\"", 0, 0, "state_space|convolution|none", "",
+     "radiation memory: state space fitted to K(jw), direct convolution of K(t) (reference), or none"},
+    {"sim.modes", GF_KEY_DOUBLES, "[1, 2, 3, 4, 5, 6]", 1, 6, NULL, "",
+     "modes solved (1 surge .. 6 yaw); the others are held at zero"},
+    {"sim.memory", GF_KEY_DOUBLE, "40.0", 1, 1000, NULL, "s", "length of the convolution memory"},
+    {"sim.ss_tolerance", GF_KEY_DOUBLE, "0.01", 1e-6, 0.5, NULL, "", "relative RMS tolerance of the state-space fit"},
+    {"sim.ss_max_order", GF_KEY_INT, "10", 2, 20, NULL, "", "largest state-space order per mode pair"},
+    {"sim.ramp", GF_KEY_DOUBLE, "20.0", 0, 1e6, NULL, "s", "excitation ramp-in time (half cosine)"},
+    {"sim.transient", GF_KEY_DOUBLE, "50.0", 0, 1e7, NULL, "s", "statistics ignore t < transient"},
+    {"sim.output_every", GF_KEY_INT, "1", 1, 1000000, NULL, "", "record every n-th step in run.h5"},
+    {"sim.initial_roll", GF_KEY_DOUBLE, "0.0", -90, 90, NULL, "deg", "initial roll angle (free decay)"},
 };
 
 const gf_case_key *gf_case_schema(int *nkeys)

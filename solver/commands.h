@@ -13,5 +13,6 @@ typedef struct gf_command {
 
 /* One declaration per subcommand (solver/cmd_NAME.c). */
 int gf_cmd_case(int argc, char **argv);
+int gf_cmd_sim(int argc, char **argv);
 
 #endif

@@ -8,6 +8,7 @@
 
 static const gf_command commands[] = {
     {"case", "check a case file, print its effective keys and hash, list all keys", gf_cmd_case},
+    {"sim", "time-domain run: Cummins equation, waves, gyro; writes run.h5", gf_cmd_sim},
     {NULL, NULL, NULL}
 };
 

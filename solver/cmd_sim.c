@@ -1,0 +1,110 @@
+/* gyroflume sim: one time-domain run of a case; writes run.h5 and prints the statistics. */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "cases/case.h"
+#include "solver/cli.h"
+#include "solver/commands.h"
+#include "solver/json.h"
+#include "solver/progress.h"
+#include "solver/run_h5.h"
+#include "solver/td_case.h"
+
+static const char usage[] =
+    "usage: gyroflume sim [CASE.cfg] [-o run.h5] [--set key=value]... [--json] [--quiet]\n"
+    "\n"
+    "Integrates Cummins' equation for the ship (and its gyros) in the case's sea (waves.*)\n"
+    "for sim.duration seconds with step sim.dt, writes the time series and the summary to\n"
+    "run.h5 (default ./run.h5) and prints the statistics. The hydrodynamic coefficients come\n"
+    "from sim.hydro (a hydro.h5, or \"analytic\" for the closed-form test model).\n"
+    "\n"
+    "  -o PATH      output file (written to a temporary name and renamed on success)\n"
+    "  --set k=v    override a case key (repeatable), e.g. --set sim.duration=100\n"
+    "  --json       print {\"roll_mean_amplitude_deg\", \"roll_significant_amplitude_deg\",\n"
+    "               \"roll_rms_deg\", \"precession_max_deg\", \"gimbal_torque_rms\",\n"
+    "               \"wave_hs_measured\", \"wall_s\"} as one JSON object\n"
+    "  --quiet      no progress bar, no notes on stderr\n"
+    "\n"
+    "exit codes: 0 success, 1 bad input, 2 usage error, 3 I/O error, 4 numerical failure,\n"
+    "            6 not supported by this build\n";
+
+void gf_sim_print_summary(gf_json *j, const char *key, const gf_td_summary *s);
+void gf_sim_print_summary(gf_json *j, const char *key, const gf_td_summary *s)
+{
+    gf_json_object_begin(j, key);
+    gf_json_number(j, "roll_mean_amplitude_deg", s->roll_mean_amplitude_deg);
+    gf_json_number(j, "roll_significant_amplitude_deg", s->roll_significant_amplitude_deg);
+    gf_json_number(j, "roll_rms_deg", s->roll_rms_deg);
+    gf_json_number(j, "precession_max_deg", s->precession_max_deg);
+    gf_json_number(j, "gimbal_torque_rms", s->gimbal_torque_rms);
+    gf_json_number(j, "wave_hs_measured", s->wave_hs_measured);
+    gf_json_number(j, "wall_s", s->wall_s);
+    gf_json_object_end(j);
+}
+
+int gf_cmd_sim(int argc, char **argv)
+{
+    gf_cli cli;
+    gf_cli_init(&cli, "sim", usage);
+    for (int i = 1; i < argc; i++) {
+        int used = gf_cli_common(&cli, argc, argv, &i);
+        if (used < 0)
+            return GF_EXIT_USAGE;
+        if (used)
+            continue;
+        return gf_cli_usage_error(&cli, "unknown option '%s'", argv[i]);
+    }
+    if (cli.help) {
+        fputs(usage, stdout);
+        return 0;
+    }
+    if (cli.npositional > 1)
+        return gf_cli_usage_error(&cli, "one case file at most");
+    gf_error err = {0};
+    gf_case *c = gf_cli_load_case(&cli, cli.npositional ? cli.positional[0] : NULL, &err);
+    if (c == NULL)
+        return gf_cli_fail(&cli, &err);
+    if (strcmp(gf_case_string(c, "sim.model"), "paper") == 0) {
+        GF_ERROR(&err, GF_EUNSUPPORTED,
+                 "sim.model = \"paper\" runs gf_paper_model_run (bodies/paper_model.h), not in this build yet");
+        gf_case_free(&c);
+        return gf_cli_fail(&cli, &err);
+    }
+    gf_sim s;
+    if (gf_sim_setup(c, NULL, 1, &s, &err)) {
+        gf_case_free(&c);
+        return gf_cli_fail(&cli, &err);
+    }
+    if (!s.gyro_modelled && gf_case_double(c, "gyro.spin_rpm") > 0.0 && !cli.quiet)
+        fprintf(stderr, "gyroflume sim: note: the gyro (bodies/gyro.h) is not wired in this build; "
+                        "the ship runs without it\n");
+    gf_progress prog;
+    long nsteps = (long)(s.params.duration / s.params.dt + 0.5);
+    gf_progress_begin(&prog, "sim", nsteps, cli.quiet);
+    int rc = gf_sim_run(&s, gf_progress_callback, &prog, &err);
+    gf_progress_end(&prog);
+    if (rc == GF_OK) {
+        gf_run_meta meta = {gf_case_text(c), gf_case_hash(c), s.radiation, s.params.dt, NAN};
+        rc = gf_run_h5_write(cli.output ? cli.output : "run.h5", gf_td_get_results(s.td), s.waves, &meta, &err);
+    }
+    if (rc == GF_OK) {
+        const gf_td_summary *u = &gf_td_get_results(s.td)->summary;
+        if (cli.json) {
+            gf_json j;
+            gf_json_init(&j, stdout, 1);
+            gf_sim_print_summary(&j, NULL, u);
+            gf_json_finish(&j);
+        } else if (!cli.quiet) {
+            printf("roll: mean amplitude %.3f deg, significant %.3f deg, rms %.3f deg (%d peaks)\n",
+                   u->roll_mean_amplitude_deg, u->roll_significant_amplitude_deg, u->roll_rms_deg, u->npeaks);
+            printf("gyro: max precession %.2f deg, rms gimbal torque %.4g N m\n", u->precession_max_deg,
+                   u->gimbal_torque_rms);
+            printf("waves: measured Hs %.3f m (target %.3f m); wall %.3f s\n", u->wave_hs_measured,
+                   s.waves->hs_target, u->wall_s);
+        }
+    }
+    gf_sim_release(&s);
+    gf_case_free(&c);
+    return rc ? gf_cli_fail(&cli, &err) : 0;
+}

@@ -1,0 +1,96 @@
+#include "solver/td_case.h"
+
+#include <math.h>
+#include <string.h>
+
+#include "solver/td_analytic.h"
+
+int gf_sim_setup(const gf_case *c, const char *hydro_path, int gyro_on, gf_sim *s, gf_error *err)
+{
+    memset(s, 0, sizeof *s);
+    const char *hp = hydro_path ? hydro_path : gf_case_string(c, "sim.hydro");
+    int rc;
+    if (strcmp(hp, "analytic") == 0) {
+        gf_analytic_ship ship;
+        gf_analytic_ship_default(&ship);
+        rc = gf_analytic_hydro(&ship, &s->hydro, err);
+        if (rc)
+            return rc;
+    } else if (*hp == '\0') {
+        return GF_ERROR(err, GF_EINVAL,
+                        "sim.hydro is empty: give a hydro.h5 (or \"analytic\"), or use `gyroflume run` which computes it");
+    } else {
+        /* Reading hydro.h5 is solver/hydro_h5.h (BEM helper), not in this build yet. */
+        return GF_ERROR(err, GF_EUNSUPPORTED,
+                        "reading %s needs gf_hydro_read_h5 (solver/hydro_h5.h), not in this build yet; "
+                        "sim.hydro = \"analytic\" runs the closed-form test model",
+                        hp);
+    }
+    gf_wave_params wp = {0};
+    wp.spectrum = gf_case_string(c, "waves.spectrum");
+    wp.hs = gf_case_double(c, "waves.hs");
+    wp.period = gf_case_double(c, "waves.period");
+    wp.period_type = gf_period_type_from_name(gf_case_string(c, "waves.period_type"));
+    wp.gamma = gf_case_double(c, "waves.gamma");
+    wp.heading = gf_case_double(c, "waves.heading");
+    wp.seed = (uint64_t)gf_case_int(c, "waves.seed");
+    wp.ncomponents = gf_case_int(c, "waves.components");
+    wp.omega_min = gf_case_double(c, "waves.omega_min");
+    wp.omega_max = gf_case_double(c, "waves.omega_max");
+    wp.depth = gf_case_double(c, "environment.depth");
+    wp.g = gf_case_double(c, "environment.g");
+    rc = gf_waves_synthesise(&wp, &s->waves, err);
+    if (rc) {
+        gf_error_prefix(err, "waves");
+        gf_sim_release(s);
+        return rc;
+    }
+    gf_td_params *p = &s->params;
+    p->dt = gf_case_double(c, "sim.dt");
+    p->duration = gf_case_double(c, "sim.duration");
+    double modes[6];
+    int nm = gf_case_doubles(c, "sim.modes", modes, 6);
+    p->modes = 0;
+    for (int k = 0; k < nm && k < 6; k++) {
+        int m = (int)modes[k];
+        if (m < 1 || m > 6 || m != modes[k]) {
+            gf_sim_release(s);
+            return GF_ERROR(err, GF_EINVAL, "sim.modes: %g is not a mode number 1..6", modes[k]);
+        }
+        p->modes |= 1 << (m - 1);
+    }
+    s->radiation = gf_case_string(c, "sim.radiation");
+    p->radiation = strcmp(s->radiation, "convolution") == 0 ? GF_TD_RADIATION_CONVOLUTION
+                   : strcmp(s->radiation, "none") == 0      ? GF_TD_RADIATION_NONE
+                                                            : GF_TD_RADIATION_STATE_SPACE;
+    p->memory_s = gf_case_double(c, "sim.memory");
+    p->ss_tolerance = gf_case_double(c, "sim.ss_tolerance");
+    p->ss_max_order = gf_case_int(c, "sim.ss_max_order");
+    p->ramp_s = gf_case_double(c, "sim.ramp");
+    p->transient_s = gf_case_double(c, "sim.transient");
+    p->output_every = gf_case_int(c, "sim.output_every");
+    p->x0[3] = gf_case_double(c, "sim.initial_roll") * M_PI / 180.0;
+    /* Viscous roll damping: the linear coefficient (the paper's 53,360 N m s/rad). */
+    p->linear_damping[3 * 7] = gf_case_double(c, "ship.roll_damping_linear");
+    /* The gyro: bodies/gyro.h (gyro helper) is not in this build; the ship runs alone. */
+    (void)gyro_on;
+    s->gyro_modelled = 0;
+    s->td = gf_td_alloc(p, s->hydro, s->waves, NULL, 0, err);
+    if (s->td == NULL) {
+        gf_sim_release(s);
+        return err ? err->code : GF_EINVAL;
+    }
+    return GF_OK;
+}
+
+int gf_sim_run(gf_sim *s, void (*progress)(void *, long, long), void *user, gf_error *err)
+{
+    return gf_td_run(s->td, progress, user, err);
+}
+
+void gf_sim_release(gf_sim *s)
+{
+    gf_td_free(&s->td);
+    gf_waves_free(&s->waves);
+    gf_hydro_free(&s->hydro);
+}

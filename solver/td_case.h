@@ -1,0 +1,26 @@
+/* A time-domain run set up from a case file (what `gyroflume sim` and `gyroflume run` do):
+ * hydro table, waves, parameters and attachments from the case keys waves.*, sim.*, ship.*,
+ * gyro.*. Lives at the edge between the case module and the kernels (no printing). */
+#ifndef GF_TD_CASE_H
+#define GF_TD_CASE_H
+
+#include "cases/case.h"
+#include "solver/hydro.h"
+#include "solver/td.h"
+#include "solver/waves.h"
+
+typedef struct gf_sim {
+    gf_hydro *hydro;    /* the table used (owned) */
+    gf_waves *waves;    /* the realisation (owned) */
+    gf_td *td;          /* the integrator (owned), results after gf_sim_run */
+    gf_td_params params; /* what it was set up with */
+    const char *radiation; /* "state_space" | "convolution" | "none" */
+    int gyro_modelled;  /* 1 if a gyro is attached (0: bodies/gyro.h not wired in this build) */
+} gf_sim;
+
+/* hydro_path overrides sim.hydro when not NULL. gyro_on = 0 runs with the gyro off (spin 0). */
+int gf_sim_setup(const gf_case *c, const char *hydro_path, int gyro_on, gf_sim *s, gf_error *err);
+int gf_sim_run(gf_sim *s, void (*progress)(void *, long, long), void *user, gf_error *err);
+void gf_sim_release(gf_sim *s);
+
+#endif
