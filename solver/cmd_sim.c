@@ -76,9 +76,6 @@ int gf_cmd_sim(int argc, char **argv)
         gf_case_free(&c);
         return gf_cli_fail(&cli, &err);
     }
-    if (!s.gyro_modelled && gf_case_double(c, "gyro.spin_rpm") > 0.0 && !cli.quiet)
-        fprintf(stderr, "gyroflume sim: note: the gyro (bodies/gyro.h) is not wired in this build; "
-                        "the ship runs without it\n");
     gf_progress prog;
     long nsteps = (long)(s.params.duration / s.params.dt + 0.5);
     gf_progress_begin(&prog, "sim", nsteps, cli.quiet);

@@ -3,7 +3,10 @@
 #include <math.h>
 #include <string.h>
 
+#include "bodies/gyro_case.h"
+#include "solver/hydro_h5.h"
 #include "solver/td_analytic.h"
+#include "solver/td_gyro.h"
 
 int gf_sim_setup(const gf_case *c, const char *hydro_path, int gyro_on, gf_sim *s, gf_error *err)
 {
@@ -20,11 +23,11 @@ int gf_sim_setup(const gf_case *c, const char *hydro_path, int gyro_on, gf_sim *
         return GF_ERROR(err, GF_EINVAL,
                         "sim.hydro is empty: give a hydro.h5 (or \"analytic\"), or use `gyroflume run` which computes it");
     } else {
-        /* Reading hydro.h5 is solver/hydro_h5.h (BEM helper), not in this build yet. */
-        return GF_ERROR(err, GF_EUNSUPPORTED,
-                        "reading %s needs gf_hydro_read_h5 (solver/hydro_h5.h), not in this build yet; "
-                        "sim.hydro = \"analytic\" runs the closed-form test model",
-                        hp);
+        rc = gf_hydro_read_h5(hp, &s->hydro, err);
+        if (rc) {
+            gf_error_prefix(err, "sim.hydro");
+            return rc;
+        }
     }
     gf_wave_params wp = {0};
     wp.spectrum = gf_case_string(c, "waves.spectrum");
@@ -72,10 +75,37 @@ int gf_sim_setup(const gf_case *c, const char *hydro_path, int gyro_on, gf_sim *
     p->x0[3] = gf_case_double(c, "sim.initial_roll") * M_PI / 180.0;
     /* Viscous roll damping: the linear coefficient (the paper's 53,360 N m s/rad). */
     p->linear_damping[3 * 7] = gf_case_double(c, "ship.roll_damping_linear");
-    /* The gyro: bodies/gyro.h (gyro helper) is not in this build; the ship runs alone. */
-    (void)gyro_on;
-    s->gyro_modelled = 0;
-    s->td = gf_td_alloc(p, s->hydro, s->waves, NULL, 0, err);
+    /* The gyros and their controllers (bodies/gyro_case.h); gyro off = zero spin (the
+     * paper's "zero flywheel spin rate", Eq. 14), same sea. */
+    rc = gf_gyro_params_from_case(c, s->gyro_params, GF_GYRO_CASE_MAX, &s->ngyro, err);
+    for (int k = 0; rc == GF_OK && k < s->ngyro; k++) {
+        gf_gyro_params *g = &s->gyro_params[k];
+        if (!gyro_on) {
+            g->spin_rate = 0.0;
+            g->spin_target = 0.0;
+            g->motor_torque = 0.0;
+        }
+        gf_controller_params cp;
+        const char *name = NULL;
+        rc = gf_controller_params_from_case(c, g, &cp, &name, err);
+        if (rc == GF_OK) {
+            s->controllers[k] = gf_controller_alloc(name, &cp, err);
+            if (s->controllers[k] == NULL)
+                rc = err ? err->code : GF_EINVAL;
+        }
+        memset(&s->gyros[k], 0, sizeof s->gyros[k]);
+        s->gyros[k].params = *g;
+        s->gyros[k].controller = s->controllers[k];
+        s->attachments[k].ops = &gf_td_gyro_ops;
+        s->attachments[k].self = &s->gyros[k];
+    }
+    if (rc) {
+        gf_error_prefix(err, "gyro");
+        gf_sim_release(s);
+        return rc;
+    }
+    s->gyro_modelled = s->ngyro > 0;
+    s->td = gf_td_alloc(p, s->hydro, s->waves, s->attachments, s->ngyro, err);
     if (s->td == NULL) {
         gf_sim_release(s);
         return err ? err->code : GF_EINVAL;
@@ -90,6 +120,8 @@ int gf_sim_run(gf_sim *s, void (*progress)(void *, long, long), void *user, gf_e
 
 void gf_sim_release(gf_sim *s)
 {
+    for (int k = 0; k < GF_GYRO_CASE_MAX; k++)
+        gf_controller_free(&s->controllers[k]);
     gf_td_free(&s->td);
     gf_waves_free(&s->waves);
     gf_hydro_free(&s->hydro);

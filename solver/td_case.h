@@ -4,9 +4,11 @@
 #ifndef GF_TD_CASE_H
 #define GF_TD_CASE_H
 
+#include "bodies/gyro_case.h"
 #include "cases/case.h"
 #include "solver/hydro.h"
 #include "solver/td.h"
+#include "solver/td_gyro.h"
 #include "solver/waves.h"
 
 typedef struct gf_sim {
@@ -15,7 +17,12 @@ typedef struct gf_sim {
     gf_td *td;          /* the integrator (owned), results after gf_sim_run */
     gf_td_params params; /* what it was set up with */
     const char *radiation; /* "state_space" | "convolution" | "none" */
-    int gyro_modelled;  /* 1 if a gyro is attached (0: bodies/gyro.h not wired in this build) */
+    int gyro_modelled;  /* 1 if at least one gyro is attached */
+    int ngyro;          /* number of gyros (gyro.count) */
+    gf_gyro_params gyro_params[GF_GYRO_CASE_MAX];  /* from the case */
+    gf_controller *controllers[GF_GYRO_CASE_MAX];  /* owned */
+    gf_td_gyro gyros[GF_GYRO_CASE_MAX];            /* attachment data */
+    gf_td_attachment attachments[GF_GYRO_CASE_MAX];
 } gf_sim;
 
 /* hydro_path overrides sim.hydro when not NULL. gyro_on = 0 runs with the gyro off (spin 0). */
