@@ -1,6 +1,7 @@
 /* gyroflume sim: one time-domain run of a case; writes run.h5 and prints the statistics. */
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "cases/case.h"
@@ -10,6 +11,7 @@
 #include "solver/progress.h"
 #include "solver/run_h5.h"
 #include "solver/td_case.h"
+#include "bodies/paper_model.h"
 
 static const char usage[] =
     "usage: gyroflume sim [CASE.cfg] [-o run.h5] [--set key=value]... [--json] [--quiet]\n"
@@ -43,6 +45,75 @@ void gf_sim_print_summary(gf_json *j, const char *key, const gf_td_summary *s)
     gf_json_object_end(j);
 }
 
+/* sim.model = "paper": the seed paper's roll-only model (bodies/paper_model.h), its series
+ * mapped onto the run.h5 layout (roll as mode 4, one gyro); the summary is computed by the
+ * same statistics as the Cummins runs, after sim.transient. */
+static int run_paper(const gf_cli *cli, const gf_case *c, gf_error *err)
+{
+    gf_paper_params pp;
+    int rc = gf_paper_model_params_from_case(c, &pp, err);
+    if (rc)
+        return rc;
+    gf_paper_result pr;
+    memset(&pr, 0, sizeof pr);
+    double wall0 = gf_wall_time();
+    rc = gf_paper_model_run(&pp, &pr, err);
+    double wall = gf_wall_time() - wall0;
+    if (rc)
+        return rc;
+    gf_td_results r;
+    memset(&r, 0, sizeof r);
+    r.nt = pr.nt;
+    r.natt = 1;
+    r.t = pr.t;
+    r.x = calloc((size_t)pr.nt * 6, sizeof(double));
+    r.v = calloc((size_t)pr.nt * 6, sizeof(double));
+    r.eta = calloc((size_t)pr.nt, sizeof(double));
+    r.att = calloc((size_t)pr.nt * GF_TD_ATT_NOUT, sizeof(double));
+    r.force = calloc((size_t)pr.nt * 30, sizeof(double));
+    r.energy = calloc((size_t)pr.nt, sizeof(double));
+    if (!r.x || !r.v || !r.eta || !r.att || !r.force || !r.energy) {
+        rc = GF_ERROR(err, GF_ENOMEM, "paper model: no memory for %d samples", pr.nt);
+    } else {
+        for (int k = 0; k < pr.nt; k++) {
+            r.x[(long)k * 6 + 3] = pr.phi[k];
+            r.v[(long)k * 6 + 3] = pr.phi_dot[k];
+            /* regular wave of height H: elevation at the origin (sin, as the paper's alpha_m) */
+            r.eta[k] = 0.5 * pp.wave_height * sin(2 * M_PI / pp.wave_period * pr.t[k]);
+            double *a = r.att + (long)k * GF_TD_ATT_NOUT;
+            a[GF_TD_ATT_ANGLE] = pr.beta[k];
+            a[GF_TD_ATT_RATE] = pr.beta_dot[k];
+            a[GF_TD_ATT_SPIN] = pp.spin_inertia > 0 ? pr.H / pp.spin_inertia : 0.0;
+            a[GF_TD_ATT_TORQUE] = 0.0; /* the paper's law is a kinematic precession rate: no gimbal torque */
+            a[GF_TD_ATT_GAIN] = pr.level[k];
+            r.force[(long)k * 30 + 4 * 6 + 3] = pr.moment[k];
+        }
+        gf_td_statistics(&r, gf_case_double(c, "sim.transient"), &r.summary);
+        r.summary.wall_s = wall;
+        gf_run_meta meta = {gf_case_text(c), gf_case_hash(c), "paper model (roll only)", pp.dt, pr.anti_roll};
+        rc = gf_run_h5_write(cli->output ? cli->output : "run.h5", &r, NULL, &meta, err);
+        if (rc == GF_OK && cli->json) {
+            gf_json j;
+            gf_json_init(&j, stdout, 1);
+            gf_sim_print_summary(&j, NULL, &r.summary);
+            gf_json_finish(&j);
+        } else if (rc == GF_OK && !cli->quiet) {
+            printf("paper model: Phi_B %.3f deg (gyro off), Phi_A %.3f deg (gyro on), anti-roll %.1f %%, "
+                   "max precession %.2f deg\n",
+                   pr.phi_b * 180 / M_PI, pr.phi_a * 180 / M_PI, 100 * pr.anti_roll, pr.beta_max * 180 / M_PI);
+        }
+    }
+    r.t = NULL;
+    free(r.x);
+    free(r.v);
+    free(r.eta);
+    free(r.att);
+    free(r.force);
+    free(r.energy);
+    gf_paper_result_free(&pr);
+    return rc;
+}
+
 int gf_cmd_sim(int argc, char **argv)
 {
     gf_cli cli;
@@ -66,10 +137,9 @@ int gf_cmd_sim(int argc, char **argv)
     if (c == NULL)
         return gf_cli_fail(&cli, &err);
     if (strcmp(gf_case_string(c, "sim.model"), "paper") == 0) {
-        GF_ERROR(&err, GF_EUNSUPPORTED,
-                 "sim.model = \"paper\" runs gf_paper_model_run (bodies/paper_model.h), not in this build yet");
+        int rc = run_paper(&cli, c, &err);
         gf_case_free(&c);
-        return gf_cli_fail(&cli, &err);
+        return rc ? gf_cli_fail(&cli, &err) : 0;
     }
     gf_sim s;
     if (gf_sim_setup(c, NULL, 1, &s, &err)) {

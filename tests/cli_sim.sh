@@ -5,7 +5,7 @@ gf=${1:-build/gyroflume}
 dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
 out=$("$gf" sim --quiet --json -o "$dir/run.h5" --set 'sim.hydro="analytic"' --set sim.duration=60 \
-      --set sim.transient=10 --set sim.dt=0.02) || { echo "sim failed"; exit 1; }
+      --set sim.transient=10 --set sim.dt=0.01) || { echo "sim failed"; exit 1; }
 for k in roll_mean_amplitude_deg roll_significant_amplitude_deg roll_rms_deg precession_max_deg \
          gimbal_torque_rms wave_hs_measured wall_s; do
   echo "$out" | grep -q "\"$k\"" || { echo "missing key $k in: $out"; exit 1; }
@@ -17,6 +17,10 @@ ls "$dir" | grep -q tmp && { echo "temporary file left behind"; exit 1; }
 [ "$rc" -eq 1 ] || { echo "expected exit 1 for sim.dt=-1, got $rc"; exit 1; }
 [ "$(wc -l < "$dir/err")" -eq 1 ] || { echo "expected one error line:"; cat "$dir/err"; exit 1; }
 [ -e "$dir/bad.h5" ] && { echo "output left after failure"; exit 1; }
+# a time step that does not divide the controller period: an error before the run
+"$gf" sim --quiet -o "$dir/c.h5" --set 'sim.hydro="analytic"' --set sim.dt=0.03 2>"$dir/err"; rc=$?
+[ "$rc" -eq 1 ] || { echo "expected exit 1 for sim.dt=0.03, got $rc"; exit 1; }
+grep -q "controller period" "$dir/err" || { echo "error does not name the controller period:"; cat "$dir/err"; exit 1; }
 # no hydro: a clear error
 "$gf" sim --quiet -o "$dir/x.h5" 2>"$dir/err"; rc=$?
 [ "$rc" -ne 0 ] || { echo "expected failure without sim.hydro"; exit 1; }
