@@ -1,7 +1,6 @@
 /* Real-time factor of the time domain: 6-DOF ship (the closed-form model of
  * solver/td_analytic.h, radiation as state space of every diagonal pair), one gyro
- * (DESIGN.md physics with a linear precession damper, written here until bodies/gyro.h is
- * wired), 200 wave components. One thread.
+ * (bodies/gyro.h, or a linear-damper gyro written here), 200 wave components. One thread.
  * Target: >= 10,000 x real time. */
 #include <stdio.h>
 #include <string.h>
@@ -10,6 +9,7 @@
 #include "solver/progress.h"
 #include "solver/td.h"
 #include "solver/td_analytic.h"
+#include "solver/td_gyro.h"
 
 typedef struct bench_gyro {
     double H, Ig, c;
@@ -64,14 +64,31 @@ int main(void)
     gf_waves *w = NULL;
     if (gf_waves_synthesise(&wp, &w, &err))
         return 1;
-    /* Two configurations: (a) dt = 0.01 s (the case default) with a stiff precession damper
-     * (c / I_g = 214 1/s needs dt < 0.013 s with RK4), every step recorded; (b) dt = 0.05 s
-     * with a softer damper (c / I_g = 29 1/s), recorded every 10 steps (0.5 s). */
+    /* Two configurations: (a) dt = 0.01 s (the case default) with bodies/gyro.h and the
+     * paper's controller (servo bandwidth 20 rad/s, 100 Hz), every step recorded; (b) dt = 0.05 s
+     * with a linear damper written here (c / I_g = 29 1/s), recorded every 10 steps (0.5 s).
+     * A stiff damper (c / I_g > 280 1/s) needs dt < 0.01 s with RK4. */
     const double dts[2] = {0.01, 0.05}, cs[2] = {1.5e5, 2.0e4};
     const int every[2] = {1, 10};
     for (int c = 0; c < 2; c++) {
         bench_gyro g = {1275.0 * 2000 * M_PI / 30, 700.0, cs[c]};
         gf_td_attachment att = {&bg_ops, &g};
+        /* (a) uses bodies/gyro.h with the paper's variable-gain controller at 100 Hz. */
+        gf_td_gyro tg;
+        gf_controller *ctl = NULL;
+        if (c == 0) {
+            memset(&tg, 0, sizeof tg);
+            gf_gyro_params_default(&tg.params);
+            gf_controller_params cp;
+            gf_controller_params_default(&cp);
+            gf_controller_params_from_gyro(&cp, &tg.params);
+            ctl = gf_controller_alloc("paper", &cp, &err);
+            if (ctl == NULL)
+                return 1;
+            tg.controller = ctl;
+            att.ops = &gf_td_gyro_ops;
+            att.self = &tg;
+        }
         gf_td_params p = {0};
         p.dt = dts[c];
         p.duration = 3600.0;
@@ -91,11 +108,15 @@ int main(void)
             return 1;
         }
         double wall = gf_wall_time() - t0, rtf = p.duration / wall;
-        printf("(%c) 6-DOF + 1 gyro (c/I_g %.0f 1/s) + %d radiation states + %d wave components, dt %.3g s, "
-               "recorded every %d steps, %.0f s simulated\n",
-               'a' + c, g.c / g.Ig, ss->nstates, w->n, p.dt, every[c], p.duration);
+        if (c == 0)
+            printf("(a) 6-DOF + 1 gyro (bodies/gyro.h, paper controller at 100 Hz)");
+        else
+            printf("(b) 6-DOF + 1 gyro (linear damper, c/I_g %.0f 1/s)", g.c / g.Ig);
+        printf(" + %d radiation states + %d wave components, dt %.3g s, recorded every %d steps, %.0f s simulated\n",
+               ss->nstates, w->n, p.dt, every[c], p.duration);
         printf("    wall %.4f s, real-time factor %.0f x (target 10000 x, ratio %.2f)\n", wall, rtf, rtf / 10000.0);
         gf_td_free(&td);
+        gf_controller_free(&ctl);
     }
     gf_waves_free(&w);
     gf_hydro_free(&h);
