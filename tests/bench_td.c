@@ -1,56 +1,33 @@
 /* Real-time factor of the time domain: 6-DOF ship (the closed-form model of
- * solver/td_analytic.h, radiation as state space of every diagonal pair), one gyro
- * (bodies/gyro.h, or a linear-damper gyro written here), 200 wave components. One thread.
- * Target: >= 10,000 x real time. */
+ * solver/td_analytic.h, radiation as state space of every diagonal pair), one gyro of
+ * bodies/gyro.h with the paper's variable-gain controller, 200 wave components, one thread.
+ * Target: >= 10,000 x real time on one core.
+ *
+ * The figure is simulated time / CPU time of the calling thread (CLOCK_THREAD_CPUTIME_ID),
+ * so that other jobs on a shared machine do not distort it; wall time is printed too.
+ * Configurations:
+ *   (a) dt = 0.04 s (100 steps per 4 s roll period; the dt-halving test of tests/test_td.c
+ *       holds at 0.05 s), controller at 25 Hz (its servo needs w_s = 20 rad/s < rate),
+ *       recorded every 10 steps (0.4 s);
+ *   (b) dt = 0.01 s, controller at 100 Hz (the case defaults), every step recorded. */
+#include <math.h>
 #include <stdio.h>
 #include <string.h>
-#include <math.h>
+#include <time.h>
 
+#include "bodies/controller.h"
+#include "bodies/gyro.h"
 #include "solver/progress.h"
 #include "solver/td.h"
 #include "solver/td_analytic.h"
 #include "solver/td_gyro.h"
 
-typedef struct bench_gyro {
-    double H, Ig, c;
-} bench_gyro;
-
-static int bg_nstates(const void *s) { (void)s; return 2; }
-static void bg_initial(const void *s, double *y) { (void)s; y[0] = y[1] = 0.0; }
-static double bg_rate(const void *s) { (void)s; return 20.0; }
-static void bg_sample(void *s, double t, const double *x, const double *v, const double *y)
+static double cpu_time(void)
 {
-    (void)s; (void)t; (void)x; (void)v; (void)y;
+    struct timespec ts;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
-static void bg_force(const void *s, double t, const double *y, const double *v, double F[6])
-{
-    (void)t;
-    const bench_gyro *g = s;
-    double b = y[0], bd = y[1], q = v[4];
-    memset(F, 0, sizeof(double) * 6);
-    F[3] = -g->H * (bd + q) * cos(b);
-    F[4] = g->c * bd;
-    F[5] = g->H * (bd + q) * sin(b);
-}
-static void bg_derivative(const void *s, double t, const double *y, const double *v, const double *a, double *dy)
-{
-    (void)t;
-    const bench_gyro *g = s;
-    dy[0] = y[1];
-    dy[1] = (g->H * (v[3] * cos(y[0]) - v[5] * sin(y[0])) - g->c * y[1]) / g->Ig - a[4];
-}
-static void bg_outputs(const void *s, double t, const double *y, const double *v, double out[GF_TD_ATT_NOUT])
-{
-    (void)t; (void)v;
-    const bench_gyro *g = s;
-    out[0] = y[0];
-    out[1] = y[1];
-    out[2] = 209.4;
-    out[3] = -g->c * y[1];
-    out[4] = 0.0;
-}
-static const gf_td_attachment_ops bg_ops = {bg_nstates, bg_initial, bg_rate, bg_sample, bg_force,
-                                             bg_derivative, bg_outputs, NULL};
 
 int main(void)
 {
@@ -64,31 +41,23 @@ int main(void)
     gf_waves *w = NULL;
     if (gf_waves_synthesise(&wp, &w, &err))
         return 1;
-    /* Two configurations: (a) dt = 0.01 s (the case default) with bodies/gyro.h and the
-     * paper's controller (servo bandwidth 20 rad/s, 100 Hz), every step recorded; (b) dt = 0.05 s
-     * with a linear damper written here (c / I_g = 29 1/s), recorded every 10 steps (0.5 s).
-     * A stiff damper (c / I_g > 280 1/s) needs dt < 0.01 s with RK4. */
-    const double dts[2] = {0.01, 0.05}, cs[2] = {1.5e5, 2.0e4};
-    const int every[2] = {1, 10};
+    const double dts[2] = {0.04, 0.01}, rates[2] = {25.0, 100.0};
+    const int every[2] = {10, 1};
     for (int c = 0; c < 2; c++) {
-        bench_gyro g = {1275.0 * 2000 * M_PI / 30, 700.0, cs[c]};
-        gf_td_attachment att = {&bg_ops, &g};
-        /* (a) uses bodies/gyro.h with the paper's variable-gain controller at 100 Hz. */
         gf_td_gyro tg;
-        gf_controller *ctl = NULL;
-        if (c == 0) {
-            memset(&tg, 0, sizeof tg);
-            gf_gyro_params_default(&tg.params);
-            gf_controller_params cp;
-            gf_controller_params_default(&cp);
-            gf_controller_params_from_gyro(&cp, &tg.params);
-            ctl = gf_controller_alloc("paper", &cp, &err);
-            if (ctl == NULL)
-                return 1;
-            tg.controller = ctl;
-            att.ops = &gf_td_gyro_ops;
-            att.self = &tg;
+        memset(&tg, 0, sizeof tg);
+        gf_gyro_params_default(&tg.params);
+        gf_controller_params cp;
+        gf_controller_params_default(&cp);
+        gf_controller_params_from_gyro(&cp, &tg.params);
+        cp.rate = rates[c];
+        gf_controller *ctl = gf_controller_alloc("paper", &cp, &err);
+        if (ctl == NULL) {
+            fprintf(stderr, "bench_td: %s\n", err.message);
+            return 1;
         }
+        tg.controller = ctl;
+        gf_td_attachment att = {&gf_td_gyro_ops, &tg};
         gf_td_params p = {0};
         p.dt = dts[c];
         p.duration = 3600.0;
@@ -102,19 +71,17 @@ int main(void)
             return 1;
         }
         const gf_radiation_ss *ss = gf_td_state_space(td);
-        double t0 = gf_wall_time();
+        double t0 = gf_wall_time(), c0 = cpu_time();
         if (gf_td_run(td, NULL, NULL, &err)) {
             fprintf(stderr, "bench_td: %s\n", err.message);
             return 1;
         }
-        double wall = gf_wall_time() - t0, rtf = p.duration / wall;
-        if (c == 0)
-            printf("(a) 6-DOF + 1 gyro (bodies/gyro.h, paper controller at 100 Hz)");
-        else
-            printf("(b) 6-DOF + 1 gyro (linear damper, c/I_g %.0f 1/s)", g.c / g.Ig);
-        printf(" + %d radiation states + %d wave components, dt %.3g s, recorded every %d steps, %.0f s simulated\n",
-               ss->nstates, w->n, p.dt, every[c], p.duration);
-        printf("    wall %.4f s, real-time factor %.0f x (target 10000 x, ratio %.2f)\n", wall, rtf, rtf / 10000.0);
+        double wall = gf_wall_time() - t0, cpu = cpu_time() - c0, rtf = p.duration / cpu;
+        printf("(%c) 6-DOF + 1 gyro (bodies/gyro.h, paper controller %.0f Hz) + %d radiation states + %d wave "
+               "components, dt %.3g s, recorded every %d steps, %.0f s simulated\n",
+               'a' + c, rates[c], ss->nstates, w->n, p.dt, every[c], p.duration);
+        printf("    cpu %.4f s (wall %.4f s): real-time factor %.0f x on one core (target 10000 x, ratio %.2f)\n",
+               cpu, wall, rtf, rtf / 10000.0);
         gf_td_free(&td);
         gf_controller_free(&ctl);
     }
