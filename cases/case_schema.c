@@ -137,6 +137,13 @@ static const gf_case_key schema[] = {
     {"sim.ramp", GF_KEY_DOUBLE, "20.0", 0, 1e6, NULL, "s", "excitation ramp-in time (half cosine)"},
     {"sim.transient", GF_KEY_DOUBLE, "50.0", 0, 1e7, NULL, "s", "statistics ignore t < transient"},
     {"sim.output_every", GF_KEY_INT, "1", 1, 1000000, NULL, "", "record every n-th step in run.h5"},
+    {"sim.roll_damping", GF_KEY_STRING, "\"linear\"", 0, 0, "linear|quadratic|ikeda", "",
+     "viscous roll damping: ship.roll_damping_linear; plus sim.roll_damping_quadratic; or Ikeda's components "
+     "(friction linear, eddy + bilge keel as quadratic at the spectral peak and sim.ikeda_amplitude)"},
+    {"sim.roll_damping_quadratic", GF_KEY_DOUBLE, "0.0", 0, 1e14, NULL, "N m s^2/rad^2",
+     "quadratic roll damping B2 (M = -B1 phi' - B2 |phi'| phi') when sim.roll_damping = quadratic"},
+    {"sim.ikeda_amplitude", GF_KEY_DOUBLE, "5.0", 0.1, 45, NULL, "deg",
+     "roll amplitude at which Ikeda's equivalent components are converted to B2"},
     {"sim.initial_roll", GF_KEY_DOUBLE, "0.0", -90, 90, NULL, "deg", "initial roll angle (free decay)"},
 };
 

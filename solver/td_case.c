@@ -4,9 +4,45 @@
 #include <string.h>
 
 #include "bodies/gyro_case.h"
+#include "bodies/roll_damping.h"
 #include "solver/hydro_h5.h"
 #include "solver/td_analytic.h"
 #include "solver/td_gyro.h"
+
+/* linear: B1 = ship.roll_damping_linear (the paper's 53,360 N m s/rad);
+ * quadratic: the same plus B2 = sim.roll_damping_quadratic;
+ * ikeda: Ikeda's zero-speed components for the case's hull (L, B, d from ship.*, the rest
+ * gf_ikeda_hull_default) at the spectral peak frequency and amplitude sim.ikeda_amplitude:
+ * friction as B1 (it is nearly linear), eddy + bilge keel (proportional to w phi_a) as the
+ * B2 with the same dissipation per cycle there. */
+static int roll_damping(const gf_case *c, gf_sim *s, gf_td_params *p, gf_error *err)
+{
+    const char *model = gf_case_string(c, "sim.roll_damping");
+    s->roll_damping_model = model;
+    if (strcmp(model, "ikeda") == 0) {
+        gf_ikeda_hull hull;
+        gf_ikeda_hull_default(&hull);
+        hull.length = gf_case_double(c, "ship.length");
+        hull.breadth = gf_case_double(c, "ship.breadth");
+        hull.draft = gf_case_double(c, "ship.draft");
+        hull.rho = gf_case_double(c, "environment.rho");
+        double w = 2.0 * M_PI / s->waves->tp, phi_a = gf_case_double(c, "sim.ikeda_amplitude") * M_PI / 180.0;
+        gf_ikeda_components k;
+        int rc = gf_ikeda_estimate(&hull, w, phi_a, &k, err);
+        if (rc) {
+            gf_error_prefix(err, "sim.roll_damping = ikeda");
+            return rc;
+        }
+        p->linear_damping[3 * 7] = k.friction;
+        p->quadratic_damping[3] = gf_roll_damping_quadratic_from_equivalent(k.eddy + k.bk_normal + k.bk_pressure + k.lift,
+                                                                            w, phi_a);
+    } else {
+        p->linear_damping[3 * 7] = gf_case_double(c, "ship.roll_damping_linear");
+        if (strcmp(model, "quadratic") == 0)
+            p->quadratic_damping[3] = gf_case_double(c, "sim.roll_damping_quadratic");
+    }
+    return GF_OK;
+}
 
 int gf_sim_setup(const gf_case *c, const char *hydro_path, int gyro_on, gf_sim *s, gf_error *err)
 {
@@ -73,8 +109,12 @@ int gf_sim_setup(const gf_case *c, const char *hydro_path, int gyro_on, gf_sim *
     p->transient_s = gf_case_double(c, "sim.transient");
     p->output_every = gf_case_int(c, "sim.output_every");
     p->x0[3] = gf_case_double(c, "sim.initial_roll") * M_PI / 180.0;
-    /* Viscous roll damping: the linear coefficient (the paper's 53,360 N m s/rad). */
-    p->linear_damping[3 * 7] = gf_case_double(c, "ship.roll_damping_linear");
+    /* Viscous roll damping (bodies/roll_damping.h). */
+    rc = roll_damping(c, s, p, err);
+    if (rc) {
+        gf_sim_release(s);
+        return rc;
+    }
     /* The gyros and their controllers (bodies/gyro_case.h); gyro off = zero spin (the
      * paper's "zero flywheel spin rate", Eq. 14), same sea. */
     rc = gf_gyro_params_from_case(c, s->gyro_params, GF_GYRO_CASE_MAX, &s->ngyro, err);

@@ -17,6 +17,7 @@ typedef struct gf_sim {
     gf_td *td;          /* the integrator (owned), results after gf_sim_run */
     gf_td_params params; /* what it was set up with */
     const char *radiation; /* "state_space" | "convolution" | "none" */
+    const char *roll_damping_model; /* "linear" | "quadratic" | "ikeda" */
     int gyro_modelled;  /* 1 if at least one gyro is attached */
     int ngyro;          /* number of gyros (gyro.count) */
     gf_gyro_params gyro_params[GF_GYRO_CASE_MAX];  /* from the case */
