@@ -77,9 +77,6 @@ int gf_controller_params_from_case(const gf_case *c, const gf_gyro_params *g, gf
     p->damper = cd > 0.0 ? cd
                          : gf_controller_damper_design(H, g->gimbal_inertia, 0.10, 2.0 * GF_PI / 4.0,
                                                        0.75 * g->stop_angle);
-    if (!(p->beta_target < g->stop_angle))
-        return GF_ERROR(err, GF_EINVAL, "gyro.beta_target %g deg must be below gyro.stop_angle %g deg",
-                        p->beta_target / DEG, g->stop_angle / DEG);
     /* Let the strategy check the rest (rates, bandwidth) without keeping an instance. */
     gf_controller *tmp = gf_controller_alloc(*name, p, err);
     if (!tmp) {

@@ -112,8 +112,9 @@ static const gf_case_key schema[] = {
     {"gyro.window", GF_KEY_DOUBLE, "4.5", 0.01, 1e4, NULL, "s",
      "sliding window of the roll-rate maximum (paper Eq. 11: slightly longer than the roll period)"},
     {"gyro.roll_period", GF_KEY_DOUBLE, "4.2", 0.1, 1e3, NULL, "s", "roll period first guess (adaptive law)"},
-    {"gyro.beta_target", GF_KEY_DOUBLE, "52.5", 0.1, 179, NULL, "deg", "adaptive law: target precession amplitude"},
-    {"gyro.gain_max", GF_KEY_DOUBLE, "20.0", 0.001, 1e6, NULL, "", "adaptive law: largest gain b'/phi'"},
+    {"gyro.beta_target", GF_KEY_DOUBLE, "105.0", 0.1, 3600, NULL, "deg",
+     "adaptive law: precession amplitude its linear gain aims at (above the stops: the guard shapes the top)"},
+    {"gyro.gain_max", GF_KEY_DOUBLE, "40.0", 0.001, 1e6, NULL, "", "adaptive law: largest gain b'/phi'"},
 
     /* --- paper: the seed paper's Section 4 model and variable-gain law (bodies/paper_model.h) -- gyro helper --- */
     {"paper.alpha", GF_KEY_DOUBLE, "9.545", 0, 1e6, NULL, "", "control standard parameter alpha (Section 4.2)"},
