@@ -55,7 +55,7 @@
  * 0.95 x stop) were chosen by simulation: in the roll-only model (tests/test_controller.c) and
  * in `gyroflume sim` with the analytic hydro model over the paper's seas (PM, Hs 0.5-3.5 m,
  * T 3-5 s) the adaptive law gave the smallest mean roll amplitude in 11 of 12 seas while
- * keeping |b| <= 67 deg; the damper won Hs 1.5 m T 5 s by 2 % while riding its stops. */
+ * keeping |b| <= 67 deg; the damper won Hs 1.5 m T 5 s by 3 % while riding its stops. */
 #include "bodies/controller.h"
 
 #include <math.h>

@@ -137,6 +137,7 @@ static void test_servo_tracking(void **state)
         c2 += cmd * cmd;
     }
     assert_true(c2 > 0.0);
+    printf("servo: RMS tracking error %.4f of the RMS commanded precession rate\n", sqrt(e2 / c2));
     if (!(sqrt(e2 / c2) < 0.10))
         fail_msg("servo RMS tracking error %.3f of the command", sqrt(e2 / c2));
     gf_roll_result_free(&r);
