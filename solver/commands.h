@@ -11,4 +11,7 @@ typedef struct gf_command {
     int (*run)(int argc, char **argv); /* returns the exit code */
 } gf_command;
 
+/* gyroflume green: free-surface Green function of lines of stdin (solver/cmd_green.c) */
+int gf_cmd_green(int argc, char **argv);
+
 #endif

@@ -7,6 +7,7 @@
 #include "solver/status.h"
 
 static const gf_command commands[] = {
+    {"green", "free-surface Green function G and its gradient for points on stdin", gf_cmd_green},
     {NULL, NULL, NULL}
 };
 

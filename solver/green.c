@@ -1,0 +1,506 @@
+/* Free-surface Green functions (see solver/green.h for the definitions and conventions).
+ *
+ * Methods.
+ * Deep water: G = 1/r + 1/r1 + 2K L(KR, -K(z+zeta)) - 2 pi i K e^{K(z+zeta)} J0(KR), with L of
+ *   solver/green_deep.c (exact reduction to Struve/Bessel functions and one smooth integral).
+ * Finite depth, R >= R_john: John's (1950) eigenfunction series,
+ *   G = -2 pi C0 cosh k0(z+h) cosh k0(zeta+h) [Y0(k0R) + i J0(k0R)]
+ *       + 4 sum_n (k_n^2 + K^2) / (h (k_n^2 + K^2) - K) cos k_n(z+h) cos k_n(zeta+h) K0(k_n R),
+ *   k_n tan(k_n h) = -K (exponentially convergent for R not small).
+ * Finite depth, R < R_john: with s1 = z + zeta + 2h, s2 = z - zeta,
+ *   2 cosh k(z+h) cosh k(zeta+h) = cosh k s1 + cosh k s2, so the integral is F(R, s1) + F(R, s2),
+ *   F(R, s) = PV int (k + K) e^{-kh} cosh(ks) J0(kR) / (k sinh kh - K cosh kh) dk.
+ *   F(R, s1) carries the free-surface singularity of the deep-water integrand
+ *   (k + K) e^{k(z+zeta)} / (k - K); that part is the deep-water function 1/r1 + 2K L, and the
+ *   remainder S(R, s1) = F(R, s1) - [1/r1 + 2K L] and F(R, s2) have integrands decaying at least
+ *   like e^{-kh}: they are integrated with a fixed composite Gauss-Legendre rule in k built once
+ *   per frequency, the principal values by mirror-symmetric panels about each pole (the odd part
+ *   of the integrand cancels exactly). For Kh > 15 the deep-water pole K and k0 coincide to
+ *   2K e^{-30}, and the subtraction uses the pole k0 instead: 1/r1 + (K + k0) L(k0 R, -k0 (z+zeta)).
+ * K = 0 and K = inf use the limits of the integrands (see green.h for the K = 0 constant). */
+#include "solver/green.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "solver/green_internal.h"
+
+#define GL_N 16
+#define KIND_FINITE 0 /* 0 < K < inf */
+#define KIND_ZERO 1   /* K = 0 */
+#define KIND_INF 2    /* K = inf */
+
+#define MASK_F 1 /* node carries the finite-depth integrands F(s1) + F(s2) */
+#define MASK_D 2 /* node carries minus the deep-water asymptote of F(s1) */
+
+struct gf_green {
+    double h;          /* depth (m), INFINITY for deep water */
+    double K;          /* w^2/g (1/m) */
+    int deep;          /* 1 for deep water */
+    int kind;          /* KIND_FINITE, KIND_ZERO, KIND_INF */
+    double k0;         /* propagating wavenumber (1/m); K in deep water */
+    double pden;       /* denominator of P(s) = C0 cosh(k0 s)/2 in scaled form (1/m) */
+    int nroots;        /* number of evanescent wavenumbers stored */
+    double *kn;        /* [nroots] k_n (1/m), k_n tan k_n h = -K */
+    double *cn;        /* [nroots] 2 (k_n^2 + K^2) / (h (k_n^2 + K^2) - K) (1/m) */
+    double R_john;     /* John's series for R >= R_john (m) */
+    int two_pole;      /* finite depth: asymptote with pole K (1) or k0 (0) */
+    double cD, cP;     /* asymptote coefficient and scale: cD L(cP R, -cP (z+zeta)) (1/m, 1/m) */
+    int nk;            /* nodes of the k rule */
+    double *kq;        /* [nk] nodes (1/m) */
+    double *wq;        /* [nk] weights (1/m) */
+    unsigned char *mq; /* [nk] MASK_F | MASK_D */
+    double zero_const; /* K = 0 only: constant -(2/h) ln 2 of the regularised integral (1/m) */
+    int nrank;         /* number of Rankine terms */
+    gf_rankine_term rank[3];
+    double gl_x[GL_N], gl_w[GL_N]; /* Gauss-Legendre rule on [-1, 1] */
+    int cap;                       /* allocated nodes */
+};
+
+/* ---------- dispersion relations ---------- */
+
+/* k0 h from x tanh x = a (a = K h > 0), Newton from above (f convex increasing). */
+static double dispersion_k0h(double a)
+{
+    double x = a >= 1.0 ? a / tanh(a) : sqrt(a) * (1.0 + a / 6.0);
+    if (x < sqrt(a)) x = sqrt(a);
+    for (int it = 0; it < 100; it++) {
+        double t = tanh(x), f = x * t - a, fp = t + x * (1.0 - t * t);
+        double dx = f / fp;
+        x -= dx;
+        if (fabs(dx) <= 1e-16 * x) break;
+    }
+    return x;
+}
+
+/* x_n = k_n h in ((n - 1/2) pi, n pi) from x sin x + a cos x = 0 (a = K h; a = inf: (n-1/2) pi). */
+static double evanescent_knh(int n, double a)
+{
+    if (isinf(a)) return (n - 0.5) * M_PI;
+    if (a == 0.0) return n * M_PI;
+    double lo = (n - 0.5) * M_PI, hi = n * M_PI;
+    double flo = lo * sin(lo) + a * cos(lo);
+    for (int it = 0; it < 200 && hi - lo > 4e-16 * hi; it++) {
+        double mid = 0.5 * (lo + hi), fm = mid * sin(mid) + a * cos(mid);
+        if ((fm < 0) == (flo < 0)) {
+            lo = mid;
+            flo = fm;
+        } else {
+            hi = mid;
+        }
+    }
+    return 0.5 * (lo + hi);
+}
+
+/* ---------- k-rule construction ---------- */
+
+static int plan_push(gf_green *g, double k, double w, unsigned char m, gf_error *err)
+{
+    if (g->nk == g->cap) {
+        int cap = g->cap ? 2 * g->cap : 1024;
+        double *kq = realloc(g->kq, cap * sizeof *kq);
+        if (kq) g->kq = kq;
+        double *wq = realloc(g->wq, cap * sizeof *wq);
+        if (wq) g->wq = wq;
+        unsigned char *mq = realloc(g->mq, cap * sizeof *mq);
+        if (mq) g->mq = mq;
+        if (!kq || !wq || !mq) return GF_ERROR(err, GF_ENOMEM, "green: k rule of %d nodes", cap);
+        g->cap = cap;
+    }
+    g->kq[g->nk] = k;
+    g->wq[g->nk] = w;
+    g->mq[g->nk] = m;
+    g->nk++;
+    return GF_OK;
+}
+
+static int plan_panel(gf_green *g, double a, double b, unsigned char m, gf_error *err)
+{
+    double c = 0.5 * (a + b), hw = 0.5 * (b - a);
+    for (int i = 0; i < GL_N; i++)
+        if (plan_push(g, c + hw * g->gl_x[i], hw * g->gl_w[i], m, err)) return err->code;
+    return GF_OK;
+}
+
+/* Panels on [a, b], each no longer than lmax, than its distance to a pole behind it, and than
+ * half the distance to a pole ahead (so the integrand is analytic in a Bernstein ellipse). */
+static int plan_graded(gf_green *g, double a, double b, unsigned char m, const double *poles, int npoles,
+                       double lmax, gf_error *err)
+{
+    double p = a;
+    int guard = 0;
+    while (p < b * (1.0 - 1e-15) && guard++ < 100000) {
+        double l = lmax;
+        for (int i = 0; i < npoles; i++) {
+            double d = p - poles[i];
+            if (d >= 0.0) {
+                if (d < l) l = d;
+            } else if (-0.5 * d < l) {
+                l = -0.5 * d;
+            }
+        }
+        if (l <= 0.0) l = lmax;
+        if (p + l > b || b - (p + l) < 1e-3 * l) l = b - p;
+        if (plan_panel(g, p, p + l, m, err)) return err->code;
+        p += l;
+    }
+    return GF_OK;
+}
+
+/* Mirror-symmetric panels on [c - d, c + d] (principal value about the pole c). */
+static int plan_fold(gf_green *g, double c, double d, unsigned char m, double lmax, gf_error *err)
+{
+    int n = (int)ceil(d / lmax);
+    if (n < 1) n = 1;
+    double l = d / n;
+    for (int i = 0; i < n; i++) {
+        if (plan_panel(g, c - (i + 1) * l, c - i * l, m, err)) return err->code;
+        if (plan_panel(g, c + i * l, c + (i + 1) * l, m, err)) return err->code;
+    }
+    return GF_OK;
+}
+
+static int build_plan(gf_green *g, gf_error *err)
+{
+    double h = g->h, K = g->K, k0 = g->k0;
+    /* panel length: J0(kR) with R <= R_john resolved (6 rad per 16-point panel), complex poles of
+     * 1/(k sinh kh - K cosh kh) at |Im k| >= pi/(2h) kept outside the Bernstein ellipse */
+    double lmax = fmin(2.0 / h, 6.0 / g->R_john);
+    double tail = 45.0 / h; /* integrands below e^{-45} beyond */
+    if (g->kind != KIND_FINITE) {
+        return plan_graded(g, 0.0, tail, MASK_F | MASK_D, NULL, 0, lmax, err);
+    }
+    if (g->two_pole) {
+        double poles[2] = {K, k0};
+        if (plan_fold(g, k0, k0, MASK_F, lmax, err)) return err->code;
+        if (plan_fold(g, K, K, MASK_D, lmax, err)) return err->code;
+        if (plan_graded(g, 2.0 * K, 2.0 * k0, MASK_D, poles, 1, lmax, err)) return err->code;
+        return plan_graded(g, 2.0 * k0, 2.0 * k0 + tail, MASK_F | MASK_D, poles, 2, lmax, err);
+    }
+    double poles[1] = {k0};
+    if (k0 > 60.0 / h) return plan_graded(g, 0.0, tail, MASK_F | MASK_D, poles, 1, lmax, err);
+    double d = fmin(k0, 3.0 / h);
+    if (k0 - d > 0.0 && plan_graded(g, 0.0, k0 - d, MASK_F | MASK_D, poles, 1, lmax, err)) return err->code;
+    if (plan_fold(g, k0, d, MASK_F | MASK_D, lmax, err)) return err->code;
+    return plan_graded(g, k0 + d, k0 + d + tail, MASK_F | MASK_D, poles, 1, lmax, err);
+}
+
+/* ---------- alloc / free ---------- */
+
+gf_green *gf_green_alloc(double depth, double K, gf_error *err)
+{
+    if (!(depth > 0.0) || isnan(depth)) {
+        GF_ERROR(err, GF_EINVAL, "green: depth %g m must be > 0 (or inf for deep water)", depth);
+        return NULL;
+    }
+    if (!(K >= 0.0)) {
+        GF_ERROR(err, GF_EINVAL, "green: K = w^2/g = %g 1/m must be >= 0 (or inf)", K);
+        return NULL;
+    }
+    gf_green *g = gf_calloc(1, sizeof *g, err);
+    if (!g) return NULL;
+    g->h = depth;
+    g->K = K;
+    g->deep = isinf(depth);
+    g->kind = K == 0.0 ? KIND_ZERO : (isinf(K) ? KIND_INF : KIND_FINITE);
+    gf_green_gauss_legendre(GL_N, g->gl_x, g->gl_w);
+    if (g->deep) {
+        g->k0 = K;
+        g->rank[0] = (gf_rankine_term){1.0, 1.0, 0.0};
+        g->rank[1] = (gf_rankine_term){g->kind == KIND_INF ? -1.0 : 1.0, -1.0, 0.0};
+        g->nrank = 2;
+        return g;
+    }
+    double h = depth;
+    g->rank[0] = (gf_rankine_term){1.0, 1.0, 0.0};
+    g->rank[1] = (gf_rankine_term){g->kind == KIND_INF ? -1.0 : 1.0, -1.0, 0.0};
+    g->rank[2] = (gf_rankine_term){1.0, -1.0, -2.0 * h};
+    g->nrank = 3;
+    double a = K * h;
+    if (g->kind == KIND_FINITE) {
+        g->k0 = dispersion_k0h(a) / h;
+        double k0 = g->k0, E2 = exp(-2.0 * k0 * h);
+        g->pden = 4.0 * h * k0 * k0 * E2 + K * (1.0 + E2) * (1.0 + E2);
+        g->two_pole = a <= 15.0;
+        g->cP = g->two_pole ? K : k0;
+        g->cD = g->two_pole ? 2.0 * K : K + k0;
+    } else {
+        g->k0 = g->kind == KIND_INF ? INFINITY : 0.0;
+        g->cD = 0.0;
+        g->cP = 0.0;
+        if (g->kind == KIND_ZERO) g->zero_const = -2.0 / h * M_LN2;
+    }
+    g->R_john = h;
+    /* evanescent modes: K0(k_n R) ~ e^{-k_n R} below 1e-17 for k_n R_john > 40 */
+    int nmax = (int)ceil(40.0 * h / (M_PI * g->R_john)) + 3;
+    g->kn = gf_malloc(nmax, sizeof *g->kn, err);
+    g->cn = gf_malloc(nmax, sizeof *g->cn, err);
+    if (!g->kn || !g->cn) {
+        gf_green_free(&g);
+        return NULL;
+    }
+    g->nroots = nmax;
+    for (int n = 1; n <= nmax; n++) {
+        double kn = evanescent_knh(n, a) / h;
+        g->kn[n - 1] = kn;
+        g->cn[n - 1] = g->kind == KIND_FINITE ? 2.0 * (kn * kn + K * K) / (h * (kn * kn + K * K) - K) : 2.0 / h;
+    }
+    if (build_plan(g, err)) {
+        gf_green_free(&g);
+        return NULL;
+    }
+    return g;
+}
+
+void gf_green_free(gf_green **g)
+{
+    if (!g || !*g) return;
+    free((*g)->kn);
+    free((*g)->cn);
+    free((*g)->kq);
+    free((*g)->wq);
+    free((*g)->mq);
+    free(*g);
+    *g = NULL;
+}
+
+double gf_green_depth(const gf_green *g) { return g->h; }
+double gf_green_K(const gf_green *g) { return g->K; }
+double gf_green_wavenumber(const gf_green *g) { return g->k0; }
+
+double complex gf_green_k0_constant(const gf_green *g)
+{
+    if (g->deep || g->kind != KIND_FINITE) return 0.0;
+    return -2.0 / g->h * (log(0.5 * g->k0 * g->h) + GF_EULER_GAMMA) - I * M_PI / g->h;
+}
+
+int gf_green_rankine_terms(const gf_green *g, gf_rankine_term *terms, int max)
+{
+    int n = g->nrank < max ? g->nrank : max;
+    for (int i = 0; i < n; i++) terms[i] = g->rank[i];
+    return n;
+}
+
+/* ---------- evaluation ---------- */
+
+/* P(s) = C0 cosh(k0 s) / 2 and dP/ds, overflow-free (s in [-2h, 2h]) */
+static void prop_P(const gf_green *g, double s, double *P, double *Ps)
+{
+    double k0 = g->k0, as = fabs(s), e = exp(k0 * (as - 2.0 * g->h)), m = exp(-2.0 * k0 * as);
+    *P = k0 * k0 * e * (1.0 + m) / g->pden;
+    *Ps = (s < 0 ? -1.0 : 1.0) * k0 * k0 * k0 * e * (1.0 - m) / g->pden;
+}
+
+/* John's series: the full finite-depth G and dG/dR, dG/ds1, dG/ds2 (R > 0). */
+static void john_series(const gf_green *g, double R, double s1, double s2, double complex *G,
+                        double complex *GR, double complex *G1, double complex *G2)
+{
+    double complex v = 0.0, vR = 0.0, v1 = 0.0, v2 = 0.0;
+    if (g->kind == KIND_FINITE) {
+        double k0 = g->k0, x = k0 * R, P1, P1s, P2, P2s;
+        prop_P(g, s1, &P1, &P1s);
+        prop_P(g, s2, &P2, &P2s);
+        double complex H = y0(x) + I * j0(x), Hp = -k0 * (y1(x) + I * j1(x));
+        v = -2.0 * M_PI * (P1 + P2) * H;
+        vR = -2.0 * M_PI * (P1 + P2) * Hp;
+        v1 = -2.0 * M_PI * P1s * H;
+        v2 = -2.0 * M_PI * P2s * H;
+    } else if (g->kind == KIND_ZERO) {
+        v = -2.0 / g->h * log(R / g->h);
+        vR = -2.0 / (g->h * R);
+    }
+    for (int n = 0; n < g->nroots; n++) {
+        double kn = g->kn[n], x = kn * R;
+        if (x > 745.0) break;
+        double k0s, k1s;
+        gf_green_bessel_k01_scaled(x, &k0s, &k1s);
+        double ex = exp(-x), K0 = k0s * ex, K1 = k1s * ex;
+        if (K0 < 1e-18 * (cabs(v) + 1e-300) && x > 40.0) break;
+        double c1 = cos(kn * s1), c2 = cos(kn * s2), cn = g->cn[n];
+        v += cn * (c1 + c2) * K0;
+        vR -= cn * (c1 + c2) * kn * K1;
+        v1 -= cn * kn * sin(kn * s1) * K0;
+        v2 -= cn * kn * sin(kn * s2) * K0;
+    }
+    *G = v;
+    *GR = vR;
+    *G1 = v1;
+    *G2 = v2;
+}
+
+/* Finite-depth integrands at node k for s1, s2 (scaled form, no overflow):
+ * fF(k, s) = (k + K)(e^{k(s - 2h)} + e^{-k(s + 2h)}) / ((k - K) - (k + K) e^{-2kh}),  fD = (k + K) e^{k(s1-2h)} / (k - cP). */
+static void integrand(const gf_green *g, double k, unsigned char m, double s1, double s2, double *f, double *f1,
+                      double *f2)
+{
+    double h = g->h, K = g->K, num = 0.0, den = 1.0;
+    double e1p = exp(k * (s1 - 2.0 * h)), e1m = exp(-k * (s1 + 2.0 * h));
+    double e2p = exp(k * (fabs(s2) - 2.0 * h)), e2m = exp(-k * (fabs(s2) + 2.0 * h));
+    double sg = s2 < 0 ? -1.0 : 1.0;
+    double v = 0.0, v1 = 0.0, v2 = 0.0;
+    if (m & MASK_F) {
+        double E = exp(-2.0 * k * h);
+        if (g->kind == KIND_FINITE) {
+            num = k + K;
+            den = (k - K) - (k + K) * E;
+        } else if (g->kind == KIND_INF) {
+            num = -1.0;
+            den = 1.0 + E;
+        } else {
+            num = 1.0;
+            den = -expm1(-2.0 * k * h);
+        }
+        double q = num / den;
+        v += q * (e1p + e1m + e2p + e2m);
+        v1 += q * k * (e1p - e1m);
+        v2 += q * k * sg * (e2p - e2m);
+        if (g->kind == KIND_ZERO) v -= 2.0 * exp(-k * h) / (k * h);
+    }
+    if (m & MASK_D) {
+        double d;
+        if (g->kind == KIND_FINITE) d = (k + K) / (k - g->cP);
+        else d = g->kind == KIND_INF ? -1.0 : 1.0;
+        v -= d * e1p;
+        v1 -= d * k * e1p;
+    }
+    *f = v;
+    *f1 = v1;
+    *f2 = v2;
+}
+
+/* Integral part T = S(R, s1) + F(R, s2) and its derivatives by the k rule. */
+static void k_integral(const gf_green *g, double R, double s1, double s2, double *T, double *TR, double *T1,
+                       double *T2)
+{
+    double t = 0.0, tR = 0.0, t1 = 0.0, t2 = 0.0;
+    for (int i = 0; i < g->nk; i++) {
+        double k = g->kq[i], w = g->wq[i], f, f1, f2;
+        integrand(g, k, g->mq[i], s1, s2, &f, &f1, &f2);
+        double J0 = j0(k * R), J1 = j1(k * R);
+        t += w * f * J0;
+        tR -= w * f * k * J1;
+        t1 += w * f1 * J0;
+        t2 += w * f2 * J0;
+    }
+    *T = t;
+    *TR = tR;
+    *T1 = t1;
+    *T2 = t2;
+}
+
+/* The wave part (FULL minus the Rankine terms) as a function of R, Z = z + zeta, s2 = z - zeta,
+ * with derivatives dW/dR and dW/dz (field point). */
+static int wave_part(const gf_green *g, double R, double z, double zeta, double complex *W, double complex *WR,
+                     double complex *Wz)
+{
+    double Z = z + zeta;
+    if (g->deep) {
+        if (g->kind != KIND_FINITE) {
+            *W = *WR = *Wz = 0.0;
+            return GF_OK;
+        }
+        double K = g->K, L, LX, LY;
+        gf_green_deep_L(K * R, -K * Z, &L, &LX, &LY);
+        double eZ = exp(K * Z), x = K * R;
+        *W = 2.0 * K * L - 2.0 * M_PI * I * K * eZ * j0(x);
+        *WR = 2.0 * K * K * LX + 2.0 * M_PI * I * K * K * eZ * j1(x);
+        *Wz = -2.0 * K * K * LY - 2.0 * M_PI * I * K * K * eZ * j0(x);
+        return GF_OK;
+    }
+    double h = g->h, s1 = Z + 2.0 * h, s2 = z - zeta;
+    if (R >= g->R_john) {
+        double complex G, GR, G1, G2;
+        john_series(g, R, s1, s2, &G, &GR, &G1, &G2);
+        /* subtract the Rankine terms */
+        double dz[3] = {z - zeta, Z, Z + 2.0 * h};
+        double complex w = G, wR = GR, wz = G1 + G2;
+        for (int k = 0; k < g->nrank; k++) {
+            double r = hypot(R, dz[k]), c = g->rank[k].coef;
+            w -= c / r;
+            wR += c * R / (r * r * r);
+            wz += c * dz[k] / (r * r * r);
+        }
+        *W = w;
+        *WR = wR;
+        *Wz = wz;
+        return GF_OK;
+    }
+    double T, TR, T1, T2;
+    k_integral(g, R, s1, s2, &T, &TR, &T1, &T2);
+    double complex w = T, wR = TR, wz = T1 + T2;
+    if (g->kind == KIND_FINITE) {
+        double L, LX, LY, c = g->cP;
+        gf_green_deep_L(c * R, -c * Z, &L, &LX, &LY);
+        w += g->cD * L;
+        wR += g->cD * c * LX;
+        wz -= g->cD * c * LY;
+        double P1, P1s, P2, P2s, x = g->k0 * R;
+        prop_P(g, s1, &P1, &P1s);
+        prop_P(g, s2, &P2, &P2s);
+        double J0 = j0(x), J1 = j1(x);
+        w -= 2.0 * M_PI * I * (P1 + P2) * J0;
+        wR += 2.0 * M_PI * I * (P1 + P2) * g->k0 * J1;
+        wz -= 2.0 * M_PI * I * (P1s + P2s) * J0;
+    } else if (g->kind == KIND_ZERO) {
+        w += g->zero_const;
+    }
+    *W = w;
+    *WR = wR;
+    *Wz = wz;
+    return GF_OK;
+}
+
+int gf_green_eval(const gf_green *g, const double x[3], const double xi[3], int part, double complex *G,
+                  double complex dG[3])
+{
+    *G = 0.0;
+    if (dG) dG[0] = dG[1] = dG[2] = 0.0;
+    for (int i = 0; i < 3; i++)
+        if (!isfinite(x[i]) || !isfinite(xi[i]))
+            return GF_ERROR(NULL, GF_EINVAL, "green: non-finite coordinate");
+    double z = x[2], zeta = xi[2], h = g->h, tol = g->deep ? 1e-9 : 1e-9 * h;
+    if (z > 0.0 && z <= tol) z = 0.0;
+    if (zeta > 0.0 && zeta <= tol) zeta = 0.0;
+    if (!g->deep) {
+        if (z < -h && z >= -h - tol) z = -h;
+        if (zeta < -h && zeta >= -h - tol) zeta = -h;
+    }
+    if (z > 0.0 || zeta > 0.0 || (!g->deep && (z < -h || zeta < -h))) return GF_EINVAL;
+    double dx = x[0] - xi[0], dy = x[1] - xi[1], R = hypot(dx, dy), Z = z + zeta;
+    double rankdz[3] = {z - zeta, Z, Z + 2.0 * h};
+    int singular_log = g->kind == KIND_FINITE && R == 0.0 && Z == 0.0;
+    double complex W = 0.0, WR = 0.0, Wz = 0.0;
+    if (singular_log) return GF_EINVAL;
+    wave_part(g, R, z, zeta, &W, &WR, &Wz);
+    if (part == GF_GREEN_FULL) {
+        for (int k = 0; k < g->nrank; k++) {
+            double r = hypot(R, rankdz[k]), c = g->rank[k].coef;
+            if (r == 0.0) {
+                *G = 0.0;
+                return GF_EINVAL;
+            }
+            W += c / r;
+            WR -= c * R / (r * r * r);
+            Wz -= c * rankdz[k] / (r * r * r);
+        }
+    }
+    *G = W;
+    if (dG) {
+        dG[0] = R > 0.0 ? WR * (dx / R) : 0.0;
+        dG[1] = R > 0.0 ? WR * (dy / R) : 0.0;
+        dG[2] = Wz;
+    }
+    return GF_OK;
+}
+
+int gf_green_eval_many(const gf_green *g, int n, const double (*x)[3], const double (*xi)[3], int part,
+                       double complex *G, double complex (*dG)[3])
+{
+    int rc = GF_OK;
+    for (int i = 0; i < n; i++) {
+        int r = gf_green_eval(g, x[i], xi[i], part, &G[i], dG ? dG[i] : NULL);
+        if (r && !rc) rc = r;
+    }
+    return rc;
+}

@@ -1,0 +1,21 @@
+/* Internal pieces of the Green-function module (solver/green*.c); not a public interface. */
+#ifndef GF_GREEN_INTERNAL_H
+#define GF_GREEN_INTERNAL_H
+
+#define GF_EULER_GAMMA 0.57721566490153286061
+
+/* The deep-water wave integral in units of K (X = K R, Y = -K (z + zeta) >= 0):
+ *   L(X, Y) = PV int_0^inf e^{-tY} J0(tX) / (t - 1) dt,
+ * evaluated from the exact reduction (L_Y + L = -1/rho, rho = sqrt(X^2 + Y^2)):
+ *   L = -e^{-Y} [ (pi/2)(H0(X) + Y0(X)) + int_0^Y e^u / sqrt(X^2 + u^2) du ]
+ * (H0 Struve, Y0 Bessel; cf. Newman 1985, J. Eng. Math. 19; Telste & Noblesse 1986) with the
+ * logarithmic singularity at rho -> 0 taken out analytically. Outputs L, dL/dX, dL/dY. */
+void gf_green_deep_L(double X, double Y, double *L, double *LX, double *LY);
+
+/* Modified Bessel functions K0(x), K1(x) for x > 0 (exponentially scaled: returns e^x K). */
+void gf_green_bessel_k01_scaled(double x, double *k0s, double *k1s);
+
+/* Gauss-Legendre nodes and weights on [-1, 1] for n points (n <= 64). */
+void gf_green_gauss_legendre(int n, double *x, double *w);
+
+#endif
