@@ -355,7 +355,6 @@ static void integrand(const gf_green *g, double k, unsigned char m, double s1, d
         v += q * (e1p + e1m + e2p + e2m);
         v1 += q * k * (e1p - e1m);
         v2 += q * k * sg * (e2p - e2m);
-        if (g->kind == KIND_ZERO) v -= 2.0 * exp(-k * h) / (k * h);
     }
     if (m & MASK_D) {
         double d;
@@ -379,6 +378,8 @@ static void k_integral(const gf_green *g, double R, double s1, double s2, double
         integrand(g, k, g->mq[i], s1, s2, &f, &f1, &f2);
         double J0 = j0(k * R), J1 = j1(k * R);
         t += w * f * J0;
+        /* K = 0: the R-independent regularisation -2 e^{-kh}/(kh) of the 1/(kh) behaviour at k -> 0 */
+        if (g->kind == KIND_ZERO) t -= w * 2.0 * exp(-k * g->h) / (k * g->h);
         tR -= w * f * k * J1;
         t1 += w * f1 * J0;
         t2 += w * f2 * J0;
@@ -391,8 +392,8 @@ static void k_integral(const gf_green *g, double R, double s1, double s2, double
 
 /* The wave part (FULL minus the Rankine terms) as a function of R, Z = z + zeta, s2 = z - zeta,
  * with derivatives dW/dR and dW/dz (field point). */
-static int wave_part(const gf_green *g, double R, double z, double zeta, double complex *W, double complex *WR,
-                     double complex *Wz)
+static int wave_part(const gf_green *g, double R, double z, double zeta, int part, double complex *W,
+                     double complex *WR, double complex *Wz)
 {
     double Z = z + zeta;
     if (g->deep) {
@@ -412,6 +413,13 @@ static int wave_part(const gf_green *g, double R, double z, double zeta, double 
     if (R >= g->R_john) {
         double complex G, GR, G1, G2;
         john_series(g, R, s1, s2, &G, &GR, &G1, &G2);
+        if (part == GF_GREEN_FULL) {
+            /* returned as is: adding and removing the Rankine terms would cost digits where G is small */
+            *W = G;
+            *WR = GR;
+            *Wz = G1 + G2;
+            return 1;
+        }
         /* subtract the Rankine terms */
         double dz[3] = {z - zeta, Z, Z + 2.0 * h};
         double complex w = G, wR = GR, wz = G1 + G2;
@@ -424,7 +432,7 @@ static int wave_part(const gf_green *g, double R, double z, double zeta, double 
         *W = w;
         *WR = wR;
         *Wz = wz;
-        return GF_OK;
+        return 0;
     }
     double T, TR, T1, T2;
     k_integral(g, R, s1, s2, &T, &TR, &T1, &T2);
@@ -472,8 +480,8 @@ int gf_green_eval(const gf_green *g, const double x[3], const double xi[3], int 
     int singular_log = g->kind == KIND_FINITE && R == 0.0 && Z == 0.0;
     double complex W = 0.0, WR = 0.0, Wz = 0.0;
     if (singular_log) return GF_EINVAL;
-    wave_part(g, R, z, zeta, &W, &WR, &Wz);
-    if (part == GF_GREEN_FULL) {
+    int is_full = wave_part(g, R, z, zeta, part, &W, &WR, &Wz);
+    if (part == GF_GREEN_FULL && !is_full) {
         for (int k = 0; k < g->nrank; k++) {
             double r = hypot(R, rankdz[k]), c = g->rank[k].coef;
             if (r == 0.0) {
@@ -484,6 +492,12 @@ int gf_green_eval(const gf_green *g, const double x[3], const double xi[3], int 
             WR -= c * R / (r * r * r);
             Wz -= c * rankdz[k] / (r * r * r);
         }
+    }
+    if (g->kind == KIND_INF && part == GF_GREEN_FULL && (z == 0.0 || zeta == 0.0)) {
+        /* phi = 0 on z = 0: G vanishes exactly (and with it its tangential derivatives) */
+        W = 0.0;
+        WR = 0.0;
+        if (zeta == 0.0) Wz = 0.0;
     }
     *G = W;
     if (dG) {

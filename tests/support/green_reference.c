@@ -108,7 +108,7 @@ void gf_ref_bessel_k(double x, double *k0, double *k1)
 {
     kctx c = {x};
     double res[2] = {0, 0}, tmax = acosh(1.0 + 48.0 / x);
-    integrate(k_integrand, &c, 2, 0.0, tmax, 0.5, 1e-17, res);
+    integrate(k_integrand, &c, 2, 0.0, tmax, 0.5, 1e-15, res);
     double ex = exp(-x);
     *k0 = res[0] * ex;
     *k1 = res[1] * ex;
@@ -195,7 +195,10 @@ static void ratio(const fctx *c, double k, double u, int near, double s, double 
     double h = c->h, K = c->K;
     /* near the pole (k = k0 + u): D = u sinh(kh) + k0 sinh(uh)/cosh(k0 h), exact without cancellation */
     if (near && k * h < 30.0) {
-        double D = u * sinh(k * h) + c->k0 * sinh(u * h) / cosh(c->k0 * h);
+        double uh = u * h, k0h = c->k0 * h, q;
+        if (fabs(uh) < 20.0) q = sinh(uh) / cosh(k0h);
+        else q = (uh < 0 ? -1.0 : 1.0) * exp(fabs(uh) - k0h) * (1.0 - exp(-2.0 * fabs(uh))) / (1.0 + exp(-2.0 * k0h));
+        double D = u * sinh(k * h) + c->k0 * q;
         double e = exp(-k * h);
         *rc = e * cosh(k * s) / D;
         *rs = e * sinh(k * s) / D;
@@ -296,8 +299,10 @@ static double ref_k0(double h, double K)
 /* C0 cosh k0(z+h) cosh k0(zeta+h), in logs to avoid overflow */
 static double ref_c0cc(double h, double K, double k0, double z, double zeta, double *dz)
 {
-    double dk = 2.0 * K / expm1(2.0 * k0 * h); /* k0 - K */
-    double num = dk * (k0 + K), lc0 = log(num) - log(h * num + K);
+    /* k0 - K = K (coth k0h - 1) = 2K / (e^{2 k0 h} - 1), in logs */
+    double x2 = 2.0 * k0 * h, ldk = log(2.0 * K) - (x2 > 40.0 ? x2 : log(expm1(x2)));
+    double lnum = ldk + log(k0 + K), num = exp(lnum);
+    double lc0 = lnum - log(h * num + K);
     double a = k0 * (z + h), b = k0 * (zeta + h);
     double la = a + log1p(exp(-2.0 * a)) - M_LN2, lb = b + log1p(exp(-2.0 * b)) - M_LN2;
     double v = exp(lc0 + la + lb);
@@ -310,15 +315,26 @@ static int ref_fd_integral(double h, double K, int kind, double R, double z, dou
 {
     fctx c = {h, K, 0.0, R, z, zeta, kind};
     double Z = z + zeta, res[3] = {0, 0, 0};
-    double lmax = fmin(0.5 / h, R > 0 ? 1.0 / R : 1e300), tol = 1e-14 / h;
+    double lmax = fmin(0.5 / h, R > 0 ? 1.0 / R : 1e300), tol = 1e-12 / h;
     double tail = 50.0 / h;
     if (kind == 0) {
         c.k0 = ref_k0(h, K);
         double k0 = c.k0;
-        integrate(fd_fold, &c, 3, 0.0, k0, fmin(lmax, 0.25 * k0), tol, res);
-        integrate(as_fold, &c, 3, 0.0, K, fmin(lmax, 0.25 * K), tol, res);
-        integrate(as_only, &c, 3, 2.0 * K, 2.0 * k0, lmax, tol, res);
-        integrate(fd_minus_as, &c, 3, 2.0 * k0, 2.0 * k0 + tail, lmax, tol, res);
+        if (K * h <= 3.0) {
+            /* poles well apart: fold each over [0, 2 pole] */
+            integrate(fd_fold, &c, 3, 0.0, k0, fmin(lmax, 0.25 * k0), tol, res);
+            integrate(as_fold, &c, 3, 0.0, K, fmin(lmax, 0.25 * K), tol, res);
+            integrate(as_only, &c, 3, 2.0 * K, 2.0 * k0, lmax, tol, res);
+            integrate(fd_minus_as, &c, 3, 2.0 * k0, 2.0 * k0 + tail, lmax, tol, res);
+        } else {
+            /* k0 - K = 2K/(e^{2k0h}-1) small: nested folds sharing the left edge k0 - d */
+            double d = fmin(k0, 5.0 / h), dK = d - (k0 - K);
+            if (k0 - d > 0.0) integrate(fd_minus_as, &c, 3, 0.0, k0 - d, lmax, tol, res);
+            integrate(fd_fold, &c, 3, 0.0, d, fmin(lmax, 0.25 * d), tol, res);
+            integrate(as_fold, &c, 3, 0.0, dK, fmin(lmax, 0.25 * dK), tol, res);
+            if (k0 + d > K + dK) integrate(as_only, &c, 3, K + dK, k0 + d, lmax, tol, res);
+            integrate(fd_minus_as, &c, 3, k0 + d, k0 + d + tail, lmax, tol, res);
+        }
     } else {
         integrate(fd_minus_as, &c, 3, 0.0, tail, lmax, tol, res);
     }
@@ -394,7 +410,9 @@ static int ref_fd_john(double h, double K, int kind, double R, double z, double 
             }
         }
         double kn = x / h;
-        if (kn * R > 50.0) break;
+        /* stop when the terms (decaying like e^{-k_n R}) no longer matter relative to the sum */
+        if (kn * R > 700.0) break;
+        if (kn * R > 50.0 && exp(-kn * R) * 4.0 / h < 1e-18 * cabs(v)) break;
         double coef = kind == 0 ? (kn * kn + K * K) / (h * (kn * kn + K * K) - K) : 1.0 / h;
         double k0v, k1v;
         gf_ref_bessel_k(kn * R, &k0v, &k1v);
