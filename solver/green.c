@@ -477,14 +477,15 @@ int gf_green_eval(const gf_green *g, const double x[3], const double xi[3], int 
     if (z > 0.0 || zeta > 0.0 || (!g->deep && (z < -h || zeta < -h))) return GF_EINVAL;
     double dx = x[0] - xi[0], dy = x[1] - xi[1], R = hypot(dx, dy), Z = z + zeta;
     double rankdz[3] = {z - zeta, Z, Z + 2.0 * h};
-    int singular_log = g->kind == KIND_FINITE && R == 0.0 && Z == 0.0;
+    /* closer than GF_GREEN_COINCIDENT to a singular point counts as on it (1/r^2 must stay finite) */
+    int singular_log = g->kind == KIND_FINITE && hypot(R, Z) < GF_GREEN_COINCIDENT;
     double complex W = 0.0, WR = 0.0, Wz = 0.0;
     if (singular_log) return GF_EINVAL;
     int is_full = wave_part(g, R, z, zeta, part, &W, &WR, &Wz);
     if (part == GF_GREEN_FULL && !is_full) {
         for (int k = 0; k < g->nrank; k++) {
             double r = hypot(R, rankdz[k]), c = g->rank[k].coef;
-            if (r == 0.0) {
+            if (r < GF_GREEN_COINCIDENT) {
                 *G = 0.0;
                 return GF_EINVAL;
             }

@@ -43,13 +43,16 @@ void gf_green_free(gf_green **g);
 
 enum { GF_GREEN_FULL = 0, GF_GREEN_WAVE = 1 };
 
+/* Points closer than this (m) to a singular point count as on it. */
+#define GF_GREEN_COINCIDENT 1e-100
+
 /* G and grad_x G (gradient with respect to the FIELD point x) at x for a source at xi.
  * FULL: the complete G above. WAVE: FULL minus the Rankine terms of gf_green_rankine_terms
  * (which the panel integrals integrate exactly); what remains is bounded except for a
  * logarithmic singularity at R = 0, z + zeta = 0 when 0 < K < inf.
  * Points must lie in the fluid: -h <= z, zeta <= 0 (GF_EINVAL otherwise; tiny excursions
  * of 1e-9 h are clamped). At a singular point (r = 0 for FULL, or R = 0 and z = zeta = 0 where
- * the wave part is log-singular) the function returns GF_EINVAL and sets G and dG to 0.
+ * the wave part is log-singular) the function returns GF_EINVAL and sets G and dG to 0 (closer than GF_GREEN_COINCIDENT counts as on it).
  * dG may be NULL when only G is wanted. */
 int gf_green_eval(const gf_green *g, const double x[3], const double xi[3], int part,
                   double complex *G, double complex dG[3]);

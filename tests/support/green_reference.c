@@ -163,14 +163,16 @@ double gf_ref_deep_L(double X, double Y, int method, double *LX, double *LY)
     lctx c = {X, Y};
     if (method == 0) method = X > Y ? 2 : 1;
     double res[3] = {0, 0, 0};
+    /* L ~ -1/rho far out, where G = 1/r + 1/r1 + 2K L cancels: hold L to 1e-15 relative there */
+    double rho = hypot(X, Y), tol = 1e-15 * (rho > 1.0 ? 1.0 / rho : 1.0);
     if (method == 1) {
         double cap = X > 0 ? 2.0 / X : 1e300;
-        integrate(l_direct_fold, &c, 3, 0.0, 1.0, 0.125, 1e-15, res);
-        integrate(l_direct_tail, &c, 3, 2.0, 2.0 + 48.0 / Y, cap, 1e-15, res);
+        integrate(l_direct_fold, &c, 3, 0.0, 1.0, 0.125, tol, res);
+        integrate(l_direct_tail, &c, 3, 2.0, 2.0 + 48.0 / Y, cap, tol, res);
     } else {
         double cap = Y > 0 ? 2.0 / Y : 1e300;
-        integrate(l_rot_sq, &c, 3, 0.0, 1.0, 0.25, 1e-15, res);
-        integrate(l_rot_tail, &c, 3, 1.0, 1.0 + 48.0 / X, cap, 1e-15, res);
+        integrate(l_rot_sq, &c, 3, 0.0, 1.0, 0.25, tol, res);
+        integrate(l_rot_tail, &c, 3, 1.0, 1.0 + 48.0 / X, cap, tol, res);
         double eY = exp(-Y);
         res[0] += -M_PI * eY * y0(X);
         res[1] += M_PI * eY * y1(X);

@@ -1,0 +1,357 @@
+/* solver/green.h against the independent reference (tests/support/green_reference.c) over random
+ * points in every regime of issue 3, plus the limits, the Rankine/WAVE split, errors, NaN-freedom
+ * and determinism.
+ *
+ * Criterion (issue 3): |G - G_ref| <= 1e-6 |G_ref| and |grad G - grad G_ref| <= 1e-5 |grad G_ref|,
+ * points closer than 1e-6 m to a singular point (the source, its bed image, and for 0 < K < inf the
+ * free-surface image, where the wave part is log-singular) left out. Where G or a gradient vanishes
+ * exactly (K = inf on z = 0, dG/dz on the bed, the far field of very high frequencies) relative error
+ * is meaningless; there an absolute floor at the rounding level of the terms that cancel applies:
+ * 1e-12 sum_k |c_k|/r_k for G and 1e-12 sum_k |c_k|/r_k^2 for the gradient (Rankine terms c_k/r_k).
+ *
+ * Points per regime: GF_GREEN_POINTS (default 300; seven regimes). */
+#include "tests/support/test_support.h"
+
+#include <complex.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "solver/green.h"
+#include "tests/support/green_reference.h"
+
+static unsigned long long rng_state;
+static double urand(void)
+{
+    rng_state = rng_state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return (double)(rng_state >> 11) * (1.0 / 9007199254740992.0);
+}
+
+static int npoints(void)
+{
+    const char *e = getenv("GF_GREEN_POINTS");
+    int n = e ? atoi(e) : 300;
+    return n > 0 ? n : 300;
+}
+
+static double gradnorm(const double complex d[3])
+{
+    return sqrt(creal(d[0] * conj(d[0]) + d[1] * conj(d[1]) + d[2] * conj(d[2])));
+}
+
+/* a depth in [-L, 0]: on the surface, on the bed, very near the surface, or anywhere */
+static double pick_depth(double L, int bed)
+{
+    double u = urand();
+    if (u < 0.15) return 0.0;
+    if (bed && u < 0.25) return -L;
+    if (u < 0.45) return -L * pow(10.0, -6.0 * urand());
+    return -L * urand();
+}
+
+typedef struct regime {
+    const char *name;
+    int deep;          /* 1 deep water */
+    double kh_lo, kh_hi; /* K h (finite depth) or K L (deep, L = 1/K... ) range, log-uniform; 0/inf fixed */
+} regime;
+
+typedef struct stats {
+    int n, fails;
+    double worst_g, worst_grad;
+} stats;
+
+static void compare_point(double h, double K, const double x[3], const double xi[3], stats *st)
+{
+    gf_error err = {0};
+    gf_green *g = gf_green_alloc(h, K, &err);
+    assert_non_null(g);
+    double complex G, dG[3], Gr, dGr[3];
+    int rc = gf_green_eval(g, x, xi, GF_GREEN_FULL, &G, dG);
+    int rr = gf_ref_green(h, K, x, xi, GF_REF_AUTO, &Gr, dGr);
+    gf_rankine_term t[3];
+    int nt = gf_green_rankine_terms(g, t, 3);
+    double sg = 0.0, sd = 0.0, R = hypot(x[0] - xi[0], x[1] - xi[1]);
+    for (int k = 0; k < nt; k++) {
+        double r = hypot(R, x[2] - (t[k].zsign * xi[2] + t[k].zshift));
+        sg += fabs(t[k].coef) / r;
+        sd += fabs(t[k].coef) / (r * r);
+    }
+    gf_green_free(&g);
+    st->n++;
+    double complex d[3] = {dG[0] - dGr[0], dG[1] - dGr[1], dG[2] - dGr[2]};
+    double eg = cabs(G - Gr), ed = gradnorm(d);
+    double rel_g = eg / cabs(Gr), rel_d = ed / gradnorm(dGr);
+    int ok = rc == 0 && rr == 0 && isfinite(creal(G)) && isfinite(cimag(G)) && eg <= 1e-6 * cabs(Gr) + 1e-12 * sg &&
+             ed <= 1e-5 * gradnorm(dGr) + 1e-12 * sd;
+    /* worst relative errors among the points where G (gradient) is not below the rounding floor */
+    if (cabs(Gr) > 1e-9 * sg && rel_g > st->worst_g) st->worst_g = rel_g;
+    if (gradnorm(dGr) > 1e-9 * sd && rel_d > st->worst_grad) st->worst_grad = rel_d;
+    if (!ok) {
+        st->fails++;
+        if (st->fails <= 5)
+            print_message("FAIL h %.17g K %.17g x (%.17g %.17g %.17g) xi (%.17g %.17g %.17g): G %.15g%+.15gi ref "
+                          "%.15g%+.15gi (rel %.2e), grad rel %.2e, rc %d/%d\n",
+                          h, K, x[0], x[1], x[2], xi[0], xi[1], xi[2], creal(G), cimag(G), creal(Gr), cimag(Gr), rel_g,
+                          rel_d, rc, rr);
+    }
+}
+
+static void run_regime(const regime *rg, unsigned long long seed)
+{
+    rng_state = seed;
+    stats st = {0, 0, 0.0, 0.0};
+    int n = npoints();
+    for (int i = 0; i < n; i++) {
+        double kh = rg->kh_lo == rg->kh_hi ? rg->kh_lo : pow(10.0, log10(rg->kh_lo) + (log10(rg->kh_hi) - log10(rg->kh_lo)) * urand());
+        double h, K, L;
+        if (rg->deep) {
+            h = INFINITY;
+            L = pow(10.0, -1.0 + 3.0 * urand()); /* a length scale (m) */
+            K = isinf(kh) || kh == 0.0 ? kh : kh / L;
+        } else {
+            h = pow(10.0, 2.5 * urand()); /* 1 to 300 m */
+            L = h;
+            K = isinf(kh) || kh == 0.0 ? kh : kh / h;
+        }
+        double z = pick_depth(rg->deep ? 20.0 * L : h, !rg->deep), zeta = pick_depth(rg->deep ? 20.0 * L : h, !rg->deep);
+        double u = urand(), R;
+        if (u < 0.1) R = 0.0;
+        else if (u < 0.5) R = L * pow(10.0, -6.0 + 6.0 * urand());
+        else R = L * pow(10.0, 3.5 * urand());
+        if (R > 5000.0) R = 5000.0 * urand();
+        double th = 2.0 * M_PI * urand();
+        double x[3] = {3.0 + R * cos(th), -2.0 + R * sin(th), z}, xi[3] = {3.0, -2.0, zeta};
+        double r = hypot(R, z - zeta), r1 = hypot(R, z + zeta), r2 = rg->deep ? INFINITY : hypot(R, z + zeta + 2.0 * h);
+        if (r < 1e-6 || r2 < 1e-6 || (r1 < 1e-6 && K > 0.0 && !isinf(K))) continue;
+        compare_point(h, K, x, xi, &st);
+    }
+    print_message("%-34s %5d points: worst rel G %.2e, grad %.2e, %d outside the criterion\n", rg->name, st.n, st.worst_g,
+                  st.worst_grad, st.fails);
+    assert_int_equal(st.fails, 0);
+}
+
+static void test_green_deep_random(void **state)
+{
+    (void)state;
+    regime a = {"deep water, K L in [1e-3, 1e2]", 1, 1e-3, 1e2};
+    run_regime(&a, 101);
+    regime b = {"deep water, K = 0", 1, 0.0, 0.0};
+    run_regime(&b, 102);
+    regime c = {"deep water, K = inf", 1, INFINITY, INFINITY};
+    run_regime(&c, 103);
+}
+
+static void test_green_finite_low_random(void **state)
+{
+    (void)state;
+    regime a = {"finite depth, K h in [1e-4, 0.1]", 0, 1e-4, 0.1};
+    run_regime(&a, 201);
+}
+
+static void test_green_finite_mid_random(void **state)
+{
+    (void)state;
+    regime a = {"finite depth, K h in [0.1, 10]", 0, 0.1, 10.0};
+    run_regime(&a, 301);
+}
+
+static void test_green_finite_high_random(void **state)
+{
+    (void)state;
+    regime a = {"finite depth, K h in [10, 1e3]", 0, 10.0, 1e3};
+    run_regime(&a, 401);
+}
+
+static void test_green_finite_limits_random(void **state)
+{
+    (void)state;
+    regime a = {"finite depth, K = 0 (rigid lid)", 0, 0.0, 0.0};
+    run_regime(&a, 501);
+    regime b = {"finite depth, K = inf (phi = 0 on z = 0)", 0, INFINITY, INFINITY};
+    run_regime(&b, 502);
+}
+
+/* The tug's own case: h = 16 m, periods 2 to 20 s, ship-mesh distances. */
+static void test_green_tug_case(void **state)
+{
+    (void)state;
+    rng_state = 601;
+    stats st = {0, 0, 0.0, 0.0};
+    for (int i = 0; i < npoints(); i++) {
+        double T = 2.0 + 18.0 * urand(), w = 2.0 * M_PI / T, K = w * w / 9.81;
+        double x[3] = {50.0 * urand() - 25.0, 10.0 * urand() - 5.0, -6.0 * urand()};
+        double xi[3] = {50.0 * urand() - 25.0, 10.0 * urand() - 5.0, -6.0 * urand()};
+        if (i % 4 == 0) x[2] = 0.0;
+        compare_point(16.0, K, x, xi, &st);
+    }
+    print_message("%-34s %5d points: worst rel G %.2e, grad %.2e, %d outside the criterion\n", "tug, h = 16 m, T 2-20 s",
+                  st.n, st.worst_g, st.worst_grad, st.fails);
+    assert_int_equal(st.fails, 0);
+}
+
+/* WAVE = FULL - Rankine terms; the terms are the documented ones. */
+static void test_green_wave_split(void **state)
+{
+    (void)state;
+    const double depths[2] = {12.0, INFINITY}, Ks[3] = {0.0, 0.3, INFINITY};
+    for (int a = 0; a < 2; a++)
+        for (int b = 0; b < 3; b++) {
+            gf_error err = {0};
+            gf_green *g = gf_green_alloc(depths[a], Ks[b], &err);
+            assert_non_null(g);
+            gf_rankine_term t[3];
+            int n = gf_green_rankine_terms(g, t, 3);
+            assert_int_equal(n, isinf(depths[a]) ? 2 : 3);
+            assert_true(t[0].coef == 1.0 && t[0].zsign == 1.0 && t[0].zshift == 0.0);
+            assert_true(t[1].coef == (isinf(Ks[b]) ? -1.0 : 1.0) && t[1].zsign == -1.0 && t[1].zshift == 0.0);
+            if (n == 3) assert_true(t[2].coef == 1.0 && t[2].zsign == -1.0 && t[2].zshift == -2.0 * depths[a]);
+            double x[3] = {1.0, 2.0, -1.5}, xi[3] = {-0.5, 0.3, -4.0};
+            double complex Gf, Gw, df[3], dw[3];
+            assert_int_equal(gf_green_eval(g, x, xi, GF_GREEN_FULL, &Gf, df), 0);
+            assert_int_equal(gf_green_eval(g, x, xi, GF_GREEN_WAVE, &Gw, dw), 0);
+            double complex Gr = 0.0, dr[3] = {0, 0, 0};
+            for (int k = 0; k < n; k++) {
+                double d[3] = {x[0] - xi[0], x[1] - xi[1], x[2] - (t[k].zsign * xi[2] + t[k].zshift)};
+                double r = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+                Gr += t[k].coef / r;
+                for (int c = 0; c < 3; c++) dr[c] -= t[k].coef * d[c] / (r * r * r);
+            }
+            assert_true(cabs(Gf - (Gw + Gr)) <= 1e-13 * (cabs(Gf) + cabs(Gr)));
+            for (int c = 0; c < 3; c++) assert_true(cabs(df[c] - (dw[c] + dr[c])) <= 1e-12 * (gradnorm(df) + gradnorm(dr)));
+            /* the John-series branch too (R >= h) */
+            double xf[3] = {30.0, 0.0, -1.0};
+            assert_int_equal(gf_green_eval(g, xf, xi, GF_GREEN_FULL, &Gf, df), 0);
+            assert_int_equal(gf_green_eval(g, xf, xi, GF_GREEN_WAVE, &Gw, dw), 0);
+            Gr = 0.0;
+            for (int k = 0; k < n; k++) Gr += t[k].coef / hypot(hypot(xf[0] - xi[0], xf[1] - xi[1]), xf[2] - (t[k].zsign * xi[2] + t[k].zshift));
+            assert_true(cabs(Gf - (Gw + Gr)) <= 1e-13 * (cabs(Gf) + cabs(Gr)));
+            gf_green_free(&g);
+            assert_null(g);
+        }
+}
+
+/* w -> 0 and w -> inf: G(K) - c(K) -> G(0) (finite depth), G(K) -> G(0) (deep), G(K) -> G(inf) below the surface. */
+static void test_green_limits_smooth(void **state)
+{
+    (void)state;
+    double x[3] = {3.0, 1.0, -2.0}, xi[3] = {0.0, 0.0, -5.0};
+    double complex G0, d0[3], Gi, di[3];
+    for (int deep = 0; deep < 2; deep++) {
+        double h = deep ? INFINITY : 10.0;
+        gf_error err = {0};
+        gf_green *g0 = gf_green_alloc(h, 0.0, &err), *gi = gf_green_alloc(h, INFINITY, &err);
+        assert_non_null(g0);
+        assert_non_null(gi);
+        assert_int_equal(gf_green_eval(g0, x, xi, GF_GREEN_FULL, &G0, d0), 0);
+        assert_int_equal(gf_green_eval(gi, x, xi, GF_GREEN_FULL, &Gi, di), 0);
+        double prev0 = INFINITY, previ = INFINITY;
+        for (int e = 2; e <= 8; e += 2) {
+            double Klo = pow(10.0, -e) / 10.0, Khi = pow(10.0, e) / 10.0;
+            gf_green *gl = gf_green_alloc(h, Klo, &err), *gh = gf_green_alloc(h, Khi, &err);
+            double complex Gl, dl[3], Gh, dh[3];
+            assert_int_equal(gf_green_eval(gl, x, xi, GF_GREEN_FULL, &Gl, dl), 0);
+            assert_int_equal(gf_green_eval(gh, x, xi, GF_GREEN_FULL, &Gh, dh), 0);
+            double complex c = gf_green_k0_constant(gl);
+            double dlo = cabs(Gl - c - G0), dhi = cabs(Gh - Gi);
+            /* differences shrink like K ln K and 1/K */
+            assert_true(dlo < prev0 || dlo < 1e-12);
+            assert_true(dhi < previ || dhi < 1e-12);
+            prev0 = dlo;
+            previ = dhi;
+            gf_green_free(&gl);
+            gf_green_free(&gh);
+        }
+        assert_true(prev0 < 1e-5 * cabs(G0));
+        assert_true(previ < 1e-5 * cabs(Gi));
+        gf_green_free(&g0);
+        gf_green_free(&gi);
+    }
+}
+
+/* Inputs at the edges: no NaN/Inf for finite input, errors where documented. */
+static void test_green_edges(void **state)
+{
+    (void)state;
+    gf_error err = {0};
+    assert_null(gf_green_alloc(-1.0, 1.0, &err));
+    assert_int_equal(err.code, GF_EINVAL);
+    gf_error_clear(&err);
+    assert_null(gf_green_alloc(10.0, NAN, &err));
+    assert_int_equal(err.code, GF_EINVAL);
+    const double depths[3] = {16.0, 0.5, INFINITY};
+    const double Ks[7] = {0.0, 1e-9, 1e-4, 0.4, 50.0, 1e4, INFINITY};
+    const double Rs[8] = {0.0, 1e-300, 1e-12, 1e-7, 0.3, 16.0, 2e3, 1e7};
+    for (int a = 0; a < 3; a++)
+        for (int b = 0; b < 7; b++) {
+            gf_green *g = gf_green_alloc(depths[a], Ks[b], &err);
+            assert_non_null(g);
+            double h = isinf(depths[a]) ? 100.0 : depths[a];
+            const double zs[4] = {0.0, -1e-12, -0.37 * h, -h};
+            for (int i = 0; i < 8; i++)
+                for (int j = 0; j < 4; j++)
+                    for (int k = 0; k < 4; k++) {
+                        double x[3] = {Rs[i], 0.0, zs[j]}, xi[3] = {0.0, 0.0, zs[k]};
+                        double complex G, dG[3];
+                        for (int part = 0; part < 2; part++) {
+                            int rc = gf_green_eval(g, x, xi, part, &G, dG);
+                            int ok = isfinite(creal(G)) && isfinite(cimag(G));
+                            for (int c = 0; c < 3; c++) ok = ok && isfinite(creal(dG[c])) && isfinite(cimag(dG[c]));
+                            if (!ok) fail_msg("NaN/Inf at h %g K %g R %g z %g zeta %g part %d", depths[a], Ks[b], Rs[i], zs[j], zs[k], part);
+                            if (rc) {
+                                /* only at the singular points */
+                                double r = hypot(Rs[i], zs[j] - zs[k]), r1 = hypot(Rs[i], zs[j] + zs[k]);
+                                double r2 = hypot(Rs[i], zs[j] + zs[k] + 2.0 * h);
+                                int sing = r < GF_GREEN_COINCIDENT || (part == 0 && r1 < GF_GREEN_COINCIDENT && Ks[b] == 0.0) ||
+                                           (r1 < GF_GREEN_COINCIDENT && Ks[b] > 0.0) ||
+                                           (!isinf(depths[a]) && part == 0 && r2 < GF_GREEN_COINCIDENT);
+                                if (!sing) fail_msg("error %d at h %g K %g R %g z %g zeta %g", rc, depths[a], Ks[b], Rs[i], zs[j], zs[k]);
+                                assert_true(G == 0.0);
+                            }
+                        }
+                    }
+            /* outside the fluid */
+            double xo[3] = {1.0, 0.0, 0.5}, xi[3] = {0.0, 0.0, -1.0};
+            double complex G, dG[3];
+            assert_int_equal(gf_green_eval(g, xo, xi, GF_GREEN_FULL, &G, dG), GF_EINVAL);
+            gf_green_free(&g);
+        }
+    gf_green_free(NULL);
+}
+
+/* Thread safety and determinism: the same numbers from 2 threads as from 1. */
+static void test_green_threads(void **state)
+{
+    (void)state;
+    gf_error err = {0};
+    gf_green *g = gf_green_alloc(16.0, 0.25, &err);
+    enum { N = 400 };
+    static double x[N][3], xi[N][3];
+    static double complex G1[N], G2[N], d1[N][3], d2[N][3];
+    rng_state = 7;
+    for (int i = 0; i < N; i++) {
+        for (int c = 0; c < 2; c++) {
+            x[i][c] = 40.0 * urand();
+            xi[i][c] = 40.0 * urand();
+        }
+        x[i][2] = -6.0 * urand();
+        xi[i][2] = -6.0 * urand();
+    }
+    assert_int_equal(gf_green_eval_many(g, N, (const double(*)[3])x, (const double(*)[3])xi, GF_GREEN_FULL, G1, d1), 0);
+#pragma omp parallel for num_threads(2) schedule(static, 7)
+    for (int i = 0; i < N; i++) gf_green_eval(g, x[i], xi[i], GF_GREEN_FULL, &G2[i], d2[i]);
+    assert_memory_equal(G1, G2, sizeof G1);
+    assert_memory_equal(d1, d2, sizeof d1);
+    gf_green_free(&g);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_green_wave_split),       cmocka_unit_test(test_green_limits_smooth),
+        cmocka_unit_test(test_green_edges),            cmocka_unit_test(test_green_threads),
+        cmocka_unit_test(test_green_tug_case),         cmocka_unit_test(test_green_deep_random),
+        cmocka_unit_test(test_green_finite_low_random), cmocka_unit_test(test_green_finite_mid_random),
+        cmocka_unit_test(test_green_finite_high_random), cmocka_unit_test(test_green_finite_limits_random),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
