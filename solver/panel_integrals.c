@@ -379,6 +379,7 @@ typedef struct quad_ctx {
     int kneed; /* what to ask of the kernel */
     gf_panel_influence_result *out;
     gf_error *err;
+    double us, vs; /* the singular point's projection in the (u, v) square (NAN if none) */
 } quad_ctx;
 
 /* Bilinear map of [-1,1]^2 onto the panel in local (e1, e2) coordinates; Jacobian signed. */
@@ -415,6 +416,156 @@ static int gauss_count(double size_over_length, double size_over_dist, double to
     return 0;
 }
 
+/* Add one kernel evaluation at the in-plane point (X, Y) with weight w. */
+static int quad_point_local(quad_ctx *q, double X, double Y, double w)
+{
+    const gf_panel *p = q->p;
+    double xi[3];
+    to_global(p, X, Y, xi);
+    double complex G = 0, dGx[3] = {0, 0, 0}, dGxi[3] = {0, 0, 0};
+    int rc = q->kernel(q->user, q->x, xi, q->kneed, &G, dGx, dGxi, q->err);
+    if (rc) return rc;
+    gf_panel_influence_result *out = q->out;
+    out->npoint++;
+    if (q->need & GF_PANEL_NEED_S) out->S += w * G;
+    if (q->need & GF_PANEL_NEED_GRAD)
+        for (int k = 0; k < 3; k++) out->dS[k] += w * dGx[k];
+    if (q->need & GF_PANEL_NEED_D)
+        out->D += w * (p->normal[0] * dGxi[0] + p->normal[1] * dGxi[1] + p->normal[2] * dGxi[2]);
+    return GF_OK;
+}
+
+/* The same at (u, v) of the bilinear map (weight times its Jacobian). */
+static int quad_point(quad_ctx *q, double u, double v, double w)
+{
+    double X, Y, J;
+    map_local(q->p, u, v, &X, &Y, &J);
+    w *= J;
+    if (w == 0.0) return GF_OK;
+    return quad_point_local(q, X, Y, w);
+}
+
+/* Duffy's transformation (Duffy 1982) about a point P of a convex polygon C[nc] (in-plane
+ * coordinates if !param, else (u, v) of the bilinear map): triangles (P, C_e, C_e+1),
+ * xi = P + lambda (C_e - P + s (C_e+1 - C_e)), dA = lambda (twice the triangle area) dlambda ds,
+ * which removes a 1/r singularity at P. Along each edge s = s_f + t tan(phi) (t the relative
+ * distance of P to the edge, s_f its foot), which makes the 1/r part constant in phi however
+ * close P is to the edge. In lambda: intervals graded geometrically (at least 4 halvings, and
+ * down to dist / size for a singular point dist off the panel), the last one [0, b] with
+ * lambda = b mu^3, which smooths lambda log lambda. Used only where the kernel's length is at
+ * least twice that asked of a plain Gauss rule of the same size. */
+static int quad_duffy(quad_ctx *q, const double (*C)[2], int nc, double pu, double pv, double dist, double rad,
+                      int param)
+{
+    int gl = dist > 0.0 ? (int)ceil(log2(rad / dist)) + 1 : 4;
+    gl = gl < 4 ? 4 : gl > 40 ? 40 : gl;
+    const double *gx = gl_x + GL_NMAX * (GL_NMAX - 1) / 2, *gw = gl_w + GL_NMAX * (GL_NMAX - 1) / 2;
+    for (int e = 0; e < nc; e++) {
+        const double *A = C[e], *B = C[(e + 1) % nc];
+        double au = A[0] - pu, av = A[1] - pv, eu = B[0] - A[0], ev = B[1] - A[1];
+        double cr = au * ev - av * eu; /* twice the triangle's area */
+        double el2 = eu * eu + ev * ev;
+        if (!(cr > 1e-13 * el2)) continue; /* P on this edge (or a degenerate edge) */
+        double trel = cr / el2, sf = -(au * eu + av * ev) / el2;
+        double pa = atan((0.0 - sf) / trel), pb = atan((1.0 - sf) / trel);
+        /* phi pieces: split at 0, then each piece ends where the gap to pi/2 (where the edge's
+         * distance 1/cos(phi) is singular) has halved, so that it stays 1.5 widths away. */
+        double bk[32], piece[68];
+        int nb = 0, np = 0;
+        for (double bb = 0.0; nb < 30 && bb < fmax(-pa, pb);) {
+            bb += 0.5 * (0.5 * M_PI - bb);
+            bk[nb++] = bb;
+        }
+        piece[np++] = pa;
+        for (int k = nb - 1; k >= 0; k--)
+            if (-bk[k] > pa && -bk[k] < pb) piece[np++] = -bk[k];
+        if (pa < 0.0 && pb > 0.0) piece[np++] = 0.0;
+        for (int k = 0; k < nb; k++)
+            if (bk[k] > pa && bk[k] < pb) piece[np++] = bk[k];
+        piece[np++] = pb;
+        for (int ip = 0; ip + 1 < np; ip++) {
+            double pm = 0.5 * (piece[ip] + piece[ip + 1]), ph = 0.5 * (piece[ip + 1] - piece[ip]);
+            if (!(ph > 0.0)) continue;
+            for (int i = 0; i < GL_NMAX; i++) {
+                double phi = pm + ph * gx[i], c = cos(phi);
+                double sv = sf + trel * tan(phi), ds = trel / (c * c);
+                double Eu = au + sv * eu, Ev = av + sv * ev;
+                double hi = 1.0;
+                for (int il = 0; il <= gl; il++) {
+                    double lo = il < gl ? 0.5 * hi : 0.0;
+                    for (int j = 0; j < GL_NMAX; j++) {
+                        double lam, dl;
+                        if (il < gl) {
+                            lam = 0.5 * (lo + hi) + 0.5 * (hi - lo) * gx[j];
+                            dl = 0.5 * (hi - lo);
+                        } else {
+                            double mu = 0.5 * (1.0 + gx[j]);
+                            lam = hi * mu * mu * mu;
+                            dl = 0.5 * 3.0 * hi * mu * mu;
+                        }
+                        double w = gw[i] * ph * ds * gw[j] * dl * lam * cr;
+                        int rc = param ? quad_point(q, pu + lam * Eu, pv + lam * Ev, w)
+                                       : quad_point_local(q, pu + lam * Eu, pv + lam * Ev, w);
+                        if (rc) return rc;
+                    }
+                    hi = lo;
+                }
+            }
+        }
+    }
+    return GF_OK;
+}
+
+/* Duffy's rule on the sub-panel [u0,u1]x[v0,v1] about its point nearest (in (u, v)) to the
+ * singular point's projection. */
+static int quad_duffy_cell(quad_ctx *q, double u0, double u1, double v0, double v1, double rad)
+{
+    const gf_panel *p = q->p;
+    const double *xs = q->rule->singular;
+    double pu = fmin(fmax(q->us, u0), u1), pv = fmin(fmax(q->vs, v0), v1);
+    double X, Y, pc[3];
+    map_local(p, pu, pv, &X, &Y, NULL);
+    to_global(p, X, Y, pc);
+    double d[3] = {xs[0] - pc[0], xs[1] - pc[1], xs[2] - pc[2]};
+    const double C[4][2] = {{u0, v0}, {u1, v0}, {u1, v1}, {u0, v1}};
+    return quad_duffy(q, C, 4, pu, pv, norm3(d), rad, 1);
+}
+
+/* Duffy's rule on the whole panel (in-plane coordinates, exact for triangles too) about the
+ * point of the panel nearest to the singular point's projection. */
+static int quad_duffy_panel(quad_ctx *q)
+{
+    const gf_panel *p = q->p;
+    const double *xs = q->rule->singular;
+    double d[3] = {xs[0] - p->centroid[0], xs[1] - p->centroid[1], xs[2] - p->centroid[2]};
+    double X = dot3(d, p->e1), Y = dot3(d, p->e2), h = dot3(d, p->normal);
+    int nv = p->nvertex, inside = 1;
+    for (int i = 0; i < nv; i++) {
+        int j = (i + 1) % nv;
+        double ex = p->local[j][0] - p->local[i][0], ey = p->local[j][1] - p->local[i][1];
+        if (ex * (Y - p->local[i][1]) - ey * (X - p->local[i][0]) < 0.0) inside = 0;
+    }
+    double PX = X, PY = Y;
+    if (!inside) {
+        double best = INFINITY;
+        for (int i = 0; i < nv; i++) {
+            int j = (i + 1) % nv;
+            double ex = p->local[j][0] - p->local[i][0], ey = p->local[j][1] - p->local[i][1];
+            double s = ((X - p->local[i][0]) * ex + (Y - p->local[i][1]) * ey) / (ex * ex + ey * ey);
+            s = fmin(fmax(s, 0.0), 1.0);
+            double cx = p->local[i][0] + s * ex, cy = p->local[i][1] + s * ey;
+            double d2 = (cx - X) * (cx - X) + (cy - Y) * (cy - Y);
+            if (d2 < best) {
+                best = d2;
+                PX = cx;
+                PY = cy;
+            }
+        }
+    }
+    double dist = sqrt((PX - X) * (PX - X) + (PY - Y) * (PY - Y) + h * h);
+    return quad_duffy(q, (const double(*)[2])p->local, nv, PX, PY, dist, p->radius, 0);
+}
+
 static int quad_rec(quad_ctx *q, double u0, double u1, double v0, double v1, int level)
 {
     const gf_panel *p = q->p;
@@ -439,6 +590,13 @@ static int quad_rec(quad_ctx *q, double u0, double u1, double v0, double v1, int
         over_dist = dist > 0.0 ? rad / dist : INFINITY;
     }
     int n = gauss_count(over_len, over_dist, rule->tol);
+    /* Too close to the singular point for Gauss, but small against the kernel's length:
+     * Duffy's rule about the singular point (on the whole panel in its own plane, else on the
+     * sub-panel in (u, v)). */
+    if (n == 0 && rule->has_singular && gauss_count(2.0 * over_len, 0.0, rule->tol) > 0) {
+        if (level == 0) return quad_duffy_panel(q);
+        if (isfinite(q->us)) return quad_duffy_cell(q, u0, u1, v0, v1, rad);
+    }
     if (n == 0) {
         if (level < rule->max_level) {
             int rc = quad_rec(q, u0, um, v0, vm, level + 1);
@@ -450,27 +608,41 @@ static int quad_rec(quad_ctx *q, double u0, double u1, double v0, double v1, int
         n = GL_NMAX;
     }
     const double *gx = gl_x + n * (n - 1) / 2, *gw = gl_w + n * (n - 1) / 2;
-    gf_panel_influence_result *out = q->out;
-    for (int i = 0; i < n; i++) {
+    for (int i = 0; i < n; i++)
         for (int j = 0; j < n; j++) {
-            double u = um + hu * gx[i], v = vm + hv * gx[j];
-            double X, Y, J, xi[3];
-            map_local(p, u, v, &X, &Y, &J);
-            to_global(p, X, Y, xi);
-            double w = gw[i] * gw[j] * hu * hv * J;
-            if (w == 0.0) continue;
-            double complex G = 0, dGx[3] = {0, 0, 0}, dGxi[3] = {0, 0, 0};
-            int rc = q->kernel(q->user, q->x, xi, q->kneed, &G, dGx, dGxi, q->err);
+            int rc = quad_point(q, um + hu * gx[i], vm + hv * gx[j], gw[i] * gw[j] * hu * hv);
             if (rc) return rc;
-            out->npoint++;
-            if (q->need & GF_PANEL_NEED_S) out->S += w * G;
-            if (q->need & GF_PANEL_NEED_GRAD)
-                for (int k = 0; k < 3; k++) out->dS[k] += w * dGx[k];
-            if (q->need & GF_PANEL_NEED_D)
-                out->D += w * (p->normal[0] * dGxi[0] + p->normal[1] * dGxi[1] + p->normal[2] * dGxi[2]);
+        }
+    return GF_OK;
+}
+
+/* (u, v) of the in-plane point (X, Y) under the bilinear map, by Newton's method; NAN if it
+ * does not converge. */
+static void inverse_map(const gf_panel *p, double X, double Y, double *u, double *v)
+{
+    double a = 0.0, b = 0.0;
+    for (int it = 0; it < 50; it++) {
+        double x0, y0, J;
+        map_local(p, a, b, &x0, &y0, &J);
+        const double(*L)[2] = p->local;
+        double xu = 0.25 * ((1 - b) * (L[1][0] - L[0][0]) + (1 + b) * (L[2][0] - L[3][0]));
+        double yu = 0.25 * ((1 - b) * (L[1][1] - L[0][1]) + (1 + b) * (L[2][1] - L[3][1]));
+        double xv = 0.25 * ((1 - a) * (L[3][0] - L[0][0]) + (1 + a) * (L[2][0] - L[1][0]));
+        double yv = 0.25 * ((1 - a) * (L[3][1] - L[0][1]) + (1 + a) * (L[2][1] - L[1][1]));
+        double det = xu * yv - xv * yu;
+        if (!(fabs(det) > 0.0)) break;
+        double rx = X - x0, ry = Y - y0;
+        double da = (rx * yv - ry * xv) / det, db = (xu * ry - yu * rx) / det;
+        /* keep the iterate in a box around the square (the map degenerates far outside) */
+        a = fmin(fmax(a + da, -3.0), 3.0);
+        b = fmin(fmax(b + db, -3.0), 3.0);
+        if (fabs(da) + fabs(db) < 1e-13) {
+            *u = a;
+            *v = b;
+            return;
         }
     }
-    return GF_OK;
+    *u = *v = NAN;
 }
 
 int gf_panel_quadrature(const gf_panel *panel, const double x[3], gf_panel_kernel kernel, void *user,
@@ -479,7 +651,12 @@ int gf_panel_quadrature(const gf_panel *panel, const double x[3], gf_panel_kerne
 {
     memset(out, 0, sizeof *out);
     if (!(rule->tol > 0.0)) return GF_ERROR(err, GF_EINVAL, "panel quadrature: tol %g (expected > 0)", rule->tol);
-    quad_ctx q = {panel, x, kernel, user, rule, need, need, out, err};
+    quad_ctx q = {panel, x, kernel, user, rule, need, need, out, err, NAN, NAN};
+    if (rule->has_singular) {
+        const double *s = rule->singular;
+        double d[3] = {s[0] - panel->centroid[0], s[1] - panel->centroid[1], s[2] - panel->centroid[2]};
+        inverse_map(panel, dot3(d, panel->e1), dot3(d, panel->e2), &q.us, &q.vs);
+    }
     return quad_rec(&q, -1.0, 1.0, -1.0, 1.0, 0);
 }
 
