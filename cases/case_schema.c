@@ -1,0 +1,121 @@
+/* The schema of case files: every key a case may hold, with its type, default, range,
+ * unit and documentation. Unknown keys are errors. Names are "section.key" (exactly one
+ * dot). Rows are grouped by section; each area keeps its rows together.
+ * `gyroflume case --keys` prints this table; cases/README.md is generated from it. */
+#include <math.h>
+
+#include "cases/case.h"
+
+#define INF INFINITY
+
+static const gf_case_key schema[] = {
+    /* --- case: identification --- */
+    {"case.name", GF_KEY_STRING, "\"unnamed\"", 0, 0, NULL, "", "short name of the case, used in output file names"},
+    {"case.description", GF_KEY_STRING, "\"\"", 0, 0, NULL, "", "free text describing the case"},
+
+    /* --- environment --- */
+    {"environment.rho", GF_KEY_DOUBLE, "1025.0", 500, 2000, NULL, "kg/m^3", "water density"},
+    {"environment.g", GF_KEY_DOUBLE, "9.81", 1, 20, NULL, "m/s^2", "acceleration of gravity"},
+    {"environment.depth", GF_KEY_DOUBLE, "16.0", 0.01, INF, NULL, "m",
+     "water depth; \"inf\" for deep water (the paper's flume: 16 m)"},
+
+    /* --- ship: mass properties and the reference vessel of the seed paper (Table 2) --- */
+    {"ship.name", GF_KEY_STRING, "\"tug\"", 0, 0, NULL, "", "vessel name"},
+    {"ship.length", GF_KEY_DOUBLE, "32.2", 0.1, 500, NULL, "m", "length overall"},
+    {"ship.breadth", GF_KEY_DOUBLE, "9.1", 0.1, 100, NULL, "m", "moulded breadth"},
+    {"ship.depth", GF_KEY_DOUBLE, "4.5", 0.1, 50, NULL, "m", "moulded depth (keel to main deck)"},
+    {"ship.draft", GF_KEY_DOUBLE, "3.8", 0.01, 50, NULL, "m", "design draft"},
+    {"ship.mass", GF_KEY_DOUBLE, "0.0", 0, 1e10, NULL, "kg",
+     "displacement mass; 0 = the displaced mass rho V from the mesh"},
+    {"ship.gm_t", GF_KEY_DOUBLE, "0.0", 0, 100, NULL, "m",
+     "target transverse metacentric height; > 0 places the CoG at KG = KB + BM_T - GM_T (overrides ship.cog z)"},
+    {"ship.cog", GF_KEY_DOUBLES, "[0.0, 0.0, 0.0]", 3, 3, NULL, "m", "centre of gravity (x, y, z)"},
+    {"ship.reference_point", GF_KEY_DOUBLES, "[]", 0, 3, NULL, "m",
+     "reference point of the rotational modes; [] = the centre of gravity"},
+    {"ship.roll_inertia", GF_KEY_DOUBLE, "2370000.0", 0, 1e13, NULL, "kg m^2",
+     "roll moment of inertia about the CoG (the paper's 'total roll rotational inertia')"},
+    {"ship.pitch_gyradius", GF_KEY_DOUBLE, "0.25", 0.01, 1, NULL, "1/L", "pitch radius of gyration / length"},
+    {"ship.yaw_gyradius", GF_KEY_DOUBLE, "0.25", 0.01, 1, NULL, "1/L", "yaw radius of gyration / length"},
+    {"ship.roll_damping_linear", GF_KEY_DOUBLE, "53360.0", 0, 1e12, NULL, "N m s/rad",
+     "linear viscous roll damping (the paper's 53,360)"},
+
+    /* --- mesh --- */
+    {"mesh.source", GF_KEY_STRING, "\"tug\"", 0, 0, "tug|hemisphere|sphere|cylinder|box|file|cad", "",
+     "where the panels come from"},
+    {"mesh.file", GF_KEY_STRING, "\"\"", 0, 0, NULL, "", "mesh file (.gdf .dat .stl .msh) or CAD file (.step .iges .brep)"},
+    {"mesh.size", GF_KEY_DOUBLE, "0.5", 0.005, 100, NULL, "m", "target panel size"},
+
+    /* --- bem --- */
+
+    /* --- waves --- */
+    {"waves.spectrum", GF_KEY_STRING, "\"pm\"", 0, 0, "regular|pm|jonswap", "",
+     "regular wave, Pierson-Moskowitz or JONSWAP irregular sea"},
+    {"waves.hs", GF_KEY_DOUBLE, "1.5", 0, 30, NULL, "m", "significant wave height (the wave height of a regular wave)"},
+    {"waves.period", GF_KEY_DOUBLE, "4.0", 0.5, 60, NULL, "s", "wave period (see cases/README.md for which)"},
+    {"waves.heading", GF_KEY_DOUBLE, "90.0", -360, 360, NULL, "deg",
+     "direction the waves travel, from +x counter-clockwise (90: beam seas from starboard)"},
+    {"waves.seed", GF_KEY_INT, "1", 0, 2147483647, NULL, "", "seed of the random wave phases"},
+
+    /* --- gyro --- */
+    {"gyro.spin_rpm", GF_KEY_DOUBLE, "2000.0", 0, 100000, NULL, "r/min", "flywheel spin rate"},
+    {"gyro.controller", GF_KEY_STRING, "\"paper\"", 0, 0, "paper|damper|adaptive|locked|free", "",
+     "precession controller (bodies/controller.h): the paper's variable-gain law, passive damper, our adaptive law"},
+    /* gyro unit (bodies/gyro.h; defaults: the paper's Table 1 flywheel) -- gyro helper */
+    {"gyro.count", GF_KEY_INT, "1", 0, 8, NULL, "", "number of identical gyros (0 = none)"},
+    {"gyro.positions", GF_KEY_DOUBLES, "[-3.9, 0.0, 1.45]", 3, 24, NULL, "m",
+     "flywheel centres x, y, z per gyro (3 x count numbers; default 20 m from the bow, 0.75 m above the deck)"},
+    {"gyro.spin_inertia", GF_KEY_DOUBLE, "1275.0", 0, 1e9, NULL, "kg m^2", "flywheel polar inertia (Table 1)"},
+    {"gyro.gimbal_inertia", GF_KEY_DOUBLE, "700.0", 0, 1e9, NULL, "kg m^2",
+     "flywheel transverse + gimbal inertia about the precession axis (> 0)"},
+    {"gyro.mass", GF_KEY_DOUBLE, "5000.0", 0, 1e8, NULL, "kg", "mass of one gyro unit (Table 1 flywheel)"},
+    {"gyro.transverse_inertia", GF_KEY_DOUBLE, "700.0", 0, 1e9, NULL, "kg m^2",
+     "unit inertia about its own x and z axes (mass matrix only)"},
+    {"gyro.spin_up", GF_KEY_BOOL, "false", 0, 0, NULL, "", "start at zero spin and spin up with gyro.motor_torque"},
+    {"gyro.motor_torque", GF_KEY_DOUBLE, "0.0", 0, 1e9, NULL, "N m", "spin motor torque limit (0 = constant spin)"},
+    {"gyro.damper", GF_KEY_DOUBLE, "0.0", 0, 1e12, NULL, "N m s/rad",
+     "linear precession damper always present (the damper controller adds its own gyro.damper_design)"},
+    {"gyro.damper_design", GF_KEY_DOUBLE, "0.0", 0, 1e12, NULL, "N m s/rad",
+     "damper controller's c; 0 = design value H p_d / (w_d beta_d) (bodies/controller.c)"},
+    {"gyro.brake_torque", GF_KEY_DOUBLE, "0.0", 0, 1e12, NULL, "N m", "brake torque at full application"},
+    {"gyro.stop_angle", GF_KEY_DOUBLE, "70.0", 0.1, 179, NULL, "deg", "end stops at +-angle (soft stops)"},
+    {"gyro.stop_stiffness", GF_KEY_DOUBLE, "1e8", 0, 1e15, NULL, "N m/rad", "soft end-stop spring (> 0)"},
+    {"gyro.stop_damping", GF_KEY_DOUBLE, "1e5", 0, 1e15, NULL, "N m s/rad", "soft end-stop damper"},
+    {"gyro.actuator_limit", GF_KEY_DOUBLE, "\"inf\"", 0, INF, NULL, "N m", "actuator (servo) torque limit"},
+    {"gyro.controller_rate", GF_KEY_DOUBLE, "100.0", 0.01, 1e5, NULL, "Hz", "controller sample rate (zero-order hold)"},
+    {"gyro.servo_bandwidth", GF_KEY_DOUBLE, "20.0", 0.01, 1e5, NULL, "rad/s",
+     "precession-rate servo bandwidth (must be < controller rate)"},
+    {"gyro.window", GF_KEY_DOUBLE, "4.5", 0.01, 1e4, NULL, "s",
+     "sliding window of the roll-rate maximum (paper Eq. 11: slightly longer than the roll period)"},
+    {"gyro.roll_period", GF_KEY_DOUBLE, "4.2", 0.1, 1e3, NULL, "s", "roll period first guess (adaptive law)"},
+    {"gyro.beta_target", GF_KEY_DOUBLE, "52.5", 0.1, 179, NULL, "deg", "adaptive law: target precession amplitude"},
+    {"gyro.gain_max", GF_KEY_DOUBLE, "20.0", 0.001, 1e6, NULL, "", "adaptive law: largest gain b'/phi'"},
+
+    /* --- paper: the seed paper's Section 4 model and variable-gain law (bodies/paper_model.h) -- gyro helper --- */
+    {"paper.alpha", GF_KEY_DOUBLE, "9.545", 0, 1e6, NULL, "", "control standard parameter alpha (Section 4.2)"},
+    {"paper.chi", GF_KEY_DOUBLE, "1.2", 0, 1e6, NULL, "1/s", "precession-angle feedback gain chi"},
+    {"paper.gamma", GF_KEY_DOUBLES, "[0.0, 0.050, 0.139, 0.347, 1.000]", 5, 5, NULL, "",
+     "variable gains of levels 0..4 (Tables 3-4; level 4 at the smallest roll rates)"},
+    {"paper.rate_thresholds", GF_KEY_DOUBLES, "[0.100, 0.120, 0.281, 0.503]", 4, 4, NULL, "rad/s",
+     "roll-rate thresholds phi'_1..phi'_4 (Table 4), increasing"},
+    {"paper.spin_units", GF_KEY_STRING, "\"rad_s\"", 0, 0, "rad_s|rpm_as_rad_s", "",
+     "paper model: spin in rad/s as printed, or the r/min number read as rad/s (reproduces Table 5)"},
+    {"paper.block_coefficient", GF_KEY_DOUBLE, "0.45", 0.05, 1, NULL, "",
+     "paper model: Cb on length overall for the displacement when ship.mass = 0"},
+    {"paper.slope_factor", GF_KEY_DOUBLE, "1.0", 0, 10, NULL, "", "paper model: effective wave slope factor r"},
+    {"paper.finite_depth", GF_KEY_BOOL, "false", 0, 0, NULL, "",
+     "paper model: wavenumber at environment.depth instead of deep water"},
+    {"paper.window", GF_KEY_DOUBLE, "0.0", 0, 1e4, NULL, "s", "paper model: window tau; 0 = 1.1 x roll period"},
+    {"paper.gyro_on", GF_KEY_DOUBLE, "100.0", 0, 1e7, NULL, "s", "paper model: gyro switched on (Section 4.2)"},
+    {"paper.gyro_off", GF_KEY_DOUBLE, "200.0", 0, 1e7, NULL, "s", "paper model: gyro switched off"},
+
+    /* --- sim --- */
+    {"sim.duration", GF_KEY_DOUBLE, "600.0", 0, 1e7, NULL, "s", "simulated time"},
+    {"sim.dt", GF_KEY_DOUBLE, "0.01", 1e-6, 10, NULL, "s", "time step"},
+};
+
+const gf_case_key *gf_case_schema(int *nkeys)
+{
+    if (nkeys)
+        *nkeys = (int)(sizeof schema / sizeof schema[0]);
+    return schema;
+}
