@@ -17,6 +17,7 @@
 #include <string.h>
 
 #include "solver/green.h"
+#include "solver/waves.h"
 
 int gf_panel_green_init(gf_panel_green *pg, const gf_green *green, double depth, double K, gf_error *err)
 {
@@ -27,7 +28,8 @@ int gf_panel_green_init(gf_panel_green *pg, const gf_green *green, double depth,
     pg->green = green;
     pg->depth = depth;
     pg->K = K;
-    pg->k0 = gf_panel_wavenumber(depth, K);
+    /* k0 tanh(k0 h) = K: the dispersion relation with g = 1 and w = sqrt(K) */
+    pg->k0 = K > 0.0 && isfinite(K) ? gf_wavenumber(sqrt(K), depth, 1.0) : K;
     /* The wave part varies on the scale 1/k0 (oscillation and e^{k z} decay) and, in finite
      * depth, on the scale of the depth (the bed's images). */
     double len = INFINITY;

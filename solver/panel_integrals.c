@@ -659,22 +659,3 @@ int gf_panel_quadrature(const gf_panel *panel, const double x[3], gf_panel_kerne
     }
     return quad_rec(&q, -1.0, 1.0, -1.0, 1.0, 0);
 }
-
-/* ---- (d) the full Green function --------------------------------------------------------- */
-
-double gf_panel_wavenumber(double depth, double K)
-{
-    if (!(K > 0.0) || !isfinite(K) || !isfinite(depth)) return K;
-    /* k tanh(kh) = K: start from the deep or the shallow value, Newton on f = k tanh(kh) - K. */
-    double Kh = K * depth;
-    double y = Kh >= 1.0 ? Kh : sqrt(Kh); /* y = k h */
-    for (int it = 0; it < 100; it++) {
-        double th = tanh(y);
-        double f = y * th - Kh;
-        double df = th + y * (1.0 - th * th);
-        double dy = f / df;
-        y -= dy;
-        if (fabs(dy) <= 1e-15 * y) break;
-    }
-    return y / depth;
-}

@@ -184,7 +184,4 @@ int gf_panel_green_init(gf_panel_green *pg, const gf_green *green, double depth,
 int gf_panel_influence(const gf_panel_green *pg, const gf_panel *panel, const double x[3], int need,
                        int side, gf_panel_influence_result *out, gf_error *err);
 
-/* Progressive wavenumber k0 with k0 tanh(k0 h) = K (K for deep water), by Newton's method. */
-double gf_panel_wavenumber(double depth, double K);
-
 #endif

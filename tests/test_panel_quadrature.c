@@ -228,25 +228,12 @@ static void test_errors(void **state)
     assert_int_equal(gf_panel_quadrature(&tri, x, failing_kernel, NULL, &rule, GF_PANEL_NEED_S, &out, &err), GF_EINVAL);
 }
 
-/* The wavenumber solves k tanh(k h) = K (checked by substitution), deep water gives K. */
-static void test_wavenumber(void **state)
-{
-    (void)state;
-    for (double Kh = 1e-4; Kh < 2e3; Kh *= 3.7) {
-        double h = 16.0, K = Kh / h, k = gf_panel_wavenumber(h, K);
-        gf_assert_rel(k * tanh(k * h), K, 1e-14);
-        assert_true(k >= K);
-    }
-    gf_assert_close(gf_panel_wavenumber(INFINITY, 0.3), 0.3, 0.0);
-}
-
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_standin_kernel),
         cmocka_unit_test(test_polynomials),
         cmocka_unit_test(test_errors),
-        cmocka_unit_test(test_wavenumber),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
