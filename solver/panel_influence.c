@@ -31,10 +31,12 @@ int gf_panel_green_init(gf_panel_green *pg, const gf_green *green, double depth,
     /* k0 tanh(k0 h) = K: the dispersion relation with g = 1 and w = sqrt(K) */
     pg->k0 = K > 0.0 && isfinite(K) ? gf_wavenumber(sqrt(K), depth, 1.0) : K;
     /* The wave part varies on the scale 1/k0 (oscillation and e^{k z} decay) and, in finite
-     * depth, on the scale of the depth (the bed's images). */
+     * depth, near the images of the source that are not among the Rankine terms (repeated
+     * reflections in the bed and the surface, at least about h/2 away for points in the water):
+     * a singularity at distance d needs about the Gauss points of a wave of length d/6. */
     double len = INFINITY;
     if (K > 0.0 && isfinite(K)) len = 1.0 / fmax(pg->k0, K);
-    if (isfinite(depth)) len = fmin(len, depth);
+    if (isfinite(depth)) len = fmin(len, depth / 6.0);
     pg->length = len;
     pg->tol = 1e-8;
     pg->max_level = 14;

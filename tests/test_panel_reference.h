@@ -12,12 +12,14 @@
 #include <math.h>
 #include <string.h>
 
+#ifndef REF_NG
 #define REF_NG 12
+#endif
 #define REF_MAXV 8
 
 typedef void (*ref_fn)(void *user, const double xi[3], double *values);
 
-static void ref_gauss(double *x, double *w)
+static inline void ref_gauss(double *x, double *w)
 {
     for (int i = 0; i < REF_NG; i++) {
         double t = cos(M_PI * (i + 0.75) / (REF_NG + 0.5));
@@ -43,7 +45,7 @@ static void ref_gauss(double *x, double *w)
 }
 
 /* Intervals of [0, 1] graded towards 0 with `levels` halvings: [2^-k-1, 2^-k] and [0, 2^-levels]. */
-static int ref_graded(int levels, double *a, double *b)
+static inline int ref_graded(int levels, double *a, double *b)
 {
     int m = 0;
     double hi = 1.0;
@@ -58,12 +60,12 @@ static int ref_graded(int levels, double *a, double *b)
     return m + 1;
 }
 
-static double ref_dot(const double *a, const double *b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+static inline double ref_dot(const double *a, const double *b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 
 /* int over the planar polygon v[nv] (normal n, any orientation handled by the signed Jacobian
  * relative to n) of fn(xi) (nval components), singular or near-singular at xs. log_sing: the
  * kernel stays log-singular even in the plane (grade lambda fully). */
-static void ref_integrate(const double (*v)[3], int nv, const double n[3], const double xs[3], int log_sing,
+static inline void ref_integrate(const double (*v)[3], int nv, const double n[3], const double xs[3], int log_sing,
                           ref_fn fn, void *user, int nval, double *res)
 {
     double gx[REF_NG], gw[REF_NG];
@@ -104,7 +106,7 @@ static void ref_integrate(const double (*v)[3], int nv, const double n[3], const
     double dxs[3] = {xs[0] - P[0], xs[1] - P[1], xs[2] - P[2]};
     double dist = sqrt(ref_dot(dxs, dxs));
     /* (levels stop at lambda = 2^-40: below that xi rounds to xs and the rest is negligible) */
-    int lev_l = log_sing ? 40 : (dist > 1e-12 * size ? (int)ceil(log2(size / dist)) + 4 : 2);
+    int lev_l = dist > 1e-12 * size ? (int)ceil(log2(size / dist)) + 4 : (log_sing ? 40 : 2);
     if (lev_l < 2) lev_l = 2;
     if (lev_l > 40) lev_l = 40;
     double la[64], lb[64];
@@ -151,6 +153,36 @@ static void ref_integrate(const double (*v)[3], int nv, const double n[3], const
             }
         }
     }
+}
+
+/* For kernels smooth over the panel (field point well away): the bilinear map of the
+ * quadrilateral (a triangle as a quadrilateral with vertex 2 doubled) split into ncell x ncell
+ * cells with REF_NG x REF_NG Gauss points each. */
+static inline void ref_tensor(const double (*v)[3], int nv, const double n[3], int ncell, ref_fn fn, void *user, int nval,
+                       double *res)
+{
+    double gx[REF_NG], gw[REF_NG], vals[16];
+    ref_gauss(gx, gw);
+    const double *c[4] = {v[0], v[1], v[2], v[nv == 4 ? 3 : 2]};
+    for (int k = 0; k < nval; k++) res[k] = 0.0;
+    for (int cu = 0; cu < ncell; cu++)
+        for (int cv = 0; cv < ncell; cv++)
+            for (int i = 0; i < REF_NG; i++)
+                for (int j = 0; j < REF_NG; j++) {
+                    double u = (cu + 0.5 * (1.0 + gx[i])) / ncell, w = (cv + 0.5 * (1.0 + gx[j])) / ncell;
+                    double xi[3], du[3], dw[3];
+                    for (int a = 0; a < 3; a++) {
+                        xi[a] = (1 - u) * (1 - w) * c[0][a] + u * (1 - w) * c[1][a] + u * w * c[2][a] + (1 - u) * w * c[3][a];
+                        du[a] = (1 - w) * (c[1][a] - c[0][a]) + w * (c[2][a] - c[3][a]);
+                        dw[a] = (1 - u) * (c[3][a] - c[0][a]) + u * (c[2][a] - c[1][a]);
+                    }
+                    double cr[3] = {du[1] * dw[2] - du[2] * dw[1], du[2] * dw[0] - du[0] * dw[2],
+                                    du[0] * dw[1] - du[1] * dw[0]};
+                    double J = ref_dot(cr, n);
+                    fn(user, xi, vals);
+                    double wgt = 0.25 * gw[i] * gw[j] * J / (ncell * ncell);
+                    for (int k = 0; k < nval; k++) res[k] += wgt * vals[k];
+                }
 }
 
 #endif

@@ -1,0 +1,289 @@
+/* gf_panel_influence (part d): panel integrals of the complete free-surface Green function
+ * (solver/green.h) = exact Rankine terms + adaptive quadrature of the wave part, against the
+ * independent Duffy quadrature of tests/test_panel_reference.h applied to each Rankine term
+ * (graded towards x's own image) and to the wave part (graded towards x reflected in z = 0),
+ * for deep water and for h = 16 m, at points from on the panel to 100 panel sizes away.
+ * grad_xi of the wave part in the reference comes from reciprocity, G(x, xi) = G(xi, x), which
+ * is itself checked here. */
+#include "tests/support/test_support.h"
+
+#include <complex.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#if defined(__has_include)
+#if __has_include("solver/green.h")
+#define GF_PANEL_HAVE_GREEN 1
+#endif
+#endif
+
+#ifndef GF_PANEL_HAVE_GREEN
+/* solver/green.h (the green area) is not on this branch yet: nothing to test against. */
+static void test_needs_green(void **state)
+{
+    (void)state;
+    skip();
+}
+int main(void)
+{
+    const struct CMUnitTest tests[] = {cmocka_unit_test(test_needs_green)};
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
+#else
+#include "solver/green.h"
+#include "solver/panel_integrals.h"
+#include "tests/test_panel_reference.h"
+
+typedef struct shape {
+    const char *name;
+    int nv;
+    double v[4][3];
+} shape;
+
+static const shape shapes[] = {
+    {"lid quad", 4, {{0, 0, 0}, {0.5, 0, 0}, {0.5, 0.4, 0}, {0, 0.4, 0}}},
+    {"side quad", 4, {{0, 0, -0.5}, {0, 0, 0}, {0.6, 0, 0}, {0.6, 0, -0.5}}},
+    {"bilge triangle", 3, {{0, 0.5, -1.0}, {0.5, 0.55, -1.3}, {0.1, 0.9, -0.9}}},
+    {"keel quad", 4, {{0, 0, -3.8}, {0, 0.5, -3.8}, {0.6, 0.5, -3.8}, {0.6, 0, -3.8}}},
+};
+
+typedef struct wave_user {
+    const gf_green *g;
+    const double *x;
+    const double *n;
+    int failed;
+} wave_user;
+
+/* values: Re, Im of G, dG/dx, dG/dy, dG/dz, n . grad_xi G (WAVE part) */
+static void wave_fn(void *user, const double xi[3], double *val)
+{
+    wave_user *u = user;
+    double complex G, dG[3], G2, dGxi[3];
+    if (gf_green_eval(u->g, u->x, xi, GF_GREEN_WAVE, &G, dG) || gf_green_eval(u->g, xi, u->x, GF_GREEN_WAVE, &G2, dGxi))
+        u->failed = 1;
+    double complex D = u->n[0] * dGxi[0] + u->n[1] * dGxi[1] + u->n[2] * dGxi[2];
+    double complex all[5] = {G, dG[0], dG[1], dG[2], D};
+    for (int i = 0; i < 5; i++) {
+        val[2 * i] = creal(all[i]);
+        val[2 * i + 1] = cimag(all[i]);
+    }
+}
+
+typedef struct rk_user {
+    const double *x;
+    const double *n;
+    double zsign, zshift;
+} rk_user;
+
+/* values: S, dS/dx, dS/dy, dS/dz, D of 1/|x - (xi, eta, zsign zeta + zshift)| */
+static void rk_fn(void *user, const double xi[3], double *val)
+{
+    const rk_user *u = user;
+    double d[3] = {u->x[0] - xi[0], u->x[1] - xi[1], u->x[2] - (u->zsign * xi[2] + u->zshift)};
+    double r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2], r = sqrt(r2), r3 = r2 * r;
+    val[0] = 1.0 / r;
+    for (int k = 0; k < 3; k++) val[1 + k] = -d[k] / r3;
+    val[4] = (u->n[0] * d[0] + u->n[1] * d[1] + u->n[2] * u->zsign * d[2]) / r3;
+}
+
+static double cnorm3(const double complex *a)
+{
+    return sqrt(creal(a[0] * conj(a[0]) + a[1] * conj(a[1]) + a[2] * conj(a[2])));
+}
+
+/* Reference S, grad S, D of the complete G at x over shape s; the wave part by the Duffy
+ * reference, or (smooth = 1: x's image far from the panel) by a tensor Gauss rule, which needs
+ * far fewer evaluations of the Green function. */
+static void reference(const gf_green *g, const shape *s, const double n[3], const double x[3], int smooth,
+                      double complex *S, double complex dS[3], double complex *D)
+{
+    gf_rankine_term terms[8];
+    int nt = gf_green_rankine_terms(g, terms, 8);
+    *S = 0;
+    *D = 0;
+    dS[0] = dS[1] = dS[2] = 0;
+    for (int k = 0; k < nt; k++) {
+        rk_user u = {x, n, terms[k].zsign, terms[k].zshift};
+        double xs[3] = {x[0], x[1], terms[k].zsign * (x[2] - terms[k].zshift)}, r[5];
+        ref_integrate((const double(*)[3])s->v, s->nv, n, xs, 0, rk_fn, &u, 5, r);
+        *S += terms[k].coef * r[0];
+        for (int a = 0; a < 3; a++) dS[a] += terms[k].coef * r[1 + a];
+        *D += terms[k].coef * r[4];
+    }
+    wave_user w = {g, x, n, 0};
+    double xs[3] = {x[0], x[1], -x[2]}, r[10];
+    if (smooth)
+        ref_tensor((const double(*)[3])s->v, s->nv, n, 2, wave_fn, &w, 10, r);
+    else
+        ref_integrate((const double(*)[3])s->v, s->nv, n, xs, 1, wave_fn, &w, 10, r);
+    assert_int_equal(w.failed, 0);
+    *S += r[0] + I * r[1];
+    for (int a = 0; a < 3; a++) dS[a] += r[2 + 2 * a] + I * r[3 + 2 * a];
+    *D += r[8] + I * r[9];
+}
+
+static double compare(const gf_green *g, const gf_panel_green *pg, const shape *s, const double x[3], int smooth,
+                      double tol, int *npoint)
+{
+    gf_error err = {0};
+    gf_panel p;
+    if (gf_panel_init(&p, (const double(*)[3])s->v, s->nv, NULL, &err)) fail_msg("%s", err.message);
+    gf_panel_influence_result out;
+    if (gf_panel_influence(pg, &p, x, GF_PANEL_NEED_ALL, 0, &out, &err)) fail_msg("%s", err.message);
+    *npoint = out.npoint;
+    double complex S, dS[3], D;
+    reference(g, s, p.normal, x, smooth, &S, dS, &D);
+    double complex e[3] = {out.dS[0] - dS[0], out.dS[1] - dS[1], out.dS[2] - dS[2]};
+    /* relative errors, with a floor for integrals that vanish (K = inf on the lid: 1/r - 1/r1 = 0) */
+    double sS = fmax(cabs(S), 1e-6 * 2.0 * p.radius), sG = fmax(cnorm3(dS), 1e-6);
+    double eS = cabs(out.S - S) / sS, eG = cnorm3(e) / sG, eD = cabs(out.D - D) / sG;
+    double worst = fmax(eS, fmax(eG, eD));
+    if (getenv("GF_PANEL_VERBOSE"))
+        printf("%-14s h %-4g K %-5g x (%7.3g %7.3g %7.3g): %5d points, errors %.1e %.1e %.1e\n", s->name,
+               pg->depth, pg->K, x[0], x[1], x[2], out.npoint, eS, eG, eD);
+    if (!(worst <= tol))
+        fail_msg("%s, h %g, K %g, x (%.6g, %.6g, %.6g): S %.12g%+.12gi ref %.12g%+.12gi (%.2e), grad %.2e, D %.2e",
+                 s->name, pg->depth, pg->K, x[0], x[1], x[2], creal(out.S), cimag(out.S), creal(S), cimag(S), eS, eG,
+                 eD);
+    return worst;
+}
+
+/* Points around each test panel: offsets in panel sizes from the centroid (z clamped to the
+ * water), moved off the panel's plane; npt of them, the first `near` of which need the Duffy
+ * reference for the wave part (their image above the surface is close to a panel). */
+static const double offsets[6][3] = {{0.1, 0.2, -0.01}, {0.5, -0.3, -0.2}, {1.5, 1.0, -0.5},
+                                     {10.0, 5.0, 0.0}, {-40.0, 30.0, -2.0}, {100.0, 20.0, -1.0}};
+
+static void run_case(double depth, double K, int first, int last)
+{
+    gf_error err = {0};
+    gf_green *g = gf_green_alloc(depth, K, &err);
+    if (!g) fail_msg("gf_green_alloc: %s", err.message);
+    gf_panel_green pg;
+    assert_int_equal(gf_panel_green_init(&pg, g, depth, K, &err), GF_OK);
+    double worst = 0.0;
+    long total = 0;
+    int cases = 0;
+    for (size_t is = 0; is < sizeof shapes / sizeof shapes[0]; is++) {
+        const shape *s = &shapes[is];
+        gf_panel p;
+        assert_int_equal(gf_panel_init(&p, (const double(*)[3])s->v, s->nv, NULL, &err), GF_OK);
+        double size = 2.0 * p.radius;
+        for (int j = first; j <= last; j++) {
+            double x[3];
+            for (int a = 0; a < 3; a++) x[a] = p.centroid[a] + offsets[j][a] * size;
+            x[2] = fmin(p.centroid[2] + offsets[j][2] * size, 0.0);
+            if (isfinite(depth)) x[2] = fmax(x[2], -depth);
+            /* keep x off the panel itself (the reference has no principal values) */
+            double d[3] = {x[0] - p.centroid[0], x[1] - p.centroid[1], x[2] - p.centroid[2]};
+            if (fabs(d[0] * p.normal[0] + d[1] * p.normal[1] + d[2] * p.normal[2]) < 1e-3 * size)
+                for (int a = 0; a < 3; a++) x[a] += (p.normal[2] > 0.5 ? -0.01 : 0.01) * size * p.normal[a];
+            /* the wave part is smooth over the panel when x's image is more than a panel size away */
+            double xb[3] = {x[0] - p.centroid[0], x[1] - p.centroid[1], -x[2] - p.centroid[2]};
+            int smooth = sqrt(xb[0] * xb[0] + xb[1] * xb[1] + xb[2] * xb[2]) > 3.0 * size;
+            if (!smooth && isfinite(depth) && K > 0.0) continue; /* too slow a reference: covered in deep water */
+            int np;
+            worst = fmax(worst, compare(g, &pg, s, x, smooth, 1e-8, &np));
+            total += np;
+            cases++;
+        }
+    }
+    printf("h %g K %g: %d cases, worst relative error %.2e, mean %ld wave-part points\n", depth, K, cases, worst,
+           cases ? total / cases : 0);
+    gf_green_free(&g);
+}
+
+static void test_deep(void **state)
+{
+    (void)state;
+    run_case(INFINITY, 1.0, 0, 5);
+    run_case(INFINITY, 0.1, 0, 3);
+    run_case(INFINITY, 0.0, 2, 3);
+    run_case(INFINITY, INFINITY, 2, 3);
+}
+
+static void test_finite_depth(void **state)
+{
+    (void)state;
+    run_case(16.0, 1.0, 2, 4);
+    run_case(16.0, 0.1, 3, 3);
+    run_case(16.0, 0.0, 2, 3);
+}
+
+/* Self terms at the centroid, from the fluid side: the Rankine jump (D = 2 pi per direct term
+ * when x lies on the panel; the free-surface image of a lid panel lies on it too) plus the
+ * wave part, which is continuous; S against the reference. */
+static void test_self_terms(void **state)
+{
+    (void)state;
+    gf_error err = {0};
+    const double depths[2] = {INFINITY, 16.0};
+    for (int id = 0; id < 2; id++) {
+        gf_green *g = gf_green_alloc(depths[id], 0.5, &err);
+        assert_non_null(g);
+        gf_panel_green pg;
+        assert_int_equal(gf_panel_green_init(&pg, g, depths[id], 0.5, &err), GF_OK);
+        for (size_t is = 0; is < sizeof shapes / sizeof shapes[0]; is++) {
+            const shape *s = &shapes[is];
+            gf_panel p;
+            assert_int_equal(gf_panel_init(&p, (const double(*)[3])s->v, s->nv, NULL, &err), GF_OK);
+            gf_panel_influence_result plus, minus;
+            assert_int_equal(gf_panel_influence(&pg, &p, p.centroid, GF_PANEL_NEED_ALL, 1, &plus, &err), GF_OK);
+            assert_int_equal(gf_panel_influence(&pg, &p, p.centroid, GF_PANEL_NEED_ALL, -1, &minus, &err), GF_OK);
+            double complex S = 0, dS[3] = {1, 0, 0}, D = 0;
+            int with_ref = !isfinite(depths[id]); /* finite depth: the jump only (slow Green function) */
+            if (with_ref) {
+                reference(g, s, p.normal, p.centroid, 0, &S, dS, &D);
+                gf_assert_rel(creal(plus.S), creal(S), 1e-8);
+                gf_assert_close(cimag(plus.S), cimag(S), 1e-8 * cabs(S));
+            }
+            /* the jump across the panel: 4 pi times the coefficients of the terms whose image
+             * panel contains the centroid, with the sign of n . n' */
+            gf_rankine_term t[8];
+            int nt = gf_green_rankine_terms(g, t, 8);
+            double jump = 0.0;
+            for (int k = 0; k < nt; k++) {
+                double zc = t[k].zsign * p.centroid[2] + t[k].zshift;
+                double nz = t[k].zsign * p.normal[2];
+                double nn = p.normal[0] * p.normal[0] + p.normal[1] * p.normal[1] + p.normal[2] * nz;
+                if (fabs(zc - p.centroid[2]) < 1e-12 && fabs(fabs(nn) - 1.0) < 1e-12) jump += t[k].coef * 4.0 * M_PI * nn;
+            }
+            gf_assert_close(creal(plus.D - minus.D), jump, 1e-10);
+            gf_assert_close(cimag(plus.D - minus.D), 0.0, 1e-10);
+            /* and the wave part of D at the centroid is the reference (x in the plane: the
+             * Rankine D is 0 in the principal value, so the mean of the two sides is the wave D) */
+            double complex mean = 0.5 * (plus.D + minus.D);
+            if (with_ref) assert_true(cabs(mean - D) <= 1e-8 * cnorm3(dS) + 1e-12);
+            assert_true(isfinite(creal(plus.dS[0])) && isfinite(cimag(plus.dS[2])));
+        }
+        gf_green_free(&g);
+    }
+}
+
+/* The Green function is symmetric (the reference's grad_xi relies on it). */
+static void test_reciprocity(void **state)
+{
+    (void)state;
+    gf_error err = {0};
+    gf_green *g = gf_green_alloc(16.0, 0.3, &err);
+    assert_non_null(g);
+    const double x[3] = {0.3, -1.2, -0.7}, xi[3] = {2.1, 0.4, -3.3};
+    double complex a, b;
+    assert_int_equal(gf_green_eval(g, x, xi, GF_GREEN_WAVE, &a, NULL), GF_OK);
+    assert_int_equal(gf_green_eval(g, xi, x, GF_GREEN_WAVE, &b, NULL), GF_OK);
+    assert_true(cabs(a - b) <= 1e-6 * cabs(a));
+    gf_green_free(&g);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_reciprocity),
+        cmocka_unit_test(test_deep),
+        cmocka_unit_test(test_finite_depth),
+        cmocka_unit_test(test_self_terms),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
+#endif
