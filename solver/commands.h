@@ -15,5 +15,7 @@ typedef struct gf_command {
 int gf_cmd_case(int argc, char **argv);
 int gf_cmd_mesh(int argc, char **argv);
 int gf_cmd_sim(int argc, char **argv);
+/* gyroflume green: free-surface Green function of lines of stdin (solver/cmd_green.c) */
+int gf_cmd_green(int argc, char **argv);
 
 #endif
