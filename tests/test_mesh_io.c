@@ -104,6 +104,50 @@ static void test_wamit_cylinder_gdf(void **state)
     gf_mesh_free(&m);
 }
 
+/* The WAMIT cylinder's GDF has ISX = ISY = 0; its quarter x > 0, y > 0 written with both
+ * symmetry flags must report the same whole-body values as the full file. */
+static void test_wamit_cylinder_quarter(void **state)
+{
+    (void)state;
+    gf_error err = {0};
+    gf_mesh *m = NULL, *q = NULL, *r = NULL;
+    assert_int_equal(
+        gf_mesh_read_gdf(gf_test_path("tests/reference/wamit_v72_cylinder_h3m_wecsim/cyl.gdf"), &m, NULL, &err), GF_OK);
+    int nq = 0;
+    for (int i = 0; i < m->npanel; i++)
+        nq += m->centroid[3 * i] > 0 && m->centroid[3 * i + 1] > 0;
+    assert_int_equal(nq, 1344 / 4);
+    q = gf_mesh_alloc(m->nvertex, nq, &err);
+    memcpy(q->vertex, m->vertex, sizeof(double) * 3 * m->nvertex);
+    for (int i = 0, k = 0; i < m->npanel; i++)
+        if (m->centroid[3 * i] > 0 && m->centroid[3 * i + 1] > 0) {
+            memcpy(q->panel + 4 * k, m->panel + 4 * i, 4 * sizeof(int));
+            q->part[k++] = m->part[i];
+        }
+    q->symmetry = GF_SYM_XY;
+    assert_int_equal(gf_mesh_merge_vertices(q, 1e-12, &err), GF_OK);
+    const char *p = tmpfile_path("cylq.gdf");
+    assert_int_equal(gf_mesh_write_gdf(q, p, 9.81, &err), GF_OK);
+    gf_gdf_header h;
+    assert_int_equal(gf_mesh_read_gdf(p, &r, &h, &err), GF_OK);
+    assert_int_equal(h.isx, 1);
+    assert_int_equal(h.isy, 1);
+    assert_int_equal(r->symmetry, GF_SYM_XY);
+    gf_hydrostatics full, quarter;
+    assert_int_equal(gf_hydrostatics_compute(m, &full, &err), GF_OK);
+    assert_int_equal(gf_hydrostatics_compute(r, &quarter, &err), GF_OK);
+    assert_int_equal(quarter.npanel_wetted, 1008);
+    gf_assert_rel(quarter.volume, full.volume, 1e-12);
+    gf_assert_rel(quarter.cob[2], full.cob[2], 1e-12);
+    gf_assert_close(quarter.cob[0], 0.0, 1e-15);
+    gf_assert_close(quarter.cob[1], 0.0, 1e-15);
+    gf_assert_rel(quarter.waterplane_area, full.waterplane_area, 1e-12);
+    gf_assert_rel(quarter.bm_t, full.bm_t, 1e-9);
+    gf_assert_rel(quarter.bm_l, full.bm_l, 1e-9);
+    gf_assert_rel(quarter.wetted_area, full.wetted_area, 1e-12);
+    gf_mesh_free(&m), gf_mesh_free(&q), gf_mesh_free(&r);
+}
+
 /* "Same mesh": equal panel count, symmetry, parts, and each panel's vertices (in order). */
 static void assert_same_mesh(const gf_mesh *a, const gf_mesh *b, double tol)
 {
@@ -521,7 +565,8 @@ static void test_vtu_errors(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_wamit_cylinder_gdf), cmocka_unit_test(test_round_trips),
+        cmocka_unit_test(test_wamit_cylinder_gdf), cmocka_unit_test(test_wamit_cylinder_quarter),
+        cmocka_unit_test(test_round_trips),
         cmocka_unit_test(test_gdf_hand_written),   cmocka_unit_test(test_gdf_errors),
         cmocka_unit_test(test_nemoh),              cmocka_unit_test(test_stl),
         cmocka_unit_test(test_msh_hand_written),   cmocka_unit_test(test_msh_from_gmsh),
