@@ -52,7 +52,7 @@ static const gf_case_key schema[] = {
     {"mesh.breadth", GF_KEY_DOUBLE, "4.0", 1e-3, 10000, NULL, "m", "box breadth (along y)"},
     {"mesh.symmetry", GF_KEY_STRING, "\"none\"", 0, 0, "none|y|x|xy", "",
      "primitives: mesh only the half y >= 0 (y), x >= 0 (x) or the quarter (xy); files carry their own"},
-    {"mesh.lid", GF_KEY_BOOL, "false", 0, 0, NULL, "", "primitives: add lid panels on the interior waterplane z = 0"},
+    {"mesh.lid", GF_KEY_BOOL, "false", 0, 0, NULL, "", "add lid panels on the interior waterplane z = 0 (primitives; files without a lid: meshed by Gmsh at mesh.size)"},
     {"mesh.wavelength_min", GF_KEY_DOUBLE, "0.0", 0, 1e6, NULL, "m",
      "checks: shortest wavelength the mesh must resolve; 0 = no panel-size check"},
     {"mesh.panels_per_wavelength", GF_KEY_DOUBLE, "6.0", 1, 100, NULL, "", "checks: panels required per wavelength"},

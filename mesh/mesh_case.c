@@ -5,6 +5,7 @@
 
 #include "mesh/mesh_io.h"
 #include "mesh/primitives.h"
+#include "mesh/waterline.h"
 
 static int symmetry_from_name(const char *s)
 {
@@ -32,6 +33,15 @@ int gf_mesh_from_case(const gf_case *c, gf_mesh **out, gf_error *err)
             rc = gf_mesh_read_stl(path, gf_case_double(c, "mesh.stl_tolerance"), out, err);
         else
             rc = gf_mesh_read(path, out, err);
+        int has_lid = 0;
+        for (int i = 0; rc == GF_OK && i < (*out)->npanel; i++)
+            has_lid |= (*out)->part[i] == GF_PART_LID;
+        if (rc == GF_OK && opt.lid && !has_lid) { /* mesh the interior waterplane with Gmsh */
+            gf_mesh *lidded = NULL;
+            rc = gf_mesh_add_lid(*out, size, &lidded, err);
+            gf_mesh_free(out);
+            *out = lidded;
+        }
     } else if (strcmp(source, "hemisphere") == 0) {
         rc = gf_mesh_hemisphere(gf_case_double(c, "mesh.radius"), size, &opt, out, err);
     } else if (strcmp(source, "sphere") == 0) {

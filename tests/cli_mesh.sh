@@ -52,6 +52,11 @@ py "$tmp/back.json" "assert abs(d['volume']-240.0)<1e-9 and d['symmetry']=='y'" 
 $g mesh "$tmp/out/mesh.vtu" --json > "$tmp/backv.json" || fail "read back mesh.vtu"
 py "$tmp/backv.json" "assert abs(d['volume']-240.0)<1e-9 and d['parts']['lid']>0" "VTU round trip"
 
+# A file without a lid gets one from Gmsh with mesh.lid = true; the body stays closed.
+$g mesh --set mesh.source=hemisphere --set mesh.size=0.2 -o "$tmp/hemi" --quiet || fail "hemisphere -o"
+$g mesh "$tmp/hemi/mesh.gdf" --set mesh.lid=true --set mesh.size=0.2 --check --json > "$tmp/lid.json" || fail "lid"
+py "$tmp/lid.json" "assert d['parts']['lid']>10 and d['closed'] and d['check']['errors']==0, d['parts']" "Gmsh lid"
+
 # --check lists the failing panels.
 $g mesh "$cyl" --check --quiet || fail "--check on a good mesh"
 out=$($g mesh "$tmp/box.cfg" --check --set mesh.wavelength_min=3 -o "$tmp/chk" 2>"$tmp/err"); rc=$?

@@ -1,0 +1,177 @@
+/* Waterline extraction and the Gmsh lid: closed loops and symmetric chains, areas against
+ * the waterplane from the divergence theorem, and lids that close the body exactly. */
+#include "tests/support/test_support.h"
+
+#include <stdio.h>
+#include <string.h>
+
+#include "mesh/hydrostatics.h"
+#include "mesh/mesh_check.h"
+#include "mesh/mesh_ops.h"
+#include "mesh/primitives.h"
+#include "mesh/waterline.h"
+
+static void test_hemisphere_waterline(void **state)
+{
+    (void)state;
+    gf_error err = {0};
+    gf_mesh *m = NULL;
+    assert_int_equal(gf_mesh_hemisphere(1.0, 0.2, NULL, &m, &err), GF_OK);
+    const int N = 32;
+    gf_waterline wl;
+    assert_int_equal(gf_mesh_waterline(m, &wl, &err), GF_OK);
+    assert_int_equal(wl.nchain, 1);
+    assert_true(wl.closed[0]);
+    assert_int_equal(wl.start[1], N);
+    gf_hydrostatics hs;
+    assert_int_equal(gf_hydrostatics_compute(m, &hs, &err), GF_OK);
+    gf_assert_rel(wl.area[0], hs.waterplane_area, 1e-13); /* shoelace = divergence theorem */
+    gf_assert_rel(wl.area[0], 0.5 * N * sin(2 * M_PI / N), 1e-13);
+    gf_assert_rel(wl.length, 2.0 * N * sin(M_PI / N), 1e-13);
+    gf_waterline_free(&wl);
+    gf_mesh_free(&m);
+    gf_primitive_options half = {GF_SYM_Y, 0};
+    assert_int_equal(gf_mesh_hemisphere(1.0, 0.2, &half, &m, &err), GF_OK);
+    assert_int_equal(gf_mesh_waterline(m, &wl, &err), GF_OK);
+    assert_int_equal(wl.nchain, 1);
+    assert_false(wl.closed[0]);
+    assert_int_equal(wl.start[1], N / 2 + 1);
+    /* counter-clockwise from above: starts at (1, 0) and ends at (-1, 0) */
+    gf_assert_close(m->vertex[3 * wl.vertex[0]], 1.0, 1e-15);
+    gf_assert_close(m->vertex[3 * wl.vertex[N / 2]], -1.0, 1e-15);
+    gf_waterline_free(&wl);
+    gf_mesh_free(&m);
+}
+
+static void check_lid(const gf_mesh *body, double size, int min_lid)
+{
+    gf_error err = {0};
+    gf_mesh *m = NULL;
+    assert_int_equal(gf_mesh_add_lid(body, size, &m, &err), GF_OK);
+    gf_check_report r;
+    assert_int_equal(gf_mesh_check(m, NULL, &r, &err), GF_OK);
+    if (r.nerror) {
+        char line[256];
+        gf_check_issue_text(m, &r.issue[0], line, sizeof line);
+        fail_msg("%s: %d errors, first %s", m->name, r.nerror, line);
+    }
+    assert_true(r.closed && r.oriented);
+    gf_check_report_free(&r);
+    gf_hydrostatics hs, hb;
+    assert_int_equal(gf_hydrostatics_compute(m, &hs, &err), GF_OK);
+    assert_int_equal(gf_hydrostatics_compute(body, &hb, &err), GF_OK);
+    gf_assert_rel(hs.volume, hb.volume, 1e-14); /* the lid changes nothing wetted */
+    double lid_area = 0;
+    int nlid = 0, nquad = 0;
+    for (int i = 0; i < m->npanel; i++)
+        if (m->part[i] == GF_PART_LID) {
+            nlid++;
+            nquad += gf_mesh_panel_nvertex(m, i) == 4;
+            lid_area += m->area[i];
+            assert_true(m->normal[3 * i + 2] > 0.999999);
+        }
+    const int factor = m->symmetry == GF_SYM_XY ? 4 : m->symmetry ? 2 : 1;
+    gf_assert_rel(factor * lid_area, hs.waterplane_area, 1e-12);
+    if (nlid < min_lid)
+        fail_msg("%s: %d lid panels, expected at least %d", m->name, nlid, min_lid);
+    assert_true(nquad > nlid / 2); /* quads where possible */
+    gf_mesh_free(&m);
+}
+
+static void test_lids(void **state)
+{
+    (void)state;
+    gf_error err = {0};
+    gf_mesh *m = NULL;
+    assert_int_equal(gf_mesh_hemisphere(1.0, 0.15, NULL, &m, &err), GF_OK);
+    check_lid(m, 0.15, 50);
+    gf_mesh_free(&m);
+    gf_primitive_options half = {GF_SYM_Y, 0}, quarter = {GF_SYM_XY, 0};
+    assert_int_equal(gf_mesh_cylinder(2.0, 1.0, 0.3, &half, &m, &err), GF_OK);
+    check_lid(m, 0.3, 30);
+    gf_mesh_free(&m);
+    assert_int_equal(gf_mesh_box(6.0, 3.0, 1.0, 0.5, &quarter, &m, &err), GF_OK);
+    check_lid(m, 0.5, 12);
+    /* errors: a lid twice, a submerged body */
+    gf_mesh *l = NULL;
+    assert_int_equal(gf_mesh_add_lid(m, 0.5, &l, &err), GF_OK);
+    gf_error e2 = {0};
+    gf_mesh *l2 = NULL;
+    assert_int_equal(gf_mesh_add_lid(l, 0.5, &l2, &e2), GF_EINVAL);
+    assert_non_null(strstr(e2.message, "already has lid panels"));
+    gf_mesh_free(&l);
+    gf_mesh_free(&m);
+    assert_int_equal(gf_mesh_sphere(1.0, 2.0, 0.5, NULL, &m, &err), GF_OK);
+    gf_error e3 = {0};
+    assert_int_equal(gf_mesh_add_lid(m, 0.5, &l, &e3), GF_EINVAL);
+    assert_non_null(strstr(e3.message, "no waterline"));
+    gf_mesh_free(&m);
+}
+
+/* A square barge 4 x 4 x 1 with a 2 x 2 moonpool: two loops, the hole with negative area,
+ * and a lid that leaves the moonpool open. */
+static void test_moonpool(void **state)
+{
+    (void)state;
+    gf_error err = {0};
+    gf_mesh *m = gf_mesh_alloc(16, 12, &err);
+    const double c[4][2] = {{-1, -1}, {1, -1}, {1, 1}, {-1, 1}};
+    for (int k = 0; k < 4; k++)
+        for (int lev = 0; lev < 2; lev++) {
+            double *o = m->vertex + 3 * (k + 4 * lev), *in = m->vertex + 3 * (8 + k + 4 * lev);
+            o[0] = 2 * c[k][0], o[1] = 2 * c[k][1], o[2] = lev ? -1.0 : 0.0;
+            in[0] = c[k][0], in[1] = c[k][1], in[2] = lev ? -1.0 : 0.0;
+        }
+    for (int k = 0; k < 4; k++) {
+        const int k1 = (k + 1) % 4;
+        const int outer[4] = {4 + k, 4 + k1, k1, k}, inner[4] = {12 + k1, 12 + k, 8 + k, 8 + k1},
+                  bottom[4] = {4 + k, 12 + k, 12 + k1, 4 + k1};
+        memcpy(m->panel + 4 * k, outer, sizeof outer);
+        memcpy(m->panel + 4 * (4 + k), inner, sizeof inner);
+        memcpy(m->panel + 4 * (8 + k), bottom, sizeof bottom);
+    }
+    assert_int_equal(gf_mesh_update_geometry(m, &err), GF_OK);
+    gf_hydrostatics hs;
+    assert_int_equal(gf_hydrostatics_compute(m, &hs, &err), GF_OK);
+    gf_assert_rel(hs.volume, 12.0, 1e-15);
+    gf_assert_rel(hs.waterplane_area, 12.0, 1e-15);
+    gf_waterline wl;
+    assert_int_equal(gf_mesh_waterline(m, &wl, &err), GF_OK);
+    assert_int_equal(wl.nchain, 2);
+    double a[2] = {wl.area[0], wl.area[1]};
+    if (a[0] < a[1]) {
+        double t = a[0];
+        a[0] = a[1], a[1] = t;
+    }
+    gf_assert_rel(a[0], 16.0, 1e-15);
+    gf_assert_rel(a[1], -4.0, 1e-15);
+    gf_waterline_free(&wl);
+    check_lid(m, 0.4, 4); /* its waterline edges are 2-4 m long and kept whole */
+    gf_mesh_free(&m);
+}
+
+/* A hole at the waterline leaves an open chain off the symmetry planes. */
+static void test_open_waterline(void **state)
+{
+    (void)state;
+    gf_error err = {0};
+    gf_mesh *m = NULL;
+    assert_int_equal(gf_mesh_hemisphere(1.0, 0.25, NULL, &m, &err), GF_OK);
+    const int last = m->npanel - 1; /* a panel of the top row */
+    m->npanel = last;
+    gf_waterline wl;
+    assert_int_equal(gf_mesh_waterline(m, &wl, &err), GF_EINVAL);
+    assert_non_null(strstr(err.message, "waterline is open at"));
+    gf_mesh_free(&m);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_hemisphere_waterline),
+        cmocka_unit_test(test_lids),
+        cmocka_unit_test(test_moonpool),
+        cmocka_unit_test(test_open_waterline),
+    };
+    return cmocka_run_group_tests_name("mesh_waterline", tests, NULL, NULL);
+}
