@@ -66,6 +66,30 @@ int gf_hydrostatics_compute(const gf_mesh *mesh, gf_hydrostatics *hs, gf_error *
             add_triangle(&s, v0, w->vertex + 3 * (size_t)p[k], w->vertex + 3 * (size_t)p[k + 1]);
     }
     gf_mesh_bbox(w, hs->bbox);
+    /* draft and waterline extent from the wetted panels' vertices */
+    const double ztol = 1e-9 * gf_mesh_length_scale(w);
+    double zmin = 0.0;
+    int nwl = 0;
+    for (int k = 0; k < 2; k++)
+        hs->waterline_box[0][k] = hs->waterline_box[1][k] = NAN;
+    for (int i = 0; i < w->npanel; i++) {
+        if (w->part[i] == GF_PART_LID)
+            continue;
+        for (int k = 0; k < gf_mesh_panel_nvertex(w, i); k++) {
+            const double *v = w->vertex + 3 * (size_t)w->panel[4 * (size_t)i + k];
+            zmin = v[2] < zmin ? v[2] : zmin;
+            if (fabs(v[2]) <= ztol) {
+                for (int c = 0; c < 2; c++) {
+                    if (nwl == 0 || v[c] < hs->waterline_box[0][c])
+                        hs->waterline_box[0][c] = v[c];
+                    if (nwl == 0 || v[c] > hs->waterline_box[1][c])
+                        hs->waterline_box[1][c] = v[c];
+                }
+                nwl++;
+            }
+        }
+    }
+    hs->draft = -zmin;
     gf_mesh_free(&w);
     if (nwet == 0)
         return GF_ERROR(err, GF_EINVAL, "mesh %s: no wetted panels (only lid panels), no hydrostatics", mesh->name);

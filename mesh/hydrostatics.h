@@ -32,6 +32,9 @@ typedef struct gf_hydrostatics {
     double bm_t;                   /* transverse metacentric radius I_T / V (m); NaN if V = 0 */
     double bm_l;                   /* longitudinal metacentric radius I_L / V (m); NaN if V = 0 */
     double bbox[2][3];             /* bounding box of the whole body (all panels, lid included): min, max (m) */
+    double draft;                  /* depth of the lowest wetted vertex below z = 0 (m) */
+    double waterline_box[2][2];    /* extent of the waterline (wetted vertices on z = 0): min x, min y; max x, max y (m);
+                                      NaN for a submerged body. Length and breadth at the waterline are its sides. */
     int npanel_wetted;             /* wetted panels of the whole body (after mirroring) */
 } gf_hydrostatics;
 

@@ -65,11 +65,15 @@ static void print_text(const gf_mesh *m, const gf_hydrostatics *hs, int have_cog
     printf("bbox        x [%.6g, %.6g]  y [%.6g, %.6g]  z [%.6g, %.6g] m\n", hs->bbox[0][0], hs->bbox[1][0],
            hs->bbox[0][1], hs->bbox[1][1], hs->bbox[0][2], hs->bbox[1][2]);
     printf("closed      %s\n", cr->closed ? "yes" : "no");
+    printf("dimensions  length overall %.6g m, waterline length %.6g m, breadth %.6g m, draft %.6g m\n",
+           hs->bbox[1][0] - hs->bbox[0][0], hs->waterline_box[1][0] - hs->waterline_box[0][0],
+           hs->waterline_box[1][1] - hs->waterline_box[0][1], hs->draft);
     printf("volume      %.9g m^3 (displacement %.6g t at rho %g)\n", hs->volume, rho * hs->volume / 1000.0, rho);
     printf("cob         %.6g %.6g %.6g m\n", hs->cob[0], hs->cob[1], hs->cob[2]);
     printf("waterplane  area %.6g m^2, centroid %.6g %.6g m\n", hs->waterplane_area, hs->waterplane_centroid[0],
            hs->waterplane_centroid[1]);
-    printf("bm_t        %.6g m\nbm_l        %.6g m\n", hs->bm_t, hs->bm_l);
+    printf("bm_t        %.6g m\nbm_l        %.6g m\nkb          %.6g m above the keel\n", hs->bm_t, hs->bm_l,
+           hs->cob[2] + hs->draft);
     if (have_cog) {
         printf("cog         %.6g %.6g %.6g m, mass %.6g kg, reference point %.6g %.6g %.6g m\n", st->cog[0],
                st->cog[1], st->cog[2], st->mass, st->ref[0], st->ref[1], st->ref[2]);
@@ -125,6 +129,13 @@ static void print_json(const gf_mesh *m, const gf_hydrostatics *hs, int have_cog
     gf_json_number(&j, "bm_t", hs->bm_t);
     gf_json_number(&j, "bm_l", hs->bm_l);
     gf_json_matrix(&j, "bbox", &hs->bbox[0][0], 2, 3);
+    gf_json_number(&j, "length_overall", hs->bbox[1][0] - hs->bbox[0][0]);
+    gf_json_number(&j, "draft", hs->draft);
+    gf_json_number(&j, "waterline_length", hs->waterline_box[1][0] - hs->waterline_box[0][0]);
+    gf_json_number(&j, "waterline_breadth", hs->waterline_box[1][1] - hs->waterline_box[0][1]);
+    gf_json_number(&j, "displacement", rho * hs->volume);
+    gf_json_number(&j, "kb", hs->cob[2] + hs->draft);
+    gf_json_number(&j, "km_t", hs->cob[2] + hs->draft + hs->bm_t);
     gf_json_bool(&j, "closed", cr->closed);
     gf_json_bool(&j, "oriented", cr->oriented);
     if (have_cog) {

@@ -30,7 +30,8 @@ $g mesh "$tmp/box.cfg" --json > "$tmp/box.json" || fail "box case"
 py "$tmp/box.json" "V=240.0; gmt=-1.0+36/24.0+0.5; gml=-1.0+400/24.0+0.5; C=d['restoring']; \
 assert abs(d['volume']-V)<1e-9 and abs(d['gm_t']-gmt)<1e-12 and abs(d['gm_l']-gml)<1e-10; \
 assert abs(C[2][2]-1e4*120)<1e-6 and abs(C[3][3]-1e4*V*gmt)<1e-4 and abs(C[4][4]-1e4*V*gml)<1e-3; \
-assert d['symmetry']=='y' and d['parts']['lid']>0 and d['closed']" "box barge"
+assert d['symmetry']=='y' and d['parts']['lid']>0 and d['closed']; \
+assert d['waterline_length']==20 and d['waterline_breadth']==6 and d['draft']==2 and d['kb']==1" "box barge"
 # --size and --set reach the case; ship.gm_t places the CoG.
 $g mesh "$tmp/box.cfg" --size 0.5 --set ship.gm_t=0.8 --json > "$tmp/box2.json" || fail "box --size"
 py "$tmp/box2.json" "assert abs(d['gm_t']-0.8)<1e-12 and d['panels']>$(python3 -c "import json; print(json.load(open('$tmp/box.json'))['panels'])")" "--size/gm_t"

@@ -59,6 +59,9 @@ static void test_box_barge_textbook(void **state)
     gf_assert_rel(hs.bm_t, B * B / (12 * T), 1e-13);
     gf_assert_rel(hs.bm_l, L * L / (12 * T), 1e-13);
     gf_assert_rel(hs.wetted_area, L * B + 2 * (L + B) * T, 1e-14);
+    gf_assert_close(hs.draft, T, 1e-15);
+    gf_assert_close(hs.waterline_box[1][0] - hs.waterline_box[0][0], L, 1e-14);
+    gf_assert_close(hs.waterline_box[1][1] - hs.waterline_box[0][1], B, 1e-14);
 
     const double cog[3] = {0.0, 0.0, KG - T};
     gf_stability st;
@@ -141,6 +144,8 @@ static void test_symmetric_halves(void **state)
         gf_assert_rel(h[k]->bm_t, whole.bm_t, 1e-13);
         gf_assert_rel(h[k]->bm_l, whole.bm_l, 1e-13);
         gf_assert_rel(h[k]->wetted_area, whole.wetted_area, 1e-14);
+        gf_assert_close(h[k]->waterline_box[0][1], -B / 2, 1e-15); /* the mirrored half counts */
+        gf_assert_close(h[k]->waterline_box[0][0], -L / 2, 1e-14);
     }
 }
 
