@@ -360,59 +360,60 @@ static double complex interp_magphase(double complex a, double complex b, double
     return m * cexp(I * ph);
 }
 
-/* X at table frequency index f for an arbitrary heading. */
-static void excitation_heading(const gf_hydro *h, int f, double heading, double complex out[6])
+/* Where heading b (deg) falls in the table: X = (1 - t) X[i0] + t X[i1] (magnitude/phase).
+ * Headings are matched modulo 360; a table that closes the circle (its gap from the last
+ * heading to the first + 360 no wider than its widest interior step) interpolates across
+ * 360. A heading outside the table is an error, not the nearest one. */
+static int heading_weights(const gf_hydro *h, double b, int *i0, int *i1, double *t, gf_error *err)
 {
     int nh = h->nheading;
-    if (nh == 1) {
-        for (int m = 0; m < 6; m++)
-            out[m] = h->excitation[gf_hydro_fhm(h, f, 0, m)];
-        return;
-    }
-    /* Find the bracketing headings on the circle (table headings increasing, in degrees). */
-    double b = heading;
-    int i0 = -1;
-    double t = 0.0;
-    for (int i = 0; i + 1 < nh; i++) {
-        if (b >= h->heading[i] && b <= h->heading[i + 1]) {
-            i0 = i;
-            double span = h->heading[i + 1] - h->heading[i];
-            t = span > 0.0 ? (b - h->heading[i]) / span : 0.0;
-            break;
-        }
-    }
-    if (i0 < 0) {
-        /* Outside the table: nearest heading (modulo 360). */
-        int best = 0;
-        double bd = INFINITY;
-        for (int i = 0; i < nh; i++) {
-            double d = fabs(remainder(b - h->heading[i], 360.0));
-            if (d < bd) {
-                bd = d;
-                best = i;
-            }
-        }
-        for (int m = 0; m < 6; m++)
-            out[m] = h->excitation[gf_hydro_fhm(h, f, best, m)];
-        return;
-    }
-    for (int m = 0; m < 6; m++)
-        out[m] = interp_magphase(h->excitation[gf_hydro_fhm(h, f, i0, m)],
-                                 h->excitation[gf_hydro_fhm(h, f, i0 + 1, m)], t);
-}
-
-/* Heading b (deg) brought into the table's range by multiples of 360 when possible. */
-static double heading_in_table(const gf_hydro *h, double b)
-{
-    if (h->nheading < 1)
-        return b;
-    double lo = h->heading[0], hi = h->heading[h->nheading - 1];
+    const double eps = 1e-6;
     for (int k = -2; k <= 2; k++) {
         double c = b + 360.0 * k;
-        if (c >= lo - 1e-9 && c <= hi + 1e-9)
-            return c;
+        if (nh == 1) {
+            if (fabs(c - h->heading[0]) <= eps) {
+                *i0 = *i1 = 0;
+                *t = 0.0;
+                return GF_OK;
+            }
+            continue;
+        }
+        for (int i = 0; i + 1 < nh; i++) {
+            if (c >= h->heading[i] - eps && c <= h->heading[i + 1] + eps) {
+                double span = h->heading[i + 1] - h->heading[i];
+                *i0 = i;
+                *i1 = i + 1;
+                *t = span > 0.0 ? fmin(1.0, fmax(0.0, (c - h->heading[i]) / span)) : 0.0;
+                return GF_OK;
+            }
+        }
     }
-    return b;
+    if (nh > 1) {
+        double widest = 0.0;
+        for (int i = 0; i + 1 < nh; i++)
+            widest = fmax(widest, h->heading[i + 1] - h->heading[i]);
+        double lo = h->heading[0], hi = h->heading[nh - 1], gap = lo + 360.0 - hi;
+        if (gap > 0.0 && gap <= widest + eps) {
+            double c = fmod(b - hi, 360.0);
+            if (c < 0.0)
+                c += 360.0;
+            if (c <= gap + eps) {
+                *i0 = nh - 1;
+                *i1 = 0;
+                *t = fmin(1.0, c / gap);
+                return GF_OK;
+            }
+        }
+    }
+    return GF_ERROR(err, GF_EINVAL,
+                    "wave heading %g deg is not covered by the hydro table's headings (%g .. %g deg, %d of them)", b,
+                    h->heading[0], h->heading[nh - 1], nh);
+}
+
+static void excitation_heading(const gf_hydro *h, int f, int i0, int i1, double t, double complex out[6])
+{
+    for (int m = 0; m < 6; m++)
+        out[m] = interp_magphase(h->excitation[gf_hydro_fhm(h, f, i0, m)], h->excitation[gf_hydro_fhm(h, f, i1, m)], t);
 }
 
 int gf_hydro_excitation_at(const gf_hydro *h, double omega, double heading_deg, double complex out[6],
@@ -420,14 +421,18 @@ int gf_hydro_excitation_at(const gf_hydro *h, double omega, double heading_deg, 
 {
     if (h == NULL || h->nfreq < 1 || h->nheading < 1)
         return GF_ERROR(err, GF_EINVAL, "hydro table has no frequencies or headings for the excitation");
-    double b = heading_in_table(h, heading_deg);
+    int i0, i1;
+    double tb;
+    int rc = heading_weights(h, heading_deg, &i0, &i1, &tb, err);
+    if (rc)
+        return rc;
     int nf = h->nfreq;
     if (omega <= h->omega[0] || nf == 1) {
-        excitation_heading(h, 0, b, out);
+        excitation_heading(h, 0, i0, i1, tb, out);
         return GF_OK;
     }
     if (omega >= h->omega[nf - 1]) {
-        excitation_heading(h, nf - 1, b, out);
+        excitation_heading(h, nf - 1, i0, i1, tb, out);
         return GF_OK;
     }
     int lo = 0, hi = nf - 1;
@@ -440,8 +445,8 @@ int gf_hydro_excitation_at(const gf_hydro *h, double omega, double heading_deg, 
     }
     double t = (omega - h->omega[lo]) / (h->omega[hi] - h->omega[lo]);
     double complex a[6], c[6];
-    excitation_heading(h, lo, b, a);
-    excitation_heading(h, hi, b, c);
+    excitation_heading(h, lo, i0, i1, tb, a);
+    excitation_heading(h, hi, i0, i1, tb, c);
     for (int m = 0; m < 6; m++)
         out[m] = interp_magphase(a[m], c[m], t);
     return GF_OK;

@@ -37,7 +37,8 @@
  *
  * Excitation is interpolated from the hydro table linearly in w on magnitude and unwrapped
  * phase (re/im interpolation shrinks the magnitude between points where the phase turns
- * quickly, as it does for a long ship at short waves), and linearly in heading the same way.
+ * quickly, as it does for a long ship at short waves), and linearly in heading the same way
+ * (modulo 360; a heading the table does not cover is an error, never the nearest heading).
  * Outside the table's frequency range X is held at the nearest end value; the fraction of
  * wave variance outside the range is reported (gf_waves_excitation) so that a user sees it. */
 #ifndef GF_WAVES_H

@@ -265,6 +265,15 @@ static void test_excitation_interpolation(void **state)
     double exact_phase = -w * w / g * x0, dphase = 0.25 * 0.05 * 0.05 * 2 * x0 / g; /* curvature bound */
     gf_assert_close(remainder(carg(x[3]) - exact_phase, 2 * M_PI), 0.0, dphase);
     /* Re/Im interpolation would lose magnitude here: the phase turns by ~0.5 rad per table step. */
+    /* Heading half-way (45 deg) and modulo 360 (-315 = 45). */
+    double complex y[6];
+    assert_int_equal(gf_hydro_excitation_at(h, 1.2, 45.0, x, &err), 0);
+    assert_int_equal(gf_hydro_excitation_at(h, 1.2, -315.0, y, &err), 0);
+    gf_assert_close(cabs(x[0] - y[0]), 0.0, 1e-9);
+    gf_assert_rel(cabs(x[0]), 1000.0, 1e-12);
+    /* A heading the table does not cover is an error (0..90 only). */
+    assert_int_equal(gf_hydro_excitation_at(h, 1.2, 180.0, x, &err), GF_EINVAL);
+    assert_non_null(strstr(err.message, "heading"));
     gf_hydro_free(&h);
 }
 
