@@ -137,6 +137,8 @@ static const gf_case_key schema[] = {
     {"sim.ramp", GF_KEY_DOUBLE, "20.0", 0, 1e6, NULL, "s", "excitation ramp-in time (half cosine)"},
     {"sim.transient", GF_KEY_DOUBLE, "50.0", 0, 1e7, NULL, "s", "statistics ignore t < transient"},
     {"sim.output_every", GF_KEY_INT, "1", 1, 1000000, NULL, "", "record every n-th step in run.h5"},
+    {"sim.store_radiation", GF_KEY_BOOL, "true", 0, 0, NULL, "",
+     "write the retardation functions and the state space into the hydro.h5 read (BEMIO groups)"},
     {"sim.roll_damping", GF_KEY_STRING, "\"linear\"", 0, 0, "linear|quadratic|ikeda", "",
      "viscous roll damping: ship.roll_damping_linear; plus sim.roll_damping_quadratic; or Ikeda's components "
      "(friction linear, eddy + bilge keel as quadratic at the spectral peak and sim.ikeda_amplitude)"},

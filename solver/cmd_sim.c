@@ -146,6 +146,10 @@ int gf_cmd_sim(int argc, char **argv)
         gf_case_free(&c);
         return gf_cli_fail(&cli, &err);
     }
+    double outside = gf_td_excitation_outside_fraction(s.td);
+    if (outside > 0.01 && !cli.quiet)
+        fprintf(stderr, "gyroflume sim: note: %.1f %% of the wave variance lies outside the hydro table's "
+                        "frequencies (excitation held at the end values there)\n", 100 * outside);
     gf_progress prog;
     long nsteps = (long)(s.params.duration / s.params.dt + 0.5);
     gf_progress_begin(&prog, "sim", nsteps, cli.quiet);

@@ -37,6 +37,7 @@ struct gf_td {
     int *att_off;
     long sample_every;          /* steps between controller samples (per attachment) */
     long *att_sample;
+    double outside;             /* fraction of wave variance outside the hydro table's frequencies */
     gf_td_results res;
 };
 
@@ -253,7 +254,7 @@ gf_td *gf_td_alloc(const gf_td_params *pin, const gf_hydro *h, const gf_waves *w
         td->eh_r = gf_malloc((size_t)n, sizeof(double), err);
         td->eh_i = gf_malloc((size_t)n, sizeof(double), err);
         if (!c || !td->cr || !td->ci || !td->om || !td->zr || !td->zi || !td->tr || !td->ti || !td->eh_r ||
-            !td->eh_i || gf_waves_excitation(w, h, c, NULL, err)) {
+            !td->eh_i || gf_waves_excitation(w, h, c, &td->outside, err)) {
             free(c);
             gf_td_free(&td);
             return NULL;
@@ -322,6 +323,7 @@ gf_td *gf_td_alloc(const gf_td_params *pin, const gf_hydro *h, const gf_waves *w
 
 const gf_td_results *gf_td_get_results(const gf_td *td) { return &td->res; }
 const gf_radiation_ss *gf_td_state_space(const gf_td *td) { return td->ss; }
+double gf_td_excitation_outside_fraction(const gf_td *td) { return td->outside; }
 
 /* Excitation (6 modes) and elevation at the origin for phasors (zr, zi). Four partial sums
  * in a fixed order (deterministic, and independent chains the CPU can overlap). */

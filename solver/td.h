@@ -115,6 +115,9 @@ int gf_td_run(gf_td *td, void (*progress)(void *user, long done, long total), vo
 const gf_td_results *gf_td_get_results(const gf_td *td);
 /* The state space used (NULL for the convolution). */
 const gf_radiation_ss *gf_td_state_space(const gf_td *td);
+/* Fraction of the wave variance (sum a_k^2) at frequencies outside the hydro table, where the
+ * excitation is held at the table's end value. */
+double gf_td_excitation_outside_fraction(const gf_td *td);
 void gf_td_free(gf_td **td);
 
 /* Summary statistics of recorded series (used by gf_td_run; public for the paper model and tests). */

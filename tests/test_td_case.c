@@ -1,0 +1,133 @@
+/* A run set up from a case: the hydro table through hydro.h5 (BEM helper's writer and
+ * reader) gives the same motions as the table in memory; the radiation memory lands in the
+ * hydro.h5's BEMIO groups; run.h5 holds the summary the run computed. */
+#include "tests/support/test_support.h"
+
+#include <stdio.h>
+#include <string.h>
+
+#include <hdf5.h>
+
+#include "cases/case.h"
+#include "solver/hydro_h5.h"
+#include "solver/run_h5.h"
+#include "solver/td_analytic.h"
+#include "solver/td_case.h"
+
+static gf_case *load(const char *hydro)
+{
+    gf_error err = {0};
+    gf_case *c = gf_case_alloc(&err);
+    char text[2048];
+    snprintf(text, sizeof text,
+             "sim = { hydro = \"%s\"; duration = 80.0; dt = 0.01; transient = 10.0; ramp = 10.0; };\n"
+             "waves = { spectrum = \"pm\"; hs = 1.5; period = 4.0; heading = 90.0; seed = 5; components = 80; };\n"
+             "gyro = { spin_rpm = 2000.0; controller = \"damper\"; };\n",
+             hydro);
+    if (gf_case_load_string(c, text, "test", &err)) {
+        fail_msg("case: %s", err.message);
+    }
+    return c;
+}
+
+static void test_hydro_h5_round_trip_run(void **state)
+{
+    (void)state;
+    gf_error err = {0};
+    gf_analytic_ship ship;
+    gf_analytic_ship_default(&ship);
+    gf_hydro *h = NULL;
+    assert_int_equal(gf_analytic_hydro(&ship, &h, &err), 0);
+    char path[512], out[512];
+    const char *dir = gf_test_tmpdir();
+    snprintf(path, sizeof path, "%s/hydro.h5", dir);
+    snprintf(out, sizeof out, "%s/run.h5", dir);
+    if (gf_hydro_write_h5(path, h, NULL, &err))
+        fail_msg("write hydro.h5: %s", err.message);
+    gf_hydro_free(&h);
+
+    gf_case *ca = load("analytic"), *cf = load(path);
+    gf_sim a, f;
+    assert_int_equal(gf_sim_setup(ca, NULL, 1, &a, &err), 0);
+    if (gf_sim_setup(cf, NULL, 1, &f, &err))
+        fail_msg("setup from hydro.h5: %s", err.message);
+    assert_int_equal(a.ngyro, 1);
+    assert_int_equal(gf_sim_run(&a, NULL, NULL, &err), 0);
+    assert_int_equal(gf_sim_run(&f, NULL, NULL, &err), 0);
+    const gf_td_results *ra = gf_td_get_results(a.td), *rf = gf_td_get_results(f.td);
+    assert_int_equal(ra->nt, rf->nt);
+    double dmax = 0.0, xmax = 0.0;
+    for (int k = 0; k < ra->nt; k++) {
+        dmax = fmax(dmax, fabs(ra->x[k * 6 + 3] - rf->x[k * 6 + 3]));
+        xmax = fmax(xmax, fabs(ra->x[k * 6 + 3]));
+    }
+    print_message("roll through hydro.h5 vs in memory: max diff %.2e of max %.3g rad\n", dmax, xmax);
+    assert_true(xmax > 0.01);
+    assert_true(dmax < 1e-6 * xmax);
+
+    /* The state space went into the hydro.h5's BEMIO group. */
+    hid_t file = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
+    assert_true(file >= 0);
+    assert_true(H5Lexists(file, "/body1/hydro_coeffs/radiation_damping/state_space/it", H5P_DEFAULT) > 0);
+    assert_true(H5Lexists(file, "/body1/hydro_coeffs/radiation_damping/impulse_response_fun/K", H5P_DEFAULT) > 0);
+    H5Fclose(file);
+
+    /* run.h5 keeps the summary. */
+    gf_run_meta meta = {gf_case_text(cf), gf_case_hash(cf), "state_space", 0.01, NAN};
+    assert_int_equal(gf_run_h5_write(out, rf, f.waves, &meta, &err), 0);
+    file = H5Fopen(out, H5F_ACC_RDONLY, H5P_DEFAULT);
+    hid_t g = H5Gopen2(file, "/summary", H5P_DEFAULT);
+    hid_t at = H5Aopen(g, "roll_rms_deg", H5P_DEFAULT);
+    double v = 0.0;
+    H5Aread(at, H5T_NATIVE_DOUBLE, &v);
+    gf_assert_close(v, rf->summary.roll_rms_deg, 0.0);
+    H5Aclose(at);
+    H5Gclose(g);
+    hid_t d = H5Dopen2(file, "/body1/motions", H5P_DEFAULT);
+    hid_t sp = H5Dget_space(d);
+    hsize_t dims[2];
+    H5Sget_simple_extent_dims(sp, dims, NULL);
+    assert_int_equal((int)dims[0], rf->nt);
+    assert_int_equal((int)dims[1], 6);
+    H5Sclose(sp);
+    H5Dclose(d);
+    H5Fclose(file);
+    /* An unwritable place: an I/O error and nothing left. */
+    assert_int_equal(gf_run_h5_write("/nonexistent/dir/run.h5", rf, f.waves, &meta, &err), GF_EIO);
+
+    gf_sim_release(&a);
+    gf_sim_release(&f);
+    gf_case_free(&ca);
+    gf_case_free(&cf);
+}
+
+/* Gyro off = zero spin in the same sea: no gyro moment, so the roll equals that of the
+ * locked gimbal with spin (both without gyroscopic moment about x). */
+static void test_gyro_off_same_sea(void **state)
+{
+    (void)state;
+    gf_error err = {0};
+    gf_case *c = load("analytic");
+    gf_sim off, on;
+    assert_int_equal(gf_sim_setup(c, NULL, 0, &off, &err), 0);
+    assert_int_equal(gf_sim_setup(c, NULL, 1, &on, &err), 0);
+    assert_int_equal(gf_sim_run(&off, NULL, NULL, &err), 0);
+    assert_int_equal(gf_sim_run(&on, NULL, NULL, &err), 0);
+    const gf_td_summary *a = &gf_td_get_results(off.td)->summary, *b = &gf_td_get_results(on.td)->summary;
+    gf_assert_close(a->wave_hs_measured, b->wave_hs_measured, 1e-12); /* the same sea */
+    print_message("gyro off %.3f deg, damper gyro on %.3f deg (mean roll amplitude)\n", a->roll_mean_amplitude_deg,
+                  b->roll_mean_amplitude_deg);
+    assert_true(b->roll_mean_amplitude_deg < a->roll_mean_amplitude_deg);
+    gf_sim_release(&off);
+    gf_sim_release(&on);
+    gf_case_free(&c);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_hydro_h5_round_trip_run),
+        cmocka_unit_test(test_gyro_off_same_sea),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
