@@ -20,6 +20,7 @@
 
 #include "bodies/paper_model.h"
 #include "cases/case.h"
+#include "solver/waves.h"
 
 #define PI 3.14159265358979323846
 #define DEG (180.0 / PI)
