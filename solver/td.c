@@ -170,6 +170,21 @@ gf_td *gf_td_alloc(const gf_td_params *pin, const gf_hydro *h, const gf_waves *w
         gf_td_free(&td);
         return NULL;
     }
+    for (int a = 0; a < td->nsel && p.radiation != GF_TD_RADIATION_NONE; a++) {
+        /* A mode the BEM did not solve has no A_inf, no B(w) and no excitation in the table. */
+        int i = td->sel[a];
+        double any = fabs(h->added_mass_inf[i * 7]);
+        for (int f = 0; f < h->nfreq; f++)
+            any += fabs(h->damping[gf_hydro_ij(f, i, i)]) + fabs(h->added_mass[gf_hydro_ij(f, i, i)]);
+        if (any == 0.0) {
+            GF_ERROR(err, GF_EINVAL,
+                     "mode %d (%s) is selected (sim.modes) but the hydro table has no added mass or damping for it "
+                     "(missing from hydro.h5?)",
+                     i + 1, mode_name[i]);
+            gf_td_free(&td);
+            return NULL;
+        }
+    }
     for (int a = 0; a < td->nsel; a++) {
         int i = td->sel[a];
         if (!(td->mfull[i * 7] > 0.0)) {

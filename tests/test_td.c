@@ -354,6 +354,14 @@ static void test_checks(void **state)
     assert_null(gf_td_alloc(&p, h, NULL, NULL, 0, &err));
     assert_non_null(strstr(err.message, "roll"));
     gf_error_clear(&err);
+    /* Roll has mass but no hydrodynamic coefficients: a mode missing from hydro.h5. */
+    h->mass[21] = 1.0;
+    h->added_mass_inf[0] = 1.0;
+    p.radiation = GF_TD_RADIATION_STATE_SPACE;
+    assert_null(gf_td_alloc(&p, h, NULL, NULL, 0, &err));
+    assert_non_null(strstr(err.message, "missing from hydro.h5"));
+    gf_error_clear(&err);
+    p.radiation = GF_TD_RADIATION_NONE;
     gf_hydro_free(&h);
 
     p.modes = 0;
