@@ -15,5 +15,6 @@ typedef struct gf_command {
 int gf_cmd_case(int argc, char **argv);
 int gf_cmd_mesh(int argc, char **argv);
 int gf_cmd_sim(int argc, char **argv);
+int gf_cmd_run(int argc, char **argv);
 
 #endif

@@ -10,6 +10,7 @@ static const gf_command commands[] = {
     {"case", "check a case file, print its effective keys and hash, list all keys", gf_cmd_case},
     {"mesh", "make or read a mesh, check it, print its hydrostatics, write mesh.vtu and mesh.gdf", gf_cmd_mesh},
     {"sim", "time-domain run: Cummins equation, waves, gyro; writes run.h5", gf_cmd_sim},
+    {"run", "mesh, BEM (cached hydro.h5) and sim with the gyro off and on; anti-roll rate", gf_cmd_run},
     {NULL, NULL, NULL}
 };
 

@@ -1,11 +1,14 @@
 #include "solver/td_case.h"
 
 #include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "bodies/gyro_case.h"
 #include "bodies/roll_damping.h"
 #include "solver/hydro_h5.h"
+#include "solver/sha256.h"
 #include "solver/td_analytic.h"
 #include "solver/td_gyro.h"
 
@@ -116,7 +119,7 @@ int gf_sim_setup(const gf_case *c, const char *hydro_path, int gyro_on, gf_sim *
         return rc;
     }
     /* The gyros and their controllers (bodies/gyro_case.h); gyro off = zero spin (the
-     * paper's "zero flywheel spin rate", Eq. 14), same sea. */
+     * paper's "zero flywheel spin rate", Eq. 14) with the gimbal locked, same sea. */
     rc = gf_gyro_params_from_case(c, s->gyro_params, GF_GYRO_CASE_MAX, &s->ngyro, err);
     for (int k = 0; rc == GF_OK && k < s->ngyro; k++) {
         gf_gyro_params *g = &s->gyro_params[k];
@@ -128,6 +131,8 @@ int gf_sim_setup(const gf_case *c, const char *hydro_path, int gyro_on, gf_sim *
         gf_controller_params cp;
         const char *name = NULL;
         rc = gf_controller_params_from_case(c, g, &cp, &name, err);
+        if (!gyro_on)
+            name = "locked"; /* no spin and the gimbal held: no gyro moment about any axis */
         if (rc == GF_OK) {
             s->controllers[k] = gf_controller_alloc(name, &cp, err);
             if (s->controllers[k] == NULL)
@@ -179,4 +184,67 @@ void gf_sim_release(gf_sim *s)
     gf_td_free(&s->td);
     gf_waves_free(&s->waves);
     gf_hydro_free(&s->hydro);
+}
+
+int gf_hydro_cache_key(const gf_case *c, char hex[65], gf_error *err)
+{
+    static const char *sections[] = {"environment.", "ship.", "mesh.", "bem.", NULL};
+    gf_sha256 h;
+    gf_sha256_init(&h);
+    const char *v = "gyroflume " GF_VERSION "\n";
+    gf_sha256_update(&h, v, strlen(v));
+    int n;
+    const gf_case_key *k = gf_case_schema(&n);
+    for (int i = 0; i < n; i++) {
+        int feeds = 0;
+        for (int q = 0; sections[q]; q++)
+            feeds |= strncmp(k[i].name, sections[q], strlen(sections[q])) == 0;
+        if (!feeds)
+            continue;
+        char line[1200];
+        int len = 0;
+        switch (k[i].type) {
+        case GF_KEY_DOUBLE:
+            len = snprintf(line, sizeof line, "%s=%.17g\n", k[i].name, gf_case_double(c, k[i].name));
+            break;
+        case GF_KEY_INT:
+            len = snprintf(line, sizeof line, "%s=%d\n", k[i].name, gf_case_int(c, k[i].name));
+            break;
+        case GF_KEY_BOOL:
+            len = snprintf(line, sizeof line, "%s=%d\n", k[i].name, gf_case_bool(c, k[i].name));
+            break;
+        case GF_KEY_STRING:
+            len = snprintf(line, sizeof line, "%s=\"%s\"\n", k[i].name, gf_case_string(c, k[i].name));
+            break;
+        default: {
+            double x[1000];
+            int m = gf_case_doubles(c, k[i].name, x, 1000);
+            len = snprintf(line, sizeof line, "%s=[%d]", k[i].name, m);
+            gf_sha256_update(&h, line, (size_t)len);
+            for (int j = 0; j < m && j < 1000; j++) {
+                len = snprintf(line, sizeof line, "%.17g,", x[j]);
+                gf_sha256_update(&h, line, (size_t)len);
+            }
+            len = snprintf(line, sizeof line, "\n");
+        }
+        }
+        gf_sha256_update(&h, line, (size_t)(len < (int)sizeof line ? len : (int)sizeof line - 1));
+    }
+    const char *src = gf_case_string(c, "mesh.source");
+    if (strcmp(src, "file") == 0 || strcmp(src, "cad") == 0) {
+        const char *path = gf_case_string(c, "mesh.file");
+        FILE *f = fopen(path, "rb");
+        if (f == NULL)
+            return GF_ERROR(err, GF_EIO, "mesh.file %s cannot be read (for the hydro.h5 cache key)", path);
+        char buf[65536];
+        size_t got;
+        while ((got = fread(buf, 1, sizeof buf, f)) > 0)
+            gf_sha256_update(&h, buf, got);
+        fclose(f);
+    }
+    unsigned char d[32];
+    gf_sha256_final(&h, d);
+    for (int i = 0; i < 32; i++)
+        snprintf(hex + 2 * i, 3, "%02x", d[i]);
+    return GF_OK;
 }
