@@ -4,6 +4,7 @@
 #include <math.h>
 #include <stdlib.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include <hdf5.h>
@@ -363,7 +364,10 @@ typedef struct fit_data {
 } fit_data;
 
 /* Residues for fixed poles, with extra weighted rows Re fit(j wv) = 0 (passivity). */
-static int fit_residues(const fit_data *d, const pole *p, int np, int n, const double *wv, int nv, double wgt,
+/* Residues for fixed poles, with extra rows wgt_v Re fit(j wv) = wgt_v target (passivity),
+ * each constraint row scaled to unit norm before its weight (so far-off frequencies, where
+ * the basis is small, count as much as near ones). */
+static int fit_residues(const fit_data *d, const pole *p, int np, int n, const double *wv, const double *wgt, int nv,
                         double target, double *c)
 {
     int rows = 2 * d->nd + nv;
@@ -386,9 +390,13 @@ static int fit_residues(const fit_data *d, const pole *p, int np, int n, const d
     }
     for (int v = 0; v < nv; v++) {
         basis(p, np, I * wv[v], phi);
+        double norm = 0.0;
         for (int m = 0; m < n; m++)
-            M[(long)(2 * d->nd + v) * n + m] = wgt * creal(phi[m]);
-        y[2 * d->nd + v] = wgt * target;
+            norm += creal(phi[m]) * creal(phi[m]);
+        norm = norm > 0.0 ? 1.0 / sqrt(norm) : 1.0;
+        for (int m = 0; m < n; m++)
+            M[(long)(2 * d->nd + v) * n + m] = wgt[v] * norm * creal(phi[m]);
+        y[2 * d->nd + v] = wgt[v] * norm * target;
     }
     int info = least_squares(M, y, rows, n, c);
     free(M);
@@ -421,8 +429,15 @@ static double fit_rms(const fit_data *d, const pole *p, int np, int n, const dou
 static int vector_fit(const fit_data *d, int n, double wmax, pole *p, int *npoles, double *c)
 {
     int np = n / 2;
+    /* Starting poles (Gustavsen & Semlyen 1999): complex pairs with Re = -Im/100, Im spread
+     * logarithmically over the data band (tables often span two or three decades). */
+    double wlo = wmax;
+    for (int k = 0; k < d->nd; k++)
+        if (d->w[k] > 0.0 && d->w[k] < wlo)
+            wlo = d->w[k];
+    wlo = fmax(wlo, 1e-3 * wmax);
     for (int k = 0; k < np; k++) {
-        double beta = wmax * (k + 1) / (np + 0.5);
+        double beta = np > 1 ? wlo * pow(wmax / wlo, (double)k / (np - 1)) : sqrt(wlo * wmax);
         p[k].re = -beta / 100.0;
         p[k].im = beta;
     }
@@ -483,7 +498,7 @@ static int vector_fit(const fit_data *d, int n, double wmax, pole *p, int *npole
         }
         np = q;
     }
-    info = fit_residues(d, p, np, n, NULL, 0, 0.0, 0.0, c);
+    info = fit_residues(d, p, np, n, NULL, NULL, 0, 0.0, c);
 done:
     *npoles = np;
     free(M);
@@ -497,45 +512,59 @@ done:
     return info;
 }
 
-/* Passivity of a diagonal pair: Re K^(jw) >= 0 on a check grid (normalised 0..4 plus far
- * points), enforced by refitting the residues (poles fixed) with weighted rows
- * Re K^(jw_v) = 1e-5 (normalised) at the violating frequencies, accumulated over passes. Returns 1 if
+/* Passivity of a diagonal pair: Re K^(jw) >= 0 on a check grid (normalised w: 800 points on
+ * 0..4 and 60 log-spaced on 4..1000), enforced by refitting the residues with the poles fixed
+ * and constraint rows Re K^(jw_v) = 1e-6 at the deepest point of each violating interval;
+ * a point still violating gets 4x its weight on the next pass (at most 60 passes). Returns 1 if
  * passive at the end; *minre gets the smallest Re K^ on the grid (normalised units). */
-enum { NCHECK = 800, NFAR = 4 };
+enum { NCHECK = 800, NFAR = 60, NGRID = NCHECK + NFAR, NCONS = 400 };
 static int enforce_passivity(const fit_data *d, const pole *p, int np, int n, double *c, double *minre)
 {
-    double wv[NCHECK + NFAR], grid[NCHECK + NFAR];
-    const double far[NFAR] = {8.0, 20.0, 100.0, 1000.0};
+    double grid[NGRID], re[NGRID], wv[NCONS], wg[NCONS];
     for (int v = 0; v < NCHECK; v++)
         grid[v] = 4.0 * v / (NCHECK - 1);
     for (int v = 0; v < NFAR; v++)
-        grid[NCHECK + v] = far[v];
+        grid[NCHECK + v] = 4.0 * pow(250.0, (v + 1.0) / NFAR);
     int nv = 0;
     double m = 0.0;
-    for (int pass = 0; pass < 40; pass++) {
+    const double tol = -1e-9;
+    for (int pass = 0; pass < 60; pass++) {
         m = INFINITY;
-        int added = 0;
-        for (int v = 0; v < NCHECK + NFAR; v++) {
-            double re = creal(model_eval(p, np, n, c, grid[v]));
-            m = fmin(m, re);
-            if (re < -1e-9) {
-                int dup = 0;
-                for (int q = 0; q < nv; q++)
-                    dup |= wv[q] == grid[v];
-                if (!dup && nv < NCHECK + NFAR) {
-                    wv[nv++] = grid[v];
-                    added++;
-                }
+        for (int v = 0; v < NGRID; v++) {
+            re[v] = creal(model_eval(p, np, n, c, grid[v]));
+            m = fmin(m, re[v]);
+        }
+        if (m >= tol)
+            break;
+        for (int v = 0; v < NGRID;) {
+            if (re[v] >= tol) {
+                v++;
+                continue;
+            }
+            int best = v;
+            while (v < NGRID && re[v] < tol) {
+                if (re[v] < re[best])
+                    best = v;
+                v++;
+            }
+            /* the same point again (within one grid step): heavier; otherwise a new row */
+            int found = -1;
+            double step = best + 1 < NGRID ? grid[best + 1] - grid[best] : grid[best] - grid[best - 1];
+            for (int q = 0; q < nv; q++)
+                if (fabs(wv[q] - grid[best]) <= 1.5 * step)
+                    found = q;
+            if (found >= 0)
+                wg[found] *= 4.0;
+            else if (nv < NCONS) {
+                wv[nv] = grid[best];
+                wg[nv] = 1.0;
+                nv++;
             }
         }
-        (void)added;
-        if (m >= -1e-9)
-            break;
-        /* Target slightly positive so the result lands inside. */
-        fit_residues(d, p, np, n, wv, nv, 30.0 * sqrt((double)d->nd), 1e-5, c);
+        fit_residues(d, p, np, n, wv, wg, nv, 1e-6, c);
     }
     *minre = m;
-    return m >= -1e-9;
+    return m >= tol;
 }
 
 void gf_radiation_ss_free(gf_radiation_ss **pss)

@@ -19,11 +19,14 @@
  * the table frequencies (plus K^(0) = 0), by vector fitting (Gustavsen & Semlyen 1999, pole
  * relocation with a real-valued basis for complex pole pairs), unstable poles flipped into
  * the left half plane on every iteration. The order is the smallest even order 2..max_order
- * whose relative RMS error sqrt(sum |K^fit - K^|^2 / sum |K^|^2) is below the tolerance (the
- * best one otherwise, with fit_error telling). Passivity of the diagonal pairs (Re K^_ii(jw) >= 0
- * for all w) is checked on a dense grid up to 4 w_N and enforced by refitting the residues with
- * the poles fixed and weighted rows Re K^(jw_v) = 0 at the violating frequencies, repeated
- * until none is left (a residue-perturbation approximation of Gustavsen & Semlyen 2001).
+ * whose relative RMS error sqrt(sum |K^fit - K^|^2 / sum |K^|^2) is below the tolerance. Passivity of the diagonal pairs (Re K^_ii(jw) >= 0
+ * for all w) is checked on a dense grid up to 4 w_N (and log-spaced up to 1000 w_N) and
+ * enforced by refitting the residues with the poles fixed and weighted rows Re K^(jw_v) = 0+
+ * at the deepest point of each violating interval, weights growing until none is left (a
+ * residue-perturbation approximation of Gustavsen & Semlyen 2001); the lowest order that is
+ * both passive and within the tolerance is kept (else the best passive one). Starting poles
+ * are spread logarithmically over the table's band. Off-diagonal pairs are fitted the same
+ * way without a passivity constraint (the 6x6 matrix passivity is not enforced).
  * Pairs whose K^ is below 1e-9 of the diagonal scale are zero (order 0). */
 #ifndef GF_RADIATION_MEMORY_H
 #define GF_RADIATION_MEMORY_H

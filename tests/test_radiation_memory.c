@@ -190,6 +190,115 @@ static void test_write_h5(void **state)
     gf_hydro_free(&h);
 }
 
+/* WAMIT v7.2 results for a truncated vertical cylinder in 3 m of water (WEC-Sim's BEMIO
+ * example, tests/reference/wamit_v72_cylinder_h3m_wecsim): 525 frequencies 0.04..21.08 rad/s
+ * with A(0) and A(inf) (PER = -1 and 0), irregular frequencies removed. In WAMIT's
+ * normalisation with rho = 1, L = 1: A = Abar, B = Bbar w. Checks, independent of our
+ * own numbers: K(t) from B(w) gives back WAMIT's A(w) through Ogilvie's relation, A_inf
+ * estimated from A(w) and K equals WAMIT's w = inf solution, and the state space fits K^. */
+static gf_hydro *read_wamit_1(const char *path)
+{
+    FILE *f = fopen(path, "r");
+    if (f == NULL)
+        return NULL;
+    gf_error err = {0};
+    int nf = 0;
+    double per, a, b;
+    int i, j;
+    char line[256];
+    double pers[1000];
+    while (fgets(line, sizeof line, f)) {
+        if (sscanf(line, "%lf %d %d %lf %lf", &per, &i, &j, &a, &b) == 5 && i == 1 && j == 1)
+            pers[nf++] = per;
+    }
+    gf_hydro *h = gf_hydro_alloc(nf, 1, &err);
+    /* periods decrease down the file: frequencies increase with the row order */
+    for (int q = 0; q < nf; q++)
+        h->omega[q] = 2 * M_PI / pers[q];
+    rewind(f);
+    int row = -1;
+    double last = NAN;
+    while (fgets(line, sizeof line, f)) {
+        int n = sscanf(line, "%lf %d %d %lf %lf", &per, &i, &j, &a, &b);
+        if (n == 4 && per == 0.0)
+            h->added_mass_inf[(i - 1) * 6 + (j - 1)] = a;
+        else if (n == 4 && per < 0.0)
+            h->added_mass_zero[(i - 1) * 6 + (j - 1)] = a;
+        else if (n == 5) {
+            if (per != last) {
+                row++;
+                last = per;
+            }
+            int fi = row;
+            h->added_mass[gf_hydro_ij(fi, i - 1, j - 1)] = a;
+            h->damping[gf_hydro_ij(fi, i - 1, j - 1)] = b * h->omega[fi];
+        }
+    }
+    fclose(f);
+    h->has_limits = 1;
+    h->rho = 1.0;
+    return h;
+}
+
+static void test_wamit_cylinder(void **state)
+{
+    (void)state;
+    gf_error err = {0};
+    gf_hydro *h = read_wamit_1(gf_test_path("tests/reference/wamit_v72_cylinder_h3m_wecsim/cyl.1"));
+    assert_non_null(h);
+    assert_int_equal(h->nfreq, 525); /* SOURCES.md says 527; the file holds 525 periods */
+    gf_assert_rel(h->omega[0], 0.04, 1e-5);
+    gf_retardation *r = NULL;
+    assert_int_equal(gf_retardation_compute(h, 60.0, 0.02, &r, &err), 0);
+    double *Arec = malloc(sizeof(double) * 36 * h->nfreq);
+    assert_int_equal(gf_retardation_ogilvie(r, h, Arec, NULL, NULL, NULL, &err), 0);
+    int modes[3] = {0, 2, 4};
+    for (int q = 0; q < 3; q++) {
+        int p = modes[q] * 7;
+        double amax = 0.0, emax = 0.0;
+        for (int f = 0; f < h->nfreq; f++) {
+            double at = h->added_mass[gf_hydro_ij(f, 0, 0) + p];
+            amax = fmax(amax, fabs(at - h->added_mass_inf[p]));
+            emax = fmax(emax, fabs(Arec[(long)f * 36 + p] - at));
+        }
+        print_message("WAMIT cylinder mode %d: max |A_ogilvie - A_wamit| = %.3g of max |A - A_inf| %.3g (%.2f %%)\n",
+                      modes[q] + 1, emax, amax, 100 * emax / amax);
+        assert_true(emax < 0.02 * amax);
+    }
+    free(Arec);
+    gf_retardation_free(&r);
+    /* A_inf from Ogilvie's relation alone against WAMIT's w = inf solution. */
+    h->has_limits = 0;
+    assert_int_equal(gf_retardation_compute(h, 60.0, 0.02, &r, &err), 0);
+    for (int q = 0; q < 3; q++) {
+        int p = modes[q] * 7;
+        print_message("A_inf mode %d: Ogilvie %.6g, WAMIT %.6g\n", modes[q] + 1, r->added_mass_inf[p],
+                      h->added_mass_inf[p]);
+        gf_assert_rel(r->added_mass_inf[p], h->added_mass_inf[p], 0.01);
+    }
+    h->has_limits = 1;
+    /* State space of the table: stable, passive, within its tolerance, impulse response = K(t). */
+    gf_radiation_ss *ss = NULL;
+    assert_int_equal(gf_radiation_ss_identify(h, h->added_mass_inf, 0.02, 12, &ss, &err), 0);
+    for (int q = 0; q < 3; q++) {
+        int p = modes[q] * 7;
+        double kmax = 0.0, emax = 0.0;
+        for (int it = 0; it < r->nt; it += 5) {
+            double k = r->K[(long)it * 36 + p];
+            kmax = fmax(kmax, fabs(k));
+            emax = fmax(emax, fabs(gf_radiation_ss_impulse(ss, modes[q], modes[q], it * r->dt) - k));
+        }
+        print_message("state space mode %d: order %d, fit error %.3g, max |K_ss - K| / max |K| = %.3g\n",
+                      modes[q] + 1, ss->order[p], ss->fit_error[p], emax / kmax);
+        assert_true(ss->fit_error[p] < 0.02);
+        assert_true(emax < 0.05 * kmax);
+    }
+    assert_true(ss->passive);
+    gf_radiation_ss_free(&ss);
+    gf_retardation_free(&r);
+    gf_hydro_free(&h);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -197,6 +306,7 @@ int main(void)
         cmocka_unit_test(test_state_space_closed_form),
         cmocka_unit_test(test_state_space_passivity),
         cmocka_unit_test(test_write_h5),
+        cmocka_unit_test(test_wamit_cylinder),
     };
     return cmocka_run_group_tests(tests, setup, NULL);
 }
