@@ -12,6 +12,8 @@
 /* LAPACK (gfortran ABI: hidden character lengths last). */
 void dgels_(const char *trans, const int *m, const int *n, const int *nrhs, double *a, const int *lda, double *b,
             const int *ldb, double *work, const int *lwork, int *info, size_t trans_len);
+void dsyev_(const char *jobz, const char *uplo, const int *n, double *a, const int *lda, double *w, double *work,
+            const int *lwork, int *info, size_t jobz_len, size_t uplo_len);
 void dgeev_(const char *jobvl, const char *jobvr, const int *n, double *a, const int *lda, double *wr, double *wi,
             double *vl, const int *ldvl, double *vr, const int *ldvr, double *work, const int *lwork, int *info,
             size_t jobvl_len, size_t jobvr_len);
@@ -719,6 +721,25 @@ int gf_radiation_ss_identify(const gf_hydro *h, const double *added_mass_inf, do
     if (rc) {
         gf_radiation_ss_free(&ss);
         return rc;
+    }
+    /* Matrix passivity: the symmetric part of Re K^(jw) (6x6) positive semi-definite. Checked
+     * (not enforced) on 0..4 w_N and log-spaced to 1000 w_N; the smallest eigenvalue relative
+     * to the largest diagonal entry is reported. */
+    ss->matrix_min_eig = INFINITY;
+    for (int v = 0; v < 460; v++) {
+        double wv = v < 400 ? 4.0 * wmax * v / 399.0 : 4.0 * wmax * pow(250.0, (v - 399) / 60.0);
+        double S[36], dmax = 0.0, ev[6], work[64];
+        for (int i = 0; i < 6; i++)
+            for (int j = 0; j < 6; j++)
+                S[i * 6 + j] = 0.5 * (creal(gf_radiation_ss_eval(ss, i, j, wv)) + creal(gf_radiation_ss_eval(ss, j, i, wv)));
+        for (int i = 0; i < 6; i++)
+            dmax = fmax(dmax, S[i * 7]);
+        if (!(dmax > 0.0))
+            continue;
+        int six = 6, lwork = 64, info = 0;
+        dsyev_("N", "U", &six, S, &six, ev, work, &lwork, &info, 1, 1);
+        if (info == 0)
+            ss->matrix_min_eig = fmin(ss->matrix_min_eig, ev[0] / dmax);
     }
     *out = ss;
     return GF_OK;

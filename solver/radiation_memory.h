@@ -69,6 +69,8 @@ typedef struct gf_radiation_ss {
     double fit_error[36]; /* [6][6] relative RMS error of the fit of (2) on the table */
     double min_real[36];  /* [6][6] min over the check grid of Re K^fit(jw) / max |K^| (diagonal) */
     int passive;        /* 1 if every diagonal pair is passive on the check grid */
+    double matrix_min_eig; /* min over the check grid of the smallest eigenvalue of the symmetric part of
+                              Re K^(jw) (6x6), relative to its largest diagonal entry (>= 0: passive as a matrix) */
     double tolerance;   /* fit tolerance used */
 } gf_radiation_ss;
 

@@ -294,6 +294,9 @@ static void test_wamit_cylinder(void **state)
         assert_true(emax < 0.05 * kmax);
     }
     assert_true(ss->passive);
+    print_message("6x6 passivity: min eigenvalue of sym Re K^ / max diagonal = %.3g\n", ss->matrix_min_eig);
+    /* not enforced: a violation is bounded by the fit tolerance (2 %) of the coupling terms */
+    assert_true(ss->matrix_min_eig > -0.02);
     gf_radiation_ss_free(&ss);
     gf_retardation_free(&r);
     gf_hydro_free(&h);
