@@ -31,18 +31,31 @@
  * design roll-rate amplitude p_d at frequency w_d precesses to beta_d, c = H p_d / (w_d beta_d),
  * and never below I_g w_d. Default design point: p_d = 0.10 rad/s (Table 4's phi'_1, the
  * largest rate at which the paper uses full gain), w_d = 2 pi / 4 s (the paper's CFD wave
- * period), beta_d = 0.75 x 70 deg; for H = 1275 x 209.44 this gives c = 1.94e4 N m s/rad.
+ * period), beta_d = 0.75 x 70 deg; for H = 1275 x 209.44 this gives c = 1.855e4 N m s/rad.
  *
  * Adaptive law (ours). The paper's law throws most of the gyro away in moderate seas
- * (gamma = 0.05 above 0.281 rad/s) and its levels jump. Ours keeps the precession amplitude
- * at a target instead: with b'_cmd = K p - chi_a b and p = p_a sin(w t), the precession
- * amplitude is K p_a / sqrt(w^2 + chi_a^2), so K = beta_target sqrt(w^2 + chi_a^2) / p_a,
- * with p_a the windowed max |p| and w = 2 pi / T_est from the mean interval between
- * zero-upcrossings of p; K is limited to gain_max and follows its target through a first-order
- * filter of time constant tau (no jumps). The end-stop guard scales the command by
- * (stop - |b|) / (stop - guard) when |b| > guard_angle and the command drives b towards the
- * stop (0 at the stop), so the gimbal approaches the stop with vanishing rate instead of
- * hitting it. The rate command is realised by the same servo as the paper's law. */
+ * (gamma = 0.05 above 0.281 rad/s) and its levels jump; the passive damper is sized for one sea
+ * and rides the end stops in bigger ones. Ours uses the whole stroke in every sea without
+ * touching the stops. With b'_cmd = K p - chi_a b and p = p_a sin(w t), a linear precession
+ * would have the amplitude K p_a / sqrt(w^2 + chi_a^2); K is set every sample so that this
+ * linear amplitude is beta_target, K = beta_target sqrt(w^2 + chi_a^2) / p_a, with p_a the
+ * windowed max |p| and w = 2 pi / T_est from the mean interval between zero-upcrossings of p,
+ * and K <= gain_max. K falls at once when its target falls (a growing sea must not overrun the
+ * stops) and rises through a first-order filter of time constant tau. beta_target is ABOVE the
+ * stop angle (default 1.5 x): the end-stop guard then shapes a trapezoidal precession (a fast
+ * flip while |p| is large, a dwell near the stop), which takes more energy out of the roll per
+ * cycle for a given stroke than a sinusoidal one: the work per half cycle is
+ * H int p cos(b) db <= 2 H sin(b_max) max|p|. The guard scales the command by
+ * (b_zero - |b_p|) / (b_zero - guard_angle) (never below 0), b_zero = stop - guard_margin, when
+ * |b_p| > guard_angle and the command drives b towards the stop, with b_p = b + b' (1/w_s + 1/rate)
+ * the angle predicted over the servo lag and one sample, so the gimbal approaches b_zero with
+ * vanishing rate instead of hitting the stop.
+ * The rate command is realised by the same servo as the paper's law.
+ * Defaults (beta_target 1.5 x stop, gain_max 40, chi_a 0.3 1/s, guard from 0.8 x stop to
+ * 0.95 x stop) were chosen by simulation: in the roll-only model (tests/test_controller.c) and
+ * in `gyroflume sim` with the analytic hydro model over the paper's seas (PM, Hs 0.5-3.5 m,
+ * T 3-5 s) the adaptive law gave the smallest mean roll amplitude in 11 of 12 seas while
+ * keeping |b| <= 67 deg; the damper won Hs 1.5 m T 5 s by 3 % while riding its stops. */
 #include "bodies/controller.h"
 
 #include <math.h>
@@ -69,21 +82,25 @@ void gf_controller_params_default(gf_controller_params *p)
     p->gimbal_inertia = 700.0;
     const double H = 1275.0 * 2000.0 * 2.0 * GF_PI / 60.0;
     p->damper = gf_controller_damper_design(H, p->gimbal_inertia, 0.10, 2.0 * GF_PI / 4.0, 0.75 * p->stop_angle);
-    p->beta_target = 0.75 * p->stop_angle;
-    p->gain_max = 20.0;
+    p->beta_target = 1.5 * p->stop_angle;
+    p->gain_max = 40.0;
     p->chi_adaptive = 0.3;
-    p->guard_angle = 0.85 * p->stop_angle;
+    p->guard_angle = 0.80 * p->stop_angle;
+    p->guard_margin = 0.05 * p->stop_angle;
     p->roll_period = 4.1;
 }
 
 void gf_controller_params_from_gyro(gf_controller_params *p, const gf_gyro_params *g)
 {
     p->gimbal_inertia = g->gimbal_inertia;
+    /* the stop-related angles keep their fractions of the stop angle */
+    if (p->stop_angle > 0.0 && g->stop_angle != p->stop_angle) {
+        const double s = g->stop_angle / p->stop_angle;
+        p->guard_angle *= s;
+        p->guard_margin *= s;
+        p->beta_target *= s;
+    }
     p->stop_angle = g->stop_angle;
-    if (!(p->guard_angle < p->stop_angle))
-        p->guard_angle = 0.85 * p->stop_angle;
-    if (!(p->beta_target < p->stop_angle))
-        p->beta_target = 0.75 * p->stop_angle;
 }
 
 double gf_controller_damper_design(double H, double gimbal_inertia, double p_design, double w_design,
@@ -260,11 +277,12 @@ static int adaptive_init(const gf_controller_params *p, double *s, gf_error *err
         return GF_ERROR(err, GF_EINVAL,
                         "controller adaptive: window %g s, gain_max %g and roll period %g s must be > 0, chi %g >= 0",
                         p->window, p->gain_max, p->roll_period, p->chi_adaptive);
-    if (!(p->beta_target > 0.0 && p->beta_target < p->stop_angle) ||
-        !(p->guard_angle > 0.0 && p->guard_angle < p->stop_angle))
+    if (!(p->beta_target > 0.0) || !(p->guard_margin >= 0.0) ||
+        !(p->guard_angle > 0.0 && p->guard_angle < p->stop_angle - p->guard_margin))
         return GF_ERROR(err, GF_EINVAL,
-                        "controller adaptive: beta_target %g rad and guard angle %g rad must lie in (0, stop %g rad)",
-                        p->beta_target, p->guard_angle, p->stop_angle);
+                        "controller adaptive: beta_target %g rad must be > 0 and guard angle %g rad in (0, stop %g rad - "
+                        "margin %g rad)",
+                        p->beta_target, p->guard_angle, p->stop_angle, p->guard_margin);
     memset(s, 0, sizeof(double) * (size_t)adaptive_size(p));
     s[AD_K] = 0.0;
     s[AD_TUP] = NAN;
@@ -305,10 +323,14 @@ static void adaptive_step(const gf_controller_params *p, double *s, const gf_con
         s[AD_K] += (K_target - s[AD_K]) * (dt / (p->window + dt));
     double K = s[AD_K];
     double rate_cmd = K * in->p - p->chi_adaptive * in->beta;
-    /* End-stop guard. */
-    double ab = fabs(in->beta);
-    if (ab > p->guard_angle && rate_cmd * in->beta > 0.0) {
-        double f = (p->stop_angle - ab) / (p->stop_angle - p->guard_angle);
+    /* End-stop guard on the angle predicted one servo time constant plus one sample ahead
+       (the velocity loop lags the command by about 1/w_s, the hold by up to 1/rate). */
+    const double lead = 1.0 / p->servo_bandwidth + 1.0 / p->rate;
+    const double bpred = in->beta + in->beta_dot * lead;
+    double ab = fabs(bpred);
+    if (ab > p->guard_angle && rate_cmd * bpred > 0.0) {
+        const double zero_at = p->stop_angle - p->guard_margin;
+        double f = (zero_at - ab) / (zero_at - p->guard_angle);
         rate_cmd *= f > 0.0 ? f : 0.0;
     }
     cmd->torque = servo_torque(p, in, rate_cmd);
@@ -390,6 +412,22 @@ const gf_controller_strategy *gf_controller_find(const char *name)
         if (strcmp(strategies[i]->name, name) == 0)
             return strategies[i];
     return NULL;
+}
+
+int gf_controller_check_time_step(const gf_controller_params *p, double dt, gf_error *err)
+{
+    if (!(p->rate > 0.0) || !(dt > 0.0))
+        return GF_ERROR(err, GF_EINVAL, "controller rate %g Hz and time step %g s must be positive", p->rate, dt);
+    const double period = 1.0 / p->rate, ratio = period / dt;
+    if (ratio < 1.0 - 1e-6)
+        return GF_ERROR(err, GF_EINVAL,
+                        "time step %g s is larger than the controller period %g s (rate %g Hz): use sim.dt <= %g s",
+                        dt, period, p->rate, period);
+    if (fabs(ratio - floor(ratio + 0.5)) > 1e-6 * ratio)
+        return GF_ERROR(err, GF_EINVAL,
+                        "time step %g s does not divide the controller period %g s (rate %g Hz): use %g s / n", dt,
+                        period, p->rate, period);
+    return GF_OK;
 }
 
 /* ---- instance with zero-order hold ---- */

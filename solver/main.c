@@ -7,8 +7,7 @@
 #include "solver/status.h"
 
 static const gf_command commands[] = {
-    {"case", "check a case file, print its effective keys and hash, list all keys", gf_cmd_case},
-    {"bem", "frequency-domain radiation and diffraction: A, B, excitation, RAOs -> hydro.h5", gf_cmd_bem},
+#include "solver/command_table.h"
     {NULL, NULL, NULL}
 };
 

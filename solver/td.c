@@ -37,6 +37,7 @@ struct gf_td {
     int *att_off;
     long sample_every;          /* steps between controller samples (per attachment) */
     long *att_sample;
+    double outside;             /* fraction of wave variance outside the hydro table's frequencies */
     gf_td_results res;
 };
 
@@ -169,6 +170,21 @@ gf_td *gf_td_alloc(const gf_td_params *pin, const gf_hydro *h, const gf_waves *w
         gf_td_free(&td);
         return NULL;
     }
+    for (int a = 0; a < td->nsel && p.radiation != GF_TD_RADIATION_NONE; a++) {
+        /* A mode the BEM did not solve has no A_inf, no B(w) and no excitation in the table. */
+        int i = td->sel[a];
+        double any = fabs(h->added_mass_inf[i * 7]);
+        for (int f = 0; f < h->nfreq; f++)
+            any += fabs(h->damping[gf_hydro_ij(f, i, i)]) + fabs(h->added_mass[gf_hydro_ij(f, i, i)]);
+        if (any == 0.0) {
+            GF_ERROR(err, GF_EINVAL,
+                     "mode %d (%s) is selected (sim.modes) but the hydro table has no added mass or damping for it "
+                     "(missing from hydro.h5?)",
+                     i + 1, mode_name[i]);
+            gf_td_free(&td);
+            return NULL;
+        }
+    }
     for (int a = 0; a < td->nsel; a++) {
         int i = td->sel[a];
         if (!(td->mfull[i * 7] > 0.0)) {
@@ -253,7 +269,7 @@ gf_td *gf_td_alloc(const gf_td_params *pin, const gf_hydro *h, const gf_waves *w
         td->eh_r = gf_malloc((size_t)n, sizeof(double), err);
         td->eh_i = gf_malloc((size_t)n, sizeof(double), err);
         if (!c || !td->cr || !td->ci || !td->om || !td->zr || !td->zi || !td->tr || !td->ti || !td->eh_r ||
-            !td->eh_i || gf_waves_excitation(w, h, c, NULL, err)) {
+            !td->eh_i || gf_waves_excitation(w, h, c, &td->outside, err)) {
             free(c);
             gf_td_free(&td);
             return NULL;
@@ -322,17 +338,25 @@ gf_td *gf_td_alloc(const gf_td_params *pin, const gf_hydro *h, const gf_waves *w
 
 const gf_td_results *gf_td_get_results(const gf_td *td) { return &td->res; }
 const gf_radiation_ss *gf_td_state_space(const gf_td *td) { return td->ss; }
+double gf_td_excitation_outside_fraction(const gf_td *td) { return td->outside; }
 
-/* Excitation (6 modes) and elevation at the origin for phasors (zr, zi). */
+/* Excitation (6 modes) and elevation at the origin for phasors (zr, zi). Four partial sums
+ * in a fixed order (deterministic, and independent chains the CPU can overlap). */
 static void excitation_eval(const gf_td *td, const double *zr, const double *zi, double out[7])
 {
-    int n = td->nw;
+    int n = td->nw, n4 = n & ~3;
     for (int m = 0; m < 7; m++) {
         const double *cr = td->cr + (long)m * n, *ci = td->ci + (long)m * n;
-        double s = 0.0;
-        for (int k = 0; k < n; k++)
-            s += cr[k] * zr[k] - ci[k] * zi[k];
-        out[m] = s;
+        double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
+        for (int k = 0; k < n4; k += 4) {
+            s0 += cr[k] * zr[k] - ci[k] * zi[k];
+            s1 += cr[k + 1] * zr[k + 1] - ci[k + 1] * zi[k + 1];
+            s2 += cr[k + 2] * zr[k + 2] - ci[k + 2] * zi[k + 2];
+            s3 += cr[k + 3] * zr[k + 3] - ci[k + 3] * zi[k + 3];
+        }
+        for (int k = n4; k < n; k++)
+            s0 += cr[k] * zr[k] - ci[k] * zi[k];
+        out[m] = (s0 + s1) + (s2 + s3);
     }
 }
 

@@ -22,10 +22,13 @@ awk 'NR<=4 {print; next} {l[(NR-5)%4]=$0} (NR-5)%4==3 {print l[3]; print l[2]; p
 out=$($g bem "$tmp/flip.gdf" --depth 3 --omega 1:2:0.5 -o "$tmp/x.h5" 2>&1); rc=$?
 [ $rc -eq 1 ] || fail "inside-out exit code $rc ($out)"; echo "$out" | grep -q "inside-out" || fail "inside-out message: $out"
 [ ! -e "$tmp/x.h5" ] || fail "output left behind after an error"
-# a run (only if the build has the Green function)
-out=$($g bem $gdf --depth 3 --omega 2:4:2 --headings 0 --json --quiet -o "$tmp/h.h5" 2>&1); rc=$?
-if [ $rc -eq 6 ]; then echo "$out" | grep -q "no panel-influence kernel" || fail "$out"; exit 0; fi
+# a small deep-water run (only if the build has the Green function): a quarter hemisphere,
+# 144 panels, generated lid, two frequencies, WAMIT files too
+printf 'mesh = { source = "hemisphere"; radius = 1.0; symmetry = "xy"; size = 0.3; };\nenvironment = { depth = "inf"; };\nbem = { omega = [1.0, 2.0, 1.0]; headings = [0.0, 90.0]; };\n' > "$tmp/h.cfg"
+out=$($g bem "$tmp/h.cfg" --json --quiet -o "$tmp/h.h5" --wamit "$tmp/w" 2>&1); rc=$?
+if [ $rc -eq 6 ]; then echo "$out" | grep -q "no panel-influence kernel\|mesh_case" || fail "$out"; exit 0; fi
 [ $rc -eq 0 ] || fail "run: $out"
-echo "$out" | python3 -c 'import json,sys; d=json.load(sys.stdin); assert d["frequencies"]==2 and d["unknowns"]>0 and d["panels"]==1008, d' || fail "json: $out"
+echo "$out" | python3 -c 'import json,sys; d=json.load(sys.stdin); assert d["frequencies"]==2 and d["headings"]==2 and d["panels"]==144 and d["blocks"]==4 and d["unknowns"]>=36, d' || fail "json: $out"
 [ -s "$tmp/h.h5" ] || fail "no hydro.h5"
+[ -s "$tmp/w.1" ] && [ -s "$tmp/w.3" ] && [ -s "$tmp/w.hst" ] || fail "no WAMIT files"
 exit 0
