@@ -769,7 +769,8 @@ int gf_bem_solve(const gf_mesh *mesh, const gf_bem_options *opt, gf_bem_result *
         }
     }
     gf_hydro *h = R->hydro;
-    memcpy(h->omega, opt->omega, sizeof(double) * (size_t)nf);
+    if (nf)
+        memcpy(h->omega, opt->omega, sizeof(double) * (size_t)nf);
     if (nh)
         memcpy(h->heading, opt->heading, sizeof(double) * (size_t)nh);
     h->rho = opt->rho;
