@@ -24,6 +24,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include <cblas.h>
+
 #include "solver/green_internal.h"
 
 #define GL_N 16
@@ -52,6 +54,14 @@ struct gf_green {
     double *wq;        /* [nk] weights (1/m) */
     unsigned char *mq; /* [nk] MASK_F | MASK_D */
     double zero_const; /* K = 0 only: constant -(2/h) ln 2 of the regularised integral (1/m) */
+    int use_tables;    /* per-frequency tables built (else the k rule and L are evaluated directly) */
+    double R_tab;      /* tables cover R <= R_tab (m) */
+    double t_tab;      /* deep water: the L table covers -(z + zeta) <= t_tab (m) */
+    gf_green_table tS; /* finite depth: S(R, t), t = -(z+zeta) in [0, 2h] (real; 1/m) */
+    gf_green_table tF; /* finite depth: F(R, s) - 2 pi i P(s) J0(k0 R), s = |z - zeta| in [0, h] (complex; 1/m) */
+    gf_green_table tL; /* far from the free-surface image: cD L(cP R, cP t) - 2 pi i P(2h - t) J0(k0 R) (complex; 1/m) */
+    gf_green_table tN; /* near it (R < RN, t < tN): cD (L + e^{-Y} Lambda)(cP R, cP t) - 2 pi i P J0 (complex; 1/m) */
+    double RN, tN_;    /* extent of the near table (m) */
     int nrank;         /* number of Rankine terms */
     gf_rankine_term rank[3];
     double gl_x[GL_N], gl_w[GL_N]; /* Gauss-Legendre rule on [-1, 1] */
@@ -186,6 +196,343 @@ static int build_plan(gf_green *g, gf_error *err)
     return plan_graded(g, k0 + d, k0 + d + tail, MASK_F | MASK_D, poles, 1, lmax, err);
 }
 
+
+/* ---------- per-frequency tables ---------- */
+
+static void prop_P(const gf_green *g, double s, double *P, double *Ps);
+
+/* The analytic singular part of L near X = Y = 0 (from the expansions of H0, Y0 and of
+ * int_0^Y (e^u - 1)/sqrt(X^2+u^2) du = (rho - X) + (Y rho - X^2 asinh(Y/X))/4 + ...):
+ *   e^{Y} L = -[Lambda + O(rho^3 ln rho)],  Lambda = ln((Y+rho)/2) + gamma + rho + (Y rho - X^2 ln((Y+rho)/2))/4.
+ * M = e^{-Y} Lambda and its derivatives M_X, M_Y, M_XY. */
+static void lambda_part(double X, double Y, double *M, double *MX, double *MY, double *MXY)
+{
+    double rho = hypot(X, Y), E = exp(-Y), l = log(0.5 * (Y + rho));
+    double ir = 1.0 / rho, ir3 = ir * ir * ir;
+    double lam = l + GF_EULER_GAMMA + rho + 0.25 * (Y * rho - X * X * l);
+    /* X/(rho (Y + rho)) without cancellation */
+    double q = X / (rho * (Y + rho));
+    double lx = q + X * ir + 0.25 * (Y * X * ir - 2.0 * X * l - X * X * q);
+    double ly = ir + Y * ir + 0.25 * (rho + Y * Y * ir - X * X * ir);
+    double lxy = -X * ir3 - X * Y * ir3 - 0.5 * X * Y * Y * ir3;
+    *M = E * lam;
+    *MX = E * lx;
+    *MY = E * (ly - lam);
+    *MXY = E * (lxy - lx);
+}
+
+/* the L-table entries at one node (X, Y) from L, L_X (L_Y = -L - 1/rho, L_XY = -L_X + X/rho^3) */
+static void l_node(const gf_green *g, double X, double Y, double L, double LX, int with_lambda, double *node)
+{
+    double cD = g->cD, cP = g->cP;
+    if (!with_lambda) {
+        /* far table: L + 1/rho (L ~ -1/rho - Y/rho^3 far out; the -1/rho is the image -1/r1 and is
+         * added analytically, so interpolation errors scale with the smaller remainder) */
+        double rho = hypot(X, Y), ir = 1.0 / rho, ir3 = ir * ir * ir;
+        double LY = -L - ir, LXY = -LX + X * ir3;
+        node[0] = cD * (L + ir);
+        node[1] = cD * cP * (LX - X * ir3);
+        node[2] = cD * cP * (LY - Y * ir3);
+        node[3] = cD * cP * cP * (LXY + 3.0 * X * Y * ir3 * ir * ir);
+        return;
+    }
+    if (X == 0.0 && Y == 0.0) {
+        node[0] = node[1] = node[2] = node[3] = 0.0; /* L + e^{-Y} Lambda -> 0 with its derivatives */
+        return;
+    }
+    double rho = hypot(X, Y), LY = -L - 1.0 / rho, LXY = -LX + X / (rho * rho * rho);
+    double M, MX, MY, MXY;
+    lambda_part(X, Y, &M, &MX, &MY, &MXY);
+    node[0] = cD * (L + M);
+    node[1] = cD * cP * (LX + MX);
+    node[2] = cD * cP * (LY + MY);
+    node[3] = cD * cP * cP * (LXY + MXY);
+}
+
+/* Fill the L table: for columns X >= 0.5 by marching the exact relation (e^{Y} L)_Y = -e^{Y}/rho
+ * in Y (L(X, Y') = e^{-(Y'-Y)} L(X, Y) - int_Y^{Y'} e^{-(Y'-u)} / sqrt(X^2 + u^2) du, by 16-point
+ * Gauss-Legendre on pieces of length <= 1), closer to the axis by direct evaluation. */
+static void fill_l_table(gf_green *g, gf_green_table *t, int near)
+{
+    int nx = t->gx.n, ny = t->gy.n;
+    double cP = g->cP;
+    for (int a = 0; a < nx; a++) {
+        double X = cP * t->gx.x[a], L = 0.0, LX = 0.0, X2 = X * X;
+        for (int b = 0; b < ny; b++) {
+            double Y = cP * t->gy.x[b], *node = t->v + ((size_t)a * ny + b) * 8;
+            /* far table: nodes inside the near box are never used by a cell outside it */
+            int unused = !near && t->gx.x[a] < g->RN && t->gy.x[b] < g->tN_;
+            if (X < 0.5 || b == 0) {
+                if (unused && X < 0.5) continue; /* (a marching column still needs its start at Y = 0) */
+                if (!(X == 0.0 && Y == 0.0)) {
+                    double LY;
+                    gf_green_deep_L(X, Y, &L, &LX, &LY);
+                }
+            } else {
+                double Y0 = cP * t->gy.x[b - 1];
+                int np = (int)ceil(Y - Y0);
+                if (np < 1) np = 1;
+                double hw = 0.5 * (Y - Y0) / np, sL = 0.0, sX = 0.0;
+                for (int p = 0; p < np; p++) {
+                    double c = Y0 + (2 * p + 1) * hw;
+                    for (int i = 0; i < GL_N; i++) {
+                        double u = c + hw * g->gl_x[i], q = X2 + u * u, iq = 1.0 / sqrt(q), e = exp(u - Y) * g->gl_w[i];
+                        sL += e * iq;
+                        sX += e * X * iq / q;
+                    }
+                }
+                double eD = exp(-(Y - Y0));
+                L = eD * L - hw * sL;
+                LX = eD * LX + hw * sX;
+            }
+            if (!unused) l_node(g, X, Y, L, LX, near, node);
+        }
+    }
+    /* imaginary part: -2 pi i P(2h - t) J0(k0 R) (deep: -2 pi i K e^{-K t} J0(K R)) */
+    if (g->kind != KIND_FINITE) return;
+    double k0 = g->k0;
+    for (int a = 0; a < nx; a++) {
+        double R = t->gx.x[a], J0 = j0(k0 * R), J1 = j1(k0 * R);
+        for (int b = 0; b < ny; b++) {
+            double tt = t->gy.x[b], P, Ps;
+            if (g->deep) {
+                P = g->K * exp(-g->K * tt);
+                Ps = g->K * P; /* d/ds with s = -t */
+            } else {
+                prop_P(g, 2.0 * g->h - tt, &P, &Ps);
+            }
+            double *node = t->v + ((size_t)a * ny + b) * 8 + 4;
+            node[0] = -2.0 * M_PI * P * J0;
+            node[1] = 2.0 * M_PI * P * k0 * J1;
+            node[2] = 2.0 * M_PI * Ps * J0;
+            node[3] = -2.0 * M_PI * Ps * k0 * J1;
+        }
+    }
+}
+
+/* S(R, t) and F(R, s) at the table nodes from the k rule, as matrix products over the nodes:
+ * value J0(kR), R-derivative -k J1(kR); s-derivatives from the s-derivatives of the integrands. */
+static int fill_k_tables(gf_green *g, gf_error *err)
+{
+    double h = g->h, K = g->K;
+    int nk = g->nk;
+    gf_green_table *tS = &g->tS, *tF = &g->tF;
+    int nr = tS->gx.n, nt = tS->gy.n, ns = tF->gy.n;
+    double *J = gf_malloc((size_t)nr * nk, sizeof *J, err), *JR = gf_malloc((size_t)nr * nk, sizeof *JR, err);
+    double *C1 = gf_malloc((size_t)nk * nt * 2, sizeof *C1, err), *C2 = gf_malloc((size_t)nk * ns * 2, sizeof *C2, err);
+    if (!J || !JR || !C1 || !C2) {
+        free(J);
+        free(JR);
+        free(C1);
+        free(C2);
+        return err->code;
+    }
+    for (int a = 0; a < nr; a++)
+        for (int i = 0; i < nk; i++) {
+            double k = g->kq[i], R = tS->gx.x[a];
+            J[(size_t)a * nk + i] = j0(k * R);
+            JR[(size_t)a * nk + i] = -k * j1(k * R);
+        }
+    for (int i = 0; i < nk; i++) {
+        double k = g->kq[i], w = g->wq[i], E = exp(-2.0 * k * h), q = 0.0;
+        unsigned char m = g->mq[i];
+        if (m & MASK_F) {
+            if (g->kind == KIND_FINITE) q = (k + K) / ((k - K) - (k + K) * E);
+            else if (g->kind == KIND_INF) q = -1.0 / (1.0 + E);
+            else q = 1.0 / (-expm1(-2.0 * k * h));
+        }
+        double d = 0.0;
+        if (m & MASK_D) {
+            if (g->kind == KIND_FINITE) d = (k + K) / (k - g->cP);
+            else d = g->kind == KIND_INF ? -1.0 : 1.0;
+        }
+        /* S(t): s1 = 2h - t; integrand q (e^{-kt} + e^{-k(4h - t)}) - d e^{-kt}; d/dt */
+        for (int b = 0; b < nt; b++) {
+            double tt = tS->gy.x[b], ep = exp(-k * tt), em = exp(-k * (4.0 * h - tt));
+            C1[((size_t)i * nt + b) * 2] = w * (q * (ep + em) - d * ep);
+            C1[((size_t)i * nt + b) * 2 + 1] = w * k * (q * (-ep + em) + d * ep);
+        }
+        /* F(s): q (e^{k(s-2h)} + e^{-k(s+2h)}), d/ds */
+        for (int b = 0; b < ns; b++) {
+            double ss = tF->gy.x[b], ep = exp(k * (ss - 2.0 * h)), em = exp(-k * (ss + 2.0 * h));
+            C2[((size_t)i * ns + b) * 2] = w * q * (ep + em);
+            C2[((size_t)i * ns + b) * 2 + 1] = w * q * k * (ep - em);
+        }
+    }
+    /* products node[a][b] = sum_i {J, JR}[a][i] C[i][b]: BLAS dgemm into [nr][nt*2] blocks
+     * (C's columns interleave value and s-derivative), then scattered into the node layout */
+    double *P1 = gf_malloc((size_t)nr * nt * 2, sizeof *P1, err), *P1R = gf_malloc((size_t)nr * nt * 2, sizeof *P1R, err);
+    double *P2 = gf_malloc((size_t)nr * ns * 2, sizeof *P2, err), *P2R = gf_malloc((size_t)nr * ns * 2, sizeof *P2R, err);
+    if (!P1 || !P1R || !P2 || !P2R) {
+        free(J);
+        free(JR);
+        free(C1);
+        free(C2);
+        free(P1);
+        free(P1R);
+        free(P2);
+        free(P2R);
+        return err->code;
+    }
+    cblas_dgemm(CblasRowMajor, CblasNoTrans, CblasNoTrans, nr, 2 * nt, nk, 1.0, J, nk, C1, 2 * nt, 0.0, P1, 2 * nt);
+    cblas_dgemm(CblasRowMajor, CblasNoTrans, CblasNoTrans, nr, 2 * nt, nk, 1.0, JR, nk, C1, 2 * nt, 0.0, P1R, 2 * nt);
+    cblas_dgemm(CblasRowMajor, CblasNoTrans, CblasNoTrans, nr, 2 * ns, nk, 1.0, J, nk, C2, 2 * ns, 0.0, P2, 2 * ns);
+    cblas_dgemm(CblasRowMajor, CblasNoTrans, CblasNoTrans, nr, 2 * ns, nk, 1.0, JR, nk, C2, 2 * ns, 0.0, P2R, 2 * ns);
+    for (int a = 0; a < nr; a++) {
+        double *nS = tS->v + (size_t)a * nt * 4, *nF = tF->v + (size_t)a * ns * 8;
+        const double *p1 = P1 + (size_t)a * nt * 2, *p1r = P1R + (size_t)a * nt * 2;
+        const double *p2 = P2 + (size_t)a * ns * 2, *p2r = P2R + (size_t)a * ns * 2;
+        for (int b = 0; b < nt; b++) {
+            nS[4 * b] = p1[2 * b];
+            nS[4 * b + 1] = p1r[2 * b];
+            nS[4 * b + 2] = p1[2 * b + 1];
+            nS[4 * b + 3] = p1r[2 * b + 1];
+        }
+        for (int b = 0; b < ns; b++) {
+            nF[8 * b] = p2[2 * b];
+            nF[8 * b + 1] = p2r[2 * b];
+            nF[8 * b + 2] = p2[2 * b + 1];
+            nF[8 * b + 3] = p2r[2 * b + 1];
+        }
+    }
+    free(P1);
+    free(P1R);
+    free(P2);
+    free(P2R);
+    free(J);
+    free(JR);
+    free(C1);
+    free(C2);
+    /* imaginary part of F's table: -2 pi i P(s) J0(k0 R) */
+    if (g->kind == KIND_FINITE) {
+        double k0 = g->k0;
+        for (int a = 0; a < nr; a++) {
+            double R = tF->gx.x[a], J0 = j0(k0 * R), J1 = j1(k0 * R);
+            for (int b = 0; b < ns; b++) {
+                double P, Ps, *node = tF->v + ((size_t)a * ns + b) * 8 + 4;
+                prop_P(g, tF->gy.x[b], &P, &Ps);
+                node[0] = -2.0 * M_PI * P * J0;
+                node[1] = 2.0 * M_PI * P * k0 * J1;
+                node[2] = -2.0 * M_PI * Ps * J0;
+                node[3] = 2.0 * M_PI * Ps * k0 * J1;
+            }
+        }
+    }
+    return GF_OK;
+}
+
+#define TABLE_MAX_NODES 400000
+
+/* Decide the grids and build the tables; on a grid too large for the set-up budget, leave
+ * use_tables = 0 (direct evaluation). */
+static int build_tables(gf_green *g, gf_error *err)
+{
+    int rc;
+    if (g->deep) {
+        if (g->kind != KIND_FINITE) return GF_OK;
+        double K = g->K, d = 0.08 / K, dn = 0.02 / K;
+        g->R_tab = 60.0 / K;
+        g->t_tab = 40.0 / K;
+        g->RN = g->tN_ = 2.0 / K;
+        rc = gf_green_grid_build_bp(&g->tL.gx, 0.0, g->R_tab, d, 0.0, d, INFINITY, d, g->RN, TABLE_MAX_NODES, err);
+        if (!rc) rc = gf_green_grid_build_bp(&g->tL.gy, 0.0, g->t_tab, d, 0.0, d, 20.0 / K, 0.25 / K, g->tN_, TABLE_MAX_NODES, err);
+        if (!rc) rc = gf_green_grid_build(&g->tN.gx, 0.0, g->RN, dn, 0.0, dn, INFINITY, dn, TABLE_MAX_NODES, err);
+        if (!rc) rc = gf_green_grid_build(&g->tN.gy, 0.0, g->tN_, dn, 0.0, dn, INFINITY, dn, TABLE_MAX_NODES, err);
+        if (rc == -1) return GF_OK; /* too many nodes: direct evaluation */
+        if (rc) return rc;
+        if ((long)g->tL.gx.n * g->tL.gy.n + (long)g->tN.gx.n * g->tN.gy.n > TABLE_MAX_NODES) return GF_OK;
+        if ((rc = gf_green_table_alloc(&g->tL, 2, err))) return rc;
+        if ((rc = gf_green_table_alloc(&g->tN, 2, err))) return rc;
+        fill_l_table(g, &g->tN, 1);
+        fill_l_table(g, &g->tL, 0);
+        g->use_tables = 1;
+        return GF_OK;
+    }
+    /* the w = 0 and w = inf problems are solved once per BEM run: direct evaluation (exact to rounding) */
+    if (g->kind != KIND_FINITE) return GF_OK;
+    double h = g->h, k0 = g->k0, cP = g->cP;
+    double Rt = 4.0 * h;
+    if (g->kind == KIND_FINITE && 60.0 / cP < Rt) Rt = fmax(h, 60.0 / cP);
+    g->R_tab = Rt;
+    /* S and F: smooth on the scale of h, and of the wavelength while the poles k0, K matter */
+    double dS = h / 64.0;
+    if (g->kind == KIND_FINITE && k0 * h < 18.0) dS = fmin(dS, 0.08 / k0);
+    rc = gf_green_grid_build(&g->tS.gx, 0.0, Rt, dS, 0.0, dS, INFINITY, dS, TABLE_MAX_NODES, err);
+    if (!rc) rc = gf_green_grid_build(&g->tS.gy, 0.0, 2.0 * h, dS, 0.0, dS, INFINITY, dS, TABLE_MAX_NODES, err);
+    if (!rc) rc = gf_green_grid_build(&g->tF.gx, 0.0, Rt, dS, 0.0, dS, INFINITY, dS, TABLE_MAX_NODES, err);
+    if (!rc) rc = gf_green_grid_build(&g->tF.gy, 0.0, h, dS, 0.0, dS, INFINITY, dS, TABLE_MAX_NODES, err);
+    if (g->kind == KIND_FINITE && !rc) {
+        double dk = fmax(k0, cP), dfine = fmin(h / 32.0, 0.05 / dk);
+        g->RN = fmin(2.0 / cP, Rt);
+        g->tN_ = fmin(2.0 / cP, 2.0 * h);
+        double dn = fmin(fmin(0.02 / cP, 0.05 / k0), fmin(g->RN, g->tN_) / 8.0);
+        rc = gf_green_grid_build_bp(&g->tL.gx, 0.0, Rt, dfine, 0.0, dfine, INFINITY, dfine, g->RN, TABLE_MAX_NODES, err);
+        if (!rc)
+            rc = gf_green_grid_build_bp(&g->tL.gy, 0.0, 2.0 * h, dfine, 0.0, fmin(h / 32.0, 0.05 / cP), 20.0 / cP,
+                                        fmin(h / 32.0, 0.25 / cP), g->tN_, TABLE_MAX_NODES, err);
+        if (!rc) rc = gf_green_grid_build(&g->tN.gx, 0.0, g->RN, dn, 0.0, dn, INFINITY, dn, TABLE_MAX_NODES, err);
+        if (!rc) rc = gf_green_grid_build(&g->tN.gy, 0.0, g->tN_, dn, 0.0, dn, INFINITY, dn, TABLE_MAX_NODES, err);
+    }
+    if (rc == -1) return GF_OK; /* too many nodes: direct evaluation */
+    if (rc) return rc;
+    long nodes = (long)g->tS.gx.n * g->tS.gy.n + (long)g->tF.gx.n * g->tF.gy.n + (long)g->tL.gx.n * g->tL.gy.n +
+                 (long)g->tN.gx.n * g->tN.gy.n;
+    if (nodes > TABLE_MAX_NODES) return GF_OK;
+    if ((rc = gf_green_table_alloc(&g->tS, 1, err))) return rc;
+    if ((rc = gf_green_table_alloc(&g->tF, 2, err))) return rc;
+    if ((rc = fill_k_tables(g, err))) return rc;
+    if (g->kind == KIND_FINITE) {
+        if ((rc = gf_green_table_alloc(&g->tL, 2, err))) return rc;
+        if ((rc = gf_green_table_alloc(&g->tN, 2, err))) return rc;
+        fill_l_table(g, &g->tN, 1);
+        fill_l_table(g, &g->tL, 0);
+    }
+    if (g->kind == KIND_ZERO) {
+        /* the R-independent regularisation of the k rule */
+        for (int i = 0; i < g->nk; i++) g->zero_const -= g->wq[i] * 2.0 * exp(-g->kq[i] * h) / (g->kq[i] * h);
+    }
+    g->use_tables = 1;
+    return GF_OK;
+}
+
+/* wave part from the tables (R <= R_tab); t = -(z+zeta), s2 = z - zeta */
+static void wave_tables(const gf_green *g, double R, double t, double s2, double complex *W, double complex *WR,
+                        double complex *Wz)
+{
+    double complex w = 0.0, wR = 0.0, wt = 0.0, ws = 0.0;
+    if (g->kind == KIND_FINITE) {
+        double f[2], fr[2], ft[2], M, MX, MY, MXY, cP = g->cP, cD = g->cD;
+        if (R < g->RN && t < g->tN_) {
+            gf_green_table_eval(&g->tN, R, t, f, fr, ft);
+            lambda_part(cP * R, cP * t, &M, &MX, &MY, &MXY);
+            w += f[0] - cD * M + I * f[1];
+            wR += fr[0] - cD * cP * MX + I * fr[1];
+            wt += ft[0] - cD * cP * MY + I * ft[1];
+        } else {
+            gf_green_table_eval(&g->tL, R, t, f, fr, ft);
+            double r1 = hypot(R, t), c = cD / cP, ir3 = 1.0 / (r1 * r1 * r1);
+            w += f[0] - c / r1 + I * f[1];
+            wR += fr[0] + c * R * ir3 + I * fr[1];
+            wt += ft[0] + c * t * ir3 + I * ft[1];
+        }
+    }
+    if (!g->deep) {
+        double f[2], fr[2], fs[2], s = fabs(s2);
+        gf_green_table_eval(&g->tS, R, t, f, fr, fs);
+        w += f[0];
+        wR += fr[0];
+        wt += fs[0];
+        gf_green_table_eval(&g->tF, R, s, f, fr, fs);
+        w += f[0] + I * f[1];
+        wR += fr[0] + I * fr[1];
+        ws = (s2 < 0 ? -1.0 : 1.0) * (fs[0] + I * fs[1]);
+        w += g->zero_const;
+    }
+    *W = w;
+    *WR = wR;
+    *Wz = -wt + ws;
+}
+
 /* ---------- alloc / free ---------- */
 
 gf_green *gf_green_alloc(double depth, double K, gf_error *err)
@@ -210,6 +557,9 @@ gf_green *gf_green_alloc(double depth, double K, gf_error *err)
         g->rank[0] = (gf_rankine_term){1.0, 1.0, 0.0};
         g->rank[1] = (gf_rankine_term){g->kind == KIND_INF ? -1.0 : 1.0, -1.0, 0.0};
         g->nrank = 2;
+        g->cP = K;
+        g->cD = 2.0 * K;
+        if (build_tables(g, err)) gf_green_free(&g);
         return g;
     }
     double h = depth;
@@ -231,7 +581,10 @@ gf_green *gf_green_alloc(double depth, double K, gf_error *err)
         g->cP = 0.0;
         if (g->kind == KIND_ZERO) g->zero_const = -2.0 / h * M_LN2;
     }
-    g->R_john = h;
+    /* tables (and the k rule behind them) cover R <= R_tab; John's series beyond */
+    g->R_tab = 4.0 * h;
+    if (g->kind == KIND_FINITE && 60.0 / g->cP < g->R_tab) g->R_tab = fmax(h, 60.0 / g->cP);
+    g->R_john = g->R_tab;
     /* evanescent modes: K0(k_n R) ~ e^{-k_n R} below 1e-17 for k_n R_john > 40 */
     int nmax = (int)ceil(40.0 * h / (M_PI * g->R_john)) + 3;
     g->kn = gf_malloc(nmax, sizeof *g->kn, err);
@@ -246,7 +599,7 @@ gf_green *gf_green_alloc(double depth, double K, gf_error *err)
         g->kn[n - 1] = kn;
         g->cn[n - 1] = g->kind == KIND_FINITE ? 2.0 * (kn * kn + K * K) / (h * (kn * kn + K * K) - K) : 2.0 / h;
     }
-    if (build_plan(g, err)) {
+    if (build_plan(g, err) || build_tables(g, err)) {
         gf_green_free(&g);
         return NULL;
     }
@@ -261,6 +614,10 @@ void gf_green_free(gf_green **g)
     free((*g)->kq);
     free((*g)->wq);
     free((*g)->mq);
+    gf_green_table_free(&(*g)->tS);
+    gf_green_table_free(&(*g)->tF);
+    gf_green_table_free(&(*g)->tL);
+    gf_green_table_free(&(*g)->tN);
     free(*g);
     *g = NULL;
 }
@@ -401,6 +758,10 @@ static int wave_part(const gf_green *g, double R, double z, double zeta, int par
             *W = *WR = *Wz = 0.0;
             return GF_OK;
         }
+        if (g->use_tables && R <= g->R_tab && -Z <= g->t_tab) {
+            wave_tables(g, R, -Z, z - zeta, W, WR, Wz);
+            return 0;
+        }
         double K = g->K, L, LX, LY;
         gf_green_deep_L(K * R, -K * Z, &L, &LX, &LY);
         double eZ = exp(K * Z), x = K * R;
@@ -432,6 +793,10 @@ static int wave_part(const gf_green *g, double R, double z, double zeta, int par
         *W = w;
         *WR = wR;
         *Wz = wz;
+        return 0;
+    }
+    if (g->use_tables) {
+        wave_tables(g, R, -Z, s2, W, WR, Wz);
         return 0;
     }
     double T, TR, T1, T2;
@@ -494,6 +859,11 @@ int gf_green_eval(const gf_green *g, const double x[3], const double xi[3], int 
             Wz -= c * rankdz[k] / (r * r * r);
         }
     }
+    /* the boundary conditions hold exactly at boundary points (the tables would leave ~1e-10 there):
+     * bed dG/dz = 0; free surface dG/dz = K G (K = 0: 0) for the full G */
+    if (part == GF_GREEN_FULL && !g->deep && z == -h) Wz = 0.0;
+    if (part == GF_GREEN_FULL && z == 0.0 && g->kind == KIND_ZERO) Wz = 0.0;
+    if (part == GF_GREEN_FULL && z == 0.0 && g->kind == KIND_FINITE) Wz = g->K * W;
     if (g->kind == KIND_INF && part == GF_GREEN_FULL && (z == 0.0 || zeta == 0.0)) {
         /* phi = 0 on z = 0: G vanishes exactly (and with it its tangential derivatives) */
         W = 0.0;

@@ -182,8 +182,7 @@ void gf_green_deep_L(double X, double Y, double *L, double *LX, double *LY)
             double lx = X > 0.0 ? log(0.5 * X) : 0.0;
             s = M_PI_2 * h0 + GF_EULER_GAMMA * j0x + lx * (j0x - 1.0) + 0.25 * X * X + log(0.5 * (Y + rho));
             sx = 1.0 - M_PI_2 * h1 + (Y > 0.0 ? X / (rho * (rho + Y)) : 1.0 / (X > 0.0 ? X : 1.0))
-                 - lx * j1x + 0.25 * (1.0 - 2.0 * GF_EULER_GAMMA) * X;
-            if (X == 0.0) sx = 0.0;
+                 - lx * j1x + 0.25 * (1.0 - 2.0 * GF_EULER_GAMMA) * X; /* -> 1 as X -> 0, cancelled by Jx */
         } else {
             s = M_PI_2 * (h0 + y0(X)) + log((Y + rho) / X);
             if (X < 1e-3) {

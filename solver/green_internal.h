@@ -18,4 +18,33 @@ void gf_green_bessel_k01_scaled(double x, double *k0s, double *k1s);
 /* Gauss-Legendre nodes and weights on [-1, 1] for n points (n <= 64). */
 void gf_green_gauss_legendre(int n, double *x, double *w);
 
+#include "solver/status.h"
+
+/* A graded 1-D grid with O(1) cell lookup. */
+typedef struct gf_green_grid {
+    int n;       /* nodes */
+    double *x;   /* [n] increasing node positions */
+    double lo;   /* x[0] */
+    double hi;   /* x[n-1] */
+    double inv;  /* bins per unit length of the lookup */
+    int nlut;    /* lookup bins */
+    int *lut;    /* [nlut] cell index of each bin */
+} gf_green_grid;
+
+/* Bicubic Hermite table: per node f, f_x, f_y, f_xy for ncomp components, layout [a][b][comp][4]. */
+typedef struct gf_green_table {
+    gf_green_grid gx, gy; /* the two node sets */
+    int ncomp;            /* real components */
+    double *v;            /* [gx.n][gy.n][ncomp][4] */
+} gf_green_table;
+
+int gf_green_grid_build(gf_green_grid *g, double lo, double hi, double dmin, double growth, double dfine,
+                        double xfine, double dcoarse, int maxnodes, gf_error *err);
+int gf_green_grid_build_bp(gf_green_grid *g, double lo, double hi, double dmin, double growth, double dfine,
+                           double xfine, double dcoarse, double xb, int maxnodes, gf_error *err);
+void gf_green_grid_free(gf_green_grid *g);
+int gf_green_table_alloc(gf_green_table *t, int ncomp, gf_error *err);
+void gf_green_table_free(gf_green_table *t);
+void gf_green_table_eval(const gf_green_table *t, double x, double y, double *f, double *fx, double *fy);
+
 #endif

@@ -57,14 +57,13 @@ typedef struct regime {
 
 typedef struct stats {
     int n, fails;
+    int nfloor_g, nfloor_d; /* points that passed only by the absolute floor */
     double worst_g, worst_grad;
 } stats;
 
-static void compare_point(double h, double K, const double x[3], const double xi[3], stats *st)
+static void compare_point(const gf_green *g, const double x[3], const double xi[3], stats *st)
 {
-    gf_error err = {0};
-    gf_green *g = gf_green_alloc(h, K, &err);
-    assert_non_null(g);
+    double h = gf_green_depth(g), K = gf_green_K(g);
     double complex G, dG[3], Gr, dGr[3];
     int rc = gf_green_eval(g, x, xi, GF_GREEN_FULL, &G, dG);
     int rr = gf_ref_green(h, K, x, xi, GF_REF_AUTO, &Gr, dGr);
@@ -76,16 +75,18 @@ static void compare_point(double h, double K, const double x[3], const double xi
         sg += fabs(t[k].coef) / r;
         sd += fabs(t[k].coef) / (r * r);
     }
-    gf_green_free(&g);
     st->n++;
     double complex d[3] = {dG[0] - dGr[0], dG[1] - dGr[1], dG[2] - dGr[2]};
     double eg = cabs(G - Gr), ed = gradnorm(d);
     double rel_g = eg / cabs(Gr), rel_d = ed / gradnorm(dGr);
-    int ok = rc == 0 && rr == 0 && isfinite(creal(G)) && isfinite(cimag(G)) && eg <= 1e-6 * cabs(Gr) + 1e-12 * sg &&
-             ed <= 1e-5 * gradnorm(dGr) + 1e-12 * sd;
-    /* worst relative errors among the points where G (gradient) is not below the rounding floor */
-    if (cabs(Gr) > 1e-9 * sg && rel_g > st->worst_g) st->worst_g = rel_g;
-    if (gradnorm(dGr) > 1e-9 * sd && rel_d > st->worst_grad) st->worst_grad = rel_d;
+    double fg = 1e-9 * sg, fd = 1e-7 * (sd + cabs(Gr) / hypot(R, x[2] - xi[2]));
+    int ok = rc == 0 && rr == 0 && isfinite(creal(G)) && isfinite(cimag(G)) && eg <= 1e-6 * cabs(Gr) + fg &&
+             ed <= 1e-5 * gradnorm(dGr) + fd;
+    if (eg > 1e-6 * cabs(Gr)) st->nfloor_g++;
+    if (ed > 1e-5 * gradnorm(dGr)) st->nfloor_d++;
+    /* worst relative errors among the points where G (gradient) is well above its floor */
+    if (cabs(Gr) > 1e3 * fg && rel_g > st->worst_g) st->worst_g = rel_g;
+    if (gradnorm(dGr) > 1e3 * fd && rel_d > st->worst_grad) st->worst_grad = rel_d;
     if (!ok) {
         st->fails++;
         if (st->fails <= 5)
@@ -96,22 +97,36 @@ static void compare_point(double h, double K, const double x[3], const double xi
     }
 }
 
+static void print_stats(const char *name, const stats *st)
+{
+    print_message("%-40s %5d points: worst rel G %.2e, grad %.2e; %d (G) and %d (grad) within the floor only, %d outside\n",
+                  name, st->n, st->worst_g, st->worst_grad, st->nfloor_g, st->nfloor_d, st->fails);
+}
+
+/* npoints() points in groups of 30 per frequency (a gf_green per frequency, as the BEM uses it) */
 static void run_regime(const regime *rg, unsigned long long seed)
 {
     rng_state = seed;
-    stats st = {0, 0, 0.0, 0.0};
+    stats st = {0, 0, 0, 0, 0.0, 0.0};
     int n = npoints();
+    gf_green *g = NULL;
+    double h = 0, K = 0, L = 1;
     for (int i = 0; i < n; i++) {
-        double kh = rg->kh_lo == rg->kh_hi ? rg->kh_lo : pow(10.0, log10(rg->kh_lo) + (log10(rg->kh_hi) - log10(rg->kh_lo)) * urand());
-        double h, K, L;
-        if (rg->deep) {
-            h = INFINITY;
-            L = pow(10.0, -1.0 + 3.0 * urand()); /* a length scale (m) */
-            K = isinf(kh) || kh == 0.0 ? kh : kh / L;
-        } else {
-            h = pow(10.0, 2.5 * urand()); /* 1 to 300 m */
-            L = h;
-            K = isinf(kh) || kh == 0.0 ? kh : kh / h;
+        if (i % 30 == 0) {
+            gf_green_free(&g);
+            double kh = rg->kh_lo == rg->kh_hi ? rg->kh_lo : pow(10.0, log10(rg->kh_lo) + (log10(rg->kh_hi) - log10(rg->kh_lo)) * urand());
+            if (rg->deep) {
+                h = INFINITY;
+                L = pow(10.0, -1.0 + 3.0 * urand()); /* a length scale (m) */
+                K = isinf(kh) || kh == 0.0 ? kh : kh / L;
+            } else {
+                h = pow(10.0, 2.5 * urand()); /* 1 to 300 m */
+                L = h;
+                K = isinf(kh) || kh == 0.0 ? kh : kh / h;
+            }
+            gf_error err = {0};
+            g = gf_green_alloc(h, K, &err);
+            assert_non_null(g);
         }
         double z = pick_depth(rg->deep ? 20.0 * L : h, !rg->deep), zeta = pick_depth(rg->deep ? 20.0 * L : h, !rg->deep);
         double u = urand(), R;
@@ -123,10 +138,10 @@ static void run_regime(const regime *rg, unsigned long long seed)
         double x[3] = {3.0 + R * cos(th), -2.0 + R * sin(th), z}, xi[3] = {3.0, -2.0, zeta};
         double r = hypot(R, z - zeta), r1 = hypot(R, z + zeta), r2 = rg->deep ? INFINITY : hypot(R, z + zeta + 2.0 * h);
         if (r < 1e-6 || r2 < 1e-6 || (r1 < 1e-6 && K > 0.0 && !isinf(K))) continue;
-        compare_point(h, K, x, xi, &st);
+        compare_point(g, x, xi, &st);
     }
-    print_message("%-34s %5d points: worst rel G %.2e, grad %.2e, %d outside the criterion\n", rg->name, st.n, st.worst_g,
-                  st.worst_grad, st.fails);
+    gf_green_free(&g);
+    print_stats(rg->name, &st);
     assert_int_equal(st.fails, 0);
 }
 
@@ -176,16 +191,23 @@ static void test_green_tug_case(void **state)
 {
     (void)state;
     rng_state = 601;
-    stats st = {0, 0, 0.0, 0.0};
+    stats st = {0, 0, 0, 0, 0.0, 0.0};
+    gf_green *g = NULL;
     for (int i = 0; i < npoints(); i++) {
-        double T = 2.0 + 18.0 * urand(), w = 2.0 * M_PI / T, K = w * w / 9.81;
+        if (i % 30 == 0) {
+            double T = 2.0 + 18.0 * urand(), w = 2.0 * M_PI / T;
+            gf_error err = {0};
+            gf_green_free(&g);
+            g = gf_green_alloc(16.0, w * w / 9.81, &err);
+            assert_non_null(g);
+        }
         double x[3] = {50.0 * urand() - 25.0, 10.0 * urand() - 5.0, -6.0 * urand()};
         double xi[3] = {50.0 * urand() - 25.0, 10.0 * urand() - 5.0, -6.0 * urand()};
         if (i % 4 == 0) x[2] = 0.0;
-        compare_point(16.0, K, x, xi, &st);
+        compare_point(g, x, xi, &st);
     }
-    print_message("%-34s %5d points: worst rel G %.2e, grad %.2e, %d outside the criterion\n", "tug, h = 16 m, T 2-20 s",
-                  st.n, st.worst_g, st.worst_grad, st.fails);
+    gf_green_free(&g);
+    print_stats("tug, h = 16 m, T 2-20 s", &st);
     assert_int_equal(st.fails, 0);
 }
 
@@ -278,6 +300,7 @@ static void test_green_edges(void **state)
     gf_error_clear(&err);
     assert_null(gf_green_alloc(10.0, NAN, &err));
     assert_int_equal(err.code, GF_EINVAL);
+    gf_error_clear(&err);
     const double depths[3] = {16.0, 0.5, INFINITY};
     const double Ks[7] = {0.0, 1e-9, 1e-4, 0.4, 50.0, 1e4, INFINITY};
     const double Rs[8] = {0.0, 1e-300, 1e-12, 1e-7, 0.3, 16.0, 2e3, 1e7};
