@@ -163,21 +163,49 @@ int gf_panel_from_mesh(gf_panel *panel, const gf_mesh *mesh, int i, gf_error *er
 
 void gf_panel_reflect(const gf_panel *panel, double zsign, double zshift, gf_panel *image)
 {
+    /* T xi = (xi, eta, zsign zeta + zshift) is an isometry: lengths, area and the local
+     * coordinates carry over. For zsign = -1, T e1 x T e2 = -T n, so e2' = -T e2 keeps
+     * e1' x e2' = n' = T n: Y changes sign and the vertex order is reversed to stay
+     * counter-clockwise about n'. */
     const gf_panel *p = panel;
-    gf_panel q;
+    gf_panel q = *p;
     int nv = p->nvertex;
-    double v[4][3];
-    for (int a = 0; a < nv; a++) {
-        /* Reversed order (0, n-1, ..., 1) when the reflection flips the orientation. */
-        int src = zsign < 0 ? (nv - a) % nv : a;
-        v[a][0] = p->vertex[src][0];
-        v[a][1] = p->vertex[src][1];
-        v[a][2] = zsign * p->vertex[src][2] + zshift;
+    double zs = zsign < 0 ? -1.0 : 1.0;
+    q.normal[2] = zs * p->normal[2];
+    q.centroid[2] = zs * p->centroid[2] + zshift;
+    q.e1[2] = zs * p->e1[2];
+    if (zs < 0) {
+        q.e2[0] = -p->e2[0];
+        q.e2[1] = -p->e2[1];
+        q.e2[2] = p->e2[2];
     }
-    double n[3] = {p->normal[0], p->normal[1], zsign * p->normal[2]};
-    double c[3] = {p->centroid[0], p->centroid[1], zsign * p->centroid[2] + zshift};
-    /* Cannot fail: the image of a valid panel is a valid panel. */
-    if (panel_setup(&q, (const double(*)[3])v, nv, n, c, NULL) != GF_OK) memset(&q, 0, sizeof q);
+    for (int a = 0; a < nv; a++) {
+        int src = zs < 0 ? (nv - a) % nv : a;
+        q.vertex[a][0] = p->vertex[src][0];
+        q.vertex[a][1] = p->vertex[src][1];
+        q.vertex[a][2] = zs * p->vertex[src][2] + zshift;
+        q.local[a][0] = p->local[src][0];
+        q.local[a][1] = zs * p->local[src][1];
+    }
+    if (nv == 3) {
+        memcpy(q.vertex[3], q.vertex[2], sizeof q.vertex[3]);
+        q.local[3][0] = q.local[2][0];
+        q.local[3][1] = q.local[2][1];
+    }
+    if (zs < 0)
+        for (int a = 0; a < nv; a++) {
+            /* new edge a runs from new vertex a to a + 1, i.e. old edge src(a+1) -> src(a) backwards */
+            int b = (a + 1) % nv;
+            int old = (nv - b) % nv; /* the old edge from old vertex src(b) to src(a) */
+            q.edge_length[a] = p->edge_length[old];
+            q.edge_tangent[a][0] = (q.local[b][0] - q.local[a][0]) / q.edge_length[a];
+            q.edge_tangent[a][1] = (q.local[b][1] - q.local[a][1]) / q.edge_length[a];
+        }
+    for (int a = 0; a < 3; a++) {
+        q.second_moment[a][2] = zs * p->second_moment[a][2];
+        q.second_moment[2][a] = zs * p->second_moment[2][a];
+    }
+    q.second_moment[2][2] = p->second_moment[2][2];
     *image = q;
 }
 
@@ -379,8 +407,11 @@ typedef struct quad_ctx {
     int kneed; /* what to ask of the kernel */
     gf_panel_influence_result *out;
     gf_error *err;
-    double us, vs; /* the singular point's projection in the (u, v) square (NAN if none) */
+    int have_uv;   /* us, vs computed (lazily: only sub-panel Duffy rules need them) */
+    double us, vs; /* the singular point's projection in the (u, v) square (NAN if not found) */
 } quad_ctx;
+
+static void inverse_map(const gf_panel *p, double X, double Y, double *u, double *v);
 
 /* Bilinear map of [-1,1]^2 onto the panel in local (e1, e2) coordinates; Jacobian signed. */
 static void map_local(const gf_panel *p, double u, double v, double *X, double *Y, double *J)
@@ -407,9 +438,11 @@ static void to_global(const gf_panel *p, double X, double Y, double xi[3])
 /* Fewest Gauss points per direction whose error estimate is below tol, or 0 if none <= 8. */
 static int gauss_count(double size_over_length, double size_over_dist, double tol)
 {
+    double ql = size_over_length * size_over_length, qd = size_over_dist * size_over_dist, pl = 1.0, pd = 1.0;
     for (int n = 1; n <= GL_NMAX; n++) {
-        double e = gl_c_smooth[n - 1] * pow(size_over_length, 2 * n) +
-                   gl_c_sing[n - 1] * pow(size_over_dist, 2 * n);
+        pl *= ql;
+        pd *= qd;
+        double e = gl_c_smooth[n - 1] * pl + gl_c_sing[n - 1] * pd;
         /* two directions */
         if (2.0 * e <= tol) return n;
     }
@@ -595,6 +628,12 @@ static int quad_rec(quad_ctx *q, double u0, double u1, double v0, double v1, int
      * sub-panel in (u, v)). */
     if (n == 0 && rule->has_singular && gauss_count(2.0 * over_len, 0.0, rule->tol) > 0) {
         if (level == 0) return quad_duffy_panel(q);
+        if (!q->have_uv) {
+            const double *sg = rule->singular;
+            double d[3] = {sg[0] - p->centroid[0], sg[1] - p->centroid[1], sg[2] - p->centroid[2]};
+            inverse_map(p, dot3(d, p->e1), dot3(d, p->e2), &q->us, &q->vs);
+            q->have_uv = 1;
+        }
         if (isfinite(q->us)) return quad_duffy_cell(q, u0, u1, v0, v1, rad);
     }
     if (n == 0) {
@@ -651,11 +690,6 @@ int gf_panel_quadrature(const gf_panel *panel, const double x[3], gf_panel_kerne
 {
     memset(out, 0, sizeof *out);
     if (!(rule->tol > 0.0)) return GF_ERROR(err, GF_EINVAL, "panel quadrature: tol %g (expected > 0)", rule->tol);
-    quad_ctx q = {panel, x, kernel, user, rule, need, need, out, err, NAN, NAN};
-    if (rule->has_singular) {
-        const double *s = rule->singular;
-        double d[3] = {s[0] - panel->centroid[0], s[1] - panel->centroid[1], s[2] - panel->centroid[2]};
-        inverse_map(panel, dot3(d, panel->e1), dot3(d, panel->e2), &q.us, &q.vs);
-    }
+    quad_ctx q = {panel, x, kernel, user, rule, need, need, out, err, 0, NAN, NAN};
     return quad_rec(&q, -1.0, 1.0, -1.0, 1.0, 0);
 }

@@ -541,6 +541,41 @@ static void test_reflect(void **state)
     gf_panel_reflect(&q, -1.0, -10.0, &r2);
     for (int a = 0; a < 4; a++)
         for (int k = 0; k < 3; k++) gf_assert_close(r2.vertex[a][k], p.vertex[a][k], 1e-14);
+    /* The image equals the panel built from the mirrored vertices in reversed order: same
+     * integrals everywhere (triangles and quads). */
+    unsigned long seed = 5;
+    for (size_t is = 0; is < sizeof shapes / sizeof shapes[0]; is++) {
+        const shape *s = &shapes[is];
+        gf_panel a, img, ref;
+        must_init(&a, (const double(*)[3])s->v, s->nv);
+        gf_panel_reflect(&a, -1.0, -7.0, &img);
+        double v[4][3];
+        for (int k = 0; k < s->nv; k++) {
+            int src = (s->nv - k) % s->nv;
+            v[k][0] = a.vertex[src][0];
+            v[k][1] = a.vertex[src][1];
+            v[k][2] = -a.vertex[src][2] - 7.0;
+        }
+        must_init(&ref, (const double(*)[3])v, s->nv);
+        gf_assert_close(img.area, ref.area, 1e-14);
+        for (int k = 0; k < 3; k++) gf_assert_close(img.normal[k], ref.normal[k], 1e-14);
+        for (int t = 0; t < 20; t++) {
+            double x[3];
+            for (int k = 0; k < 3; k++) x[k] = ref.centroid[k] + 3.0 * (rnd(&seed) - 0.5);
+            if (t == 0) memcpy(x, ref.centroid, sizeof x);
+            gf_panel_rankine r1, r2b;
+            gf_panel_rankine_eval(&img, x, GF_PANEL_NEED_ALL, 1, &r1);
+            gf_panel_rankine_eval(&ref, x, GF_PANEL_NEED_ALL, 1, &r2b);
+            gf_assert_close(r1.S, r2b.S, 1e-13);
+            gf_assert_close(r1.D, r2b.D, 1e-13);
+            for (int k = 0; k < 3; k++) gf_assert_close(r1.dS[k], r2b.dS[k], 1e-13);
+            if (t == 0) continue; /* the expansion is for distant points only */
+            gf_panel_rankine_multipole(&img, x, GF_PANEL_NEED_ALL, &r1);
+            gf_panel_rankine_multipole(&ref, x, GF_PANEL_NEED_ALL, &r2b);
+            gf_assert_close(r1.S, r2b.S, 1e-13 * fabs(r2b.S));
+            gf_assert_close(r1.D, r2b.D, 1e-13 * vnorm(r2b.dS));
+        }
+    }
 }
 
 int main(void)
