@@ -1,23 +1,11 @@
 /* (d) Panel integrals of a complete gf_green: the Rankine terms exactly (images by
- * reflection), the wave part by adaptive Gauss quadrature (see panel_integrals.h).
- *
- * This file needs solver/green.h (the Green function's interface, owned by the green area).
- * Until that header is on the branch this translation unit is empty and gf_panel_influence /
- * gf_panel_green_init are not in the library. */
-#if defined(__has_include)
-#if __has_include("solver/green.h")
-#define GF_PANEL_HAVE_GREEN 1
-#endif
-#endif
-
-#ifdef GF_PANEL_HAVE_GREEN
+ * reflection), the wave part by adaptive Gauss quadrature (see panel_integrals.h). */
 #include "solver/panel_integrals.h"
 
 #include <math.h>
 #include <string.h>
 
 #include "solver/green.h"
-#include "solver/waves.h"
 
 int gf_panel_green_init(gf_panel_green *pg, const gf_green *green, double depth, double K, gf_error *err)
 {
@@ -25,11 +13,16 @@ int gf_panel_green_init(gf_panel_green *pg, const gf_green *green, double depth,
     if (!green) return GF_ERROR(err, GF_EINVAL, "panel integrals: no Green function");
     if (!(depth > 0.0)) return GF_ERROR(err, GF_EINVAL, "panel integrals: depth %g (expected > 0 or inf)", depth);
     if (!(K >= 0.0)) return GF_ERROR(err, GF_EINVAL, "panel integrals: K %g (expected >= 0)", K);
+    /* The set-up must be the Green function's own (it cannot be changed behind our back). */
+    double gd = gf_green_depth(green), gK = gf_green_K(green);
+    if (!(gd == depth || (isfinite(gd) && fabs(gd - depth) <= 1e-12 * gd)))
+        return GF_ERROR(err, GF_EINVAL, "panel integrals: depth %g differs from the Green function's %g", depth, gd);
+    if (!(gK == K || (isfinite(gK) && fabs(gK - K) <= 1e-12 * gK)))
+        return GF_ERROR(err, GF_EINVAL, "panel integrals: K %g differs from the Green function's %g", K, gK);
     pg->green = green;
     pg->depth = depth;
     pg->K = K;
-    /* k0 tanh(k0 h) = K: the dispersion relation with g = 1 and w = sqrt(K) */
-    pg->k0 = K > 0.0 && isfinite(K) ? gf_wavenumber(sqrt(K), depth, 1.0) : K;
+    pg->k0 = gf_green_wavenumber(green); /* k0 tanh(k0 h) = K */
     /* The wave part varies on the scale 1/k0 (oscillation and e^{k z} decay) and, in finite
      * depth, near the images of the source that are not among the Rankine terms (repeated
      * reflections in the bed and the surface, at least about h/2 away for points in the water):
@@ -113,4 +106,3 @@ int gf_panel_influence(const gf_panel_green *pg, const gf_panel *panel, const do
     out->npoint = w.npoint;
     return GF_OK;
 }
-#endif

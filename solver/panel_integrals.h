@@ -175,7 +175,12 @@ typedef struct gf_panel_green {
     double zshift[GF_PANEL_MAX_TERMS]; /* [nterm] (m) */
 } gf_panel_green;
 
-/* Set up for green (allocated with depth and K). */
+/* Set up for green, which was allocated with this depth and K (checked: GF_EINVAL if not).
+ * tol and max_level may be changed afterwards: tol is the target relative error of each
+ * panel's wave-part integral; on a ship mesh (tests/bench_panel.c) it costs on average about
+ * 28 / 18 / 10 Green-function evaluations per panel pair at tol 1e-8 / 1e-6 / 1e-4 for a 2 s
+ * wave and 13 / 8 / 5 for a 20 s wave (1 m panels); pairs near the free-surface singularity
+ * take a few thousand. */
 int gf_panel_green_init(gf_panel_green *pg, const gf_green *green, double depth, double K,
                         gf_error *err);
 

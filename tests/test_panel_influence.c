@@ -4,7 +4,8 @@
  * (graded towards x's own image) and to the wave part (graded towards x reflected in z = 0),
  * for deep water and for h = 16 m, at points from on the panel to 100 panel sizes away.
  * grad_xi of the wave part in the reference comes from reciprocity, G(x, xi) = G(xi, x), which
- * is itself checked here. */
+ * is itself checked here. Finite-depth references use few points: the finite-depth Green function
+ * is the expensive one. */
 #include "tests/support/test_support.h"
 
 #include <complex.h>
@@ -12,25 +13,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#if defined(__has_include)
-#if __has_include("solver/green.h")
-#define GF_PANEL_HAVE_GREEN 1
-#endif
-#endif
-
-#ifndef GF_PANEL_HAVE_GREEN
-/* solver/green.h (the green area) is not on this branch yet: nothing to test against. */
-static void test_needs_green(void **state)
-{
-    (void)state;
-    skip();
-}
-int main(void)
-{
-    const struct CMUnitTest tests[] = {cmocka_unit_test(test_needs_green)};
-    return cmocka_run_group_tests(tests, NULL, NULL);
-}
-#else
 #include "solver/green.h"
 #include "solver/panel_integrals.h"
 #include "tests/test_panel_reference.h"
@@ -261,6 +243,25 @@ static void test_self_terms(void **state)
     }
 }
 
+/* gf_panel_green_init refuses a set-up that is not the Green function's own. */
+static void test_init_checks(void **state)
+{
+    (void)state;
+    gf_error err = {0};
+    gf_green *g = gf_green_alloc(16.0, 0.3, &err);
+    assert_non_null(g);
+    gf_panel_green pg;
+    assert_int_equal(gf_panel_green_init(&pg, g, 20.0, 0.3, &err), GF_EINVAL);
+    assert_non_null(strstr(err.message, "depth"));
+    gf_error_clear(&err);
+    assert_int_equal(gf_panel_green_init(&pg, g, 16.0, 0.4, &err), GF_EINVAL);
+    gf_error_clear(&err);
+    assert_int_equal(gf_panel_green_init(&pg, g, 16.0, 0.3, &err), GF_OK);
+    assert_int_equal(pg.nterm, 3);
+    gf_assert_rel(pg.k0 * tanh(pg.k0 * 16.0), 0.3, 1e-12);
+    gf_green_free(&g);
+}
+
 /* The Green function is symmetric (the reference's grad_xi relies on it). */
 static void test_reciprocity(void **state)
 {
@@ -280,10 +281,10 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_reciprocity),
+        cmocka_unit_test(test_init_checks),
         cmocka_unit_test(test_deep),
         cmocka_unit_test(test_finite_depth),
         cmocka_unit_test(test_self_terms),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
-#endif
