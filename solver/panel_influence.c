@@ -58,8 +58,10 @@ static int wave_kernel(void *user, const double x[3], const double xi[3], int ne
                        double complex dGx[3], double complex dGxi[3], gf_error *err)
 {
     const gf_panel_green *pg = user;
-    double complex g, dg[3];
-    int rc = gf_green_eval(pg->green, x, xi, GF_GREEN_WAVE, &g, dg);
+    double complex g, dg[3] = {0, 0, 0};
+    /* the gradient only when it is used (it costs extra) */
+    int want_grad = (need & GF_PANEL_NEED_GRAD) || ((need & GF_PANEL_NEED_D) && !isfinite(pg->depth));
+    int rc = gf_green_eval(pg->green, x, xi, GF_GREEN_WAVE, &g, want_grad ? dg : NULL);
     if (rc)
         return GF_ERROR(err, rc, "panel integrals: Green function failed at x (%g, %g, %g), xi (%g, %g, %g)", x[0],
                         x[1], x[2], xi[0], xi[1], xi[2]);

@@ -42,14 +42,26 @@
  *
  * (c) Any smooth or log-singular kernel (the wave part of a gf_green) by tensor Gauss-Legendre
  *     points on the bilinear map of the panel (a triangle is a quad with its last vertex
- *     doubled), adaptively subdivided: a (sub)panel is split in four while it is close to the
- *     kernel's singular point (for the free-surface Green function: the image of x above the
- *     free surface, where the wave part behaves like log(r1)) or large against the kernel's length
- *     scale (1/k); otherwise it gets the fewest points (1..8 per direction) whose Gauss error
- *     estimate is below the tolerance. See gf_panel_quadrature.
+ *     doubled). Each (sub)panel gets the fewest points (1..8 per direction) whose Gauss error
+ *     estimate (Abramowitz & Stegun 25.4.30 for a wave of length `length`, and for a log
+ *     singularity at the distance of the kernel's singular point: for the free-surface Green
+ *     function the image of x above z = 0, where the wave part behaves like log r1) is below
+ *     tol. Too close to the singular point for that, but small against `length`: Duffy's
+ *     transformation about the nearest point of the panel, in angular and geometrically graded
+ *     radial coordinates (exact for the 1/r of the gradient, smooth for the log). Too large
+ *     against `length`: split in four and repeat. See gf_panel_quadrature.
  *
  * (d) gf_panel_influence sums (a), (b) and (c) for a gf_green (per frequency set-up in a
  *     gf_panel_green).
+ *
+ * Use in a BEM: build each panel once with gf_panel_from_mesh (its plane goes through the
+ * mesh's centroid, so that the mesh centroid used as collocation point is exactly in the plane
+ * of its own panel even for a warped quad: the self term then takes the limit given by side);
+ * precompute image panels with gf_panel_reflect if the Rankine images are wanted separately.
+ * `side` is relative to the panel's own normal: +1 approaches from the side n points to (the
+ * water, for hull panels). For a lid panel in z = 0 the free-surface image panel coincides
+ * with the panel with its normal flipped; gf_panel_rankine_image carries the same physical
+ * approach over to it (side * sign(n . n')), so both terms take the same one-sided limit.
  *
  * Everything is reentrant and thread-safe (no global state); no I/O. */
 #ifndef GF_PANEL_INTEGRALS_H

@@ -10,6 +10,7 @@
 #include <time.h>
 
 #include "mesh/primitives.h"
+#include "solver/green.h"
 #include "solver/panel_integrals.h"
 
 static double now(void)
@@ -109,6 +110,35 @@ int main(void)
                    "with a stand-in kernel (exp, log, cos)\n",
                    periods[ip], K, tols[it], (double)points / ((double)n * n), maxp, 1e9 * t / ((double)n * n));
         }
+    /* The complete G (solver/green.h as it is now): gf_panel_influence on pairs from the first
+     * `rows` collocation points against every panel, for the tug's depth and deep water. */
+    const double depths[2] = {INFINITY, 16.0};
+    for (int id = 0; id < 2; id++) {
+        double w = 2 * M_PI / 6.0, K = w * w / 9.81;
+        gf_green *g = gf_green_alloc(depths[id], K, &err);
+        gf_panel_green pg;
+        if (!g || gf_panel_green_init(&pg, g, depths[id], K, &err)) {
+            fprintf(stderr, "bench_panel: %s\n", err.message);
+            return 1;
+        }
+        int rows = isfinite(depths[id]) ? 2 : 40;
+        long points = 0;
+        double t0 = now();
+        for (int i = 0; i < rows; i++)
+            for (int j = 0; j < n; j++) {
+                gf_panel_influence_result out;
+                if (gf_panel_influence(&pg, &p[j], &m->centroid[3 * i], GF_PANEL_NEED_ALL, 1, &out, &err)) {
+                    fprintf(stderr, "bench_panel: %s\n", err.message);
+                    return 1;
+                }
+                points += out.npoint;
+                sink += creal(out.S);
+            }
+        double t = now() - t0;
+        printf("gf_panel_influence, h %g, T 6 s, tol %.0e: %.1f us per pair (%.1f wave points per pair; %d rows x %d panels)\n",
+               depths[id], pg.tol, 1e6 * t / ((double)rows * n), (double)points / ((double)rows * n), rows, n);
+        gf_green_free(&g);
+    }
     printf("(checksum %g)\n", sink);
     free(p);
     gf_mesh_free(&m);
