@@ -243,6 +243,36 @@ static void test_self_terms(void **state)
     }
 }
 
+/* Points exactly on vertices and edges of panels in and at the free surface: no error, no
+ * NaN (deep water; the finite-depth kernel takes the same path). */
+static void test_vertices_edges(void **state)
+{
+    (void)state;
+    gf_error err = {0};
+    gf_green *g = gf_green_alloc(INFINITY, 0.7, &err);
+    assert_non_null(g);
+    gf_panel_green pg;
+    assert_int_equal(gf_panel_green_init(&pg, g, INFINITY, 0.7, &err), GF_OK);
+    for (size_t is = 0; is < 2; is++) {
+        gf_panel p;
+        assert_int_equal(gf_panel_init(&p, (const double(*)[3])shapes[is].v, shapes[is].nv, NULL, &err), GF_OK);
+        for (int i = 0; i < p.nvertex; i++)
+            for (int w = 0; w < 2; w++) {
+                double x[3];
+                for (int a = 0; a < 3; a++)
+                    x[a] = w == 0 ? p.vertex[i][a] : 0.5 * (p.vertex[i][a] + p.vertex[(i + 1) % p.nvertex][a]);
+                gf_panel_influence_result out;
+                int rc = gf_panel_influence(&pg, &p, x, GF_PANEL_NEED_ALL, 1, &out, &err);
+                if (rc) fail_msg("%s: %s", shapes[is].name, err.message);
+                assert_int_equal(out.singular, 1);
+                double v[8] = {creal(out.S), cimag(out.S), creal(out.D), cimag(out.D),
+                               creal(out.dS[0]), cimag(out.dS[1]), creal(out.dS[2]), cimag(out.dS[2])};
+                for (int k = 0; k < 8; k++) assert_true(isfinite(v[k]));
+            }
+    }
+    gf_green_free(&g);
+}
+
 /* gf_panel_green_init refuses a set-up that is not the Green function's own. */
 static void test_init_checks(void **state)
 {
@@ -282,6 +312,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_reciprocity),
         cmocka_unit_test(test_init_checks),
+        cmocka_unit_test(test_vertices_edges),
         cmocka_unit_test(test_deep),
         cmocka_unit_test(test_finite_depth),
         cmocka_unit_test(test_self_terms),
