@@ -438,6 +438,8 @@ static void to_global(const gf_panel *p, double X, double Y, double xi[3])
 /* Fewest Gauss points per direction whose error estimate is below tol, or 0 if none <= 8. */
 static int gauss_count(double size_over_length, double size_over_dist, double tol)
 {
+    /* the estimate is that of a singularity outside the panel: demand a clear separation */
+    if (size_over_dist > 0.7) return 0;
     double ql = size_over_length * size_over_length, qd = size_over_dist * size_over_dist, pl = 1.0, pd = 1.0;
     for (int n = 1; n <= GL_NMAX; n++) {
         pl *= ql;
@@ -492,7 +494,10 @@ static int quad_duffy(quad_ctx *q, const double (*C)[2], int nc, double pu, doub
 {
     int gl = dist > 0.0 ? (int)ceil(log2(rad / dist)) + 1 : 4;
     gl = gl < 4 ? 4 : gl > 40 ? 40 : gl;
-    const double *gx = gl_x + GL_NMAX * (GL_NMAX - 1) / 2, *gw = gl_w + GL_NMAX * (GL_NMAX - 1) / 2;
+    /* Points per direction from the tolerance (8 reach ~1e-10 on the tests' kernels). */
+    double tol = q->rule->tol;
+    int ng = tol < 1e-7 ? 8 : tol < 1e-5 ? 6 : 4;
+    const double *gx = gl_x + ng * (ng - 1) / 2, *gw = gl_w + ng * (ng - 1) / 2;
     for (int e = 0; e < nc; e++) {
         const double *A = C[e], *B = C[(e + 1) % nc];
         double au = A[0] - pu, av = A[1] - pv, eu = B[0] - A[0], ev = B[1] - A[1];
@@ -519,14 +524,14 @@ static int quad_duffy(quad_ctx *q, const double (*C)[2], int nc, double pu, doub
         for (int ip = 0; ip + 1 < np; ip++) {
             double pm = 0.5 * (piece[ip] + piece[ip + 1]), ph = 0.5 * (piece[ip + 1] - piece[ip]);
             if (!(ph > 0.0)) continue;
-            for (int i = 0; i < GL_NMAX; i++) {
+            for (int i = 0; i < ng; i++) {
                 double phi = pm + ph * gx[i], c = cos(phi);
                 double sv = sf + trel * tan(phi), ds = trel / (c * c);
                 double Eu = au + sv * eu, Ev = av + sv * ev;
                 double hi = 1.0;
                 for (int il = 0; il <= gl; il++) {
                     double lo = il < gl ? 0.5 * hi : 0.0;
-                    for (int j = 0; j < GL_NMAX; j++) {
+                    for (int j = 0; j < ng; j++) {
                         double lam, dl;
                         if (il < gl) {
                             lam = 0.5 * (lo + hi) + 0.5 * (hi - lo) * gx[j];

@@ -158,7 +158,9 @@ typedef struct gf_panel_quadrature_rule {
                              singular point (1/k for waves of wavenumber k; INFINITY if none) */
     int has_singular;     /* 1 if the kernel is singular (at most log) at `singular` */
     double singular[3];   /* m: that point (for the wave part: x reflected in z = 0) */
-    double tol;           /* target relative error of the Gauss rules (e.g. 1e-8) */
+    double tol;           /* target relative error (e.g. 1e-8): chooses the Gauss counts, and
+                             8 / 6 / 4 points per direction of the Duffy rule for tol < 1e-7 /
+                             < 1e-5 / else. An estimate, not a bound (tests: within 2 tol) */
     int max_level;        /* most subdivision levels (each level halves the size), e.g. 14 */
 } gf_panel_quadrature_rule;
 

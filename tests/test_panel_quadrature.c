@@ -96,13 +96,13 @@ static double cnorm(const double complex *a, int n)
     return sqrt(s);
 }
 
-static double check(const shape *s, double k, const double x[3], double tol, int *npoint)
+static double check(const shape *s, double k, const double x[3], double rtol, double tol, int *npoint)
 {
     gf_error err = {0};
     gf_panel p;
     if (gf_panel_init(&p, (const double(*)[3])s->v, s->nv, NULL, &err)) fail_msg("%s", err.message);
     standin st = {k, 0};
-    gf_panel_quadrature_rule rule = {1.0 / k, 1, {x[0], x[1], -x[2]}, 1e-9, 8};
+    gf_panel_quadrature_rule rule = {1.0 / k, 1, {x[0], x[1], -x[2]}, rtol, 8};
     gf_panel_influence_result out;
     assert_int_equal(gf_panel_quadrature(&p, x, standin_kernel, &st, &rule, GF_PANEL_NEED_ALL, &out, &err), GF_OK);
     assert_int_equal(out.npoint, st.calls);
@@ -122,9 +122,10 @@ static double check(const shape *s, double k, const double x[3], double tol, int
     return worst;
 }
 
-static void test_standin_kernel(void **state)
+/* Rule tolerance rtol must give errors below tol on every case (the Gauss error estimate is an
+ * estimate, not a bound: the tests allow a factor 2). */
+static void standin_cases(double rtol, double tol)
 {
-    (void)state;
     const double ks[3] = {0.05, 1.0, 6.0};
     double worst = 0.0;
     long total = 0;
@@ -153,15 +154,23 @@ static void test_standin_kernel(void **state)
             }
             for (int j = 0; j < np; j++) {
                 int npt;
-                worst = fmax(worst, check(s, ks[ik], pts[j], 1e-8, &npt));
+                worst = fmax(worst, check(s, ks[ik], pts[j], rtol, tol, &npt));
                 total += npt;
                 if (npt > maxpts) maxpts = npt;
                 cases++;
             }
         }
     }
-    printf("stand-in kernel: %d cases, worst relative error %.2e, mean %ld / max %d kernel evaluations\n", cases, worst,
-           total / cases, maxpts);
+    printf("stand-in kernel, tol %.0e: %d cases, worst relative error %.2e, mean %ld / max %d kernel evaluations\n",
+           rtol, cases, worst, total / cases, maxpts);
+}
+
+static void test_standin_kernel(void **state)
+{
+    (void)state;
+    standin_cases(1e-9, 2e-9);
+    standin_cases(1e-6, 2e-6);
+    standin_cases(1e-4, 2e-4);
 }
 
 /* Polynomials are integrated exactly by the Gauss rules: moments of the unit right triangle
