@@ -2,7 +2,6 @@
  * adaptive Gauss quadrature of smooth or log-singular kernels. Formulas: see panel_integrals.h. */
 #include "solver/panel_integrals.h"
 
-#include <float.h>
 #include <math.h>
 #include <string.h>
 
@@ -492,7 +491,9 @@ static int quad_point(quad_ctx *q, double u, double v, double w)
 static int quad_duffy(quad_ctx *q, const double (*C)[2], int nc, double pu, double pv, double dist, double rad,
                       int param)
 {
-    int gl = dist > 0.0 ? (int)ceil(log2(rad / dist)) + 1 : 4;
+    /* (a singular point within 1e-12 sizes of P is at P: finer grading would only put points
+     * on top of it in floating point) */
+    int gl = dist > 1e-12 * rad ? (int)ceil(log2(rad / dist)) + 1 : 4;
     gl = gl < 4 ? 4 : gl > 40 ? 40 : gl;
     /* Points per direction from the tolerance (8 reach ~1e-10 on the tests' kernels). */
     double tol = q->rule->tol;
@@ -501,9 +502,20 @@ static int quad_duffy(quad_ctx *q, const double (*C)[2], int nc, double pu, doub
     for (int e = 0; e < nc; e++) {
         const double *A = C[e], *B = C[(e + 1) % nc];
         double au = A[0] - pu, av = A[1] - pv, eu = B[0] - A[0], ev = B[1] - A[1];
-        double cr = au * ev - av * eu; /* twice the triangle's area */
+        double cr = au * ev - av * eu; /* twice the triangle's signed area */
         double el2 = eu * eu + ev * ev;
-        if (!(cr > 1e-13 * el2)) continue; /* P on this edge (or a degenerate edge) */
+        if (!(fabs(cr) > 1e-13 * el2)) continue; /* P on this edge's line: no area */
+        double sgn = 1.0;
+        if (cr < 0.0) {
+            /* a non-convex panel seen from P: the triangle counts negatively; integrate it
+             * with its edge reversed (positive orientation) and subtract */
+            au = B[0] - pu;
+            av = B[1] - pv;
+            eu = -eu;
+            ev = -ev;
+            cr = -cr;
+            sgn = -1.0;
+        }
         double trel = cr / el2, sf = -(au * eu + av * ev) / el2;
         double pa = atan((0.0 - sf) / trel), pb = atan((1.0 - sf) / trel);
         /* phi pieces: split at 0, then each piece ends where the gap to pi/2 (where the edge's
@@ -541,7 +553,7 @@ static int quad_duffy(quad_ctx *q, const double (*C)[2], int nc, double pu, doub
                             lam = hi * mu * mu * mu;
                             dl = 0.5 * 3.0 * hi * mu * mu;
                         }
-                        double w = gw[i] * ph * ds * gw[j] * dl * lam * cr;
+                        double w = sgn * gw[i] * ph * ds * gw[j] * dl * lam * cr;
                         int rc = param ? quad_point(q, pu + lam * Eu, pv + lam * Ev, w)
                                        : quad_point_local(q, pu + lam * Eu, pv + lam * Ev, w);
                         if (rc) return rc;
@@ -577,11 +589,12 @@ static int quad_duffy_panel(quad_ctx *q)
     const double *xs = q->rule->singular;
     double d[3] = {xs[0] - p->centroid[0], xs[1] - p->centroid[1], xs[2] - p->centroid[2]};
     double X = dot3(d, p->e1), Y = dot3(d, p->e2), h = dot3(d, p->normal);
-    int nv = p->nvertex, inside = 1;
+    /* inside by the crossing number (non-convex panels too) */
+    int nv = p->nvertex, inside = 0;
     for (int i = 0; i < nv; i++) {
         int j = (i + 1) % nv;
-        double ex = p->local[j][0] - p->local[i][0], ey = p->local[j][1] - p->local[i][1];
-        if (ex * (Y - p->local[i][1]) - ey * (X - p->local[i][0]) < 0.0) inside = 0;
+        double xi = p->local[i][0], yi = p->local[i][1], xj = p->local[j][0], yj = p->local[j][1];
+        if ((yi > Y) != (yj > Y) && X < xi + (Y - yi) * (xj - xi) / (yj - yi)) inside = !inside;
     }
     double PX = X, PY = Y;
     if (!inside) {

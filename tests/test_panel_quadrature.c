@@ -173,6 +173,38 @@ static void test_standin_kernel(void **state)
     standin_cases(1e-4, 2e-4);
 }
 
+/* A non-convex lid quad (a dart) equals the sum of its two triangles, for field points on the
+ * free surface on it, at its reflex vertex and nearby (the Duffy rule about a point of a
+ * non-convex panel counts the triangles seen from behind negatively). */
+static void test_nonconvex(void **state)
+{
+    (void)state;
+    const double dart[4][3] = {{0, 0, 0}, {0.3, 0.2, 0}, {0.6, 0, 0}, {0.3, 0.6, 0}};
+    const double t1[3][3] = {{0, 0, 0}, {0.3, 0.2, 0}, {0.3, 0.6, 0}};
+    const double t2[3][3] = {{0.3, 0.2, 0}, {0.6, 0, 0}, {0.3, 0.6, 0}};
+    gf_error err = {0};
+    gf_panel p, a, b;
+    assert_int_equal(gf_panel_init(&p, dart, 4, NULL, &err), GF_OK);
+    assert_int_equal(gf_panel_init(&a, t1, 3, NULL, &err), GF_OK);
+    assert_int_equal(gf_panel_init(&b, t2, 3, NULL, &err), GF_OK);
+    const double pts[5][3] = {{0.15, 0.2, 0}, {0.3, 0.2, 0}, {0.3, 0.1, 0}, {0.45, 0.25, -0.05}, {0.3, 0.4, -0.3}};
+    for (int j = 0; j < 5; j++) {
+        const double *x = pts[j];
+        standin st = {1.0, 0};
+        gf_panel_quadrature_rule rule = {1.0, 1, {x[0], x[1], -x[2]}, 1e-9, 8};
+        gf_panel_influence_result r, ra, rb;
+        assert_int_equal(gf_panel_quadrature(&p, x, standin_kernel, &st, &rule, GF_PANEL_NEED_ALL, &r, &err), GF_OK);
+        assert_int_equal(gf_panel_quadrature(&a, x, standin_kernel, &st, &rule, GF_PANEL_NEED_ALL, &ra, &err), GF_OK);
+        assert_int_equal(gf_panel_quadrature(&b, x, standin_kernel, &st, &rule, GF_PANEL_NEED_ALL, &rb, &err), GF_OK);
+        double complex g[3] = {ra.dS[0] + rb.dS[0], ra.dS[1] + rb.dS[1], ra.dS[2] + rb.dS[2]};
+        double complex e[3] = {r.dS[0] - g[0], r.dS[1] - g[1], r.dS[2] - g[2]};
+        if (!(cabs(r.S - ra.S - rb.S) <= 2e-9 * cabs(ra.S + rb.S) && cnorm(e, 3) <= 2e-9 * cnorm(g, 3) &&
+              cabs(r.D - ra.D - rb.D) <= 2e-9 * cnorm(g, 3)))
+            fail_msg("dart at (%g, %g, %g): S %.3e, grad %.3e off", x[0], x[1], x[2],
+                     cabs(r.S - ra.S - rb.S) / cabs(ra.S + rb.S), cnorm(e, 3) / cnorm(g, 3));
+    }
+}
+
 /* Polynomials are integrated exactly by the Gauss rules: moments of the unit right triangle
  * and of a rectangle (independent closed forms). */
 static int poly_kernel(void *user, const double x[3], const double xi[3], int need, double complex *G,
@@ -242,6 +274,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_standin_kernel),
         cmocka_unit_test(test_polynomials),
+        cmocka_unit_test(test_nonconvex),
         cmocka_unit_test(test_errors),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

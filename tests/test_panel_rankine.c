@@ -492,6 +492,45 @@ static void test_no_nan(void **state)
     }
 }
 
+/* A non-convex quad (a dart, reflex vertex 1) equals the sum of its two triangles (0, 1, 3)
+ * and (1, 2, 3), which the brute-force test covers: S, grad S and D everywhere, including
+ * near and at the reflex vertex and on the panel. */
+static void test_nonconvex(void **state)
+{
+    (void)state;
+    const double dart[4][3] = {{0, -2, -1}, {0.5, -2, -0.5}, {1.0, -2, -1.0}, {0.5, -2, 0.2}};
+    const double t1[3][3] = {{0, -2, -1}, {0.5, -2, -0.5}, {0.5, -2, 0.2}};
+    const double t2[3][3] = {{0.5, -2, -0.5}, {1.0, -2, -1.0}, {0.5, -2, 0.2}};
+    gf_panel p, a, b;
+    must_init(&p, dart, 4);
+    must_init(&a, t1, 3);
+    must_init(&b, t2, 3);
+    gf_assert_close(p.area, a.area + b.area, 1e-15);
+    unsigned long seed = 11;
+    for (int k = 0; k < 60; k++) {
+        double x[3];
+        if (k < 40) {
+            double dist = pow(10.0, -6.0 + 7.0 * rnd(&seed));
+            double d[3] = {rnd(&seed) - 0.5, rnd(&seed) - 0.5, rnd(&seed) - 0.5};
+            double l = vnorm(d);
+            for (int c = 0; c < 3; c++) x[c] = dart[1][c] + dist * d[c] / l; /* around the reflex vertex */
+        } else {
+            for (int c = 0; c < 3; c++) x[c] = p.centroid[c] + 2.0 * (rnd(&seed) - 0.5);
+            if (k % 3 == 0) x[1] = -2.0; /* in the plane */
+        }
+        gf_panel_rankine r, ra, rb;
+        gf_panel_rankine_eval(&p, x, GF_PANEL_NEED_ALL, 1, &r);
+        gf_panel_rankine_eval(&a, x, GF_PANEL_NEED_ALL, 1, &ra);
+        gf_panel_rankine_eval(&b, x, GF_PANEL_NEED_ALL, 1, &rb);
+        if (ra.singular || rb.singular) continue; /* on the shared diagonal: the triangles see an edge */
+        double g[3] = {ra.dS[0] + rb.dS[0], ra.dS[1] + rb.dS[1], ra.dS[2] + rb.dS[2]};
+        /* (rounding: points down to 1e-6 from the vertex) */
+        gf_assert_rel(r.S, ra.S + rb.S, 1e-10);
+        gf_assert_close(r.D, ra.D + rb.D, 1e-9 * vnorm(g));
+        for (int c = 0; c < 3; c++) gf_assert_close(r.dS[c], g[c], 1e-9 * vnorm(g));
+    }
+}
+
 /* Panels built from a mesh; errors for bad panels. */
 static void test_init_errors(void **state)
 {
@@ -585,7 +624,7 @@ int main(void)
         cmocka_unit_test(test_inplane_gradient),   cmocka_unit_test(test_multipole),
         cmocka_unit_test(test_polyhedra),          cmocka_unit_test(test_normal_gradient_identity),
         cmocka_unit_test(test_no_nan),             cmocka_unit_test(test_init_errors),
-        cmocka_unit_test(test_reflect),
+        cmocka_unit_test(test_reflect),          cmocka_unit_test(test_nonconvex),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
