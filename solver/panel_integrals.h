@@ -50,6 +50,9 @@
  *     transformation about the nearest point of the panel, in angular and geometrically graded
  *     radial coordinates (exact for the 1/r of the gradient, smooth for the log). Too large
  *     against `length`: split in four and repeat. See gf_panel_quadrature.
+ *     Non-convex quads: exact in (a), (b) and in the whole-panel Duffy rule (triangles seen from
+ *     behind count negatively); the split sub-panels assume the bilinear map is one-to-one, as it
+ *     is for convex quads (non-convex ones are best split into two triangles by the mesher).
  *
  * (d) gf_panel_influence sums (a), (b) and (c) for a gf_green (per frequency set-up in a
  *     gf_panel_green).
