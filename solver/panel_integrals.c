@@ -2,7 +2,6 @@
  * adaptive Gauss quadrature of smooth or log-singular kernels. Formulas: see panel_integrals.h. */
 #include "solver/panel_integrals.h"
 
-#include <float.h>
 #include <math.h>
 #include <string.h>
 
@@ -163,21 +162,49 @@ int gf_panel_from_mesh(gf_panel *panel, const gf_mesh *mesh, int i, gf_error *er
 
 void gf_panel_reflect(const gf_panel *panel, double zsign, double zshift, gf_panel *image)
 {
+    /* T xi = (xi, eta, zsign zeta + zshift) is an isometry: lengths, area and the local
+     * coordinates carry over. For zsign = -1, T e1 x T e2 = -T n, so e2' = -T e2 keeps
+     * e1' x e2' = n' = T n: Y changes sign and the vertex order is reversed to stay
+     * counter-clockwise about n'. */
     const gf_panel *p = panel;
-    gf_panel q;
+    gf_panel q = *p;
     int nv = p->nvertex;
-    double v[4][3];
-    for (int a = 0; a < nv; a++) {
-        /* Reversed order (0, n-1, ..., 1) when the reflection flips the orientation. */
-        int src = zsign < 0 ? (nv - a) % nv : a;
-        v[a][0] = p->vertex[src][0];
-        v[a][1] = p->vertex[src][1];
-        v[a][2] = zsign * p->vertex[src][2] + zshift;
+    double zs = zsign < 0 ? -1.0 : 1.0;
+    q.normal[2] = zs * p->normal[2];
+    q.centroid[2] = zs * p->centroid[2] + zshift;
+    q.e1[2] = zs * p->e1[2];
+    if (zs < 0) {
+        q.e2[0] = -p->e2[0];
+        q.e2[1] = -p->e2[1];
+        q.e2[2] = p->e2[2];
     }
-    double n[3] = {p->normal[0], p->normal[1], zsign * p->normal[2]};
-    double c[3] = {p->centroid[0], p->centroid[1], zsign * p->centroid[2] + zshift};
-    /* Cannot fail: the image of a valid panel is a valid panel. */
-    if (panel_setup(&q, (const double(*)[3])v, nv, n, c, NULL) != GF_OK) memset(&q, 0, sizeof q);
+    for (int a = 0; a < nv; a++) {
+        int src = zs < 0 ? (nv - a) % nv : a;
+        q.vertex[a][0] = p->vertex[src][0];
+        q.vertex[a][1] = p->vertex[src][1];
+        q.vertex[a][2] = zs * p->vertex[src][2] + zshift;
+        q.local[a][0] = p->local[src][0];
+        q.local[a][1] = zs * p->local[src][1];
+    }
+    if (nv == 3) {
+        memcpy(q.vertex[3], q.vertex[2], sizeof q.vertex[3]);
+        q.local[3][0] = q.local[2][0];
+        q.local[3][1] = q.local[2][1];
+    }
+    if (zs < 0)
+        for (int a = 0; a < nv; a++) {
+            /* new edge a runs from new vertex a to a + 1, i.e. old edge src(a+1) -> src(a) backwards */
+            int b = (a + 1) % nv;
+            int old = (nv - b) % nv; /* the old edge from old vertex src(b) to src(a) */
+            q.edge_length[a] = p->edge_length[old];
+            q.edge_tangent[a][0] = (q.local[b][0] - q.local[a][0]) / q.edge_length[a];
+            q.edge_tangent[a][1] = (q.local[b][1] - q.local[a][1]) / q.edge_length[a];
+        }
+    for (int a = 0; a < 3; a++) {
+        q.second_moment[a][2] = zs * p->second_moment[a][2];
+        q.second_moment[2][a] = zs * p->second_moment[2][a];
+    }
+    q.second_moment[2][2] = p->second_moment[2][2];
     *image = q;
 }
 
@@ -379,8 +406,11 @@ typedef struct quad_ctx {
     int kneed; /* what to ask of the kernel */
     gf_panel_influence_result *out;
     gf_error *err;
-    double us, vs; /* the singular point's projection in the (u, v) square (NAN if none) */
+    int have_uv;   /* us, vs computed (lazily: only sub-panel Duffy rules need them) */
+    double us, vs; /* the singular point's projection in the (u, v) square (NAN if not found) */
 } quad_ctx;
+
+static void inverse_map(const gf_panel *p, double X, double Y, double *u, double *v);
 
 /* Bilinear map of [-1,1]^2 onto the panel in local (e1, e2) coordinates; Jacobian signed. */
 static void map_local(const gf_panel *p, double u, double v, double *X, double *Y, double *J)
@@ -407,9 +437,13 @@ static void to_global(const gf_panel *p, double X, double Y, double xi[3])
 /* Fewest Gauss points per direction whose error estimate is below tol, or 0 if none <= 8. */
 static int gauss_count(double size_over_length, double size_over_dist, double tol)
 {
+    /* the estimate is that of a singularity outside the panel: demand a clear separation */
+    if (size_over_dist > 0.7) return 0;
+    double ql = size_over_length * size_over_length, qd = size_over_dist * size_over_dist, pl = 1.0, pd = 1.0;
     for (int n = 1; n <= GL_NMAX; n++) {
-        double e = gl_c_smooth[n - 1] * pow(size_over_length, 2 * n) +
-                   gl_c_sing[n - 1] * pow(size_over_dist, 2 * n);
+        pl *= ql;
+        pd *= qd;
+        double e = gl_c_smooth[n - 1] * pl + gl_c_sing[n - 1] * pd;
         /* two directions */
         if (2.0 * e <= tol) return n;
     }
@@ -457,15 +491,31 @@ static int quad_point(quad_ctx *q, double u, double v, double w)
 static int quad_duffy(quad_ctx *q, const double (*C)[2], int nc, double pu, double pv, double dist, double rad,
                       int param)
 {
-    int gl = dist > 0.0 ? (int)ceil(log2(rad / dist)) + 1 : 4;
+    /* (a singular point within 1e-12 sizes of P is at P: finer grading would only put points
+     * on top of it in floating point) */
+    int gl = dist > 1e-12 * rad ? (int)ceil(log2(rad / dist)) + 1 : 4;
     gl = gl < 4 ? 4 : gl > 40 ? 40 : gl;
-    const double *gx = gl_x + GL_NMAX * (GL_NMAX - 1) / 2, *gw = gl_w + GL_NMAX * (GL_NMAX - 1) / 2;
+    /* Points per direction from the tolerance (8 reach ~1e-10 on the tests' kernels). */
+    double tol = q->rule->tol;
+    int ng = tol < 1e-7 ? 8 : tol < 1e-5 ? 6 : 4;
+    const double *gx = gl_x + ng * (ng - 1) / 2, *gw = gl_w + ng * (ng - 1) / 2;
     for (int e = 0; e < nc; e++) {
         const double *A = C[e], *B = C[(e + 1) % nc];
         double au = A[0] - pu, av = A[1] - pv, eu = B[0] - A[0], ev = B[1] - A[1];
-        double cr = au * ev - av * eu; /* twice the triangle's area */
+        double cr = au * ev - av * eu; /* twice the triangle's signed area */
         double el2 = eu * eu + ev * ev;
-        if (!(cr > 1e-13 * el2)) continue; /* P on this edge (or a degenerate edge) */
+        if (!(fabs(cr) > 1e-13 * el2)) continue; /* P on this edge's line: no area */
+        double sgn = 1.0;
+        if (cr < 0.0) {
+            /* a non-convex panel seen from P: the triangle counts negatively; integrate it
+             * with its edge reversed (positive orientation) and subtract */
+            au = B[0] - pu;
+            av = B[1] - pv;
+            eu = -eu;
+            ev = -ev;
+            cr = -cr;
+            sgn = -1.0;
+        }
         double trel = cr / el2, sf = -(au * eu + av * ev) / el2;
         double pa = atan((0.0 - sf) / trel), pb = atan((1.0 - sf) / trel);
         /* phi pieces: split at 0, then each piece ends where the gap to pi/2 (where the edge's
@@ -486,14 +536,14 @@ static int quad_duffy(quad_ctx *q, const double (*C)[2], int nc, double pu, doub
         for (int ip = 0; ip + 1 < np; ip++) {
             double pm = 0.5 * (piece[ip] + piece[ip + 1]), ph = 0.5 * (piece[ip + 1] - piece[ip]);
             if (!(ph > 0.0)) continue;
-            for (int i = 0; i < GL_NMAX; i++) {
+            for (int i = 0; i < ng; i++) {
                 double phi = pm + ph * gx[i], c = cos(phi);
                 double sv = sf + trel * tan(phi), ds = trel / (c * c);
                 double Eu = au + sv * eu, Ev = av + sv * ev;
                 double hi = 1.0;
                 for (int il = 0; il <= gl; il++) {
                     double lo = il < gl ? 0.5 * hi : 0.0;
-                    for (int j = 0; j < GL_NMAX; j++) {
+                    for (int j = 0; j < ng; j++) {
                         double lam, dl;
                         if (il < gl) {
                             lam = 0.5 * (lo + hi) + 0.5 * (hi - lo) * gx[j];
@@ -503,7 +553,7 @@ static int quad_duffy(quad_ctx *q, const double (*C)[2], int nc, double pu, doub
                             lam = hi * mu * mu * mu;
                             dl = 0.5 * 3.0 * hi * mu * mu;
                         }
-                        double w = gw[i] * ph * ds * gw[j] * dl * lam * cr;
+                        double w = sgn * gw[i] * ph * ds * gw[j] * dl * lam * cr;
                         int rc = param ? quad_point(q, pu + lam * Eu, pv + lam * Ev, w)
                                        : quad_point_local(q, pu + lam * Eu, pv + lam * Ev, w);
                         if (rc) return rc;
@@ -539,11 +589,12 @@ static int quad_duffy_panel(quad_ctx *q)
     const double *xs = q->rule->singular;
     double d[3] = {xs[0] - p->centroid[0], xs[1] - p->centroid[1], xs[2] - p->centroid[2]};
     double X = dot3(d, p->e1), Y = dot3(d, p->e2), h = dot3(d, p->normal);
-    int nv = p->nvertex, inside = 1;
+    /* inside by the crossing number (non-convex panels too) */
+    int nv = p->nvertex, inside = 0;
     for (int i = 0; i < nv; i++) {
         int j = (i + 1) % nv;
-        double ex = p->local[j][0] - p->local[i][0], ey = p->local[j][1] - p->local[i][1];
-        if (ex * (Y - p->local[i][1]) - ey * (X - p->local[i][0]) < 0.0) inside = 0;
+        double xi = p->local[i][0], yi = p->local[i][1], xj = p->local[j][0], yj = p->local[j][1];
+        if ((yi > Y) != (yj > Y) && X < xi + (Y - yi) * (xj - xi) / (yj - yi)) inside = !inside;
     }
     double PX = X, PY = Y;
     if (!inside) {
@@ -595,6 +646,12 @@ static int quad_rec(quad_ctx *q, double u0, double u1, double v0, double v1, int
      * sub-panel in (u, v)). */
     if (n == 0 && rule->has_singular && gauss_count(2.0 * over_len, 0.0, rule->tol) > 0) {
         if (level == 0) return quad_duffy_panel(q);
+        if (!q->have_uv) {
+            const double *sg = rule->singular;
+            double d[3] = {sg[0] - p->centroid[0], sg[1] - p->centroid[1], sg[2] - p->centroid[2]};
+            inverse_map(p, dot3(d, p->e1), dot3(d, p->e2), &q->us, &q->vs);
+            q->have_uv = 1;
+        }
         if (isfinite(q->us)) return quad_duffy_cell(q, u0, u1, v0, v1, rad);
     }
     if (n == 0) {
@@ -651,11 +708,6 @@ int gf_panel_quadrature(const gf_panel *panel, const double x[3], gf_panel_kerne
 {
     memset(out, 0, sizeof *out);
     if (!(rule->tol > 0.0)) return GF_ERROR(err, GF_EINVAL, "panel quadrature: tol %g (expected > 0)", rule->tol);
-    quad_ctx q = {panel, x, kernel, user, rule, need, need, out, err, NAN, NAN};
-    if (rule->has_singular) {
-        const double *s = rule->singular;
-        double d[3] = {s[0] - panel->centroid[0], s[1] - panel->centroid[1], s[2] - panel->centroid[2]};
-        inverse_map(panel, dot3(d, panel->e1), dot3(d, panel->e2), &q.us, &q.vs);
-    }
+    quad_ctx q = {panel, x, kernel, user, rule, need, need, out, err, 0, NAN, NAN};
     return quad_rec(&q, -1.0, 1.0, -1.0, 1.0, 0);
 }
