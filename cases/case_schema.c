@@ -53,6 +53,8 @@ static const gf_case_key schema[] = {
     {"mesh.symmetry", GF_KEY_STRING, "\"none\"", 0, 0, "none|y|x|xy", "",
      "primitives: mesh only the half y >= 0 (y), x >= 0 (x) or the quarter (xy); files carry their own"},
     {"mesh.lid", GF_KEY_BOOL, "false", 0, 0, NULL, "", "add lid panels on the interior waterplane z = 0 (primitives; files without a lid: meshed by Gmsh at mesh.size)"},
+    {"mesh.cut_waterline", GF_KEY_BOOL, "false", 0, 0, NULL, "",
+     "files: cut the mesh at z = 0 and keep what is below (a closed hull given with its above-water part)"},
     {"mesh.wavelength_min", GF_KEY_DOUBLE, "0.0", 0, 1e6, NULL, "m",
      "checks: shortest wavelength the mesh must resolve; 0 = no panel-size check"},
     {"mesh.panels_per_wavelength", GF_KEY_DOUBLE, "6.0", 1, 100, NULL, "", "checks: panels required per wavelength"},

@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "mesh/mesh_io.h"
+#include "mesh/mesh_ops.h"
 #include "mesh/primitives.h"
 #include "mesh/waterline.h"
 
@@ -33,6 +34,12 @@ int gf_mesh_from_case(const gf_case *c, gf_mesh **out, gf_error *err)
             rc = gf_mesh_read_stl(path, gf_case_double(c, "mesh.stl_tolerance"), out, err);
         else
             rc = gf_mesh_read(path, out, err);
+        if (rc == GF_OK && gf_case_bool(c, "mesh.cut_waterline")) { /* keep what is below z = 0 */
+            gf_mesh *cut = NULL;
+            rc = gf_mesh_cut_waterline(*out, &cut, err);
+            gf_mesh_free(out);
+            *out = cut;
+        }
         int has_lid = 0;
         for (int i = 0; rc == GF_OK && i < (*out)->npanel; i++)
             has_lid |= (*out)->part[i] == GF_PART_LID;

@@ -13,7 +13,8 @@
  *   cylinder    mesh.radius, mesh.draft, mesh.size
  *   box         mesh.length, mesh.breadth, mesh.draft, mesh.size
  *   (primitives also take mesh.symmetry and mesh.lid; a file without lid panels gets a Gmsh
- *   lid at mesh.size when mesh.lid is true, gf_mesh_add_lid)
+ *   lid at mesh.size when mesh.lid is true, gf_mesh_add_lid; mesh.cut_waterline = true first
+ *   cuts a file's mesh at z = 0, gf_mesh_cut_waterline)
  *   tug, cad    the tug helper's generator (mesh/tug.h, mesh/cad.h): GF_EUNSUPPORTED in this
  *               build until it is merged.
  * Errors name the key or the file. */

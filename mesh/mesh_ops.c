@@ -342,3 +342,86 @@ void gf_mesh_flip_panel(gf_mesh *m, int i)
     for (int c = 0; c < 3; c++)
         m->normal[3 * (size_t)i + c] = -m->normal[3 * (size_t)i + c];
 }
+
+/* The point where edge (a, b) crosses z = 0, computed from the endpoint with the lower index
+ * first so that the two panels sharing the edge get the same bits. */
+static void crossing(const gf_mesh *m, int ia, int ib, double out[3])
+{
+    if (ib < ia) {
+        int t = ia;
+        ia = ib;
+        ib = t;
+    }
+    const double *a = m->vertex + 3 * (size_t)ia, *b = m->vertex + 3 * (size_t)ib;
+    const double t = a[2] / (a[2] - b[2]);
+    out[0] = a[0] + t * (b[0] - a[0]);
+    out[1] = a[1] + t * (b[1] - a[1]);
+    out[2] = 0.0;
+}
+
+int gf_mesh_cut_waterline(const gf_mesh *m, gf_mesh **out, gf_error *err)
+{
+    *out = NULL;
+    const double tol = 1e-9 * gf_mesh_length_scale(m);
+    /* at most 2 output panels and 2 new vertices per input panel */
+    gf_mesh *r = gf_mesh_alloc(m->nvertex + 2 * m->npanel, 2 * m->npanel + 1, err);
+    if (!r)
+        return err ? err->code : GF_ENOMEM;
+    memcpy(r->vertex, m->vertex, sizeof(double) * 3 * (size_t)m->nvertex);
+    for (int v = 0; v < m->nvertex; v++) /* snap vertices within tol of the surface onto it */
+        if (fabs(r->vertex[3 * (size_t)v + 2]) <= tol)
+            r->vertex[3 * (size_t)v + 2] = 0.0;
+    int nv = m->nvertex, np = 0;
+    for (int i = 0; i < m->npanel; i++) {
+        const int *p = m->panel + 4 * (size_t)i;
+        const int n = gf_mesh_panel_nvertex(m, i);
+        int poly[6], k = 0;
+        if (m->part[i] == GF_PART_LID) {
+            for (int j = 0; j < n; j++)
+                poly[k++] = p[j];
+        } else {
+            /* Sutherland-Hodgman against the half-space z <= 0 */
+            for (int j = 0; j < n; j++) {
+                const int a = p[j], b = p[(j + 1) % n];
+                const double za = r->vertex[3 * (size_t)a + 2], zb = r->vertex[3 * (size_t)b + 2];
+                if (za <= 0)
+                    poly[k++] = a;
+                if ((za < 0 && zb > 0) || (za > 0 && zb < 0)) {
+                    crossing(r, a, b, r->vertex + 3 * (size_t)nv);
+                    poly[k++] = nv++;
+                }
+            }
+        }
+        if (k < 3)
+            continue;
+        /* all kept vertices on z = 0: a sliver of a panel above the surface touching it */
+        int below = m->part[i] == GF_PART_LID;
+        for (int j = 0; j < k && !below; j++)
+            below = r->vertex[3 * (size_t)poly[j] + 2] < 0;
+        if (!below)
+            continue;
+        int *o = r->panel + 4 * (size_t)np;
+        if (k <= 4) {
+            for (int j = 0; j < 4; j++)
+                o[j] = j < k ? poly[j] : -1;
+            r->part[np++] = m->part[i];
+        } else { /* a pentagon: quad (0 1 2 3) and triangle (0 3 4) */
+            o[0] = poly[0], o[1] = poly[1], o[2] = poly[2], o[3] = poly[3];
+            r->part[np++] = m->part[i];
+            o = r->panel + 4 * (size_t)np;
+            o[0] = poly[0], o[1] = poly[3], o[2] = poly[4], o[3] = -1;
+            r->part[np++] = m->part[i];
+        }
+    }
+    r->nvertex = nv;
+    r->npanel = np;
+    r->symmetry = m->symmetry;
+    snprintf(r->name, sizeof r->name, "%s cut at z = 0", m->name);
+    int rc = gf_mesh_merge_vertices(r, tol, err);
+    if (rc != GF_OK) {
+        gf_mesh_free(&r);
+        return rc;
+    }
+    *out = r;
+    return GF_OK;
+}

@@ -20,6 +20,13 @@ int gf_mesh_merge_vertices(gf_mesh *mesh, double tol, gf_error *err);
  * which must equal b's). Geometry is updated. */
 gf_mesh *gf_mesh_concat(const gf_mesh *a, const gf_mesh *b, gf_error *err);
 
+/* Cut the mesh at the free surface: wetted panels are clipped to z <= 0 (edges crossing z = 0
+ * are split there, exactly on z = 0), panels entirely above are dropped; a clipped quad that
+ * becomes a pentagon is stored as a quad and a triangle. Lid panels (on z = 0) are kept.
+ * A closed hull with its above-water part becomes a wetted surface open at the waterline.
+ * Returns a new mesh (geometry updated, vertices merged). */
+int gf_mesh_cut_waterline(const gf_mesh *mesh, gf_mesh **out, gf_error *err);
+
 /* Reverse the vertex order (and so the normal) of panel i. */
 void gf_mesh_flip_panel(gf_mesh *mesh, int i);
 

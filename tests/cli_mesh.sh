@@ -58,6 +58,26 @@ $g mesh --set mesh.source=hemisphere --set mesh.size=0.2 -o "$tmp/hemi" --quiet 
 $g mesh "$tmp/hemi/mesh.gdf" --set mesh.lid=true --set mesh.size=0.2 --check --json > "$tmp/lid.json" || fail "lid"
 py "$tmp/lid.json" "assert d['parts']['lid']>10 and d['closed'] and d['check']['errors']==0, d['parts']" "Gmsh lid"
 
+# A closed box with freeboard, as an STL: cut at the waterline, lidded, checked.
+python3 - "$tmp/tall.stl" <<'EOF'
+import sys
+v = [(x, y, z) for z in (-1.5, 1.5) for (x, y) in ((-3, -2), (3, -2), (3, 2), (-3, 2))]
+quads = [(0, 3, 2, 1), (4, 5, 6, 7), (0, 1, 5, 4), (1, 2, 6, 5), (2, 3, 7, 6), (3, 0, 4, 7)]
+with open(sys.argv[1], 'w') as f:
+    f.write('solid tall\n')
+    for q in quads:
+        for t in ((q[0], q[1], q[2]), (q[0], q[2], q[3])):
+            f.write(' facet normal 0 0 0\n  outer loop\n')
+            for i in t:
+                f.write('   vertex %g %g %g\n' % v[i])
+            f.write('  endloop\n endfacet\n')
+    f.write('endsolid tall\n')
+EOF
+$g mesh "$tmp/tall.stl" --check --json > "$tmp/tall.json" 2>/dev/null; [ $? -eq 1 ] || fail "uncut tall box passes --check"
+py "$tmp/tall.json" "assert d['check']['counts']['above_surface']>0" "above_surface not reported"
+$g mesh "$tmp/tall.stl" --set mesh.cut_waterline=true --set mesh.lid=true --set mesh.size=0.5 --check --json > "$tmp/cut.json" || fail "cut tall box"
+py "$tmp/cut.json" "assert abs(d['volume']-36)<1e-9 and d['closed'] and d['parts']['lid']>0 and d['draft']==1.5" "cut volume"
+
 # --check lists the failing panels.
 $g mesh "$cyl" --check --quiet || fail "--check on a good mesh"
 out=$($g mesh "$tmp/box.cfg" --check --set mesh.wavelength_min=3 -o "$tmp/chk" 2>"$tmp/err"); rc=$?

@@ -165,6 +165,51 @@ static void test_open_waterline(void **state)
     gf_mesh_free(&m);
 }
 
+/* Cutting closed bodies at z = 0: a box with freeboard cut mid-panel, and a sphere centred on
+ * the surface that becomes exactly the hemisphere primitive. */
+static void test_cut_waterline(void **state)
+{
+    (void)state;
+    gf_error err = {0};
+    gf_mesh *m = NULL, *c = NULL;
+    gf_primitive_options lid = {GF_SYM_Y, 1};
+    assert_int_equal(gf_mesh_box(6.0, 4.0, 3.0, 1.0, &lid, &m, &err), GF_OK);
+    for (int v = 0; v < m->nvertex; v++)
+        m->vertex[3 * v + 2] += 1.5; /* z in [-1.5, 1.5]: panel rows end at -0.5 and 0.5 */
+    for (int i = 0; i < m->npanel; i++)
+        m->part[i] = GF_PART_HULL; /* the lid is now a deck at z = 1.5 */
+    assert_int_equal(gf_mesh_update_geometry(m, &err), GF_OK);
+    assert_int_equal(gf_mesh_cut_waterline(m, &c, &err), GF_OK);
+    gf_hydrostatics hs;
+    assert_int_equal(gf_hydrostatics_compute(c, &hs, &err), GF_OK);
+    gf_assert_rel(hs.volume, 6.0 * 4.0 * 1.5, 1e-14);
+    gf_assert_rel(hs.waterplane_area, 24.0, 1e-14);
+    gf_assert_rel(hs.cob[2], -0.75, 1e-14);
+    gf_check_report r;
+    assert_int_equal(gf_mesh_check(c, NULL, &r, &err), GF_OK);
+    assert_int_equal(r.nerror, 0);
+    gf_check_report_free(&r);
+    for (int v = 0; v < c->nvertex; v++)
+        assert_true(c->vertex[3 * v + 2] <= 0.0);
+    gf_mesh_free(&c);
+    gf_mesh_free(&m);
+    gf_mesh *h = NULL;
+    assert_int_equal(gf_mesh_sphere(1.0, 1.5, 0.2, NULL, &m, &err), GF_OK);
+    for (int v = 0; v < m->nvertex; v++)
+        m->vertex[3 * v + 2] += 1.5;
+    assert_int_equal(gf_mesh_update_geometry(m, &err), GF_OK);
+    assert_int_equal(gf_mesh_cut_waterline(m, &c, &err), GF_OK);
+    assert_int_equal(gf_mesh_hemisphere(1.0, 0.2, NULL, &h, &err), GF_OK);
+    assert_int_equal(c->npanel, h->npanel);
+    gf_hydrostatics hc, hh;
+    assert_int_equal(gf_hydrostatics_compute(c, &hc, &err), GF_OK);
+    assert_int_equal(gf_hydrostatics_compute(h, &hh, &err), GF_OK);
+    gf_assert_rel(hc.volume, hh.volume, 1e-12);
+    gf_assert_rel(hc.cob[2], hh.cob[2], 1e-12);
+    gf_assert_rel(hc.bm_t, hh.bm_t, 1e-12);
+    gf_mesh_free(&c), gf_mesh_free(&m), gf_mesh_free(&h);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -172,6 +217,7 @@ int main(void)
         cmocka_unit_test(test_lids),
         cmocka_unit_test(test_moonpool),
         cmocka_unit_test(test_open_waterline),
+        cmocka_unit_test(test_cut_waterline),
     };
     return cmocka_run_group_tests_name("mesh_waterline", tests, NULL, NULL);
 }
