@@ -55,8 +55,15 @@ int gf_hydrostatics_compute(const gf_mesh *mesh, gf_hydrostatics *hs, gf_error *
     sums s;
     memset(&s, 0, sizeof s);
     int nwet = 0;
+    const double zlid = 1e-9 * gf_mesh_length_scale(w);
     for (int i = 0; i < w->npanel; i++) {
         if (w->part[i] == GF_PART_LID)
+            continue;
+        /* A panel lying on z = 0 is waterplane, whatever its tag (a lid a file did not name). */
+        int on_surface = 1;
+        for (int k = 0; k < gf_mesh_panel_nvertex(w, i); k++)
+            on_surface &= fabs(w->vertex[3 * (size_t)w->panel[4 * (size_t)i + k] + 2]) <= zlid;
+        if (on_surface)
             continue;
         nwet++;
         const int *p = w->panel + 4 * (size_t)i;
@@ -73,7 +80,10 @@ int gf_hydrostatics_compute(const gf_mesh *mesh, gf_hydrostatics *hs, gf_error *
     for (int k = 0; k < 2; k++)
         hs->waterline_box[0][k] = hs->waterline_box[1][k] = NAN;
     for (int i = 0; i < w->npanel; i++) {
-        if (w->part[i] == GF_PART_LID)
+        int on_surface = 1;
+        for (int k = 0; k < gf_mesh_panel_nvertex(w, i); k++)
+            on_surface &= fabs(w->vertex[3 * (size_t)w->panel[4 * (size_t)i + k] + 2]) <= ztol;
+        if (w->part[i] == GF_PART_LID || on_surface)
             continue;
         for (int k = 0; k < gf_mesh_panel_nvertex(w, i); k++) {
             const double *v = w->vertex + 3 * (size_t)w->panel[4 * (size_t)i + k];

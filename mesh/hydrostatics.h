@@ -1,7 +1,7 @@
 /* Hydrostatics of a floating or submerged body from its panel mesh alone.
  *
  * Every figure is a surface integral over the wetted panels (lid panels, part
- * GF_PART_LID, are skipped), turned into a volume or waterplane integral by the
+ * GF_PART_LID, and any panel lying entirely on z = 0 are skipped), turned into a volume or waterplane integral by the
  * divergence theorem on the closed surface "wetted panels + waterplane at z = 0".
  * Each panel is integrated as its fan of flat triangles (p0, pk, pk+1), so the
  * results are exact to round-off for the polyhedron the mesh describes (no fitted

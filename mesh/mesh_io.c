@@ -257,7 +257,7 @@ int gf_mesh_finish_read(gf_mesh *m, const char *path, int tag_lid, double merge_
             for (int k = 0; k < gf_mesh_panel_nvertex(m, i); k++)
                 if (fabs(m->vertex[3 * (size_t)m->panel[4 * (size_t)i + k] + 2]) > tol)
                     flat = 0;
-            if (flat)
+            if (flat && m->part[i] == GF_PART_HULL) /* named parts keep their names */
                 m->part[i] = GF_PART_LID;
         }
     }

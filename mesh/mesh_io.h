@@ -4,8 +4,8 @@
  * 4.1 (ASCII), and our own VTU. Every parse error names the file, the line (or panel)
  * and what was expected; non-finite coordinates are errors. Coincident vertices are
  * merged. Panels lying entirely on z = 0 are tagged GF_PART_LID (interior free surface,
- * as WAMIT's IRR panels) unless the format names their part (.msh physical groups,
- * VTU "part" array, STL solid names). Orientation is taken as stored: every format here
+ * as WAMIT's IRR panels) unless the file names another part for them (.msh physical
+ * groups, VTU "part" array, STL solid names). Orientation is taken as stored: every format here
  * stores vertices counter-clockwise seen from the fluid (normal out of the body).
  *
  * Writers: GDF, NEMOH, VTU (ASCII or base64). Each writes to a temporary file in the

@@ -412,8 +412,8 @@ int gf_mesh_read_msh(const char *path, gf_mesh **out, gf_error *err)
         }
         m->part[e] = part;
     }
-    /* Parts come from the physical groups, so no z = 0 lid guessing. */
-    rc = gf_mesh_finish_read(m, path, 0, 0.0, err);
+    /* Parts come from the physical groups; unnamed panels lying on z = 0 are the lid. */
+    rc = gf_mesh_finish_read(m, path, 1, 0.0, err);
 done:
     free(idx);
     msh_free(&d);

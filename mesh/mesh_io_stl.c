@@ -177,10 +177,6 @@ int gf_mesh_read_stl(const char *path, double tol, gf_mesh **out, gf_error *err)
         const double scale = gf_mesh_length_scale(m);
         if ((rc = gf_mesh_finish_read(m, path, 1, tol > 0 ? tol : 1e-6 * scale, err)))
             goto done;
-        /* Lid tagging above only applies to hull triangles lying on z = 0; named parts keep their names. */
-        for (size_t i = 0; i < t.n; i++)
-            if (t.part[i] != GF_PART_HULL && m->part[i] == GF_PART_LID)
-                m->part[i] = t.part[i];
         /* The body must be closed except along the waterline z = 0. */
         gf_mesh_edge *e = NULL;
         int ne = 0;

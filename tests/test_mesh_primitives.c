@@ -123,6 +123,16 @@ static void test_hemisphere_lid_and_symmetry(void **state)
         }
     assert_true(nlid > 0);
     gf_assert_rel(lid_area, hw.waterplane_area, 1e-13); /* the lid covers exactly the waterplane */
+    /* a lid not tagged as one (a file that does not name it) changes nothing */
+    gf_mesh *untagged = gf_mesh_copy(whole, &err);
+    for (int i = 0; i < untagged->npanel; i++)
+        untagged->part[i] = GF_PART_HULL;
+    gf_hydrostatics hu;
+    assert_int_equal(gf_hydrostatics_compute(untagged, &hu, &err), GF_OK);
+    gf_assert_rel(hu.waterplane_area, hw.waterplane_area, 1e-15);
+    gf_assert_rel(hu.bm_t, hw.bm_t, 1e-15);
+    gf_assert_rel(hu.wetted_area, hw.wetted_area, 1e-15);
+    gf_mesh_free(&untagged);
     const int syms[3] = {GF_SYM_Y, GF_SYM_X, GF_SYM_XY};
     for (int s = 0; s < 3; s++) {
         opt.symmetry = syms[s];
