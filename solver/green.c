@@ -24,9 +24,14 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include <cblas.h>
-
 #include "solver/green_internal.h"
+
+/* sqrt(a^2 + b^2) without libm's hypot cost; hypot where the squares could overflow */
+static inline double fhypot(double a, double b)
+{
+    if (fabs(a) < 1e150 && fabs(b) < 1e150) return sqrt(a * a + b * b);
+    return hypot(a, b);
+}
 
 #define GL_N 16
 #define KIND_FINITE 0 /* 0 < K < inf */
@@ -207,7 +212,7 @@ static void prop_P(const gf_green *g, double s, double *P, double *Ps);
  * M = e^{-Y} Lambda and its derivatives M_X, M_Y, M_XY. */
 static void lambda_part(double X, double Y, double *M, double *MX, double *MY, double *MXY)
 {
-    double rho = hypot(X, Y), E = exp(-Y), l = log(0.5 * (Y + rho));
+    double rho = fhypot(X, Y), E = exp(-Y), l = log(0.5 * (Y + rho));
     double ir = 1.0 / rho, ir3 = ir * ir * ir;
     double lam = l + GF_EULER_GAMMA + rho + 0.25 * (Y * rho - X * X * l);
     /* X/(rho (Y + rho)) without cancellation */
@@ -228,7 +233,7 @@ static void l_node(const gf_green *g, double X, double Y, double L, double LX, i
     if (!with_lambda) {
         /* far table: L + 1/rho (L ~ -1/rho - Y/rho^3 far out; the -1/rho is the image -1/r1 and is
          * added analytically, so interpolation errors scale with the smaller remainder) */
-        double rho = hypot(X, Y), ir = 1.0 / rho, ir3 = ir * ir * ir;
+        double rho = fhypot(X, Y), ir = 1.0 / rho, ir3 = ir * ir * ir;
         double LY = -L - ir, LXY = -LX + X * ir3;
         node[0] = cD * (L + ir);
         node[1] = cD * cP * (LX - X * ir3);
@@ -240,7 +245,7 @@ static void l_node(const gf_green *g, double X, double Y, double L, double LX, i
         node[0] = node[1] = node[2] = node[3] = 0.0; /* L + e^{-Y} Lambda -> 0 with its derivatives */
         return;
     }
-    double rho = hypot(X, Y), LY = -L - 1.0 / rho, LXY = -LX + X / (rho * rho * rho);
+    double rho = fhypot(X, Y), LY = -L - 1.0 / rho, LXY = -LX + X / (rho * rho * rho);
     double M, MX, MY, MXY;
     lambda_part(X, Y, &M, &MX, &MY, &MXY);
     node[0] = cD * (L + M);
@@ -359,46 +364,29 @@ static int fill_k_tables(gf_green *g, gf_error *err)
             C2[((size_t)i * ns + b) * 2 + 1] = w * q * k * (ep - em);
         }
     }
-    /* products node[a][b] = sum_i {J, JR}[a][i] C[i][b]: BLAS dgemm into [nr][nt*2] blocks
-     * (C's columns interleave value and s-derivative), then scattered into the node layout */
-    double *P1 = gf_malloc((size_t)nr * nt * 2, sizeof *P1, err), *P1R = gf_malloc((size_t)nr * nt * 2, sizeof *P1R, err);
-    double *P2 = gf_malloc((size_t)nr * ns * 2, sizeof *P2, err), *P2R = gf_malloc((size_t)nr * ns * 2, sizeof *P2R, err);
-    if (!P1 || !P1R || !P2 || !P2R) {
-        free(J);
-        free(JR);
-        free(C1);
-        free(C2);
-        free(P1);
-        free(P1R);
-        free(P2);
-        free(P2R);
-        return err->code;
-    }
-    cblas_dgemm(CblasRowMajor, CblasNoTrans, CblasNoTrans, nr, 2 * nt, nk, 1.0, J, nk, C1, 2 * nt, 0.0, P1, 2 * nt);
-    cblas_dgemm(CblasRowMajor, CblasNoTrans, CblasNoTrans, nr, 2 * nt, nk, 1.0, JR, nk, C1, 2 * nt, 0.0, P1R, 2 * nt);
-    cblas_dgemm(CblasRowMajor, CblasNoTrans, CblasNoTrans, nr, 2 * ns, nk, 1.0, J, nk, C2, 2 * ns, 0.0, P2, 2 * ns);
-    cblas_dgemm(CblasRowMajor, CblasNoTrans, CblasNoTrans, nr, 2 * ns, nk, 1.0, JR, nk, C2, 2 * ns, 0.0, P2R, 2 * ns);
+    /* products node[a][b] = sum_i {J, JR}[a][i] C[i][b]. Each output row is summed in one fixed
+     * order by one thread (not BLAS, whose results change with its thread count): the same numbers
+     * with any number of threads. */
+#pragma omp parallel for schedule(static)
     for (int a = 0; a < nr; a++) {
         double *nS = tS->v + (size_t)a * nt * 4, *nF = tF->v + (size_t)a * ns * 8;
-        const double *p1 = P1 + (size_t)a * nt * 2, *p1r = P1R + (size_t)a * nt * 2;
-        const double *p2 = P2 + (size_t)a * ns * 2, *p2r = P2R + (size_t)a * ns * 2;
-        for (int b = 0; b < nt; b++) {
-            nS[4 * b] = p1[2 * b];
-            nS[4 * b + 1] = p1r[2 * b];
-            nS[4 * b + 2] = p1[2 * b + 1];
-            nS[4 * b + 3] = p1r[2 * b + 1];
-        }
-        for (int b = 0; b < ns; b++) {
-            nF[8 * b] = p2[2 * b];
-            nF[8 * b + 1] = p2r[2 * b];
-            nF[8 * b + 2] = p2[2 * b + 1];
-            nF[8 * b + 3] = p2r[2 * b + 1];
+        for (int i = 0; i < nk; i++) {
+            double j = J[(size_t)a * nk + i], jr = JR[(size_t)a * nk + i];
+            const double *c1 = C1 + (size_t)i * nt * 2, *c2 = C2 + (size_t)i * ns * 2;
+            for (int b = 0; b < nt; b++) {
+                nS[4 * b] += j * c1[2 * b];
+                nS[4 * b + 1] += jr * c1[2 * b];
+                nS[4 * b + 2] += j * c1[2 * b + 1];
+                nS[4 * b + 3] += jr * c1[2 * b + 1];
+            }
+            for (int b = 0; b < ns; b++) {
+                nF[8 * b] += j * c2[2 * b];
+                nF[8 * b + 1] += jr * c2[2 * b];
+                nF[8 * b + 2] += j * c2[2 * b + 1];
+                nF[8 * b + 3] += jr * c2[2 * b + 1];
+            }
         }
     }
-    free(P1);
-    free(P1R);
-    free(P2);
-    free(P2R);
     free(J);
     free(JR);
     free(C1);
@@ -421,7 +409,7 @@ static int fill_k_tables(gf_green *g, gf_error *err)
     return GF_OK;
 }
 
-#define TABLE_MAX_NODES 400000
+#define TABLE_MAX_NODES 600000
 
 /* Decide the grids and build the tables; on a grid too large for the set-up budget, leave
  * use_tables = 0 (direct evaluation). */
@@ -452,11 +440,11 @@ static int build_tables(gf_green *g, gf_error *err)
     if (g->kind != KIND_FINITE) return GF_OK;
     double h = g->h, k0 = g->k0, cP = g->cP;
     double Rt = 4.0 * h;
-    if (g->kind == KIND_FINITE && 60.0 / cP < Rt) Rt = fmax(h, 60.0 / cP);
+    if (g->kind == KIND_FINITE && 30.0 / cP < Rt) Rt = fmax(h, 30.0 / cP);
     g->R_tab = Rt;
     /* S and F: smooth on the scale of h, and of the wavelength while the poles k0, K matter */
     double dS = h / 64.0;
-    if (g->kind == KIND_FINITE && k0 * h < 18.0) dS = fmin(dS, 0.08 / k0);
+    if (g->kind == KIND_FINITE && g->two_pole) dS = fmin(dS, 0.08 / k0);
     rc = gf_green_grid_build(&g->tS.gx, 0.0, Rt, dS, 0.0, dS, INFINITY, dS, TABLE_MAX_NODES, err);
     if (!rc) rc = gf_green_grid_build(&g->tS.gy, 0.0, 2.0 * h, dS, 0.0, dS, INFINITY, dS, TABLE_MAX_NODES, err);
     if (!rc) rc = gf_green_grid_build(&g->tF.gx, 0.0, Rt, dS, 0.0, dS, INFINITY, dS, TABLE_MAX_NODES, err);
@@ -468,8 +456,9 @@ static int build_tables(gf_green *g, gf_error *err)
         double dn = fmin(fmin(0.02 / cP, 0.05 / k0), fmin(g->RN, g->tN_) / 8.0);
         rc = gf_green_grid_build_bp(&g->tL.gx, 0.0, Rt, dfine, 0.0, dfine, INFINITY, dfine, g->RN, TABLE_MAX_NODES, err);
         if (!rc)
-            rc = gf_green_grid_build_bp(&g->tL.gy, 0.0, 2.0 * h, dfine, 0.0, fmin(h / 32.0, 0.05 / cP), 20.0 / cP,
-                                        fmin(h / 32.0, 0.25 / cP), g->tN_, TABLE_MAX_NODES, err);
+            /* fine while the oscillating part e^{-cP t} matters (below e^{-10} beyond) */
+            rc = gf_green_grid_build_bp(&g->tL.gy, 0.0, 2.0 * h, dfine, 0.0, fmin(h / 32.0, 0.05 / cP), 10.0 / cP,
+                                        fmin(h / 32.0, 0.3 / cP), g->tN_, TABLE_MAX_NODES, err);
         if (!rc) rc = gf_green_grid_build(&g->tN.gx, 0.0, g->RN, dn, 0.0, dn, INFINITY, dn, TABLE_MAX_NODES, err);
         if (!rc) rc = gf_green_grid_build(&g->tN.gy, 0.0, g->tN_, dn, 0.0, dn, INFINITY, dn, TABLE_MAX_NODES, err);
     }
@@ -510,7 +499,7 @@ static void wave_tables(const gf_green *g, double R, double t, double s2, double
             wt += ft[0] - cD * cP * MY + I * ft[1];
         } else {
             gf_green_table_eval(&g->tL, R, t, f, fr, ft);
-            double r1 = hypot(R, t), c = cD / cP, ir3 = 1.0 / (r1 * r1 * r1);
+            double r1 = fhypot(R, t), c = cD / cP, ir3 = 1.0 / (r1 * r1 * r1);
             w += f[0] - c / r1 + I * f[1];
             wR += fr[0] + c * R * ir3 + I * fr[1];
             wt += ft[0] + c * t * ir3 + I * ft[1];
@@ -583,7 +572,7 @@ gf_green *gf_green_alloc(double depth, double K, gf_error *err)
     }
     /* tables (and the k rule behind them) cover R <= R_tab; John's series beyond */
     g->R_tab = 4.0 * h;
-    if (g->kind == KIND_FINITE && 60.0 / g->cP < g->R_tab) g->R_tab = fmax(h, 60.0 / g->cP);
+    if (g->kind == KIND_FINITE && 30.0 / g->cP < g->R_tab) g->R_tab = fmax(h, 30.0 / g->cP);
     g->R_john = g->R_tab;
     /* evanescent modes: K0(k_n R) ~ e^{-k_n R} below 1e-17 for k_n R_john > 40 */
     int nmax = (int)ceil(40.0 * h / (M_PI * g->R_john)) + 3;
@@ -785,7 +774,7 @@ static int wave_part(const gf_green *g, double R, double z, double zeta, int par
         double dz[3] = {z - zeta, Z, Z + 2.0 * h};
         double complex w = G, wR = GR, wz = G1 + G2;
         for (int k = 0; k < g->nrank; k++) {
-            double r = hypot(R, dz[k]), c = g->rank[k].coef;
+            double r = fhypot(R, dz[k]), c = g->rank[k].coef;
             w -= c / r;
             wR += c * R / (r * r * r);
             wz += c * dz[k] / (r * r * r);
@@ -840,16 +829,16 @@ int gf_green_eval(const gf_green *g, const double x[3], const double xi[3], int 
         if (zeta < -h && zeta >= -h - tol) zeta = -h;
     }
     if (z > 0.0 || zeta > 0.0 || (!g->deep && (z < -h || zeta < -h))) return GF_EINVAL;
-    double dx = x[0] - xi[0], dy = x[1] - xi[1], R = hypot(dx, dy), Z = z + zeta;
+    double dx = x[0] - xi[0], dy = x[1] - xi[1], R = fhypot(dx, dy), Z = z + zeta;
     double rankdz[3] = {z - zeta, Z, Z + 2.0 * h};
     /* closer than GF_GREEN_COINCIDENT to a singular point counts as on it (1/r^2 must stay finite) */
-    int singular_log = g->kind == KIND_FINITE && hypot(R, Z) < GF_GREEN_COINCIDENT;
+    int singular_log = g->kind == KIND_FINITE && fhypot(R, Z) < GF_GREEN_COINCIDENT;
     double complex W = 0.0, WR = 0.0, Wz = 0.0;
     if (singular_log) return GF_EINVAL;
     int is_full = wave_part(g, R, z, zeta, part, &W, &WR, &Wz);
     if (part == GF_GREEN_FULL && !is_full) {
         for (int k = 0; k < g->nrank; k++) {
-            double r = hypot(R, rankdz[k]), c = g->rank[k].coef;
+            double r = fhypot(R, rankdz[k]), c = g->rank[k].coef;
             if (r < GF_GREEN_COINCIDENT) {
                 *G = 0.0;
                 return GF_EINVAL;

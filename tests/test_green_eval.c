@@ -364,6 +364,22 @@ static void test_green_threads(void **state)
     for (int i = 0; i < N; i++) gf_green_eval(g, x[i], xi[i], GF_GREEN_FULL, &G2[i], d2[i]);
     assert_memory_equal(G1, G2, sizeof G1);
     assert_memory_equal(d1, d2, sizeof d1);
+    /* the set-up too: built inside a 2-thread parallel region (BLAS then runs on one thread) it gives
+     * the same numbers as built outside (BLAS may use its threads) */
+    gf_green *g2 = NULL;
+#pragma omp parallel num_threads(2)
+    {
+#pragma omp single
+        {
+            gf_error e2 = {0};
+            g2 = gf_green_alloc(16.0, 0.25, &e2);
+        }
+    }
+    assert_non_null(g2);
+    assert_int_equal(gf_green_eval_many(g2, N, (const double(*)[3])x, (const double(*)[3])xi, GF_GREEN_FULL, G2, d2), 0);
+    assert_memory_equal(G1, G2, sizeof G1);
+    assert_memory_equal(d1, d2, sizeof d1);
+    gf_green_free(&g2);
     gf_green_free(&g);
 }
 
