@@ -575,7 +575,7 @@ gf_green *gf_green_alloc(double depth, double K, gf_error *err)
     if (g->kind == KIND_FINITE && 30.0 / g->cP < g->R_tab) g->R_tab = fmax(h, 30.0 / g->cP);
     g->R_john = g->R_tab;
     /* evanescent modes: K0(k_n R) ~ e^{-k_n R} below 1e-17 for k_n R_john > 40 */
-    int nmax = (int)ceil(40.0 * h / (M_PI * g->R_john)) + 3;
+    int nmax = (int)ceil(40.0 / M_PI) + 3; /* enough for R_john >= h */
     g->kn = gf_malloc(nmax, sizeof *g->kn, err);
     g->cn = gf_malloc(nmax, sizeof *g->cn, err);
     if (!g->kn || !g->cn) {
@@ -591,6 +591,16 @@ gf_green *gf_green_alloc(double depth, double K, gf_error *err)
     if (build_plan(g, err) || build_tables(g, err)) {
         gf_green_free(&g);
         return NULL;
+    }
+    if (!g->use_tables && g->R_john > h) {
+        /* no tables (grids beyond the set-up budget, or K = 0, inf): direct evaluation, cheapest with
+         * John's series from R = h on and a k rule that only has to resolve J0(kR) up to R = h */
+        g->R_john = h;
+        g->nk = 0;
+        if (build_plan(g, err)) {
+            gf_green_free(&g);
+            return NULL;
+        }
     }
     return g;
 }

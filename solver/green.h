@@ -24,8 +24,17 @@
  *        G0 = -(2/h) ln(R/h) + (4/h) sum_{n>=1} cos(n pi (z+h)/h) cos(n pi (zeta+h)/h) K0(n pi R/h).
  *        gf_green_k0_constant() returns c(K) so callers can check or undo the shift.
  *
+ * Methods (solver/green.c): John's (1950) eigenfunction series for R >= R_john; nearer, per-frequency
+ * bicubic Hermite tables of the smooth remainders (the wavenumber integrals after the deep-water
+ * asymptote is taken out, from a fixed Gauss rule; and the deep-water function L with its
+ * logarithmic singularity at the free-surface image subtracted analytically), built in
+ * gf_green_alloc; where those grids would be too large for the set-up budget (very short waves)
+ * and for K = 0 and K = inf, direct evaluation of the same integrals (exact to rounding, slower).
+ *
  * Accuracy target: |G - G_exact| <= 1e-6 |G|, |grad G - exact| <= 1e-5 |grad G| everywhere
- * except within 1e-6 m of the singular points; never NaN or Inf for finite input.
+ * except within 1e-6 m of the singular points; never NaN or Inf for finite input. Where G or its
+ * gradient (nearly) vanishes the tables hold about 1e-9 (G) and 1e-7 (gradient) of the magnitude of
+ * the Rankine terms instead (tests/test_green_eval.c states the measured figures).
  * Evaluation is thread-safe (a gf_green is read-only after gf_green_alloc) and deterministic. */
 #ifndef GF_GREEN_H
 #define GF_GREEN_H

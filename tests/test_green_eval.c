@@ -9,7 +9,7 @@
  * is meaningless; there an absolute floor at the rounding level of the terms that cancel applies:
  * 1e-12 sum_k |c_k|/r_k for G and 1e-12 sum_k |c_k|/r_k^2 for the gradient (Rankine terms c_k/r_k).
  *
- * Points per regime: GF_GREEN_POINTS (default 300; seven regimes). */
+ * Points per regime: GF_GREEN_POINTS (default 240; eight regimes, about 2000 points). */
 #include "tests/support/test_support.h"
 
 #include <complex.h>
@@ -30,8 +30,8 @@ static double urand(void)
 static int npoints(void)
 {
     const char *e = getenv("GF_GREEN_POINTS");
-    int n = e ? atoi(e) : 300;
-    return n > 0 ? n : 300;
+    int n = e ? atoi(e) : 240;
+    return n > 0 ? n : 240;
 }
 
 static double gradnorm(const double complex d[3])
