@@ -11,10 +11,25 @@
 
 #include "solver/green.h"
 
+/* CPU time of this thread: on a shared, loaded machine wall-clock figures mostly measure the others */
 static double now(void)
 {
     struct timespec t;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+    return t.tv_sec + 1e-9 * t.tv_nsec;
+}
+
+static double wall(void)
+{
+    struct timespec t;
     clock_gettime(CLOCK_MONOTONIC, &t);
+    return t.tv_sec + 1e-9 * t.tv_nsec;
+}
+
+static double cpu_all(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
     return t.tv_sec + 1e-9 * t.tv_nsec;
 }
 
@@ -49,13 +64,13 @@ int main(void)
     printf("bench_green: %d evaluations of G + grad G per frequency, one thread; ship-mesh points (R <= 50 m, depth 0-6 m)\n", n);
     for (int d = 0; d < 2; d++) {
         double sum_ns = 0.0, sum_setup = 0.0, worst_ns = 0.0, worst_setup = 0.0;
-        printf("%s\n  period (s)   K (1/m)    set-up (s)   ns/eval\n", isinf(depths[d]) ? "deep water" : "finite depth h = 16 m");
+        printf("%s\n  period (s)   K (1/m)    set-up CPU (s)  ns/eval (thread CPU time)\n", isinf(depths[d]) ? "deep water" : "finite depth h = 16 m");
         for (int p = 0; p < nper; p++) {
             double w = 2.0 * M_PI / periods[p], K = w * w / 9.81;
             gf_error err = {0};
-            double t0 = now();
+            double t0 = cpu_all(), w0 = wall();
             gf_green *g = gf_green_alloc(depths[d], K, &err);
-            double t1 = now();
+            double t1 = cpu_all(), w1 = wall();
             if (!g) {
                 printf("  alloc failed: %s\n", err.message);
                 return 1;
@@ -69,7 +84,8 @@ int main(void)
             }
             double t3 = now();
             double ns = 1e9 * (t3 - t2) / n, su = t1 - t0;
-            printf("  %8.1f   %9.5f   %10.4f   %8.1f   (checksum %.3g)\n", periods[p], K, su, ns, creal(acc));
+            printf("  %8.1f   %9.5f   %10.4f   %8.1f   (set-up wall %.3f s; checksum %.3g)\n", periods[p], K, su, ns, w1 - w0,
+                   creal(acc));
             sum_ns += ns;
             sum_setup += su;
             if (ns > worst_ns) worst_ns = ns;
