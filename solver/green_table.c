@@ -127,28 +127,31 @@ void gf_green_table_eval(const gf_green_table *t, double x, double y, double *f,
 {
     int a = grid_cell(&t->gx, x), b = grid_cell(&t->gy, y), nc = t->ncomp, ny = t->gy.n;
     double x0 = t->gx.x[a], hx = t->gx.x[a + 1] - x0, y0 = t->gy.x[b], hy = t->gy.x[b + 1] - y0;
-    double u = (x - x0) / hx, v = (y - y0) / hy;
-    /* cubic Hermite basis and derivatives: h0 (value at 0), h1 (value at 1), g0, g1 (slopes) */
+    double u = (x - x0) / hx, v = (y - y0) / hy, ihx = 1.0 / hx, ihy = 1.0 / hy;
+    /* cubic Hermite basis: values at 0 and 1 (h0, h1), slopes at 0 and 1 (g0, g1), and derivatives */
     double u2 = u * u, u3 = u2 * u, v2 = v * v, v3 = v2 * v;
-    double hu[4] = {2 * u3 - 3 * u2 + 1, -2 * u3 + 3 * u2, (u3 - 2 * u2 + u) * hx, (u3 - u2) * hx};
-    double du[4] = {(6 * u2 - 6 * u) / hx, (-6 * u2 + 6 * u) / hx, 3 * u2 - 4 * u + 1, 3 * u2 - 2 * u};
-    double hv[4] = {2 * v3 - 3 * v2 + 1, -2 * v3 + 3 * v2, (v3 - 2 * v2 + v) * hy, (v3 - v2) * hy};
-    double dv[4] = {(6 * v2 - 6 * v) / hy, (-6 * v2 + 6 * v) / hy, 3 * v2 - 4 * v + 1, 3 * v2 - 2 * v};
-    const double *p00 = t->v + ((size_t)a * ny + b) * 4 * nc, *p01 = p00 + 4 * nc;
-    const double *p10 = p00 + (size_t)ny * 4 * nc, *p11 = p10 + 4 * nc;
+    double h0u = 2 * u3 - 3 * u2 + 1, h1u = 1 - h0u, g0u = (u3 - 2 * u2 + u) * hx, g1u = (u3 - u2) * hx;
+    double dh0u = (6 * u2 - 6 * u) * ihx, dh1u = -dh0u, dg0u = 3 * u2 - 4 * u + 1, dg1u = 3 * u2 - 2 * u;
+    double h0v = 2 * v3 - 3 * v2 + 1, h1v = 1 - h0v, g0v = (v3 - 2 * v2 + v) * hy, g1v = (v3 - v2) * hy;
+    double dh0v = (6 * v2 - 6 * v) * ihy, dh1v = -dh0v, dg0v = 3 * v2 - 4 * v + 1, dg1v = 3 * v2 - 2 * v;
+    /* weights of (f, f_x, f_y, f_xy) at the corners 00, 01 (y+), 10 (x+), 11 */
+    const double W[16] = {h0u * h0v, g0u * h0v, h0u * g0v, g0u * g0v, h0u * h1v, g0u * h1v, h0u * g1v, g0u * g1v,
+                          h1u * h0v, g1u * h0v, h1u * g0v, g1u * g0v, h1u * h1v, g1u * h1v, h1u * g1v, g1u * g1v};
+    const double WX[16] = {dh0u * h0v, dg0u * h0v, dh0u * g0v, dg0u * g0v, dh0u * h1v, dg0u * h1v, dh0u * g1v, dg0u * g1v,
+                           dh1u * h0v, dg1u * h0v, dh1u * g0v, dg1u * g0v, dh1u * h1v, dg1u * h1v, dh1u * g1v, dg1u * g1v};
+    const double WY[16] = {h0u * dh0v, g0u * dh0v, h0u * dg0v, g0u * dg0v, h0u * dh1v, g0u * dh1v, h0u * dg1v, g0u * dg1v,
+                           h1u * dh0v, g1u * dh0v, h1u * dg0v, g1u * dg0v, h1u * dh1v, g1u * dh1v, h1u * dg1v, g1u * dg1v};
+    size_t stride = 4 * (size_t)nc;
+    const double *p0 = t->v + ((size_t)a * ny + b) * stride, *p1 = p0 + (size_t)ny * stride;
     for (int c = 0; c < nc; c++) {
-        /* node layout per component: f, f_x, f_y, f_xy */
-        const double *q[4] = {p00 + 4 * c, p10 + 4 * c, p01 + 4 * c, p11 + 4 * c};
-        /* corner (i, j): i = 0/1 in x, j = 0/1 in y */
-        double s = 0, sx = 0, sy = 0;
-        for (int j = 0; j < 2; j++)
-            for (int i = 0; i < 2; i++) {
-                const double *n = q[i + 2 * j];
-                double a0 = hu[i], a1 = hu[2 + i], b0 = hv[j], b1 = hv[2 + j];
-                double da0 = du[i], da1 = du[2 + i], db0 = dv[j], db1 = dv[2 + j];
-                s += n[0] * a0 * b0 + n[1] * a1 * b0 + n[2] * a0 * b1 + n[3] * a1 * b1;
-                sx += n[0] * da0 * b0 + n[1] * da1 * b0 + n[2] * da0 * b1 + n[3] * da1 * b1;
-                sy += n[0] * a0 * db0 + n[1] * a1 * db0 + n[2] * a0 * db1 + n[3] * a1 * db1;
+        const double *q[4] = {p0 + 4 * c, p0 + stride + 4 * c, p1 + 4 * c, p1 + stride + 4 * c};
+        double s = 0.0, sx = 0.0, sy = 0.0;
+        for (int k = 0; k < 4; k++)
+            for (int m = 0; m < 4; m++) {
+                double val = q[k][m];
+                s += W[4 * k + m] * val;
+                sx += WX[4 * k + m] * val;
+                sy += WY[4 * k + m] * val;
             }
         f[c] = s;
         fx[c] = sx;
