@@ -440,7 +440,7 @@ static int build_tables(gf_green *g, gf_error *err)
     if (g->kind != KIND_FINITE) return GF_OK;
     double h = g->h, k0 = g->k0, cP = g->cP;
     double Rt = 4.0 * h;
-    if (g->kind == KIND_FINITE && 30.0 / cP < Rt) Rt = fmax(h, 30.0 / cP);
+    if (g->kind == KIND_FINITE && 60.0 / cP < Rt) Rt = fmax(h, 60.0 / cP);
     g->R_tab = Rt;
     /* S and F: smooth on the scale of h, and of the wavelength while the poles k0, K matter */
     double dS = h / 64.0;
@@ -572,7 +572,7 @@ gf_green *gf_green_alloc(double depth, double K, gf_error *err)
     }
     /* tables (and the k rule behind them) cover R <= R_tab; John's series beyond */
     g->R_tab = 4.0 * h;
-    if (g->kind == KIND_FINITE && 30.0 / g->cP < g->R_tab) g->R_tab = fmax(h, 30.0 / g->cP);
+    if (g->kind == KIND_FINITE && 60.0 / g->cP < g->R_tab) g->R_tab = fmax(h, 60.0 / g->cP);
     g->R_john = g->R_tab;
     /* evanescent modes: K0(k_n R) ~ e^{-k_n R} below 1e-17 for k_n R_john > 40 */
     int nmax = (int)ceil(40.0 / M_PI) + 3; /* enough for R_john >= h */
