@@ -383,10 +383,73 @@ static void test_green_threads(void **state)
     gf_green_free(&g);
 }
 
+
+/* The library against the FinGreen3D / Newman (1985) tables (h = 1, z = zeta = 0, K = 5 and 0.001;
+ * their exp(-i w t): conjugate; see tests/test_green_reference.c for what the files contain). */
+static int read_grn(const char *name, double rows[][5], int max)
+{
+    char rel[256];
+    snprintf(rel, sizeof rel, "tests/reference/fingreen3d_green_function_finite_depth/%s", name);
+    FILE *f = fopen(gf_test_path(rel), "r");
+    if (!f) fail_msg("cannot open %s", rel);
+    char line[512];
+    int n = 0;
+    if (!fgets(line, sizeof line, f)) fail_msg("%s is empty", rel);
+    while (n < max && fgets(line, sizeof line, f)) {
+        double e;
+        if (sscanf(line, "%lf %lf %lf %lf %lf %lf", &rows[n][0], &rows[n][1], &rows[n][2], &rows[n][3], &rows[n][4], &e) == 6)
+            n++;
+    }
+    fclose(f);
+    return n;
+}
+
+static void test_green_fingreen3d_tables(void **state)
+{
+    (void)state;
+    static double g1[100][5], g2[100][5], g3[100][5];
+    const char *names[2] = {"Test01", "Test02"};
+    const double Ks[2] = {5.0, 0.001};
+    for (int t = 0; t < 2; t++) {
+        char n1[64], n2[64], n3[64];
+        snprintf(n1, sizeof n1, "%s_GRN1.txt", names[t]);
+        snprintf(n2, sizeof n2, "%s_GRN2.txt", names[t]);
+        snprintf(n3, sizeof n3, "%s_GRN3.txt", names[t]);
+        int n = read_grn(n1, g1, 100);
+        assert_int_equal(n, 75);
+        assert_int_equal(read_grn(n2, g2, 100), 75);
+        assert_int_equal(read_grn(n3, g3, 100), 75);
+        gf_error err = {0};
+        gf_green *g = gf_green_alloc(1.0, Ks[t], &err);
+        assert_non_null(g);
+        double w[2] = {0, 0}, wg[2] = {0, 0};
+        for (int i = 0; i < n; i++) {
+            double x[3] = {g1[i][0], 0.0, 0.0}, xi[3] = {0.0, 0.0, 0.0};
+            double complex G, dG[3];
+            assert_int_equal(gf_green_eval(g, x, xi, GF_GREEN_FULL, &G, dG), 0);
+            G = conj(G);
+            double complex GR = conj(dG[0]), Gz = conj(dG[2]);
+            for (int which = 0; which < 2; which++) {
+                int c = which == 0 ? 3 : 1; /* FinGreen3D's columns, then Newman's */
+                double complex T = g1[i][c] + I * g1[i][c + 1], TR = g2[i][c] + I * g2[i][c + 1], Tz = g3[i][c] + I * g3[i][c + 1];
+                double e = cabs(G - T) / cabs(T);
+                double eg = sqrt(pow(cabs(GR - TR), 2) + pow(cabs(Gz - Tz), 2)) / sqrt(pow(cabs(TR), 2) + pow(cabs(Tz), 2));
+                if (e > w[which]) w[which] = e;
+                if (eg > wg[which]) wg[which] = eg;
+            }
+        }
+        print_message("library vs %s (K h = %g): FinGreen3D G %.2e grad %.2e; Newman 1985 G %.2e grad %.2e\n", names[t], Ks[t],
+                      w[0], wg[0], w[1], wg[1]);
+        /* FinGreen3D (double precision) to the criterion; Newman's 6-digit values to 1e-5 */
+        assert_true(w[0] < 1e-6 && wg[0] < 1e-5 && w[1] < 1e-5 && wg[1] < 1e-5);
+        gf_green_free(&g);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_green_wave_split),       cmocka_unit_test(test_green_limits_smooth),
+        cmocka_unit_test(test_green_fingreen3d_tables), cmocka_unit_test(test_green_wave_split),       cmocka_unit_test(test_green_limits_smooth),
         cmocka_unit_test(test_green_edges),            cmocka_unit_test(test_green_threads),
         cmocka_unit_test(test_green_tug_case),         cmocka_unit_test(test_green_deep_random),
         cmocka_unit_test(test_green_finite_low_random), cmocka_unit_test(test_green_finite_mid_random),
