@@ -9,7 +9,7 @@
  * is meaningless; there an absolute floor at the rounding level of the terms that cancel applies:
  * 1e-12 sum_k |c_k|/r_k for G and 1e-12 sum_k |c_k|/r_k^2 for the gradient (Rankine terms c_k/r_k).
  *
- * Points per regime: GF_GREEN_POINTS (default 300; seven regimes). */
+ * Points per regime: GF_GREEN_POINTS (default 240; eight regimes, about 2000 points). */
 #include "tests/support/test_support.h"
 
 #include <complex.h>
@@ -30,8 +30,8 @@ static double urand(void)
 static int npoints(void)
 {
     const char *e = getenv("GF_GREEN_POINTS");
-    int n = e ? atoi(e) : 300;
-    return n > 0 ? n : 300;
+    int n = e ? atoi(e) : 240;
+    return n > 0 ? n : 240;
 }
 
 static double gradnorm(const double complex d[3])
@@ -364,13 +364,92 @@ static void test_green_threads(void **state)
     for (int i = 0; i < N; i++) gf_green_eval(g, x[i], xi[i], GF_GREEN_FULL, &G2[i], d2[i]);
     assert_memory_equal(G1, G2, sizeof G1);
     assert_memory_equal(d1, d2, sizeof d1);
+    /* the set-up too: built inside a 2-thread parallel region (BLAS then runs on one thread) it gives
+     * the same numbers as built outside (BLAS may use its threads) */
+    gf_green *g2 = NULL;
+#pragma omp parallel num_threads(2)
+    {
+#pragma omp single
+        {
+            gf_error e2 = {0};
+            g2 = gf_green_alloc(16.0, 0.25, &e2);
+        }
+    }
+    assert_non_null(g2);
+    assert_int_equal(gf_green_eval_many(g2, N, (const double(*)[3])x, (const double(*)[3])xi, GF_GREEN_FULL, G2, d2), 0);
+    assert_memory_equal(G1, G2, sizeof G1);
+    assert_memory_equal(d1, d2, sizeof d1);
+    gf_green_free(&g2);
     gf_green_free(&g);
+}
+
+
+/* The library against the FinGreen3D / Newman (1985) tables (h = 1, z = zeta = 0, K = 5 and 0.001;
+ * their exp(-i w t): conjugate; see tests/test_green_reference.c for what the files contain). */
+static int read_grn(const char *name, double rows[][5], int max)
+{
+    char rel[256];
+    snprintf(rel, sizeof rel, "tests/reference/fingreen3d_green_function_finite_depth/%s", name);
+    FILE *f = fopen(gf_test_path(rel), "r");
+    if (!f) fail_msg("cannot open %s", rel);
+    char line[512];
+    int n = 0;
+    if (!fgets(line, sizeof line, f)) fail_msg("%s is empty", rel);
+    while (n < max && fgets(line, sizeof line, f)) {
+        double e;
+        if (sscanf(line, "%lf %lf %lf %lf %lf %lf", &rows[n][0], &rows[n][1], &rows[n][2], &rows[n][3], &rows[n][4], &e) == 6)
+            n++;
+    }
+    fclose(f);
+    return n;
+}
+
+static void test_green_fingreen3d_tables(void **state)
+{
+    (void)state;
+    static double g1[100][5], g2[100][5], g3[100][5];
+    const char *names[2] = {"Test01", "Test02"};
+    const double Ks[2] = {5.0, 0.001};
+    for (int t = 0; t < 2; t++) {
+        char n1[64], n2[64], n3[64];
+        snprintf(n1, sizeof n1, "%s_GRN1.txt", names[t]);
+        snprintf(n2, sizeof n2, "%s_GRN2.txt", names[t]);
+        snprintf(n3, sizeof n3, "%s_GRN3.txt", names[t]);
+        int n = read_grn(n1, g1, 100);
+        assert_int_equal(n, 75);
+        assert_int_equal(read_grn(n2, g2, 100), 75);
+        assert_int_equal(read_grn(n3, g3, 100), 75);
+        gf_error err = {0};
+        gf_green *g = gf_green_alloc(1.0, Ks[t], &err);
+        assert_non_null(g);
+        double w[2] = {0, 0}, wg[2] = {0, 0};
+        for (int i = 0; i < n; i++) {
+            double x[3] = {g1[i][0], 0.0, 0.0}, xi[3] = {0.0, 0.0, 0.0};
+            double complex G, dG[3];
+            assert_int_equal(gf_green_eval(g, x, xi, GF_GREEN_FULL, &G, dG), 0);
+            G = conj(G);
+            double complex GR = conj(dG[0]), Gz = conj(dG[2]);
+            for (int which = 0; which < 2; which++) {
+                int c = which == 0 ? 3 : 1; /* FinGreen3D's columns, then Newman's */
+                double complex T = g1[i][c] + I * g1[i][c + 1], TR = g2[i][c] + I * g2[i][c + 1], Tz = g3[i][c] + I * g3[i][c + 1];
+                double e = cabs(G - T) / cabs(T);
+                double eg = sqrt(pow(cabs(GR - TR), 2) + pow(cabs(Gz - Tz), 2)) / sqrt(pow(cabs(TR), 2) + pow(cabs(Tz), 2));
+                if (e > w[which]) w[which] = e;
+                if (eg > wg[which]) wg[which] = eg;
+            }
+        }
+        print_message("library vs %s (K h = %g): FinGreen3D G %.2e grad %.2e; Newman 1985 G %.2e grad %.2e\n", names[t], Ks[t],
+                      w[0], wg[0], w[1], wg[1]);
+        /* FinGreen3D (double precision) to the criterion; Newman's 6-digit values to 1e-5 */
+        assert_true(w[0] < 1e-6 && wg[0] < 1e-5 && w[1] < 1e-5 && wg[1] < 1e-5);
+        gf_green_free(&g);
+    }
 }
 
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_green_wave_split),       cmocka_unit_test(test_green_limits_smooth),
+        cmocka_unit_test(test_green_fingreen3d_tables), cmocka_unit_test(test_green_wave_split),       cmocka_unit_test(test_green_limits_smooth),
         cmocka_unit_test(test_green_edges),            cmocka_unit_test(test_green_threads),
         cmocka_unit_test(test_green_tug_case),         cmocka_unit_test(test_green_deep_random),
         cmocka_unit_test(test_green_finite_low_random), cmocka_unit_test(test_green_finite_mid_random),
