@@ -5,6 +5,8 @@
 build=${1:-build}
 passed=0; failed=0; failed_names=""
 export GF_BUILD="$build"
+# Threads sleep when idle: on a loaded machine spinning OpenMP threads slow the tests many-fold.
+export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-PASSIVE}
 for t in "$build"/tests/test_*; do
   [ -x "$t" ] || continue
   name=$(basename "$t")
