@@ -17,6 +17,8 @@ static double norm3(const double a[3]) { return sqrt(dot3(a, a)); }
 
 /* ---- panel set-up ------------------------------------------------------------------------- */
 
+static void panel_gauss_points(gf_panel *p);
+
 /* Prepare the panel with the plane through `origin` with unit normal n. */
 static int panel_setup(gf_panel *p, const double (*v)[3], int nv, const double n[3],
                        const double origin[3], gf_error *err)
@@ -100,6 +102,7 @@ static int panel_setup(gf_panel *p, const double (*v)[3], int nv, const double n
     for (int a = 0; a < 3; a++)
         for (int b = 0; b < 3; b++)
             p->second_moment[a][b] = mxx * e1[a] * e1[b] + myy * e2[a] * e2[b] + mxy * (e1[a] * e2[b] + e2[a] * e1[b]);
+    panel_gauss_points(p);
     return GF_OK;
 }
 
@@ -205,6 +208,8 @@ void gf_panel_reflect(const gf_panel *panel, double zsign, double zshift, gf_pan
         q.second_moment[2][a] = zs * p->second_moment[2][a];
     }
     q.second_moment[2][2] = p->second_moment[2][2];
+    for (int k = 0; k < 9; k++) q.gauss3[k][2] = zs * p->gauss3[k][2] + zshift;
+    for (int k = 0; k < 16; k++) q.gauss4[k][2] = zs * p->gauss4[k][2] + zshift;
     *image = q;
 }
 
@@ -334,16 +339,6 @@ void gf_panel_rankine_multipole(const gf_panel *p, const double x[3], int need, 
     }
 }
 
-void gf_panel_rankine_eval(const gf_panel *p, const double x[3], int need, int side, gf_panel_rankine *out)
-{
-    double d[3] = {x[0] - p->centroid[0], x[1] - p->centroid[1], x[2] - p->centroid[2]};
-    double lim = GF_PANEL_MULTIPOLE_RATIO * p->radius;
-    if (dot3(d, d) >= lim * lim)
-        gf_panel_rankine_multipole(p, x, need, out);
-    else
-        gf_panel_rankine_exact(p, x, need, side, out);
-}
-
 void gf_panel_rankine_image(const gf_panel *p, double zsign, double zshift, const double x[3], int need,
                             int side, gf_panel_rankine *out)
 {
@@ -432,6 +427,57 @@ static void map_local(const gf_panel *p, double u, double v, double *X, double *
 static void to_global(const gf_panel *p, double X, double Y, double xi[3])
 {
     for (int k = 0; k < 3; k++) xi[k] = p->centroid[k] + X * p->e1[k] + Y * p->e2[k];
+}
+
+/* Far from the panel 1/r is smooth over it: an n x n Gauss rule on the bilinear map. Its
+ * error for a singularity at distance d is about 2 c_n (2n+1)! (radius/d)^(2n) relative for
+ * the gradient (A&S 25.4.30 with the (2n)-th derivative of 1/r^2): below 1e-10 for n = 4 from
+ * 18 radii and for n = 3 from 56 radii (GF_PANEL_GAUSS4_RATIO, GF_PANEL_GAUSS3_RATIO). */
+static void panel_gauss_points(gf_panel *p)
+{
+    for (int n = 3; n <= 4; n++) {
+        const double *gx = gl_x + n * (n - 1) / 2, *gw = gl_w + n * (n - 1) / 2;
+        double(*pt)[4] = n == 3 ? p->gauss3 : p->gauss4;
+        for (int i = 0; i < n; i++)
+            for (int j = 0; j < n; j++) {
+                double X, Y, J;
+                map_local(p, gx[i], gx[j], &X, &Y, &J);
+                to_global(p, X, Y, pt[i * n + j]);
+                pt[i * n + j][3] = gw[i] * gw[j] * J;
+            }
+    }
+}
+
+static void rankine_gauss(const gf_panel *p, const double x[3], int n, int need, gf_panel_rankine *out)
+{
+    memset(out, 0, sizeof *out);
+    const double(*pt)[4] = n == 3 ? p->gauss3 : p->gauss4;
+    double S = 0.0, g[3] = {0.0, 0.0, 0.0};
+    for (int k = 0; k < n * n; k++) {
+        double d[3] = {x[0] - pt[k][0], x[1] - pt[k][1], x[2] - pt[k][2]};
+        double ir = 1.0 / sqrt(dot3(d, d)), w = pt[k][3];
+        S += w * ir;
+        double w3 = w * ir * ir * ir;
+        for (int c = 0; c < 3; c++) g[c] -= w3 * d[c];
+    }
+    if (need & GF_PANEL_NEED_S) out->S = S;
+    if (need & GF_PANEL_NEED_GRAD)
+        for (int k = 0; k < 3; k++) out->dS[k] = g[k];
+    if (need & GF_PANEL_NEED_D) out->D = -dot3(p->normal, g);
+}
+
+void gf_panel_rankine_eval(const gf_panel *p, const double x[3], int need, int side, gf_panel_rankine *out)
+{
+    double d[3] = {x[0] - p->centroid[0], x[1] - p->centroid[1], x[2] - p->centroid[2]};
+    double d2 = dot3(d, d), r2 = p->radius * p->radius;
+    if (d2 >= GF_PANEL_MULTIPOLE_RATIO * GF_PANEL_MULTIPOLE_RATIO * r2)
+        gf_panel_rankine_multipole(p, x, need, out);
+    else if (d2 >= GF_PANEL_GAUSS3_RATIO * GF_PANEL_GAUSS3_RATIO * r2)
+        rankine_gauss(p, x, 3, need, out);
+    else if (d2 >= GF_PANEL_GAUSS4_RATIO * GF_PANEL_GAUSS4_RATIO * r2)
+        rankine_gauss(p, x, 4, need, out);
+    else
+        gf_panel_rankine_exact(p, x, need, side, out);
 }
 
 /* Fewest Gauss points per direction whose error estimate is below tol, or 0 if none <= 8. */

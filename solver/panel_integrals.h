@@ -30,10 +30,12 @@
  *     (D = side * interior angle); the in-plane part of grad_x S diverges like log there, so the
  *     log-divergent term of that edge is left out and `singular` is set.
  *
- *     Far away (|x - c| >= GF_PANEL_MULTIPOLE_RATIO * radius) the exact formulas are replaced by
- *     the monopole + quadrupole expansion about the area centroid (the dipole moment is zero
- *     there); its truncation error is below 1e-10 relative to |S| and |grad_x S| at that ratio
- *     (remainder <= sum_{n>=3} (n+1) (radius/R)^n).
+ *     Away from the panel the exact formulas are replaced, for speed, by Gauss rules of 4 x 4
+ *     points beyond GF_PANEL_GAUSS4_RATIO radii and 3 x 3 beyond GF_PANEL_GAUSS3_RATIO (error
+ *     estimates below 1e-10 relative), and far away (|x - c| >= GF_PANEL_MULTIPOLE_RATIO *
+ *     radius) by the monopole + quadrupole expansion about the area centroid (the dipole
+ *     moment is zero there); its truncation error is below 1e-10 relative to |S| and
+ *     |grad_x S| at that ratio (remainder <= sum_{n>=3} (n+1) (radius/R)^n).
  *
  * (b) Image terms coef / |x - (xi, eta, zsign*zeta + zshift)| (gf_rankine_term of solver/green.h):
  *     the integral over P equals the integral of 1/r over the reflected panel P' (vertices
@@ -77,6 +79,9 @@
 
 /* Beyond this many panel radii the Rankine integrals use the multipole expansion. */
 #define GF_PANEL_MULTIPOLE_RATIO 3500.0
+/* Beyond these, and nearer than the multipole, a 3 x 3 / 4 x 4 Gauss rule (error < 1e-10). */
+#define GF_PANEL_GAUSS3_RATIO 56.0
+#define GF_PANEL_GAUSS4_RATIO 18.0
 /* Most image terms a gf_panel_green keeps. */
 #define GF_PANEL_MAX_TERMS 8
 
@@ -101,6 +106,8 @@ typedef struct gf_panel {
     double edge_length[4];   /* [nvertex] length of edge i from vertex i to vertex i+1 (m) */
     double edge_tangent[4][2]; /* [nvertex][2] unit tangent of edge i in (e1, e2) */
     double second_moment[3][3]; /* int (xi - c)(xi - c)^T dS (m^4), global axes */
+    double gauss3[9][4];     /* [9]: 3 x 3 Gauss points (x, y, z in m) and weights (m^2) of the panel */
+    double gauss4[16][4];    /* [16]: the same for 4 x 4 */
 } gf_panel;
 
 /* Prepare a panel from nvertex (3 or 4) vertices. normal may be NULL (then the normalised
@@ -129,7 +136,8 @@ typedef struct gf_panel_rankine {
  * Fields not asked for in need are set to 0. */
 void gf_panel_rankine_eval(const gf_panel *panel, const double x[3], int need, int side,
                            gf_panel_rankine *out);
-/* The same, always by the exact formulas / always by the multipole expansion (for tests). */
+/* The same, always by the exact formulas / always by the multipole expansion (for tests and
+ * for callers that want one method). */
 void gf_panel_rankine_exact(const gf_panel *panel, const double x[3], int need, int side,
                             gf_panel_rankine *out);
 void gf_panel_rankine_multipole(const gf_panel *panel, const double x[3], int need,

@@ -312,6 +312,35 @@ static void test_multipole(void **state)
     }
 }
 
+/* The Gauss rules used between GF_PANEL_GAUSS4_RATIO radii and the multipole against the
+ * exact formulas (the dispatcher's choice, at random points in that range). */
+static void test_far_gauss(void **state)
+{
+    (void)state;
+    unsigned long seed = 321;
+    double worst = 0.0;
+    for (size_t is = 0; is < sizeof shapes / sizeof shapes[0]; is++) {
+        gf_panel p;
+        must_init(&p, (const double(*)[3])shapes[is].v, shapes[is].nv);
+        for (int k = 0; k < 200; k++) {
+            double ratio = GF_PANEL_GAUSS4_RATIO * pow(GF_PANEL_MULTIPOLE_RATIO / GF_PANEL_GAUSS4_RATIO, rnd(&seed));
+            double d[3] = {rnd(&seed) - 0.5, rnd(&seed) - 0.5, rnd(&seed) - 0.5};
+            if (k % 4 == 0) /* in the panel's plane */
+                for (int a = 0; a < 3; a++) d[a] = p.e1[a] * (rnd(&seed) - 0.5) + p.e2[a] * (rnd(&seed) - 0.5);
+            double l = vnorm(d), x[3];
+            for (int a = 0; a < 3; a++) x[a] = p.centroid[a] + ratio * 1.0001 * p.radius * d[a] / l;
+            gf_panel_rankine g, e;
+            gf_panel_rankine_eval(&p, x, GF_PANEL_NEED_ALL, 0, &g);
+            gf_panel_rankine_exact(&p, x, GF_PANEL_NEED_ALL, 0, &e);
+            double gerr[3] = {g.dS[0] - e.dS[0], g.dS[1] - e.dS[1], g.dS[2] - e.dS[2]};
+            double err = fmax(fabs(g.S - e.S) / fabs(e.S), fmax(vnorm(gerr), fabs(g.D - e.D)) / vnorm(e.dS));
+            if (!(err <= 1e-10)) fail_msg("%s at %.1f radii: error %.2e", shapes[is].name, ratio, err);
+            worst = fmax(worst, err);
+        }
+    }
+    printf("far-field Gauss rules: worst relative error %.2e\n", worst);
+}
+
 /* ---- closed polyhedra ---------------------------------------------------------------------- */
 
 typedef struct poly {
@@ -600,14 +629,18 @@ static void test_reflect(void **state)
         for (int k = 0; k < 3; k++) gf_assert_close(img.normal[k], ref.normal[k], 1e-14);
         for (int t = 0; t < 20; t++) {
             double x[3];
-            for (int k = 0; k < 3; k++) x[k] = ref.centroid[k] + 3.0 * (rnd(&seed) - 0.5);
+            /* near (exact formulas) and 20 to 80 radii away (the Gauss rules) */
+            double reach = t < 10 ? 3.0 : 120.0 * ref.radius;
+            for (int k = 0; k < 3; k++) x[k] = ref.centroid[k] + reach * (rnd(&seed) - 0.5);
             if (t == 0) memcpy(x, ref.centroid, sizeof x);
             gf_panel_rankine r1, r2b;
             gf_panel_rankine_eval(&img, x, GF_PANEL_NEED_ALL, 1, &r1);
             gf_panel_rankine_eval(&ref, x, GF_PANEL_NEED_ALL, 1, &r2b);
-            gf_assert_close(r1.S, r2b.S, 1e-13);
-            gf_assert_close(r1.D, r2b.D, 1e-13);
-            for (int k = 0; k < 3; k++) gf_assert_close(r1.dS[k], r2b.dS[k], 1e-13);
+            /* far away both are Gauss rules, on differently numbered vertices: equal to their error */
+            double tl = t < 10 ? 1e-12 : 1e-10;
+            gf_assert_close(r1.S, r2b.S, tl * fabs(r2b.S));
+            gf_assert_close(r1.D, r2b.D, tl * vnorm(r2b.dS));
+            for (int k = 0; k < 3; k++) gf_assert_close(r1.dS[k], r2b.dS[k], tl * vnorm(r2b.dS));
             if (t == 0) continue; /* the expansion is for distant points only */
             gf_panel_rankine_multipole(&img, x, GF_PANEL_NEED_ALL, &r1);
             gf_panel_rankine_multipole(&ref, x, GF_PANEL_NEED_ALL, &r2b);
@@ -622,6 +655,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_closed_forms),       cmocka_unit_test(test_brute_force),
         cmocka_unit_test(test_inplane_gradient),   cmocka_unit_test(test_multipole),
+        cmocka_unit_test(test_far_gauss),
         cmocka_unit_test(test_polyhedra),          cmocka_unit_test(test_normal_gradient_identity),
         cmocka_unit_test(test_no_nan),             cmocka_unit_test(test_init_errors),
         cmocka_unit_test(test_reflect),          cmocka_unit_test(test_nonconvex),
