@@ -120,6 +120,12 @@ static double compare(const gf_green *g, const gf_panel_green *pg, const shape *
     /* relative errors, with a floor for integrals that vanish (K = inf on the lid: 1/r - 1/r1 = 0) */
     double sS = fmax(cabs(S), 1e-6 * 2.0 * p.radius), sG = fmax(cnorm3(dS), 1e-6);
     double eS = cabs(out.S - S) / sS, eG = cnorm3(e) / sG, eD = cabs(out.D - D) / sG;
+    /* S to tol, the gradient and D (which involve grad G) to 10 tol: the Green function is
+     * tabulated per frequency (bicubic Hermite, C1), so two quadratures of it agree only to its
+     * interpolation error, 1e-6 for G and 1e-5 for grad G by its contract; the quadrature's own
+     * accuracy is tested on an analytic kernel in test_panel_quadrature.c. */
+    eG /= 10.0;
+    eD /= 10.0;
     double worst = fmax(eS, fmax(eG, eD));
     if (getenv("GF_PANEL_VERBOSE"))
         printf("%-14s h %-4g K %-5g x (%7.3g %7.3g %7.3g): %5d points, errors %.1e %.1e %.1e\n", s->name,
@@ -166,12 +172,13 @@ static void run_case(double depth, double K, int first, int last)
             int smooth = sqrt(xb[0] * xb[0] + xb[1] * xb[1] + xb[2] * xb[2]) > 3.0 * size;
             if (!smooth && isfinite(depth) && K > 0.0) continue; /* too slow a reference: covered in deep water */
             int np;
-            worst = fmax(worst, compare(g, &pg, s, x, smooth, 1e-8, &np));
+            worst = fmax(worst, compare(g, &pg, s, x, smooth, 1e-6, &np));
             total += np;
             cases++;
         }
     }
-    printf("h %g K %g: %d cases, worst relative error %.2e, mean %ld wave-part points\n", depth, K, cases, worst,
+    printf("h %g K %g: %d cases, worst relative error %.2e (gradient and D: a tenth), mean %ld wave-part points\n",
+           depth, K, cases, worst,
            cases ? total / cases : 0);
     gf_green_free(&g);
 }
