@@ -10,7 +10,7 @@
  * (a) Rankine kernel G = 1/|x - xi|, integrated exactly (Hess & Smith 1964; Newman 1986,
  *     J. Eng. Math. 20:113-126). In the panel's local frame (x projected to P0 in the plane,
  *     height h = (x - c) . n), with per edge i its in-plane outward unit normal m_i, the signed
- *     distance t_i = (V_i - P0) . m_i and L_i = int_edge dl / r (Newman 1986 eq. 2.6):
+ *     distance t_i = (V_i - P0) . m_i and L_i = int_edge dl / r (the edge integral of Newman 1986):
  *         D        = Omega                    (the solid angle of P seen from x, signed)
  *         S        = sum_i t_i L_i - h Omega  (divergence theorem in the plane)
  *         grad_x S = -sum_i m_i L_i - Omega n (so n . grad_x S = -D exactly)
