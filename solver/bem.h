@@ -134,8 +134,9 @@ typedef struct gf_bem_result {
     const char *solver;                    /* "lu" or "gmres" */
     int threads;                           /* OpenMP threads used */
     int freq_parallel;                     /* 1 if frequencies ran in parallel (small problems) */
-    double time_assembly;                  /* total wall time of matrix assembly (s) */
-    double time_solve;                     /* total wall time of factorisation + solves (s) */
+    double time_assembly;                  /* total wall time of matrix assembly (s); with freq_parallel, summed
+                                              over the threads (thread-seconds) */
+    double time_solve;                     /* total wall time of factorisation + solves (s); likewise */
     double time_total;                     /* wall time of gf_bem_solve (s) */
     double factor_flops;                   /* flops of one frequency's factorisations */
     int gmres_iterations;                  /* largest GMRES iteration count (0 for LU) */
