@@ -153,7 +153,8 @@ static void run_cylinder(const cyl_case *c)
 static void test_wamit_cylinder_h3(void **state)
 {
     (void)state;
-    cyl_case c = {"WAMIT h=3", 0.35, 0.63, 3.0, 9.81, 0.05,
+    /* coarse (308 panels): one frequency took 68 s on 2 loaded cores */
+    cyl_case c = {"WAMIT h=3", 0.35, 0.63, 3.0, 9.81, 0.09,
                   "tests/reference/wamit_v72_cylinder_h3m_wecsim/cyl.1",
                   "tests/reference/wamit_v72_cylinder_h3m_wecsim/cyl.3",
                   {3.141594, 1.570797, 1.047198}, 0.02};
@@ -164,7 +165,8 @@ static void test_hams_cylinder_h10(void **state)
 {
     (void)state;
     /* HAMS input: deep-water wavenumbers w^2/g = 0.5, 1.0, 2.0 1/m with g = 9.80665 */
-    cyl_case c = {"HAMS h=10", 1.0, 0.5, 10.0, 9.80665, 0.1,
+    /* coarse (168 panels): one frequency took 158 s */
+    cyl_case c = {"HAMS h=10", 1.0, 0.5, 10.0, 9.80665, 0.25,
                   "tests/reference/hams_certtest_cylinder_h10m/Buoy.1",
                   "tests/reference/hams_certtest_cylinder_h10m/Buoy.3",
                   {2.837491, 2.006409, 1.418746}, 0.02};
