@@ -1,0 +1,101 @@
+/* The parametric harbour tug of Li et al. (2022), Table 2: a 3200 HP salvage tug,
+ * length overall 32.2 m, moulded breadth 9.1 m, moulded depth 4.5 m, design draft 3.8 m.
+ *
+ * The paper gives only principal dimensions, so the hull form and the appendages
+ * below are a designed, typical single-screw harbour tug (an approximation of the
+ * real ship, not its lines): a full elliptic forebody with a raked forefoot, a
+ * parallel middle body, a run rising to a broad immersed transom, a centreline skeg
+ * carrying the shaft, a Kort nozzle (a 19A-like annular foil ring on a headbox strut)
+ * around a 4-bladed propeller (hub and twisted elliptic-section blades), a spade
+ * rudder behind the nozzle and two bilge keels along the turn of the bilge.
+ *
+ * Hull sections are super-ellipses |y/b|^n + |z/d|^n = 1 below the waterline (b the
+ * waterline half-breadth, d the keel depth, n the fullness exponent; n = 2 is an
+ * ellipse, larger n a fuller section with a harder bilge), wall-sided above it, lofted
+ * through stations (OpenCASCADE ThruSections); appendages are solids of real
+ * thickness; everything is fused, cut at z = 0 and meshed by mesh/cad.h.
+ *
+ * Axes: x forward, y to port, z up; origin on the design waterplane, midway between
+ * the transom and the stem. Every x below is measured from that origin (m). */
+#ifndef GF_TUG_H
+#define GF_TUG_H
+
+#include "mesh/mesh.h"
+#include "solver/status.h"
+
+typedef struct gf_tug_geometry {
+    /* Principal dimensions (Li et al. 2022, Table 2) */
+    double length_overall; /* m, 32.2: transom to stem, the length of the underwater body */
+    double breadth;        /* m, 9.1: moulded breadth, at the design waterline */
+    double depth;          /* m, 4.5: moulded depth, keel to deck at side */
+    double draft;          /* m, 3.8: design draft, waterline to keel and skeg bottom */
+
+    /* Hull form */
+    int nstation;             /* 1, 21: number of lofted stations (cosine-spaced, finer at the ends) */
+    double x_parallel_aft;    /* m, -1.0: aft end of the parallel middle body; aft of it the keel rises and the breadth falls */
+    double x_parallel_fwd;    /* m, 4.0: forward end of the parallel middle body; forward of it the waterline narrows */
+    double x_forefoot;        /* m, 8.0: forward of it the keel rises (elliptically) to the stem foot */
+    double stem_half_width;   /* m, 0.15: half-width of the (blunt, flat) stem face */
+    double stem_depth;        /* m, 1.9: depth below the waterline of the foot of the stem face */
+    double transom_half_breadth; /* m, 4.1: waterline half-breadth at the transom */
+    double transom_immersion; /* m, 0.4: depth below the waterline of the transom's lowest point (centreline) */
+    double section_n_mid;     /* 1, 3.5: section fullness exponent in the parallel middle body (Cm ~ 0.91) */
+    double section_n_bow;     /* 1, 2.0: section fullness exponent at the stem */
+    double section_n_transom; /* 1, 4.5: section fullness exponent at the transom */
+
+    /* Skeg: a vertical foil-shaped fin under the aft body, from the keel line into the hull */
+    double skeg_x_fwd;     /* m, -2.0: forward end */
+    double skeg_x_aft;     /* m, -11.6: aft end (the shaft leaves it there) */
+    double skeg_thickness; /* m, 0.8: maximum thickness */
+
+    /* Propeller (4 blades, hub) and Kort nozzle */
+    double propeller_diameter;    /* m, 2.2: diameter over the blade tips */
+    double propeller_x;           /* m, -13.3: x of the propeller plane (the nozzle's mid-chord) */
+    double shaft_height;          /* m, 1.4: height of the shaft axis above the keel (baseline z = -draft) */
+    int propeller_blades;         /* 1, 4: number of blades */
+    double propeller_pitch_ratio; /* 1, 1.0: pitch / diameter (blade angle atan(P / (2 pi r))) */
+    double hub_diameter;          /* m, 0.6: hub (boss) diameter */
+    double blade_chord;           /* m, 0.6: blade chord at 0.7 R (0.75 of it at the root and tip) */
+    double blade_thickness;       /* m, 0.1: maximum blade thickness at the root (0.5 of it at 0.7 R, 0.25 at the tip) */
+    double tip_clearance;         /* m, 0.03: radial gap between blade tips and the nozzle's inner wall */
+    double nozzle_length;         /* m, 1.1: nozzle chord (19A: 0.5 of the diameter) */
+    double nozzle_thickness;      /* m, 0.187: maximum radial wall thickness (19A: 0.17 of the chord) */
+    double strut_thickness;       /* m, 0.2: thickness of the headbox strut carrying the nozzle */
+
+    /* Rudder: spade rudder behind the nozzle, NACA 00xx section, stock into the hull */
+    double rudder_chord;            /* m, 1.6 */
+    double rudder_thickness_ratio;  /* 1, 0.18: NACA 0018 */
+    double rudder_gap;              /* m, 0.15: gap between the nozzle trailing edge and the rudder leading edge */
+    double rudder_bottom_height;    /* m, 0.35: height of the rudder's lower edge above the keel */
+
+    /* Bilge keels: plates normal to the hull at the 45-degree point of the bilge, both sides */
+    double bilge_keel_x_aft;     /* m, -6.0 */
+    double bilge_keel_x_fwd;     /* m, 5.0 */
+    double bilge_keel_depth;     /* m, 0.4: height out of the hull */
+    double bilge_keel_thickness; /* m, 0.05 */
+
+    /* Meshing */
+    int panels_across; /* 1, 3: minimum panels across the span of a thin appendage (bilge keel depth,
+                          blade and rudder chord, nozzle chord, hub circumference / 6) */
+} gf_tug_geometry;
+
+/* Fill g with the paper's tug (the defaults listed above). */
+void gf_tug_geometry_default(gf_tug_geometry *g);
+
+/* Check g for consistency (positive sizes, the nozzle clear of the hull bottom, blades
+ * inside the nozzle, appendages within the waterline length, bilge keels inside the
+ * breadth). Returns GF_EINVAL naming the field. */
+int gf_tug_geometry_check(const gf_tug_geometry *g, gf_error *err);
+
+/* Build the tug with Gmsh/OpenCASCADE and mesh its wetted surface and lid at target
+ * panel size `size` (m; thin appendages are refined to at least g->panels_across
+ * panels across their span). Panels carry their part (hull, skeg, rudder, nozzle
+ * (with its strut), propeller (hub and blades), bilge_keel, lid) and outward normals.
+ * Initialises and finalizes Gmsh itself (see mesh/cad.h: not thread-safe). */
+int gf_tug_mesh(const gf_tug_geometry *g, double size, gf_mesh **out, gf_error *err);
+
+/* Build the same fused tug solid (uncut, up to the deck) and write it as an
+ * OpenCASCADE .brep file at `path`, e.g. to pass it to a CAD tool or to gf_cad_mesh. */
+int gf_tug_write_brep(const gf_tug_geometry *g, const char *path, gf_error *err);
+
+#endif

@@ -1,0 +1,351 @@
+/* The parametric tug (mesh/tug.h) and CAD import (mesh/cad.h).
+ *
+ * Checks against the paper's principal dimensions (Li et al. 2022, Table 2), against
+ * an independent quadrature of the design sections, against analytic box volumes, and
+ * the mesh's own invariants (closure, orientation, lid on z = 0, parts). */
+#include "tests/support/test_support.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <gmshc.h>
+
+#include "mesh/cad.h"
+#include "mesh/mesh.h"
+#include "mesh/tug.h"
+
+/* Volume of a closed mesh from its vertices alone: (1/6) sum over panel triangles
+ * p0 . (p1 x p2) (divergence theorem); independent of the stored normals. */
+static double mesh_volume(const gf_mesh *m)
+{
+    double v = 0;
+    for (int i = 0; i < m->npanel; i++) {
+        int nv = gf_mesh_panel_nvertex(m, i);
+        const double *a = m->vertex + 3 * m->panel[4 * i];
+        for (int k = 1; k + 1 < nv; k++) {
+            const double *b = m->vertex + 3 * m->panel[4 * i + k], *c = m->vertex + 3 * m->panel[4 * i + k + 1];
+            v += a[0] * (b[1] * c[2] - b[2] * c[1]) + a[1] * (b[2] * c[0] - b[0] * c[2]) +
+                 a[2] * (b[0] * c[1] - b[1] * c[0]);
+        }
+    }
+    return v / 6.0;
+}
+
+static int cmp(const void *x, const void *y)
+{
+    long a = *(const long *)x, b = *(const long *)y;
+    return (a > b) - (a < b);
+}
+
+/* Every directed edge (a, b) must be matched by exactly one (b, a): closed and
+ * consistently oriented. Returns the number of unmatched directed edges. */
+static int unmatched_edges(const gf_mesh *m)
+{
+    int n = 0;
+    for (int i = 0; i < m->npanel; i++)
+        n += gf_mesh_panel_nvertex(m, i);
+    long *key = malloc(sizeof(long) * (size_t)n);
+    int k = 0;
+    for (int i = 0; i < m->npanel; i++) {
+        int nv = gf_mesh_panel_nvertex(m, i);
+        for (int j = 0; j < nv; j++)
+            key[k++] = (long)m->panel[4 * i + j] * m->nvertex + m->panel[4 * i + (j + 1) % nv];
+    }
+    int bad = 0;
+    /* sort and look up each reversed edge by bisection */
+    qsort(key, (size_t)n, sizeof(long), cmp);
+    for (int i = 0; i < n; i++) {
+        long a = key[i] / m->nvertex, b = key[i] % m->nvertex, want = b * m->nvertex + a;
+        int lo = 0, hi = n - 1, found = 0;
+        while (lo <= hi) {
+            int mid = (lo + hi) / 2;
+            if (key[mid] == want) {
+                found = 1;
+                break;
+            }
+            if (key[mid] < want)
+                lo = mid + 1;
+            else
+                hi = mid - 1;
+        }
+        if (!found || (i + 1 < n && key[i + 1] == key[i]))
+            bad++;
+    }
+    free(key);
+    return bad;
+}
+
+/* Independent estimate of the hull's displaced volume from the design definition
+ * (mesh/tug.h): super-ellipse sections of area 2 b d G(1+1/n)^2 / G(1+2/n) integrated
+ * by Simpson's rule. The loft interpolates the same sections, so the two agree closely;
+ * appendages add a few percent. */
+static double design_hull_volume(const gf_tug_geometry *g)
+{
+    const double xs = 0.5 * g->length_overall, half = 0.5 * g->breadth;
+    const int n = 2000;
+    double v = 0;
+    for (int i = 0; i <= n; i++) {
+        double x = -xs + g->length_overall * i / n, b = half, d = g->draft, e = g->section_n_mid, s;
+        if (x > g->x_parallel_fwd) {
+            s = (x - g->x_parallel_fwd) / (xs - g->x_parallel_fwd);
+            b = g->stem_half_width + (half - g->stem_half_width) * sqrt(fmax(0, 1 - s * s));
+            e = g->section_n_mid + (g->section_n_bow - g->section_n_mid) * s;
+        }
+        if (x > g->x_forefoot) {
+            s = (x - g->x_forefoot) / (xs - g->x_forefoot);
+            d = g->stem_depth + (g->draft - g->stem_depth) * sqrt(fmax(0, 1 - s * s));
+        }
+        if (x < g->x_parallel_aft) {
+            s = (g->x_parallel_aft - x) / (g->x_parallel_aft + xs);
+            b = half - (half - g->transom_half_breadth) * s * s;
+            d = g->transom_immersion + (g->draft - g->transom_immersion) * (1 - s * s * (3 - 2 * s));
+            e = g->section_n_mid + (g->section_n_transom - g->section_n_mid) * s;
+        }
+        double area = 2 * b * d * tgamma(1 + 1 / e) * tgamma(1 + 1 / e) / tgamma(1 + 2 / e);
+        v += area * ((i == 0 || i == n) ? 1 : (i % 2 ? 4 : 2));
+    }
+    return v * g->length_overall / n / 3.0;
+}
+
+typedef struct tug_figures {
+    int npanel, nquad, count[GF_PART_COUNT];
+    double volume, bbox[6], wl_breadth;
+} tug_figures;
+
+static void check_tug(const gf_tug_geometry *g, double size, tug_figures *f)
+{
+    gf_error err = {0};
+    gf_mesh *m = NULL;
+    int rc = gf_tug_mesh(g, size, &m, &err);
+    if (rc != GF_OK)
+        fail_msg("gf_tug_mesh(size %g): %s", size, err.message);
+    memset(f, 0, sizeof *f);
+    f->npanel = m->npanel;
+    for (int c = 0; c < 3; c++)
+        f->bbox[c] = 1e30, f->bbox[c + 3] = -1e30;
+    for (int i = 0; i < m->nvertex; i++)
+        for (int c = 0; c < 3; c++) {
+            double v = m->vertex[3 * i + c];
+            f->bbox[c] = fmin(f->bbox[c], v);
+            f->bbox[c + 3] = fmax(f->bbox[c + 3], v);
+        }
+    /* closed, consistently oriented, positive enclosed volume (outward normals) */
+    assert_int_equal(unmatched_edges(m), 0);
+    f->volume = mesh_volume(m);
+    double v_normals = 0;
+    for (int i = 0; i < m->npanel; i++)
+        for (int c = 0; c < 3; c++)
+            v_normals += m->centroid[3 * i + c] * m->normal[3 * i + c] * m->area[i] / 3.0;
+    /* equal for flat panels; recombined quads on curved faces are slightly warped */
+    gf_assert_rel(v_normals, f->volume, 2e-3);
+    assert_true(f->volume > 0);
+
+    const double za = -g->draft + g->shaft_height, Ri = 0.5 * g->propeller_diameter + g->tip_clearance;
+    const double x_nle = g->propeller_x + 0.5 * g->nozzle_length;
+    const double x_rle = g->propeller_x - 0.5 * g->nozzle_length - g->rudder_gap;
+    double bk_h = 0;
+    int nbk = 0;
+    for (int i = 0; i < m->npanel; i++) {
+        const int p = m->part[i];
+        const double *c = m->centroid + 3 * i, *n = m->normal + 3 * i;
+        assert_true(p >= 0 && p < GF_PART_COUNT);
+        f->count[p]++;
+        f->nquad += gf_mesh_panel_nvertex(m, i) == 4;
+        assert_true(c[2] <= 1e-9); /* nothing above the free surface */
+        if (p == GF_PART_LID) {
+            for (int k = 0; k < gf_mesh_panel_nvertex(m, i); k++)
+                gf_assert_close(m->vertex[3 * m->panel[4 * i + k] + 2], 0.0, 1e-6);
+            gf_assert_close(n[2], 1.0, 1e-9); /* the lid's normal points up, out of the body */
+            for (int k = 0; k < gf_mesh_panel_nvertex(m, i); k++)
+                f->wl_breadth = fmax(f->wl_breadth, 2 * fabs(m->vertex[3 * m->panel[4 * i + k] + 1]));
+        } else {
+            assert_true(c[2] < 0);
+        }
+        if (p == GF_PART_PROPELLER && c[0] < x_nle) /* blades and hub inside the nozzle bore */
+            assert_true(hypot(c[1], c[2] - za) < Ri);
+        if (p == GF_PART_RUDDER)
+            assert_true(c[0] <= x_rle + 1e-3 && c[0] >= x_rle - g->rudder_chord - 1e-3);
+        if (p == GF_PART_NOZZLE)
+            assert_true(c[0] <= x_nle + 1e-3 && c[0] >= x_nle - g->nozzle_length - 1e-3);
+        if (p == GF_PART_BILGE_KEEL) {
+            assert_true(fabs(c[1]) > 0.25 * g->breadth);
+            assert_true(c[0] > g->bilge_keel_x_aft - 1e-3 && c[0] < g->bilge_keel_x_fwd + 1e-3);
+            bk_h += sqrt(m->area[i]);
+            nbk++;
+        }
+        if (p == GF_PART_SKEG)
+            assert_true(fabs(c[1]) <= 0.5 * g->skeg_thickness + 1e-3);
+    }
+    for (int p = 0; p < GF_PART_COUNT; p++)
+        if (p != GF_PART_OTHER && f->count[p] == 0)
+            fail_msg("size %g: no panel tagged %s", size, gf_part_name(p));
+    /* thin appendages resolved: bilge keel panels are at most half the keel's depth */
+    assert_true(bk_h / nbk < 0.5 * g->bilge_keel_depth);
+    gf_mesh_free(&m);
+}
+
+/* Sizes 2.0 and 1.0 in one process (two Gmsh sessions one after the other). */
+static void test_tug_principal_dimensions(void **state)
+{
+    (void)state;
+    gf_tug_geometry g;
+    gf_tug_geometry_default(&g);
+    /* Li et al. 2022, Table 2 */
+    assert_true(g.length_overall == 32.2 && g.breadth == 9.1 && g.depth == 4.5 && g.draft == 3.8);
+    tug_figures f[2];
+    const double size[2] = {2.0, 1.0};
+    const double v_design = design_hull_volume(&g);
+    for (int s = 0; s < 2; s++) {
+        check_tug(&g, size[s], &f[s]);
+        print_message("tug size %.2f: %d panels (%d quads; lid %d, hull %d, bilge keels %d), volume %.3f m^3 "
+                      "(design sections %.3f), L %.4f B_wl %.4f T %.4f\n",
+                      size[s], f[s].npanel, f[s].nquad, f[s].count[GF_PART_LID], f[s].count[GF_PART_HULL],
+                      f[s].count[GF_PART_BILGE_KEEL], f[s].volume, v_design, f[s].bbox[3] - f[s].bbox[0],
+                      f[s].wl_breadth, -f[s].bbox[2]);
+        gf_assert_close(f[s].bbox[3] - f[s].bbox[0], 32.2, 0.01); /* length overall */
+        gf_assert_close(f[s].wl_breadth, 9.1, 0.01);               /* breadth at the waterline */
+        gf_assert_close(f[s].bbox[4] - f[s].bbox[1], 9.1, 0.01);   /* nothing wider below it */
+        gf_assert_close(-f[s].bbox[2], 3.8, 0.01);                 /* design draft */
+        gf_assert_close(f[s].bbox[5], 0.0, 1e-9);
+        /* hull sections plus appendages (skeg, nozzle, rudder, ... a few percent) */
+        assert_true(f[s].volume > 0.99 * v_design && f[s].volume < 1.05 * v_design);
+        assert_true(f[s].nquad > 0.8 * f[s].npanel);
+    }
+    gf_assert_rel(f[1].volume, f[0].volume, 0.025);
+    /* Appendage panels are set by panels_across, not by size, at these coarse sizes; the
+     * lid (global size only) grows about fourfold per halving. */
+    assert_true(f[1].npanel > f[0].npanel);
+    assert_true(f[1].count[GF_PART_LID] > 2.5 * f[0].count[GF_PART_LID]);
+}
+
+static void test_tug_bad_geometry(void **state)
+{
+    (void)state;
+    gf_tug_geometry g;
+    gf_tug_geometry_default(&g);
+    gf_error err = {0};
+    assert_int_equal(gf_tug_geometry_check(&g, &err), GF_OK);
+    gf_mesh *m = NULL;
+    assert_int_equal(gf_tug_mesh(&g, -1.0, &m, &err), GF_EINVAL);
+    assert_null(m);
+    gf_error_clear(&err);
+    g.shaft_height = 0.5; /* the nozzle would reach below the keel */
+    assert_int_equal(gf_tug_mesh(&g, 2.0, &m, &err), GF_EINVAL);
+    assert_non_null(strstr(err.message, "shaft_height"));
+    gf_tug_geometry_default(&g);
+    gf_error_clear(&err);
+    g.transom_immersion = 2.0; /* hull bottom over the nozzle too deep */
+    assert_int_equal(gf_tug_geometry_check(&g, &err), GF_EINVAL);
+    assert_non_null(strstr(err.message, "nozzle"));
+}
+
+/* A box written by Gmsh as BREP, imported, moved to its waterplane, cut and meshed:
+ * volume and lid area are exact for a polyhedron. */
+static void test_cad_box(void **state)
+{
+    (void)state;
+    const char *dir = gf_test_tmpdir();
+    assert_non_null(dir);
+    char path[512];
+    snprintf(path, sizeof path, "%s/box.brep", dir);
+    int ierr = 0;
+    gmshInitialize(0, NULL, 0, &ierr);
+    gmshOptionSetNumber("General.Terminal", 0, &ierr);
+    gmshModelAdd("box", &ierr);
+    gmshModelOccAddBox(-2.0, -1.0, -1.5, 4.0, 2.0, 2.5, -1, &ierr); /* z from -1.5 to 1.0 */
+    gmshModelOccSynchronize(&ierr);
+    gmshWrite(path, &ierr);
+    assert_int_equal(ierr, 0);
+    gmshFinalize(&ierr);
+
+    for (int pass = 0; pass < 2; pass++) {
+        gf_error err = {0};
+        gf_mesh *m = NULL;
+        const double cut_z = 0.5; /* waterplane at z = 0.5 in the file: 2 m draft */
+        int rc = gf_cad_mesh(path, pass == 0 ? 0.5 : 0.3, cut_z, &m, &err);
+        if (rc)
+            fail_msg("gf_cad_mesh: %s", err.message);
+        assert_int_equal(unmatched_edges(m), 0);
+        gf_assert_rel(mesh_volume(m), 4.0 * 2.0 * 2.0, 1e-9);
+        double lid = 0, wet = 0, zmin = 0;
+        for (int i = 0; i < m->npanel; i++) {
+            if (m->part[i] == GF_PART_LID) {
+                lid += m->area[i];
+                gf_assert_close(m->normal[3 * i + 2], 1.0, 1e-12);
+            } else {
+                assert_int_equal(m->part[i], GF_PART_HULL);
+                wet += m->area[i];
+            }
+        }
+        for (int i = 0; i < m->nvertex; i++)
+            zmin = fmin(zmin, m->vertex[3 * i + 2]);
+        gf_assert_rel(lid, 8.0, 1e-9);
+        gf_assert_rel(wet, 8.0 + 2 * (4.0 * 2.0) + 2 * (2.0 * 2.0), 1e-9);
+        gf_assert_close(zmin, -2.0, 1e-9);
+        assert_true(m->npanel >= (pass == 0 ? 100 : 250));
+        gf_mesh_free(&m);
+    }
+}
+
+static void test_cad_errors(void **state)
+{
+    (void)state;
+    gf_error err = {0};
+    gf_mesh *m = NULL;
+    assert_int_equal(gf_cad_mesh("/nonexistent/hull.step", 1.0, 0.0, &m, &err), GF_EIO);
+    assert_non_null(strstr(err.message, "/nonexistent/hull.step"));
+    gf_error_clear(&err);
+    assert_int_equal(gf_cad_mesh("hull.dxf", 1.0, 0.0, &m, &err), GF_EINVAL);
+    gf_error_clear(&err);
+    assert_int_equal(gf_cad_mesh("hull.step", 0.0, 0.0, &m, &err), GF_EINVAL);
+    /* a file that is not BREP */
+    const char *dir = gf_test_tmpdir();
+    char path[512];
+    snprintf(path, sizeof path, "%s/junk.brep", dir);
+    FILE *f = fopen(path, "w");
+    fputs("this is not a BREP file\n", f);
+    fclose(f);
+    gf_error_clear(&err);
+    int rc = gf_cad_mesh(path, 1.0, 0.0, &m, &err);
+    assert_int_equal(rc, GF_EPARSE);
+    assert_non_null(strstr(err.message, "junk.brep"));
+    assert_null(m);
+}
+
+/* Orientation repair: a unit cube with three faces flipped comes back outward. */
+static void test_orient_outward(void **state)
+{
+    (void)state;
+    gf_error err = {0};
+    gf_mesh *m = gf_mesh_alloc(8, 6, &err);
+    for (int i = 0; i < 8; i++) {
+        m->vertex[3 * i] = i & 1;
+        m->vertex[3 * i + 1] = (i >> 1) & 1;
+        m->vertex[3 * i + 2] = (i >> 2) & 1;
+    }
+    const int q[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+    for (int i = 0; i < 6; i++)
+        for (int k = 0; k < 4; k++)
+            m->panel[4 * i + k] = q[i][(i % 2) ? 3 - k : k]; /* faces 1, 3, 5 reversed */
+    assert_int_equal(gf_cad_orient_outward(m, &err), GF_OK);
+    gf_assert_close(mesh_volume(m), 1.0, 1e-14);
+    assert_int_equal(unmatched_edges(m), 0);
+    gf_assert_close(m->normal[2], -1.0, 1e-14); /* bottom face z = 0 looks down */
+    /* remove a face: not closed, reported */
+    m->npanel = 5;
+    gf_error_clear(&err);
+    assert_int_equal(gf_cad_orient_outward(m, &err), GF_ENUMERIC);
+    assert_non_null(strstr(err.message, "not closed"));
+    gf_mesh_free(&m);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_orient_outward),       cmocka_unit_test(test_cad_errors),
+        cmocka_unit_test(test_cad_box),              cmocka_unit_test(test_tug_bad_geometry),
+        cmocka_unit_test(test_tug_principal_dimensions),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
