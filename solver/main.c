@@ -7,6 +7,7 @@
 #include "solver/status.h"
 
 static const gf_command commands[] = {
+#include "solver/command_table.h"
     {NULL, NULL, NULL}
 };
 
