@@ -3,12 +3,14 @@
 #include "mesh/tug.h"
 
 #include <math.h>
+#include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include <gmshc.h>
 
+#include "cases/case.h"
 #include "mesh/cad.h"
 
 #ifndef M_PI
@@ -689,5 +691,70 @@ int gf_tug_write_brep(const gf_tug_geometry *g, const char *path, gf_error *err)
     }
     free(b);
     gf_cad_session_end();
+    return rc;
+}
+
+/* ---- From a case file ----------------------------------------------------------------- */
+
+/* Case keys of the tug geometry (cases/case_schema.c, section "tug"), field by field. */
+static const struct tug_key {
+    const char *key; /* case key */
+    size_t offset;   /* offsetof(gf_tug_geometry, field) */
+    int is_int;      /* 1: int field, 0: double */
+} tug_keys[] = {
+    {"tug.nstation", offsetof(gf_tug_geometry, nstation), 1},
+    {"tug.x_parallel_aft", offsetof(gf_tug_geometry, x_parallel_aft), 0},
+    {"tug.x_parallel_fwd", offsetof(gf_tug_geometry, x_parallel_fwd), 0},
+    {"tug.x_forefoot", offsetof(gf_tug_geometry, x_forefoot), 0},
+    {"tug.stem_half_width", offsetof(gf_tug_geometry, stem_half_width), 0},
+    {"tug.stem_depth", offsetof(gf_tug_geometry, stem_depth), 0},
+    {"tug.transom_half_breadth", offsetof(gf_tug_geometry, transom_half_breadth), 0},
+    {"tug.transom_immersion", offsetof(gf_tug_geometry, transom_immersion), 0},
+    {"tug.section_n_mid", offsetof(gf_tug_geometry, section_n_mid), 0},
+    {"tug.section_n_bow", offsetof(gf_tug_geometry, section_n_bow), 0},
+    {"tug.section_n_transom", offsetof(gf_tug_geometry, section_n_transom), 0},
+    {"tug.skeg_x_fwd", offsetof(gf_tug_geometry, skeg_x_fwd), 0},
+    {"tug.skeg_x_aft", offsetof(gf_tug_geometry, skeg_x_aft), 0},
+    {"tug.skeg_thickness", offsetof(gf_tug_geometry, skeg_thickness), 0},
+    {"tug.propeller_diameter", offsetof(gf_tug_geometry, propeller_diameter), 0},
+    {"tug.propeller_x", offsetof(gf_tug_geometry, propeller_x), 0},
+    {"tug.shaft_height", offsetof(gf_tug_geometry, shaft_height), 0},
+    {"tug.propeller_blades", offsetof(gf_tug_geometry, propeller_blades), 1},
+    {"tug.propeller_pitch_ratio", offsetof(gf_tug_geometry, propeller_pitch_ratio), 0},
+    {"tug.hub_diameter", offsetof(gf_tug_geometry, hub_diameter), 0},
+    {"tug.blade_chord", offsetof(gf_tug_geometry, blade_chord), 0},
+    {"tug.blade_thickness", offsetof(gf_tug_geometry, blade_thickness), 0},
+    {"tug.tip_clearance", offsetof(gf_tug_geometry, tip_clearance), 0},
+    {"tug.nozzle_length", offsetof(gf_tug_geometry, nozzle_length), 0},
+    {"tug.nozzle_thickness", offsetof(gf_tug_geometry, nozzle_thickness), 0},
+    {"tug.strut_thickness", offsetof(gf_tug_geometry, strut_thickness), 0},
+    {"tug.rudder_chord", offsetof(gf_tug_geometry, rudder_chord), 0},
+    {"tug.rudder_thickness_ratio", offsetof(gf_tug_geometry, rudder_thickness_ratio), 0},
+    {"tug.rudder_gap", offsetof(gf_tug_geometry, rudder_gap), 0},
+    {"tug.rudder_bottom_height", offsetof(gf_tug_geometry, rudder_bottom_height), 0},
+    {"tug.bilge_keel_x_aft", offsetof(gf_tug_geometry, bilge_keel_x_aft), 0},
+    {"tug.bilge_keel_x_fwd", offsetof(gf_tug_geometry, bilge_keel_x_fwd), 0},
+    {"tug.bilge_keel_depth", offsetof(gf_tug_geometry, bilge_keel_depth), 0},
+    {"tug.bilge_keel_thickness", offsetof(gf_tug_geometry, bilge_keel_thickness), 0},
+    {"tug.panels_across", offsetof(gf_tug_geometry, panels_across), 1},
+};
+
+int gf_tug_geometry_from_case(const gf_case *c, gf_tug_geometry *g, gf_error *err)
+{
+    gf_tug_geometry_default(g);
+    g->length_overall = gf_case_double(c, "ship.length");
+    g->breadth = gf_case_double(c, "ship.breadth");
+    g->depth = gf_case_double(c, "ship.depth");
+    g->draft = gf_case_double(c, "ship.draft");
+    for (size_t i = 0; i < sizeof tug_keys / sizeof tug_keys[0]; i++) {
+        char *field = (char *)g + tug_keys[i].offset;
+        if (tug_keys[i].is_int)
+            *(int *)field = gf_case_int(c, tug_keys[i].key);
+        else
+            *(double *)field = gf_case_double(c, tug_keys[i].key);
+    }
+    int rc = gf_tug_geometry_check(g, err);
+    if (rc)
+        gf_error_prefix(err, "case %s", gf_case_source(c));
     return rc;
 }

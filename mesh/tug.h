@@ -94,6 +94,12 @@ int gf_tug_geometry_check(const gf_tug_geometry *g, gf_error *err);
  * Initialises and finalizes Gmsh itself (see mesh/cad.h: not thread-safe). */
 int gf_tug_mesh(const gf_tug_geometry *g, double size, gf_mesh **out, gf_error *err);
 
+/* The geometry of a case: ship.length, ship.breadth, ship.depth, ship.draft and the
+ * tug.* keys (cases/case_schema.c, whose defaults are gf_tug_geometry_default's),
+ * checked with gf_tug_geometry_check. Mesh it with gf_tug_mesh(g, mesh.size). */
+struct gf_case;
+int gf_tug_geometry_from_case(const struct gf_case *c, gf_tug_geometry *g, gf_error *err);
+
 /* Build the same fused tug solid (uncut, up to the deck) and write it as an
  * OpenCASCADE .brep file at `path`, e.g. to pass it to a CAD tool or to gf_cad_mesh. */
 int gf_tug_write_brep(const gf_tug_geometry *g, const char *path, gf_error *err);

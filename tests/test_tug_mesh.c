@@ -12,6 +12,7 @@
 #include <gmshc.h>
 
 #include "mesh/cad.h"
+#include "mesh/hydrostatics.h"
 #include "mesh/mesh.h"
 #include "mesh/tug.h"
 
@@ -140,6 +141,11 @@ static void check_tug(const gf_tug_geometry *g, double size, tug_figures *f)
     /* equal for flat panels; recombined quads on curved faces are slightly warped */
     gf_assert_rel(v_normals, f->volume, 2e-3);
     assert_true(f->volume > 0);
+    /* the mesh helper's hydrostatics (int z n_z dS) on the same panels */
+    gf_hydrostatics hs;
+    assert_int_equal(gf_hydrostatics_compute(m, &hs, &err), GF_OK);
+    gf_assert_rel(hs.volume, f->volume, 2e-3);
+    gf_assert_close(hs.waterline_box[1][1] - hs.waterline_box[0][1], g->breadth, 0.01);
 
     const double za = -g->draft + g->shaft_height, Ri = 0.5 * g->propeller_diameter + g->tip_clearance;
     const double x_nle = g->propeller_x + 0.5 * g->nozzle_length;

@@ -1,0 +1,55 @@
+/* Tug geometry from a case file: schema defaults agree with gf_tug_geometry_default,
+ * overrides reach the geometry, inconsistent values are reported. */
+#include "tests/support/test_support.h"
+
+#include <string.h>
+
+#include "cases/case.h"
+#include "mesh/tug.h"
+
+static void test_tug_case_defaults(void **state)
+{
+    (void)state;
+    gf_error err = {0};
+    gf_case *c = gf_case_alloc(&err);
+    assert_non_null(c);
+    assert_int_equal(gf_case_load_string(c, "", "empty", &err), GF_OK);
+    gf_tug_geometry a, b;
+    gf_tug_geometry_default(&a);
+    assert_int_equal(gf_tug_geometry_from_case(c, &b, &err), GF_OK);
+    assert_memory_equal(&a, &b, sizeof a);
+    /* the paper's Table 2 through the ship section */
+    gf_assert_close(b.length_overall, 32.2, 0);
+    gf_assert_close(b.breadth, 9.1, 0);
+    gf_assert_close(b.depth, 4.5, 0);
+    gf_assert_close(b.draft, 3.8, 0);
+    gf_case_free(&c);
+}
+
+static void test_tug_case_overrides(void **state)
+{
+    (void)state;
+    gf_error err = {0};
+    gf_case *c = gf_case_alloc(&err);
+    assert_int_equal(gf_case_load_file(c, gf_test_path("cases/tug.cfg"), &err), GF_OK);
+    assert_int_equal(gf_case_set(c, "tug.rudder_chord=1.2", &err), GF_OK);
+    assert_int_equal(gf_case_set(c, "tug.propeller_blades=5", &err), GF_OK);
+    gf_tug_geometry g;
+    assert_int_equal(gf_tug_geometry_from_case(c, &g, &err), GF_OK);
+    gf_assert_close(g.rudder_chord, 1.2, 0);
+    assert_int_equal(g.propeller_blades, 5);
+    /* in range for the schema, inconsistent with the hull: the nozzle would hit the keel */
+    assert_int_equal(gf_case_set(c, "tug.shaft_height=0.6", &err), GF_OK);
+    assert_int_equal(gf_tug_geometry_from_case(c, &g, &err), GF_EINVAL);
+    assert_non_null(strstr(err.message, "shaft_height"));
+    gf_case_free(&c);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_tug_case_defaults),
+        cmocka_unit_test(test_tug_case_overrides),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
