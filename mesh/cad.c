@@ -412,32 +412,30 @@ int gf_cad_mesh_solids(const int *volume, int nvolume, const gf_cad_request *req
         rc = gf_cad_check(ierr, "fusing the solids", err);
     }
     free(cur);
-    /* Drop loose shapes (faces, curves, points bounding no solid), e.g. construction faces. */
+    /* Drop loose faces (bounding no solid, e.g. construction faces) so that only the
+     * body's boundary is meshed; their curves and points go with them when unused. */
     if (rc == GF_OK) {
         int *all = NULL, *vols = NULL, *bnd = NULL;
         size_t nall = 0, nvols = 0, nbnd = 0;
-        gmshModelOccGetEntities(&vols, &nvols, 3, &ierr);
         gmshModelOccSynchronize(&ierr);
+        gmshModelGetEntities(&vols, &nvols, 3, &ierr);
         if (nvols > 0)
-            gmshModelGetBoundary(vols, nvols, &bnd, &nbnd, 0, 0, 1, &ierr);
-        for (int d = 2; d >= 0 && ierr == 0; d--) {
-            gmshModelOccGetEntities(&all, &nall, d, &ierr);
-            for (size_t i = 0; i + 1 < nall; i += 2) {
-                int used = 0;
-                for (size_t j = 0; j + 1 < nbnd && !used; j += 2)
-                    used = bnd[j] == d && abs(bnd[j + 1]) == all[i + 1];
-                if (!used) {
-                    int one[2] = {d, all[i + 1]};
-                    gmshModelOccRemove(one, 2, 0, &ierr);
-                    ierr = 0;
-                }
+            gmshModelGetBoundary(vols, nvols, &bnd, &nbnd, 0, 0, 0, &ierr);
+        if (ierr == 0)
+            gmshModelOccGetEntities(&all, &nall, 2, &ierr);
+        for (size_t i = 0; i + 1 < nall && ierr == 0; i += 2) {
+            int used = 0;
+            for (size_t j = 0; j + 1 < nbnd && !used; j += 2)
+                used = bnd[j] == 2 && abs(bnd[j + 1]) == all[i + 1];
+            if (!used) {
+                int one[2] = {2, all[i + 1]};
+                gmshModelOccRemove(one, 2, 1, &ierr);
             }
-            gfree_dimtags(all);
-            all = NULL;
         }
+        gfree_dimtags(all);
         gfree_dimtags(vols);
         gfree_dimtags(bnd);
-        rc = gf_cad_check(ierr, "removing loose shapes", err);
+        rc = gf_cad_check(ierr, "removing loose faces", err);
     }
     if (rc)
         return rc;
