@@ -1,5 +1,8 @@
 #include "mesh/mesh_case.h"
 
+#include "mesh/cad.h"
+#include "mesh/tug.h"
+
 #include <math.h>
 #include <string.h>
 
@@ -58,11 +61,16 @@ int gf_mesh_from_case(const gf_case *c, gf_mesh **out, gf_error *err)
     } else if (strcmp(source, "box") == 0) {
         rc = gf_mesh_box(gf_case_double(c, "mesh.length"), gf_case_double(c, "mesh.breadth"),
                          gf_case_double(c, "mesh.draft"), size, &opt, out, err);
-    } else if (strcmp(source, "tug") == 0 || strcmp(source, "cad") == 0) {
-        return GF_ERROR(err, GF_EUNSUPPORTED,
-                        "mesh.source = \"%s\": the tug generator is not in this build yet (use hemisphere, sphere, "
-                        "cylinder, box or file)",
-                        source);
+    } else if (strcmp(source, "tug") == 0) {
+        gf_tug_geometry geometry;
+        rc = gf_tug_geometry_from_case(c, &geometry, err);
+        if (rc == GF_OK)
+            rc = gf_tug_mesh(&geometry, size, out, err);
+    } else if (strcmp(source, "cad") == 0) {
+        const char *path = gf_case_string(c, "mesh.file");
+        if (*path == '\0')
+            return GF_ERROR(err, GF_EINVAL, "mesh.source = \"cad\" needs mesh.file (a .step, .iges or .brep file)");
+        rc = gf_cad_mesh(path, size, gf_case_double(c, "cad.waterplane_z"), out, err);
     } else {
         return GF_ERROR(err, GF_EINVAL, "mesh.source = \"%s\": expected tug, hemisphere, sphere, cylinder, box, file or cad",
                         source);
@@ -87,7 +95,13 @@ int gf_mesh_case_stability(const gf_case *c, const gf_hydrostatics *hs, const do
         memcpy(cog, cog_override, sizeof cog);
         *have_cog = 1;
     } else if (gm_t > 0) {
-        /* GM_T = KB + BM_T - KG, heights in one frame: zg = zb + BM_T - GM_T. */
+        /* GM_T = KB + BM_T - KG, heights in one frame: zg = zb + BM_T - GM_T. Unless ship.cog
+         * says otherwise, the CoG stands on the vertical through the centre of buoyancy: the
+         * free-floating equilibrium at the meshed draft and trim (no heel or trim moment). */
+        if (!gf_case_is_set(c, "ship.cog")) {
+            cog[0] = hs->cob[0];
+            cog[1] = hs->cob[1];
+        }
         cog[2] = hs->cob[2] + hs->bm_t - gm_t;
         *have_cog = 1;
     } else if (gf_case_is_set(c, "ship.cog")) {

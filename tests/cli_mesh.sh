@@ -111,7 +111,8 @@ printf 'mesh = {\n  source = "box";\n  colour = "red";\n};\n' > "$tmp/key.cfg"
 bad 1 "key.cfg:3: unknown key 'mesh.colour'" "$tmp/key.cfg"
 printf 'solid s\nfacet normal 0 0 -1\nouter loop\nvertex 0 0 -1\nvertex 0 1 -1\nvertex 1 0 -1\nendloop\nendfacet\nendsolid s\n' > "$tmp/open.stl"
 bad 1 "open.stl: the surface is not closed.*triangle 1" "$tmp/open.stl"
-bad 6 "tug generator is not in this build" --set mesh.source=tug
+bad 1 "needs mesh.file" --set mesh.source=cad
+bad 1 "tug.skeg_thickness" --set tug.skeg_thickness=-1
 bad 1 "sphere: centre depth 0.5 must exceed the radius 1" --set mesh.source=sphere --set mesh.depth=0.5
 $g mesh --cog 1,2 "$cyl" 2>/dev/null; [ $? -eq 2 ] || fail "--cog with two numbers is not a usage error"
 $g mesh --bogus 2>/dev/null; [ $? -eq 2 ] || fail "unknown option exit code"

@@ -65,9 +65,10 @@ static void test_file_and_unsupported(void **state)
     assert_int_equal(gf_mesh_from_case(c, &m, &err), GF_EINVAL);
     assert_non_null(strstr(err.message, "mesh.file"));
     gf_case_free(&c);
-    c = load("mesh = { source = \"tug\"; };");
+    c = load("mesh = { source = \"cad\"; };");
     gf_error e2 = {0};
-    assert_int_equal(gf_mesh_from_case(c, &m, &e2), GF_EUNSUPPORTED);
+    assert_int_equal(gf_mesh_from_case(c, &m, &e2), GF_EINVAL);
+    assert_non_null(strstr(e2.message, "needs mesh.file"));
     assert_null(m);
     gf_case_free(&c);
 }
