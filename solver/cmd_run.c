@@ -55,7 +55,9 @@ static int run_one(const gf_cli *cli, const gf_case *c, const char *hydro, int g
     gf_progress_end(&prog);
     if (rc == GF_OK) {
         *sum = gf_td_get_results(s.td)->summary;
-        gf_run_meta meta = {gf_case_text(c), gf_case_hash(c), s.radiation, s.params.dt, anti};
+        gf_run_meta meta = {gf_case_text(c), gf_case_hash(c), s.radiation, s.params.dt, anti,
+                            gf_case_double(c, "sim.field_every"), {0}, s.params.ramp_s};
+        gf_case_doubles(c, "sim.field_grid", meta.field_grid, 6);
         rc = gf_run_h5_write(out, gf_td_get_results(s.td), s.waves, &meta, err);
     }
     gf_sim_release(&s);

@@ -90,7 +90,7 @@ static int run_paper(const gf_cli *cli, const gf_case *c, gf_error *err)
         }
         gf_td_statistics(&r, gf_case_double(c, "sim.transient"), &r.summary);
         r.summary.wall_s = wall;
-        gf_run_meta meta = {gf_case_text(c), gf_case_hash(c), "paper model (roll only)", pp.dt, pr.anti_roll};
+        gf_run_meta meta = {gf_case_text(c), gf_case_hash(c), "paper model (roll only)", pp.dt, pr.anti_roll, 0.0, {0}, 0.0};
         rc = gf_run_h5_write(cli->output ? cli->output : "run.h5", &r, NULL, &meta, err);
         if (rc == GF_OK && cli->json) {
             gf_json j;
@@ -156,7 +156,9 @@ int gf_cmd_sim(int argc, char **argv)
     int rc = gf_sim_run(&s, gf_progress_callback, &prog, &err);
     gf_progress_end(&prog);
     if (rc == GF_OK) {
-        gf_run_meta meta = {gf_case_text(c), gf_case_hash(c), s.radiation, s.params.dt, NAN};
+        gf_run_meta meta = {gf_case_text(c), gf_case_hash(c), s.radiation, s.params.dt, NAN,
+                            gf_case_double(c, "sim.field_every"), {0}, s.params.ramp_s};
+        gf_case_doubles(c, "sim.field_grid", meta.field_grid, 6);
         rc = gf_run_h5_write(cli.output ? cli.output : "run.h5", gf_td_get_results(s.td), s.waves, &meta, &err);
     }
     if (rc == GF_OK) {

@@ -108,6 +108,53 @@ static int write_all(hid_t f, const gf_td_results *r, const gf_waves *w, const g
     H5Gclose(c);
     H5Gclose(wv);
 
+    if (m && m->field_dt > 0.0 && w && nt > 0) {
+        int nx = (int)m->field_grid[2], ny = (int)m->field_grid[5];
+        double tend = r->t[nt - 1];
+        int nf = (int)floor(tend / m->field_dt + 1e-9) + 1;
+        double *x = malloc(sizeof(double) * (size_t)nx), *y = malloc(sizeof(double) * (size_t)ny);
+        double *tt = malloc(sizeof(double) * (size_t)nf), *e = malloc(sizeof(double) * (size_t)nf * nx * ny);
+        if (!x || !y || !tt || !e) {
+            free(x);
+            free(y);
+            free(tt);
+            free(e);
+            return 1;
+        }
+        for (int i = 0; i < nx; i++)
+            x[i] = m->field_grid[0] + (nx > 1 ? (m->field_grid[1] - m->field_grid[0]) * i / (nx - 1) : 0.0);
+        for (int i = 0; i < ny; i++)
+            y[i] = m->field_grid[3] + (ny > 1 ? (m->field_grid[4] - m->field_grid[3]) * i / (ny - 1) : 0.0);
+        for (int k = 0; k < nf; k++) {
+            tt[k] = k * m->field_dt;
+            double *fr = e + (long)k * nx * ny;
+            gf_waves_elevation_grid(w, tt[k], x, nx, y, ny, fr);
+            double rmp = (m->ramp_s > 0.0 && tt[k] < m->ramp_s) ? 0.5 * (1.0 - cos(M_PI * tt[k] / m->ramp_s)) : 1.0;
+            for (long q = 0; q < (long)nx * ny; q++)
+                fr[q] *= rmp;
+        }
+        hid_t fg = H5Gcreate2(f, "field", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+        bad |= dataset(fg, "x", 1, (hsize_t)nx, 0, x, "m", "grid x (forward)");
+        bad |= dataset(fg, "y", 1, (hsize_t)ny, 0, y, "m", "grid y (to port)");
+        bad |= dataset(fg, "time", 1, (hsize_t)nf, 0, tt, "s", "time of the frames");
+        hsize_t d3[3] = {(hsize_t)nf, (hsize_t)ny, (hsize_t)nx};
+        hid_t sp = H5Screate_simple(3, d3, NULL);
+        hid_t ds = H5Dcreate2(fg, "elevation", H5T_NATIVE_DOUBLE, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+        bad |= ds < 0 || H5Dwrite(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, e) < 0;
+        if (ds >= 0) {
+            bad |= attr_string(ds, "units", "m");
+            bad |= attr_string(ds, "description",
+                               "incident-wave elevation [Nf][ny][nx] (approximation: no diffracted or radiated waves)");
+            H5Dclose(ds);
+        }
+        H5Sclose(sp);
+        H5Gclose(fg);
+        free(x);
+        free(y);
+        free(tt);
+        free(e);
+    }
+
     hid_t fo = H5Gcreate2(f, "forces", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
     const char *fn[5] = {"excitation", "radiation", "restoring", "viscous", "gyro"};
     for (int q = 0; q < 5; q++) {
@@ -144,11 +191,62 @@ static int write_all(hid_t f, const gf_td_results *r, const gf_waves *w, const g
     return bad;
 }
 
+/* run.xmf next to path: a temporal collection over /field/elevation (XDMF 2). */
+static int write_xmf(const char *path, const gf_run_meta *m, int nf, gf_error *err)
+{
+    char xmf[4096], tmp[4200];
+    size_t len = strlen(path);
+    if (len > 3 && strcmp(path + len - 3, ".h5") == 0)
+        snprintf(xmf, sizeof xmf, "%.*s.xmf", (int)(len - 3), path);
+    else
+        snprintf(xmf, sizeof xmf, "%s.xmf", path);
+    snprintf(tmp, sizeof tmp, "%s.tmp.%ld", xmf, (long)getpid());
+    const char *base = strrchr(path, '/');
+    base = base ? base + 1 : path;
+    FILE *f = fopen(tmp, "w");
+    if (f == NULL)
+        return GF_ERROR(err, GF_EIO, "cannot create %s", tmp);
+    int nx = (int)m->field_grid[2], ny = (int)m->field_grid[5];
+    double dx = nx > 1 ? (m->field_grid[1] - m->field_grid[0]) / (nx - 1) : 1.0;
+    double dy = ny > 1 ? (m->field_grid[4] - m->field_grid[3]) / (ny - 1) : 1.0;
+    fprintf(f, "<?xml version=\"1.0\" ?>\n<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n<Xdmf Version=\"2.0\">\n <Domain>\n");
+    fprintf(f, "  <Grid Name=\"free_surface\" GridType=\"Collection\" CollectionType=\"Temporal\">\n");
+    for (int k = 0; k < nf; k++) {
+        fprintf(f, "   <Grid Name=\"frame%d\" GridType=\"Uniform\">\n", k);
+        fprintf(f, "    <Time Value=\"%.9g\"/>\n", k * m->field_dt);
+        fprintf(f, "    <Topology TopologyType=\"3DCoRectMesh\" Dimensions=\"1 %d %d\"/>\n", ny, nx);
+        fprintf(f, "    <Geometry GeometryType=\"ORIGIN_DXDYDZ\">\n");
+        fprintf(f, "     <DataItem Dimensions=\"3\" NumberType=\"Float\" Format=\"XML\">0 %.9g %.9g</DataItem>\n",
+                m->field_grid[3], m->field_grid[0]);
+        fprintf(f, "     <DataItem Dimensions=\"3\" NumberType=\"Float\" Format=\"XML\">1 %.9g %.9g</DataItem>\n", dy, dx);
+        fprintf(f, "    </Geometry>\n");
+        fprintf(f, "    <Attribute Name=\"elevation\" AttributeType=\"Scalar\" Center=\"Node\">\n");
+        fprintf(f, "     <DataItem ItemType=\"HyperSlab\" Dimensions=\"1 %d %d\" Type=\"HyperSlab\">\n", ny, nx);
+        fprintf(f, "      <DataItem Dimensions=\"3 3\" Format=\"XML\">%d 0 0 1 1 1 1 %d %d</DataItem>\n", k, ny, nx);
+        fprintf(f, "      <DataItem Dimensions=\"%d %d %d\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">%s:/field/elevation</DataItem>\n",
+                nf, ny, nx, base);
+        fprintf(f, "     </DataItem>\n    </Attribute>\n   </Grid>\n");
+    }
+    fprintf(f, "  </Grid>\n </Domain>\n</Xdmf>\n");
+    if (fclose(f) != 0 || rename(tmp, xmf) != 0) {
+        remove(tmp);
+        return GF_ERROR(err, GF_EIO, "cannot write %s", xmf);
+    }
+    return GF_OK;
+}
+
 int gf_run_h5_write(const char *path, const gf_td_results *r, const gf_waves *w, const gf_run_meta *meta,
                     gf_error *err)
 {
     if (path == NULL || r == NULL)
         return GF_ERROR(err, GF_EINVAL, "run.h5 writer needs a path and results");
+    if (meta && meta->field_dt > 0.0) {
+        double nx = meta->field_grid[2], ny = meta->field_grid[5];
+        if (!(nx >= 1 && ny >= 1 && nx == floor(nx) && ny == floor(ny) && nx * ny <= 1e6))
+            return GF_ERROR(err, GF_EINVAL, "field grid needs integer nx, ny >= 1 with nx ny <= 1e6 (got %g, %g)", nx, ny);
+        if (r->nt > 0 && r->t[r->nt - 1] / meta->field_dt > 1e5)
+            return GF_ERROR(err, GF_EINVAL, "sim.field_every = %g s gives more than 1e5 frames", meta->field_dt);
+    }
     char tmp[4096];
     if (snprintf(tmp, sizeof tmp, "%s.tmp.%ld", path, (long)getpid()) >= (int)sizeof tmp)
         return GF_ERROR(err, GF_EINVAL, "output path too long: %s", path);
@@ -170,6 +268,8 @@ int gf_run_h5_write(const char *path, const gf_td_results *r, const gf_waves *w,
         } else if (rename(tmp, path) != 0) {
             rc = GF_ERROR(err, GF_EIO, "cannot rename %s to %s", tmp, path);
             remove(tmp);
+        } else if (meta && meta->field_dt > 0.0 && w && r->nt > 0) {
+            rc = write_xmf(path, meta, (int)floor(r->t[r->nt - 1] / meta->field_dt + 1e-9) + 1, err);
         }
     }
     H5Eset_auto2(H5E_DEFAULT, func, data);

@@ -341,6 +341,29 @@ double gf_waves_elevation(const gf_waves *w, double x, double y, double t)
     return eta;
 }
 
+void gf_waves_elevation_grid(const gf_waves *w, double t, const double *x, int nx, const double *y, int ny,
+                             double *out)
+{
+    double b = w->heading * M_PI / 180.0, cb = cos(b), sb = sin(b);
+    for (long q = 0; q < (long)nx * ny; q++)
+        out[q] = 0.0;
+    double complex *ex = malloc(sizeof(double complex) * (size_t)(nx > 0 ? nx : 1));
+    if (ex == NULL)
+        return;
+    for (int k = 0; k < w->n; k++) {
+        double complex a = w->amplitude[k] * cexp(I * (w->omega[k] * t + w->phase[k]));
+        for (int ix = 0; ix < nx; ix++)
+            ex[ix] = a * cexp(-I * w->wavenumber[k] * x[ix] * cb);
+        for (int iy = 0; iy < ny; iy++) {
+            double complex ey = cexp(-I * w->wavenumber[k] * y[iy] * sb);
+            double *row = out + (long)iy * nx;
+            for (int ix = 0; ix < nx; ix++)
+                row[ix] += creal(ex[ix] * ey);
+        }
+    }
+    free(ex);
+}
+
 /* ---- excitation interpolation ---------------------------------------------------------- */
 
 /* Magnitude and phase interpolation between two complex values with weight t in [0, 1];

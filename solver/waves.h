@@ -128,6 +128,12 @@ void gf_waves_free(gf_waves **w);
 /* Elevation eta(x, y, t) (m). */
 double gf_waves_elevation(const gf_waves *w, double x, double y, double t);
 
+/* Incident-wave elevation on a rectangular grid at time t: out[iy][ix] at (x[ix], y[iy]),
+ * by separable phasors exp(-i k x cos b) exp(-i k y sin b) (one complex product per component
+ * and point, no trigonometry in the loop). */
+void gf_waves_elevation_grid(const gf_waves *w, double t, const double *x, int nx, const double *y, int ny,
+                             double *out);
+
 /* Complex excitation coefficients c[k][m] = a_k X_m(w_k, beta) exp(i phi_k) (N, N m) for the
  * 6 modes, so that F_m(t) = Re sum_k c[k][m] exp(i w_k t). outside_fraction (may be NULL)
  * receives the fraction of sum a_k^2 at frequencies outside the hydro table. */

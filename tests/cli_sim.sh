@@ -12,6 +12,12 @@ for k in roll_mean_amplitude_deg roll_significant_amplitude_deg roll_rms_deg pre
 done
 [ -s "$dir/run.h5" ] || { echo "run.h5 not written"; exit 1; }
 ls "$dir" | grep -q tmp && { echo "temporary file left behind"; exit 1; }
+# the free-surface field: run.xmf next to run.h5, one frame per second
+"$gf" sim --quiet -o "$dir/f.h5" --set 'sim.hydro="analytic"' --set sim.duration=10 --set sim.field_every=1 \
+  --set 'sim.field_grid=[-20.0, 20.0, 5.0, -10.0, 10.0, 3.0]' || { echo "sim with field failed"; exit 1; }
+[ -s "$dir/f.xmf" ] || { echo "f.xmf not written"; exit 1; }
+[ "$(grep -c '<Time Value' "$dir/f.xmf")" -eq 11 ] || { echo "expected 11 frames in f.xmf"; exit 1; }
+grep -q 'f.h5:/field/elevation' "$dir/f.xmf" || { echo "f.xmf does not point at f.h5:/field/elevation"; exit 1; }
 # a time step that is not a number of the right range: usage of the case schema
 "$gf" sim --quiet -o "$dir/bad.h5" --set 'sim.hydro="analytic"' --set sim.dt=-1 2>"$dir/err"; rc=$?
 [ "$rc" -eq 1 ] || { echo "expected exit 1 for sim.dt=-1, got $rc"; exit 1; }

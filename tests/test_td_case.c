@@ -73,7 +73,7 @@ static void test_hydro_h5_round_trip_run(void **state)
     H5Fclose(file);
 
     /* run.h5 keeps the summary. */
-    gf_run_meta meta = {gf_case_text(cf), gf_case_hash(cf), "state_space", 0.01, NAN};
+    gf_run_meta meta = {gf_case_text(cf), gf_case_hash(cf), "state_space", 0.01, NAN, 0.0, {0}, 0.0};
     assert_int_equal(gf_run_h5_write(out, rf, f.waves, &meta, &err), 0);
     file = H5Fopen(out, H5F_ACC_RDONLY, H5P_DEFAULT);
     hid_t g = H5Gopen2(file, "/summary", H5P_DEFAULT);

@@ -232,6 +232,15 @@ static void test_dispersion_and_regular(void **state)
     double lambda = 2 * M_PI / w->wavenumber[0], c = cos(M_PI / 4);
     gf_assert_close(gf_waves_elevation(w, 0.25 * lambda * c, 0.25 * lambda * c, 0), 0.0, 1e-12);
     gf_waves_free(&w);
+    /* The grid evaluation equals the pointwise one (an irregular sea). */
+    gf_wave_params q = {"pm", 1.5, 4.0, GF_PERIOD_PEAK, 0.0, 60.0, 3, 40, 0.0, 0.0, 16.0, g};
+    assert_int_equal(gf_waves_synthesise(&q, &w, &err), 0);
+    double xs[3] = {-10, 0, 7.5}, ys[2] = {-3, 4}, grid[6];
+    gf_waves_elevation_grid(w, 12.3, xs, 3, ys, 2, grid);
+    for (int iy = 0; iy < 2; iy++)
+        for (int ix = 0; ix < 3; ix++)
+            gf_assert_close(grid[iy * 3 + ix], gf_waves_elevation(w, xs[ix], ys[iy], 12.3), 1e-12);
+    gf_waves_free(&w);
     /* Bad input gets an error. */
     p.period = -1.0;
     assert_int_equal(gf_waves_synthesise(&p, &w, &err), GF_EINVAL);
