@@ -7,11 +7,7 @@
 #include "solver/status.h"
 
 static const gf_command commands[] = {
-    {"case", "check a case file, print its effective keys and hash, list all keys", gf_cmd_case},
-    {"mesh", "make or read a mesh, check it, print its hydrostatics, write mesh.vtu and mesh.gdf", gf_cmd_mesh},
-    {"sim", "time-domain run: Cummins equation, waves, gyro; writes run.h5", gf_cmd_sim},
-    {"run", "mesh, BEM (cached hydro.h5) and sim with the gyro off and on; anti-roll rate", gf_cmd_run},
-    {"green", "free-surface Green function G and its gradient for points on stdin", gf_cmd_green},
+#include "solver/command_table.h"
     {NULL, NULL, NULL}
 };
 
