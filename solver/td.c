@@ -17,6 +17,8 @@ struct gf_td {
     double mass[36];            /* M + A_inf (selected block, LU factors) */
     int piv[6];
     double mfull[36];           /* M + A_inf (full, for the energy) */
+    double ainf[36];            /* A_inf used: the table's, or Ogilvie's estimate (ainf_estimated) */
+    int ainf_estimated;
     double C[36], Blin[36], Bq[6];
     /* radiation */
     gf_radiation_ss *ss_own;
@@ -153,9 +155,23 @@ gf_td *gf_td_alloc(const gf_td_params *pin, const gf_hydro *h, const gf_waves *w
     for (int i = 0; i < 6; i++)
         if (p.modes & (1 << i))
             td->sel[td->nsel++] = i;
+    /* A_inf: the table's when it has the w = inf solution; otherwise (e.g. a BEMIO file
+     * without it) estimated from A(w) and K(t) by Ogilvie's relation (radiation_memory.h). */
+    memcpy(td->ainf, h->added_mass_inf, sizeof td->ainf);
+    if (!h->has_limits && p.radiation != GF_TD_RADIATION_NONE) {
+        gf_retardation *r = NULL;
+        if (gf_retardation_compute(h, p.memory_s, 0.05, &r, err)) {
+            gf_error_prefix(err, "estimating A_inf (the hydro table has no w = inf solution)");
+            gf_td_free(&td);
+            return NULL;
+        }
+        memcpy(td->ainf, r->added_mass_inf, sizeof td->ainf);
+        td->ainf_estimated = 1;
+        gf_retardation_free(&r);
+    }
     /* Matrices: finite, and the selected mass block positive on its diagonal. */
     for (int q = 0; q < 36; q++) {
-        td->mfull[q] = h->mass[q] + h->added_mass_inf[q];
+        td->mfull[q] = h->mass[q] + td->ainf[q];
         td->C[q] = h->restoring[q];
         td->Blin[q] = p.linear_damping[q];
         if (!isfinite(td->mfull[q]) || !isfinite(td->C[q]) || !isfinite(td->Blin[q])) {
@@ -165,15 +181,10 @@ gf_td *gf_td_alloc(const gf_td_params *pin, const gf_hydro *h, const gf_waves *w
             return NULL;
         }
     }
-    if (!h->has_limits && p.radiation != GF_TD_RADIATION_NONE) {
-        GF_ERROR(err, GF_EINVAL, "hydro table has no infinite-frequency added mass (needed by Cummins' equation)");
-        gf_td_free(&td);
-        return NULL;
-    }
     for (int a = 0; a < td->nsel && p.radiation != GF_TD_RADIATION_NONE; a++) {
         /* A mode the BEM did not solve has no A_inf, no B(w) and no excitation in the table. */
         int i = td->sel[a];
-        double any = fabs(h->added_mass_inf[i * 7]);
+        double any = fabs(td->ainf[i * 7]);
         for (int f = 0; f < h->nfreq; f++)
             any += fabs(h->damping[gf_hydro_ij(f, i, i)]) + fabs(h->added_mass[gf_hydro_ij(f, i, i)]);
         if (any == 0.0) {
@@ -211,7 +222,7 @@ gf_td *gf_td_alloc(const gf_td_params *pin, const gf_hydro *h, const gf_waves *w
         if (p.ss) {
             td->ss = p.ss;
         } else {
-            if (gf_radiation_ss_identify(h, h->added_mass_inf, p.ss_tolerance, p.ss_max_order, &td->ss_own, err)) {
+            if (gf_radiation_ss_identify(h, td->ainf, p.ss_tolerance, p.ss_max_order, &td->ss_own, err)) {
                 gf_error_prefix(err, "radiation state space");
                 gf_td_free(&td);
                 return NULL;
@@ -339,6 +350,11 @@ gf_td *gf_td_alloc(const gf_td_params *pin, const gf_hydro *h, const gf_waves *w
 const gf_td_results *gf_td_get_results(const gf_td *td) { return &td->res; }
 const gf_radiation_ss *gf_td_state_space(const gf_td *td) { return td->ss; }
 double gf_td_excitation_outside_fraction(const gf_td *td) { return td->outside; }
+int gf_td_added_mass_inf(const gf_td *td, double ainf[36])
+{
+    memcpy(ainf, td->ainf, sizeof td->ainf);
+    return td->ainf_estimated;
+}
 
 /* Excitation (6 modes) and elevation at the origin for phasors (zr, zi). Four partial sums
  * in a fixed order (deterministic, and independent chains the CPU can overlap). */
@@ -484,7 +500,7 @@ static void rhs(const gf_td *td, double t, const double *y, const double exc[6],
         for (int i = 0; i < 6; i++) {
             double ai = 0.0;
             for (int j = 0; j < 6; j++)
-                ai += td->h->added_mass_inf[i * 6 + j] * acc[j];
+                ai += td->ainf[i * 6 + j] * acc[j];
             forces[0 * 6 + i] = Fe[i];
             forces[1 * 6 + i] = Fr[i] - ai;
             forces[2 * 6 + i] = Fc[i];

@@ -15,6 +15,9 @@
  * (the gimbal equation holds q'). Controllers are sampled at their own rate between steps
  * (zero-order hold); the time step must divide the controller period.
  *
+ * A_inf is the table's w = inf solution, or, when the table has none (has_limits = 0, e.g. a
+ * BEMIO file without it), Ogilvie's estimate from A(w) and K(t) (gf_td_added_mass_inf).
+ *
  * Scheme: classical fixed-step 4th-order Runge-Kutta on [x, x', radiation states, attachment
  * states] (explicit; the step must resolve the fastest radiation pole: |lambda| dt < 2.5 is
  * checked). Modes not selected are held at zero. Small rotations: (p, q, r) = (x4', x5', x6'). */
@@ -118,6 +121,9 @@ const gf_radiation_ss *gf_td_state_space(const gf_td *td);
 /* Fraction of the wave variance (sum a_k^2) at frequencies outside the hydro table, where the
  * excitation is held at the table's end value. */
 double gf_td_excitation_outside_fraction(const gf_td *td);
+/* The A_inf used (copied to ainf); returns 1 if it was estimated by Ogilvie's relation
+ * because the table had no w = inf solution (has_limits = 0). */
+int gf_td_added_mass_inf(const gf_td *td, double ainf[36]);
 void gf_td_free(gf_td **td);
 
 /* Summary statistics of recorded series (used by gf_td_run; public for the paper model and tests). */

@@ -157,7 +157,7 @@ int gf_sim_setup(const gf_case *c, const char *hydro_path, int gyro_on, gf_sim *
     }
     /* The radiation memory goes into the hydro.h5 it came from (BEMIO's impulse_response_fun
      * and state_space groups), so WEC-Sim users and later runs see what was used. */
-    if (strcmp(hp, "analytic") != 0 && gf_case_bool(c, "sim.store_radiation") && s->hydro->has_limits) {
+    if (strcmp(hp, "analytic") != 0 && gf_case_bool(c, "sim.store_radiation")) {
         gf_retardation *ret = NULL;
         rc = gf_retardation_compute(s->hydro, p->memory_s, fmax(p->dt, 0.01), &ret, err);
         if (rc == GF_OK)

@@ -229,6 +229,8 @@ static void test_state_space_vs_convolution(void **state)
         }
         if (sea)
             gf_assert_rel(r[0]->summary.roll_significant_amplitude_deg, r[1]->summary.roll_significant_amplitude_deg, 0.01);
+        double ainf[36];
+        assert_int_equal(gf_td_added_mass_inf(td[0], ainf), 0);
         gf_td_free(&td[0]);
         gf_td_free(&td[1]);
     }
@@ -326,6 +328,37 @@ static void test_time_step_convergence(void **state)
 
 /* Errors before a run: a time step that does not divide the controller period, a selected
  * mode missing from the table, a step too large for the radiation poles. */
+/* A table without the w = inf solution: A_inf from Ogilvie's relation, the run as with the
+ * exact A_inf within 1 %. */
+static void test_estimated_inf(void **state)
+{
+    (void)state;
+    gf_error err = {0};
+    gf_td_params p = {0};
+    p.dt = 0.02;
+    p.duration = 60.0;
+    p.modes = (1 << 2) | (1 << 3);
+    p.linear_damping[21] = 53360.0;
+    p.x0[3] = 0.05;
+    p.x0[2] = 0.1;
+    gf_td *a = gf_td_alloc(&p, hydro, NULL, NULL, 0, &err);
+    hydro->has_limits = 0;
+    gf_td *b = gf_td_alloc(&p, hydro, NULL, NULL, 0, &err);
+    hydro->has_limits = 1;
+    assert_non_null(a);
+    assert_non_null(b);
+    double ainf[36];
+    assert_int_equal(gf_td_added_mass_inf(b, ainf), 1);
+    gf_assert_rel(ainf[21], ship.mode[3].added_mass_inf, 0.01);
+    assert_int_equal(gf_td_run(a, NULL, NULL, &err), 0);
+    assert_int_equal(gf_td_run(b, NULL, NULL, &err), 0);
+    double rms, d = rms_diff(gf_td_get_results(a), gf_td_get_results(b), 3, &rms);
+    print_message("estimated A_inf: roll rms diff %.2e of rms %.3g\n", d / rms, rms);
+    assert_true(d < 0.01 * rms);
+    gf_td_free(&a);
+    gf_td_free(&b);
+}
+
 static void test_checks(void **state)
 {
     (void)state;
@@ -379,6 +412,7 @@ int main(void)
         cmocka_unit_test(test_state_space_vs_convolution),
         cmocka_unit_test(test_energy_gyro),
         cmocka_unit_test(test_time_step_convergence),
+        cmocka_unit_test(test_estimated_inf),
         cmocka_unit_test(test_checks),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
