@@ -42,14 +42,29 @@
  *
  * (c) Any smooth or log-singular kernel (the wave part of a gf_green) by tensor Gauss-Legendre
  *     points on the bilinear map of the panel (a triangle is a quad with its last vertex
- *     doubled), adaptively subdivided: a (sub)panel is split in four while it is close to the
- *     kernel's singular point (for the free-surface Green function: the image of x above the
- *     free surface, where the wave part behaves like log(r1)) or large against the kernel's length
- *     scale (1/k); otherwise it gets the fewest points (1..8 per direction) whose Gauss error
- *     estimate is below the tolerance. See gf_panel_quadrature.
+ *     doubled). Each (sub)panel gets the fewest points (1..8 per direction) whose Gauss error
+ *     estimate (Abramowitz & Stegun 25.4.30 for a wave of length `length`, and for a log
+ *     singularity at the distance of the kernel's singular point: for the free-surface Green
+ *     function the image of x above z = 0, where the wave part behaves like log r1) is below
+ *     tol. Too close to the singular point for that, but small against `length`: Duffy's
+ *     transformation about the nearest point of the panel, in angular and geometrically graded
+ *     radial coordinates (exact for the 1/r of the gradient, smooth for the log). Too large
+ *     against `length`: split in four and repeat. See gf_panel_quadrature.
+ *     Non-convex quads: exact in (a), (b) and in the whole-panel Duffy rule (triangles seen from
+ *     behind count negatively); the split sub-panels assume the bilinear map is one-to-one, as it
+ *     is for convex quads (non-convex ones are best split into two triangles by the mesher).
  *
  * (d) gf_panel_influence sums (a), (b) and (c) for a gf_green (per frequency set-up in a
  *     gf_panel_green).
+ *
+ * Use in a BEM: build each panel once with gf_panel_from_mesh (its plane goes through the
+ * mesh's centroid, so that the mesh centroid used as collocation point is exactly in the plane
+ * of its own panel even for a warped quad: the self term then takes the limit given by side);
+ * precompute image panels with gf_panel_reflect if the Rankine images are wanted separately.
+ * `side` is relative to the panel's own normal: +1 approaches from the side n points to (the
+ * water, for hull panels). For a lid panel in z = 0 the free-surface image panel coincides
+ * with the panel with its normal flipped; gf_panel_rankine_image carries the same physical
+ * approach over to it (side * sign(n . n')), so both terms take the same one-sided limit.
  *
  * Everything is reentrant and thread-safe (no global state); no I/O. */
 #ifndef GF_PANEL_INTEGRALS_H
@@ -146,7 +161,9 @@ typedef struct gf_panel_quadrature_rule {
                              singular point (1/k for waves of wavenumber k; INFINITY if none) */
     int has_singular;     /* 1 if the kernel is singular (at most log) at `singular` */
     double singular[3];   /* m: that point (for the wave part: x reflected in z = 0) */
-    double tol;           /* target relative error of the Gauss rules (e.g. 1e-8) */
+    double tol;           /* target relative error (e.g. 1e-8): chooses the Gauss counts, and
+                             8 / 6 / 4 points per direction of the Duffy rule for tol < 1e-7 /
+                             < 1e-5 / else. An estimate, not a bound (tests: within 2 tol) */
     int max_level;        /* most subdivision levels (each level halves the size), e.g. 14 */
 } gf_panel_quadrature_rule;
 
@@ -175,7 +192,12 @@ typedef struct gf_panel_green {
     double zshift[GF_PANEL_MAX_TERMS]; /* [nterm] (m) */
 } gf_panel_green;
 
-/* Set up for green (allocated with depth and K). */
+/* Set up for green, which was allocated with this depth and K (checked: GF_EINVAL if not).
+ * tol and max_level may be changed afterwards: tol is the target relative error of each
+ * panel's wave-part integral; on a ship mesh (tests/bench_panel.c) it costs on average about
+ * 28 / 18 / 10 Green-function evaluations per panel pair at tol 1e-8 / 1e-6 / 1e-4 for a 2 s
+ * wave and 13 / 8 / 5 for a 20 s wave (1 m panels); pairs near the free-surface singularity
+ * take a few thousand. */
 int gf_panel_green_init(gf_panel_green *pg, const gf_green *green, double depth, double K,
                         gf_error *err);
 

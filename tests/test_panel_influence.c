@@ -4,7 +4,8 @@
  * (graded towards x's own image) and to the wave part (graded towards x reflected in z = 0),
  * for deep water and for h = 16 m, at points from on the panel to 100 panel sizes away.
  * grad_xi of the wave part in the reference comes from reciprocity, G(x, xi) = G(xi, x), which
- * is itself checked here. */
+ * is itself checked here. Finite-depth references use few points: the finite-depth Green function
+ * is the expensive one. */
 #include "tests/support/test_support.h"
 
 #include <complex.h>
@@ -12,25 +13,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#if defined(__has_include)
-#if __has_include("solver/green.h")
-#define GF_PANEL_HAVE_GREEN 1
-#endif
-#endif
-
-#ifndef GF_PANEL_HAVE_GREEN
-/* solver/green.h (the green area) is not on this branch yet: nothing to test against. */
-static void test_needs_green(void **state)
-{
-    (void)state;
-    skip();
-}
-int main(void)
-{
-    const struct CMUnitTest tests[] = {cmocka_unit_test(test_needs_green)};
-    return cmocka_run_group_tests(tests, NULL, NULL);
-}
-#else
 #include "solver/green.h"
 #include "solver/panel_integrals.h"
 #include "tests/test_panel_reference.h"
@@ -261,6 +243,55 @@ static void test_self_terms(void **state)
     }
 }
 
+/* Points exactly on vertices and edges of panels in and at the free surface: no error, no
+ * NaN (deep water; the finite-depth kernel takes the same path). */
+static void test_vertices_edges(void **state)
+{
+    (void)state;
+    gf_error err = {0};
+    gf_green *g = gf_green_alloc(INFINITY, 0.7, &err);
+    assert_non_null(g);
+    gf_panel_green pg;
+    assert_int_equal(gf_panel_green_init(&pg, g, INFINITY, 0.7, &err), GF_OK);
+    for (size_t is = 0; is < 2; is++) {
+        gf_panel p;
+        assert_int_equal(gf_panel_init(&p, (const double(*)[3])shapes[is].v, shapes[is].nv, NULL, &err), GF_OK);
+        for (int i = 0; i < p.nvertex; i++)
+            for (int w = 0; w < 2; w++) {
+                double x[3];
+                for (int a = 0; a < 3; a++)
+                    x[a] = w == 0 ? p.vertex[i][a] : 0.5 * (p.vertex[i][a] + p.vertex[(i + 1) % p.nvertex][a]);
+                gf_panel_influence_result out;
+                int rc = gf_panel_influence(&pg, &p, x, GF_PANEL_NEED_ALL, 1, &out, &err);
+                if (rc) fail_msg("%s: %s", shapes[is].name, err.message);
+                assert_int_equal(out.singular, 1);
+                double v[8] = {creal(out.S), cimag(out.S), creal(out.D), cimag(out.D),
+                               creal(out.dS[0]), cimag(out.dS[1]), creal(out.dS[2]), cimag(out.dS[2])};
+                for (int k = 0; k < 8; k++) assert_true(isfinite(v[k]));
+            }
+    }
+    gf_green_free(&g);
+}
+
+/* gf_panel_green_init refuses a set-up that is not the Green function's own. */
+static void test_init_checks(void **state)
+{
+    (void)state;
+    gf_error err = {0};
+    gf_green *g = gf_green_alloc(16.0, 0.3, &err);
+    assert_non_null(g);
+    gf_panel_green pg;
+    assert_int_equal(gf_panel_green_init(&pg, g, 20.0, 0.3, &err), GF_EINVAL);
+    assert_non_null(strstr(err.message, "depth"));
+    gf_error_clear(&err);
+    assert_int_equal(gf_panel_green_init(&pg, g, 16.0, 0.4, &err), GF_EINVAL);
+    gf_error_clear(&err);
+    assert_int_equal(gf_panel_green_init(&pg, g, 16.0, 0.3, &err), GF_OK);
+    assert_int_equal(pg.nterm, 3);
+    gf_assert_rel(pg.k0 * tanh(pg.k0 * 16.0), 0.3, 1e-12);
+    gf_green_free(&g);
+}
+
 /* The Green function is symmetric (the reference's grad_xi relies on it). */
 static void test_reciprocity(void **state)
 {
@@ -280,10 +311,11 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_reciprocity),
+        cmocka_unit_test(test_init_checks),
+        cmocka_unit_test(test_vertices_edges),
         cmocka_unit_test(test_deep),
         cmocka_unit_test(test_finite_depth),
         cmocka_unit_test(test_self_terms),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
-#endif
