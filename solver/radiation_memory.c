@@ -9,9 +9,7 @@
 
 #include <hdf5.h>
 
-/* LAPACK (gfortran ABI: hidden character lengths last). */
-void dgels_(const char *trans, const int *m, const int *n, const int *nrhs, double *a, const int *lda, double *b,
-            const int *ldb, double *work, const int *lwork, int *info, size_t trans_len);
+/* LAPACK (gfortran ABI: hidden character lengths last): eigenvalues only, on n <= 20. */
 void dsyev_(const char *jobz, const char *uplo, const int *n, double *a, const int *lda, double *w, double *work,
             const int *lwork, int *info, size_t jobz_len, size_t uplo_len);
 void dgeev_(const char *jobvl, const char *jobvr, const int *n, double *a, const int *lda, double *wr, double *wi,
@@ -324,17 +322,21 @@ static void pole_matrix(const pole *p, int np, int n, double *A, double *b)
     }
 }
 
-/* Least squares min |M x - y| (M rows x cols, row-major given; copied to column-major). */
+/* Least squares min |M x - y| (M rows x cols, row-major) by Householder QR with column
+ * scaling, written out here: the problems are small (cols <= 40) and many, and a threaded
+ * LAPACK spends far more on waking its threads than on the work. Columns whose pivot falls
+ * below 1e-13 of the largest are dropped (x = 0 there). */
 static int least_squares(const double *M, const double *y, int rows, int cols, double *x)
 {
     double *a = malloc(sizeof(double) * (size_t)rows * cols), *b = malloc(sizeof(double) * (size_t)rows);
-    if (a == NULL || b == NULL) {
+    double *scale = malloc(sizeof(double) * (size_t)cols), *diag = malloc(sizeof(double) * (size_t)cols);
+    if (a == NULL || b == NULL || scale == NULL || diag == NULL) {
         free(a);
         free(b);
+        free(scale);
+        free(diag);
         return -1;
     }
-    /* Column scaling for conditioning. */
-    double *scale = malloc(sizeof(double) * (size_t)cols);
     for (int c = 0; c < cols; c++) {
         double s = 0.0;
         for (int r = 0; r < rows; r++)
@@ -344,19 +346,59 @@ static int least_squares(const double *M, const double *y, int rows, int cols, d
             a[(long)c * rows + r] = M[(long)r * cols + c] * scale[c];
     }
     memcpy(b, y, sizeof(double) * rows);
-    int nrhs = 1, info = 0, lwork = -1;
-    double wq;
-    dgels_("N", &rows, &cols, &nrhs, a, &rows, b, &rows, &wq, &lwork, &info, 1);
-    lwork = (int)wq;
-    double *work = malloc(sizeof(double) * (size_t)(lwork > 1 ? lwork : 1));
-    dgels_("N", &rows, &cols, &nrhs, a, &rows, b, &rows, work, &lwork, &info, 1);
+    int n = cols < rows ? cols : rows;
+    for (int k = 0; k < n; k++) {
+        double *ak = a + (long)k * rows, norm = 0.0;
+        for (int r = k; r < rows; r++)
+            norm += ak[r] * ak[r];
+        norm = sqrt(norm);
+        if (norm == 0.0) {
+            diag[k] = 0.0;
+            continue;
+        }
+        double alpha = ak[k] > 0.0 ? -norm : norm; /* v = a_k - alpha e_k, no cancellation */
+        ak[k] -= alpha;
+        double vnorm2 = 0.0;
+        for (int r = k; r < rows; r++)
+            vnorm2 += ak[r] * ak[r];
+        diag[k] = alpha;
+        if (vnorm2 == 0.0)
+            continue;
+        for (int c = k + 1; c < cols; c++) {
+            double *ac = a + (long)c * rows, d = 0.0;
+            for (int r = k; r < rows; r++)
+                d += ak[r] * ac[r];
+            d *= 2.0 / vnorm2;
+            for (int r = k; r < rows; r++)
+                ac[r] -= d * ak[r];
+        }
+        double d = 0.0;
+        for (int r = k; r < rows; r++)
+            d += ak[r] * b[r];
+        d *= 2.0 / vnorm2;
+        for (int r = k; r < rows; r++)
+            b[r] -= d * ak[r];
+    }
+    double dmax = 0.0;
+    for (int k = 0; k < n; k++)
+        dmax = fmax(dmax, fabs(diag[k]));
+    for (int k = cols - 1; k >= 0; k--) {
+        if (k >= n || !(fabs(diag[k]) > 1e-13 * dmax)) {
+            x[k] = 0.0;
+            continue;
+        }
+        double v = b[k];
+        for (int c = k + 1; c < cols; c++)
+            v -= a[(long)c * rows + k] * x[c];
+        x[k] = v / diag[k];
+    }
     for (int c = 0; c < cols; c++)
-        x[c] = b[c] * scale[c];
-    free(work);
-    free(scale);
+        x[c] *= scale[c];
     free(a);
     free(b);
-    return info;
+    free(scale);
+    free(diag);
+    return 0;
 }
 
 typedef struct fit_data {
@@ -585,6 +627,12 @@ void gf_radiation_ss_free(gf_radiation_ss **pss)
 int gf_radiation_ss_identify(const gf_hydro *h, const double *added_mass_inf, double tolerance, int max_order,
                              gf_radiation_ss **out, gf_error *err)
 {
+    return gf_radiation_ss_identify_modes(h, added_mass_inf, tolerance, max_order, 63, out, err);
+}
+
+int gf_radiation_ss_identify_modes(const gf_hydro *h, const double *added_mass_inf, double tolerance, int max_order,
+                                   int modes, gf_radiation_ss **out, gf_error *err)
+{
     *out = NULL;
     int rc = check_table(h, err);
     if (rc)
@@ -629,6 +677,10 @@ int gf_radiation_ss_identify(const gf_hydro *h, const double *added_mass_inf, do
         w[q + 1] = h->omega[q] / wmax;
     for (int pair = 0; pair < 36 && rc == GF_OK; pair++) {
         int i = pair / 6, j = pair % 6;
+        if (!(modes & (1 << i)) || !(modes & (1 << j))) {
+            ss->order[pair] = 0; /* a mode not solved: no memory for the pair */
+            continue;
+        }
         double scale = 0.0;
         f[0] = 0.0;
         for (int q = 0; q < nf; q++) {

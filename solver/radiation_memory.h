@@ -76,6 +76,9 @@ typedef struct gf_radiation_ss {
 
 int gf_radiation_ss_identify(const gf_hydro *h, const double *added_mass_inf, double tolerance, int max_order,
                              gf_radiation_ss **out, gf_error *err);
+/* The same for the pairs of the modes in the bit mask modes only (bit 0 surge .. bit 5 yaw). */
+int gf_radiation_ss_identify_modes(const gf_hydro *h, const double *added_mass_inf, double tolerance, int max_order,
+                                   int modes, gf_radiation_ss **out, gf_error *err);
 void gf_radiation_ss_free(gf_radiation_ss **ss);
 /* K^_ij(jw) of the fitted model. */
 double _Complex gf_radiation_ss_eval(const gf_radiation_ss *ss, int i, int j, double omega);

@@ -139,9 +139,9 @@ gf_td *gf_td_alloc(const gf_td_params *pin, const gf_hydro *h, const gf_waves *w
     if (p.memory_s <= 0.0)
         p.memory_s = 40.0;
     if (p.ss_tolerance <= 0.0)
-        p.ss_tolerance = 0.01;
+        p.ss_tolerance = 0.002;
     if (p.ss_max_order <= 0)
-        p.ss_max_order = 10;
+        p.ss_max_order = 16;
     if (p.output_every <= 0)
         p.output_every = 1;
     gf_td *td = gf_calloc(1, sizeof *td, err);
@@ -222,7 +222,8 @@ gf_td *gf_td_alloc(const gf_td_params *pin, const gf_hydro *h, const gf_waves *w
         if (p.ss) {
             td->ss = p.ss;
         } else {
-            if (gf_radiation_ss_identify(h, td->ainf, p.ss_tolerance, p.ss_max_order, &td->ss_own, err)) {
+            if (gf_radiation_ss_identify_modes(h, td->ainf, p.ss_tolerance, p.ss_max_order, p.modes, &td->ss_own,
+                                               err)) {
                 gf_error_prefix(err, "radiation state space");
                 gf_td_free(&td);
                 return NULL;

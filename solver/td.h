@@ -70,8 +70,8 @@ typedef struct gf_td_params {
     int modes;                 /* bit mask of the modes solved (bit 0 surge .. bit 5 yaw); 0 = all six */
     int radiation;             /* GF_TD_RADIATION_* */
     double memory_s;           /* convolution memory length (s); <= 0: 40 s */
-    double ss_tolerance;       /* state-space fit tolerance (relative RMS); <= 0: 0.01 */
-    int ss_max_order;          /* state-space max order per pair; <= 0: 10 */
+    double ss_tolerance;       /* state-space fit tolerance (relative RMS); <= 0: 0.002 */
+    int ss_max_order;          /* state-space max order per pair; <= 0: 16 */
     const gf_radiation_ss *ss; /* a state space identified already, or NULL to identify here */
     double linear_damping[36]; /* [6][6] extra linear damping B_lin (N s/m .. N m s/rad) */
     double quadratic_damping[6]; /* B_q per mode (N s^2/m^2 .. N m s^2/rad^2) */
