@@ -279,7 +279,8 @@ static void test_wamit_cylinder(void **state)
     h->has_limits = 1;
     /* State space of the table: stable, passive, within its tolerance, impulse response = K(t). */
     gf_radiation_ss *ss = NULL;
-    assert_int_equal(gf_radiation_ss_identify(h, h->added_mass_inf, 0.02, 12, &ss, &err), 0);
+    /* surge, heave, pitch (the modes that couple for a cylinder in waves along x) */
+    assert_int_equal(gf_radiation_ss_identify_modes(h, h->added_mass_inf, 0.02, 12, 1 | 4 | 16, &ss, &err), 0);
     for (int q = 0; q < 3; q++) {
         int p = modes[q] * 7;
         double kmax = 0.0, emax = 0.0;
