@@ -18,5 +18,7 @@ int gf_cmd_sim(int argc, char **argv);
 int gf_cmd_run(int argc, char **argv);
 /* gyroflume green: free-surface Green function of lines of stdin (solver/cmd_green.c) */
 int gf_cmd_green(int argc, char **argv);
+int gf_cmd_run(int argc, char **argv);
+int gf_cmd_bem(int argc, char **argv);
 
 #endif
