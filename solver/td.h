@@ -15,6 +15,9 @@
  * (the gimbal equation holds q'). Controllers are sampled at their own rate between steps
  * (zero-order hold); the time step must divide the controller period.
  *
+ * A_inf is the table's w = inf solution, or, when the table has none (has_limits = 0, e.g. a
+ * BEMIO file without it), Ogilvie's estimate from A(w) and K(t) (gf_td_added_mass_inf).
+ *
  * Scheme: classical fixed-step 4th-order Runge-Kutta on [x, x', radiation states, attachment
  * states] (explicit; the step must resolve the fastest radiation pole: |lambda| dt < 2.5 is
  * checked). Modes not selected are held at zero. Small rotations: (p, q, r) = (x4', x5', x6'). */
@@ -67,8 +70,8 @@ typedef struct gf_td_params {
     int modes;                 /* bit mask of the modes solved (bit 0 surge .. bit 5 yaw); 0 = all six */
     int radiation;             /* GF_TD_RADIATION_* */
     double memory_s;           /* convolution memory length (s); <= 0: 40 s */
-    double ss_tolerance;       /* state-space fit tolerance (relative RMS); <= 0: 0.01 */
-    int ss_max_order;          /* state-space max order per pair; <= 0: 10 */
+    double ss_tolerance;       /* state-space fit tolerance (relative RMS); <= 0: 0.002 */
+    int ss_max_order;          /* state-space max order per pair; <= 0: 16 */
     const gf_radiation_ss *ss; /* a state space identified already, or NULL to identify here */
     double linear_damping[36]; /* [6][6] extra linear damping B_lin (N s/m .. N m s/rad) */
     double quadratic_damping[6]; /* B_q per mode (N s^2/m^2 .. N m s^2/rad^2) */
@@ -118,6 +121,9 @@ const gf_radiation_ss *gf_td_state_space(const gf_td *td);
 /* Fraction of the wave variance (sum a_k^2) at frequencies outside the hydro table, where the
  * excitation is held at the table's end value. */
 double gf_td_excitation_outside_fraction(const gf_td *td);
+/* The A_inf used (copied to ainf); returns 1 if it was estimated by Ogilvie's relation
+ * because the table had no w = inf solution (has_limits = 0). */
+int gf_td_added_mass_inf(const gf_td *td, double ainf[36]);
 void gf_td_free(gf_td **td);
 
 /* Summary statistics of recorded series (used by gf_td_run; public for the paper model and tests). */
