@@ -160,6 +160,12 @@ static const gf_case_key schema[] = {
     {"sim.ikeda_amplitude", GF_KEY_DOUBLE, "5.0", 0.1, 45, NULL, "deg",
      "roll amplitude at which Ikeda's equivalent components are converted to B2"},
     {"sim.initial_roll", GF_KEY_DOUBLE, "0.0", -90, 90, NULL, "deg", "initial roll angle (free decay)"},
+
+    /* --- study: batches and studies (postproc/, gyroflume batch) --- */
+    {"study.sweep", GF_KEY_STRING, "\"\"", 0, 0, NULL, "",
+     "sweeps expanded by `gyroflume batch`: \"key=v1,v2,...; key2=...\" (cartesian product, last varies fastest)"},
+    {"study.command", GF_KEY_STRING, "\"sim\"", 0, 0, "sim|run|bem|mesh", "",
+     "what `gyroflume batch` runs for each member (run: gyro off and on, anti-roll rate)"},
 };
 
 const gf_case_key *gf_case_schema(int *nkeys)

@@ -18,4 +18,6 @@ int gf_cmd_sim(int argc, char **argv);
 /* gyroflume green: free-surface Green function of lines of stdin (solver/cmd_green.c) */
 int gf_cmd_green(int argc, char **argv);
 
+int gf_cmd_batch(int argc, char **argv); /* solver/cmd_batch.c: sweeps, batch.jsonl */
+
 #endif

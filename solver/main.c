@@ -11,6 +11,7 @@ static const gf_command commands[] = {
     {"mesh", "make or read a mesh, check it, print its hydrostatics, write mesh.vtu and mesh.gdf", gf_cmd_mesh},
     {"sim", "time-domain run: Cummins equation, waves, gyro; writes run.h5", gf_cmd_sim},
     {"green", "free-surface Green function G and its gradient for points on stdin", gf_cmd_green},
+    {"batch", "run the cartesian product of sweeps over case keys; batch.jsonl, resumable", gf_cmd_batch},
     {NULL, NULL, NULL}
 };
 
