@@ -205,3 +205,24 @@ int gf_run_gyro_active(const gf_run_data *r)
             return 1;
     return 0;
 }
+
+int gf_h5_file_kind(const char *path)
+{
+    H5E_auto2_t func;
+    void *data;
+    H5Eget_auto2(H5E_DEFAULT, &func, &data);
+    H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
+    int kind = GF_H5_UNREADABLE;
+    hid_t f = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
+    if (f >= 0) {
+        if (exists(f, "/time") && exists(f, "/body1/motions"))
+            kind = GF_H5_RUN;
+        else if (exists(f, "/simulation_parameters") && exists(f, "/body1/hydro_coeffs"))
+            kind = GF_H5_HYDRO;
+        else
+            kind = GF_H5_UNKNOWN;
+        H5Fclose(f);
+    }
+    H5Eset_auto2(H5E_DEFAULT, func, data);
+    return kind;
+}

@@ -31,4 +31,9 @@ void gf_run_data_release(gf_run_data *r);
 /* 1 if any gyro spins (|spin| > 0 at some sample), else 0. */
 int gf_run_gyro_active(const gf_run_data *r);
 
+/* What an HDF5 file holds: GF_H5_RUN (/time and /body1/motions), GF_H5_HYDRO (BEMIO:
+ * /simulation_parameters and /body1/hydro_coeffs), GF_H5_UNKNOWN, or GF_H5_UNREADABLE. */
+enum { GF_H5_UNREADABLE = -1, GF_H5_UNKNOWN = 0, GF_H5_RUN = 1, GF_H5_HYDRO = 2 };
+int gf_h5_file_kind(const char *path);
+
 #endif

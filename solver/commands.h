@@ -19,5 +19,6 @@ int gf_cmd_sim(int argc, char **argv);
 int gf_cmd_green(int argc, char **argv);
 
 int gf_cmd_batch(int argc, char **argv); /* solver/cmd_batch.c: sweeps, batch.jsonl */
+int gf_cmd_plot(int argc, char **argv); /* solver/cmd_plot.c: figures via gnuplot */
 
 #endif

@@ -12,6 +12,7 @@ static const gf_command commands[] = {
     {"sim", "time-domain run: Cummins equation, waves, gyro; writes run.h5", gf_cmd_sim},
     {"green", "free-surface Green function G and its gradient for points on stdin", gf_cmd_green},
     {"batch", "run the cartesian product of sweeps over case keys; batch.jsonl, resumable", gf_cmd_batch},
+    {"plot", "figures of run.h5 (roll, precession, waves, spectra) and hydro.h5 (A, B, |X|) via gnuplot", gf_cmd_plot},
     {NULL, NULL, NULL}
 };
 

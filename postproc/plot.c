@@ -1,0 +1,183 @@
+#include "postproc/plot.h"
+
+#include <errno.h>
+#include <fcntl.h>
+#include <spawn.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+extern char **environ;
+
+int gf_plot_available(void)
+{
+    const char *path = getenv("PATH");
+    if (path == NULL)
+        return 0;
+    char dir[4096];
+    for (const char *p = path; *p;) {
+        const char *c = strchr(p, ':');
+        size_t n = c ? (size_t)(c - p) : strlen(p);
+        if (n < sizeof dir - 10) {
+            memcpy(dir, p, n);
+            snprintf(dir + n, sizeof dir - n, "/gnuplot");
+            if (access(dir, X_OK) == 0)
+                return 1;
+        }
+        p += n + (c ? 1 : 0);
+    }
+    return 0;
+}
+
+/* gnuplot string: single quotes, a quote doubled. */
+static void quoted(FILE *f, const char *s)
+{
+    fputc('\'', f);
+    for (; *s; s++) {
+        if (*s == '\'')
+            fputc('\'', f);
+        fputc(*s, f);
+    }
+    fputc('\'', f);
+}
+
+static void remove_tree(const char *dir, int nfiles)
+{
+    char p[4300];
+    for (int k = 0; k < nfiles; k++) {
+        snprintf(p, sizeof p, "%s/s%d.dat", dir, k);
+        remove(p);
+    }
+    snprintf(p, sizeof p, "%s/plot.gp", dir);
+    remove(p);
+    snprintf(p, sizeof p, "%s/gnuplot.err", dir);
+    remove(p);
+    rmdir(dir);
+}
+
+int gf_plot_write(const gf_plot_figure *fig, const char *path, const char *format, gf_error *err)
+{
+    int svg = format && strcmp(format, "svg") == 0;
+    if (format && !svg && strcmp(format, "png") != 0)
+        return GF_ERROR(err, GF_EINVAL, "plot format '%s': expected png or svg", format);
+    if (fig->npanel < 1 || fig->npanel > GF_PLOT_PANEL_MAX)
+        return GF_ERROR(err, GF_EINVAL, "plot %s: %d panels (1..%d)", path, fig->npanel, GF_PLOT_PANEL_MAX);
+    const char *tmproot = getenv("TMPDIR");
+    char dir[4096];
+    snprintf(dir, sizeof dir, "%s/gyroflume-plot.XXXXXX", tmproot && *tmproot ? tmproot : "/tmp");
+    if (mkdtemp(dir) == NULL)
+        return GF_ERROR(err, GF_EIO, "cannot create a temporary folder %s: %s", dir, strerror(errno));
+    int rc = GF_OK, nfiles = 0;
+    char file[4300], script[4300], errfile[4300], tmpout[4300];
+    int rows = fig->rows > 0 ? fig->rows : fig->npanel, cols = fig->cols > 0 ? fig->cols : 1;
+    int width = fig->width > 0 ? fig->width : 1000 * (cols > 1 ? 1 : 1);
+    int height = fig->height > 0 ? fig->height : 320 * rows + (fig->title[0] ? 40 : 0);
+    snprintf(tmpout, sizeof tmpout, "%s.tmp.%ld", path, (long)getpid());
+    snprintf(script, sizeof script, "%s/plot.gp", dir);
+    snprintf(errfile, sizeof errfile, "%s/gnuplot.err", dir);
+    FILE *gp = fopen(script, "w");
+    if (gp == NULL) {
+        remove_tree(dir, 0);
+        return GF_ERROR(err, GF_EIO, "cannot write %s", script);
+    }
+    if (svg)
+        fprintf(gp, "set terminal svg size %d,%d dynamic enhanced font 'Sans,11' background rgb 'white'\n", width,
+                height);
+    else
+        fprintf(gp, "set terminal pngcairo size %d,%d enhanced font 'Sans,10' background rgb 'white'\n", width,
+                height);
+    fprintf(gp, "set output ");
+    quoted(gp, tmpout);
+    fprintf(gp, "\nset encoding utf8\nset grid lc rgb '#dddddd'\nset key top right box opaque\n"
+                "set datafile missing 'nan'\nset tics nomirror\n");
+    if (fig->title[0]) {
+        fprintf(gp, "set multiplot layout %d,%d title ", rows, cols);
+        quoted(gp, fig->title);
+        fprintf(gp, " font 'Sans,12'\n");
+    } else {
+        fprintf(gp, "set multiplot layout %d,%d\n", rows, cols);
+    }
+    for (int p = 0; p < fig->npanel && rc == GF_OK; p++) {
+        const gf_plot_panel *pn = &fig->panel[p];
+        fprintf(gp, "set title ");
+        quoted(gp, pn->title);
+        fprintf(gp, "\nset xlabel ");
+        quoted(gp, pn->xlabel);
+        fprintf(gp, "\nset ylabel ");
+        quoted(gp, pn->ylabel);
+        fprintf(gp, "\n%s\n", pn->logy ? "set logscale y" : "unset logscale y");
+        if (pn->nseries == 0) {
+            fprintf(gp, "set label 1 'no data' at graph 0.5, graph 0.5 center\nplot [0:1] NaN notitle\nunset label 1\n");
+            continue;
+        }
+        fprintf(gp, "plot ");
+        for (int s = 0; s < pn->nseries && rc == GF_OK; s++) {
+            const gf_plot_series *se = &pn->series[s];
+            snprintf(file, sizeof file, "%s/s%d.dat", dir, nfiles++);
+            FILE *d = fopen(file, "w");
+            if (d == NULL) {
+                rc = GF_ERROR(err, GF_EIO, "cannot write %s", file);
+                break;
+            }
+            long xs = se->xstride > 0 ? se->xstride : 1, ys = se->ystride > 0 ? se->ystride : 1;
+            for (long k = 0; k < se->n; k++)
+                fprintf(d, "%.9g %.9g\n", se->x[k * xs], se->y[k * ys]);
+            if (fclose(d) != 0)
+                rc = GF_ERROR(err, GF_EIO, "writing %s failed", file);
+            if (s)
+                fprintf(gp, ", \\\n     ");
+            quoted(gp, file);
+            fprintf(gp, " using 1:2 with %s lw 1.5 ", se->points ? "linespoints pt 7 ps 1.2" : "lines");
+            if (se->title[0]) {
+                fprintf(gp, "title ");
+                quoted(gp, se->title);
+                fprintf(gp, " noenhanced"); /* file names hold underscores */
+            } else {
+                fprintf(gp, "notitle");
+            }
+        }
+        fprintf(gp, "\n");
+    }
+    fprintf(gp, "unset multiplot\nset output\n");
+    if (fclose(gp) != 0 && rc == GF_OK)
+        rc = GF_ERROR(err, GF_EIO, "writing %s failed", script);
+    if (rc == GF_OK) {
+        posix_spawn_file_actions_t fa;
+        posix_spawn_file_actions_init(&fa);
+        posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
+        posix_spawn_file_actions_addopen(&fa, STDERR_FILENO, errfile, O_WRONLY | O_CREAT | O_TRUNC, 0600);
+        char *args[] = {"gnuplot", script, NULL};
+        pid_t pid;
+        int st = posix_spawnp(&pid, "gnuplot", &fa, NULL, args, environ);
+        posix_spawn_file_actions_destroy(&fa);
+        int status = 0;
+        if (st != 0) {
+            rc = GF_ERROR(err, GF_EUNSUPPORTED, "cannot run gnuplot (%s): install gnuplot-nox", strerror(st));
+        } else if (waitpid(pid, &status, 0) < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+            char msg[400] = "";
+            FILE *e = fopen(errfile, "r");
+            if (e) {
+                size_t n = fread(msg, 1, sizeof msg - 1, e);
+                msg[n] = '\0';
+                fclose(e);
+                for (char *c = msg; *c; c++)
+                    if (*c == '\n')
+                        *c = ' ';
+            }
+            rc = GF_ERROR(err, GF_ELIB, "gnuplot failed on %s: %s", path, msg);
+        } else {
+            struct stat sb;
+            if (stat(tmpout, &sb) != 0 || sb.st_size == 0)
+                rc = GF_ERROR(err, GF_ELIB, "gnuplot wrote no figure for %s", path);
+            else if (rename(tmpout, path) != 0)
+                rc = GF_ERROR(err, GF_EIO, "cannot rename %s to %s: %s", tmpout, path, strerror(errno));
+        }
+    }
+    if (rc)
+        remove(tmpout);
+    remove_tree(dir, nfiles);
+    return rc;
+}
