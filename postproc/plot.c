@@ -110,7 +110,7 @@ int gf_plot_write(const gf_plot_figure *fig, const char *path, const char *forma
         quoted(gp, pn->ylabel);
         fprintf(gp, "\n%s\n", pn->logy ? "set logscale y" : "unset logscale y");
         if (pn->nseries == 0) {
-            fprintf(gp, "set label 1 'no data' at graph 0.5, graph 0.5 center\nplot [0:1] NaN notitle\nunset label 1\n");
+            fprintf(gp, "set label 1 'no data' at graph 0.5, graph 0.5 center\nplot [0:1][-1:1] 0 lc rgb 'white' notitle\nunset label 1\n");
             continue;
         }
         fprintf(gp, "plot ");

@@ -21,5 +21,6 @@ int gf_cmd_green(int argc, char **argv);
 int gf_cmd_batch(int argc, char **argv); /* solver/cmd_batch.c: sweeps, batch.jsonl */
 int gf_cmd_plot(int argc, char **argv); /* solver/cmd_plot.c: figures via gnuplot */
 int gf_cmd_converge(int argc, char **argv); /* solver/cmd_converge.c: mesh convergence */
+int gf_cmd_report(int argc, char **argv); /* solver/cmd_report.c: Markdown report of a batch */
 
 #endif

@@ -14,6 +14,7 @@ static const gf_command commands[] = {
     {"batch", "run the cartesian product of sweeps over case keys; batch.jsonl, resumable", gf_cmd_batch},
     {"plot", "figures of run.h5 (roll, precession, waves, spectra) and hydro.h5 (A, B, |X|) via gnuplot", gf_cmd_plot},
     {"converge", "mesh convergence over panel sizes: hydrostatics (and BEM), Richardson order", gf_cmd_converge},
+    {"report", "Markdown report of a batch: result tables, sweep figures, reference comparison", gf_cmd_report},
     {NULL, NULL, NULL}
 };
 
