@@ -53,6 +53,8 @@ static const gf_case_key schema[] = {
     {"mesh.symmetry", GF_KEY_STRING, "\"none\"", 0, 0, "none|y|x|xy", "",
      "primitives: mesh only the half y >= 0 (y), x >= 0 (x) or the quarter (xy); files carry their own"},
     {"mesh.lid", GF_KEY_BOOL, "false", 0, 0, NULL, "", "add lid panels on the interior waterplane z = 0 (primitives; files without a lid: meshed by Gmsh at mesh.size)"},
+    {"mesh.cut_waterline", GF_KEY_BOOL, "false", 0, 0, NULL, "",
+     "files: cut the mesh at z = 0 and keep what is below (a closed hull given with its above-water part)"},
     {"mesh.wavelength_min", GF_KEY_DOUBLE, "0.0", 0, 1e6, NULL, "m",
      "checks: shortest wavelength the mesh must resolve; 0 = no panel-size check"},
     {"mesh.panels_per_wavelength", GF_KEY_DOUBLE, "6.0", 1, 100, NULL, "", "checks: panels required per wavelength"},
@@ -152,6 +154,8 @@ static const gf_case_key schema[] = {
     {"sim.ramp", GF_KEY_DOUBLE, "20.0", 0, 1e6, NULL, "s", "excitation ramp-in time (half cosine)"},
     {"sim.transient", GF_KEY_DOUBLE, "50.0", 0, 1e7, NULL, "s", "statistics ignore t < transient"},
     {"sim.output_every", GF_KEY_INT, "1", 1, 1000000, NULL, "", "record every n-th step in run.h5"},
+    {"sim.store_radiation", GF_KEY_BOOL, "true", 0, 0, NULL, "",
+     "write the retardation functions and the state space into the hydro.h5 read (BEMIO groups)"},
     {"sim.roll_damping", GF_KEY_STRING, "\"linear\"", 0, 0, "linear|quadratic|ikeda", "",
      "viscous roll damping: ship.roll_damping_linear; plus sim.roll_damping_quadratic; or Ikeda's components "
      "(friction linear, eddy + bilge keel as quadratic at the spectral peak and sim.ikeda_amplitude)"},

@@ -19,9 +19,7 @@
 #include "solver/run_h5.h"
 #include "solver/td_case.h"
 
-/* Commands that may not be in every build yet (the BEM and `run` land from other branches):
- * weak references, NULL when absent. */
-int gf_cmd_run(int argc, char **argv) __attribute__((weak));
+/* The BEM command lands from another branch: a weak reference, NULL in a build without it. */
 int gf_cmd_bem(int argc, char **argv) __attribute__((weak));
 void gf_sim_print_summary(gf_json *j, const char *key, const gf_td_summary *s); /* solver/cmd_sim.c */
 

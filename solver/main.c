@@ -7,14 +7,7 @@
 #include "solver/status.h"
 
 static const gf_command commands[] = {
-    {"case", "check a case file, print its effective keys and hash, list all keys", gf_cmd_case},
-    {"mesh", "make or read a mesh, check it, print its hydrostatics, write mesh.vtu and mesh.gdf", gf_cmd_mesh},
-    {"sim", "time-domain run: Cummins equation, waves, gyro; writes run.h5", gf_cmd_sim},
-    {"green", "free-surface Green function G and its gradient for points on stdin", gf_cmd_green},
-    {"batch", "run the cartesian product of sweeps over case keys; batch.jsonl, resumable", gf_cmd_batch},
-    {"plot", "figures of run.h5 (roll, precession, waves, spectra) and hydro.h5 (A, B, |X|) via gnuplot", gf_cmd_plot},
-    {"converge", "mesh convergence over panel sizes: hydrostatics (and BEM), Richardson order", gf_cmd_converge},
-    {"report", "Markdown report of a batch: result tables, sweep figures, reference comparison", gf_cmd_report},
+#include "solver/command_table.h"
     {NULL, NULL, NULL}
 };
 
