@@ -33,7 +33,7 @@ int gf_spectrum_density(const double *t, const double *x, long n, long stride, d
     double dw = 2 * M_PI / T, wnyq = M_PI / dt;
     if (omega_max <= 0 || omega_max > wnyq)
         omega_max = wnyq;
-    int kmax = (int)floor(omega_max / dw);
+    int kmax = (int)floor(omega_max / dw * (1 + 1e-12)); /* keep the Nyquist bin despite round-off */
     int produced = 0;
     double acc_w = 0, acc_s = 0;
     int acc_n = 0;

@@ -1,0 +1,68 @@
+#!/bin/sh
+# The seed paper's Section 5 studies on the tug (Li et al. 2022, J. Mar. Sci. Eng. 10:83):
+# spin rate, significant wave height, wave period and encounter angle, each a `gyroflume
+# batch` of `gyroflume run` members (gyro off and on in the same sea), a report per study with
+# the paper's printed figures beside ours (paper_reference.tsv), and OUTDIR/report.md.
+#
+# usage: sh cases/studies/run_paper_studies.sh BUILD_DIR OUTDIR
+# environment:
+#   GF_HYDRO     analytic | bem | auto (default): which hydrodynamic coefficients. bem needs
+#                `gyroflume bem` and the tug generator in the build (mesh.source = tug); auto
+#                takes bem when both are there, else the analytic stand-in of
+#                solver/td_analytic.h (NOT a hull: its numbers test the pipeline, not the tug).
+#   GF_DURATION  simulated time per run (s; default the case's 600)
+#   GF_EXTRA     more --set options for every run, e.g. "--set waves.seed=2"
+# Resumable: a study whose members are done is skipped member by member (batch --resume).
+set -u
+build=${1:?usage: run_paper_studies.sh BUILD_DIR OUTDIR}
+out=${2:?usage: run_paper_studies.sh BUILD_DIR OUTDIR}
+gf="$build/gyroflume"
+here=$(cd "$(dirname "$0")" && pwd)
+[ -x "$gf" ] || { echo "run_paper_studies: no $gf (run make first)" >&2; exit 2; }
+mkdir -p "$out" || exit 3
+
+mode=${GF_HYDRO:-auto}
+if [ "$mode" = auto ]; then
+  mode=analytic
+  if "$gf" bem --help >/dev/null 2>&1 && "$gf" mesh --quiet "$here/../tug.cfg" >/dev/null 2>&1; then
+    mode=bem
+  fi
+fi
+case "$mode" in
+  analytic) hydro_set='--set sim.hydro="analytic"'
+            hydro_note='sim.hydro = "analytic": the closed-form stand-in of solver/td_analytic.h (tug-sized numbers, roll period about 3.8 s, NOT the hull of the paper). These numbers exercise the pipeline; they are not a prediction for the tug.' ;;
+  bem)      hydro_set=''
+            hydro_note='the tug mesh (mesh.source = "tug", mesh.size of the case) and the BEM (gyroflume bem), cached in each study folder under cache/.' ;;
+  *) echo "run_paper_studies: GF_HYDRO=$mode: expected analytic, bem or auto" >&2; exit 2 ;;
+esac
+dur_set=''
+[ -n "${GF_DURATION:-}" ] && dur_set="--set sim.duration=$GF_DURATION"
+
+status=0
+for study in spin_rate wave_height wave_period encounter_angle; do
+  echo "== $study ($mode)" >&2
+  # shellcheck disable=SC2086
+  eval "\"$gf\" batch \"$here/$study.cfg\" -o \"$out/$study\" --resume $hydro_set $dur_set ${GF_EXTRA:-}" || status=1
+  "$gf" report "$out/$study" --reference "$here/paper_reference.tsv" --plots --quiet \
+        --title "Study: $study (Li et al. 2022, Section 5.3)" || status=1
+done
+
+# The combined report: every study's report with its links made relative to OUTDIR.
+{
+  echo "# The paper's Section 5 studies, gyroflume against Li et al. (2022)"
+  echo
+  echo "Hydrodynamic coefficients: $hydro_note"
+  echo
+  echo "Program: $("$gf" --version). Case: cases/tug.cfg (PM sea, Hs 1.5 m, T 4.0 s as the peak"
+  echo "period, beam seas, 2000 r/min, the paper's controller) with one key swept per study;"
+  echo "duration ${GF_DURATION:-600 (the case)} s per run. Paper figures: only the numbers printed in"
+  echo "its text (Section 5.2 and 5.3); its figures' curves are not digitised here."
+  echo
+  for study in spin_rate wave_height wave_period encounter_angle; do
+    [ -f "$out/$study/report.md" ] || { echo "## $study: no report (failed)"; echo; continue; }
+    sed -e 's/^# /## /' -e "s#](\\([^)h][^)]*\\))#]($study/\\1)#g" "$out/$study/report.md"
+    echo
+  done
+} > "$out/report.md.tmp" && mv "$out/report.md.tmp" "$out/report.md"
+echo "wrote $out/report.md (hydro: $mode)" >&2
+exit $status
