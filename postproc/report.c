@@ -270,8 +270,8 @@ static void write_reference(FILE *out, const gf_report *r, const char *ref)
                                          npts > 1 ? " → " : "", v);
             }
             const char *got = npts < 2 ? "too few points" : inc ? "increasing" : dec ? "decreasing" : "not monotone";
-            fprintf(out, "| %s | all | %s | %s (%s) | %s | %s | %s |\n", f[0], f[2], ours, got, f[3],
-                    strcmp(got, f[3]) == 0 ? "same trend" : "**different trend**", note);
+            fprintf(out, "| %s | all | %s | %s (%s) | %s | %s | %s |\n", f[0], f[2], npts ? ours : "–", got, f[3],
+                    npts < 2 ? "–" : strcmp(got, f[3]) == 0 ? "same trend" : "**different trend**", note);
             any = 1;
             continue;
         }

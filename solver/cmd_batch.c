@@ -122,26 +122,54 @@ static void compact(char *s)
         *--w = '\0';
 }
 
-/* Call a subcommand in this process with stdout going to a temporary file; returns its exit
- * code and its stdout in *out (malloc'ed). */
-static int call_captured(int (*fn)(int, char **), int argc, char **argv, const char *dir, char **out)
+/* Call a subcommand in this process with stdout and stderr going to temporary files; returns
+ * its exit code, its stdout in *out (malloc'ed) and the last line of its stderr in msg (the
+ * error message, which is also passed on to our stderr unless quiet). */
+static int call_captured(int (*fn)(int, char **), int argc, char **argv, const char *dir, int quiet, char **out,
+                         char *msg, size_t msgsize)
 {
     *out = NULL;
-    char tmpl[4200];
-    snprintf(tmpl, sizeof tmpl, "%s/.stdout.XXXXXX", dir);
-    int fd = mkstemp(tmpl);
+    msg[0] = '\0';
+    char tout[4200], terr[4200];
+    snprintf(tout, sizeof tout, "%s/.stdout.XXXXXX", dir);
+    snprintf(terr, sizeof terr, "%s/.stderr.XXXXXX", dir);
+    int fd = mkstemp(tout);
     if (fd < 0)
         return -1;
+    int fe = mkstemp(terr);
+    if (fe < 0) {
+        close(fd);
+        unlink(tout);
+        return -1;
+    }
     fflush(stdout);
-    int saved = dup(STDOUT_FILENO);
+    fflush(stderr);
+    int saved = dup(STDOUT_FILENO), saved_err = dup(STDERR_FILENO);
     dup2(fd, STDOUT_FILENO);
+    dup2(fe, STDERR_FILENO);
     close(fd);
+    close(fe);
     int code = fn(argc, argv);
     fflush(stdout);
+    fflush(stderr);
     dup2(saved, STDOUT_FILENO);
+    dup2(saved_err, STDERR_FILENO);
     close(saved);
-    *out = read_text(tmpl);
-    unlink(tmpl);
+    close(saved_err);
+    *out = read_text(tout);
+    unlink(tout);
+    char *e = read_text(terr);
+    unlink(terr);
+    if (e) {
+        if (!quiet)
+            fputs(e, stderr);
+        size_t n = strlen(e);
+        while (n && (e[n - 1] == '\n' || e[n - 1] == '\r'))
+            e[--n] = '\0';
+        const char *last = strrchr(e, '\n');
+        snprintf(msg, msgsize, "%s", last ? last + 1 : e);
+        free(e);
+    }
     return code;
 }
 
@@ -230,13 +258,14 @@ static int run_member(const batch_ctx *b, const gf_batch_plan *p, long m, const 
         argv[n++] = overrides[k];
     }
     argv[n] = NULL;
-    int code = call_captured(fn, n, argv, mdir, json);
+    char msg[GF_ERROR_MESSAGE_MAX / 2];
+    int code = call_captured(fn, n, argv, mdir, b->cli->quiet, json, msg, sizeof msg);
     if (code < 0) {
         GF_ERROR(err, GF_EIO, "cannot create a temporary file in %s", mdir);
         return gf_status_exit_code(GF_EIO);
     }
     if (code != 0)
-        GF_ERROR(err, GF_EINVAL, "gyroflume %s failed with exit code %d (its message is above)", b->command, code);
+        GF_ERROR(err, GF_EINVAL, "exit code %d: %s", code, msg[0] ? msg : "(no message)");
     return code;
 }
 

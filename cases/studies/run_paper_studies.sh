@@ -47,6 +47,27 @@ for study in spin_rate wave_height wave_period encounter_angle; do
         --title "Study: $study (Li et al. 2022, Section 5.3)" || status=1
 done
 
+# Section 4: the paper's own roll model (sim.model = "paper", bodies/paper_model.h) as printed
+# and with the r/min-as-rad/s reading, against its Table 5 (regular beam wave, T = 3.0 s).
+mkdir -p "$out/section4"
+sec4="$out/section4/table.md"
+{
+  echo "| model | H (m) | Phi_B ours (deg) | Table 5 | Phi_A ours (deg) | Table 5 | anti-roll ours (%) | Table 5 |"
+  echo "|---|---:|---:|---:|---:|---:|---:|---:|"
+  for cfg in paper_section4 paper_section4_rpm; do
+    for row in "0.5 2.75 0.47 82.9" "1.5 8.19 2.57 68.6" "2.5 9.98 5.45 45.3"; do
+      # shellcheck disable=SC2086
+      set -- $row
+      line=$("$gf" sim "$here/../$cfg.cfg" --set 'sim.model="paper"' --set "waves.hs=$1" \
+             -o "$out/section4/${cfg}_H$1.h5" 2>&1) || { status=1; line="failed: $line"; }
+      pb=$(echo "$line" | sed -n 's/.*Phi_B \([0-9.]*\) deg.*/\1/p')
+      pa=$(echo "$line" | sed -n 's/.*Phi_A \([0-9.]*\) deg.*/\1/p')
+      ar=$(echo "$line" | sed -n 's/.*anti-roll \([-0-9.]*\) %.*/\1/p')
+      echo "| $cfg | $1 | ${pb:-?} | $2 | ${pa:-?} | $3 | ${ar:-?} | $4 |"
+    done
+  done
+} > "$sec4"
+
 # The combined report: every study's report with its links made relative to OUTDIR.
 {
   echo "# The paper's Section 5 studies, gyroflume against Li et al. (2022)"
@@ -57,6 +78,15 @@ done
   echo "period, beam seas, 2000 r/min, the paper's controller) with one key swept per study;"
   echo "duration ${GF_DURATION:-600 (the case)} s per run. Paper figures: only the numbers printed in"
   echo "its text (Section 5.2 and 5.3); its figures' curves are not digitised here."
+  echo
+  echo "## Section 4: the paper's roll-only model against its Table 5"
+  echo
+  echo "cases/paper_section4.cfg is the model as printed (H = 1275 kg m2 x 209.4 rad/s);"
+  echo "cases/paper_section4_rpm.cfg reads the spin in r/min as rad/s with the effective slope"
+  echo "calibrated on Phi_B at H = 0.5 m (bodies/paper_model.h gives the reasons). Hydrodynamics"
+  echo "do not enter this model, so this table does not depend on GF_HYDRO."
+  echo
+  cat "$sec4"
   echo
   for study in spin_rate wave_height wave_period encounter_angle; do
     [ -f "$out/$study/report.md" ] || { echo "## $study: no report (failed)"; echo; continue; }
