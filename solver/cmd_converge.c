@@ -34,7 +34,8 @@ static const char usage[] =
     "  bem:  also the BEM (gyroflume bem per size into DIR/hydro_<size>.h5) and the diagonal\n"
     "        added mass A_ii, damping B_ii and excitation |X_i| (first heading) at the case's\n"
     "        frequencies (bem.omega / bem.periods); figures DIR/hydro_*.png overlay the sizes.\n"
-    "For every quantity: the observed order p from the three finest sizes (Richardson, solving\n"
+    "For every quantity: the observed order p from the three finest sizes (Richardson, on the\n"
+    "effective panel size sqrt(wetted area / panels) of each mesh; solving\n"
     "(f_c - f_m)/(f_m - f_f) = (h_c^p - h_m^p)/(h_m^p - h_f^p)), the extrapolated value, Roache's\n"
     "GCI of the finest value, and the relative change |f_f - f_m|/|f_f| between the two finest.\n"
     "\n"
@@ -55,6 +56,7 @@ typedef struct quantity {
     char unit[24];
     double value[SIZES_MAX]; /* per size, in the order of sizes (coarse to fine) */
     double omega;            /* rad/s for BEM quantities, NaN otherwise */
+    int negligible;          /* 1: zero to round-off against its kind (no estimate) */
     gf_richardson rich;
 } quantity;
 
@@ -74,6 +76,9 @@ static gf_case *case_with_size(const gf_cli *cli, const char *input, double size
     return c;
 }
 
+/* Richardson on the effective panel size h = sqrt(wetted area / panels) of each mesh (Celik et
+ * al. 2008, J. Fluids Eng. 130: the representative cell size), not the nominal mesh.size, which
+ * generators round to whole numbers of panels. */
 static void estimate(quantity *q, const double *h, int n)
 {
     memset(&q->rich, 0, sizeof q->rich);
@@ -179,6 +184,14 @@ int gf_cmd_converge(int argc, char **argv)
         gf_mesh_free(&m);
         gf_case_free(&c);
     }
+    double heff[SIZES_MAX];
+    for (int k = 0; k < n && rc == GF_OK; k++) {
+        heff[k] = sqrt(hs[k].wetted_area / hs[k].npanel_wetted);
+        if (k > 0 && !(heff[k] < heff[k - 1]))
+            rc = GF_ERROR(&err, GF_EINVAL,
+                          "mesh sizes %g and %g m give effective panel sizes %.4g and %.4g m: not a refinement",
+                          h[k - 1], h[k], heff[k - 1], heff[k]);
+    }
     for (int k = 0; k < n && rc == GF_OK; k++) {
         q[0].value[k] = hs[k].npanel_wetted;
         q[1].value[k] = hs[k].volume;
@@ -189,6 +202,7 @@ int gf_cmd_converge(int argc, char **argv)
     }
     /* BEM at every size */
     gf_hydro *hy[SIZES_MAX] = {0};
+    int nf_bem = 0;
     char labels[SIZES_MAX][48];
     if (rc == GF_OK && bem) {
         if (mkdir(dir, 0777) != 0 && errno != EEXIST)
@@ -225,7 +239,7 @@ int gf_cmd_converge(int argc, char **argv)
             gf_progress_update(&prog, k + 1);
         }
         if (rc == GF_OK) {
-            int nf = hy[0]->nfreq;
+            int nf = nf_bem = hy[0]->nfreq;
             qcap = NQ_MESH + 18 * nf;
             quantity *qq = realloc(q, sizeof *q * (size_t)qcap);
             if (qq == NULL)
@@ -261,8 +275,28 @@ int gf_cmd_converge(int argc, char **argv)
         }
     }
     gf_progress_end(&prog);
-    for (int k = 0; k < nq; k++)
-        estimate(&q[k], h, n);
+    for (int k = 0; k < nq && rc == GF_OK; k++) {
+        estimate(&q[k], heff, n);
+        /* BEM coefficients that vanish by symmetry (e.g. roll of a body of revolution about its
+         * axis) are round-off: negligible against the largest diagonal term of the same kind
+         * (rotations scaled by the waterplane area, a length squared) */
+        if (k >= NQ_MESH) {
+            int kind = (k - NQ_MESH) / (6 * nf_bem), f = (k - NQ_MESH) % nf_bem;
+            double big = 0, awp = hs[n - 1].waterplane_area;
+            for (int i = 0; i < 6; i++) {
+                const quantity *o = &q[NQ_MESH + (kind * 6 + i) * nf_bem + f];
+                double sc = i >= 3 ? (kind == 2 ? sqrt(awp) : awp) : 1;
+                big = fmax(big, fabs(o->value[n - 1]) / sc);
+            }
+            int i = ((k - NQ_MESH) / nf_bem) % 6;
+            double sc = i >= 3 ? (kind == 2 ? sqrt(awp) : awp) : 1;
+            if (!(fabs(q[k].value[n - 1]) / sc > 1e-4 * big)) {
+                q[k].rich.status = GF_RICHARDSON_CONVERGED;
+                q[k].rich.order = q[k].rich.extrapolated = q[k].rich.gci_fine = q[k].rich.rel_change = NAN;
+                q[k].negligible = 1;
+            }
+        }
+    }
     /* the panel count is the refinement itself, not a result that converges */
     q[0].rich.status = GF_RICHARDSON_BAD_INPUT;
     q[0].rich.order = q[0].rich.extrapolated = q[0].rich.gci_fine = q[0].rich.rel_change = NAN;
@@ -272,6 +306,7 @@ int gf_cmd_converge(int argc, char **argv)
         gf_json_object_begin(&j, NULL);
         gf_json_string(&j, "what", what);
         gf_json_numbers(&j, "sizes", h, n);
+        gf_json_numbers(&j, "effective_sizes", heff, n);
         gf_json_number(&j, "zg_fixed", zg);
         gf_json_array_begin(&j, "quantities");
         for (int k = 0; k < nq; k++) {
@@ -281,7 +316,9 @@ int gf_cmd_converge(int argc, char **argv)
             if (isfinite(q[k].omega))
                 gf_json_number(&j, "omega", q[k].omega);
             gf_json_numbers(&j, "values", q[k].value, n);
-            gf_json_string(&j, "status", k == 0 ? "n/a" : gf_richardson_status_name(q[k].rich.status));
+            gf_json_string(&j, "status", k == 0             ? "n/a"
+                                         : q[k].negligible ? "negligible"
+                                                           : gf_richardson_status_name(q[k].rich.status));
             gf_json_number(&j, "order", q[k].rich.order);
             gf_json_number(&j, "extrapolated", q[k].rich.extrapolated);
             gf_json_number(&j, "gci_fine", q[k].rich.gci_fine);
@@ -295,7 +332,7 @@ int gf_cmd_converge(int argc, char **argv)
         printf("%-16s %-10s", "quantity", "omega");
         for (int k = 0; k < n; k++) {
             char hdr[32];
-            snprintf(hdr, sizeof hdr, "h=%g m", h[k]);
+            snprintf(hdr, sizeof hdr, "h=%g (%.3g) m", h[k], heff[k]);
             printf(" %14s", hdr);
         }
         printf(" %8s %14s %9s %10s  %s\n", "order", "extrapolated", "GCI %", "change %", "status");
@@ -308,8 +345,9 @@ int gf_cmd_converge(int argc, char **argv)
                 printf(" %14.7g", q[k].value[s]);
             printf(" %8.3f %14.7g %9.3f %10.4f  %s\n", q[k].rich.order, q[k].rich.extrapolated,
                    100 * q[k].rich.gci_fine, 100 * q[k].rich.rel_change,
-                   k == 0 ? "" : gf_richardson_status_name(q[k].rich.status));
+                   k == 0 ? "" : q[k].negligible ? "negligible" : gf_richardson_status_name(q[k].rich.status));
         }
+        printf("(h: mesh.size, in brackets the effective size sqrt(wetted area / panels) the order is computed on)\n");
         if (!isfinite(zg))
             printf("(gm_t: no centre of gravity in the case: set ship.cog or ship.gm_t)\n");
     }
