@@ -36,6 +36,13 @@ for m in '| 000_spin_rpm-0_hs-0.5 | 0 | 0.5 |' '| 003_spin_rpm-2000_hs-1.5 | 200
   grep -qF "$m" "$dir/b/report.md" || { echo "report lacks row $m"; cat "$dir/b/report.md"; exit 1; }
 done
 grep -q "anti_roll_pct" "$dir/b/report.md" || { echo "no anti-roll column for the spin sweep"; exit 1; }
+# --command run: gyro off and on per member, the anti-roll rate in the result and the report
+# shellcheck disable=SC2086
+eval "\"$gf\" batch --quiet --command run -o \"$dir/r\" $set_short --sweep gyro.spin_rpm=2000" || { echo "run batch failed"; exit 1; }
+grep -q '"anti_roll_rate"' "$dir/r/batch.jsonl" || { echo "no anti_roll_rate in the run result"; exit 1; }
+[ -s "$dir/r/000_spin_rpm-2000/run_gyro_off.h5" ] || { echo "no run_gyro_off.h5"; exit 1; }
+"$gf" report "$dir/r" --quiet && grep -q "roll_off_deg | roll_on_deg | anti_roll_pct" "$dir/r/report.md" \
+  || { echo "run report lacks its columns"; exit 1; }
 # converge on the hemisphere: volume to second order, extrapolated to 2/3 pi within 0.05 %
 out=$("$gf" converge --json --quiet --set 'mesh.source="hemisphere"' --set mesh.radius=1 --sizes 0.4,0.2,0.1) \
   || { echo "converge failed"; exit 1; }
