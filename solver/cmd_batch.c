@@ -19,8 +19,12 @@
 #include "solver/run_h5.h"
 #include "solver/td_case.h"
 
-/* The BEM command lands from another branch: a weak reference, NULL in a build without it. */
-int gf_cmd_bem(int argc, char **argv) __attribute__((weak));
+/* The BEM lands from another branch: `gyroflume bem` is called only in a build that has it. */
+#if defined(__has_include)
+#if __has_include("solver/bem.h")
+#define GF_HAVE_BEM 1
+#endif
+#endif
 void gf_sim_print_summary(gf_json *j, const char *key, const gf_td_summary *s); /* solver/cmd_sim.c */
 
 static const char usage[] =
@@ -226,8 +230,10 @@ static int run_member(const batch_ctx *b, const gf_batch_plan *p, long m, const 
         fn = gf_cmd_mesh;
     else if (strcmp(b->command, "run") == 0)
         fn = gf_cmd_run;
+#ifdef GF_HAVE_BEM
     else if (strcmp(b->command, "bem") == 0)
         fn = gf_cmd_bem;
+#endif
     if (fn == NULL) {
         GF_ERROR(err, GF_EUNSUPPORTED, "this build has no `gyroflume %s` command", b->command);
         return gf_status_exit_code(GF_EUNSUPPORTED);

@@ -21,7 +21,12 @@
 #include "solver/json.h"
 #include "solver/progress.h"
 
-int gf_cmd_bem(int argc, char **argv) __attribute__((weak)); /* NULL in a build without the BEM */
+/* The BEM lands from another branch: `gyroflume bem` is called only in a build that has it. */
+#if defined(__has_include)
+#if __has_include("solver/bem.h")
+#define GF_HAVE_BEM 1
+#endif
+#endif
 
 static const char usage[] =
     "usage: gyroflume converge [CASE.cfg] --sizes s1,s2,s3[,...] [--what mesh|bem] [-o DIR]\n"
@@ -138,10 +143,12 @@ int gf_cmd_converge(int argc, char **argv)
         if (!(h[k] > 0) || (k && h[k] == h[k - 1]))
             return gf_cli_usage_error(&cli, "--sizes: sizes must be positive and distinct");
     int bem = strcmp(what, "bem") == 0;
-    if (bem && gf_cmd_bem == NULL) {
+#ifndef GF_HAVE_BEM
+    if (bem) {
         GF_ERROR(&err, GF_EUNSUPPORTED, "--what bem: this build has no BEM (gyroflume bem); use --what mesh");
         return gf_cli_fail(&cli, &err);
     }
+#endif
     const char *input = cli.npositional ? cli.positional[0] : NULL;
     const char *dir = cli.output ? cli.output : "converge";
     int rc = GF_OK;
@@ -228,7 +235,12 @@ int gf_cmd_converge(int argc, char **argv)
             bargv[na++] = size_set;
             bargv[na] = NULL;
             fflush(stdout);
+#ifdef GF_HAVE_BEM
             int code = gf_cmd_bem(na, bargv);
+#else
+            (void)bargv;
+            int code = 6; /* not reached: refused above */
+#endif
             if (code != 0)
                 rc = GF_ERROR(&err, GF_EINVAL, "gyroflume bem failed at mesh size %g m (exit code %d, message above)",
                               h[k], code);
