@@ -330,6 +330,7 @@ int gf_cmd_converge(int argc, char **argv)
             gf_json_numbers(&j, "values", q[k].value, n);
             gf_json_string(&j, "status", k == 0             ? "n/a"
                                          : q[k].negligible ? "negligible"
+                                         : n < 3           ? "two sizes: no order"
                                                            : gf_richardson_status_name(q[k].rich.status));
             gf_json_number(&j, "order", q[k].rich.order);
             gf_json_number(&j, "extrapolated", q[k].rich.extrapolated);
@@ -357,7 +358,10 @@ int gf_cmd_converge(int argc, char **argv)
                 printf(" %14.7g", q[k].value[s]);
             printf(" %8.3f %14.7g %9.3f %10.4f  %s\n", q[k].rich.order, q[k].rich.extrapolated,
                    100 * q[k].rich.gci_fine, 100 * q[k].rich.rel_change,
-                   k == 0 ? "" : q[k].negligible ? "negligible" : gf_richardson_status_name(q[k].rich.status));
+                   k == 0            ? ""
+                   : q[k].negligible ? "negligible"
+                   : n < 3           ? "two sizes: no order"
+                                     : gf_richardson_status_name(q[k].rich.status));
         }
         printf("(h: mesh.size, in brackets the effective size sqrt(wetted area / panels) the order is computed on)\n");
         if (!isfinite(zg))
