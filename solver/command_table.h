@@ -2,6 +2,7 @@
  * (name, one-line summary, function declared in solver/commands.h). Merged as a union. */
     {"case", "check a case file, print its effective keys and hash, list all keys", gf_cmd_case},
     {"mesh", "make or read a mesh, check it, print its hydrostatics, write mesh.vtu and mesh.gdf", gf_cmd_mesh},
+    {"bem", "frequency-domain radiation and diffraction: A, B, excitation, RAOs -> hydro.h5", gf_cmd_bem},
     {"sim", "time-domain run: Cummins equation, waves, gyro; writes run.h5", gf_cmd_sim},
     {"green", "free-surface Green function G and its gradient for points on stdin", gf_cmd_green},
     {"run", "mesh, BEM (cached hydro.h5) and sim with the gyro off and on; anti-roll rate", gf_cmd_run},
