@@ -186,7 +186,8 @@ static int run_sim_library(const gf_case *c, const char *out_path, char **json, 
         return rc;
     rc = gf_sim_run(&s, NULL, NULL, err);
     if (rc == GF_OK) {
-        gf_run_meta meta = {gf_case_text(c), gf_case_hash(c), s.radiation, s.params.dt, NAN};
+        gf_run_meta meta = {.case_text = gf_case_text(c), .case_hash = gf_case_hash(c), .radiation = s.radiation,
+                            .dt = s.params.dt, .anti_roll_rate = NAN};
         rc = gf_run_h5_write(out_path, gf_td_get_results(s.td), s.waves, &meta, err);
     }
     if (rc == GF_OK) {
