@@ -89,5 +89,5 @@ install: $(DEPS_OK)
 clean:
 	rm -rf build build-san
 
--include $(LIB_OBJ:.o=.d) $(TEST_BIN:$(BUILD)/tests/%=$(BUILD)/obj/tests/%.d)
+-include $(BUILD)/obj/solver/main.d $(TEST_HOBJ:.o=.d) $(LIB_OBJ:.o=.d) $(TEST_BIN:$(BUILD)/tests/%=$(BUILD)/obj/tests/%.d)
 .SECONDARY:

@@ -76,7 +76,7 @@ static void run_round_trip(void **state)
     gf_td_results r;
     synthetic(&r);
     gf_error err = {0};
-    gf_run_meta meta = {"a = 1;", "abc123", "none", 0.05, 0.642};
+    gf_run_meta meta = {.case_text = "a = 1;", .case_hash = "abc123", .radiation = "none", .dt = 0.05, .anti_roll_rate = 0.642};
     assert_int_equal(gf_run_h5_write(path, &r, NULL, &meta, &err), GF_OK);
     assert_int_equal(gf_h5_file_kind(path), GF_H5_RUN);
     gf_run_data d;
