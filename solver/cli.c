@@ -140,3 +140,22 @@ int gf_cli_fail(const gf_cli *cli, const gf_error *err)
     fprintf(stderr, "gyroflume %s: %s\n", cli->command, err->message);
     return gf_status_exit_code(err->code);
 }
+
+int gf_cli_other(gf_cli *cli, int argc, char **argv, int *i)
+{
+    int used = gf_cli_common(cli, argc, argv, i);
+    if (used < 0)
+        return GF_EXIT_USAGE;
+    if (!used)
+        return gf_cli_usage_error(cli, "unknown option '%s'", argv[*i]);
+    return 0;
+}
+
+int gf_cli_open_case(gf_cli *cli, gf_case **out, gf_error *err)
+{
+    *out = NULL;
+    if (cli->npositional > 1)
+        return gf_cli_usage_error(cli, "one case file at most");
+    *out = gf_cli_load_case(cli, cli->npositional ? cli->positional[0] : NULL, err);
+    return *out ? 0 : gf_cli_fail(cli, err);
+}

@@ -47,6 +47,15 @@ int gf_cli_parse_doubles(const char *text, double *out, int max, gf_error *err);
  * searched in the current folder and the install prefix. Then apply --set overrides. */
 gf_case *gf_cli_load_case(const gf_cli *cli, const char *input, gf_error *err);
 
+/* For an argument the command does not handle itself: a common option or a positional
+ * (consumed: returns 0), else print "unknown option" and return GF_EXIT_USAGE (or the usage
+ * code of a malformed common option). */
+int gf_cli_other(gf_cli *cli, int argc, char **argv, int *i);
+/* The usual case argument: at most one positional (the case or mesh file, else the default
+ * case) loaded with --set applied. Returns 0 with *out set, or the exit code after printing
+ * the error (usage error for more than one positional). */
+int gf_cli_open_case(gf_cli *cli, gf_case **out, gf_error *err);
+
 /* Print "gyroflume CMD: message" on stderr (unless err is OK) and return the exit code. */
 int gf_cli_fail(const gf_cli *cli, const gf_error *err);
 /* Print a usage error and return GF_EXIT_USAGE. */

@@ -348,23 +348,20 @@ int gf_cmd_batch(int argc, char **argv)
             resume = 1;
             continue;
         }
-        int used = gf_cli_common(&cli, argc, argv, &i);
-        if (used < 0)
-            return GF_EXIT_USAGE;
-        if (!used)
-            return gf_cli_usage_error(&cli, "unknown option '%s'", argv[i]);
+        int rc_option = gf_cli_other(&cli, argc, argv, &i);
+        if (rc_option)
+            return rc_option;
     }
     if (cli.help) {
         fputs(usage, stdout);
         return 0;
     }
-    if (cli.npositional > 1)
-        return gf_cli_usage_error(&cli, "one case file at most");
     gf_error err = {0};
-    const char *input = cli.npositional ? cli.positional[0] : NULL;
-    gf_case *base = gf_cli_load_case(&cli, input, &err);
-    if (base == NULL)
-        return gf_cli_fail(&cli, &err);
+    gf_case *base = NULL;
+    const char *input = cli.npositional ? cli.positional[0] : NULL; /* the case as given, for members */
+    int rc_case = gf_cli_open_case(&cli, &base, &err);
+    if (rc_case)
+        return rc_case;
     gf_batch_plan plan;
     gf_batch_plan_init(&plan);
     int rc = gf_batch_plan_add_list(&plan, gf_case_string(base, "study.sweep"), &err);

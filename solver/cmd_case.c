@@ -85,13 +85,11 @@ int gf_cmd_case(int argc, char **argv)
         print_keys(markdown);
         return 0;
     }
-    if (cli.npositional > 1)
-        return gf_cli_usage_error(&cli, "one case file at most");
     gf_error err = {0};
-    const char *input = cli.npositional ? cli.positional[0] : NULL;
-    gf_case *c = gf_cli_load_case(&cli, input, &err);
-    if (c == NULL)
-        return gf_cli_fail(&cli, &err);
+    gf_case *c = NULL;
+    int rc_case = gf_cli_open_case(&cli, &c, &err);
+    if (rc_case)
+        return rc_case;
     if (cli.json) {
         gf_json j;
         gf_json_init(&j, stdout, 1);

@@ -117,11 +117,9 @@ int gf_cmd_converge(int argc, char **argv)
                 return gf_cli_usage_error(&cli, "--what %s: expected mesh or bem", what);
             continue;
         }
-        int used = gf_cli_common(&cli, argc, argv, &i);
-        if (used < 0)
-            return GF_EXIT_USAGE;
-        if (!used)
-            return gf_cli_usage_error(&cli, "unknown option '%s'", argv[i]);
+        int rc_option = gf_cli_other(&cli, argc, argv, &i);
+        if (rc_option)
+            return rc_option;
     }
     if (cli.help) {
         fputs(usage, stdout);

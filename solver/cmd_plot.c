@@ -89,11 +89,9 @@ int gf_cmd_plot(int argc, char **argv)
         }
         if (strcmp(argv[i], "--set") == 0)
             return gf_cli_usage_error(&cli, "plot takes result files, not case keys (--set)");
-        int used = gf_cli_common(&cli, argc, argv, &i);
-        if (used < 0)
-            return GF_EXIT_USAGE;
-        if (!used)
-            return gf_cli_usage_error(&cli, "unknown option '%s'", argv[i]);
+        int rc_option = gf_cli_other(&cli, argc, argv, &i);
+        if (rc_option)
+            return rc_option;
     }
     if (cli.help) {
         fputs(usage, stdout);

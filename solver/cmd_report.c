@@ -247,11 +247,9 @@ int gf_cmd_report(int argc, char **argv)
             plots = 1;
             continue;
         }
-        int used = gf_cli_common(&cli, argc, argv, &i);
-        if (used < 0)
-            return GF_EXIT_USAGE;
-        if (!used)
-            return gf_cli_usage_error(&cli, "unknown option '%s'", argv[i]);
+        int rc_option = gf_cli_other(&cli, argc, argv, &i);
+        if (rc_option)
+            return rc_option;
     }
     if (cli.help) {
         fputs(usage, stdout);

@@ -80,23 +80,20 @@ int gf_cmd_run(int argc, char **argv)
             on_only = 1;
             continue;
         }
-        int used = gf_cli_common(&cli, argc, argv, &i);
-        if (used < 0)
-            return GF_EXIT_USAGE;
-        if (!used)
-            return gf_cli_usage_error(&cli, "unknown option '%s'", argv[i]);
+        int rc_option = gf_cli_other(&cli, argc, argv, &i);
+        if (rc_option)
+            return rc_option;
     }
     if (cli.help) {
         fputs(usage, stdout);
         return 0;
     }
-    if (cli.npositional > 1)
-        return gf_cli_usage_error(&cli, "one case file at most");
     gf_error err = {0};
-    const char *input = cli.npositional ? cli.positional[0] : NULL;
-    gf_case *c = gf_cli_load_case(&cli, input, &err);
-    if (c == NULL)
-        return gf_cli_fail(&cli, &err);
+    gf_case *c = NULL;
+    const char *input = cli.npositional ? cli.positional[0] : NULL; /* the case as given, for members */
+    int rc_case = gf_cli_open_case(&cli, &c, &err);
+    if (rc_case)
+        return rc_case;
     int rc = GF_OK;
     char key[65], hydro[4096];
     const char *given = gf_case_string(c, "sim.hydro");
