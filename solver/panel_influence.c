@@ -59,6 +59,14 @@ static int wave_kernel(void *user, const double x[3], const double xi[3], int ne
 {
     const gf_panel_green *pg = user;
     double complex g, dg[3] = {0, 0, 0};
+    /* A warped quad at the waterline is integrated over its mean plane (Hess & Smith), whose
+     * Gauss points can lie a little above z = 0 although every vertex is at or below it (the
+     * BEM rejects meshes with vertices above the free surface before it starts). The wave
+     * part is defined for z <= 0 only: such points take their projection onto z = 0, an error
+     * of the order of the flat-panel approximation itself. */
+    double xc[3] = {x[0], x[1], fmin(x[2], 0.0)}, xic[3] = {xi[0], xi[1], fmin(xi[2], 0.0)};
+    x = xc;
+    xi = xic;
     /* the gradient only when it is used (it costs extra) */
     int want_grad = (need & GF_PANEL_NEED_GRAD) || ((need & GF_PANEL_NEED_D) && !isfinite(pg->depth));
     int rc = gf_green_eval(pg->green, x, xi, GF_GREEN_WAVE, &g, want_grad ? dg : NULL);
