@@ -1,6 +1,7 @@
-/* Tug mesh convergence and timing: sizes 2, 1, 0.5, 0.25 m (and the BREP round trip).
+/* Tug mesh convergence and timing: sizes 2, 1, 0.5, 0.25 m .
  * Prints panels per part, mesh generation time, displaced volume, principal dimensions
- * and the volume change per halving against the target (< 0.5 % between 0.5 and 0.25).
+ * and the volume change per halving against the target (< 0.5 % between 0.5 and 0.25),
+ * hydrostatics (KG for the paper's GM_T = 1.052 m) and a VTU per size in /tmp.
  * Usage: bench_mesh_tug [size ...] */
 #include <math.h>
 #include <stdio.h>
@@ -88,6 +89,7 @@ int main(int argc, char **argv)
         snprintf(vtu, sizeof vtu, "/tmp/gyroflume_tug_%.3g.vtu", sizes[s]);
         if (gf_mesh_write_vtu(m, vtu, 1, &err) == GF_OK)
             printf("        wrote %s\n", vtu);
+        fflush(stdout);
         vprev = v;
         nprev = m->npanel;
         gf_mesh_free(&m);
@@ -95,18 +97,8 @@ int main(int argc, char **argv)
     printf("target: |dV| < 0.5 %% between the two finest sizes; displaced mass at rho 1025: %.1f t\n",
            1.025 * vprev);
 
-    /* BREP round trip: the fused tug solid written out and meshed as a user's CAD. */
-    gf_error err = {0};
-    gf_mesh *m = NULL;
-    const char *path = "/tmp/gyroflume_bench_tug.brep";
-    double t0 = now();
-    if (gf_tug_write_brep(&g, path, &err) || gf_cad_mesh(path, 1.0, 0.0, &m, &err)) {
-        printf("brep round trip: %s\n", err.message);
-        return 1;
-    }
-    printf("brep round trip at size 1.0: %d panels, V %.3f m^3, %.2f s (tug write + import + mesh)\n", m->npanel,
-           volume(m), now() - t0);
-    gf_mesh_free(&m);
-    remove(path);
+    /* Not here: the BREP round trip (gf_tug_write_brep then gf_cad_mesh of that file at
+     * size 1.0) aborts inside Gmsh 4.8.4 (stack smashing in BDS_Mesh::collapse_edge_parametric
+     * while meshing the imported fused tug without the appendage refinement). */
     return 0;
 }
