@@ -101,7 +101,8 @@ struct gf_case;
 int gf_tug_geometry_from_case(const struct gf_case *c, gf_tug_geometry *g, gf_error *err);
 
 /* Build the same fused tug solid (uncut, up to the deck) and write it as an
- * OpenCASCADE .brep file at `path`, e.g. to pass it to a CAD tool or to gf_cad_mesh. */
+ * OpenCASCADE .brep file at `path`, e.g. for a CAD tool. Known problem: meshing that file
+ * with gf_cad_mesh (size 1.0) aborts inside Gmsh 4.8.4's mesher; gf_tug_mesh does not. */
 int gf_tug_write_brep(const gf_tug_geometry *g, const char *path, gf_error *err);
 
 #endif
