@@ -2,6 +2,7 @@
  * steady state against the frequency-domain RAO, state space against convolution, energy
  * conservation with a gyro, time-step convergence, and the checks before a run. */
 #include "tests/support/test_support.h"
+#include "tests/support/steady_amplitude.h"
 
 #include <complex.h>
 #include <stdlib.h>
@@ -90,40 +91,6 @@ static void fd_coefficients(int i, double w, double *A, double *B)
     *A = ship.mode[i].added_mass_inf + cimag(K) / w;
 }
 
-/* Steady-state complex amplitude of x_i at w: least squares of a cos + b sin + c over the last
- * ten periods; x = a - i b for x(t) = Re(x exp(i w t)). */
-static double complex steady_amplitude(const gf_td_results *r, int i, double w)
-{
-    double T = 2 * M_PI / w, t1 = r->t[r->nt - 1], t0 = t1 - 10 * T;
-    double M[3][3] = {{0}}, y[3] = {0};
-    for (int k = 0; k < r->nt; k++) {
-        if (r->t[k] < t0)
-            continue;
-        double f[3] = {cos(w * r->t[k]), sin(w * r->t[k]), 1.0}, x = r->x[(long)k * 6 + i];
-        for (int a = 0; a < 3; a++) {
-            y[a] += f[a] * x;
-            for (int b = 0; b < 3; b++)
-                M[a][b] += f[a] * f[b];
-        }
-    }
-    /* 3x3 Gaussian elimination */
-    for (int c = 0; c < 3; c++)
-        for (int rr = c + 1; rr < 3; rr++) {
-            double m = M[rr][c] / M[c][c];
-            for (int q = c; q < 3; q++)
-                M[rr][q] -= m * M[c][q];
-            y[rr] -= m * y[c];
-        }
-    double s[3];
-    for (int c = 2; c >= 0; c--) {
-        double v = y[c];
-        for (int q = c + 1; q < 3; q++)
-            v -= M[c][q] * s[q];
-        s[c] = v / M[c][c];
-    }
-    return s[0] - I * s[1];
-}
-
 /* Gyro locked (no attachment), small regular beam waves: roll and heave in steady state equal
  * the RAO (-w^2 (M + A(w)) + i w (B(w) + B_ext) + C) x = X within 1 % at five frequencies
  * around the roll resonance. */
@@ -168,7 +135,7 @@ static void test_rao_regular_waves(void **state)
             double b = i == 3 ? bext : 0.0;
             double complex Xe = ship.mode[i].x * exp(-(w / ship.omega_x) * (w / ship.omega_x)) * cexp(-I * w * ship.mode[i].tau);
             double complex Z = -w * w * (ship.mode[i].mass + A) + I * w * (B + b) + ship.mode[i].restoring;
-            double complex rao = 0.5 * H * Xe / Z, xt = steady_amplitude(r, i, w);
+            double complex rao = 0.5 * H * Xe / Z, xt = gf_test_steady_amplitude(r, i, w, 10.0);
             print_message("w = %.3f mode %d: |x_td| %.5g |x_fd| %.5g rel diff %.2e\n", w, i + 1, cabs(xt), cabs(rao),
                           cabs(xt - rao) / cabs(rao));
             assert_true(cabs(xt - rao) < 0.01 * cabs(rao));

@@ -6,6 +6,7 @@
  * table frequencies around the heave resonance, and a free decay with the state space
  * equals the one with the direct convolution. */
 #include "tests/support/test_support.h"
+#include "tests/support/steady_amplitude.h"
 
 #include <complex.h>
 #include <stdio.h>
@@ -82,37 +83,6 @@ static gf_hydro *read_wamit(void)
     return h;
 }
 
-static double complex steady_amplitude(const gf_td_results *r, int i, double w, double periods)
-{
-    double T = 2 * M_PI / w, t1 = r->t[r->nt - 1], t0 = t1 - periods * T;
-    double M[3][3] = {{0}}, y[3] = {0};
-    for (int k = 0; k < r->nt; k++) {
-        if (r->t[k] < t0)
-            continue;
-        double f[3] = {cos(w * r->t[k]), sin(w * r->t[k]), 1.0}, x = r->x[(long)k * 6 + i];
-        for (int a = 0; a < 3; a++) {
-            y[a] += f[a] * x;
-            for (int b = 0; b < 3; b++)
-                M[a][b] += f[a] * f[b];
-        }
-    }
-    for (int c = 0; c < 3; c++)
-        for (int rr = c + 1; rr < 3; rr++) {
-            double m = M[rr][c] / M[c][c];
-            for (int q = c; q < 3; q++)
-                M[rr][q] -= m * M[c][q];
-            y[rr] -= m * y[c];
-        }
-    double s[3];
-    for (int c = 2; c >= 0; c--) {
-        double v = y[c];
-        for (int q = c + 1; q < 3; q++)
-            v -= M[c][q] * s[q];
-        s[c] = v / M[c][c];
-    }
-    return s[0] - I * s[1];
-}
-
 static void test_heave_rao(void **state)
 {
     (void)state;
@@ -164,7 +134,7 @@ static void test_heave_rao(void **state)
         double complex Z = -w * w * (VOLUME + h->added_mass[gf_hydro_ij(f, 2, 2)]) +
                            I * w * h->damping[gf_hydro_ij(f, 2, 2)] + h->restoring[14];
         double complex rao = amp * h->excitation[gf_hydro_fhm(h, f, 0, 2)] / Z;
-        double complex xt = steady_amplitude(gf_td_get_results(td), 2, w, 10);
+        double complex xt = gf_test_steady_amplitude(gf_td_get_results(td), 2, w, 10);
         print_message("w = %.3f: |x_td| %.5g, |x_fd| %.5g, rel diff %.2e (ss order %d, fit %.2e)\n", w, cabs(xt),
                       cabs(rao), cabs(xt - rao) / cabs(rao), gf_td_state_space(td)->order[14],
                       gf_td_state_space(td)->fit_error[14]);
