@@ -73,6 +73,69 @@ int gf_cli_common(gf_cli *cli, int argc, char **argv, int *i)
     return 0;
 }
 
+/* Is value one of the '|'-separated words of choices? */
+static int is_choice(const char *value, const char *choices)
+{
+    size_t n = strlen(value);
+    for (const char *p = choices; *p;) {
+        const char *bar = strchr(p, '|');
+        size_t m = bar ? (size_t)(bar - p) : strlen(p);
+        if (m == n && strncmp(p, value, n) == 0)
+            return 1;
+        p += m + (bar != NULL);
+    }
+    return 0;
+}
+
+/* Consume argv[*i], an option of the table: 0, or the exit code after a usage error. */
+static int parse_option(gf_cli *cli, int argc, char **argv, int *i, const gf_cli_option *o)
+{
+    if (o->kind == GF_CLI_FLAG) {
+        *(int *)o->value = 1;
+        return 0;
+    }
+    const char *v = gf_cli_value(cli, argc, argv, i);
+    if (v == NULL)
+        return GF_EXIT_USAGE;
+    switch (o->kind) {
+    case GF_CLI_TEXT:
+        if (o->choices && !is_choice(v, o->choices))
+            return gf_cli_usage_error(cli, "%s %s: expected one of %s", o->name, v, o->choices);
+        *(const char **)o->value = v;
+        return 0;
+    case GF_CLI_NUMBER: {
+        char *end;
+        double x = strtod(v, &end);
+        if (end == v || *end || !isfinite(x))
+            return gf_cli_usage_error(cli, "%s %s: expected a number", o->name, v);
+        *(double *)o->value = x;
+        return 0;
+    }
+    case GF_CLI_REPEAT:
+        if (*o->count >= o->max)
+            return gf_cli_usage_error(cli, "%s given more than %d time(s)", o->name, o->max);
+        ((const char **)o->value)[(*o->count)++] = v;
+        return 0;
+    default:
+        return gf_cli_usage_error(cli, "%s: option kind %d unknown (a bug)", o->name, (int)o->kind);
+    }
+}
+
+int gf_cli_parse(gf_cli *cli, int argc, char **argv, const gf_cli_option *options)
+{
+    for (int i = 1; i < argc; i++) {
+        const gf_cli_option *o = options;
+        while (o && o->name && strcmp(o->name, argv[i]) != 0)
+            o++;
+        int rc = (o && o->name) ? parse_option(cli, argc, argv, &i, o) : gf_cli_other(cli, argc, argv, &i);
+        if (rc)
+            return rc;
+    }
+    if (cli->help)
+        fputs(cli->usage, stdout);
+    return 0;
+}
+
 int gf_cli_parse_doubles(const char *text, double *out, int max, gf_error *err)
 {
     int n = 0;

@@ -3,13 +3,12 @@
  *
  *   gf_cli cli;
  *   gf_cli_init(&cli, "mesh", usage_text);
- *   for (int i = 1; i < argc; i++) {
- *       int used = gf_cli_common(&cli, argc, argv, &i);   // --help --quiet --json --set -o
- *       if (used < 0) return GF_EXIT_USAGE; if (used) continue;
- *       ... command-specific options ...
- *   }
- *   if (cli.help) { print usage; return 0; }
- *   gf_case *c = gf_cli_load_case(&cli, input, &err);      // .cfg case, or a mesh file
+ *   const char *size = NULL; int check = 0;
+ *   const gf_cli_option options[] = {
+ *       {"--size", GF_CLI_TEXT, &size}, {"--check", GF_CLI_FLAG, &check}, {NULL}};
+ *   int rc = gf_cli_parse(&cli, argc, argv, options);   // + --help --quiet --json --set -o
+ *   if (rc || cli.help) return rc;                        // usage printed for --help
+ *   gf_case *c = gf_cli_load_case(&cli, input, &err);    // .cfg case, or a mesh file
  */
 #ifndef GF_CLI_H
 #define GF_CLI_H
@@ -32,7 +31,37 @@ typedef struct gf_cli {
     int npositional;                 /* their number */
 } gf_cli;
 
+/* What a command-specific option takes, and where its value goes. */
+typedef enum gf_cli_kind {
+    GF_CLI_FLAG = 0, /* no value; *(int *)value = 1 */
+    GF_CLI_TEXT,     /* one value; *(const char **)value = it (checked against choices) */
+    GF_CLI_NUMBER,   /* one value, a finite number; *(double *)value = it */
+    GF_CLI_REPEAT    /* one value each time given; appended to (const char **)value[max], count in *count */
+} gf_cli_kind;
+
+/* One row of a command's option table (the table ends with a row whose name is NULL). */
+typedef struct gf_cli_option {
+    const char *name;    /* "--what": the option as typed */
+    gf_cli_kind kind;    /* what it takes */
+    void *value;         /* where the value goes (type by kind) */
+    const char *choices; /* TEXT: the allowed values separated by '|' ("png|svg"), or NULL for any */
+    int *count;          /* REPEAT: number of values stored so far */
+    int max;             /* REPEAT: capacity of the value array */
+} gf_cli_option;
+
+/* Rows of an option table (designated, so that unused fields are zero). */
+#define GF_CLI_OPT_FLAG(opt, ptr) {.name = (opt), .kind = GF_CLI_FLAG, .value = (ptr)}
+#define GF_CLI_OPT_TEXT(opt, ptr, allowed) {.name = (opt), .kind = GF_CLI_TEXT, .value = (ptr), .choices = (allowed)}
+#define GF_CLI_OPT_NUMBER(opt, ptr) {.name = (opt), .kind = GF_CLI_NUMBER, .value = (ptr)}
+#define GF_CLI_OPT_REPEAT(opt, array, n, capacity) \
+    {.name = (opt), .kind = GF_CLI_REPEAT, .value = (array), .count = (n), .max = (capacity)}
+#define GF_CLI_OPT_END {.name = NULL}
+
 void gf_cli_init(gf_cli *cli, const char *command, const char *usage);
+/* Parse argv[1..argc-1]: the options of the table, then the common ones (gf_cli_common) and
+ * positionals. --help prints the usage on stdout and sets cli->help. Returns 0, or the exit
+ * code after printing a usage error (unknown option, missing or malformed value). */
+int gf_cli_parse(gf_cli *cli, int argc, char **argv, const gf_cli_option *options);
 /* If argv[*i] is a common option, consume it (and its value, advancing *i) and return 1;
  * a positional argument is stored and 1 returned; return 0 if it is not recognised
  * (the command handles it), -1 after printing a usage error. */

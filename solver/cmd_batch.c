@@ -327,35 +327,13 @@ int gf_cmd_batch(int argc, char **argv)
     const char *sweeps[GF_BATCH_SWEEP_MAX + 1];
     int nsweep = 0, resume = 0;
     const char *command = NULL;
-    for (int i = 1; i < argc; i++) {
-        if (strcmp(argv[i], "--sweep") == 0) {
-            const char *v = gf_cli_value(&cli, argc, argv, &i);
-            if (v == NULL)
-                return GF_EXIT_USAGE;
-            if (nsweep >= GF_BATCH_SWEEP_MAX)
-                return gf_cli_usage_error(&cli, "at most %d sweeps", GF_BATCH_SWEEP_MAX);
-            sweeps[nsweep++] = v;
-            continue;
-        }
-        if (strcmp(argv[i], "--command") == 0) {
-            if (!(command = gf_cli_value(&cli, argc, argv, &i)))
-                return GF_EXIT_USAGE;
-            if (strcmp(command, "sim") && strcmp(command, "run") && strcmp(command, "bem") && strcmp(command, "mesh"))
-                return gf_cli_usage_error(&cli, "--command %s: expected sim, run, bem or mesh", command);
-            continue;
-        }
-        if (strcmp(argv[i], "--resume") == 0) {
-            resume = 1;
-            continue;
-        }
-        int rc_option = gf_cli_other(&cli, argc, argv, &i);
-        if (rc_option)
-            return rc_option;
-    }
-    if (cli.help) {
-        fputs(usage, stdout);
-        return 0;
-    }
+    const gf_cli_option options[] = {GF_CLI_OPT_REPEAT("--sweep", sweeps, &nsweep, GF_BATCH_SWEEP_MAX),
+                                     GF_CLI_OPT_TEXT("--command", &command, "sim|run|bem|mesh"),
+                                     GF_CLI_OPT_FLAG("--resume", &resume),
+                                     GF_CLI_OPT_END};
+    int rc_parse = gf_cli_parse(&cli, argc, argv, options);
+    if (rc_parse || cli.help)
+        return rc_parse;
     gf_error err = {0};
     gf_case *base = NULL;
     const char *input = cli.npositional ? cli.positional[0] : NULL; /* the case as given, for members */

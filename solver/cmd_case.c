@@ -64,23 +64,10 @@ int gf_cmd_case(int argc, char **argv)
     gf_cli cli;
     gf_cli_init(&cli, "case", usage);
     int keys = 0, markdown = 0;
-    for (int i = 1; i < argc; i++) {
-        int used = gf_cli_common(&cli, argc, argv, &i);
-        if (used < 0)
-            return GF_EXIT_USAGE;
-        if (used)
-            continue;
-        if (strcmp(argv[i], "--keys") == 0)
-            keys = 1;
-        else if (strcmp(argv[i], "--markdown") == 0)
-            markdown = 1;
-        else
-            return gf_cli_usage_error(&cli, "unknown option '%s'", argv[i]);
-    }
-    if (cli.help) {
-        fputs(usage, stdout);
-        return 0;
-    }
+    const gf_cli_option options[] = {GF_CLI_OPT_FLAG("--keys", &keys), GF_CLI_OPT_FLAG("--markdown", &markdown), GF_CLI_OPT_END};
+    int rc_parse = gf_cli_parse(&cli, argc, argv, options);
+    if (rc_parse || cli.help)
+        return rc_parse;
     if (keys) {
         print_keys(markdown);
         return 0;

@@ -104,27 +104,11 @@ int gf_cmd_converge(int argc, char **argv)
     gf_cli cli;
     gf_cli_init(&cli, "converge", usage);
     const char *sizes_text = NULL, *what = "mesh";
-    for (int i = 1; i < argc; i++) {
-        if (strcmp(argv[i], "--sizes") == 0) {
-            if (!(sizes_text = gf_cli_value(&cli, argc, argv, &i)))
-                return GF_EXIT_USAGE;
-            continue;
-        }
-        if (strcmp(argv[i], "--what") == 0) {
-            if (!(what = gf_cli_value(&cli, argc, argv, &i)))
-                return GF_EXIT_USAGE;
-            if (strcmp(what, "mesh") && strcmp(what, "bem"))
-                return gf_cli_usage_error(&cli, "--what %s: expected mesh or bem", what);
-            continue;
-        }
-        int rc_option = gf_cli_other(&cli, argc, argv, &i);
-        if (rc_option)
-            return rc_option;
-    }
-    if (cli.help) {
-        fputs(usage, stdout);
-        return 0;
-    }
+    const gf_cli_option options[] = {
+        GF_CLI_OPT_TEXT("--sizes", &sizes_text, NULL), GF_CLI_OPT_TEXT("--what", &what, "mesh|bem"), GF_CLI_OPT_END};
+    int rc_parse = gf_cli_parse(&cli, argc, argv, options);
+    if (rc_parse || cli.help)
+        return rc_parse;
     if (cli.npositional > 1)
         return gf_cli_usage_error(&cli, "one case file at most");
     if (sizes_text == NULL)

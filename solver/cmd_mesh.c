@@ -211,30 +211,12 @@ int gf_cmd_mesh(int argc, char **argv)
     gf_cli_init(&cli, "mesh", usage);
     const char *size = NULL, *cog_text = NULL, *rho_text = NULL, *g_text = NULL;
     int check = 0;
-    for (int i = 1; i < argc; i++) {
-        int used = gf_cli_common(&cli, argc, argv, &i);
-        if (used < 0)
-            return GF_EXIT_USAGE;
-        if (used)
-            continue;
-        const char **slot = strcmp(argv[i], "--size") == 0  ? &size
-                            : strcmp(argv[i], "--cog") == 0 ? &cog_text
-                            : strcmp(argv[i], "--rho") == 0 ? &rho_text
-                            : strcmp(argv[i], "--g") == 0   ? &g_text
-                                                            : NULL;
-        if (slot) {
-            if ((*slot = gf_cli_value(&cli, argc, argv, &i)) == NULL)
-                return GF_EXIT_USAGE;
-        } else if (strcmp(argv[i], "--check") == 0) {
-            check = 1;
-        } else {
-            return gf_cli_usage_error(&cli, "unknown option '%s'", argv[i]);
-        }
-    }
-    if (cli.help) {
-        fputs(usage, stdout);
-        return 0;
-    }
+    const gf_cli_option options[] = {GF_CLI_OPT_TEXT("--size", &size, NULL), GF_CLI_OPT_TEXT("--cog", &cog_text, NULL),
+                                     GF_CLI_OPT_TEXT("--rho", &rho_text, NULL), GF_CLI_OPT_TEXT("--g", &g_text, NULL),
+                                     GF_CLI_OPT_FLAG("--check", &check),  GF_CLI_OPT_END};
+    int rc_parse = gf_cli_parse(&cli, argc, argv, options);
+    if (rc_parse || cli.help)
+        return rc_parse;
     if (cli.npositional > 1)
         return gf_cli_usage_error(&cli, "one case or mesh file at most");
     gf_error err = {0};

@@ -64,39 +64,15 @@ int gf_cmd_plot(int argc, char **argv)
     gf_cli_init(&cli, "plot", usage);
     const char *what_text = "all", *format = "png";
     double t0 = 50.0;
-    for (int i = 1; i < argc; i++) {
-        if (strcmp(argv[i], "--what") == 0) {
-            if (!(what_text = gf_cli_value(&cli, argc, argv, &i)))
-                return GF_EXIT_USAGE;
-            continue;
-        }
-        if (strcmp(argv[i], "--format") == 0) {
-            if (!(format = gf_cli_value(&cli, argc, argv, &i)))
-                return GF_EXIT_USAGE;
-            if (strcmp(format, "png") && strcmp(format, "svg"))
-                return gf_cli_usage_error(&cli, "--format %s: expected png or svg", format);
-            continue;
-        }
-        if (strcmp(argv[i], "--t0") == 0) {
-            const char *v = gf_cli_value(&cli, argc, argv, &i);
-            char *end;
-            if (v == NULL)
-                return GF_EXIT_USAGE;
-            t0 = strtod(v, &end);
-            if (*end || end == v)
-                return gf_cli_usage_error(&cli, "--t0 %s: expected seconds", v);
-            continue;
-        }
-        if (strcmp(argv[i], "--set") == 0)
-            return gf_cli_usage_error(&cli, "plot takes result files, not case keys (--set)");
-        int rc_option = gf_cli_other(&cli, argc, argv, &i);
-        if (rc_option)
-            return rc_option;
-    }
-    if (cli.help) {
-        fputs(usage, stdout);
-        return 0;
-    }
+    const gf_cli_option options[] = {GF_CLI_OPT_TEXT("--what", &what_text, NULL),
+                                     GF_CLI_OPT_TEXT("--format", &format, "png|svg"),
+                                     GF_CLI_OPT_NUMBER("--t0", &t0),
+                                     GF_CLI_OPT_END};
+    int rc_parse = gf_cli_parse(&cli, argc, argv, options);
+    if (rc_parse || cli.help)
+        return rc_parse;
+    if (cli.nset)
+        return gf_cli_usage_error(&cli, "plot takes result files, not case keys (--set)");
     if (cli.npositional < 1)
         return gf_cli_usage_error(&cli, "give at least one run.h5 or hydro.h5");
     gf_error err = {0};

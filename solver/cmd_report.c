@@ -225,36 +225,14 @@ int gf_cmd_report(int argc, char **argv)
     gf_cli_init(&cli, "report", usage);
     const char *reference = NULL, *title = NULL, *format = "png";
     int plots = 0;
-    for (int i = 1; i < argc; i++) {
-        if (strcmp(argv[i], "--reference") == 0) {
-            if (!(reference = gf_cli_value(&cli, argc, argv, &i)))
-                return GF_EXIT_USAGE;
-            continue;
-        }
-        if (strcmp(argv[i], "--title") == 0) {
-            if (!(title = gf_cli_value(&cli, argc, argv, &i)))
-                return GF_EXIT_USAGE;
-            continue;
-        }
-        if (strcmp(argv[i], "--format") == 0) {
-            if (!(format = gf_cli_value(&cli, argc, argv, &i)))
-                return GF_EXIT_USAGE;
-            if (strcmp(format, "png") && strcmp(format, "svg"))
-                return gf_cli_usage_error(&cli, "--format %s: expected png or svg", format);
-            continue;
-        }
-        if (strcmp(argv[i], "--plots") == 0) {
-            plots = 1;
-            continue;
-        }
-        int rc_option = gf_cli_other(&cli, argc, argv, &i);
-        if (rc_option)
-            return rc_option;
-    }
-    if (cli.help) {
-        fputs(usage, stdout);
-        return 0;
-    }
+    const gf_cli_option options[] = {GF_CLI_OPT_TEXT("--reference", &reference, NULL),
+                                     GF_CLI_OPT_TEXT("--title", &title, NULL),
+                                     GF_CLI_OPT_TEXT("--format", &format, "png|svg"),
+                                     GF_CLI_OPT_FLAG("--plots", &plots),
+                                     GF_CLI_OPT_END};
+    int rc_parse = gf_cli_parse(&cli, argc, argv, options);
+    if (rc_parse || cli.help)
+        return rc_parse;
     if (cli.npositional != 1)
         return gf_cli_usage_error(&cli, "give one batch folder or batch.jsonl");
     gf_error err = {0};
