@@ -17,49 +17,6 @@
 #define M_PI 3.14159265358979323846
 #endif
 
-void gf_tug_geometry_default(gf_tug_geometry *g)
-{
-    memset(g, 0, sizeof *g);
-    g->length_overall = 32.2;
-    g->breadth = 9.1;
-    g->depth = 4.5;
-    g->draft = 3.8;
-    g->nstation = 21;
-    g->x_parallel_aft = -1.0;
-    g->x_parallel_fwd = 4.0;
-    g->x_forefoot = 8.0;
-    g->stem_half_width = 0.15;
-    g->stem_depth = 1.9;
-    g->transom_half_breadth = 4.1;
-    g->transom_immersion = 0.4;
-    g->section_n_mid = 3.5;
-    g->section_n_bow = 2.0;
-    g->section_n_transom = 4.5;
-    g->skeg_x_fwd = -4.0;
-    g->skeg_x_aft = -11.6;
-    g->skeg_thickness = 0.8;
-    g->propeller_diameter = 2.2;
-    g->propeller_x = -13.3;
-    g->shaft_height = 1.4;
-    g->propeller_blades = 4;
-    g->propeller_pitch_ratio = 1.0;
-    g->hub_diameter = 0.6;
-    g->blade_chord = 0.6;
-    g->blade_thickness = 0.1;
-    g->tip_clearance = 0.03;
-    g->nozzle_length = 1.1;
-    g->nozzle_thickness = 0.187;
-    g->strut_thickness = 0.2;
-    g->rudder_chord = 1.6;
-    g->rudder_thickness_ratio = 0.18;
-    g->rudder_gap = 0.15;
-    g->rudder_bottom_height = 0.35;
-    g->bilge_keel_x_aft = -6.0;
-    g->bilge_keel_x_fwd = 5.0;
-    g->bilge_keel_depth = 0.4;
-    g->bilge_keel_thickness = 0.05;
-    g->panels_across = 3;
-}
 
 /* ---- Hull form: waterline half-breadth b(x), keel depth d(x), section exponent n(x) ---- */
 
@@ -741,7 +698,7 @@ static const struct tug_key {
 
 int gf_tug_geometry_from_case(const gf_case *c, gf_tug_geometry *g, gf_error *err)
 {
-    gf_tug_geometry_default(g);
+    memset(g, 0, sizeof *g);
     g->length_overall = gf_case_double(c, "ship.length");
     g->breadth = gf_case_double(c, "ship.breadth");
     g->depth = gf_case_double(c, "ship.depth");
@@ -756,5 +713,19 @@ int gf_tug_geometry_from_case(const gf_case *c, gf_tug_geometry *g, gf_error *er
     int rc = gf_tug_geometry_check(g, err);
     if (rc)
         gf_error_prefix(err, "case %s", gf_case_source(c));
+    return rc;
+}
+
+/* The defaults are the schema's (cases/case_schema.c), the one place they are written. */
+int gf_tug_geometry_default(gf_tug_geometry *g, gf_error *err)
+{
+    memset(g, 0, sizeof *g);
+    gf_case *c = gf_case_alloc(err);
+    if (c == NULL)
+        return err->code;
+    int rc = gf_case_load_string(c, "", "defaults", err);
+    if (rc == GF_OK)
+        rc = gf_tug_geometry_from_case(c, g, err);
+    gf_case_free(&c);
     return rc;
 }

@@ -79,8 +79,9 @@ typedef struct gf_tug_geometry {
                           blade and rudder chord, nozzle chord, hub circumference / 6) */
 } gf_tug_geometry;
 
-/* Fill g with the paper's tug (the defaults listed above). */
-void gf_tug_geometry_default(gf_tug_geometry *g);
+/* Fill g with the paper's tug: the defaults of the ship.* and tug.* keys of the case
+ * schema (cases/case_schema.c). Fails only when out of memory. */
+int gf_tug_geometry_default(gf_tug_geometry *g, gf_error *err);
 
 /* Check g for consistency (positive sizes, the nozzle clear of the hull bottom, blades
  * inside the nozzle, appendages within the waterline length, bilge keels inside the
@@ -95,7 +96,7 @@ int gf_tug_geometry_check(const gf_tug_geometry *g, gf_error *err);
 int gf_tug_mesh(const gf_tug_geometry *g, double size, gf_mesh **out, gf_error *err);
 
 /* The geometry of a case: ship.length, ship.breadth, ship.depth, ship.draft and the
- * tug.* keys (cases/case_schema.c, whose defaults are gf_tug_geometry_default's),
+ * tug.* keys (cases/case_schema.c),
  * checked with gf_tug_geometry_check. Mesh it with gf_tug_mesh(g, mesh.size). */
 struct gf_case;
 int gf_tug_geometry_from_case(const struct gf_case *c, gf_tug_geometry *g, gf_error *err);

@@ -45,7 +45,11 @@ int main(int argc, char **argv)
             sizes[ns++] = atof(argv[i]);
     }
     gf_tug_geometry g;
-    gf_tug_geometry_default(&g);
+    gf_error err_default = {0};
+    if (gf_tug_geometry_default(&g, &err_default)) {
+        fprintf(stderr, "bench_mesh_tug: %s\n", err_default.message);
+        return 1;
+    }
     double vprev = 0;
     int nprev = 0;
     printf("%6s %7s %7s %9s %8s %8s %8s %8s %9s %9s  panels per part (hull skeg rudder nozzle propeller "

@@ -1,4 +1,4 @@
-/* Tug geometry from a case file: schema defaults agree with gf_tug_geometry_default,
+/* Tug geometry from a case file: the defaults are the paper's principal dimensions and pass the checks,
  * overrides reach the geometry, inconsistent values are reported. */
 #include "tests/support/test_support.h"
 
@@ -15,9 +15,11 @@ static void test_tug_case_defaults(void **state)
     assert_non_null(c);
     assert_int_equal(gf_case_load_string(c, "", "empty", &err), GF_OK);
     gf_tug_geometry a, b;
-    gf_tug_geometry_default(&a);
+    assert_int_equal(gf_tug_geometry_default(&a, &err), GF_OK);
     assert_int_equal(gf_tug_geometry_from_case(c, &b, &err), GF_OK);
     assert_memory_equal(&a, &b, sizeof a);
+    assert_int_equal(b.propeller_blades, 4);
+    assert_true(b.panels_across >= 1);
     /* the paper's Table 2 through the ship section */
     gf_assert_close(b.length_overall, 32.2, 0);
     gf_assert_close(b.breadth, 9.1, 0);

@@ -196,7 +196,8 @@ static void test_tug_principal_dimensions(void **state)
 {
     (void)state;
     gf_tug_geometry g;
-    gf_tug_geometry_default(&g);
+    gf_error err = {0};
+    assert_int_equal(gf_tug_geometry_default(&g, &err), GF_OK);
     /* Li et al. 2022, Table 2 */
     assert_true(g.length_overall == 32.2 && g.breadth == 9.1 && g.depth == 4.5 && g.draft == 3.8);
     tug_figures f[2];
@@ -229,8 +230,8 @@ static void test_tug_bad_geometry(void **state)
 {
     (void)state;
     gf_tug_geometry g;
-    gf_tug_geometry_default(&g);
     gf_error err = {0};
+    assert_int_equal(gf_tug_geometry_default(&g, &err), GF_OK);
     assert_int_equal(gf_tug_geometry_check(&g, &err), GF_OK);
     gf_mesh *m = NULL;
     assert_int_equal(gf_tug_mesh(&g, -1.0, &m, &err), GF_EINVAL);
@@ -239,7 +240,7 @@ static void test_tug_bad_geometry(void **state)
     g.shaft_height = 0.5; /* the nozzle would reach below the keel */
     assert_int_equal(gf_tug_mesh(&g, 2.0, &m, &err), GF_EINVAL);
     assert_non_null(strstr(err.message, "shaft_height"));
-    gf_tug_geometry_default(&g);
+    assert_int_equal(gf_tug_geometry_default(&g, &err), GF_OK);
     gf_error_clear(&err);
     g.transom_immersion = 2.0; /* hull bottom over the nozzle too deep */
     assert_int_equal(gf_tug_geometry_check(&g, &err), GF_EINVAL);
