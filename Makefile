@@ -9,7 +9,7 @@
 # goes into the library; tests/test_*.c are cmocka programs; tests/bench_*.c benchmarks.
 
 VERSION  := 0.1.0
-GIT_REV  := $(shell git rev-parse --short HEAD 2>/dev/null || echo unknown)
+GIT_REV  := $(shell git describe --always --dirty --abbrev=7 2>/dev/null || echo unknown)
 PREFIX   ?= /usr/local
 SANITIZE ?= 0
 WERROR   ?= 1
@@ -27,7 +27,7 @@ PKG_CFLAGS := $(shell pkg-config --cflags hdf5-serial libconfig cmocka 2>/dev/nu
 PKG_LIBS   := $(shell pkg-config --libs hdf5-serial libconfig 2>/dev/null)
 CFLAGS   += -std=c11 -D_GNU_SOURCE $(OPT) -fopenmp -Wall -Wextra -Wno-format-truncation $(if $(filter 1,$(WERROR)),-Werror) \
             -I. -I/usr/include/suitesparse -I/usr/include/x86_64-linux-gnu/openblas-openmp $(PKG_CFLAGS) \
-            -DGF_VERSION='"$(VERSION)"' -DGF_GIT_REV='"$(GIT_REV)"' -DGF_SOURCE_DIR='"$(CURDIR)"'
+            -DGF_VERSION='"$(VERSION)"' -DGF_SOURCE_DIR='"$(CURDIR)"'
 LDLIBS   += $(PKG_LIBS) -lgmsh -lumfpack -lklu -lamd -lsuitesparseconfig -lopenblas -lm
 LDFLAGS  += -fopenmp $(filter -fsanitize%,$(OPT))
 
@@ -56,6 +56,13 @@ $(DEPS_OK): .ci/packages.txt .ci/install-deps.sh
 $(BUILD)/obj/%.o: %.c $(DEPS_OK)
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS) -MMD -MP -c $< -o $@
+
+# The source revision goes into solver/version.o alone; the stamp file is rewritten only when
+# the revision changes, so that this one object is rebuilt then and never goes stale.
+REV_STAMP := $(BUILD)/source-revision
+$(shell mkdir -p $(BUILD) && { [ "$$(cat $(REV_STAMP) 2>/dev/null)" = "$(GIT_REV)" ] || echo "$(GIT_REV)" > $(REV_STAMP); })
+$(BUILD)/obj/solver/version.o: $(REV_STAMP)
+$(BUILD)/obj/solver/version.o: CFLAGS += -DGF_GIT_REV='"$(GIT_REV)"'
 
 $(BUILD)/libgyroflume.a: $(LIB_OBJ)
 	@rm -f $@

@@ -10,11 +10,10 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "solver/version.h"
+
 #ifndef GF_VERSION
 #define GF_VERSION "unknown"
-#endif
-#ifndef GF_GIT_REV
-#define GF_GIT_REV "unknown"
 #endif
 
 /* ---------------------------------------------------------------- writing helpers */
@@ -298,7 +297,7 @@ static int do_write(h5w *w, const gf_hydro *h, const gf_hydro_h5_extras *ex)
         }
     }
     write_string(w, "/gyroflume/provenance/version", ex && ex->version ? ex->version : GF_VERSION, "gyroflume version");
-    write_string(w, "/gyroflume/provenance/git_rev", GF_GIT_REV, "source revision");
+    write_string(w, "/gyroflume/provenance/git_rev", gf_source_revision(), "source revision (git describe)");
     if (ex && ex->case_text)
         write_string(w, "/gyroflume/provenance/case_text", ex->case_text, "the effective case (libconfig text)");
     if (ex && ex->case_hash)

@@ -5,6 +5,7 @@
 
 #include "solver/commands.h"
 #include "solver/status.h"
+#include "solver/version.h"
 
 static const gf_command commands[] = {
 #include "solver/command_table.h"
@@ -39,7 +40,7 @@ int main(int argc, char **argv)
         return 0;
     }
     if (strcmp(argv[1], "--version") == 0) {
-        printf("gyroflume %s (%s)\n", GF_VERSION, GF_GIT_REV);
+        printf("gyroflume %s (%s)\n", gf_version(), gf_source_revision());
         return 0;
     }
     for (const gf_command *c = commands; c->name; c++)

@@ -8,6 +8,8 @@
 
 #include <hdf5.h>
 
+#include "solver/version.h"
+
 static int attr_string(hid_t loc, const char *name, const char *value)
 {
     hid_t ty = H5Tcopy(H5T_C_S1);
@@ -55,7 +57,9 @@ static int write_all(hid_t f, const gf_td_results *r, const gf_waves *w, const g
 {
     int bad = 0, nt = r->nt, ng = r->natt;
     bad |= attr_string(f, "software", "gyroflume");
-    bad |= attr_string(f, "version", GF_VERSION " (" GF_GIT_REV ")");
+    char version[160];
+    snprintf(version, sizeof version, "%s (%s)", gf_version(), gf_source_revision());
+    bad |= attr_string(f, "version", version);
     bad |= attr_string(f, "case_text", m && m->case_text ? m->case_text : "");
     bad |= attr_string(f, "case_hash", m && m->case_hash ? m->case_hash : "");
     bad |= attr_string(f, "radiation", m && m->radiation ? m->radiation : "");
