@@ -20,7 +20,8 @@ static void put_base64(FILE *f, const void *data, uint32_t nbytes)
     const unsigned char *d = data;
     unsigned char hdr[4] = {(unsigned char)(nbytes & 255), (unsigned char)(nbytes >> 8 & 255),
                             (unsigned char)(nbytes >> 16 & 255), (unsigned char)(nbytes >> 24 & 255)};
-    int col = 0;
+    /* One line: VTK's inline base64 decoder does not skip line breaks inside the data (a
+     * wrapped array made VTK 9.1 and ParaView reject the file). */
     for (size_t i = 0; i < total; i += 3) {
         unsigned char in[3] = {0, 0, 0};
         int n = 0;
@@ -35,11 +36,6 @@ static void put_base64(FILE *f, const void *data, uint32_t nbytes)
         if (n < 2)
             o[2] = '=';
         fwrite(o, 1, 4, f);
-        col += 4;
-        if (col >= 76) {
-            fputc('\n', f);
-            col = 0;
-        }
     }
     fputc('\n', f);
 }
@@ -59,12 +55,15 @@ static void put_doubles(FILE *f, const char *name, int ncomp, const double *v, s
 
 static void put_ints(FILE *f, const char *type, const char *name, const int32_t *v, size_t n, int binary)
 {
+    /* bytes of a UInt8 array; without memory for them the array is written as ascii */
+    unsigned char *u = binary && strcmp(type, "UInt8") == 0 ? malloc(n + 1) : NULL;
+    if (binary && strcmp(type, "UInt8") == 0 && u == NULL)
+        binary = 0;
     fprintf(f, "<DataArray type=\"%s\" Name=\"%s\" format=\"%s\">\n", type, name, binary ? "binary" : "ascii");
     if (strcmp(type, "UInt8") == 0) {
-        unsigned char *u = malloc(n + 1);
         for (size_t i = 0; u && i < n; i++)
             u[i] = (unsigned char)v[i];
-        if (binary && u)
+        if (u)
             put_base64(f, u, (uint32_t)n);
         else
             for (size_t i = 0; i < n; i++)

@@ -48,6 +48,35 @@ names = [a.get('Name') for a in r.iter('DataArray')]
 for n in ('part', 'normal', 'area', 'connectivity', 'offsets', 'types'):
     assert n in names, n
 EOF
+# ...and VTK itself (what ParaView uses) opens it: the cells are the panels, VTK's own cell
+# areas equal ours, and VTK's polygon normals point the way of ours (out of the body).
+vtkpy=""
+for p in /usr/bin/python3 python3; do
+  if "$p" -c 'import vtk' 2>/dev/null; then vtkpy=$p; break; fi
+done
+[ -n "$vtkpy" ] || fail "no python3 with VTK (Debian: apt-get install python3-vtk9)"
+$g mesh --set mesh.source=hemisphere --set mesh.size=0.25 -o "$tmp/hvtk" --quiet --json > "$tmp/hvtk.json" || fail "hemisphere for VTK"
+for f in "$tmp/out/mesh.vtu" "$tmp/hvtk/mesh.vtu"; do
+  "$vtkpy" - "$f" 2>&1 <<'EOF' || fail "VTK cannot read $f as our mesh"
+import sys, vtk
+from vtk.util.numpy_support import vtk_to_numpy
+import numpy as np
+r = vtk.vtkXMLUnstructuredGridReader(); r.SetFileName(sys.argv[1]); r.Update()
+u = r.GetOutput(); n = u.GetNumberOfCells()
+assert n > 0 and r.GetErrorCode() == 0, 'no cells read'
+cd = u.GetCellData()
+area, normal = vtk_to_numpy(cd.GetArray('area')), vtk_to_numpy(cd.GetArray('normal'))
+assert len(area) == n and normal.shape == (n, 3) and cd.GetArray('part').GetNumberOfTuples() == n
+size = vtk.vtkCellSizeFilter(); size.SetInputData(u); size.Update()
+vtk_area = vtk_to_numpy(size.GetOutput().GetCellData().GetArray('Area'))
+assert np.allclose(vtk_area, area, rtol=1e-9, atol=0), abs(vtk_area - area).max()
+for c in range(n):
+    pts = u.GetCell(c).GetPoints()
+    m = [0.0, 0.0, 0.0]
+    vtk.vtkPolygon.ComputeNormal(pts, m)
+    assert np.dot(m, normal[c]) > 0.99, (c, m, normal[c])
+EOF
+done
 $g mesh "$tmp/out/mesh.gdf" --json > "$tmp/back.json" || fail "read back mesh.gdf"
 py "$tmp/back.json" "assert abs(d['volume']-240.0)<1e-9 and d['symmetry']=='y'" "GDF round trip"
 $g mesh "$tmp/out/mesh.vtu" --json > "$tmp/backv.json" || fail "read back mesh.vtu"
