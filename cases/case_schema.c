@@ -40,7 +40,7 @@ static const gf_case_key schema[] = {
      "linear viscous roll damping (the paper's 53,360)"},
 
     /* --- mesh --- */
-    {"mesh.source", GF_KEY_STRING, "\"tug\"", 0, 0, "tug|hemisphere|sphere|cylinder|box|file|cad", "",
+    {"mesh.source", GF_KEY_STRING, "\"tug\"", 0, 0, "tug|hemisphere|sphere|cylinder|compound_cylinder|box|file|cad", "",
      "where the panels come from"},
     {"mesh.file", GF_KEY_STRING, "\"\"", 0, 0, NULL, "", "mesh file (.gdf .dat .stl .msh) or CAD file (.step .iges .brep)"},
     {"mesh.size", GF_KEY_DOUBLE, "0.5", 0.005, 100, NULL, "m", "target panel size"},
@@ -48,6 +48,10 @@ static const gf_case_key schema[] = {
     {"mesh.radius", GF_KEY_DOUBLE, "1.0", 1e-3, 1000, NULL, "m", "hemisphere, sphere and cylinder radius"},
     {"mesh.depth", GF_KEY_DOUBLE, "2.0", 1e-3, 10000, NULL, "m", "sphere: depth of its centre below z = 0 (> radius)"},
     {"mesh.draft", GF_KEY_DOUBLE, "1.0", 1e-3, 1000, NULL, "m", "cylinder and box draft"},
+    {"mesh.radii", GF_KEY_DOUBLES, "[0.5, 1.0]", 1, 16, NULL, "m",
+     "compound_cylinder: outer radius of each coaxial region, inner to outer (increasing)"},
+    {"mesh.drafts", GF_KEY_DOUBLES, "[0.5, 0.25]", 1, 16, NULL, "m",
+     "compound_cylinder: draft of each region's flat bottom (one per radius)"},
     {"mesh.length", GF_KEY_DOUBLE, "10.0", 1e-3, 10000, NULL, "m", "box length (along x)"},
     {"mesh.breadth", GF_KEY_DOUBLE, "4.0", 1e-3, 10000, NULL, "m", "box breadth (along y)"},
     {"mesh.symmetry", GF_KEY_STRING, "\"none\"", 0, 0, "none|y|x|xy", "",

@@ -58,6 +58,14 @@ int gf_mesh_from_case(const gf_case *c, gf_mesh **out, gf_error *err)
         rc = gf_mesh_sphere(gf_case_double(c, "mesh.radius"), gf_case_double(c, "mesh.depth"), size, &opt, out, err);
     } else if (strcmp(source, "cylinder") == 0) {
         rc = gf_mesh_cylinder(gf_case_double(c, "mesh.radius"), gf_case_double(c, "mesh.draft"), size, &opt, out, err);
+    } else if (strcmp(source, "compound_cylinder") == 0) {
+        double radius[GF_COMPOUND_MAX], draft[GF_COMPOUND_MAX];
+        int nr = gf_case_doubles(c, "mesh.radii", radius, GF_COMPOUND_MAX);
+        int nd = gf_case_doubles(c, "mesh.drafts", draft, GF_COMPOUND_MAX);
+        if (nr != nd)
+            return GF_ERROR(err, GF_EINVAL, "mesh.source = \"compound_cylinder\": %d mesh.radii but %d mesh.drafts "
+                            "(expected one draft per radius)", nr, nd);
+        rc = gf_mesh_compound_cylinder(nr, radius, draft, size, &opt, out, err);
     } else if (strcmp(source, "box") == 0) {
         rc = gf_mesh_box(gf_case_double(c, "mesh.length"), gf_case_double(c, "mesh.breadth"),
                          gf_case_double(c, "mesh.draft"), size, &opt, out, err);
@@ -72,7 +80,7 @@ int gf_mesh_from_case(const gf_case *c, gf_mesh **out, gf_error *err)
             return GF_ERROR(err, GF_EINVAL, "mesh.source = \"cad\" needs mesh.file (a .step, .iges or .brep file)");
         rc = gf_cad_mesh(path, size, gf_case_double(c, "cad.waterplane_z"), out, err);
     } else {
-        return GF_ERROR(err, GF_EINVAL, "mesh.source = \"%s\": expected tug, hemisphere, sphere, cylinder, box, file or cad",
+        return GF_ERROR(err, GF_EINVAL, "mesh.source = \"%s\": expected tug, hemisphere, sphere, cylinder, compound_cylinder, box, file or cad",
                         source);
     }
     if (rc != GF_OK && strcmp(source, "file") != 0) /* file errors already name the file */

@@ -139,12 +139,12 @@ static int azimuth_divisions(double radius, double size)
     return 4 * divisions(0.5 * M_PI * radius, size, 2);
 }
 
-/* Disc of radius R at height z in polar panels (centre triangles, quads outside);
- * normal +z if up, else -z. */
-static void add_disc(builder *b, double R, double z, int nphi, int nr, int up, int part)
+/* Annulus rin <= r <= rout at height z in polar panels (centre triangles when rin = 0,
+ * quads elsewhere); normal +z if up, else -z. */
+static void add_annulus(builder *b, double rin, double rout, double z, int nphi, int nr, int up, int part)
 {
     for (int k = 0; k < nr; k++) {
-        const double r0 = R * k / nr, r1 = R * (k + 1) / nr;
+        const double r0 = rin + (rout - rin) * k / nr, r1 = rin + (rout - rin) * (k + 1) / nr;
         for (int j = 0; j < nphi; j++) {
             const double a0 = 2 * M_PI * j / nphi, a1 = 2 * M_PI * (j + 1) / nphi;
             double p[4][3] = {{r0 * snap_cos(a0), r0 * snap_sin(a0), z},
@@ -152,7 +152,7 @@ static void add_disc(builder *b, double R, double z, int nphi, int nr, int up, i
                               {r1 * snap_cos(a1), r1 * snap_sin(a1), z},
                               {r0 * snap_cos(a1), r0 * snap_sin(a1), z}};
             int nv = 4;
-            if (k == 0) { /* centre triangle (centre, r1 a0, r1 a1) */
+            if (k == 0 && rin == 0.0) { /* centre triangle (centre, r1 a0, r1 a1) */
                 memcpy(p[1], p[2], sizeof p[1]);
                 memcpy(p[2], p[3], sizeof p[2]);
                 p[1][0] = r1 * snap_cos(a0), p[1][1] = r1 * snap_sin(a0);
@@ -166,6 +166,33 @@ static void add_disc(builder *b, double R, double z, int nphi, int nr, int up, i
                 memcpy(p, q, sizeof q);
             }
             add_panel(b, nv, (const double(*)[3])p, part);
+        }
+    }
+}
+
+static void add_disc(builder *b, double R, double z, int nphi, int nr, int up, int part)
+{
+    add_annulus(b, 0.0, R, z, nphi, nr, up, part);
+}
+
+/* Vertical circular wall r = R, z0 <= z <= z1, in nz x nphi quads; normal +r if outward, else -r. */
+static void add_wall(builder *b, double R, double z0, double z1, int nphi, int nz, int outward, int part)
+{
+    for (int k = 0; k < nz; k++) {
+        const double za = z0 + (z1 - z0) * k / nz, zb = z0 + (z1 - z0) * (k + 1) / nz;
+        for (int j = 0; j < nphi; j++) {
+            const double a0 = 2 * M_PI * j / nphi, a1 = 2 * M_PI * (j + 1) / nphi;
+            double p[4][3] = {{R * snap_cos(a0), R * snap_sin(a0), za},
+                              {R * snap_cos(a1), R * snap_sin(a1), za},
+                              {R * snap_cos(a1), R * snap_sin(a1), zb},
+                              {R * snap_cos(a0), R * snap_sin(a0), zb}};
+            if (!outward) { /* (0, 3, 2, 1): the same quad seen from the axis */
+                double q[4][3];
+                for (int i = 0; i < 4; i++)
+                    memcpy(q[i], p[(4 - i) % 4], sizeof q[i]);
+                memcpy(p, q, sizeof q);
+            }
+            add_panel(b, 4, (const double(*)[3])p, part);
         }
     }
 }
@@ -257,23 +284,52 @@ int gf_mesh_cylinder(double R, double T, double size, const gf_primitive_options
         return GF_ERROR(err, GF_EINVAL, "cylinder: radius (%g) and draft (%g) must be positive", R, T);
     const int nphi = azimuth_divisions(R, size), nz = divisions(T, size, 1), nr = divisions(R, size, 1);
     builder b = {0};
-    for (int k = 0; k < nz; k++) {
-        const double z0 = -T + T * k / nz, z1 = -T + T * (k + 1) / nz;
-        for (int j = 0; j < nphi; j++) {
-            const double a0 = 2 * M_PI * j / nphi, a1 = 2 * M_PI * (j + 1) / nphi;
-            const double p[4][3] = {{R * snap_cos(a0), R * snap_sin(a0), z0},
-                                    {R * snap_cos(a1), R * snap_sin(a1), z0},
-                                    {R * snap_cos(a1), R * snap_sin(a1), z1},
-                                    {R * snap_cos(a0), R * snap_sin(a0), z1}};
-            add_panel(&b, 4, p, GF_PART_HULL);
-        }
-    }
+    add_wall(&b, R, -T, 0.0, nphi, nz, 1, GF_PART_HULL);
     add_disc(&b, R, -T, nphi, nr, 0, GF_PART_HULL);
     if (opt && opt->lid)
         add_disc(&b, R, 0.0, nphi, nr, 1, GF_PART_LID);
     char name[128];
     snprintf(name, sizeof name, "cylinder R=%g draft=%g size=%g", R, T, size);
     return builder_finish(&b, opt ? opt->symmetry : GF_SYM_NONE, R + T, name, out, err);
+}
+
+int gf_mesh_compound_cylinder(int nregion, const double *radius, const double *draft, double size,
+                              const gf_primitive_options *opt, gf_mesh **out, gf_error *err)
+{
+    *out = NULL;
+    int rc = check_args("compound cylinder", size, opt, err);
+    if (rc != GF_OK)
+        return rc;
+    if (nregion < 1 || nregion > GF_COMPOUND_MAX)
+        return GF_ERROR(err, GF_EINVAL, "compound cylinder: %d regions (expected 1 to %d)", nregion, GF_COMPOUND_MAX);
+    for (int i = 0; i < nregion; i++) {
+        if (!(draft[i] > 0) || !isfinite(draft[i]))
+            return GF_ERROR(err, GF_EINVAL, "compound cylinder: draft %d is %g (expected > 0)", i + 1, draft[i]);
+        const double inner = i ? radius[i - 1] : 0.0;
+        if (!(radius[i] > inner) || !isfinite(radius[i]))
+            return GF_ERROR(err, GF_EINVAL,
+                            "compound cylinder: radius %d is %g (expected larger than the region inside it, %g)", i + 1,
+                            radius[i], inner);
+    }
+    const double R = radius[nregion - 1];
+    const int nphi = azimuth_divisions(R, size);
+    builder b = {0};
+    for (int i = 0; i < nregion; i++) { /* the bottom of each region, then the step to the next */
+        const double inner = i ? radius[i - 1] : 0.0;
+        add_annulus(&b, inner, radius[i], -draft[i], nphi, divisions(radius[i] - inner, size, 1), 0, GF_PART_HULL);
+        const double z_next = i + 1 < nregion ? -draft[i + 1] : 0.0;
+        if (z_next != -draft[i]) /* a deeper region faces out; a shallower one's step faces the axis */
+            add_wall(&b, radius[i], fmin(-draft[i], z_next), fmax(-draft[i], z_next), nphi,
+                     divisions(fabs(z_next + draft[i]), size, 1), z_next > -draft[i], GF_PART_HULL);
+    }
+    if (opt && opt->lid)
+        add_disc(&b, R, 0.0, nphi, divisions(R, size, 1), 1, GF_PART_LID);
+    char name[128];
+    snprintf(name, sizeof name, "compound cylinder of %d regions, outer radius %g, size %g", nregion, R, size);
+    double deepest = 0.0;
+    for (int i = 0; i < nregion; i++)
+        deepest = fmax(deepest, draft[i]);
+    return builder_finish(&b, opt ? opt->symmetry : GF_SYM_NONE, R + deepest, name, out, err);
 }
 
 /* Rectangle o + s u + t v, s, t in [0, 1], in nu x nv quads; normal along u x v. */

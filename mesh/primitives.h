@@ -27,6 +27,13 @@ int gf_mesh_sphere(double radius, double depth, double size, const gf_primitive_
 /* Floating vertical circular cylinder, axis z, radius R, from z = -draft to 0 (side and bottom). */
 int gf_mesh_cylinder(double radius, double draft, double size, const gf_primitive_options *opt, gf_mesh **out,
                      gf_error *err);
+/* Floating compound (stepped) vertical cylinder: nregion coaxial regions, region i covering
+ * radius[i-1] <= r <= radius[i] (radius[-1] = 0) with its flat bottom at z = -draft[i];
+ * steps between regions are vertical walls. Radii strictly increasing, drafts positive,
+ * at most GF_COMPOUND_MAX regions. The bodies of the OpenFLASH (MEEM) finite-depth tests. */
+#define GF_COMPOUND_MAX 16
+int gf_mesh_compound_cylinder(int nregion, const double *radius, const double *draft, double size,
+                              const gf_primitive_options *opt, gf_mesh **out, gf_error *err);
 /* Floating box, x in [-L/2, L/2], y in [-B/2, B/2], z in [-T, 0]. */
 int gf_mesh_box(double length, double breadth, double draft, double size, const gf_primitive_options *opt,
                 gf_mesh **out, gf_error *err);

@@ -206,6 +206,54 @@ static void test_cylinder(void **state)
     gf_mesh_free(&m);
 }
 
+/* A stepped body with a shallower ring between deeper ones (steps facing both ways):
+ * closed, outward, and its volume and centre of buoyancy those of the stacked polygonal
+ * prisms, V = sum_i (n/2) sin(2 pi/n) (a_i^2 - a_{i-1}^2) d_i. */
+static void test_compound_cylinder(void **state)
+{
+    (void)state;
+    gf_error err = {0};
+    gf_mesh *m = NULL;
+    const double a[5] = {0.3, 0.5, 1.0, 1.2, 1.6}, d[5] = {0.5, 0.7, 0.8, 0.2, 0.5};
+    gf_primitive_options opt = {GF_SYM_NONE, 1};
+    assert_int_equal(gf_mesh_compound_cylinder(5, a, d, 0.1, &opt, &m, &err), GF_OK);
+    double V, c[3];
+    tetra_volume(m, &V, c);
+    const int nphi = 4 * (int)ceil(0.5 * M_PI * a[4] / 0.1);
+    const double s = 0.5 * nphi * sin(2 * M_PI / nphi);
+    double Vx = 0, Mz = 0;
+    for (int i = 0; i < 5; i++) {
+        double ring = s * (a[i] * a[i] - (i ? a[i - 1] * a[i - 1] : 0.0));
+        Vx += ring * d[i];
+        Mz += -ring * d[i] * d[i] / 2;
+    }
+    gf_hydrostatics hs;
+    assert_int_equal(gf_hydrostatics_compute(m, &hs, &err), GF_OK);
+    gf_assert_rel(V, Vx, 1e-13);
+    gf_assert_rel(hs.volume, Vx, 1e-13);
+    gf_assert_rel(hs.cob[2], Mz / Vx, 1e-12);
+    gf_assert_rel(hs.waterplane_area, s * a[4] * a[4], 1e-13);
+    /* every panel's normal points away from the solid: a point just outside along it is
+     * outside the stepped profile (r > a_i or z < -d_i of the region it is over) */
+    for (int i = 0; i < m->npanel; i++) {
+        if (m->part[i] == GF_PART_LID) {
+            assert_true(m->normal[3 * i + 2] > 0.999999);
+            continue;
+        }
+        const double *n = m->normal + 3 * i, *p = m->centroid + 3 * i;
+        double q[3] = {p[0] + 1e-6 * n[0], p[1] + 1e-6 * n[1], p[2] + 1e-6 * n[2]};
+        double r = hypot(q[0], q[1]) / cos(M_PI / nphi); /* radius on the true circle */
+        int inside = 0;
+        for (int k = 0; k < 5; k++)
+            inside |= r < a[k] * (1 - 1e-9) && r > (k ? a[k - 1] * (1 + 1e-9) : -1.0) && q[2] > -d[k];
+        assert_false(inside);
+    }
+    gf_mesh_free(&m);
+    const double bad_a[2] = {1.0, 0.5};
+    assert_int_equal(gf_mesh_compound_cylinder(2, bad_a, d, 0.1, NULL, &m, &err), GF_EINVAL);
+    assert_non_null(strstr(err.message, "radius 2"));
+}
+
 static void test_box(void **state)
 {
     (void)state;
@@ -235,7 +283,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_hemisphere), cmocka_unit_test(test_hemisphere_lid_and_symmetry),
         cmocka_unit_test(test_sphere),     cmocka_unit_test(test_cylinder),
-        cmocka_unit_test(test_box),
+        cmocka_unit_test(test_box),        cmocka_unit_test(test_compound_cylinder),
     };
     return cmocka_run_group_tests_name("mesh_primitives", tests, NULL, NULL);
 }
