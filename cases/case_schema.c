@@ -42,7 +42,9 @@ static const gf_case_key schema[] = {
     /* --- mesh --- */
     {"mesh.source", GF_KEY_STRING, "\"tug\"", 0, 0, "tug|hemisphere|sphere|cylinder|compound_cylinder|box|file|cad", "",
      "where the panels come from"},
-    {"mesh.file", GF_KEY_STRING, "\"\"", 0, 0, NULL, "", "mesh file (.gdf .dat .stl .msh) or CAD file (.step .iges .brep)"},
+    {"mesh.file", GF_KEY_STRING, "\"\"", 0, 0, NULL, "", "mesh file (.gdf .dat .pnl .stl .msh .vtu) or CAD file (.step .iges .brep)"},
+    {"mesh.lid_file", GF_KEY_STRING, "\"\"", 0, 0, NULL, "",
+     "mesh.source = file: a second mesh file holding the lid (panels on z = 0, e.g. HAMS's WaterplaneMesh.pnl)"},
     {"mesh.size", GF_KEY_DOUBLE, "0.5", 0.005, 100, NULL, "m", "target panel size"},
     /* mesh helper: primitives (mesh/primitives.h) and checks (mesh/mesh_check.h) */
     {"mesh.radius", GF_KEY_DOUBLE, "1.0", 1e-3, 1000, NULL, "m", "hemisphere, sphere and cylinder radius"},

@@ -37,6 +37,24 @@ int gf_mesh_from_case(const gf_case *c, gf_mesh **out, gf_error *err)
             rc = gf_mesh_read_stl(path, gf_case_double(c, "mesh.stl_tolerance"), out, err);
         else
             rc = gf_mesh_read(path, out, err);
+        const char *lid_path = gf_case_string(c, "mesh.lid_file");
+        if (rc == GF_OK && lid_path && lid_path[0]) { /* the lid from its own file, as HAMS keeps it */
+            gf_mesh *lid = NULL, *both = NULL;
+            rc = gf_mesh_read(lid_path, &lid, err);
+            for (int i = 0; rc == GF_OK && i < lid->npanel; i++)
+                if (lid->part[i] != GF_PART_LID)
+                    rc = GF_ERROR(err, GF_EINVAL, "%s: panel %d is not on z = 0 (mesh.lid_file holds lid panels only)",
+                                  lid_path, i + 1);
+            if (rc == GF_OK && lid->symmetry != (*out)->symmetry)
+                rc = GF_ERROR(err, GF_EINVAL, "%s: its symmetry differs from that of %s", lid_path, path);
+            if (rc == GF_OK && (both = gf_mesh_concat(*out, lid, err)) == NULL)
+                rc = err->code;
+            gf_mesh_free(&lid);
+            if (rc == GF_OK) {
+                gf_mesh_free(out);
+                *out = both;
+            }
+        }
         if (rc == GF_OK && gf_case_bool(c, "mesh.cut_waterline")) { /* keep what is below z = 0 */
             gf_mesh *cut = NULL;
             rc = gf_mesh_cut_waterline(*out, &cut, err);

@@ -281,6 +281,8 @@ int gf_mesh_format_from_path(const char *path)
         return GF_MESH_FORMAT_MSH;
     if (strcasecmp(dot, "vtu") == 0)
         return GF_MESH_FORMAT_VTU;
+    if (strcasecmp(dot, "pnl") == 0)
+        return GF_MESH_FORMAT_PNL;
     return GF_MESH_FORMAT_UNKNOWN;
 }
 
@@ -293,8 +295,9 @@ int gf_mesh_read(const char *path, gf_mesh **out, gf_error *err)
     case GF_MESH_FORMAT_STL: return gf_mesh_read_stl(path, 0.0, out, err);
     case GF_MESH_FORMAT_MSH: return gf_mesh_read_msh(path, out, err);
     case GF_MESH_FORMAT_VTU: return gf_mesh_read_vtu(path, out, err);
+    case GF_MESH_FORMAT_PNL: return gf_mesh_read_pnl(path, out, err);
     default:
-        return GF_ERROR(err, GF_EINVAL, "%s: unknown mesh format (expected .gdf, .dat/.nemoh, .stl, .msh or .vtu)",
+        return GF_ERROR(err, GF_EINVAL, "%s: unknown mesh format (expected .gdf, .dat/.nemoh, .pnl, .stl, .msh or .vtu)",
                         path);
     }
 }

@@ -1,7 +1,7 @@
 /* Mesh files: readers and writers at the edge of the program.
  *
- * Readers: WAMIT GDF (low order), NEMOH .dat, STL (ASCII and binary), Gmsh .msh 2.2 and
- * 4.1 (ASCII), and our own VTU. Every parse error names the file, the line (or panel)
+ * Readers: WAMIT GDF (low order), NEMOH .dat, HAMS .pnl, STL (ASCII and binary), Gmsh .msh
+ * 2.2 and 4.1 (ASCII), and our own VTU. Every parse error names the file, the line (or panel)
  * and what was expected; non-finite coordinates are errors. Coincident vertices are
  * merged. Panels lying entirely on z = 0 are tagged GF_PART_LID (interior free surface,
  * as WAMIT's IRR panels) unless the file names another part for them (.msh physical
@@ -21,7 +21,8 @@ typedef enum gf_mesh_format {
     GF_MESH_FORMAT_NEMOH, /* .dat, .nemoh */
     GF_MESH_FORMAT_STL,   /* .stl */
     GF_MESH_FORMAT_MSH,   /* .msh */
-    GF_MESH_FORMAT_VTU    /* .vtu */
+    GF_MESH_FORMAT_VTU,   /* .vtu */
+    GF_MESH_FORMAT_PNL    /* .pnl (HAMS) */
 } gf_mesh_format;
 
 /* Format from the file name's extension (case-insensitive). */
@@ -44,6 +45,8 @@ int gf_mesh_read_nemoh(const char *path, gf_mesh **out, gf_error *err);
 int gf_mesh_read_stl(const char *path, double tol, gf_mesh **out, gf_error *err);
 int gf_mesh_read_msh(const char *path, gf_mesh **out, gf_error *err);
 int gf_mesh_read_vtu(const char *path, gf_mesh **out, gf_error *err);
+/* HAMS .pnl (hull or waterplane file; whole body only). */
+int gf_mesh_read_pnl(const char *path, gf_mesh **out, gf_error *err);
 
 /* GDF low order: ULEN 1, the given GRAV, ISX/ISY from mesh->symmetry; triangles repeat
  * their last vertex. Parts other than the lid are not representable in GDF. */

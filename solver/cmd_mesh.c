@@ -21,7 +21,7 @@ static const char usage[] =
     "                      [-o DIR] [--set key=value]... [--json] [--quiet]\n"
     "\n"
     "Makes the mesh a case describes (mesh.source: tug, hemisphere, sphere, cylinder, box, file,\n"
-    "cad) or reads a mesh file (.gdf .dat/.nemoh .stl .msh .vtu, by extension), and prints its\n"
+    "cad) or reads a mesh file (.gdf .dat/.nemoh .pnl .stl .msh .vtu, by extension), and prints its\n"
     "hydrostatics for the whole body (symmetric meshes are mirrored): panels per part, volume,\n"
     "centre of buoyancy, waterplane area and centroid, BM_T, BM_L, bounding box, closure; with a\n"
     "centre of gravity (--cog, or the case's ship.cog / ship.gm_t) also GM_T, GM_L and the 6x6\n"
@@ -232,7 +232,7 @@ int gf_cmd_mesh(int argc, char **argv)
         return gf_cli_usage_error(&cli, "--g '%s': expected a positive number", g_text);
     const char *input = cli.npositional ? cli.positional[0] : NULL;
     if (input && !has_suffix(input, ".cfg") && gf_mesh_format_from_path(input) == GF_MESH_FORMAT_UNKNOWN) {
-        GF_ERROR(&err, GF_EINVAL, "%s: expected a case file (.cfg) or a mesh file (.gdf .dat .nemoh .stl .msh .vtu)",
+        GF_ERROR(&err, GF_EINVAL, "%s: expected a case file (.cfg) or a mesh file (.gdf .dat .nemoh .pnl .stl .msh .vtu)",
                  input);
         return gf_cli_fail(&cli, &err);
     }

@@ -107,6 +107,13 @@ py "$tmp/tall.json" "assert d['check']['counts']['above_surface']>0" "above_surf
 $g mesh "$tmp/tall.stl" --set mesh.cut_waterline=true --set mesh.lid=true --set mesh.size=0.5 --check --json > "$tmp/cut.json" || fail "cut tall box"
 py "$tmp/cut.json" "assert abs(d['volume']-36)<1e-9 and d['closed'] and d['parts']['lid']>0 and d['draft']==1.5" "cut volume"
 
+# HAMS files: the hull and, through mesh.lid_file, its separate waterplane mesh as the lid.
+hams="$src/tests/reference/hams_certtest_cylinder_h10m"
+$g mesh "$hams/HullMesh.pnl" --set "mesh.lid_file=\"$hams/WaterplaneMesh.pnl\"" --json > "$tmp/pnl.json" || fail "pnl + lid_file"
+py "$tmp/pnl.json" "assert d['parts']=={'hull':276,'lid':132}, d['parts']" "pnl parts"
+out=$($g mesh "$hams/HullMesh.pnl" --set "mesh.lid_file=\"$hams/HullMesh.pnl\"" 2>&1); [ $? -eq 1 ] || fail "hull as lid_file accepted"
+echo "$out" | grep -q "HullMesh.pnl: panel 1 is not on z = 0" || fail "lid_file message: $out"
+
 # --check lists the failing panels.
 $g mesh "$cyl" --check --quiet || fail "--check on a good mesh"
 out=$($g mesh "$tmp/box.cfg" --check --set mesh.wavelength_min=3 -o "$tmp/chk" 2>"$tmp/err"); rc=$?

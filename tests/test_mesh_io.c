@@ -551,6 +551,53 @@ static void test_msh_from_gmsh(void **state)
     gf_mesh_free(&a), gf_mesh_free(&b);
 }
 
+/* HAMS's own cylinder files (R 1 m, draft 0.5 m): 276 hull panels on 261 nodes, and the
+ * waterplane mesh, all on z = 0, read as lid. The waterplane area is HAMS's C33 (Buoy.hst,
+ * C33 / (rho g) = 3.129982, its one-point rule on the same panels). */
+static void test_hams_pnl(void **state)
+{
+    (void)state;
+    gf_error err = {0};
+    gf_mesh *m = NULL;
+    assert_int_equal(gf_mesh_read(gf_test_path("tests/reference/hams_certtest_cylinder_h10m/HullMesh.pnl"), &m, &err),
+                     GF_OK);
+    assert_int_equal(m->npanel, 276);
+    assert_int_equal(m->nvertex, 261);
+    gf_hydrostatics hs;
+    assert_int_equal(gf_hydrostatics_compute(m, &hs, &err), GF_OK);
+    gf_assert_rel(hs.waterplane_area, 3.129982, 1e-4);
+    assert_true(hs.volume > 0.99 * M_PI * 0.5 && hs.volume < M_PI * 0.5); /* inscribed polygon */
+    for (int i = 0; i < m->npanel; i++)
+        assert_true(m->part[i] == GF_PART_HULL);
+    gf_mesh_free(&m);
+    assert_int_equal(
+        gf_mesh_read(gf_test_path("tests/reference/hams_certtest_cylinder_h10m/WaterplaneMesh.pnl"), &m, &err), GF_OK);
+    assert_int_equal(m->npanel, 132);
+    for (int i = 0; i < m->npanel; i++)
+        assert_true(m->part[i] == GF_PART_LID && m->normal[3 * i + 2] > 0.999999);
+    gf_mesh_free(&m);
+
+    /* malformed files name the line and what was expected */
+    const char *head = "  --- Hull Mesh File ---\n  # Number of Panels, Nodes, X-Symmetry and Y-Symmetry\n";
+    char text[1024];
+    const char *p = tmpfile_path("bad.pnl");
+    snprintf(text, sizeof text, "%s  1 4 0 0\n #Start\n 1 0 0 -1\n 2 1 0 -1\n 3 1 1 -1\n #End\n #Start\n 1 4 1 2 3 4\n", head);
+    write_text(p, text);
+    assert_int_equal(gf_mesh_read(p, &m, &err), GF_EPARSE);
+    assert_non_null(strstr(err.message, "bad.pnl:10: expected node number 4"));
+    gf_error_clear(&err);
+    snprintf(text, sizeof text, "%s  1 3 0 0\n 1 0 0 -1\n 2 1 0 -1\n 3 1 1 -1\n 1 3 1 2 7\n", head);
+    write_text(p, text);
+    assert_int_equal(gf_mesh_read(p, &m, &err), GF_EPARSE);
+    assert_non_null(strstr(err.message, "bad.pnl:7: expected vertex 3 of panel 1 (a node number)"));
+    gf_error_clear(&err);
+    snprintf(text, sizeof text, "%s  1 3 0 1\n", head);
+    write_text(p, text);
+    assert_int_equal(gf_mesh_read(p, &m, &err), GF_EUNSUPPORTED);
+    assert_non_null(strstr(err.message, "symmetry"));
+    assert_null(m);
+}
+
 static void test_vtu_errors(void **state)
 {
     (void)state;
@@ -570,7 +617,7 @@ int main(void)
         cmocka_unit_test(test_gdf_hand_written),   cmocka_unit_test(test_gdf_errors),
         cmocka_unit_test(test_nemoh),              cmocka_unit_test(test_stl),
         cmocka_unit_test(test_msh_hand_written),   cmocka_unit_test(test_msh_from_gmsh),
-        cmocka_unit_test(test_vtu_errors),
+        cmocka_unit_test(test_vtu_errors),         cmocka_unit_test(test_hams_pnl),
     };
     return cmocka_run_group_tests_name("mesh_io", tests, NULL, NULL);
 }
