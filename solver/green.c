@@ -69,6 +69,7 @@ struct gf_green {
     double RN, tN_;    /* extent of the near table (m) */
     int nrank;         /* number of Rankine terms */
     gf_rankine_term rank[3];
+    gf_green_kfit kfit; /* K0, K1 for John's series */
     double gl_x[GL_N], gl_w[GL_N]; /* Gauss-Legendre rule on [-1, 1] */
     int cap;                       /* allocated nodes */
 };
@@ -315,6 +316,41 @@ static void fill_l_table(gf_green *g, gf_green_table *t, int near)
     }
 }
 
+
+/* K = 0 and K = inf: the nearest singularities of S(R, t) and F(R, s) are images of the source
+ * (the integrands' q = -1/(1 + e^{-2kh}) or 1/(1 - e^{-2kh}) expanded in e^{-2kh}): in S at t = 4h
+ * (coefficient c) and t = -2h (+1); in F at s = 2h and s = -2h (c each); c = -1 (K = inf), +1 (K = 0).
+ * They are taken out of the table nodes and added back analytically, so the tables hold smoother
+ * remainders (nearest singularity 3h away instead of h). Adds (or, with sgn = -1, removes)
+ * sum coef / sqrt(R^2 + a^2), a = a0 + sigma y, with d/dR, d/dy and d2/dRdy. */
+typedef struct limit_image { double coef, a0, sigma; } limit_image;
+
+static int limit_images(const gf_green *g, int which, limit_image *im)
+{
+    if (g->deep || g->kind == KIND_FINITE) return 0;
+    double c = g->kind == KIND_INF ? -1.0 : 1.0, h = g->h;
+    if (which == 0) { /* S(R, t) */
+        im[0] = (limit_image){c, 4.0 * h, -1.0};
+        im[1] = (limit_image){1.0, 2.0 * h, 1.0};
+    } else { /* F(R, s) */
+        im[0] = (limit_image){c, 2.0 * h, -1.0};
+        im[1] = (limit_image){c, 2.0 * h, 1.0};
+    }
+    return 2;
+}
+
+static inline void images_add(const limit_image *im, int n, double R, double y, double *f, double *fR, double *fy,
+                              double *fRy)
+{
+    for (int i = 0; i < n; i++) {
+        double a = im[i].a0 + im[i].sigma * y, q = 1.0 / (R * R + a * a), ir = sqrt(q), ir3 = ir * q, c = im[i].coef;
+        *f += c * ir;
+        *fR -= c * R * ir3;
+        *fy -= c * im[i].sigma * a * ir3;
+        if (fRy) *fRy += c * 3.0 * im[i].sigma * R * a * ir3 * q;
+    }
+}
+
 /* S(R, t) and F(R, s) at the table nodes from the k rule, as matrix products over the nodes:
  * value J0(kR), R-derivative -k J1(kR); s-derivatives from the s-derivatives of the integrands. */
 static int fill_k_tables(gf_green *g, gf_error *err)
@@ -391,6 +427,28 @@ static int fill_k_tables(gf_green *g, gf_error *err)
     free(JR);
     free(C1);
     free(C2);
+    /* K = 0, inf: the nearest images out of the nodes (see limit_images) */
+    limit_image im[2];
+    int ni = limit_images(g, 0, im);
+    for (int a = 0; a < nr && ni; a++)
+        for (int b = 0; b < nt; b++) {
+            double *v = tS->v + ((size_t)a * nt + b) * 4, f = 0, fR = 0, fy = 0, fRy = 0;
+            images_add(im, ni, tS->gx.x[a], tS->gy.x[b], &f, &fR, &fy, &fRy);
+            v[0] -= f;
+            v[1] -= fR;
+            v[2] -= fy;
+            v[3] -= fRy;
+        }
+    ni = limit_images(g, 1, im);
+    for (int a = 0; a < nr && ni; a++)
+        for (int b = 0; b < ns; b++) {
+            double *v = tF->v + ((size_t)a * ns + b) * 8, f = 0, fR = 0, fy = 0, fRy = 0;
+            images_add(im, ni, tF->gx.x[a], tF->gy.x[b], &f, &fR, &fy, &fRy);
+            v[0] -= f;
+            v[1] -= fR;
+            v[2] -= fy;
+            v[3] -= fRy;
+        }
     /* imaginary part of F's table: -2 pi i P(s) J0(k0 R) */
     if (g->kind == KIND_FINITE) {
         double k0 = g->k0;
@@ -436,8 +494,7 @@ static int build_tables(gf_green *g, gf_error *err)
         g->use_tables = 1;
         return GF_OK;
     }
-    /* the w = 0 and w = inf problems are solved once per BEM run: direct evaluation (exact to rounding) */
-    if (g->kind != KIND_FINITE) return GF_OK;
+    /* K = 0 and K = inf (the w = 0 and w = inf problems) use the same tables with the limits of the integrands */
     double h = g->h, k0 = g->k0, cP = g->cP;
     double Rt = 4.0 * h;
     if (g->kind == KIND_FINITE && 60.0 / cP < Rt) Rt = fmax(h, 60.0 / cP);
@@ -508,10 +565,20 @@ static void wave_tables(const gf_green *g, double R, double t, double s2, double
     if (!g->deep) {
         double f[2], fr[2], fs[2], s = fabs(s2);
         gf_green_table_eval(&g->tS, R, t, f, fr, fs);
+        if (g->kind != KIND_FINITE) {
+            limit_image im[2];
+            int ni = limit_images(g, 0, im);
+            images_add(im, ni, R, t, &f[0], &fr[0], &fs[0], NULL);
+        }
         w += f[0];
         wR += fr[0];
         wt += fs[0];
         gf_green_table_eval(&g->tF, R, s, f, fr, fs);
+        if (g->kind != KIND_FINITE) {
+            limit_image im[2];
+            int ni = limit_images(g, 1, im);
+            images_add(im, ni, R, s, &f[0], &fr[0], &fs[0], NULL);
+        }
         w += f[0] + I * f[1];
         wR += fr[0] + I * fr[1];
         ws = (s2 < 0 ? -1.0 : 1.0) * (fs[0] + I * fs[1]);
@@ -541,6 +608,7 @@ gf_green *gf_green_alloc(double depth, double K, gf_error *err)
     g->deep = isinf(depth);
     g->kind = K == 0.0 ? KIND_ZERO : (isinf(K) ? KIND_INF : KIND_FINITE);
     gf_green_gauss_legendre(GL_N, g->gl_x, g->gl_w);
+    gf_green_kfit_build(&g->kfit);
     if (g->deep) {
         g->k0 = K;
         g->rank[0] = (gf_rankine_term){1.0, 1.0, 0.0};
@@ -666,18 +734,43 @@ static void john_series(const gf_green *g, double R, double s1, double s2, doubl
         v = -2.0 / g->h * log(R / g->h);
         vR = -2.0 / (g->h * R);
     }
-    for (int n = 0; n < g->nroots; n++) {
-        double kn = g->kn[n], x = kn * R;
-        if (x > 745.0) break;
-        double k0s, k1s;
-        gf_green_bessel_k01_scaled(x, &k0s, &k1s);
-        double ex = exp(-x), K0 = k0s * ex, K1 = k1s * ex;
-        if (K0 < 1e-18 * (cabs(v) + 1e-300) && x > 40.0) break;
-        double c1 = cos(kn * s1), c2 = cos(kn * s2), cn = g->cn[n];
+    /* K = 0 and inf: k_n = (n + off) pi / h equally spaced, cos/sin k_n s by the angle-addition recurrence */
+    int equal = g->kind != KIND_FINITE;
+    double c1 = 0, s1n = 0, c2 = 0, s2n = 0, ca1 = 0, sa1 = 0, ca2 = 0, sa2 = 0;
+    if (equal) {
+        double dk = M_PI / g->h;
+        sincos(g->kn[0] * s1, &s1n, &c1);
+        sincos(g->kn[0] * s2, &s2n, &c2);
+        sincos(dk * s1, &sa1, &ca1);
+        sincos(dk * s2, &sa2, &ca2);
+    }
+    /* the modes that matter: e^{-k_n R} above e^{-42} of the first mode's (and not underflowing) */
+    double xs[32], K0s[32], K1s[32];
+    int nm = 0;
+    double xcut = fmin(g->kn[0] * R + 42.0, 745.0);
+    while (nm < g->nroots && nm < 32 && g->kn[nm] * R <= xcut) {
+        xs[nm] = g->kn[nm] * R;
+        nm++;
+    }
+    gf_green_k01_many(&g->kfit, nm, xs, K0s, K1s);
+    for (int n = 0; n < nm; n++) {
+        double kn = g->kn[n], K0 = K0s[n], K1 = K1s[n];
+        if (!equal) {
+            sincos(kn * s1, &s1n, &c1);
+            sincos(kn * s2, &s2n, &c2);
+        } else if (n > 0) {
+            double t = c1 * ca1 - s1n * sa1;
+            s1n = s1n * ca1 + c1 * sa1;
+            c1 = t;
+            t = c2 * ca2 - s2n * sa2;
+            s2n = s2n * ca2 + c2 * sa2;
+            c2 = t;
+        }
+        double cn = g->cn[n];
         v += cn * (c1 + c2) * K0;
         vR -= cn * (c1 + c2) * kn * K1;
-        v1 -= cn * kn * sin(kn * s1) * K0;
-        v2 -= cn * kn * sin(kn * s2) * K0;
+        v1 -= cn * kn * s1n * K0;
+        v2 -= cn * kn * s2n * K0;
     }
     *G = v;
     *GR = vR;

@@ -241,10 +241,114 @@ void gf_green_bessel_k01_scaled(double x, double *k0s, double *k1s)
     for (int i = 1;; i++) {
         double t = i * step;
         if (t > tmax) break;
-        double ch = cosh(t), e = exp(-x * (ch - 1.0));
+        double sh = sinh(0.5 * t), ch = 1.0 + 2.0 * sh * sh, e = exp(-2.0 * x * sh * sh); /* cosh t - 1 without cancellation */
         s0 += e;
         s1 += e * ch;
     }
     *k0s = step * s0;
     *k1s = step * s1;
+}
+
+/* K0, K1 for x <= 2 from the ascending series (A&S 9.6.13 and 9.6.11 with n = 1):
+ *   K0 = -(ln(x/2) + gamma) I0(x) + sum_{k>=1} H_k q^k / (k!)^2,
+ *   K1 = 1/x + ln(x/2) I1(x) - (x/4) sum_{k>=0} (psi(k+1) + psi(k+2)) q^k / (k! (k+1)!),
+ * q = x^2/4, H_k the harmonic numbers, psi(1) = -gamma, psi(m+1) = psi(m) + 1/m. */
+static void bessel_k01_series(double x, double *K0, double *K1)
+{
+    double q = 0.25 * x * x, lx = log(0.5 * x);
+    double t0 = 1.0, t1 = 1.0;           /* q^k/(k!)^2 and q^k/(k!(k+1)!) */
+    double I0 = 1.0, I1s = 1.0, S0 = 0.0; /* I0, I1/(x/2), the harmonic sum */
+    double psi1 = -GF_EULER_GAMMA, psi2 = 1.0 - GF_EULER_GAMMA, S1 = psi1 + psi2, H = 0.0;
+    for (int k = 1; k < 40; k++) {
+        t0 *= q / ((double)k * k);
+        t1 *= q / ((double)k * (k + 1));
+        H += 1.0 / k;
+        psi1 += 1.0 / k;
+        psi2 += 1.0 / (k + 1);
+        I0 += t0;
+        I1s += t1;
+        S0 += H * t0;
+        S1 += (psi1 + psi2) * t1;
+        if (t0 < 1e-18 * I0 && t1 < 1e-18 * I1s) break;
+    }
+    *K0 = -(lx + GF_EULER_GAMMA) * I0 + S0;
+    *K1 = 1.0 / x + lx * 0.5 * x * I1s - 0.25 * x * S1;
+}
+
+/* Chebyshev interpolants of f_nu = sqrt(x) e^x K_nu(x) in t = 1/x on two pieces, x in [2, 8]
+ * (u = (16/x - 5)/3) and x >= 8 (u = 16/x - 1), through the trapezoidal K_nu above at the Chebyshev
+ * points (built once per Green-function set-up). The coefficients fall below 1e-15 by the 16th
+ * (first piece) and the 12th (second). */
+static double kfit_u(int piece, double x) { return piece == 0 ? (16.0 / x - 5.0) / 3.0 : 16.0 / x - 1.0; }
+
+void gf_green_kfit_build(gf_green_kfit *f)
+{
+    for (int piece = 0; piece < 2; piece++) {
+        int N = piece == 0 ? GF_GREEN_KFIT_NA : GF_GREEN_KFIT_NB;
+        double v0[GF_GREEN_KFIT_NA], v1[GF_GREEN_KFIT_NA];
+        double *c0 = piece == 0 ? f->a0 : f->b0, *c1 = piece == 0 ? f->a1 : f->b1;
+        for (int j = 0; j < N; j++) {
+            double u = cos(M_PI * (j + 0.5) / N), x = piece == 0 ? 16.0 / (3.0 * u + 5.0) : 16.0 / (u + 1.0), k0s, k1s;
+            gf_green_bessel_k01_scaled(x, &k0s, &k1s);
+            v0[j] = sqrt(x) * k0s;
+            v1[j] = sqrt(x) * k1s;
+        }
+        for (int k = 0; k < N; k++) {
+            double s0 = 0.0, s1 = 0.0;
+            for (int j = 0; j < N; j++) {
+                double c = cos(M_PI * k * (j + 0.5) / N);
+                s0 += v0[j] * c;
+                s1 += v1[j] * c;
+            }
+            c0[k] = (k ? 2.0 : 1.0) * s0 / N;
+            c1[k] = (k ? 2.0 : 1.0) * s1 / N;
+        }
+    }
+}
+
+/* K0(x), K1(x) for x > 0 (0 beyond x = 745) */
+void gf_green_k01(const gf_green_kfit *f, double x, double *K0, double *K1)
+{
+    gf_green_k01_many(f, 1, &x, K0, K1);
+}
+
+/* the same for n <= 32 arguments at once (the Clenshaw recurrences of different x are independent:
+ * interleaving them hides the latency of each) */
+void gf_green_k01_many(const gf_green_kfit *f, int n, const double *x, double *K0, double *K1)
+{
+    for (int piece = 0; piece < 2; piece++) {
+        double u2[32], b0[32], b1[32], d0[32], d1[32];
+        int m = 0, idx[32];
+        for (int i = 0; i < n; i++) {
+            if (piece == 0 && (x[i] <= 2.0 || x[i] > 745.0)) {
+                if (x[i] <= 2.0) bessel_k01_series(x[i], &K0[i], &K1[i]);
+                else K0[i] = K1[i] = 0.0;
+                continue;
+            }
+            if (x[i] <= 2.0 || x[i] > 745.0 || (piece == 0) != (x[i] < 8.0)) continue;
+            idx[m] = i;
+            u2[m] = 2.0 * kfit_u(piece, x[i]);
+            b0[m] = b1[m] = d0[m] = d1[m] = 0.0;
+            m++;
+        }
+        if (!m) continue;
+        int N = piece == 0 ? GF_GREEN_KFIT_NA : GF_GREEN_KFIT_NB;
+        const double *c0 = piece == 0 ? f->a0 : f->b0, *c1 = piece == 0 ? f->a1 : f->b1;
+        for (int k = N - 1; k >= 1; k--) {
+            for (int j = 0; j < m; j++) {
+                double t = u2[j] * b0[j] - b1[j] + c0[k];
+                b1[j] = b0[j];
+                b0[j] = t;
+                t = u2[j] * d0[j] - d1[j] + c1[k];
+                d1[j] = d0[j];
+                d0[j] = t;
+            }
+        }
+        for (int j = 0; j < m; j++) {
+            int i = idx[j];
+            double u = 0.5 * u2[j], e = exp(-x[i]) / sqrt(x[i]);
+            K0[i] = (u * b0[j] - b1[j] + c0[0]) * e;
+            K1[i] = (u * d0[j] - d1[j] + c1[0]) * e;
+        }
+    }
 }

@@ -15,6 +15,18 @@ void gf_green_deep_L(double X, double Y, double *L, double *LX, double *LY);
 /* Modified Bessel functions K0(x), K1(x) for x > 0 (exponentially scaled: returns e^x K). */
 void gf_green_bessel_k01_scaled(double x, double *k0s, double *k1s);
 
+/* Chebyshev interpolants of sqrt(x) e^x K0(x), sqrt(x) e^x K1(x) in 1/x on x in [2, 8] and x >= 8;
+ * below x = 2 the ascending series. Accurate to a few 1e-15 relative (tests/test_green_eval.c). */
+#define GF_GREEN_KFIT_NA 18
+#define GF_GREEN_KFIT_NB 14
+typedef struct gf_green_kfit {
+    double a0[GF_GREEN_KFIT_NA], a1[GF_GREEN_KFIT_NA]; /* x in [2, 8]: coefficients for K0, K1 (-) */
+    double b0[GF_GREEN_KFIT_NB], b1[GF_GREEN_KFIT_NB]; /* x >= 8 (-) */
+} gf_green_kfit;
+void gf_green_kfit_build(gf_green_kfit *f);
+void gf_green_k01(const gf_green_kfit *f, double x, double *K0, double *K1);
+void gf_green_k01_many(const gf_green_kfit *f, int n, const double *x, double *K0, double *K1); /* n <= 32 */
+
 /* Gauss-Legendre nodes and weights on [-1, 1] for n points (n <= 64). */
 void gf_green_gauss_legendre(int n, double *x, double *w);
 

@@ -58,15 +58,16 @@ int main(void)
         xi[i][2] = -6.0 * urand();
         if (i % 5 == 0) x[i][2] = 0.0; /* waterline panels */
     }
-    const double periods[] = {2.0, 2.5, 3.0, 4.0, 5.0, 6.0, 8.0, 10.0, 14.0, 20.0};
-    const int nper = (int)(sizeof periods / sizeof periods[0]);
+    /* period 0 stands for w = inf (K = inf), -1 for w = 0 (K = 0): the BEM's two limits */
+    const double periods[] = {2.0, 2.5, 3.0, 4.0, 5.0, 6.0, 8.0, 10.0, 14.0, 20.0, 0.0, -1.0};
+    const int nper = 10, nall = (int)(sizeof periods / sizeof periods[0]);
     const double depths[2] = {16.0, INFINITY};
     printf("bench_green: %d evaluations of G + grad G per frequency, one thread; ship-mesh points (R <= 50 m, depth 0-6 m)\n", n);
     for (int d = 0; d < 2; d++) {
         double sum_ns = 0.0, sum_setup = 0.0, worst_ns = 0.0, worst_setup = 0.0;
         printf("%s\n  period (s)   K (1/m)    set-up CPU (s)  ns/eval (thread CPU time)\n", isinf(depths[d]) ? "deep water" : "finite depth h = 16 m");
-        for (int p = 0; p < nper; p++) {
-            double w = 2.0 * M_PI / periods[p], K = w * w / 9.81;
+        for (int p = 0; p < nall; p++) {
+            double w = 2.0 * M_PI / periods[p], K = periods[p] == 0.0 ? INFINITY : (periods[p] < 0.0 ? 0.0 : w * w / 9.81);
             gf_error err = {0};
             double t0 = cpu_all(), w0 = wall();
             gf_green *g = gf_green_alloc(depths[d], K, &err);
@@ -84,15 +85,20 @@ int main(void)
             }
             double t3 = now();
             double ns = 1e9 * (t3 - t2) / n, su = t1 - t0;
-            printf("  %8.1f   %9.5f   %10.4f   %8.1f   (set-up wall %.3f s; checksum %.3g)\n", periods[p], K, su, ns, w1 - w0,
-                   creal(acc));
+            if (p < nper)
+                printf("  %8.1f   %9.5f   %10.4f   %8.1f   (set-up wall %.3f s; checksum %.3g)\n", periods[p], K, su, ns,
+                       w1 - w0, creal(acc));
+            else
+                printf("  %s   %9g   %10.4f   %8.1f   (set-up wall %.3f s; checksum %.3g)\n", isinf(K) ? "K = inf " : "K = 0   ",
+                       K, su, ns, w1 - w0, creal(acc));
+            gf_green_free(&g);
+            if (p >= nper) continue;
             sum_ns += ns;
             sum_setup += su;
             if (ns > worst_ns) worst_ns = ns;
             if (su > worst_setup) worst_setup = su;
-            gf_green_free(&g);
         }
-        printf("  mean %.1f ns/eval (worst %.1f), ratio to the 100 ns target %.2f (worst %.2f)\n", sum_ns / nper, worst_ns,
+        printf("  periods 2-20 s: mean %.1f ns/eval (worst %.1f), ratio to the 100 ns target %.2f (worst %.2f)\n", sum_ns / nper, worst_ns,
                sum_ns / nper / 100.0, worst_ns / 100.0);
         printf("  mean set-up %.4f s (worst %.4f), ratio to the 0.2 s target %.2f (worst %.2f)\n", sum_setup / nper, worst_setup,
                sum_setup / nper / 0.2, worst_setup / 0.2);
