@@ -67,6 +67,7 @@ struct gf_green {
     gf_green_table tL; /* far from the free-surface image: cD L(cP R, cP t) - 2 pi i P(2h - t) J0(k0 R) (complex; 1/m) */
     gf_green_table tN; /* near it (R < RN, t < tN): cD (L + e^{-Y} Lambda)(cP R, cP t) - 2 pi i P J0 (complex; 1/m) */
     double RN, tN_;    /* extent of the near table (m) */
+    double RL, TL;     /* finite depth: extent of the far L table, R <= RL, t <= TL (m) */
     int nrank;         /* number of Rankine terms */
     gf_rankine_term rank[3];
     gf_green_kfit kfit; /* K0, K1 for John's series */
@@ -320,6 +321,8 @@ static void fill_l_table(gf_green *g, gf_green_table *t, int near)
 /* K = 0 and K = inf: the nearest singularities of S(R, t) and F(R, s) are images of the source
  * (the integrands' q = -1/(1 + e^{-2kh}) or 1/(1 - e^{-2kh}) expanded in e^{-2kh}): in S at t = 4h
  * (coefficient c) and t = -2h (+1); in F at s = 2h and s = -2h (c each); c = -1 (K = inf), +1 (K = 0).
+ * Short waves (K h > 15) take the K = inf images: where they matter (a distance of h or more from
+ * the free surface) q differs from its K = inf value by O(k/K), so the remainder is still smoother.
  * They are taken out of the table nodes and added back analytically, so the tables hold smoother
  * remainders (nearest singularity 3h away instead of h). Adds (or, with sgn = -1, removes)
  * sum coef / sqrt(R^2 + a^2), a = a0 + sigma y, with d/dR, d/dy and d2/dRdy. */
@@ -327,8 +330,9 @@ typedef struct limit_image { double coef, a0, sigma; } limit_image;
 
 static int limit_images(const gf_green *g, int which, limit_image *im)
 {
-    if (g->deep || g->kind == KIND_FINITE) return 0;
-    double c = g->kind == KIND_INF ? -1.0 : 1.0, h = g->h;
+    if (g->deep) return 0;
+    if (g->kind == KIND_FINITE && g->two_pole) return 0;
+    double c = g->kind == KIND_ZERO ? 1.0 : -1.0, h = g->h;
     if (which == 0) { /* S(R, t) */
         im[0] = (limit_image){c, 4.0 * h, -1.0};
         im[1] = (limit_image){1.0, 2.0 * h, 1.0};
@@ -480,6 +484,8 @@ static int build_tables(gf_green *g, gf_error *err)
         g->R_tab = 60.0 / K;
         g->t_tab = 40.0 / K;
         g->RN = g->tN_ = 2.0 / K;
+        g->RL = g->R_tab; /* the far table is all of the table region (beyond it: gf_green_deep_L_far) */
+        g->TL = g->t_tab;
         rc = gf_green_grid_build_bp(&g->tL.gx, 0.0, g->R_tab, d, 0.0, d, INFINITY, d, g->RN, TABLE_MAX_NODES, err);
         if (!rc) rc = gf_green_grid_build_bp(&g->tL.gy, 0.0, g->t_tab, d, 0.0, d, 20.0 / K, 0.25 / K, g->tN_, TABLE_MAX_NODES, err);
         if (!rc) rc = gf_green_grid_build(&g->tN.gx, 0.0, g->RN, dn, 0.0, dn, INFINITY, dn, TABLE_MAX_NODES, err);
@@ -497,7 +503,6 @@ static int build_tables(gf_green *g, gf_error *err)
     /* K = 0 and K = inf (the w = 0 and w = inf problems) use the same tables with the limits of the integrands */
     double h = g->h, k0 = g->k0, cP = g->cP;
     double Rt = 4.0 * h;
-    if (g->kind == KIND_FINITE && 60.0 / cP < Rt) Rt = fmax(h, 60.0 / cP);
     g->R_tab = Rt;
     /* S and F: smooth on the scale of h, and of the wavelength while the poles k0, K matter */
     double dS = h / 64.0;
@@ -508,13 +513,17 @@ static int build_tables(gf_green *g, gf_error *err)
     if (!rc) rc = gf_green_grid_build(&g->tF.gy, 0.0, h, dS, 0.0, dS, INFINITY, dS, TABLE_MAX_NODES, err);
     if (g->kind == KIND_FINITE && !rc) {
         double dk = fmax(k0, cP), dfine = fmin(h / 32.0, 0.05 / dk);
-        g->RN = fmin(2.0 / cP, Rt);
-        g->tN_ = fmin(2.0 / cP, 2.0 * h);
+        /* the L tables cover cP R <= 60 and cP t <= 40 (short waves: a box smaller than the layer);
+         * beyond, L comes from its large-distance expansion (gf_green_deep_L_far) */
+        g->RL = fmin(Rt, 60.0 / cP);
+        g->TL = fmin(2.0 * h, 40.0 / cP);
+        g->RN = fmin(2.0 / cP, g->RL);
+        g->tN_ = fmin(2.0 / cP, g->TL);
         double dn = fmin(fmin(0.02 / cP, 0.05 / k0), fmin(g->RN, g->tN_) / 8.0);
-        rc = gf_green_grid_build_bp(&g->tL.gx, 0.0, Rt, dfine, 0.0, dfine, INFINITY, dfine, g->RN, TABLE_MAX_NODES, err);
+        rc = gf_green_grid_build_bp(&g->tL.gx, 0.0, g->RL, dfine, 0.0, dfine, INFINITY, dfine, g->RN, TABLE_MAX_NODES, err);
         if (!rc)
             /* fine while the oscillating part e^{-cP t} matters (below e^{-10} beyond) */
-            rc = gf_green_grid_build_bp(&g->tL.gy, 0.0, 2.0 * h, dfine, 0.0, fmin(h / 32.0, 0.05 / cP), 10.0 / cP,
+            rc = gf_green_grid_build_bp(&g->tL.gy, 0.0, g->TL, dfine, 0.01, fmin(h / 32.0, 0.05 / cP), 10.0 / cP,
                                         fmin(h / 32.0, 0.3 / cP), g->tN_, TABLE_MAX_NODES, err);
         if (!rc) rc = gf_green_grid_build(&g->tN.gx, 0.0, g->RN, dn, 0.0, dn, INFINITY, dn, TABLE_MAX_NODES, err);
         if (!rc) rc = gf_green_grid_build(&g->tN.gy, 0.0, g->tN_, dn, 0.0, dn, INFINITY, dn, TABLE_MAX_NODES, err);
@@ -554,18 +563,26 @@ static void wave_tables(const gf_green *g, double R, double t, double s2, double
             w += f[0] - cD * M + I * f[1];
             wR += fr[0] - cD * cP * MX + I * fr[1];
             wt += ft[0] - cD * cP * MY + I * ft[1];
-        } else {
+        } else if (R <= g->RL && t <= g->TL) {
             gf_green_table_eval(&g->tL, R, t, f, fr, ft);
             double r1 = fhypot(R, t), c = cD / cP, ir3 = 1.0 / (r1 * r1 * r1);
             w += f[0] - c / r1 + I * f[1];
             wR += fr[0] + c * R * ir3 + I * fr[1];
             wt += ft[0] + c * t * ir3 + I * ft[1];
+        } else {
+            /* beyond the L box (short waves; cP r1 >= 40): the expansion of L, and the propagating term */
+            double L, LX, LY, P, Ps, x = g->k0 * R, J0 = j0(x), J1 = j1(x);
+            gf_green_deep_L_far(cP * R, cP * t, &L, &LX, &LY);
+            prop_P(g, 2.0 * g->h - t, &P, &Ps);
+            w += cD * L - 2.0 * M_PI * I * P * J0;
+            wR += cD * cP * LX + 2.0 * M_PI * I * P * g->k0 * J1;
+            wt += cD * cP * LY + 2.0 * M_PI * I * Ps * J0;
         }
     }
     if (!g->deep) {
         double f[2], fr[2], fs[2], s = fabs(s2);
         gf_green_table_eval(&g->tS, R, t, f, fr, fs);
-        if (g->kind != KIND_FINITE) {
+        {
             limit_image im[2];
             int ni = limit_images(g, 0, im);
             images_add(im, ni, R, t, &f[0], &fr[0], &fs[0], NULL);
@@ -574,7 +591,7 @@ static void wave_tables(const gf_green *g, double R, double t, double s2, double
         wR += fr[0];
         wt += fs[0];
         gf_green_table_eval(&g->tF, R, s, f, fr, fs);
-        if (g->kind != KIND_FINITE) {
+        {
             limit_image im[2];
             int ni = limit_images(g, 1, im);
             images_add(im, ni, R, s, &f[0], &fr[0], &fs[0], NULL);
@@ -640,7 +657,6 @@ gf_green *gf_green_alloc(double depth, double K, gf_error *err)
     }
     /* tables (and the k rule behind them) cover R <= R_tab; John's series beyond */
     g->R_tab = 4.0 * h;
-    if (g->kind == KIND_FINITE && 60.0 / g->cP < g->R_tab) g->R_tab = fmax(h, 60.0 / g->cP);
     g->R_john = g->R_tab;
     /* evanescent modes: K0(k_n R) ~ e^{-k_n R} below 1e-17 for k_n R_john > 40 */
     int nmax = (int)ceil(40.0 / M_PI) + 3; /* enough for R_john >= h */
@@ -855,7 +871,8 @@ static int wave_part(const gf_green *g, double R, double z, double zeta, int par
             return 0;
         }
         double K = g->K, L, LX, LY;
-        gf_green_deep_L(K * R, -K * Z, &L, &LX, &LY);
+        if (K * fhypot(R, Z) >= 40.0) gf_green_deep_L_far(K * R, -K * Z, &L, &LX, &LY);
+        else gf_green_deep_L(K * R, -K * Z, &L, &LX, &LY);
         double eZ = exp(K * Z), x = K * R;
         *W = 2.0 * K * L - 2.0 * M_PI * I * K * eZ * j0(x);
         *WR = 2.0 * K * K * LX + 2.0 * M_PI * I * K * K * eZ * j1(x);

@@ -352,3 +352,42 @@ void gf_green_k01_many(const gf_green_kfit *f, int n, const double *x, double *K
         }
     }
 }
+
+/* L far from the free-surface image (rho = sqrt(X^2 + Y^2) >= 40): the oscillating part plus the
+ * asymptotic series of the smooth part (Newman 1985; from L_Y + L = -1/rho the smooth solution is
+ * -sum_m (-d/dY)^m (1/rho), and (-d/dY)^m (1/rho) = m! P_m(Y/rho) / rho^{m+1}, P_m Legendre):
+ *   L ~ -pi e^{-Y} Y0(X) - sum_{m>=0} m! P_m(c) / rho^{m+1},  c = Y / rho,
+ *   L_X ~ pi e^{-Y} Y1(X) + X sum_m m! P'_{m+1}(c) / rho^{m+3}.
+ * The terms fall like m!/rho^m: at rho >= 40 below 1e-16 of the first within 30 terms. */
+void gf_green_deep_L_far(double X, double Y, double *L, double *LX, double *LY)
+{
+    double rho = hypot(X, Y), ir = 1.0 / rho, c = Y * ir;
+    /* P_m, P_{m-1}; P'_{m+1}, P'_m */
+    double Pm = 1.0, Pm1 = 0.0, dPn = 1.0, dPm = 0.0; /* P_0, P_{-1}; P'_1 = 1, P'_0 = 0 */
+    double fact = 1.0, rpow = ir, s = 0.0, sx = 0.0;  /* m!, rho^{-(m+1)} */
+    for (int m = 0; m < 60; m++) {
+        double tv = fact * rpow;
+        s += tv * Pm;
+        sx += tv * dPn;
+        if (tv < 1e-17 * ir || (m > 2 && tv * (m + 1) * ir > tv)) break;
+        /* advance: P_{m+1} = ((2m+1) c P_m - m P_{m-1}) / (m+1);  P'_{m+2} = P'_m + (2m+3) P_{m+1} */
+        double Pn = ((2.0 * m + 1.0) * c * Pm - m * Pm1) / (m + 1.0);
+        double dPnn = dPm + (2.0 * m + 3.0) * Pn;
+        Pm1 = Pm;
+        Pm = Pn;
+        dPm = dPn;
+        dPn = dPnn;
+        fact *= m + 1.0;
+        rpow *= ir;
+    }
+    double l = -s, lx = X * sx * ir * ir, ly = s - ir; /* L_Y = -L - 1/rho = sum_{m>=1} (...) without cancellation */
+    if (Y < 45.0 && X > 0.0) {
+        double e = exp(-Y), Y0 = y0(X);
+        l -= M_PI * e * Y0;
+        lx += M_PI * e * y1(X);
+        ly += M_PI * e * Y0;
+    }
+    *L = l;
+    *LX = lx;
+    *LY = ly;
+}

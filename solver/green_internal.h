@@ -11,6 +11,8 @@
  * (H0 Struve, Y0 Bessel; cf. Newman 1985, J. Eng. Math. 19; Telste & Noblesse 1986) with the
  * logarithmic singularity at rho -> 0 taken out analytically. Outputs L, dL/dX, dL/dY. */
 void gf_green_deep_L(double X, double Y, double *L, double *LX, double *LY);
+/* the same from its large-rho expansion (rho = hypot(X, Y) >= 40; see green_deep.c) */
+void gf_green_deep_L_far(double X, double Y, double *L, double *LX, double *LY);
 
 /* Modified Bessel functions K0(x), K1(x) for x > 0 (exponentially scaled: returns e^x K). */
 void gf_green_bessel_k01_scaled(double x, double *k0s, double *k1s);

@@ -17,8 +17,9 @@ void gf_green_grid_free(gf_green_grid *g)
     g->n = 0;
 }
 
-/* Nodes from lo to hi with spacing min(dmax(x), dmin + growth x), dmax(x) = dfine below xfine and
- * dcoarse above. Returns GF_OK, GF_ENOMEM, or -1 beyond maxnodes. */
+/* Nodes from lo to hi with spacing dfine below lo + xfine and above it dcoarse, or (growth > 0)
+ * min(dcoarse, dfine + growth (x - lo - xfine)). dmin is unused (kept for the callers).
+ * Returns GF_OK, GF_ENOMEM, or -1 beyond maxnodes. */
 int gf_green_grid_build(gf_green_grid *g, double lo, double hi, double dmin, double growth, double dfine,
                         double xfine, double dcoarse, int maxnodes, gf_error *err)
 {
@@ -38,8 +39,10 @@ int gf_green_grid_build_bp(gf_green_grid *g, double lo, double hi, double dmin, 
     double p = lo;
     x[n++] = p;
     while (p < hi) {
-        double dm = p - lo < xfine ? dfine : dcoarse, d = growth > 0.0 ? dmin + growth * (p - lo) : dm;
-        if (d > dm) d = dm;
+        /* below xfine: dfine; above: dcoarse, or with growth > 0 a spacing growing linearly from dfine
+         * to dcoarse (relative interpolation error of decaying tails then stays even) */
+        double d = p - lo < xfine ? dfine : (growth > 0.0 ? fmin(dcoarse, dfine + growth * (p - lo - xfine)) : dcoarse);
+        (void)dmin;
         double prev = p;
         p += d;
         if (prev < xb && p > xb && xb < hi) {
