@@ -483,7 +483,7 @@ static int build_tables(gf_green *g, gf_error *err)
         double K = g->K, d = 0.08 / K, dn = 0.02 / K;
         g->R_tab = 60.0 / K;
         g->t_tab = 40.0 / K;
-        g->RN = g->tN_ = 2.0 / K;
+        g->RN = g->tN_ = 3.0 / K; /* the log singularity of L at rho = 0 is taken out below rho ~ 3 */
         g->RL = g->R_tab; /* the far table is all of the table region (beyond it: gf_green_deep_L_far) */
         g->TL = g->t_tab;
         rc = gf_green_grid_build_bp(&g->tL.gx, 0.0, g->R_tab, d, 0.0, d, INFINITY, d, g->RN, TABLE_MAX_NODES, err);
@@ -554,56 +554,83 @@ static int build_tables(gf_green *g, gf_error *err)
 static void wave_tables(const gf_green *g, double R, double t, double s2, double complex *W, double complex *WR,
                         double complex *Wz)
 {
-    double complex w = 0.0, wR = 0.0, wt = 0.0, ws = 0.0;
+    /* real and imaginary parts of W, dW/dR, dW/dt (t = -(z+zeta)) and dW/ds2 */
+    double wr = 0.0, wi = 0.0, wRr = 0.0, wRi = 0.0, wtr = 0.0, wti = 0.0, wsr = 0.0, wsi = 0.0;
+    /* locate every table first (their cache misses overlap), then interpolate */
+    gf_green_cell cL, cS, cF;
+    int lmode = 0; /* 0: none, 1: near table, 2: far table, 3: beyond the tables */
+    double s = fabs(s2);
     if (g->kind == KIND_FINITE) {
-        double f[2], fr[2], ft[2], M, MX, MY, MXY, cP = g->cP, cD = g->cD;
         if (R < g->RN && t < g->tN_) {
-            gf_green_table_eval(&g->tN, R, t, f, fr, ft);
-            lambda_part(cP * R, cP * t, &M, &MX, &MY, &MXY);
-            w += f[0] - cD * M + I * f[1];
-            wR += fr[0] - cD * cP * MX + I * fr[1];
-            wt += ft[0] - cD * cP * MY + I * ft[1];
+            lmode = 1;
+            gf_green_table_locate(&g->tN, R, t, &cL);
         } else if (R <= g->RL && t <= g->TL) {
-            gf_green_table_eval(&g->tL, R, t, f, fr, ft);
-            double r1 = fhypot(R, t), c = cD / cP, ir3 = 1.0 / (r1 * r1 * r1);
-            w += f[0] - c / r1 + I * f[1];
-            wR += fr[0] + c * R * ir3 + I * fr[1];
-            wt += ft[0] + c * t * ir3 + I * ft[1];
+            lmode = 2;
+            gf_green_table_locate(&g->tL, R, t, &cL);
         } else {
-            /* beyond the L box (short waves; cP r1 >= 40): the expansion of L, and the propagating term */
-            double L, LX, LY, P, Ps, x = g->k0 * R, J0 = j0(x), J1 = j1(x);
-            gf_green_deep_L_far(cP * R, cP * t, &L, &LX, &LY);
-            prop_P(g, 2.0 * g->h - t, &P, &Ps);
-            w += cD * L - 2.0 * M_PI * I * P * J0;
-            wR += cD * cP * LX + 2.0 * M_PI * I * P * g->k0 * J1;
-            wt += cD * cP * LY + 2.0 * M_PI * I * Ps * J0;
+            lmode = 3;
         }
     }
     if (!g->deep) {
-        double f[2], fr[2], fs[2], s = fabs(s2);
-        gf_green_table_eval(&g->tS, R, t, f, fr, fs);
-        {
-            limit_image im[2];
-            int ni = limit_images(g, 0, im);
-            images_add(im, ni, R, t, &f[0], &fr[0], &fs[0], NULL);
-        }
-        w += f[0];
-        wR += fr[0];
-        wt += fs[0];
-        gf_green_table_eval(&g->tF, R, s, f, fr, fs);
-        {
-            limit_image im[2];
-            int ni = limit_images(g, 1, im);
-            images_add(im, ni, R, s, &f[0], &fr[0], &fs[0], NULL);
-        }
-        w += f[0] + I * f[1];
-        wR += fr[0] + I * fr[1];
-        ws = (s2 < 0 ? -1.0 : 1.0) * (fs[0] + I * fs[1]);
-        w += g->zero_const;
+        gf_green_table_locate(&g->tS, R, t, &cS);
+        gf_green_table_locate(&g->tF, R, s, &cF);
     }
-    *W = w;
-    *WR = wR;
-    *Wz = -wt + ws;
+    double cP = g->cP, cD = g->cD;
+    if (lmode == 1) {
+        double f[2], fr[2], ft[2], M, MX, MY, MXY;
+        gf_green_cell_eval(&cL, f, fr, ft);
+        lambda_part(cP * R, cP * t, &M, &MX, &MY, &MXY);
+        wr += f[0] - cD * M;
+        wi += f[1];
+        wRr += fr[0] - cD * cP * MX;
+        wRi += fr[1];
+        wtr += ft[0] - cD * cP * MY;
+        wti += ft[1];
+    } else if (lmode == 2) {
+        double f[2], fr[2], ft[2];
+        gf_green_cell_eval(&cL, f, fr, ft);
+        double r1 = fhypot(R, t), c = cD / cP, ir1 = 1.0 / r1, ir3 = ir1 * ir1 * ir1;
+        wr += f[0] - c * ir1;
+        wi += f[1];
+        wRr += fr[0] + c * R * ir3;
+        wRi += fr[1];
+        wtr += ft[0] + c * t * ir3;
+        wti += ft[1];
+    } else if (lmode == 3) {
+        /* beyond the L box (short waves; cP r1 >= 40): the expansion of L, and the propagating term */
+        double L, LX, LY, P, Ps, x = g->k0 * R, J0 = j0(x), J1 = j1(x);
+        gf_green_deep_L_far(cP * R, cP * t, &L, &LX, &LY);
+        prop_P(g, 2.0 * g->h - t, &P, &Ps);
+        wr += cD * L;
+        wi -= 2.0 * M_PI * P * J0;
+        wRr += cD * cP * LX;
+        wRi += 2.0 * M_PI * P * g->k0 * J1;
+        wtr += cD * cP * LY;
+        wti += 2.0 * M_PI * Ps * J0;
+    }
+    if (!g->deep) {
+        double f[2], fr[2], fs[2];
+        limit_image im[2];
+        gf_green_cell_eval(&cS, f, fr, fs);
+        int ni = limit_images(g, 0, im);
+        if (ni) images_add(im, ni, R, t, &f[0], &fr[0], &fs[0], NULL);
+        wr += f[0];
+        wRr += fr[0];
+        wtr += fs[0];
+        gf_green_cell_eval(&cF, f, fr, fs);
+        ni = limit_images(g, 1, im);
+        if (ni) images_add(im, ni, R, s, &f[0], &fr[0], &fs[0], NULL);
+        double sg = s2 < 0 ? -1.0 : 1.0;
+        wr += f[0] + g->zero_const;
+        wi += f[1];
+        wRr += fr[0];
+        wRi += fr[1];
+        wsr = sg * fs[0];
+        wsi = sg * fs[1];
+    }
+    *W = CMPLX(wr, wi);
+    *WR = CMPLX(wRr, wRi);
+    *Wz = CMPLX(-wtr + wsr, -wti + wsi);
 }
 
 /* ---------- alloc / free ---------- */
@@ -957,16 +984,21 @@ int gf_green_eval(const gf_green *g, const double x[3], const double xi[3], int 
     if (singular_log) return GF_EINVAL;
     int is_full = wave_part(g, R, z, zeta, part, &W, &WR, &Wz);
     if (part == GF_GREEN_FULL && !is_full) {
+        double rr = 0.0, rR = 0.0, rz = 0.0;
         for (int k = 0; k < g->nrank; k++) {
             double r = fhypot(R, rankdz[k]), c = g->rank[k].coef;
             if (r < GF_GREEN_COINCIDENT) {
                 *G = 0.0;
                 return GF_EINVAL;
             }
-            W += c / r;
-            WR -= c * R / (r * r * r);
-            Wz -= c * rankdz[k] / (r * r * r);
+            double ir = 1.0 / r, cir3 = c * ir * ir * ir;
+            rr += c * ir;
+            rR -= cir3 * R;
+            rz -= cir3 * rankdz[k];
         }
+        W += rr;
+        WR += rR;
+        Wz += rz;
     }
     /* the boundary conditions hold exactly at boundary points (the tables would leave ~1e-10 there):
      * bed dG/dz = 0; free surface dG/dz = K G (K = 0: 0) for the full G */
@@ -981,8 +1013,9 @@ int gf_green_eval(const gf_green *g, const double x[3], const double xi[3], int 
     }
     *G = W;
     if (dG) {
-        dG[0] = R > 0.0 ? WR * (dx / R) : 0.0;
-        dG[1] = R > 0.0 ? WR * (dy / R) : 0.0;
+        double iR = R > 0.0 ? 1.0 / R : 0.0;
+        dG[0] = WR * (dx * iR);
+        dG[1] = WR * (dy * iR);
         dG[2] = Wz;
     }
     return GF_OK;

@@ -38,6 +38,7 @@ void gf_green_gauss_legendre(int n, double *x, double *w);
 typedef struct gf_green_grid {
     int n;       /* nodes */
     double *x;   /* [n] increasing node positions */
+    double *ih;  /* [n-1] inverse cell widths 1/(x[i+1] - x[i]) */
     double lo;   /* x[0] */
     double hi;   /* x[n-1] */
     double inv;  /* bins per unit length of the lookup */
@@ -60,5 +61,17 @@ void gf_green_grid_free(gf_green_grid *g);
 int gf_green_table_alloc(gf_green_table *t, int ncomp, gf_error *err);
 void gf_green_table_free(gf_green_table *t);
 void gf_green_table_eval(const gf_green_table *t, double x, double y, double *f, double *fx, double *fy);
+
+/* A located cell of a table (gf_green_table_locate prefetches its node data; gf_green_cell_eval
+ * interpolates): split so that the lookups of several tables overlap their memory latency. */
+typedef struct gf_green_cell {
+    const double *p0, *p1; /* node data of the cell's corners (x_a, .) and (x_{a+1}, .) */
+    double u, v;           /* position in the cell, [0, 1] (-) */
+    double hx, hy;         /* cell size (units of x, y) */
+    double ihx, ihy;       /* their inverses */
+    int nc;                /* components */
+} gf_green_cell;
+void gf_green_table_locate(const gf_green_table *t, double x, double y, gf_green_cell *c);
+void gf_green_cell_eval(const gf_green_cell *c, double *f, double *fx, double *fy);
 
 #endif

@@ -11,8 +11,10 @@
 void gf_green_grid_free(gf_green_grid *g)
 {
     free(g->x);
+    free(g->ih);
     free(g->lut);
     g->x = NULL;
+    g->ih = NULL;
     g->lut = NULL;
     g->n = 0;
 }
@@ -31,6 +33,7 @@ int gf_green_grid_build_bp(gf_green_grid *g, double lo, double hi, double dmin, 
                            double xfine, double dcoarse, double xb, int maxnodes, gf_error *err)
 {
     g->x = NULL;
+    g->ih = NULL;
     g->lut = NULL;
     g->n = 0;
     int cap = 256, n = 0;
@@ -76,10 +79,15 @@ int gf_green_grid_build_bp(gf_green_grid *g, double lo, double hi, double dmin, 
         if (x[i + 1] - x[i] < wmin) wmin = x[i + 1] - x[i];
     int nlut = (int)ceil((hi - lo) / wmin) + 1;
     int *lut = malloc((size_t)nlut * sizeof *lut);
-    if (!lut) {
+    double *ih = malloc((size_t)n * sizeof *ih);
+    if (!lut || !ih) {
         free(x);
+        free(lut);
+        free(ih);
         return GF_ERROR(err, GF_ENOMEM, "green: grid lookup of %d bins", nlut);
     }
+    for (int i = 0; i + 1 < n; i++) ih[i] = 1.0 / (x[i + 1] - x[i]);
+    ih[n - 1] = 0.0;
     double inv = (nlut - 1) / (hi - lo);
     int c = 0;
     for (int b = 0; b < nlut; b++) {
@@ -88,6 +96,7 @@ int gf_green_grid_build_bp(gf_green_grid *g, double lo, double hi, double dmin, 
         lut[b] = c;
     }
     g->x = x;
+    g->ih = ih;
     g->n = n;
     g->lo = lo;
     g->hi = hi;
@@ -125,39 +134,63 @@ void gf_green_table_free(gf_green_table *t)
     gf_green_grid_free(&t->gy);
 }
 
-/* f, f_x, f_y of each component at (x, y) */
-void gf_green_table_eval(const gf_green_table *t, double x, double y, double *f, double *fx, double *fy)
+/* Find the cell of (x, y) and prefetch its two rows of node data (the lookups are memory-bound:
+ * locating every table of an evaluation first lets their cache misses overlap). */
+void gf_green_table_locate(const gf_green_table *t, double x, double y, gf_green_cell *c)
 {
     int a = grid_cell(&t->gx, x), b = grid_cell(&t->gy, y), nc = t->ncomp, ny = t->gy.n;
     double x0 = t->gx.x[a], hx = t->gx.x[a + 1] - x0, y0 = t->gy.x[b], hy = t->gy.x[b + 1] - y0;
-    double u = (x - x0) / hx, v = (y - y0) / hy, ihx = 1.0 / hx, ihy = 1.0 / hy;
-    /* cubic Hermite basis: values at 0 and 1 (h0, h1), slopes at 0 and 1 (g0, g1), and derivatives */
+    size_t stride = 4 * (size_t)nc;
+    c->p0 = t->v + ((size_t)a * ny + b) * stride;
+    c->p1 = c->p0 + (size_t)ny * stride;
+    c->ihx = t->gx.ih[a];
+    c->ihy = t->gy.ih[b];
+    c->u = (x - x0) * c->ihx;
+    c->v = (y - y0) * c->ihy;
+    c->hx = hx;
+    c->hy = hy;
+    c->nc = nc;
+    for (size_t k = 0; k < 2 * stride; k += 8) {
+        __builtin_prefetch(c->p0 + k);
+        __builtin_prefetch(c->p1 + k);
+    }
+    __builtin_prefetch(c->p0 + 2 * stride - 1);
+    __builtin_prefetch(c->p1 + 2 * stride - 1);
+}
+
+/* f, f_x, f_y of each component in a located cell */
+void gf_green_cell_eval(const gf_green_cell *c, double *f, double *fx, double *fy)
+{
+    double u = c->u, v = c->v, hx = c->hx, hy = c->hy, ihx = c->ihx, ihy = c->ihy;
+    int nc = c->nc;
     double u2 = u * u, u3 = u2 * u, v2 = v * v, v3 = v2 * v;
     double h0u = 2 * u3 - 3 * u2 + 1, h1u = 1 - h0u, g0u = (u3 - 2 * u2 + u) * hx, g1u = (u3 - u2) * hx;
     double dh0u = (6 * u2 - 6 * u) * ihx, dh1u = -dh0u, dg0u = 3 * u2 - 4 * u + 1, dg1u = 3 * u2 - 2 * u;
     double h0v = 2 * v3 - 3 * v2 + 1, h1v = 1 - h0v, g0v = (v3 - 2 * v2 + v) * hy, g1v = (v3 - v2) * hy;
     double dh0v = (6 * v2 - 6 * v) * ihy, dh1v = -dh0v, dg0v = 3 * v2 - 4 * v + 1, dg1v = 3 * v2 - 2 * v;
-    /* weights of (f, f_x, f_y, f_xy) at the corners 00, 01 (y+), 10 (x+), 11 */
-    const double W[16] = {h0u * h0v, g0u * h0v, h0u * g0v, g0u * g0v, h0u * h1v, g0u * h1v, h0u * g1v, g0u * g1v,
-                          h1u * h0v, g1u * h0v, h1u * g0v, g1u * g0v, h1u * h1v, g1u * h1v, h1u * g1v, g1u * g1v};
-    const double WX[16] = {dh0u * h0v, dg0u * h0v, dh0u * g0v, dg0u * g0v, dh0u * h1v, dg0u * h1v, dh0u * g1v, dg0u * g1v,
-                           dh1u * h0v, dg1u * h0v, dh1u * g0v, dg1u * g0v, dh1u * h1v, dg1u * h1v, dh1u * g1v, dg1u * g1v};
-    const double WY[16] = {h0u * dh0v, g0u * dh0v, h0u * dg0v, g0u * dg0v, h0u * dh1v, g0u * dh1v, h0u * dg1v, g0u * dg1v,
-                           h1u * dh0v, g1u * dh0v, h1u * dg0v, g1u * dg0v, h1u * dh1v, g1u * dh1v, h1u * dg1v, g1u * dg1v};
+    /* the u-direction first: per corner row b (0, 1) the combinations of (f, f_x) and (f_y, f_xy) */
     size_t stride = 4 * (size_t)nc;
-    const double *p0 = t->v + ((size_t)a * ny + b) * stride, *p1 = p0 + (size_t)ny * stride;
-    for (int c = 0; c < nc; c++) {
-        const double *q[4] = {p0 + 4 * c, p0 + stride + 4 * c, p1 + 4 * c, p1 + stride + 4 * c};
-        double s = 0.0, sx = 0.0, sy = 0.0;
-        for (int k = 0; k < 4; k++)
-            for (int m = 0; m < 4; m++) {
-                double val = q[k][m];
-                s += W[4 * k + m] * val;
-                sx += WX[4 * k + m] * val;
-                sy += WY[4 * k + m] * val;
-            }
-        f[c] = s;
-        fx[c] = sx;
-        fy[c] = sy;
+    for (int k = 0; k < nc; k++) {
+        const double *a0 = c->p0 + 4 * k, *a1 = c->p0 + stride + 4 * k, *b0 = c->p1 + 4 * k, *b1 = c->p1 + stride + 4 * k;
+        /* value and x-derivative along u at v-nodes 0 (a0 -> b0) and 1 (a1 -> b1), for f and f_y */
+        double F0 = h0u * a0[0] + g0u * a0[1] + h1u * b0[0] + g1u * b0[1];
+        double F1 = h0u * a1[0] + g0u * a1[1] + h1u * b1[0] + g1u * b1[1];
+        double Y0 = h0u * a0[2] + g0u * a0[3] + h1u * b0[2] + g1u * b0[3];
+        double Y1 = h0u * a1[2] + g0u * a1[3] + h1u * b1[2] + g1u * b1[3];
+        double X0 = dh0u * a0[0] + dg0u * a0[1] + dh1u * b0[0] + dg1u * b0[1];
+        double X1 = dh0u * a1[0] + dg0u * a1[1] + dh1u * b1[0] + dg1u * b1[1];
+        double XY0 = dh0u * a0[2] + dg0u * a0[3] + dh1u * b0[2] + dg1u * b0[3];
+        double XY1 = dh0u * a1[2] + dg0u * a1[3] + dh1u * b1[2] + dg1u * b1[3];
+        f[k] = h0v * F0 + g0v * Y0 + h1v * F1 + g1v * Y1;
+        fx[k] = h0v * X0 + g0v * XY0 + h1v * X1 + g1v * XY1;
+        fy[k] = dh0v * F0 + dg0v * Y0 + dh1v * F1 + dg1v * Y1;
     }
+}
+
+/* f, f_x, f_y of each component at (x, y) */
+void gf_green_table_eval(const gf_green_table *t, double x, double y, double *f, double *fx, double *fy)
+{
+    gf_green_cell c;
+    gf_green_table_locate(t, x, y, &c);
+    gf_green_cell_eval(&c, f, fx, fy);
 }

@@ -18,6 +18,7 @@
 #include <string.h>
 
 #include "solver/green.h"
+#include "solver/green_internal.h"
 #include "tests/support/green_reference.h"
 
 static unsigned long long rng_state;
@@ -209,6 +210,70 @@ static void test_green_tug_case(void **state)
     gf_green_free(&g);
     print_stats("tug, h = 16 m, T 2-20 s", &st);
     assert_int_equal(st.fails, 0);
+}
+
+/* The tug's limit problems (w = 0, w = inf; h = 16 m, ship-mesh distances), which the BEM solves
+ * once per run: the tables with the nearest images taken out must meet the criterion there too. */
+static void test_green_tug_limits(void **state)
+{
+    (void)state;
+    const double Ks[2] = {0.0, INFINITY};
+    for (int k = 0; k < 2; k++) {
+        rng_state = 701 + k;
+        stats st = {0, 0, 0, 0, 0.0, 0.0};
+        gf_error err = {0};
+        gf_green *g = gf_green_alloc(16.0, Ks[k], &err);
+        assert_non_null(g);
+        for (int i = 0; i < npoints(); i++) {
+            double x[3] = {50.0 * urand() - 25.0, 10.0 * urand() - 5.0, -6.0 * urand()};
+            double xi[3] = {50.0 * urand() - 25.0, 10.0 * urand() - 5.0, -6.0 * urand()};
+            if (i % 4 == 0) x[2] = 0.0;
+            if (i % 7 == 0) xi[2] = -16.0 + 2.0 * urand(); /* deep appendage-like points and bed */
+            compare_point(g, x, xi, &st);
+        }
+        gf_green_free(&g);
+        print_stats(k == 0 ? "tug, h = 16 m, K = 0" : "tug, h = 16 m, K = inf", &st);
+        assert_int_equal(st.fails, 0);
+    }
+}
+
+/* Internal special functions behind the fast paths, against the reference's own (independent)
+ * implementations: K0, K1 (Chebyshev pieces and series) for John's series, and the large-distance
+ * expansion of the deep-water L used beyond the tables. */
+static void test_green_special_functions(void **state)
+{
+    (void)state;
+    gf_green_kfit f;
+    gf_green_kfit_build(&f);
+    double w0 = 0.0, w1 = 0.0;
+    for (int i = 0; i <= 600; i++) {
+        double x = pow(10.0, -6.0 + 8.8 * i / 600.0), K0, K1, r0, r1;
+        gf_green_k01(&f, x, &K0, &K1);
+        gf_ref_bessel_k(x, &r0, &r1);
+        w0 = fmax(w0, fabs(K0 - r0) / r0);
+        w1 = fmax(w1, fabs(K1 - r1) / r1);
+    }
+    /* the batch form gives the same numbers */
+    double xs[5] = {0.5, 2.0, 3.7, 8.0, 60.0}, a0[5], a1[5];
+    gf_green_k01_many(&f, 5, xs, a0, a1);
+    for (int i = 0; i < 5; i++) {
+        double K0, K1;
+        gf_green_k01(&f, xs[i], &K0, &K1);
+        assert_true(K0 == a0[i] && K1 == a1[i]);
+    }
+    double wl = 0.0, wg = 0.0;
+    rng_state = 901;
+    for (int i = 0; i < 300; i++) {
+        double rho = 40.0 * pow(50.0, urand()), th = M_PI_2 * urand(), X = rho * cos(th), Y = rho * sin(th);
+        double L, LX, LY, Lr, LXr, LYr;
+        gf_green_deep_L_far(X, Y, &L, &LX, &LY);
+        Lr = gf_ref_deep_L(X, Y, GF_REF_AUTO, &LXr, &LYr);
+        wl = fmax(wl, fabs(L - Lr) / fabs(Lr));
+        wg = fmax(wg, hypot(LX - LXr, LY - LYr) / hypot(LXr, LYr));
+    }
+    print_message("K0 %.2e, K1 %.2e relative; L far expansion %.2e, gradient %.2e\n", w0, w1, wl, wg);
+    assert_true(w0 < 1e-13 && w1 < 1e-13);
+    assert_true(wl < 1e-12 && wg < 1e-9);
 }
 
 /* WAVE = FULL - Rankine terms; the terms are the documented ones. */
@@ -451,7 +516,8 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_green_fingreen3d_tables), cmocka_unit_test(test_green_wave_split),       cmocka_unit_test(test_green_limits_smooth),
         cmocka_unit_test(test_green_edges),            cmocka_unit_test(test_green_threads),
-        cmocka_unit_test(test_green_tug_case),         cmocka_unit_test(test_green_deep_random),
+        cmocka_unit_test(test_green_tug_case),         cmocka_unit_test(test_green_tug_limits),
+        cmocka_unit_test(test_green_special_functions), cmocka_unit_test(test_green_deep_random),
         cmocka_unit_test(test_green_finite_low_random), cmocka_unit_test(test_green_finite_mid_random),
         cmocka_unit_test(test_green_finite_high_random), cmocka_unit_test(test_green_finite_limits_random),
     };
