@@ -67,6 +67,7 @@ struct gf_green {
     gf_green_table tL; /* far from the free-surface image: cD L(cP R, cP t) - 2 pi i P(2h - t) J0(k0 R) (complex; 1/m) */
     gf_green_table tN; /* near it (R < RN, t < tN): cD (L + e^{-Y} Lambda)(cP R, cP t) - 2 pi i P J0 (complex; 1/m) */
     double RN, tN_;    /* extent of the near table (m) */
+    double RL, TL;     /* finite depth: extent of the far L table, R <= RL, t <= TL (m) */
     int nrank;         /* number of Rankine terms */
     gf_rankine_term rank[3];
     gf_green_kfit kfit; /* K0, K1 for John's series */
@@ -320,6 +321,8 @@ static void fill_l_table(gf_green *g, gf_green_table *t, int near)
 /* K = 0 and K = inf: the nearest singularities of S(R, t) and F(R, s) are images of the source
  * (the integrands' q = -1/(1 + e^{-2kh}) or 1/(1 - e^{-2kh}) expanded in e^{-2kh}): in S at t = 4h
  * (coefficient c) and t = -2h (+1); in F at s = 2h and s = -2h (c each); c = -1 (K = inf), +1 (K = 0).
+ * Short waves (K h > 15) take the K = inf images: where they matter (a distance of h or more from
+ * the free surface) q differs from its K = inf value by O(k/K), so the remainder is still smoother.
  * They are taken out of the table nodes and added back analytically, so the tables hold smoother
  * remainders (nearest singularity 3h away instead of h). Adds (or, with sgn = -1, removes)
  * sum coef / sqrt(R^2 + a^2), a = a0 + sigma y, with d/dR, d/dy and d2/dRdy. */
@@ -327,8 +330,9 @@ typedef struct limit_image { double coef, a0, sigma; } limit_image;
 
 static int limit_images(const gf_green *g, int which, limit_image *im)
 {
-    if (g->deep || g->kind == KIND_FINITE) return 0;
-    double c = g->kind == KIND_INF ? -1.0 : 1.0, h = g->h;
+    if (g->deep) return 0;
+    if (g->kind == KIND_FINITE && g->two_pole) return 0;
+    double c = g->kind == KIND_ZERO ? 1.0 : -1.0, h = g->h;
     if (which == 0) { /* S(R, t) */
         im[0] = (limit_image){c, 4.0 * h, -1.0};
         im[1] = (limit_image){1.0, 2.0 * h, 1.0};
@@ -479,7 +483,9 @@ static int build_tables(gf_green *g, gf_error *err)
         double K = g->K, d = 0.08 / K, dn = 0.02 / K;
         g->R_tab = 60.0 / K;
         g->t_tab = 40.0 / K;
-        g->RN = g->tN_ = 2.0 / K;
+        g->RN = g->tN_ = 3.0 / K; /* the log singularity of L at rho = 0 is taken out below rho ~ 3 */
+        g->RL = g->R_tab; /* the far table is all of the table region (beyond it: gf_green_deep_L_far) */
+        g->TL = g->t_tab;
         rc = gf_green_grid_build_bp(&g->tL.gx, 0.0, g->R_tab, d, 0.0, d, INFINITY, d, g->RN, TABLE_MAX_NODES, err);
         if (!rc) rc = gf_green_grid_build_bp(&g->tL.gy, 0.0, g->t_tab, d, 0.0, d, 20.0 / K, 0.25 / K, g->tN_, TABLE_MAX_NODES, err);
         if (!rc) rc = gf_green_grid_build(&g->tN.gx, 0.0, g->RN, dn, 0.0, dn, INFINITY, dn, TABLE_MAX_NODES, err);
@@ -497,7 +503,6 @@ static int build_tables(gf_green *g, gf_error *err)
     /* K = 0 and K = inf (the w = 0 and w = inf problems) use the same tables with the limits of the integrands */
     double h = g->h, k0 = g->k0, cP = g->cP;
     double Rt = 4.0 * h;
-    if (g->kind == KIND_FINITE && 60.0 / cP < Rt) Rt = fmax(h, 60.0 / cP);
     g->R_tab = Rt;
     /* S and F: smooth on the scale of h, and of the wavelength while the poles k0, K matter */
     double dS = h / 64.0;
@@ -508,13 +513,17 @@ static int build_tables(gf_green *g, gf_error *err)
     if (!rc) rc = gf_green_grid_build(&g->tF.gy, 0.0, h, dS, 0.0, dS, INFINITY, dS, TABLE_MAX_NODES, err);
     if (g->kind == KIND_FINITE && !rc) {
         double dk = fmax(k0, cP), dfine = fmin(h / 32.0, 0.05 / dk);
-        g->RN = fmin(2.0 / cP, Rt);
-        g->tN_ = fmin(2.0 / cP, 2.0 * h);
+        /* the L tables cover cP R <= 60 and cP t <= 40 (short waves: a box smaller than the layer);
+         * beyond, L comes from its large-distance expansion (gf_green_deep_L_far) */
+        g->RL = fmin(Rt, 60.0 / cP);
+        g->TL = fmin(2.0 * h, 40.0 / cP);
+        g->RN = fmin(2.0 / cP, g->RL);
+        g->tN_ = fmin(2.0 / cP, g->TL);
         double dn = fmin(fmin(0.02 / cP, 0.05 / k0), fmin(g->RN, g->tN_) / 8.0);
-        rc = gf_green_grid_build_bp(&g->tL.gx, 0.0, Rt, dfine, 0.0, dfine, INFINITY, dfine, g->RN, TABLE_MAX_NODES, err);
+        rc = gf_green_grid_build_bp(&g->tL.gx, 0.0, g->RL, dfine, 0.0, dfine, INFINITY, dfine, g->RN, TABLE_MAX_NODES, err);
         if (!rc)
             /* fine while the oscillating part e^{-cP t} matters (below e^{-10} beyond) */
-            rc = gf_green_grid_build_bp(&g->tL.gy, 0.0, 2.0 * h, dfine, 0.0, fmin(h / 32.0, 0.05 / cP), 10.0 / cP,
+            rc = gf_green_grid_build_bp(&g->tL.gy, 0.0, g->TL, dfine, 0.01, fmin(h / 32.0, 0.05 / cP), 10.0 / cP,
                                         fmin(h / 32.0, 0.3 / cP), g->tN_, TABLE_MAX_NODES, err);
         if (!rc) rc = gf_green_grid_build(&g->tN.gx, 0.0, g->RN, dn, 0.0, dn, INFINITY, dn, TABLE_MAX_NODES, err);
         if (!rc) rc = gf_green_grid_build(&g->tN.gy, 0.0, g->tN_, dn, 0.0, dn, INFINITY, dn, TABLE_MAX_NODES, err);
@@ -545,48 +554,83 @@ static int build_tables(gf_green *g, gf_error *err)
 static void wave_tables(const gf_green *g, double R, double t, double s2, double complex *W, double complex *WR,
                         double complex *Wz)
 {
-    double complex w = 0.0, wR = 0.0, wt = 0.0, ws = 0.0;
+    /* real and imaginary parts of W, dW/dR, dW/dt (t = -(z+zeta)) and dW/ds2 */
+    double wr = 0.0, wi = 0.0, wRr = 0.0, wRi = 0.0, wtr = 0.0, wti = 0.0, wsr = 0.0, wsi = 0.0;
+    /* locate every table first (their cache misses overlap), then interpolate */
+    gf_green_cell cL, cS, cF;
+    int lmode = 0; /* 0: none, 1: near table, 2: far table, 3: beyond the tables */
+    double s = fabs(s2);
     if (g->kind == KIND_FINITE) {
-        double f[2], fr[2], ft[2], M, MX, MY, MXY, cP = g->cP, cD = g->cD;
         if (R < g->RN && t < g->tN_) {
-            gf_green_table_eval(&g->tN, R, t, f, fr, ft);
-            lambda_part(cP * R, cP * t, &M, &MX, &MY, &MXY);
-            w += f[0] - cD * M + I * f[1];
-            wR += fr[0] - cD * cP * MX + I * fr[1];
-            wt += ft[0] - cD * cP * MY + I * ft[1];
+            lmode = 1;
+            gf_green_table_locate(&g->tN, R, t, &cL);
+        } else if (R <= g->RL && t <= g->TL) {
+            lmode = 2;
+            gf_green_table_locate(&g->tL, R, t, &cL);
         } else {
-            gf_green_table_eval(&g->tL, R, t, f, fr, ft);
-            double r1 = fhypot(R, t), c = cD / cP, ir3 = 1.0 / (r1 * r1 * r1);
-            w += f[0] - c / r1 + I * f[1];
-            wR += fr[0] + c * R * ir3 + I * fr[1];
-            wt += ft[0] + c * t * ir3 + I * ft[1];
+            lmode = 3;
         }
     }
     if (!g->deep) {
-        double f[2], fr[2], fs[2], s = fabs(s2);
-        gf_green_table_eval(&g->tS, R, t, f, fr, fs);
-        if (g->kind != KIND_FINITE) {
-            limit_image im[2];
-            int ni = limit_images(g, 0, im);
-            images_add(im, ni, R, t, &f[0], &fr[0], &fs[0], NULL);
-        }
-        w += f[0];
-        wR += fr[0];
-        wt += fs[0];
-        gf_green_table_eval(&g->tF, R, s, f, fr, fs);
-        if (g->kind != KIND_FINITE) {
-            limit_image im[2];
-            int ni = limit_images(g, 1, im);
-            images_add(im, ni, R, s, &f[0], &fr[0], &fs[0], NULL);
-        }
-        w += f[0] + I * f[1];
-        wR += fr[0] + I * fr[1];
-        ws = (s2 < 0 ? -1.0 : 1.0) * (fs[0] + I * fs[1]);
-        w += g->zero_const;
+        gf_green_table_locate(&g->tS, R, t, &cS);
+        gf_green_table_locate(&g->tF, R, s, &cF);
     }
-    *W = w;
-    *WR = wR;
-    *Wz = -wt + ws;
+    double cP = g->cP, cD = g->cD;
+    if (lmode == 1) {
+        double f[2], fr[2], ft[2], M, MX, MY, MXY;
+        gf_green_cell_eval(&cL, f, fr, ft);
+        lambda_part(cP * R, cP * t, &M, &MX, &MY, &MXY);
+        wr += f[0] - cD * M;
+        wi += f[1];
+        wRr += fr[0] - cD * cP * MX;
+        wRi += fr[1];
+        wtr += ft[0] - cD * cP * MY;
+        wti += ft[1];
+    } else if (lmode == 2) {
+        double f[2], fr[2], ft[2];
+        gf_green_cell_eval(&cL, f, fr, ft);
+        double r1 = fhypot(R, t), c = cD / cP, ir1 = 1.0 / r1, ir3 = ir1 * ir1 * ir1;
+        wr += f[0] - c * ir1;
+        wi += f[1];
+        wRr += fr[0] + c * R * ir3;
+        wRi += fr[1];
+        wtr += ft[0] + c * t * ir3;
+        wti += ft[1];
+    } else if (lmode == 3) {
+        /* beyond the L box (short waves; cP r1 >= 40): the expansion of L, and the propagating term */
+        double L, LX, LY, P, Ps, x = g->k0 * R, J0 = j0(x), J1 = j1(x);
+        gf_green_deep_L_far(cP * R, cP * t, &L, &LX, &LY);
+        prop_P(g, 2.0 * g->h - t, &P, &Ps);
+        wr += cD * L;
+        wi -= 2.0 * M_PI * P * J0;
+        wRr += cD * cP * LX;
+        wRi += 2.0 * M_PI * P * g->k0 * J1;
+        wtr += cD * cP * LY;
+        wti += 2.0 * M_PI * Ps * J0;
+    }
+    if (!g->deep) {
+        double f[2], fr[2], fs[2];
+        limit_image im[2];
+        gf_green_cell_eval(&cS, f, fr, fs);
+        int ni = limit_images(g, 0, im);
+        if (ni) images_add(im, ni, R, t, &f[0], &fr[0], &fs[0], NULL);
+        wr += f[0];
+        wRr += fr[0];
+        wtr += fs[0];
+        gf_green_cell_eval(&cF, f, fr, fs);
+        ni = limit_images(g, 1, im);
+        if (ni) images_add(im, ni, R, s, &f[0], &fr[0], &fs[0], NULL);
+        double sg = s2 < 0 ? -1.0 : 1.0;
+        wr += f[0] + g->zero_const;
+        wi += f[1];
+        wRr += fr[0];
+        wRi += fr[1];
+        wsr = sg * fs[0];
+        wsi = sg * fs[1];
+    }
+    *W = CMPLX(wr, wi);
+    *WR = CMPLX(wRr, wRi);
+    *Wz = CMPLX(-wtr + wsr, -wti + wsi);
 }
 
 /* ---------- alloc / free ---------- */
@@ -640,7 +684,6 @@ gf_green *gf_green_alloc(double depth, double K, gf_error *err)
     }
     /* tables (and the k rule behind them) cover R <= R_tab; John's series beyond */
     g->R_tab = 4.0 * h;
-    if (g->kind == KIND_FINITE && 60.0 / g->cP < g->R_tab) g->R_tab = fmax(h, 60.0 / g->cP);
     g->R_john = g->R_tab;
     /* evanescent modes: K0(k_n R) ~ e^{-k_n R} below 1e-17 for k_n R_john > 40 */
     int nmax = (int)ceil(40.0 / M_PI) + 3; /* enough for R_john >= h */
@@ -855,7 +898,8 @@ static int wave_part(const gf_green *g, double R, double z, double zeta, int par
             return 0;
         }
         double K = g->K, L, LX, LY;
-        gf_green_deep_L(K * R, -K * Z, &L, &LX, &LY);
+        if (K * fhypot(R, Z) >= 40.0) gf_green_deep_L_far(K * R, -K * Z, &L, &LX, &LY);
+        else gf_green_deep_L(K * R, -K * Z, &L, &LX, &LY);
         double eZ = exp(K * Z), x = K * R;
         *W = 2.0 * K * L - 2.0 * M_PI * I * K * eZ * j0(x);
         *WR = 2.0 * K * K * LX + 2.0 * M_PI * I * K * K * eZ * j1(x);
@@ -940,16 +984,21 @@ int gf_green_eval(const gf_green *g, const double x[3], const double xi[3], int 
     if (singular_log) return GF_EINVAL;
     int is_full = wave_part(g, R, z, zeta, part, &W, &WR, &Wz);
     if (part == GF_GREEN_FULL && !is_full) {
+        double rr = 0.0, rR = 0.0, rz = 0.0;
         for (int k = 0; k < g->nrank; k++) {
             double r = fhypot(R, rankdz[k]), c = g->rank[k].coef;
             if (r < GF_GREEN_COINCIDENT) {
                 *G = 0.0;
                 return GF_EINVAL;
             }
-            W += c / r;
-            WR -= c * R / (r * r * r);
-            Wz -= c * rankdz[k] / (r * r * r);
+            double ir = 1.0 / r, cir3 = c * ir * ir * ir;
+            rr += c * ir;
+            rR -= cir3 * R;
+            rz -= cir3 * rankdz[k];
         }
+        W += rr;
+        WR += rR;
+        Wz += rz;
     }
     /* the boundary conditions hold exactly at boundary points (the tables would leave ~1e-10 there):
      * bed dG/dz = 0; free surface dG/dz = K G (K = 0: 0) for the full G */
@@ -964,8 +1013,9 @@ int gf_green_eval(const gf_green *g, const double x[3], const double xi[3], int 
     }
     *G = W;
     if (dG) {
-        dG[0] = R > 0.0 ? WR * (dx / R) : 0.0;
-        dG[1] = R > 0.0 ? WR * (dy / R) : 0.0;
+        double iR = R > 0.0 ? 1.0 / R : 0.0;
+        dG[0] = WR * (dx * iR);
+        dG[1] = WR * (dy * iR);
         dG[2] = Wz;
     }
     return GF_OK;

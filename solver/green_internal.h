@@ -11,6 +11,8 @@
  * (H0 Struve, Y0 Bessel; cf. Newman 1985, J. Eng. Math. 19; Telste & Noblesse 1986) with the
  * logarithmic singularity at rho -> 0 taken out analytically. Outputs L, dL/dX, dL/dY. */
 void gf_green_deep_L(double X, double Y, double *L, double *LX, double *LY);
+/* the same from its large-rho expansion (rho = hypot(X, Y) >= 40; see green_deep.c) */
+void gf_green_deep_L_far(double X, double Y, double *L, double *LX, double *LY);
 
 /* Modified Bessel functions K0(x), K1(x) for x > 0 (exponentially scaled: returns e^x K). */
 void gf_green_bessel_k01_scaled(double x, double *k0s, double *k1s);
@@ -36,6 +38,7 @@ void gf_green_gauss_legendre(int n, double *x, double *w);
 typedef struct gf_green_grid {
     int n;       /* nodes */
     double *x;   /* [n] increasing node positions */
+    double *ih;  /* [n-1] inverse cell widths 1/(x[i+1] - x[i]) */
     double lo;   /* x[0] */
     double hi;   /* x[n-1] */
     double inv;  /* bins per unit length of the lookup */
@@ -58,5 +61,17 @@ void gf_green_grid_free(gf_green_grid *g);
 int gf_green_table_alloc(gf_green_table *t, int ncomp, gf_error *err);
 void gf_green_table_free(gf_green_table *t);
 void gf_green_table_eval(const gf_green_table *t, double x, double y, double *f, double *fx, double *fy);
+
+/* A located cell of a table (gf_green_table_locate prefetches its node data; gf_green_cell_eval
+ * interpolates): split so that the lookups of several tables overlap their memory latency. */
+typedef struct gf_green_cell {
+    const double *p0, *p1; /* node data of the cell's corners (x_a, .) and (x_{a+1}, .) */
+    double u, v;           /* position in the cell, [0, 1] (-) */
+    double hx, hy;         /* cell size (units of x, y) */
+    double ihx, ihy;       /* their inverses */
+    int nc;                /* components */
+} gf_green_cell;
+void gf_green_table_locate(const gf_green_table *t, double x, double y, gf_green_cell *c);
+void gf_green_cell_eval(const gf_green_cell *c, double *f, double *fx, double *fy);
 
 #endif
