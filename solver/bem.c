@@ -8,6 +8,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include "solver/progress.h"
 #include "solver/waves.h"
@@ -265,6 +266,10 @@ typedef struct problem {
     gf_panel *pan[4];             /* [nimg][nw + nl] prepared panels of each image */
     double (*fc)[3], (*fn)[3], *fa; /* [full wetted] centroid, normal, area of the prepared panels */
     int threads_outer, threads_inner;
+    int ncache;                   /* Rankine groups cached (0: none) */
+    double *cache_S[GF_BEM_MAX_RANKINE]; /* [npar][na][na] group t of S, parity-combined (na = nw + nl) */
+    double *cache_D[GF_BEM_MAX_RANKINE]; /* [npar][na][nw] group t of D (body columns only) */
+    int cpu_clock;                /* clock of the CPU timings (process, or thread in frequency-parallel mode) */
     gf_bem_result *res;
     double *amat;                 /* [nslot][36] complex force coefficients re part bookkeeping */
 } problem;
@@ -297,9 +302,98 @@ static void incident(double omega, double k, double depth, double g, double beta
     dphi[2] = a * dz;
 }
 
+static double cpu_time(int clock)
+{
+    struct timespec ts;
+    clock_gettime(clock, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* Record the first error of a parallel loop. */
+static void first_error(int *fail, gf_error *kerr, const gf_error *e, int i, int j, double omega)
+{
+#pragma omp critical(gf_bem_err)
+    {
+        if (!*fail) {
+            *kerr = *e;
+            if (!kerr->code)
+                GF_ERROR(kerr, GF_ENUMERIC,
+                         "bem: panel influence of panel %d at the centroid of panel %d is not finite (w = %g rad/s)",
+                         j + 1, i + 1, omega);
+        }
+        *fail = 1;
+    }
+}
+
+/* The frequency-independent Rankine groups of the kernel for every (row, column, parity), once
+ * per mesh: cache_S[t][p][i][j] = sum_g chi_p(g) S_t(x_i, panel g(j)), likewise D for the body
+ * columns. Rows and columns run over all stored panels (wetted then lid); the limits, which have
+ * no lid, use the leading nw x nw part. */
+static int rankine_cache_build(problem *P, int threads, gf_error *err)
+{
+    int nw = P->nw, na = nw + P->nl, nimg = P->nimg, nt = P->ncache;
+    size_t NA = (size_t)na, NW = (size_t)nw;
+    double depth = P->opt->depth;
+    double(*xc)[3] = gf_malloc(NA, sizeof *xc, err);
+    if (!xc)
+        return err->code;
+    for (int i = 0; i < na; i++)
+        memcpy(xc[i], P->pan[0][i].centroid, sizeof xc[i]);
+    int fail = 0;
+    gf_error kerr = {0};
+    /* by columns: each panel image is prepared once for all rows (the kernel's batch call) */
+#pragma omp parallel num_threads(threads)
+    {
+        double *Sv = malloc(sizeof(double) * 2 * NA), *Dv = Sv ? Sv + NA : NULL;
+        if (!Sv) {
+            gf_error e = {0};
+            GF_ERROR(&e, GF_ENOMEM, "bem: out of memory for the Rankine cache work space");
+            first_error(&fail, &kerr, &e, 0, 0, NAN);
+        }
+#pragma omp for schedule(dynamic, 8)
+        for (int j = 0; j < na; j++) {
+            if (fail)
+                continue;
+            for (int t = 0; t < nt; t++)
+                for (int g = 0; g < nimg; g++) {
+                    P->kernel->rankine(P->kernel->user, depth, t, &P->pan[g][j], na, (const double(*)[3])xc, Sv, Dv);
+                    for (int p = 0; p < nimg; p++) {
+                        double c = chi(P->symmetry, p, g);
+                        double *cs = P->cache_S[t] + (size_t)p * NA * NA + (size_t)j;
+                        double *cd = P->cache_D[t] + (size_t)p * NA * NW + (size_t)j;
+                        for (int i = 0; i < na; i++) {
+                            double s0 = g ? cs[(size_t)i * NA] : 0.0;
+                            cs[(size_t)i * NA] = s0 + c * Sv[i];
+                            if (j < nw) {
+                                double d0 = g ? cd[(size_t)i * NW] : 0.0;
+                                cd[(size_t)i * NW] = d0 + c * Dv[i];
+                            }
+                        }
+                    }
+                    for (int i = 0; i < na && !fail; i++)
+                        if (!isfinite(Sv[i]) || !isfinite(Dv[i])) {
+                            gf_error e = {0};
+                            first_error(&fail, &kerr, &e, i, j, NAN);
+                        }
+                }
+        }
+        free(Sv);
+    }
+    free(xc);
+    if (fail)
+        return GF_ERROR(err, kerr.code ? kerr.code : GF_ENUMERIC, "%s", kerr.message);
+    return GF_OK;
+}
+
 /* Solve one job: assemble, factor, solve, fill the coefficients of its slot. */
-static int solve_job(problem *P, const job *J, int inner_threads, double *t_asm, double *t_sol, int *iters,
-                     double *flops, const char **solver_name, gf_error *err)
+/* Work space of one thread of jobs: the system matrix and the body columns of S. */
+typedef struct workspace {
+    double complex *A, *Sb;
+    size_t capA, capS; /* elements allocated */
+} workspace;
+
+static int solve_job(problem *P, const job *J, workspace *ws, int inner_threads, double *t_asm, double *t_sol, double *c_asm,
+                     double *c_sol, int *iters, double *flops, const char **solver_name, gf_error *err)
 {
     const gf_bem_options *o = P->opt;
     int limit = J->slot < 0;
@@ -313,8 +407,20 @@ static int solve_job(problem *P, const job *J, int inner_threads, double *t_asm,
     if (rc)
         return rc;
     int nfw = P->nfull_w;
-    double complex *A = gf_malloc((size_t)npar * NA * NA, sizeof *A, err);     /* [p][na][na] */
-    double complex *Sb = gf_malloc((size_t)npar * NA * NW, sizeof *Sb, err);   /* [p][na][nw] body columns of S */
+    /* the two big matrices are kept from one job to the next (no page faults per frequency) */
+    size_t needA = (size_t)npar * NA * NA, needS = (size_t)npar * NA * NW;
+    if (ws->capA < needA) {
+        free(ws->A);
+        ws->A = gf_malloc(needA, sizeof *ws->A, err);
+        ws->capA = ws->A ? needA : 0;
+    }
+    if (ws->capS < needS) {
+        free(ws->Sb);
+        ws->Sb = gf_malloc(needS, sizeof *ws->Sb, err);
+        ws->capS = ws->Sb ? needS : 0;
+    }
+    double complex *A = ws->A;  /* [p][na][na] */
+    double complex *Sb = ws->Sb; /* [p][na][nw] body columns of S */
     double complex *vn = gf_calloc((size_t)npar * NW * (size_t)nrhs, sizeof *vn, err); /* [p][rhs][nw] */
     double complex *x = gf_calloc((size_t)npar * NA * (size_t)nrhs, sizeof *x, err);   /* [p][rhs][na] */
     double complex *vfull = gf_malloc((size_t)nfw * (size_t)nrhs, sizeof *vfull, err); /* [rhs][full wetted] v_n */
@@ -325,11 +431,20 @@ static int solve_job(problem *P, const job *J, int inner_threads, double *t_asm,
         rc = err->code;
         goto out;
     }
-    double t0 = gf_wall_time();
+    double t0 = gf_wall_time(), c0 = cpu_time(P->cpu_clock);
     int fail = 0;
     gf_error kerr = {0};
-    /* Assembly, parallel over rows (collocation points of the stored panels) */
-#pragma omp parallel for schedule(dynamic, 8) num_threads(inner_threads)
+    /* Coefficients of the cached Rankine groups at this frequency (the wave part is added below) */
+    int nt = P->ncache;
+    double coef[GF_BEM_MAX_RANKINE] = {0};
+    for (int t = 0; t < nt && !rc; t++)
+        rc = P->kernel->rankine_coef(state, t, &coef[t], err);
+    if (rc)
+        goto out;
+    size_t NAC = (size_t)(P->nw + P->nl); /* row stride of the cache */
+    /* Assembly, parallel over rows (collocation points of the stored panels), dynamic: rows near
+     * the free surface cost more (the log singularity of the wave part) */
+#pragma omp parallel for schedule(dynamic, 4) num_threads(inner_threads)
     for (int i = 0; i < na; i++) {
         if (fail)
             continue;
@@ -340,20 +455,11 @@ static int solve_job(problem *P, const job *J, int inner_threads, double *t_asm,
             for (int g = 0; g < nimg; g++) {
                 double complex Sv = 0, Dv = 0;
                 gf_error e = {0};
-                if (P->kernel->influence(state, &P->pan[g][j], xi, g == 0 && i == j, &Sv, &Dv, &e) != GF_OK ||
-                    !isfinite(creal(Sv)) || !isfinite(cimag(Sv)) || !isfinite(creal(Dv)) || !isfinite(cimag(Dv))) {
-#pragma omp critical(gf_bem_err)
-                    {
-                        if (!fail) {
-                            kerr = e;
-                            if (!kerr.code)
-                                GF_ERROR(&kerr, GF_ENUMERIC,
-                                         "bem: panel influence of panel %d at the centroid of panel %d is not finite "
-                                         "(w = %g rad/s)",
-                                         j + 1, i + 1, J->omega);
-                        }
-                        fail = 1;
-                    }
+                int r = nt ? P->kernel->wave(state, &P->pan[g][j], xi, &Sv, &Dv, &e)
+                           : P->kernel->influence(state, &P->pan[g][j], xi, g == 0 && i == j, &Sv, &Dv, &e);
+                if (r != GF_OK || !isfinite(creal(Sv)) || !isfinite(cimag(Sv)) || !isfinite(creal(Dv)) ||
+                    !isfinite(cimag(Dv))) {
+                    first_error(&fail, &kerr, &e, i, j, J->omega);
                     break;
                 }
                 for (int p = 0; p < npar; p++) {
@@ -363,6 +469,12 @@ static int solve_job(problem *P, const job *J, int inner_threads, double *t_asm,
                 }
             }
             for (int p = 0; p < npar; p++) {
+                for (int t = 0; t < nt; t++) {
+                    size_t q = ((size_t)p * NAC + (size_t)i) * NAC + (size_t)j;
+                    s[p] += coef[t] * P->cache_S[t][q];
+                    if (j < nw)
+                        d[p] += coef[t] * P->cache_D[t][((size_t)p * NAC + (size_t)i) * (size_t)P->nw + (size_t)j];
+                }
                 size_t q = (size_t)p * NA * NA + (size_t)i * NA + (size_t)j;
                 if (j < nw) {
                     A[q] = (body_row && i == j ? 2 * M_PI : 0.0) - d[p];
@@ -378,7 +490,9 @@ static int solve_job(problem *P, const job *J, int inner_threads, double *t_asm,
         goto out;
     }
     *t_asm += gf_wall_time() - t0;
+    *c_asm += cpu_time(P->cpu_clock) - c0;
     t0 = gf_wall_time();
+    c0 = cpu_time(P->cpu_clock);
     /* Normal velocities on the whole wetted body: radiation n_j, diffraction -dphi_I/dn */
     const gf_mesh *F = P->full;
     for (int q = 0; q < nfw; q++) {
@@ -424,6 +538,7 @@ static int solve_job(problem *P, const job *J, int inner_threads, double *t_asm,
             *iters = st.iterations;
     }
     *t_sol += gf_wall_time() - t0;
+    *c_sol += cpu_time(P->cpu_clock) - c0;
     /* Recombine on the whole body and integrate the pressures */
     {
         gf_bem_result *R = P->res;
@@ -487,8 +602,6 @@ static int solve_job(problem *P, const job *J, int inner_threads, double *t_asm,
 out:
     gf_linear_solver_free(&ls);
     P->kernel->release(P->kernel->user, state);
-    free(A);
-    free(Sb);
     free(vn);
     free(x);
     free(vfull);
@@ -671,6 +784,8 @@ int gf_bem_solve(const gf_mesh *mesh, const gf_bem_options *opt, gf_bem_result *
     P.nw = work->npanel - P.nl;
     /* Memory plan before the big allocations */
     int threads = opt->threads > 0 ? opt->threads : omp_get_max_threads();
+    if (threads > 64) /* the work spaces of the frequency-parallel mode */
+        threads = 64;
     size_t need = gf_bem_memory_plan(work, opt, 0);
     {
         gf_bem_options o2 = *opt;
@@ -685,6 +800,17 @@ int gf_bem_solve(const gf_mesh *mesh, const gf_bem_options *opt, gf_bem_result *
                                                 : 0);
     size_t planned = freq_par ? need + (size_t)(threads - 1) * per_job : need;
     size_t avail = opt->memory_limit ? opt->memory_limit : gf_memory_available();
+    /* The frequency-independent Rankine integrals, kept when they fit next to the rest */
+    int ncache = 0;
+    size_t cache_bytes = 0;
+    if (opt->rankine_cache >= 0 && P.kernel->rankine_count && P.kernel->rankine && P.kernel->rankine_coef &&
+        P.kernel->wave) {
+        ncache = P.kernel->rankine_count(P.kernel->user, opt->depth);
+        ncache = ncache < 0 ? 0 : ncache > GF_BEM_MAX_RANKINE ? GF_BEM_MAX_RANKINE : ncache;
+        cache_bytes = (size_t)ncache * (size_t)P.nimg * (size_t)na * ((size_t)na + (size_t)P.nw) * sizeof(double);
+        if (avail && planned + cache_bytes > avail)
+            ncache = 0, cache_bytes = 0;
+    }
     if (avail && planned > avail) {
         if (freq_par && need <= avail) {
             freq_par = 0;
@@ -789,6 +915,18 @@ int gf_bem_solve(const gf_mesh *mesh, const gf_bem_options *opt, gf_bem_result *
     R->freq_parallel = freq_par;
     R->memory_planned = planned;
     R->solver = gf_linear_method_name(gf_linear_choose(na, &opt->linear));
+    P.ncache = ncache;
+    for (int t = 0; t < ncache; t++) {
+        P.cache_S[t] = gf_malloc((size_t)P.nimg * (size_t)na * (size_t)na, sizeof(double), err);
+        P.cache_D[t] = gf_malloc((size_t)P.nimg * (size_t)na * (size_t)P.nw, sizeof(double), err);
+        if (!P.cache_S[t] || !P.cache_D[t]) {
+            rc = err->code;
+            goto fail;
+        }
+    }
+    R->rankine_cached = ncache > 0;
+    R->memory_rankine = cache_bytes;
+    R->memory_planned += cache_bytes;
 
     /* Jobs: the limits first (they are cheaper: no lid, radiation only), then frequencies */
     int njob = nf + (opt->limits ? 2 : 0);
@@ -804,16 +942,29 @@ int gf_bem_solve(const gf_mesh *mesh, const gf_bem_options *opt, gf_bem_result *
     }
     for (int f = 0; f < nf; f++)
         jobs[nj++] = (job){.omega = opt->omega[f], .K = opt->omega[f] * opt->omega[f] / opt->g, .slot = f};
-    double t_asm = 0, t_sol = 0, flops = 0;
+    double t_asm = 0, t_sol = 0, c_asm = 0, c_sol = 0, flops = 0;
+    P.cpu_clock = freq_par ? CLOCK_THREAD_CPUTIME_ID : CLOCK_PROCESS_CPUTIME_ID;
+    if (P.ncache) {
+        double c0 = cpu_time(CLOCK_PROCESS_CPUTIME_ID), t0 = gf_wall_time();
+        if ((rc = rankine_cache_build(&P, threads, err))) {
+            free(jobs);
+            goto fail;
+        }
+        R->cpu_rankine = cpu_time(CLOCK_PROCESS_CPUTIME_ID) - c0;
+        c_asm += R->cpu_rankine;
+        t_asm += gf_wall_time() - t0;
+    }
     int iters = 0;
     long done = 0;
     const char *sname = R->solver;
     int blas_old = openblas_get_num_threads();
+    workspace wsp[64];
+    memset(wsp, 0, sizeof wsp);
     if (freq_par) {
         openblas_set_num_threads(1);
         int fail = 0;
         gf_error first = {0};
-#pragma omp parallel for schedule(dynamic, 1) num_threads(threads) reduction(+ : t_asm, t_sol)
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads) reduction(+ : t_asm, t_sol, c_asm, c_sol)
         for (int q = 0; q < nj; q++) {
             if (fail)
                 continue;
@@ -821,9 +972,12 @@ int gf_bem_solve(const gf_mesh *mesh, const gf_bem_options *opt, gf_bem_result *
             double ta = 0, ts = 0, fl = 0;
             int it = 0;
             const char *nm = NULL;
-            int r = solve_job(&P, &jobs[q], 1, &ta, &ts, &it, &fl, &nm, &e);
+            double ca = 0, cs = 0;
+            int r = solve_job(&P, &jobs[q], &wsp[omp_get_thread_num()], 1, &ta, &ts, &ca, &cs, &it, &fl, &nm, &e);
             t_asm += ta;
             t_sol += ts;
+            c_asm += ca;
+            c_sol += cs;
 #pragma omp critical(gf_bem_progress)
             {
                 if (r && !fail) {
@@ -844,7 +998,7 @@ int gf_bem_solve(const gf_mesh *mesh, const gf_bem_options *opt, gf_bem_result *
     } else {
         for (int q = 0; q < nj && !rc; q++) {
             double fl = 0;
-            rc = solve_job(&P, &jobs[q], threads, &t_asm, &t_sol, &iters, &fl, &sname, err);
+            rc = solve_job(&P, &jobs[q], &wsp[0], threads, &t_asm, &t_sol, &c_asm, &c_sol, &iters, &fl, &sname, err);
             if (jobs[q].slot == 0 || (nf == 0 && q == 0))
                 flops = fl;
             if (opt->progress)
@@ -852,6 +1006,10 @@ int gf_bem_solve(const gf_mesh *mesh, const gf_bem_options *opt, gf_bem_result *
         }
     }
     openblas_set_num_threads(blas_old);
+    for (int t = 0; t < 64; t++) {
+        free(wsp[t].A);
+        free(wsp[t].Sb);
+    }
     free(jobs);
     if (rc)
         goto fail;
@@ -859,6 +1017,8 @@ int gf_bem_solve(const gf_mesh *mesh, const gf_bem_options *opt, gf_bem_result *
     R->solver = sname;
     R->time_assembly = t_asm;
     R->time_solve = t_sol;
+    R->cpu_assembly = c_asm;
+    R->cpu_solve = c_sol;
     R->factor_flops = flops;
     R->gmres_iterations = iters;
     R->mesh = P.full;
@@ -871,6 +1031,10 @@ fail:
     for (int g = 0; g < 4; g++) {
         gf_mesh_free(&P.img[g]);
         free(P.pan[g]);
+    }
+    for (int t = 0; t < GF_BEM_MAX_RANKINE; t++) {
+        free(P.cache_S[t]);
+        free(P.cache_D[t]);
     }
     free(P.fc);
     free(P.fn);

@@ -76,7 +76,21 @@ typedef struct gf_bem_kernel {
     int (*influence)(void *state, const gf_panel *panel, const double x[3], int self, double complex *S,
                      double complex *D, gf_error *err);
     void *user;
+    /* Optional split that lets the BEM compute the frequency-independent part once per mesh
+     * (all NULL if the kernel has none; then influence() is called for everything):
+     *     influence = sum_{t < rankine_count} coef_t * (S_t, D_t) + wave,
+     * with S_t, D_t real integrals that depend on the depth only (e.g. 1/r + 1/r2, and the
+     * free-surface image 1/r1 whose sign changes at w = inf). */
+    int (*rankine_count)(void *user, double depth); /* number of groups t, <= GF_BEM_MAX_RANKINE */
+    void (*rankine)(void *user, double depth, int t, const gf_panel *panel, int n, const double (*x)[3], double *S,
+                    double *D); /* S_t, D_t of one panel at n field points */
+    int (*rankine_coef)(void *state, int t, double *coef, gf_error *err); /* coef_t of this set-up */
+    int (*wave)(void *state, const gf_panel *panel, const double x[3], double complex *S, double complex *D,
+                gf_error *err); /* influence minus the Rankine groups */
 } gf_bem_kernel;
+
+/* Most frequency-independent groups a kernel may split off. */
+#define GF_BEM_MAX_RANKINE 2
 
 /* The library's kernel: the Green function of solver/green.h integrated by
  * gf_panel_influence of solver/panel_integrals.h (NULL in a build without solver/green.h). */
@@ -107,6 +121,9 @@ typedef struct gf_bem_options {
     int threads;               /* OpenMP threads (0: omp_get_max_threads()) */
     size_t memory_limit;       /* bytes allowed (0: MemAvailable of /proc/meminfo) */
     int keep_solution;         /* 1: keep per-panel potentials */
+    int rankine_cache;         /* 0: keep the frequency-independent Rankine integrals of the mesh in memory and
+                                  reuse them for every frequency when the memory plan allows (default);
+                                  -1: never (recompute them per frequency) */
     const gf_bem_kernel *kernel; /* NULL: gf_bem_default_kernel() */
     void (*progress)(void *user, long done, long total); /* optional, called after each frequency */
     void *progress_user;
@@ -138,6 +155,12 @@ typedef struct gf_bem_result {
                                               over the threads (thread-seconds) */
     double time_solve;                     /* total wall time of factorisation + solves (s); likewise */
     double time_total;                     /* wall time of gf_bem_solve (s) */
+    double cpu_assembly;                   /* CPU time of the assembly summed over all threads (s), including
+                                              time_rankine_cpu */
+    double cpu_solve;                      /* CPU time of the factorisations and solves, all threads (s) */
+    double cpu_rankine;                    /* CPU time of the once-per-mesh Rankine integrals (s; 0 without cache) */
+    int rankine_cached;                    /* 1 if the Rankine integrals were computed once and reused */
+    size_t memory_rankine;                 /* bytes of that cache (0 without) */
     double factor_flops;                   /* flops of one frequency's factorisations */
     int gmres_iterations;                  /* largest GMRES iteration count (0 for LU) */
     size_t memory_planned;                 /* bytes planned (matrices and work) */

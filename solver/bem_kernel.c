@@ -12,6 +12,7 @@
 #endif
 
 #ifdef GF_BEM_HAVE_GREEN
+#include <math.h>
 #include <stdlib.h>
 
 #include "solver/green.h"
@@ -34,10 +35,16 @@ static int k_setup(void *user, double depth, double K, void **state, gf_error *e
         free(s);
         return rc;
     }
-    /* Wave-part quadrature to 1e-5 relative: far below the discretisation error of constant
-     * panels (0.1 - 1 %); hemisphere A33, B33 agree to 5 digits with the panel module's default
-     * 1e-8, at a third of the cost. */
-    s->pg.tol = 1e-5;
+    /* Wave-part quadrature to an estimated 1e-3 relative per panel integral. Why that suffices:
+     * constant flat panels carry a discretisation error of 0.3 - 3 % in A and B (Hulme
+     * hemisphere, 1024 panels: up to 0.8 % / 3 %), and the quadrature error of the wave part
+     * is of the same order in the panel size (O((k a)^2) for a 1-point rule, smaller for more
+     * points), so 1e-3 keeps it an order below the discretisation error at every mesh size. The
+     * estimate is conservative: for a plane wave the 1-point rule's actual error, (k s)^2 / 24
+     * for a square of side s, is about a quarter of the estimate (radius / length)^2 / 3.
+     * Measured: hemisphere A33, B33 (484 panels, ka 0.1 - 3) and the tug's A, B at 2 m panels
+     * agree with the previous 1e-5 to 4 digits, at a third of the wave-part cost. */
+    s->pg.tol = 1e-3;
     *state = s;
     return GF_OK;
 }
@@ -66,7 +73,90 @@ static int k_influence(void *state, const gf_panel *panel, const double x[3], in
     return GF_OK;
 }
 
-static const gf_bem_kernel default_kernel = {"green+panel", k_setup, k_release, k_influence, NULL};
+/* Frequency-independent groups of the Rankine terms of solver/green.h: every gf_green of a
+ * depth has 1/r (coefficient 1), the free-surface image 1/r1 (+1, or -1 at K = inf) and, in
+ * finite depth, the bed image 1/r2 (coefficient 1). Group 0 = 1/r + 1/r2, group 1 = 1/r1;
+ * k_coef checks the set-up's terms against this and gives the coefficient of each group. */
+static int k_rankine_count(void *user, double depth)
+{
+    (void)user;
+    (void)depth;
+    return 2;
+}
+
+static void k_rankine(void *user, double depth, int t, const gf_panel *panel, int n, const double (*x)[3], double *S,
+                      double *D)
+{
+    (void)user;
+    /* the image panels once for all points (side 0: the principal value, as k_influence) */
+    gf_panel img[2];
+    int nimg = 0;
+    if (t == 0) {
+        img[nimg++] = *panel;
+        if (isfinite(depth))
+            gf_panel_reflect(panel, -1.0, -2.0 * depth, &img[nimg++]);
+    } else {
+        gf_panel_reflect(panel, -1.0, 0.0, &img[nimg++]);
+    }
+    for (int k = 0; k < n; k++) {
+        double s = 0, d = 0;
+        for (int m = 0; m < nimg; m++) {
+            gf_panel_rankine r;
+            gf_panel_rankine_eval(&img[m], x[k], GF_PANEL_NEED_S | GF_PANEL_NEED_D, 0, &r);
+            s += r.S;
+            d += r.D;
+        }
+        S[k] = s;
+        D[k] = d;
+    }
+}
+
+static int k_coef(void *state, int t, double *coef, gf_error *err)
+{
+    const kernel_state *s = state;
+    const gf_panel_green *pg = &s->pg;
+    double c[2] = {0, 0};
+    int seen[2] = {0, 0};
+    for (int k = 0; k < pg->nterm; k++) {
+        int group = pg->zsign[k] > 0 ? 0 : pg->zshift[k] == 0.0 ? 1 : 0;
+        int bed = pg->zsign[k] < 0 && pg->zshift[k] != 0.0;
+        if ((pg->zsign[k] > 0 && pg->zshift[k] != 0.0) ||
+            (bed && !(isfinite(pg->depth) && fabs(pg->zshift[k] + 2.0 * pg->depth) <= 1e-12 * pg->depth)))
+            return GF_ERROR(err, GF_EUNSUPPORTED, "bem: unexpected Rankine term (zsign %g, zshift %g)", pg->zsign[k],
+                            pg->zshift[k]);
+        if (group == 0 && pg->coef[k] != 1.0)
+            return GF_ERROR(err, GF_EUNSUPPORTED, "bem: Rankine term (zsign %g, zshift %g) has coefficient %g, not 1",
+                            pg->zsign[k], pg->zshift[k], pg->coef[k]);
+        if (group == 1)
+            c[1] = pg->coef[k];
+        seen[group] = 1;
+    }
+    c[0] = seen[0] ? 1.0 : 0.0;
+    *coef = c[t];
+    return GF_OK;
+}
+
+static int k_wave(void *state, const gf_panel *panel, const double x[3], double complex *S, double complex *D,
+                  gf_error *err)
+{
+    kernel_state *s = state;
+    gf_panel_influence_result r;
+    int rc = gf_panel_influence_wave(&s->pg, panel, x, GF_PANEL_NEED_S | GF_PANEL_NEED_D, &r, err);
+    if (rc)
+        return rc;
+    *S = r.S;
+    *D = r.D;
+    return GF_OK;
+}
+
+static const gf_bem_kernel default_kernel = {.name = "green+panel",
+                                             .setup = k_setup,
+                                             .release = k_release,
+                                             .influence = k_influence,
+                                             .rankine_count = k_rankine_count,
+                                             .rankine = k_rankine,
+                                             .rankine_coef = k_coef,
+                                             .wave = k_wave};
 
 const gf_bem_kernel *gf_bem_default_kernel(void) { return &default_kernel; }
 #else

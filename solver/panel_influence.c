@@ -23,13 +23,14 @@ int gf_panel_green_init(gf_panel_green *pg, const gf_green *green, double depth,
     pg->depth = depth;
     pg->K = K;
     pg->k0 = gf_green_wavenumber(green); /* k0 tanh(k0 h) = K */
-    /* The wave part varies on the scale 1/k0 (oscillation and e^{k z} decay) and, in finite
-     * depth, near the images of the source that are not among the Rankine terms (repeated
-     * reflections in the bed and the surface, at least about h/2 away for points in the water):
-     * a singularity at distance d needs about the Gauss points of a wave of length d/6. */
+    /* The wave part varies on the scale 1/k0 (oscillation and e^{k z} decay). In finite depth
+     * it also holds the images of the source that are not among the Rankine terms (repeated
+     * reflections in the bed and the surface, at zeta + 2 m h and -zeta + 2 m h beyond the three
+     * subtracted ones): 1/r-type poles at least 2h - |z| - |zeta| from the field point, which
+     * gf_panel_influence passes to the quadrature as rule.pole_distance (error estimate of a
+     * pole, not a length). */
     double len = INFINITY;
     if (K > 0.0 && isfinite(K)) len = 1.0 / fmax(pg->k0, K);
-    if (isfinite(depth)) len = fmin(len, depth / 6.0);
     pg->length = len;
     pg->tol = 1e-8;
     pg->max_level = 14;
@@ -67,6 +68,18 @@ static int wave_kernel(void *user, const double x[3], const double xi[3], int ne
     double xc[3] = {x[0], x[1], fmin(x[2], 0.0)}, xic[3] = {xi[0], xi[1], fmin(xi[2], 0.0)};
     x = xc;
     xi = xic;
+    if (!(need & GF_PANEL_NEED_GRAD)) {
+        /* S and D only: one evaluation with the roles swapped. By reciprocity G(x, xi) = G(xi, x),
+         * and grad_xi G(x, xi) is the field gradient of G(xi, x): one call gives both (half the
+         * cost of evaluating G(x, xi) and then G(xi, x) for its gradient). */
+        int rc = gf_green_eval(pg->green, xi, x, GF_GREEN_WAVE, &g, (need & GF_PANEL_NEED_D) ? dg : NULL);
+        if (rc)
+            return GF_ERROR(err, rc, "panel integrals: Green function failed at x (%g, %g, %g), xi (%g, %g, %g)",
+                            x[0], x[1], x[2], xi[0], xi[1], xi[2]);
+        *G = g;
+        for (int k = 0; k < 3; k++) dGxi[k] = dg[k];
+        return GF_OK;
+    }
     /* the gradient only when it is used (it costs extra) */
     int want_grad = (need & GF_PANEL_NEED_GRAD) || ((need & GF_PANEL_NEED_D) && !isfinite(pg->depth));
     int rc = gf_green_eval(pg->green, x, xi, GF_GREEN_WAVE, &g, want_grad ? dg : NULL);
@@ -94,7 +107,8 @@ static int wave_kernel(void *user, const double x[3], const double xi[3], int ne
 int gf_panel_influence(const gf_panel_green *pg, const gf_panel *panel, const double x[3], int need, int side,
                        gf_panel_influence_result *out, gf_error *err)
 {
-    memset(out, 0, sizeof *out);
+    int rc = gf_panel_influence_wave(pg, panel, x, need, out, err);
+    if (rc) return rc;
     for (int k = 0; k < pg->nterm; k++) {
         gf_panel_rankine r;
         gf_panel_rankine_image(panel, pg->zsign[k], pg->zshift[k], x, need, side, &r);
@@ -103,16 +117,24 @@ int gf_panel_influence(const gf_panel_green *pg, const gf_panel *panel, const do
         for (int a = 0; a < 3; a++) out->dS[a] += pg->coef[k] * r.dS[a];
         out->singular |= r.singular;
     }
+    return GF_OK;
+}
+
+int gf_panel_influence_wave(const gf_panel_green *pg, const gf_panel *panel, const double x[3], int need,
+                            gf_panel_influence_result *out, gf_error *err)
+{
+    memset(out, 0, sizeof *out);
+    /* Deep water at w = 0 and w = inf: G is the Rankine terms alone, no wave part. */
+    if (!isfinite(pg->depth) && !(pg->K > 0.0 && isfinite(pg->K))) return GF_OK;
     /* The wave part: log-singular where r1 -> 0, i.e. at the image of x above z = 0; none at the
      * limits w = 0 and w = inf of deep water, and no log term when K = 0. */
+    double pole = INFINITY;
+    if (isfinite(pg->depth)) {
+        /* nearest image not among the Rankine terms: 2h - |z| - |zeta| over the panel (>= 2 (h - draft)) */
+        pole = 2.0 * pg->depth - fabs(x[2]) - (fabs(panel->centroid[2]) + panel->radius);
+        if (!(pole > 1e-3 * pg->depth)) pole = 1e-3 * pg->depth;
+    }
     gf_panel_quadrature_rule rule = {pg->length, pg->K > 0.0 && isfinite(pg->K), {x[0], x[1], -x[2]}, pg->tol,
-                                     pg->max_level};
-    gf_panel_influence_result w;
-    int rc = gf_panel_quadrature(panel, x, wave_kernel, (void *)pg, &rule, need, &w, err);
-    if (rc) return rc;
-    out->S += w.S;
-    out->D += w.D;
-    for (int a = 0; a < 3; a++) out->dS[a] += w.dS[a];
-    out->npoint = w.npoint;
-    return GF_OK;
+                                     pg->max_level, pole};
+    return gf_panel_quadrature(panel, x, wave_kernel, (void *)pg, &rule, need, out, err);
 }

@@ -208,6 +208,8 @@ void gf_panel_reflect(const gf_panel *panel, double zsign, double zshift, gf_pan
         q.second_moment[2][a] = zs * p->second_moment[2][a];
     }
     q.second_moment[2][2] = p->second_moment[2][2];
+    q.gauss1[0][2] = zs * p->gauss1[0][2] + zshift;
+    for (int k = 0; k < 4; k++) q.gauss2[k][2] = zs * p->gauss2[k][2] + zshift;
     for (int k = 0; k < 9; k++) q.gauss3[k][2] = zs * p->gauss3[k][2] + zshift;
     for (int k = 0; k < 16; k++) q.gauss4[k][2] = zs * p->gauss4[k][2] + zshift;
     *image = q;
@@ -387,6 +389,9 @@ static const double gl_w[36] = {
  * (f^(2n) ~ (2n-1)! / d^(2n)). */
 static const double gl_c_smooth[8] = {1.666667e-01, 3.703704e-03, 3.174603e-05, 1.439729e-07,
                                       4.039645e-10, 7.704344e-13, 1.063716e-15, 1.112383e-18};
+/* the same times (2n)! for a 1/r pole at distance d (f^(2n) ~ (2n)! / d^(2n+1), relative to 1/d) */
+static const double gl_c_pole[8] = {3.333333e-01, 8.888889e-02, 2.285714e-02, 5.804989e-03,
+                                    1.465906e-03, 3.690394e-04, 9.273296e-05, 2.327420e-05};
 static const double gl_c_sing[8] = {1.666667e-01, 2.222222e-02, 3.809524e-03, 7.256236e-04,
                                     1.465906e-04, 3.075328e-05, 6.623783e-06, 1.454635e-06};
 #define GL_NMAX 8
@@ -435,9 +440,9 @@ static void to_global(const gf_panel *p, double X, double Y, double xi[3])
  * 18 radii and for n = 3 from 56 radii (GF_PANEL_GAUSS4_RATIO, GF_PANEL_GAUSS3_RATIO). */
 static void panel_gauss_points(gf_panel *p)
 {
-    for (int n = 3; n <= 4; n++) {
+    for (int n = 1; n <= 4; n++) {
         const double *gx = gl_x + n * (n - 1) / 2, *gw = gl_w + n * (n - 1) / 2;
-        double(*pt)[4] = n == 3 ? p->gauss3 : p->gauss4;
+        double(*pt)[4] = n == 1 ? p->gauss1 : n == 2 ? p->gauss2 : n == 3 ? p->gauss3 : p->gauss4;
         for (int i = 0; i < n; i++)
             for (int j = 0; j < n; j++) {
                 double X, Y, J;
@@ -481,27 +486,27 @@ void gf_panel_rankine_eval(const gf_panel *p, const double x[3], int need, int s
 }
 
 /* Fewest Gauss points per direction whose error estimate is below tol, or 0 if none <= 8. */
-static int gauss_count(double size_over_length, double size_over_dist, double tol)
+static int gauss_count(double size_over_length, double size_over_dist, double size_over_pole, double tol)
 {
     /* the estimate is that of a singularity outside the panel: demand a clear separation */
-    if (size_over_dist > 0.7) return 0;
+    if (size_over_dist > 0.7 || size_over_pole > 0.7) return 0;
     double ql = size_over_length * size_over_length, qd = size_over_dist * size_over_dist, pl = 1.0, pd = 1.0;
+    double qp = size_over_pole * size_over_pole, pp = 1.0;
     for (int n = 1; n <= GL_NMAX; n++) {
         pl *= ql;
         pd *= qd;
-        double e = gl_c_smooth[n - 1] * pl + gl_c_sing[n - 1] * pd;
+        pp *= qp;
+        double e = gl_c_smooth[n - 1] * pl + gl_c_sing[n - 1] * pd + gl_c_pole[n - 1] * pp;
         /* two directions */
         if (2.0 * e <= tol) return n;
     }
     return 0;
 }
 
-/* Add one kernel evaluation at the in-plane point (X, Y) with weight w. */
-static int quad_point_local(quad_ctx *q, double X, double Y, double w)
+/* Add one kernel evaluation at the point xi of the panel with weight w. */
+static int quad_point_global(quad_ctx *q, const double xi[3], double w)
 {
     const gf_panel *p = q->p;
-    double xi[3];
-    to_global(p, X, Y, xi);
     double complex G = 0, dGx[3] = {0, 0, 0}, dGxi[3] = {0, 0, 0};
     int rc = q->kernel(q->user, q->x, xi, q->kneed, &G, dGx, dGxi, q->err);
     if (rc) return rc;
@@ -513,6 +518,14 @@ static int quad_point_local(quad_ctx *q, double X, double Y, double w)
     if (q->need & GF_PANEL_NEED_D)
         out->D += w * (p->normal[0] * dGxi[0] + p->normal[1] * dGxi[1] + p->normal[2] * dGxi[2]);
     return GF_OK;
+}
+
+/* The same at the in-plane point (X, Y). */
+static int quad_point_local(quad_ctx *q, double X, double Y, double w)
+{
+    double xi[3];
+    to_global(q->p, X, Y, xi);
+    return quad_point_global(q, xi, w);
 }
 
 /* The same at (u, v) of the bilinear map (weight times its Jacobian). */
@@ -686,11 +699,12 @@ static int quad_rec(quad_ctx *q, double u0, double u1, double v0, double v1, int
         double dist = norm3(ds);
         over_dist = dist > 0.0 ? rad / dist : INFINITY;
     }
-    int n = gauss_count(over_len, over_dist, rule->tol);
+    double over_pole = rule->pole_distance > 0.0 && isfinite(rule->pole_distance) ? rad / rule->pole_distance : 0.0;
+    int n = gauss_count(over_len, over_dist, over_pole, rule->tol);
     /* Too close to the singular point for Gauss, but small against the kernel's length:
      * Duffy's rule about the singular point (on the whole panel in its own plane, else on the
      * sub-panel in (u, v)). */
-    if (n == 0 && rule->has_singular && gauss_count(2.0 * over_len, 0.0, rule->tol) > 0) {
+    if (n == 0 && rule->has_singular && gauss_count(2.0 * over_len, 0.0, over_pole, rule->tol) > 0) {
         if (level == 0) return quad_duffy_panel(q);
         if (!q->have_uv) {
             const double *sg = rule->singular;
@@ -755,5 +769,35 @@ int gf_panel_quadrature(const gf_panel *panel, const double x[3], gf_panel_kerne
     memset(out, 0, sizeof *out);
     if (!(rule->tol > 0.0)) return GF_ERROR(err, GF_EINVAL, "panel quadrature: tol %g (expected > 0)", rule->tol);
     quad_ctx q = {panel, x, kernel, user, rule, need, need, out, err, 0, NAN, NAN};
+    /* Fast path for the common case, a panel well away from the singular point whose Gauss count
+     * is at most 4 already on the whole panel: the panel's precomputed tensor rule, the same
+     * points and the same choice as quad_rec's first level (centre and radius of the map). */
+    {
+        const double *c = panel->gauss1[0]; /* the map's centre, (u, v) = (0, 0) */
+        double rad = 0.0;
+        for (int a = 0; a < panel->nvertex; a++) {
+            double d[3] = {panel->vertex[a][0] - c[0], panel->vertex[a][1] - c[1], panel->vertex[a][2] - c[2]};
+            rad = fmax(rad, dot3(d, d));
+        }
+        rad = sqrt(rad);
+        double over_len = isfinite(rule->length) && rule->length > 0.0 ? rad / rule->length : 0.0;
+        double over_dist = 0.0;
+        if (rule->has_singular) {
+            double ds[3] = {rule->singular[0] - c[0], rule->singular[1] - c[1], rule->singular[2] - c[2]};
+            double dist = norm3(ds);
+            over_dist = dist > 0.0 ? rad / dist : INFINITY;
+        }
+        double over_pole =
+            rule->pole_distance > 0.0 && isfinite(rule->pole_distance) ? rad / rule->pole_distance : 0.0;
+        int n = gauss_count(over_len, over_dist, over_pole, rule->tol);
+        if (n >= 1 && n <= 4) {
+            const double(*pt)[4] = n == 1 ? panel->gauss1 : n == 2 ? panel->gauss2 : n == 3 ? panel->gauss3 : panel->gauss4;
+            for (int k = 0; k < n * n; k++) {
+                int rc = quad_point_global(&q, pt[k], pt[k][3]);
+                if (rc) return rc;
+            }
+            return GF_OK;
+        }
+    }
     return quad_rec(&q, -1.0, 1.0, -1.0, 1.0, 0);
 }

@@ -106,6 +106,8 @@ typedef struct gf_panel {
     double edge_length[4];   /* [nvertex] length of edge i from vertex i to vertex i+1 (m) */
     double edge_tangent[4][2]; /* [nvertex][2] unit tangent of edge i in (e1, e2) */
     double second_moment[3][3]; /* int (xi - c)(xi - c)^T dS (m^4), global axes */
+    double gauss1[1][4];     /* [1]: the 1-point Gauss rule (x, y, z in m; weight = area in m^2) of the bilinear map */
+    double gauss2[4][4];     /* [4]: 2 x 2 Gauss points and weights */
     double gauss3[9][4];     /* [9]: 3 x 3 Gauss points (x, y, z in m) and weights (m^2) of the panel */
     double gauss4[16][4];    /* [16]: the same for 4 x 4 */
 } gf_panel;
@@ -173,6 +175,9 @@ typedef struct gf_panel_quadrature_rule {
                              8 / 6 / 4 points per direction of the Duffy rule for tol < 1e-7 /
                              < 1e-5 / else. An estimate, not a bound (tests: within 2 tol) */
     int max_level;        /* most subdivision levels (each level halves the size), e.g. 14 */
+    double pole_distance; /* m: a lower bound of the distance from x to the nearest 1/r-type
+                             singularity of the kernel outside the panel (the finite-depth
+                             images that are not Rankine terms); 0 or INFINITY: none */
 } gf_panel_quadrature_rule;
 
 /* out = int_P K dS, grad_x, D = int_P n . grad_xi K dS by adaptive Gauss quadrature.
@@ -213,5 +218,9 @@ int gf_panel_green_init(gf_panel_green *pg, const gf_green *green, double depth,
  * panel at x. need: GF_PANEL_NEED_* flags; side as in gf_panel_rankine_eval. */
 int gf_panel_influence(const gf_panel_green *pg, const gf_panel *panel, const double x[3], int need,
                        int side, gf_panel_influence_result *out, gf_error *err);
+/* The wave part alone (G minus the Rankine terms of pg, by the quadrature of (c)): what
+ * gf_panel_influence adds to the exact Rankine integrals. */
+int gf_panel_influence_wave(const gf_panel_green *pg, const gf_panel *panel, const double x[3], int need,
+                            gf_panel_influence_result *out, gf_error *err);
 
 #endif

@@ -128,7 +128,8 @@ static int tk_influence(void *state, const gf_panel *panel, const double x[3], i
     return GF_OK;
 }
 
-static const gf_bem_kernel test_kernel = {"test-rankine", tk_setup, tk_release, tk_influence, NULL};
+static const gf_bem_kernel test_kernel = {
+    .name = "test-rankine", .setup = tk_setup, .release = tk_release, .influence = tk_influence};
 
 /* ---------------------------------------------------------------- test-only hemisphere */
 
