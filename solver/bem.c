@@ -247,6 +247,20 @@ int gf_bem_check(const gf_mesh *mesh, const gf_bem_options *opt, gf_error *err)
     return GF_OK;
 }
 
+/* Horizontal distance of c to the nearest of the nseg waterline segments (x0, y0, x1, y1). */
+static double waterline_distance(const double *seg, int nseg, const double c[2])
+{
+    double d = INFINITY;
+    for (int s = 0; s < nseg; s++) {
+        const double *e = seg + 4 * s;
+        double ex = e[2] - e[0], ey = e[3] - e[1], l2 = ex * ex + ey * ey;
+        double t = l2 > 0 ? ((c[0] - e[0]) * ex + (c[1] - e[1]) * ey) / l2 : 0;
+        t = t < 0 ? 0 : t > 1 ? 1 : t;
+        d = fmin(d, hypot(c[0] - e[0] - t * ex, c[1] - e[1] - t * ey));
+    }
+    return d;
+}
+
 /* ---------------------------------------------------------------- the solve */
 
 typedef struct job {
@@ -754,19 +768,27 @@ int gf_bem_solve(const gf_mesh *mesh, const gf_bem_options *opt, gf_bem_result *
         for (int s = 0; s < nseg; s++)
             mean += hypot(seg[4 * s + 2] - seg[4 * s], seg[4 * s + 3] - seg[4 * s + 1]);
         mean = nseg ? mean / nseg : 0;
-        gap_used = opt->lid_gap > 0 ? opt->lid_gap : 2.5 * mean;
+        /* Default gap: 2.5 waterline edges, but never more than half the largest distance of a
+         * lid centroid to the waterline (about the waterplane's half-breadth), so that the inner
+         * half of the lid is always kept: on a coarse mesh of a slender waterplane the edge rule
+         * alone drops nearly everything (the tug at 2 m panels: mean waterline edge about 2 m,
+         * half-breadth 4.55 m, 4 of its 122 lid panels kept, and its irregular frequency near
+         * 2 rad/s stayed). The kept middle pushes the remaining sloshing modes of the ring
+         * above sqrt(g pi / gap). */
+        double dmax = 0;
+        for (int p = 0; p < work->npanel; p++)
+            if (work->part[p] == GF_PART_LID) {
+                const double *c = work->centroid + 3 * p;
+                double d = waterline_distance(seg, nseg, c);
+                if (isfinite(d))
+                    dmax = fmax(dmax, d);
+            }
+        gap_used = opt->lid_gap > 0 ? opt->lid_gap : fmin(2.5 * mean, 0.5 * dmax);
         int q = 0;
         for (int p = 0; p < work->npanel; p++) {
             if (work->part[p] == GF_PART_LID) {
                 const double *c = work->centroid + 3 * p;
-                double d = INFINITY;
-                for (int s = 0; s < nseg; s++) {
-                    const double *e = seg + 4 * s;
-                    double ex = e[2] - e[0], ey = e[3] - e[1], l2 = ex * ex + ey * ey;
-                    double t = l2 > 0 ? ((c[0] - e[0]) * ex + (c[1] - e[1]) * ey) / l2 : 0;
-                    t = t < 0 ? 0 : t > 1 ? 1 : t;
-                    d = fmin(d, hypot(c[0] - e[0] - t * ex, c[1] - e[1] - t * ey));
-                }
+                double d = waterline_distance(seg, nseg, c);
                 if (d < gap_used) {
                     ndropped++;
                     continue;

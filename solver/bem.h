@@ -31,7 +31,9 @@
  * O(h) accurate at lid points within about a panel of the waterline, and imposing it there
  * spoils the damping (hemisphere, 1024 panels: B33 +4 % at ka = 2.5, +13 % at ka = 4 with
  * the full lid against +1 % / +3 % without those points). So lid panels whose centroid is
- * within lid_gap (default 2.5 waterline panel edges) of the waterline are left out. The
+ * within lid_gap (default 2.5 waterline panel edges, but at most half the largest distance of
+ * a lid centroid to the waterline, so that the inner half of the lid is always kept) of the
+ * waterline are left out. The
  * interior problem then keeps the free-surface condition only on that thin ring, whose
  * sloshing eigenvalues lie near K = pi / gap: irregular frequencies are pushed above
  * omega_irregular = sqrt(g pi / gap), reported in the result (tug at 0.5 m: about 5 rad/s).
@@ -41,6 +43,13 @@
  * p are those of the stored panels, with influence sum_g chi_p(g) M(i, g(j)) over the
  * mirror images g of panel j. Right-hand sides are projected on each parity and the full
  * solution recombined, so results equal the full-mesh solve.
+ *
+ * Cost: the Rankine parts of the influence (1/r, the bed image 1/r2 and the free-surface
+ * image 1/r1, integrated exactly) do not depend on the frequency except for the sign of 1/r1
+ * at w = inf: they are computed once per mesh, kept (4 real matrices, planned with the rest;
+ * recomputed per frequency when they do not fit) and combined with the per-frequency wave
+ * part, which is integrated by Gauss rules chosen from the panel size, the wavelength and the
+ * distances to the singular points (solver/panel_integrals.h, tolerance in bem_kernel.c).
  *
  * Results (per unit body velocity / unit wave amplitude; exp(+i w t); force = -int p n dS,
  * p = -i w rho phi; n_4..6 = (x - ref) x n):
@@ -116,7 +125,8 @@ typedef struct gf_bem_options {
     int lid;                   /* gf_bem_lid_mode */
     double lid_size;           /* generated lid panel size (m); 0: the mean edge of the waterline */
     double lid_gap;            /* lid panels whose centroid is closer than this to the waterline are left out
-                                  of the extended equations (m); 0: 2.5 x the mean waterline edge; < 0: none */
+                                  of the extended equations (m); 0: 2.5 x the mean waterline edge, at most half
+                                  the largest centroid-to-waterline distance of the lid; < 0: none */
     gf_linear_options linear;  /* solver choice and GMRES settings */
     int threads;               /* OpenMP threads (0: omp_get_max_threads()) */
     size_t memory_limit;       /* bytes allowed (0: MemAvailable of /proc/meminfo) */

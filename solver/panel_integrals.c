@@ -385,15 +385,15 @@ static const double gl_w[36] = {
     0.31370664587788727, 0.22238103445337448, 0.10122853629037626};
 /* Gauss-Legendre error constant: int_{-1}^{1} f - G_n(f) = c_n 2 f^(2n)(eta) with
  * c_n = 2^{2n} (n!)^4 / ((2n+1) ((2n)!)^3) (Abramowitz & Stegun 25.4.30, relative to the
- * interval length 2), and the same times (2n-1)! for a log singularity at distance d
- * (f^(2n) ~ (2n-1)! / d^(2n)). */
+ * interval length 2). */
 static const double gl_c_smooth[8] = {1.666667e-01, 3.703704e-03, 3.174603e-05, 1.439729e-07,
                                       4.039645e-10, 7.704344e-13, 1.063716e-15, 1.112383e-18};
+/* the same times (2n-1)! for a log singularity at distance d (f^(2n) ~ (2n-1)! / d^(2n)) */
+static const double gl_c_sing[8] = {1.666667e-01, 2.222222e-02, 3.809524e-03, 7.256236e-04,
+                                    1.465906e-04, 3.075328e-05, 6.623783e-06, 1.454635e-06};
 /* the same times (2n)! for a 1/r pole at distance d (f^(2n) ~ (2n)! / d^(2n+1), relative to 1/d) */
 static const double gl_c_pole[8] = {3.333333e-01, 8.888889e-02, 2.285714e-02, 5.804989e-03,
                                     1.465906e-03, 3.690394e-04, 9.273296e-05, 2.327420e-05};
-static const double gl_c_sing[8] = {1.666667e-01, 2.222222e-02, 3.809524e-03, 7.256236e-04,
-                                    1.465906e-04, 3.075328e-05, 6.623783e-06, 1.454635e-06};
 #define GL_NMAX 8
 
 typedef struct quad_ctx {
@@ -485,22 +485,61 @@ void gf_panel_rankine_eval(const gf_panel *p, const double x[3], int need, int s
         gf_panel_rankine_exact(p, x, need, side, out);
 }
 
-/* Fewest Gauss points per direction whose error estimate is below tol, or 0 if none <= 8. */
-static int gauss_count(double size_over_length, double size_over_dist, double size_over_pole, double tol)
+/* Fewest Gauss points per direction whose error estimate is below tol, or 0 if none <= 8.
+ * Sizes are relative to the (sub-)panel's radius rad. The tensor rule's error is the sum of
+ * the two one-dimensional errors, c_n (h_u^2n d_u^2n f + h_v^2n d_v^2n f) (A&S 25.4.30 on
+ * [-h, h]), h_u, h_v the half-widths of the map along its two directions: for the smooth part
+ * (every directional derivative of order 2n bounded by f / L^2n) that is c_n (h_u^2n + h_v^2n)
+ * / L^2n, with fu = h_u / rad, fv = h_v / rad (1 and 1 give the radius-based bound). The log
+ * point and the poles keep the radius in both directions. */
+static int gauss_count(double size_over_length, double size_over_dist, double size_over_pole, double fu, double fv,
+                       double ju, double jv, double tol)
 {
     /* the estimate is that of a singularity outside the panel: demand a clear separation */
     if (size_over_dist > 0.7 || size_over_pole > 0.7) return 0;
-    double ql = size_over_length * size_over_length, qd = size_over_dist * size_over_dist, pl = 1.0, pd = 1.0;
-    double qp = size_over_pole * size_over_pole, pp = 1.0;
+    double qd = size_over_dist * size_over_dist, pd = 1.0, qp = size_over_pole * size_over_pole, pp = 1.0;
+    double au = fu * size_over_length, av = fv * size_over_length; /* h_u / L, h_v / L */
+    double pu = 1.0, pv = 1.0;                                      /* (h / L)^(2n - 1) */
     for (int n = 1; n <= GL_NMAX; n++) {
-        pl *= ql;
         pd *= qd;
         pp *= qp;
-        double e = gl_c_smooth[n - 1] * pl + gl_c_sing[n - 1] * pd + gl_c_pole[n - 1] * pp;
-        /* two directions */
-        if (2.0 * e <= tol) return n;
+        if (n > 1) {
+            pu *= au * au;
+            pv *= av * av;
+        } else {
+            pu = au;
+            pv = av;
+        }
+        /* the smooth part per direction: the rule integrates f J, J = J0 (1 + ju u + jv v) the
+         * (linear) Jacobian of the map, whose 2n-th derivative is J f^(2n) + 2n J' f^(2n-1) */
+        double tu = pu * (au + 2.0 * n * ju), tv = pv * (av + 2.0 * n * jv);
+        double e = gl_c_smooth[n - 1] * (tu + tv) + 2.0 * (gl_c_sing[n - 1] * pd + gl_c_pole[n - 1] * pp);
+        if (e <= tol) return n;
     }
     return 0;
+}
+
+/* The Jacobian of the bilinear map of the quad L[4][2] is linear, J = J0 + J1 u + J2 v (the
+ * uv term vanishes): ju = |J1| / J0, jv = |J2| / J0 (0 for a parallelogram, 1 for a triangle). */
+static void map_jacobian_slopes(const double (*L)[2], double *ju, double *jv)
+{
+    double a[2] = {L[1][0] - L[0][0], L[1][1] - L[0][1]}, b[2] = {L[2][0] - L[3][0], L[2][1] - L[3][1]};
+    double c[2] = {L[3][0] - L[0][0], L[3][1] - L[0][1]}, d[2] = {L[2][0] - L[1][0], L[2][1] - L[1][1]};
+    double ab[2] = {a[0] + b[0], a[1] + b[1]}, cd[2] = {c[0] + d[0], c[1] + d[1]};
+    double dc[2] = {d[0] - c[0], d[1] - c[1]}, ba[2] = {b[0] - a[0], b[1] - a[1]};
+    double J0 = ab[0] * cd[1] - ab[1] * cd[0], J1 = ab[0] * dc[1] - ab[1] * dc[0], J2 = ba[0] * cd[1] - ba[1] * cd[0];
+    *ju = J0 != 0.0 ? fabs(J1 / J0) : 1.0;
+    *jv = J0 != 0.0 ? fabs(J2 / J0) : 1.0;
+}
+
+/* Half-widths h_u, h_v of the map of the square with corners X[4][2] (in the order
+ * (u0, v0), (u1, v0), (u1, v1), (u0, v1)): half the longer of the two opposite edges. */
+static void half_widths(const double (*X)[2], double *hu, double *hv)
+{
+    double e0 = hypot(X[1][0] - X[0][0], X[1][1] - X[0][1]), e2 = hypot(X[2][0] - X[3][0], X[2][1] - X[3][1]);
+    double e1 = hypot(X[2][0] - X[1][0], X[2][1] - X[1][1]), e3 = hypot(X[3][0] - X[0][0], X[3][1] - X[0][1]);
+    *hu = 0.5 * fmax(e0, e2);
+    *hv = 0.5 * fmax(e1, e3);
 }
 
 /* Add one kernel evaluation at the point xi of the panel with weight w. */
@@ -685,13 +724,14 @@ static int quad_rec(quad_ctx *q, double u0, double u1, double v0, double v1, int
     double Xc, Yc, c[3];
     map_local(p, um, vm, &Xc, &Yc, NULL);
     to_global(p, Xc, Yc, c);
-    double rad = 0.0;
+    double rad = 0.0, corner[4][2];
     const double cu[4] = {u0, u1, u1, u0}, cv[4] = {v0, v0, v1, v1};
     for (int a = 0; a < 4; a++) {
-        double Xa, Ya;
-        map_local(p, cu[a], cv[a], &Xa, &Ya, NULL);
-        rad = fmax(rad, hypot(Xa - Xc, Ya - Yc));
+        map_local(p, cu[a], cv[a], &corner[a][0], &corner[a][1], NULL);
+        rad = fmax(rad, hypot(corner[a][0] - Xc, corner[a][1] - Yc));
     }
+    /* (sub-panels keep the radius-based bound in both directions: fu = fv = 1) */
+    double fu = 1.0, fv = 1.0;
     double over_len = isfinite(rule->length) && rule->length > 0.0 ? rad / rule->length : 0.0;
     double over_dist = 0.0;
     if (rule->has_singular) {
@@ -700,11 +740,11 @@ static int quad_rec(quad_ctx *q, double u0, double u1, double v0, double v1, int
         over_dist = dist > 0.0 ? rad / dist : INFINITY;
     }
     double over_pole = rule->pole_distance > 0.0 && isfinite(rule->pole_distance) ? rad / rule->pole_distance : 0.0;
-    int n = gauss_count(over_len, over_dist, over_pole, rule->tol);
+    int n = gauss_count(over_len, over_dist, over_pole, fu, fv, 0.0, 0.0, rule->tol);
     /* Too close to the singular point for Gauss, but small against the kernel's length:
      * Duffy's rule about the singular point (on the whole panel in its own plane, else on the
      * sub-panel in (u, v)). */
-    if (n == 0 && rule->has_singular && gauss_count(2.0 * over_len, 0.0, over_pole, rule->tol) > 0) {
+    if (n == 0 && rule->has_singular && gauss_count(2.0 * over_len, 0.0, over_pole, fu, fv, 0.0, 0.0, rule->tol) > 0) {
         if (level == 0) return quad_duffy_panel(q);
         if (!q->have_uv) {
             const double *sg = rule->singular;
@@ -780,6 +820,14 @@ int gf_panel_quadrature(const gf_panel *panel, const double x[3], gf_panel_kerne
             rad = fmax(rad, dot3(d, d));
         }
         rad = sqrt(rad);
+        double h_u, h_v, fu = 1.0, fv = 1.0, ju, jv;
+        const double(*L)[2] = panel->local; /* local[3] = local[2] for a triangle, as the map */
+        half_widths(L, &h_u, &h_v);
+        if (rad > 0.0) {
+            fu = h_u / rad;
+            fv = h_v / rad;
+        }
+        map_jacobian_slopes(L, &ju, &jv);
         double over_len = isfinite(rule->length) && rule->length > 0.0 ? rad / rule->length : 0.0;
         double over_dist = 0.0;
         if (rule->has_singular) {
@@ -789,7 +837,10 @@ int gf_panel_quadrature(const gf_panel *panel, const double x[3], gf_panel_kerne
         }
         double over_pole =
             rule->pole_distance > 0.0 && isfinite(rule->pole_distance) ? rad / rule->pole_distance : 0.0;
-        int n = gauss_count(over_len, over_dist, over_pole, rule->tol);
+        /* (only for panels within half a length scale: beyond, the derivative bound's growth
+         * across the panel, e^(h/L), is not in the estimate and quad_rec subdivides) */
+        int n = over_len * fmax(fu, fv) <= 0.5 ? gauss_count(over_len, over_dist, over_pole, fu, fv, ju, jv, rule->tol)
+                                                : 0;
         if (n >= 1 && n <= 4) {
             const double(*pt)[4] = n == 1 ? panel->gauss1 : n == 2 ? panel->gauss2 : n == 3 ? panel->gauss3 : panel->gauss4;
             for (int k = 0; k < n * n; k++) {

@@ -1,0 +1,242 @@
+/* BEM benchmarks of issue 4 on the tug and a ship-like box (make bench; never part of the tests).
+ *
+ *  1. The tug (all appendages, mesh/tug.h) in 16 m of water at a panel size (default 0.5 m),
+ *     one wave period (6 s, beam seas): unknowns, the once-per-mesh Rankine integrals, the
+ *     per-frequency assembly (wave part) and LU solve apart, threads, peak memory; the achieved
+ *     GFLOP/s of the factorisation against plain OpenBLAS zgetrf on a matrix of the same size.
+ *     Target: assembly under a third of the factorisation.
+ *  2. Symmetry: a y-symmetric ship-like box (32 x 9 x 3.8 m, the tug's main dimensions; the
+ *     tug itself is not y-symmetric: its propeller has 4 blades) meshed whole and as a half,
+ *     one period: the per-frequency CPU time of both and the speed-up (target >= 3), and the
+ *     largest relative difference of A and B (target 1e-6).
+ *  3. The iterative path (GMRES + sparse near-field preconditioner) on the finest tug mesh
+ *     that is run (default 0.35 m): unknowns, time per frequency, memory.
+ * Times are CPU seconds summed over the threads (the machine is shared), with wall seconds
+ * beside them. Usage: bench_bem_tug [size_lu [size_gmres [box_size]]]; a size 0 skips the part. */
+#include <complex.h>
+#include <math.h>
+#include <omp.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "mesh/primitives.h"
+#include "solver/bem.h"
+#include "solver/linear_solver.h"
+#include "solver/progress.h"
+
+#if defined(__has_include)
+#if __has_include("mesh/tug.h")
+#include "mesh/tug.h"
+#define HAVE_TUG 1
+#endif
+#endif
+
+extern void zgetrf_(const int *m, const int *n, double complex *a, const int *lda, int *ipiv, int *info);
+
+static double cpu_now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static double peak_rss_gib(void)
+{
+    FILE *f = fopen("/proc/self/status", "r");
+    if (!f)
+        return NAN;
+    char line[256];
+    double kb = NAN;
+    while (fgets(line, sizeof line, f))
+        if (sscanf(line, "VmHWM: %lf kB", &kb) == 1)
+            break;
+    fclose(f);
+    return kb / 1048576.0;
+}
+
+static gf_bem_result *solve(const gf_mesh *m, double period, int method, double depth, const double ref[3])
+{
+    gf_bem_options o;
+    gf_bem_options_init(&o);
+    double w = 2 * M_PI / period, heading = 90;
+    o.depth = depth;
+    o.nfreq = 1;
+    o.omega = &w;
+    o.nheading = 1;
+    o.heading = &heading;
+    o.limits = 0;
+    o.linear.method = method;
+    if (ref)
+        memcpy(o.ref, ref, sizeof o.ref);
+    gf_error err = {0};
+    gf_bem_result *r = NULL;
+    if (gf_bem_solve(m, &o, &r, &err) != GF_OK) {
+        printf("  bem failed: %s\n", err.message);
+        return NULL;
+    }
+    return r;
+}
+
+/* CPU seconds of the per-frequency work (assembly without the once-per-mesh Rankine part, and the solve). */
+static double per_freq(const gf_bem_result *r) { return r->cpu_assembly - r->cpu_rankine + r->cpu_solve; }
+
+static void report(const char *what, const gf_bem_result *r)
+{
+    printf("  %s: %d wetted + %d lid panels (%d lid left out), %d unknowns x %d block(s), %s, %d threads\n", what,
+           r->npanel_wetted, r->nlid, r->nlid_dropped, r->nunknown, r->nblock, r->solver, r->threads);
+    printf("    Rankine integrals once per mesh: %.1f s CPU (%.2f GiB kept)\n", r->cpu_rankine,
+           r->memory_rankine / 1073741824.0);
+    printf("    per frequency: assembly %.1f s CPU, solve %.1f s CPU (wall %.1f / %.1f s)%s\n",
+           r->cpu_assembly - r->cpu_rankine, r->cpu_solve, r->time_assembly, r->time_solve,
+           r->gmres_iterations ? "" : "");
+    if (r->gmres_iterations)
+        printf("    GMRES: %d iterations\n", r->gmres_iterations);
+    printf("    memory planned %.2f GiB, peak RSS so far %.2f GiB\n", r->memory_planned / 1073741824.0, peak_rss_gib());
+}
+
+static void bench_zgetrf(int n, double t_ours_cpu, double flops)
+{
+    size_t N = (size_t)n * n;
+    double complex *A = malloc(sizeof *A * N);
+    int *ipiv = malloc(sizeof(int) * (size_t)n), info;
+    if (!A || !ipiv) {
+        printf("  zgetrf comparison: out of memory\n");
+        free(A);
+        free(ipiv);
+        return;
+    }
+    unsigned long long s = 7;
+    for (size_t k = 0; k < N; k++) {
+        s = s * 6364136223846793005ULL + 1442695040888963407ULL;
+        A[k] = ((double)(s >> 11) / 9007199254740992.0 - 0.5) + I * 0.1;
+    }
+    for (int i = 0; i < n; i++)
+        A[(size_t)i * n + i] += n;
+    double c0 = cpu_now(), t0 = gf_wall_time();
+    zgetrf_(&n, &n, A, &n, ipiv, &info);
+    double c = cpu_now() - c0, t = gf_wall_time() - t0;
+    double fl = 8.0 / 3.0 * (double)n * n * n;
+    printf("  plain zgetrf n = %d: %.1f s CPU (%.1f GFLOP/s per CPU second), wall %.1f s\n", n, c, fl / c * 1e-9, t);
+    if (t_ours_cpu > 0)
+        printf("  BEM factorisation + solves: %.1f GFLOP/s per CPU second = %.0f%% of plain zgetrf (target 80%%)\n",
+               flops / t_ours_cpu * 1e-9, 100 * (flops / t_ours_cpu) / (fl / c));
+    free(A);
+    free(ipiv);
+}
+
+#ifdef HAVE_TUG
+static gf_mesh *tug(double size)
+{
+    gf_tug_geometry g;
+    gf_tug_geometry_default(&g);
+    gf_mesh *m = NULL;
+    gf_error err = {0};
+    double c0 = gf_wall_time();
+    if (gf_tug_mesh(&g, size, &m, &err)) {
+        printf("  tug mesh failed: %s\n", err.message);
+        return NULL;
+    }
+    printf("  tug mesh at %.2f m: %d panels (%.0f s)\n", size, m->npanel, gf_wall_time() - c0);
+    return m;
+}
+#endif
+
+static void bench_tug_lu(double size)
+{
+    printf("-- 1. tug, %.2f m panels, h = 16 m, T = 6 s, beam seas, dense LU\n", size);
+#ifdef HAVE_TUG
+    gf_mesh *m = tug(size);
+    if (!m)
+        return;
+    const double ref[3] = {1.31, 0, -0.26};
+    gf_bem_result *r = solve(m, 6.0, GF_LINEAR_LU, 16, ref);
+    if (r) {
+        report("tug", r);
+        double asm_ = r->cpu_assembly - r->cpu_rankine;
+        printf("    assembly / factorisation = %.2f (target < 0.33)\n", asm_ / r->cpu_solve);
+        bench_zgetrf(r->nunknown, r->cpu_solve, r->factor_flops);
+        gf_bem_result_free(&r);
+    }
+    gf_mesh_free(&m);
+#else
+    printf("  mesh/tug.h not in this build\n");
+#endif
+}
+
+static void bench_tug_gmres(double size)
+{
+    printf("-- 3. tug, %.2f m panels, h = 16 m, T = 6 s: iterative path (GMRES)\n", size);
+#ifdef HAVE_TUG
+    gf_mesh *m = tug(size);
+    if (!m)
+        return;
+    const double ref[3] = {1.31, 0, -0.26};
+    gf_bem_result *r = solve(m, 6.0, GF_LINEAR_GMRES, 16, ref);
+    if (r) {
+        report("tug", r);
+        gf_bem_result_free(&r);
+    }
+    gf_mesh_free(&m);
+#else
+    printf("  mesh/tug.h not in this build\n");
+#endif
+}
+
+static double max_rel(const double *a, const double *b, int n)
+{
+    double d = 0, s = 0;
+    for (int k = 0; k < n; k++) {
+        d = fmax(d, fabs(a[k] - b[k]));
+        s = fmax(s, fabs(b[k]));
+    }
+    return d / s;
+}
+
+static void bench_symmetry(double size)
+{
+    printf("-- 2. ship-like box 32 x 9 x 3.8 m, %.2f m panels, h = 16 m, T = 6 s: half (y >= 0) vs whole mesh\n", size);
+    gf_error err = {0};
+    gf_mesh *half = NULL, *whole = NULL;
+    gf_primitive_options ph = {.symmetry = GF_SYM_Y, .lid = 1}, pw = {.symmetry = GF_SYM_NONE, .lid = 1};
+    if (gf_mesh_box(32, 9, 3.8, size, &ph, &half, &err) || gf_mesh_box(32, 9, 3.8, size, &pw, &whole, &err)) {
+        printf("  box mesh failed: %s\n", err.message);
+        gf_mesh_free(&half);
+        return;
+    }
+    const double ref[3] = {0, 0, -0.5};
+    gf_bem_result *rh = solve(half, 6.0, GF_LINEAR_LU, 16, ref), *rw = solve(whole, 6.0, GF_LINEAR_LU, 16, ref);
+    if (rh && rw) {
+        report("half", rh);
+        report("whole", rw);
+        printf("  speed-up per frequency (Rankine part reused): %.2fx (target >= 3); one frequency including the "
+               "Rankine part: %.2fx\n",
+               per_freq(rw) / per_freq(rh), (rw->cpu_assembly + rw->cpu_solve) / (rh->cpu_assembly + rh->cpu_solve));
+        printf("  half vs whole: max |dA| / max|A| = %.2e, max |dB| / max|B| = %.2e (target 1e-6)\n",
+               max_rel(rh->hydro->added_mass, rw->hydro->added_mass, 36),
+               max_rel(rh->hydro->damping, rw->hydro->damping, 36));
+    }
+    gf_bem_result_free(&rh);
+    gf_bem_result_free(&rw);
+    gf_mesh_free(&half);
+    gf_mesh_free(&whole);
+}
+
+int main(int argc, char **argv)
+{
+    if (!gf_bem_default_kernel()) {
+        printf("bench_bem_tug: no Green function in this build\n");
+        return 0;
+    }
+    double size_lu = argc > 1 ? atof(argv[1]) : 0.5, size_gmres = argc > 2 ? atof(argv[2]) : 0.35;
+    double box = argc > 3 ? atof(argv[3]) : 0.5;
+    printf("bench_bem_tug: %d OpenMP threads\n", omp_get_max_threads());
+    if (box > 0)
+        bench_symmetry(box);
+    if (size_lu > 0)
+        bench_tug_lu(size_lu);
+    if (size_gmres > 0)
+        bench_tug_gmres(size_gmres);
+    return 0;
+}
