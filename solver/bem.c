@@ -400,10 +400,10 @@ static int rankine_cache_build(problem *P, int threads, gf_error *err)
 }
 
 /* Solve one job: assemble, factor, solve, fill the coefficients of its slot. */
-/* Work space of one thread of jobs: the system matrix and the body columns of S. */
+/* Work space of one thread of jobs: the system matrix. */
 typedef struct workspace {
-    double complex *A, *Sb;
-    size_t capA, capS; /* elements allocated */
+    double complex *A;
+    size_t capA; /* elements allocated */
 } workspace;
 
 static int solve_job(problem *P, const job *J, workspace *ws, int inner_threads, double *t_asm, double *t_sol, double *c_asm,
@@ -422,29 +422,45 @@ static int solve_job(problem *P, const job *J, workspace *ws, int inner_threads,
         return rc;
     int nfw = P->nfull_w;
     /* the two big matrices are kept from one job to the next (no page faults per frequency) */
-    size_t needA = (size_t)npar * NA * NA, needS = (size_t)npar * NA * NW;
+    size_t needA = (size_t)npar * NA * NA;
     if (ws->capA < needA) {
         free(ws->A);
         ws->A = gf_malloc(needA, sizeof *ws->A, err);
         ws->capA = ws->A ? needA : 0;
     }
-    if (ws->capS < needS) {
-        free(ws->Sb);
-        ws->Sb = gf_malloc(needS, sizeof *ws->Sb, err);
-        ws->capS = ws->Sb ? needS : 0;
-    }
-    double complex *A = ws->A;  /* [p][na][na] */
-    double complex *Sb = ws->Sb; /* [p][na][nw] body columns of S */
+    double complex *A = ws->A; /* [p][na][na] */
     double complex *vn = gf_calloc((size_t)npar * NW * (size_t)nrhs, sizeof *vn, err); /* [p][rhs][nw] */
     double complex *x = gf_calloc((size_t)npar * NA * (size_t)nrhs, sizeof *x, err);   /* [p][rhs][na] */
     double complex *vfull = gf_malloc((size_t)nfw * (size_t)nrhs, sizeof *vfull, err); /* [rhs][full wetted] v_n */
     double complex *phif = gf_malloc((size_t)nfw * (size_t)nrhs, sizeof *phif, err);  /* [rhs][full wetted] phi */
     double complex *phiI = nh ? gf_malloc((size_t)nfw * (size_t)nh, sizeof *phiI, err) : NULL;
     gf_linear_solver *ls = NULL;
-    if (!A || !Sb || !vn || !x || !vfull || !phif || (nh && !phiI)) {
+    if (!A || !vn || !x || !vfull || !phif || (nh && !phiI)) {
         rc = err->code;
         goto out;
     }
+    /* Normal velocities on the whole wetted body: radiation n_j, diffraction -dphi_I/dn */
+    const gf_mesh *F = P->full;
+    for (int q = 0; q < nfw; q++) {
+        const double *n = P->fn[q];
+        for (int m = 0; m < 6; m++)
+            vfull[(size_t)m * nfw + q] = P->gnormal[q][m];
+        for (int b = 0; b < nh; b++) {
+            double complex ph, dph[3];
+            incident(J->omega, k, o->depth, o->g, o->heading[b], P->fc[q], &ph, dph);
+            vfull[(size_t)(6 + b) * nfw + q] = -(n[0] * dph[0] + n[1] * dph[1] + n[2] * dph[2]);
+            phiI[(size_t)b * nfw + q] = ph;
+        }
+    }
+    /* project on the parities: v_p(j) = 1/nimg sum_g chi_p(g) v(g(j)) */
+    for (int p = 0; p < npar; p++)
+        for (int r = 0; r < nrhs; r++)
+            for (int j = 0; j < nw; j++) {
+                double complex acc = 0;
+                for (int g = 0; g < nimg; g++)
+                    acc += chi(P->symmetry, p, g) * vfull[(size_t)r * nfw + (size_t)full_index(P, g, j)];
+                vn[((size_t)p * nrhs + r) * NW + j] = acc / nimg;
+            }
     double t0 = gf_wall_time(), c0 = cpu_time(P->cpu_clock);
     int fail = 0;
     gf_error kerr = {0};
@@ -464,6 +480,12 @@ static int solve_job(problem *P, const job *J, workspace *ws, int inner_threads,
             continue;
         const double *xi = P->pan[0][i].centroid; /* in the panel's (mean) plane */
         int body_row = i < nw;
+        /* the right-hand sides of this row, -sum_j S(i, j) v_n(j) over the body columns, are
+         * summed here (in column order, so independent of the threads) instead of storing the
+         * body columns of S for a product afterwards: half the memory of the assembly */
+        double complex rhs[4 * nrhs];
+        for (int k = 0; k < npar * nrhs; k++)
+            rhs[k] = 0;
         for (int j = 0; j < na; j++) {
             double complex d[4] = {0, 0, 0, 0}, s[4] = {0, 0, 0, 0};
             for (int g = 0; g < nimg; g++) {
@@ -492,12 +514,17 @@ static int solve_job(problem *P, const job *J, workspace *ws, int inner_threads,
                 size_t q = (size_t)p * NA * NA + (size_t)i * NA + (size_t)j;
                 if (j < nw) {
                     A[q] = (body_row && i == j ? 2 * M_PI : 0.0) - d[p];
-                    Sb[(size_t)p * NA * NW + (size_t)i * NW + (size_t)j] = s[p];
+                    const double complex *v = vn + (size_t)p * nrhs * NW + (size_t)j;
+                    for (int r = 0; r < nrhs; r++)
+                        rhs[p * nrhs + r] -= s[p] * v[(size_t)r * NW];
                 } else {
                     A[q] = s[p]; /* lid column: auxiliary source mu */
                 }
             }
         }
+        for (int p = 0; p < npar; p++)
+            for (int r = 0; r < nrhs; r++)
+                x[((size_t)p * nrhs + r) * NA + (size_t)i] = rhs[p * nrhs + r];
     }
     if (fail) {
         rc = GF_ERROR(err, kerr.code ? kerr.code : GF_ENUMERIC, "%s", kerr.message);
@@ -507,28 +534,6 @@ static int solve_job(problem *P, const job *J, workspace *ws, int inner_threads,
     *c_asm += cpu_time(P->cpu_clock) - c0;
     t0 = gf_wall_time();
     c0 = cpu_time(P->cpu_clock);
-    /* Normal velocities on the whole wetted body: radiation n_j, diffraction -dphi_I/dn */
-    const gf_mesh *F = P->full;
-    for (int q = 0; q < nfw; q++) {
-        const double *n = P->fn[q];
-        for (int m = 0; m < 6; m++)
-            vfull[(size_t)m * nfw + q] = P->gnormal[q][m];
-        for (int b = 0; b < nh; b++) {
-            double complex ph, dph[3];
-            incident(J->omega, k, o->depth, o->g, o->heading[b], P->fc[q], &ph, dph);
-            vfull[(size_t)(6 + b) * nfw + q] = -(n[0] * dph[0] + n[1] * dph[1] + n[2] * dph[2]);
-            phiI[(size_t)b * nfw + q] = ph;
-        }
-    }
-    /* project on the parities: v_p(j) = 1/nimg sum_g chi_p(g) v(g(j)) */
-    for (int p = 0; p < npar; p++)
-        for (int r = 0; r < nrhs; r++)
-            for (int j = 0; j < nw; j++) {
-                double complex acc = 0;
-                for (int g = 0; g < nimg; g++)
-                    acc += chi(P->symmetry, p, g) * vfull[(size_t)r * nfw + (size_t)full_index(P, g, j)];
-                vn[((size_t)p * nrhs + r) * NW + j] = acc / nimg;
-            }
     gf_linear_options lo = o->linear;
     lo.threads = inner_threads;
     ls = gf_linear_solver_alloc(na, &lo, err);
@@ -537,11 +542,7 @@ static int solve_job(problem *P, const job *J, workspace *ws, int inner_threads,
         goto out;
     }
     *solver_name = gf_linear_solver_name(ls);
-    const double complex mone = -1, zero = 0;
     for (int p = 0; p < npar; p++) {
-        /* right-hand sides -S_b v_n: [nrhs][na] = -(Sb [na][nw]) v [nrhs][nw] */
-        cblas_zgemm(CblasColMajor, CblasTrans, CblasNoTrans, na, nrhs, nw, &mone, Sb + (size_t)p * NA * NW, nw,
-                    vn + (size_t)p * nrhs * NW, nw, &zero, x + (size_t)p * nrhs * NA, na);
         if ((rc = gf_linear_solver_factor(ls, A + (size_t)p * NA * NA, NULL, NULL, err)))
             goto out;
         if ((rc = gf_linear_solver_solve(ls, x + (size_t)p * nrhs * NA, nrhs, err)))
@@ -631,7 +632,7 @@ size_t gf_bem_memory_plan(const gf_mesh *mesh, const gf_bem_options *opt, int nl
         nw += mesh->part[p] != GF_PART_LID;
     int nimg = nimages(mesh->symmetry);
     size_t na = (size_t)nw + (size_t)nlid_stored, nrhs = 6 + (size_t)opt->nheading;
-    size_t per = (size_t)nimg * (na * na + (size_t)nw * na) * 16 + 2 * (size_t)nimg * na * nrhs * 16 +
+    size_t per = (size_t)nimg * na * na * 16 + 2 * (size_t)nimg * na * nrhs * 16 +
                  3 * (size_t)nimg * (size_t)nw * nrhs * 16;
     int method = gf_linear_choose((int)na, &opt->linear);
     per += gf_linear_memory((int)na, (int)nrhs, method, &opt->linear);
@@ -1030,7 +1031,6 @@ int gf_bem_solve(const gf_mesh *mesh, const gf_bem_options *opt, gf_bem_result *
     openblas_set_num_threads(blas_old);
     for (int t = 0; t < 64; t++) {
         free(wsp[t].A);
-        free(wsp[t].Sb);
     }
     free(jobs);
     if (rc)
