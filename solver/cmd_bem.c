@@ -353,6 +353,11 @@ int gf_cmd_bem(int argc, char **argv)
         gf_json_number(&j, "bem_time_s", res->time_total);
         gf_json_number(&j, "assembly_time_s", res->time_assembly);
         gf_json_number(&j, "solve_time_s", res->time_solve);
+        gf_json_number(&j, "assembly_cpu_s", res->cpu_assembly);
+        gf_json_number(&j, "rankine_cpu_s", res->cpu_rankine);
+        gf_json_number(&j, "solve_cpu_s", res->cpu_solve);
+        gf_json_bool(&j, "rankine_cached", res->rankine_cached);
+        gf_json_number(&j, "rankine_cache_bytes", (double)res->memory_rankine);
         int nj = nf + (o.limits ? 2 : 0);
         gf_json_number(&j, "time_per_frequency_s", nj ? res->time_total / nj : 0);
         gf_json_number(&j, "memory_planned_bytes", (double)res->memory_planned);
