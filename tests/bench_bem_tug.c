@@ -231,6 +231,7 @@ int main(int argc, char **argv)
     }
     double size_lu = argc > 1 ? atof(argv[1]) : 0.5, size_gmres = argc > 2 ? atof(argv[2]) : 0.35;
     double box = argc > 3 ? atof(argv[3]) : 0.5;
+    setvbuf(stdout, NULL, _IOLBF, 0); /* line by line into a log */
     printf("bench_bem_tug: %d OpenMP threads\n", omp_get_max_threads());
     if (box > 0)
         bench_symmetry(box);

@@ -129,11 +129,118 @@ static void test_no_lid_is_spoiled(void **state)
     run_hemisphere(0, 0.01, 0.035, 0);
 }
 
+static gf_bem_result *solve_small(const gf_mesh *m, double depth, int cache, int lid)
+{
+    gf_bem_options o;
+    gf_bem_options_init(&o);
+    double w[2] = {1.5, 3.0}, heading = 30;
+    o.depth = depth;
+    o.nfreq = 2;
+    o.omega = w;
+    o.nheading = 1;
+    o.heading = &heading;
+    o.limits = 1;
+    o.lid = lid;
+    o.rankine_cache = cache;
+    o.threads = 2;
+    gf_error err = {0};
+    gf_bem_result *r = NULL;
+    if (gf_bem_solve(m, &o, &r, &err))
+        fail_msg("%s", err.message);
+    return r;
+}
+
+static double max_diff(const double *a, const double *b, int n)
+{
+    double d = 0, s = 0;
+    for (int k = 0; k < n; k++) {
+        d = fmax(d, fabs(a[k] - b[k]));
+        s = fmax(s, fabs(b[k]));
+    }
+    return d / s;
+}
+
+/* The Rankine integrals computed once per mesh and reused (the default) against the same
+ * problem recomputing them at every frequency: the same numbers up to round-off, in finite
+ * depth (1/r + 1/r2 and 1/r1 groups) and deep water, with the lid and the limits (whose
+ * free-surface image changes sign), on a half and on a whole mesh. */
+static void test_rankine_cache(void **state)
+{
+    (void)state;
+    if (!gf_bem_default_kernel())
+        skip();
+    const double depths[2] = {3.0, INFINITY};
+    const int syms[2] = {GF_SYM_Y, GF_SYM_NONE};
+    for (int id = 0; id < 2; id++)
+        for (int is = 0; is < 2; is++) {
+            gf_error err = {0};
+            gf_mesh *m = NULL;
+            gf_primitive_options po = {.symmetry = syms[is], .lid = 1};
+            assert_int_equal(gf_mesh_hemisphere(1.0, 0.45, &po, &m, &err), GF_OK);
+            gf_bem_result *a = solve_small(m, depths[id], 0, GF_BEM_LID_MESH);
+            gf_bem_result *b = solve_small(m, depths[id], -1, GF_BEM_LID_MESH);
+            assert_int_equal(a->rankine_cached, 1);
+            assert_int_equal(b->rankine_cached, 0);
+            double dA = max_diff(a->hydro->added_mass, b->hydro->added_mass, 72);
+            double dB = max_diff(a->hydro->damping, b->hydro->damping, 72);
+            double d0 = max_diff(a->hydro->added_mass_zero, b->hydro->added_mass_zero, 36);
+            double di = max_diff(a->hydro->added_mass_inf, b->hydro->added_mass_inf, 36);
+            double dX = 0, sX = 0;
+            for (int k = 0; k < 12; k++) {
+                dX = fmax(dX, cabs(a->hydro->excitation[k] - b->hydro->excitation[k]));
+                sX = fmax(sX, cabs(b->hydro->excitation[k]));
+            }
+            print_message("h %g, %s: cached vs recomputed dA %.1e dB %.1e dA0 %.1e dAinf %.1e dX %.1e (%d unknowns)\n",
+                          depths[id], gf_symmetry_name(syms[is]), dA, dB, d0, di, dX / sX, a->nunknown);
+            assert_true(dA < 1e-10 && dB < 1e-10 && d0 < 1e-10 && di < 1e-10 && dX / sX < 1e-10);
+            gf_bem_result_free(&a);
+            gf_bem_result_free(&b);
+            gf_mesh_free(&m);
+        }
+}
+
+/* The automatic lid of a slender waterplane on a coarse mesh keeps its inner half: a ship-like
+ * box 32 x 9 m at 2 m panels (waterline edges about 2 m, so the 2.5-edge rule alone would drop
+ * every panel within 5 m of the waterline, i.e. all of a lid 4.5 m deep). */
+static void test_lid_slender(void **state)
+{
+    (void)state;
+    if (!gf_bem_default_kernel())
+        skip();
+    gf_error err = {0};
+    gf_mesh *m = NULL;
+    gf_primitive_options po = {.symmetry = GF_SYM_NONE, .lid = 0};
+    assert_int_equal(gf_mesh_box(32, 9, 3.8, 2.0, &po, &m, &err), GF_OK);
+    gf_bem_options o;
+    gf_bem_options_init(&o);
+    o.nfreq = 0;
+    o.limits = 1;
+    o.lid = GF_BEM_LID_AUTO;
+    gf_bem_result *r = NULL;
+    assert_int_equal(gf_bem_solve(m, &o, &r, &err), GF_OK);
+    print_message("slender box: %d lid panels kept, %d left out, gap %.2f m, irregular frequencies above %.1f rad/s\n",
+                  r->nlid, r->nlid_dropped, r->lid_gap, r->omega_irregular);
+    /* the gap is at most half the lid's depth (4.5 m less half a lid cell), so the lid cells
+     * of the inner half are kept: here the middle strip of cells 3.8 m wide, about 39 % of the
+     * 288 m^2 waterplane (the 2.5-edge rule alone: none); asserted: at least 30 % */
+    assert_true(r->lid_gap <= 0.5 * 4.5 + 1e-9);
+    double area = 0;
+    for (int p = 0; p < r->mesh->npanel; p++)
+        if (r->mesh->part[p] == GF_PART_LID)
+            area += r->mesh->area[p];
+    print_message("  kept lid area %.1f m^2 of 288\n", area);
+    assert_true(area >= 0.3 * 288);
+    gf_bem_result_free(&r);
+    gf_mesh_free(&m);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_hulme_with_lid),
         cmocka_unit_test(test_no_lid_is_spoiled),
+        cmocka_unit_test(test_rankine_cache),
+        cmocka_unit_test(test_lid_slender),
     };
     return cmocka_run_group_tests_name("bem_hemisphere", tests, NULL, NULL);
 }
