@@ -8,6 +8,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include "solver/progress.h"
 #include "solver/waves.h"
@@ -246,6 +247,20 @@ int gf_bem_check(const gf_mesh *mesh, const gf_bem_options *opt, gf_error *err)
     return GF_OK;
 }
 
+/* Horizontal distance of c to the nearest of the nseg waterline segments (x0, y0, x1, y1). */
+static double waterline_distance(const double *seg, int nseg, const double c[2])
+{
+    double d = INFINITY;
+    for (int s = 0; s < nseg; s++) {
+        const double *e = seg + 4 * s;
+        double ex = e[2] - e[0], ey = e[3] - e[1], l2 = ex * ex + ey * ey;
+        double t = l2 > 0 ? ((c[0] - e[0]) * ex + (c[1] - e[1]) * ey) / l2 : 0;
+        t = t < 0 ? 0 : t > 1 ? 1 : t;
+        d = fmin(d, hypot(c[0] - e[0] - t * ex, c[1] - e[1] - t * ey));
+    }
+    return d;
+}
+
 /* ---------------------------------------------------------------- the solve */
 
 typedef struct job {
@@ -265,6 +280,10 @@ typedef struct problem {
     gf_panel *pan[4];             /* [nimg][nw + nl] prepared panels of each image */
     double (*fc)[3], (*fn)[3], *fa; /* [full wetted] centroid, normal, area of the prepared panels */
     int threads_outer, threads_inner;
+    int ncache;                   /* Rankine groups cached (0: none) */
+    double *cache_S[GF_BEM_MAX_RANKINE]; /* [npar][na][na] group t of S, parity-combined (na = nw + nl) */
+    double *cache_D[GF_BEM_MAX_RANKINE]; /* [npar][na][nw] group t of D (body columns only) */
+    int cpu_clock;                /* clock of the CPU timings (process, or thread in frequency-parallel mode) */
     gf_bem_result *res;
     double *amat;                 /* [nslot][36] complex force coefficients re part bookkeeping */
 } problem;
@@ -297,9 +316,98 @@ static void incident(double omega, double k, double depth, double g, double beta
     dphi[2] = a * dz;
 }
 
+static double cpu_time(int clock)
+{
+    struct timespec ts;
+    clock_gettime(clock, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* Record the first error of a parallel loop. */
+static void first_error(int *fail, gf_error *kerr, const gf_error *e, int i, int j, double omega)
+{
+#pragma omp critical(gf_bem_err)
+    {
+        if (!*fail) {
+            *kerr = *e;
+            if (!kerr->code)
+                GF_ERROR(kerr, GF_ENUMERIC,
+                         "bem: panel influence of panel %d at the centroid of panel %d is not finite (w = %g rad/s)",
+                         j + 1, i + 1, omega);
+        }
+        *fail = 1;
+    }
+}
+
+/* The frequency-independent Rankine groups of the kernel for every (row, column, parity), once
+ * per mesh: cache_S[t][p][i][j] = sum_g chi_p(g) S_t(x_i, panel g(j)), likewise D for the body
+ * columns. Rows and columns run over all stored panels (wetted then lid); the limits, which have
+ * no lid, use the leading nw x nw part. */
+static int rankine_cache_build(problem *P, int threads, gf_error *err)
+{
+    int nw = P->nw, na = nw + P->nl, nimg = P->nimg, nt = P->ncache;
+    size_t NA = (size_t)na, NW = (size_t)nw;
+    double depth = P->opt->depth;
+    double(*xc)[3] = gf_malloc(NA, sizeof *xc, err);
+    if (!xc)
+        return err->code;
+    for (int i = 0; i < na; i++)
+        memcpy(xc[i], P->pan[0][i].centroid, sizeof xc[i]);
+    int fail = 0;
+    gf_error kerr = {0};
+    /* by columns: each panel image is prepared once for all rows (the kernel's batch call) */
+#pragma omp parallel num_threads(threads)
+    {
+        double *Sv = malloc(sizeof(double) * 2 * NA), *Dv = Sv ? Sv + NA : NULL;
+        if (!Sv) {
+            gf_error e = {0};
+            GF_ERROR(&e, GF_ENOMEM, "bem: out of memory for the Rankine cache work space");
+            first_error(&fail, &kerr, &e, 0, 0, NAN);
+        }
+#pragma omp for schedule(dynamic, 8)
+        for (int j = 0; j < na; j++) {
+            if (fail)
+                continue;
+            for (int t = 0; t < nt; t++)
+                for (int g = 0; g < nimg; g++) {
+                    P->kernel->rankine(P->kernel->user, depth, t, &P->pan[g][j], na, (const double(*)[3])xc, Sv, Dv);
+                    for (int p = 0; p < nimg; p++) {
+                        double c = chi(P->symmetry, p, g);
+                        double *cs = P->cache_S[t] + (size_t)p * NA * NA + (size_t)j;
+                        double *cd = P->cache_D[t] + (size_t)p * NA * NW + (size_t)j;
+                        for (int i = 0; i < na; i++) {
+                            double s0 = g ? cs[(size_t)i * NA] : 0.0;
+                            cs[(size_t)i * NA] = s0 + c * Sv[i];
+                            if (j < nw) {
+                                double d0 = g ? cd[(size_t)i * NW] : 0.0;
+                                cd[(size_t)i * NW] = d0 + c * Dv[i];
+                            }
+                        }
+                    }
+                    for (int i = 0; i < na && !fail; i++)
+                        if (!isfinite(Sv[i]) || !isfinite(Dv[i])) {
+                            gf_error e = {0};
+                            first_error(&fail, &kerr, &e, i, j, NAN);
+                        }
+                }
+        }
+        free(Sv);
+    }
+    free(xc);
+    if (fail)
+        return GF_ERROR(err, kerr.code ? kerr.code : GF_ENUMERIC, "%s", kerr.message);
+    return GF_OK;
+}
+
 /* Solve one job: assemble, factor, solve, fill the coefficients of its slot. */
-static int solve_job(problem *P, const job *J, int inner_threads, double *t_asm, double *t_sol, int *iters,
-                     double *flops, const char **solver_name, gf_error *err)
+/* Work space of one thread of jobs: the system matrix. */
+typedef struct workspace {
+    double complex *A;
+    size_t capA; /* elements allocated */
+} workspace;
+
+static int solve_job(problem *P, const job *J, workspace *ws, int inner_threads, double *t_asm, double *t_sol, double *c_asm,
+                     double *c_sol, int *iters, double *flops, const char **solver_name, gf_error *err)
 {
     const gf_bem_options *o = P->opt;
     int limit = J->slot < 0;
@@ -313,72 +421,24 @@ static int solve_job(problem *P, const job *J, int inner_threads, double *t_asm,
     if (rc)
         return rc;
     int nfw = P->nfull_w;
-    double complex *A = gf_malloc((size_t)npar * NA * NA, sizeof *A, err);     /* [p][na][na] */
-    double complex *Sb = gf_malloc((size_t)npar * NA * NW, sizeof *Sb, err);   /* [p][na][nw] body columns of S */
+    /* the two big matrices are kept from one job to the next (no page faults per frequency) */
+    size_t needA = (size_t)npar * NA * NA;
+    if (ws->capA < needA) {
+        free(ws->A);
+        ws->A = gf_malloc(needA, sizeof *ws->A, err);
+        ws->capA = ws->A ? needA : 0;
+    }
+    double complex *A = ws->A; /* [p][na][na] */
     double complex *vn = gf_calloc((size_t)npar * NW * (size_t)nrhs, sizeof *vn, err); /* [p][rhs][nw] */
     double complex *x = gf_calloc((size_t)npar * NA * (size_t)nrhs, sizeof *x, err);   /* [p][rhs][na] */
     double complex *vfull = gf_malloc((size_t)nfw * (size_t)nrhs, sizeof *vfull, err); /* [rhs][full wetted] v_n */
     double complex *phif = gf_malloc((size_t)nfw * (size_t)nrhs, sizeof *phif, err);  /* [rhs][full wetted] phi */
     double complex *phiI = nh ? gf_malloc((size_t)nfw * (size_t)nh, sizeof *phiI, err) : NULL;
     gf_linear_solver *ls = NULL;
-    if (!A || !Sb || !vn || !x || !vfull || !phif || (nh && !phiI)) {
+    if (!A || !vn || !x || !vfull || !phif || (nh && !phiI)) {
         rc = err->code;
         goto out;
     }
-    double t0 = gf_wall_time();
-    int fail = 0;
-    gf_error kerr = {0};
-    /* Assembly, parallel over rows (collocation points of the stored panels) */
-#pragma omp parallel for schedule(dynamic, 8) num_threads(inner_threads)
-    for (int i = 0; i < na; i++) {
-        if (fail)
-            continue;
-        const double *xi = P->pan[0][i].centroid; /* in the panel's (mean) plane */
-        int body_row = i < nw;
-        for (int j = 0; j < na; j++) {
-            double complex d[4] = {0, 0, 0, 0}, s[4] = {0, 0, 0, 0};
-            for (int g = 0; g < nimg; g++) {
-                double complex Sv = 0, Dv = 0;
-                gf_error e = {0};
-                if (P->kernel->influence(state, &P->pan[g][j], xi, g == 0 && i == j, &Sv, &Dv, &e) != GF_OK ||
-                    !isfinite(creal(Sv)) || !isfinite(cimag(Sv)) || !isfinite(creal(Dv)) || !isfinite(cimag(Dv))) {
-#pragma omp critical(gf_bem_err)
-                    {
-                        if (!fail) {
-                            kerr = e;
-                            if (!kerr.code)
-                                GF_ERROR(&kerr, GF_ENUMERIC,
-                                         "bem: panel influence of panel %d at the centroid of panel %d is not finite "
-                                         "(w = %g rad/s)",
-                                         j + 1, i + 1, J->omega);
-                        }
-                        fail = 1;
-                    }
-                    break;
-                }
-                for (int p = 0; p < npar; p++) {
-                    double c = chi(P->symmetry, p, g);
-                    d[p] += c * Dv;
-                    s[p] += c * Sv;
-                }
-            }
-            for (int p = 0; p < npar; p++) {
-                size_t q = (size_t)p * NA * NA + (size_t)i * NA + (size_t)j;
-                if (j < nw) {
-                    A[q] = (body_row && i == j ? 2 * M_PI : 0.0) - d[p];
-                    Sb[(size_t)p * NA * NW + (size_t)i * NW + (size_t)j] = s[p];
-                } else {
-                    A[q] = s[p]; /* lid column: auxiliary source mu */
-                }
-            }
-        }
-    }
-    if (fail) {
-        rc = GF_ERROR(err, kerr.code ? kerr.code : GF_ENUMERIC, "%s", kerr.message);
-        goto out;
-    }
-    *t_asm += gf_wall_time() - t0;
-    t0 = gf_wall_time();
     /* Normal velocities on the whole wetted body: radiation n_j, diffraction -dphi_I/dn */
     const gf_mesh *F = P->full;
     for (int q = 0; q < nfw; q++) {
@@ -401,6 +461,79 @@ static int solve_job(problem *P, const job *J, int inner_threads, double *t_asm,
                     acc += chi(P->symmetry, p, g) * vfull[(size_t)r * nfw + (size_t)full_index(P, g, j)];
                 vn[((size_t)p * nrhs + r) * NW + j] = acc / nimg;
             }
+    double t0 = gf_wall_time(), c0 = cpu_time(P->cpu_clock);
+    int fail = 0;
+    gf_error kerr = {0};
+    /* Coefficients of the cached Rankine groups at this frequency (the wave part is added below) */
+    int nt = P->ncache;
+    double coef[GF_BEM_MAX_RANKINE] = {0};
+    for (int t = 0; t < nt && !rc; t++)
+        rc = P->kernel->rankine_coef(state, t, &coef[t], err);
+    if (rc)
+        goto out;
+    size_t NAC = (size_t)(P->nw + P->nl); /* row stride of the cache */
+    /* Assembly, parallel over rows (collocation points of the stored panels), dynamic: rows near
+     * the free surface cost more (the log singularity of the wave part) */
+#pragma omp parallel for schedule(dynamic, 4) num_threads(inner_threads)
+    for (int i = 0; i < na; i++) {
+        if (fail)
+            continue;
+        const double *xi = P->pan[0][i].centroid; /* in the panel's (mean) plane */
+        int body_row = i < nw;
+        /* the right-hand sides of this row, -sum_j S(i, j) v_n(j) over the body columns, are
+         * summed here (in column order, so independent of the threads) instead of storing the
+         * body columns of S for a product afterwards: half the memory of the assembly */
+        double complex rhs[4 * nrhs];
+        for (int k = 0; k < npar * nrhs; k++)
+            rhs[k] = 0;
+        for (int j = 0; j < na; j++) {
+            double complex d[4] = {0, 0, 0, 0}, s[4] = {0, 0, 0, 0};
+            for (int g = 0; g < nimg; g++) {
+                double complex Sv = 0, Dv = 0;
+                gf_error e = {0};
+                int r = nt ? P->kernel->wave(state, &P->pan[g][j], xi, &Sv, &Dv, &e)
+                           : P->kernel->influence(state, &P->pan[g][j], xi, g == 0 && i == j, &Sv, &Dv, &e);
+                if (r != GF_OK || !isfinite(creal(Sv)) || !isfinite(cimag(Sv)) || !isfinite(creal(Dv)) ||
+                    !isfinite(cimag(Dv))) {
+                    first_error(&fail, &kerr, &e, i, j, J->omega);
+                    break;
+                }
+                for (int p = 0; p < npar; p++) {
+                    double c = chi(P->symmetry, p, g);
+                    d[p] += c * Dv;
+                    s[p] += c * Sv;
+                }
+            }
+            for (int p = 0; p < npar; p++) {
+                for (int t = 0; t < nt; t++) {
+                    size_t q = ((size_t)p * NAC + (size_t)i) * NAC + (size_t)j;
+                    s[p] += coef[t] * P->cache_S[t][q];
+                    if (j < nw)
+                        d[p] += coef[t] * P->cache_D[t][((size_t)p * NAC + (size_t)i) * (size_t)P->nw + (size_t)j];
+                }
+                size_t q = (size_t)p * NA * NA + (size_t)i * NA + (size_t)j;
+                if (j < nw) {
+                    A[q] = (body_row && i == j ? 2 * M_PI : 0.0) - d[p];
+                    const double complex *v = vn + (size_t)p * nrhs * NW + (size_t)j;
+                    for (int r = 0; r < nrhs; r++)
+                        rhs[p * nrhs + r] -= s[p] * v[(size_t)r * NW];
+                } else {
+                    A[q] = s[p]; /* lid column: auxiliary source mu */
+                }
+            }
+        }
+        for (int p = 0; p < npar; p++)
+            for (int r = 0; r < nrhs; r++)
+                x[((size_t)p * nrhs + r) * NA + (size_t)i] = rhs[p * nrhs + r];
+    }
+    if (fail) {
+        rc = GF_ERROR(err, kerr.code ? kerr.code : GF_ENUMERIC, "%s", kerr.message);
+        goto out;
+    }
+    *t_asm += gf_wall_time() - t0;
+    *c_asm += cpu_time(P->cpu_clock) - c0;
+    t0 = gf_wall_time();
+    c0 = cpu_time(P->cpu_clock);
     gf_linear_options lo = o->linear;
     lo.threads = inner_threads;
     ls = gf_linear_solver_alloc(na, &lo, err);
@@ -409,11 +542,7 @@ static int solve_job(problem *P, const job *J, int inner_threads, double *t_asm,
         goto out;
     }
     *solver_name = gf_linear_solver_name(ls);
-    const double complex mone = -1, zero = 0;
     for (int p = 0; p < npar; p++) {
-        /* right-hand sides -S_b v_n: [nrhs][na] = -(Sb [na][nw]) v [nrhs][nw] */
-        cblas_zgemm(CblasColMajor, CblasTrans, CblasNoTrans, na, nrhs, nw, &mone, Sb + (size_t)p * NA * NW, nw,
-                    vn + (size_t)p * nrhs * NW, nw, &zero, x + (size_t)p * nrhs * NA, na);
         if ((rc = gf_linear_solver_factor(ls, A + (size_t)p * NA * NA, NULL, NULL, err)))
             goto out;
         if ((rc = gf_linear_solver_solve(ls, x + (size_t)p * nrhs * NA, nrhs, err)))
@@ -424,6 +553,7 @@ static int solve_job(problem *P, const job *J, int inner_threads, double *t_asm,
             *iters = st.iterations;
     }
     *t_sol += gf_wall_time() - t0;
+    *c_sol += cpu_time(P->cpu_clock) - c0;
     /* Recombine on the whole body and integrate the pressures */
     {
         gf_bem_result *R = P->res;
@@ -487,8 +617,6 @@ static int solve_job(problem *P, const job *J, int inner_threads, double *t_asm,
 out:
     gf_linear_solver_free(&ls);
     P->kernel->release(P->kernel->user, state);
-    free(A);
-    free(Sb);
     free(vn);
     free(x);
     free(vfull);
@@ -504,7 +632,7 @@ size_t gf_bem_memory_plan(const gf_mesh *mesh, const gf_bem_options *opt, int nl
         nw += mesh->part[p] != GF_PART_LID;
     int nimg = nimages(mesh->symmetry);
     size_t na = (size_t)nw + (size_t)nlid_stored, nrhs = 6 + (size_t)opt->nheading;
-    size_t per = (size_t)nimg * (na * na + (size_t)nw * na) * 16 + 2 * (size_t)nimg * na * nrhs * 16 +
+    size_t per = (size_t)nimg * na * na * 16 + 2 * (size_t)nimg * na * nrhs * 16 +
                  3 * (size_t)nimg * (size_t)nw * nrhs * 16;
     int method = gf_linear_choose((int)na, &opt->linear);
     per += gf_linear_memory((int)na, (int)nrhs, method, &opt->linear);
@@ -641,19 +769,27 @@ int gf_bem_solve(const gf_mesh *mesh, const gf_bem_options *opt, gf_bem_result *
         for (int s = 0; s < nseg; s++)
             mean += hypot(seg[4 * s + 2] - seg[4 * s], seg[4 * s + 3] - seg[4 * s + 1]);
         mean = nseg ? mean / nseg : 0;
-        gap_used = opt->lid_gap > 0 ? opt->lid_gap : 2.5 * mean;
+        /* Default gap: 2.5 waterline edges, but never more than half the largest distance of a
+         * lid centroid to the waterline (about the waterplane's half-breadth), so that the inner
+         * half of the lid is always kept: on a coarse mesh of a slender waterplane the edge rule
+         * alone drops nearly everything (the tug at 2 m panels: mean waterline edge about 2 m,
+         * half-breadth 4.55 m, 4 of its 122 lid panels kept, and its irregular frequency near
+         * 2 rad/s stayed). The kept middle pushes the remaining sloshing modes of the ring
+         * above sqrt(g pi / gap). */
+        double dmax = 0;
+        for (int p = 0; p < work->npanel; p++)
+            if (work->part[p] == GF_PART_LID) {
+                const double *c = work->centroid + 3 * p;
+                double d = waterline_distance(seg, nseg, c);
+                if (isfinite(d))
+                    dmax = fmax(dmax, d);
+            }
+        gap_used = opt->lid_gap > 0 ? opt->lid_gap : fmin(2.5 * mean, 0.5 * dmax);
         int q = 0;
         for (int p = 0; p < work->npanel; p++) {
             if (work->part[p] == GF_PART_LID) {
                 const double *c = work->centroid + 3 * p;
-                double d = INFINITY;
-                for (int s = 0; s < nseg; s++) {
-                    const double *e = seg + 4 * s;
-                    double ex = e[2] - e[0], ey = e[3] - e[1], l2 = ex * ex + ey * ey;
-                    double t = l2 > 0 ? ((c[0] - e[0]) * ex + (c[1] - e[1]) * ey) / l2 : 0;
-                    t = t < 0 ? 0 : t > 1 ? 1 : t;
-                    d = fmin(d, hypot(c[0] - e[0] - t * ex, c[1] - e[1] - t * ey));
-                }
+                double d = waterline_distance(seg, nseg, c);
                 if (d < gap_used) {
                     ndropped++;
                     continue;
@@ -671,6 +807,8 @@ int gf_bem_solve(const gf_mesh *mesh, const gf_bem_options *opt, gf_bem_result *
     P.nw = work->npanel - P.nl;
     /* Memory plan before the big allocations */
     int threads = opt->threads > 0 ? opt->threads : omp_get_max_threads();
+    if (threads > 64) /* the work spaces of the frequency-parallel mode */
+        threads = 64;
     size_t need = gf_bem_memory_plan(work, opt, 0);
     {
         gf_bem_options o2 = *opt;
@@ -685,6 +823,17 @@ int gf_bem_solve(const gf_mesh *mesh, const gf_bem_options *opt, gf_bem_result *
                                                 : 0);
     size_t planned = freq_par ? need + (size_t)(threads - 1) * per_job : need;
     size_t avail = opt->memory_limit ? opt->memory_limit : gf_memory_available();
+    /* The frequency-independent Rankine integrals, kept when they fit next to the rest */
+    int ncache = 0;
+    size_t cache_bytes = 0;
+    if (opt->rankine_cache >= 0 && P.kernel->rankine_count && P.kernel->rankine && P.kernel->rankine_coef &&
+        P.kernel->wave) {
+        ncache = P.kernel->rankine_count(P.kernel->user, opt->depth);
+        ncache = ncache < 0 ? 0 : ncache > GF_BEM_MAX_RANKINE ? GF_BEM_MAX_RANKINE : ncache;
+        cache_bytes = (size_t)ncache * (size_t)P.nimg * (size_t)na * ((size_t)na + (size_t)P.nw) * sizeof(double);
+        if (avail && planned + cache_bytes > avail)
+            ncache = 0, cache_bytes = 0;
+    }
     if (avail && planned > avail) {
         if (freq_par && need <= avail) {
             freq_par = 0;
@@ -789,6 +938,18 @@ int gf_bem_solve(const gf_mesh *mesh, const gf_bem_options *opt, gf_bem_result *
     R->freq_parallel = freq_par;
     R->memory_planned = planned;
     R->solver = gf_linear_method_name(gf_linear_choose(na, &opt->linear));
+    P.ncache = ncache;
+    for (int t = 0; t < ncache; t++) {
+        P.cache_S[t] = gf_malloc((size_t)P.nimg * (size_t)na * (size_t)na, sizeof(double), err);
+        P.cache_D[t] = gf_malloc((size_t)P.nimg * (size_t)na * (size_t)P.nw, sizeof(double), err);
+        if (!P.cache_S[t] || !P.cache_D[t]) {
+            rc = err->code;
+            goto fail;
+        }
+    }
+    R->rankine_cached = ncache > 0;
+    R->memory_rankine = cache_bytes;
+    R->memory_planned += cache_bytes;
 
     /* Jobs: the limits first (they are cheaper: no lid, radiation only), then frequencies */
     int njob = nf + (opt->limits ? 2 : 0);
@@ -804,16 +965,29 @@ int gf_bem_solve(const gf_mesh *mesh, const gf_bem_options *opt, gf_bem_result *
     }
     for (int f = 0; f < nf; f++)
         jobs[nj++] = (job){.omega = opt->omega[f], .K = opt->omega[f] * opt->omega[f] / opt->g, .slot = f};
-    double t_asm = 0, t_sol = 0, flops = 0;
+    double t_asm = 0, t_sol = 0, c_asm = 0, c_sol = 0, flops = 0;
+    P.cpu_clock = freq_par ? CLOCK_THREAD_CPUTIME_ID : CLOCK_PROCESS_CPUTIME_ID;
+    if (P.ncache) {
+        double c0 = cpu_time(CLOCK_PROCESS_CPUTIME_ID), t0 = gf_wall_time();
+        if ((rc = rankine_cache_build(&P, threads, err))) {
+            free(jobs);
+            goto fail;
+        }
+        R->cpu_rankine = cpu_time(CLOCK_PROCESS_CPUTIME_ID) - c0;
+        c_asm += R->cpu_rankine;
+        t_asm += gf_wall_time() - t0;
+    }
     int iters = 0;
     long done = 0;
     const char *sname = R->solver;
     int blas_old = openblas_get_num_threads();
+    workspace wsp[64];
+    memset(wsp, 0, sizeof wsp);
     if (freq_par) {
         openblas_set_num_threads(1);
         int fail = 0;
         gf_error first = {0};
-#pragma omp parallel for schedule(dynamic, 1) num_threads(threads) reduction(+ : t_asm, t_sol)
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads) reduction(+ : t_asm, t_sol, c_asm, c_sol)
         for (int q = 0; q < nj; q++) {
             if (fail)
                 continue;
@@ -821,9 +995,12 @@ int gf_bem_solve(const gf_mesh *mesh, const gf_bem_options *opt, gf_bem_result *
             double ta = 0, ts = 0, fl = 0;
             int it = 0;
             const char *nm = NULL;
-            int r = solve_job(&P, &jobs[q], 1, &ta, &ts, &it, &fl, &nm, &e);
+            double ca = 0, cs = 0;
+            int r = solve_job(&P, &jobs[q], &wsp[omp_get_thread_num()], 1, &ta, &ts, &ca, &cs, &it, &fl, &nm, &e);
             t_asm += ta;
             t_sol += ts;
+            c_asm += ca;
+            c_sol += cs;
 #pragma omp critical(gf_bem_progress)
             {
                 if (r && !fail) {
@@ -844,7 +1021,7 @@ int gf_bem_solve(const gf_mesh *mesh, const gf_bem_options *opt, gf_bem_result *
     } else {
         for (int q = 0; q < nj && !rc; q++) {
             double fl = 0;
-            rc = solve_job(&P, &jobs[q], threads, &t_asm, &t_sol, &iters, &fl, &sname, err);
+            rc = solve_job(&P, &jobs[q], &wsp[0], threads, &t_asm, &t_sol, &c_asm, &c_sol, &iters, &fl, &sname, err);
             if (jobs[q].slot == 0 || (nf == 0 && q == 0))
                 flops = fl;
             if (opt->progress)
@@ -852,6 +1029,9 @@ int gf_bem_solve(const gf_mesh *mesh, const gf_bem_options *opt, gf_bem_result *
         }
     }
     openblas_set_num_threads(blas_old);
+    for (int t = 0; t < 64; t++) {
+        free(wsp[t].A);
+    }
     free(jobs);
     if (rc)
         goto fail;
@@ -859,6 +1039,8 @@ int gf_bem_solve(const gf_mesh *mesh, const gf_bem_options *opt, gf_bem_result *
     R->solver = sname;
     R->time_assembly = t_asm;
     R->time_solve = t_sol;
+    R->cpu_assembly = c_asm;
+    R->cpu_solve = c_sol;
     R->factor_flops = flops;
     R->gmres_iterations = iters;
     R->mesh = P.full;
@@ -871,6 +1053,10 @@ fail:
     for (int g = 0; g < 4; g++) {
         gf_mesh_free(&P.img[g]);
         free(P.pan[g]);
+    }
+    for (int t = 0; t < GF_BEM_MAX_RANKINE; t++) {
+        free(P.cache_S[t]);
+        free(P.cache_D[t]);
     }
     free(P.fc);
     free(P.fn);

@@ -31,7 +31,9 @@
  * O(h) accurate at lid points within about a panel of the waterline, and imposing it there
  * spoils the damping (hemisphere, 1024 panels: B33 +4 % at ka = 2.5, +13 % at ka = 4 with
  * the full lid against +1 % / +3 % without those points). So lid panels whose centroid is
- * within lid_gap (default 2.5 waterline panel edges) of the waterline are left out. The
+ * within lid_gap (default 2.5 waterline panel edges, but at most half the largest distance of
+ * a lid centroid to the waterline, so that the inner half of the lid is always kept) of the
+ * waterline are left out. The
  * interior problem then keeps the free-surface condition only on that thin ring, whose
  * sloshing eigenvalues lie near K = pi / gap: irregular frequencies are pushed above
  * omega_irregular = sqrt(g pi / gap), reported in the result (tug at 0.5 m: about 5 rad/s).
@@ -41,6 +43,13 @@
  * p are those of the stored panels, with influence sum_g chi_p(g) M(i, g(j)) over the
  * mirror images g of panel j. Right-hand sides are projected on each parity and the full
  * solution recombined, so results equal the full-mesh solve.
+ *
+ * Cost: the Rankine parts of the influence (1/r, the bed image 1/r2 and the free-surface
+ * image 1/r1, integrated exactly) do not depend on the frequency except for the sign of 1/r1
+ * at w = inf: they are computed once per mesh, kept (4 real matrices, planned with the rest;
+ * recomputed per frequency when they do not fit) and combined with the per-frequency wave
+ * part, which is integrated by Gauss rules chosen from the panel size, the wavelength and the
+ * distances to the singular points (solver/panel_integrals.h, tolerance in bem_kernel.c).
  *
  * Results (per unit body velocity / unit wave amplitude; exp(+i w t); force = -int p n dS,
  * p = -i w rho phi; n_4..6 = (x - ref) x n):
@@ -76,7 +85,21 @@ typedef struct gf_bem_kernel {
     int (*influence)(void *state, const gf_panel *panel, const double x[3], int self, double complex *S,
                      double complex *D, gf_error *err);
     void *user;
+    /* Optional split that lets the BEM compute the frequency-independent part once per mesh
+     * (all NULL if the kernel has none; then influence() is called for everything):
+     *     influence = sum_{t < rankine_count} coef_t * (S_t, D_t) + wave,
+     * with S_t, D_t real integrals that depend on the depth only (e.g. 1/r + 1/r2, and the
+     * free-surface image 1/r1 whose sign changes at w = inf). */
+    int (*rankine_count)(void *user, double depth); /* number of groups t, <= GF_BEM_MAX_RANKINE */
+    void (*rankine)(void *user, double depth, int t, const gf_panel *panel, int n, const double (*x)[3], double *S,
+                    double *D); /* S_t, D_t of one panel at n field points */
+    int (*rankine_coef)(void *state, int t, double *coef, gf_error *err); /* coef_t of this set-up */
+    int (*wave)(void *state, const gf_panel *panel, const double x[3], double complex *S, double complex *D,
+                gf_error *err); /* influence minus the Rankine groups */
 } gf_bem_kernel;
+
+/* Most frequency-independent groups a kernel may split off. */
+#define GF_BEM_MAX_RANKINE 2
 
 /* The library's kernel: the Green function of solver/green.h integrated by
  * gf_panel_influence of solver/panel_integrals.h (NULL in a build without solver/green.h). */
@@ -102,11 +125,15 @@ typedef struct gf_bem_options {
     int lid;                   /* gf_bem_lid_mode */
     double lid_size;           /* generated lid panel size (m); 0: the mean edge of the waterline */
     double lid_gap;            /* lid panels whose centroid is closer than this to the waterline are left out
-                                  of the extended equations (m); 0: 2.5 x the mean waterline edge; < 0: none */
+                                  of the extended equations (m); 0: 2.5 x the mean waterline edge, at most half
+                                  the largest centroid-to-waterline distance of the lid; < 0: none */
     gf_linear_options linear;  /* solver choice and GMRES settings */
     int threads;               /* OpenMP threads (0: omp_get_max_threads()) */
     size_t memory_limit;       /* bytes allowed (0: MemAvailable of /proc/meminfo) */
     int keep_solution;         /* 1: keep per-panel potentials */
+    int rankine_cache;         /* 0: keep the frequency-independent Rankine integrals of the mesh in memory and
+                                  reuse them for every frequency when the memory plan allows (default);
+                                  -1: never (recompute them per frequency) */
     const gf_bem_kernel *kernel; /* NULL: gf_bem_default_kernel() */
     void (*progress)(void *user, long done, long total); /* optional, called after each frequency */
     void *progress_user;
@@ -138,6 +165,12 @@ typedef struct gf_bem_result {
                                               over the threads (thread-seconds) */
     double time_solve;                     /* total wall time of factorisation + solves (s); likewise */
     double time_total;                     /* wall time of gf_bem_solve (s) */
+    double cpu_assembly;                   /* CPU time of the assembly summed over all threads (s), including
+                                              time_rankine_cpu */
+    double cpu_solve;                      /* CPU time of the factorisations and solves, all threads (s) */
+    double cpu_rankine;                    /* CPU time of the once-per-mesh Rankine integrals (s; 0 without cache) */
+    int rankine_cached;                    /* 1 if the Rankine integrals were computed once and reused */
+    size_t memory_rankine;                 /* bytes of that cache (0 without) */
     double factor_flops;                   /* flops of one frequency's factorisations */
     int gmres_iterations;                  /* largest GMRES iteration count (0 for LU) */
     size_t memory_planned;                 /* bytes planned (matrices and work) */
