@@ -143,6 +143,19 @@ static gf_mesh *tug(double size)
 }
 #endif
 
+static double max_rel(const double *a, const double *b, int n)
+{
+    double d = 0, s = 0;
+    for (int k = 0; k < n; k++) {
+        d = fmax(d, fabs(a[k] - b[k]));
+        s = fmax(s, fabs(b[k]));
+    }
+    return d / s;
+}
+
+/* A and B of the LU run of part 1, to compare the GMRES run with when it is on the same mesh */
+static double lu_size = 0, lu_A[36], lu_B[36];
+
 static void bench_tug_lu(double size)
 {
     printf("-- 1. tug, %.2f m panels, h = 16 m, T = 6 s, beam seas, dense LU\n", size);
@@ -156,6 +169,9 @@ static void bench_tug_lu(double size)
         report("tug", r);
         double asm_ = r->cpu_assembly - r->cpu_rankine;
         printf("    assembly / factorisation = %.2f (target < 0.33)\n", asm_ / r->cpu_solve);
+        lu_size = size;
+        memcpy(lu_A, r->hydro->added_mass, sizeof lu_A);
+        memcpy(lu_B, r->hydro->damping, sizeof lu_B);
         bench_zgetrf(r->nunknown, r->cpu_solve, r->factor_flops);
         gf_bem_result_free(&r);
     }
@@ -176,22 +192,15 @@ static void bench_tug_gmres(double size)
     gf_bem_result *r = solve(m, 6.0, GF_LINEAR_GMRES, 16, ref);
     if (r) {
         report("tug", r);
+        if (lu_size == size)
+            printf("  GMRES vs LU on the same mesh: max |dA| / max|A| = %.2e, max |dB| / max|B| = %.2e (target 1e-6)\n",
+                   max_rel(r->hydro->added_mass, lu_A, 36), max_rel(r->hydro->damping, lu_B, 36));
         gf_bem_result_free(&r);
     }
     gf_mesh_free(&m);
 #else
     printf("  mesh/tug.h not in this build\n");
 #endif
-}
-
-static double max_rel(const double *a, const double *b, int n)
-{
-    double d = 0, s = 0;
-    for (int k = 0; k < n; k++) {
-        d = fmax(d, fabs(a[k] - b[k]));
-        s = fmax(s, fabs(b[k]));
-    }
-    return d / s;
 }
 
 static void bench_symmetry(double size)
