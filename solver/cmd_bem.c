@@ -1,5 +1,6 @@
 /* gyroflume bem: radiation and diffraction of a meshed body, written as a BEMIO hydro.h5. */
 #include <math.h>
+#include <omp.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -107,6 +108,9 @@ static void mass_matrix(double m, const double cog[3], const double ref[3], cons
 
 int gf_cmd_bem(int argc, char **argv)
 {
+    /* the OpenMP thread count before any meshing: Gmsh sets it to its own General.NumThreads (1)
+     * when it initialises, which would leave the BEM on one thread */
+    int threads_at_start = omp_get_max_threads();
     gf_cli cli;
     gf_cli_init(&cli, "bem", usage);
     char setbuf[NSETBUF][16384];
@@ -280,6 +284,8 @@ int gf_cmd_bem(int argc, char **argv)
     o.linear.method = !strcmp(sol, "lu") ? GF_LINEAR_LU : !strcmp(sol, "gmres") ? GF_LINEAR_GMRES : GF_LINEAR_AUTO;
     o.linear.tol = gf_case_double(c, "bem.gmres_tol");
     o.threads = gf_case_int(c, "bem.threads");
+    if (o.threads <= 0)
+        o.threads = threads_at_start;
     o.keep_solution = gf_case_bool(c, "bem.keep_solution");
     /* every check before any work */
     if ((rc = gf_bem_check(mesh, &o, &err)))

@@ -9,8 +9,10 @@
  *     tug itself is not y-symmetric: its propeller has 4 blades) meshed whole and as a half,
  *     one period: the per-frequency CPU time of both and the speed-up (target >= 3), and the
  *     largest relative difference of A and B (target 1e-6).
- *  3. The iterative path (GMRES + sparse near-field preconditioner) on the finest tug mesh
- *     that is run (default 0.35 m): unknowns, time per frequency, memory.
+ *  3. The iterative path (GMRES + sparse near-field preconditioner) on a tug mesh (default the
+ *     same 0.5 m mesh, then also compared with the LU result): unknowns, time per frequency,
+ *     memory. A finer mesh (e.g. 0.35 m) is a command-line argument; at the present cost of
+ *     the Green function it does not fit make bench's 15 minutes.
  * Times are CPU seconds summed over the threads (the machine is shared), with wall seconds
  * beside them. Usage: bench_bem_tug [size_lu [size_gmres [box_size]]]; a size 0 skips the part. */
 #include <complex.h>
@@ -56,10 +58,13 @@ static double peak_rss_gib(void)
     return kb / 1048576.0;
 }
 
+static int bench_threads = 0; /* OpenMP threads at start (Gmsh resets the count to 1 when it meshes) */
+
 static gf_bem_result *solve(const gf_mesh *m, double period, int method, double depth, const double ref[3])
 {
     gf_bem_options o;
     gf_bem_options_init(&o);
+    o.threads = bench_threads;
     double w = 2 * M_PI / period, heading = 90;
     o.depth = depth;
     o.nfreq = 1;
@@ -127,8 +132,18 @@ static void bench_zgetrf(int n, double t_ours_cpu, double flops)
 }
 
 #ifdef HAVE_TUG
+/* the last tug mesh, reused when the next part asks for the same size (meshing takes minutes) */
+static gf_mesh *last_mesh = NULL;
+static double last_size = 0;
+
 static gf_mesh *tug(double size)
 {
+    if (last_mesh && last_size == size) {
+        gf_mesh *m = last_mesh;
+        last_mesh = NULL;
+        return m;
+    }
+    gf_mesh_free(&last_mesh);
     gf_tug_geometry g;
     gf_tug_geometry_default(&g);
     gf_mesh *m = NULL;
@@ -175,7 +190,8 @@ static void bench_tug_lu(double size)
         bench_zgetrf(r->nunknown, r->cpu_solve, r->factor_flops);
         gf_bem_result_free(&r);
     }
-    gf_mesh_free(&m);
+    last_mesh = m; /* kept for part 3 */
+    last_size = size;
 #else
     printf("  mesh/tug.h not in this build\n");
 #endif
@@ -238,9 +254,10 @@ int main(int argc, char **argv)
         printf("bench_bem_tug: no Green function in this build\n");
         return 0;
     }
-    double size_lu = argc > 1 ? atof(argv[1]) : 0.5, size_gmres = argc > 2 ? atof(argv[2]) : 0.35;
-    double box = argc > 3 ? atof(argv[3]) : 0.5;
+    double size_lu = argc > 1 ? atof(argv[1]) : 0.5, size_gmres = argc > 2 ? atof(argv[2]) : 0.5;
+    double box = argc > 3 ? atof(argv[3]) : 0.7;
     setvbuf(stdout, NULL, _IOLBF, 0); /* line by line into a log */
+    bench_threads = omp_get_max_threads();
     printf("bench_bem_tug: %d OpenMP threads\n", omp_get_max_threads());
     if (box > 0)
         bench_symmetry(box);
@@ -248,5 +265,8 @@ int main(int argc, char **argv)
         bench_tug_lu(size_lu);
     if (size_gmres > 0)
         bench_tug_gmres(size_gmres);
+#ifdef HAVE_TUG
+    gf_mesh_free(&last_mesh);
+#endif
     return 0;
 }
