@@ -4,7 +4,7 @@
  *  3. LU against GMRES on the same BEM problem: agreement, time, iterations.
  *  4. Dense LU of the solver interface against plain zgetrf on a matrix of the same size (GFLOP/s).
  *  5. The largest hemisphere by the iterative path: unknowns, time per frequency, memory.
- * The tug figures of issue 4 need the tug mesh generator (mesh/tug.h), reported when absent.
+ * The tug figures of issue 4 (and the symmetric ship-like box) are in tests/bench_bem_tug.c.
  * Prints figures only; never fails on timing. */
 #include <complex.h>
 #include <math.h>
@@ -202,10 +202,5 @@ int main(void)
     bench_symmetry_and_solvers();
     bench_lu(3000);
     bench_iterative(0.05);
-#if defined(__has_include)
-#if !__has_include("mesh/tug.h")
-    printf("-- tug (issue 4 targets at 0.5 m, 16 m depth): mesh/tug.h not in this build, not run\n");
-#endif
-#endif
     return 0;
 }
