@@ -2,6 +2,8 @@
  * See mesh/cad.h. */
 #include "mesh/cad.h"
 
+#include <omp.h>
+
 #include <ctype.h>
 #include <float.h>
 #include <math.h>
@@ -28,12 +30,15 @@ int gf_cad_check(int ierr, const char *what, gf_error *err)
     return rc;
 }
 
-int gf_cad_session_begin(gf_error *err)
+int gf_cad_session_begin(gf_cad_session *session, gf_error *err)
 {
+    session->omp_threads = omp_get_max_threads();
     int ierr = 0;
     gmshInitialize(0, NULL, 0, &ierr);
-    if (ierr != 0)
+    if (ierr != 0) {
+        omp_set_num_threads(session->omp_threads);
         return GF_ERROR(err, GF_ELIB, "Gmsh could not be initialised");
+    }
     gmshOptionSetNumber("General.Terminal", 0, &ierr);
     gmshOptionSetNumber("General.Verbosity", 0, &ierr);
     /* STEP and IGES carry their units; ask OpenCASCADE for metres. */
@@ -43,10 +48,11 @@ int gf_cad_session_begin(gf_error *err)
     return gf_cad_check(ierr, "creating a model", err);
 }
 
-void gf_cad_session_end(void)
+void gf_cad_session_end(gf_cad_session *session)
 {
     int ierr = 0;
     gmshFinalize(&ierr);
+    omp_set_num_threads(session->omp_threads);
 }
 
 /* ---- Orientation --------------------------------------------------------------- */
@@ -710,7 +716,8 @@ int gf_cad_mesh(const char *path, double size, double cut_z, gf_mesh **out, gf_e
         return GF_ERROR(err, GF_EPARSE, "%s: not an IGES file (line 1 lacks the 'S' section letter in column 73)",
                         path);
 
-    int rc = gf_cad_session_begin(err);
+    gf_cad_session session;
+    int rc = gf_cad_session_begin(&session, err);
     if (rc)
         return rc;
     int ierr = 0, *dt = NULL, *vol = NULL;
@@ -748,6 +755,6 @@ done:
     if (dt)
         gmshFree(dt);
     free(vol);
-    gf_cad_session_end();
+    gf_cad_session_end(&session);
     return rc;
 }

@@ -45,10 +45,18 @@ typedef struct gf_cad_request {
 /* GF_OK if ierr == 0, else GF_ELIB with Gmsh's last error message and `what` it was doing. */
 int gf_cad_check(int ierr, const char *what, gf_error *err);
 
+/* A Gmsh session. Gmsh sets the process's OpenMP thread count to its own General.NumThreads
+ * (1) when it initialises; the session puts the caller's count back when it ends, so that
+ * the BEM after a meshing step does not run on one thread. */
+typedef struct gf_cad_session {
+    int omp_threads; /* omp_get_max_threads() before Gmsh started */
+} gf_cad_session;
+
 /* Start a Gmsh session (quiet, no configuration files) with an empty model; pair
- * with gf_cad_session_end. Returns GF_ELIB if Gmsh cannot start. */
-int gf_cad_session_begin(gf_error *err);
-void gf_cad_session_end(void);
+ * with gf_cad_session_end. Returns GF_ELIB if Gmsh cannot start (the thread count is
+ * restored then too). */
+int gf_cad_session_begin(gf_cad_session *session, gf_error *err);
+void gf_cad_session_end(gf_cad_session *session);
 
 /* Within a session: fuse the OpenCASCADE volumes `volume[0..nvolume)` of the current
  * model, cut the result at z = 0 keeping z <= 0, mesh its faces (sizes per

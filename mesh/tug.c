@@ -574,12 +574,13 @@ int gf_tug_mesh(const gf_tug_geometry *g, double size, gf_mesh **out, gf_error *
     int rc = gf_tug_geometry_check(g, err);
     if (rc)
         return rc;
-    rc = gf_cad_session_begin(err);
+    gf_cad_session session;
+    rc = gf_cad_session_begin(&session, err);
     if (rc)
         return rc;
     builder *b = gf_calloc(1, sizeof *b, err);
     if (b == NULL) {
-        gf_cad_session_end();
+        gf_cad_session_end(&session);
         return GF_ENOMEM;
     }
     rc = build_tug(b, g, size, err);
@@ -593,7 +594,7 @@ int gf_tug_mesh(const gf_tug_geometry *g, double size, gf_mesh **out, gf_error *
     else
         gf_error_prefix(err, "tug mesh");
     free(b);
-    gf_cad_session_end();
+    gf_cad_session_end(&session);
     return rc;
 }
 
@@ -602,12 +603,13 @@ int gf_tug_write_brep(const gf_tug_geometry *g, const char *path, gf_error *err)
     int rc = gf_tug_geometry_check(g, err);
     if (rc)
         return rc;
-    rc = gf_cad_session_begin(err);
+    gf_cad_session session;
+    rc = gf_cad_session_begin(&session, err);
     if (rc)
         return rc;
     builder *b = gf_calloc(1, sizeof *b, err);
     if (b == NULL) {
-        gf_cad_session_end();
+        gf_cad_session_end(&session);
         return GF_ENOMEM;
     }
     rc = build_tug(b, g, 1.0, err);
@@ -647,7 +649,7 @@ int gf_tug_write_brep(const gf_tug_geometry *g, const char *path, gf_error *err)
             remove(tmp);
     }
     free(b);
-    gf_cad_session_end();
+    gf_cad_session_end(&session);
     return rc;
 }
 

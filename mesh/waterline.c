@@ -1,5 +1,7 @@
 #include "mesh/waterline.h"
 
+#include <omp.h>
+
 #include <gmshc.h>
 #include <math.h>
 #include <stdio.h>
@@ -165,8 +167,10 @@ int gf_mesh_add_lid(const gf_mesh *m, double size, gf_mesh **out, gf_error *err)
     }
     const double tol = 1e-9 * gf_mesh_length_scale(m);
     int ierr = 0;
+    const int omp_threads = omp_get_max_threads(); /* Gmsh resets it to 1 (see mesh/cad.h) */
     gmshInitialize(0, NULL, 0, &ierr);
     if (ierr) {
+        omp_set_num_threads(omp_threads);
         gf_waterline_free(&wl);
         return GF_ERROR(err, GF_ELIB, "lid: Gmsh failed to initialise");
     }
@@ -281,6 +285,7 @@ int gf_mesh_add_lid(const gf_mesh *m, double size, gf_mesh **out, gf_error *err)
     for (int k = 0; k < 2; k++)
         gmshFree(et[k]), gmshFree(en[k]);
     gmshFinalize(&ierr);
+    omp_set_num_threads(omp_threads);
     gf_waterline_free(&wl);
     if (fail) {
         gf_mesh_free(&r);

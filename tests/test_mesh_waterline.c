@@ -2,9 +2,11 @@
  * the waterplane from the divergence theorem, and lids that close the body exactly. */
 #include "tests/support/test_support.h"
 
+#include <omp.h>
 #include <stdio.h>
 #include <string.h>
 
+#include "mesh/cad.h"
 #include "mesh/hydrostatics.h"
 #include "mesh/mesh_check.h"
 #include "mesh/mesh_ops.h"
@@ -76,6 +78,28 @@ static void check_lid(const gf_mesh *body, double size, int min_lid)
         fail_msg("%s: %d lid panels, expected at least %d", m->name, nlid, min_lid);
     assert_true(nquad > nlid / 2); /* quads where possible */
     gf_mesh_free(&m);
+}
+
+/* Gmsh sets the process's OpenMP thread count when it starts; meshing must give it back
+ * (the BEM after a meshing step otherwise runs on one thread). */
+static void test_gmsh_keeps_thread_count(void **state)
+{
+    (void)state;
+    const int before = omp_get_max_threads();
+    omp_set_num_threads(3);
+    gf_error err = {0};
+    gf_cad_session session;
+    assert_int_equal(gf_cad_session_begin(&session, &err), GF_OK);
+    gf_cad_session_end(&session);
+    assert_int_equal(omp_get_max_threads(), 3);
+    gf_mesh *m = NULL, *l = NULL;
+    gf_primitive_options po = {GF_SYM_NONE, 0};
+    assert_int_equal(gf_mesh_cylinder(1.0, 0.5, 0.4, &po, &m, &err), GF_OK);
+    assert_int_equal(gf_mesh_add_lid(m, 0.4, &l, &err), GF_OK);
+    assert_int_equal(omp_get_max_threads(), 3);
+    gf_mesh_free(&l);
+    gf_mesh_free(&m);
+    omp_set_num_threads(before);
 }
 
 static void test_lids(void **state)
@@ -215,6 +239,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_hemisphere_waterline),
         cmocka_unit_test(test_lids),
+        cmocka_unit_test(test_gmsh_keeps_thread_count),
         cmocka_unit_test(test_moonpool),
         cmocka_unit_test(test_open_waterline),
         cmocka_unit_test(test_cut_waterline),
