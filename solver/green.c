@@ -15,9 +15,14 @@
  *   remainder S(R, s1) = F(R, s1) - [1/r1 + 2K L] and F(R, s2) have integrands decaying at least
  *   like e^{-kh}: they are integrated with a fixed composite Gauss-Legendre rule in k built once
  *   per frequency, the principal values by mirror-symmetric panels about each pole (the odd part
- *   of the integrand cancels exactly). For Kh > 15 the deep-water pole K and k0 coincide to
- *   2K e^{-30}, and the subtraction uses the pole k0 instead: 1/r1 + (K + k0) L(k0 R, -k0 (z+zeta)).
- * K = 0 and K = inf use the limits of the integrands (see green.h for the K = 0 constant). */
+ *   of the integrand cancels exactly). For Kh > 10 the deep-water pole K and k0 coincide to
+ *   2K e^{-20}, and the subtraction uses the pole k0 instead: 1/r1 + (K + k0) L(k0 R, -k0 (z+zeta)).
+ *   S, F and L are tabulated per frequency (bicubic Hermite, solver/green_table.c); L only over
+ *   cP R <= 60, cP t <= 40, beyond which its large-distance expansion is exact to rounding.
+ *   The nearest images of the source (K = 0, inf and short waves) are taken out of S and F
+ *   analytically; the propagating term -2 pi i C0 cosh cosh J0(k0 R) is evaluated exactly.
+ * K = 0 and K = inf use the limits of the integrands (see green.h for the K = 0 constant), with the
+ *   same tables; John's series (with Chebyshev K0, K1) for R >= 4h in every case. */
 #include "solver/green.h"
 
 #include <math.h>
@@ -34,6 +39,9 @@ static inline double fhypot(double a, double b)
 }
 
 #define GL_N 16
+/* K h above which the deep-water asymptote uses the pole k0 (one pole; its residue matches the
+ * finite-depth one to O(e^{-2 k0 h}), below 2e-9); below it the pole K (two poles, finer S and F grids) */
+#define GF_TWO_POLE_KH 10.0
 #define KIND_FINITE 0 /* 0 < K < inf */
 #define KIND_ZERO 1   /* K = 0 */
 #define KIND_INF 2    /* K = inf */
@@ -71,6 +79,9 @@ struct gf_green {
     int nrank;         /* number of Rankine terms */
     gf_rankine_term rank[3];
     gf_green_kfit kfit; /* K0, K1 for John's series */
+    int jn;             /* finite depth with tables: nodes of the J0, J1 table in x = k0 R */
+    double jinv;        /* inverse node spacing (-) */
+    double *jtab;       /* [jn][4] J0, J1 and their x-derivatives -J1, J0 - J1/x */
     double gl_x[GL_N], gl_w[GL_N]; /* Gauss-Legendre rule on [-1, 1] */
     int cap;                       /* allocated nodes */
 };
@@ -266,7 +277,7 @@ static void fill_l_table(gf_green *g, gf_green_table *t, int near)
     for (int a = 0; a < nx; a++) {
         double X = cP * t->gx.x[a], L = 0.0, LX = 0.0, X2 = X * X;
         for (int b = 0; b < ny; b++) {
-            double Y = cP * t->gy.x[b], *node = t->v + ((size_t)a * ny + b) * 8;
+            double Y = cP * t->gy.x[b], *node = t->v + ((size_t)a * ny + b) * 4 * t->ncomp;
             /* far table: nodes inside the near box are never used by a cell outside it */
             int unused = !near && t->gx.x[a] < g->RN && t->gy.x[b] < g->tN_;
             if (X < 0.5 || b == 0) {
@@ -295,8 +306,9 @@ static void fill_l_table(gf_green *g, gf_green_table *t, int near)
             if (!unused) l_node(g, X, Y, L, LX, near, node);
         }
     }
-    /* imaginary part: -2 pi i P(2h - t) J0(k0 R) (deep: -2 pi i K e^{-K t} J0(K R)) */
-    if (g->kind != KIND_FINITE) return;
+    /* deep water: the imaginary part -2 pi i K e^{-K t} J0(K R) too (finite depth: the propagating
+     * term is evaluated analytically, see prop_term) */
+    if (g->kind != KIND_FINITE || !g->deep) return;
     double k0 = g->k0;
     for (int a = 0; a < nx; a++) {
         double R = t->gx.x[a], J0 = j0(k0 * R), J1 = j1(k0 * R);
@@ -331,8 +343,7 @@ typedef struct limit_image { double coef, a0, sigma; } limit_image;
 static int limit_images(const gf_green *g, int which, limit_image *im)
 {
     if (g->deep) return 0;
-    if (g->kind == KIND_FINITE && g->two_pole) return 0;
-    double c = g->kind == KIND_ZERO ? 1.0 : -1.0, h = g->h;
+    double c = g->kind == KIND_ZERO || (g->kind == KIND_FINITE && g->two_pole) ? 1.0 : -1.0, h = g->h;
     if (which == 0) { /* S(R, t) */
         im[0] = (limit_image){c, 4.0 * h, -1.0};
         im[1] = (limit_image){1.0, 2.0 * h, 1.0};
@@ -409,7 +420,7 @@ static int fill_k_tables(gf_green *g, gf_error *err)
      * with any number of threads. */
 #pragma omp parallel for schedule(static)
     for (int a = 0; a < nr; a++) {
-        double *nS = tS->v + (size_t)a * nt * 4, *nF = tF->v + (size_t)a * ns * 8;
+        double *nS = tS->v + (size_t)a * nt * 4, *nF = tF->v + (size_t)a * ns * 4;
         for (int i = 0; i < nk; i++) {
             double j = J[(size_t)a * nk + i], jr = JR[(size_t)a * nk + i];
             const double *c1 = C1 + (size_t)i * nt * 2, *c2 = C2 + (size_t)i * ns * 2;
@@ -420,10 +431,10 @@ static int fill_k_tables(gf_green *g, gf_error *err)
                 nS[4 * b + 3] += jr * c1[2 * b + 1];
             }
             for (int b = 0; b < ns; b++) {
-                nF[8 * b] += j * c2[2 * b];
-                nF[8 * b + 1] += jr * c2[2 * b];
-                nF[8 * b + 2] += j * c2[2 * b + 1];
-                nF[8 * b + 3] += jr * c2[2 * b + 1];
+                nF[4 * b] += j * c2[2 * b];
+                nF[4 * b + 1] += jr * c2[2 * b];
+                nF[4 * b + 2] += j * c2[2 * b + 1];
+                nF[4 * b + 3] += jr * c2[2 * b + 1];
             }
         }
     }
@@ -446,29 +457,65 @@ static int fill_k_tables(gf_green *g, gf_error *err)
     ni = limit_images(g, 1, im);
     for (int a = 0; a < nr && ni; a++)
         for (int b = 0; b < ns; b++) {
-            double *v = tF->v + ((size_t)a * ns + b) * 8, f = 0, fR = 0, fy = 0, fRy = 0;
+            double *v = tF->v + ((size_t)a * ns + b) * 4, f = 0, fR = 0, fy = 0, fRy = 0;
             images_add(im, ni, tF->gx.x[a], tF->gy.x[b], &f, &fR, &fy, &fRy);
             v[0] -= f;
             v[1] -= fR;
             v[2] -= fy;
             v[3] -= fRy;
         }
-    /* imaginary part of F's table: -2 pi i P(s) J0(k0 R) */
-    if (g->kind == KIND_FINITE) {
-        double k0 = g->k0;
-        for (int a = 0; a < nr; a++) {
-            double R = tF->gx.x[a], J0 = j0(k0 * R), J1 = j1(k0 * R);
-            for (int b = 0; b < ns; b++) {
-                double P, Ps, *node = tF->v + ((size_t)a * ns + b) * 8 + 4;
-                prop_P(g, tF->gy.x[b], &P, &Ps);
-                node[0] = -2.0 * M_PI * P * J0;
-                node[1] = 2.0 * M_PI * P * k0 * J1;
-                node[2] = -2.0 * M_PI * Ps * J0;
-                node[3] = 2.0 * M_PI * Ps * k0 * J1;
-            }
-        }
+    return GF_OK;
+}
+
+/* J0(x), J1(x) on x in [0, min(k0 R_tab, 200)] with spacing 0.01 for the propagating term: each by cubic
+ * Hermite interpolation of its value and exact derivative (error below 3e-11); J0' = -J1 is then
+ * the interpolated J1, as accurate as the values. */
+static int build_bessel_j(gf_green *g, gf_error *err)
+{
+    double xmax = fmin(g->k0 * g->R_tab, 200.0); /* beyond x = 200 (very short waves): libm's j0, j1 */
+    int n = (int)ceil(xmax / 0.01) + 2;
+    g->jtab = gf_malloc((size_t)n * 4, sizeof *g->jtab, err);
+    if (!g->jtab) return err->code;
+    g->jn = n;
+    g->jinv = 100.0;
+    for (int i = 0; i < n; i++) {
+        double x = 0.01 * i, J0 = j0(x), J1 = j1(x);
+        g->jtab[4 * i] = J0;
+        g->jtab[4 * i + 1] = J1;
+        g->jtab[4 * i + 2] = -J1;
+        g->jtab[4 * i + 3] = x > 0.0 ? J0 - J1 / x : 0.5;
     }
     return GF_OK;
+}
+
+static inline void bessel_j01(const gf_green *g, double x, double *J0, double *J1)
+{
+    double p = x * g->jinv;
+    int i = (int)p;
+    if (i >= g->jn - 1) {
+        *J0 = j0(x);
+        *J1 = j1(x);
+        return;
+    }
+    double u = p - i, u2 = u * u, u3 = u2 * u, hx = 1.0 / g->jinv;
+    double h0 = 2 * u3 - 3 * u2 + 1, h1 = 1 - h0, g0 = (u3 - 2 * u2 + u) * hx, g1 = (u3 - u2) * hx;
+    const double *a = g->jtab + 4 * i, *b = a + 4;
+    *J0 = h0 * a[0] + g0 * a[2] + h1 * b[0] + g1 * b[2];
+    *J1 = h0 * a[1] + g0 * a[3] + h1 * b[1] + g1 * b[3];
+}
+
+/* The propagating term of finite depth, -2 pi i C0 cosh k0(z+h) cosh k0(zeta+h) J0(k0 R), evaluated
+ * exactly (not tabulated: its gradient then vanishes on the bed exactly and is as accurate as J0, J1):
+ * imaginary parts of the term, of d/dR and of d/dz. Overflow-free scaled form
+ * C0 cosh a cosh b = k0^2 e^{k0 (z+zeta)} (1 + e^{-2a})(1 + e^{-2b}) / pden. */
+static void prop_term(const gf_green *g, double R, double z, double zeta, double *wi, double *wRi, double *wzi)
+{
+    double k0 = g->k0, h = g->h, E = exp(k0 * (z + zeta)), ea = exp(-2.0 * k0 * (z + h)), eb = exp(-2.0 * k0 * (zeta + h));
+    double c = k0 * k0 * E * (1.0 + eb) / g->pden, cc = c * (1.0 + ea), sc = k0 * c * (1.0 - ea), J0, J1;
+    bessel_j01(g, k0 * R, &J0, &J1);
+    *wi = -2.0 * M_PI * cc * J0;
+    *wRi = 2.0 * M_PI * cc * k0 * J1;
+    *wzi = -2.0 * M_PI * sc * J0;
 }
 
 #define TABLE_MAX_NODES 600000
@@ -534,13 +581,14 @@ static int build_tables(gf_green *g, gf_error *err)
                  (long)g->tN.gx.n * g->tN.gy.n;
     if (nodes > TABLE_MAX_NODES) return GF_OK;
     if ((rc = gf_green_table_alloc(&g->tS, 1, err))) return rc;
-    if ((rc = gf_green_table_alloc(&g->tF, 2, err))) return rc;
+    if ((rc = gf_green_table_alloc(&g->tF, 1, err))) return rc;
     if ((rc = fill_k_tables(g, err))) return rc;
     if (g->kind == KIND_FINITE) {
-        if ((rc = gf_green_table_alloc(&g->tL, 2, err))) return rc;
-        if ((rc = gf_green_table_alloc(&g->tN, 2, err))) return rc;
+        if ((rc = gf_green_table_alloc(&g->tL, 1, err))) return rc;
+        if ((rc = gf_green_table_alloc(&g->tN, 1, err))) return rc;
         fill_l_table(g, &g->tN, 1);
         fill_l_table(g, &g->tL, 0);
+        if ((rc = build_bessel_j(g, err))) return rc;
     }
     if (g->kind == KIND_ZERO) {
         /* the R-independent regularisation of the k rule */
@@ -551,6 +599,9 @@ static int build_tables(gf_green *g, gf_error *err)
 }
 
 /* wave part from the tables (R <= R_tab); t = -(z+zeta), s2 = z - zeta */
+/* z (which = 1) or zeta (0) back from t = -(z + zeta) and s2 = z - zeta */
+static inline double zeta_of(double t, double s2, int which) { return which ? 0.5 * (s2 - t) : -0.5 * (s2 + t); }
+
 static void wave_tables(const gf_green *g, double R, double t, double s2, double complex *W, double complex *WR,
                         double complex *Wz)
 {
@@ -581,32 +632,32 @@ static void wave_tables(const gf_green *g, double R, double t, double s2, double
         gf_green_cell_eval(&cL, f, fr, ft);
         lambda_part(cP * R, cP * t, &M, &MX, &MY, &MXY);
         wr += f[0] - cD * M;
-        wi += f[1];
         wRr += fr[0] - cD * cP * MX;
-        wRi += fr[1];
         wtr += ft[0] - cD * cP * MY;
-        wti += ft[1];
+        if (g->deep) {
+            wi += f[1];
+            wRi += fr[1];
+            wti += ft[1];
+        }
     } else if (lmode == 2) {
         double f[2], fr[2], ft[2];
         gf_green_cell_eval(&cL, f, fr, ft);
         double r1 = fhypot(R, t), c = cD / cP, ir1 = 1.0 / r1, ir3 = ir1 * ir1 * ir1;
         wr += f[0] - c * ir1;
-        wi += f[1];
         wRr += fr[0] + c * R * ir3;
-        wRi += fr[1];
         wtr += ft[0] + c * t * ir3;
-        wti += ft[1];
+        if (g->deep) {
+            wi += f[1];
+            wRi += fr[1];
+            wti += ft[1];
+        }
     } else if (lmode == 3) {
-        /* beyond the L box (short waves; cP r1 >= 40): the expansion of L, and the propagating term */
-        double L, LX, LY, P, Ps, x = g->k0 * R, J0 = j0(x), J1 = j1(x);
+        /* beyond the L box (short waves; cP r1 >= 40): the expansion of L */
+        double L, LX, LY;
         gf_green_deep_L_far(cP * R, cP * t, &L, &LX, &LY);
-        prop_P(g, 2.0 * g->h - t, &P, &Ps);
         wr += cD * L;
-        wi -= 2.0 * M_PI * P * J0;
         wRr += cD * cP * LX;
-        wRi += 2.0 * M_PI * P * g->k0 * J1;
         wtr += cD * cP * LY;
-        wti += 2.0 * M_PI * Ps * J0;
     }
     if (!g->deep) {
         double f[2], fr[2], fs[2];
@@ -622,15 +673,20 @@ static void wave_tables(const gf_green *g, double R, double t, double s2, double
         if (ni) images_add(im, ni, R, s, &f[0], &fr[0], &fs[0], NULL);
         double sg = s2 < 0 ? -1.0 : 1.0;
         wr += f[0] + g->zero_const;
-        wi += f[1];
         wRr += fr[0];
-        wRi += fr[1];
         wsr = sg * fs[0];
-        wsi = sg * fs[1];
+    }
+    double wzi = -wti + wsi;
+    if (!g->deep && g->kind == KIND_FINITE) {
+        double pi, pRi, pzi;
+        prop_term(g, R, zeta_of(t, s2, 1), zeta_of(t, s2, 0), &pi, &pRi, &pzi);
+        wi += pi;
+        wRi += pRi;
+        wzi += pzi;
     }
     *W = CMPLX(wr, wi);
     *WR = CMPLX(wRr, wRi);
-    *Wz = CMPLX(-wtr + wsr, -wti + wsi);
+    *Wz = CMPLX(-wtr + wsr, wzi);
 }
 
 /* ---------- alloc / free ---------- */
@@ -673,7 +729,7 @@ gf_green *gf_green_alloc(double depth, double K, gf_error *err)
         g->k0 = dispersion_k0h(a) / h;
         double k0 = g->k0, E2 = exp(-2.0 * k0 * h);
         g->pden = 4.0 * h * k0 * k0 * E2 + K * (1.0 + E2) * (1.0 + E2);
-        g->two_pole = a <= 15.0;
+        g->two_pole = a <= GF_TWO_POLE_KH;
         g->cP = g->two_pole ? K : k0;
         g->cD = g->two_pole ? 2.0 * K : K + k0;
     } else {
@@ -724,6 +780,7 @@ void gf_green_free(gf_green **g)
     free((*g)->kq);
     free((*g)->wq);
     free((*g)->mq);
+    free((*g)->jtab);
     gf_green_table_free(&(*g)->tS);
     gf_green_table_free(&(*g)->tF);
     gf_green_table_free(&(*g)->tL);

@@ -28,8 +28,10 @@
  * bicubic Hermite tables of the smooth remainders (the wavenumber integrals after the deep-water
  * asymptote is taken out, from a fixed Gauss rule; and the deep-water function L with its
  * logarithmic singularity at the free-surface image subtracted analytically), built in
- * gf_green_alloc; where those grids would be too large for the set-up budget (very short waves)
- * and for K = 0 and K = inf, direct evaluation of the same integrals (exact to rounding, slower).
+ * gf_green_alloc, also for K = 0 and K = inf (the limits of the integrands, with the nearest source
+ * images taken out analytically) and for short waves (the L table then covers k0 R <= 60,
+ * k0 |z + zeta| <= 40 and L's large-distance expansion serves beyond). Should a grid ever exceed the
+ * set-up budget, direct evaluation of the same integrals (exact to rounding, ~40 us) is the fallback.
  *
  * Accuracy target: |G - G_exact| <= 1e-6 |G|, |grad G - exact| <= 1e-5 |grad G| everywhere
  * except within 1e-6 m of the singular points; never NaN or Inf for finite input. Where G or its
