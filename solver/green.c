@@ -552,7 +552,9 @@ static int build_tables(gf_green *g, gf_error *err)
     double Rt = 4.0 * h;
     g->R_tab = Rt;
     /* S and F: smooth on the scale of h, and of the wavelength while the poles k0, K matter */
-    double dS = h / 64.0;
+    /* short waves: finer, for the near-bed gradients of the remainders (their images are K = inf ones
+     * only to O(k/K)) */
+    double dS = g->kind == KIND_FINITE && !g->two_pole ? h / 96.0 : h / 64.0;
     if (g->kind == KIND_FINITE && g->two_pole) dS = fmin(dS, 0.08 / k0);
     rc = gf_green_grid_build(&g->tS.gx, 0.0, Rt, dS, 0.0, dS, INFINITY, dS, TABLE_MAX_NODES, err);
     if (!rc) rc = gf_green_grid_build(&g->tS.gy, 0.0, 2.0 * h, dS, 0.0, dS, INFINITY, dS, TABLE_MAX_NODES, err);

@@ -2,6 +2,7 @@
  * one thread, finite depth h = 16 m and deep water, points drawn the way a ship mesh draws them
  * (field and source points in a 50 m x 10 m x 6 m box under the free surface: R up to ~50 m,
  * depths 0 to 6 m), periods 2 to 20 s; the per-frequency set-up (gf_green_alloc) timed separately.
+ * Also the BEM's two limits at h = 16 m, K = inf (w = inf) and K = 0 (w = 0), on the same points.
  * Targets: < 100 ns per finite-depth evaluation after < 0.2 s set-up per frequency.
  * Figures only: no pass/fail. GF_BENCH_N sets the evaluations per frequency (default 200000). */
 #include <math.h>
