@@ -60,6 +60,7 @@ typedef struct stats {
     int n, fails;
     int nfloor_g, nfloor_d; /* points that passed only by the absolute floor */
     double worst_g, worst_grad;
+    double floor_g, floor_d; /* largest share of the absolute floor used by the points that need it (error beyond the relative bound / floor) */
 } stats;
 
 static void compare_point(const gf_green *g, const double x[3], const double xi[3], stats *st)
@@ -83,8 +84,14 @@ static void compare_point(const gf_green *g, const double x[3], const double xi[
     double fg = 1e-9 * sg, fd = 1e-7 * (sd + cabs(Gr) / hypot(R, x[2] - xi[2]));
     int ok = rc == 0 && rr == 0 && isfinite(creal(G)) && isfinite(cimag(G)) && eg <= 1e-6 * cabs(Gr) + fg &&
              ed <= 1e-5 * gradnorm(dGr) + fd;
-    if (eg > 1e-6 * cabs(Gr)) st->nfloor_g++;
-    if (ed > 1e-5 * gradnorm(dGr)) st->nfloor_d++;
+    if (eg > 1e-6 * cabs(Gr)) {
+        st->nfloor_g++;
+        st->floor_g = fmax(st->floor_g, (eg - 1e-6 * cabs(Gr)) / fg);
+    }
+    if (ed > 1e-5 * gradnorm(dGr)) {
+        st->nfloor_d++;
+        st->floor_d = fmax(st->floor_d, (ed - 1e-5 * gradnorm(dGr)) / fd);
+    }
     /* worst relative errors among the points where G (gradient) is well above its floor */
     if (cabs(Gr) > 1e3 * fg && rel_g > st->worst_g) st->worst_g = rel_g;
     if (gradnorm(dGr) > 1e3 * fd && rel_d > st->worst_grad) st->worst_grad = rel_d;
@@ -100,15 +107,16 @@ static void compare_point(const gf_green *g, const double x[3], const double xi[
 
 static void print_stats(const char *name, const stats *st)
 {
-    print_message("%-40s %5d points: worst rel G %.2e, grad %.2e; %d (G) and %d (grad) within the floor only, %d outside\n",
-                  name, st->n, st->worst_g, st->worst_grad, st->nfloor_g, st->nfloor_d, st->fails);
+    print_message("%-40s %5d points: worst rel G %.2e, grad %.2e; %d (G) and %d (grad) within the floor only (using at most "
+                  "%.2f / %.2f of it), %d outside\n",
+                  name, st->n, st->worst_g, st->worst_grad, st->nfloor_g, st->nfloor_d, st->floor_g, st->floor_d, st->fails);
 }
 
 /* npoints() points in groups of 30 per frequency (a gf_green per frequency, as the BEM uses it) */
 static void run_regime(const regime *rg, unsigned long long seed)
 {
     rng_state = seed;
-    stats st = {0, 0, 0, 0, 0.0, 0.0};
+    stats st = {0, 0, 0, 0, 0.0, 0.0, 0.0, 0.0};
     int n = npoints();
     gf_green *g = NULL;
     double h = 0, K = 0, L = 1;
@@ -192,7 +200,7 @@ static void test_green_tug_case(void **state)
 {
     (void)state;
     rng_state = 601;
-    stats st = {0, 0, 0, 0, 0.0, 0.0};
+    stats st = {0, 0, 0, 0, 0.0, 0.0, 0.0, 0.0};
     gf_green *g = NULL;
     for (int i = 0; i < npoints(); i++) {
         if (i % 30 == 0) {
@@ -220,7 +228,7 @@ static void test_green_tug_limits(void **state)
     const double Ks[2] = {0.0, INFINITY};
     for (int k = 0; k < 2; k++) {
         rng_state = 701 + k;
-        stats st = {0, 0, 0, 0, 0.0, 0.0};
+        stats st = {0, 0, 0, 0, 0.0, 0.0, 0.0, 0.0};
         gf_error err = {0};
         gf_green *g = gf_green_alloc(16.0, Ks[k], &err);
         assert_non_null(g);
