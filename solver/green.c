@@ -491,12 +491,12 @@ static int build_bessel_j(gf_green *g, gf_error *err)
 static inline void bessel_j01(const gf_green *g, double x, double *J0, double *J1)
 {
     double p = x * g->jinv;
-    int i = (int)p;
-    if (i >= g->jn - 1) {
+    if (!(p < g->jn - 1)) { /* beyond the table (and before any int conversion could overflow) */
         *J0 = j0(x);
         *J1 = j1(x);
         return;
     }
+    int i = (int)p;
     double u = p - i, u2 = u * u, u3 = u2 * u, hx = 1.0 / g->jinv;
     double h0 = 2 * u3 - 3 * u2 + 1, h1 = 1 - h0, g0 = (u3 - 2 * u2 + u) * hx, g1 = (u3 - u2) * hx;
     const double *a = g->jtab + 4 * i, *b = a + 4;
