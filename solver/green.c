@@ -762,7 +762,7 @@ gf_green *gf_green_alloc(double depth, double K, gf_error *err)
         return NULL;
     }
     if (!g->use_tables && g->R_john > h) {
-        /* no tables (grids beyond the set-up budget, or K = 0, inf): direct evaluation, cheapest with
+        /* no tables (grids beyond the set-up budget): direct evaluation, cheapest with
          * John's series from R = h on and a k rule that only has to resolve J0(kR) up to R = h */
         g->R_john = h;
         g->nk = 0;
