@@ -188,7 +188,12 @@ void gf_sim_release(gf_sim *s)
 
 int gf_hydro_cache_key(const gf_case *c, char hex[65], gf_error *err)
 {
-    static const char *sections[] = {"environment.", "ship.", "mesh.", "bem.", NULL};
+    /* Every section that feeds the mesh, the hydrostatics or the BEM: the hull form (tug.*) and
+     * the CAD import (cad.*) as well as the mesh and BEM keys. bem.threads is left out: the BEM
+     * gives the same numbers on any number of threads (deterministic reductions), so a cached
+     * file is valid whatever it was computed with. */
+    static const char *sections[] = {"environment.", "ship.", "mesh.", "bem.", "tug.", "cad.", NULL};
+    static const char *neutral[] = {"bem.threads", NULL};
     gf_sha256 h;
     gf_sha256_init(&h);
     const char *v = "gyroflume " GF_VERSION "\n";
@@ -199,6 +204,8 @@ int gf_hydro_cache_key(const gf_case *c, char hex[65], gf_error *err)
         int feeds = 0;
         for (int q = 0; sections[q]; q++)
             feeds |= strncmp(k[i].name, sections[q], strlen(sections[q])) == 0;
+        for (int q = 0; neutral[q]; q++)
+            feeds &= strcmp(k[i].name, neutral[q]) != 0;
         if (!feeds)
             continue;
         char line[1200];

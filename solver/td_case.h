@@ -28,8 +28,11 @@ typedef struct gf_sim {
 
 /* hydro_path overrides sim.hydro when not NULL. gyro_on = 0 runs with the gyro off (spin 0, gimbal locked). */
 /* Cache key of the hydro.h5 a case needs: SHA-256 (hex) of every key of the sections that
- * feed the mesh and the BEM (environment, ship, mesh, bem) with its effective value, of the
- * mesh file's contents when mesh.source is a file, and of the program version. */
+ * feed the mesh and the BEM (environment, ship, mesh, bem, tug, cad; not bem.threads, which
+ * does not change the numbers) with its effective value, of the mesh file's contents when
+ * mesh.source is a file or CAD, and of the program version (GF_VERSION: a new release
+ * recomputes; a development build of the same version reuses the file). Keys of waves.*,
+ * gyro.*, sim.*, paper.* and study.* do not enter, so sweeps over them share one hydro.h5. */
 int gf_hydro_cache_key(const gf_case *c, char hex[65], gf_error *err);
 
 int gf_sim_setup(const gf_case *c, const char *hydro_path, int gyro_on, gf_sim *s, gf_error *err);
