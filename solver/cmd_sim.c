@@ -12,6 +12,7 @@
 #include "solver/run_h5.h"
 #include "solver/td_case.h"
 #include "bodies/paper_model.h"
+#include "solver/td_paper.h"
 
 static const char usage[] =
     "usage: gyroflume sim [CASE.cfg] [-o run.h5] [--set key=value]... [--json] [--quiet]\n"
@@ -54,6 +55,17 @@ static int run_paper(const gf_cli *cli, const gf_case *c, gf_error *err)
     int rc = gf_paper_model_params_from_case(c, &pp, err);
     if (rc)
         return rc;
+    /* paper.slope_hydro: the effective wave slope from the hull's BEM roll excitation */
+    gf_paper_slope slope;
+    int from_bem = 0;
+    rc = gf_paper_slope_from_case(c, &pp, &slope, &from_bem, err);
+    if (rc)
+        return rc;
+    if (from_bem && !cli->quiet && !cli->json)
+        printf("effective wave slope factor r = |X_4| / (C44 k) = %.6g N m/m / (%.6g N m/rad x %.6g 1/m) = %.4f\n"
+               "  (T = %g s, heading %g deg, %s)\n",
+               slope.roll_excitation, slope.c44, slope.wavenumber, slope.factor, pp.wave_period, slope.heading,
+               slope.hydro);
     gf_paper_result pr;
     memset(&pr, 0, sizeof pr);
     double wall0 = gf_wall_time();
