@@ -123,11 +123,61 @@ static void test_gyro_off_same_sea(void **state)
     gf_case_free(&c);
 }
 
+/* Issue 5's checks before a run, through a case and a hydro.h5 file: a hydro.h5 whose roll
+ * was not solved (no added mass, damping or excitation in mode 4) with roll among sim.modes,
+ * and a time step that does not divide the controller period. Both fail in gf_sim_setup,
+ * before any step, with a message that names the cause. */
+static void test_setup_errors(void **state)
+{
+    (void)state;
+    gf_error err = {0};
+    gf_analytic_ship ship;
+    gf_analytic_ship_default(&ship);
+    gf_hydro *h = NULL;
+    assert_int_equal(gf_analytic_hydro(&ship, &h, &err), 0);
+    for (int f = 0; f < h->nfreq; f++)
+        for (int j = 0; j < 6; j++) {
+            h->added_mass[gf_hydro_ij(f, 3, j)] = h->added_mass[gf_hydro_ij(f, j, 3)] = 0.0;
+            h->damping[gf_hydro_ij(f, 3, j)] = h->damping[gf_hydro_ij(f, j, 3)] = 0.0;
+        }
+    for (int j = 0; j < 6; j++)
+        h->added_mass_inf[3 * 6 + j] = h->added_mass_inf[j * 6 + 3] = 0.0;
+    char path[512];
+    snprintf(path, sizeof path, "%s/no_roll.h5", gf_test_tmpdir());
+    if (gf_hydro_write_h5(path, h, NULL, &err))
+        fail_msg("write hydro.h5: %s", err.message);
+    gf_hydro_free(&h);
+    gf_case *c = load(path);
+    assert_int_equal(gf_case_set(c, "sim.modes=[2, 3, 4]", &err), 0);
+    gf_sim s;
+    assert_int_not_equal(gf_sim_setup(c, NULL, 1, &s, &err), 0);
+    assert_non_null(strstr(err.message, "roll"));
+    assert_non_null(strstr(err.message, "missing from hydro.h5"));
+    gf_case_free(&c);
+    gf_error_clear(&err);
+
+    /* 0.03 s does not divide the 0.01 s controller period (100 Hz) */
+    c = load("analytic");
+    assert_int_equal(gf_case_set(c, "sim.dt=0.03", &err), 0);
+    assert_int_not_equal(gf_sim_setup(c, NULL, 1, &s, &err), 0);
+    assert_non_null(strstr(err.message, "controller period"));
+    gf_case_free(&c);
+    gf_error_clear(&err);
+    /* ...nor does 0.004 s divide a 30 Hz controller's 0.0333 s */
+    c = load("analytic");
+    assert_int_equal(gf_case_set(c, "sim.dt=0.004", &err), 0);
+    assert_int_equal(gf_case_set(c, "gyro.controller_rate=30.0", &err), 0);
+    assert_int_not_equal(gf_sim_setup(c, NULL, 1, &s, &err), 0);
+    assert_non_null(strstr(err.message, "controller period"));
+    gf_case_free(&c);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_hydro_h5_round_trip_run),
         cmocka_unit_test(test_gyro_off_same_sea),
+        cmocka_unit_test(test_setup_errors),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
