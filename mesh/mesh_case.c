@@ -37,6 +37,24 @@ int gf_mesh_from_case(const gf_case *c, gf_mesh **out, gf_error *err)
             rc = gf_mesh_read_stl(path, gf_case_double(c, "mesh.stl_tolerance"), out, err);
         else
             rc = gf_mesh_read(path, out, err);
+        const char *lid_path = gf_case_string(c, "mesh.lid_file");
+        if (rc == GF_OK && lid_path && lid_path[0]) { /* the lid from its own file, as HAMS keeps it */
+            gf_mesh *lid = NULL, *both = NULL;
+            rc = gf_mesh_read(lid_path, &lid, err);
+            for (int i = 0; rc == GF_OK && i < lid->npanel; i++)
+                if (lid->part[i] != GF_PART_LID)
+                    rc = GF_ERROR(err, GF_EINVAL, "%s: panel %d is not on z = 0 (mesh.lid_file holds lid panels only)",
+                                  lid_path, i + 1);
+            if (rc == GF_OK && lid->symmetry != (*out)->symmetry)
+                rc = GF_ERROR(err, GF_EINVAL, "%s: its symmetry differs from that of %s", lid_path, path);
+            if (rc == GF_OK && (both = gf_mesh_concat(*out, lid, err)) == NULL)
+                rc = err->code;
+            gf_mesh_free(&lid);
+            if (rc == GF_OK) {
+                gf_mesh_free(out);
+                *out = both;
+            }
+        }
         if (rc == GF_OK && gf_case_bool(c, "mesh.cut_waterline")) { /* keep what is below z = 0 */
             gf_mesh *cut = NULL;
             rc = gf_mesh_cut_waterline(*out, &cut, err);
@@ -58,6 +76,14 @@ int gf_mesh_from_case(const gf_case *c, gf_mesh **out, gf_error *err)
         rc = gf_mesh_sphere(gf_case_double(c, "mesh.radius"), gf_case_double(c, "mesh.depth"), size, &opt, out, err);
     } else if (strcmp(source, "cylinder") == 0) {
         rc = gf_mesh_cylinder(gf_case_double(c, "mesh.radius"), gf_case_double(c, "mesh.draft"), size, &opt, out, err);
+    } else if (strcmp(source, "compound_cylinder") == 0) {
+        double radius[GF_COMPOUND_MAX], draft[GF_COMPOUND_MAX];
+        int nr = gf_case_doubles(c, "mesh.radii", radius, GF_COMPOUND_MAX);
+        int nd = gf_case_doubles(c, "mesh.drafts", draft, GF_COMPOUND_MAX);
+        if (nr != nd)
+            return GF_ERROR(err, GF_EINVAL, "mesh.source = \"compound_cylinder\": %d mesh.radii but %d mesh.drafts "
+                            "(expected one draft per radius)", nr, nd);
+        rc = gf_mesh_compound_cylinder(nr, radius, draft, size, &opt, out, err);
     } else if (strcmp(source, "box") == 0) {
         rc = gf_mesh_box(gf_case_double(c, "mesh.length"), gf_case_double(c, "mesh.breadth"),
                          gf_case_double(c, "mesh.draft"), size, &opt, out, err);
@@ -72,7 +98,7 @@ int gf_mesh_from_case(const gf_case *c, gf_mesh **out, gf_error *err)
             return GF_ERROR(err, GF_EINVAL, "mesh.source = \"cad\" needs mesh.file (a .step, .iges or .brep file)");
         rc = gf_cad_mesh(path, size, gf_case_double(c, "cad.waterplane_z"), out, err);
     } else {
-        return GF_ERROR(err, GF_EINVAL, "mesh.source = \"%s\": expected tug, hemisphere, sphere, cylinder, box, file or cad",
+        return GF_ERROR(err, GF_EINVAL, "mesh.source = \"%s\": expected tug, hemisphere, sphere, cylinder, compound_cylinder, box, file or cad",
                         source);
     }
     if (rc != GF_OK && strcmp(source, "file") != 0) /* file errors already name the file */
