@@ -196,7 +196,7 @@ static const gf_case_key schema[] = {
      "paper model: Cb on length overall for the displacement when ship.mass = 0"},
     {"paper.slope_factor", GF_KEY_DOUBLE, "1.0", 0, 10, NULL, "", "paper model: effective wave slope factor r"},
     {"paper.slope_hydro", GF_KEY_STRING, "\"\"", 0, 0, NULL, "",
-     "paper model: derive r = |X_4| / (C44 k) from this hydro.h5, or from the cached hydro.h5 of this case file "
+     "paper model: derive r = abs(X_4) / (C44 k) at waves.period from this hydro.h5, or from the cached hydro.h5 of this case file "
      "(.cfg, as gyroflume run caches it); \"\" = use paper.slope_factor"},
     {"paper.slope_cache", GF_KEY_STRING, "\"gyroflume-cache\"", 0, 0, NULL, "",
      "paper model: cache folder for a paper.slope_hydro case file (gyroflume run --cache)"},
