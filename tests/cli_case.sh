@@ -6,9 +6,9 @@ fail() { echo "FAIL: $*"; exit 1; }
 $g case --help | grep -q "usage: gyroflume case" || fail "--help"
 $g case cases/tug.cfg --quiet || fail "tug.cfg is not valid"
 h1=$($g case cases/tug.cfg | sed -n 's/^# sha256 //p')
-h2=$($g case cases/tug.cfg --set mesh.size=1.0 | sed -n 's/^# sha256 //p')
+h2=$($g case cases/tug.cfg --set mesh.size=0.75 | sed -n 's/^# sha256 //p')
 [ -n "$h1" ] && [ "$h1" != "$h2" ] || fail "--set does not change the hash ($h1 $h2)"
-$g case cases/tug.cfg --set mesh.size=1.0 | grep -q "size = 1.0;" || fail "--set value not in text"
+$g case cases/tug.cfg --set mesh.size=0.75 | grep -q "size = 0.75;" || fail "--set value not in text"
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 printf 'mesh = {\n  size = 0.5;\n  colour = "red";\n};\n' > "$tmp/bad.cfg"
 out=$($g case "$tmp/bad.cfg" 2>&1); rc=$?
