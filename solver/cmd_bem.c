@@ -115,7 +115,8 @@ int gf_cmd_bem(int argc, char **argv)
     gf_cli_init(&cli, "bem", usage);
     char setbuf[NSETBUF][16384];
     int nbuf = 0;
-    const char *wamit = NULL;
+    const char *wamit = NULL, *cog_option = NULL;
+    double cog_given[3] = {0.0, 0.0, 0.0};
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
         const char *key = NULL, *fmt = "%s=%s";
@@ -163,6 +164,10 @@ int gf_cmd_bem(int argc, char **argv)
                     return gf_cli_usage_error(&cli, "%s: %s", a, e.message);
                 if (!strcmp(key, "ship.cog") && n != 3)
                     return gf_cli_usage_error(&cli, "--cog needs x,y,z (got %d numbers)", n);
+                if (!strcmp(key, "ship.cog")) { /* taken as it is, not moved by ship.gm_t */
+                    cog_option = a;
+                    memcpy(cog_given, x, sizeof cog_given);
+                }
                 val[0] = '\0';
                 for (int k = 0; k < n; k++) {
                     char one[40];
@@ -254,15 +259,24 @@ int gf_cmd_bem(int argc, char **argv)
     gf_hydrostatics hs;
     if ((rc = gf_hydrostatics_compute(mesh, &hs, &err)))
         goto done;
-    double rho = gf_case_double(c, "environment.rho"), g = gf_case_double(c, "environment.g");
-    double cog[3], ref[3];
-    gf_case_doubles(c, "ship.cog", cog, 3);
-    if (gf_case_doubles(c, "ship.reference_point", ref, 3) != 3)
-        memcpy(ref, cog, sizeof ref);
-    double mass = gf_case_double(c, "ship.mass");
+    /* The CoG by the rule of `gyroflume mesh` (gf_mesh_case_stability): --cog as given; else
+     * ship.cog with its height from ship.gm_t when that is set (the paper gives GM, not KG),
+     * on the vertical through the centre of buoyancy; else ship.cog (default the origin). */
+    double rho, g, cog[3], ref[3];
+    int have_cog = 0;
     gf_stability st;
-    if ((rc = gf_hydrostatics_stability(&hs, rho, g, mass, cog, ref, &st, &err)))
+    if ((rc = gf_mesh_case_stability(c, &hs, cog_option ? cog_given : NULL, 0.0, 0.0, &have_cog, &st, &rho, &g,
+                                     &err)))
         goto done;
+    if (!have_cog) {
+        gf_case_doubles(c, "ship.cog", cog, 3);
+        if (gf_case_doubles(c, "ship.reference_point", ref, 3) != 3)
+            memcpy(ref, cog, sizeof ref);
+        if ((rc = gf_hydrostatics_stability(&hs, rho, g, gf_case_double(c, "ship.mass"), cog, ref, &st, &err)))
+            goto done;
+    }
+    memcpy(cog, st.cog, sizeof cog);
+    memcpy(ref, st.ref, sizeof ref);
 
     gf_bem_options o;
     gf_bem_options_init(&o);

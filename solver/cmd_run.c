@@ -8,8 +8,6 @@
 #include <unistd.h>
 
 #include "cases/case.h"
-#include "mesh/hydrostatics.h"
-#include "mesh/mesh_case.h"
 #include "solver/cli.h"
 #include "solver/commands.h"
 #include "solver/json.h"
@@ -42,31 +40,6 @@ static const char usage[] =
     "  --quiet          no progress, no notes\n";
 
 void gf_sim_print_summary(gf_json *j, const char *key, const gf_td_summary *s);
-
-/* The centre of gravity the case implies, by the rule of `gyroflume mesh`
- * (gf_mesh_case_stability: ship.cog, its z from ship.gm_t when that is set; x, y on the
- * vertical through the centre of buoyancy unless ship.cog gives them). `gyroflume bem` takes
- * ship.cog as it stands (z = 0 when only ship.gm_t is given), so run hands it this CoG
- * explicitly: the hydro.h5 then has the restoring of the case's GM_T and its reference point
- * at that CoG. *have = 0 when the case gives neither ship.cog nor ship.gm_t. */
-static int case_cog(const gf_case *c, double cog[3], int *have, gf_error *err)
-{
-    *have = 0;
-    gf_mesh *mesh = NULL;
-    int rc = gf_mesh_from_case(c, &mesh, err);
-    if (rc)
-        return rc;
-    gf_hydrostatics hs;
-    rc = gf_hydrostatics_compute(mesh, &hs, err);
-    gf_stability st;
-    double rho, g;
-    if (rc == GF_OK)
-        rc = gf_mesh_case_stability(c, &hs, NULL, 0.0, 0.0, have, &st, &rho, &g, err);
-    if (rc == GF_OK && *have)
-        memcpy(cog, st.cog, sizeof st.cog);
-    gf_mesh_free(&mesh);
-    return rc;
-}
 
 static int run_one(const gf_cli *cli, const gf_case *c, const char *hydro, int gyro_on, const char *out,
                    double anti, gf_td_summary *sum, gf_error *err)
@@ -138,12 +111,7 @@ int gf_cmd_run(int argc, char **argv)
 #ifdef GF_HAVE_BEM
             /* gyroflume bem with the same case and overrides, into the cache. */
             char *bargv[10 + 2 * GF_CLI_SET_MAX];
-            char cogset[200];
-            double cog[3] = {0.0, 0.0, 0.0};
-            int have_cog = 0;
-            rc = case_cog(c, cog, &have_cog, &err);
-            if (rc)
-                gf_error_prefix(&err, "the centre of gravity for the BEM");
+            /* gyroflume bem places the CoG by the case's ship.gm_t as gyroflume mesh does */
             int n = 0;
             bargv[n++] = "bem";
             if (input)
@@ -154,11 +122,6 @@ int gf_cmd_run(int argc, char **argv)
             for (int k = 0; k < cli.nset; k++) {
                 bargv[n++] = "--set";
                 bargv[n++] = (char *)cli.set[k];
-            }
-            if (have_cog) {
-                snprintf(cogset, sizeof cogset, "ship.cog=[%.17g, %.17g, %.17g]", cog[0], cog[1], cog[2]);
-                bargv[n++] = "--set";
-                bargv[n++] = cogset;
             }
             bargv[n] = NULL;
             if (rc == GF_OK) {
