@@ -1,0 +1,177 @@
+/* The tug with all its appendages (cases/tug.cfg, 16 m depth): the consistency checks of
+ * issue 4 (solver/bem_checks.h) and the mesh convergence of roll.
+ *   - A and B symmetric (|A_ij - A_ji| <= 1e-3 max|A|), B positive semi-definite;
+ *   - excitation by diffraction = by the Haskind relation (target 1 %);
+ *   - damping = energy flux from the diffraction excitation over 36 headings, and from the
+ *     Haskind (far-field) excitation of the radiation potentials over 72 headings (target 1 %);
+ *   - with three sizes or more: A44, B44 and |X4| in beam seas (heading 90) per frequency,
+ *     the observed order (Richardson, postproc/convergence.h) on the effective panel size
+ *     sqrt(wetted area / panels), the extrapolated value and the change between the finest two.
+ * Reference point: the centre of gravity with KG from the case's GM_T (gf_mesh_case_stability).
+ * The w = 0 / w = inf limits are not solved. CPU time is process CPU time (run with
+ * OMP_NUM_THREADS=1 on a loaded machine).
+ * Usage: bench_bem_checks [--omega w1,w2,...] [--panels-across N] [size ...]   (default: size 2 m,
+ *        w = 1.0, 1.65, 2.2 rad/s, i.e. T = 6.3, 3.8 (roll resonance), 2.9 s) */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "cases/case.h"
+#include "mesh/hydrostatics.h"
+#include "mesh/mesh_case.h"
+#include "postproc/convergence.h"
+#include "solver/bem.h"
+#include "solver/bem_checks.h"
+
+#define NHEAD 36
+#define NFAR 72
+#define MAXF 16
+#define MAXS 8
+
+static double cpu_now(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    return t.tv_sec + 1e-9 * t.tv_nsec;
+}
+
+static const char *mode_name[6] = {"surge", "sway", "heave", "roll", "pitch", "yaw"};
+
+int main(int argc, char **argv)
+{
+    double sizes[MAXS], omega[MAXF] = {1.0, 1.65, 2.2};
+    int ns = 0, nf = 3, across = 0;
+    for (int a = 1; a < argc; a++) {
+        if (!strcmp(argv[a], "--omega") && a + 1 < argc) {
+            nf = 0;
+            for (char *s = strtok(argv[++a], ","); s && nf < MAXF; s = strtok(NULL, ","))
+                omega[nf++] = atof(s);
+        } else if (!strcmp(argv[a], "--panels-across") && a + 1 < argc)
+            across = atoi(argv[++a]);
+        else if (ns < MAXS)
+            sizes[ns++] = atof(argv[a]);
+    }
+    if (ns == 0)
+        sizes[ns++] = 2.0;
+    double hd[NHEAD];
+    for (int b = 0; b < NHEAD; b++)
+        hd[b] = b * 360.0 / NHEAD;
+    int b90 = 9; /* heading 90 deg: beam seas from starboard */
+    double heff[MAXS], A44[MAXS][MAXF], B44[MAXS][MAXF], X4[MAXS][MAXF];
+    printf("bench_bem_checks: tug, %d headings (every %g deg) for the energy relation, %d for the far field\n", NHEAD,
+           360.0 / NHEAD, NFAR);
+    for (int s = 0; s < ns; s++) {
+        gf_error err = {0};
+        gf_case *c = gf_case_alloc(&err);
+        char set[64];
+        snprintf(set, sizeof set, "mesh.size=%.17g", sizes[s]);
+        if (!c || gf_case_load_file(c, GF_SOURCE_DIR "/cases/tug.cfg", &err) || gf_case_set(c, set, &err)) {
+            fprintf(stderr, "bench_bem_checks: %s\n", err.message);
+            return 1;
+        }
+        if (across > 0) {
+            snprintf(set, sizeof set, "tug.panels_across=%d", across);
+            if (gf_case_set(c, set, &err)) {
+                fprintf(stderr, "bench_bem_checks: %s\n", err.message);
+                return 1;
+            }
+        }
+        gf_mesh *m = NULL;
+        gf_hydrostatics hs;
+        gf_stability st;
+        int have_cog = 0;
+        double rho, g;
+        double t0 = cpu_now();
+        if (gf_mesh_from_case(c, &m, &err) || gf_hydrostatics_compute(m, &hs, &err) ||
+            gf_mesh_case_stability(c, &hs, NULL, 0, 0, &have_cog, &st, &rho, &g, &err)) {
+            fprintf(stderr, "bench_bem_checks: size %g: %s\n", sizes[s], err.message);
+            return 1;
+        }
+        double t_mesh = cpu_now() - t0;
+        gf_bem_options o;
+        gf_bem_options_init(&o);
+        o.rho = rho;
+        o.g = g;
+        o.depth = gf_case_double(c, "environment.depth");
+        memcpy(o.ref, st.cog, sizeof o.ref);
+        o.nfreq = nf;
+        o.omega = omega;
+        o.nheading = NHEAD;
+        o.heading = hd;
+        o.limits = 0;
+        o.keep_solution = 1;
+        gf_bem_result *r = NULL;
+        t0 = cpu_now();
+        if (gf_bem_solve(m, &o, &r, &err)) {
+            fprintf(stderr, "bench_bem_checks: size %g: %s\n", sizes[s], err.message);
+            return 1;
+        }
+        double t_bem = cpu_now() - t0, area = 0;
+        for (int q = 0; q < r->npanel_wetted; q++)
+            area += r->mesh->area[q];
+        heff[s] = sqrt(area / r->npanel_wetted);
+        printf("\nsize %g m: %d wetted panels (effective size %.3f m), %d lid (%d dropped), %d unknowns x %d "
+               "block(s), depth %g m, ref (%.3f, %.3f, %.3f)\n",
+               sizes[s], r->npanel_wetted, heff[s], r->nlid, r->nlid_dropped, r->nunknown, r->nblock, o.depth,
+               o.ref[0], o.ref[1], o.ref[2]);
+        printf("  CPU time: mesh %.1f s, BEM %.1f s (%.1f s per frequency; assembly %.1f s, solve %.1f s wall)\n",
+               t_mesh, t_bem, t_bem / nf, r->time_assembly, r->time_solve);
+        for (int f = 0; f < nf; f++) {
+            gf_bem_consistency k;
+            double t1 = cpu_now();
+            if (gf_bem_consistency_at(r, f, NFAR, &k, &err)) {
+                fprintf(stderr, "bench_bem_checks: %s\n", err.message);
+                return 1;
+            }
+            double t_chk = cpu_now() - t1;
+            double wh, we, wf;
+            gf_bem_consistency_worst(&k, 0.01, &wh, &we, &wf);
+            printf("  w %.3f rad/s (T %.2f s, k %.4f, kh %.2f): |A_ij-A_ji|/max|A| %.2e %s, |B_ij-B_ji|/max|B| "
+                   "%.2e %s, eig_min(B)/eig_max %+.1e %s (checks %.2f s CPU)\n",
+                   omega[f], 2 * M_PI / omega[f], k.wavenumber, k.wavenumber * o.depth, k.symmetry_added_mass,
+                   k.symmetry_added_mass <= 1e-3 ? "ok" : "MISSED", k.symmetry_damping,
+                   k.symmetry_damping <= 1e-3 ? "ok" : "MISSED", k.damping_eig_min,
+                   k.damping_eig_min >= -1e-6 ? "ok" : "MISSED", t_chk);
+            for (int i = 0; i < 6; i++)
+                printf("    %-5s max|X| %10.4g  Haskind %7.3f%%   B_jj %11.4g  energy %+8.3f%%  far field %+8.3f%%\n",
+                       mode_name[i], k.excitation_scale[i], 100 * k.haskind_error[i], k.damping_diag[i],
+                       100 * k.energy_error[i], 100 * k.farfield_error[i]);
+            printf("    worst over modes >= 1%% of their kind: Haskind %.3f%% %s, energy %.3f%% %s, far field %.3f%% "
+                   "%s; whole matrix vs energy %.2e, vs far field %.2e of max B_jj\n",
+                   100 * wh, wh <= 0.01 ? "ok" : "MISSED", 100 * we, we <= 0.01 ? "ok" : "MISSED", 100 * wf,
+                   wf <= 0.01 ? "ok" : "MISSED", k.energy_matrix_error, k.farfield_matrix_error);
+            const gf_hydro *h = r->hydro;
+            A44[s][f] = h->added_mass[gf_hydro_ij(f, 3, 3)];
+            B44[s][f] = h->damping[gf_hydro_ij(f, 3, 3)];
+            X4[s][f] = cabs(h->excitation[gf_hydro_fhm(h, f, b90, 3)]);
+            printf("RESULT size %g panels %d heff %.4f w %.4f A44 %.6e B44 %.6e |X4(90)| %.6e\n", sizes[s],
+                   r->npanel_wetted, heff[s], omega[f], A44[s][f], B44[s][f], X4[s][f]);
+        }
+        fflush(stdout);
+        gf_bem_result_free(&r);
+        gf_mesh_free(&m);
+        gf_case_free(&c);
+    }
+    if (ns >= 3) {
+        printf("\nconvergence (three finest sizes %g, %g, %g m; effective %.3f, %.3f, %.3f m)\n", sizes[ns - 3],
+               sizes[ns - 2], sizes[ns - 1], heff[ns - 3], heff[ns - 2], heff[ns - 1]);
+        const char *qn[3] = {"A44 (kg m^2)", "B44 (N m s)", "|X4| beam (N m/m)"};
+        for (int f = 0; f < nf; f++)
+            for (int q = 0; q < 3; q++) {
+                double hh[3], v[3];
+                for (int k = 0; k < 3; k++) {
+                    hh[k] = heff[ns - 3 + k];
+                    v[k] = q == 0 ? A44[ns - 3 + k][f] : q == 1 ? B44[ns - 3 + k][f] : X4[ns - 3 + k][f];
+                }
+                gf_richardson rr;
+                gf_richardson_estimate(hh, v, &rr);
+                printf("  w %.3f %-18s %12.5g %12.5g %12.5g  %-11s order %5.2f  extrapolated %12.5g  change "
+                       "%.2f%%\n",
+                       omega[f], qn[q], v[0], v[1], v[2], gf_richardson_status_name(rr.status), rr.order,
+                       rr.extrapolated, 100 * rr.rel_change);
+            }
+    }
+    return 0;
+}
