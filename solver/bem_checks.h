@@ -108,4 +108,12 @@ int gf_bem_consistency_at(const gf_bem_result *r, int f, int nfarfield, gf_bem_c
 void gf_bem_consistency_worst(const gf_bem_consistency *c, double significance, double *haskind, double *energy,
                               double *farfield);
 
+/* For `gyroflume bem --json` (solver/bem_checks_json.c, an output edge): the checks at every
+ * frequency of r as the array "consistency" of the object being written, each element
+ * {omega, symmetry_added_mass, symmetry_damping, damping_eig_min, haskind_error[6],
+ * energy_error[6] (null unless the headings cover the circle), farfield_error[6], worst_*}.
+ * Everything is computed before anything is written, so an error leaves j untouched. */
+struct gf_json;
+int gf_bem_consistency_json(struct gf_json *j, const gf_bem_result *r, int nfarfield, gf_error *err);
+
 #endif

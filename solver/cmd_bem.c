@@ -8,6 +8,7 @@
 #include "mesh/hydrostatics.h"
 #include "mesh/mesh_io.h"
 #include "solver/bem.h"
+#include "solver/bem_checks.h"
 #include "solver/cli.h"
 #include "solver/commands.h"
 #include "solver/hydro_h5.h"
@@ -358,6 +359,9 @@ int gf_cmd_bem(int argc, char **argv)
         gf_json_number(&j, "memory_planned_bytes", (double)res->memory_planned);
         gf_json_number(&j, "peak_memory_bytes", peak_memory_bytes());
         gf_json_number(&j, "volume_m3", hs.volume);
+        gf_error cerr = {0}; /* consistency checks of issue 4 (solver/bem_checks.h) */
+        if (gf_bem_consistency_json(&j, res, 72, &cerr))
+            gf_json_string(&j, "consistency_error", cerr.message);
         gf_json_object_end(&j);
         gf_json_finish(&j);
     }
