@@ -163,13 +163,20 @@ void gf_sym6_eig_range(const double M[36], double *lmin, double *lmax)
     *lmax = hi;
 }
 
-static double asym(const double *M)
+static double asym(const double *M, int pair[2])
 {
     double mx = 0, d = 0;
+    pair[0] = 0;
+    pair[1] = 1;
     for (int i = 0; i < 6; i++)
         for (int j = 0; j < 6; j++) {
             mx = fmax(mx, fabs(M[i * 6 + j]));
-            d = fmax(d, fabs(M[i * 6 + j] - M[j * 6 + i]));
+            double e = fabs(M[i * 6 + j] - M[j * 6 + i]);
+            if (e > d && i < j) {
+                d = e;
+                pair[0] = i;
+                pair[1] = j;
+            }
         }
     return mx > 0 ? d / mx : 0;
 }
@@ -200,8 +207,8 @@ int gf_bem_consistency_at(const gf_bem_result *r, int f, int nfarfield, gf_bem_c
     c->wavenumber = gf_wavenumber(w, h->depth, h->g);
     c->group_velocity = gf_group_velocity(w, c->wavenumber, h->depth, h->g);
     const double *A = h->added_mass + gf_hydro_ij(f, 0, 0), *B = h->damping + gf_hydro_ij(f, 0, 0);
-    c->symmetry_added_mass = asym(A);
-    c->symmetry_damping = asym(B);
+    c->symmetry_added_mass = asym(A, c->symmetry_pair[0]);
+    c->symmetry_damping = asym(B, c->symmetry_pair[1]);
     double lo, hi;
     gf_sym6_eig_range(B, &lo, &hi);
     double big = fmax(fabs(lo), fabs(hi));

@@ -79,6 +79,7 @@ typedef struct gf_bem_consistency {
     double group_velocity;        /* C_g (m/s) */
     double symmetry_added_mass;   /* max_ij |A_ij - A_ji| / max_ij |A_ij| (-) */
     double symmetry_damping;      /* max_ij |B_ij - B_ji| / max_ij |B_ij| (-) */
+    int symmetry_pair[2][2];      /* [A, B][i, j]: modes (0-based, i < j) of the largest asymmetry */
     double damping_eig_min;       /* smallest eigenvalue of (B + B^T)/2 over its largest |eigenvalue| (-);
                                      >= 0: B positive semi-definite */
     int nheading;                 /* headings of the BEM (diffraction) compared with Haskind */

@@ -10,7 +10,7 @@
  * Reference point: the centre of gravity with KG from the case's GM_T (gf_mesh_case_stability).
  * The w = 0 / w = inf limits are not solved. CPU time is process CPU time (run with
  * OMP_NUM_THREADS=1 on a loaded machine).
- * Usage: bench_bem_checks [--omega w1,w2,...] [--panels-across N] [size ...]   (default: size 2 m,
+ * Usage: bench_bem_checks [--omega w1,w2,...] [--panels-across N] [--lid default|auto|none] [size ...]   (default: size 2 m,
  *        w = 1.0, 1.65, 2.2 rad/s, i.e. T = 6.3, 3.8 (roll resonance), 2.9 s) */
 #include <math.h>
 #include <stdio.h>
@@ -43,6 +43,7 @@ int main(int argc, char **argv)
 {
     double sizes[MAXS], omega[MAXF] = {1.0, 1.65, 2.2};
     int ns = 0, nf = 3, across = 0;
+    const char *lid = "default";
     for (int a = 1; a < argc; a++) {
         if (!strcmp(argv[a], "--omega") && a + 1 < argc) {
             nf = 0;
@@ -102,6 +103,7 @@ int main(int argc, char **argv)
         o.heading = hd;
         o.limits = 0;
         o.keep_solution = 1;
+        o.lid = !strcmp(lid, "none") ? GF_BEM_LID_NONE : !strcmp(lid, "auto") ? GF_BEM_LID_AUTO : GF_BEM_LID_DEFAULT;
         gf_bem_result *r = NULL;
         t0 = cpu_now();
         if (gf_bem_solve(m, &o, &r, &err)) {
@@ -128,12 +130,16 @@ int main(int argc, char **argv)
             double t_chk = cpu_now() - t1;
             double wh, we, wf;
             gf_bem_consistency_worst(&k, 0.01, &wh, &we, &wf);
-            printf("  w %.3f rad/s (T %.2f s, k %.4f, kh %.2f): |A_ij-A_ji|/max|A| %.2e %s, |B_ij-B_ji|/max|B| "
-                   "%.2e %s, eig_min(B)/eig_max %+.1e %s (checks %.2f s CPU)\n",
+            printf("  w %.3f rad/s (T %.2f s, k %.4f, kh %.2f): |A_ij-A_ji|/max|A| %.2e %s (%d%d), |B_ij-B_ji|/max|B| "
+                   "%.2e %s (%d%d), eig_min(B)/eig_max %+.1e %s (checks %.2f s CPU)\n",
                    omega[f], 2 * M_PI / omega[f], k.wavenumber, k.wavenumber * o.depth, k.symmetry_added_mass,
-                   k.symmetry_added_mass <= 1e-3 ? "ok" : "MISSED", k.symmetry_damping,
-                   k.symmetry_damping <= 1e-3 ? "ok" : "MISSED", k.damping_eig_min,
+                   k.symmetry_added_mass <= 1e-3 ? "ok" : "MISSED", k.symmetry_pair[0][0] + 1,
+                   k.symmetry_pair[0][1] + 1, k.symmetry_damping, k.symmetry_damping <= 1e-3 ? "ok" : "MISSED",
+                   k.symmetry_pair[1][0] + 1, k.symmetry_pair[1][1] + 1, k.damping_eig_min,
                    k.damping_eig_min >= -1e-6 ? "ok" : "MISSED", t_chk);
+            const double *Am = r->hydro->added_mass + gf_hydro_ij(f, 0, 0);
+            int pi = k.symmetry_pair[0][0], pj = k.symmetry_pair[0][1];
+            printf("    A%d%d %.6g  A%d%d %.6g\n", pi + 1, pj + 1, Am[pi * 6 + pj], pj + 1, pi + 1, Am[pj * 6 + pi]);
             for (int i = 0; i < 6; i++)
                 printf("    %-5s max|X| %10.4g  Haskind %7.3f%%   B_jj %11.4g  energy %+8.3f%%  far field %+8.3f%%\n",
                        mode_name[i], k.excitation_scale[i], 100 * k.haskind_error[i], k.damping_diag[i],
