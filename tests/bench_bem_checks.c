@@ -5,8 +5,11 @@
  *   - damping = energy flux from the diffraction excitation over 36 headings, and from the
  *     Haskind (far-field) excitation of the radiation potentials over 72 headings (target 1 %);
  *   - with three sizes or more: A44, B44 and |X4| in beam seas (heading 90) per frequency,
- *     the observed order (Richardson, postproc/convergence.h) on the effective panel size
- *     sqrt(wetted area / panels), the extrapolated value and the change between the finest two.
+ *     the observed order (Richardson, postproc/convergence.h) on the NOMINAL panel size
+ *     mesh.size, the extrapolated value and the change between the finest two. (The effective
+ *     size sqrt(wetted area / panels) hardly changes for the tug, 0.357 / 0.349 / 0.305 m at
+ *     2 / 1 / 0.5 m, because the thin appendages keep tug.panels_across panels at every size;
+ *     on it every sequence looks divergent.)
  * Reference point: the centre of gravity with KG from the case's GM_T (gf_mesh_case_stability).
  * The w = 0 / w = inf limits are not solved. CPU time is process CPU time (run with
  * OMP_NUM_THREADS=1 on a loaded machine).
@@ -161,14 +164,14 @@ int main(int argc, char **argv)
         gf_case_free(&c);
     }
     if (ns >= 3) {
-        printf("\nconvergence (three finest sizes %g, %g, %g m; effective %.3f, %.3f, %.3f m)\n", sizes[ns - 3],
+        printf("\nconvergence on the nominal size (three finest %g, %g, %g m; effective %.3f, %.3f, %.3f m)\n", sizes[ns - 3],
                sizes[ns - 2], sizes[ns - 1], heff[ns - 3], heff[ns - 2], heff[ns - 1]);
         const char *qn[3] = {"A44 (kg m^2)", "B44 (N m s)", "|X4| beam (N m/m)"};
         for (int f = 0; f < nf; f++)
             for (int q = 0; q < 3; q++) {
                 double hh[3], v[3];
                 for (int k = 0; k < 3; k++) {
-                    hh[k] = heff[ns - 3 + k];
+                    hh[k] = sizes[ns - 3 + k];
                     v[k] = q == 0 ? A44[ns - 3 + k][f] : q == 1 ? B44[ns - 3 + k][f] : X4[ns - 3 + k][f];
                 }
                 gf_richardson rr;
