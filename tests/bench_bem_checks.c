@@ -117,10 +117,10 @@ int main(int argc, char **argv)
         for (int q = 0; q < r->npanel_wetted; q++)
             area += r->mesh->area[q];
         heff[s] = sqrt(area / r->npanel_wetted);
-        printf("\nsize %g m: %d wetted panels (effective size %.3f m), %d lid (%d dropped), %d unknowns x %d "
-               "block(s), depth %g m, ref (%.3f, %.3f, %.3f)\n",
-               sizes[s], r->npanel_wetted, heff[s], r->nlid, r->nlid_dropped, r->nunknown, r->nblock, o.depth,
-               o.ref[0], o.ref[1], o.ref[2]);
+        printf("\nsize %g m: %d wetted panels (effective size %.3f m), %d lid (%d dropped; irregular frequencies "
+               "estimated above %.2f rad/s), %d unknowns x %d block(s), depth %g m, ref (%.3f, %.3f, %.3f)\n",
+               sizes[s], r->npanel_wetted, heff[s], r->nlid, r->nlid_dropped, r->omega_irregular, r->nunknown,
+               r->nblock, o.depth, o.ref[0], o.ref[1], o.ref[2]);
         printf("  CPU time: mesh %.1f s, BEM %.1f s (%.1f s per frequency; assembly %.1f s, solve %.1f s wall)\n",
                t_mesh, t_bem, t_bem / nf, r->time_assembly, r->time_solve);
         for (int f = 0; f < nf; f++) {
