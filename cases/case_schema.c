@@ -122,7 +122,7 @@ static const gf_case_key schema[] = {
     {"tug.bilge_keel_x_fwd", GF_KEY_DOUBLE, "5.0", -250, 250, NULL, "m", "forward end of the bilge keels"},
     {"tug.bilge_keel_depth", GF_KEY_DOUBLE, "0.4", 0.01, 5, NULL, "m", "bilge keel height out of the hull"},
     {"tug.bilge_keel_thickness", GF_KEY_DOUBLE, "0.05", 0.001, 1, NULL, "m", "bilge keel plate thickness"},
-    {"tug.panels_across", GF_KEY_INT, "3", 1, 50, NULL, "", "minimum panels across the span of a thin appendage (bilge keel, blade, rudder, nozzle)"},
+    {"tug.panels_across", GF_KEY_INT, "3", 3, 50, NULL, "", "minimum panels across the span of a thin appendage (bilge keel, blade, rudder, nozzle)"},
     {"cad.waterplane_z", GF_KEY_DOUBLE, "0.0", -1e4, 1e4, NULL, "m",
      "mesh.source = cad: height of the design waterplane in the CAD file's axes (moved to z = 0, cut there)"},
 

@@ -167,7 +167,9 @@ int gf_tug_geometry_check(const gf_tug_geometry *g, gf_error *err)
          "rudder_chord, rudder_gap positive, rudder_thickness_ratio in (0.05, 0.4)");
     NEED(g->bilge_keel_depth > 0 && g->bilge_keel_thickness > 0 && g->bilge_keel_x_aft < g->bilge_keel_x_fwd,
          "bilge keel depth and thickness positive, x_aft < x_fwd");
-    NEED(g->panels_across >= 1 && g->panels_across <= 50, "panels_across must be 1..50");
+    /* Fewer than 3 panels across the blades and keels made Gmsh 4.8.4 hang (over 5 minutes)
+     * or crash in the surface mesher, measured at sizes 1 and 3 m. */
+    NEED(g->panels_across >= 3 && g->panels_across <= 50, "panels_across must be 3..50");
 
     const double za = shaft_z(g), Ro = nozzle_outer_radius(g), Ri = nozzle_inner_radius(g);
     const double xle = g->propeller_x + 0.5 * g->nozzle_length, xte = g->propeller_x - 0.5 * g->nozzle_length;

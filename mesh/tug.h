@@ -75,7 +75,7 @@ typedef struct gf_tug_geometry {
     double bilge_keel_thickness; /* m, 0.05 */
 
     /* Meshing */
-    int panels_across; /* 1, 3: minimum panels across the span of a thin appendage (bilge keel depth,
+    int panels_across; /* 1, 3..50 (fewer hang Gmsh): minimum panels across the span of a thin appendage (bilge keel depth,
                           blade and rudder chord, nozzle chord, hub circumference / 6) */
 } gf_tug_geometry;
 
