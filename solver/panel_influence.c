@@ -134,7 +134,23 @@ int gf_panel_influence_wave(const gf_panel_green *pg, const gf_panel *panel, con
         pole = 2.0 * pg->depth - fabs(x[2]) - (fabs(panel->centroid[2]) + panel->radius);
         if (!(pole > 1e-3 * pg->depth)) pole = 1e-3 * pg->depth;
     }
+    /* The log term's size against the wave part's (rule.log_weight, used by the one-point
+     * centroid rule): near the image point the wave part is -2K log r1 + ... (the coefficient
+     * 2K set by the free-surface condition, the same in any depth), and its imaginary part is
+     * 2 pi K e^{K (z + zeta)} J0(K R) in deep water, 2 pi C0 cosh(k0 (z + h)) cosh(k0 (zeta + h))
+     * J0(k0 R) in finite depth, with C0 cosh^2(k0 h) >= 0.9 K for every k0 h (0.93 K at its
+     * minimum near k0 h = 2, K at k0 h -> inf, more in shallow water). So |wave part| >=
+     * 0.9 * 2 pi K e^{-k0 d} J0(k0 d) within a distance d of the image point, and the log
+     * coefficient over the wave part's size is at most e^{k0 d} / (0.9 pi J0(k0 d)) (0.35 at
+     * k0 d -> 0, 0.6 at k0 d = 0.5); used for k0 d <= 1 (beyond, 1: no information). d: the
+     * panel's farthest point from the image point. */
+    double log_weight = 0.0;
+    if (pg->K > 0.0 && isfinite(pg->K) && pg->k0 > 0.0 && isfinite(pg->k0)) {
+        double dv[3] = {panel->centroid[0] - x[0], panel->centroid[1] - x[1], panel->centroid[2] + x[2]};
+        double kd = pg->k0 * (sqrt(dv[0] * dv[0] + dv[1] * dv[1] + dv[2] * dv[2]) + panel->radius);
+        if (kd <= 1.0) log_weight = fmin(1.0, exp(kd) / (0.9 * M_PI * j0(kd)));
+    }
     gf_panel_quadrature_rule rule = {pg->length, pg->K > 0.0 && isfinite(pg->K), {x[0], x[1], -x[2]}, pg->tol,
-                                     pg->max_level, pole};
+                                     pg->max_level, pole, log_weight};
     return gf_panel_quadrature(panel, x, wave_kernel, (void *)pg, &rule, need, out, err);
 }

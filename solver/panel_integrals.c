@@ -519,6 +519,42 @@ static int gauss_count(double size_over_length, double size_over_dist, double si
     return 0;
 }
 
+/* The one-point rule at the panel's AREA centroid c with weight = area (not the map centre
+ * of gauss1, which differs from c on a trapezoid): it integrates every linear function exactly
+ * on any flat polygon, so by Taylor's theorem with the Lagrange remainder its error is
+ *   E = int_P [f(xi) - f(c) - grad f(c).(xi - c)] dS = 1/2 int_P (xi - c)^T H(eta) (xi - c) dS,
+ *   |E| <= 1/2 max_P |H| tr(M),   M = int_P (xi - c)(xi - c)^T dS (panel->second_moment),
+ * |H| the largest eigenvalue modulus of the Hessian on the panel. The three parts of the kernel
+ * bound |H| as in gauss_count: the smooth part f / L^2 (the wave part's second derivatives,
+ * k^2 f, with the same assumption as the Gauss estimate, and only for panels within half a
+ * length scale); a log term a log|xi - s| at distance d from c: |H| <= a / (d - rad)^2 on the
+ * panel (eigenvalues +-1/r^2 of the Hessian of log r), with a / f the rule's log_weight; a 1/r
+ * pole at distance >= dp: |H| <= 2 / (dp - rad)^3 (eigenvalues 2/r^3, -1/r^3), relative to
+ * 1/dp as in gauss_count. This is a bound from the second derivatives (no 2n-th derivative
+ * series), sharper than gauss_count's n = 1 for trapezoids and triangles (no Jacobian-slope
+ * term: c is the area centroid). Asked for a clear separation (d, dp >= 2 rad). */
+static int centroid_rule_ok(const gf_panel *p, const gf_panel_quadrature_rule *rule)
+{
+    const double *c = p->centroid;
+    double rad = p->radius;
+    double m2 = (p->second_moment[0][0] + p->second_moment[1][1] + p->second_moment[2][2]) / p->area; /* m^2 */
+    double e = 0.0;
+    if (isfinite(rule->length) && rule->length > 0.0) e += 0.5 * m2 / (rule->length * rule->length);
+    if (rule->has_singular) {
+        double ds[3] = {rule->singular[0] - c[0], rule->singular[1] - c[1], rule->singular[2] - c[2]};
+        double d = norm3(ds);
+        if (!(d >= 2.0 * rad)) return 0;
+        double w = rule->log_weight > 0.0 ? rule->log_weight : 1.0;
+        e += 0.5 * m2 * w / ((d - rad) * (d - rad));
+    }
+    if (rule->pole_distance > 0.0 && isfinite(rule->pole_distance)) {
+        double dp = rule->pole_distance;
+        if (!(dp >= 2.0 * rad)) return 0;
+        e += 0.5 * m2 * 2.0 * dp / ((dp - rad) * (dp - rad) * (dp - rad));
+    }
+    return e <= rule->tol;
+}
+
 /* The Jacobian of the bilinear map of the quad L[4][2] is linear, J = J0 + J1 u + J2 v (the
  * uv term vanishes): ju = |J1| / J0, jv = |J2| / J0 (0 for a parallelogram, 1 for a triangle). */
 static void map_jacobian_slopes(const double (*L)[2], double *ju, double *jv)
@@ -839,6 +875,10 @@ int gf_panel_quadrature(const gf_panel *panel, const double x[3], gf_panel_kerne
             rule->pole_distance > 0.0 && isfinite(rule->pole_distance) ? rad / rule->pole_distance : 0.0;
         /* (only for panels within half a length scale: beyond, the derivative bound's growth
          * across the panel, e^(h/L), is not in the estimate and quad_rec subdivides) */
+        if (over_len * fmax(fu, fv) <= 0.5 && centroid_rule_ok(panel, rule)) {
+            int rc = quad_point_global(&q, panel->centroid, panel->area);
+            return rc;
+        }
         int n = over_len * fmax(fu, fv) <= 0.5 ? gauss_count(over_len, over_dist, over_pole, fu, fv, ju, jv, rule->tol)
                                                 : 0;
         if (n >= 1 && n <= 4) {

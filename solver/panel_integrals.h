@@ -178,6 +178,9 @@ typedef struct gf_panel_quadrature_rule {
     double pole_distance; /* m: a lower bound of the distance from x to the nearest 1/r-type
                              singularity of the kernel outside the panel (the finite-depth
                              images that are not Rankine terms); 0 or INFINITY: none */
+    double log_weight;    /* a / |f|: the log term's coefficient a over a lower bound of the
+                             kernel's size near `singular` (scales the log term's error
+                             estimate of the one-point centroid rule); 0: 1 (no information) */
 } gf_panel_quadrature_rule;
 
 /* out = int_P K dS, grad_x, D = int_P n . grad_xi K dS by adaptive Gauss quadrature.

@@ -145,11 +145,10 @@ static gf_mesh *tug(double size)
     }
     gf_mesh_free(&last_mesh);
     gf_tug_geometry g;
-    gf_tug_geometry_default(&g);
     gf_mesh *m = NULL;
     gf_error err = {0};
     double c0 = gf_wall_time();
-    if (gf_tug_mesh(&g, size, &m, &err)) {
+    if (gf_tug_geometry_default(&g, &err) || gf_tug_mesh(&g, size, &m, &err)) {
         printf("  tug mesh failed: %s\n", err.message);
         return NULL;
     }

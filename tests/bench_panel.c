@@ -89,7 +89,7 @@ int main(void)
     for (int ip = 0; ip < 2; ip++)
         for (int it = 0; it < 3; it++) {
             double w = 2 * M_PI / periods[ip], K = w * w / 9.81;
-            gf_panel_quadrature_rule rule = {1.0 / K, 1, {0, 0, 0}, tols[it], 14, 0};
+            gf_panel_quadrature_rule rule = {1.0 / K, 1, {0, 0, 0}, tols[it], 14, 0, 0};
             long points = 0, maxp = 0;
             double t0 = now();
             for (int i = 0; i < n; i++) {

@@ -102,7 +102,7 @@ static double check(const shape *s, double k, const double x[3], double rtol, do
     gf_panel p;
     if (gf_panel_init(&p, (const double(*)[3])s->v, s->nv, NULL, &err)) fail_msg("%s", err.message);
     standin st = {k, 0};
-    gf_panel_quadrature_rule rule = {1.0 / k, 1, {x[0], x[1], -x[2]}, rtol, 8, 0};
+    gf_panel_quadrature_rule rule = {1.0 / k, 1, {x[0], x[1], -x[2]}, rtol, 8, 0, 0};
     gf_panel_influence_result out;
     assert_int_equal(gf_panel_quadrature(&p, x, standin_kernel, &st, &rule, GF_PANEL_NEED_ALL, &out, &err), GF_OK);
     assert_int_equal(out.npoint, st.calls);
@@ -192,7 +192,7 @@ static void test_nonconvex(void **state)
     for (int j = 0; j < 5; j++) {
         const double *x = pts[j];
         standin st = {1.0, 0};
-        gf_panel_quadrature_rule rule = {1.0, 1, {x[0], x[1], -x[2]}, 1e-9, 8, 0};
+        gf_panel_quadrature_rule rule = {1.0, 1, {x[0], x[1], -x[2]}, 1e-9, 8, 0, 0};
         gf_panel_influence_result r, ra, rb;
         assert_int_equal(gf_panel_quadrature(&p, x, standin_kernel, &st, &rule, GF_PANEL_NEED_ALL, &r, &err), GF_OK);
         assert_int_equal(gf_panel_quadrature(&a, x, standin_kernel, &st, &rule, GF_PANEL_NEED_ALL, &ra, &err), GF_OK);
@@ -230,7 +230,7 @@ static void test_polynomials(void **state)
     assert_int_equal(gf_panel_init(&tri, t, 3, NULL, &err), GF_OK);
     assert_int_equal(gf_panel_init(&rect, r, 4, NULL, &err), GF_OK);
     const double x[3] = {100, 100, -100};
-    gf_panel_quadrature_rule rule = {0.2, 0, {0, 0, 0}, 1e-9, 10, 0};
+    gf_panel_quadrature_rule rule = {0.2, 0, {0, 0, 0}, 1e-9, 10, 0, 0};
     gf_panel_influence_result out;
     const double exact_tri[3][2] = {{0.5, 0}, {1.0 / 12.0, 0}, {1.0 / 24.0, 1.0 / 20.0}};
     /* rectangle [1,4]x[2,3]: area 3, int x^2 = (64 - 1)/3, int x y = (16 - 1)/2 (9 - 4)/2, int y^3 = 3 (81 - 16)/4 */
@@ -261,7 +261,7 @@ static void test_errors(void **state)
     const double t[3][3] = {{0, 0, -1}, {1, 0, -1}, {0, 1, -1}};
     assert_int_equal(gf_panel_init(&tri, t, 3, NULL, &err), GF_OK);
     const double x[3] = {0, 0, -2};
-    gf_panel_quadrature_rule rule = {1.0, 1, {0, 0, 2}, 1e-8, 10, 0};
+    gf_panel_quadrature_rule rule = {1.0, 1, {0, 0, 2}, 1e-8, 10, 0, 0};
     gf_panel_influence_result out;
     assert_int_equal(gf_panel_quadrature(&tri, x, failing_kernel, NULL, &rule, GF_PANEL_NEED_S, &out, &err), GF_ENUMERIC);
     assert_string_equal(err.message, "kernel failed");
