@@ -142,13 +142,14 @@ int gf_panel_influence_wave(const gf_panel_green *pg, const gf_panel *panel, con
      * minimum near k0 h = 2, K at k0 h -> inf, more in shallow water). So |wave part| >=
      * 0.9 * 2 pi K e^{-k0 d} J0(k0 d) within a distance d of the image point, and the log
      * coefficient over the wave part's size is at most e^{k0 d} / (0.9 pi J0(k0 d)) (0.35 at
-     * k0 d -> 0, 0.6 at k0 d = 0.5); used for k0 d <= 1 (beyond, 1: no information). d: the
+     * k0 d -> 0, 0.62 at k0 d = 0.5); used for k0 d <= 1 (beyond, 1: no information). d: the
      * panel's farthest point from the image point. */
     double log_weight = 0.0;
     if (pg->K > 0.0 && isfinite(pg->K) && pg->k0 > 0.0 && isfinite(pg->k0)) {
         double dv[3] = {panel->centroid[0] - x[0], panel->centroid[1] - x[1], panel->centroid[2] + x[2]};
         double kd = pg->k0 * (sqrt(dv[0] * dv[0] + dv[1] * dv[1] + dv[2] * dv[2]) + panel->radius);
-        if (kd <= 1.0) log_weight = fmin(1.0, exp(kd) / (0.9 * M_PI * j0(kd)));
+        /* (J0(t) >= 1 - t^2 / 4 for t <= 1: the series alternates with decreasing terms) */
+        if (kd <= 1.0) log_weight = fmin(1.0, exp(kd) / (0.9 * M_PI * (1.0 - 0.25 * kd * kd)));
     }
     gf_panel_quadrature_rule rule = {pg->length, pg->K > 0.0 && isfinite(pg->K), {x[0], x[1], -x[2]}, pg->tol,
                                      pg->max_level, pole, log_weight};

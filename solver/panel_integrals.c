@@ -848,6 +848,11 @@ int gf_panel_quadrature(const gf_panel *panel, const double x[3], gf_panel_kerne
     /* Fast path for the common case, a panel well away from the singular point whose Gauss count
      * is at most 4 already on the whole panel: the panel's precomputed tensor rule, the same
      * points and the same choice as quad_rec's first level (centre and radius of the map). */
+    /* First the one-point rule at the area centroid (most pairs of a ship mesh): its test needs
+     * only precomputed panel data. Panels within half a length scale, as below. */
+    if (!(isfinite(rule->length) && rule->length > 0.0 && panel->radius > 0.5 * rule->length) &&
+        centroid_rule_ok(panel, rule))
+        return quad_point_global(&q, panel->centroid, panel->area);
     {
         const double *c = panel->gauss1[0]; /* the map's centre, (u, v) = (0, 0) */
         double rad = 0.0;
@@ -875,10 +880,6 @@ int gf_panel_quadrature(const gf_panel *panel, const double x[3], gf_panel_kerne
             rule->pole_distance > 0.0 && isfinite(rule->pole_distance) ? rad / rule->pole_distance : 0.0;
         /* (only for panels within half a length scale: beyond, the derivative bound's growth
          * across the panel, e^(h/L), is not in the estimate and quad_rec subdivides) */
-        if (over_len * fmax(fu, fv) <= 0.5 && centroid_rule_ok(panel, rule)) {
-            int rc = quad_point_global(&q, panel->centroid, panel->area);
-            return rc;
-        }
         int n = over_len * fmax(fu, fv) <= 0.5 ? gauss_count(over_len, over_dist, over_pole, fu, fv, ju, jv, rule->tol)
                                                 : 0;
         if (n >= 1 && n <= 4) {
