@@ -1,7 +1,7 @@
 # gyroflume: numerical wave flume for ships with gyrostabilisers.
 #   make            build build/gyroflume (installs missing Debian packages when root)
 #   make run        build and run the default tug case (cases/tug.cfg)
-#   make test       build and run the whole test suite (cmocka)
+#   make test       build and run the whole test suite (cmocka; the benchmarks are built, not run)
 #   make test SANITIZE=1   the same under AddressSanitizer + UndefinedBehaviorSanitizer
 #   make bench      speed and memory figures (never part of the tests)
 #   make install PREFIX=/usr/local
@@ -80,7 +80,7 @@ run: $(DEPS_OK)
 	$(BUILD)/gyroflume run cases/tug.cfg
 
 test: $(DEPS_OK)
-	@$(MAKE) --no-print-directory $(BUILD)/gyroflume $(TEST_BIN)
+	@$(MAKE) --no-print-directory $(BUILD)/gyroflume $(TEST_BIN) $(BENCH_BIN)
 	@sh tests/run_tests.sh $(BUILD)
 
 bench: $(DEPS_OK)

@@ -52,20 +52,6 @@ static const char usage[] =
 
 #define NSETBUF 16
 
-static double peak_memory_bytes(void)
-{
-    FILE *f = fopen("/proc/self/status", "r");
-    if (!f)
-        return NAN;
-    char line[256];
-    double kb = NAN;
-    while (fgets(line, sizeof line, f))
-        if (sscanf(line, "VmHWM: %lf kB", &kb) == 1)
-            break;
-    fclose(f);
-    return kb * 1024;
-}
-
 static int cmp_double(const void *a, const void *b)
 {
     double x = *(const double *)a, y = *(const double *)b;
@@ -382,7 +368,7 @@ int gf_cmd_bem(int argc, char **argv)
         int nj = nf + (o.limits ? 2 : 0);
         gf_json_number(&j, "time_per_frequency_s", nj ? res->time_total / nj : 0);
         gf_json_number(&j, "memory_planned_bytes", (double)res->memory_planned);
-        gf_json_number(&j, "peak_memory_bytes", peak_memory_bytes());
+        gf_json_number(&j, "peak_memory_bytes", gf_memory_peak());
         gf_json_number(&j, "volume_m3", hs.volume);
         gf_error cerr = {0}; /* consistency checks of issue 4 (solver/bem_checks.h) */
         if (gf_bem_consistency_json(&j, res, 72, &cerr))

@@ -98,6 +98,20 @@ size_t gf_memory_available(void)
     return kb * 1024;
 }
 
+double gf_memory_peak(void)
+{
+    FILE *f = fopen("/proc/self/status", "r");
+    if (!f)
+        return NAN;
+    char line[256];
+    double kb = NAN;
+    while (fgets(line, sizeof line, f))
+        if (sscanf(line, "VmHWM: %lf kB", &kb) == 1)
+            break;
+    fclose(f);
+    return kb * 1024.0;
+}
+
 /* ---------------------------------------------------------------- LU */
 
 static int lu_factor(gf_linear_solver *s, const int *rowptr, const int *col, gf_error *err)

@@ -56,6 +56,8 @@ int gf_linear_choose(int n, const gf_linear_options *opt);
 size_t gf_linear_memory(int n, int nrhs, int method, const gf_linear_options *opt);
 /* MemAvailable of /proc/meminfo in bytes (0 if unknown). */
 size_t gf_memory_available(void);
+/* Peak resident memory of this process so far (VmHWM of /proc/self/status) in bytes; NAN if unknown. */
+double gf_memory_peak(void);
 const char *gf_linear_method_name(int method);
 
 gf_linear_solver *gf_linear_solver_alloc(int n, const gf_linear_options *opt, gf_error *err);

@@ -20,6 +20,8 @@ void gf_progress_end(gf_progress *p);
  * from one thread at a time (kernels call it from their master thread). */
 void gf_progress_callback(void *user, long done, long total);
 
-double gf_wall_time(void); /* monotonic seconds */
+double gf_wall_time(void);        /* monotonic seconds */
+double gf_cpu_time(void);         /* CPU seconds of the whole process (all threads) */
+double gf_thread_cpu_time(void);  /* CPU seconds of the calling thread (on a loaded machine, what a kernel costs) */
 
 #endif

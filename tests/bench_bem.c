@@ -20,20 +20,6 @@
 
 extern void zgetrf_(const int *m, const int *n, double complex *a, const int *lda, int *ipiv, int *info);
 
-static double peak_rss_gib(void)
-{
-    FILE *f = fopen("/proc/self/status", "r");
-    if (!f)
-        return NAN;
-    char line[256];
-    double kb = NAN;
-    while (fgets(line, sizeof line, f))
-        if (sscanf(line, "VmHWM: %lf kB", &kb) == 1)
-            break;
-    fclose(f);
-    return kb / 1048576.0;
-}
-
 static gf_bem_result *solve(const gf_mesh *m, int nf, const double *w, int method, int limits)
 {
     gf_bem_options o;
@@ -182,7 +168,7 @@ static void bench_iterative(double size)
         printf("  %d wetted panels, %d unknowns x %d blocks: %.1f s per frequency (assembly %.1f, GMRES %.1f, %d "
                "iterations), planned %.2f GiB, peak RSS %.2f GiB\n",
                r->npanel_wetted, r->nunknown, r->nblock, r->time_total, r->time_assembly, r->time_solve,
-               r->gmres_iterations, r->memory_planned / 1073741824.0, peak_rss_gib());
+               r->gmres_iterations, r->memory_planned / 1073741824.0, gf_memory_peak() / 1073741824.0);
         double V = 2.0 / 3.0 * M_PI;
         printf("  A33 %.4f (Hulme 0.4284), B33 %.4f (Hulme 0.2484)\n", r->hydro->added_mass[14] / (1025 * V),
                r->hydro->damping[14] / (1025 * V * w));

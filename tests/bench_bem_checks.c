@@ -27,18 +27,12 @@
 #include "postproc/convergence.h"
 #include "solver/bem.h"
 #include "solver/bem_checks.h"
+#include "solver/progress.h"
 
 #define NHEAD 36
 #define NFAR 72
 #define MAXF 16
 #define MAXS 8
-
-static double cpu_now(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-    return t.tv_sec + 1e-9 * t.tv_nsec;
-}
 
 static const char *mode_name[6] = {"surge", "sway", "heave", "roll", "pitch", "yaw"};
 
@@ -87,13 +81,13 @@ int main(int argc, char **argv)
         gf_stability st;
         int have_cog = 0;
         double rho, g;
-        double t0 = cpu_now();
+        double t0 = gf_cpu_time();
         if (gf_mesh_from_case(c, &m, &err) || gf_hydrostatics_compute(m, &hs, &err) ||
             gf_mesh_case_stability(c, &hs, NULL, 0, 0, &have_cog, &st, &rho, &g, &err)) {
             fprintf(stderr, "bench_bem_checks: size %g: %s\n", sizes[s], err.message);
             return 1;
         }
-        double t_mesh = cpu_now() - t0;
+        double t_mesh = gf_cpu_time() - t0;
         gf_bem_options o;
         gf_bem_options_init(&o);
         o.rho = rho;
@@ -108,12 +102,12 @@ int main(int argc, char **argv)
         o.keep_solution = 1;
         o.lid = !strcmp(lid, "none") ? GF_BEM_LID_NONE : !strcmp(lid, "auto") ? GF_BEM_LID_AUTO : GF_BEM_LID_DEFAULT;
         gf_bem_result *r = NULL;
-        t0 = cpu_now();
+        t0 = gf_cpu_time();
         if (gf_bem_solve(m, &o, &r, &err)) {
             fprintf(stderr, "bench_bem_checks: size %g: %s\n", sizes[s], err.message);
             return 1;
         }
-        double t_bem = cpu_now() - t0, area = 0;
+        double t_bem = gf_cpu_time() - t0, area = 0;
         for (int q = 0; q < r->npanel_wetted; q++)
             area += r->mesh->area[q];
         heff[s] = sqrt(area / r->npanel_wetted);
@@ -125,12 +119,12 @@ int main(int argc, char **argv)
                t_mesh, t_bem, t_bem / nf, r->time_assembly, r->time_solve);
         for (int f = 0; f < nf; f++) {
             gf_bem_consistency k;
-            double t1 = cpu_now();
+            double t1 = gf_cpu_time();
             if (gf_bem_consistency_at(r, f, NFAR, &k, &err)) {
                 fprintf(stderr, "bench_bem_checks: %s\n", err.message);
                 return 1;
             }
-            double t_chk = cpu_now() - t1;
+            double t_chk = gf_cpu_time() - t1;
             double wh, we, wf;
             gf_bem_consistency_worst(&k, 0.01, &wh, &we, &wf);
             printf("  w %.3f rad/s (T %.2f s, k %.4f, kh %.2f): |A_ij-A_ji|/max|A| %.2e %s (%d%d), |B_ij-B_ji|/max|B| "

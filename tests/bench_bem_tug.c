@@ -37,27 +37,6 @@
 
 extern void zgetrf_(const int *m, const int *n, double complex *a, const int *lda, int *ipiv, int *info);
 
-static double cpu_now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-static double peak_rss_gib(void)
-{
-    FILE *f = fopen("/proc/self/status", "r");
-    if (!f)
-        return NAN;
-    char line[256];
-    double kb = NAN;
-    while (fgets(line, sizeof line, f))
-        if (sscanf(line, "VmHWM: %lf kB", &kb) == 1)
-            break;
-    fclose(f);
-    return kb / 1048576.0;
-}
-
 static int bench_threads = 0; /* OpenMP threads at start (Gmsh resets the count to 1 when it meshes) */
 
 static gf_bem_result *solve(const gf_mesh *m, double period, int method, double depth, const double ref[3])
@@ -98,7 +77,7 @@ static void report(const char *what, const gf_bem_result *r)
            r->gmres_iterations ? "" : "");
     if (r->gmres_iterations)
         printf("    GMRES: %d iterations\n", r->gmres_iterations);
-    printf("    memory planned %.2f GiB, peak RSS so far %.2f GiB\n", r->memory_planned / 1073741824.0, peak_rss_gib());
+    printf("    memory planned %.2f GiB, peak RSS so far %.2f GiB\n", r->memory_planned / 1073741824.0, gf_memory_peak() / 1073741824.0);
 }
 
 static void bench_zgetrf(int n, double t_ours_cpu, double flops)
@@ -119,9 +98,9 @@ static void bench_zgetrf(int n, double t_ours_cpu, double flops)
     }
     for (int i = 0; i < n; i++)
         A[(size_t)i * n + i] += n;
-    double c0 = cpu_now(), t0 = gf_wall_time();
+    double c0 = gf_cpu_time(), t0 = gf_wall_time();
     zgetrf_(&n, &n, A, &n, ipiv, &info);
-    double c = cpu_now() - c0, t = gf_wall_time() - t0;
+    double c = gf_cpu_time() - c0, t = gf_wall_time() - t0;
     double fl = 8.0 / 3.0 * (double)n * n * n;
     printf("  plain zgetrf n = %d: %.1f s CPU (%.1f GFLOP/s per CPU second), wall %.1f s\n", n, c, fl / c * 1e-9, t);
     if (t_ours_cpu > 0)

@@ -11,28 +11,7 @@
 #include <time.h>
 
 #include "solver/green.h"
-
-/* CPU time of this thread: on a shared, loaded machine wall-clock figures mostly measure the others */
-static double now(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-    return t.tv_sec + 1e-9 * t.tv_nsec;
-}
-
-static double wall(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return t.tv_sec + 1e-9 * t.tv_nsec;
-}
-
-static double cpu_all(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-    return t.tv_sec + 1e-9 * t.tv_nsec;
-}
+#include "solver/progress.h"
 
 static unsigned long long rng = 88172645463325252ULL;
 static double urand(void)
@@ -71,21 +50,21 @@ int main(void)
         for (int p = 0; p < nall; p++) {
             double w = 2.0 * M_PI / periods[p], K = periods[p] == 0.0 ? INFINITY : (periods[p] < 0.0 ? 0.0 : w * w / 9.81);
             gf_error err = {0};
-            double t0 = cpu_all(), w0 = wall();
+            double t0 = gf_cpu_time(), w0 = gf_wall_time();
             gf_green *g = gf_green_alloc(depths[d], K, &err);
-            double t1 = cpu_all(), w1 = wall();
+            double t1 = gf_cpu_time(), w1 = gf_wall_time();
             if (!g) {
                 printf("  alloc failed: %s\n", err.message);
                 return 1;
             }
             double complex G, dG[3], acc = 0.0;
-            double t2 = now();
+            double t2 = gf_thread_cpu_time();
             for (int i = 0; i < n; i++) {
                 int k = i & (NP - 1);
                 gf_green_eval(g, x[k], xi[k], GF_GREEN_FULL, &G, dG);
                 acc += G + dG[2];
             }
-            double t3 = now();
+            double t3 = gf_thread_cpu_time();
             double ns = 1e9 * (t3 - t2) / n, su = t1 - t0;
             if (p < nper)
                 printf("  %8.1f   %9.5f   %10.4f   %8.1f   (set-up wall %.3f s; checksum %.3g)\n", periods[p], K, su, ns,

@@ -12,13 +12,7 @@
 #include "mesh/primitives.h"
 #include "solver/green.h"
 #include "solver/panel_integrals.h"
-
-static double now(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t); /* CPU time: one thread, other load ignored */
-    return t.tv_sec + 1e-9 * t.tv_nsec;
-}
+#include "solver/progress.h"
 
 /* A stand-in for the deep-water wave part: decays as e^{K v}, oscillates, log-singular at r1 = 0. */
 static int standin(void *user, const double x[3], const double xi[3], int need, double complex *G,
@@ -54,26 +48,26 @@ int main(void)
     const int needs[2] = {GF_PANEL_NEED_S | GF_PANEL_NEED_D, GF_PANEL_NEED_ALL};
     const char *need_name[2] = {"S + D", "S + grad + D"};
     for (int k = 0; k < 2; k++) {
-        double t0 = now();
+        double t0 = gf_cpu_time();
         for (int i = 0; i < n; i++)
             for (int j = 0; j < n; j++) {
                 gf_panel_rankine r;
                 gf_panel_rankine_eval(&p[j], &m->centroid[3 * i], needs[k], 1, &r);
                 sink += r.S + r.D + r.dS[2];
             }
-        double t1 = now();
+        double t1 = gf_cpu_time();
         for (int i = 0; i < n; i++)
             for (int j = 0; j < n; j++) {
                 gf_panel_rankine r;
                 gf_panel_rankine_image(&p[j], -1.0, 0.0, &m->centroid[3 * i], needs[k], 1, &r);
                 sink += r.S + r.D + r.dS[2];
             }
-        double t2 = now();
+        double t2 = gf_cpu_time();
         printf("Rankine %-13s: %6.1f ns per pair direct, %6.1f ns per pair free-surface image (reflection included)\n",
                need_name[k], 1e9 * (t1 - t0) / ((double)n * n), 1e9 * (t2 - t1) / ((double)n * n));
     }
     {
-        double t0 = now();
+        double t0 = gf_cpu_time();
         long cnt = 0;
         for (int i = 0; i < n; i++)
             for (int j = 0; j < n; j++) {
@@ -83,7 +77,7 @@ int main(void)
                 sink += r.S;
                 cnt++;
             }
-        printf("multipole (for reference): %.1f ns per pair\n", 1e9 * (now() - t0) / cnt);
+        printf("multipole (for reference): %.1f ns per pair\n", 1e9 * (gf_cpu_time() - t0) / cnt);
     }
     const double periods[2] = {2.0, 20.0}, tols[3] = {1e-8, 1e-6, 1e-4};
     for (int ip = 0; ip < 2; ip++)
@@ -91,7 +85,7 @@ int main(void)
             double w = 2 * M_PI / periods[ip], K = w * w / 9.81;
             gf_panel_quadrature_rule rule = {1.0 / K, 1, {0, 0, 0}, tols[it], 14, 0, 0};
             long points = 0, maxp = 0;
-            double t0 = now();
+            double t0 = gf_cpu_time();
             for (int i = 0; i < n; i++) {
                 const double *x = &m->centroid[3 * i];
                 rule.singular[0] = x[0];
@@ -105,7 +99,7 @@ int main(void)
                     sink += creal(out.S);
                 }
             }
-            double t = now() - t0;
+            double t = gf_cpu_time() - t0;
             printf("wave part, T %4.1f s (K %.4f 1/m), tol %.0e: %.1f kernel points per pair (max %ld), %.0f ns per pair "
                    "with a stand-in kernel (exp, log, cos)\n",
                    periods[ip], K, tols[it], (double)points / ((double)n * n), maxp, 1e9 * t / ((double)n * n));
@@ -123,7 +117,7 @@ int main(void)
         }
         int rows = isfinite(depths[id]) ? 2 : 40;
         long points = 0;
-        double t0 = now();
+        double t0 = gf_cpu_time();
         for (int i = 0; i < rows; i++)
             for (int j = 0; j < n; j++) {
                 gf_panel_influence_result out;
@@ -134,7 +128,7 @@ int main(void)
                 points += out.npoint;
                 sink += creal(out.S);
             }
-        double t = now() - t0;
+        double t = gf_cpu_time() - t0;
         printf("gf_panel_influence, h %g, T 6 s, tol %.0e: %.1f us per pair (%.1f wave points per pair; %d rows x %d panels)\n",
                depths[id], pg.tol, 1e6 * t / ((double)rows * n), (double)points / ((double)rows * n), rows, n);
         gf_green_free(&g);

@@ -22,13 +22,6 @@
 #include "solver/td_analytic.h"
 #include "solver/td_gyro.h"
 
-static double cpu_time(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-    return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
-
 int main(void)
 {
     gf_error err = {0};
@@ -71,12 +64,12 @@ int main(void)
             return 1;
         }
         const gf_radiation_ss *ss = gf_td_state_space(td);
-        double t0 = gf_wall_time(), c0 = cpu_time();
+        double t0 = gf_wall_time(), c0 = gf_thread_cpu_time();
         if (gf_td_run(td, NULL, NULL, &err)) {
             fprintf(stderr, "bench_td: %s\n", err.message);
             return 1;
         }
-        double wall = gf_wall_time() - t0, cpu = cpu_time() - c0, rtf = p.duration / cpu;
+        double wall = gf_wall_time() - t0, cpu = gf_thread_cpu_time() - c0, rtf = p.duration / cpu;
         printf("(%c) 6-DOF + 1 gyro (bodies/gyro.h, paper controller %.0f Hz) + %d radiation states + %d wave "
                "components, dt %.3g s, recorded every %d steps, %.0f s simulated\n",
                'a' + c, rates[c], ss->nstates, w->n, p.dt, every[c], p.duration);
