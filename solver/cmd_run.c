@@ -70,24 +70,11 @@ int gf_cmd_run(int argc, char **argv)
     gf_cli_init(&cli, "run", usage);
     const char *cache = "gyroflume-cache";
     int on_only = 0;
-    for (int i = 1; i < argc; i++) {
-        if (strcmp(argv[i], "--cache") == 0) {
-            if (!(cache = gf_cli_value(&cli, argc, argv, &i)))
-                return GF_EXIT_USAGE;
-            continue;
-        }
-        if (strcmp(argv[i], "--gyro-on-only") == 0) {
-            on_only = 1;
-            continue;
-        }
-        int rc_option = gf_cli_other(&cli, argc, argv, &i);
-        if (rc_option)
-            return rc_option;
-    }
-    if (cli.help) {
-        fputs(usage, stdout);
-        return 0;
-    }
+    const gf_cli_option options[] = {GF_CLI_OPT_TEXT("--cache", &cache, NULL),
+                                     GF_CLI_OPT_FLAG("--gyro-on-only", &on_only), GF_CLI_OPT_END};
+    int rc_parse = gf_cli_parse(&cli, argc, argv, options);
+    if (rc_parse || cli.help)
+        return rc_parse;
     gf_error err = {0};
     gf_case *c = NULL;
     const char *input = cli.npositional ? cli.positional[0] : NULL; /* the case as given, for members */

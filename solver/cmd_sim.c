@@ -130,18 +130,9 @@ int gf_cmd_sim(int argc, char **argv)
 {
     gf_cli cli;
     gf_cli_init(&cli, "sim", usage);
-    for (int i = 1; i < argc; i++) {
-        int used = gf_cli_common(&cli, argc, argv, &i);
-        if (used < 0)
-            return GF_EXIT_USAGE;
-        if (used)
-            continue;
-        return gf_cli_usage_error(&cli, "unknown option '%s'", argv[i]);
-    }
-    if (cli.help) {
-        fputs(usage, stdout);
-        return 0;
-    }
+    int rc_parse = gf_cli_parse(&cli, argc, argv, NULL); /* the common options only */
+    if (rc_parse || cli.help)
+        return rc_parse;
     if (cli.npositional > 1)
         return gf_cli_usage_error(&cli, "one case file at most");
     gf_error err = {0};
