@@ -122,6 +122,24 @@ static void image_signs(int symmetry, int g, int *sx, int *sy)
     }
 }
 
+/* The whole body from its stored sector: the images of every symmetry plane concatenated. */
+static gf_mesh *whole_body(const gf_mesh *m, int symmetry, gf_error *err)
+{
+    gf_mesh *imgs[4] = {0}, *whole = NULL;
+    const int n = nimages(symmetry);
+    int ok = 1;
+    for (int g = 0; g < n && ok; g++) {
+        int sx, sy;
+        image_signs(symmetry, g, &sx, &sy);
+        ok = (imgs[g] = mirror(m, sx, sy, err)) != NULL;
+    }
+    if (ok)
+        whole = concat(imgs, n, err);
+    for (int g = 0; g < n; g++)
+        gf_mesh_free(&imgs[g]);
+    return whole;
+}
+
 /* Character of parity p at image g: parity p has sign (p & 1 ? -1 : 1) under the y flip
  * and (p & 2 ? -1 : 1) under the x flip (for GF_SYM_X the single flip is x, bit 0). */
 static double chi(int symmetry, int p, int g)
@@ -690,17 +708,7 @@ int gf_bem_solve(const gf_mesh *mesh, const gf_bem_options *opt, gf_bem_result *
     }
     if (generate) {
         /* whole-body wetted surface, lid generated on it, the stored sector kept */
-        gf_mesh *imgs[4] = {0};
-        int ok = 1;
-        for (int g = 0; g < P.nimg && ok; g++) {
-            int sx, sy;
-            image_signs(P.symmetry, g, &sx, &sy);
-            ok = (imgs[g] = mirror(work, sx, sy, err)) != NULL;
-        }
-        if (ok)
-            fullwet = concat(imgs, P.nimg, err);
-        for (int g = 0; g < P.nimg; g++)
-            gf_mesh_free(&imgs[g]);
+        fullwet = whole_body(work, P.symmetry, err);
         if (!fullwet) {
             rc = err->code;
             goto fail;
@@ -745,18 +753,7 @@ int gf_bem_solve(const gf_mesh *mesh, const gf_bem_options *opt, gf_bem_result *
     int ndropped = 0;
     if (count_lid(work) > 0 && opt->lid_gap >= 0) {
         /* the waterline of the whole body */
-        gf_mesh *imgs[4] = {0};
-        gf_mesh *whole = NULL;
-        int ok = 1;
-        for (int g = 0; g < P.nimg && ok; g++) {
-            int sx, sy;
-            image_signs(P.symmetry, g, &sx, &sy);
-            ok = (imgs[g] = mirror(work, sx, sy, err)) != NULL;
-        }
-        if (ok)
-            whole = concat(imgs, P.nimg, err);
-        for (int g = 0; g < P.nimg; g++)
-            gf_mesh_free(&imgs[g]);
+        gf_mesh *whole = whole_body(work, P.symmetry, err);
         double *seg = NULL;
         int nseg = 0;
         if (!whole || (rc = gf_bem_waterline(whole, &seg, &nseg, err))) {
