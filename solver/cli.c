@@ -196,6 +196,34 @@ gf_case *gf_cli_load_case(const gf_cli *cli, const char *input, gf_error *err)
     return c;
 }
 
+char *gf_cli_read_text(const char *path)
+{
+    FILE *f = fopen(path, "rb");
+    if (f == NULL)
+        return NULL;
+    size_t cap = 1 << 16, n = 0;
+    char *s = malloc(cap);
+    while (s) {
+        if (n + 1 >= cap) {
+            char *t = realloc(s, cap *= 2);
+            if (t == NULL) {
+                free(s);
+                s = NULL;
+                break;
+            }
+            s = t;
+        }
+        size_t got = fread(s + n, 1, cap - n - 1, f);
+        if (got == 0)
+            break;
+        n += got;
+    }
+    fclose(f);
+    if (s)
+        s[n] = '\0';
+    return s;
+}
+
 int gf_cli_fail(const gf_cli *cli, const gf_error *err)
 {
     if (err->code == GF_OK)

@@ -85,6 +85,9 @@ int gf_cli_other(gf_cli *cli, int argc, char **argv, int *i);
  * the error (usage error for more than one positional). */
 int gf_cli_open_case(gf_cli *cli, gf_case **out, gf_error *err);
 
+/* The whole of a text file, NUL-terminated, to free(); NULL if it cannot be read. */
+char *gf_cli_read_text(const char *path);
+
 /* Print "gyroflume CMD: message" on stderr (unless err is OK) and return the exit code. */
 int gf_cli_fail(const gf_cli *cli, const gf_error *err);
 /* Print a usage error and return GF_EXIT_USAGE. */

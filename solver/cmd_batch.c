@@ -79,36 +79,6 @@ static int mkdir_p(const char *path, gf_error *err)
     return GF_OK;
 }
 
-static char *read_text(const char *path)
-{
-    FILE *f = fopen(path, "rb");
-    if (f == NULL)
-        return NULL;
-    size_t cap = 4096, n = 0;
-    char *s = malloc(cap);
-    for (;;) {
-        if (s == NULL)
-            break;
-        if (n + 4096 > cap) {
-            char *t = realloc(s, cap *= 2);
-            if (t == NULL) {
-                free(s);
-                s = NULL;
-                break;
-            }
-            s = t;
-        }
-        size_t got = fread(s + n, 1, cap - n - 1, f);
-        n += got;
-        if (got == 0)
-            break;
-    }
-    fclose(f);
-    if (s)
-        s[n] = '\0';
-    return s;
-}
-
 /* Pretty JSON -> one line (raw newlines never occur inside JSON strings). */
 static void compact(char *s)
 {
@@ -160,9 +130,9 @@ static int call_captured(int (*fn)(int, char **), int argc, char **argv, const c
     dup2(saved_err, STDERR_FILENO);
     close(saved);
     close(saved_err);
-    *out = read_text(tout);
+    *out = gf_cli_read_text(tout);
     unlink(tout);
-    char *e = read_text(terr);
+    char *e = gf_cli_read_text(terr);
     unlink(terr);
     if (e) {
         if (!quiet)
@@ -387,7 +357,7 @@ int gf_cmd_batch(int argc, char **argv)
     char *old = NULL;
     char **lines = NULL;
     int nlines = 0;
-    if (rc == GF_OK && (old = read_text(results)) != NULL && *old && !resume)
+    if (rc == GF_OK && (old = gf_cli_read_text(results)) != NULL && *old && !resume)
         rc = GF_ERROR(&err, GF_EINVAL, "%s exists: give --resume to continue that batch, or another -o folder",
                       results);
     unsigned char *done = calloc((size_t)plan.nmember + 1, 1);

@@ -38,34 +38,6 @@ static const char usage[] =
     "\n"
     "exit codes: 0 success, 1 bad input, 2 usage error, 3 I/O error\n";
 
-static char *slurp(const char *path)
-{
-    FILE *f = fopen(path, "rb");
-    if (f == NULL)
-        return NULL;
-    size_t cap = 1 << 16, n = 0;
-    char *s = malloc(cap);
-    while (s) {
-        if (n + 1 >= cap) {
-            char *t = realloc(s, cap *= 2);
-            if (t == NULL) {
-                free(s);
-                s = NULL;
-                break;
-            }
-            s = t;
-        }
-        size_t got = fread(s + n, 1, cap - n - 1, f);
-        if (got == 0)
-            break;
-        n += got;
-    }
-    fclose(f);
-    if (s)
-        s[n] = '\0';
-    return s;
-}
-
 /* A key name for gnuplot's enhanced text: '_' would start a subscript. */
 static const char *enh(const char *key, char *buf, size_t n)
 {
@@ -247,13 +219,13 @@ int gf_cmd_report(int argc, char **argv)
         snprintf(tmp, sizeof tmp, "%s", in);
         snprintf(bdir, sizeof bdir, "%s", dirname(tmp));
     }
-    char *text = slurp(jsonl);
+    char *text = gf_cli_read_text(jsonl);
     if (text == NULL) {
         GF_ERROR(&err, GF_EIO, "cannot read %s: %s", jsonl, strerror(errno));
         return gf_cli_fail(&cli, &err);
     }
     char *ref = NULL;
-    if (reference && (ref = slurp(reference)) == NULL) {
+    if (reference && (ref = gf_cli_read_text(reference)) == NULL) {
         free(text);
         GF_ERROR(&err, GF_EIO, "cannot read the reference file %s: %s", reference, strerror(errno));
         return gf_cli_fail(&cli, &err);
