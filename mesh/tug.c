@@ -568,6 +568,21 @@ static int build_tug(builder *b, const gf_tug_geometry *g, double size, gf_error
     return gf_cad_check(b->ierr, "building the appendages", err);
 }
 
+/* A Gmsh session and an empty builder for the tug's solids (both released by the caller:
+ * free(b), gf_cad_session_end); on failure neither is left open. */
+static int begin_build(gf_cad_session *session, builder **b, gf_error *err)
+{
+    int rc = gf_cad_session_begin(session, err);
+    if (rc)
+        return rc;
+    *b = gf_calloc(1, sizeof **b, err);
+    if (*b == NULL) {
+        gf_cad_session_end(session);
+        return GF_ENOMEM;
+    }
+    return GF_OK;
+}
+
 int gf_tug_mesh(const gf_tug_geometry *g, double size, gf_mesh **out, gf_error *err)
 {
     *out = NULL;
@@ -577,14 +592,10 @@ int gf_tug_mesh(const gf_tug_geometry *g, double size, gf_mesh **out, gf_error *
     if (rc)
         return rc;
     gf_cad_session session;
-    rc = gf_cad_session_begin(&session, err);
+    builder *b = NULL;
+    rc = begin_build(&session, &b, err);
     if (rc)
         return rc;
-    builder *b = gf_calloc(1, sizeof *b, err);
-    if (b == NULL) {
-        gf_cad_session_end(&session);
-        return GF_ENOMEM;
-    }
     rc = build_tug(b, g, size, err);
     if (rc == GF_OK) {
         gf_cad_request req = {size, b->nref - 1, b->ref + 1, GF_PART_HULL};
@@ -606,14 +617,10 @@ int gf_tug_write_brep(const gf_tug_geometry *g, const char *path, gf_error *err)
     if (rc)
         return rc;
     gf_cad_session session;
-    rc = gf_cad_session_begin(&session, err);
+    builder *b = NULL;
+    rc = begin_build(&session, &b, err);
     if (rc)
         return rc;
-    builder *b = gf_calloc(1, sizeof *b, err);
-    if (b == NULL) {
-        gf_cad_session_end(&session);
-        return GF_ENOMEM;
-    }
     rc = build_tug(b, g, 1.0, err);
     int ierr = 0;
     if (rc == GF_OK) {
