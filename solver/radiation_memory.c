@@ -48,7 +48,7 @@ static double lin_sin(double a, double b, double fa, double fb, double w, double
     return -(fb * cb - fa * ca) / w + s * (sb - sa) / (w * w);
 }
 
-/* ---- retardation functions ------------------------------------------------------------- */
+/* ---- the B(w) both radiation memories use ------------------------------------------------ */
 
 void gf_retardation_free(gf_retardation **pr)
 {
@@ -59,7 +59,7 @@ void gf_retardation_free(gf_retardation **pr)
     *pr = NULL;
 }
 
-/* Tail exponent from the last three table points of B_ij (0: no tail). */
+/* Tail exponent of a diagonal pair p from its last three table points (0: no tail). */
 static double tail_exponent(const gf_hydro *h, int p)
 {
     int nf = h->nfreq;
@@ -70,12 +70,12 @@ static double tail_exponent(const gf_hydro *h, int p)
         w[q] = h->omega[nf - 3 + q];
         b[q] = h->damping[gf_hydro_ij(nf - 3 + q, 0, 0) + p];
     }
-    if (!(b[0] * b[1] > 0.0 && b[1] * b[2] > 0.0))
+    if (!(b[0] > 0.0 && b[1] > 0.0 && b[2] > 0.0))
         return 0.0;
-    /* Least-squares slope of log|B| against log w. */
+    /* Least-squares slope of log B against log w. */
     double sx = 0, sy = 0, sxx = 0, sxy = 0;
     for (int q = 0; q < 3; q++) {
-        double x = log(w[q]), y = log(fabs(b[q]));
+        double x = log(w[q]), y = log(b[q]);
         sx += x;
         sy += y;
         sxx += x * x;
@@ -90,42 +90,159 @@ static double tail_exponent(const gf_hydro *h, int p)
     return n;
 }
 
-/* The frequency grid of the integrals: 0, the table, then the tail's geometric grid. */
+/* The nodes of B(w): 0, the table, then the tail's geometric grid up to TAIL_EXTENT w_N. */
 #define TAIL_RATIO 1.02
 #define TAIL_EXTENT 200.0
 
-static int build_grid(const gf_hydro *h, double **wgrid, int *nw, int *ntab, gf_error *err)
+typedef struct b_model {
+    int nw;            /* number of nodes */
+    double *w;         /* [nw] node frequencies (rad/s): 0, the table, the tail */
+    double *B;         /* [nw][36] B_ij at the nodes (piecewise linear between them, 0 beyond) */
+    double *slope;     /* [nw][36] slope of the segment starting at each node (0 for the last) */
+    double tail_n[36]; /* [6][6] tail exponents */
+    int present[6];    /* mode has radiation damping (see passive_damping) */
+} b_model;
+
+static void b_model_free(b_model *m)
 {
+    free(m->w);
+    free(m->B);
+    free(m->slope);
+    memset(m, 0, sizeof *m);
+}
+
+/* B_ij(w): the table, B(0) = 0 below its first frequency, and beyond w_N the tail
+ *     B_ij(w) = B_ij(w_N) (w_N / w)^((n_i + n_j) / 2)
+ * with n_i the diagonal exponents (tail_exponent): B(w) = D(w) B(w_N) D(w), D = diag((w_N / w)^(n_i / 2)),
+ * a congruence, so the tail of a positive semi-definite B(w_N) stays positive semi-definite
+ * (the 6x6 radiation damping stays passive). A mode without a diagonal tail gives its
+ * couplings none. */
+/* A table's B(w) is positive semi-definite in exact theory (the energy radiated, Newman 1977
+ * sec. 6.18); a BEM table can miss that by its discretisation error (the tug's 11-period
+ * table: smallest eigenvalue -1.8 % of the diagonal at 3.31 rad/s). The symmetric part of
+ * D B D (D = diag(1 / sqrt(B_ii)), the unit-free matrix) is projected onto the positive
+ * semi-definite cone (negative eigenvalues set to zero: the nearest such matrix in the
+ * Frobenius norm), the antisymmetric part kept; a table that is passive is left unchanged
+ * (to rounding). Modes without damping (B_ii <= 0 here, or a table-wide B_ii below 1e-6 of the
+ * largest mode's in units made comparable by L = volume^(1/3): yaw of an axisymmetric body,
+ * whose 1e-17 is rounding) are left out of the projection. */
+static void passive_damping(double *B, const int *present)
+{
+    int idx[6], n = 0;
+    for (int i = 0; i < 6; i++)
+        if (present[i] && B[i * 7] > 0.0)
+            idx[n++] = i;
+    if (n < 2)
+        return;
+    double S[36], d[6], ev[6], work[128];
+    for (int a = 0; a < n; a++)
+        d[a] = 1.0 / sqrt(B[idx[a] * 7]);
+    for (int a = 0; a < n; a++)
+        for (int b = 0; b < n; b++)
+            S[b * n + a] = 0.5 * (B[idx[a] * 6 + idx[b]] + B[idx[b] * 6 + idx[a]]) * d[a] * d[b];
+    int lwork = 128, info = 0;
+    dsyev_("V", "U", &n, S, &n, ev, work, &lwork, &info, 1, 1);
+    if (info != 0 || ev[0] >= 0.0)
+        return;
+    for (int a = 0; a < n; a++)
+        for (int b = 0; b < n; b++) {
+            double corr = 0.0; /* - sum over negative eigenvalues of ev v v^T */
+            for (int k = 0; k < n && ev[k] < 0.0; k++)
+                corr -= ev[k] * S[k * n + a] * S[k * n + b];
+            B[idx[a] * 6 + idx[b]] += corr / (d[a] * d[b]);
+        }
+}
+
+static int b_model_build(const gf_hydro *h, b_model *m, gf_error *err)
+{
+    memset(m, 0, sizeof *m);
     int nf = h->nfreq;
     int ntail = (int)ceil(log(TAIL_EXTENT) / log(TAIL_RATIO));
     int n = 1 + nf + ntail;
-    double *w = gf_malloc((size_t)n, sizeof(double), err);
-    if (w == NULL)
+    m->nw = n;
+    m->w = gf_malloc((size_t)n, sizeof(double), err);
+    m->B = gf_calloc((size_t)n * 36, sizeof(double), err);
+    m->slope = gf_calloc((size_t)n * 36, sizeof(double), err);
+    if (!m->w || !m->B || !m->slope) {
+        b_model_free(m);
         return GF_ENOMEM;
-    w[0] = 0.0;
-    for (int f = 0; f < nf; f++)
-        w[1 + f] = h->omega[f];
+    }
+    double ndiag[6];
+    for (int i = 0; i < 6; i++)
+        ndiag[i] = tail_exponent(h, i * 7);
+    for (int p = 0; p < 36; p++) {
+        int i = p / 6, j = p % 6;
+        m->tail_n[p] = ndiag[i] > 0.0 && ndiag[j] > 0.0 ? 0.5 * (ndiag[i] + ndiag[j]) : 0.0;
+    }
+    double L = h->volume > 0.0 ? cbrt(h->volume) : 1.0, bmax[6] = {0}, ball = 0.0;
+    for (int i = 0; i < 6; i++) {
+        for (int f = 0; f < nf; f++)
+            bmax[i] = fmax(bmax[i], h->damping[gf_hydro_ij(f, i, i)]);
+        bmax[i] /= i < 3 ? 1.0 : L * L;
+        ball = fmax(ball, bmax[i]);
+    }
+    for (int i = 0; i < 6; i++)
+        m->present[i] = bmax[i] > 1e-6 * ball;
     double wn = h->omega[nf - 1];
-    for (int q = 1; q <= ntail; q++)
-        w[nf + q] = wn * pow(TAIL_RATIO, q);
-    *wgrid = w;
-    *nw = n;
-    *ntab = 1 + nf;
+    m->w[0] = 0.0;
+    for (int f = 0; f < nf; f++) {
+        m->w[1 + f] = h->omega[f];
+        memcpy(m->B + (long)(1 + f) * 36, h->damping + gf_hydro_ij(f, 0, 0), sizeof(double) * 36);
+        passive_damping(m->B + (long)(1 + f) * 36, m->present);
+    }
+    for (int q = 1; q <= ntail; q++) {
+        double wq = wn * pow(TAIL_RATIO, q);
+        m->w[nf + q] = wq;
+        for (int p = 0; p < 36; p++)
+            m->B[(long)(nf + q) * 36 + p] =
+                m->tail_n[p] > 0.0 ? m->B[(long)nf * 36 + p] * pow(wn / wq, m->tail_n[p]) : 0.0;
+    }
+    for (int q = 0; q + 1 < n; q++)
+        for (int p = 0; p < 36; p++)
+            m->slope[(long)q * 36 + p] =
+                (m->B[(long)(q + 1) * 36 + p] - m->B[(long)q * 36 + p]) / (m->w[q + 1] - m->w[q]);
     return GF_OK;
 }
 
-/* B of pair p at grid point q (q < ntab: table, with B(0) = 0; q >= ntab: tail). */
-static double grid_B(const gf_hydro *h, const double *w, int ntab, int q, int p, const double *tail_n)
+/* K^_p(jw) = B(w) + j w (A(w) - A_inf) of the model's B, with A from Kramers-Kronig
+ * (exp(+i w t)):  A(w) - A_inf = (2/pi) PV int_0^inf B(u) / (u^2 - w^2) du,
+ * the causal completion of B that K(t) of (1) also is. For B linear on each segment
+ * [u_m, u_m+1] the integral is exact: with c(w) the segment's line,
+ *     w int B / (u^2 - w^2) du = (1/2) [c(w) ln|u - w| - c(-w) ln(u + w)]
+ * summed by nodes, where the logarithm at a node u_m = w cancels between its two segments
+ * (continuity of B): the node's coefficient is (s_m-1 - s_m)(w - u_m) + jump, which
+ * vanishes there. */
+static double complex b_model_response(const b_model *m, int p, double w)
 {
-    if (q == 0)
-        return 0.0;
-    int nf = h->nfreq;
-    if (q < ntab)
-        return h->damping[gf_hydro_ij(q - 1, 0, 0) + p];
-    if (tail_n[p] == 0.0)
-        return 0.0;
-    double bn = h->damping[gf_hydro_ij(nf - 1, 0, 0) + p];
-    return bn * pow(h->omega[nf - 1] / w[q], tail_n[p]);
+    int L = m->nw - 1;
+    const double *u = m->w;
+    double re = 0.0;
+    if (w <= u[L]) {
+        int lo = 0, hi = L;
+        while (hi - lo > 1) {
+            int mid = (lo + hi) / 2;
+            if (u[mid] <= w)
+                lo = mid;
+            else
+                hi = mid;
+        }
+        re = m->B[(long)lo * 36 + p] + m->slope[(long)lo * 36 + p] * (w - u[lo]);
+    }
+    if (w == 0.0)
+        return re;
+    double im = 0.0;
+    for (int q = 0; q <= L; q++) {
+        double sl = q > 0 ? m->slope[(long)(q - 1) * 36 + p] : 0.0, sr = q < L ? m->slope[(long)q * 36 + p] : 0.0;
+        double bq = m->B[(long)q * 36 + p];
+        double jump = (q > 0 ? bq : 0.0) - (q < L ? bq : 0.0); /* B(u_q-) - B(u_q+) */
+        double P = (sl - sr) * (w - u[q]) + jump, Q = (sl - sr) * (w + u[q]) - jump;
+        double d = fabs(u[q] - w);
+        if (P != 0.0 && d > 0.0)
+            im += P * log(d);
+        if (Q != 0.0)
+            im += Q * log(u[q] + w);
+    }
+    return re + I * im / M_PI;
 }
 
 static int check_table(const gf_hydro *h, gf_error *err)
@@ -138,6 +255,24 @@ static int check_table(const gf_hydro *h, gf_error *err)
             return GF_ERROR(err, GF_EINVAL,
                             "hydro frequencies must be positive and increasing (omega[%d] = %g after %g)", f,
                             h->omega[f], f ? h->omega[f - 1] : 0.0);
+    return GF_OK;
+}
+
+int gf_radiation_response(const gf_hydro *h, int i, int j, int n, const double *omega, double complex *K,
+                          gf_error *err)
+{
+    int rc = check_table(h, err);
+    if (rc)
+        return rc;
+    if (i < 0 || i > 5 || j < 0 || j > 5 || n < 0 || (n > 0 && (omega == NULL || K == NULL)))
+        return GF_ERROR(err, GF_EINVAL, "radiation response: modes (%d, %d) must be in 1..6 and the arrays given",
+                        i + 1, j + 1);
+    b_model m;
+    if (b_model_build(h, &m, err))
+        return err ? err->code : GF_ENOMEM;
+    for (int k = 0; k < n; k++)
+        K[k] = b_model_response(&m, i * 6 + j, fabs(omega[k]));
+    b_model_free(&m);
     return GF_OK;
 }
 
@@ -174,26 +309,20 @@ int gf_retardation_compute(const gf_hydro *h, double t_max, double dt, gf_retard
     r->nt = nt;
     r->dt = dt;
     r->K = gf_calloc((size_t)nt * 36, sizeof(double), err);
-    double *w = NULL;
-    int nw = 0, ntab = 0;
-    if (r->K == NULL || build_grid(h, &w, &nw, &ntab, err)) {
+    b_model m = {0};
+    if (r->K == NULL || b_model_build(h, &m, err)) {
         gf_retardation_free(&r);
         return err ? err->code : GF_ENOMEM;
     }
-    for (int p = 0; p < 36; p++)
-        r->tail_n[p] = tail_exponent(h, p);
-    double *Bg = gf_malloc((size_t)nw * 36, sizeof(double), err);
+    memcpy(r->tail_n, m.tail_n, sizeof r->tail_n);
+    int nw = m.nw;
+    const double *w = m.w, *Bg = m.B;
     double *cs = gf_malloc((size_t)nw * 2, sizeof(double), err);
-    if (Bg == NULL || cs == NULL) {
-        free(Bg);
-        free(cs);
-        free(w);
+    if (cs == NULL) {
+        b_model_free(&m);
         gf_retardation_free(&r);
         return GF_ENOMEM;
     }
-    for (int q = 0; q < nw; q++)
-        for (int p = 0; p < 36; p++)
-            Bg[(long)q * 36 + p] = grid_B(h, w, ntab, q, p, r->tail_n);
     for (int it = 0; it < nt; it++) {
         double t = it * dt;
         for (int q = 0; q < nw; q++) {
@@ -212,9 +341,8 @@ int gf_retardation_compute(const gf_hydro *h, double t_max, double dt, gf_retard
         for (int p = 0; p < 36; p++)
             K[p] *= 2.0 / M_PI;
     }
-    free(Bg);
     free(cs);
-    free(w);
+    b_model_free(&m);
     if (h->has_limits) {
         memcpy(r->added_mass_inf, h->added_mass_inf, sizeof r->added_mass_inf);
         r->inf_estimated = 0;
@@ -279,7 +407,6 @@ int gf_retardation_ogilvie(const gf_retardation *r, const gf_hydro *h, double *A
 
 /* ---- vector fitting -------------------------------------------------------------------- */
 
-/* A pole set: real poles (im == 0, one column) and complex pairs (im > 0, two columns). */
 typedef struct pole {
     double re, im;
 } pole;
@@ -401,215 +528,436 @@ static int least_squares(const double *M, const double *y, int rows, int cols, d
     return 0;
 }
 
+
+/* R (cols x cols, row-major, upper triangular) of M = QR (M rows x cols, row-major, rows >= cols):
+ * ||M x||^2 = ||R x||^2, the minimal-perturbation norm of the passivity step. */
+static int qr_triangle(const double *M, int rows, int cols, double *R)
+{
+    double *a = malloc(sizeof(double) * (size_t)rows * cols);
+    if (a == NULL)
+        return -1;
+    for (int c = 0; c < cols; c++)
+        for (int r = 0; r < rows; r++)
+            a[(long)c * rows + r] = M[(long)r * cols + c];
+    memset(R, 0, sizeof(double) * cols * cols);
+    for (int k = 0; k < cols && k < rows; k++) {
+        double *ak = a + (long)k * rows, norm = 0.0;
+        for (int r = k; r < rows; r++)
+            norm += ak[r] * ak[r];
+        norm = sqrt(norm);
+        double alpha = ak[k] > 0.0 ? -norm : norm;
+        R[k * cols + k] = alpha;
+        if (norm == 0.0)
+            continue;
+        ak[k] -= alpha;
+        double vnorm2 = 0.0;
+        for (int r = k; r < rows; r++)
+            vnorm2 += ak[r] * ak[r];
+        for (int c = k + 1; c < cols; c++) {
+            double *ac = a + (long)c * rows, d = 0.0;
+            for (int r = k; r < rows; r++)
+                d += ak[r] * ac[r];
+            d *= 2.0 / vnorm2;
+            for (int r = k; r < rows; r++)
+                ac[r] -= d * ak[r];
+            R[k * cols + c] = ac[k];
+        }
+    }
+    free(a);
+    return 0;
+}
+
+/* Samples of one pair's K^ in normalised units: frequency x = w / w_N, value K^ / scale. */
 typedef struct fit_data {
-    int nd;                /* number of samples */
-    const double *w;       /* [nd] normalised frequencies */
+    int nd;                  /* number of samples */
+    const double *x;         /* [nd] normalised frequencies */
     const double complex *f; /* [nd] normalised values */
 } fit_data;
 
-/* Residues for fixed poles, with extra weighted rows Re fit(j wv) = 0 (passivity). */
-/* Residues for fixed poles, with extra rows wgt_v Re fit(j wv) = wgt_v target (passivity),
- * each constraint row scaled to unit norm before its weight (so far-off frequencies, where
- * the basis is small, count as much as near ones). */
-static int fit_residues(const fit_data *d, const pole *p, int np, int n, const double *wv, const double *wgt, int nv,
-                        double target, double *c)
-{
-    int rows = 2 * d->nd + nv;
-    double *M = calloc((size_t)rows * n, sizeof(double)), *y = calloc((size_t)rows, sizeof(double));
-    double complex *phi = malloc(sizeof(double complex) * n);
-    if (!M || !y || !phi) {
-        free(M);
-        free(y);
-        free(phi);
-        return -1;
-    }
-    for (int k = 0; k < d->nd; k++) {
-        basis(p, np, I * d->w[k], phi);
-        for (int m = 0; m < n; m++) {
-            M[(long)(2 * k) * n + m] = creal(phi[m]);
-            M[(long)(2 * k + 1) * n + m] = cimag(phi[m]);
-        }
-        y[2 * k] = creal(d->f[k]);
-        y[2 * k + 1] = cimag(d->f[k]);
-    }
-    for (int v = 0; v < nv; v++) {
-        basis(p, np, I * wv[v], phi);
-        double norm = 0.0;
-        for (int m = 0; m < n; m++)
-            norm += creal(phi[m]) * creal(phi[m]);
-        norm = norm > 0.0 ? 1.0 / sqrt(norm) : 1.0;
-        for (int m = 0; m < n; m++)
-            M[(long)(2 * d->nd + v) * n + m] = wgt[v] * norm * creal(phi[m]);
-        y[2 * d->nd + v] = wgt[v] * norm * target;
-    }
-    int info = least_squares(M, y, rows, n, c);
-    free(M);
-    free(y);
-    free(phi);
-    return info;
-}
+/* One pair's rational model in normalised units: K^(j x) = sum_m c_m phi_m(j x). */
+#define MAX_ORDER_LIMIT 20
+typedef struct pair_fit {
+    int n, np;                   /* states; poles (real ones and complex pairs) */
+    pole p[MAX_ORDER_LIMIT];     /* [np] poles (normalised by w_N) */
+    double c[MAX_ORDER_LIMIT];   /* [n] residues of the real basis */
+} pair_fit;
 
-static double complex model_eval(const pole *p, int np, int n, const double *c, double w)
+static double complex model_eval(const pair_fit *m, double x)
 {
-    double complex phi[64], s = 0.0;
-    basis(p, np, I * w, phi);
-    for (int m = 0; m < n; m++)
-        s += c[m] * phi[m];
+    double complex phi[MAX_ORDER_LIMIT], s = 0.0;
+    basis(m->p, m->np, I * x, phi);
+    for (int k = 0; k < m->n; k++)
+        s += m->c[k] * phi[k];
     return s;
 }
 
-static double fit_rms(const fit_data *d, const pole *p, int np, int n, const double *c)
+/* Residues for fixed poles: least squares on the samples with the exact condition
+ * K^(0) = 0 (B(0) = 0 and no static memory force) as a heavily weighted row. */
+static int fit_residues(const fit_data *d, pair_fit *m)
 {
-    double num = 0.0, den = 0.0;
-    for (int k = 0; k < d->nd; k++) {
-        double complex e = model_eval(p, np, n, c, d->w[k]) - d->f[k];
-        num += creal(e * conj(e));
-        den += creal(d->f[k] * conj(d->f[k]));
+    int n = m->n, rows = 2 * d->nd + 1;
+    double *M = calloc((size_t)rows * n, sizeof(double)), *y = calloc((size_t)rows, sizeof(double));
+    double complex phi[MAX_ORDER_LIMIT];
+    if (!M || !y) {
+        free(M);
+        free(y);
+        return -1;
     }
-    return den > 0.0 ? sqrt(num / den) : 0.0;
+    double fnorm = 0.0;
+    for (int k = 0; k < d->nd; k++) {
+        basis(m->p, m->np, I * d->x[k], phi);
+        for (int q = 0; q < n; q++) {
+            M[(long)(2 * k) * n + q] = creal(phi[q]);
+            M[(long)(2 * k + 1) * n + q] = cimag(phi[q]);
+        }
+        y[2 * k] = creal(d->f[k]);
+        y[2 * k + 1] = cimag(d->f[k]);
+        fnorm += creal(d->f[k] * conj(d->f[k]));
+    }
+    basis(m->p, m->np, 0.0, phi);
+    double wz = 1e4 * sqrt(fnorm + 1.0);
+    for (int q = 0; q < n; q++)
+        M[(long)(2 * d->nd) * n + q] = wz * creal(phi[q]);
+    int info = least_squares(M, y, rows, n, m->c);
+    free(M);
+    free(y);
+    return info;
 }
 
-/* Vector fitting of order n (even) with pole relocation; fills poles (np) and residues c. */
-static int vector_fit(const fit_data *d, int n, double wmax, pole *p, int *npoles, double *c)
+/* Relative RMS error of a model on the samples, relative to ref (the RMS the error is judged
+ * against: the pair's own for a diagonal pair, see gf_radiation_ss_identify_modes). */
+static double fit_rms(const fit_data *d, const pair_fit *m, double ref2)
+{
+    double num = 0.0;
+    for (int k = 0; k < d->nd; k++) {
+        double complex e = model_eval(m, d->x[k]) - d->f[k];
+        num += creal(e * conj(e));
+    }
+    return ref2 > 0.0 ? sqrt(num / ref2) : 0.0;
+}
+
+/* Relaxed vector fitting (Gustavsen & Semlyen 1999; Gustavsen 2006) of order n on the samples:
+ * sigma(s) = sum_m ct_m phi_m(s) + dt and sigma K^ = sum_m cs_m phi_m(s) in the least-squares
+ * sense, with the relaxed non-triviality condition Re sum_k sigma(j x_k) = nd instead of dt = 1;
+ * the zeros of sigma, eig(A - b ct^T / dt), are the next poles, unstable ones flipped into the
+ * left half plane. VF_ITER iterations from the same starting poles every time (complex pairs
+ * spread logarithmically from the table's first frequency to FIT_BAND w_N, Re = -Im / 100), so that the result is a smooth
+ * function of the samples; then the residues (fit_residues). */
+#define VF_ITER 20
+static int vector_fit(const fit_data *d, int n, double xlo, double xband, pair_fit *m)
 {
     int np = n / 2;
-    /* Starting poles (Gustavsen & Semlyen 1999): complex pairs with Re = -Im/100, Im spread
-     * logarithmically over the data band (tables often span two or three decades). */
-    double wlo = wmax;
-    for (int k = 0; k < d->nd; k++)
-        if (d->w[k] > 0.0 && d->w[k] < wlo)
-            wlo = d->w[k];
-    wlo = fmax(wlo, 1e-3 * wmax);
+    m->n = n;
     for (int k = 0; k < np; k++) {
-        double beta = np > 1 ? wlo * pow(wmax / wlo, (double)k / (np - 1)) : sqrt(wlo * wmax);
-        p[k].re = -beta / 100.0;
-        p[k].im = beta;
+        double beta = np > 1 ? xlo * pow(xband / xlo, (double)k / (np - 1)) : sqrt(xlo * xband);
+        m->p[k].re = -beta / 100.0;
+        m->p[k].im = beta;
     }
-    int rows = 2 * d->nd, cols = 2 * n;
+    int rows = 2 * d->nd + 1, cols = 2 * n + 1;
     double *M = malloc(sizeof(double) * (size_t)rows * cols), *y = malloc(sizeof(double) * rows);
     double *x = malloc(sizeof(double) * cols);
-    double *Ap = malloc(sizeof(double) * n * n), *b = malloc(sizeof(double) * n);
+    double *Ap = malloc(sizeof(double) * n * n), *At = malloc(sizeof(double) * n * n), *b = malloc(sizeof(double) * n);
     double *wr = malloc(sizeof(double) * n), *wi = malloc(sizeof(double) * n);
-    double complex *phi = malloc(sizeof(double complex) * n);
+    int lwork = 8 * n + 16;
+    double *work = malloc(sizeof(double) * lwork);
+    double complex phi[MAX_ORDER_LIMIT];
     int info = 0;
-    if (!M || !y || !x || !Ap || !b || !wr || !wi || !phi) {
+    if (!M || !y || !x || !Ap || !At || !b || !wr || !wi || !work) {
         info = -1;
         goto done;
     }
-    for (int iter = 0; iter < 20; iter++) {
+    double fnorm = 0.0;
+    for (int k = 0; k < d->nd; k++)
+        fnorm += creal(d->f[k] * conj(d->f[k]));
+    double beta_row = sqrt(fnorm) / d->nd; /* weight of the relaxation row (Gustavsen 2006) */
+    for (int iter = 0; iter < VF_ITER; iter++) {
+        memset(M, 0, sizeof(double) * (size_t)rows * cols);
+        memset(y, 0, sizeof(double) * rows);
+        double *last = M + (long)(2 * d->nd) * cols;
         for (int k = 0; k < d->nd; k++) {
-            basis(p, np, I * d->w[k], phi);
-            for (int m = 0; m < n; m++) {
-                double complex fp = -d->f[k] * phi[m];
-                M[(long)(2 * k) * cols + m] = creal(phi[m]);
-                M[(long)(2 * k + 1) * cols + m] = cimag(phi[m]);
-                M[(long)(2 * k) * cols + n + m] = creal(fp);
-                M[(long)(2 * k + 1) * cols + n + m] = cimag(fp);
+            basis(m->p, m->np = np, I * d->x[k], phi);
+            double *r0 = M + (long)(2 * k) * cols, *r1 = r0 + cols;
+            for (int q = 0; q < n; q++) {
+                double complex fp = -d->f[k] * phi[q];
+                r0[q] = creal(phi[q]);
+                r1[q] = cimag(phi[q]);
+                r0[n + q] = creal(fp);
+                r1[n + q] = cimag(fp);
+                last[n + q] += beta_row * creal(phi[q]);
             }
-            y[2 * k] = creal(d->f[k]);
-            y[2 * k + 1] = cimag(d->f[k]);
+            r0[2 * n] = -creal(d->f[k]);
+            r1[2 * n] = -cimag(d->f[k]);
         }
+        last[2 * n] = beta_row * d->nd;
+        y[2 * d->nd] = beta_row * d->nd;
         info = least_squares(M, y, rows, cols, x);
         if (info)
             goto done;
-        /* Zeros of sigma = eigenvalues of A - b ctilde^T. */
-        pole_matrix(p, np, n, Ap, b);
+        double dt = x[2 * n];
+        if (fabs(dt) < 1e-8)
+            dt = dt < 0.0 ? -1e-8 : 1e-8;
+        /* Zeros of sigma = eigenvalues of A - b ct^T / dt. */
+        pole_matrix(m->p, np, n, Ap, b);
         for (int r = 0; r < n; r++)
             for (int q = 0; q < n; q++)
-                Ap[r * n + q] -= b[r] * x[n + q];
-        /* dgeev wants column-major: transpose (eigenvalues unchanged). */
-        double *At = malloc(sizeof(double) * n * n);
-        for (int r = 0; r < n; r++)
-            for (int q = 0; q < n; q++)
-                At[q * n + r] = Ap[r * n + q];
-        int lwork = 8 * n + 16, ldv = 1;
-        double *work = malloc(sizeof(double) * lwork), dummy;
+                At[q * n + r] = Ap[r * n + q] - b[r] * x[n + q] / dt; /* column-major for dgeev */
+        int ldv = 1;
+        double dummy;
         dgeev_("N", "N", &n, At, &n, wr, wi, &dummy, &ldv, &dummy, &ldv, work, &lwork, &info, 1, 1);
-        free(work);
-        free(At);
         if (info)
             goto done;
+        /* Complex pairs first (in the order dgeev gives them), then real poles. */
         int q = 0;
         for (int k = 0; k < n; k++) {
             if (wi[k] < 0.0)
                 continue;
             double re = -fabs(wr[k]); /* flip unstable poles into the left half plane */
-            if (re > -1e-6 * wmax)
-                re = -1e-6 * wmax;
-            p[q].re = re;
-            p[q].im = wi[k] > 0.0 ? wi[k] : 0.0;
+            if (re > -1e-6)
+                re = -1e-6;
+            m->p[q].re = re;
+            m->p[q].im = wi[k] > 0.0 ? wi[k] : 0.0;
             q++;
         }
         np = q;
     }
-    info = fit_residues(d, p, np, n, NULL, NULL, 0, 0.0, c);
+    m->np = np;
+    info = fit_residues(d, m);
 done:
-    *npoles = np;
     free(M);
     free(y);
     free(x);
     free(Ap);
+    free(At);
     free(b);
     free(wr);
     free(wi);
-    free(phi);
+    free(work);
     return info;
 }
 
-/* Passivity of a diagonal pair: Re K^(jw) >= 0 on a check grid (normalised w: 800 points on
- * 0..4 and 60 log-spaced on 4..1000), enforced by refitting the residues with the poles fixed
- * and constraint rows Re K^(jw_v) = 1e-6 at the deepest point of each violating interval;
- * a point still violating gets 4x its weight on the next pass (at most 60 passes). Returns 1 if
- * passive at the end; *minre gets the smallest Re K^ on the grid (normalised units). */
-enum { NCHECK = 800, NFAR = 60, NGRID = NCHECK + NFAR, NCONS = 400 };
-static int enforce_passivity(const fit_data *d, const pole *p, int np, int n, double *c, double *minre)
+/* ---- passivity of the 6x6 matrix ------------------------------------------------------- */
+
+/* Check grid (normalised x = w / w_N): 800 points on 0..4 and 60 log-spaced on 4..1000. */
+enum { NCHECK = 800, NFAR = 60, NGRID = NCHECK + NFAR, NCONS = NGRID, NPASS = 40 };
+#define WMAX 1e6 /* largest weight of a constraint row (rows of unit norm against R's) */
+
+static double check_x(int v) { return v < NCHECK ? 4.0 * v / (NCHECK - 1) : 4.0 * pow(250.0, (v - NCHECK + 1.0) / NFAR); }
+
+/* The pairs of a block of modes and what the passivity step needs of each. */
+typedef struct block_pair {
+    int i, j;            /* row and column of the pair in the block (0..nm-1) */
+    pair_fit *m;         /* its model (residues changed in place) */
+    double g;            /* scale_ij / sqrt(scale_ii scale_jj): entry of the normalised matrix */
+    double *R;           /* [n][n] triangle of the samples' basis matrix (||R dc|| = ||dK^|| on the samples) */
+    double *reb;         /* [NGRID][n] Re phi_m(j x_v) on the check grid */
+    int col;             /* first unknown of the pair in the stacked least-squares problem */
+} block_pair;
+
+/* Normalised, symmetrised Re K^ of the block at check point v: S_ab = (g Re K^_ab + g Re K^_ba) / 2. */
+static void block_matrix(const block_pair *bp, int npair, int nm, int v, double *S)
 {
-    double grid[NGRID], re[NGRID], wv[NCONS], wg[NCONS];
-    for (int v = 0; v < NCHECK; v++)
-        grid[v] = 4.0 * v / (NCHECK - 1);
-    for (int v = 0; v < NFAR; v++)
-        grid[NCHECK + v] = 4.0 * pow(250.0, (v + 1.0) / NFAR);
+    memset(S, 0, sizeof(double) * nm * nm);
+    for (int q = 0; q < npair; q++) {
+        const block_pair *b = bp + q;
+        double re = 0.0;
+        for (int k = 0; k < b->m->n; k++)
+            re += b->m->c[k] * b->reb[(long)v * b->m->n + k];
+        S[b->i * nm + b->j] += 0.5 * b->g * re;
+        S[b->j * nm + b->i] += 0.5 * b->g * re;
+    }
+}
+
+/* Smallest eigenvalue (and its vector u, may be NULL) of the symmetric nm x nm matrix S. */
+static double min_eig(const double *S, int nm, double *u)
+{
+    double a[36], ev[6], work[128];
+    memcpy(a, S, sizeof(double) * nm * nm);
+    int lwork = 128, info = 0;
+    dsyev_(u ? "V" : "N", "U", &nm, a, &nm, ev, work, &lwork, &info, 1, 1);
+    if (info)
+        return NAN;
+    if (u)
+        for (int k = 0; k < nm; k++)
+            u[k] = a[k]; /* first column (column-major) */
+    return ev[0];
+}
+
+/* Passivity of a block of modes: the smallest eigenvalue of the normalised symmetric part of
+ * Re K^(jw) (block_matrix) >= 0 on the check grid. Enforced by residue perturbation
+ * (Gustavsen & Semlyen 2001, linearised): with the poles fixed, the residues c of all pairs
+ * change as little as possible in the samples' norm, sum_pairs ||R (c - c0)||^2, subject to
+ * u_v^T S(x_v; c) u_v = 1e-6 at the deepest point x_v of each interval where the smallest
+ * eigenvalue is negative, u_v its eigenvector (rows linear in c, scaled to unit norm before
+ * their weight); a point still violating on the next pass gets 4x its weight; K^(0) = 0 is
+ * kept by a heavy row per pair. At most NPASS passes. Returns the smallest eigenvalue left
+ * on the grid (>= -1e-9: passive). A one-mode block is the diagonal condition Re K^_ii >= 0. */
+static double enforce_block_passivity(block_pair *bp, int npair, int nm, int *rc)
+{
+    int ncol = 0;
+    for (int q = 0; q < npair; q++) {
+        bp[q].col = ncol;
+        ncol += bp[q].m->n;
+    }
+    double *c0 = malloc(sizeof(double) * ncol);
+    double *wg = malloc(sizeof(double) * NCONS), *lam = malloc(sizeof(double) * NGRID);
+    int *iv = malloc(sizeof(int) * NCONS);
+    int rows_max = ncol + npair + NCONS;
+    double *M = malloc(sizeof(double) * (size_t)rows_max * ncol), *y = malloc(sizeof(double) * rows_max);
+    double *sol = malloc(sizeof(double) * ncol), *cbest = malloc(sizeof(double) * ncol);
+    double S[36], u[6];
+    double lmin = NAN;
+    *rc = 0;
+    if (!c0 || !wg || !lam || !iv || !M || !y || !sol || !cbest) {
+        *rc = -1;
+        goto done;
+    }
+    for (int q = 0; q < npair; q++)
+        memcpy(c0 + bp[q].col, bp[q].m->c, sizeof(double) * bp[q].m->n);
     int nv = 0;
-    double m = 0.0;
     const double tol = -1e-9;
-    for (int pass = 0; pass < 60; pass++) {
-        m = INFINITY;
+    double lbest = -INFINITY;
+    int pbest = 0;
+    for (int pass = 0; pass <= NPASS; pass++) {
+        lmin = INFINITY;
         for (int v = 0; v < NGRID; v++) {
-            re[v] = creal(model_eval(p, np, n, c, grid[v]));
-            m = fmin(m, re[v]);
+            block_matrix(bp, npair, nm, v, S);
+            lam[v] = min_eig(S, nm, NULL);
+            lmin = fmin(lmin, lam[v]);
         }
-        if (m >= tol)
+        /* keep the least violating residues; stop when passive, out of passes, or when the best
+         * has not improved for 12 passes */
+        if (lmin > lbest) {
+            lbest = lmin;
+            pbest = pass;
+            for (int q = 0; q < npair; q++)
+                memcpy(cbest + bp[q].col, bp[q].m->c, sizeof(double) * bp[q].m->n);
+        }
+        if (lmin >= tol || pass == NPASS || pass - pbest >= 12)
             break;
-        for (int v = 0; v < NGRID;) {
-            if (re[v] >= tol) {
-                v++;
+        /* every violating point: a new row, or twice the weight of the row already there */
+        for (int v = 0; v < NGRID; v++) {
+            if (!(lam[v] < tol))
                 continue;
-            }
-            int best = v;
-            while (v < NGRID && re[v] < tol) {
-                if (re[v] < re[best])
-                    best = v;
-                v++;
-            }
-            /* the same point again (within one grid step): heavier; otherwise a new row */
             int found = -1;
-            double step = best + 1 < NGRID ? grid[best + 1] - grid[best] : grid[best] - grid[best - 1];
-            for (int q = 0; q < nv; q++)
-                if (fabs(wv[q] - grid[best]) <= 1.5 * step)
-                    found = q;
+            for (int k = 0; k < nv; k++)
+                if (iv[k] == v)
+                    found = k;
             if (found >= 0)
-                wg[found] *= 4.0;
+                wg[found] = fmin(2.0 * wg[found], WMAX);
             else if (nv < NCONS) {
-                wv[nv] = grid[best];
+                iv[nv] = v;
                 wg[nv] = 1.0;
                 nv++;
             }
         }
-        fit_residues(d, p, np, n, wv, wg, nv, 1e-6, c);
+        /* Stacked problem: [R blocks; K^(0) rows; constraint rows] c = [R c0; 0; w 1e-6]. */
+        int rows = 0;
+        memset(M, 0, sizeof(double) * (size_t)rows_max * ncol);
+        for (int q = 0; q < npair; q++) {
+            int n = bp[q].m->n, c = bp[q].col;
+            for (int r = 0; r < n; r++, rows++) {
+                double t = 0.0;
+                for (int k = 0; k < n; k++) {
+                    M[(long)rows * ncol + c + k] = bp[q].R[r * n + k];
+                    t += bp[q].R[r * n + k] * c0[c + k];
+                }
+                y[rows] = t;
+            }
+        }
+        for (int q = 0; q < npair; q++, rows++) {
+            pair_fit *m = bp[q].m;
+            double complex phi[MAX_ORDER_LIMIT];
+            basis(m->p, m->np, 0.0, phi);
+            double rn = 0.0;
+            for (int r = 0; r < m->n; r++)
+                rn += bp[q].R[r * m->n + r] * bp[q].R[r * m->n + r];
+            double wz = 1e4 * sqrt(rn);
+            for (int k = 0; k < m->n; k++)
+                M[(long)rows * ncol + bp[q].col + k] = wz * creal(phi[k]);
+            y[rows] = 0.0;
+        }
+        for (int k = 0; k < nv; k++, rows++) {
+            int v = iv[k];
+            block_matrix(bp, npair, nm, v, S);
+            min_eig(S, nm, u);
+            double *row = M + (long)rows * ncol, norm = 0.0;
+            for (int q = 0; q < npair; q++) {
+                double f = u[bp[q].i] * u[bp[q].j] * bp[q].g;
+                for (int m = 0; m < bp[q].m->n; m++) {
+                    row[bp[q].col + m] = f * bp[q].reb[(long)v * bp[q].m->n + m];
+                    norm += row[bp[q].col + m] * row[bp[q].col + m];
+                }
+            }
+            norm = norm > 0.0 ? wg[k] / sqrt(norm) : 0.0;
+            for (int m = 0; m < ncol; m++)
+                row[m] *= norm;
+            y[rows] = norm * 1e-6;
+        }
+        if (least_squares(M, y, rows, ncol, sol)) {
+            *rc = -1;
+            goto done;
+        }
+        for (int q = 0; q < npair; q++)
+            memcpy(bp[q].m->c, sol + bp[q].col, sizeof(double) * bp[q].m->n);
     }
-    *minre = m;
-    return m >= tol;
+    if (lbest > lmin) {
+        lmin = lbest;
+        for (int q = 0; q < npair; q++)
+            memcpy(bp[q].m->c, cbest + bp[q].col, sizeof(double) * bp[q].m->n);
+    }
+done:
+    free(c0);
+    free(wg);
+    free(lam);
+    free(iv);
+    free(M);
+    free(y);
+    free(sol);
+    free(cbest);
+    return lmin;
 }
+
+/* Set up a block_pair (R and the check-grid basis) for pair model m. */
+static int block_pair_init(block_pair *b, int i, int j, pair_fit *m, double g, const fit_data *d)
+{
+    int n = m->n;
+    b->i = i;
+    b->j = j;
+    b->m = m;
+    b->g = g;
+    b->R = malloc(sizeof(double) * n * n);
+    b->reb = malloc(sizeof(double) * (size_t)NGRID * n);
+    double *Mb = malloc(sizeof(double) * (size_t)2 * d->nd * n);
+    double complex phi[MAX_ORDER_LIMIT];
+    if (!b->R || !b->reb || !Mb) {
+        free(Mb);
+        return -1;
+    }
+    for (int k = 0; k < d->nd; k++) {
+        basis(m->p, m->np, I * d->x[k], phi);
+        for (int q = 0; q < n; q++) {
+            Mb[(long)(2 * k) * n + q] = creal(phi[q]);
+            Mb[(long)(2 * k + 1) * n + q] = cimag(phi[q]);
+        }
+    }
+    int info = qr_triangle(Mb, 2 * d->nd, n, b->R);
+    free(Mb);
+    for (int v = 0; v < NGRID; v++) {
+        basis(m->p, m->np, I * check_x(v), phi);
+        for (int q = 0; q < n; q++)
+            b->reb[(long)v * n + q] = creal(phi[q]);
+    }
+    return info;
+}
+
+static void block_pair_free(block_pair *b)
+{
+    free(b->R);
+    free(b->reb);
+    b->R = b->reb = NULL;
+}
+
+/* ---- identification -------------------------------------------------------------------- */
 
 void gf_radiation_ss_free(gf_radiation_ss **pss)
 {
@@ -622,13 +970,19 @@ void gf_radiation_ss_free(gf_radiation_ss **pss)
     *pss = NULL;
 }
 
-#define MAX_ORDER_LIMIT 20
-
 int gf_radiation_ss_identify(const gf_hydro *h, const double *added_mass_inf, double tolerance, int max_order,
                              gf_radiation_ss **out, gf_error *err)
 {
     return gf_radiation_ss_identify_modes(h, added_mass_inf, tolerance, max_order, 63, out, err);
 }
+
+/* The fit grid (normalised x = w / w_N): 0 and the table's frequencies (B's kinks), each
+ * interval cut into ceil(FIT_POINTS / nf) equal parts (so the grid is dense where the table
+ * is), then FIT_LOG log-spaced points on (1, FIT_FAR], where B is the tail. */
+#define FIT_POINTS 160
+#define FIT_LOG 30
+#define FIT_FAR 20.0
+#define FIT_BAND 2.0 /* starting poles of the vector fitting spread over (0, FIT_BAND] */
 
 int gf_radiation_ss_identify_modes(const gf_hydro *h, const double *added_mass_inf, double tolerance, int max_order,
                                    int modes, gf_radiation_ss **out, gf_error *err)
@@ -642,107 +996,175 @@ int gf_radiation_ss_identify_modes(const gf_hydro *h, const double *added_mass_i
     if (max_order < 2 || max_order > MAX_ORDER_LIMIT)
         return GF_ERROR(err, GF_EINVAL, "state-space max order must be in 2..%d (got %d)", MAX_ORDER_LIMIT,
                         max_order);
-    int nf = h->nfreq, nd = nf + 1;
+    int nf = h->nfreq;
     double wmax = h->omega[nf - 1];
+    /* fit grid */
+    int ndmax = ((FIT_POINTS + nf - 1) / nf) * nf + 1 + FIT_LOG;
     gf_radiation_ss *ss = gf_calloc(1, sizeof *ss, err);
-    double *w = gf_malloc((size_t)nd, sizeof(double), err);
-    double complex *f = gf_malloc((size_t)nd, sizeof(double complex), err);
-    /* Per pair results before packing. */
-    pole(*P)[MAX_ORDER_LIMIT] = gf_calloc(36, sizeof *P, err);
-    double(*Cres)[MAX_ORDER_LIMIT] = gf_calloc(36, sizeof *Cres, err);
-    int np_pair[36] = {0};
-    if (!ss || !w || !f || !P || !Cres) {
+    double *x = gf_malloc((size_t)ndmax, sizeof(double), err);
+    double complex *F = gf_malloc((size_t)ndmax * 36, sizeof(double complex), err);
+    pair_fit *fits = gf_calloc(36, sizeof *fits, err);
+    b_model bm = {0};
+    if (!ss || !x || !F || !fits || b_model_build(h, &bm, err)) {
         free(ss);
-        free(w);
-        free(f);
-        free(P);
-        free(Cres);
-        return GF_ENOMEM;
+        free(x);
+        free(F);
+        free(fits);
+        b_model_free(&bm);
+        return err ? err->code : GF_ENOMEM;
     }
+    int nd = 0, sub = (FIT_POINTS + nf - 1) / nf;
+    for (int f = 0; f < nf; f++) {
+        double a = f > 0 ? h->omega[f - 1] / wmax : 0.0, b = h->omega[f] / wmax;
+        for (int k = 0; k < sub; k++)
+            x[nd++] = a + (b - a) * k / sub;
+    }
+    x[nd++] = 1.0;
+    for (int k = 1; k <= FIT_LOG; k++)
+        x[nd++] = pow(FIT_FAR, (double)k / FIT_LOG);
     ss->tolerance = tolerance;
     ss->passive = 1;
-    double diag_scale[6];
-    for (int i = 0; i < 6; i++) {
-        double s = 0.0;
-        for (int q = 0; q < nf; q++) {
-            double wq = h->omega[q];
-            double complex v = h->damping[gf_hydro_ij(q, i, i)] +
-                               I * wq * (h->added_mass[gf_hydro_ij(q, i, i)] - added_mass_inf[i * 6 + i]);
-            s = fmax(s, cabs(v));
+    /* Physical K^ of every pair on the grid, and the scales. */
+    double scale[36] = {0};
+    for (int p = 0; p < 36; p++) {
+        int i = p / 6, j = p % 6;
+        if (!(modes & (1 << i)) || !(modes & (1 << j)))
+            continue;
+        for (int k = 0; k < nd; k++) {
+            F[(long)p * nd + k] = b_model_response(&bm, p, x[k] * wmax);
+            scale[p] = fmax(scale[p], cabs(F[(long)p * nd + k]));
         }
-        diag_scale[i] = s;
     }
-    w[0] = 0.0;
-    for (int q = 0; q < nf; q++)
-        w[q + 1] = h->omega[q] / wmax;
+    double complex *f = gf_malloc((size_t)nd, sizeof(double complex), err);
+    if (f == NULL)
+        rc = GF_ENOMEM;
     for (int pair = 0; pair < 36 && rc == GF_OK; pair++) {
         int i = pair / 6, j = pair % 6;
-        if (!(modes & (1 << i)) || !(modes & (1 << j))) {
-            ss->order[pair] = 0; /* a mode not solved: no memory for the pair */
+        double sd = sqrt(scale[i * 7] * scale[j * 7]);
+        if (!(scale[pair] > 0.0) || !(sd > 0.0))
+            continue; /* a mode not solved, or no memory for the pair */
+        /* The error is judged against ref2 = sum_k |K^_ii||K^_jj| (normalised by this pair's
+         * scale): for a diagonal pair its own RMS, for a coupling the geometric mean of its two
+         * diagonal responses, i.e. relative to what it adds to the 6x6 matrix. */
+        double ref2 = 0.0, own2 = 0.0;
+        for (int k = 0; k < nd; k++) {
+            f[k] = F[(long)pair * nd + k] / scale[pair];
+            own2 += creal(f[k] * conj(f[k]));
+            ref2 += cabs(F[(long)(i * 7) * nd + k]) * cabs(F[(long)(j * 7) * nd + k]) / (scale[pair] * scale[pair]);
+        }
+        fit_data d = {nd, x, f};
+        /* order 0 when the pair itself is within the tolerance of the matrix */
+        if (sqrt(own2 / ref2) <= tolerance)
             continue;
-        }
-        double scale = 0.0;
-        f[0] = 0.0;
-        for (int q = 0; q < nf; q++) {
-            double wq = h->omega[q];
-            f[q + 1] = h->damping[gf_hydro_ij(q, i, j)] +
-                       I * wq * (h->added_mass[gf_hydro_ij(q, i, j)] - added_mass_inf[pair]);
-            scale = fmax(scale, cabs(f[q + 1]));
-        }
-        double ref = sqrt(diag_scale[i] * diag_scale[j]);
-        if (!(scale > 1e-9 * ref) || scale == 0.0) {
-            ss->order[pair] = 0;
-            continue;
-        }
-        for (int q = 0; q < nd; q++)
-            f[q] /= scale;
-        fit_data d = {nd, w, f};
-        double best = INFINITY, best_minre = 0.0;
-        int best_n = 0, best_np = 0, best_passive = 0;
-        pole pp[MAX_ORDER_LIMIT];
-        double cc[MAX_ORDER_LIMIT];
+        pair_fit best = {0};
+        double best_e = INFINITY;
+        int best_passive = 0;
         for (int n = 2; n <= max_order; n += 2) {
-            int np = 0;
-            if (vector_fit(&d, n, 1.0, pp, &np, cc))
+            pair_fit cand = {0};
+            if (vector_fit(&d, n, fmax(h->omega[0] / wmax, 1e-3), FIT_BAND, &cand))
                 continue;
-            double minre = 0.0;
             int passive = 1;
-            if (i == j)
-                passive = enforce_passivity(&d, pp, np, n, cc, &minre);
-            double e = fit_rms(&d, pp, np, n, cc);
-            /* Prefer passive fits; among equals the smaller error. */
-            int better = best_n == 0 || (passive && !best_passive) || (passive == best_passive && e < best);
-            if (better) {
-                best = e;
-                best_n = n;
-                best_np = np;
-                best_passive = passive;
-                best_minre = minre;
-                memcpy(P[pair], pp, sizeof pp);
-                memcpy(Cres[pair], cc, sizeof cc);
+            if (i == j) {
+                block_pair bp = {0};
+                int prc = block_pair_init(&bp, 0, 0, &cand, 1.0, &d);
+                if (prc == 0) {
+                    double lm = enforce_block_passivity(&bp, 1, 1, &prc);
+                    passive = lm >= -1e-9;
+                }
+                block_pair_free(&bp);
+                if (prc)
+                    continue;
             }
-            if (e < tolerance && passive)
+            double e = fit_rms(&d, &cand, ref2);
+            /* the smallest order within the tolerance (passive); else the best one seen */
+            if (best.n == 0 || (passive && !best_passive) || (passive == best_passive && e < best_e)) {
+                best = cand;
+                best_e = e;
+                best_passive = passive;
+            }
+            if (e <= tolerance && passive)
                 break;
         }
-        if (best_n == 0) {
+        if (best.n == 0) {
             rc = GF_ERROR(err, GF_ENUMERIC, "state-space fit of radiation pair (%d, %d) failed (LAPACK)", i + 1,
                           j + 1);
             break;
         }
-        if (!best_passive)
-            ss->passive = 0;
-        double minre = best_minre;
-        ss->order[pair] = best_n;
-        ss->fit_error[pair] = best;
-        ss->min_real[pair] = minre;
-        np_pair[pair] = best_np;
-        /* Undo the normalisation: poles x wmax, residues x wmax x scale. */
-        for (int k = 0; k < best_np; k++) {
-            P[pair][k].re *= wmax;
-            P[pair][k].im *= wmax;
+        fits[pair] = best;
+    }
+    /* Matrix passivity over the selected modes (all pairs with memory). */
+    int idx[6], nm = 0;
+    for (int i = 0; i < 6; i++)
+        if ((modes & (1 << i)) && fits[i * 7].n > 0 && bm.present[i])
+            idx[nm++] = i;
+    if (rc == GF_OK && nm > 0) {
+        block_pair bp[36];
+        int npair = 0, prc = 0;
+        memset(bp, 0, sizeof bp);
+        for (int a = 0; a < nm && prc == 0; a++)
+            for (int b = 0; b < nm && prc == 0; b++) {
+                int p = idx[a] * 6 + idx[b];
+                if (fits[p].n == 0)
+                    continue;
+                for (int k = 0; k < nd; k++)
+                    f[k] = F[(long)p * nd + k] / scale[p];
+                fit_data d = {nd, x, f};
+                prc = block_pair_init(&bp[npair], a, b, &fits[p], scale[p] / sqrt(scale[idx[a] * 7] * scale[idx[b] * 7]),
+                                      &d);
+                npair++;
+            }
+        double lm = prc ? NAN : enforce_block_passivity(bp, npair, nm, &prc);
+        for (int q = 0; q < npair; q++)
+            block_pair_free(&bp[q]);
+        if (prc)
+            rc = GF_ERROR(err, GF_ENOMEM, "state-space passivity of the radiation matrix: out of memory");
+        ss->matrix_min_eig = lm;
+    }
+    /* Errors, packing (poles x w_N, residues x w_N x scale). */
+    for (int pair = 0; pair < 36 && rc == GF_OK; pair++) {
+        pair_fit *pf = &fits[pair];
+        int i = pair / 6, j = pair % 6;
+        ss->order[pair] = pf->n;
+        if (pf->n == 0) {
+            ss->fit_error[pair] = 0.0;
+            continue;
         }
-        for (int m = 0; m < best_n; m++)
-            Cres[pair][m] *= wmax * scale;
+        double num = 0.0, ref2 = 0.0;
+        for (int k = 0; k < nd; k++) {
+            double complex e = scale[pair] * model_eval(pf, x[k]) - F[(long)pair * nd + k];
+            num += creal(e * conj(e));
+            ref2 += cabs(F[(long)(i * 7) * nd + k]) * cabs(F[(long)(j * 7) * nd + k]);
+        }
+        ss->fit_error[pair] = sqrt(num / ref2);
+        /* against the table's own A and B at its frequencies */
+        double tn = 0.0, td = 0.0;
+        for (int q = 0; q < nf; q++) {
+            double wq = h->omega[q];
+            double complex kt = h->damping[gf_hydro_ij(q, i, j)] +
+                                I * wq * (h->added_mass[gf_hydro_ij(q, i, j)] - added_mass_inf[pair]);
+            double complex ki = h->damping[gf_hydro_ij(q, i, i)] +
+                                I * wq * (h->added_mass[gf_hydro_ij(q, i, i)] - added_mass_inf[i * 7]);
+            double complex kj = h->damping[gf_hydro_ij(q, j, j)] +
+                                I * wq * (h->added_mass[gf_hydro_ij(q, j, j)] - added_mass_inf[j * 7]);
+            double complex e = scale[pair] * model_eval(pf, wq / wmax) - kt;
+            tn += creal(e * conj(e));
+            td += cabs(ki) * cabs(kj);
+        }
+        ss->table_error[pair] = td > 0.0 ? sqrt(tn / td) : 0.0;
+        if (i == j) {
+            double mr = INFINITY;
+            for (int v = 0; v < NGRID; v++)
+                mr = fmin(mr, creal(model_eval(pf, check_x(v))));
+            ss->min_real[pair] = mr;
+            if (mr < -1e-9)
+                ss->passive = 0;
+        }
+        for (int k = 0; k < pf->np; k++) {
+            pf->p[k].re *= wmax;
+            pf->p[k].im *= wmax;
+        }
+        for (int k = 0; k < pf->n; k++)
+            pf->c[k] *= wmax * scale[pair];
     }
     if (rc == GF_OK) {
         int ns = 0, na = 0;
@@ -762,37 +1184,21 @@ int gf_radiation_ss_identify_modes(const gf_hydro *h, const double *added_mass_i
             int n = ss->order[p];
             if (n == 0)
                 continue;
-            pole_matrix(P[p], np_pair[p], n, ss->A + ss->a_offset[p], ss->B + ss->offset[p]);
-            memcpy(ss->C + ss->offset[p], Cres[p], sizeof(double) * n);
+            pole_matrix(fits[p].p, fits[p].np, n, ss->A + ss->a_offset[p], ss->B + ss->offset[p]);
+            memcpy(ss->C + ss->offset[p], fits[p].c, sizeof(double) * n);
         }
     }
-    free(w);
+    free(x);
+    free(F);
     free(f);
-    free(P);
-    free(Cres);
+    free(fits);
+    b_model_free(&bm);
     if (rc) {
         gf_radiation_ss_free(&ss);
         return rc;
     }
-    /* Matrix passivity: the symmetric part of Re K^(jw) (6x6) positive semi-definite. Checked
-     * (not enforced) on 0..4 w_N and log-spaced to 1000 w_N; the smallest eigenvalue relative
-     * to the largest diagonal entry is reported. */
-    ss->matrix_min_eig = INFINITY;
-    for (int v = 0; v < 460; v++) {
-        double wv = v < 400 ? 4.0 * wmax * v / 399.0 : 4.0 * wmax * pow(250.0, (v - 399) / 60.0);
-        double S[36], dmax = 0.0, ev[6], work[64];
-        for (int i = 0; i < 6; i++)
-            for (int j = 0; j < 6; j++)
-                S[i * 6 + j] = 0.5 * (creal(gf_radiation_ss_eval(ss, i, j, wv)) + creal(gf_radiation_ss_eval(ss, j, i, wv)));
-        for (int i = 0; i < 6; i++)
-            dmax = fmax(dmax, S[i * 7]);
-        if (!(dmax > 0.0))
-            continue;
-        int six = 6, lwork = 64, info = 0;
-        dsyev_("N", "U", &six, S, &six, ev, work, &lwork, &info, 1, 1);
-        if (info == 0)
-            ss->matrix_min_eig = fmin(ss->matrix_min_eig, ev[0] / dmax);
-    }
+    if (nm == 0)
+        ss->matrix_min_eig = 0.0;
     *out = ss;
     return GF_OK;
 }

@@ -66,13 +66,20 @@ typedef struct gf_radiation_ss {
     int a_offset[36];   /* [6][6] index into A of the pair's block */
     double *B;          /* [nstates] input vector (per pair, at offset) */
     double *C;          /* [nstates] output vector (per pair, at offset) */
-    double fit_error[36]; /* [6][6] relative RMS error of the fit of (2) on the table */
+    double fit_error[36]; /* [6][6] RMS error of the fit of (2) on the fit grid, relative to the RMS of
+                             sqrt(|K^_ii| |K^_jj|) (for a diagonal pair: its own relative RMS error) */
+    double table_error[36]; /* [6][6] the same against the table's own A(w), B(w) at its frequencies */
     double min_real[36];  /* [6][6] min over the check grid of Re K^fit(jw) / max |K^| (diagonal) */
     int passive;        /* 1 if every diagonal pair is passive on the check grid */
     double matrix_min_eig; /* min over the check grid of the smallest eigenvalue of the symmetric part of
                               Re K^(jw) (6x6), relative to its largest diagonal entry (>= 0: passive as a matrix) */
     double tolerance;   /* fit tolerance used */
 } gf_radiation_ss;
+
+/* K^_ij(jw) of (2) for the B(w) the memories use (the table, B(0) = 0, the tail) with A(w) - A_inf
+ * from Kramers-Kronig: the causal response that the state space fits and that K(t) transforms to. */
+int gf_radiation_response(const gf_hydro *h, int i, int j, int n, const double *omega, double _Complex *K,
+                          gf_error *err);
 
 int gf_radiation_ss_identify(const gf_hydro *h, const double *added_mass_inf, double tolerance, int max_order,
                              gf_radiation_ss **out, gf_error *err);
