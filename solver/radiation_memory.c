@@ -1092,12 +1092,33 @@ int gf_radiation_ss_identify_modes(const gf_hydro *h, const double *added_mass_i
         }
         fits[pair] = best;
     }
-    /* Matrix passivity over the selected modes (all pairs with memory). */
-    int idx[6], nm = 0;
+    /* Matrix passivity, per block of coupled modes (the connected components of the pairs with
+     * memory among the selected modes that have damping): an uncoupled mode is a block of its
+     * own, already passive, and is not perturbed for its neighbours' sake. */
+    int comp[6], ncomp = 0;
     for (int i = 0; i < 6; i++)
-        if ((modes & (1 << i)) && fits[i * 7].n > 0 && bm.present[i])
-            idx[nm++] = i;
-    if (rc == GF_OK && nm > 0) {
+        comp[i] = (modes & (1 << i)) && fits[i * 7].n > 0 && bm.present[i] ? -1 : -2;
+    for (int i = 0; i < 6; i++) {
+        if (comp[i] != -1)
+            continue;
+        comp[i] = ncomp;
+        for (int changed = 1; changed;) {
+            changed = 0;
+            for (int a = 0; a < 6; a++)
+                for (int b = 0; b < 6; b++)
+                    if (comp[a] == ncomp && comp[b] == -1 && (fits[a * 6 + b].n > 0 || fits[b * 6 + a].n > 0)) {
+                        comp[b] = ncomp;
+                        changed = 1;
+                    }
+        }
+        ncomp++;
+    }
+    ss->matrix_min_eig = INFINITY;
+    for (int cblk = 0; cblk < ncomp && rc == GF_OK; cblk++) {
+        int idx[6], nm = 0;
+        for (int i = 0; i < 6; i++)
+            if (comp[i] == cblk)
+                idx[nm++] = i;
         block_pair bp[36];
         int npair = 0, prc = 0;
         memset(bp, 0, sizeof bp);
@@ -1118,8 +1139,10 @@ int gf_radiation_ss_identify_modes(const gf_hydro *h, const double *added_mass_i
             block_pair_free(&bp[q]);
         if (prc)
             rc = GF_ERROR(err, GF_ENOMEM, "state-space passivity of the radiation matrix: out of memory");
-        ss->matrix_min_eig = lm;
+        ss->matrix_min_eig = fmin(ss->matrix_min_eig, lm);
     }
+    if (ncomp == 0)
+        ss->matrix_min_eig = 0.0;
     /* Errors, packing (poles x w_N, residues x w_N x scale). */
     for (int pair = 0; pair < 36 && rc == GF_OK; pair++) {
         pair_fit *pf = &fits[pair];
@@ -1197,8 +1220,6 @@ int gf_radiation_ss_identify_modes(const gf_hydro *h, const double *added_mass_i
         gf_radiation_ss_free(&ss);
         return rc;
     }
-    if (nm == 0)
-        ss->matrix_min_eig = 0.0;
     *out = ss;
     return GF_OK;
 }

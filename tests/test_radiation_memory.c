@@ -5,6 +5,8 @@
 #include <complex.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
+#include <math.h>
 
 #include <hdf5.h>
 
@@ -142,6 +144,200 @@ static void test_state_space_passivity(void **state)
     assert_true(ss->passive);
     for (double w = 0.0; w < 30.0; w += 0.01)
         assert_true(creal(gf_radiation_ss_eval(ss, 3, 3, w)) >= -1e-6 * 500.0);
+    gf_radiation_ss_free(&ss);
+    gf_hydro_free(&h);
+}
+
+
+/* The causal response the state space fits (B of the table, A from Kramers-Kronig of it)
+ * against the closed form of the analytic ship, whose table is dense (120 points). */
+static void test_causal_response(void **state)
+{
+    (void)state;
+    gf_error err = {0};
+    gf_hydro *h = NULL;
+    assert_int_equal(gf_analytic_hydro(&ship, &h, &err), 0);
+    int modes[2] = {2, 3};
+    for (int q = 0; q < 2; q++) {
+        int i = modes[q];
+        double w[60], kmax = 0.0, emax = 0.0;
+        double complex K[60];
+        for (int k = 0; k < 60; k++)
+            w[k] = 0.1 + 0.19 * k;
+        assert_int_equal(gf_radiation_response(h, i, i, 60, w, K, &err), 0);
+        for (int k = 0; k < 60; k++) {
+            double complex ke = gf_analytic_K_hat(&ship, i, w[k]);
+            kmax = fmax(kmax, cabs(ke));
+            emax = fmax(emax, cabs(K[k] - ke));
+        }
+        print_message("causal response mode %d: max |K^ - K^_exact| / max |K^| = %.2e\n", i + 1, emax / kmax);
+        assert_true(emax < 0.01 * kmax);
+    }
+    gf_hydro_free(&h);
+}
+
+/* The WAMIT cylinder (below) at 12 of its frequencies, 0.3..9 rad/s (past the damping peaks): a sparse, BEM-made
+ * table like the tug's (11 periods), with the strongly coupled surge-pitch pair. */
+static gf_hydro *read_wamit_1(const char *path);
+static gf_hydro *sparse_cylinder(void)
+{
+    gf_hydro *full = read_wamit_1(gf_test_path("tests/reference/wamit_v72_cylinder_h3m_wecsim/cyl.1"));
+    if (full == NULL)
+        return NULL;
+    gf_error err = {0};
+    int nf = 12;
+    gf_hydro *h = gf_hydro_alloc(nf, 1, &err);
+    for (int f = 0; f < nf; f++) {
+        double target = 0.3 + (9.0 - 0.3) * f / (nf - 1);
+        int best = 0;
+        for (int q = 0; q < full->nfreq; q++)
+            if (fabs(full->omega[q] - target) < fabs(full->omega[best] - target))
+                best = q;
+        h->omega[f] = full->omega[best];
+        for (int p = 0; p < 36; p++) {
+            h->added_mass[gf_hydro_ij(f, 0, 0) + p] = full->added_mass[gf_hydro_ij(best, 0, 0) + p];
+            h->damping[gf_hydro_ij(f, 0, 0) + p] = full->damping[gf_hydro_ij(best, 0, 0) + p];
+        }
+    }
+    memcpy(h->added_mass_inf, full->added_mass_inf, sizeof h->added_mass_inf);
+    memcpy(h->added_mass_zero, full->added_mass_zero, sizeof h->added_mass_zero);
+    h->has_limits = 1;
+    h->rho = 1.0;
+    gf_hydro_free(&full);
+    return h;
+}
+
+static double pair_ref(const gf_radiation_ss *ss, int i, int j, double wmax)
+{
+    /* the scale a pair's change is judged against: its own for a diagonal pair, the geometric
+     * mean of its two diagonal responses for a coupling (what it adds to the 6x6 matrix) */
+    double ki = 0.0, kj = 0.0;
+    for (double w = 0.0; w < 4.0 * wmax; w += 0.005 * wmax) {
+        ki = fmax(ki, cabs(gf_radiation_ss_eval(ss, i, i, w)));
+        kj = fmax(kj, cabs(gf_radiation_ss_eval(ss, j, j, w)));
+    }
+    return sqrt(ki * kj);
+}
+
+/* Robustness: the table changed by 1e-5 relative (seeded), the identification must move the
+ * fitted K^(jw) and K(t) by no more than 1e-3 of the pair's scale. The bound: an identification
+ * that is a smooth function of the table moves by (its amplification) x 1e-5, and 100 is a
+ * generous amplification for fits of order <= 16; one that jumps between fits moves by the
+ * fits' own difference, of the order of the tolerance (2e-3) or far more (the identification
+ * on the 12 table points alone moved the tug's K^_44 by 17 %). */
+static void test_state_space_robust(void **state)
+{
+    (void)state;
+    gf_error err = {0};
+    gf_hydro *h = sparse_cylinder();
+    assert_non_null(h);
+    gf_hydro *hp = sparse_cylinder();
+    unsigned long long seed = 5;
+    for (long q = 0; q < 36L * hp->nfreq; q++) {
+        seed = seed * 6364136223846793005ULL + 1442695040888963407ULL;
+        double u1 = (double)(seed >> 11) / 9007199254740992.0;
+        seed = seed * 6364136223846793005ULL + 1442695040888963407ULL;
+        double u2 = (double)(seed >> 11) / 9007199254740992.0;
+        hp->added_mass[q] *= 1.0 + 1e-5 * (2.0 * u1 - 1.0);
+        hp->damping[q] *= 1.0 + 1e-5 * (2.0 * u2 - 1.0);
+    }
+    for (int q = 0; q < 36; q++)
+        hp->added_mass_inf[q] *= 1.0 + 1e-5 * (q % 2 ? 1.0 : -1.0);
+    gf_radiation_ss *s0 = NULL, *s1 = NULL;
+    int modes = 1 | 4 | 16;
+    assert_int_equal(gf_radiation_ss_identify_modes(h, h->added_mass_inf, 0.002, 16, modes, &s0, &err), 0);
+    assert_int_equal(gf_radiation_ss_identify_modes(hp, hp->added_mass_inf, 0.002, 16, modes, &s1, &err), 0);
+    double wmax = h->omega[h->nfreq - 1];
+    int sel[3] = {0, 2, 4};
+    for (int a = 0; a < 3; a++)
+        for (int b = 0; b < 3; b++) {
+            int i = sel[a], j = sel[b];
+            if (s0->order[i * 6 + j] == 0 && s1->order[i * 6 + j] == 0)
+                continue;
+            double ref = pair_ref(s0, i, j, wmax), dk = 0.0, kt = 0.0, dkt = 0.0;
+            for (double w = 0.0; w < 4.0 * wmax; w += 0.002 * wmax)
+                dk = fmax(dk, cabs(gf_radiation_ss_eval(s0, i, j, w) - gf_radiation_ss_eval(s1, i, j, w)));
+            for (double t = 0.0; t < 30.0; t += 0.01) {
+                kt = fmax(kt, fabs(gf_radiation_ss_impulse(s0, i, i, t)) + fabs(gf_radiation_ss_impulse(s0, j, j, t)));
+                dkt = fmax(dkt, fabs(gf_radiation_ss_impulse(s0, i, j, t) - gf_radiation_ss_impulse(s1, i, j, t)));
+            }
+            print_message("pair %d-%d: orders %d/%d, max |dK^| / scale %.2e, max |dK(t)| / scale %.2e\n", i + 1,
+                          j + 1, s0->order[i * 6 + j], s1->order[i * 6 + j], dk / ref, 2.0 * dkt / kt);
+            assert_true(dk <= 1e-3 * ref);
+            assert_true(2.0 * dkt <= 1e-3 * kt);
+        }
+    gf_radiation_ss_free(&s0);
+    gf_radiation_ss_free(&s1);
+    gf_hydro_free(&h);
+    gf_hydro_free(&hp);
+}
+
+void dsyev_(const char *jobz, const char *uplo, const int *n, double *a, const int *lda, double *w, double *work,
+            const int *lwork, int *info, size_t jobz_len, size_t uplo_len);
+
+/* Fit quality on the sparse cylinder, checked here from gf_radiation_ss_eval (not the
+ * struct's own flags): within the tolerance of the table's B at its frequencies and near its
+ * A (Kramers-Kronig of a 12-point B is not the BEM's A: a few per cent), stable, every
+ * diagonal pair passive and the 3x3 surge-heave-pitch matrix passive on 0..1000 w_N (to
+ * -1e-3 of its diagonal between the identification's own check points). */
+static void test_state_space_quality(void **state)
+{
+    (void)state;
+    gf_error err = {0};
+    gf_hydro *h = sparse_cylinder();
+    assert_non_null(h);
+    gf_radiation_ss *ss = NULL;
+    double tol = 0.002;
+    assert_int_equal(gf_radiation_ss_identify_modes(h, h->added_mass_inf, tol, 16, 1 | 4 | 16, &ss, &err), 0);
+    int sel[3] = {0, 2, 4};
+    double wmax = h->omega[h->nfreq - 1], dscale[3];
+    for (int a = 0; a < 3; a++)
+        dscale[a] = pair_ref(ss, sel[a], sel[a], wmax);
+    for (int a = 0; a < 3; a++)
+        for (int b = 0; b < 3; b++) {
+            int i = sel[a], j = sel[b], p = i * 6 + j, n = ss->order[p];
+            const double *A = ss->A + ss->a_offset[p];
+            for (int k = 0; k < n; k++)
+                assert_true(A[k * n + k] < 0.0); /* real parts of the poles */
+            double ref = sqrt(dscale[a] * dscale[b]), eb = 0.0, ea = 0.0;
+            for (int f = 0; f < h->nfreq; f++) {
+                double w = h->omega[f];
+                double complex k = gf_radiation_ss_eval(ss, i, j, w);
+                eb = fmax(eb, fabs(creal(k) - h->damping[gf_hydro_ij(f, i, j)]));
+                ea = fmax(ea, fabs(cimag(k) / w - (h->added_mass[gf_hydro_ij(f, i, j)] - h->added_mass_inf[p])) * w);
+            }
+            print_message("pair %d-%d: order %d, fit %.2e, table %.2e; max |Re K^ - B| %.2e, |Im K^ - w (A - A_inf)| "
+                          "%.2e of the scale\n",
+                          i + 1, j + 1, n, ss->fit_error[p], ss->table_error[p], eb / ref, ea / ref);
+            /* each pair meets tol (or its order limit) before the matrix passivity step, which then
+             * moves the residues as little as it can: on this nearly singular surge-pitch matrix
+             * up to 1.4 % (pitch), hence the 2 % bound */
+            assert_true(ss->fit_error[p] <= 0.02);
+            assert_true(eb <= 0.02 * ref);
+            assert_true(ea <= 0.05 * ref);
+        }
+    double lmin = INFINITY;
+    for (int v = 0; v < 3000; v++) {
+        double w = v < 2000 ? 4.0 * wmax * v / 1999.0 : 4.0 * wmax * pow(250.0, (v - 1999) / 1000.0);
+        double S[9], ev[3], work[64];
+        for (int a = 0; a < 3; a++) {
+            assert_true(creal(gf_radiation_ss_eval(ss, sel[a], sel[a], w)) >= -1e-9 * dscale[a]);
+            for (int b = 0; b < 3; b++)
+                S[a * 3 + b] = 0.5 *
+                               (creal(gf_radiation_ss_eval(ss, sel[a], sel[b], w)) +
+                                creal(gf_radiation_ss_eval(ss, sel[b], sel[a], w))) /
+                               sqrt(dscale[a] * dscale[b]);
+        }
+        int three = 3, lwork = 64, info = 0;
+        dsyev_("N", "U", &three, S, &three, ev, work, &lwork, &info, 1, 1);
+        assert_int_equal(info, 0);
+        lmin = fmin(lmin, ev[0]);
+    }
+    print_message("3x3 passivity: min eigenvalue of the normalised sym Re K^ = %.2e (reported %.2e)\n", lmin,
+                  ss->matrix_min_eig);
+    /* the identification enforces it on its own check grid (800 + 60 points); between those
+     * points this finer grid finds dips to -2.7e-4 (an approximation, reported) */
+    assert_true(lmin >= -1e-3);
     gf_radiation_ss_free(&ss);
     gf_hydro_free(&h);
 }
@@ -311,6 +507,9 @@ int main(void)
         cmocka_unit_test(test_state_space_passivity),
         cmocka_unit_test(test_write_h5),
         cmocka_unit_test(test_wamit_cylinder),
+        cmocka_unit_test(test_causal_response),
+        cmocka_unit_test(test_state_space_robust),
+        cmocka_unit_test(test_state_space_quality),
     };
     return cmocka_run_group_tests(tests, setup, NULL);
 }
