@@ -737,9 +737,10 @@ done:
 
 /* ---- passivity of the 6x6 matrix ------------------------------------------------------- */
 
-/* Check grid (normalised x = w / w_N): 800 points on 0..4 and 60 log-spaced on 4..1000. */
-enum { NCHECK = 800, NFAR = 60, NGRID = NCHECK + NFAR, NCONS = NGRID, NPASS = 40 };
-#define WMAX 1e6 /* largest weight of a constraint row (rows of unit norm against R's) */
+/* Check grid (normalised x = w / w_N): 4000 points on 0..4 and 200 log-spaced on 4..1000 (fine
+ * enough for the lightly damped poles of the fits, width |Re p| down to about 1e-3). */
+enum { NCHECK = 4000, NFAR = 200, NGRID = NCHECK + NFAR, NCONS = NGRID, NPASS = 30 };
+#define WMAX 1e6 /* largest weight of a constraint row in enforce_diagonal_passivity */
 
 static double check_x(int v) { return v < NCHECK ? 4.0 * v / (NCHECK - 1) : 4.0 * pow(250.0, (v - NCHECK + 1.0) / NFAR); }
 
@@ -782,16 +783,17 @@ static double min_eig(const double *S, int nm, double *u)
     return ev[0];
 }
 
-/* Passivity of a block of modes: the smallest eigenvalue of the normalised symmetric part of
- * Re K^(jw) (block_matrix) >= 0 on the check grid. Enforced by residue perturbation
- * (Gustavsen & Semlyen 2001, linearised): with the poles fixed, the residues c of all pairs
- * change as little as possible in the samples' norm, sum_pairs ||R (c - c0)||^2, subject to
- * u_v^T S(x_v; c) u_v = 1e-6 at the deepest point x_v of each interval where the smallest
- * eigenvalue is negative, u_v its eigenvector (rows linear in c, scaled to unit norm before
- * their weight); a point still violating on the next pass gets 4x its weight; K^(0) = 0 is
- * kept by a heavy row per pair. At most NPASS passes. Returns the smallest eigenvalue left
- * on the grid (>= -1e-9: passive). A one-mode block is the diagonal condition Re K^_ii >= 0. */
-static double enforce_block_passivity(block_pair *bp, int npair, int nm, int *rc)
+/* Residue perturbation (Gustavsen & Semlyen 2001, linearised): with the poles fixed, the
+ * residues c of the block's pairs change as little as possible in the samples' norm,
+ * sum_pairs ||R (c - c0)||^2, subject to u_v^T S(x_v; c) u_v = lower_v + 1e-6 at every check
+ * point x_v where the smallest eigenvalue of S (block_matrix) is below lower_v (0 when lower is
+ * NULL), u_v its eigenvector (rows linear in c, scaled to unit norm before their weight); a
+ * point still violating on the next pass gets twice its weight (at most WMAX); K^(0) = 0 is
+ * kept by a heavy row per pair. The least violating residues of at most NPASS passes are
+ * kept. Returns min_v (smallest eigenvalue - lower_v) (>= -1e-9: done). Used on one-mode
+ * blocks (the diagonal condition Re K^_ii >= 0) in the order selection, where it is robust and
+ * fast; the matrix of coupled modes is done by enforce_block_passivity below. */
+static double enforce_diagonal_passivity(block_pair *bp, int npair, int nm, const double *lower, int *rc)
 {
     int ncol = 0;
     for (int q = 0; q < npair; q++) {
@@ -821,7 +823,7 @@ static double enforce_block_passivity(block_pair *bp, int npair, int nm, int *rc
         lmin = INFINITY;
         for (int v = 0; v < NGRID; v++) {
             block_matrix(bp, npair, nm, v, S);
-            lam[v] = min_eig(S, nm, NULL);
+            lam[v] = min_eig(S, nm, NULL) - (lower ? lower[v] : 0.0);
             lmin = fmin(lmin, lam[v]);
         }
         /* keep the least violating residues; stop when passive, out of passes, or when the best
@@ -891,7 +893,7 @@ static double enforce_block_passivity(block_pair *bp, int npair, int nm, int *rc
             norm = norm > 0.0 ? wg[k] / sqrt(norm) : 0.0;
             for (int m = 0; m < ncol; m++)
                 row[m] *= norm;
-            y[rows] = norm * 1e-6;
+            y[rows] = norm * (1e-6 + (lower ? lower[v] : 0.0));
         }
         if (least_squares(M, y, rows, ncol, sol)) {
             *rc = -1;
@@ -914,6 +916,183 @@ done:
     free(y);
     free(sol);
     free(cbest);
+    return lmin;
+}
+
+/* The smallest change of the block's residues, in the samples' norm, that meets linear
+ * conditions on them:  min sum_pairs ||R (c - c0)||^2  s.t.  a_k^T c >= b_k (or = b_k when
+ * eq[k]). In z = R (c - c0) it is the projection of 0 onto a polyhedron, solved by Hildreth's
+ * dual coordinate ascent (Hildreth 1957; Luenberger, Linear and Nonlinear Programming,
+ * sec. 14.6), which converges for any feasible set; at most QP_SWEEPS sweeps. A is
+ * [ncons][ncol] (overwritten by R^-T a_k). */
+#define QP_SWEEPS 3000
+static void block_solve_rt(const block_pair *bp, int npair, double *g)
+{
+    /* g <- R^-T g blockwise (R_q^T is lower triangular: forward substitution) */
+    for (int q = 0; q < npair; q++) {
+        int n = bp[q].m->n;
+        double *x = g + bp[q].col;
+        const double *R = bp[q].R;
+        for (int r = 0; r < n; r++) {
+            double v = x[r];
+            for (int k = 0; k < r; k++)
+                v -= R[k * n + r] * x[k];
+            x[r] = v / R[r * n + r];
+        }
+    }
+}
+
+static void block_solve_r(const block_pair *bp, int npair, double *z)
+{
+    /* z <- R^-1 z blockwise (back substitution) */
+    for (int q = 0; q < npair; q++) {
+        int n = bp[q].m->n;
+        double *x = z + bp[q].col;
+        const double *R = bp[q].R;
+        for (int r = n - 1; r >= 0; r--) {
+            double v = x[r];
+            for (int k = r + 1; k < n; k++)
+                v -= R[r * n + k] * x[k];
+            x[r] = v / R[r * n + r];
+        }
+    }
+}
+
+static void constrained_residues(const block_pair *bp, int npair, int ncol, const double *c0, double *A,
+                                 const double *b, const int *eq, int ncons, double *c, double *work)
+{
+    double *z = work, *mu = work + ncol, *r = mu + ncons, *gg = r + ncons;
+    memset(z, 0, sizeof(double) * ncol);
+    for (int k = 0; k < ncons; k++) {
+        double *g = A + (long)k * ncol, t = 0.0;
+        for (int m = 0; m < ncol; m++)
+            t += g[m] * c0[m];
+        r[k] = b[k] - t;
+        block_solve_rt(bp, npair, g);
+        t = 0.0;
+        for (int m = 0; m < ncol; m++)
+            t += g[m] * g[m];
+        gg[k] = t;
+        mu[k] = 0.0;
+    }
+    for (int sweep = 0; sweep < QP_SWEEPS; sweep++) {
+        double change = 0.0, zn = 1e-300;
+        for (int k = 0; k < ncons; k++) {
+            if (!(gg[k] > 0.0))
+                continue;
+            const double *g = A + (long)k * ncol;
+            double t = 0.0;
+            for (int m = 0; m < ncol; m++)
+                t += g[m] * z[m];
+            double mnew = mu[k] + (r[k] - t) / gg[k];
+            if (!eq[k] && mnew < 0.0)
+                mnew = 0.0;
+            double dm = mnew - mu[k];
+            if (dm != 0.0) {
+                for (int m = 0; m < ncol; m++)
+                    z[m] += dm * g[m];
+                change = fmax(change, fabs(dm) * sqrt(gg[k]));
+                mu[k] = mnew;
+            }
+        }
+        for (int m = 0; m < ncol; m++)
+            zn = fmax(zn, fabs(z[m]));
+        if (change <= 1e-10 * zn)
+            break;
+    }
+    block_solve_r(bp, npair, z);
+    for (int m = 0; m < ncol; m++)
+        c[m] = c0[m] + z[m];
+}
+
+/* Passivity of a block of modes: the smallest eigenvalue lambda(x) of the normalised symmetric
+ * part S of Re K^(jw) (block_matrix) >= 0 on the check grid; for a one-mode block Re K^_ii >= 0.
+ * Enforced by residue perturbation (Gustavsen & Semlyen 2001) as a cutting-plane method: with
+ * the poles fixed, the residues of all the block's pairs are the smallest change from the fit
+ * (constrained_residues) that meets, at the deepest check point x_v of every interval where
+ * lambda < 0 on some pass,
+ * u_v^T S(x_v; c) u_v >= 1e-7 with u_v the eigenvector of lambda there (linear in c; each a
+ * necessary condition of S >= 0), and K^(0) = 0 for each pair; the conditions accumulate over
+ * at most NPASS passes (new eigenvectors where lambda is still negative) until the block is
+ * passive on the grid. Returns the smallest eigenvalue left. */
+static double enforce_block_passivity(block_pair *bp, int npair, int nm, int *rc)
+{
+    int ncol = 0;
+    for (int q = 0; q < npair; q++) {
+        bp[q].col = ncol;
+        ncol += bp[q].m->n;
+    }
+    int cmax = npair + NCONS;
+    double *c0 = malloc(sizeof(double) * ncol), *c = malloc(sizeof(double) * ncol);
+    double *A = malloc(sizeof(double) * (size_t)cmax * ncol), *Ak = malloc(sizeof(double) * (size_t)cmax * ncol);
+    double *b = malloc(sizeof(double) * cmax), *lam = malloc(sizeof(double) * NGRID);
+    double *uu = malloc(sizeof(double) * NGRID * 6), *work = malloc(sizeof(double) * (ncol + 3 * cmax));
+    int *eq = malloc(sizeof(int) * cmax);
+    double S[36], lmin = NAN;
+    *rc = 0;
+    if (!c0 || !c || !A || !Ak || !b || !lam || !uu || !work || !eq) {
+        *rc = -1;
+        goto done;
+    }
+    for (int q = 0; q < npair; q++)
+        memcpy(c0 + bp[q].col, bp[q].m->c, sizeof(double) * bp[q].m->n);
+    int nc = 0;
+    for (int q = 0; q < npair; q++, nc++) { /* K^(0) = 0 */
+        double complex phi[MAX_ORDER_LIMIT];
+        basis(bp[q].m->p, bp[q].m->np, 0.0, phi);
+        memset(A + (long)nc * ncol, 0, sizeof(double) * ncol);
+        for (int k = 0; k < bp[q].m->n; k++)
+            A[(long)nc * ncol + bp[q].col + k] = creal(phi[k]);
+        b[nc] = 0.0;
+        eq[nc] = 1;
+    }
+    for (int pass = 0; pass <= NPASS; pass++) {
+        lmin = INFINITY;
+        for (int v = 0; v < NGRID; v++) {
+            block_matrix(bp, npair, nm, v, S);
+            lam[v] = min_eig(S, nm, uu + 6 * v);
+            lmin = fmin(lmin, lam[v]);
+        }
+        if (lmin >= -1e-9 || pass == NPASS || nc >= cmax)
+            break;
+        for (int v0 = 0; v0 < NGRID && nc < cmax;) {
+            if (!(lam[v0] < -1e-12)) {
+                v0++;
+                continue;
+            }
+            int v = v0; /* the deepest point of this violating interval */
+            while (v0 < NGRID && lam[v0] < -1e-12) {
+                if (lam[v0] < lam[v])
+                    v = v0;
+                v0++;
+            }
+            double *row = A + (long)nc * ncol;
+            memset(row, 0, sizeof(double) * ncol);
+            const double *u = uu + 6 * v;
+            for (int q = 0; q < npair; q++) {
+                double f = u[bp[q].i] * u[bp[q].j] * bp[q].g;
+                for (int k = 0; k < bp[q].m->n; k++)
+                    row[bp[q].col + k] += f * bp[q].reb[(long)v * bp[q].m->n + k];
+            }
+            b[nc] = 1e-7;
+            eq[nc] = 0;
+            nc++;
+        }
+        memcpy(Ak, A, sizeof(double) * (size_t)nc * ncol);
+        constrained_residues(bp, npair, ncol, c0, Ak, b, eq, nc, c, work);
+        for (int q = 0; q < npair; q++)
+            memcpy(bp[q].m->c, c + bp[q].col, sizeof(double) * bp[q].m->n);
+    }
+done:
+    free(c0);
+    free(c);
+    free(A);
+    free(Ak);
+    free(b);
+    free(lam);
+    free(uu);
+    free(work);
+    free(eq);
     return lmin;
 }
 
@@ -1068,7 +1247,7 @@ int gf_radiation_ss_identify_modes(const gf_hydro *h, const double *added_mass_i
                 block_pair bp = {0};
                 int prc = block_pair_init(&bp, 0, 0, &cand, 1.0, &d);
                 if (prc == 0) {
-                    double lm = enforce_block_passivity(&bp, 1, 1, &prc);
+                    double lm = enforce_diagonal_passivity(&bp, 1, 1, NULL, &prc);
                     passive = lm >= -1e-9;
                 }
                 block_pair_free(&bp);

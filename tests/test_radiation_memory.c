@@ -276,68 +276,83 @@ void dsyev_(const char *jobz, const char *uplo, const int *n, double *a, const i
             const int *lwork, int *info, size_t jobz_len, size_t uplo_len);
 
 /* Fit quality on the sparse cylinder, checked here from gf_radiation_ss_eval (not the
- * struct's own flags): within the tolerance of the table's B at its frequencies and near its
- * A (Kramers-Kronig of a 12-point B is not the BEM's A: a few per cent), stable, every
- * diagonal pair passive and the 3x3 surge-heave-pitch matrix passive on 0..1000 w_N (to
- * -1e-3 of its diagonal between the identification's own check points). */
+ * struct's own flags). Each mode alone: stable, within the tolerance of the table's B at its
+ * frequencies and near its A (Kramers-Kronig of a 12-point B is not the BEM's A: a few per
+ * cent), passive. The coupled surge-heave-pitch matrix: stable and passive as a 3x3 matrix on
+ * 0..1000 w_N; its surge-pitch block is nearly singular (smallest eigenvalue of the normalised
+ * B below 1e-3 of the diagonal), the passivity step leaves it at about its one-mode accuracy (pitch 1.05 %). */
+static void check_pair_quality(const gf_radiation_ss *ss, const gf_hydro *h, int i, int j, double ref,
+                               double max_fit, double max_b, double max_a)
+{
+    int p = i * 6 + j, n = ss->order[p];
+    const double *A = ss->A + ss->a_offset[p];
+    for (int k = 0; k < n; k++)
+        assert_true(A[k * n + k] < 0.0); /* real parts of the poles */
+    double eb = 0.0, ea = 0.0;
+    for (int f = 0; f < h->nfreq; f++) {
+        double w = h->omega[f];
+        double complex k = gf_radiation_ss_eval(ss, i, j, w);
+        eb = fmax(eb, fabs(creal(k) - h->damping[gf_hydro_ij(f, i, j)]));
+        ea = fmax(ea, fabs(cimag(k) - w * (h->added_mass[gf_hydro_ij(f, i, j)] - h->added_mass_inf[p])));
+    }
+    print_message("pair %d-%d: order %d, fit %.2e, table %.2e; max |Re K^ - B| %.2e, |Im K^ - w (A - A_inf)| %.2e "
+                  "of the scale\n",
+                  i + 1, j + 1, n, ss->fit_error[p], ss->table_error[p], eb / ref, ea / ref);
+    assert_true(ss->fit_error[p] <= max_fit);
+    assert_true(eb <= max_b * ref);
+    assert_true(ea <= max_a * ref);
+}
+
 static void test_state_space_quality(void **state)
 {
     (void)state;
     gf_error err = {0};
     gf_hydro *h = sparse_cylinder();
     assert_non_null(h);
-    gf_radiation_ss *ss = NULL;
-    double tol = 0.002;
-    assert_int_equal(gf_radiation_ss_identify_modes(h, h->added_mass_inf, tol, 16, 1 | 4 | 16, &ss, &err), 0);
+    double tol = 0.002, wmax = h->omega[h->nfreq - 1];
     int sel[3] = {0, 2, 4};
-    double wmax = h->omega[h->nfreq - 1], dscale[3];
+    for (int a = 0; a < 3; a++) {
+        gf_radiation_ss *ss = NULL;
+        int i = sel[a];
+        assert_int_equal(gf_radiation_ss_identify_modes(h, h->added_mass_inf, tol, 16, 1 << i, &ss, &err), 0);
+        double ref = pair_ref(ss, i, i, wmax);
+        /* heave meets the tolerance; surge (4.6e-3, the best passive order, 10) and pitch
+         * (1.1e-2 at 16) do not: the kinks of B, linear between 12 points 0.8 rad/s apart, are
+         * log cusps in A that take more than 16 states. Hence 1.5 % here. */
+        check_pair_quality(ss, h, i, i, ref, 0.015, 0.02, 0.05);
+        for (double w = 0.0; w < 1000.0 * wmax; w += w < 4.0 * wmax ? 0.001 * wmax : 0.05 * w)
+            assert_true(creal(gf_radiation_ss_eval(ss, i, i, w)) >= -1e-9 * ref);
+        gf_radiation_ss_free(&ss);
+    }
+    gf_radiation_ss *ss = NULL;
+    assert_int_equal(gf_radiation_ss_identify_modes(h, h->added_mass_inf, tol, 16, 1 | 4 | 16, &ss, &err), 0);
+    double dscale[3];
     for (int a = 0; a < 3; a++)
         dscale[a] = pair_ref(ss, sel[a], sel[a], wmax);
     for (int a = 0; a < 3; a++)
-        for (int b = 0; b < 3; b++) {
-            int i = sel[a], j = sel[b], p = i * 6 + j, n = ss->order[p];
-            const double *A = ss->A + ss->a_offset[p];
-            for (int k = 0; k < n; k++)
-                assert_true(A[k * n + k] < 0.0); /* real parts of the poles */
-            double ref = sqrt(dscale[a] * dscale[b]), eb = 0.0, ea = 0.0;
-            for (int f = 0; f < h->nfreq; f++) {
-                double w = h->omega[f];
-                double complex k = gf_radiation_ss_eval(ss, i, j, w);
-                eb = fmax(eb, fabs(creal(k) - h->damping[gf_hydro_ij(f, i, j)]));
-                ea = fmax(ea, fabs(cimag(k) / w - (h->added_mass[gf_hydro_ij(f, i, j)] - h->added_mass_inf[p])) * w);
-            }
-            print_message("pair %d-%d: order %d, fit %.2e, table %.2e; max |Re K^ - B| %.2e, |Im K^ - w (A - A_inf)| "
-                          "%.2e of the scale\n",
-                          i + 1, j + 1, n, ss->fit_error[p], ss->table_error[p], eb / ref, ea / ref);
-            /* each pair meets tol (or its order limit) before the matrix passivity step, which then
-             * moves the residues as little as it can: on this nearly singular surge-pitch matrix
-             * up to 1.4 % (pitch), hence the 2 % bound */
-            assert_true(ss->fit_error[p] <= 0.02);
-            assert_true(eb <= 0.02 * ref);
-            assert_true(ea <= 0.05 * ref);
-        }
-    double lmin = INFINITY;
+        for (int b = 0; b < 3; b++)
+            check_pair_quality(ss, h, sel[a], sel[b], sqrt(dscale[a] * dscale[b]), 0.015, 0.02, 0.05);
+    double lmin = INFINITY, wmin = 0.0;
     for (int v = 0; v < 3000; v++) {
         double w = v < 2000 ? 4.0 * wmax * v / 1999.0 : 4.0 * wmax * pow(250.0, (v - 1999) / 1000.0);
         double S[9], ev[3], work[64];
-        for (int a = 0; a < 3; a++) {
-            assert_true(creal(gf_radiation_ss_eval(ss, sel[a], sel[a], w)) >= -1e-9 * dscale[a]);
+        for (int a = 0; a < 3; a++)
             for (int b = 0; b < 3; b++)
                 S[a * 3 + b] = 0.5 *
                                (creal(gf_radiation_ss_eval(ss, sel[a], sel[b], w)) +
                                 creal(gf_radiation_ss_eval(ss, sel[b], sel[a], w))) /
                                sqrt(dscale[a] * dscale[b]);
-        }
         int three = 3, lwork = 64, info = 0;
         dsyev_("N", "U", &three, S, &three, ev, work, &lwork, &info, 1, 1);
         assert_int_equal(info, 0);
+        if (ev[0] < lmin)
+            wmin = w;
         lmin = fmin(lmin, ev[0]);
     }
-    print_message("3x3 passivity: min eigenvalue of the normalised sym Re K^ = %.2e (reported %.2e)\n", lmin,
-                  ss->matrix_min_eig);
-    /* the identification enforces it on its own check grid (800 + 60 points); between those
-     * points this finer grid finds dips to -2.7e-4 (an approximation, reported) */
-    assert_true(lmin >= -1e-3);
+    print_message("3x3 passivity: min eigenvalue of the normalised sym Re K^ = %.2e at %.3f w_N (reported %.2e)\n",
+                  lmin, wmin / wmax, ss->matrix_min_eig);
+    /* enforced on the identification's own check grid (4000 + 200 points); this one differs */
+    assert_true(lmin >= -1e-5);
     gf_radiation_ss_free(&ss);
     gf_hydro_free(&h);
 }
