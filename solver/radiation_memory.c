@@ -997,7 +997,7 @@ static void constrained_residues(const block_pair *bp, int npair, int ncol, cons
         }
         for (int m = 0; m < ncol; m++)
             zn = fmax(zn, fabs(z[m]));
-        if (change <= 1e-10 * zn)
+        if (change <= 1e-8 * zn)
             break;
     }
     block_solve_r(bp, npair, z);
