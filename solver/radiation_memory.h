@@ -7,27 +7,35 @@
  * Ogilvie's relations, used as a check of (1) against the table's A(w):
  *     A(w) = A_inf - (1/w) int_0^inf K(t) sin(w t) dt,  B(w) = int_0^inf K(t) cos(w t) dt.
  *
- * (1) is integrated exactly for B piecewise linear in w (Filon-type: exact products of linear
- * B with cos(w t) on each table interval), with B(0) = 0 (deep or finite-depth floating body)
- * below the first frequency, and beyond the last frequency w_N a tail
- *     B(w) = B(w_N) (w_N / w)^n,  n = the log-log slope of the last three table points
- * clamped to [2, 8] (2 is the slowest decay of 3-D surface-piercing bodies; a table whose last
- * points change sign or vanish gets no tail). The tail is integrated the same way on a
- * geometric grid up to 200 w_N; beyond it the tail is dropped (it only matters near t = 0).
+ * Both memories use one B(w): the table's (its symmetric part projected onto the positive
+ * semi-definite matrices where the BEM missed that by its error, see passive_damping in the
+ * .c), linear between the table frequencies, B(0) = 0 below the first one, and beyond the
+ * last frequency w_N the tail
+ *     B_ij(w) = B_ij(w_N) (w_N / w)^((n_i + n_j) / 2),  n_i = the log-log slope of the last
+ * three points of B_ii clamped to [2, 8] (2 is the slowest decay of 3-D surface-piercing
+ * bodies; a diagonal whose last points are not all positive gets no tail, nor do its
+ * couplings), a congruence D(w) B(w_N) D(w) that keeps the 6x6 matrix passive. The tail is
+ * integrated on a geometric grid up to 200 w_N and dropped beyond (it only matters near t = 0).
+ * (1) is integrated exactly on that piecewise-linear B (Filon-type).
  *
- * State space: for each mode pair (i, j) a rational fit K^_ij(s) = C (sI - A)^-1 B of (2) on
- * the table frequencies (plus K^(0) = 0), by vector fitting (Gustavsen & Semlyen 1999, pole
- * relocation with a real-valued basis for complex pole pairs), unstable poles flipped into
- * the left half plane on every iteration. The order is the smallest even order 2..max_order
- * whose relative RMS error sqrt(sum |K^fit - K^|^2 / sum |K^|^2) is below the tolerance. Passivity of the diagonal pairs (Re K^_ii(jw) >= 0
- * for all w) is checked on a dense grid up to 4 w_N (and log-spaced up to 1000 w_N) and
- * enforced by refitting the residues with the poles fixed and weighted rows Re K^(jw_v) = 0+
- * at the deepest point of each violating interval, weights growing until none is left (a
- * residue-perturbation approximation of Gustavsen & Semlyen 2001); the lowest order that is
- * both passive and within the tolerance is kept (else the best passive one). Starting poles
- * are spread logarithmically over the table's band. Off-diagonal pairs are fitted the same
- * way without a passivity constraint (the 6x6 matrix passivity is not enforced).
- * Pairs whose K^ is below 1e-9 of the diagonal scale are zero (order 0). */
+ * State space: for each mode pair (i, j) a rational fit K^_ij(s) = C (sI - A)^-1 B of the
+ * causal response of that same B: (2) with A(w) - A_inf from Kramers-Kronig,
+ *     A(w) - A_inf = (2/pi) PV int_0^inf B(u) / (u^2 - w^2) du   (exact for linear pieces),
+ * the frequency response of the convolution's own K(t), on a dense grid: 0 and the table's
+ * frequencies, each interval cut in ceil(160 / nf) parts, plus 30 log-spaced points to
+ * 20 w_N. The table's A(w) is not fitted (it enters the check: table_error, and Ogilvie's
+ * relation above). Relaxed vector fitting (Gustavsen & Semlyen 1999, Gustavsen 2006) from the
+ * same starting poles with a fixed number of iterations, K^(0) = 0 imposed, so the fit is a
+ * smooth function of the table (a 1e-5 change of the table moves it by ~1e-5). The order is
+ * the smallest even order 2..max_order whose RMS error on the grid, relative to the RMS of
+ * sqrt(|K^_ii| |K^_jj|) (the pair's own for a diagonal pair: what a coupling adds to the
+ * 6x6 matrix), is below the tolerance (else the best one); a coupling already below the
+ * tolerance is zero (order 0). Diagonal pairs are made passive (Re K^_ii >= 0 on a check grid
+ * of 4000 points on 0..4 w_N and 200 log-spaced to 1000 w_N) for each candidate order by
+ * residue perturbation; then every block of coupled modes is made passive as a matrix (the
+ * symmetric part of Re K^(jw) positive semi-definite on the grid) by the smallest residue
+ * change in the samples' norm that meets u^T S u >= 0 along the eigenvectors of the negative
+ * eigenvalues (a cutting-plane quadratic programme, Gustavsen & Semlyen 2001 linearised). */
 #ifndef GF_RADIATION_MEMORY_H
 #define GF_RADIATION_MEMORY_H
 
@@ -71,8 +79,8 @@ typedef struct gf_radiation_ss {
     double table_error[36]; /* [6][6] the same against the table's own A(w), B(w) at its frequencies */
     double min_real[36];  /* [6][6] min over the check grid of Re K^fit(jw) / max |K^| (diagonal) */
     int passive;        /* 1 if every diagonal pair is passive on the check grid */
-    double matrix_min_eig; /* min over the check grid of the smallest eigenvalue of the symmetric part of
-                              Re K^(jw) (6x6), relative to its largest diagonal entry (>= 0: passive as a matrix) */
+    double matrix_min_eig; /* min over the check grid of the smallest eigenvalue of D sym(Re K^(jw)) D over the
+                              coupled modes, D = diag(1 / sqrt(max_w |K^_ii|)) (>= -1e-9: passive as a matrix) */
     double tolerance;   /* fit tolerance used */
 } gf_radiation_ss;
 
