@@ -785,15 +785,14 @@ static double min_eig(const double *S, int nm, double *u)
 
 /* Residue perturbation (Gustavsen & Semlyen 2001, linearised): with the poles fixed, the
  * residues c of the block's pairs change as little as possible in the samples' norm,
- * sum_pairs ||R (c - c0)||^2, subject to u_v^T S(x_v; c) u_v = lower_v + 1e-6 at every check
- * point x_v where the smallest eigenvalue of S (block_matrix) is below lower_v (0 when lower is
- * NULL), u_v its eigenvector (rows linear in c, scaled to unit norm before their weight); a
- * point still violating on the next pass gets twice its weight (at most WMAX); K^(0) = 0 is
+ * sum_pairs ||R (c - c0)||^2, subject to u_v^T S(x_v; c) u_v = 1e-6 at every check
+ * point x_v where the smallest eigenvalue of S (block_matrix) is negative, u_v its
+ * eigenvector (rows linear in c, scaled to unit norm before their weight); a point still violating on the next pass gets twice its weight (at most WMAX); K^(0) = 0 is
  * kept by a heavy row per pair. The least violating residues of at most NPASS passes are
- * kept. Returns min_v (smallest eigenvalue - lower_v) (>= -1e-9: done). Used on one-mode
+ * kept. Returns the smallest eigenvalue on the grid (>= -1e-9: done). Used on one-mode
  * blocks (the diagonal condition Re K^_ii >= 0) in the order selection, where it is robust and
  * fast; the matrix of coupled modes is done by enforce_block_passivity below. */
-static double enforce_diagonal_passivity(block_pair *bp, int npair, int nm, const double *lower, int *rc)
+static double enforce_diagonal_passivity(block_pair *bp, int npair, int nm, int *rc)
 {
     int ncol = 0;
     for (int q = 0; q < npair; q++) {
@@ -823,7 +822,7 @@ static double enforce_diagonal_passivity(block_pair *bp, int npair, int nm, cons
         lmin = INFINITY;
         for (int v = 0; v < NGRID; v++) {
             block_matrix(bp, npair, nm, v, S);
-            lam[v] = min_eig(S, nm, NULL) - (lower ? lower[v] : 0.0);
+            lam[v] = min_eig(S, nm, NULL);
             lmin = fmin(lmin, lam[v]);
         }
         /* keep the least violating residues; stop when passive, out of passes, or when the best
@@ -893,7 +892,7 @@ static double enforce_diagonal_passivity(block_pair *bp, int npair, int nm, cons
             norm = norm > 0.0 ? wg[k] / sqrt(norm) : 0.0;
             for (int m = 0; m < ncol; m++)
                 row[m] *= norm;
-            y[rows] = norm * (1e-6 + (lower ? lower[v] : 0.0));
+            y[rows] = norm * 1e-6;
         }
         if (least_squares(M, y, rows, ncol, sol)) {
             *rc = -1;
@@ -1247,7 +1246,7 @@ int gf_radiation_ss_identify_modes(const gf_hydro *h, const double *added_mass_i
                 block_pair bp = {0};
                 int prc = block_pair_init(&bp, 0, 0, &cand, 1.0, &d);
                 if (prc == 0) {
-                    double lm = enforce_diagonal_passivity(&bp, 1, 1, NULL, &prc);
+                    double lm = enforce_diagonal_passivity(&bp, 1, 1, &prc);
                     passive = lm >= -1e-9;
                 }
                 block_pair_free(&bp);
