@@ -50,8 +50,6 @@ static const char usage[] =
     "exit codes: 0 success, 1 bad input, 2 usage error, 3 I/O error, 4 numerical failure,\n"
     "            5 out of memory, 6 unsupported, 7 library failure\n";
 
-#define NSETBUF 16
-
 static int cmp_double(const void *a, const void *b)
 {
     double x = *(const double *)a, y = *(const double *)b;
@@ -100,92 +98,81 @@ int gf_cmd_bem(int argc, char **argv)
     int threads_at_start = omp_get_max_threads();
     gf_cli cli;
     gf_cli_init(&cli, "bem", usage);
-    char setbuf[NSETBUF][16384];
-    int nbuf = 0;
-    const char *wamit = NULL, *cog_option = NULL;
+    const char *size = NULL, *depth = NULL, *rho_text = NULL, *g_text = NULL, *lid_text = NULL, *solver = NULL,
+               *headings = NULL, *periods = NULL, *cog_text = NULL, *omega_text = NULL, *wamit = NULL;
+    const gf_cli_option options[] = {GF_CLI_OPT_TEXT("--size", &size, NULL),
+                                     GF_CLI_OPT_TEXT("--depth", &depth, NULL),
+                                     GF_CLI_OPT_TEXT("--rho", &rho_text, NULL),
+                                     GF_CLI_OPT_TEXT("--g", &g_text, NULL),
+                                     GF_CLI_OPT_TEXT("--lid", &lid_text, "auto|mesh|none|default"),
+                                     GF_CLI_OPT_TEXT("--solver", &solver, "auto|lu|gmres"),
+                                     GF_CLI_OPT_TEXT("--headings", &headings, NULL),
+                                     GF_CLI_OPT_TEXT("--periods", &periods, NULL),
+                                     GF_CLI_OPT_TEXT("--cog", &cog_text, NULL),
+                                     GF_CLI_OPT_TEXT("--omega", &omega_text, NULL),
+                                     GF_CLI_OPT_TEXT("--wamit", &wamit, NULL),
+                                     GF_CLI_OPT_END};
+    int rc_parse = gf_cli_parse(&cli, argc, argv, options);
+    if (rc_parse || cli.help)
+        return rc_parse;
+    /* Each option is the --set of its case key, placed before the user's own --set ones
+     * (which therefore win, as they come later). */
+    const struct {
+        const char *text, *key, *form; /* form: "number" as given, "string", "list" of numbers, "range" a:b:step */
+    } to_key[] = {{size, "mesh.size", "number"},        {depth, "environment.depth", "number"},
+                  {rho_text, "environment.rho", "number"}, {g_text, "environment.g", "number"},
+                  {lid_text, "bem.lid", "string"},       {solver, "bem.solver", "string"},
+                  {headings, "bem.headings", "list"},    {periods, "bem.periods", "list"},
+                  {cog_text, "ship.cog", "list"},        {omega_text, "bem.omega", "range"}};
+    enum { NKEY = (int)(sizeof to_key / sizeof to_key[0]) };
+    char setbuf[NKEY][16384];
+    const char *user_set[GF_CLI_SET_MAX];
+    int nuser = cli.nset;
+    memcpy(user_set, cli.set, sizeof(const char *) * (size_t)nuser);
+    cli.nset = 0;
+    const char *cog_option = NULL;
     double cog_given[3] = {0.0, 0.0, 0.0};
-    for (int i = 1; i < argc; i++) {
-        const char *a = argv[i];
-        const char *key = NULL, *fmt = "%s=%s";
-        if (strcmp(a, "--size") == 0)
-            key = "mesh.size";
-        else if (strcmp(a, "--depth") == 0)
-            key = "environment.depth";
-        else if (strcmp(a, "--rho") == 0)
-            key = "environment.rho";
-        else if (strcmp(a, "--g") == 0)
-            key = "environment.g";
-        else if (strcmp(a, "--lid") == 0)
-            key = "bem.lid", fmt = "%s=\"%s\"";
-        else if (strcmp(a, "--solver") == 0)
-            key = "bem.solver", fmt = "%s=\"%s\"";
-        else if (strcmp(a, "--headings") == 0)
-            key = "bem.headings", fmt = "%s=[%s]";
-        else if (strcmp(a, "--periods") == 0)
-            key = "bem.periods", fmt = "%s=[%s]";
-        else if (strcmp(a, "--cog") == 0)
-            key = "ship.cog", fmt = "%s=[%s]";
-        else if (strcmp(a, "--omega") == 0)
-            key = "bem.omega";
-        if (key) {
-            const char *v = gf_cli_value(&cli, argc, argv, &i);
-            if (!v)
-                return GF_EXIT_USAGE;
-            if (nbuf >= NSETBUF || cli.nset >= GF_CLI_SET_MAX)
-                return gf_cli_usage_error(&cli, "too many options");
-            char val[16000];
-            snprintf(val, sizeof val, "%s", v);
-            if (strcmp(key, "bem.omega") == 0) {
-                double x[3];
-                char tail;
-                if (sscanf(v, "%lf:%lf:%lf%c", &x[0], &x[1], &x[2], &tail) != 3)
-                    return gf_cli_usage_error(&cli, "--omega needs first:last:step (rad/s), got '%s'", v);
-                snprintf(val, sizeof val, "%.17e, %.17e, %.17e", x[0], x[1], x[2]);
-                fmt = "%s=[%s]";
-            } else if (!strcmp(key, "bem.headings") || !strcmp(key, "bem.periods") || !strcmp(key, "ship.cog")) {
-                /* re-print as floats: libconfig arrays hold one element type */
-                double x[360];
-                gf_error e = {0};
-                int n = gf_cli_parse_doubles(v, x, 360, &e);
-                if (n < 0)
-                    return gf_cli_usage_error(&cli, "%s: %s", a, e.message);
-                if (!strcmp(key, "ship.cog") && n != 3)
+    for (int k = 0; k < NKEY; k++) {
+        const char *v = to_key[k].text;
+        if (!v)
+            continue;
+        char val[16000];
+        if (!strcmp(to_key[k].form, "number") || !strcmp(to_key[k].form, "string")) {
+            snprintf(setbuf[k], sizeof setbuf[k], !strcmp(to_key[k].form, "string") ? "%s=\"%s\"" : "%s=%s",
+                     to_key[k].key, v);
+        } else if (!strcmp(to_key[k].form, "range")) {
+            double x[3];
+            char tail;
+            if (sscanf(v, "%lf:%lf:%lf%c", &x[0], &x[1], &x[2], &tail) != 3)
+                return gf_cli_usage_error(&cli, "--omega needs first:last:step (rad/s), got '%s'", v);
+            snprintf(setbuf[k], sizeof setbuf[k], "%s=[%.17e, %.17e, %.17e]", to_key[k].key, x[0], x[1], x[2]);
+        } else {
+            /* re-print as floats: libconfig arrays hold one element type */
+            double x[360];
+            gf_error e = {0};
+            int n = gf_cli_parse_doubles(v, x, 360, &e);
+            if (n < 0)
+                return gf_cli_usage_error(&cli, "%s: %s", to_key[k].key, e.message);
+            if (!strcmp(to_key[k].key, "ship.cog")) { /* taken as it is, not moved by ship.gm_t */
+                if (n != 3)
                     return gf_cli_usage_error(&cli, "--cog needs x,y,z (got %d numbers)", n);
-                if (!strcmp(key, "ship.cog")) { /* taken as it is, not moved by ship.gm_t */
-                    cog_option = a;
-                    memcpy(cog_given, x, sizeof cog_given);
-                }
-                val[0] = '\0';
-                for (int k = 0; k < n; k++) {
-                    char one[40];
-                    snprintf(one, sizeof one, "%s%.17e", k ? ", " : "", x[k]);
-                    strncat(val, one, sizeof val - strlen(val) - 1);
-                }
+                cog_option = "--cog";
+                memcpy(cog_given, x, sizeof cog_given);
             }
-            if (strcmp(key, "bem.lid") == 0 && strcmp(v, "auto") && strcmp(v, "mesh") && strcmp(v, "none") &&
-                strcmp(v, "default"))
-                return gf_cli_usage_error(&cli, "--lid must be auto, mesh or none (got '%s')", v);
-            if (strcmp(key, "bem.solver") == 0 && strcmp(v, "auto") && strcmp(v, "lu") && strcmp(v, "gmres"))
-                return gf_cli_usage_error(&cli, "--solver must be auto, lu or gmres (got '%s')", v);
-            snprintf(setbuf[nbuf], sizeof setbuf[nbuf], fmt, key, val);
-            cli.set[cli.nset++] = setbuf[nbuf++];
-            continue;
+            val[0] = '\0';
+            for (int m = 0; m < n; m++) {
+                char one[40];
+                snprintf(one, sizeof one, "%s%.17e", m ? ", " : "", x[m]);
+                strncat(val, one, sizeof val - strlen(val) - 1);
+            }
+            snprintf(setbuf[k], sizeof setbuf[k], "%s=[%s]", to_key[k].key, val);
         }
-        if (strcmp(a, "--wamit") == 0) {
-            if (!(wamit = gf_cli_value(&cli, argc, argv, &i)))
-                return GF_EXIT_USAGE;
-            continue;
-        }
-        int used = gf_cli_common(&cli, argc, argv, &i);
-        if (used < 0)
-            return GF_EXIT_USAGE;
-        if (!used)
-            return gf_cli_usage_error(&cli, "unknown option '%s'", a);
+        cli.set[cli.nset++] = setbuf[k];
     }
-    if (cli.help) {
-        fputs(usage, stdout);
-        return 0;
-    }
+    if (cli.nset + nuser > GF_CLI_SET_MAX)
+        return gf_cli_usage_error(&cli, "too many options (at most %d --set and key options)", GF_CLI_SET_MAX);
+    memcpy(cli.set + cli.nset, user_set, sizeof(const char *) * (size_t)nuser);
+    cli.nset += nuser;
     if (cli.npositional > 1)
         return gf_cli_usage_error(&cli, "one case or mesh file at most");
     double t_start = gf_wall_time();

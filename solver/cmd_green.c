@@ -7,47 +7,43 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "solver/cli.h"
 #include "solver/commands.h"
 #include "solver/green.h"
 #include "solver/status.h"
 
-static void usage(FILE *out)
-{
-    fprintf(out,
-            "usage: gyroflume green [--wave] [--quiet] < points\n"
-            "\n"
-            "Reads lines `h K x y z xi eta zeta` (SI units; h = inf for deep water, K = w^2/g in 1/m,\n"
-            "K = 0 and K = inf for the w = 0 and w = inf problems; field point (x, y, z), source\n"
-            "(xi, eta, zeta), z up, free surface z = 0, bed z = -h) and prints for each line\n"
-            "  Re G  Im G  Re dG/dx  Im dG/dx  Re dG/dy  Im dG/dy  Re dG/dz  Im dG/dz\n"
-            "with 15 significant digits; gradients with respect to the field point. Time factor\n"
-            "exp(+i w t), no 1/(4 pi) factor (definitions: solver/green.h, issue 3). Blank lines and\n"
-            "lines starting with # are copied to stdout unchanged.\n"
-            "\n"
-            "options:\n"
-            "  --wave    print the wave part (G minus its Rankine terms) instead of G\n"
-            "  --quiet   no messages except errors\n"
-            "  --help    this text\n"
-            "\n"
-            "A line that cannot be read is an error naming its line number (exit code 1).\n");
-}
+static const char usage[] =
+    "usage: gyroflume green [--wave] [--quiet] < points\n"
+    "\n"
+    "Reads lines `h K x y z xi eta zeta` (SI units; h = inf for deep water, K = w^2/g in 1/m,\n"
+    "K = 0 and K = inf for the w = 0 and w = inf problems; field point (x, y, z), source\n"
+    "(xi, eta, zeta), z up, free surface z = 0, bed z = -h) and prints for each line\n"
+    "  Re G  Im G  Re dG/dx  Im dG/dx  Re dG/dy  Im dG/dy  Re dG/dz  Im dG/dz\n"
+    "with 15 significant digits; gradients with respect to the field point. Time factor\n"
+    "exp(+i w t), no 1/(4 pi) factor (definitions: solver/green.h, issue 3). Blank lines and\n"
+    "lines starting with # are copied to stdout unchanged.\n"
+    "\n"
+    "options:\n"
+    "  --wave    print the wave part (G minus its Rankine terms) instead of G\n"
+    "  --quiet   no messages except errors\n"
+    "  --help    this text\n"
+    "\n"
+    "A line that cannot be read is an error naming its line number (exit code 1).\n";
 
 int gf_cmd_green(int argc, char **argv)
 {
-    int part = GF_GREEN_FULL;
-    for (int i = 1; i < argc; i++) {
-        if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
-            usage(stdout);
-            return 0;
-        } else if (strcmp(argv[i], "--quiet") == 0) {
-            /* nothing is printed except results and errors anyway */
-        } else if (strcmp(argv[i], "--wave") == 0) {
-            part = GF_GREEN_WAVE;
-        } else {
-            fprintf(stderr, "gyroflume green: unknown option '%s' (try gyroflume green --help)\n", argv[i]);
-            return GF_EXIT_USAGE;
-        }
-    }
+    int part = GF_GREEN_FULL, wave = 0;
+    gf_cli cli;
+    gf_cli_init(&cli, "green", usage);
+    const gf_cli_option options[] = {GF_CLI_OPT_FLAG("--wave", &wave), GF_CLI_OPT_END};
+    int rc_parse = gf_cli_parse(&cli, argc, argv, options);
+    if (rc_parse || cli.help)
+        return rc_parse;
+    /* nothing but --wave and --quiet applies: the points come on stdin, the values go to stdout */
+    if (cli.npositional || cli.nset || cli.output || cli.json)
+        return gf_cli_usage_error(&cli, "takes no files, --set, -o or --json: points on stdin, values on stdout");
+    if (wave)
+        part = GF_GREEN_WAVE;
     char line[4096];
     long lineno = 0;
     gf_green *g = NULL;
