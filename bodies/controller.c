@@ -142,29 +142,48 @@ static int check_common(const gf_controller_params *p, gf_error *err)
     return GF_OK;
 }
 
-/* Sliding-window maximum of |p| over the last `window` seconds, kept as a ring of samples.
- * Layout: [0] next slot, [1] samples stored, [2 .. 2+n) the ring. */
+/* Sliding-window maximum of |p| over the last n = window_samples samples (the current one
+ * included), by a monotone queue (the ascending-minima algorithm): the queue holds the
+ * samples that can still become the maximum, in order of arrival with decreasing values, so
+ * the front is the maximum and each sample enters and leaves once (O(1) per sample instead of
+ * a scan of the window; the same maximum). A NaN sample counts as 0 (it never wins a
+ * comparison, as in a scan from 0).
+ * Layout: [0] samples pushed, [1] queue front (ring index), [2] queue length, then the ring
+ * of values [3 .. 3+n) and of their sample numbers [3+n .. 3+2n). */
 static int window_samples(const gf_controller_params *p)
 {
     return (int)ceil(p->window * p->rate) + 1;
 }
 
+static int window_size(const gf_controller_params *p)
+{
+    return 3 + 2 * window_samples(p);
+}
+
 static double window_push_max(const gf_controller_params *p, double *w, double value)
 {
-    int n = window_samples(p);
-    int next = (int)w[0], count = (int)w[1];
-    double *ring = w + 2;
-    ring[next] = value;
-    next = (next + 1) % n;
-    if (count < n)
-        count++;
-    w[0] = next;
-    w[1] = count;
-    double m = 0.0;
-    for (int i = 0; i < count; i++)
-        if (ring[i] > m)
-            m = ring[i];
-    return m;
+    const int n = window_samples(p);
+    double *val = w + 3, *num = w + 3 + n;
+    const double k = w[0]; /* number of this sample */
+    int front = (int)w[1], len = (int)w[2];
+    if (!(value > 0.0))
+        value = 0.0; /* |p| >= 0; NaN as 0 */
+    /* drop the samples that left the window (sample numbers <= k - n) */
+    while (len > 0 && num[front] <= k - n) {
+        front = (front + 1) % n;
+        len--;
+    }
+    /* drop from the back the samples the new one dominates */
+    while (len > 0 && val[(front + len - 1) % n] <= value)
+        len--;
+    int back = (front + len) % n;
+    val[back] = value;
+    num[back] = k;
+    len++;
+    w[0] = k + 1.0;
+    w[1] = front;
+    w[2] = len;
+    return val[front];
 }
 
 /* Precession-rate servo: torque making b' follow b'_cmd (see controller.h). */
@@ -195,7 +214,7 @@ static void command_clear(gf_gyro_command *cmd, gf_controller_report *rep)
 
 static int paper_size(const gf_controller_params *p)
 {
-    return 2 + window_samples(p);
+    return window_size(p);
 }
 
 static int paper_init(const gf_controller_params *p, double *s, gf_error *err)
@@ -260,12 +279,12 @@ static void damper_step(const gf_controller_params *p, double *s, const gf_contr
 
 /* ---- adaptive ---- */
 /* Layout: [0] K (filtered gain), [1] last sign of p, [2] time of last upcrossing (NAN none),
- * [3] period estimate, [4] unused, then the window ring (2 + n). */
+ * [3] period estimate, [4] unused, then the window (window_size). */
 enum { AD_K = 0, AD_SIGN, AD_TUP, AD_PERIOD, AD_SPARE, AD_RING };
 
 static int adaptive_size(const gf_controller_params *p)
 {
-    return AD_RING + 2 + window_samples(p);
+    return AD_RING + window_size(p);
 }
 
 static int adaptive_init(const gf_controller_params *p, double *s, gf_error *err)
