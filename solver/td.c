@@ -7,6 +7,31 @@
 
 #include "solver/progress.h"
 
+/* The radiation state space in the form the step integrates (see "Radiation states" in
+ * gf_td_run): for each pair (i, j) with n states, s' = A s + B x_j', force on mode i -C s.
+ * RK4 applied to this linear part with the stage velocities u_1..u_4 of the step is, exactly,
+ *     s_{n+1} = P s_n + sum_{m=0..3} (hA)^m B w_m,   P = sum_{m=0..4} (hA)^m / m!,
+ *     w_0 = h/6 (u1 + 2 u2 + 2 u3 + u4), w_1 = h/6 (u1 + u2 + u3), w_2 = h/12 (u1 + u2), w_3 = h/24 u1,
+ * and the stage outputs C s^(k) are combinations of o_m = C A^m s_n and D_m = C A^m B (m <= 3). */
+typedef struct td_rad_pair {
+    int i, j;       /* output mode (row) and input mode (column) */
+    int off, n;     /* first state and number of states */
+    long dense;     /* offset of P (n x n, row-major) in td_rad.pdense; -1: P is in pd/pu/pl */
+    double D[3];    /* C A^m B, m = 0..2 */
+} td_rad_pair;
+
+typedef struct td_rad {
+    int npair, nstates;
+    td_rad_pair pair[36];
+    double *buf;    /* [2][nstates + 2]: the states now and next, each with a zero guard at both ends */
+    double *s, *sn; /* the states (buf + 1 and buf + nstates + 3) */
+    double *pd, *pu, *pl; /* [nstates] P's diagonal, above (times s[k+1]), below (times s[k-1]); 1x1 and 2x2 blocks */
+    double *cm[4];  /* [nstates] rows C A^m, m = 0..3 */
+    double *gm[4];  /* [nstates] columns (hA)^m B, m = 0..3 */
+    double *pdense; /* P of the pairs that are not block-diagonal with blocks of at most 2 */
+    double o[4][6]; /* o_m = sum over the pairs of row i of C A^m s at the step point */
+} td_rad;
+
 struct gf_td {
     gf_td_params p;
     const gf_hydro *h;
@@ -20,19 +45,22 @@ struct gf_td {
     double ainf[36];            /* A_inf used: the table's, or Ogilvie's estimate (ainf_estimated) */
     int ainf_estimated;
     double C[36], Blin[36], Bq[6];
+    /* restoring and linear damping as lists of the non-zero entries of the selected columns,
+       row by row in column order (the same sums as the full 6x6 products) */
+    int nkc, nkb, kc_i[36], kc_j[36], kb_i[36], kb_j[36];
+    double kc[36], kb[36];
     /* radiation */
     gf_radiation_ss *ss_own;
     const gf_radiation_ss *ss;
+    td_rad rad;                 /* the state space in the form the step uses */
     gf_retardation *ret;        /* convolution: K at dt/2 */
     int nmem;                   /* memory steps */
     double *vhist;              /* ring [nmem + 1][6] of step velocities */
     long nhist;                 /* velocities pushed */
-    /* excitation: F_m = sum_k cr z_r - ci z_i, m = 0..5 modes, 6 = elevation at origin */
+    /* excitation: F_m(t) = Re sum_k c[k][m] exp(i w_k t), m = 0..5 modes, 6 = elevation at
+       the origin, on the grid of half steps t = q dt/2 */
     int nw;
-    double *cr, *ci;            /* [7][nw] */
-    double *om;                 /* [nw] */
-    double *zr, *zi, *tr, *ti;  /* [nw] phasors at t_n and scratch */
-    double *eh_r, *eh_i;        /* [nw] exp(i w dt/2) */
+    gf_wave_series *exc;
     /* attachment states */
     int ny;                     /* total state size */
     int nrad, natt_states;
@@ -88,17 +116,12 @@ void gf_td_free(gf_td **ptd)
         return;
     gf_td *td = *ptd;
     gf_radiation_ss_free(&td->ss_own);
+    free(td->rad.buf);
+    free(td->rad.pd);
+    free(td->rad.pdense);
     gf_retardation_free(&td->ret);
     free(td->vhist);
-    free(td->cr);
-    free(td->ci);
-    free(td->om);
-    free(td->zr);
-    free(td->zi);
-    free(td->tr);
-    free(td->ti);
-    free(td->eh_r);
-    free(td->eh_i);
+    gf_wave_series_free(&td->exc);
     free(td->att_off);
     free(td->att_sample);
     free(td->res.t);
@@ -113,6 +136,189 @@ void gf_td_free(gf_td **ptd)
 }
 
 static const char *mode_name[6] = {"surge", "sway", "heave", "roll", "pitch", "yaw"};
+
+/* c = a b for n x n row-major matrices. */
+static void matmul(int n, const double *a, const double *b, double *c)
+{
+    for (int i = 0; i < n; i++)
+        for (int j = 0; j < n; j++) {
+            double s = 0.0;
+            for (int k = 0; k < n; k++)
+                s += a[i * n + k] * b[k * n + j];
+            c[i * n + j] = s;
+        }
+}
+
+/* td->ss into td->rad (see td_rad). */
+static int rad_prepare(gf_td *td, gf_error *err)
+{
+    const gf_radiation_ss *ss = td->ss;
+    td_rad *r = &td->rad;
+    const double h = td->p.dt;
+    int ns = ss->nstates, maxn = 0;
+    long ndense = 0;
+    r->nstates = ns;
+    for (int q = 0; q < 36; q++)
+        maxn = ss->order[q] > maxn ? ss->order[q] : maxn;
+    r->buf = gf_calloc((size_t)2 * (ns + 2), sizeof(double), err);
+    r->pd = gf_calloc((size_t)11 * (ns > 0 ? ns : 1), sizeof(double), err);
+    double *work = gf_malloc((size_t)6 * (maxn > 0 ? maxn * maxn : 1), sizeof(double), err);
+    if (!r->buf || !r->pd || !work) {
+        free(work);
+        return err ? err->code : GF_ENOMEM;
+    }
+    r->s = r->buf + 1;
+    r->sn = r->buf + ns + 3;
+    r->pu = r->pd + ns;
+    r->pl = r->pd + 2L * ns;
+    for (int m = 0; m < 4; m++) {
+        r->cm[m] = r->pd + (3L + m) * ns;
+        r->gm[m] = r->pd + (7L + m) * ns;
+    }
+    double *hA = work, *pw = work + maxn * maxn, *tmp = pw + maxn * maxn, *P = tmp + maxn * maxn;
+    for (int q = 0; q < 36; q++) {
+        int n = ss->order[q];
+        if (n == 0)
+            continue;
+        td_rad_pair *pr = &r->pair[r->npair++];
+        pr->i = q / 6;
+        pr->j = q % 6;
+        pr->off = ss->offset[q];
+        pr->n = n;
+        pr->dense = -1;
+        const double *A = ss->A + ss->a_offset[q], *B = ss->B + ss->offset[q], *C = ss->C + ss->offset[q];
+        /* P = I + hA + (hA)^2/2 + (hA)^3/6 + (hA)^4/24 */
+        for (int k = 0; k < n * n; k++) {
+            hA[k] = h * A[k];
+            pw[k] = hA[k];
+            P[k] = (k % (n + 1) == 0 ? 1.0 : 0.0) + hA[k];
+        }
+        const double fact[3] = {0.5, 1.0 / 6.0, 1.0 / 24.0};
+        for (int m = 0; m < 3; m++) {
+            matmul(n, pw, hA, tmp);
+            memcpy(pw, tmp, sizeof(double) * (size_t)n * n);
+            for (int k = 0; k < n * n; k++)
+                P[k] += fact[m] * pw[k];
+        }
+        /* rows C A^m and columns (hA)^m B */
+        double *c0 = r->cm[0] + pr->off, *g0 = r->gm[0] + pr->off;
+        for (int k = 0; k < n; k++) {
+            c0[k] = C[k];
+            g0[k] = B[k];
+        }
+        for (int m = 1; m < 4; m++) {
+            const double *cp = r->cm[m - 1] + pr->off, *gp = r->gm[m - 1] + pr->off;
+            double *cn = r->cm[m] + pr->off, *gn = r->gm[m] + pr->off;
+            for (int k = 0; k < n; k++) {
+                double sc = 0.0, sg = 0.0;
+                for (int l = 0; l < n; l++) {
+                    sc += cp[l] * A[l * n + k];
+                    sg += hA[k * n + l] * gp[l];
+                }
+                cn[k] = sc;
+                gn[k] = sg;
+            }
+        }
+        for (int m = 0; m < 3; m++) {
+            double d = 0.0;
+            for (int k = 0; k < n; k++)
+                d += r->cm[m][pr->off + k] * B[k];
+            pr->D[m] = d;
+        }
+        /* P tri-diagonal (A block-diagonal with 1x1 and 2x2 blocks, the modal form of a fit by
+           poles), else kept dense */
+        int tri = 1;
+        for (int k = 0; k < n && tri; k++)
+            for (int l = 0; l < n; l++)
+                if ((l > k + 1 || l < k - 1) && P[k * n + l] != 0.0) {
+                    tri = 0;
+                    break;
+                }
+        if (tri) {
+            for (int k = 0; k < n; k++) {
+                r->pd[pr->off + k] = P[k * n + k];
+                r->pu[pr->off + k] = k + 1 < n ? P[k * n + k + 1] : 0.0;
+                r->pl[pr->off + k] = k > 0 ? P[k * n + k - 1] : 0.0;
+            }
+        } else {
+            double *grown = realloc(r->pdense, sizeof(double) * (size_t)(ndense + (long)n * n));
+            if (grown == NULL) {
+                free(work);
+                return GF_ERROR(err, GF_ENOMEM, "out of memory for the radiation state space (%d states)", n);
+            }
+            r->pdense = grown;
+            pr->dense = ndense;
+            memcpy(r->pdense + ndense, P, sizeof(double) * (size_t)n * n);
+            ndense += (long)n * n;
+        }
+    }
+    free(work);
+    return GF_OK;
+}
+
+/* o_m = C A^m s for the states r->s (row sums over the pairs). */
+static void rad_outputs(td_rad *r)
+{
+    memset(r->o, 0, sizeof r->o);
+    for (int q = 0; q < r->npair; q++) {
+        const td_rad_pair *pr = &r->pair[q];
+        const double *s = r->s + pr->off, *c0 = r->cm[0] + pr->off, *c1 = r->cm[1] + pr->off,
+                     *c2 = r->cm[2] + pr->off, *c3 = r->cm[3] + pr->off;
+        double o0 = 0.0, o1 = 0.0, o2 = 0.0, o3 = 0.0;
+        for (int k = 0; k < pr->n; k++) {
+            o0 += c0[k] * s[k];
+            o1 += c1[k] * s[k];
+            o2 += c2[k] * s[k];
+            o3 += c3[k] * s[k];
+        }
+        r->o[0][pr->i] += o0;
+        r->o[1][pr->i] += o1;
+        r->o[2][pr->i] += o2;
+        r->o[3][pr->i] += o3;
+    }
+}
+
+/* One step of the radiation states with the step's stage velocities u[4][6] (see td_rad),
+ * then the outputs at the new step point. */
+static void rad_advance(td_rad *r, double h, const double u[4][6])
+{
+    double w[4][6];
+    for (int j = 0; j < 6; j++) {
+        w[0][j] = h / 6.0 * (u[0][j] + 2.0 * u[1][j] + 2.0 * u[2][j] + u[3][j]);
+        w[1][j] = h / 6.0 * (u[0][j] + u[1][j] + u[2][j]);
+        w[2][j] = h / 12.0 * (u[0][j] + u[1][j]);
+        w[3][j] = h / 24.0 * u[0][j];
+    }
+    for (int q = 0; q < r->npair; q++) {
+        const td_rad_pair *pr = &r->pair[q];
+        const int n = pr->n, off = pr->off;
+        const double w0 = w[0][pr->j], w1 = w[1][pr->j], w2 = w[2][pr->j], w3 = w[3][pr->j];
+        const double *s = r->s + off, *g0 = r->gm[0] + off, *g1 = r->gm[1] + off, *g2 = r->gm[2] + off,
+                     *g3 = r->gm[3] + off;
+        double *sn = r->sn + off;
+        if (pr->dense < 0) {
+            /* s[-1] and s[n] are a neighbour pair's states or the zero guards; their
+               coefficients are zero */
+            const double *pd = r->pd + off, *pu = r->pu + off, *pl = r->pl + off;
+#pragma omp simd
+            for (int k = 0; k < n; k++)
+                sn[k] = pd[k] * s[k] + pu[k] * s[k + 1] + pl[k] * s[k - 1] + g0[k] * w0 + g1[k] * w1 + g2[k] * w2 +
+                        g3[k] * w3;
+        } else {
+            const double *P = r->pdense + pr->dense;
+            for (int k = 0; k < n; k++) {
+                double a = 0.0;
+                for (int l = 0; l < n; l++)
+                    a += P[k * n + l] * s[l];
+                sn[k] = a + g0[k] * w0 + g1[k] * w1 + g2[k] * w2 + g3[k] * w3;
+            }
+        }
+    }
+    double *t = r->s;
+    r->s = r->sn;
+    r->sn = t;
+    rad_outputs(r);
+}
 
 gf_td *gf_td_alloc(const gf_td_params *pin, const gf_hydro *h, const gf_waves *w, const gf_td_attachment *att,
                    int natt, gf_error *err)
@@ -209,6 +415,21 @@ gf_td *gf_td_alloc(const gf_td_params *pin, const gf_hydro *h, const gf_waves *w
     }
     for (int i = 0; i < 6; i++)
         td->Bq[i] = p.quadratic_damping[i];
+    for (int i = 0; i < 6; i++)
+        for (int j = 0; j < 6; j++) {
+            if (!(p.modes & (1 << j)))
+                continue; /* x_j = x_j' = 0 throughout */
+            if (td->C[i * 6 + j] != 0.0) {
+                td->kc_i[td->nkc] = i;
+                td->kc_j[td->nkc] = j;
+                td->kc[td->nkc++] = td->C[i * 6 + j];
+            }
+            if (td->Blin[i * 6 + j] != 0.0) {
+                td->kb_i[td->nkb] = i;
+                td->kb_j[td->nkb] = j;
+                td->kb[td->nkb++] = td->Blin[i * 6 + j];
+            }
+        }
     lu_factor(td->mass, td->nsel, td->piv);
     for (int a = 0; a < td->nsel; a++)
         if (!(fabs(td->mass[a * td->nsel + a]) > 0.0)) {
@@ -247,7 +468,10 @@ gf_td *gf_td_alloc(const gf_td_params *pin, const gf_hydro *h, const gf_waves *w
             gf_td_free(&td);
             return NULL;
         }
-        td->nrad = td->ss->nstates;
+        if (rad_prepare(td, err)) {
+            gf_td_free(&td);
+            return NULL;
+        }
     } else if (p.radiation == GF_TD_RADIATION_CONVOLUTION) {
         if (gf_retardation_compute(h, p.memory_s + p.dt, 0.5 * p.dt, &td->ret, err)) {
             gf_error_prefix(err, "radiation convolution");
@@ -270,35 +494,27 @@ gf_td *gf_td_alloc(const gf_td_params *pin, const gf_hydro *h, const gf_waves *w
     if (w && w->n > 0) {
         int n = w->n;
         td->nw = n;
-        double complex *c = gf_malloc((size_t)n * 6, sizeof(double complex), err);
-        td->cr = gf_malloc((size_t)n * 7, sizeof(double), err);
-        td->ci = gf_malloc((size_t)n * 7, sizeof(double), err);
-        td->om = gf_malloc((size_t)n, sizeof(double), err);
-        td->zr = gf_malloc((size_t)n, sizeof(double), err);
-        td->zi = gf_malloc((size_t)n, sizeof(double), err);
-        td->tr = gf_malloc((size_t)n, sizeof(double), err);
-        td->ti = gf_malloc((size_t)n, sizeof(double), err);
-        td->eh_r = gf_malloc((size_t)n, sizeof(double), err);
-        td->eh_i = gf_malloc((size_t)n, sizeof(double), err);
-        if (!c || !td->cr || !td->ci || !td->om || !td->zr || !td->zi || !td->tr || !td->ti || !td->eh_r ||
-            !td->eh_i || gf_waves_excitation(w, h, c, &td->outside, err)) {
-            free(c);
+        double complex *c6 = gf_malloc((size_t)n * 6, sizeof(double complex), err);
+        double complex *c7 = gf_malloc((size_t)n * 7, sizeof(double complex), err);
+        if (!c6 || !c7 || gf_waves_excitation(w, h, c6, &td->outside, err)) {
+            free(c6);
+            free(c7);
             gf_td_free(&td);
             return NULL;
         }
         for (int k = 0; k < n; k++) {
-            for (int m = 0; m < 6; m++) {
-                td->cr[(long)m * n + k] = creal(c[(long)k * 6 + m]);
-                td->ci[(long)m * n + k] = cimag(c[(long)k * 6 + m]);
-            }
-            double complex e = w->amplitude[k] * cexp(I * w->phase[k]); /* elevation at the origin */
-            td->cr[6L * n + k] = creal(e);
-            td->ci[6L * n + k] = cimag(e);
-            td->om[k] = w->omega[k];
-            td->eh_r[k] = cos(0.5 * w->omega[k] * p.dt);
-            td->eh_i[k] = sin(0.5 * w->omega[k] * p.dt);
+            for (int m = 0; m < 6; m++)
+                c7[(long)k * 7 + m] = c6[(long)k * 6 + m];
+            c7[(long)k * 7 + 6] = w->amplitude[k] * cexp(I * w->phase[k]); /* elevation at the origin */
         }
-        free(c);
+        td->exc = gf_wave_series_alloc(n, w->omega, 7, c7, 0.5 * p.dt, err);
+        free(c6);
+        free(c7);
+        if (td->exc == NULL) {
+            gf_error_prefix(err, "wave excitation");
+            gf_td_free(&td);
+            return NULL;
+        }
     }
 
     /* Attachments and controller rates. */
@@ -308,7 +524,7 @@ gf_td *gf_td_alloc(const gf_td_params *pin, const gf_hydro *h, const gf_waves *w
         gf_td_free(&td);
         return NULL;
     }
-    int off = 12 + td->nrad;
+    int off = 12;
     for (int a = 0; a < natt; a++) {
         td->att_off[a] = off;
         off += att[a].ops->nstates(att[a].self);
@@ -357,26 +573,6 @@ int gf_td_added_mass_inf(const gf_td *td, double ainf[36])
     return td->ainf_estimated;
 }
 
-/* Excitation (6 modes) and elevation at the origin for phasors (zr, zi). Four partial sums
- * in a fixed order (deterministic, and independent chains the CPU can overlap). */
-static void excitation_eval(const gf_td *td, const double *zr, const double *zi, double out[7])
-{
-    int n = td->nw, n4 = n & ~3;
-    for (int m = 0; m < 7; m++) {
-        const double *cr = td->cr + (long)m * n, *ci = td->ci + (long)m * n;
-        double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
-        for (int k = 0; k < n4; k += 4) {
-            s0 += cr[k] * zr[k] - ci[k] * zi[k];
-            s1 += cr[k + 1] * zr[k + 1] - ci[k + 1] * zi[k + 1];
-            s2 += cr[k + 2] * zr[k + 2] - ci[k + 2] * zi[k + 2];
-            s3 += cr[k + 3] * zr[k + 3] - ci[k + 3] * zi[k + 3];
-        }
-        for (int k = n4; k < n; k++)
-            s0 += cr[k] * zr[k] - ci[k] * zi[k];
-        out[m] = (s0 + s1) + (s2 + s3);
-    }
-}
-
 static double ramp(const gf_td *td, double t)
 {
     if (td->p.ramp_s > 0.0 && t < td->p.ramp_s)
@@ -385,7 +581,8 @@ static double ramp(const gf_td *td, double t)
 }
 
 /* Convolution force at stage time t_n + c dt (c2 = 2c in {0, 1, 2}) with stage velocity vs:
- * trapezoid on the history, plus the partial interval [t_n, t_n + c dt]. */
+ * trapezoid on the history, plus the partial interval [t_n, t_n + c dt]; F = +int K x' (the
+ * radiation memory force is -F). */
 static void convolution_force(const gf_td *td, int c2, const double vs[6], double F[6])
 {
     memset(F, 0, sizeof(double) * 6);
@@ -422,43 +619,27 @@ static void convolution_force(const gf_td *td, int c2, const double vs[6], doubl
         }
 }
 
-/* Right-hand side. exc: excitation (6) at this stage; conv: convolution force (6) or NULL;
+/* Right-hand side of the ship and attachment states y = [x, x', attachment states] at stage
+ * time t. exc: excitation (6) at this stage (before the ramp); Fr: radiation memory force (6);
  * forces (may be NULL): [5][6] by origin. */
-static void rhs(const gf_td *td, double t, const double *y, const double exc[6], const double *conv, double *dy,
+static void rhs(const gf_td *td, double t, const double *y, const double exc[6], const double Fr[6], double *dy,
                 double *forces)
 {
-    const double *x = y, *v = y + 6, *s = y + 12;
-    double Fe[6], Fr[6] = {0}, Fc[6], Fv[6], Fa[6] = {0}, F[6];
+    const double *x = y, *v = y + 6;
+    double Fe[6], Fc[6] = {0}, Fv[6] = {0}, Fa[6] = {0}, F[6];
     double r = ramp(td, t);
+    for (int q = 0; q < td->nkc; q++)
+        Fc[td->kc_i[q]] += td->kc[q] * x[td->kc_j[q]];
+    for (int q = 0; q < td->nkb; q++)
+        Fv[td->kb_i[q]] += td->kb[q] * v[td->kb_j[q]];
     for (int i = 0; i < 6; i++) {
         Fe[i] = r * exc[i] + td->p.external_force[i];
-        double c = 0.0, b = 0.0;
-        for (int j = 0; j < 6; j++) {
-            c += td->C[i * 6 + j] * x[j];
-            b += td->Blin[i * 6 + j] * v[j];
-        }
-        Fc[i] = -c;
-        Fv[i] = -b - td->Bq[i] * fabs(v[i]) * v[i];
-    }
-    if (td->ss) {
-        const gf_radiation_ss *ss = td->ss;
-        for (int p = 0; p < 36; p++) {
-            int n = ss->order[p];
-            if (n == 0)
-                continue;
-            const double *C = ss->C + ss->offset[p], *sp = s + ss->offset[p];
-            double o = 0.0;
-            for (int k = 0; k < n; k++)
-                o += C[k] * sp[k];
-            Fr[p / 6] -= o;
-        }
-    } else if (conv) {
-        for (int i = 0; i < 6; i++)
-            Fr[i] = -conv[i];
+        Fc[i] = -Fc[i];
+        Fv[i] = -Fv[i] - td->Bq[i] * fabs(v[i]) * v[i];
     }
     for (int a = 0; a < td->natt; a++) {
         double Fq[6];
-        td->att[a].ops->force(td->att[a].self, t, y + td->att_off[a], v, Fq);
+        td->att[a].ops->evaluate(td->att[a].self, t, y + td->att_off[a], v, Fq, dy + td->att_off[a]);
         for (int i = 0; i < 6; i++)
             Fa[i] += Fq[i];
     }
@@ -477,25 +658,9 @@ static void rhs(const gf_td *td, double t, const double *y, const double exc[6],
         dy[i] = v[i];
         dy[6 + i] = acc[i];
     }
-    if (td->ss) {
-        const gf_radiation_ss *ss = td->ss;
-        for (int p = 0; p < 36; p++) {
-            int n = ss->order[p];
-            if (n == 0)
-                continue;
-            const double *A = ss->A + ss->a_offset[p], *B = ss->B + ss->offset[p], *sp = s + ss->offset[p];
-            double *dsp = dy + 12 + ss->offset[p];
-            double u = v[p % 6];
-            for (int k = 0; k < n; k++) {
-                double o = B[k] * u;
-                for (int q = 0; q < n; q++)
-                    o += A[k * n + q] * sp[q];
-                dsp[k] = o;
-            }
-        }
-    }
     for (int a = 0; a < td->natt; a++)
-        td->att[a].ops->derivative(td->att[a].self, t, y + td->att_off[a], v, acc, dy + td->att_off[a]);
+        if (td->att[a].ops->acceleration)
+            td->att[a].ops->acceleration(td->att[a].self, t, y + td->att_off[a], acc, dy + td->att_off[a]);
     if (forces) {
         /* Radiation as a force includes -A_inf x'' (the part of (M + A_inf) x'' that is hydrodynamic). */
         for (int i = 0; i < 6; i++) {
@@ -546,22 +711,20 @@ static void record(gf_td *td, long slot, double t, const double *y, const double
     r->energy[slot] = energy(td, y);
 }
 
-static void phasors_exact(gf_td *td, double t)
+/* The radiation memory force -int K x' by the convolution at stage c2 (convolution_force). */
+static void memory_force(const gf_td *td, int c2, const double vs[6], double Fr[6])
 {
-    for (int k = 0; k < td->nw; k++) {
-        td->zr[k] = cos(td->om[k] * t);
-        td->zi[k] = sin(td->om[k] * t);
-    }
+    convolution_force(td, c2, vs, Fr);
+    for (int i = 0; i < 6; i++)
+        Fr[i] = -Fr[i];
 }
 
-static void rotate(const gf_td *td, const double *ar, const double *ai, double *br, double *bi)
+/* D_m u for the pairs (row sums): out[i] = sum over pairs (i, j) of D_m u_j. */
+static void rad_input(const td_rad *r, int m, const double u[6], double out[6])
 {
-    for (int k = 0; k < td->nw; k++) {
-        double r = ar[k] * td->eh_r[k] - ai[k] * td->eh_i[k];
-        double i = ar[k] * td->eh_i[k] + ai[k] * td->eh_r[k];
-        br[k] = r;
-        bi[k] = i;
-    }
+    memset(out, 0, sizeof(double) * 6);
+    for (int q = 0; q < r->npair; q++)
+        out[r->pair[q].i] += r->pair[q].D[m] * u[r->pair[q].j];
 }
 
 int gf_td_run(gf_td *td, void (*progress)(void *user, long done, long total), void *user, gf_error *err)
@@ -580,16 +743,21 @@ int gf_td_run(gf_td *td, void (*progress)(void *user, long done, long total), vo
     }
     for (int a = 0; a < td->natt; a++)
         td->att[a].ops->initial(td->att[a].self, y + td->att_off[a]);
+    td_rad *rad = td->ss ? &td->rad : NULL;
+    if (rad) {
+        memset(rad->buf, 0, sizeof(double) * 2 * (size_t)(rad->nstates + 2));
+        rad->s = rad->buf + 1;
+        rad->sn = rad->buf + rad->nstates + 3;
+        memset(rad->o, 0, sizeof rad->o);
+    }
     td->nhist = 0;
     push_velocity(td, y + 6);
     long nsteps = (long)floor(p->duration / p->dt + 0.5);
-    double h = p->dt;
+    const double h = p->dt, h2 = 0.5 * h;
     double e0[7] = {0}, eh[7] = {0}, e1[7] = {0};
-    if (td->nw) {
-        phasors_exact(td, 0.0);
-        excitation_eval(td, td->zr, td->zi, e0);
-    }
-    double forces[30], conv[6], vs[6];
+    if (td->exc)
+        gf_wave_series_eval(td->exc, 0, e0);
+    double forces[30], Fr[6] = {0}, u[4][6], du[6][6];
     long slot = 0;
     int rc = GF_OK;
     for (long n = 0; n <= nsteps; n++) {
@@ -599,12 +767,17 @@ int gf_td_run(gf_td *td, void (*progress)(void *user, long done, long total), vo
             if (td->att_sample[a] > 0 && n % td->att_sample[a] == 0 && td->att[a].ops->sample)
                 td->att[a].ops->sample(td->att[a].self, t, y, y + 6, y + td->att_off[a]);
         int rec = (n % p->output_every) == 0;
-        const double *cv = NULL;
-        if (td->ret) {
-            convolution_force(td, 0, y + 6, conv);
-            cv = conv;
-        }
-        rhs(td, t, y, e0, cv, k1, rec ? forces : NULL);
+        /* Stage 1 at t_n. Radiation states: the stage outputs C s^(k) of RK4 on the linear
+           part, from o_m = C A^m s_n and D_m = C A^m B (td_rad):
+             C s^(1) = o0,  C s^(2) = o0 + h/2 (o1 + D0 u1),
+             C s^(3) = o0 + h/2 (o1 + h/2 (o2 + D1 u1) + D0 u2),
+             C s^(4) = o0 + h (o1 + h/2 (o2 + h/2 (o3 + D2 u1) + D1 u2) + D0 u3). */
+        if (rad)
+            for (int i = 0; i < 6; i++)
+                Fr[i] = -rad->o[0][i];
+        else if (td->ret)
+            memory_force(td, 0, y + 6, Fr);
+        rhs(td, t, y, e0, Fr, k1, rec ? forces : NULL);
         if (rec)
             record(td, slot++, t, y, e0, forces);
         if (n == nsteps)
@@ -613,45 +786,53 @@ int gf_td_run(gf_td *td, void (*progress)(void *user, long done, long total), vo
             rc = GF_ERROR(err, GF_ENUMERIC, "the motion became non-finite at t = %g s (time step too large?)", t);
             break;
         }
-        if (td->nw) {
-            if ((n + 1) % 1024 == 0) {
-                /* exact phasors at t + dt/2 and t + dt, so rounding does not accumulate */
-                for (int k = 0; k < td->nw; k++) {
-                    td->tr[k] = cos(td->om[k] * (t + 0.5 * h));
-                    td->ti[k] = sin(td->om[k] * (t + 0.5 * h));
-                }
-                excitation_eval(td, td->tr, td->ti, eh);
-                phasors_exact(td, t + h);
-            } else {
-                rotate(td, td->zr, td->zi, td->tr, td->ti);
-                excitation_eval(td, td->tr, td->ti, eh);
-                rotate(td, td->tr, td->ti, td->zr, td->zi);
-            }
-            excitation_eval(td, td->zr, td->zi, e1);
+        if (td->exc) {
+            gf_wave_series_eval(td->exc, 2 * n + 1, eh);
+            gf_wave_series_eval(td->exc, 2 * n + 2, e1);
         }
+        memcpy(u[0], y + 6, sizeof u[0]);
         for (int q = 0; q < ny; q++)
-            ys[q] = y[q] + 0.5 * h * k1[q];
-        if (td->ret) {
-            memcpy(vs, ys + 6, sizeof vs);
-            convolution_force(td, 1, vs, conv);
+            ys[q] = y[q] + h2 * k1[q];
+        memcpy(u[1], ys + 6, sizeof u[1]);
+        if (rad) {
+            rad_input(rad, 0, u[0], du[0]);
+            rad_input(rad, 1, u[0], du[1]);
+            rad_input(rad, 2, u[0], du[2]);
+            for (int i = 0; i < 6; i++)
+                Fr[i] = -(rad->o[0][i] + h2 * (rad->o[1][i] + du[0][i]));
+        } else if (td->ret) {
+            memory_force(td, 1, u[1], Fr);
         }
-        rhs(td, t + 0.5 * h, ys, eh, cv, k2, NULL);
+        rhs(td, t + h2, ys, eh, Fr, k2, NULL);
         for (int q = 0; q < ny; q++)
-            ys[q] = y[q] + 0.5 * h * k2[q];
-        if (td->ret) {
-            memcpy(vs, ys + 6, sizeof vs);
-            convolution_force(td, 1, vs, conv);
+            ys[q] = y[q] + h2 * k2[q];
+        memcpy(u[2], ys + 6, sizeof u[2]);
+        if (rad) {
+            rad_input(rad, 0, u[1], du[3]);
+            rad_input(rad, 1, u[1], du[4]);
+            for (int i = 0; i < 6; i++)
+                Fr[i] = -(rad->o[0][i] + h2 * (rad->o[1][i] + h2 * (rad->o[2][i] + du[1][i]) + du[3][i]));
+        } else if (td->ret) {
+            memory_force(td, 1, u[2], Fr);
         }
-        rhs(td, t + 0.5 * h, ys, eh, cv, k3, NULL);
+        rhs(td, t + h2, ys, eh, Fr, k3, NULL);
         for (int q = 0; q < ny; q++)
             ys[q] = y[q] + h * k3[q];
-        if (td->ret) {
-            memcpy(vs, ys + 6, sizeof vs);
-            convolution_force(td, 2, vs, conv);
+        memcpy(u[3], ys + 6, sizeof u[3]);
+        if (rad) {
+            rad_input(rad, 0, u[2], du[5]);
+            for (int i = 0; i < 6; i++)
+                Fr[i] = -(rad->o[0][i] +
+                          h * (rad->o[1][i] + h2 * (rad->o[2][i] + h2 * (rad->o[3][i] + du[2][i]) + du[4][i]) +
+                               du[5][i]));
+        } else if (td->ret) {
+            memory_force(td, 2, u[3], Fr);
         }
-        rhs(td, t + h, ys, e1, cv, k4, NULL);
+        rhs(td, t + h, ys, e1, Fr, k4, NULL);
         for (int q = 0; q < ny; q++)
             y[q] += h / 6.0 * (k1[q] + 2.0 * k2[q] + 2.0 * k3[q] + k4[q]);
+        if (rad)
+            rad_advance(rad, h, (const double(*)[6])u);
         push_velocity(td, y + 6);
         memcpy(e0, e1, sizeof e0);
         if (progress && (n % 1000 == 0))

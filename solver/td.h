@@ -46,11 +46,14 @@ typedef struct gf_td_attachment_ops {
     double (*rate)(const void *self); /* controller sampling rate (Hz); 0 = none */
     /* Controller sample at time t from the ship state and the attachment state (zero-order hold). */
     void (*sample)(void *self, double t, const double ship_x[6], const double ship_v[6], const double *y);
-    /* Generalised force on the ship (6 modes, N and N m) from the state and the ship velocity. */
-    void (*force)(const void *self, double t, const double *y, const double ship_v[6], double F[6]);
-    /* State derivative given the ship velocity and acceleration. */
-    void (*derivative)(const void *self, double t, const double *y, const double ship_v[6],
-                       const double ship_a[6], double *dy);
+    /* Generalised force on the ship F (6 modes, N and N m; it may not depend on the ship
+     * acceleration) and the state derivative dy with the ship acceleration taken as zero,
+     * from the state and the ship velocity: one evaluation per stage. */
+    void (*evaluate)(const void *self, double t, const double *y, const double ship_v[6], double F[6],
+                     double *dy);
+    /* The ship acceleration's part of the state derivative, which is linear in it:
+     * dy += G(t, y) ship_a (may be NULL: none). */
+    void (*acceleration)(const void *self, double t, const double *y, const double ship_a[6], double *dy);
     void (*outputs)(const void *self, double t, const double *y, const double ship_v[6],
                     double out[GF_TD_ATT_NOUT]);
     /* Kinetic energy of its own motion (J), for the energy balance. */

@@ -35,26 +35,27 @@ static const gf_gyro_command *held(const gf_td_gyro *g)
     return g->controller ? &g->command : NULL;
 }
 
-static void g_force(const void *s, double t, const double *y, const double v[6], double F[6])
+/* Moments and the gimbal equation with q' = 0 (the moments do not depend on q'); the -q'
+   term of the gimbal equation I_g b'' = ... - I_g q' is added by g_acceleration. */
+static void g_evaluate(const void *s, double t, const double *y, const double v[6], double F[6], double *dy)
 {
     (void)t;
     const gf_td_gyro *g = s;
-    double dy[GF_GYRO_NSTATE], omega[3] = {v[3], v[4], v[5]};
+    double omega[3] = {v[3], v[4], v[5]};
     gf_gyro_output out;
-    gf_gyro_derivative(&g->params, y, omega, 0.0, held(g), dy, &out); /* moments do not depend on q' */
-    memset(F, 0, sizeof(double) * 6);
+    gf_gyro_derivative(&g->params, y, omega, 0.0, held(g), dy, &out);
+    F[0] = F[1] = F[2] = 0.0;
     F[3] = out.moment[0];
     F[4] = out.moment[1];
     F[5] = out.moment[2];
 }
 
-static void g_derivative(const void *s, double t, const double *y, const double v[6], const double a[6],
-                         double *dy)
+static void g_acceleration(const void *s, double t, const double *y, const double a[6], double *dy)
 {
+    (void)s;
     (void)t;
-    const gf_td_gyro *g = s;
-    double omega[3] = {v[3], v[4], v[5]};
-    gf_gyro_derivative(&g->params, y, omega, a[4], held(g), dy, NULL);
+    (void)y;
+    dy[GF_GYRO_BETA_DOT] -= a[4];
 }
 
 static void g_outputs(const void *s, double t, const double *y, const double v[6], double out[GF_TD_ATT_NOUT])
@@ -80,5 +81,5 @@ static double g_energy(const void *s, const double *y, const double v[6])
     return gf_gyro_energy(&g->params, y, v[4]) + o.stop_energy;
 }
 
-const gf_td_attachment_ops gf_td_gyro_ops = {g_nstates, g_initial, g_rate, g_sample, g_force,
-                                             g_derivative, g_outputs, g_energy};
+const gf_td_attachment_ops gf_td_gyro_ops = {g_nstates, g_initial,  g_rate,    g_sample,
+                                             g_evaluate, g_acceleration, g_outputs, g_energy};

@@ -496,3 +496,275 @@ int gf_waves_excitation(const gf_waves *w, const gf_hydro *h, double complex *c,
         *outside_fraction = tot > 0.0 ? outside / tot : 0.0;
     return GF_OK;
 }
+
+/* ---- sums of sinusoids on a uniform grid (gf_wave_series) ------------------------------ */
+
+struct gf_wave_series {
+    int n, nout;     /* components, outputs */
+    double delta;    /* grid step (s) */
+    double *omega;   /* [n] */
+    double *cr, *ci; /* [n][nout] coefficients */
+    int L;           /* samples per block */
+    int N;           /* Chebyshev degree; -1: direct */
+    int P;           /* columns of M: N + 1, or L when direct */
+    double *Mr, *Mi; /* [n][P] Chebyshev coefficients of exp(i w_k tau) on the block, or exp(i w_k l delta) */
+    double *T;       /* [N + 1][L] T_n(x_l) at the block's samples (Chebyshev only) */
+    double *coef;    /* [nout][P] scratch */
+    double *ar, *ai; /* [nout][n] scratch: c[k][m] exp(i w_k t_b) */
+    double *buf;     /* [nout][L] the current block's samples */
+    long block;      /* index of the block in buf; -1 none */
+};
+
+void gf_wave_series_free(gf_wave_series **ps)
+{
+    if (ps == NULL || *ps == NULL)
+        return;
+    gf_wave_series *s = *ps;
+    free(s->omega);
+    free(s->cr);
+    free(s->ci);
+    free(s->Mr);
+    free(s->Mi);
+    free(s->T);
+    free(s->coef);
+    free(s->ar);
+    free(s->ai);
+    free(s->buf);
+    free(s);
+    *ps = NULL;
+}
+
+/* Smallest degree N with 4 sum_{n > N} (x/2)^n / n! <= 2^-53. */
+static int chebyshev_degree(double x)
+{
+    const double eps = 0x1.0p-53;
+    double h = 0.5 * x;
+    for (int N = 0; N < 200; N++) {
+        /* tail from N + 1: terms t_{n+1} = t_n h / (n + 1); once they fall by at least half each,
+           the rest is below the current term. */
+        double t = 1.0;
+        for (int k = 1; k <= N + 1; k++)
+            t *= h / k;
+        double tail = 0.0;
+        for (int k = N + 1; k < N + 400; k++) {
+            tail += t;
+            double next = t * h / (k + 1);
+            if (next < 0.5 * t && next < 1e-30 * tail) {
+                tail += next; /* the remaining geometric tail is below next */
+                break;
+            }
+            t = next;
+        }
+        if (4.0 * tail <= eps)
+            return N;
+    }
+    return 200;
+}
+
+gf_wave_series *gf_wave_series_alloc(int n, const double *omega, int nout, const double complex *c, double delta,
+                                     gf_error *err)
+{
+    if (n < 1 || nout < 1 || !(delta > 0.0) || !isfinite(delta)) {
+        GF_ERROR(err, GF_EINVAL, "wave series: need components (%d), outputs (%d) and a step > 0 (%g s)", n, nout,
+                 delta);
+        return NULL;
+    }
+    double wmax = 0.0;
+    for (int k = 0; k < n; k++) {
+        if (!(omega[k] >= 0.0) || !isfinite(omega[k])) {
+            GF_ERROR(err, GF_EINVAL, "wave series: component %d has frequency %g rad/s (expected >= 0)", k, omega[k]);
+            return NULL;
+        }
+        wmax = fmax(wmax, omega[k]);
+    }
+    gf_wave_series *s = gf_calloc(1, sizeof *s, err);
+    if (s == NULL)
+        return NULL;
+    s->n = n;
+    s->nout = nout;
+    s->delta = delta;
+    s->block = -1;
+    /* Operation counts per sample (multiply-adds; a phasor with its cos and sin ~ 20). */
+    const double direct_L = 16.0;
+    double best = (n * (20.0 + 4.0 * nout)) / direct_L + 2.0 * nout * n;
+    int bestL = (int)direct_L, bestN = -1;
+    for (double Lf = 8.0; Lf <= 4096.0; Lf *= 1.1) {
+        int L = (int)Lf;
+        int N = chebyshev_degree(wmax * (L - 1) * delta * 0.5);
+        if (N + 1 >= L)
+            continue;
+        double cost = (n * (20.0 + 4.0 * nout) + 2.0 * nout * n * (N + 1.0)) / L + nout * (N + 1.0);
+        if (cost < best) {
+            best = cost;
+            bestL = L;
+            bestN = N;
+        }
+    }
+    s->L = bestL;
+    s->N = bestN;
+    s->P = bestN >= 0 ? bestN + 1 : bestL;
+    int L = s->L, P = s->P;
+    s->omega = gf_malloc((size_t)n, sizeof(double), err);
+    s->cr = gf_malloc((size_t)n * nout, sizeof(double), err);
+    s->ci = gf_malloc((size_t)n * nout, sizeof(double), err);
+    s->Mr = gf_malloc((size_t)n * P, sizeof(double), err);
+    s->Mi = gf_malloc((size_t)n * P, sizeof(double), err);
+    s->coef = gf_malloc((size_t)nout * P, sizeof(double), err);
+    s->ar = gf_malloc((size_t)nout * n, sizeof(double), err);
+    s->ai = gf_malloc((size_t)nout * n, sizeof(double), err);
+    s->buf = gf_malloc((size_t)nout * L, sizeof(double), err);
+    if (s->N >= 0)
+        s->T = gf_malloc((size_t)P * L, sizeof(double), err);
+    if (!s->omega || !s->cr || !s->ci || !s->Mr || !s->Mi || !s->coef || !s->ar || !s->ai || !s->buf ||
+        (s->N >= 0 && !s->T)) {
+        gf_wave_series_free(&s);
+        return NULL;
+    }
+    for (int k = 0; k < n; k++) {
+        s->omega[k] = omega[k];
+        for (int m = 0; m < nout; m++) {
+            s->cr[(long)k * nout + m] = creal(c[(long)k * nout + m]);
+            s->ci[(long)k * nout + m] = cimag(c[(long)k * nout + m]);
+        }
+    }
+    if (s->N < 0) {
+        for (int k = 0; k < n; k++)
+            for (int l = 0; l < L; l++) {
+                double a = omega[k] * (l * delta);
+                s->Mr[(long)k * P + l] = cos(a);
+                s->Mi[(long)k * P + l] = sin(a);
+            }
+        return s;
+    }
+    /* Chebyshev interpolation of exp(i w tau) on tau in [0, 2 r], r = (L-1) delta / 2:
+       f(tau) = sum_n a_n T_n(u), u = tau / r - 1, from the values at the first-kind points
+       u_j = cos(pi (j + 1/2) / (N + 1)): a_n = (2 - [n = 0]) / (N + 1) sum_j f(u_j) T_n(u_j). */
+    int N = s->N;
+    double r = 0.5 * (L - 1) * delta;
+    double *wq = gf_malloc((size_t)(N + 1) * (N + 1), sizeof(double), err); /* [j][q] weights */
+    if (wq == NULL) {
+        gf_wave_series_free(&s);
+        return NULL;
+    }
+    for (int j = 0; j <= N; j++)
+        for (int q = 0; q <= N; q++)
+            wq[j * (N + 1) + q] = (q == 0 ? 1.0 : 2.0) / (N + 1) * cos(q * M_PI * (j + 0.5) / (N + 1));
+    for (int k = 0; k < n; k++) {
+        double *Mr = s->Mr + (long)k * P, *Mi = s->Mi + (long)k * P;
+        for (int q = 0; q <= N; q++)
+            Mr[q] = Mi[q] = 0.0;
+        for (int j = 0; j <= N; j++) {
+            double a = omega[k] * r * (1.0 + cos(M_PI * (j + 0.5) / (N + 1)));
+            double fr = cos(a), fi = sin(a);
+            for (int q = 0; q <= N; q++) {
+                Mr[q] += wq[j * (N + 1) + q] * fr;
+                Mi[q] += wq[j * (N + 1) + q] * fi;
+            }
+        }
+    }
+    free(wq);
+    for (int l = 0; l < L; l++) {
+        double u = 2.0 * l / (L - 1) - 1.0, t0 = 1.0, t1 = u;
+        s->T[l] = 1.0;
+        if (N >= 1)
+            s->T[(long)L + l] = u;
+        for (int q = 2; q <= N; q++) {
+            double t2 = 2.0 * u * t1 - t0;
+            s->T[(long)q * L + l] = t2;
+            t0 = t1;
+            t1 = t2;
+        }
+    }
+    return s;
+}
+
+/* The samples of block b into buf: coef[m][.] = Re sum_k c[k][m] exp(i w_k t_b) M[k][.], then
+ * (Chebyshev) buf[m][l] = sum_n coef[m][n] T_n(u_l). Fixed summation order (deterministic);
+ * the inner loops run over contiguous columns and are marked for vectorisation (omp simd:
+ * element-wise, no reduction, so the same numbers as scalar code). */
+static void wave_series_block(gf_wave_series *s, long b)
+{
+    const int n = s->n, nout = s->nout, P = s->P, L = s->L;
+    const double tb = (double)b * L * s->delta;
+    /* a[m][k] = c[k][m] exp(i w_k t_b) */
+    double *ar = s->ar, *ai = s->ai;
+    for (int k = 0; k < n; k++) {
+        double a = s->omega[k] * tb, zr = cos(a), zi = sin(a);
+        for (int m = 0; m < nout; m++) {
+            double cr = s->cr[(long)k * nout + m], ci = s->ci[(long)k * nout + m];
+            ar[(long)m * n + k] = cr * zr - ci * zi;
+            ai[(long)m * n + k] = cr * zi + ci * zr;
+        }
+    }
+    /* coef[m][q] = (((0 + t_0) + t_1) + ...) + t_{n-1}, t_k = ar Mr[k][q] - ai Mi[k][q]; four
+       components per pass over coef (the same order of additions) */
+    for (int m = 0; m < nout; m++) {
+        double *co = s->coef + (long)m * P;
+        const double *a_r = ar + (long)m * n, *a_i = ai + (long)m * n;
+        for (int q = 0; q < P; q++)
+            co[q] = 0.0;
+        int k = 0;
+        for (; k + 3 < n; k += 4) {
+            const double r0 = a_r[k], r1 = a_r[k + 1], r2 = a_r[k + 2], r3 = a_r[k + 3];
+            const double i0 = a_i[k], i1 = a_i[k + 1], i2 = a_i[k + 2], i3 = a_i[k + 3];
+            const double *R0 = s->Mr + (long)k * P, *R1 = R0 + P, *R2 = R1 + P, *R3 = R2 + P;
+            const double *I0 = s->Mi + (long)k * P, *I1 = I0 + P, *I2 = I1 + P, *I3 = I2 + P;
+#pragma omp simd
+            for (int q = 0; q < P; q++)
+                co[q] = (((co[q] + (r0 * R0[q] - i0 * I0[q])) + (r1 * R1[q] - i1 * I1[q])) +
+                         (r2 * R2[q] - i2 * I2[q])) +
+                        (r3 * R3[q] - i3 * I3[q]);
+        }
+        for (; k < n; k++) {
+            const double rk = a_r[k], ik = a_i[k], *Rk = s->Mr + (long)k * P, *Ik = s->Mi + (long)k * P;
+#pragma omp simd
+            for (int q = 0; q < P; q++)
+                co[q] += rk * Rk[q] - ik * Ik[q];
+        }
+    }
+    if (s->N < 0) {
+        memcpy(s->buf, s->coef, sizeof(double) * (size_t)nout * L);
+    } else {
+        /* out[l] = ((co0 + co1 T1[l]) + co2 T2[l]) + ..., four terms per pass over out (the
+           same order of additions as one term per pass, fewer loads and stores) */
+        for (int m = 0; m < nout; m++) {
+            double *out = s->buf + (long)m * L;
+            const double *co = s->coef + (long)m * P;
+            for (int l = 0; l < L; l++)
+                out[l] = co[0];
+            int q = 1;
+            for (; q + 3 < P; q += 4) {
+                const double c0 = co[q], c1 = co[q + 1], c2 = co[q + 2], c3 = co[q + 3];
+                const double *T0 = s->T + (long)q * L, *T1 = T0 + L, *T2 = T1 + L, *T3 = T2 + L;
+#pragma omp simd
+                for (int l = 0; l < L; l++)
+                    out[l] = (((out[l] + c0 * T0[l]) + c1 * T1[l]) + c2 * T2[l]) + c3 * T3[l];
+            }
+            for (; q < P; q++) {
+                const double cq = co[q], *Tq = s->T + (long)q * L;
+#pragma omp simd
+                for (int l = 0; l < L; l++)
+                    out[l] += cq * Tq[l];
+            }
+        }
+    }
+    s->block = b;
+}
+
+void gf_wave_series_eval(gf_wave_series *s, long q, double *out)
+{
+    long b = q / s->L;
+    if (b != s->block)
+        wave_series_block(s, b);
+    long l = q - b * s->L;
+    for (int m = 0; m < s->nout; m++)
+        out[m] = s->buf[(long)m * s->L + l];
+}
+
+void gf_wave_series_layout(const gf_wave_series *s, int *block, int *degree)
+{
+    if (block)
+        *block = s->L;
+    if (degree)
+        *degree = s->N;
+}

@@ -143,6 +143,33 @@ int gf_waves_excitation(const gf_waves *w, const gf_hydro *h, double complex *c,
 int gf_hydro_excitation_at(const gf_hydro *h, double omega, double heading_deg, double complex out[6],
                            gf_error *err);
 
+/* Fast evaluation of sums of sinusoids on a uniform time grid, for the excitation in the
+ * time domain:
+ *     s_m(q) = Re sum_k c[k][m] exp(i w_k q delta),   m = 0 .. nout-1,  q = 0, 1, 2, ...
+ * The grid is cut into blocks of L samples starting at t_b = b L delta. In each block the
+ * phasors exp(i w_k t_b) are computed exactly (cos, sin: no rounding accumulates over the run)
+ * and exp(i w_k tau), tau in [0, (L-1) delta], is replaced by its Chebyshev interpolant of
+ * degree N at the first-kind points, so that a block costs nout x n x (N+1) products and each
+ * sample nout x (N+1), instead of nout x n per sample. Its error is below
+ *     4 sum_{n > N} (x/2)^n / n!,   x = w_max (L-1) delta / 2
+ * times sum_k |c[k][m]| (Chebyshev coefficients of exp(i x u) are 2 i^n J_n(x), |J_n(x)| <=
+ * (x/2)^n / n!, and the interpolant's error is at most twice the dropped coefficients: Trefethen,
+ * Approximation Theory and Approximation Practice, 2013, Thms 8.1 and 8.2); N is chosen to make
+ * that bound 2^-53, the unit round-off: an approximation at the level of the rounding of the
+ * sum itself. L minimises the operation count; when no L makes the interpolation cheaper than
+ * the direct sum (few components, or a coarse grid), the block uses the exact offsets
+ * exp(i w_k l delta) instead (the direct sum). */
+typedef struct gf_wave_series gf_wave_series; /* opaque */
+/* n components of frequencies omega[n] (rad/s, >= 0) and coefficients c[n][nout]; grid step
+ * delta (s). The arrays are copied. */
+gf_wave_series *gf_wave_series_alloc(int n, const double *omega, int nout, const double complex *c, double delta,
+                                     gf_error *err);
+/* out[nout] = s_m(q), q >= 0. Fastest with q non-decreasing (each block is computed once). */
+void gf_wave_series_eval(gf_wave_series *s, long q, double *out);
+/* Samples per block and Chebyshev degree in use (degree -1: direct sum). */
+void gf_wave_series_layout(const gf_wave_series *s, int *block, int *degree);
+void gf_wave_series_free(gf_wave_series **s);
+
 /* Wavenumber from the dispersion relation w^2 = g k tanh(k h) (deep water for h = INFINITY). */
 double gf_wavenumber(double omega, double depth, double g);
 

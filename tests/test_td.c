@@ -28,7 +28,7 @@ static void tg_sample(void *s, double t, const double *x, const double *v, const
     (void)t; (void)x; (void)v; (void)y;
     ((test_gyro *)s)->samples++;
 }
-static void tg_force(const void *s, double t, const double *y, const double *v, double F[6])
+static void tg_evaluate(const void *s, double t, const double *y, const double *v, double F[6], double *dy)
 {
     (void)t;
     const test_gyro *g = s;
@@ -37,14 +37,13 @@ static void tg_force(const void *s, double t, const double *y, const double *v, 
     F[3] = -g->H * (bd + q) * cos(b);
     F[4] = -tau;
     F[5] = g->H * (bd + q) * sin(b);
-}
-static void tg_derivative(const void *s, double t, const double *y, const double *v, const double *a, double *dy)
-{
-    (void)t;
-    const test_gyro *g = s;
-    double b = y[0], bd = y[1], tau = -g->c * bd;
     dy[0] = bd;
-    dy[1] = (g->H * (v[3] * cos(b) - v[5] * sin(b)) + tau) / g->Ig - a[4];
+    dy[1] = (g->H * (v[3] * cos(b) - v[5] * sin(b)) + tau) / g->Ig;
+}
+static void tg_acceleration(const void *s, double t, const double *y, const double *a, double *dy)
+{
+    (void)s; (void)t; (void)y;
+    dy[1] -= a[4]; /* - I_g q' / I_g */
 }
 static void tg_outputs(const void *s, double t, const double *y, const double *v, double out[GF_TD_ATT_NOUT])
 {
@@ -62,8 +61,8 @@ static double tg_energy(const void *s, const double *y, const double *v)
     double w = v[4] + y[1];
     return 0.5 * g->Ig * w * w;
 }
-static const gf_td_attachment_ops tg_ops = {tg_nstates, tg_initial, tg_rate, tg_sample, tg_force,
-                                             tg_derivative, tg_outputs, tg_energy};
+static const gf_td_attachment_ops tg_ops = {tg_nstates,  tg_initial,      tg_rate,    tg_sample,
+                                             tg_evaluate, tg_acceleration, tg_outputs, tg_energy};
 
 static gf_analytic_ship ship;
 static gf_hydro *hydro;
