@@ -79,13 +79,10 @@ static double clamp(double x, double lo, double hi)
     return x < lo ? lo : (x > hi ? hi : x);
 }
 
-void gf_gyro_derivative(const gf_gyro_params *g, const double state[GF_GYRO_NSTATE], const double omega[3],
-                        double q_dot, const gf_gyro_command *cmd, double dstate[GF_GYRO_NSTATE], gf_gyro_output *out)
+void gf_gyro_torques(const gf_gyro_params *g, const double state[GF_GYRO_NSTATE], const gf_gyro_command *cmd,
+                     gf_gyro_output *out)
 {
     const double b = state[GF_GYRO_BETA], bd = state[GF_GYRO_BETA_DOT], W = state[GF_GYRO_SPIN];
-    const double p = omega[0], q = omega[1], r = omega[2];
-    const double cb = cos(b), sb = sin(b);
-    const double H = g->spin_inertia * W;
 
     /* Damper: the gyro's own plus the controller's continuous damping. */
     double c = g->damper + (cmd && cmd->damping > 0.0 ? cmd->damping : 0.0);
@@ -110,14 +107,36 @@ void gf_gyro_derivative(const gf_gyro_params *g, const double state[GF_GYRO_NSTA
         tau_a = clamp(cmd->torque, -g->actuator_limit, g->actuator_limit);
     const double tau = tau_d + tau_b + tau_s + tau_a;
 
-    /* Gyroscopic torque on the gimbal: minus the y component of (omega x H),
-       (omega x s)_y = r sin b - p cos b. */
-    const double gyro_torque = H * (p * cb - r * sb);
-
     /* Spin motor: speed governor with a torque limit. */
     double tau_m = 0.0;
     if (g->motor_torque > 0.0)
         tau_m = clamp(g->spin_inertia * (g->spin_target - W) / g->motor_time, -g->motor_torque, g->motor_torque);
+
+    out->H = g->spin_inertia * W;
+    out->tau = tau;
+    out->tau_damper = tau_d;
+    out->tau_brake = tau_b;
+    out->tau_stop = tau_s;
+    out->tau_actuator = tau_a;
+    out->tau_motor = tau_m;
+    out->power_tau = bd * tau;
+    out->stop_energy = e_stop;
+    out->power_nonconservative = bd * (tau - tau_spring);
+}
+
+void gf_gyro_derivative(const gf_gyro_params *g, const double state[GF_GYRO_NSTATE], const double omega[3],
+                        double q_dot, const gf_gyro_command *cmd, double dstate[GF_GYRO_NSTATE], gf_gyro_output *out)
+{
+    const double b = state[GF_GYRO_BETA], bd = state[GF_GYRO_BETA_DOT];
+    const double p = omega[0], q = omega[1], r = omega[2];
+    const double cb = cos(b), sb = sin(b);
+    gf_gyro_output o;
+    gf_gyro_torques(g, state, cmd, &o);
+    const double H = o.H, tau = o.tau, tau_m = o.tau_motor;
+
+    /* Gyroscopic torque on the gimbal: minus the y component of (omega x H),
+       (omega x s)_y = r sin b - p cos b. */
+    const double gyro_torque = H * (p * cb - r * sb);
 
     dstate[GF_GYRO_BETA] = bd;
     dstate[GF_GYRO_BETA_DOT] = (gyro_torque + tau) / g->gimbal_inertia - q_dot;
@@ -125,20 +144,11 @@ void gf_gyro_derivative(const gf_gyro_params *g, const double state[GF_GYRO_NSTA
 
     if (out) {
         const double w_abs = bd + q; /* absolute gimbal rate about y */
-        out->moment[0] = -H * w_abs * cb - tau_m * sb;
-        out->moment[1] = -tau;
-        out->moment[2] = H * w_abs * sb - tau_m * cb;
-        out->H = H;
-        out->tau = tau;
-        out->tau_damper = tau_d;
-        out->tau_brake = tau_b;
-        out->tau_stop = tau_s;
-        out->tau_actuator = tau_a;
-        out->tau_motor = tau_m;
-        out->gyro_torque = gyro_torque;
-        out->power_tau = bd * tau;
-        out->stop_energy = e_stop;
-        out->power_nonconservative = bd * (tau - tau_spring);
+        o.moment[0] = -H * w_abs * cb - tau_m * sb;
+        o.moment[1] = -tau;
+        o.moment[2] = H * w_abs * sb - tau_m * cb;
+        o.gyro_torque = gyro_torque;
+        *out = o;
     }
 }
 

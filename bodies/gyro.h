@@ -112,6 +112,12 @@ void gf_gyro_derivative(const gf_gyro_params *g, const double state[GF_GYRO_NSTA
                         const double omega[3], double q_dot, const gf_gyro_command *cmd,
                         double dstate[GF_GYRO_NSTATE], gf_gyro_output *out);
 
+/* The gimbal torques alone (no trigonometry: they do not depend on the ship's motion): fills
+ * H, tau and its parts, tau_motor, power_tau, stop_energy and power_nonconservative of out
+ * (moment and gyro_torque are left as they are). gf_gyro_derivative uses it. Pure function. */
+void gf_gyro_torques(const gf_gyro_params *g, const double state[GF_GYRO_NSTATE], const gf_gyro_command *cmd,
+                     gf_gyro_output *out);
+
 /* n gyros, states concatenated [n][GF_GYRO_NSTATE], commands [n] (NULL = none),
  * outputs [n] (NULL = not wanted). moment[3] = sum of the ship moments. */
 void gf_gyro_system_derivative(int n, const gf_gyro_params *g, const double *state,

@@ -3,7 +3,11 @@
 #include <complex.h>
 #include <math.h>
 #include <stdlib.h>
+#include <stdint.h>
 #include <string.h>
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
 
 #include "solver/progress.h"
 
@@ -32,6 +36,20 @@ typedef struct td_rad {
     double o[4][6]; /* o_m = sum over the pairs of row i of C A^m s at the step point */
 } td_rad;
 
+/* The solve with the LU factors of lu_factor as a list of its non-zero entries (a ship's
+ * M + A_inf is sparse: block-diagonal for a port-starboard symmetric hull, diagonal for the
+ * analytic model), in the order of the dense forward and back substitutions (the same sums:
+ * the entries left out are zeros). */
+typedef struct td_lu {
+    int n;
+    int nswap, swap_k[6], swap_p[6]; /* the row interchanges piv[k] != k, in order */
+    int nl, li[15], lj[15]; /* strictly lower part, row by row */
+    double l[15];
+    int ustart[7];          /* strictly upper part of row i at [ustart[i], ustart[i+1]) */
+    int uj[15];
+    double u[15], d[6];     /* ... and the diagonal */
+} td_lu;
+
 struct gf_td {
     gf_td_params p;
     const gf_hydro *h;
@@ -41,6 +59,7 @@ struct gf_td {
     int nsel, sel[6];           /* selected modes */
     double mass[36];            /* M + A_inf (selected block, LU factors) */
     int piv[6];
+    td_lu lu;                   /* the factors as the solve uses them */
     double mfull[36];           /* M + A_inf (full, for the energy) */
     double ainf[36];            /* A_inf used: the table's, or Ogilvie's estimate (ainf_estimated) */
     int ainf_estimated;
@@ -49,6 +68,10 @@ struct gf_td {
        row by row in column order (the same sums as the full 6x6 products) */
     int nkc, nkb, kc_i[36], kc_j[36], kb_i[36], kb_j[36];
     double kc[36], kb[36];
+    int nbq, bq_i[6];           /* modes with quadratic damping */
+    /* the same for the energy: M + A_inf and C, selected rows and columns */
+    int nem, nec, em_i[36], em_j[36], ec_i[36], ec_j[36];
+    double em[36], ec[36];
     /* radiation */
     gf_radiation_ss *ss_own;
     const gf_radiation_ss *ss;
@@ -65,8 +88,8 @@ struct gf_td {
     int ny;                     /* total state size */
     int nrad, natt_states;
     int *att_off;
-    long sample_every;          /* steps between controller samples (per attachment) */
     long *att_sample;
+    long *att_count;            /* steps to the next sample, during a run */
     double outside;             /* fraction of wave variance outside the hydro table's frequencies */
     gf_td_results res;
 };
@@ -93,20 +116,50 @@ static void lu_factor(double *a, int n, int *piv)
     }
 }
 
-static void lu_solve(const double *a, int n, const int *piv, double *b)
+static void lu_compile(const double *a, int n, const int *piv, td_lu *f)
 {
-    for (int k = 0; k < n; k++) {
-        double t = b[k];
-        b[k] = b[piv[k]];
-        b[piv[k]] = t;
-    }
+    memset(f, 0, sizeof *f);
+    f->n = n;
+    for (int k = 0; k < n; k++)
+        if (piv[k] != k) {
+            f->swap_k[f->nswap] = k;
+            f->swap_p[f->nswap++] = piv[k];
+        }
     for (int i = 1; i < n; i++)
         for (int j = 0; j < i; j++)
-            b[i] -= a[i * n + j] * b[j];
-    for (int i = n - 1; i >= 0; i--) {
+            if (a[i * n + j] != 0.0) {
+                f->li[f->nl] = i;
+                f->lj[f->nl] = j;
+                f->l[f->nl++] = a[i * n + j];
+            }
+    int q = 0;
+    for (int i = 0; i < n; i++) {
+        f->ustart[i] = q;
         for (int j = i + 1; j < n; j++)
-            b[i] -= a[i * n + j] * b[j];
-        b[i] /= a[i * n + i];
+            if (a[i * n + j] != 0.0) {
+                f->uj[q] = j;
+                f->u[q++] = a[i * n + j];
+            }
+        f->d[i] = a[i * n + i];
+    }
+    f->ustart[n] = q;
+}
+
+static void lu_solve(const td_lu *f, double *b)
+{
+    const int n = f->n;
+    for (int q = 0; q < f->nswap; q++) {
+        double t = b[f->swap_k[q]];
+        b[f->swap_k[q]] = b[f->swap_p[q]];
+        b[f->swap_p[q]] = t;
+    }
+    for (int q = 0; q < f->nl; q++)
+        b[f->li[q]] -= f->l[q] * b[f->lj[q]];
+    for (int i = n - 1; i >= 0; i--) {
+        double bi = b[i];
+        for (int q = f->ustart[i]; q < f->ustart[i + 1]; q++)
+            bi -= f->u[q] * b[f->uj[q]];
+        b[i] = bi / f->d[i];
     }
 }
 
@@ -124,6 +177,7 @@ void gf_td_free(gf_td **ptd)
     gf_wave_series_free(&td->exc);
     free(td->att_off);
     free(td->att_sample);
+    free(td->att_count);
     free(td->res.t);
     free(td->res.x);
     free(td->res.v);
@@ -133,6 +187,27 @@ void gf_td_free(gf_td **ptd)
     free(td->res.energy);
     free(td);
     *ptd = NULL;
+}
+
+/* A recorded series of n doubles (every slot the run reports is written by it; the
+ * short ones are zero-filled). Long series (an hour at 0.01 s is 144 MB in all) are asked for
+ * in transparent huge pages where Linux offers them: touching 4 KiB pages one by one during
+ * the run cost about as much as the whole simulation (36,000 page faults, 0.4 s of the
+ * 3600 s benchmark). The pages are first touched by the run itself, not here. */
+static double *series_alloc(size_t n, gf_error *err)
+{
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+    const size_t huge = (size_t)2 << 20, bytes = n * sizeof(double);
+    if (bytes >= 4 * huge && n < SIZE_MAX / sizeof(double)) {
+        void *q = NULL;
+        size_t rounded = (bytes + huge - 1) / huge * huge;
+        if (posix_memalign(&q, huge, rounded) == 0) {
+            madvise(q, rounded, MADV_HUGEPAGE); /* advice only: without it the pages are small */
+            return q;
+        }
+    }
+#endif
+    return gf_calloc(n, sizeof(double), err);
 }
 
 static const char *mode_name[6] = {"surge", "sway", "heave", "roll", "pitch", "yaw"};
@@ -413,8 +488,11 @@ gf_td *gf_td_alloc(const gf_td_params *pin, const gf_hydro *h, const gf_waves *w
         for (int b = 0; b < td->nsel; b++)
             td->mass[a * td->nsel + b] = td->mfull[i * 6 + td->sel[b]];
     }
-    for (int i = 0; i < 6; i++)
+    for (int i = 0; i < 6; i++) {
         td->Bq[i] = p.quadratic_damping[i];
+        if (td->Bq[i] != 0.0 && (p.modes & (1 << i)))
+            td->bq_i[td->nbq++] = i;
+    }
     for (int i = 0; i < 6; i++)
         for (int j = 0; j < 6; j++) {
             if (!(p.modes & (1 << j)))
@@ -424,6 +502,16 @@ gf_td *gf_td_alloc(const gf_td_params *pin, const gf_hydro *h, const gf_waves *w
                 td->kc_j[td->nkc] = j;
                 td->kc[td->nkc++] = td->C[i * 6 + j];
             }
+            if (td->mfull[i * 6 + j] != 0.0 && (p.modes & (1 << i))) {
+                td->em_i[td->nem] = i;
+                td->em_j[td->nem] = j;
+                td->em[td->nem++] = td->mfull[i * 6 + j];
+            }
+            if (td->C[i * 6 + j] != 0.0 && (p.modes & (1 << i))) {
+                td->ec_i[td->nec] = i;
+                td->ec_j[td->nec] = j;
+                td->ec[td->nec++] = td->C[i * 6 + j];
+            }
             if (td->Blin[i * 6 + j] != 0.0) {
                 td->kb_i[td->nkb] = i;
                 td->kb_j[td->nkb] = j;
@@ -431,6 +519,7 @@ gf_td *gf_td_alloc(const gf_td_params *pin, const gf_hydro *h, const gf_waves *w
             }
         }
     lu_factor(td->mass, td->nsel, td->piv);
+    lu_compile(td->mass, td->nsel, td->piv, &td->lu);
     for (int a = 0; a < td->nsel; a++)
         if (!(fabs(td->mass[a * td->nsel + a]) > 0.0)) {
             GF_ERROR(err, GF_ENUMERIC, "M + A_inf of the selected modes is singular");
@@ -520,7 +609,8 @@ gf_td *gf_td_alloc(const gf_td_params *pin, const gf_hydro *h, const gf_waves *w
     /* Attachments and controller rates. */
     td->att_off = gf_calloc((size_t)(natt > 0 ? natt : 1), sizeof(int), err);
     td->att_sample = gf_calloc((size_t)(natt > 0 ? natt : 1), sizeof(long), err);
-    if (!td->att_off || !td->att_sample) {
+    td->att_count = gf_calloc((size_t)(natt > 0 ? natt : 1), sizeof(long), err);
+    if (!td->att_off || !td->att_sample || !td->att_count) {
         gf_td_free(&td);
         return NULL;
     }
@@ -550,13 +640,13 @@ gf_td *gf_td_alloc(const gf_td_params *pin, const gf_hydro *h, const gf_waves *w
     long nt = nsteps / p.output_every + 1;
     td->res.nt = (int)nt;
     td->res.natt = natt;
-    td->res.t = gf_calloc((size_t)nt, sizeof(double), err);
-    td->res.x = gf_calloc((size_t)nt * 6, sizeof(double), err);
-    td->res.v = gf_calloc((size_t)nt * 6, sizeof(double), err);
-    td->res.eta = gf_calloc((size_t)nt, sizeof(double), err);
-    td->res.att = gf_calloc((size_t)nt * (natt > 0 ? natt : 1) * GF_TD_ATT_NOUT, sizeof(double), err);
-    td->res.force = gf_calloc((size_t)nt * 30, sizeof(double), err);
-    td->res.energy = gf_calloc((size_t)nt, sizeof(double), err);
+    td->res.t = series_alloc((size_t)nt, err);
+    td->res.x = series_alloc((size_t)nt * 6, err);
+    td->res.v = series_alloc((size_t)nt * 6, err);
+    td->res.eta = series_alloc((size_t)nt, err);
+    td->res.att = series_alloc((size_t)nt * (natt > 0 ? natt : 1) * GF_TD_ATT_NOUT, err);
+    td->res.force = series_alloc((size_t)nt * 30, err);
+    td->res.energy = series_alloc((size_t)nt, err);
     if (!td->res.t || !td->res.x || !td->res.v || !td->res.eta || !td->res.att || !td->res.force || !td->res.energy) {
         gf_td_free(&td);
         return NULL;
@@ -626,8 +716,8 @@ static void rhs(const gf_td *td, double t, const double *y, const double exc[6],
                 double *forces)
 {
     const double *x = y, *v = y + 6;
-    double Fe[6], Fc[6] = {0}, Fv[6] = {0}, Fa[6] = {0}, F[6];
-    double r = ramp(td, t);
+    double Fe[6], Fc[6] = {0}, Fv[6] = {0}, Fa[6] = {0}, b[6], acc[6] = {0};
+    const double r = ramp(td, t);
     for (int q = 0; q < td->nkc; q++)
         Fc[td->kc_i[q]] += td->kc[q] * x[td->kc_j[q]];
     for (int q = 0; q < td->nkb; q++)
@@ -635,7 +725,11 @@ static void rhs(const gf_td *td, double t, const double *y, const double exc[6],
     for (int i = 0; i < 6; i++) {
         Fe[i] = r * exc[i] + td->p.external_force[i];
         Fc[i] = -Fc[i];
-        Fv[i] = -Fv[i] - td->Bq[i] * fabs(v[i]) * v[i];
+        Fv[i] = -Fv[i];
+    }
+    for (int q = 0; q < td->nbq; q++) {
+        int i = td->bq_i[q];
+        Fv[i] -= td->Bq[i] * fabs(v[i]) * v[i];
     }
     for (int a = 0; a < td->natt; a++) {
         double Fq[6];
@@ -643,20 +737,18 @@ static void rhs(const gf_td *td, double t, const double *y, const double exc[6],
         for (int i = 0; i < 6; i++)
             Fa[i] += Fq[i];
     }
-    for (int i = 0; i < 6; i++)
-        F[i] = Fe[i] + Fr[i] + Fc[i] + Fv[i] + Fa[i];
     /* (M + A_inf) x'' = F on the selected modes. */
-    double acc[6] = {0}, b[6];
-    for (int a = 0; a < td->nsel; a++)
-        b[a] = F[td->sel[a]];
-    lu_solve(td->mass, td->nsel, td->piv, b);
-    for (int a = 0; a < td->nsel; a++)
-        acc[td->sel[a]] = b[a];
+    for (int a = 0; a < td->nsel; a++) {
+        int i = td->sel[a];
+        b[a] = Fe[i] + Fr[i] + Fc[i] + Fv[i] + Fa[i];
+    }
+    lu_solve(&td->lu, b);
     memset(dy, 0, sizeof(double) * 12);
     for (int a = 0; a < td->nsel; a++) {
         int i = td->sel[a];
+        acc[i] = b[a];
         dy[i] = v[i];
-        dy[6 + i] = acc[i];
+        dy[6 + i] = b[a];
     }
     for (int a = 0; a < td->natt; a++)
         if (td->att[a].ops->acceleration)
@@ -680,9 +772,12 @@ static double energy(const gf_td *td, const double *y)
 {
     const double *x = y, *v = y + 6;
     double e = 0.0;
-    for (int i = 0; i < 6; i++)
-        for (int j = 0; j < 6; j++)
-            e += 0.5 * (v[i] * td->mfull[i * 6 + j] * v[j] + x[i] * td->C[i * 6 + j] * x[j]);
+    /* 1/2 v'(M + A_inf)v + 1/2 x'Cx over the non-zero entries of the selected modes (the
+       others have x = v = 0) */
+    for (int q = 0; q < td->nem; q++)
+        e += 0.5 * v[td->em_i[q]] * td->em[q] * v[td->em_j[q]];
+    for (int q = 0; q < td->nec; q++)
+        e += 0.5 * x[td->ec_i[q]] * td->ec[q] * x[td->ec_j[q]];
     for (int a = 0; a < td->natt; a++)
         if (td->att[a].ops->energy)
             e += td->att[a].ops->energy(td->att[a].self, y + td->att_off[a], v);
@@ -719,12 +814,16 @@ static void memory_force(const gf_td *td, int c2, const double vs[6], double Fr[
         Fr[i] = -Fr[i];
 }
 
-/* D_m u for the pairs (row sums): out[i] = sum over pairs (i, j) of D_m u_j. */
-static void rad_input(const td_rad *r, int m, const double u[6], double out[6])
+/* out[m][i] = sum over the pairs (i, j) of D_m u_j, m = 0 .. nm-1. */
+static void rad_input(const td_rad *r, int nm, const double u[6], double out[][6])
 {
-    memset(out, 0, sizeof(double) * 6);
-    for (int q = 0; q < r->npair; q++)
-        out[r->pair[q].i] += r->pair[q].D[m] * u[r->pair[q].j];
+    memset(out, 0, sizeof(double) * 6 * (size_t)nm);
+    for (int q = 0; q < r->npair; q++) {
+        const td_rad_pair *pr = &r->pair[q];
+        const double uj = u[pr->j];
+        for (int m = 0; m < nm; m++)
+            out[m][pr->i] += pr->D[m] * uj;
+    }
 }
 
 int gf_td_run(gf_td *td, void (*progress)(void *user, long done, long total), void *user, gf_error *err)
@@ -752,6 +851,9 @@ int gf_td_run(gf_td *td, void (*progress)(void *user, long done, long total), vo
     }
     td->nhist = 0;
     push_velocity(td, y + 6);
+    for (int a = 0; a < td->natt; a++)
+        td->att_count[a] = 1; /* steps to the next sample: one at n = 0, then every att_sample */
+    long rec_count = 1;
     long nsteps = (long)floor(p->duration / p->dt + 0.5);
     const double h = p->dt, h2 = 0.5 * h;
     double e0[7] = {0}, eh[7] = {0}, e1[7] = {0};
@@ -764,9 +866,14 @@ int gf_td_run(gf_td *td, void (*progress)(void *user, long done, long total), vo
         double t = n * h;
         /* Controllers sample at their rate (zero-order hold until the next sample). */
         for (int a = 0; a < td->natt; a++)
-            if (td->att_sample[a] > 0 && n % td->att_sample[a] == 0 && td->att[a].ops->sample)
-                td->att[a].ops->sample(td->att[a].self, t, y, y + 6, y + td->att_off[a]);
-        int rec = (n % p->output_every) == 0;
+            if (td->att_sample[a] > 0 && --td->att_count[a] == 0) {
+                td->att_count[a] = td->att_sample[a];
+                if (td->att[a].ops->sample)
+                    td->att[a].ops->sample(td->att[a].self, t, y, y + 6, y + td->att_off[a]);
+            }
+        int rec = --rec_count == 0;
+        if (rec)
+            rec_count = p->output_every;
         /* Stage 1 at t_n. Radiation states: the stage outputs C s^(k) of RK4 on the linear
            part, from o_m = C A^m s_n and D_m = C A^m B (td_rad):
              C s^(1) = o0,  C s^(2) = o0 + h/2 (o1 + D0 u1),
@@ -791,36 +898,36 @@ int gf_td_run(gf_td *td, void (*progress)(void *user, long done, long total), vo
             gf_wave_series_eval(td->exc, 2 * n + 2, e1);
         }
         memcpy(u[0], y + 6, sizeof u[0]);
+#pragma omp simd
         for (int q = 0; q < ny; q++)
             ys[q] = y[q] + h2 * k1[q];
         memcpy(u[1], ys + 6, sizeof u[1]);
         if (rad) {
-            rad_input(rad, 0, u[0], du[0]);
-            rad_input(rad, 1, u[0], du[1]);
-            rad_input(rad, 2, u[0], du[2]);
+            rad_input(rad, 3, u[0], du); /* du[0..2] = D0, D1, D2 u1 */
             for (int i = 0; i < 6; i++)
                 Fr[i] = -(rad->o[0][i] + h2 * (rad->o[1][i] + du[0][i]));
         } else if (td->ret) {
             memory_force(td, 1, u[1], Fr);
         }
         rhs(td, t + h2, ys, eh, Fr, k2, NULL);
+#pragma omp simd
         for (int q = 0; q < ny; q++)
             ys[q] = y[q] + h2 * k2[q];
         memcpy(u[2], ys + 6, sizeof u[2]);
         if (rad) {
-            rad_input(rad, 0, u[1], du[3]);
-            rad_input(rad, 1, u[1], du[4]);
+            rad_input(rad, 2, u[1], du + 3); /* du[3..4] = D0, D1 u2 */
             for (int i = 0; i < 6; i++)
                 Fr[i] = -(rad->o[0][i] + h2 * (rad->o[1][i] + h2 * (rad->o[2][i] + du[1][i]) + du[3][i]));
         } else if (td->ret) {
             memory_force(td, 1, u[2], Fr);
         }
         rhs(td, t + h2, ys, eh, Fr, k3, NULL);
+#pragma omp simd
         for (int q = 0; q < ny; q++)
             ys[q] = y[q] + h * k3[q];
         memcpy(u[3], ys + 6, sizeof u[3]);
         if (rad) {
-            rad_input(rad, 0, u[2], du[5]);
+            rad_input(rad, 1, u[2], du + 5); /* du[5] = D0 u3 */
             for (int i = 0; i < 6; i++)
                 Fr[i] = -(rad->o[0][i] +
                           h * (rad->o[1][i] + h2 * (rad->o[2][i] + h2 * (rad->o[3][i] + du[2][i]) + du[4][i]) +
@@ -829,6 +936,7 @@ int gf_td_run(gf_td *td, void (*progress)(void *user, long done, long total), vo
             memory_force(td, 2, u[3], Fr);
         }
         rhs(td, t + h, ys, e1, Fr, k4, NULL);
+#pragma omp simd
         for (int q = 0; q < ny; q++)
             y[q] += h / 6.0 * (k1[q] + 2.0 * k2[q] + 2.0 * k3[q] + k4[q]);
         if (rad)

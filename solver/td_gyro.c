@@ -61,10 +61,10 @@ static void g_acceleration(const void *s, double t, const double *y, const doubl
 static void g_outputs(const void *s, double t, const double *y, const double v[6], double out[GF_TD_ATT_NOUT])
 {
     (void)t;
+    (void)v;
     const gf_td_gyro *g = s;
-    double dy[GF_GYRO_NSTATE], omega[3] = {v[3], v[4], v[5]};
     gf_gyro_output o;
-    gf_gyro_derivative(&g->params, y, omega, 0.0, held(g), dy, &o);
+    gf_gyro_torques(&g->params, y, held(g), &o);
     out[GF_TD_ATT_ANGLE] = y[GF_GYRO_BETA];
     out[GF_TD_ATT_RATE] = y[GF_GYRO_BETA_DOT];
     out[GF_TD_ATT_SPIN] = y[GF_GYRO_SPIN];
@@ -75,9 +75,8 @@ static void g_outputs(const void *s, double t, const double *y, const double v[6
 static double g_energy(const void *s, const double *y, const double v[6])
 {
     const gf_td_gyro *g = s;
-    double dy[GF_GYRO_NSTATE], omega[3] = {v[3], v[4], v[5]};
     gf_gyro_output o;
-    gf_gyro_derivative(&g->params, y, omega, 0.0, held(g), dy, &o);
+    gf_gyro_torques(&g->params, y, held(g), &o);
     return gf_gyro_energy(&g->params, y, v[4]) + o.stop_energy;
 }
 

@@ -499,6 +499,18 @@ int gf_waves_excitation(const gf_waves *w, const gf_hydro *h, double complex *c,
 
 /* ---- sums of sinusoids on a uniform grid (gf_wave_series) ------------------------------ */
 
+/* Where the compiler and the C library support it (GCC or Clang on x86-64 Linux, through an
+ * ifunc), the block kernel is compiled a second time for AVX2 and the variant is picked at run
+ * time; the default build stays portable (x86-64-v2). Element-wise arithmetic in the same
+ * order and no FMA (AVX2 alone does not enable it; ISO C mode does not contract), so both give
+ * the same numbers. Off under the sanitizers. */
+#if defined(__x86_64__) && defined(__linux__) && defined(__GNUC__) && !defined(__SANITIZE_ADDRESS__) && \
+    !defined(__SANITIZE_UNDEFINED__)
+#define GF_SIMD_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define GF_SIMD_CLONES
+#endif
+
 struct gf_wave_series {
     int n, nout;     /* components, outputs */
     double delta;    /* grid step (s) */
@@ -682,7 +694,7 @@ gf_wave_series *gf_wave_series_alloc(int n, const double *omega, int nout, const
  * (Chebyshev) buf[m][l] = sum_n coef[m][n] T_n(u_l). Fixed summation order (deterministic);
  * the inner loops run over contiguous columns and are marked for vectorisation (omp simd:
  * element-wise, no reduction, so the same numbers as scalar code). */
-static void wave_series_block(gf_wave_series *s, long b)
+GF_SIMD_CLONES static void wave_series_block(gf_wave_series *s, long b)
 {
     const int n = s->n, nout = s->nout, P = s->P, L = s->L;
     const double tb = (double)b * L * s->delta;

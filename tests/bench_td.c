@@ -3,7 +3,9 @@
  * Target: >= 10,000 x real time on one core.
  *
  * The figure is simulated time / CPU time of the calling thread (CLOCK_THREAD_CPUTIME_ID),
- * so that other jobs on a shared machine do not distort it; wall time is printed too.
+ * so that other jobs on a shared machine do not distort it; wall time is printed too. It
+ * covers gf_td_run (the time loop, with the recording); the set-up in gf_td_alloc (state-space
+ * fit, excitation tables) is printed apart.
  * Configurations:
  *   (a) the closed-form model of solver/td_analytic.h (radiation memory on the six diagonal
  *       pairs only), dt = 0.04 s (100 steps per 4 s roll period; the dt-halving test of
@@ -18,7 +20,8 @@
  *       (coupled_hydro below), identified by the fit of solver/radiation_memory.h;
  *   (d) only with --hydro FILE: as (b) on that hydro.h5 (e.g. the tug's from `gyroflume run`,
  *       whose fit keeps every pair it finds non-zero).
- * Usage: bench_td [--duration S] [--hydro hydro.h5] [--only abcd]. */
+ * Usage: bench_td [--duration S] [--hydro hydro.h5] [--only abcd] [--every N] (--every: record
+ * every N-th step in (b)-(d) instead of every step, to see what the recording costs). */
 #include <complex.h>
 #include <math.h>
 #include <stdio.h>
@@ -103,7 +106,9 @@ static int run_case(char label, const char *what, const gf_hydro *h, const gf_wa
     p.linear_damping[21] = 53360.0;
     p.ramp_s = 10.0;
     p.output_every = every;
+    double a0 = gf_thread_cpu_time();
     gf_td *td = gf_td_alloc(&p, h, w, &att, 1, &err);
+    double alloc_cpu = gf_thread_cpu_time() - a0;
     if (td == NULL) {
         fprintf(stderr, "bench_td: %s\n", err.message);
         gf_controller_free(&ctl);
@@ -129,8 +134,9 @@ static int run_case(char label, const char *what, const gf_hydro *h, const gf_wa
            "%d wave components, dt %.3g s, recorded every %d steps, %.0f s simulated\n",
            label, what, rate, ss->nstates, npairs, noff, w->n, p.dt, every, p.duration);
     printf("    cpu %.4f s (wall %.4f s), %.3f us per step: real-time factor %.0f x on one core (target 10000 x, "
-           "ratio %.2f); roll mean amplitude %.4f deg, precession max %.3f deg\n",
-           cpu, wall, cpu / (p.duration / p.dt) * 1e6, rtf, rtf / 10000.0, s->roll_mean_amplitude_deg,
+           "ratio %.2f); set-up (fit, excitation tables) %.3f s cpu; roll mean amplitude %.4f deg, precession "
+           "max %.3f deg\n",
+           cpu, wall, cpu / (p.duration / p.dt) * 1e6, rtf, rtf / 10000.0, alloc_cpu, s->roll_mean_amplitude_deg,
            s->precession_max_deg);
     gf_td_free(&td);
     gf_controller_free(&ctl);
@@ -141,6 +147,7 @@ int main(int argc, char **argv)
 {
     double duration = 3600.0;
     const char *hydro_path = NULL, *only = "abcd";
+    int every = 1;
     for (int a = 1; a < argc; a++) {
         if (strcmp(argv[a], "--duration") == 0 && a + 1 < argc)
             duration = atof(argv[++a]);
@@ -148,8 +155,10 @@ int main(int argc, char **argv)
             hydro_path = argv[++a];
         else if (strcmp(argv[a], "--only") == 0 && a + 1 < argc)
             only = argv[++a];
+        else if (strcmp(argv[a], "--every") == 0 && a + 1 < argc)
+            every = atoi(argv[++a]);
         else {
-            fprintf(stderr, "usage: bench_td [--duration S] [--hydro hydro.h5] [--only abcd]\n");
+            fprintf(stderr, "usage: bench_td [--duration S] [--hydro hydro.h5] [--only abcd] [--every N]\n");
             return 2;
         }
     }
@@ -172,11 +181,11 @@ int main(int argc, char **argv)
     if (strchr(only, 'a'))
         rc |= run_case('a', "analytic, diagonal radiation", h, w, 0.04, 25.0, 10, duration);
     if (strchr(only, 'b'))
-        rc |= run_case('b', "analytic, diagonal radiation", h, w, 0.01, 100.0, 1, duration);
+        rc |= run_case('b', "analytic, diagonal radiation", h, w, 0.01, 100.0, every, duration);
     if (strchr(only, 'c'))
-        rc |= run_case('c', "analytic, coupled radiation", hc, w, 0.01, 100.0, 1, duration);
+        rc |= run_case('c', "analytic, coupled radiation", hc, w, 0.01, 100.0, every, duration);
     if (hf && strchr(only, 'd'))
-        rc |= run_case('d', hydro_path, hf, w, 0.01, 100.0, 1, duration);
+        rc |= run_case('d', hydro_path, hf, w, 0.01, 100.0, every, duration);
     gf_waves_free(&w);
     gf_hydro_free(&h);
     gf_hydro_free(&hc);
