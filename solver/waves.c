@@ -546,12 +546,12 @@ void gf_wave_series_free(gf_wave_series **ps)
     *ps = NULL;
 }
 
-/* Smallest degree N with 4 sum_{n > N} (x/2)^n / n! <= 2^-53. */
+/* Smallest degree N with 4 sum_{n > N} (x/2)^n / n! <= 2^-53; -1 if that needs more than 256. */
 static int chebyshev_degree(double x)
 {
     const double eps = 0x1.0p-53;
     double h = 0.5 * x;
-    for (int N = 0; N < 200; N++) {
+    for (int N = 0; N <= 256; N++) {
         /* tail from N + 1: terms t_{n+1} = t_n h / (n + 1); once they fall by at least half each,
            the rest is below the current term. */
         double t = 1.0;
@@ -570,7 +570,7 @@ static int chebyshev_degree(double x)
         if (4.0 * tail <= eps)
             return N;
     }
-    return 200;
+    return -1;
 }
 
 gf_wave_series *gf_wave_series_alloc(int n, const double *omega, int nout, const double complex *c, double delta,
@@ -603,6 +603,8 @@ gf_wave_series *gf_wave_series_alloc(int n, const double *omega, int nout, const
     for (double Lf = 8.0; Lf <= 4096.0; Lf *= 1.1) {
         int L = (int)Lf;
         int N = chebyshev_degree(wmax * (L - 1) * delta * 0.5);
+        if (N < 0)
+            break; /* longer blocks need still higher degrees */
         if (N + 1 >= L)
             continue;
         double cost = (n * (20.0 + 4.0 * nout) + 2.0 * nout * n * (N + 1.0)) / L + nout * (N + 1.0);
