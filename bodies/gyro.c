@@ -79,8 +79,8 @@ static double clamp(double x, double lo, double hi)
     return x < lo ? lo : (x > hi ? hi : x);
 }
 
-void gf_gyro_torques(const gf_gyro_params *g, const double state[GF_GYRO_NSTATE], const gf_gyro_command *cmd,
-                     gf_gyro_output *out)
+static inline void torques(const gf_gyro_params *g, const double state[GF_GYRO_NSTATE], const gf_gyro_command *cmd,
+                           gf_gyro_output *out)
 {
     const double b = state[GF_GYRO_BETA], bd = state[GF_GYRO_BETA_DOT], W = state[GF_GYRO_SPIN];
 
@@ -124,14 +124,23 @@ void gf_gyro_torques(const gf_gyro_params *g, const double state[GF_GYRO_NSTATE]
     out->power_nonconservative = bd * (tau - tau_spring);
 }
 
-void gf_gyro_derivative(const gf_gyro_params *g, const double state[GF_GYRO_NSTATE], const double omega[3],
-                        double q_dot, const gf_gyro_command *cmd, double dstate[GF_GYRO_NSTATE], gf_gyro_output *out)
+void gf_gyro_torques(const gf_gyro_params *g, const double state[GF_GYRO_NSTATE], const gf_gyro_command *cmd,
+                     gf_gyro_output *out)
+{
+    torques(g, state, cmd, out);
+}
+
+/* The state derivative, the ship moment and (out != NULL) everything else; inlined into the
+ * two entry points so that gf_gyro_rates computes only what it returns. */
+static inline void derivative(const gf_gyro_params *g, const double state[GF_GYRO_NSTATE], const double omega[3],
+                              double q_dot, const gf_gyro_command *cmd, double dstate[GF_GYRO_NSTATE],
+                              double moment[3], gf_gyro_output *out)
 {
     const double b = state[GF_GYRO_BETA], bd = state[GF_GYRO_BETA_DOT];
     const double p = omega[0], q = omega[1], r = omega[2];
     const double cb = cos(b), sb = sin(b);
     gf_gyro_output o;
-    gf_gyro_torques(g, state, cmd, &o);
+    torques(g, state, cmd, &o);
     const double H = o.H, tau = o.tau, tau_m = o.tau_motor;
 
     /* Gyroscopic torque on the gimbal: minus the y component of (omega x H),
@@ -142,14 +151,30 @@ void gf_gyro_derivative(const gf_gyro_params *g, const double state[GF_GYRO_NSTA
     dstate[GF_GYRO_BETA_DOT] = (gyro_torque + tau) / g->gimbal_inertia - q_dot;
     dstate[GF_GYRO_SPIN] = tau_m / g->spin_inertia;
 
+    const double w_abs = bd + q; /* absolute gimbal rate about y */
+    moment[0] = -H * w_abs * cb - tau_m * sb;
+    moment[1] = -tau;
+    moment[2] = H * w_abs * sb - tau_m * cb;
     if (out) {
-        const double w_abs = bd + q; /* absolute gimbal rate about y */
-        o.moment[0] = -H * w_abs * cb - tau_m * sb;
-        o.moment[1] = -tau;
-        o.moment[2] = H * w_abs * sb - tau_m * cb;
+        o.moment[0] = moment[0];
+        o.moment[1] = moment[1];
+        o.moment[2] = moment[2];
         o.gyro_torque = gyro_torque;
         *out = o;
     }
+}
+
+void gf_gyro_derivative(const gf_gyro_params *g, const double state[GF_GYRO_NSTATE], const double omega[3],
+                        double q_dot, const gf_gyro_command *cmd, double dstate[GF_GYRO_NSTATE], gf_gyro_output *out)
+{
+    double moment[3];
+    derivative(g, state, omega, q_dot, cmd, dstate, moment, out);
+}
+
+void gf_gyro_rates(const gf_gyro_params *g, const double state[GF_GYRO_NSTATE], const double omega[3], double q_dot,
+                   const gf_gyro_command *cmd, double dstate[GF_GYRO_NSTATE], double moment[3])
+{
+    derivative(g, state, omega, q_dot, cmd, dstate, moment, NULL);
 }
 
 void gf_gyro_system_derivative(int n, const gf_gyro_params *g, const double *state, const double omega[3],

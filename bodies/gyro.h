@@ -112,6 +112,11 @@ void gf_gyro_derivative(const gf_gyro_params *g, const double state[GF_GYRO_NSTA
                         const double omega[3], double q_dot, const gf_gyro_command *cmd,
                         double dstate[GF_GYRO_NSTATE], gf_gyro_output *out);
 
+/* gf_gyro_derivative's state derivative and ship moment (N m, ship axes) only, for an
+ * integrator's stages (the same numbers, without the rest of gf_gyro_output). Pure function. */
+void gf_gyro_rates(const gf_gyro_params *g, const double state[GF_GYRO_NSTATE], const double omega[3], double q_dot,
+                   const gf_gyro_command *cmd, double dstate[GF_GYRO_NSTATE], double moment[3]);
+
 /* The gimbal torques alone (no trigonometry: they do not depend on the ship's motion): fills
  * H, tau and its parts, tau_motor, power_tau, stop_energy and power_nonconservative of out
  * (moment and gyro_torque are left as they are). gf_gyro_derivative uses it. Pure function. */

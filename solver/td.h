@@ -4,23 +4,33 @@
  * with the radiation memory either as the state space of solver/radiation_memory.h
  * (default) or as the direct convolution (the reference: trapezoid rule on the step-point
  * velocities, K sampled at dt/2, memory truncated at memory_s), the wave excitation as the
- * sum of the components of solver/waves.h (phasors advanced by exact rotations, reset from
- * cos/sin every 1024 steps), linear + quadratic viscous damping F_visc = -B_lin x' - B_q |x'| x'
+ * sum of the components of solver/waves.h (evaluated on the half-step grid by gf_wave_series:
+ * exact phasors per block and Chebyshev interpolation inside it, error below the unit
+ * round-off times sum |c|), linear + quadratic viscous damping F_visc = -B_lin x' - B_q |x'| x'
  * (per mode; bodies/roll_damping.h gives the roll coefficients), and attachments (gyros) with
  * their own states.
  *
  * Attachments: a gyro's moment on the ship depends on the gimbal RATE (not its acceleration)
  * and the ship's angular velocity, so in each stage the ship acceleration is explicit:
- * first the ship's x'' from all forces, then the attachment's state derivative with that x''
- * (the gimbal equation holds q'). Controllers are sampled at their own rate between steps
- * (zero-order hold); the time step must divide the controller period.
+ * one evaluation gives the attachment's force and its state derivative at zero ship
+ * acceleration, then the ship's x'' from all forces, then the derivative's part linear in x''
+ * is added (the gimbal equation holds -q'). Controllers are sampled at their own rate between
+ * steps (zero-order hold); the time step must divide the controller period.
  *
  * A_inf is the table's w = inf solution, or, when the table has none (has_limits = 0, e.g. a
  * BEMIO file without it), Ogilvie's estimate from A(w) and K(t) (gf_td_added_mass_inf).
  *
  * Scheme: classical fixed-step 4th-order Runge-Kutta on [x, x', radiation states, attachment
  * states] (explicit; the step must resolve the fastest radiation pole: |lambda| dt < 2.5 is
- * checked). Modes not selected are held at zero. Small rotations: (p, q, r) = (x4', x5', x6'). */
+ * checked). Modes not selected are held at zero. Small rotations: (p, q, r) = (x4', x5', x6').
+ * The radiation states enter RK4 linearly (s' = A s + B x_j' per mode pair), so their part of
+ * the step is done in closed form, exactly what the four stages give: s_{n+1} = P s_n +
+ * sum_m (hA)^m B w_m with P = sum_{m<=4} (hA)^m / m! and w_m combinations of the four stage
+ * velocities, and the stage forces C s^(k) from C A^m s_n (m <= 3) and C A^m B (td.c, td_rad).
+ * The same scheme as stage-by-stage RK4 with 11 multiply-adds per state and step instead of
+ * 4 (n + 2) for a pair of order n (the dense block product of each stage), and a
+ * per-pair storage in the form the fit gives (tri-diagonal for its 1x1 / 2x2 modal blocks,
+ * dense otherwise); results agree with it to round-off (tests/test_td_radiation.c). */
 #ifndef GF_TD_H
 #define GF_TD_H
 

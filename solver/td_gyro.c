@@ -41,13 +41,8 @@ static void g_evaluate(const void *s, double t, const double *y, const double v[
 {
     (void)t;
     const gf_td_gyro *g = s;
-    double omega[3] = {v[3], v[4], v[5]};
-    gf_gyro_output out;
-    gf_gyro_derivative(&g->params, y, omega, 0.0, held(g), dy, &out);
     F[0] = F[1] = F[2] = 0.0;
-    F[3] = out.moment[0];
-    F[4] = out.moment[1];
-    F[5] = out.moment[2];
+    gf_gyro_rates(&g->params, y, v + 3, 0.0, held(g), dy, F + 3);
 }
 
 static void g_acceleration(const void *s, double t, const double *y, const double a[6], double *dy)
