@@ -331,26 +331,33 @@ static int rad_prepare(gf_td *td, gf_error *err)
     return GF_OK;
 }
 
-/* o_m = C A^m s for the states r->s (row sums over the pairs). */
-static void rad_outputs(td_rad *r)
+/* o_m += C A^m s over a pair's n states: two partial sums per output (even and odd states),
+ * so that the eight chains overlap. */
+static inline void pair_outputs(const double *c0, const double *c1, const double *c2, const double *c3,
+                                const double *s, int n, double o[4])
 {
-    memset(r->o, 0, sizeof r->o);
-    for (int q = 0; q < r->npair; q++) {
-        const td_rad_pair *pr = &r->pair[q];
-        const double *s = r->s + pr->off, *c0 = r->cm[0] + pr->off, *c1 = r->cm[1] + pr->off,
-                     *c2 = r->cm[2] + pr->off, *c3 = r->cm[3] + pr->off;
-        double o0 = 0.0, o1 = 0.0, o2 = 0.0, o3 = 0.0;
-        for (int k = 0; k < pr->n; k++) {
-            o0 += c0[k] * s[k];
-            o1 += c1[k] * s[k];
-            o2 += c2[k] * s[k];
-            o3 += c3[k] * s[k];
-        }
-        r->o[0][pr->i] += o0;
-        r->o[1][pr->i] += o1;
-        r->o[2][pr->i] += o2;
-        r->o[3][pr->i] += o3;
+    double a0 = 0.0, a1 = 0.0, a2 = 0.0, a3 = 0.0, b0 = 0.0, b1 = 0.0, b2 = 0.0, b3 = 0.0;
+    int k = 0;
+    for (; k + 1 < n; k += 2) {
+        a0 += c0[k] * s[k];
+        a1 += c1[k] * s[k];
+        a2 += c2[k] * s[k];
+        a3 += c3[k] * s[k];
+        b0 += c0[k + 1] * s[k + 1];
+        b1 += c1[k + 1] * s[k + 1];
+        b2 += c2[k + 1] * s[k + 1];
+        b3 += c3[k + 1] * s[k + 1];
     }
+    if (k < n) {
+        a0 += c0[k] * s[k];
+        a1 += c1[k] * s[k];
+        a2 += c2[k] * s[k];
+        a3 += c3[k] * s[k];
+    }
+    o[0] = a0 + b0;
+    o[1] = a1 + b1;
+    o[2] = a2 + b2;
+    o[3] = a3 + b3;
 }
 
 /* One step of the radiation states with the step's stage velocities u[4][6] (see td_rad),
@@ -371,6 +378,8 @@ static void rad_advance(td_rad *r, double h, const double u[4][6])
         const double *s = r->s + off, *g0 = r->gm[0] + off, *g1 = r->gm[1] + off, *g2 = r->gm[2] + off,
                      *g3 = r->gm[3] + off;
         double *sn = r->sn + off;
+        if (q == 0)
+            memset(r->o, 0, sizeof r->o);
         if (pr->dense < 0) {
             /* s[-1] and s[n] are a neighbour pair's states or the zero guards; their
                coefficients are zero */
@@ -388,11 +397,15 @@ static void rad_advance(td_rad *r, double h, const double u[4][6])
                 sn[k] = a + g0[k] * w0 + g1[k] * w1 + g2[k] * w2 + g3[k] * w3;
             }
         }
+        /* the outputs at the new step point */
+        double o[4];
+        pair_outputs(r->cm[0] + off, r->cm[1] + off, r->cm[2] + off, r->cm[3] + off, sn, n, o);
+        for (int m = 0; m < 4; m++)
+            r->o[m][pr->i] += o[m];
     }
     double *t = r->s;
     r->s = r->sn;
     r->sn = t;
-    rad_outputs(r);
 }
 
 gf_td *gf_td_alloc(const gf_td_params *pin, const gf_hydro *h, const gf_waves *w, const gf_td_attachment *att,
