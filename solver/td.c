@@ -85,8 +85,7 @@ struct gf_td {
     int nw;
     gf_wave_series *exc;
     /* attachment states */
-    int ny;                     /* total state size */
-    int nrad, natt_states;
+    int ny;                     /* size of [x, x', attachment states] (the radiation states are in rad) */
     int *att_off;
     long *att_sample;
     long *att_count;            /* steps to the next sample, during a run */
