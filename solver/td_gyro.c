@@ -35,35 +35,31 @@ static const gf_gyro_command *held(const gf_td_gyro *g)
     return g->controller ? &g->command : NULL;
 }
 
-static void g_force(const void *s, double t, const double *y, const double v[6], double F[6])
+/* Moments and the gimbal equation with q' = 0 (the moments do not depend on q'); the -q'
+   term of the gimbal equation I_g b'' = ... - I_g q' is added by g_acceleration. */
+static void g_evaluate(const void *s, double t, const double *y, const double v[6], double F[6], double *dy)
 {
     (void)t;
     const gf_td_gyro *g = s;
-    double dy[GF_GYRO_NSTATE], omega[3] = {v[3], v[4], v[5]};
-    gf_gyro_output out;
-    gf_gyro_derivative(&g->params, y, omega, 0.0, held(g), dy, &out); /* moments do not depend on q' */
-    memset(F, 0, sizeof(double) * 6);
-    F[3] = out.moment[0];
-    F[4] = out.moment[1];
-    F[5] = out.moment[2];
+    F[0] = F[1] = F[2] = 0.0;
+    gf_gyro_rates(&g->params, y, v + 3, 0.0, held(g), dy, F + 3);
 }
 
-static void g_derivative(const void *s, double t, const double *y, const double v[6], const double a[6],
-                         double *dy)
+static void g_acceleration(const void *s, double t, const double *y, const double a[6], double *dy)
 {
+    (void)s;
     (void)t;
-    const gf_td_gyro *g = s;
-    double omega[3] = {v[3], v[4], v[5]};
-    gf_gyro_derivative(&g->params, y, omega, a[4], held(g), dy, NULL);
+    (void)y;
+    dy[GF_GYRO_BETA_DOT] -= a[4];
 }
 
 static void g_outputs(const void *s, double t, const double *y, const double v[6], double out[GF_TD_ATT_NOUT])
 {
     (void)t;
+    (void)v;
     const gf_td_gyro *g = s;
-    double dy[GF_GYRO_NSTATE], omega[3] = {v[3], v[4], v[5]};
     gf_gyro_output o;
-    gf_gyro_derivative(&g->params, y, omega, 0.0, held(g), dy, &o);
+    gf_gyro_torques(&g->params, y, held(g), &o);
     out[GF_TD_ATT_ANGLE] = y[GF_GYRO_BETA];
     out[GF_TD_ATT_RATE] = y[GF_GYRO_BETA_DOT];
     out[GF_TD_ATT_SPIN] = y[GF_GYRO_SPIN];
@@ -74,11 +70,10 @@ static void g_outputs(const void *s, double t, const double *y, const double v[6
 static double g_energy(const void *s, const double *y, const double v[6])
 {
     const gf_td_gyro *g = s;
-    double dy[GF_GYRO_NSTATE], omega[3] = {v[3], v[4], v[5]};
     gf_gyro_output o;
-    gf_gyro_derivative(&g->params, y, omega, 0.0, held(g), dy, &o);
+    gf_gyro_torques(&g->params, y, held(g), &o);
     return gf_gyro_energy(&g->params, y, v[4]) + o.stop_energy;
 }
 
-const gf_td_attachment_ops gf_td_gyro_ops = {g_nstates, g_initial, g_rate, g_sample, g_force,
-                                             g_derivative, g_outputs, g_energy};
+const gf_td_attachment_ops gf_td_gyro_ops = {g_nstates, g_initial,  g_rate,    g_sample,
+                                             g_evaluate, g_acceleration, g_outputs, g_energy};
