@@ -76,6 +76,9 @@ struct gf_green {
     gf_green_table tN; /* near it (R < RN, t < tN): cD (L + e^{-Y} Lambda)(cP R, cP t) - 2 pi i P J0 (complex; 1/m) */
     double RN, tN_;    /* extent of the near table (m) */
     double RL, TL;     /* finite depth: extent of the far L table, R <= RL, t <= TL (m) */
+    int nim;           /* finite depth: images taken out of S and F analytically (limit_images), per table */
+    double imS[2][3], imF[2][3]; /* their (coef, a0, sigma) */
+    double e2h;        /* e^{-2 k0 h} (finite K) */
     int nrank;         /* number of Rankine terms */
     gf_rankine_term rank[3];
     gf_green_kfit kfit; /* K0, K1 for John's series */
@@ -510,7 +513,19 @@ static inline void bessel_j01(const gf_green *g, double x, double *J0, double *J
  * C0 cosh a cosh b = k0^2 e^{k0 (z+zeta)} (1 + e^{-2a})(1 + e^{-2b}) / pden. */
 static void prop_term(const gf_green *g, double R, double z, double zeta, double *wi, double *wRi, double *wzi)
 {
-    double k0 = g->k0, h = g->h, E = exp(k0 * (z + zeta)), ea = exp(-2.0 * k0 * (z + h)), eb = exp(-2.0 * k0 * (zeta + h));
+    double k0 = g->k0, h = g->h, E, ea, eb;
+    if (k0 * h < 150.0) {
+        /* two exponentials: e^{-2 k0 (z+h)} = e^{-2 k0 h} e^{-2 k0 z} (no underflow of E^2 >= e^{-4 k0 h}) */
+        double ez = exp(k0 * z), ezeta = exp(k0 * zeta);
+        E = ez * ezeta;
+        double q = g->e2h / (E * E);
+        ea = q * ezeta * ezeta;
+        eb = q * ez * ez;
+    } else {
+        E = exp(k0 * (z + zeta));
+        ea = exp(-2.0 * k0 * (z + h));
+        eb = exp(-2.0 * k0 * (zeta + h));
+    }
     double c = k0 * k0 * E * (1.0 + eb) / g->pden, cc = c * (1.0 + ea), sc = k0 * c * (1.0 - ea), J0, J1;
     bessel_j01(g, k0 * R, &J0, &J1);
     *wi = -2.0 * M_PI * cc * J0;
@@ -518,7 +533,58 @@ static void prop_term(const gf_green *g, double R, double z, double zeta, double
     *wzi = -2.0 * M_PI * sc * J0;
 }
 
-#define TABLE_MAX_NODES 600000
+#define TABLE_MAX_NODES 800000
+
+/* A piecewise uniform grid: spacing d1 on [lo, x1], d2 on [x1, hi] (the caller makes both pieces
+ * whole numbers of cells; nodes are lo + i d1 and x1 + j d2, not accumulated sums). */
+static int grid_pw(gf_green_grid *gr, double lo, double x1, double d1, double hi, double d2, gf_error *err)
+{
+    int n1 = (int)round((x1 - lo) / d1), n2 = x1 < hi ? (int)round((hi - x1) / d2) : 0;
+    if (n1 < 1) n1 = 1;
+    double *x = malloc((size_t)(n1 + n2 + 1) * sizeof *x);
+    if (!x) return GF_ERROR(err, GF_ENOMEM, "green: grid of %d nodes", n1 + n2 + 1);
+    for (int i = 0; i < n1; i++) x[i] = lo + i * ((x1 - lo) / n1);
+    for (int j = 0; j < n2; j++) x[n1 + j] = x1 + j * ((hi - x1) / n2);
+    x[n1 + n2] = hi;
+    return gf_green_grid_from_nodes(gr, x, n1 + n2 + 1, err);
+}
+
+/* A grid refining the uniform grid of spacing dS on [lo, hi] (hi - lo a whole number of dS): each
+ * dS cell is split into ceil(dS / d) equal cells, d = dfine below lo + xfine and above it
+ * min(dcoarse, dfine + growth (x - lo - xfine)) at the cell's start (x in m, growth in m per m). */
+static int grid_nested(gf_green_grid *gr, double lo, double hi, double dS, double dfine, double xfine, double growth,
+                       double dcoarse, gf_error *err)
+{
+    int nc = (int)round((hi - lo) / dS), n = 0, cap = 0;
+    if (nc < 1) nc = 1;
+    for (int j = 0; j < nc; j++) {
+        double p = lo + j * dS, d = p - lo < xfine ? dfine : fmin(dcoarse, dfine + growth * (p - lo - xfine));
+        cap += (int)ceil(dS / d - 1e-9);
+    }
+    double *x = malloc((size_t)(cap + 1) * sizeof *x);
+    if (!x) return GF_ERROR(err, GF_ENOMEM, "green: grid of %d nodes", cap + 1);
+    for (int j = 0; j < nc; j++) {
+        double p = lo + j * dS, d = p - lo < xfine ? dfine : fmin(dcoarse, dfine + growth * (p - lo - xfine));
+        int m = (int)ceil(dS / d - 1e-9);
+        for (int i = 0; i < m; i++) x[n++] = p + i * (dS / m);
+    }
+    x[n++] = hi;
+    return gf_green_grid_from_nodes(gr, x, n, err);
+}
+
+/* Add S's interpolant (the tS table) to every node of an L table whose grid refines tS's: the sum of
+ * the two interpolants is then the interpolant of the merged nodes, exactly (a bicubic Hermite
+ * interpolant reproduces bicubics, and S's interpolant is bicubic on each of the finer cells). */
+static void merge_s_into_l(gf_green *g, gf_green_table *t)
+{
+    int nx = t->gx.n, ny = t->gy.n;
+    for (int a = 0; a < nx; a++)
+        for (int b = 0; b < ny; b++) {
+            double v[4], *node = t->v + ((size_t)a * ny + b) * 4;
+            gf_green_table_eval_all(&g->tS, t->gx.x[a], t->gy.x[b], v);
+            for (int k = 0; k < 4; k++) node[k] += v[k];
+        }
+}
 
 /* Decide the grids and build the tables; on a grid too large for the set-up budget, leave
  * use_tables = 0 (direct evaluation). */
@@ -554,30 +620,53 @@ static int build_tables(gf_green *g, gf_error *err)
     /* S and F: smooth on the scale of h, and of the wavelength while the poles k0, K matter */
     /* short waves: finer, for the near-bed gradients of the remainders (their images are K = inf ones
      * only to O(k/K)) */
-    double dS = g->kind == KIND_FINITE && !g->two_pole ? h / 96.0 : h / 64.0;
-    if (g->kind == KIND_FINITE && g->two_pole) dS = fmin(dS, 0.08 / k0);
-    rc = gf_green_grid_build(&g->tS.gx, 0.0, Rt, dS, 0.0, dS, INFINITY, dS, TABLE_MAX_NODES, err);
-    if (!rc) rc = gf_green_grid_build(&g->tS.gy, 0.0, 2.0 * h, dS, 0.0, dS, INFINITY, dS, TABLE_MAX_NODES, err);
-    if (!rc) rc = gf_green_grid_build(&g->tF.gx, 0.0, Rt, dS, 0.0, dS, INFINITY, dS, TABLE_MAX_NODES, err);
-    if (!rc) rc = gf_green_grid_build(&g->tF.gy, 0.0, h, dS, 0.0, dS, INFINITY, dS, TABLE_MAX_NODES, err);
-    if (g->kind == KIND_FINITE && !rc) {
-        double dk = fmax(k0, cP), dfine = fmin(h / 32.0, 0.05 / dk);
-        /* the L tables cover cP R <= 60 and cP t <= 40 (short waves: a box smaller than the layer);
-         * beyond, L comes from its large-distance expansion (gf_green_deep_L_far) */
-        g->RL = fmin(Rt, 60.0 / cP);
-        g->TL = fmin(2.0 * h, 40.0 / cP);
-        g->RN = fmin(2.0 / cP, g->RL);
-        g->tN_ = fmin(2.0 / cP, g->TL);
-        double dn = fmin(fmin(0.02 / cP, 0.05 / k0), fmin(g->RN, g->tN_) / 8.0);
-        rc = gf_green_grid_build_bp(&g->tL.gx, 0.0, g->RL, dfine, 0.0, dfine, INFINITY, dfine, g->RN, TABLE_MAX_NODES, err);
-        if (!rc)
-            /* fine while the oscillating part e^{-cP t} matters (below e^{-10} beyond) */
-            rc = gf_green_grid_build_bp(&g->tL.gy, 0.0, g->TL, dfine, 0.01, fmin(h / 32.0, 0.05 / cP), 10.0 / cP,
-                                        fmin(h / 32.0, 0.3 / cP), g->tN_, TABLE_MAX_NODES, err);
-        if (!rc) rc = gf_green_grid_build(&g->tN.gx, 0.0, g->RN, dn, 0.0, dn, INFINITY, dn, TABLE_MAX_NODES, err);
-        if (!rc) rc = gf_green_grid_build(&g->tN.gy, 0.0, g->tN_, dn, 0.0, dn, INFINITY, dn, TABLE_MAX_NODES, err);
+    double dS0 = g->kind == KIND_FINITE && !g->two_pole ? h / 96.0 : h / 64.0;
+    if (g->kind == KIND_FINITE && g->two_pole) dS0 = fmin(dS0, 0.08 / k0);
+    /* uniform, and h a whole number of cells: every finer grid below is a refinement of this one */
+    int nS = (int)ceil(h / dS0 - 1e-9);
+    if (g->kind == KIND_FINITE) {
+        /* the L grids below split each S cell into m1 cells of at most dfine: choose nS (at most 1.5x
+         * finer than needed) so that nS m1, the L table's cells per h, is smallest */
+        double dfine = fmin(h / 32.0, 0.05 / fmax(k0, cP));
+        int best = nS, bestp = 0;
+        for (int n = nS; n <= nS + nS / 2; n++) {
+            int p = n * (int)ceil(h / (n * dfine) - 1e-9);
+            if (!bestp || p < bestp) {
+                bestp = p;
+                best = n;
+            }
+        }
+        nS = best;
     }
-    if (rc == -1) return GF_OK; /* too many nodes: direct evaluation */
+    double dS = h / nS;
+    rc = grid_pw(&g->tS.gx, 0.0, Rt, dS, Rt, dS, err);
+    if (!rc) rc = grid_pw(&g->tS.gy, 0.0, 2.0 * h, dS, 2.0 * h, dS, err);
+    if (!rc) rc = grid_pw(&g->tF.gx, 0.0, Rt, dS, Rt, dS, err);
+    if (!rc) rc = grid_pw(&g->tF.gy, 0.0, h, dS, h, dS, err);
+    if (g->kind == KIND_FINITE && !rc) {
+        /* The L tables cover cP R <= 60 and cP t <= 40 (short waves: a box smaller than the layer);
+         * beyond, L comes from its large-distance expansion (gf_green_deep_L_far). Their grids refine
+         * the S grid (spacings dS / integer, box edges on S nodes), so S's interpolant is carried onto
+         * them exactly and one lookup serves S and L (merge_s_into_l). */
+        double dk = fmax(k0, cP), dfine = fmin(h / 32.0, 0.05 / dk);
+        int m1 = (int)ceil(dS / dfine - 1e-9);
+        double dA = dS / m1;
+        g->RL = fmin(Rt, ceil(60.0 / cP / dS - 1e-9) * dS);
+        g->TL = fmin(2.0 * h, ceil(40.0 / cP / dS - 1e-9) * dS);
+        /* fine in t while the oscillating part e^{-cP t} matters (below e^{-10} beyond), then
+         * growing slowly to min(h/32, 0.3/cP) */
+        double T1 = fmin(g->TL, ceil(10.0 / cP / dS - 1e-9) * dS);
+        /* the near box (where L's logarithm is taken out) ends on nodes of the far grid */
+        g->RN = fmin(fmax(dA, round(2.0 / cP / dA) * dA), g->RL);
+        g->tN_ = fmin(fmax(dA, round(2.0 / cP / dA) * dA), T1);
+        double dn0 = fmin(fmin(0.02 / cP, 0.05 / k0), fmin(g->RN, g->tN_) / 8.0);
+        int m2 = (int)ceil(dA / dn0 - 1e-9);
+        double dn = dA / m2;
+        rc = grid_pw(&g->tL.gx, 0.0, g->RL, dA, g->RL, dA, err);
+        if (!rc) rc = grid_nested(&g->tL.gy, 0.0, g->TL, dS, dA, T1, 0.01, fmin(h / 32.0, 0.3 / cP), err);
+        if (!rc) rc = grid_pw(&g->tN.gx, 0.0, g->RN, dn, g->RN, dn, err);
+        if (!rc) rc = grid_pw(&g->tN.gy, 0.0, g->tN_, dn, g->tN_, dn, err);
+    }
     if (rc) return rc;
     long nodes = (long)g->tS.gx.n * g->tS.gy.n + (long)g->tF.gx.n * g->tF.gy.n + (long)g->tL.gx.n * g->tL.gy.n +
                  (long)g->tN.gx.n * g->tN.gy.n;
@@ -590,6 +679,8 @@ static int build_tables(gf_green *g, gf_error *err)
         if ((rc = gf_green_table_alloc(&g->tN, 1, err))) return rc;
         fill_l_table(g, &g->tN, 1);
         fill_l_table(g, &g->tL, 0);
+        merge_s_into_l(g, &g->tN);
+        merge_s_into_l(g, &g->tL);
         if ((rc = build_bessel_j(g, err))) return rc;
     }
     if (g->kind == KIND_ZERO) {
@@ -691,6 +782,93 @@ static void wave_tables(const gf_green *g, double R, double t, double s2, double
     *Wz = CMPLX(-wtr + wsr, wzi);
 }
 
+/* Finite depth from the tables (R < R_john): the wave part W(R, z, zeta) with dW/dR and dW/dz, and
+ * with full = 1 the Rankine terms too (G itself). Two lookups: the (R, t) table holding S and the
+ * remainder of L (or S alone beyond the L box), and the (R, s) table of F. The 1/r1 term of the far-L
+ * split and the free-surface image share one square root. Returns GF_EINVAL on a Rankine singularity. */
+static int finite_tables(const gf_green *g, double R, double z, double zeta, int full, double complex *W,
+                         double complex *WR, double complex *Wz)
+{
+    double h = g->h, t = -(z + zeta), s2 = z - zeta, s = fabs(s2), sg = s2 < 0 ? -1.0 : 1.0, R2 = R * R;
+    const gf_green_table *tA = &g->tS;
+    int lmode = 0; /* 0: K = 0 or inf, 1: near L table, 2: far L table, 3: beyond the L box */
+    if (g->kind == KIND_FINITE) {
+        if (R < g->RN && t < g->tN_) {
+            lmode = 1;
+            tA = &g->tN;
+        } else if (R <= g->RL && t <= g->TL) {
+            lmode = 2;
+            tA = &g->tL;
+        } else {
+            lmode = 3;
+        }
+    }
+    gf_green_cell cA, cF;
+    gf_green_locate_inline(tA, R, t, &cA);
+    gf_green_locate_inline(&g->tF, R, s, &cF);
+    double wr, wRr, wtr, fF, fFR, fFs, wzr = 0.0;
+    gf_green_cell_eval_k(&cA, 0, &wr, &wRr, &wtr);
+    gf_green_cell_eval_k(&cF, 0, &fF, &fFR, &fFs);
+    double c1 = full ? g->rank[1].coef : 0.0, cP = g->cP, cD = g->cD;
+    if (lmode == 1) {
+        double M, MX, MY, MXY;
+        lambda_part(cP * R, cP * t, &M, &MX, &MY, &MXY);
+        wr -= cD * M;
+        wRr -= cD * cP * MX;
+        wtr -= cD * cP * MY;
+    } else if (lmode == 2) {
+        c1 -= cD / cP;
+    } else if (lmode == 3) {
+        /* beyond the L box (short waves; cP r1 >= 40): the expansion of L */
+        double L, LX, LY;
+        gf_green_deep_L_far(cP * R, cP * t, &L, &LX, &LY);
+        wr += cD * L;
+        wRr += cD * cP * LX;
+        wtr += cD * cP * LY;
+    }
+    /* the images taken out of the tables (limit_images) */
+    for (int i = 0; i < g->nim; i++) {
+        const double *m = g->imS[i];
+        double a = m[1] + m[2] * t, q = 1.0 / (R2 + a * a), ir = sqrt(q), cir3 = m[0] * ir * q;
+        wr += m[0] * ir;
+        wRr -= R * cir3;
+        wtr -= m[2] * a * cir3;
+        m = g->imF[i];
+        a = m[1] + m[2] * s;
+        q = 1.0 / (R2 + a * a);
+        ir = sqrt(q);
+        cir3 = m[0] * ir * q;
+        fF += m[0] * ir;
+        fFR -= R * cir3;
+        fFs -= m[2] * a * cir3;
+    }
+    wr += fF + g->zero_const;
+    wRr += fFR;
+    if (c1 != 0.0) {
+        double r1 = sqrt(R2 + t * t);
+        if (r1 < GF_GREEN_COINCIDENT) return GF_EINVAL;
+        double ir = 1.0 / r1, cir3 = c1 * ir * ir * ir;
+        wr += c1 * ir;
+        wRr -= R * cir3;
+        wtr -= t * cir3;
+    }
+    if (full) {
+        /* the source 1/r and the bed image 1/r2 (coefficients 1) */
+        double d2 = 2.0 * h - t, r = sqrt(R2 + s2 * s2), r2 = sqrt(R2 + d2 * d2);
+        if (r < GF_GREEN_COINCIDENT || r2 < GF_GREEN_COINCIDENT) return GF_EINVAL;
+        double ir = 1.0 / r, ir3 = ir * ir * ir, ir2 = 1.0 / r2, ir23 = ir2 * ir2 * ir2;
+        wr += ir + ir2;
+        wRr -= R * (ir3 + ir23);
+        wzr = -s2 * ir3 - d2 * ir23;
+    }
+    double wi = 0.0, wRi = 0.0, wzi = 0.0;
+    if (g->kind == KIND_FINITE) prop_term(g, R, z, zeta, &wi, &wRi, &wzi);
+    *W = CMPLX(wr, wi);
+    *WR = CMPLX(wRr, wRi);
+    *Wz = CMPLX(-wtr + sg * fFs + wzr, wzi);
+    return GF_OK;
+}
+
 /* ---------- alloc / free ---------- */
 
 gf_green *gf_green_alloc(double depth, double K, gf_error *err)
@@ -730,6 +908,7 @@ gf_green *gf_green_alloc(double depth, double K, gf_error *err)
     if (g->kind == KIND_FINITE) {
         g->k0 = dispersion_k0h(a) / h;
         double k0 = g->k0, E2 = exp(-2.0 * k0 * h);
+        g->e2h = E2;
         g->pden = 4.0 * h * k0 * k0 * E2 + K * (1.0 + E2) * (1.0 + E2);
         g->two_pole = a <= GF_TWO_POLE_KH;
         g->cP = g->two_pole ? K : k0;
@@ -756,6 +935,21 @@ gf_green *gf_green_alloc(double depth, double K, gf_error *err)
         double kn = evanescent_knh(n, a) / h;
         g->kn[n - 1] = kn;
         g->cn[n - 1] = g->kind == KIND_FINITE ? 2.0 * (kn * kn + K * K) / (h * (kn * kn + K * K) - K) : 2.0 / h;
+    }
+    {
+        limit_image im[2];
+        g->nim = limit_images(g, 0, im);
+        for (int i = 0; i < g->nim; i++) {
+            g->imS[i][0] = im[i].coef;
+            g->imS[i][1] = im[i].a0;
+            g->imS[i][2] = im[i].sigma;
+        }
+        limit_images(g, 1, im);
+        for (int i = 0; i < g->nim; i++) {
+            g->imF[i][0] = im[i].coef;
+            g->imF[i][1] = im[i].a0;
+            g->imF[i][2] = im[i].sigma;
+        }
     }
     if (build_plan(g, err) || build_tables(g, err)) {
         gf_green_free(&g);
@@ -1041,7 +1235,13 @@ int gf_green_eval(const gf_green *g, const double x[3], const double xi[3], int 
     int singular_log = g->kind == KIND_FINITE && fhypot(R, Z) < GF_GREEN_COINCIDENT;
     double complex W = 0.0, WR = 0.0, Wz = 0.0;
     if (singular_log) return GF_EINVAL;
-    int is_full = wave_part(g, R, z, zeta, part, &W, &WR, &Wz);
+    int is_full = 0;
+    if (!g->deep && g->use_tables && R < g->R_john) {
+        if (finite_tables(g, R, z, zeta, part == GF_GREEN_FULL, &W, &WR, &Wz)) return GF_EINVAL;
+        is_full = 1;
+    } else {
+        is_full = wave_part(g, R, z, zeta, part, &W, &WR, &Wz);
+    }
     if (part == GF_GREEN_FULL && !is_full) {
         double rr = 0.0, rR = 0.0, rz = 0.0;
         for (int k = 0; k < g->nrank; k++) {

@@ -74,4 +74,66 @@ typedef struct gf_green_cell {
 void gf_green_table_locate(const gf_green_table *t, double x, double y, gf_green_cell *c);
 void gf_green_cell_eval(const gf_green_cell *c, double *f, double *fx, double *fy);
 
+/* A grid through given nodes (x[n], increasing; the grid takes ownership of x, also on failure). */
+int gf_green_grid_from_nodes(gf_green_grid *g, double *x, int n, gf_error *err);
+/* f, f_x, f_y, f_xy of component 0 of a table's interpolant at (x, y) (to carry one table's
+ * interpolant exactly onto a finer grid that contains its nodes) */
+void gf_green_table_eval_all(const gf_green_table *t, double x, double y, double out[4]);
+
+/* Inline versions for the evaluation hot path: cell index c with x[c] <= v <= x[c+1] (v clamped) */
+static inline int gf_green_grid_cell(const gf_green_grid *g, double v)
+{
+    int b = (int)((v - g->lo) * g->inv);
+    if (b < 0) b = 0;
+    if (b >= g->nlut) b = g->nlut - 1;
+    int c = g->lut[b];
+    while (c + 2 < g->n && v > g->x[c + 1]) c++;
+    return c;
+}
+
+static inline void gf_green_locate_inline(const gf_green_table *t, double x, double y, gf_green_cell *c)
+{
+    int a = gf_green_grid_cell(&t->gx, x), b = gf_green_grid_cell(&t->gy, y), nc = t->ncomp, ny = t->gy.n;
+    size_t stride = 4 * (size_t)nc;
+    c->p0 = t->v + ((size_t)a * ny + b) * stride;
+    c->p1 = c->p0 + (size_t)ny * stride;
+    c->ihx = t->gx.ih[a];
+    c->ihy = t->gy.ih[b];
+    c->u = (x - t->gx.x[a]) * c->ihx;
+    c->v = (y - t->gy.x[b]) * c->ihy;
+    c->hx = t->gx.x[a + 1] - t->gx.x[a];
+    c->hy = t->gy.x[b + 1] - t->gy.x[b];
+    c->nc = nc;
+    __builtin_prefetch(c->p0);
+    __builtin_prefetch(c->p0 + 2 * stride - 1);
+    __builtin_prefetch(c->p1);
+    __builtin_prefetch(c->p1 + 2 * stride - 1);
+}
+
+/* f, f_x, f_y of component k of a located cell (the bicubic Hermite interpolant, green_table.c) */
+static inline void gf_green_cell_eval_k(const gf_green_cell *c, int k, double *f, double *fx, double *fy)
+{
+    double u = c->u, v = c->v;
+    double u2 = u * u, v2 = v * v;
+    /* Hermite basis: h1 = u^2 (3 - 2u), h0 = 1 - h1; g0 = u (1 - u)^2 hx, g1 = u^2 (u - 1) hx */
+    double h1u = u2 * (3.0 - 2.0 * u), g0u = u * (1.0 - u) * (1.0 - u) * c->hx, g1u = u2 * (u - 1.0) * c->hx;
+    double dh1u = 6.0 * u * (1.0 - u) * c->ihx, dg0u = (1.0 - u) * (1.0 - 3.0 * u), dg1u = u * (3.0 * u - 2.0);
+    double h1v = v2 * (3.0 - 2.0 * v), g0v = v * (1.0 - v) * (1.0 - v) * c->hy, g1v = v2 * (v - 1.0) * c->hy;
+    double dh1v = 6.0 * v * (1.0 - v) * c->ihy, dg0v = (1.0 - v) * (1.0 - 3.0 * v), dg1v = v * (3.0 * v - 2.0);
+    size_t stride = 4 * (size_t)c->nc;
+    const double *a0 = c->p0 + 4 * k, *a1 = a0 + stride, *b0 = c->p1 + 4 * k, *b1 = b0 + stride;
+    /* along u at the v-nodes 0 (a0 -> b0) and 1 (a1 -> b1): value and u-derivative of f and f_y */
+    double F0 = a0[0] + h1u * (b0[0] - a0[0]) + g0u * a0[1] + g1u * b0[1];
+    double F1 = a1[0] + h1u * (b1[0] - a1[0]) + g0u * a1[1] + g1u * b1[1];
+    double Y0 = a0[2] + h1u * (b0[2] - a0[2]) + g0u * a0[3] + g1u * b0[3];
+    double Y1 = a1[2] + h1u * (b1[2] - a1[2]) + g0u * a1[3] + g1u * b1[3];
+    double X0 = dh1u * (b0[0] - a0[0]) + dg0u * a0[1] + dg1u * b0[1];
+    double X1 = dh1u * (b1[0] - a1[0]) + dg0u * a1[1] + dg1u * b1[1];
+    double XY0 = dh1u * (b0[2] - a0[2]) + dg0u * a0[3] + dg1u * b0[3];
+    double XY1 = dh1u * (b1[2] - a1[2]) + dg0u * a1[3] + dg1u * b1[3];
+    *f = F0 + h1v * (F1 - F0) + g0v * Y0 + g1v * Y1;
+    *fx = X0 + h1v * (X1 - X0) + g0v * XY0 + g1v * XY1;
+    *fy = dh1v * (F1 - F0) + dg0v * Y0 + dg1v * Y1;
+}
+
 #endif

@@ -194,3 +194,63 @@ void gf_green_table_eval(const gf_green_table *t, double x, double y, double *f,
     gf_green_table_locate(t, x, y, &c);
     gf_green_cell_eval(&c, f, fx, fy);
 }
+
+int gf_green_grid_from_nodes(gf_green_grid *g, double *x, int n, gf_error *err)
+{
+    g->x = x;
+    g->ih = NULL;
+    g->lut = NULL;
+    g->n = 0;
+    double lo = x[0], hi = x[n - 1], wmin = INFINITY;
+    for (int i = 0; i + 1 < n; i++)
+        if (x[i + 1] - x[i] < wmin) wmin = x[i + 1] - x[i];
+    int nlut = (int)ceil((hi - lo) / wmin) + 1;
+    g->lut = malloc((size_t)nlut * sizeof *g->lut);
+    g->ih = malloc((size_t)n * sizeof *g->ih);
+    if (!g->lut || !g->ih) {
+        gf_green_grid_free(g);
+        return GF_ERROR(err, GF_ENOMEM, "green: grid lookup of %d bins", nlut);
+    }
+    for (int i = 0; i + 1 < n; i++) g->ih[i] = 1.0 / (x[i + 1] - x[i]);
+    g->ih[n - 1] = 0.0;
+    g->n = n;
+    g->lo = lo;
+    g->hi = hi;
+    g->inv = (nlut - 1) / (hi - lo);
+    g->nlut = nlut;
+    int c = 0;
+    for (int b = 0; b < nlut; b++) {
+        double xb = lo + b / g->inv;
+        while (c + 2 < n && x[c + 1] <= xb) c++;
+        g->lut[b] = c;
+    }
+    return GF_OK;
+}
+
+void gf_green_table_eval_all(const gf_green_table *t, double x, double y, double out[4])
+{
+    gf_green_cell c;
+    gf_green_table_locate(t, x, y, &c);
+    double u = c.u, v = c.v, hx = c.hx, hy = c.hy, ihx = c.ihx, ihy = c.ihy;
+    double u2 = u * u, u3 = u2 * u, v2 = v * v, v3 = v2 * v;
+    /* basis values (index 0) and derivatives (index 1) for the four node data of each direction */
+    double bu[2][4] = {{2 * u3 - 3 * u2 + 1, (u3 - 2 * u2 + u) * hx, -2 * u3 + 3 * u2, (u3 - u2) * hx},
+                       {(6 * u2 - 6 * u) * ihx, 3 * u2 - 4 * u + 1, (-6 * u2 + 6 * u) * ihx, 3 * u2 - 2 * u}};
+    double bv[2][4] = {{2 * v3 - 3 * v2 + 1, (v3 - 2 * v2 + v) * hy, -2 * v3 + 3 * v2, (v3 - v2) * hy},
+                       {(6 * v2 - 6 * v) * ihy, 3 * v2 - 4 * v + 1, (-6 * v2 + 6 * v) * ihy, 3 * v2 - 2 * v}};
+    size_t stride = 4 * (size_t)c.nc;
+    /* corner data: x-node i (p0, p1), y-node j (offset j * stride); entries f, f_x, f_y, f_xy */
+    const double *q[2][2] = {{c.p0, c.p0 + stride}, {c.p1, c.p1 + stride}};
+    for (int dx = 0; dx < 2; dx++)
+        for (int dy = 0; dy < 2; dy++) {
+            double s = 0.0;
+            for (int i = 0; i < 2; i++)
+                for (int j = 0; j < 2; j++) {
+                    const double *p = q[i][j];
+                    /* u-basis index 2i (value) or 2i + 1 (x-derivative data); v likewise */
+                    s += bu[dx][2 * i] * (bv[dy][2 * j] * p[0] + bv[dy][2 * j + 1] * p[2]) +
+                         bu[dx][2 * i + 1] * (bv[dy][2 * j] * p[1] + bv[dy][2 * j + 1] * p[3]);
+                }
+            out[2 * dy + dx] = s;
+        }
+}
