@@ -31,6 +31,9 @@
 
 #include "solver/green_internal.h"
 
+/* two doubles in one register (GCC/Clang vector extension): the set-up's matrix-product kernel */
+typedef double gf_v2d __attribute__((vector_size(16)));
+
 /* sqrt(a^2 + b^2) without libm's hypot cost; hypot where the squares could overflow */
 static inline double fhypot(double a, double b)
 {
@@ -273,14 +276,49 @@ static void l_node(const gf_green *g, double X, double Y, double L, double LX, i
 /* Fill the L table: for columns X >= 0.5 by marching the exact relation (e^{Y} L)_Y = -e^{Y}/rho
  * in Y (L(X, Y') = e^{-(Y'-Y)} L(X, Y) - int_Y^{Y'} e^{-(Y'-u)} / sqrt(X^2 + u^2) du, by 16-point
  * Gauss-Legendre on pieces of length <= 1), closer to the axis by direct evaluation. */
-static void fill_l_table(gf_green *g, gf_green_table *t, int near)
+static int fill_l_table(gf_green *g, gf_green_table *t, int near, gf_error *err)
 {
     int nx = t->gx.n, ny = t->gy.n;
     double cP = g->cP;
-    for (int a = 0; a < nx; a++) {
-        double X = cP * t->gx.x[a], L = 0.0, LX = 0.0, X2 = X * X;
-        for (int b = 0; b < ny; b++) {
-            double Y = cP * t->gy.x[b], *node = t->v + ((size_t)a * ny + b) * 4 * t->ncomp;
+    /* columns X < 0.5 node by node; the others march in Y, all of them row by row (the Gauss points
+     * u and the weights e^{u - Y} of a row serve every column) */
+    double *Lc = malloc((size_t)nx * sizeof *Lc), *LXc = malloc((size_t)nx * sizeof *LXc);
+    int cap = 4 * GL_N;
+    double *uu = malloc((size_t)cap * sizeof *uu), *ee = malloc((size_t)cap * sizeof *ee);
+    if (!Lc || !LXc || !uu || !ee) {
+        free(Lc), free(LXc), free(uu), free(ee);
+        return GF_ERROR(err, GF_ENOMEM, "green: work arrays of the L table (%d columns)", nx);
+    }
+    for (int b = 0; b < ny; b++) {
+        double Y = cP * t->gy.x[b], Y0 = b ? cP * t->gy.x[b - 1] : 0.0, hw = 0.0, eD = 0.0;
+        int np = 0;
+        if (b > 0) {
+            np = (int)ceil(Y - Y0);
+            if (np < 1) np = 1;
+            hw = 0.5 * (Y - Y0) / np;
+            eD = exp(-(Y - Y0));
+            if (np * GL_N > cap) {
+                cap = np * GL_N;
+                double *nu = realloc(uu, (size_t)cap * sizeof *uu);
+                if (nu) uu = nu;
+                double *ne = nu ? realloc(ee, (size_t)cap * sizeof *ee) : NULL;
+                if (ne) ee = ne;
+                if (!nu || !ne) {
+                    free(Lc), free(LXc), free(uu), free(ee);
+                    return GF_ERROR(err, GF_ENOMEM, "green: %d Gauss points of the L table", cap);
+                }
+            }
+            for (int p = 0; p < np; p++) {
+                double c = Y0 + (2 * p + 1) * hw;
+                for (int i = 0; i < GL_N; i++) {
+                    double u = c + hw * g->gl_x[i];
+                    uu[p * GL_N + i] = u;
+                    ee[p * GL_N + i] = exp(u - Y) * g->gl_w[i];
+                }
+            }
+        }
+        for (int a = 0; a < nx; a++) {
+            double X = cP * t->gx.x[a], X2 = X * X, L = 0.0, LX = 0.0, *node = t->v + ((size_t)a * ny + b) * 4 * t->ncomp;
             /* far table: nodes inside the near box are never used by a cell outside it */
             int unused = !near && t->gx.x[a] < g->RN && t->gy.x[b] < g->tN_;
             if (X < 0.5 || b == 0) {
@@ -290,28 +328,24 @@ static void fill_l_table(gf_green *g, gf_green_table *t, int near)
                     gf_green_deep_L(X, Y, &L, &LX, &LY);
                 }
             } else {
-                double Y0 = cP * t->gy.x[b - 1];
-                int np = (int)ceil(Y - Y0);
-                if (np < 1) np = 1;
-                double hw = 0.5 * (Y - Y0) / np, sL = 0.0, sX = 0.0;
-                for (int p = 0; p < np; p++) {
-                    double c = Y0 + (2 * p + 1) * hw;
-                    for (int i = 0; i < GL_N; i++) {
-                        double u = c + hw * g->gl_x[i], q = X2 + u * u, iq = 1.0 / sqrt(q), e = exp(u - Y) * g->gl_w[i];
-                        sL += e * iq;
-                        sX += e * X * iq / q;
-                    }
+                double sL = 0.0, sX = 0.0;
+                for (int k = 0; k < np * GL_N; k++) {
+                    double u = uu[k], q = X2 + u * u, iq = 1.0 / sqrt(q), e = ee[k] * iq;
+                    sL += e;
+                    sX += e / q;
                 }
-                double eD = exp(-(Y - Y0));
-                L = eD * L - hw * sL;
-                LX = eD * LX + hw * sX;
+                L = eD * Lc[a] - hw * sL;
+                LX = eD * LXc[a] + hw * X * sX;
             }
+            Lc[a] = L;
+            LXc[a] = LX;
             if (!unused) l_node(g, X, Y, L, LX, near, node);
         }
     }
+    free(Lc), free(LXc), free(uu), free(ee);
     /* deep water: the imaginary part -2 pi i K e^{-K t} J0(K R) too (finite depth: the propagating
      * term is evaluated analytically, see prop_term) */
-    if (g->kind != KIND_FINITE || !g->deep) return;
+    if (g->kind != KIND_FINITE || !g->deep) return GF_OK;
     double k0 = g->k0;
     for (int a = 0; a < nx; a++) {
         double R = t->gx.x[a], J0 = j0(k0 * R), J1 = j1(k0 * R);
@@ -330,6 +364,7 @@ static void fill_l_table(gf_green *g, gf_green_table *t, int near)
             node[3] = -2.0 * M_PI * Ps * k0 * J1;
         }
     }
+    return GF_OK;
 }
 
 
@@ -418,29 +453,78 @@ static int fill_k_tables(gf_green *g, gf_error *err)
             C2[((size_t)i * ns + b) * 2 + 1] = w * q * k * (ep - em);
         }
     }
-    /* products node[a][b] = sum_i {J, JR}[a][i] C[i][b]. Each output row is summed in one fixed
-     * order by one thread (not BLAS, whose results change with its thread count): the same numbers
-     * with any number of threads. */
-#pragma omp parallel for schedule(static)
-    for (int a = 0; a < nr; a++) {
-        double *nS = tS->v + (size_t)a * nt * 4, *nF = tF->v + (size_t)a * ns * 4;
+    /* products node[a][b] = sum_i {J, JR}[a][i] C[i][b], one matrix product O = A B with the rows
+     * of A the pairs (J, JR) of the R nodes and the columns of B the (value, t-derivative) pairs of
+     * the S nodes, then those of the F nodes. Register-blocked (4 rows x 4 columns, B packed in
+     * column quads, the sum over i in chunks that stay in cache), but every output is still one sum
+     * over i in increasing order by one thread (not BLAS, whose results change with its thread
+     * count): the same numbers with any number of threads. */
+    int ncol = 2 * nt + 2 * ns, nq = (ncol + 3) / 4, nab = (nr + 1) / 2;
+    double *Bq = gf_calloc((size_t)nq * nk * 4, sizeof *Bq, err);
+    double *Aq = gf_calloc((size_t)nab * nk * 4, sizeof *Aq, err);
+    if (!Bq || !Aq) {
+        free(Bq);
+        free(Aq);
+        free(J);
+        free(JR);
+        free(C1);
+        free(C2);
+        return err->code;
+    }
+    for (int i = 0; i < nk; i++)
+        for (int c = 0; c < ncol; c++)
+            Bq[((size_t)(c / 4) * nk + i) * 4 + c % 4] = c < 2 * nt ? C1[(size_t)i * nt * 2 + c] : C2[(size_t)i * ns * 2 + c - 2 * nt];
+    for (int a = 0; a < nr; a++)
         for (int i = 0; i < nk; i++) {
-            double j = J[(size_t)a * nk + i], jr = JR[(size_t)a * nk + i];
-            const double *c1 = C1 + (size_t)i * nt * 2, *c2 = C2 + (size_t)i * ns * 2;
-            for (int b = 0; b < nt; b++) {
-                nS[4 * b] += j * c1[2 * b];
-                nS[4 * b + 1] += jr * c1[2 * b];
-                nS[4 * b + 2] += j * c1[2 * b + 1];
-                nS[4 * b + 3] += jr * c1[2 * b + 1];
-            }
-            for (int b = 0; b < ns; b++) {
-                nF[4 * b] += j * c2[2 * b];
-                nF[4 * b + 1] += jr * c2[2 * b];
-                nF[4 * b + 2] += j * c2[2 * b + 1];
-                nF[4 * b + 3] += jr * c2[2 * b + 1];
+            double *q = Aq + ((size_t)(a / 2) * nk + i) * 4 + 2 * (a % 2);
+            q[0] = J[(size_t)a * nk + i];
+            q[1] = JR[(size_t)a * nk + i];
+        }
+    enum { ICHUNK = 64 };
+#pragma omp parallel for schedule(static)
+    for (int ab = 0; ab < nab; ab++) {
+        /* rows J_a, JR_a, J_a+1, JR_a+1 of O for this pair of R nodes */
+        double *O = calloc((size_t)nq * 16, sizeof *O);
+        if (!O) continue; /* (reported below: the table stays incomplete and the set-up fails) */
+        const double *A = Aq + (size_t)ab * nk * 4;
+        for (int i0 = 0; i0 < nk; i0 += ICHUNK) {
+            int i1 = i0 + ICHUNK < nk ? i0 + ICHUNK : nk;
+            for (int q = 0; q < nq; q++) {
+                const double *B = Bq + (size_t)q * nk * 4;
+                double *o = O + (size_t)q * 16;
+                /* 8 two-wide accumulators: row r, columns (0, 1) and (2, 3) */
+                gf_v2d c00, c01, c10, c11, c20, c21, c30, c31;
+                memcpy(&c00, o + 0, 16), memcpy(&c01, o + 2, 16), memcpy(&c10, o + 4, 16), memcpy(&c11, o + 6, 16);
+                memcpy(&c20, o + 8, 16), memcpy(&c21, o + 10, 16), memcpy(&c30, o + 12, 16), memcpy(&c31, o + 14, 16);
+                for (int i = i0; i < i1; i++) {
+                    const double *ai = A + 4 * i, *bi = B + 4 * i;
+                    gf_v2d b0, b1;
+                    memcpy(&b0, bi, 16);
+                    memcpy(&b1, bi + 2, 16);
+                    gf_v2d a0 = {ai[0], ai[0]}, a1 = {ai[1], ai[1]}, a2 = {ai[2], ai[2]}, a3 = {ai[3], ai[3]};
+                    c00 += a0 * b0, c01 += a0 * b1, c10 += a1 * b0, c11 += a1 * b1;
+                    c20 += a2 * b0, c21 += a2 * b1, c30 += a3 * b0, c31 += a3 * b1;
+                }
+                memcpy(o + 0, &c00, 16), memcpy(o + 2, &c01, 16), memcpy(o + 4, &c10, 16), memcpy(o + 6, &c11, 16);
+                memcpy(o + 8, &c20, 16), memcpy(o + 10, &c21, 16), memcpy(o + 12, &c30, 16), memcpy(o + 14, &c31, 16);
             }
         }
+        for (int p = 0; p < 2 && 2 * ab + p < nr; p++) {
+            int a = 2 * ab + p;
+            double *nS = tS->v + (size_t)a * nt * 4, *nF = tF->v + (size_t)a * ns * 4;
+            for (int c = 0; c < ncol; c++) {
+                const double *o = O + (size_t)(c / 4) * 16 + c % 4;
+                double vj = o[4 * (2 * p)], vjr = o[4 * (2 * p + 1)]; /* (J, JR) row times column c */
+                double *node = c < 2 * nt ? nS + 4 * (c / 2) : nF + 4 * ((c - 2 * nt) / 2);
+                /* column 2b: value (entries f, f_R), 2b + 1: t-derivative (f_t, f_Rt) */
+                node[2 * (c % 2)] = vj;
+                node[2 * (c % 2) + 1] = vjr;
+            }
+        }
+        free(O);
     }
+    free(Aq);
+    free(Bq);
     free(J);
     free(JR);
     free(C1);
@@ -572,19 +656,6 @@ static int grid_nested(gf_green_grid *gr, double lo, double hi, double dS, doubl
     return gf_green_grid_from_nodes(gr, x, n, err);
 }
 
-/* Add S's interpolant (the tS table) to every node of an L table whose grid refines tS's: the sum of
- * the two interpolants is then the interpolant of the merged nodes, exactly (a bicubic Hermite
- * interpolant reproduces bicubics, and S's interpolant is bicubic on each of the finer cells). */
-static void merge_s_into_l(gf_green *g, gf_green_table *t)
-{
-    int nx = t->gx.n, ny = t->gy.n;
-    for (int a = 0; a < nx; a++)
-        for (int b = 0; b < ny; b++) {
-            double v[4], *node = t->v + ((size_t)a * ny + b) * 4;
-            gf_green_table_eval_all(&g->tS, t->gx.x[a], t->gy.x[b], v);
-            for (int k = 0; k < 4; k++) node[k] += v[k];
-        }
-}
 
 /* Decide the grids and build the tables; on a grid too large for the set-up budget, leave
  * use_tables = 0 (direct evaluation). */
@@ -608,8 +679,7 @@ static int build_tables(gf_green *g, gf_error *err)
         if ((long)g->tL.gx.n * g->tL.gy.n + (long)g->tN.gx.n * g->tN.gy.n > TABLE_MAX_NODES) return GF_OK;
         if ((rc = gf_green_table_alloc(&g->tL, 2, err))) return rc;
         if ((rc = gf_green_table_alloc(&g->tN, 2, err))) return rc;
-        fill_l_table(g, &g->tN, 1);
-        fill_l_table(g, &g->tL, 0);
+        if ((rc = fill_l_table(g, &g->tN, 1, err)) || (rc = fill_l_table(g, &g->tL, 0, err))) return rc;
         g->use_tables = 1;
         return GF_OK;
     }
@@ -677,10 +747,10 @@ static int build_tables(gf_green *g, gf_error *err)
     if (g->kind == KIND_FINITE) {
         if ((rc = gf_green_table_alloc(&g->tL, 1, err))) return rc;
         if ((rc = gf_green_table_alloc(&g->tN, 1, err))) return rc;
-        fill_l_table(g, &g->tN, 1);
-        fill_l_table(g, &g->tL, 0);
-        merge_s_into_l(g, &g->tN);
-        merge_s_into_l(g, &g->tL);
+        if ((rc = fill_l_table(g, &g->tN, 1, err)) || (rc = fill_l_table(g, &g->tL, 0, err))) return rc;
+        /* S into the L tables (their grids refine tS's, so this is exact: a bicubic Hermite
+         * interpolant reproduces S's interpolant, bicubic on each finer cell) */
+        if ((rc = gf_green_table_add_to(&g->tS, &g->tN, err)) || (rc = gf_green_table_add_to(&g->tS, &g->tL, err))) return rc;
         if ((rc = build_bessel_j(g, err))) return rc;
     }
     if (g->kind == KIND_ZERO) {

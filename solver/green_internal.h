@@ -79,6 +79,9 @@ int gf_green_grid_from_nodes(gf_green_grid *g, double *x, int n, gf_error *err);
 /* f, f_x, f_y, f_xy of component 0 of a table's interpolant at (x, y) (to carry one table's
  * interpolant exactly onto a finer grid that contains its nodes) */
 void gf_green_table_eval_all(const gf_green_table *t, double x, double y, double out[4]);
+/* dst += src's interpolant (component 0 of each; f, f_x, f_y, f_xy) at every node of dst, with the
+ * basis weights computed once per grid line */
+int gf_green_table_add_to(const gf_green_table *src, gf_green_table *dst, gf_error *err);
 
 /* Inline versions for the evaluation hot path: cell index c with x[c] <= v <= x[c+1] (v clamped) */
 static inline int gf_green_grid_cell(const gf_green_grid *g, double v)

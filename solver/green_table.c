@@ -5,6 +5,7 @@
  * exact for bicubic polynomials; error O(h^4 f'''')) is evaluated with its derivatives. */
 #include <math.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "solver/green_internal.h"
 
@@ -253,4 +254,55 @@ void gf_green_table_eval_all(const gf_green_table *t, double x, double y, double
                 }
             out[2 * dy + dx] = s;
         }
+}
+
+/* Hermite basis of one direction at v in cell c of grid g: value (row 0) and derivative (row 1)
+ * weights of the node data (f at x_c, f' at x_c, f at x_c+1, f' at x_c+1) */
+static void hermite_basis(const gf_green_grid *g, double v, int *cell, double B[2][4])
+{
+    int c = gf_green_grid_cell(g, v);
+    double h = g->x[c + 1] - g->x[c], ih = g->ih[c], u = (v - g->x[c]) * ih, u2 = u * u, u3 = u2 * u;
+    double b[2][4] = {{2 * u3 - 3 * u2 + 1, (u3 - 2 * u2 + u) * h, -2 * u3 + 3 * u2, (u3 - u2) * h},
+                      {(6 * u2 - 6 * u) * ih, 3 * u2 - 4 * u + 1, (-6 * u2 + 6 * u) * ih, 3 * u2 - 2 * u}};
+    memcpy(B, b, sizeof b);
+    *cell = c;
+}
+
+int gf_green_table_add_to(const gf_green_table *src, gf_green_table *dst, gf_error *err)
+{
+    int nx = dst->gx.n, ny = dst->gy.n, nys = src->gy.n;
+    int *cy = malloc((size_t)ny * sizeof *cy);
+    double (*By)[2][4] = malloc((size_t)ny * sizeof *By);
+    if (!cy || !By) {
+        free(cy);
+        free(By);
+        return GF_ERROR(err, GF_ENOMEM, "green: table merge work arrays (%d rows)", ny);
+    }
+    for (int b = 0; b < ny; b++) hermite_basis(&src->gy, dst->gy.x[b], &cy[b], By[b]);
+    size_t ss = 4 * (size_t)src->ncomp, ds = 4 * (size_t)dst->ncomp;
+    for (int a = 0; a < nx; a++) {
+        int ca;
+        double Bx[2][4];
+        hermite_basis(&src->gx, dst->gx.x[a], &ca, Bx);
+        for (int b = 0; b < ny; b++) {
+            /* corner data q[i][j] (x-node ca + i, y-node cy + j): f, f_x, f_y, f_xy */
+            const double *q00 = src->v + ((size_t)ca * nys + cy[b]) * ss, *q01 = q00 + ss, *q10 = q00 + (size_t)nys * ss,
+                         *q11 = q10 + ss;
+            const double *q[2][2] = {{q00, q01}, {q10, q11}};
+            double *node = dst->v + ((size_t)a * ny + b) * ds;
+            for (int dx = 0; dx < 2; dx++)
+                for (int dy = 0; dy < 2; dy++) {
+                    double sum = 0.0;
+                    for (int i = 0; i < 2; i++)
+                        for (int j = 0; j < 2; j++) {
+                            const double *p = q[i][j], *bv = By[b][dy] + 2 * j;
+                            sum += Bx[dx][2 * i] * (bv[0] * p[0] + bv[1] * p[2]) + Bx[dx][2 * i + 1] * (bv[0] * p[1] + bv[1] * p[3]);
+                        }
+                    node[2 * dy + dx] += sum;
+                }
+        }
+    }
+    free(cy);
+    free(By);
+    return GF_OK;
 }
