@@ -198,9 +198,11 @@ static int plan_fold(gf_green *g, double c, double d, unsigned char m, double lm
 static int build_plan(gf_green *g, gf_error *err)
 {
     double h = g->h, K = g->K, k0 = g->k0;
-    /* panel length: J0(kR) with R <= R_john resolved (6 rad per 16-point panel), complex poles of
-     * 1/(k sinh kh - K cosh kh) at |Im k| >= pi/(2h) kept outside the Bernstein ellipse */
-    double lmax = fmin(2.0 / h, 6.0 / g->R_john);
+    /* panel length: J0(kR) with R <= R_john resolved (at most 12 rad per 16-point panel: the
+     * Gauss-Legendre error of e^{i w k} over a panel of length L is L (wL)^32 (16!)^4 / (33 (32!)^3),
+     * below 1e-20 L at wL = 12), and the complex poles of 1/(k sinh kh - K cosh kh) at |Im k| >= pi/(2h)
+     * outside the Bernstein ellipse: at L = 3/h its parameter is rho = 2.49, error ~ rho^-32 = 2e-13 */
+    double lmax = fmin(3.0 / h, 12.0 / g->R_john);
     double tail = 45.0 / h; /* integrands below e^{-45} beyond */
     if (g->kind != KIND_FINITE) {
         return plan_graded(g, 0.0, tail, MASK_F | MASK_D, NULL, 0, lmax, err);
