@@ -79,7 +79,7 @@ struct gf_green {
     gf_green_table tN; /* near it (R < RN, t < tN): cD (L + e^{-Y} Lambda)(cP R, cP t) - 2 pi i P J0 (complex; 1/m) */
     double RN, tN_;    /* extent of the near table (m) */
     double RL, TL;     /* finite depth: extent of the far L table, R <= RL, t <= TL (m) */
-    int nim;           /* finite depth: images taken out of S and F analytically (limit_images), per table */
+    int nimS, nimF;    /* finite depth: images taken out of S and of F analytically (limit_images) */
     double imS[2][3], imF[2][3]; /* their (coef, a0, sigma) */
     double e2h;        /* e^{-2 k0 h} (finite K) */
     int nrank;         /* number of Rankine terms */
@@ -383,6 +383,9 @@ typedef struct limit_image { double coef, a0, sigma; } limit_image;
 static int limit_images(const gf_green *g, int which, limit_image *im)
 {
     if (g->deep) return 0;
+    /* 0 < K < inf: S keeps its images (2h and more from its domain: smooth enough for its grid, and one
+     * pair of square roots fewer per evaluation) */
+    if (which == 0 && g->kind == KIND_FINITE) return 0;
     double c = g->kind == KIND_ZERO || (g->kind == KIND_FINITE && g->two_pole) ? 1.0 : -1.0, h = g->h;
     if (which == 0) { /* S(R, t) */
         im[0] = (limit_image){c, 4.0 * h, -1.0};
@@ -390,6 +393,8 @@ static int limit_images(const gf_green *g, int which, limit_image *im)
     } else { /* F(R, s) */
         im[0] = (limit_image){c, 2.0 * h, -1.0};
         im[1] = (limit_image){c, 2.0 * h, 1.0};
+        /* 0 < K < inf: the image at s = -2h (2h from the domain) stays in the table too */
+        if (g->kind == KIND_FINITE) return 1;
     }
     return 2;
 }
@@ -899,17 +904,16 @@ static int finite_tables(const gf_green *g, double R, double z, double zeta, int
         wtr += cD * cP * LY;
     }
     /* the images taken out of the tables (limit_images) */
-    for (int i = 0; i < g->nim; i++) {
+    for (int i = 0; i < g->nimS; i++) {
         const double *m = g->imS[i];
         double a = m[1] + m[2] * t, q = 1.0 / (R2 + a * a), ir = sqrt(q), cir3 = m[0] * ir * q;
         wr += m[0] * ir;
         wRr -= R * cir3;
         wtr -= m[2] * a * cir3;
-        m = g->imF[i];
-        a = m[1] + m[2] * s;
-        q = 1.0 / (R2 + a * a);
-        ir = sqrt(q);
-        cir3 = m[0] * ir * q;
+    }
+    for (int i = 0; i < g->nimF; i++) {
+        const double *m = g->imF[i];
+        double a = m[1] + m[2] * s, q = 1.0 / (R2 + a * a), ir = sqrt(q), cir3 = m[0] * ir * q;
         fF += m[0] * ir;
         fFR -= R * cir3;
         fFs -= m[2] * a * cir3;
@@ -1010,14 +1014,14 @@ gf_green *gf_green_alloc(double depth, double K, gf_error *err)
     }
     {
         limit_image im[2];
-        g->nim = limit_images(g, 0, im);
-        for (int i = 0; i < g->nim; i++) {
+        g->nimS = limit_images(g, 0, im);
+        for (int i = 0; i < g->nimS; i++) {
             g->imS[i][0] = im[i].coef;
             g->imS[i][1] = im[i].a0;
             g->imS[i][2] = im[i].sigma;
         }
-        limit_images(g, 1, im);
-        for (int i = 0; i < g->nim; i++) {
+        g->nimF = limit_images(g, 1, im);
+        for (int i = 0; i < g->nimF; i++) {
             g->imF[i][0] = im[i].coef;
             g->imF[i][1] = im[i].a0;
             g->imF[i][2] = im[i].sigma;

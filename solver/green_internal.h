@@ -44,6 +44,7 @@ typedef struct gf_green_grid {
     double inv;  /* bins per unit length of the lookup */
     int nlut;    /* lookup bins */
     int *lut;    /* [nlut] cell index of each bin */
+    int uniform; /* 1: equal cells of width 1/inv (cell index by one multiplication; lut unused) */
 } gf_green_grid;
 
 /* Bicubic Hermite table: per node f, f_x, f_y, f_xy for ncomp components, layout [a][b][comp][4]. */
@@ -86,6 +87,11 @@ int gf_green_table_add_to(const gf_green_table *src, gf_green_table *dst, gf_err
 /* Inline versions for the evaluation hot path: cell index c with x[c] <= v <= x[c+1] (v clamped) */
 static inline int gf_green_grid_cell(const gf_green_grid *g, double v)
 {
+    if (g->uniform) {
+        double p = (v - g->lo) * g->inv;
+        if (!(p < g->n - 2)) return g->n - 2; /* the last cell (also for v beyond the grid) */
+        return p > 0.0 ? (int)p : 0;
+    }
     int b = (int)((v - g->lo) * g->inv);
     if (b < 0) b = 0;
     if (b >= g->nlut) b = g->nlut - 1;
@@ -94,7 +100,7 @@ static inline int gf_green_grid_cell(const gf_green_grid *g, double v)
     return c;
 }
 
-static inline void gf_green_locate_inline(const gf_green_table *t, double x, double y, gf_green_cell *c)
+__attribute__((always_inline)) static inline void gf_green_locate_inline(const gf_green_table *t, double x, double y, gf_green_cell *c)
 {
     int a = gf_green_grid_cell(&t->gx, x), b = gf_green_grid_cell(&t->gy, y), nc = t->ncomp, ny = t->gy.n;
     size_t stride = 4 * (size_t)nc;
@@ -114,7 +120,7 @@ static inline void gf_green_locate_inline(const gf_green_table *t, double x, dou
 }
 
 /* f, f_x, f_y of component k of a located cell (the bicubic Hermite interpolant, green_table.c) */
-static inline void gf_green_cell_eval_k(const gf_green_cell *c, int k, double *f, double *fx, double *fy)
+__attribute__((always_inline)) static inline void gf_green_cell_eval_k(const gf_green_cell *c, int k, double *f, double *fx, double *fy)
 {
     double u = c->u, v = c->v;
     double u2 = u * u, v2 = v * v;

@@ -104,19 +104,11 @@ int gf_green_grid_build_bp(gf_green_grid *g, double lo, double hi, double dmin, 
     g->inv = inv;
     g->nlut = nlut;
     g->lut = lut;
+    g->uniform = 0;
     return GF_OK;
 }
 
-/* cell index c with x[c] <= v <= x[c+1] (v clamped to the grid) */
-static inline int grid_cell(const gf_green_grid *g, double v)
-{
-    int b = (int)((v - g->lo) * g->inv);
-    if (b < 0) b = 0;
-    if (b >= g->nlut) b = g->nlut - 1;
-    int c = g->lut[b];
-    while (c + 2 < g->n && v > g->x[c + 1]) c++;
-    return c;
-}
+static inline int grid_cell(const gf_green_grid *g, double v) { return gf_green_grid_cell(g, v); }
 
 int gf_green_table_alloc(gf_green_table *t, int ncomp, gf_error *err)
 {
@@ -219,6 +211,12 @@ int gf_green_grid_from_nodes(gf_green_grid *g, double *x, int n, gf_error *err)
     g->hi = hi;
     g->inv = (nlut - 1) / (hi - lo);
     g->nlut = nlut;
+    /* equal cells (to rounding): the cell index is floor((v - lo) n_cells / (hi - lo)) */
+    double wmax = 0.0;
+    for (int i = 0; i + 1 < n; i++)
+        if (x[i + 1] - x[i] > wmax) wmax = x[i + 1] - x[i];
+    g->uniform = n >= 2 && wmax - wmin <= 1e-12 * wmax;
+    if (g->uniform) g->inv = (n - 1) / (hi - lo);
     int c = 0;
     for (int b = 0; b < nlut; b++) {
         double xb = lo + b / g->inv;
