@@ -230,21 +230,31 @@ static void prop_P(const gf_green *g, double s, double *P, double *Ps);
 /* The analytic singular part of L near X = Y = 0 (from the expansions of H0, Y0 and of
  * int_0^Y (e^u - 1)/sqrt(X^2+u^2) du = (rho - X) + (Y rho - X^2 asinh(Y/X))/4 + ...):
  *   e^{Y} L = -[Lambda + O(rho^3 ln rho)],  Lambda = ln((Y+rho)/2) + gamma + rho + (Y rho - X^2 ln((Y+rho)/2))/4.
- * M = e^{-Y} Lambda and its derivatives M_X, M_Y, M_XY. */
-static void lambda_part(double X, double Y, double *M, double *MX, double *MY, double *MXY)
+ * M = p(Y) Lambda and its derivatives M_X, M_Y, M_XY (MXY may be NULL), with p(Y) = sum_{k<=8} (-Y)^k/k!,
+ * the Taylor polynomial of e^{-Y}: L + M = O(rho^3 ln rho) + (p - e^{-Y}) Lambda, and p - e^{-Y} = O(Y^9),
+ * so the near table's remainder is as smooth as with e^{-Y} Lambda, without an exponential per evaluation. */
+static inline void lambda_part(double X, double Y, double *M, double *MX, double *MY, double *MXY)
 {
-    double rho = fhypot(X, Y), E = exp(-Y), l = log(0.5 * (Y + rho));
-    double ir = 1.0 / rho, ir3 = ir * ir * ir;
+    double rho = fhypot(X, Y), l = log(0.5 * (Y + rho));
+    double ir = 1.0 / rho;
+    /* p = sum_{k<=8} (-Y)^k / k! and p' = -sum_{k<=7} (-Y)^k / k! by Horner */
+    static const double inv[7] = {1.0, 1.0 / 2.0, 1.0 / 3.0, 1.0 / 4.0, 1.0 / 5.0, 1.0 / 6.0, 1.0 / 7.0};
+    double pd = 1.0, p;
+    for (int k = 6; k >= 0; k--) pd = 1.0 - Y * inv[k] * pd;
+    p = pd + (Y * Y) * (Y * Y) * (Y * Y) * (Y * Y) / 40320.0;
+    pd = -pd;
     double lam = l + GF_EULER_GAMMA + rho + 0.25 * (Y * rho - X * X * l);
     /* X/(rho (Y + rho)) without cancellation */
     double q = X / (rho * (Y + rho));
     double lx = q + X * ir + 0.25 * (Y * X * ir - 2.0 * X * l - X * X * q);
     double ly = ir + Y * ir + 0.25 * (rho + Y * Y * ir - X * X * ir);
-    double lxy = -X * ir3 - X * Y * ir3 - 0.5 * X * Y * Y * ir3;
-    *M = E * lam;
-    *MX = E * lx;
-    *MY = E * (ly - lam);
-    *MXY = E * (lxy - lx);
+    *M = p * lam;
+    *MX = p * lx;
+    *MY = pd * lam + p * ly;
+    if (MXY) {
+        double ir3 = ir * ir * ir, lxy = -X * ir3 - X * Y * ir3 - 0.5 * X * Y * Y * ir3;
+        *MXY = pd * lx + p * lxy;
+    }
 }
 
 /* the L-table entries at one node (X, Y) from L, L_X (L_Y = -L - 1/rho, L_XY = -L_X + X/rho^3) */
@@ -888,8 +898,8 @@ static int finite_tables(const gf_green *g, double R, double z, double zeta, int
     gf_green_cell_eval_k(&cF, 0, &fF, &fFR, &fFs);
     double c1 = full ? g->rank[1].coef : 0.0, cP = g->cP, cD = g->cD;
     if (lmode == 1) {
-        double M, MX, MY, MXY;
-        lambda_part(cP * R, cP * t, &M, &MX, &MY, &MXY);
+        double M, MX, MY;
+        lambda_part(cP * R, cP * t, &M, &MX, &MY, NULL);
         wr -= cD * M;
         wRr -= cD * cP * MX;
         wtr -= cD * cP * MY;
