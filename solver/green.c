@@ -88,6 +88,9 @@ struct gf_green {
     int jn;             /* finite depth with tables: nodes of the J0, J1 table in x = k0 R */
     double jinv;        /* inverse node spacing (-) */
     double *jtab;       /* [jn][4] J0, J1 and their x-derivatives -J1, J0 - J1/x */
+    int pn;             /* finite K, k0 h <= 100: nodes of the depth factors, z = -h + i / pinv */
+    double pinv;        /* inverse node spacing (1/m) */
+    double *ptab;       /* [pn][2] A(z), B(z) (1/m^(1/2)), see build_depth_factors */
     double gl_x[GL_N], gl_w[GL_N]; /* Gauss-Legendre rule on [-1, 1] */
     int cap;                       /* allocated nodes */
 };
@@ -612,9 +615,56 @@ static inline void bessel_j01(const gf_green *g, double x, double *J0, double *J
  * exactly (not tabulated: its gradient then vanishes on the bed exactly and is as accurate as J0, J1):
  * imaginary parts of the term, of d/dR and of d/dz. Overflow-free scaled form
  * C0 cosh a cosh b = k0^2 e^{k0 (z+zeta)} (1 + e^{-2a})(1 + e^{-2b}) / pden. */
+/* C0 cosh k0(z+h) cosh k0(zeta+h) = A(z) A(zeta) with A(z) = k0 e^{k0 z} (1 + e^{-2 k0 (z+h)}) / sqrt(pden),
+ * and its z-derivative k0 B(z) A(zeta), B(z) = k0 e^{k0 z} (1 - e^{-2 k0 (z+h)}) / sqrt(pden); A' = k0 B and
+ * B' = k0 A, so cubic Hermite interpolation of both from their nodes needs no other data. Spacing
+ * 0.005 / k0: error (k0 dz)^4 / 384 < 2e-12 relative. Only for k0 h <= 100 (at most 20001 nodes). */
+static int build_depth_factors(gf_green *g, gf_error *err)
+{
+    double k0 = g->k0, h = g->h;
+    if (!(k0 * h <= 100.0)) return GF_OK;
+    int n = (int)ceil(k0 * h / 0.005 - 1e-9);
+    if (n < 64) n = 64;
+    g->ptab = gf_malloc((size_t)(n + 1) * 2, sizeof *g->ptab, err);
+    if (!g->ptab) return err->code;
+    double sq = 1.0 / sqrt(g->pden);
+    for (int i = 0; i <= n; i++) {
+        double z = -h + h * i / n, e = exp(k0 * z), m = exp(-2.0 * k0 * (z + h));
+        g->ptab[2 * i] = k0 * e * (1.0 + m) * sq;
+        g->ptab[2 * i + 1] = k0 * e * (1.0 - m) * sq;
+    }
+    g->pn = n + 1;
+    g->pinv = n / h;
+    return GF_OK;
+}
+
+/* A(z) and B(z) from the table (z in [-h, 0]) */
+static inline void depth_factors(const gf_green *g, double z, double *A, double *B)
+{
+    double p = (z + g->h) * g->pinv;
+    int i = p > 0.0 ? (int)p : 0;
+    if (i > g->pn - 2) i = g->pn - 2;
+    double u = p - i, u2 = u * u, hk = g->k0 / g->pinv; /* derivative data scaled to the cell: k0 dz */
+    double h1 = u2 * (3.0 - 2.0 * u), g0 = u * (1.0 - u) * (1.0 - u) * hk, g1 = u2 * (u - 1.0) * hk;
+    const double *a = g->ptab + 2 * i, *b = a + 2;
+    *A = a[0] + h1 * (b[0] - a[0]) + g0 * a[1] + g1 * b[1];
+    *B = a[1] + h1 * (b[1] - a[1]) + g0 * a[0] + g1 * b[0];
+}
+
 static void prop_term(const gf_green *g, double R, double z, double zeta, double *wi, double *wRi, double *wzi)
 {
     double k0 = g->k0, h = g->h, E, ea, eb;
+    if (g->ptab) {
+        double Az, Bz, Aq, Bq, J0, J1;
+        depth_factors(g, z, &Az, &Bz);
+        depth_factors(g, zeta, &Aq, &Bq);
+        bessel_j01(g, k0 * R, &J0, &J1);
+        double cc = Az * Aq;
+        *wi = -2.0 * M_PI * cc * J0;
+        *wRi = 2.0 * M_PI * cc * k0 * J1;
+        *wzi = -2.0 * M_PI * k0 * Bz * Aq * J0;
+        return;
+    }
     if (k0 * h < 150.0) {
         /* two exponentials: e^{-2 k0 (z+h)} = e^{-2 k0 h} e^{-2 k0 z} (no underflow of E^2 >= e^{-4 k0 h}) */
         double ez = exp(k0 * z), ezeta = exp(k0 * zeta);
@@ -768,7 +818,7 @@ static int build_tables(gf_green *g, gf_error *err)
         /* S into the L tables (their grids refine tS's, so this is exact: a bicubic Hermite
          * interpolant reproduces S's interpolant, bicubic on each finer cell) */
         if ((rc = gf_green_table_add_to(&g->tS, &g->tN, err)) || (rc = gf_green_table_add_to(&g->tS, &g->tL, err))) return rc;
-        if ((rc = build_bessel_j(g, err))) return rc;
+        if ((rc = build_bessel_j(g, err)) || (rc = build_depth_factors(g, err))) return rc;
     }
     if (g->kind == KIND_ZERO) {
         /* the R-independent regularisation of the k rule */
@@ -788,28 +838,29 @@ static void wave_tables(const gf_green *g, double R, double t, double s2, double
     /* real and imaginary parts of W, dW/dR, dW/dt (t = -(z+zeta)) and dW/ds2 */
     double wr = 0.0, wi = 0.0, wRr = 0.0, wRi = 0.0, wtr = 0.0, wti = 0.0, wsr = 0.0, wsi = 0.0;
     /* locate every table first (their cache misses overlap), then interpolate */
-    gf_green_cell cL, cS, cF;
+    gf_green_cell cL = {0}, cS = {0}, cF = {0};
     int lmode = 0; /* 0: none, 1: near table, 2: far table, 3: beyond the tables */
     double s = fabs(s2);
     if (g->kind == KIND_FINITE) {
         if (R < g->RN && t < g->tN_) {
             lmode = 1;
-            gf_green_table_locate(&g->tN, R, t, &cL);
+            gf_green_locate_inline(&g->tN, R, t, &cL);
         } else if (R <= g->RL && t <= g->TL) {
             lmode = 2;
-            gf_green_table_locate(&g->tL, R, t, &cL);
+            gf_green_locate_inline(&g->tL, R, t, &cL);
         } else {
             lmode = 3;
         }
     }
     if (!g->deep) {
-        gf_green_table_locate(&g->tS, R, t, &cS);
-        gf_green_table_locate(&g->tF, R, s, &cF);
+        gf_green_locate_inline(&g->tS, R, t, &cS);
+        gf_green_locate_inline(&g->tF, R, s, &cF);
     }
     double cP = g->cP, cD = g->cD;
     if (lmode == 1) {
         double f[2], fr[2], ft[2], M, MX, MY, MXY;
-        gf_green_cell_eval(&cL, f, fr, ft);
+        gf_green_cell_eval_k(&cL, 0, &f[0], &fr[0], &ft[0]);
+        if (g->deep) gf_green_cell_eval_k(&cL, 1, &f[1], &fr[1], &ft[1]);
         lambda_part(cP * R, cP * t, &M, &MX, &MY, &MXY);
         wr += f[0] - cD * M;
         wRr += fr[0] - cD * cP * MX;
@@ -821,7 +872,8 @@ static void wave_tables(const gf_green *g, double R, double t, double s2, double
         }
     } else if (lmode == 2) {
         double f[2], fr[2], ft[2];
-        gf_green_cell_eval(&cL, f, fr, ft);
+        gf_green_cell_eval_k(&cL, 0, &f[0], &fr[0], &ft[0]);
+        if (g->deep) gf_green_cell_eval_k(&cL, 1, &f[1], &fr[1], &ft[1]);
         double r1 = fhypot(R, t), c = cD / cP, ir1 = 1.0 / r1, ir3 = ir1 * ir1 * ir1;
         wr += f[0] - c * ir1;
         wRr += fr[0] + c * R * ir3;
@@ -1063,6 +1115,7 @@ void gf_green_free(gf_green **g)
     free((*g)->wq);
     free((*g)->mq);
     free((*g)->jtab);
+    free((*g)->ptab);
     gf_green_table_free(&(*g)->tS);
     gf_green_table_free(&(*g)->tF);
     gf_green_table_free(&(*g)->tL);
@@ -1318,7 +1371,7 @@ int gf_green_eval(const gf_green *g, const double x[3], const double xi[3], int 
     double dx = x[0] - xi[0], dy = x[1] - xi[1], R = fhypot(dx, dy), Z = z + zeta;
     double rankdz[3] = {z - zeta, Z, Z + 2.0 * h};
     /* closer than GF_GREEN_COINCIDENT to a singular point counts as on it (1/r^2 must stay finite) */
-    int singular_log = g->kind == KIND_FINITE && fhypot(R, Z) < GF_GREEN_COINCIDENT;
+    int singular_log = g->kind == KIND_FINITE && R * R + Z * Z < GF_GREEN_COINCIDENT * GF_GREEN_COINCIDENT;
     double complex W = 0.0, WR = 0.0, Wz = 0.0;
     if (singular_log) return GF_EINVAL;
     int is_full = 0;
