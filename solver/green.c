@@ -235,8 +235,9 @@ static void prop_P(const gf_green *g, double s, double *P, double *Ps);
  *   e^{Y} L = -[Lambda + O(rho^3 ln rho)],  Lambda = ln((Y+rho)/2) + gamma + rho + (Y rho - X^2 ln((Y+rho)/2))/4.
  * M = p(Y) Lambda and its derivatives M_X, M_Y, M_XY (MXY may be NULL), with p(Y) = sum_{k<=8} (-Y)^k/k!,
  * the Taylor polynomial of e^{-Y}: L + M = O(rho^3 ln rho) + (p - e^{-Y}) Lambda, and p - e^{-Y} = O(Y^9),
- * so the near table's remainder is as smooth as with e^{-Y} Lambda, without an exponential per evaluation. */
-static inline void lambda_part(double X, double Y, double *M, double *MX, double *MY, double *MXY)
+ * so the near table's remainder is as smooth as with e^{-Y} Lambda, without an exponential per evaluation
+ * (finite depth, Y <= 2; with exact = 1, deep water, e^{-Y} itself). */
+static inline void lambda_part(int exact, double X, double Y, double *M, double *MX, double *MY, double *MXY)
 {
     double rho = fhypot(X, Y), l = log(0.5 * (Y + rho));
     double ir = 1.0 / rho;
@@ -246,6 +247,7 @@ static inline void lambda_part(double X, double Y, double *M, double *MX, double
     for (int k = 6; k >= 0; k--) pd = 1.0 - Y * inv[k] * pd;
     p = pd + (Y * Y) * (Y * Y) * (Y * Y) * (Y * Y) / 40320.0;
     pd = -pd;
+    if (exact) p = exp(-Y), pd = -p; /* deep water: its near box reaches Y = 3, where p8 is 2x e^{-Y} */
     double lam = l + GF_EULER_GAMMA + rho + 0.25 * (Y * rho - X * X * l);
     /* X/(rho (Y + rho)) without cancellation */
     double q = X / (rho * (Y + rho));
@@ -281,7 +283,7 @@ static void l_node(const gf_green *g, double X, double Y, double L, double LX, i
     }
     double rho = fhypot(X, Y), LY = -L - 1.0 / rho, LXY = -LX + X / (rho * rho * rho);
     double M, MX, MY, MXY;
-    lambda_part(X, Y, &M, &MX, &MY, &MXY);
+    lambda_part(g->deep, X, Y, &M, &MX, &MY, &MXY);
     node[0] = cD * (L + M);
     node[1] = cD * cP * (LX + MX);
     node[2] = cD * cP * (LY + MY);
@@ -829,96 +831,35 @@ static int build_tables(gf_green *g, gf_error *err)
 }
 
 /* wave part from the tables (R <= R_tab); t = -(z+zeta), s2 = z - zeta */
-/* z (which = 1) or zeta (0) back from t = -(z + zeta) and s2 = z - zeta */
-static inline double zeta_of(double t, double s2, int which) { return which ? 0.5 * (s2 - t) : -0.5 * (s2 + t); }
 
-static void wave_tables(const gf_green *g, double R, double t, double s2, double complex *W, double complex *WR,
+static void wave_tables(const gf_green *g, double R, double t, double complex *W, double complex *WR,
                         double complex *Wz)
 {
-    /* real and imaginary parts of W, dW/dR, dW/dt (t = -(z+zeta)) and dW/ds2 */
-    double wr = 0.0, wi = 0.0, wRr = 0.0, wRi = 0.0, wtr = 0.0, wti = 0.0, wsr = 0.0, wsi = 0.0;
-    /* locate every table first (their cache misses overlap), then interpolate */
-    gf_green_cell cL = {0}, cS = {0}, cF = {0};
-    int lmode = 0; /* 0: none, 1: near table, 2: far table, 3: beyond the tables */
-    double s = fabs(s2);
-    if (g->kind == KIND_FINITE) {
-        if (R < g->RN && t < g->tN_) {
-            lmode = 1;
-            gf_green_locate_inline(&g->tN, R, t, &cL);
-        } else if (R <= g->RL && t <= g->TL) {
-            lmode = 2;
-            gf_green_locate_inline(&g->tL, R, t, &cL);
-        } else {
-            lmode = 3;
-        }
-    }
-    if (!g->deep) {
-        gf_green_locate_inline(&g->tS, R, t, &cS);
-        gf_green_locate_inline(&g->tF, R, s, &cF);
-    }
-    double cP = g->cP, cD = g->cD;
-    if (lmode == 1) {
-        double f[2], fr[2], ft[2], M, MX, MY, MXY;
-        gf_green_cell_eval_k(&cL, 0, &f[0], &fr[0], &ft[0]);
-        if (g->deep) gf_green_cell_eval_k(&cL, 1, &f[1], &fr[1], &ft[1]);
-        lambda_part(cP * R, cP * t, &M, &MX, &MY, &MXY);
-        wr += f[0] - cD * M;
-        wRr += fr[0] - cD * cP * MX;
-        wtr += ft[0] - cD * cP * MY;
-        if (g->deep) {
-            wi += f[1];
-            wRi += fr[1];
-            wti += ft[1];
-        }
-    } else if (lmode == 2) {
-        double f[2], fr[2], ft[2];
-        gf_green_cell_eval_k(&cL, 0, &f[0], &fr[0], &ft[0]);
-        if (g->deep) gf_green_cell_eval_k(&cL, 1, &f[1], &fr[1], &ft[1]);
+    /* deep water (finite depth: finite_tables): the near or the far L table, or L's expansion beyond */
+    double wr = 0.0, wi = 0.0, wRr = 0.0, wRi = 0.0, wtr = 0.0, wti = 0.0, cP = g->cP, cD = g->cD;
+    gf_green_cell cL;
+    if (R < g->RN && t < g->tN_) {
+        double M, MX, MY;
+        gf_green_locate_inline(&g->tN, R, t, &cL);
+        gf_green_cell_eval_k(&cL, 0, &wr, &wRr, &wtr);
+        gf_green_cell_eval_k(&cL, 1, &wi, &wRi, &wti);
+        lambda_part(g->deep, cP * R, cP * t, &M, &MX, &MY, NULL);
+        wr -= cD * M;
+        wRr -= cD * cP * MX;
+        wtr -= cD * cP * MY;
+    } else {
+        gf_green_locate_inline(&g->tL, R, t, &cL);
+        gf_green_cell_eval_k(&cL, 0, &wr, &wRr, &wtr);
+        gf_green_cell_eval_k(&cL, 1, &wi, &wRi, &wti);
         double r1 = fhypot(R, t), c = cD / cP, ir1 = 1.0 / r1, ir3 = ir1 * ir1 * ir1;
-        wr += f[0] - c * ir1;
-        wRr += fr[0] + c * R * ir3;
-        wtr += ft[0] + c * t * ir3;
-        if (g->deep) {
-            wi += f[1];
-            wRi += fr[1];
-            wti += ft[1];
-        }
-    } else if (lmode == 3) {
-        /* beyond the L box (short waves; cP r1 >= 40): the expansion of L */
-        double L, LX, LY;
-        gf_green_deep_L_far(cP * R, cP * t, &L, &LX, &LY);
-        wr += cD * L;
-        wRr += cD * cP * LX;
-        wtr += cD * cP * LY;
+        wr -= c * ir1;
+        wRr += c * R * ir3;
+        wtr += c * t * ir3;
     }
-    if (!g->deep) {
-        double f[2], fr[2], fs[2];
-        limit_image im[2];
-        gf_green_cell_eval(&cS, f, fr, fs);
-        int ni = limit_images(g, 0, im);
-        if (ni) images_add(im, ni, R, t, &f[0], &fr[0], &fs[0], NULL);
-        wr += f[0];
-        wRr += fr[0];
-        wtr += fs[0];
-        gf_green_cell_eval(&cF, f, fr, fs);
-        ni = limit_images(g, 1, im);
-        if (ni) images_add(im, ni, R, s, &f[0], &fr[0], &fs[0], NULL);
-        double sg = s2 < 0 ? -1.0 : 1.0;
-        wr += f[0] + g->zero_const;
-        wRr += fr[0];
-        wsr = sg * fs[0];
-    }
-    double wzi = -wti + wsi;
-    if (!g->deep && g->kind == KIND_FINITE) {
-        double pi, pRi, pzi;
-        prop_term(g, R, zeta_of(t, s2, 1), zeta_of(t, s2, 0), &pi, &pRi, &pzi);
-        wi += pi;
-        wRi += pRi;
-        wzi += pzi;
-    }
+    /* (the caller keeps R <= RL, t <= TL: the L box is the whole deep-water table region) */
     *W = CMPLX(wr, wi);
     *WR = CMPLX(wRr, wRi);
-    *Wz = CMPLX(-wtr + wsr, wzi);
+    *Wz = CMPLX(-wtr, -wti);
 }
 
 /* Finite depth from the tables (R < R_john): the wave part W(R, z, zeta) with dW/dR and dW/dz, and
@@ -951,7 +892,7 @@ static int finite_tables(const gf_green *g, double R, double z, double zeta, int
     double c1 = full ? g->rank[1].coef : 0.0, cP = g->cP, cD = g->cD;
     if (lmode == 1) {
         double M, MX, MY;
-        lambda_part(cP * R, cP * t, &M, &MX, &MY, NULL);
+        lambda_part(g->deep, cP * R, cP * t, &M, &MX, &MY, NULL);
         wr -= cD * M;
         wRr -= cD * cP * MX;
         wtr -= cD * cP * MY;
@@ -1286,7 +1227,7 @@ static int wave_part(const gf_green *g, double R, double z, double zeta, int par
             return GF_OK;
         }
         if (g->use_tables && R <= g->R_tab && -Z <= g->t_tab) {
-            wave_tables(g, R, -Z, z - zeta, W, WR, Wz);
+            wave_tables(g, R, -Z, W, WR, Wz);
             return 0;
         }
         double K = g->K, L, LX, LY;
@@ -1323,8 +1264,8 @@ static int wave_part(const gf_green *g, double R, double z, double zeta, int par
         *Wz = wz;
         return 0;
     }
-    if (g->use_tables) {
-        wave_tables(g, R, -Z, s2, W, WR, Wz);
+    if (g->use_tables) { /* (gf_green_eval calls finite_tables itself) */
+        finite_tables(g, R, z, zeta, 0, W, WR, Wz);
         return 0;
     }
     double T, TR, T1, T2;

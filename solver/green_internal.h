@@ -61,9 +61,8 @@ int gf_green_grid_build_bp(gf_green_grid *g, double lo, double hi, double dmin, 
 void gf_green_grid_free(gf_green_grid *g);
 int gf_green_table_alloc(gf_green_table *t, int ncomp, gf_error *err);
 void gf_green_table_free(gf_green_table *t);
-void gf_green_table_eval(const gf_green_table *t, double x, double y, double *f, double *fx, double *fy);
 
-/* A located cell of a table (gf_green_table_locate prefetches its node data; gf_green_cell_eval
+/* A located cell of a table (gf_green_locate_inline prefetches its node data; gf_green_cell_eval_k
  * interpolates): split so that the lookups of several tables overlap their memory latency. */
 typedef struct gf_green_cell {
     const double *p0, *p1; /* node data of the cell's corners (x_a, .) and (x_{a+1}, .) */
@@ -72,14 +71,9 @@ typedef struct gf_green_cell {
     double ihx, ihy;       /* their inverses */
     int nc;                /* components */
 } gf_green_cell;
-void gf_green_table_locate(const gf_green_table *t, double x, double y, gf_green_cell *c);
-void gf_green_cell_eval(const gf_green_cell *c, double *f, double *fx, double *fy);
 
 /* A grid through given nodes (x[n], increasing; the grid takes ownership of x, also on failure). */
 int gf_green_grid_from_nodes(gf_green_grid *g, double *x, int n, gf_error *err);
-/* f, f_x, f_y, f_xy of component 0 of a table's interpolant at (x, y) (to carry one table's
- * interpolant exactly onto a finer grid that contains its nodes) */
-void gf_green_table_eval_all(const gf_green_table *t, double x, double y, double out[4]);
 /* dst += src's interpolant (component 0 of each; f, f_x, f_y, f_xy) at every node of dst, with the
  * basis weights computed once per grid line */
 int gf_green_table_add_to(const gf_green_table *src, gf_green_table *dst, gf_error *err);

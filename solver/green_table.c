@@ -108,7 +108,6 @@ int gf_green_grid_build_bp(gf_green_grid *g, double lo, double hi, double dmin, 
     return GF_OK;
 }
 
-static inline int grid_cell(const gf_green_grid *g, double v) { return gf_green_grid_cell(g, v); }
 
 int gf_green_table_alloc(gf_green_table *t, int ncomp, gf_error *err)
 {
@@ -127,66 +126,8 @@ void gf_green_table_free(gf_green_table *t)
     gf_green_grid_free(&t->gy);
 }
 
-/* Find the cell of (x, y) and prefetch its two rows of node data (the lookups are memory-bound:
- * locating every table of an evaluation first lets their cache misses overlap). */
-void gf_green_table_locate(const gf_green_table *t, double x, double y, gf_green_cell *c)
-{
-    int a = grid_cell(&t->gx, x), b = grid_cell(&t->gy, y), nc = t->ncomp, ny = t->gy.n;
-    double x0 = t->gx.x[a], hx = t->gx.x[a + 1] - x0, y0 = t->gy.x[b], hy = t->gy.x[b + 1] - y0;
-    size_t stride = 4 * (size_t)nc;
-    c->p0 = t->v + ((size_t)a * ny + b) * stride;
-    c->p1 = c->p0 + (size_t)ny * stride;
-    c->ihx = t->gx.ih[a];
-    c->ihy = t->gy.ih[b];
-    c->u = (x - x0) * c->ihx;
-    c->v = (y - y0) * c->ihy;
-    c->hx = hx;
-    c->hy = hy;
-    c->nc = nc;
-    for (size_t k = 0; k < 2 * stride; k += 8) {
-        __builtin_prefetch(c->p0 + k);
-        __builtin_prefetch(c->p1 + k);
-    }
-    __builtin_prefetch(c->p0 + 2 * stride - 1);
-    __builtin_prefetch(c->p1 + 2 * stride - 1);
-}
 
-/* f, f_x, f_y of each component in a located cell */
-void gf_green_cell_eval(const gf_green_cell *c, double *f, double *fx, double *fy)
-{
-    double u = c->u, v = c->v, hx = c->hx, hy = c->hy, ihx = c->ihx, ihy = c->ihy;
-    int nc = c->nc;
-    double u2 = u * u, u3 = u2 * u, v2 = v * v, v3 = v2 * v;
-    double h0u = 2 * u3 - 3 * u2 + 1, h1u = 1 - h0u, g0u = (u3 - 2 * u2 + u) * hx, g1u = (u3 - u2) * hx;
-    double dh0u = (6 * u2 - 6 * u) * ihx, dh1u = -dh0u, dg0u = 3 * u2 - 4 * u + 1, dg1u = 3 * u2 - 2 * u;
-    double h0v = 2 * v3 - 3 * v2 + 1, h1v = 1 - h0v, g0v = (v3 - 2 * v2 + v) * hy, g1v = (v3 - v2) * hy;
-    double dh0v = (6 * v2 - 6 * v) * ihy, dh1v = -dh0v, dg0v = 3 * v2 - 4 * v + 1, dg1v = 3 * v2 - 2 * v;
-    /* the u-direction first: per corner row b (0, 1) the combinations of (f, f_x) and (f_y, f_xy) */
-    size_t stride = 4 * (size_t)nc;
-    for (int k = 0; k < nc; k++) {
-        const double *a0 = c->p0 + 4 * k, *a1 = c->p0 + stride + 4 * k, *b0 = c->p1 + 4 * k, *b1 = c->p1 + stride + 4 * k;
-        /* value and x-derivative along u at v-nodes 0 (a0 -> b0) and 1 (a1 -> b1), for f and f_y */
-        double F0 = h0u * a0[0] + g0u * a0[1] + h1u * b0[0] + g1u * b0[1];
-        double F1 = h0u * a1[0] + g0u * a1[1] + h1u * b1[0] + g1u * b1[1];
-        double Y0 = h0u * a0[2] + g0u * a0[3] + h1u * b0[2] + g1u * b0[3];
-        double Y1 = h0u * a1[2] + g0u * a1[3] + h1u * b1[2] + g1u * b1[3];
-        double X0 = dh0u * a0[0] + dg0u * a0[1] + dh1u * b0[0] + dg1u * b0[1];
-        double X1 = dh0u * a1[0] + dg0u * a1[1] + dh1u * b1[0] + dg1u * b1[1];
-        double XY0 = dh0u * a0[2] + dg0u * a0[3] + dh1u * b0[2] + dg1u * b0[3];
-        double XY1 = dh0u * a1[2] + dg0u * a1[3] + dh1u * b1[2] + dg1u * b1[3];
-        f[k] = h0v * F0 + g0v * Y0 + h1v * F1 + g1v * Y1;
-        fx[k] = h0v * X0 + g0v * XY0 + h1v * X1 + g1v * XY1;
-        fy[k] = dh0v * F0 + dg0v * Y0 + dh1v * F1 + dg1v * Y1;
-    }
-}
 
-/* f, f_x, f_y of each component at (x, y) */
-void gf_green_table_eval(const gf_green_table *t, double x, double y, double *f, double *fx, double *fy)
-{
-    gf_green_cell c;
-    gf_green_table_locate(t, x, y, &c);
-    gf_green_cell_eval(&c, f, fx, fy);
-}
 
 int gf_green_grid_from_nodes(gf_green_grid *g, double *x, int n, gf_error *err)
 {
@@ -226,33 +167,6 @@ int gf_green_grid_from_nodes(gf_green_grid *g, double *x, int n, gf_error *err)
     return GF_OK;
 }
 
-void gf_green_table_eval_all(const gf_green_table *t, double x, double y, double out[4])
-{
-    gf_green_cell c;
-    gf_green_table_locate(t, x, y, &c);
-    double u = c.u, v = c.v, hx = c.hx, hy = c.hy, ihx = c.ihx, ihy = c.ihy;
-    double u2 = u * u, u3 = u2 * u, v2 = v * v, v3 = v2 * v;
-    /* basis values (index 0) and derivatives (index 1) for the four node data of each direction */
-    double bu[2][4] = {{2 * u3 - 3 * u2 + 1, (u3 - 2 * u2 + u) * hx, -2 * u3 + 3 * u2, (u3 - u2) * hx},
-                       {(6 * u2 - 6 * u) * ihx, 3 * u2 - 4 * u + 1, (-6 * u2 + 6 * u) * ihx, 3 * u2 - 2 * u}};
-    double bv[2][4] = {{2 * v3 - 3 * v2 + 1, (v3 - 2 * v2 + v) * hy, -2 * v3 + 3 * v2, (v3 - v2) * hy},
-                       {(6 * v2 - 6 * v) * ihy, 3 * v2 - 4 * v + 1, (-6 * v2 + 6 * v) * ihy, 3 * v2 - 2 * v}};
-    size_t stride = 4 * (size_t)c.nc;
-    /* corner data: x-node i (p0, p1), y-node j (offset j * stride); entries f, f_x, f_y, f_xy */
-    const double *q[2][2] = {{c.p0, c.p0 + stride}, {c.p1, c.p1 + stride}};
-    for (int dx = 0; dx < 2; dx++)
-        for (int dy = 0; dy < 2; dy++) {
-            double s = 0.0;
-            for (int i = 0; i < 2; i++)
-                for (int j = 0; j < 2; j++) {
-                    const double *p = q[i][j];
-                    /* u-basis index 2i (value) or 2i + 1 (x-derivative data); v likewise */
-                    s += bu[dx][2 * i] * (bv[dy][2 * j] * p[0] + bv[dy][2 * j + 1] * p[2]) +
-                         bu[dx][2 * i + 1] * (bv[dy][2 * j] * p[1] + bv[dy][2 * j + 1] * p[3]);
-                }
-            out[2 * dy + dx] = s;
-        }
-}
 
 /* Hermite basis of one direction at v in cell c of grid g: value (row 0) and derivative (row 1)
  * weights of the node data (f at x_c, f' at x_c, f at x_c+1, f' at x_c+1) */
