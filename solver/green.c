@@ -434,8 +434,8 @@ static int fill_k_tables(gf_green *g, gf_error *err)
     int nk = g->nk;
     gf_green_table *tS = &g->tS, *tF = &g->tF;
     int nr = tS->gx.n, nt = tS->gy.n, ns = tF->gy.n;
-    double *J = gf_malloc((size_t)nr * nk, sizeof *J, err), *JR = gf_malloc((size_t)nr * nk, sizeof *JR, err);
-    double *C1 = gf_malloc((size_t)nk * nt * 2, sizeof *C1, err), *C2 = gf_malloc((size_t)nk * ns * 2, sizeof *C2, err);
+    double *J = gf_green_big_calloc((size_t)nr * nk, sizeof *J, err), *JR = gf_green_big_calloc((size_t)nr * nk, sizeof *JR, err);
+    double *C1 = gf_green_big_calloc((size_t)nk * nt * 2, sizeof *C1, err), *C2 = gf_green_big_calloc((size_t)nk * ns * 2, sizeof *C2, err);
     if (!J || !JR || !C1 || !C2) {
         free(J);
         free(JR);
@@ -482,8 +482,8 @@ static int fill_k_tables(gf_green *g, gf_error *err)
      * over i in increasing order by one thread (not BLAS, whose results change with its thread
      * count): the same numbers with any number of threads. */
     int ncol = 2 * nt + 2 * ns, nq = (ncol + 3) / 4, nab = (nr + 1) / 2;
-    double *Bq = gf_calloc((size_t)nq * nk * 4, sizeof *Bq, err);
-    double *Aq = gf_calloc((size_t)nab * nk * 4, sizeof *Aq, err);
+    double *Bq = gf_green_big_calloc((size_t)nq * nk * 4, sizeof *Bq, err);
+    double *Aq = gf_green_big_calloc((size_t)nab * nk * 4, sizeof *Aq, err);
     if (!Bq || !Aq) {
         free(Bq);
         free(Aq);

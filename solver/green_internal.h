@@ -32,6 +32,8 @@ void gf_green_k01_many(const gf_green_kfit *f, int n, const double *x, double *K
 /* Gauss-Legendre nodes and weights on [-1, 1] for n points (n <= 64). */
 void gf_green_gauss_legendre(int n, double *x, double *w);
 
+#include <stddef.h>
+
 #include "solver/status.h"
 
 /* A graded 1-D grid with O(1) cell lookup. */
@@ -60,6 +62,8 @@ int gf_green_grid_build_bp(gf_green_grid *g, double lo, double hi, double dmin, 
                            double xfine, double dcoarse, double xb, int maxnodes, gf_error *err);
 void gf_green_grid_free(gf_green_grid *g);
 int gf_green_table_alloc(gf_green_table *t, int ncomp, gf_error *err);
+/* zeroed n * size bytes, huge-page backed from 2 MiB on where the system offers it; release with free() */
+void *gf_green_big_calloc(size_t n, size_t size, gf_error *err);
 void gf_green_table_free(gf_green_table *t);
 
 /* A located cell of a table (gf_green_locate_inline prefetches its node data; gf_green_cell_eval_k

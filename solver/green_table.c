@@ -5,7 +5,9 @@
  * exact for bicubic polynomials; error O(h^4 f'''')) is evaluated with its derivatives. */
 #include <math.h>
 #include <stdlib.h>
+#include <stdint.h>
 #include <string.h>
+#include <sys/mman.h>
 
 #include "solver/green_internal.h"
 
@@ -109,12 +111,40 @@ int gf_green_grid_build_bp(gf_green_grid *g, double lo, double hi, double dmin, 
 }
 
 
+/* Zeroed memory for the big per-frequency arrays (free with free()). From 2 MiB on it is aligned to
+ * 2 MiB and advised for transparent huge pages: on the virtual machines measured, first-touch page
+ * faults cost 0.1-0.17 s per 35 MB of 4 KiB pages (most of a set-up) against 0.003 s with 2 MiB pages,
+ * and the random lookups of a 20 MB table then miss the TLB far less. Without THP it is plain memory. */
+void *gf_green_big_calloc(size_t n, size_t size, gf_error *err)
+{
+    if (size && n > SIZE_MAX / size) {
+        GF_ERROR(err, GF_ENOMEM, "green: array of %zu x %zu bytes", n, size);
+        return NULL;
+    }
+    size_t bytes = n * size, huge = (size_t)2 << 20;
+    void *p = NULL;
+#ifdef MADV_HUGEPAGE
+    if (bytes >= huge) {
+        size_t rounded = (bytes + huge - 1) / huge * huge;
+        p = aligned_alloc(huge, rounded);
+        if (p) {
+            (void)madvise(p, rounded, MADV_HUGEPAGE); /* advice only: failure leaves ordinary pages */
+            memset(p, 0, rounded);
+            return p;
+        }
+    }
+#endif
+    p = calloc(n ? n : 1, size ? size : 1);
+    if (!p) GF_ERROR(err, GF_ENOMEM, "green: array of %zu bytes", bytes);
+    return p;
+}
+
 int gf_green_table_alloc(gf_green_table *t, int ncomp, gf_error *err)
 {
     t->ncomp = ncomp;
     size_t n = (size_t)t->gx.n * t->gy.n * 4 * ncomp;
-    t->v = calloc(n, sizeof *t->v);
-    if (!t->v) return GF_ERROR(err, GF_ENOMEM, "green: table of %zu values", n);
+    t->v = gf_green_big_calloc(n, sizeof *t->v, err);
+    if (!t->v) return err ? err->code : GF_ENOMEM;
     return GF_OK;
 }
 
