@@ -19,8 +19,11 @@
  *   2K e^{-20}, and the subtraction uses the pole k0 instead: 1/r1 + (K + k0) L(k0 R, -k0 (z+zeta)).
  *   S, F and L are tabulated per frequency (bicubic Hermite, solver/green_table.c); L only over
  *   cP R <= 60, cP t <= 40, beyond which its large-distance expansion is exact to rounding.
- *   The nearest images of the source (K = 0, inf and short waves) are taken out of S and F
- *   analytically; the propagating term -2 pi i C0 cosh cosh J0(k0 R) is evaluated exactly.
+ *   The L grids refine the S grid, so S's interpolant is added to the L nodes exactly and one
+ *   (R, t) lookup serves S + L; an evaluation is two table lookups, (R, t) and (R, s).
+ *   The nearest images of the source (K = 0, inf; for 0 < K < inf the one h from F's domain) are
+ *   taken out of S and F analytically; the propagating term -2 pi i C0 cosh cosh J0(k0 R) is evaluated
+ *   from exact factors (1-D tables of J0, J1 and of the depth factors, cubic Hermite, ~1e-11).
  * K = 0 and K = inf use the limits of the integrands (see green.h for the K = 0 constant), with the
  *   same tables; John's series (with Chebyshev K0, K1) for R >= 4h in every case. */
 #include "solver/green.h"

@@ -28,8 +28,10 @@
  * bicubic Hermite tables of the smooth remainders (the wavenumber integrals after the deep-water
  * asymptote is taken out, from a fixed Gauss rule; and the deep-water function L with its
  * logarithmic singularity at the free-surface image subtracted analytically), built in
- * gf_green_alloc, also for K = 0 and K = inf (the limits of the integrands, with the nearest source
- * images taken out analytically) and for short waves (the L table then covers k0 R <= 60,
+ * gf_green_alloc (one (R, z + zeta) table holding the integral's part in s1 and L together, one
+ * (R, |z - zeta|) table for the part in s2: two lookups per evaluation), also for K = 0 and K = inf
+ * (the limits of the integrands, with the nearest source images taken out analytically) and for
+ * short waves (the L table then covers k0 R <= 60,
  * k0 |z + zeta| <= 40 and L's large-distance expansion serves beyond). Should a grid ever exceed the
  * set-up budget, direct evaluation of the same integrals (exact to rounding, ~40 us) is the fallback.
  *

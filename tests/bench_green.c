@@ -39,8 +39,9 @@ int main(void)
         if (i % 5 == 0) x[i][2] = 0.0; /* waterline panels */
     }
     /* period 0 stands for w = inf (K = inf), -1 for w = 0 (K = 0): the BEM's two limits; 0.9 s is a
-     * short wave (K h = 80 at h = 16 m), outside the ship's range and not in the means */
-    const double periods[] = {2.0, 2.5, 3.0, 4.0, 5.0, 6.0, 8.0, 10.0, 14.0, 20.0, 0.0, -1.0, 0.9};
+     * short wave (K h = 80 at h = 16 m), outside the ship's range and not in the means; 2.55 s is
+     * K h = 9.9 at h = 16 m, the largest set-up (two poles, the finest S grid) */
+    const double periods[] = {2.0, 2.5, 3.0, 4.0, 5.0, 6.0, 8.0, 10.0, 14.0, 20.0, 0.0, -1.0, 0.9, 2.55};
     const int nper = 10, nall = (int)(sizeof periods / sizeof periods[0]);
     const double depths[2] = {16.0, INFINITY};
     printf("bench_green: %d evaluations of G + grad G per frequency, one thread; ship-mesh points (R <= 50 m, depth 0-6 m)\n", n);
@@ -69,9 +70,12 @@ int main(void)
             if (p < nper)
                 printf("  %8.1f   %9.5f   %10.4f   %8.1f   (set-up wall %.3f s; checksum %.3g)\n", periods[p], K, su, ns,
                        w1 - w0, creal(acc));
+            else if (periods[p] > 0.0)
+                printf("  T %4.2f s   %9.5f   %10.4f   %8.1f   (set-up wall %.3f s; checksum %.3g)\n", periods[p], K, su, ns,
+                       w1 - w0, creal(acc));
             else
-                printf("  %s   %9g   %10.4f   %8.1f   (set-up wall %.3f s; checksum %.3g)\n",
-                       isinf(K) ? "K = inf " : (K == 0.0 ? "K = 0   " : "T 0.9 s "), K, su, ns, w1 - w0, creal(acc));
+                printf("  %s   %9g   %10.4f   %8.1f   (set-up wall %.3f s; checksum %.3g)\n", isinf(K) ? "K = inf " : "K = 0   ",
+                       K, su, ns, w1 - w0, creal(acc));
             gf_green_free(&g);
             if (p >= nper) continue;
             sum_ns += ns;
