@@ -9,7 +9,8 @@
  * is meaningless; there an absolute floor at the rounding level of the terms that cancel applies:
  * 1e-12 sum_k |c_k|/r_k for G and 1e-12 sum_k |c_k|/r_k^2 for the gradient (Rankine terms c_k/r_k).
  *
- * Points per regime: GF_GREEN_POINTS (default 240; eight regimes, about 2000 points). */
+ * Points per regime: GF_GREEN_POINTS (default 240; eight regimes, about 2000 points).
+ * GF_GREEN_FLOOR_DETAILS=1 prints every gradient that passes only by the floor. */
 #include "tests/support/test_support.h"
 
 #include <complex.h>
@@ -89,6 +90,10 @@ static void compare_point(const gf_green *g, const double x[3], const double xi[
         st->floor_g = fmax(st->floor_g, (eg - 1e-6 * cabs(Gr)) / fg);
     }
     if (ed > 1e-5 * gradnorm(dGr)) {
+        if (getenv("GF_GREEN_FLOOR_DETAILS"))
+            print_message("floor-only gradient: h %.4g K %.4g R %.3e z %.9g zeta %.9g: |grad ref| %.3e, error %.3e "
+                          "(relative %.2e; %.2e of the Rankine gradient scale)\n",
+                          h, K, R, x[2], xi[2], gradnorm(dGr), ed, rel_d, ed / sd);
         st->nfloor_d++;
         st->floor_d = fmax(st->floor_d, (ed - 1e-5 * gradnorm(dGr)) / fd);
     }
