@@ -1299,6 +1299,36 @@ static int wave_part(const gf_green *g, double R, double z, double zeta, int par
 int gf_green_eval(const gf_green *g, const double x[3], const double xi[3], int part, double complex *G,
                   double complex dG[3])
 {
+    /* The common case first: finite depth from the tables, the source strictly inside the layer and
+     * the field point inside or on the free surface (no clamping; of the boundary identities below
+     * only the free-surface one applies), finite coordinates. */
+    double fz = x[2], fzeta = xi[2], fdx = x[0] - xi[0], fdy = x[1] - xi[1];
+    if (g->use_tables && !g->deep && fz <= 0.0 && fzeta < 0.0 && fz > -g->h && fzeta > -g->h && fabs(fdx) < 1e150 &&
+        fabs(fdy) < 1e150) {
+        double R2 = fdx * fdx + fdy * fdy, R = sqrt(R2), Z = fz + fzeta;
+        if (R < g->R_john && !(g->kind == KIND_FINITE && R2 + Z * Z < GF_GREEN_COINCIDENT * GF_GREEN_COINCIDENT)) {
+            double complex W, WR, Wz;
+            if (finite_tables(g, R, fz, fzeta, part == GF_GREEN_FULL, &W, &WR, &Wz)) {
+                *G = 0.0;
+                if (dG) dG[0] = dG[1] = dG[2] = 0.0;
+                return GF_EINVAL;
+            }
+            if (fz == 0.0 && part == GF_GREEN_FULL) {
+                /* on the free surface exactly (as below): dG/dz = K G; K = 0: 0; K = inf: G = 0 */
+                if (g->kind == KIND_FINITE) Wz = g->K * W;
+                else if (g->kind == KIND_ZERO) Wz = 0.0;
+                else W = WR = 0.0;
+            }
+            *G = W;
+            if (dG) {
+                double iR = R > 0.0 ? 1.0 / R : 0.0;
+                dG[0] = WR * (fdx * iR);
+                dG[1] = WR * (fdy * iR);
+                dG[2] = Wz;
+            }
+            return GF_OK;
+        }
+    }
     *G = 0.0;
     if (dG) dG[0] = dG[1] = dG[2] = 0.0;
     for (int i = 0; i < 3; i++)
