@@ -656,7 +656,8 @@ static inline void depth_factors(const gf_green *g, double z, double *A, double 
     *B = a[1] + h1 * (b[1] - a[1]) + g0 * a[0] + g1 * b[0];
 }
 
-static void prop_term(const gf_green *g, double R, double z, double zeta, double *wi, double *wRi, double *wzi)
+static inline void prop_term(const gf_green *g, double R, double z, double zeta, double *wi, double *wRi, double *wzi,
+                      double *wqi)
 {
     double k0 = g->k0, h = g->h, E, ea, eb;
     if (g->ptab) {
@@ -668,6 +669,7 @@ static void prop_term(const gf_green *g, double R, double z, double zeta, double
         *wi = -2.0 * M_PI * cc * J0;
         *wRi = 2.0 * M_PI * cc * k0 * J1;
         *wzi = -2.0 * M_PI * k0 * Bz * Aq * J0;
+        if (wqi) *wqi = -2.0 * M_PI * k0 * Az * Bq * J0;
         return;
     }
     if (k0 * h < 150.0) {
@@ -687,6 +689,7 @@ static void prop_term(const gf_green *g, double R, double z, double zeta, double
     *wi = -2.0 * M_PI * cc * J0;
     *wRi = 2.0 * M_PI * cc * k0 * J1;
     *wzi = -2.0 * M_PI * sc * J0;
+    if (wqi) *wqi = -2.0 * M_PI * k0 * k0 * k0 * E * (1.0 + ea) * (1.0 - eb) / g->pden * J0;
 }
 
 #define TABLE_MAX_NODES 800000
@@ -870,7 +873,7 @@ static void wave_tables(const gf_green *g, double R, double t, double complex *W
  * remainder of L (or S alone beyond the L box), and the (R, s) table of F. The 1/r1 term of the far-L
  * split and the free-surface image share one square root. Returns GF_EINVAL on a Rankine singularity. */
 static int finite_tables(const gf_green *g, double R, double z, double zeta, int full, double complex *W,
-                         double complex *WR, double complex *Wz)
+                         double complex *WR, double complex *Wz, double complex *Wq)
 {
     double h = g->h, t = -(z + zeta), s2 = z - zeta, s = fabs(s2), sg = s2 < 0 ? -1.0 : 1.0, R2 = R * R;
     const gf_green_table *tA = &g->tS;
@@ -889,7 +892,7 @@ static int finite_tables(const gf_green *g, double R, double z, double zeta, int
     gf_green_cell cA, cF;
     gf_green_locate_inline(tA, R, t, &cA);
     gf_green_locate_inline(&g->tF, R, s, &cF);
-    double wr, wRr, wtr, fF, fFR, fFs, wzr = 0.0;
+    double wr, wRr, wtr, fF, fFR, fFs, wzr = 0.0, wqr = 0.0;
     gf_green_cell_eval_k(&cA, 0, &wr, &wRr, &wtr);
     gf_green_cell_eval_k(&cF, 0, &fF, &fFR, &fFs);
     double c1 = full ? g->rank[1].coef : 0.0, cP = g->cP, cD = g->cD;
@@ -942,12 +945,15 @@ static int finite_tables(const gf_green *g, double R, double z, double zeta, int
         wr += ir + ir2;
         wRr -= R * (ir3 + ir23);
         wzr = -s2 * ir3 - d2 * ir23;
+        wqr = s2 * ir3 - d2 * ir23;
     }
-    double wi = 0.0, wRi = 0.0, wzi = 0.0;
-    if (g->kind == KIND_FINITE) prop_term(g, R, z, zeta, &wi, &wRi, &wzi);
+    double wi = 0.0, wRi = 0.0, wzi = 0.0, wqi = 0.0;
+    if (g->kind == KIND_FINITE) prop_term(g, R, z, zeta, &wi, &wRi, &wzi, Wq ? &wqi : NULL);
     *W = CMPLX(wr, wi);
     *WR = CMPLX(wRr, wRi);
     *Wz = CMPLX(-wtr + sg * fFs + wzr, wzi);
+    /* d/dzeta: t = -(z + zeta) as for z, s2 = z - zeta with the opposite sign */
+    if (Wq) *Wq = CMPLX(-wtr - sg * fFs + wqr, wqi);
     return GF_OK;
 }
 
@@ -1268,7 +1274,7 @@ static int wave_part(const gf_green *g, double R, double z, double zeta, int par
         return 0;
     }
     if (g->use_tables) { /* (gf_green_eval calls finite_tables itself) */
-        finite_tables(g, R, z, zeta, 0, W, WR, Wz);
+        finite_tables(g, R, z, zeta, 0, W, WR, Wz, NULL);
         return 0;
     }
     double T, TR, T1, T2;
@@ -1296,39 +1302,52 @@ static int wave_part(const gf_green *g, double R, double z, double zeta, int par
     return GF_OK;
 }
 
+/* The common case: finite depth from the tables, the source strictly inside the layer and the field
+ * point inside or on the free surface (no clamping; of the boundary identities of gf_green_eval only
+ * the free-surface one applies), finite coordinates. Returns -1 when the case does not apply, else the
+ * status; dGxi (may be NULL) receives the gradient with respect to the source point. */
+__attribute__((always_inline)) static inline int eval_common(const gf_green *g, const double x[3], const double xi[3], int part, double complex *G,
+                       double complex dG[3], double complex dGxi[3])
+{
+    double fz = x[2], fzeta = xi[2], fdx = x[0] - xi[0], fdy = x[1] - xi[1];
+    if (!(g->use_tables && !g->deep && fz <= 0.0 && fzeta < 0.0 && fz > -g->h && fzeta > -g->h && fabs(fdx) < 1e150 &&
+          fabs(fdy) < 1e150))
+        return -1;
+    double R2 = fdx * fdx + fdy * fdy, R = sqrt(R2), Z = fz + fzeta;
+    if (!(R < g->R_john) || (g->kind == KIND_FINITE && R2 + Z * Z < GF_GREEN_COINCIDENT * GF_GREEN_COINCIDENT)) return -1;
+    double complex W, WR, Wz, Wq;
+    if (finite_tables(g, R, fz, fzeta, part == GF_GREEN_FULL, &W, &WR, &Wz, dGxi ? &Wq : NULL)) {
+        *G = 0.0;
+        if (dG) dG[0] = dG[1] = dG[2] = 0.0;
+        if (dGxi) dGxi[0] = dGxi[1] = dGxi[2] = 0.0;
+        return GF_EINVAL;
+    }
+    if (fz == 0.0 && part == GF_GREEN_FULL) {
+        /* on the free surface exactly (as in gf_green_eval): dG/dz = K G; K = 0: 0; K = inf: G = 0 */
+        if (g->kind == KIND_FINITE) Wz = g->K * W;
+        else if (g->kind == KIND_ZERO) Wz = 0.0;
+        else W = WR = Wq = 0.0;
+    }
+    *G = W;
+    double iR = R > 0.0 ? 1.0 / R : 0.0;
+    if (dG) {
+        dG[0] = WR * (fdx * iR);
+        dG[1] = WR * (fdy * iR);
+        dG[2] = Wz;
+    }
+    if (dGxi) {
+        dGxi[0] = -WR * (fdx * iR);
+        dGxi[1] = -WR * (fdy * iR);
+        dGxi[2] = Wq;
+    }
+    return GF_OK;
+}
+
 int gf_green_eval(const gf_green *g, const double x[3], const double xi[3], int part, double complex *G,
                   double complex dG[3])
 {
-    /* The common case first: finite depth from the tables, the source strictly inside the layer and
-     * the field point inside or on the free surface (no clamping; of the boundary identities below
-     * only the free-surface one applies), finite coordinates. */
-    double fz = x[2], fzeta = xi[2], fdx = x[0] - xi[0], fdy = x[1] - xi[1];
-    if (g->use_tables && !g->deep && fz <= 0.0 && fzeta < 0.0 && fz > -g->h && fzeta > -g->h && fabs(fdx) < 1e150 &&
-        fabs(fdy) < 1e150) {
-        double R2 = fdx * fdx + fdy * fdy, R = sqrt(R2), Z = fz + fzeta;
-        if (R < g->R_john && !(g->kind == KIND_FINITE && R2 + Z * Z < GF_GREEN_COINCIDENT * GF_GREEN_COINCIDENT)) {
-            double complex W, WR, Wz;
-            if (finite_tables(g, R, fz, fzeta, part == GF_GREEN_FULL, &W, &WR, &Wz)) {
-                *G = 0.0;
-                if (dG) dG[0] = dG[1] = dG[2] = 0.0;
-                return GF_EINVAL;
-            }
-            if (fz == 0.0 && part == GF_GREEN_FULL) {
-                /* on the free surface exactly (as below): dG/dz = K G; K = 0: 0; K = inf: G = 0 */
-                if (g->kind == KIND_FINITE) Wz = g->K * W;
-                else if (g->kind == KIND_ZERO) Wz = 0.0;
-                else W = WR = 0.0;
-            }
-            *G = W;
-            if (dG) {
-                double iR = R > 0.0 ? 1.0 / R : 0.0;
-                dG[0] = WR * (fdx * iR);
-                dG[1] = WR * (fdy * iR);
-                dG[2] = Wz;
-            }
-            return GF_OK;
-        }
-    }
+    int rc = eval_common(g, x, xi, part, G, dG, NULL);
+    if (rc >= 0) return rc;
     *G = 0.0;
     if (dG) dG[0] = dG[1] = dG[2] = 0.0;
     for (int i = 0; i < 3; i++)
@@ -1350,7 +1369,7 @@ int gf_green_eval(const gf_green *g, const double x[3], const double xi[3], int 
     if (singular_log) return GF_EINVAL;
     int is_full = 0;
     if (!g->deep && g->use_tables && R < g->R_john) {
-        if (finite_tables(g, R, z, zeta, part == GF_GREEN_FULL, &W, &WR, &Wz)) return GF_EINVAL;
+        if (finite_tables(g, R, z, zeta, part == GF_GREEN_FULL, &W, &WR, &Wz, NULL)) return GF_EINVAL;
         is_full = 1;
     } else {
         is_full = wave_part(g, R, z, zeta, part, &W, &WR, &Wz);
@@ -1391,6 +1410,18 @@ int gf_green_eval(const gf_green *g, const double x[3], const double xi[3], int 
         dG[2] = Wz;
     }
     return GF_OK;
+}
+
+int gf_green_eval_both(const gf_green *g, const double x[3], const double xi[3], int part, double complex *G,
+                       double complex dG[3], double complex dGxi[3])
+{
+    int rc = eval_common(g, x, xi, part, G, dG, dGxi);
+    if (rc >= 0) return rc;
+    /* elsewhere by reciprocity, G(x, xi) = G(xi, x) (every Rankine term is symmetric too) */
+    rc = gf_green_eval(g, x, xi, part, G, dG);
+    double complex Gs;
+    int rs = gf_green_eval(g, xi, x, part, &Gs, dGxi);
+    return rc ? rc : rs;
 }
 
 int gf_green_eval_many(const gf_green *g, int n, const double (*x)[3], const double (*xi)[3], int part,

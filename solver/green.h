@@ -70,6 +70,13 @@ enum { GF_GREEN_FULL = 0, GF_GREEN_WAVE = 1 };
 int gf_green_eval(const gf_green *g, const double x[3], const double xi[3], int part,
                   double complex *G, double complex dG[3]);
 
+/* G with the gradients with respect to the field point (dG, as gf_green_eval) and to the source
+ * point (dGxi = grad_xi G); either may be NULL. In the common finite-depth case (tables, source
+ * below z = 0 and above the bed) dGxi costs a few operations more than gf_green_eval; elsewhere it
+ * comes from a second evaluation by reciprocity, G(x, xi) = G(xi, x). */
+int gf_green_eval_both(const gf_green *g, const double x[3], const double xi[3], int part, double complex *G,
+                       double complex dG[3], double complex dGxi[3]);
+
 /* Batch entry point: n pairs (x[i], xi[i]); G[i], dG[i] (dG may be NULL). Returns GF_OK or
  * the first error (the corresponding outputs are 0; the others are still computed). */
 int gf_green_eval_many(const gf_green *g, int n, const double (*x)[3], const double (*xi)[3],

@@ -200,6 +200,60 @@ static void test_green_finite_limits_random(void **state)
     run_regime(&b, 502);
 }
 
+/* gf_green_eval_both: the same G and field gradient as gf_green_eval, and the gradient with respect to
+ * the source point against the reference's field gradient with the points swapped (reciprocity,
+ * G(x, xi) = G(xi, x), holds for the exact G), with the criterion and floor of compare_point. */
+static void test_green_source_gradient(void **state)
+{
+    (void)state;
+    rng_state = 701;
+    const double setups[][2] = {{16.0, 1.00608}, {16.0, 0.61889}, {16.0, 0.11179}, {16.0, 0.01006}, {16.0, 0.0},
+                                {16.0, INFINITY}, {5.0, 0.01},    {50.0, 4.0},     {INFINITY, 0.3}};
+    int fails = 0, n = 0, nfloor = 0;
+    double worst = 0.0;
+    for (size_t c = 0; c < sizeof setups / sizeof setups[0]; c++) {
+        double h = setups[c][0], K = setups[c][1], L = isinf(h) ? 20.0 : h;
+        gf_error err = {0};
+        gf_green *g = gf_green_alloc(h, K, &err);
+        assert_non_null(g);
+        for (int i = 0; i < 40; i++) {
+            double x[3] = {60.0 * urand() - 30.0, 10.0 * urand() - 5.0, -L * urand()};
+            double xi[3] = {60.0 * urand() - 30.0, 10.0 * urand() - 5.0, -L * urand()};
+            if (i % 5 == 0) x[2] = 0.0;
+            if (i % 7 == 0) xi[2] = 0.0; /* (the reciprocity fallback) */
+            if (i % 9 == 0) xi[0] = x[0] + 1e-3, xi[1] = x[1];
+            double complex G, dG[3], Gb, dGb[3], dGxi[3], Gr, dGr[3];
+            int rc = gf_green_eval(g, x, xi, GF_GREEN_FULL, &G, dG);
+            int rb = gf_green_eval_both(g, x, xi, GF_GREEN_FULL, &Gb, dGb, dGxi);
+            int rr = gf_ref_green(h, K, xi, x, GF_REF_AUTO, &Gr, dGr);
+            assert_int_equal(rc, rb);
+            assert_true(G == Gb && dG[0] == dGb[0] && dG[1] == dGb[1] && dG[2] == dGb[2]);
+            if (rc || rr) continue;
+            gf_rankine_term t[3];
+            int nt = gf_green_rankine_terms(g, t, 3);
+            double sd = 0.0, R = hypot(x[0] - xi[0], x[1] - xi[1]);
+            for (int k = 0; k < nt; k++) {
+                double r = hypot(R, xi[2] - (t[k].zsign * x[2] + t[k].zshift));
+                sd += fabs(t[k].coef) / (r * r);
+            }
+            double complex d[3] = {dGxi[0] - dGr[0], dGxi[1] - dGr[1], dGxi[2] - dGr[2]};
+            double ed = gradnorm(d), ref = gradnorm(dGr), fd = 1e-7 * (sd + cabs(Gr) / hypot(R, x[2] - xi[2]));
+            n++;
+            if (ed > 1e-5 * ref) nfloor++;
+            if (ref > 1e3 * fd && ed / ref > worst) worst = ed / ref;
+            if (ed > 1e-5 * ref + fd) {
+                fails++;
+                print_message("FAIL source gradient h %g K %g x (%g %g %g) xi (%g %g %g): error %.3e of %.3e\n", h, K, x[0], x[1],
+                              x[2], xi[0], xi[1], xi[2], ed, ref);
+            }
+        }
+        gf_green_free(&g);
+    }
+    print_message("source gradient (gf_green_eval_both) %d points: worst rel %.2e, %d within the floor only, %d outside\n", n,
+                  worst, nfloor, fails);
+    assert_int_equal(fails, 0);
+}
+
 /* The tug's own case: h = 16 m, periods 2 to 20 s, ship-mesh distances. */
 static void test_green_tug_case(void **state)
 {
@@ -530,6 +584,7 @@ int main(void)
         cmocka_unit_test(test_green_fingreen3d_tables), cmocka_unit_test(test_green_wave_split),       cmocka_unit_test(test_green_limits_smooth),
         cmocka_unit_test(test_green_edges),            cmocka_unit_test(test_green_threads),
         cmocka_unit_test(test_green_tug_case),         cmocka_unit_test(test_green_tug_limits),
+        cmocka_unit_test(test_green_source_gradient),
         cmocka_unit_test(test_green_special_functions), cmocka_unit_test(test_green_deep_random),
         cmocka_unit_test(test_green_finite_low_random), cmocka_unit_test(test_green_finite_mid_random),
         cmocka_unit_test(test_green_finite_high_random), cmocka_unit_test(test_green_finite_limits_random),
