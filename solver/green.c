@@ -19,8 +19,11 @@
  *   2K e^{-20}, and the subtraction uses the pole k0 instead: 1/r1 + (K + k0) L(k0 R, -k0 (z+zeta)).
  *   S, F and L are tabulated per frequency (bicubic Hermite, solver/green_table.c); L only over
  *   cP R <= 60, cP t <= 40, beyond which its large-distance expansion is exact to rounding.
- *   The nearest images of the source (K = 0, inf and short waves) are taken out of S and F
- *   analytically; the propagating term -2 pi i C0 cosh cosh J0(k0 R) is evaluated exactly.
+ *   The L grids refine the S grid, so S's interpolant is added to the L nodes exactly and one
+ *   (R, t) lookup serves S + L; an evaluation is two table lookups, (R, t) and (R, s).
+ *   The nearest images of the source (K = 0, inf; for 0 < K < inf the one h from F's domain) are
+ *   taken out of S and F analytically; the propagating term -2 pi i C0 cosh cosh J0(k0 R) is evaluated
+ *   from exact factors (1-D tables of J0, J1 and of the depth factors, cubic Hermite, ~1e-11).
  * K = 0 and K = inf use the limits of the integrands (see green.h for the K = 0 constant), with the
  *   same tables; John's series (with Chebyshev K0, K1) for R >= 4h in every case. */
 #include "solver/green.h"
@@ -30,6 +33,9 @@
 #include <string.h>
 
 #include "solver/green_internal.h"
+
+/* two doubles in one register (GCC/Clang vector extension): the set-up's matrix-product kernel */
+typedef double gf_v2d __attribute__((vector_size(16)));
 
 /* sqrt(a^2 + b^2) without libm's hypot cost; hypot where the squares could overflow */
 static inline double fhypot(double a, double b)
@@ -76,12 +82,18 @@ struct gf_green {
     gf_green_table tN; /* near it (R < RN, t < tN): cD (L + e^{-Y} Lambda)(cP R, cP t) - 2 pi i P J0 (complex; 1/m) */
     double RN, tN_;    /* extent of the near table (m) */
     double RL, TL;     /* finite depth: extent of the far L table, R <= RL, t <= TL (m) */
+    int nimS, nimF;    /* finite depth: images taken out of S and of F analytically (limit_images) */
+    double imS[2][3], imF[2][3]; /* their (coef, a0, sigma) */
+    double e2h;        /* e^{-2 k0 h} (finite K) */
     int nrank;         /* number of Rankine terms */
     gf_rankine_term rank[3];
     gf_green_kfit kfit; /* K0, K1 for John's series */
     int jn;             /* finite depth with tables: nodes of the J0, J1 table in x = k0 R */
     double jinv;        /* inverse node spacing (-) */
     double *jtab;       /* [jn][4] J0, J1 and their x-derivatives -J1, J0 - J1/x */
+    int pn;             /* finite K, k0 h <= 100: nodes of the depth factors, z = -h + i / pinv */
+    double pinv;        /* inverse node spacing (1/m) */
+    double *ptab;       /* [pn][2] A(z), B(z) (1/m^(1/2)), see build_depth_factors */
     double gl_x[GL_N], gl_w[GL_N]; /* Gauss-Legendre rule on [-1, 1] */
     int cap;                       /* allocated nodes */
 };
@@ -192,9 +204,11 @@ static int plan_fold(gf_green *g, double c, double d, unsigned char m, double lm
 static int build_plan(gf_green *g, gf_error *err)
 {
     double h = g->h, K = g->K, k0 = g->k0;
-    /* panel length: J0(kR) with R <= R_john resolved (6 rad per 16-point panel), complex poles of
-     * 1/(k sinh kh - K cosh kh) at |Im k| >= pi/(2h) kept outside the Bernstein ellipse */
-    double lmax = fmin(2.0 / h, 6.0 / g->R_john);
+    /* panel length: J0(kR) with R <= R_john resolved (at most 12 rad per 16-point panel: the
+     * Gauss-Legendre error of e^{i w k} over a panel of length L is L (wL)^32 (16!)^4 / (33 (32!)^3),
+     * below 1e-20 L at wL = 12), and the complex poles of 1/(k sinh kh - K cosh kh) at |Im k| >= pi/(2h)
+     * outside the Bernstein ellipse: at L = 3/h its parameter is rho = 2.49, error ~ rho^-32 = 2e-13 */
+    double lmax = fmin(3.0 / h, 12.0 / g->R_john);
     double tail = 45.0 / h; /* integrands below e^{-45} beyond */
     if (g->kind != KIND_FINITE) {
         return plan_graded(g, 0.0, tail, MASK_F | MASK_D, NULL, 0, lmax, err);
@@ -222,21 +236,33 @@ static void prop_P(const gf_green *g, double s, double *P, double *Ps);
 /* The analytic singular part of L near X = Y = 0 (from the expansions of H0, Y0 and of
  * int_0^Y (e^u - 1)/sqrt(X^2+u^2) du = (rho - X) + (Y rho - X^2 asinh(Y/X))/4 + ...):
  *   e^{Y} L = -[Lambda + O(rho^3 ln rho)],  Lambda = ln((Y+rho)/2) + gamma + rho + (Y rho - X^2 ln((Y+rho)/2))/4.
- * M = e^{-Y} Lambda and its derivatives M_X, M_Y, M_XY. */
-static void lambda_part(double X, double Y, double *M, double *MX, double *MY, double *MXY)
+ * M = p(Y) Lambda and its derivatives M_X, M_Y, M_XY (MXY may be NULL), with p(Y) = sum_{k<=8} (-Y)^k/k!,
+ * the Taylor polynomial of e^{-Y}: L + M = O(rho^3 ln rho) + (p - e^{-Y}) Lambda, and p - e^{-Y} = O(Y^9),
+ * so the near table's remainder is as smooth as with e^{-Y} Lambda, without an exponential per evaluation
+ * (finite depth, Y <= 2; with exact = 1, deep water, e^{-Y} itself). */
+static inline void lambda_part(int exact, double X, double Y, double *M, double *MX, double *MY, double *MXY)
 {
-    double rho = fhypot(X, Y), E = exp(-Y), l = log(0.5 * (Y + rho));
-    double ir = 1.0 / rho, ir3 = ir * ir * ir;
+    double rho = fhypot(X, Y), l = log(0.5 * (Y + rho));
+    double ir = 1.0 / rho;
+    /* p = sum_{k<=8} (-Y)^k / k! and p' = -sum_{k<=7} (-Y)^k / k! by Horner */
+    static const double inv[7] = {1.0, 1.0 / 2.0, 1.0 / 3.0, 1.0 / 4.0, 1.0 / 5.0, 1.0 / 6.0, 1.0 / 7.0};
+    double pd = 1.0, p;
+    for (int k = 6; k >= 0; k--) pd = 1.0 - Y * inv[k] * pd;
+    p = pd + (Y * Y) * (Y * Y) * (Y * Y) * (Y * Y) / 40320.0;
+    pd = -pd;
+    if (exact) p = exp(-Y), pd = -p; /* deep water: its near box reaches Y = 3, where p8 is 2x e^{-Y} */
     double lam = l + GF_EULER_GAMMA + rho + 0.25 * (Y * rho - X * X * l);
     /* X/(rho (Y + rho)) without cancellation */
     double q = X / (rho * (Y + rho));
     double lx = q + X * ir + 0.25 * (Y * X * ir - 2.0 * X * l - X * X * q);
     double ly = ir + Y * ir + 0.25 * (rho + Y * Y * ir - X * X * ir);
-    double lxy = -X * ir3 - X * Y * ir3 - 0.5 * X * Y * Y * ir3;
-    *M = E * lam;
-    *MX = E * lx;
-    *MY = E * (ly - lam);
-    *MXY = E * (lxy - lx);
+    *M = p * lam;
+    *MX = p * lx;
+    *MY = pd * lam + p * ly;
+    if (MXY) {
+        double ir3 = ir * ir * ir, lxy = -X * ir3 - X * Y * ir3 - 0.5 * X * Y * Y * ir3;
+        *MXY = pd * lx + p * lxy;
+    }
 }
 
 /* the L-table entries at one node (X, Y) from L, L_X (L_Y = -L - 1/rho, L_XY = -L_X + X/rho^3) */
@@ -260,7 +286,7 @@ static void l_node(const gf_green *g, double X, double Y, double L, double LX, i
     }
     double rho = fhypot(X, Y), LY = -L - 1.0 / rho, LXY = -LX + X / (rho * rho * rho);
     double M, MX, MY, MXY;
-    lambda_part(X, Y, &M, &MX, &MY, &MXY);
+    lambda_part(g->deep, X, Y, &M, &MX, &MY, &MXY);
     node[0] = cD * (L + M);
     node[1] = cD * cP * (LX + MX);
     node[2] = cD * cP * (LY + MY);
@@ -270,14 +296,49 @@ static void l_node(const gf_green *g, double X, double Y, double L, double LX, i
 /* Fill the L table: for columns X >= 0.5 by marching the exact relation (e^{Y} L)_Y = -e^{Y}/rho
  * in Y (L(X, Y') = e^{-(Y'-Y)} L(X, Y) - int_Y^{Y'} e^{-(Y'-u)} / sqrt(X^2 + u^2) du, by 16-point
  * Gauss-Legendre on pieces of length <= 1), closer to the axis by direct evaluation. */
-static void fill_l_table(gf_green *g, gf_green_table *t, int near)
+static int fill_l_table(gf_green *g, gf_green_table *t, int near, gf_error *err)
 {
     int nx = t->gx.n, ny = t->gy.n;
     double cP = g->cP;
-    for (int a = 0; a < nx; a++) {
-        double X = cP * t->gx.x[a], L = 0.0, LX = 0.0, X2 = X * X;
-        for (int b = 0; b < ny; b++) {
-            double Y = cP * t->gy.x[b], *node = t->v + ((size_t)a * ny + b) * 4 * t->ncomp;
+    /* columns X < 0.5 node by node; the others march in Y, all of them row by row (the Gauss points
+     * u and the weights e^{u - Y} of a row serve every column) */
+    double *Lc = malloc((size_t)nx * sizeof *Lc), *LXc = malloc((size_t)nx * sizeof *LXc);
+    int cap = 4 * GL_N;
+    double *uu = malloc((size_t)cap * sizeof *uu), *ee = malloc((size_t)cap * sizeof *ee);
+    if (!Lc || !LXc || !uu || !ee) {
+        free(Lc), free(LXc), free(uu), free(ee);
+        return GF_ERROR(err, GF_ENOMEM, "green: work arrays of the L table (%d columns)", nx);
+    }
+    for (int b = 0; b < ny; b++) {
+        double Y = cP * t->gy.x[b], Y0 = b ? cP * t->gy.x[b - 1] : 0.0, hw = 0.0, eD = 0.0;
+        int np = 0;
+        if (b > 0) {
+            np = (int)ceil(Y - Y0);
+            if (np < 1) np = 1;
+            hw = 0.5 * (Y - Y0) / np;
+            eD = exp(-(Y - Y0));
+            if (np * GL_N > cap) {
+                cap = np * GL_N;
+                double *nu = realloc(uu, (size_t)cap * sizeof *uu);
+                if (nu) uu = nu;
+                double *ne = nu ? realloc(ee, (size_t)cap * sizeof *ee) : NULL;
+                if (ne) ee = ne;
+                if (!nu || !ne) {
+                    free(Lc), free(LXc), free(uu), free(ee);
+                    return GF_ERROR(err, GF_ENOMEM, "green: %d Gauss points of the L table", cap);
+                }
+            }
+            for (int p = 0; p < np; p++) {
+                double c = Y0 + (2 * p + 1) * hw;
+                for (int i = 0; i < GL_N; i++) {
+                    double u = c + hw * g->gl_x[i];
+                    uu[p * GL_N + i] = u;
+                    ee[p * GL_N + i] = exp(u - Y) * g->gl_w[i];
+                }
+            }
+        }
+        for (int a = 0; a < nx; a++) {
+            double X = cP * t->gx.x[a], X2 = X * X, L = 0.0, LX = 0.0, *node = t->v + ((size_t)a * ny + b) * 4 * t->ncomp;
             /* far table: nodes inside the near box are never used by a cell outside it */
             int unused = !near && t->gx.x[a] < g->RN && t->gy.x[b] < g->tN_;
             if (X < 0.5 || b == 0) {
@@ -287,28 +348,24 @@ static void fill_l_table(gf_green *g, gf_green_table *t, int near)
                     gf_green_deep_L(X, Y, &L, &LX, &LY);
                 }
             } else {
-                double Y0 = cP * t->gy.x[b - 1];
-                int np = (int)ceil(Y - Y0);
-                if (np < 1) np = 1;
-                double hw = 0.5 * (Y - Y0) / np, sL = 0.0, sX = 0.0;
-                for (int p = 0; p < np; p++) {
-                    double c = Y0 + (2 * p + 1) * hw;
-                    for (int i = 0; i < GL_N; i++) {
-                        double u = c + hw * g->gl_x[i], q = X2 + u * u, iq = 1.0 / sqrt(q), e = exp(u - Y) * g->gl_w[i];
-                        sL += e * iq;
-                        sX += e * X * iq / q;
-                    }
+                double sL = 0.0, sX = 0.0;
+                for (int k = 0; k < np * GL_N; k++) {
+                    double u = uu[k], q = X2 + u * u, iq = 1.0 / sqrt(q), e = ee[k] * iq;
+                    sL += e;
+                    sX += e / q;
                 }
-                double eD = exp(-(Y - Y0));
-                L = eD * L - hw * sL;
-                LX = eD * LX + hw * sX;
+                L = eD * Lc[a] - hw * sL;
+                LX = eD * LXc[a] + hw * X * sX;
             }
+            Lc[a] = L;
+            LXc[a] = LX;
             if (!unused) l_node(g, X, Y, L, LX, near, node);
         }
     }
+    free(Lc), free(LXc), free(uu), free(ee);
     /* deep water: the imaginary part -2 pi i K e^{-K t} J0(K R) too (finite depth: the propagating
      * term is evaluated analytically, see prop_term) */
-    if (g->kind != KIND_FINITE || !g->deep) return;
+    if (g->kind != KIND_FINITE || !g->deep) return GF_OK;
     double k0 = g->k0;
     for (int a = 0; a < nx; a++) {
         double R = t->gx.x[a], J0 = j0(k0 * R), J1 = j1(k0 * R);
@@ -327,6 +384,7 @@ static void fill_l_table(gf_green *g, gf_green_table *t, int near)
             node[3] = -2.0 * M_PI * Ps * k0 * J1;
         }
     }
+    return GF_OK;
 }
 
 
@@ -343,6 +401,9 @@ typedef struct limit_image { double coef, a0, sigma; } limit_image;
 static int limit_images(const gf_green *g, int which, limit_image *im)
 {
     if (g->deep) return 0;
+    /* 0 < K < inf: S keeps its images (2h and more from its domain: smooth enough for its grid, and one
+     * pair of square roots fewer per evaluation) */
+    if (which == 0 && g->kind == KIND_FINITE) return 0;
     double c = g->kind == KIND_ZERO || (g->kind == KIND_FINITE && g->two_pole) ? 1.0 : -1.0, h = g->h;
     if (which == 0) { /* S(R, t) */
         im[0] = (limit_image){c, 4.0 * h, -1.0};
@@ -350,6 +411,8 @@ static int limit_images(const gf_green *g, int which, limit_image *im)
     } else { /* F(R, s) */
         im[0] = (limit_image){c, 2.0 * h, -1.0};
         im[1] = (limit_image){c, 2.0 * h, 1.0};
+        /* 0 < K < inf: the image at s = -2h (2h from the domain) stays in the table too */
+        if (g->kind == KIND_FINITE) return 1;
     }
     return 2;
 }
@@ -374,8 +437,8 @@ static int fill_k_tables(gf_green *g, gf_error *err)
     int nk = g->nk;
     gf_green_table *tS = &g->tS, *tF = &g->tF;
     int nr = tS->gx.n, nt = tS->gy.n, ns = tF->gy.n;
-    double *J = gf_malloc((size_t)nr * nk, sizeof *J, err), *JR = gf_malloc((size_t)nr * nk, sizeof *JR, err);
-    double *C1 = gf_malloc((size_t)nk * nt * 2, sizeof *C1, err), *C2 = gf_malloc((size_t)nk * ns * 2, sizeof *C2, err);
+    double *J = gf_green_big_calloc((size_t)nr * nk, sizeof *J, err), *JR = gf_green_big_calloc((size_t)nr * nk, sizeof *JR, err);
+    double *C1 = gf_green_big_calloc((size_t)nk * nt * 2, sizeof *C1, err), *C2 = gf_green_big_calloc((size_t)nk * ns * 2, sizeof *C2, err);
     if (!J || !JR || !C1 || !C2) {
         free(J);
         free(JR);
@@ -415,29 +478,78 @@ static int fill_k_tables(gf_green *g, gf_error *err)
             C2[((size_t)i * ns + b) * 2 + 1] = w * q * k * (ep - em);
         }
     }
-    /* products node[a][b] = sum_i {J, JR}[a][i] C[i][b]. Each output row is summed in one fixed
-     * order by one thread (not BLAS, whose results change with its thread count): the same numbers
-     * with any number of threads. */
-#pragma omp parallel for schedule(static)
-    for (int a = 0; a < nr; a++) {
-        double *nS = tS->v + (size_t)a * nt * 4, *nF = tF->v + (size_t)a * ns * 4;
+    /* products node[a][b] = sum_i {J, JR}[a][i] C[i][b], one matrix product O = A B with the rows
+     * of A the pairs (J, JR) of the R nodes and the columns of B the (value, t-derivative) pairs of
+     * the S nodes, then those of the F nodes. Register-blocked (4 rows x 4 columns, B packed in
+     * column quads, the sum over i in chunks that stay in cache), but every output is still one sum
+     * over i in increasing order by one thread (not BLAS, whose results change with its thread
+     * count): the same numbers with any number of threads. */
+    int ncol = 2 * nt + 2 * ns, nq = (ncol + 3) / 4, nab = (nr + 1) / 2;
+    double *Bq = gf_green_big_calloc((size_t)nq * nk * 4, sizeof *Bq, err);
+    double *Aq = gf_green_big_calloc((size_t)nab * nk * 4, sizeof *Aq, err);
+    if (!Bq || !Aq) {
+        free(Bq);
+        free(Aq);
+        free(J);
+        free(JR);
+        free(C1);
+        free(C2);
+        return err->code;
+    }
+    for (int i = 0; i < nk; i++)
+        for (int c = 0; c < ncol; c++)
+            Bq[((size_t)(c / 4) * nk + i) * 4 + c % 4] = c < 2 * nt ? C1[(size_t)i * nt * 2 + c] : C2[(size_t)i * ns * 2 + c - 2 * nt];
+    for (int a = 0; a < nr; a++)
         for (int i = 0; i < nk; i++) {
-            double j = J[(size_t)a * nk + i], jr = JR[(size_t)a * nk + i];
-            const double *c1 = C1 + (size_t)i * nt * 2, *c2 = C2 + (size_t)i * ns * 2;
-            for (int b = 0; b < nt; b++) {
-                nS[4 * b] += j * c1[2 * b];
-                nS[4 * b + 1] += jr * c1[2 * b];
-                nS[4 * b + 2] += j * c1[2 * b + 1];
-                nS[4 * b + 3] += jr * c1[2 * b + 1];
-            }
-            for (int b = 0; b < ns; b++) {
-                nF[4 * b] += j * c2[2 * b];
-                nF[4 * b + 1] += jr * c2[2 * b];
-                nF[4 * b + 2] += j * c2[2 * b + 1];
-                nF[4 * b + 3] += jr * c2[2 * b + 1];
+            double *q = Aq + ((size_t)(a / 2) * nk + i) * 4 + 2 * (a % 2);
+            q[0] = J[(size_t)a * nk + i];
+            q[1] = JR[(size_t)a * nk + i];
+        }
+    enum { ICHUNK = 64 };
+#pragma omp parallel for schedule(static)
+    for (int ab = 0; ab < nab; ab++) {
+        /* rows J_a, JR_a, J_a+1, JR_a+1 of O for this pair of R nodes */
+        double *O = calloc((size_t)nq * 16, sizeof *O);
+        if (!O) continue; /* (reported below: the table stays incomplete and the set-up fails) */
+        const double *A = Aq + (size_t)ab * nk * 4;
+        for (int i0 = 0; i0 < nk; i0 += ICHUNK) {
+            int i1 = i0 + ICHUNK < nk ? i0 + ICHUNK : nk;
+            for (int q = 0; q < nq; q++) {
+                const double *B = Bq + (size_t)q * nk * 4;
+                double *o = O + (size_t)q * 16;
+                /* 8 two-wide accumulators: row r, columns (0, 1) and (2, 3) */
+                gf_v2d c00, c01, c10, c11, c20, c21, c30, c31;
+                memcpy(&c00, o + 0, 16), memcpy(&c01, o + 2, 16), memcpy(&c10, o + 4, 16), memcpy(&c11, o + 6, 16);
+                memcpy(&c20, o + 8, 16), memcpy(&c21, o + 10, 16), memcpy(&c30, o + 12, 16), memcpy(&c31, o + 14, 16);
+                for (int i = i0; i < i1; i++) {
+                    const double *ai = A + 4 * i, *bi = B + 4 * i;
+                    gf_v2d b0, b1;
+                    memcpy(&b0, bi, 16);
+                    memcpy(&b1, bi + 2, 16);
+                    gf_v2d a0 = {ai[0], ai[0]}, a1 = {ai[1], ai[1]}, a2 = {ai[2], ai[2]}, a3 = {ai[3], ai[3]};
+                    c00 += a0 * b0, c01 += a0 * b1, c10 += a1 * b0, c11 += a1 * b1;
+                    c20 += a2 * b0, c21 += a2 * b1, c30 += a3 * b0, c31 += a3 * b1;
+                }
+                memcpy(o + 0, &c00, 16), memcpy(o + 2, &c01, 16), memcpy(o + 4, &c10, 16), memcpy(o + 6, &c11, 16);
+                memcpy(o + 8, &c20, 16), memcpy(o + 10, &c21, 16), memcpy(o + 12, &c30, 16), memcpy(o + 14, &c31, 16);
             }
         }
+        for (int p = 0; p < 2 && 2 * ab + p < nr; p++) {
+            int a = 2 * ab + p;
+            double *nS = tS->v + (size_t)a * nt * 4, *nF = tF->v + (size_t)a * ns * 4;
+            for (int c = 0; c < ncol; c++) {
+                const double *o = O + (size_t)(c / 4) * 16 + c % 4;
+                double vj = o[4 * (2 * p)], vjr = o[4 * (2 * p + 1)]; /* (J, JR) row times column c */
+                double *node = c < 2 * nt ? nS + 4 * (c / 2) : nF + 4 * ((c - 2 * nt) / 2);
+                /* column 2b: value (entries f, f_R), 2b + 1: t-derivative (f_t, f_Rt) */
+                node[2 * (c % 2)] = vj;
+                node[2 * (c % 2) + 1] = vjr;
+            }
+        }
+        free(O);
     }
+    free(Aq);
+    free(Bq);
     free(J);
     free(JR);
     free(C1);
@@ -508,17 +620,117 @@ static inline void bessel_j01(const gf_green *g, double x, double *J0, double *J
  * exactly (not tabulated: its gradient then vanishes on the bed exactly and is as accurate as J0, J1):
  * imaginary parts of the term, of d/dR and of d/dz. Overflow-free scaled form
  * C0 cosh a cosh b = k0^2 e^{k0 (z+zeta)} (1 + e^{-2a})(1 + e^{-2b}) / pden. */
-static void prop_term(const gf_green *g, double R, double z, double zeta, double *wi, double *wRi, double *wzi)
+/* C0 cosh k0(z+h) cosh k0(zeta+h) = A(z) A(zeta) with A(z) = k0 e^{k0 z} (1 + e^{-2 k0 (z+h)}) / sqrt(pden),
+ * and its z-derivative k0 B(z) A(zeta), B(z) = k0 e^{k0 z} (1 - e^{-2 k0 (z+h)}) / sqrt(pden); A' = k0 B and
+ * B' = k0 A, so cubic Hermite interpolation of both from their nodes needs no other data. Spacing
+ * 0.005 / k0: error (k0 dz)^4 / 384 < 2e-12 relative. Only for k0 h <= 100 (at most 20001 nodes). */
+static int build_depth_factors(gf_green *g, gf_error *err)
 {
-    double k0 = g->k0, h = g->h, E = exp(k0 * (z + zeta)), ea = exp(-2.0 * k0 * (z + h)), eb = exp(-2.0 * k0 * (zeta + h));
+    double k0 = g->k0, h = g->h;
+    if (!(k0 * h <= 100.0)) return GF_OK;
+    int n = (int)ceil(k0 * h / 0.005 - 1e-9);
+    if (n < 64) n = 64;
+    g->ptab = gf_malloc((size_t)(n + 1) * 2, sizeof *g->ptab, err);
+    if (!g->ptab) return err->code;
+    double sq = 1.0 / sqrt(g->pden);
+    for (int i = 0; i <= n; i++) {
+        double z = -h + h * i / n, e = exp(k0 * z), m = exp(-2.0 * k0 * (z + h));
+        g->ptab[2 * i] = k0 * e * (1.0 + m) * sq;
+        g->ptab[2 * i + 1] = k0 * e * (1.0 - m) * sq;
+    }
+    g->pn = n + 1;
+    g->pinv = n / h;
+    return GF_OK;
+}
+
+/* A(z) and B(z) from the table (z in [-h, 0]) */
+static inline void depth_factors(const gf_green *g, double z, double *A, double *B)
+{
+    double p = (z + g->h) * g->pinv;
+    int i = p > 0.0 ? (int)p : 0;
+    if (i > g->pn - 2) i = g->pn - 2;
+    double u = p - i, u2 = u * u, hk = g->k0 / g->pinv; /* derivative data scaled to the cell: k0 dz */
+    double h1 = u2 * (3.0 - 2.0 * u), g0 = u * (1.0 - u) * (1.0 - u) * hk, g1 = u2 * (u - 1.0) * hk;
+    const double *a = g->ptab + 2 * i, *b = a + 2;
+    *A = a[0] + h1 * (b[0] - a[0]) + g0 * a[1] + g1 * b[1];
+    *B = a[1] + h1 * (b[1] - a[1]) + g0 * a[0] + g1 * b[0];
+}
+
+static inline void prop_term(const gf_green *g, double R, double z, double zeta, double *wi, double *wRi, double *wzi,
+                      double *wqi)
+{
+    double k0 = g->k0, h = g->h, E, ea, eb;
+    if (g->ptab) {
+        double Az, Bz, Aq, Bq, J0, J1;
+        depth_factors(g, z, &Az, &Bz);
+        depth_factors(g, zeta, &Aq, &Bq);
+        bessel_j01(g, k0 * R, &J0, &J1);
+        double cc = Az * Aq;
+        *wi = -2.0 * M_PI * cc * J0;
+        *wRi = 2.0 * M_PI * cc * k0 * J1;
+        *wzi = -2.0 * M_PI * k0 * Bz * Aq * J0;
+        if (wqi) *wqi = -2.0 * M_PI * k0 * Az * Bq * J0;
+        return;
+    }
+    if (k0 * h < 150.0) {
+        /* two exponentials: e^{-2 k0 (z+h)} = e^{-2 k0 h} e^{-2 k0 z} (no underflow of E^2 >= e^{-4 k0 h}) */
+        double ez = exp(k0 * z), ezeta = exp(k0 * zeta);
+        E = ez * ezeta;
+        double q = g->e2h / (E * E);
+        ea = q * ezeta * ezeta;
+        eb = q * ez * ez;
+    } else {
+        E = exp(k0 * (z + zeta));
+        ea = exp(-2.0 * k0 * (z + h));
+        eb = exp(-2.0 * k0 * (zeta + h));
+    }
     double c = k0 * k0 * E * (1.0 + eb) / g->pden, cc = c * (1.0 + ea), sc = k0 * c * (1.0 - ea), J0, J1;
     bessel_j01(g, k0 * R, &J0, &J1);
     *wi = -2.0 * M_PI * cc * J0;
     *wRi = 2.0 * M_PI * cc * k0 * J1;
     *wzi = -2.0 * M_PI * sc * J0;
+    if (wqi) *wqi = -2.0 * M_PI * k0 * k0 * k0 * E * (1.0 + ea) * (1.0 - eb) / g->pden * J0;
 }
 
-#define TABLE_MAX_NODES 600000
+#define TABLE_MAX_NODES 800000
+
+/* A piecewise uniform grid: spacing d1 on [lo, x1], d2 on [x1, hi] (the caller makes both pieces
+ * whole numbers of cells; nodes are lo + i d1 and x1 + j d2, not accumulated sums). */
+static int grid_pw(gf_green_grid *gr, double lo, double x1, double d1, double hi, double d2, gf_error *err)
+{
+    int n1 = (int)round((x1 - lo) / d1), n2 = x1 < hi ? (int)round((hi - x1) / d2) : 0;
+    if (n1 < 1) n1 = 1;
+    double *x = malloc((size_t)(n1 + n2 + 1) * sizeof *x);
+    if (!x) return GF_ERROR(err, GF_ENOMEM, "green: grid of %d nodes", n1 + n2 + 1);
+    for (int i = 0; i < n1; i++) x[i] = lo + i * ((x1 - lo) / n1);
+    for (int j = 0; j < n2; j++) x[n1 + j] = x1 + j * ((hi - x1) / n2);
+    x[n1 + n2] = hi;
+    return gf_green_grid_from_nodes(gr, x, n1 + n2 + 1, err);
+}
+
+/* A grid refining the uniform grid of spacing dS on [lo, hi] (hi - lo a whole number of dS): each
+ * dS cell is split into ceil(dS / d) equal cells, d = dfine below lo + xfine and above it
+ * min(dcoarse, dfine + growth (x - lo - xfine)) at the cell's start (x in m, growth in m per m). */
+static int grid_nested(gf_green_grid *gr, double lo, double hi, double dS, double dfine, double xfine, double growth,
+                       double dcoarse, gf_error *err)
+{
+    int nc = (int)round((hi - lo) / dS), n = 0, cap = 0;
+    if (nc < 1) nc = 1;
+    for (int j = 0; j < nc; j++) {
+        double p = lo + j * dS, d = p - lo < xfine ? dfine : fmin(dcoarse, dfine + growth * (p - lo - xfine));
+        cap += (int)ceil(dS / d - 1e-9);
+    }
+    double *x = malloc((size_t)(cap + 1) * sizeof *x);
+    if (!x) return GF_ERROR(err, GF_ENOMEM, "green: grid of %d nodes", cap + 1);
+    for (int j = 0; j < nc; j++) {
+        double p = lo + j * dS, d = p - lo < xfine ? dfine : fmin(dcoarse, dfine + growth * (p - lo - xfine));
+        int m = (int)ceil(dS / d - 1e-9);
+        for (int i = 0; i < m; i++) x[n++] = p + i * (dS / m);
+    }
+    x[n++] = hi;
+    return gf_green_grid_from_nodes(gr, x, n, err);
+}
+
 
 /* Decide the grids and build the tables; on a grid too large for the set-up budget, leave
  * use_tables = 0 (direct evaluation). */
@@ -542,8 +754,7 @@ static int build_tables(gf_green *g, gf_error *err)
         if ((long)g->tL.gx.n * g->tL.gy.n + (long)g->tN.gx.n * g->tN.gy.n > TABLE_MAX_NODES) return GF_OK;
         if ((rc = gf_green_table_alloc(&g->tL, 2, err))) return rc;
         if ((rc = gf_green_table_alloc(&g->tN, 2, err))) return rc;
-        fill_l_table(g, &g->tN, 1);
-        fill_l_table(g, &g->tL, 0);
+        if ((rc = fill_l_table(g, &g->tN, 1, err)) || (rc = fill_l_table(g, &g->tL, 0, err))) return rc;
         g->use_tables = 1;
         return GF_OK;
     }
@@ -554,30 +765,53 @@ static int build_tables(gf_green *g, gf_error *err)
     /* S and F: smooth on the scale of h, and of the wavelength while the poles k0, K matter */
     /* short waves: finer, for the near-bed gradients of the remainders (their images are K = inf ones
      * only to O(k/K)) */
-    double dS = g->kind == KIND_FINITE && !g->two_pole ? h / 96.0 : h / 64.0;
-    if (g->kind == KIND_FINITE && g->two_pole) dS = fmin(dS, 0.08 / k0);
-    rc = gf_green_grid_build(&g->tS.gx, 0.0, Rt, dS, 0.0, dS, INFINITY, dS, TABLE_MAX_NODES, err);
-    if (!rc) rc = gf_green_grid_build(&g->tS.gy, 0.0, 2.0 * h, dS, 0.0, dS, INFINITY, dS, TABLE_MAX_NODES, err);
-    if (!rc) rc = gf_green_grid_build(&g->tF.gx, 0.0, Rt, dS, 0.0, dS, INFINITY, dS, TABLE_MAX_NODES, err);
-    if (!rc) rc = gf_green_grid_build(&g->tF.gy, 0.0, h, dS, 0.0, dS, INFINITY, dS, TABLE_MAX_NODES, err);
-    if (g->kind == KIND_FINITE && !rc) {
-        double dk = fmax(k0, cP), dfine = fmin(h / 32.0, 0.05 / dk);
-        /* the L tables cover cP R <= 60 and cP t <= 40 (short waves: a box smaller than the layer);
-         * beyond, L comes from its large-distance expansion (gf_green_deep_L_far) */
-        g->RL = fmin(Rt, 60.0 / cP);
-        g->TL = fmin(2.0 * h, 40.0 / cP);
-        g->RN = fmin(2.0 / cP, g->RL);
-        g->tN_ = fmin(2.0 / cP, g->TL);
-        double dn = fmin(fmin(0.02 / cP, 0.05 / k0), fmin(g->RN, g->tN_) / 8.0);
-        rc = gf_green_grid_build_bp(&g->tL.gx, 0.0, g->RL, dfine, 0.0, dfine, INFINITY, dfine, g->RN, TABLE_MAX_NODES, err);
-        if (!rc)
-            /* fine while the oscillating part e^{-cP t} matters (below e^{-10} beyond) */
-            rc = gf_green_grid_build_bp(&g->tL.gy, 0.0, g->TL, dfine, 0.01, fmin(h / 32.0, 0.05 / cP), 10.0 / cP,
-                                        fmin(h / 32.0, 0.3 / cP), g->tN_, TABLE_MAX_NODES, err);
-        if (!rc) rc = gf_green_grid_build(&g->tN.gx, 0.0, g->RN, dn, 0.0, dn, INFINITY, dn, TABLE_MAX_NODES, err);
-        if (!rc) rc = gf_green_grid_build(&g->tN.gy, 0.0, g->tN_, dn, 0.0, dn, INFINITY, dn, TABLE_MAX_NODES, err);
+    double dS0 = g->kind == KIND_FINITE && !g->two_pole ? h / 96.0 : h / 64.0;
+    if (g->kind == KIND_FINITE && g->two_pole) dS0 = fmin(dS0, 0.08 / k0);
+    /* uniform, and h a whole number of cells: every finer grid below is a refinement of this one */
+    int nS = (int)ceil(h / dS0 - 1e-9);
+    if (g->kind == KIND_FINITE) {
+        /* the L grids below split each S cell into m1 cells of at most dfine: choose nS (at most 1.5x
+         * finer than needed) so that nS m1, the L table's cells per h, is smallest */
+        double dfine = fmin(h / 32.0, 0.05 / fmax(k0, cP));
+        int best = nS, bestp = 0;
+        for (int n = nS; n <= nS + nS / 2; n++) {
+            int p = n * (int)ceil(h / (n * dfine) - 1e-9);
+            if (!bestp || p < bestp) {
+                bestp = p;
+                best = n;
+            }
+        }
+        nS = best;
     }
-    if (rc == -1) return GF_OK; /* too many nodes: direct evaluation */
+    double dS = h / nS;
+    rc = grid_pw(&g->tS.gx, 0.0, Rt, dS, Rt, dS, err);
+    if (!rc) rc = grid_pw(&g->tS.gy, 0.0, 2.0 * h, dS, 2.0 * h, dS, err);
+    if (!rc) rc = grid_pw(&g->tF.gx, 0.0, Rt, dS, Rt, dS, err);
+    if (!rc) rc = grid_pw(&g->tF.gy, 0.0, h, dS, h, dS, err);
+    if (g->kind == KIND_FINITE && !rc) {
+        /* The L tables cover cP R <= 60 and cP t <= 40 (short waves: a box smaller than the layer);
+         * beyond, L comes from its large-distance expansion (gf_green_deep_L_far). Their grids refine
+         * the S grid (spacings dS / integer, box edges on S nodes), so S's interpolant is carried onto
+         * them exactly and one lookup serves S and L (merge_s_into_l). */
+        double dk = fmax(k0, cP), dfine = fmin(h / 32.0, 0.05 / dk);
+        int m1 = (int)ceil(dS / dfine - 1e-9);
+        double dA = dS / m1;
+        g->RL = fmin(Rt, ceil(60.0 / cP / dS - 1e-9) * dS);
+        g->TL = fmin(2.0 * h, ceil(40.0 / cP / dS - 1e-9) * dS);
+        /* fine in t while the oscillating part e^{-cP t} matters (below e^{-10} beyond), then
+         * growing slowly to min(h/32, 0.3/cP) */
+        double T1 = fmin(g->TL, ceil(10.0 / cP / dS - 1e-9) * dS);
+        /* the near box (where L's logarithm is taken out) ends on nodes of the far grid */
+        g->RN = fmin(fmax(dA, round(2.0 / cP / dA) * dA), g->RL);
+        g->tN_ = fmin(fmax(dA, round(2.0 / cP / dA) * dA), T1);
+        double dn0 = fmin(fmin(0.02 / cP, 0.05 / k0), fmin(g->RN, g->tN_) / 8.0);
+        int m2 = (int)ceil(dA / dn0 - 1e-9);
+        double dn = dA / m2;
+        rc = grid_pw(&g->tL.gx, 0.0, g->RL, dA, g->RL, dA, err);
+        if (!rc) rc = grid_nested(&g->tL.gy, 0.0, g->TL, dS, dA, T1, 0.01, fmin(h / 32.0, 0.3 / cP), err);
+        if (!rc) rc = grid_pw(&g->tN.gx, 0.0, g->RN, dn, g->RN, dn, err);
+        if (!rc) rc = grid_pw(&g->tN.gy, 0.0, g->tN_, dn, g->tN_, dn, err);
+    }
     if (rc) return rc;
     long nodes = (long)g->tS.gx.n * g->tS.gy.n + (long)g->tF.gx.n * g->tF.gy.n + (long)g->tL.gx.n * g->tL.gy.n +
                  (long)g->tN.gx.n * g->tN.gy.n;
@@ -588,9 +822,11 @@ static int build_tables(gf_green *g, gf_error *err)
     if (g->kind == KIND_FINITE) {
         if ((rc = gf_green_table_alloc(&g->tL, 1, err))) return rc;
         if ((rc = gf_green_table_alloc(&g->tN, 1, err))) return rc;
-        fill_l_table(g, &g->tN, 1);
-        fill_l_table(g, &g->tL, 0);
-        if ((rc = build_bessel_j(g, err))) return rc;
+        if ((rc = fill_l_table(g, &g->tN, 1, err)) || (rc = fill_l_table(g, &g->tL, 0, err))) return rc;
+        /* S into the L tables (their grids refine tS's, so this is exact: a bicubic Hermite
+         * interpolant reproduces S's interpolant, bicubic on each finer cell) */
+        if ((rc = gf_green_table_add_to(&g->tS, &g->tN, err)) || (rc = gf_green_table_add_to(&g->tS, &g->tL, err))) return rc;
+        if ((rc = build_bessel_j(g, err)) || (rc = build_depth_factors(g, err))) return rc;
     }
     if (g->kind == KIND_ZERO) {
         /* the R-independent regularisation of the k rule */
@@ -601,58 +837,73 @@ static int build_tables(gf_green *g, gf_error *err)
 }
 
 /* wave part from the tables (R <= R_tab); t = -(z+zeta), s2 = z - zeta */
-/* z (which = 1) or zeta (0) back from t = -(z + zeta) and s2 = z - zeta */
-static inline double zeta_of(double t, double s2, int which) { return which ? 0.5 * (s2 - t) : -0.5 * (s2 + t); }
 
-static void wave_tables(const gf_green *g, double R, double t, double s2, double complex *W, double complex *WR,
+static void wave_tables(const gf_green *g, double R, double t, double complex *W, double complex *WR,
                         double complex *Wz)
 {
-    /* real and imaginary parts of W, dW/dR, dW/dt (t = -(z+zeta)) and dW/ds2 */
-    double wr = 0.0, wi = 0.0, wRr = 0.0, wRi = 0.0, wtr = 0.0, wti = 0.0, wsr = 0.0, wsi = 0.0;
-    /* locate every table first (their cache misses overlap), then interpolate */
-    gf_green_cell cL, cS, cF;
-    int lmode = 0; /* 0: none, 1: near table, 2: far table, 3: beyond the tables */
-    double s = fabs(s2);
+    /* deep water (finite depth: finite_tables): the near or the far L table, or L's expansion beyond */
+    double wr = 0.0, wi = 0.0, wRr = 0.0, wRi = 0.0, wtr = 0.0, wti = 0.0, cP = g->cP, cD = g->cD;
+    gf_green_cell cL;
+    if (R < g->RN && t < g->tN_) {
+        double M, MX, MY;
+        gf_green_locate_inline(&g->tN, R, t, &cL);
+        gf_green_cell_eval_k(&cL, 0, &wr, &wRr, &wtr);
+        gf_green_cell_eval_k(&cL, 1, &wi, &wRi, &wti);
+        lambda_part(g->deep, cP * R, cP * t, &M, &MX, &MY, NULL);
+        wr -= cD * M;
+        wRr -= cD * cP * MX;
+        wtr -= cD * cP * MY;
+    } else {
+        gf_green_locate_inline(&g->tL, R, t, &cL);
+        gf_green_cell_eval_k(&cL, 0, &wr, &wRr, &wtr);
+        gf_green_cell_eval_k(&cL, 1, &wi, &wRi, &wti);
+        double r1 = fhypot(R, t), c = cD / cP, ir1 = 1.0 / r1, ir3 = ir1 * ir1 * ir1;
+        wr -= c * ir1;
+        wRr += c * R * ir3;
+        wtr += c * t * ir3;
+    }
+    /* (the caller keeps R <= RL, t <= TL: the L box is the whole deep-water table region) */
+    *W = CMPLX(wr, wi);
+    *WR = CMPLX(wRr, wRi);
+    *Wz = CMPLX(-wtr, -wti);
+}
+
+/* Finite depth from the tables (R < R_john): the wave part W(R, z, zeta) with dW/dR and dW/dz, and
+ * with full = 1 the Rankine terms too (G itself). Two lookups: the (R, t) table holding S and the
+ * remainder of L (or S alone beyond the L box), and the (R, s) table of F. The 1/r1 term of the far-L
+ * split and the free-surface image share one square root. Returns GF_EINVAL on a Rankine singularity. */
+static int finite_tables(const gf_green *g, double R, double z, double zeta, int full, double complex *W,
+                         double complex *WR, double complex *Wz, double complex *Wq)
+{
+    double h = g->h, t = -(z + zeta), s2 = z - zeta, s = fabs(s2), sg = s2 < 0 ? -1.0 : 1.0, R2 = R * R;
+    const gf_green_table *tA = &g->tS;
+    int lmode = 0; /* 0: K = 0 or inf, 1: near L table, 2: far L table, 3: beyond the L box */
     if (g->kind == KIND_FINITE) {
         if (R < g->RN && t < g->tN_) {
             lmode = 1;
-            gf_green_table_locate(&g->tN, R, t, &cL);
+            tA = &g->tN;
         } else if (R <= g->RL && t <= g->TL) {
             lmode = 2;
-            gf_green_table_locate(&g->tL, R, t, &cL);
+            tA = &g->tL;
         } else {
             lmode = 3;
         }
     }
-    if (!g->deep) {
-        gf_green_table_locate(&g->tS, R, t, &cS);
-        gf_green_table_locate(&g->tF, R, s, &cF);
-    }
-    double cP = g->cP, cD = g->cD;
+    gf_green_cell cA, cF;
+    gf_green_locate_inline(tA, R, t, &cA);
+    gf_green_locate_inline(&g->tF, R, s, &cF);
+    double wr, wRr, wtr, fF, fFR, fFs, wzr = 0.0, wqr = 0.0;
+    gf_green_cell_eval_k(&cA, 0, &wr, &wRr, &wtr);
+    gf_green_cell_eval_k(&cF, 0, &fF, &fFR, &fFs);
+    double c1 = full ? g->rank[1].coef : 0.0, cP = g->cP, cD = g->cD;
     if (lmode == 1) {
-        double f[2], fr[2], ft[2], M, MX, MY, MXY;
-        gf_green_cell_eval(&cL, f, fr, ft);
-        lambda_part(cP * R, cP * t, &M, &MX, &MY, &MXY);
-        wr += f[0] - cD * M;
-        wRr += fr[0] - cD * cP * MX;
-        wtr += ft[0] - cD * cP * MY;
-        if (g->deep) {
-            wi += f[1];
-            wRi += fr[1];
-            wti += ft[1];
-        }
+        double M, MX, MY;
+        lambda_part(g->deep, cP * R, cP * t, &M, &MX, &MY, NULL);
+        wr -= cD * M;
+        wRr -= cD * cP * MX;
+        wtr -= cD * cP * MY;
     } else if (lmode == 2) {
-        double f[2], fr[2], ft[2];
-        gf_green_cell_eval(&cL, f, fr, ft);
-        double r1 = fhypot(R, t), c = cD / cP, ir1 = 1.0 / r1, ir3 = ir1 * ir1 * ir1;
-        wr += f[0] - c * ir1;
-        wRr += fr[0] + c * R * ir3;
-        wtr += ft[0] + c * t * ir3;
-        if (g->deep) {
-            wi += f[1];
-            wRi += fr[1];
-            wti += ft[1];
-        }
+        c1 -= cD / cP;
     } else if (lmode == 3) {
         /* beyond the L box (short waves; cP r1 >= 40): the expansion of L */
         double L, LX, LY;
@@ -661,34 +912,49 @@ static void wave_tables(const gf_green *g, double R, double t, double s2, double
         wRr += cD * cP * LX;
         wtr += cD * cP * LY;
     }
-    if (!g->deep) {
-        double f[2], fr[2], fs[2];
-        limit_image im[2];
-        gf_green_cell_eval(&cS, f, fr, fs);
-        int ni = limit_images(g, 0, im);
-        if (ni) images_add(im, ni, R, t, &f[0], &fr[0], &fs[0], NULL);
-        wr += f[0];
-        wRr += fr[0];
-        wtr += fs[0];
-        gf_green_cell_eval(&cF, f, fr, fs);
-        ni = limit_images(g, 1, im);
-        if (ni) images_add(im, ni, R, s, &f[0], &fr[0], &fs[0], NULL);
-        double sg = s2 < 0 ? -1.0 : 1.0;
-        wr += f[0] + g->zero_const;
-        wRr += fr[0];
-        wsr = sg * fs[0];
+    /* the images taken out of the tables (limit_images) */
+    for (int i = 0; i < g->nimS; i++) {
+        const double *m = g->imS[i];
+        double a = m[1] + m[2] * t, q = 1.0 / (R2 + a * a), ir = sqrt(q), cir3 = m[0] * ir * q;
+        wr += m[0] * ir;
+        wRr -= R * cir3;
+        wtr -= m[2] * a * cir3;
     }
-    double wzi = -wti + wsi;
-    if (!g->deep && g->kind == KIND_FINITE) {
-        double pi, pRi, pzi;
-        prop_term(g, R, zeta_of(t, s2, 1), zeta_of(t, s2, 0), &pi, &pRi, &pzi);
-        wi += pi;
-        wRi += pRi;
-        wzi += pzi;
+    for (int i = 0; i < g->nimF; i++) {
+        const double *m = g->imF[i];
+        double a = m[1] + m[2] * s, q = 1.0 / (R2 + a * a), ir = sqrt(q), cir3 = m[0] * ir * q;
+        fF += m[0] * ir;
+        fFR -= R * cir3;
+        fFs -= m[2] * a * cir3;
     }
+    wr += fF + g->zero_const;
+    wRr += fFR;
+    if (c1 != 0.0) {
+        double r1 = sqrt(R2 + t * t);
+        if (r1 < GF_GREEN_COINCIDENT) return GF_EINVAL;
+        double ir = 1.0 / r1, cir3 = c1 * ir * ir * ir;
+        wr += c1 * ir;
+        wRr -= R * cir3;
+        wtr -= t * cir3;
+    }
+    if (full) {
+        /* the source 1/r and the bed image 1/r2 (coefficients 1) */
+        double d2 = 2.0 * h - t, r = sqrt(R2 + s2 * s2), r2 = sqrt(R2 + d2 * d2);
+        if (r < GF_GREEN_COINCIDENT || r2 < GF_GREEN_COINCIDENT) return GF_EINVAL;
+        double ir = 1.0 / r, ir3 = ir * ir * ir, ir2 = 1.0 / r2, ir23 = ir2 * ir2 * ir2;
+        wr += ir + ir2;
+        wRr -= R * (ir3 + ir23);
+        wzr = -s2 * ir3 - d2 * ir23;
+        wqr = s2 * ir3 - d2 * ir23;
+    }
+    double wi = 0.0, wRi = 0.0, wzi = 0.0, wqi = 0.0;
+    if (g->kind == KIND_FINITE) prop_term(g, R, z, zeta, &wi, &wRi, &wzi, Wq ? &wqi : NULL);
     *W = CMPLX(wr, wi);
     *WR = CMPLX(wRr, wRi);
-    *Wz = CMPLX(-wtr + wsr, wzi);
+    *Wz = CMPLX(-wtr + sg * fFs + wzr, wzi);
+    /* d/dzeta: t = -(z + zeta) as for z, s2 = z - zeta with the opposite sign */
+    if (Wq) *Wq = CMPLX(-wtr - sg * fFs + wqr, wqi);
+    return GF_OK;
 }
 
 /* ---------- alloc / free ---------- */
@@ -730,6 +996,7 @@ gf_green *gf_green_alloc(double depth, double K, gf_error *err)
     if (g->kind == KIND_FINITE) {
         g->k0 = dispersion_k0h(a) / h;
         double k0 = g->k0, E2 = exp(-2.0 * k0 * h);
+        g->e2h = E2;
         g->pden = 4.0 * h * k0 * k0 * E2 + K * (1.0 + E2) * (1.0 + E2);
         g->two_pole = a <= GF_TWO_POLE_KH;
         g->cP = g->two_pole ? K : k0;
@@ -757,6 +1024,21 @@ gf_green *gf_green_alloc(double depth, double K, gf_error *err)
         g->kn[n - 1] = kn;
         g->cn[n - 1] = g->kind == KIND_FINITE ? 2.0 * (kn * kn + K * K) / (h * (kn * kn + K * K) - K) : 2.0 / h;
     }
+    {
+        limit_image im[2];
+        g->nimS = limit_images(g, 0, im);
+        for (int i = 0; i < g->nimS; i++) {
+            g->imS[i][0] = im[i].coef;
+            g->imS[i][1] = im[i].a0;
+            g->imS[i][2] = im[i].sigma;
+        }
+        g->nimF = limit_images(g, 1, im);
+        for (int i = 0; i < g->nimF; i++) {
+            g->imF[i][0] = im[i].coef;
+            g->imF[i][1] = im[i].a0;
+            g->imF[i][2] = im[i].sigma;
+        }
+    }
     if (build_plan(g, err) || build_tables(g, err)) {
         gf_green_free(&g);
         return NULL;
@@ -783,6 +1065,7 @@ void gf_green_free(gf_green **g)
     free((*g)->wq);
     free((*g)->mq);
     free((*g)->jtab);
+    free((*g)->ptab);
     gf_green_table_free(&(*g)->tS);
     gf_green_table_free(&(*g)->tF);
     gf_green_table_free(&(*g)->tL);
@@ -953,7 +1236,7 @@ static int wave_part(const gf_green *g, double R, double z, double zeta, int par
             return GF_OK;
         }
         if (g->use_tables && R <= g->R_tab && -Z <= g->t_tab) {
-            wave_tables(g, R, -Z, z - zeta, W, WR, Wz);
+            wave_tables(g, R, -Z, W, WR, Wz);
             return 0;
         }
         double K = g->K, L, LX, LY;
@@ -990,8 +1273,8 @@ static int wave_part(const gf_green *g, double R, double z, double zeta, int par
         *Wz = wz;
         return 0;
     }
-    if (g->use_tables) {
-        wave_tables(g, R, -Z, s2, W, WR, Wz);
+    if (g->use_tables) { /* (gf_green_eval calls finite_tables itself) */
+        finite_tables(g, R, z, zeta, 0, W, WR, Wz, NULL);
         return 0;
     }
     double T, TR, T1, T2;
@@ -1019,9 +1302,52 @@ static int wave_part(const gf_green *g, double R, double z, double zeta, int par
     return GF_OK;
 }
 
+/* The common case: finite depth from the tables, the source strictly inside the layer and the field
+ * point inside or on the free surface (no clamping; of the boundary identities of gf_green_eval only
+ * the free-surface one applies), finite coordinates. Returns -1 when the case does not apply, else the
+ * status; dGxi (may be NULL) receives the gradient with respect to the source point. */
+__attribute__((always_inline)) static inline int eval_common(const gf_green *g, const double x[3], const double xi[3], int part, double complex *G,
+                       double complex dG[3], double complex dGxi[3])
+{
+    double fz = x[2], fzeta = xi[2], fdx = x[0] - xi[0], fdy = x[1] - xi[1];
+    if (!(g->use_tables && !g->deep && fz <= 0.0 && fzeta < 0.0 && fz > -g->h && fzeta > -g->h && fabs(fdx) < 1e150 &&
+          fabs(fdy) < 1e150))
+        return -1;
+    double R2 = fdx * fdx + fdy * fdy, R = sqrt(R2), Z = fz + fzeta;
+    if (!(R < g->R_john) || (g->kind == KIND_FINITE && R2 + Z * Z < GF_GREEN_COINCIDENT * GF_GREEN_COINCIDENT)) return -1;
+    double complex W, WR, Wz, Wq;
+    if (finite_tables(g, R, fz, fzeta, part == GF_GREEN_FULL, &W, &WR, &Wz, dGxi ? &Wq : NULL)) {
+        *G = 0.0;
+        if (dG) dG[0] = dG[1] = dG[2] = 0.0;
+        if (dGxi) dGxi[0] = dGxi[1] = dGxi[2] = 0.0;
+        return GF_EINVAL;
+    }
+    if (fz == 0.0 && part == GF_GREEN_FULL) {
+        /* on the free surface exactly (as in gf_green_eval): dG/dz = K G; K = 0: 0; K = inf: G = 0 */
+        if (g->kind == KIND_FINITE) Wz = g->K * W;
+        else if (g->kind == KIND_ZERO) Wz = 0.0;
+        else W = WR = Wq = 0.0;
+    }
+    *G = W;
+    double iR = R > 0.0 ? 1.0 / R : 0.0;
+    if (dG) {
+        dG[0] = WR * (fdx * iR);
+        dG[1] = WR * (fdy * iR);
+        dG[2] = Wz;
+    }
+    if (dGxi) {
+        dGxi[0] = -WR * (fdx * iR);
+        dGxi[1] = -WR * (fdy * iR);
+        dGxi[2] = Wq;
+    }
+    return GF_OK;
+}
+
 int gf_green_eval(const gf_green *g, const double x[3], const double xi[3], int part, double complex *G,
                   double complex dG[3])
 {
+    int rc = eval_common(g, x, xi, part, G, dG, NULL);
+    if (rc >= 0) return rc;
     *G = 0.0;
     if (dG) dG[0] = dG[1] = dG[2] = 0.0;
     for (int i = 0; i < 3; i++)
@@ -1038,10 +1364,16 @@ int gf_green_eval(const gf_green *g, const double x[3], const double xi[3], int 
     double dx = x[0] - xi[0], dy = x[1] - xi[1], R = fhypot(dx, dy), Z = z + zeta;
     double rankdz[3] = {z - zeta, Z, Z + 2.0 * h};
     /* closer than GF_GREEN_COINCIDENT to a singular point counts as on it (1/r^2 must stay finite) */
-    int singular_log = g->kind == KIND_FINITE && fhypot(R, Z) < GF_GREEN_COINCIDENT;
+    int singular_log = g->kind == KIND_FINITE && R * R + Z * Z < GF_GREEN_COINCIDENT * GF_GREEN_COINCIDENT;
     double complex W = 0.0, WR = 0.0, Wz = 0.0;
     if (singular_log) return GF_EINVAL;
-    int is_full = wave_part(g, R, z, zeta, part, &W, &WR, &Wz);
+    int is_full = 0;
+    if (!g->deep && g->use_tables && R < g->R_john) {
+        if (finite_tables(g, R, z, zeta, part == GF_GREEN_FULL, &W, &WR, &Wz, NULL)) return GF_EINVAL;
+        is_full = 1;
+    } else {
+        is_full = wave_part(g, R, z, zeta, part, &W, &WR, &Wz);
+    }
     if (part == GF_GREEN_FULL && !is_full) {
         double rr = 0.0, rR = 0.0, rz = 0.0;
         for (int k = 0; k < g->nrank; k++) {
@@ -1078,6 +1410,18 @@ int gf_green_eval(const gf_green *g, const double x[3], const double xi[3], int 
         dG[2] = Wz;
     }
     return GF_OK;
+}
+
+int gf_green_eval_both(const gf_green *g, const double x[3], const double xi[3], int part, double complex *G,
+                       double complex dG[3], double complex dGxi[3])
+{
+    int rc = eval_common(g, x, xi, part, G, dG, dGxi);
+    if (rc >= 0) return rc;
+    /* elsewhere by reciprocity, G(x, xi) = G(xi, x) (every Rankine term is symmetric too) */
+    rc = gf_green_eval(g, x, xi, part, G, dG);
+    double complex Gs;
+    int rs = gf_green_eval(g, xi, x, part, &Gs, dGxi);
+    return rc ? rc : rs;
 }
 
 int gf_green_eval_many(const gf_green *g, int n, const double (*x)[3], const double (*xi)[3], int part,

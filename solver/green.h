@@ -28,8 +28,10 @@
  * bicubic Hermite tables of the smooth remainders (the wavenumber integrals after the deep-water
  * asymptote is taken out, from a fixed Gauss rule; and the deep-water function L with its
  * logarithmic singularity at the free-surface image subtracted analytically), built in
- * gf_green_alloc, also for K = 0 and K = inf (the limits of the integrands, with the nearest source
- * images taken out analytically) and for short waves (the L table then covers k0 R <= 60,
+ * gf_green_alloc (one (R, z + zeta) table holding the integral's part in s1 and L together, one
+ * (R, |z - zeta|) table for the part in s2: two lookups per evaluation), also for K = 0 and K = inf
+ * (the limits of the integrands, with the nearest source images taken out analytically) and for
+ * short waves (the L table then covers k0 R <= 60,
  * k0 |z + zeta| <= 40 and L's large-distance expansion serves beyond). Should a grid ever exceed the
  * set-up budget, direct evaluation of the same integrals (exact to rounding, ~40 us) is the fallback.
  *
@@ -67,6 +69,13 @@ enum { GF_GREEN_FULL = 0, GF_GREEN_WAVE = 1 };
  * dG may be NULL when only G is wanted. */
 int gf_green_eval(const gf_green *g, const double x[3], const double xi[3], int part,
                   double complex *G, double complex dG[3]);
+
+/* G with the gradients with respect to the field point (dG, as gf_green_eval) and to the source
+ * point (dGxi = grad_xi G); either may be NULL. In the common finite-depth case (tables, source
+ * below z = 0 and above the bed) dGxi costs a few operations more than gf_green_eval; elsewhere it
+ * comes from a second evaluation by reciprocity, G(x, xi) = G(xi, x). */
+int gf_green_eval_both(const gf_green *g, const double x[3], const double xi[3], int part, double complex *G,
+                       double complex dG[3], double complex dGxi[3]);
 
 /* Batch entry point: n pairs (x[i], xi[i]); G[i], dG[i] (dG may be NULL). Returns GF_OK or
  * the first error (the corresponding outputs are 0; the others are still computed). */

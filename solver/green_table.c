@@ -5,6 +5,9 @@
  * exact for bicubic polynomials; error O(h^4 f'''')) is evaluated with its derivatives. */
 #include <math.h>
 #include <stdlib.h>
+#include <stdint.h>
+#include <string.h>
+#include <sys/mman.h>
 
 #include "solver/green_internal.h"
 
@@ -103,26 +106,45 @@ int gf_green_grid_build_bp(gf_green_grid *g, double lo, double hi, double dmin, 
     g->inv = inv;
     g->nlut = nlut;
     g->lut = lut;
+    g->uniform = 0;
     return GF_OK;
 }
 
-/* cell index c with x[c] <= v <= x[c+1] (v clamped to the grid) */
-static inline int grid_cell(const gf_green_grid *g, double v)
+
+/* Zeroed memory for the big per-frequency arrays (free with free()). From 2 MiB on it is aligned to
+ * 2 MiB and advised for transparent huge pages: on the virtual machines measured, first-touch page
+ * faults cost 0.1-0.17 s per 35 MB of 4 KiB pages (most of a set-up) against 0.003 s with 2 MiB pages,
+ * and the random lookups of a 20 MB table then miss the TLB far less. Without THP it is plain memory. */
+void *gf_green_big_calloc(size_t n, size_t size, gf_error *err)
 {
-    int b = (int)((v - g->lo) * g->inv);
-    if (b < 0) b = 0;
-    if (b >= g->nlut) b = g->nlut - 1;
-    int c = g->lut[b];
-    while (c + 2 < g->n && v > g->x[c + 1]) c++;
-    return c;
+    if (size && n > SIZE_MAX / size) {
+        GF_ERROR(err, GF_ENOMEM, "green: array of %zu x %zu bytes", n, size);
+        return NULL;
+    }
+    size_t bytes = n * size, huge = (size_t)2 << 20;
+    void *p = NULL;
+#ifdef MADV_HUGEPAGE
+    if (bytes >= huge) {
+        size_t rounded = (bytes + huge - 1) / huge * huge;
+        p = aligned_alloc(huge, rounded);
+        if (p) {
+            (void)madvise(p, rounded, MADV_HUGEPAGE); /* advice only: failure leaves ordinary pages */
+            memset(p, 0, rounded);
+            return p;
+        }
+    }
+#endif
+    p = calloc(n ? n : 1, size ? size : 1);
+    if (!p) GF_ERROR(err, GF_ENOMEM, "green: array of %zu bytes", bytes);
+    return p;
 }
 
 int gf_green_table_alloc(gf_green_table *t, int ncomp, gf_error *err)
 {
     t->ncomp = ncomp;
     size_t n = (size_t)t->gx.n * t->gy.n * 4 * ncomp;
-    t->v = calloc(n, sizeof *t->v);
-    if (!t->v) return GF_ERROR(err, GF_ENOMEM, "green: table of %zu values", n);
+    t->v = gf_green_big_calloc(n, sizeof *t->v, err);
+    if (!t->v) return err ? err->code : GF_ENOMEM;
     return GF_OK;
 }
 
@@ -134,63 +156,95 @@ void gf_green_table_free(gf_green_table *t)
     gf_green_grid_free(&t->gy);
 }
 
-/* Find the cell of (x, y) and prefetch its two rows of node data (the lookups are memory-bound:
- * locating every table of an evaluation first lets their cache misses overlap). */
-void gf_green_table_locate(const gf_green_table *t, double x, double y, gf_green_cell *c)
+
+
+
+int gf_green_grid_from_nodes(gf_green_grid *g, double *x, int n, gf_error *err)
 {
-    int a = grid_cell(&t->gx, x), b = grid_cell(&t->gy, y), nc = t->ncomp, ny = t->gy.n;
-    double x0 = t->gx.x[a], hx = t->gx.x[a + 1] - x0, y0 = t->gy.x[b], hy = t->gy.x[b + 1] - y0;
-    size_t stride = 4 * (size_t)nc;
-    c->p0 = t->v + ((size_t)a * ny + b) * stride;
-    c->p1 = c->p0 + (size_t)ny * stride;
-    c->ihx = t->gx.ih[a];
-    c->ihy = t->gy.ih[b];
-    c->u = (x - x0) * c->ihx;
-    c->v = (y - y0) * c->ihy;
-    c->hx = hx;
-    c->hy = hy;
-    c->nc = nc;
-    for (size_t k = 0; k < 2 * stride; k += 8) {
-        __builtin_prefetch(c->p0 + k);
-        __builtin_prefetch(c->p1 + k);
+    g->x = x;
+    g->ih = NULL;
+    g->lut = NULL;
+    g->n = 0;
+    double lo = x[0], hi = x[n - 1], wmin = INFINITY;
+    for (int i = 0; i + 1 < n; i++)
+        if (x[i + 1] - x[i] < wmin) wmin = x[i + 1] - x[i];
+    int nlut = (int)ceil((hi - lo) / wmin) + 1;
+    g->lut = malloc((size_t)nlut * sizeof *g->lut);
+    g->ih = malloc((size_t)n * sizeof *g->ih);
+    if (!g->lut || !g->ih) {
+        gf_green_grid_free(g);
+        return GF_ERROR(err, GF_ENOMEM, "green: grid lookup of %d bins", nlut);
     }
-    __builtin_prefetch(c->p0 + 2 * stride - 1);
-    __builtin_prefetch(c->p1 + 2 * stride - 1);
+    for (int i = 0; i + 1 < n; i++) g->ih[i] = 1.0 / (x[i + 1] - x[i]);
+    g->ih[n - 1] = 0.0;
+    g->n = n;
+    g->lo = lo;
+    g->hi = hi;
+    g->inv = (nlut - 1) / (hi - lo);
+    g->nlut = nlut;
+    /* equal cells (to rounding): the cell index is floor((v - lo) n_cells / (hi - lo)) */
+    double wmax = 0.0;
+    for (int i = 0; i + 1 < n; i++)
+        if (x[i + 1] - x[i] > wmax) wmax = x[i + 1] - x[i];
+    g->uniform = n >= 2 && wmax - wmin <= 1e-12 * wmax;
+    if (g->uniform) g->inv = (n - 1) / (hi - lo);
+    int c = 0;
+    for (int b = 0; b < nlut; b++) {
+        double xb = lo + b / g->inv;
+        while (c + 2 < n && x[c + 1] <= xb) c++;
+        g->lut[b] = c;
+    }
+    return GF_OK;
 }
 
-/* f, f_x, f_y of each component in a located cell */
-void gf_green_cell_eval(const gf_green_cell *c, double *f, double *fx, double *fy)
+
+/* Hermite basis of one direction at v in cell c of grid g: value (row 0) and derivative (row 1)
+ * weights of the node data (f at x_c, f' at x_c, f at x_c+1, f' at x_c+1) */
+static void hermite_basis(const gf_green_grid *g, double v, int *cell, double B[2][4])
 {
-    double u = c->u, v = c->v, hx = c->hx, hy = c->hy, ihx = c->ihx, ihy = c->ihy;
-    int nc = c->nc;
-    double u2 = u * u, u3 = u2 * u, v2 = v * v, v3 = v2 * v;
-    double h0u = 2 * u3 - 3 * u2 + 1, h1u = 1 - h0u, g0u = (u3 - 2 * u2 + u) * hx, g1u = (u3 - u2) * hx;
-    double dh0u = (6 * u2 - 6 * u) * ihx, dh1u = -dh0u, dg0u = 3 * u2 - 4 * u + 1, dg1u = 3 * u2 - 2 * u;
-    double h0v = 2 * v3 - 3 * v2 + 1, h1v = 1 - h0v, g0v = (v3 - 2 * v2 + v) * hy, g1v = (v3 - v2) * hy;
-    double dh0v = (6 * v2 - 6 * v) * ihy, dh1v = -dh0v, dg0v = 3 * v2 - 4 * v + 1, dg1v = 3 * v2 - 2 * v;
-    /* the u-direction first: per corner row b (0, 1) the combinations of (f, f_x) and (f_y, f_xy) */
-    size_t stride = 4 * (size_t)nc;
-    for (int k = 0; k < nc; k++) {
-        const double *a0 = c->p0 + 4 * k, *a1 = c->p0 + stride + 4 * k, *b0 = c->p1 + 4 * k, *b1 = c->p1 + stride + 4 * k;
-        /* value and x-derivative along u at v-nodes 0 (a0 -> b0) and 1 (a1 -> b1), for f and f_y */
-        double F0 = h0u * a0[0] + g0u * a0[1] + h1u * b0[0] + g1u * b0[1];
-        double F1 = h0u * a1[0] + g0u * a1[1] + h1u * b1[0] + g1u * b1[1];
-        double Y0 = h0u * a0[2] + g0u * a0[3] + h1u * b0[2] + g1u * b0[3];
-        double Y1 = h0u * a1[2] + g0u * a1[3] + h1u * b1[2] + g1u * b1[3];
-        double X0 = dh0u * a0[0] + dg0u * a0[1] + dh1u * b0[0] + dg1u * b0[1];
-        double X1 = dh0u * a1[0] + dg0u * a1[1] + dh1u * b1[0] + dg1u * b1[1];
-        double XY0 = dh0u * a0[2] + dg0u * a0[3] + dh1u * b0[2] + dg1u * b0[3];
-        double XY1 = dh0u * a1[2] + dg0u * a1[3] + dh1u * b1[2] + dg1u * b1[3];
-        f[k] = h0v * F0 + g0v * Y0 + h1v * F1 + g1v * Y1;
-        fx[k] = h0v * X0 + g0v * XY0 + h1v * X1 + g1v * XY1;
-        fy[k] = dh0v * F0 + dg0v * Y0 + dh1v * F1 + dg1v * Y1;
-    }
+    int c = gf_green_grid_cell(g, v);
+    double h = g->x[c + 1] - g->x[c], ih = g->ih[c], u = (v - g->x[c]) * ih, u2 = u * u, u3 = u2 * u;
+    double b[2][4] = {{2 * u3 - 3 * u2 + 1, (u3 - 2 * u2 + u) * h, -2 * u3 + 3 * u2, (u3 - u2) * h},
+                      {(6 * u2 - 6 * u) * ih, 3 * u2 - 4 * u + 1, (-6 * u2 + 6 * u) * ih, 3 * u2 - 2 * u}};
+    memcpy(B, b, sizeof b);
+    *cell = c;
 }
 
-/* f, f_x, f_y of each component at (x, y) */
-void gf_green_table_eval(const gf_green_table *t, double x, double y, double *f, double *fx, double *fy)
+int gf_green_table_add_to(const gf_green_table *src, gf_green_table *dst, gf_error *err)
 {
-    gf_green_cell c;
-    gf_green_table_locate(t, x, y, &c);
-    gf_green_cell_eval(&c, f, fx, fy);
+    int nx = dst->gx.n, ny = dst->gy.n, nys = src->gy.n;
+    int *cy = malloc((size_t)ny * sizeof *cy);
+    double (*By)[2][4] = malloc((size_t)ny * sizeof *By);
+    if (!cy || !By) {
+        free(cy);
+        free(By);
+        return GF_ERROR(err, GF_ENOMEM, "green: table merge work arrays (%d rows)", ny);
+    }
+    for (int b = 0; b < ny; b++) hermite_basis(&src->gy, dst->gy.x[b], &cy[b], By[b]);
+    size_t ss = 4 * (size_t)src->ncomp, ds = 4 * (size_t)dst->ncomp;
+    for (int a = 0; a < nx; a++) {
+        int ca;
+        double Bx[2][4];
+        hermite_basis(&src->gx, dst->gx.x[a], &ca, Bx);
+        for (int b = 0; b < ny; b++) {
+            /* corner data q[i][j] (x-node ca + i, y-node cy + j): f, f_x, f_y, f_xy */
+            const double *q00 = src->v + ((size_t)ca * nys + cy[b]) * ss, *q01 = q00 + ss, *q10 = q00 + (size_t)nys * ss,
+                         *q11 = q10 + ss;
+            const double *q[2][2] = {{q00, q01}, {q10, q11}};
+            double *node = dst->v + ((size_t)a * ny + b) * ds;
+            for (int dx = 0; dx < 2; dx++)
+                for (int dy = 0; dy < 2; dy++) {
+                    double sum = 0.0;
+                    for (int i = 0; i < 2; i++)
+                        for (int j = 0; j < 2; j++) {
+                            const double *p = q[i][j], *bv = By[b][dy] + 2 * j;
+                            sum += Bx[dx][2 * i] * (bv[0] * p[0] + bv[1] * p[2]) + Bx[dx][2 * i + 1] * (bv[0] * p[1] + bv[1] * p[3]);
+                        }
+                    node[2 * dy + dx] += sum;
+                }
+        }
+    }
+    free(cy);
+    free(By);
+    return GF_OK;
 }
