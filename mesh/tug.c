@@ -126,6 +126,15 @@ static double hub_x_start(const gf_tug_geometry *g)
     return g->skeg_x_aft + tail + 0.2;
 }
 
+/* Panels across a thin appendage at mesh size `size` (tug.h: panels_across, panels_across_size). */
+static double panels_across(const gf_tug_geometry *g, double size)
+{
+    double n = g->panels_across;
+    if (g->panels_across_size > 0 && size < g->panels_across_size)
+        n *= g->panels_across_size / size;
+    return n;
+}
+
 #define GF_TUG_TOP_INSIDE (-0.2) /* z (m) of appendage tops buried in the hull, below the waterline */
 
 int gf_tug_geometry_check(const gf_tug_geometry *g, gf_error *err)
@@ -155,7 +164,8 @@ int gf_tug_geometry_check(const gf_tug_geometry *g, gf_error *err)
     NEED(g->skeg_thickness > 0.05 && g->skeg_thickness < 0.5 * g->breadth, "skeg_thickness out of range");
     NEED(g->hub_diameter > 0 && g->hub_diameter < g->skeg_thickness - 0.05,
          "hub_diameter (%g m) must be under skeg_thickness - 0.05 m", g->hub_diameter);
-    NEED(g->propeller_blades >= 2 && g->propeller_blades <= 7, "propeller_blades must be 2..7");
+    NEED(g->propeller_blades == 0 || (g->propeller_blades >= 2 && g->propeller_blades <= 7),
+         "propeller_blades must be 0 (hub only) or 2..7 (got %d)", g->propeller_blades);
     NEED(g->propeller_diameter > 1.5 * g->hub_diameter, "propeller_diameter must exceed 1.5 hub_diameter");
     NEED(g->propeller_pitch_ratio > 0.2 && g->propeller_pitch_ratio < 3, "propeller_pitch_ratio out of range");
     NEED(g->blade_chord > 0 && g->blade_thickness > 0 && g->blade_thickness < 0.5 * g->blade_chord,
@@ -170,6 +180,12 @@ int gf_tug_geometry_check(const gf_tug_geometry *g, gf_error *err)
     /* Fewer than 3 panels across the blades and keels made Gmsh 4.8.4 hang (over 5 minutes)
      * or crash in the surface mesher, measured at sizes 1 and 3 m. */
     NEED(g->panels_across >= 3 && g->panels_across <= 50, "panels_across must be 3..50");
+    NEED(g->panels_across_size >= 0 && g->panels_across_size < 1e3, "panels_across_size must be >= 0");
+    NEED(!g->half || !g->with_propeller || g->propeller_blades == 0,
+         "a half mesh (mesh.symmetry = y) needs a port-starboard symmetric tug: the %d propeller blades are not; "
+         "set tug.propeller_blades = 0 (hub only) or mesh.symmetry = none",
+         g->propeller_blades);
+    NEED(!g->with_propeller || g->with_skeg, "the propeller needs the skeg (its hub runs out of it): set tug.skeg = true");
 
     const double za = shaft_z(g), Ro = nozzle_outer_radius(g), Ri = nozzle_inner_radius(g);
     const double xle = g->propeller_x + 0.5 * g->nozzle_length, xte = g->propeller_x - 0.5 * g->nozzle_length;
@@ -205,6 +221,7 @@ int gf_tug_geometry_check(const gf_tug_geometry *g, gf_error *err)
 
 typedef struct builder {
     int ierr;              /* first Gmsh error */
+    int half;              /* 1: every solid is cut to y >= 0 as it is added */
     int nvol;              /* solids so far */
     int vol[64];           /* their OCC volume tags */
     int nref;              /* entries in ref */
@@ -240,9 +257,36 @@ static int wire(builder *b, int *curves, int n)
     return w;
 }
 
+/* The part of volume `tag` with y >= 0 (the half-space as a large box; the solid is consumed). */
+static int keep_port_half(builder *b, int tag)
+{
+    int e = 0, box = gmshModelOccAddBox(-1e3, 0.0, -1e3, 2e3, 1e3, 2e3, -1, &e);
+    int obj[2] = {3, tag}, tool[2] = {3, box}, *out = NULL, **map = NULL, vol = -1;
+    size_t nout = 0, *map_n = NULL, map_nn = 0;
+    gmshModelOccIntersect(obj, 2, tool, 2, &out, &nout, &map, &map_n, &map_nn, -1, 1, 1, &e);
+    if (e && !b->ierr)
+        b->ierr = e;
+    for (size_t i = 0; i + 1 < nout; i += 2)
+        if (out[i] == 3 && vol < 0)
+            vol = out[i + 1];
+    if (out)
+        gmshFree(out);
+    for (size_t i = 0; i < map_nn; i++)
+        gmshFree(map[i]);
+    if (map)
+        gmshFree(map);
+    if (map_n)
+        gmshFree(map_n);
+    if (vol < 0 && !b->ierr)
+        b->ierr = 1;
+    return vol;
+}
+
 static void add_solid(builder *b, int tag, int part, double size)
 {
     if (b->ierr || b->nvol >= 64 || b->nref >= 64)
+        return;
+    if (b->half && (tag = keep_port_half(b, tag)) < 0)
         return;
     gf_cad_refine *r = &b->ref[b->nref++];
     int e = 0;
@@ -457,10 +501,11 @@ static void build_nozzle(builder *b, const gf_tug_geometry *g, double size)
     /* move the revolution seam away from the strut on top and from the blade planes */
     int vt[2] = {3, vol};
     if (vol >= 0)
-        gmshModelOccRotate(vt, 2, 0.0, 0.0, za, 1.0, 0.0, 0.0, M_PI / g->propeller_blades + 0.1, &e);
+        gmshModelOccRotate(vt, 2, 0.0, 0.0, za, 1.0, 0.0, 0.0,
+                           (g->propeller_blades > 0 ? M_PI / g->propeller_blades : 0.25 * M_PI) + 0.1, &e);
     if (e && !b->ierr)
         b->ierr = e;
-    const double h = fmin(size, L / g->panels_across);
+    const double h = fmin(size, L / panels_across(g, size));
     add_solid(b, vol, GF_PART_NOZZLE, h);
     /* headbox strut: from inside the nozzle wall (0.25 .. 0.75 chord) up into the hull */
     foil_shape f = {0.5 * g->strut_thickness, 0.25, 0.25};
@@ -479,7 +524,7 @@ static void build_propeller(builder *b, const gf_tug_geometry *g, double size)
     int cone = gmshModelOccAddCone(x1, 0.0, za, -0.35, 0.0, 0.0, rh, 0.3 * rh, -1, 2 * M_PI, &e);
     if (e && !b->ierr)
         b->ierr = e;
-    const double hhub = fmin(size, fmin(M_PI * g->hub_diameter / 6.0, 2.0 * M_PI * rh / g->panels_across));
+    const double hhub = fmin(size, M_PI * g->hub_diameter / (2.0 * panels_across(g, size)));
     add_solid(b, cyl, GF_PART_PROPELLER, hhub);
     add_solid(b, cone, GF_PART_PROPELLER, hhub);
     /* blades: elliptic sections at the root (inside the hub), 0.7 R and the tip, each at
@@ -489,7 +534,7 @@ static void build_propeller(builder *b, const gf_tug_geometry *g, double size)
     const double cs[3] = {0.75 * g->blade_chord, g->blade_chord, 0.75 * g->blade_chord};
     const double ts[3] = {g->blade_thickness, 0.5 * g->blade_thickness, 0.25 * g->blade_thickness};
     const double span = rs[2] - rh;
-    const double hbl = fmin(size, fmin(span, cs[2]) / g->panels_across);
+    const double hbl = fmin(size, fmin(span, cs[2]) / panels_across(g, size));
     enum { M = 16 };
     for (int k = 0; k < g->propeller_blades; k++) {
         const double a = 2.0 * M_PI * k / g->propeller_blades, ca = cos(a), sa = sin(a);
@@ -520,15 +565,15 @@ static void build_rudder(builder *b, const gf_tug_geometry *g, double size)
     double naca[2] = {g->rudder_thickness_ratio, g->rudder_chord};
     int v = vertical_foil(b, xle, g->rudder_chord, -g->draft + g->rudder_bottom_height, GF_TUG_TOP_INSIDE, 0.0,
                           half_naca, naca);
-    add_solid(b, v, GF_PART_RUDDER, fmin(size, g->rudder_chord / g->panels_across));
+    add_solid(b, v, GF_PART_RUDDER, fmin(size, g->rudder_chord / panels_across(g, size)));
 }
 
 static void build_bilge_keels(builder *b, const gf_tug_geometry *g, double size)
 {
     enum { NS = 7 };
     const double embed = 0.1, t2 = 0.5 * g->bilge_keel_thickness, r2 = 1.0 / sqrt(2.0);
-    const double h = fmin(size, g->bilge_keel_depth / g->panels_across);
-    for (int side = -1; side <= 1; side += 2) {
+    const double h = fmin(size, g->bilge_keel_depth / panels_across(g, size));
+    for (int side = b->half ? 1 : -1; side <= 1; side += 2) { /* a half mesh: the port keel only */
         int wires[NS];
         for (int i = 0; i < NS; i++) {
             double x = g->bilge_keel_x_aft + (g->bilge_keel_x_fwd - g->bilge_keel_x_aft) * i / (NS - 1), y, z;
@@ -557,14 +602,20 @@ static void build_bilge_keels(builder *b, const gf_tug_geometry *g, double size)
 static int build_tug(builder *b, const gf_tug_geometry *g, double size, gf_error *err)
 {
     memset(b, 0, sizeof *b);
+    b->half = g->half;
     build_hull(b, g, size);
     if (b->ierr)
         return gf_cad_check(b->ierr, "lofting the hull", err);
-    build_skeg(b, g, size);
-    build_propeller(b, g, size);
-    build_nozzle(b, g, size);
-    build_rudder(b, g, size);
-    build_bilge_keels(b, g, size);
+    if (g->with_skeg)
+        build_skeg(b, g, size);
+    if (g->with_propeller)
+        build_propeller(b, g, size);
+    if (g->with_nozzle)
+        build_nozzle(b, g, size);
+    if (g->with_rudder)
+        build_rudder(b, g, size);
+    if (g->with_bilge_keels)
+        build_bilge_keels(b, g, size);
     return gf_cad_check(b->ierr, "building the appendages", err);
 }
 
@@ -581,6 +632,69 @@ static int begin_build(gf_cad_session *session, builder **b, gf_error *err)
         return GF_ENOMEM;
     }
     return GF_OK;
+}
+
+/* A half body (every solid cut to y >= 0, so the cut faces lie on y = 0): drop the panels on
+ * the plane y = 0, put the vertices there exactly on it, drop unused vertices and mark the
+ * mesh GF_SYM_Y. What is left is the port half of the wetted surface and lid, open along y = 0. */
+static int drop_symmetry_plane(gf_mesh **mesh, double length, gf_error *err)
+{
+    gf_mesh *m = *mesh;
+    const double tol = 1e-7 * length;
+    int *keep = gf_calloc((size_t)m->npanel, sizeof(int), err), *vmap = gf_malloc((size_t)m->nvertex, sizeof(int), err);
+    int rc = GF_OK, np = 0, nv = 0;
+    if (keep == NULL || vmap == NULL) {
+        rc = GF_ENOMEM;
+        goto done;
+    }
+    for (int v = 0; v < m->nvertex; v++)
+        vmap[v] = -1;
+    for (int i = 0; i < m->npanel; i++) {
+        int on_plane = 1;
+        for (int k = 0; k < gf_mesh_panel_nvertex(m, i); k++)
+            on_plane &= fabs(m->vertex[3 * m->panel[4 * i + k] + 1]) <= tol;
+        if (on_plane)
+            continue;
+        keep[i] = 1, np++;
+        for (int k = 0; k < gf_mesh_panel_nvertex(m, i); k++)
+            vmap[m->panel[4 * i + k]] = 0;
+    }
+    for (int v = 0; v < m->nvertex; v++)
+        if (vmap[v] == 0)
+            vmap[v] = nv++;
+    gf_mesh *h = gf_mesh_alloc(nv, np, err);
+    if (h == NULL) {
+        rc = GF_ENOMEM;
+        goto done;
+    }
+    for (int v = 0; v < m->nvertex; v++)
+        if (vmap[v] >= 0) {
+            double *x = h->vertex + 3 * (size_t)vmap[v];
+            memcpy(x, m->vertex + 3 * (size_t)v, 3 * sizeof(double));
+            if (fabs(x[1]) <= tol)
+                x[1] = 0.0;
+            if (x[1] < 0 && rc == GF_OK)
+                rc = GF_ERROR(err, GF_ENUMERIC, "half tug mesh: vertex at y = %g m on the starboard side", x[1]);
+        }
+    for (int i = 0, j = 0; i < m->npanel; i++)
+        if (keep[i]) {
+            for (int k = 0; k < 4; k++)
+                h->panel[4 * j + k] = m->panel[4 * i + k] < 0 ? -1 : vmap[m->panel[4 * i + k]];
+            h->part[j++] = m->part[i];
+        }
+    h->symmetry = GF_SYM_Y;
+    memcpy(h->name, m->name, sizeof h->name);
+    if (rc == GF_OK)
+        rc = gf_mesh_update_geometry(h, err);
+    if (rc == GF_OK) {
+        gf_mesh_free(mesh);
+        *mesh = h;
+    } else
+        gf_mesh_free(&h);
+done:
+    free(keep);
+    free(vmap);
+    return rc;
 }
 
 int gf_tug_mesh(const gf_tug_geometry *g, double size, gf_mesh **out, gf_error *err)
@@ -600,10 +714,14 @@ int gf_tug_mesh(const gf_tug_geometry *g, double size, gf_mesh **out, gf_error *
     if (rc == GF_OK) {
         gf_cad_request req = {size, b->nref - 1, b->ref + 1, GF_PART_HULL};
         rc = gf_cad_mesh_solids(b->vol, b->nvol, &req, out, err);
+        if (rc == GF_OK && g->half)
+            rc = drop_symmetry_plane(out, g->length_overall, err);
+        if (rc && *out)
+            gf_mesh_free(out);
     }
     if (rc == GF_OK)
-        snprintf((*out)->name, sizeof (*out)->name, "tug L %g m B %g m T %g m, size %g m", g->length_overall,
-                 g->breadth, g->draft, size);
+        snprintf((*out)->name, sizeof (*out)->name, "tug L %g m B %g m T %g m, size %g m%s", g->length_overall,
+                 g->breadth, g->draft, size, g->half ? ", port half (symmetry y)" : "");
     else
         gf_error_prefix(err, "tug mesh");
     free(b);
@@ -668,7 +786,7 @@ int gf_tug_write_brep(const gf_tug_geometry *g, const char *path, gf_error *err)
 static const struct tug_key {
     const char *key; /* case key */
     size_t offset;   /* offsetof(gf_tug_geometry, field) */
-    int is_int;      /* 1: int field, 0: double */
+    int type;        /* 0: double field, 1: int, 2: int from a boolean key */
 } tug_keys[] = {
     {"tug.nstation", offsetof(gf_tug_geometry, nstation), 1},
     {"tug.x_parallel_aft", offsetof(gf_tug_geometry, x_parallel_aft), 0},
@@ -704,7 +822,13 @@ static const struct tug_key {
     {"tug.bilge_keel_x_fwd", offsetof(gf_tug_geometry, bilge_keel_x_fwd), 0},
     {"tug.bilge_keel_depth", offsetof(gf_tug_geometry, bilge_keel_depth), 0},
     {"tug.bilge_keel_thickness", offsetof(gf_tug_geometry, bilge_keel_thickness), 0},
+    {"tug.skeg", offsetof(gf_tug_geometry, with_skeg), 2},
+    {"tug.propeller", offsetof(gf_tug_geometry, with_propeller), 2},
+    {"tug.nozzle", offsetof(gf_tug_geometry, with_nozzle), 2},
+    {"tug.rudder", offsetof(gf_tug_geometry, with_rudder), 2},
+    {"tug.bilge_keels", offsetof(gf_tug_geometry, with_bilge_keels), 2},
     {"tug.panels_across", offsetof(gf_tug_geometry, panels_across), 1},
+    {"tug.panels_across_size", offsetof(gf_tug_geometry, panels_across_size), 0},
 };
 
 int gf_tug_geometry_from_case(const gf_case *c, gf_tug_geometry *g, gf_error *err)
@@ -716,12 +840,22 @@ int gf_tug_geometry_from_case(const gf_case *c, gf_tug_geometry *g, gf_error *er
     g->draft = gf_case_double(c, "ship.draft");
     for (size_t i = 0; i < sizeof tug_keys / sizeof tug_keys[0]; i++) {
         char *field = (char *)g + tug_keys[i].offset;
-        if (tug_keys[i].is_int)
+        if (tug_keys[i].type == 2)
+            *(int *)field = gf_case_bool(c, tug_keys[i].key) != 0;
+        else if (tug_keys[i].type == 1)
             *(int *)field = gf_case_int(c, tug_keys[i].key);
         else
             *(double *)field = gf_case_double(c, tug_keys[i].key);
     }
-    int rc = gf_tug_geometry_check(g, err);
+    /* mesh.symmetry: the tug is meshed whole or as its port half */
+    const char *sym = gf_case_string(c, "mesh.symmetry");
+    int rc = GF_OK;
+    if (strcmp(sym, "y") == 0)
+        g->half = 1;
+    else if (strcmp(sym, "none") != 0)
+        rc = GF_ERROR(err, GF_EINVAL, "mesh.symmetry = \"%s\": the tug is symmetric about y = 0 only (none or y)", sym);
+    if (rc == GF_OK)
+        rc = gf_tug_geometry_check(g, err);
     if (rc)
         gf_error_prefix(err, "case %s", gf_case_source(c));
     return rc;

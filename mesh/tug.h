@@ -52,7 +52,7 @@ typedef struct gf_tug_geometry {
     double propeller_diameter;    /* m, 2.2: diameter over the blade tips */
     double propeller_x;           /* m, -13.3: x of the propeller plane (the nozzle's mid-chord) */
     double shaft_height;          /* m, 1.4: height of the shaft axis above the keel (baseline z = -draft) */
-    int propeller_blades;         /* 1, 4: number of blades */
+    int propeller_blades;         /* 1, 4: number of blades; 0: the hub only (blades left out of the model) */
     double propeller_pitch_ratio; /* 1, 1.0: pitch / diameter (blade angle atan(P / (2 pi r))) */
     double hub_diameter;          /* m, 0.6: hub (boss) diameter */
     double blade_chord;           /* m, 0.6: blade chord at 0.7 R (0.75 of it at the root and tip) */
@@ -74,9 +74,24 @@ typedef struct gf_tug_geometry {
     double bilge_keel_depth;     /* m, 0.4: height out of the hull */
     double bilge_keel_thickness; /* m, 0.05 */
 
+    /* Which appendages are built (1 yes, 0 no; all 1 by default). Leaving one out is a
+     * model choice or a diagnostic (which part causes what in the BEM); the propeller
+     * needs the skeg (its hub runs out of it). */
+    int with_skeg;        /* 1: the skeg */
+    int with_propeller;   /* 1: hub and blades */
+    int with_nozzle;      /* 1: Kort nozzle and its headbox strut */
+    int with_rudder;      /* 1: the spade rudder */
+    int with_bilge_keels; /* 1: both bilge keels */
+
     /* Meshing */
     int panels_across; /* 1, 3..50 (fewer hang Gmsh): minimum panels across the span of a thin appendage (bilge keel depth,
                           blade and rudder chord, nozzle chord, hub circumference / 6) */
+    double panels_across_size; /* m, 0: panels_across at every mesh size; > 0: below this mesh size the panels
+                                  across grow as panels_across * panels_across_size / size, so that a
+                                  refinement study refines the appendages with the hull */
+    int half;          /* 1: mesh only y >= 0 and mark the mesh GF_SYM_Y (the BEM then solves the two
+                          symmetry blocks); needs a port-starboard symmetric tug (propeller_blades = 0
+                          or no propeller) */
 } gf_tug_geometry;
 
 /* Fill g with the paper's tug: the defaults of the ship.* and tug.* keys of the case

@@ -13,7 +13,7 @@
  * Reference point: the centre of gravity with KG from the case's GM_T (gf_mesh_case_stability).
  * The w = 0 / w = inf limits are not solved. CPU time is process CPU time (run with
  * OMP_NUM_THREADS=1 on a loaded machine).
- * Usage: bench_bem_checks [--omega w1,w2,...] [--panels-across N] [--lid default|auto|none] [size ...]   (default: size 2 m,
+ * Usage: bench_bem_checks [--omega w1,w2,...] [--panels-across N] [--lid default|auto|none] [--set key=value]... [size ...]   (default: size 2 m,
  *        w = 1.0, 1.65, 2.2 rad/s, i.e. T = 6.3, 3.8 (roll resonance), 2.9 s) */
 #include <math.h>
 #include <stdio.h>
@@ -41,6 +41,8 @@ int main(int argc, char **argv)
     double sizes[MAXS], omega[MAXF] = {1.0, 1.65, 2.2};
     int ns = 0, nf = 3, across = 0;
     const char *lid = "default";
+    const char *sets[16];
+    int nset = 0;
     for (int a = 1; a < argc; a++) {
         if (!strcmp(argv[a], "--omega") && a + 1 < argc) {
             nf = 0;
@@ -48,6 +50,10 @@ int main(int argc, char **argv)
                 omega[nf++] = atof(s);
         } else if (!strcmp(argv[a], "--panels-across") && a + 1 < argc)
             across = atoi(argv[++a]);
+        else if (!strcmp(argv[a], "--lid") && a + 1 < argc)
+            lid = argv[++a];
+        else if (!strcmp(argv[a], "--set") && a + 1 < argc && nset < 16)
+            sets[nset++] = argv[++a];
         else if (ns < MAXS)
             sizes[ns++] = atof(argv[a]);
     }
@@ -76,6 +82,11 @@ int main(int argc, char **argv)
                 return 1;
             }
         }
+        for (int k = 0; k < nset; k++)
+            if (gf_case_set(c, sets[k], &err)) {
+                fprintf(stderr, "bench_bem_checks: %s\n", err.message);
+                return 1;
+            }
         gf_mesh *m = NULL;
         gf_hydrostatics hs;
         gf_stability st;
@@ -115,6 +126,17 @@ int main(int argc, char **argv)
                "estimated above %.2f rad/s), %d unknowns x %d block(s), depth %g m, ref (%.3f, %.3f, %.3f)\n",
                sizes[s], r->npanel_wetted, heff[s], r->nlid, r->nlid_dropped, r->omega_irregular, r->nunknown,
                r->nblock, o.depth, o.ref[0], o.ref[1], o.ref[2]);
+        {
+            int count[GF_PART_COUNT] = {0};
+            for (int q = 0; q < m->npanel; q++)
+                if (m->part[q] >= 0 && m->part[q] < GF_PART_COUNT)
+                    count[m->part[q]]++;
+            printf("  panels per part:");
+            for (int p = 0; p < GF_PART_COUNT; p++)
+                if (count[p])
+                    printf(" %s %d", gf_part_name(p), count[p]);
+            printf("\n");
+        }
         printf("  CPU time: mesh %.1f s, BEM %.1f s (%.1f s per frequency; assembly %.1f s, solve %.1f s wall)\n",
                t_mesh, t_bem, t_bem / nf, r->time_assembly, r->time_solve);
         for (int f = 0; f < nf; f++) {
@@ -137,6 +159,22 @@ int main(int argc, char **argv)
             const double *Am = r->hydro->added_mass + gf_hydro_ij(f, 0, 0);
             int pi = k.symmetry_pair[0][0], pj = k.symmetry_pair[0][1];
             printf("    A%d%d %.6g  A%d%d %.6g\n", pi + 1, pj + 1, Am[pi * 6 + pj], pj + 1, pi + 1, Am[pj * 6 + pi]);
+            {
+                double amax = 0;
+                for (int q = 0; q < 36; q++)
+                    amax = fmax(amax, fabs(Am[q]));
+                printf("    |A_ij - A_ji| / max|A| (max|A| %.4g):", amax);
+                for (int i = 0; i < 6; i++)
+                    for (int j = i + 1; j < 6; j++)
+                        printf(" %d%d %.1e", i + 1, j + 1, fabs(Am[i * 6 + j] - Am[j * 6 + i]) / amax);
+                printf("\n    A (kg, kg m, kg m^2):\n");
+                for (int i = 0; i < 6; i++) {
+                    printf("     ");
+                    for (int j = 0; j < 6; j++)
+                        printf(" %12.5g", Am[i * 6 + j]);
+                    printf("\n");
+                }
+            }
             for (int i = 0; i < 6; i++)
                 printf("    %-5s max|X| %10.4g  Haskind %7.3f%%   B_jj %11.4g  energy %+8.3f%%  far field %+8.3f%%\n",
                        mode_name[i], k.excitation_scale[i], 100 * k.haskind_error[i], k.damping_diag[i],

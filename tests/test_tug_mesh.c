@@ -14,6 +14,7 @@
 #include "mesh/cad.h"
 #include "mesh/hydrostatics.h"
 #include "mesh/mesh.h"
+#include "mesh/mesh_ops.h"
 #include "mesh/tug.h"
 
 /* Volume of a closed mesh from its vertices alone: (1/6) sum over panel triangles
@@ -111,7 +112,7 @@ static double design_hull_volume(const gf_tug_geometry *g)
 
 typedef struct tug_figures {
     int npanel, nquad, count[GF_PART_COUNT];
-    double volume, bbox[6], wl_breadth;
+    double volume, wetted_area, bbox[6], wl_breadth;
 } tug_figures;
 
 static void check_tug(const gf_tug_geometry *g, double size, tug_figures *f)
@@ -157,6 +158,8 @@ static void check_tug(const gf_tug_geometry *g, double size, tug_figures *f)
         const double *c = m->centroid + 3 * i, *n = m->normal + 3 * i;
         assert_true(p >= 0 && p < GF_PART_COUNT);
         f->count[p]++;
+        if (p != GF_PART_LID)
+            f->wetted_area += m->area[i];
         f->nquad += gf_mesh_panel_nvertex(m, i) == 4;
         assert_true(c[2] <= 1e-9); /* nothing above the free surface */
         if (p == GF_PART_LID) {
@@ -191,6 +194,51 @@ static void check_tug(const gf_tug_geometry *g, double size, tug_figures *f)
     gf_mesh_free(&m);
 }
 
+/* The tug without propeller blades (hub only) is symmetric about y = 0: its port half
+ * (mesh.symmetry = y) mirrored must be a closed body with the volume and wetted area of the
+ * whole mesh with blades at the same size (an independent Gmsh mesh; the four blades add
+ * about 0.1 m^3 and 3.5 m^2, 1.5e-4 and 0.8 % of them). */
+static void check_half_tug(const gf_tug_geometry *g0, double volume, double wetted_area)
+{
+    gf_tug_geometry g = *g0;
+    gf_error err = {0};
+    g.half = 1;
+    gf_mesh *m = NULL;
+    /* the blades break the symmetry: refused, naming the way out */
+    assert_int_equal(gf_tug_mesh(&g, 2.0, &m, &err), GF_EINVAL);
+    assert_null(m);
+    assert_non_null(strstr(err.message, "propeller_blades = 0"));
+    gf_error_clear(&err);
+    g.propeller_blades = 0;
+    if (gf_tug_mesh(&g, 2.0, &m, &err) != GF_OK)
+        fail_msg("half tug: %s", err.message);
+    assert_int_equal(m->symmetry, GF_SYM_Y);
+    int count[GF_PART_COUNT] = {0};
+    for (int i = 0; i < m->npanel; i++) {
+        count[m->part[i]]++;
+        assert_true(m->centroid[3 * i + 1] > 0); /* nothing on the plane or to starboard */
+    }
+    for (int i = 0; i < m->nvertex; i++)
+        assert_true(m->vertex[3 * i + 1] >= 0);
+    for (int p = 0; p < GF_PART_COUNT; p++)
+        if (p != GF_PART_OTHER && count[p] == 0)
+            fail_msg("half tug: no panel tagged %s", gf_part_name(p));
+    gf_mesh *whole = NULL;
+    assert_int_equal(gf_mesh_expand_symmetry(m, 1e-9, &whole, &err), GF_OK);
+    assert_int_equal(unmatched_edges(whole), 0);
+    double v = mesh_volume(whole), a = 0;
+    for (int i = 0; i < whole->npanel; i++)
+        if (whole->part[i] != GF_PART_LID)
+            a += whole->area[i];
+    print_message("tug without blades, size 2: half %d panels (whole body %d), volume %.3f m^3, wetted area %.3f "
+                  "m^2 (whole mesh with blades: %.3f, %.3f)\n",
+                  m->npanel, whole->npanel, v, a, volume, wetted_area);
+    gf_assert_rel(v, volume, 5e-3);
+    assert_true(a < wetted_area && a > 0.98 * wetted_area);
+    gf_mesh_free(&whole);
+    gf_mesh_free(&m);
+}
+
 /* Sizes 2.0 and 1.0 in one process (two Gmsh sessions one after the other). */
 static void test_tug_principal_dimensions(void **state)
 {
@@ -220,10 +268,49 @@ static void test_tug_principal_dimensions(void **state)
         assert_true(f[s].nquad > 0.8 * f[s].npanel);
     }
     gf_assert_rel(f[1].volume, f[0].volume, 0.025);
+    check_half_tug(&g, f[0].volume, f[0].wetted_area);
     /* Appendage panels are set by panels_across, not by size, at these coarse sizes; the
      * lid (global size only) grows about fourfold per halving. */
     assert_true(f[1].npanel > f[0].npanel);
     assert_true(f[1].count[GF_PART_LID] > 2.5 * f[0].count[GF_PART_LID]);
+}
+
+/* mean sqrt(panel area) of the panels of part p */
+static double part_panel_size(const gf_mesh *m, int p)
+{
+    double h = 0;
+    int n = 0;
+    for (int i = 0; i < m->npanel; i++)
+        if (m->part[i] == p)
+            h += sqrt(m->area[i]), n++;
+    return n ? h / n : 0;
+}
+
+/* tug.panels_across_size: below it, the appendages refine with mesh.size (here the bilge
+ * keels alone on the half hull: 3 across at 2 m, 6 at 1 m, so their panels halve). */
+static void test_tug_appendages_follow_size(void **state)
+{
+    (void)state;
+    gf_tug_geometry g;
+    gf_error err = {0};
+    assert_int_equal(gf_tug_geometry_default(&g, &err), GF_OK);
+    g.half = 1;
+    g.with_propeller = g.with_nozzle = g.with_rudder = g.with_skeg = 0;
+    g.panels_across_size = 2.0;
+    double h[2];
+    for (int s = 0; s < 2; s++) {
+        gf_mesh *m = NULL;
+        if (gf_tug_mesh(&g, s ? 1.0 : 2.0, &m, &err) != GF_OK)
+            fail_msg("tug: %s", err.message);
+        h[s] = part_panel_size(m, GF_PART_BILGE_KEEL);
+        gf_mesh_free(&m);
+    }
+    print_message("bilge keel panels (mean sqrt area), panels_across_size 2: %.4f m at size 2, %.4f m at 1\n", h[0],
+                  h[1]);
+    /* at 2 m: the fixed 3 across (0.4 m / 3); at 1 m: 6 across (with panels_across_size 0
+     * the keels keep 3 across at 1 m: test_tug_principal_dimensions, 1530 panels at both) */
+    assert_true(h[0] < g.bilge_keel_depth / 3 && h[0] > 0.5 * g.bilge_keel_depth / 3);
+    gf_assert_rel(h[1], 0.5 * h[0], 0.15);
 }
 
 static void test_tug_bad_geometry(void **state)
@@ -245,6 +332,14 @@ static void test_tug_bad_geometry(void **state)
     g.transom_immersion = 2.0; /* hull bottom over the nozzle too deep */
     assert_int_equal(gf_tug_geometry_check(&g, &err), GF_EINVAL);
     assert_non_null(strstr(err.message, "nozzle"));
+    assert_int_equal(gf_tug_geometry_default(&g, &err), GF_OK);
+    gf_error_clear(&err);
+    g.propeller_blades = 1;
+    assert_int_equal(gf_tug_geometry_check(&g, &err), GF_EINVAL);
+    assert_non_null(strstr(err.message, "propeller_blades"));
+    g.propeller_blades = 4;
+    g.with_skeg = 0; /* the hub runs out of the skeg */
+    assert_int_equal(gf_tug_geometry_check(&g, &err), GF_EINVAL);
 }
 
 /* A box written by Gmsh as BREP, imported, moved to its waterplane, cut and meshed:
@@ -353,6 +448,7 @@ int main(void)
         cmocka_unit_test(test_orient_outward),       cmocka_unit_test(test_cad_errors),
         cmocka_unit_test(test_cad_box),              cmocka_unit_test(test_tug_bad_geometry),
         cmocka_unit_test(test_tug_principal_dimensions),
+        cmocka_unit_test(test_tug_appendages_follow_size),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
