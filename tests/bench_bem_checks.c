@@ -6,10 +6,13 @@
  *     Haskind (far-field) excitation of the radiation potentials over 72 headings (target 1 %);
  *   - with three sizes or more: A44, B44 and |X4| in beam seas (heading 90) per frequency,
  *     the observed order (Richardson, postproc/convergence.h) on the NOMINAL panel size
- *     mesh.size, the extrapolated value and the change between the finest two. (The effective
- *     size sqrt(wetted area / panels) hardly changes for the tug, 0.357 / 0.349 / 0.305 m at
- *     2 / 1 / 0.5 m, because the thin appendages keep tug.panels_across panels at every size;
- *     on it every sequence looks divergent.)
+ *     mesh.size, the extrapolated value and the change between the finest two.
+ * The default tug keeps tug.panels_across panels across its thin appendages at every size
+ * (their panels do not refine, and the hull around them is graded from their size), so a
+ * size sequence refines the hull only; --set tug.panels_across_size=1 refines the appendages
+ * with the hull below 1 m. --set tug.propeller_blades=0 --set mesh.symmetry=y: the tug
+ * without blades as a port half (two symmetry blocks; A_ij = 0 exactly between modes of
+ * opposite symmetry). --set tug.bilge_keels=false etc. leaves an appendage out.
  * Reference point: the centre of gravity with KG from the case's GM_T (gf_mesh_case_stability).
  * The w = 0 / w = inf limits are not solved. CPU time is process CPU time (run with
  * OMP_NUM_THREADS=1 on a loaded machine).

@@ -47,11 +47,49 @@ static void test_tug_case_overrides(void **state)
     gf_case_free(&c);
 }
 
+/* The appendage switches, the blade count 0, the appendage refinement and mesh.symmetry reach
+ * the geometry; a half mesh with blades, a propeller without skeg and x symmetry are refused. */
+static void test_tug_case_model_keys(void **state)
+{
+    (void)state;
+    gf_error err = {0};
+    gf_case *c = gf_case_alloc(&err);
+    assert_int_equal(gf_case_load_file(c, gf_test_path("cases/tug.cfg"), &err), GF_OK);
+    gf_tug_geometry g;
+    assert_int_equal(gf_tug_geometry_from_case(c, &g, &err), GF_OK);
+    assert_true(g.with_skeg && g.with_propeller && g.with_nozzle && g.with_rudder && g.with_bilge_keels);
+    assert_int_equal(g.half, 0);
+    gf_assert_close(g.panels_across_size, 0.0, 0);
+    assert_int_equal(gf_case_set(c, "mesh.symmetry=\"y\"", &err), GF_OK);
+    assert_int_equal(gf_tug_geometry_from_case(c, &g, &err), GF_EINVAL); /* 4 blades */
+    assert_non_null(strstr(err.message, "propeller_blades"));
+    gf_error_clear(&err);
+    assert_int_equal(gf_case_set(c, "tug.propeller_blades=0", &err), GF_OK);
+    assert_int_equal(gf_case_set(c, "tug.panels_across_size=1.0", &err), GF_OK);
+    assert_int_equal(gf_case_set(c, "tug.bilge_keels=false", &err), GF_OK);
+    assert_int_equal(gf_tug_geometry_from_case(c, &g, &err), GF_OK);
+    assert_int_equal(g.half, 1);
+    assert_int_equal(g.propeller_blades, 0);
+    assert_int_equal(g.with_bilge_keels, 0);
+    gf_assert_close(g.panels_across_size, 1.0, 0);
+    assert_int_equal(gf_case_set(c, "tug.skeg=false", &err), GF_OK); /* the hub runs out of the skeg */
+    assert_int_equal(gf_tug_geometry_from_case(c, &g, &err), GF_EINVAL);
+    assert_non_null(strstr(err.message, "skeg"));
+    gf_error_clear(&err);
+    assert_int_equal(gf_case_set(c, "tug.propeller=false", &err), GF_OK);
+    assert_int_equal(gf_tug_geometry_from_case(c, &g, &err), GF_OK);
+    assert_int_equal(gf_case_set(c, "mesh.symmetry=\"xy\"", &err), GF_OK);
+    assert_int_equal(gf_tug_geometry_from_case(c, &g, &err), GF_EINVAL);
+    assert_non_null(strstr(err.message, "mesh.symmetry"));
+    gf_case_free(&c);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_tug_case_defaults),
         cmocka_unit_test(test_tug_case_overrides),
+        cmocka_unit_test(test_tug_case_model_keys),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
