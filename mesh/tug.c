@@ -739,7 +739,9 @@ int gf_tug_write_brep(const gf_tug_geometry *g, const char *path, gf_error *err)
     rc = begin_build(&session, &b, err);
     if (rc)
         return rc;
-    rc = build_tug(b, g, 1.0, err);
+    gf_tug_geometry whole = *g; /* the whole solid, whatever g->half asks of a mesh */
+    whole.half = 0;
+    rc = build_tug(b, &whole, 1.0, err);
     int ierr = 0;
     if (rc == GF_OK) {
         int obj[2] = {3, b->vol[0]}, *tool = malloc(sizeof(int) * 2 * (size_t)b->nvol), *res = NULL, **map = NULL;

@@ -107,12 +107,15 @@ int gf_tug_geometry_check(const gf_tug_geometry *g, gf_error *err);
  * panel size `size` (m; thin appendages are refined to at least g->panels_across
  * panels across their span). Panels carry their part (hull, skeg, rudder, nozzle
  * (with its strut), propeller (hub and blades), bilge_keel, lid) and outward normals.
+ * With g->half: every solid is cut to y >= 0 before meshing, the panels of the cut plane
+ * are dropped and the mesh (open along y = 0) is marked GF_SYM_Y.
  * Initialises and finalizes Gmsh itself (see mesh/cad.h: not thread-safe). */
 int gf_tug_mesh(const gf_tug_geometry *g, double size, gf_mesh **out, gf_error *err);
 
-/* The geometry of a case: ship.length, ship.breadth, ship.depth, ship.draft and the
- * tug.* keys (cases/case_schema.c),
- * checked with gf_tug_geometry_check. Mesh it with gf_tug_mesh(g, mesh.size). */
+/* The geometry of a case: ship.length, ship.breadth, ship.depth, ship.draft, the
+ * tug.* keys (cases/case_schema.c) and mesh.symmetry ("none", or "y" for the port half;
+ * "x" and "xy" are refused: the tug has no fore-aft symmetry), checked with
+ * gf_tug_geometry_check. Mesh it with gf_tug_mesh(g, mesh.size). */
 struct gf_case;
 int gf_tug_geometry_from_case(const struct gf_case *c, gf_tug_geometry *g, gf_error *err);
 
