@@ -35,6 +35,7 @@ static void test_tug_case_overrides(void **state)
     gf_case *c = gf_case_alloc(&err);
     assert_int_equal(gf_case_load_file(c, gf_test_path("cases/tug.cfg"), &err), GF_OK);
     assert_int_equal(gf_case_set(c, "tug.rudder_chord=1.2", &err), GF_OK);
+    assert_int_equal(gf_case_set(c, "mesh.symmetry=\"none\"", &err), GF_OK); /* blades need the whole mesh */
     assert_int_equal(gf_case_set(c, "tug.propeller_blades=5", &err), GF_OK);
     gf_tug_geometry g;
     assert_int_equal(gf_tug_geometry_from_case(c, &g, &err), GF_OK);
@@ -57,13 +58,20 @@ static void test_tug_case_model_keys(void **state)
     assert_int_equal(gf_case_load_file(c, gf_test_path("cases/tug.cfg"), &err), GF_OK);
     gf_tug_geometry g;
     assert_int_equal(gf_tug_geometry_from_case(c, &g, &err), GF_OK);
+    /* the default case: every appendage, the propeller as its hub, the port half */
     assert_true(g.with_skeg && g.with_propeller && g.with_nozzle && g.with_rudder && g.with_bilge_keels);
-    assert_int_equal(g.half, 0);
+    assert_int_equal(g.half, 1);
+    assert_int_equal(g.propeller_blades, 0);
     gf_assert_close(g.panels_across_size, 0.0, 0);
-    assert_int_equal(gf_case_set(c, "mesh.symmetry=\"y\"", &err), GF_OK);
-    assert_int_equal(gf_tug_geometry_from_case(c, &g, &err), GF_EINVAL); /* 4 blades */
+    assert_int_equal(gf_case_set(c, "tug.propeller_blades=4", &err), GF_OK);
+    assert_int_equal(gf_tug_geometry_from_case(c, &g, &err), GF_EINVAL); /* 4 blades on a half mesh */
     assert_non_null(strstr(err.message, "propeller_blades"));
     gf_error_clear(&err);
+    assert_int_equal(gf_case_set(c, "mesh.symmetry=\"none\"", &err), GF_OK);
+    assert_int_equal(gf_tug_geometry_from_case(c, &g, &err), GF_OK);
+    assert_int_equal(g.half, 0);
+    assert_int_equal(g.propeller_blades, 4);
+    assert_int_equal(gf_case_set(c, "mesh.symmetry=\"y\"", &err), GF_OK);
     assert_int_equal(gf_case_set(c, "tug.propeller_blades=0", &err), GF_OK);
     assert_int_equal(gf_case_set(c, "tug.panels_across_size=1.0", &err), GF_OK);
     assert_int_equal(gf_case_set(c, "tug.bilge_keels=false", &err), GF_OK);
