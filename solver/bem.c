@@ -490,59 +490,114 @@ static int solve_job(problem *P, const job *J, workspace *ws, int inner_threads,
     if (rc)
         goto out;
     size_t NAC = (size_t)(P->nw + P->nl); /* row stride of the cache */
+    double chit[4][4]; /* chi_p(g) */
+    for (int p = 0; p < npar; p++)
+        for (int g = 0; g < nimg; g++)
+            chit[p][g] = chi(P->symmetry, p, g);
+    /* the wave part a whole row at a time where the kernel can (fast path of the one-point rule);
+     * without the Rankine cache, the Rankine groups per entry through the kernel's rankine() */
+    int by_row = P->kernel->wave_row && P->kernel->wave && P->kernel->rankine && P->kernel->rankine_coef &&
+                 P->kernel->rankine_count;
+    int nrk = 0;
+    double rcoef[GF_BEM_MAX_RANKINE] = {0};
+    if (by_row && nt == 0) {
+        nrk = P->kernel->rankine_count(P->kernel->user, o->depth);
+        nrk = nrk < 0 ? 0 : nrk > GF_BEM_MAX_RANKINE ? GF_BEM_MAX_RANKINE : nrk;
+        for (int t = 0; t < nrk && !rc; t++)
+            rc = P->kernel->rankine_coef(state, t, &rcoef[t], err);
+        if (rc)
+            goto out;
+    }
     /* Assembly, parallel over rows (collocation points of the stored panels), dynamic: rows near
      * the free surface cost more (the log singularity of the wave part) */
-#pragma omp parallel for schedule(dynamic, 4) num_threads(inner_threads)
-    for (int i = 0; i < na; i++) {
-        if (fail)
-            continue;
-        const double *xi = P->pan[0][i].centroid; /* in the panel's (mean) plane */
-        int body_row = i < nw;
-        /* the right-hand sides of this row, -sum_j S(i, j) v_n(j) over the body columns, are
-         * summed here (in column order, so independent of the threads) instead of storing the
-         * body columns of S for a product afterwards: half the memory of the assembly */
-        double complex rhs[4 * nrhs];
-        for (int k = 0; k < npar * nrhs; k++)
-            rhs[k] = 0;
-        for (int j = 0; j < na; j++) {
-            double complex d[4] = {0, 0, 0, 0}, s[4] = {0, 0, 0, 0};
-            for (int g = 0; g < nimg; g++) {
-                double complex Sv = 0, Dv = 0;
-                gf_error e = {0};
-                int r = nt ? P->kernel->wave(state, &P->pan[g][j], xi, &Sv, &Dv, &e)
-                           : P->kernel->influence(state, &P->pan[g][j], xi, g == 0 && i == j, &Sv, &Dv, &e);
-                if (r != GF_OK || !isfinite(creal(Sv)) || !isfinite(cimag(Sv)) || !isfinite(creal(Dv)) ||
-                    !isfinite(cimag(Dv))) {
-                    first_error(&fail, &kerr, &e, i, j, J->omega);
-                    break;
+#pragma omp parallel num_threads(inner_threads)
+    {
+        double complex *Sw = by_row ? malloc(sizeof(double complex) * 2 * (size_t)nimg * NA) : NULL;
+        double complex *Dw = Sw ? Sw + (size_t)nimg * NA : NULL;
+        if (by_row && !Sw) {
+            gf_error e = {0};
+            GF_ERROR(&e, GF_ENOMEM, "bem: out of memory for the assembly work space");
+            first_error(&fail, &kerr, &e, 0, 0, J->omega);
+        }
+#pragma omp for schedule(dynamic, 4)
+        for (int i = 0; i < na; i++) {
+            if (fail)
+                continue;
+            const double *xi = P->pan[0][i].centroid; /* in the panel's (mean) plane */
+            int body_row = i < nw;
+            if (by_row) {
+                int bad = 0;
+                for (int g = 0; g < nimg && !bad; g++) {
+                    gf_error e = {0};
+                    if (P->kernel->wave_row(state, P->pan[g], na, xi, Sw + (size_t)g * NA, Dw + (size_t)g * NA, &e)) {
+                        first_error(&fail, &kerr, &e, i, 0, J->omega);
+                        bad = 1;
+                    }
+                }
+                if (bad)
+                    continue;
+            }
+            /* the right-hand sides of this row, -sum_j S(i, j) v_n(j) over the body columns, are
+             * summed here (in column order, so independent of the threads) instead of storing the
+             * body columns of S for a product afterwards: half the memory of the assembly */
+            double complex rhs[4 * nrhs];
+            for (int k = 0; k < npar * nrhs; k++)
+                rhs[k] = 0;
+            for (int j = 0; j < na; j++) {
+                double complex d[4] = {0, 0, 0, 0}, s[4] = {0, 0, 0, 0};
+                for (int g = 0; g < nimg; g++) {
+                    double complex Sv = 0, Dv = 0;
+                    gf_error e = {0};
+                    int r = GF_OK;
+                    if (by_row) {
+                        Sv = Sw[(size_t)g * NA + (size_t)j];
+                        Dv = Dw[(size_t)g * NA + (size_t)j];
+                        for (int t = 0; t < nrk; t++) {
+                            double rs, rd;
+                            P->kernel->rankine(P->kernel->user, o->depth, t, &P->pan[g][j], 1,
+                                               (const double(*)[3])xi, &rs, &rd);
+                            Sv += rcoef[t] * rs;
+                            Dv += rcoef[t] * rd;
+                        }
+                    } else {
+                        r = nt ? P->kernel->wave(state, &P->pan[g][j], xi, &Sv, &Dv, &e)
+                               : P->kernel->influence(state, &P->pan[g][j], xi, g == 0 && i == j, &Sv, &Dv, &e);
+                    }
+                    if (r != GF_OK || !isfinite(creal(Sv)) || !isfinite(cimag(Sv)) || !isfinite(creal(Dv)) ||
+                        !isfinite(cimag(Dv))) {
+                        first_error(&fail, &kerr, &e, i, j, J->omega);
+                        break;
+                    }
+                    for (int p = 0; p < npar; p++) {
+                        double c = chit[p][g];
+                        d[p] += c * Dv;
+                        s[p] += c * Sv;
+                    }
                 }
                 for (int p = 0; p < npar; p++) {
-                    double c = chi(P->symmetry, p, g);
-                    d[p] += c * Dv;
-                    s[p] += c * Sv;
+                    size_t qs = ((size_t)p * NAC + (size_t)i) * NAC + (size_t)j;
+                    size_t qd = ((size_t)p * NAC + (size_t)i) * (size_t)P->nw + (size_t)j;
+                    for (int t = 0; t < nt; t++) {
+                        s[p] += coef[t] * P->cache_S[t][qs];
+                        if (j < nw)
+                            d[p] += coef[t] * P->cache_D[t][qd];
+                    }
+                    size_t q = (size_t)p * NA * NA + (size_t)i * NA + (size_t)j;
+                    if (j < nw) {
+                        A[q] = (body_row && i == j ? 2 * M_PI : 0.0) - d[p];
+                        const double complex *v = vn + (size_t)p * nrhs * NW + (size_t)j;
+                        for (int r = 0; r < nrhs; r++)
+                            rhs[p * nrhs + r] -= s[p] * v[(size_t)r * NW];
+                    } else {
+                        A[q] = s[p]; /* lid column: auxiliary source mu */
+                    }
                 }
             }
-            for (int p = 0; p < npar; p++) {
-                for (int t = 0; t < nt; t++) {
-                    size_t q = ((size_t)p * NAC + (size_t)i) * NAC + (size_t)j;
-                    s[p] += coef[t] * P->cache_S[t][q];
-                    if (j < nw)
-                        d[p] += coef[t] * P->cache_D[t][((size_t)p * NAC + (size_t)i) * (size_t)P->nw + (size_t)j];
-                }
-                size_t q = (size_t)p * NA * NA + (size_t)i * NA + (size_t)j;
-                if (j < nw) {
-                    A[q] = (body_row && i == j ? 2 * M_PI : 0.0) - d[p];
-                    const double complex *v = vn + (size_t)p * nrhs * NW + (size_t)j;
-                    for (int r = 0; r < nrhs; r++)
-                        rhs[p * nrhs + r] -= s[p] * v[(size_t)r * NW];
-                } else {
-                    A[q] = s[p]; /* lid column: auxiliary source mu */
-                }
-            }
+            for (int p = 0; p < npar; p++)
+                for (int r = 0; r < nrhs; r++)
+                    x[((size_t)p * nrhs + r) * NA + (size_t)i] = rhs[p * nrhs + r];
         }
-        for (int p = 0; p < npar; p++)
-            for (int r = 0; r < nrhs; r++)
-                x[((size_t)p * nrhs + r) * NA + (size_t)i] = rhs[p * nrhs + r];
+        free(Sw);
     }
     if (fail) {
         rc = GF_ERROR(err, kerr.code ? kerr.code : GF_ENUMERIC, "%s", kerr.message);

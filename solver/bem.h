@@ -96,6 +96,11 @@ typedef struct gf_bem_kernel {
     int (*rankine_coef)(void *state, int t, double *coef, gf_error *err); /* coef_t of this set-up */
     int (*wave)(void *state, const gf_panel *panel, const double x[3], double complex *S, double complex *D,
                 gf_error *err); /* influence minus the Rankine groups */
+    /* Optional: wave() of the n panels panel[0..n) at one field point x into S[n], D[n] (the same
+     * numbers; one call per matrix row and symmetry image instead of one per entry). NULL: wave()
+     * is called per entry. */
+    int (*wave_row)(void *state, const gf_panel *panel, int n, const double x[3], double complex *S,
+                    double complex *D, gf_error *err);
 } gf_bem_kernel;
 
 /* Most frequency-independent groups a kernel may split off. */

@@ -149,6 +149,13 @@ static int k_wave(void *state, const gf_panel *panel, const double x[3], double 
     return GF_OK;
 }
 
+static int k_wave_row(void *state, const gf_panel *panel, int n, const double x[3], double complex *S,
+                      double complex *D, gf_error *err)
+{
+    kernel_state *s = state;
+    return gf_panel_influence_wave_row(&s->pg, panel, n, x, S, D, NULL, err);
+}
+
 static const gf_bem_kernel default_kernel = {.name = "green+panel",
                                              .setup = k_setup,
                                              .release = k_release,
@@ -156,7 +163,8 @@ static const gf_bem_kernel default_kernel = {.name = "green+panel",
                                              .rankine_count = k_rankine_count,
                                              .rankine = k_rankine,
                                              .rankine_coef = k_coef,
-                                             .wave = k_wave};
+                                             .wave = k_wave,
+                                             .wave_row = k_wave_row};
 
 const gf_bem_kernel *gf_bem_default_kernel(void) { return &default_kernel; }
 #else

@@ -155,3 +155,85 @@ int gf_panel_influence_wave(const gf_panel_green *pg, const gf_panel *panel, con
                                      pg->max_level, pole, log_weight};
     return gf_panel_quadrature(panel, x, wave_kernel, (void *)pg, &rule, need, out, err);
 }
+
+/* gf_panel_influence_wave for one field point and n panels: the same numbers, without the
+ * per-pair overhead of the general path where it can be avoided. Most pairs of a ship mesh
+ * take the one-point rule at the area centroid (gf_panel_quadrature's first test); for those
+ * the test is evaluated here from the panel's precomputed data with the shared distance to
+ * the singular point (the image of x above z = 0, which is also the point the log weight is
+ * measured from), the exponential of the log weight only when the test with the weight's
+ * upper bound 1 fails and the exact weight could still pass it (the test is monotone in the
+ * weight), and one Green-function call with the roles swapped (reciprocity, as wave_kernel).
+ * The others go through gf_panel_influence_wave. Identical results to calling that per panel. */
+int gf_panel_influence_wave_row(const gf_panel_green *pg, const gf_panel *panel, int n, const double x[3],
+                                double complex *S, double complex *D, long *npoint, gf_error *err)
+{
+    long calls = 0;
+    if (!isfinite(pg->depth) && !(pg->K > 0.0 && isfinite(pg->K))) {
+        for (int j = 0; j < n; j++) S[j] = D[j] = 0;
+        if (npoint) *npoint = 0;
+        return GF_OK;
+    }
+    const int has_log = pg->K > 0.0 && isfinite(pg->K);
+    const int has_kd = has_log && pg->k0 > 0.0 && isfinite(pg->k0);
+    const double L = pg->length, tol = pg->tol;
+    const int has_len = isfinite(L) && L > 0.0;
+    const double sx = x[0], sy = x[1], sz = -x[2]; /* the singular point: x reflected in z = 0 */
+    const double xc[3] = {x[0], x[1], fmin(x[2], 0.0)};
+    const int finite_depth = isfinite(pg->depth);
+    for (int j = 0; j < n; j++) {
+        const gf_panel *p = panel + j;
+        const double *c = p->centroid;
+        double rad = p->radius;
+        int one = !(has_len && rad > 0.5 * L);
+        if (one) {
+            /* the terms in the order of centroid_rule_ok (panel_integrals.c), so that the
+             * decision is the same to the last bit */
+            double m2 = (p->second_moment[0][0] + p->second_moment[1][1] + p->second_moment[2][2]) / p->area;
+            double e = has_len ? 0.5 * m2 / (L * L) : 0.0, qlog = 0.0, epole = 0.0;
+            double dx = sx - c[0], dy = sy - c[1], dz = sz - c[2];
+            double dist = sqrt(dx * dx + dy * dy + dz * dz);
+            if (has_log) {
+                if (!(dist >= 2.0 * rad)) one = 0;
+                else qlog = 0.5 * m2 * 1.0 / ((dist - rad) * (dist - rad)); /* the log term at weight 1 */
+            }
+            if (one && finite_depth) {
+                double pole = 2.0 * pg->depth - fabs(x[2]) - (fabs(c[2]) + rad);
+                if (!(pole > 1e-3 * pg->depth)) pole = 1e-3 * pg->depth;
+                if (!(pole >= 2.0 * rad)) one = 0;
+                else epole = 0.5 * m2 * 2.0 * pole / ((pole - rad) * (pole - rad) * (pole - rad));
+            }
+            if (one && !(e + qlog + epole <= tol)) {
+                /* the weight's upper bound 1 fails: the exact weight of gf_panel_influence_wave
+                 * (< 1 only for k0 d <= 1) */
+                one = 0;
+                double kd = has_kd ? pg->k0 * (dist + rad) : INFINITY;
+                if (has_log && kd <= 1.0) {
+                    double w = fmin(1.0, exp(kd) / (0.9 * M_PI * (1.0 - 0.25 * kd * kd)));
+                    if (!(w > 0.0)) w = 1.0;
+                    one = e + 0.5 * m2 * w / ((dist - rad) * (dist - rad)) + epole <= tol;
+                }
+            }
+        }
+        if (one) {
+            double complex g, dg[3] = {0, 0, 0};
+            double xi[3] = {c[0], c[1], fmin(c[2], 0.0)};
+            int rc = gf_green_eval(pg->green, xi, xc, GF_GREEN_WAVE, &g, dg);
+            if (rc)
+                return GF_ERROR(err, rc, "panel integrals: Green function failed at x (%g, %g, %g), xi (%g, %g, %g)",
+                                xc[0], xc[1], xc[2], xi[0], xi[1], xi[2]);
+            calls++;
+            S[j] = p->area * g;
+            D[j] = p->area * (p->normal[0] * dg[0] + p->normal[1] * dg[1] + p->normal[2] * dg[2]);
+        } else {
+            gf_panel_influence_result r;
+            int rc = gf_panel_influence_wave(pg, p, x, GF_PANEL_NEED_S | GF_PANEL_NEED_D, &r, err);
+            if (rc) return rc;
+            calls += r.npoint;
+            S[j] = r.S;
+            D[j] = r.D;
+        }
+    }
+    if (npoint) *npoint = calls;
+    return GF_OK;
+}

@@ -225,5 +225,11 @@ int gf_panel_influence(const gf_panel_green *pg, const gf_panel *panel, const do
  * gf_panel_influence adds to the exact Rankine integrals. */
 int gf_panel_influence_wave(const gf_panel_green *pg, const gf_panel *panel, const double x[3], int need,
                             gf_panel_influence_result *out, gf_error *err);
+/* The same (S and D only, identical numbers) for one field point x and the n panels
+ * panel[0..n), into S[n] and D[n]: the assembly loop of a BEM row, with the test of the
+ * one-point centroid rule and its single Green-function call done here without the general
+ * path's per-pair set-up. *npoint (may be NULL) gets the number of kernel evaluations. */
+int gf_panel_influence_wave_row(const gf_panel_green *pg, const gf_panel *panel, int n, const double x[3],
+                                double complex *S, double complex *D, long *npoint, gf_error *err);
 
 #endif

@@ -1,0 +1,104 @@
+/* The BEM's fast paths against the general ones they replace.
+ *
+ * gf_panel_influence_wave_row (one field point, a whole row of panels) must give exactly the
+ * numbers of gf_panel_influence_wave called per panel: the same one-point-rule decision and
+ * the same single Green-function call, or the general path itself. Checked bit for bit on a
+ * box with its lid (lid rows see the free-surface log singularity at distance 0, waterline
+ * panels need Duffy or split rules, bottom panels take the one-point rule), in finite and
+ * deep water, at a long and a short wave and at the two limits. */
+#include "tests/support/test_support.h"
+
+#include <stdlib.h>
+
+#include "mesh/primitives.h"
+#include "solver/green.h"
+#include "solver/panel_integrals.h"
+
+/* want_both: assert that both one-point and multi-point pairs occurred */
+static void row_equals_per_panel(double depth, double K, int want_both)
+{
+    gf_error err = {0};
+    gf_mesh *m = NULL;
+    gf_primitive_options po = {.symmetry = GF_SYM_NONE, .lid = 1};
+    assert_int_equal(gf_mesh_box(6, 3, 1.5, 0.6, &po, &m, &err), GF_OK);
+    int n = m->npanel;
+    gf_panel *P = malloc(sizeof *P * (size_t)n);
+    for (int j = 0; j < n; j++)
+        assert_int_equal(gf_panel_from_mesh(&P[j], m, j, &err), GF_OK);
+    gf_green *g = gf_green_alloc(depth, K, &err);
+    assert_non_null(g);
+    gf_panel_green pg;
+    assert_int_equal(gf_panel_green_init(&pg, g, depth, K, &err), GF_OK);
+    pg.tol = 1e-3; /* the BEM's tolerance (solver/bem_kernel.c) */
+    double complex *S = malloc(sizeof *S * (size_t)n), *D = malloc(sizeof *D * (size_t)n);
+    long one = 0, more = 0;
+    for (int i = 0; i < n; i += 3) {
+        long np = -1;
+        assert_int_equal(gf_panel_influence_wave_row(&pg, P, n, P[i].centroid, S, D, &np, &err), GF_OK);
+        long total = 0;
+        for (int j = 0; j < n; j++) {
+            gf_panel_influence_result r;
+            assert_int_equal(gf_panel_influence_wave(&pg, &P[j], P[i].centroid, GF_PANEL_NEED_S | GF_PANEL_NEED_D, &r, &err),
+                             GF_OK);
+            /* bit for bit: the same decision and the same arithmetic */
+            assert_true(creal(S[j]) == creal(r.S) && cimag(S[j]) == cimag(r.S));
+            assert_true(creal(D[j]) == creal(r.D) && cimag(D[j]) == cimag(r.D));
+            total += r.npoint;
+            if (r.npoint == 1)
+                one++;
+            else if (r.npoint > 1)
+                more++;
+        }
+        assert_int_equal(np, total);
+    }
+    if (want_both) {
+        assert_true(one > 0);
+        assert_true(more > 0);
+    }
+    free(S);
+    free(D);
+    free(P);
+    gf_green_free(&g);
+    gf_mesh_free(&m);
+}
+
+static void test_row_finite_long(void **state)
+{
+    (void)state;
+    double w = 2 * M_PI / 6.0;
+    row_equals_per_panel(16.0, w * w / 9.81, 1);
+}
+
+static void test_row_finite_short(void **state)
+{
+    (void)state;
+    double w = 2 * M_PI / 2.0; /* 0.6 m panels against a 6 m wave: no one-point pairs */
+    row_equals_per_panel(16.0, w * w / 9.81, 0);
+}
+
+static void test_row_deep(void **state)
+{
+    (void)state;
+    double w = 2 * M_PI / 8.0;
+    row_equals_per_panel(INFINITY, w * w / 9.81, 1);
+}
+
+static void test_row_limits(void **state)
+{
+    (void)state;
+    row_equals_per_panel(INFINITY, 0.0, 0);
+    row_equals_per_panel(INFINITY, INFINITY, 0);
+    row_equals_per_panel(16.0, INFINITY, 0);
+    row_equals_per_panel(16.0, 0.0, 0);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_row_finite_long),
+        cmocka_unit_test(test_row_finite_short),
+        cmocka_unit_test(test_row_deep),
+        cmocka_unit_test(test_row_limits),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
