@@ -510,17 +510,46 @@ static int solve_job(problem *P, const job *J, workspace *ws, int inner_threads,
     }
     /* Assembly, parallel over rows (collocation points of the stored panels), dynamic: rows near
      * the free surface cost more (the log singularity of the wave part) */
+    /* Without the cache the Rankine groups are integrated here, for a chunk of RCHUNK rows at a
+     * time column by column (each image panel reflected once per chunk, not once per entry) */
+    enum { RCHUNK = 32 };
+    const int chunk = nrk ? RCHUNK : 4;
+    const int nchunk = (na + chunk - 1) / chunk;
 #pragma omp parallel num_threads(inner_threads)
     {
         double complex *Sw = by_row ? malloc(sizeof(double complex) * 2 * (size_t)nimg * NA) : NULL;
         double complex *Dw = Sw ? Sw + (size_t)nimg * NA : NULL;
-        if (by_row && !Sw) {
+        /* [t][g][row in chunk][j] S then D of the Rankine groups */
+        size_t nrb = (size_t)nrk * (size_t)nimg * (size_t)chunk * NA;
+        double *Rb = nrk ? malloc(sizeof(double) * 2 * nrb) : NULL, *RbD = Rb ? Rb + nrb : NULL;
+        double *rs = nrk ? malloc(sizeof(double) * 2 * (size_t)chunk) : NULL, *rd = rs ? rs + chunk : NULL;
+        if ((by_row && !Sw) || (nrk && (!Rb || !rs))) {
             gf_error e = {0};
             GF_ERROR(&e, GF_ENOMEM, "bem: out of memory for the assembly work space");
             first_error(&fail, &kerr, &e, 0, 0, J->omega);
         }
-#pragma omp for schedule(dynamic, 4)
-        for (int i = 0; i < na; i++) {
+#pragma omp for schedule(dynamic, 1)
+        for (int ic = 0; ic < nchunk; ic++) {
+          if (fail)
+              continue;
+          int i0 = ic * chunk, i1 = i0 + chunk < na ? i0 + chunk : na;
+          if (nrk) {
+              double xs[RCHUNK][3];
+              for (int i = i0; i < i1; i++)
+                  memcpy(xs[i - i0], P->pan[0][i].centroid, sizeof xs[0]);
+              for (int t = 0; t < nrk; t++)
+                  for (int g = 0; g < nimg; g++)
+                      for (int j = 0; j < na; j++) {
+                          P->kernel->rankine(P->kernel->user, o->depth, t, &P->pan[g][j], i1 - i0,
+                                             (const double(*)[3])xs, rs, rd);
+                          for (int b = 0; b < i1 - i0; b++) {
+                              size_t q = (((size_t)t * nimg + g) * chunk + b) * NA + j;
+                              Rb[q] = rs[b];
+                              RbD[q] = rd[b];
+                          }
+                      }
+          }
+          for (int i = i0; i < i1; i++) {
             if (fail)
                 continue;
             const double *xi = P->pan[0][i].centroid; /* in the panel's (mean) plane */
@@ -553,11 +582,9 @@ static int solve_job(problem *P, const job *J, workspace *ws, int inner_threads,
                         Sv = Sw[(size_t)g * NA + (size_t)j];
                         Dv = Dw[(size_t)g * NA + (size_t)j];
                         for (int t = 0; t < nrk; t++) {
-                            double rs, rd;
-                            P->kernel->rankine(P->kernel->user, o->depth, t, &P->pan[g][j], 1,
-                                               (const double(*)[3])xi, &rs, &rd);
-                            Sv += rcoef[t] * rs;
-                            Dv += rcoef[t] * rd;
+                            size_t q = (((size_t)t * nimg + g) * chunk + (i - i0)) * NA + j;
+                            Sv += rcoef[t] * Rb[q];
+                            Dv += rcoef[t] * RbD[q];
                         }
                     } else {
                         r = nt ? P->kernel->wave(state, &P->pan[g][j], xi, &Sv, &Dv, &e)
@@ -596,8 +623,11 @@ static int solve_job(problem *P, const job *J, workspace *ws, int inner_threads,
             for (int p = 0; p < npar; p++)
                 for (int r = 0; r < nrhs; r++)
                     x[((size_t)p * nrhs + r) * NA + (size_t)i] = rhs[p * nrhs + r];
+          }
         }
         free(Sw);
+        free(Rb);
+        free(rs);
     }
     if (fail) {
         rc = GF_ERROR(err, kerr.code ? kerr.code : GF_ENUMERIC, "%s", kerr.message);

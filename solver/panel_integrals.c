@@ -456,7 +456,7 @@ static void panel_gauss_points(gf_panel *p)
 static void rankine_gauss(const gf_panel *p, const double x[3], int n, int need, gf_panel_rankine *out)
 {
     memset(out, 0, sizeof *out);
-    const double(*pt)[4] = n == 3 ? p->gauss3 : p->gauss4;
+    const double(*pt)[4] = n == 1 ? p->gauss1 : n == 2 ? p->gauss2 : n == 3 ? p->gauss3 : p->gauss4;
     double S = 0.0, g[3] = {0.0, 0.0, 0.0};
     for (int k = 0; k < n * n; k++) {
         double d[3] = {x[0] - pt[k][0], x[1] - pt[k][1], x[2] - pt[k][2]};
@@ -483,6 +483,40 @@ void gf_panel_rankine_eval(const gf_panel *p, const double x[3], int need, int s
         rankine_gauss(p, x, 4, need, out);
     else
         gf_panel_rankine_exact(p, x, need, side, out);
+}
+
+void gf_panel_rankine_rule_init(gf_panel_rankine_rule *rule, double tol)
+{
+    if (!(tol > 0.0)) tol = 1e-10;
+    /* multipole remainder sum_{n>=3} (n+1) q^n <= 4 q^3 / (1 - q)^2 ~ 4 q^3, q = radius / R */
+    double rm = cbrt(4.0 / tol);
+    rule->multipole2 = rm * rm;
+    /* n x n Gauss: 2 c_n (2n+1)! q^(2n) <= tol (see panel_gauss_points), q = radius / d */
+    static const double cn[4] = {2.0 * 1.666667e-01 * 6.0, 2.0 * 3.703704e-03 * 120.0, 2.0 * 3.174603e-05 * 5040.0,
+                                 2.0 * 1.439729e-07 * 362880.0};
+    for (int n = 1; n <= 4; n++) {
+        double r2 = pow(cn[n - 1] / tol, 1.0 / n); /* (d / radius)^2 */
+        /* never nearer than GF_PANEL_RANKINE_MIN_GAUSS radii (the estimate is asymptotic) */
+        double m2 = GF_PANEL_RANKINE_MIN_GAUSS * GF_PANEL_RANKINE_MIN_GAUSS;
+        rule->gauss2[n - 1] = r2 > m2 ? r2 : m2;
+    }
+}
+
+void gf_panel_rankine_eval_rule(const gf_panel *p, const double x[3], int need, int side,
+                                const gf_panel_rankine_rule *rule, gf_panel_rankine *out)
+{
+    double d[3] = {x[0] - p->centroid[0], x[1] - p->centroid[1], x[2] - p->centroid[2]};
+    double q = dot3(d, d) / (p->radius * p->radius); /* (distance / radius)^2 */
+    if (q >= rule->multipole2) {
+        gf_panel_rankine_multipole(p, x, need, out);
+        return;
+    }
+    for (int n = 1; n <= 4; n++)
+        if (q >= rule->gauss2[n - 1]) {
+            rankine_gauss(p, x, n, need, out);
+            return;
+        }
+    gf_panel_rankine_exact(p, x, need, side, out);
 }
 
 /* Fewest Gauss points per direction whose error estimate is below tol, or 0 if none <= 8.

@@ -144,6 +144,22 @@ void gf_panel_rankine_exact(const gf_panel *panel, const double x[3], int need, 
                             gf_panel_rankine *out);
 void gf_panel_rankine_multipole(const gf_panel *panel, const double x[3], int need,
                                 gf_panel_rankine *out);
+/* The same with the far-field rules chosen for a target relative error tol instead of the
+ * fixed 1e-10 of gf_panel_rankine_eval: the multipole expansion where its remainder bound
+ * 4 (radius / R)^3 <= tol, else the fewest n x n Gauss points (n = 1..4) whose estimate
+ * 2 c_n (2n+1)! (radius / d)^(2n) <= tol, but never within GF_PANEL_RANKINE_MIN_GAUSS radii,
+ * else the exact formulas. tol = 1e-10 gives about the thresholds of gf_panel_rankine_eval;
+ * the BEM uses 1e-7 (solver/bem_kernel.c): 2 x 2 points beyond 55 radii, 3 x 3 beyond 12,
+ * 4 x 4 beyond 8 (the minimum), multipole beyond 342. The rule holds the squared distance
+ * ratios (prepare it once with gf_panel_rankine_rule_init). */
+#define GF_PANEL_RANKINE_MIN_GAUSS 8.0
+typedef struct gf_panel_rankine_rule {
+    double multipole2; /* (R / radius)^2 from which the multipole expansion is used */
+    double gauss2[4];  /* [n - 1]: (d / radius)^2 from which n x n Gauss points are used */
+} gf_panel_rankine_rule;
+void gf_panel_rankine_rule_init(gf_panel_rankine_rule *rule, double tol);
+void gf_panel_rankine_eval_rule(const gf_panel *panel, const double x[3], int need, int side,
+                                const gf_panel_rankine_rule *rule, gf_panel_rankine *out);
 /* int_P 1/|x - (xi, eta, zsign*zeta + zshift)| dS (and gradient, D with n(xi) of P).
  * side refers to the approach along P's normal n; it is carried to the image panel. */
 void gf_panel_rankine_image(const gf_panel *panel, double zsign, double zshift, const double x[3],

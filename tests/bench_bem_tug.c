@@ -14,7 +14,10 @@
  *     memory. A finer mesh (e.g. 0.35 m) is a command-line argument; at the present cost of
  *     the Green function it does not fit make bench's 15 minutes.
  * Times are CPU seconds summed over the threads (the machine is shared), with wall seconds
- * beside them. Usage: bench_bem_tug [size_lu [size_gmres [box_size]]]; a size 0 skips the part. */
+ * beside them.
+ *  4. The iterative path on about 20,000 unknowns per block: the half box of part 2 (see
+ *     bench_box_gmres).
+ * Usage: bench_bem_tug [size_lu [size_gmres [box_size [unknowns_per_block]]]]; 0 skips a part. */
 #include <complex.h>
 #include <math.h>
 #include <omp.h>
@@ -226,6 +229,57 @@ static void bench_symmetry(double size)
     gf_mesh_free(&whole);
 }
 
+/* 4. The iterative path on a large y-symmetric ship-like body: the box of part 2 as a half mesh
+ * whose panel size gives about `target` unknowns per symmetry block (wetted + kept lid panels),
+ * GMRES with the UMFPACK near-field preconditioner, one period (6 s, beam seas, h = 16 m). The
+ * Rankine cache does not fit at this size (the plan leaves it out), so the once-per-mesh part is
+ * part of the per-frequency time. The memory plan is checked first; a run that does not fit
+ * says so and is skipped. Target: under 10 minutes per frequency on 2 cores within 16 GiB. */
+static void bench_box_gmres(int target)
+{
+    /* unknowns per block of the half box scale as 1 / size^2: 850 at 0.7 m (part 2) */
+    double size = 0.7 * sqrt(850.0 / target);
+    printf("-- 4. ship-like box 32 x 9 x 3.8 m, half mesh (y >= 0), %.3f m panels (for about %d unknowns per "
+           "block), h = 16 m, T = 6 s, GMRES\n",
+           size, target);
+    gf_error err = {0};
+    gf_mesh *half = NULL;
+    gf_primitive_options ph = {.symmetry = GF_SYM_Y, .lid = 1};
+    if (gf_mesh_box(32, 9, 3.8, size, &ph, &half, &err)) {
+        printf("  box mesh failed: %s\n", err.message);
+        return;
+    }
+    gf_bem_options o;
+    gf_bem_options_init(&o);
+    o.threads = bench_threads;
+    double w = 2 * M_PI / 6.0, heading = 90;
+    o.depth = 16;
+    o.nfreq = 1;
+    o.omega = &w;
+    o.nheading = 1;
+    o.heading = &heading;
+    o.limits = 0;
+    o.linear.method = GF_LINEAR_GMRES;
+    o.ref[2] = -0.5;
+    size_t plan = gf_bem_memory_plan(half, &o, 0), avail = gf_memory_available();
+    printf("  %d stored panels (before the lid is added); memory plan %.2f GiB without the lid, %.2f GiB available\n",
+           half->npanel, plan / 1073741824.0, avail / 1073741824.0);
+    double c0 = gf_cpu_time(), t0 = gf_wall_time();
+    gf_bem_result *r = NULL;
+    if (gf_bem_solve(half, &o, &r, &err) != GF_OK) {
+        printf("  bem failed: %s\n", err.message);
+    } else {
+        report("half box", r);
+        double c = gf_cpu_time() - c0, t = gf_wall_time() - t0;
+        printf("  whole run (one frequency, Rankine part included): %.0f s CPU on %d threads = %.1f min per core, "
+               "wall %.1f min (target < 10 min on 2 cores, 16 GiB); A33 %.6g, B33 %.6g\n",
+               c, r->threads, c / r->threads / 60.0, t / 60.0, r->hydro->added_mass[2 * 6 + 2],
+               r->hydro->damping[2 * 6 + 2]);
+        gf_bem_result_free(&r);
+    }
+    gf_mesh_free(&half);
+}
+
 int main(int argc, char **argv)
 {
     if (!gf_bem_default_kernel()) {
@@ -234,6 +288,7 @@ int main(int argc, char **argv)
     }
     double size_lu = argc > 1 ? atof(argv[1]) : 0.5, size_gmres = argc > 2 ? atof(argv[2]) : 0.5;
     double box = argc > 3 ? atof(argv[3]) : 0.7;
+    int big = argc > 4 ? atoi(argv[4]) : 20000;
     setvbuf(stdout, NULL, _IOLBF, 0); /* line by line into a log */
     bench_threads = omp_get_max_threads();
     printf("bench_bem_tug: %d OpenMP threads\n", omp_get_max_threads());
@@ -243,6 +298,8 @@ int main(int argc, char **argv)
         bench_tug_lu(size_lu);
     if (size_gmres > 0)
         bench_tug_gmres(size_gmres);
+    if (big > 0)
+        bench_box_gmres(big);
 #ifdef HAVE_TUG
     gf_mesh_free(&last_mesh);
 #endif
