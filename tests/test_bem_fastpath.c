@@ -5,7 +5,13 @@
  * the same single Green-function call, or the general path itself. Checked bit for bit on a
  * box with its lid (lid rows see the free-surface log singularity at distance 0, waterline
  * panels need Duffy or split rules, bottom panels take the one-point rule), in finite and
- * deep water, at a long and a short wave and at the two limits. */
+ * deep water, at a long and a short wave and at the two limits.
+ *
+ * gf_panel_rankine_eval_rule at the BEM's 1e-8 (solver/bem_kernel.c) against the exact
+ * Hess & Smith / Newman formulas (gf_panel_rankine_exact) at points 6 - 1000 radii from a
+ * square, a skewed quad and a triangle: S within 1e-6 relative, grad S and D within 1e-6 of
+ * |grad S| (the wave part's quadrature is at 1e-3; measured 3e-8 and 1.2e-7), and the rule at
+ * 1e-10 close to gf_panel_rankine_eval. */
 #include "tests/support/test_support.h"
 
 #include <stdlib.h>
@@ -92,6 +98,56 @@ static void test_row_limits(void **state)
     row_equals_per_panel(16.0, 0.0, 0);
 }
 
+static void test_rankine_rule(void **state)
+{
+    (void)state;
+    gf_error err = {0};
+    const double V[3][4][3] = {{{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}},
+                               {{0, 0, 0}, {2, 0, 0}, {1.2, 0.4, 0.1}, {0.3, 0.5, 0}},
+                               {{0, 0, 0}, {1, 0, 0}, {0.2, 0.9, 0}, {0, 0, 0}}};
+    const int nv[3] = {4, 4, 3};
+    gf_panel_rankine_rule rule, fine;
+    gf_panel_rankine_rule_init(&rule, 1e-8);
+    gf_panel_rankine_rule_init(&fine, 1e-10);
+    double worst_s = 0, worst_g = 0, worst_fine = 0;
+    unsigned long long seed = 12345;
+    for (int k = 0; k < 3; k++) {
+        gf_panel p;
+        assert_int_equal(gf_panel_init(&p, V[k], nv[k], NULL, &err), GF_OK);
+        for (int t = 0; t < 20000; t++) {
+            double u[4];
+            for (int a = 0; a < 4; a++) {
+                seed = seed * 6364136223846793005ULL + 1442695040888963407ULL;
+                u[a] = (double)(seed >> 11) / 9007199254740992.0;
+            }
+            double dir[3] = {2 * u[0] - 1, 2 * u[1] - 1, 2 * u[2] - 1};
+            double nn = sqrt(dir[0] * dir[0] + dir[1] * dir[1] + dir[2] * dir[2]);
+            if (nn < 1e-3)
+                continue;
+            double ratio = 5.0 + pow(10.0, 3.0 * u[3]), x[3];
+            for (int a = 0; a < 3; a++)
+                x[a] = p.centroid[a] + dir[a] / nn * ratio * p.radius;
+            gf_panel_rankine e, r, f;
+            gf_panel_rankine_exact(&p, x, GF_PANEL_NEED_ALL, 0, &e);
+            gf_panel_rankine_eval_rule(&p, x, GF_PANEL_NEED_ALL, 0, &rule, &r);
+            gf_panel_rankine_eval_rule(&p, x, GF_PANEL_NEED_ALL, 0, &fine, &f);
+            double gs = sqrt(e.dS[0] * e.dS[0] + e.dS[1] * e.dS[1] + e.dS[2] * e.dS[2]);
+            double dg = 0, dgf = 0;
+            for (int a = 0; a < 3; a++) {
+                dg += (r.dS[a] - e.dS[a]) * (r.dS[a] - e.dS[a]);
+                dgf += (f.dS[a] - e.dS[a]) * (f.dS[a] - e.dS[a]);
+            }
+            worst_s = fmax(worst_s, fabs(r.S - e.S) / fabs(e.S));
+            worst_g = fmax(worst_g, fmax(sqrt(dg), fabs(r.D - e.D)) / gs);
+            worst_fine = fmax(worst_fine, fmax(fabs(f.S - e.S) / fabs(e.S), sqrt(dgf) / gs));
+        }
+    }
+    assert_true(worst_s < 1e-6);
+    assert_true(worst_g < 1e-6);
+    assert_true(worst_s > 1e-12); /* the far-field rules were used at all */
+    assert_true(worst_fine < 1e-8);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -99,6 +155,7 @@ int main(void)
         cmocka_unit_test(test_row_finite_short),
         cmocka_unit_test(test_row_deep),
         cmocka_unit_test(test_row_limits),
+        cmocka_unit_test(test_rankine_rule),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
