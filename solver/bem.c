@@ -296,6 +296,7 @@ typedef struct problem {
     int nfull_w;                  /* wetted panels of the whole body */
     double (*gnormal)[6];         /* [full wetted][6] generalised normals */
     gf_panel *pan[4];             /* [nimg][nw + nl] prepared panels of each image */
+    gf_panel_brief *brief[4];     /* [nimg][nw + nl] their packed one-point-rule data */
     double (*fc)[3], (*fn)[3], *fa; /* [full wetted] centroid, normal, area of the prepared panels */
     int threads_outer, threads_inner;
     int ncache;                   /* Rankine groups cached (0: none) */
@@ -558,7 +559,8 @@ static int solve_job(problem *P, const job *J, workspace *ws, int inner_threads,
                 int bad = 0;
                 for (int g = 0; g < nimg && !bad; g++) {
                     gf_error e = {0};
-                    if (P->kernel->wave_row(state, P->pan[g], na, xi, Sw + (size_t)g * NA, Dw + (size_t)g * NA, &e)) {
+                    if (P->kernel->wave_row(state, P->pan[g], P->brief[g], na, xi, Sw + (size_t)g * NA,
+                                            Dw + (size_t)g * NA, &e)) {
                         first_error(&fail, &kerr, &e, i, 0, J->omega);
                         bad = 1;
                     }
@@ -967,6 +969,12 @@ int gf_bem_solve(const gf_mesh *mesh, const gf_bem_options *opt, gf_bem_result *
                 gf_error_prefix(err, "bem: mesh '%s' panel %d", mesh->name, j + 1);
                 goto fail;
             }
+        if (!(P.brief[g] = gf_malloc((size_t)work->npanel, sizeof(gf_panel_brief), err))) {
+            rc = err->code;
+            goto fail;
+        }
+        for (int j = 0; j < work->npanel; j++)
+            gf_panel_brief_init(&P.pan[g][j], &P.brief[g][j]);
         for (int j = 0; j < P.nw; j++) {
             int q = full_index(&P, g, j);
             memcpy(P.fc[q], P.pan[g][j].centroid, sizeof P.fc[q]);
@@ -1135,6 +1143,7 @@ fail:
     for (int g = 0; g < 4; g++) {
         gf_mesh_free(&P.img[g]);
         free(P.pan[g]);
+        free(P.brief[g]);
     }
     for (int t = 0; t < GF_BEM_MAX_RANKINE; t++) {
         free(P.cache_S[t]);

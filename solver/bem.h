@@ -99,8 +99,8 @@ typedef struct gf_bem_kernel {
     /* Optional: wave() of the n panels panel[0..n) at one field point x into S[n], D[n] (the same
      * numbers; one call per matrix row and symmetry image instead of one per entry). NULL: wave()
      * is called per entry. */
-    int (*wave_row)(void *state, const gf_panel *panel, int n, const double x[3], double complex *S,
-                    double complex *D, gf_error *err);
+    int (*wave_row)(void *state, const gf_panel *panel, const gf_panel_brief *brief, int n, const double x[3],
+                    double complex *S, double complex *D, gf_error *err); /* brief[n]: gf_panel_brief_init */
 } gf_bem_kernel;
 
 /* Most frequency-independent groups a kernel may split off. */

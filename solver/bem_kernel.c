@@ -45,6 +45,13 @@ static int k_setup(void *user, double depth, double K, void **state, gf_error *e
      * Measured: hemisphere A33, B33 (484 panels, ka 0.1 - 3) and the tug's A, B at 2 m panels
      * agree with the previous 1e-5 to 4 digits, at a third of the wave-part cost. */
     s->pg.tol = 1e-3;
+    /* In finite depth the one-point pairs of a row (and the general path's quadrature points)
+     * are interpolated from the row's table of the wave part in (R, depth) (panel_influence.c;
+     * error below 1e-4 of the row's largest entry, a tenth of the tolerance above, measured in
+     * tests/test_bem_fastpath.c): tug 0.5 m, T = 6 s, 1.24 -> 0.26 Green-function calls and
+     * 231 -> 159 ns per pair. Not in deep water, where a Green-function call (about 100 ns)
+     * costs no more than the table's lookups. */
+    s->pg.row_table = isfinite(depth);
     *state = s;
     return GF_OK;
 }
@@ -157,11 +164,11 @@ static int k_wave(void *state, const gf_panel *panel, const double x[3], double 
     return GF_OK;
 }
 
-static int k_wave_row(void *state, const gf_panel *panel, int n, const double x[3], double complex *S,
-                      double complex *D, gf_error *err)
+static int k_wave_row(void *state, const gf_panel *panel, const gf_panel_brief *brief, int n, const double x[3],
+                      double complex *S, double complex *D, gf_error *err)
 {
     kernel_state *s = state;
-    return gf_panel_influence_wave_row(&s->pg, panel, n, x, S, D, NULL, err);
+    return gf_panel_influence_wave_row(&s->pg, panel, brief, n, x, S, D, NULL, err);
 }
 
 static const gf_bem_kernel default_kernel = {.name = "green+panel",

@@ -3,6 +3,8 @@
 #include "solver/panel_integrals.h"
 
 #include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "solver/green.h"
@@ -120,8 +122,8 @@ int gf_panel_influence(const gf_panel_green *pg, const gf_panel *panel, const do
     return GF_OK;
 }
 
-int gf_panel_influence_wave(const gf_panel_green *pg, const gf_panel *panel, const double x[3], int need,
-                            gf_panel_influence_result *out, gf_error *err)
+static int influence_wave_with(const gf_panel_green *pg, const gf_panel *panel, const double x[3], int need,
+                               gf_panel_kernel kernel, void *user, gf_panel_influence_result *out, gf_error *err)
 {
     memset(out, 0, sizeof *out);
     /* Deep water at w = 0 and w = inf: G is the Rankine terms alone, no wave part. */
@@ -153,20 +155,256 @@ int gf_panel_influence_wave(const gf_panel_green *pg, const gf_panel *panel, con
     }
     gf_panel_quadrature_rule rule = {pg->length, pg->K > 0.0 && isfinite(pg->K), {x[0], x[1], -x[2]}, pg->tol,
                                      pg->max_level, pole, log_weight};
-    return gf_panel_quadrature(panel, x, wave_kernel, (void *)pg, &rule, need, out, err);
+    return gf_panel_quadrature(panel, x, kernel, user, &rule, need, out, err);
+}
+
+int gf_panel_influence_wave(const gf_panel_green *pg, const gf_panel *panel, const double x[3], int need,
+                            gf_panel_influence_result *out, gf_error *err)
+{
+    return influence_wave_with(pg, panel, x, need, wave_kernel, (void *)pg, out, err);
+}
+
+/* ---- The row table (APPROXIMATION, used by the BEM: pg->row_table = 1) ---------------------
+ * For a fixed field point x the wave part of G depends on the source point only through its
+ * horizontal distance R from x and its depth t = -zeta: G(R, t), with grad_xi G =
+ * (G_R e_R, -G_t), e_R the horizontal unit vector from x to xi. The one-point pairs of a row
+ * need G and grad_xi G at the centroids of most of the mesh's panels; instead of one
+ * Green-function call each, G, G_R and G_zeta are tabulated on a grid in (R, t) (one call per
+ * node, with the roles swapped as in wave_kernel, so the gradient is grad_xi) and interpolated
+ * by tensor cubic Lagrange polynomials. The grid is uniform in mapped coordinates whose spacing
+ * is below min(Ds, hm sqrt(R^2 + a^2)) in R and likewise in t, a = |z| + a0: graded towards the
+ * free-surface image of x, where the wave part's -2K log r1 term lives (in the mapped
+ * coordinates log r1 is smooth, with singularities at complex distance ~1, so cubic
+ * interpolation errs by about 0.03 hm^4 of the log coefficient), and Ds = 0.2 / k0 away from
+ * it (the smooth part's error 0.047 (k0 Ds)^4 = 7.5e-5 relative, by the same plane-wave
+ * derivative bound the Gauss estimates of panel_integrals.c use). hm = 0.15 gives 1.5e-5 for
+ * the log part. Both are an order below the one-point rule's own tolerance (1e-3); measured on
+ * meshes in tests/test_bem_fastpath.c. Columns whose stencil comes within ROW_TABLE_KEEP mapped
+ * cells of the image point (only rows on or very near z = 0) are evaluated directly, and so is
+ * the whole row when the table would need more than a quarter as many nodes as it serves. */
+#define ROW_TABLE_HM 0.25   /* mapped step (relative spacing near the image point) */
+#define ROW_TABLE_DS 0.3    /* k0 times the largest spacing */
+#define ROW_TABLE_KEEP 6.0  /* mapped cells kept between a stencil and the image point */
+
+typedef struct row_axis {
+    double a, Ds, hm;       /* grading a (m), largest spacing Ds (m), mapped step near R = 0 */
+    double ia, iDs, ihm;    /* their inverses */
+} row_axis;
+
+static void axis_init(row_axis *ax, double a, double Ds, double hm)
+{
+    ax->a = a;
+    ax->Ds = Ds;
+    ax->hm = hm;
+    ax->ia = 1.0 / a;
+    ax->iDs = 1.0 / Ds;
+    ax->ihm = 1.0 / hm;
+}
+
+/* Mapped coordinate (in grid cells) u(R) = R / Ds + asinh(R / a) / hm: the node spacing
+ * 1 / u'(R) is below both Ds and hm sqrt(R^2 + a^2), and u is odd and analytic in R (no
+ * junction between the graded and the uniform part, whose second-derivative jump would cost
+ * the cubic its order), so that G, even in R, may be mirrored to R < 0. */
+static inline double axis_map(const row_axis *ax, double R)
+{
+    double q = R * ax->ia; /* R >= 0: asinh(q) = log(q + sqrt(q^2 + 1)) */
+    return R * ax->iDs + log(q + sqrt(q * q + 1.0)) * ax->ihm;
+}
+
+static double axis_unmap(const row_axis *ax, double u)
+{
+    /* Newton from the smaller of the two one-term inverses (u is convex-concave: converges) */
+    double R = fmin(u * ax->Ds, ax->a * sinh(u * ax->hm));
+    for (int it = 0; it < 60; it++) {
+        double f = axis_map(ax, R) - u, df = ax->iDs + ax->ihm / sqrt(R * R + ax->a * ax->a);
+        double dR = f / df;
+        R -= dR;
+        if (fabs(dR) <= 1e-14 * (fabs(R) + ax->a)) break;
+    }
+    return R;
+}
+
+/* cubic Lagrange weights at s of the nodes 0, 1, 2, 3 */
+static inline void lagrange4(double s, double w[4])
+{
+    double s1 = s - 1.0, s2 = s - 2.0, s3 = s - 3.0;
+    const double sixth = 1.0 / 6.0;
+    w[0] = -s1 * s2 * s3 * sixth;
+    w[1] = 0.5 * s * s2 * s3;
+    w[2] = -0.5 * s * s1 * s3;
+    w[3] = s * s1 * s2 * sixth;
+}
+
+typedef struct row_table {
+    const gf_panel_green *pg;
+    double xc[3];         /* the field point (z clamped to <= 0) */
+    row_axis ar, at;      /* R and t = -zeta axes */
+    double Ds;            /* largest spacing (m) */
+    int nr, nt;           /* nodes: R at mapped -2 .. nr - 3 (two mirrored), t at 0 .. nt - 1 */
+    double *T;            /* [nt][nr][6] G, G_R, G_zeta (re, im) */
+    unsigned char *bad;   /* [nt][nr] 1 where the Green function failed (the image point itself) */
+    int nbad;
+    double ts;            /* mapped t of the image point (t = -|z|) */
+    long lookups, calls;  /* interpolated points, Green-function calls of the direct fallbacks */
+} row_table;
+
+static void row_table_free(row_table *tb)
+{
+    free(tb->T);
+    free(tb->bad);
+    tb->T = NULL;
+    tb->bad = NULL;
+}
+
+/* Build the table of the field point xc for sources with R <= Rmax, t <= tmax; 0 if it would
+ * need more than `budget` nodes (then nothing is allocated). */
+static int row_table_build(row_table *tb, const gf_panel_green *pg, const double xc[3], double Rmax, double tmax,
+                           long budget, gf_error *err)
+{
+    memset(tb, 0, sizeof *tb);
+    const double hm = ROW_TABLE_HM, Ds = ROW_TABLE_DS / pg->k0;
+    const double a0 = 0.01 * Ds / hm, a = fabs(xc[2]) + a0;
+    tb->pg = pg;
+    memcpy(tb->xc, xc, sizeof tb->xc);
+    tb->Ds = Ds;
+    axis_init(&tb->ar, a, Ds, hm);
+    axis_init(&tb->at, a, Ds, hm);
+    int nr = (int)ceil(axis_map(&tb->ar, Rmax)) + 4, nt = (int)ceil(axis_map(&tb->at, tmax)) + 3;
+    if (nt < 4) nt = 4;
+    long nodes = (long)(nr - 2) * nt;
+    if (nodes > budget) return 0;
+    tb->nr = nr;
+    tb->nt = nt;
+    tb->T = malloc(sizeof(double) * 6 * (size_t)nr * (size_t)nt);
+    tb->bad = calloc((size_t)nr * (size_t)nt, 1);
+    if (!tb->T || !tb->bad) {
+        free(tb->T);
+        free(tb->bad);
+        tb->T = NULL;
+        tb->bad = NULL;
+        GF_ERROR(err, GF_ENOMEM, "panel integrals: out of memory for a row table of %d x %d nodes", nr, nt);
+        return -1;
+    }
+    double *Rn = malloc(sizeof(double) * (size_t)nr);
+    if (!Rn) {
+        row_table_free(tb);
+        GF_ERROR(err, GF_ENOMEM, "panel integrals: out of memory for a row table of %d x %d nodes", nr, nt);
+        return -1;
+    }
+    for (int ir = 2; ir < nr; ir++) Rn[ir] = axis_unmap(&tb->ar, ir - 2);
+    for (int it = 0; it < nt; it++) {
+        double t = axis_unmap(&tb->at, it);
+        for (int ir = 2; ir < nr; ir++) {
+            double R = Rn[ir];
+            double xi[3] = {xc[0] + R, xc[1], -t}, *v = tb->T + 6 * ((size_t)it * nr + ir);
+            double complex g = 0, dg[3] = {0, 0, 0};
+            if (gf_green_eval(pg->green, xi, xc, GF_GREEN_WAVE, &g, dg) != GF_OK || !isfinite(creal(g)) ||
+                !isfinite(cimag(g)) || !isfinite(creal(dg[0])) || !isfinite(cimag(dg[0])) ||
+                !isfinite(creal(dg[2])) || !isfinite(cimag(dg[2])))
+                tb->bad[(size_t)it * nr + ir] = 1;
+            v[0] = creal(g);
+            v[1] = cimag(g);
+            v[2] = creal(dg[0]);
+            v[3] = cimag(dg[0]);
+            v[4] = creal(dg[2]);
+            v[5] = cimag(dg[2]);
+        }
+        for (int m = 0; m < 2; m++) { /* R = -(m + 1) cells: G even, G_R odd */
+            double *dst = tb->T + 6 * ((size_t)it * nr + (1 - m)), *src = tb->T + 6 * ((size_t)it * nr + (3 + m));
+            dst[0] = src[0];
+            dst[1] = src[1];
+            dst[2] = -src[2];
+            dst[3] = -src[3];
+            dst[4] = src[4];
+            dst[5] = src[5];
+            tb->bad[(size_t)it * nr + (1 - m)] = tb->bad[(size_t)it * nr + (3 + m)];
+        }
+    }
+    free(Rn);
+    for (size_t q = 0; q < (size_t)nr * (size_t)nt; q++) tb->nbad += tb->bad[q];
+    tb->calls = nodes;
+    /* the image point in mapped coordinates: R = 0, t = -|z| (u is odd) */
+    tb->ts = -axis_map(&tb->at, fabs(xc[2]));
+    return 1;
+}
+
+/* G and grad_xi G of the source point xi (z clamped) from the table: 1, or 0 if xi is outside
+ * it or too near the image point (then the caller evaluates directly). */
+static int row_table_lookup(row_table *tb, const double xi[3], double complex *G, double complex dG[3])
+{
+    const int nr = tb->nr, nt = tb->nt;
+    double ex = xi[0] - tb->xc[0], ey = xi[1] - tb->xc[1], R = sqrt(ex * ex + ey * ey), t = -fmin(xi[2], 0.0);
+    double ur = axis_map(&tb->ar, R) + 2.0, ut = axis_map(&tb->at, t);
+    if (!(ur <= nr - 2) || !(ut <= nt - 1)) return 0;
+    int kr = (int)floor(ur) - 1, kt = (int)floor(ut) - 1;
+    if (kr > nr - 4) kr = nr - 4;
+    if (kt < 0) kt = 0;
+    if (kt > nt - 4) kt = nt - 4;
+    /* keep clear of the image point (mapped distance from the stencil) */
+    double dr = fmax(ur - 2.0 - 2.0, 0.0), dt = fmax(ut - tb->ts - 2.0, 0.0);
+    if (dr * dr + dt * dt < ROW_TABLE_KEEP * ROW_TABLE_KEEP) return 0;
+    if (tb->nbad) { /* (only rows on z = 0, whose image point is a node) */
+        for (int b = 0; b < 4; b++)
+            for (int m = 0; m < 4; m++)
+                if (tb->bad[(size_t)(kt + b) * nr + kr + m]) return 0;
+    }
+    double wr[4], wt[4];
+    lagrange4(ur - kr, wr);
+    lagrange4(ut - kt, wt);
+    /* (named accumulators: the compiler keeps them in registers) */
+    double a0r = 0, a0i = 0, a1r = 0, a1i = 0, a2r = 0, a2i = 0;
+    for (int b = 0; b < 4; b++) {
+        const double *r0 = tb->T + 6 * ((size_t)(kt + b) * nr + kr);
+        double v0 = wr[0] * r0[0] + wr[1] * r0[6] + wr[2] * r0[12] + wr[3] * r0[18];
+        double v1 = wr[0] * r0[1] + wr[1] * r0[7] + wr[2] * r0[13] + wr[3] * r0[19];
+        double v2 = wr[0] * r0[2] + wr[1] * r0[8] + wr[2] * r0[14] + wr[3] * r0[20];
+        double v3 = wr[0] * r0[3] + wr[1] * r0[9] + wr[2] * r0[15] + wr[3] * r0[21];
+        double v4 = wr[0] * r0[4] + wr[1] * r0[10] + wr[2] * r0[16] + wr[3] * r0[22];
+        double v5 = wr[0] * r0[5] + wr[1] * r0[11] + wr[2] * r0[17] + wr[3] * r0[23];
+        a0r += wt[b] * v0;
+        a0i += wt[b] * v1;
+        a1r += wt[b] * v2;
+        a1i += wt[b] * v3;
+        a2r += wt[b] * v4;
+        a2i += wt[b] * v5;
+    }
+    double complex gR = a1r + I * a1i;
+    double er = R > 0.0 ? 1.0 / R : 0.0;
+    *G = a0r + I * a0i;
+    dG[0] = ex * er * gR;
+    dG[1] = ey * er * gR;
+    dG[2] = a2r + I * a2i;
+    tb->lookups++;
+    return 1;
+}
+
+/* The quadrature's kernel with the table (S and D only; anything else goes to wave_kernel). */
+static int table_kernel(void *user, const double x[3], const double xi[3], int need, double complex *G,
+                        double complex dGx[3], double complex dGxi[3], gf_error *err)
+{
+    row_table *tb = user;
+    if (!(need & GF_PANEL_NEED_GRAD)) {
+        double xic[3] = {xi[0], xi[1], fmin(xi[2], 0.0)};
+        if (row_table_lookup(tb, xic, G, dGxi)) return GF_OK;
+    }
+    tb->calls++;
+    return wave_kernel((void *)tb->pg, x, xi, need, G, dGx, dGxi, err);
 }
 
 /* gf_panel_influence_wave for one field point and n panels: the same numbers, without the
  * per-pair overhead of the general path where it can be avoided. Most pairs of a ship mesh
  * take the one-point rule at the area centroid (gf_panel_quadrature's first test); for those
- * the test is evaluated here from the panel's precomputed data with the shared distance to
- * the singular point (the image of x above z = 0, which is also the point the log weight is
+ * the test is evaluated here from the packed panel data with the shared distance to the
+ * singular point (the image of x above z = 0, which is also the point the log weight is
  * measured from), the exponential of the log weight only when the test with the weight's
  * upper bound 1 fails and the exact weight could still pass it (the test is monotone in the
  * weight), and one Green-function call with the roles swapped (reciprocity, as wave_kernel).
- * The others go through gf_panel_influence_wave. Identical results to calling that per panel. */
-int gf_panel_influence_wave_row(const gf_panel_green *pg, const gf_panel *panel, int n, const double x[3],
-                                double complex *S, double complex *D, long *npoint, gf_error *err)
+ * The others go through the general path. Without pg->row_table: identical results to calling
+ * gf_panel_influence_wave per panel. With it, the Green-function values at the centroids and at
+ * the general path's quadrature points come from the row table where it is valid. */
+int gf_panel_influence_wave_row(const gf_panel_green *pg, const gf_panel *panel, const gf_panel_brief *brief, int n,
+                                const double x[3], double complex *S, double complex *D, long *npoint,
+                                gf_error *err)
 {
     long calls = 0;
     if (!isfinite(pg->depth) && !(pg->K > 0.0 && isfinite(pg->K))) {
@@ -181,15 +419,33 @@ int gf_panel_influence_wave_row(const gf_panel_green *pg, const gf_panel *panel,
     const double sx = x[0], sy = x[1], sz = -x[2]; /* the singular point: x reflected in z = 0 */
     const double xc[3] = {x[0], x[1], fmin(x[2], 0.0)};
     const int finite_depth = isfinite(pg->depth);
+    /* the row table, when it needs at most a quarter as many nodes as the row has panels */
+    row_table tb, *tab = NULL;
+    if (pg->row_table && has_kd && n >= 64) {
+        double R2 = 0.0, tmax = 0.0, rmax = 0.0;
+        for (int j = 0; j < n; j++) {
+            const double *c = brief ? brief[j].centroid : panel[j].centroid;
+            double ex = c[0] - xc[0], ey = c[1] - xc[1];
+            R2 = fmax(R2, ex * ex + ey * ey);
+            tmax = fmax(tmax, -fmin(c[2], 0.0));
+            rmax = fmax(rmax, brief ? brief[j].radius : panel[j].radius);
+        }
+        /* (quadrature points lie within a panel radius of the centroid) */
+        int ok = row_table_build(&tb, pg, xc, sqrt(R2) + rmax, tmax + rmax, n / 4, err);
+        if (ok < 0) return err->code;
+        if (ok) tab = &tb;
+    }
     for (int j = 0; j < n; j++) {
-        const gf_panel *p = panel + j;
+        gf_panel_brief bj;
+        if (!brief) gf_panel_brief_init(panel + j, &bj);
+        const gf_panel_brief *p = brief ? brief + j : &bj;
         const double *c = p->centroid;
         double rad = p->radius;
         int one = !(has_len && rad > 0.5 * L);
         if (one) {
             /* the terms in the order of centroid_rule_ok (panel_integrals.c), so that the
              * decision is the same to the last bit */
-            double m2 = (p->second_moment[0][0] + p->second_moment[1][1] + p->second_moment[2][2]) / p->area;
+            double m2 = p->m2;
             double e = has_len ? 0.5 * m2 / (L * L) : 0.0, qlog = 0.0, epole = 0.0;
             double dx = sx - c[0], dy = sy - c[1], dz = sz - c[2];
             double dist = sqrt(dx * dx + dy * dy + dz * dz);
@@ -218,22 +474,46 @@ int gf_panel_influence_wave_row(const gf_panel_green *pg, const gf_panel *panel,
         if (one) {
             double complex g, dg[3] = {0, 0, 0};
             double xi[3] = {c[0], c[1], fmin(c[2], 0.0)};
-            int rc = gf_green_eval(pg->green, xi, xc, GF_GREEN_WAVE, &g, dg);
-            if (rc)
-                return GF_ERROR(err, rc, "panel integrals: Green function failed at x (%g, %g, %g), xi (%g, %g, %g)",
-                                xc[0], xc[1], xc[2], xi[0], xi[1], xi[2]);
-            calls++;
+            if (!tab || !row_table_lookup(tab, xi, &g, dg)) {
+                int rc = gf_green_eval(pg->green, xi, xc, GF_GREEN_WAVE, &g, dg);
+                if (rc) {
+                    if (tab) row_table_free(tab);
+                    return GF_ERROR(err, rc,
+                                    "panel integrals: Green function failed at x (%g, %g, %g), xi (%g, %g, %g)",
+                                    xc[0], xc[1], xc[2], xi[0], xi[1], xi[2]);
+                }
+                calls++;
+            }
             S[j] = p->area * g;
             D[j] = p->area * (p->normal[0] * dg[0] + p->normal[1] * dg[1] + p->normal[2] * dg[2]);
         } else {
             gf_panel_influence_result r;
-            int rc = gf_panel_influence_wave(pg, p, x, GF_PANEL_NEED_S | GF_PANEL_NEED_D, &r, err);
-            if (rc) return rc;
-            calls += r.npoint;
+            int rc = tab ? influence_wave_with(pg, panel + j, x, GF_PANEL_NEED_S | GF_PANEL_NEED_D, table_kernel, tab,
+                                               &r, err)
+                         : gf_panel_influence_wave(pg, panel + j, x, GF_PANEL_NEED_S | GF_PANEL_NEED_D, &r, err);
+            if (rc) {
+                if (tab) row_table_free(tab);
+                return rc;
+            }
+            if (!tab) calls += r.npoint;
             S[j] = r.S;
             D[j] = r.D;
         }
     }
+    if (tab) {
+        calls += tab->calls;
+        row_table_free(tab);
+    }
     if (npoint) *npoint = calls;
     return GF_OK;
+}
+
+void gf_panel_brief_init(const gf_panel *p, gf_panel_brief *b)
+{
+    memcpy(b->centroid, p->centroid, sizeof b->centroid);
+    memcpy(b->normal, p->normal, sizeof b->normal);
+    b->area = p->area;
+    b->radius = p->radius;
+    /* the expression of centroid_rule_ok (panel_integrals.c), to the last bit */
+    b->m2 = (p->second_moment[0][0] + p->second_moment[1][1] + p->second_moment[2][2]) / p->area;
 }

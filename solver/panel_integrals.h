@@ -218,6 +218,9 @@ typedef struct gf_panel_green {
     double length;         /* quadrature length scale of the wave part (m) (derived) */
     double tol;            /* target relative error of the wave-part quadrature (default 1e-8) */
     int max_level;         /* most subdivision levels of the wave-part quadrature (default 14) */
+    int row_table;         /* 1: gf_panel_influence_wave_row interpolates the one-point pairs of a row from a
+                              table of the wave part in (R, depth) (an approximation, see panel_influence.c);
+                              0 (default): one Green-function call each */
     int nterm;             /* number of Rankine terms (from gf_green_rankine_terms) */
     double coef[GF_PANEL_MAX_TERMS];   /* [nterm] coefficient of each 1/r term */
     double zsign[GF_PANEL_MAX_TERMS];  /* [nterm] +1 or -1 */
@@ -241,11 +244,25 @@ int gf_panel_influence(const gf_panel_green *pg, const gf_panel *panel, const do
  * gf_panel_influence adds to the exact Rankine integrals. */
 int gf_panel_influence_wave(const gf_panel_green *pg, const gf_panel *panel, const double x[3], int need,
                             gf_panel_influence_result *out, gf_error *err);
+/* What the one-point rule needs of a panel, packed (72 bytes instead of the panel's 1.3 kB,
+ * so that a row's pass over thousands of panels stays in cache). */
+typedef struct gf_panel_brief {
+    double centroid[3]; /* area centroid (m) */
+    double normal[3];   /* unit normal */
+    double area;        /* m^2 */
+    double radius;      /* max |vertex - centroid| (m) */
+    double m2;          /* tr(second_moment) / area (m^2) */
+} gf_panel_brief;
+void gf_panel_brief_init(const gf_panel *panel, gf_panel_brief *brief);
+
 /* The same (S and D only, identical numbers) for one field point x and the n panels
  * panel[0..n), into S[n] and D[n]: the assembly loop of a BEM row, with the test of the
  * one-point centroid rule and its single Green-function call done here without the general
- * path's per-pair set-up. *npoint (may be NULL) gets the number of kernel evaluations. */
-int gf_panel_influence_wave_row(const gf_panel_green *pg, const gf_panel *panel, int n, const double x[3],
-                                double complex *S, double complex *D, long *npoint, gf_error *err);
+ * path's per-pair set-up. brief[n] (may be NULL: made on the fly) holds gf_panel_brief_init
+ * of the panels. *npoint (may be NULL) gets the number of kernel evaluations. With
+ * pg->row_table the one-point pairs are interpolated instead (see gf_panel_green). */
+int gf_panel_influence_wave_row(const gf_panel_green *pg, const gf_panel *panel, const gf_panel_brief *brief, int n,
+                                const double x[3], double complex *S, double complex *D, long *npoint,
+                                gf_error *err);
 
 #endif

@@ -11,7 +11,11 @@
  * Hess & Smith / Newman formulas (gf_panel_rankine_exact) at points 6 - 1000 radii from a
  * square, a skewed quad and a triangle: S within 1e-6 relative, grad S and D within 1e-6 of
  * |grad S| (the wave part's quadrature is at 1e-3; measured 3e-8 and 1.2e-7), and the rule at
- * 1e-10 close to gf_panel_rankine_eval. */
+ * 1e-10 close to gf_panel_rankine_eval.
+ *
+ * The row table (pg.row_table = 1, an approximation): S and D of every panel of a row within
+ * 1e-4 of the row's largest |S| / area and |D| / area times the panel's area, against the
+ * direct row, on the box with its lid in 16 m of water at 6 s and 3 s waves. */
 #include "tests/support/test_support.h"
 
 #include <stdlib.h>
@@ -37,10 +41,14 @@ static void row_equals_per_panel(double depth, double K, int want_both)
     assert_int_equal(gf_panel_green_init(&pg, g, depth, K, &err), GF_OK);
     pg.tol = 1e-3; /* the BEM's tolerance (solver/bem_kernel.c) */
     double complex *S = malloc(sizeof *S * (size_t)n), *D = malloc(sizeof *D * (size_t)n);
+    gf_panel_brief *B = malloc(sizeof *B * (size_t)n);
+    for (int j = 0; j < n; j++)
+        gf_panel_brief_init(&P[j], &B[j]);
     long one = 0, more = 0;
     for (int i = 0; i < n; i += 3) {
         long np = -1;
-        assert_int_equal(gf_panel_influence_wave_row(&pg, P, n, P[i].centroid, S, D, &np, &err), GF_OK);
+        assert_int_equal(gf_panel_influence_wave_row(&pg, P, (i / 3) % 2 ? B : NULL, n, P[i].centroid, S, D, &np, &err),
+                         GF_OK);
         long total = 0;
         for (int j = 0; j < n; j++) {
             gf_panel_influence_result r;
@@ -63,6 +71,7 @@ static void row_equals_per_panel(double depth, double K, int want_both)
     }
     free(S);
     free(D);
+    free(B);
     free(P);
     gf_green_free(&g);
     gf_mesh_free(&m);
@@ -148,6 +157,73 @@ static void test_rankine_rule(void **state)
     assert_true(worst_fine < 1e-8);
 }
 
+static void table_close_to_direct(double depth, double period)
+{
+    gf_error err = {0};
+    gf_mesh *m = NULL;
+    gf_primitive_options po = {.symmetry = GF_SYM_NONE, .lid = 1};
+    assert_int_equal(gf_mesh_box(20, 6, 2.5, 0.5, &po, &m, &err), GF_OK);
+    int n = m->npanel;
+    gf_panel *P = malloc(sizeof *P * (size_t)n);
+    gf_panel_brief *B = malloc(sizeof *B * (size_t)n);
+    for (int j = 0; j < n; j++) {
+        assert_int_equal(gf_panel_from_mesh(&P[j], m, j, &err), GF_OK);
+        gf_panel_brief_init(&P[j], &B[j]);
+    }
+    double w = 2 * M_PI / period, K = w * w / 9.81;
+    gf_green *g = gf_green_alloc(depth, K, &err);
+    assert_non_null(g);
+    gf_panel_green pg;
+    assert_int_equal(gf_panel_green_init(&pg, g, depth, K, &err), GF_OK);
+    pg.tol = 1e-3;
+    double complex *S = malloc(sizeof *S * (size_t)n), *D = malloc(sizeof *D * (size_t)n);
+    double complex *S2 = malloc(sizeof *S2 * (size_t)n), *D2 = malloc(sizeof *D2 * (size_t)n);
+    double worst_s = 0, worst_d = 0;
+    long direct_calls = 0, table_calls = 0;
+    for (int i = 0; i < n; i += 7) {
+        long c1 = 0, c2 = 0;
+        pg.row_table = 0;
+        assert_int_equal(gf_panel_influence_wave_row(&pg, P, B, n, P[i].centroid, S, D, &c1, &err), GF_OK);
+        pg.row_table = 1;
+        assert_int_equal(gf_panel_influence_wave_row(&pg, P, B, n, P[i].centroid, S2, D2, &c2, &err), GF_OK);
+        direct_calls += c1;
+        table_calls += c2;
+        double ms = 0, md = 0;
+        for (int j = 0; j < n; j++) {
+            ms = fmax(ms, cabs(S[j]) / P[j].area);
+            md = fmax(md, cabs(D[j]) / P[j].area);
+        }
+        for (int j = 0; j < n; j++) {
+            worst_s = fmax(worst_s, cabs(S2[j] - S[j]) / (ms * P[j].area));
+            worst_d = fmax(worst_d, cabs(D2[j] - D[j]) / (md * P[j].area));
+        }
+    }
+    assert_true(worst_s < 1e-4);
+    assert_true(worst_d < 1e-4);
+    assert_true(worst_s > 0);             /* the table was used */
+    assert_true(table_calls < direct_calls); /* and saved Green-function calls */
+    free(S);
+    free(D);
+    free(S2);
+    free(D2);
+    free(B);
+    free(P);
+    gf_green_free(&g);
+    gf_mesh_free(&m);
+}
+
+static void test_table_long(void **state)
+{
+    (void)state;
+    table_close_to_direct(16.0, 6.0);
+}
+
+static void test_table_short(void **state)
+{
+    (void)state;
+    table_close_to_direct(16.0, 3.0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -156,6 +232,8 @@ int main(void)
         cmocka_unit_test(test_row_deep),
         cmocka_unit_test(test_row_limits),
         cmocka_unit_test(test_rankine_rule),
+        cmocka_unit_test(test_table_long),
+        cmocka_unit_test(test_table_short),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
