@@ -14,6 +14,8 @@
 #include "solver/waves.h"
 
 #define FOUR_PI (4.0 * M_PI)
+/* right-hand sides per row kept on the stack in the row loop (more are allocated) */
+#define GF_BEM_MAX_RHS_ROW 64
 
 void gf_bem_options_init(gf_bem_options *opt)
 {
@@ -374,43 +376,43 @@ static int rankine_cache_build(problem *P, int threads, gf_error *err)
         memcpy(xc[i], P->pan[0][i].centroid, sizeof xc[i]);
     int fail = 0;
     gf_error kerr = {0};
-    /* by columns: each panel image is prepared once for all rows (the kernel's batch call) */
+    /* By chunks of CHUNK rows, each column's image panels prepared once per chunk (the kernel's
+     * batch call): the cache is written row by row in cache-sized pieces (writing whole columns
+     * at once, one cache line per entry, cost 5x the integrals themselves) */
+    enum { CHUNK = 32 };
+    const int nchunk = (na + CHUNK - 1) / CHUNK;
 #pragma omp parallel num_threads(threads)
     {
-        double *Sv = malloc(sizeof(double) * 2 * NA), *Dv = Sv ? Sv + NA : NULL;
-        if (!Sv) {
-            gf_error e = {0};
-            GF_ERROR(&e, GF_ENOMEM, "bem: out of memory for the Rankine cache work space");
-            first_error(&fail, &kerr, &e, 0, 0, NAN);
-        }
-#pragma omp for schedule(dynamic, 8)
-        for (int j = 0; j < na; j++) {
+        double Sv[CHUNK], Dv[CHUNK];
+#pragma omp for schedule(dynamic, 1)
+        for (int ic = 0; ic < nchunk; ic++) {
             if (fail)
                 continue;
+            int i0 = ic * CHUNK, i1 = i0 + CHUNK < na ? i0 + CHUNK : na, nb = i1 - i0;
             for (int t = 0; t < nt; t++)
-                for (int g = 0; g < nimg; g++) {
-                    P->kernel->rankine(P->kernel->user, depth, t, &P->pan[g][j], na, (const double(*)[3])xc, Sv, Dv);
-                    for (int p = 0; p < nimg; p++) {
-                        double c = chi(P->symmetry, p, g);
-                        double *cs = P->cache_S[t] + (size_t)p * NA * NA + (size_t)j;
-                        double *cd = P->cache_D[t] + (size_t)p * NA * NW + (size_t)j;
-                        for (int i = 0; i < na; i++) {
-                            double s0 = g ? cs[(size_t)i * NA] : 0.0;
-                            cs[(size_t)i * NA] = s0 + c * Sv[i];
-                            if (j < nw) {
-                                double d0 = g ? cd[(size_t)i * NW] : 0.0;
-                                cd[(size_t)i * NW] = d0 + c * Dv[i];
+                for (int j = 0; j < na; j++)
+                    for (int g = 0; g < nimg; g++) {
+                        P->kernel->rankine(P->kernel->user, depth, t, &P->pan[g][j], nb,
+                                           (const double(*)[3])(xc + i0), Sv, Dv);
+                        for (int b = 0; b < nb && !fail; b++)
+                            if (!isfinite(Sv[b]) || !isfinite(Dv[b])) {
+                                gf_error e = {0};
+                                first_error(&fail, &kerr, &e, i0 + b, j, NAN);
+                            }
+                        for (int p = 0; p < nimg; p++) {
+                            double c = chi(P->symmetry, p, g);
+                            for (int b = 0; b < nb; b++) {
+                                size_t i = (size_t)(i0 + b);
+                                double *cs = P->cache_S[t] + ((size_t)p * NA + i) * NA + (size_t)j;
+                                *cs = (g ? *cs : 0.0) + c * Sv[b];
+                                if (j < nw) {
+                                    double *cd = P->cache_D[t] + ((size_t)p * NA + i) * NW + (size_t)j;
+                                    *cd = (g ? *cd : 0.0) + c * Dv[b];
+                                }
                             }
                         }
                     }
-                    for (int i = 0; i < na && !fail; i++)
-                        if (!isfinite(Sv[i]) || !isfinite(Dv[i])) {
-                            gf_error e = {0};
-                            first_error(&fail, &kerr, &e, i, j, NAN);
-                        }
-                }
         }
-        free(Sv);
     }
     free(xc);
     if (fail)
@@ -567,6 +569,92 @@ static int solve_job(problem *P, const job *J, workspace *ws, int inner_threads,
                 }
                 if (bad)
                     continue;
+            }
+            if (by_row) {
+                /* The same sums as the general loop below, per parity over contiguous columns in
+                 * real arithmetic (re, im apart): S and D of the row combined from the images and
+                 * the Rankine groups (cached or just integrated), written to A, and the
+                 * right-hand sides -sum_j S(i, j) v_n(j) summed in column order. */
+                const double *sw = (const double *)Sw, *dw = (const double *)Dw;
+                int bad = 0;
+                for (int p = 0; p < npar && !bad; p++) {
+                    double accr[4 * GF_BEM_MAX_RHS_ROW], acci[4 * GF_BEM_MAX_RHS_ROW];
+                    double *accr_h = nrhs <= 4 * GF_BEM_MAX_RHS_ROW ? accr : malloc(sizeof(double) * 2 * (size_t)nrhs);
+                    double *acci_h = nrhs <= 4 * GF_BEM_MAX_RHS_ROW ? acci : accr_h + nrhs;
+                    if (!accr_h) {
+                        gf_error e = {0};
+                        GF_ERROR(&e, GF_ENOMEM, "bem: out of memory for the right-hand sides of row %d", i + 1);
+                        first_error(&fail, &kerr, &e, i, 0, J->omega);
+                        bad = 1;
+                        break;
+                    }
+                    for (int r = 0; r < nrhs; r++)
+                        accr_h[r] = acci_h[r] = 0.0;
+                    double complex *Arow = A + (size_t)p * NA * NA + (size_t)i * NA;
+                    double *arow = (double *)Arow;
+                    const double *cs[GF_BEM_MAX_RANKINE], *cd[GF_BEM_MAX_RANKINE];
+                    for (int t = 0; t < nt; t++) {
+                        cs[t] = P->cache_S[t] + ((size_t)p * NAC + (size_t)i) * NAC;
+                        cd[t] = P->cache_D[t] + ((size_t)p * NAC + (size_t)i) * (size_t)P->nw;
+                    }
+                    const double *vr = (const double *)(vn + (size_t)p * nrhs * NW);
+                    double check = 0.0;
+                    for (int j = 0; j < na; j++) {
+                        double sr = 0, si = 0, dr = 0, di = 0;
+                        for (int g = 0; g < nimg; g++) {
+                            double c = chit[p][g];
+                            size_t q = 2 * ((size_t)g * NA + (size_t)j);
+                            double rsr = sw[q], rsi = sw[q + 1], rdr = dw[q], rdi = dw[q + 1];
+                            for (int t = 0; t < nrk; t++) {
+                                size_t qr = (((size_t)t * nimg + g) * chunk + (size_t)(i - i0)) * NA + (size_t)j;
+                                rsr += rcoef[t] * Rb[qr];
+                                rdr += rcoef[t] * RbD[qr];
+                            }
+                            sr += c * rsr;
+                            si += c * rsi;
+                            dr += c * rdr;
+                            di += c * rdi;
+                        }
+                        for (int t = 0; t < nt; t++) {
+                            sr += coef[t] * cs[t][j];
+                            if (j < nw)
+                                dr += coef[t] * cd[t][j];
+                        }
+                        check += sr + si + dr + di;
+                        if (j < nw) {
+                            arow[2 * j] = (body_row && i == j ? 2 * M_PI : 0.0) - dr;
+                            arow[2 * j + 1] = -di;
+                            /* rhs_r -= s v_r(j) */
+                            for (int r = 0; r < nrhs; r++) {
+                                double v0 = vr[2 * ((size_t)r * NW + (size_t)j)], v1 = vr[2 * ((size_t)r * NW + (size_t)j) + 1];
+                                accr_h[r] -= sr * v0 - si * v1;
+                                acci_h[r] -= sr * v1 + si * v0;
+                            }
+                        } else {
+                            arow[2 * j] = sr; /* lid column: auxiliary source mu */
+                            arow[2 * j + 1] = si;
+                        }
+                    }
+                    for (int r = 0; r < nrhs; r++)
+                        x[((size_t)p * nrhs + r) * NA + (size_t)i] = accr_h[r] + I * acci_h[r];
+                    if (accr_h != accr)
+                        free(accr_h);
+                    if (!isfinite(check)) {
+                        /* find the entry for the message */
+                        int jb = 0;
+                        for (int j = 0; j < na; j++) {
+                            double complex v = Arow[j];
+                            if (!isfinite(creal(v)) || !isfinite(cimag(v))) {
+                                jb = j;
+                                break;
+                            }
+                        }
+                        gf_error e = {0};
+                        first_error(&fail, &kerr, &e, i, jb, J->omega);
+                        bad = 1;
+                    }
+                }
+                continue;
             }
             /* the right-hand sides of this row, -sum_j S(i, j) v_n(j) over the body columns, are
              * summed here (in column order, so independent of the threads) instead of storing the
