@@ -451,6 +451,7 @@ static int solve_job(problem *P, const job *J, workspace *ws, int inner_threads,
     }
     double complex *A = ws->A; /* [p][na][na] */
     double complex *vn = gf_calloc((size_t)npar * NW * (size_t)nrhs, sizeof *vn, err); /* [p][rhs][nw] */
+    double complex *vt = NULL;
     double complex *x = gf_calloc((size_t)npar * NA * (size_t)nrhs, sizeof *x, err);   /* [p][rhs][na] */
     double complex *vfull = gf_malloc((size_t)nfw * (size_t)nrhs, sizeof *vfull, err); /* [rhs][full wetted] v_n */
     double complex *phif = gf_malloc((size_t)nfw * (size_t)nrhs, sizeof *phif, err);  /* [rhs][full wetted] phi */
@@ -482,6 +483,16 @@ static int solve_job(problem *P, const job *J, workspace *ws, int inner_threads,
                     acc += chi(P->symmetry, p, g) * vfull[(size_t)r * nfw + (size_t)full_index(P, g, j)];
                 vn[((size_t)p * nrhs + r) * NW + j] = acc / nimg;
             }
+    /* the same with the right-hand sides contiguous per column, [p][nw][rhs] (the row loop's order) */
+    vt = gf_malloc((size_t)npar * NW * (size_t)nrhs, sizeof *vt, err);
+    if (!vt) {
+        rc = err->code;
+        goto out;
+    }
+    for (int p = 0; p < npar; p++)
+        for (int r = 0; r < nrhs; r++)
+            for (int j = 0; j < nw; j++)
+                vt[((size_t)p * NW + j) * nrhs + r] = vn[((size_t)p * nrhs + r) * NW + j];
     double t0 = gf_wall_time(), c0 = cpu_time(P->cpu_clock);
     int fail = 0;
     gf_error kerr = {0};
@@ -597,7 +608,7 @@ static int solve_job(problem *P, const job *J, workspace *ws, int inner_threads,
                         cs[t] = P->cache_S[t] + ((size_t)p * NAC + (size_t)i) * NAC;
                         cd[t] = P->cache_D[t] + ((size_t)p * NAC + (size_t)i) * (size_t)P->nw;
                     }
-                    const double *vr = (const double *)(vn + (size_t)p * nrhs * NW);
+                    const double *vr = (const double *)(vt + (size_t)p * nrhs * NW);
                     double check = 0.0;
                     for (int j = 0; j < na; j++) {
                         double sr = 0, si = 0, dr = 0, di = 0;
@@ -625,8 +636,9 @@ static int solve_job(problem *P, const job *J, workspace *ws, int inner_threads,
                             arow[2 * j] = (body_row && i == j ? 2 * M_PI : 0.0) - dr;
                             arow[2 * j + 1] = -di;
                             /* rhs_r -= s v_r(j) */
+                            const double *vj = vr + 2 * (size_t)j * nrhs;
                             for (int r = 0; r < nrhs; r++) {
-                                double v0 = vr[2 * ((size_t)r * NW + (size_t)j)], v1 = vr[2 * ((size_t)r * NW + (size_t)j) + 1];
+                                double v0 = vj[2 * r], v1 = vj[2 * r + 1];
                                 accr_h[r] -= sr * v0 - si * v1;
                                 acci_h[r] -= sr * v1 + si * v0;
                             }
@@ -811,6 +823,7 @@ out:
     gf_linear_solver_free(&ls);
     P->kernel->release(P->kernel->user, state);
     free(vn);
+    free(vt);
     free(x);
     free(vfull);
     free(phif);
