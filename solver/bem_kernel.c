@@ -105,14 +105,15 @@ static void k_rankine(void *user, double depth, int t, const gf_panel *panel, in
     } else {
         gf_panel_reflect(panel, -1.0, 0.0, &img[nimg++]);
     }
-    /* Far-field rules for 1e-8 (estimate) instead of gf_panel_rankine_eval's 1e-10: measured
-     * worst relative errors against the exact formulas 3e-8 (S) and 1.2e-7 (D and the gradient,
+    /* Far-field rules for 1e-7 (estimate) instead of gf_panel_rankine_eval's 1e-10: measured
+     * worst relative errors against the exact formulas 1.7e-7 (S) and 6.8e-7 (D and the gradient,
      * relative to |grad S|) over 6e5 points at 6 - 1000 radii of a square, a skewed quad and a
-     * triangle, i.e. four orders below the wave part's 1e-3 (k_setup) and so invisible in A, B
-     * and X; it moves pairs at 8 - 18 radii from the exact formulas to 4 x 4 points, 18 - 56
-     * from 4 x 4 to 3 x 3 and beyond 97 radii to 2 x 2. */
+     * triangle, i.e. three orders below the wave part's 1e-3 (k_setup) and so invisible in A, B
+     * and X; it moves pairs at 8 - 12 radii from the exact formulas to 4 x 4 points, 12 - 18
+     * from the exact formulas to 3 x 3, 18 - 55 from 4 x 4 to 3 x 3 and beyond 55 radii to 2 x 2
+     * (the multipole beyond 342). */
     gf_panel_rankine_rule rule;
-    gf_panel_rankine_rule_init(&rule, 1e-8);
+    gf_panel_rankine_rule_init(&rule, 1e-7);
     for (int k = 0; k < n; k++) {
         double s = 0, d = 0;
         for (int m = 0; m < nimg; m++) {

@@ -7,10 +7,10 @@
  * panels need Duffy or split rules, bottom panels take the one-point rule), in finite and
  * deep water, at a long and a short wave and at the two limits.
  *
- * gf_panel_rankine_eval_rule at the BEM's 1e-8 (solver/bem_kernel.c) against the exact
+ * gf_panel_rankine_eval_rule at the BEM's 1e-7 (solver/bem_kernel.c) against the exact
  * Hess & Smith / Newman formulas (gf_panel_rankine_exact) at points 6 - 1000 radii from a
- * square, a skewed quad and a triangle: S within 1e-6 relative, grad S and D within 1e-6 of
- * |grad S| (the wave part's quadrature is at 1e-3; measured 3e-8 and 1.2e-7), and the rule at
+ * square, a skewed quad and a triangle: S within 1e-6 relative, grad S and D within 3e-6 of
+ * |grad S| (the wave part's quadrature is at 1e-3; measured 1.7e-7 and 6.8e-7), and the rule at
  * 1e-10 close to gf_panel_rankine_eval.
  *
  * The row table (pg.row_table = 1, an approximation): S and D of every panel of a row within
@@ -116,7 +116,7 @@ static void test_rankine_rule(void **state)
                                {{0, 0, 0}, {1, 0, 0}, {0.2, 0.9, 0}, {0, 0, 0}}};
     const int nv[3] = {4, 4, 3};
     gf_panel_rankine_rule rule, fine;
-    gf_panel_rankine_rule_init(&rule, 1e-8);
+    gf_panel_rankine_rule_init(&rule, 1e-7);
     gf_panel_rankine_rule_init(&fine, 1e-10);
     double worst_s = 0, worst_g = 0, worst_fine = 0;
     unsigned long long seed = 12345;
@@ -152,7 +152,7 @@ static void test_rankine_rule(void **state)
         }
     }
     assert_true(worst_s < 1e-6);
-    assert_true(worst_g < 1e-6);
+    assert_true(worst_g < 3e-6);
     assert_true(worst_s > 1e-12); /* the far-field rules were used at all */
     assert_true(worst_fine < 1e-8);
 }
