@@ -504,6 +504,7 @@ static int solve_job(problem *P, const job *J, workspace *ws, int inner_threads,
     if (rc)
         goto out;
     size_t NAC = (size_t)(P->nw + P->nl); /* row stride of the cache */
+    const size_t NP = NAC;                /* stored panels per image */
     double chit[4][4]; /* chi_p(g) */
     for (int p = 0; p < npar; p++)
         for (int g = 0; g < nimg; g++)
@@ -531,8 +532,8 @@ static int solve_job(problem *P, const job *J, workspace *ws, int inner_threads,
     const int nchunk = (na + chunk - 1) / chunk;
 #pragma omp parallel num_threads(inner_threads)
     {
-        double complex *Sw = by_row ? malloc(sizeof(double complex) * 2 * (size_t)nimg * NA) : NULL;
-        double complex *Dw = Sw ? Sw + (size_t)nimg * NA : NULL;
+        double complex *Sw = by_row ? malloc(sizeof(double complex) * 2 * (size_t)nimg * NP) : NULL;
+        double complex *Dw = Sw ? Sw + (size_t)nimg * NP : NULL;
         /* [t][g][row in chunk][j] S then D of the Rankine groups */
         size_t nrb = (size_t)nrk * (size_t)nimg * (size_t)chunk * NA;
         double *Rb = nrk ? malloc(sizeof(double) * 2 * nrb) : NULL, *RbD = Rb ? Rb + nrb : NULL;
@@ -569,17 +570,15 @@ static int solve_job(problem *P, const job *J, workspace *ws, int inner_threads,
             const double *xi = P->pan[0][i].centroid; /* in the panel's (mean) plane */
             int body_row = i < nw;
             if (by_row) {
-                int bad = 0;
-                for (int g = 0; g < nimg && !bad; g++) {
-                    gf_error e = {0};
-                    if (P->kernel->wave_row(state, P->pan[g], P->brief[g], na, xi, Sw + (size_t)g * NA,
-                                            Dw + (size_t)g * NA, &e)) {
-                        first_error(&fail, &kerr, &e, i, 0, J->omega);
-                        bad = 1;
-                    }
-                }
-                if (bad)
+                /* every image's panels in one call (stride NP, all stored panels; the limits, which
+                 * have no lid, ignore the lid columns): the row's decisions and its wave-part table
+                 * are then those of the whole body, so that a symmetric mesh gives the numbers of
+                 * the full one (and the table serves all images) */
+                gf_error e = {0};
+                if (P->kernel->wave_row(state, P->pan[0], P->brief[0], nimg * (int)NP, xi, Sw, Dw, &e)) {
+                    first_error(&fail, &kerr, &e, i, 0, J->omega);
                     continue;
+                }
             }
             if (by_row) {
                 /* The same sums as the general loop below, per parity over contiguous columns in
@@ -614,7 +613,7 @@ static int solve_job(problem *P, const job *J, workspace *ws, int inner_threads,
                         double sr = 0, si = 0, dr = 0, di = 0;
                         for (int g = 0; g < nimg; g++) {
                             double c = chit[p][g];
-                            size_t q = 2 * ((size_t)g * NA + (size_t)j);
+                            size_t q = 2 * ((size_t)g * NP + (size_t)j);
                             double rsr = sw[q], rsi = sw[q + 1], rdr = dw[q], rdi = dw[q + 1];
                             for (int t = 0; t < nrk; t++) {
                                 size_t qr = (((size_t)t * nimg + g) * chunk + (size_t)(i - i0)) * NA + (size_t)j;
@@ -680,18 +679,9 @@ static int solve_job(problem *P, const job *J, workspace *ws, int inner_threads,
                     double complex Sv = 0, Dv = 0;
                     gf_error e = {0};
                     int r = GF_OK;
-                    if (by_row) {
-                        Sv = Sw[(size_t)g * NA + (size_t)j];
-                        Dv = Dw[(size_t)g * NA + (size_t)j];
-                        for (int t = 0; t < nrk; t++) {
-                            size_t q = (((size_t)t * nimg + g) * chunk + (i - i0)) * NA + j;
-                            Sv += rcoef[t] * Rb[q];
-                            Dv += rcoef[t] * RbD[q];
-                        }
-                    } else {
-                        r = nt ? P->kernel->wave(state, &P->pan[g][j], xi, &Sv, &Dv, &e)
-                               : P->kernel->influence(state, &P->pan[g][j], xi, g == 0 && i == j, &Sv, &Dv, &e);
-                    }
+                    /* (kernels without a row pass: one call per entry) */
+                    r = nt ? P->kernel->wave(state, &P->pan[g][j], xi, &Sv, &Dv, &e)
+                           : P->kernel->influence(state, &P->pan[g][j], xi, g == 0 && i == j, &Sv, &Dv, &e);
                     if (r != GF_OK || !isfinite(creal(Sv)) || !isfinite(cimag(Sv)) || !isfinite(creal(Dv)) ||
                         !isfinite(cimag(Dv))) {
                         first_error(&fail, &kerr, &e, i, j, J->omega);
@@ -994,11 +984,10 @@ int gf_bem_solve(const gf_mesh *mesh, const gf_bem_options *opt, gf_bem_result *
     int threads = opt->threads > 0 ? opt->threads : omp_get_max_threads();
     if (threads > 64) /* the work spaces of the frequency-parallel mode */
         threads = 64;
-    size_t need = gf_bem_memory_plan(work, opt, 0);
-    {
-        gf_bem_options o2 = *opt;
-        need = gf_bem_memory_plan(work, &o2, 0); /* work already holds its lid panels */
-    }
+    /* (gf_bem_memory_plan counts the wetted panels of work and adds the stored lid panels it is
+     * told of: P.nl, those kept after the gap; passing 0 here left the lid out of the plan, e.g.
+     * 6.8 instead of 13.3 GiB for the half box of bench_bem_tug part 4) */
+    size_t need = gf_bem_memory_plan(work, opt, P.nl);
     int na = P.nw + P.nl;
     int nslot = opt->nfreq;
     /* Small problems: frequencies in parallel, one thread each (no BLAS threads) */
@@ -1060,20 +1049,22 @@ int gf_bem_solve(const gf_mesh *mesh, const gf_bem_options *opt, gf_bem_result *
         rc = err->code;
         goto fail;
     }
+    /* the images' panels one after another in one block (the row pass takes them in one call) */
+    if (!(P.pan[0] = gf_malloc((size_t)P.nimg * (size_t)work->npanel, sizeof(gf_panel), err)) ||
+        !(P.brief[0] = gf_malloc((size_t)P.nimg * (size_t)work->npanel, sizeof(gf_panel_brief), err))) {
+        rc = err->code;
+        goto fail;
+    }
+    for (int g = 1; g < P.nimg; g++) {
+        P.pan[g] = P.pan[0] + (size_t)g * (size_t)work->npanel;
+        P.brief[g] = P.brief[0] + (size_t)g * (size_t)work->npanel;
+    }
     for (int g = 0; g < P.nimg; g++) {
-        if (!(P.pan[g] = gf_malloc((size_t)work->npanel, sizeof(gf_panel), err))) {
-            rc = err->code;
-            goto fail;
-        }
         for (int j = 0; j < work->npanel; j++)
             if ((rc = gf_panel_from_mesh(&P.pan[g][j], P.img[g], j, err))) {
                 gf_error_prefix(err, "bem: mesh '%s' panel %d", mesh->name, j + 1);
                 goto fail;
             }
-        if (!(P.brief[g] = gf_malloc((size_t)work->npanel, sizeof(gf_panel_brief), err))) {
-            rc = err->code;
-            goto fail;
-        }
         for (int j = 0; j < work->npanel; j++)
             gf_panel_brief_init(&P.pan[g][j], &P.brief[g][j]);
         for (int j = 0; j < P.nw; j++) {
@@ -1243,8 +1234,10 @@ fail:
     gf_bem_result_free(&R);
     for (int g = 0; g < 4; g++) {
         gf_mesh_free(&P.img[g]);
-        free(P.pan[g]);
-        free(P.brief[g]);
+        if (g == 0) {
+            free(P.pan[0]);
+            free(P.brief[0]);
+        }
     }
     for (int t = 0; t < GF_BEM_MAX_RANKINE; t++) {
         free(P.cache_S[t]);

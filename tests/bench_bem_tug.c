@@ -11,8 +11,7 @@
  *     largest relative difference of A and B (target 1e-6).
  *  3. The iterative path (GMRES + sparse near-field preconditioner) on a tug mesh (default the
  *     same 0.5 m mesh, then also compared with the LU result): unknowns, time per frequency,
- *     memory. A finer mesh (e.g. 0.35 m) is a command-line argument; at the present cost of
- *     the Green function it does not fit make bench's 15 minutes.
+ *     memory. A finer tug mesh (e.g. 0.35 m) is a command-line argument.
  * Times are CPU seconds summed over the threads (the machine is shared), with wall seconds
  * beside them.
  *  4. The iterative path on about 20,000 unknowns per block: the half box of part 2 (see
@@ -262,7 +261,8 @@ static void bench_box_gmres(int target)
     o.linear.method = GF_LINEAR_GMRES;
     o.ref[2] = -0.5;
     size_t plan = gf_bem_memory_plan(half, &o, 0), avail = gf_memory_available();
-    printf("  %d stored panels (before the lid is added); memory plan %.2f GiB without the lid, %.2f GiB available\n",
+    printf("  %d stored panels (wetted and lid, before the lid gap); memory plan of the wetted panels alone %.2f GiB "
+           "(gf_bem_solve checks the full plan), %.2f GiB available\n",
            half->npanel, plan / 1073741824.0, avail / 1073741824.0);
     double c0 = gf_cpu_time(), t0 = gf_wall_time();
     gf_bem_result *r = NULL;

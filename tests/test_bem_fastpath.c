@@ -15,12 +15,17 @@
  *
  * The row table (pg.row_table = 1, an approximation): S and D of every panel of a row within
  * 1e-4 of the row's largest |S| / area and |D| / area times the panel's area, against the
- * direct row, on the box with its lid in 16 m of water at 6 s and 3 s waves. */
+ * direct row, on the box with its lid in 16 m of water at 6 s and 3 s waves.
+ *
+ * The whole BEM with the library kernel (row pass and table) on a y-symmetric box stored as a
+ * half and as a whole mesh: A, B and X agree to 1e-9 (issue 4 asks 1e-6; the row pass sees
+ * every image's panels at once, so both meshes take the same decisions and tables). */
 #include "tests/support/test_support.h"
 
 #include <stdlib.h>
 
 #include "mesh/primitives.h"
+#include "solver/bem.h"
 #include "solver/green.h"
 #include "solver/panel_integrals.h"
 
@@ -224,6 +229,48 @@ static void test_table_short(void **state)
     table_close_to_direct(16.0, 3.0);
 }
 
+static void test_symmetric_equals_full(void **state)
+{
+    (void)state;
+    gf_error err = {0};
+    gf_mesh *half = NULL, *whole = NULL;
+    gf_primitive_options ph = {.symmetry = GF_SYM_Y, .lid = 1}, pw = {.symmetry = GF_SYM_NONE, .lid = 1};
+    assert_int_equal(gf_mesh_box(12, 4, 1.6, 0.5, &ph, &half, &err), GF_OK);
+    assert_int_equal(gf_mesh_box(12, 4, 1.6, 0.5, &pw, &whole, &err), GF_OK);
+    gf_bem_options o;
+    gf_bem_options_init(&o);
+    double w[2] = {2 * M_PI / 6.0, 2 * M_PI / 3.0}, heading[2] = {90, 150};
+    o.depth = 16;
+    o.nfreq = 2;
+    o.omega = w;
+    o.nheading = 2;
+    o.heading = heading;
+    o.limits = 0;
+    o.ref[2] = -0.3;
+    gf_bem_result *rh = NULL, *rw = NULL;
+    assert_int_equal(gf_bem_solve(half, &o, &rh, &err), GF_OK);
+    assert_int_equal(gf_bem_solve(whole, &o, &rw, &err), GF_OK);
+    assert_int_equal(rh->nblock, 2);
+    double dA = 0, mA = 0, dB = 0, mB = 0, dX = 0, mX = 0;
+    for (int k = 0; k < 2 * 36; k++) {
+        dA = fmax(dA, fabs(rh->hydro->added_mass[k] - rw->hydro->added_mass[k]));
+        mA = fmax(mA, fabs(rw->hydro->added_mass[k]));
+        dB = fmax(dB, fabs(rh->hydro->damping[k] - rw->hydro->damping[k]));
+        mB = fmax(mB, fabs(rw->hydro->damping[k]));
+    }
+    for (int k = 0; k < 2 * 2 * 6; k++) {
+        dX = fmax(dX, cabs(rh->hydro->excitation[k] - rw->hydro->excitation[k]));
+        mX = fmax(mX, cabs(rw->hydro->excitation[k]));
+    }
+    assert_true(dA <= 1e-9 * mA);
+    assert_true(dB <= 1e-9 * mB);
+    assert_true(dX <= 1e-9 * mX);
+    gf_bem_result_free(&rh);
+    gf_bem_result_free(&rw);
+    gf_mesh_free(&half);
+    gf_mesh_free(&whole);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -234,6 +281,7 @@ int main(void)
         cmocka_unit_test(test_rankine_rule),
         cmocka_unit_test(test_table_long),
         cmocka_unit_test(test_table_short),
+        cmocka_unit_test(test_symmetric_equals_full),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
