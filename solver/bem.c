@@ -14,6 +14,8 @@
 #include "solver/waves.h"
 
 #define FOUR_PI (4.0 * M_PI)
+/* right-hand sides per row kept on the stack in the row loop (more are allocated) */
+#define GF_BEM_MAX_RHS_ROW 64
 
 void gf_bem_options_init(gf_bem_options *opt)
 {
@@ -296,6 +298,7 @@ typedef struct problem {
     int nfull_w;                  /* wetted panels of the whole body */
     double (*gnormal)[6];         /* [full wetted][6] generalised normals */
     gf_panel *pan[4];             /* [nimg][nw + nl] prepared panels of each image */
+    gf_panel_brief *brief[4];     /* [nimg][nw + nl] their packed one-point-rule data */
     double (*fc)[3], (*fn)[3], *fa; /* [full wetted] centroid, normal, area of the prepared panels */
     int threads_outer, threads_inner;
     int ncache;                   /* Rankine groups cached (0: none) */
@@ -373,43 +376,43 @@ static int rankine_cache_build(problem *P, int threads, gf_error *err)
         memcpy(xc[i], P->pan[0][i].centroid, sizeof xc[i]);
     int fail = 0;
     gf_error kerr = {0};
-    /* by columns: each panel image is prepared once for all rows (the kernel's batch call) */
+    /* By chunks of CHUNK rows, each column's image panels prepared once per chunk (the kernel's
+     * batch call): the cache is written row by row in cache-sized pieces (writing whole columns
+     * at once, one cache line per entry, cost 5x the integrals themselves) */
+    enum { CHUNK = 32 };
+    const int nchunk = (na + CHUNK - 1) / CHUNK;
 #pragma omp parallel num_threads(threads)
     {
-        double *Sv = malloc(sizeof(double) * 2 * NA), *Dv = Sv ? Sv + NA : NULL;
-        if (!Sv) {
-            gf_error e = {0};
-            GF_ERROR(&e, GF_ENOMEM, "bem: out of memory for the Rankine cache work space");
-            first_error(&fail, &kerr, &e, 0, 0, NAN);
-        }
-#pragma omp for schedule(dynamic, 8)
-        for (int j = 0; j < na; j++) {
+        double Sv[CHUNK], Dv[CHUNK];
+#pragma omp for schedule(dynamic, 1)
+        for (int ic = 0; ic < nchunk; ic++) {
             if (fail)
                 continue;
+            int i0 = ic * CHUNK, i1 = i0 + CHUNK < na ? i0 + CHUNK : na, nb = i1 - i0;
             for (int t = 0; t < nt; t++)
-                for (int g = 0; g < nimg; g++) {
-                    P->kernel->rankine(P->kernel->user, depth, t, &P->pan[g][j], na, (const double(*)[3])xc, Sv, Dv);
-                    for (int p = 0; p < nimg; p++) {
-                        double c = chi(P->symmetry, p, g);
-                        double *cs = P->cache_S[t] + (size_t)p * NA * NA + (size_t)j;
-                        double *cd = P->cache_D[t] + (size_t)p * NA * NW + (size_t)j;
-                        for (int i = 0; i < na; i++) {
-                            double s0 = g ? cs[(size_t)i * NA] : 0.0;
-                            cs[(size_t)i * NA] = s0 + c * Sv[i];
-                            if (j < nw) {
-                                double d0 = g ? cd[(size_t)i * NW] : 0.0;
-                                cd[(size_t)i * NW] = d0 + c * Dv[i];
+                for (int j = 0; j < na; j++)
+                    for (int g = 0; g < nimg; g++) {
+                        P->kernel->rankine(P->kernel->user, depth, t, &P->pan[g][j], nb,
+                                           (const double(*)[3])(xc + i0), Sv, Dv);
+                        for (int b = 0; b < nb && !fail; b++)
+                            if (!isfinite(Sv[b]) || !isfinite(Dv[b])) {
+                                gf_error e = {0};
+                                first_error(&fail, &kerr, &e, i0 + b, j, NAN);
+                            }
+                        for (int p = 0; p < nimg; p++) {
+                            double c = chi(P->symmetry, p, g);
+                            for (int b = 0; b < nb; b++) {
+                                size_t i = (size_t)(i0 + b);
+                                double *cs = P->cache_S[t] + ((size_t)p * NA + i) * NA + (size_t)j;
+                                *cs = (g ? *cs : 0.0) + c * Sv[b];
+                                if (j < nw) {
+                                    double *cd = P->cache_D[t] + ((size_t)p * NA + i) * NW + (size_t)j;
+                                    *cd = (g ? *cd : 0.0) + c * Dv[b];
+                                }
                             }
                         }
                     }
-                    for (int i = 0; i < na && !fail; i++)
-                        if (!isfinite(Sv[i]) || !isfinite(Dv[i])) {
-                            gf_error e = {0};
-                            first_error(&fail, &kerr, &e, i, j, NAN);
-                        }
-                }
         }
-        free(Sv);
     }
     free(xc);
     if (fail)
@@ -448,6 +451,7 @@ static int solve_job(problem *P, const job *J, workspace *ws, int inner_threads,
     }
     double complex *A = ws->A; /* [p][na][na] */
     double complex *vn = gf_calloc((size_t)npar * NW * (size_t)nrhs, sizeof *vn, err); /* [p][rhs][nw] */
+    double complex *vt = NULL;
     double complex *x = gf_calloc((size_t)npar * NA * (size_t)nrhs, sizeof *x, err);   /* [p][rhs][na] */
     double complex *vfull = gf_malloc((size_t)nfw * (size_t)nrhs, sizeof *vfull, err); /* [rhs][full wetted] v_n */
     double complex *phif = gf_malloc((size_t)nfw * (size_t)nrhs, sizeof *phif, err);  /* [rhs][full wetted] phi */
@@ -479,6 +483,16 @@ static int solve_job(problem *P, const job *J, workspace *ws, int inner_threads,
                     acc += chi(P->symmetry, p, g) * vfull[(size_t)r * nfw + (size_t)full_index(P, g, j)];
                 vn[((size_t)p * nrhs + r) * NW + j] = acc / nimg;
             }
+    /* the same with the right-hand sides contiguous per column, [p][nw][rhs] (the row loop's order) */
+    vt = gf_malloc((size_t)npar * NW * (size_t)nrhs, sizeof *vt, err);
+    if (!vt) {
+        rc = err->code;
+        goto out;
+    }
+    for (int p = 0; p < npar; p++)
+        for (int r = 0; r < nrhs; r++)
+            for (int j = 0; j < nw; j++)
+                vt[((size_t)p * NW + j) * nrhs + r] = vn[((size_t)p * nrhs + r) * NW + j];
     double t0 = gf_wall_time(), c0 = cpu_time(P->cpu_clock);
     int fail = 0;
     gf_error kerr = {0};
@@ -490,59 +504,222 @@ static int solve_job(problem *P, const job *J, workspace *ws, int inner_threads,
     if (rc)
         goto out;
     size_t NAC = (size_t)(P->nw + P->nl); /* row stride of the cache */
+    const size_t NP = NAC;                /* stored panels per image */
+    double chit[4][4]; /* chi_p(g) */
+    for (int p = 0; p < npar; p++)
+        for (int g = 0; g < nimg; g++)
+            chit[p][g] = chi(P->symmetry, p, g);
+    /* the wave part a whole row at a time where the kernel can (fast path of the one-point rule);
+     * without the Rankine cache, the Rankine groups per entry through the kernel's rankine() */
+    int by_row = P->kernel->wave_row && P->kernel->wave && P->kernel->rankine && P->kernel->rankine_coef &&
+                 P->kernel->rankine_count;
+    int nrk = 0;
+    double rcoef[GF_BEM_MAX_RANKINE] = {0};
+    if (by_row && nt == 0) {
+        nrk = P->kernel->rankine_count(P->kernel->user, o->depth);
+        nrk = nrk < 0 ? 0 : nrk > GF_BEM_MAX_RANKINE ? GF_BEM_MAX_RANKINE : nrk;
+        for (int t = 0; t < nrk && !rc; t++)
+            rc = P->kernel->rankine_coef(state, t, &rcoef[t], err);
+        if (rc)
+            goto out;
+    }
     /* Assembly, parallel over rows (collocation points of the stored panels), dynamic: rows near
      * the free surface cost more (the log singularity of the wave part) */
-#pragma omp parallel for schedule(dynamic, 4) num_threads(inner_threads)
-    for (int i = 0; i < na; i++) {
-        if (fail)
-            continue;
-        const double *xi = P->pan[0][i].centroid; /* in the panel's (mean) plane */
-        int body_row = i < nw;
-        /* the right-hand sides of this row, -sum_j S(i, j) v_n(j) over the body columns, are
-         * summed here (in column order, so independent of the threads) instead of storing the
-         * body columns of S for a product afterwards: half the memory of the assembly */
-        double complex rhs[4 * nrhs];
-        for (int k = 0; k < npar * nrhs; k++)
-            rhs[k] = 0;
-        for (int j = 0; j < na; j++) {
-            double complex d[4] = {0, 0, 0, 0}, s[4] = {0, 0, 0, 0};
-            for (int g = 0; g < nimg; g++) {
-                double complex Sv = 0, Dv = 0;
+    /* Without the cache the Rankine groups are integrated here, for a chunk of RCHUNK rows at a
+     * time column by column (each image panel reflected once per chunk, not once per entry) */
+    enum { RCHUNK = 32 };
+    const int chunk = nrk ? RCHUNK : 4;
+    const int nchunk = (na + chunk - 1) / chunk;
+#pragma omp parallel num_threads(inner_threads)
+    {
+        double complex *Sw = by_row ? malloc(sizeof(double complex) * 2 * (size_t)nimg * NP) : NULL;
+        double complex *Dw = Sw ? Sw + (size_t)nimg * NP : NULL;
+        /* [t][g][row in chunk][j] S then D of the Rankine groups */
+        size_t nrb = (size_t)nrk * (size_t)nimg * (size_t)chunk * NA;
+        double *Rb = nrk ? malloc(sizeof(double) * 2 * nrb) : NULL, *RbD = Rb ? Rb + nrb : NULL;
+        double *rs = nrk ? malloc(sizeof(double) * 2 * (size_t)chunk) : NULL, *rd = rs ? rs + chunk : NULL;
+        if ((by_row && !Sw) || (nrk && (!Rb || !rs))) {
+            gf_error e = {0};
+            GF_ERROR(&e, GF_ENOMEM, "bem: out of memory for the assembly work space");
+            first_error(&fail, &kerr, &e, 0, 0, J->omega);
+        }
+#pragma omp for schedule(dynamic, 1)
+        for (int ic = 0; ic < nchunk; ic++) {
+          if (fail)
+              continue;
+          int i0 = ic * chunk, i1 = i0 + chunk < na ? i0 + chunk : na;
+          if (nrk) {
+              double xs[RCHUNK][3];
+              for (int i = i0; i < i1; i++)
+                  memcpy(xs[i - i0], P->pan[0][i].centroid, sizeof xs[0]);
+              for (int t = 0; t < nrk; t++)
+                  for (int g = 0; g < nimg; g++)
+                      for (int j = 0; j < na; j++) {
+                          P->kernel->rankine(P->kernel->user, o->depth, t, &P->pan[g][j], i1 - i0,
+                                             (const double(*)[3])xs, rs, rd);
+                          for (int b = 0; b < i1 - i0; b++) {
+                              size_t q = (((size_t)t * nimg + g) * chunk + b) * NA + j;
+                              Rb[q] = rs[b];
+                              RbD[q] = rd[b];
+                          }
+                      }
+          }
+          for (int i = i0; i < i1; i++) {
+            if (fail)
+                continue;
+            const double *xi = P->pan[0][i].centroid; /* in the panel's (mean) plane */
+            int body_row = i < nw;
+            if (by_row) {
+                /* every image's panels in one call (stride NP, all stored panels; the limits, which
+                 * have no lid, ignore the lid columns): the row's decisions and its wave-part table
+                 * are then those of the whole body, so that a symmetric mesh gives the numbers of
+                 * the full one (and the table serves all images) */
                 gf_error e = {0};
-                int r = nt ? P->kernel->wave(state, &P->pan[g][j], xi, &Sv, &Dv, &e)
+                if (P->kernel->wave_row(state, P->pan[0], P->brief[0], nimg * (int)NP, xi, Sw, Dw, &e)) {
+                    first_error(&fail, &kerr, &e, i, 0, J->omega);
+                    continue;
+                }
+            }
+            if (by_row) {
+                /* The same sums as the general loop below, per parity over contiguous columns in
+                 * real arithmetic (re, im apart): S and D of the row combined from the images and
+                 * the Rankine groups (cached or just integrated), written to A, and the
+                 * right-hand sides -sum_j S(i, j) v_n(j) summed in column order. */
+                const double *sw = (const double *)Sw, *dw = (const double *)Dw;
+                int bad = 0;
+                for (int p = 0; p < npar && !bad; p++) {
+                    double accr[4 * GF_BEM_MAX_RHS_ROW], acci[4 * GF_BEM_MAX_RHS_ROW];
+                    double *accr_h = nrhs <= 4 * GF_BEM_MAX_RHS_ROW ? accr : malloc(sizeof(double) * 2 * (size_t)nrhs);
+                    double *acci_h = nrhs <= 4 * GF_BEM_MAX_RHS_ROW ? acci : accr_h + nrhs;
+                    if (!accr_h) {
+                        gf_error e = {0};
+                        GF_ERROR(&e, GF_ENOMEM, "bem: out of memory for the right-hand sides of row %d", i + 1);
+                        first_error(&fail, &kerr, &e, i, 0, J->omega);
+                        bad = 1;
+                        break;
+                    }
+                    for (int r = 0; r < nrhs; r++)
+                        accr_h[r] = acci_h[r] = 0.0;
+                    double complex *Arow = A + (size_t)p * NA * NA + (size_t)i * NA;
+                    double *arow = (double *)Arow;
+                    const double *cs[GF_BEM_MAX_RANKINE], *cd[GF_BEM_MAX_RANKINE];
+                    for (int t = 0; t < nt; t++) {
+                        cs[t] = P->cache_S[t] + ((size_t)p * NAC + (size_t)i) * NAC;
+                        cd[t] = P->cache_D[t] + ((size_t)p * NAC + (size_t)i) * (size_t)P->nw;
+                    }
+                    const double *vr = (const double *)(vt + (size_t)p * nrhs * NW);
+                    double check = 0.0;
+                    for (int j = 0; j < na; j++) {
+                        double sr = 0, si = 0, dr = 0, di = 0;
+                        for (int g = 0; g < nimg; g++) {
+                            double c = chit[p][g];
+                            size_t q = 2 * ((size_t)g * NP + (size_t)j);
+                            double rsr = sw[q], rsi = sw[q + 1], rdr = dw[q], rdi = dw[q + 1];
+                            for (int t = 0; t < nrk; t++) {
+                                size_t qr = (((size_t)t * nimg + g) * chunk + (size_t)(i - i0)) * NA + (size_t)j;
+                                rsr += rcoef[t] * Rb[qr];
+                                rdr += rcoef[t] * RbD[qr];
+                            }
+                            sr += c * rsr;
+                            si += c * rsi;
+                            dr += c * rdr;
+                            di += c * rdi;
+                        }
+                        for (int t = 0; t < nt; t++) {
+                            sr += coef[t] * cs[t][j];
+                            if (j < nw)
+                                dr += coef[t] * cd[t][j];
+                        }
+                        check += sr + si + dr + di;
+                        if (j < nw) {
+                            arow[2 * j] = (body_row && i == j ? 2 * M_PI : 0.0) - dr;
+                            arow[2 * j + 1] = -di;
+                            /* rhs_r -= s v_r(j) */
+                            const double *vj = vr + 2 * (size_t)j * nrhs;
+                            for (int r = 0; r < nrhs; r++) {
+                                double v0 = vj[2 * r], v1 = vj[2 * r + 1];
+                                accr_h[r] -= sr * v0 - si * v1;
+                                acci_h[r] -= sr * v1 + si * v0;
+                            }
+                        } else {
+                            arow[2 * j] = sr; /* lid column: auxiliary source mu */
+                            arow[2 * j + 1] = si;
+                        }
+                    }
+                    for (int r = 0; r < nrhs; r++)
+                        x[((size_t)p * nrhs + r) * NA + (size_t)i] = accr_h[r] + I * acci_h[r];
+                    if (accr_h != accr)
+                        free(accr_h);
+                    if (!isfinite(check)) {
+                        /* find the entry for the message */
+                        int jb = 0;
+                        for (int j = 0; j < na; j++) {
+                            double complex v = Arow[j];
+                            if (!isfinite(creal(v)) || !isfinite(cimag(v))) {
+                                jb = j;
+                                break;
+                            }
+                        }
+                        gf_error e = {0};
+                        first_error(&fail, &kerr, &e, i, jb, J->omega);
+                        bad = 1;
+                    }
+                }
+                continue;
+            }
+            /* the right-hand sides of this row, -sum_j S(i, j) v_n(j) over the body columns, are
+             * summed here (in column order, so independent of the threads) instead of storing the
+             * body columns of S for a product afterwards: half the memory of the assembly */
+            double complex rhs[4 * nrhs];
+            for (int k = 0; k < npar * nrhs; k++)
+                rhs[k] = 0;
+            for (int j = 0; j < na; j++) {
+                double complex d[4] = {0, 0, 0, 0}, s[4] = {0, 0, 0, 0};
+                for (int g = 0; g < nimg; g++) {
+                    double complex Sv = 0, Dv = 0;
+                    gf_error e = {0};
+                    int r = GF_OK;
+                    /* (kernels without a row pass: one call per entry) */
+                    r = nt ? P->kernel->wave(state, &P->pan[g][j], xi, &Sv, &Dv, &e)
                            : P->kernel->influence(state, &P->pan[g][j], xi, g == 0 && i == j, &Sv, &Dv, &e);
-                if (r != GF_OK || !isfinite(creal(Sv)) || !isfinite(cimag(Sv)) || !isfinite(creal(Dv)) ||
-                    !isfinite(cimag(Dv))) {
-                    first_error(&fail, &kerr, &e, i, j, J->omega);
-                    break;
+                    if (r != GF_OK || !isfinite(creal(Sv)) || !isfinite(cimag(Sv)) || !isfinite(creal(Dv)) ||
+                        !isfinite(cimag(Dv))) {
+                        first_error(&fail, &kerr, &e, i, j, J->omega);
+                        break;
+                    }
+                    for (int p = 0; p < npar; p++) {
+                        double c = chit[p][g];
+                        d[p] += c * Dv;
+                        s[p] += c * Sv;
+                    }
                 }
                 for (int p = 0; p < npar; p++) {
-                    double c = chi(P->symmetry, p, g);
-                    d[p] += c * Dv;
-                    s[p] += c * Sv;
+                    size_t qs = ((size_t)p * NAC + (size_t)i) * NAC + (size_t)j;
+                    size_t qd = ((size_t)p * NAC + (size_t)i) * (size_t)P->nw + (size_t)j;
+                    for (int t = 0; t < nt; t++) {
+                        s[p] += coef[t] * P->cache_S[t][qs];
+                        if (j < nw)
+                            d[p] += coef[t] * P->cache_D[t][qd];
+                    }
+                    size_t q = (size_t)p * NA * NA + (size_t)i * NA + (size_t)j;
+                    if (j < nw) {
+                        A[q] = (body_row && i == j ? 2 * M_PI : 0.0) - d[p];
+                        const double complex *v = vn + (size_t)p * nrhs * NW + (size_t)j;
+                        for (int r = 0; r < nrhs; r++)
+                            rhs[p * nrhs + r] -= s[p] * v[(size_t)r * NW];
+                    } else {
+                        A[q] = s[p]; /* lid column: auxiliary source mu */
+                    }
                 }
             }
-            for (int p = 0; p < npar; p++) {
-                for (int t = 0; t < nt; t++) {
-                    size_t q = ((size_t)p * NAC + (size_t)i) * NAC + (size_t)j;
-                    s[p] += coef[t] * P->cache_S[t][q];
-                    if (j < nw)
-                        d[p] += coef[t] * P->cache_D[t][((size_t)p * NAC + (size_t)i) * (size_t)P->nw + (size_t)j];
-                }
-                size_t q = (size_t)p * NA * NA + (size_t)i * NA + (size_t)j;
-                if (j < nw) {
-                    A[q] = (body_row && i == j ? 2 * M_PI : 0.0) - d[p];
-                    const double complex *v = vn + (size_t)p * nrhs * NW + (size_t)j;
-                    for (int r = 0; r < nrhs; r++)
-                        rhs[p * nrhs + r] -= s[p] * v[(size_t)r * NW];
-                } else {
-                    A[q] = s[p]; /* lid column: auxiliary source mu */
-                }
-            }
+            for (int p = 0; p < npar; p++)
+                for (int r = 0; r < nrhs; r++)
+                    x[((size_t)p * nrhs + r) * NA + (size_t)i] = rhs[p * nrhs + r];
+          }
         }
-        for (int p = 0; p < npar; p++)
-            for (int r = 0; r < nrhs; r++)
-                x[((size_t)p * nrhs + r) * NA + (size_t)i] = rhs[p * nrhs + r];
+        free(Sw);
+        free(Rb);
+        free(rs);
     }
     if (fail) {
         rc = GF_ERROR(err, kerr.code ? kerr.code : GF_ENUMERIC, "%s", kerr.message);
@@ -636,6 +813,7 @@ out:
     gf_linear_solver_free(&ls);
     P->kernel->release(P->kernel->user, state);
     free(vn);
+    free(vt);
     free(x);
     free(vfull);
     free(phif);
@@ -806,11 +984,10 @@ int gf_bem_solve(const gf_mesh *mesh, const gf_bem_options *opt, gf_bem_result *
     int threads = opt->threads > 0 ? opt->threads : omp_get_max_threads();
     if (threads > 64) /* the work spaces of the frequency-parallel mode */
         threads = 64;
-    size_t need = gf_bem_memory_plan(work, opt, 0);
-    {
-        gf_bem_options o2 = *opt;
-        need = gf_bem_memory_plan(work, &o2, 0); /* work already holds its lid panels */
-    }
+    /* (gf_bem_memory_plan counts the wetted panels of work and adds the stored lid panels it is
+     * told of: P.nl, those kept after the gap; passing 0 here left the lid out of the plan, e.g.
+     * 6.8 instead of 13.3 GiB for the half box of bench_bem_tug part 4) */
+    size_t need = gf_bem_memory_plan(work, opt, P.nl);
     int na = P.nw + P.nl;
     int nslot = opt->nfreq;
     /* Small problems: frequencies in parallel, one thread each (no BLAS threads) */
@@ -872,16 +1049,24 @@ int gf_bem_solve(const gf_mesh *mesh, const gf_bem_options *opt, gf_bem_result *
         rc = err->code;
         goto fail;
     }
+    /* the images' panels one after another in one block (the row pass takes them in one call) */
+    if (!(P.pan[0] = gf_malloc((size_t)P.nimg * (size_t)work->npanel, sizeof(gf_panel), err)) ||
+        !(P.brief[0] = gf_malloc((size_t)P.nimg * (size_t)work->npanel, sizeof(gf_panel_brief), err))) {
+        rc = err->code;
+        goto fail;
+    }
+    for (int g = 1; g < P.nimg; g++) {
+        P.pan[g] = P.pan[0] + (size_t)g * (size_t)work->npanel;
+        P.brief[g] = P.brief[0] + (size_t)g * (size_t)work->npanel;
+    }
     for (int g = 0; g < P.nimg; g++) {
-        if (!(P.pan[g] = gf_malloc((size_t)work->npanel, sizeof(gf_panel), err))) {
-            rc = err->code;
-            goto fail;
-        }
         for (int j = 0; j < work->npanel; j++)
             if ((rc = gf_panel_from_mesh(&P.pan[g][j], P.img[g], j, err))) {
                 gf_error_prefix(err, "bem: mesh '%s' panel %d", mesh->name, j + 1);
                 goto fail;
             }
+        for (int j = 0; j < work->npanel; j++)
+            gf_panel_brief_init(&P.pan[g][j], &P.brief[g][j]);
         for (int j = 0; j < P.nw; j++) {
             int q = full_index(&P, g, j);
             memcpy(P.fc[q], P.pan[g][j].centroid, sizeof P.fc[q]);
@@ -1049,7 +1234,10 @@ fail:
     gf_bem_result_free(&R);
     for (int g = 0; g < 4; g++) {
         gf_mesh_free(&P.img[g]);
-        free(P.pan[g]);
+        if (g == 0) {
+            free(P.pan[0]);
+            free(P.brief[0]);
+        }
     }
     for (int t = 0; t < GF_BEM_MAX_RANKINE; t++) {
         free(P.cache_S[t]);

@@ -45,6 +45,13 @@ static int k_setup(void *user, double depth, double K, void **state, gf_error *e
      * Measured: hemisphere A33, B33 (484 panels, ka 0.1 - 3) and the tug's A, B at 2 m panels
      * agree with the previous 1e-5 to 4 digits, at a third of the wave-part cost. */
     s->pg.tol = 1e-3;
+    /* In finite depth the one-point pairs of a row (and the general path's quadrature points)
+     * are interpolated from the row's table of the wave part in (R, depth) (panel_influence.c;
+     * error below 1e-4 of the row's largest entry, a tenth of the tolerance above, measured in
+     * tests/test_bem_fastpath.c): tug 0.5 m, T = 6 s, 1.24 -> 0.26 Green-function calls and
+     * 231 -> 159 ns per pair. Not in deep water, where a Green-function call (about 100 ns)
+     * costs no more than the table's lookups. */
+    s->pg.row_table = isfinite(depth);
     *state = s;
     return GF_OK;
 }
@@ -98,11 +105,20 @@ static void k_rankine(void *user, double depth, int t, const gf_panel *panel, in
     } else {
         gf_panel_reflect(panel, -1.0, 0.0, &img[nimg++]);
     }
+    /* Far-field rules for 1e-7 (estimate) instead of gf_panel_rankine_eval's 1e-10: measured
+     * worst relative errors against the exact formulas 1.7e-7 (S) and 6.8e-7 (D and the gradient,
+     * relative to |grad S|) over 6e5 points at 6 - 1000 radii of a square, a skewed quad and a
+     * triangle, i.e. three orders below the wave part's 1e-3 (k_setup) and so invisible in A, B
+     * and X; it moves pairs at 8 - 12 radii from the exact formulas to 4 x 4 points, 12 - 18
+     * from the exact formulas to 3 x 3, 18 - 55 from 4 x 4 to 3 x 3 and beyond 55 radii to 2 x 2
+     * (the multipole beyond 342). */
+    gf_panel_rankine_rule rule;
+    gf_panel_rankine_rule_init(&rule, 1e-7);
     for (int k = 0; k < n; k++) {
         double s = 0, d = 0;
         for (int m = 0; m < nimg; m++) {
             gf_panel_rankine r;
-            gf_panel_rankine_eval(&img[m], x[k], GF_PANEL_NEED_S | GF_PANEL_NEED_D, 0, &r);
+            gf_panel_rankine_eval_rule(&img[m], x[k], GF_PANEL_NEED_S | GF_PANEL_NEED_D, 0, &rule, &r);
             s += r.S;
             d += r.D;
         }
@@ -149,6 +165,13 @@ static int k_wave(void *state, const gf_panel *panel, const double x[3], double 
     return GF_OK;
 }
 
+static int k_wave_row(void *state, const gf_panel *panel, const gf_panel_brief *brief, int n, const double x[3],
+                      double complex *S, double complex *D, gf_error *err)
+{
+    kernel_state *s = state;
+    return gf_panel_influence_wave_row(&s->pg, panel, brief, n, x, S, D, NULL, err);
+}
+
 static const gf_bem_kernel default_kernel = {.name = "green+panel",
                                              .setup = k_setup,
                                              .release = k_release,
@@ -156,7 +179,8 @@ static const gf_bem_kernel default_kernel = {.name = "green+panel",
                                              .rankine_count = k_rankine_count,
                                              .rankine = k_rankine,
                                              .rankine_coef = k_coef,
-                                             .wave = k_wave};
+                                             .wave = k_wave,
+                                             .wave_row = k_wave_row};
 
 const gf_bem_kernel *gf_bem_default_kernel(void) { return &default_kernel; }
 #else

@@ -144,6 +144,22 @@ void gf_panel_rankine_exact(const gf_panel *panel, const double x[3], int need, 
                             gf_panel_rankine *out);
 void gf_panel_rankine_multipole(const gf_panel *panel, const double x[3], int need,
                                 gf_panel_rankine *out);
+/* The same with the far-field rules chosen for a target relative error tol instead of the
+ * fixed 1e-10 of gf_panel_rankine_eval: the multipole expansion where its remainder bound
+ * 4 (radius / R)^3 <= tol, else the fewest n x n Gauss points (n = 1..4) whose estimate
+ * 2 c_n (2n+1)! (radius / d)^(2n) <= tol, but never within GF_PANEL_RANKINE_MIN_GAUSS radii,
+ * else the exact formulas. tol = 1e-10 gives about the thresholds of gf_panel_rankine_eval;
+ * the BEM uses 1e-7 (solver/bem_kernel.c): 2 x 2 points beyond 55 radii, 3 x 3 beyond 12,
+ * 4 x 4 beyond 8 (the minimum), multipole beyond 342. The rule holds the squared distance
+ * ratios (prepare it once with gf_panel_rankine_rule_init). */
+#define GF_PANEL_RANKINE_MIN_GAUSS 8.0
+typedef struct gf_panel_rankine_rule {
+    double multipole2; /* (R / radius)^2 from which the multipole expansion is used */
+    double gauss2[4];  /* [n - 1]: (d / radius)^2 from which n x n Gauss points are used */
+} gf_panel_rankine_rule;
+void gf_panel_rankine_rule_init(gf_panel_rankine_rule *rule, double tol);
+void gf_panel_rankine_eval_rule(const gf_panel *panel, const double x[3], int need, int side,
+                                const gf_panel_rankine_rule *rule, gf_panel_rankine *out);
 /* int_P 1/|x - (xi, eta, zsign*zeta + zshift)| dS (and gradient, D with n(xi) of P).
  * side refers to the approach along P's normal n; it is carried to the image panel. */
 void gf_panel_rankine_image(const gf_panel *panel, double zsign, double zshift, const double x[3],
@@ -202,6 +218,9 @@ typedef struct gf_panel_green {
     double length;         /* quadrature length scale of the wave part (m) (derived) */
     double tol;            /* target relative error of the wave-part quadrature (default 1e-8) */
     int max_level;         /* most subdivision levels of the wave-part quadrature (default 14) */
+    int row_table;         /* 1: gf_panel_influence_wave_row interpolates the one-point pairs of a row from a
+                              table of the wave part in (R, depth) (an approximation, see panel_influence.c);
+                              0 (default): one Green-function call each */
     int nterm;             /* number of Rankine terms (from gf_green_rankine_terms) */
     double coef[GF_PANEL_MAX_TERMS];   /* [nterm] coefficient of each 1/r term */
     double zsign[GF_PANEL_MAX_TERMS];  /* [nterm] +1 or -1 */
@@ -225,5 +244,25 @@ int gf_panel_influence(const gf_panel_green *pg, const gf_panel *panel, const do
  * gf_panel_influence adds to the exact Rankine integrals. */
 int gf_panel_influence_wave(const gf_panel_green *pg, const gf_panel *panel, const double x[3], int need,
                             gf_panel_influence_result *out, gf_error *err);
+/* What the one-point rule needs of a panel, packed (72 bytes instead of the panel's 1.3 kB,
+ * so that a row's pass over thousands of panels stays in cache). */
+typedef struct gf_panel_brief {
+    double centroid[3]; /* area centroid (m) */
+    double normal[3];   /* unit normal */
+    double area;        /* m^2 */
+    double radius;      /* max |vertex - centroid| (m) */
+    double m2;          /* tr(second_moment) / area (m^2) */
+} gf_panel_brief;
+void gf_panel_brief_init(const gf_panel *panel, gf_panel_brief *brief);
+
+/* The same (S and D only, identical numbers) for one field point x and the n panels
+ * panel[0..n), into S[n] and D[n]: the assembly loop of a BEM row, with the test of the
+ * one-point centroid rule and its single Green-function call done here without the general
+ * path's per-pair set-up. brief[n] (may be NULL: made on the fly) holds gf_panel_brief_init
+ * of the panels. *npoint (may be NULL) gets the number of kernel evaluations. With
+ * pg->row_table the one-point pairs are interpolated instead (see gf_panel_green). */
+int gf_panel_influence_wave_row(const gf_panel_green *pg, const gf_panel *panel, const gf_panel_brief *brief, int n,
+                                const double x[3], double complex *S, double complex *D, long *npoint,
+                                gf_error *err);
 
 #endif

@@ -1,0 +1,287 @@
+/* The BEM's fast paths against the general ones they replace.
+ *
+ * gf_panel_influence_wave_row (one field point, a whole row of panels) must give exactly the
+ * numbers of gf_panel_influence_wave called per panel: the same one-point-rule decision and
+ * the same single Green-function call, or the general path itself. Checked bit for bit on a
+ * box with its lid (lid rows see the free-surface log singularity at distance 0, waterline
+ * panels need Duffy or split rules, bottom panels take the one-point rule), in finite and
+ * deep water, at a long and a short wave and at the two limits.
+ *
+ * gf_panel_rankine_eval_rule at the BEM's 1e-7 (solver/bem_kernel.c) against the exact
+ * Hess & Smith / Newman formulas (gf_panel_rankine_exact) at points 6 - 1000 radii from a
+ * square, a skewed quad and a triangle: S within 1e-6 relative, grad S and D within 3e-6 of
+ * |grad S| (the wave part's quadrature is at 1e-3; measured 1.7e-7 and 6.8e-7), and the rule at
+ * 1e-10 close to gf_panel_rankine_eval.
+ *
+ * The row table (pg.row_table = 1, an approximation): S and D of every panel of a row within
+ * 1e-4 of the row's largest |S| / area and |D| / area times the panel's area, against the
+ * direct row, on the box with its lid in 16 m of water at 6 s and 3 s waves.
+ *
+ * The whole BEM with the library kernel (row pass and table) on a y-symmetric box stored as a
+ * half and as a whole mesh: A, B and X agree to 1e-9 (issue 4 asks 1e-6; the row pass sees
+ * every image's panels at once, so both meshes take the same decisions and tables). */
+#include "tests/support/test_support.h"
+
+#include <stdlib.h>
+
+#include "mesh/primitives.h"
+#include "solver/bem.h"
+#include "solver/green.h"
+#include "solver/panel_integrals.h"
+
+/* want_both: assert that both one-point and multi-point pairs occurred */
+static void row_equals_per_panel(double depth, double K, int want_both)
+{
+    gf_error err = {0};
+    gf_mesh *m = NULL;
+    gf_primitive_options po = {.symmetry = GF_SYM_NONE, .lid = 1};
+    assert_int_equal(gf_mesh_box(6, 3, 1.5, 0.6, &po, &m, &err), GF_OK);
+    int n = m->npanel;
+    gf_panel *P = malloc(sizeof *P * (size_t)n);
+    for (int j = 0; j < n; j++)
+        assert_int_equal(gf_panel_from_mesh(&P[j], m, j, &err), GF_OK);
+    gf_green *g = gf_green_alloc(depth, K, &err);
+    assert_non_null(g);
+    gf_panel_green pg;
+    assert_int_equal(gf_panel_green_init(&pg, g, depth, K, &err), GF_OK);
+    pg.tol = 1e-3; /* the BEM's tolerance (solver/bem_kernel.c) */
+    double complex *S = malloc(sizeof *S * (size_t)n), *D = malloc(sizeof *D * (size_t)n);
+    gf_panel_brief *B = malloc(sizeof *B * (size_t)n);
+    for (int j = 0; j < n; j++)
+        gf_panel_brief_init(&P[j], &B[j]);
+    long one = 0, more = 0;
+    for (int i = 0; i < n; i += 3) {
+        long np = -1;
+        assert_int_equal(gf_panel_influence_wave_row(&pg, P, (i / 3) % 2 ? B : NULL, n, P[i].centroid, S, D, &np, &err),
+                         GF_OK);
+        long total = 0;
+        for (int j = 0; j < n; j++) {
+            gf_panel_influence_result r;
+            assert_int_equal(gf_panel_influence_wave(&pg, &P[j], P[i].centroid, GF_PANEL_NEED_S | GF_PANEL_NEED_D, &r, &err),
+                             GF_OK);
+            /* bit for bit: the same decision and the same arithmetic */
+            assert_true(creal(S[j]) == creal(r.S) && cimag(S[j]) == cimag(r.S));
+            assert_true(creal(D[j]) == creal(r.D) && cimag(D[j]) == cimag(r.D));
+            total += r.npoint;
+            if (r.npoint == 1)
+                one++;
+            else if (r.npoint > 1)
+                more++;
+        }
+        assert_int_equal(np, total);
+    }
+    if (want_both) {
+        assert_true(one > 0);
+        assert_true(more > 0);
+    }
+    free(S);
+    free(D);
+    free(B);
+    free(P);
+    gf_green_free(&g);
+    gf_mesh_free(&m);
+}
+
+static void test_row_finite_long(void **state)
+{
+    (void)state;
+    double w = 2 * M_PI / 6.0;
+    row_equals_per_panel(16.0, w * w / 9.81, 1);
+}
+
+static void test_row_finite_short(void **state)
+{
+    (void)state;
+    double w = 2 * M_PI / 2.0; /* 0.6 m panels against a 6 m wave: no one-point pairs */
+    row_equals_per_panel(16.0, w * w / 9.81, 0);
+}
+
+static void test_row_deep(void **state)
+{
+    (void)state;
+    double w = 2 * M_PI / 8.0;
+    row_equals_per_panel(INFINITY, w * w / 9.81, 1);
+}
+
+static void test_row_limits(void **state)
+{
+    (void)state;
+    row_equals_per_panel(INFINITY, 0.0, 0);
+    row_equals_per_panel(INFINITY, INFINITY, 0);
+    row_equals_per_panel(16.0, INFINITY, 0);
+    row_equals_per_panel(16.0, 0.0, 0);
+}
+
+static void test_rankine_rule(void **state)
+{
+    (void)state;
+    gf_error err = {0};
+    const double V[3][4][3] = {{{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}},
+                               {{0, 0, 0}, {2, 0, 0}, {1.2, 0.4, 0.1}, {0.3, 0.5, 0}},
+                               {{0, 0, 0}, {1, 0, 0}, {0.2, 0.9, 0}, {0, 0, 0}}};
+    const int nv[3] = {4, 4, 3};
+    gf_panel_rankine_rule rule, fine;
+    gf_panel_rankine_rule_init(&rule, 1e-7);
+    gf_panel_rankine_rule_init(&fine, 1e-10);
+    double worst_s = 0, worst_g = 0, worst_fine = 0;
+    unsigned long long seed = 12345;
+    for (int k = 0; k < 3; k++) {
+        gf_panel p;
+        assert_int_equal(gf_panel_init(&p, V[k], nv[k], NULL, &err), GF_OK);
+        for (int t = 0; t < 20000; t++) {
+            double u[4];
+            for (int a = 0; a < 4; a++) {
+                seed = seed * 6364136223846793005ULL + 1442695040888963407ULL;
+                u[a] = (double)(seed >> 11) / 9007199254740992.0;
+            }
+            double dir[3] = {2 * u[0] - 1, 2 * u[1] - 1, 2 * u[2] - 1};
+            double nn = sqrt(dir[0] * dir[0] + dir[1] * dir[1] + dir[2] * dir[2]);
+            if (nn < 1e-3)
+                continue;
+            double ratio = 5.0 + pow(10.0, 3.0 * u[3]), x[3];
+            for (int a = 0; a < 3; a++)
+                x[a] = p.centroid[a] + dir[a] / nn * ratio * p.radius;
+            gf_panel_rankine e, r, f;
+            gf_panel_rankine_exact(&p, x, GF_PANEL_NEED_ALL, 0, &e);
+            gf_panel_rankine_eval_rule(&p, x, GF_PANEL_NEED_ALL, 0, &rule, &r);
+            gf_panel_rankine_eval_rule(&p, x, GF_PANEL_NEED_ALL, 0, &fine, &f);
+            double gs = sqrt(e.dS[0] * e.dS[0] + e.dS[1] * e.dS[1] + e.dS[2] * e.dS[2]);
+            double dg = 0, dgf = 0;
+            for (int a = 0; a < 3; a++) {
+                dg += (r.dS[a] - e.dS[a]) * (r.dS[a] - e.dS[a]);
+                dgf += (f.dS[a] - e.dS[a]) * (f.dS[a] - e.dS[a]);
+            }
+            worst_s = fmax(worst_s, fabs(r.S - e.S) / fabs(e.S));
+            worst_g = fmax(worst_g, fmax(sqrt(dg), fabs(r.D - e.D)) / gs);
+            worst_fine = fmax(worst_fine, fmax(fabs(f.S - e.S) / fabs(e.S), sqrt(dgf) / gs));
+        }
+    }
+    assert_true(worst_s < 1e-6);
+    assert_true(worst_g < 3e-6);
+    assert_true(worst_s > 1e-12); /* the far-field rules were used at all */
+    assert_true(worst_fine < 1e-8);
+}
+
+static void table_close_to_direct(double depth, double period)
+{
+    gf_error err = {0};
+    gf_mesh *m = NULL;
+    gf_primitive_options po = {.symmetry = GF_SYM_NONE, .lid = 1};
+    assert_int_equal(gf_mesh_box(20, 6, 2.5, 0.5, &po, &m, &err), GF_OK);
+    int n = m->npanel;
+    gf_panel *P = malloc(sizeof *P * (size_t)n);
+    gf_panel_brief *B = malloc(sizeof *B * (size_t)n);
+    for (int j = 0; j < n; j++) {
+        assert_int_equal(gf_panel_from_mesh(&P[j], m, j, &err), GF_OK);
+        gf_panel_brief_init(&P[j], &B[j]);
+    }
+    double w = 2 * M_PI / period, K = w * w / 9.81;
+    gf_green *g = gf_green_alloc(depth, K, &err);
+    assert_non_null(g);
+    gf_panel_green pg;
+    assert_int_equal(gf_panel_green_init(&pg, g, depth, K, &err), GF_OK);
+    pg.tol = 1e-3;
+    double complex *S = malloc(sizeof *S * (size_t)n), *D = malloc(sizeof *D * (size_t)n);
+    double complex *S2 = malloc(sizeof *S2 * (size_t)n), *D2 = malloc(sizeof *D2 * (size_t)n);
+    double worst_s = 0, worst_d = 0;
+    long direct_calls = 0, table_calls = 0;
+    for (int i = 0; i < n; i += 7) {
+        long c1 = 0, c2 = 0;
+        pg.row_table = 0;
+        assert_int_equal(gf_panel_influence_wave_row(&pg, P, B, n, P[i].centroid, S, D, &c1, &err), GF_OK);
+        pg.row_table = 1;
+        assert_int_equal(gf_panel_influence_wave_row(&pg, P, B, n, P[i].centroid, S2, D2, &c2, &err), GF_OK);
+        direct_calls += c1;
+        table_calls += c2;
+        double ms = 0, md = 0;
+        for (int j = 0; j < n; j++) {
+            ms = fmax(ms, cabs(S[j]) / P[j].area);
+            md = fmax(md, cabs(D[j]) / P[j].area);
+        }
+        for (int j = 0; j < n; j++) {
+            worst_s = fmax(worst_s, cabs(S2[j] - S[j]) / (ms * P[j].area));
+            worst_d = fmax(worst_d, cabs(D2[j] - D[j]) / (md * P[j].area));
+        }
+    }
+    assert_true(worst_s < 1e-4);
+    assert_true(worst_d < 1e-4);
+    assert_true(worst_s > 0);             /* the table was used */
+    assert_true(table_calls < direct_calls); /* and saved Green-function calls */
+    free(S);
+    free(D);
+    free(S2);
+    free(D2);
+    free(B);
+    free(P);
+    gf_green_free(&g);
+    gf_mesh_free(&m);
+}
+
+static void test_table_long(void **state)
+{
+    (void)state;
+    table_close_to_direct(16.0, 6.0);
+}
+
+static void test_table_short(void **state)
+{
+    (void)state;
+    table_close_to_direct(16.0, 3.0);
+}
+
+static void test_symmetric_equals_full(void **state)
+{
+    (void)state;
+    gf_error err = {0};
+    gf_mesh *half = NULL, *whole = NULL;
+    gf_primitive_options ph = {.symmetry = GF_SYM_Y, .lid = 1}, pw = {.symmetry = GF_SYM_NONE, .lid = 1};
+    assert_int_equal(gf_mesh_box(12, 4, 1.6, 0.5, &ph, &half, &err), GF_OK);
+    assert_int_equal(gf_mesh_box(12, 4, 1.6, 0.5, &pw, &whole, &err), GF_OK);
+    gf_bem_options o;
+    gf_bem_options_init(&o);
+    double w[2] = {2 * M_PI / 6.0, 2 * M_PI / 3.0}, heading[2] = {90, 150};
+    o.depth = 16;
+    o.nfreq = 2;
+    o.omega = w;
+    o.nheading = 2;
+    o.heading = heading;
+    o.limits = 0;
+    o.ref[2] = -0.3;
+    gf_bem_result *rh = NULL, *rw = NULL;
+    assert_int_equal(gf_bem_solve(half, &o, &rh, &err), GF_OK);
+    assert_int_equal(gf_bem_solve(whole, &o, &rw, &err), GF_OK);
+    assert_int_equal(rh->nblock, 2);
+    double dA = 0, mA = 0, dB = 0, mB = 0, dX = 0, mX = 0;
+    for (int k = 0; k < 2 * 36; k++) {
+        dA = fmax(dA, fabs(rh->hydro->added_mass[k] - rw->hydro->added_mass[k]));
+        mA = fmax(mA, fabs(rw->hydro->added_mass[k]));
+        dB = fmax(dB, fabs(rh->hydro->damping[k] - rw->hydro->damping[k]));
+        mB = fmax(mB, fabs(rw->hydro->damping[k]));
+    }
+    for (int k = 0; k < 2 * 2 * 6; k++) {
+        dX = fmax(dX, cabs(rh->hydro->excitation[k] - rw->hydro->excitation[k]));
+        mX = fmax(mX, cabs(rw->hydro->excitation[k]));
+    }
+    assert_true(dA <= 1e-9 * mA);
+    assert_true(dB <= 1e-9 * mB);
+    assert_true(dX <= 1e-9 * mX);
+    gf_bem_result_free(&rh);
+    gf_bem_result_free(&rw);
+    gf_mesh_free(&half);
+    gf_mesh_free(&whole);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_row_finite_long),
+        cmocka_unit_test(test_row_finite_short),
+        cmocka_unit_test(test_row_deep),
+        cmocka_unit_test(test_row_limits),
+        cmocka_unit_test(test_rankine_rule),
+        cmocka_unit_test(test_table_long),
+        cmocka_unit_test(test_table_short),
+        cmocka_unit_test(test_symmetric_equals_full),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
