@@ -20,8 +20,10 @@
  *       (coupled_hydro below), identified by the fit of solver/radiation_memory.h;
  *   (d) only with --hydro FILE: as (b) on that hydro.h5 (e.g. the tug's from `gyroflume run`,
  *       whose fit keeps every pair it finds non-zero).
- * Usage: bench_td [--duration S] [--hydro hydro.h5] [--only abcd] [--every N] (--every: record
- * every N-th step in (b)-(d) instead of every step, to see what the recording costs). */
+ * Usage: bench_td [--duration S] [--hydro hydro.h5] [--only abcd] [--every N] [--dump PREFIX]
+ * (--every: record every N-th step in (b)-(d) instead of every step, to see what the recording
+ * costs; --dump: write each case's recorded motions x[nt][6] as raw doubles to PREFIX<label>.bin,
+ * to compare two builds' series). */
 #include <complex.h>
 #include <math.h>
 #include <stdio.h>
@@ -82,7 +84,7 @@ static int coupled_hydro(gf_hydro **out, gf_error *err)
 }
 
 static int run_case(char label, const char *what, const gf_hydro *h, const gf_waves *w, double dt, double rate,
-                    int every, double duration)
+                    int every, double duration, const char *dump)
 {
     gf_error err = {0};
     gf_td_gyro tg;
@@ -138,6 +140,16 @@ static int run_case(char label, const char *what, const gf_hydro *h, const gf_wa
            "max %.3f deg\n",
            cpu, wall, cpu / (p.duration / p.dt) * 1e6, rtf, rtf / 10000.0, alloc_cpu, s->roll_mean_amplitude_deg,
            s->precession_max_deg);
+    if (dump) {
+        char path[4096];
+        snprintf(path, sizeof path, "%s%c.bin", dump, label);
+        FILE *f = fopen(path, "wb");
+        const gf_td_results *res = gf_td_get_results(td);
+        if (f == NULL || fwrite(res->x, sizeof(double) * 6, (size_t)res->nt, f) != (size_t)res->nt)
+            fprintf(stderr, "bench_td: cannot write %s\n", path);
+        if (f)
+            fclose(f);
+    }
     gf_td_free(&td);
     gf_controller_free(&ctl);
     return 0;
@@ -146,7 +158,7 @@ static int run_case(char label, const char *what, const gf_hydro *h, const gf_wa
 int main(int argc, char **argv)
 {
     double duration = 3600.0;
-    const char *hydro_path = NULL, *only = "abcd";
+    const char *hydro_path = NULL, *only = "abcd", *dump = NULL;
     int every = 1;
     for (int a = 1; a < argc; a++) {
         if (strcmp(argv[a], "--duration") == 0 && a + 1 < argc)
@@ -157,8 +169,10 @@ int main(int argc, char **argv)
             only = argv[++a];
         else if (strcmp(argv[a], "--every") == 0 && a + 1 < argc)
             every = atoi(argv[++a]);
+        else if (strcmp(argv[a], "--dump") == 0 && a + 1 < argc)
+            dump = argv[++a];
         else {
-            fprintf(stderr, "usage: bench_td [--duration S] [--hydro hydro.h5] [--only abcd] [--every N]\n");
+            fprintf(stderr, "usage: bench_td [--duration S] [--hydro hydro.h5] [--only abcd] [--every N] [--dump PREFIX]\n");
             return 2;
         }
     }
@@ -179,13 +193,13 @@ int main(int argc, char **argv)
     }
     int rc = 0;
     if (strchr(only, 'a'))
-        rc |= run_case('a', "analytic, diagonal radiation", h, w, 0.04, 25.0, 10, duration);
+        rc |= run_case('a', "analytic, diagonal radiation", h, w, 0.04, 25.0, 10, duration, dump);
     if (strchr(only, 'b'))
-        rc |= run_case('b', "analytic, diagonal radiation", h, w, 0.01, 100.0, every, duration);
+        rc |= run_case('b', "analytic, diagonal radiation", h, w, 0.01, 100.0, every, duration, dump);
     if (strchr(only, 'c'))
-        rc |= run_case('c', "analytic, coupled radiation", hc, w, 0.01, 100.0, every, duration);
+        rc |= run_case('c', "analytic, coupled radiation", hc, w, 0.01, 100.0, every, duration, dump);
     if (hf && strchr(only, 'd'))
-        rc |= run_case('d', hydro_path, hf, w, 0.01, 100.0, every, duration);
+        rc |= run_case('d', hydro_path, hf, w, 0.01, 100.0, every, duration, dump);
     gf_waves_free(&w);
     gf_hydro_free(&h);
     gf_hydro_free(&hc);
