@@ -16,23 +16,60 @@
  * RK4 applied to this linear part with the stage velocities u_1..u_4 of the step is, exactly,
  *     s_{n+1} = P s_n + sum_{m=0..3} (hA)^m B w_m,   P = sum_{m=0..4} (hA)^m / m!,
  *     w_0 = h/6 (u1 + 2 u2 + 2 u3 + u4), w_1 = h/6 (u1 + u2 + u3), w_2 = h/12 (u1 + u2), w_3 = h/24 u1,
- * and the stage outputs C s^(k) are combinations of o_m = C A^m s_n and D_m = C A^m B (m <= 3). */
+ * and the stage outputs C s^(k) are combinations of o_m = C A^m s_n and D_m = C A^m B (m <= 3).
+ * Storage, so that the step works on four states at a time (td_v4):
+ *  - a pair whose A is block-diagonal with 1x1 and 2x2 blocks (the modal form of a fit by
+ *    poles) has its states reordered at set-up (a permutation, exact) so that the 2x2 blocks
+ *    come first, each at an even index k, k + 1, and the 1x1 blocks after them; P then couples
+ *    state k only with its lane partner k ^ 1. Two such pairs share a td_rad_duo: lanes 0, 1
+ *    hold states k, k + 1 of the first pair, lanes 2, 3 those of the second (the shorter one
+ *    padded with zero coefficients; pad states stay zero); the outputs are summed per pair in
+ *    two partial sums (its even and odd states);
+ *  - any other pair (dense P) is stepped two states at a time (td_rad_chunk) after them. */
+/* As in solver/waves.c: where GCC/Clang and the C library support it (x86-64 Linux, ifunc), the
+ * step of the states is compiled a second time for AVX2 and picked at run time; element-wise
+ * arithmetic in the same order and no FMA (AVX2 alone does not enable it; ISO C mode does not
+ * contract), so both give the same numbers. */
+#if defined(__x86_64__) && defined(__linux__) && defined(__GNUC__) && !defined(__SANITIZE_ADDRESS__) && \
+    !defined(__SANITIZE_UNDEFINED__)
+#define TD_SIMD_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define TD_SIMD_CLONES
+#endif
+typedef double td_v2 __attribute__((vector_size(16)));                 /* two doubles (GCC/Clang vector extension) */
+typedef double td_v4 __attribute__((vector_size(32)));                 /* four doubles */
+typedef long long td_v4i __attribute__((vector_size(32)));
+
+typedef struct td_rad_duo {
+    td_v4 pd, po;     /* P's diagonal and the entry coupling a state with its lane partner k ^ 1 */
+    td_v4 g[4];       /* columns (hA)^m B, m = 0..3 */
+    td_v4 c[4];       /* rows C A^m, m = 0..3 */
+} td_rad_duo;
+
+typedef struct td_rad_chunk {
+    td_v2 g[4];       /* columns (hA)^m B, m = 0..3, of states k, k + 1 of a dense pair */
+    td_v2 c[4];       /* rows C A^m, m = 0..3 */
+} td_rad_chunk;
+
 typedef struct td_rad_pair {
     int i, j;       /* output mode (row) and input mode (column) */
-    int off, n;     /* first state and number of states */
-    long dense;     /* offset of P (n x n, row-major) in td_rad.pdense; -1: P is in pd/pu/pl */
+    int n;          /* number of states */
+    int duo, slot;  /* block-form pair: its td_rad_duo group and slot (0: lanes 0-1, 1: lanes 2-3); -1 if dense */
+    int off;        /* dense pair: first state (even) in the dense part; it takes (n + 1) / 2 chunks */
+    long dense;     /* dense pair: offset of P (n x n, row-major) in td_rad.pdense */
     double D[3];    /* C A^m B, m = 0..2 */
 } td_rad_pair;
 
 typedef struct td_rad {
-    int npair, nstates;
+    int npair, nstates; /* pairs; states with the pads (a multiple of 4) */
     td_rad_pair pair[36];
-    double *buf;    /* [2][nstates + 2]: the states now and next, each with a zero guard at both ends */
-    double *s, *sn; /* the states (buf + 1 and buf + nstates + 3) */
-    double *pd, *pu, *pl; /* [nstates] P's diagonal, above (times s[k+1]), below (times s[k-1]); 1x1 and 2x2 blocks */
-    double *cm[4];  /* [nstates] rows C A^m, m = 0..3 */
-    double *gm[4];  /* [nstates] columns (hA)^m B, m = 0..3 */
-    double *pdense; /* P of the pairs that are not block-diagonal with blocks of at most 2 */
+    int nduo, duo_len[18], duo_pair[18][2]; /* duo groups: chunks of four states, the pairs (-1: none) */
+    int duo_off[19];  /* first state of each duo group; duo_off[nduo] starts the dense pairs */
+    td_rad_duo *duo;  /* [duo_off[nduo] / 4] */
+    td_rad_chunk *chunk; /* [(nstates - duo_off[nduo]) / 2] for the dense pairs */
+    double *buf;    /* [2][nstates]: the states now and next (32-byte aligned) */
+    double *s, *sn;
+    double *pdense; /* P of the dense pairs */
     double o[4][6]; /* o_m = sum over the pairs of row i of C A^m s at the step point */
 } td_rad;
 
@@ -169,7 +206,8 @@ void gf_td_free(gf_td **ptd)
     gf_td *td = *ptd;
     gf_radiation_ss_free(&td->ss_own);
     free(td->rad.buf);
-    free(td->rad.pd);
+    free(td->rad.duo);
+    free(td->rad.chunk);
     free(td->rad.pdense);
     gf_retardation_free(&td->ret);
     free(td->vhist);
@@ -223,33 +261,90 @@ static void matmul(int n, const double *a, const double *b, double *c)
         }
 }
 
+/* The state order that puts a pair's 2x2 blocks first at even indices, then its 1x1 blocks;
+ * 0 if A is not block-diagonal with blocks of at most 2 (then it is stepped dense). */
+static int block_order(const double *A, int n, int *perm)
+{
+    int np = 0, link[17] = {0}; /* link[k]: states k-1 and k are coupled */
+    if (n > 16)
+        return 0;
+    for (int k = 0; k < n; k++)
+        for (int l = 0; l < n; l++)
+            if (A[k * n + l] != 0.0 && (l > k + 1 || l < k - 1))
+                return 0;
+    for (int k = 1; k < n; k++) {
+        link[k] = A[k * n + k - 1] != 0.0 || A[(k - 1) * n + k] != 0.0;
+        if (link[k] && link[k - 1])
+            return 0;
+    }
+    for (int k = 1; k < n; k++)
+        if (link[k]) {
+            perm[np++] = k - 1;
+            perm[np++] = k;
+        }
+    for (int k = 0; k < n; k++)
+        if (!link[k] && !(k + 1 < n && link[k + 1]))
+            perm[np++] = k;
+    return 1;
+}
+
 /* td->ss into td->rad (see td_rad). */
 static int rad_prepare(gf_td *td, gf_error *err)
 {
     const gf_radiation_ss *ss = td->ss;
     td_rad *r = &td->rad;
     const double h = td->p.dt;
-    int ns = ss->nstates, maxn = 0;
+    int maxn = 0, nblock = 0, ndense_states = 0, qlist[36], perm_all[36][16], isblock[36];
     long ndense = 0;
-    r->nstates = ns;
+    for (int q = 0; q < 36; q++) {
+        int n = ss->order[q];
+        maxn = n > maxn ? n : maxn;
+        isblock[q] = n > 0 && block_order(ss->A + ss->a_offset[q], n, perm_all[q]);
+        if (n > 0 && !isblock[q])
+            ndense_states += (n + 1) / 2 * 2;
+    }
+    /* duo groups: the block-form pairs two by two in their order */
+    r->nduo = 0;
+    int off = 0;
     for (int q = 0; q < 36; q++)
-        maxn = ss->order[q] > maxn ? ss->order[q] : maxn;
-    r->buf = gf_calloc((size_t)2 * (ns + 2), sizeof(double), err);
-    r->pd = gf_calloc((size_t)11 * (ns > 0 ? ns : 1), sizeof(double), err);
-    double *work = gf_malloc((size_t)6 * (maxn > 0 ? maxn * maxn : 1), sizeof(double), err);
-    if (!r->buf || !r->pd || !work) {
+        if (isblock[q])
+            qlist[nblock++] = q;
+    for (int d = 0; d * 2 < nblock; d++) {
+        int qa = qlist[2 * d], qb = 2 * d + 1 < nblock ? qlist[2 * d + 1] : -1;
+        int la = (ss->order[qa] + 1) / 2, lb = qb >= 0 ? (ss->order[qb] + 1) / 2 : 0;
+        r->duo_pair[d][0] = qa;
+        r->duo_pair[d][1] = qb;
+        r->duo_len[d] = la > lb ? la : lb;
+        r->duo_off[d] = off;
+        off += 4 * r->duo_len[d];
+        r->nduo++;
+    }
+    r->duo_off[r->nduo] = off;
+    int ns = off + (ndense_states + 3) / 4 * 4;
+    r->nstates = ns;
+    size_t nduo4 = (size_t)(off / 4 > 0 ? off / 4 : 1), nchunk = (size_t)((ns - off) / 2 > 0 ? (ns - off) / 2 : 1);
+    size_t bufn = (size_t)(ns > 0 ? ns : 4) * 2;
+    r->buf = aligned_alloc(32, sizeof(double) * bufn);
+    r->duo = aligned_alloc(32, sizeof(td_rad_duo) * nduo4);
+    r->chunk = aligned_alloc(32, sizeof(td_rad_chunk) * nchunk);
+    double *work = gf_malloc((size_t)5 * (maxn > 0 ? maxn * maxn : 1) + (size_t)8 * (maxn + 1), sizeof(double), err);
+    if (!r->buf || !r->duo || !r->chunk || !work) {
         free(work);
-        return err ? err->code : GF_ENOMEM;
+        return GF_ERROR(err, GF_ENOMEM, "out of memory for the radiation state space (%d states)", ns);
     }
-    r->s = r->buf + 1;
-    r->sn = r->buf + ns + 3;
-    r->pu = r->pd + ns;
-    r->pl = r->pd + 2L * ns;
+    memset(r->buf, 0, sizeof(double) * bufn);
+    memset(r->duo, 0, sizeof(td_rad_duo) * nduo4);
+    memset(r->chunk, 0, sizeof(td_rad_chunk) * nchunk);
+    r->s = r->buf;
+    r->sn = r->buf + bufn / 2;
+    double *Ap = work, *hA = Ap + maxn * maxn, *pw = hA + maxn * maxn, *tmp = pw + maxn * maxn,
+           *P = tmp + maxn * maxn;
+    double *cm[4], *gm[4], Bp[16], Cp[16];
     for (int m = 0; m < 4; m++) {
-        r->cm[m] = r->pd + (3L + m) * ns;
-        r->gm[m] = r->pd + (7L + m) * ns;
+        cm[m] = P + maxn * maxn + (size_t)m * (maxn + 1);
+        gm[m] = cm[m] + (size_t)4 * (maxn + 1);
     }
-    double *hA = work, *pw = work + maxn * maxn, *tmp = pw + maxn * maxn, *P = tmp + maxn * maxn;
+    int dense_off = 0;
     for (int q = 0; q < 36; q++) {
         int n = ss->order[q];
         if (n == 0)
@@ -257,10 +352,31 @@ static int rad_prepare(gf_td *td, gf_error *err)
         td_rad_pair *pr = &r->pair[r->npair++];
         pr->i = q / 6;
         pr->j = q % 6;
-        pr->off = ss->offset[q];
         pr->n = n;
+        pr->duo = -1;
+        pr->slot = 0;
+        pr->off = -1;
         pr->dense = -1;
         const double *A = ss->A + ss->a_offset[q], *B = ss->B + ss->offset[q], *C = ss->C + ss->offset[q];
+        if (isblock[q]) {
+            /* the states in block order: A_p = T' A T, B_p = T' B, C_p = C T for the permutation T */
+            const int *pm = perm_all[q];
+            for (int k = 0; k < n; k++) {
+                for (int l = 0; l < n; l++)
+                    Ap[k * n + l] = A[pm[k] * n + pm[l]];
+                Bp[k] = B[pm[k]];
+                Cp[k] = C[pm[k]];
+            }
+            A = Ap;
+            B = Bp;
+            C = Cp;
+            for (int d = 0; d < r->nduo; d++)
+                for (int sl = 0; sl < 2; sl++)
+                    if (r->duo_pair[d][sl] == q) {
+                        pr->duo = d;
+                        pr->slot = sl;
+                    }
+        }
         /* P = I + hA + (hA)^2/2 + (hA)^3/6 + (hA)^4/24 */
         for (int k = 0; k < n * n; k++) {
             hA[k] = h * A[k];
@@ -275,46 +391,47 @@ static int rad_prepare(gf_td *td, gf_error *err)
                 P[k] += fact[m] * pw[k];
         }
         /* rows C A^m and columns (hA)^m B */
-        double *c0 = r->cm[0] + pr->off, *g0 = r->gm[0] + pr->off;
         for (int k = 0; k < n; k++) {
-            c0[k] = C[k];
-            g0[k] = B[k];
+            cm[0][k] = C[k];
+            gm[0][k] = B[k];
         }
-        for (int m = 1; m < 4; m++) {
-            const double *cp = r->cm[m - 1] + pr->off, *gp = r->gm[m - 1] + pr->off;
-            double *cn = r->cm[m] + pr->off, *gn = r->gm[m] + pr->off;
+        for (int m = 1; m < 4; m++)
             for (int k = 0; k < n; k++) {
                 double sc = 0.0, sg = 0.0;
                 for (int l = 0; l < n; l++) {
-                    sc += cp[l] * A[l * n + k];
-                    sg += hA[k * n + l] * gp[l];
+                    sc += cm[m - 1][l] * A[l * n + k];
+                    sg += hA[k * n + l] * gm[m - 1][l];
                 }
-                cn[k] = sc;
-                gn[k] = sg;
+                cm[m][k] = sc;
+                gm[m][k] = sg;
             }
-        }
         for (int m = 0; m < 3; m++) {
             double d = 0.0;
             for (int k = 0; k < n; k++)
-                d += r->cm[m][pr->off + k] * B[k];
+                d += cm[m][k] * B[k];
             pr->D[m] = d;
         }
-        /* P tri-diagonal (A block-diagonal with 1x1 and 2x2 blocks, the modal form of a fit by
-           poles), else kept dense */
-        int tri = 1;
-        for (int k = 0; k < n && tri; k++)
-            for (int l = 0; l < n; l++)
-                if ((l > k + 1 || l < k - 1) && P[k * n + l] != 0.0) {
-                    tri = 0;
-                    break;
-                }
-        if (tri) {
+        if (pr->duo >= 0) {
             for (int k = 0; k < n; k++) {
-                r->pd[pr->off + k] = P[k * n + k];
-                r->pu[pr->off + k] = k + 1 < n ? P[k * n + k + 1] : 0.0;
-                r->pl[pr->off + k] = k > 0 ? P[k * n + k - 1] : 0.0;
+                td_rad_duo *du = r->duo + r->duo_off[pr->duo] / 4 + k / 2;
+                int lane = 2 * pr->slot + k % 2, partner = k ^ 1;
+                for (int m = 0; m < 4; m++) {
+                    du->g[m][lane] = gm[m][k];
+                    du->c[m][lane] = cm[m][k];
+                }
+                du->pd[lane] = P[k * n + k];
+                du->po[lane] = partner < n ? P[k * n + partner] : 0.0;
             }
         } else {
+            pr->off = dense_off;
+            dense_off += (n + 1) / 2 * 2;
+            for (int k = 0; k < n; k++) {
+                td_rad_chunk *ch = r->chunk + (pr->off + k) / 2;
+                for (int m = 0; m < 4; m++) {
+                    ch->g[m][k % 2] = gm[m][k];
+                    ch->c[m][k % 2] = cm[m][k];
+                }
+            }
             double *grown = realloc(r->pdense, sizeof(double) * (size_t)(ndense + (long)n * n));
             if (grown == NULL) {
                 free(work);
@@ -326,42 +443,23 @@ static int rad_prepare(gf_td *td, gf_error *err)
             ndense += (long)n * n;
         }
     }
+    /* the pair index of each duo slot (for the outputs) */
+    for (int d = 0; d < r->nduo; d++)
+        for (int sl = 0; sl < 2; sl++) {
+            int q = r->duo_pair[d][sl], found = -1;
+            for (int k = 0; k < r->npair && q >= 0; k++)
+                if (r->pair[k].i * 6 + r->pair[k].j == q)
+                    found = k;
+            r->duo_pair[d][sl] = found;
+        }
     free(work);
     return GF_OK;
 }
 
-/* o_m += C A^m s over a pair's n states: two partial sums per output (even and odd states),
- * so that the eight chains overlap. */
-static inline void pair_outputs(const double *c0, const double *c1, const double *c2, const double *c3,
-                                const double *s, int n, double o[4])
-{
-    double a0 = 0.0, a1 = 0.0, a2 = 0.0, a3 = 0.0, b0 = 0.0, b1 = 0.0, b2 = 0.0, b3 = 0.0;
-    int k = 0;
-    for (; k + 1 < n; k += 2) {
-        a0 += c0[k] * s[k];
-        a1 += c1[k] * s[k];
-        a2 += c2[k] * s[k];
-        a3 += c3[k] * s[k];
-        b0 += c0[k + 1] * s[k + 1];
-        b1 += c1[k + 1] * s[k + 1];
-        b2 += c2[k + 1] * s[k + 1];
-        b3 += c3[k + 1] * s[k + 1];
-    }
-    if (k < n) {
-        a0 += c0[k] * s[k];
-        a1 += c1[k] * s[k];
-        a2 += c2[k] * s[k];
-        a3 += c3[k] * s[k];
-    }
-    o[0] = a0 + b0;
-    o[1] = a1 + b1;
-    o[2] = a2 + b2;
-    o[3] = a3 + b3;
-}
-
 /* One step of the radiation states with the step's stage velocities u[4][6] (see td_rad),
- * then the outputs at the new step point. */
-static void rad_advance(td_rad *r, double h, const double u[4][6])
+ * and the outputs o_m = C A^m s at the new step point (per pair, lanes of its even states and
+ * of its odd states summed apart, then together). */
+TD_SIMD_CLONES static void rad_advance(td_rad *r, double h, const double u[4][6])
 {
     double w[4][6];
     for (int j = 0; j < 6; j++) {
@@ -370,37 +468,73 @@ static void rad_advance(td_rad *r, double h, const double u[4][6])
         w[2][j] = h / 12.0 * (u[0][j] + u[1][j]);
         w[3][j] = h / 24.0 * u[0][j];
     }
+    memset(r->o, 0, sizeof r->o);
+    for (int d = 0; d < r->nduo; d++) {
+        const td_rad_pair *pa = &r->pair[r->duo_pair[d][0]],
+                          *pb = r->duo_pair[d][1] >= 0 ? &r->pair[r->duo_pair[d][1]] : NULL;
+        const int ja = pa->j, jb = pb ? pb->j : pa->j, nc = r->duo_len[d];
+        const td_v4 w0 = {w[0][ja], w[0][ja], w[0][jb], w[0][jb]}, w1 = {w[1][ja], w[1][ja], w[1][jb], w[1][jb]},
+                    w2 = {w[2][ja], w[2][ja], w[2][jb], w[2][jb]}, w3 = {w[3][ja], w[3][ja], w[3][jb], w[3][jb]};
+        const double *s = r->s + r->duo_off[d];
+        double *sn = r->sn + r->duo_off[d];
+        const td_rad_duo *du = r->duo + r->duo_off[d] / 4;
+        td_v4 a0 = {0.0, 0.0, 0.0, 0.0}, a1 = a0, a2 = a0, a3 = a0;
+        for (int c = 0; c < nc; c++, du++) {
+            const td_v4 sk = *(const td_v4 *)(s + 4 * c);
+#if defined(__clang__)
+            const td_v4 sx = __builtin_shufflevector(sk, sk, 1, 0, 3, 2);
+#else
+            const td_v4 sx = __builtin_shuffle(sk, (td_v4i){1, 0, 3, 2});
+#endif
+            const td_v4 v = du->pd * sk + du->po * sx + du->g[0] * w0 + du->g[1] * w1 + du->g[2] * w2 + du->g[3] * w3;
+            *(td_v4 *)(sn + 4 * c) = v;
+            a0 += du->c[0] * v;
+            a1 += du->c[1] * v;
+            a2 += du->c[2] * v;
+            a3 += du->c[3] * v;
+        }
+        r->o[0][pa->i] += a0[0] + a0[1];
+        r->o[1][pa->i] += a1[0] + a1[1];
+        r->o[2][pa->i] += a2[0] + a2[1];
+        r->o[3][pa->i] += a3[0] + a3[1];
+        if (pb) {
+            r->o[0][pb->i] += a0[2] + a0[3];
+            r->o[1][pb->i] += a1[2] + a1[3];
+            r->o[2][pb->i] += a2[2] + a2[3];
+            r->o[3][pb->i] += a3[2] + a3[3];
+        }
+    }
     for (int q = 0; q < r->npair; q++) {
         const td_rad_pair *pr = &r->pair[q];
-        const int n = pr->n, off = pr->off;
+        if (pr->dense < 0)
+            continue;
+        const int n = pr->n, off = pr->off, nc = (n + 1) / 2;
         const double w0 = w[0][pr->j], w1 = w[1][pr->j], w2 = w[2][pr->j], w3 = w[3][pr->j];
-        const double *s = r->s + off, *g0 = r->gm[0] + off, *g1 = r->gm[1] + off, *g2 = r->gm[2] + off,
-                     *g3 = r->gm[3] + off;
-        double *sn = r->sn + off;
-        if (q == 0)
-            memset(r->o, 0, sizeof r->o);
-        if (pr->dense < 0) {
-            /* s[-1] and s[n] are a neighbour pair's states or the zero guards; their
-               coefficients are zero */
-            const double *pd = r->pd + off, *pu = r->pu + off, *pl = r->pl + off;
-#pragma omp simd
-            for (int k = 0; k < n; k++)
-                sn[k] = pd[k] * s[k] + pu[k] * s[k + 1] + pl[k] * s[k - 1] + g0[k] * w0 + g1[k] * w1 + g2[k] * w2 +
-                        g3[k] * w3;
-        } else {
-            const double *P = r->pdense + pr->dense;
-            for (int k = 0; k < n; k++) {
+        const double *s = r->s + r->duo_off[r->nduo] + off;
+        double *sn = r->sn + r->duo_off[r->nduo] + off;
+        const td_rad_chunk *ch = r->chunk + off / 2;
+        const double *P = r->pdense + pr->dense;
+        td_v2 a0 = {0.0, 0.0}, a1 = a0, a2 = a0, a3 = a0;
+        for (int c = 0; c < nc; c++, ch++) {
+            td_v2 v = {0.0, 0.0};
+            for (int lane = 0; lane < 2 && 2 * c + lane < n; lane++) {
+                const int k = 2 * c + lane;
                 double a = 0.0;
                 for (int l = 0; l < n; l++)
                     a += P[k * n + l] * s[l];
-                sn[k] = a + g0[k] * w0 + g1[k] * w1 + g2[k] * w2 + g3[k] * w3;
+                v[lane] = a + ch->g[0][lane] * w0 + ch->g[1][lane] * w1 + ch->g[2][lane] * w2 + ch->g[3][lane] * w3;
             }
+            sn[2 * c] = v[0];
+            sn[2 * c + 1] = v[1];
+            a0 += ch->c[0] * v;
+            a1 += ch->c[1] * v;
+            a2 += ch->c[2] * v;
+            a3 += ch->c[3] * v;
         }
-        /* the outputs at the new step point */
-        double o[4];
-        pair_outputs(r->cm[0] + off, r->cm[1] + off, r->cm[2] + off, r->cm[3] + off, sn, n, o);
-        for (int m = 0; m < 4; m++)
-            r->o[m][pr->i] += o[m];
+        r->o[0][pr->i] += a0[0] + a0[1];
+        r->o[1][pr->i] += a1[0] + a1[1];
+        r->o[2][pr->i] += a2[0] + a2[1];
+        r->o[3][pr->i] += a3[0] + a3[1];
     }
     double *t = r->s;
     r->s = r->sn;
@@ -856,9 +990,10 @@ int gf_td_run(gf_td *td, void (*progress)(void *user, long done, long total), vo
         td->att[a].ops->initial(td->att[a].self, y + td->att_off[a]);
     td_rad *rad = td->ss ? &td->rad : NULL;
     if (rad) {
-        memset(rad->buf, 0, sizeof(double) * 2 * (size_t)(rad->nstates + 2));
-        rad->s = rad->buf + 1;
-        rad->sn = rad->buf + rad->nstates + 3;
+        size_t bufn = (size_t)(rad->nstates > 0 ? rad->nstates : 4) * 2;
+        memset(rad->buf, 0, sizeof(double) * bufn);
+        rad->s = rad->buf;
+        rad->sn = rad->buf + bufn / 2;
         memset(rad->o, 0, sizeof rad->o);
     }
     td->nhist = 0;
