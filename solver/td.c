@@ -71,6 +71,7 @@ typedef struct td_rad {
     double *s, *sn;
     double *pdense; /* P of the dense pairs */
     double o[4][6]; /* o_m = sum over the pairs of row i of C A^m s at the step point */
+    td_v2 dt[3][6][3];  /* [m][j][i / 2][i % 2]: D_m of pair (i, j), zero where there is none (rad_input) */
 } td_rad;
 
 /* The solve with the LU factors of lu_factor as a list of its non-zero entries (a ship's
@@ -85,6 +86,10 @@ typedef struct td_lu {
     int ustart[7];          /* strictly upper part of row i at [ustart[i], ustart[i+1]) */
     int uj[15];
     double u[15], d[6];     /* ... and the diagonal */
+    int full;               /* 1: six modes with most entries non-zero (e.g. a BEM ship's A_inf): solved by
+                               lu_solve6 on a (the same sums, with the zero entries' products adding
+                               zeros), whose loops of fixed length are cheaper than the lists */
+    double a[36];           /* the factors (6 x 6, row-major; unit lower, upper with the diagonal) */
 } td_lu;
 
 struct gf_td {
@@ -179,11 +184,41 @@ static void lu_compile(const double *a, int n, const int *piv, td_lu *f)
         f->d[i] = a[i * n + i];
     }
     f->ustart[n] = q;
+    f->full = n == 6 && f->nl + q > 15;
+    if (f->full)
+        memcpy(f->a, a, sizeof f->a);
+}
+
+/* lu_solve for a full td_lu of six modes (td_lu.full). */
+static void lu_solve6(const td_lu *f, double *b)
+{
+    for (int q = 0; q < f->nswap; q++) {
+        double t = b[f->swap_k[q]];
+        b[f->swap_k[q]] = b[f->swap_p[q]];
+        b[f->swap_p[q]] = t;
+    }
+    const double *a = f->a;
+    for (int i = 1; i < 6; i++) {
+        double bi = b[i];
+        for (int j = 0; j < i; j++)
+            bi -= a[i * 6 + j] * b[j];
+        b[i] = bi;
+    }
+    for (int i = 5; i >= 0; i--) {
+        double bi = b[i];
+        for (int j = i + 1; j < 6; j++)
+            bi -= a[i * 6 + j] * b[j];
+        b[i] = bi / a[i * 6 + i];
+    }
 }
 
 static void lu_solve(const td_lu *f, double *b)
 {
     const int n = f->n;
+    if (f->full) {
+        lu_solve6(f, b);
+        return;
+    }
     for (int q = 0; q < f->nswap; q++) {
         double t = b[f->swap_k[q]];
         b[f->swap_k[q]] = b[f->swap_p[q]];
@@ -443,6 +478,9 @@ static int rad_prepare(gf_td *td, gf_error *err)
             ndense += (long)n * n;
         }
     }
+    for (int q = 0; q < r->npair; q++)
+        for (int m = 0; m < 3; m++)
+            r->dt[m][r->pair[q].j][r->pair[q].i / 2][r->pair[q].i % 2] = r->pair[q].D[m];
     /* the pair index of each duo slot (for the outputs) */
     for (int d = 0; d < r->nduo; d++)
         for (int sl = 0; sl < 2; sl++) {
@@ -963,12 +1001,22 @@ static void memory_force(const gf_td *td, int c2, const double vs[6], double Fr[
 /* out[m][i] = sum over the pairs (i, j) of D_m u_j, m = 0 .. nm-1. */
 static void rad_input(const td_rad *r, int nm, const double u[6], double out[][6])
 {
-    memset(out, 0, sizeof(double) * 6 * (size_t)nm);
-    for (int q = 0; q < r->npair; q++) {
-        const td_rad_pair *pr = &r->pair[q];
-        const double uj = u[pr->j];
-        for (int m = 0; m < nm; m++)
-            out[m][pr->i] += pr->D[m] * uj;
+    /* by columns j, all rows i at once: for each i the pairs' terms in their order (j up); the
+       missing pairs add zeros */
+    for (int m = 0; m < nm; m++) {
+        td_v2 o0 = {0.0, 0.0}, o1 = o0, o2 = o0;
+        for (int j = 0; j < 6; j++) {
+            const td_v2 uj = {u[j], u[j]};
+            o0 += r->dt[m][j][0] * uj;
+            o1 += r->dt[m][j][1] * uj;
+            o2 += r->dt[m][j][2] * uj;
+        }
+        out[m][0] = o0[0];
+        out[m][1] = o0[1];
+        out[m][2] = o1[0];
+        out[m][3] = o1[1];
+        out[m][4] = o2[0];
+        out[m][5] = o2[1];
     }
 }
 
