@@ -198,14 +198,18 @@ static void lu_solve6(const td_lu *f, double *b)
         b[f->swap_p[q]] = t;
     }
     const double *a = f->a;
+#pragma GCC unroll 6
     for (int i = 1; i < 6; i++) {
         double bi = b[i];
+#pragma GCC unroll 6
         for (int j = 0; j < i; j++)
             bi -= a[i * 6 + j] * b[j];
         b[i] = bi;
     }
+#pragma GCC unroll 6
     for (int i = 5; i >= 0; i--) {
         double bi = b[i];
+#pragma GCC unroll 6
         for (int j = i + 1; j < 6; j++)
             bi -= a[i * 6 + j] * b[j];
         b[i] = bi / a[i * 6 + i];
