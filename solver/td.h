@@ -28,9 +28,11 @@
  * sum_m (hA)^m B w_m with P = sum_{m<=4} (hA)^m / m! and w_m combinations of the four stage
  * velocities, and the stage forces C s^(k) from C A^m s_n (m <= 3) and C A^m B (td.c, td_rad).
  * The same scheme as stage-by-stage RK4 with 11 multiply-adds per state and step instead of
- * 4 (n + 2) for a pair of order n (the dense block product of each stage), and a
- * per-pair storage in the form the fit gives (tri-diagonal for its 1x1 / 2x2 modal blocks,
- * dense otherwise); results agree with it to round-off (tests/test_td_radiation.c). */
+ * 4 (n + 2) for a pair of order n (the dense block product of each stage). A pair in the
+ * modal form of a fit by poles (1x1 / 2x2 blocks) has its states reordered at set-up (2x2
+ * blocks first, at even indices: an exact permutation) and is stepped four states at a time,
+ * two pairs side by side; any other pair is kept dense. Results agree with stage-by-stage RK4
+ * to round-off (tests/test_td_radiation.c). */
 #ifndef GF_TD_H
 #define GF_TD_H
 
