@@ -449,6 +449,42 @@ static void pole_matrix(const pole *p, int np, int n, double *A, double *b)
     }
 }
 
+/* y <- H y for the Householder reflector H = 1 - 2 v v^T / |v|^2 whose vector v is rows k..rows-1
+ * of v (v = a_k - alpha e_k, from householder_step). */
+static void householder_reflect(const double *v, double *y, int rows, int k, double vnorm2)
+{
+    double d = 0.0;
+    for (int r = k; r < rows; r++)
+        d += v[r] * y[r];
+    d *= 2.0 / vnorm2;
+    for (int r = k; r < rows; r++)
+        y[r] -= d * v[r];
+}
+
+/* Step k of the Householder QR of a (rows x cols, column-major): column k becomes the reflector's
+ * vector v = a_k - alpha e_k (alpha = -sign(a_kk) |a_k|, no cancellation; *alpha is R's diagonal
+ * entry) and columns k+1.. are reflected, so their row k is R's row k. Returns |v|^2, 0 when
+ * column k is already zero below the diagonal and nothing was reflected. */
+static double householder_step(double *a, int rows, int cols, int k, double *alpha)
+{
+    double *ak = a + (long)k * rows, norm = 0.0;
+    for (int r = k; r < rows; r++)
+        norm += ak[r] * ak[r];
+    norm = sqrt(norm);
+    *alpha = ak[k] > 0.0 ? -norm : norm;
+    if (norm == 0.0)
+        return 0.0;
+    ak[k] -= *alpha;
+    double vnorm2 = 0.0;
+    for (int r = k; r < rows; r++)
+        vnorm2 += ak[r] * ak[r];
+    if (vnorm2 == 0.0)
+        return 0.0;
+    for (int c = k + 1; c < cols; c++)
+        householder_reflect(ak, a + (long)c * rows, rows, k, vnorm2);
+    return vnorm2;
+}
+
 /* Least squares min |M x - y| (M rows x cols, row-major) by Householder QR with column
  * scaling, written out here: the problems are small (cols <= 40) and many, and a threaded
  * LAPACK spends far more on waking its threads than on the work. Columns whose pivot falls
@@ -475,36 +511,9 @@ static int least_squares(const double *M, const double *y, int rows, int cols, d
     memcpy(b, y, sizeof(double) * rows);
     int n = cols < rows ? cols : rows;
     for (int k = 0; k < n; k++) {
-        double *ak = a + (long)k * rows, norm = 0.0;
-        for (int r = k; r < rows; r++)
-            norm += ak[r] * ak[r];
-        norm = sqrt(norm);
-        if (norm == 0.0) {
-            diag[k] = 0.0;
-            continue;
-        }
-        double alpha = ak[k] > 0.0 ? -norm : norm; /* v = a_k - alpha e_k, no cancellation */
-        ak[k] -= alpha;
-        double vnorm2 = 0.0;
-        for (int r = k; r < rows; r++)
-            vnorm2 += ak[r] * ak[r];
-        diag[k] = alpha;
-        if (vnorm2 == 0.0)
-            continue;
-        for (int c = k + 1; c < cols; c++) {
-            double *ac = a + (long)c * rows, d = 0.0;
-            for (int r = k; r < rows; r++)
-                d += ak[r] * ac[r];
-            d *= 2.0 / vnorm2;
-            for (int r = k; r < rows; r++)
-                ac[r] -= d * ak[r];
-        }
-        double d = 0.0;
-        for (int r = k; r < rows; r++)
-            d += ak[r] * b[r];
-        d *= 2.0 / vnorm2;
-        for (int r = k; r < rows; r++)
-            b[r] -= d * ak[r];
+        double vnorm2 = householder_step(a, rows, cols, k, &diag[k]);
+        if (vnorm2 > 0.0)
+            householder_reflect(a + (long)k * rows, b, rows, k, vnorm2);
     }
     double dmax = 0.0;
     for (int k = 0; k < n; k++)
@@ -540,29 +549,10 @@ static int qr_triangle(const double *M, int rows, int cols, double *R)
         for (int r = 0; r < rows; r++)
             a[(long)c * rows + r] = M[(long)r * cols + c];
     memset(R, 0, sizeof(double) * cols * cols);
-    for (int k = 0; k < cols && k < rows; k++) {
-        double *ak = a + (long)k * rows, norm = 0.0;
-        for (int r = k; r < rows; r++)
-            norm += ak[r] * ak[r];
-        norm = sqrt(norm);
-        double alpha = ak[k] > 0.0 ? -norm : norm;
-        R[k * cols + k] = alpha;
-        if (norm == 0.0)
-            continue;
-        ak[k] -= alpha;
-        double vnorm2 = 0.0;
-        for (int r = k; r < rows; r++)
-            vnorm2 += ak[r] * ak[r];
-        for (int c = k + 1; c < cols; c++) {
-            double *ac = a + (long)c * rows, d = 0.0;
-            for (int r = k; r < rows; r++)
-                d += ak[r] * ac[r];
-            d *= 2.0 / vnorm2;
-            for (int r = k; r < rows; r++)
-                ac[r] -= d * ak[r];
-            R[k * cols + c] = ac[k];
-        }
-    }
+    for (int k = 0; k < cols && k < rows; k++)
+        if (householder_step(a, rows, cols, k, &R[k * cols + k]) > 0.0)
+            for (int c = k + 1; c < cols; c++)
+                R[k * cols + c] = a[(long)c * rows + k];
     free(a);
     return 0;
 }
