@@ -57,6 +57,13 @@ int gf_panel_green_init(gf_panel_green *pg, const gf_green *green, double depth,
  * G(x, xi) = G(xi, x), so grad_xi G(x, xi) is the field gradient of G(xi, x). In deep water
  * the wave part depends on x - xi only through the horizontal distance and on z + zeta, so
  * grad_xi = (-dG/dx, -dG/dy, +dG/dz) without a second evaluation. */
+/* min(z, 0) (the surface clamp of the source and field depths) as a comparison: fmin is a
+ * library call at -O2 (its NaN rules), and it is evaluated for every pair; NaN gives 0 as fmin */
+static inline double below_surface(double z)
+{
+    return z < 0.0 ? z : 0.0;
+}
+
 static int wave_kernel(void *user, const double x[3], const double xi[3], int need, double complex *G,
                        double complex dGx[3], double complex dGxi[3], gf_error *err)
 {
@@ -67,7 +74,7 @@ static int wave_kernel(void *user, const double x[3], const double xi[3], int ne
      * BEM rejects meshes with vertices above the free surface before it starts). The wave
      * part is defined for z <= 0 only: such points take their projection onto z = 0, an error
      * of the order of the flat-panel approximation itself. */
-    double xc[3] = {x[0], x[1], fmin(x[2], 0.0)}, xic[3] = {xi[0], xi[1], fmin(xi[2], 0.0)};
+    double xc[3] = {x[0], x[1], below_surface(x[2])}, xic[3] = {xi[0], xi[1], below_surface(xi[2])};
     x = xc;
     xi = xic;
     if (!(need & GF_PANEL_NEED_GRAD)) {
@@ -333,16 +340,21 @@ static int row_table_build(row_table *tb, const gf_panel_green *pg, const double
 static int row_table_lookup(row_table *tb, const double xi[3], double complex *G, double complex dG[3])
 {
     const int nr = tb->nr, nt = tb->nt;
-    double ex = xi[0] - tb->xc[0], ey = xi[1] - tb->xc[1], R = sqrt(ex * ex + ey * ey), t = -fmin(xi[2], 0.0);
+    /* (plain comparisons instead of fmin/fmax: those are library calls at -O2, four per pair;
+     * the arguments here are finite or the bounds test below rejects them) */
+    double ex = xi[0] - tb->xc[0], ey = xi[1] - tb->xc[1], R = sqrt(ex * ex + ey * ey);
+    double t = -below_surface(xi[2]);
     double ur = axis_map(&tb->ar, R) + 2.0, ut = axis_map(&tb->at, t);
     if (!(ur <= nr - 2) || !(ut <= nt - 1)) return 0;
-    int kr = (int)floor(ur) - 1, kt = (int)floor(ut) - 1;
+    /* keep clear of the image point (mapped distance from the stencil) */
+    double dr = ur - 4.0, dt = ut - tb->ts - 2.0;
+    dr = dr > 0.0 ? dr : 0.0;
+    dt = dt > 0.0 ? dt : 0.0;
+    if (dr * dr + dt * dt < ROW_TABLE_KEEP * ROW_TABLE_KEEP) return 0;
+    int kr = (int)ur - 1, kt = (int)ut - 1; /* (ur, ut >= 0: truncation is floor) */
     if (kr > nr - 4) kr = nr - 4;
     if (kt < 0) kt = 0;
     if (kt > nt - 4) kt = nt - 4;
-    /* keep clear of the image point (mapped distance from the stencil) */
-    double dr = fmax(ur - 2.0 - 2.0, 0.0), dt = fmax(ut - tb->ts - 2.0, 0.0);
-    if (dr * dr + dt * dt < ROW_TABLE_KEEP * ROW_TABLE_KEEP) return 0;
     if (tb->nbad) { /* (only rows on z = 0, whose image point is a node) */
         for (int b = 0; b < 4; b++)
             for (int m = 0; m < 4; m++)
@@ -384,7 +396,7 @@ static int table_kernel(void *user, const double x[3], const double xi[3], int n
 {
     row_table *tb = user;
     if (!(need & GF_PANEL_NEED_GRAD)) {
-        double xic[3] = {xi[0], xi[1], fmin(xi[2], 0.0)};
+        double xic[3] = {xi[0], xi[1], below_surface(xi[2])};
         if (row_table_lookup(tb, xic, G, dGxi)) return GF_OK;
     }
     tb->calls++;
@@ -417,7 +429,7 @@ int gf_panel_influence_wave_row(const gf_panel_green *pg, const gf_panel *panel,
     const double L = pg->length, tol = pg->tol;
     const int has_len = isfinite(L) && L > 0.0;
     const double sx = x[0], sy = x[1], sz = -x[2]; /* the singular point: x reflected in z = 0 */
-    const double xc[3] = {x[0], x[1], fmin(x[2], 0.0)};
+    const double xc[3] = {x[0], x[1], below_surface(x[2])};
     const int finite_depth = isfinite(pg->depth);
     /* the row table, when it needs at most a quarter as many nodes as the row has panels */
     row_table tb, *tab = NULL;
@@ -426,9 +438,10 @@ int gf_panel_influence_wave_row(const gf_panel_green *pg, const gf_panel *panel,
         for (int j = 0; j < n; j++) {
             const double *c = brief ? brief[j].centroid : panel[j].centroid;
             double ex = c[0] - xc[0], ey = c[1] - xc[1];
-            R2 = fmax(R2, ex * ex + ey * ey);
-            tmax = fmax(tmax, -fmin(c[2], 0.0));
-            rmax = fmax(rmax, brief ? brief[j].radius : panel[j].radius);
+            double r2 = ex * ex + ey * ey, tj = -below_surface(c[2]), rj = brief ? brief[j].radius : panel[j].radius;
+            R2 = r2 > R2 ? r2 : R2;
+            tmax = tj > tmax ? tj : tmax;
+            rmax = rj > rmax ? rj : rmax;
         }
         /* (quadrature points lie within a panel radius of the centroid) */
         int ok = row_table_build(&tb, pg, xc, sqrt(R2) + rmax, tmax + rmax, n / 4, err);
@@ -473,7 +486,7 @@ int gf_panel_influence_wave_row(const gf_panel_green *pg, const gf_panel *panel,
         }
         if (one) {
             double complex g, dg[3] = {0, 0, 0};
-            double xi[3] = {c[0], c[1], fmin(c[2], 0.0)};
+            double xi[3] = {c[0], c[1], below_surface(c[2])};
             if (!tab || !row_table_lookup(tab, xi, &g, dg)) {
                 int rc = gf_green_eval(pg->green, xi, xc, GF_GREEN_WAVE, &g, dg);
                 if (rc) {
