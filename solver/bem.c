@@ -7,8 +7,11 @@
 #include <omp.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <stdint.h>
 #include <string.h>
+#include <sys/mman.h>
 #include <time.h>
+#include <unistd.h>
 
 #include "solver/progress.h"
 #include "solver/waves.h"
@@ -344,6 +347,27 @@ static double cpu_time(int clock)
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
+/* gf_malloc for the big arrays (system matrix, Rankine cache: hundreds of MB at 6000 unknowns),
+ * asking the kernel for transparent huge pages: the first touch of 4 kB pages (one fault per page,
+ * 140 000 for a 5978^2 complex matrix) cost about 1 s of the wave-part assembly of the tug 0.5 m,
+ * and the TLB misses of the row-by-row writes and of the factorisation fall with 2 MB pages.
+ * Advice only (it may be refused: THP off, or no madvise); the memory and the numbers are the same. */
+static void *alloc_big(size_t n, size_t size, gf_error *err)
+{
+    void *p = gf_malloc(n, size, err);
+#ifdef MADV_HUGEPAGE
+    size_t bytes = n * size;
+    long pg = sysconf(_SC_PAGESIZE);
+    if (p && pg > 0 && bytes >= ((size_t)8 << 20)) {
+        uintptr_t a = ((uintptr_t)p + (uintptr_t)pg - 1) / (uintptr_t)pg * (uintptr_t)pg;
+        uintptr_t e = ((uintptr_t)p + bytes) / (uintptr_t)pg * (uintptr_t)pg;
+        if (e > a)
+            (void)madvise((void *)a, (size_t)(e - a), MADV_HUGEPAGE);
+    }
+#endif
+    return p;
+}
+
 /* Record the first error of a parallel loop. */
 static void first_error(int *fail, gf_error *kerr, const gf_error *e, int i, int j, double omega)
 {
@@ -446,7 +470,7 @@ static int solve_job(problem *P, const job *J, workspace *ws, int inner_threads,
     size_t needA = (size_t)npar * NA * NA;
     if (ws->capA < needA) {
         free(ws->A);
-        ws->A = gf_malloc(needA, sizeof *ws->A, err);
+        ws->A = alloc_big(needA, sizeof *ws->A, err);
         ws->capA = ws->A ? needA : 0;
     }
     double complex *A = ws->A; /* [p][na][na] */
@@ -1122,8 +1146,8 @@ int gf_bem_solve(const gf_mesh *mesh, const gf_bem_options *opt, gf_bem_result *
     R->solver = gf_linear_method_name(gf_linear_choose(na, &opt->linear));
     P.ncache = ncache;
     for (int t = 0; t < ncache; t++) {
-        P.cache_S[t] = gf_malloc((size_t)P.nimg * (size_t)na * (size_t)na, sizeof(double), err);
-        P.cache_D[t] = gf_malloc((size_t)P.nimg * (size_t)na * (size_t)P.nw, sizeof(double), err);
+        P.cache_S[t] = alloc_big((size_t)P.nimg * (size_t)na * (size_t)na, sizeof(double), err);
+        P.cache_D[t] = alloc_big((size_t)P.nimg * (size_t)na * (size_t)P.nw, sizeof(double), err);
         if (!P.cache_S[t] || !P.cache_D[t]) {
             rc = err->code;
             goto fail;
