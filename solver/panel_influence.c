@@ -337,14 +337,26 @@ static int row_table_build(row_table *tb, const gf_panel_green *pg, const double
 
 /* G and grad_xi G of the source point xi (z clamped) from the table: 1, or 0 if xi is outside
  * it or too near the image point (then the caller evaluates directly). */
-static int row_table_lookup(row_table *tb, const double xi[3], double complex *G, double complex dG[3])
+/* The mapped coordinates of a source point: ur (the R node index, + 2 for the mirrored
+ * nodes), ut, and its horizontal offset (ex, ey) and distance R from the field point. */
+static inline void row_table_map(const row_table *tb, const double xi[3], double m[5])
+{
+    double ex = xi[0] - tb->xc[0], ey = xi[1] - tb->xc[1], R = sqrt(ex * ex + ey * ey);
+    double t = -below_surface(xi[2]);
+    m[0] = axis_map(&tb->ar, R) + 2.0;
+    m[1] = axis_map(&tb->at, t);
+    m[2] = ex;
+    m[3] = ey;
+    m[4] = R;
+}
+
+/* row_table_lookup from the mapped coordinates m of row_table_map */
+static int row_table_lookup_mapped(row_table *tb, const double m[5], double complex *G, double complex dG[3])
 {
     const int nr = tb->nr, nt = tb->nt;
     /* (plain comparisons instead of fmin/fmax: those are library calls at -O2, four per pair;
      * the arguments here are finite or the bounds test below rejects them) */
-    double ex = xi[0] - tb->xc[0], ey = xi[1] - tb->xc[1], R = sqrt(ex * ex + ey * ey);
-    double t = -below_surface(xi[2]);
-    double ur = axis_map(&tb->ar, R) + 2.0, ut = axis_map(&tb->at, t);
+    const double ur = m[0], ut = m[1], ex = m[2], ey = m[3], R = m[4];
     if (!(ur <= nr - 2) || !(ut <= nt - 1)) return 0;
     /* keep clear of the image point (mapped distance from the stencil) */
     double dr = ur - 4.0, dt = ut - tb->ts - 2.0;
@@ -388,6 +400,13 @@ static int row_table_lookup(row_table *tb, const double xi[3], double complex *G
     dG[2] = a2r + I * a2i;
     tb->lookups++;
     return 1;
+}
+
+static int row_table_lookup(row_table *tb, const double xi[3], double complex *G, double complex dG[3])
+{
+    double m[5];
+    row_table_map(tb, xi, m);
+    return row_table_lookup_mapped(tb, m, G, dG);
 }
 
 /* The quadrature's kernel with the table (S and D only; anything else goes to wave_kernel). */
@@ -448,69 +467,91 @@ int gf_panel_influence_wave_row(const gf_panel_green *pg, const gf_panel *panel,
         if (ok < 0) return err->code;
         if (ok) tab = &tb;
     }
-    for (int j = 0; j < n; j++) {
-        gf_panel_brief bj;
-        if (!brief) gf_panel_brief_init(panel + j, &bj);
-        const gf_panel_brief *p = brief ? brief + j : &bj;
-        const double *c = p->centroid;
-        double rad = p->radius;
-        int one = !(has_len && rad > 0.5 * L);
-        if (one) {
-            /* the terms in the order of centroid_rule_ok (panel_integrals.c), so that the
-             * decision is the same to the last bit */
-            double m2 = p->m2;
-            double e = has_len ? 0.5 * m2 / (L * L) : 0.0, qlog = 0.0, epole = 0.0;
-            double dx = sx - c[0], dy = sy - c[1], dz = sz - c[2];
-            double dist = sqrt(dx * dx + dy * dy + dz * dz);
-            if (has_log) {
-                if (!(dist >= 2.0 * rad)) one = 0;
-                else qlog = 0.5 * m2 * 1.0 / ((dist - rad) * (dist - rad)); /* the log term at weight 1 */
-            }
-            if (one && finite_depth) {
-                double pole = 2.0 * pg->depth - fabs(x[2]) - (fabs(c[2]) + rad);
-                if (!(pole > 1e-3 * pg->depth)) pole = 1e-3 * pg->depth;
-                if (!(pole >= 2.0 * rad)) one = 0;
-                else epole = 0.5 * m2 * 2.0 * pole / ((pole - rad) * (pole - rad) * (pole - rad));
-            }
-            if (one && !(e + qlog + epole <= tol)) {
-                /* the weight's upper bound 1 fails: the exact weight of gf_panel_influence_wave
-                 * (< 1 only for k0 d <= 1) */
-                one = 0;
-                double kd = has_kd ? pg->k0 * (dist + rad) : INFINITY;
-                if (has_log && kd <= 1.0) {
-                    double w = fmin(1.0, exp(kd) / (0.9 * M_PI * (1.0 - 0.25 * kd * kd)));
-                    if (!(w > 0.0)) w = 1.0;
-                    one = e + 0.5 * m2 * w / ((dist - rad) * (dist - rad)) + epole <= tol;
+    /* By blocks of columns: first the one-point decisions and the mapped table coordinates of
+     * the block (straight-line code whose square roots and logarithms overlap from one column
+     * to the next), then the table stencils and the other paths. The same operations per
+     * column as one pass, so the same numbers. */
+    enum { BLOCK = 64 };
+    for (int j0 = 0; j0 < n; j0 += BLOCK) {
+        const int j1 = j0 + BLOCK < n ? j0 + BLOCK : n;
+        unsigned char oneb[BLOCK];
+        double mapb[BLOCK][5];
+        for (int j = j0; j < j1; j++) {
+            gf_panel_brief bj;
+            if (!brief) gf_panel_brief_init(panel + j, &bj);
+            const gf_panel_brief *p = brief ? brief + j : &bj;
+            const double *c = p->centroid;
+            double rad = p->radius;
+            int one = !(has_len && rad > 0.5 * L);
+            if (one) {
+                /* the terms in the order of centroid_rule_ok (panel_integrals.c), so that the
+                 * decision is the same to the last bit */
+                double m2 = p->m2;
+                double e = has_len ? 0.5 * m2 / (L * L) : 0.0, qlog = 0.0, epole = 0.0;
+                double dx = sx - c[0], dy = sy - c[1], dz = sz - c[2];
+                double dist = sqrt(dx * dx + dy * dy + dz * dz);
+                if (has_log) {
+                    if (!(dist >= 2.0 * rad)) one = 0;
+                    else qlog = 0.5 * m2 * 1.0 / ((dist - rad) * (dist - rad)); /* the log term at weight 1 */
                 }
+                if (one && finite_depth) {
+                    double pole = 2.0 * pg->depth - fabs(x[2]) - (fabs(c[2]) + rad);
+                    if (!(pole > 1e-3 * pg->depth)) pole = 1e-3 * pg->depth;
+                    if (!(pole >= 2.0 * rad)) one = 0;
+                    else epole = 0.5 * m2 * 2.0 * pole / ((pole - rad) * (pole - rad) * (pole - rad));
+                }
+                if (one && !(e + qlog + epole <= tol)) {
+                    /* the weight's upper bound 1 fails: the exact weight of gf_panel_influence_wave
+                     * (< 1 only for k0 d <= 1) */
+                    one = 0;
+                    double kd = has_kd ? pg->k0 * (dist + rad) : INFINITY;
+                    if (has_log && kd <= 1.0) {
+                        double w = fmin(1.0, exp(kd) / (0.9 * M_PI * (1.0 - 0.25 * kd * kd)));
+                        if (!(w > 0.0)) w = 1.0;
+                        one = e + 0.5 * m2 * w / ((dist - rad) * (dist - rad)) + epole <= tol;
+                    }
+                }
+            }
+            oneb[j - j0] = (unsigned char)one;
+            if (one && tab) {
+                double xi[3] = {c[0], c[1], below_surface(c[2])};
+                row_table_map(tab, xi, mapb[j - j0]);
             }
         }
-        if (one) {
-            double complex g, dg[3] = {0, 0, 0};
-            double xi[3] = {c[0], c[1], below_surface(c[2])};
-            if (!tab || !row_table_lookup(tab, xi, &g, dg)) {
-                int rc = gf_green_eval(pg->green, xi, xc, GF_GREEN_WAVE, &g, dg);
+        for (int j = j0; j < j1; j++) {
+            gf_panel_brief bj;
+            if (!brief) gf_panel_brief_init(panel + j, &bj);
+            const gf_panel_brief *p = brief ? brief + j : &bj;
+            const double *c = p->centroid;
+            int one = oneb[j - j0];
+            if (one) {
+                double complex g, dg[3] = {0, 0, 0};
+                double xi[3] = {c[0], c[1], below_surface(c[2])};
+                if (!tab || !row_table_lookup_mapped(tab, mapb[j - j0], &g, dg)) {
+                    int rc = gf_green_eval(pg->green, xi, xc, GF_GREEN_WAVE, &g, dg);
+                    if (rc) {
+                        if (tab) row_table_free(tab);
+                        return GF_ERROR(err, rc,
+                                        "panel integrals: Green function failed at x (%g, %g, %g), xi (%g, %g, %g)",
+                                        xc[0], xc[1], xc[2], xi[0], xi[1], xi[2]);
+                    }
+                    calls++;
+                }
+                S[j] = p->area * g;
+                D[j] = p->area * (p->normal[0] * dg[0] + p->normal[1] * dg[1] + p->normal[2] * dg[2]);
+            } else {
+                gf_panel_influence_result r;
+                const int need = GF_PANEL_NEED_S | GF_PANEL_NEED_D;
+                int rc = tab ? influence_wave_with(pg, panel + j, x, need, table_kernel, tab, &r, err)
+                             : gf_panel_influence_wave(pg, panel + j, x, need, &r, err);
                 if (rc) {
                     if (tab) row_table_free(tab);
-                    return GF_ERROR(err, rc,
-                                    "panel integrals: Green function failed at x (%g, %g, %g), xi (%g, %g, %g)",
-                                    xc[0], xc[1], xc[2], xi[0], xi[1], xi[2]);
+                    return rc;
                 }
-                calls++;
+                if (!tab) calls += r.npoint;
+                S[j] = r.S;
+                D[j] = r.D;
             }
-            S[j] = p->area * g;
-            D[j] = p->area * (p->normal[0] * dg[0] + p->normal[1] * dg[1] + p->normal[2] * dg[2]);
-        } else {
-            gf_panel_influence_result r;
-            int rc = tab ? influence_wave_with(pg, panel + j, x, GF_PANEL_NEED_S | GF_PANEL_NEED_D, table_kernel, tab,
-                                               &r, err)
-                         : gf_panel_influence_wave(pg, panel + j, x, GF_PANEL_NEED_S | GF_PANEL_NEED_D, &r, err);
-            if (rc) {
-                if (tab) row_table_free(tab);
-                return rc;
-            }
-            if (!tab) calls += r.npoint;
-            S[j] = r.S;
-            D[j] = r.D;
         }
     }
     if (tab) {
