@@ -188,7 +188,10 @@ int gf_panel_influence_wave(const gf_panel_green *pg, const gf_panel *panel, con
  * the log part. Both are an order below the one-point rule's own tolerance (1e-3); measured on
  * meshes in tests/test_bem_fastpath.c. Columns whose stencil comes within ROW_TABLE_KEEP mapped
  * cells of the image point (only rows on or very near z = 0) are evaluated directly, and so is
- * the whole row when the table would need more than a quarter as many nodes as it serves. */
+ * the whole row when the table would need more than half as many nodes as it serves (a node is
+ * one Green-function call, like a direct evaluation, and a lookup costs a small fraction of one:
+ * the table pays while it has fewer nodes than about 0.8 of the row's columns; half leaves room
+ * for the columns that are not one-point pairs). */
 #define ROW_TABLE_HM 0.25   /* mapped step (relative spacing near the image point) */
 #define ROW_TABLE_DS 0.3    /* k0 times the largest spacing */
 #define ROW_TABLE_KEEP 6.0  /* mapped cells kept between a stencil and the image point */
@@ -450,7 +453,7 @@ int gf_panel_influence_wave_row(const gf_panel_green *pg, const gf_panel *panel,
     const double sx = x[0], sy = x[1], sz = -x[2]; /* the singular point: x reflected in z = 0 */
     const double xc[3] = {x[0], x[1], below_surface(x[2])};
     const int finite_depth = isfinite(pg->depth);
-    /* the row table, when it needs at most a quarter as many nodes as the row has panels */
+    /* the row table, when it needs at most half as many nodes as the row has panels */
     row_table tb, *tab = NULL;
     if (pg->row_table && has_kd && n >= 64) {
         double R2 = 0.0, tmax = 0.0, rmax = 0.0;
@@ -463,7 +466,7 @@ int gf_panel_influence_wave_row(const gf_panel_green *pg, const gf_panel *panel,
             rmax = rj > rmax ? rj : rmax;
         }
         /* (quadrature points lie within a panel radius of the centroid) */
-        int ok = row_table_build(&tb, pg, xc, sqrt(R2) + rmax, tmax + rmax, n / 4, err);
+        int ok = row_table_build(&tb, pg, xc, sqrt(R2) + rmax, tmax + rmax, n / 2, err);
         if (ok < 0) return err->code;
         if (ok) tab = &tb;
     }
