@@ -57,6 +57,13 @@ int gf_panel_green_init(gf_panel_green *pg, const gf_green *green, double depth,
  * G(x, xi) = G(xi, x), so grad_xi G(x, xi) is the field gradient of G(xi, x). In deep water
  * the wave part depends on x - xi only through the horizontal distance and on z + zeta, so
  * grad_xi = (-dG/dx, -dG/dy, +dG/dz) without a second evaluation. */
+/* min(z, 0) (the surface clamp of the source and field depths) as a comparison: fmin is a
+ * library call at -O2 (its NaN rules), and it is evaluated for every pair; NaN gives 0 as fmin */
+static inline double below_surface(double z)
+{
+    return z < 0.0 ? z : 0.0;
+}
+
 static int wave_kernel(void *user, const double x[3], const double xi[3], int need, double complex *G,
                        double complex dGx[3], double complex dGxi[3], gf_error *err)
 {
@@ -67,7 +74,7 @@ static int wave_kernel(void *user, const double x[3], const double xi[3], int ne
      * BEM rejects meshes with vertices above the free surface before it starts). The wave
      * part is defined for z <= 0 only: such points take their projection onto z = 0, an error
      * of the order of the flat-panel approximation itself. */
-    double xc[3] = {x[0], x[1], fmin(x[2], 0.0)}, xic[3] = {xi[0], xi[1], fmin(xi[2], 0.0)};
+    double xc[3] = {x[0], x[1], below_surface(x[2])}, xic[3] = {xi[0], xi[1], below_surface(xi[2])};
     x = xc;
     xi = xic;
     if (!(need & GF_PANEL_NEED_GRAD)) {
@@ -181,7 +188,10 @@ int gf_panel_influence_wave(const gf_panel_green *pg, const gf_panel *panel, con
  * the log part. Both are an order below the one-point rule's own tolerance (1e-3); measured on
  * meshes in tests/test_bem_fastpath.c. Columns whose stencil comes within ROW_TABLE_KEEP mapped
  * cells of the image point (only rows on or very near z = 0) are evaluated directly, and so is
- * the whole row when the table would need more than a quarter as many nodes as it serves. */
+ * the whole row when the table would need more than half as many nodes as it serves (a node is
+ * one Green-function call, like a direct evaluation, and a lookup costs a small fraction of one:
+ * the table pays while it has fewer nodes than about 0.8 of the row's columns; half leaves room
+ * for the columns that are not one-point pairs). */
 #define ROW_TABLE_HM 0.25   /* mapped step (relative spacing near the image point) */
 #define ROW_TABLE_DS 0.3    /* k0 times the largest spacing */
 #define ROW_TABLE_KEEP 6.0  /* mapped cells kept between a stencil and the image point */
@@ -330,19 +340,36 @@ static int row_table_build(row_table *tb, const gf_panel_green *pg, const double
 
 /* G and grad_xi G of the source point xi (z clamped) from the table: 1, or 0 if xi is outside
  * it or too near the image point (then the caller evaluates directly). */
-static int row_table_lookup(row_table *tb, const double xi[3], double complex *G, double complex dG[3])
+/* The mapped coordinates of a source point: ur (the R node index, + 2 for the mirrored
+ * nodes), ut, and its horizontal offset (ex, ey) and distance R from the field point. */
+static inline void row_table_map(const row_table *tb, const double xi[3], double m[5])
+{
+    double ex = xi[0] - tb->xc[0], ey = xi[1] - tb->xc[1], R = sqrt(ex * ex + ey * ey);
+    double t = -below_surface(xi[2]);
+    m[0] = axis_map(&tb->ar, R) + 2.0;
+    m[1] = axis_map(&tb->at, t);
+    m[2] = ex;
+    m[3] = ey;
+    m[4] = R;
+}
+
+/* row_table_lookup from the mapped coordinates m of row_table_map */
+static int row_table_lookup_mapped(row_table *tb, const double m[5], double complex *G, double complex dG[3])
 {
     const int nr = tb->nr, nt = tb->nt;
-    double ex = xi[0] - tb->xc[0], ey = xi[1] - tb->xc[1], R = sqrt(ex * ex + ey * ey), t = -fmin(xi[2], 0.0);
-    double ur = axis_map(&tb->ar, R) + 2.0, ut = axis_map(&tb->at, t);
+    /* (plain comparisons instead of fmin/fmax: those are library calls at -O2, four per pair;
+     * the arguments here are finite or the bounds test below rejects them) */
+    const double ur = m[0], ut = m[1], ex = m[2], ey = m[3], R = m[4];
     if (!(ur <= nr - 2) || !(ut <= nt - 1)) return 0;
-    int kr = (int)floor(ur) - 1, kt = (int)floor(ut) - 1;
+    /* keep clear of the image point (mapped distance from the stencil) */
+    double dr = ur - 4.0, dt = ut - tb->ts - 2.0;
+    dr = dr > 0.0 ? dr : 0.0;
+    dt = dt > 0.0 ? dt : 0.0;
+    if (dr * dr + dt * dt < ROW_TABLE_KEEP * ROW_TABLE_KEEP) return 0;
+    int kr = (int)ur - 1, kt = (int)ut - 1; /* (ur, ut >= 0: truncation is floor) */
     if (kr > nr - 4) kr = nr - 4;
     if (kt < 0) kt = 0;
     if (kt > nt - 4) kt = nt - 4;
-    /* keep clear of the image point (mapped distance from the stencil) */
-    double dr = fmax(ur - 2.0 - 2.0, 0.0), dt = fmax(ut - tb->ts - 2.0, 0.0);
-    if (dr * dr + dt * dt < ROW_TABLE_KEEP * ROW_TABLE_KEEP) return 0;
     if (tb->nbad) { /* (only rows on z = 0, whose image point is a node) */
         for (int b = 0; b < 4; b++)
             for (int m = 0; m < 4; m++)
@@ -378,13 +405,20 @@ static int row_table_lookup(row_table *tb, const double xi[3], double complex *G
     return 1;
 }
 
+static int row_table_lookup(row_table *tb, const double xi[3], double complex *G, double complex dG[3])
+{
+    double m[5];
+    row_table_map(tb, xi, m);
+    return row_table_lookup_mapped(tb, m, G, dG);
+}
+
 /* The quadrature's kernel with the table (S and D only; anything else goes to wave_kernel). */
 static int table_kernel(void *user, const double x[3], const double xi[3], int need, double complex *G,
                         double complex dGx[3], double complex dGxi[3], gf_error *err)
 {
     row_table *tb = user;
     if (!(need & GF_PANEL_NEED_GRAD)) {
-        double xic[3] = {xi[0], xi[1], fmin(xi[2], 0.0)};
+        double xic[3] = {xi[0], xi[1], below_surface(xi[2])};
         if (row_table_lookup(tb, xic, G, dGxi)) return GF_OK;
     }
     tb->calls++;
@@ -417,87 +451,110 @@ int gf_panel_influence_wave_row(const gf_panel_green *pg, const gf_panel *panel,
     const double L = pg->length, tol = pg->tol;
     const int has_len = isfinite(L) && L > 0.0;
     const double sx = x[0], sy = x[1], sz = -x[2]; /* the singular point: x reflected in z = 0 */
-    const double xc[3] = {x[0], x[1], fmin(x[2], 0.0)};
+    const double xc[3] = {x[0], x[1], below_surface(x[2])};
     const int finite_depth = isfinite(pg->depth);
-    /* the row table, when it needs at most a quarter as many nodes as the row has panels */
+    /* the row table, when it needs at most half as many nodes as the row has panels */
     row_table tb, *tab = NULL;
     if (pg->row_table && has_kd && n >= 64) {
         double R2 = 0.0, tmax = 0.0, rmax = 0.0;
         for (int j = 0; j < n; j++) {
             const double *c = brief ? brief[j].centroid : panel[j].centroid;
             double ex = c[0] - xc[0], ey = c[1] - xc[1];
-            R2 = fmax(R2, ex * ex + ey * ey);
-            tmax = fmax(tmax, -fmin(c[2], 0.0));
-            rmax = fmax(rmax, brief ? brief[j].radius : panel[j].radius);
+            double r2 = ex * ex + ey * ey, tj = -below_surface(c[2]), rj = brief ? brief[j].radius : panel[j].radius;
+            R2 = r2 > R2 ? r2 : R2;
+            tmax = tj > tmax ? tj : tmax;
+            rmax = rj > rmax ? rj : rmax;
         }
         /* (quadrature points lie within a panel radius of the centroid) */
-        int ok = row_table_build(&tb, pg, xc, sqrt(R2) + rmax, tmax + rmax, n / 4, err);
+        int ok = row_table_build(&tb, pg, xc, sqrt(R2) + rmax, tmax + rmax, n / 2, err);
         if (ok < 0) return err->code;
         if (ok) tab = &tb;
     }
-    for (int j = 0; j < n; j++) {
-        gf_panel_brief bj;
-        if (!brief) gf_panel_brief_init(panel + j, &bj);
-        const gf_panel_brief *p = brief ? brief + j : &bj;
-        const double *c = p->centroid;
-        double rad = p->radius;
-        int one = !(has_len && rad > 0.5 * L);
-        if (one) {
-            /* the terms in the order of centroid_rule_ok (panel_integrals.c), so that the
-             * decision is the same to the last bit */
-            double m2 = p->m2;
-            double e = has_len ? 0.5 * m2 / (L * L) : 0.0, qlog = 0.0, epole = 0.0;
-            double dx = sx - c[0], dy = sy - c[1], dz = sz - c[2];
-            double dist = sqrt(dx * dx + dy * dy + dz * dz);
-            if (has_log) {
-                if (!(dist >= 2.0 * rad)) one = 0;
-                else qlog = 0.5 * m2 * 1.0 / ((dist - rad) * (dist - rad)); /* the log term at weight 1 */
-            }
-            if (one && finite_depth) {
-                double pole = 2.0 * pg->depth - fabs(x[2]) - (fabs(c[2]) + rad);
-                if (!(pole > 1e-3 * pg->depth)) pole = 1e-3 * pg->depth;
-                if (!(pole >= 2.0 * rad)) one = 0;
-                else epole = 0.5 * m2 * 2.0 * pole / ((pole - rad) * (pole - rad) * (pole - rad));
-            }
-            if (one && !(e + qlog + epole <= tol)) {
-                /* the weight's upper bound 1 fails: the exact weight of gf_panel_influence_wave
-                 * (< 1 only for k0 d <= 1) */
-                one = 0;
-                double kd = has_kd ? pg->k0 * (dist + rad) : INFINITY;
-                if (has_log && kd <= 1.0) {
-                    double w = fmin(1.0, exp(kd) / (0.9 * M_PI * (1.0 - 0.25 * kd * kd)));
-                    if (!(w > 0.0)) w = 1.0;
-                    one = e + 0.5 * m2 * w / ((dist - rad) * (dist - rad)) + epole <= tol;
+    /* By blocks of columns: first the one-point decisions and the mapped table coordinates of
+     * the block (straight-line code whose square roots and logarithms overlap from one column
+     * to the next), then the table stencils and the other paths. The same operations per
+     * column as one pass, so the same numbers. */
+    enum { BLOCK = 64 };
+    for (int j0 = 0; j0 < n; j0 += BLOCK) {
+        const int j1 = j0 + BLOCK < n ? j0 + BLOCK : n;
+        unsigned char oneb[BLOCK];
+        double mapb[BLOCK][5];
+        for (int j = j0; j < j1; j++) {
+            gf_panel_brief bj;
+            if (!brief) gf_panel_brief_init(panel + j, &bj);
+            const gf_panel_brief *p = brief ? brief + j : &bj;
+            const double *c = p->centroid;
+            double rad = p->radius;
+            int one = !(has_len && rad > 0.5 * L);
+            if (one) {
+                /* the terms in the order of centroid_rule_ok (panel_integrals.c), so that the
+                 * decision is the same to the last bit */
+                double m2 = p->m2;
+                double e = has_len ? 0.5 * m2 / (L * L) : 0.0, qlog = 0.0, epole = 0.0;
+                double dx = sx - c[0], dy = sy - c[1], dz = sz - c[2];
+                double dist = sqrt(dx * dx + dy * dy + dz * dz);
+                if (has_log) {
+                    if (!(dist >= 2.0 * rad)) one = 0;
+                    else qlog = 0.5 * m2 * 1.0 / ((dist - rad) * (dist - rad)); /* the log term at weight 1 */
                 }
+                if (one && finite_depth) {
+                    double pole = 2.0 * pg->depth - fabs(x[2]) - (fabs(c[2]) + rad);
+                    if (!(pole > 1e-3 * pg->depth)) pole = 1e-3 * pg->depth;
+                    if (!(pole >= 2.0 * rad)) one = 0;
+                    else epole = 0.5 * m2 * 2.0 * pole / ((pole - rad) * (pole - rad) * (pole - rad));
+                }
+                if (one && !(e + qlog + epole <= tol)) {
+                    /* the weight's upper bound 1 fails: the exact weight of gf_panel_influence_wave
+                     * (< 1 only for k0 d <= 1) */
+                    one = 0;
+                    double kd = has_kd ? pg->k0 * (dist + rad) : INFINITY;
+                    if (has_log && kd <= 1.0) {
+                        double w = fmin(1.0, exp(kd) / (0.9 * M_PI * (1.0 - 0.25 * kd * kd)));
+                        if (!(w > 0.0)) w = 1.0;
+                        one = e + 0.5 * m2 * w / ((dist - rad) * (dist - rad)) + epole <= tol;
+                    }
+                }
+            }
+            oneb[j - j0] = (unsigned char)one;
+            if (one && tab) {
+                double xi[3] = {c[0], c[1], below_surface(c[2])};
+                row_table_map(tab, xi, mapb[j - j0]);
             }
         }
-        if (one) {
-            double complex g, dg[3] = {0, 0, 0};
-            double xi[3] = {c[0], c[1], fmin(c[2], 0.0)};
-            if (!tab || !row_table_lookup(tab, xi, &g, dg)) {
-                int rc = gf_green_eval(pg->green, xi, xc, GF_GREEN_WAVE, &g, dg);
+        for (int j = j0; j < j1; j++) {
+            gf_panel_brief bj;
+            if (!brief) gf_panel_brief_init(panel + j, &bj);
+            const gf_panel_brief *p = brief ? brief + j : &bj;
+            const double *c = p->centroid;
+            int one = oneb[j - j0];
+            if (one) {
+                double complex g, dg[3] = {0, 0, 0};
+                double xi[3] = {c[0], c[1], below_surface(c[2])};
+                if (!tab || !row_table_lookup_mapped(tab, mapb[j - j0], &g, dg)) {
+                    int rc = gf_green_eval(pg->green, xi, xc, GF_GREEN_WAVE, &g, dg);
+                    if (rc) {
+                        if (tab) row_table_free(tab);
+                        return GF_ERROR(err, rc,
+                                        "panel integrals: Green function failed at x (%g, %g, %g), xi (%g, %g, %g)",
+                                        xc[0], xc[1], xc[2], xi[0], xi[1], xi[2]);
+                    }
+                    calls++;
+                }
+                S[j] = p->area * g;
+                D[j] = p->area * (p->normal[0] * dg[0] + p->normal[1] * dg[1] + p->normal[2] * dg[2]);
+            } else {
+                gf_panel_influence_result r;
+                const int need = GF_PANEL_NEED_S | GF_PANEL_NEED_D;
+                int rc = tab ? influence_wave_with(pg, panel + j, x, need, table_kernel, tab, &r, err)
+                             : gf_panel_influence_wave(pg, panel + j, x, need, &r, err);
                 if (rc) {
                     if (tab) row_table_free(tab);
-                    return GF_ERROR(err, rc,
-                                    "panel integrals: Green function failed at x (%g, %g, %g), xi (%g, %g, %g)",
-                                    xc[0], xc[1], xc[2], xi[0], xi[1], xi[2]);
+                    return rc;
                 }
-                calls++;
+                if (!tab) calls += r.npoint;
+                S[j] = r.S;
+                D[j] = r.D;
             }
-            S[j] = p->area * g;
-            D[j] = p->area * (p->normal[0] * dg[0] + p->normal[1] * dg[1] + p->normal[2] * dg[2]);
-        } else {
-            gf_panel_influence_result r;
-            int rc = tab ? influence_wave_with(pg, panel + j, x, GF_PANEL_NEED_S | GF_PANEL_NEED_D, table_kernel, tab,
-                                               &r, err)
-                         : gf_panel_influence_wave(pg, panel + j, x, GF_PANEL_NEED_S | GF_PANEL_NEED_D, &r, err);
-            if (rc) {
-                if (tab) row_table_free(tab);
-                return rc;
-            }
-            if (!tab) calls += r.npoint;
-            S[j] = r.S;
-            D[j] = r.D;
         }
     }
     if (tab) {
