@@ -429,6 +429,23 @@ static inline void images_add(const limit_image *im, int n, double R, double y, 
     }
 }
 
+/* Take the images of limit_images(g, which) out of the node values of a one-component table t
+ * (S for which = 0, F for 1), so that it holds the smoother remainder. */
+static void images_remove(const gf_green *g, int which, gf_green_table *t)
+{
+    limit_image im[2];
+    const int ni = limit_images(g, which, im), nx = t->gx.n, ny = t->gy.n;
+    for (int a = 0; a < nx && ni; a++)
+        for (int b = 0; b < ny; b++) {
+            double *v = t->v + ((size_t)a * ny + b) * 4, f = 0, fR = 0, fy = 0, fRy = 0;
+            images_add(im, ni, t->gx.x[a], t->gy.x[b], &f, &fR, &fy, &fRy);
+            v[0] -= f;
+            v[1] -= fR;
+            v[2] -= fy;
+            v[3] -= fRy;
+        }
+}
+
 /* S(R, t) and F(R, s) at the table nodes from the k rule, as matrix products over the nodes:
  * value J0(kR), R-derivative -k J1(kR); s-derivatives from the s-derivatives of the integrands. */
 static int fill_k_tables(gf_green *g, gf_error *err)
@@ -555,27 +572,8 @@ static int fill_k_tables(gf_green *g, gf_error *err)
     free(C1);
     free(C2);
     /* K = 0, inf: the nearest images out of the nodes (see limit_images) */
-    limit_image im[2];
-    int ni = limit_images(g, 0, im);
-    for (int a = 0; a < nr && ni; a++)
-        for (int b = 0; b < nt; b++) {
-            double *v = tS->v + ((size_t)a * nt + b) * 4, f = 0, fR = 0, fy = 0, fRy = 0;
-            images_add(im, ni, tS->gx.x[a], tS->gy.x[b], &f, &fR, &fy, &fRy);
-            v[0] -= f;
-            v[1] -= fR;
-            v[2] -= fy;
-            v[3] -= fRy;
-        }
-    ni = limit_images(g, 1, im);
-    for (int a = 0; a < nr && ni; a++)
-        for (int b = 0; b < ns; b++) {
-            double *v = tF->v + ((size_t)a * ns + b) * 4, f = 0, fR = 0, fy = 0, fRy = 0;
-            images_add(im, ni, tF->gx.x[a], tF->gy.x[b], &f, &fR, &fy, &fRy);
-            v[0] -= f;
-            v[1] -= fR;
-            v[2] -= fy;
-            v[3] -= fRy;
-        }
+    images_remove(g, 0, tS);
+    images_remove(g, 1, tF);
     return GF_OK;
 }
 
