@@ -139,6 +139,15 @@ static int azimuth_divisions(double radius, double size)
     return 4 * divisions(0.5 * M_PI * radius, size, 2);
 }
 
+/* The panel's vertices in the opposite order (0, nv-1, ..., 1): the same panel, normal reversed. */
+static void reverse_vertices(double p[4][3], int nv)
+{
+    double q[4][3];
+    for (int i = 0; i < nv; i++)
+        memcpy(q[i], p[(nv - i) % nv], sizeof q[i]);
+    memcpy(p, q, sizeof(double) * 3 * (size_t)nv);
+}
+
 /* Annulus rin <= r <= rout at height z in polar panels (centre triangles when rin = 0,
  * quads elsewhere); normal +z if up, else -z. */
 static void add_annulus(builder *b, double rin, double rout, double z, int nphi, int nr, int up, int part)
@@ -159,12 +168,8 @@ static void add_annulus(builder *b, double rin, double rout, double z, int nphi,
                 p[2][0] = r1 * snap_cos(a1), p[2][1] = r1 * snap_sin(a1);
                 nv = 3;
             }
-            if (!up) { /* reverse the order */
-                double q[4][3];
-                for (int i = 0; i < nv; i++)
-                    memcpy(q[i], p[(nv - i) % nv], sizeof q[i]);
-                memcpy(p, q, sizeof q);
-            }
+            if (!up)
+                reverse_vertices(p, nv);
             add_panel(b, nv, (const double(*)[3])p, part);
         }
     }
@@ -186,12 +191,8 @@ static void add_wall(builder *b, double R, double z0, double z1, int nphi, int n
                               {R * snap_cos(a1), R * snap_sin(a1), za},
                               {R * snap_cos(a1), R * snap_sin(a1), zb},
                               {R * snap_cos(a0), R * snap_sin(a0), zb}};
-            if (!outward) { /* (0, 3, 2, 1): the same quad seen from the axis */
-                double q[4][3];
-                for (int i = 0; i < 4; i++)
-                    memcpy(q[i], p[(4 - i) % 4], sizeof q[i]);
-                memcpy(p, q, sizeof q);
-            }
+            if (!outward) /* (0, 3, 2, 1): the same quad seen from the axis */
+                reverse_vertices(p, 4);
             add_panel(b, 4, (const double(*)[3])p, part);
         }
     }
