@@ -30,6 +30,16 @@ int gf_cad_check(int ierr, const char *what, gf_error *err)
     return rc;
 }
 
+void gf_cad_free_map(int **map, size_t *map_n, size_t map_nn)
+{
+    for (size_t j = 0; j < map_nn; j++)
+        gmshFree(map[j]);
+    if (map)
+        gmshFree(map);
+    if (map_n)
+        gmshFree(map_n);
+}
+
 int gf_cad_session_begin(gf_cad_session *session, gf_error *err)
 {
     session->omp_threads = omp_get_max_threads();
@@ -374,12 +384,7 @@ int gf_cad_mesh_solids(const int *volume, int nvolume, const gf_cad_request *req
         int *res = NULL, **map = NULL;
         size_t nres = 0, *map_n = NULL, map_nn = 0;
         gmshModelOccCut(obj, 2, tool, 2, &res, &nres, &map, &map_n, &map_nn, -1, 1, 0, &ierr);
-        for (size_t j = 0; j < map_nn; j++)
-            gmshFree(map[j]);
-        if (map)
-            gmshFree(map);
-        if (map_n)
-            gmshFree(map_n);
+        gf_cad_free_map(map, map_n, map_nn);
         rc = gf_cad_check(ierr, "cutting at the waterplane", err);
         for (size_t j = 0; j + 1 < nres && rc == GF_OK; j += 2) {
             if (res[j] != 3)
@@ -408,12 +413,7 @@ int gf_cad_mesh_solids(const int *volume, int nvolume, const gf_cad_request *req
         int *res = NULL, **map = NULL;
         size_t nres = 0, *map_n = NULL, map_nn = 0;
         gmshModelOccFuse(cur, 2, cur + 2, ncur - 2, &res, &nres, &map, &map_n, &map_nn, -1, 1, 1, &ierr);
-        for (size_t j = 0; j < map_nn; j++)
-            gmshFree(map[j]);
-        if (map)
-            gmshFree(map);
-        if (map_n)
-            gmshFree(map_n);
+        gf_cad_free_map(map, map_n, map_nn);
         gfree_dimtags(res);
         rc = gf_cad_check(ierr, "fusing the solids", err);
     }

@@ -12,6 +12,8 @@
 #ifndef GF_CAD_H
 #define GF_CAD_H
 
+#include <stddef.h>
+
 #include "mesh/mesh.h"
 #include "solver/status.h"
 
@@ -44,6 +46,9 @@ typedef struct gf_cad_request {
 
 /* GF_OK if ierr == 0, else GF_ELIB with Gmsh's last error message and `what` it was doing. */
 int gf_cad_check(int ierr, const char *what, gf_error *err);
+/* Free the per-object maps (outDimTagsMap: map_nn arrays, their sizes map_n) that Gmsh's OCC
+ * boolean operations return. */
+void gf_cad_free_map(int **map, size_t *map_n, size_t map_nn);
 
 /* A Gmsh session. Gmsh sets the process's OpenMP thread count to its own General.NumThreads
  * (1) when it initialises; the session puts the caller's count back when it ends, so that

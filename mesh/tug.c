@@ -271,12 +271,7 @@ static int keep_port_half(builder *b, int tag)
             vol = out[i + 1];
     if (out)
         gmshFree(out);
-    for (size_t i = 0; i < map_nn; i++)
-        gmshFree(map[i]);
-    if (map)
-        gmshFree(map);
-    if (map_n)
-        gmshFree(map_n);
+    gf_cad_free_map(map, map_n, map_nn);
     if (vol < 0 && !b->ierr)
         b->ierr = 1;
     return vol;
@@ -758,12 +753,7 @@ int gf_tug_write_brep(const gf_tug_geometry *g, const char *path, gf_error *err)
         free(tool);
         if (res)
             gmshFree(res);
-        for (size_t i = 0; i < map_nn; i++)
-            gmshFree(map[i]);
-        if (map)
-            gmshFree(map);
-        if (map_n)
-            gmshFree(map_n);
+        gf_cad_free_map(map, map_n, map_nn);
     }
     if (rc == GF_OK) {
         gmshModelOccSynchronize(&ierr);
