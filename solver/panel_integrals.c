@@ -553,6 +553,22 @@ static int gauss_count(double size_over_length, double size_over_dist, double si
     return 0;
 }
 
+/* The ratios gauss_count takes, for a (sub-)panel of radius rad about its centre c: rad over the
+ * kernel's length scale, over the distance to the rule's singular point, over the distance to
+ * the nearest complex pole (0 where the rule has none; INFINITY at the singular point). */
+static void size_ratios(const gf_panel_quadrature_rule *rule, double rad, const double c[3], double *over_len,
+                        double *over_dist, double *over_pole)
+{
+    *over_len = isfinite(rule->length) && rule->length > 0.0 ? rad / rule->length : 0.0;
+    *over_dist = 0.0;
+    if (rule->has_singular) {
+        double ds[3] = {rule->singular[0] - c[0], rule->singular[1] - c[1], rule->singular[2] - c[2]};
+        double dist = norm3(ds);
+        *over_dist = dist > 0.0 ? rad / dist : INFINITY;
+    }
+    *over_pole = rule->pole_distance > 0.0 && isfinite(rule->pole_distance) ? rad / rule->pole_distance : 0.0;
+}
+
 /* The one-point rule at the panel's AREA centroid c with weight = area (not the map centre
  * of gauss1, which differs from c on a trapezoid): it integrates every linear function exactly
  * on any flat polygon, so by Taylor's theorem with the Lagrange remainder its error is
@@ -802,14 +818,8 @@ static int quad_rec(quad_ctx *q, double u0, double u1, double v0, double v1, int
     }
     /* (sub-panels keep the radius-based bound in both directions: fu = fv = 1) */
     double fu = 1.0, fv = 1.0;
-    double over_len = isfinite(rule->length) && rule->length > 0.0 ? rad / rule->length : 0.0;
-    double over_dist = 0.0;
-    if (rule->has_singular) {
-        double ds[3] = {rule->singular[0] - c[0], rule->singular[1] - c[1], rule->singular[2] - c[2]};
-        double dist = norm3(ds);
-        over_dist = dist > 0.0 ? rad / dist : INFINITY;
-    }
-    double over_pole = rule->pole_distance > 0.0 && isfinite(rule->pole_distance) ? rad / rule->pole_distance : 0.0;
+    double over_len, over_dist, over_pole;
+    size_ratios(rule, rad, c, &over_len, &over_dist, &over_pole);
     int n = gauss_count(over_len, over_dist, over_pole, fu, fv, 0.0, 0.0, rule->tol);
     /* Too close to the singular point for Gauss, but small against the kernel's length:
      * Duffy's rule about the singular point (on the whole panel in its own plane, else on the
@@ -903,15 +913,8 @@ int gf_panel_quadrature(const gf_panel *panel, const double x[3], gf_panel_kerne
             fv = h_v / rad;
         }
         map_jacobian_slopes(L, &ju, &jv);
-        double over_len = isfinite(rule->length) && rule->length > 0.0 ? rad / rule->length : 0.0;
-        double over_dist = 0.0;
-        if (rule->has_singular) {
-            double ds[3] = {rule->singular[0] - c[0], rule->singular[1] - c[1], rule->singular[2] - c[2]};
-            double dist = norm3(ds);
-            over_dist = dist > 0.0 ? rad / dist : INFINITY;
-        }
-        double over_pole =
-            rule->pole_distance > 0.0 && isfinite(rule->pole_distance) ? rad / rule->pole_distance : 0.0;
+        double over_len, over_dist, over_pole;
+        size_ratios(rule, rad, c, &over_len, &over_dist, &over_pole);
         /* (only for panels within half a length scale: beyond, the derivative bound's growth
          * across the panel, e^(h/L), is not in the estimate and quad_rec subdivides) */
         int n = over_len * fmax(fu, fv) <= 0.5 ? gauss_count(over_len, over_dist, over_pole, fu, fv, ju, jv, rule->tol)
