@@ -17,6 +17,7 @@
 #include "solver/bem.h"
 #include "solver/linear_solver.h"
 #include "solver/progress.h"
+#include "tests/support/test_support.h"
 
 extern void zgetrf_(const int *m, const int *n, double complex *a, const int *lda, int *ipiv, int *info);
 
@@ -86,16 +87,6 @@ static void bench_hulme(void)
     gf_mesh_free(&m);
 }
 
-static double max_rel(const double *a, const double *b, int n)
-{
-    double d = 0, s = 0;
-    for (int k = 0; k < n; k++) {
-        d = fmax(d, fabs(a[k] - b[k]));
-        s = fmax(s, fabs(b[k]));
-    }
-    return d / s;
-}
-
 static void bench_symmetry_and_solvers(void)
 {
     printf("-- 2./3. hemisphere size 0.15 a, ka = 1 and 2.5: quarter vs full mesh, LU vs GMRES\n");
@@ -108,14 +99,14 @@ static void bench_symmetry_and_solvers(void)
     gf_bem_result *rq = solve(q, 2, w, GF_LINEAR_LU, 0), *rf = solve(full, 2, w, GF_LINEAR_LU, 0);
     gf_bem_result *rg = solve(full, 2, w, GF_LINEAR_GMRES, 0);
     if (rq && rf && rg) {
-        double dA = max_rel(rq->hydro->added_mass, rf->hydro->added_mass, 72);
-        double dB = max_rel(rq->hydro->damping, rf->hydro->damping, 72);
+        double dA = gf_max_rel_diff(rq->hydro->added_mass, rf->hydro->added_mass, 72);
+        double dB = gf_max_rel_diff(rq->hydro->damping, rf->hydro->damping, 72);
         printf("  quarter: %d unknowns x %d blocks, %.2f s;  full: %d unknowns, %.2f s;  speed-up %.1fx\n",
                rq->nunknown, rq->nblock, rq->time_total, rf->nunknown, rf->time_total, rf->time_total / rq->time_total);
         printf("  quarter vs full: max |dA| / max|A| = %.2e, max |dB| / max|B| = %.2e\n", dA, dB);
         printf("  GMRES vs LU (full mesh): dA %.2e, dB %.2e; GMRES %d iterations, solve %.2f s vs LU %.2f s\n",
-               max_rel(rg->hydro->added_mass, rf->hydro->added_mass, 72),
-               max_rel(rg->hydro->damping, rf->hydro->damping, 72), rg->gmres_iterations, rg->time_solve,
+               gf_max_rel_diff(rg->hydro->added_mass, rf->hydro->added_mass, 72),
+               gf_max_rel_diff(rg->hydro->damping, rf->hydro->damping, 72), rg->gmres_iterations, rg->time_solve,
                rf->time_solve);
     }
     gf_bem_result_free(&rq);

@@ -29,6 +29,7 @@
 #include "solver/bem.h"
 #include "solver/linear_solver.h"
 #include "solver/progress.h"
+#include "tests/support/test_support.h"
 
 #if defined(__has_include)
 #if __has_include("mesh/tug.h")
@@ -138,16 +139,6 @@ static gf_mesh *tug(double size)
 }
 #endif
 
-static double max_rel(const double *a, const double *b, int n)
-{
-    double d = 0, s = 0;
-    for (int k = 0; k < n; k++) {
-        d = fmax(d, fabs(a[k] - b[k]));
-        s = fmax(s, fabs(b[k]));
-    }
-    return d / s;
-}
-
 /* A and B of the LU run of part 1, to compare the GMRES run with when it is on the same mesh */
 static double lu_size = 0, lu_A[36], lu_B[36];
 
@@ -190,7 +181,7 @@ static void bench_tug_gmres(double size)
         report("tug", r);
         if (lu_size == size)
             printf("  GMRES vs LU on the same mesh: max |dA| / max|A| = %.2e, max |dB| / max|B| = %.2e (target 1e-6)\n",
-                   max_rel(r->hydro->added_mass, lu_A, 36), max_rel(r->hydro->damping, lu_B, 36));
+                   gf_max_rel_diff(r->hydro->added_mass, lu_A, 36), gf_max_rel_diff(r->hydro->damping, lu_B, 36));
         gf_bem_result_free(&r);
     }
     gf_mesh_free(&m);
@@ -219,8 +210,8 @@ static void bench_symmetry(double size)
                "Rankine part: %.2fx\n",
                per_freq(rw) / per_freq(rh), (rw->cpu_assembly + rw->cpu_solve) / (rh->cpu_assembly + rh->cpu_solve));
         printf("  half vs whole: max |dA| / max|A| = %.2e, max |dB| / max|B| = %.2e (target 1e-6)\n",
-               max_rel(rh->hydro->added_mass, rw->hydro->added_mass, 36),
-               max_rel(rh->hydro->damping, rw->hydro->damping, 36));
+               gf_max_rel_diff(rh->hydro->added_mass, rw->hydro->added_mass, 36),
+               gf_max_rel_diff(rh->hydro->damping, rw->hydro->damping, 36));
     }
     gf_bem_result_free(&rh);
     gf_bem_result_free(&rw);

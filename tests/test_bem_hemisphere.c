@@ -150,16 +150,6 @@ static gf_bem_result *solve_small(const gf_mesh *m, double depth, int cache, int
     return r;
 }
 
-static double max_diff(const double *a, const double *b, int n)
-{
-    double d = 0, s = 0;
-    for (int k = 0; k < n; k++) {
-        d = fmax(d, fabs(a[k] - b[k]));
-        s = fmax(s, fabs(b[k]));
-    }
-    return d / s;
-}
-
 /* The Rankine integrals computed once per mesh and reused (the default) against the same
  * problem recomputing them at every frequency: the same numbers up to round-off, in finite
  * depth (1/r + 1/r2 and 1/r1 groups) and deep water, with the lid and the limits (whose
@@ -181,10 +171,10 @@ static void test_rankine_cache(void **state)
             gf_bem_result *b = solve_small(m, depths[id], -1, GF_BEM_LID_MESH);
             assert_int_equal(a->rankine_cached, 1);
             assert_int_equal(b->rankine_cached, 0);
-            double dA = max_diff(a->hydro->added_mass, b->hydro->added_mass, 72);
-            double dB = max_diff(a->hydro->damping, b->hydro->damping, 72);
-            double d0 = max_diff(a->hydro->added_mass_zero, b->hydro->added_mass_zero, 36);
-            double di = max_diff(a->hydro->added_mass_inf, b->hydro->added_mass_inf, 36);
+            double dA = gf_max_rel_diff(a->hydro->added_mass, b->hydro->added_mass, 72);
+            double dB = gf_max_rel_diff(a->hydro->damping, b->hydro->damping, 72);
+            double d0 = gf_max_rel_diff(a->hydro->added_mass_zero, b->hydro->added_mass_zero, 36);
+            double di = gf_max_rel_diff(a->hydro->added_mass_inf, b->hydro->added_mass_inf, 36);
             double dX = 0, sX = 0;
             for (int k = 0; k < 12; k++) {
                 dX = fmax(dX, cabs(a->hydro->excitation[k] - b->hydro->excitation[k]));

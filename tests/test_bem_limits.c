@@ -243,16 +243,6 @@ static void test_hemisphere_heave_limits(void **state)
     gf_mesh_free(&m);
 }
 
-static double max_rel_diff(const double *a, const double *b, int n)
-{
-    double d = 0, s = 0;
-    for (int k = 0; k < n; k++) {
-        d = fmax(d, fabs(a[k] - b[k]));
-        s = fmax(s, fabs(b[k]));
-    }
-    return d / s;
-}
-
 /* A half and a quarter hemisphere give the full mesh's coefficients; an off-centre
  * reference point makes every coupling non-zero so all 36 are compared. */
 static void test_symmetry_blocks_equal_full(void **state)
@@ -265,16 +255,16 @@ static void test_symmetry_blocks_equal_full(void **state)
     assert_int_equal(rf->nblock, 1);
     assert_int_equal(rh->nblock, 2);
     assert_int_equal(rh->nunknown, full->npanel / 2);
-    double d1 = max_rel_diff(rh->hydro->added_mass_zero, rf->hydro->added_mass_zero, 36);
-    double d2 = max_rel_diff(rq->hydro->added_mass_inf, rf->hydro->added_mass_inf, 36);
-    double d3 = max_rel_diff(rq->hydro->added_mass_zero, rf->hydro->added_mass_zero, 36);
+    double d1 = gf_max_rel_diff(rh->hydro->added_mass_zero, rf->hydro->added_mass_zero, 36);
+    double d2 = gf_max_rel_diff(rq->hydro->added_mass_inf, rf->hydro->added_mass_inf, 36);
+    double d3 = gf_max_rel_diff(rq->hydro->added_mass_zero, rf->hydro->added_mass_zero, 36);
     if (!(d1 < 1e-6 && d2 < 1e-6 && d3 < 1e-6))
         fail_msg("symmetric vs full: %.3g %.3g %.3g", d1, d2, d3);
     /* LU vs GMRES on the full mesh */
     gf_bem_result *rg = solve_limits(full, GF_LINEAR_GMRES);
     assert_string_equal(rg->solver, "gmres");
-    double d4 = max_rel_diff(rg->hydro->added_mass_zero, rf->hydro->added_mass_zero, 36);
-    double d5 = max_rel_diff(rg->hydro->added_mass_inf, rf->hydro->added_mass_inf, 36);
+    double d4 = gf_max_rel_diff(rg->hydro->added_mass_zero, rf->hydro->added_mass_zero, 36);
+    double d5 = gf_max_rel_diff(rg->hydro->added_mass_inf, rf->hydro->added_mass_inf, 36);
     if (!(d4 < 1e-6 && d5 < 1e-6))
         fail_msg("LU vs GMRES: %.3g %.3g", d4, d5);
     gf_bem_result_free(&rf);
@@ -420,7 +410,7 @@ static void test_threads_reproducible(void **state)
         if (gf_bem_solve(m, &o, &r[t], &err) != GF_OK)
             fail_msg("%s", err.message);
     }
-    double d = max_rel_diff(r[0]->hydro->added_mass_zero, r[1]->hydro->added_mass_zero, 36);
+    double d = gf_max_rel_diff(r[0]->hydro->added_mass_zero, r[1]->hydro->added_mass_zero, 36);
     if (!(d <= 1e-13))
         fail_msg("1 vs 2 threads differ by %.3g", d);
     gf_bem_result_free(&r[0]);

@@ -23,3 +23,13 @@ const char *gf_test_tmpdir(void)
         return NULL;
     return dir;
 }
+
+double gf_max_rel_diff(const double *a, const double *b, int n)
+{
+    double d = 0, s = 0;
+    for (int k = 0; k < n; k++) {
+        d = fmax(d, fabs(a[k] - b[k]));
+        s = fmax(s, fabs(b[k]));
+    }
+    return d / s;
+}

@@ -14,6 +14,8 @@
 const char *gf_test_path(const char *relative);
 /* A fresh temporary directory for a test (removed by the OS's tmp cleaning). */
 const char *gf_test_tmpdir(void);
+/* max_k |a_k - b_k| / max_k |b_k|: the difference of two coefficient arrays relative to b's largest entry. */
+double gf_max_rel_diff(const double *a, const double *b, int n);
 
 /* assert |a - b| <= tol, printing both on failure. */
 #define gf_assert_close(a, b, tol)                                                                     \
