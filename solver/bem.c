@@ -9,9 +9,7 @@
 #include <stdlib.h>
 #include <stdint.h>
 #include <string.h>
-#include <sys/mman.h>
 #include <time.h>
-#include <unistd.h>
 
 #include "solver/progress.h"
 #include "solver/waves.h"
@@ -354,18 +352,8 @@ static double cpu_time(int clock)
  * Advice only (it may be refused: THP off, or no madvise); the memory and the numbers are the same. */
 static void *alloc_big(size_t n, size_t size, gf_error *err)
 {
-    void *p = gf_malloc(n, size, err);
-#ifdef MADV_HUGEPAGE
-    size_t bytes = n * size;
-    long pg = sysconf(_SC_PAGESIZE);
-    if (p && pg > 0 && bytes >= ((size_t)8 << 20)) {
-        uintptr_t a = ((uintptr_t)p + (uintptr_t)pg - 1) / (uintptr_t)pg * (uintptr_t)pg;
-        uintptr_t e = ((uintptr_t)p + bytes) / (uintptr_t)pg * (uintptr_t)pg;
-        if (e > a)
-            (void)madvise((void *)a, (size_t)(e - a), MADV_HUGEPAGE);
-    }
-#endif
-    return p;
+    void *p = gf_alloc_huge_pages(n, size);
+    return p ? p : gf_malloc(n, size, err);
 }
 
 /* Record the first error of a parallel loop. */

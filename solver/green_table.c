@@ -7,7 +7,6 @@
 #include <stdlib.h>
 #include <stdint.h>
 #include <string.h>
-#include <sys/mman.h>
 
 #include "solver/green_internal.h"
 
@@ -121,19 +120,12 @@ void *gf_green_big_calloc(size_t n, size_t size, gf_error *err)
         GF_ERROR(err, GF_ENOMEM, "green: array of %zu x %zu bytes", n, size);
         return NULL;
     }
-    size_t bytes = n * size, huge = (size_t)2 << 20;
-    void *p = NULL;
-#ifdef MADV_HUGEPAGE
-    if (bytes >= huge) {
-        size_t rounded = (bytes + huge - 1) / huge * huge;
-        p = aligned_alloc(huge, rounded);
-        if (p) {
-            (void)madvise(p, rounded, MADV_HUGEPAGE); /* advice only: failure leaves ordinary pages */
-            memset(p, 0, rounded);
-            return p;
-        }
+    size_t bytes = n * size;
+    void *p = gf_alloc_huge_pages(n, size);
+    if (p) {
+        memset(p, 0, bytes);
+        return p;
     }
-#endif
     p = calloc(n ? n : 1, size ? size : 1);
     if (!p) GF_ERROR(err, GF_ENOMEM, "green: array of %zu bytes", bytes);
     return p;

@@ -5,6 +5,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
 
 int gf_error_set(gf_error *err, int code, const char *file, int line, const char *function,
                  const char *format, ...)
@@ -98,6 +101,25 @@ void *gf_calloc(size_t n, size_t size, gf_error *err)
     if (p == NULL)
         GF_ERROR(err, GF_ENOMEM, "cannot allocate %.1f MiB", (double)n * (double)size / 1048576.0);
     return p;
+}
+
+void *gf_alloc_huge_pages(size_t n, size_t size)
+{
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+    const size_t huge = (size_t)2 << 20;
+    if (size == 0 || n > SIZE_MAX / size || n * size < huge || n * size > SIZE_MAX - huge)
+        return NULL;
+    const size_t rounded = (n * size + huge - 1) / huge * huge;
+    void *p = NULL;
+    if (posix_memalign(&p, huge, rounded) != 0)
+        return NULL;
+    (void)madvise(p, rounded, MADV_HUGEPAGE); /* advice only: refused, the pages stay small */
+    return p;
+#else
+    (void)n;
+    (void)size;
+    return NULL;
+#endif
 }
 
 void gf_free_ptr(void *pp)

@@ -6,7 +6,6 @@
 #include <stdint.h>
 #include <string.h>
 #if defined(__linux__)
-#include <sys/mman.h>
 #endif
 
 #include "solver/progress.h"
@@ -272,18 +271,8 @@ void gf_td_free(gf_td **ptd)
  * 3600 s benchmark). The pages are first touched by the run itself, not here. */
 static double *series_alloc(size_t n, gf_error *err)
 {
-#if defined(__linux__) && defined(MADV_HUGEPAGE)
-    const size_t huge = (size_t)2 << 20, bytes = n * sizeof(double);
-    if (bytes >= 4 * huge && n < SIZE_MAX / sizeof(double)) {
-        void *q = NULL;
-        size_t rounded = (bytes + huge - 1) / huge * huge;
-        if (posix_memalign(&q, huge, rounded) == 0) {
-            madvise(q, rounded, MADV_HUGEPAGE); /* advice only: without it the pages are small */
-            return q;
-        }
-    }
-#endif
-    return gf_calloc(n, sizeof(double), err);
+    double *q = gf_alloc_huge_pages(n, sizeof(double));
+    return q ? q : gf_calloc(n, sizeof(double), err);
 }
 
 static const char *mode_name[6] = {"surge", "sway", "heave", "roll", "pitch", "yaw"};
