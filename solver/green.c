@@ -21,9 +21,17 @@
  *   cP R <= 60, cP t <= 40, beyond which its large-distance expansion is exact to rounding.
  *   The L grids refine the S grid, so S's interpolant is added to the L nodes exactly and one
  *   (R, t) lookup serves S + L; an evaluation is two table lookups, (R, t) and (R, s).
+ *   The L tables (S + L = F(R, s1) less its image and, near it, L's logarithm) also have the real part
+ *   of the propagating mode, -2 pi P(s1) Y0(k0 R) (P(s) = C0 cosh(k0 s)/2; John's series), taken out,
+ *   with Y0 regularised below k0 R = 6.5 (bessel_ytilde) and added back from exact factors: what is
+ *   left does not oscillate on the wavelength, so beyond a corner R < 6.5/cP (fine grid) the far L
+ *   table is on the S grid (at T = 2 s, h = 16 m the L tables take 5.1 MB instead of 17.4 MB, and
+ *   the part a ship's panels touch about 2 MB instead of 7 MB). Only for short waves (where the far
+ *   grid is coarser than the corner's; T < 3.5 s at h = 16 m). Long waves (2/cP beyond the table)
+ *   take the logarithm out only for rho < rho_min (build_tables) and tabulate L itself beyond.
  *   The nearest images of the source (K = 0, inf; for 0 < K < inf the one h from F's domain) are
  *   taken out of S and F analytically; the propagating term -2 pi i C0 cosh cosh J0(k0 R) is evaluated
- *   from exact factors (1-D tables of J0, J1 and of the depth factors, cubic Hermite, ~1e-11).
+ *   from exact factors (1-D tables of J0, J1 and of the depth factors, cubic Hermite, ~1e-9).
  * K = 0 and K = inf use the limits of the integrands (see green.h for the K = 0 constant), with the
  *   same tables; John's series (with Chebyshev K0, K1) for R >= 4h in every case. */
 #include "solver/green.h"
@@ -78,9 +86,15 @@ struct gf_green {
     double t_tab;      /* deep water: the L table covers -(z + zeta) <= t_tab (m) */
     gf_green_table tS; /* finite depth: S(R, t), t = -(z+zeta) in [0, 2h] (real; 1/m) */
     gf_green_table tF; /* finite depth: F(R, s) - 2 pi i P(s) J0(k0 R), s = |z - zeta| in [0, h] (complex; 1/m) */
-    gf_green_table tL; /* far from the free-surface image: cD L(cP R, cP t) - 2 pi i P(2h - t) J0(k0 R) (complex; 1/m) */
+    gf_green_table tL; /* far from the free-surface image. Deep water: cD L(cP R, cP t) - 2 pi i P(2h - t) J0(k0 R)
+                          (complex); finite depth: S + cD (L + 1/rho) + 2 pi P(s1) Yt(k0 R) (real; 1/m) */
     gf_green_table tN; /* near it (R < RN, t < tN): cD (L + e^{-Y} Lambda)(cP R, cP t) - 2 pi i P J0 (complex; 1/m) */
     double RN, tN_;    /* extent of the near table (m) */
+    int ysub;          /* finite depth, short waves: the L tables hold the propagating mode's real part taken out */
+    int lmid;          /* finite depth, long waves: the far table holds cD L (not cD (L + 1/rho)), see build_tables */
+    gf_green_table tC; /* finite depth, short waves: the corner R < RC, t < TC of the far L table on a grid
+                          fine on the wavelength's scale (the far table tL beyond it is on the S grid) */
+    double RC, TC;     /* extent of the corner table (m); 0 when there is none */
     double RL, TL;     /* finite depth: extent of the far L table, R <= RL, t <= TL (m) */
     int nimS, nimF;    /* finite depth: images taken out of S and of F analytically (limit_images) */
     double imS[2][3], imF[2][3]; /* their (coef, a0, sigma) */
@@ -89,10 +103,11 @@ struct gf_green {
     gf_rankine_term rank[3];
     gf_green_kfit kfit; /* K0, K1 for John's series */
     int jn;             /* finite depth with tables: nodes of the J0, J1 table in x = k0 R */
-    double jinv;        /* inverse node spacing (-) */
-    double *jtab;       /* [jn][4] J0, J1 and their x-derivatives -J1, J0 - J1/x */
+    double jinv, jh;    /* inverse node spacing and spacing (-) */
+    double *jtab;       /* [jn][8] J0, J1, their x-derivatives -J1, J0 - J1/x; Yt, Yt', Yt', Yt'' (bessel_ytilde) */
     int pn;             /* finite K, k0 h <= 100: nodes of the depth factors, z = -h + i / pinv */
     double pinv;        /* inverse node spacing (1/m) */
+    double phk;         /* k0 / pinv, the node spacing in units of 1/k0 (-) */
     double *ptab;       /* [pn][2] A(z), B(z) (1/m^(1/2)), see build_depth_factors */
     double gl_x[GL_N], gl_w[GL_N]; /* Gauss-Legendre rule on [-1, 1] */
     int cap;                       /* allocated nodes */
@@ -240,15 +255,20 @@ static void prop_P(const gf_green *g, double s, double *P, double *Ps);
  * the Taylor polynomial of e^{-Y}: L + M = O(rho^3 ln rho) + (p - e^{-Y}) Lambda, and p - e^{-Y} = O(Y^9),
  * so the near table's remainder is as smooth as with e^{-Y} Lambda, without an exponential per evaluation
  * (finite depth, Y <= 2; with exact = 1, deep water, e^{-Y} itself). */
-static inline void lambda_part(int exact, double X, double Y, double *M, double *MX, double *MY, double *MXY)
+__attribute__((always_inline)) static inline void lambda_part(int exact, double X, double Y, double *M, double *MX, double *MY, double *MXY)
 {
     double rho = fhypot(X, Y), l = log(0.5 * (Y + rho));
     double ir = 1.0 / rho;
-    /* p = sum_{k<=8} (-Y)^k / k! and p' = -sum_{k<=7} (-Y)^k / k! by Horner */
-    static const double inv[7] = {1.0, 1.0 / 2.0, 1.0 / 3.0, 1.0 / 4.0, 1.0 / 5.0, 1.0 / 6.0, 1.0 / 7.0};
-    double pd = 1.0, p;
-    for (int k = 6; k >= 0; k--) pd = 1.0 - Y * inv[k] * pd;
-    p = pd + (Y * Y) * (Y * Y) * (Y * Y) * (Y * Y) / 40320.0;
+    /* p = sum_{k<=8} (-Y)^k / k! and p' = -sum_{k<=7} (-Y)^k / k! by Horner (written out: the loop
+     * over a constant array cost ~60 instructions per call) */
+    double pd = 1.0 - Y * (1.0 / 7.0);
+    pd = 1.0 - Y * (1.0 / 6.0) * pd;
+    pd = 1.0 - Y * (1.0 / 5.0) * pd;
+    pd = 1.0 - Y * (1.0 / 4.0) * pd;
+    pd = 1.0 - Y * (1.0 / 3.0) * pd;
+    pd = 1.0 - Y * (1.0 / 2.0) * pd;
+    pd = 1.0 - Y * pd;
+    double Y2 = Y * Y, p = pd + (Y2 * Y2) * (Y2 * Y2) * (1.0 / 40320.0);
     pd = -pd;
     if (exact) p = exp(-Y), pd = -p; /* deep water: its near box reaches Y = 3, where p8 is 2x e^{-Y} */
     double lam = l + GF_EULER_GAMMA + rho + 0.25 * (Y * rho - X * X * l);
@@ -269,6 +289,15 @@ static inline void lambda_part(int exact, double X, double Y, double *M, double 
 static void l_node(const gf_green *g, double X, double Y, double L, double LX, int with_lambda, double *node)
 {
     double cD = g->cD, cP = g->cP;
+    if (!with_lambda && g->lmid) {
+        /* far table of long waves (build_tables): L itself, L_Y = -L - 1/rho, L_XY = -L_X + X/rho^3 */
+        double rho = fhypot(X, Y), ir = 1.0 / rho;
+        node[0] = cD * L;
+        node[1] = cD * cP * LX;
+        node[2] = cD * cP * (-L - ir);
+        node[3] = cD * cP * cP * (-LX + X * ir * ir * ir);
+        return;
+    }
     if (!with_lambda) {
         /* far table: L + 1/rho (L ~ -1/rho - Y/rho^3 far out; the -1/rho is the image -1/r1 and is
          * added analytically, so interpolation errors scale with the smaller remainder) */
@@ -577,41 +606,102 @@ static int fill_k_tables(gf_green *g, gf_error *err)
     return GF_OK;
 }
 
-/* J0(x), J1(x) on x in [0, min(k0 R_tab, 200)] with spacing 0.01 for the propagating term: each by cubic
- * Hermite interpolation of its value and exact derivative (error below 3e-11); J0' = -J1 is then
- * the interpolated J1, as accurate as the values. */
+/* The regularised Y0 of the propagating mode's real part (the oscillation taken out of the L tables,
+ * see add_propagating_real): Yt(x) = Y0(x) - (1 - S(x)) E(x), E(x) = (2/pi)(ln(x/2) + gamma) J0(x) the
+ * logarithmic part of Y0 (Abramowitz & Stegun 9.1.13), S the C4 smooth step from 0 at x = YT_A to 1 at
+ * x = YT_B, S(u) = u^5 (126 - 420 u + 540 u^2 - 315 u^3 + 70 u^4) (S' = 630 u^4 (1-u)^4: derivatives
+ * 1 to 4 vanish at both ends). So Yt = Y0 exactly for x >= YT_B, and below YT_A it is the regular part
+ * Y0 - E = (2/pi) sum_{m>=1} (-1)^{m+1} H_m (x^2/4)^m / (m!)^2 (A&S 9.1.13, H_m harmonic numbers), an
+ * entire function of x^2. Outputs Yt, Yt', Yt''. */
+#define YT_A 0.5
+#define YT_B 6.5
+static void bessel_ytilde(double x, double *Y, double *Yp, double *Ypp)
+{
+    if (x < YT_A) {
+        /* the regular series: term_m = c_m q^m, q = x^2/4; d/dx q^m = m q^{m-1} x/2, d2/dx2 = m (m - 1/2) q^{m-1} */
+        double q = 0.25 * x * x, qm1 = 1.0, H = 0.0, fact2 = 1.0, y = 0.0, yp = 0.0, ypp = 0.0;
+        for (int m = 1; m <= 12; m++) {
+            H += 1.0 / m;
+            fact2 *= (double)m * m;
+            double c = (m % 2 ? 1.0 : -1.0) * H / fact2;
+            y += c * qm1 * q;
+            yp += c * m * qm1 * 0.5 * x;
+            ypp += c * m * (m - 0.5) * qm1;
+            qm1 *= q;
+        }
+        *Y = M_2_PI * y;
+        *Yp = M_2_PI * yp;
+        *Ypp = M_2_PI * ypp;
+        return;
+    }
+    double J0 = j0(x), J1 = j1(x), Y0 = y0(x), Y1 = y1(x);
+    double Y0p = -Y1, Y0pp = -Y0 + Y1 / x; /* Bessel's equation: y'' = -y - y'/x */
+    *Y = Y0;
+    *Yp = Y0p;
+    *Ypp = Y0pp;
+    if (x >= YT_B) return;
+    double w = YT_B - YT_A, u = (x - YT_A) / w, u4 = u * u * u * u, v = 1.0 - u, v3 = v * v * v, v4 = v3 * v;
+    double S = u4 * u * (126.0 - 420.0 * u + 540.0 * u * u - 315.0 * u * u * u + 70.0 * u4);
+    double Sp = 630.0 * u4 * v4 / w, Spp = 2520.0 * u * u * u * v3 * (1.0 - 2.0 * u) / (w * w);
+    double lg = M_2_PI * (log(0.5 * x) + GF_EULER_GAMMA), J0p = -J1, J0pp = -J0 + J1 / x;
+    double E = lg * J0, Ep = M_2_PI * J0 / x + lg * J0p, Epp = -M_2_PI * J0 / (x * x) + 2.0 * M_2_PI * J0p / x + lg * J0pp;
+    double om = 1.0 - S; /* (1 - S)' = -S' */
+    *Y = Y0 - om * E;
+    *Yp = Y0p + Sp * E - om * Ep;
+    *Ypp = Y0pp + Spp * E + 2.0 * Sp * Ep - om * Epp;
+}
+
+/* J0(x), J1(x) and the regularised Yt(x), Yt'(x) on x in [0, min(k0 R_tab, 200)] with spacing 0.02 for
+ * the propagating term: each by cubic Hermite interpolation of its value and exact derivative (error
+ * 0.02^4/384 max|f''''|, below 1e-9); J0' = -J1 is then the interpolated J1, as accurate as the values.
+ * One node is one 64-byte line: J0, J1, J0', J1', Yt, Yt', Yt', Yt''. */
 static int build_bessel_j(gf_green *g, gf_error *err)
 {
-    double xmax = fmin(g->k0 * g->R_tab, 200.0); /* beyond x = 200 (very short waves): libm's j0, j1 */
-    int n = (int)ceil(xmax / 0.01) + 2;
-    g->jtab = gf_malloc((size_t)n * 4, sizeof *g->jtab, err);
-    if (!g->jtab) return err->code;
+    double xmax = fmin(g->k0 * g->R_tab, 200.0); /* beyond x = 200 (very short waves): libm's j0, j1, y0, y1 */
+    int n = (int)ceil(xmax / 0.02) + 2;
+    g->jtab = aligned_alloc(64, (size_t)n * 8 * sizeof *g->jtab);
+    if (!g->jtab) return GF_ERROR(err, GF_ENOMEM, "green: Bessel table of %d nodes", n);
     g->jn = n;
-    g->jinv = 100.0;
+    g->jinv = 50.0;
+    g->jh = 0.02;
     for (int i = 0; i < n; i++) {
-        double x = 0.01 * i, J0 = j0(x), J1 = j1(x);
-        g->jtab[4 * i] = J0;
-        g->jtab[4 * i + 1] = J1;
-        g->jtab[4 * i + 2] = -J1;
-        g->jtab[4 * i + 3] = x > 0.0 ? J0 - J1 / x : 0.5;
+        double x = 0.02 * i, J0 = j0(x), J1 = j1(x), Y, Yp, Ypp, *node = g->jtab + 8 * i;
+        bessel_ytilde(x, &Y, &Yp, &Ypp);
+        node[0] = J0;
+        node[1] = J1;
+        node[2] = -J1;
+        node[3] = x > 0.0 ? J0 - J1 / x : 0.5;
+        node[4] = Y;
+        node[5] = Yp;
+        node[6] = Yp;
+        node[7] = Ypp;
     }
     return GF_OK;
 }
 
-static inline void bessel_j01(const gf_green *g, double x, double *J0, double *J1)
+/* J0, J1 and (Yv may be NULL) Yt, Yt' at x >= 0 */
+static inline void bessel_jy(const gf_green *g, double x, double *J0, double *J1, double *Yv, double *Ypv)
 {
     double p = x * g->jinv;
     if (!(p < g->jn - 1)) { /* beyond the table (and before any int conversion could overflow) */
         *J0 = j0(x);
         *J1 = j1(x);
+        if (Yv) { /* x > YT_B here: Yt = Y0 */
+            *Yv = y0(x);
+            *Ypv = -y1(x);
+        }
         return;
     }
     int i = (int)p;
-    double u = p - i, u2 = u * u, u3 = u2 * u, hx = 1.0 / g->jinv;
+    double u = p - i, u2 = u * u, u3 = u2 * u, hx = g->jh;
     double h0 = 2 * u3 - 3 * u2 + 1, h1 = 1 - h0, g0 = (u3 - 2 * u2 + u) * hx, g1 = (u3 - u2) * hx;
-    const double *a = g->jtab + 4 * i, *b = a + 4;
+    const double *a = g->jtab + 8 * i, *b = a + 8;
     *J0 = h0 * a[0] + g0 * a[2] + h1 * b[0] + g1 * b[2];
     *J1 = h0 * a[1] + g0 * a[3] + h1 * b[1] + g1 * b[3];
+    if (Yv) {
+        *Yv = h0 * a[4] + g0 * a[6] + h1 * b[4] + g1 * b[6];
+        *Ypv = h0 * a[5] + g0 * a[7] + h1 * b[5] + g1 * b[7];
+    }
 }
 
 /* The propagating term of finite depth, -2 pi i C0 cosh k0(z+h) cosh k0(zeta+h) J0(k0 R), evaluated
@@ -638,6 +728,7 @@ static int build_depth_factors(gf_green *g, gf_error *err)
     }
     g->pn = n + 1;
     g->pinv = n / h;
+    g->phk = k0 * h / n;
     return GF_OK;
 }
 
@@ -647,47 +738,88 @@ static inline void depth_factors(const gf_green *g, double z, double *A, double 
     double p = (z + g->h) * g->pinv;
     int i = p > 0.0 ? (int)p : 0;
     if (i > g->pn - 2) i = g->pn - 2;
-    double u = p - i, u2 = u * u, hk = g->k0 / g->pinv; /* derivative data scaled to the cell: k0 dz */
+    double u = p - i, u2 = u * u, hk = g->phk; /* derivative data scaled to the cell: k0 dz */
     double h1 = u2 * (3.0 - 2.0 * u), g0 = u * (1.0 - u) * (1.0 - u) * hk, g1 = u2 * (u - 1.0) * hk;
     const double *a = g->ptab + 2 * i, *b = a + 2;
     *A = a[0] + h1 * (b[0] - a[0]) + g0 * a[1] + g1 * b[1];
     *B = a[1] + h1 * (b[1] - a[1]) + g0 * a[0] + g1 * b[0];
 }
 
-static inline void prop_term(const gf_green *g, double R, double z, double zeta, double *wi, double *wRi, double *wzi,
-                      double *wqi)
+/* The propagating mode at (R, z, zeta). wi[0..3]: the imaginary parts of -2 pi i C0 cosh k0(z+h)
+ * cosh k0(zeta+h) J0(k0 R) and of its R-, z- and zeta-derivatives. With ysub, wr[0..3] the same for the
+ * real part -2 pi P(s1) Yt(k0 R) that add_propagating_real took out of the L tables (P(s) = C0 cosh(k0 s)/2,
+ * s1 = z + zeta + 2h; C0 cosh a cosh b = P(s1) + P(s2), and with A, B of build_depth_factors
+ * P(s1) = (A(z) A(zeta) + B(z) B(zeta))/2, dP(s1)/ds1 = k0 (B(z) A(zeta) + A(z) B(zeta))/2). */
+static inline void prop_term(const gf_green *g, double R, double z, double zeta, int ysub, double *wi, double *wr)
 {
-    double k0 = g->k0, h = g->h, E, ea, eb;
+    double k0 = g->k0, h = g->h, cc, cz, cq, P1, P1s, J0, J1, Yt = 0.0, Ytp = 0.0;
+    bessel_jy(g, k0 * R, &J0, &J1, ysub ? &Yt : NULL, &Ytp);
     if (g->ptab) {
-        double Az, Bz, Aq, Bq, J0, J1;
+        double Az, Bz, Aq, Bq;
         depth_factors(g, z, &Az, &Bz);
         depth_factors(g, zeta, &Aq, &Bq);
-        bessel_j01(g, k0 * R, &J0, &J1);
-        double cc = Az * Aq;
-        *wi = -2.0 * M_PI * cc * J0;
-        *wRi = 2.0 * M_PI * cc * k0 * J1;
-        *wzi = -2.0 * M_PI * k0 * Bz * Aq * J0;
-        if (wqi) *wqi = -2.0 * M_PI * k0 * Az * Bq * J0;
-        return;
-    }
-    if (k0 * h < 150.0) {
-        /* two exponentials: e^{-2 k0 (z+h)} = e^{-2 k0 h} e^{-2 k0 z} (no underflow of E^2 >= e^{-4 k0 h}) */
-        double ez = exp(k0 * z), ezeta = exp(k0 * zeta);
-        E = ez * ezeta;
-        double q = g->e2h / (E * E);
-        ea = q * ezeta * ezeta;
-        eb = q * ez * ez;
+        cc = Az * Aq;
+        cz = k0 * Bz * Aq;
+        cq = k0 * Az * Bq;
+        P1 = 0.5 * (cc + Bz * Bq);
+        P1s = 0.5 * (cz + cq);
     } else {
-        E = exp(k0 * (z + zeta));
-        ea = exp(-2.0 * k0 * (z + h));
-        eb = exp(-2.0 * k0 * (zeta + h));
+        double E, ea, eb;
+        if (k0 * h < 150.0) {
+            /* two exponentials: e^{-2 k0 (z+h)} = e^{-2 k0 h} e^{-2 k0 z} (no underflow of E^2 >= e^{-4 k0 h}) */
+            double ez = exp(k0 * z), ezeta = exp(k0 * zeta);
+            E = ez * ezeta;
+            double q = g->e2h / (E * E);
+            ea = q * ezeta * ezeta;
+            eb = q * ez * ez;
+        } else {
+            E = exp(k0 * (z + zeta));
+            ea = exp(-2.0 * k0 * (z + h));
+            eb = exp(-2.0 * k0 * (zeta + h));
+        }
+        /* C0 cosh a cosh b = F (1 + ea)(1 + eb), F = k0^2 e^{k0 (z+zeta)} / pden, ea = e^{-2a}, eb = e^{-2b};
+         * P(s1) = F (1 + ea eb) */
+        double F = k0 * k0 * E / g->pden;
+        cc = F * (1.0 + ea) * (1.0 + eb);
+        cz = k0 * F * (1.0 - ea) * (1.0 + eb);
+        cq = k0 * F * (1.0 + ea) * (1.0 - eb);
+        P1 = F * (1.0 + ea * eb);
+        P1s = k0 * F * (1.0 - ea * eb);
     }
-    double c = k0 * k0 * E * (1.0 + eb) / g->pden, cc = c * (1.0 + ea), sc = k0 * c * (1.0 - ea), J0, J1;
-    bessel_j01(g, k0 * R, &J0, &J1);
-    *wi = -2.0 * M_PI * cc * J0;
-    *wRi = 2.0 * M_PI * cc * k0 * J1;
-    *wzi = -2.0 * M_PI * sc * J0;
-    if (wqi) *wqi = -2.0 * M_PI * k0 * k0 * k0 * E * (1.0 + ea) * (1.0 - eb) / g->pden * J0;
+    wi[0] = -2.0 * M_PI * cc * J0;
+    wi[1] = 2.0 * M_PI * cc * k0 * J1;
+    wi[2] = -2.0 * M_PI * cz * J0;
+    wi[3] = -2.0 * M_PI * cq * J0;
+    if (ysub) {
+        wr[0] = -2.0 * M_PI * P1 * Yt;
+        wr[1] = -2.0 * M_PI * P1 * k0 * Ytp;
+        wr[2] = wr[3] = -2.0 * M_PI * P1s * Yt;
+    }
+}
+
+/* The oscillating real part of the propagating mode of F(R, s1), -2 pi P(s1) Y0(k0 R) (John's 1950
+ * series: F(R, s) minus its image terms is -2 pi P(s) Y0(k0 R) plus evanescent modes K0(k_n R)), taken
+ * out of the nodes of an L table (which holds S + L: F(R, s1) with the free-surface image and L's
+ * logarithm removed), with Y0 replaced by the regular Yt of bessel_ytilde (= Y0 for k0 R >= YT_B).
+ * What remains (evanescent modes, the smooth parts of L, and Y0 - Yt below k0 R = YT_B) varies on the
+ * scales of h, of the distance to the free-surface image and (below YT_B / k0 only) of the wavelength,
+ * so beyond the corner box the far table needs no wavelength-fine grid; finite_tables adds it back. */
+static void add_propagating_real(const gf_green *g, gf_green_table *t)
+{
+    int nx = t->gx.n, ny = t->gy.n;
+    double k0 = g->k0, h = g->h;
+    for (int a = 0; a < nx; a++) {
+        double Yt, Ytp, Ytpp;
+        bessel_ytilde(k0 * t->gx.x[a], &Yt, &Ytp, &Ytpp);
+        for (int b = 0; b < ny; b++) {
+            double P, Ps, *node = t->v + ((size_t)a * ny + b) * 4;
+            prop_P(g, 2.0 * h - t->gy.x[b], &P, &Ps); /* d/dt = -d/ds1 */
+            node[0] += 2.0 * M_PI * P * Yt;
+            node[1] += 2.0 * M_PI * P * k0 * Ytp;
+            node[2] -= 2.0 * M_PI * Ps * Yt;
+            node[3] -= 2.0 * M_PI * Ps * k0 * Ytp;
+        }
+    }
 }
 
 #define TABLE_MAX_NODES 800000
@@ -729,7 +861,6 @@ static int grid_nested(gf_green_grid *gr, double lo, double hi, double dS, doubl
     return gf_green_grid_from_nodes(gr, x, n, err);
 }
 
-
 /* Decide the grids and build the tables; on a grid too large for the set-up budget, leave
  * use_tables = 0 (direct evaluation). */
 static int build_tables(gf_green *g, gf_error *err)
@@ -757,7 +888,7 @@ static int build_tables(gf_green *g, gf_error *err)
         return GF_OK;
     }
     /* K = 0 and K = inf (the w = 0 and w = inf problems) use the same tables with the limits of the integrands */
-    double h = g->h, k0 = g->k0, cP = g->cP;
+    double h = g->h, k0 = g->k0, cP = g->cP, cD = g->cD;
     double Rt = 4.0 * h;
     g->R_tab = Rt;
     /* S and F: smooth on the scale of h, and of the wavelength while the poles k0, K matter */
@@ -799,20 +930,49 @@ static int build_tables(gf_green *g, gf_error *err)
         /* fine in t while the oscillating part e^{-cP t} matters (below e^{-10} beyond), then
          * growing slowly to min(h/32, 0.3/cP) */
         double T1 = fmin(g->TL, ceil(10.0 / cP / dS - 1e-9) * dS);
-        /* the near box (where L's logarithm is taken out) ends on nodes of the far grid */
-        g->RN = fmin(fmax(dA, round(2.0 / cP / dA) * dA), g->RL);
-        g->tN_ = fmin(fmax(dA, round(2.0 / cP / dA) * dA), T1);
+        /* the near box (where L's logarithm is taken out) ends on nodes of the far grid: rho < 2/cP,
+         * or, for long waves where 2/cP spans the whole table, rho < rho_min, from where on the fine
+         * grid dA interpolates L with its logarithm cD e^{-Y} ln rho well enough: cubic Hermite errors with
+         * |(ln rho)''''| <= 6/rho^4 are cD dA^4/(64 rho^4) in value and cD dA^3/(20.8 rho^4) in
+         * gradient; against |G| ~ 2/rho and |grad G| ~ 2/rho^2 these are below 1e-9 and 1e-7 for
+         * rho^3 >= 7.8e6 cD dA^4 and rho^2 >= 2.4e5 cD dA^3 (and rho >= 8 dA) */
+        double rho_min = fmax(8.0 * dA, fmax(cbrt(7.8e6 * cD * dA * dA * dA * dA), sqrt(2.4e5 * cD * dA * dA * dA)));
+        double nbox = 2.0 / cP;
+        if (nbox >= g->RL && nbox >= T1 && rho_min < nbox) {
+            /* the box rho < 2/cP would be the whole table: the far table holds S + cD L itself (lmid;
+             * its form L + 1/rho would be singular for cP rho << 1), and the near box shrinks to
+             * rho_min. In the table cP rho <= 2 sqrt(2), where L is its logarithm plus terms smooth
+             * on the scale 1/cP, so the error model above applies. */
+            g->lmid = 1;
+            nbox = rho_min;
+        }
+        g->RN = fmin(fmax(dA, round(nbox / dA) * dA), g->RL);
+        g->tN_ = fmin(fmax(dA, round(nbox / dA) * dA), T1);
         double dn0 = fmin(fmin(0.02 / cP, 0.05 / k0), fmin(g->RN, g->tN_) / 8.0);
         int m2 = (int)ceil(dA / dn0 - 1e-9);
         double dn = dA / m2;
-        rc = grid_pw(&g->tL.gx, 0.0, g->RL, dA, g->RL, dA, err);
-        if (!rc) rc = grid_nested(&g->tL.gy, 0.0, g->TL, dS, dA, T1, 0.01, fmin(h / 32.0, 0.3 / cP), err);
+        /* far L table: the S grid (the wavelength's oscillation is taken out, add_propagating_real);
+         * where the remainder still varies on the wavelength's scale (k0 R < YT_B and the smooth parts of
+         * L for cP R < YT_B, while e^{-cP t} matters) the corner table on the fine grid */
+        int m3 = (int)ceil(dS * cP / 0.2 - 1e-9);
+        double dB = dS / m3;
+        rc = grid_pw(&g->tL.gx, 0.0, g->RL, dB, g->RL, dB, err);
+        if (!rc) rc = grid_pw(&g->tL.gy, 0.0, g->TL, dB, g->TL, dB, err);
+        if (m1 > m3) {
+            /* (only then: where the far grid is as fine as the corner's, the subtraction would only add
+             * the smooth step's derivatives to what the grid interpolates) */
+            g->ysub = 1;
+            g->RC = fmin(g->RL, ceil(YT_B / cP / dS - 1e-9) * dS);
+            g->TC = g->TL;
+            if (!rc) rc = grid_pw(&g->tC.gx, 0.0, g->RC, dA, g->RC, dA, err);
+            if (!rc) rc = grid_nested(&g->tC.gy, 0.0, g->TC, dS, dA, T1, 0.01, fmin(h / 32.0, 0.3 / cP), err);
+        }
         if (!rc) rc = grid_pw(&g->tN.gx, 0.0, g->RN, dn, g->RN, dn, err);
         if (!rc) rc = grid_pw(&g->tN.gy, 0.0, g->tN_, dn, g->tN_, dn, err);
     }
     if (rc) return rc;
     long nodes = (long)g->tS.gx.n * g->tS.gy.n + (long)g->tF.gx.n * g->tF.gy.n + (long)g->tL.gx.n * g->tL.gy.n +
-                 (long)g->tN.gx.n * g->tN.gy.n;
+                 (long)g->tN.gx.n * g->tN.gy.n + (long)g->tC.gx.n * g->tC.gy.n;
     if (nodes > TABLE_MAX_NODES) return GF_OK;
     if ((rc = gf_green_table_alloc(&g->tS, 1, err))) return rc;
     if ((rc = gf_green_table_alloc(&g->tF, 1, err))) return rc;
@@ -820,10 +980,18 @@ static int build_tables(gf_green *g, gf_error *err)
     if (g->kind == KIND_FINITE) {
         if ((rc = gf_green_table_alloc(&g->tL, 1, err))) return rc;
         if ((rc = gf_green_table_alloc(&g->tN, 1, err))) return rc;
+        if (g->RC > 0.0 && (rc = gf_green_table_alloc(&g->tC, 1, err))) return rc;
         if ((rc = fill_l_table(g, &g->tN, 1, err)) || (rc = fill_l_table(g, &g->tL, 0, err))) return rc;
+        if (g->RC > 0.0 && (rc = fill_l_table(g, &g->tC, 0, err))) return rc;
         /* S into the L tables (their grids refine tS's, so this is exact: a bicubic Hermite
          * interpolant reproduces S's interpolant, bicubic on each finer cell) */
         if ((rc = gf_green_table_add_to(&g->tS, &g->tN, err)) || (rc = gf_green_table_add_to(&g->tS, &g->tL, err))) return rc;
+        if (g->RC > 0.0 && (rc = gf_green_table_add_to(&g->tS, &g->tC, err))) return rc;
+        if (g->ysub) {
+            add_propagating_real(g, &g->tN);
+            add_propagating_real(g, &g->tL);
+            add_propagating_real(g, &g->tC);
+        }
         if ((rc = build_bessel_j(g, err)) || (rc = build_depth_factors(g, err))) return rc;
     }
     if (g->kind == KIND_ZERO) {
@@ -880,6 +1048,9 @@ static int finite_tables(const gf_green *g, double R, double z, double zeta, int
         if (R < g->RN && t < g->tN_) {
             lmode = 1;
             tA = &g->tN;
+        } else if (R < g->RC && t < g->TC) {
+            lmode = 2;
+            tA = &g->tC;
         } else if (R <= g->RL && t <= g->TL) {
             lmode = 2;
             tA = &g->tL;
@@ -891,8 +1062,18 @@ static int finite_tables(const gf_green *g, double R, double z, double zeta, int
     gf_green_locate_inline(tA, R, t, &cA);
     gf_green_locate_inline(&g->tF, R, s, &cF);
     double wr, wRr, wtr, fF, fFR, fFs, wzr = 0.0, wqr = 0.0;
-    gf_green_cell_eval_k(&cA, 0, &wr, &wRr, &wtr);
-    gf_green_cell_eval_k(&cF, 0, &fF, &fFR, &fFs);
+    {
+        /* the two tables share their R grid (the S grid from R = 0) whenever tA is tL at the S spacing
+         * or tS: then one R basis serves both (the same cell and position) */
+        gf_green_basis bRA, bRF, btA, bsF;
+        gf_green_basis_of(cA.u, cA.hx, cA.ihx, &bRA);
+        if (cA.u == cF.u && cA.hx == cF.hx) bRF = bRA;
+        else gf_green_basis_of(cF.u, cF.hx, cF.ihx, &bRF);
+        gf_green_basis_of(cA.v, cA.hy, cA.ihy, &btA);
+        gf_green_basis_of(cF.v, cF.hy, cF.ihy, &bsF);
+        gf_green_cell_eval_b(&cA, 0, &bRA, &btA, &wr, &wRr, &wtr);
+        gf_green_cell_eval_b(&cF, 0, &bRF, &bsF, &fF, &fFR, &fFs);
+    }
     double c1 = full ? g->rank[1].coef : 0.0, cP = g->cP, cD = g->cD;
     if (lmode == 1) {
         double M, MX, MY;
@@ -901,7 +1082,7 @@ static int finite_tables(const gf_green *g, double R, double z, double zeta, int
         wRr -= cD * cP * MX;
         wtr -= cD * cP * MY;
     } else if (lmode == 2) {
-        c1 -= cD / cP;
+        if (!g->lmid) c1 -= cD / cP;
     } else if (lmode == 3) {
         /* beyond the L box (short waves; cP r1 >= 40): the expansion of L */
         double L, LX, LY;
@@ -946,7 +1127,19 @@ static int finite_tables(const gf_green *g, double R, double z, double zeta, int
         wqr = s2 * ir3 - d2 * ir23;
     }
     double wi = 0.0, wRi = 0.0, wzi = 0.0, wqi = 0.0;
-    if (g->kind == KIND_FINITE) prop_term(g, R, z, zeta, &wi, &wRi, &wzi, Wq ? &wqi : NULL);
+    if (g->kind == KIND_FINITE) {
+        /* the propagating mode: its imaginary part, and (L tables) its real part taken out of them */
+        double pi[4], pr[4];
+        int ysub = g->ysub && lmode != 3;
+        prop_term(g, R, z, zeta, ysub, pi, pr);
+        wi = pi[0], wRi = pi[1], wzi = pi[2], wqi = pi[3];
+        if (ysub) {
+            wr += pr[0];
+            wRr += pr[1];
+            wzr += pr[2];
+            wqr += pr[3];
+        }
+    }
     *W = CMPLX(wr, wi);
     *WR = CMPLX(wRr, wRi);
     *Wz = CMPLX(-wtr + sg * fFs + wzr, wzi);
@@ -1068,6 +1261,7 @@ void gf_green_free(gf_green **g)
     gf_green_table_free(&(*g)->tF);
     gf_green_table_free(&(*g)->tL);
     gf_green_table_free(&(*g)->tN);
+    gf_green_table_free(&(*g)->tC);
     free(*g);
     *g = NULL;
 }

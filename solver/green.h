@@ -32,7 +32,10 @@
  * (R, |z - zeta|) table for the part in s2: two lookups per evaluation), also for K = 0 and K = inf
  * (the limits of the integrands, with the nearest source images taken out analytically) and for
  * short waves (the L table then covers k0 R <= 60,
- * k0 |z + zeta| <= 40 and L's large-distance expansion serves beyond). Should a grid ever exceed the
+ * k0 |z + zeta| <= 40 and L's large-distance expansion serves beyond). The finite-depth (R, z + zeta)
+ * tables hold their part with the propagating mode's real part -2 pi P(s1) Y0(k0 R) (regularised
+ * at R = 0) taken out and added back exactly, so they need a wavelength-fine grid only near
+ * R = 0 and the free surface. Should a grid ever exceed the
  * set-up budget, direct evaluation of the same integrals (exact to rounding, ~40 us) is the fallback.
  *
  * Accuracy target: |G - G_exact| <= 1e-6 |G|, |grad G - exact| <= 1e-5 |grad G| everywhere

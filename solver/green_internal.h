@@ -46,7 +46,8 @@ typedef struct gf_green_grid {
     double inv;  /* bins per unit length of the lookup */
     int nlut;    /* lookup bins */
     int *lut;    /* [nlut] cell index of each bin */
-    int uniform; /* 1: equal cells of width 1/inv (cell index by one multiplication; lut unused) */
+    int uniform; /* 1: equal cells of width hu = 1/inv (cell index by one multiplication; lut unused) */
+    double hu;   /* uniform: the cell width (hi - lo)/(n - 1) */
 } gf_green_grid;
 
 /* Bicubic Hermite table: per node f, f_x, f_y, f_xy for ncomp components, layout [a][b][comp][4]. */
@@ -98,18 +99,32 @@ static inline int gf_green_grid_cell(const gf_green_grid *g, double v)
     return c;
 }
 
+/* cell c of v with the position u in it, [0, 1] inside the grid, its width h and 1/h; on a uniform grid
+ * without reading the node arrays */
+__attribute__((always_inline)) static inline int gf_green_grid_place(const gf_green_grid *g, double v, double *u, double *h, double *ih)
+{
+    if (g->uniform) {
+        double p = (v - g->lo) * g->inv;
+        int c = !(p < g->n - 2) ? g->n - 2 : (p > 0.0 ? (int)p : 0);
+        *u = p - c;
+        *h = g->hu;
+        *ih = g->inv;
+        return c;
+    }
+    int c = gf_green_grid_cell(g, v);
+    *ih = g->ih[c];
+    *u = (v - g->x[c]) * *ih;
+    *h = g->x[c + 1] - g->x[c];
+    return c;
+}
+
 __attribute__((always_inline)) static inline void gf_green_locate_inline(const gf_green_table *t, double x, double y, gf_green_cell *c)
 {
-    int a = gf_green_grid_cell(&t->gx, x), b = gf_green_grid_cell(&t->gy, y), nc = t->ncomp, ny = t->gy.n;
+    int a = gf_green_grid_place(&t->gx, x, &c->u, &c->hx, &c->ihx), b = gf_green_grid_place(&t->gy, y, &c->v, &c->hy, &c->ihy);
+    int nc = t->ncomp, ny = t->gy.n;
     size_t stride = 4 * (size_t)nc;
     c->p0 = t->v + ((size_t)a * ny + b) * stride;
     c->p1 = c->p0 + (size_t)ny * stride;
-    c->ihx = t->gx.ih[a];
-    c->ihy = t->gy.ih[b];
-    c->u = (x - t->gx.x[a]) * c->ihx;
-    c->v = (y - t->gy.x[b]) * c->ihy;
-    c->hx = t->gx.x[a + 1] - t->gx.x[a];
-    c->hy = t->gy.x[b + 1] - t->gy.x[b];
     c->nc = nc;
     __builtin_prefetch(c->p0);
     __builtin_prefetch(c->p0 + 2 * stride - 1);
@@ -117,16 +132,30 @@ __attribute__((always_inline)) static inline void gf_green_locate_inline(const g
     __builtin_prefetch(c->p1 + 2 * stride - 1);
 }
 
-/* f, f_x, f_y of component k of a located cell (the bicubic Hermite interpolant, green_table.c) */
-__attribute__((always_inline)) static inline void gf_green_cell_eval_k(const gf_green_cell *c, int k, double *f, double *fx, double *fy)
+/* Hermite basis weights of a located cell in one direction: h1 = u^2 (3 - 2u) (h0 = 1 - h1),
+ * g0 = u (1 - u)^2 h, g1 = u^2 (u - 1) h, and their derivatives d/dx */
+typedef struct gf_green_basis {
+    double h1, g0, g1, dh1, dg0, dg1;
+} gf_green_basis;
+
+__attribute__((always_inline)) static inline void gf_green_basis_of(double u, double h, double ih, gf_green_basis *b)
 {
-    double u = c->u, v = c->v;
-    double u2 = u * u, v2 = v * v;
-    /* Hermite basis: h1 = u^2 (3 - 2u), h0 = 1 - h1; g0 = u (1 - u)^2 hx, g1 = u^2 (u - 1) hx */
-    double h1u = u2 * (3.0 - 2.0 * u), g0u = u * (1.0 - u) * (1.0 - u) * c->hx, g1u = u2 * (u - 1.0) * c->hx;
-    double dh1u = 6.0 * u * (1.0 - u) * c->ihx, dg0u = (1.0 - u) * (1.0 - 3.0 * u), dg1u = u * (3.0 * u - 2.0);
-    double h1v = v2 * (3.0 - 2.0 * v), g0v = v * (1.0 - v) * (1.0 - v) * c->hy, g1v = v2 * (v - 1.0) * c->hy;
-    double dh1v = 6.0 * v * (1.0 - v) * c->ihy, dg0v = (1.0 - v) * (1.0 - 3.0 * v), dg1v = v * (3.0 * v - 2.0);
+    double u2 = u * u;
+    b->h1 = u2 * (3.0 - 2.0 * u);
+    b->g0 = u * (1.0 - u) * (1.0 - u) * h;
+    b->g1 = u2 * (u - 1.0) * h;
+    b->dh1 = 6.0 * u * (1.0 - u) * ih;
+    b->dg0 = (1.0 - u) * (1.0 - 3.0 * u);
+    b->dg1 = u * (3.0 * u - 2.0);
+}
+
+/* f, f_x, f_y of component k of a located cell from its bases bu (x) and bv (y) (the bicubic Hermite
+ * interpolant, green_table.c) */
+__attribute__((always_inline)) static inline void gf_green_cell_eval_b(const gf_green_cell *c, int k, const gf_green_basis *bu,
+                                                                      const gf_green_basis *bv, double *f, double *fx, double *fy)
+{
+    double h1u = bu->h1, g0u = bu->g0, g1u = bu->g1, dh1u = bu->dh1, dg0u = bu->dg0, dg1u = bu->dg1;
+    double h1v = bv->h1, g0v = bv->g0, g1v = bv->g1, dh1v = bv->dh1, dg0v = bv->dg0, dg1v = bv->dg1;
     size_t stride = 4 * (size_t)c->nc;
     const double *a0 = c->p0 + 4 * k, *a1 = a0 + stride, *b0 = c->p1 + 4 * k, *b1 = b0 + stride;
     /* along u at the v-nodes 0 (a0 -> b0) and 1 (a1 -> b1): value and u-derivative of f and f_y */
@@ -141,6 +170,15 @@ __attribute__((always_inline)) static inline void gf_green_cell_eval_k(const gf_
     *f = F0 + h1v * (F1 - F0) + g0v * Y0 + g1v * Y1;
     *fx = X0 + h1v * (X1 - X0) + g0v * XY0 + g1v * XY1;
     *fy = dh1v * (F1 - F0) + dg0v * Y0 + dg1v * Y1;
+}
+
+/* f, f_x, f_y of component k of a located cell */
+__attribute__((always_inline)) static inline void gf_green_cell_eval_k(const gf_green_cell *c, int k, double *f, double *fx, double *fy)
+{
+    gf_green_basis bu, bv;
+    gf_green_basis_of(c->u, c->hx, c->ihx, &bu);
+    gf_green_basis_of(c->v, c->hy, c->ihy, &bv);
+    gf_green_cell_eval_b(c, k, &bu, &bv, f, fx, fy);
 }
 
 #endif
