@@ -322,6 +322,18 @@ static void l_node(const gf_green *g, double X, double Y, double L, double LX, i
     node[3] = cD * cP * cP * (LXY + MXY);
 }
 
+/* Node i of a far-table grid lies inside the near box x < edge in this direction (its nodes there are
+ * used by no cell outside the box: the box's edges lie on nodes of the far grid that serves beyond
+ * them, the corner table's or, without one, tL's, both of spacing dA; build_tables). Decided with a
+ * tolerance of 1e-9 of the edge, not by x_i < edge: the edge (a whole number of fine cells) and the
+ * node on it (lo + i (hi - lo) / n) are computed differently and can differ by an ulp, and the node on
+ * the edge taken for an inside one was left unfilled, G wrong by up to 90 % across the first cell
+ * beyond the edge (h = 16 m: T = 2.0118 s; with the corner table T = 1.9 s). */
+static inline int in_near_box(const gf_green_grid *gr, int i, double edge)
+{
+    return gr->x[i] < edge * (1.0 - 1e-9);
+}
+
 /* Fill the L table: for columns X >= 0.5 by marching the exact relation (e^{Y} L)_Y = -e^{Y}/rho
  * in Y (L(X, Y') = e^{-(Y'-Y)} L(X, Y) - int_Y^{Y'} e^{-(Y'-u)} / sqrt(X^2 + u^2) du, by 16-point
  * Gauss-Legendre on pieces of length <= 1), closer to the axis by direct evaluation. */
@@ -369,7 +381,7 @@ static int fill_l_table(gf_green *g, gf_green_table *t, int near, gf_error *err)
         for (int a = 0; a < nx; a++) {
             double X = cP * t->gx.x[a], X2 = X * X, L = 0.0, LX = 0.0, *node = t->v + ((size_t)a * ny + b) * 4 * t->ncomp;
             /* far table: nodes inside the near box are never used by a cell outside it */
-            int unused = !near && t->gx.x[a] < g->RN && t->gy.x[b] < g->tN_;
+            int unused = !near && in_near_box(&t->gx, a, g->RN) && in_near_box(&t->gy, b, g->tN_);
             if (X < 0.5 || b == 0) {
                 if (unused && X < 0.5) continue; /* (a marching column still needs its start at Y = 0) */
                 if (!(X == 0.0 && Y == 0.0)) {
@@ -1048,7 +1060,7 @@ static int finite_tables(const gf_green *g, double R, double z, double zeta, int
         if (R < g->RN && t < g->tN_) {
             lmode = 1;
             tA = &g->tN;
-        } else if (R < g->RC && t < g->TC) {
+        } else if (R < g->RC && t <= g->TC) { /* (TC = TL: the corner spans the far box's t range) */
             lmode = 2;
             tA = &g->tC;
         } else if (R <= g->RL && t <= g->TL) {
@@ -1150,7 +1162,8 @@ static int finite_tables(const gf_green *g, double R, double z, double zeta, int
 
 /* ---------- alloc / free ---------- */
 
-gf_green *gf_green_alloc(double depth, double K, gf_error *err)
+/* tables = 0: no per-frequency tables (direct evaluation; gf_green_alloc_direct) */
+static gf_green *green_alloc(double depth, double K, int tables, gf_error *err)
 {
     if (!(depth > 0.0) || isnan(depth)) {
         GF_ERROR(err, GF_EINVAL, "green: depth %g m must be > 0 (or inf for deep water)", depth);
@@ -1175,7 +1188,7 @@ gf_green *gf_green_alloc(double depth, double K, gf_error *err)
         g->nrank = 2;
         g->cP = K;
         g->cD = 2.0 * K;
-        if (build_tables(g, err)) gf_green_free(&g);
+        if (tables && build_tables(g, err)) gf_green_free(&g);
         return g;
     }
     double h = depth;
@@ -1230,7 +1243,7 @@ gf_green *gf_green_alloc(double depth, double K, gf_error *err)
             g->imF[i][2] = im[i].sigma;
         }
     }
-    if (build_plan(g, err) || build_tables(g, err)) {
+    if (build_plan(g, err) || (tables && build_tables(g, err))) {
         gf_green_free(&g);
         return NULL;
     }
@@ -1245,6 +1258,61 @@ gf_green *gf_green_alloc(double depth, double K, gf_error *err)
         }
     }
     return g;
+}
+
+gf_green *gf_green_alloc(double depth, double K, gf_error *err) { return green_alloc(depth, K, 1, err); }
+
+gf_green *gf_green_alloc_direct(double depth, double K, gf_error *err) { return green_alloc(depth, K, 0, err); }
+
+/* width of the cell of grid gr holding v (v inside the grid) */
+static double cell_width(const gf_green_grid *gr, double v)
+{
+    int c = gf_green_grid_cell(gr, v);
+    return gr->x[c + 1] - gr->x[c];
+}
+
+static int edge_push(gf_green_edge *e, int n, int max, int axis, double at, double lo, double hi, double cell, const char *what)
+{
+    if (n < max) e[n] = (gf_green_edge){axis, at, lo, hi, cell, what};
+    return n + 1;
+}
+
+int gf_green_edges(const gf_green *g, gf_green_edge *e, int max)
+{
+    int n = 0;
+    if (!g->use_tables) return 0;
+    if (g->deep) {
+        if (g->kind != KIND_FINITE) return 0;
+        const gf_green_table *N = &g->tN, *L = &g->tL;
+        n = edge_push(e, n, max, 0, g->RN, 0.0, g->tN_, fmax(cell_width(&N->gx, g->RN), cell_width(&L->gx, g->RN)), "near L table, R = RN");
+        n = edge_push(e, n, max, 1, g->tN_, 0.0, g->RN, fmax(cell_width(&N->gy, g->tN_), cell_width(&L->gy, g->tN_)), "near L table, t = tN");
+        n = edge_push(e, n, max, 0, g->R_tab, 0.0, g->t_tab, cell_width(&L->gx, g->R_tab), "L table end, R = R_tab");
+        n = edge_push(e, n, max, 1, g->t_tab, 0.0, g->R_tab, cell_width(&L->gy, g->t_tab), "L table end, t = t_tab");
+        return n;
+    }
+    const gf_green_table *S = &g->tS;
+    if (g->kind == KIND_FINITE) {
+        const gf_green_table *N = &g->tN, *C = g->RC > 0.0 ? &g->tC : &g->tL, *L = &g->tL;
+        n = edge_push(e, n, max, 0, g->RN, 0.0, g->tN_, fmax(cell_width(&N->gx, g->RN), cell_width(&C->gx, g->RN)), "near L table, R = RN");
+        n = edge_push(e, n, max, 1, g->tN_, 0.0, g->RN, fmax(cell_width(&N->gy, g->tN_), cell_width(&C->gy, g->tN_)), "near L table, t = tN");
+        if (g->RC > 0.0 && g->RC < g->RL)
+            n = edge_push(e, n, max, 0, g->RC, 0.0, g->TC, fmax(cell_width(&C->gx, g->RC), cell_width(&L->gx, g->RC)), "corner table, R = RC");
+        if (g->ysub) {
+            /* the regularised Y0 of the real part taken out (bessel_ytilde): series / Bessel functions at
+             * k0 R = YT_A, the smooth step's end at YT_B */
+            double xs[2] = {YT_A / g->k0, YT_B / g->k0};
+            for (int i = 0; i < 2; i++)
+                if (xs[i] < g->RL)
+                    n = edge_push(e, n, max, 0, xs[i], 0.0, g->TL, fmax(0.02 / g->k0, cell_width(xs[i] < g->RC ? &C->gx : &L->gx, xs[i])),
+                                  i ? "Yt smooth step end, k0 R = YT_B" : "Yt series end, k0 R = YT_A");
+        }
+        if (g->RL < g->R_john)
+            n = edge_push(e, n, max, 0, g->RL, 0.0, g->TL, fmax(cell_width(&L->gx, g->RL), cell_width(&S->gx, g->RL)), "far L table end, R = RL");
+        if (g->TL < 2.0 * g->h)
+            n = edge_push(e, n, max, 1, g->TL, 0.0, g->RL, fmax(cell_width(&L->gy, g->TL), cell_width(&S->gy, g->TL)), "far L table end, t = TL");
+    }
+    n = edge_push(e, n, max, 0, g->R_john, 0.0, 2.0 * g->h, cell_width(&S->gx, g->R_john), "John's series, R = R_john");
+    return n;
 }
 
 void gf_green_free(gf_green **g)

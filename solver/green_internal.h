@@ -181,4 +181,19 @@ __attribute__((always_inline)) static inline void gf_green_cell_eval_k(const gf_
     gf_green_cell_eval_b(c, k, &bu, &bv, f, fx, fy);
 }
 
+/* For tests. The lines where the table evaluation hands over between tables or methods: R = at for
+ * t = -(z + zeta) in [lo, hi] (axis 0), or t = at for R in [lo, hi] (axis 1), with the largest cell
+ * width, in the crossing direction, of the tables meeting there. Writes at most max; returns the
+ * count (0 without tables). */
+typedef struct gf_green_edge {
+    int axis;
+    double at, lo, hi, cell; /* (m) */
+    const char *what;
+} gf_green_edge;
+struct gf_green;
+int gf_green_edges(const struct gf_green *g, gf_green_edge *e, int max);
+/* The same set-up as gf_green_alloc without the per-frequency tables: the integrals evaluated
+ * directly (k rule and L), exact to rounding and about 1000x slower; for tests of the tables. */
+struct gf_green *gf_green_alloc_direct(double depth, double K, gf_error *err);
+
 #endif

@@ -65,12 +65,13 @@ typedef struct stats {
     double floor_g, floor_d; /* largest share of the absolute floor used by the points that need it (error beyond the relative bound / floor) */
 } stats;
 
-static void compare_point(const gf_green *g, const double x[3], const double xi[3], stats *st)
+/* G of g at (x, xi) against Gr, dGr (status rr) from another evaluation, by the criterion above */
+static void compare_with(const gf_green *g, const double x[3], const double xi[3], double complex Gr, const double complex dGr[3],
+                         int rr, stats *st)
 {
     double h = gf_green_depth(g), K = gf_green_K(g);
-    double complex G, dG[3], Gr, dGr[3];
+    double complex G, dG[3];
     int rc = gf_green_eval(g, x, xi, GF_GREEN_FULL, &G, dG);
-    int rr = gf_ref_green(h, K, x, xi, GF_REF_AUTO, &Gr, dGr);
     gf_rankine_term t[3];
     int nt = gf_green_rankine_terms(g, t, 3);
     double sg = 0.0, sd = 0.0, R = hypot(x[0] - xi[0], x[1] - xi[1]);
@@ -109,6 +110,13 @@ static void compare_point(const gf_green *g, const double x[3], const double xi[
                           h, K, x[0], x[1], x[2], xi[0], xi[1], xi[2], creal(G), cimag(G), creal(Gr), cimag(Gr), rel_g,
                           rel_d, rc, rr);
     }
+}
+
+static void compare_point(const gf_green *g, const double x[3], const double xi[3], stats *st)
+{
+    double complex Gr, dGr[3];
+    int rr = gf_ref_green(gf_green_depth(g), gf_green_K(g), x, xi, GF_REF_AUTO, &Gr, dGr);
+    compare_with(g, x, xi, Gr, dGr, rr, st);
 }
 
 static void print_stats(const char *name, const stats *st)
@@ -307,6 +315,89 @@ static void test_green_tug_table_periods(void **state)
     }
     print_stats("tug table periods, radial scans", &st);
     assert_int_equal(st.fails, 0);
+}
+
+/* A point at horizontal distance R and t = -(z + zeta) (both in the fluid): z = -t/2 + d, zeta = -t/2 - d
+ * with d = 0, half or all of its largest value (by j mod 3; on the free surface for the largest when
+ * t <= h), azimuth varying with j. */
+static void edge_point(double h, double R, double t, int j, double x[3], double xi[3])
+{
+    double dmax = isinf(h) ? 0.5 * t : fmin(0.5 * t, h - 0.5 * t), d = 0.5 * (j % 3) * fmax(dmax, 0.0), az = 0.61 * j;
+    x[0] = R * cos(az), x[1] = R * sin(az), x[2] = fmin(0.0, -0.5 * t + d);
+    xi[0] = xi[1] = 0.0, xi[2] = -t - x[2];
+}
+
+/* Points on both sides of every hand-over line of the tables (gf_green_edges) of g: the crossing
+ * coordinate at the offsets off[] in units of the line's cell width, the other at the fractions
+ * frac[] of the line's extent; each against the direct evaluation gd (gf_green_alloc_direct) or,
+ * gd = NULL, the reference. The offsets reach into the first and second cell on either side: a fault
+ * of a hand-over (a node left unfilled, a table or step used outside its range) spoils whole cells
+ * next to the line, which random points seldom hit. */
+static void scan_edges(const gf_green *g, const gf_green *gd, const double *off, int noff, const double *frac, int nfrac,
+                       stats *st)
+{
+    gf_green_edge e[16];
+    int ne = gf_green_edges(g, e, 16), j = 0;
+    double h = gf_green_depth(g), tmax = isinf(h) ? INFINITY : 2.0 * h;
+    assert_true(ne >= 1 && ne <= 16);
+    for (int k = 0; k < ne; k++)
+        for (int a = 0; a < noff; a++)
+            for (int b = 0; b < nfrac; b++, j++) {
+                double c = e[k].at + off[a] * e[k].cell, o = e[k].lo + frac[b] * (e[k].hi - e[k].lo);
+                double R = e[k].axis == 0 ? c : o, t = e[k].axis == 0 ? o : c;
+                if (R < 0.0 || t < 0.0 || t > tmax) continue;
+                if (hypot(R, t) < 1e-6 * (isinf(h) ? 1.0 : h)) continue; /* (the free-surface image's log point) */
+                double x[3], xi[3];
+                edge_point(h, R, t, j, x, xi);
+                if (hypot(R, x[2] - xi[2]) < 1e-6) continue;
+                if (!gd) {
+                    compare_point(g, x, xi, st);
+                    continue;
+                }
+                double complex Gd, dGd[3];
+                int rd = gf_green_eval(gd, x, xi, GF_GREEN_FULL, &Gd, dGd);
+                compare_with(g, x, xi, Gd, dGd, rd, st);
+            }
+}
+
+/* Every hand-over line of the tables (near L box, corner table, the regularised Y0's switch and
+ * smooth-step end, the far L box, John's series; deep water: near box and table end) on both sides,
+ * (a) against the direct evaluation of the same integrals for 170 frequencies: h = 16 m at periods
+ * 1.45 to 25 s (K h 0.1 to 30, finely: the hand-over lines move with the frequency and a fault may
+ * show at some frequencies only), the periods where faults were found (1.9 s with the greenfast
+ * corner table; 2.0118 s, an unfilled node on the near box edge of the far table), K h from 1e-4 to
+ * 1e3 at other depths, K = 0 and inf, and deep water; (b) against the reference at eight of them. */
+static void test_green_handover_scans(void **state)
+{
+    (void)state;
+    static const double off[] = {-1.5, -0.5, -1e-7, 1e-7, 0.25, 0.5, 0.75, 1.5}, frac[] = {0.02, 0.3, 0.65, 0.98};
+    static const double roff[] = {-0.5, 1e-7, 0.5}, rfrac[] = {0.1, 0.6};
+    enum { NSWEEP = 150 };
+    double set[NSWEEP + 24][2];
+    int ns = 0;
+    for (int i = 0; i < NSWEEP; i++) set[ns][0] = 16.0, set[ns++][1] = 0.1 * pow(300.0, i / (NSWEEP - 1.0)) / 16.0;
+    static const double Tbad[2] = {1.9, 2.0118};
+    for (int i = 0; i < 2; i++) set[ns][0] = 16.0, set[ns++][1] = pow(2.0 * M_PI / Tbad[i], 2.0) / 9.81;
+    static const double other[][2] = {{5.0, 1e-4}, {1.0, 1e-3}, {300.0, 0.01}, {2.0, 0.3}, {40.0, 3.0}, {3.0, 60.0}, {10.0, 200.0},
+                                      {1.0, 1e3}, {16.0, 0.0}, {16.0, INFINITY}, {INFINITY, 0.05}, {INFINITY, 1.0}, {INFINITY, 20.0}};
+    for (size_t i = 0; i < sizeof other / sizeof other[0]; i++) set[ns][0] = other[i][0], set[ns++][1] = other[i][1] / (isinf(other[i][0]) ? 1.0 : other[i][0]);
+    stats sd = {0, 0, 0, 0, 0.0, 0.0, 0.0, 0.0}, sr = sd;
+    for (int c = 0; c < ns; c++) {
+        gf_error err = {0};
+        gf_green *g = gf_green_alloc(set[c][0], set[c][1], &err), *gd = gf_green_alloc_direct(set[c][0], set[c][1], &err);
+        assert_non_null(g);
+        assert_non_null(gd);
+        scan_edges(g, gd, off, 8, frac, 4, &sd);
+        /* the reference at the two fault periods, four of the sweep (K h 0.1, 1, 9.9, 30), K h 1e-3 and deep water */
+        if (c == NSWEEP || c == NSWEEP + 1 || c == 0 || c == 60 || c == 119 || c == NSWEEP - 1 || c == NSWEEP + 3 || c == ns - 2)
+            scan_edges(g, NULL, roff, 3, rfrac, 2, &sr);
+        gf_green_free(&g);
+        gf_green_free(&gd);
+    }
+    print_stats("hand-over lines, vs direct evaluation", &sd);
+    print_stats("hand-over lines, vs the reference", &sr);
+    assert_int_equal(sd.fails, 0);
+    assert_int_equal(sr.fails, 0);
 }
 
 /* The tug's limit problems (w = 0, w = inf; h = 16 m, ship-mesh distances), which the BEM solves
@@ -613,7 +704,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_green_fingreen3d_tables), cmocka_unit_test(test_green_wave_split),       cmocka_unit_test(test_green_limits_smooth),
         cmocka_unit_test(test_green_edges),            cmocka_unit_test(test_green_threads),
-        cmocka_unit_test(test_green_tug_case), cmocka_unit_test(test_green_tug_table_periods),         cmocka_unit_test(test_green_tug_limits),
+        cmocka_unit_test(test_green_tug_case), cmocka_unit_test(test_green_tug_table_periods), cmocka_unit_test(test_green_handover_scans),         cmocka_unit_test(test_green_tug_limits),
         cmocka_unit_test(test_green_source_gradient),
         cmocka_unit_test(test_green_special_functions), cmocka_unit_test(test_green_deep_random),
         cmocka_unit_test(test_green_finite_low_random), cmocka_unit_test(test_green_finite_mid_random),
