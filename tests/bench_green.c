@@ -4,10 +4,15 @@
  * depths 0 to 6 m), periods 2 to 20 s; the per-frequency set-up (gf_green_alloc) timed separately.
  * Also the BEM's two limits at h = 16 m, K = inf (w = inf) and K = 0 (w = 0), on the same points.
  * Targets: < 100 ns per finite-depth evaluation after < 0.2 s set-up per frequency.
- * Figures only: no pass/fail. GF_BENCH_N sets the evaluations per frequency (default 200000). */
+ * Each frequency's loop is timed GF_BENCH_REPS times (default 5) on the same set-up: the columns give
+ * the mean, the minimum and the median of those runs per period and the means of each over the
+ * periods 2-20 s (this VM's speed moves by 1.3-1.5x within minutes: the minimum is the least
+ * load-sensitive figure, the mean the one of earlier reports).
+ * Figures only: no pass/fail. GF_BENCH_N sets the evaluations per frequency and run (default 200000). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 #include <time.h>
 
 #include "solver/green.h"
@@ -22,11 +27,19 @@ static double urand(void)
     return (double)(rng >> 11) * (1.0 / 9007199254740992.0);
 }
 
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
 int main(void)
 {
-    const char *e = getenv("GF_BENCH_N");
-    int n = e ? atoi(e) : 200000;
+    const char *e = getenv("GF_BENCH_N"), *er = getenv("GF_BENCH_REPS");
+    int n = e ? atoi(e) : 200000, reps = er ? atoi(er) : 5;
     if (n < 1000) n = 1000;
+    if (reps < 1) reps = 1;
+    if (reps > 50) reps = 50;
     enum { NP = 4096 };
     static double x[NP][3], xi[NP][3];
     for (int i = 0; i < NP; i++) {
@@ -44,10 +57,12 @@ int main(void)
     const double periods[] = {2.0, 2.5, 3.0, 4.0, 5.0, 6.0, 8.0, 10.0, 14.0, 20.0, 0.0, -1.0, 0.9, 2.55};
     const int nper = 10, nall = (int)(sizeof periods / sizeof periods[0]);
     const double depths[2] = {16.0, INFINITY};
-    printf("bench_green: %d evaluations of G + grad G per frequency, one thread; ship-mesh points (R <= 50 m, depth 0-6 m)\n", n);
+    printf("bench_green: %d evaluations of G + grad G per frequency and run, %d runs, one thread; ship-mesh points (R <= 50 m, depth 0-6 m)\n",
+           n, reps);
     for (int d = 0; d < 2; d++) {
-        double sum_ns = 0.0, sum_setup = 0.0, worst_ns = 0.0, worst_setup = 0.0;
-        printf("%s\n  period (s)   K (1/m)    set-up CPU (s)  ns/eval (thread CPU time)\n", isinf(depths[d]) ? "deep water" : "finite depth h = 16 m");
+        double sum_ns = 0.0, sum_setup = 0.0, worst_ns = 0.0, worst_setup = 0.0, sum_min = 0.0, sum_med = 0.0;
+        printf("%s\n  period (s)   K (1/m)    set-up CPU (s)  ns/eval (thread CPU time): mean   min  median\n",
+               isinf(depths[d]) ? "deep water" : "finite depth h = 16 m");
         for (int p = 0; p < nall; p++) {
             double w = 2.0 * M_PI / periods[p], K = periods[p] == 0.0 ? INFINITY : (periods[p] < 0.0 ? 0.0 : w * w / 9.81);
             gf_error err = {0};
@@ -59,32 +74,37 @@ int main(void)
                 return 1;
             }
             double complex G, dG[3], acc = 0.0;
-            double t2 = gf_thread_cpu_time();
-            for (int i = 0; i < n; i++) {
-                int k = i & (NP - 1);
-                gf_green_eval(g, x[k], xi[k], GF_GREEN_FULL, &G, dG);
-                acc += G + dG[2];
+            double run_ns[50], ns = 0.0;
+            for (int r = 0; r < reps; r++) {
+                double t2 = gf_thread_cpu_time();
+                for (int i = 0; i < n; i++) {
+                    int k = i & (NP - 1);
+                    gf_green_eval(g, x[k], xi[k], GF_GREEN_FULL, &G, dG);
+                    acc += G + dG[2];
+                }
+                run_ns[r] = 1e9 * (gf_thread_cpu_time() - t2) / n;
+                ns += run_ns[r] / reps;
             }
-            double t3 = gf_thread_cpu_time();
-            double ns = 1e9 * (t3 - t2) / n, su = t1 - t0;
-            if (p < nper)
-                printf("  %8.1f   %9.5f   %10.4f   %8.1f   (set-up wall %.3f s; checksum %.3g)\n", periods[p], K, su, ns,
-                       w1 - w0, creal(acc));
-            else if (periods[p] > 0.0)
-                printf("  T %4.2f s   %9.5f   %10.4f   %8.1f   (set-up wall %.3f s; checksum %.3g)\n", periods[p], K, su, ns,
-                       w1 - w0, creal(acc));
-            else
-                printf("  %s   %9g   %10.4f   %8.1f   (set-up wall %.3f s; checksum %.3g)\n", isinf(K) ? "K = inf " : "K = 0   ",
-                       K, su, ns, w1 - w0, creal(acc));
+            qsort(run_ns, (size_t)reps, sizeof run_ns[0], cmp_double);
+            double mn = run_ns[0], med = reps % 2 ? run_ns[reps / 2] : 0.5 * (run_ns[reps / 2 - 1] + run_ns[reps / 2]), su = t1 - t0;
+            char label[32];
+            if (p < nper) snprintf(label, sizeof label, "%8.1f", periods[p]);
+            else if (periods[p] > 0.0) snprintf(label, sizeof label, "T %4.2f s", periods[p]);
+            else snprintf(label, sizeof label, "%s", isinf(K) ? "K = inf " : "K = 0   ");
+            printf("  %-10s   %9.5g   %10.4f   %8.1f %6.1f %6.1f   (set-up wall %.3f s; checksum %.3g)\n", label, K, su, ns, mn, med,
+                   w1 - w0, creal(acc) / reps);
             gf_green_free(&g);
             if (p >= nper) continue;
             sum_ns += ns;
+            sum_min += mn;
+            sum_med += med;
             sum_setup += su;
             if (ns > worst_ns) worst_ns = ns;
             if (su > worst_setup) worst_setup = su;
         }
-        printf("  periods 2-20 s: mean %.1f ns/eval (worst %.1f), ratio to the 100 ns target %.2f (worst %.2f)\n", sum_ns / nper, worst_ns,
-               sum_ns / nper / 100.0, worst_ns / 100.0);
+        printf("  periods 2-20 s: mean %.1f ns/eval (worst period %.1f), ratio to the 100 ns target %.2f (worst %.2f); mean of the minima "
+               "%.1f, of the medians %.1f\n",
+               sum_ns / nper, worst_ns, sum_ns / nper / 100.0, worst_ns / 100.0, sum_min / nper, sum_med / nper);
         printf("  mean set-up %.4f s (worst %.4f), ratio to the 0.2 s target %.2f (worst %.2f)\n", sum_setup / nper, worst_setup,
                sum_setup / nper / 0.2, worst_setup / 0.2);
     }
