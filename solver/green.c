@@ -1075,16 +1075,11 @@ static int finite_tables(const gf_green *g, double R, double z, double zeta, int
     gf_green_locate_inline(&g->tF, R, s, &cF);
     double wr, wRr, wtr, fF, fFR, fFs, wzr = 0.0, wqr = 0.0;
     {
-        /* the two tables share their R grid (the S grid from R = 0) whenever tA is tL at the S spacing
-         * or tS: then one R basis serves both (the same cell and position) */
-        gf_green_basis bRA, bRF, btA, bsF;
-        gf_green_basis_of(cA.u, cA.hx, cA.ihx, &bRA);
-        if (cA.u == cF.u && cA.hx == cF.hx) bRF = bRA;
-        else gf_green_basis_of(cF.u, cF.hx, cF.ihx, &bRF);
-        gf_green_basis_of(cA.v, cA.hy, cA.ihy, &btA);
-        gf_green_basis_of(cF.v, cF.hy, cF.ihy, &bsF);
-        gf_green_cell_eval_b(&cA, 0, &bRA, &btA, &wr, &wRr, &wtr);
-        gf_green_cell_eval_b(&cF, 0, &bRF, &bsF, &fF, &fFR, &fFs);
+        /* both lookups at once (lane 0 the (R, t) table, lane 1 F) */
+        double f2[2], fR2[2], fy2[2];
+        gf_green_cell_eval_pair(&cA, &cF, f2, fR2, fy2);
+        wr = f2[0], wRr = fR2[0], wtr = fy2[0];
+        fF = f2[1], fFR = fR2[1], fFs = fy2[1];
     }
     double c1 = full ? g->rank[1].coef : 0.0, cP = g->cP, cD = g->cD;
     if (lmode == 1) {

@@ -172,6 +172,46 @@ __attribute__((always_inline)) static inline void gf_green_cell_eval_b(const gf_
     *fy = dh1v * (F1 - F0) + dg0v * Y0 + dg1v * Y1;
 }
 
+/* Two lanes of doubles (GCC/Clang vector extension, SSE2 on x86-64) */
+typedef double gf_green_v2d __attribute__((vector_size(16)));
+
+/* Component 0 of two located cells at once, c0 in lane 0 and c1 in lane 1: the operations of
+ * gf_green_basis_of and gf_green_cell_eval_b in the same order on both lanes (so the same numbers as
+ * two calls of them), half the arithmetic instructions. f, fx, fy receive {c0's, c1's}. */
+__attribute__((always_inline)) static inline void gf_green_cell_eval_pair(const gf_green_cell *c0, const gf_green_cell *c1, double f[2],
+                                                                         double fx[2], double fy[2])
+{
+    const gf_green_v2d one = {1.0, 1.0}, two = {2.0, 2.0}, three = {3.0, 3.0}, six = {6.0, 6.0};
+    gf_green_v2d u = {c0->u, c1->u}, v = {c0->v, c1->v}, hx = {c0->hx, c1->hx}, hy = {c0->hy, c1->hy};
+    gf_green_v2d ihx = {c0->ihx, c1->ihx}, ihy = {c0->ihy, c1->ihy};
+    gf_green_v2d u2 = u * u, v2 = v * v, mu = one - u, mv = one - v;
+    gf_green_v2d h1u = u2 * (three - two * u), g0u = u * mu * mu * hx, g1u = u2 * (u - one) * hx;
+    gf_green_v2d dh1u = six * u * mu * ihx, dg0u = mu * (one - three * u), dg1u = u * (three * u - two);
+    gf_green_v2d h1v = v2 * (three - two * v), g0v = v * mv * mv * hy, g1v = v2 * (v - one) * hy;
+    gf_green_v2d dh1v = six * v * mv * ihy, dg0v = mv * (one - three * v), dg1v = v * (three * v - two);
+    size_t s0 = 4 * (size_t)c0->nc, s1 = 4 * (size_t)c1->nc;
+    const double *a0 = c0->p0, *a1 = a0 + s0, *b0 = c0->p1, *b1 = b0 + s0;
+    const double *e0 = c1->p0, *e1 = e0 + s1, *q0 = c1->p1, *q1 = q0 + s1;
+#define GF_V2(p, r, i) ((gf_green_v2d){p[i], r[i]})
+    gf_green_v2d A00 = GF_V2(a0, e0, 0), A01 = GF_V2(a0, e0, 1), A02 = GF_V2(a0, e0, 2), A03 = GF_V2(a0, e0, 3);
+    gf_green_v2d A10 = GF_V2(a1, e1, 0), A11 = GF_V2(a1, e1, 1), A12 = GF_V2(a1, e1, 2), A13 = GF_V2(a1, e1, 3);
+    gf_green_v2d B00 = GF_V2(b0, q0, 0), B01 = GF_V2(b0, q0, 1), B02 = GF_V2(b0, q0, 2), B03 = GF_V2(b0, q0, 3);
+    gf_green_v2d B10 = GF_V2(b1, q1, 0), B11 = GF_V2(b1, q1, 1), B12 = GF_V2(b1, q1, 2), B13 = GF_V2(b1, q1, 3);
+#undef GF_V2
+    gf_green_v2d F0 = A00 + h1u * (B00 - A00) + g0u * A01 + g1u * B01;
+    gf_green_v2d F1 = A10 + h1u * (B10 - A10) + g0u * A11 + g1u * B11;
+    gf_green_v2d Y0 = A02 + h1u * (B02 - A02) + g0u * A03 + g1u * B03;
+    gf_green_v2d Y1 = A12 + h1u * (B12 - A12) + g0u * A13 + g1u * B13;
+    gf_green_v2d X0 = dh1u * (B00 - A00) + dg0u * A01 + dg1u * B01;
+    gf_green_v2d X1 = dh1u * (B10 - A10) + dg0u * A11 + dg1u * B11;
+    gf_green_v2d XY0 = dh1u * (B02 - A02) + dg0u * A03 + dg1u * B03;
+    gf_green_v2d XY1 = dh1u * (B12 - A12) + dg0u * A13 + dg1u * B13;
+    gf_green_v2d rf = F0 + h1v * (F1 - F0) + g0v * Y0 + g1v * Y1;
+    gf_green_v2d rx = X0 + h1v * (X1 - X0) + g0v * XY0 + g1v * XY1;
+    gf_green_v2d ry = dh1v * (F1 - F0) + dg0v * Y0 + dg1v * Y1;
+    f[0] = rf[0], f[1] = rf[1], fx[0] = rx[0], fx[1] = rx[1], fy[0] = ry[0], fy[1] = ry[1];
+}
+
 /* f, f_x, f_y of component k of a located cell */
 __attribute__((always_inline)) static inline void gf_green_cell_eval_k(const gf_green_cell *c, int k, double *f, double *fx, double *fy)
 {
