@@ -707,12 +707,16 @@ static inline void bessel_jy(const gf_green *g, double x, double *J0, double *J1
     int i = (int)p;
     double u = p - i, u2 = u * u, u3 = u2 * u, hx = g->jh;
     double h0 = 2 * u3 - 3 * u2 + 1, h1 = 1 - h0, g0 = (u3 - 2 * u2 + u) * hx, g1 = (u3 - u2) * hx;
+    /* (J0, J1) and (Yt, Yt') in two lanes each (a node is J0, J1, J0', J1', Yt, Yt', Yt', Yt'') */
     const double *a = g->jtab + 8 * i, *b = a + 8;
-    *J0 = h0 * a[0] + g0 * a[2] + h1 * b[0] + g1 * b[2];
-    *J1 = h0 * a[1] + g0 * a[3] + h1 * b[1] + g1 * b[3];
+    gf_green_v2d va, vda, vb, vdb;
+    memcpy(&va, a, 16), memcpy(&vda, a + 2, 16), memcpy(&vb, b, 16), memcpy(&vdb, b + 2, 16);
+    gf_green_v2d J = h0 * va + g0 * vda + h1 * vb + g1 * vdb;
+    *J0 = J[0], *J1 = J[1];
     if (Yv) {
-        *Yv = h0 * a[4] + g0 * a[6] + h1 * b[4] + g1 * b[6];
-        *Ypv = h0 * a[5] + g0 * a[7] + h1 * b[5] + g1 * b[7];
+        memcpy(&va, a + 4, 16), memcpy(&vda, a + 6, 16), memcpy(&vb, b + 4, 16), memcpy(&vdb, b + 6, 16);
+        gf_green_v2d Y = h0 * va + g0 * vda + h1 * vb + g1 * vdb;
+        *Yv = Y[0], *Ypv = Y[1];
     }
 }
 
@@ -744,17 +748,21 @@ static int build_depth_factors(gf_green *g, gf_error *err)
     return GF_OK;
 }
 
-/* A(z) and B(z) from the table (z in [-h, 0]) */
-static inline void depth_factors(const gf_green *g, double z, double *A, double *B)
+/* A and B at z (lane 0) and zeta (lane 1) from the table (both in [-h, 0]): cubic Hermite in both
+ * lanes at once, the same operations as one lane at a time */
+static inline void depth_factors2(const gf_green *g, double z, double zeta, double *Az, double *Bz, double *Aq, double *Bq)
 {
-    double p = (z + g->h) * g->pinv;
-    int i = p > 0.0 ? (int)p : 0;
-    if (i > g->pn - 2) i = g->pn - 2;
-    double u = p - i, u2 = u * u, hk = g->phk; /* derivative data scaled to the cell: k0 dz */
-    double h1 = u2 * (3.0 - 2.0 * u), g0 = u * (1.0 - u) * (1.0 - u) * hk, g1 = u2 * (u - 1.0) * hk;
-    const double *a = g->ptab + 2 * i, *b = a + 2;
-    *A = a[0] + h1 * (b[0] - a[0]) + g0 * a[1] + g1 * b[1];
-    *B = a[1] + h1 * (b[1] - a[1]) + g0 * a[0] + g1 * b[0];
+    gf_green_v2d p = ((gf_green_v2d){z, zeta} + g->h) * g->pinv;
+    int iz = p[0] > 0.0 ? (int)p[0] : 0, iq = p[1] > 0.0 ? (int)p[1] : 0;
+    if (iz > g->pn - 2) iz = g->pn - 2;
+    if (iq > g->pn - 2) iq = g->pn - 2;
+    /* derivative data scaled to the cell: k0 dz */
+    gf_green_v2d u = p - (gf_green_v2d){(double)iz, (double)iq}, u2 = u * u, hk = {g->phk, g->phk}, one = {1.0, 1.0};
+    gf_green_v2d h1 = u2 * (3.0 - 2.0 * u), g0 = u * (one - u) * (one - u) * hk, g1 = u2 * (u - one) * hk;
+    const double *a = g->ptab + 2 * iz, *b = a + 2, *c = g->ptab + 2 * iq, *d = c + 2;
+    gf_green_v2d a0 = {a[0], c[0]}, a1 = {a[1], c[1]}, b0 = {b[0], d[0]}, b1 = {b[1], d[1]};
+    gf_green_v2d A = a0 + h1 * (b0 - a0) + g0 * a1 + g1 * b1, B = a1 + h1 * (b1 - a1) + g0 * a0 + g1 * b0;
+    *Az = A[0], *Aq = A[1], *Bz = B[0], *Bq = B[1];
 }
 
 /* The propagating mode at (R, z, zeta). wi[0..3]: the imaginary parts of -2 pi i C0 cosh k0(z+h)
@@ -768,8 +776,7 @@ static inline void prop_term(const gf_green *g, double R, double z, double zeta,
     bessel_jy(g, k0 * R, &J0, &J1, ysub ? &Yt : NULL, &Ytp);
     if (g->ptab) {
         double Az, Bz, Aq, Bq;
-        depth_factors(g, z, &Az, &Bz);
-        depth_factors(g, zeta, &Aq, &Bq);
+        depth_factors2(g, z, zeta, &Az, &Bz, &Aq, &Bq);
         cc = Az * Aq;
         cz = k0 * Bz * Aq;
         cq = k0 * Az * Bq;
