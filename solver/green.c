@@ -255,10 +255,11 @@ static void prop_P(const gf_green *g, double s, double *P, double *Ps);
  * the Taylor polynomial of e^{-Y}: L + M = O(rho^3 ln rho) + (p - e^{-Y}) Lambda, and p - e^{-Y} = O(Y^9),
  * so the near table's remainder is as smooth as with e^{-Y} Lambda, without an exponential per evaluation
  * (finite depth, Y <= 2; with exact = 1, deep water, e^{-Y} itself). */
-__attribute__((always_inline)) static inline void lambda_part(int exact, double X, double Y, double *M, double *MX, double *MY, double *MXY)
+/* the same with rho = sqrt(X^2 + Y^2) and ir = 1/rho given (the evaluation has them from r1) */
+__attribute__((always_inline)) static inline void lambda_part_r(int exact, double X, double Y, double rho, double ir, double *M, double *MX,
+                                                               double *MY, double *MXY)
 {
-    double rho = fhypot(X, Y), l = log(0.5 * (Y + rho));
-    double ir = 1.0 / rho;
+    double l = log(0.5 * (Y + rho));
     /* p = sum_{k<=8} (-Y)^k / k! and p' = -sum_{k<=7} (-Y)^k / k! by Horner (written out: the loop
      * over a constant array cost ~60 instructions per call) */
     double pd = 1.0 - Y * (1.0 / 7.0);
@@ -273,7 +274,7 @@ __attribute__((always_inline)) static inline void lambda_part(int exact, double 
     if (exact) p = exp(-Y), pd = -p; /* deep water: its near box reaches Y = 3, where p8 is 2x e^{-Y} */
     double lam = l + GF_EULER_GAMMA + rho + 0.25 * (Y * rho - X * X * l);
     /* X/(rho (Y + rho)) without cancellation */
-    double q = X / (rho * (Y + rho));
+    double q = X * ir / (Y + rho);
     double lx = q + X * ir + 0.25 * (Y * X * ir - 2.0 * X * l - X * X * q);
     double ly = ir + Y * ir + 0.25 * (rho + Y * Y * ir - X * X * ir);
     *M = p * lam;
@@ -283,6 +284,12 @@ __attribute__((always_inline)) static inline void lambda_part(int exact, double 
         double ir3 = ir * ir * ir, lxy = -X * ir3 - X * Y * ir3 - 0.5 * X * Y * Y * ir3;
         *MXY = pd * lx + p * lxy;
     }
+}
+
+static inline void lambda_part(int exact, double X, double Y, double *M, double *MX, double *MY, double *MXY)
+{
+    double rho = fhypot(X, Y);
+    lambda_part_r(exact, X, Y, rho, 1.0 / rho, M, MX, MY, MXY);
 }
 
 /* the L-table entries at one node (X, Y) from L, L_X (L_Y = -L - 1/rho, L_XY = -L_X + X/rho^3) */
@@ -1089,14 +1096,23 @@ static int finite_tables(const gf_green *g, double R, double z, double zeta, int
         fF = f2[1], fFR = fR2[1], fFs = fy2[1];
     }
     double c1 = full ? g->rank[1].coef : 0.0, cP = g->cP, cD = g->cD;
+    if (lmode == 2 && !g->lmid) c1 -= cD / cP;
+    /* r1, the distance to the free-surface image: for its term and for L's logarithm in the near box */
+    /* and the distance to F's first image (limit_images), the two roots and reciprocals in two lanes */
+    int need1 = c1 != 0.0 || lmode == 1, nimF = g->nimF;
+    double r1 = 0.0, ir1 = 0.0, aF = nimF ? g->imF[0][1] + g->imF[0][2] * s : 0.0, irF = 0.0;
+    if (need1 || nimF) {
+        gf_green_v2d rr = gf_green_sqrt2((gf_green_v2d){need1 ? R2 + t * t : 1.0, nimF ? R2 + aF * aF : 1.0});
+        gf_green_v2d iv = (gf_green_v2d){1.0, 1.0} / rr;
+        r1 = rr[0], ir1 = iv[0], irF = iv[1];
+        if (c1 != 0.0 && r1 < GF_GREEN_COINCIDENT) return GF_EINVAL;
+    }
     if (lmode == 1) {
         double M, MX, MY;
-        lambda_part(g->deep, cP * R, cP * t, &M, &MX, &MY, NULL);
+        lambda_part_r(g->deep, cP * R, cP * t, cP * r1, ir1 / cP, &M, &MX, &MY, NULL);
         wr -= cD * M;
         wRr -= cD * cP * MX;
         wtr -= cD * cP * MY;
-    } else if (lmode == 2) {
-        if (!g->lmid) c1 -= cD / cP;
     } else if (lmode == 3) {
         /* beyond the L box (short waves; cP r1 >= 40): the expansion of L */
         double L, LX, LY;
@@ -1113,7 +1129,14 @@ static int finite_tables(const gf_green *g, double R, double z, double zeta, int
         wRr -= R * cir3;
         wtr -= m[2] * a * cir3;
     }
-    for (int i = 0; i < g->nimF; i++) {
+    if (nimF) {
+        const double *m = g->imF[0];
+        double cir3 = m[0] * irF * irF * irF;
+        fF += m[0] * irF;
+        fFR -= R * cir3;
+        fFs -= m[2] * aF * cir3;
+    }
+    for (int i = 1; i < nimF; i++) {
         const double *m = g->imF[i];
         double a = m[1] + m[2] * s, q = 1.0 / (R2 + a * a), ir = sqrt(q), cir3 = m[0] * ir * q;
         fF += m[0] * ir;
@@ -1123,18 +1146,19 @@ static int finite_tables(const gf_green *g, double R, double z, double zeta, int
     wr += fF + g->zero_const;
     wRr += fFR;
     if (c1 != 0.0) {
-        double r1 = sqrt(R2 + t * t);
-        if (r1 < GF_GREEN_COINCIDENT) return GF_EINVAL;
-        double ir = 1.0 / r1, cir3 = c1 * ir * ir * ir;
-        wr += c1 * ir;
+        double cir3 = c1 * ir1 * ir1 * ir1;
+        wr += c1 * ir1;
         wRr -= R * cir3;
         wtr -= t * cir3;
     }
     if (full) {
-        /* the source 1/r and the bed image 1/r2 (coefficients 1) */
-        double d2 = 2.0 * h - t, r = sqrt(R2 + s2 * s2), r2 = sqrt(R2 + d2 * d2);
-        if (r < GF_GREEN_COINCIDENT || r2 < GF_GREEN_COINCIDENT) return GF_EINVAL;
-        double ir = 1.0 / r, ir3 = ir * ir * ir, ir2 = 1.0 / r2, ir23 = ir2 * ir2 * ir2;
+        /* the source 1/r and the bed image 1/r2 (coefficients 1), their roots and reciprocals in two lanes */
+        double d2 = 2.0 * h - t;
+        gf_green_v2d rr = {R2 + s2 * s2, R2 + d2 * d2};
+        rr = gf_green_sqrt2(rr);
+        if (rr[0] < GF_GREEN_COINCIDENT || rr[1] < GF_GREEN_COINCIDENT) return GF_EINVAL;
+        gf_green_v2d iv = (gf_green_v2d){1.0, 1.0} / rr;
+        double ir = iv[0], ir3 = ir * ir * ir, ir2 = iv[1], ir23 = ir2 * ir2 * ir2;
         wr += ir + ir2;
         wRr -= R * (ir3 + ir23);
         wzr = -s2 * ir3 - d2 * ir23;

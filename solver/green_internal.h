@@ -175,6 +175,16 @@ __attribute__((always_inline)) static inline void gf_green_cell_eval_b(const gf_
 /* Two lanes of doubles (GCC/Clang vector extension, SSE2 on x86-64) */
 typedef double gf_green_v2d __attribute__((vector_size(16)));
 
+/* square roots of both lanes (one sqrtpd on x86-64; elsewhere lane by lane) */
+static inline gf_green_v2d gf_green_sqrt2(gf_green_v2d x)
+{
+#if defined(__SSE2__)
+    return __builtin_ia32_sqrtpd(x);
+#else
+    return (gf_green_v2d){__builtin_sqrt(x[0]), __builtin_sqrt(x[1])};
+#endif
+}
+
 /* Component 0 of two located cells at once, c0 in lane 0 and c1 in lane 1: the operations of
  * gf_green_basis_of and gf_green_cell_eval_b in the same order on both lanes (so the same numbers as
  * two calls of them), half the arithmetic instructions. f, fx, fy receive {c0's, c1's}. */
