@@ -32,6 +32,7 @@ void gf_green_k01_many(const gf_green_kfit *f, int n, const double *x, double *K
 /* Gauss-Legendre nodes and weights on [-1, 1] for n points (n <= 64). */
 void gf_green_gauss_legendre(int n, double *x, double *w);
 
+#include <math.h>
 #include <stddef.h>
 
 #include "solver/status.h"
@@ -48,6 +49,7 @@ typedef struct gf_green_grid {
     int *lut;    /* [nlut] cell index of each bin */
     int uniform; /* 1: equal cells of width hu = 1/inv (cell index by one multiplication; lut unused) */
     double hu;   /* uniform: the cell width (hi - lo)/(n - 1) */
+    double clast; /* uniform: n - 2, the last cell's index */
 } gf_green_grid;
 
 /* Bicubic Hermite table: per node f, f_x, f_y, f_xy for ncomp components, layout [a][b][comp][4]. */
@@ -104,12 +106,15 @@ static inline int gf_green_grid_cell(const gf_green_grid *g, double v)
 __attribute__((always_inline)) static inline int gf_green_grid_place(const gf_green_grid *g, double v, double *u, double *h, double *ih)
 {
     if (g->uniform) {
-        double p = (v - g->lo) * g->inv;
-        int c = !(p < g->n - 2) ? g->n - 2 : (p > 0.0 ? (int)p : 0);
+        /* the cell index in floating point (floor, a single instruction with SSE4.1): no conversions
+         * back and forth; the last cell also for v beyond the grid, the first below it */
+        double p = (v - g->lo) * g->inv, c = floor(p);
+        c = c < g->clast ? c : g->clast;
+        c = c > 0.0 ? c : 0.0;
         *u = p - c;
         *h = g->hu;
         *ih = g->inv;
-        return c;
+        return (int)c;
     }
     int c = gf_green_grid_cell(g, v);
     *ih = g->ih[c];

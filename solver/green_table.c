@@ -179,7 +179,7 @@ int gf_green_grid_from_nodes(gf_green_grid *g, double *x, int n, gf_error *err)
     for (int i = 0; i + 1 < n; i++)
         if (x[i + 1] - x[i] > wmax) wmax = x[i + 1] - x[i];
     g->uniform = n >= 2 && wmax - wmin <= 1e-12 * wmax;
-    if (g->uniform) g->inv = (n - 1) / (hi - lo), g->hu = (hi - lo) / (n - 1);
+    if (g->uniform) g->inv = (n - 1) / (hi - lo), g->hu = (hi - lo) / (n - 1), g->clast = n - 2;
     int c = 0;
     for (int b = 0; b < nlut; b++) {
         double xb = lo + b / g->inv;
