@@ -1087,14 +1087,13 @@ static int finite_tables(const gf_green *g, double R, double z, double zeta, int
     gf_green_cell cA, cF;
     gf_green_locate_inline(tA, R, t, &cA);
     gf_green_locate_inline(&g->tF, R, s, &cF);
+    /* The independent chains first in program order (the propagating mode's Bessel and depth-factor
+     * lookups, the roots and L's logarithm), the bicubic interpolation after them, so that their
+     * latencies overlap instead of queueing behind it (the sums below keep their order). */
+    double pi[4] = {0.0, 0.0, 0.0, 0.0}, pr[4] = {0.0, 0.0, 0.0, 0.0};
+    int ysub = g->ysub && lmode != 3;
+    if (g->kind == KIND_FINITE) prop_term(g, R, z, zeta, ysub, pi, pr);
     double wr, wRr, wtr, fF, fFR, fFs, wzr = 0.0, wqr = 0.0;
-    {
-        /* both lookups at once (lane 0 the (R, t) table, lane 1 F) */
-        double f2[2], fR2[2], fy2[2];
-        gf_green_cell_eval_pair(&cA, &cF, f2, fR2, fy2);
-        wr = f2[0], wRr = fR2[0], wtr = fy2[0];
-        fF = f2[1], fFR = fR2[1], fFs = fy2[1];
-    }
     double c1 = full ? g->rank[1].coef : 0.0, cP = g->cP, cD = g->cD;
     if (lmode == 2 && !g->lmid) c1 -= cD / cP;
     /* r1, the distance to the free-surface image: for its term and for L's logarithm in the near box */
@@ -1107,9 +1106,16 @@ static int finite_tables(const gf_green *g, double R, double z, double zeta, int
         r1 = rr[0], ir1 = iv[0], irF = iv[1];
         if (c1 != 0.0 && r1 < GF_GREEN_COINCIDENT) return GF_EINVAL;
     }
+    double M = 0.0, MX = 0.0, MY = 0.0;
+    if (lmode == 1) lambda_part_r(g->deep, cP * R, cP * t, cP * r1, ir1 / cP, &M, &MX, &MY, NULL);
+    {
+        /* both lookups at once (lane 0 the (R, t) table, lane 1 F) */
+        double f2[2], fR2[2], fy2[2];
+        gf_green_cell_eval_pair(&cA, &cF, f2, fR2, fy2);
+        wr = f2[0], wRr = fR2[0], wtr = fy2[0];
+        fF = f2[1], fFR = fR2[1], fFs = fy2[1];
+    }
     if (lmode == 1) {
-        double M, MX, MY;
-        lambda_part_r(g->deep, cP * R, cP * t, cP * r1, ir1 / cP, &M, &MX, &MY, NULL);
         wr -= cD * M;
         wRr -= cD * cP * MX;
         wtr -= cD * cP * MY;
@@ -1164,13 +1170,9 @@ static int finite_tables(const gf_green *g, double R, double z, double zeta, int
         wzr = -s2 * ir3 - d2 * ir23;
         wqr = s2 * ir3 - d2 * ir23;
     }
-    double wi = 0.0, wRi = 0.0, wzi = 0.0, wqi = 0.0;
+    /* the propagating mode: its imaginary part, and (L tables) its real part taken out of them */
+    double wi = pi[0], wRi = pi[1], wzi = pi[2], wqi = pi[3];
     if (g->kind == KIND_FINITE) {
-        /* the propagating mode: its imaginary part, and (L tables) its real part taken out of them */
-        double pi[4], pr[4];
-        int ysub = g->ysub && lmode != 3;
-        prop_term(g, R, z, zeta, ysub, pi, pr);
-        wi = pi[0], wRi = pi[1], wzi = pi[2], wqi = pi[3];
         if (ysub) {
             wr += pr[0];
             wRr += pr[1];
