@@ -1106,6 +1106,14 @@ static int finite_tables(const gf_green *g, double R, double z, double zeta, int
         r1 = rr[0], ir1 = iv[0], irF = iv[1];
         if (c1 != 0.0 && r1 < GF_GREEN_COINCIDENT) return GF_EINVAL;
     }
+    /* the source 1/r and the bed image 1/r2 (coefficients 1), their roots and reciprocals in two lanes */
+    double d2 = 2.0 * h - t;
+    gf_green_v2d irr = {0.0, 0.0};
+    if (full) {
+        gf_green_v2d rr = gf_green_sqrt2((gf_green_v2d){R2 + s2 * s2, R2 + d2 * d2});
+        if (rr[0] < GF_GREEN_COINCIDENT || rr[1] < GF_GREEN_COINCIDENT) return GF_EINVAL;
+        irr = (gf_green_v2d){1.0, 1.0} / rr;
+    }
     double M = 0.0, MX = 0.0, MY = 0.0;
     if (lmode == 1) lambda_part_r(g->deep, cP * R, cP * t, cP * r1, ir1 / cP, &M, &MX, &MY, NULL);
     {
@@ -1158,13 +1166,7 @@ static int finite_tables(const gf_green *g, double R, double z, double zeta, int
         wtr -= t * cir3;
     }
     if (full) {
-        /* the source 1/r and the bed image 1/r2 (coefficients 1), their roots and reciprocals in two lanes */
-        double d2 = 2.0 * h - t;
-        gf_green_v2d rr = {R2 + s2 * s2, R2 + d2 * d2};
-        rr = gf_green_sqrt2(rr);
-        if (rr[0] < GF_GREEN_COINCIDENT || rr[1] < GF_GREEN_COINCIDENT) return GF_EINVAL;
-        gf_green_v2d iv = (gf_green_v2d){1.0, 1.0} / rr;
-        double ir = iv[0], ir3 = ir * ir * ir, ir2 = iv[1], ir23 = ir2 * ir2 * ir2;
+        double ir = irr[0], ir3 = ir * ir * ir, ir2 = irr[1], ir23 = ir2 * ir2 * ir2;
         wr += ir + ir2;
         wRr -= R * (ir3 + ir23);
         wzr = -s2 * ir3 - d2 * ir23;
