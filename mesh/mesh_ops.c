@@ -61,8 +61,11 @@ int gf_mesh_expand_symmetry(const gf_mesh *m, double tol, gf_mesh **out, gf_erro
             const int *pi = m->panel + 4 * (size_t)i;
             int *po = w->panel + 4 * (size_t)np;
             const int n = gf_mesh_panel_nvertex(m, i);
+            int order[4] = {pi[0], pi[1], pi[2], n == 4 ? pi[3] : -1};
+            if (flip)
+                gf_mesh_mirror_order(pi, n, order);
             for (int j = 0; j < n; j++) {
-                int vj = flip ? pi[(n - j) % n] : pi[j];
+                int vj = order[j];
                 if (vj < 0 || vj >= m->nvertex) {
                     free(map);
                     gf_mesh_free(&w);
@@ -329,6 +332,21 @@ gf_mesh *gf_mesh_concat(const gf_mesh *a, const gf_mesh *b, gf_error *err)
     if (gf_mesh_update_geometry(m, err) != GF_OK)
         gf_mesh_free(&m);
     return m;
+}
+
+void gf_mesh_mirror_order(const int *in, int n, int out[4])
+{
+    if (n == 3) {
+        out[0] = in[1];
+        out[1] = in[0];
+        out[2] = in[2];
+        out[3] = -1;
+    } else {
+        out[0] = in[0];
+        out[1] = in[3];
+        out[2] = in[2];
+        out[3] = in[1];
+    }
 }
 
 void gf_mesh_flip_panel(gf_mesh *m, int i)

@@ -27,6 +27,20 @@ gf_mesh *gf_mesh_concat(const gf_mesh *a, const gf_mesh *b, gf_error *err);
  * Returns a new mesh (geometry updated, vertices merged). */
 int gf_mesh_cut_waterline(const gf_mesh *mesh, gf_mesh **out, gf_error *err);
 
+/* The vertex order of the mirror image of a panel (one reflection) with n (3 or 4) vertices
+ * in[0..n): reversed so that the normal stays outward, and such that the image's derived
+ * geometry and quadrature are the mirror of the panel's: a quad (v0 v1 v2 v3) becomes
+ * (v0 v3 v2 v1), keeping v0 first, so that the centroid and area of a warped quad, summed over
+ * the fan of triangles from its first vertex (gf_mesh_update_geometry), and with them the mean
+ * plane the panel is integrated on, are mirrored (a reversal to (v3 v2 v1 v0) fans from v3: on
+ * the tug's warped hull quads at 2 m a centroid 0.04 m off the mirror, and half and whole
+ * solves differed by 1e-3 of A); its bilinear map of [-1, 1]^2 is the transposed mirror (u and
+ * v swapped), whose tensor Gauss points are the same. A triangle (v0 v1 v2) becomes
+ * (v1 v0 v2): its map is the quad (v0 v1 v2 v2) collapsed at the last vertex
+ * (solver/panel_integrals.h), which must stay last for mirrored Gauss points (u -> -u).
+ * out[3] = -1 for a triangle. */
+void gf_mesh_mirror_order(const int *in, int n, int out[4]);
+
 /* Reverse the vertex order (and so the normal) of panel i. */
 void gf_mesh_flip_panel(gf_mesh *mesh, int i);
 

@@ -11,6 +11,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "mesh/mesh_ops.h"
 #include "solver/progress.h"
 #include "solver/waves.h"
 
@@ -44,7 +45,8 @@ void gf_bem_result_free(gf_bem_result **r)
 /* ---------------------------------------------------------------- geometry */
 
 /* Mirror a mesh: sy = -1 flips y, sx = -1 flips x; an odd number of flips reverses the
- * vertex order so that normals stay out of the body. */
+ * vertex order so that normals stay out of the body, in the order of gf_mesh_mirror_order
+ * (the image's quadrature points are the images of the panel's). */
 static gf_mesh *mirror(const gf_mesh *m, int sx, int sy, gf_error *err)
 {
     gf_mesh *c = gf_mesh_copy(m, err);
@@ -56,12 +58,8 @@ static gf_mesh *mirror(const gf_mesh *m, int sx, int sy, gf_error *err)
     }
     if (sx * sy < 0)
         for (int p = 0; p < c->npanel; p++) {
-            int *q = c->panel + 4 * p, nv = q[3] < 0 ? 3 : 4;
-            for (int a = 0, b = nv - 1; a < b; a++, b--) {
-                int t = q[a];
-                q[a] = q[b];
-                q[b] = t;
-            }
+            int *q = c->panel + 4 * p, in[4] = {q[0], q[1], q[2], q[3]};
+            gf_mesh_mirror_order(in, q[3] < 0 ? 3 : 4, q);
         }
     c->symmetry = GF_SYM_NONE;
     if (gf_mesh_update_geometry(c, err)) {
