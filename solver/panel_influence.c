@@ -425,6 +425,23 @@ static int table_kernel(void *user, const double x[3], const double xi[3], int n
     return wave_kernel((void *)tb->pg, x, xi, need, G, dGx, dGxi, err);
 }
 
+/* The n of the whole-panel Gauss rule gf_panel_quadrature takes for the wave part of the
+ * panel of brief p at x once the one-point rule is out (0: it subdivides, or tol is not valid
+ * and the general path reports it): the rule of influence_wave_with (its pole distance, the
+ * singular point x reflected in z = 0; the log weight is not used by this choice). */
+static int gauss_order(const gf_panel_green *pg, const gf_panel_brief *p, const double x[3], double tol)
+{
+    if (!(tol > 0.0)) return 0;
+    double pole = INFINITY;
+    if (isfinite(pg->depth)) {
+        pole = 2.0 * pg->depth - fabs(x[2]) - (fabs(p->centroid[2]) + p->radius);
+        if (!(pole > 1e-3 * pg->depth)) pole = 1e-3 * pg->depth;
+    }
+    gf_panel_quadrature_rule rule = {pg->length, pg->K > 0.0 && isfinite(pg->K), {x[0], x[1], -x[2]}, tol,
+                                     pg->max_level, pole, 0.0};
+    return gf_panel_gauss_order(&p->gauss, &rule);
+}
+
 /* gf_panel_influence_wave for one field point and n panels: the same numbers, without the
  * per-pair overhead of the general path where it can be avoided. Most pairs of a ship mesh
  * take the one-point rule at the area centroid (gf_panel_quadrature's first test); for those
@@ -526,7 +543,7 @@ int gf_panel_influence_wave_row(const gf_panel_green *pg, const gf_panel *panel,
             if (!brief) gf_panel_brief_init(panel + j, &bj);
             const gf_panel_brief *p = brief ? brief + j : &bj;
             const double *c = p->centroid;
-            int one = oneb[j - j0];
+            int one = oneb[j - j0], ng;
             if (one) {
                 double complex g, dg[3] = {0, 0, 0};
                 double xi[3] = {c[0], c[1], below_surface(c[2])};
@@ -542,6 +559,32 @@ int gf_panel_influence_wave_row(const gf_panel_green *pg, const gf_panel *panel,
                 }
                 S[j] = p->area * g;
                 D[j] = p->area * (p->normal[0] * dg[0] + p->normal[1] * dg[1] + p->normal[2] * dg[2]);
+            } else if ((ng = gauss_order(pg, p, x, tol)) > 0) {
+                /* gf_panel_quadrature's next choice, the whole panel's n x n Gauss rule, chosen from
+                 * the brief's prepared shape by the same function and its points evaluated here as
+                 * quad_point_global does with the kernel influence_wave_with would pass (the table,
+                 * else wave_kernel): the same numbers without the general path's per-pair set-up */
+                const gf_panel *pj = panel + j;
+                const double(*pt)[4] = ng == 1 ? pj->gauss1 : ng == 2 ? pj->gauss2 : ng == 3 ? pj->gauss3 : pj->gauss4;
+                double complex sacc = 0, dacc = 0;
+                for (int k = 0; k < ng * ng; k++) {
+                    double complex g = 0, dgx[3] = {0, 0, 0}, dg[3] = {0, 0, 0};
+                    const double xi[3] = {pt[k][0], pt[k][1], below_surface(pt[k][2])};
+                    if (!tab || !row_table_lookup(tab, xi, &g, dg)) {
+                        int rc = wave_kernel((void *)pg, x, pt[k], GF_PANEL_NEED_S | GF_PANEL_NEED_D, &g, dgx, dg, err);
+                        if (rc) {
+                            if (tab) row_table_free(tab);
+                            return rc;
+                        }
+                        if (tab) tab->calls++;
+                    }
+                    const double w = pt[k][3];
+                    sacc += w * g;
+                    dacc += w * (pj->normal[0] * dg[0] + pj->normal[1] * dg[1] + pj->normal[2] * dg[2]);
+                }
+                if (!tab) calls += ng * ng;
+                S[j] = sacc;
+                D[j] = dacc;
             } else {
                 gf_panel_influence_result r;
                 const int need = GF_PANEL_NEED_S | GF_PANEL_NEED_D;
@@ -573,4 +616,5 @@ void gf_panel_brief_init(const gf_panel *p, gf_panel_brief *b)
     b->radius = p->radius;
     /* the expression of centroid_rule_ok (panel_integrals.c), to the last bit */
     b->m2 = (p->second_moment[0][0] + p->second_moment[1][1] + p->second_moment[2][2]) / p->area;
+    gf_panel_gauss_shape_init(p, &b->gauss);
 }

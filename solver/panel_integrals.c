@@ -882,6 +882,41 @@ static void inverse_map(const gf_panel *p, double X, double Y, double *u, double
     *u = *v = NAN;
 }
 
+void gf_panel_gauss_shape_init(const gf_panel *panel, gf_panel_gauss_shape *s)
+{
+    const double *c = panel->gauss1[0]; /* the map's centre, (u, v) = (0, 0) */
+    double rad = 0.0;
+    for (int a = 0; a < panel->nvertex; a++) {
+        double d[3] = {panel->vertex[a][0] - c[0], panel->vertex[a][1] - c[1], panel->vertex[a][2] - c[2]};
+        rad = fmax(rad, dot3(d, d));
+    }
+    rad = sqrt(rad);
+    double h_u, h_v, fu = 1.0, fv = 1.0;
+    const double(*L)[2] = panel->local; /* local[3] = local[2] for a triangle, as the map */
+    half_widths(L, &h_u, &h_v);
+    if (rad > 0.0) {
+        fu = h_u / rad;
+        fv = h_v / rad;
+    }
+    memcpy(s->centre, c, sizeof s->centre);
+    s->radius = rad;
+    s->fu = fu;
+    s->fv = fv;
+    s->fmax = fmax(fu, fv);
+    map_jacobian_slopes(L, &s->ju, &s->jv);
+}
+
+int gf_panel_gauss_order(const gf_panel_gauss_shape *s, const gf_panel_quadrature_rule *rule)
+{
+    double over_len, over_dist, over_pole;
+    size_ratios(rule, s->radius, s->centre, &over_len, &over_dist, &over_pole);
+    /* (only for panels within half a length scale: beyond, the derivative bound's growth
+     * across the panel, e^(h/L), is not in the estimate and quad_rec subdivides) */
+    int n = over_len * s->fmax <= 0.5 ? gauss_count(over_len, over_dist, over_pole, s->fu, s->fv, s->ju, s->jv, rule->tol)
+                                      : 0;
+    return n >= 1 && n <= 4 ? n : 0;
+}
+
 int gf_panel_quadrature(const gf_panel *panel, const double x[3], gf_panel_kernel kernel, void *user,
                         const gf_panel_quadrature_rule *rule, int need, gf_panel_influence_result *out,
                         gf_error *err)
@@ -897,36 +932,16 @@ int gf_panel_quadrature(const gf_panel *panel, const double x[3], gf_panel_kerne
     if (!(isfinite(rule->length) && rule->length > 0.0 && panel->radius > 0.5 * rule->length) &&
         centroid_rule_ok(panel, rule))
         return quad_point_global(&q, panel->centroid, panel->area);
-    {
-        const double *c = panel->gauss1[0]; /* the map's centre, (u, v) = (0, 0) */
-        double rad = 0.0;
-        for (int a = 0; a < panel->nvertex; a++) {
-            double d[3] = {panel->vertex[a][0] - c[0], panel->vertex[a][1] - c[1], panel->vertex[a][2] - c[2]};
-            rad = fmax(rad, dot3(d, d));
+    gf_panel_gauss_shape shape;
+    gf_panel_gauss_shape_init(panel, &shape);
+    int n = gf_panel_gauss_order(&shape, rule);
+    if (n >= 1) {
+        const double(*pt)[4] = n == 1 ? panel->gauss1 : n == 2 ? panel->gauss2 : n == 3 ? panel->gauss3 : panel->gauss4;
+        for (int k = 0; k < n * n; k++) {
+            int rc = quad_point_global(&q, pt[k], pt[k][3]);
+            if (rc) return rc;
         }
-        rad = sqrt(rad);
-        double h_u, h_v, fu = 1.0, fv = 1.0, ju, jv;
-        const double(*L)[2] = panel->local; /* local[3] = local[2] for a triangle, as the map */
-        half_widths(L, &h_u, &h_v);
-        if (rad > 0.0) {
-            fu = h_u / rad;
-            fv = h_v / rad;
-        }
-        map_jacobian_slopes(L, &ju, &jv);
-        double over_len, over_dist, over_pole;
-        size_ratios(rule, rad, c, &over_len, &over_dist, &over_pole);
-        /* (only for panels within half a length scale: beyond, the derivative bound's growth
-         * across the panel, e^(h/L), is not in the estimate and quad_rec subdivides) */
-        int n = over_len * fmax(fu, fv) <= 0.5 ? gauss_count(over_len, over_dist, over_pole, fu, fv, ju, jv, rule->tol)
-                                                : 0;
-        if (n >= 1 && n <= 4) {
-            const double(*pt)[4] = n == 1 ? panel->gauss1 : n == 2 ? panel->gauss2 : n == 3 ? panel->gauss3 : panel->gauss4;
-            for (int k = 0; k < n * n; k++) {
-                int rc = quad_point_global(&q, pt[k], pt[k][3]);
-                if (rc) return rc;
-            }
-            return GF_OK;
-        }
+        return GF_OK;
     }
     return quad_rec(&q, -1.0, 1.0, -1.0, 1.0, 0);
 }

@@ -205,6 +205,23 @@ int gf_panel_quadrature(const gf_panel *panel, const double x[3], gf_panel_kerne
                         void *user, const gf_panel_quadrature_rule *rule, int need,
                         gf_panel_influence_result *out, gf_error *err);
 
+/* The whole-panel tensor Gauss rule of gf_panel_quadrature's fast path (after the one-point
+ * test): the map centre (u, v) = (0, 0), its largest vertex distance and the shape factors of
+ * the error estimate (half-widths over the radius, Jacobian slopes), prepared once per panel;
+ * gf_panel_gauss_order gives the n of the n x n rule panel->gauss<n> that gf_panel_quadrature
+ * takes for that rule (1..4), or 0 where it subdivides or uses Duffy's rule. The same
+ * functions serve gf_panel_quadrature, so a caller that evaluates the points itself gets the
+ * same choice to the last bit. */
+typedef struct gf_panel_gauss_shape {
+    double centre[3];   /* the map's centre (m) */
+    double radius;      /* largest vertex distance from it (m) */
+    double fu, fv;      /* half-widths of the map over the radius */
+    double fmax;        /* max(fu, fv) */
+    double ju, jv;      /* slopes of the map's (linear) Jacobian */
+} gf_panel_gauss_shape;
+void gf_panel_gauss_shape_init(const gf_panel *panel, gf_panel_gauss_shape *shape);
+int gf_panel_gauss_order(const gf_panel_gauss_shape *shape, const gf_panel_quadrature_rule *rule);
+
 /* ---- (d) The full Green function of solver/green.h -------------------------------------- */
 typedef struct gf_green gf_green; /* solver/green.h */
 
@@ -244,7 +261,7 @@ int gf_panel_influence(const gf_panel_green *pg, const gf_panel *panel, const do
  * gf_panel_influence adds to the exact Rankine integrals. */
 int gf_panel_influence_wave(const gf_panel_green *pg, const gf_panel *panel, const double x[3], int need,
                             gf_panel_influence_result *out, gf_error *err);
-/* What the one-point rule needs of a panel, packed (72 bytes instead of the panel's 1.3 kB,
+/* What the one-point rule and the whole-panel Gauss choice need of a panel, packed (136 bytes instead of the panel's 1.3 kB,
  * so that a row's pass over thousands of panels stays in cache). */
 typedef struct gf_panel_brief {
     double centroid[3]; /* area centroid (m) */
@@ -252,6 +269,7 @@ typedef struct gf_panel_brief {
     double area;        /* m^2 */
     double radius;      /* max |vertex - centroid| (m) */
     double m2;          /* tr(second_moment) / area (m^2) */
+    gf_panel_gauss_shape gauss; /* the whole-panel Gauss rule's data, for the pairs the one-point rule does not take */
 } gf_panel_brief;
 void gf_panel_brief_init(const gf_panel *panel, gf_panel_brief *brief);
 
