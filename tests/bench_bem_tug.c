@@ -17,7 +17,14 @@
  * beside them.
  *  4. The iterative path on about 20,000 unknowns per block: the half box of part 2 (see
  *     bench_box_gmres).
- * Usage: bench_bem_tug [size_lu [size_gmres [box_size [unknowns_per_block]]]]; 0 skips a part. */
+ *  5. Symmetry on the case users run: the default tug of cases/tug.cfg (port half, hub only,
+ *     mesh.symmetry = y) at a panel size (default 0.5 m) against the whole body mirrored from
+ *     that half (gf_mesh_expand_symmetry: the same panels), the case's seven headings, no
+ *     limits, dense LU; one period (4 s) and three (8, 4, 1.9 s): CPU time per frequency of
+ *     both (assembly and LU apart), the speed-up (target >= 3) and the largest differences of
+ *     A, B and X (target 1e-6).
+ * Usage: bench_bem_tug [size_lu [size_gmres [box_size [unknowns_per_block [tug_sym_size]]]]]; 0 skips
+ * a part. */
 #include <complex.h>
 #include <math.h>
 #include <omp.h>
@@ -26,6 +33,9 @@
 #include <string.h>
 #include <time.h>
 
+#include "cases/case.h"
+#include "mesh/mesh_case.h"
+#include "mesh/mesh_ops.h"
 #include "mesh/primitives.h"
 #include "solver/bem.h"
 #include "solver/linear_solver.h"
@@ -43,14 +53,14 @@ extern void zgetrf_(const int *m, const int *n, double complex *a, const int *ld
 
 static int bench_threads = 0; /* OpenMP threads at start (Gmsh resets the count to 1 when it meshes) */
 
-/* One BEM run at the periods `period[0..nperiod)`, beam seas. */
-static gf_bem_result *solve_periods(const gf_mesh *m, const double *period, int nperiod, int method, double depth,
-                                    const double ref[3])
+/* One BEM run at the periods `period[0..nperiod)` (decreasing), at nheading headings (NULL: beam seas). */
+static gf_bem_result *solve_headings(const gf_mesh *m, const double *period, int nperiod, int method, double depth,
+                                     const double ref[3], int nheading, const double *headings)
 {
     gf_bem_options o;
     gf_bem_options_init(&o);
     o.threads = bench_threads;
-    double w[8], heading = 90;
+    double w[8], beam = 90;
     if (nperiod > 8)
         nperiod = 8;
     for (int f = 0; f < nperiod; f++)
@@ -58,8 +68,8 @@ static gf_bem_result *solve_periods(const gf_mesh *m, const double *period, int 
     o.depth = depth;
     o.nfreq = nperiod;
     o.omega = w;
-    o.nheading = 1;
-    o.heading = &heading;
+    o.nheading = headings ? nheading : 1;
+    o.heading = headings ? headings : &beam;
     o.limits = 0;
     o.linear.method = method;
     if (ref)
@@ -71,6 +81,12 @@ static gf_bem_result *solve_periods(const gf_mesh *m, const double *period, int 
         return NULL;
     }
     return r;
+}
+
+static gf_bem_result *solve_periods(const gf_mesh *m, const double *period, int nperiod, int method, double depth,
+                                    const double ref[3])
+{
+    return solve_headings(m, period, nperiod, method, depth, ref, 1, NULL);
 }
 
 static gf_bem_result *solve(const gf_mesh *m, double period, int method, double depth, const double ref[3])
@@ -291,6 +307,102 @@ static void bench_box_gmres(int target)
     gf_mesh_free(&half);
 }
 
+/* Largest difference of a and b (n doubles) relative to max |b| (*whole), and the largest
+ * relative difference entry by entry over the entries above 1e-3 max |b| (*entry; the smaller
+ * ones are round-off of zeros, e.g. the sway-heave coupling of a y-symmetric body). */
+static void rel_diffs(const double *a, const double *b, int n, double *whole, double *entry)
+{
+    double s = 0, d = 0, e = 0;
+    for (int k = 0; k < n; k++)
+        s = fmax(s, fabs(b[k]));
+    for (int k = 0; k < n; k++) {
+        d = fmax(d, fabs(a[k] - b[k]));
+        if (fabs(b[k]) > 1e-3 * s)
+            e = fmax(e, fabs(a[k] - b[k]) / fabs(b[k]));
+    }
+    *whole = s > 0 ? d / s : d;
+    *entry = e;
+}
+
+/* Per-frequency CPU seconds of a run: wave-part assembly and LU apart (Rankine part excluded). */
+static void per_freq_parts(const gf_bem_result *r, double *asmb, double *lu)
+{
+    int nf = r->hydro->nfreq;
+    *asmb = (r->cpu_assembly - r->cpu_rankine) / nf;
+    *lu = r->cpu_solve / nf;
+}
+
+static void bench_tug_symmetry(double size)
+{
+    printf("-- 5. the default tug (cases/tug.cfg: port half, hub only), %.2f m panels, h = 16 m, 7 headings, dense LU: "
+           "half vs the whole body mirrored from it\n",
+           size);
+    gf_error err = {0};
+    gf_case *c = gf_case_alloc(&err);
+    gf_mesh *half = NULL, *whole = NULL;
+    char set[64];
+    snprintf(set, sizeof set, "mesh.size=%.17g", size);
+    double c0 = gf_wall_time();
+    if (!c || gf_case_load_file(c, GF_SOURCE_DIR "/cases/tug.cfg", &err) || gf_case_set(c, set, &err) ||
+        gf_mesh_from_case(c, &half, &err) || gf_mesh_expand_symmetry(half, 1e-9, &whole, &err)) {
+        printf("  tug mesh failed: %s\n", err.message);
+        gf_mesh_free(&half);
+        gf_case_free(&c);
+        return;
+    }
+    double headings[7];
+    int nh = gf_case_doubles(c, "bem.headings", headings, 7);
+    gf_case_free(&c);
+    printf("  half %d panels, whole %d panels (%.0f s)\n", half->npanel, whole->npanel, gf_wall_time() - c0);
+    const double ref[3] = {1.31, 0, -0.26};
+    const double one[1] = {4.0}, three[3] = {8.0, 4.0, 1.9};
+    /* alternately, each mesh once per period set */
+    gf_bem_result *h1 = solve_headings(half, one, 1, GF_LINEAR_LU, 16, ref, nh, headings);
+    gf_bem_result *w1 = h1 ? solve_headings(whole, one, 1, GF_LINEAR_LU, 16, ref, nh, headings) : NULL;
+    gf_bem_result *h3 = w1 ? solve_headings(half, three, 3, GF_LINEAR_LU, 16, ref, nh, headings) : NULL;
+    gf_bem_result *w3 = h3 ? solve_headings(whole, three, 3, GF_LINEAR_LU, 16, ref, nh, headings) : NULL;
+    if (w3) {
+        report("half, 1 period (4 s)", h1);
+        report("whole, 1 period (4 s)", w1);
+        const gf_bem_result *rs[4] = {h1, w1, h3, w3};
+        const char *names[2] = {"1 period (4 s)", "3 periods (8, 4, 1.9 s)"};
+        for (int k = 0; k < 2; k++) {
+            double ha, hl, wa, wl;
+            per_freq_parts(rs[2 * k], &ha, &hl);
+            per_freq_parts(rs[2 * k + 1], &wa, &wl);
+            printf("  %s, CPU s per frequency: half assembly %.2f + LU %.2f = %.2f, whole %.2f + %.2f = %.2f; "
+                   "speed-up %.2fx (target >= 3; assembly %.2fx, LU %.2fx)\n",
+                   names[k], ha, hl, ha + hl, wa, wl, wa + wl, (wa + wl) / (ha + hl), wa / ha, wl / hl);
+        }
+        double ha1, hl1, wa1, wl1, ha3, hl3, wa3, wl3;
+        per_freq_parts(h1, &ha1, &hl1);
+        per_freq_parts(w1, &wa1, &wl1);
+        per_freq_parts(h3, &ha3, &hl3);
+        per_freq_parts(w3, &wa3, &wl3);
+        double hadd = (3 * (ha3 + hl3) - (ha1 + hl1)) / 2, wadd = (3 * (wa3 + wl3) - (wa1 + wl1)) / 2;
+        printf("  per added period (3-period run minus the 1-period run, over 2): half %.2f s, whole %.2f s, "
+               "speed-up %.2fx\n",
+               hadd, wadd, wadd / hadd);
+        for (int k = 0; k < 2; k++) {
+            const gf_hydro *a = rs[2 * k]->hydro, *b = rs[2 * k + 1]->hydro;
+            int nf = a->nfreq;
+            double dA, eA, dB, eB, dX, eX;
+            rel_diffs(a->added_mass, b->added_mass, 36 * nf, &dA, &eA);
+            rel_diffs(a->damping, b->damping, 36 * nf, &dB, &eB);
+            rel_diffs((const double *)a->excitation, (const double *)b->excitation, 2 * 6 * nh * nf, &dX, &eX);
+            printf("  %s, half vs whole: max |d| / max|.| A %.2e, B %.2e, X (re, im) %.2e; entry by entry (above "
+                   "1e-3 of the max) A %.2e, B %.2e, X %.2e (target 1e-6)\n",
+                   names[k], dA, dB, dX, eA, eB, eX);
+        }
+    }
+    gf_bem_result_free(&h1);
+    gf_bem_result_free(&w1);
+    gf_bem_result_free(&h3);
+    gf_bem_result_free(&w3);
+    gf_mesh_free(&half);
+    gf_mesh_free(&whole);
+}
+
 int main(int argc, char **argv)
 {
     if (!gf_bem_default_kernel()) {
@@ -300,11 +412,14 @@ int main(int argc, char **argv)
     double size_lu = argc > 1 ? atof(argv[1]) : 0.5, size_gmres = argc > 2 ? atof(argv[2]) : 0.5;
     double box = argc > 3 ? atof(argv[3]) : 0.7;
     int big = argc > 4 ? atoi(argv[4]) : 20000;
+    double tug_sym = argc > 5 ? atof(argv[5]) : 0.5;
     setvbuf(stdout, NULL, _IOLBF, 0); /* line by line into a log */
     bench_threads = omp_get_max_threads();
     printf("bench_bem_tug: %d OpenMP threads\n", omp_get_max_threads());
     if (box > 0)
         bench_symmetry(box);
+    if (tug_sym > 0)
+        bench_tug_symmetry(tug_sym);
     if (size_lu > 0)
         bench_tug_lu(size_lu);
     if (size_gmres > 0)
