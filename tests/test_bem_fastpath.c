@@ -19,11 +19,18 @@
  *
  * The whole BEM with the library kernel (row pass and table) on a y-symmetric box stored as a
  * half and as a whole mesh: A, B and X agree to 1e-9 (issue 4 asks 1e-6; the row pass sees
- * every image's panels at once, so both meshes take the same decisions and tables). */
+ * every image's panels at once, so both meshes take the same decisions and tables). The same
+ * for a half with warped quads and triangles (the box bent smoothly, every third quad split)
+ * against its whole by gf_mesh_expand_symmetry: the images' vertex order (gf_mesh_mirror_order)
+ * must mirror a warped quad's fan centroid and a triangle's map (the orders used before gave
+ * 1e-3 on the tug). */
 #include "tests/support/test_support.h"
 
+#include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
+#include "mesh/mesh_ops.h"
 #include "mesh/primitives.h"
 #include "solver/bem.h"
 #include "solver/green.h"
@@ -229,14 +236,10 @@ static void test_table_short(void **state)
     table_close_to_direct(16.0, 3.0);
 }
 
-static void test_symmetric_equals_full(void **state)
+/* A, B and X of the half mesh and the whole one (two frequencies, two headings) agree to 1e-9. */
+static void assert_half_equals_whole(const gf_mesh *half, const gf_mesh *whole)
 {
-    (void)state;
     gf_error err = {0};
-    gf_mesh *half = NULL, *whole = NULL;
-    gf_primitive_options ph = {.symmetry = GF_SYM_Y, .lid = 1}, pw = {.symmetry = GF_SYM_NONE, .lid = 1};
-    assert_int_equal(gf_mesh_box(12, 4, 1.6, 0.5, &ph, &half, &err), GF_OK);
-    assert_int_equal(gf_mesh_box(12, 4, 1.6, 0.5, &pw, &whole, &err), GF_OK);
     gf_bem_options o;
     gf_bem_options_init(&o);
     double w[2] = {2 * M_PI / 6.0, 2 * M_PI / 3.0}, heading[2] = {90, 150};
@@ -267,6 +270,62 @@ static void test_symmetric_equals_full(void **state)
     assert_true(dX <= 1e-9 * mX);
     gf_bem_result_free(&rh);
     gf_bem_result_free(&rw);
+}
+
+static void test_symmetric_equals_full(void **state)
+{
+    (void)state;
+    gf_error err = {0};
+    gf_mesh *half = NULL, *whole = NULL;
+    gf_primitive_options ph = {.symmetry = GF_SYM_Y, .lid = 1}, pw = {.symmetry = GF_SYM_NONE, .lid = 1};
+    assert_int_equal(gf_mesh_box(12, 4, 1.6, 0.5, &ph, &half, &err), GF_OK);
+    assert_int_equal(gf_mesh_box(12, 4, 1.6, 0.5, &pw, &whole, &err), GF_OK);
+    assert_half_equals_whole(half, whole);
+    gf_mesh_free(&half);
+    gf_mesh_free(&whole);
+}
+
+static void test_symmetric_warped_equals_mirrored(void **state)
+{
+    (void)state;
+    gf_error err = {0};
+    gf_mesh *box = NULL, *half = NULL, *whole = NULL;
+    gf_primitive_options ph = {.symmetry = GF_SYM_Y, .lid = 1};
+    assert_int_equal(gf_mesh_box(12, 4, 1.6, 0.8, &ph, &box, &err), GF_OK);
+    /* every third wetted quad split into two triangles (v0 v1 v2) and (v0 v2 v3) */
+    int nsplit = 0;
+    for (int p = 0; p < box->npanel; p++)
+        nsplit += box->part[p] != GF_PART_LID && box->panel[4 * p + 3] >= 0 && p % 3 == 0;
+    half = gf_mesh_alloc(box->nvertex, box->npanel + nsplit, &err);
+    assert_non_null(half);
+    memcpy(half->vertex, box->vertex, sizeof(double) * 3 * (size_t)box->nvertex);
+    int q = 0;
+    for (int p = 0; p < box->npanel; p++) {
+        const int *v = box->panel + 4 * p;
+        if (box->part[p] != GF_PART_LID && v[3] >= 0 && p % 3 == 0) {
+            int t0[4] = {v[0], v[1], v[2], -1}, t1[4] = {v[0], v[2], v[3], -1};
+            memcpy(half->panel + 4 * q, t0, sizeof t0);
+            half->part[q++] = box->part[p];
+            memcpy(half->panel + 4 * q, t1, sizeof t1);
+        } else {
+            memcpy(half->panel + 4 * q, v, sizeof(int) * 4);
+        }
+        half->part[q++] = box->part[p];
+    }
+    /* a smooth bend that keeps y >= 0 and y = 0, z = 0 in place: the quads become warped */
+    for (int k = 0; k < half->nvertex; k++) {
+        double *x = half->vertex + 3 * k, x0 = x[0], y0 = x[1], z0 = x[2];
+        x[0] = x0 + 0.3 * sin(0.5 * z0 + 0.4 * y0);
+        x[1] = y0 * (1 + 0.15 * sin(0.4 * x0));
+        x[2] = z0 * (1 + 0.12 * cos(0.3 * x0 + 0.5 * y0));
+    }
+    half->symmetry = GF_SYM_Y;
+    snprintf(half->name, sizeof half->name, "bent box");
+    assert_int_equal(gf_mesh_update_geometry(half, &err), GF_OK);
+    assert_int_equal(gf_mesh_expand_symmetry(half, 1e-9, &whole, &err), GF_OK);
+    assert_int_equal(whole->symmetry, GF_SYM_NONE);
+    assert_half_equals_whole(half, whole);
+    gf_mesh_free(&box);
     gf_mesh_free(&half);
     gf_mesh_free(&whole);
 }
@@ -282,6 +341,7 @@ int main(void)
         cmocka_unit_test(test_table_long),
         cmocka_unit_test(test_table_short),
         cmocka_unit_test(test_symmetric_equals_full),
+        cmocka_unit_test(test_symmetric_warped_equals_mirrored),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
