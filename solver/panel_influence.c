@@ -491,11 +491,11 @@ int gf_panel_influence_wave_row(const gf_panel_green *pg, const gf_panel *panel,
      * the block (straight-line code whose square roots and logarithms overlap from one column
      * to the next), then the table stencils and the other paths. The same operations per
      * column as one pass, so the same numbers. */
-    enum { BLOCK = 64 };
+    enum { BLOCK = 64, GAUSS_MAPPED = 3 };
     for (int j0 = 0; j0 < n; j0 += BLOCK) {
         const int j1 = j0 + BLOCK < n ? j0 + BLOCK : n;
-        unsigned char oneb[BLOCK];
-        double mapb[BLOCK][5];
+        unsigned char oneb[BLOCK], ngb[BLOCK];
+        double mapb[BLOCK][5], mapg[BLOCK][GAUSS_MAPPED * GAUSS_MAPPED][5];
         for (int j = j0; j < j1; j++) {
             gf_panel_brief bj;
             if (!brief) gf_panel_brief_init(panel + j, &bj);
@@ -537,6 +537,17 @@ int gf_panel_influence_wave_row(const gf_panel_green *pg, const gf_panel *panel,
                 double xi[3] = {c[0], c[1], below_surface(c[2])};
                 row_table_map(tab, xi, mapb[j - j0]);
             }
+            /* the whole-panel Gauss order of the others, and with the table the mapped
+             * coordinates of its points for rules up to GAUSS_MAPPED x GAUSS_MAPPED */
+            ngb[j - j0] = one ? 0 : (unsigned char)gauss_order(pg, p, x, tol);
+            if (tab && ngb[j - j0] >= 1 && ngb[j - j0] <= GAUSS_MAPPED) {
+                const gf_panel *pj = panel + j;
+                const double(*pt)[4] = ngb[j - j0] == 1 ? pj->gauss1 : ngb[j - j0] == 2 ? pj->gauss2 : pj->gauss3;
+                for (int k = 0; k < ngb[j - j0] * ngb[j - j0]; k++) {
+                    const double xi[3] = {pt[k][0], pt[k][1], below_surface(pt[k][2])};
+                    row_table_map(tab, xi, mapg[j - j0][k]);
+                }
+            }
         }
         for (int j = j0; j < j1; j++) {
             gf_panel_brief bj;
@@ -559,7 +570,7 @@ int gf_panel_influence_wave_row(const gf_panel_green *pg, const gf_panel *panel,
                 }
                 S[j] = p->area * g;
                 D[j] = p->area * (p->normal[0] * dg[0] + p->normal[1] * dg[1] + p->normal[2] * dg[2]);
-            } else if ((ng = gauss_order(pg, p, x, tol)) > 0) {
+            } else if ((ng = ngb[j - j0]) > 0) {
                 /* gf_panel_quadrature's next choice, the whole panel's n x n Gauss rule, chosen from
                  * the brief's prepared shape by the same function and its points evaluated here as
                  * quad_point_global does with the kernel influence_wave_with would pass (the table,
@@ -569,8 +580,14 @@ int gf_panel_influence_wave_row(const gf_panel_green *pg, const gf_panel *panel,
                 double complex sacc = 0, dacc = 0;
                 for (int k = 0; k < ng * ng; k++) {
                     double complex g = 0, dgx[3] = {0, 0, 0}, dg[3] = {0, 0, 0};
-                    const double xi[3] = {pt[k][0], pt[k][1], below_surface(pt[k][2])};
-                    if (!tab || !row_table_lookup(tab, xi, &g, dg)) {
+                    int got = 0;
+                    if (tab && ng <= GAUSS_MAPPED) {
+                        got = row_table_lookup_mapped(tab, mapg[j - j0][k], &g, dg);
+                    } else if (tab) {
+                        const double xi[3] = {pt[k][0], pt[k][1], below_surface(pt[k][2])};
+                        got = row_table_lookup(tab, xi, &g, dg);
+                    }
+                    if (!got) {
                         int rc = wave_kernel((void *)pg, x, pt[k], GF_PANEL_NEED_S | GF_PANEL_NEED_D, &g, dgx, dg, err);
                         if (rc) {
                             if (tab) row_table_free(tab);
