@@ -378,23 +378,21 @@ static int row_table_lookup_mapped(row_table *tb, const double m[5], double comp
     double wr[4], wt[4];
     lagrange4(ur - kr, wr);
     lagrange4(ut - kt, wt);
-    /* (named accumulators: the compiler keeps them in registers) */
-    double a0r = 0, a0i = 0, a1r = 0, a1i = 0, a2r = 0, a2i = 0;
+    /* (re, im) pairs as two-lane vectors (GCC/Clang vector extension, plain SSE2 lanes; T holds
+     * 6 doubles per node from a malloc'ed base, so every pair is 16-byte aligned): per stencil
+     * row b, v_m = sum_a wr[a] node(kr + a)_m and acc_m += wt[b] v_m, the operations of the
+     * scalar form lane by lane in the same order (the same numbers) at half the instructions */
+    typedef double v2d __attribute__((vector_size(16)));
+    v2d a0 = {0, 0}, a1 = {0, 0}, a2 = {0, 0};
+    const v2d w0 = {wr[0], wr[0]}, w1 = {wr[1], wr[1]}, w2 = {wr[2], wr[2]}, w3 = {wr[3], wr[3]};
     for (int b = 0; b < 4; b++) {
-        const double *r0 = tb->T + 6 * ((size_t)(kt + b) * nr + kr);
-        double v0 = wr[0] * r0[0] + wr[1] * r0[6] + wr[2] * r0[12] + wr[3] * r0[18];
-        double v1 = wr[0] * r0[1] + wr[1] * r0[7] + wr[2] * r0[13] + wr[3] * r0[19];
-        double v2 = wr[0] * r0[2] + wr[1] * r0[8] + wr[2] * r0[14] + wr[3] * r0[20];
-        double v3 = wr[0] * r0[3] + wr[1] * r0[9] + wr[2] * r0[15] + wr[3] * r0[21];
-        double v4 = wr[0] * r0[4] + wr[1] * r0[10] + wr[2] * r0[16] + wr[3] * r0[22];
-        double v5 = wr[0] * r0[5] + wr[1] * r0[11] + wr[2] * r0[17] + wr[3] * r0[23];
-        a0r += wt[b] * v0;
-        a0i += wt[b] * v1;
-        a1r += wt[b] * v2;
-        a1i += wt[b] * v3;
-        a2r += wt[b] * v4;
-        a2i += wt[b] * v5;
+        const v2d *r0 = (const v2d *)(tb->T + 6 * ((size_t)(kt + b) * nr + kr));
+        const v2d tw = {wt[b], wt[b]};
+        a0 += tw * (w0 * r0[0] + w1 * r0[3] + w2 * r0[6] + w3 * r0[9]);
+        a1 += tw * (w0 * r0[1] + w1 * r0[4] + w2 * r0[7] + w3 * r0[10]);
+        a2 += tw * (w0 * r0[2] + w1 * r0[5] + w2 * r0[8] + w3 * r0[11]);
     }
+    const double a0r = a0[0], a0i = a0[1], a1r = a1[0], a1i = a1[1], a2r = a2[0], a2i = a2[1];
     double complex gR = a1r + I * a1i;
     double er = R > 0.0 ? 1.0 / R : 0.0;
     *G = a0r + I * a0i;
