@@ -430,6 +430,20 @@ static int rankine_cache_build(problem *P, int threads, gf_error *err)
     return GF_OK;
 }
 
+/* acc[r] -= (s0 + i s1) v[r], r < n, complex numbers as (re, im) two-lane vectors (GCC/Clang
+ * vector extension, plain SSE2 lanes): the right-hand-side update of the assembly row,
+ * re lane s0 v_re + (-s1) v_im, im lane s0 v_im + s1 v_re, i.e. the scalar operations
+ * (s0 v_re - s1 v_im, s0 v_im + s1 v_re) in the same order: the same numbers. */
+typedef double bem_v2d __attribute__((vector_size(16), may_alias));
+static inline void rhs_sub(bem_v2d *acc, const bem_v2d *v, double s0, double s1, int n)
+{
+    const bem_v2d S0 = {s0, s0}, S1 = {-s1, s1};
+    for (int r = 0; r < n; r++) {
+        const bem_v2d x = v[r], xs = {x[1], x[0]};
+        acc[r] -= S0 * x + S1 * xs;
+    }
+}
+
 /* Solve one job: assemble, factor, solve, fill the coefficients of its slot. */
 /* Work space of one thread of jobs: the system matrix. */
 typedef struct workspace {
@@ -598,10 +612,9 @@ static int solve_job(problem *P, const job *J, workspace *ws, int inner_threads,
                 const double *sw = (const double *)Sw, *dw = (const double *)Dw;
                 int bad = 0;
                 for (int p = 0; p < npar && !bad; p++) {
-                    double accr[4 * GF_BEM_MAX_RHS_ROW], acci[4 * GF_BEM_MAX_RHS_ROW];
-                    double *accr_h = nrhs <= 4 * GF_BEM_MAX_RHS_ROW ? accr : malloc(sizeof(double) * 2 * (size_t)nrhs);
-                    double *acci_h = nrhs <= 4 * GF_BEM_MAX_RHS_ROW ? acci : accr_h + nrhs;
-                    if (!accr_h) {
+                    bem_v2d accs[4 * GF_BEM_MAX_RHS_ROW]; /* (re, im) of each right-hand side */
+                    bem_v2d *acc = nrhs <= 4 * GF_BEM_MAX_RHS_ROW ? accs : malloc(sizeof(bem_v2d) * (size_t)nrhs);
+                    if (!acc) {
                         gf_error e = {0};
                         GF_ERROR(&e, GF_ENOMEM, "bem: out of memory for the right-hand sides of row %d", i + 1);
                         first_error(&fail, &kerr, &e, i, 0, J->omega);
@@ -609,7 +622,7 @@ static int solve_job(problem *P, const job *J, workspace *ws, int inner_threads,
                         break;
                     }
                     for (int r = 0; r < nrhs; r++)
-                        accr_h[r] = acci_h[r] = 0.0;
+                        acc[r] = (bem_v2d){0.0, 0.0};
                     double complex *Arow = A + (size_t)p * NA * NA + (size_t)i * NA;
                     double *arow = (double *)Arow;
                     const double *cs[GF_BEM_MAX_RANKINE], *cd[GF_BEM_MAX_RANKINE];
@@ -645,21 +658,17 @@ static int solve_job(problem *P, const job *J, workspace *ws, int inner_threads,
                             arow[2 * j] = (body_row && i == j ? 2 * M_PI : 0.0) - dr;
                             arow[2 * j + 1] = -di;
                             /* rhs_r -= s v_r(j) */
-                            const double *vj = vr + 2 * (size_t)j * nrhs;
-                            for (int r = 0; r < nrhs; r++) {
-                                double v0 = vj[2 * r], v1 = vj[2 * r + 1];
-                                accr_h[r] -= sr * v0 - si * v1;
-                                acci_h[r] -= sr * v1 + si * v0;
-                            }
+                            const bem_v2d *vj = (const bem_v2d *)(vr + 2 * (size_t)j * nrhs);
+                            rhs_sub(acc, vj, sr, si, nrhs);
                         } else {
                             arow[2 * j] = sr; /* lid column: auxiliary source mu */
                             arow[2 * j + 1] = si;
                         }
                     }
                     for (int r = 0; r < nrhs; r++)
-                        x[((size_t)p * nrhs + r) * NA + (size_t)i] = accr_h[r] + I * acci_h[r];
-                    if (accr_h != accr)
-                        free(accr_h);
+                        x[((size_t)p * nrhs + r) * NA + (size_t)i] = acc[r][0] + I * acc[r][1];
+                    if (acc != accs)
+                        free(acc);
                     if (!isfinite(check)) {
                         /* find the entry for the message */
                         int jb = 0;

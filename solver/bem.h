@@ -49,7 +49,13 @@
  * independent blocks, one per parity (even/odd under each mirror): the unknowns of parity
  * p are those of the stored panels, with influence sum_g chi_p(g) M(i, g(j)) over the
  * mirror images g of panel j. Right-hand sides are projected on each parity and the full
- * solution recombined, so results equal the full-mesh solve.
+ * solution recombined, so results equal the full-mesh solve: the images take the vertex order
+ * of gf_mesh_mirror_order (mesh/mesh_ops.h), which mirrors each panel's derived geometry (a
+ * warped quad's centroid and mean plane) and quadrature points, as gf_mesh_expand_symmetry
+ * does, so the half and its mirrored whole agree to round-off (tug of cases/tug.cfg at 0.5 m,
+ * 7 headings, T = 8, 4, 1.9 s: A, B, X within 2e-15 of their largest entry; bench_bem_tug
+ * part 5). The cost per frequency: the assembly of a block pair is half the whole mesh's (each
+ * row evaluates the direct and the mirror panels once for both parities), the LU a quarter.
  *
  * Cost: the Rankine parts of the influence (1/r, the bed image 1/r2 and the free-surface
  * image 1/r1, integrated exactly) do not depend on the frequency except for the sign of 1/r1
