@@ -22,7 +22,11 @@
  *     that half (gf_mesh_expand_symmetry: the same panels), the case's seven headings, no
  *     limits, dense LU; one period (4 s) and three (8, 4, 1.9 s): CPU time per frequency of
  *     both (assembly and LU apart), the speed-up (target >= 3) and the largest differences of
- *     A, B and X (target 1e-6).
+ *     A, B and X (target 1e-6). A lone period also pays the run's one-off first touch of the
+ *     system matrix (fresh huge pages, about 0.5 / 1 s here for half / whole); what a real run
+ *     of the case's table pays per frequency is nearer the added-period figure (the 3-period
+ *     run minus the 1-period one), whose periods also span the one-point regime (8 s), the
+ *     2 x 2 Gauss regime of 0.5 m panels (4 s) and the rows too fine for the table (1.9 s).
  * Usage: bench_bem_tug [size_lu [size_gmres [box_size [unknowns_per_block [tug_sym_size]]]]]; 0 skips
  * a part. */
 #include <complex.h>
