@@ -378,23 +378,21 @@ static int row_table_lookup_mapped(row_table *tb, const double m[5], double comp
     double wr[4], wt[4];
     lagrange4(ur - kr, wr);
     lagrange4(ut - kt, wt);
-    /* (named accumulators: the compiler keeps them in registers) */
-    double a0r = 0, a0i = 0, a1r = 0, a1i = 0, a2r = 0, a2i = 0;
+    /* (re, im) pairs as two-lane vectors (GCC/Clang vector extension, plain SSE2 lanes; T holds
+     * 6 doubles per node from a malloc'ed base, so every pair is 16-byte aligned): per stencil
+     * row b, v_m = sum_a wr[a] node(kr + a)_m and acc_m += wt[b] v_m, the operations of the
+     * scalar form lane by lane in the same order (the same numbers) at half the instructions */
+    typedef double v2d __attribute__((vector_size(16)));
+    v2d a0 = {0, 0}, a1 = {0, 0}, a2 = {0, 0};
+    const v2d w0 = {wr[0], wr[0]}, w1 = {wr[1], wr[1]}, w2 = {wr[2], wr[2]}, w3 = {wr[3], wr[3]};
     for (int b = 0; b < 4; b++) {
-        const double *r0 = tb->T + 6 * ((size_t)(kt + b) * nr + kr);
-        double v0 = wr[0] * r0[0] + wr[1] * r0[6] + wr[2] * r0[12] + wr[3] * r0[18];
-        double v1 = wr[0] * r0[1] + wr[1] * r0[7] + wr[2] * r0[13] + wr[3] * r0[19];
-        double v2 = wr[0] * r0[2] + wr[1] * r0[8] + wr[2] * r0[14] + wr[3] * r0[20];
-        double v3 = wr[0] * r0[3] + wr[1] * r0[9] + wr[2] * r0[15] + wr[3] * r0[21];
-        double v4 = wr[0] * r0[4] + wr[1] * r0[10] + wr[2] * r0[16] + wr[3] * r0[22];
-        double v5 = wr[0] * r0[5] + wr[1] * r0[11] + wr[2] * r0[17] + wr[3] * r0[23];
-        a0r += wt[b] * v0;
-        a0i += wt[b] * v1;
-        a1r += wt[b] * v2;
-        a1i += wt[b] * v3;
-        a2r += wt[b] * v4;
-        a2i += wt[b] * v5;
+        const v2d *r0 = (const v2d *)(tb->T + 6 * ((size_t)(kt + b) * nr + kr));
+        const v2d tw = {wt[b], wt[b]};
+        a0 += tw * (w0 * r0[0] + w1 * r0[3] + w2 * r0[6] + w3 * r0[9]);
+        a1 += tw * (w0 * r0[1] + w1 * r0[4] + w2 * r0[7] + w3 * r0[10]);
+        a2 += tw * (w0 * r0[2] + w1 * r0[5] + w2 * r0[8] + w3 * r0[11]);
     }
+    const double a0r = a0[0], a0i = a0[1], a1r = a1[0], a1i = a1[1], a2r = a2[0], a2i = a2[1];
     double complex gR = a1r + I * a1i;
     double er = R > 0.0 ? 1.0 / R : 0.0;
     *G = a0r + I * a0i;
@@ -423,6 +421,23 @@ static int table_kernel(void *user, const double x[3], const double xi[3], int n
     }
     tb->calls++;
     return wave_kernel((void *)tb->pg, x, xi, need, G, dGx, dGxi, err);
+}
+
+/* The n of the whole-panel Gauss rule gf_panel_quadrature takes for the wave part of the
+ * panel of brief p at x once the one-point rule is out (0: it subdivides, or tol is not valid
+ * and the general path reports it): the rule of influence_wave_with (its pole distance, the
+ * singular point x reflected in z = 0; the log weight is not used by this choice). */
+static int gauss_order(const gf_panel_green *pg, const gf_panel_brief *p, const double x[3], double tol)
+{
+    if (!(tol > 0.0)) return 0;
+    double pole = INFINITY;
+    if (isfinite(pg->depth)) {
+        pole = 2.0 * pg->depth - fabs(x[2]) - (fabs(p->centroid[2]) + p->radius);
+        if (!(pole > 1e-3 * pg->depth)) pole = 1e-3 * pg->depth;
+    }
+    gf_panel_quadrature_rule rule = {pg->length, pg->K > 0.0 && isfinite(pg->K), {x[0], x[1], -x[2]}, tol,
+                                     pg->max_level, pole, 0.0};
+    return gf_panel_gauss_order(&p->gauss, &rule);
 }
 
 /* gf_panel_influence_wave for one field point and n panels: the same numbers, without the
@@ -474,11 +489,11 @@ int gf_panel_influence_wave_row(const gf_panel_green *pg, const gf_panel *panel,
      * the block (straight-line code whose square roots and logarithms overlap from one column
      * to the next), then the table stencils and the other paths. The same operations per
      * column as one pass, so the same numbers. */
-    enum { BLOCK = 64 };
+    enum { BLOCK = 64, GAUSS_MAPPED = 3 };
     for (int j0 = 0; j0 < n; j0 += BLOCK) {
         const int j1 = j0 + BLOCK < n ? j0 + BLOCK : n;
-        unsigned char oneb[BLOCK];
-        double mapb[BLOCK][5];
+        unsigned char oneb[BLOCK], ngb[BLOCK];
+        double mapb[BLOCK][5], mapg[BLOCK][GAUSS_MAPPED * GAUSS_MAPPED][5];
         for (int j = j0; j < j1; j++) {
             gf_panel_brief bj;
             if (!brief) gf_panel_brief_init(panel + j, &bj);
@@ -520,13 +535,24 @@ int gf_panel_influence_wave_row(const gf_panel_green *pg, const gf_panel *panel,
                 double xi[3] = {c[0], c[1], below_surface(c[2])};
                 row_table_map(tab, xi, mapb[j - j0]);
             }
+            /* the whole-panel Gauss order of the others, and with the table the mapped
+             * coordinates of its points for rules up to GAUSS_MAPPED x GAUSS_MAPPED */
+            ngb[j - j0] = one ? 0 : (unsigned char)gauss_order(pg, p, x, tol);
+            if (tab && ngb[j - j0] >= 1 && ngb[j - j0] <= GAUSS_MAPPED) {
+                const gf_panel *pj = panel + j;
+                const double(*pt)[4] = ngb[j - j0] == 1 ? pj->gauss1 : ngb[j - j0] == 2 ? pj->gauss2 : pj->gauss3;
+                for (int k = 0; k < ngb[j - j0] * ngb[j - j0]; k++) {
+                    const double xi[3] = {pt[k][0], pt[k][1], below_surface(pt[k][2])};
+                    row_table_map(tab, xi, mapg[j - j0][k]);
+                }
+            }
         }
         for (int j = j0; j < j1; j++) {
             gf_panel_brief bj;
             if (!brief) gf_panel_brief_init(panel + j, &bj);
             const gf_panel_brief *p = brief ? brief + j : &bj;
             const double *c = p->centroid;
-            int one = oneb[j - j0];
+            int one = oneb[j - j0], ng;
             if (one) {
                 double complex g, dg[3] = {0, 0, 0};
                 double xi[3] = {c[0], c[1], below_surface(c[2])};
@@ -542,6 +568,38 @@ int gf_panel_influence_wave_row(const gf_panel_green *pg, const gf_panel *panel,
                 }
                 S[j] = p->area * g;
                 D[j] = p->area * (p->normal[0] * dg[0] + p->normal[1] * dg[1] + p->normal[2] * dg[2]);
+            } else if ((ng = ngb[j - j0]) > 0) {
+                /* gf_panel_quadrature's next choice, the whole panel's n x n Gauss rule, chosen from
+                 * the brief's prepared shape by the same function and its points evaluated here as
+                 * quad_point_global does with the kernel influence_wave_with would pass (the table,
+                 * else wave_kernel): the same numbers without the general path's per-pair set-up */
+                const gf_panel *pj = panel + j;
+                const double(*pt)[4] = ng == 1 ? pj->gauss1 : ng == 2 ? pj->gauss2 : ng == 3 ? pj->gauss3 : pj->gauss4;
+                double complex sacc = 0, dacc = 0;
+                for (int k = 0; k < ng * ng; k++) {
+                    double complex g = 0, dgx[3] = {0, 0, 0}, dg[3] = {0, 0, 0};
+                    int got = 0;
+                    if (tab && ng <= GAUSS_MAPPED) {
+                        got = row_table_lookup_mapped(tab, mapg[j - j0][k], &g, dg);
+                    } else if (tab) {
+                        const double xi[3] = {pt[k][0], pt[k][1], below_surface(pt[k][2])};
+                        got = row_table_lookup(tab, xi, &g, dg);
+                    }
+                    if (!got) {
+                        int rc = wave_kernel((void *)pg, x, pt[k], GF_PANEL_NEED_S | GF_PANEL_NEED_D, &g, dgx, dg, err);
+                        if (rc) {
+                            if (tab) row_table_free(tab);
+                            return rc;
+                        }
+                        if (tab) tab->calls++;
+                    }
+                    const double w = pt[k][3];
+                    sacc += w * g;
+                    dacc += w * (pj->normal[0] * dg[0] + pj->normal[1] * dg[1] + pj->normal[2] * dg[2]);
+                }
+                if (!tab) calls += ng * ng;
+                S[j] = sacc;
+                D[j] = dacc;
             } else {
                 gf_panel_influence_result r;
                 const int need = GF_PANEL_NEED_S | GF_PANEL_NEED_D;
@@ -573,4 +631,5 @@ void gf_panel_brief_init(const gf_panel *p, gf_panel_brief *b)
     b->radius = p->radius;
     /* the expression of centroid_rule_ok (panel_integrals.c), to the last bit */
     b->m2 = (p->second_moment[0][0] + p->second_moment[1][1] + p->second_moment[2][2]) / p->area;
+    gf_panel_gauss_shape_init(p, &b->gauss);
 }
