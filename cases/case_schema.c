@@ -132,6 +132,7 @@ static const gf_case_key schema[] = {
     {"tug.bilge_keels", GF_KEY_BOOL, "true", 0, 0, NULL, "", "build the two bilge keels"},
     {"tug.panels_across", GF_KEY_INT, "3", 3, 50, NULL, "", "minimum panels across the span of a thin appendage (bilge keel, blade, rudder, nozzle)"},
     {"tug.panels_across_size", GF_KEY_DOUBLE, "0.0", 0, 1000, NULL, "m", "0: tug.panels_across at every mesh.size; > 0: below this mesh.size the panels across grow as panels_across * panels_across_size / mesh.size (refines the appendages with the hull)"},
+    {"tug.tip_panel_ratio", GF_KEY_DOUBLE, "1.0", 0, 10, NULL, "", "panel size at the blade tips and on the nozzle bore facing them / tug.tip_clearance, graded to the blade and nozzle sizes (0: no local refinement; used with blades and nozzle only)"},
     {"cad.waterplane_z", GF_KEY_DOUBLE, "0.0", -1e4, 1e4, NULL, "m",
      "mesh.source = cad: height of the design waterplane in the CAD file's axes (moved to z = 0, cut there)"},
 

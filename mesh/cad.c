@@ -269,10 +269,6 @@ typedef struct size_table {
     double *sample;  /* [nsample][4] x, y, z (m) and the panel size there (m) */
 } size_table;
 
-/* Panel size grows away from refined faces at this rate (m per m), so the hull around an
- * appendage passes smoothly from the appendage's size to the global size. */
-#define GF_CAD_GRADING 0.5
-
 static double size_callback(int dim, int tag, double x, double y, double z, void *data)
 {
     const size_table *t = data;
@@ -289,6 +285,19 @@ static double size_callback(int dim, int tag, double x, double y, double z, void
             h = s[3] + GF_CAD_GRADING * sqrt(r2);
     }
     return h;
+}
+
+/* Room for n more samples in t->sample (capacity *cap samples). */
+static int reserve_samples(size_table *t, int *cap, int n, gf_error *err)
+{
+    if (t->nsample + n <= *cap)
+        return GF_OK;
+    int nc = 2 * (t->nsample + n);
+    double *g = realloc(t->sample, sizeof(double) * 4 * (size_t)nc);
+    if (g == NULL)
+        return GF_ERROR(err, GF_ENOMEM, "no memory for %d size samples", nc);
+    t->sample = g, *cap = nc;
+    return GF_OK;
 }
 
 /* Sample curve `tag` every ~h/2 into t->sample with size h. */
@@ -324,14 +333,7 @@ static int sample_curve(size_table *t, int *cap, int tag, double h, gf_error *er
             p[k] = lo[0] + (hi[0] - lo[0]) * (n > 1 ? (double)k / (n - 1) : 0.5);
         gmshModelGetValue(1, tag, p, (size_t)n, &xyz, &nxyz, &ierr);
         if (ierr == 0 && nxyz == 3 * (size_t)n) {
-            if (t->nsample + n > *cap) {
-                int nc = 2 * (t->nsample + n);
-                double *g = realloc(t->sample, sizeof(double) * 4 * (size_t)nc);
-                if (g == NULL)
-                    rc = GF_ERROR(err, GF_ENOMEM, "no memory for %d size samples", nc);
-                else
-                    t->sample = g, *cap = nc;
-            }
+            rc = reserve_samples(t, cap, n, err);
             for (int k = 0; k < n && rc == GF_OK; k++) {
                 double *s = t->sample + 4 * (size_t)t->nsample++;
                 s[0] = xyz[3 * k], s[1] = xyz[3 * k + 1], s[2] = xyz[3 * k + 2], s[3] = h;
@@ -568,6 +570,13 @@ int gf_cad_mesh_solids(const int *volume, int nvolume, const gf_cad_request *req
         }
         gfree_dimtags(dt);
     }
+    /* The caller's local size points join the samples (the size grows from them alike). */
+    if (rc == GF_OK && req->npoint > 0 && (rc = reserve_samples(&st, &sample_cap, req->npoint, err)) == GF_OK) {
+        memcpy(st.sample + 4 * (size_t)st.nsample, req->point, sizeof(double) * 4 * (size_t)req->npoint);
+        st.nsample += req->npoint;
+    }
+    if (rc)
+        goto done;
 
     /* 4. Mesh: Frontal-Delaunay for quads, recombined (quads where possible). */
     gmshOptionSetNumber("Mesh.MeshSizeFromPoints", 0, &ierr);
@@ -773,7 +782,7 @@ int gf_cad_mesh(const char *path, double size, double cut_z, gf_mesh **out, gf_e
         if ((rc = gf_cad_check(ierr, "moving the waterplane to z = 0", err)))
             goto done;
     }
-    gf_cad_request req = {size, 0, NULL, GF_PART_HULL};
+    gf_cad_request req = {size, 0, NULL, GF_PART_HULL, 0, NULL};
     rc = gf_cad_mesh_solids(vol, nvol, &req, out, err);
     if (rc)
         gf_error_prefix(err, "%s", path);

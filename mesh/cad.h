@@ -42,7 +42,16 @@ typedef struct gf_cad_request {
     int nrefine;                /* number of entries in refine */
     const gf_cad_refine *refine;/* [nrefine] per-solid sizes and parts; a face takes the smallest box that holds it */
     int default_part;           /* gf_part of faces in no box (GF_PART_HULL) */
+    int npoint;                 /* number of local size points in point (0: none) */
+    const double *point;        /* [npoint][4] x, y, z (m) and a panel size h (m) there: on every face the
+                                   size is at most h + GF_CAD_GRADING * (distance to the point), like the
+                                   samples along the edges of refined faces (e.g. the two sides of a gap
+                                   narrower than their face sizes) */
 } gf_cad_request;
+
+/* Panel size grows away from refined faces and size points at this rate (m per m), so the
+ * hull around an appendage passes smoothly from the appendage's size to the global size. */
+#define GF_CAD_GRADING 0.5
 
 /* GF_OK if ierr == 0, else GF_ELIB with Gmsh's last error message and `what` it was doing. */
 int gf_cad_check(int ierr, const char *what, gf_error *err);

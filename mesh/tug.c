@@ -181,6 +181,8 @@ int gf_tug_geometry_check(const gf_tug_geometry *g, gf_error *err)
      * or crash in the surface mesher, measured at sizes 1 and 3 m. */
     NEED(g->panels_across >= 3 && g->panels_across <= 50, "panels_across must be 3..50");
     NEED(g->panels_across_size >= 0 && g->panels_across_size < 1e3, "panels_across_size must be >= 0");
+    NEED(g->tip_panel_ratio == 0 || (g->tip_panel_ratio >= 0.1 && g->tip_panel_ratio <= 10),
+         "tip_panel_ratio must be 0 (no refinement) or in [0.1, 10] (got %g)", g->tip_panel_ratio);
     NEED(!g->half || !g->with_propeller || g->propeller_blades == 0,
          "a half mesh (mesh.symmetry = y) needs a port-starboard symmetric tug: the %d propeller blades are not; "
          "set tug.propeller_blades = 0 (hub only) or mesh.symmetry = none",
@@ -226,7 +228,27 @@ typedef struct builder {
     int vol[64];           /* their OCC volume tags */
     int nref;              /* entries in ref */
     gf_cad_refine ref[64]; /* bounding boxes, sizes and parts of every solid as built */
+    int npoint, point_cap; /* local size points so far, room in point */
+    double *point;         /* [npoint][4] x, y, z (m), panel size (m): gf_cad_request.point */
 } builder;
+
+/* A local size point (gf_cad_request.point): the panels are at most h there. */
+static void add_size_point(builder *b, const double x[3], double h)
+{
+    if (b->ierr)
+        return;
+    if (b->npoint == b->point_cap) {
+        int cap = b->point_cap ? 2 * b->point_cap : 256;
+        double *p = realloc(b->point, sizeof(double) * 4 * (size_t)cap);
+        if (p == NULL) {
+            b->ierr = 1;
+            return;
+        }
+        b->point = p, b->point_cap = cap;
+    }
+    double *p = b->point + 4 * (size_t)b->npoint++;
+    p[0] = x[0], p[1] = x[1], p[2] = x[2], p[3] = h;
+}
 
 static int pt(builder *b, double x, double y, double z)
 {
@@ -255,6 +277,50 @@ static int wire(builder *b, int *curves, int n)
     if (e && !b->ierr)
         b->ierr = e;
     return w;
+}
+
+/* The closed foil section through n points (n even; p[0] the leading edge, p[n/2] the trailing
+ * edge) as the periodic spline through them, in curves c[0..) (returns 1 or 2). On a whole
+ * body the spline is split at the trailing edge (the leading edge is its end point already),
+ * so that both edges are curves of the model: no panel then wraps round a thin edge (a blade
+ * tip's leading edge has a radius of 0.7 mm, the rudder's trailing edge about 1 cm), where its
+ * collocation point would sit inside the foil and its normal along the chord; Gmsh also looped
+ * on such panels at the refined blade tips ("elements remain invalid"). A half body needs no
+ * split: the cut at y = 0 goes through both edges, and its meshes stay those of a single
+ * spline. c[0] is the side through p[n/4] on every section, so that lofted sections match. */
+static int foil_outline(builder *b, const double (*p)[3], int n, int c[2])
+{
+    c[0] = closed_spline(b, p, n);
+    if (b->half || b->ierr)
+        return 1;
+    int e = 0, obj[2] = {1, c[0]}, tool[2] = {0, pt(b, p[n / 2][0], p[n / 2][1], p[n / 2][2])}, *out = NULL,
+        **map = NULL, nc = 0;
+    size_t nout = 0, *map_n = NULL, map_nn = 0;
+    gmshModelOccFragment(obj, 2, tool, 2, &out, &nout, &map, &map_n, &map_nn, -1, 1, 1, &e);
+    for (size_t i = 0; i + 1 < nout; i += 2)
+        if (out[i] == 1 && nc < 2)
+            c[nc++] = out[i + 1];
+    if (out)
+        gmshFree(out);
+    gf_cad_free_map(map, map_n, map_nn);
+    if (e || nc != 2) {
+        if (!b->ierr)
+            b->ierr = e ? e : 1;
+        return 1;
+    }
+    double m[3];
+    gmshModelOccGetCenterOfMass(1, c[0], m, m + 1, m + 2, &e);
+    const double *q = p[n / 4], *r = p[3 * n / 4];
+    double dq = 0, dr = 0;
+    for (int k = 0; k < 3; k++)
+        dq += (m[k] - q[k]) * (m[k] - q[k]), dr += (m[k] - r[k]) * (m[k] - r[k]);
+    if (dr < dq) {
+        int t = c[0];
+        c[0] = c[1], c[1] = t;
+    }
+    if (e && !b->ierr)
+        b->ierr = e;
+    return 2;
 }
 
 /* The part of volume `tag` with y >= 0 (the half-space as a large box; the solid is consumed). */
@@ -312,10 +378,10 @@ static int loft(builder *b, int *wires, int n, int ruled)
     return vol;
 }
 
-/* Extrude a closed plane curve loop vertically by dz into a solid. */
-static int extrude_up(builder *b, int curve, double dz)
+/* Extrude the closed plane curve loop of curves c[0..n) vertically by dz into a solid. */
+static int extrude_up(builder *b, int *c, int n, double dz)
 {
-    int e = 0, loop = gmshModelOccAddCurveLoop(&curve, 1, -1, &e);
+    int e = 0, loop = gmshModelOccAddCurveLoop(c, (size_t)n, -1, &e);
     int face = gmshModelOccAddPlaneSurface(&loop, 1, -1, &e);
     int dt[2] = {2, face}, *out = NULL, vol = -1;
     size_t nout = 0;
@@ -393,8 +459,8 @@ static int vertical_foil(builder *b, double x_le, double c, double z0, double z1
         double xi = 0.5 * (1.0 - cos(M_PI * k / N));
         p[np][0] = x_le - xi * c, p[np][1] = y0 - half(data, xi), p[np][2] = z0, np++;
     }
-    int curve = closed_spline(b, (const double(*)[3])p, np);
-    return extrude_up(b, curve, z1 - z0);
+    int curves[2], nc = foil_outline(b, (const double(*)[3])p, np, curves);
+    return extrude_up(b, curves, nc, z1 - z0);
 }
 
 typedef struct foil_shape {
@@ -508,10 +574,52 @@ static void build_nozzle(builder *b, const gf_tug_geometry *g, double size)
     add_solid(b, s, GF_PART_NOZZLE, h);
 }
 
+/* The point at angle th around blade k's elliptic section at radius r (chord c, thickness t):
+ * chordwise s = -c/2 cos th and normal n = t/2 sin th, turned by the pitch angle
+ * phi = atan(P / (2 pi r)) in the blade's frame (x along the shaft, y across the blade, z = r
+ * out along it), the frame rotated about the shaft by the blade's angle 2 pi k / blades. */
+static void blade_section_point(const gf_tug_geometry *g, int k, double r, double c, double t, double th,
+                                double p[3])
+{
+    const double P = g->propeller_pitch_ratio * g->propeller_diameter, phi = atan(P / (2.0 * M_PI * r));
+    const double a = 2.0 * M_PI * k / g->propeller_blades, ca = cos(a), sa = sin(a);
+    const double s = -0.5 * c * cos(th), n = 0.5 * t * sin(th);
+    const double xl = s * sin(phi) + n * cos(phi), yl = s * cos(phi) - n * sin(phi), zl = r;
+    p[0] = g->propeller_x + xl;
+    p[1] = ca * yl - sa * zl;
+    p[2] = shaft_z(g) + sa * yl + ca * zl;
+}
+
+/* Local panel sizes across the tip clearance (tug.tip_panel_ratio). The tip of blade k (the
+ * section at radius r, chord c, thickness t) faces the nozzle bore across a gap of
+ * tip_clearance at the section's corners to about 1.7 times that at mid-chord (0.03-0.05 m at
+ * the defaults), under blade and nozzle panels of 0.15 and 0.37 m. Constant-strength source
+ * panels on two surfaces facing each other across a gap narrower than the panels miss the
+ * source variation over the gap (the whole tug with blades kept A symmetric only to 2.5e-3 at
+ * every mesh.size; README, tug consistency). Size points every h/2 along the tip section and
+ * along its radial projection on the bore ask for panels of h = tip_panel_ratio *
+ * tip_clearance on both sides of the gap, growing from there at GF_CAD_GRADING to the blade's
+ * and the nozzle's sizes. */
+static void tip_clearance_points(builder *b, const gf_tug_geometry *g, int k, double r, double c, double t)
+{
+    const double h = g->tip_panel_ratio * g->tip_clearance, Ri = nozzle_inner_radius(g), za = shaft_z(g);
+    /* perimeter of the section ellipse, semi-axes c/2 and t/2 (Ramanujan's approximation) */
+    const double ea = 0.5 * c, eb = 0.5 * t;
+    const double perimeter = M_PI * (3.0 * (ea + eb) - sqrt((3.0 * ea + eb) * (ea + 3.0 * eb)));
+    const int n = (int)fmin(20000.0, ceil(2.0 * perimeter / h));
+    for (int m = 0; m < n; m++) {
+        double p[3], q[3];
+        blade_section_point(g, k, r, c, t, 2.0 * M_PI * m / n, p);
+        const double scale = Ri / hypot(p[1], p[2] - za); /* radially out onto the bore r = Ri */
+        q[0] = p[0], q[1] = scale * p[1], q[2] = za + scale * (p[2] - za);
+        add_size_point(b, p, h);
+        add_size_point(b, q, h);
+    }
+}
+
 static void build_propeller(builder *b, const gf_tug_geometry *g, double size)
 {
     const double za = shaft_z(g), rh = 0.5 * g->hub_diameter, xp = g->propeller_x;
-    const double P = g->propeller_pitch_ratio * g->propeller_diameter;
     int e = 0;
     /* hub: shaft cylinder from inside the skeg to aft of the blades, and a tapered cap */
     const double x0 = hub_x_start(g), x1 = xp - 0.3;
@@ -522,8 +630,7 @@ static void build_propeller(builder *b, const gf_tug_geometry *g, double size)
     const double hhub = fmin(size, M_PI * g->hub_diameter / (2.0 * panels_across(g, size)));
     add_solid(b, cyl, GF_PART_PROPELLER, hhub);
     add_solid(b, cone, GF_PART_PROPELLER, hhub);
-    /* blades: elliptic sections at the root (inside the hub), 0.7 R and the tip, each at
-     * its pitch angle phi = atan(P / (2 pi r)), lofted */
+    /* blades: elliptic sections at the root (inside the hub), 0.7 R and the tip, lofted */
     const double R = 0.5 * g->propeller_diameter;
     const double rs[3] = {0.7 * rh, 0.7 * R, blade_tip_plane_radius(g)};
     const double cs[3] = {0.75 * g->blade_chord, g->blade_chord, 0.75 * g->blade_chord};
@@ -532,25 +639,18 @@ static void build_propeller(builder *b, const gf_tug_geometry *g, double size)
     const double hbl = fmin(size, fmin(span, cs[2]) / panels_across(g, size));
     enum { M = 16 };
     for (int k = 0; k < g->propeller_blades; k++) {
-        const double a = 2.0 * M_PI * k / g->propeller_blades, ca = cos(a), sa = sin(a);
         int wires[3];
         for (int j = 0; j < 3; j++) {
-            const double phi = atan(P / (2.0 * M_PI * rs[j]));
             double p[M][3];
-            for (int m = 0; m < M; m++) {
-                double th = 2.0 * M_PI * m / M;
-                double s = -0.5 * cs[j] * cos(th), n = 0.5 * ts[j] * sin(th);
-                double xl = s * sin(phi) + n * cos(phi), yl = s * cos(phi) - n * sin(phi), zl = rs[j];
-                /* rotate the blade frame (y, z) about the shaft by a */
-                p[m][0] = xp + xl;
-                p[m][1] = ca * yl - sa * zl;
-                p[m][2] = za + sa * yl + ca * zl;
-            }
-            int curve = closed_spline(b, (const double(*)[3])p, M);
-            wires[j] = wire(b, &curve, 1);
+            for (int m = 0; m < M; m++)
+                blade_section_point(g, k, rs[j], cs[j], ts[j], 2.0 * M_PI * m / M, p[m]);
+            int curves[2], nc = foil_outline(b, (const double(*)[3])p, M, curves);
+            wires[j] = wire(b, curves, nc);
         }
         int v = loft(b, wires, 3, 0);
         add_solid(b, v, GF_PART_PROPELLER, hbl);
+        if (g->with_nozzle && g->tip_panel_ratio > 0)
+            tip_clearance_points(b, g, k, rs[2], cs[2], ts[2]);
     }
 }
 
@@ -707,7 +807,7 @@ int gf_tug_mesh(const gf_tug_geometry *g, double size, gf_mesh **out, gf_error *
         return rc;
     rc = build_tug(b, g, size, err);
     if (rc == GF_OK) {
-        gf_cad_request req = {size, b->nref - 1, b->ref + 1, GF_PART_HULL};
+        gf_cad_request req = {size, b->nref - 1, b->ref + 1, GF_PART_HULL, b->npoint, b->point};
         rc = gf_cad_mesh_solids(b->vol, b->nvol, &req, out, err);
         if (rc == GF_OK && g->half)
             rc = drop_symmetry_plane(out, g->length_overall, err);
@@ -719,6 +819,7 @@ int gf_tug_mesh(const gf_tug_geometry *g, double size, gf_mesh **out, gf_error *
                  g->breadth, g->draft, size, g->half ? ", port half (symmetry y)" : "");
     else
         gf_error_prefix(err, "tug mesh");
+    free(b->point);
     free(b);
     gf_cad_session_end(&session);
     return rc;
@@ -767,6 +868,7 @@ int gf_tug_write_brep(const gf_tug_geometry *g, const char *path, gf_error *err)
         if (rc)
             remove(tmp);
     }
+    free(b->point);
     free(b);
     gf_cad_session_end(&session);
     return rc;
@@ -821,6 +923,7 @@ static const struct tug_key {
     {"tug.bilge_keels", offsetof(gf_tug_geometry, with_bilge_keels), 2},
     {"tug.panels_across", offsetof(gf_tug_geometry, panels_across), 1},
     {"tug.panels_across_size", offsetof(gf_tug_geometry, panels_across_size), 0},
+    {"tug.tip_panel_ratio", offsetof(gf_tug_geometry, tip_panel_ratio), 0},
 };
 
 int gf_tug_geometry_from_case(const gf_case *c, gf_tug_geometry *g, gf_error *err)

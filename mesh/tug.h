@@ -89,6 +89,9 @@ typedef struct gf_tug_geometry {
     double panels_across_size; /* m, 0: panels_across at every mesh size; > 0: below this mesh size the panels
                                   across grow as panels_across * panels_across_size / size, so that a
                                   refinement study refines the appendages with the hull */
+    double tip_panel_ratio;    /* 1, 1.0: panel size at the blade tips and on the nozzle bore facing them, as a
+                                  multiple of tip_clearance (graded at GF_CAD_GRADING to the blade and nozzle
+                                  sizes); 0: no local refinement. Only with blades and the nozzle */
     int half;          /* 1: mesh only y >= 0 and mark the mesh GF_SYM_Y (the BEM then solves the two
                           symmetry blocks); needs a port-starboard symmetric tug (propeller_blades = 0
                           or no propeller) */
