@@ -282,12 +282,14 @@ static int wire(builder *b, int *curves, int n)
 /* The closed foil section through n points (n even; p[0] the leading edge, p[n/2] the trailing
  * edge) as the periodic spline through them, in curves c[0..) (returns 1 or 2). On a whole
  * body the spline is split at the trailing edge (the leading edge is its end point already),
- * so that both edges are curves of the model: no panel then wraps round a thin edge (a blade
- * tip's leading edge has a radius of 0.7 mm, the rudder's trailing edge about 1 cm), where its
- * collocation point would sit inside the foil and its normal along the chord; Gmsh also looped
- * on such panels at the refined blade tips ("elements remain invalid"). A half body needs no
- * split: the cut at y = 0 goes through both edges, and its meshes stay those of a single
- * spline. c[0] is the side through p[n/4] on every section, so that lofted sections match. */
+ * so that both thin edges are curves of the model and meshed as mesh edges. With the one
+ * periodic spline, Gmsh looped on "invalid elements" on the blade surfaces once their tips
+ * were refined to 0.06 m (the tip section's leading-edge radius is 0.7 mm), and at 2 m with
+ * the tip sizes a rudder edge element ran round its 1 cm trailing edge (an edge shared by four
+ * panels). The split also took the whole tug's A asymmetry at 0.5 m from 2.5e-3 to 2.4e-4
+ * (README, tug consistency). A half body needs no split: the cut at y = 0 goes through both
+ * edges, and its meshes stay those of a single spline. c[0] is the side through p[n/4] on
+ * every section, so that lofted sections match. */
 static int foil_outline(builder *b, const double (*p)[3], int n, int c[2])
 {
     c[0] = closed_spline(b, p, n);

@@ -91,7 +91,7 @@ typedef struct gf_tug_geometry {
                                   refinement study refines the appendages with the hull */
     double tip_panel_ratio;    /* 1, 1.0: panel size at the blade tips and on the nozzle bore facing them, as a
                                   multiple of tip_clearance (graded at GF_CAD_GRADING to the blade and nozzle
-                                  sizes); 0: no local refinement. Only with blades and the nozzle */
+                                  sizes); 0: no local refinement, else 0.1..10. Only with blades and the nozzle */
     int half;          /* 1: mesh only y >= 0 and mark the mesh GF_SYM_Y (the BEM then solves the two
                           symmetry blocks); needs a port-starboard symmetric tug (propeller_blades = 0
                           or no propeller) */
@@ -111,7 +111,11 @@ int gf_tug_geometry_check(const gf_tug_geometry *g, gf_error *err);
  * panels across their span). Panels carry their part (hull, skeg, rudder, nozzle
  * (with its strut), propeller (hub and blades), bilge_keel, lid) and outward normals.
  * With g->half: every solid is cut to y >= 0 before meshing, the panels of the cut plane
- * are dropped and the mesh (open along y = 0) is marked GF_SYM_Y.
+ * are dropped and the mesh (open along y = 0) is marked GF_SYM_Y; without, the foil sections
+ * (blades, rudder, skeg, strut) are split at their trailing edges, so that no panel wraps
+ * round a leading or trailing edge (the cut at y = 0 does that on the half). With blades and
+ * the nozzle, panels of about g->tip_panel_ratio * g->tip_clearance lie on both sides of the
+ * tip clearance, graded to the blade and nozzle sizes.
  * Initialises and finalizes Gmsh itself (see mesh/cad.h: not thread-safe). */
 int gf_tug_mesh(const gf_tug_geometry *g, double size, gf_mesh **out, gf_error *err);
 

@@ -12,7 +12,9 @@
  * size sequence refines the hull only; --set tug.panels_across_size=1 refines the appendages
  * with the hull below 1 m. --set tug.propeller_blades=0 --set mesh.symmetry=y: the tug
  * without blades as a port half (two symmetry blocks; A_ij = 0 exactly between modes of
- * opposite symmetry). --set tug.bilge_keels=false etc. leaves an appendage out.
+ * opposite symmetry). --set tug.bilge_keels=false etc. leaves an appendage out;
+ * --set tug.tip_panel_ratio=R sets the panels across the blades' tip clearance (R times
+ * tug.tip_clearance; 0: the blade and nozzle sizes alone).
  * Reference point: the centre of gravity with KG from the case's GM_T (gf_mesh_case_stability).
  * The w = 0 / w = inf limits are not solved. CPU time is process CPU time (run with
  * OMP_NUM_THREADS=1 on a loaded machine).
