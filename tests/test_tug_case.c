@@ -71,6 +71,14 @@ static void test_tug_case_model_keys(void **state)
     assert_int_equal(gf_tug_geometry_from_case(c, &g, &err), GF_OK);
     assert_int_equal(g.half, 0);
     assert_int_equal(g.propeller_blades, 4);
+    gf_assert_close(g.tip_panel_ratio, 1.0, 0); /* the schema's default */
+    assert_int_equal(gf_case_set(c, "tug.tip_panel_ratio=0.05", &err), GF_OK); /* in the key's range, */
+    assert_int_equal(gf_tug_geometry_from_case(c, &g, &err), GF_EINVAL);      /* not 0 nor >= 0.1 */
+    assert_non_null(strstr(err.message, "tip_panel_ratio"));
+    gf_error_clear(&err);
+    assert_int_equal(gf_case_set(c, "tug.tip_panel_ratio=0.5", &err), GF_OK);
+    assert_int_equal(gf_tug_geometry_from_case(c, &g, &err), GF_OK);
+    gf_assert_close(g.tip_panel_ratio, 0.5, 0);
     assert_int_equal(gf_case_set(c, "mesh.symmetry=\"y\"", &err), GF_OK);
     assert_int_equal(gf_case_set(c, "tug.propeller_blades=0", &err), GF_OK);
     assert_int_equal(gf_case_set(c, "tug.panels_across_size=1.0", &err), GF_OK);
