@@ -597,8 +597,9 @@ static void blade_section_point(const gf_tug_geometry *g, int k, double r, doubl
  * tip_clearance at the section's corners to about 1.7 times that at mid-chord (0.03-0.05 m at
  * the defaults), under blade and nozzle panels of 0.15 and 0.37 m. Constant-strength source
  * panels on two surfaces facing each other across a gap narrower than the panels miss the
- * source variation over the gap (the whole tug with blades kept A symmetric only to 2.5e-3 at
- * every mesh.size; README, tug consistency). Size points every h/2 along the tip section and
+ * source variation over the gap (measured on the whole tug at 0.5 m, foil sections split: B
+ * symmetric to 0.9-1.2e-3 unrefined, to 3.5-7.2e-4 with 0.03 m panels here, for 1130 more
+ * panels; README, tug consistency). Size points every h/2 along the tip section and
  * along its radial projection on the bore ask for panels of h = tip_panel_ratio *
  * tip_clearance on both sides of the gap, growing from there at GF_CAD_GRADING to the blade's
  * and the nozzle's sizes. */
