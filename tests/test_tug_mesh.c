@@ -112,6 +112,7 @@ static double design_hull_volume(const gf_tug_geometry *g)
 
 typedef struct tug_figures {
     int npanel, nquad, count[GF_PART_COUNT];
+    int lid_forward; /* lid panels forward of x = propeller_x + 4 m */
     double volume, wetted_area, bbox[6], wl_breadth;
 } tug_figures;
 
@@ -168,6 +169,7 @@ static void check_tug(const gf_tug_geometry *g, double size, tug_figures *f)
             gf_assert_close(n[2], 1.0, 1e-9); /* the lid's normal points up, out of the body */
             for (int k = 0; k < gf_mesh_panel_nvertex(m, i); k++)
                 f->wl_breadth = fmax(f->wl_breadth, 2 * fabs(m->vertex[3 * m->panel[4 * i + k] + 1]));
+            f->lid_forward += c[0] > g->propeller_x + 4.0;
         } else {
             assert_true(c[2] < 0);
         }
@@ -270,9 +272,11 @@ static void test_tug_principal_dimensions(void **state)
     gf_assert_rel(f[1].volume, f[0].volume, 0.025);
     check_half_tug(&g, f[0].volume, f[0].wetted_area);
     /* Appendage panels are set by panels_across, not by size, at these coarse sizes; the
-     * lid (global size only) grows about fourfold per halving. */
+     * lid (global size only) grows about fourfold per halving: counted forward of the reach
+     * of the blade-tip sizes (tug.tip_panel_ratio), which grow at GF_CAD_GRADING from the
+     * propeller plane to 2 m within (2 - h) / GF_CAD_GRADING = 3.9 m. */
     assert_true(f[1].npanel > f[0].npanel);
-    assert_true(f[1].count[GF_PART_LID] > 2.5 * f[0].count[GF_PART_LID]);
+    assert_true(f[1].lid_forward > 2.5 * f[0].lid_forward);
 }
 
 /* mean sqrt(panel area) of the panels of part p */
@@ -313,6 +317,100 @@ static void test_tug_appendages_follow_size(void **state)
     gf_assert_rel(h[1], 0.5 * h[0], 0.15);
 }
 
+/* The blade tips and the nozzle bore around them (propeller, nozzle and skeg on the whole
+ * hull at 2 m, so that the blades keep their own 0.15 m panels). */
+typedef struct tip_figures {
+    double blade_edge; /* longest panel edge on the blades within 0.05 m of the tip radius D/2 */
+    double bore_edge;  /* longest edge of the nozzle panels whose centroid is within 0.1 m of a tip */
+    int nbore;         /* those nozzle panels */
+} tip_figures;
+
+static double longest_edge(const gf_mesh *m, int i)
+{
+    const int nv = gf_mesh_panel_nvertex(m, i);
+    double e = 0;
+    for (int k = 0; k < nv; k++) {
+        const double *a = m->vertex + 3 * m->panel[4 * i + k], *b = m->vertex + 3 * m->panel[4 * i + (k + 1) % nv];
+        e = fmax(e, sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2])));
+    }
+    return e;
+}
+
+static void tip_figures_of(const gf_tug_geometry *g, tip_figures *f)
+{
+    gf_error err = {0};
+    gf_mesh *m = NULL;
+    if (gf_tug_mesh(g, 2.0, &m, &err) != GF_OK)
+        fail_msg("tug with blades: %s", err.message);
+    assert_int_equal(unmatched_edges(m), 0);
+    memset(f, 0, sizeof *f);
+    const double za = -g->draft + g->shaft_height, R = 0.5 * g->propeller_diameter;
+    /* the blade tips: propeller vertices out at D/2 (the tip section's corners) */
+    int ntip = 0;
+    double *tip = malloc(sizeof(double) * 3 * (size_t)m->nvertex);
+    for (int i = 0; i < m->npanel; i++) {
+        if (m->part[i] != GF_PART_PROPELLER)
+            continue;
+        int out = 0;
+        for (int k = 0; k < gf_mesh_panel_nvertex(m, i); k++) {
+            const double *v = m->vertex + 3 * m->panel[4 * i + k];
+            const double r = hypot(v[1], v[2] - za);
+            out |= r > R - 0.05;
+            if (r > R - 0.01)
+                memcpy(tip + 3 * ntip++, v, 3 * sizeof(double));
+        }
+        if (out)
+            f->blade_edge = fmax(f->blade_edge, longest_edge(m, i));
+    }
+    assert_true(ntip >= 4 * g->propeller_blades);
+    for (int i = 0; i < m->npanel; i++) {
+        if (m->part[i] != GF_PART_NOZZLE)
+            continue;
+        const double *c = m->centroid + 3 * i;
+        double d2 = 1e30;
+        for (int t = 0; t < ntip; t++) {
+            const double *v = tip + 3 * t;
+            d2 = fmin(d2, (c[0] - v[0]) * (c[0] - v[0]) + (c[1] - v[1]) * (c[1] - v[1]) + (c[2] - v[2]) * (c[2] - v[2]));
+        }
+        if (d2 < 0.01) {
+            f->nbore++;
+            f->bore_edge = fmax(f->bore_edge, longest_edge(m, i));
+        }
+    }
+    free(tip);
+    gf_mesh_free(&m);
+}
+
+/* tug.tip_panel_ratio: the panels at the blade tips and on the nozzle bore facing them shrink
+ * to about ratio * tip_clearance, graded from there (and the refined mesh is closed). */
+static void test_tug_blade_tips(void **state)
+{
+    (void)state;
+    gf_tug_geometry g;
+    gf_error err = {0};
+    assert_int_equal(gf_tug_geometry_default(&g, &err), GF_OK);
+    assert_int_equal(g.propeller_blades, 4);
+    g.with_bilge_keels = g.with_rudder = 0;
+    tip_figures f[2];
+    const double ratio[2] = {0.0, 1.0};
+    for (int s = 0; s < 2; s++) {
+        g.tip_panel_ratio = ratio[s];
+        tip_figures_of(&g, &f[s]);
+        print_message("tip_panel_ratio %g: longest edge at the tips %.4f m, on the %d bore panels within 0.1 m of a "
+                      "tip %.4f m\n",
+                      ratio[s], f[s].blade_edge, f[s].nbore, f[s].bore_edge);
+    }
+    /* no refinement: the blade's size (chord 0.45 m at the tip / panels_across = 0.15 m) and the
+     * nozzle's (0.37 m); refined: at most h = ratio * tip_clearance grown by GF_CAD_GRADING
+     * over the 0.05 m (blade) or 0.1 m and the gap (bore) looked at, with Gmsh's 1.5 over its
+     * target */
+    const double h = ratio[1] * g.tip_clearance;
+    assert_true(f[0].blade_edge > 0.1 && f[0].bore_edge > 0.25);
+    assert_true(f[1].blade_edge < 1.5 * (h + GF_CAD_GRADING * 0.05));
+    assert_true(f[1].bore_edge < 1.5 * (h + GF_CAD_GRADING * (0.1 + 2 * g.tip_clearance)));
+    assert_true(f[1].nbore > 4 * f[0].nbore);
+}
+
 static void test_tug_bad_geometry(void **state)
 {
     (void)state;
@@ -338,6 +436,12 @@ static void test_tug_bad_geometry(void **state)
     assert_int_equal(gf_tug_geometry_check(&g, &err), GF_EINVAL);
     assert_non_null(strstr(err.message, "propeller_blades"));
     g.propeller_blades = 4;
+    g.tip_panel_ratio = 0.05; /* 0 or at least 0.1 */
+    gf_error_clear(&err);
+    assert_int_equal(gf_tug_geometry_check(&g, &err), GF_EINVAL);
+    assert_non_null(strstr(err.message, "tip_panel_ratio"));
+    g.tip_panel_ratio = 0.0;
+    assert_int_equal(gf_tug_geometry_check(&g, &err), GF_OK);
     g.with_skeg = 0; /* the hub runs out of the skeg */
     assert_int_equal(gf_tug_geometry_check(&g, &err), GF_EINVAL);
 }
@@ -449,6 +553,7 @@ int main(void)
         cmocka_unit_test(test_cad_box),              cmocka_unit_test(test_tug_bad_geometry),
         cmocka_unit_test(test_tug_principal_dimensions),
         cmocka_unit_test(test_tug_appendages_follow_size),
+        cmocka_unit_test(test_tug_blade_tips),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
