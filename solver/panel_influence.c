@@ -129,6 +129,17 @@ int gf_panel_influence(const gf_panel_green *pg, const gf_panel *panel, const do
     return GF_OK;
 }
 
+/* The distance from field point x to the nearest image of the wave part that is not among the
+ * Rankine terms, over a panel (centroid depth zc, radius rad): 2h - |z| - |zeta| (>= 2 (h -
+ * draft)), floored at 1e-3 h; INFINITY in deep water. */
+static double image_pole_distance(const gf_panel_green *pg, const double x[3], double zc, double rad)
+{
+    if (!isfinite(pg->depth)) return INFINITY;
+    double pole = 2.0 * pg->depth - fabs(x[2]) - (fabs(zc) + rad);
+    if (!(pole > 1e-3 * pg->depth)) pole = 1e-3 * pg->depth;
+    return pole;
+}
+
 static int influence_wave_with(const gf_panel_green *pg, const gf_panel *panel, const double x[3], int need,
                                gf_panel_kernel kernel, void *user, gf_panel_influence_result *out, gf_error *err)
 {
@@ -137,12 +148,7 @@ static int influence_wave_with(const gf_panel_green *pg, const gf_panel *panel, 
     if (!isfinite(pg->depth) && !(pg->K > 0.0 && isfinite(pg->K))) return GF_OK;
     /* The wave part: log-singular where r1 -> 0, i.e. at the image of x above z = 0; none at the
      * limits w = 0 and w = inf of deep water, and no log term when K = 0. */
-    double pole = INFINITY;
-    if (isfinite(pg->depth)) {
-        /* nearest image not among the Rankine terms: 2h - |z| - |zeta| over the panel (>= 2 (h - draft)) */
-        pole = 2.0 * pg->depth - fabs(x[2]) - (fabs(panel->centroid[2]) + panel->radius);
-        if (!(pole > 1e-3 * pg->depth)) pole = 1e-3 * pg->depth;
-    }
+    const double pole = image_pole_distance(pg, x, panel->centroid[2], panel->radius);
     /* The log term's size against the wave part's (rule.log_weight, used by the one-point
      * centroid rule): near the image point the wave part is -2K log r1 + ... (the coefficient
      * 2K set by the free-surface condition, the same in any depth), and its imaginary part is
@@ -430,11 +436,7 @@ static int table_kernel(void *user, const double x[3], const double xi[3], int n
 static int gauss_order(const gf_panel_green *pg, const gf_panel_brief *p, const double x[3], double tol)
 {
     if (!(tol > 0.0)) return 0;
-    double pole = INFINITY;
-    if (isfinite(pg->depth)) {
-        pole = 2.0 * pg->depth - fabs(x[2]) - (fabs(p->centroid[2]) + p->radius);
-        if (!(pole > 1e-3 * pg->depth)) pole = 1e-3 * pg->depth;
-    }
+    const double pole = image_pole_distance(pg, x, p->centroid[2], p->radius);
     gf_panel_quadrature_rule rule = {pg->length, pg->K > 0.0 && isfinite(pg->K), {x[0], x[1], -x[2]}, tol,
                                      pg->max_level, pole, 0.0};
     return gf_panel_gauss_order(&p->gauss, &rule);
@@ -513,8 +515,7 @@ int gf_panel_influence_wave_row(const gf_panel_green *pg, const gf_panel *panel,
                     else qlog = 0.5 * m2 * 1.0 / ((dist - rad) * (dist - rad)); /* the log term at weight 1 */
                 }
                 if (one && finite_depth) {
-                    double pole = 2.0 * pg->depth - fabs(x[2]) - (fabs(c[2]) + rad);
-                    if (!(pole > 1e-3 * pg->depth)) pole = 1e-3 * pg->depth;
+                    const double pole = image_pole_distance(pg, x, c[2], rad);
                     if (!(pole >= 2.0 * rad)) one = 0;
                     else epole = 0.5 * m2 * 2.0 * pole / ((pole - rad) * (pole - rad) * (pole - rad));
                 }
@@ -540,7 +541,7 @@ int gf_panel_influence_wave_row(const gf_panel_green *pg, const gf_panel *panel,
             ngb[j - j0] = one ? 0 : (unsigned char)gauss_order(pg, p, x, tol);
             if (tab && ngb[j - j0] >= 1 && ngb[j - j0] <= GAUSS_MAPPED) {
                 const gf_panel *pj = panel + j;
-                const double(*pt)[4] = ngb[j - j0] == 1 ? pj->gauss1 : ngb[j - j0] == 2 ? pj->gauss2 : pj->gauss3;
+                const double(*pt)[4] = gf_panel_gauss_points(pj, ngb[j - j0]);
                 for (int k = 0; k < ngb[j - j0] * ngb[j - j0]; k++) {
                     const double xi[3] = {pt[k][0], pt[k][1], below_surface(pt[k][2])};
                     row_table_map(tab, xi, mapg[j - j0][k]);
@@ -574,7 +575,7 @@ int gf_panel_influence_wave_row(const gf_panel_green *pg, const gf_panel *panel,
                  * quad_point_global does with the kernel influence_wave_with would pass (the table,
                  * else wave_kernel): the same numbers without the general path's per-pair set-up */
                 const gf_panel *pj = panel + j;
-                const double(*pt)[4] = ng == 1 ? pj->gauss1 : ng == 2 ? pj->gauss2 : ng == 3 ? pj->gauss3 : pj->gauss4;
+                const double(*pt)[4] = gf_panel_gauss_points(pj, ng);
                 double complex sacc = 0, dacc = 0;
                 for (int k = 0; k < ng * ng; k++) {
                     double complex g = 0, dgx[3] = {0, 0, 0}, dg[3] = {0, 0, 0};

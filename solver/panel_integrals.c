@@ -456,7 +456,7 @@ static void panel_gauss_points(gf_panel *p)
 static void rankine_gauss(const gf_panel *p, const double x[3], int n, int need, gf_panel_rankine *out)
 {
     memset(out, 0, sizeof *out);
-    const double(*pt)[4] = n == 1 ? p->gauss1 : n == 2 ? p->gauss2 : n == 3 ? p->gauss3 : p->gauss4;
+    const double(*pt)[4] = gf_panel_gauss_points(p, n);
     double S = 0.0, g[3] = {0.0, 0.0, 0.0};
     for (int k = 0; k < n * n; k++) {
         double d[3] = {x[0] - pt[k][0], x[1] - pt[k][1], x[2] - pt[k][2]};
@@ -906,6 +906,11 @@ void gf_panel_gauss_shape_init(const gf_panel *panel, gf_panel_gauss_shape *s)
     map_jacobian_slopes(L, &s->ju, &s->jv);
 }
 
+const double (*gf_panel_gauss_points(const gf_panel *panel, int n))[4]
+{
+    return n == 1 ? panel->gauss1 : n == 2 ? panel->gauss2 : n == 3 ? panel->gauss3 : panel->gauss4;
+}
+
 int gf_panel_gauss_order(const gf_panel_gauss_shape *s, const gf_panel_quadrature_rule *rule)
 {
     double over_len, over_dist, over_pole;
@@ -936,7 +941,7 @@ int gf_panel_quadrature(const gf_panel *panel, const double x[3], gf_panel_kerne
     gf_panel_gauss_shape_init(panel, &shape);
     int n = gf_panel_gauss_order(&shape, rule);
     if (n >= 1) {
-        const double(*pt)[4] = n == 1 ? panel->gauss1 : n == 2 ? panel->gauss2 : n == 3 ? panel->gauss3 : panel->gauss4;
+        const double(*pt)[4] = gf_panel_gauss_points(panel, n);
         for (int k = 0; k < n * n; k++) {
             int rc = quad_point_global(&q, pt[k], pt[k][3]);
             if (rc) return rc;

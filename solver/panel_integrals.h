@@ -221,6 +221,8 @@ typedef struct gf_panel_gauss_shape {
 } gf_panel_gauss_shape;
 void gf_panel_gauss_shape_init(const gf_panel *panel, gf_panel_gauss_shape *shape);
 int gf_panel_gauss_order(const gf_panel_gauss_shape *shape, const gf_panel_quadrature_rule *rule);
+/* The points of panel->gauss<n>, n = 1..4 ([n*n][4]: x, y, z in m, weight in m^2). */
+const double (*gf_panel_gauss_points(const gf_panel *panel, int n))[4];
 
 /* ---- (d) The full Green function of solver/green.h -------------------------------------- */
 typedef struct gf_green gf_green; /* solver/green.h */
