@@ -304,6 +304,7 @@ typedef struct problem {
     double *cache_S[GF_BEM_MAX_RANKINE]; /* [npar][na][na] group t of S, parity-combined (na = nw + nl) */
     double *cache_D[GF_BEM_MAX_RANKINE]; /* [npar][na][nw] group t of D (body columns only) */
     int cpu_clock;                /* clock of the CPU timings (process, or thread in frequency-parallel mode) */
+    size_t memory_avail;          /* bytes allowed (options, or MemAvailable at the start; 0: unknown) */
     gf_bem_result *res;
     double *amat;                 /* [nslot][36] complex force coefficients re part bookkeeping */
 } problem;
@@ -442,6 +443,19 @@ static inline void rhs_sub(bem_v2d *acc, const bem_v2d *v, double s0, double s1,
         const bem_v2d x = v[r], xs = {x[1], x[0]};
         acc[r] -= S0 * x + S1 * xs;
     }
+}
+
+/* The linear solver's options for a system with nrhs right-hand sides: the caller's, with what
+ * the automatic choice weighs (gf_linear_choose): the right-hand sides and, unless the caller
+ * set one, the whole memory budget as the limit of the matrix and the solver's work (the rest
+ * of the plan, e.g. the Rankine cache, is checked against the budget by gf_bem_solve). */
+static gf_linear_options linear_options(const gf_bem_options *opt, int nrhs, size_t avail)
+{
+    gf_linear_options lo = opt->linear;
+    lo.nrhs = nrhs;
+    if (!lo.memory_limit)
+        lo.memory_limit = avail;
+    return lo;
 }
 
 /* Solve one job: assemble, factor, solve, fill the coefficients of its slot. */
@@ -748,7 +762,7 @@ static int solve_job(problem *P, const job *J, workspace *ws, int inner_threads,
     *c_asm += cpu_time(P->cpu_clock) - c0;
     t0 = gf_wall_time();
     c0 = cpu_time(P->cpu_clock);
-    gf_linear_options lo = o->linear;
+    gf_linear_options lo = linear_options(o, nrhs, P->memory_avail);
     lo.threads = inner_threads;
     ls = gf_linear_solver_alloc(na, &lo, err);
     if (!ls) {
@@ -840,7 +854,13 @@ out:
     return rc;
 }
 
-size_t gf_bem_memory_plan(const gf_mesh *mesh, const gf_bem_options *opt, int nlid_stored)
+/* Bytes allowed: the options' limit, else MemAvailable now (0: unknown). */
+static size_t memory_budget(const gf_bem_options *opt)
+{
+    return opt->memory_limit ? opt->memory_limit : gf_memory_available();
+}
+
+static size_t memory_plan(const gf_mesh *mesh, const gf_bem_options *opt, int nlid_stored, size_t avail)
 {
     int nw = 0;
     for (int p = 0; p < mesh->npanel; p++)
@@ -849,11 +869,16 @@ size_t gf_bem_memory_plan(const gf_mesh *mesh, const gf_bem_options *opt, int nl
     size_t na = (size_t)nw + (size_t)nlid_stored, nrhs = 6 + (size_t)opt->nheading;
     size_t per = (size_t)nimg * na * na * 16 + 2 * (size_t)nimg * na * nrhs * 16 +
                  3 * (size_t)nimg * (size_t)nw * nrhs * 16;
-    int method = gf_linear_choose((int)na, &opt->linear);
-    per += gf_linear_memory((int)na, (int)nrhs, method, &opt->linear);
+    gf_linear_options lo = linear_options(opt, (int)nrhs, avail);
+    per += gf_linear_memory((int)na, (int)nrhs, gf_linear_choose((int)na, &lo), &lo);
     size_t nfull = (size_t)nimg * na, nf = (size_t)opt->nfreq;
     size_t keep = opt->keep_solution ? 2 * nf * nrhs * nfull * 16 : 0;
     return per + keep + nf * (nrhs * 6 * 16 + 2 * 36 * 8);
+}
+
+size_t gf_bem_memory_plan(const gf_mesh *mesh, const gf_bem_options *opt, int nlid_stored)
+{
+    return memory_plan(mesh, opt, nlid_stored, memory_budget(opt));
 }
 
 int gf_bem_solve(const gf_mesh *mesh, const gf_bem_options *opt, gf_bem_result **out, gf_error *err)
@@ -1006,8 +1031,13 @@ int gf_bem_solve(const gf_mesh *mesh, const gf_bem_options *opt, gf_bem_result *
     /* (gf_bem_memory_plan counts the wetted panels of work and adds the stored lid panels it is
      * told of: P.nl, those kept after the gap; passing 0 here left the lid out of the plan, e.g.
      * 6.8 instead of 13.3 GiB for the half box of bench_bem_tug part 4) */
-    size_t need = gf_bem_memory_plan(work, opt, P.nl);
+    size_t avail = memory_budget(opt);
+    P.memory_avail = avail;
+    size_t need = memory_plan(work, opt, P.nl, avail);
     int na = P.nw + P.nl;
+    /* the solver of the frequencies (the limits, radiation only on the wetted panels, may choose
+     * otherwise by the same rule) */
+    gf_linear_options lmain = linear_options(opt, 6 + opt->nheading, avail);
     int nslot = opt->nfreq;
     /* Small problems: frequencies in parallel, one thread each (no BLAS threads) */
     int freq_par = threads > 1 && na <= 1500 && nslot >= 2 * threads;
@@ -1015,7 +1045,6 @@ int gf_bem_solve(const gf_mesh *mesh, const gf_bem_options *opt, gf_bem_result *
                                                       (size_t)P.nimg * (size_t)na * 16
                                                 : 0);
     size_t planned = freq_par ? need + (size_t)(threads - 1) * per_job : need;
-    size_t avail = opt->memory_limit ? opt->memory_limit : gf_memory_available();
     /* The frequency-independent Rankine integrals, kept when they fit next to the rest */
     int ncache = 0;
     size_t cache_bytes = 0;
@@ -1036,7 +1065,7 @@ int gf_bem_solve(const gf_mesh *mesh, const gf_bem_options *opt, gf_bem_result *
                           "bem: the problem needs %.2f GiB (%d unknowns per block x %d block%s, %s) but only %.2f GiB "
                           "is available; use a coarser mesh (--size), symmetry, or --solver gmres",
                           planned / 1073741824.0, na, P.nimg, P.nimg > 1 ? "s" : "",
-                          gf_linear_method_name(gf_linear_choose(na, &opt->linear)), avail / 1073741824.0);
+                          gf_linear_method_name(gf_linear_choose(na, &lmain)), avail / 1073741824.0);
             goto fail;
         }
     }
@@ -1138,7 +1167,7 @@ int gf_bem_solve(const gf_mesh *mesh, const gf_bem_options *opt, gf_bem_result *
     R->threads = threads;
     R->freq_parallel = freq_par;
     R->memory_planned = planned;
-    R->solver = gf_linear_method_name(gf_linear_choose(na, &opt->linear));
+    R->solver = gf_linear_method_name(gf_linear_choose(na, &lmain));
     P.ncache = ncache;
     for (int t = 0; t < ncache; t++) {
         P.cache_S[t] = alloc_big((size_t)P.nimg * (size_t)na * (size_t)na, sizeof(double), err);

@@ -51,8 +51,10 @@ static gf_linear_options with_defaults(const gf_linear_options *o)
         d.max_iter = 2000;
     if (d.near_per_row <= 0)
         d.near_per_row = 32;
-    if (d.lu_max_n <= 0)
-        d.lu_max_n = 8000;
+    if (d.nrhs <= 0)
+        d.nrhs = 1;
+    if (d.gmres_iterations <= 0)
+        d.gmres_iterations = GF_LINEAR_GMRES_ITERATIONS;
     if (d.threads <= 0)
         d.threads = omp_get_max_threads();
     return d;
@@ -63,18 +65,61 @@ const char *gf_linear_method_name(int method)
     return method == GF_LINEAR_LU ? "lu" : method == GF_LINEAR_GMRES ? "gmres" : "auto";
 }
 
+/* The automatic choice, for n unknowns and o.nrhs right-hand sides per factorisation.
+ *
+ * Memory. Both methods keep the dense n x n matrix (16 n^2 bytes): LU factorises it in place
+ * (plus n pivots), GMRES reads it in every product and adds its Krylov bases, nrhs (restart + 1)
+ * n complex numbers, and the sparse near-field factors (gf_linear_memory). So memory is never a
+ * reason for GMRES: when the matrix and GMRES's work do not fit in memory_limit, LU.
+ *
+ * Cost: the estimated time of each, by a model of its kernels measured on one core of the
+ * project's machine (OpenBLAS Haswell kernels, one thread; only the ratio of the two matters):
+ *   - zgetrf: (8/3) n^3 flops at 53 GFLOP/s (18.4 s for n = 7135: 9.7e11 flops), 0.0189 ns a flop;
+ *   - a pass of A times k columns (cblas_zgemm, n = 6000, k = 1..42): n^2 (2.1 + 0.15 k) ns,
+ *     2.1 ns an entry to read and pack A whatever k, 0.15 ns an entry and column (53 GFLOP/s);
+ *     zgetrs, the forward and back substitution, is taken as one such pass;
+ *   - the preconditioner, one UMFPACK solve of the near-field factors: 300 ns an unknown
+ *     (perf: 4.4 s for 50 x 42 solves at n = 7135);
+ *   - GMRES: it iterations, each a pass of A times the nrhs right-hand sides in lockstep and nrhs
+ *     preconditioner solves; then the true residuals, one more pass. The Gram-Schmidt and the
+ *     set-up of the preconditioner (2 % of the solve at n = 7135) are left out.
+ *   LU     0.0189 (8/3) n^3 + n^2 (2.1 + 0.15 nrhs)
+ *   GMRES  it [n^2 (2.1 + 0.15 nrhs) + 300 n nrhs] + n^2 (2.1 + 0.15 nrhs)
+ * The iterations are known only after the solve, and a GMRES that needs many takes far longer
+ * than the LU, whose cost is known exactly; so the model assumes gmres_iterations (default
+ * GF_LINEAR_GMRES_ITERATIONS: twice the most measured, see linear_solver.h). Check of the
+ * model: the whole tug with blades at 0.25 m (16,398 unknowns, 42 right-hand sides, one core)
+ * LU 221.9 s (model 224 s), GMRES 213.6 s in 55 iterations (model 138 s: the Gram-Schmidt
+ * and a machine shared with other jobs), and the choice at 110 iterations is LU (GMRES 273 s);
+ * at 0.5 m (7135 unknowns) LU 18.4 s (model 18.7), GMRES 34.2 s in 50 iterations (model 26).
+ * Crossover at 110 iterations: 7100 unknowns with 6 right-hand sides, 7500 with 7, 19,700 with
+ * 42 (6 modes and 36 headings), 31,700 with 78.
+ * The rule this replaces, LU up to 8000 unknowns whatever the right-hand sides and memory,
+ * took GMRES for that case. */
 int gf_linear_choose(int n, const gf_linear_options *opt)
 {
     gf_linear_options o = with_defaults(opt);
     if (o.method == GF_LINEAR_LU || o.method == GF_LINEAR_GMRES)
         return o.method;
-    return n <= o.lu_max_n ? GF_LINEAR_LU : GF_LINEAR_GMRES;
+    const double ns_flop_lu = 0.0189, ns_entry = 2.1, ns_entry_column = 0.15, ns_precond_unknown = 300;
+    double N = n, k = o.nrhs;
+    if (o.memory_limit) {
+        double need = 16.0 * N * N + (double)gf_linear_memory(n, o.nrhs, GF_LINEAR_GMRES, &o);
+        if (need > (double)o.memory_limit)
+            return GF_LINEAR_LU;
+    }
+    double pass = N * N * (ns_entry + ns_entry_column * k);
+    double lu = ns_flop_lu * 8.0 / 3.0 * N * N * N + pass;
+    double gmres = o.gmres_iterations * (pass + ns_precond_unknown * N * k) + pass;
+    return lu <= gmres ? GF_LINEAR_LU : GF_LINEAR_GMRES;
 }
 
 size_t gf_linear_memory(int n, int nrhs, int method, const gf_linear_options *opt)
 {
     gf_linear_options o = with_defaults(opt);
-    int m = gf_linear_choose(n, &(gf_linear_options){.method = method, .lu_max_n = o.lu_max_n});
+    o.method = method;
+    o.nrhs = nrhs;
+    int m = method == GF_LINEAR_LU || method == GF_LINEAR_GMRES ? method : gf_linear_choose(n, &o);
     size_t N = (size_t)n;
     if (m == GF_LINEAR_LU)
         return N * sizeof(int);
@@ -488,15 +533,15 @@ static int gmres_solve(gf_linear_solver *s, double complex *b, int nrhs, gf_erro
                 X[k * N + i] += Z[i];
         }
     }
-    /* true residuals of everything, so the reported numbers are not the recurrence's */
-    {
-        for (int k0 = 0; k0 < nrhs; k0 += 1) {
-            memcpy(Z, X + k0 * N, N * sizeof *Z);
-            matvec(s, Z, W, 1);
-            for (int i = 0; i < n; i++)
-                W[i] = b[k0 * N + i] - W[i];
-            res[k0] = bnorm[k0] > 0 ? norm2(W, n) / bnorm[k0] : 0;
-        }
+    /* true residuals of everything, so the reported numbers are not the recurrence's: one pass
+     * of A for all right-hand sides (a pass per right-hand side read A nrhs times, 42 x 0.55 s
+     * at n = 16398) */
+    memcpy(Z, X, (size_t)nrhs * N * sizeof *Z);
+    matvec(s, Z, W, nrhs);
+    for (int k0 = 0; k0 < nrhs; k0++) {
+        for (int i = 0; i < n; i++)
+            W[k0 * N + i] = b[k0 * N + i] - W[k0 * N + i];
+        res[k0] = bnorm[k0] > 0 ? norm2(W + k0 * N, n) / bnorm[k0] : 0;
     }
     double worst = 0;
     int itmax = 0;

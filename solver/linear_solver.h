@@ -8,8 +8,11 @@
  *             largest entries of each row), factorised by UMFPACK (complex, umfpack_zl_*).
  *             All right-hand sides iterate in lockstep, so each matrix-vector product is one
  *             zgemm pass over A. O(n^2) per iteration; A is kept, not overwritten.
- *  - "auto":  LU up to lu_max_n unknowns, GMRES above (both need the dense A; GMRES's
- *             extra memory is its Krylov basis and the sparse factors).
+ *  - "auto":  by memory and estimated cost for n unknowns and nrhs right-hand sides
+ *             (gf_linear_choose): both methods keep the dense A, and GMRES needs more memory
+ *             than LU on top of it (its Krylov bases and the sparse factors), so LU whenever
+ *             GMRES's work does not fit; else the cheaper of LU's (8/3) n^3 + 8 n^2 nrhs flops
+ *             and GMRES's gmres_iterations x nrhs products with A of 8 n^2 flops each.
  *
  * Storage: A is row-major n x n (row i = collocation point i, what the BEM assembles in
  * parallel over rows); right-hand sides are stored one after another, [nrhs][n].
@@ -36,7 +39,11 @@ typedef struct gf_linear_options {
     int restart;      /* GMRES: Krylov basis size before restart (0: 80) */
     int max_iter;     /* GMRES: total iterations allowed (0: 2000) */
     int near_per_row; /* preconditioner: entries kept per row when no pattern is given (0: 32) */
-    int lu_max_n;     /* auto: LU up to this many unknowns (0: 8000) */
+    /* what the automatic choice weighs (gf_linear_choose) */
+    int nrhs;            /* right-hand sides solved per factorisation (0: 1) */
+    int gmres_iterations; /* GMRES iterations per right-hand side the cost estimate assumes
+                             (0: GF_LINEAR_GMRES_ITERATIONS) */
+    size_t memory_limit; /* bytes for the n x n matrix and the solver's work (0: not limited) */
     int threads;      /* BLAS threads (0: omp_get_max_threads()) */
 } gf_linear_options;
 
@@ -50,7 +57,15 @@ typedef struct gf_linear_stats {
 
 typedef struct gf_linear_solver gf_linear_solver; /* opaque */
 
-/* Resolve GF_LINEAR_AUTO for n unknowns (returns GF_LINEAR_LU or GF_LINEAR_GMRES). */
+/* GMRES iterations per right-hand side the automatic choice assumes: twice the most measured
+ * with the near-field preconditioner on the project's bodies, 55 (whole tug with blades, 0.25 m,
+ * 16,398 unknowns; 50 at 0.5 m; the tug without blades and the ship-like box 31-43 at 0.5 to
+ * 0.145 m, README), so that GMRES is chosen only where it wins with that margin (see
+ * gf_linear_choose in linear_solver.c). */
+#define GF_LINEAR_GMRES_ITERATIONS 110
+
+/* Resolve GF_LINEAR_AUTO for n unknowns and opt->nrhs right-hand sides by memory and estimated
+ * cost (returns GF_LINEAR_LU or GF_LINEAR_GMRES); an explicit method is returned as it is. */
 int gf_linear_choose(int n, const gf_linear_options *opt);
 /* Bytes the solver needs beyond the n x n matrix itself, for nrhs right-hand sides. */
 size_t gf_linear_memory(int n, int nrhs, int method, const gf_linear_options *opt);

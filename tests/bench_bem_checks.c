@@ -18,6 +18,9 @@
  * Reference point: the centre of gravity with KG from the case's GM_T (gf_mesh_case_stability).
  * The w = 0 / w = inf limits are not solved. CPU time is process CPU time (run with
  * OMP_NUM_THREADS=1 on a loaded machine).
+ * The linear solver is the case's bem.solver (auto|lu|gmres, as for `gyroflume bem`) and
+ * bem.gmres_tol: e.g. --set bem.solver='"lu"' forces the dense LU at any size. The run prints
+ * the solver used, the GMRES iterations, the memory planned and the peak RSS.
  * Usage: bench_bem_checks [--omega w1,w2,...] [--panels-across N] [--lid default|auto|none] [--set key=value]... [size ...]   (default: size 2 m,
  *        w = 1.0, 1.65, 2.2 rad/s, i.e. T = 6.3, 3.8 (roll resonance), 2.9 s) */
 #include <math.h>
@@ -40,6 +43,17 @@
 #define MAXS 8
 
 static const char *mode_name[6] = {"surge", "sway", "heave", "roll", "pitch", "yaw"};
+
+/* A 6 x 6 row-major matrix, one row a line */
+static void print_matrix(const double *M)
+{
+    for (int i = 0; i < 6; i++) {
+        printf("     ");
+        for (int j = 0; j < 6; j++)
+            printf(" %12.5g", M[i * 6 + j]);
+        printf("\n");
+    }
+}
 
 int main(int argc, char **argv)
 {
@@ -71,6 +85,7 @@ int main(int argc, char **argv)
     double heff[MAXS], A44[MAXS][MAXF], B44[MAXS][MAXF], X4[MAXS][MAXF];
     printf("bench_bem_checks: tug, %d headings (every %g deg) for the energy relation, %d for the far field\n", NHEAD,
            360.0 / NHEAD, NFAR);
+    fflush(stdout);
     for (int s = 0; s < ns; s++) {
         gf_error err = {0};
         gf_case *c = gf_case_alloc(&err);
@@ -117,6 +132,9 @@ int main(int argc, char **argv)
         o.limits = 0;
         o.keep_solution = 1;
         o.lid = !strcmp(lid, "none") ? GF_BEM_LID_NONE : !strcmp(lid, "auto") ? GF_BEM_LID_AUTO : GF_BEM_LID_DEFAULT;
+        const char *sol = gf_case_string(c, "bem.solver");
+        o.linear.method = !strcmp(sol, "lu") ? GF_LINEAR_LU : !strcmp(sol, "gmres") ? GF_LINEAR_GMRES : GF_LINEAR_AUTO;
+        o.linear.tol = gf_case_double(c, "bem.gmres_tol");
         gf_bem_result *r = NULL;
         t0 = gf_cpu_time();
         if (gf_bem_solve(m, &o, &r, &err)) {
@@ -144,6 +162,10 @@ int main(int argc, char **argv)
         }
         printf("  CPU time: mesh %.1f s, BEM %.1f s (%.1f s per frequency; assembly %.1f s, solve %.1f s wall)\n",
                t_mesh, t_bem, t_bem / nf, r->time_assembly, r->time_solve);
+        printf("  solver %s (bem.solver %s; %d GMRES iterations at most), factorisation %.3g flops per frequency; "
+               "Rankine integrals %.1f s CPU once (%.2f GiB kept); memory planned %.2f GiB, peak RSS %.2f GiB; wall %.1f s\n",
+               r->solver, sol, r->gmres_iterations, r->factor_flops, r->cpu_rankine, r->memory_rankine / 1073741824.0,
+               r->memory_planned / 1073741824.0, gf_memory_peak() / 1073741824.0, r->time_total);
         for (int f = 0; f < nf; f++) {
             gf_bem_consistency k;
             double t1 = gf_cpu_time();
@@ -173,12 +195,17 @@ int main(int argc, char **argv)
                     for (int j = i + 1; j < 6; j++)
                         printf(" %d%d %.1e", i + 1, j + 1, fabs(Am[i * 6 + j] - Am[j * 6 + i]) / amax);
                 printf("\n    A (kg, kg m, kg m^2):\n");
-                for (int i = 0; i < 6; i++) {
-                    printf("     ");
-                    for (int j = 0; j < 6; j++)
-                        printf(" %12.5g", Am[i * 6 + j]);
-                    printf("\n");
-                }
+                print_matrix(Am);
+                const double *Bm = r->hydro->damping + gf_hydro_ij(f, 0, 0);
+                double bmax = 0;
+                for (int q = 0; q < 36; q++)
+                    bmax = fmax(bmax, fabs(Bm[q]));
+                printf("    |B_ij - B_ji| / max|B| (max|B| %.4g):", bmax);
+                for (int i = 0; i < 6; i++)
+                    for (int j = i + 1; j < 6; j++)
+                        printf(" %d%d %.1e", i + 1, j + 1, fabs(Bm[i * 6 + j] - Bm[j * 6 + i]) / bmax);
+                printf("\n    B (kg/s, kg m/s, kg m^2/s):\n");
+                print_matrix(Bm);
             }
             for (int i = 0; i < 6; i++)
                 printf("    %-5s max|X| %10.4g  Haskind %7.3f%%   B_jj %11.4g  energy %+8.3f%%  far field %+8.3f%%\n",

@@ -158,9 +158,38 @@ static void test_choice_and_errors(void **state)
     o.method = GF_LINEAR_LU;
     assert_int_equal(gf_linear_choose(50000, &o), GF_LINEAR_LU);
     assert_true(gf_linear_memory(20000, 8, GF_LINEAR_GMRES, NULL) > gf_linear_memory(20000, 8, GF_LINEAR_LU, NULL));
+    /* The whole tug with blades at 0.25 m: 16,398 unknowns, 6 + 36 right-hand sides, measured on
+     * one core LU 221.9 s, GMRES 213.6 s in 55 iterations: at the assumed iterations (twice the
+     * most measured) LU; the rule of a fixed 8000 unknowns took GMRES */
+    gf_linear_options tug = {.nrhs = 42};
+    assert_int_equal(gf_linear_choose(16398, &tug), GF_LINEAR_LU);
+    /* ... and GMRES if it were known to need 30 iterations */
+    tug.gmres_iterations = 30;
+    assert_int_equal(gf_linear_choose(16398, &tug), GF_LINEAR_GMRES);
+    tug.gmres_iterations = 0;
+    /* the same system with one right-hand side: GMRES */
+    tug.nrhs = 1;
+    assert_int_equal(gf_linear_choose(16398, &tug), GF_LINEAR_GMRES);
+    /* 0.5 m (7135 unknowns, 42 right-hand sides): LU 18.4 s, GMRES 34.2 s: LU */
+    tug.nrhs = 42;
+    assert_int_equal(gf_linear_choose(7135, &tug), GF_LINEAR_LU);
+    /* the tug without blades at 0.145 m (20,503 unknowns, 7 right-hand sides): GMRES (43 iterations) */
+    tug.nrhs = 7;
+    assert_int_equal(gf_linear_choose(20503, &tug), GF_LINEAR_GMRES);
+    /* memory: the matrix fits but not GMRES's Krylov bases on top of it: LU */
+    tug.nrhs = 4;
+    int n = 30000;
+    assert_int_equal(gf_linear_choose(n, &tug), GF_LINEAR_GMRES);
+    tug.memory_limit = (size_t)n * n * 16 + gf_linear_memory(n, 4, GF_LINEAR_GMRES, &tug) / 2;
+    assert_int_equal(gf_linear_choose(n, &tug), GF_LINEAR_LU);
+    tug.memory_limit = (size_t)n * n * 16 + gf_linear_memory(n, 4, GF_LINEAR_GMRES, &tug) * 2;
+    assert_int_equal(gf_linear_choose(n, &tug), GF_LINEAR_GMRES);
+    /* an explicit method is kept whatever the estimate */
+    tug.method = GF_LINEAR_LU;
+    assert_int_equal(gf_linear_choose(n, &tug), GF_LINEAR_LU);
     assert_true(gf_memory_available() > 0);
     /* singular: a zero row */
-    int n = 4;
+    n = 4;
     double complex A[16] = {1, 2, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 1, 0, 0, 1};
     gf_error err = {0};
     gf_linear_solver *s = gf_linear_solver_alloc(n, &(gf_linear_options){.method = GF_LINEAR_LU}, &err);
