@@ -96,5 +96,9 @@ install: $(DEPS_OK)
 clean:
 	rm -rf build build-san
 
--include $(BUILD)/obj/solver/main.d $(TEST_HOBJ:.o=.d) $(LIB_OBJ:.o=.d) $(TEST_BIN:$(BUILD)/tests/%=$(BUILD)/obj/tests/%.d)
+# the benches' dependency files too: without them a bench kept an object built against an
+# older header (a changed gf_bem_options layout put bench_bem_checks' keep_solution = 1 on
+# another field, and its far-field check found no potentials)
+-include $(BUILD)/obj/solver/main.d $(TEST_HOBJ:.o=.d) $(LIB_OBJ:.o=.d) $(TEST_BIN:$(BUILD)/tests/%=$(BUILD)/obj/tests/%.d) \
+         $(BENCH_BIN:$(BUILD)/tests/%=$(BUILD)/obj/tests/%.d)
 .SECONDARY:

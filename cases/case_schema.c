@@ -84,7 +84,7 @@ static const gf_case_key schema[] = {
     {"bem.lid_gap", GF_KEY_DOUBLE, "0.0", -1, 1000, NULL, "m",
      "lid panels closer than this to the waterline are left out (partial lid); 0 = 2.5 waterline edges, -1 = none"},
     {"bem.solver", GF_KEY_STRING, "\"auto\"", 0, 0, "auto|lu|gmres", "",
-     "linear solver: dense LU, preconditioned GMRES, or chosen by size"},
+     "linear solver: dense LU, preconditioned GMRES, or chosen by memory and estimated cost (unknowns, right-hand sides)"},
     {"bem.gmres_tol", GF_KEY_DOUBLE, "1e-10", 1e-15, 1e-2, NULL, "", "GMRES relative residual tolerance"},
     {"bem.threads", GF_KEY_INT, "0", 0, 4096, NULL, "", "OpenMP threads; 0 = all"},
     {"bem.keep_solution", GF_KEY_BOOL, "true", 0, 0, NULL, "",
