@@ -81,8 +81,8 @@ const char *gf_linear_method_name(int method)
  *   - the preconditioner, one UMFPACK solve of the near-field factors: 300 ns an unknown
  *     (perf: 4.4 s for 50 x 42 solves at n = 7135);
  *   - GMRES: it iterations, each a pass of A times the nrhs right-hand sides in lockstep and nrhs
- *     preconditioner solves; then the true residuals, one more pass. The Gram-Schmidt and the
- *     set-up of the preconditioner (2 % of the solve at n = 7135) are left out.
+ *     preconditioner solves; then the true residuals, one more pass. The Gram-Schmidt (4 % of
+ *     the solve at n = 7135, perf) and the set-up of the preconditioner (under 1 %) are left out.
  *   LU     0.0189 (8/3) n^3 + n^2 (2.1 + 0.15 nrhs)
  *   GMRES  it [n^2 (2.1 + 0.15 nrhs) + 300 n nrhs] + n^2 (2.1 + 0.15 nrhs)
  * The iterations are known only after the solve, and a GMRES that needs many takes far longer
