@@ -547,6 +547,11 @@ static int solve_job(problem *P, const job *J, workspace *ws, int inner_threads,
         if (rc)
             goto out;
     }
+    /* what the rows share at this frequency (the row tables' mapped depths of the panels) */
+    if (by_row && P->kernel->wave_row_prepare)
+        rc = P->kernel->wave_row_prepare(state, P->pan[0], P->brief[0], nimg * (int)NP, err);
+    if (rc)
+        goto out;
     /* Assembly, parallel over rows (collocation points of the stored panels), dynamic: rows near
      * the free surface cost more (the log singularity of the wave part) */
     /* Without the cache the Rankine groups are integrated here, for a chunk of RCHUNK rows at a

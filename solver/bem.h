@@ -114,6 +114,9 @@ typedef struct gf_bem_kernel {
      * is called per entry. */
     int (*wave_row)(void *state, const gf_panel *panel, const gf_panel_brief *brief, int n, const double x[3],
                     double complex *S, double complex *D, gf_error *err); /* brief[n]: gf_panel_brief_init */
+    /* Optional, with wave_row: called once per set-up, before the rows, with the panels every
+     * wave_row call of that set-up will get (the kernel may prepare what the rows share). */
+    int (*wave_row_prepare)(void *state, const gf_panel *panel, const gf_panel_brief *brief, int n, gf_error *err);
 } gf_bem_kernel;
 
 /* Most frequency-independent groups a kernel may split off. */

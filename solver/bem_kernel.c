@@ -20,6 +20,7 @@
 typedef struct kernel_state {
     gf_green *green;
     gf_panel_green pg;
+    gf_panel_row_plan *plan; /* the rows' shared data (wave_row_prepare), or NULL */
 } kernel_state;
 
 static int k_setup(void *user, double depth, double K, void **state, gf_error *err)
@@ -62,6 +63,7 @@ static void k_release(void *user, void *state)
     kernel_state *s = state;
     if (!s)
         return;
+    gf_panel_row_plan_free(&s->plan);
     gf_green_free(&s->green);
     free(s);
 }
@@ -169,7 +171,14 @@ static int k_wave_row(void *state, const gf_panel *panel, const gf_panel_brief *
                       double complex *S, double complex *D, gf_error *err)
 {
     kernel_state *s = state;
-    return gf_panel_influence_wave_row(&s->pg, panel, brief, n, x, S, D, NULL, err);
+    return gf_panel_influence_wave_row(&s->pg, panel, brief, n, s->plan, x, S, D, NULL, err);
+}
+
+static int k_wave_row_prepare(void *state, const gf_panel *panel, const gf_panel_brief *brief, int n, gf_error *err)
+{
+    kernel_state *s = state;
+    gf_panel_row_plan_free(&s->plan);
+    return gf_panel_row_plan_alloc(&s->pg, panel, brief, n, &s->plan, err);
 }
 
 static const gf_bem_kernel default_kernel = {.name = "green+panel",
@@ -180,7 +189,8 @@ static const gf_bem_kernel default_kernel = {.name = "green+panel",
                                              .rankine = k_rankine,
                                              .rankine_coef = k_coef,
                                              .wave = k_wave,
-                                             .wave_row = k_wave_row};
+                                             .wave_row = k_wave_row,
+                                             .wave_row_prepare = k_wave_row_prepare};
 
 const gf_bem_kernel *gf_bem_default_kernel(void) { return &default_kernel; }
 #else

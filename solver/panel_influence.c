@@ -197,7 +197,14 @@ int gf_panel_influence_wave(const gf_panel_green *pg, const gf_panel *panel, con
  * the whole row when the table would need more than half as many nodes as it serves (a node is
  * one Green-function call, like a direct evaluation, and a lookup costs a small fraction of one:
  * the table pays while it has fewer nodes than about 0.8 of the row's columns; half leaves room
- * for the columns that are not one-point pairs). */
+ * for the columns that are not one-point pairs).
+ * The t axis is graded with a length a_t = a0 2^(m/2) <= a, the largest of that geometric
+ * ladder (its level m): at least as fine as a everywhere (spacing hm sqrt(t^2 + a_t^2) <=
+ * hm sqrt(t^2 + a^2), so the error bound above holds), at most half a node's spacing
+ * (log(2) / (2 hm) = 1.4 cells) more nodes, and the same t axis for all the rows of a
+ * level: the mapped depths of the panels' centroids and 2 x 2 Gauss points can then be
+ * computed once per frequency and level (gf_panel_row_plan) instead of once per pair, which
+ * takes a logarithm and a square root out of every lookup. */
 #define ROW_TABLE_HM 0.25   /* mapped step (relative spacing near the image point) */
 #define ROW_TABLE_DS 0.3    /* k0 times the largest spacing */
 #define ROW_TABLE_KEEP 6.0  /* mapped cells kept between a stencil and the image point */
@@ -240,6 +247,29 @@ static double axis_unmap(const row_axis *ax, double u)
     return R;
 }
 
+/* The finest grading length a0 of the row tables at wavenumber k0, and the level m and
+ * length a_t = a0 2^(m/2) of the t axis for the grading length a >= a0 (the largest a_t <= a;
+ * m = 0 for a below a0). */
+static double row_grading_a0(double k0)
+{
+    return 0.01 * (ROW_TABLE_DS / k0) / ROW_TABLE_HM;
+}
+
+static double row_level_length(double a0, int m)
+{
+    return (m & 1) ? ldexp(a0, m / 2) * M_SQRT2 : ldexp(a0, m / 2);
+}
+
+static int row_level(double a0, double a)
+{
+    if (!(a > a0)) return 0;
+    int m = (int)floor(2.0 * log2(a / a0));
+    if (m < 0) m = 0;
+    while (m > 0 && row_level_length(a0, m) > a) m--;
+    while (row_level_length(a0, m + 1) <= a) m++;
+    return m;
+}
+
 /* cubic Lagrange weights at s of the nodes 0, 1, 2, 3 */
 static inline void lagrange4(double s, double w[4])
 {
@@ -261,6 +291,7 @@ typedef struct row_table {
     unsigned char *bad;   /* [nt][nr] 1 where the Green function failed (the image point itself) */
     int nbad;
     double ts;            /* mapped t of the image point (t = -|z|) */
+    int level;            /* the t axis's grading level (row_level) */
     long lookups, calls;  /* interpolated points, Green-function calls of the direct fallbacks */
 } row_table;
 
@@ -279,12 +310,13 @@ static int row_table_build(row_table *tb, const gf_panel_green *pg, const double
 {
     memset(tb, 0, sizeof *tb);
     const double hm = ROW_TABLE_HM, Ds = ROW_TABLE_DS / pg->k0;
-    const double a0 = 0.01 * Ds / hm, a = fabs(xc[2]) + a0;
+    const double a0 = row_grading_a0(pg->k0), a = fabs(xc[2]) + a0;
     tb->pg = pg;
     memcpy(tb->xc, xc, sizeof tb->xc);
     tb->Ds = Ds;
+    tb->level = row_level(a0, a);
     axis_init(&tb->ar, a, Ds, hm);
-    axis_init(&tb->at, a, Ds, hm);
+    axis_init(&tb->at, row_level_length(a0, tb->level), Ds, hm);
     int nr = (int)ceil(axis_map(&tb->ar, Rmax)) + 4, nt = (int)ceil(axis_map(&tb->at, tmax)) + 3;
     if (nt < 4) nt = 4;
     long nodes = (long)(nr - 2) * nt;
@@ -348,19 +380,25 @@ static int row_table_build(row_table *tb, const gf_panel_green *pg, const double
  * it or too near the image point (then the caller evaluates directly). */
 /* The mapped coordinates of a source point: ur (the R node index, + 2 for the mirrored
  * nodes), ut, and its horizontal offset (ex, ey) and distance R from the field point. */
-static inline void row_table_map(const row_table *tb, const double xi[3], double m[5])
+static inline void row_table_map_R(const row_table *tb, const double xi[3], double m[5])
 {
     double ex = xi[0] - tb->xc[0], ey = xi[1] - tb->xc[1], R = sqrt(ex * ex + ey * ey);
-    double t = -below_surface(xi[2]);
     m[0] = axis_map(&tb->ar, R) + 2.0;
-    m[1] = axis_map(&tb->at, t);
     m[2] = ex;
     m[3] = ey;
     m[4] = R;
 }
 
-/* row_table_lookup from the mapped coordinates m of row_table_map */
-static int row_table_lookup_mapped(row_table *tb, const double m[5], double complex *G, double complex dG[3])
+static inline void row_table_map(const row_table *tb, const double xi[3], double m[5])
+{
+    row_table_map_R(tb, xi, m);
+    m[1] = axis_map(&tb->at, -below_surface(xi[2]));
+}
+
+/* row_table_lookup from the mapped coordinates m of row_table_map (always inlined: called out
+ * of line, its results went through memory, and the caller's (re, im) loads of them stalled on
+ * store forwarding, about a tenth of the row loop's time) */
+static inline __attribute__((always_inline)) int row_table_lookup_mapped(row_table *tb, const double m[5], double complex *G, double complex dG[3])
 {
     const int nr = tb->nr, nt = tb->nt;
     /* (plain comparisons instead of fmin/fmax: those are library calls at -O2, four per pair;
@@ -442,6 +480,101 @@ static int gauss_order(const gf_panel_green *pg, const gf_panel_brief *p, const 
     return gf_panel_gauss_order(&p->gauss, &rule);
 }
 
+/* ---- The row plan: what the row tables of one frequency share over one panel set -------- */
+enum { PLAN_POINTS = 5 }; /* the centroid, then the 2 x 2 Gauss points */
+
+struct gf_panel_row_plan {
+    const gf_panel *panel; /* the panels it was made for (not owned) */
+    int n;                 /* their number */
+    double k0;             /* the wavenumber it was made for (1/m) */
+    int nlevel;            /* t-axis levels 0 .. nlevel - 1 held */
+    double *ut;            /* [nlevel][n][PLAN_POINTS] mapped t of each panel's centroid and 2 x 2 Gauss points */
+};
+
+int gf_panel_row_plan_alloc(const gf_panel_green *pg, const gf_panel *panel, const gf_panel_brief *brief, int n,
+                            gf_panel_row_plan **out, gf_error *err)
+{
+    *out = NULL;
+    const int has_kd = pg->K > 0.0 && isfinite(pg->K) && pg->k0 > 0.0 && isfinite(pg->k0);
+    if (!pg->row_table || !has_kd || n <= 0) return GF_OK; /* no row tables: nothing to share */
+    const double a0 = row_grading_a0(pg->k0), Ds = ROW_TABLE_DS / pg->k0;
+    /* the deepest field point a row of this panel set can have is a centroid */
+    double zmax = 0.0;
+    for (int j = 0; j < n; j++) {
+        const double *c = brief ? brief[j].centroid : panel[j].centroid;
+        double t = -below_surface(c[2]);
+        zmax = t > zmax ? t : zmax;
+    }
+    int nlevel = row_level(a0, zmax + a0) + 1;
+    gf_panel_row_plan *pl = gf_calloc(1, sizeof *pl, err);
+    if (!pl) return err->code;
+    pl->ut = gf_malloc((size_t)nlevel * (size_t)n * PLAN_POINTS, sizeof *pl->ut, err);
+    if (!pl->ut) {
+        free(pl);
+        return err->code;
+    }
+    pl->panel = panel;
+    pl->n = n;
+    pl->k0 = pg->k0;
+    pl->nlevel = nlevel;
+    for (int m = 0; m < nlevel; m++) {
+        row_axis at;
+        axis_init(&at, row_level_length(a0, m), Ds, ROW_TABLE_HM);
+        for (int j = 0; j < n; j++) {
+            double *u = pl->ut + ((size_t)m * (size_t)n + (size_t)j) * PLAN_POINTS;
+            const double *c = brief ? brief[j].centroid : panel[j].centroid;
+            u[0] = axis_map(&at, -below_surface(c[2]));
+            const double(*pt)[4] = gf_panel_gauss_points(panel + j, 2);
+            for (int k = 0; k < 4; k++) u[1 + k] = axis_map(&at, -below_surface(pt[k][2]));
+        }
+    }
+    *out = pl;
+    return GF_OK;
+}
+
+void gf_panel_row_plan_free(gf_panel_row_plan **plan)
+{
+    if (!plan || !*plan) return;
+    free((*plan)->ut);
+    free(*plan);
+    *plan = NULL;
+}
+
+/* The one-point decision of the pair (x, panel p): 1 if the centroid rule meets pg->tol, else 0
+ * (the terms in the order of centroid_rule_ok, panel_integrals.c, so that the decision is the
+ * same to the last bit). sx, sy, sz: the singular point, x reflected in z = 0. */
+static inline int one_point_ok(const gf_panel_green *pg, const gf_panel_brief *p, const double x[3], double sx,
+                               double sy, double sz, int has_len, int has_log, int has_kd, int finite_depth)
+{
+    const double L = pg->length, tol = pg->tol;
+    const double *c = p->centroid;
+    double rad = p->radius;
+    if (has_len && rad > 0.5 * L) return 0;
+    double m2 = p->m2;
+    double e = has_len ? 0.5 * m2 / (L * L) : 0.0, qlog = 0.0, epole = 0.0;
+    double dx = sx - c[0], dy = sy - c[1], dz = sz - c[2];
+    double dist = sqrt(dx * dx + dy * dy + dz * dz);
+    if (has_log) {
+        if (!(dist >= 2.0 * rad)) return 0;
+        qlog = 0.5 * m2 * 1.0 / ((dist - rad) * (dist - rad)); /* the log term at weight 1 */
+    }
+    if (finite_depth) {
+        const double pole = image_pole_distance(pg, x, c[2], rad);
+        if (!(pole >= 2.0 * rad)) return 0;
+        epole = 0.5 * m2 * 2.0 * pole / ((pole - rad) * (pole - rad) * (pole - rad));
+    }
+    if (e + qlog + epole <= tol) return 1;
+    /* the weight's upper bound 1 fails: the exact weight of gf_panel_influence_wave (< 1 only
+     * for k0 d <= 1) */
+    double kd = has_kd ? pg->k0 * (dist + rad) : INFINITY;
+    if (has_log && kd <= 1.0) {
+        double w = fmin(1.0, exp(kd) / (0.9 * M_PI * (1.0 - 0.25 * kd * kd)));
+        if (!(w > 0.0)) w = 1.0;
+        return e + 0.5 * m2 * w / ((dist - rad) * (dist - rad)) + epole <= tol;
+    }
+    return 0;
+}
+
 /* gf_panel_influence_wave for one field point and n panels: the same numbers, without the
  * per-pair overhead of the general path where it can be avoided. Most pairs of a ship mesh
  * take the one-point rule at the area centroid (gf_panel_quadrature's first test); for those
@@ -452,10 +585,11 @@ static int gauss_order(const gf_panel_green *pg, const gf_panel_brief *p, const 
  * weight), and one Green-function call with the roles swapped (reciprocity, as wave_kernel).
  * The others go through the general path. Without pg->row_table: identical results to calling
  * gf_panel_influence_wave per panel. With it, the Green-function values at the centroids and at
- * the general path's quadrature points come from the row table where it is valid. */
+ * the general path's quadrature points come from the row table where it is valid; a plan
+ * (gf_panel_row_plan_alloc of the same pg and panels, else NULL) gives the same numbers sooner. */
 int gf_panel_influence_wave_row(const gf_panel_green *pg, const gf_panel *panel, const gf_panel_brief *brief, int n,
-                                const double x[3], double complex *S, double complex *D, long *npoint,
-                                gf_error *err)
+                                const gf_panel_row_plan *plan, const double x[3], double complex *S,
+                                double complex *D, long *npoint, gf_error *err)
 {
     long calls = 0;
     if (!isfinite(pg->depth) && !(pg->K > 0.0 && isfinite(pg->K))) {
@@ -470,106 +604,100 @@ int gf_panel_influence_wave_row(const gf_panel_green *pg, const gf_panel *panel,
     const double sx = x[0], sy = x[1], sz = -x[2]; /* the singular point: x reflected in z = 0 */
     const double xc[3] = {x[0], x[1], below_surface(x[2])};
     const int finite_depth = isfinite(pg->depth);
-    /* the row table, when it needs at most half as many nodes as the row has panels */
-    row_table tb, *tab = NULL;
-    if (pg->row_table && has_kd && n >= 64) {
-        double R2 = 0.0, tmax = 0.0, rmax = 0.0;
-        for (int j = 0; j < n; j++) {
-            const double *c = brief ? brief[j].centroid : panel[j].centroid;
+    const int want_table = pg->row_table && has_kd && n >= 64;
+    /* First the rule of every pair: 0 the whole-panel Gauss order ng (> 0) or the general path
+     * (0) for the pairs the one-point rule does not take (rule[j] = 255 for those it takes), and
+     * the points the row's pairs need (for the table's budget) */
+    unsigned char *rule = gf_malloc((size_t)(n > 0 ? n : 1), 1, err);
+    if (!rule) return err->code;
+    double R2 = 0.0, tmax = 0.0, rmax = 0.0;
+    long points = 0;
+    for (int j = 0; j < n; j++) {
+        gf_panel_brief bj;
+        if (!brief) gf_panel_brief_init(panel + j, &bj);
+        const gf_panel_brief *p = brief ? brief + j : &bj;
+        int one = one_point_ok(pg, p, x, sx, sy, sz, has_len, has_log, has_kd, finite_depth);
+        int ng = one ? 0 : gauss_order(pg, p, x, tol);
+        rule[j] = one ? 255 : (unsigned char)ng;
+        points += one ? 1 : ng * ng;
+        if (want_table) {
+            const double *c = p->centroid;
             double ex = c[0] - xc[0], ey = c[1] - xc[1];
-            double r2 = ex * ex + ey * ey, tj = -below_surface(c[2]), rj = brief ? brief[j].radius : panel[j].radius;
+            double r2 = ex * ex + ey * ey, tj = -below_surface(c[2]), rj = p->radius;
             R2 = r2 > R2 ? r2 : R2;
             tmax = tj > tmax ? tj : tmax;
             rmax = rj > rmax ? rj : rmax;
         }
-        /* (quadrature points lie within a panel radius of the centroid) */
-        int ok = row_table_build(&tb, pg, xc, sqrt(R2) + rmax, tmax + rmax, n / 2, err);
-        if (ok < 0) return err->code;
+    }
+    /* the row table, when it needs at most half as many nodes as the row's pairs have points
+     * (quadrature points lie within a panel radius of the centroid) */
+    row_table tb, *tab = NULL;
+    if (want_table) {
+        int ok = row_table_build(&tb, pg, xc, sqrt(R2) + rmax, tmax + rmax, points / 2, err);
+        if (ok < 0) {
+            free(rule);
+            return err->code;
+        }
         if (ok) tab = &tb;
     }
-    /* By blocks of columns: first the one-point decisions and the mapped table coordinates of
-     * the block (straight-line code whose square roots and logarithms overlap from one column
-     * to the next), then the table stencils and the other paths. The same operations per
-     * column as one pass, so the same numbers. */
+    /* the plan's mapped depths, when it was made for these panels at this frequency */
+    const double *ut = NULL;
+    if (tab && plan && plan->panel == panel && plan->n == n && plan->k0 == pg->k0 && tab->level < plan->nlevel)
+        ut = plan->ut + (size_t)tab->level * (size_t)n * PLAN_POINTS;
+    /* By blocks of columns: first the mapped table coordinates of the block (straight-line code
+     * whose square roots and logarithms overlap from one column to the next), then the table
+     * stencils and the other paths. */
     enum { BLOCK = 64, GAUSS_MAPPED = 3 };
-    for (int j0 = 0; j0 < n; j0 += BLOCK) {
+    int rc = GF_OK;
+    for (int j0 = 0; j0 < n && !rc; j0 += BLOCK) {
         const int j1 = j0 + BLOCK < n ? j0 + BLOCK : n;
-        unsigned char oneb[BLOCK], ngb[BLOCK];
         double mapb[BLOCK][5], mapg[BLOCK][GAUSS_MAPPED * GAUSS_MAPPED][5];
-        for (int j = j0; j < j1; j++) {
-            gf_panel_brief bj;
-            if (!brief) gf_panel_brief_init(panel + j, &bj);
-            const gf_panel_brief *p = brief ? brief + j : &bj;
-            const double *c = p->centroid;
-            double rad = p->radius;
-            int one = !(has_len && rad > 0.5 * L);
-            if (one) {
-                /* the terms in the order of centroid_rule_ok (panel_integrals.c), so that the
-                 * decision is the same to the last bit */
-                double m2 = p->m2;
-                double e = has_len ? 0.5 * m2 / (L * L) : 0.0, qlog = 0.0, epole = 0.0;
-                double dx = sx - c[0], dy = sy - c[1], dz = sz - c[2];
-                double dist = sqrt(dx * dx + dy * dy + dz * dz);
-                if (has_log) {
-                    if (!(dist >= 2.0 * rad)) one = 0;
-                    else qlog = 0.5 * m2 * 1.0 / ((dist - rad) * (dist - rad)); /* the log term at weight 1 */
-                }
-                if (one && finite_depth) {
-                    const double pole = image_pole_distance(pg, x, c[2], rad);
-                    if (!(pole >= 2.0 * rad)) one = 0;
-                    else epole = 0.5 * m2 * 2.0 * pole / ((pole - rad) * (pole - rad) * (pole - rad));
-                }
-                if (one && !(e + qlog + epole <= tol)) {
-                    /* the weight's upper bound 1 fails: the exact weight of gf_panel_influence_wave
-                     * (< 1 only for k0 d <= 1) */
-                    one = 0;
-                    double kd = has_kd ? pg->k0 * (dist + rad) : INFINITY;
-                    if (has_log && kd <= 1.0) {
-                        double w = fmin(1.0, exp(kd) / (0.9 * M_PI * (1.0 - 0.25 * kd * kd)));
-                        if (!(w > 0.0)) w = 1.0;
-                        one = e + 0.5 * m2 * w / ((dist - rad) * (dist - rad)) + epole <= tol;
+        if (tab) {
+            for (int j = j0; j < j1; j++) {
+                const int ng = rule[j];
+                if (ng == 255) {
+                    const double *c = brief ? brief[j].centroid : panel[j].centroid;
+                    double xi[3] = {c[0], c[1], below_surface(c[2])};
+                    if (ut) {
+                        row_table_map_R(tab, xi, mapb[j - j0]);
+                        mapb[j - j0][1] = ut[(size_t)j * PLAN_POINTS];
+                    } else
+                        row_table_map(tab, xi, mapb[j - j0]);
+                } else if (ng >= 1 && ng <= GAUSS_MAPPED) {
+                    /* the mapped coordinates of the whole-panel Gauss points */
+                    const double(*pt)[4] = gf_panel_gauss_points(panel + j, ng);
+                    for (int k = 0; k < ng * ng; k++) {
+                        const double xi[3] = {pt[k][0], pt[k][1], below_surface(pt[k][2])};
+                        if (ut && ng == 2) {
+                            row_table_map_R(tab, xi, mapg[j - j0][k]);
+                            mapg[j - j0][k][1] = ut[(size_t)j * PLAN_POINTS + 1 + (size_t)k];
+                        } else
+                            row_table_map(tab, xi, mapg[j - j0][k]);
                     }
                 }
             }
-            oneb[j - j0] = (unsigned char)one;
-            if (one && tab) {
-                double xi[3] = {c[0], c[1], below_surface(c[2])};
-                row_table_map(tab, xi, mapb[j - j0]);
-            }
-            /* the whole-panel Gauss order of the others, and with the table the mapped
-             * coordinates of its points for rules up to GAUSS_MAPPED x GAUSS_MAPPED */
-            ngb[j - j0] = one ? 0 : (unsigned char)gauss_order(pg, p, x, tol);
-            if (tab && ngb[j - j0] >= 1 && ngb[j - j0] <= GAUSS_MAPPED) {
-                const gf_panel *pj = panel + j;
-                const double(*pt)[4] = gf_panel_gauss_points(pj, ngb[j - j0]);
-                for (int k = 0; k < ngb[j - j0] * ngb[j - j0]; k++) {
-                    const double xi[3] = {pt[k][0], pt[k][1], below_surface(pt[k][2])};
-                    row_table_map(tab, xi, mapg[j - j0][k]);
-                }
-            }
         }
-        for (int j = j0; j < j1; j++) {
+        for (int j = j0; j < j1 && !rc; j++) {
             gf_panel_brief bj;
             if (!brief) gf_panel_brief_init(panel + j, &bj);
             const gf_panel_brief *p = brief ? brief + j : &bj;
             const double *c = p->centroid;
-            int one = oneb[j - j0], ng;
-            if (one) {
+            const int ng = rule[j];
+            if (ng == 255) {
                 double complex g, dg[3] = {0, 0, 0};
                 double xi[3] = {c[0], c[1], below_surface(c[2])};
                 if (!tab || !row_table_lookup_mapped(tab, mapb[j - j0], &g, dg)) {
-                    int rc = gf_green_eval(pg->green, xi, xc, GF_GREEN_WAVE, &g, dg);
+                    rc = gf_green_eval(pg->green, xi, xc, GF_GREEN_WAVE, &g, dg);
                     if (rc) {
-                        if (tab) row_table_free(tab);
-                        return GF_ERROR(err, rc,
-                                        "panel integrals: Green function failed at x (%g, %g, %g), xi (%g, %g, %g)",
-                                        xc[0], xc[1], xc[2], xi[0], xi[1], xi[2]);
+                        GF_ERROR(err, rc, "panel integrals: Green function failed at x (%g, %g, %g), xi (%g, %g, %g)",
+                                 xc[0], xc[1], xc[2], xi[0], xi[1], xi[2]);
+                        break;
                     }
                     calls++;
                 }
                 S[j] = p->area * g;
                 D[j] = p->area * (p->normal[0] * dg[0] + p->normal[1] * dg[1] + p->normal[2] * dg[2]);
-            } else if ((ng = ngb[j - j0]) > 0) {
+            } else if (ng > 0) {
                 /* gf_panel_quadrature's next choice, the whole panel's n x n Gauss rule, chosen from
                  * the brief's prepared shape by the same function and its points evaluated here as
                  * quad_point_global does with the kernel influence_wave_with would pass (the table,
@@ -587,11 +715,8 @@ int gf_panel_influence_wave_row(const gf_panel_green *pg, const gf_panel *panel,
                         got = row_table_lookup(tab, xi, &g, dg);
                     }
                     if (!got) {
-                        int rc = wave_kernel((void *)pg, x, pt[k], GF_PANEL_NEED_S | GF_PANEL_NEED_D, &g, dgx, dg, err);
-                        if (rc) {
-                            if (tab) row_table_free(tab);
-                            return rc;
-                        }
+                        rc = wave_kernel((void *)pg, x, pt[k], GF_PANEL_NEED_S | GF_PANEL_NEED_D, &g, dgx, dg, err);
+                        if (rc) break;
                         if (tab) tab->calls++;
                     }
                     const double w = pt[k][3];
@@ -604,22 +729,21 @@ int gf_panel_influence_wave_row(const gf_panel_green *pg, const gf_panel *panel,
             } else {
                 gf_panel_influence_result r;
                 const int need = GF_PANEL_NEED_S | GF_PANEL_NEED_D;
-                int rc = tab ? influence_wave_with(pg, panel + j, x, need, table_kernel, tab, &r, err)
-                             : gf_panel_influence_wave(pg, panel + j, x, need, &r, err);
-                if (rc) {
-                    if (tab) row_table_free(tab);
-                    return rc;
-                }
+                rc = tab ? influence_wave_with(pg, panel + j, x, need, table_kernel, tab, &r, err)
+                         : gf_panel_influence_wave(pg, panel + j, x, need, &r, err);
+                if (rc) break;
                 if (!tab) calls += r.npoint;
                 S[j] = r.S;
                 D[j] = r.D;
             }
         }
     }
+    free(rule);
     if (tab) {
         calls += tab->calls;
         row_table_free(tab);
     }
+    if (rc) return rc;
     if (npoint) *npoint = calls;
     return GF_OK;
 }

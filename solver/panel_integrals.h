@@ -275,14 +275,26 @@ typedef struct gf_panel_brief {
 } gf_panel_brief;
 void gf_panel_brief_init(const gf_panel *panel, gf_panel_brief *brief);
 
+/* What the row tables (gf_panel_green.row_table) of one frequency share over one panel set:
+ * the mapped depths of the panels' centroids and 2 x 2 Gauss points on each t-axis level
+ * (panel_influence.c), so that a row looks them up instead of computing a logarithm and a
+ * square root per pair. Made once per frequency before the rows (O(levels x n), levels ~ 10 -
+ * 25), read-only afterwards and shared by the threads. *plan = NULL (and GF_OK) when pg has no
+ * row tables (deep water, the limits). */
+typedef struct gf_panel_row_plan gf_panel_row_plan;
+int gf_panel_row_plan_alloc(const gf_panel_green *pg, const gf_panel *panel, const gf_panel_brief *brief, int n,
+                            gf_panel_row_plan **plan, gf_error *err);
+void gf_panel_row_plan_free(gf_panel_row_plan **plan); /* sets *plan = NULL */
+
 /* The same (S and D only, identical numbers) for one field point x and the n panels
  * panel[0..n), into S[n] and D[n]: the assembly loop of a BEM row, with the test of the
  * one-point centroid rule and its single Green-function call done here without the general
  * path's per-pair set-up. brief[n] (may be NULL: made on the fly) holds gf_panel_brief_init
  * of the panels. *npoint (may be NULL) gets the number of kernel evaluations. With
- * pg->row_table the one-point pairs are interpolated instead (see gf_panel_green). */
+ * pg->row_table the one-point pairs are interpolated instead (see gf_panel_green); plan (may be
+ * NULL, or one made for other panels or another pg: then ignored) gives the same numbers sooner. */
 int gf_panel_influence_wave_row(const gf_panel_green *pg, const gf_panel *panel, const gf_panel_brief *brief, int n,
-                                const double x[3], double complex *S, double complex *D, long *npoint,
-                                gf_error *err);
+                                const gf_panel_row_plan *plan, const double x[3], double complex *S,
+                                double complex *D, long *npoint, gf_error *err);
 
 #endif

@@ -59,7 +59,7 @@ static void row_equals_per_panel(double depth, double K, int want_both)
     long one = 0, more = 0;
     for (int i = 0; i < n; i += 3) {
         long np = -1;
-        assert_int_equal(gf_panel_influence_wave_row(&pg, P, (i / 3) % 2 ? B : NULL, n, P[i].centroid, S, D, &np, &err),
+        assert_int_equal(gf_panel_influence_wave_row(&pg, P, (i / 3) % 2 ? B : NULL, n, NULL, P[i].centroid, S, D, &np, &err),
                          GF_OK);
         long total = 0;
         for (int j = 0; j < n; j++) {
@@ -190,14 +190,24 @@ static void table_close_to_direct(double depth, double period)
     pg.tol = 1e-3;
     double complex *S = malloc(sizeof *S * (size_t)n), *D = malloc(sizeof *D * (size_t)n);
     double complex *S2 = malloc(sizeof *S2 * (size_t)n), *D2 = malloc(sizeof *D2 * (size_t)n);
+    double complex *S3 = malloc(sizeof *S3 * (size_t)n), *D3 = malloc(sizeof *D3 * (size_t)n);
     double worst_s = 0, worst_d = 0;
     long direct_calls = 0, table_calls = 0;
+    /* the rows' shared mapped depths: the same numbers with and without them */
+    gf_panel_row_plan *plan = NULL;
+    pg.row_table = 1;
+    assert_int_equal(gf_panel_row_plan_alloc(&pg, P, B, n, &plan, &err), GF_OK);
+    assert_non_null(plan);
     for (int i = 0; i < n; i += 7) {
-        long c1 = 0, c2 = 0;
+        long c1 = 0, c2 = 0, c3 = 0;
         pg.row_table = 0;
-        assert_int_equal(gf_panel_influence_wave_row(&pg, P, B, n, P[i].centroid, S, D, &c1, &err), GF_OK);
+        assert_int_equal(gf_panel_influence_wave_row(&pg, P, B, n, NULL, P[i].centroid, S, D, &c1, &err), GF_OK);
         pg.row_table = 1;
-        assert_int_equal(gf_panel_influence_wave_row(&pg, P, B, n, P[i].centroid, S2, D2, &c2, &err), GF_OK);
+        assert_int_equal(gf_panel_influence_wave_row(&pg, P, B, n, NULL, P[i].centroid, S2, D2, &c2, &err), GF_OK);
+        assert_int_equal(gf_panel_influence_wave_row(&pg, P, B, n, plan, P[i].centroid, S3, D3, &c3, &err), GF_OK);
+        assert_memory_equal(S2, S3, sizeof *S2 * (size_t)n);
+        assert_memory_equal(D2, D3, sizeof *D2 * (size_t)n);
+        assert_int_equal(c2, c3);
         direct_calls += c1;
         table_calls += c2;
         double ms = 0, md = 0;
@@ -210,10 +220,17 @@ static void table_close_to_direct(double depth, double period)
             worst_d = fmax(worst_d, cabs(D2[j] - D[j]) / (md * P[j].area));
         }
     }
+    printf("    box 20 x 6 x 2.5 m, 0.5 m panels, h %g m, T %g s: table vs direct, worst S %.2e, D %.2e of the row's "
+           "largest; Green-function calls %ld -> %ld\n",
+           depth, period, worst_s, worst_d, direct_calls, table_calls);
     assert_true(worst_s < 1e-4);
     assert_true(worst_d < 1e-4);
     assert_true(worst_s > 0);             /* the table was used */
     assert_true(table_calls < direct_calls); /* and saved Green-function calls */
+    gf_panel_row_plan_free(&plan);
+    assert_null(plan);
+    free(S3);
+    free(D3);
     free(S);
     free(D);
     free(S2);
@@ -234,6 +251,8 @@ static void test_table_short(void **state)
 {
     (void)state;
     table_close_to_direct(16.0, 3.0);
+    /* short enough that most pairs take the 2 x 2 Gauss rule (the table's budget counts their points) */
+    table_close_to_direct(16.0, 1.9);
 }
 
 /* A, B and X of the half mesh and the whole one (two frequencies, two headings) agree to 1e-9. */
