@@ -422,20 +422,29 @@ static inline __attribute__((always_inline)) int row_table_lookup_mapped(row_tab
     double wr[4], wt[4];
     lagrange4(ur - kr, wr);
     lagrange4(ut - kt, wt);
-    /* (re, im) pairs as two-lane vectors (GCC/Clang vector extension, plain SSE2 lanes; T holds
-     * 6 doubles per node from a malloc'ed base, so every pair is 16-byte aligned): per stencil
-     * row b, v_m = sum_a wr[a] node(kr + a)_m and acc_m += wt[b] v_m, the operations of the
-     * scalar form lane by lane in the same order (the same numbers) at half the instructions */
+    /* (re, im) pairs as vector lanes (GCC/Clang vector extension): per stencil row b,
+     * v_m = sum_a wr[a] node(kr + a)_m and acc_m += wt[b] v_m, the operations of the scalar form
+     * lane by lane in the same order (the same numbers). G and G_R, the first four doubles of a
+     * node, go as one four-lane vector (one AVX register in the x86-64-v3 clone of the row pass,
+     * two SSE2 registers otherwise), G_zeta as a two-lane one. T holds 6 doubles per node from a
+     * malloc'ed base, so the vectors are 16-byte aligned (the types say no more). */
     typedef double v2d __attribute__((vector_size(16)));
-    v2d a0 = {0, 0}, a1 = {0, 0}, a2 = {0, 0};
+    typedef double v4d __attribute__((vector_size(32), aligned(16)));
+    v4d a01 = {0, 0, 0, 0};
+    v2d a2 = {0, 0};
+    const v4d W0 = {wr[0], wr[0], wr[0], wr[0]}, W1 = {wr[1], wr[1], wr[1], wr[1]},
+              W2 = {wr[2], wr[2], wr[2], wr[2]}, W3 = {wr[3], wr[3], wr[3], wr[3]};
     const v2d w0 = {wr[0], wr[0]}, w1 = {wr[1], wr[1]}, w2 = {wr[2], wr[2]}, w3 = {wr[3], wr[3]};
     for (int b = 0; b < 4; b++) {
-        const v2d *r0 = (const v2d *)(tb->T + 6 * ((size_t)(kt + b) * nr + kr));
+        const double *r0 = tb->T + 6 * ((size_t)(kt + b) * nr + kr);
+        const v4d tw4 = {wt[b], wt[b], wt[b], wt[b]};
         const v2d tw = {wt[b], wt[b]};
-        a0 += tw * (w0 * r0[0] + w1 * r0[3] + w2 * r0[6] + w3 * r0[9]);
-        a1 += tw * (w0 * r0[1] + w1 * r0[4] + w2 * r0[7] + w3 * r0[10]);
-        a2 += tw * (w0 * r0[2] + w1 * r0[5] + w2 * r0[8] + w3 * r0[11]);
+        a01 += tw4 * (W0 * *(const v4d *)r0 + W1 * *(const v4d *)(r0 + 6) + W2 * *(const v4d *)(r0 + 12) +
+                      W3 * *(const v4d *)(r0 + 18));
+        a2 += tw * (w0 * *(const v2d *)(r0 + 4) + w1 * *(const v2d *)(r0 + 10) + w2 * *(const v2d *)(r0 + 16) +
+                    w3 * *(const v2d *)(r0 + 22));
     }
+    const v2d a0 = {a01[0], a01[1]}, a1 = {a01[2], a01[3]};
     const double a0r = a0[0], a0i = a0[1], a1r = a1[0], a1i = a1[1], a2r = a2[0], a2i = a2[1];
     double complex gR = a1r + I * a1i;
     double er = R > 0.0 ? 1.0 / R : 0.0;
@@ -587,6 +596,12 @@ static inline int one_point_ok(const gf_panel_green *pg, const gf_panel_brief *p
  * gf_panel_influence_wave per panel. With it, the Green-function values at the centroids and at
  * the general path's quadrature points come from the row table where it is valid; a plan
  * (gf_panel_row_plan_alloc of the same pg and panels, else NULL) gives the same numbers sooner. */
+/* (built twice, for x86-64-v3 (AVX2) and the baseline, the loader picking the one the CPU
+ * runs: the four-lane lookups above. No FMA contraction in ISO C mode (-std=c11), so both
+ * give the same numbers.) */
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(GF_NO_TARGET_CLONES)
+__attribute__((target_clones("arch=x86-64-v3", "default")))
+#endif
 int gf_panel_influence_wave_row(const gf_panel_green *pg, const gf_panel *panel, const gf_panel_brief *brief, int n,
                                 const gf_panel_row_plan *plan, const double x[3], double complex *S,
                                 double complex *D, long *npoint, gf_error *err)
