@@ -466,12 +466,18 @@ static int solve_job(problem *P, const job *J, workspace *ws, int inner_threads,
     if (rc)
         return rc;
     int nfw = P->nfull_w;
-    /* the two big matrices are kept from one job to the next (no page faults per frequency) */
+    /* the system matrix is kept from one job to the next (no page faults per frequency), and
+     * made at once for the largest job of the run (the frequencies with their lid rows): the
+     * limits go first with fewer unknowns, and growing it afterwards would touch fresh pages
+     * a second time (0.2 - 0.5 s per run on the tug at 0.5 m) */
     size_t needA = (size_t)npar * NA * NA;
     if (ws->capA < needA) {
+        size_t most = (size_t)npar * (size_t)(P->nw + (o->nfreq > 0 ? P->nl : 0));
+        most *= (size_t)(P->nw + (o->nfreq > 0 ? P->nl : 0));
+        most = most > needA ? most : needA;
         free(ws->A);
-        ws->A = alloc_big(needA, sizeof *ws->A, err);
-        ws->capA = ws->A ? needA : 0;
+        ws->A = alloc_big(most, sizeof *ws->A, err);
+        ws->capA = ws->A ? most : 0;
     }
     double complex *A = ws->A; /* [p][na][na] */
     double complex *vn = gf_calloc((size_t)npar * NW * (size_t)nrhs, sizeof *vn, err); /* [p][rhs][nw] */
