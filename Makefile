@@ -27,7 +27,7 @@ PKG_CFLAGS := $(shell pkg-config --cflags hdf5-serial libconfig cmocka 2>/dev/nu
 PKG_LIBS   := $(shell pkg-config --libs hdf5-serial libconfig 2>/dev/null)
 CFLAGS   += -std=c11 -D_GNU_SOURCE $(OPT) -fopenmp -Wall -Wextra -Wno-format-truncation $(if $(filter 1,$(WERROR)),-Werror) \
             -I. -I/usr/include/suitesparse -I/usr/include/x86_64-linux-gnu/openblas-openmp $(PKG_CFLAGS) \
-            -DGF_VERSION='"$(VERSION)"' -DGF_SOURCE_DIR='"$(CURDIR)"'
+            -DGF_SOURCE_DIR='"$(CURDIR)"'
 LDLIBS   += $(PKG_LIBS) -lgmsh -lumfpack -lklu -lamd -lsuitesparseconfig -lopenblas -lm
 LDFLAGS  += -fopenmp $(filter -fsanitize%,$(OPT))
 
@@ -57,12 +57,15 @@ $(BUILD)/obj/%.o: %.c $(DEPS_OK)
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS) -MMD -MP -c $< -o $@
 
-# The source revision goes into solver/version.o alone; the stamp file is rewritten only when
-# the revision changes, so that this one object is rebuilt then and never goes stale.
+# The version and the source revision go into solver/version.o alone (everything else asks
+# gf_version() and gf_source_revision()); the stamp file is rewritten only when one of them
+# changes, so that this one object is rebuilt then and never goes stale (make does not rebuild
+# objects when a -D value changes: a version compiled into every object kept the old one in
+# the hydro cache key after a bump).
 REV_STAMP := $(BUILD)/source-revision
-$(shell mkdir -p $(BUILD) && { [ "$$(cat $(REV_STAMP) 2>/dev/null)" = "$(GIT_REV)" ] || echo "$(GIT_REV)" > $(REV_STAMP); })
+$(shell mkdir -p $(BUILD) && { [ "$$(cat $(REV_STAMP) 2>/dev/null)" = "$(VERSION) $(GIT_REV)" ] || echo "$(VERSION) $(GIT_REV)" > $(REV_STAMP); })
 $(BUILD)/obj/solver/version.o: $(REV_STAMP)
-$(BUILD)/obj/solver/version.o: CFLAGS += -DGF_GIT_REV='"$(GIT_REV)"'
+$(BUILD)/obj/solver/version.o: CFLAGS += -DGF_VERSION='"$(VERSION)"' -DGF_GIT_REV='"$(GIT_REV)"'
 
 $(BUILD)/libgyroflume.a: $(LIB_OBJ)
 	@rm -f $@

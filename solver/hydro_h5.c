@@ -12,9 +12,6 @@
 
 #include "solver/version.h"
 
-#ifndef GF_VERSION
-#define GF_VERSION "unknown"
-#endif
 
 /* ---------------------------------------------------------------- writing helpers */
 
@@ -179,7 +176,7 @@ static int do_write(h5w *w, const gf_hydro *h, const gf_hydro_h5_extras *ex)
     else
         write_scalar(w, "/simulation_parameters/water_depth", h->depth, "m", "water depth (sea bed at z = -h)");
     char code[128];
-    snprintf(code, sizeof code, "gyroflume %s", ex && ex->version ? ex->version : GF_VERSION);
+    snprintf(code, sizeof code, "gyroflume %s", ex && ex->version ? ex->version : gf_version());
     write_string(w, "/bem_data/code", code, "BEM code that produced the file");
 
     /* Body properties */
@@ -296,7 +293,7 @@ static int do_write(h5w *w, const gf_hydro *h, const gf_hydro_h5_extras *ex)
             w->failed = 1;
         }
     }
-    write_string(w, "/gyroflume/provenance/version", ex && ex->version ? ex->version : GF_VERSION, "gyroflume version");
+    write_string(w, "/gyroflume/provenance/version", ex && ex->version ? ex->version : gf_version(), "gyroflume version");
     write_string(w, "/gyroflume/provenance/git_rev", gf_source_revision(), "source revision (git describe)");
     if (ex && ex->case_text)
         write_string(w, "/gyroflume/provenance/case_text", ex->case_text, "the effective case (libconfig text)");
@@ -609,7 +606,7 @@ static int write_wamit_3(const char *path, const gf_hydro *h, const double compl
     if (!f)
         return GF_ERROR(err, GF_EIO, "%s: cannot create: %s", path, strerror(errno));
     fprintf(f, " WAMIT-format excitation (gyroflume %s): PER BETA I |X| phase(deg) Re Im, X/(rho g A L^m), L = 1\n",
-            GF_VERSION);
+            gf_version());
     for (int fr = h->nfreq - 1; fr >= 0; fr--) /* WAMIT lists periods in the order given; we go by period */
         for (int b = 0; b < h->nheading; b++)
             for (int i = 0; i < 6; i++) {
@@ -643,7 +640,7 @@ int gf_hydro_write_wamit(const char *prefix, const gf_hydro *hydro, gf_error *er
     if (!f)
         return GF_ERROR(err, GF_EIO, "%s: cannot create: %s", path, strerror(errno));
     fprintf(f, " WAMIT-format added mass and damping (gyroflume %s): PER I J A/(rho L^k) B/(rho w L^k), L = 1\n",
-            GF_VERSION);
+            gf_version());
     if (h->has_limits) {
         for (int i = 0; i < 6; i++)
             for (int j = 0; j < 6; j++)
@@ -677,7 +674,7 @@ int gf_hydro_write_wamit(const char *prefix, const gf_hydro *hydro, gf_error *er
     f = fopen(tmp, "w");
     if (!f)
         return GF_ERROR(err, GF_EIO, "%s: cannot create: %s", path, strerror(errno));
-    fprintf(f, " WAMIT-format hydrostatic restoring (gyroflume %s): I J C/(rho g L^k), L = 1\n", GF_VERSION);
+    fprintf(f, " WAMIT-format hydrostatic restoring (gyroflume %s): I J C/(rho g L^k), L = 1\n", gf_version());
     for (int i = 0; i < 6; i++)
         for (int j = 0; j < 6; j++)
             fprintf(f, " %5d %5d %13.6E\n", i + 1, j + 1, h->restoring[i * 6 + j] / (h->rho * h->g));

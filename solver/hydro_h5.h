@@ -53,7 +53,7 @@ typedef struct gf_hydro_h5_extras {
     int ntiming;                                /* number of timings */
     const char *const *timing_name;             /* [ntiming] what was timed ("assembly", ...) */
     const double *timing_seconds;               /* [ntiming] wall time (s) */
-    const char *version;                        /* program version (GF_VERSION if NULL) */
+    const char *version;                        /* program version (gf_version() if NULL) */
     const char *case_text;                      /* the effective case text, or NULL */
     const char *case_hash;                      /* SHA-256 of case_text (64 hex), or NULL */
 } gf_hydro_h5_extras;

@@ -21,7 +21,7 @@ static void print_help(FILE *out)
             "       gyroflume --version | --help\n"
             "\n"
             "commands:\n",
-            GF_VERSION);
+            gf_version());
     for (const gf_command *c = commands; c->name; c++)
         fprintf(out, "  %-10s %s\n", c->name, c->summary);
     fprintf(out, "\n"

@@ -9,6 +9,7 @@
 #include "bodies/roll_damping.h"
 #include "solver/hydro_h5.h"
 #include "solver/sha256.h"
+#include "solver/version.h"
 #include "solver/td_analytic.h"
 #include "solver/td_gyro.h"
 
@@ -196,8 +197,9 @@ int gf_hydro_cache_key(const gf_case *c, char hex[65], gf_error *err)
     static const char *neutral[] = {"bem.threads", NULL};
     gf_sha256 h;
     gf_sha256_init(&h);
-    const char *v = "gyroflume " GF_VERSION "\n";
-    gf_sha256_update(&h, v, strlen(v));
+    char v[96];
+    int vl = snprintf(v, sizeof v, "gyroflume %s\n", gf_version());
+    gf_sha256_update(&h, v, (size_t)vl);
     int n;
     const gf_case_key *k = gf_case_schema(&n);
     for (int i = 0; i < n; i++) {

@@ -30,7 +30,7 @@ typedef struct gf_sim {
 /* Cache key of the hydro.h5 a case needs: SHA-256 (hex) of every key of the sections that
  * feed the mesh and the BEM (environment, ship, mesh, bem, tug, cad; not bem.threads, which
  * does not change the numbers) with its effective value, of the mesh file's contents when
- * mesh.source is a file or CAD, and of the program version (GF_VERSION: a new release
+ * mesh.source is a file or CAD, and of the program version (gf_version(): a new release
  * recomputes; a development build of the same version reuses the file). Keys of waves.*,
  * gyro.*, sim.*, paper.* and study.* do not enter, so sweeps over them share one hydro.h5. */
 int gf_hydro_cache_key(const gf_case *c, char hex[65], gf_error *err);
