@@ -188,16 +188,19 @@ int gf_panel_influence_wave(const gf_panel_green *pg, const gf_panel *panel, con
  * is below min(Ds, hm sqrt(R^2 + a^2)) in R and likewise in t, a = |z| + a0: graded towards the
  * free-surface image of x, where the wave part's -2K log r1 term lives (in the mapped
  * coordinates log r1 is smooth, with singularities at complex distance ~1, so cubic
- * interpolation errs by about 0.03 hm^4 of the log coefficient), and Ds = 0.2 / k0 away from
- * it (the smooth part's error 0.047 (k0 Ds)^4 = 7.5e-5 relative, by the same plane-wave
- * derivative bound the Gauss estimates of panel_integrals.c use). hm = 0.15 gives 1.5e-5 for
- * the log part. Both are an order below the one-point rule's own tolerance (1e-3); measured on
- * meshes in tests/test_bem_fastpath.c. Columns whose stencil comes within ROW_TABLE_KEEP mapped
- * cells of the image point (only rows on or very near z = 0) are evaluated directly, and so is
- * the whole row when the table would need more than half as many nodes as it serves (a node is
- * one Green-function call, like a direct evaluation, and a lookup costs a small fraction of one:
- * the table pays while it has fewer nodes than about 0.8 of the row's columns; half leaves room
- * for the columns that are not one-point pairs).
+ * interpolation errs by about 0.03 hm^4 of the log coefficient), and Ds = ROW_TABLE_DS / k0
+ * away from it (the smooth part's error 0.047 (k0 Ds)^4 relative, by the same plane-wave
+ * derivative bound the Gauss estimates of panel_integrals.c use). hm = 0.25 and k0 Ds = 0.3
+ * make these bounds 1.2e-4 and 3.8e-4, below the one-point rule's own tolerance (1e-3); the
+ * errors measured on meshes in tests/test_bem_fastpath.c are 2-5e-5 of the row's largest
+ * entry. Columns whose stencil comes within ROW_TABLE_KEEP mapped cells of the image point
+ * (only rows on or very near z = 0) are evaluated directly, and so is the whole row when the
+ * table would need more than half as many nodes as the points it serves, the centroids of the
+ * one-point pairs and the Gauss points of the whole-panel rules (a node is one Green-function
+ * call, like a direct evaluation, and a lookup costs a small fraction of one: the table pays
+ * while it has fewer nodes than about 0.8 of those points; half leaves room for the general
+ * path's points, which are not counted). Counting columns instead, as before, left the rows of
+ * short periods, where most pairs take 2 x 2 Gauss points, without a table.
  * The t axis is graded with a length a_t = a0 2^(m/2) <= a, the largest of that geometric
  * ladder (its level m): at least as fine as a everywhere (spacing hm sqrt(t^2 + a_t^2) <=
  * hm sqrt(t^2 + a^2), so the error bound above holds), at most half a node's spacing
