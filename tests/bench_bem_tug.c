@@ -26,7 +26,8 @@
  *     system matrix (fresh huge pages, about 0.5 / 1 s here for half / whole); what a real run
  *     of the case's table pays per frequency is nearer the added-period figure (the 3-period
  *     run minus the 1-period one), whose periods also span the one-point regime (8 s), the
- *     2 x 2 Gauss regime of 0.5 m panels (4 s) and the rows too fine for the table (1.9 s).
+ *     2 x 2 Gauss regime of 0.5 m panels (4 s: 44 % of the pairs) and the period where almost every
+ *     pair takes the 2 x 2 rule (1.9 s: 98 %).
  * Usage: bench_bem_tug [size_lu [size_gmres [box_size [unknowns_per_block [tug_sym_size]]]]]; 0 skips
  * a part. */
 #include <complex.h>
