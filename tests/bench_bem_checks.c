@@ -55,6 +55,20 @@ static void print_matrix(const double *M)
     }
 }
 
+/* |M_ij - M_ji| / max|M| of every pair, then M itself (name "A" or "B", units of its blocks) */
+static void print_asymmetry(const char *name, const double *M, const char *units)
+{
+    double mmax = 0;
+    for (int q = 0; q < 36; q++)
+        mmax = fmax(mmax, fabs(M[q]));
+    printf("    |%s_ij - %s_ji| / max|%s| (max|%s| %.4g):", name, name, name, name, mmax);
+    for (int i = 0; i < 6; i++)
+        for (int j = i + 1; j < 6; j++)
+            printf(" %d%d %.1e", i + 1, j + 1, fabs(M[i * 6 + j] - M[j * 6 + i]) / mmax);
+    printf("\n    %s (%s):\n", name, units);
+    print_matrix(M);
+}
+
 int main(int argc, char **argv)
 {
     double sizes[MAXS], omega[MAXF] = {1.0, 1.65, 2.2};
@@ -186,27 +200,8 @@ int main(int argc, char **argv)
             const double *Am = r->hydro->added_mass + gf_hydro_ij(f, 0, 0);
             int pi = k.symmetry_pair[0][0], pj = k.symmetry_pair[0][1];
             printf("    A%d%d %.6g  A%d%d %.6g\n", pi + 1, pj + 1, Am[pi * 6 + pj], pj + 1, pi + 1, Am[pj * 6 + pi]);
-            {
-                double amax = 0;
-                for (int q = 0; q < 36; q++)
-                    amax = fmax(amax, fabs(Am[q]));
-                printf("    |A_ij - A_ji| / max|A| (max|A| %.4g):", amax);
-                for (int i = 0; i < 6; i++)
-                    for (int j = i + 1; j < 6; j++)
-                        printf(" %d%d %.1e", i + 1, j + 1, fabs(Am[i * 6 + j] - Am[j * 6 + i]) / amax);
-                printf("\n    A (kg, kg m, kg m^2):\n");
-                print_matrix(Am);
-                const double *Bm = r->hydro->damping + gf_hydro_ij(f, 0, 0);
-                double bmax = 0;
-                for (int q = 0; q < 36; q++)
-                    bmax = fmax(bmax, fabs(Bm[q]));
-                printf("    |B_ij - B_ji| / max|B| (max|B| %.4g):", bmax);
-                for (int i = 0; i < 6; i++)
-                    for (int j = i + 1; j < 6; j++)
-                        printf(" %d%d %.1e", i + 1, j + 1, fabs(Bm[i * 6 + j] - Bm[j * 6 + i]) / bmax);
-                printf("\n    B (kg/s, kg m/s, kg m^2/s):\n");
-                print_matrix(Bm);
-            }
+            print_asymmetry("A", Am, "kg, kg m, kg m^2");
+            print_asymmetry("B", r->hydro->damping + gf_hydro_ij(f, 0, 0), "kg/s, kg m/s, kg m^2/s");
             for (int i = 0; i < 6; i++)
                 printf("    %-5s max|X| %10.4g  Haskind %7.3f%%   B_jj %11.4g  energy %+8.3f%%  far field %+8.3f%%\n",
                        mode_name[i], k.excitation_scale[i], 100 * k.haskind_error[i], k.damping_diag[i],
