@@ -36,6 +36,7 @@
 #include "solver/bem.h"
 #include "solver/bem_checks.h"
 #include "solver/progress.h"
+#include "tests/support/tug_bench.h"
 
 #define NHEAD 36
 #define NFAR 72
@@ -102,53 +103,31 @@ int main(int argc, char **argv)
     fflush(stdout);
     for (int s = 0; s < ns; s++) {
         gf_error err = {0};
-        gf_case *c = gf_case_alloc(&err);
-        char set[64];
-        snprintf(set, sizeof set, "mesh.size=%.17g", sizes[s]);
-        if (!c || gf_case_load_file(c, GF_SOURCE_DIR "/cases/tug.cfg", &err) || gf_case_set(c, set, &err)) {
-            fprintf(stderr, "bench_bem_checks: %s\n", err.message);
-            return 1;
-        }
+        const char *all[17];
+        char across_set[64];
+        int nall = 0;
         if (across > 0) {
-            snprintf(set, sizeof set, "tug.panels_across=%d", across);
-            if (gf_case_set(c, set, &err)) {
-                fprintf(stderr, "bench_bem_checks: %s\n", err.message);
-                return 1;
-            }
+            snprintf(across_set, sizeof across_set, "tug.panels_across=%d", across);
+            all[nall++] = across_set;
         }
         for (int k = 0; k < nset; k++)
-            if (gf_case_set(c, sets[k], &err)) {
-                fprintf(stderr, "bench_bem_checks: %s\n", err.message);
-                return 1;
-            }
+            all[nall++] = sets[k];
+        gf_case *c = NULL;
         gf_mesh *m = NULL;
         gf_hydrostatics hs;
         gf_stability st;
         int have_cog = 0;
         double rho, g;
         double t0 = gf_cpu_time();
-        if (gf_mesh_from_case(c, &m, &err) || gf_hydrostatics_compute(m, &hs, &err) ||
-            gf_mesh_case_stability(c, &hs, NULL, 0, 0, &have_cog, &st, &rho, &g, &err)) {
-            fprintf(stderr, "bench_bem_checks: size %g: %s\n", sizes[s], err.message);
+        if (gf_tug_bench_setup("bench_bem_checks", sizes[s], all, nall, &c, &m, &hs, &st, &have_cog, &rho, &g))
             return 1;
-        }
         double t_mesh = gf_cpu_time() - t0;
         gf_bem_options o;
-        gf_bem_options_init(&o);
-        o.rho = rho;
-        o.g = g;
-        o.depth = gf_case_double(c, "environment.depth");
-        memcpy(o.ref, st.cog, sizeof o.ref);
+        gf_tug_bench_options(c, &st, rho, g, lid, &o);
         o.nfreq = nf;
         o.omega = omega;
         o.nheading = NHEAD;
         o.heading = hd;
-        o.limits = 0;
-        o.keep_solution = 1;
-        o.lid = !strcmp(lid, "none") ? GF_BEM_LID_NONE : !strcmp(lid, "auto") ? GF_BEM_LID_AUTO : GF_BEM_LID_DEFAULT;
-        const char *sol = gf_case_string(c, "bem.solver");
-        o.linear.method = !strcmp(sol, "lu") ? GF_LINEAR_LU : !strcmp(sol, "gmres") ? GF_LINEAR_GMRES : GF_LINEAR_AUTO;
-        o.linear.tol = gf_case_double(c, "bem.gmres_tol");
         gf_bem_result *r = NULL;
         t0 = gf_cpu_time();
         if (gf_bem_solve(m, &o, &r, &err)) {
@@ -178,7 +157,7 @@ int main(int argc, char **argv)
                t_mesh, t_bem, t_bem / nf, r->time_assembly, r->time_solve);
         printf("  solver %s (bem.solver %s; %d GMRES iterations at most), factorisation %.3g flops per frequency; "
                "Rankine integrals %.1f s CPU once (%.2f GiB kept); memory planned %.2f GiB, peak RSS %.2f GiB; wall %.1f s\n",
-               r->solver, sol, r->gmres_iterations, r->factor_flops, r->cpu_rankine, r->memory_rankine / 1073741824.0,
+               r->solver, gf_case_string(c, "bem.solver"), r->gmres_iterations, r->factor_flops, r->cpu_rankine, r->memory_rankine / 1073741824.0,
                r->memory_planned / 1073741824.0, gf_memory_peak() / 1073741824.0, r->time_total);
         for (int f = 0; f < nf; f++) {
             gf_bem_consistency k;

@@ -28,6 +28,7 @@
 #include "solver/bem.h"
 #include "solver/linear_solver.h"
 #include "solver/progress.h"
+#include "tests/support/tug_bench.h"
 
 typedef struct cent {
     double c[3], a;
@@ -102,29 +103,15 @@ int main(int argc, char **argv)
             size = atof(argv[a]);
     }
     gf_error err = {0};
-    gf_case *c = gf_case_alloc(&err);
-    char set[64];
-    snprintf(set, sizeof set, "mesh.size=%.17g", size);
-    if (!c || gf_case_load_file(c, GF_SOURCE_DIR "/cases/tug.cfg", &err) || gf_case_set(c, set, &err)) {
-        fprintf(stderr, "bench_tug_symmetry: %s\n", err.message);
-        return 1;
-    }
-    for (int k = 0; k < nset; k++)
-        if (gf_case_set(c, sets[k], &err)) {
-            fprintf(stderr, "bench_tug_symmetry: %s\n", err.message);
-            return 1;
-        }
+    gf_case *c = NULL;
     gf_mesh *m = NULL;
     gf_hydrostatics hs;
     gf_stability st;
     int have_cog = 0;
     double rho, g;
     double t0 = gf_cpu_time();
-    if (gf_mesh_from_case(c, &m, &err) || gf_hydrostatics_compute(m, &hs, &err) ||
-        gf_mesh_case_stability(c, &hs, NULL, 0, 0, &have_cog, &st, &rho, &g, &err)) {
-        fprintf(stderr, "bench_tug_symmetry: %s\n", err.message);
+    if (gf_tug_bench_setup("bench_tug_symmetry", size, sets, nset, &c, &m, &hs, &st, &have_cog, &rho, &g))
         return 1;
-    }
     printf("size %g m: %d panels (symmetry %s), mesh %.1f s CPU; volume %.6f m^3, CoB (%.6f, %.3e, %.6f), "
            "waterplane centroid (%.6f, %.3e), CoG (%.4f, %.3e, %.4f)\n",
            size, m->npanel, gf_symmetry_name(m->symmetry), gf_cpu_time() - t0, hs.volume, hs.cob[0], hs.cob[1],
@@ -156,20 +143,10 @@ int main(int argc, char **argv)
         return 0;
     }
     gf_bem_options o;
-    gf_bem_options_init(&o);
-    o.rho = rho;
-    o.g = g;
-    o.depth = gf_case_double(c, "environment.depth");
-    memcpy(o.ref, st.cog, sizeof o.ref);
+    gf_tug_bench_options(c, &st, rho, g, lid, &o);
     o.nfreq = 1;
     o.omega = &omega;
     o.nheading = 0;
-    o.limits = 0;
-    o.keep_solution = 1;
-    o.lid = !strcmp(lid, "none") ? GF_BEM_LID_NONE : !strcmp(lid, "auto") ? GF_BEM_LID_AUTO : GF_BEM_LID_DEFAULT;
-    const char *sol = gf_case_string(c, "bem.solver");
-    o.linear.method = !strcmp(sol, "lu") ? GF_LINEAR_LU : !strcmp(sol, "gmres") ? GF_LINEAR_GMRES : GF_LINEAR_AUTO;
-    o.linear.tol = gf_case_double(c, "bem.gmres_tol");
     gf_bem_result *r = NULL;
     t0 = gf_cpu_time();
     if (gf_bem_solve(m, &o, &r, &err)) {
