@@ -486,8 +486,8 @@ static int solve_job(problem *P, const job *J, workspace *ws, int inner_threads,
      * a second time (0.2 - 0.5 s per run on the tug at 0.5 m) */
     size_t needA = (size_t)npar * NA * NA;
     if (ws->capA < needA) {
-        size_t most = (size_t)npar * (size_t)(P->nw + (o->nfreq > 0 ? P->nl : 0));
-        most *= (size_t)(P->nw + (o->nfreq > 0 ? P->nl : 0));
+        size_t na_most = (size_t)P->nw + (o->nfreq > 0 ? (size_t)P->nl : 0); /* unknowns per block of the largest job */
+        size_t most = (size_t)npar * na_most * na_most;
         most = most > needA ? most : needA;
         free(ws->A);
         ws->A = alloc_big(most, sizeof *ws->A, err);
