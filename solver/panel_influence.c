@@ -459,6 +459,71 @@ static inline __attribute__((always_inline)) int row_table_lookup_mapped(row_tab
     return 1;
 }
 
+/* A panel's rule from the table, its weights folded into the interpolation: for points p_k
+ * (mapped coordinates m[k] of row_table_map, k < np <= 9) with weights w_k,
+ *   S = sum_k w_k G(p_k),   D = sum_k w_k n . grad_xi G(p_k) = sum_k w_k (c_k G_R(p_k) + n_z G_zeta(p_k)),
+ * c_k = (n_x e_x + n_y e_y) / R at p_k (grad_xi G = (e_x / R G_R, e_y / R G_R, G_zeta), as in
+ * row_table_lookup_mapped). Each point's interpolant is sum_b wt_k[b] (sum_a wr_k[a] node(b, a)), so
+ * the point's weights w_k (for G), w_k c_k (for G_R) and w_k n_z (for G_zeta) multiply its t-weights
+ * wt_k[b] and the stencil rows go straight into the panel's two sums: the same products as the
+ * lookups followed by the rule's sums, without each point's complex gradient and its separate
+ * accumulation (equal to them to round-off: the association differs). 1, or 0 with nothing done
+ * if a point is outside the table or too near the image point (the caller then takes the points
+ * one by one). */
+static inline __attribute__((always_inline)) int row_table_panel(row_table *tb, const double (*m)[5], int np,
+                                                                const double *w, const double n[3],
+                                                                double complex *S, double complex *D)
+{
+    const int nr = tb->nr, nt = tb->nt;
+    int kr[9], kt[9];
+    for (int k = 0; k < np; k++) { /* the tests of row_table_lookup_mapped, all points first */
+        const double ur = m[k][0], ut = m[k][1];
+        if (!(ur <= nr - 2) || !(ut <= nt - 1)) return 0;
+        double dr = ur - 4.0, dt = ut - tb->ts - 2.0;
+        dr = dr > 0.0 ? dr : 0.0;
+        dt = dt > 0.0 ? dt : 0.0;
+        if (dr * dr + dt * dt < ROW_TABLE_KEEP * ROW_TABLE_KEEP) return 0;
+        int r = (int)ur - 1, t = (int)ut - 1;
+        if (r > nr - 4) r = nr - 4;
+        if (t < 0) t = 0;
+        if (t > nt - 4) t = nt - 4;
+        if (tb->nbad) {
+            for (int b = 0; b < 4; b++)
+                for (int a = 0; a < 4; a++)
+                    if (tb->bad[(size_t)(t + b) * nr + r + a]) return 0;
+        }
+        kr[k] = r;
+        kt[k] = t;
+    }
+    typedef double v2d __attribute__((vector_size(16)));
+    typedef double v4d __attribute__((vector_size(32), aligned(16)));
+    v4d acc = {0, 0, 0, 0}; /* (S re, S im, D re, D im) of the G and G_R columns */
+    v2d accz = {0, 0};      /* D's G_zeta part (re, im) */
+    for (int k = 0; k < np; k++) {
+        double wr[4], wt[4];
+        lagrange4(m[k][0] - kr[k], wr);
+        lagrange4(m[k][1] - kt[k], wt);
+        const double R = m[k][4], er = R > 0.0 ? 1.0 / R : 0.0;
+        const double wk = w[k], wc = wk * ((n[0] * m[k][2] + n[1] * m[k][3]) * er), wz = wk * n[2];
+        const v4d W0 = {wr[0], wr[0], wr[0], wr[0]}, W1 = {wr[1], wr[1], wr[1], wr[1]},
+                  W2 = {wr[2], wr[2], wr[2], wr[2]}, W3 = {wr[3], wr[3], wr[3], wr[3]};
+        const v2d w0 = {wr[0], wr[0]}, w1 = {wr[1], wr[1]}, w2 = {wr[2], wr[2]}, w3 = {wr[3], wr[3]};
+        for (int b = 0; b < 4; b++) {
+            const double *r0 = tb->T + 6 * ((size_t)(kt[k] + b) * nr + kr[k]);
+            const v4d tw4 = {wk * wt[b], wk * wt[b], wc * wt[b], wc * wt[b]};
+            const v2d tw = {wz * wt[b], wz * wt[b]};
+            acc += tw4 * (W0 * *(const v4d *)r0 + W1 * *(const v4d *)(r0 + 6) + W2 * *(const v4d *)(r0 + 12) +
+                          W3 * *(const v4d *)(r0 + 18));
+            accz += tw * (w0 * *(const v2d *)(r0 + 4) + w1 * *(const v2d *)(r0 + 10) +
+                          w2 * *(const v2d *)(r0 + 16) + w3 * *(const v2d *)(r0 + 22));
+        }
+    }
+    *S = acc[0] + I * acc[1];
+    *D = (acc[2] + accz[0]) + I * (acc[3] + accz[1]);
+    tb->lookups += np;
+    return 1;
+}
+
 static int row_table_lookup(row_table *tb, const double xi[3], double complex *G, double complex dG[3])
 {
     double m[5];
@@ -702,17 +767,18 @@ int gf_panel_influence_wave_row(const gf_panel_green *pg, const gf_panel *panel,
             const double *c = p->centroid;
             const int ng = rule[j];
             if (ng == 255) {
+                if (tab && row_table_panel(tab, (const double(*)[5])mapb[j - j0], 1, &p->area, p->normal, S + j, D + j))
+                    continue;
+                /* (outside the table or too near the image point: evaluated directly) */
                 double complex g, dg[3] = {0, 0, 0};
                 double xi[3] = {c[0], c[1], below_surface(c[2])};
-                if (!tab || !row_table_lookup_mapped(tab, mapb[j - j0], &g, dg)) {
-                    rc = gf_green_eval(pg->green, xi, xc, GF_GREEN_WAVE, &g, dg);
-                    if (rc) {
-                        GF_ERROR(err, rc, "panel integrals: Green function failed at x (%g, %g, %g), xi (%g, %g, %g)",
-                                 xc[0], xc[1], xc[2], xi[0], xi[1], xi[2]);
-                        break;
-                    }
-                    calls++;
+                rc = gf_green_eval(pg->green, xi, xc, GF_GREEN_WAVE, &g, dg);
+                if (rc) {
+                    GF_ERROR(err, rc, "panel integrals: Green function failed at x (%g, %g, %g), xi (%g, %g, %g)",
+                             xc[0], xc[1], xc[2], xi[0], xi[1], xi[2]);
+                    break;
                 }
+                calls++;
                 S[j] = p->area * g;
                 D[j] = p->area * (p->normal[0] * dg[0] + p->normal[1] * dg[1] + p->normal[2] * dg[2]);
             } else if (ng > 0) {
@@ -722,6 +788,12 @@ int gf_panel_influence_wave_row(const gf_panel_green *pg, const gf_panel *panel,
                  * else wave_kernel): the same numbers without the general path's per-pair set-up */
                 const gf_panel *pj = panel + j;
                 const double(*pt)[4] = gf_panel_gauss_points(pj, ng);
+                if (tab && ng <= GAUSS_MAPPED) {
+                    double w[GAUSS_MAPPED * GAUSS_MAPPED];
+                    for (int k = 0; k < ng * ng; k++) w[k] = pt[k][3];
+                    if (row_table_panel(tab, (const double(*)[5])mapg[j - j0], ng * ng, w, pj->normal, S + j, D + j))
+                        continue;
+                }
                 double complex sacc = 0, dacc = 0;
                 for (int k = 0; k < ng * ng; k++) {
                     double complex g = 0, dgx[3] = {0, 0, 0}, dg[3] = {0, 0, 0};
