@@ -237,6 +237,73 @@ static inline double axis_map(const row_axis *ax, double R)
     return R * ax->iDs + log(q + sqrt(q * q + 1.0)) * ax->ihm;
 }
 
+/* axis_map of four points at once from their horizontal offsets (ex, ey): R = sqrt(ex^2 + ey^2)
+ * and u(R) in R[4], u[4]. The logarithm is log_ge1 below, not the library's, so that both builds
+ * of the row pass (four lanes, or two SSE2 pairs) give the same numbers; it agrees with the
+ * library's log to 2 ulp, which moves u by below 1e-15 cells. */
+typedef double axis_v4d __attribute__((vector_size(32)));
+typedef long long axis_v4l __attribute__((vector_size(32)));
+typedef double axis_v2d __attribute__((vector_size(16)));
+
+/* (vectors by pointer: a 32-byte vector passed by value changes the ABI of the baseline build) */
+static inline __attribute__((always_inline)) void axis_sqrt4(axis_v4d *x)
+{
+#if defined(__SSE2__)
+    axis_v2d lo = {(*x)[0], (*x)[1]}, hi = {(*x)[2], (*x)[3]};
+    lo = __builtin_ia32_sqrtpd(lo);
+    hi = __builtin_ia32_sqrtpd(hi);
+    *x = (axis_v4d){lo[0], lo[1], hi[0], hi[1]};
+#else
+    *x = (axis_v4d){sqrt((*x)[0]), sqrt((*x)[1]), sqrt((*x)[2]), sqrt((*x)[3])};
+#endif
+}
+
+/* log x lane by lane for finite x >= 1: x = 2^e m, m in [sqrt(1/2), sqrt(2)), log m = 2 atanh(s),
+ * s = (m - 1) / (m + 1), |s| <= 0.1716, by its series 2 s (1 + s^2 / 3 + ... + s^20 / 21), whose
+ * remainder is below (s^2)^11 / 23 < 1.4e-18 relative; log x = e log 2 + log m with log 2 split in
+ * a part exact in e log 2 and the rest (measured against glibc over [1, e^16]: 2 ulp at worst). */
+static inline __attribute__((always_inline)) void log_ge1(axis_v4d *x)
+{
+    axis_v4l b = (axis_v4l)*x;
+    axis_v4l eb = b >> 52; /* the biased exponent (x > 0) */
+    axis_v4d m = (axis_v4d)((b & 0x000fffffffffffffLL) | 0x3ff0000000000000LL); /* [1, 2) */
+    axis_v4l big = m > 1.4142135623730951;                                      /* all ones: halve m */
+    m = (axis_v4d)(((axis_v4l)m & ~big) | ((axis_v4l)(m * 0.5) & big));
+    eb -= big;
+    /* the exponent as a double, exactly: 2^52 + eb read as a double, less 2^52 and the bias */
+    axis_v4d e = (axis_v4d)(eb | 0x4330000000000000LL) - (4503599627370496.0 + 1023.0);
+    axis_v4d f = m - 1.0, s = f / (2.0 + f), z = s * s;
+    axis_v4d q = z * (1.0 / 21) + 1.0 / 19;
+    q = q * z + 1.0 / 17;
+    q = q * z + 1.0 / 15;
+    q = q * z + 1.0 / 13;
+    q = q * z + 1.0 / 11;
+    q = q * z + 1.0 / 9;
+    q = q * z + 1.0 / 7;
+    q = q * z + 1.0 / 5;
+    q = q * z + 1.0 / 3;
+    axis_v4d lm = 2.0 * s + 2.0 * s * (z * q);
+    const double ln2_hi = 6.93147180369123816490e-01, ln2_lo = 1.90821492927058770002e-10;
+    *x = e * ln2_hi + (e * ln2_lo + lm);
+}
+
+static inline __attribute__((always_inline)) void axis_map4(const row_axis *ax, const double *ex, const double *ey,
+                                                            double *R, double *u)
+{
+    axis_v4d x, y;
+    memcpy(&x, ex, sizeof x);
+    memcpy(&y, ey, sizeof y);
+    axis_v4d r = x * x + y * y;
+    axis_sqrt4(&r);
+    axis_v4d q = r * ax->ia, w = q * q + 1.0;
+    axis_sqrt4(&w);
+    w += q;
+    log_ge1(&w);
+    axis_v4d v = r * ax->iDs + w * ax->ihm;
+    memcpy(R, &r, sizeof r);
+    memcpy(u, &v, sizeof v);
+}
+
 static double axis_unmap(const row_axis *ax, double u)
 {
     /* Newton from the smaller of the two one-term inverses (u is convex-concave: converges) */
@@ -620,7 +687,7 @@ void gf_panel_row_plan_free(gf_panel_row_plan **plan)
 /* The one-point decision of the pair (x, panel p): 1 if the centroid rule meets pg->tol, else 0
  * (the terms in the order of centroid_rule_ok, panel_integrals.c, so that the decision is the
  * same to the last bit). sx, sy, sz: the singular point, x reflected in z = 0. */
-static inline int one_point_ok(const gf_panel_green *pg, const gf_panel_brief *p, const double x[3], double sx,
+static inline __attribute__((always_inline)) int one_point_ok(const gf_panel_green *pg, const gf_panel_brief *p, const double x[3], double sx,
                                double sy, double sz, int has_len, int has_log, int has_kd, int finite_depth)
 {
     const double L = pg->length, tol = pg->tol;
@@ -736,28 +803,38 @@ int gf_panel_influence_wave_row(const gf_panel_green *pg, const gf_panel *panel,
         const int j1 = j0 + BLOCK < n ? j0 + BLOCK : n;
         double mapb[BLOCK][5], mapg[BLOCK][GAUSS_MAPPED * GAUSS_MAPPED][5];
         if (tab) {
+            /* each point's t (the plan's, else mapped here) and horizontal offset, then R and its
+             * mapped u four points at a time */
+            enum { MAXP = BLOCK * (1 + GAUSS_MAPPED * GAUSS_MAPPED) };
+            double pex[MAXP + 3], pey[MAXP + 3], pR[MAXP + 3], pu[MAXP + 3], *dst[MAXP];
+            int np = 0;
             for (int j = j0; j < j1; j++) {
                 const int ng = rule[j];
                 if (ng == 255) {
                     const double *c = brief ? brief[j].centroid : panel[j].centroid;
-                    double xi[3] = {c[0], c[1], below_surface(c[2])};
-                    if (ut) {
-                        row_table_map_R(tab, xi, mapb[j - j0]);
-                        mapb[j - j0][1] = ut[(size_t)j * PLAN_POINTS];
-                    } else
-                        row_table_map(tab, xi, mapb[j - j0]);
+                    double *m = mapb[j - j0];
+                    m[1] = ut ? ut[(size_t)j * PLAN_POINTS] : axis_map(&tab->at, -below_surface(c[2]));
+                    pex[np] = m[2] = c[0] - tab->xc[0];
+                    pey[np] = m[3] = c[1] - tab->xc[1];
+                    dst[np++] = m;
                 } else if (ng >= 1 && ng <= GAUSS_MAPPED) {
-                    /* the mapped coordinates of the whole-panel Gauss points */
+                    /* the whole-panel Gauss points */
                     const double(*pt)[4] = gf_panel_gauss_points(panel + j, ng);
                     for (int k = 0; k < ng * ng; k++) {
-                        const double xi[3] = {pt[k][0], pt[k][1], below_surface(pt[k][2])};
-                        if (ut && ng == 2) {
-                            row_table_map_R(tab, xi, mapg[j - j0][k]);
-                            mapg[j - j0][k][1] = ut[(size_t)j * PLAN_POINTS + 1 + (size_t)k];
-                        } else
-                            row_table_map(tab, xi, mapg[j - j0][k]);
+                        double *m = mapg[j - j0][k];
+                        m[1] = ut && ng == 2 ? ut[(size_t)j * PLAN_POINTS + 1 + (size_t)k]
+                                             : axis_map(&tab->at, -below_surface(pt[k][2]));
+                        pex[np] = m[2] = pt[k][0] - tab->xc[0];
+                        pey[np] = m[3] = pt[k][1] - tab->xc[1];
+                        dst[np++] = m;
                     }
                 }
+            }
+            for (int q = np; q < ((np + 3) & ~3); q++) pex[q] = pey[q] = 0.0;
+            for (int q = 0; q < np; q += 4) axis_map4(&tab->ar, pex + q, pey + q, pR + q, pu + q);
+            for (int q = 0; q < np; q++) {
+                dst[q][0] = pu[q] + 2.0;
+                dst[q][4] = pR[q];
             }
         }
         for (int j = j0; j < j1 && !rc; j++) {
