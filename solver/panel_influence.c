@@ -633,6 +633,9 @@ struct gf_panel_row_plan {
     double k0;             /* the wavenumber it was made for (1/m) */
     int nlevel;            /* t-axis levels 0 .. nlevel - 1 held */
     double *ut;            /* [nlevel][n][PLAN_POINTS] mapped t of each panel's centroid and 2 x 2 Gauss points */
+    double *gauss2;        /* [n][4][3] x, y (m) and weight (m^2) of each panel's 2 x 2 Gauss points, packed
+                            * (the row pass reads them for every 2 x 2 pair: 96 bytes a panel instead of the
+                            * panels' two cache lines at a 1.2 kB stride) */
 };
 
 int gf_panel_row_plan_alloc(const gf_panel_green *pg, const gf_panel *panel, const gf_panel_brief *brief, int n,
@@ -653,9 +656,19 @@ int gf_panel_row_plan_alloc(const gf_panel_green *pg, const gf_panel *panel, con
     gf_panel_row_plan *pl = gf_calloc(1, sizeof *pl, err);
     if (!pl) return err->code;
     pl->ut = gf_malloc((size_t)nlevel * (size_t)n * PLAN_POINTS, sizeof *pl->ut, err);
-    if (!pl->ut) {
+    pl->gauss2 = pl->ut ? gf_malloc((size_t)n * 12, sizeof *pl->gauss2, err) : NULL;
+    if (!pl->gauss2) {
+        free(pl->ut);
         free(pl);
         return err->code;
+    }
+    for (int j = 0; j < n; j++) {
+        const double(*pt)[4] = gf_panel_gauss_points(panel + j, 2);
+        for (int k = 0; k < 4; k++) {
+            pl->gauss2[12 * (size_t)j + 3 * k] = pt[k][0];
+            pl->gauss2[12 * (size_t)j + 3 * k + 1] = pt[k][1];
+            pl->gauss2[12 * (size_t)j + 3 * k + 2] = pt[k][3];
+        }
     }
     pl->panel = panel;
     pl->n = n;
@@ -680,6 +693,7 @@ void gf_panel_row_plan_free(gf_panel_row_plan **plan)
 {
     if (!plan || !*plan) return;
     free((*plan)->ut);
+    free((*plan)->gauss2);
     free(*plan);
     *plan = NULL;
 }
@@ -791,9 +805,11 @@ int gf_panel_influence_wave_row(const gf_panel_green *pg, const gf_panel *panel,
         if (ok) tab = &tb;
     }
     /* the plan's mapped depths, when it was made for these panels at this frequency */
-    const double *ut = NULL;
-    if (tab && plan && plan->panel == panel && plan->n == n && plan->k0 == pg->k0 && tab->level < plan->nlevel)
+    const double *ut = NULL, *g2 = NULL;
+    if (tab && plan && plan->panel == panel && plan->n == n && plan->k0 == pg->k0 && tab->level < plan->nlevel) {
         ut = plan->ut + (size_t)tab->level * (size_t)n * PLAN_POINTS;
+        g2 = plan->gauss2;
+    }
     /* By blocks of columns: first the mapped table coordinates of the block (straight-line code
      * whose square roots and logarithms overlap from one column to the next), then the table
      * stencils and the other paths. */
@@ -817,6 +833,16 @@ int gf_panel_influence_wave_row(const gf_panel_green *pg, const gf_panel *panel,
                     pex[np] = m[2] = c[0] - tab->xc[0];
                     pey[np] = m[3] = c[1] - tab->xc[1];
                     dst[np++] = m;
+                } else if (ng == 2 && ut) {
+                    /* the 2 x 2 Gauss points, from the plan */
+                    const double *q2 = g2 + 12 * (size_t)j;
+                    for (int k = 0; k < 4; k++) {
+                        double *m = mapg[j - j0][k];
+                        m[1] = ut[(size_t)j * PLAN_POINTS + 1 + (size_t)k];
+                        pex[np] = m[2] = q2[3 * k] - tab->xc[0];
+                        pey[np] = m[3] = q2[3 * k + 1] - tab->xc[1];
+                        dst[np++] = m;
+                    }
                 } else if (ng >= 1 && ng <= GAUSS_MAPPED) {
                     /* the whole-panel Gauss points */
                     const double(*pt)[4] = gf_panel_gauss_points(panel + j, ng);
@@ -864,13 +890,18 @@ int gf_panel_influence_wave_row(const gf_panel_green *pg, const gf_panel *panel,
                  * quad_point_global does with the kernel influence_wave_with would pass (the table,
                  * else wave_kernel): the same numbers without the general path's per-pair set-up */
                 const gf_panel *pj = panel + j;
-                const double(*pt)[4] = gf_panel_gauss_points(pj, ng);
                 if (tab && ng <= GAUSS_MAPPED) {
                     double w[GAUSS_MAPPED * GAUSS_MAPPED];
-                    for (int k = 0; k < ng * ng; k++) w[k] = pt[k][3];
-                    if (row_table_panel(tab, (const double(*)[5])mapg[j - j0], ng * ng, w, pj->normal, S + j, D + j))
+                    if (ng == 2 && ut)
+                        for (int k = 0; k < 4; k++) w[k] = g2[12 * (size_t)j + 3 * k + 2];
+                    else {
+                        const double(*pt)[4] = gf_panel_gauss_points(pj, ng);
+                        for (int k = 0; k < ng * ng; k++) w[k] = pt[k][3];
+                    }
+                    if (row_table_panel(tab, (const double(*)[5])mapg[j - j0], ng * ng, w, p->normal, S + j, D + j))
                         continue;
                 }
+                const double(*pt)[4] = gf_panel_gauss_points(pj, ng);
                 double complex sacc = 0, dacc = 0;
                 for (int k = 0; k < ng * ng; k++) {
                     double complex g = 0, dgx[3] = {0, 0, 0}, dg[3] = {0, 0, 0};
