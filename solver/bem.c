@@ -496,6 +496,7 @@ static int solve_job(problem *P, const job *J, workspace *ws, int inner_threads,
     double complex *A = ws->A; /* [p][na][na] */
     double complex *vn = gf_calloc((size_t)npar * NW * (size_t)nrhs, sizeof *vn, err); /* [p][rhs][nw] */
     double complex *vt = NULL;
+    int *act = NULL, nact[4] = {0, 0, 0, 0}; /* [p][nrhs]: the right-hand sides each parity has (below) */
     double complex *x = gf_calloc((size_t)npar * NA * (size_t)nrhs, sizeof *x, err);   /* [p][rhs][na] */
     double complex *vfull = gf_malloc((size_t)nfw * (size_t)nrhs, sizeof *vfull, err); /* [rhs][full wetted] v_n */
     double complex *phif = gf_malloc((size_t)nfw * (size_t)nrhs, sizeof *phif, err);  /* [rhs][full wetted] phi */
@@ -527,16 +528,30 @@ static int solve_job(problem *P, const job *J, workspace *ws, int inner_threads,
                     acc += chi(P->symmetry, p, g) * vfull[(size_t)r * nfw + (size_t)full_index(P, g, j)];
                 vn[((size_t)p * nrhs + r) * NW + j] = acc / nimg;
             }
-    /* the same with the right-hand sides contiguous per column, [p][nw][rhs] (the row loop's order) */
-    vt = gf_malloc((size_t)npar * NW * (size_t)nrhs, sizeof *vt, err);
+    /* The right-hand sides a parity has: with a symmetry plane, half the radiation modes vanish
+     * identically in each parity (e.g. sway, roll and yaw in the y-symmetric one: their normal
+     * velocities are odd, so the projection above is exactly zero), and the row loop below skips
+     * them (their solutions stay zero). act[p][0 .. nact[p] - 1]: the modes and headings kept. */
+    act = gf_malloc((size_t)npar * (size_t)nrhs, sizeof *act, err);
+    /* the kept ones contiguous per column, [p][nw][nrhs] with the first nact[p] used (the row loop's order) */
+    vt = act ? gf_malloc((size_t)npar * NW * (size_t)nrhs, sizeof *vt, err) : NULL;
     if (!vt) {
         rc = err->code;
         goto out;
     }
     for (int p = 0; p < npar; p++)
-        for (int r = 0; r < nrhs; r++)
+        for (int r = 0; r < nrhs; r++) {
+            const double complex *v = vn + ((size_t)p * nrhs + r) * NW;
+            int nonzero = 0;
+            for (int j = 0; j < nw && !nonzero; j++)
+                nonzero = v[j] != 0;
+            if (nonzero)
+                act[(size_t)p * nrhs + nact[p]++] = r;
+        }
+    for (int p = 0; p < npar; p++)
+        for (int q = 0; q < nact[p]; q++)
             for (int j = 0; j < nw; j++)
-                vt[((size_t)p * NW + j) * nrhs + r] = vn[((size_t)p * nrhs + r) * NW + j];
+                vt[((size_t)p * NW + j) * nrhs + q] = vn[((size_t)p * nrhs + act[(size_t)p * nrhs + q]) * NW + j];
     double t0 = gf_wall_time(), c0 = cpu_time(P->cpu_clock);
     int fail = 0;
     gf_error kerr = {0};
@@ -646,8 +661,8 @@ static int solve_job(problem *P, const job *J, workspace *ws, int inner_threads,
                         bad = 1;
                         break;
                     }
-                    for (int r = 0; r < nrhs; r++)
-                        acc[r] = (bem_v2d){0.0, 0.0};
+                    for (int q = 0; q < nact[p]; q++)
+                        acc[q] = (bem_v2d){0.0, 0.0};
                     double complex *Arow = A + (size_t)p * NA * NA + (size_t)i * NA;
                     double *arow = (double *)Arow;
                     const double *cs[GF_BEM_MAX_RANKINE], *cd[GF_BEM_MAX_RANKINE];
@@ -684,14 +699,14 @@ static int solve_job(problem *P, const job *J, workspace *ws, int inner_threads,
                             arow[2 * j + 1] = -di;
                             /* rhs_r -= s v_r(j) */
                             const bem_v2d *vj = (const bem_v2d *)(vr + 2 * (size_t)j * nrhs);
-                            rhs_sub(acc, vj, sr, si, nrhs);
+                            rhs_sub(acc, vj, sr, si, nact[p]);
                         } else {
                             arow[2 * j] = sr; /* lid column: auxiliary source mu */
                             arow[2 * j + 1] = si;
                         }
                     }
-                    for (int r = 0; r < nrhs; r++)
-                        x[((size_t)p * nrhs + r) * NA + (size_t)i] = acc[r][0] + I * acc[r][1];
+                    for (int q = 0; q < nact[p]; q++)
+                        x[((size_t)p * nrhs + act[(size_t)p * nrhs + q]) * NA + (size_t)i] = acc[q][0] + I * acc[q][1];
                     if (acc != accs)
                         free(acc);
                     if (!isfinite(check)) {
@@ -858,6 +873,7 @@ out:
     P->kernel->release(P->kernel->user, state);
     free(vn);
     free(vt);
+    free(act);
     free(x);
     free(vfull);
     free(phif);
