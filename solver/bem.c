@@ -898,10 +898,18 @@ static size_t memory_plan(const gf_mesh *mesh, const gf_bem_options *opt, int nl
                  3 * (size_t)nimg * (size_t)nw * nrhs * 16;
     gf_linear_options lo = linear_options(opt, (int)nrhs, avail);
     per += gf_linear_memory((int)na, (int)nrhs, gf_linear_choose((int)na, &lo), &lo);
-    /* the row tables' shared mapped depths (gf_panel_row_plan): 5 doubles per column and level,
-     * planned at 40 levels (2 log2(depth range / a0) + 1: 25 for the tug at T = 0.5 s, 34 for a
-     * 100 m draft) */
-    per += 40 * 5 * sizeof(double) * (size_t)nimg * na;
+    /* the row tables' shared data (gf_panel_row_plan, finite depth only) at the largest
+     * wavenumber of the run, which has the most t-axis levels */
+    if (isfinite(opt->depth)) {
+        double zmax = 0.0, kmax = 0.0;
+        for (int v = 0; v < mesh->nvertex; v++) /* (the deepest vertex bounds the deepest centroid) */
+            zmax = -mesh->vertex[3 * v + 2] > zmax ? -mesh->vertex[3 * v + 2] : zmax;
+        for (int f = 0; f < opt->nfreq; f++) {
+            double k = gf_wavenumber(opt->omega[f], opt->depth, opt->g);
+            kmax = k > kmax ? k : kmax;
+        }
+        per += gf_panel_row_plan_bytes(kmax, zmax, nimg * (int)na);
+    }
     size_t nfull = (size_t)nimg * na, nf = (size_t)opt->nfreq;
     size_t keep = opt->keep_solution ? 2 * nf * nrhs * nfull * 16 : 0;
     return per + keep + nf * (nrhs * 6 * 16 + 2 * 36 * 8);

@@ -638,6 +638,20 @@ struct gf_panel_row_plan {
                             * panels' two cache lines at a 1.2 kB stride) */
 };
 
+/* The t-axis levels a plan holds for field points down to zmax (m) at wavenumber k0 (1/m). */
+static int plan_levels(double k0, double zmax)
+{
+    const double a0 = row_grading_a0(k0);
+    return row_level(a0, zmax + a0) + 1;
+}
+
+size_t gf_panel_row_plan_bytes(double k0, double zmax, int n)
+{
+    if (!(k0 > 0.0) || !isfinite(k0) || !(zmax >= 0.0) || !isfinite(zmax) || n <= 0) return 0;
+    return sizeof(gf_panel_row_plan) +
+           sizeof(double) * (size_t)n * ((size_t)plan_levels(k0, zmax) * PLAN_POINTS + 12);
+}
+
 int gf_panel_row_plan_alloc(const gf_panel_green *pg, const gf_panel *panel, const gf_panel_brief *brief, int n,
                             gf_panel_row_plan **out, gf_error *err)
 {
@@ -652,7 +666,7 @@ int gf_panel_row_plan_alloc(const gf_panel_green *pg, const gf_panel *panel, con
         double t = -below_surface(c[2]);
         zmax = t > zmax ? t : zmax;
     }
-    int nlevel = row_level(a0, zmax + a0) + 1;
+    int nlevel = plan_levels(pg->k0, zmax);
     gf_panel_row_plan *pl = gf_calloc(1, sizeof *pl, err);
     if (!pl) return err->code;
     pl->ut = gf_malloc((size_t)nlevel * (size_t)n * PLAN_POINTS, sizeof *pl->ut, err);

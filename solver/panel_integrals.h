@@ -277,7 +277,7 @@ void gf_panel_brief_init(const gf_panel *panel, gf_panel_brief *brief);
 
 /* What the row tables (gf_panel_green.row_table) of one frequency share over one panel set:
  * the mapped depths of the panels' centroids and 2 x 2 Gauss points on each t-axis level
- * (panel_influence.c), so that a row looks them up instead of computing a logarithm and a
+ * (panel_influence.c) and the Gauss points packed, so that a row looks them up instead of computing a logarithm and a
  * square root per pair. Made once per frequency before the rows (O(levels x n), levels ~ 10 -
  * 25), read-only afterwards and shared by the threads. *plan = NULL (and GF_OK) when pg has no
  * row tables (deep water, the limits). */
@@ -285,6 +285,9 @@ typedef struct gf_panel_row_plan gf_panel_row_plan;
 int gf_panel_row_plan_alloc(const gf_panel_green *pg, const gf_panel *panel, const gf_panel_brief *brief, int n,
                             gf_panel_row_plan **plan, gf_error *err);
 void gf_panel_row_plan_free(gf_panel_row_plan **plan); /* sets *plan = NULL */
+/* The bytes gf_panel_row_plan_alloc takes for n panels whose deepest centroid is zmax (m) below
+ * z = 0, at wavenumber k0 (1/m): the memory plan's figure (0 for arguments out of range). */
+size_t gf_panel_row_plan_bytes(double k0, double zmax, int n);
 
 /* The same (S and D only, identical numbers) for one field point x and the n panels
  * panel[0..n), into S[n] and D[n]: the assembly loop of a BEM row, with the test of the

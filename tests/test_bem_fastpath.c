@@ -291,6 +291,25 @@ static void assert_half_equals_whole(const gf_mesh *half, const gf_mesh *whole)
     gf_bem_result_free(&rw);
 }
 
+/* The memory plan's size of the row plan: per panel, 5 mapped depths on each t-axis level
+ * (levels 0 .. m with a0 2^(m/2) <= zmax + a0, a0 = 0.01 (0.3 / k0) / 0.25, panel_influence.c)
+ * and the 2 x 2 Gauss points packed (12 doubles); counted here from the grading's definition. */
+static void test_row_plan_bytes(void **state)
+{
+    (void)state;
+    const double k0s[3] = {0.05, 0.25, 1.1}, zs[3] = {0.0, 3.8, 100.0};
+    for (int a = 0; a < 3; a++)
+        for (int b = 0; b < 3; b++) {
+            double a0 = 0.01 * (0.3 / k0s[a]) / 0.25;
+            int levels = 1;
+            while (a0 * pow(2.0, levels / 2.0) <= zs[b] + a0) levels++;
+            size_t one = gf_panel_row_plan_bytes(k0s[a], zs[b], 1000), two = gf_panel_row_plan_bytes(k0s[a], zs[b], 2000);
+            assert_int_equal(two - one, 1000 * sizeof(double) * (size_t)(5 * levels + 12));
+        }
+    assert_int_equal(gf_panel_row_plan_bytes(0.0, 1.0, 10), 0);
+    assert_int_equal(gf_panel_row_plan_bytes(0.2, 1.0, 0), 0);
+}
+
 static void test_symmetric_equals_full(void **state)
 {
     (void)state;
@@ -359,6 +378,7 @@ int main(void)
         cmocka_unit_test(test_rankine_rule),
         cmocka_unit_test(test_table_long),
         cmocka_unit_test(test_table_short),
+        cmocka_unit_test(test_row_plan_bytes),
         cmocka_unit_test(test_symmetric_equals_full),
         cmocka_unit_test(test_symmetric_warped_equals_mirrored),
     };
