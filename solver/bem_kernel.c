@@ -41,8 +41,12 @@ static int k_setup(void *user, double depth, double K, void **state, gf_error *e
      * hemisphere, 1024 panels: up to 0.8 % / 3 %), and the quadrature error of the wave part
      * is of the same order in the panel size (O((k a)^2) for a 1-point rule, smaller for more
      * points), so 1e-3 keeps it an order below the discretisation error at every mesh size. The
-     * estimate is conservative: for a plane wave the 1-point rule's actual error, (k s)^2 / 24
-     * for a square of side s, is about a quarter of the estimate (radius / length)^2 / 3.
+     * one-point rule's estimate of the smooth part, k^2 mu_max / 2 (mu_max the larger principal
+     * second moment over the area; panel_integrals.c, centroid_rule_ok), is the rule's exact
+     * worst error for a plane wave, (k s)^2 / 24 for a square of side s (until session 7 it was
+     * twice that: the trace of the moments instead of their largest eigenvalue; of the whole
+     * tug's wetted pairs at 0.5 m and T = 4 s about 65 % passed the one-point test, now 84 %, at
+     * T = 1.9 s 2 -> 9 %, and its A, B, X moved by 0.8 / 8.2 / 5.8e-5 of their largest).
      * Measured: hemisphere A33, B33 (484 panels, ka 0.1 - 3) and the tug's A, B at 2 m panels
      * agree with the previous 1e-5 to 4 digits, at a third of the wave-part cost. */
     s->pg.tol = 1e-3;

@@ -723,7 +723,7 @@ static inline __attribute__((always_inline)) int one_point_ok(const gf_panel_gre
     double rad = p->radius;
     if (has_len && rad > 0.5 * L) return 0;
     double m2 = p->m2;
-    double e = has_len ? 0.5 * m2 / (L * L) : 0.0, qlog = 0.0, epole = 0.0;
+    double e = has_len ? 0.5 * p->m1 / (L * L) : 0.0, qlog = 0.0, epole = 0.0;
     double dx = sx - c[0], dy = sy - c[1], dz = sz - c[2];
     double dist = sqrt(dx * dx + dy * dy + dz * dz);
     if (has_log) {
@@ -968,5 +968,6 @@ void gf_panel_brief_init(const gf_panel *p, gf_panel_brief *b)
     b->radius = p->radius;
     /* the expression of centroid_rule_ok (panel_integrals.c), to the last bit */
     b->m2 = (p->second_moment[0][0] + p->second_moment[1][1] + p->second_moment[2][2]) / p->area;
+    b->m1 = p->moment_max / p->area;
     gf_panel_gauss_shape_init(p, &b->gauss);
 }

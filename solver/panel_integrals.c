@@ -102,6 +102,8 @@ static int panel_setup(gf_panel *p, const double (*v)[3], int nv, const double n
     for (int a = 0; a < 3; a++)
         for (int b = 0; b < 3; b++)
             p->second_moment[a][b] = mxx * e1[a] * e1[b] + myy * e2[a] * e2[b] + mxy * (e1[a] * e2[b] + e2[a] * e1[b]);
+    /* the larger eigenvalue of the in-plane moments [[mxx, mxy], [mxy, myy]] */
+    p->moment_max = 0.5 * (mxx + myy) + sqrt(0.25 * (mxx - myy) * (mxx - myy) + mxy * mxy);
     panel_gauss_points(p);
     return GF_OK;
 }
@@ -577,7 +579,13 @@ static void size_ratios(const gf_panel_quadrature_rule *rule, double rad, const 
  * |H| the largest eigenvalue modulus of the Hessian on the panel. The three parts of the kernel
  * bound |H| as in gauss_count: the smooth part f / L^2 (the wave part's second derivatives,
  * k^2 f, with the same assumption as the Gauss estimate, and only for panels within half a
- * length scale); a log term a log|xi - s| at distance d from c: |H| <= a / (d - rad)^2 on the
+ * length scale; the smooth part is harmonic, so H is trace-free, and for a trace-free H whose
+ * eigenvalues are at most h in modulus |tr(H M)| <= h (mu_max - mu_min) <= h mu_max, mu the
+ * eigenvalues of M (the linear function tr(H M) of the eigenvalues, sorted against M's, is
+ * largest at a vertex of the hexagon {sum = 0, |lambda| <= h}, a permutation of (h, 0, -h)), and
+ * mu_min = 0 for a flat panel: mu_max = panel->moment_max instead of tr(M), half of it for a
+ * square, and for a plane wave exp(i k . xi) the rule's exact worst error k^2 mu_max / 2); a log
+ * term a log|xi - s| at distance d from c: |H| <= a / (d - rad)^2 on the
  * panel (eigenvalues +-1/r^2 of the Hessian of log r), with a / f the rule's log_weight; a 1/r
  * pole at distance >= dp: |H| <= 2 / (dp - rad)^3 (eigenvalues 2/r^3, -1/r^3), relative to
  * 1/dp as in gauss_count. This is a bound from the second derivatives (no 2n-th derivative
@@ -588,8 +596,9 @@ static int centroid_rule_ok(const gf_panel *p, const gf_panel_quadrature_rule *r
     const double *c = p->centroid;
     double rad = p->radius;
     double m2 = (p->second_moment[0][0] + p->second_moment[1][1] + p->second_moment[2][2]) / p->area; /* m^2 */
+    double m1 = p->moment_max / p->area;                                                               /* m^2 */
     double e = 0.0;
-    if (isfinite(rule->length) && rule->length > 0.0) e += 0.5 * m2 / (rule->length * rule->length);
+    if (isfinite(rule->length) && rule->length > 0.0) e += 0.5 * m1 / (rule->length * rule->length);
     if (rule->has_singular) {
         double ds[3] = {rule->singular[0] - c[0], rule->singular[1] - c[1], rule->singular[2] - c[2]};
         double d = norm3(ds);

@@ -106,6 +106,8 @@ typedef struct gf_panel {
     double edge_length[4];   /* [nvertex] length of edge i from vertex i to vertex i+1 (m) */
     double edge_tangent[4][2]; /* [nvertex][2] unit tangent of edge i in (e1, e2) */
     double second_moment[3][3]; /* int (xi - c)(xi - c)^T dS (m^4), global axes */
+    double moment_max;       /* largest eigenvalue of second_moment (m^4): the larger principal moment in
+                              * the panel's plane (the one along the normal is 0) */
     double gauss1[1][4];     /* [1]: the 1-point Gauss rule (x, y, z in m; weight = area in m^2) of the bilinear map */
     double gauss2[4][4];     /* [4]: 2 x 2 Gauss points and weights */
     double gauss3[9][4];     /* [9]: 3 x 3 Gauss points (x, y, z in m) and weights (m^2) of the panel */
@@ -271,6 +273,7 @@ typedef struct gf_panel_brief {
     double area;        /* m^2 */
     double radius;      /* max |vertex - centroid| (m) */
     double m2;          /* tr(second_moment) / area (m^2) */
+    double m1;          /* moment_max / area (m^2): the smooth term of the one-point test */
     gf_panel_gauss_shape gauss; /* the whole-panel Gauss rule's data, for the pairs the one-point rule does not take */
 } gf_panel_brief;
 void gf_panel_brief_init(const gf_panel *panel, gf_panel_brief *brief);

@@ -5,7 +5,7 @@
 #ifndef GF_VERSION_INFO_H
 #define GF_VERSION_INFO_H
 
-/* "0.3.0" */
+/* "0.3.1" */
 const char *gf_version(void);
 /* `git describe --always --dirty` of the source tree at build time ("3360f1e",
  * "3360f1e-dirty" for uncommitted changes), or "unknown" outside git. */
