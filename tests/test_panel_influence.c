@@ -300,6 +300,78 @@ static void test_init_checks(void **state)
 }
 
 /* The Green function is symmetric (the reference's grad_xi relies on it). */
+/* The one-point rule where its test passes (gf_panel_influence_wave at the BEM's tolerance 1e-3,
+ * solver/bem_kernel.c) against the same integral at tol 1e-9: the errors of S (relative to |S|)
+ * and of D (relative to |D| + |grad_x S|, as D may vanish by symmetry) must stay below the
+ * tolerance. Tug-sized panels (0.5 m square, 0.5 x 0.25 m, a triangle, and the three at 1.4 and
+ * 2 times that size) horizontal, vertical and tilted, at the surface, the bilge and the keel, field points 1-40 m away at depths 0 to 4 m,
+ * h = 16 m at T = 8 / 4 / 3 / 2.5 / 1.9 s and deep water at T = 4 s: the regime where the test's
+ * smooth term (k^2 times the largest principal second moment over the area, panel_integrals.c)
+ * decides. Prints the worst ratio error / tolerance and the share of one-point pairs. */
+static void test_one_point_error(void **state)
+{
+    (void)state;
+    const double tol = 1e-3;
+    const double periods[6] = {8.0, 4.0, 3.0, 2.5, 1.9, 4.0}, depths[6] = {16.0, 16.0, 16.0, 16.0, 16.0, INFINITY};
+    const double sq = 0.5, hr = 0.25;
+    /* panels: vertices in local (u, v), an origin, axes e1, e2 */
+    const double loc[3][4][2] = {{{0, 0}, {sq, 0}, {sq, sq}, {0, sq}}, {{0, 0}, {sq, 0}, {sq, hr}, {0, hr}},
+                                 {{0, 0}, {sq, 0}, {0.2, 0.45}, {0.2, 0.45}}};
+    const int nvl[3] = {4, 4, 3};
+    const double orig[3][3] = {{-1.0, 0.3, -1.2}, {2.0, 4.0, -2.0}, {0.0, -1.0, -3.8}}; /* (all below z = 0) */
+    const double ax[3][2][3] = {{{1, 0, 0}, {0, 0, 1}},          /* vertical (side), normal -y */
+                                {{1, 0, 0}, {0, 0.6, 0.8}},      /* tilted (bilge) */
+                                {{1, 0, 0}, {0, -1, 0}}};        /* horizontal (keel), normal -z */
+    const double field[10][3] = {{1.0, 0.5, -0.3}, {2.5, -1.0, -1.0}, {4.0, 3.0, -0.1}, {-3.0, 5.0, -2.5},
+                                 {6.0, -6.0, -0.5}, {9.0, 2.0, -3.0}, {-12.0, 4.0, -1.5}, {15.0, -10.0, -0.2},
+                                 {25.0, 5.0, -2.0}, {-35.0, -20.0, -3.5}};
+    double worst = 0.0;
+    int pairs = 0, one = 0;
+    for (int ic = 0; ic < 6; ic++) {
+        double w = 2.0 * M_PI / periods[ic], K = w * w / 9.80665;
+        gf_error err = {0};
+        gf_green *g = gf_green_alloc(depths[ic], K, &err);
+        assert_non_null(g);
+        gf_panel_green fast, ref;
+        assert_int_equal(gf_panel_green_init(&fast, g, depths[ic], K, &err), GF_OK);
+        ref = fast;
+        fast.tol = tol;
+        ref.tol = 1e-9;
+        for (int ip = 0; ip < 9; ip++) /* three shapes at 1, 1.4 and 2 times their size */
+            for (int io = 0; io < 3; io++)
+                for (int ia = 0; ia < 3; ia++) {
+                    double v[4][3], f = ip / 3 == 0 ? 1.0 : ip / 3 == 1 ? 1.4 : 2.0;
+                    for (int k = 0; k < nvl[ip % 3]; k++)
+                        for (int a = 0; a < 3; a++)
+                            v[k][a] = orig[io][a] + f * (loc[ip % 3][k][0] * ax[ia][0][a] + loc[ip % 3][k][1] * ax[ia][1][a]);
+                    gf_panel p;
+                    assert_int_equal(gf_panel_init(&p, (const double(*)[3])v, nvl[ip % 3], NULL, &err), GF_OK);
+                    for (int jf = 0; jf < 10; jf++) {
+                        double x[3];
+                        for (int a = 0; a < 3; a++) x[a] = p.centroid[a] + field[jf][a];
+                        x[2] = field[jf][2];
+                        gf_panel_influence_result a, b;
+                        assert_int_equal(gf_panel_influence_wave(&fast, &p, x, GF_PANEL_NEED_S | GF_PANEL_NEED_D, &a, &err), GF_OK);
+                        pairs++;
+                        if (a.npoint != 1) continue;
+                        one++;
+                        assert_int_equal(gf_panel_influence_wave(&ref, &p, x, GF_PANEL_NEED_ALL, &b, &err), GF_OK);
+                        double eS = cabs(a.S - b.S) / cabs(b.S);
+                        double eD = cabs(a.D - b.D) / (cabs(b.D) + cnorm3(b.dS));
+                        double r = fmax(eS, eD) / tol;
+                        if (r > worst) worst = r;
+                        if (r > 1.0)
+                            fail_msg("T %g s, h %g: panel %d/%d/%d, field %d: one-point error S %.2e, D %.2e above %g",
+                                     periods[ic], depths[ic], ip, io, ia, jf, eS, eD, tol);
+                    }
+                }
+        gf_green_free(&g);
+    }
+    printf("one-point rule at tolerance %g: %d of %d pairs, worst error %.2f of the tolerance\n", tol, one, pairs,
+           worst);
+    assert_true(one > pairs / 4); /* the test exercises the one-point regime */
+}
+
 static void test_reciprocity(void **state)
 {
     (void)state;
@@ -318,6 +390,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_reciprocity),
+        cmocka_unit_test(test_one_point_error),
         cmocka_unit_test(test_init_checks),
         cmocka_unit_test(test_vertices_edges),
         cmocka_unit_test(test_deep),
