@@ -360,13 +360,108 @@ static double box_volume(const double *b)
     return (b[3] - b[0]) * (b[4] - b[1]) * (b[5] - b[2]);
 }
 
-/* ---- The pipeline -------------------------------------------------------------- */
-
 static void gfree_dimtags(int *p)
 {
     if (p != NULL)
         gmshFree(p);
 }
+
+/* ---- Seams across thin faces ------------------------------------------------------ */
+
+/* Recombining with Blossom, Gmsh gives every curve an even number of segments (Gmsh 4.8,
+ * meshGEdge: an odd number of nodes whenever Mesh.RecombineAll is set, so that every face's
+ * boundary is even and the face can be all quads), so a curve shorter than its panel size
+ * gets two segments and a node in its middle. The seam of a revolved face runs across it:
+ * on a face much narrower than its panels that node sits in the middle of the face's width,
+ * a fraction of the panel size from both long sides, and the frontal mesher has to join it
+ * to them. On the Kort nozzle's nose (two torus faces 5.4 and 5.8 cm wide under 0.3-0.35 m
+ * panels) where the two long circles of a face also carry different counts (24 and 22
+ * segments at 0.35 m), it put nodes at the midpoints of those joins: panels of no area in
+ * the face's parameter plane (aspect 27.6-32) that crossed their neighbours in space (mesh
+ * check: intersection), on the whole tug at 0.3 and 0.35 m. Such a seam gets one segment
+ * instead: a transfinite curve of two nodes, which the parity rule leaves alone, and the
+ * band across the face is joined side to side. Only seams: a seam bounds its one face twice,
+ * so the face's boundary stays even. One segment on the other short curves of thin faces too
+ * (the stem's 0.15 m waterline edge, the bilge keels' ends) left faces with an odd boundary,
+ * which Blossom cannot make all quads: measured, the lid of the half tug at 0.5 m went from
+ * 655 quads and 2 triangles to 563 and 197. A half body has no seam on these faces (they are
+ * cut on y = 0, and their cut edges also bound the cut faces that are meshed and dropped), so
+ * its meshes are as before. "Thin" is a mean width under half the face's panel size and a
+ * seam under half the local size (Gmsh's halves of it under a quarter of a panel). The long
+ * sides keep Gmsh's own counts and spacing (graded where the blade tips' size points reach
+ * them). */
+
+/* Mean width of a face of area `area` bounded by curves of total length `perimeter` (a seam
+ * counted twice): 2 area / perimeter, the width of a strip (exact for an annulus, w l / (l + w)
+ * for an l x w rectangle). */
+static double face_mean_width(double area, double perimeter)
+{
+    return perimeter > 0 ? 2.0 * area / perimeter : 0.0;
+}
+
+/* The finest panel size the size field asks for along curve `tag` (NPROBE points). */
+static double curve_min_size(const size_table *st, int tag, int *ierr)
+{
+    enum { NPROBE = 9 };
+    double *lo = NULL, *hi = NULL, *xyz = NULL, par[NPROBE], h = st->fallback;
+    size_t nlo = 0, nhi = 0, nxyz = 0;
+    gmshModelGetParametrizationBounds(1, tag, &lo, &nlo, &hi, &nhi, ierr);
+    if (*ierr == 0 && nlo == 1 && nhi == 1) {
+        for (int k = 0; k < NPROBE; k++)
+            par[k] = lo[0] + (hi[0] - lo[0]) * k / (NPROBE - 1);
+        gmshModelGetValue(1, tag, par, NPROBE, &xyz, &nxyz, ierr);
+        for (int k = 0; k < NPROBE && *ierr == 0 && nxyz == 3 * NPROBE; k++)
+            h = fmin(h, size_callback(1, tag, xyz[3 * k], xyz[3 * k + 1], xyz[3 * k + 2], (void *)st));
+    }
+    if (lo) gmshFree(lo);
+    if (hi) gmshFree(hi);
+    if (xyz) gmshFree(xyz);
+    return h;
+}
+
+/* One segment on the seam of every face narrower than half its panel size, where the seam
+ * is open and shorter than half its local panel size (see above). */
+static int one_segment_on_thin_seams(const size_table *st, const int *surf, size_t nsurf, gf_error *err)
+{
+    int ierr = 0;
+    for (size_t i = 0; i < nsurf && ierr == 0; i++) {
+        int face[2] = {2, surf[i]}, *bnd = NULL;
+        size_t nbnd = 0;
+        gmshModelGetBoundary(face, 2, &bnd, &nbnd, 0, 0, 0, &ierr);
+        double area = 0, perimeter = 0, h = st->size[2][surf[i]] > 0 ? st->size[2][surf[i]] : st->fallback;
+        gmshModelOccGetMass(2, surf[i], &area, &ierr);
+        for (size_t j = 0; j + 1 < nbnd && ierr == 0; j += 2) {
+            double len = 0;
+            gmshModelOccGetMass(1, abs(bnd[j + 1]), &len, &ierr);
+            perimeter += len;
+        }
+        const int thin = ierr == 0 && face_mean_width(area, perimeter) < 0.5 * h;
+        for (size_t j = 0; thin && j + 1 < nbnd && ierr == 0; j += 2) {
+            /* a seam: the curve bounds the face twice; taken at its first entry */
+            const int c = abs(bnd[j + 1]);
+            int before = 0, after = 0;
+            for (size_t k = 0; k + 1 < nbnd; k += 2)
+                if (abs(bnd[k + 1]) == c)
+                    before += k < j, after += k > j;
+            if (before != 0 || after != 1)
+                continue;
+            int curve[2] = {1, c}, *ends = NULL;
+            size_t nends = 0;
+            double len = 0;
+            gmshModelGetBoundary(curve, 2, &ends, &nends, 0, 0, 0, &ierr);
+            const int open = ierr == 0 && nends == 4 && ends[1] != ends[3];
+            gfree_dimtags(ends);
+            if (open)
+                gmshModelOccGetMass(1, c, &len, &ierr);
+            if (open && ierr == 0 && len < 0.5 * curve_min_size(st, c, &ierr) && ierr == 0)
+                gmshModelMeshSetTransfiniteCurve(c, 2, "Progression", 1.0, &ierr);
+        }
+        gfree_dimtags(bnd);
+    }
+    return gf_cad_check(ierr, "giving the seams across thin faces one segment", err);
+}
+
+/* ---- The pipeline -------------------------------------------------------------- */
 
 int gf_cad_mesh_solids(const int *volume, int nvolume, const gf_cad_request *req, gf_mesh **out,
                        gf_error *err)
@@ -575,6 +670,8 @@ int gf_cad_mesh_solids(const int *volume, int nvolume, const gf_cad_request *req
         memcpy(st.sample + 4 * (size_t)st.nsample, req->point, sizeof(double) * 4 * (size_t)req->npoint);
         st.nsample += req->npoint;
     }
+    if (rc == GF_OK)
+        rc = one_segment_on_thin_seams(&st, surf, nsurf, err);
     if (rc)
         goto done;
 

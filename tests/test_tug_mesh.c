@@ -13,6 +13,7 @@
 
 #include "mesh/cad.h"
 #include "mesh/hydrostatics.h"
+#include "mesh/mesh_check.h"
 #include "mesh/mesh.h"
 #include "mesh/mesh_ops.h"
 #include "mesh/tug.h"
@@ -411,6 +412,51 @@ static void test_tug_blade_tips(void **state)
     assert_true(f[1].nbore > 4 * f[0].nbore);
 }
 
+/* The Kort nozzle's nose: two torus faces 5.4 and 5.8 cm wide, the revolution seam across
+ * them. With 0.35 m panels on the whole nozzle, Gmsh's even segment counts put a node in the
+ * middle of the seam, and where the nose circles carry 24 and 22 segments the frontal
+ * mesher joined it by slivers (aspect 27.6) that crossed their neighbours: `gyroflume mesh
+ * --size 0.35 --set mesh.symmetry='"none"' --set tug.propeller_blades=0 --check` failed on
+ * two such pairs (mesh/cad.c, seams across thin faces). The same nozzle panels here come from
+ * tug.panels_across_size under a 2 m hull, with the nozzle alone on it, so that the mesh
+ * takes a second: 0.35 m = size L / (panels_across panels_across_size). */
+static void test_tug_nozzle_nose(void **state)
+{
+    (void)state;
+    gf_tug_geometry g;
+    gf_error err = {0};
+    assert_int_equal(gf_tug_geometry_default(&g, &err), GF_OK);
+    g.half = 0;
+    g.with_propeller = g.with_skeg = g.with_rudder = g.with_bilge_keels = 0;
+    const double size = 2.0, h = 0.35;
+    g.panels_across_size = size * g.nozzle_length / (g.panels_across * h);
+    gf_mesh *m = NULL;
+    if (gf_tug_mesh(&g, size, &m, &err) != GF_OK)
+        fail_msg("tug with its nozzle: %s", err.message);
+    gf_check_options opt;
+    gf_check_options_default(&opt);
+    gf_check_report r;
+    assert_int_equal(gf_mesh_check(m, &opt, &r, &err), GF_OK);
+    int nozzle = 0, sliver = 0;
+    double longest = 0;
+    for (int i = 0; i < m->npanel; i++)
+        if (m->part[i] == GF_PART_NOZZLE)
+            nozzle++, longest = fmax(longest, longest_edge(m, i));
+    for (int k = 0; k < r.nissue; k++)
+        sliver += r.issue[k].kind == GF_CHECK_ASPECT && m->part[r.issue[k].panel] == GF_PART_NOZZLE;
+    print_message("nozzle at %.3f m panels: %d panels (longest edge %.3f m), %d crossing pairs, %d nozzle panels over "
+                  "aspect %g, %d errors in all\n",
+                  h, nozzle, longest, r.count[GF_CHECK_INTERSECTION], sliver, opt.aspect_max, r.nerror);
+    /* the nozzle got the panels asked for (Gmsh: up to 1.5 times its target) */
+    assert_true(longest < 1.5 * h && longest > 0.8 * h);
+    assert_true(r.closed && r.oriented);
+    assert_int_equal(r.count[GF_CHECK_INTERSECTION], 0);
+    assert_int_equal(sliver, 0);
+    assert_int_equal(r.nerror, 0);
+    gf_check_report_free(&r);
+    gf_mesh_free(&m);
+}
+
 static void test_tug_bad_geometry(void **state)
 {
     (void)state;
@@ -554,6 +600,7 @@ int main(void)
         cmocka_unit_test(test_tug_principal_dimensions),
         cmocka_unit_test(test_tug_appendages_follow_size),
         cmocka_unit_test(test_tug_blade_tips),
+        cmocka_unit_test(test_tug_nozzle_nose),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
