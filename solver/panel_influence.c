@@ -465,30 +465,43 @@ static inline void row_table_map(const row_table *tb, const double xi[3], double
     m[1] = axis_map(&tb->at, -below_surface(xi[2]));
 }
 
-/* row_table_lookup from the mapped coordinates m of row_table_map (always inlined: called out
- * of line, its results went through memory, and the caller's (re, im) loads of them stalled on
- * store forwarding, about a tenth of the row loop's time) */
-static inline __attribute__((always_inline)) int row_table_lookup_mapped(row_table *tb, const double m[5], double complex *G, double complex dG[3])
+/* The stencil of the mapped point (ur, ut): its first node (kr, kt), 1; or 0 if the point is
+ * outside the table or too near the image point, or a node of the stencil failed. */
+static inline __attribute__((always_inline)) int row_table_stencil(const row_table *tb, double ur, double ut, int *kr,
+                                                                  int *kt)
 {
     const int nr = tb->nr, nt = tb->nt;
     /* (plain comparisons instead of fmin/fmax: those are library calls at -O2, four per pair;
      * the arguments here are finite or the bounds test below rejects them) */
-    const double ur = m[0], ut = m[1], ex = m[2], ey = m[3], R = m[4];
     if (!(ur <= nr - 2) || !(ut <= nt - 1)) return 0;
     /* keep clear of the image point (mapped distance from the stencil) */
     double dr = ur - 4.0, dt = ut - tb->ts - 2.0;
     dr = dr > 0.0 ? dr : 0.0;
     dt = dt > 0.0 ? dt : 0.0;
     if (dr * dr + dt * dt < ROW_TABLE_KEEP * ROW_TABLE_KEEP) return 0;
-    int kr = (int)ur - 1, kt = (int)ut - 1; /* (ur, ut >= 0: truncation is floor) */
-    if (kr > nr - 4) kr = nr - 4;
-    if (kt < 0) kt = 0;
-    if (kt > nt - 4) kt = nt - 4;
+    int r = (int)ur - 1, t = (int)ut - 1; /* (ur, ut >= 0: truncation is floor) */
+    if (r > nr - 4) r = nr - 4;
+    if (t < 0) t = 0;
+    if (t > nt - 4) t = nt - 4;
     if (tb->nbad) { /* (only rows on z = 0, whose image point is a node) */
         for (int b = 0; b < 4; b++)
-            for (int m = 0; m < 4; m++)
-                if (tb->bad[(size_t)(kt + b) * nr + kr + m]) return 0;
+            for (int a = 0; a < 4; a++)
+                if (tb->bad[(size_t)(t + b) * nr + r + a]) return 0;
     }
+    *kr = r;
+    *kt = t;
+    return 1;
+}
+
+/* row_table_lookup from the mapped coordinates m of row_table_map (always inlined: called out
+ * of line, its results went through memory, and the caller's (re, im) loads of them stalled on
+ * store forwarding, about a tenth of the row loop's time) */
+static inline __attribute__((always_inline)) int row_table_lookup_mapped(row_table *tb, const double m[5], double complex *G, double complex dG[3])
+{
+    const int nr = tb->nr;
+    const double ur = m[0], ut = m[1], ex = m[2], ey = m[3], R = m[4];
+    int kr, kt;
+    if (!row_table_stencil(tb, ur, ut, &kr, &kt)) return 0;
     double wr[4], wt[4];
     lagrange4(ur - kr, wr);
     lagrange4(ut - kt, wt);
@@ -541,27 +554,10 @@ static inline __attribute__((always_inline)) int row_table_panel(row_table *tb, 
                                                                 const double *w, const double n[3],
                                                                 double complex *S, double complex *D)
 {
-    const int nr = tb->nr, nt = tb->nt;
+    const int nr = tb->nr;
     int kr[9], kt[9];
-    for (int k = 0; k < np; k++) { /* the tests of row_table_lookup_mapped, all points first */
-        const double ur = m[k][0], ut = m[k][1];
-        if (!(ur <= nr - 2) || !(ut <= nt - 1)) return 0;
-        double dr = ur - 4.0, dt = ut - tb->ts - 2.0;
-        dr = dr > 0.0 ? dr : 0.0;
-        dt = dt > 0.0 ? dt : 0.0;
-        if (dr * dr + dt * dt < ROW_TABLE_KEEP * ROW_TABLE_KEEP) return 0;
-        int r = (int)ur - 1, t = (int)ut - 1;
-        if (r > nr - 4) r = nr - 4;
-        if (t < 0) t = 0;
-        if (t > nt - 4) t = nt - 4;
-        if (tb->nbad) {
-            for (int b = 0; b < 4; b++)
-                for (int a = 0; a < 4; a++)
-                    if (tb->bad[(size_t)(t + b) * nr + r + a]) return 0;
-        }
-        kr[k] = r;
-        kt[k] = t;
-    }
+    for (int k = 0; k < np; k++) /* all points' stencils first */
+        if (!row_table_stencil(tb, m[k][0], m[k][1], &kr[k], &kt[k])) return 0;
     typedef double v2d __attribute__((vector_size(16)));
     typedef double v4d __attribute__((vector_size(32), aligned(16)));
     v4d acc = {0, 0, 0, 0}; /* (S re, S im, D re, D im) of the G and G_R columns */
