@@ -854,12 +854,11 @@ int gf_panel_influence_wave_row(const gf_panel_green *pg, const gf_panel *panel,
                         dst[np++] = m;
                     }
                 } else if (ng >= 1 && ng <= GAUSS_MAPPED) {
-                    /* the whole-panel Gauss points */
+                    /* the whole-panel Gauss points (2 x 2 without a plan, 1 x 1, 3 x 3) */
                     const double(*pt)[4] = gf_panel_gauss_points(panel + j, ng);
                     for (int k = 0; k < ng * ng; k++) {
                         double *m = mapg[j - j0][k];
-                        m[1] = ut && ng == 2 ? ut[(size_t)j * PLAN_POINTS + 1 + (size_t)k]
-                                             : axis_map(&tab->at, -below_surface(pt[k][2]));
+                        m[1] = axis_map(&tab->at, -below_surface(pt[k][2]));
                         pex[np] = m[2] = pt[k][0] - tab->xc[0];
                         pey[np] = m[3] = pt[k][1] - tab->xc[1];
                         dst[np++] = m;
