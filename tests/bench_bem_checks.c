@@ -112,18 +112,15 @@ int main(int argc, char **argv)
         }
         for (int k = 0; k < nset; k++)
             all[nall++] = sets[k];
-        gf_case *c = NULL;
-        gf_mesh *m = NULL;
-        gf_hydrostatics hs;
-        gf_stability st;
-        int have_cog = 0;
-        double rho, g;
+        gf_tug_bench tb;
         double t0 = gf_cpu_time();
-        if (gf_tug_bench_setup("bench_bem_checks", sizes[s], all, nall, &c, &m, &hs, &st, &have_cog, &rho, &g))
+        if (gf_tug_bench_setup("bench_bem_checks", sizes[s], all, nall, &tb))
             return 1;
+        const gf_case *c = tb.c;
+        const gf_mesh *m = tb.m;
         double t_mesh = gf_cpu_time() - t0;
         gf_bem_options o;
-        gf_tug_bench_options(c, &st, rho, g, lid, &o);
+        gf_tug_bench_options(&tb, lid, &o);
         o.nfreq = nf;
         o.omega = omega;
         o.nheading = NHEAD;
@@ -198,8 +195,7 @@ int main(int argc, char **argv)
         }
         fflush(stdout);
         gf_bem_result_free(&r);
-        gf_mesh_free(&m);
-        gf_case_free(&c);
+        gf_tug_bench_free(&tb);
     }
     if (ns >= 3) {
         printf("\nconvergence on the nominal size (three finest %g, %g, %g m; effective %.3f, %.3f, %.3f m)\n", sizes[ns - 3],

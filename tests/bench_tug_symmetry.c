@@ -103,20 +103,20 @@ int main(int argc, char **argv)
             size = atof(argv[a]);
     }
     gf_error err = {0};
-    gf_case *c = NULL;
-    gf_mesh *m = NULL;
-    gf_hydrostatics hs;
-    gf_stability st;
-    int have_cog = 0;
-    double rho, g;
+    gf_tug_bench tb;
     double t0 = gf_cpu_time();
-    if (gf_tug_bench_setup("bench_tug_symmetry", size, sets, nset, &c, &m, &hs, &st, &have_cog, &rho, &g))
+    if (gf_tug_bench_setup("bench_tug_symmetry", size, sets, nset, &tb))
         return 1;
+    const gf_case *c = tb.c;
+    const gf_mesh *m = tb.m;
+    const gf_hydrostatics *hs = &tb.hs;
+    const gf_stability *st = &tb.st;
+    const double rho = tb.rho;
     printf("size %g m: %d panels (symmetry %s), mesh %.1f s CPU; volume %.6f m^3, CoB (%.6f, %.3e, %.6f), "
            "waterplane centroid (%.6f, %.3e), CoG (%.4f, %.3e, %.4f)\n",
-           size, m->npanel, gf_symmetry_name(m->symmetry), gf_cpu_time() - t0, hs.volume, hs.cob[0], hs.cob[1],
-           hs.cob[2], hs.waterplane_centroid[0], hs.waterplane_centroid[1], st.cog[0], st.cog[1], st.cog[2]);
-    const double *xg = st.cog;
+           size, m->npanel, gf_symmetry_name(m->symmetry), gf_cpu_time() - t0, hs->volume, hs->cob[0], hs->cob[1],
+           hs->cob[2], hs->waterplane_centroid[0], hs->waterplane_centroid[1], st->cog[0], st->cog[1], st->cog[2]);
+    const double *xg = st->cog;
     {
         double np[GF_PART_COUNT] = {0}, ar[GF_PART_COUNT] = {0}, ny[GF_PART_COUNT] = {0}, yA[GF_PART_COUNT] = {0},
                n6[GF_PART_COUNT] = {0}, an6[GF_PART_COUNT] = {0};
@@ -138,12 +138,11 @@ int main(int argc, char **argv)
                        amiss[q]);
     }
     if (!solve) {
-        gf_mesh_free(&m);
-        gf_case_free(&c);
+        gf_tug_bench_free(&tb);
         return 0;
     }
     gf_bem_options o;
-    gf_tug_bench_options(c, &st, rho, g, lid, &o);
+    gf_tug_bench_options(&tb, lid, &o);
     o.nfreq = 1;
     o.omega = &omega;
     o.nheading = 0;
@@ -278,7 +277,6 @@ int main(int argc, char **argv)
                mu / alid / 6, mumax);
     }
     gf_bem_result_free(&r);
-    gf_mesh_free(&m);
-    gf_case_free(&c);
+    gf_tug_bench_free(&tb);
     return 0;
 }
