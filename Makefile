@@ -5,7 +5,7 @@
 #   make test SANITIZE=1   the same under AddressSanitizer + UndefinedBehaviorSanitizer
 #   make bench      speed and memory figures (never part of the tests)
 #   make install PREFIX=/usr/local
-# Sources are found by wildcard: every .c under mesh/ bodies/ solver/ cases/ postproc/
+# Sources are found by wildcard: every .c under mesh/ bodies/ solver/*/ cases/ postproc/
 # goes into the library; tests/test_*.c are cmocka programs; tests/bench_*.c benchmarks.
 
 VERSION  := 0.3.1
@@ -31,7 +31,7 @@ CFLAGS   += -std=c11 -D_GNU_SOURCE $(OPT) -fopenmp -Wall -Wextra -Wno-format-tru
 LDLIBS   += $(PKG_LIBS) -lgmsh -lumfpack -lklu -lamd -lsuitesparseconfig -lopenblas -lm
 LDFLAGS  += -fopenmp $(filter -fsanitize%,$(OPT))
 
-LIB_SRC   := $(filter-out solver/main.c,$(wildcard mesh/*.c bodies/*.c solver/*.c cases/*.c postproc/*.c))
+LIB_SRC   := $(filter-out solver/cli/main.c,$(wildcard mesh/*.c bodies/*.c solver/*/*.c cases/*.c postproc/*.c))
 LIB_OBJ   := $(LIB_SRC:%.c=$(BUILD)/obj/%.o)
 TEST_SRC  := $(wildcard tests/test_*.c)
 TEST_BIN  := $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
@@ -57,21 +57,21 @@ $(BUILD)/obj/%.o: %.c $(DEPS_OK)
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS) -MMD -MP -c $< -o $@
 
-# The version and the source revision go into solver/version.o alone (everything else asks
+# The version and the source revision go into solver/base/version.o alone (everything else asks
 # gf_version() and gf_source_revision()); the stamp file is rewritten only when one of them
 # changes, so that this one object is rebuilt then and never goes stale (make does not rebuild
 # objects when a -D value changes: a version compiled into every object kept the old one in
 # the hydro cache key after a bump).
 REV_STAMP := $(BUILD)/source-revision
 $(shell mkdir -p $(BUILD) && { [ "$$(cat $(REV_STAMP) 2>/dev/null)" = "$(VERSION) $(GIT_REV)" ] || echo "$(VERSION) $(GIT_REV)" > $(REV_STAMP); })
-$(BUILD)/obj/solver/version.o: $(REV_STAMP)
-$(BUILD)/obj/solver/version.o: CFLAGS += -DGF_VERSION='"$(VERSION)"' -DGF_GIT_REV='"$(GIT_REV)"'
+$(BUILD)/obj/solver/base/version.o: $(REV_STAMP)
+$(BUILD)/obj/solver/base/version.o: CFLAGS += -DGF_VERSION='"$(VERSION)"' -DGF_GIT_REV='"$(GIT_REV)"'
 
 $(BUILD)/libgyroflume.a: $(LIB_OBJ)
 	@rm -f $@
 	ar rcs $@ $^
 
-$(BUILD)/gyroflume: $(BUILD)/obj/solver/main.o $(BUILD)/libgyroflume.a
+$(BUILD)/gyroflume: $(BUILD)/obj/solver/cli/main.o $(BUILD)/libgyroflume.a
 	$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS)
 
 $(BUILD)/tests/%: $(BUILD)/obj/tests/%.o $(TEST_HOBJ) $(BUILD)/libgyroflume.a
@@ -83,6 +83,7 @@ run: $(DEPS_OK)
 	$(BUILD)/gyroflume run cases/tug.cfg
 
 test: $(DEPS_OK)
+	@sh tests/check_includes.sh
 	@$(MAKE) --no-print-directory $(BUILD)/gyroflume $(TEST_BIN) $(BENCH_BIN)
 	@sh tests/run_tests.sh $(BUILD)
 
@@ -102,6 +103,6 @@ clean:
 # the benches' dependency files too: without them a bench kept an object built against an
 # older header (a changed gf_bem_options layout put bench_bem_checks' keep_solution = 1 on
 # another field, and its far-field check found no potentials)
--include $(BUILD)/obj/solver/main.d $(TEST_HOBJ:.o=.d) $(LIB_OBJ:.o=.d) $(TEST_BIN:$(BUILD)/tests/%=$(BUILD)/obj/tests/%.d) \
+-include $(BUILD)/obj/solver/cli/main.d $(TEST_HOBJ:.o=.d) $(LIB_OBJ:.o=.d) $(TEST_BIN:$(BUILD)/tests/%=$(BUILD)/obj/tests/%.d) \
          $(BENCH_BIN:$(BUILD)/tests/%=$(BUILD)/obj/tests/%.d)
 .SECONDARY:

@@ -27,7 +27,7 @@
 #define GF_CONTROLLER_H
 
 #include "bodies/gyro.h"
-#include "solver/status.h"
+#include "solver/base/status.h"
 
 #define GF_PAPER_LEVELS 5 /* control levels 0..4 of Table 3 */
 

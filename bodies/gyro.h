@@ -41,7 +41,7 @@
 #ifndef GF_GYRO_H
 #define GF_GYRO_H
 
-#include "solver/status.h"
+#include "solver/base/status.h"
 
 /* State of one gyro: precession angle b (rad), precession rate b' (rad/s), spin rate W (rad/s). */
 #define GF_GYRO_NSTATE 3

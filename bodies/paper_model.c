@@ -6,7 +6,7 @@
 #include <string.h>
 
 #include "bodies/roll_model.h"
-#include "solver/waves.h"
+#include "solver/base/dispersion.h"
 
 #define GF_PI 3.14159265358979323846
 
@@ -223,52 +223,4 @@ int gf_paper_model_run(const gf_paper_params *p, gf_paper_result *res, gf_error 
     const double w = m.w;
     res->steady_amplitude_off = C * a0 / hypot(C - p->roll_inertia * w * w, p->damping * w);
     return GF_OK;
-}
-
-int gf_paper_model_params_from_case(const gf_case *c, gf_paper_params *p, gf_error *err)
-{
-    gf_paper_params_default(p);
-    p->roll_inertia = gf_case_double(c, "ship.roll_inertia");
-    p->damping = gf_case_double(c, "ship.roll_damping_linear");
-    p->length = gf_case_double(c, "ship.length");
-    p->breadth = gf_case_double(c, "ship.breadth");
-    p->draft = gf_case_double(c, "ship.draft");
-    p->rho = gf_case_double(c, "environment.rho");
-    p->g = gf_case_double(c, "environment.g");
-    double gm = gf_case_double(c, "ship.gm_t");
-    if (gm > 0.0)
-        p->gm = gm;
-    double mass = gf_case_double(c, "ship.mass");
-    p->displacement = mass > 0.0 ? mass * p->g : 0.0;
-    p->block_coefficient = gf_case_double(c, "paper.block_coefficient");
-    p->spin_inertia = gf_case_double(c, "gyro.spin_inertia");
-    p->spin_rpm = gf_case_double(c, "gyro.spin_rpm");
-    const char *units = gf_case_string(c, "paper.spin_units");
-    if (strcmp(units, "rad_s") == 0)
-        p->spin_units = GF_PAPER_SPIN_RAD_S;
-    else if (strcmp(units, "rpm_as_rad_s") == 0)
-        p->spin_units = GF_PAPER_SPIN_RPM_AS_RAD_S;
-    else
-        return GF_ERROR(err, GF_EINVAL, "paper.spin_units = \"%s\": expected \"rad_s\" or \"rpm_as_rad_s\"", units);
-    p->wave_height = gf_case_double(c, "waves.hs");
-    p->wave_period = gf_case_double(c, "waves.period");
-    p->depth = gf_case_bool(c, "paper.finite_depth") ? gf_case_double(c, "environment.depth") : INFINITY;
-    p->slope_factor = gf_case_double(c, "paper.slope_factor");
-    p->alpha = gf_case_double(c, "paper.alpha");
-    p->chi = gf_case_double(c, "paper.chi");
-    double g5[GF_PAPER_LEVELS], th[GF_PAPER_LEVELS - 1];
-    if (gf_case_doubles(c, "paper.gamma", g5, GF_PAPER_LEVELS) != GF_PAPER_LEVELS)
-        return GF_ERROR(err, GF_EINVAL, "paper.gamma: expected %d gains (levels 0..4)", GF_PAPER_LEVELS);
-    if (gf_case_doubles(c, "paper.rate_thresholds", th, GF_PAPER_LEVELS - 1) != GF_PAPER_LEVELS - 1)
-        return GF_ERROR(err, GF_EINVAL, "paper.rate_thresholds: expected %d roll rates", GF_PAPER_LEVELS - 1);
-    memcpy(p->gamma, g5, sizeof g5);
-    memcpy(p->rate_threshold, th, sizeof th);
-    p->window = gf_case_double(c, "paper.window");
-    p->gyro_on = gf_case_double(c, "paper.gyro_on");
-    p->gyro_off = gf_case_double(c, "paper.gyro_off");
-    p->duration = gf_case_double(c, "sim.duration");
-    p->dt = gf_case_double(c, "sim.dt");
-    p->metric_split = p->gyro_on;
-    double D, a, k, H;
-    return gf_paper_model_derived(p, &D, &a, &k, &H, err);
 }

@@ -43,8 +43,7 @@
 #define GF_PAPER_MODEL_H
 
 #include "bodies/controller.h"
-#include "cases/case.h"
-#include "solver/status.h"
+#include "solver/base/status.h"
 
 typedef enum gf_paper_spin_units {
     GF_PAPER_SPIN_RAD_S = 0,        /* theta = spin_rpm * 2 pi / 60 (the printed physics) */
@@ -101,8 +100,6 @@ typedef struct gf_paper_result {
 
 /* The paper's values (Tables 1-4, Section 4.2) with the decisions of the header. */
 void gf_paper_params_default(gf_paper_params *p);
-/* From a case: keys "paper.*", plus ship.* and gyro.spin_rpm (see cases/case_schema.c). */
-int gf_paper_model_params_from_case(const gf_case *c, gf_paper_params *p, gf_error *err);
 /* Effective quantities (no simulation): D, alpha_m0, k, H. */
 int gf_paper_model_derived(const gf_paper_params *p, double *D, double *alpha_m0, double *k, double *H,
                            gf_error *err);

@@ -25,7 +25,7 @@
 #ifndef GF_ROLL_DAMPING_H
 #define GF_ROLL_DAMPING_H
 
-#include "solver/status.h"
+#include "solver/base/status.h"
 
 typedef struct gf_roll_damping {
     double linear;     /* B1, N m s/rad */

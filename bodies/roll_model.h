@@ -13,7 +13,7 @@
 
 #include "bodies/controller.h"
 #include "bodies/gyro.h"
-#include "solver/status.h"
+#include "solver/base/status.h"
 
 typedef struct gf_roll_model {
     double inertia;              /* kg m^2: roll inertia including added inertia (> 0) */

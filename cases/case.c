@@ -8,7 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "solver/sha256.h"
+#include "solver/base/sha256.h"
 
 #define GF_CASE_ARRAY_MAX 64
 

@@ -18,7 +18,7 @@
 #ifndef GF_CASE_H
 #define GF_CASE_H
 
-#include "solver/status.h"
+#include "solver/base/status.h"
 
 typedef enum gf_key_type {
     GF_KEY_DOUBLE = 0, /* a number (integers accepted) */

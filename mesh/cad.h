@@ -15,7 +15,7 @@
 #include <stddef.h>
 
 #include "mesh/mesh.h"
-#include "solver/status.h"
+#include "solver/base/status.h"
 
 /* Mesh the solid(s) in the CAD file `path` (.step .stp .iges .igs .brep, case-insensitive;
  * lengths in metres) at target panel size `size` (m). `cut_z` (m) is the height of the

@@ -16,7 +16,7 @@
 #ifndef GF_MESH_H
 #define GF_MESH_H
 
-#include "solver/status.h"
+#include "solver/base/status.h"
 
 typedef enum gf_part {
     GF_PART_HULL = 0,

@@ -21,7 +21,7 @@
 #define GF_TUG_H
 
 #include "mesh/mesh.h"
-#include "solver/status.h"
+#include "solver/base/status.h"
 
 typedef struct gf_tug_geometry {
     /* Principal dimensions (Li et al. 2022, Table 2) */
@@ -97,10 +97,6 @@ typedef struct gf_tug_geometry {
                           or no propeller) */
 } gf_tug_geometry;
 
-/* Fill g with the paper's tug: the defaults of the ship.* and tug.* keys of the case
- * schema (cases/case_schema.c). Fails only when out of memory. */
-int gf_tug_geometry_default(gf_tug_geometry *g, gf_error *err);
-
 /* Check g for consistency (positive sizes, the nozzle clear of the hull bottom, blades
  * inside the nozzle, appendages within the waterline length, bilge keels inside the
  * breadth). Returns GF_EINVAL naming the field. */
@@ -118,13 +114,6 @@ int gf_tug_geometry_check(const gf_tug_geometry *g, gf_error *err);
  * tip clearance, graded to the blade and nozzle sizes.
  * Initialises and finalizes Gmsh itself (see mesh/cad.h: not thread-safe). */
 int gf_tug_mesh(const gf_tug_geometry *g, double size, gf_mesh **out, gf_error *err);
-
-/* The geometry of a case: ship.length, ship.breadth, ship.depth, ship.draft, the
- * tug.* keys (cases/case_schema.c) and mesh.symmetry ("none", or "y" for the port half;
- * "x" and "xy" are refused: the tug has no fore-aft symmetry), checked with
- * gf_tug_geometry_check. Mesh it with gf_tug_mesh(g, mesh.size). */
-struct gf_case;
-int gf_tug_geometry_from_case(const struct gf_case *c, gf_tug_geometry *g, gf_error *err);
 
 /* Build the same fused tug solid (uncut, up to the deck) and write it as an
  * OpenCASCADE .brep file at `path`, e.g. for a CAD tool. Known problem: meshing that file

@@ -13,9 +13,9 @@
 #ifndef GF_FIGURES_H
 #define GF_FIGURES_H
 
-#include "postproc/run_read.h"
-#include "solver/hydro.h"
-#include "solver/status.h"
+#include "solver/io/run_read.h"
+#include "solver/base/hydro.h"
+#include "solver/base/status.h"
 
 enum { GF_FIG_ROLL = 1, GF_FIG_PRECESSION = 2, GF_FIG_WAVES = 4, GF_FIG_SPECTRUM = 8, GF_FIG_ALL = 15 };
 

@@ -6,7 +6,7 @@
 #ifndef GF_PLOT_H
 #define GF_PLOT_H
 
-#include "solver/status.h"
+#include "solver/base/status.h"
 
 #define GF_PLOT_SERIES_MAX 12
 #define GF_PLOT_PANEL_MAX 6

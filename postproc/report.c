@@ -4,7 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "postproc/json_read.h"
+#include "solver/base/json_read.h"
 
 typedef struct coldef {
     const char *name;

@@ -17,7 +17,7 @@
 
 #include <stdio.h>
 
-#include "solver/status.h"
+#include "solver/base/status.h"
 
 #define GF_REPORT_COL_MAX 16
 #define GF_REPORT_KEY_MAX 8

@@ -11,7 +11,7 @@
 #ifndef GF_SPECTRUM_H
 #define GF_SPECTRUM_H
 
-#include "solver/status.h"
+#include "solver/base/status.h"
 
 /* t[n] uniformly spaced (checked to 1e-6 relative), x[n]; record t >= t0. Frequencies up to
  * omega_max (rad/s; <= 0: Nyquist). Writes up to max values into omega[] (band centres,

@@ -16,9 +16,9 @@
 #include <string.h>
 
 #include "mesh/primitives.h"
-#include "solver/bem.h"
-#include "solver/linear_solver.h"
-#include "solver/progress.h"
+#include "solver/bem/bem.h"
+#include "solver/bem/linear_solver.h"
+#include "solver/cli/progress.h"
 #include "tests/support/test_support.h"
 
 extern void zgetrf_(const int *m, const int *n, double complex *a, const int *lda, int *ipiv, int *info);

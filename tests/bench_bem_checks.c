@@ -31,11 +31,11 @@
 
 #include "cases/case.h"
 #include "mesh/hydrostatics.h"
-#include "mesh/mesh_case.h"
+#include "solver/setup/mesh_case.h"
 #include "postproc/convergence.h"
-#include "solver/bem.h"
-#include "solver/bem_checks.h"
-#include "solver/progress.h"
+#include "solver/bem/bem.h"
+#include "solver/bem/bem_checks.h"
+#include "solver/cli/progress.h"
 #include "tests/support/tug_bench.h"
 
 #define NHEAD 36

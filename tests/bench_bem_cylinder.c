@@ -30,7 +30,7 @@
 #include "mesh/mesh_io.h"
 #include "mesh/mesh_ops.h"
 #include "mesh/primitives.h"
-#include "solver/bem.h"
+#include "solver/bem/bem.h"
 
 #define NW 3
 

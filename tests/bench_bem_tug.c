@@ -39,17 +39,18 @@
 #include <time.h>
 
 #include "cases/case.h"
-#include "mesh/mesh_case.h"
+#include "solver/setup/mesh_case.h"
 #include "mesh/mesh_ops.h"
 #include "mesh/primitives.h"
-#include "solver/bem.h"
-#include "solver/linear_solver.h"
-#include "solver/progress.h"
+#include "solver/bem/bem.h"
+#include "solver/bem/linear_solver.h"
+#include "solver/cli/progress.h"
 #include "tests/support/test_support.h"
 
 #if defined(__has_include)
 #if __has_include("mesh/tug.h")
 #include "mesh/tug.h"
+#include "solver/setup/tug_case.h"
 #define HAVE_TUG 1
 #endif
 #endif

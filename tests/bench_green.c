@@ -15,8 +15,8 @@
 #include <string.h>
 #include <time.h>
 
-#include "solver/green.h"
-#include "solver/progress.h"
+#include "solver/green/green.h"
+#include "solver/cli/progress.h"
 
 static unsigned long long rng = 88172645463325252ULL;
 static double urand(void)

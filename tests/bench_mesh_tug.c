@@ -12,6 +12,7 @@
 #include "mesh/hydrostatics.h"
 #include "mesh/mesh_io.h"
 #include "mesh/tug.h"
+#include "solver/setup/tug_case.h"
 
 static double now(void)
 {

@@ -10,9 +10,9 @@
 #include <time.h>
 
 #include "mesh/primitives.h"
-#include "solver/green.h"
-#include "solver/panel_integrals.h"
-#include "solver/progress.h"
+#include "solver/green/green.h"
+#include "solver/panel/panel_integrals.h"
+#include "solver/cli/progress.h"
 
 /* A stand-in for the deep-water wave part: decays as e^{K v}, oscillates, log-singular at r1 = 0. */
 static int standin(void *user, const double x[3], const double xi[3], int need, double complex *G,

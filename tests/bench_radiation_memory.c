@@ -15,9 +15,9 @@
 #include <string.h>
 #include <time.h>
 
-#include "solver/hydro_h5.h"
-#include "solver/radiation_memory.h"
-#include "solver/td_analytic.h"
+#include "solver/io/hydro_h5.h"
+#include "solver/td/radiation_memory.h"
+#include "solver/td/td_analytic.h"
 
 static double cpu_now(void)
 {

@@ -32,11 +32,11 @@
 
 #include "bodies/controller.h"
 #include "bodies/gyro.h"
-#include "solver/hydro_h5.h"
-#include "solver/progress.h"
-#include "solver/td.h"
-#include "solver/td_analytic.h"
-#include "solver/td_gyro.h"
+#include "solver/io/hydro_h5.h"
+#include "solver/cli/progress.h"
+#include "solver/td/td.h"
+#include "solver/td/td_analytic.h"
+#include "solver/td/td_gyro.h"
 
 /* Add to the analytic table a coupling term between modes i and j:
  *   K^(s) += k [[a_i^2, rho a_i a_j], [rho a_i a_j, a_j^2]] s / (s^2 + 2 zeta w0 s + w0^2)

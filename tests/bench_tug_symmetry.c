@@ -24,10 +24,10 @@
 
 #include "cases/case.h"
 #include "mesh/hydrostatics.h"
-#include "mesh/mesh_case.h"
-#include "solver/bem.h"
-#include "solver/linear_solver.h"
-#include "solver/progress.h"
+#include "solver/setup/mesh_case.h"
+#include "solver/bem/bem.h"
+#include "solver/bem/linear_solver.h"
+#include "solver/cli/progress.h"
 #include "tests/support/tug_bench.h"
 
 typedef struct cent {

@@ -14,7 +14,7 @@
 #include <string.h>
 
 #include "mesh/primitives.h"
-#include "solver/bem.h"
+#include "solver/bem/bem.h"
 
 typedef struct meem_config {
     int id;               /* configuration number in the file */

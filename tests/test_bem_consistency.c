@@ -18,9 +18,9 @@
 #include <string.h>
 
 #include "mesh/primitives.h"
-#include "solver/bem.h"
-#include "solver/bem_checks.h"
-#include "solver/waves.h"
+#include "solver/bem/bem.h"
+#include "solver/bem/bem_checks.h"
+#include "solver/td/waves.h"
 
 #define NHEAD 24 /* diffraction headings every 15 deg over the circle */
 

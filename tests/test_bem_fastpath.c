@@ -32,9 +32,9 @@
 
 #include "mesh/mesh_ops.h"
 #include "mesh/primitives.h"
-#include "solver/bem.h"
-#include "solver/green.h"
-#include "solver/panel_integrals.h"
+#include "solver/bem/bem.h"
+#include "solver/green/green.h"
+#include "solver/panel/panel_integrals.h"
 
 /* want_both: assert that both one-point and multi-point pairs occurred */
 static void row_equals_per_panel(double depth, double K, int want_both)

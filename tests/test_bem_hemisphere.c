@@ -13,7 +13,7 @@
 #include <string.h>
 
 #include "mesh/primitives.h"
-#include "solver/bem.h"
+#include "solver/bem/bem.h"
 
 typedef struct hulme_row {
     double ka, a, b;

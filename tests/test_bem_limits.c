@@ -11,7 +11,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "solver/bem.h"
+#include "solver/bem/bem.h"
 
 /* ---------------------------------------------------------------- test-only kernel */
 

@@ -5,7 +5,7 @@
 #include <string.h>
 
 #include "cases/case.h"
-#include "solver/sha256.h"
+#include "solver/base/sha256.h"
 
 static void test_schema_well_formed(void **state)
 {

@@ -5,7 +5,7 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "solver/cli.h"
+#include "solver/cli/cli.h"
 
 static int parse(gf_cli *cli, int argc, const char **argv, const gf_cli_option *options)
 {

@@ -5,8 +5,8 @@
 #include <string.h>
 
 #include "mesh/mesh.h"
-#include "solver/json.h"
-#include "solver/status.h"
+#include "solver/base/json.h"
+#include "solver/base/status.h"
 
 static void test_error_first_wins(void **state)
 {

@@ -18,9 +18,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "solver/green.h"
-#include "solver/green_internal.h"
-#include "solver/waves.h"
+#include "solver/green/green.h"
+#include "solver/green/green_internal.h"
+#include "solver/td/waves.h"
 #include "tests/support/green_reference.h"
 
 static unsigned long long rng_state;

@@ -5,7 +5,7 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "bodies/gyro_case.h"
+#include "solver/setup/gyro_case.h"
 #include "bodies/roll_model.h"
 #include "cases/case.h"
 

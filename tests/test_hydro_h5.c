@@ -8,7 +8,7 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "solver/hydro_h5.h"
+#include "solver/io/hydro_h5.h"
 
 static double frand(unsigned *s)
 {

@@ -6,7 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "solver/linear_solver.h"
+#include "solver/bem/linear_solver.h"
 
 static double urand(unsigned long long *s)
 {

@@ -5,7 +5,7 @@
 #include <string.h>
 
 #include "cases/case.h"
-#include "mesh/mesh_case.h"
+#include "solver/setup/mesh_case.h"
 #include "mesh/mesh_ops.h"
 
 static gf_case *load(const char *text)

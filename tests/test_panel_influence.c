@@ -13,8 +13,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "solver/green.h"
-#include "solver/panel_integrals.h"
+#include "solver/green/green.h"
+#include "solver/panel/panel_integrals.h"
 #include "tests/test_panel_reference.h"
 
 typedef struct shape {

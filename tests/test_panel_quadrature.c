@@ -14,7 +14,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "solver/panel_integrals.h"
+#include "solver/panel/panel_integrals.h"
 #include "tests/test_panel_reference.h"
 
 typedef struct standin {

@@ -7,7 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "solver/panel_integrals.h"
+#include "solver/panel/panel_integrals.h"
 #include "tests/test_panel_reference.h"
 
 static void must_init(gf_panel *p, const double (*v)[3], int nv)

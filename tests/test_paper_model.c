@@ -19,8 +19,9 @@
 #include <string.h>
 
 #include "bodies/paper_model.h"
+#include "solver/setup/td_paper.h"
 #include "cases/case.h"
-#include "solver/waves.h"
+#include "solver/td/waves.h"
 
 #define PI 3.14159265358979323846
 #define DEG (180.0 / PI)

@@ -10,8 +10,8 @@
 #include <string.h>
 
 #include "cases/case.h"
-#include "solver/hydro_h5.h"
-#include "solver/td_paper.h"
+#include "solver/io/hydro_h5.h"
+#include "solver/setup/td_paper.h"
 
 static gf_hydro *table(void)
 {

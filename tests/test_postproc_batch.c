@@ -7,8 +7,8 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "postproc/batch.h"
-#include "solver/commands.h"
+#include "solver/setup/batch.h"
+#include "solver/cli/commands.h"
 
 static void product_and_order(void **state)
 {

@@ -7,7 +7,7 @@
 
 #include "cases/case.h"
 #include "mesh/hydrostatics.h"
-#include "mesh/mesh_case.h"
+#include "solver/setup/mesh_case.h"
 #include "postproc/convergence.h"
 
 static void known_order_uniform(void **state)

@@ -12,11 +12,11 @@
 
 #include "postproc/figures.h"
 #include "postproc/plot.h"
-#include "postproc/run_read.h"
-#include "solver/commands.h"
-#include "solver/hydro_h5.h"
-#include "solver/run_h5.h"
-#include "solver/td_analytic.h"
+#include "solver/io/run_read.h"
+#include "solver/cli/commands.h"
+#include "solver/io/hydro_h5.h"
+#include "solver/io/run_h5.h"
+#include "solver/td/td_analytic.h"
 
 enum { NT = 1201 };
 

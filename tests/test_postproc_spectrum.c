@@ -6,7 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "postproc/json_read.h"
+#include "solver/base/json_read.h"
 #include "postproc/spectrum.h"
 
 static void parseval(void **state)

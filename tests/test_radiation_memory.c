@@ -10,8 +10,9 @@
 
 #include <hdf5.h>
 
-#include "solver/radiation_memory.h"
-#include "solver/td_analytic.h"
+#include "solver/td/radiation_memory.h"
+#include "solver/io/radiation_h5.h"
+#include "solver/td/td_analytic.h"
 
 static gf_analytic_ship ship;
 

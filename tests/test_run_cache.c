@@ -8,7 +8,7 @@
 #include <string.h>
 
 #include "cases/case.h"
-#include "solver/td_case.h"
+#include "solver/setup/td_case.h"
 
 static const char base[] = "environment = { depth = \"inf\"; };\n"
                            "ship = { gm_t = 0.3; roll_inertia = 40000.0; };\n"

@@ -8,8 +8,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "solver/td.h"
-#include "solver/td_analytic.h"
+#include "solver/td/td.h"
+#include "solver/td/td_analytic.h"
 
 /* A gyro written here from ../shared/DESIGN.md "Gyro physics" (independent of bodies/):
  * state (b, b'); moment on the ship about x -H (b' + q) cos b, about z +H (b' + q) sin b,

@@ -9,10 +9,10 @@
 #include <hdf5.h>
 
 #include "cases/case.h"
-#include "solver/hydro_h5.h"
-#include "solver/run_h5.h"
-#include "solver/td_analytic.h"
-#include "solver/td_case.h"
+#include "solver/io/hydro_h5.h"
+#include "solver/io/run_h5.h"
+#include "solver/td/td_analytic.h"
+#include "solver/setup/td_case.h"
 
 static gf_case *load(const char *hydro)
 {

@@ -8,7 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "solver/waves.h"
+#include "solver/td/waves.h"
 
 #define NOUT 7
 

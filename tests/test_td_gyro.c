@@ -7,9 +7,9 @@
 
 #include "bodies/controller.h"
 #include "bodies/gyro.h"
-#include "solver/td.h"
-#include "solver/td_analytic.h"
-#include "solver/td_gyro.h"
+#include "solver/td/td.h"
+#include "solver/td/td_analytic.h"
+#include "solver/td/td_gyro.h"
 
 static gf_hydro *ship_without_memory(void)
 {

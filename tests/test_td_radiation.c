@@ -8,8 +8,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "solver/td.h"
-#include "solver/td_analytic.h"
+#include "solver/td/td.h"
+#include "solver/td/td_analytic.h"
 
 #define SWAY 1
 #define ROLL 3

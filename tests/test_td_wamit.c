@@ -13,7 +13,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "solver/td.h"
+#include "solver/td/td.h"
 
 #define G 9.81
 #define VOLUME 0.241762

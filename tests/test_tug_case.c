@@ -6,6 +6,7 @@
 
 #include "cases/case.h"
 #include "mesh/tug.h"
+#include "solver/setup/tug_case.h"
 
 static void test_tug_case_defaults(void **state)
 {

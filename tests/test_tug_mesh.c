@@ -17,6 +17,7 @@
 #include "mesh/mesh.h"
 #include "mesh/mesh_ops.h"
 #include "mesh/tug.h"
+#include "solver/setup/tug_case.h"
 
 /* Volume of a closed mesh from its vertices alone: (1/6) sum over panel triangles
  * p0 . (p1 x p2) (divergence theorem); independent of the stored normals. */

@@ -7,7 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "solver/waves.h"
+#include "solver/td/waves.h"
 
 /* PM closed forms: S = A w^-5 exp(-B w^-4), m_n = A/4 B^((n-4)/4) Gamma((4-n)/4), B = 5/4 wp^4:
  * T1/Tp = 1 / (1.25^(1/4) Gamma(3/4)), Tz/Tp = 1 / (1.25 pi)^(1/4). */

@@ -5,7 +5,7 @@
 
 #include <complex.h>
 
-#include "solver/td.h"
+#include "solver/td/td.h"
 
 /* Complex amplitude of mode i (0..5) at w over the last `periods` periods of r: least squares
  * of a cos + b sin + c; x = a - i b for x(t) = Re(x exp(i w t)). */

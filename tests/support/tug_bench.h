@@ -4,8 +4,8 @@
 
 #include "cases/case.h"
 #include "mesh/hydrostatics.h"
-#include "mesh/mesh_case.h"
-#include "solver/bem.h"
+#include "solver/setup/mesh_case.h"
+#include "solver/bem/bem.h"
 
 /* The tug of a bench: cases/tug.cfg with its settings, meshed, with hydrostatics and stability. */
 typedef struct gf_tug_bench {

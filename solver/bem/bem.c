@@ -1,0 +1,1412 @@
+/* Frequency-domain BEM: source formulation, extended BIE with an interior lid, symmetry
+ * blocks, LU or GMRES. Equations and conventions are in solver/bem.h. */
+#include "solver/bem/bem.h"
+
+#include <cblas.h>
+#include <math.h>
+#include <omp.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <stdint.h>
+#include <string.h>
+#include <time.h>
+
+#include "mesh/mesh_ops.h"
+#include "solver/base/clock.h"
+#include "solver/base/dispersion.h"
+
+#define FOUR_PI (4.0 * M_PI)
+/* right-hand sides per row kept on the stack in the row loop (more are allocated) */
+#define GF_BEM_MAX_RHS_ROW 64
+
+void gf_bem_options_init(gf_bem_options *opt)
+{
+    memset(opt, 0, sizeof *opt);
+    opt->rho = 1025.0;
+    opt->g = 9.81;
+    opt->depth = INFINITY;
+    opt->limits = 1;
+    opt->lid = GF_BEM_LID_DEFAULT;
+}
+
+void gf_bem_result_free(gf_bem_result **r)
+{
+    if (!r || !*r)
+        return;
+    gf_hydro_free(&(*r)->hydro);
+    gf_mesh_free(&(*r)->mesh);
+    free((*r)->haskind);
+    free((*r)->radiation_potential);
+    free((*r)->diffraction_potential);
+    free(*r);
+    *r = NULL;
+}
+
+/* ---------------------------------------------------------------- geometry */
+
+/* Mirror a mesh: sy = -1 flips y, sx = -1 flips x; an odd number of flips reverses the
+ * vertex order so that normals stay out of the body, in the order of gf_mesh_mirror_order
+ * (the image's quadrature points are the images of the panel's). */
+static gf_mesh *mirror(const gf_mesh *m, int sx, int sy, gf_error *err)
+{
+    gf_mesh *c = gf_mesh_copy(m, err);
+    if (!c)
+        return NULL;
+    for (int v = 0; v < c->nvertex; v++) {
+        c->vertex[3 * v] *= sx;
+        c->vertex[3 * v + 1] *= sy;
+    }
+    if (sx * sy < 0)
+        for (int p = 0; p < c->npanel; p++) {
+            int *q = c->panel + 4 * p, in[4] = {q[0], q[1], q[2], q[3]};
+            gf_mesh_mirror_order(in, q[3] < 0 ? 3 : 4, q);
+        }
+    c->symmetry = GF_SYM_NONE;
+    if (gf_mesh_update_geometry(c, err)) {
+        gf_mesh_free(&c);
+        return NULL;
+    }
+    return c;
+}
+
+/* Concatenate meshes (vertices and panels) with the wetted panels of all first, then the lid ones. */
+static gf_mesh *concat(gf_mesh *const *ms, int n, gf_error *err)
+{
+    int nv = 0, np = 0;
+    for (int k = 0; k < n; k++) {
+        nv += ms[k]->nvertex;
+        np += ms[k]->npanel;
+    }
+    gf_mesh *c = gf_mesh_alloc(nv, np, err);
+    if (!c)
+        return NULL;
+    int vo = 0, po = 0;
+    for (int pass = 0; pass < 2; pass++) {
+        vo = 0;
+        for (int k = 0; k < n; k++) {
+            const gf_mesh *m = ms[k];
+            if (pass == 0)
+                memcpy(c->vertex + 3 * vo, m->vertex, sizeof(double) * 3 * m->nvertex);
+            for (int p = 0; p < m->npanel; p++) {
+                if ((m->part[p] == GF_PART_LID) != pass)
+                    continue;
+                for (int a = 0; a < 4; a++)
+                    c->panel[4 * po + a] = m->panel[4 * p + a] < 0 ? -1 : m->panel[4 * p + a] + vo;
+                c->part[po++] = m->part[p];
+            }
+            vo += m->nvertex;
+        }
+    }
+    c->symmetry = GF_SYM_NONE;
+    snprintf(c->name, sizeof c->name, "%s", ms[0]->name);
+    if (gf_mesh_update_geometry(c, err)) {
+        gf_mesh_free(&c);
+        return NULL;
+    }
+    return c;
+}
+
+static int nimages(int symmetry) { return symmetry == GF_SYM_XY ? 4 : (symmetry == GF_SYM_X || symmetry == GF_SYM_Y) ? 2 : 1; }
+
+/* Mirror signs (sx, sy) of image g for a symmetry. */
+static void image_signs(int symmetry, int g, int *sx, int *sy)
+{
+    *sx = 1;
+    *sy = 1;
+    if (symmetry == GF_SYM_Y)
+        *sy = g ? -1 : 1;
+    else if (symmetry == GF_SYM_X)
+        *sx = g ? -1 : 1;
+    else if (symmetry == GF_SYM_XY) {
+        *sy = (g & 1) ? -1 : 1;
+        *sx = (g & 2) ? -1 : 1;
+    }
+}
+
+/* The whole body from its stored sector: the images of every symmetry plane concatenated. */
+static gf_mesh *whole_body(const gf_mesh *m, int symmetry, gf_error *err)
+{
+    gf_mesh *imgs[4] = {0}, *whole = NULL;
+    const int n = nimages(symmetry);
+    int ok = 1;
+    for (int g = 0; g < n && ok; g++) {
+        int sx, sy;
+        image_signs(symmetry, g, &sx, &sy);
+        ok = (imgs[g] = mirror(m, sx, sy, err)) != NULL;
+    }
+    if (ok)
+        whole = concat(imgs, n, err);
+    for (int g = 0; g < n; g++)
+        gf_mesh_free(&imgs[g]);
+    return whole;
+}
+
+/* Character of parity p at image g: parity p has sign (p & 1 ? -1 : 1) under the y flip
+ * and (p & 2 ? -1 : 1) under the x flip (for GF_SYM_X the single flip is x, bit 0). */
+static double chi(int symmetry, int p, int g)
+{
+    int sx, sy;
+    image_signs(symmetry, g, &sx, &sy);
+    double c = 1;
+    if (symmetry == GF_SYM_X) {
+        if ((p & 1) && sx < 0)
+            c = -c;
+    } else {
+        if ((p & 1) && sy < 0)
+            c = -c;
+        if ((p & 2) && sx < 0)
+            c = -c;
+    }
+    return c;
+}
+
+/* ---------------------------------------------------------------- checks */
+
+static int count_lid(const gf_mesh *m)
+{
+    int n = 0;
+    for (int p = 0; p < m->npanel; p++)
+        n += m->part[p] == GF_PART_LID;
+    return n;
+}
+
+int gf_bem_check(const gf_mesh *mesh, const gf_bem_options *opt, gf_error *err)
+{
+    if (!mesh || !opt)
+        return GF_ERROR(err, GF_EINVAL, "bem: need a mesh and options");
+    if (!(opt->rho > 0) || !(opt->g > 0))
+        return GF_ERROR(err, GF_EINVAL, "bem: rho and g must be positive (got %g, %g)", opt->rho, opt->g);
+    if (!(opt->depth > 0))
+        return GF_ERROR(err, GF_EINVAL, "bem: water depth must be positive or inf (got %g)", opt->depth);
+    if (opt->nfreq < 0 || (opt->nfreq > 0 && !opt->omega) || opt->nheading < 0 || (opt->nheading > 0 && !opt->heading))
+        return GF_ERROR(err, GF_EINVAL, "bem: frequency or heading list missing");
+    if (opt->nfreq == 0 && !opt->limits)
+        return GF_ERROR(err, GF_EINVAL, "bem: nothing to solve (no frequencies and no limits)");
+    for (int f = 0; f < opt->nfreq; f++) {
+        if (!(opt->omega[f] > 0) || !isfinite(opt->omega[f]))
+            return GF_ERROR(err, GF_EINVAL,
+                            "bem: frequency %d is %g rad/s; frequencies must be finite and > 0 (the limits w = 0 and "
+                            "w = inf are solved separately)",
+                            f + 1, opt->omega[f]);
+        if (f > 0 && !(opt->omega[f] > opt->omega[f - 1]))
+            return GF_ERROR(err, GF_EINVAL, "bem: frequencies must increase (w[%d] = %g after %g)", f + 1, opt->omega[f],
+                            opt->omega[f - 1]);
+    }
+    for (int b = 0; b < opt->nheading; b++)
+        if (!isfinite(opt->heading[b]))
+            return GF_ERROR(err, GF_EINVAL, "bem: heading %d is not finite", b + 1);
+    if (opt->lid < GF_BEM_LID_DEFAULT || opt->lid > GF_BEM_LID_NONE)
+        return GF_ERROR(err, GF_EINVAL, "bem: unknown lid mode %d", opt->lid);
+    if (mesh->npanel <= 0 || !mesh->normal || !mesh->area)
+        return GF_ERROR(err, GF_EINVAL, "bem: mesh '%s' has no panels", mesh->name);
+    double scale = 0, zmin = INFINITY;
+    for (int v = 0; v < mesh->nvertex; v++)
+        for (int k = 0; k < 3; k++)
+            scale = fmax(scale, fabs(mesh->vertex[3 * v + k]));
+    double tol = 1e-6 * fmax(scale, 1e-3);
+    int nwet = 0, bad_lid = -1;
+    for (int p = 0; p < mesh->npanel; p++) {
+        int nv = gf_mesh_panel_nvertex(mesh, p), lid = mesh->part[p] == GF_PART_LID;
+        if (!(mesh->area[p] > 0))
+            return GF_ERROR(err, GF_EINVAL, "bem: mesh '%s' panel %d has zero area (degenerate)", mesh->name, p + 1);
+        for (int a = 0; a < nv; a++) {
+            double z = mesh->vertex[3 * mesh->panel[4 * p + a] + 2];
+            zmin = fmin(zmin, z);
+            if (z > tol)
+                return GF_ERROR(err, GF_EINVAL,
+                                "bem: mesh '%s' panel %d has a vertex above the free surface (z = %g m); the BEM needs "
+                                "the wetted surface only (z <= 0)",
+                                mesh->name, p + 1, z);
+            if (lid && fabs(z) > tol)
+                return GF_ERROR(err, GF_EINVAL, "bem: mesh '%s' lid panel %d is not on z = 0 (vertex z = %g m)",
+                                mesh->name, p + 1, z);
+        }
+        if (lid && mesh->normal[3 * p + 2] < 0.99 && bad_lid < 0)
+            bad_lid = p;
+        nwet += !lid;
+    }
+    if (nwet == 0)
+        return GF_ERROR(err, GF_EINVAL, "bem: mesh '%s' has no wetted panels", mesh->name);
+    if (isfinite(opt->depth) && -zmin > opt->depth - tol)
+        return GF_ERROR(err, GF_EINVAL,
+                        "bem: water depth %g m is shallower than the draft %g m of mesh '%s' (the body must not touch "
+                        "the sea bed)",
+                        opt->depth, -zmin, mesh->name);
+    /* Closure and orientation: int x n_x = int y n_y = int z n_z = V > 0 over the wetted
+     * surface of the whole body closed by the waterplane (exact for flat panels). The
+     * half or quarter stored are mirrored by weighting: the x/y flux terms of a symmetric
+     * body double exactly like the volume. */
+    double vol[3] = {0, 0, 0}, wet = 0;
+    for (int p = 0; p < mesh->npanel; p++) {
+        if (mesh->part[p] == GF_PART_LID)
+            continue;
+        for (int k = 0; k < 3; k++)
+            vol[k] += mesh->centroid[3 * p + k] * mesh->normal[3 * p + k] * mesh->area[p];
+        wet += mesh->area[p];
+    }
+    /* For a stored half (y >= 0), the symmetry plane is open: int y n_y misses nothing
+     * there (y = 0), and likewise x n_x on x = 0, so the three fluxes still agree. */
+    double vref = fmax(fabs(vol[2]), 1e-300);
+    if (vol[2] <= 0 || vol[0] <= 0 || vol[1] <= 0)
+        return GF_ERROR(err, GF_EINVAL,
+                        "bem: mesh '%s' encloses a negative or zero volume (int x n_x, y n_y, z n_z = %g, %g, %g m^3): "
+                        "the normals point into the body (inside-out) or the surface is open",
+                        mesh->name, vol[0], vol[1], vol[2]);
+    double spread = fmax(fabs(vol[0] - vol[2]), fabs(vol[1] - vol[2])) / vref;
+    (void)wet;
+    if (spread > 1e-2) /* allowance for non-planar quads */
+        return GF_ERROR(err, GF_EINVAL,
+                        "bem: mesh '%s' is not closed at the waterline: the divergence-theorem volumes int x n_x, "
+                        "y n_y, z n_z = %g, %g, %g m^3 differ by %.2g%% (expected equal for a closed surface; holes, "
+                        "missing panels or flipped normals)",
+                        mesh->name, vol[0], vol[1], vol[2], 100 * spread);
+    if (bad_lid >= 0 && opt->lid != GF_BEM_LID_NONE && opt->lid != GF_BEM_LID_AUTO)
+        return GF_ERROR(err, GF_EINVAL, "bem: mesh '%s' lid panel %d normal must point up (+z), got n_z = %g",
+                        mesh->name, bad_lid + 1, mesh->normal[3 * bad_lid + 2]);
+    return GF_OK;
+}
+
+/* Horizontal distance of c to the nearest of the nseg waterline segments (x0, y0, x1, y1). */
+static double waterline_distance(const double *seg, int nseg, const double c[2])
+{
+    double d = INFINITY;
+    for (int s = 0; s < nseg; s++) {
+        const double *e = seg + 4 * s;
+        double ex = e[2] - e[0], ey = e[3] - e[1], l2 = ex * ex + ey * ey;
+        double t = l2 > 0 ? ((c[0] - e[0]) * ex + (c[1] - e[1]) * ey) / l2 : 0;
+        t = t < 0 ? 0 : t > 1 ? 1 : t;
+        d = fmin(d, hypot(c[0] - e[0] - t * ex, c[1] - e[1] - t * ey));
+    }
+    return d;
+}
+
+/* ---------------------------------------------------------------- the solve */
+
+typedef struct job {
+    double omega; /* rad/s; 0 and INFINITY for the limits */
+    double K;     /* w^2 / g */
+    int slot;     /* frequency index, or -1 (w = 0), -2 (w = inf) */
+} job;
+
+typedef struct problem {
+    const gf_bem_options *opt;
+    const gf_bem_kernel *kernel;
+    int symmetry, nimg, nw, nl;   /* stored wetted and lid panels */
+    gf_mesh *img[4];              /* images of the stored working mesh (wetted first, then lid) */
+    gf_mesh *full;                /* concatenation: wetted of all images, then lids */
+    int nfull_w;                  /* wetted panels of the whole body */
+    double (*gnormal)[6];         /* [full wetted][6] generalised normals */
+    gf_panel *pan[4];             /* [nimg][nw + nl] prepared panels of each image */
+    gf_panel_brief *brief[4];     /* [nimg][nw + nl] their packed one-point-rule data */
+    double (*fc)[3], (*fn)[3], *fa; /* [full wetted] centroid, normal, area of the prepared panels */
+    int threads_outer, threads_inner;
+    int ncache;                   /* Rankine groups cached (0: none) */
+    double *cache_S[GF_BEM_MAX_RANKINE]; /* [npar][na][na] group t of S, parity-combined (na = nw + nl) */
+    double *cache_D[GF_BEM_MAX_RANKINE]; /* [npar][na][nw] group t of D (body columns only) */
+    int cpu_clock;                /* clock of the CPU timings (process, or thread in frequency-parallel mode) */
+    size_t memory_avail;          /* bytes allowed (options, or MemAvailable at the start; 0: unknown) */
+    gf_bem_result *res;
+    double *amat;                 /* [nslot][36] complex force coefficients re part bookkeeping */
+} problem;
+
+/* Index in the full mesh of stored panel j (wetted j < nw, else lid) in image g. */
+static int full_index(const problem *P, int g, int j)
+{
+    return j < P->nw ? g * P->nw + j : P->nimg * P->nw + g * P->nl + (j - P->nw);
+}
+
+/* Incident potential (unit amplitude) and its gradient at x. */
+static void incident(double omega, double k, double depth, double g, double beta_deg, const double x[3],
+                     double complex *phi, double complex dphi[3])
+{
+    double b = beta_deg * M_PI / 180, cb = cos(b), sb = sin(b);
+    double complex e = cexp(-I * k * (x[0] * cb + x[1] * sb));
+    double vz, dz; /* cosh k(z+h)/cosh kh and its z-derivative, overflow-free */
+    if (isinf(depth) || k * depth > 350) {
+        vz = exp(k * x[2]);
+        dz = k * vz;
+    } else {
+        double h = depth, z = x[2];
+        vz = exp(k * z) * (1 + exp(-2 * k * (z + h))) / (1 + exp(-2 * k * h));
+        dz = k * exp(k * z) * (1 - exp(-2 * k * (z + h))) / (1 + exp(-2 * k * h));
+    }
+    double complex a = I * g / omega * e;
+    *phi = a * vz;
+    dphi[0] = -I * k * cb * a * vz;
+    dphi[1] = -I * k * sb * a * vz;
+    dphi[2] = a * dz;
+}
+
+static double cpu_time(int clock)
+{
+    struct timespec ts;
+    clock_gettime(clock, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* gf_malloc for the big arrays (system matrix, Rankine cache: hundreds of MB at 6000 unknowns),
+ * asking the kernel for transparent huge pages: the first touch of 4 kB pages (one fault per page,
+ * 140 000 for a 5978^2 complex matrix) cost about 1 s of the wave-part assembly of the tug 0.5 m,
+ * and the TLB misses of the row-by-row writes and of the factorisation fall with 2 MB pages.
+ * Advice only (it may be refused: THP off, or no madvise); the memory and the numbers are the same. */
+static void *alloc_big(size_t n, size_t size, gf_error *err)
+{
+    void *p = gf_alloc_huge_pages(n, size);
+    return p ? p : gf_malloc(n, size, err);
+}
+
+/* Record the first error of a parallel loop. */
+static void first_error(int *fail, gf_error *kerr, const gf_error *e, int i, int j, double omega)
+{
+#pragma omp critical(gf_bem_err)
+    {
+        if (!*fail) {
+            *kerr = *e;
+            if (!kerr->code)
+                GF_ERROR(kerr, GF_ENUMERIC,
+                         "bem: panel influence of panel %d at the centroid of panel %d is not finite (w = %g rad/s)",
+                         j + 1, i + 1, omega);
+        }
+        *fail = 1;
+    }
+}
+
+/* The frequency-independent Rankine groups of the kernel for every (row, column, parity), once
+ * per mesh: cache_S[t][p][i][j] = sum_g chi_p(g) S_t(x_i, panel g(j)), likewise D for the body
+ * columns. Rows and columns run over all stored panels (wetted then lid); the limits, which have
+ * no lid, use the leading nw x nw part. */
+static int rankine_cache_build(problem *P, int threads, gf_error *err)
+{
+    int nw = P->nw, na = nw + P->nl, nimg = P->nimg, nt = P->ncache;
+    size_t NA = (size_t)na, NW = (size_t)nw;
+    double depth = P->opt->depth;
+    double(*xc)[3] = gf_malloc(NA, sizeof *xc, err);
+    if (!xc)
+        return err->code;
+    for (int i = 0; i < na; i++)
+        memcpy(xc[i], P->pan[0][i].centroid, sizeof xc[i]);
+    int fail = 0;
+    gf_error kerr = {0};
+    /* By chunks of CHUNK rows, each column's image panels prepared once per chunk (the kernel's
+     * batch call): the cache is written row by row in cache-sized pieces (writing whole columns
+     * at once, one cache line per entry, cost 5x the integrals themselves) */
+    enum { CHUNK = 32 };
+    const int nchunk = (na + CHUNK - 1) / CHUNK;
+#pragma omp parallel num_threads(threads)
+    {
+        double Sv[CHUNK], Dv[CHUNK];
+#pragma omp for schedule(dynamic, 1)
+        for (int ic = 0; ic < nchunk; ic++) {
+            if (fail)
+                continue;
+            int i0 = ic * CHUNK, i1 = i0 + CHUNK < na ? i0 + CHUNK : na, nb = i1 - i0;
+            for (int t = 0; t < nt; t++)
+                for (int j = 0; j < na; j++)
+                    for (int g = 0; g < nimg; g++) {
+                        P->kernel->rankine(P->kernel->user, depth, t, &P->pan[g][j], nb,
+                                           (const double(*)[3])(xc + i0), Sv, Dv);
+                        for (int b = 0; b < nb && !fail; b++)
+                            if (!isfinite(Sv[b]) || !isfinite(Dv[b])) {
+                                gf_error e = {0};
+                                first_error(&fail, &kerr, &e, i0 + b, j, NAN);
+                            }
+                        for (int p = 0; p < nimg; p++) {
+                            double c = chi(P->symmetry, p, g);
+                            for (int b = 0; b < nb; b++) {
+                                size_t i = (size_t)(i0 + b);
+                                double *cs = P->cache_S[t] + ((size_t)p * NA + i) * NA + (size_t)j;
+                                *cs = (g ? *cs : 0.0) + c * Sv[b];
+                                if (j < nw) {
+                                    double *cd = P->cache_D[t] + ((size_t)p * NA + i) * NW + (size_t)j;
+                                    *cd = (g ? *cd : 0.0) + c * Dv[b];
+                                }
+                            }
+                        }
+                    }
+        }
+    }
+    free(xc);
+    if (fail)
+        return GF_ERROR(err, kerr.code ? kerr.code : GF_ENUMERIC, "%s", kerr.message);
+    return GF_OK;
+}
+
+/* acc[r] -= (s0 + i s1) v[r], r < n, complex numbers as (re, im) two-lane vectors (GCC/Clang
+ * vector extension, plain SSE2 lanes): the right-hand-side update of the assembly row,
+ * re lane s0 v_re + (-s1) v_im, im lane s0 v_im + s1 v_re, i.e. the scalar operations
+ * (s0 v_re - s1 v_im, s0 v_im + s1 v_re) in the same order: the same numbers. */
+typedef double bem_v2d __attribute__((vector_size(16), may_alias));
+static inline void rhs_sub(bem_v2d *acc, const bem_v2d *v, double s0, double s1, int n)
+{
+    const bem_v2d S0 = {s0, s0}, S1 = {-s1, s1};
+    for (int r = 0; r < n; r++) {
+        const bem_v2d x = v[r], xs = {x[1], x[0]};
+        acc[r] -= S0 * x + S1 * xs;
+    }
+}
+
+/* The linear solver's options for a system with nrhs right-hand sides: the caller's, with what
+ * the automatic choice weighs (gf_linear_choose): the right-hand sides and, unless the caller
+ * set one, the whole memory budget as the limit of the matrix and the solver's work (the rest
+ * of the plan, e.g. the Rankine cache, is checked against the budget by gf_bem_solve). */
+static gf_linear_options linear_options(const gf_bem_options *opt, int nrhs, size_t avail)
+{
+    gf_linear_options lo = opt->linear;
+    lo.nrhs = nrhs;
+    if (!lo.memory_limit)
+        lo.memory_limit = avail;
+    return lo;
+}
+
+/* Solve one job: assemble, factor, solve, fill the coefficients of its slot. */
+/* Work space of one thread of jobs: the system matrix. */
+typedef struct workspace {
+    double complex *A;
+    size_t capA; /* elements allocated */
+} workspace;
+
+static int solve_job(problem *P, const job *J, workspace *ws, int inner_threads, double *t_asm, double *t_sol, double *c_asm,
+                     double *c_sol, int *iters, double *flops, const char **solver_name, gf_error *err)
+{
+    const gf_bem_options *o = P->opt;
+    int limit = J->slot < 0;
+    int nw = P->nw, na = limit ? nw : nw + P->nl; /* unknowns per block: phi on S_B, mu on S_L */
+    int nimg = P->nimg, npar = nimg;
+    int nh = limit ? 0 : o->nheading, nrhs = 6 + nh;
+    size_t NA = (size_t)na, NW = (size_t)nw;
+    double k = limit ? 0 : gf_wavenumber(J->omega, o->depth, o->g);
+    void *state = NULL;
+    int rc = P->kernel->setup(P->kernel->user, o->depth, J->K, &state, err);
+    if (rc)
+        return rc;
+    int nfw = P->nfull_w;
+    /* the system matrix is kept from one job to the next (no page faults per frequency), and
+     * made at once for the largest job of the run (the frequencies with their lid rows): the
+     * limits go first with fewer unknowns, and growing it afterwards would touch fresh pages
+     * a second time (0.2 - 0.5 s per run on the tug at 0.5 m) */
+    size_t needA = (size_t)npar * NA * NA;
+    if (ws->capA < needA) {
+        size_t na_most = (size_t)P->nw + (o->nfreq > 0 ? (size_t)P->nl : 0); /* unknowns per block of the largest job */
+        size_t most = (size_t)npar * na_most * na_most;
+        most = most > needA ? most : needA;
+        free(ws->A);
+        ws->A = alloc_big(most, sizeof *ws->A, err);
+        ws->capA = ws->A ? most : 0;
+    }
+    double complex *A = ws->A; /* [p][na][na] */
+    double complex *vn = gf_calloc((size_t)npar * NW * (size_t)nrhs, sizeof *vn, err); /* [p][rhs][nw] */
+    double complex *vt = NULL;
+    int *act = NULL, nact[4] = {0, 0, 0, 0}; /* [p][nrhs]: the right-hand sides each parity has (below) */
+    double complex *x = gf_calloc((size_t)npar * NA * (size_t)nrhs, sizeof *x, err);   /* [p][rhs][na] */
+    double complex *vfull = gf_malloc((size_t)nfw * (size_t)nrhs, sizeof *vfull, err); /* [rhs][full wetted] v_n */
+    double complex *phif = gf_malloc((size_t)nfw * (size_t)nrhs, sizeof *phif, err);  /* [rhs][full wetted] phi */
+    double complex *phiI = nh ? gf_malloc((size_t)nfw * (size_t)nh, sizeof *phiI, err) : NULL;
+    gf_linear_solver *ls = NULL;
+    if (!A || !vn || !x || !vfull || !phif || (nh && !phiI)) {
+        rc = err->code;
+        goto out;
+    }
+    /* Normal velocities on the whole wetted body: radiation n_j, diffraction -dphi_I/dn */
+    const gf_mesh *F = P->full;
+    for (int q = 0; q < nfw; q++) {
+        const double *n = P->fn[q];
+        for (int m = 0; m < 6; m++)
+            vfull[(size_t)m * nfw + q] = P->gnormal[q][m];
+        for (int b = 0; b < nh; b++) {
+            double complex ph, dph[3];
+            incident(J->omega, k, o->depth, o->g, o->heading[b], P->fc[q], &ph, dph);
+            vfull[(size_t)(6 + b) * nfw + q] = -(n[0] * dph[0] + n[1] * dph[1] + n[2] * dph[2]);
+            phiI[(size_t)b * nfw + q] = ph;
+        }
+    }
+    /* project on the parities: v_p(j) = 1/nimg sum_g chi_p(g) v(g(j)) */
+    for (int p = 0; p < npar; p++)
+        for (int r = 0; r < nrhs; r++)
+            for (int j = 0; j < nw; j++) {
+                double complex acc = 0;
+                for (int g = 0; g < nimg; g++)
+                    acc += chi(P->symmetry, p, g) * vfull[(size_t)r * nfw + (size_t)full_index(P, g, j)];
+                vn[((size_t)p * nrhs + r) * NW + j] = acc / nimg;
+            }
+    /* The right-hand sides a parity has: with a symmetry plane, half the radiation modes vanish
+     * identically in each parity (e.g. sway, roll and yaw in the y-symmetric one: their normal
+     * velocities are odd, so the projection above is exactly zero), and the row loop below skips
+     * them (their solutions stay zero). act[p][0 .. nact[p] - 1]: the modes and headings kept. */
+    act = gf_malloc((size_t)npar * (size_t)nrhs, sizeof *act, err);
+    /* the kept ones contiguous per column, [p][nw][nrhs] with the first nact[p] used (the row loop's order) */
+    vt = act ? gf_malloc((size_t)npar * NW * (size_t)nrhs, sizeof *vt, err) : NULL;
+    if (!vt) {
+        rc = err->code;
+        goto out;
+    }
+    for (int p = 0; p < npar; p++)
+        for (int r = 0; r < nrhs; r++) {
+            const double complex *v = vn + ((size_t)p * nrhs + r) * NW;
+            int nonzero = 0;
+            for (int j = 0; j < nw && !nonzero; j++)
+                nonzero = v[j] != 0;
+            if (nonzero)
+                act[(size_t)p * nrhs + nact[p]++] = r;
+        }
+    for (int p = 0; p < npar; p++)
+        for (int q = 0; q < nact[p]; q++)
+            for (int j = 0; j < nw; j++)
+                vt[((size_t)p * NW + j) * nrhs + q] = vn[((size_t)p * nrhs + act[(size_t)p * nrhs + q]) * NW + j];
+    double t0 = gf_wall_time(), c0 = cpu_time(P->cpu_clock);
+    int fail = 0;
+    gf_error kerr = {0};
+    /* Coefficients of the cached Rankine groups at this frequency (the wave part is added below) */
+    int nt = P->ncache;
+    double coef[GF_BEM_MAX_RANKINE] = {0};
+    for (int t = 0; t < nt && !rc; t++)
+        rc = P->kernel->rankine_coef(state, t, &coef[t], err);
+    if (rc)
+        goto out;
+    size_t NAC = (size_t)(P->nw + P->nl); /* row stride of the cache */
+    const size_t NP = NAC;                /* stored panels per image */
+    double chit[4][4]; /* chi_p(g) */
+    for (int p = 0; p < npar; p++)
+        for (int g = 0; g < nimg; g++)
+            chit[p][g] = chi(P->symmetry, p, g);
+    /* the wave part a whole row at a time where the kernel can (fast path of the one-point rule);
+     * without the Rankine cache, the Rankine groups per entry through the kernel's rankine() */
+    int by_row = P->kernel->wave_row && P->kernel->wave && P->kernel->rankine && P->kernel->rankine_coef &&
+                 P->kernel->rankine_count;
+    int nrk = 0;
+    double rcoef[GF_BEM_MAX_RANKINE] = {0};
+    if (by_row && nt == 0) {
+        nrk = P->kernel->rankine_count(P->kernel->user, o->depth);
+        nrk = nrk < 0 ? 0 : nrk > GF_BEM_MAX_RANKINE ? GF_BEM_MAX_RANKINE : nrk;
+        for (int t = 0; t < nrk && !rc; t++)
+            rc = P->kernel->rankine_coef(state, t, &rcoef[t], err);
+        if (rc)
+            goto out;
+    }
+    /* what the rows share at this frequency (the row tables' mapped depths of the panels) */
+    if (by_row && P->kernel->wave_row_prepare)
+        rc = P->kernel->wave_row_prepare(state, P->pan[0], P->brief[0], nimg * (int)NP, err);
+    if (rc)
+        goto out;
+    /* Assembly, parallel over rows (collocation points of the stored panels), dynamic: rows near
+     * the free surface cost more (the log singularity of the wave part) */
+    /* Without the cache the Rankine groups are integrated here, for a chunk of RCHUNK rows at a
+     * time column by column (each image panel reflected once per chunk, not once per entry) */
+    enum { RCHUNK = 32 };
+    const int chunk = nrk ? RCHUNK : 4;
+    const int nchunk = (na + chunk - 1) / chunk;
+#pragma omp parallel num_threads(inner_threads)
+    {
+        double complex *Sw = by_row ? malloc(sizeof(double complex) * 2 * (size_t)nimg * NP) : NULL;
+        double complex *Dw = Sw ? Sw + (size_t)nimg * NP : NULL;
+        /* [t][g][row in chunk][j] S then D of the Rankine groups */
+        size_t nrb = (size_t)nrk * (size_t)nimg * (size_t)chunk * NA;
+        double *Rb = nrk ? malloc(sizeof(double) * 2 * nrb) : NULL, *RbD = Rb ? Rb + nrb : NULL;
+        double *rs = nrk ? malloc(sizeof(double) * 2 * (size_t)chunk) : NULL, *rd = rs ? rs + chunk : NULL;
+        if ((by_row && !Sw) || (nrk && (!Rb || !rs))) {
+            gf_error e = {0};
+            GF_ERROR(&e, GF_ENOMEM, "bem: out of memory for the assembly work space");
+            first_error(&fail, &kerr, &e, 0, 0, J->omega);
+        }
+#pragma omp for schedule(dynamic, 1)
+        for (int ic = 0; ic < nchunk; ic++) {
+          if (fail)
+              continue;
+          int i0 = ic * chunk, i1 = i0 + chunk < na ? i0 + chunk : na;
+          if (nrk) {
+              double xs[RCHUNK][3];
+              for (int i = i0; i < i1; i++)
+                  memcpy(xs[i - i0], P->pan[0][i].centroid, sizeof xs[0]);
+              for (int t = 0; t < nrk; t++)
+                  for (int g = 0; g < nimg; g++)
+                      for (int j = 0; j < na; j++) {
+                          P->kernel->rankine(P->kernel->user, o->depth, t, &P->pan[g][j], i1 - i0,
+                                             (const double(*)[3])xs, rs, rd);
+                          for (int b = 0; b < i1 - i0; b++) {
+                              size_t q = (((size_t)t * nimg + g) * chunk + b) * NA + j;
+                              Rb[q] = rs[b];
+                              RbD[q] = rd[b];
+                          }
+                      }
+          }
+          for (int i = i0; i < i1; i++) {
+            if (fail)
+                continue;
+            const double *xi = P->pan[0][i].centroid; /* in the panel's (mean) plane */
+            int body_row = i < nw;
+            if (by_row) {
+                /* every image's panels in one call (stride NP, all stored panels; the limits, which
+                 * have no lid, ignore the lid columns): the row's decisions and its wave-part table
+                 * are then those of the whole body, so that a symmetric mesh gives the numbers of
+                 * the full one (and the table serves all images) */
+                gf_error e = {0};
+                if (P->kernel->wave_row(state, P->pan[0], P->brief[0], nimg * (int)NP, xi, Sw, Dw, &e)) {
+                    first_error(&fail, &kerr, &e, i, 0, J->omega);
+                    continue;
+                }
+            }
+            if (by_row) {
+                /* The same sums as the general loop below, per parity over contiguous columns in
+                 * real arithmetic (re, im apart): S and D of the row combined from the images and
+                 * the Rankine groups (cached or just integrated), written to A, and the
+                 * right-hand sides -sum_j S(i, j) v_n(j) summed in column order. */
+                const double *sw = (const double *)Sw, *dw = (const double *)Dw;
+                int bad = 0;
+                for (int p = 0; p < npar && !bad; p++) {
+                    bem_v2d accs[4 * GF_BEM_MAX_RHS_ROW]; /* (re, im) of each right-hand side */
+                    bem_v2d *acc = nrhs <= 4 * GF_BEM_MAX_RHS_ROW ? accs : malloc(sizeof(bem_v2d) * (size_t)nrhs);
+                    if (!acc) {
+                        gf_error e = {0};
+                        GF_ERROR(&e, GF_ENOMEM, "bem: out of memory for the right-hand sides of row %d", i + 1);
+                        first_error(&fail, &kerr, &e, i, 0, J->omega);
+                        bad = 1;
+                        break;
+                    }
+                    for (int q = 0; q < nact[p]; q++)
+                        acc[q] = (bem_v2d){0.0, 0.0};
+                    double complex *Arow = A + (size_t)p * NA * NA + (size_t)i * NA;
+                    double *arow = (double *)Arow;
+                    const double *cs[GF_BEM_MAX_RANKINE], *cd[GF_BEM_MAX_RANKINE];
+                    for (int t = 0; t < nt; t++) {
+                        cs[t] = P->cache_S[t] + ((size_t)p * NAC + (size_t)i) * NAC;
+                        cd[t] = P->cache_D[t] + ((size_t)p * NAC + (size_t)i) * (size_t)P->nw;
+                    }
+                    const double *vr = (const double *)(vt + (size_t)p * nrhs * NW);
+                    double check = 0.0;
+                    for (int j = 0; j < na; j++) {
+                        double sr = 0, si = 0, dr = 0, di = 0;
+                        for (int g = 0; g < nimg; g++) {
+                            double c = chit[p][g];
+                            size_t q = 2 * ((size_t)g * NP + (size_t)j);
+                            double rsr = sw[q], rsi = sw[q + 1], rdr = dw[q], rdi = dw[q + 1];
+                            for (int t = 0; t < nrk; t++) {
+                                size_t qr = (((size_t)t * nimg + g) * chunk + (size_t)(i - i0)) * NA + (size_t)j;
+                                rsr += rcoef[t] * Rb[qr];
+                                rdr += rcoef[t] * RbD[qr];
+                            }
+                            sr += c * rsr;
+                            si += c * rsi;
+                            dr += c * rdr;
+                            di += c * rdi;
+                        }
+                        for (int t = 0; t < nt; t++) {
+                            sr += coef[t] * cs[t][j];
+                            if (j < nw)
+                                dr += coef[t] * cd[t][j];
+                        }
+                        check += sr + si + dr + di;
+                        if (j < nw) {
+                            arow[2 * j] = (body_row && i == j ? 2 * M_PI : 0.0) - dr;
+                            arow[2 * j + 1] = -di;
+                            /* rhs_r -= s v_r(j) */
+                            const bem_v2d *vj = (const bem_v2d *)(vr + 2 * (size_t)j * nrhs);
+                            rhs_sub(acc, vj, sr, si, nact[p]);
+                        } else {
+                            arow[2 * j] = sr; /* lid column: auxiliary source mu */
+                            arow[2 * j + 1] = si;
+                        }
+                    }
+                    for (int q = 0; q < nact[p]; q++)
+                        x[((size_t)p * nrhs + act[(size_t)p * nrhs + q]) * NA + (size_t)i] = acc[q][0] + I * acc[q][1];
+                    if (acc != accs)
+                        free(acc);
+                    if (!isfinite(check)) {
+                        /* find the entry for the message */
+                        int jb = 0;
+                        for (int j = 0; j < na; j++) {
+                            double complex v = Arow[j];
+                            if (!isfinite(creal(v)) || !isfinite(cimag(v))) {
+                                jb = j;
+                                break;
+                            }
+                        }
+                        gf_error e = {0};
+                        first_error(&fail, &kerr, &e, i, jb, J->omega);
+                        bad = 1;
+                    }
+                }
+                continue;
+            }
+            /* the right-hand sides of this row, -sum_j S(i, j) v_n(j) over the body columns, are
+             * summed here (in column order, so independent of the threads) instead of storing the
+             * body columns of S for a product afterwards: half the memory of the assembly */
+            double complex rhs[4 * nrhs];
+            for (int k = 0; k < npar * nrhs; k++)
+                rhs[k] = 0;
+            for (int j = 0; j < na; j++) {
+                double complex d[4] = {0, 0, 0, 0}, s[4] = {0, 0, 0, 0};
+                for (int g = 0; g < nimg; g++) {
+                    double complex Sv = 0, Dv = 0;
+                    gf_error e = {0};
+                    int r = GF_OK;
+                    /* (kernels without a row pass: one call per entry) */
+                    r = nt ? P->kernel->wave(state, &P->pan[g][j], xi, &Sv, &Dv, &e)
+                           : P->kernel->influence(state, &P->pan[g][j], xi, g == 0 && i == j, &Sv, &Dv, &e);
+                    if (r != GF_OK || !isfinite(creal(Sv)) || !isfinite(cimag(Sv)) || !isfinite(creal(Dv)) ||
+                        !isfinite(cimag(Dv))) {
+                        first_error(&fail, &kerr, &e, i, j, J->omega);
+                        break;
+                    }
+                    for (int p = 0; p < npar; p++) {
+                        double c = chit[p][g];
+                        d[p] += c * Dv;
+                        s[p] += c * Sv;
+                    }
+                }
+                for (int p = 0; p < npar; p++) {
+                    size_t qs = ((size_t)p * NAC + (size_t)i) * NAC + (size_t)j;
+                    size_t qd = ((size_t)p * NAC + (size_t)i) * (size_t)P->nw + (size_t)j;
+                    for (int t = 0; t < nt; t++) {
+                        s[p] += coef[t] * P->cache_S[t][qs];
+                        if (j < nw)
+                            d[p] += coef[t] * P->cache_D[t][qd];
+                    }
+                    size_t q = (size_t)p * NA * NA + (size_t)i * NA + (size_t)j;
+                    if (j < nw) {
+                        A[q] = (body_row && i == j ? 2 * M_PI : 0.0) - d[p];
+                        const double complex *v = vn + (size_t)p * nrhs * NW + (size_t)j;
+                        for (int r = 0; r < nrhs; r++)
+                            rhs[p * nrhs + r] -= s[p] * v[(size_t)r * NW];
+                    } else {
+                        A[q] = s[p]; /* lid column: auxiliary source mu */
+                    }
+                }
+            }
+            for (int p = 0; p < npar; p++)
+                for (int r = 0; r < nrhs; r++)
+                    x[((size_t)p * nrhs + r) * NA + (size_t)i] = rhs[p * nrhs + r];
+          }
+        }
+        free(Sw);
+        free(Rb);
+        free(rs);
+    }
+    if (fail) {
+        rc = GF_ERROR(err, kerr.code ? kerr.code : GF_ENUMERIC, "%s", kerr.message);
+        goto out;
+    }
+    *t_asm += gf_wall_time() - t0;
+    *c_asm += cpu_time(P->cpu_clock) - c0;
+    t0 = gf_wall_time();
+    c0 = cpu_time(P->cpu_clock);
+    gf_linear_options lo = linear_options(o, nrhs, P->memory_avail);
+    lo.threads = inner_threads;
+    ls = gf_linear_solver_alloc(na, &lo, err);
+    if (!ls) {
+        rc = err->code;
+        goto out;
+    }
+    *solver_name = gf_linear_solver_name(ls);
+    for (int p = 0; p < npar; p++) {
+        if ((rc = gf_linear_solver_factor(ls, A + (size_t)p * NA * NA, NULL, NULL, err)))
+            goto out;
+        if ((rc = gf_linear_solver_solve(ls, x + (size_t)p * nrhs * NA, nrhs, err)))
+            goto out;
+        gf_linear_stats st = gf_linear_solver_stats(ls);
+        *flops += st.factor_flops;
+        if (st.iterations > *iters)
+            *iters = st.iterations;
+    }
+    *t_sol += gf_wall_time() - t0;
+    *c_sol += cpu_time(P->cpu_clock) - c0;
+    /* Recombine on the whole body and integrate the pressures */
+    {
+        gf_bem_result *R = P->res;
+        gf_hydro *h = R->hydro;
+        int f = J->slot;
+        for (int r = 0; r < nrhs; r++)
+            for (int g = 0; g < nimg; g++)
+                for (int j = 0; j < nw; j++) {
+                    double complex acc = 0;
+                    for (int p = 0; p < npar; p++)
+                        acc += chi(P->symmetry, p, g) * x[((size_t)p * nrhs + r) * NA + j];
+                    phif[(size_t)r * nfw + (size_t)full_index(P, g, j)] = acc;
+                }
+        double *coef = limit ? (f == -1 ? h->added_mass_zero : h->added_mass_inf) : NULL;
+        for (int i = 0; i < 6; i++)
+            for (int jm = 0; jm < 6; jm++) {
+                double complex acc = 0;
+                for (int q = 0; q < nfw; q++)
+                    acc += phif[(size_t)jm * nfw + q] * P->gnormal[q][i] * P->fa[q];
+                if (limit) {
+                    coef[i * 6 + jm] = -o->rho * creal(acc);
+                } else {
+                    h->added_mass[gf_hydro_ij(f, i, jm)] = -o->rho * creal(acc);
+                    h->damping[gf_hydro_ij(f, i, jm)] = J->omega * o->rho * cimag(acc);
+                }
+            }
+        double complex iwr = I * J->omega * o->rho;
+        for (int b = 0; b < nh; b++)
+            for (int i = 0; i < 6; i++) {
+                double complex fk = 0, sc = 0, hk = 0;
+                for (int q = 0; q < nfw; q++) {
+                    double w = P->gnormal[q][i] * P->fa[q];
+                    double complex pI = phiI[(size_t)b * nfw + q];
+                    fk += pI * w;
+                    sc += phif[(size_t)(6 + b) * nfw + q] * w;
+                    /* Haskind: phi_I n_i - phi_i dphi_I/dn, and dphi_I/dn = -v_n of the diffraction problem */
+                    hk += pI * w + phif[(size_t)i * nfw + q] * vfull[(size_t)(6 + b) * nfw + q] * P->fa[q];
+                }
+                h->froude_krylov[gf_hydro_fhm(h, f, b, i)] = iwr * fk;
+                h->scattering[gf_hydro_fhm(h, f, b, i)] = iwr * sc;
+                h->excitation[gf_hydro_fhm(h, f, b, i)] = iwr * (fk + sc);
+                R->haskind[gf_hydro_fhm(h, f, b, i)] = iwr * hk;
+            }
+        if (o->keep_solution && !limit) {
+            int nfull = F->npanel;
+            for (int r = 0; r < nrhs; r++) {
+                double complex *pot = r < 6 ? R->radiation_potential + ((size_t)f * 6 + r) * nfull
+                                            : R->diffraction_potential + ((size_t)f * nh + (r - 6)) * nfull;
+                for (int q = 0; q < nfw; q++)
+                    pot[q] = phif[(size_t)r * nfw + q];
+                for (int g = 0; g < nimg; g++)
+                    for (int j = nw; j < na; j++) {
+                        double complex acc = 0;
+                        for (int p = 0; p < npar; p++)
+                            acc += chi(P->symmetry, p, g) * x[((size_t)p * nrhs + r) * NA + j];
+                        pot[full_index(P, g, j)] = acc;
+                    }
+            }
+        }
+    }
+out:
+    gf_linear_solver_free(&ls);
+    P->kernel->release(P->kernel->user, state);
+    free(vn);
+    free(vt);
+    free(act);
+    free(x);
+    free(vfull);
+    free(phif);
+    free(phiI);
+    return rc;
+}
+
+/* Bytes allowed: the options' limit, else MemAvailable now (0: unknown). */
+static size_t memory_budget(const gf_bem_options *opt)
+{
+    return opt->memory_limit ? opt->memory_limit : gf_memory_available();
+}
+
+static size_t memory_plan(const gf_mesh *mesh, const gf_bem_options *opt, int nlid_stored, size_t avail)
+{
+    int nw = 0;
+    for (int p = 0; p < mesh->npanel; p++)
+        nw += mesh->part[p] != GF_PART_LID;
+    int nimg = nimages(mesh->symmetry);
+    size_t na = (size_t)nw + (size_t)nlid_stored, nrhs = 6 + (size_t)opt->nheading;
+    size_t per = (size_t)nimg * na * na * 16 + 2 * (size_t)nimg * na * nrhs * 16 +
+                 3 * (size_t)nimg * (size_t)nw * nrhs * 16;
+    gf_linear_options lo = linear_options(opt, (int)nrhs, avail);
+    per += gf_linear_memory((int)na, (int)nrhs, gf_linear_choose((int)na, &lo), &lo);
+    /* the row tables' shared data (gf_panel_row_plan, finite depth only) at the largest
+     * wavenumber of the run, which has the most t-axis levels */
+    if (isfinite(opt->depth)) {
+        double zmax = 0.0, kmax = 0.0;
+        for (int v = 0; v < mesh->nvertex; v++) /* (the deepest vertex bounds the deepest centroid) */
+            zmax = -mesh->vertex[3 * v + 2] > zmax ? -mesh->vertex[3 * v + 2] : zmax;
+        for (int f = 0; f < opt->nfreq; f++) {
+            double k = gf_wavenumber(opt->omega[f], opt->depth, opt->g);
+            kmax = k > kmax ? k : kmax;
+        }
+        per += gf_panel_row_plan_bytes(kmax, zmax, nimg * (int)na);
+    }
+    size_t nfull = (size_t)nimg * na, nf = (size_t)opt->nfreq;
+    size_t keep = opt->keep_solution ? 2 * nf * nrhs * nfull * 16 : 0;
+    return per + keep + nf * (nrhs * 6 * 16 + 2 * 36 * 8);
+}
+
+size_t gf_bem_memory_plan(const gf_mesh *mesh, const gf_bem_options *opt, int nlid_stored)
+{
+    return memory_plan(mesh, opt, nlid_stored, memory_budget(opt));
+}
+
+int gf_bem_solve(const gf_mesh *mesh, const gf_bem_options *opt, gf_bem_result **out, gf_error *err)
+{
+    gf_error local = {0};
+    if (!err)
+        err = &local;
+    if (!out)
+        return GF_ERROR(err, GF_EINVAL, "bem: no output pointer");
+    *out = NULL;
+    int rc = gf_bem_check(mesh, opt, err);
+    if (rc)
+        return rc;
+    double t_start = gf_wall_time();
+    problem P = {.opt = opt, .symmetry = mesh->symmetry, .nimg = nimages(mesh->symmetry)};
+    P.kernel = opt->kernel ? opt->kernel : gf_bem_default_kernel();
+    if (!P.kernel)
+        return GF_ERROR(err, GF_EUNSUPPORTED,
+                        "bem: no panel-influence kernel in this build (solver/green.h and solver/panel_integrals.h "
+                        "missing)");
+    gf_mesh *work = NULL, *wet = NULL, *fullwet = NULL, *gen = NULL;
+    gf_bem_result *R = NULL;
+    /* The working stored mesh: wetted panels, then the lid panels (mesh's, generated or none). */
+    int nlid_mesh = count_lid(mesh);
+    int use_mesh_lid = (opt->lid == GF_BEM_LID_DEFAULT && nlid_mesh > 0) || opt->lid == GF_BEM_LID_MESH;
+    if (opt->lid == GF_BEM_LID_MESH && nlid_mesh == 0)
+        return GF_ERROR(err, GF_EINVAL, "bem: --lid mesh asked for but mesh '%s' has no lid panels", mesh->name);
+    int generate = (opt->lid == GF_BEM_LID_DEFAULT && nlid_mesh == 0) || opt->lid == GF_BEM_LID_AUTO;
+    {
+        /* copy with the chosen panels only, lids last */
+        gf_mesh *m1 = gf_mesh_copy(mesh, err);
+        if (!m1)
+            return err->code;
+        int np = 0;
+        for (int pass = 0; pass < 2; pass++)
+            for (int p = 0; p < mesh->npanel; p++) {
+                int lid = mesh->part[p] == GF_PART_LID;
+                if (lid != pass || (lid && !use_mesh_lid))
+                    continue;
+                memcpy(m1->panel + 4 * np, mesh->panel + 4 * p, sizeof(int) * 4);
+                m1->part[np++] = mesh->part[p];
+            }
+        m1->npanel = np;
+        if ((rc = gf_mesh_update_geometry(m1, err))) {
+            gf_mesh_free(&m1);
+            return rc;
+        }
+        work = m1;
+    }
+    if (generate) {
+        /* whole-body wetted surface, lid generated on it, the stored sector kept */
+        fullwet = whole_body(work, P.symmetry, err);
+        if (!fullwet) {
+            rc = err->code;
+            goto fail;
+        }
+        if ((rc = gf_bem_lid_generate(fullwet, opt->lid_size, &gen, err)))
+            goto fail;
+        /* append the generated lid panels in the stored sector (centroid x > 0 / y > 0) */
+        int nadd = 0;
+        int nwetgen = gen->npanel - count_lid(gen);
+        gf_mesh *m2 = gf_mesh_alloc(work->nvertex + gen->nvertex, work->npanel + count_lid(gen), err);
+        if (!m2) {
+            rc = err->code;
+            goto fail;
+        }
+        memcpy(m2->vertex, work->vertex, sizeof(double) * 3 * work->nvertex);
+        memcpy(m2->vertex + 3 * work->nvertex, gen->vertex, sizeof(double) * 3 * gen->nvertex);
+        memcpy(m2->panel, work->panel, sizeof(int) * 4 * work->npanel);
+        memcpy(m2->part, work->part, sizeof(int) * work->npanel);
+        for (int p = nwetgen; p < gen->npanel; p++) {
+            const double *c = gen->centroid + 3 * p;
+            int keep = 1;
+            if (P.symmetry == GF_SYM_Y || P.symmetry == GF_SYM_XY)
+                keep &= c[1] > 0;
+            if (P.symmetry == GF_SYM_X || P.symmetry == GF_SYM_XY)
+                keep &= c[0] > 0;
+            if (!keep)
+                continue;
+            int q = work->npanel + nadd++;
+            for (int a = 0; a < 4; a++)
+                m2->panel[4 * q + a] = gen->panel[4 * p + a] < 0 ? -1 : gen->panel[4 * p + a] + work->nvertex;
+            m2->part[q] = GF_PART_LID;
+        }
+        m2->npanel = work->npanel + nadd;
+        m2->symmetry = work->symmetry;
+        snprintf(m2->name, sizeof m2->name, "%s", work->name);
+        gf_mesh_free(&work);
+        work = m2;
+        if ((rc = gf_mesh_update_geometry(work, err)))
+            goto fail;
+    }
+    double gap_used = 0;
+    int ndropped = 0;
+    if (count_lid(work) > 0 && opt->lid_gap >= 0) {
+        /* the waterline of the whole body */
+        gf_mesh *whole = whole_body(work, P.symmetry, err);
+        double *seg = NULL;
+        int nseg = 0;
+        if (!whole || (rc = gf_bem_waterline(whole, &seg, &nseg, err))) {
+            gf_mesh_free(&whole);
+            rc = rc ? rc : err->code;
+            goto fail;
+        }
+        gf_mesh_free(&whole);
+        double mean = 0;
+        for (int s = 0; s < nseg; s++)
+            mean += hypot(seg[4 * s + 2] - seg[4 * s], seg[4 * s + 3] - seg[4 * s + 1]);
+        mean = nseg ? mean / nseg : 0;
+        /* Default gap: 2.5 waterline edges, but never more than half the largest distance of a
+         * lid centroid to the waterline (about the waterplane's half-breadth), so that the inner
+         * half of the lid is always kept: on a coarse mesh of a slender waterplane the edge rule
+         * alone drops nearly everything (the tug at 2 m panels: mean waterline edge about 2 m,
+         * half-breadth 4.55 m, 4 of its 122 lid panels kept, and its irregular frequency near
+         * 2 rad/s stayed). The kept middle pushes the remaining sloshing modes of the ring
+         * above sqrt(g pi / gap). */
+        double dmax = 0;
+        for (int p = 0; p < work->npanel; p++)
+            if (work->part[p] == GF_PART_LID) {
+                const double *c = work->centroid + 3 * p;
+                double d = waterline_distance(seg, nseg, c);
+                if (isfinite(d))
+                    dmax = fmax(dmax, d);
+            }
+        gap_used = opt->lid_gap > 0 ? opt->lid_gap : fmin(2.5 * mean, 0.5 * dmax);
+        int q = 0;
+        for (int p = 0; p < work->npanel; p++) {
+            if (work->part[p] == GF_PART_LID) {
+                const double *c = work->centroid + 3 * p;
+                double d = waterline_distance(seg, nseg, c);
+                if (d < gap_used) {
+                    ndropped++;
+                    continue;
+                }
+            }
+            memcpy(work->panel + 4 * q, work->panel + 4 * p, sizeof(int) * 4);
+            work->part[q++] = work->part[p];
+        }
+        work->npanel = q;
+        free(seg);
+        if ((rc = gf_mesh_update_geometry(work, err)))
+            goto fail;
+    }
+    P.nl = count_lid(work);
+    P.nw = work->npanel - P.nl;
+    /* Memory plan before the big allocations */
+    int threads = opt->threads > 0 ? opt->threads : omp_get_max_threads();
+    if (threads > 64) /* the work spaces of the frequency-parallel mode */
+        threads = 64;
+    /* (gf_bem_memory_plan counts the wetted panels of work and adds the stored lid panels it is
+     * told of: P.nl, those kept after the gap; passing 0 here left the lid out of the plan, e.g.
+     * 6.8 instead of 13.3 GiB for the half box of bench_bem_tug part 4) */
+    size_t avail = memory_budget(opt);
+    P.memory_avail = avail;
+    size_t need = memory_plan(work, opt, P.nl, avail);
+    int na = P.nw + P.nl;
+    /* the solver of the frequencies (the limits, radiation only on the wetted panels, may choose
+     * otherwise by the same rule) */
+    gf_linear_options lmain = linear_options(opt, 6 + opt->nheading, avail);
+    int nslot = opt->nfreq;
+    /* Small problems: frequencies in parallel, one thread each (no BLAS threads) */
+    int freq_par = threads > 1 && na <= 1500 && nslot >= 2 * threads;
+    size_t per_job = need - (opt->keep_solution ? 2 * (size_t)opt->nfreq * (6 + (size_t)opt->nheading) *
+                                                      (size_t)P.nimg * (size_t)na * 16
+                                                : 0);
+    size_t planned = freq_par ? need + (size_t)(threads - 1) * per_job : need;
+    /* The frequency-independent Rankine integrals, kept when they fit next to the rest */
+    int ncache = 0;
+    size_t cache_bytes = 0;
+    if (opt->rankine_cache >= 0 && P.kernel->rankine_count && P.kernel->rankine && P.kernel->rankine_coef &&
+        P.kernel->wave) {
+        ncache = P.kernel->rankine_count(P.kernel->user, opt->depth);
+        ncache = ncache < 0 ? 0 : ncache > GF_BEM_MAX_RANKINE ? GF_BEM_MAX_RANKINE : ncache;
+        cache_bytes = (size_t)ncache * (size_t)P.nimg * (size_t)na * ((size_t)na + (size_t)P.nw) * sizeof(double);
+        if (avail && planned + cache_bytes > avail)
+            ncache = 0, cache_bytes = 0;
+    }
+    if (avail && planned > avail) {
+        if (freq_par && need <= avail) {
+            freq_par = 0;
+            planned = need;
+        } else {
+            rc = GF_ERROR(err, GF_ENOMEM,
+                          "bem: the problem needs %.2f GiB (%d unknowns per block x %d block%s, %s) but only %.2f GiB "
+                          "is available; use a coarser mesh (--size), symmetry, or --solver gmres",
+                          planned / 1073741824.0, na, P.nimg, P.nimg > 1 ? "s" : "",
+                          gf_linear_method_name(gf_linear_choose(na, &lmain)), avail / 1073741824.0);
+            goto fail;
+        }
+    }
+    /* Images of the working mesh and the whole body */
+    for (int g = 0; g < P.nimg; g++) {
+        int sx, sy;
+        image_signs(P.symmetry, g, &sx, &sy);
+        if (!(P.img[g] = mirror(work, sx, sy, err))) {
+            rc = err->code;
+            goto fail;
+        }
+    }
+    if (!(P.full = concat(P.img, P.nimg, err))) {
+        rc = err->code;
+        goto fail;
+    }
+    P.nfull_w = P.nimg * P.nw;
+    P.gnormal = gf_malloc((size_t)P.nfull_w, sizeof *P.gnormal, err);
+    R = gf_calloc(1, sizeof *R, err);
+    if (!P.gnormal || !R) {
+        rc = err->code;
+        goto fail;
+    }
+    P.res = R;
+    P.fc = gf_malloc((size_t)P.nfull_w, sizeof *P.fc, err);
+    P.fn = gf_malloc((size_t)P.nfull_w, sizeof *P.fn, err);
+    P.fa = gf_malloc((size_t)P.nfull_w, sizeof *P.fa, err);
+    if (!P.fc || !P.fn || !P.fa) {
+        rc = err->code;
+        goto fail;
+    }
+    /* the images' panels one after another in one block (the row pass takes them in one call) */
+    if (!(P.pan[0] = gf_malloc((size_t)P.nimg * (size_t)work->npanel, sizeof(gf_panel), err)) ||
+        !(P.brief[0] = gf_malloc((size_t)P.nimg * (size_t)work->npanel, sizeof(gf_panel_brief), err))) {
+        rc = err->code;
+        goto fail;
+    }
+    for (int g = 1; g < P.nimg; g++) {
+        P.pan[g] = P.pan[0] + (size_t)g * (size_t)work->npanel;
+        P.brief[g] = P.brief[0] + (size_t)g * (size_t)work->npanel;
+    }
+    for (int g = 0; g < P.nimg; g++) {
+        for (int j = 0; j < work->npanel; j++)
+            if ((rc = gf_panel_from_mesh(&P.pan[g][j], P.img[g], j, err))) {
+                gf_error_prefix(err, "bem: mesh '%s' panel %d", mesh->name, j + 1);
+                goto fail;
+            }
+        for (int j = 0; j < work->npanel; j++)
+            gf_panel_brief_init(&P.pan[g][j], &P.brief[g][j]);
+        for (int j = 0; j < P.nw; j++) {
+            int q = full_index(&P, g, j);
+            memcpy(P.fc[q], P.pan[g][j].centroid, sizeof P.fc[q]);
+            memcpy(P.fn[q], P.pan[g][j].normal, sizeof P.fn[q]);
+            P.fa[q] = P.pan[g][j].area;
+        }
+    }
+    for (int q = 0; q < P.nfull_w; q++) {
+        const double *n = P.fn[q], *c = P.fc[q];
+        double r[3] = {c[0] - opt->ref[0], c[1] - opt->ref[1], c[2] - opt->ref[2]};
+        P.gnormal[q][0] = n[0];
+        P.gnormal[q][1] = n[1];
+        P.gnormal[q][2] = n[2];
+        P.gnormal[q][3] = r[1] * n[2] - r[2] * n[1];
+        P.gnormal[q][4] = r[2] * n[0] - r[0] * n[2];
+        P.gnormal[q][5] = r[0] * n[1] - r[1] * n[0];
+    }
+    int nf = opt->nfreq, nh = opt->nheading, nfull = P.full->npanel;
+    R->hydro = gf_hydro_alloc(nf, nh, err);
+    R->haskind = gf_calloc((size_t)nf * (size_t)nh * 6 + 1, sizeof *R->haskind, err);
+    if (!R->hydro || !R->haskind) {
+        rc = err->code;
+        goto fail;
+    }
+    if (opt->keep_solution) {
+        R->radiation_potential = gf_calloc((size_t)nf * 6 * (size_t)nfull + 1, sizeof(double complex), err);
+        R->diffraction_potential = gf_calloc((size_t)nf * (size_t)nh * (size_t)nfull + 1, sizeof(double complex), err);
+        if (!R->radiation_potential || !R->diffraction_potential) {
+            rc = err->code;
+            goto fail;
+        }
+    }
+    gf_hydro *h = R->hydro;
+    if (nf)
+        memcpy(h->omega, opt->omega, sizeof(double) * (size_t)nf);
+    if (nh)
+        memcpy(h->heading, opt->heading, sizeof(double) * (size_t)nh);
+    h->rho = opt->rho;
+    h->g = opt->g;
+    h->depth = opt->depth;
+    memcpy(h->ref, opt->ref, sizeof h->ref);
+    memcpy(h->cg, opt->ref, sizeof h->cg);
+    R->nblock = P.nimg;
+    R->nunknown = na;
+    R->nlid = P.nimg * P.nl;
+    R->nlid_dropped = P.nimg * ndropped;
+    R->lid_gap = gap_used;
+    R->omega_irregular = P.nl == 0 ? 0 : gap_used > 0 ? sqrt(opt->g * M_PI / gap_used) : INFINITY;
+    R->npanel_wetted = P.nfull_w;
+    R->threads = threads;
+    R->freq_parallel = freq_par;
+    R->memory_planned = planned;
+    R->solver = gf_linear_method_name(gf_linear_choose(na, &lmain));
+    P.ncache = ncache;
+    for (int t = 0; t < ncache; t++) {
+        P.cache_S[t] = alloc_big((size_t)P.nimg * (size_t)na * (size_t)na, sizeof(double), err);
+        P.cache_D[t] = alloc_big((size_t)P.nimg * (size_t)na * (size_t)P.nw, sizeof(double), err);
+        if (!P.cache_S[t] || !P.cache_D[t]) {
+            rc = err->code;
+            goto fail;
+        }
+    }
+    R->rankine_cached = ncache > 0;
+    R->memory_rankine = cache_bytes;
+    R->memory_planned += cache_bytes;
+
+    /* Jobs: the limits first (they are cheaper: no lid, radiation only), then frequencies */
+    int njob = nf + (opt->limits ? 2 : 0);
+    job *jobs = gf_malloc((size_t)njob + 1, sizeof *jobs, err);
+    if (!jobs) {
+        rc = err->code;
+        goto fail;
+    }
+    int nj = 0;
+    if (opt->limits) {
+        jobs[nj++] = (job){.omega = 0, .K = 0, .slot = -1};
+        jobs[nj++] = (job){.omega = INFINITY, .K = INFINITY, .slot = -2};
+    }
+    for (int f = 0; f < nf; f++)
+        jobs[nj++] = (job){.omega = opt->omega[f], .K = opt->omega[f] * opt->omega[f] / opt->g, .slot = f};
+    double t_asm = 0, t_sol = 0, c_asm = 0, c_sol = 0, flops = 0;
+    P.cpu_clock = freq_par ? CLOCK_THREAD_CPUTIME_ID : CLOCK_PROCESS_CPUTIME_ID;
+    if (P.ncache) {
+        double c0 = cpu_time(CLOCK_PROCESS_CPUTIME_ID), t0 = gf_wall_time();
+        if ((rc = rankine_cache_build(&P, threads, err))) {
+            free(jobs);
+            goto fail;
+        }
+        R->cpu_rankine = cpu_time(CLOCK_PROCESS_CPUTIME_ID) - c0;
+        c_asm += R->cpu_rankine;
+        t_asm += gf_wall_time() - t0;
+    }
+    int iters = 0;
+    long done = 0;
+    const char *sname = R->solver;
+    int blas_old = openblas_get_num_threads();
+    workspace wsp[64];
+    memset(wsp, 0, sizeof wsp);
+    if (freq_par) {
+        openblas_set_num_threads(1);
+        int fail = 0;
+        gf_error first = {0};
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads) reduction(+ : t_asm, t_sol, c_asm, c_sol)
+        for (int q = 0; q < nj; q++) {
+            if (fail)
+                continue;
+            gf_error e = {0};
+            double ta = 0, ts = 0, fl = 0;
+            int it = 0;
+            const char *nm = NULL;
+            double ca = 0, cs = 0;
+            int r = solve_job(&P, &jobs[q], &wsp[omp_get_thread_num()], 1, &ta, &ts, &ca, &cs, &it, &fl, &nm, &e);
+            t_asm += ta;
+            t_sol += ts;
+            c_asm += ca;
+            c_sol += cs;
+#pragma omp critical(gf_bem_progress)
+            {
+                if (r && !fail) {
+                    fail = 1;
+                    first = e;
+                }
+                if (it > iters)
+                    iters = it;
+                if (jobs[q].slot == 0)
+                    flops = fl;
+                done++;
+                if (opt->progress && omp_get_thread_num() == 0)
+                    opt->progress(opt->progress_user, done, nj);
+            }
+        }
+        if (fail)
+            rc = GF_ERROR(err, first.code, "%s", first.message);
+    } else {
+        for (int q = 0; q < nj && !rc; q++) {
+            double fl = 0;
+            rc = solve_job(&P, &jobs[q], &wsp[0], threads, &t_asm, &t_sol, &c_asm, &c_sol, &iters, &fl, &sname, err);
+            if (jobs[q].slot == 0 || (nf == 0 && q == 0))
+                flops = fl;
+            if (opt->progress)
+                opt->progress(opt->progress_user, q + 1, nj);
+        }
+    }
+    openblas_set_num_threads(blas_old);
+    for (int t = 0; t < 64; t++) {
+        free(wsp[t].A);
+    }
+    free(jobs);
+    if (rc)
+        goto fail;
+    h->has_limits = opt->limits;
+    R->solver = sname;
+    R->time_assembly = t_asm;
+    R->time_solve = t_sol;
+    R->cpu_assembly = c_asm;
+    R->cpu_solve = c_sol;
+    R->factor_flops = flops;
+    R->gmres_iterations = iters;
+    R->mesh = P.full;
+    P.full = NULL;
+    R->time_total = gf_wall_time() - t_start;
+    *out = R;
+    R = NULL;
+fail:
+    gf_bem_result_free(&R);
+    for (int g = 0; g < 4; g++) {
+        gf_mesh_free(&P.img[g]);
+        if (g == 0) {
+            free(P.pan[0]);
+            free(P.brief[0]);
+        }
+    }
+    for (int t = 0; t < GF_BEM_MAX_RANKINE; t++) {
+        free(P.cache_S[t]);
+        free(P.cache_D[t]);
+    }
+    free(P.fc);
+    free(P.fn);
+    free(P.fa);
+    gf_mesh_free(&P.full);
+    free(P.gnormal);
+    gf_mesh_free(&work);
+    gf_mesh_free(&wet);
+    gf_mesh_free(&fullwet);
+    gf_mesh_free(&gen);
+    return rc;
+}
+
+/* ---------------------------------------------------------------- RAOs */
+
+/* Solve the complex 6x6 system M x = b by Gaussian elimination with partial pivoting. */
+static int solve6(double complex M[36], double complex b[6])
+{
+    for (int c = 0; c < 6; c++) {
+        int piv = c;
+        for (int r = c + 1; r < 6; r++)
+            if (cabs(M[r * 6 + c]) > cabs(M[piv * 6 + c]))
+                piv = r;
+        if (cabs(M[piv * 6 + c]) == 0)
+            return -1;
+        if (piv != c) {
+            for (int k = 0; k < 6; k++) {
+                double complex t = M[c * 6 + k];
+                M[c * 6 + k] = M[piv * 6 + k];
+                M[piv * 6 + k] = t;
+            }
+            double complex t = b[c];
+            b[c] = b[piv];
+            b[piv] = t;
+        }
+        for (int r = c + 1; r < 6; r++) {
+            double complex f = M[r * 6 + c] / M[c * 6 + c];
+            for (int k = c; k < 6; k++)
+                M[r * 6 + k] -= f * M[c * 6 + k];
+            b[r] -= f * b[c];
+        }
+    }
+    for (int r = 5; r >= 0; r--) {
+        double complex acc = b[r];
+        for (int k = r + 1; k < 6; k++)
+            acc -= M[r * 6 + k] * b[k];
+        b[r] = acc / M[r * 6 + r];
+    }
+    return 0;
+}
+
+int gf_bem_rao(gf_hydro *h, gf_error *err)
+{
+    if (!h)
+        return GF_ERROR(err, GF_EINVAL, "rao: no hydro");
+    free(h->rao);
+    h->rao = gf_calloc((size_t)h->nfreq * (size_t)h->nheading * 6 + 1, sizeof *h->rao, err);
+    if (!h->rao)
+        return err->code;
+    for (int f = 0; f < h->nfreq; f++) {
+        double w = h->omega[f];
+        double complex M0[36];
+        for (int k = 0; k < 36; k++)
+            M0[k] = -w * w * (h->mass[k] + h->added_mass[(long)f * 36 + k]) +
+                    I * w * (h->damping[(long)f * 36 + k] + h->external_damping[k]) + h->restoring[k];
+        for (int b = 0; b < h->nheading; b++) {
+            double complex M[36], x[6];
+            memcpy(M, M0, sizeof M);
+            for (int m = 0; m < 6; m++)
+                x[m] = h->excitation[gf_hydro_fhm(h, f, b, m)];
+            if (solve6(M, x))
+                return GF_ERROR(err, GF_ENUMERIC,
+                                "rao: the equation of motion is singular at w = %g rad/s (a mode with no mass, "
+                                "restoring or damping?)",
+                                w);
+            for (int m = 0; m < 6; m++)
+                h->rao[gf_hydro_fhm(h, f, b, m)] = x[m];
+        }
+    }
+    return GF_OK;
+}

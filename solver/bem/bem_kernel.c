@@ -1,0 +1,202 @@
+/* The library's panel-influence kernel for the BEM: the free-surface Green function
+ * (solver/green.h, per-frequency set-up) integrated over flat panels by gf_panel_influence
+ * (solver/panel_integrals.h: Rankine terms exact, wave part by adaptive Gauss quadrature).
+ * The principal value (side = 0) is asked for, so a panel's own D excludes the jump and the
+ * BEM adds the free term 2 pi. Built only when solver/green.h is in the tree. */
+#include "solver/bem/bem.h"
+
+#if defined(__has_include)
+#if __has_include("solver/green/green.h")
+#define GF_BEM_HAVE_GREEN 1
+#endif
+#endif
+
+#ifdef GF_BEM_HAVE_GREEN
+#include <math.h>
+#include <stdlib.h>
+
+#include "solver/green/green.h"
+
+typedef struct kernel_state {
+    gf_green *green;
+    gf_panel_green pg;
+    gf_panel_row_plan *plan; /* the rows' shared data (wave_row_prepare), or NULL */
+} kernel_state;
+
+static int k_setup(void *user, double depth, double K, void **state, gf_error *err)
+{
+    (void)user;
+    kernel_state *s = gf_calloc(1, sizeof *s, err);
+    if (!s)
+        return err->code;
+    s->green = gf_green_alloc(depth, K, err);
+    int rc = s->green ? gf_panel_green_init(&s->pg, s->green, depth, K, err) : err->code;
+    if (rc) {
+        gf_green_free(&s->green);
+        free(s);
+        return rc;
+    }
+    /* Wave-part quadrature to an estimated 1e-3 relative per panel integral. Why that suffices:
+     * constant flat panels carry a discretisation error of 0.3 - 3 % in A and B (Hulme
+     * hemisphere, 1024 panels: up to 0.8 % / 3 %), and the quadrature error of the wave part
+     * is of the same order in the panel size (O((k a)^2) for a 1-point rule, smaller for more
+     * points), so 1e-3 keeps it an order below the discretisation error at every mesh size. The
+     * one-point rule's estimate of the smooth part, k^2 mu_max / 2 (mu_max the larger principal
+     * second moment over the area; panel_integrals.c, centroid_rule_ok), is the rule's exact
+     * worst error for a plane wave, (k s)^2 / 24 for a square of side s (until session 7 it was
+     * twice that: the trace of the moments instead of their largest eigenvalue; of the whole
+     * tug's wetted pairs at 0.5 m and T = 4 s about 65 % passed the one-point test, now 84 %, at
+     * T = 1.9 s 2 -> 9 %, and its A, B, X moved by 0.8 / 8.2 / 5.8e-5 of their largest).
+     * Measured: hemisphere A33, B33 (484 panels, ka 0.1 - 3) and the tug's A, B at 2 m panels
+     * agree with the previous 1e-5 to 4 digits, at a third of the wave-part cost. */
+    s->pg.tol = 1e-3;
+    /* In finite depth the one-point pairs of a row (and the general path's quadrature points)
+     * are interpolated from the row's table of the wave part in (R, depth) (panel_influence.c;
+     * error below 1e-4 of the row's largest entry, a tenth of the tolerance above, measured in
+     * tests/test_bem_fastpath.c): tug 0.5 m, T = 6 s, 1.24 -> 0.26 Green-function calls and
+     * 231 -> 159 ns per pair. Not in deep water, where a Green-function call (about 100 ns)
+     * costs no more than the table's lookups. */
+    s->pg.row_table = isfinite(depth);
+    *state = s;
+    return GF_OK;
+}
+
+static void k_release(void *user, void *state)
+{
+    (void)user;
+    kernel_state *s = state;
+    if (!s)
+        return;
+    gf_panel_row_plan_free(&s->plan);
+    gf_green_free(&s->green);
+    free(s);
+}
+
+static int k_influence(void *state, const gf_panel *panel, const double x[3], int self, double complex *S,
+                       double complex *D, gf_error *err)
+{
+    (void)self;
+    kernel_state *s = state;
+    gf_panel_influence_result r;
+    int rc = gf_panel_influence(&s->pg, panel, x, GF_PANEL_NEED_S | GF_PANEL_NEED_D, 0, &r, err);
+    if (rc)
+        return rc;
+    *S = r.S;
+    *D = r.D;
+    return GF_OK;
+}
+
+/* Frequency-independent groups of the Rankine terms of solver/green.h: every gf_green of a
+ * depth has 1/r (coefficient 1), the free-surface image 1/r1 (+1, or -1 at K = inf) and, in
+ * finite depth, the bed image 1/r2 (coefficient 1). Group 0 = 1/r + 1/r2, group 1 = 1/r1;
+ * k_coef checks the set-up's terms against this and gives the coefficient of each group. */
+static int k_rankine_count(void *user, double depth)
+{
+    (void)user;
+    (void)depth;
+    return 2;
+}
+
+static void k_rankine(void *user, double depth, int t, const gf_panel *panel, int n, const double (*x)[3], double *S,
+                      double *D)
+{
+    (void)user;
+    /* the image panels once for all points (side 0: the principal value, as k_influence) */
+    gf_panel img[2];
+    int nimg = 0;
+    if (t == 0) {
+        img[nimg++] = *panel;
+        if (isfinite(depth))
+            gf_panel_reflect(panel, -1.0, -2.0 * depth, &img[nimg++]);
+    } else {
+        gf_panel_reflect(panel, -1.0, 0.0, &img[nimg++]);
+    }
+    /* Far-field rules for 1e-7 (estimate) instead of gf_panel_rankine_eval's 1e-10: measured
+     * worst relative errors against the exact formulas 1.7e-7 (S) and 6.8e-7 (D and the gradient,
+     * relative to |grad S|) over 6e5 points at 6 - 1000 radii of a square, a skewed quad and a
+     * triangle, i.e. three orders below the wave part's 1e-3 (k_setup) and so invisible in A, B
+     * and X; it moves pairs at 8 - 12 radii from the exact formulas to 4 x 4 points, 12 - 18
+     * from the exact formulas to 3 x 3, 18 - 55 from 4 x 4 to 3 x 3 and beyond 55 radii to 2 x 2
+     * (the multipole beyond 342). */
+    gf_panel_rankine_rule rule;
+    gf_panel_rankine_rule_init(&rule, 1e-7);
+    for (int k = 0; k < n; k++) {
+        double s = 0, d = 0;
+        for (int m = 0; m < nimg; m++) {
+            gf_panel_rankine r;
+            gf_panel_rankine_eval_rule(&img[m], x[k], GF_PANEL_NEED_S | GF_PANEL_NEED_D, 0, &rule, &r);
+            s += r.S;
+            d += r.D;
+        }
+        S[k] = s;
+        D[k] = d;
+    }
+}
+
+static int k_coef(void *state, int t, double *coef, gf_error *err)
+{
+    const kernel_state *s = state;
+    const gf_panel_green *pg = &s->pg;
+    double c[2] = {0, 0};
+    int seen[2] = {0, 0};
+    for (int k = 0; k < pg->nterm; k++) {
+        int group = pg->zsign[k] > 0 ? 0 : pg->zshift[k] == 0.0 ? 1 : 0;
+        int bed = pg->zsign[k] < 0 && pg->zshift[k] != 0.0;
+        if ((pg->zsign[k] > 0 && pg->zshift[k] != 0.0) ||
+            (bed && !(isfinite(pg->depth) && fabs(pg->zshift[k] + 2.0 * pg->depth) <= 1e-12 * pg->depth)))
+            return GF_ERROR(err, GF_EUNSUPPORTED, "bem: unexpected Rankine term (zsign %g, zshift %g)", pg->zsign[k],
+                            pg->zshift[k]);
+        if (group == 0 && pg->coef[k] != 1.0)
+            return GF_ERROR(err, GF_EUNSUPPORTED, "bem: Rankine term (zsign %g, zshift %g) has coefficient %g, not 1",
+                            pg->zsign[k], pg->zshift[k], pg->coef[k]);
+        if (group == 1)
+            c[1] = pg->coef[k];
+        seen[group] = 1;
+    }
+    c[0] = seen[0] ? 1.0 : 0.0;
+    *coef = c[t];
+    return GF_OK;
+}
+
+static int k_wave(void *state, const gf_panel *panel, const double x[3], double complex *S, double complex *D,
+                  gf_error *err)
+{
+    kernel_state *s = state;
+    gf_panel_influence_result r;
+    int rc = gf_panel_influence_wave(&s->pg, panel, x, GF_PANEL_NEED_S | GF_PANEL_NEED_D, &r, err);
+    if (rc)
+        return rc;
+    *S = r.S;
+    *D = r.D;
+    return GF_OK;
+}
+
+static int k_wave_row(void *state, const gf_panel *panel, const gf_panel_brief *brief, int n, const double x[3],
+                      double complex *S, double complex *D, gf_error *err)
+{
+    kernel_state *s = state;
+    return gf_panel_influence_wave_row(&s->pg, panel, brief, n, s->plan, x, S, D, NULL, err);
+}
+
+static int k_wave_row_prepare(void *state, const gf_panel *panel, const gf_panel_brief *brief, int n, gf_error *err)
+{
+    kernel_state *s = state;
+    gf_panel_row_plan_free(&s->plan);
+    return gf_panel_row_plan_alloc(&s->pg, panel, brief, n, &s->plan, err);
+}
+
+static const gf_bem_kernel default_kernel = {.name = "green+panel",
+                                             .setup = k_setup,
+                                             .release = k_release,
+                                             .influence = k_influence,
+                                             .rankine_count = k_rankine_count,
+                                             .rankine = k_rankine,
+                                             .rankine_coef = k_coef,
+                                             .wave = k_wave,
+                                             .wave_row = k_wave_row,
+                                             .wave_row_prepare = k_wave_row_prepare};
+
+const gf_bem_kernel *gf_bem_default_kernel(void) { return &default_kernel; }
+#else
+const gf_bem_kernel *gf_bem_default_kernel(void) { return NULL; }
+#endif

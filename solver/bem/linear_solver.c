@@ -1,0 +1,673 @@
+/* Dense LU (LAPACK) and near-field-preconditioned GMRES (UMFPACK) behind one interface.
+ * See solver/linear_solver.h. */
+#include "solver/bem/linear_solver.h"
+
+#include <cblas.h>
+#include <math.h>
+#include <omp.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <umfpack.h>
+
+#include "solver/base/clock.h"
+
+/* LAPACK (Fortran ABI, from OpenBLAS) */
+extern void zgetrf_(const int *m, const int *n, double complex *a, const int *lda, int *ipiv, int *info);
+extern void zgetrs_(const char *trans, const int *n, const int *nrhs, const double complex *a, const int *lda,
+                    const int *ipiv, double complex *b, const int *ldb, int *info, size_t trans_len);
+
+typedef struct gf_linear_method {
+    const char *name;
+    int (*factor)(gf_linear_solver *s, const int *rowptr, const int *col, gf_error *err);
+    int (*solve)(gf_linear_solver *s, double complex *b, int nrhs, gf_error *err);
+    void (*release)(gf_linear_solver *s);
+} gf_linear_method;
+
+struct gf_linear_solver {
+    int n;                          /* unknowns */
+    gf_linear_options opt;          /* with defaults filled in */
+    int method;                     /* resolved gf_linear_method_id */
+    const gf_linear_method *m;      /* strategy */
+    double complex *A;              /* [n][n] row-major: LU factors (lu) or the matrix (gmres) */
+    int *ipiv;                      /* [n] LU pivots */
+    int factored;                   /* 1 after a successful factor */
+    /* GMRES preconditioner: P^T in compressed-column form = P in CSR */
+    SuiteSparse_long *Pp;           /* [n + 1] row pointers */
+    SuiteSparse_long *Pi;           /* [nnz] column indices */
+    double complex *Px;             /* [nnz] values */
+    void *numeric;                  /* UMFPACK numeric factorisation */
+    gf_linear_stats stats;
+};
+
+static gf_linear_options with_defaults(const gf_linear_options *o)
+{
+    gf_linear_options d = o ? *o : (gf_linear_options){0};
+    if (!(d.tol > 0))
+        d.tol = 1e-10;
+    if (d.restart <= 0)
+        d.restart = 80;
+    if (d.max_iter <= 0)
+        d.max_iter = 2000;
+    if (d.near_per_row <= 0)
+        d.near_per_row = 32;
+    if (d.nrhs <= 0)
+        d.nrhs = 1;
+    if (d.gmres_iterations <= 0)
+        d.gmres_iterations = GF_LINEAR_GMRES_ITERATIONS;
+    if (d.threads <= 0)
+        d.threads = omp_get_max_threads();
+    return d;
+}
+
+const char *gf_linear_method_name(int method)
+{
+    return method == GF_LINEAR_LU ? "lu" : method == GF_LINEAR_GMRES ? "gmres" : "auto";
+}
+
+/* The automatic choice, for n unknowns and o.nrhs right-hand sides per factorisation.
+ *
+ * Memory. Both methods keep the dense n x n matrix (16 n^2 bytes): LU factorises it in place
+ * (plus n pivots), GMRES reads it in every product and adds its Krylov bases, nrhs (restart + 1)
+ * n complex numbers, and the sparse near-field factors (gf_linear_memory). So memory is never a
+ * reason for GMRES: when the matrix and GMRES's work do not fit in memory_limit, LU.
+ *
+ * Cost: the estimated time of each, by a model of its kernels measured on one core of the
+ * project's machine (OpenBLAS Haswell kernels, one thread; only the ratio of the two matters):
+ *   - zgetrf: (8/3) n^3 flops at 53 GFLOP/s (18.4 s for n = 7135: 9.7e11 flops), 0.0189 ns a flop;
+ *   - a pass of A times k columns (cblas_zgemm, n = 6000, k = 1..42): n^2 (2.1 + 0.15 k) ns,
+ *     2.1 ns an entry to read and pack A whatever k, 0.15 ns an entry and column (53 GFLOP/s);
+ *     zgetrs, the forward and back substitution, is taken as one such pass;
+ *   - the preconditioner, one UMFPACK solve of the near-field factors: 300 ns an unknown
+ *     (perf: 4.4 s for 50 x 42 solves at n = 7135);
+ *   - GMRES: it iterations, each a pass of A times the nrhs right-hand sides in lockstep and nrhs
+ *     preconditioner solves; then the true residuals, one more pass. The Gram-Schmidt (4 % of
+ *     the solve at n = 7135, perf) and the set-up of the preconditioner (under 1 %) are left out.
+ *   LU     0.0189 (8/3) n^3 + n^2 (2.1 + 0.15 nrhs)
+ *   GMRES  it [n^2 (2.1 + 0.15 nrhs) + 300 n nrhs] + n^2 (2.1 + 0.15 nrhs)
+ * The iterations are known only after the solve, and a GMRES that needs many takes far longer
+ * than the LU, whose cost is known exactly; so the model assumes gmres_iterations (default
+ * GF_LINEAR_GMRES_ITERATIONS: twice the most measured, see linear_solver.h). Check of the
+ * model: the whole tug with blades at 0.25 m (16,398 unknowns, 42 right-hand sides, one core)
+ * LU 221.9 s (model 224 s), GMRES 213.6 s in 55 iterations (model 138 s: the Gram-Schmidt
+ * and a machine shared with other jobs), and the choice at 110 iterations is LU (GMRES 273 s);
+ * at 0.5 m (7135 unknowns) LU 18.4 s (model 18.7), GMRES 34.2 s in 50 iterations (model 26).
+ * Crossover at 110 iterations: 7100 unknowns with 6 right-hand sides, 7500 with 7, 19,700 with
+ * 42 (6 modes and 36 headings), 31,700 with 78.
+ * The rule this replaces, LU up to 8000 unknowns whatever the right-hand sides and memory,
+ * took GMRES for that case. */
+int gf_linear_choose(int n, const gf_linear_options *opt)
+{
+    gf_linear_options o = with_defaults(opt);
+    if (o.method == GF_LINEAR_LU || o.method == GF_LINEAR_GMRES)
+        return o.method;
+    const double ns_flop_lu = 0.0189, ns_entry = 2.1, ns_entry_column = 0.15, ns_precond_unknown = 300;
+    double N = n, k = o.nrhs;
+    if (o.memory_limit) {
+        double need = 16.0 * N * N + (double)gf_linear_memory(n, o.nrhs, GF_LINEAR_GMRES, &o);
+        if (need > (double)o.memory_limit)
+            return GF_LINEAR_LU;
+    }
+    double pass = N * N * (ns_entry + ns_entry_column * k);
+    double lu = ns_flop_lu * 8.0 / 3.0 * N * N * N + pass;
+    double gmres = o.gmres_iterations * (pass + ns_precond_unknown * N * k) + pass;
+    return lu <= gmres ? GF_LINEAR_LU : GF_LINEAR_GMRES;
+}
+
+size_t gf_linear_memory(int n, int nrhs, int method, const gf_linear_options *opt)
+{
+    gf_linear_options o = with_defaults(opt);
+    o.method = method;
+    o.nrhs = nrhs;
+    int m = method == GF_LINEAR_LU || method == GF_LINEAR_GMRES ? method : gf_linear_choose(n, &o);
+    size_t N = (size_t)n;
+    if (m == GF_LINEAR_LU)
+        return N * sizeof(int);
+    size_t k = (size_t)(o.near_per_row < n ? o.near_per_row : n);
+    /* Krylov bases, Hessenbergs, two work blocks, sparse matrix and a generous 8x fill for its LU */
+    return (size_t)nrhs * ((size_t)(o.restart + 1) * N + (size_t)(o.restart + 1) * (size_t)o.restart) * 16 +
+           3 * (size_t)nrhs * N * 16 + N * k * (16 + 8) * 9;
+}
+
+size_t gf_memory_available(void)
+{
+    FILE *f = fopen("/proc/meminfo", "r");
+    if (!f)
+        return 0;
+    char line[256];
+    size_t kb = 0;
+    while (fgets(line, sizeof line, f))
+        if (sscanf(line, "MemAvailable: %zu kB", &kb) == 1)
+            break;
+    fclose(f);
+    return kb * 1024;
+}
+
+double gf_memory_peak(void)
+{
+    FILE *f = fopen("/proc/self/status", "r");
+    if (!f)
+        return NAN;
+    char line[256];
+    double kb = NAN;
+    while (fgets(line, sizeof line, f))
+        if (sscanf(line, "VmHWM: %lf kB", &kb) == 1)
+            break;
+    fclose(f);
+    return kb * 1024.0;
+}
+
+/* ---------------------------------------------------------------- LU */
+
+static int lu_factor(gf_linear_solver *s, const int *rowptr, const int *col, gf_error *err)
+{
+    (void)rowptr;
+    (void)col;
+    if (!s->ipiv && !(s->ipiv = gf_malloc((size_t)s->n, sizeof(int), err)))
+        return err->code;
+    int n = s->n, info = 0;
+    /* Row-major A is column-major A^T: factorise A^T = P L U, solve with trans = 'T'. */
+    zgetrf_(&n, &n, s->A, &n, s->ipiv, &info);
+    if (info > 0)
+        return GF_ERROR(err, GF_ENUMERIC, "LU: the %d x %d influence matrix is singular (zero pivot %d)", n, n, info);
+    if (info < 0)
+        return GF_ERROR(err, GF_ELIB, "LU: zgetrf argument %d invalid", -info);
+    s->stats.factor_flops = 8.0 / 3.0 * (double)n * n * n;
+    return GF_OK;
+}
+
+static int lu_solve(gf_linear_solver *s, double complex *b, int nrhs, gf_error *err)
+{
+    int n = s->n, info = 0;
+    zgetrs_("T", &n, &nrhs, s->A, &n, s->ipiv, b, &n, &info, 1);
+    if (info != 0)
+        return GF_ERROR(err, GF_ELIB, "LU: zgetrs argument %d invalid", -info);
+    return GF_OK;
+}
+
+static void lu_release(gf_linear_solver *s) { gf_free_ptr(&s->ipiv); }
+
+/* ---------------------------------------------------------------- GMRES */
+
+static int cmp_long(const void *a, const void *b)
+{
+    SuiteSparse_long x = *(const SuiteSparse_long *)a, y = *(const SuiteSparse_long *)b;
+    return (x > y) - (x < y);
+}
+
+/* Indices of the k largest |row[j]| (k-th order statistic by quickselect on a copy), plus
+ * the diagonal. */
+static int select_row(const double complex *row, int n, int i, int k, double *mag, int *idx, SuiteSparse_long *out)
+{
+    if (k >= n) {
+        for (int j = 0; j < n; j++)
+            out[j] = j;
+        return n;
+    }
+    for (int j = 0; j < n; j++) {
+        mag[j] = cabs(row[j]);
+        idx[j] = j;
+    }
+    int lo = 0, hi = n - 1, want = k - 1; /* place the k largest in idx[0..k-1] */
+    while (lo < hi) {
+        double pivot = mag[idx[(lo + hi) / 2]];
+        int a = lo, b = hi;
+        while (a <= b) {
+            while (mag[idx[a]] > pivot)
+                a++;
+            while (mag[idx[b]] < pivot)
+                b--;
+            if (a <= b) {
+                int t = idx[a];
+                idx[a] = idx[b];
+                idx[b] = t;
+                a++;
+                b--;
+            }
+        }
+        if (want <= b)
+            hi = b;
+        else if (want >= a)
+            lo = a;
+        else
+            break;
+    }
+    int cnt = 0, has_diag = 0;
+    for (int j = 0; j < k; j++) {
+        out[cnt++] = idx[j];
+        has_diag |= idx[j] == i;
+    }
+    if (!has_diag)
+        out[cnt++] = i;
+    return cnt;
+}
+
+static int gmres_factor(gf_linear_solver *s, const int *rowptr, const int *col, gf_error *err)
+{
+    int n = s->n;
+    int k = s->opt.near_per_row < n ? s->opt.near_per_row : n;
+    size_t nnz_max = rowptr ? (size_t)rowptr[n] + (size_t)n : (size_t)n * (size_t)(k + 1);
+    gf_free_ptr(&s->Pp);
+    gf_free_ptr(&s->Pi);
+    gf_free_ptr(&s->Px);
+    s->Pp = gf_malloc((size_t)n + 1, sizeof *s->Pp, err);
+    s->Pi = gf_malloc(nnz_max, sizeof *s->Pi, err);
+    s->Px = gf_malloc(nnz_max, sizeof *s->Px, err);
+    if (!s->Pp || !s->Pi || !s->Px)
+        return err->code;
+    int bad_pattern = -1;
+    s->Pp[0] = 0;
+    if (rowptr) {
+        for (int i = 0; i < n; i++) {
+            SuiteSparse_long *o = s->Pi + s->Pp[i];
+            int cnt = 0, has_diag = 0;
+            for (int q = rowptr[i]; q < rowptr[i + 1]; q++) {
+                if (col[q] < 0 || col[q] >= n) {
+                    bad_pattern = i;
+                    break;
+                }
+                o[cnt++] = col[q];
+                has_diag |= col[q] == i;
+            }
+            if (!has_diag)
+                o[cnt++] = i;
+            qsort(o, (size_t)cnt, sizeof *o, cmp_long);
+            int u = 0; /* drop duplicates */
+            for (int q = 0; q < cnt; q++)
+                if (q == 0 || o[q] != o[u - 1])
+                    o[u++] = o[q];
+            s->Pp[i + 1] = s->Pp[i] + u;
+        }
+        if (bad_pattern >= 0)
+            return GF_ERROR(err, GF_EINVAL, "GMRES preconditioner: near-field pattern row %d has a column out of 0..%d",
+                            bad_pattern, n - 1);
+    } else {
+        /* Every row selects its own entries: parallel, then compacted in row order. */
+        int *cnts = gf_malloc((size_t)n, sizeof(int), err);
+        SuiteSparse_long *tmp = gf_malloc((size_t)n * (size_t)(k + 1), sizeof(SuiteSparse_long), err);
+        if (!cnts || !tmp) {
+            free(cnts);
+            free(tmp);
+            return err->code;
+        }
+        int fail = 0;
+#pragma omp parallel num_threads(s->opt.threads)
+        {
+            double *mag = malloc(sizeof(double) * (size_t)n);
+            int *idx = malloc(sizeof(int) * (size_t)n);
+            if (!mag || !idx) {
+#pragma omp atomic write
+                fail = 1;
+            } else {
+#pragma omp for schedule(static)
+                for (int i = 0; i < n; i++) {
+                    SuiteSparse_long *o = tmp + (size_t)i * (size_t)(k + 1);
+                    cnts[i] = select_row(s->A + (size_t)i * n, n, i, k, mag, idx, o);
+                    qsort(o, (size_t)cnts[i], sizeof *o, cmp_long);
+                }
+            }
+            free(mag);
+            free(idx);
+        }
+        if (fail) {
+            free(cnts);
+            free(tmp);
+            return GF_ERROR(err, GF_ENOMEM, "GMRES preconditioner: out of memory selecting the near field");
+        }
+        for (int i = 0; i < n; i++) {
+            memcpy(s->Pi + s->Pp[i], tmp + (size_t)i * (size_t)(k + 1), sizeof(SuiteSparse_long) * (size_t)cnts[i]);
+            s->Pp[i + 1] = s->Pp[i] + cnts[i];
+        }
+        free(cnts);
+        free(tmp);
+    }
+    for (int i = 0; i < n; i++)
+        for (SuiteSparse_long q = s->Pp[i]; q < s->Pp[i + 1]; q++)
+            s->Px[q] = s->A[(size_t)i * n + (size_t)s->Pi[q]];
+    /* The CSR arrays of P are the compressed columns of P^T; UMFPACK factorises P^T and
+     * solves with UMFPACK_Aat, i.e. (P^T)^T x = P x = b. Packed complex: Az = NULL. */
+    double control[UMFPACK_CONTROL], info[UMFPACK_INFO];
+    umfpack_zl_defaults(control);
+    void *symbolic = NULL;
+    SuiteSparse_long st = umfpack_zl_symbolic(n, n, s->Pp, s->Pi, (double *)s->Px, NULL, &symbolic, control, info);
+    if (st != UMFPACK_OK)
+        return GF_ERROR(err, st == UMFPACK_ERROR_out_of_memory ? GF_ENOMEM : GF_ELIB,
+                        "GMRES preconditioner: UMFPACK symbolic analysis failed (status %ld)", (long)st);
+    if (s->numeric)
+        umfpack_zl_free_numeric(&s->numeric);
+    st = umfpack_zl_numeric(s->Pp, s->Pi, (double *)s->Px, NULL, symbolic, &s->numeric, control, info);
+    umfpack_zl_free_symbolic(&symbolic);
+    if (st != UMFPACK_OK) {
+        if (s->numeric)
+            umfpack_zl_free_numeric(&s->numeric);
+        return GF_ERROR(err, st == UMFPACK_ERROR_out_of_memory ? GF_ENOMEM : GF_ENUMERIC,
+                        "GMRES preconditioner: UMFPACK factorisation of the near-field matrix failed (status %ld%s)",
+                        (long)st, st == UMFPACK_WARNING_singular_matrix ? ", singular" : "");
+    }
+    s->stats.factor_flops = info[UMFPACK_FLOPS];
+    return GF_OK;
+}
+
+/* x = P^{-1} b */
+static int precond(gf_linear_solver *s, const double complex *b, double complex *x, gf_error *err)
+{
+    double control[UMFPACK_CONTROL], info[UMFPACK_INFO];
+    umfpack_zl_defaults(control);
+    control[UMFPACK_IRSTEP] = 0; /* an approximate inverse is all GMRES needs */
+    SuiteSparse_long st = umfpack_zl_solve(UMFPACK_Aat, s->Pp, s->Pi, (double *)s->Px, NULL, (double *)x, NULL,
+                                           (const double *)b, NULL, s->numeric, control, info);
+    if (st != UMFPACK_OK && st != UMFPACK_WARNING_singular_matrix)
+        return GF_ERROR(err, GF_ELIB, "GMRES preconditioner: UMFPACK solve failed (status %ld)", (long)st);
+    return GF_OK;
+}
+
+/* Y[k] = A X[k] for k < cnt (one zgemm over the row-major A, i.e. column-major A^T). */
+static void matvec(const gf_linear_solver *s, const double complex *X, double complex *Y, int cnt)
+{
+    const double complex one = 1, zero = 0;
+    cblas_zgemm(CblasColMajor, CblasTrans, CblasNoTrans, s->n, cnt, s->n, &one, s->A, s->n, X, s->n, &zero, Y, s->n);
+}
+
+static double norm2(const double complex *x, int n)
+{
+    double s = 0;
+    for (int i = 0; i < n; i++)
+        s += creal(x[i]) * creal(x[i]) + cimag(x[i]) * cimag(x[i]);
+    return sqrt(s);
+}
+
+static int gmres_solve(gf_linear_solver *s, double complex *b, int nrhs, gf_error *err)
+{
+    int n = s->n, m = s->opt.restart < n ? s->opt.restart : n;
+    size_t N = (size_t)n;
+    double complex *V = gf_malloc((size_t)nrhs * (size_t)(m + 1) * N, sizeof *V, err);  /* bases */
+    double complex *H = gf_calloc((size_t)nrhs * (size_t)(m + 1) * (size_t)m, sizeof *H, err); /* [k][i][j] */
+    double complex *G = gf_malloc((size_t)nrhs * (size_t)(m + 1), sizeof *G, err);
+    double complex *CS = gf_malloc((size_t)nrhs * (size_t)m, sizeof *CS, err); /* cos (real) */
+    double complex *SN = gf_malloc((size_t)nrhs * (size_t)m, sizeof *SN, err);
+    double complex *X = gf_calloc((size_t)nrhs * N, sizeof *X, err);  /* solutions */
+    double complex *Z = gf_malloc((size_t)nrhs * N, sizeof *Z, err);  /* work block */
+    double complex *W = gf_malloc((size_t)nrhs * N, sizeof *W, err);  /* work block */
+    double *bnorm = gf_malloc((size_t)nrhs, sizeof *bnorm, err);
+    double *res = gf_malloc((size_t)nrhs, sizeof *res, err);
+    int *done = gf_calloc((size_t)nrhs, sizeof *done, err), *act = gf_malloc((size_t)nrhs, sizeof *act, err);
+    int *iters = gf_calloc((size_t)nrhs, sizeof *iters, err);
+    int rc = GF_OK;
+    if (!V || !H || !G || !CS || !SN || !X || !Z || !W || !bnorm || !res || !done || !act || !iters) {
+        rc = err->code;
+        goto out;
+    }
+    double tol = s->opt.tol;
+    for (int k = 0; k < nrhs; k++) {
+        bnorm[k] = norm2(b + k * N, n);
+        done[k] = bnorm[k] == 0;
+        res[k] = 0;
+    }
+    int total = 0, first = 1;
+    while (total < s->opt.max_iter) {
+        /* residuals r = b - A x of the unconverged right-hand sides */
+        int na = 0;
+        for (int k = 0; k < nrhs; k++)
+            if (!done[k])
+                act[na++] = k;
+        if (na == 0)
+            break;
+        if (first) {
+            for (int a = 0; a < na; a++)
+                memcpy(W + a * N, b + act[a] * N, N * sizeof *W);
+        } else {
+            for (int a = 0; a < na; a++)
+                memcpy(Z + a * N, X + act[a] * N, N * sizeof *Z);
+            matvec(s, Z, W, na);
+            for (int a = 0; a < na; a++)
+                for (int i = 0; i < n; i++)
+                    W[a * N + i] = b[act[a] * N + i] - W[a * N + i];
+        }
+        first = 0;
+        int nin = 0; /* right-hand sides in this cycle, in act[0..nin) */
+        for (int a = 0; a < na; a++) {
+            int k = act[a];
+            double beta = norm2(W + a * N, n);
+            res[k] = beta / bnorm[k];
+            if (res[k] <= tol) {
+                done[k] = 1;
+                continue;
+            }
+            double complex *v0 = V + (size_t)k * (size_t)(m + 1) * N;
+            for (int i = 0; i < n; i++)
+                v0[i] = W[a * N + i] / beta;
+            for (int j = 0; j <= m; j++)
+                G[k * (m + 1) + j] = 0;
+            G[k * (m + 1)] = beta;
+            act[nin++] = k;
+        }
+        if (nin == 0)
+            break;
+        int jlen[nin]; /* inner steps taken per right-hand side */
+        int live[nin]; /* still iterating in this cycle */
+        for (int a = 0; a < nin; a++) {
+            jlen[a] = 0;
+            live[a] = 1;
+        }
+        for (int j = 0; j < m && total < s->opt.max_iter; j++) {
+            int nl = 0, map[nin];
+            for (int a = 0; a < nin; a++)
+                if (live[a])
+                    map[nl++] = a;
+            if (nl == 0)
+                break;
+            total++;
+            for (int q = 0; q < nl; q++) {
+                int k = act[map[q]];
+                if ((rc = precond(s, V + ((size_t)k * (size_t)(m + 1) + (size_t)j) * N, Z + q * N, err)))
+                    goto out;
+            }
+            matvec(s, Z, W, nl);
+#pragma omp parallel for schedule(static) num_threads(s->opt.threads)
+            for (int q = 0; q < nl; q++) {
+                int a = map[q], k = act[a];
+                double complex *Vk = V + (size_t)k * (size_t)(m + 1) * N, *w = W + q * N;
+                double complex *Hk = H + (size_t)k * (size_t)(m + 1) * (size_t)m;
+                /* modified Gram-Schmidt, h_ij = v_i^H w */
+                for (int i = 0; i <= j; i++) {
+                    double complex h = 0;
+                    const double complex *vi = Vk + (size_t)i * N;
+                    for (int t = 0; t < n; t++)
+                        h += conj(vi[t]) * w[t];
+                    for (int t = 0; t < n; t++)
+                        w[t] -= h * vi[t];
+                    Hk[i * m + j] = h;
+                }
+                double hn = norm2(w, n);
+                Hk[(j + 1) * m + j] = hn;
+                double complex *vn = Vk + (size_t)(j + 1) * N;
+                for (int t = 0; t < n; t++)
+                    vn[t] = hn > 0 ? w[t] / hn : 0;
+                /* previous Givens rotations, then a new one zeroing h_{j+1,j} */
+                double complex *cs = CS + k * m, *sn = SN + k * m, *g = G + k * (m + 1);
+                for (int i = 0; i < j; i++) {
+                    double complex x = Hk[i * m + j], y = Hk[(i + 1) * m + j];
+                    Hk[i * m + j] = cs[i] * x + sn[i] * y;
+                    Hk[(i + 1) * m + j] = -conj(sn[i]) * x + cs[i] * y;
+                }
+                double complex x = Hk[j * m + j];
+                double y = hn, ax = cabs(x), t = hypot(ax, y);
+                if (ax == 0) {
+                    cs[j] = 0;
+                    sn[j] = 1;
+                } else {
+                    cs[j] = ax / t;
+                    sn[j] = (x / ax) * y / t;
+                }
+                Hk[j * m + j] = cs[j] * x + sn[j] * y;
+                Hk[(j + 1) * m + j] = 0;
+                g[j + 1] = -conj(sn[j]) * g[j];
+                g[j] = cs[j] * g[j];
+                jlen[a] = j + 1;
+                res[k] = cabs(g[j + 1]) / bnorm[k];
+                iters[k]++;
+                if (res[k] <= tol || hn == 0)
+                    live[a] = 0;
+            }
+        }
+        /* x += P^{-1} V y with H y = g (upper triangular) */
+        for (int a = 0; a < nin; a++) {
+            int k = act[a], J = jlen[a];
+            double complex *Hk = H + (size_t)k * (size_t)(m + 1) * (size_t)m, *g = G + k * (m + 1);
+            double complex y[J > 0 ? J : 1];
+            for (int i = J - 1; i >= 0; i--) {
+                double complex acc = g[i];
+                for (int c = i + 1; c < J; c++)
+                    acc -= Hk[i * m + c] * y[c];
+                y[i] = acc / Hk[i * m + i];
+            }
+            double complex *u = W, *Vk = V + (size_t)k * (size_t)(m + 1) * N;
+            for (int i = 0; i < n; i++)
+                u[i] = 0;
+            for (int c = 0; c < J; c++)
+                for (int i = 0; i < n; i++)
+                    u[i] += y[c] * Vk[(size_t)c * N + i];
+            if ((rc = precond(s, u, Z, err)))
+                goto out;
+            for (int i = 0; i < n; i++)
+                X[k * N + i] += Z[i];
+        }
+    }
+    /* true residuals of everything, so the reported numbers are not the recurrence's: one pass
+     * of A for all right-hand sides (a pass per right-hand side read A nrhs times, 42 x 0.55 s
+     * at n = 16398) */
+    memcpy(Z, X, (size_t)nrhs * N * sizeof *Z);
+    matvec(s, Z, W, nrhs);
+    for (int k0 = 0; k0 < nrhs; k0++) {
+        for (int i = 0; i < n; i++)
+            W[k0 * N + i] = b[k0 * N + i] - W[k0 * N + i];
+        res[k0] = bnorm[k0] > 0 ? norm2(W + k0 * N, n) / bnorm[k0] : 0;
+    }
+    double worst = 0;
+    int itmax = 0;
+    for (int k = 0; k < nrhs; k++) {
+        if (res[k] > worst)
+            worst = res[k];
+        if (iters[k] > itmax)
+            itmax = iters[k];
+    }
+    s->stats.iterations = itmax;
+    s->stats.residual = worst;
+    /* the recurrence and the true residual may differ by round-off: allow 10x */
+    if (!(worst <= 10 * tol)) {
+        rc = GF_ERROR(err, GF_ENUMERIC,
+                      "GMRES did not converge: relative residual %.3g after %d iterations (tolerance %.3g, restart %d)",
+                      worst, total, tol, m);
+        goto out;
+    }
+    memcpy(b, X, (size_t)nrhs * N * sizeof *X);
+out:
+    free(V);
+    free(H);
+    free(G);
+    free(CS);
+    free(SN);
+    free(X);
+    free(Z);
+    free(W);
+    free(bnorm);
+    free(res);
+    free(done);
+    free(act);
+    free(iters);
+    return rc;
+}
+
+static void gmres_release(gf_linear_solver *s)
+{
+    if (s->numeric)
+        umfpack_zl_free_numeric(&s->numeric);
+    gf_free_ptr(&s->Pp);
+    gf_free_ptr(&s->Pi);
+    gf_free_ptr(&s->Px);
+}
+
+static const gf_linear_method methods[] = {
+    [GF_LINEAR_LU] = {"lu", lu_factor, lu_solve, lu_release},
+    [GF_LINEAR_GMRES] = {"gmres", gmres_factor, gmres_solve, gmres_release},
+};
+
+/* ---------------------------------------------------------------- interface */
+
+gf_linear_solver *gf_linear_solver_alloc(int n, const gf_linear_options *opt, gf_error *err)
+{
+    if (n <= 0) {
+        GF_ERROR(err, GF_EINVAL, "linear solver: need n > 0 unknowns (got %d)", n);
+        return NULL;
+    }
+    if (opt && (opt->method < GF_LINEAR_AUTO || opt->method > GF_LINEAR_GMRES)) {
+        GF_ERROR(err, GF_EINVAL, "linear solver: unknown method %d (expected auto, lu or gmres)", opt->method);
+        return NULL;
+    }
+    gf_linear_solver *s = gf_calloc(1, sizeof *s, err);
+    if (!s)
+        return NULL;
+    s->n = n;
+    s->opt = with_defaults(opt);
+    s->method = gf_linear_choose(n, &s->opt);
+    s->m = &methods[s->method];
+    return s;
+}
+
+void gf_linear_solver_free(gf_linear_solver **s)
+{
+    if (!s || !*s)
+        return;
+    (*s)->m->release(*s);
+    free(*s);
+    *s = NULL;
+}
+
+const char *gf_linear_solver_name(const gf_linear_solver *s) { return s->m->name; }
+
+int gf_linear_solver_factor(gf_linear_solver *s, double complex *A, const int *near_rowptr, const int *near_col,
+                            gf_error *err)
+{
+    gf_error local = {0};
+    if (!err)
+        err = &local;
+    if (!s || !A)
+        return GF_ERROR(err, GF_EINVAL, "linear solver: factor needs a solver and a matrix");
+    double t0 = gf_wall_time();
+    s->A = A;
+    s->factored = 0;
+    /* the BLAS thread count is process-wide: only set it outside parallel regions (inside one,
+     * the OpenMP build of OpenBLAS runs single-threaded by itself) */
+    int inpar = omp_in_parallel(), old = inpar ? 0 : openblas_get_num_threads();
+    if (!inpar)
+        openblas_set_num_threads(s->opt.threads);
+    int rc = s->m->factor(s, near_rowptr, near_col, err);
+    if (!inpar)
+        openblas_set_num_threads(old);
+    s->factored = rc == GF_OK;
+    s->stats.factor_time = gf_wall_time() - t0;
+    s->stats.solve_time = 0;
+    return rc;
+}
+
+int gf_linear_solver_solve(gf_linear_solver *s, double complex *b, int nrhs, gf_error *err)
+{
+    gf_error local = {0};
+    if (!err)
+        err = &local;
+    if (!s || !s->factored)
+        return GF_ERROR(err, GF_EINTERNAL, "linear solver: solve called before a successful factor");
+    if (nrhs <= 0)
+        return GF_OK;
+    double t0 = gf_wall_time();
+    int inpar = omp_in_parallel(), old = inpar ? 0 : openblas_get_num_threads();
+    if (!inpar)
+        openblas_set_num_threads(s->opt.threads);
+    int rc = s->m->solve(s, b, nrhs, err);
+    if (!inpar)
+        openblas_set_num_threads(old);
+    s->stats.solve_time += gf_wall_time() - t0;
+    return rc;
+}
+
+gf_linear_stats gf_linear_solver_stats(const gf_linear_solver *s) { return s->stats; }

@@ -1,0 +1,96 @@
+/* Options every subcommand shares, parsed one way (the edge of the program: this file
+ * prints usage and errors; the library never does).
+ *
+ *   gf_cli cli;
+ *   gf_cli_init(&cli, "mesh", usage_text);
+ *   const char *size = NULL; int check = 0;
+ *   const gf_cli_option options[] = {
+ *       {"--size", GF_CLI_TEXT, &size}, {"--check", GF_CLI_FLAG, &check}, {NULL}};
+ *   int rc = gf_cli_parse(&cli, argc, argv, options);   // + --help --quiet --json --set -o
+ *   if (rc || cli.help) return rc;                        // usage printed for --help
+ *   gf_case *c = gf_cli_load_case(&cli, input, &err);    // .cfg case, or a mesh file
+ */
+#ifndef GF_CLI_H
+#define GF_CLI_H
+
+#include "cases/case.h"
+#include "solver/base/status.h"
+
+#define GF_CLI_SET_MAX 64
+
+typedef struct gf_cli {
+    const char *command;             /* subcommand name for messages */
+    const char *usage;               /* full --help text */
+    int help;                        /* --help / -h given */
+    int quiet;                       /* --quiet / -q: no progress, no chatter on stderr */
+    int json;                        /* --json: one JSON object on stdout, nothing else there */
+    const char *output;              /* -o / --output PATH, or NULL */
+    int nset;                        /* number of --set overrides */
+    const char *set[GF_CLI_SET_MAX]; /* "key=value" overrides, applied in order after the case file */
+    const char *positional[8];       /* non-option arguments in order */
+    int npositional;                 /* their number */
+} gf_cli;
+
+/* What a command-specific option takes, and where its value goes. */
+typedef enum gf_cli_kind {
+    GF_CLI_FLAG = 0, /* no value; *(int *)value = 1 */
+    GF_CLI_TEXT,     /* one value; *(const char **)value = it (checked against choices) */
+    GF_CLI_NUMBER,   /* one value, a finite number; *(double *)value = it */
+    GF_CLI_REPEAT    /* one value each time given; appended to (const char **)value[max], count in *count */
+} gf_cli_kind;
+
+/* One row of a command's option table (the table ends with a row whose name is NULL). */
+typedef struct gf_cli_option {
+    const char *name;    /* "--what": the option as typed */
+    gf_cli_kind kind;    /* what it takes */
+    void *value;         /* where the value goes (type by kind) */
+    const char *choices; /* TEXT: the allowed values separated by '|' ("png|svg"), or NULL for any */
+    int *count;          /* REPEAT: number of values stored so far */
+    int max;             /* REPEAT: capacity of the value array */
+} gf_cli_option;
+
+/* Rows of an option table (designated, so that unused fields are zero). */
+#define GF_CLI_OPT_FLAG(opt, ptr) {.name = (opt), .kind = GF_CLI_FLAG, .value = (ptr)}
+#define GF_CLI_OPT_TEXT(opt, ptr, allowed) {.name = (opt), .kind = GF_CLI_TEXT, .value = (ptr), .choices = (allowed)}
+#define GF_CLI_OPT_NUMBER(opt, ptr) {.name = (opt), .kind = GF_CLI_NUMBER, .value = (ptr)}
+#define GF_CLI_OPT_REPEAT(opt, array, n, capacity) \
+    {.name = (opt), .kind = GF_CLI_REPEAT, .value = (array), .count = (n), .max = (capacity)}
+#define GF_CLI_OPT_END {.name = NULL}
+
+void gf_cli_init(gf_cli *cli, const char *command, const char *usage);
+/* Parse argv[1..argc-1]: the options of the table, then the common ones (gf_cli_common) and
+ * positionals. --help prints the usage on stdout and sets cli->help. Returns 0, or the exit
+ * code after printing a usage error (unknown option, missing or malformed value). */
+int gf_cli_parse(gf_cli *cli, int argc, char **argv, const gf_cli_option *options);
+/* If argv[*i] is a common option, consume it (and its value, advancing *i) and return 1;
+ * a positional argument is stored and 1 returned; return 0 if it is not recognised
+ * (the command handles it), -1 after printing a usage error. */
+int gf_cli_common(gf_cli *cli, int argc, char **argv, int *i);
+/* The value of an option that takes one (argv[*i + 1]); prints an error and returns NULL if missing. */
+const char *gf_cli_value(gf_cli *cli, int argc, char **argv, int *i);
+/* Parse "a,b,c" into up to max doubles; returns the count or -1 (message in err). */
+int gf_cli_parse_doubles(const char *text, double *out, int max, gf_error *err);
+
+/* Load the case named on the command line: a .cfg file is a case file; any other path is
+ * taken as a mesh file (mesh.source = "file"); NULL is the default case cases/tug.cfg
+ * searched in the current folder and the install prefix. Then apply --set overrides. */
+gf_case *gf_cli_load_case(const gf_cli *cli, const char *input, gf_error *err);
+
+/* For an argument the command does not handle itself: a common option or a positional
+ * (consumed: returns 0), else print "unknown option" and return GF_EXIT_USAGE (or the usage
+ * code of a malformed common option). */
+int gf_cli_other(gf_cli *cli, int argc, char **argv, int *i);
+/* The usual case argument: at most one positional (the case or mesh file, else the default
+ * case) loaded with --set applied. Returns 0 with *out set, or the exit code after printing
+ * the error (usage error for more than one positional). */
+int gf_cli_open_case(gf_cli *cli, gf_case **out, gf_error *err);
+
+/* The whole of a text file, NUL-terminated, to free(); NULL if it cannot be read. */
+char *gf_cli_read_text(const char *path);
+
+/* Print "gyroflume CMD: message" on stderr (unless err is OK) and return the exit code. */
+int gf_cli_fail(const gf_cli *cli, const gf_error *err);
+/* Print a usage error and return GF_EXIT_USAGE. */
+int gf_cli_usage_error(const gf_cli *cli, const char *format, ...) __attribute__((format(printf, 2, 3)));
+
+#endif

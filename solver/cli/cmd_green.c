@@ -1,0 +1,132 @@
+/* gyroflume green: evaluate the free-surface Green function for lines of stdin.
+ * Input lines `h K x y z xi eta zeta` (h = inf for deep water); output per line the eight
+ * numbers Re, Im of G, dG/dx, dG/dy, dG/dz (15 significant digits). Blank lines and lines
+ * starting with # are copied through. One gf_green is kept while h and K do not change. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "solver/cli/cli.h"
+#include "solver/cli/commands.h"
+#include "solver/green/green.h"
+#include "solver/base/status.h"
+
+static const char usage[] =
+    "usage: gyroflume green [--wave] [--quiet] < points\n"
+    "\n"
+    "Reads lines `h K x y z xi eta zeta` (SI units; h = inf for deep water, K = w^2/g in 1/m,\n"
+    "K = 0 and K = inf for the w = 0 and w = inf problems; field point (x, y, z), source\n"
+    "(xi, eta, zeta), z up, free surface z = 0, bed z = -h) and prints for each line\n"
+    "  Re G  Im G  Re dG/dx  Im dG/dx  Re dG/dy  Im dG/dy  Re dG/dz  Im dG/dz\n"
+    "with 15 significant digits; gradients with respect to the field point. Time factor\n"
+    "exp(+i w t), no 1/(4 pi) factor (definitions: solver/green.h, issue 3). Blank lines and\n"
+    "lines starting with # are copied to stdout unchanged.\n"
+    "\n"
+    "options:\n"
+    "  --wave    print the wave part (G minus its Rankine terms) instead of G\n"
+    "  --quiet   no messages except errors\n"
+    "  --help    this text\n"
+    "\n"
+    "A line that cannot be read is an error naming its line number (exit code 1).\n";
+
+int gf_cmd_green(int argc, char **argv)
+{
+    int part = GF_GREEN_FULL, wave = 0;
+    gf_cli cli;
+    gf_cli_init(&cli, "green", usage);
+    const gf_cli_option options[] = {GF_CLI_OPT_FLAG("--wave", &wave), GF_CLI_OPT_END};
+    int rc_parse = gf_cli_parse(&cli, argc, argv, options);
+    if (rc_parse || cli.help)
+        return rc_parse;
+    /* nothing but --wave and --quiet applies: the points come on stdin, the values go to stdout */
+    if (cli.npositional || cli.nset || cli.output || cli.json)
+        return gf_cli_usage_error(&cli, "takes no files, --set, -o or --json: points on stdin, values on stdout");
+    if (wave)
+        part = GF_GREEN_WAVE;
+    char line[4096];
+    long lineno = 0;
+    gf_green *g = NULL;
+    double gh = NAN, gK = NAN;
+    int rc = 0;
+    while (fgets(line, sizeof line, stdin)) {
+        lineno++;
+        size_t len = strlen(line);
+        if (len == sizeof line - 1 && line[len - 1] != '\n') {
+            fprintf(stderr, "gyroflume green: line %ld: longer than %zu characters\n", lineno, sizeof line - 2);
+            rc = 1;
+            break;
+        }
+        char *p = line;
+        while (*p == ' ' || *p == '\t' || *p == '\r') p++;
+        if (*p == '\n' || *p == '\0' || *p == '#') {
+            fputs(line, stdout);
+            if (len && line[len - 1] != '\n') fputc('\n', stdout);
+            continue;
+        }
+        double v[8];
+        int n = 0;
+        char *end = p;
+        while (n < 8) {
+            while (*end == ' ' || *end == '\t') end++;
+            if (*end == '\n' || *end == '\0' || *end == '\r') break;
+            char *e;
+            v[n] = strtod(end, &e);
+            if (e == end || (*e != ' ' && *e != '\t' && *e != '\n' && *e != '\r' && *e != '\0')) {
+                n = -1;
+                break;
+            }
+            n++;
+            end = e;
+        }
+        while (n == 8 && (*end == ' ' || *end == '\t' || *end == '\r')) end++;
+        if (n != 8 || (*end != '\n' && *end != '\0')) {
+            fprintf(stderr, "gyroflume green: line %ld: expected 8 numbers `h K x y z xi eta zeta`\n", lineno);
+            rc = 1;
+            break;
+        }
+        if (!(v[0] > 0.0) || !(v[1] >= 0.0)) {
+            fprintf(stderr, "gyroflume green: line %ld: need depth h > 0 (or inf) and K >= 0 (or inf), got h = %g, K = %g\n",
+                    lineno, v[0], v[1]);
+            rc = 1;
+            break;
+        }
+        for (int i = 2; i < 8 && !rc; i++)
+            if (!isfinite(v[i])) {
+                fprintf(stderr, "gyroflume green: line %ld: coordinates must be finite\n", lineno);
+                rc = 1;
+            }
+        if (rc) break;
+        if (!g || v[0] != gh || v[1] != gK) {
+            gf_green_free(&g);
+            gf_error err = {0};
+            g = gf_green_alloc(v[0], v[1], &err);
+            if (!g) {
+                fprintf(stderr, "gyroflume green: line %ld: %s\n", lineno, err.message);
+                rc = gf_status_exit_code(err.code);
+                break;
+            }
+            gh = v[0];
+            gK = v[1];
+        }
+        double x[3] = {v[2], v[3], v[4]}, xi[3] = {v[5], v[6], v[7]};
+        double complex G, dG[3];
+        int st = gf_green_eval(g, x, xi, part, &G, dG);
+        if (st) {
+            if (x[2] > 0.0 || xi[2] > 0.0 || (isfinite(gh) && (x[2] < -gh || xi[2] < -gh)))
+                fprintf(stderr, "gyroflume green: line %ld: points must lie in the fluid, -h <= z, zeta <= 0\n", lineno);
+            else
+                fprintf(stderr, "gyroflume green: line %ld: field point at the singularity of G\n", lineno);
+            rc = 1;
+            break;
+        }
+        printf("%.15g %.15g %.15g %.15g %.15g %.15g %.15g %.15g\n", creal(G), cimag(G), creal(dG[0]),
+               cimag(dG[0]), creal(dG[1]), cimag(dG[1]), creal(dG[2]), cimag(dG[2]));
+    }
+    gf_green_free(&g);
+    if (fflush(stdout) != 0) {
+        fprintf(stderr, "gyroflume green: cannot write the output\n");
+        return gf_status_exit_code(GF_EIO);
+    }
+    return rc;
+}

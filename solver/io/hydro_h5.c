@@ -1,0 +1,687 @@
+/* hydro.h5 reader and writer (BEMIO layout) and the WAMIT .1/.3/.hst writers.
+ * See solver/hydro_h5.h for the layout. */
+#include "solver/io/hydro_h5.h"
+
+#include <errno.h>
+#include <hdf5.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "solver/base/version.h"
+
+
+/* ---------------------------------------------------------------- writing helpers */
+
+typedef struct h5w {
+    hid_t file;
+    hid_t lcpl;    /* link creation: create intermediate groups */
+    hid_t ctype;   /* compound {r, i} */
+    const char *path;
+    gf_error *err;
+    int failed;
+} h5w;
+
+static void set_string_attr(h5w *w, hid_t obj, const char *name, const char *value)
+{
+    if (w->failed)
+        return;
+    hid_t t = H5Tcopy(H5T_C_S1);
+    H5Tset_size(t, strlen(value) + 1);
+    H5Tset_strpad(t, H5T_STR_NULLTERM);
+    hid_t s = H5Screate(H5S_SCALAR);
+    hid_t a = H5Acreate2(obj, name, t, s, H5P_DEFAULT, H5P_DEFAULT);
+    if (a < 0 || H5Awrite(a, t, value) < 0) {
+        GF_ERROR(w->err, GF_ELIB, "%s: cannot write attribute '%s'", w->path, name);
+        w->failed = 1;
+    }
+    if (a >= 0)
+        H5Aclose(a);
+    H5Sclose(s);
+    H5Tclose(t);
+}
+
+/* A dataset of rank dims of the given memory type, with units and description. */
+static void write_array(h5w *w, const char *name, hid_t type, int rank, const hsize_t *dims, const void *data,
+                        const char *units, const char *description)
+{
+    if (w->failed)
+        return;
+    hsize_t one = 1;
+    hid_t s = rank == 0 ? H5Screate(H5S_SCALAR) : H5Screate_simple(rank, rank ? dims : &one, NULL);
+    hid_t d = H5Dcreate2(w->file, name, type, s, w->lcpl, H5P_DEFAULT, H5P_DEFAULT);
+    int bad = d < 0;
+    hsize_t n = 1;
+    for (int k = 0; k < rank; k++)
+        n *= dims[k];
+    if (!bad && n > 0 && H5Dwrite(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0)
+        bad = 1;
+    if (bad) {
+        GF_ERROR(w->err, GF_ELIB, "%s: cannot write dataset '%s'", w->path, name);
+        w->failed = 1;
+    } else {
+        if (units)
+            set_string_attr(w, d, "units", units);
+        if (description)
+            set_string_attr(w, d, "description", description);
+    }
+    if (d >= 0)
+        H5Dclose(d);
+    H5Sclose(s);
+}
+
+static void write_doubles(h5w *w, const char *name, int rank, const hsize_t *dims, const double *data,
+                          const char *units, const char *description)
+{
+    write_array(w, name, H5T_NATIVE_DOUBLE, rank, dims, data, units, description);
+}
+
+static void write_scalar(h5w *w, const char *name, double v, const char *units, const char *description)
+{
+    write_doubles(w, name, 0, NULL, &v, units, description);
+}
+
+static void write_string(h5w *w, const char *name, const char *value, const char *description)
+{
+    if (w->failed)
+        return;
+    hid_t t = H5Tcopy(H5T_C_S1);
+    H5Tset_size(t, strlen(value) + 1);
+    H5Tset_strpad(t, H5T_STR_NULLTERM);
+    hid_t s = H5Screate(H5S_SCALAR);
+    hid_t d = H5Dcreate2(w->file, name, t, s, w->lcpl, H5P_DEFAULT, H5P_DEFAULT);
+    if (d < 0 || H5Dwrite(d, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, value) < 0) {
+        GF_ERROR(w->err, GF_ELIB, "%s: cannot write string dataset '%s'", w->path, name);
+        w->failed = 1;
+    } else if (description) {
+        set_string_attr(w, d, "description", description);
+    }
+    if (d >= 0)
+        H5Dclose(d);
+    H5Sclose(s);
+    H5Tclose(t);
+}
+
+/* [6][6][Nf] (C order) from [Nf][6][6]. */
+static void transpose_f66(const double *src, double *dst, int nf)
+{
+    for (int f = 0; f < nf; f++)
+        for (int i = 0; i < 6; i++)
+            for (int j = 0; j < 6; j++)
+                dst[((long)i * 6 + j) * nf + f] = src[gf_hydro_ij(f, i, j)];
+}
+
+/* Write {re, im, mag, phase}[6][Nh][Nf] of x[Nf][Nh][6] under group. */
+static void write_excitation(h5w *w, const gf_hydro *h, const double complex *x, const char *group,
+                             const char *what, double *buf)
+{
+    int nf = h->nfreq, nh = h->nheading;
+    long n = (long)6 * nh * nf;
+    hsize_t dims[3] = {6, (hsize_t)nh, (hsize_t)nf};
+    const char *part[4] = {"re", "im", "mag", "phase"};
+    for (int p = 0; p < 4; p++) {
+        for (int m = 0; m < 6; m++)
+            for (int b = 0; b < nh; b++)
+                for (int f = 0; f < nf; f++) {
+                    double complex v = x[gf_hydro_fhm(h, f, b, m)];
+                    double out = p == 0 ? creal(v) : p == 1 ? cimag(v) : p == 2 ? cabs(v) : carg(v);
+                    buf[((long)m * nh + b) * nf + f] = out;
+                }
+        (void)n;
+        char name[256], desc[512];
+        snprintf(name, sizeof name, "%s/%s", group, part[p]);
+        snprintf(desc, sizeof desc,
+                 "%s per unit wave amplitude, %s, [mode 1..6][heading][frequency]; exp(+i w t), phase relative "
+                 "to the incident crest at the origin; forces N/m, moments N m/m",
+                 what, p == 0 ? "real part" : p == 1 ? "imaginary part" : p == 2 ? "magnitude" : "phase atan2(im, re)");
+        write_doubles(w, name, 3, dims, buf, p == 3 ? "rad" : "N/m (modes 1-3), N m/m (modes 4-6)", desc);
+    }
+}
+
+static void write_complex(h5w *w, const char *name, int rank, const hsize_t *dims, const double complex *data,
+                          const char *units, const char *description)
+{
+    write_array(w, name, w->ctype, rank, dims, data, units, description);
+}
+
+static int do_write(h5w *w, const gf_hydro *h, const gf_hydro_h5_extras *ex)
+{
+    int nf = h->nfreq, nh = h->nheading;
+    long nbuf = (long)36 * (nf > 0 ? nf : 1);
+    if ((long)6 * nh * nf > nbuf)
+        nbuf = (long)6 * nh * nf;
+    if (ex && ex->mesh && (long)ex->mesh->npanel * 4 > nbuf)
+        nbuf = (long)ex->mesh->npanel * 4;
+    double *buf = gf_malloc((size_t)nbuf, sizeof(double), w->err);
+    if (!buf)
+        return w->err->code;
+    hsize_t d1[1], d2[2], d3[3];
+
+    /* Simulation parameters */
+    write_scalar(w, "/simulation_parameters/scaled", 0.0, "", "0: all values dimensional (not normalised by rho, g)");
+    write_scalar(w, "/simulation_parameters/g", h->g, "m/s^2", "gravitational acceleration");
+    write_scalar(w, "/simulation_parameters/rho", h->rho, "kg/m^3", "water density");
+    d1[0] = (hsize_t)nf;
+    write_doubles(w, "/simulation_parameters/w", 1, d1, h->omega, "rad/s", "wave circular frequencies");
+    for (int f = 0; f < nf; f++)
+        buf[f] = 2 * M_PI / h->omega[f];
+    write_doubles(w, "/simulation_parameters/T", 1, d1, buf, "s", "wave periods 2 pi / w");
+    d1[0] = (hsize_t)nh;
+    write_doubles(w, "/simulation_parameters/wave_dir", 1, d1, h->heading, "deg",
+                  "wave headings: direction the waves travel, from +x counter-clockwise (180 = head seas)");
+    if (isinf(h->depth))
+        write_string(w, "/simulation_parameters/water_depth", "infinite", "water depth: deep water");
+    else
+        write_scalar(w, "/simulation_parameters/water_depth", h->depth, "m", "water depth (sea bed at z = -h)");
+    char code[128];
+    snprintf(code, sizeof code, "gyroflume %s", ex && ex->version ? ex->version : gf_version());
+    write_string(w, "/bem_data/code", code, "BEM code that produced the file");
+
+    /* Body properties */
+    write_string(w, "/body1/properties/name", ex && ex->body_name ? ex->body_name : "body", "body name");
+    write_scalar(w, "/body1/properties/body_number", 1.0, "", "body number");
+    d1[0] = 3;
+    write_doubles(w, "/body1/properties/cg", 1, d1, h->cg, "m", "centre of gravity (x forward, y port, z up)");
+    write_doubles(w, "/body1/properties/cb", 1, d1, h->cb, "m", "centre of buoyancy");
+    write_scalar(w, "/body1/properties/disp_vol", h->volume, "m^3", "displaced volume");
+    write_scalar(w, "/body1/properties/dof", 6.0, "", "degrees of freedom");
+    write_scalar(w, "/body1/properties/dof_start", 1.0, "", "first degree of freedom (1-based)");
+    write_scalar(w, "/body1/properties/dof_end", 6.0, "", "last degree of freedom (1-based)");
+
+    /* Hydrodynamic coefficients */
+    d2[0] = d2[1] = 6;
+    write_doubles(w, "/body1/hydro_coeffs/linear_restoring_stiffness", 2, d2, h->restoring,
+                  "N/m, N, N m/rad by mode pair",
+                  "hydrostatic and gravity restoring matrix C[i][j] about the reference point");
+    d3[0] = d3[1] = 6;
+    d3[2] = (hsize_t)nf;
+    transpose_f66(h->added_mass, buf, nf);
+    write_doubles(w, "/body1/hydro_coeffs/added_mass/all", 3, d3, buf, "kg, kg m, kg m^2 by mode pair",
+                  "added mass A[i][j][frequency]: force in mode i per unit acceleration in mode j");
+    write_doubles(w, "/body1/hydro_coeffs/added_mass/inf_freq", 2, d2,
+                  h->has_limits ? h->added_mass_inf : h->added_mass + (nf > 0 ? (long)(nf - 1) * 36 : 0),
+                  "kg, kg m, kg m^2 by mode pair",
+                  h->has_limits ? "infinite-frequency added mass A(w = inf), solved with phi = 0 on z = 0"
+                                : "APPROXIMATION: infinite-frequency limit not computed; the added mass at the "
+                                  "highest frequency is stored");
+    transpose_f66(h->damping, buf, nf);
+    write_doubles(w, "/body1/hydro_coeffs/radiation_damping/all", 3, d3, buf, "N s/m, N s, N m s/rad by mode pair",
+                  "radiation damping B[i][j][frequency]");
+    write_excitation(w, h, h->excitation, "/body1/hydro_coeffs/excitation", "total excitation (Froude-Krylov + scattering)", buf);
+    write_excitation(w, h, h->froude_krylov, "/body1/hydro_coeffs/excitation/froude-krylov",
+                     "Froude-Krylov excitation (incident-wave pressure)", buf);
+    write_excitation(w, h, h->scattering, "/body1/hydro_coeffs/excitation/scattering",
+                     "scattering (diffraction) excitation", buf);
+
+    /* gyroflume extras */
+    d1[0] = 3;
+    write_doubles(w, "/gyroflume/body1/reference_point", 1, d1, h->ref, "m",
+                  "point about which rotational modes 4-6 and moments are taken");
+    write_doubles(w, "/gyroflume/body1/mass_matrix", 2, d2, h->mass, "kg, kg m, kg m^2 by mode pair",
+                  "rigid-body mass matrix about the reference point (used for the RAOs)");
+    write_doubles(w, "/gyroflume/body1/external_damping", 2, d2, h->external_damping, "N s/m, N m s/rad by mode pair",
+                  "extra linear damping used for the RAOs (e.g. viscous roll damping)");
+    write_doubles(w, "/gyroflume/body1/added_mass_zero", 2, d2, h->added_mass_zero, "kg, kg m, kg m^2 by mode pair",
+                  h->has_limits ? "zero-frequency added mass A(w = 0), solved with dphi/dz = 0 on z = 0"
+                                : "not computed (zeros)");
+    write_scalar(w, "/gyroflume/body1/has_limits", h->has_limits, "",
+                 "1 if added_mass/inf_freq and added_mass_zero were solved for");
+    if (h->rao) {
+        d3[0] = (hsize_t)nf;
+        d3[1] = (hsize_t)nh;
+        d3[2] = 6;
+        write_complex(w, "/gyroflume/body1/rao", 3, d3, h->rao, "m/m (modes 1-3), rad/m (modes 4-6)",
+                      "motion response amplitude operators [frequency][heading][mode], complex {r, i}, exp(+i w t)");
+    }
+    if (ex && ex->mesh) {
+        const gf_mesh *m = ex->mesh;
+        hsize_t dv[2] = {(hsize_t)m->nvertex, 3}, dp[2] = {(hsize_t)m->npanel, 4}, dn[1] = {(hsize_t)m->npanel};
+        hsize_t dc[2] = {(hsize_t)m->npanel, 3};
+        write_doubles(w, "/gyroflume/mesh/vertices", 2, dv, m->vertex, "m", "mesh vertices x, y, z");
+        write_array(w, "/gyroflume/mesh/panels", H5T_NATIVE_INT, 2, dp, m->panel, "",
+                    "panel vertex indices (0-based), counter-clockwise seen from the water; -1 = triangle");
+        char parts[512] = "part tags: ";
+        for (int p = 0; p < GF_PART_COUNT; p++) {
+            char one[48];
+            snprintf(one, sizeof one, "%s%d = %s", p ? ", " : "", p, gf_part_name(p));
+            strncat(parts, one, sizeof parts - strlen(parts) - 1);
+        }
+        write_array(w, "/gyroflume/mesh/part", H5T_NATIVE_INT, 1, dn, m->part, "", parts);
+        write_doubles(w, "/gyroflume/mesh/normals", 2, dc, m->normal, "", "unit normals out of the body into the water");
+        write_doubles(w, "/gyroflume/mesh/centroids", 2, dc, m->centroid, "m", "panel centroids (collocation points)");
+        write_doubles(w, "/gyroflume/mesh/areas", 1, dn, m->area, "m^2", "panel areas");
+        write_string(w, "/gyroflume/mesh/symmetry", gf_symmetry_name(m->symmetry),
+                     "symmetry of the stored mesh (the solution arrays refer to the stored panels)");
+        hsize_t dr[3] = {(hsize_t)nf, 6, (hsize_t)m->npanel}, dd[3] = {(hsize_t)nf, (hsize_t)nh, (hsize_t)m->npanel};
+        if (ex->radiation_potential)
+            write_complex(w, "/gyroflume/solution/radiation_potential", 3, dr, ex->radiation_potential,
+                          "m^2/s per m/s (modes 1-3), m^2/s per rad/s (modes 4-6)",
+                          "radiation velocity potential at panel centroids per unit body velocity [frequency][mode][panel]; "
+                          "pressure p = -i w rho phi");
+        if (ex->radiation_source)
+            write_complex(w, "/gyroflume/solution/radiation_source", 3, dr, ex->radiation_source,
+                          "m/s per unit velocity", "radiation source strength sigma [frequency][mode][panel]");
+        if (ex->diffraction_potential)
+            write_complex(w, "/gyroflume/solution/diffraction_potential", 3, dd, ex->diffraction_potential,
+                          "m^2/s per m", "scattered potential at panel centroids per unit wave amplitude "
+                                         "[frequency][heading][panel] (add the incident potential for the total)");
+        if (ex->diffraction_source)
+            write_complex(w, "/gyroflume/solution/diffraction_source", 3, dd, ex->diffraction_source,
+                          "m/s per m", "scattering source strength sigma [frequency][heading][panel]");
+    }
+    if (ex && ex->solver_options)
+        write_string(w, "/gyroflume/solver_options", ex->solver_options, "solver options used (JSON)");
+    if (ex && ex->ntiming > 0) {
+        d1[0] = (hsize_t)ex->ntiming;
+        write_doubles(w, "/gyroflume/timings/seconds", 1, d1, ex->timing_seconds, "s", "wall time of each stage");
+        size_t len = 0;
+        for (int k = 0; k < ex->ntiming; k++)
+            len += strlen(ex->timing_name[k]) + 2;
+        char *names = gf_malloc(len + 1, 1, w->err);
+        if (names) {
+            names[0] = '\0';
+            for (int k = 0; k < ex->ntiming; k++) {
+                strcat(names, ex->timing_name[k]);
+                if (k + 1 < ex->ntiming)
+                    strcat(names, ",");
+            }
+            write_string(w, "/gyroflume/timings/names", names, "comma-separated names of the timed stages");
+            free(names);
+        } else {
+            w->failed = 1;
+        }
+    }
+    write_string(w, "/gyroflume/provenance/version", ex && ex->version ? ex->version : gf_version(), "gyroflume version");
+    write_string(w, "/gyroflume/provenance/git_rev", gf_source_revision(), "source revision (git describe)");
+    if (ex && ex->case_text)
+        write_string(w, "/gyroflume/provenance/case_text", ex->case_text, "the effective case (libconfig text)");
+    if (ex && ex->case_hash)
+        write_string(w, "/gyroflume/provenance/case_hash", ex->case_hash, "SHA-256 of the case text");
+    write_string(w, "/gyroflume/conventions",
+                 "SI units; x forward, y port, z up, origin at the design waterplane centre; free surface z = 0; "
+                 "modes 1..6 surge, sway, heave, roll, pitch, yaw about reference_point; time factor exp(+i w t); "
+                 "heading = direction waves travel from +x counter-clockwise (deg)",
+                 "conventions of every dataset in this file");
+    free(buf);
+    return w->failed ? (w->err->code ? w->err->code : GF_ELIB) : GF_OK;
+}
+
+int gf_hydro_write_h5(const char *path, const gf_hydro *hydro, const gf_hydro_h5_extras *extras, gf_error *err)
+{
+    gf_error local = {0};
+    if (!err)
+        err = &local;
+    if (!path || !hydro)
+        return GF_ERROR(err, GF_EINVAL, "gf_hydro_write_h5: need a path and a hydro");
+    if (extras && extras->mesh == NULL &&
+        (extras->radiation_potential || extras->radiation_source || extras->diffraction_potential ||
+         extras->diffraction_source))
+        return GF_ERROR(err, GF_EINVAL, "%s: per-panel solution given without its mesh", path);
+    size_t n = strlen(path) + 32;
+    char *tmp = gf_malloc(n, 1, err);
+    if (!tmp)
+        return err->code;
+    snprintf(tmp, n, "%s.tmp%ld", path, (long)getpid());
+    /* HDF5 prints its error stack by default; this library never prints. */
+    H5E_auto2_t old_func;
+    void *old_data;
+    H5Eget_auto2(H5E_DEFAULT, &old_func, &old_data);
+    H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
+    h5w w = {.path = path, .err = err};
+    w.file = H5Fcreate(tmp, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    int rc;
+    if (w.file < 0) {
+        rc = GF_ERROR(err, GF_EIO, "%s: cannot create the file (temporary %s)", path, tmp);
+    } else {
+        w.lcpl = H5Pcreate(H5P_LINK_CREATE);
+        H5Pset_create_intermediate_group(w.lcpl, 1);
+        w.ctype = H5Tcreate(H5T_COMPOUND, sizeof(double complex));
+        H5Tinsert(w.ctype, "r", 0, H5T_NATIVE_DOUBLE);
+        H5Tinsert(w.ctype, "i", sizeof(double), H5T_NATIVE_DOUBLE);
+        rc = do_write(&w, hydro, extras);
+        H5Tclose(w.ctype);
+        H5Pclose(w.lcpl);
+        if (H5Fclose(w.file) < 0 && rc == GF_OK)
+            rc = GF_ERROR(err, GF_EIO, "%s: cannot close the file", path);
+        if (rc == GF_OK && rename(tmp, path) != 0)
+            rc = GF_ERROR(err, GF_EIO, "%s: cannot rename %s onto it: %s", path, tmp, strerror(errno));
+        if (rc != GF_OK)
+            remove(tmp);
+    }
+    H5Eset_auto2(H5E_DEFAULT, old_func, old_data);
+    free(tmp);
+    return rc;
+}
+
+/* ---------------------------------------------------------------- reading */
+
+typedef struct h5r {
+    hid_t file;
+    const char *path;
+    gf_error *err;
+} h5r;
+
+static int exists(hid_t file, const char *name)
+{
+    /* H5Lexists fails on a missing intermediate group, so walk the path. */
+    char buf[512];
+    snprintf(buf, sizeof buf, "%s", name);
+    for (char *p = buf + 1;; p++) {
+        if (*p == '/' || *p == '\0') {
+            char c = *p;
+            *p = '\0';
+            if (H5Lexists(file, buf, H5P_DEFAULT) <= 0)
+                return 0;
+            if (c == '\0')
+                return 1;
+            *p = c;
+        }
+    }
+}
+
+/* Read a double dataset of exactly n elements (in file order). */
+static int read_doubles(h5r *r, const char *name, double *out, long n, int required)
+{
+    if (!exists(r->file, name)) {
+        if (required)
+            return GF_ERROR(r->err, GF_EPARSE, "%s: dataset '%s' is missing (not a BEMIO hydro file?)", r->path, name);
+        return -1;
+    }
+    hid_t d = H5Dopen2(r->file, name, H5P_DEFAULT);
+    hid_t s = H5Dget_space(d);
+    hssize_t have = H5Sget_simple_extent_npoints(s);
+    int rc = GF_OK;
+    if (have != n)
+        rc = GF_ERROR(r->err, GF_EPARSE, "%s: dataset '%s' has %lld values, expected %ld", r->path, name,
+                      (long long)have, n);
+    else if (n > 0 && H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, out) < 0)
+        rc = GF_ERROR(r->err, GF_EPARSE, "%s: cannot read dataset '%s' as numbers", r->path, name);
+    H5Sclose(s);
+    H5Dclose(d);
+    return rc;
+}
+
+static long dataset_size(h5r *r, const char *name)
+{
+    if (!exists(r->file, name))
+        return -1;
+    hid_t d = H5Dopen2(r->file, name, H5P_DEFAULT);
+    hid_t s = H5Dget_space(d);
+    long n = (long)H5Sget_simple_extent_npoints(s);
+    H5Sclose(s);
+    H5Dclose(d);
+    return n;
+}
+
+static int read_f66(h5r *r, const char *name, double *dst, int nf, double *buf)
+{
+    int rc = read_doubles(r, name, buf, 36L * nf, 1);
+    if (rc)
+        return rc;
+    for (int f = 0; f < nf; f++)
+        for (int i = 0; i < 6; i++)
+            for (int j = 0; j < 6; j++)
+                dst[gf_hydro_ij(f, i, j)] = buf[((long)i * 6 + j) * nf + f];
+    return GF_OK;
+}
+
+static int read_excitation(h5r *r, const gf_hydro *h, const char *group, double complex *dst, double *re, double *im,
+                           int required)
+{
+    char name[256];
+    int nf = h->nfreq, nh = h->nheading;
+    long n = 6L * nh * nf;
+    snprintf(name, sizeof name, "%s/re", group);
+    int rc = read_doubles(r, name, re, n, required);
+    if (rc)
+        return rc;
+    snprintf(name, sizeof name, "%s/im", group);
+    if ((rc = read_doubles(r, name, im, n, 1)))
+        return rc;
+    for (int m = 0; m < 6; m++)
+        for (int b = 0; b < nh; b++)
+            for (int f = 0; f < nf; f++) {
+                long k = ((long)m * nh + b) * nf + f;
+                dst[gf_hydro_fhm(h, f, b, m)] = re[k] + I * im[k];
+            }
+    return GF_OK;
+}
+
+static int read_all(h5r *r, gf_hydro **out)
+{
+    long nf = dataset_size(r, "/simulation_parameters/w");
+    long nh = dataset_size(r, "/simulation_parameters/wave_dir");
+    if (nf < 0 || nh < 0)
+        return GF_ERROR(r->err, GF_EPARSE, "%s: /simulation_parameters/w or wave_dir is missing (not a BEMIO hydro file?)",
+                        r->path);
+    gf_hydro *h = gf_hydro_alloc((int)nf, (int)nh, r->err);
+    if (!h)
+        return r->err->code;
+    long nbuf = 36 * (nf > 0 ? nf : 1);
+    if (6 * nh * nf > nbuf)
+        nbuf = 6 * nh * nf;
+    double *b1 = gf_malloc((size_t)nbuf, sizeof(double), r->err);
+    double *b2 = gf_malloc((size_t)nbuf, sizeof(double), r->err);
+    int rc = (!b1 || !b2) ? GF_ENOMEM : GF_OK;
+    double scaled = 0;
+    if (!rc)
+        rc = read_doubles(r, "/simulation_parameters/scaled", &scaled, 1, 1);
+    if (!rc && scaled != 0)
+        rc = GF_ERROR(r->err, GF_EUNSUPPORTED, "%s: scaled = %g; only dimensional files (scaled = 0) are read", r->path,
+                      scaled);
+    if (!rc)
+        rc = read_doubles(r, "/simulation_parameters/w", h->omega, nf, 1);
+    if (!rc)
+        rc = read_doubles(r, "/simulation_parameters/wave_dir", h->heading, nh, 1);
+    if (!rc && read_doubles(r, "/simulation_parameters/rho", &h->rho, 1, 0) > 0)
+        rc = r->err->code;
+    if (!rc && read_doubles(r, "/simulation_parameters/g", &h->g, 1, 0) > 0)
+        rc = r->err->code;
+    if (!rc) {
+        const char *wd = "/simulation_parameters/water_depth";
+        if (!exists(r->file, wd)) {
+            rc = GF_ERROR(r->err, GF_EPARSE, "%s: dataset '%s' is missing", r->path, wd);
+        } else {
+            hid_t d = H5Dopen2(r->file, wd, H5P_DEFAULT);
+            hid_t t = H5Dget_type(d);
+            if (H5Tget_class(t) == H5T_STRING) {
+                h->depth = INFINITY; /* BEMIO writes the text "infinite" */
+            } else {
+                if (H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, &h->depth) < 0)
+                    rc = GF_ERROR(r->err, GF_EPARSE, "%s: cannot read %s", r->path, wd);
+            }
+            H5Tclose(t);
+            H5Dclose(d);
+        }
+    }
+    if (!rc)
+        rc = read_doubles(r, "/body1/properties/cg", h->cg, 3, 1);
+    if (!rc)
+        rc = read_doubles(r, "/body1/properties/cb", h->cb, 3, 1);
+    if (!rc)
+        rc = read_doubles(r, "/body1/properties/disp_vol", &h->volume, 1, 1);
+    if (!rc)
+        rc = read_doubles(r, "/body1/hydro_coeffs/linear_restoring_stiffness", h->restoring, 36, 1);
+    if (!rc)
+        rc = read_f66(r, "/body1/hydro_coeffs/added_mass/all", h->added_mass, (int)nf, b1);
+    if (!rc)
+        rc = read_doubles(r, "/body1/hydro_coeffs/added_mass/inf_freq", h->added_mass_inf, 36, 1);
+    if (!rc)
+        rc = read_f66(r, "/body1/hydro_coeffs/radiation_damping/all", h->damping, (int)nf, b1);
+    if (!rc)
+        rc = read_excitation(r, h, "/body1/hydro_coeffs/excitation", h->excitation, b1, b2, 1);
+    if (!rc) {
+        int a = read_excitation(r, h, "/body1/hydro_coeffs/excitation/froude-krylov", h->froude_krylov, b1, b2, 0);
+        int c = a > 0 ? a : read_excitation(r, h, "/body1/hydro_coeffs/excitation/scattering", h->scattering, b1, b2, 0);
+        if (a > 0 || c > 0)
+            rc = r->err->code;
+    }
+    /* gyroflume extras; other codes' files hold the reference point at the CoG */
+    memcpy(h->ref, h->cg, sizeof h->ref);
+    if (!rc && read_doubles(r, "/gyroflume/body1/reference_point", h->ref, 3, 0) > 0)
+        rc = r->err->code;
+    if (!rc && read_doubles(r, "/gyroflume/body1/mass_matrix", h->mass, 36, 0) > 0)
+        rc = r->err->code;
+    if (!rc && read_doubles(r, "/gyroflume/body1/external_damping", h->external_damping, 36, 0) > 0)
+        rc = r->err->code;
+    if (!rc && read_doubles(r, "/gyroflume/body1/added_mass_zero", h->added_mass_zero, 36, 0) > 0)
+        rc = r->err->code;
+    double lim = 0;
+    if (!rc) {
+        int q = read_doubles(r, "/gyroflume/body1/has_limits", &lim, 1, 0);
+        if (q > 0)
+            rc = q;
+        h->has_limits = q == 0 && lim != 0;
+    }
+    if (!rc && exists(r->file, "/gyroflume/body1/rao")) {
+        h->rao = gf_malloc((size_t)(6 * nh * nf), sizeof(double complex), r->err);
+        if (!h->rao) {
+            rc = GF_ENOMEM;
+        } else {
+            hid_t ct = H5Tcreate(H5T_COMPOUND, sizeof(double complex));
+            H5Tinsert(ct, "r", 0, H5T_NATIVE_DOUBLE);
+            H5Tinsert(ct, "i", sizeof(double), H5T_NATIVE_DOUBLE);
+            hid_t d = H5Dopen2(r->file, "/gyroflume/body1/rao", H5P_DEFAULT);
+            hid_t s = H5Dget_space(d);
+            if (H5Sget_simple_extent_npoints(s) != 6 * nh * nf ||
+                (nf * nh > 0 && H5Dread(d, ct, H5S_ALL, H5S_ALL, H5P_DEFAULT, h->rao) < 0))
+                rc = GF_ERROR(r->err, GF_EPARSE, "%s: /gyroflume/body1/rao is not [%ld][%ld][6] complex", r->path, nf, nh);
+            H5Sclose(s);
+            H5Dclose(d);
+            H5Tclose(ct);
+        }
+    }
+    for (long f = 0; !rc && f < nf; f++)
+        if (!(h->omega[f] > 0) || (f > 0 && !(h->omega[f] > h->omega[f - 1])))
+            rc = GF_ERROR(r->err, GF_EPARSE, "%s: frequencies must be positive and increasing (w[%ld] = %g)", r->path, f,
+                          h->omega[f]);
+    free(b1);
+    free(b2);
+    if (rc) {
+        gf_hydro_free(&h);
+        return rc;
+    }
+    *out = h;
+    return GF_OK;
+}
+
+int gf_hydro_read_h5(const char *path, gf_hydro **hydro, gf_error *err)
+{
+    gf_error local = {0};
+    if (!err)
+        err = &local;
+    if (!path || !hydro)
+        return GF_ERROR(err, GF_EINVAL, "gf_hydro_read_h5: need a path and an output pointer");
+    *hydro = NULL;
+    H5E_auto2_t old_func;
+    void *old_data;
+    H5Eget_auto2(H5E_DEFAULT, &old_func, &old_data);
+    H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
+    int rc;
+    if (access(path, R_OK) != 0) {
+        rc = GF_ERROR(err, GF_EIO, "%s: cannot open: %s", path, strerror(errno));
+    } else {
+        hid_t f = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
+        if (f < 0) {
+            rc = GF_ERROR(err, GF_EPARSE, "%s: not an HDF5 file", path);
+        } else {
+            h5r r = {.file = f, .path = path, .err = err};
+            rc = read_all(&r, hydro);
+            H5Fclose(f);
+        }
+    }
+    H5Eset_auto2(H5E_DEFAULT, old_func, old_data);
+    return rc;
+}
+
+/* ---------------------------------------------------------------- WAMIT text files */
+
+static int write_wamit_3(const char *path, const gf_hydro *h, const double complex *x, gf_error *err)
+{
+    char tmp[4096];
+    snprintf(tmp, sizeof tmp, "%s.tmp%ld", path, (long)getpid());
+    FILE *f = fopen(tmp, "w");
+    if (!f)
+        return GF_ERROR(err, GF_EIO, "%s: cannot create: %s", path, strerror(errno));
+    fprintf(f, " WAMIT-format excitation (gyroflume %s): PER BETA I |X| phase(deg) Re Im, X/(rho g A L^m), L = 1\n",
+            gf_version());
+    for (int fr = h->nfreq - 1; fr >= 0; fr--) /* WAMIT lists periods in the order given; we go by period */
+        for (int b = 0; b < h->nheading; b++)
+            for (int i = 0; i < 6; i++) {
+                double complex v = x[gf_hydro_fhm(h, fr, b, i)] / (h->rho * h->g);
+                fprintf(f, " %13.6E %13.6E %5d %13.6E %13.6E %13.6E %13.6E\n", 2 * M_PI / h->omega[fr], h->heading[b],
+                        i + 1, cabs(v), carg(v) * 180 / M_PI, creal(v), cimag(v));
+            }
+    int bad = ferror(f);
+    if (fclose(f) != 0 || bad || rename(tmp, path) != 0) {
+        remove(tmp);
+        return GF_ERROR(err, GF_EIO, "%s: cannot write", path);
+    }
+    return GF_OK;
+}
+
+int gf_hydro_write_wamit(const char *prefix, const gf_hydro *hydro, gf_error *err)
+{
+    gf_error local = {0};
+    if (!err)
+        err = &local;
+    const gf_hydro *h = hydro;
+    if (!prefix || !h)
+        return GF_ERROR(err, GF_EINVAL, "gf_hydro_write_wamit: need a prefix and a hydro");
+    if (strlen(prefix) > 4000)
+        return GF_ERROR(err, GF_EINVAL, "WAMIT prefix too long");
+    char path[4096], tmp[4200];
+    /* .1: added mass and damping. With L = 1: Abar = A/rho, Bbar = B/(rho w). */
+    snprintf(path, sizeof path, "%s.1", prefix);
+    snprintf(tmp, sizeof tmp, "%s.tmp%ld", path, (long)getpid());
+    FILE *f = fopen(tmp, "w");
+    if (!f)
+        return GF_ERROR(err, GF_EIO, "%s: cannot create: %s", path, strerror(errno));
+    fprintf(f, " WAMIT-format added mass and damping (gyroflume %s): PER I J A/(rho L^k) B/(rho w L^k), L = 1\n",
+            gf_version());
+    if (h->has_limits) {
+        for (int i = 0; i < 6; i++)
+            for (int j = 0; j < 6; j++)
+                fprintf(f, " %13.6E %5d %5d %13.6E\n", -1.0, i + 1, j + 1, h->added_mass_zero[i * 6 + j] / h->rho);
+        for (int i = 0; i < 6; i++)
+            for (int j = 0; j < 6; j++)
+                fprintf(f, " %13.6E %5d %5d %13.6E\n", 0.0, i + 1, j + 1, h->added_mass_inf[i * 6 + j] / h->rho);
+    }
+    for (int fr = h->nfreq - 1; fr >= 0; fr--)
+        for (int i = 0; i < 6; i++)
+            for (int j = 0; j < 6; j++)
+                fprintf(f, " %13.6E %5d %5d %13.6E %13.6E\n", 2 * M_PI / h->omega[fr], i + 1, j + 1,
+                        h->added_mass[gf_hydro_ij(fr, i, j)] / h->rho,
+                        h->damping[gf_hydro_ij(fr, i, j)] / (h->rho * h->omega[fr]));
+    int bad = ferror(f);
+    if (fclose(f) != 0 || bad || rename(tmp, path) != 0) {
+        remove(tmp);
+        return GF_ERROR(err, GF_EIO, "%s: cannot write", path);
+    }
+    const char *ext[3] = {"3", "3fk", "3sc"};
+    const double complex *src[3] = {h->excitation, h->froude_krylov, h->scattering};
+    for (int k = 0; k < 3; k++) {
+        snprintf(path, sizeof path, "%s.%s", prefix, ext[k]);
+        int rc = write_wamit_3(path, h, src[k], err);
+        if (rc)
+            return rc;
+    }
+    /* .hst: Cbar = C/(rho g L^k) */
+    snprintf(path, sizeof path, "%s.hst", prefix);
+    snprintf(tmp, sizeof tmp, "%s.tmp%ld", path, (long)getpid());
+    f = fopen(tmp, "w");
+    if (!f)
+        return GF_ERROR(err, GF_EIO, "%s: cannot create: %s", path, strerror(errno));
+    fprintf(f, " WAMIT-format hydrostatic restoring (gyroflume %s): I J C/(rho g L^k), L = 1\n", gf_version());
+    for (int i = 0; i < 6; i++)
+        for (int j = 0; j < 6; j++)
+            fprintf(f, " %5d %5d %13.6E\n", i + 1, j + 1, h->restoring[i * 6 + j] / (h->rho * h->g));
+    bad = ferror(f);
+    if (fclose(f) != 0 || bad || rename(tmp, path) != 0) {
+        remove(tmp);
+        return GF_ERROR(err, GF_EIO, "%s: cannot write", path);
+    }
+    return GF_OK;
+}

@@ -1,0 +1,281 @@
+#include "solver/io/run_h5.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include <hdf5.h>
+
+#include "solver/base/version.h"
+
+static int attr_string(hid_t loc, const char *name, const char *value)
+{
+    hid_t ty = H5Tcopy(H5T_C_S1);
+    H5Tset_size(ty, strlen(value) + 1);
+    hid_t sp = H5Screate(H5S_SCALAR);
+    hid_t at = H5Acreate2(loc, name, ty, sp, H5P_DEFAULT, H5P_DEFAULT);
+    herr_t st = at >= 0 ? H5Awrite(at, ty, value) : -1;
+    if (at >= 0)
+        H5Aclose(at);
+    H5Sclose(sp);
+    H5Tclose(ty);
+    return st < 0;
+}
+
+static int attr_double(hid_t loc, const char *name, double value)
+{
+    hid_t sp = H5Screate(H5S_SCALAR);
+    hid_t at = H5Acreate2(loc, name, H5T_NATIVE_DOUBLE, sp, H5P_DEFAULT, H5P_DEFAULT);
+    herr_t st = at >= 0 ? H5Awrite(at, H5T_NATIVE_DOUBLE, &value) : -1;
+    if (at >= 0)
+        H5Aclose(at);
+    H5Sclose(sp);
+    return st < 0;
+}
+
+static int dataset(hid_t loc, const char *name, int rank, hsize_t d0, hsize_t d1, const double *data,
+                   const char *units, const char *desc)
+{
+    hsize_t dims[2] = {d0, d1};
+    hid_t sp = H5Screate_simple(rank, dims, NULL);
+    hid_t ds = H5Dcreate2(loc, name, H5T_NATIVE_DOUBLE, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    int bad = ds < 0;
+    if (!bad) {
+        if (d0 * (rank > 1 ? d1 : 1) > 0)
+            bad |= H5Dwrite(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0;
+        bad |= attr_string(ds, "units", units);
+        bad |= attr_string(ds, "description", desc);
+        H5Dclose(ds);
+    }
+    H5Sclose(sp);
+    return bad;
+}
+
+static int write_all(hid_t f, const gf_td_results *r, const gf_waves *w, const gf_run_meta *m)
+{
+    int bad = 0, nt = r->nt, ng = r->natt;
+    bad |= attr_string(f, "software", "gyroflume");
+    char version[160];
+    snprintf(version, sizeof version, "%s (%s)", gf_version(), gf_source_revision());
+    bad |= attr_string(f, "version", version);
+    bad |= attr_string(f, "case_text", m && m->case_text ? m->case_text : "");
+    bad |= attr_string(f, "case_hash", m && m->case_hash ? m->case_hash : "");
+    bad |= attr_string(f, "radiation", m && m->radiation ? m->radiation : "");
+    bad |= attr_double(f, "dt", m ? m->dt : NAN);
+    bad |= attr_string(f, "conventions",
+                       "SI units; x forward, y port, z up; origin at the design waterplane centre; modes 1..6 "
+                       "surge, sway, heave, roll, pitch, yaw about the reference point; time factor exp(+i w t); "
+                       "heading = direction the waves travel from +x counter-clockwise");
+    bad |= dataset(f, "time", 1, (hsize_t)nt, 0, r->t, "s", "time of the recorded samples");
+    hid_t b = H5Gcreate2(f, "body1", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    bad |= dataset(b, "motions", 2, (hsize_t)nt, 6, r->x, "m, rad", "displacements [Nt][6]: surge..yaw");
+    bad |= dataset(b, "velocities", 2, (hsize_t)nt, 6, r->v, "m/s, rad/s", "velocities [Nt][6]");
+    bad |= dataset(b, "energy", 1, (hsize_t)nt, 0, r->energy, "J",
+                   "mechanical energy 1/2 v'(M+A_inf)v + 1/2 x'Cx + gyro kinetic energy");
+    H5Gclose(b);
+
+    hid_t g = H5Gcreate2(f, "gyro", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    const char *names[GF_TD_ATT_NOUT] = {"angle", "rate", "spin", "gimbal_torque", "gain_level"};
+    const char *units[GF_TD_ATT_NOUT] = {"rad", "rad/s", "rad/s", "N m", ""};
+    const char *descs[GF_TD_ATT_NOUT] = {"precession (gimbal) angle [Nt][Ngyro]", "precession rate [Nt][Ngyro]",
+                                         "flywheel spin rate [Nt][Ngyro]",
+                                         "gimbal torque: damper + brake + stops + actuator [Nt][Ngyro]",
+                                         "controller gain level [Nt][Ngyro]"};
+    for (int q = 0; q < GF_TD_ATT_NOUT; q++) {
+        double *a = malloc(sizeof(double) * (size_t)(nt * (ng > 0 ? ng : 1)));
+        if (a == NULL)
+            return 1;
+        for (int k = 0; k < nt; k++)
+            for (int j = 0; j < ng; j++)
+                a[(long)k * ng + j] = r->att[((long)k * ng + j) * GF_TD_ATT_NOUT + q];
+        bad |= dataset(g, names[q], 2, (hsize_t)nt, (hsize_t)ng, a, units[q], descs[q]);
+        free(a);
+    }
+    H5Gclose(g);
+
+    hid_t wv = H5Gcreate2(f, "waves", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    bad |= dataset(wv, "elevation_origin", 1, (hsize_t)nt, 0, r->eta, "m", "wave elevation at the origin (with the ramp)");
+    hid_t c = H5Gcreate2(wv, "components", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    int nc = w ? w->n : 0;
+    double zero = 0.0;
+    bad |= dataset(c, "amplitude", 1, (hsize_t)nc, 0, w ? w->amplitude : &zero, "m", "component amplitudes a_k");
+    bad |= dataset(c, "omega", 1, (hsize_t)nc, 0, w ? w->omega : &zero, "rad/s", "component frequencies");
+    bad |= dataset(c, "wavenumber", 1, (hsize_t)nc, 0, w ? w->wavenumber : &zero, "rad/m", "component wavenumbers");
+    bad |= dataset(c, "phase", 1, (hsize_t)nc, 0, w ? w->phase : &zero, "rad",
+                   "phases: eta = sum a cos(w t - k (x cos b + y sin b) + phase)");
+    bad |= attr_double(c, "heading", w ? w->heading : NAN);
+    bad |= attr_string(c, "spectrum", w ? w->spectrum : "none");
+    bad |= attr_double(c, "hs_target", w ? w->hs_target : NAN);
+    bad |= attr_double(c, "tp", w ? w->tp : NAN);
+    H5Gclose(c);
+    H5Gclose(wv);
+
+    if (m && m->field_dt > 0.0 && w && nt > 0) {
+        int nx = (int)m->field_grid[2], ny = (int)m->field_grid[5];
+        double tend = r->t[nt - 1];
+        int nf = (int)floor(tend / m->field_dt + 1e-9) + 1;
+        double *x = malloc(sizeof(double) * (size_t)nx), *y = malloc(sizeof(double) * (size_t)ny);
+        double *tt = malloc(sizeof(double) * (size_t)nf), *e = malloc(sizeof(double) * (size_t)nf * nx * ny);
+        if (!x || !y || !tt || !e) {
+            free(x);
+            free(y);
+            free(tt);
+            free(e);
+            return 1;
+        }
+        for (int i = 0; i < nx; i++)
+            x[i] = m->field_grid[0] + (nx > 1 ? (m->field_grid[1] - m->field_grid[0]) * i / (nx - 1) : 0.0);
+        for (int i = 0; i < ny; i++)
+            y[i] = m->field_grid[3] + (ny > 1 ? (m->field_grid[4] - m->field_grid[3]) * i / (ny - 1) : 0.0);
+        for (int k = 0; k < nf; k++) {
+            tt[k] = k * m->field_dt;
+            double *fr = e + (long)k * nx * ny;
+            gf_waves_elevation_grid(w, tt[k], x, nx, y, ny, fr);
+            double rmp = (m->ramp_s > 0.0 && tt[k] < m->ramp_s) ? 0.5 * (1.0 - cos(M_PI * tt[k] / m->ramp_s)) : 1.0;
+            for (long q = 0; q < (long)nx * ny; q++)
+                fr[q] *= rmp;
+        }
+        hid_t fg = H5Gcreate2(f, "field", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+        bad |= dataset(fg, "x", 1, (hsize_t)nx, 0, x, "m", "grid x (forward)");
+        bad |= dataset(fg, "y", 1, (hsize_t)ny, 0, y, "m", "grid y (to port)");
+        bad |= dataset(fg, "time", 1, (hsize_t)nf, 0, tt, "s", "time of the frames");
+        hsize_t d3[3] = {(hsize_t)nf, (hsize_t)ny, (hsize_t)nx};
+        hid_t sp = H5Screate_simple(3, d3, NULL);
+        hid_t ds = H5Dcreate2(fg, "elevation", H5T_NATIVE_DOUBLE, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+        bad |= ds < 0 || H5Dwrite(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, e) < 0;
+        if (ds >= 0) {
+            bad |= attr_string(ds, "units", "m");
+            bad |= attr_string(ds, "description",
+                               "incident-wave elevation [Nf][ny][nx] (approximation: no diffracted or radiated waves)");
+            H5Dclose(ds);
+        }
+        H5Sclose(sp);
+        H5Gclose(fg);
+        free(x);
+        free(y);
+        free(tt);
+        free(e);
+    }
+
+    hid_t fo = H5Gcreate2(f, "forces", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    const char *fn[5] = {"excitation", "radiation", "restoring", "viscous", "gyro"};
+    for (int q = 0; q < 5; q++) {
+        double *a = malloc(sizeof(double) * (size_t)(nt > 0 ? nt : 1) * 6);
+        if (a == NULL)
+            return 1;
+        for (int k = 0; k < nt; k++)
+            for (int i = 0; i < 6; i++)
+                a[(long)k * 6 + i] = r->force[(long)k * 30 + q * 6 + i];
+        char d[160];
+        snprintf(d, sizeof d, "%s force on the ship [Nt][6]%s", fn[q],
+                 q == 1 ? " (memory + -A_inf x'')" : "");
+        bad |= dataset(fo, fn[q], 2, (hsize_t)nt, 6, a, "N, N m", d);
+        free(a);
+    }
+    H5Gclose(fo);
+
+    hid_t s = H5Gcreate2(f, "summary", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    const gf_td_summary *u = &r->summary;
+    bad |= attr_double(s, "roll_mean_amplitude_deg", u->roll_mean_amplitude_deg);
+    bad |= attr_double(s, "roll_significant_amplitude_deg", u->roll_significant_amplitude_deg);
+    bad |= attr_double(s, "roll_rms_deg", u->roll_rms_deg);
+    bad |= attr_double(s, "precession_max_deg", u->precession_max_deg);
+    bad |= attr_double(s, "gimbal_torque_rms", u->gimbal_torque_rms);
+    bad |= attr_double(s, "wave_hs_measured", u->wave_hs_measured);
+    bad |= attr_double(s, "npeaks", u->npeaks);
+    bad |= attr_double(s, "wall_s", u->wall_s);
+    bad |= attr_double(s, "anti_roll_rate", m ? m->anti_roll_rate : NAN);
+    bad |= attr_string(s, "definitions",
+                       "mean amplitude: mean of |roll| peaks of the half cycles between zero crossings (the paper's "
+                       "average amplitude); significant: mean of the highest third; rms about zero; statistics "
+                       "after the transient");
+    H5Gclose(s);
+    return bad;
+}
+
+/* run.xmf next to path: a temporal collection over /field/elevation (XDMF 2). */
+static int write_xmf(const char *path, const gf_run_meta *m, int nf, gf_error *err)
+{
+    char xmf[4096], tmp[4200];
+    size_t len = strlen(path);
+    if (len > 3 && strcmp(path + len - 3, ".h5") == 0)
+        snprintf(xmf, sizeof xmf, "%.*s.xmf", (int)(len - 3), path);
+    else
+        snprintf(xmf, sizeof xmf, "%s.xmf", path);
+    snprintf(tmp, sizeof tmp, "%s.tmp.%ld", xmf, (long)getpid());
+    const char *base = strrchr(path, '/');
+    base = base ? base + 1 : path;
+    FILE *f = fopen(tmp, "w");
+    if (f == NULL)
+        return GF_ERROR(err, GF_EIO, "cannot create %s", tmp);
+    int nx = (int)m->field_grid[2], ny = (int)m->field_grid[5];
+    double dx = nx > 1 ? (m->field_grid[1] - m->field_grid[0]) / (nx - 1) : 1.0;
+    double dy = ny > 1 ? (m->field_grid[4] - m->field_grid[3]) / (ny - 1) : 1.0;
+    fprintf(f, "<?xml version=\"1.0\" ?>\n<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n<Xdmf Version=\"2.0\">\n <Domain>\n");
+    fprintf(f, "  <Grid Name=\"free_surface\" GridType=\"Collection\" CollectionType=\"Temporal\">\n");
+    for (int k = 0; k < nf; k++) {
+        fprintf(f, "   <Grid Name=\"frame%d\" GridType=\"Uniform\">\n", k);
+        fprintf(f, "    <Time Value=\"%.9g\"/>\n", k * m->field_dt);
+        fprintf(f, "    <Topology TopologyType=\"3DCoRectMesh\" Dimensions=\"1 %d %d\"/>\n", ny, nx);
+        fprintf(f, "    <Geometry GeometryType=\"ORIGIN_DXDYDZ\">\n");
+        fprintf(f, "     <DataItem Dimensions=\"3\" NumberType=\"Float\" Format=\"XML\">0 %.9g %.9g</DataItem>\n",
+                m->field_grid[3], m->field_grid[0]);
+        fprintf(f, "     <DataItem Dimensions=\"3\" NumberType=\"Float\" Format=\"XML\">1 %.9g %.9g</DataItem>\n", dy, dx);
+        fprintf(f, "    </Geometry>\n");
+        fprintf(f, "    <Attribute Name=\"elevation\" AttributeType=\"Scalar\" Center=\"Node\">\n");
+        fprintf(f, "     <DataItem ItemType=\"HyperSlab\" Dimensions=\"1 %d %d\" Type=\"HyperSlab\">\n", ny, nx);
+        fprintf(f, "      <DataItem Dimensions=\"3 3\" Format=\"XML\">%d 0 0 1 1 1 1 %d %d</DataItem>\n", k, ny, nx);
+        fprintf(f, "      <DataItem Dimensions=\"%d %d %d\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">%s:/field/elevation</DataItem>\n",
+                nf, ny, nx, base);
+        fprintf(f, "     </DataItem>\n    </Attribute>\n   </Grid>\n");
+    }
+    fprintf(f, "  </Grid>\n </Domain>\n</Xdmf>\n");
+    if (fclose(f) != 0 || rename(tmp, xmf) != 0) {
+        remove(tmp);
+        return GF_ERROR(err, GF_EIO, "cannot write %s", xmf);
+    }
+    return GF_OK;
+}
+
+int gf_run_h5_write(const char *path, const gf_td_results *r, const gf_waves *w, const gf_run_meta *meta,
+                    gf_error *err)
+{
+    if (path == NULL || r == NULL)
+        return GF_ERROR(err, GF_EINVAL, "run.h5 writer needs a path and results");
+    if (meta && meta->field_dt > 0.0) {
+        double nx = meta->field_grid[2], ny = meta->field_grid[5];
+        if (!(nx >= 1 && ny >= 1 && nx == floor(nx) && ny == floor(ny) && nx * ny <= 1e6))
+            return GF_ERROR(err, GF_EINVAL, "field grid needs integer nx, ny >= 1 with nx ny <= 1e6 (got %g, %g)", nx, ny);
+        if (r->nt > 0 && r->t[r->nt - 1] / meta->field_dt > 1e5)
+            return GF_ERROR(err, GF_EINVAL, "sim.field_every = %g s gives more than 1e5 frames", meta->field_dt);
+    }
+    char tmp[4096];
+    if (snprintf(tmp, sizeof tmp, "%s.tmp.%ld", path, (long)getpid()) >= (int)sizeof tmp)
+        return GF_ERROR(err, GF_EINVAL, "output path too long: %s", path);
+    H5E_auto2_t func;
+    void *data;
+    H5Eget_auto2(H5E_DEFAULT, &func, &data);
+    H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
+    int rc = GF_OK;
+    hid_t f = H5Fcreate(tmp, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    if (f < 0) {
+        rc = GF_ERROR(err, GF_EIO, "cannot create %s (folder missing or not writable?)", tmp);
+    } else {
+        int bad = write_all(f, r, w, meta);
+        if (H5Fclose(f) < 0)
+            bad = 1;
+        if (bad) {
+            rc = GF_ERROR(err, GF_EIO, "writing %s failed (HDF5)", tmp);
+            remove(tmp);
+        } else if (rename(tmp, path) != 0) {
+            rc = GF_ERROR(err, GF_EIO, "cannot rename %s to %s", tmp, path);
+            remove(tmp);
+        } else if (meta && meta->field_dt > 0.0 && w && r->nt > 0) {
+            rc = write_xmf(path, meta, (int)floor(r->t[r->nt - 1] / meta->field_dt + 1e-9) + 1, err);
+        }
+    }
+    H5Eset_auto2(H5E_DEFAULT, func, data);
+    return rc;
+}

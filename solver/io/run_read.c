@@ -1,0 +1,228 @@
+#include "solver/io/run_read.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <hdf5.h>
+
+static int exists(hid_t f, const char *name)
+{
+    /* H5Lexists on each component, so that a missing group is not an HDF5 error */
+    char buf[256];
+    size_t n = strlen(name);
+    if (n >= sizeof buf)
+        return 0;
+    for (size_t k = 1; k <= n; k++) {
+        if (name[k] == '/' || name[k] == '\0') {
+            memcpy(buf, name, k);
+            buf[k] = '\0';
+            if (H5Lexists(f, buf, H5P_DEFAULT) <= 0)
+                return 0;
+        }
+    }
+    return 1;
+}
+
+/* Read a 1-D or 2-D double dataset; *rows, *cols from its shape (cols 1 for 1-D). */
+static int read_dataset(hid_t f, const char *path, const char *name, double **out, long *rows, long *cols,
+                        int required, gf_error *err)
+{
+    *out = NULL;
+    if (!exists(f, name))
+        return required ? GF_ERROR(err, GF_EPARSE, "%s: no dataset %s (not a gyroflume run.h5?)", path, name) : GF_OK;
+    hid_t ds = H5Dopen2(f, name, H5P_DEFAULT);
+    if (ds < 0)
+        return GF_ERROR(err, GF_EIO, "%s: cannot open %s", path, name);
+    hid_t sp = H5Dget_space(ds);
+    int rank = H5Sget_simple_extent_ndims(sp);
+    hsize_t dims[2] = {0, 1};
+    int rc = GF_OK;
+    if (rank < 1 || rank > 2) {
+        rc = GF_ERROR(err, GF_EPARSE, "%s: %s has rank %d, expected 1 or 2", path, name, rank);
+    } else {
+        H5Sget_simple_extent_dims(sp, dims, NULL);
+        if (rank == 1)
+            dims[1] = 1;
+        size_t count = (size_t)(dims[0] * dims[1]);
+        *out = malloc(sizeof(double) * (count ? count : 1));
+        if (*out == NULL)
+            rc = GF_ERROR(err, GF_ENOMEM, "%s: no memory for %s (%zu values)", path, name, count);
+        else if (count && H5Dread(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, *out) < 0)
+            rc = GF_ERROR(err, GF_EIO, "%s: reading %s failed", path, name);
+    }
+    H5Sclose(sp);
+    H5Dclose(ds);
+    if (rc) {
+        free(*out);
+        *out = NULL;
+        return rc;
+    }
+    *rows = (long)dims[0];
+    *cols = (long)dims[1];
+    return GF_OK;
+}
+
+static double attr_double(hid_t loc, const char *obj, const char *name)
+{
+    double v = NAN;
+    if (H5Aexists_by_name(loc, obj, name, H5P_DEFAULT) > 0) {
+        hid_t a = H5Aopen_by_name(loc, obj, name, H5P_DEFAULT, H5P_DEFAULT);
+        if (a >= 0) {
+            if (H5Aread(a, H5T_NATIVE_DOUBLE, &v) < 0)
+                v = NAN;
+            H5Aclose(a);
+        }
+    }
+    return v;
+}
+
+static char *attr_string(hid_t loc, const char *name)
+{
+    if (H5Aexists(loc, name) <= 0)
+        return NULL;
+    hid_t a = H5Aopen(loc, name, H5P_DEFAULT);
+    if (a < 0)
+        return NULL;
+    hid_t ty = H5Aget_type(a);
+    char *s = NULL;
+    if (H5Tget_class(ty) == H5T_STRING && !H5Tis_variable_str(ty)) {
+        size_t n = H5Tget_size(ty);
+        s = calloc(n + 1, 1);
+        hid_t mt = H5Tcopy(H5T_C_S1);
+        H5Tset_size(mt, n);
+        if (s && H5Aread(a, mt, s) < 0) {
+            free(s);
+            s = NULL;
+        }
+        H5Tclose(mt);
+    }
+    H5Tclose(ty);
+    H5Aclose(a);
+    return s;
+}
+
+static int read_all(hid_t f, const char *path, gf_run_data *r, gf_error *err)
+{
+    long rows, cols, nt;
+    int rc = read_dataset(f, path, "/time", &r->t, &nt, &cols, 1, err);
+    if (rc)
+        return rc;
+    r->nt = (int)nt;
+    struct {
+        const char *name;
+        double **dst;
+        long want_cols; /* 0: the number of gyros */
+        int required;
+    } sets[] = {
+        {"/body1/motions", &r->motions, 6, 1},
+        {"/body1/velocities", &r->velocities, 6, 1},
+        {"/waves/elevation_origin", &r->eta, 1, 1},
+        {"/gyro/angle", &r->gyro_angle, 0, 0},
+        {"/gyro/rate", &r->gyro_rate, 0, 0},
+        {"/gyro/spin", &r->gyro_spin, 0, 0},
+        {"/gyro/gimbal_torque", &r->gimbal_torque, 0, 0},
+        {"/forces/gyro", &r->gyro_moment, 6, 0},
+    };
+    r->ngyro = -1;
+    for (size_t k = 0; k < sizeof sets / sizeof sets[0]; k++) {
+        rc = read_dataset(f, path, sets[k].name, sets[k].dst, &rows, &cols, sets[k].required, err);
+        if (rc)
+            return rc;
+        if (*sets[k].dst == NULL)
+            continue;
+        if (rows != nt)
+            return GF_ERROR(err, GF_EPARSE, "%s: %s has %ld rows, /time has %ld", path, sets[k].name, rows, nt);
+        if (sets[k].want_cols == 0) {
+            if (r->ngyro >= 0 && cols != r->ngyro)
+                return GF_ERROR(err, GF_EPARSE, "%s: %s has %ld gyros, expected %d", path, sets[k].name, cols,
+                                r->ngyro);
+            r->ngyro = (int)cols;
+        } else if (cols != sets[k].want_cols) {
+            return GF_ERROR(err, GF_EPARSE, "%s: %s has %ld columns, expected %ld", path, sets[k].name, cols,
+                            sets[k].want_cols);
+        }
+    }
+    if (r->ngyro <= 0) {
+        r->ngyro = 0;
+        free(r->gyro_angle), free(r->gyro_rate), free(r->gyro_spin), free(r->gimbal_torque);
+        r->gyro_angle = r->gyro_rate = r->gyro_spin = r->gimbal_torque = NULL;
+    }
+    const char *keys[] = {"roll_mean_amplitude_deg", "roll_significant_amplitude_deg", "roll_rms_deg",
+                          "precession_max_deg", "gimbal_torque_rms", "wave_hs_measured", "anti_roll_rate"};
+    double *dst[] = {&r->roll_mean_amplitude_deg, &r->roll_significant_amplitude_deg, &r->roll_rms_deg,
+                     &r->precession_max_deg, &r->gimbal_torque_rms, &r->wave_hs_measured, &r->anti_roll_rate};
+    int have_summary = exists(f, "/summary");
+    for (int k = 0; k < 7; k++)
+        *dst[k] = have_summary ? attr_double(f, "/summary", keys[k]) : NAN;
+    char *s = attr_string(f, "case_hash");
+    snprintf(r->case_hash, sizeof r->case_hash, "%s", s ? s : "");
+    free(s);
+    s = attr_string(f, "radiation");
+    snprintf(r->radiation, sizeof r->radiation, "%s", s ? s : "");
+    free(s);
+    r->case_text = attr_string(f, "case_text");
+    if (r->case_text == NULL)
+        r->case_text = calloc(1, 1);
+    return GF_OK;
+}
+
+int gf_run_read(const char *path, gf_run_data *r, gf_error *err)
+{
+    memset(r, 0, sizeof *r);
+    H5E_auto2_t func;
+    void *data;
+    H5Eget_auto2(H5E_DEFAULT, &func, &data);
+    H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
+    int rc;
+    hid_t f = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
+    if (f < 0) {
+        rc = GF_ERROR(err, GF_EIO, "cannot open %s as HDF5 (missing or not an HDF5 file)", path);
+    } else {
+        rc = read_all(f, path, r, err);
+        H5Fclose(f);
+    }
+    H5Eset_auto2(H5E_DEFAULT, func, data);
+    if (rc)
+        gf_run_data_release(r);
+    return rc;
+}
+
+void gf_run_data_release(gf_run_data *r)
+{
+    free(r->t), free(r->motions), free(r->velocities), free(r->eta);
+    free(r->gyro_angle), free(r->gyro_rate), free(r->gyro_spin), free(r->gimbal_torque);
+    free(r->gyro_moment), free(r->case_text);
+    memset(r, 0, sizeof *r);
+}
+
+int gf_run_gyro_active(const gf_run_data *r)
+{
+    if (r->gyro_spin == NULL)
+        return 0;
+    for (long k = 0; k < (long)r->nt * r->ngyro; k++)
+        if (fabs(r->gyro_spin[k]) > 0)
+            return 1;
+    return 0;
+}
+
+int gf_h5_file_kind(const char *path)
+{
+    H5E_auto2_t func;
+    void *data;
+    H5Eget_auto2(H5E_DEFAULT, &func, &data);
+    H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
+    int kind = GF_H5_UNREADABLE;
+    hid_t f = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
+    if (f >= 0) {
+        if (exists(f, "/time") && exists(f, "/body1/motions"))
+            kind = GF_H5_RUN;
+        else if (exists(f, "/simulation_parameters") && exists(f, "/body1/hydro_coeffs"))
+            kind = GF_H5_HYDRO;
+        else
+            kind = GF_H5_UNKNOWN;
+        H5Fclose(f);
+    }
+    H5Eset_auto2(H5E_DEFAULT, func, data);
+    return kind;
+}

@@ -1,0 +1,39 @@
+/* Reader of run.h5 (the layout of solver/run_h5.h, written by `gyroflume sim` and `run`),
+ * for plots and reports. The time-domain helper owns the writer; this reader follows its
+ * layout and fails with the dataset's name when one is missing. Edge code (HDF5 I/O). */
+#ifndef GF_RUN_READ_H
+#define GF_RUN_READ_H
+
+#include "solver/base/status.h"
+
+typedef struct gf_run_data {
+    int nt;                 /* number of recorded times */
+    int ngyro;              /* number of gyros (columns of the /gyro datasets; 0 if none) */
+    double *t;              /* [nt] time (s) */
+    double *motions;        /* [nt][6] surge..yaw (m, rad) */
+    double *velocities;     /* [nt][6] (m/s, rad/s) */
+    double *eta;            /* [nt] wave elevation at the origin (m) */
+    double *gyro_angle;     /* [nt][ngyro] precession angle (rad), or NULL when ngyro = 0 */
+    double *gyro_rate;      /* [nt][ngyro] precession rate (rad/s) */
+    double *gyro_spin;      /* [nt][ngyro] flywheel spin (rad/s) */
+    double *gimbal_torque;  /* [nt][ngyro] gimbal torque (N m) */
+    double *gyro_moment;    /* [nt][6] /forces/gyro: moment of the gyros on the ship (N, N m), or NULL */
+    /* /summary attributes (NaN when absent) */
+    double roll_mean_amplitude_deg, roll_significant_amplitude_deg, roll_rms_deg;
+    double precession_max_deg, gimbal_torque_rms, wave_hs_measured, anti_roll_rate;
+    char case_hash[72];     /* root attribute case_hash ("" if absent) */
+    char radiation[64];     /* root attribute radiation */
+    char *case_text;        /* root attribute case_text (owned; "" if absent) */
+} gf_run_data;
+
+int gf_run_read(const char *path, gf_run_data *r, gf_error *err);
+void gf_run_data_release(gf_run_data *r);
+/* 1 if any gyro spins (|spin| > 0 at some sample), else 0. */
+int gf_run_gyro_active(const gf_run_data *r);
+
+/* What an HDF5 file holds: GF_H5_RUN (/time and /body1/motions), GF_H5_HYDRO (BEMIO:
+ * /simulation_parameters and /body1/hydro_coeffs), GF_H5_UNKNOWN, or GF_H5_UNREADABLE. */
+enum { GF_H5_UNREADABLE = -1, GF_H5_UNKNOWN = 0, GF_H5_RUN = 1, GF_H5_HYDRO = 2 };
+int gf_h5_file_kind(const char *path);
+
+#endif

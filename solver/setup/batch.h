@@ -1,0 +1,55 @@
+/* Batches: the cartesian product of sweeps over case keys (../shared/DESIGN.md "Case files":
+ * a sweep names one or more keys and lists of values; the expansion is a batch), and the
+ * results file batch.jsonl that makes a batch resumable. No I/O except the jsonl reader.
+ *
+ * Order: nested loops in the order the sweeps were given, the LAST sweep varying fastest
+ * (like `for a in A: for b in B:`). Member m has value index
+ *     i_k = (m / prod_{j > k} n_j) mod n_k   for sweep k.
+ * Member names are "NNN" (zero-based, three digits or more) followed by "_<key>-<value>" per
+ * sweep with the section of the key dropped and characters outside [A-Za-z0-9.+-] turned into
+ * '_', e.g. "002_spin_rpm-2000_hs-1.5": a folder name that sorts in member order. */
+#ifndef GF_BATCH_H
+#define GF_BATCH_H
+
+#include "solver/base/status.h"
+
+#define GF_BATCH_SWEEP_MAX 8   /* sweeps per batch */
+#define GF_BATCH_VALUE_MAX 256 /* values per sweep */
+#define GF_BATCH_NAME_MAX 256  /* member name length */
+
+typedef struct gf_sweep {
+    char key[128];                        /* dotted case key, e.g. "gyro.spin_rpm" */
+    int nvalue;                           /* number of values */
+    char *value[GF_BATCH_VALUE_MAX];      /* [nvalue] values as text (owned), libconfig syntax */
+} gf_sweep;
+
+typedef struct gf_batch_plan {
+    int nsweep;                           /* number of sweeps */
+    gf_sweep sweep[GF_BATCH_SWEEP_MAX];   /* in the order given */
+    long nmember;                         /* product of the value counts (1 with no sweep) */
+} gf_batch_plan;
+
+void gf_batch_plan_init(gf_batch_plan *p);
+void gf_batch_plan_release(gf_batch_plan *p);
+/* Add one sweep "key=v1,v2,..." (values separated by commas; strings with or without quotes).
+ * The key must be in the case schema (the message names it otherwise) and may not be swept
+ * twice; empty values are errors. */
+int gf_batch_plan_add(gf_batch_plan *p, const char *spec, gf_error *err);
+/* Add every sweep of a list "k1=a,b; k2=c,d" (';' separates sweeps: the study.sweep key). */
+int gf_batch_plan_add_list(gf_batch_plan *p, const char *list, gf_error *err);
+/* Value indices of member m (0 <= m < nmember) into idx[nsweep]. */
+void gf_batch_member_indices(const gf_batch_plan *p, long m, int *idx);
+/* "key=value" override of sweep k for member m into buf. */
+int gf_batch_member_override(const gf_batch_plan *p, long m, int k, char *buf, size_t size);
+/* The member's folder name (see above) into buf. */
+void gf_batch_member_name(const gf_batch_plan *p, long m, char *buf, size_t size);
+
+/* The results file: one JSON object per line,
+ *   {"member": m, "name": "...", "command": "sim", "overrides": {"key": "value", ...},
+ *    "case_hash": "<64 hex>", "ok": true|false, "exit_code": n, "output": "NAME/run.h5",
+ *    "wall_s": s, "result": {...the command's --json object...}}
+ * Lines that do not parse (a crash in the middle of writing one) are ignored.
+ * gf_batch_done: 1 if path holds a line with ok = true for this name and case hash. */
+int gf_batch_done(const char *const *lines, int nlines, const char *name, const char *case_hash);
+
+#endif

@@ -1,0 +1,260 @@
+#include "solver/setup/td_case.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "solver/setup/gyro_case.h"
+#include "bodies/roll_damping.h"
+#include "solver/io/hydro_h5.h"
+#include "solver/io/radiation_h5.h"
+#include "solver/base/sha256.h"
+#include "solver/base/version.h"
+#include "solver/td/td_analytic.h"
+#include "solver/td/td_gyro.h"
+
+/* linear: B1 = ship.roll_damping_linear (the paper's 53,360 N m s/rad);
+ * quadratic: the same plus B2 = sim.roll_damping_quadratic;
+ * ikeda: Ikeda's zero-speed components for the case's hull (L, B, d from ship.*, the rest
+ * gf_ikeda_hull_default) at the spectral peak frequency and amplitude sim.ikeda_amplitude:
+ * friction as B1 (it is nearly linear), eddy + bilge keel (proportional to w phi_a) as the
+ * B2 with the same dissipation per cycle there. */
+static int roll_damping(const gf_case *c, gf_sim *s, gf_td_params *p, gf_error *err)
+{
+    const char *model = gf_case_string(c, "sim.roll_damping");
+    s->roll_damping_model = model;
+    if (strcmp(model, "ikeda") == 0) {
+        gf_ikeda_hull hull;
+        gf_ikeda_hull_default(&hull);
+        hull.length = gf_case_double(c, "ship.length");
+        hull.breadth = gf_case_double(c, "ship.breadth");
+        hull.draft = gf_case_double(c, "ship.draft");
+        hull.rho = gf_case_double(c, "environment.rho");
+        double w = 2.0 * M_PI / s->waves->tp, phi_a = gf_case_double(c, "sim.ikeda_amplitude") * M_PI / 180.0;
+        gf_ikeda_components k;
+        int rc = gf_ikeda_estimate(&hull, w, phi_a, &k, err);
+        if (rc) {
+            gf_error_prefix(err, "sim.roll_damping = ikeda");
+            return rc;
+        }
+        p->linear_damping[3 * 7] = k.friction;
+        p->quadratic_damping[3] = gf_roll_damping_quadratic_from_equivalent(k.eddy + k.bk_normal + k.bk_pressure + k.lift,
+                                                                            w, phi_a);
+    } else {
+        p->linear_damping[3 * 7] = gf_case_double(c, "ship.roll_damping_linear");
+        if (strcmp(model, "quadratic") == 0)
+            p->quadratic_damping[3] = gf_case_double(c, "sim.roll_damping_quadratic");
+    }
+    return GF_OK;
+}
+
+int gf_sim_setup(const gf_case *c, const char *hydro_path, int gyro_on, gf_sim *s, gf_error *err)
+{
+    memset(s, 0, sizeof *s);
+    const char *hp = hydro_path ? hydro_path : gf_case_string(c, "sim.hydro");
+    int rc;
+    if (strcmp(hp, "analytic") == 0) {
+        gf_analytic_ship ship;
+        gf_analytic_ship_default(&ship);
+        rc = gf_analytic_hydro(&ship, &s->hydro, err);
+        if (rc)
+            return rc;
+    } else if (*hp == '\0') {
+        return GF_ERROR(err, GF_EINVAL,
+                        "sim.hydro is empty: give a hydro.h5 (or \"analytic\"), or use `gyroflume run` which computes it");
+    } else {
+        rc = gf_hydro_read_h5(hp, &s->hydro, err);
+        if (rc) {
+            gf_error_prefix(err, "sim.hydro");
+            return rc;
+        }
+    }
+    gf_wave_params wp = {0};
+    wp.spectrum = gf_case_string(c, "waves.spectrum");
+    wp.hs = gf_case_double(c, "waves.hs");
+    wp.period = gf_case_double(c, "waves.period");
+    wp.period_type = gf_period_type_from_name(gf_case_string(c, "waves.period_type"));
+    wp.gamma = gf_case_double(c, "waves.gamma");
+    wp.heading = gf_case_double(c, "waves.heading");
+    wp.seed = (uint64_t)gf_case_int(c, "waves.seed");
+    wp.ncomponents = gf_case_int(c, "waves.components");
+    wp.omega_min = gf_case_double(c, "waves.omega_min");
+    wp.omega_max = gf_case_double(c, "waves.omega_max");
+    wp.depth = gf_case_double(c, "environment.depth");
+    wp.g = gf_case_double(c, "environment.g");
+    rc = gf_waves_synthesise(&wp, &s->waves, err);
+    if (rc) {
+        gf_error_prefix(err, "waves");
+        gf_sim_release(s);
+        return rc;
+    }
+    gf_td_params *p = &s->params;
+    p->dt = gf_case_double(c, "sim.dt");
+    p->duration = gf_case_double(c, "sim.duration");
+    double modes[6];
+    int nm = gf_case_doubles(c, "sim.modes", modes, 6);
+    p->modes = 0;
+    for (int k = 0; k < nm && k < 6; k++) {
+        int m = (int)modes[k];
+        if (m < 1 || m > 6 || m != modes[k]) {
+            gf_sim_release(s);
+            return GF_ERROR(err, GF_EINVAL, "sim.modes: %g is not a mode number 1..6", modes[k]);
+        }
+        p->modes |= 1 << (m - 1);
+    }
+    s->radiation = gf_case_string(c, "sim.radiation");
+    p->radiation = strcmp(s->radiation, "convolution") == 0 ? GF_TD_RADIATION_CONVOLUTION
+                   : strcmp(s->radiation, "none") == 0      ? GF_TD_RADIATION_NONE
+                                                            : GF_TD_RADIATION_STATE_SPACE;
+    p->memory_s = gf_case_double(c, "sim.memory");
+    p->ss_tolerance = gf_case_double(c, "sim.ss_tolerance");
+    p->ss_max_order = gf_case_int(c, "sim.ss_max_order");
+    p->ramp_s = gf_case_double(c, "sim.ramp");
+    p->transient_s = gf_case_double(c, "sim.transient");
+    p->output_every = gf_case_int(c, "sim.output_every");
+    p->x0[3] = gf_case_double(c, "sim.initial_roll") * M_PI / 180.0;
+    /* Viscous roll damping (bodies/roll_damping.h). */
+    rc = roll_damping(c, s, p, err);
+    if (rc) {
+        gf_sim_release(s);
+        return rc;
+    }
+    /* The gyros and their controllers (bodies/gyro_case.h); gyro off = zero spin (the
+     * paper's "zero flywheel spin rate", Eq. 14) with the gimbal locked, same sea. */
+    rc = gf_gyro_params_from_case(c, s->gyro_params, GF_GYRO_CASE_MAX, &s->ngyro, err);
+    for (int k = 0; rc == GF_OK && k < s->ngyro; k++) {
+        gf_gyro_params *g = &s->gyro_params[k];
+        if (!gyro_on) {
+            g->spin_rate = 0.0;
+            g->spin_target = 0.0;
+            g->motor_torque = 0.0;
+        }
+        gf_controller_params cp;
+        const char *name = NULL;
+        rc = gf_controller_params_from_case(c, g, &cp, &name, err);
+        if (!gyro_on)
+            name = "locked"; /* no spin and the gimbal held: no gyro moment about any axis */
+        if (rc == GF_OK) {
+            s->controllers[k] = gf_controller_alloc(name, &cp, err);
+            if (s->controllers[k] == NULL)
+                rc = err ? err->code : GF_EINVAL;
+        }
+        memset(&s->gyros[k], 0, sizeof s->gyros[k]);
+        s->gyros[k].params = *g;
+        s->gyros[k].controller = s->controllers[k];
+        s->attachments[k].ops = &gf_td_gyro_ops;
+        s->attachments[k].self = &s->gyros[k];
+    }
+    if (rc) {
+        gf_error_prefix(err, "gyro");
+        gf_sim_release(s);
+        return rc;
+    }
+    s->gyro_modelled = s->ngyro > 0;
+    s->td = gf_td_alloc(p, s->hydro, s->waves, s->attachments, s->ngyro, err);
+    if (s->td == NULL) {
+        gf_sim_release(s);
+        return err ? err->code : GF_EINVAL;
+    }
+    /* The radiation memory goes into the hydro.h5 it came from (BEMIO's impulse_response_fun
+     * and state_space groups), so WEC-Sim users and later runs see what was used. */
+    if (strcmp(hp, "analytic") != 0 && gf_case_bool(c, "sim.store_radiation")) {
+        gf_retardation *ret = NULL;
+        rc = gf_retardation_compute(s->hydro, p->memory_s, fmax(p->dt, 0.01), &ret, err);
+        if (rc == GF_OK)
+            rc = gf_radiation_write_h5(hp, s->hydro, ret, gf_td_state_space(s->td), err);
+        gf_retardation_free(&ret);
+        if (rc) {
+            gf_error_prefix(err, "storing the radiation memory in %s", hp);
+            gf_sim_release(s);
+            return rc;
+        }
+    }
+    return GF_OK;
+}
+
+int gf_sim_run(gf_sim *s, void (*progress)(void *, long, long), void *user, gf_error *err)
+{
+    return gf_td_run(s->td, progress, user, err);
+}
+
+void gf_sim_release(gf_sim *s)
+{
+    for (int k = 0; k < GF_GYRO_CASE_MAX; k++)
+        gf_controller_free(&s->controllers[k]);
+    gf_td_free(&s->td);
+    gf_waves_free(&s->waves);
+    gf_hydro_free(&s->hydro);
+}
+
+int gf_hydro_cache_key(const gf_case *c, char hex[65], gf_error *err)
+{
+    /* Every section that feeds the mesh, the hydrostatics or the BEM: the hull form (tug.*) and
+     * the CAD import (cad.*) as well as the mesh and BEM keys. bem.threads is left out: the BEM
+     * gives the same numbers on any number of threads (deterministic reductions), so a cached
+     * file is valid whatever it was computed with. */
+    static const char *sections[] = {"environment.", "ship.", "mesh.", "bem.", "tug.", "cad.", NULL};
+    static const char *neutral[] = {"bem.threads", NULL};
+    gf_sha256 h;
+    gf_sha256_init(&h);
+    char v[96];
+    int vl = snprintf(v, sizeof v, "gyroflume %s\n", gf_version());
+    gf_sha256_update(&h, v, (size_t)vl);
+    int n;
+    const gf_case_key *k = gf_case_schema(&n);
+    for (int i = 0; i < n; i++) {
+        int feeds = 0;
+        for (int q = 0; sections[q]; q++)
+            feeds |= strncmp(k[i].name, sections[q], strlen(sections[q])) == 0;
+        for (int q = 0; neutral[q]; q++)
+            feeds &= strcmp(k[i].name, neutral[q]) != 0;
+        if (!feeds)
+            continue;
+        char line[1200];
+        int len = 0;
+        switch (k[i].type) {
+        case GF_KEY_DOUBLE:
+            len = snprintf(line, sizeof line, "%s=%.17g\n", k[i].name, gf_case_double(c, k[i].name));
+            break;
+        case GF_KEY_INT:
+            len = snprintf(line, sizeof line, "%s=%d\n", k[i].name, gf_case_int(c, k[i].name));
+            break;
+        case GF_KEY_BOOL:
+            len = snprintf(line, sizeof line, "%s=%d\n", k[i].name, gf_case_bool(c, k[i].name));
+            break;
+        case GF_KEY_STRING:
+            len = snprintf(line, sizeof line, "%s=\"%s\"\n", k[i].name, gf_case_string(c, k[i].name));
+            break;
+        default: {
+            double x[1000];
+            int m = gf_case_doubles(c, k[i].name, x, 1000);
+            len = snprintf(line, sizeof line, "%s=[%d]", k[i].name, m);
+            gf_sha256_update(&h, line, (size_t)len);
+            for (int j = 0; j < m && j < 1000; j++) {
+                len = snprintf(line, sizeof line, "%.17g,", x[j]);
+                gf_sha256_update(&h, line, (size_t)len);
+            }
+            len = snprintf(line, sizeof line, "\n");
+        }
+        }
+        gf_sha256_update(&h, line, (size_t)(len < (int)sizeof line ? len : (int)sizeof line - 1));
+    }
+    const char *src = gf_case_string(c, "mesh.source");
+    if (strcmp(src, "file") == 0 || strcmp(src, "cad") == 0) {
+        const char *path = gf_case_string(c, "mesh.file");
+        FILE *f = fopen(path, "rb");
+        if (f == NULL)
+            return GF_ERROR(err, GF_EIO, "mesh.file %s cannot be read (for the hydro.h5 cache key)", path);
+        char buf[65536];
+        size_t got;
+        while ((got = fread(buf, 1, sizeof buf, f)) > 0)
+            gf_sha256_update(&h, buf, got);
+        fclose(f);
+    }
+    unsigned char d[32];
+    gf_sha256_final(&h, d);
+    for (int i = 0; i < 32; i++)
+        snprintf(hex + 2 * i, 3, "%02x", d[i]);
+    return GF_OK;
+}

@@ -1,0 +1,42 @@
+/* A time-domain run set up from a case file (what `gyroflume sim` and `gyroflume run` do):
+ * hydro table, waves, parameters and attachments from the case keys waves.*, sim.*, ship.*,
+ * gyro.*. Lives at the edge between the case module and the kernels (no printing). */
+#ifndef GF_TD_CASE_H
+#define GF_TD_CASE_H
+
+#include "solver/setup/gyro_case.h"
+#include "cases/case.h"
+#include "solver/base/hydro.h"
+#include "solver/td/td.h"
+#include "solver/td/td_gyro.h"
+#include "solver/td/waves.h"
+
+typedef struct gf_sim {
+    gf_hydro *hydro;    /* the table used (owned) */
+    gf_waves *waves;    /* the realisation (owned) */
+    gf_td *td;          /* the integrator (owned), results after gf_sim_run */
+    gf_td_params params; /* what it was set up with */
+    const char *radiation; /* "state_space" | "convolution" | "none" */
+    const char *roll_damping_model; /* "linear" | "quadratic" | "ikeda" */
+    int gyro_modelled;  /* 1 if at least one gyro is attached */
+    int ngyro;          /* number of gyros (gyro.count) */
+    gf_gyro_params gyro_params[GF_GYRO_CASE_MAX];  /* from the case */
+    gf_controller *controllers[GF_GYRO_CASE_MAX];  /* owned */
+    gf_td_gyro gyros[GF_GYRO_CASE_MAX];            /* attachment data */
+    gf_td_attachment attachments[GF_GYRO_CASE_MAX];
+} gf_sim;
+
+/* hydro_path overrides sim.hydro when not NULL. gyro_on = 0 runs with the gyro off (spin 0, gimbal locked). */
+/* Cache key of the hydro.h5 a case needs: SHA-256 (hex) of every key of the sections that
+ * feed the mesh and the BEM (environment, ship, mesh, bem, tug, cad; not bem.threads, which
+ * does not change the numbers) with its effective value, of the mesh file's contents when
+ * mesh.source is a file or CAD, and of the program version (gf_version(): a new release
+ * recomputes; a development build of the same version reuses the file). Keys of waves.*,
+ * gyro.*, sim.*, paper.* and study.* do not enter, so sweeps over them share one hydro.h5. */
+int gf_hydro_cache_key(const gf_case *c, char hex[65], gf_error *err);
+
+int gf_sim_setup(const gf_case *c, const char *hydro_path, int gyro_on, gf_sim *s, gf_error *err);
+int gf_sim_run(gf_sim *s, void (*progress)(void *, long, long), void *user, gf_error *err);
+void gf_sim_release(gf_sim *s);
+
+#endif
