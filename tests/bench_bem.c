@@ -174,11 +174,6 @@ static void bench_iterative(double size)
 
 int main(void)
 {
-    if (!gf_bem_default_kernel()) {
-        printf("bench_bem: no Green function in this build (solver/green.h); only the LU figures\n");
-        bench_lu(2000);
-        return 0;
-    }
     bench_hulme(1.0);
     bench_hulme(0.25);
     bench_symmetry_and_solvers();

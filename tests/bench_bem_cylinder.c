@@ -19,7 +19,7 @@
  *     the largest |ref|): WAMIT A11 +0.4 %, A33 +1.5 %, A55 +2.2 .. +2.6 %, A15 -1.2 %, B and X
  *     within 1.3 %; HAMS A11 +4 %, A33 +2.3 .. +4 %, A55 +7 .. +10 %, A15 about -35 %, X5 +20 ..
  *     +53 % (its 276 panels resolve neither the bottom edge nor the pitch couplings).
- * Skipped without green.h. A benchmark rather than a test (about 2 minutes); it fails (non-zero
+ * A benchmark rather than a test (about 2 minutes); it fails (non-zero
  * exit) when an assertion is not met. */
 #include "tests/support/test_support.h"
 
@@ -210,8 +210,6 @@ static void own_mesh(const cyl_case *c, const gf_mesh *m, unsigned asserted, dou
 static void test_wamit_own_mesh(void **state)
 {
     (void)state;
-    if (!gf_bem_default_kernel())
-        skip();
     gf_error err = {0};
     gf_mesh *m = NULL;
     assert_int_equal(gf_mesh_read(gf_test_path("tests/reference/wamit_v72_cylinder_h3m_wecsim/cyl.gdf"), &m, &err),
@@ -223,8 +221,6 @@ static void test_wamit_own_mesh(void **state)
 static void test_hams_own_mesh(void **state)
 {
     (void)state;
-    if (!gf_bem_default_kernel())
-        skip();
     gf_error err = {0};
     gf_mesh *hull = NULL, *lid = NULL;
     assert_int_equal(gf_mesh_read(gf_test_path("tests/reference/hams_certtest_cylinder_h10m/HullMesh.pnl"), &hull, &err),
@@ -287,16 +283,12 @@ static void convergence(const cyl_case *c, double s0)
 static void test_wamit_convergence(void **state)
 {
     (void)state;
-    if (!gf_bem_default_kernel())
-        skip();
     convergence(&wamit_case, 0.09); /* 532 / 1872 / 7000 panels */
 }
 
 static void test_hams_convergence(void **state)
 {
     (void)state;
-    if (!gf_bem_default_kernel())
-        skip();
     convergence(&hams_case, 0.25); /* 308 / 1040 / 4056 panels */
 }
 

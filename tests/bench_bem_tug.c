@@ -40,20 +40,15 @@
 
 #include "cases/case.h"
 #include "solver/setup/mesh_case.h"
+#include "solver/setup/tug_case.h"
 #include "mesh/mesh_ops.h"
 #include "mesh/primitives.h"
+#include "mesh/tug.h"
 #include "solver/bem/bem.h"
 #include "solver/bem/linear_solver.h"
 #include "solver/cli/progress.h"
 #include "tests/support/test_support.h"
 
-#if defined(__has_include)
-#if __has_include("mesh/tug.h")
-#include "mesh/tug.h"
-#include "solver/setup/tug_case.h"
-#define HAVE_TUG 1
-#endif
-#endif
 
 extern void zgetrf_(const int *m, const int *n, double complex *a, const int *lda, int *ipiv, int *info);
 
@@ -147,7 +142,6 @@ static void bench_zgetrf(int n, double t_ours_cpu, double flops)
     free(ipiv);
 }
 
-#ifdef HAVE_TUG
 /* the last tug mesh, reused when the next part asks for the same size (meshing takes minutes) */
 static gf_mesh *last_mesh = NULL;
 static double last_size = 0;
@@ -171,7 +165,6 @@ static gf_mesh *tug(double size)
     printf("  tug mesh at %.2f m: %d panels (%.0f s)\n", size, m->npanel, gf_wall_time() - c0);
     return m;
 }
-#endif
 
 /* A and B of the LU run of part 1, to compare the GMRES run with when it is on the same mesh */
 static double lu_size = 0, lu_A[36], lu_B[36];
@@ -179,7 +172,6 @@ static double lu_size = 0, lu_A[36], lu_B[36];
 static void bench_tug_lu(double size)
 {
     printf("-- 1. tug, %.2f m panels, h = 16 m, T = 6 s and T = 8, 7, 6 s, beam seas, dense LU\n", size);
-#ifdef HAVE_TUG
     gf_mesh *m = tug(size);
     if (!m)
         return;
@@ -205,15 +197,11 @@ static void bench_tug_lu(double size)
     gf_bem_result_free(&r1);
     last_mesh = m; /* kept for part 3 */
     last_size = size;
-#else
-    printf("  mesh/tug.h not in this build\n");
-#endif
 }
 
 static void bench_tug_gmres(double size)
 {
     printf("-- 3. tug, %.2f m panels, h = 16 m, T = 6 s: iterative path (GMRES)\n", size);
-#ifdef HAVE_TUG
     gf_mesh *m = tug(size);
     if (!m)
         return;
@@ -227,9 +215,6 @@ static void bench_tug_gmres(double size)
         gf_bem_result_free(&r);
     }
     gf_mesh_free(&m);
-#else
-    printf("  mesh/tug.h not in this build\n");
-#endif
 }
 
 static void bench_symmetry(double size)
@@ -411,10 +396,6 @@ static void bench_tug_symmetry(double size)
 
 int main(int argc, char **argv)
 {
-    if (!gf_bem_default_kernel()) {
-        printf("bench_bem_tug: no Green function in this build\n");
-        return 0;
-    }
     double size_lu = argc > 1 ? atof(argv[1]) : 0.5, size_gmres = argc > 2 ? atof(argv[2]) : 0.5;
     double box = argc > 3 ? atof(argv[3]) : 0.7;
     int big = argc > 4 ? atoi(argv[4]) : 20000;
@@ -432,8 +413,6 @@ int main(int argc, char **argv)
         bench_tug_gmres(size_gmres);
     if (big > 0)
         bench_box_gmres(big);
-#ifdef HAVE_TUG
     gf_mesh_free(&last_mesh);
-#endif
     return 0;
 }

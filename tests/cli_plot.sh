@@ -1,8 +1,8 @@
 #!/bin/sh
 # gyroflume plot: a short run gives non-empty PNG figures (and SVG on request); bad input gets
-# one error line and leaves no figure. Skips (passes) only when gnuplot is not installed.
+# one error line and leaves no figure. Fails when gnuplot is not installed (it draws the figures).
 gf=${1:-build/gyroflume}
-command -v gnuplot >/dev/null 2>&1 || { echo "gnuplot missing: skipped"; exit 0; }
+command -v gnuplot >/dev/null 2>&1 || { echo "gnuplot is not on PATH (it draws the figures)"; exit 1; }
 dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
 "$gf" run --quiet -o "$dir/run.h5" --set 'sim.hydro="analytic"' --set sim.duration=40 --set sim.transient=5 \

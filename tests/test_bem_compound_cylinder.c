@@ -116,8 +116,6 @@ static void run_config(const meem_config *c, double size, double *a33, double *b
 static void test_meem_heave(void **state)
 {
     (void)state;
-    if (!gf_bem_default_kernel())
-        skip();
     meem_config c[8];
     int n = read_configs(c, 8);
     int ran = 0;

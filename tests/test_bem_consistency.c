@@ -10,7 +10,7 @@
  * heading integral is tested) and a truncated cylinder in shallow water. The relations are
  * exact for the continuous problem; what the tests measure is the discretisation error of
  * the constant-panel BEM, so each can fail (the last test shows that the deep-water C_g in
- * finite depth fails the energy check). Uses the library's Green function; skipped without. */
+ * finite depth fails the energy check). Uses the library's Green function. */
 #include "tests/support/test_support.h"
 
 #include <stdio.h>
@@ -107,8 +107,6 @@ static void same_as_bem_haskind(const gf_bem_result *r)
 static void test_hemisphere_finite_depth(void **state)
 {
     (void)state;
-    if (!gf_bem_default_kernel())
-        skip();
     gf_error err = {0};
     gf_mesh *m = NULL;
     gf_primitive_options po = {.symmetry = GF_SYM_XY, .lid = 1};
@@ -130,8 +128,6 @@ static void test_hemisphere_finite_depth(void **state)
 static void test_box_finite_depth(void **state)
 {
     (void)state;
-    if (!gf_bem_default_kernel())
-        skip();
     gf_error err = {0};
     gf_mesh *m = NULL;
     gf_primitive_options po = {.symmetry = GF_SYM_XY, .lid = 1};
@@ -148,8 +144,6 @@ static void test_box_finite_depth(void **state)
 static void test_deep_group_velocity_fails(void **state)
 {
     (void)state;
-    if (!gf_bem_default_kernel())
-        skip();
     gf_error err = {0};
     gf_mesh *m = NULL;
     gf_primitive_options po = {.symmetry = GF_SYM_XY, .lid = 1};

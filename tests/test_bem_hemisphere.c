@@ -5,7 +5,7 @@
  * excitation by diffraction = by the Haskind relation, and damping = radiated energy flux
  * from the excitation (axisymmetric body: B33 = k w |X3|^2 / (2 rho g^2) in deep water,
  * Newman 1977 eq. 6.171 with |X| independent of the heading). Uses the library's Green
- * function and panel integrals; skipped in a build without them. */
+ * function and panel integrals. */
 #include "tests/support/test_support.h"
 
 #include <stdio.h>
@@ -38,8 +38,6 @@ static const double test_ka[] = {0.1, 0.5, 1.0, 2.0, 2.5, 3.0};
 
 static void run_hemisphere(int lid, double tol_a, double tol_b, int expect_pass)
 {
-    if (!gf_bem_default_kernel())
-        skip();
     hulme_row rows[64];
     int n = read_hulme(rows, 64);
     double a = 1.0, g = 9.81, rho = 1025, V = 2.0 / 3.0 * M_PI * a * a * a;
@@ -161,8 +159,6 @@ static gf_bem_result *solve_small(const gf_mesh *m, double depth, int cache, int
 static void test_rankine_cache(void **state)
 {
     (void)state;
-    if (!gf_bem_default_kernel())
-        skip();
     const double depths[2] = {3.0, INFINITY};
     const int syms[2] = {GF_SYM_Y, GF_SYM_NONE};
     for (int id = 0; id < 2; id++)
@@ -199,8 +195,6 @@ static void test_rankine_cache(void **state)
 static void test_lid_slender(void **state)
 {
     (void)state;
-    if (!gf_bem_default_kernel())
-        skip();
     gf_error err = {0};
     gf_mesh *m = NULL;
     gf_primitive_options po = {.symmetry = GF_SYM_NONE, .lid = 0};

@@ -1,4 +1,4 @@
-/* run.h5 reader (postproc/run_read.h) against the writer of solver/run_h5.h on a synthetic
+/* run.h5 reader (solver/io/run_read.h) against the writer of solver/io/run_h5.h on a synthetic
  * record, and figures through gnuplot (postproc/plot.h, figures.h, gyroflume plot): non-empty
  * PNG files for a small run and for a hydro table; nothing left behind on failure. */
 #include "tests/support/test_support.h"
@@ -107,7 +107,7 @@ static void run_figures(void **state)
 {
     (void)state;
     if (!gf_plot_available())
-        skip();
+        fail_msg("gnuplot is not on PATH (the figures are drawn by it)");
     const char *dir = gf_test_tmpdir();
     char path[512];
     snprintf(path, sizeof path, "%s/run.h5", dir);
@@ -144,7 +144,7 @@ static void hydro_figures(void **state)
 {
     (void)state;
     if (!gf_plot_available())
-        skip();
+        fail_msg("gnuplot is not on PATH (the figures are drawn by it)");
     const char *dir = gf_test_tmpdir();
     gf_analytic_ship s;
     gf_analytic_ship_default(&s);
@@ -170,7 +170,7 @@ static void failed_plot_leaves_nothing(void **state)
 {
     (void)state;
     if (!gf_plot_available())
-        skip();
+        fail_msg("gnuplot is not on PATH (the figures are drawn by it)");
     const char *dir = gf_test_tmpdir();
     double x[3] = {0, 1, 2}, y[3] = {1, 2, 3};
     gf_plot_figure f;
