@@ -463,22 +463,19 @@ static int one_segment_on_thin_seams(const size_table *st, const int *surf, size
 
 /* ---- The pipeline -------------------------------------------------------------- */
 
-int gf_cad_mesh_solids(const int *volume, int nvolume, const gf_cad_request *req, gf_mesh **out,
-                       gf_error *err)
+/* Step 1: cut every solid that reaches above z = 0 there, keeping z <= 0 (cutting the
+ * solids one by one is much cheaper for OpenCASCADE than cutting the fused body). Returns
+ * the (dim, tag) pairs of the pieces in *pieces (caller frees) and the solids' overall
+ * bounding box in bb. */
+static int cut_at_waterplane(const int *volume, int nvolume, double bb[6], int **pieces, size_t *npieces,
+                             gf_error *err)
 {
-    *out = NULL;
     int ierr = 0, rc = GF_OK;
-    if (nvolume < 1)
-        return GF_ERROR(err, GF_EINVAL, "no solid to mesh");
-    if (!(req->size > 0) || !isfinite(req->size))
-        return GF_ERROR(err, GF_EINVAL, "panel size must be positive (got %g m)", req->size);
-
-    /* 1. Cut every solid that reaches above z = 0 there, keeping z <= 0 (cutting the
-     * solids one by one is much cheaper for OpenCASCADE than cutting the fused body). */
-    double bb[6] = {DBL_MAX, DBL_MAX, DBL_MAX, -DBL_MAX, -DBL_MAX, -DBL_MAX};
+    for (int c = 0; c < 3; c++)
+        bb[c] = DBL_MAX, bb[c + 3] = -DBL_MAX;
     double *vb = gf_malloc((size_t)nvolume * 6, sizeof(double), err);
-    int *cur = gf_malloc(2 * (size_t)nvolume + 2, sizeof(int), err);
-    size_t ncur = 0;
+    size_t cap = 2 * (size_t)nvolume + 2, ncur = 0;
+    int *cur = gf_malloc(cap, sizeof(int), err);
     if (!vb || !cur) {
         free(vb);
         free(cur);
@@ -514,13 +511,13 @@ int gf_cad_mesh_solids(const int *volume, int nvolume, const gf_cad_request *req
         for (size_t j = 0; j + 1 < nres && rc == GF_OK; j += 2) {
             if (res[j] != 3)
                 continue;
-            if (ncur + 2 > 2 * (size_t)nvolume + 2) {
+            if (ncur + 2 > cap) {
                 int *grow = realloc(cur, sizeof(int) * (ncur + 2 * nres + 2));
                 if (grow == NULL) {
                     rc = GF_ERROR(err, GF_ENOMEM, "no memory for the cut solids");
                     break;
                 }
-                cur = grow;
+                cur = grow, cap = ncur + 2 * nres + 2;
             }
             cur[ncur++] = 3, cur[ncur++] = res[j + 1];
         }
@@ -533,89 +530,96 @@ int gf_cad_mesh_solids(const int *volume, int nvolume, const gf_cad_request *req
     }
     if (rc == GF_OK && ncur == 0)
         rc = GF_ERROR(err, GF_EINVAL, "nothing of the body lies below the waterplane");
-    /* 2. Fuse the pieces into one body. */
-    if (rc == GF_OK && ncur > 2) {
-        int *res = NULL, **map = NULL;
-        size_t nres = 0, *map_n = NULL, map_nn = 0;
-        gmshModelOccFuse(cur, 2, cur + 2, ncur - 2, &res, &nres, &map, &map_n, &map_nn, -1, 1, 1, &ierr);
-        gf_cad_free_map(map, map_n, map_nn);
-        gfree_dimtags(res);
-        rc = gf_cad_check(ierr, "fusing the solids", err);
-    }
-    free(cur);
-    /* Drop loose faces (bounding no solid, e.g. construction faces) so that only the
-     * body's boundary is meshed; their curves and points go with them when unused. */
-    if (rc == GF_OK) {
-        int *all = NULL, *vols = NULL, *bnd = NULL;
-        size_t nall = 0, nvols = 0, nbnd = 0;
-        gmshModelOccSynchronize(&ierr);
-        gmshModelGetEntities(&vols, &nvols, 3, &ierr);
-        if (nvols > 0)
-            gmshModelGetBoundary(vols, nvols, &bnd, &nbnd, 0, 0, 0, &ierr);
-        if (ierr == 0)
-            gmshModelOccGetEntities(&all, &nall, 2, &ierr);
-        for (size_t i = 0; i + 1 < nall && ierr == 0; i += 2) {
-            int used = 0;
-            for (size_t j = 0; j + 1 < nbnd && !used; j += 2)
-                used = bnd[j] == 2 && abs(bnd[j + 1]) == all[i + 1];
-            if (!used) {
-                int one[2] = {2, all[i + 1]};
-                gmshModelOccRemove(one, 2, 1, &ierr);
-            }
-        }
-        gfree_dimtags(all);
-        gfree_dimtags(vols);
-        gfree_dimtags(bnd);
-        rc = gf_cad_check(ierr, "removing loose faces", err);
-    }
-    if (rc)
+    if (rc != GF_OK) {
+        free(cur);
         return rc;
-    gmshModelOccSynchronize(&ierr);
-    if ((rc = gf_cad_check(ierr, "synchronising the model", err)))
-        return rc;
+    }
+    *pieces = cur, *npieces = ncur;
+    return GF_OK;
+}
 
-    /* 3. Part and panel size of every face; curves and points take the finest of the faces
-     * they bound. */
-    size_table st = {{0, 0, 0}, {NULL, NULL, NULL}, req->size, 0, NULL};
-    int sample_cap = 0;
-    int *surf = NULL, *facepart = NULL;
-    size_t nsurf = 0;
-    gf_mesh *m = NULL;
-    size_t *ntag = NULL, *etags_n = NULL, *enodes_n = NULL;
-    double *coord = NULL, *par = NULL;
-    int *vmap = NULL;
+/* Step 2: fuse the pieces (npieces / 2 of them, npieces > 2) into one body. */
+static int fuse_pieces(int *pieces, size_t npieces, gf_error *err)
+{
+    int ierr = 0, *res = NULL, **map = NULL;
+    size_t nres = 0, *map_n = NULL, map_nn = 0;
+    gmshModelOccFuse(pieces, 2, pieces + 2, npieces - 2, &res, &nres, &map, &map_n, &map_nn, -1, 1, 1, &ierr);
+    gf_cad_free_map(map, map_n, map_nn);
+    gfree_dimtags(res);
+    return gf_cad_check(ierr, "fusing the solids", err);
+}
+
+/* Drop loose faces (bounding no solid, e.g. construction faces) so that only the body's
+ * boundary is meshed; their curves and points go with them when unused. */
+static int drop_loose_faces(gf_error *err)
+{
+    int ierr = 0, *all = NULL, *vols = NULL, *bnd = NULL;
+    size_t nall = 0, nvols = 0, nbnd = 0;
+    gmshModelOccSynchronize(&ierr);
+    gmshModelGetEntities(&vols, &nvols, 3, &ierr);
+    if (nvols > 0)
+        gmshModelGetBoundary(vols, nvols, &bnd, &nbnd, 0, 0, 0, &ierr);
+    if (ierr == 0)
+        gmshModelOccGetEntities(&all, &nall, 2, &ierr);
+    for (size_t i = 0; i + 1 < nall && ierr == 0; i += 2) {
+        int used = 0;
+        for (size_t j = 0; j + 1 < nbnd && !used; j += 2)
+            used = bnd[j] == 2 && abs(bnd[j + 1]) == all[i + 1];
+        if (!used) {
+            int one[2] = {2, all[i + 1]};
+            gmshModelOccRemove(one, 2, 1, &ierr);
+        }
+    }
+    gfree_dimtags(all);
+    gfree_dimtags(vols);
+    gfree_dimtags(bnd);
+    return gf_cad_check(ierr, "removing loose faces", err);
+}
+
+/* The entities of the synchronised model: st->maxtag and the zeroed per-entity size
+ * arrays st->size, the face tags *surf[0..*nsurf) and room for their parts *facepart.
+ * The caller frees all of them, also on failure. */
+static int list_entities(size_table *st, int **surf, int **facepart, size_t *nsurf, gf_error *err)
+{
+    int ierr = 0;
     for (int d = 0; d <= 2; d++) {
         int *dt = NULL;
         size_t n = 0;
         gmshModelGetEntities(&dt, &n, d, &ierr);
         for (size_t i = 0; i + 1 < n; i += 2)
-            if (dt[i + 1] > st.maxtag[d])
-                st.maxtag[d] = dt[i + 1];
+            if (dt[i + 1] > st->maxtag[d])
+                st->maxtag[d] = dt[i + 1];
         if (d == 2) {
-            surf = gf_malloc(n / 2 + 1, sizeof(int), err);
-            if (surf)
+            *surf = gf_malloc(n / 2 + 1, sizeof(int), err);
+            if (*surf)
                 for (size_t i = 0; i + 1 < n; i += 2)
-                    surf[nsurf++] = dt[i + 1];
+                    (*surf)[(*nsurf)++] = dt[i + 1];
         }
         gfree_dimtags(dt);
-        st.size[d] = gf_calloc((size_t)st.maxtag[d] + 1, sizeof(double), err);
+        st->size[d] = gf_calloc((size_t)st->maxtag[d] + 1, sizeof(double), err);
     }
-    facepart = gf_malloc(nsurf + 1, sizeof(int), err);
-    if (!surf || !facepart || !st.size[0] || !st.size[1] || !st.size[2]) {
-        rc = err ? err->code : GF_ENOMEM;
-        goto done;
-    }
-    if (nsurf == 0) {
-        rc = GF_ERROR(err, GF_EINVAL, "nothing of the body lies below the waterplane");
-        goto done;
-    }
+    *facepart = gf_malloc(*nsurf + 1, sizeof(int), err);
+    if (!*surf || !*facepart || !st->size[0] || !st->size[1] || !st->size[2])
+        return err ? err->code : GF_ENOMEM;
+    if (*nsurf == 0)
+        return GF_ERROR(err, GF_EINVAL, "nothing of the body lies below the waterplane");
+    return GF_OK;
+}
+
+/* Step 3a: part and panel size of every face. A plane face on z = 0 is the lid; any
+ * other takes the part and size of the smallest refine box holding it (req->size and
+ * req->default_part in none). bb is the bounding box of the solids. */
+static int face_parts_and_sizes(const gf_cad_request *req, const double bb[6], const int *surf, size_t nsurf,
+                                int *facepart, size_table *st, gf_error *err)
+{
+    int ierr = 0, rc = GF_OK;
     /* OpenCASCADE bounding boxes are enlarged by tolerances: 0.1 mm per metre of body. */
     const double ztol = 1e-4 * fmax(1.0, fmax(bb[3] - bb[0], bb[4] - bb[1]));
     for (size_t i = 0; i < nsurf; i++) {
         double b[6];
         gmshModelGetBoundingBox(2, surf[i], b, b + 1, b + 2, b + 3, b + 4, b + 5, &ierr);
         if ((rc = gf_cad_check(ierr, "bounding a face", err)))
-            goto done;
+            return rc;
         int part = req->default_part;
         double h = req->size, best = DBL_MAX;
         char type[64] = "";
@@ -625,7 +629,7 @@ int gf_cad_mesh_solids(const int *volume, int nvolume, const gf_cad_request *req
             snprintf(type, sizeof type, "%s", ty);
             gmshFree(ty);
         }
-            if (fabs(b[2]) <= ztol && fabs(b[5]) <= ztol && strcmp(type, "Plane") == 0) {
+        if (fabs(b[2]) <= ztol && fabs(b[5]) <= ztol && strcmp(type, "Plane") == 0) {
             part = GF_PART_LID;
         } else {
             for (int r = 0; r < req->nrefine; r++) {
@@ -640,8 +644,17 @@ int gf_cad_mesh_solids(const int *volume, int nvolume, const gf_cad_request *req
             }
         }
         facepart[i] = part;
-        st.size[2][surf[i]] = h;
+        st->size[2][surf[i]] = h;
     }
+    return GF_OK;
+}
+
+/* Step 3b: curves and points take the finest size of the faces they bound (req->size when
+ * none is set); curves finer than req->size are sampled into st->sample, and the caller's
+ * local size points join those samples (the size grows from them alike). */
+static int edge_and_point_sizes(const gf_cad_request *req, size_table *st, gf_error *err)
+{
+    int ierr = 0, rc = GF_OK, sample_cap = 0;
     for (int d = 1; d >= 0; d--) {
         int *dt = NULL;
         size_t n = 0;
@@ -653,29 +666,30 @@ int gf_cad_mesh_solids(const int *volume, int nvolume, const gf_cad_request *req
             double h = 0;
             for (size_t j = 0; j < nup; j++) {
                 int t = up[j];
-                double hj = (t >= 0 && t <= st.maxtag[d + 1]) ? st.size[d + 1][t] : 0;
+                double hj = (t >= 0 && t <= st->maxtag[d + 1]) ? st->size[d + 1][t] : 0;
                 if (hj > 0 && (h == 0 || hj < h))
                     h = hj;
             }
-            st.size[d][dt[i + 1]] = h > 0 ? h : req->size;
+            st->size[d][dt[i + 1]] = h > 0 ? h : req->size;
             if (d == 1 && h > 0 && h < req->size && rc == GF_OK)
-                rc = sample_curve(&st, &sample_cap, dt[i + 1], h, err);
+                rc = sample_curve(st, &sample_cap, dt[i + 1], h, err);
             gfree_dimtags(up);
             gfree_dimtags(down);
         }
         gfree_dimtags(dt);
     }
-    /* The caller's local size points join the samples (the size grows from them alike). */
-    if (rc == GF_OK && req->npoint > 0 && (rc = reserve_samples(&st, &sample_cap, req->npoint, err)) == GF_OK) {
-        memcpy(st.sample + 4 * (size_t)st.nsample, req->point, sizeof(double) * 4 * (size_t)req->npoint);
-        st.nsample += req->npoint;
+    if (rc == GF_OK && req->npoint > 0 && (rc = reserve_samples(st, &sample_cap, req->npoint, err)) == GF_OK) {
+        memcpy(st->sample + 4 * (size_t)st->nsample, req->point, sizeof(double) * 4 * (size_t)req->npoint);
+        st->nsample += req->npoint;
     }
-    if (rc == GF_OK)
-        rc = one_segment_on_thin_seams(&st, surf, nsurf, err);
-    if (rc)
-        goto done;
+    return rc;
+}
 
-    /* 4. Mesh: Frontal-Delaunay for quads, recombined (quads where possible). */
+/* Step 4: mesh the surfaces, Frontal-Delaunay for quads, recombined (quads where
+ * possible), with the panel sizes of st. The caller removes the size callback. */
+static int generate_surface_mesh(const gf_cad_request *req, size_table *st, gf_error *err)
+{
+    int ierr = 0, rc;
     gmshOptionSetNumber("Mesh.MeshSizeFromPoints", 0, &ierr);
     gmshOptionSetNumber("Mesh.MeshSizeFromCurvature", 0, &ierr);
     gmshOptionSetNumber("Mesh.MeshSizeExtendFromBoundary", 0, &ierr); /* sizes from the callback alone */
@@ -686,15 +700,70 @@ int gf_cad_mesh_solids(const int *volume, int nvolume, const gf_cad_request *req
     gmshOptionSetNumber("Mesh.ElementOrder", 1, &ierr);
     gmshOptionSetNumber("Mesh.MaxNumThreads2D", 1, &ierr);
     ierr = 0;
-    gmshModelMeshSetSizeCallback(size_callback, &st, &ierr);
+    gmshModelMeshSetSizeCallback(size_callback, st, &ierr);
     if ((rc = gf_cad_check(ierr, "setting the size callback", err)))
-        goto done;
+        return rc;
     gmshModelMeshGenerate(2, &ierr);
-    if ((rc = gf_cad_check(ierr, "meshing the surface", err)))
-        goto done;
+    return gf_cad_check(ierr, "meshing the surface", err);
+}
 
-    /* 5. Extract nodes and panels. */
-    size_t nn = 0, nc = 0, npar = 0;
+/* One pass over the elements of face `face`: with m == NULL, mark their nodes used
+ * (vmap[node] = 0); otherwise write them as panels *ip, *ip + 1, ... of m (vertex numbers
+ * vmap[node]) with part `part`. Advances *ip by the face's element count. */
+static int face_elements(int face, int part, int *vmap, gf_mesh *m, size_t *ip, gf_error *err)
+{
+    int ierr = 0, rc = GF_OK, *types = NULL;
+    size_t ntypes = 0, **etags = NULL, *etags_n = NULL, etags_nn = 0, **enodes = NULL, *enodes_n = NULL,
+           enodes_nn = 0;
+    gmshModelMeshGetElements(&types, &ntypes, &etags, &etags_n, &etags_nn, &enodes, &enodes_n, &enodes_nn, 2, face,
+                             &ierr);
+    rc = gf_cad_check(ierr, "reading the mesh elements", err);
+    for (size_t t = 0; t < ntypes && rc == GF_OK; t++) {
+        int nv = types[t] == 2 ? 3 : types[t] == 3 ? 4 : 0;
+        if (nv == 0) {
+            rc = GF_ERROR(err, GF_ELIB, "Gmsh produced element type %d on face %d (expected triangles or quads)",
+                          types[t], face);
+            break;
+        }
+        size_t ne = etags_n[t];
+        for (size_t e = 0; e < ne; e++, (*ip)++) {
+            if (m == NULL) {
+                for (int k = 0; k < nv; k++)
+                    vmap[enodes[t][nv * e + k]] = 0;
+            } else {
+                for (int k = 0; k < nv; k++)
+                    m->panel[4 * *ip + k] = vmap[enodes[t][nv * e + k]];
+                if (nv == 3)
+                    m->panel[4 * *ip + 3] = -1;
+                m->part[*ip] = part;
+            }
+        }
+    }
+    for (size_t t = 0; t < ntypes; t++) {
+        gmshFree(etags[t]);
+        gmshFree(enodes[t]);
+    }
+    if (types)
+        gmshFree(types);
+    if (etags)
+        gmshFree(etags);
+    if (enodes)
+        gmshFree(enodes);
+    if (etags_n)
+        gmshFree(etags_n);
+    if (enodes_n)
+        gmshFree(enodes_n);
+    return rc;
+}
+
+/* Step 5: the panel mesh of the faces surf[0..nsurf) (parts facepart): a first pass
+ * counts the panels and numbers the nodes they use, the second fills the panels. */
+static int read_panels(const int *surf, size_t nsurf, const int *facepart, gf_mesh **out, gf_error *err)
+{
+    int ierr = 0, rc, *vmap = NULL;
+    size_t *ntag = NULL, nn = 0, nc = 0, npar = 0;
+    double *coord = NULL, *par = NULL;
+    gf_mesh *m = NULL;
     gmshModelMeshGetNodes(&ntag, &nn, &coord, &nc, &par, &npar, -1, -1, 0, 0, &ierr);
     if ((rc = gf_cad_check(ierr, "reading the mesh nodes", err)))
         goto done;
@@ -709,81 +778,35 @@ int gf_cad_mesh_solids(const int *volume, int nvolume, const gf_cad_request *req
     }
     for (size_t i = 0; i <= maxnode; i++)
         vmap[i] = -1;
-    /* First pass: count panels and mark used nodes. */
     size_t npanel = 0;
-    for (int pass = 0; pass < 2; pass++) {
-        size_t ip = 0;
-        for (size_t s = 0; s < nsurf; s++) {
-            int *types = NULL;
-            size_t ntypes = 0, **etags = NULL, etags_nn = 0, **enodes = NULL, enodes_nn = 0;
-            gmshModelMeshGetElements(&types, &ntypes, &etags, &etags_n, &etags_nn, &enodes, &enodes_n, &enodes_nn, 2,
-                                     surf[s], &ierr);
-            if ((rc = gf_cad_check(ierr, "reading the mesh elements", err)))
-                goto done;
-            for (size_t t = 0; t < ntypes && rc == GF_OK; t++) {
-                int nv = types[t] == 2 ? 3 : types[t] == 3 ? 4 : 0;
-                if (nv == 0) {
-                    rc = GF_ERROR(err, GF_ELIB, "Gmsh produced element type %d on face %d (expected triangles or quads)",
-                                  types[t], surf[s]);
-                    break;
-                }
-                size_t ne = etags_n[t];
-                for (size_t e = 0; e < ne; e++, ip++) {
-                    if (pass == 0) {
-                        for (int k = 0; k < nv; k++)
-                            vmap[enodes[t][nv * e + k]] = 0;
-                    } else {
-                        for (int k = 0; k < nv; k++)
-                            m->panel[4 * ip + k] = vmap[enodes[t][nv * e + k]];
-                        if (nv == 3)
-                            m->panel[4 * ip + 3] = -1;
-                        m->part[ip] = facepart[s];
-                    }
-                }
-            }
-            for (size_t t = 0; t < ntypes; t++) {
-                gmshFree(etags[t]);
-                gmshFree(enodes[t]);
-            }
-            gmshFree(types);
-            gmshFree(etags);
-            gmshFree(enodes);
-            gmshFree(etags_n);
-            gmshFree(enodes_n);
-            etags_n = enodes_n = NULL;
-            if (rc)
-                goto done;
-        }
-        if (pass == 0) {
-            npanel = ip;
-            int nvert = 0;
-            for (size_t i = 0; i < nn; i++)
-                if (vmap[ntag[i]] == 0)
-                    vmap[ntag[i]] = nvert++;
-            if (npanel == 0 || npanel > (size_t)(1 << 30)) {
-                rc = GF_ERROR(err, GF_ELIB, "Gmsh produced %zu surface elements", npanel);
-                goto done;
-            }
-            m = gf_mesh_alloc(nvert, (int)npanel, err);
-            if (m == NULL) {
-                rc = err ? err->code : GF_ENOMEM;
-                goto done;
-            }
-            for (size_t i = 0; i < nn; i++)
-                if (vmap[ntag[i]] >= 0)
-                    memcpy(m->vertex + 3 * (size_t)vmap[ntag[i]], coord + 3 * i, 3 * sizeof(double));
-        }
+    for (size_t s = 0; s < nsurf && rc == GF_OK; s++)
+        rc = face_elements(surf[s], facepart[s], vmap, NULL, &npanel, err);
+    if (rc)
+        goto done;
+    int nvert = 0;
+    for (size_t i = 0; i < nn; i++)
+        if (vmap[ntag[i]] == 0)
+            vmap[ntag[i]] = nvert++;
+    if (npanel == 0 || npanel > (size_t)(1 << 30)) {
+        rc = GF_ERROR(err, GF_ELIB, "Gmsh produced %zu surface elements", npanel);
+        goto done;
     }
-    m->symmetry = GF_SYM_NONE;
-    rc = gf_cad_orient_outward(m, err);
+    m = gf_mesh_alloc(nvert, (int)npanel, err);
+    if (m == NULL) {
+        rc = err ? err->code : GF_ENOMEM;
+        goto done;
+    }
+    for (size_t i = 0; i < nn; i++)
+        if (vmap[ntag[i]] >= 0)
+            memcpy(m->vertex + 3 * (size_t)vmap[ntag[i]], coord + 3 * i, 3 * sizeof(double));
+    size_t ip = 0;
+    for (size_t s = 0; s < nsurf && rc == GF_OK; s++)
+        rc = face_elements(surf[s], facepart[s], vmap, m, &ip, err);
 done:
-    if (rc == GF_OK) {
+    if (rc == GF_OK)
         *out = m;
-    } else {
+    else
         gf_mesh_free(&m);
-    }
-    ierr = 0;
-    gmshModelMeshRemoveSizeCallback(&ierr);
     if (ntag)
         gmshFree(ntag);
     if (coord)
@@ -791,6 +814,59 @@ done:
     if (par)
         gmshFree(par);
     free(vmap);
+    return rc;
+}
+
+int gf_cad_mesh_solids(const int *volume, int nvolume, const gf_cad_request *req, gf_mesh **out,
+                       gf_error *err)
+{
+    *out = NULL;
+    if (nvolume < 1)
+        return GF_ERROR(err, GF_EINVAL, "no solid to mesh");
+    if (!(req->size > 0) || !isfinite(req->size))
+        return GF_ERROR(err, GF_EINVAL, "panel size must be positive (got %g m)", req->size);
+
+    double bb[6];
+    int *pieces = NULL;
+    size_t npieces = 0;
+    int rc = cut_at_waterplane(volume, nvolume, bb, &pieces, &npieces, err);
+    if (rc == GF_OK && npieces > 2)
+        rc = fuse_pieces(pieces, npieces, err);
+    free(pieces);
+    if (rc == GF_OK)
+        rc = drop_loose_faces(err);
+    if (rc)
+        return rc;
+    int ierr = 0;
+    gmshModelOccSynchronize(&ierr);
+    if ((rc = gf_cad_check(ierr, "synchronising the model", err)))
+        return rc;
+
+    size_table st = {{0, 0, 0}, {NULL, NULL, NULL}, req->size, 0, NULL};
+    int *surf = NULL, *facepart = NULL;
+    size_t nsurf = 0;
+    gf_mesh *m = NULL;
+    rc = list_entities(&st, &surf, &facepart, &nsurf, err);
+    if (rc == GF_OK)
+        rc = face_parts_and_sizes(req, bb, surf, nsurf, facepart, &st, err);
+    if (rc == GF_OK)
+        rc = edge_and_point_sizes(req, &st, err);
+    if (rc == GF_OK)
+        rc = one_segment_on_thin_seams(&st, surf, nsurf, err);
+    if (rc == GF_OK)
+        rc = generate_surface_mesh(req, &st, err);
+    if (rc == GF_OK)
+        rc = read_panels(surf, nsurf, facepart, &m, err);
+    if (rc == GF_OK) {
+        m->symmetry = GF_SYM_NONE;
+        rc = gf_cad_orient_outward(m, err);
+    }
+    if (rc == GF_OK)
+        *out = m;
+    else
+        gf_mesh_free(&m);
+    ierr = 0;
+    gmshModelMeshRemoveSizeCallback(&ierr);
     free(surf);
     free(facepart);
     for (int d = 0; d < 3; d++)
