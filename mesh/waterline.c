@@ -143,46 +143,21 @@ static int inside(const gf_mesh *m, const gf_waterline *wl, int c, double x, dou
     return in;
 }
 
-typedef struct opt_save {
-    const char *name;
-    double value;
-} opt_save;
-
-int gf_mesh_add_lid(const gf_mesh *m, double size, gf_mesh **out, gf_error *err)
+/* The waterplane inside the waterline `wl` of m as Gmsh geometry in the current model:
+ * one curve loop per chain (the hull's own edges with one segment each; an open chain
+ * closed along the symmetry plane(s)) and one plane surface per outer boundary (positive
+ * area or open chain) with the holes inside it. Returns 1 if Gmsh failed. */
+static int lid_geometry(const gf_mesh *m, const gf_waterline *wl, double size, double tol)
 {
-    *out = NULL;
-    if (!(size > 0) || !isfinite(size))
-        return GF_ERROR(err, GF_EINVAL, "lid: panel size must be positive (got %g)", size);
-    for (int i = 0; i < m->npanel; i++)
-        if (m->part[i] == GF_PART_LID)
-            return GF_ERROR(err, GF_EINVAL, "mesh %s already has lid panels (panel %d)", m->name, i + 1);
-    gf_waterline wl;
-    int rc = gf_mesh_waterline(m, &wl, err);
-    if (rc != GF_OK)
-        return rc;
-    if (wl.nchain == 0) {
-        gf_waterline_free(&wl);
-        return GF_ERROR(err, GF_EINVAL, "mesh %s has no waterline (a submerged body needs no lid)", m->name);
-    }
-    const double tol = 1e-9 * gf_mesh_length_scale(m);
     int ierr = 0;
-    gf_cad_session session;
-    if ((rc = gf_cad_session_begin(&session, "gyroflume_lid", err)) != GF_OK) {
-        gf_waterline_free(&wl);
-        return rc;
-    }
-    gmshOptionSetNumber("Mesh.RecombineAll", 1, &ierr);
-    gmshOptionSetNumber("Mesh.Algorithm", 6, &ierr); /* frontal-Delaunay, then recombined into quads (4.8's algorithm 8 crashes here) */
-    gmshOptionSetNumber("Mesh.MeshSizeMax", size, &ierr);
-    gmshOptionSetNumber("Mesh.MeshSizeExtendFromBoundary", 0, &ierr);
-    int *loop_tag = malloc(sizeof(int) * ((size_t)wl.nchain + 1));
-    int *lines = malloc(sizeof(int) * ((size_t)wl.start[wl.nchain] + 4));
+    int *loop_tag = malloc(sizeof(int) * ((size_t)wl->nchain + 1));
+    int *lines = malloc(sizeof(int) * ((size_t)wl->start[wl->nchain] + 4));
     int fail = loop_tag == NULL || lines == NULL;
-    for (int c = 0; !fail && c < wl.nchain; c++) {
-        const int s = wl.start[c], e = wl.start[c + 1];
+    for (int c = 0; !fail && c < wl->nchain; c++) {
+        const int s = wl->start[c], e = wl->start[c + 1];
         int npts = e - s, first = -1, prev = -1, nl = 0;
         for (int k = 0; k < npts; k++) {
-            const double *p = m->vertex + 3 * (size_t)wl.vertex[s + k];
+            const double *p = m->vertex + 3 * (size_t)wl->vertex[s + k];
             int t = gmshModelGeoAddPoint(p[0], p[1], 0.0, size, -1, &ierr);
             if (k == 0)
                 first = t;
@@ -193,13 +168,13 @@ int gf_mesh_add_lid(const gf_mesh *m, double size, gf_mesh **out, gf_error *err)
             }
             prev = t;
         }
-        if (wl.closed[c]) {
+        if (wl->closed[c]) {
             int l = gmshModelGeoAddLine(prev, first, -1, &ierr);
             gmshModelGeoMeshSetTransfiniteCurve(l, 2, "Progression", 1.0, &ierr);
             lines[nl++] = l;
         } else {
             /* close along the symmetry plane(s): end -> (origin corner if the ends lie on different planes) -> start */
-            const double *a = m->vertex + 3 * (size_t)wl.vertex[s], *b = m->vertex + 3 * (size_t)wl.vertex[e - 1];
+            const double *a = m->vertex + 3 * (size_t)wl->vertex[s], *b = m->vertex + 3 * (size_t)wl->vertex[e - 1];
             const int a_y = fabs(a[1]) <= tol, b_y = fabs(b[1]) <= tol;
             if (m->symmetry == GF_SYM_XY && a_y != b_y) {
                 int o = gmshModelGeoAddPoint(0.0, 0.0, 0.0, size, -1, &ierr);
@@ -212,38 +187,39 @@ int gf_mesh_add_lid(const gf_mesh *m, double size, gf_mesh **out, gf_error *err)
         loop_tag[c] = gmshModelGeoAddCurveLoop(lines, (size_t)nl, -1, 0, &ierr);
         fail |= ierr != 0;
     }
-    /* one plane surface per outer boundary (positive area or open chain), with the holes inside it */
-    int *wires = malloc(sizeof(int) * ((size_t)wl.nchain + 1));
+    int *wires = malloc(sizeof(int) * ((size_t)wl->nchain + 1));
     fail |= wires == NULL;
-    for (int c = 0; !fail && c < wl.nchain; c++) {
-        if (wl.closed[c] && wl.area[c] < 0)
+    for (int c = 0; !fail && c < wl->nchain; c++) {
+        if (wl->closed[c] && wl->area[c] < 0)
             continue;
         int nwire = 0;
         wires[nwire++] = loop_tag[c];
-        for (int h = 0; h < wl.nchain; h++)
-            if (wl.closed[h] && wl.area[h] < 0 && wl.closed[c]) {
-                const double *p = m->vertex + 3 * (size_t)wl.vertex[wl.start[h]];
-                if (inside(m, &wl, c, p[0], p[1]))
+        for (int h = 0; h < wl->nchain; h++)
+            if (wl->closed[h] && wl->area[h] < 0 && wl->closed[c]) {
+                const double *p = m->vertex + 3 * (size_t)wl->vertex[wl->start[h]];
+                if (inside(m, wl, c, p[0], p[1]))
                     wires[nwire++] = loop_tag[h];
             }
         gmshModelGeoAddPlaneSurface(wires, (size_t)nwire, -1, &ierr);
         fail |= ierr != 0;
     }
     free(wires), free(lines), free(loop_tag);
-    if (!fail) {
-        gmshModelGeoSynchronize(&ierr);
-        gmshModelMeshGenerate(2, &ierr);
-        fail = ierr != 0;
-    }
+    return fail;
+}
+
+/* m with the triangles and quads of the current Gmsh mesh appended as GF_PART_LID panels
+ * on z = 0 (their nodes as new vertices, not yet merged with the waterline's), in *out.
+ * Returns 1 if Gmsh gave no mesh or memory ran out. */
+static int lid_append_panels(const gf_mesh *m, gf_mesh **out, gf_error *err)
+{
+    int ierr = 0, fail;
     size_t *ntag = NULL, nntag = 0, ncoord = 0, npar = 0;
     double *coord = NULL, *par = NULL;
     size_t *et[2] = {NULL, NULL}, net[2] = {0, 0}, *en[2] = {NULL, NULL}, nen[2] = {0, 0};
-    if (!fail) {
-        gmshModelMeshGetNodes(&ntag, &nntag, &coord, &ncoord, &par, &npar, -1, -1, 0, 0, &ierr);
-        for (int k = 0; k < 2; k++)
-            gmshModelMeshGetElementsByType(k == 0 ? 2 : 3, &et[k], &net[k], &en[k], &nen[k], -1, 0, 1, &ierr);
-        fail = ierr != 0 || nntag == 0 || net[0] + net[1] == 0;
-    }
+    gmshModelMeshGetNodes(&ntag, &nntag, &coord, &ncoord, &par, &npar, -1, -1, 0, 0, &ierr);
+    for (int k = 0; k < 2; k++)
+        gmshModelMeshGetElementsByType(k == 0 ? 2 : 3, &et[k], &net[k], &en[k], &nen[k], -1, 0, 1, &ierr);
+    fail = ierr != 0 || nntag == 0 || net[0] + net[1] == 0;
     gf_mesh *r = NULL;
     if (!fail) {
         size_t maxtag = 0;
@@ -279,6 +255,46 @@ int gf_mesh_add_lid(const gf_mesh *m, double size, gf_mesh **out, gf_error *err)
     gmshFree(ntag), gmshFree(coord), gmshFree(par);
     for (int k = 0; k < 2; k++)
         gmshFree(et[k]), gmshFree(en[k]);
+    *out = r;
+    return fail;
+}
+
+int gf_mesh_add_lid(const gf_mesh *m, double size, gf_mesh **out, gf_error *err)
+{
+    *out = NULL;
+    if (!(size > 0) || !isfinite(size))
+        return GF_ERROR(err, GF_EINVAL, "lid: panel size must be positive (got %g)", size);
+    for (int i = 0; i < m->npanel; i++)
+        if (m->part[i] == GF_PART_LID)
+            return GF_ERROR(err, GF_EINVAL, "mesh %s already has lid panels (panel %d)", m->name, i + 1);
+    gf_waterline wl;
+    int rc = gf_mesh_waterline(m, &wl, err);
+    if (rc != GF_OK)
+        return rc;
+    if (wl.nchain == 0) {
+        gf_waterline_free(&wl);
+        return GF_ERROR(err, GF_EINVAL, "mesh %s has no waterline (a submerged body needs no lid)", m->name);
+    }
+    const double tol = 1e-9 * gf_mesh_length_scale(m);
+    int ierr = 0;
+    gf_cad_session session;
+    if ((rc = gf_cad_session_begin(&session, "gyroflume_lid", err)) != GF_OK) {
+        gf_waterline_free(&wl);
+        return rc;
+    }
+    gmshOptionSetNumber("Mesh.RecombineAll", 1, &ierr);
+    gmshOptionSetNumber("Mesh.Algorithm", 6, &ierr); /* frontal-Delaunay, then recombined into quads (4.8's algorithm 8 crashes here) */
+    gmshOptionSetNumber("Mesh.MeshSizeMax", size, &ierr);
+    gmshOptionSetNumber("Mesh.MeshSizeExtendFromBoundary", 0, &ierr);
+    int fail = lid_geometry(m, &wl, size, tol);
+    if (!fail) {
+        gmshModelGeoSynchronize(&ierr);
+        gmshModelMeshGenerate(2, &ierr);
+        fail = ierr != 0;
+    }
+    gf_mesh *r = NULL;
+    if (!fail)
+        fail = lid_append_panels(m, &r, err);
     gf_cad_session_end(&session);
     gf_waterline_free(&wl);
     if (fail) {
