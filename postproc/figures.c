@@ -61,12 +61,160 @@ static void time_series(gf_plot_series *s, const gf_run_data *r, const double *y
     s->points = 0;
 }
 
+/* The series the figures draw in their units, per run k: scratch[4k] roll (deg), with a gyro
+ * scratch[4k + 1] the first gyro's precession angle (deg) and scratch[4k + 2] its gimbal
+ * torque (kN m); scratch[4k + 3] is left for the spectra. */
+static int run_scratch(const gf_run_data *runs, int n, double **scratch, gf_error *err)
+{
+    for (int k = 0; k < n; k++) {
+        const gf_run_data *r = &runs[k];
+        scratch[4 * k] = malloc(sizeof(double) * (size_t)(r->nt ? r->nt : 1));
+        if (scratch[4 * k] == NULL)
+            return GF_ERROR(err, GF_ENOMEM, "plot: no memory");
+        for (long i = 0; i < r->nt; i++)
+            scratch[4 * k][i] = r->motions[i * 6 + 3] * RAD2DEG;
+        if (r->ngyro > 0) {
+            scratch[4 * k + 1] = malloc(sizeof(double) * (size_t)r->nt);
+            scratch[4 * k + 2] = malloc(sizeof(double) * (size_t)r->nt);
+            if (!scratch[4 * k + 1] || !scratch[4 * k + 2])
+                return GF_ERROR(err, GF_ENOMEM, "plot: no memory");
+            for (long i = 0; i < r->nt; i++) {
+                scratch[4 * k + 1][i] = r->gyro_angle[i * r->ngyro] * RAD2DEG;
+                scratch[4 * k + 2][i] = r->gimbal_torque[i * r->ngyro] / 1000.0;
+            }
+        }
+    }
+    return GF_OK;
+}
+
+/* One output of gf_fig_runs: where it goes and what it is drawn from. */
+typedef struct fig_job {
+    const gf_run_data *runs;
+    const char *const *labels;
+    int n;
+    double **scratch; /* see run_scratch */
+    const char *dir, *format;
+    gf_fig_written *out;
+} fig_job;
+
+static int fig_roll(const fig_job *j, gf_plot_figure *f, char label[][128], gf_error *err)
+{
+    memset(f, 0, sizeof *f);
+    f->npanel = 1, f->rows = 1, f->cols = 1, f->width = 1100, f->height = 420;
+    gf_plot_panel *p = &f->panel[0];
+    snprintf(p->title, sizeof p->title, "Roll");
+    snprintf(p->xlabel, sizeof p->xlabel, "time t (s)");
+    snprintf(p->ylabel, sizeof p->ylabel, "roll angle φ (deg)");
+    for (int k = 0; k < j->n; k++)
+        time_series(&p->series[p->nseries++], &j->runs[k], j->scratch[4 * k], 1, label[k]);
+    return finish(f, j->dir, "roll", j->format, j->out, err);
+}
+
+static int fig_precession(const fig_job *j, gf_plot_figure *f, gf_error *err)
+{
+    memset(f, 0, sizeof *f);
+    f->npanel = 2, f->rows = 2, f->cols = 1, f->width = 1100, f->height = 720;
+    snprintf(f->panel[0].title, sizeof f->panel[0].title, "Precession (gimbal) angle, first gyro");
+    snprintf(f->panel[0].xlabel, sizeof f->panel[0].xlabel, "time t (s)");
+    snprintf(f->panel[0].ylabel, sizeof f->panel[0].ylabel, "precession angle β (deg)");
+    snprintf(f->panel[1].title, sizeof f->panel[1].title, "Gimbal torque (damper + brake + stops + actuator)");
+    snprintf(f->panel[1].xlabel, sizeof f->panel[1].xlabel, "time t (s)");
+    snprintf(f->panel[1].ylabel, sizeof f->panel[1].ylabel, "gimbal torque (kN m)");
+    for (int k = 0; k < j->n; k++) {
+        const gf_run_data *r = &j->runs[k];
+        if (r->ngyro == 0 || !gf_run_gyro_active(r))
+            continue;
+        char l[128];
+        snprintf(l, sizeof l, "%s: max %.1f°", j->labels[k], r->precession_max_deg);
+        time_series(&f->panel[0].series[f->panel[0].nseries++], r, j->scratch[4 * k + 1], 1, l);
+        time_series(&f->panel[1].series[f->panel[1].nseries++], r, j->scratch[4 * k + 2], 1, j->labels[k]);
+    }
+    return finish(f, j->dir, "precession", j->format, j->out, err);
+}
+
+static int fig_waves(const fig_job *j, gf_plot_figure *f, gf_error *err)
+{
+    memset(f, 0, sizeof *f);
+    f->npanel = 1, f->rows = 1, f->cols = 1, f->width = 1100, f->height = 420;
+    gf_plot_panel *p = &f->panel[0];
+    snprintf(p->title, sizeof p->title, "Wave elevation at the origin");
+    snprintf(p->xlabel, sizeof p->xlabel, "time t (s)");
+    snprintf(p->ylabel, sizeof p->ylabel, "elevation η (m)");
+    for (int k = 0; k < j->n; k++) {
+        char l[128];
+        snprintf(l, sizeof l, "%s: H_s measured %.2f m", j->labels[k], j->runs[k].wave_hs_measured);
+        time_series(&p->series[p->nseries++], &j->runs[k], j->runs[k].eta, 1, l);
+    }
+    return finish(f, j->dir, "waves", j->format, j->out, err);
+}
+
+/* Band-averaged spectral densities from t >= t0 of run r's roll (deg, `roll`) into
+ * w[0..*m1) (frequency) and w[cap..cap + *m1) (density), and of its wave elevation into
+ * w[2 cap..) and w[3 cap..) (*m2 values). */
+static int run_spectra(const gf_run_data *r, const double *roll, double t0, double *w, int cap, int *m1, int *m2,
+                       gf_error *err)
+{
+    double tstart = t0 < r->t[r->nt - 1] - 10 ? t0 : r->t[0];
+    long dec = r->nt > 40000 ? r->nt / 40000 + 1 : 1; /* decimate long records (well above 3 rad/s Nyquist) */
+    /* decimated copies for the DFT */
+    long nd = r->nt / dec;
+    double *td = malloc(sizeof(double) * (size_t)(nd ? nd : 1) * 3);
+    if (td == NULL)
+        return GF_ERROR(err, GF_ENOMEM, "plot: no memory");
+    for (long i = 0; i < nd; i++) {
+        td[i] = r->t[i * dec];
+        td[nd + i] = roll[i * dec];
+        td[2 * nd + i] = r->eta[i * dec];
+    }
+    /* band averaging: about 60 estimates below 4 rad/s whatever the record length */
+    double trec = td[nd - 1] - tstart;
+    int band = trec > 0 ? (int)(4.0 * trec / (2 * M_PI) / 60.0) : 1;
+    if (band < 1)
+        band = 1;
+    int rc = gf_spectrum_density(td, td + nd, nd, 1, tstart, 4.0, band, w, w + cap, cap, m1, err);
+    if (rc == GF_OK)
+        rc = gf_spectrum_density(td, td + 2 * nd, nd, 1, tstart, 4.0, band, w + 2 * cap, w + 3 * cap, cap, m2, err);
+    free(td);
+    return rc;
+}
+
+static int fig_spectrum(const fig_job *j, gf_plot_figure *f, double t0, gf_error *err)
+{
+    int rc = GF_OK;
+    memset(f, 0, sizeof *f);
+    f->npanel = 2, f->rows = 2, f->cols = 1, f->width = 1100, f->height = 720;
+    snprintf(f->panel[0].title, sizeof f->panel[0].title, "Roll spectral density (t ≥ %g s, band-averaged)", t0);
+    snprintf(f->panel[0].xlabel, sizeof f->panel[0].xlabel, "frequency ω (rad/s)");
+    snprintf(f->panel[0].ylabel, sizeof f->panel[0].ylabel, "S_φ (deg² s/rad)");
+    snprintf(f->panel[1].title, sizeof f->panel[1].title, "Wave elevation spectral density at the origin");
+    snprintf(f->panel[1].xlabel, sizeof f->panel[1].xlabel, "frequency ω (rad/s)");
+    snprintf(f->panel[1].ylabel, sizeof f->panel[1].ylabel, "S_η (m² s/rad)");
+    for (int k = 0; k < j->n && rc == GF_OK; k++) {
+        int cap = 4096, m1 = 0, m2 = 0;
+        double *w = malloc(sizeof(double) * 4 * (size_t)cap);
+        if (w == NULL)
+            return GF_ERROR(err, GF_ENOMEM, "plot: no memory");
+        j->scratch[4 * k + 3] = w;
+        rc = run_spectra(&j->runs[k], j->scratch[4 * k], t0, w, cap, &m1, &m2, err);
+        if (rc)
+            break;
+        gf_plot_series *s = &f->panel[0].series[f->panel[0].nseries++];
+        snprintf(s->title, sizeof s->title, "%s", j->labels[k]);
+        s->n = m1, s->x = w, s->y = w + cap;
+        s = &f->panel[1].series[f->panel[1].nseries++];
+        snprintf(s->title, sizeof s->title, "%s", j->labels[k]);
+        s->n = m2, s->x = w + 2 * cap, s->y = w + 3 * cap;
+    }
+    if (rc == GF_OK)
+        rc = finish(f, j->dir, "spectrum", j->format, j->out, err);
+    return rc;
+}
+
 int gf_fig_runs(const gf_run_data *runs, const char *const *labels, int n, const char *dir, int what,
                 const char *format, double t0, gf_fig_written *out, gf_error *err)
 {
     if (n < 1 || n > GF_PLOT_SERIES_MAX)
         return GF_ERROR(err, GF_EINVAL, "plot: %d runs (1..%d)", n, GF_PLOT_SERIES_MAX);
-    int rc = GF_OK;
     gf_plot_figure *f = calloc(1, sizeof *f);
     double **scratch = calloc((size_t)n * 4, sizeof *scratch); /* roll deg, angle deg, torque kN m, spectra */
     if (f == NULL || scratch == NULL) {
@@ -74,28 +222,7 @@ int gf_fig_runs(const gf_run_data *runs, const char *const *labels, int n, const
         free(scratch);
         return GF_ERROR(err, GF_ENOMEM, "plot: no memory");
     }
-    for (int k = 0; k < n && rc == GF_OK; k++) {
-        const gf_run_data *r = &runs[k];
-        scratch[4 * k] = malloc(sizeof(double) * (size_t)(r->nt ? r->nt : 1));
-        if (scratch[4 * k] == NULL) {
-            rc = GF_ERROR(err, GF_ENOMEM, "plot: no memory");
-            break;
-        }
-        for (long i = 0; i < r->nt; i++)
-            scratch[4 * k][i] = r->motions[i * 6 + 3] * RAD2DEG;
-        if (r->ngyro > 0) {
-            scratch[4 * k + 1] = malloc(sizeof(double) * (size_t)r->nt);
-            scratch[4 * k + 2] = malloc(sizeof(double) * (size_t)r->nt);
-            if (!scratch[4 * k + 1] || !scratch[4 * k + 2]) {
-                rc = GF_ERROR(err, GF_ENOMEM, "plot: no memory");
-                break;
-            }
-            for (long i = 0; i < r->nt; i++) {
-                scratch[4 * k + 1][i] = r->gyro_angle[i * r->ngyro] * RAD2DEG;
-                scratch[4 * k + 2][i] = r->gimbal_torque[i * r->ngyro] / 1000.0;
-            }
-        }
-    }
+    int rc = run_scratch(runs, n, scratch, err);
     char label[GF_PLOT_SERIES_MAX][128];
     for (int k = 0; k < n; k++) {
         if (isfinite(runs[k].roll_mean_amplitude_deg))
@@ -103,104 +230,15 @@ int gf_fig_runs(const gf_run_data *runs, const char *const *labels, int n, const
         else
             snprintf(label[k], sizeof label[k], "%s", labels[k]);
     }
-    if (rc == GF_OK && (what & GF_FIG_ROLL)) {
-        memset(f, 0, sizeof *f);
-        f->npanel = 1, f->rows = 1, f->cols = 1, f->width = 1100, f->height = 420;
-        gf_plot_panel *p = &f->panel[0];
-        snprintf(p->title, sizeof p->title, "Roll");
-        snprintf(p->xlabel, sizeof p->xlabel, "time t (s)");
-        snprintf(p->ylabel, sizeof p->ylabel, "roll angle φ (deg)");
-        for (int k = 0; k < n; k++)
-            time_series(&p->series[p->nseries++], &runs[k], scratch[4 * k], 1, label[k]);
-        rc = finish(f, dir, "roll", format, out, err);
-    }
-    if (rc == GF_OK && (what & GF_FIG_PRECESSION)) {
-        memset(f, 0, sizeof *f);
-        f->npanel = 2, f->rows = 2, f->cols = 1, f->width = 1100, f->height = 720;
-        snprintf(f->panel[0].title, sizeof f->panel[0].title, "Precession (gimbal) angle, first gyro");
-        snprintf(f->panel[0].xlabel, sizeof f->panel[0].xlabel, "time t (s)");
-        snprintf(f->panel[0].ylabel, sizeof f->panel[0].ylabel, "precession angle β (deg)");
-        snprintf(f->panel[1].title, sizeof f->panel[1].title, "Gimbal torque (damper + brake + stops + actuator)");
-        snprintf(f->panel[1].xlabel, sizeof f->panel[1].xlabel, "time t (s)");
-        snprintf(f->panel[1].ylabel, sizeof f->panel[1].ylabel, "gimbal torque (kN m)");
-        for (int k = 0; k < n; k++) {
-            if (runs[k].ngyro == 0 || !gf_run_gyro_active(&runs[k]))
-                continue;
-            char l[128];
-            snprintf(l, sizeof l, "%s: max %.1f°", labels[k], runs[k].precession_max_deg);
-            time_series(&f->panel[0].series[f->panel[0].nseries++], &runs[k], scratch[4 * k + 1], 1, l);
-            time_series(&f->panel[1].series[f->panel[1].nseries++], &runs[k], scratch[4 * k + 2], 1, labels[k]);
-        }
-        rc = finish(f, dir, "precession", format, out, err);
-    }
-    if (rc == GF_OK && (what & GF_FIG_WAVES)) {
-        memset(f, 0, sizeof *f);
-        f->npanel = 1, f->rows = 1, f->cols = 1, f->width = 1100, f->height = 420;
-        gf_plot_panel *p = &f->panel[0];
-        snprintf(p->title, sizeof p->title, "Wave elevation at the origin");
-        snprintf(p->xlabel, sizeof p->xlabel, "time t (s)");
-        snprintf(p->ylabel, sizeof p->ylabel, "elevation η (m)");
-        for (int k = 0; k < n; k++) {
-            char l[128];
-            snprintf(l, sizeof l, "%s: H_s measured %.2f m", labels[k], runs[k].wave_hs_measured);
-            time_series(&p->series[p->nseries++], &runs[k], runs[k].eta, 1, l);
-        }
-        rc = finish(f, dir, "waves", format, out, err);
-    }
-    if (rc == GF_OK && (what & GF_FIG_SPECTRUM)) {
-        memset(f, 0, sizeof *f);
-        f->npanel = 2, f->rows = 2, f->cols = 1, f->width = 1100, f->height = 720;
-        snprintf(f->panel[0].title, sizeof f->panel[0].title, "Roll spectral density (t ≥ %g s, band-averaged)", t0);
-        snprintf(f->panel[0].xlabel, sizeof f->panel[0].xlabel, "frequency ω (rad/s)");
-        snprintf(f->panel[0].ylabel, sizeof f->panel[0].ylabel, "S_φ (deg² s/rad)");
-        snprintf(f->panel[1].title, sizeof f->panel[1].title, "Wave elevation spectral density at the origin");
-        snprintf(f->panel[1].xlabel, sizeof f->panel[1].xlabel, "frequency ω (rad/s)");
-        snprintf(f->panel[1].ylabel, sizeof f->panel[1].ylabel, "S_η (m² s/rad)");
-        for (int k = 0; k < n && rc == GF_OK; k++) {
-            const gf_run_data *r = &runs[k];
-            int cap = 4096, m1 = 0, m2 = 0;
-            double *w = malloc(sizeof(double) * 4 * (size_t)cap);
-            if (w == NULL) {
-                rc = GF_ERROR(err, GF_ENOMEM, "plot: no memory");
-                break;
-            }
-            scratch[4 * k + 3] = w;
-            double tstart = t0 < r->t[r->nt - 1] - 10 ? t0 : r->t[0];
-            long dec = r->nt > 40000 ? r->nt / 40000 + 1 : 1; /* decimate long records (well above 3 rad/s Nyquist) */
-            /* decimated copies for the DFT */
-            long nd = r->nt / dec;
-            double *td = malloc(sizeof(double) * (size_t)(nd ? nd : 1) * 3);
-            if (td == NULL) {
-                rc = GF_ERROR(err, GF_ENOMEM, "plot: no memory");
-                break;
-            }
-            for (long i = 0; i < nd; i++) {
-                td[i] = r->t[i * dec];
-                td[nd + i] = scratch[4 * k][i * dec];
-                td[2 * nd + i] = r->eta[i * dec];
-            }
-            /* band averaging: about 60 estimates below 4 rad/s whatever the record length */
-            double trec = td[nd - 1] - tstart;
-            int band = trec > 0 ? (int)(4.0 * trec / (2 * M_PI) / 60.0) : 1;
-            if (band < 1)
-                band = 1;
-            rc = gf_spectrum_density(td, td + nd, nd, 1, tstart, 4.0, band, w, w + cap, cap, &m1, err);
-            if (rc == GF_OK)
-                rc = gf_spectrum_density(td, td + 2 * nd, nd, 1, tstart, 4.0, band, w + 2 * cap, w + 3 * cap, cap, &m2,
-                                         err);
-            free(td);
-            if (rc)
-                break;
-            gf_plot_series *s = &f->panel[0].series[f->panel[0].nseries++];
-            snprintf(s->title, sizeof s->title, "%s", labels[k]);
-            s->n = m1, s->x = w, s->y = w + cap;
-            s = &f->panel[1].series[f->panel[1].nseries++];
-            snprintf(s->title, sizeof s->title, "%s", labels[k]);
-            s->n = m2, s->x = w + 2 * cap, s->y = w + 3 * cap;
-        }
-        if (rc == GF_OK)
-            rc = finish(f, dir, "spectrum", format, out, err);
-    }
+    const fig_job j = {runs, labels, n, scratch, dir, format, out};
+    if (rc == GF_OK && (what & GF_FIG_ROLL))
+        rc = fig_roll(&j, f, label, err);
+    if (rc == GF_OK && (what & GF_FIG_PRECESSION))
+        rc = fig_precession(&j, f, err);
+    if (rc == GF_OK && (what & GF_FIG_WAVES))
+        rc = fig_waves(&j, f, err);
+    if (rc == GF_OK && (what & GF_FIG_SPECTRUM))
+        rc = fig_spectrum(&j, f, t0, err);
     for (int k = 0; k < 4 * n; k++)
         free(scratch[k]);
     free(scratch);
