@@ -177,27 +177,6 @@ void gf_gyro_rates(const gf_gyro_params *g, const double state[GF_GYRO_NSTATE], 
     derivative(g, state, omega, q_dot, cmd, dstate, moment, NULL);
 }
 
-void gf_gyro_system_derivative(int n, const gf_gyro_params *g, const double *state, const double omega[3],
-                               double q_dot, const gf_gyro_command *cmd, double *dstate, double moment[3],
-                               gf_gyro_output *out)
-{
-    moment[0] = moment[1] = moment[2] = 0.0;
-    for (int i = 0; i < n; i++) {
-        gf_gyro_output o;
-        gf_gyro_derivative(&g[i], state + GF_GYRO_NSTATE * i, omega, q_dot, cmd ? &cmd[i] : NULL,
-                           dstate + GF_GYRO_NSTATE * i, &o);
-        for (int k = 0; k < 3; k++)
-            moment[k] += o.moment[k];
-        if (out)
-            out[i] = o;
-    }
-}
-
-double gf_gyro_pitch_coupling_inertia(const gf_gyro_params *g)
-{
-    return g->gimbal_inertia;
-}
-
 void gf_gyro_add_mass_matrix(const gf_gyro_params *g, const double ref[3], double M[36])
 {
     const double m = g->mass;
@@ -224,12 +203,4 @@ double gf_gyro_energy(const gf_gyro_params *g, const double state[GF_GYRO_NSTATE
 {
     const double w = state[GF_GYRO_BETA_DOT] + q, W = state[GF_GYRO_SPIN];
     return 0.5 * g->gimbal_inertia * w * w + 0.5 * g->spin_inertia * W * W;
-}
-
-double gf_gyro_stop_penetration(const gf_gyro_params *g, double beta_dot_hit, double tau_drive)
-{
-    /* 1/2 k d^2 - |tau| d - 1/2 I_g b'^2 = 0, positive root. */
-    const double k = g->stop_stiffness, t = fabs(tau_drive);
-    const double e = 0.5 * g->gimbal_inertia * beta_dot_hit * beta_dot_hit;
-    return (t + sqrt(t * t + 2.0 * k * e)) / k;
 }

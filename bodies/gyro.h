@@ -32,10 +32,12 @@
  * End stops (default +-70 deg) are soft stops: beyond |b| = stop_angle a stiff spring
  * and damper act, tau_stop = -k (|b| - b_stop) sign(b) - c_s b' (the damper only while
  * inside the stop zone and moving further in). The angle is never clipped; the stop
- * torque is reported, and gf_gyro_stop_penetration gives the bound on the overshoot.
+ * torque is reported. A gimbal hitting the stop at rate b'_hit under a steady driving
+ * torque tau_drive overshoots it by at most d, 1/2 k d^2 = 1/2 I_g b'_hit^2 + |tau_drive| d
+ * (energy, damping neglected).
  *
  * Several gyros: each has its own parameter struct and its own GF_GYRO_NSTATE state
- * values; gf_gyro_system_derivative sums their moments.
+ * values; the ship feels the sum of their moments.
  *
  * gf_gyro_derivative is a pure function: no hidden state, no I/O, no allocation. */
 #ifndef GF_GYRO_H
@@ -123,18 +125,6 @@ void gf_gyro_rates(const gf_gyro_params *g, const double state[GF_GYRO_NSTATE], 
 void gf_gyro_torques(const gf_gyro_params *g, const double state[GF_GYRO_NSTATE], const gf_gyro_command *cmd,
                      gf_gyro_output *out);
 
-/* n gyros, states concatenated [n][GF_GYRO_NSTATE], commands [n] (NULL = none),
- * outputs [n] (NULL = not wanted). moment[3] = sum of the ship moments. */
-void gf_gyro_system_derivative(int n, const gf_gyro_params *g, const double *state,
-                               const double omega[3], double q_dot, const gf_gyro_command *cmd,
-                               double *dstate, double moment[3], gf_gyro_output *out);
-
-/* Coefficient of the gimbal acceleration in the ship's pitch equation: the ship's y
- * equation holds -tau and the gimbal equation contains -I_g q', so an integrator that
- * solves ship and gimbal together may instead move I_g to the ship's pitch inertia.
- * Returns I_g (kg m^2) for that bookkeeping. */
-double gf_gyro_pitch_coupling_inertia(const gf_gyro_params *g);
-
 /* Add the gyro unit's rigid-body mass and inertia (point mass at position plus the
  * transverse inertias about its own x and z; the precession-axis inertia I_g is NOT
  * added, it lives in the gimbal equation) to a 6x6 mass matrix M[36] (row-major, modes
@@ -144,10 +134,5 @@ void gf_gyro_add_mass_matrix(const gf_gyro_params *g, const double ref[3], doubl
 /* Kinetic energy of the gimbal and flywheel that the gyro state holds (J):
  * 1/2 I_g (b' + q)^2 + 1/2 I_s W^2. */
 double gf_gyro_energy(const gf_gyro_params *g, const double state[GF_GYRO_NSTATE], double q);
-
-/* Largest overshoot beyond the stop angle (rad) a gimbal can reach when it hits the stop
- * at rate b'_hit under a steady driving torque tau_drive (N m): from energy,
- * 1/2 k d^2 = 1/2 I_g b'^2 + tau_drive d (damping neglected, so an upper bound). */
-double gf_gyro_stop_penetration(const gf_gyro_params *g, double beta_dot_hit, double tau_drive);
 
 #endif

@@ -104,14 +104,6 @@ void gf_lexer_skip_line(gf_lexer *lx)
     }
 }
 
-int gf_lexer_line_empty(gf_lexer *lx)
-{
-    for (size_t p = lx->pos; p < lx->len && lx->text[p] != '\n'; p++)
-        if (!isspace((unsigned char)lx->text[p]))
-            return 0;
-    return 1;
-}
-
 int gf_parse_double(const char *s, double *v)
 {
     char buf[256];

@@ -24,8 +24,6 @@ void gf_lexer_close(gf_lexer *lx);
 int gf_lexer_next(gf_lexer *lx);
 /* Skip to the start of the next line. */
 void gf_lexer_skip_line(gf_lexer *lx);
-/* 1 if the rest of the current line holds only whitespace. */
-int gf_lexer_line_empty(gf_lexer *lx);
 /* Read a finite number / an integer; on failure record "FILE:LINE: expected WHAT, got 'x'". */
 int gf_lexer_double(gf_lexer *lx, double *v, const char *what, gf_error *err);
 int gf_lexer_int(gf_lexer *lx, long *v, const char *what, gf_error *err);

@@ -115,9 +115,4 @@ int gf_tug_geometry_check(const gf_tug_geometry *g, gf_error *err);
  * Initialises and finalizes Gmsh itself (see mesh/cad.h: not thread-safe). */
 int gf_tug_mesh(const gf_tug_geometry *g, double size, gf_mesh **out, gf_error *err);
 
-/* Build the same fused tug solid (uncut, up to the deck) and write it as an
- * OpenCASCADE .brep file at `path`, e.g. for a CAD tool. Known problem: meshing that file
- * with gf_cad_mesh (size 1.0) aborts inside Gmsh 4.8.4's mesher; gf_tug_mesh does not. */
-int gf_tug_write_brep(const gf_tug_geometry *g, const char *path, gf_error *err);
-
 #endif

@@ -101,9 +101,5 @@ int main(int argc, char **argv)
     }
     printf("target: |dV| < 0.5 %% between the two finest sizes; displaced mass at rho 1025: %.1f t\n",
            1.025 * vprev);
-
-    /* Not here: the BREP round trip (gf_tug_write_brep then gf_cad_mesh of that file at
-     * size 1.0) aborts inside Gmsh 4.8.4 (stack smashing in BDS_Mesh::collapse_edge_parametric
-     * while meshing the imported fused tug without the appendage refinement). */
     return 0;
 }
