@@ -70,7 +70,7 @@ static const gf_case_key schema[] = {
     {"mesh.stl_tolerance", GF_KEY_DOUBLE, "0.0", 0, 1, NULL, "m",
      "STL files: distance under which vertices are merged; 0 = 1e-6 of the body size"},
 
-    /* --- bem: frequency-domain radiation/diffraction (solver/bem.h, gyroflume bem) --- */
+    /* --- bem: frequency-domain radiation/diffraction (solver/bem/bem.h, gyroflume bem) --- */
     {"bem.omega", GF_KEY_DOUBLES, "[0.2, 3.0, 0.1]", 3, 3, NULL, "rad/s",
      "circular frequencies as [first, last, step] (used unless bem.periods is set)"},
     {"bem.periods", GF_KEY_DOUBLES, "[]", 0, 1000, NULL, "s", "wave periods instead of bem.omega"},
@@ -146,7 +146,7 @@ static const gf_case_key schema[] = {
     {"waves.heading", GF_KEY_DOUBLE, "90.0", -360, 360, NULL, "deg",
      "direction the waves travel, from +x counter-clockwise (90: beam seas from starboard)"},
     {"waves.seed", GF_KEY_INT, "1", 0, 2147483647, NULL, "", "seed of the random wave phases"},
-    /* waves: time-domain helper's rows (solver/waves.h) */
+    /* waves: time-domain helper's rows (solver/td/waves.h) */
     {"waves.period_type", GF_KEY_STRING, "\"peak\"", 0, 0, "peak|mean|zero", "",
      "which period waves.period is: peak Tp (default; the paper's T = 4.0 s of its PM sea read as Tp, "
      "STAR-CCM+'s PM input), mean T1 = 2 pi m0/m1 or zero-crossing Tz = 2 pi sqrt(m0/m2)"},
@@ -219,11 +219,11 @@ static const gf_case_key schema[] = {
     /* --- sim --- */
     {"sim.duration", GF_KEY_DOUBLE, "600.0", 0, 1e7, NULL, "s", "simulated time"},
     {"sim.dt", GF_KEY_DOUBLE, "0.01", 1e-6, 10, NULL, "s", "time step"},
-    /* sim: time-domain helper's rows (solver/td.h) */
+    /* sim: time-domain helper's rows (solver/td/td.h) */
     {"sim.model", GF_KEY_STRING, "\"cummins\"", 0, 0, "cummins|paper", "",
      "cummins: 6-DOF Cummins equation on hydro.h5; paper: the seed paper's roll-only model (its Section 4)"},
     {"sim.hydro", GF_KEY_STRING, "\"\"", 0, 0, NULL, "",
-     "hydro.h5 to read; \"\" = the cached BEM result of `gyroflume run`; \"analytic\" = the closed-form test model of solver/td_analytic.h (not a hull)"},
+     "hydro.h5 to read; \"\" = the cached BEM result of `gyroflume run`; \"analytic\" = the closed-form test model of solver/td/td_analytic.h (not a hull)"},
     {"sim.radiation", GF_KEY_STRING, "\"state_space\"", 0, 0, "state_space|convolution|none", "",
      "radiation memory: state space fitted to K(jw), direct convolution of K(t) (reference), or none"},
     {"sim.modes", GF_KEY_DOUBLES, "[1, 2, 3, 4, 5, 6]", 1, 6, NULL, "",

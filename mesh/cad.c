@@ -374,19 +374,19 @@ static void gfree_dimtags(int *p)
  * gets two segments and a node in its middle. The seam of a revolved face runs across it:
  * on a face much narrower than its panels that node sits in the middle of the face's width,
  * a fraction of the panel size from both long sides, and the frontal mesher has to join it
- * to them. On the Kort nozzle's nose (two torus faces 5.4 and 5.8 cm wide under 0.3-0.35 m
- * panels) where the two long circles of a face also carry different counts (24 and 22
- * segments at 0.35 m), it put nodes at the midpoints of those joins: panels of no area in
- * the face's parameter plane (aspect 27.6-32) that crossed their neighbours in space (mesh
- * check: intersection), on the whole tug at 0.3 and 0.35 m. Such a seam gets one segment
+ * to them. Where the two long sides of such a face also carry different counts (the Kort
+ * nozzle's nose: two torus faces 5.4 and 5.8 cm wide under 0.3-0.35 m panels, long circles of
+ * 24 and 22 segments at 0.35 m), it puts nodes at the midpoints of those joins: panels of no
+ * area in the face's parameter plane (aspect 27.6-32) that cross their neighbours in space
+ * (mesh check: intersection) on the whole tug at 0.3 and 0.35 m. Such a seam gets one segment
  * instead: a transfinite curve of two nodes, which the parity rule leaves alone, and the
  * band across the face is joined side to side. Only seams: a seam bounds its one face twice,
- * so the face's boundary stays even. One segment on the other short curves of thin faces too
- * (the stem's 0.15 m waterline edge, the bilge keels' ends) left faces with an odd boundary,
- * which Blossom cannot make all quads: measured, the lid of the half tug at 0.5 m went from
- * 655 quads and 2 triangles to 563 and 197. A half body has no seam on these faces (they are
- * cut on y = 0, and their cut edges also bound the cut faces that are meshed and dropped), so
- * its meshes are as before. "Thin" is a mean width under half the face's panel size and a
+ * so the face's boundary stays even. One segment on the other short curves of thin faces
+ * (the stem's 0.15 m waterline edge, the bilge keels' ends) would leave faces with an odd
+ * boundary, which Blossom cannot make all quads (the lid of the half tug at 0.5 m would have
+ * 563 quads and 197 triangles instead of 655 and 2). A half body has no seam on these faces
+ * (they are cut on y = 0, and their cut edges also bound the cut faces that are meshed and
+ * dropped), so the rule does not touch its meshes. "Thin" is a mean width under half the face's panel size and a
  * seam under half the local size (Gmsh's halves of it under a quarter of a panel). The long
  * sides keep Gmsh's own counts and spacing (graded where the blade tips' size points reach
  * them). */

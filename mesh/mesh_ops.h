@@ -37,7 +37,7 @@ int gf_mesh_cut_waterline(const gf_mesh *mesh, gf_mesh **out, gf_error *err);
  * solves differed by 1e-3 of A); its bilinear map of [-1, 1]^2 is the transposed mirror (u and
  * v swapped), whose tensor Gauss points are the same. A triangle (v0 v1 v2) becomes
  * (v1 v0 v2): its map is the quad (v0 v1 v2 v2) collapsed at the last vertex
- * (solver/panel_integrals.h), which must stay last for mirrored Gauss points (u -> -u).
+ * (solver/panel/panel_integrals.h), which must stay last for mirrored Gauss points (u -> -u).
  * out[3] = -1 for a triangle. */
 void gf_mesh_mirror_order(const int *in, int n, int out[4]);
 

@@ -176,8 +176,8 @@ int gf_tug_geometry_check(const gf_tug_geometry *g, gf_error *err)
          "rudder_chord, rudder_gap positive, rudder_thickness_ratio in (0.05, 0.4)");
     NEED(g->bilge_keel_depth > 0 && g->bilge_keel_thickness > 0 && g->bilge_keel_x_aft < g->bilge_keel_x_fwd,
          "bilge keel depth and thickness positive, x_aft < x_fwd");
-    /* Fewer than 3 panels across the blades and keels made Gmsh 4.8.4 hang (over 5 minutes)
-     * or crash in the surface mesher, measured at sizes 1 and 3 m. */
+    /* With fewer than 3 panels across the blades and keels Gmsh 4.8.4's surface mesher hangs
+     * (over 5 minutes) or crashes, at sizes 1 and 3 m. */
     NEED(g->panels_across >= 3 && g->panels_across <= 50, "panels_across must be 3..50");
     NEED(g->panels_across_size >= 0 && g->panels_across_size < 1e3, "panels_across_size must be >= 0");
     NEED(g->tip_panel_ratio == 0 || (g->tip_panel_ratio >= 0.1 && g->tip_panel_ratio <= 10),
@@ -281,13 +281,13 @@ static int wire(builder *b, int *curves, int n)
 /* The closed foil section through n points (n even; p[0] the leading edge, p[n/2] the trailing
  * edge) as the periodic spline through them, in curves c[0..) (returns 1 or 2). On a whole
  * body the spline is split at the trailing edge (the leading edge is its end point already),
- * so that both thin edges are curves of the model and meshed as mesh edges. With the one
- * periodic spline, Gmsh looped on "invalid elements" on the blade surfaces once their tips
- * were refined to 0.06 m (the tip section's leading-edge radius is 0.7 mm), and at 2 m with
- * the tip sizes a rudder edge element ran round its 1 cm trailing edge (an edge shared by four
- * panels). The split also took the whole tug's A asymmetry at 0.5 m from 2.5e-3 to 2.4e-4
- * (README, tug consistency). A half body needs no split: the cut at y = 0 goes through both
- * edges, and its meshes stay those of a single spline. c[0] is the side through p[n/4] on
+ * so that both thin edges are curves of the model and meshed as mesh edges. With one
+ * periodic spline, Gmsh loops on "invalid elements" on the blade surfaces once their tips
+ * are refined to 0.06 m (the tip section's leading-edge radius is 0.7 mm), and at 2 m with
+ * the tip sizes a rudder edge element runs round its 1 cm trailing edge (an edge shared by four
+ * panels). With the split the whole tug's A is symmetric to 2.4e-4 of max|A| at 0.5 m, against
+ * 2.5e-3 with one spline (README, tug consistency). A half body needs no split: the cut at
+ * y = 0 goes through both edges, and its meshes are those of a single spline. c[0] is the side through p[n/4] on
  * every section, so that lofted sections match. */
 static int foil_outline(builder *b, const double (*p)[3], int n, int c[2])
 {

@@ -1,4 +1,4 @@
-/* Batch results as tables: batch.jsonl (postproc/batch.h) read into rows of named columns,
+/* Batch results as tables: batch.jsonl (solver/setup/batch.h) read into rows of named columns,
  * the derived anti-roll rate of `sim` spin sweeps, reference figures (e.g. the paper's) set
  * beside ours, and the Markdown report of `gyroflume report`. Reading and writing are done
  * through FILE* / text given by the caller.

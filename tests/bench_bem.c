@@ -1,12 +1,12 @@
 /* BEM benchmarks (make bench): the heavy runs kept out of the tests.
  *  1. Hemisphere heave against Hulme (1982) over the whole table ka = 0.1 .. 5: the uniform mesh of
  *     1024 panels and the mesh graded towards the waterline (ratio 0.25, 1664 panels) that meets
- *     issue 4's 1 % (A33 within 0.2 %, B33 within 0.3 %).
+ *     the 1 % target (A33 within 0.2 %, B33 within 0.3 %).
  *  2. Symmetric (quarter) against full mesh: agreement and speed-up.
  *  3. LU against GMRES on the same BEM problem: agreement, time, iterations.
  *  4. Dense LU of the solver interface against plain zgetrf on a matrix of the same size (GFLOP/s).
  *  5. The largest hemisphere by the iterative path: unknowns, time per frequency, memory.
- * The tug figures of issue 4 (and the symmetric ship-like box) are in tests/bench_bem_tug.c.
+ * The tug figures (and the symmetric ship-like box) are in tests/bench_bem_tug.c.
  * Prints figures only; never fails on timing. */
 #include <complex.h>
 #include <math.h>

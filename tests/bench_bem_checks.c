@@ -1,5 +1,5 @@
 /* The tug with all its appendages (cases/tug.cfg, 16 m depth): the consistency checks of
- * issue 4 (solver/bem_checks.h) and the mesh convergence of roll.
+ * solver/bem/bem_checks.h and the mesh convergence of roll.
  *   - A and B symmetric (|A_ij - A_ji| <= 1e-3 max|A|), B positive semi-definite;
  *   - excitation by diffraction = by the Haskind relation (target 1 %);
  *   - damping = energy flux from the diffraction excitation over 36 headings, and from the

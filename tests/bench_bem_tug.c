@@ -1,4 +1,4 @@
-/* BEM benchmarks of issue 4 on the tug and a ship-like box (make bench; never part of the tests).
+/* BEM benchmarks on the tug and a ship-like box (make bench; never part of the tests).
  *
  *  1. The tug (all appendages, mesh/tug.h) in 16 m of water at a panel size (default 0.5 m),
  *     one wave period (6 s, beam seas): unknowns, the once-per-mesh Rankine integrals, the

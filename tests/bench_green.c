@@ -1,4 +1,4 @@
-/* Speed of the Green function (issue 3): nanoseconds per evaluation of G with its gradient on
+/* Speed of the Green function: nanoseconds per evaluation of G with its gradient on
  * one thread, finite depth h = 16 m and deep water, points drawn the way a ship mesh draws them
  * (field and source points in a 50 m x 10 m x 6 m box under the free surface: R up to ~50 m,
  * depths 0 to 6 m), periods 2 to 20 s; the per-frequency set-up (gf_green_alloc) timed separately.
@@ -6,8 +6,7 @@
  * Targets: < 100 ns per finite-depth evaluation after < 0.2 s set-up per frequency.
  * Each frequency's loop is timed GF_BENCH_REPS times (default 5) on the same set-up: the columns give
  * the mean, the minimum and the median of those runs per period and the means of each over the
- * periods 2-20 s (this VM's speed moves by 1.3-1.5x within minutes: the minimum is the least
- * load-sensitive figure, the mean the one of earlier reports).
+ * periods 2-20 s (the minimum is the figure least sensitive to other work on the machine).
  * Figures only: no pass/fail. GF_BENCH_N sets the evaluations per frequency and run (default 200000). */
 #include <math.h>
 #include <stdio.h>

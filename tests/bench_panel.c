@@ -104,7 +104,7 @@ int main(void)
                    "with a stand-in kernel (exp, log, cos)\n",
                    periods[ip], K, tols[it], (double)points / ((double)n * n), maxp, 1e9 * t / ((double)n * n));
         }
-    /* The complete G (solver/green.h as it is now): gf_panel_influence on pairs from the first
+    /* The complete G (solver/green/green.h): gf_panel_influence on pairs from the first
      * `rows` collocation points against every panel, for the tug's depth and deep water. */
     const double depths[2] = {INFINITY, 16.0};
     for (int id = 0; id < 2; id++) {

@@ -1,6 +1,6 @@
 /* The radiation state space of a hydro.h5, pair by pair, and its robustness:
  *     build/tests/bench_radiation_memory [HYDRO.h5 [--perturbed OUT.h5]] [--tolerance T] [--max-order N]
- * (no file: the closed-form ship of solver/td_analytic.h). Prints for every pair with memory
+ * (no file: the closed-form ship of solver/td/td_analytic.h). Prints for every pair with memory
  * its order, fit error (against the causal K^ the identification fits) and table error
  * (against the table's own A and B), the poles; the 6x6 passivity; the CPU time of the
  * identification; then the same table with every A(w), B(w), A_inf entry multiplied by
@@ -80,7 +80,7 @@ int main(int argc, char **argv)
         gf_analytic_ship_default(&ship);
         if (gf_analytic_hydro(&ship, &h, &err) || gf_analytic_hydro(&ship, &hp, &err))
             return 1;
-        printf("(no hydro.h5 given: the closed-form ship of solver/td_analytic.h)\n");
+        printf("(no hydro.h5 given: the closed-form ship of solver/td/td_analytic.h)\n");
     }
     perturb(hp, 1e-5);
     if (out && gf_hydro_write_h5(out, hp, NULL, &err)) {

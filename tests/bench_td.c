@@ -7,7 +7,7 @@
  * covers gf_td_run (the time loop, with the recording); the set-up in gf_td_alloc (state-space
  * fit, excitation tables) is printed apart.
  * Configurations:
- *   (a) the closed-form model of solver/td_analytic.h (radiation memory on the six diagonal
+ *   (a) the closed-form model of solver/td/td_analytic.h (radiation memory on the six diagonal
  *       pairs only), dt = 0.04 s (100 steps per 4 s roll period; the dt-halving test of
  *       tests/test_td.c holds at 0.05 s), controller at 25 Hz (its servo needs
  *       w_s = 20 rad/s < rate), recorded every 10 steps (0.4 s);
@@ -17,7 +17,7 @@
  *       surge-heave-pitch and sway-roll-yaw blocks full (the 12 off-diagonal pairs a real
  *       hull has: sway-roll, roll-yaw, sway-yaw, surge-pitch, heave-pitch, surge-heave), each
  *       coupling a passive second-order term with a positive semi-definite residue matrix
- *       (coupled_hydro below), identified by the fit of solver/radiation_memory.h;
+ *       (coupled_hydro below), identified by the fit of solver/td/radiation_memory.h;
  *   (d) only with --hydro FILE: as (b) on that hydro.h5 (e.g. the tug's from `gyroflume run`,
  *       whose fit keeps every pair it finds non-zero).
  * Usage: bench_td [--duration S] [--hydro hydro.h5] [--only abcd] [--every N] [--dump PREFIX]

@@ -1,5 +1,5 @@
 /* Port-starboard symmetry of the WHOLE tug mesh (mesh.symmetry = "none") and where the
- * pitch-yaw damping pair B56 / B65 comes from (issue 4: A and B symmetric to 1e-3 max|A|;
+ * pitch-yaw damping pair B56 / B65 comes from (target: A and B symmetric to 1e-3 max|A|;
  * for a port-starboard symmetric body B56 = B65 = 0, which the half mesh gives exactly, so on
  * the whole mesh of the tug without blades both are discretisation error).
  *   Mesh (no BEM): per part the panels, area and integrals that vanish on a y-symmetric
@@ -8,7 +8,7 @@
  *   centroid mirrored in y = 0 to 1e-6 of its size, area to 1e-4).
  *   --solve: the BEM at one frequency (radiation only, keep_solution), the B matrix, and the
  *   per-panel terms of B65 = w rho Im sum phi_5 n6 A and B56 = w rho Im sum phi_6 n5 A
- *   (solver/bem.c) summed by part and side (y > 0 port, y < 0 starboard: the two sides cancel
+ *   (solver/bem/bem.c) summed by part and side (y > 0 port, y < 0 starboard: the two sides cancel
  *   on a symmetric body), by x bin, and for the nozzle by face (bore: normal towards the shaft
  *   axis; outer; strut); panel shapes per part; the lid panels used (count, y centroid, mirror
  *   images, |mu|).

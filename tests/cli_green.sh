@@ -1,5 +1,5 @@
 #!/bin/sh
-# gyroflume green: the stdin protocol of issue 3 (8 numbers per line, # and blank lines copied,
+# gyroflume green: the stdin protocol (8 numbers per line, # and blank lines copied,
 # errors naming the line). Values checked against FinGreen3D's table (Test01, R/h = 0.8; their
 # exp(-i w t) convention, so Im G has the opposite sign) and against exact identities.
 bin=${1:-build/gyroflume}

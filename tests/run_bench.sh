@@ -9,7 +9,7 @@ for b in "$build"/tests/bench_*; do
   "$b" || echo "(benchmark $(basename "$b") exited with $?)"
 done
 
-# Issue 5: the real-time factor on the tug's own hydro.h5 (case (d) of bench_td), the one
+# The real-time factor on the tug's own hydro.h5 (case (d) of bench_td), the one
 # `make run` uses (from the cache, computed there first if missing: about 2-3 min), on a copy
 # (the state-space fit is written into the file).
 echo "== bench_td (d): the default tug's hydro.h5"
@@ -26,11 +26,11 @@ else
 fi
 rm -rf "$dir"
 
-# Issue 4: the largest tug mesh by the iterative path. The default tug (port half, hub only) at
+# The largest tug mesh by the iterative path. The default tug (port half, hub only) at
 # 0.145 m panels has about 20,500 unknowns per symmetry block; target under 10 min per frequency
 # on 2 cores within 16 GiB. Needs about 14 GiB; the memory plan refuses the run, with a message,
 # where that is not available.
-echo "== tug, 0.145 m panels, GMRES (issue 4: 20,000 unknowns per block, < 10 min on 2 cores, 16 GiB)"
+echo "== tug, 0.145 m panels, GMRES (target: 20,000 unknowns per block, < 10 min on 2 cores, 16 GiB)"
 dir=$(mktemp -d)
 "$build"/gyroflume bem cases/tug.cfg --size 0.145 --periods 6 --headings 90 --set bem.limits=false \
   --solver gmres --quiet --json -o "$dir/hydro.h5" >"$dir/summary.json" 2>"$dir/stderr" &&

@@ -1,4 +1,4 @@
-/* Consistency of the BEM without a reference solution (issue 4; solver/bem_checks.h):
+/* Consistency of the BEM without a reference solution (solver/bem/bem_checks.h):
  *   - A and B symmetric, B positive semi-definite;
  *   - excitation by diffraction (Froude-Krylov + scattering) = excitation by the Haskind
  *     relation from the radiation potentials, within 1 %;

@@ -7,7 +7,7 @@
  * panels need Duffy or split rules, bottom panels take the one-point rule), in finite and
  * deep water, at a long and a short wave and at the two limits.
  *
- * gf_panel_rankine_eval_rule at the BEM's 1e-7 (solver/bem_kernel.c) against the exact
+ * gf_panel_rankine_eval_rule at the BEM's 1e-7 (solver/bem/bem_kernel.c) against the exact
  * Hess & Smith / Newman formulas (gf_panel_rankine_exact) at points 6 - 1000 radii from a
  * square, a skewed quad and a triangle: S within 1e-6 relative, grad S and D within 3e-6 of
  * |grad S| (the wave part's quadrature is at 1e-3; measured 1.7e-7 and 6.8e-7), and the rule at
@@ -18,12 +18,12 @@
  * direct row, on the box with its lid in 16 m of water at 6 s and 3 s waves.
  *
  * The whole BEM with the library kernel (row pass and table) on a y-symmetric box stored as a
- * half and as a whole mesh: A, B and X agree to 1e-9 (issue 4 asks 1e-6; the row pass sees
+ * half and as a whole mesh: A, B and X agree to 1e-9 (the target is 1e-6; the row pass sees
  * every image's panels at once, so both meshes take the same decisions and tables). The same
  * for a half with warped quads and triangles (the box bent smoothly, every third quad split)
  * against its whole by gf_mesh_expand_symmetry: the images' vertex order (gf_mesh_mirror_order)
- * must mirror a warped quad's fan centroid and a triangle's map (the orders used before gave
- * 1e-3 on the tug). */
+ * must mirror a warped quad's fan centroid and a triangle's map (an order that does not gives
+ * differences of 1e-3 on the tug). */
 #include "tests/support/test_support.h"
 
 #include <stdio.h>
@@ -51,7 +51,7 @@ static void row_equals_per_panel(double depth, double K, int want_both)
     assert_non_null(g);
     gf_panel_green pg;
     assert_int_equal(gf_panel_green_init(&pg, g, depth, K, &err), GF_OK);
-    pg.tol = 1e-3; /* the BEM's tolerance (solver/bem_kernel.c) */
+    pg.tol = 1e-3; /* the BEM's tolerance (solver/bem/bem_kernel.c) */
     double complex *S = malloc(sizeof *S * (size_t)n), *D = malloc(sizeof *D * (size_t)n);
     gf_panel_brief *B = malloc(sizeof *B * (size_t)n);
     for (int j = 0; j < n; j++)

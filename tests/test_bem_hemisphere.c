@@ -73,7 +73,7 @@ static void run_hemisphere(int lid, double tol_a, double tol_b, int expect_pass)
     gf_bem_result *r = NULL;
     if (gf_bem_solve(m, &o, &r, &err) != GF_OK)
         fail_msg("%s", err.message);
-    assert_int_equal(r->npanel_wetted, 748); /* issue 4: at most 2000 on the whole body */
+    assert_int_equal(r->npanel_wetted, 748); /* target: at most 2000 on the whole body */
     double worst_a = 0, worst_b = 0, worst_ka = 0;
     for (int f = 0; f < nf; f++) {
         double a33 = r->hydro->added_mass[gf_hydro_ij(f, 2, 2)] / (rho * V);

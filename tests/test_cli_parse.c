@@ -1,4 +1,4 @@
-/* The option-table parser every command uses (solver/cli.h): values land where the table
+/* The option-table parser every command uses (solver/cli/cli.h): values land where the table
  * says, choices and numbers are checked, common options and positionals pass through. */
 #include "tests/support/test_support.h"
 

@@ -1,8 +1,8 @@
-/* solver/green.h against the independent reference (tests/support/green_reference.c) over random
- * points in every regime of issue 3, plus the limits, the Rankine/WAVE split, errors, NaN-freedom
+/* solver/green/green.h against the independent reference (tests/support/green_reference.c) over random
+ * points in every regime, plus the limits, the Rankine/WAVE split, errors, NaN-freedom
  * and determinism.
  *
- * Criterion (issue 3): |G - G_ref| <= 1e-6 |G_ref| and |grad G - grad G_ref| <= 1e-5 |grad G_ref|,
+ * Criterion: |G - G_ref| <= 1e-6 |G_ref| and |grad G - grad G_ref| <= 1e-5 |grad G_ref|,
  * points closer than 1e-6 m to a singular point (the source, its bed image, and for 0 < K < inf the
  * free-surface image, where the wave part is log-singular) left out. Where G or a gradient vanishes
  * exactly (K = inf on z = 0, dG/dz on the bed, the far field of very high frequencies) relative error
@@ -364,8 +364,8 @@ static void scan_edges(const gf_green *g, const gf_green *gd, const double *off,
  * smooth-step end, the far L box, John's series; deep water: near box and table end) on both sides,
  * (a) against the direct evaluation of the same integrals for 170 frequencies: h = 16 m at periods
  * 1.45 to 25 s (K h 0.1 to 30, finely: the hand-over lines move with the frequency and a fault may
- * show at some frequencies only), the periods where faults were found (1.9 s with the greenfast
- * corner table; 2.0118 s, an unfilled node on the near box edge of the far table), K h from 1e-4 to
+ * show at some frequencies only), two periods at known weak spots (1.9 s, the corner
+ * table; 2.0118 s, a node on the near box edge of the far table), K h from 1e-4 to
  * 1e3 at other depths, K = 0 and inf, and deep water; (b) against the reference at eight of them. */
 static void test_green_handover_scans(void **state)
 {

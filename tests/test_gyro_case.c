@@ -1,4 +1,4 @@
-/* Gyros and controllers from case files (bodies/gyro_case.h), several gyros, brake/locked
+/* Gyros and controllers from case files (solver/setup/gyro_case.h), several gyros, brake/locked
  * gimbal, and the errors a case with an impossible gyro or time step gets before it runs. */
 #include "tests/support/test_support.h"
 

@@ -160,7 +160,7 @@ static void test_choice_and_errors(void **state)
     assert_true(gf_linear_memory(20000, 8, GF_LINEAR_GMRES, NULL) > gf_linear_memory(20000, 8, GF_LINEAR_LU, NULL));
     /* The whole tug with blades at 0.25 m: 16,398 unknowns, 6 + 36 right-hand sides, measured on
      * one core LU 221.9 s, GMRES 213.6 s in 55 iterations: at the assumed iterations (twice the
-     * most measured) LU; the rule of a fixed 8000 unknowns took GMRES */
+     * most measured) the cost model picks LU */
     gf_linear_options tug = {.nrhs = 42};
     assert_int_equal(gf_linear_choose(16398, &tug), GF_LINEAR_LU);
     /* ... and GMRES if it were known to need 30 iterations */

@@ -1,5 +1,5 @@
 /* gf_panel_influence (part d): panel integrals of the complete free-surface Green function
- * (solver/green.h) = exact Rankine terms + adaptive quadrature of the wave part, against the
+ * (solver/green/green.h) = exact Rankine terms + adaptive quadrature of the wave part, against the
  * independent Duffy quadrature of tests/test_panel_reference.h applied to each Rankine term
  * (graded towards x's own image) and to the wave part (graded towards x reflected in z = 0),
  * for deep water and for h = 16 m, at points from on the panel to 100 panel sizes away.
@@ -301,7 +301,7 @@ static void test_init_checks(void **state)
 
 /* The Green function is symmetric (the reference's grad_xi relies on it). */
 /* The one-point rule where its test passes (gf_panel_influence_wave at the BEM's tolerance 1e-3,
- * solver/bem_kernel.c) against the same integral at tol 1e-9: the errors of S (relative to |S|)
+ * solver/bem/bem_kernel.c) against the same integral at tol 1e-9: the errors of S (relative to |S|)
  * and of D (relative to |D| + |grad_x S|, as D may vanish by symmetry) must stay below the
  * tolerance. Tug-sized panels (0.5 m square, 0.5 x 0.25 m, a triangle, and the three at 1.4 and
  * 2 times that size) horizontal, vertical and tilted, at the surface, the bilge and the keel, field points 1-40 m away at depths 0 to 4 m,

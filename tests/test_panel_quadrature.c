@@ -171,7 +171,7 @@ static void test_standin_kernel(void **state)
     standin_cases(1e-9, 2e-9);
     standin_cases(1e-6, 2e-6);
     standin_cases(1e-4, 2e-4);
-    standin_cases(1e-3, 2e-3); /* the BEM's wave-part tolerance (solver/bem_kernel.c) */
+    standin_cases(1e-3, 2e-3); /* the BEM's wave-part tolerance (solver/bem/bem_kernel.c) */
 }
 
 /* A non-convex lid quad (a dart) equals the sum of its two triangles, for field points on the

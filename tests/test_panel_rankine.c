@@ -1,4 +1,4 @@
-/* Exact Rankine panel integrals (solver/panel_integrals.h, parts a and b) against closed forms,
+/* Exact Rankine panel integrals (solver/panel/panel_integrals.h, parts a and b) against closed forms,
  * an independent brute-force quadrature (tests/test_panel_reference.h) and the solid angle of
  * closed polyhedra. */
 #include "tests/support/test_support.h"

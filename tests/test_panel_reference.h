@@ -1,6 +1,6 @@
 /* Independent brute-force panel quadrature for the panel-integral tests.
  *
- * Shares no code with solver/panel_integrals.c: the polygon is split into triangles fanned
+ * Shares no code with solver/panel/panel_integrals.c: the polygon is split into triangles fanned
  * from the point P0 of the panel nearest to the kernel's singular point, each triangle is
  * mapped by the Duffy transformation xi = P0 + lambda (A + s (B - A) - P0), dA = lambda |J| dlambda ds,
  * and both directions are integrated by composite 12-point Gauss-Legendre rules graded

@@ -163,7 +163,7 @@ static void test_params_from_case(void **state)
     gf_paper_params p;
     assert_int_equal(gf_paper_model_params_from_case(c, &p, &err), GF_OK);
     assert_int_equal(p.spin_units, GF_PAPER_SPIN_RPM_AS_RAD_S);
-    /* the slope comes from the tug's BEM roll excitation (solver/td_paper.h), not a typed-in factor */
+    /* the slope comes from the tug's BEM roll excitation (solver/setup/td_paper.h), not a typed-in factor */
     assert_string_equal(gf_case_string(c, "paper.slope_hydro"), "cases/tug.cfg");
     gf_assert_close(p.wave_period, 3.0, 0.0);
     gf_assert_close(p.duration, 200.0, 0.0);

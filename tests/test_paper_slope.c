@@ -1,5 +1,5 @@
 /* The effective wave slope of the paper's Section 4 model from a BEM roll excitation
- * (solver/td_paper.h): r = |X_4(w, beta)| / (C44 k), checked on a table in memory against the
+ * (solver/setup/td_paper.h): r = |X_4(w, beta)| / (C44 k), checked on a table in memory against the
  * definition evaluated here independently (magnitude interpolated by hand, k by bisection on the
  * dispersion relation), through hydro.h5 and a case, and its errors. */
 #include "tests/support/test_support.h"

@@ -1,4 +1,4 @@
-/* Batches (postproc/batch.h, gyroflume batch): the cartesian product and its order, member
+/* Batches (solver/setup/batch.h, gyroflume batch): the cartesian product and its order, member
  * names, bad sweeps named in the error, and --resume running only the members not done. */
 #include "tests/support/test_support.h"
 

@@ -1,5 +1,5 @@
 /* Spectral density (postproc/spectrum.h): Parseval (the density integrates to the variance)
- * and the peak of a sinusoid; and the JSON reader (postproc/json_read.h). */
+ * and the peak of a sinusoid; and the JSON reader (solver/base/json_read.h). */
 #include "tests/support/test_support.h"
 
 #include <math.h>

@@ -1,5 +1,5 @@
 /* Radiation memory against a closed-form case: retardation functions that are sums of damped
- * second-order terms (solver/td_analytic.h), whose B(w), A(w) and K(t) are known exactly. */
+ * second-order terms (solver/td/td_analytic.h), whose B(w), A(w) and K(t) are known exactly. */
 #include "tests/support/test_support.h"
 
 #include <complex.h>

@@ -1,4 +1,4 @@
-/* The hydro.h5 cache of `gyroflume run` (gf_hydro_cache_key, solver/td_case.h): the key
+/* The hydro.h5 cache of `gyroflume run` (gf_hydro_cache_key, solver/setup/td_case.h): the key
  * changes with every input of the mesh, the hydrostatics and the BEM (including the tug's hull
  * form and the contents of a mesh file), and does not change with the keys of the waves, the
  * gyro, the simulation, or bem.threads, so sweeps over those share one BEM. */

@@ -1,4 +1,4 @@
-/* The time-domain integrator on the closed-form model of solver/td_analytic.h:
+/* The time-domain integrator on the closed-form model of solver/td/td_analytic.h:
  * steady state against the frequency-domain RAO, state space against convolution, energy
  * conservation with a gyro, time-step convergence, and the checks before a run. */
 #include "tests/support/test_support.h"

@@ -123,7 +123,7 @@ static void test_gyro_off_same_sea(void **state)
     gf_case_free(&c);
 }
 
-/* Issue 5's checks before a run, through a case and a hydro.h5 file: a hydro.h5 whose roll
+/* The checks before a run, through a case and a hydro.h5 file: a hydro.h5 whose roll
  * was not solved (no added mass, damping or excitation in mode 4) with roll among sim.modes,
  * and a time step that does not divide the controller period. Both fail in gf_sim_setup,
  * before any step, with a message that names the cause. */

@@ -1,4 +1,4 @@
-/* The excitation sums of the time domain (gf_wave_series, solver/waves.h) against the direct
+/* The excitation sums of the time domain (gf_wave_series, solver/td/waves.h) against the direct
  * sums evaluated here in long double: a 200-component PM sea on the half-step grid of
  * dt = 0.01 s (Chebyshev blocks), the same on a coarse grid (the direct path), a single
  * regular component, and blocks visited out of order. */

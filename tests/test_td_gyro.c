@@ -1,4 +1,4 @@
-/* The integrator with the gyro of bodies/gyro.h (through solver/td_gyro.h): ship + gyro with
+/* The integrator with the gyro of bodies/gyro.h (through solver/td/td_gyro.h): ship + gyro with
  * no damping, waves or radiation memory conserve energy to 1e-6 over 200 s; the passive
  * damper controller removes energy; the locked gyro leaves the ship's roll as without it. */
 #include "tests/support/test_support.h"

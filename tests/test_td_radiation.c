@@ -1,4 +1,4 @@
-/* The radiation states of the time domain (solver/td.c advances them by the closed form of
+/* The radiation states of the time domain (solver/td/td.c advances them by the closed form of
  * RK4 on their linear equations, with the stage outputs from C A^m s): a coupled sway-roll
  * state space written here by hand (modal 2x2 and 1x1 blocks, one pair given as a dense
  * similarity transform, so that both of td.c's forms are used) against a plain RK4 on the whole

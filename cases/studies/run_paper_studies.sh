@@ -9,7 +9,7 @@
 #   GF_HYDRO     analytic | bem | auto (default): which hydrodynamic coefficients. bem needs
 #                `gyroflume bem` and the tug generator in the build (mesh.source = tug); auto
 #                takes bem when both are there, else the analytic stand-in of
-#                solver/td_analytic.h (NOT a hull: its numbers test the pipeline, not the tug).
+#                solver/td/td_analytic.h (NOT a hull: its numbers test the pipeline, not the tug).
 #   GF_DURATION  simulated time per run (s; default the case's 600)
 #   GF_EXTRA     more --set options for every run, e.g. "--set waves.seed=2"
 #   GF_CACHE     the hydro.h5 cache folder every study shares (default gyroflume-cache, the one
@@ -33,7 +33,7 @@ if [ "$mode" = auto ]; then
 fi
 case "$mode" in
   analytic) hydro_set='--set sim.hydro="analytic"'
-            hydro_note='sim.hydro = "analytic": the closed-form stand-in of solver/td_analytic.h (tug-sized numbers, roll period about 3.8 s, NOT the hull of the paper). These numbers exercise the pipeline; they are not a prediction for the tug.' ;;
+            hydro_note='sim.hydro = "analytic": the closed-form stand-in of solver/td/td_analytic.h (tug-sized numbers, roll period about 3.8 s, NOT the hull of the paper). These numbers exercise the pipeline; they are not a prediction for the tug.' ;;
   bem)      hydro_set=''
             hydro_note='the tug mesh (mesh.source = "tug", mesh.size of the case) and the BEM (gyroflume bem), one hydro.h5 in the shared cache (GF_CACHE, default gyroflume-cache) that each study folder links as cache/.' ;;
   *) echo "run_paper_studies: GF_HYDRO=$mode: expected analytic, bem or auto" >&2; exit 2 ;;
@@ -98,7 +98,7 @@ sec4="$out/section4/table.md"
   echo "cases/paper_section4.cfg is the model as printed (H = 1275 kg m2 x 209.4 rad/s);"
   echo "cases/paper_section4_rpm.cfg reads the spin in r/min as rad/s. The effective wave slope"
   echo "factor r = |X_4(w, 90 deg)| / (C44 k) at T = 3.0 s comes from the tug's BEM hydro.h5 in the"
-  echo "cache (solver/td_paper.h); r = 1 is the slope k H / 2 as printed."
+  echo "cache (solver/setup/td_paper.h); r = 1 is the slope k H / 2 as printed."
   echo
   cat "$sec4"
   echo
