@@ -60,8 +60,7 @@ $(BUILD)/obj/%.o: %.c $(DEPS_OK)
 # The version and the source revision go into solver/base/version.o alone (everything else asks
 # gf_version() and gf_source_revision()); the stamp file is rewritten only when one of them
 # changes, so that this one object is rebuilt then and never goes stale (make does not rebuild
-# objects when a -D value changes: a version compiled into every object kept the old one in
-# the hydro cache key after a bump).
+# objects when a -D value changes).
 REV_STAMP := $(BUILD)/source-revision
 $(shell mkdir -p $(BUILD) && { [ "$$(cat $(REV_STAMP) 2>/dev/null)" = "$(VERSION) $(GIT_REV)" ] || echo "$(VERSION) $(GIT_REV)" > $(REV_STAMP); })
 $(BUILD)/obj/solver/base/version.o: $(REV_STAMP)
@@ -100,9 +99,8 @@ install: $(DEPS_OK)
 clean:
 	rm -rf build build-san
 
-# the benches' dependency files too: without them a bench kept an object built against an
-# older header (a changed gf_bem_options layout put bench_bem_checks' keep_solution = 1 on
-# another field, and its far-field check found no potentials)
+# Header dependencies of every object, the tests' and benches' too, so that a changed struct
+# layout rebuilds everything that uses it.
 -include $(BUILD)/obj/solver/cli/main.d $(TEST_HOBJ:.o=.d) $(LIB_OBJ:.o=.d) $(TEST_BIN:$(BUILD)/tests/%=$(BUILD)/obj/tests/%.d) \
          $(BENCH_BIN:$(BUILD)/tests/%=$(BUILD)/obj/tests/%.d)
 .SECONDARY:
