@@ -1,5 +1,6 @@
-/* Batches (postproc/batch.h, gyroflume batch): the cartesian product and its order, member
- * names, bad sweeps named in the error, and --resume running only the members not done. */
+/* Batches (solver/setup/batch.h, gyroflume batch): the cartesian product and its order, member
+ * names, bad sweeps named in the error, --resume running only the members not done, and a
+ * member that fails recorded with its own status and message while the others run. */
 #include "tests/support/test_support.h"
 
 #include <stdio.h>
@@ -188,6 +189,72 @@ static void bad_sweep_key_from_the_command(void **state)
     assert_int_equal(access(dir, F_OK), -1); /* nothing created before the sweeps are checked */
 }
 
+/* The whole of a text file (NUL-terminated, to free), or NULL. */
+static char *read_all(const char *path)
+{
+    FILE *f = fopen(path, "r");
+    if (f == NULL)
+        return NULL;
+    char *text = calloc(1, 1 << 20);
+    size_t n = fread(text, 1, (1 << 20) - 1, f);
+    text[n] = '\0';
+    fclose(f);
+    return text;
+}
+
+static void failing_member_recorded(void **state)
+{
+    (void)state;
+    const char *tmp = gf_test_tmpdir();
+    char dir[512], results[600], missing[600];
+    snprintf(dir, sizeof dir, "%s/fail", tmp);
+    snprintf(results, sizeof results, "%s/batch.jsonl", dir);
+    snprintf(missing, sizeof missing, "sim.hydro=\"%s/no-such-hydro.h5\",\"analytic\"", tmp);
+    char *argv[] = {"batch", "--quiet", "-o", dir, "--set", "sim.duration=12", "--set", "sim.transient=2",
+                    "--set", "sim.ramp=2", "--sweep", missing, "--sweep", "waves.hs=0.5,1.5", NULL};
+    /* members 0 and 1 cannot read their hydro.h5; 2 and 3 run after them */
+    const int code = gf_cmd_batch(14, argv);
+    char *text = read_all(results);
+    assert_non_null(text);
+    assert_int_equal(count_lines(results), 4);
+    char *line[4];
+    line[0] = strtok(text, "\n");
+    for (int k = 1; k < 4; k++)
+        line[k] = strtok(NULL, "\n");
+    int status = -1;
+    for (int k = 0; k < 2; k++) {
+        assert_non_null(strstr(line[k], "\"ok\":false"));
+        assert_non_null(strstr(line[k], "no-such-hydro.h5")); /* the library's own message */
+        const char *sc = strstr(line[k], "\"status_code\":");
+        assert_non_null(sc);
+        status = atoi(sc + strlen("\"status_code\":"));
+        assert_true(status > GF_OK && status != GF_EINTERNAL);
+        char name[96];
+        snprintf(name, sizeof name, "\"status\":\"%s\"", gf_status_name(status));
+        assert_non_null(strstr(line[k], name));
+        char exit_code[48];
+        snprintf(exit_code, sizeof exit_code, "\"exit_code\":%d", gf_status_exit_code(status));
+        assert_non_null(strstr(line[k], exit_code));
+        assert_non_null(strstr(line[k], "\"result\":null"));
+    }
+    for (int k = 2; k < 4; k++) {
+        assert_non_null(strstr(line[k], "\"ok\":true"));
+        assert_non_null(strstr(line[k], "\"status\":\"ok\",\"status_code\":0"));
+        assert_non_null(strstr(line[k], "\"roll_mean_amplitude_deg\""));
+    }
+    assert_int_equal(code, gf_status_exit_code(status)); /* the first failure's exit code */
+    /* the members after the failures wrote their run.h5 */
+    for (int k = 2; k < 4; k++) {
+        const char *o = strstr(line[k], "\"output\":\"");
+        assert_non_null(o);
+        o += strlen("\"output\":\"");
+        char p[4096];
+        snprintf(p, sizeof p, "%s/%.*s", dir, (int)(strchr(o, '"') - o), o);
+        assert_int_equal(access(p, R_OK), 0);
+    }
+    free(text);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -195,6 +262,7 @@ int main(void)
         cmocka_unit_test(bad_sweeps),
         cmocka_unit_test(resume_skips_done_members),
         cmocka_unit_test(bad_sweep_key_from_the_command),
+        cmocka_unit_test(failing_member_recorded),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -7,26 +7,19 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
-#include <unistd.h>
 
 #include "cases/case.h"
 #include "mesh/hydrostatics.h"
-#include "solver/setup/mesh_case.h"
 #include "postproc/convergence.h"
 #include "postproc/figures.h"
 #include "postproc/plot.h"
+#include "solver/base/json.h"
 #include "solver/cli/cli.h"
 #include "solver/cli/commands.h"
-#include "solver/io/hydro_h5.h"
-#include "solver/base/json.h"
 #include "solver/cli/progress.h"
-
-/* The BEM lands from another branch: `gyroflume bem` is called only in a build that has it. */
-#if defined(__has_include)
-#if __has_include("solver/bem/bem.h")
-#define GF_HAVE_BEM 1
-#endif
-#endif
+#include "solver/io/hydro_h5.h"
+#include "solver/setup/mesh_case.h"
+#include "solver/setup/pipeline.h"
 
 static const char usage[] =
     "usage: gyroflume converge [CASE.cfg] --sizes s1,s2,s3[,...] [--what mesh|bem] [-o DIR]\n"
@@ -51,8 +44,8 @@ static const char usage[] =
     "  --json         print {\"sizes\", \"quantities\": [{name, unit, values, order, ...}]}\n"
     "  --quiet        no progress bar, no table\n"
     "\n"
-    "exit codes: 0 success, 1 bad input, 2 usage error, 3 I/O error, 6 unsupported (no BEM or\n"
-    "            no generator for mesh.source in this build)\n";
+    "exit codes: 0 success, 1 bad input, 2 usage error, 3 I/O error, 4 numerical failure,\n"
+    "            6 unsupported (no generator for mesh.source in this build)\n";
 
 #define SIZES_MAX 8
 
@@ -99,6 +92,265 @@ static void estimate(quantity *q, const double *h, int n)
 
 static const char *mode_label[6] = {"11", "22", "33", "44", "55", "66"};
 
+enum { NQ_MESH = 6 }; /* the mesh quantities first: panels, volume, waterplane area, KB, BM_T, GM_T */
+
+/* A study: the sizes coarse to fine and the quantities over them. */
+typedef struct study {
+    const gf_cli *cli;
+    const char *input;           /* case file or NULL */
+    const char *dir;             /* folder of the BEM files and figures */
+    int bem;                     /* --what bem */
+    int n;                       /* sizes */
+    double h[SIZES_MAX];         /* mesh.size, coarse to fine */
+    double heff[SIZES_MAX];      /* effective panel sizes sqrt(wetted area / panels) */
+    gf_hydrostatics hs[SIZES_MAX];
+    double zg;                   /* the CoG height from the finest mesh (NaN: none) */
+    gf_hydro *hy[SIZES_MAX];     /* the BEM per size (bem) */
+    int nf_bem;                  /* BEM frequencies */
+    int nq;                      /* quantities */
+    quantity *q;                 /* [nq] */
+} study;
+
+/* --sizes into s->h, sorted coarse to fine. Returns 0 or the usage error's exit code. */
+static int parse_sizes(const gf_cli *cli, const char *text, study *s)
+{
+    if (text == NULL)
+        return gf_cli_usage_error(cli, "give --sizes s1,s2,s3 (m)");
+    gf_error err = {0};
+    s->n = gf_cli_parse_doubles(text, s->h, SIZES_MAX, &err);
+    if (s->n < 0)
+        return gf_cli_usage_error(cli, "--sizes: %s", err.message);
+    if (s->n < 2)
+        return gf_cli_usage_error(cli, "--sizes: at least two sizes (three for an observed order)");
+    qsort(s->h, (size_t)s->n, sizeof s->h[0], cmp_desc);
+    for (int k = 0; k < s->n; k++)
+        if (!(s->h[k] > 0) || (k && s->h[k] == s->h[k - 1]))
+            return gf_cli_usage_error(cli, "--sizes: sizes must be positive and distinct");
+    return 0;
+}
+
+/* Hydrostatics at every size, the CoG height from the finest mesh, the effective sizes
+ * (which must decrease), and the mesh quantities. */
+static int mesh_quantities(study *s, gf_error *err)
+{
+    int rc = GF_OK, n = s->n;
+    s->zg = NAN;
+    for (int k = n - 1; k >= 0 && rc == GF_OK; k--) {
+        gf_case *c = case_with_size(s->cli, s->input, s->h[k], err);
+        gf_mesh *m = NULL;
+        if (c == NULL)
+            rc = err->code;
+        if (rc == GF_OK)
+            rc = gf_mesh_from_case(c, &m, err);
+        if (rc == GF_OK)
+            rc = gf_hydrostatics_compute(m, &s->hs[k], err);
+        if (rc == GF_OK && k == n - 1) {
+            int have_cog = 0;
+            gf_stability st;
+            double rho, g;
+            rc = gf_mesh_case_stability(c, &s->hs[k], NULL, 0, 0, &have_cog, &st, &rho, &g, err);
+            if (rc == GF_OK && have_cog)
+                s->zg = st.cog[2];
+        }
+        if (rc)
+            gf_error_prefix(err, "mesh size %g m", s->h[k]);
+        gf_mesh_free(&m);
+        gf_case_free(&c);
+    }
+    for (int k = 0; k < n && rc == GF_OK; k++) {
+        s->heff[k] = sqrt(s->hs[k].wetted_area / s->hs[k].npanel_wetted);
+        if (k > 0 && !(s->heff[k] < s->heff[k - 1]))
+            rc = GF_ERROR(err, GF_EINVAL,
+                          "mesh sizes %g and %g m give effective panel sizes %.4g and %.4g m: not a refinement",
+                          s->h[k - 1], s->h[k], s->heff[k - 1], s->heff[k]);
+    }
+    quantity *q = s->q;
+    for (int k = 0; k < n && rc == GF_OK; k++) {
+        const gf_hydrostatics *hs = &s->hs[k];
+        q[0].value[k] = hs->npanel_wetted;
+        q[1].value[k] = hs->volume;
+        q[2].value[k] = hs->waterplane_area;
+        q[3].value[k] = hs->cob[2] + hs->draft;          /* KB above the keel */
+        q[4].value[k] = hs->bm_t;
+        q[5].value[k] = hs->cob[2] + hs->bm_t - s->zg; /* GM_T = z_B + BM_T - z_G (KG fixed) */
+    }
+    return rc;
+}
+
+/* The BEM at every size into DIR/hydro_<size>.h5, read back. */
+static int bem_sizes(study *s, gf_progress *prog, gf_error *err)
+{
+    if (mkdir(s->dir, 0777) != 0 && errno != EEXIST)
+        return GF_ERROR(err, GF_EIO, "cannot create folder %s: %s", s->dir, strerror(errno));
+    int rc = GF_OK;
+    for (int k = 0; k < s->n && rc == GF_OK; k++) {
+        char out[4200];
+        snprintf(out, sizeof out, "%s/hydro_%g.h5", s->dir, s->h[k]);
+        gf_case *c = case_with_size(s->cli, s->input, s->h[k], err);
+        if (c == NULL)
+            rc = err->code ? err->code : GF_EINVAL;
+        gf_pipeline_bem_options o;
+        gf_pipeline_bem_options_init(&o);
+        o.output = out;
+        gf_pipeline_bem_result *r = NULL;
+        if (rc == GF_OK && (rc = gf_pipeline_bem(c, &o, &r, err)) != GF_OK)
+            gf_error_prefix(err, "the BEM at mesh size %g m", s->h[k]);
+        gf_pipeline_bem_result_free(&r);
+        gf_case_free(&c);
+        if (rc == GF_OK)
+            rc = gf_hydro_read_h5(out, &s->hy[k], err);
+        if (rc == GF_OK && (s->hy[k]->nfreq != s->hy[0]->nfreq || s->hy[k]->nheading != s->hy[0]->nheading))
+            rc = GF_ERROR(err, GF_EINTERNAL, "%s: frequencies or headings differ from the first size", out);
+        gf_progress_update(prog, k + 1);
+    }
+    return rc;
+}
+
+/* The diagonal added mass A_ii, damping B_ii and first-heading |X_i| at every frequency, after
+ * the mesh quantities. */
+static int bem_quantities(study *s, gf_error *err)
+{
+    int nf = s->nf_bem = s->hy[0]->nfreq;
+    quantity *qq = realloc(s->q, sizeof *s->q * (size_t)(NQ_MESH + 18 * nf));
+    if (qq == NULL)
+        return GF_ERROR(err, GF_ENOMEM, "no memory");
+    s->q = qq;
+    gf_hydro *const *hy = s->hy;
+    for (int kind = 0; kind < 3; kind++)
+        for (int i = 0; i < 6; i++)
+            for (int f = 0; f < nf; f++) {
+                quantity *x = &s->q[s->nq++];
+                memset(x, 0, sizeof *x);
+                x->omega = hy[0]->omega[f];
+                snprintf(x->name, sizeof x->name, "%s%s", kind == 0 ? "A" : kind == 1 ? "B" : "|X", mode_label[i]);
+                if (kind == 2)
+                    x->name[3] = '\0', strcat(x->name, "|"); /* "|X1|" */
+                snprintf(x->unit, sizeof x->unit, "%s",
+                         kind == 0 ? (i < 3 ? "kg" : "kg m^2")
+                                   : kind == 1 ? (i < 3 ? "N s/m" : "N m s/rad") : (i < 3 ? "N/m" : "N m/m"));
+                for (int k = 0; k < s->n; k++)
+                    x->value[k] = kind == 0   ? hy[k]->added_mass[gf_hydro_ij(f, i, i)]
+                                  : kind == 1 ? hy[k]->damping[gf_hydro_ij(f, i, i)]
+                                  : hy[k]->nheading ? cabs(hy[k]->excitation[gf_hydro_fhm(hy[k], f, 0, i)])
+                                                    : NAN;
+            }
+    return GF_OK;
+}
+
+/* Figures DIR/hydro_*.png overlaying the sizes, when gnuplot is there; a failure is a note. */
+static void bem_figures(const study *s)
+{
+    if (!gf_plot_available())
+        return;
+    char labels[SIZES_MAX][48];
+    const char *lp[SIZES_MAX];
+    for (int k = 0; k < s->n; k++) {
+        snprintf(labels[k], sizeof labels[k], "size %g m", s->h[k]);
+        lp[k] = labels[k];
+    }
+    gf_error perr = {0};
+    if (gf_fig_hydro((const gf_hydro *const *)s->hy, lp, s->n, s->dir, "png", NULL, &perr) != GF_OK &&
+        !s->cli->quiet)
+        fprintf(stderr, "gyroflume converge: figures not written: %s\n", perr.message);
+}
+
+/* Richardson for every quantity. BEM coefficients that vanish by symmetry (e.g. roll of a body
+ * of revolution about its axis) are round-off: negligible against the largest diagonal term of
+ * the same kind (rotations scaled by the waterplane area, a length squared). The panel count
+ * is the refinement itself, not a result that converges. */
+static void estimate_all(study *s)
+{
+    const int n = s->n, nf = s->nf_bem;
+    quantity *q = s->q;
+    for (int k = 0; k < s->nq; k++) {
+        estimate(&q[k], s->heff, n);
+        if (k < NQ_MESH)
+            continue;
+        int kind = (k - NQ_MESH) / (6 * nf), f = (k - NQ_MESH) % nf;
+        double big = 0, awp = s->hs[n - 1].waterplane_area;
+        for (int i = 0; i < 6; i++) {
+            const quantity *o = &q[NQ_MESH + (kind * 6 + i) * nf + f];
+            double sc = i >= 3 ? (kind == 2 ? sqrt(awp) : awp) : 1;
+            big = fmax(big, fabs(o->value[n - 1]) / sc);
+        }
+        int i = ((k - NQ_MESH) / nf) % 6;
+        double sc = i >= 3 ? (kind == 2 ? sqrt(awp) : awp) : 1;
+        if (!(fabs(q[k].value[n - 1]) / sc > 1e-4 * big)) {
+            q[k].rich.status = GF_RICHARDSON_CONVERGED;
+            q[k].rich.order = q[k].rich.extrapolated = q[k].rich.gci_fine = q[k].rich.rel_change = NAN;
+            q[k].negligible = 1;
+        }
+    }
+    q[0].rich.status = GF_RICHARDSON_BAD_INPUT;
+    q[0].rich.order = q[0].rich.extrapolated = q[0].rich.gci_fine = q[0].rich.rel_change = NAN;
+}
+
+static const char *status_text(const study *s, int k)
+{
+    const quantity *q = &s->q[k];
+    return k == 0            ? NULL
+           : q->negligible   ? "negligible"
+           : s->n < 3        ? "two sizes: no order"
+                             : gf_richardson_status_name(q->rich.status);
+}
+
+static void print_json(const study *s, const char *what)
+{
+    gf_json j;
+    gf_json_init(&j, stdout, 1);
+    gf_json_object_begin(&j, NULL);
+    gf_json_string(&j, "what", what);
+    gf_json_numbers(&j, "sizes", s->h, s->n);
+    gf_json_numbers(&j, "effective_sizes", s->heff, s->n);
+    gf_json_number(&j, "zg_fixed", s->zg);
+    gf_json_array_begin(&j, "quantities");
+    for (int k = 0; k < s->nq; k++) {
+        const quantity *q = &s->q[k];
+        const char *status = status_text(s, k);
+        gf_json_object_begin(&j, NULL);
+        gf_json_string(&j, "name", q->name);
+        gf_json_string(&j, "unit", q->unit);
+        if (isfinite(q->omega))
+            gf_json_number(&j, "omega", q->omega);
+        gf_json_numbers(&j, "values", q->value, s->n);
+        gf_json_string(&j, "status", status ? status : "n/a");
+        gf_json_number(&j, "order", q->rich.order);
+        gf_json_number(&j, "extrapolated", q->rich.extrapolated);
+        gf_json_number(&j, "gci_fine", q->rich.gci_fine);
+        gf_json_number(&j, "rel_change_finest", q->rich.rel_change);
+        gf_json_object_end(&j);
+    }
+    gf_json_array_end(&j);
+    gf_json_object_end(&j);
+    gf_json_finish(&j);
+}
+
+static void print_table(const study *s)
+{
+    printf("%-16s %-10s", "quantity", "omega");
+    for (int k = 0; k < s->n; k++) {
+        char hdr[32];
+        snprintf(hdr, sizeof hdr, "h=%g (%.3g) m", s->h[k], s->heff[k]);
+        printf(" %14s", hdr);
+    }
+    printf(" %8s %14s %9s %10s  %s\n", "order", "extrapolated", "GCI %", "change %", "status");
+    for (int k = 0; k < s->nq; k++) {
+        const quantity *q = &s->q[k];
+        const char *status = status_text(s, k);
+        char w[16] = "";
+        if (isfinite(q->omega))
+            snprintf(w, sizeof w, "%.4g", q->omega);
+        printf("%-16s %-10s", q->name, w);
+        for (int i = 0; i < s->n; i++)
+            printf(" %14.7g", q->value[i]);
+        printf(" %8.3f %14.7g %9.3f %10.4f  %s\n", q->rich.order, q->rich.extrapolated, 100 * q->rich.gci_fine,
+               100 * q->rich.rel_change, status ? status : "");
+    }
+    printf("(h: mesh.size, in brackets the effective size sqrt(wetted area / panels) the order is computed on)\n");
+    if (!isfinite(s->zg))
+        printf("(gm_t: no centre of gravity in the case: set ship.cog or ship.gm_t)\n");
+}
+
 int gf_cmd_converge(int argc, char **argv)
 {
     gf_cli cli;
@@ -111,246 +363,49 @@ int gf_cmd_converge(int argc, char **argv)
         return rc_parse;
     if (cli.npositional > 1)
         return gf_cli_usage_error(&cli, "one case file at most");
-    if (sizes_text == NULL)
-        return gf_cli_usage_error(&cli, "give --sizes s1,s2,s3 (m)");
+    study s;
+    memset(&s, 0, sizeof s);
+    int code = parse_sizes(&cli, sizes_text, &s);
+    if (code)
+        return code;
+    s.cli = &cli;
+    s.input = cli.npositional ? cli.positional[0] : NULL;
+    s.dir = cli.output ? cli.output : "converge";
+    s.bem = strcmp(what, "bem") == 0;
     gf_error err = {0};
-    double h[SIZES_MAX];
-    int n = gf_cli_parse_doubles(sizes_text, h, SIZES_MAX, &err);
-    if (n < 0)
-        return gf_cli_usage_error(&cli, "--sizes: %s", err.message);
-    if (n < 2)
-        return gf_cli_usage_error(&cli, "--sizes: at least two sizes (three for an observed order)");
-    qsort(h, (size_t)n, sizeof h[0], cmp_desc);
-    for (int k = 0; k < n; k++)
-        if (!(h[k] > 0) || (k && h[k] == h[k - 1]))
-            return gf_cli_usage_error(&cli, "--sizes: sizes must be positive and distinct");
-    int bem = strcmp(what, "bem") == 0;
-#ifndef GF_HAVE_BEM
-    if (bem) {
-        GF_ERROR(&err, GF_EUNSUPPORTED, "--what bem: this build has no BEM (gyroflume bem); use --what mesh");
+    s.nq = NQ_MESH;
+    s.q = calloc(NQ_MESH, sizeof *s.q);
+    if (s.q == NULL) {
+        GF_ERROR(&err, GF_ENOMEM, "no memory");
         return gf_cli_fail(&cli, &err);
     }
-#endif
-    const char *input = cli.npositional ? cli.positional[0] : NULL;
-    const char *dir = cli.output ? cli.output : "converge";
-    int rc = GF_OK;
-    enum { NQ_MESH = 6 };
-    int nq = NQ_MESH, qcap = NQ_MESH;
-    quantity *q = calloc((size_t)qcap, sizeof *q);
-    if (q == NULL)
-        return gf_cli_fail(&cli, &err);
     const char *qn[NQ_MESH] = {"panels", "volume", "waterplane_area", "kb", "bm_t", "gm_t"};
     const char *qu[NQ_MESH] = {"", "m^3", "m^2", "m", "m", "m"};
     for (int k = 0; k < NQ_MESH; k++) {
-        snprintf(q[k].name, sizeof q[k].name, "%s", qn[k]);
-        snprintf(q[k].unit, sizeof q[k].unit, "%s", qu[k]);
-        q[k].omega = NAN;
+        snprintf(s.q[k].name, sizeof s.q[k].name, "%s", qn[k]);
+        snprintf(s.q[k].unit, sizeof s.q[k].unit, "%s", qu[k]);
+        s.q[k].omega = NAN;
     }
-    /* hydrostatics at every size; the CoG from the finest mesh */
-    gf_hydrostatics hs[SIZES_MAX];
-    double zg = NAN;
     gf_progress prog;
-    gf_progress_begin(&prog, bem ? "converge (mesh + bem)" : "converge (mesh)", n, cli.quiet || cli.json);
-    for (int k = n - 1; k >= 0 && rc == GF_OK; k--) {
-        gf_case *c = case_with_size(&cli, input, h[k], &err);
-        gf_mesh *m = NULL;
-        if (c == NULL)
-            rc = err.code;
+    gf_progress_begin(&prog, s.bem ? "converge (mesh + bem)" : "converge (mesh)", s.n, cli.quiet || cli.json);
+    int rc = mesh_quantities(&s, &err);
+    if (rc == GF_OK && s.bem) {
+        rc = bem_sizes(&s, &prog, &err);
         if (rc == GF_OK)
-            rc = gf_mesh_from_case(c, &m, &err);
+            rc = bem_quantities(&s, &err);
         if (rc == GF_OK)
-            rc = gf_hydrostatics_compute(m, &hs[k], &err);
-        if (rc == GF_OK && k == n - 1) {
-            int have_cog = 0;
-            gf_stability st;
-            double rho, g;
-            rc = gf_mesh_case_stability(c, &hs[k], NULL, 0, 0, &have_cog, &st, &rho, &g, &err);
-            if (rc == GF_OK && have_cog)
-                zg = st.cog[2];
-        }
-        if (rc)
-            gf_error_prefix(&err, "mesh size %g m", h[k]);
-        gf_mesh_free(&m);
-        gf_case_free(&c);
-    }
-    double heff[SIZES_MAX];
-    for (int k = 0; k < n && rc == GF_OK; k++) {
-        heff[k] = sqrt(hs[k].wetted_area / hs[k].npanel_wetted);
-        if (k > 0 && !(heff[k] < heff[k - 1]))
-            rc = GF_ERROR(&err, GF_EINVAL,
-                          "mesh sizes %g and %g m give effective panel sizes %.4g and %.4g m: not a refinement",
-                          h[k - 1], h[k], heff[k - 1], heff[k]);
-    }
-    for (int k = 0; k < n && rc == GF_OK; k++) {
-        q[0].value[k] = hs[k].npanel_wetted;
-        q[1].value[k] = hs[k].volume;
-        q[2].value[k] = hs[k].waterplane_area;
-        q[3].value[k] = hs[k].cob[2] + hs[k].draft; /* KB above the keel */
-        q[4].value[k] = hs[k].bm_t;
-        q[5].value[k] = hs[k].cob[2] + hs[k].bm_t - zg; /* GM_T = z_B + BM_T - z_G (KG fixed) */
-    }
-    /* BEM at every size */
-    gf_hydro *hy[SIZES_MAX] = {0};
-    int nf_bem = 0;
-    char labels[SIZES_MAX][48];
-    if (rc == GF_OK && bem) {
-        if (mkdir(dir, 0777) != 0 && errno != EEXIST)
-            rc = GF_ERROR(&err, GF_EIO, "cannot create folder %s: %s", dir, strerror(errno));
-        for (int k = 0; k < n && rc == GF_OK; k++) {
-            char out[4200], size_set[64];
-            snprintf(out, sizeof out, "%s/hydro_%g.h5", dir, h[k]);
-            snprintf(size_set, sizeof size_set, "mesh.size=%.17g", h[k]);
-            snprintf(labels[k], sizeof labels[k], "size %g m", h[k]);
-            char *bargv[8 + 2 * GF_CLI_SET_MAX];
-            int na = 0;
-            bargv[na++] = "bem";
-            if (input)
-                bargv[na++] = (char *)input;
-            bargv[na++] = "-o";
-            bargv[na++] = out;
-            bargv[na++] = "--quiet";
-            for (int s = 0; s < cli.nset && s < GF_CLI_SET_MAX - 1; s++) {
-                bargv[na++] = "--set";
-                bargv[na++] = (char *)cli.set[s];
-            }
-            bargv[na++] = "--set";
-            bargv[na++] = size_set;
-            bargv[na] = NULL;
-            fflush(stdout);
-#ifdef GF_HAVE_BEM
-            int code = gf_cmd_bem(na, bargv);
-#else
-            (void)bargv;
-            int code = 6; /* not reached: refused above */
-#endif
-            if (code != 0)
-                rc = GF_ERROR(&err, GF_EINVAL, "gyroflume bem failed at mesh size %g m (exit code %d, message above)",
-                              h[k], code);
-            if (rc == GF_OK)
-                rc = gf_hydro_read_h5(out, &hy[k], &err);
-            if (rc == GF_OK && (hy[k]->nfreq != hy[0]->nfreq || hy[k]->nheading != hy[0]->nheading))
-                rc = GF_ERROR(&err, GF_EINTERNAL, "%s: frequencies or headings differ from the first size", out);
-            gf_progress_update(&prog, k + 1);
-        }
-        if (rc == GF_OK) {
-            int nf = nf_bem = hy[0]->nfreq;
-            qcap = NQ_MESH + 18 * nf;
-            quantity *qq = realloc(q, sizeof *q * (size_t)qcap);
-            if (qq == NULL)
-                rc = GF_ERROR(&err, GF_ENOMEM, "no memory");
-            else
-                q = qq;
-            for (int kind = 0; kind < 3 && rc == GF_OK; kind++)
-                for (int i = 0; i < 6; i++)
-                    for (int f = 0; f < nf; f++) {
-                        quantity *x = &q[nq++];
-                        memset(x, 0, sizeof *x);
-                        x->omega = hy[0]->omega[f];
-                        snprintf(x->name, sizeof x->name, "%s%s", kind == 0 ? "A" : kind == 1 ? "B" : "|X", mode_label[i]);
-                        if (kind == 2)
-                            x->name[3] = '\0', strcat(x->name, "|"); /* "|X1|" */
-                        snprintf(x->unit, sizeof x->unit, "%s",
-                                 kind == 0 ? (i < 3 ? "kg" : "kg m^2")
-                                           : kind == 1 ? (i < 3 ? "N s/m" : "N m s/rad") : (i < 3 ? "N/m" : "N m/m"));
-                        for (int k = 0; k < n; k++)
-                            x->value[k] = kind == 0   ? hy[k]->added_mass[gf_hydro_ij(f, i, i)]
-                                          : kind == 1 ? hy[k]->damping[gf_hydro_ij(f, i, i)]
-                                          : hy[k]->nheading ? cabs(hy[k]->excitation[gf_hydro_fhm(hy[k], f, 0, i)])
-                                                            : NAN;
-                    }
-        }
-        if (rc == GF_OK && gf_plot_available()) {
-            const char *lp[SIZES_MAX];
-            for (int k = 0; k < n; k++)
-                lp[k] = labels[k];
-            gf_error perr = {0};
-            if (gf_fig_hydro((const gf_hydro *const *)hy, lp, n, dir, "png", NULL, &perr) != GF_OK && !cli.quiet)
-                fprintf(stderr, "gyroflume converge: figures not written: %s\n", perr.message);
-        }
+            bem_figures(&s);
     }
     gf_progress_end(&prog);
-    for (int k = 0; k < nq && rc == GF_OK; k++) {
-        estimate(&q[k], heff, n);
-        /* BEM coefficients that vanish by symmetry (e.g. roll of a body of revolution about its
-         * axis) are round-off: negligible against the largest diagonal term of the same kind
-         * (rotations scaled by the waterplane area, a length squared) */
-        if (k >= NQ_MESH) {
-            int kind = (k - NQ_MESH) / (6 * nf_bem), f = (k - NQ_MESH) % nf_bem;
-            double big = 0, awp = hs[n - 1].waterplane_area;
-            for (int i = 0; i < 6; i++) {
-                const quantity *o = &q[NQ_MESH + (kind * 6 + i) * nf_bem + f];
-                double sc = i >= 3 ? (kind == 2 ? sqrt(awp) : awp) : 1;
-                big = fmax(big, fabs(o->value[n - 1]) / sc);
-            }
-            int i = ((k - NQ_MESH) / nf_bem) % 6;
-            double sc = i >= 3 ? (kind == 2 ? sqrt(awp) : awp) : 1;
-            if (!(fabs(q[k].value[n - 1]) / sc > 1e-4 * big)) {
-                q[k].rich.status = GF_RICHARDSON_CONVERGED;
-                q[k].rich.order = q[k].rich.extrapolated = q[k].rich.gci_fine = q[k].rich.rel_change = NAN;
-                q[k].negligible = 1;
-            }
-        }
+    if (rc == GF_OK) {
+        estimate_all(&s);
+        if (cli.json)
+            print_json(&s, what);
+        else if (!cli.quiet)
+            print_table(&s);
     }
-    /* the panel count is the refinement itself, not a result that converges */
-    q[0].rich.status = GF_RICHARDSON_BAD_INPUT;
-    q[0].rich.order = q[0].rich.extrapolated = q[0].rich.gci_fine = q[0].rich.rel_change = NAN;
-    if (rc == GF_OK && cli.json) {
-        gf_json j;
-        gf_json_init(&j, stdout, 1);
-        gf_json_object_begin(&j, NULL);
-        gf_json_string(&j, "what", what);
-        gf_json_numbers(&j, "sizes", h, n);
-        gf_json_numbers(&j, "effective_sizes", heff, n);
-        gf_json_number(&j, "zg_fixed", zg);
-        gf_json_array_begin(&j, "quantities");
-        for (int k = 0; k < nq; k++) {
-            gf_json_object_begin(&j, NULL);
-            gf_json_string(&j, "name", q[k].name);
-            gf_json_string(&j, "unit", q[k].unit);
-            if (isfinite(q[k].omega))
-                gf_json_number(&j, "omega", q[k].omega);
-            gf_json_numbers(&j, "values", q[k].value, n);
-            gf_json_string(&j, "status", k == 0             ? "n/a"
-                                         : q[k].negligible ? "negligible"
-                                         : n < 3           ? "two sizes: no order"
-                                                           : gf_richardson_status_name(q[k].rich.status));
-            gf_json_number(&j, "order", q[k].rich.order);
-            gf_json_number(&j, "extrapolated", q[k].rich.extrapolated);
-            gf_json_number(&j, "gci_fine", q[k].rich.gci_fine);
-            gf_json_number(&j, "rel_change_finest", q[k].rich.rel_change);
-            gf_json_object_end(&j);
-        }
-        gf_json_array_end(&j);
-        gf_json_object_end(&j);
-        gf_json_finish(&j);
-    } else if (rc == GF_OK && !cli.quiet) {
-        printf("%-16s %-10s", "quantity", "omega");
-        for (int k = 0; k < n; k++) {
-            char hdr[32];
-            snprintf(hdr, sizeof hdr, "h=%g (%.3g) m", h[k], heff[k]);
-            printf(" %14s", hdr);
-        }
-        printf(" %8s %14s %9s %10s  %s\n", "order", "extrapolated", "GCI %", "change %", "status");
-        for (int k = 0; k < nq; k++) {
-            char w[16] = "";
-            if (isfinite(q[k].omega))
-                snprintf(w, sizeof w, "%.4g", q[k].omega);
-            printf("%-16s %-10s", q[k].name, w);
-            for (int s = 0; s < n; s++)
-                printf(" %14.7g", q[k].value[s]);
-            printf(" %8.3f %14.7g %9.3f %10.4f  %s\n", q[k].rich.order, q[k].rich.extrapolated,
-                   100 * q[k].rich.gci_fine, 100 * q[k].rich.rel_change,
-                   k == 0            ? ""
-                   : q[k].negligible ? "negligible"
-                   : n < 3           ? "two sizes: no order"
-                                     : gf_richardson_status_name(q[k].rich.status));
-        }
-        printf("(h: mesh.size, in brackets the effective size sqrt(wetted area / panels) the order is computed on)\n");
-        if (!isfinite(zg))
-            printf("(gm_t: no centre of gravity in the case: set ship.cog or ship.gm_t)\n");
-    }
-    for (int k = 0; k < n; k++)
-        gf_hydro_free(&hy[k]);
-    free(q);
+    for (int k = 0; k < s.n; k++)
+        gf_hydro_free(&s.hy[k]);
+    free(s.q);
     return rc ? gf_cli_fail(&cli, &err) : 0;
 }

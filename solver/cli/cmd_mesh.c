@@ -1,20 +1,18 @@
 /* gyroflume mesh: make or read a mesh, check it, print its hydrostatics, write mesh.vtu and mesh.gdf. */
-#include <errno.h>
 #include <stdio.h>
 #include <string.h>
 #include <strings.h>
-#include <sys/stat.h>
-#include <unistd.h>
 
 #include "cases/case.h"
 #include "mesh/hydrostatics.h"
-#include "solver/setup/mesh_case.h"
 #include "mesh/mesh_check.h"
 #include "mesh/mesh_io.h"
 #include "mesh/mesh_ops.h"
+#include "solver/base/json.h"
 #include "solver/cli/cli.h"
 #include "solver/cli/commands.h"
-#include "solver/base/json.h"
+#include "solver/cli/results.h"
+#include "solver/setup/pipeline.h"
 
 static const char usage[] =
     "usage: gyroflume mesh [FILE_OR_CASE] [--size S] [--cog x,y,z] [--rho R] [--g G] [--check]\n"
@@ -99,112 +97,6 @@ static void print_issues(FILE *f, const gf_mesh *m, const gf_check_report *cr)
         fprintf(f, "... %d more issues not listed\n", cr->nerror + cr->nwarning - cr->nissue);
 }
 
-static void print_json(const gf_mesh *m, const gf_hydrostatics *hs, int have_cog, const gf_stability *st,
-                       const gf_check_report *cr, int check, double rho, double g, const char *outdir)
-{
-    gf_json j;
-    gf_json_init(&j, stdout, 1);
-    gf_json_object_begin(&j, NULL);
-    gf_json_string(&j, "name", m->name);
-    gf_json_int(&j, "panels", m->npanel);
-    gf_json_int(&j, "vertices", m->nvertex);
-    gf_json_string(&j, "symmetry", gf_symmetry_name(m->symmetry));
-    gf_json_int(&j, "panels_wetted_whole_body", hs->npanel_wetted);
-    int counts[GF_PART_COUNT];
-    gf_mesh_part_counts(m, counts);
-    gf_json_object_begin(&j, "parts");
-    for (int k = 0; k < GF_PART_COUNT; k++)
-        if (counts[k])
-            gf_json_int(&j, gf_part_name(k), counts[k]);
-    gf_json_object_end(&j);
-    gf_json_number(&j, "rho", rho);
-    gf_json_number(&j, "g", g);
-    gf_json_number(&j, "volume", hs->volume);
-    gf_json_numbers(&j, "volume_xyz", hs->volume_xyz, 3);
-    gf_json_numbers(&j, "cob", hs->cob, 3);
-    gf_json_number(&j, "wetted_area", hs->wetted_area);
-    gf_json_number(&j, "waterplane_area", hs->waterplane_area);
-    gf_json_numbers(&j, "waterplane_centroid", hs->waterplane_centroid, 2);
-    gf_json_numbers(&j, "waterplane_inertia", hs->waterplane_inertia, 2);
-    gf_json_number(&j, "bm_t", hs->bm_t);
-    gf_json_number(&j, "bm_l", hs->bm_l);
-    gf_json_matrix(&j, "bbox", &hs->bbox[0][0], 2, 3);
-    gf_json_number(&j, "length_overall", hs->bbox[1][0] - hs->bbox[0][0]);
-    gf_json_number(&j, "draft", hs->draft);
-    gf_json_number(&j, "waterline_length", hs->waterline_box[1][0] - hs->waterline_box[0][0]);
-    gf_json_number(&j, "waterline_breadth", hs->waterline_box[1][1] - hs->waterline_box[0][1]);
-    gf_json_number(&j, "displacement", rho * hs->volume);
-    gf_json_number(&j, "kb", hs->cob[2] + hs->draft);
-    gf_json_number(&j, "km_t", hs->cob[2] + hs->draft + hs->bm_t);
-    gf_json_bool(&j, "closed", cr->closed);
-    gf_json_bool(&j, "oriented", cr->oriented);
-    if (have_cog) {
-        gf_json_numbers(&j, "cog", st->cog, 3);
-        gf_json_number(&j, "mass", st->mass);
-        gf_json_numbers(&j, "reference_point", st->ref, 3);
-        gf_json_number(&j, "gm_t", st->gm_t);
-        gf_json_number(&j, "gm_l", st->gm_l);
-        gf_json_matrix(&j, "restoring", st->restoring, 6, 6);
-    }
-    if (check) {
-        gf_json_object_begin(&j, "check");
-        gf_json_bool(&j, "passed", cr->nerror == 0);
-        gf_json_int(&j, "errors", cr->nerror);
-        gf_json_int(&j, "warnings", cr->nwarning);
-        gf_json_object_begin(&j, "counts");
-        for (int k = 0; k < GF_CHECK_KIND_COUNT; k++)
-            gf_json_int(&j, gf_check_kind_name(k), cr->count[k]);
-        gf_json_object_end(&j);
-        gf_json_number(&j, "panel_size_max", cr->panel_size_max);
-        gf_json_number(&j, "aspect_max", cr->aspect_max);
-        gf_json_number(&j, "warp_max", cr->warp_max);
-        gf_json_array_begin(&j, "issues");
-        char line[512];
-        for (int k = 0; k < cr->nissue; k++) {
-            gf_json_object_begin(&j, NULL);
-            gf_json_string(&j, "kind", gf_check_kind_name(cr->issue[k].kind));
-            gf_json_int(&j, "panel", cr->issue[k].panel >= 0 ? cr->issue[k].panel + 1 : 0);
-            if (cr->issue[k].other >= 0)
-                gf_json_int(&j, "other", cr->issue[k].other + 1);
-            gf_check_issue_text(m, &cr->issue[k], line, sizeof line);
-            gf_json_string(&j, "message", line);
-            gf_json_object_end(&j);
-        }
-        gf_json_array_end(&j);
-        gf_json_object_end(&j);
-    }
-    if (outdir) {
-        gf_json_object_begin(&j, "files");
-        char p[4200];
-        snprintf(p, sizeof p, "%s/mesh.vtu", outdir);
-        gf_json_string(&j, "vtu", p);
-        snprintf(p, sizeof p, "%s/mesh.gdf", outdir);
-        gf_json_string(&j, "gdf", p);
-        gf_json_object_end(&j);
-    }
-    gf_json_object_end(&j);
-    gf_json_finish(&j);
-}
-
-static int write_outputs(const gf_mesh *m, const char *dir, double g, gf_error *err)
-{
-    if (mkdir(dir, 0777) != 0 && errno != EEXIST)
-        return GF_ERROR(err, GF_EIO, "cannot create output folder %s: %s", dir, strerror(errno));
-    struct stat sb;
-    if (stat(dir, &sb) != 0 || !S_ISDIR(sb.st_mode))
-        return GF_ERROR(err, GF_EIO, "output path %s is not a folder", dir);
-    char vtu[4200], gdf[4200];
-    snprintf(vtu, sizeof vtu, "%s/mesh.vtu", dir);
-    snprintf(gdf, sizeof gdf, "%s/mesh.gdf", dir);
-    int rc = gf_mesh_write_vtu(m, vtu, 1, err);
-    if (rc == GF_OK) {
-        rc = gf_mesh_write_gdf(m, gdf, g, err);
-        if (rc != GF_OK)
-            unlink(vtu); /* both or neither */
-    }
-    return rc;
-}
-
 int gf_cmd_mesh(int argc, char **argv)
 {
     gf_cli cli;
@@ -247,33 +139,33 @@ int gf_cmd_mesh(int argc, char **argv)
             return gf_cli_fail(&cli, &err);
         }
     }
-    gf_mesh *m = NULL;
-    gf_hydrostatics hs;
-    gf_stability st;
-    gf_check_report cr;
-    memset(&cr, 0, sizeof cr);
-    int have_cog = 0, rc, exit_code = 0;
-    if ((rc = gf_mesh_from_case(c, &m, &err)) != GF_OK || (rc = gf_hydrostatics_compute(m, &hs, &err)) != GF_OK ||
-        (rc = gf_mesh_case_stability(c, &hs, cog_text ? cog : NULL, rho, g, &have_cog, &st, &rho, &g, &err)) != GF_OK)
+    gf_pipeline_mesh_options mo;
+    gf_pipeline_mesh_options_init(&mo);
+    mo.cog = cog_text ? cog : NULL;
+    mo.rho = rho;
+    mo.g = g;
+    mo.strict = check;
+    mo.outdir = cli.output;
+    gf_pipeline_mesh_result *r = NULL;
+    int exit_code = 0;
+    int rc = gf_pipeline_mesh(c, &mo, &r, &err);
+    if (rc != GF_OK)
         goto done;
-    gf_check_options opt;
-    gf_check_options_default(&opt);
-    opt.wavelength_min = gf_case_double(c, "mesh.wavelength_min");
-    opt.panels_per_wavelength = gf_case_double(c, "mesh.panels_per_wavelength");
-    if ((rc = gf_mesh_check(m, &opt, &cr, &err)) != GF_OK)
-        goto done;
-    const int check_failed = check && cr.nerror > 0;
-    if (!check_failed && cli.output && (rc = write_outputs(m, cli.output, g, &err)) != GF_OK)
-        goto done;
-    if (cli.json)
-        print_json(m, &hs, have_cog, &st, &cr, check, rho, g, check_failed ? NULL : cli.output);
-    else if (!cli.quiet) {
-        print_text(m, &hs, have_cog, &st, &cr, rho, g);
+    const gf_mesh *m = r->mesh;
+    const gf_check_report *cr = &r->check;
+    const int check_failed = r->check_failed;
+    if (cli.json) {
+        gf_json j;
+        gf_json_init(&j, stdout, 1);
+        gf_cli_json_mesh(&j, r, check, check_failed ? NULL : cli.output);
+        gf_json_finish(&j);
+    } else if (!cli.quiet) {
+        print_text(m, &r->hs, r->have_cog, &r->st, cr, r->rho, r->g);
         if (check) {
             printf("check       %s: %d errors, %d warnings (largest panel %.4g m, aspect %.3g, warp %.3g)\n",
-                   cr.nerror ? "FAILED" : "passed", cr.nerror, cr.nwarning, cr.panel_size_max, cr.aspect_max,
-                   cr.warp_max);
-            print_issues(stdout, m, &cr);
+                   cr->nerror ? "FAILED" : "passed", cr->nerror, cr->nwarning, cr->panel_size_max, cr->aspect_max,
+                   cr->warp_max);
+            print_issues(stdout, m, cr);
         }
         if (cli.output && !check_failed)
             printf("wrote       %s/mesh.vtu %s/mesh.gdf\n", cli.output, cli.output);
@@ -281,16 +173,15 @@ int gf_cmd_mesh(int argc, char **argv)
     if (check_failed) {
         char first[512];
         int k = 0;
-        while (k < cr.nissue && !gf_check_kind_is_error(cr.issue[k].kind))
+        while (k < cr->nissue && !gf_check_kind_is_error(cr->issue[k].kind))
             k++;
-        gf_check_issue_text(m, &cr.issue[k < cr.nissue ? k : 0], first, sizeof first);
-        fprintf(stderr, "gyroflume mesh: %s: check failed with %d error(s)%s, first: %s\n", m->name, cr.nerror,
+        gf_check_issue_text(m, &cr->issue[k < cr->nissue ? k : 0], first, sizeof first);
+        fprintf(stderr, "gyroflume mesh: %s: check failed with %d error(s)%s, first: %s\n", m->name, cr->nerror,
                 cli.output ? " (no files written)" : "", first);
         exit_code = 1;
     }
 done:
-    gf_check_report_free(&cr);
-    gf_mesh_free(&m);
+    gf_pipeline_mesh_result_free(&r);
     gf_case_free(&c);
     if (rc != GF_OK)
         return gf_cli_fail(&cli, &err);

@@ -54,3 +54,40 @@ void gf_progress_callback(void *user, long done, long total)
     p->total = total > 0 ? total : 1;
     gf_progress_update(p, done);
 }
+
+void gf_progress_stages_init(gf_progress_stages *s, int quiet)
+{
+    memset(s, 0, sizeof *s);
+    s->quiet = quiet;
+}
+
+gf_pipeline_monitor gf_progress_stages_monitor(gf_progress_stages *s)
+{
+    gf_pipeline_monitor m = {gf_progress_stage, gf_progress_stage_update, s};
+    return m;
+}
+
+void gf_progress_stages_end(gf_progress_stages *s)
+{
+    if (s->active)
+        gf_progress_end(&s->bar);
+    s->active = 0;
+}
+
+void gf_progress_stage(void *user, gf_pipeline_stage stage, long total, const char *detail)
+{
+    (void)detail;
+    gf_progress_stages *s = user;
+    gf_progress_stages_end(s);
+    if ((int)stage >= 0 && (int)stage < GF_PIPELINE_STAGE_COUNT && s->label[stage]) {
+        gf_progress_begin(&s->bar, s->label[stage], total, s->quiet);
+        s->active = 1;
+    }
+}
+
+void gf_progress_stage_update(void *user, long done, long total)
+{
+    gf_progress_stages *s = user;
+    if (s->active)
+        gf_progress_callback(&s->bar, done, total);
+}
