@@ -25,7 +25,8 @@ int gf_cli_usage_error(const gf_cli *cli, const char *format, ...)
     return GF_EXIT_USAGE;
 }
 
-const char *gf_cli_value(gf_cli *cli, int argc, char **argv, int *i)
+/* The value of an option that takes one (argv[*i + 1]); prints an error and returns NULL if missing. */
+static const char *option_value(gf_cli *cli, int argc, char **argv, int *i)
 {
     if (*i + 1 >= argc) {
         gf_cli_usage_error(cli, "option %s needs a value", argv[*i]);
@@ -34,7 +35,10 @@ const char *gf_cli_value(gf_cli *cli, int argc, char **argv, int *i)
     return argv[++*i];
 }
 
-int gf_cli_common(gf_cli *cli, int argc, char **argv, int *i)
+/* If argv[*i] is a common option, consume it (and its value, advancing *i) and return 1;
+ * a positional argument is stored and 1 returned; return 0 if it is not recognised
+ * (the command handles it), -1 after printing a usage error. */
+static int common_option(gf_cli *cli, int argc, char **argv, int *i)
 {
     const char *a = argv[*i];
     if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0)
@@ -44,11 +48,11 @@ int gf_cli_common(gf_cli *cli, int argc, char **argv, int *i)
     if (strcmp(a, "--json") == 0)
         return cli->json = 1;
     if (strcmp(a, "-o") == 0 || strcmp(a, "--output") == 0) {
-        cli->output = gf_cli_value(cli, argc, argv, i);
+        cli->output = option_value(cli, argc, argv, i);
         return cli->output ? 1 : -1;
     }
     if (strcmp(a, "--set") == 0) {
-        const char *v = gf_cli_value(cli, argc, argv, i);
+        const char *v = option_value(cli, argc, argv, i);
         if (v == NULL)
             return -1;
         if (cli->nset >= GF_CLI_SET_MAX) {
@@ -73,6 +77,19 @@ int gf_cli_common(gf_cli *cli, int argc, char **argv, int *i)
     return 0;
 }
 
+/* For an argument the command does not handle itself: a common option or a positional
+ * (consumed: returns 0), else print "unknown option" and return GF_EXIT_USAGE (or the usage
+ * code of a malformed common option). */
+static int other_argument(gf_cli *cli, int argc, char **argv, int *i)
+{
+    int used = common_option(cli, argc, argv, i);
+    if (used < 0)
+        return GF_EXIT_USAGE;
+    if (!used)
+        return gf_cli_usage_error(cli, "unknown option '%s'", argv[*i]);
+    return 0;
+}
+
 /* Is value one of the '|'-separated words of choices? */
 static int is_choice(const char *value, const char *choices)
 {
@@ -94,7 +111,7 @@ static int parse_option(gf_cli *cli, int argc, char **argv, int *i, const gf_cli
         *(int *)o->value = 1;
         return 0;
     }
-    const char *v = gf_cli_value(cli, argc, argv, i);
+    const char *v = option_value(cli, argc, argv, i);
     if (v == NULL)
         return GF_EXIT_USAGE;
     switch (o->kind) {
@@ -127,7 +144,7 @@ int gf_cli_parse(gf_cli *cli, int argc, char **argv, const gf_cli_option *option
         const gf_cli_option *o = options;
         while (o && o->name && strcmp(o->name, argv[i]) != 0)
             o++;
-        int rc = (o && o->name) ? parse_option(cli, argc, argv, &i, o) : gf_cli_other(cli, argc, argv, &i);
+        int rc = (o && o->name) ? parse_option(cli, argc, argv, &i, o) : other_argument(cli, argc, argv, &i);
         if (rc)
             return rc;
     }
@@ -230,16 +247,6 @@ int gf_cli_fail(const gf_cli *cli, const gf_error *err)
         return 0;
     fprintf(stderr, "gyroflume %s: %s\n", cli->command, err->message);
     return gf_status_exit_code(err->code);
-}
-
-int gf_cli_other(gf_cli *cli, int argc, char **argv, int *i)
-{
-    int used = gf_cli_common(cli, argc, argv, i);
-    if (used < 0)
-        return GF_EXIT_USAGE;
-    if (!used)
-        return gf_cli_usage_error(cli, "unknown option '%s'", argv[*i]);
-    return 0;
 }
 
 int gf_cli_open_case(gf_cli *cli, gf_case **out, gf_error *err)

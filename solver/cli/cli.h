@@ -58,16 +58,10 @@ typedef struct gf_cli_option {
 #define GF_CLI_OPT_END {.name = NULL}
 
 void gf_cli_init(gf_cli *cli, const char *command, const char *usage);
-/* Parse argv[1..argc-1]: the options of the table, then the common ones (gf_cli_common) and
+/* Parse argv[1..argc-1]: the options of the table, then the common ones (--help, --quiet, --json, -o, --set) and
  * positionals. --help prints the usage on stdout and sets cli->help. Returns 0, or the exit
  * code after printing a usage error (unknown option, missing or malformed value). */
 int gf_cli_parse(gf_cli *cli, int argc, char **argv, const gf_cli_option *options);
-/* If argv[*i] is a common option, consume it (and its value, advancing *i) and return 1;
- * a positional argument is stored and 1 returned; return 0 if it is not recognised
- * (the command handles it), -1 after printing a usage error. */
-int gf_cli_common(gf_cli *cli, int argc, char **argv, int *i);
-/* The value of an option that takes one (argv[*i + 1]); prints an error and returns NULL if missing. */
-const char *gf_cli_value(gf_cli *cli, int argc, char **argv, int *i);
 /* Parse "a,b,c" into up to max doubles; returns the count or -1 (message in err). */
 int gf_cli_parse_doubles(const char *text, double *out, int max, gf_error *err);
 
@@ -76,10 +70,6 @@ int gf_cli_parse_doubles(const char *text, double *out, int max, gf_error *err);
  * searched in the current folder and the install prefix. Then apply --set overrides. */
 gf_case *gf_cli_load_case(const gf_cli *cli, const char *input, gf_error *err);
 
-/* For an argument the command does not handle itself: a common option or a positional
- * (consumed: returns 0), else print "unknown option" and return GF_EXIT_USAGE (or the usage
- * code of a malformed common option). */
-int gf_cli_other(gf_cli *cli, int argc, char **argv, int *i);
 /* The usual case argument: at most one positional (the case or mesh file, else the default
  * case) loaded with --set applied. Returns 0 with *out set, or the exit code after printing
  * the error (usage error for more than one positional). */

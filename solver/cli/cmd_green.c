@@ -20,7 +20,7 @@ static const char usage[] =
     "(xi, eta, zeta), z up, free surface z = 0, bed z = -h) and prints for each line\n"
     "  Re G  Im G  Re dG/dx  Im dG/dx  Re dG/dy  Im dG/dy  Re dG/dz  Im dG/dz\n"
     "with 15 significant digits; gradients with respect to the field point. Time factor\n"
-    "exp(+i w t), no 1/(4 pi) factor (definitions: solver/green.h, issue 3). Blank lines and\n"
+    "exp(+i w t), no 1/(4 pi) factor (definitions: solver/green/green.h). Blank lines and\n"
     "lines starting with # are copied to stdout unchanged.\n"
     "\n"
     "options:\n"

@@ -1,7 +1,7 @@
-/* Rows of the subcommand table, included by solver/main.c: one line per command
- * (name, one-line summary, function declared in solver/commands.h). Merged as a union. */
+/* Rows of the subcommand table, included by solver/cli/main.c: one line per command
+ * (name, one-line summary, function declared in solver/cli/commands.h), in the order
+ * `gyroflume --help` lists them. */
     {"case", "check a case file, print its effective keys and hash, list all keys", gf_cmd_case},
-    {"bem", "frequency-domain radiation and diffraction: A, B, excitation, RAOs -> hydro.h5", gf_cmd_bem},
     {"mesh", "make or read a mesh, check it, print its hydrostatics, write mesh.vtu and mesh.gdf", gf_cmd_mesh},
     {"bem", "frequency-domain radiation and diffraction: A, B, excitation, RAOs -> hydro.h5", gf_cmd_bem},
     {"sim", "time-domain run: Cummins equation, waves, gyro; writes run.h5", gf_cmd_sim},

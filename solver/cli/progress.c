@@ -46,9 +46,8 @@ void gf_progress_end(gf_progress *p)
     fprintf(stderr, " %.1fs\n", gf_wall_time() - p->start_time);
 }
 
-void gf_progress_callback(void *user, long done, long total)
+static void bar_update(gf_progress *p, long done, long total)
 {
-    gf_progress *p = user;
     if (p == NULL)
         return;
     p->total = total > 0 ? total : 1;
@@ -89,5 +88,5 @@ void gf_progress_stage_update(void *user, long done, long total)
 {
     gf_progress_stages *s = user;
     if (s->active)
-        gf_progress_callback(&s->bar, done, total);
+        bar_update(&s->bar, done, total);
 }

@@ -1,6 +1,6 @@
 /* A progress bar on stderr, drawn only when stderr is a terminal and not --quiet.
- * It lives at the edge: numerical kernels take an optional callback, and the
- * command-line program passes gf_progress_callback with a gf_progress. */
+ * It lives at the edge: numerical kernels and the pipeline take an optional callback, and
+ * the command-line program passes gf_progress_stage_update with a gf_progress_stages. */
 #ifndef GF_PROGRESS_H
 #define GF_PROGRESS_H
 
@@ -19,9 +19,6 @@ typedef struct gf_progress {
 void gf_progress_begin(gf_progress *p, const char *label, long total, int quiet);
 void gf_progress_update(gf_progress *p, long done);
 void gf_progress_end(gf_progress *p);
-/* Callback shape the kernels accept: user is a gf_progress. Thread-safe to call
- * from one thread at a time (kernels call it from their master thread). */
-void gf_progress_callback(void *user, long done, long total);
 
 /* One bar per pipeline stage (solver/setup/pipeline.h): the stage's label, or no bar for a
  * stage without one. gf_progress_stages_monitor gives the gf_pipeline_monitor to pass; a
@@ -38,7 +35,8 @@ void gf_progress_stages_init(gf_progress_stages *s, int quiet);
 gf_pipeline_monitor gf_progress_stages_monitor(gf_progress_stages *s);
 /* Ends the current stage's bar. */
 void gf_progress_stages_end(gf_progress_stages *s);
-/* The monitor's callbacks: a stage ends the previous bar and begins its own; updates go to it. */
+/* The monitor's callbacks: a stage ends the previous bar and begins its own; updates (the
+ * kernels' callback form, called from one thread at a time) go to it. */
 void gf_progress_stage(void *user, gf_pipeline_stage stage, long total, const char *detail);
 void gf_progress_stage_update(void *user, long done, long total);
 
