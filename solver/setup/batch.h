@@ -46,10 +46,12 @@ void gf_batch_member_name(const gf_batch_plan *p, long m, char *buf, size_t size
 
 /* The results file: one JSON object per line,
  *   {"member": m, "name": "...", "command": "sim", "overrides": {"key": "value", ...},
- *    "case_hash": "<64 hex>", "ok": true|false, "exit_code": n, "output": "NAME/run.h5",
- *    "wall_s": s, "result": {...the command's --json object...}}
+ *    "case_hash": "<64 hex>", "ok": true|false, "exit_code": n, "status": "ok" | the
+ *    gf_status_name of the member's failure, "status_code": its gf_status number,
+ *    "output": "NAME/run.h5", "wall_s": s, "error": "message" (failures only),
+ *    "result": {...the command's --json object...} or null}
  * Lines that do not parse (a crash in the middle of writing one) are ignored.
- * gf_batch_done: 1 if path holds a line with ok = true for this name and case hash. */
+ * gf_batch_done: 1 if lines hold one with ok = true for this name and case hash. */
 int gf_batch_done(const char *const *lines, int nlines, const char *name, const char *case_hash);
 
 #endif

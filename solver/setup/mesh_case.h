@@ -15,8 +15,8 @@
  *   (primitives also take mesh.symmetry and mesh.lid; a file without lid panels gets a Gmsh
  *   lid at mesh.size when mesh.lid is true, gf_mesh_add_lid; mesh.cut_waterline = true first
  *   cuts a file's mesh at z = 0, gf_mesh_cut_waterline)
- *   tug, cad    the tug helper's generator (mesh/tug.h, mesh/cad.h): GF_EUNSUPPORTED in this
- *               build until it is merged.
+ *   tug         the parametric tug of ship.* and tug.* (gf_tug_geometry_from_case, mesh/tug.h)
+ *   cad         mesh.file (.step .iges .brep) cut at cad.waterplane_z (mesh/cad.h)
  * Errors name the key or the file. */
 int gf_mesh_from_case(const gf_case *c, gf_mesh **out, gf_error *err);
 

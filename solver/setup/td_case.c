@@ -120,7 +120,7 @@ int gf_sim_setup(const gf_case *c, const char *hydro_path, int gyro_on, gf_sim *
         gf_sim_release(s);
         return rc;
     }
-    /* The gyros and their controllers (bodies/gyro_case.h); gyro off = zero spin (the
+    /* The gyros and their controllers (solver/setup/gyro_case.h); gyro off = zero spin (the
      * paper's "zero flywheel spin rate", Eq. 14) with the gimbal locked, same sea. */
     rc = gf_gyro_params_from_case(c, s->gyro_params, GF_GYRO_CASE_MAX, &s->ngyro, err);
     for (int k = 0; rc == GF_OK && k < s->ngyro; k++) {

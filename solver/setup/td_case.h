@@ -26,7 +26,6 @@ typedef struct gf_sim {
     gf_td_attachment attachments[GF_GYRO_CASE_MAX];
 } gf_sim;
 
-/* hydro_path overrides sim.hydro when not NULL. gyro_on = 0 runs with the gyro off (spin 0, gimbal locked). */
 /* Cache key of the hydro.h5 a case needs: SHA-256 (hex) of every key of the sections that
  * feed the mesh and the BEM (environment, ship, mesh, bem, tug, cad; not bem.threads, which
  * does not change the numbers) with its effective value, of the mesh file's contents when
@@ -35,6 +34,8 @@ typedef struct gf_sim {
  * gyro.*, sim.*, paper.* and study.* do not enter, so sweeps over them share one hydro.h5. */
 int gf_hydro_cache_key(const gf_case *c, char hex[65], gf_error *err);
 
+/* The run of the case: hydro_path overrides sim.hydro when not NULL; gyro_on = 0 runs with
+ * the gyros off (spin 0, gimbal locked) in the same sea. Release with gf_sim_release. */
 int gf_sim_setup(const gf_case *c, const char *hydro_path, int gyro_on, gf_sim *s, gf_error *err);
 int gf_sim_run(gf_sim *s, void (*progress)(void *, long, long), void *user, gf_error *err);
 void gf_sim_release(gf_sim *s);
