@@ -45,7 +45,7 @@ static const char usage[] =
     "  --quiet        no progress bar, no table\n"
     "\n"
     "exit codes: 0 success, 1 bad input, 2 usage error, 3 I/O error, 4 numerical failure,\n"
-    "            6 unsupported (no generator for mesh.source in this build)\n";
+    "            6 unsupported (a mesh file variant that is not read, e.g. binary .msh)\n";
 
 #define SIZES_MAX 8
 

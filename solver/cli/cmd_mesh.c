@@ -39,7 +39,7 @@ static const char usage[] =
     "  --quiet       print nothing on success\n"
     "\n"
     "exit codes: 0 success, 1 bad input or failed check, 2 usage error, 3 file not readable or\n"
-    "            writable, 6 unsupported (e.g. the tug generator missing from this build)\n";
+    "            writable, 6 unsupported (a mesh file variant that is not read, e.g. binary .msh)\n";
 
 static int has_suffix(const char *s, const char *suf)
 {

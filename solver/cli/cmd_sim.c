@@ -26,7 +26,7 @@ static const char usage[] =
     "  --quiet      no progress bar, no notes on stderr\n"
     "\n"
     "exit codes: 0 success, 1 bad input, 2 usage error, 3 I/O error, 4 numerical failure,\n"
-    "            6 not supported by this build\n";
+    "            6 unsupported (e.g. a hydro.h5 with scaled = 1)\n";
 
 /* The statistics as text: the paper model's figures, or the Cummins run's roll, gyro and waves. */
 static void print_result(const gf_pipeline_sim_result *r)
