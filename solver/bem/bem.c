@@ -14,6 +14,7 @@
 #include "mesh/mesh_ops.h"
 #include "solver/base/clock.h"
 #include "solver/base/dispersion.h"
+#include "solver/base/lapack.h"
 
 #define FOUR_PI (4.0 * M_PI)
 /* right-hand sides per row kept on the stack in the row loop (more are allocated) */
@@ -1344,42 +1345,6 @@ fail:
 
 /* ---------------------------------------------------------------- RAOs */
 
-/* Solve the complex 6x6 system M x = b by Gaussian elimination with partial pivoting. */
-static int solve6(double complex M[36], double complex b[6])
-{
-    for (int c = 0; c < 6; c++) {
-        int piv = c;
-        for (int r = c + 1; r < 6; r++)
-            if (cabs(M[r * 6 + c]) > cabs(M[piv * 6 + c]))
-                piv = r;
-        if (cabs(M[piv * 6 + c]) == 0)
-            return -1;
-        if (piv != c) {
-            for (int k = 0; k < 6; k++) {
-                double complex t = M[c * 6 + k];
-                M[c * 6 + k] = M[piv * 6 + k];
-                M[piv * 6 + k] = t;
-            }
-            double complex t = b[c];
-            b[c] = b[piv];
-            b[piv] = t;
-        }
-        for (int r = c + 1; r < 6; r++) {
-            double complex f = M[r * 6 + c] / M[c * 6 + c];
-            for (int k = c; k < 6; k++)
-                M[r * 6 + k] -= f * M[c * 6 + k];
-            b[r] -= f * b[c];
-        }
-    }
-    for (int r = 5; r >= 0; r--) {
-        double complex acc = b[r];
-        for (int k = r + 1; k < 6; k++)
-            acc -= M[r * 6 + k] * b[k];
-        b[r] = acc / M[r * 6 + r];
-    }
-    return 0;
-}
-
 int gf_bem_rao(gf_hydro *h, gf_error *err)
 {
     if (!h)
@@ -1388,25 +1353,30 @@ int gf_bem_rao(gf_hydro *h, gf_error *err)
     h->rao = gf_calloc((size_t)h->nfreq * (size_t)h->nheading * 6 + 1, sizeof *h->rao, err);
     if (!h->rao)
         return err->code;
-    for (int f = 0; f < h->nfreq; f++) {
+    /* Per frequency: the 6 x 6 impedance Z (row-major, i.e. Z^T in LAPACK's column-major
+     * order, hence the transposed solve) factored once, all headings solved together. */
+    const int n = 6, nrhs = h->nheading;
+    for (int f = 0; f < h->nfreq && nrhs > 0; f++) {
         double w = h->omega[f];
-        double complex M0[36];
+        double complex Z[36];
+        int ipiv[6], info = 0;
         for (int k = 0; k < 36; k++)
-            M0[k] = -w * w * (h->mass[k] + h->added_mass[(long)f * 36 + k]) +
-                    I * w * (h->damping[(long)f * 36 + k] + h->external_damping[k]) + h->restoring[k];
-        for (int b = 0; b < h->nheading; b++) {
-            double complex M[36], x[6];
-            memcpy(M, M0, sizeof M);
-            for (int m = 0; m < 6; m++)
-                x[m] = h->excitation[gf_hydro_fhm(h, f, b, m)];
-            if (solve6(M, x))
-                return GF_ERROR(err, GF_ENUMERIC,
-                                "rao: the equation of motion is singular at w = %g rad/s (a mode with no mass, "
-                                "restoring or damping?)",
-                                w);
-            for (int m = 0; m < 6; m++)
-                h->rao[gf_hydro_fhm(h, f, b, m)] = x[m];
-        }
+            Z[k] = -w * w * (h->mass[k] + h->added_mass[(long)f * 36 + k]) +
+                   I * w * (h->damping[(long)f * 36 + k] + h->external_damping[k]) + h->restoring[k];
+        zgetrf_(&n, &n, Z, &n, ipiv, &info);
+        if (info > 0)
+            return GF_ERROR(err, GF_ENUMERIC,
+                            "rao: the equation of motion is singular at w = %g rad/s (a mode with no mass, "
+                            "restoring or damping?)",
+                            w);
+        if (info < 0)
+            return GF_ERROR(err, GF_ELIB, "rao: zgetrf argument %d invalid", -info);
+        /* the excitation of frequency f is [heading][mode]: one column of 6 per heading */
+        double complex *x = h->rao + gf_hydro_fhm(h, f, 0, 0);
+        memcpy(x, h->excitation + gf_hydro_fhm(h, f, 0, 0), sizeof *x * 6 * (size_t)nrhs);
+        zgetrs_("T", &n, &nrhs, Z, &n, ipiv, x, &n, &info, 1);
+        if (info < 0)
+            return GF_ERROR(err, GF_ELIB, "rao: zgetrs argument %d invalid", -info);
     }
     return GF_OK;
 }

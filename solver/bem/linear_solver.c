@@ -1,5 +1,5 @@
 /* Dense LU (LAPACK) and near-field-preconditioned GMRES (UMFPACK) behind one interface.
- * See solver/linear_solver.h. */
+ * See solver/bem/linear_solver.h. */
 #include "solver/bem/linear_solver.h"
 
 #include <cblas.h>
@@ -11,11 +11,7 @@
 #include <umfpack.h>
 
 #include "solver/base/clock.h"
-
-/* LAPACK (Fortran ABI, from OpenBLAS) */
-extern void zgetrf_(const int *m, const int *n, double complex *a, const int *lda, int *ipiv, int *info);
-extern void zgetrs_(const char *trans, const int *n, const int *nrhs, const double complex *a, const int *lda,
-                    const int *ipiv, double complex *b, const int *ldb, int *info, size_t trans_len);
+#include "solver/base/lapack.h"
 
 typedef struct gf_linear_method {
     const char *name;
