@@ -7,8 +7,11 @@
 
 /* The whole body of a symmetric mesh: the stored panels plus their mirror images
  * about y = 0 and/or x = 0 (vertex order reversed so normals stay outward).
- * Vertices lying on a symmetry plane (|y| or |x| <= tol) are shared, not duplicated.
- * For GF_SYM_NONE the result is a plain copy. geometry is updated. */
+ * Vertices lying on a symmetry plane (|y| or |x| <= tol) are shared, not duplicated; with
+ * tol < 0 none is, and copy c holds panel for panel the image of the stored mesh (its panel i
+ * at c * npanel + i, its vertex v at c * nvertex + v). The copies come in the order: stored,
+ * mirrored about y = 0 (GF_SYM_Y, GF_SYM_XY), about x = 0 (GF_SYM_X, GF_SYM_XY), about both
+ * (GF_SYM_XY). For GF_SYM_NONE the result is a plain copy. geometry is updated. */
 int gf_mesh_expand_symmetry(const gf_mesh *mesh, double tol, gf_mesh **out, gf_error *err);
 
 /* Merge vertices closer than tol (max-norm) into one, drop unused vertices, and

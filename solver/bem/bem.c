@@ -45,66 +45,38 @@ void gf_bem_result_free(gf_bem_result **r)
 
 /* ---------------------------------------------------------------- geometry */
 
-/* Mirror a mesh: sy = -1 flips y, sx = -1 flips x; an odd number of flips reverses the
- * vertex order so that normals stay out of the body, in the order of gf_mesh_mirror_order
- * (the image's quadrature points are the images of the panel's). */
-static gf_mesh *mirror(const gf_mesh *m, int sx, int sy, gf_error *err)
+/* The whole body from its stored sector (wetted panels first, then lid panels), by
+ * gf_mesh_expand_symmetry with no vertex shared (tolerance < 0): copy g holds every vertex and
+ * panel of m, panel for panel the image g of chi() below (image panels in the vertex order of
+ * gf_mesh_mirror_order, so the image's centroid, mean plane and quadrature points mirror the
+ * panel's). Its panels are then put in the order of full_index(): the wetted panels of every
+ * image, then the lid panels of every image, each in the stored order. */
+static gf_mesh *whole_body(const gf_mesh *m, gf_error *err)
 {
-    gf_mesh *c = gf_mesh_copy(m, err);
-    if (!c)
+    gf_mesh *w = NULL;
+    if (gf_mesh_expand_symmetry(m, -1.0, &w, err))
         return NULL;
-    for (int v = 0; v < c->nvertex; v++) {
-        c->vertex[3 * v] *= sx;
-        c->vertex[3 * v + 1] *= sy;
-    }
-    if (sx * sy < 0)
-        for (int p = 0; p < c->npanel; p++) {
-            int *q = c->panel + 4 * p, in[4] = {q[0], q[1], q[2], q[3]};
-            gf_mesh_mirror_order(in, q[3] < 0 ? 3 : 4, q);
-        }
-    c->symmetry = GF_SYM_NONE;
-    if (gf_mesh_update_geometry(c, err)) {
-        gf_mesh_free(&c);
+    int *panel = gf_malloc(4 * (size_t)w->npanel, sizeof *panel, err);
+    int *part = panel ? gf_malloc((size_t)w->npanel, sizeof *part, err) : NULL;
+    if (!part) {
+        free(panel);
+        gf_mesh_free(&w);
         return NULL;
     }
-    return c;
-}
-
-/* Concatenate meshes (vertices and panels) with the wetted panels of all first, then the lid ones. */
-static gf_mesh *concat(gf_mesh *const *ms, int n, gf_error *err)
-{
-    int nv = 0, np = 0;
-    for (int k = 0; k < n; k++) {
-        nv += ms[k]->nvertex;
-        np += ms[k]->npanel;
-    }
-    gf_mesh *c = gf_mesh_alloc(nv, np, err);
-    if (!c)
-        return NULL;
-    int vo = 0, po = 0;
-    for (int pass = 0; pass < 2; pass++) {
-        vo = 0;
-        for (int k = 0; k < n; k++) {
-            const gf_mesh *m = ms[k];
-            if (pass == 0)
-                memcpy(c->vertex + 3 * vo, m->vertex, sizeof(double) * 3 * m->nvertex);
-            for (int p = 0; p < m->npanel; p++) {
-                if ((m->part[p] == GF_PART_LID) != pass)
-                    continue;
-                for (int a = 0; a < 4; a++)
-                    c->panel[4 * po + a] = m->panel[4 * p + a] < 0 ? -1 : m->panel[4 * p + a] + vo;
-                c->part[po++] = m->part[p];
+    int q = 0;
+    for (int lid = 0; lid < 2; lid++)
+        for (int p = 0; p < w->npanel; p++)
+            if ((w->part[p] == GF_PART_LID) == lid) {
+                memcpy(panel + 4 * (size_t)q, w->panel + 4 * (size_t)p, sizeof(int) * 4);
+                part[q++] = w->part[p];
             }
-            vo += m->nvertex;
-        }
-    }
-    c->symmetry = GF_SYM_NONE;
-    snprintf(c->name, sizeof c->name, "%s", ms[0]->name);
-    if (gf_mesh_update_geometry(c, err)) {
-        gf_mesh_free(&c);
-        return NULL;
-    }
-    return c;
+    memcpy(w->panel, panel, sizeof(int) * 4 * (size_t)w->npanel);
+    memcpy(w->part, part, sizeof(int) * (size_t)w->npanel);
+    free(panel);
+    free(part);
+    if (gf_mesh_update_geometry(w, err))
+        gf_mesh_free(&w);
+    return w;
 }
 
 static int nimages(int symmetry) { return symmetry == GF_SYM_XY ? 4 : (symmetry == GF_SYM_X || symmetry == GF_SYM_Y) ? 2 : 1; }
@@ -122,24 +94,6 @@ static void image_signs(int symmetry, int g, int *sx, int *sy)
         *sy = (g & 1) ? -1 : 1;
         *sx = (g & 2) ? -1 : 1;
     }
-}
-
-/* The whole body from its stored sector: the images of every symmetry plane concatenated. */
-static gf_mesh *whole_body(const gf_mesh *m, int symmetry, gf_error *err)
-{
-    gf_mesh *imgs[4] = {0}, *whole = NULL;
-    const int n = nimages(symmetry);
-    int ok = 1;
-    for (int g = 0; g < n && ok; g++) {
-        int sx, sy;
-        image_signs(symmetry, g, &sx, &sy);
-        ok = (imgs[g] = mirror(m, sx, sy, err)) != NULL;
-    }
-    if (ok)
-        whole = concat(imgs, n, err);
-    for (int g = 0; g < n; g++)
-        gf_mesh_free(&imgs[g]);
-    return whole;
 }
 
 /* Character of parity p at image g: parity p has sign (p & 1 ? -1 : 1) under the y flip
@@ -293,8 +247,7 @@ typedef struct problem {
     const gf_bem_options *opt;
     const gf_bem_kernel *kernel;
     int symmetry, nimg, nw, nl;   /* stored wetted and lid panels */
-    gf_mesh *img[4];              /* images of the stored working mesh (wetted first, then lid) */
-    gf_mesh *full;                /* concatenation: wetted of all images, then lids */
+    gf_mesh *full;                /* the whole body: wetted panels of all images, then lids (full_index) */
     int nfull_w;                  /* wetted panels of the whole body */
     double (*gnormal)[6];         /* [full wetted][6] generalised normals */
     gf_panel *pan[4];             /* [nimg][nw + nl] prepared panels of each image */
@@ -970,7 +923,7 @@ int gf_bem_solve(const gf_mesh *mesh, const gf_bem_options *opt, gf_bem_result *
     }
     if (generate) {
         /* whole-body wetted surface, lid generated on it, the stored sector kept */
-        fullwet = whole_body(work, P.symmetry, err);
+        fullwet = whole_body(work, err);
         if (!fullwet) {
             rc = err->code;
             goto fail;
@@ -1015,7 +968,7 @@ int gf_bem_solve(const gf_mesh *mesh, const gf_bem_options *opt, gf_bem_result *
     int ndropped = 0;
     if (count_lid(work) > 0 && opt->lid_gap >= 0) {
         /* the waterline of the whole body */
-        gf_mesh *whole = whole_body(work, P.symmetry, err);
+        gf_mesh *whole = whole_body(work, err);
         double *seg = NULL;
         int nseg = 0;
         if (!whole || (rc = gf_bem_waterline(whole, &seg, &nseg, err))) {
@@ -1109,16 +1062,8 @@ int gf_bem_solve(const gf_mesh *mesh, const gf_bem_options *opt, gf_bem_result *
             goto fail;
         }
     }
-    /* Images of the working mesh and the whole body */
-    for (int g = 0; g < P.nimg; g++) {
-        int sx, sy;
-        image_signs(P.symmetry, g, &sx, &sy);
-        if (!(P.img[g] = mirror(work, sx, sy, err))) {
-            rc = err->code;
-            goto fail;
-        }
-    }
-    if (!(P.full = concat(P.img, P.nimg, err))) {
+    /* The whole body: the stored panels and their images */
+    if (!(P.full = whole_body(work, err))) {
         rc = err->code;
         goto fail;
     }
@@ -1149,7 +1094,7 @@ int gf_bem_solve(const gf_mesh *mesh, const gf_bem_options *opt, gf_bem_result *
     }
     for (int g = 0; g < P.nimg; g++) {
         for (int j = 0; j < work->npanel; j++)
-            if ((rc = gf_panel_from_mesh(&P.pan[g][j], P.img[g], j, err))) {
+            if ((rc = gf_panel_from_mesh(&P.pan[g][j], P.full, full_index(&P, g, j), err))) {
                 gf_error_prefix(err, "bem: mesh '%s' panel %d", mesh->name, j + 1);
                 goto fail;
             }
@@ -1320,13 +1265,8 @@ int gf_bem_solve(const gf_mesh *mesh, const gf_bem_options *opt, gf_bem_result *
     R = NULL;
 fail:
     gf_bem_result_free(&R);
-    for (int g = 0; g < 4; g++) {
-        gf_mesh_free(&P.img[g]);
-        if (g == 0) {
-            free(P.pan[0]);
-            free(P.brief[0]);
-        }
-    }
+    free(P.pan[0]);
+    free(P.brief[0]);
     for (int t = 0; t < GF_BEM_MAX_RANKINE; t++) {
         free(P.cache_S[t]);
         free(P.cache_D[t]);
