@@ -40,6 +40,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "solver/base/dispersion.h"
 #include "solver/green/green_internal.h"
 
 /* two doubles in one register (GCC/Clang vector extension): the set-up's matrix-product kernel */
@@ -113,21 +114,7 @@ struct gf_green {
     int cap;                       /* allocated nodes */
 };
 
-/* ---------- dispersion relations ---------- */
-
-/* k0 h from x tanh x = a (a = K h > 0), Newton from above (f convex increasing). */
-static double dispersion_k0h(double a)
-{
-    double x = a >= 1.0 ? a / tanh(a) : sqrt(a) * (1.0 + a / 6.0);
-    if (x < sqrt(a)) x = sqrt(a);
-    for (int it = 0; it < 100; it++) {
-        double t = tanh(x), f = x * t - a, fp = t + x * (1.0 - t * t);
-        double dx = f / fp;
-        x -= dx;
-        if (fabs(dx) <= 1e-16 * x) break;
-    }
-    return x;
-}
+/* ---------- evanescent modes of the dispersion relation ---------- */
 
 /* x_n = k_n h in ((n - 1/2) pi, n pi) from x sin x + a cos x = 0 (a = K h; a = inf: (n-1/2) pi). */
 static double evanescent_knh(int n, double a)
@@ -1228,7 +1215,7 @@ static gf_green *green_alloc(double depth, double K, int tables, gf_error *err)
     g->nrank = 3;
     double a = K * h;
     if (g->kind == KIND_FINITE) {
-        g->k0 = dispersion_k0h(a) / h;
+        g->k0 = gf_dispersion_kh(a) / h;
         double k0 = g->k0, E2 = exp(-2.0 * k0 * h);
         g->e2h = E2;
         g->pden = 4.0 * h * k0 * k0 * E2 + K * (1.0 + E2) * (1.0 + E2);
