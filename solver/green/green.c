@@ -55,8 +55,43 @@ static inline double fhypot(double a, double b)
 
 #define GL_N 16
 /* K h above which the deep-water asymptote uses the pole k0 (one pole; its residue matches the
- * finite-depth one to O(e^{-2 k0 h}), below 2e-9); below it the pole K (two poles, finer S and F grids) */
+ * finite-depth one to O(e^{-2 k0 h}), below 2e-9); below it the pole K (two poles, finer S and F grids).
+ * Above it the tables also take the K = inf images out of F (limit_images). */
 #define GF_TWO_POLE_KH 10.0
+/* Finite depth: John's eigenfunction series for R >= 4 h, the tables (and the k rule) below. At
+ * R = 4 h the evanescent modes K0(k_n R) ~ e^{-k_n R}, k_n > (n - 1/2) pi / h, fall by e^{-4 pi} per
+ * mode, so a handful of modes gives rounding accuracy, while the tables stay a few depths wide. */
+#define JOHN_R_H 4.0
+/* Evanescent modes stored: those with k_n R_john <= 40 (K0 below 1e-17 of order-one terms beyond);
+ * per point, the modes within e^{-42} of the first one (JOHN_MODE_SPAN) are summed. */
+#define JOHN_MODES_X 40.0
+#define JOHN_MODE_SPAN 42.0
+/* k rule with one pole (K h > GF_TWO_POLE_KH): for k0 h > 60 the pole lies beyond the rule's tail
+ * (GF_GREEN_EXP_CUT / h, the integrands decaying like e^{-k h}) where its principal value is of the
+ * order e^{-60}: no mirror-symmetric panels around it. */
+#define KRULE_FOLD_KH 60.0
+/* The L tables cover cP R <= 60 and cP t <= GF_GREEN_L_FAR_RHO; beyond either edge rho >= 40 and L
+ * comes from its large-distance expansion. The table is cheaper than the expansion (whose oscillating
+ * part needs Y0 and Y1), so along R, where a body's panels are many wavelengths apart, it reaches on
+ * to 60 (about ten wavelengths); along t, e^{-cP t} has decayed by then. */
+#define L_TABLE_X 60.0
+/* The near L table, where L's logarithm at rho = 0 is taken out before tabulating: rho < 3 / K in
+ * deep water, rho < 2 / cP at finite depth (unless that box would be the whole table: rho_min, see
+ * build_tables); beyond, L is smooth on the grid's scale. */
+#define DEEP_NEAR_RHO 3.0
+#define FINITE_NEAR_RHO 2.0
+/* The L table's columns X < 0.5 are evaluated node by node; from X = 0.5 on they are marched in Y
+ * (the integrand 1/sqrt(X^2 + u^2) of the march is then smooth on its Gauss pieces of length <= 1). */
+#define L_MARCH_X 0.5
+/* The depth factors A(z), B(z) of the propagating term are tabulated for k0 h <= 100 (at most 20001
+ * nodes at spacing 0.005 / k0); deeper (in wavelengths), they are evaluated from exponentials, as two
+ * exponentials e^{k0 z}, e^{k0 zeta} while e^{-4 k0 h} >= e^{-600} stays above the underflow
+ * (k0 h < 150), else as three. */
+#define DEPTH_TABLE_KH 100.0
+#define DEPTH_TWO_EXP_KH 150.0
+/* The J0, J1, Yt table of the propagating term spans k0 R <= 200; beyond (very short waves) libm's
+ * j0, j1, y0, y1 serve. */
+#define BESSEL_TABLE_X 200.0
 #define KIND_FINITE 0 /* 0 < K < inf */
 #define KIND_ZERO 1   /* K = 0 */
 #define KIND_INF 2    /* K = inf */
@@ -211,7 +246,7 @@ static int build_plan(gf_green *g, gf_error *err)
      * below 1e-20 L at wL = 12), and the complex poles of 1/(k sinh kh - K cosh kh) at |Im k| >= pi/(2h)
      * outside the Bernstein ellipse: at L = 3/h its parameter is rho = 2.49, error ~ rho^-32 = 2e-13 */
     double lmax = fmin(3.0 / h, 12.0 / g->R_john);
-    double tail = 45.0 / h; /* integrands below e^{-45} beyond */
+    double tail = GF_GREEN_EXP_CUT / h; /* integrands below e^{-45} beyond */
     if (g->kind != KIND_FINITE) {
         return plan_graded(g, 0.0, tail, MASK_F | MASK_D, NULL, 0, lmax, err);
     }
@@ -223,7 +258,7 @@ static int build_plan(gf_green *g, gf_error *err)
         return plan_graded(g, 2.0 * k0, 2.0 * k0 + tail, MASK_F | MASK_D, poles, 2, lmax, err);
     }
     double poles[1] = {k0};
-    if (k0 > 60.0 / h) return plan_graded(g, 0.0, tail, MASK_F | MASK_D, poles, 1, lmax, err);
+    if (k0 > KRULE_FOLD_KH / h) return plan_graded(g, 0.0, tail, MASK_F | MASK_D, poles, 1, lmax, err);
     double d = fmin(k0, 3.0 / h);
     if (k0 - d > 0.0 && plan_graded(g, 0.0, k0 - d, MASK_F | MASK_D, poles, 1, lmax, err)) return err->code;
     if (plan_fold(g, k0, d, MASK_F | MASK_D, lmax, err)) return err->code;
@@ -328,14 +363,14 @@ static inline int in_near_box(const gf_green_grid *gr, int i, double edge)
     return gr->x[i] < edge * (1.0 - 1e-9);
 }
 
-/* Fill the L table: for columns X >= 0.5 by marching the exact relation (e^{Y} L)_Y = -e^{Y}/rho
+/* Fill the L table: for columns X >= L_MARCH_X by marching the exact relation (e^{Y} L)_Y = -e^{Y}/rho
  * in Y (L(X, Y') = e^{-(Y'-Y)} L(X, Y) - int_Y^{Y'} e^{-(Y'-u)} / sqrt(X^2 + u^2) du, by 16-point
  * Gauss-Legendre on pieces of length <= 1), closer to the axis by direct evaluation. */
 static int fill_l_table(gf_green *g, gf_green_table *t, int near, gf_error *err)
 {
     int nx = t->gx.n, ny = t->gy.n;
     double cP = g->cP;
-    /* columns X < 0.5 node by node; the others march in Y, all of them row by row (the Gauss points
+    /* columns X < L_MARCH_X node by node; the others march in Y, all of them row by row (the Gauss points
      * u and the weights e^{u - Y} of a row serve every column) */
     double *Lc = malloc((size_t)nx * sizeof *Lc), *LXc = malloc((size_t)nx * sizeof *LXc);
     int cap = 4 * GL_N;
@@ -376,8 +411,8 @@ static int fill_l_table(gf_green *g, gf_green_table *t, int near, gf_error *err)
             double X = cP * t->gx.x[a], X2 = X * X, L = 0.0, LX = 0.0, *node = t->v + ((size_t)a * ny + b) * 4 * t->ncomp;
             /* far table: nodes inside the near box are never used by a cell outside it */
             int unused = !near && in_near_box(&t->gx, a, g->RN) && in_near_box(&t->gy, b, g->tN_);
-            if (X < 0.5 || b == 0) {
-                if (unused && X < 0.5) continue; /* (a marching column still needs its start at Y = 0) */
+            if (X < L_MARCH_X || b == 0) {
+                if (unused && X < L_MARCH_X) continue; /* (a marching column still needs its start at Y = 0) */
                 if (!(X == 0.0 && Y == 0.0)) {
                     double LY;
                     gf_green_deep_L(X, Y, &L, &LX, &LY);
@@ -426,7 +461,7 @@ static int fill_l_table(gf_green *g, gf_green_table *t, int near, gf_error *err)
 /* K = 0 and K = inf: the nearest singularities of S(R, t) and F(R, s) are images of the source
  * (the integrands' q = -1/(1 + e^{-2kh}) or 1/(1 - e^{-2kh}) expanded in e^{-2kh}): in S at t = 4h
  * (coefficient c) and t = -2h (+1); in F at s = 2h and s = -2h (c each); c = -1 (K = inf), +1 (K = 0).
- * Short waves (K h > 15) take the K = inf images: where they matter (a distance of h or more from
+ * Short waves (K h > GF_TWO_POLE_KH) take the K = inf images: where they matter (a distance of h or more from
  * the free surface) q differs from its K = inf value by O(k/K), so the remainder is still smoother.
  * They are taken out of the table nodes and added back analytically, so the tables hold smoother
  * remainders (nearest singularity 3h away instead of h). Adds (or, with sgn = -1, removes)
@@ -619,6 +654,9 @@ static int fill_k_tables(gf_green *g, gf_error *err)
  * 1 to 4 vanish at both ends). So Yt = Y0 exactly for x >= YT_B, and below YT_A it is the regular part
  * Y0 - E = (2/pi) sum_{m>=1} (-1)^{m+1} H_m (x^2/4)^m / (m!)^2 (A&S 9.1.13, H_m harmonic numbers), an
  * entire function of x^2. Outputs Yt, Yt', Yt''. */
+/* YT_A: the regular series (12 terms of (x^2/4)^m / (m!)^2) is exact to rounding below x = 0.5;
+ * YT_B: the smooth step spans 6 rad, about one wavelength of Y0, so that Yt's derivatives stay of the
+ * size of Y0's and the far L table needs no finer grid than the wavelength's beyond it. */
 #define YT_A 0.5
 #define YT_B 6.5
 static void bessel_ytilde(double x, double *Y, double *Yp, double *Ypp)
@@ -657,13 +695,13 @@ static void bessel_ytilde(double x, double *Y, double *Yp, double *Ypp)
     *Ypp = Y0pp + Spp * E + 2.0 * Sp * Ep - om * Epp;
 }
 
-/* J0(x), J1(x) and the regularised Yt(x), Yt'(x) on x in [0, min(k0 R_tab, 200)] with spacing 0.02 for
+/* J0(x), J1(x) and the regularised Yt(x), Yt'(x) on x in [0, min(k0 R_tab, BESSEL_TABLE_X)] with spacing 0.02 for
  * the propagating term: each by cubic Hermite interpolation of its value and exact derivative (error
  * 0.02^4/384 max|f''''|, below 1e-9); J0' = -J1 is then the interpolated J1, as accurate as the values.
  * One node is one 64-byte line: J0, J1, J0', J1', Yt, Yt', Yt', Yt''. */
 static int build_bessel_j(gf_green *g, gf_error *err)
 {
-    double xmax = fmin(g->k0 * g->R_tab, 200.0); /* beyond x = 200 (very short waves): libm's j0, j1, y0, y1 */
+    double xmax = fmin(g->k0 * g->R_tab, BESSEL_TABLE_X);
     int n = (int)ceil(xmax / 0.02) + 2;
     g->jtab = aligned_alloc(64, (size_t)n * 8 * sizeof *g->jtab);
     if (!g->jtab) return GF_ERROR(err, GF_ENOMEM, "green: Bessel table of %d nodes", n);
@@ -721,11 +759,11 @@ static inline void bessel_jy(const gf_green *g, double x, double *J0, double *J1
 /* C0 cosh k0(z+h) cosh k0(zeta+h) = A(z) A(zeta) with A(z) = k0 e^{k0 z} (1 + e^{-2 k0 (z+h)}) / sqrt(pden),
  * and its z-derivative k0 B(z) A(zeta), B(z) = k0 e^{k0 z} (1 - e^{-2 k0 (z+h)}) / sqrt(pden); A' = k0 B and
  * B' = k0 A, so cubic Hermite interpolation of both from their nodes needs no other data. Spacing
- * 0.005 / k0: error (k0 dz)^4 / 384 < 2e-12 relative. Only for k0 h <= 100 (at most 20001 nodes). */
+ * 0.005 / k0: error (k0 dz)^4 / 384 < 2e-12 relative. Only for k0 h <= DEPTH_TABLE_KH. */
 static int build_depth_factors(gf_green *g, gf_error *err)
 {
     double k0 = g->k0, h = g->h;
-    if (!(k0 * h <= 100.0)) return GF_OK;
+    if (!(k0 * h <= DEPTH_TABLE_KH)) return GF_OK;
     int n = (int)ceil(k0 * h / 0.005 - 1e-9);
     if (n < 64) n = 64;
     g->ptab = gf_malloc((size_t)(n + 1) * 2, sizeof *g->ptab, err);
@@ -778,7 +816,7 @@ static inline void prop_term(const gf_green *g, double R, double z, double zeta,
         P1s = 0.5 * (cz + cq);
     } else {
         double E, ea, eb;
-        if (k0 * h < 150.0) {
+        if (k0 * h < DEPTH_TWO_EXP_KH) {
             /* two exponentials: e^{-2 k0 (z+h)} = e^{-2 k0 h} e^{-2 k0 z} (no underflow of E^2 >= e^{-4 k0 h}) */
             double ez = exp(k0 * z), ezeta = exp(k0 * zeta);
             E = ez * ezeta;
@@ -882,9 +920,9 @@ static int build_tables(gf_green *g, gf_error *err)
     if (g->deep) {
         if (g->kind != KIND_FINITE) return GF_OK;
         double K = g->K, d = 0.08 / K, dn = 0.02 / K;
-        g->R_tab = 60.0 / K;
-        g->t_tab = 40.0 / K;
-        g->RN = g->tN_ = 3.0 / K; /* the log singularity of L at rho = 0 is taken out below rho ~ 3 */
+        g->R_tab = L_TABLE_X / K;
+        g->t_tab = GF_GREEN_L_FAR_RHO / K;
+        g->RN = g->tN_ = DEEP_NEAR_RHO / K;
         g->RL = g->R_tab; /* the far table is all of the table region (beyond it: gf_green_deep_L_far) */
         g->TL = g->t_tab;
         rc = gf_green_grid_build_bp(&g->tL.gx, 0.0, g->R_tab, d, 0.0, d, INFINITY, d, g->RN, TABLE_MAX_NODES, err);
@@ -902,7 +940,7 @@ static int build_tables(gf_green *g, gf_error *err)
     }
     /* K = 0 and K = inf (the w = 0 and w = inf problems) use the same tables with the limits of the integrands */
     double h = g->h, k0 = g->k0, cP = g->cP, cD = g->cD;
-    double Rt = 4.0 * h;
+    double Rt = JOHN_R_H * h;
     g->R_tab = Rt;
     /* S and F: smooth on the scale of h, and of the wavelength while the poles k0, K matter */
     /* short waves: finer, for the near-bed gradients of the remainders (their images are K = inf ones
@@ -931,26 +969,27 @@ static int build_tables(gf_green *g, gf_error *err)
     if (!rc) rc = grid_pw(&g->tF.gx, 0.0, Rt, dS, Rt, dS, err);
     if (!rc) rc = grid_pw(&g->tF.gy, 0.0, h, dS, h, dS, err);
     if (g->kind == KIND_FINITE && !rc) {
-        /* The L tables cover cP R <= 60 and cP t <= 40 (short waves: a box smaller than the layer);
+        /* The L tables cover cP R <= L_TABLE_X and cP t <= GF_GREEN_L_FAR_RHO (short waves: a box smaller
+         * than the layer);
          * beyond, L comes from its large-distance expansion (gf_green_deep_L_far). Their grids refine
          * the S grid (spacings dS / integer, box edges on S nodes), so S's interpolant is carried onto
          * them exactly and one lookup serves S and L (merge_s_into_l). */
         double dk = fmax(k0, cP), dfine = fmin(h / 32.0, 0.05 / dk);
         int m1 = (int)ceil(dS / dfine - 1e-9);
         double dA = dS / m1;
-        g->RL = fmin(Rt, ceil(60.0 / cP / dS - 1e-9) * dS);
-        g->TL = fmin(2.0 * h, ceil(40.0 / cP / dS - 1e-9) * dS);
+        g->RL = fmin(Rt, ceil(L_TABLE_X / cP / dS - 1e-9) * dS);
+        g->TL = fmin(2.0 * h, ceil(GF_GREEN_L_FAR_RHO / cP / dS - 1e-9) * dS);
         /* fine in t while the oscillating part e^{-cP t} matters (below e^{-10} beyond), then
          * growing slowly to min(h/32, 0.3/cP) */
         double T1 = fmin(g->TL, ceil(10.0 / cP / dS - 1e-9) * dS);
-        /* the near box (where L's logarithm is taken out) ends on nodes of the far grid: rho < 2/cP,
+        /* the near box (where L's logarithm is taken out) ends on nodes of the far grid: rho < FINITE_NEAR_RHO / cP,
          * or, for long waves where 2/cP spans the whole table, rho < rho_min, from where on the fine
          * grid dA interpolates L with its logarithm cD e^{-Y} ln rho well enough: cubic Hermite errors with
          * |(ln rho)''''| <= 6/rho^4 are cD dA^4/(64 rho^4) in value and cD dA^3/(20.8 rho^4) in
          * gradient; against |G| ~ 2/rho and |grad G| ~ 2/rho^2 these are below 1e-9 and 1e-7 for
          * rho^3 >= 7.8e6 cD dA^4 and rho^2 >= 2.4e5 cD dA^3 (and rho >= 8 dA) */
         double rho_min = fmax(8.0 * dA, fmax(cbrt(7.8e6 * cD * dA * dA * dA * dA), sqrt(2.4e5 * cD * dA * dA * dA)));
-        double nbox = 2.0 / cP;
+        double nbox = FINITE_NEAR_RHO / cP;
         if (nbox >= g->RL && nbox >= T1 && rho_min < nbox) {
             /* the box rho < 2/cP would be the whole table: the far table holds S + cD L itself (lmid;
              * its form L + 1/rho would be singular for cP rho << 1), and the near box shrinks to
@@ -1115,7 +1154,7 @@ static int finite_tables(const gf_green *g, double R, double z, double zeta, int
         wRr -= cD * cP * MX;
         wtr -= cD * cP * MY;
     } else if (lmode == 3) {
-        /* beyond the L box (short waves; cP r1 >= 40): the expansion of L */
+        /* beyond the L box (short waves; cP r1 >= GF_GREEN_L_FAR_RHO): the expansion of L */
         double L, LX, LY;
         gf_green_deep_L_far(cP * R, cP * t, &L, &LX, &LY);
         wr += cD * L;
@@ -1229,10 +1268,10 @@ static gf_green *green_alloc(double depth, double K, int tables, gf_error *err)
         if (g->kind == KIND_ZERO) g->zero_const = -2.0 / h * M_LN2;
     }
     /* tables (and the k rule behind them) cover R <= R_tab; John's series beyond */
-    g->R_tab = 4.0 * h;
+    g->R_tab = JOHN_R_H * h;
     g->R_john = g->R_tab;
-    /* evanescent modes: K0(k_n R) ~ e^{-k_n R} below 1e-17 for k_n R_john > 40 */
-    int nmax = (int)ceil(40.0 / M_PI) + 3; /* enough for R_john >= h */
+    /* evanescent modes: K0(k_n R) ~ e^{-k_n R} below 1e-17 for k_n R_john > JOHN_MODES_X */
+    int nmax = (int)ceil(JOHN_MODES_X / M_PI) + 3; /* enough for R_john >= h */
     g->kn = gf_malloc(nmax, sizeof *g->kn, err);
     g->cn = gf_malloc(nmax, sizeof *g->cn, err);
     if (!g->kn || !g->cn) {
@@ -1406,10 +1445,10 @@ static void john_series(const gf_green *g, double R, double s1, double s2, doubl
         sincos(dk * s1, &sa1, &ca1);
         sincos(dk * s2, &sa2, &ca2);
     }
-    /* the modes that matter: e^{-k_n R} above e^{-42} of the first mode's (and not underflowing) */
+    /* the modes that matter: e^{-k_n R} above e^{-JOHN_MODE_SPAN} of the first mode's (and not underflowing) */
     double xs[32], K0s[32], K1s[32];
     int nm = 0;
-    double xcut = fmin(g->kn[0] * R + 42.0, 745.0);
+    double xcut = fmin(g->kn[0] * R + JOHN_MODE_SPAN, GF_GREEN_K01_XMAX);
     while (nm < g->nroots && nm < 32 && g->kn[nm] * R <= xcut) {
         xs[nm] = g->kn[nm] * R;
         nm++;
@@ -1517,7 +1556,7 @@ static int wave_part(const gf_green *g, double R, double z, double zeta, int par
             return 0;
         }
         double K = g->K, L, LX, LY;
-        if (K * fhypot(R, Z) >= 40.0) gf_green_deep_L_far(K * R, -K * Z, &L, &LX, &LY);
+        if (K * fhypot(R, Z) >= GF_GREEN_L_FAR_RHO) gf_green_deep_L_far(K * R, -K * Z, &L, &LX, &LY);
         else gf_green_deep_L(K * R, -K * Z, &L, &LX, &LY);
         double eZ = exp(K * Z), x = K * R;
         *W = 2.0 * K * L - 2.0 * M_PI * I * K * eZ * j0(x);

@@ -14,6 +14,22 @@
 
 #include "solver/green/green_internal.h"
 
+/* Struve H0, H1: power series up to X = 12 (the alternating terms grow to about 1e4 there, so 12
+ * of the 16 digits survive the cancellation), the integral form beyond (smooth, two panels). */
+#define STRUVE_SERIES_X 12.0
+/* L for Y > 60: e^{-Y} A(X) and the part of I(X, Y) below u = Y - 50 are below 1e-21 there, so only
+ * the last 50 of Y are integrated. */
+#define DEEP_L_Y_TAIL 60.0
+/* Small X: below X = 1e-6 the logarithms of Y0(X) and asinh(Y/X), each of size ln(1/X), are
+ * cancelled analytically (the series' remainder O(X^4 ln X) is below 1e-22); below X = 1e-3 the
+ * 1/X of Y1 against Y/(X rho) likewise (the direct difference of two terms of size 1/X loses
+ * log10(1/X) digits; at 1e-3 both forms are within 1e-10 of a derivative of order 1). */
+#define SMALL_X_VALUE 1e-6
+#define SMALL_X_SLOPE 1e-3
+/* I(X, Y) on u in [0, 0.5]: by the moment series when X <= 0.5 (e^u - 1 = sum u^n / n! converges
+ * in a few terms there), else by Gauss-Legendre (the integrand 1/sqrt(X^2 + u^2) is then smooth). */
+#define J_SERIES_B 0.5
+
 /* 24-point Gauss-Legendre on [-1, 1], computed on first principles each time is too slow for the
  * inner loops, so the rule is built once per call site below with a small fixed-size helper. */
 void gf_green_gauss_legendre(int n, double *x, double *w)
@@ -63,7 +79,7 @@ static const double gl16_w[8] = {0.1894506104550684963, 0.1826034150449235889, 0
         double xi_ = i < 8 ? -gl16_x[7 - i] : gl16_x[i - 8]; \
         double wi_ = i < 8 ? gl16_w[7 - i] : gl16_w[i - 8];
 
-/* Struve H0, H1 by their power series (A&S 12.1.3), |x| <= 12 (terms below 1e4: 12 digits kept). */
+/* Struve H0, H1 by their power series (A&S 12.1.3), |x| <= STRUVE_SERIES_X. */
 static void struve_series(double x, double *h0, double *h1)
 {
     double x2 = x * x;
@@ -79,7 +95,8 @@ static void struve_series(double x, double *h0, double *h1)
     *h1 = M_2_PI * s1;
 }
 
-/* M(X) = (pi/2)(H0 - Y0) and N(X) = (pi/2)(H1 - Y1) for X >= 12 by Gauss-Legendre in v, t = sinh v. */
+/* M(X) = (pi/2)(H0 - Y0) and N(X) = (pi/2)(H1 - Y1) for X >= STRUVE_SERIES_X by Gauss-Legendre in v,
+ * t = sinh v. */
 static void struve_minus_neumann(double X, double *M, double *N)
 {
     double vmax = asinh(46.0 / X), a = 0.5 * vmax, sm = 0.0, sn = 0.0;
@@ -98,7 +115,7 @@ static void struve_minus_neumann(double X, double *M, double *N)
 }
 
 /* J(X, b) = int_0^b (e^u - 1)/sqrt(X^2+u^2) du and Jx(X, b) = X int_0^b (e^u - 1)(X^2+u^2)^{-3/2} du
- * for b <= 0.5 and X <= b, from e^u - 1 = sum u^n/n! and the exact moments
+ * for b <= J_SERIES_B and X <= b, from e^u - 1 = sum u^n/n! and the exact moments
  * P_n = int_0^b u^n / sqrt(X^2+u^2) du, P_n = (b^{n-1} rho_b - (n-1) X^2 P_{n-2}) / n,
  * X Q_n = X int_0^b u^n (X^2+u^2)^{-3/2} du = X P_{n-2} - X^2 (X Q_{n-2}). */
 static void j_series(double X, double b, double *J, double *Jx)
@@ -151,7 +168,7 @@ static void j_panel(double X, double Y, double a, double b, double *J, double *J
 void gf_green_deep_L(double X, double Y, double *L, double *LX, double *LY)
 {
     double rho = hypot(X, Y);
-    if (Y > 60.0) {
+    if (Y > DEEP_L_Y_TAIL) {
         /* e^{-Y} A and the part of I below u = Y - 50 are below 1e-21: only
          * W = int_0^50 e^{-w} / sqrt(X^2 + (Y-w)^2) dw remains; L = -W, L_X = -dW/dX. */
         double W = 0.0, WX = 0.0, X2 = X * X;
@@ -172,12 +189,12 @@ void gf_green_deep_L(double X, double Y, double *L, double *LX, double *LY)
     double eY = exp(-Y);
     /* S = e^{-Y} [A(X) + asinh(Y/X)]  and  SX = e^{-Y} [A'(X) - Y/(X rho)] with the singular parts cancelled */
     double S, SX;
-    if (X <= 12.0) {
+    if (X <= STRUVE_SERIES_X) {
         double h0, h1;
         struve_series(X, &h0, &h1);
         double j0x = j0(X), j1x = j1(X);
         double s, sx;
-        if (X < 1e-6) {
+        if (X < SMALL_X_VALUE) {
             /* (pi/2) Y0 = (ln(X/2) + gamma) J0 + X^2/4 + O(X^4 ln X);  (pi/2) Y1 = -1/X + ln(X/2) J1 - (1 - 2 gamma) X / 4 */
             double lx = X > 0.0 ? log(0.5 * X) : 0.0;
             s = M_PI_2 * h0 + GF_EULER_GAMMA * j0x + lx * (j0x - 1.0) + 0.25 * X * X + log(0.5 * (Y + rho));
@@ -185,7 +202,7 @@ void gf_green_deep_L(double X, double Y, double *L, double *LX, double *LY)
                  - lx * j1x + 0.25 * (1.0 - 2.0 * GF_EULER_GAMMA) * X; /* -> 1 as X -> 0, cancelled by Jx */
         } else {
             s = M_PI_2 * (h0 + y0(X)) + log((Y + rho) / X);
-            if (X < 1e-3) {
+            if (X < SMALL_X_SLOPE) {
                 double lx = log(0.5 * X);
                 sx = 1.0 - M_PI_2 * h1 + X / (rho * (rho + Y)) - lx * j1x + 0.25 * (1.0 - 2.0 * GF_EULER_GAMMA) * X;
             } else {
@@ -203,8 +220,9 @@ void gf_green_deep_L(double X, double Y, double *L, double *LX, double *LY)
     /* e^{-Y} J(X, Y) and e^{-Y} Jx(X, Y), J = int_0^Y (e^u - 1)/sqrt(X^2+u^2) du */
     double J = 0.0, Jx = 0.0;
     if (Y > 0.0) {
-        double b = Y < 0.5 ? Y : 0.5;
-        double start = Y - 45.0 > b ? Y - 45.0 : 0.0; /* e^{u-Y} below e^{-45} before Y - 45 */
+        double b = Y < J_SERIES_B ? Y : J_SERIES_B;
+        /* e^{u-Y} below e^{-GF_GREEN_EXP_CUT} before Y - GF_GREEN_EXP_CUT */
+        double start = Y - GF_GREEN_EXP_CUT > b ? Y - GF_GREEN_EXP_CUT : 0.0;
         if (start == 0.0) {
             if (X <= b) {
                 double js, jxs;
@@ -235,7 +253,7 @@ void gf_green_deep_L(double X, double Y, double *L, double *LX, double *LY)
  * aliasing error exp(-2 pi^2 / (step^2 x)) and exp(-pi^2/step) stay below 1e-16). x > 0. */
 void gf_green_bessel_k01_scaled(double x, double *k0s, double *k1s)
 {
-    double tmax = acosh(1.0 + 45.0 / x), step = 0.7 / sqrt(x);
+    double tmax = acosh(1.0 + GF_GREEN_EXP_CUT / x), step = 0.7 / sqrt(x);
     if (step > 0.25) step = 0.25;
     double s0 = 0.5, s1 = 0.5;
     for (int i = 1;; i++) {
@@ -249,7 +267,7 @@ void gf_green_bessel_k01_scaled(double x, double *k0s, double *k1s)
     *k1s = step * s1;
 }
 
-/* K0, K1 for x <= 2 from the ascending series (A&S 9.6.13 and 9.6.11 with n = 1):
+/* K0, K1 for x <= GF_GREEN_K01_SERIES_X from the ascending series (A&S 9.6.13 and 9.6.11 with n = 1):
  *   K0 = -(ln(x/2) + gamma) I0(x) + sum_{k>=1} H_k q^k / (k!)^2,
  *   K1 = 1/x + ln(x/2) I1(x) - (x/4) sum_{k>=0} (psi(k+1) + psi(k+2)) q^k / (k! (k+1)!),
  * q = x^2/4, H_k the harmonic numbers, psi(1) = -gamma, psi(m+1) = psi(m) + 1/m. */
@@ -306,7 +324,7 @@ void gf_green_kfit_build(gf_green_kfit *f)
     }
 }
 
-/* K0(x), K1(x) for x > 0 (0 beyond x = 745) */
+/* K0(x), K1(x) for x > 0 (0 beyond x = GF_GREEN_K01_XMAX) */
 void gf_green_k01(const gf_green_kfit *f, double x, double *K0, double *K1)
 {
     gf_green_k01_many(f, 1, &x, K0, K1);
@@ -320,12 +338,13 @@ void gf_green_k01_many(const gf_green_kfit *f, int n, const double *x, double *K
         double u2[32], b0[32], b1[32], d0[32], d1[32];
         int m = 0, idx[32];
         for (int i = 0; i < n; i++) {
-            if (piece == 0 && (x[i] <= 2.0 || x[i] > 745.0)) {
-                if (x[i] <= 2.0) bessel_k01_series(x[i], &K0[i], &K1[i]);
+            if (piece == 0 && (x[i] <= GF_GREEN_K01_SERIES_X || x[i] > GF_GREEN_K01_XMAX)) {
+                if (x[i] <= GF_GREEN_K01_SERIES_X) bessel_k01_series(x[i], &K0[i], &K1[i]);
                 else K0[i] = K1[i] = 0.0;
                 continue;
             }
-            if (x[i] <= 2.0 || x[i] > 745.0 || (piece == 0) != (x[i] < 8.0)) continue;
+            if (x[i] <= GF_GREEN_K01_SERIES_X || x[i] > GF_GREEN_K01_XMAX || (piece == 0) != (x[i] < GF_GREEN_K01_SPLIT_X))
+                continue;
             idx[m] = i;
             u2[m] = 2.0 * kfit_u(piece, x[i]);
             b0[m] = b1[m] = d0[m] = d1[m] = 0.0;
@@ -353,12 +372,12 @@ void gf_green_k01_many(const gf_green_kfit *f, int n, const double *x, double *K
     }
 }
 
-/* L far from the free-surface image (rho = sqrt(X^2 + Y^2) >= 40): the oscillating part plus the
+/* L far from the free-surface image (rho = sqrt(X^2 + Y^2) >= GF_GREEN_L_FAR_RHO): the oscillating part plus the
  * asymptotic series of the smooth part (Newman 1985; from L_Y + L = -1/rho the smooth solution is
  * -sum_m (-d/dY)^m (1/rho), and (-d/dY)^m (1/rho) = m! P_m(Y/rho) / rho^{m+1}, P_m Legendre):
  *   L ~ -pi e^{-Y} Y0(X) - sum_{m>=0} m! P_m(c) / rho^{m+1},  c = Y / rho,
  *   L_X ~ pi e^{-Y} Y1(X) + X sum_m m! P'_{m+1}(c) / rho^{m+3}.
- * The terms fall like m!/rho^m: at rho >= 40 below 1e-16 of the first within 30 terms. */
+ * The terms fall like m!/rho^m (see GF_GREEN_L_FAR_RHO). */
 void gf_green_deep_L_far(double X, double Y, double *L, double *LX, double *LY)
 {
     double rho = hypot(X, Y), ir = 1.0 / rho, c = Y * ir;
@@ -381,7 +400,7 @@ void gf_green_deep_L_far(double X, double Y, double *L, double *LX, double *LY)
         rpow *= ir;
     }
     double l = -s, lx = X * sx * ir * ir, ly = s - ir; /* L_Y = -L - 1/rho = sum_{m>=1} (...) without cancellation */
-    if (Y < 45.0 && X > 0.0) {
+    if (Y < GF_GREEN_EXP_CUT && X > 0.0) { /* the oscillating part, unless e^{-Y} is negligible */
         double e = exp(-Y), Y0 = y0(X);
         l -= M_PI * e * Y0;
         lx += M_PI * e * y1(X);

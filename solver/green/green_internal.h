@@ -4,6 +4,22 @@
 
 #define GF_EULER_GAMMA 0.57721566490153286061
 
+/* Where the Green function changes method (range choices shared by green.c and green_deep.c). */
+/* An exponential factor e^{-x} with x beyond this is dropped against O(1) terms: e^{-45} = 2.9e-20,
+ * far below the rounding of the terms it would be added to. */
+#define GF_GREEN_EXP_CUT 45.0
+/* rho = sqrt(X^2 + Y^2) from which L is taken from its large-distance expansion
+ * (gf_green_deep_L_far): its terms fall like m! / rho^m, below 1e-16 of the first within 30 terms
+ * at rho = 40, so the expansion is exact to rounding there and beyond. */
+#define GF_GREEN_L_FAR_RHO 40.0
+/* K0, K1: the ascending series for x <= GF_GREEN_K01_SERIES_X (terms (x^2/4)^k / (k!)^2 converge
+ * without cancellation there), Chebyshev fits in 1/x on [2, 8] and [8, inf) (kfit_u maps each onto
+ * [-1, 1]; the two pieces keep the fits at 18 and 14 coefficients), 0 beyond GF_GREEN_K01_XMAX,
+ * where e^{-x} underflows. */
+#define GF_GREEN_K01_SERIES_X 2.0
+#define GF_GREEN_K01_SPLIT_X 8.0
+#define GF_GREEN_K01_XMAX 745.0
+
 /* The deep-water wave integral in units of K (X = K R, Y = -K (z + zeta) >= 0):
  *   L(X, Y) = PV int_0^inf e^{-tY} J0(tX) / (t - 1) dt,
  * evaluated from the exact reduction (L_Y + L = -1/rho, rho = sqrt(X^2 + Y^2)):
