@@ -34,6 +34,7 @@ static gf_bem_result *solve(const gf_mesh *m, int nf, const double *w, int metho
     o.heading = &heading;
     o.limits = limits;
     o.linear.method = method;
+    o.linear.tol = 1e-10; /* the default of bem.gmres_tol */
     o.lid = GF_BEM_LID_MESH;
     gf_error err = {0};
     gf_bem_result *r = NULL;

@@ -78,6 +78,7 @@ static gf_bem_result *solve_headings(const gf_mesh *m, const double *period, int
     o.heading = headings ? headings : &beam;
     o.limits = 0;
     o.linear.method = method;
+    o.linear.tol = 1e-10; /* the default of bem.gmres_tol */
     if (ref)
         memcpy(o.ref, ref, sizeof o.ref);
     gf_error err = {0};
@@ -292,6 +293,7 @@ static void bench_box_gmres(int target)
     o.heading = &heading;
     o.limits = 0;
     o.linear.method = GF_LINEAR_GMRES;
+    o.linear.tol = 1e-10; /* the default of bem.gmres_tol */
     o.ref[2] = -0.5;
     size_t plan = gf_bem_memory_plan(half, &o, 0), avail = gf_memory_available();
     printf("  %d stored panels (wetted and lid, before the lid gap); memory plan of the wetted panels alone %.2f GiB "

@@ -888,10 +888,6 @@ int gf_bem_solve(const gf_mesh *mesh, const gf_bem_options *opt, gf_bem_result *
     double t_start = gf_wall_time();
     problem P = {.opt = opt, .symmetry = mesh->symmetry, .nimg = nimages(mesh->symmetry)};
     P.kernel = opt->kernel ? opt->kernel : gf_bem_default_kernel();
-    if (!P.kernel)
-        return GF_ERROR(err, GF_EUNSUPPORTED,
-                        "bem: no panel-influence kernel in this build (solver/green.h and solver/panel_integrals.h "
-                        "missing)");
     gf_mesh *work = NULL, *wet = NULL, *fullwet = NULL, *gen = NULL;
     gf_bem_result *R = NULL;
     /* The working stored mesh: wetted panels, then the lid panels (mesh's, generated or none). */

@@ -122,8 +122,8 @@ typedef struct gf_bem_kernel {
 /* Most frequency-independent groups a kernel may split off. */
 #define GF_BEM_MAX_RANKINE 2
 
-/* The library's kernel: the Green function of solver/green.h integrated by
- * gf_panel_influence of solver/panel_integrals.h (NULL in a build without solver/green.h). */
+/* The library's kernel: the Green function of solver/green/green.h integrated by
+ * gf_panel_influence of solver/panel/panel_integrals.h. */
 const gf_bem_kernel *gf_bem_default_kernel(void);
 
 typedef enum gf_bem_lid_mode {

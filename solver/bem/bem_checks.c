@@ -73,7 +73,9 @@ int gf_bem_haskind_excitation(const gf_bem_result *r, int f, int nheading, const
     return GF_OK;
 }
 
-int gf_headings_cover_circle(int nheading, const double *heading)
+/* 1 if the nheading headings (deg) are increasing and equally spaced over the full circle
+ * (to 1e-6 deg), with nheading >= 4. */
+static int headings_cover_circle(int nheading, const double *heading)
 {
     if (nheading < 4 || !heading)
         return 0;
@@ -87,7 +89,7 @@ int gf_headings_cover_circle(int nheading, const double *heading)
 int gf_bem_energy_damping(double omega, double depth, double rho, double g, int nheading, const double *heading,
                           const double complex *X, double B[36], gf_error *err)
 {
-    if (!gf_headings_cover_circle(nheading, heading))
+    if (!headings_cover_circle(nheading, heading))
         return GF_ERROR(err, GF_EINVAL,
                         "energy relation: the %d headings must be at least 4, increasing and equally spaced over "
                         "360 deg",
@@ -240,7 +242,7 @@ int gf_bem_consistency_at(const gf_bem_result *r, int f, int nfarfield, gf_bem_c
     for (int j = 0; j < 6; j++)
         c->energy_error[j] = c->farfield_error[j] = NAN;
     c->energy_matrix_error = c->farfield_matrix_error = NAN;
-    if (gf_headings_cover_circle(nh, h->heading)) {
+    if (headings_cover_circle(nh, h->heading)) {
         int rc = gf_bem_energy_damping(w, h->depth, h->rho, h->g, nh, h->heading, XD, c->energy_damping, err);
         if (rc)
             return rc;

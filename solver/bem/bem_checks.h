@@ -62,10 +62,6 @@ int gf_bem_haskind_excitation(const gf_bem_result *r, int f, int nheading, const
 int gf_bem_energy_damping(double omega, double depth, double rho, double g, int nheading, const double *heading,
                           const double complex *X, double B[36], gf_error *err);
 
-/* 1 if the nheading headings (deg) are increasing and equally spaced over the full circle
- * (to 1e-6 deg), with nheading >= 4. */
-int gf_headings_cover_circle(int nheading, const double *heading);
-
 /* Smallest and largest eigenvalues of the symmetric part of a 6x6 matrix (cyclic Jacobi). */
 void gf_sym6_eig_range(const double M[36], double *lmin, double *lmax);
 

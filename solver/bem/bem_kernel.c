@@ -1,17 +1,10 @@
 /* The library's panel-influence kernel for the BEM: the free-surface Green function
- * (solver/green.h, per-frequency set-up) integrated over flat panels by gf_panel_influence
- * (solver/panel_integrals.h: Rankine terms exact, wave part by adaptive Gauss quadrature).
+ * (solver/green/green.h, per-frequency set-up) integrated over flat panels by gf_panel_influence
+ * (solver/panel/panel_integrals.h: Rankine terms exact, wave part by adaptive Gauss quadrature).
  * The principal value (side = 0) is asked for, so a panel's own D excludes the jump and the
- * BEM adds the free term 2 pi. Built only when solver/green.h is in the tree. */
+ * BEM adds the free term 2 pi. */
 #include "solver/bem/bem.h"
 
-#if defined(__has_include)
-#if __has_include("solver/green/green.h")
-#define GF_BEM_HAVE_GREEN 1
-#endif
-#endif
-
-#ifdef GF_BEM_HAVE_GREEN
 #include <math.h>
 #include <stdlib.h>
 
@@ -37,25 +30,20 @@ static int k_setup(void *user, double depth, double K, void **state, gf_error *e
         return rc;
     }
     /* Wave-part quadrature to an estimated 1e-3 relative per panel integral. Why that suffices:
-     * constant flat panels carry a discretisation error of 0.3 - 3 % in A and B (Hulme
-     * hemisphere, 1024 panels: up to 0.8 % / 3 %), and the quadrature error of the wave part
+     * constant flat panels carry a discretisation error of 0.3 - 3 % in A and B (the Hulme
+     * hemisphere at 1024 panels: up to 0.8 % / 3 %), and the quadrature error of the wave part
      * is of the same order in the panel size (O((k a)^2) for a 1-point rule, smaller for more
-     * points), so 1e-3 keeps it an order below the discretisation error at every mesh size. The
-     * one-point rule's estimate of the smooth part, k^2 mu_max / 2 (mu_max the larger principal
-     * second moment over the area; panel_integrals.c, centroid_rule_ok), is the rule's exact
-     * worst error for a plane wave, (k s)^2 / 24 for a square of side s (until session 7 it was
-     * twice that: the trace of the moments instead of their largest eigenvalue; of the whole
-     * tug's wetted pairs at 0.5 m and T = 4 s about 65 % passed the one-point test, now 84 %, at
-     * T = 1.9 s 2 -> 9 %, and its A, B, X moved by 0.8 / 8.2 / 5.8e-5 of their largest).
-     * Measured: hemisphere A33, B33 (484 panels, ka 0.1 - 3) and the tug's A, B at 2 m panels
-     * agree with the previous 1e-5 to 4 digits, at a third of the wave-part cost. */
+     * points), so 1e-3 keeps it an order below the discretisation error at every mesh size
+     * (hemisphere A33, B33 and the tug's A, B at 2 m panels agree with a 1e-5 tolerance to 4
+     * digits). The one-point rule's estimate of the smooth part, k^2 mu_max / 2 (mu_max the larger
+     * principal second moment over the area; panel_integrals.c, centroid_rule_ok), is the rule's
+     * exact worst error for a plane wave, (k s)^2 / 24 for a square of side s. */
     s->pg.tol = 1e-3;
     /* In finite depth the one-point pairs of a row (and the general path's quadrature points)
      * are interpolated from the row's table of the wave part in (R, depth) (panel_influence.c;
-     * error below 1e-4 of the row's largest entry, a tenth of the tolerance above, measured in
-     * tests/test_bem_fastpath.c): tug 0.5 m, T = 6 s, 1.24 -> 0.26 Green-function calls and
-     * 231 -> 159 ns per pair. Not in deep water, where a Green-function call (about 100 ns)
-     * costs no more than the table's lookups. */
+     * error below 1e-4 of the row's largest entry, a tenth of the tolerance above, asserted in
+     * tests/test_bem_fastpath.c), which replaces most Green-function calls of a row by table
+     * lookups. Not in deep water, where a Green-function call costs no more than the lookups. */
     s->pg.row_table = isfinite(depth);
     *state = s;
     return GF_OK;
@@ -197,6 +185,3 @@ static const gf_bem_kernel default_kernel = {.name = "green+panel",
                                              .wave_row_prepare = k_wave_row_prepare};
 
 const gf_bem_kernel *gf_bem_default_kernel(void) { return &default_kernel; }
-#else
-const gf_bem_kernel *gf_bem_default_kernel(void) { return NULL; }
-#endif

@@ -39,8 +39,6 @@ struct gf_linear_solver {
 static gf_linear_options with_defaults(const gf_linear_options *o)
 {
     gf_linear_options d = o ? *o : (gf_linear_options){0};
-    if (!(d.tol > 0))
-        d.tol = 1e-10;
     if (d.restart <= 0)
         d.restart = 80;
     if (d.max_iter <= 0)
@@ -606,6 +604,11 @@ gf_linear_solver *gf_linear_solver_alloc(int n, const gf_linear_options *opt, gf
     s->n = n;
     s->opt = with_defaults(opt);
     s->method = gf_linear_choose(n, &s->opt);
+    if (s->method == GF_LINEAR_GMRES && !(s->opt.tol > 0)) {
+        GF_ERROR(err, GF_EINVAL, "linear solver: GMRES needs a residual tolerance > 0 (got %g)", s->opt.tol);
+        free(s);
+        return NULL;
+    }
     s->m = &methods[s->method];
     return s;
 }

@@ -35,7 +35,8 @@ typedef enum gf_linear_method_id {
 
 typedef struct gf_linear_options {
     int method;       /* gf_linear_method_id */
-    double tol;       /* GMRES: stop when ||b - A x|| <= tol ||b|| (0: 1e-10) */
+    double tol;       /* GMRES: stop when ||b - A x|| <= tol ||b||; must be > 0 when GMRES is used (the
+                         case key bem.gmres_tol) */
     int restart;      /* GMRES: Krylov basis size before restart (0: 80) */
     int max_iter;     /* GMRES: total iterations allowed (0: 2000) */
     int near_per_row; /* preconditioner: entries kept per row when no pattern is given (0: 32) */

@@ -251,7 +251,7 @@ void gf_green_deep_L(double X, double Y, double *L, double *LX, double *LY)
 /* K0, K1 scaled by e^x from K_nu(x) = int_0^inf e^{-x cosh t} cosh(nu t) dt: the trapezoidal rule
  * is spectrally accurate for this even, double-exponentially decaying integrand (step chosen so the
  * aliasing error exp(-2 pi^2 / (step^2 x)) and exp(-pi^2/step) stay below 1e-16). x > 0. */
-void gf_green_bessel_k01_scaled(double x, double *k0s, double *k1s)
+static void bessel_k01_scaled(double x, double *k0s, double *k1s)
 {
     double tmax = acosh(1.0 + GF_GREEN_EXP_CUT / x), step = 0.7 / sqrt(x);
     if (step > 0.25) step = 0.25;
@@ -307,7 +307,7 @@ void gf_green_kfit_build(gf_green_kfit *f)
         double *c0 = piece == 0 ? f->a0 : f->b0, *c1 = piece == 0 ? f->a1 : f->b1;
         for (int j = 0; j < N; j++) {
             double u = cos(M_PI * (j + 0.5) / N), x = piece == 0 ? 16.0 / (3.0 * u + 5.0) : 16.0 / (u + 1.0), k0s, k1s;
-            gf_green_bessel_k01_scaled(x, &k0s, &k1s);
+            bessel_k01_scaled(x, &k0s, &k1s);
             v0[j] = sqrt(x) * k0s;
             v1[j] = sqrt(x) * k1s;
         }

@@ -30,8 +30,6 @@ void gf_green_deep_L(double X, double Y, double *L, double *LX, double *LY);
 /* the same from its large-rho expansion (rho = hypot(X, Y) >= 40; see green_deep.c) */
 void gf_green_deep_L_far(double X, double Y, double *L, double *LX, double *LY);
 
-/* Modified Bessel functions K0(x), K1(x) for x > 0 (exponentially scaled: returns e^x K). */
-void gf_green_bessel_k01_scaled(double x, double *k0s, double *k1s);
 
 /* Chebyshev interpolants of sqrt(x) e^x K0(x), sqrt(x) e^x K1(x) in 1/x on x in [2, 8] and x >= 8;
  * below x = 2 the ascending series. Accurate to a few 1e-15 relative (tests/test_green_eval.c). */
@@ -79,7 +77,6 @@ int gf_green_grid_build(gf_green_grid *g, double lo, double hi, double dmin, dou
                         double xfine, double dcoarse, int maxnodes, gf_error *err);
 int gf_green_grid_build_bp(gf_green_grid *g, double lo, double hi, double dmin, double growth, double dfine,
                            double xfine, double dcoarse, double xb, int maxnodes, gf_error *err);
-void gf_green_grid_free(gf_green_grid *g);
 int gf_green_table_alloc(gf_green_table *t, int ncomp, gf_error *err);
 /* zeroed n * size bytes, huge-page backed from 2 MiB on where the system offers it; release with free() */
 void *gf_green_big_calloc(size_t n, size_t size, gf_error *err);

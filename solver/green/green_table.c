@@ -10,7 +10,7 @@
 
 #include "solver/green/green_internal.h"
 
-void gf_green_grid_free(gf_green_grid *g)
+static void grid_free(gf_green_grid *g)
 {
     free(g->x);
     free(g->ih);
@@ -144,8 +144,8 @@ void gf_green_table_free(gf_green_table *t)
 {
     free(t->v);
     t->v = NULL;
-    gf_green_grid_free(&t->gx);
-    gf_green_grid_free(&t->gy);
+    grid_free(&t->gx);
+    grid_free(&t->gy);
 }
 
 
@@ -164,7 +164,7 @@ int gf_green_grid_from_nodes(gf_green_grid *g, double *x, int n, gf_error *err)
     g->lut = malloc((size_t)nlut * sizeof *g->lut);
     g->ih = malloc((size_t)n * sizeof *g->ih);
     if (!g->lut || !g->ih) {
-        gf_green_grid_free(g);
+        grid_free(g);
         return GF_ERROR(err, GF_ENOMEM, "green: grid lookup of %d bins", nlut);
     }
     for (int i = 0; i + 1 < n; i++) g->ih[i] = 1.0 / (x[i + 1] - x[i]);
