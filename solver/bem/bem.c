@@ -1,5 +1,5 @@
-/* Frequency-domain BEM: source formulation, extended BIE with an interior lid, symmetry
- * blocks, LU or GMRES. Equations and conventions are in solver/bem.h. */
+/* Frequency-domain BEM: direct (Green's identity) formulation, extended BIE with an interior
+ * lid, symmetry blocks, LU or GMRES. Equations and conventions are in solver/bem/bem.h. */
 #include "solver/bem/bem.h"
 
 #include <cblas.h>
@@ -299,9 +299,9 @@ static double cpu_time(int clock)
 }
 
 /* gf_malloc for the big arrays (system matrix, Rankine cache: hundreds of MB at 6000 unknowns),
- * asking the kernel for transparent huge pages: the first touch of 4 kB pages (one fault per page,
- * 140 000 for a 5978^2 complex matrix) cost about 1 s of the wave-part assembly of the tug 0.5 m,
- * and the TLB misses of the row-by-row writes and of the factorisation fall with 2 MB pages.
+ * asking the kernel for transparent huge pages: with 4 kB pages the first touch faults once per
+ * page (140 000 times for a 5978^2 complex matrix), a sizeable part of the assembly, and the TLB
+ * misses of the row-by-row writes and of the factorisation fall with 2 MB pages.
  * Advice only (it may be refused: THP off, or no madvise); the memory and the numbers are the same. */
 static void *alloc_big(size_t n, size_t size, gf_error *err)
 {
@@ -343,7 +343,7 @@ static int rankine_cache_build(problem *P, int threads, gf_error *err)
     gf_error kerr = {0};
     /* By chunks of CHUNK rows, each column's image panels prepared once per chunk (the kernel's
      * batch call): the cache is written row by row in cache-sized pieces (writing whole columns
-     * at once, one cache line per entry, cost 5x the integrals themselves) */
+     * at once would touch one cache line per entry, costing several times the integrals) */
     enum { CHUNK = 32 };
     const int nchunk = (na + CHUNK - 1) / CHUNK;
 #pragma omp parallel num_threads(threads)
@@ -437,7 +437,7 @@ static int solve_job(problem *P, const job *J, workspace *ws, int inner_threads,
     /* the system matrix is kept from one job to the next (no page faults per frequency), and
      * made at once for the largest job of the run (the frequencies with their lid rows): the
      * limits go first with fewer unknowns, and growing it afterwards would touch fresh pages
-     * a second time (0.2 - 0.5 s per run on the tug at 0.5 m) */
+     * a second time */
     size_t needA = (size_t)npar * NA * NA;
     if (ws->capA < needA) {
         size_t na_most = (size_t)P->nw + (o->nfreq > 0 ? (size_t)P->nl : 0); /* unknowns per block of the largest job */
@@ -981,9 +981,9 @@ int gf_bem_solve(const gf_mesh *mesh, const gf_bem_options *opt, gf_bem_result *
          * lid centroid to the waterline (about the waterplane's half-breadth), so that the inner
          * half of the lid is always kept: on a coarse mesh of a slender waterplane the edge rule
          * alone drops nearly everything (the tug at 2 m panels: mean waterline edge about 2 m,
-         * half-breadth 4.55 m, 4 of its 122 lid panels kept, and its irregular frequency near
-         * 2 rad/s stayed). The kept middle pushes the remaining sloshing modes of the ring
-         * above sqrt(g pi / gap). */
+         * half-breadth 4.55 m; it would keep 4 of 122 lid panels and leave the irregular
+         * frequency near 2 rad/s). The kept middle pushes the remaining sloshing modes of the
+         * ring above sqrt(g pi / gap). */
         double dmax = 0;
         for (int p = 0; p < work->npanel; p++)
             if (work->part[p] == GF_PART_LID) {
@@ -1017,9 +1017,8 @@ int gf_bem_solve(const gf_mesh *mesh, const gf_bem_options *opt, gf_bem_result *
     int threads = opt->threads > 0 ? opt->threads : omp_get_max_threads();
     if (threads > 64) /* the work spaces of the frequency-parallel mode */
         threads = 64;
-    /* (gf_bem_memory_plan counts the wetted panels of work and adds the stored lid panels it is
-     * told of: P.nl, those kept after the gap; passing 0 here left the lid out of the plan, e.g.
-     * 6.8 instead of 13.3 GiB for the half box of bench_bem_tug part 4) */
+    /* (memory_plan counts the wetted panels of work and adds the stored lid panels it is told of:
+     * P.nl, those kept after the gap) */
     size_t avail = memory_budget(opt);
     P.memory_avail = avail;
     size_t need = memory_plan(work, opt, P.nl, avail);

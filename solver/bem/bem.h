@@ -1,68 +1,60 @@
 /* Frequency-domain boundary-element method: radiation and diffraction of a rigid body.
  *
- * Formulation (constant flat panels, collocation at centroids): the DIRECT (Green's
- * identity) formulation for the potential phi on the wetted surface S_B, normal n out of
- * the body into the water,
+ * Formulation: constant flat panels, collocation at the centroids, and the direct (Green's
+ * identity) formulation for the potential phi on the wetted surface S_B, normal n out of the
+ * body into the water:
  *     2 pi phi(x) - PV int_SB phi(xi) dG/dn_xi dS = - int_SB G(x, xi) dphi/dn(xi) dS,   x on S_B,
- * with G the free-surface Green function of issue 3 (no 1/(4 pi), exp(+i w t)).
- * Why direct rather than sources: the unknown is the potential that the pressures and
- * forces need, so no second influence matrix is applied to get it, and its discretisation
- * error is markedly smaller: on a sphere in unbounded fluid (heave added mass, exact
- * rho V / 2) flat constant panels gave errors of -1.8 % / -0.44 % (288 / 1152 panels) with
- * this formulation against +3.9 % / +2.7 % with a source distribution (same quadrature;
- * measured while choosing, see the report). The same matrix serves all six radiation
- * problems and every heading; the right-hand sides are S v_n (one product each).
+ * with G the free-surface Green function of solver/green/green.h (no 1/(4 pi), exp(+i w t)).
+ * Why direct rather than a source distribution: the unknown is the potential that the
+ * pressures and forces need, so no second influence matrix is applied to get it, and with the
+ * same panels and quadrature its discretisation error is markedly smaller (a sphere in unbounded
+ * fluid, heave added mass rho V / 2: -1.8 % / -0.44 % at 288 / 1152 panels, against +3.9 % /
+ * +2.7 % with a source distribution). The same matrix serves the six radiation problems and
+ * every heading; the right-hand sides are S v_n.
  *
- * Irregular frequencies: extended boundary integral equation with an interior lid S_L
- * (z = 0 inside the waterline). An auxiliary source density mu on S_L is added to the
- * body equation and the same combination is required to vanish on the lid:
+ * Irregular frequencies: the extended boundary integral equation with an interior lid S_L
+ * (z = 0 inside the waterline; Lee, Newman & Zhu 1996, IJNMF 23, "An extended boundary integral
+ * equation method for the removal of irregular frequency effects"). An auxiliary source
+ * density mu on S_L is added to the body equation and the same combination is required to
+ * vanish on the lid:
  *     x on S_B:  2 pi phi - int_SB phi G_n dS + int_SL mu G dS = - int_SB G v_n dS
  *     x on S_L:       - int_SB phi G_n dS + int_SL mu G dS = - int_SB G v_n dS
- * (after Lee, Newman & Zhu 1996, IJNMF 23, "An extended boundary integral equation method
- * for the removal of irregular frequency effects"). The true solution has mu = 0, so the
- * exterior potential is unchanged. Uniqueness: for v_n = 0 the field
- * u = (-int_SB phi G_n + int_SL mu G) / (4 pi) vanishes on S_B from inside (body row) and on
- * S_L (lid row), so u = 0 in the interior (a Dirichlet problem, which has no eigenvalues,
- * unlike the interior problem with the free-surface condition on the waterplane that
- * causes irregular frequencies); then phi = -u_exterior has zero normal derivative on S_B,
- * hence phi = 0, and the lid layer, zero everywhere below z = 0, has mu = 0. The lid is not
- * used for the w = 0 and w = inf limits (no irregular frequencies there).
- * APPROXIMATION (a partial lid): with constant panels the discrete Green identity is only
- * O(h) accurate at lid points within about a panel of the waterline, and imposing it there
- * spoils the damping (hemisphere, 1024 panels: B33 +4 % at ka = 2.5, +13 % at ka = 4 with
- * the full lid against +1 % / +3 % without those points). So lid panels whose centroid is
- * within lid_gap (default 2.5 waterline panel edges, but at most half the largest distance of
- * a lid centroid to the waterline, so that the inner half of the lid is always kept) of the
- * waterline are left out. The
- * interior problem then keeps the free-surface condition only on that thin ring, whose
- * sloshing eigenvalues lie near K = pi / gap: irregular frequencies are pushed above
- * omega_irregular = sqrt(g pi / gap), reported in the result (tug at 0.5 m: about 5 rad/s).
- * Not used: the lid rows in second-kind form (du/dz = 0 below the lid, i.e. these rows plus
- * (4 pi / K) mu on the diagonal, the jump of the lid's own source layer). With the whole lid it
- * halves the error above (B33 +9.6 % at ka = 5 instead of +20 %), but with the partial lid the
- * interior problem then has a Neumann lid over a free-surface ring, whose sloshing modes are low
- * (hemisphere, 484 panels: a spurious resonance near ka = 5, B33 < 0). What removes most of the
- * error is the mesh: panels graded towards the waterline (gf_mesh_hemisphere_graded, 1664 panels:
- * B33 within 0.3 % over ka 0.1 - 5, against +4.9 % on 1024 uniform ones).
+ * The true solution has mu = 0, so the exterior potential is unchanged. Uniqueness: for
+ * v_n = 0 the field u = (-int_SB phi G_n + int_SL mu G) / (4 pi) vanishes on S_B from inside
+ * (body rows) and on S_L (lid rows), so u = 0 in the interior (a Dirichlet problem, which has
+ * no eigenvalues, unlike the interior problem with the free-surface condition on the
+ * waterplane that causes irregular frequencies); then phi = -u_exterior has zero normal
+ * derivative on S_B, hence phi = 0, and the lid layer, zero below z = 0, has mu = 0. The limits
+ * w = 0 and w = inf have no irregular frequencies and are solved without the lid.
+ * A partial lid: with constant panels the discrete Green identity is only O(h) accurate at lid
+ * points within about a panel of the waterline, and imposing it there spoils the damping. So
+ * lid panels whose centroid lies within lid_gap of the waterline are left out (default 2.5
+ * waterline panel edges, at most half the largest distance of a lid centroid to the waterline,
+ * so that the inner half of the lid is always kept). The interior problem then keeps the
+ * free-surface condition only on that thin ring, whose sloshing eigenvalues lie near K = pi / gap:
+ * the irregular frequencies are pushed above omega_irregular = sqrt(g pi / gap), reported in the
+ * result. The lid rows are kept in first-kind form: the second-kind form (plus (4 pi / K) mu on
+ * the diagonal) would give the partial lid a Neumann condition over a free-surface ring, whose
+ * sloshing modes are low. Panels graded towards the waterline (gf_mesh_hemisphere_graded) reduce
+ * what remains of the O(h) error there.
  *
  * Symmetry: a mesh storing half (y >= 0) or a quarter of a body is solved as 2 or 4
- * independent blocks, one per parity (even/odd under each mirror): the unknowns of parity
- * p are those of the stored panels, with influence sum_g chi_p(g) M(i, g(j)) over the
- * mirror images g of panel j. Right-hand sides are projected on each parity and the full
- * solution recombined, so results equal the full-mesh solve: the images take the vertex order
- * of gf_mesh_mirror_order (mesh/mesh_ops.h), which mirrors each panel's derived geometry (a
- * warped quad's centroid and mean plane) and quadrature points, as gf_mesh_expand_symmetry
- * does, so the half and its mirrored whole agree to round-off (tug of cases/tug.cfg at 0.5 m,
- * 7 headings, T = 8, 4, 1.9 s: A, B, X within 2e-15 of their largest entry; bench_bem_tug
- * part 5). The cost per frequency: the assembly of a block pair is half the whole mesh's (each
- * row evaluates the direct and the mirror panels once for both parities), the LU a quarter.
+ * independent blocks, one per parity (even/odd under each mirror): the unknowns of parity p
+ * are those of the stored panels, with influence sum_g chi_p(g) M(i, g(j)) over the mirror
+ * images g of panel j. Right-hand sides are projected on each parity and the full solution
+ * recombined, so the results equal the whole mesh's to round-off: the images are made by
+ * gf_mesh_expand_symmetry (mesh/mesh_ops.h) in the vertex order of gf_mesh_mirror_order, which
+ * mirrors each panel's derived geometry (a warped quad's centroid and mean plane) and its
+ * quadrature points. Per frequency, the assembly costs half (two blocks) or a quarter (four) of
+ * the whole mesh's (each row evaluates the direct and the mirror panels once for all parities),
+ * the LU a quarter or a sixteenth.
  *
- * Cost: the Rankine parts of the influence (1/r, the bed image 1/r2 and the free-surface
- * image 1/r1, integrated exactly) do not depend on the frequency except for the sign of 1/r1
- * at w = inf: they are computed once per mesh, kept (4 real matrices, planned with the rest;
- * recomputed per frequency when they do not fit) and combined with the per-frequency wave
- * part, which is integrated by Gauss rules chosen from the panel size, the wavelength and the
- * distances to the singular points (solver/panel_integrals.h, tolerance in bem_kernel.c).
+ * Cost: the Rankine parts of the influence (1/r, the bed image 1/r2 and the free-surface image
+ * 1/r1, integrated exactly) do not depend on the frequency except for the sign of 1/r1 at
+ * w = inf: they are computed once per mesh and kept (4 real matrices, within the memory plan;
+ * recomputed per frequency when they do not fit) and combined with the per-frequency wave part,
+ * which is integrated by Gauss rules chosen from the panel size, the wavelength and the
+ * distances to the singular points (solver/panel/panel_integrals.h, tolerance in bem_kernel.c).
  *
  * Results (per unit body velocity / unit wave amplitude; exp(+i w t); force = -int p n dS,
  * p = -i w rho phi; n_4..6 = (x - ref) x n):
@@ -214,14 +206,14 @@ int gf_bem_solve(const gf_mesh *mesh, const gf_bem_options *opt, gf_bem_result *
 int gf_bem_rao(gf_hydro *hydro, gf_error *err);
 
 /* Generate lid panels covering the interior waterplane of a whole-body wetted mesh
- * (solver/bem_lid.c): the waterline loops (boundary edges at z = 0) are paved with the
+ * (solver/bem/bem_lid.c): the waterline loops (boundary edges at z = 0) are paved with the
  * cells of a square grid of the given size aligned with x = 0 and y = 0 (so that a
  * symmetric body gets a symmetric lid), each cell clipped to the loop. Returns a new mesh:
  * the wetted panels of mesh (lid panels dropped) followed by the generated lid panels. */
 int gf_bem_lid_generate(const gf_mesh *mesh, double size, gf_mesh **out, gf_error *err);
 
 /* The waterline of a whole-body mesh: boundary edges of the wetted panels lying on z = 0,
- * as nseg segments seg[4 * s ..] = (x0, y0, x1, y1) (solver/bem_lid.c). */
+ * as nseg segments seg[4 * s ..] = (x0, y0, x1, y1) (solver/bem/bem_lid.c). */
 int gf_bem_waterline(const gf_mesh *mesh, double **seg, int *nseg, gf_error *err);
 
 #endif

@@ -1,4 +1,4 @@
-/* Consistency checks of a BEM result: equations and sources in solver/bem_checks.h. */
+/* Consistency checks of a BEM result: equations and sources in solver/bem/bem_checks.h. */
 #include "solver/bem/bem_checks.h"
 
 #include <math.h>

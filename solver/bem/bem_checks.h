@@ -1,8 +1,8 @@
-/* Consistency checks of a BEM result that need no reference solution (issue 4):
+/* Consistency checks of a BEM result that need no reference solution:
  * symmetry of A and B, B positive semi-definite, excitation by diffraction against the
  * Haskind relation, and damping against the radiated energy flux.
  *
- * Conventions are those of solver/bem.h and DESIGN.md: time factor exp(+i w t), normal n
+ * Conventions are those of solver/bem/bem.h and DESIGN.md: time factor exp(+i w t), normal n
  * out of the body into the water, generalised normals n_1..3 = n, n_4..6 = (x - ref) x n,
  * force = -int p n dS with p = -i w rho phi, unit incident amplitude with the crest at the
  * origin, heading beta = direction the waves travel:
@@ -40,7 +40,7 @@
  *          above; this compares the near-field damping Im int phi_j n_i with the energy the
  *          same potentials carry to infinity, on as many headings as asked.
  *
- * All of this is a check, not part of the solve: kernels of solver/bem.c are not used. */
+ * All of this is a check, not part of the solve: kernels of solver/bem/bem.c are not used. */
 #ifndef GF_BEM_CHECKS_H
 #define GF_BEM_CHECKS_H
 
@@ -102,7 +102,7 @@ int gf_bem_consistency_at(const gf_bem_result *r, int f, int nfarfield, gf_bem_c
 void gf_bem_consistency_worst(const gf_bem_consistency *c, double significance, double *haskind, double *energy,
                               double *farfield);
 
-/* For `gyroflume bem --json` (solver/bem_checks_json.c, an output edge): the checks at every
+/* For `gyroflume bem --json` (solver/bem/bem_checks_json.c, an output edge): the checks at every
  * frequency of r as the array "consistency" of the object being written, each element
  * {omega, symmetry_added_mass, symmetry_damping, damping_eig_min, haskind_error[6],
  * energy_error[6] (null unless the headings cover the circle), farfield_error[6], worst_*}.

@@ -1,4 +1,4 @@
-/* The consistency checks of solver/bem_checks.h as JSON, for `gyroflume bem --json`. */
+/* The consistency checks of solver/bem/bem_checks.h as JSON, for `gyroflume bem --json`. */
 #include <math.h>
 #include <stdlib.h>
 

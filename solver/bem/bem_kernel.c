@@ -74,7 +74,7 @@ static int k_influence(void *state, const gf_panel *panel, const double x[3], in
     return GF_OK;
 }
 
-/* Frequency-independent groups of the Rankine terms of solver/green.h: every gf_green of a
+/* Frequency-independent groups of the Rankine terms of solver/green/green.h: every gf_green of a
  * depth has 1/r (coefficient 1), the free-surface image 1/r1 (+1, or -1 at K = inf) and, in
  * finite depth, the bed image 1/r2 (coefficient 1). Group 0 = 1/r + 1/r2, group 1 = 1/r1;
  * k_coef checks the set-up's terms against this and gives the coefficient of each group. */
@@ -99,13 +99,12 @@ static void k_rankine(void *user, double depth, int t, const gf_panel *panel, in
     } else {
         gf_panel_reflect(panel, -1.0, 0.0, &img[nimg++]);
     }
-    /* Far-field rules for 1e-7 (estimate) instead of gf_panel_rankine_eval's 1e-10: measured
-     * worst relative errors against the exact formulas 1.7e-7 (S) and 6.8e-7 (D and the gradient,
-     * relative to |grad S|) over 6e5 points at 6 - 1000 radii of a square, a skewed quad and a
-     * triangle, i.e. three orders below the wave part's 1e-3 (k_setup) and so invisible in A, B
-     * and X; it moves pairs at 8 - 12 radii from the exact formulas to 4 x 4 points, 12 - 18
-     * from the exact formulas to 3 x 3, 18 - 55 from 4 x 4 to 3 x 3 and beyond 55 radii to 2 x 2
-     * (the multipole beyond 342). */
+    /* Far-field rules for an estimated 1e-7 (gf_panel_rankine_eval takes 1e-10): worst relative
+     * errors against the exact formulas 1.7e-7 (S) and 6.8e-7 (D and the gradient, relative to
+     * |grad S|) over 6e5 points at 6 - 1000 radii of a square, a skewed quad and a triangle, three
+     * orders below the wave part's 1e-3 (k_setup) and so invisible in A, B and X. With it, pairs
+     * take the exact formulas within 8 radii, 4 x 4 points at 8 - 12 radii, 3 x 3 at 12 - 55,
+     * 2 x 2 beyond and the multipole beyond 342. */
     gf_panel_rankine_rule rule;
     gf_panel_rankine_rule_init(&rule, 1e-7);
     for (int k = 0; k < n; k++) {

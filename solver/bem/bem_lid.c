@@ -1,5 +1,5 @@
 /* Automatic interior lid for irregular-frequency removal (see gf_bem_lid_generate in
- * solver/bem.h): waterline loops from the boundary edges of the wetted surface at z = 0,
+ * solver/bem/bem.h): waterline loops from the boundary edges of the wetted surface at z = 0,
  * paved by the cells of a square grid (lines at multiples of the size, so symmetric about
  * x = 0 and y = 0), each cell clipped to the loop (Sutherland-Hodgman with the convex cell
  * as the clipping window, which handles any simple loop). Pieces of 3 or 4 corners that

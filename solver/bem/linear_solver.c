@@ -66,8 +66,8 @@ const char *gf_linear_method_name(int method)
  * n complex numbers, and the sparse near-field factors (gf_linear_memory). So memory is never a
  * reason for GMRES: when the matrix and GMRES's work do not fit in memory_limit, LU.
  *
- * Cost: the estimated time of each, by a model of its kernels measured on one core of the
- * project's machine (OpenBLAS Haswell kernels, one thread; only the ratio of the two matters):
+ * Cost: the estimated time of each, by a model of its kernels (rates of OpenBLAS's Haswell
+ * kernels on one core, one thread; only the ratio of the two matters):
  *   - zgetrf: (8/3) n^3 flops at 53 GFLOP/s (18.4 s for n = 7135: 9.7e11 flops), 0.0189 ns a flop;
  *   - a pass of A times k columns (cblas_zgemm, n = 6000, k = 1..42): n^2 (2.1 + 0.15 k) ns,
  *     2.1 ns an entry to read and pack A whatever k, 0.15 ns an entry and column (53 GFLOP/s);
@@ -81,15 +81,10 @@ const char *gf_linear_method_name(int method)
  *   GMRES  it [n^2 (2.1 + 0.15 nrhs) + 300 n nrhs] + n^2 (2.1 + 0.15 nrhs)
  * The iterations are known only after the solve, and a GMRES that needs many takes far longer
  * than the LU, whose cost is known exactly; so the model assumes gmres_iterations (default
- * GF_LINEAR_GMRES_ITERATIONS: twice the most measured, see linear_solver.h). Check of the
- * model: the whole tug with blades at 0.25 m (16,398 unknowns, 42 right-hand sides, one core)
- * LU 221.9 s (model 224 s), GMRES 213.6 s in 55 iterations (model 138 s: the Gram-Schmidt
- * and a machine shared with other jobs), and the choice at 110 iterations is LU (GMRES 273 s);
- * at 0.5 m (7135 unknowns) LU 18.4 s (model 18.7), GMRES 34.2 s in 50 iterations (model 26).
- * Crossover at 110 iterations: 7100 unknowns with 6 right-hand sides, 7500 with 7, 19,700 with
- * 42 (6 modes and 36 headings), 31,700 with 78.
- * The rule this replaces, LU up to 8000 unknowns whatever the right-hand sides and memory,
- * took GMRES for that case. */
+ * GF_LINEAR_GMRES_ITERATIONS, see linear_solver.h). The model's LU time is within 2 % of the
+ * LU's on the whole tug (7135 and 16,398 unknowns); its GMRES time leaves the Gram-Schmidt out
+ * and runs low, which the doubled iteration count more than covers. Crossover at 110 iterations: 7100 unknowns
+ * with 6 right-hand sides, 7500 with 7, 19,700 with 42 (6 modes and 36 headings), 31,700 with 78. */
 int gf_linear_choose(int n, const gf_linear_options *opt)
 {
     gf_linear_options o = with_defaults(opt);

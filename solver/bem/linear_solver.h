@@ -58,10 +58,10 @@ typedef struct gf_linear_stats {
 
 typedef struct gf_linear_solver gf_linear_solver; /* opaque */
 
-/* GMRES iterations per right-hand side the automatic choice assumes: twice the most measured
- * with the near-field preconditioner on the project's bodies, 55 (whole tug with blades, 0.25 m,
- * 16,398 unknowns; 50 at 0.5 m; the tug without blades and the ship-like box 31-43 at 0.5 to
- * 0.145 m, README), so that GMRES is chosen only where it wins with that margin (see
+/* GMRES iterations per right-hand side the automatic choice assumes: twice the largest count of
+ * the near-field-preconditioned GMRES on the project's bodies, 55 (the whole tug with blades at
+ * 0.25 m, 16,398 unknowns; 50 at 0.5 m; the tug without blades and the ship-like box 31-43 at
+ * 0.5 to 0.145 m), so that GMRES is chosen only where it wins with that margin (see
  * gf_linear_choose in linear_solver.c). */
 #define GF_LINEAR_GMRES_ITERATIONS 110
 

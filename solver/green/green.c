@@ -1,8 +1,8 @@
-/* Free-surface Green functions (see solver/green.h for the definitions and conventions).
+/* Free-surface Green functions (see solver/green/green.h for the definitions and conventions).
  *
  * Methods.
  * Deep water: G = 1/r + 1/r1 + 2K L(KR, -K(z+zeta)) - 2 pi i K e^{K(z+zeta)} J0(KR), with L of
- *   solver/green_deep.c (exact reduction to Struve/Bessel functions and one smooth integral).
+ *   solver/green/green_deep.c (exact reduction to Struve/Bessel functions and one smooth integral).
  * Finite depth, R >= R_john: John's (1950) eigenfunction series,
  *   G = -2 pi C0 cosh k0(z+h) cosh k0(zeta+h) [Y0(k0R) + i J0(k0R)]
  *       + 4 sum_n (k_n^2 + K^2) / (h (k_n^2 + K^2) - K) cos k_n(z+h) cos k_n(zeta+h) K0(k_n R),
@@ -17,7 +17,7 @@
  *   per frequency, the principal values by mirror-symmetric panels about each pole (the odd part
  *   of the integrand cancels exactly). For Kh > 10 the deep-water pole K and k0 coincide to
  *   2K e^{-20}, and the subtraction uses the pole k0 instead: 1/r1 + (K + k0) L(k0 R, -k0 (z+zeta)).
- *   S, F and L are tabulated per frequency (bicubic Hermite, solver/green_table.c); L only over
+ *   S, F and L are tabulated per frequency (bicubic Hermite, solver/green/green_table.c); L only over
  *   cP R <= 60, cP t <= 40, beyond which its large-distance expansion is exact to rounding.
  *   The L grids refine the S grid, so S's interpolant is added to the L nodes exactly and one
  *   (R, t) lookup serves S + L; an evaluation is two table lookups, (R, t) and (R, s).
@@ -355,9 +355,9 @@ static void l_node(const gf_green *g, double X, double Y, double L, double LX, i
  * used by no cell outside the box: the box's edges lie on nodes of the far grid that serves beyond
  * them, the corner table's or, without one, tL's, both of spacing dA; build_tables). Decided with a
  * tolerance of 1e-9 of the edge, not by x_i < edge: the edge (a whole number of fine cells) and the
- * node on it (lo + i (hi - lo) / n) are computed differently and can differ by an ulp, and the node on
- * the edge taken for an inside one was left unfilled, G wrong by up to 90 % across the first cell
- * beyond the edge (h = 16 m: T = 2.0118 s; with the corner table T = 1.9 s). */
+ * node on it (lo + i (hi - lo) / n) are computed differently and can differ by an ulp, and a node on
+ * the edge taken for an inside one would be left unfilled (G wrong by up to 90 % across the first
+ * cell beyond the edge; tests/test_green_eval.c scans such edges). */
 static inline int in_near_box(const gf_green_grid *gr, int i, double edge)
 {
     return gr->x[i] < edge * (1.0 - 1e-9);

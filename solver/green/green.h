@@ -1,4 +1,4 @@
-/* Free-surface Green functions of linear water-wave theory (issue 3), finite and infinite depth.
+/* Free-surface Green functions of linear water-wave theory, finite and infinite depth.
  *
  * Conventions (the contract): time factor exp(+i w t), K = w^2/g, depth h, z up, free surface
  * z = 0, bed z = -h, field point x = (x, y, z), source xi = (xi, eta, zeta), R the horizontal
@@ -24,7 +24,7 @@
  *        G0 = -(2/h) ln(R/h) + (4/h) sum_{n>=1} cos(n pi (z+h)/h) cos(n pi (zeta+h)/h) K0(n pi R/h).
  *        gf_green_k0_constant() returns c(K) so callers can check or undo the shift.
  *
- * Methods (solver/green.c): John's (1950) eigenfunction series for R >= R_john; nearer, per-frequency
+ * Methods (solver/green/green.c): John's (1950) eigenfunction series for R >= R_john; nearer, per-frequency
  * bicubic Hermite tables of the smooth remainders (the wavenumber integrals after the deep-water
  * asymptote is taken out, from a fixed Gauss rule; and the deep-water function L with its
  * logarithmic singularity at the free-surface image subtracted analytically), built in
@@ -41,7 +41,7 @@
  * Accuracy target: |G - G_exact| <= 1e-6 |G|, |grad G - exact| <= 1e-5 |grad G| everywhere
  * except within 1e-6 m of the singular points; never NaN or Inf for finite input. Where G or its
  * gradient (nearly) vanishes the tables hold about 1e-9 (G) and 1e-7 (gradient) of the magnitude of
- * the Rankine terms instead (tests/test_green_eval.c states the measured figures).
+ * the Rankine terms instead (tests/test_green_eval.c asserts these figures).
  * Evaluation is thread-safe (a gf_green is read-only after gf_green_alloc) and deterministic. */
 #ifndef GF_GREEN_H
 #define GF_GREEN_H

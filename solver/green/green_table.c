@@ -111,8 +111,8 @@ int gf_green_grid_build_bp(gf_green_grid *g, double lo, double hi, double dmin, 
 
 
 /* Zeroed memory for the big per-frequency arrays (free with free()). From 2 MiB on it is aligned to
- * 2 MiB and advised for transparent huge pages: on the virtual machines measured, first-touch page
- * faults cost 0.1-0.17 s per 35 MB of 4 KiB pages (most of a set-up) against 0.003 s with 2 MiB pages,
+ * 2 MiB and advised for transparent huge pages: the first-touch page faults of 4 KiB pages (one per
+ * 4 KiB of a table of tens of MB) can be most of a set-up's time, 512 times fewer with 2 MiB pages,
  * and the random lookups of a 20 MB table then miss the TLB far less. Without THP it is plain memory. */
 void *gf_green_big_calloc(size_t n, size_t size, gf_error *err)
 {

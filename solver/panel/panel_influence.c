@@ -199,8 +199,8 @@ int gf_panel_influence_wave(const gf_panel_green *pg, const gf_panel *panel, con
  * one-point pairs and the Gauss points of the whole-panel rules (a node is one Green-function
  * call, like a direct evaluation, and a lookup costs a small fraction of one: the table pays
  * while it has fewer nodes than about 0.8 of those points; half leaves room for the general
- * path's points, which are not counted). Counting columns instead, as before, left the rows of
- * short periods, where most pairs take 2 x 2 Gauss points, without a table.
+ * path's points, which are not counted). Counting the points rather than the columns keeps the
+ * table for the rows of short periods, where most pairs take 2 x 2 Gauss points.
  * The t axis is graded with a length a_t = a0 2^(m/2) <= a, the largest of that geometric
  * ladder (its level m): at least as fine as a everywhere (spacing hm sqrt(t^2 + a_t^2) <=
  * hm sqrt(t^2 + a^2), so the error bound above holds), at most half a node's spacing

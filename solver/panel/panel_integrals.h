@@ -37,7 +37,7 @@
  *     moment is zero there); its truncation error is below 1e-10 relative to |S| and
  *     |grad_x S| at that ratio (remainder <= sum_{n>=3} (n+1) (radius/R)^n).
  *
- * (b) Image terms coef / |x - (xi, eta, zsign*zeta + zshift)| (gf_rankine_term of solver/green.h):
+ * (b) Image terms coef / |x - (xi, eta, zsign*zeta + zshift)| (gf_rankine_term of solver/green/green.h):
  *     the integral over P equals the integral of 1/r over the reflected panel P' (vertices
  *     mapped, order reversed when zsign = -1 so that P' stays counter-clockwise about its
  *     normal n' = (n_x, n_y, zsign n_z)); D over P uses n(xi) . grad_xi, which maps to n' on P'.
@@ -151,7 +151,7 @@ void gf_panel_rankine_multipole(const gf_panel *panel, const double x[3], int ne
  * 4 (radius / R)^3 <= tol, else the fewest n x n Gauss points (n = 1..4) whose estimate
  * 2 c_n (2n+1)! (radius / d)^(2n) <= tol, but never within GF_PANEL_RANKINE_MIN_GAUSS radii,
  * else the exact formulas. tol = 1e-10 gives about the thresholds of gf_panel_rankine_eval;
- * the BEM uses 1e-7 (solver/bem_kernel.c): 2 x 2 points beyond 55 radii, 3 x 3 beyond 12,
+ * the BEM uses 1e-7 (solver/bem/bem_kernel.c): 2 x 2 points beyond 55 radii, 3 x 3 beyond 12,
  * 4 x 4 beyond 8 (the minimum), multipole beyond 342. The rule holds the squared distance
  * ratios (prepare it once with gf_panel_rankine_rule_init). */
 #define GF_PANEL_RANKINE_MIN_GAUSS 8.0
@@ -226,8 +226,8 @@ int gf_panel_gauss_order(const gf_panel_gauss_shape *shape, const gf_panel_quadr
 /* The points of panel->gauss<n>, n = 1..4 ([n*n][4]: x, y, z in m, weight in m^2). */
 const double (*gf_panel_gauss_points(const gf_panel *panel, int n))[4];
 
-/* ---- (d) The full Green function of solver/green.h -------------------------------------- */
-typedef struct gf_green gf_green; /* solver/green.h */
+/* ---- (d) The full Green function of solver/green/green.h -------------------------------------- */
+typedef struct gf_green gf_green; /* solver/green/green.h */
 
 /* Per-frequency set-up of the panel integrals of one gf_green (plain data, read-only after
  * gf_panel_green_init, shared by all threads). */
