@@ -16,12 +16,11 @@
 #include <string.h>
 
 #include "mesh/primitives.h"
+#include "solver/base/lapack.h"
 #include "solver/bem/bem.h"
 #include "solver/bem/linear_solver.h"
 #include "solver/cli/progress.h"
 #include "tests/support/test_support.h"
-
-extern void zgetrf_(const int *m, const int *n, double complex *a, const int *lda, int *ipiv, int *info);
 
 static gf_bem_result *solve(const gf_mesh *m, int nf, const double *w, int method, int limits)
 {

@@ -42,6 +42,7 @@
 #include "solver/setup/mesh_case.h"
 #include "mesh/mesh_ops.h"
 #include "mesh/primitives.h"
+#include "solver/base/lapack.h"
 #include "solver/bem/bem.h"
 #include "solver/bem/linear_solver.h"
 #include "solver/cli/progress.h"
@@ -54,8 +55,6 @@
 #define HAVE_TUG 1
 #endif
 #endif
-
-extern void zgetrf_(const int *m, const int *n, double complex *a, const int *lda, int *ipiv, int *info);
 
 static int bench_threads = 0; /* OpenMP threads at start (Gmsh resets the count to 1 when it meshes) */
 
