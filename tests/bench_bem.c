@@ -16,12 +16,11 @@
 #include <string.h>
 
 #include "mesh/primitives.h"
+#include "solver/base/lapack.h"
 #include "solver/bem/bem.h"
 #include "solver/bem/linear_solver.h"
 #include "solver/cli/progress.h"
 #include "tests/support/test_support.h"
-
-extern void zgetrf_(const int *m, const int *n, double complex *a, const int *lda, int *ipiv, int *info);
 
 static gf_bem_result *solve(const gf_mesh *m, int nf, const double *w, int method, int limits)
 {
@@ -34,6 +33,7 @@ static gf_bem_result *solve(const gf_mesh *m, int nf, const double *w, int metho
     o.heading = &heading;
     o.limits = limits;
     o.linear.method = method;
+    o.linear.tol = 1e-10; /* the default of bem.gmres_tol */
     o.lid = GF_BEM_LID_MESH;
     gf_error err = {0};
     gf_bem_result *r = NULL;

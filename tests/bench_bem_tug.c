@@ -44,13 +44,12 @@
 #include "mesh/mesh_ops.h"
 #include "mesh/primitives.h"
 #include "mesh/tug.h"
+#include "solver/base/lapack.h"
 #include "solver/bem/bem.h"
 #include "solver/bem/linear_solver.h"
 #include "solver/cli/progress.h"
 #include "tests/support/test_support.h"
 
-
-extern void zgetrf_(const int *m, const int *n, double complex *a, const int *lda, int *ipiv, int *info);
 
 static int bench_threads = 0; /* OpenMP threads at start (Gmsh resets the count to 1 when it meshes) */
 
@@ -73,6 +72,7 @@ static gf_bem_result *solve_headings(const gf_mesh *m, const double *period, int
     o.heading = headings ? headings : &beam;
     o.limits = 0;
     o.linear.method = method;
+    o.linear.tol = 1e-10; /* the default of bem.gmres_tol */
     if (ref)
         memcpy(o.ref, ref, sizeof o.ref);
     gf_error err = {0};
@@ -277,6 +277,7 @@ static void bench_box_gmres(int target)
     o.heading = &heading;
     o.limits = 0;
     o.linear.method = GF_LINEAR_GMRES;
+    o.linear.tol = 1e-10; /* the default of bem.gmres_tol */
     o.ref[2] = -0.5;
     size_t plan = gf_bem_memory_plan(half, &o, 0), avail = gf_memory_available();
     printf("  %d stored panels (wetted and lid, before the lid gap); memory plan of the wetted panels alone %.2f GiB "

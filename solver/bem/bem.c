@@ -1,5 +1,5 @@
-/* Frequency-domain BEM: source formulation, extended BIE with an interior lid, symmetry
- * blocks, LU or GMRES. Equations and conventions are in solver/bem.h. */
+/* Frequency-domain BEM: direct (Green's identity) formulation, extended BIE with an interior
+ * lid, symmetry blocks, LU or GMRES. Equations and conventions are in solver/bem/bem.h. */
 #include "solver/bem/bem.h"
 
 #include <cblas.h>
@@ -14,6 +14,7 @@
 #include "mesh/mesh_ops.h"
 #include "solver/base/clock.h"
 #include "solver/base/dispersion.h"
+#include "solver/base/lapack.h"
 
 #define FOUR_PI (4.0 * M_PI)
 /* right-hand sides per row kept on the stack in the row loop (more are allocated) */
@@ -44,66 +45,38 @@ void gf_bem_result_free(gf_bem_result **r)
 
 /* ---------------------------------------------------------------- geometry */
 
-/* Mirror a mesh: sy = -1 flips y, sx = -1 flips x; an odd number of flips reverses the
- * vertex order so that normals stay out of the body, in the order of gf_mesh_mirror_order
- * (the image's quadrature points are the images of the panel's). */
-static gf_mesh *mirror(const gf_mesh *m, int sx, int sy, gf_error *err)
+/* The whole body from its stored sector (wetted panels first, then lid panels), by
+ * gf_mesh_expand_symmetry with no vertex shared (tolerance < 0): copy g holds every vertex and
+ * panel of m, panel for panel the image g of chi() below (image panels in the vertex order of
+ * gf_mesh_mirror_order, so the image's centroid, mean plane and quadrature points mirror the
+ * panel's). Its panels are then put in the order of full_index(): the wetted panels of every
+ * image, then the lid panels of every image, each in the stored order. */
+static gf_mesh *whole_body(const gf_mesh *m, gf_error *err)
 {
-    gf_mesh *c = gf_mesh_copy(m, err);
-    if (!c)
+    gf_mesh *w = NULL;
+    if (gf_mesh_expand_symmetry(m, -1.0, &w, err))
         return NULL;
-    for (int v = 0; v < c->nvertex; v++) {
-        c->vertex[3 * v] *= sx;
-        c->vertex[3 * v + 1] *= sy;
-    }
-    if (sx * sy < 0)
-        for (int p = 0; p < c->npanel; p++) {
-            int *q = c->panel + 4 * p, in[4] = {q[0], q[1], q[2], q[3]};
-            gf_mesh_mirror_order(in, q[3] < 0 ? 3 : 4, q);
-        }
-    c->symmetry = GF_SYM_NONE;
-    if (gf_mesh_update_geometry(c, err)) {
-        gf_mesh_free(&c);
+    int *panel = gf_malloc(4 * (size_t)w->npanel, sizeof *panel, err);
+    int *part = panel ? gf_malloc((size_t)w->npanel, sizeof *part, err) : NULL;
+    if (!part) {
+        free(panel);
+        gf_mesh_free(&w);
         return NULL;
     }
-    return c;
-}
-
-/* Concatenate meshes (vertices and panels) with the wetted panels of all first, then the lid ones. */
-static gf_mesh *concat(gf_mesh *const *ms, int n, gf_error *err)
-{
-    int nv = 0, np = 0;
-    for (int k = 0; k < n; k++) {
-        nv += ms[k]->nvertex;
-        np += ms[k]->npanel;
-    }
-    gf_mesh *c = gf_mesh_alloc(nv, np, err);
-    if (!c)
-        return NULL;
-    int vo = 0, po = 0;
-    for (int pass = 0; pass < 2; pass++) {
-        vo = 0;
-        for (int k = 0; k < n; k++) {
-            const gf_mesh *m = ms[k];
-            if (pass == 0)
-                memcpy(c->vertex + 3 * vo, m->vertex, sizeof(double) * 3 * m->nvertex);
-            for (int p = 0; p < m->npanel; p++) {
-                if ((m->part[p] == GF_PART_LID) != pass)
-                    continue;
-                for (int a = 0; a < 4; a++)
-                    c->panel[4 * po + a] = m->panel[4 * p + a] < 0 ? -1 : m->panel[4 * p + a] + vo;
-                c->part[po++] = m->part[p];
+    int q = 0;
+    for (int lid = 0; lid < 2; lid++)
+        for (int p = 0; p < w->npanel; p++)
+            if ((w->part[p] == GF_PART_LID) == lid) {
+                memcpy(panel + 4 * (size_t)q, w->panel + 4 * (size_t)p, sizeof(int) * 4);
+                part[q++] = w->part[p];
             }
-            vo += m->nvertex;
-        }
-    }
-    c->symmetry = GF_SYM_NONE;
-    snprintf(c->name, sizeof c->name, "%s", ms[0]->name);
-    if (gf_mesh_update_geometry(c, err)) {
-        gf_mesh_free(&c);
-        return NULL;
-    }
-    return c;
+    memcpy(w->panel, panel, sizeof(int) * 4 * (size_t)w->npanel);
+    memcpy(w->part, part, sizeof(int) * (size_t)w->npanel);
+    free(panel);
+    free(part);
+    if (gf_mesh_update_geometry(w, err))
+        gf_mesh_free(&w);
+    return w;
 }
 
 static int nimages(int symmetry) { return symmetry == GF_SYM_XY ? 4 : (symmetry == GF_SYM_X || symmetry == GF_SYM_Y) ? 2 : 1; }
@@ -121,24 +94,6 @@ static void image_signs(int symmetry, int g, int *sx, int *sy)
         *sy = (g & 1) ? -1 : 1;
         *sx = (g & 2) ? -1 : 1;
     }
-}
-
-/* The whole body from its stored sector: the images of every symmetry plane concatenated. */
-static gf_mesh *whole_body(const gf_mesh *m, int symmetry, gf_error *err)
-{
-    gf_mesh *imgs[4] = {0}, *whole = NULL;
-    const int n = nimages(symmetry);
-    int ok = 1;
-    for (int g = 0; g < n && ok; g++) {
-        int sx, sy;
-        image_signs(symmetry, g, &sx, &sy);
-        ok = (imgs[g] = mirror(m, sx, sy, err)) != NULL;
-    }
-    if (ok)
-        whole = concat(imgs, n, err);
-    for (int g = 0; g < n; g++)
-        gf_mesh_free(&imgs[g]);
-    return whole;
 }
 
 /* Character of parity p at image g: parity p has sign (p & 1 ? -1 : 1) under the y flip
@@ -292,8 +247,7 @@ typedef struct problem {
     const gf_bem_options *opt;
     const gf_bem_kernel *kernel;
     int symmetry, nimg, nw, nl;   /* stored wetted and lid panels */
-    gf_mesh *img[4];              /* images of the stored working mesh (wetted first, then lid) */
-    gf_mesh *full;                /* concatenation: wetted of all images, then lids */
+    gf_mesh *full;                /* the whole body: wetted panels of all images, then lids (full_index) */
     int nfull_w;                  /* wetted panels of the whole body */
     double (*gnormal)[6];         /* [full wetted][6] generalised normals */
     gf_panel *pan[4];             /* [nimg][nw + nl] prepared panels of each image */
@@ -345,9 +299,9 @@ static double cpu_time(int clock)
 }
 
 /* gf_malloc for the big arrays (system matrix, Rankine cache: hundreds of MB at 6000 unknowns),
- * asking the kernel for transparent huge pages: the first touch of 4 kB pages (one fault per page,
- * 140 000 for a 5978^2 complex matrix) cost about 1 s of the wave-part assembly of the tug 0.5 m,
- * and the TLB misses of the row-by-row writes and of the factorisation fall with 2 MB pages.
+ * asking the kernel for transparent huge pages: with 4 kB pages the first touch faults once per
+ * page (140 000 times for a 5978^2 complex matrix), a sizeable part of the assembly, and the TLB
+ * misses of the row-by-row writes and of the factorisation fall with 2 MB pages.
  * Advice only (it may be refused: THP off, or no madvise); the memory and the numbers are the same. */
 static void *alloc_big(size_t n, size_t size, gf_error *err)
 {
@@ -389,7 +343,7 @@ static int rankine_cache_build(problem *P, int threads, gf_error *err)
     gf_error kerr = {0};
     /* By chunks of CHUNK rows, each column's image panels prepared once per chunk (the kernel's
      * batch call): the cache is written row by row in cache-sized pieces (writing whole columns
-     * at once, one cache line per entry, cost 5x the integrals themselves) */
+     * at once would touch one cache line per entry, costing several times the integrals) */
     enum { CHUNK = 32 };
     const int nchunk = (na + CHUNK - 1) / CHUNK;
 #pragma omp parallel num_threads(threads)
@@ -483,7 +437,7 @@ static int solve_job(problem *P, const job *J, workspace *ws, int inner_threads,
     /* the system matrix is kept from one job to the next (no page faults per frequency), and
      * made at once for the largest job of the run (the frequencies with their lid rows): the
      * limits go first with fewer unknowns, and growing it afterwards would touch fresh pages
-     * a second time (0.2 - 0.5 s per run on the tug at 0.5 m) */
+     * a second time */
     size_t needA = (size_t)npar * NA * NA;
     if (ws->capA < needA) {
         size_t na_most = (size_t)P->nw + (o->nfreq > 0 ? (size_t)P->nl : 0); /* unknowns per block of the largest job */
@@ -934,10 +888,6 @@ int gf_bem_solve(const gf_mesh *mesh, const gf_bem_options *opt, gf_bem_result *
     double t_start = gf_wall_time();
     problem P = {.opt = opt, .symmetry = mesh->symmetry, .nimg = nimages(mesh->symmetry)};
     P.kernel = opt->kernel ? opt->kernel : gf_bem_default_kernel();
-    if (!P.kernel)
-        return GF_ERROR(err, GF_EUNSUPPORTED,
-                        "bem: no panel-influence kernel in this build (solver/green.h and solver/panel_integrals.h "
-                        "missing)");
     gf_mesh *work = NULL, *wet = NULL, *fullwet = NULL, *gen = NULL;
     gf_bem_result *R = NULL;
     /* The working stored mesh: wetted panels, then the lid panels (mesh's, generated or none). */
@@ -969,7 +919,7 @@ int gf_bem_solve(const gf_mesh *mesh, const gf_bem_options *opt, gf_bem_result *
     }
     if (generate) {
         /* whole-body wetted surface, lid generated on it, the stored sector kept */
-        fullwet = whole_body(work, P.symmetry, err);
+        fullwet = whole_body(work, err);
         if (!fullwet) {
             rc = err->code;
             goto fail;
@@ -1014,7 +964,7 @@ int gf_bem_solve(const gf_mesh *mesh, const gf_bem_options *opt, gf_bem_result *
     int ndropped = 0;
     if (count_lid(work) > 0 && opt->lid_gap >= 0) {
         /* the waterline of the whole body */
-        gf_mesh *whole = whole_body(work, P.symmetry, err);
+        gf_mesh *whole = whole_body(work, err);
         double *seg = NULL;
         int nseg = 0;
         if (!whole || (rc = gf_bem_waterline(whole, &seg, &nseg, err))) {
@@ -1031,9 +981,9 @@ int gf_bem_solve(const gf_mesh *mesh, const gf_bem_options *opt, gf_bem_result *
          * lid centroid to the waterline (about the waterplane's half-breadth), so that the inner
          * half of the lid is always kept: on a coarse mesh of a slender waterplane the edge rule
          * alone drops nearly everything (the tug at 2 m panels: mean waterline edge about 2 m,
-         * half-breadth 4.55 m, 4 of its 122 lid panels kept, and its irregular frequency near
-         * 2 rad/s stayed). The kept middle pushes the remaining sloshing modes of the ring
-         * above sqrt(g pi / gap). */
+         * half-breadth 4.55 m; it would keep 4 of 122 lid panels and leave the irregular
+         * frequency near 2 rad/s). The kept middle pushes the remaining sloshing modes of the
+         * ring above sqrt(g pi / gap). */
         double dmax = 0;
         for (int p = 0; p < work->npanel; p++)
             if (work->part[p] == GF_PART_LID) {
@@ -1067,9 +1017,8 @@ int gf_bem_solve(const gf_mesh *mesh, const gf_bem_options *opt, gf_bem_result *
     int threads = opt->threads > 0 ? opt->threads : omp_get_max_threads();
     if (threads > 64) /* the work spaces of the frequency-parallel mode */
         threads = 64;
-    /* (gf_bem_memory_plan counts the wetted panels of work and adds the stored lid panels it is
-     * told of: P.nl, those kept after the gap; passing 0 here left the lid out of the plan, e.g.
-     * 6.8 instead of 13.3 GiB for the half box of bench_bem_tug part 4) */
+    /* (memory_plan counts the wetted panels of work and adds the stored lid panels it is told of:
+     * P.nl, those kept after the gap) */
     size_t avail = memory_budget(opt);
     P.memory_avail = avail;
     size_t need = memory_plan(work, opt, P.nl, avail);
@@ -1108,16 +1057,8 @@ int gf_bem_solve(const gf_mesh *mesh, const gf_bem_options *opt, gf_bem_result *
             goto fail;
         }
     }
-    /* Images of the working mesh and the whole body */
-    for (int g = 0; g < P.nimg; g++) {
-        int sx, sy;
-        image_signs(P.symmetry, g, &sx, &sy);
-        if (!(P.img[g] = mirror(work, sx, sy, err))) {
-            rc = err->code;
-            goto fail;
-        }
-    }
-    if (!(P.full = concat(P.img, P.nimg, err))) {
+    /* The whole body: the stored panels and their images */
+    if (!(P.full = whole_body(work, err))) {
         rc = err->code;
         goto fail;
     }
@@ -1148,7 +1089,7 @@ int gf_bem_solve(const gf_mesh *mesh, const gf_bem_options *opt, gf_bem_result *
     }
     for (int g = 0; g < P.nimg; g++) {
         for (int j = 0; j < work->npanel; j++)
-            if ((rc = gf_panel_from_mesh(&P.pan[g][j], P.img[g], j, err))) {
+            if ((rc = gf_panel_from_mesh(&P.pan[g][j], P.full, full_index(&P, g, j), err))) {
                 gf_error_prefix(err, "bem: mesh '%s' panel %d", mesh->name, j + 1);
                 goto fail;
             }
@@ -1319,13 +1260,8 @@ int gf_bem_solve(const gf_mesh *mesh, const gf_bem_options *opt, gf_bem_result *
     R = NULL;
 fail:
     gf_bem_result_free(&R);
-    for (int g = 0; g < 4; g++) {
-        gf_mesh_free(&P.img[g]);
-        if (g == 0) {
-            free(P.pan[0]);
-            free(P.brief[0]);
-        }
-    }
+    free(P.pan[0]);
+    free(P.brief[0]);
     for (int t = 0; t < GF_BEM_MAX_RANKINE; t++) {
         free(P.cache_S[t]);
         free(P.cache_D[t]);
@@ -1344,42 +1280,6 @@ fail:
 
 /* ---------------------------------------------------------------- RAOs */
 
-/* Solve the complex 6x6 system M x = b by Gaussian elimination with partial pivoting. */
-static int solve6(double complex M[36], double complex b[6])
-{
-    for (int c = 0; c < 6; c++) {
-        int piv = c;
-        for (int r = c + 1; r < 6; r++)
-            if (cabs(M[r * 6 + c]) > cabs(M[piv * 6 + c]))
-                piv = r;
-        if (cabs(M[piv * 6 + c]) == 0)
-            return -1;
-        if (piv != c) {
-            for (int k = 0; k < 6; k++) {
-                double complex t = M[c * 6 + k];
-                M[c * 6 + k] = M[piv * 6 + k];
-                M[piv * 6 + k] = t;
-            }
-            double complex t = b[c];
-            b[c] = b[piv];
-            b[piv] = t;
-        }
-        for (int r = c + 1; r < 6; r++) {
-            double complex f = M[r * 6 + c] / M[c * 6 + c];
-            for (int k = c; k < 6; k++)
-                M[r * 6 + k] -= f * M[c * 6 + k];
-            b[r] -= f * b[c];
-        }
-    }
-    for (int r = 5; r >= 0; r--) {
-        double complex acc = b[r];
-        for (int k = r + 1; k < 6; k++)
-            acc -= M[r * 6 + k] * b[k];
-        b[r] = acc / M[r * 6 + r];
-    }
-    return 0;
-}
-
 int gf_bem_rao(gf_hydro *h, gf_error *err)
 {
     if (!h)
@@ -1388,25 +1288,30 @@ int gf_bem_rao(gf_hydro *h, gf_error *err)
     h->rao = gf_calloc((size_t)h->nfreq * (size_t)h->nheading * 6 + 1, sizeof *h->rao, err);
     if (!h->rao)
         return err->code;
-    for (int f = 0; f < h->nfreq; f++) {
+    /* Per frequency: the 6 x 6 impedance Z (row-major, i.e. Z^T in LAPACK's column-major
+     * order, hence the transposed solve) factored once, all headings solved together. */
+    const int n = 6, nrhs = h->nheading;
+    for (int f = 0; f < h->nfreq && nrhs > 0; f++) {
         double w = h->omega[f];
-        double complex M0[36];
+        double complex Z[36];
+        int ipiv[6], info = 0;
         for (int k = 0; k < 36; k++)
-            M0[k] = -w * w * (h->mass[k] + h->added_mass[(long)f * 36 + k]) +
-                    I * w * (h->damping[(long)f * 36 + k] + h->external_damping[k]) + h->restoring[k];
-        for (int b = 0; b < h->nheading; b++) {
-            double complex M[36], x[6];
-            memcpy(M, M0, sizeof M);
-            for (int m = 0; m < 6; m++)
-                x[m] = h->excitation[gf_hydro_fhm(h, f, b, m)];
-            if (solve6(M, x))
-                return GF_ERROR(err, GF_ENUMERIC,
-                                "rao: the equation of motion is singular at w = %g rad/s (a mode with no mass, "
-                                "restoring or damping?)",
-                                w);
-            for (int m = 0; m < 6; m++)
-                h->rao[gf_hydro_fhm(h, f, b, m)] = x[m];
-        }
+            Z[k] = -w * w * (h->mass[k] + h->added_mass[(long)f * 36 + k]) +
+                   I * w * (h->damping[(long)f * 36 + k] + h->external_damping[k]) + h->restoring[k];
+        zgetrf_(&n, &n, Z, &n, ipiv, &info);
+        if (info > 0)
+            return GF_ERROR(err, GF_ENUMERIC,
+                            "rao: the equation of motion is singular at w = %g rad/s (a mode with no mass, "
+                            "restoring or damping?)",
+                            w);
+        if (info < 0)
+            return GF_ERROR(err, GF_ELIB, "rao: zgetrf argument %d invalid", -info);
+        /* the excitation of frequency f is [heading][mode]: one column of 6 per heading */
+        double complex *x = h->rao + gf_hydro_fhm(h, f, 0, 0);
+        memcpy(x, h->excitation + gf_hydro_fhm(h, f, 0, 0), sizeof *x * 6 * (size_t)nrhs);
+        zgetrs_("T", &n, &nrhs, Z, &n, ipiv, x, &n, &info, 1);
+        if (info < 0)
+            return GF_ERROR(err, GF_ELIB, "rao: zgetrs argument %d invalid", -info);
     }
     return GF_OK;
 }

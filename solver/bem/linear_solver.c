@@ -1,5 +1,5 @@
 /* Dense LU (LAPACK) and near-field-preconditioned GMRES (UMFPACK) behind one interface.
- * See solver/linear_solver.h. */
+ * See solver/bem/linear_solver.h. */
 #include "solver/bem/linear_solver.h"
 
 #include <cblas.h>
@@ -11,11 +11,7 @@
 #include <umfpack.h>
 
 #include "solver/base/clock.h"
-
-/* LAPACK (Fortran ABI, from OpenBLAS) */
-extern void zgetrf_(const int *m, const int *n, double complex *a, const int *lda, int *ipiv, int *info);
-extern void zgetrs_(const char *trans, const int *n, const int *nrhs, const double complex *a, const int *lda,
-                    const int *ipiv, double complex *b, const int *ldb, int *info, size_t trans_len);
+#include "solver/base/lapack.h"
 
 typedef struct gf_linear_method {
     const char *name;
@@ -43,8 +39,6 @@ struct gf_linear_solver {
 static gf_linear_options with_defaults(const gf_linear_options *o)
 {
     gf_linear_options d = o ? *o : (gf_linear_options){0};
-    if (!(d.tol > 0))
-        d.tol = 1e-10;
     if (d.restart <= 0)
         d.restart = 80;
     if (d.max_iter <= 0)
@@ -72,8 +66,8 @@ const char *gf_linear_method_name(int method)
  * n complex numbers, and the sparse near-field factors (gf_linear_memory). So memory is never a
  * reason for GMRES: when the matrix and GMRES's work do not fit in memory_limit, LU.
  *
- * Cost: the estimated time of each, by a model of its kernels measured on one core of the
- * project's machine (OpenBLAS Haswell kernels, one thread; only the ratio of the two matters):
+ * Cost: the estimated time of each, by a model of its kernels (rates of OpenBLAS's Haswell
+ * kernels on one core, one thread; only the ratio of the two matters):
  *   - zgetrf: (8/3) n^3 flops at 53 GFLOP/s (18.4 s for n = 7135: 9.7e11 flops), 0.0189 ns a flop;
  *   - a pass of A times k columns (cblas_zgemm, n = 6000, k = 1..42): n^2 (2.1 + 0.15 k) ns,
  *     2.1 ns an entry to read and pack A whatever k, 0.15 ns an entry and column (53 GFLOP/s);
@@ -87,15 +81,10 @@ const char *gf_linear_method_name(int method)
  *   GMRES  it [n^2 (2.1 + 0.15 nrhs) + 300 n nrhs] + n^2 (2.1 + 0.15 nrhs)
  * The iterations are known only after the solve, and a GMRES that needs many takes far longer
  * than the LU, whose cost is known exactly; so the model assumes gmres_iterations (default
- * GF_LINEAR_GMRES_ITERATIONS: twice the most measured, see linear_solver.h). Check of the
- * model: the whole tug with blades at 0.25 m (16,398 unknowns, 42 right-hand sides, one core)
- * LU 221.9 s (model 224 s), GMRES 213.6 s in 55 iterations (model 138 s: the Gram-Schmidt
- * and a machine shared with other jobs), and the choice at 110 iterations is LU (GMRES 273 s);
- * at 0.5 m (7135 unknowns) LU 18.4 s (model 18.7), GMRES 34.2 s in 50 iterations (model 26).
- * Crossover at 110 iterations: 7100 unknowns with 6 right-hand sides, 7500 with 7, 19,700 with
- * 42 (6 modes and 36 headings), 31,700 with 78.
- * The rule this replaces, LU up to 8000 unknowns whatever the right-hand sides and memory,
- * took GMRES for that case. */
+ * GF_LINEAR_GMRES_ITERATIONS, see linear_solver.h). The model's LU time is within 2 % of the
+ * LU's on the whole tug (7135 and 16,398 unknowns); its GMRES time leaves the Gram-Schmidt out
+ * and runs low, which the doubled iteration count more than covers. Crossover at 110 iterations: 7100 unknowns
+ * with 6 right-hand sides, 7500 with 7, 19,700 with 42 (6 modes and 36 headings), 31,700 with 78. */
 int gf_linear_choose(int n, const gf_linear_options *opt)
 {
     gf_linear_options o = with_defaults(opt);
@@ -610,6 +599,11 @@ gf_linear_solver *gf_linear_solver_alloc(int n, const gf_linear_options *opt, gf
     s->n = n;
     s->opt = with_defaults(opt);
     s->method = gf_linear_choose(n, &s->opt);
+    if (s->method == GF_LINEAR_GMRES && !(s->opt.tol > 0)) {
+        GF_ERROR(err, GF_EINVAL, "linear solver: GMRES needs a residual tolerance > 0 (got %g)", s->opt.tol);
+        free(s);
+        return NULL;
+    }
     s->m = &methods[s->method];
     return s;
 }

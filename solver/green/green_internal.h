@@ -4,6 +4,22 @@
 
 #define GF_EULER_GAMMA 0.57721566490153286061
 
+/* Where the Green function changes method (range choices shared by green.c and green_deep.c). */
+/* An exponential factor e^{-x} with x beyond this is dropped against O(1) terms: e^{-45} = 2.9e-20,
+ * far below the rounding of the terms it would be added to. */
+#define GF_GREEN_EXP_CUT 45.0
+/* rho = sqrt(X^2 + Y^2) from which L is taken from its large-distance expansion
+ * (gf_green_deep_L_far): its terms fall like m! / rho^m, below 1e-16 of the first within 30 terms
+ * at rho = 40, so the expansion is exact to rounding there and beyond. */
+#define GF_GREEN_L_FAR_RHO 40.0
+/* K0, K1: the ascending series for x <= GF_GREEN_K01_SERIES_X (terms (x^2/4)^k / (k!)^2 converge
+ * without cancellation there), Chebyshev fits in 1/x on [2, 8] and [8, inf) (kfit_u maps each onto
+ * [-1, 1]; the two pieces keep the fits at 18 and 14 coefficients), 0 beyond GF_GREEN_K01_XMAX,
+ * where e^{-x} underflows. */
+#define GF_GREEN_K01_SERIES_X 2.0
+#define GF_GREEN_K01_SPLIT_X 8.0
+#define GF_GREEN_K01_XMAX 745.0
+
 /* The deep-water wave integral in units of K (X = K R, Y = -K (z + zeta) >= 0):
  *   L(X, Y) = PV int_0^inf e^{-tY} J0(tX) / (t - 1) dt,
  * evaluated from the exact reduction (L_Y + L = -1/rho, rho = sqrt(X^2 + Y^2)):
@@ -14,8 +30,6 @@ void gf_green_deep_L(double X, double Y, double *L, double *LX, double *LY);
 /* the same from its large-rho expansion (rho = hypot(X, Y) >= 40; see green_deep.c) */
 void gf_green_deep_L_far(double X, double Y, double *L, double *LX, double *LY);
 
-/* Modified Bessel functions K0(x), K1(x) for x > 0 (exponentially scaled: returns e^x K). */
-void gf_green_bessel_k01_scaled(double x, double *k0s, double *k1s);
 
 /* Chebyshev interpolants of sqrt(x) e^x K0(x), sqrt(x) e^x K1(x) in 1/x on x in [2, 8] and x >= 8;
  * below x = 2 the ascending series. Accurate to a few 1e-15 relative (tests/test_green_eval.c). */
@@ -63,7 +77,6 @@ int gf_green_grid_build(gf_green_grid *g, double lo, double hi, double dmin, dou
                         double xfine, double dcoarse, int maxnodes, gf_error *err);
 int gf_green_grid_build_bp(gf_green_grid *g, double lo, double hi, double dmin, double growth, double dfine,
                            double xfine, double dcoarse, double xb, int maxnodes, gf_error *err);
-void gf_green_grid_free(gf_green_grid *g);
 int gf_green_table_alloc(gf_green_table *t, int ncomp, gf_error *err);
 /* zeroed n * size bytes, huge-page backed from 2 MiB on where the system offers it; release with free() */
 void *gf_green_big_calloc(size_t n, size_t size, gf_error *err);

@@ -10,7 +10,7 @@
 
 #include "solver/green/green_internal.h"
 
-void gf_green_grid_free(gf_green_grid *g)
+static void grid_free(gf_green_grid *g)
 {
     free(g->x);
     free(g->ih);
@@ -111,8 +111,8 @@ int gf_green_grid_build_bp(gf_green_grid *g, double lo, double hi, double dmin, 
 
 
 /* Zeroed memory for the big per-frequency arrays (free with free()). From 2 MiB on it is aligned to
- * 2 MiB and advised for transparent huge pages: on the virtual machines measured, first-touch page
- * faults cost 0.1-0.17 s per 35 MB of 4 KiB pages (most of a set-up) against 0.003 s with 2 MiB pages,
+ * 2 MiB and advised for transparent huge pages: the first-touch page faults of 4 KiB pages (one per
+ * 4 KiB of a table of tens of MB) can be most of a set-up's time, 512 times fewer with 2 MiB pages,
  * and the random lookups of a 20 MB table then miss the TLB far less. Without THP it is plain memory. */
 void *gf_green_big_calloc(size_t n, size_t size, gf_error *err)
 {
@@ -144,8 +144,8 @@ void gf_green_table_free(gf_green_table *t)
 {
     free(t->v);
     t->v = NULL;
-    gf_green_grid_free(&t->gx);
-    gf_green_grid_free(&t->gy);
+    grid_free(&t->gx);
+    grid_free(&t->gy);
 }
 
 
@@ -164,7 +164,7 @@ int gf_green_grid_from_nodes(gf_green_grid *g, double *x, int n, gf_error *err)
     g->lut = malloc((size_t)nlut * sizeof *g->lut);
     g->ih = malloc((size_t)n * sizeof *g->ih);
     if (!g->lut || !g->ih) {
-        gf_green_grid_free(g);
+        grid_free(g);
         return GF_ERROR(err, GF_ENOMEM, "green: grid lookup of %d bins", nlut);
     }
     for (int i = 0; i + 1 < n; i++) g->ih[i] = 1.0 / (x[i + 1] - x[i]);
