@@ -6,10 +6,9 @@
 #
 # usage: sh cases/studies/run_paper_studies.sh BUILD_DIR OUTDIR
 # environment:
-#   GF_HYDRO     analytic | bem | auto (default): which hydrodynamic coefficients. bem needs
-#                `gyroflume bem` and the tug generator in the build (mesh.source = tug); auto
-#                takes bem when both are there, else the analytic stand-in of
-#                solver/td/td_analytic.h (NOT a hull: its numbers test the pipeline, not the tug).
+#   GF_HYDRO     bem (default) | analytic: which hydrodynamic coefficients. bem: the tug mesh and
+#                the BEM; analytic: the closed-form stand-in of solver/td/td_analytic.h (NOT a
+#                hull: its numbers test the pipeline, not the tug).
 #   GF_DURATION  simulated time per run (s; default the case's 600)
 #   GF_EXTRA     more --set options for every run, e.g. "--set waves.seed=2"
 #   GF_CACHE     the hydro.h5 cache folder every study shares (default gyroflume-cache, the one
@@ -24,19 +23,13 @@ here=$(cd "$(dirname "$0")" && pwd)
 [ -x "$gf" ] || { echo "run_paper_studies: no $gf (run make first)" >&2; exit 2; }
 mkdir -p "$out" || exit 3
 
-mode=${GF_HYDRO:-auto}
-if [ "$mode" = auto ]; then
-  mode=analytic
-  if "$gf" bem --help >/dev/null 2>&1 && "$gf" mesh --quiet "$here/../tug.cfg" >/dev/null 2>&1; then
-    mode=bem
-  fi
-fi
+mode=${GF_HYDRO:-bem}
 case "$mode" in
   analytic) hydro_set='--set sim.hydro="analytic"'
             hydro_note='sim.hydro = "analytic": the closed-form stand-in of solver/td/td_analytic.h (tug-sized numbers, roll period about 3.8 s, NOT the hull of the paper). These numbers exercise the pipeline; they are not a prediction for the tug.' ;;
   bem)      hydro_set=''
             hydro_note='the tug mesh (mesh.source = "tug", mesh.size of the case) and the BEM (gyroflume bem), one hydro.h5 in the shared cache (GF_CACHE, default gyroflume-cache) that each study folder links as cache/.' ;;
-  *) echo "run_paper_studies: GF_HYDRO=$mode: expected analytic, bem or auto" >&2; exit 2 ;;
+  *) echo "run_paper_studies: GF_HYDRO=$mode: expected bem or analytic" >&2; exit 2 ;;
 esac
 dur_set=''
 [ -n "${GF_DURATION:-}" ] && dur_set="--set sim.duration=$GF_DURATION"
