@@ -10,6 +10,7 @@
 
 #include <hdf5.h>
 
+#include "solver/base/lapack.h"
 #include "solver/td/radiation_memory.h"
 #include "solver/io/radiation_h5.h"
 #include "solver/td/td_analytic.h"
@@ -272,9 +273,6 @@ static void test_state_space_robust(void **state)
     gf_hydro_free(&h);
     gf_hydro_free(&hp);
 }
-
-void dsyev_(const char *jobz, const char *uplo, const int *n, double *a, const int *lda, double *w, double *work,
-            const int *lwork, int *info, size_t jobz_len, size_t uplo_len);
 
 /* Fit quality on the sparse cylinder, checked here from gf_radiation_ss_eval (not the
  * struct's own flags). Each mode alone: stable, within the tolerance of the table's B at its

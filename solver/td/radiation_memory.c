@@ -2,17 +2,11 @@
 
 #include <complex.h>
 #include <math.h>
-#include <stdlib.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-/* LAPACK (gfortran ABI: hidden character lengths last): eigenvalues only, on n <= 20. */
-void dsyev_(const char *jobz, const char *uplo, const int *n, double *a, const int *lda, double *w, double *work,
-            const int *lwork, int *info, size_t jobz_len, size_t uplo_len);
-void dgeev_(const char *jobvl, const char *jobvr, const int *n, double *a, const int *lda, double *wr, double *wi,
-            double *vl, const int *ldvl, double *vr, const int *ldvr, double *work, const int *lwork, int *info,
-            size_t jobvl_len, size_t jobvr_len);
+#include "solver/base/lapack.h"
 
 /* ---- exact integrals of piecewise-linear functions times cos / sin ------------------------ */
 
@@ -447,112 +441,104 @@ static void pole_matrix(const pole *p, int np, int n, double *A, double *b)
     }
 }
 
-/* y <- H y for the Householder reflector H = 1 - 2 v v^T / |v|^2 whose vector v is rows k..rows-1
- * of v (v = a_k - alpha e_k, from householder_step). */
-static void householder_reflect(const double *v, double *y, int rows, int k, double vnorm2)
+/* A = Q R (rows x cols, column-major, overwritten: R in its upper triangle, Q's Householder
+ * reflectors below it and in tau[min(rows, cols)]) by LAPACK's dgeqrf. Returns 0, or -1 (no
+ * memory, LAPACK error). */
+static int qr_factor(double *a, int rows, int cols, double *tau)
 {
-    double d = 0.0;
-    for (int r = k; r < rows; r++)
-        d += v[r] * y[r];
-    d *= 2.0 / vnorm2;
-    for (int r = k; r < rows; r++)
-        y[r] -= d * v[r];
+    int info = 0, lwork = -1;
+    double wq;
+    dgeqrf_(&rows, &cols, a, &rows, tau, &wq, &lwork, &info);
+    if (info)
+        return -1;
+    lwork = (int)wq > cols ? (int)wq : (cols > 1 ? cols : 1);
+    double *work = malloc(sizeof(double) * (size_t)lwork);
+    if (work == NULL)
+        return -1;
+    dgeqrf_(&rows, &cols, a, &rows, tau, work, &lwork, &info);
+    free(work);
+    return info ? -1 : 0;
 }
 
-/* Step k of the Householder QR of a (rows x cols, column-major): column k becomes the reflector's
- * vector v = a_k - alpha e_k (alpha = -sign(a_kk) |a_k|, no cancellation; *alpha is R's diagonal
- * entry) and columns k+1.. are reflected, so their row k is R's row k. Returns |v|^2, 0 when
- * column k is already zero below the diagonal and nothing was reflected. */
-static double householder_step(double *a, int rows, int cols, int k, double *alpha)
-{
-    double *ak = a + (long)k * rows, norm = 0.0;
-    for (int r = k; r < rows; r++)
-        norm += ak[r] * ak[r];
-    norm = sqrt(norm);
-    *alpha = ak[k] > 0.0 ? -norm : norm;
-    if (norm == 0.0)
-        return 0.0;
-    ak[k] -= *alpha;
-    double vnorm2 = 0.0;
-    for (int r = k; r < rows; r++)
-        vnorm2 += ak[r] * ak[r];
-    if (vnorm2 == 0.0)
-        return 0.0;
-    for (int c = k + 1; c < cols; c++)
-        householder_reflect(ak, a + (long)c * rows, rows, k, vnorm2);
-    return vnorm2;
-}
-
-/* Least squares min |M x - y| (M rows x cols, row-major) by Householder QR with column
- * scaling, written out here: the problems are small (cols <= 40) and many, and a threaded
- * LAPACK spends far more on waking its threads than on the work. Columns whose pivot falls
- * below 1e-13 of the largest are dropped (x = 0 there). */
+/* Least squares min |M x - y| (M rows x cols, row-major) with the columns scaled to unit norm:
+ * [M D, y] = Q [R, z] (qr_factor on the matrix with y as one more column, so that its first
+ * min(rows, cols) entries are z = Q^T y), R x' = z, x = D x'. Columns whose pivot |R_kk| falls
+ * below 1e-13 of the largest are dropped (x = 0 there): the triangular system of the other rows
+ * and columns of R is solved (dtrtrs). */
 static int least_squares(const double *M, const double *y, int rows, int cols, double *x)
 {
-    double *a = malloc(sizeof(double) * (size_t)rows * cols), *b = malloc(sizeof(double) * (size_t)rows);
-    double *scale = malloc(sizeof(double) * (size_t)cols), *diag = malloc(sizeof(double) * (size_t)cols);
-    if (a == NULL || b == NULL || scale == NULL || diag == NULL) {
-        free(a);
-        free(b);
-        free(scale);
-        free(diag);
-        return -1;
-    }
+    const int n = cols < rows ? cols : rows, ncol = cols + 1, nt = ncol < rows ? ncol : rows;
+    double *a = malloc(sizeof(double) * (size_t)rows * ncol), *scale = malloc(sizeof(double) * (size_t)cols);
+    double *tau = malloc(sizeof(double) * (size_t)nt), *r = malloc(sizeof(double) * ((size_t)n * n + 1));
+    double *z = malloc(sizeof(double) * ((size_t)n + 1));
+    int *keep = malloc(sizeof(int) * ((size_t)n + 1));
+    int rc = -1;
+    if (a == NULL || scale == NULL || tau == NULL || r == NULL || z == NULL || keep == NULL)
+        goto done;
     for (int c = 0; c < cols; c++) {
         double s = 0.0;
-        for (int r = 0; r < rows; r++)
-            s += M[(long)r * cols + c] * M[(long)r * cols + c];
+        for (int q = 0; q < rows; q++)
+            s += M[(long)q * cols + c] * M[(long)q * cols + c];
         scale[c] = s > 0.0 ? 1.0 / sqrt(s) : 1.0;
-        for (int r = 0; r < rows; r++)
-            a[(long)c * rows + r] = M[(long)r * cols + c] * scale[c];
+        for (int q = 0; q < rows; q++)
+            a[(long)c * rows + q] = M[(long)q * cols + c] * scale[c];
     }
-    memcpy(b, y, sizeof(double) * rows);
-    int n = cols < rows ? cols : rows;
-    for (int k = 0; k < n; k++) {
-        double vnorm2 = householder_step(a, rows, cols, k, &diag[k]);
-        if (vnorm2 > 0.0)
-            householder_reflect(a + (long)k * rows, b, rows, k, vnorm2);
-    }
+    memcpy(a + (long)cols * rows, y, sizeof(double) * rows);
+    if (qr_factor(a, rows, ncol, tau))
+        goto done;
     double dmax = 0.0;
     for (int k = 0; k < n; k++)
-        dmax = fmax(dmax, fabs(diag[k]));
-    for (int k = cols - 1; k >= 0; k--) {
-        if (k >= n || !(fabs(diag[k]) > 1e-13 * dmax)) {
-            x[k] = 0.0;
-            continue;
-        }
-        double v = b[k];
-        for (int c = k + 1; c < cols; c++)
-            v -= a[(long)c * rows + k] * x[c];
-        x[k] = v / diag[k];
+        dmax = fmax(dmax, fabs(a[(long)k * rows + k]));
+    int nk = 0;
+    for (int k = 0; k < n; k++)
+        if (fabs(a[(long)k * rows + k]) > 1e-13 * dmax)
+            keep[nk++] = k;
+    /* the kept rows and columns of R (column-major nk x nk) and of z */
+    for (int c = 0; c < nk; c++) {
+        for (int q = 0; q < nk; q++)
+            r[(long)c * nk + q] = q <= c ? a[(long)keep[c] * rows + keep[q]] : 0.0;
+        z[c] = a[(long)cols * rows + keep[c]];
+    }
+    if (nk > 0) {
+        int one = 1, info = 0;
+        dtrtrs_("U", "N", "N", &nk, &one, r, &nk, z, &nk, &info, 1, 1, 1);
+        if (info)
+            goto done;
     }
     for (int c = 0; c < cols; c++)
-        x[c] *= scale[c];
+        x[c] = 0.0;
+    for (int c = 0; c < nk; c++)
+        x[keep[c]] = z[c] * scale[keep[c]];
+    rc = 0;
+done:
     free(a);
-    free(b);
     free(scale);
-    free(diag);
-    return 0;
+    free(tau);
+    free(r);
+    free(z);
+    free(keep);
+    return rc;
 }
 
-
-/* R (cols x cols, row-major, upper triangular) of M = QR (M rows x cols, row-major, rows >= cols):
+/* R (cols x cols, column-major, upper triangular) of M = QR (M rows x cols, row-major, rows >= cols):
  * ||M x||^2 = ||R x||^2, the minimal-perturbation norm of the passivity step. */
 static int qr_triangle(const double *M, int rows, int cols, double *R)
 {
-    double *a = malloc(sizeof(double) * (size_t)rows * cols);
-    if (a == NULL)
-        return -1;
-    for (int c = 0; c < cols; c++)
-        for (int r = 0; r < rows; r++)
-            a[(long)c * rows + r] = M[(long)r * cols + c];
-    memset(R, 0, sizeof(double) * cols * cols);
-    for (int k = 0; k < cols && k < rows; k++)
-        if (householder_step(a, rows, cols, k, &R[k * cols + k]) > 0.0)
-            for (int c = k + 1; c < cols; c++)
-                R[k * cols + c] = a[(long)c * rows + k];
+    double *a = malloc(sizeof(double) * (size_t)rows * cols), *tau = malloc(sizeof(double) * (size_t)cols);
+    int rc = -1;
+    if (a != NULL && tau != NULL) {
+        for (int c = 0; c < cols; c++)
+            for (int q = 0; q < rows; q++)
+                a[(long)c * rows + q] = M[(long)q * cols + c];
+        rc = qr_factor(a, rows, cols, tau);
+    }
+    if (rc == 0)
+        for (int c = 0; c < cols; c++)
+            for (int q = 0; q < cols; q++)
+                R[c * cols + q] = q <= c ? a[(long)c * rows + q] : 0.0;
     free(a);
-    return 0;
+    free(tau);
+    return rc;
 }
 
 /* Samples of one pair's K^ in normalised units: frequency x = w / w_N, value K^ / scale. */
@@ -737,7 +723,7 @@ typedef struct block_pair {
     int i, j;            /* row and column of the pair in the block (0..nm-1) */
     pair_fit *m;         /* its model (residues changed in place) */
     double g;            /* scale_ij / sqrt(scale_ii scale_jj): entry of the normalised matrix */
-    double *R;           /* [n][n] triangle of the samples' basis matrix (||R dc|| = ||dK^|| on the samples) */
+    double *R;           /* [n x n] triangle of the samples' basis matrix, column-major (||R dc|| = ||dK^|| on the samples) */
     double *reb;         /* [NGRID][n] Re phi_m(j x_v) on the check grid */
     int col;             /* first unknown of the pair in the stacked least-squares problem */
 } block_pair;
@@ -847,8 +833,8 @@ static double enforce_diagonal_passivity(block_pair *bp, int npair, int nm, int 
             for (int r = 0; r < n; r++, rows++) {
                 double t = 0.0;
                 for (int k = 0; k < n; k++) {
-                    M[(long)rows * ncol + c + k] = bp[q].R[r * n + k];
-                    t += bp[q].R[r * n + k] * c0[c + k];
+                    M[(long)rows * ncol + c + k] = bp[q].R[k * n + r];
+                    t += bp[q].R[k * n + r] * c0[c + k];
                 }
                 y[rows] = t;
             }
@@ -913,36 +899,19 @@ done:
  * sec. 14.6), which converges for any feasible set; at most QP_SWEEPS sweeps. A is
  * [ncons][ncol] (overwritten by R^-T a_k). */
 #define QP_SWEEPS 3000
+/* g <- R^-T g and z <- R^-1 z, pair by pair (each pair's R of its own unknowns). */
 static void block_solve_rt(const block_pair *bp, int npair, double *g)
 {
-    /* g <- R^-T g blockwise (R_q^T is lower triangular: forward substitution) */
-    for (int q = 0; q < npair; q++) {
-        int n = bp[q].m->n;
-        double *x = g + bp[q].col;
-        const double *R = bp[q].R;
-        for (int r = 0; r < n; r++) {
-            double v = x[r];
-            for (int k = 0; k < r; k++)
-                v -= R[k * n + r] * x[k];
-            x[r] = v / R[r * n + r];
-        }
-    }
+    const int one = 1;
+    for (int q = 0; q < npair; q++)
+        dtrsv_("U", "T", "N", &bp[q].m->n, bp[q].R, &bp[q].m->n, g + bp[q].col, &one, 1, 1, 1);
 }
 
 static void block_solve_r(const block_pair *bp, int npair, double *z)
 {
-    /* z <- R^-1 z blockwise (back substitution) */
-    for (int q = 0; q < npair; q++) {
-        int n = bp[q].m->n;
-        double *x = z + bp[q].col;
-        const double *R = bp[q].R;
-        for (int r = n - 1; r >= 0; r--) {
-            double v = x[r];
-            for (int k = r + 1; k < n; k++)
-                v -= R[r * n + k] * x[k];
-            x[r] = v / R[r * n + r];
-        }
-    }
+    const int one = 1;
+    for (int q = 0; q < npair; q++)
+        dtrsv_("U", "N", "N", &bp[q].m->n, bp[q].R, &bp[q].m->n, z + bp[q].col, &one, 1, 1, 1);
 }
 
 static void constrained_residues(const block_pair *bp, int npair, int ncol, const double *c0, double *A,

@@ -5,10 +5,9 @@
 #include <stdlib.h>
 #include <stdint.h>
 #include <string.h>
-#if defined(__linux__)
-#endif
 
 #include "solver/base/clock.h"
+#include "solver/base/lapack.h"
 
 /* The radiation state space in the form the step integrates (see "Radiation states" in
  * gf_td_run): for each pair (i, j) with n states, s' = A s + B x_j', force on mode i -C s.
@@ -82,25 +81,6 @@ typedef struct td_rad {
     void (*quads)(struct td_rad *r, const double w[4][8], double a[][4][8]); /* rad_quads_v8 or _v4 */
 } td_rad;
 
-/* The solve with the LU factors of lu_factor as a list of its non-zero entries (a ship's
- * M + A_inf is sparse: block-diagonal for a port-starboard symmetric hull, diagonal for the
- * analytic model), in the order of the dense forward and back substitutions (the same sums:
- * the entries left out are zeros). */
-typedef struct td_lu {
-    int n;
-    int nswap, swap_k[6], swap_p[6]; /* the row interchanges piv[k] != k, in order */
-    int nl, li[15], lj[15]; /* strictly lower part, row by row */
-    double l[15];
-    int ustart[7];          /* strictly upper part of row i at [ustart[i], ustart[i+1]) */
-    int uj[15];
-    double u[15], d[6];     /* ... and the diagonal */
-    int full;               /* 1: six modes with most entries non-zero (e.g. a BEM ship's A_inf): solved by
-                               lu_solve6 on a (the same sums, with the zero entries' products adding
-                               zeros), whose loops of fixed length are cheaper than the lists */
-    double a[36];           /* the factors (6 x 6, row-major; unit lower, upper with the diagonal) */
-    double inv[36];         /* full: (M + A_inf)^-1 by columns ([j][i]), from the factors (lu_invert) */
-} td_lu;
-
 struct gf_td {
     gf_td_params p;
     const gf_hydro *h;
@@ -108,9 +88,9 @@ struct gf_td {
     const gf_td_attachment *att;
     int natt;
     int nsel, sel[6];           /* selected modes */
-    double mass[36];            /* M + A_inf (selected block, LU factors) */
+    double mass[36];            /* M + A_inf of the selected modes (nsel x nsel): its LU factors (dgetrf,
+                                   column-major), formed once; every stage solves with them (dgetrs) */
     int piv[6];
-    td_lu lu;                   /* the factors as the solve uses them */
     double mfull[36];           /* M + A_inf (full, for the energy) */
     double ainf[36];            /* A_inf used: the table's, or Ogilvie's estimate (ainf_estimated) */
     int ainf_estimated;
@@ -148,137 +128,6 @@ struct gf_td {
     double outside;             /* fraction of wave variance outside the hydro table's frequencies */
     gf_td_results res;
 };
-
-static void lu_factor(double *a, int n, int *piv)
-{
-    for (int k = 0; k < n; k++) {
-        int p = k;
-        for (int i = k + 1; i < n; i++)
-            if (fabs(a[i * n + k]) > fabs(a[p * n + k]))
-                p = i;
-        piv[k] = p;
-        if (p != k)
-            for (int j = 0; j < n; j++) {
-                double t = a[k * n + j];
-                a[k * n + j] = a[p * n + j];
-                a[p * n + j] = t;
-            }
-        for (int i = k + 1; i < n; i++) {
-            a[i * n + k] /= a[k * n + k];
-            for (int j = k + 1; j < n; j++)
-                a[i * n + j] -= a[i * n + k] * a[k * n + j];
-        }
-    }
-}
-
-static void lu_invert(td_lu *f);
-
-static void lu_compile(const double *a, int n, const int *piv, td_lu *f)
-{
-    memset(f, 0, sizeof *f);
-    f->n = n;
-    for (int k = 0; k < n; k++)
-        if (piv[k] != k) {
-            f->swap_k[f->nswap] = k;
-            f->swap_p[f->nswap++] = piv[k];
-        }
-    for (int i = 1; i < n; i++)
-        for (int j = 0; j < i; j++)
-            if (a[i * n + j] != 0.0) {
-                f->li[f->nl] = i;
-                f->lj[f->nl] = j;
-                f->l[f->nl++] = a[i * n + j];
-            }
-    int q = 0;
-    for (int i = 0; i < n; i++) {
-        f->ustart[i] = q;
-        for (int j = i + 1; j < n; j++)
-            if (a[i * n + j] != 0.0) {
-                f->uj[q] = j;
-                f->u[q++] = a[i * n + j];
-            }
-        f->d[i] = a[i * n + i];
-    }
-    f->ustart[n] = q;
-    f->full = n == 6 && f->nl + q > 15;
-    if (f->full) {
-        memcpy(f->a, a, sizeof f->a);
-        lu_invert(f);
-    }
-}
-
-/* lu_solve for a full td_lu of six modes (td_lu.full). */
-static void lu_solve6(const td_lu *f, double *b)
-{
-    for (int q = 0; q < f->nswap; q++) {
-        double t = b[f->swap_k[q]];
-        b[f->swap_k[q]] = b[f->swap_p[q]];
-        b[f->swap_p[q]] = t;
-    }
-    const double *a = f->a;
-#pragma GCC unroll 6
-    for (int i = 1; i < 6; i++) {
-        double bi = b[i];
-#pragma GCC unroll 6
-        for (int j = 0; j < i; j++)
-            bi -= a[i * 6 + j] * b[j];
-        b[i] = bi;
-    }
-#pragma GCC unroll 6
-    for (int i = 5; i >= 0; i--) {
-        double bi = b[i];
-#pragma GCC unroll 6
-        for (int j = i + 1; j < 6; j++)
-            bi -= a[i * 6 + j] * b[j];
-        b[i] = bi / a[i * 6 + i];
-    }
-}
-
-/* For a full td_lu: its inverse, column by column (lu_solve6 on the unit vectors). */
-static void lu_invert(td_lu *f)
-{
-    for (int j = 0; j < 6; j++) {
-        double e[6] = {0};
-        e[j] = 1.0;
-        lu_solve6(f, e);
-        memcpy(f->inv + j * 6, e, sizeof e);
-    }
-}
-
-/* b = (M + A_inf)^-1 b. Full: the product with the inverse by columns, accumulated for all rows
-   at once (six independent sums of six terms), where the substitutions are a chain of 30
-   dependent multiply-adds and six divisions on the critical path of every stage; it differs
-   from them by round-off (the inverse is rounded once: 1e-15 relative in roll, 1e-11 in the
-   surge and sway drift over an hour of the tug). The sparse lists (an analytic or a
-   single-mode ship) keep the substitutions. */
-static void lu_solve(const td_lu *f, double *b)
-{
-    const int n = f->n;
-    if (f->full) {
-        double x[6] = {0};
-        for (int j = 0; j < 6; j++) {
-            const double bj = b[j];
-#pragma GCC unroll 6
-            for (int i = 0; i < 6; i++)
-                x[i] += f->inv[j * 6 + i] * bj;
-        }
-        memcpy(b, x, sizeof x);
-        return;
-    }
-    for (int q = 0; q < f->nswap; q++) {
-        double t = b[f->swap_k[q]];
-        b[f->swap_k[q]] = b[f->swap_p[q]];
-        b[f->swap_p[q]] = t;
-    }
-    for (int q = 0; q < f->nl; q++)
-        b[f->li[q]] -= f->l[q] * b[f->lj[q]];
-    for (int i = n - 1; i >= 0; i--) {
-        double bi = b[i];
-        for (int q = f->ustart[i]; q < f->ustart[i + 1]; q++)
-            bi -= f->u[q] * b[f->uj[q]];
-        b[i] = bi / f->d[i];
-    }
-}
 
 /* The recorded series of res: their slots and lengths (doubles), in one list for the
  * allocation, the run's prefault and gf_td_free. */
@@ -784,7 +633,7 @@ gf_td *gf_td_alloc(const gf_td_params *pin, const gf_hydro *h, const gf_waves *w
             return NULL;
         }
         for (int b = 0; b < td->nsel; b++)
-            td->mass[a * td->nsel + b] = td->mfull[i * 6 + td->sel[b]];
+            td->mass[b * td->nsel + a] = td->mfull[i * 6 + td->sel[b]]; /* column-major for dgetrf */
     }
     for (int i = 0; i < 6; i++) {
         td->Bq[i] = p.quadratic_damping[i];
@@ -812,14 +661,16 @@ gf_td *gf_td_alloc(const gf_td_params *pin, const gf_hydro *h, const gf_waves *w
             }
         }
     td->kc_dense = td->nkc > 12;
-    lu_factor(td->mass, td->nsel, td->piv);
-    lu_compile(td->mass, td->nsel, td->piv, &td->lu);
-    for (int a = 0; a < td->nsel; a++)
-        if (!(fabs(td->mass[a * td->nsel + a]) > 0.0)) {
+    if (td->nsel > 0) {
+        const int n = td->nsel;
+        int info;
+        dgetrf_(&n, &n, td->mass, &n, td->piv, &info);
+        if (info != 0) {
             GF_ERROR(err, GF_ENUMERIC, "M + A_inf of the selected modes is singular");
             gf_td_free(&td);
             return NULL;
         }
+    }
 
     /* Radiation memory. */
     if (p.radiation == GF_TD_RADIATION_STATE_SPACE) {
@@ -1049,7 +900,11 @@ static void rhs(const gf_td *td, double t, const double *y, const double exc[6],
         int i = td->sel[a];
         b[a] = Fe[i] + Fr[i] + Fc[i] + Fv[i] + Fa[i];
     }
-    lu_solve(&td->lu, b);
+    if (td->nsel > 0) {
+        const int n = td->nsel, one = 1;
+        int info;
+        dgetrs_("N", &n, &one, td->mass, &n, td->piv, b, &n, &info, 1);
+    }
     memset(dy, 0, sizeof(double) * 12);
     for (int a = 0; a < td->nsel; a++) {
         int i = td->sel[a];
