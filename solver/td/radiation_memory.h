@@ -8,8 +8,8 @@
  *     A(w) = A_inf - (1/w) int_0^inf K(t) sin(w t) dt,  B(w) = int_0^inf K(t) cos(w t) dt.
  *
  * Both memories use one B(w): the table's (its symmetric part projected onto the positive
- * semi-definite matrices where the BEM missed that by its error, see passive_damping in the
- * .c), linear between the table frequencies, B(0) = 0 below the first one, and beyond the
+ * semi-definite matrices where the BEM missed that by its error, see passive_damping in
+ * retardation.c), linear between the table frequencies, B(0) = 0 below the first one, and beyond the
  * last frequency w_N the tail
  *     B_ij(w) = B_ij(w_N) (w_N / w)^((n_i + n_j) / 2),  n_i = the log-log slope of the last
  * three points of B_ii clamped to [2, 8] (2 is the slowest decay of 3-D surface-piercing

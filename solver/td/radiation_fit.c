@@ -1,0 +1,621 @@
+/* The radiation state space by relaxed vector fitting of each pair's K^(jw)
+ * (radiation_memory.h): the pole basis, least squares, the fit, the order selection and the
+ * packing into gf_radiation_ss. */
+#include <complex.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "solver/base/lapack.h"
+#include "solver/td/radiation_internal.h"
+#include "solver/td/radiation_memory.h"
+
+/* ---- vector fitting -------------------------------------------------------------------- */
+
+
+/* Basis values at s for the pole set: phi[col] (complex), n columns. */
+void gf_rm_basis(const pole *p, int np, double complex s, double complex *phi)
+{
+    int col = 0;
+    for (int k = 0; k < np; k++) {
+        double complex a = p[k].re + I * p[k].im;
+        if (p[k].im == 0.0) {
+            phi[col++] = 1.0 / (s - a);
+        } else {
+            double complex u = 1.0 / (s - a), v = 1.0 / (s - conj(a));
+            phi[col++] = u + v;
+            phi[col++] = I * u - I * v;
+        }
+    }
+}
+
+/* Real state-space block of the pole set: A (n x n, row-major), b (n). */
+static void pole_matrix(const pole *p, int np, int n, double *A, double *b)
+{
+    memset(A, 0, sizeof(double) * n * n);
+    int col = 0;
+    for (int k = 0; k < np; k++) {
+        if (p[k].im == 0.0) {
+            A[col * n + col] = p[k].re;
+            b[col] = 1.0;
+            col++;
+        } else {
+            A[col * n + col] = p[k].re;
+            A[col * n + col + 1] = p[k].im;
+            A[(col + 1) * n + col] = -p[k].im;
+            A[(col + 1) * n + col + 1] = p[k].re;
+            b[col] = 2.0;
+            b[col + 1] = 0.0;
+            col += 2;
+        }
+    }
+}
+
+/* A = Q R (rows x cols, column-major, overwritten: R in its upper triangle, Q's Householder
+ * reflectors below it and in tau[min(rows, cols)]) by LAPACK's dgeqrf. Returns 0, or -1 (no
+ * memory, LAPACK error). */
+static int qr_factor(double *a, int rows, int cols, double *tau)
+{
+    int info = 0, lwork = -1;
+    double wq;
+    dgeqrf_(&rows, &cols, a, &rows, tau, &wq, &lwork, &info);
+    if (info)
+        return -1;
+    lwork = (int)wq > cols ? (int)wq : (cols > 1 ? cols : 1);
+    double *work = malloc(sizeof(double) * (size_t)lwork);
+    if (work == NULL)
+        return -1;
+    dgeqrf_(&rows, &cols, a, &rows, tau, work, &lwork, &info);
+    free(work);
+    return info ? -1 : 0;
+}
+
+/* Least squares min |M x - y| (M rows x cols, row-major) with the columns scaled to unit norm:
+ * [M D, y] = Q [R, z] (qr_factor on the matrix with y as one more column, so that its first
+ * min(rows, cols) entries are z = Q^T y), R x' = z, x = D x'. Columns whose pivot |R_kk| falls
+ * below 1e-13 of the largest are dropped (x = 0 there): the triangular system of the other rows
+ * and columns of R is solved (dtrtrs). */
+int gf_rm_least_squares(const double *M, const double *y, int rows, int cols, double *x)
+{
+    const int n = cols < rows ? cols : rows, ncol = cols + 1, nt = ncol < rows ? ncol : rows;
+    double *a = malloc(sizeof(double) * (size_t)rows * ncol), *scale = malloc(sizeof(double) * (size_t)cols);
+    double *tau = malloc(sizeof(double) * (size_t)nt), *r = malloc(sizeof(double) * ((size_t)n * n + 1));
+    double *z = malloc(sizeof(double) * ((size_t)n + 1));
+    int *keep = malloc(sizeof(int) * ((size_t)n + 1));
+    int rc = -1;
+    if (a == NULL || scale == NULL || tau == NULL || r == NULL || z == NULL || keep == NULL)
+        goto done;
+    for (int c = 0; c < cols; c++) {
+        double s = 0.0;
+        for (int q = 0; q < rows; q++)
+            s += M[(long)q * cols + c] * M[(long)q * cols + c];
+        scale[c] = s > 0.0 ? 1.0 / sqrt(s) : 1.0;
+        for (int q = 0; q < rows; q++)
+            a[(long)c * rows + q] = M[(long)q * cols + c] * scale[c];
+    }
+    memcpy(a + (long)cols * rows, y, sizeof(double) * rows);
+    if (qr_factor(a, rows, ncol, tau))
+        goto done;
+    double dmax = 0.0;
+    for (int k = 0; k < n; k++)
+        dmax = fmax(dmax, fabs(a[(long)k * rows + k]));
+    int nk = 0;
+    for (int k = 0; k < n; k++)
+        if (fabs(a[(long)k * rows + k]) > 1e-13 * dmax)
+            keep[nk++] = k;
+    /* the kept rows and columns of R (column-major nk x nk) and of z */
+    for (int c = 0; c < nk; c++) {
+        for (int q = 0; q < nk; q++)
+            r[(long)c * nk + q] = q <= c ? a[(long)keep[c] * rows + keep[q]] : 0.0;
+        z[c] = a[(long)cols * rows + keep[c]];
+    }
+    if (nk > 0) {
+        int one = 1, info = 0;
+        dtrtrs_("U", "N", "N", &nk, &one, r, &nk, z, &nk, &info, 1, 1, 1);
+        if (info)
+            goto done;
+    }
+    for (int c = 0; c < cols; c++)
+        x[c] = 0.0;
+    for (int c = 0; c < nk; c++)
+        x[keep[c]] = z[c] * scale[keep[c]];
+    rc = 0;
+done:
+    free(a);
+    free(scale);
+    free(tau);
+    free(r);
+    free(z);
+    free(keep);
+    return rc;
+}
+
+/* R (cols x cols, column-major, upper triangular) of M = QR (M rows x cols, row-major, rows >= cols):
+ * ||M x||^2 = ||R x||^2, the minimal-perturbation norm of the passivity step. */
+int gf_rm_qr_triangle(const double *M, int rows, int cols, double *R)
+{
+    double *a = malloc(sizeof(double) * (size_t)rows * cols), *tau = malloc(sizeof(double) * (size_t)cols);
+    int rc = -1;
+    if (a != NULL && tau != NULL) {
+        for (int c = 0; c < cols; c++)
+            for (int q = 0; q < rows; q++)
+                a[(long)c * rows + q] = M[(long)q * cols + c];
+        rc = qr_factor(a, rows, cols, tau);
+    }
+    if (rc == 0)
+        for (int c = 0; c < cols; c++)
+            for (int q = 0; q < cols; q++)
+                R[c * cols + q] = q <= c ? a[(long)c * rows + q] : 0.0;
+    free(a);
+    free(tau);
+    return rc;
+}
+
+
+static double complex model_eval(const pair_fit *m, double x)
+{
+    double complex phi[MAX_ORDER_LIMIT], s = 0.0;
+    gf_rm_basis(m->p, m->np, I * x, phi);
+    for (int k = 0; k < m->n; k++)
+        s += m->c[k] * phi[k];
+    return s;
+}
+
+/* Residues for fixed poles: least squares on the samples with the exact condition
+ * K^(0) = 0 (B(0) = 0 and no static memory force) as a heavily weighted row. */
+static int fit_residues(const fit_data *d, pair_fit *m)
+{
+    int n = m->n, rows = 2 * d->nd + 1;
+    double *M = calloc((size_t)rows * n, sizeof(double)), *y = calloc((size_t)rows, sizeof(double));
+    double complex phi[MAX_ORDER_LIMIT];
+    if (!M || !y) {
+        free(M);
+        free(y);
+        return -1;
+    }
+    double fnorm = 0.0;
+    for (int k = 0; k < d->nd; k++) {
+        gf_rm_basis(m->p, m->np, I * d->x[k], phi);
+        for (int q = 0; q < n; q++) {
+            M[(long)(2 * k) * n + q] = creal(phi[q]);
+            M[(long)(2 * k + 1) * n + q] = cimag(phi[q]);
+        }
+        y[2 * k] = creal(d->f[k]);
+        y[2 * k + 1] = cimag(d->f[k]);
+        fnorm += creal(d->f[k] * conj(d->f[k]));
+    }
+    gf_rm_basis(m->p, m->np, 0.0, phi);
+    double wz = 1e4 * sqrt(fnorm + 1.0);
+    for (int q = 0; q < n; q++)
+        M[(long)(2 * d->nd) * n + q] = wz * creal(phi[q]);
+    int info = gf_rm_least_squares(M, y, rows, n, m->c);
+    free(M);
+    free(y);
+    return info;
+}
+
+/* Relative RMS error of a model on the samples, relative to ref (the RMS the error is judged
+ * against: the pair's own for a diagonal pair, see gf_radiation_ss_identify_modes). */
+static double fit_rms(const fit_data *d, const pair_fit *m, double ref2)
+{
+    double num = 0.0;
+    for (int k = 0; k < d->nd; k++) {
+        double complex e = model_eval(m, d->x[k]) - d->f[k];
+        num += creal(e * conj(e));
+    }
+    return ref2 > 0.0 ? sqrt(num / ref2) : 0.0;
+}
+
+/* Relaxed vector fitting (Gustavsen & Semlyen 1999; Gustavsen 2006) of order n on the samples:
+ * sigma(s) = sum_m ct_m phi_m(s) + dt and sigma K^ = sum_m cs_m phi_m(s) in the least-squares
+ * sense, with the relaxed non-triviality condition Re sum_k sigma(j x_k) = nd instead of dt = 1;
+ * the zeros of sigma, eig(A - b ct^T / dt), are the next poles, unstable ones flipped into the
+ * left half plane. VF_ITER iterations from the same starting poles every time (complex pairs
+ * spread logarithmically from the table's first frequency to FIT_BAND w_N, Re = -Im / 100), so that the result is a smooth
+ * function of the samples; then the residues (fit_residues). */
+#define VF_ITER 20
+static int vector_fit(const fit_data *d, int n, double xlo, double xband, pair_fit *m)
+{
+    int np = n / 2;
+    m->n = n;
+    for (int k = 0; k < np; k++) {
+        double beta = np > 1 ? xlo * pow(xband / xlo, (double)k / (np - 1)) : sqrt(xlo * xband);
+        m->p[k].re = -beta / 100.0;
+        m->p[k].im = beta;
+    }
+    int rows = 2 * d->nd + 1, cols = 2 * n + 1;
+    double *M = malloc(sizeof(double) * (size_t)rows * cols), *y = malloc(sizeof(double) * rows);
+    double *x = malloc(sizeof(double) * cols);
+    double *Ap = malloc(sizeof(double) * n * n), *At = malloc(sizeof(double) * n * n), *b = malloc(sizeof(double) * n);
+    double *wr = malloc(sizeof(double) * n), *wi = malloc(sizeof(double) * n);
+    int lwork = 8 * n + 16;
+    double *work = malloc(sizeof(double) * lwork);
+    double complex phi[MAX_ORDER_LIMIT];
+    int info = 0;
+    if (!M || !y || !x || !Ap || !At || !b || !wr || !wi || !work) {
+        info = -1;
+        goto done;
+    }
+    double fnorm = 0.0;
+    for (int k = 0; k < d->nd; k++)
+        fnorm += creal(d->f[k] * conj(d->f[k]));
+    double beta_row = sqrt(fnorm) / d->nd; /* weight of the relaxation row (Gustavsen 2006) */
+    for (int iter = 0; iter < VF_ITER; iter++) {
+        memset(M, 0, sizeof(double) * (size_t)rows * cols);
+        memset(y, 0, sizeof(double) * rows);
+        double *last = M + (long)(2 * d->nd) * cols;
+        for (int k = 0; k < d->nd; k++) {
+            gf_rm_basis(m->p, m->np = np, I * d->x[k], phi);
+            double *r0 = M + (long)(2 * k) * cols, *r1 = r0 + cols;
+            for (int q = 0; q < n; q++) {
+                double complex fp = -d->f[k] * phi[q];
+                r0[q] = creal(phi[q]);
+                r1[q] = cimag(phi[q]);
+                r0[n + q] = creal(fp);
+                r1[n + q] = cimag(fp);
+                last[n + q] += beta_row * creal(phi[q]);
+            }
+            r0[2 * n] = -creal(d->f[k]);
+            r1[2 * n] = -cimag(d->f[k]);
+        }
+        last[2 * n] = beta_row * d->nd;
+        y[2 * d->nd] = beta_row * d->nd;
+        info = gf_rm_least_squares(M, y, rows, cols, x);
+        if (info)
+            goto done;
+        double dt = x[2 * n];
+        if (fabs(dt) < 1e-8)
+            dt = dt < 0.0 ? -1e-8 : 1e-8;
+        /* Zeros of sigma = eigenvalues of A - b ct^T / dt. */
+        pole_matrix(m->p, np, n, Ap, b);
+        for (int r = 0; r < n; r++)
+            for (int q = 0; q < n; q++)
+                At[q * n + r] = Ap[r * n + q] - b[r] * x[n + q] / dt; /* column-major for dgeev */
+        int ldv = 1;
+        double dummy;
+        dgeev_("N", "N", &n, At, &n, wr, wi, &dummy, &ldv, &dummy, &ldv, work, &lwork, &info, 1, 1);
+        if (info)
+            goto done;
+        /* Complex pairs first (in the order dgeev gives them), then real poles. */
+        int q = 0;
+        for (int k = 0; k < n; k++) {
+            if (wi[k] < 0.0)
+                continue;
+            double re = -fabs(wr[k]); /* flip unstable poles into the left half plane */
+            if (re > -1e-6)
+                re = -1e-6;
+            m->p[q].re = re;
+            m->p[q].im = wi[k] > 0.0 ? wi[k] : 0.0;
+            q++;
+        }
+        np = q;
+    }
+    m->np = np;
+    info = fit_residues(d, m);
+done:
+    free(M);
+    free(y);
+    free(x);
+    free(Ap);
+    free(At);
+    free(b);
+    free(wr);
+    free(wi);
+    free(work);
+    return info;
+}
+
+/* ---- identification -------------------------------------------------------------------- */
+
+void gf_radiation_ss_free(gf_radiation_ss **pss)
+{
+    if (pss == NULL || *pss == NULL)
+        return;
+    free((*pss)->A);
+    free((*pss)->B);
+    free((*pss)->C);
+    free(*pss);
+    *pss = NULL;
+}
+
+int gf_radiation_ss_identify(const gf_hydro *h, const double *added_mass_inf, double tolerance, int max_order,
+                             gf_radiation_ss **out, gf_error *err)
+{
+    return gf_radiation_ss_identify_modes(h, added_mass_inf, tolerance, max_order, 63, out, err);
+}
+
+/* The fit grid (normalised x = w / w_N): 0 and the table's frequencies (B's kinks), each
+ * interval cut into ceil(FIT_POINTS / nf) equal parts (so the grid is dense where the table
+ * is), then FIT_LOG log-spaced points on (1, FIT_FAR], where B is the tail. */
+#define FIT_POINTS 160
+#define FIT_LOG 30
+#define FIT_FAR 20.0
+#define FIT_BAND 2.0 /* starting poles of the vector fitting spread over (0, FIT_BAND] */
+
+int gf_radiation_ss_identify_modes(const gf_hydro *h, const double *added_mass_inf, double tolerance, int max_order,
+                                   int modes, gf_radiation_ss **out, gf_error *err)
+{
+    *out = NULL;
+    int rc = gf_rm_check_table(h, err);
+    if (rc)
+        return rc;
+    if (!(tolerance > 0.0 && tolerance < 1.0))
+        return GF_ERROR(err, GF_EINVAL, "state-space fit tolerance must be in (0, 1) (got %g)", tolerance);
+    if (max_order < 2 || max_order > MAX_ORDER_LIMIT)
+        return GF_ERROR(err, GF_EINVAL, "state-space max order must be in 2..%d (got %d)", MAX_ORDER_LIMIT,
+                        max_order);
+    int nf = h->nfreq;
+    double wmax = h->omega[nf - 1];
+    /* fit grid */
+    int ndmax = ((FIT_POINTS + nf - 1) / nf) * nf + 1 + FIT_LOG;
+    gf_radiation_ss *ss = gf_calloc(1, sizeof *ss, err);
+    double *x = gf_malloc((size_t)ndmax, sizeof(double), err);
+    double complex *F = gf_malloc((size_t)ndmax * 36, sizeof(double complex), err);
+    pair_fit *fits = gf_calloc(36, sizeof *fits, err);
+    b_model bm = {0};
+    if (!ss || !x || !F || !fits || gf_rm_b_model_build(h, &bm, err)) {
+        free(ss);
+        free(x);
+        free(F);
+        free(fits);
+        gf_rm_b_model_free(&bm);
+        return err ? err->code : GF_ENOMEM;
+    }
+    int nd = 0, sub = (FIT_POINTS + nf - 1) / nf;
+    for (int f = 0; f < nf; f++) {
+        double a = f > 0 ? h->omega[f - 1] / wmax : 0.0, b = h->omega[f] / wmax;
+        for (int k = 0; k < sub; k++)
+            x[nd++] = a + (b - a) * k / sub;
+    }
+    x[nd++] = 1.0;
+    for (int k = 1; k <= FIT_LOG; k++)
+        x[nd++] = pow(FIT_FAR, (double)k / FIT_LOG);
+    ss->tolerance = tolerance;
+    ss->passive = 1;
+    /* Physical K^ of every pair on the grid, and the scales. */
+    double scale[36] = {0};
+    for (int p = 0; p < 36; p++) {
+        int i = p / 6, j = p % 6;
+        if (!(modes & (1 << i)) || !(modes & (1 << j)))
+            continue;
+        for (int k = 0; k < nd; k++) {
+            F[(long)p * nd + k] = gf_rm_b_model_response(&bm, p, x[k] * wmax);
+            scale[p] = fmax(scale[p], cabs(F[(long)p * nd + k]));
+        }
+    }
+    double complex *f = gf_malloc((size_t)nd, sizeof(double complex), err);
+    if (f == NULL)
+        rc = GF_ENOMEM;
+    for (int pair = 0; pair < 36 && rc == GF_OK; pair++) {
+        int i = pair / 6, j = pair % 6;
+        double sd = sqrt(scale[i * 7] * scale[j * 7]);
+        if (!(scale[pair] > 0.0) || !(sd > 0.0))
+            continue; /* a mode not solved, or no memory for the pair */
+        /* The error is judged against ref2 = sum_k |K^_ii||K^_jj| (normalised by this pair's
+         * scale): for a diagonal pair its own RMS, for a coupling the geometric mean of its two
+         * diagonal responses, i.e. relative to what it adds to the 6x6 matrix. */
+        double ref2 = 0.0, own2 = 0.0;
+        for (int k = 0; k < nd; k++) {
+            f[k] = F[(long)pair * nd + k] / scale[pair];
+            own2 += creal(f[k] * conj(f[k]));
+            ref2 += cabs(F[(long)(i * 7) * nd + k]) * cabs(F[(long)(j * 7) * nd + k]) / (scale[pair] * scale[pair]);
+        }
+        fit_data d = {nd, x, f};
+        /* order 0 when the pair itself is within the tolerance of the matrix */
+        if (sqrt(own2 / ref2) <= tolerance)
+            continue;
+        pair_fit best = {0};
+        double best_e = INFINITY;
+        int best_passive = 0;
+        for (int n = 2; n <= max_order; n += 2) {
+            pair_fit cand = {0};
+            if (vector_fit(&d, n, fmax(h->omega[0] / wmax, 1e-3), FIT_BAND, &cand))
+                continue;
+            int passive = 1;
+            if (i == j) {
+                block_pair bp = {0};
+                int prc = gf_rm_block_pair_init(&bp, 0, 0, &cand, 1.0, &d);
+                if (prc == 0) {
+                    double lm = gf_rm_enforce_diagonal_passivity(&bp, 1, 1, &prc);
+                    passive = lm >= -1e-9;
+                }
+                gf_rm_block_pair_free(&bp);
+                if (prc)
+                    continue;
+            }
+            double e = fit_rms(&d, &cand, ref2);
+            /* the smallest order within the tolerance (passive); else the best one seen */
+            if (best.n == 0 || (passive && !best_passive) || (passive == best_passive && e < best_e)) {
+                best = cand;
+                best_e = e;
+                best_passive = passive;
+            }
+            if (e <= tolerance && passive)
+                break;
+        }
+        if (best.n == 0) {
+            rc = GF_ERROR(err, GF_ENUMERIC, "state-space fit of radiation pair (%d, %d) failed (LAPACK)", i + 1,
+                          j + 1);
+            break;
+        }
+        fits[pair] = best;
+    }
+    /* Matrix passivity, per block of coupled modes (the connected components of the pairs with
+     * memory among the selected modes that have damping): an uncoupled mode is a block of its
+     * own, already passive, and is not perturbed for its neighbours' sake. */
+    int comp[6], ncomp = 0;
+    for (int i = 0; i < 6; i++)
+        comp[i] = (modes & (1 << i)) && fits[i * 7].n > 0 && bm.present[i] ? -1 : -2;
+    for (int i = 0; i < 6; i++) {
+        if (comp[i] != -1)
+            continue;
+        comp[i] = ncomp;
+        for (int changed = 1; changed;) {
+            changed = 0;
+            for (int a = 0; a < 6; a++)
+                for (int b = 0; b < 6; b++)
+                    if (comp[a] == ncomp && comp[b] == -1 && (fits[a * 6 + b].n > 0 || fits[b * 6 + a].n > 0)) {
+                        comp[b] = ncomp;
+                        changed = 1;
+                    }
+        }
+        ncomp++;
+    }
+    ss->matrix_min_eig = INFINITY;
+    for (int cblk = 0; cblk < ncomp && rc == GF_OK; cblk++) {
+        int idx[6], nm = 0;
+        for (int i = 0; i < 6; i++)
+            if (comp[i] == cblk)
+                idx[nm++] = i;
+        block_pair bp[36];
+        int npair = 0, prc = 0;
+        memset(bp, 0, sizeof bp);
+        for (int a = 0; a < nm && prc == 0; a++)
+            for (int b = 0; b < nm && prc == 0; b++) {
+                int p = idx[a] * 6 + idx[b];
+                if (fits[p].n == 0)
+                    continue;
+                for (int k = 0; k < nd; k++)
+                    f[k] = F[(long)p * nd + k] / scale[p];
+                fit_data d = {nd, x, f};
+                prc = gf_rm_block_pair_init(&bp[npair], a, b, &fits[p], scale[p] / sqrt(scale[idx[a] * 7] * scale[idx[b] * 7]),
+                                      &d);
+                npair++;
+            }
+        double lm = prc ? NAN : gf_rm_enforce_block_passivity(bp, npair, nm, &prc);
+        for (int q = 0; q < npair; q++)
+            gf_rm_block_pair_free(&bp[q]);
+        if (prc)
+            rc = GF_ERROR(err, GF_ENOMEM, "state-space passivity of the radiation matrix: out of memory");
+        ss->matrix_min_eig = fmin(ss->matrix_min_eig, lm);
+    }
+    if (ncomp == 0)
+        ss->matrix_min_eig = 0.0;
+    /* Errors, packing (poles x w_N, residues x w_N x scale). */
+    for (int pair = 0; pair < 36 && rc == GF_OK; pair++) {
+        pair_fit *pf = &fits[pair];
+        int i = pair / 6, j = pair % 6;
+        ss->order[pair] = pf->n;
+        if (pf->n == 0) {
+            ss->fit_error[pair] = 0.0;
+            continue;
+        }
+        double num = 0.0, ref2 = 0.0;
+        for (int k = 0; k < nd; k++) {
+            double complex e = scale[pair] * model_eval(pf, x[k]) - F[(long)pair * nd + k];
+            num += creal(e * conj(e));
+            ref2 += cabs(F[(long)(i * 7) * nd + k]) * cabs(F[(long)(j * 7) * nd + k]);
+        }
+        ss->fit_error[pair] = sqrt(num / ref2);
+        /* against the table's own A and B at its frequencies */
+        double tn = 0.0, td = 0.0;
+        for (int q = 0; q < nf; q++) {
+            double wq = h->omega[q];
+            double complex kt = h->damping[gf_hydro_ij(q, i, j)] +
+                                I * wq * (h->added_mass[gf_hydro_ij(q, i, j)] - added_mass_inf[pair]);
+            double complex ki = h->damping[gf_hydro_ij(q, i, i)] +
+                                I * wq * (h->added_mass[gf_hydro_ij(q, i, i)] - added_mass_inf[i * 7]);
+            double complex kj = h->damping[gf_hydro_ij(q, j, j)] +
+                                I * wq * (h->added_mass[gf_hydro_ij(q, j, j)] - added_mass_inf[j * 7]);
+            double complex e = scale[pair] * model_eval(pf, wq / wmax) - kt;
+            tn += creal(e * conj(e));
+            td += cabs(ki) * cabs(kj);
+        }
+        ss->table_error[pair] = td > 0.0 ? sqrt(tn / td) : 0.0;
+        if (i == j) {
+            double mr = INFINITY;
+            for (int v = 0; v < NGRID; v++)
+                mr = fmin(mr, creal(model_eval(pf, check_x(v))));
+            ss->min_real[pair] = mr;
+            if (mr < -1e-9)
+                ss->passive = 0;
+        }
+        for (int k = 0; k < pf->np; k++) {
+            pf->p[k].re *= wmax;
+            pf->p[k].im *= wmax;
+        }
+        for (int k = 0; k < pf->n; k++)
+            pf->c[k] *= wmax * scale[pair];
+    }
+    if (rc == GF_OK) {
+        int ns = 0, na = 0;
+        for (int p = 0; p < 36; p++) {
+            ss->offset[p] = ns;
+            ss->a_offset[p] = na;
+            ns += ss->order[p];
+            na += ss->order[p] * ss->order[p];
+        }
+        ss->nstates = ns;
+        ss->A = gf_calloc((size_t)(na > 0 ? na : 1), sizeof(double), err);
+        ss->B = gf_calloc((size_t)(ns > 0 ? ns : 1), sizeof(double), err);
+        ss->C = gf_calloc((size_t)(ns > 0 ? ns : 1), sizeof(double), err);
+        if (!ss->A || !ss->B || !ss->C)
+            rc = GF_ENOMEM;
+        for (int p = 0; p < 36 && rc == GF_OK; p++) {
+            int n = ss->order[p];
+            if (n == 0)
+                continue;
+            pole_matrix(fits[p].p, fits[p].np, n, ss->A + ss->a_offset[p], ss->B + ss->offset[p]);
+            memcpy(ss->C + ss->offset[p], fits[p].c, sizeof(double) * n);
+        }
+    }
+    free(x);
+    free(F);
+    free(f);
+    free(fits);
+    gf_rm_b_model_free(&bm);
+    if (rc) {
+        gf_radiation_ss_free(&ss);
+        return rc;
+    }
+    *out = ss;
+    return GF_OK;
+}
+
+double complex gf_radiation_ss_eval(const gf_radiation_ss *ss, int i, int j, double omega)
+{
+    int p = i * 6 + j, n = ss->order[p];
+    if (n == 0)
+        return 0.0;
+    const double *A = ss->A + ss->a_offset[p], *B = ss->B + ss->offset[p], *C = ss->C + ss->offset[p];
+    /* Block-diagonal: 1x1 real poles and 2x2 pairs [[a, b], [-b, a]]. */
+    double complex s = I * omega, sum = 0.0;
+    for (int k = 0; k < n;) {
+        if (k + 1 < n && A[k * n + k + 1] != 0.0) {
+            double a = A[k * n + k], b = A[k * n + k + 1];
+            double complex det = (s - a) * (s - a) + b * b;
+            /* (sI - A)^-1 [B_k, B_k+1] with (sI - A)^-1 = [[s-a, b], [-b, s-a]] / det */
+            double complex x0 = ((s - a) * B[k] + b * B[k + 1]) / det;
+            double complex x1 = (-b * B[k] + (s - a) * B[k + 1]) / det;
+            sum += C[k] * x0 + C[k + 1] * x1;
+            k += 2;
+        } else {
+            sum += C[k] * B[k] / (s - A[k * n + k]);
+            k += 1;
+        }
+    }
+    return sum;
+}
+
+double gf_radiation_ss_impulse(const gf_radiation_ss *ss, int i, int j, double t)
+{
+    int p = i * 6 + j, n = ss->order[p];
+    if (n == 0)
+        return 0.0;
+    const double *A = ss->A + ss->a_offset[p], *B = ss->B + ss->offset[p], *C = ss->C + ss->offset[p];
+    double sum = 0.0;
+    for (int k = 0; k < n;) {
+        if (k + 1 < n && A[k * n + k + 1] != 0.0) {
+            double a = A[k * n + k], b = A[k * n + k + 1], e = exp(a * t);
+            /* exp(A t) = e^(a t) [[cos bt, sin bt], [-sin bt, cos bt]] */
+            double c = cos(b * t), s = sin(b * t);
+            double x0 = e * (c * B[k] + s * B[k + 1]), x1 = e * (-s * B[k] + c * B[k + 1]);
+            sum += C[k] * x0 + C[k + 1] * x1;
+            k += 2;
+        } else {
+            sum += C[k] * B[k] * exp(A[k * n + k] * t);
+            k += 1;
+        }
+    }
+    return sum;
+}

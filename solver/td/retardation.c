@@ -1,0 +1,391 @@
+/* Retardation functions K(t) of the table's B(w) and its causal frequency response
+ * (radiation_memory.h, equations (1) and (2)); the Ogilvie check. */
+#include <complex.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "solver/base/lapack.h"
+#include "solver/td/radiation_internal.h"
+#include "solver/td/radiation_memory.h"
+
+/* ---- exact integrals of piecewise-linear functions times cos / sin ------------------------ */
+
+/* int_a^b (fa + (fb - fa)(w - a)/(b - a)) cos(w t) dw, exact. */
+static double lin_cos(double a, double b, double fa, double fb, double t, double ca, double sa, double cb,
+                      double sb)
+{
+    if (fabs(t) * (b - a) < 1e-4) {
+        /* Short interval in phase: 2-point Gauss of the product (error O((t (b-a))^4)). */
+        double h = 0.5 * (b - a), m = 0.5 * (a + b), r = h / sqrt(3.0);
+        double w1 = m - r, w2 = m + r;
+        double f1 = fa + (fb - fa) * (w1 - a) / (b - a), f2 = fa + (fb - fa) * (w2 - a) / (b - a);
+        return h * (f1 * cos(w1 * t) + f2 * cos(w2 * t));
+    }
+    double s = (fb - fa) / (b - a);
+    /* int f cos = f sin/t + s cos/t^2 */
+    return (fb * sb - fa * sa) / t + s * (cb - ca) / (t * t);
+}
+
+/* int_a^b (linear f) sin(w t) dw, exact: -f cos/t + s sin/t^2. */
+static double lin_sin(double a, double b, double fa, double fb, double w, double ca, double sa, double cb,
+                      double sb)
+{
+    if (fabs(w) * (b - a) < 1e-4) {
+        double h = 0.5 * (b - a), m = 0.5 * (a + b), r = h / sqrt(3.0);
+        double t1 = m - r, t2 = m + r;
+        double f1 = fa + (fb - fa) * (t1 - a) / (b - a), f2 = fa + (fb - fa) * (t2 - a) / (b - a);
+        return h * (f1 * sin(t1 * w) + f2 * sin(t2 * w));
+    }
+    double s = (fb - fa) / (b - a);
+    return -(fb * cb - fa * ca) / w + s * (sb - sa) / (w * w);
+}
+
+/* ---- the B(w) both radiation memories use ------------------------------------------------ */
+
+void gf_retardation_free(gf_retardation **pr)
+{
+    if (pr == NULL || *pr == NULL)
+        return;
+    free((*pr)->K);
+    free(*pr);
+    *pr = NULL;
+}
+
+/* Tail exponent of a diagonal pair p from its last three table points (0: no tail). */
+static double tail_exponent(const gf_hydro *h, int p)
+{
+    int nf = h->nfreq;
+    if (nf < 3)
+        return 0.0;
+    double b[3], w[3];
+    for (int q = 0; q < 3; q++) {
+        w[q] = h->omega[nf - 3 + q];
+        b[q] = h->damping[gf_hydro_ij(nf - 3 + q, 0, 0) + p];
+    }
+    if (!(b[0] > 0.0 && b[1] > 0.0 && b[2] > 0.0))
+        return 0.0;
+    /* Least-squares slope of log B against log w. */
+    double sx = 0, sy = 0, sxx = 0, sxy = 0;
+    for (int q = 0; q < 3; q++) {
+        double x = log(w[q]), y = log(b[q]);
+        sx += x;
+        sy += y;
+        sxx += x * x;
+        sxy += x * y;
+    }
+    double slope = (3 * sxy - sx * sy) / (3 * sxx - sx * sx);
+    double n = -slope;
+    if (n < 2.0)
+        n = 2.0;
+    if (n > 8.0)
+        n = 8.0;
+    return n;
+}
+
+
+/* The nodes of B(w): 0, the table, then the tail's geometric grid up to TAIL_EXTENT w_N. */
+#define TAIL_RATIO 1.02
+#define TAIL_EXTENT 200.0
+
+void gf_rm_b_model_free(b_model *m)
+{
+    free(m->w);
+    free(m->B);
+    free(m->slope);
+    memset(m, 0, sizeof *m);
+}
+
+/* B_ij(w): the table, B(0) = 0 below its first frequency, and beyond w_N the tail
+ *     B_ij(w) = B_ij(w_N) (w_N / w)^((n_i + n_j) / 2)
+ * with n_i the diagonal exponents (tail_exponent): B(w) = D(w) B(w_N) D(w), D = diag((w_N / w)^(n_i / 2)),
+ * a congruence, so the tail of a positive semi-definite B(w_N) stays positive semi-definite
+ * (the 6x6 radiation damping stays passive). A mode without a diagonal tail gives its
+ * couplings none. */
+/* A table's B(w) is positive semi-definite in exact theory (the energy radiated, Newman 1977
+ * sec. 6.18); a BEM table can miss that by its discretisation error (the tug's 11-period
+ * table: smallest eigenvalue -1.8 % of the diagonal at 3.31 rad/s). The symmetric part of
+ * D B D (D = diag(1 / sqrt(B_ii)), the unit-free matrix) is projected onto the positive
+ * semi-definite cone (negative eigenvalues set to zero: the nearest such matrix in the
+ * Frobenius norm), the antisymmetric part kept; a table that is passive is left unchanged
+ * (to rounding). Modes without damping (B_ii <= 0 here, or a table-wide B_ii below 1e-6 of the
+ * largest mode's in units made comparable by L = volume^(1/3): yaw of an axisymmetric body,
+ * whose 1e-17 is rounding) are left out of the projection. */
+static void passive_damping(double *B, const int *present)
+{
+    int idx[6], n = 0;
+    for (int i = 0; i < 6; i++)
+        if (present[i] && B[i * 7] > 0.0)
+            idx[n++] = i;
+    if (n < 2)
+        return;
+    double S[36], d[6], ev[6], work[128];
+    for (int a = 0; a < n; a++)
+        d[a] = 1.0 / sqrt(B[idx[a] * 7]);
+    for (int a = 0; a < n; a++)
+        for (int b = 0; b < n; b++)
+            S[b * n + a] = 0.5 * (B[idx[a] * 6 + idx[b]] + B[idx[b] * 6 + idx[a]]) * d[a] * d[b];
+    int lwork = 128, info = 0;
+    dsyev_("V", "U", &n, S, &n, ev, work, &lwork, &info, 1, 1);
+    if (info != 0 || ev[0] >= 0.0)
+        return;
+    for (int a = 0; a < n; a++)
+        for (int b = 0; b < n; b++) {
+            double corr = 0.0; /* - sum over negative eigenvalues of ev v v^T */
+            for (int k = 0; k < n && ev[k] < 0.0; k++)
+                corr -= ev[k] * S[k * n + a] * S[k * n + b];
+            B[idx[a] * 6 + idx[b]] += corr / (d[a] * d[b]);
+        }
+}
+
+int gf_rm_b_model_build(const gf_hydro *h, b_model *m, gf_error *err)
+{
+    memset(m, 0, sizeof *m);
+    int nf = h->nfreq;
+    int ntail = (int)ceil(log(TAIL_EXTENT) / log(TAIL_RATIO));
+    int n = 1 + nf + ntail;
+    m->nw = n;
+    m->w = gf_malloc((size_t)n, sizeof(double), err);
+    m->B = gf_calloc((size_t)n * 36, sizeof(double), err);
+    m->slope = gf_calloc((size_t)n * 36, sizeof(double), err);
+    if (!m->w || !m->B || !m->slope) {
+        gf_rm_b_model_free(m);
+        return GF_ENOMEM;
+    }
+    double ndiag[6];
+    for (int i = 0; i < 6; i++)
+        ndiag[i] = tail_exponent(h, i * 7);
+    for (int p = 0; p < 36; p++) {
+        int i = p / 6, j = p % 6;
+        m->tail_n[p] = ndiag[i] > 0.0 && ndiag[j] > 0.0 ? 0.5 * (ndiag[i] + ndiag[j]) : 0.0;
+    }
+    double L = h->volume > 0.0 ? cbrt(h->volume) : 1.0, bmax[6] = {0}, ball = 0.0;
+    for (int i = 0; i < 6; i++) {
+        for (int f = 0; f < nf; f++)
+            bmax[i] = fmax(bmax[i], h->damping[gf_hydro_ij(f, i, i)]);
+        bmax[i] /= i < 3 ? 1.0 : L * L;
+        ball = fmax(ball, bmax[i]);
+    }
+    for (int i = 0; i < 6; i++)
+        m->present[i] = bmax[i] > 1e-6 * ball;
+    double wn = h->omega[nf - 1];
+    m->w[0] = 0.0;
+    for (int f = 0; f < nf; f++) {
+        m->w[1 + f] = h->omega[f];
+        memcpy(m->B + (long)(1 + f) * 36, h->damping + gf_hydro_ij(f, 0, 0), sizeof(double) * 36);
+        passive_damping(m->B + (long)(1 + f) * 36, m->present);
+    }
+    for (int q = 1; q <= ntail; q++) {
+        double wq = wn * pow(TAIL_RATIO, q);
+        m->w[nf + q] = wq;
+        for (int p = 0; p < 36; p++)
+            m->B[(long)(nf + q) * 36 + p] =
+                m->tail_n[p] > 0.0 ? m->B[(long)nf * 36 + p] * pow(wn / wq, m->tail_n[p]) : 0.0;
+    }
+    for (int q = 0; q + 1 < n; q++)
+        for (int p = 0; p < 36; p++)
+            m->slope[(long)q * 36 + p] =
+                (m->B[(long)(q + 1) * 36 + p] - m->B[(long)q * 36 + p]) / (m->w[q + 1] - m->w[q]);
+    return GF_OK;
+}
+
+/* K^_p(jw) = B(w) + j w (A(w) - A_inf) of the model's B, with A from Kramers-Kronig
+ * (exp(+i w t)):  A(w) - A_inf = (2/pi) PV int_0^inf B(u) / (u^2 - w^2) du,
+ * the causal completion of B that K(t) of (1) also is. For B linear on each segment
+ * [u_m, u_m+1] the integral is exact: with c(w) the segment's line,
+ *     w int B / (u^2 - w^2) du = (1/2) [c(w) ln|u - w| - c(-w) ln(u + w)]
+ * summed by nodes, where the logarithm at a node u_m = w cancels between its two segments
+ * (continuity of B): the node's coefficient is (s_m-1 - s_m)(w - u_m) + jump, which
+ * vanishes there. */
+double complex gf_rm_b_model_response(const b_model *m, int p, double w)
+{
+    int L = m->nw - 1;
+    const double *u = m->w;
+    double re = 0.0;
+    if (w <= u[L]) {
+        int lo = 0, hi = L;
+        while (hi - lo > 1) {
+            int mid = (lo + hi) / 2;
+            if (u[mid] <= w)
+                lo = mid;
+            else
+                hi = mid;
+        }
+        re = m->B[(long)lo * 36 + p] + m->slope[(long)lo * 36 + p] * (w - u[lo]);
+    }
+    if (w == 0.0)
+        return re;
+    double im = 0.0;
+    for (int q = 0; q <= L; q++) {
+        double sl = q > 0 ? m->slope[(long)(q - 1) * 36 + p] : 0.0, sr = q < L ? m->slope[(long)q * 36 + p] : 0.0;
+        double bq = m->B[(long)q * 36 + p];
+        double jump = (q > 0 ? bq : 0.0) - (q < L ? bq : 0.0); /* B(u_q-) - B(u_q+) */
+        double P = (sl - sr) * (w - u[q]) + jump, Q = (sl - sr) * (w + u[q]) - jump;
+        double d = fabs(u[q] - w);
+        if (P != 0.0 && d > 0.0)
+            im += P * log(d);
+        if (Q != 0.0)
+            im += Q * log(u[q] + w);
+    }
+    return re + I * im / M_PI;
+}
+
+int gf_rm_check_table(const gf_hydro *h, gf_error *err)
+{
+    if (h == NULL || h->nfreq < 2)
+        return GF_ERROR(err, GF_EINVAL, "radiation memory needs a hydro table with >= 2 frequencies (got %d)",
+                        h ? h->nfreq : 0);
+    for (int f = 0; f < h->nfreq; f++)
+        if (!(h->omega[f] > 0.0) || (f > 0 && !(h->omega[f] > h->omega[f - 1])))
+            return GF_ERROR(err, GF_EINVAL,
+                            "hydro frequencies must be positive and increasing (omega[%d] = %g after %g)", f,
+                            h->omega[f], f ? h->omega[f - 1] : 0.0);
+    return GF_OK;
+}
+
+int gf_radiation_response(const gf_hydro *h, int i, int j, int n, const double *omega, double complex *K,
+                          gf_error *err)
+{
+    int rc = gf_rm_check_table(h, err);
+    if (rc)
+        return rc;
+    if (i < 0 || i > 5 || j < 0 || j > 5 || n < 0 || (n > 0 && (omega == NULL || K == NULL)))
+        return GF_ERROR(err, GF_EINVAL, "radiation response: modes (%d, %d) must be in 1..6 and the arrays given",
+                        i + 1, j + 1);
+    b_model m;
+    if (gf_rm_b_model_build(h, &m, err))
+        return err ? err->code : GF_ENOMEM;
+    for (int k = 0; k < n; k++)
+        K[k] = gf_rm_b_model_response(&m, i * 6 + j, fabs(omega[k]));
+    gf_rm_b_model_free(&m);
+    return GF_OK;
+}
+
+/* Ogilvie estimate of A_inf: A(w) + (1/w) int K sin(w t) dt, averaged over the upper half. */
+static void estimate_inf(gf_retardation *r, const gf_hydro *h)
+{
+    int nf = h->nfreq, f0 = nf / 2;
+    double *Arec = calloc((size_t)nf * 36, sizeof(double));
+    if (Arec == NULL)
+        return;
+    memset(r->added_mass_inf, 0, sizeof r->added_mass_inf);
+    gf_retardation_ogilvie(r, h, Arec, NULL, NULL, NULL, NULL); /* with A_inf = 0: Arec = -(1/w) int K sin */
+    for (int p = 0; p < 36; p++) {
+        double s = 0.0;
+        for (int f = f0; f < nf; f++)
+            s += h->added_mass[gf_hydro_ij(f, 0, 0) + p] - Arec[(long)f * 36 + p];
+        r->added_mass_inf[p] = s / (nf - f0);
+    }
+    free(Arec);
+}
+
+int gf_retardation_compute(const gf_hydro *h, double t_max, double dt, gf_retardation **out, gf_error *err)
+{
+    *out = NULL;
+    int rc = gf_rm_check_table(h, err);
+    if (rc)
+        return rc;
+    if (!(dt > 0.0) || !(t_max > dt))
+        return GF_ERROR(err, GF_EINVAL, "retardation grid needs 0 < dt < t_max (got dt %g, t_max %g)", dt, t_max);
+    int nt = (int)floor(t_max / dt + 0.5) + 1;
+    gf_retardation *r = gf_calloc(1, sizeof *r, err);
+    if (r == NULL)
+        return GF_ENOMEM;
+    r->nt = nt;
+    r->dt = dt;
+    r->K = gf_calloc((size_t)nt * 36, sizeof(double), err);
+    b_model m = {0};
+    if (r->K == NULL || gf_rm_b_model_build(h, &m, err)) {
+        gf_retardation_free(&r);
+        return err ? err->code : GF_ENOMEM;
+    }
+    memcpy(r->tail_n, m.tail_n, sizeof r->tail_n);
+    int nw = m.nw;
+    const double *w = m.w, *Bg = m.B;
+    double *cs = gf_malloc((size_t)nw * 2, sizeof(double), err);
+    if (cs == NULL) {
+        gf_rm_b_model_free(&m);
+        gf_retardation_free(&r);
+        return GF_ENOMEM;
+    }
+    for (int it = 0; it < nt; it++) {
+        double t = it * dt;
+        for (int q = 0; q < nw; q++) {
+            cs[2 * q] = cos(w[q] * t);
+            cs[2 * q + 1] = sin(w[q] * t);
+        }
+        double *K = r->K + (long)it * 36;
+        for (int q = 0; q + 1 < nw; q++) {
+            for (int p = 0; p < 36; p++) {
+                double fa = Bg[(long)q * 36 + p], fb = Bg[(long)(q + 1) * 36 + p];
+                if (fa == 0.0 && fb == 0.0)
+                    continue;
+                K[p] += lin_cos(w[q], w[q + 1], fa, fb, t, cs[2 * q], cs[2 * q + 1], cs[2 * q + 2], cs[2 * q + 3]);
+            }
+        }
+        for (int p = 0; p < 36; p++)
+            K[p] *= 2.0 / M_PI;
+    }
+    free(cs);
+    gf_rm_b_model_free(&m);
+    if (h->has_limits) {
+        memcpy(r->added_mass_inf, h->added_mass_inf, sizeof r->added_mass_inf);
+        r->inf_estimated = 0;
+    } else {
+        estimate_inf(r, h);
+        r->inf_estimated = 1;
+    }
+    *out = r;
+    return GF_OK;
+}
+
+int gf_retardation_ogilvie(const gf_retardation *r, const gf_hydro *h, double *A_rec, double *B_rec,
+                           double *max_err_A, double *max_err_B, gf_error *err)
+{
+    if (r == NULL || h == NULL)
+        return GF_ERROR(err, GF_EINVAL, "Ogilvie check needs a retardation and a hydro table");
+    int nf = h->nfreq, nt = r->nt;
+    double *tc = malloc(sizeof(double) * 2 * (size_t)nt);
+    if (tc == NULL)
+        return GF_ERROR(err, GF_ENOMEM, "Ogilvie check: no memory for %d samples", nt);
+    double errA = 0.0, errB = 0.0, scaleA[36] = {0}, scaleB[36] = {0}, dA[36] = {0}, dB[36] = {0};
+    for (int f = 0; f < nf; f++) {
+        double w = h->omega[f];
+        for (int it = 0; it < nt; it++) {
+            tc[2 * it] = cos(w * it * r->dt);
+            tc[2 * it + 1] = sin(w * it * r->dt);
+        }
+        for (int p = 0; p < 36; p++) {
+            double ic = 0.0, is = 0.0;
+            for (int it = 0; it + 1 < nt; it++) {
+                double ka = r->K[(long)it * 36 + p], kb = r->K[(long)(it + 1) * 36 + p];
+                double a = it * r->dt, b = (it + 1) * r->dt;
+                ic += lin_cos(a, b, ka, kb, w, tc[2 * it], tc[2 * it + 1], tc[2 * it + 2], tc[2 * it + 3]);
+                is += lin_sin(a, b, ka, kb, w, tc[2 * it], tc[2 * it + 1], tc[2 * it + 2], tc[2 * it + 3]);
+            }
+            double arec = r->added_mass_inf[p] - is / w, brec = ic;
+            if (A_rec)
+                A_rec[(long)f * 36 + p] = arec;
+            if (B_rec)
+                B_rec[(long)f * 36 + p] = brec;
+            double at = h->added_mass[gf_hydro_ij(f, 0, 0) + p], bt = h->damping[gf_hydro_ij(f, 0, 0) + p];
+            scaleA[p] = fmax(scaleA[p], fabs(at));
+            scaleB[p] = fmax(scaleB[p], fabs(bt));
+            dA[p] = fmax(dA[p], fabs(arec - at));
+            dB[p] = fmax(dB[p], fabs(brec - bt));
+        }
+    }
+    for (int i = 0; i < 6; i++) {
+        int p = i * 6 + i;
+        if (scaleA[p] > 0.0)
+            errA = fmax(errA, dA[p] / scaleA[p]);
+        if (scaleB[p] > 0.0)
+            errB = fmax(errB, dB[p] / scaleB[p]);
+    }
+    if (max_err_A)
+        *max_err_A = errA;
+    if (max_err_B)
+        *max_err_B = errB;
+    free(tc);
+    return GF_OK;
+}
