@@ -12,7 +12,6 @@
 
 #include "solver/base/version.h"
 
-
 /* ---------------------------------------------------------------- writing helpers */
 
 typedef struct h5w {
@@ -146,20 +145,11 @@ static void write_complex(h5w *w, const char *name, int rank, const hsize_t *dim
     write_array(w, name, w->ctype, rank, dims, data, units, description);
 }
 
-static int do_write(h5w *w, const gf_hydro *h, const gf_hydro_h5_extras *ex)
+/* /simulation_parameters and /bem_data: g, rho, frequencies, periods, headings, depth, code. */
+static void write_parameters(h5w *w, const gf_hydro *h, const gf_hydro_h5_extras *ex, double *buf)
 {
     int nf = h->nfreq, nh = h->nheading;
-    long nbuf = (long)36 * (nf > 0 ? nf : 1);
-    if ((long)6 * nh * nf > nbuf)
-        nbuf = (long)6 * nh * nf;
-    if (ex && ex->mesh && (long)ex->mesh->npanel * 4 > nbuf)
-        nbuf = (long)ex->mesh->npanel * 4;
-    double *buf = gf_malloc((size_t)nbuf, sizeof(double), w->err);
-    if (!buf)
-        return w->err->code;
-    hsize_t d1[1], d2[2], d3[3];
-
-    /* Simulation parameters */
+    hsize_t d1[1];
     write_scalar(w, "/simulation_parameters/scaled", 0.0, "", "0: all values dimensional (not normalised by rho, g)");
     write_scalar(w, "/simulation_parameters/g", h->g, "m/s^2", "gravitational acceleration");
     write_scalar(w, "/simulation_parameters/rho", h->rho, "kg/m^3", "water density");
@@ -178,8 +168,12 @@ static int do_write(h5w *w, const gf_hydro *h, const gf_hydro_h5_extras *ex)
     char code[128];
     snprintf(code, sizeof code, "gyroflume %s", ex && ex->version ? ex->version : gf_version());
     write_string(w, "/bem_data/code", code, "BEM code that produced the file");
+}
 
-    /* Body properties */
+/* /body1/properties: name, centres of gravity and buoyancy, volume, degrees of freedom. */
+static void write_body(h5w *w, const gf_hydro *h, const gf_hydro_h5_extras *ex)
+{
+    hsize_t d1[1];
     write_string(w, "/body1/properties/name", ex && ex->body_name ? ex->body_name : "body", "body name");
     write_scalar(w, "/body1/properties/body_number", 1.0, "", "body number");
     d1[0] = 3;
@@ -189,8 +183,13 @@ static int do_write(h5w *w, const gf_hydro *h, const gf_hydro_h5_extras *ex)
     write_scalar(w, "/body1/properties/dof", 6.0, "", "degrees of freedom");
     write_scalar(w, "/body1/properties/dof_start", 1.0, "", "first degree of freedom (1-based)");
     write_scalar(w, "/body1/properties/dof_end", 6.0, "", "last degree of freedom (1-based)");
+}
 
-    /* Hydrodynamic coefficients */
+/* /body1/hydro_coeffs: restoring, added mass, radiation damping and the excitations. */
+static void write_coefficients(h5w *w, const gf_hydro *h, double *buf)
+{
+    int nf = h->nfreq;
+    hsize_t d2[2], d3[3];
     d2[0] = d2[1] = 6;
     write_doubles(w, "/body1/hydro_coeffs/linear_restoring_stiffness", 2, d2, h->restoring,
                   "N/m, N, N m/rad by mode pair",
@@ -214,8 +213,13 @@ static int do_write(h5w *w, const gf_hydro *h, const gf_hydro_h5_extras *ex)
                      "Froude-Krylov excitation (incident-wave pressure)", buf);
     write_excitation(w, h, h->scattering, "/body1/hydro_coeffs/excitation/scattering",
                      "scattering (diffraction) excitation", buf);
+}
 
-    /* gyroflume extras */
+/* /gyroflume/body1: reference point, mass matrix, external damping, A(0), the RAOs. */
+static void write_body_extras(h5w *w, const gf_hydro *h)
+{
+    int nf = h->nfreq, nh = h->nheading;
+    hsize_t d1[1], d2[2] = {6, 6}, d3[3];
     d1[0] = 3;
     write_doubles(w, "/gyroflume/body1/reference_point", 1, d1, h->ref, "m",
                   "point about which rotational modes 4-6 and moments are taken");
@@ -235,42 +239,52 @@ static int do_write(h5w *w, const gf_hydro *h, const gf_hydro_h5_extras *ex)
         write_complex(w, "/gyroflume/body1/rao", 3, d3, h->rao, "m/m (modes 1-3), rad/m (modes 4-6)",
                       "motion response amplitude operators [frequency][heading][mode], complex {r, i}, exp(+i w t)");
     }
-    if (ex && ex->mesh) {
-        const gf_mesh *m = ex->mesh;
-        hsize_t dv[2] = {(hsize_t)m->nvertex, 3}, dp[2] = {(hsize_t)m->npanel, 4}, dn[1] = {(hsize_t)m->npanel};
-        hsize_t dc[2] = {(hsize_t)m->npanel, 3};
-        write_doubles(w, "/gyroflume/mesh/vertices", 2, dv, m->vertex, "m", "mesh vertices x, y, z");
-        write_array(w, "/gyroflume/mesh/panels", H5T_NATIVE_INT, 2, dp, m->panel, "",
-                    "panel vertex indices (0-based), counter-clockwise seen from the water; -1 = triangle");
-        char parts[512] = "part tags: ";
-        for (int p = 0; p < GF_PART_COUNT; p++) {
-            char one[48];
-            snprintf(one, sizeof one, "%s%d = %s", p ? ", " : "", p, gf_part_name(p));
-            strncat(parts, one, sizeof parts - strlen(parts) - 1);
-        }
-        write_array(w, "/gyroflume/mesh/part", H5T_NATIVE_INT, 1, dn, m->part, "", parts);
-        write_doubles(w, "/gyroflume/mesh/normals", 2, dc, m->normal, "", "unit normals out of the body into the water");
-        write_doubles(w, "/gyroflume/mesh/centroids", 2, dc, m->centroid, "m", "panel centroids (collocation points)");
-        write_doubles(w, "/gyroflume/mesh/areas", 1, dn, m->area, "m^2", "panel areas");
-        write_string(w, "/gyroflume/mesh/symmetry", gf_symmetry_name(m->symmetry),
-                     "symmetry of the stored mesh (the solution arrays refer to the stored panels)");
-        hsize_t dr[3] = {(hsize_t)nf, 6, (hsize_t)m->npanel}, dd[3] = {(hsize_t)nf, (hsize_t)nh, (hsize_t)m->npanel};
-        if (ex->radiation_potential)
-            write_complex(w, "/gyroflume/solution/radiation_potential", 3, dr, ex->radiation_potential,
-                          "m^2/s per m/s (modes 1-3), m^2/s per rad/s (modes 4-6)",
-                          "radiation velocity potential at panel centroids per unit body velocity [frequency][mode][panel]; "
-                          "pressure p = -i w rho phi");
-        if (ex->radiation_source)
-            write_complex(w, "/gyroflume/solution/radiation_source", 3, dr, ex->radiation_source,
-                          "m/s per unit velocity", "radiation source strength sigma [frequency][mode][panel]");
-        if (ex->diffraction_potential)
-            write_complex(w, "/gyroflume/solution/diffraction_potential", 3, dd, ex->diffraction_potential,
-                          "m^2/s per m", "scattered potential at panel centroids per unit wave amplitude "
-                                         "[frequency][heading][panel] (add the incident potential for the total)");
-        if (ex->diffraction_source)
-            write_complex(w, "/gyroflume/solution/diffraction_source", 3, dd, ex->diffraction_source,
-                          "m/s per m", "scattering source strength sigma [frequency][heading][panel]");
+}
+
+/* /gyroflume/mesh and /gyroflume/solution: the stored panels and the potentials and sources on them. */
+static void write_mesh_solution(h5w *w, const gf_hydro *h, const gf_hydro_h5_extras *ex)
+{
+    int nf = h->nfreq, nh = h->nheading;
+    const gf_mesh *m = ex->mesh;
+    hsize_t dv[2] = {(hsize_t)m->nvertex, 3}, dp[2] = {(hsize_t)m->npanel, 4}, dn[1] = {(hsize_t)m->npanel};
+    hsize_t dc[2] = {(hsize_t)m->npanel, 3};
+    write_doubles(w, "/gyroflume/mesh/vertices", 2, dv, m->vertex, "m", "mesh vertices x, y, z");
+    write_array(w, "/gyroflume/mesh/panels", H5T_NATIVE_INT, 2, dp, m->panel, "",
+                "panel vertex indices (0-based), counter-clockwise seen from the water; -1 = triangle");
+    char parts[512] = "part tags: ";
+    for (int p = 0; p < GF_PART_COUNT; p++) {
+        char one[48];
+        snprintf(one, sizeof one, "%s%d = %s", p ? ", " : "", p, gf_part_name(p));
+        strncat(parts, one, sizeof parts - strlen(parts) - 1);
     }
+    write_array(w, "/gyroflume/mesh/part", H5T_NATIVE_INT, 1, dn, m->part, "", parts);
+    write_doubles(w, "/gyroflume/mesh/normals", 2, dc, m->normal, "", "unit normals out of the body into the water");
+    write_doubles(w, "/gyroflume/mesh/centroids", 2, dc, m->centroid, "m", "panel centroids (collocation points)");
+    write_doubles(w, "/gyroflume/mesh/areas", 1, dn, m->area, "m^2", "panel areas");
+    write_string(w, "/gyroflume/mesh/symmetry", gf_symmetry_name(m->symmetry),
+                 "symmetry of the stored mesh (the solution arrays refer to the stored panels)");
+    hsize_t dr[3] = {(hsize_t)nf, 6, (hsize_t)m->npanel}, dd[3] = {(hsize_t)nf, (hsize_t)nh, (hsize_t)m->npanel};
+    if (ex->radiation_potential)
+        write_complex(w, "/gyroflume/solution/radiation_potential", 3, dr, ex->radiation_potential,
+                      "m^2/s per m/s (modes 1-3), m^2/s per rad/s (modes 4-6)",
+                      "radiation velocity potential at panel centroids per unit body velocity [frequency][mode][panel]; "
+                      "pressure p = -i w rho phi");
+    if (ex->radiation_source)
+        write_complex(w, "/gyroflume/solution/radiation_source", 3, dr, ex->radiation_source,
+                      "m/s per unit velocity", "radiation source strength sigma [frequency][mode][panel]");
+    if (ex->diffraction_potential)
+        write_complex(w, "/gyroflume/solution/diffraction_potential", 3, dd, ex->diffraction_potential,
+                      "m^2/s per m", "scattered potential at panel centroids per unit wave amplitude "
+                                     "[frequency][heading][panel] (add the incident potential for the total)");
+    if (ex->diffraction_source)
+        write_complex(w, "/gyroflume/solution/diffraction_source", 3, dd, ex->diffraction_source,
+                      "m/s per m", "scattering source strength sigma [frequency][heading][panel]");
+}
+
+/* Solver options, timings, provenance and the conventions. */
+static void write_provenance(h5w *w, const gf_hydro_h5_extras *ex)
+{
+    hsize_t d1[1];
     if (ex && ex->solver_options)
         write_string(w, "/gyroflume/solver_options", ex->solver_options, "solver options used (JSON)");
     if (ex && ex->ntiming > 0) {
@@ -304,6 +318,26 @@ static int do_write(h5w *w, const gf_hydro *h, const gf_hydro_h5_extras *ex)
                  "modes 1..6 surge, sway, heave, roll, pitch, yaw about reference_point; time factor exp(+i w t); "
                  "heading = direction waves travel from +x counter-clockwise (deg)",
                  "conventions of every dataset in this file");
+}
+
+static int do_write(h5w *w, const gf_hydro *h, const gf_hydro_h5_extras *ex)
+{
+    int nf = h->nfreq, nh = h->nheading;
+    long nbuf = (long)36 * (nf > 0 ? nf : 1);
+    if ((long)6 * nh * nf > nbuf)
+        nbuf = (long)6 * nh * nf;
+    if (ex && ex->mesh && (long)ex->mesh->npanel * 4 > nbuf)
+        nbuf = (long)ex->mesh->npanel * 4;
+    double *buf = gf_malloc((size_t)nbuf, sizeof(double), w->err);
+    if (!buf)
+        return w->err->code;
+    write_parameters(w, h, ex, buf);
+    write_body(w, h, ex);
+    write_coefficients(w, h, buf);
+    write_body_extras(w, h);
+    if (ex && ex->mesh)
+        write_mesh_solution(w, h, ex);
+    write_provenance(w, ex);
     free(buf);
     return w->failed ? (w->err->code ? w->err->code : GF_ELIB) : GF_OK;
 }

@@ -332,36 +332,26 @@ int gf_radiation_ss_identify(const gf_hydro *h, const double *added_mass_inf, do
 #define FIT_FAR 20.0
 #define FIT_BAND 2.0 /* starting poles of the vector fitting spread over (0, FIT_BAND] */
 
-int gf_radiation_ss_identify_modes(const gf_hydro *h, const double *added_mass_inf, double tolerance, int max_order,
-                                   int modes, gf_radiation_ss **out, gf_error *err)
+/* What the identification's steps share: the fit grid, every selected pair's K^ on it and its
+ * scale (max |K^_p| on the grid), the B(w) model and the pairs' fits (normalised units until
+ * pack_errors). */
+typedef struct ident {
+    const gf_hydro *h;
+    int modes, nd;
+    double wmax;             /* w_N, the table's last frequency */
+    double *x;               /* [nd] fit grid (x = w / w_N) */
+    double complex *F;       /* [36][nd] K^ of each selected pair (physical units) */
+    double complex *f;       /* [nd] one pair's K^ / scale (fit_data's samples) */
+    double scale[36];
+    b_model bm;
+    pair_fit *fits;          /* [36] */
+} ident;
+
+/* The fit grid into x (room for ident_alloc's ndmax); returns its size. */
+static int fit_grid(const gf_hydro *h, double *x)
 {
-    *out = NULL;
-    int rc = gf_rm_check_table(h, err);
-    if (rc)
-        return rc;
-    if (!(tolerance > 0.0 && tolerance < 1.0))
-        return GF_ERROR(err, GF_EINVAL, "state-space fit tolerance must be in (0, 1) (got %g)", tolerance);
-    if (max_order < 2 || max_order > MAX_ORDER_LIMIT)
-        return GF_ERROR(err, GF_EINVAL, "state-space max order must be in 2..%d (got %d)", MAX_ORDER_LIMIT,
-                        max_order);
-    int nf = h->nfreq;
+    int nf = h->nfreq, nd = 0, sub = (FIT_POINTS + nf - 1) / nf;
     double wmax = h->omega[nf - 1];
-    /* fit grid */
-    int ndmax = ((FIT_POINTS + nf - 1) / nf) * nf + 1 + FIT_LOG;
-    gf_radiation_ss *ss = gf_calloc(1, sizeof *ss, err);
-    double *x = gf_malloc((size_t)ndmax, sizeof(double), err);
-    double complex *F = gf_malloc((size_t)ndmax * 36, sizeof(double complex), err);
-    pair_fit *fits = gf_calloc(36, sizeof *fits, err);
-    b_model bm = {0};
-    if (!ss || !x || !F || !fits || gf_rm_b_model_build(h, &bm, err)) {
-        free(ss);
-        free(x);
-        free(F);
-        free(fits);
-        gf_rm_b_model_free(&bm);
-        return err ? err->code : GF_ENOMEM;
-    }
-    int nd = 0, sub = (FIT_POINTS + nf - 1) / nf;
     for (int f = 0; f < nf; f++) {
         double a = f > 0 ? h->omega[f - 1] / wmax : 0.0, b = h->omega[f] / wmax;
         for (int k = 0; k < sub; k++)
@@ -370,82 +360,123 @@ int gf_radiation_ss_identify_modes(const gf_hydro *h, const double *added_mass_i
     x[nd++] = 1.0;
     for (int k = 1; k <= FIT_LOG; k++)
         x[nd++] = pow(FIT_FAR, (double)k / FIT_LOG);
-    ss->tolerance = tolerance;
-    ss->passive = 1;
-    /* Physical K^ of every pair on the grid, and the scales. */
-    double scale[36] = {0};
+    return nd;
+}
+
+static void ident_free(ident *id)
+{
+    free(id->x);
+    free(id->F);
+    free(id->f);
+    free(id->fits);
+    gf_rm_b_model_free(&id->bm);
+}
+
+/* The grid, the B(w) model and the physical K^ of every pair of the selected modes on the grid,
+ * with the scales. */
+static int ident_alloc(ident *id, const gf_hydro *h, int modes, gf_error *err)
+{
+    memset(id, 0, sizeof *id);
+    int nf = h->nfreq;
+    id->h = h;
+    id->modes = modes;
+    id->wmax = h->omega[nf - 1];
+    int ndmax = ((FIT_POINTS + nf - 1) / nf) * nf + 1 + FIT_LOG;
+    id->x = gf_malloc((size_t)ndmax, sizeof(double), err);
+    id->F = gf_malloc((size_t)ndmax * 36, sizeof(double complex), err);
+    id->fits = gf_calloc(36, sizeof *id->fits, err);
+    if (!id->x || !id->F || !id->fits || gf_rm_b_model_build(h, &id->bm, err)) {
+        ident_free(id);
+        return err ? err->code : GF_ENOMEM;
+    }
+    const int nd = id->nd = fit_grid(h, id->x);
     for (int p = 0; p < 36; p++) {
         int i = p / 6, j = p % 6;
         if (!(modes & (1 << i)) || !(modes & (1 << j)))
             continue;
         for (int k = 0; k < nd; k++) {
-            F[(long)p * nd + k] = gf_rm_b_model_response(&bm, p, x[k] * wmax);
-            scale[p] = fmax(scale[p], cabs(F[(long)p * nd + k]));
+            id->F[(long)p * nd + k] = gf_rm_b_model_response(&id->bm, p, id->x[k] * id->wmax);
+            id->scale[p] = fmax(id->scale[p], cabs(id->F[(long)p * nd + k]));
         }
     }
-    double complex *f = gf_malloc((size_t)nd, sizeof(double complex), err);
-    if (f == NULL)
-        rc = GF_ENOMEM;
-    for (int pair = 0; pair < 36 && rc == GF_OK; pair++) {
-        int i = pair / 6, j = pair % 6;
-        double sd = sqrt(scale[i * 7] * scale[j * 7]);
-        if (!(scale[pair] > 0.0) || !(sd > 0.0))
-            continue; /* a mode not solved, or no memory for the pair */
-        /* The error is judged against ref2 = sum_k |K^_ii||K^_jj| (normalised by this pair's
-         * scale): for a diagonal pair its own RMS, for a coupling the geometric mean of its two
-         * diagonal responses, i.e. relative to what it adds to the 6x6 matrix. */
-        double ref2 = 0.0, own2 = 0.0;
-        for (int k = 0; k < nd; k++) {
-            f[k] = F[(long)pair * nd + k] / scale[pair];
-            own2 += creal(f[k] * conj(f[k]));
-            ref2 += cabs(F[(long)(i * 7) * nd + k]) * cabs(F[(long)(j * 7) * nd + k]) / (scale[pair] * scale[pair]);
-        }
-        fit_data d = {nd, x, f};
-        /* order 0 when the pair itself is within the tolerance of the matrix */
-        if (sqrt(own2 / ref2) <= tolerance)
+    id->f = gf_malloc((size_t)nd, sizeof(double complex), err);
+    if (id->f == NULL) {
+        ident_free(id);
+        return GF_ENOMEM;
+    }
+    return GF_OK;
+}
+
+/* The order of one pair and its fit (id->fits[pair], order 0 when there is no memory or the
+ * pair is within the tolerance of the matrix): the smallest even order up to max_order whose
+ * error is within the tolerance and, for a diagonal pair, passive after the residue
+ * perturbation; else the best one seen. */
+static int fit_pair(ident *id, int pair, double tolerance, int max_order, gf_error *err)
+{
+    const int i = pair / 6, j = pair % 6, nd = id->nd;
+    const double *scale = id->scale;
+    double sd = sqrt(scale[i * 7] * scale[j * 7]);
+    if (!(scale[pair] > 0.0) || !(sd > 0.0))
+        return GF_OK; /* a mode not solved, or no memory for the pair */
+    /* The error is judged against ref2 = sum_k |K^_ii||K^_jj| (normalised by this pair's
+     * scale): for a diagonal pair its own RMS, for a coupling the geometric mean of its two
+     * diagonal responses, i.e. relative to what it adds to the 6x6 matrix. */
+    double ref2 = 0.0, own2 = 0.0;
+    for (int k = 0; k < nd; k++) {
+        id->f[k] = id->F[(long)pair * nd + k] / scale[pair];
+        own2 += creal(id->f[k] * conj(id->f[k]));
+        ref2 += cabs(id->F[(long)(i * 7) * nd + k]) * cabs(id->F[(long)(j * 7) * nd + k]) / (scale[pair] * scale[pair]);
+    }
+    fit_data d = {nd, id->x, id->f};
+    /* order 0 when the pair itself is within the tolerance of the matrix */
+    if (sqrt(own2 / ref2) <= tolerance)
+        return GF_OK;
+    pair_fit best = {0};
+    double best_e = INFINITY;
+    int best_passive = 0;
+    for (int n = 2; n <= max_order; n += 2) {
+        pair_fit cand = {0};
+        if (vector_fit(&d, n, fmax(id->h->omega[0] / id->wmax, 1e-3), FIT_BAND, &cand))
             continue;
-        pair_fit best = {0};
-        double best_e = INFINITY;
-        int best_passive = 0;
-        for (int n = 2; n <= max_order; n += 2) {
-            pair_fit cand = {0};
-            if (vector_fit(&d, n, fmax(h->omega[0] / wmax, 1e-3), FIT_BAND, &cand))
+        int passive = 1;
+        if (i == j) {
+            block_pair bp = {0};
+            int prc = gf_rm_block_pair_init(&bp, 0, 0, &cand, 1.0, &d);
+            if (prc == 0) {
+                double lm = gf_rm_enforce_diagonal_passivity(&bp, 1, 1, &prc);
+                passive = lm >= -1e-9;
+            }
+            gf_rm_block_pair_free(&bp);
+            if (prc)
                 continue;
-            int passive = 1;
-            if (i == j) {
-                block_pair bp = {0};
-                int prc = gf_rm_block_pair_init(&bp, 0, 0, &cand, 1.0, &d);
-                if (prc == 0) {
-                    double lm = gf_rm_enforce_diagonal_passivity(&bp, 1, 1, &prc);
-                    passive = lm >= -1e-9;
-                }
-                gf_rm_block_pair_free(&bp);
-                if (prc)
-                    continue;
-            }
-            double e = fit_rms(&d, &cand, ref2);
-            /* the smallest order within the tolerance (passive); else the best one seen */
-            if (best.n == 0 || (passive && !best_passive) || (passive == best_passive && e < best_e)) {
-                best = cand;
-                best_e = e;
-                best_passive = passive;
-            }
-            if (e <= tolerance && passive)
-                break;
         }
-        if (best.n == 0) {
-            rc = GF_ERROR(err, GF_ENUMERIC, "state-space fit of radiation pair (%d, %d) failed (LAPACK)", i + 1,
-                          j + 1);
+        double e = fit_rms(&d, &cand, ref2);
+        /* the smallest order within the tolerance (passive); else the best one seen */
+        if (best.n == 0 || (passive && !best_passive) || (passive == best_passive && e < best_e)) {
+            best = cand;
+            best_e = e;
+            best_passive = passive;
+        }
+        if (e <= tolerance && passive)
             break;
-        }
-        fits[pair] = best;
     }
-    /* Matrix passivity, per block of coupled modes (the connected components of the pairs with
-     * memory among the selected modes that have damping): an uncoupled mode is a block of its
-     * own, already passive, and is not perturbed for its neighbours' sake. */
-    int comp[6], ncomp = 0;
+    if (best.n == 0)
+        return GF_ERROR(err, GF_ENUMERIC, "state-space fit of radiation pair (%d, %d) failed (LAPACK)", i + 1, j + 1);
+    id->fits[pair] = best;
+    return GF_OK;
+}
+
+/* Matrix passivity, per block of coupled modes (the connected components of the pairs with
+ * memory among the selected modes that have damping): an uncoupled mode is a block of its
+ * own, already passive, and is not perturbed for its neighbours' sake. Sets
+ * ss->matrix_min_eig. */
+static int block_passivity(ident *id, gf_radiation_ss *ss, gf_error *err)
+{
+    const pair_fit *fits = id->fits;
+    const int nd = id->nd;
+    int comp[6], ncomp = 0, rc = GF_OK;
     for (int i = 0; i < 6; i++)
-        comp[i] = (modes & (1 << i)) && fits[i * 7].n > 0 && bm.present[i] ? -1 : -2;
+        comp[i] = (id->modes & (1 << i)) && fits[i * 7].n > 0 && id->bm.present[i] ? -1 : -2;
     for (int i = 0; i < 6; i++) {
         if (comp[i] != -1)
             continue;
@@ -476,10 +507,10 @@ int gf_radiation_ss_identify_modes(const gf_hydro *h, const double *added_mass_i
                 if (fits[p].n == 0)
                     continue;
                 for (int k = 0; k < nd; k++)
-                    f[k] = F[(long)p * nd + k] / scale[p];
-                fit_data d = {nd, x, f};
-                prc = gf_rm_block_pair_init(&bp[npair], a, b, &fits[p], scale[p] / sqrt(scale[idx[a] * 7] * scale[idx[b] * 7]),
-                                      &d);
+                    id->f[k] = id->F[(long)p * nd + k] / id->scale[p];
+                fit_data d = {nd, id->x, id->f};
+                prc = gf_rm_block_pair_init(&bp[npair], a, b, &id->fits[p],
+                                            id->scale[p] / sqrt(id->scale[idx[a] * 7] * id->scale[idx[b] * 7]), &d);
                 npair++;
             }
         double lm = prc ? NAN : gf_rm_enforce_block_passivity(bp, npair, nm, &prc);
@@ -491,79 +522,120 @@ int gf_radiation_ss_identify_modes(const gf_hydro *h, const double *added_mass_i
     }
     if (ncomp == 0)
         ss->matrix_min_eig = 0.0;
-    /* Errors, packing (poles x w_N, residues x w_N x scale). */
-    for (int pair = 0; pair < 36 && rc == GF_OK; pair++) {
-        pair_fit *pf = &fits[pair];
-        int i = pair / 6, j = pair % 6;
-        ss->order[pair] = pf->n;
-        if (pf->n == 0) {
-            ss->fit_error[pair] = 0.0;
+    return rc;
+}
+
+/* One pair's order and errors into ss (fit_error on the grid, table_error against the table's
+ * own A and B, min_real and passive for a diagonal pair), then its fit in physical units
+ * (poles x w_N, residues x w_N x scale). */
+static void pair_errors(ident *id, const double *added_mass_inf, int pair, gf_radiation_ss *ss)
+{
+    const gf_hydro *h = id->h;
+    const int i = pair / 6, j = pair % 6, nd = id->nd;
+    const double wmax = id->wmax, scale = id->scale[pair];
+    const double complex *F = id->F;
+    pair_fit *pf = &id->fits[pair];
+    ss->order[pair] = pf->n;
+    if (pf->n == 0) {
+        ss->fit_error[pair] = 0.0;
+        return;
+    }
+    double num = 0.0, ref2 = 0.0;
+    for (int k = 0; k < nd; k++) {
+        double complex e = scale * model_eval(pf, id->x[k]) - F[(long)pair * nd + k];
+        num += creal(e * conj(e));
+        ref2 += cabs(F[(long)(i * 7) * nd + k]) * cabs(F[(long)(j * 7) * nd + k]);
+    }
+    ss->fit_error[pair] = sqrt(num / ref2);
+    /* against the table's own A and B at its frequencies */
+    double tn = 0.0, td = 0.0;
+    for (int q = 0; q < h->nfreq; q++) {
+        double wq = h->omega[q];
+        double complex kt = h->damping[gf_hydro_ij(q, i, j)] +
+                            I * wq * (h->added_mass[gf_hydro_ij(q, i, j)] - added_mass_inf[pair]);
+        double complex ki = h->damping[gf_hydro_ij(q, i, i)] +
+                            I * wq * (h->added_mass[gf_hydro_ij(q, i, i)] - added_mass_inf[i * 7]);
+        double complex kj = h->damping[gf_hydro_ij(q, j, j)] +
+                            I * wq * (h->added_mass[gf_hydro_ij(q, j, j)] - added_mass_inf[j * 7]);
+        double complex e = scale * model_eval(pf, wq / wmax) - kt;
+        tn += creal(e * conj(e));
+        td += cabs(ki) * cabs(kj);
+    }
+    ss->table_error[pair] = td > 0.0 ? sqrt(tn / td) : 0.0;
+    if (i == j) {
+        double mr = INFINITY;
+        for (int v = 0; v < NGRID; v++)
+            mr = fmin(mr, creal(model_eval(pf, check_x(v))));
+        ss->min_real[pair] = mr;
+        if (mr < -1e-9)
+            ss->passive = 0;
+    }
+    for (int k = 0; k < pf->np; k++) {
+        pf->p[k].re *= wmax;
+        pf->p[k].im *= wmax;
+    }
+    for (int k = 0; k < pf->n; k++)
+        pf->c[k] *= wmax * scale;
+}
+
+/* The fits (physical units, ss->order set) as the state space's A, B, C. */
+static int pack_state_space(const pair_fit *fits, gf_radiation_ss *ss, gf_error *err)
+{
+    int ns = 0, na = 0;
+    for (int p = 0; p < 36; p++) {
+        ss->offset[p] = ns;
+        ss->a_offset[p] = na;
+        ns += ss->order[p];
+        na += ss->order[p] * ss->order[p];
+    }
+    ss->nstates = ns;
+    ss->A = gf_calloc((size_t)(na > 0 ? na : 1), sizeof(double), err);
+    ss->B = gf_calloc((size_t)(ns > 0 ? ns : 1), sizeof(double), err);
+    ss->C = gf_calloc((size_t)(ns > 0 ? ns : 1), sizeof(double), err);
+    if (!ss->A || !ss->B || !ss->C)
+        return GF_ENOMEM;
+    for (int p = 0; p < 36; p++) {
+        int n = ss->order[p];
+        if (n == 0)
             continue;
-        }
-        double num = 0.0, ref2 = 0.0;
-        for (int k = 0; k < nd; k++) {
-            double complex e = scale[pair] * model_eval(pf, x[k]) - F[(long)pair * nd + k];
-            num += creal(e * conj(e));
-            ref2 += cabs(F[(long)(i * 7) * nd + k]) * cabs(F[(long)(j * 7) * nd + k]);
-        }
-        ss->fit_error[pair] = sqrt(num / ref2);
-        /* against the table's own A and B at its frequencies */
-        double tn = 0.0, td = 0.0;
-        for (int q = 0; q < nf; q++) {
-            double wq = h->omega[q];
-            double complex kt = h->damping[gf_hydro_ij(q, i, j)] +
-                                I * wq * (h->added_mass[gf_hydro_ij(q, i, j)] - added_mass_inf[pair]);
-            double complex ki = h->damping[gf_hydro_ij(q, i, i)] +
-                                I * wq * (h->added_mass[gf_hydro_ij(q, i, i)] - added_mass_inf[i * 7]);
-            double complex kj = h->damping[gf_hydro_ij(q, j, j)] +
-                                I * wq * (h->added_mass[gf_hydro_ij(q, j, j)] - added_mass_inf[j * 7]);
-            double complex e = scale[pair] * model_eval(pf, wq / wmax) - kt;
-            tn += creal(e * conj(e));
-            td += cabs(ki) * cabs(kj);
-        }
-        ss->table_error[pair] = td > 0.0 ? sqrt(tn / td) : 0.0;
-        if (i == j) {
-            double mr = INFINITY;
-            for (int v = 0; v < NGRID; v++)
-                mr = fmin(mr, creal(model_eval(pf, check_x(v))));
-            ss->min_real[pair] = mr;
-            if (mr < -1e-9)
-                ss->passive = 0;
-        }
-        for (int k = 0; k < pf->np; k++) {
-            pf->p[k].re *= wmax;
-            pf->p[k].im *= wmax;
-        }
-        for (int k = 0; k < pf->n; k++)
-            pf->c[k] *= wmax * scale[pair];
+        pole_matrix(fits[p].p, fits[p].np, n, ss->A + ss->a_offset[p], ss->B + ss->offset[p]);
+        memcpy(ss->C + ss->offset[p], fits[p].c, sizeof(double) * n);
     }
-    if (rc == GF_OK) {
-        int ns = 0, na = 0;
-        for (int p = 0; p < 36; p++) {
-            ss->offset[p] = ns;
-            ss->a_offset[p] = na;
-            ns += ss->order[p];
-            na += ss->order[p] * ss->order[p];
-        }
-        ss->nstates = ns;
-        ss->A = gf_calloc((size_t)(na > 0 ? na : 1), sizeof(double), err);
-        ss->B = gf_calloc((size_t)(ns > 0 ? ns : 1), sizeof(double), err);
-        ss->C = gf_calloc((size_t)(ns > 0 ? ns : 1), sizeof(double), err);
-        if (!ss->A || !ss->B || !ss->C)
-            rc = GF_ENOMEM;
-        for (int p = 0; p < 36 && rc == GF_OK; p++) {
-            int n = ss->order[p];
-            if (n == 0)
-                continue;
-            pole_matrix(fits[p].p, fits[p].np, n, ss->A + ss->a_offset[p], ss->B + ss->offset[p]);
-            memcpy(ss->C + ss->offset[p], fits[p].c, sizeof(double) * n);
-        }
+    return GF_OK;
+}
+
+int gf_radiation_ss_identify_modes(const gf_hydro *h, const double *added_mass_inf, double tolerance, int max_order,
+                                   int modes, gf_radiation_ss **out, gf_error *err)
+{
+    *out = NULL;
+    int rc = gf_rm_check_table(h, err);
+    if (rc)
+        return rc;
+    if (!(tolerance > 0.0 && tolerance < 1.0))
+        return GF_ERROR(err, GF_EINVAL, "state-space fit tolerance must be in (0, 1) (got %g)", tolerance);
+    if (max_order < 2 || max_order > MAX_ORDER_LIMIT)
+        return GF_ERROR(err, GF_EINVAL, "state-space max order must be in 2..%d (got %d)", MAX_ORDER_LIMIT,
+                        max_order);
+    gf_radiation_ss *ss = gf_calloc(1, sizeof *ss, err);
+    if (ss == NULL)
+        return GF_ENOMEM;
+    ident id;
+    rc = ident_alloc(&id, h, modes, err);
+    if (rc) {
+        free(ss);
+        return rc;
     }
-    free(x);
-    free(F);
-    free(f);
-    free(fits);
-    gf_rm_b_model_free(&bm);
+    ss->tolerance = tolerance;
+    ss->passive = 1;
+    for (int pair = 0; pair < 36 && rc == GF_OK; pair++)
+        rc = fit_pair(&id, pair, tolerance, max_order, err);
+    if (rc == GF_OK)
+        rc = block_passivity(&id, ss, err);
+    for (int pair = 0; pair < 36 && rc == GF_OK; pair++)
+        pair_errors(&id, added_mass_inf, pair, ss);
+    if (rc == GF_OK)
+        rc = pack_state_space(id.fits, ss, err);
+    ident_free(&id);
     if (rc) {
         gf_radiation_ss_free(&ss);
         return rc;

@@ -220,18 +220,17 @@ static int block_order(const double *A, int n, int *perm)
     return 1;
 }
 
-/* td->ss into td->rad (see td_rad). */
-static int rad_prepare(gf_td *td, gf_error *err)
+/* The layout of td->rad for ss: the pairs in block form (isblock, their state order perm), the
+ * quad groups and the state count; the buffers allocated and zeroed. *maxn: the largest order. */
+static int rad_layout(const gf_radiation_ss *ss, td_rad *r, int isblock[36], int perm[36][16], int *maxn,
+                      gf_error *err)
 {
-    const gf_radiation_ss *ss = td->ss;
-    td_rad *r = &td->rad;
-    const double h = td->p.dt;
-    int maxn = 0, nblock = 0, ndense_states = 0, qlist[36], perm_all[36][16], isblock[36];
-    long ndense = 0;
+    int nblock = 0, ndense_states = 0, qlist[36];
+    *maxn = 0;
     for (int q = 0; q < 36; q++) {
         int n = ss->order[q];
-        maxn = n > maxn ? n : maxn;
-        isblock[q] = n > 0 && block_order(ss->A + ss->a_offset[q], n, perm_all[q]);
+        *maxn = n > *maxn ? n : *maxn;
+        isblock[q] = n > 0 && block_order(ss->A + ss->a_offset[q], n, perm[q]);
         if (n > 0 && !isblock[q])
             ndense_states += (n + 1) / 2 * 2;
     }
@@ -267,126 +266,151 @@ static int rad_prepare(gf_td *td, gf_error *err)
     r->buf = aligned_alloc(64, sizeof(double) * bufn);
     r->quad = aligned_alloc(64, sizeof(td_rad_quad) * nquad8);
     r->chunk = aligned_alloc(64, sizeof(td_rad_chunk) * nchunk);
-    double *work = gf_malloc((size_t)5 * (maxn > 0 ? maxn * maxn : 1) + (size_t)8 * (maxn + 1), sizeof(double), err);
-    if (!r->buf || !r->quad || !r->chunk || !work) {
-        free(work);
+    if (!r->buf || !r->quad || !r->chunk)
         return GF_ERROR(err, GF_ENOMEM, "out of memory for the radiation state space (%d states)", ns);
-    }
     memset(r->buf, 0, sizeof(double) * bufn);
     memset(r->quad, 0, sizeof(td_rad_quad) * nquad8);
     memset(r->chunk, 0, sizeof(td_rad_chunk) * nchunk);
     r->s = r->buf;
     r->sn = r->buf + bufn / 2;
-    double *Ap = work, *hA = Ap + maxn * maxn, *pw = hA + maxn * maxn, *tmp = pw + maxn * maxn,
-           *P = tmp + maxn * maxn;
-    double *cm[4], *gm[4], Bp[16], Cp[16];
+    return GF_OK;
+}
+
+/* Scratch of rad_pair for pairs of up to maxn states. */
+typedef struct rad_work {
+    double *buf;
+    double *Ap, *hA, *pw, *tmp, *P; /* [maxn * maxn] each */
+    double *cm[4], *gm[4];          /* [maxn + 1] each */
+} rad_work;
+
+static int rad_work_alloc(rad_work *w, int maxn, int nstates, gf_error *err)
+{
+    w->buf = gf_malloc((size_t)5 * (maxn > 0 ? maxn * maxn : 1) + (size_t)8 * (maxn + 1), sizeof(double), err);
+    if (w->buf == NULL)
+        return GF_ERROR(err, GF_ENOMEM, "out of memory for the radiation state space (%d states)", nstates);
+    w->Ap = w->buf;
+    w->hA = w->Ap + maxn * maxn;
+    w->pw = w->hA + maxn * maxn;
+    w->tmp = w->pw + maxn * maxn;
+    w->P = w->tmp + maxn * maxn;
     for (int m = 0; m < 4; m++) {
-        cm[m] = P + maxn * maxn + (size_t)m * (maxn + 1);
-        gm[m] = cm[m] + (size_t)4 * (maxn + 1);
+        w->cm[m] = w->P + maxn * maxn + (size_t)m * (maxn + 1);
+        w->gm[m] = w->cm[m] + (size_t)4 * (maxn + 1);
     }
-    int dense_off = 0;
-    for (int q = 0; q < 36; q++) {
-        int n = ss->order[q];
-        if (n == 0)
-            continue;
-        td_rad_pair *pr = &r->pair[r->npair++];
-        pr->i = q / 6;
-        pr->j = q % 6;
-        pr->n = n;
-        pr->quad = -1;
-        pr->slot = 0;
-        pr->off = -1;
-        pr->dense = -1;
-        const double *A = ss->A + ss->a_offset[q], *B = ss->B + ss->offset[q], *C = ss->C + ss->offset[q];
-        if (isblock[q]) {
-            /* the states in block order: A_p = T' A T, B_p = T' B, C_p = C T for the permutation T */
-            const int *pm = perm_all[q];
-            for (int k = 0; k < n; k++) {
-                for (int l = 0; l < n; l++)
-                    Ap[k * n + l] = A[pm[k] * n + pm[l]];
-                Bp[k] = B[pm[k]];
-                Cp[k] = C[pm[k]];
-            }
-            A = Ap;
-            B = Bp;
-            C = Cp;
-            for (int d = 0; d < r->nquad; d++)
-                for (int sl = 0; sl < 4; sl++)
-                    if (r->quad_pair[d][sl] == q) {
-                        pr->quad = d;
-                        pr->slot = sl;
-                    }
-        }
-        /* P = I + hA + (hA)^2/2 + (hA)^3/6 + (hA)^4/24 */
-        for (int k = 0; k < n * n; k++) {
-            hA[k] = h * A[k];
-            pw[k] = hA[k];
-            P[k] = (k % (n + 1) == 0 ? 1.0 : 0.0) + hA[k];
-        }
-        const double fact[3] = {0.5, 1.0 / 6.0, 1.0 / 24.0};
-        for (int m = 0; m < 3; m++) {
-            matmul(n, pw, hA, tmp);
-            memcpy(pw, tmp, sizeof(double) * (size_t)n * n);
-            for (int k = 0; k < n * n; k++)
-                P[k] += fact[m] * pw[k];
-        }
-        /* rows C A^m and columns (hA)^m B */
+    return GF_OK;
+}
+
+/* Pair q of ss in the step's form (td_rad): its states in block order when isblock (perm), then
+ * P = I + hA + (hA)^2/2 + (hA)^3/6 + (hA)^4/24, the rows C A^m, the columns (hA)^m B (m < 4) and
+ * D_m = C A^m B (m < 3), stored in its quad group's slot or, for a dense pair, in the chunks
+ * after *dense_off and P in r->pdense after *ndense entries. */
+static int rad_pair(td_rad *r, const gf_radiation_ss *ss, int q, int isblock, const int *perm, double h,
+                    const rad_work *w, int *dense_off, long *ndense, gf_error *err)
+{
+    const int n = ss->order[q];
+    double *Ap = w->Ap, *hA = w->hA, *pw = w->pw, *tmp = w->tmp, *P = w->P;
+    double *const *cm = w->cm, *const *gm = w->gm;
+    double Bp[16], Cp[16];
+    td_rad_pair *pr = &r->pair[r->npair++];
+    pr->i = q / 6;
+    pr->j = q % 6;
+    pr->n = n;
+    pr->quad = -1;
+    pr->slot = 0;
+    pr->off = -1;
+    pr->dense = -1;
+    const double *A = ss->A + ss->a_offset[q], *B = ss->B + ss->offset[q], *C = ss->C + ss->offset[q];
+    if (isblock) {
+        /* the states in block order: A_p = T' A T, B_p = T' B, C_p = C T for the permutation T */
         for (int k = 0; k < n; k++) {
-            cm[0][k] = C[k];
-            gm[0][k] = B[k];
+            for (int l = 0; l < n; l++)
+                Ap[k * n + l] = A[perm[k] * n + perm[l]];
+            Bp[k] = B[perm[k]];
+            Cp[k] = C[perm[k]];
         }
-        for (int m = 1; m < 4; m++)
-            for (int k = 0; k < n; k++) {
-                double sc = 0.0, sg = 0.0;
-                for (int l = 0; l < n; l++) {
-                    sc += cm[m - 1][l] * A[l * n + k];
-                    sg += hA[k * n + l] * gm[m - 1][l];
+        A = Ap;
+        B = Bp;
+        C = Cp;
+        for (int d = 0; d < r->nquad; d++)
+            for (int sl = 0; sl < 4; sl++)
+                if (r->quad_pair[d][sl] == q) {
+                    pr->quad = d;
+                    pr->slot = sl;
                 }
-                cm[m][k] = sc;
-                gm[m][k] = sg;
+    }
+    /* P = I + hA + (hA)^2/2 + (hA)^3/6 + (hA)^4/24 */
+    for (int k = 0; k < n * n; k++) {
+        hA[k] = h * A[k];
+        pw[k] = hA[k];
+        P[k] = (k % (n + 1) == 0 ? 1.0 : 0.0) + hA[k];
+    }
+    const double fact[3] = {0.5, 1.0 / 6.0, 1.0 / 24.0};
+    for (int m = 0; m < 3; m++) {
+        matmul(n, pw, hA, tmp);
+        memcpy(pw, tmp, sizeof(double) * (size_t)n * n);
+        for (int k = 0; k < n * n; k++)
+            P[k] += fact[m] * pw[k];
+    }
+    /* rows C A^m and columns (hA)^m B */
+    for (int k = 0; k < n; k++) {
+        cm[0][k] = C[k];
+        gm[0][k] = B[k];
+    }
+    for (int m = 1; m < 4; m++)
+        for (int k = 0; k < n; k++) {
+            double sc = 0.0, sg = 0.0;
+            for (int l = 0; l < n; l++) {
+                sc += cm[m - 1][l] * A[l * n + k];
+                sg += hA[k * n + l] * gm[m - 1][l];
             }
-        for (int m = 0; m < 3; m++) {
-            double d = 0.0;
-            for (int k = 0; k < n; k++)
-                d += cm[m][k] * B[k];
-            pr->D[m] = d;
+            cm[m][k] = sc;
+            gm[m][k] = sg;
         }
-        if (pr->quad >= 0) {
-            for (int k = 0; k < n; k++) {
-                td_rad_quad *du = r->quad + r->quad_off[pr->quad] / 8 + k / 2;
-                int lane = 2 * pr->slot + k % 2, partner = k ^ 1;
-                for (int m = 0; m < 4; m++) {
-                    du->g[m][lane] = gm[m][k];
-                    du->c[m][lane] = cm[m][k];
-                }
-                du->pd[lane] = P[k * n + k];
-                du->po[lane] = partner < n ? P[k * n + partner] : 0.0;
+    for (int m = 0; m < 3; m++) {
+        double d = 0.0;
+        for (int k = 0; k < n; k++)
+            d += cm[m][k] * B[k];
+        pr->D[m] = d;
+    }
+    if (pr->quad >= 0) {
+        for (int k = 0; k < n; k++) {
+            td_rad_quad *du = r->quad + r->quad_off[pr->quad] / 8 + k / 2;
+            int lane = 2 * pr->slot + k % 2, partner = k ^ 1;
+            for (int m = 0; m < 4; m++) {
+                du->g[m][lane] = gm[m][k];
+                du->c[m][lane] = cm[m][k];
             }
-        } else {
-            pr->off = dense_off;
-            dense_off += (n + 1) / 2 * 2;
-            for (int k = 0; k < n; k++) {
-                td_rad_chunk *ch = r->chunk + (pr->off + k) / 2;
-                for (int m = 0; m < 4; m++) {
-                    ch->g[m][k % 2] = gm[m][k];
-                    ch->c[m][k % 2] = cm[m][k];
-                }
-            }
-            double *grown = realloc(r->pdense, sizeof(double) * (size_t)(ndense + (long)n * n));
-            if (grown == NULL) {
-                free(work);
-                return GF_ERROR(err, GF_ENOMEM, "out of memory for the radiation state space (%d states)", n);
-            }
-            r->pdense = grown;
-            pr->dense = ndense;
-            memcpy(r->pdense + ndense, P, sizeof(double) * (size_t)n * n);
-            ndense += (long)n * n;
+            du->pd[lane] = P[k * n + k];
+            du->po[lane] = partner < n ? P[k * n + partner] : 0.0;
+        }
+        return GF_OK;
+    }
+    pr->off = *dense_off;
+    *dense_off += (n + 1) / 2 * 2;
+    for (int k = 0; k < n; k++) {
+        td_rad_chunk *ch = r->chunk + (pr->off + k) / 2;
+        for (int m = 0; m < 4; m++) {
+            ch->g[m][k % 2] = gm[m][k];
+            ch->c[m][k % 2] = cm[m][k];
         }
     }
+    double *grown = realloc(r->pdense, sizeof(double) * (size_t)(*ndense + (long)n * n));
+    if (grown == NULL)
+        return GF_ERROR(err, GF_ENOMEM, "out of memory for the radiation state space (%d states)", n);
+    r->pdense = grown;
+    pr->dense = *ndense;
+    memcpy(r->pdense + *ndense, P, sizeof(double) * (size_t)n * n);
+    *ndense += (long)n * n;
+    return GF_OK;
+}
+
+/* The tables the step reads by mode: D_m by input mode j and output pair of rows (rad_input),
+ * the pair index of each quad slot (for the outputs) and the input mode of each lane. */
+static void rad_index(td_rad *r)
+{
     for (int q = 0; q < r->npair; q++)
         for (int m = 0; m < 3; m++)
             r->dt[m][r->pair[q].j][r->pair[q].i / 2][r->pair[q].i % 2] = r->pair[q].D[m];
-    /* the pair index of each quad slot (for the outputs) */
     for (int d = 0; d < r->nquad; d++)
         for (int sl = 0; sl < 4; sl++) {
             int q = r->quad_pair[d][sl], found = -1;
@@ -400,8 +424,27 @@ static int rad_prepare(gf_td *td, gf_error *err)
             const int q = r->quad_pair[d][lane / 2];
             r->quad_in[d][lane] = r->pair[q >= 0 ? q : r->quad_pair[d][0]].j;
         }
-    free(work);
-    return GF_OK;
+}
+
+/* td->ss into td->rad (see td_rad). */
+static int rad_prepare(gf_td *td, gf_error *err)
+{
+    const gf_radiation_ss *ss = td->ss;
+    td_rad *r = &td->rad;
+    int maxn, perm[36][16], isblock[36];
+    int rc = rad_layout(ss, r, isblock, perm, &maxn, err);
+    rad_work w = {0};
+    if (rc == GF_OK)
+        rc = rad_work_alloc(&w, maxn, r->nstates, err);
+    int dense_off = 0;
+    long ndense = 0;
+    for (int q = 0; q < 36 && rc == GF_OK; q++)
+        if (ss->order[q] > 0)
+            rc = rad_pair(r, ss, q, isblock[q], perm[q], td->p.dt, &w, &dense_off, &ndense, err);
+    free(w.buf);
+    if (rc == GF_OK)
+        rad_index(r);
+    return rc;
 }
 
 /* The block-form pairs' step (see td_rad): per quad group d and chunk of eight states
@@ -542,26 +585,244 @@ TD_SIMD_CLONES static void rad_advance(td_rad *r, double h, const double u[4][6]
     r->sn = t;
 }
 
+/* The parameters gf_td_alloc accepts. */
+static int check_params(const gf_td_params *p, const gf_hydro *h, const gf_td_attachment *att, int natt,
+                        gf_error *err)
+{
+    if (p == NULL || h == NULL)
+        return GF_ERROR(err, GF_EINVAL, "time domain needs parameters and a hydro table");
+    if (!(p->dt > 0.0) || !isfinite(p->dt))
+        return GF_ERROR(err, GF_EINVAL, "sim.dt must be > 0 s (got %g)", p->dt);
+    if (!(p->duration >= p->dt) || !isfinite(p->duration))
+        return GF_ERROR(err, GF_EINVAL, "sim.duration must be >= sim.dt (got %g s, dt %g s)", p->duration, p->dt);
+    if (natt < 0 || (natt > 0 && att == NULL))
+        return GF_ERROR(err, GF_EINVAL, "attachment list is inconsistent (%d given)", natt);
+    return GF_OK;
+}
+
+/* A_inf: the table's when it has the w = inf solution; otherwise (e.g. a BEMIO file without it)
+ * estimated from A(w) and K(t) by Ogilvie's relation (radiation_memory.h). */
+static int set_added_mass_inf(gf_td *td, gf_error *err)
+{
+    const gf_hydro *h = td->h;
+    memcpy(td->ainf, h->added_mass_inf, sizeof td->ainf);
+    if (h->has_limits || td->p.radiation == GF_TD_RADIATION_NONE)
+        return GF_OK;
+    gf_retardation *r = NULL;
+    if (gf_retardation_compute(h, td->p.memory_s, 0.05, &r, err)) {
+        gf_error_prefix(err, "estimating A_inf (the hydro table has no w = inf solution)");
+        return err ? err->code : GF_EINVAL;
+    }
+    memcpy(td->ainf, r->added_mass_inf, sizeof td->ainf);
+    td->ainf_estimated = 1;
+    gf_retardation_free(&r);
+    return GF_OK;
+}
+
+/* M + A_inf, C and the linear damping: finite, the selected mass block positive on its diagonal
+ * and every selected mode in the table; the lists and blocks the step uses (see struct gf_td). */
+static int set_matrices(gf_td *td, gf_error *err)
+{
+    const gf_td_params *p = &td->p;
+    const gf_hydro *h = td->h;
+    for (int q = 0; q < 36; q++) {
+        td->mfull[q] = h->mass[q] + td->ainf[q];
+        td->C[q] = h->restoring[q];
+        td->Blin[q] = p->linear_damping[q];
+        if (!isfinite(td->mfull[q]) || !isfinite(td->C[q]) || !isfinite(td->Blin[q]))
+            return GF_ERROR(err, GF_EINVAL, "mass, A_inf, restoring or damping entry (%d, %d) is not finite",
+                            q / 6 + 1, q % 6 + 1);
+    }
+    for (int a = 0; a < td->nsel && p->radiation != GF_TD_RADIATION_NONE; a++) {
+        /* A mode the BEM did not solve has no A_inf, no B(w) and no excitation in the table. */
+        int i = td->sel[a];
+        double any = fabs(td->ainf[i * 7]);
+        for (int f = 0; f < h->nfreq; f++)
+            any += fabs(h->damping[gf_hydro_ij(f, i, i)]) + fabs(h->added_mass[gf_hydro_ij(f, i, i)]);
+        if (any == 0.0)
+            return GF_ERROR(err, GF_EINVAL,
+                            "mode %d (%s) is selected (sim.modes) but the hydro table has no added mass or damping "
+                            "for it (missing from hydro.h5?)",
+                            i + 1, mode_name[i]);
+    }
+    for (int a = 0; a < td->nsel; a++) {
+        int i = td->sel[a];
+        if (!(td->mfull[i * 7] > 0.0))
+            return GF_ERROR(err, GF_EINVAL,
+                            "mode %d (%s) is selected but M + A_inf is %g there (missing from the hydro table?)", i + 1,
+                            mode_name[i], td->mfull[i * 7]);
+        for (int b = 0; b < td->nsel; b++)
+            td->mass[b * td->nsel + a] = td->mfull[i * 6 + td->sel[b]]; /* column-major for dgetrf */
+    }
+    for (int i = 0; i < 6; i++) {
+        td->Bq[i] = p->quadratic_damping[i];
+        if (td->Bq[i] != 0.0 && (p->modes & (1 << i)))
+            td->bq_i[td->nbq++] = i;
+    }
+    for (int i = 0; i < 6; i++)
+        for (int j = 0; j < 6; j++) {
+            if (!(p->modes & (1 << j)))
+                continue; /* x_j = x_j' = 0 throughout */
+            if (td->C[i * 6 + j] != 0.0) {
+                td->kc_i[td->nkc] = i;
+                td->kc_j[td->nkc] = j;
+                td->kc[td->nkc++] = td->C[i * 6 + j];
+                td->kcn[j * 6 + i] = -td->C[i * 6 + j];
+            }
+            if (p->modes & (1 << i)) {
+                td->emd[i * 6 + j] = td->mfull[i * 6 + j];
+                td->ecd[i * 6 + j] = td->C[i * 6 + j];
+            }
+            if (td->Blin[i * 6 + j] != 0.0) {
+                td->kb_i[td->nkb] = i;
+                td->kb_j[td->nkb] = j;
+                td->kb[td->nkb++] = td->Blin[i * 6 + j];
+            }
+        }
+    td->kc_dense = td->nkc > 12;
+    if (td->nsel > 0) {
+        const int n = td->nsel;
+        int info;
+        dgetrf_(&n, &n, td->mass, &n, td->piv, &info);
+        if (info != 0)
+            return GF_ERROR(err, GF_ENUMERIC, "M + A_inf of the selected modes is singular");
+    }
+    return GF_OK;
+}
+
+/* The state-space radiation memory: the given one or the fit of the table, checked against RK4's
+ * stability on its fastest pole, in the form the step uses (rad_prepare). */
+static int set_state_space(gf_td *td, gf_error *err)
+{
+    const gf_td_params *p = &td->p;
+    if (p->ss) {
+        td->ss = p->ss;
+    } else {
+        if (gf_radiation_ss_identify_modes(td->h, td->ainf, p->ss_tolerance, p->ss_max_order, p->modes, &td->ss_own,
+                                           err)) {
+            gf_error_prefix(err, "radiation state space");
+            return err ? err->code : GF_ENUMERIC;
+        }
+        td->ss = td->ss_own;
+    }
+    /* RK4's stability on the fastest pole. */
+    double lmax = 0.0;
+    for (int q = 0; q < 36; q++) {
+        int n = td->ss->order[q];
+        const double *A = td->ss->A + td->ss->a_offset[q];
+        for (int k = 0; k < n; k++) {
+            double re = A[k * n + k], im = k + 1 < n ? A[k * n + k + 1] : 0.0;
+            lmax = fmax(lmax, hypot(re, im));
+        }
+    }
+    if (lmax * p->dt > 2.5)
+        return GF_ERROR(err, GF_EINVAL,
+                        "sim.dt = %g s is too large for the fastest radiation pole (|lambda| = %g rad/s): need dt < %g s",
+                        p->dt, lmax, 2.5 / lmax);
+    int rc = rad_prepare(td, err);
+    if (rc)
+        return rc;
+    td->rad.quads = rad_quads_v4;
+#if defined(TD_HAVE_CLONES)
+    if (__builtin_cpu_supports("avx512f"))
+        td->rad.quads = rad_quads_v8;
+#endif
+    return GF_OK;
+}
+
+/* The convolution radiation memory: K at dt/2 over the memory and the ring of past velocities. */
+static int set_convolution(gf_td *td, gf_error *err)
+{
+    const gf_td_params *p = &td->p;
+    if (gf_retardation_compute(td->h, p->memory_s + p->dt, 0.5 * p->dt, &td->ret, err)) {
+        gf_error_prefix(err, "radiation convolution");
+        return err ? err->code : GF_ENUMERIC;
+    }
+    td->nmem = (int)floor(p->memory_s / p->dt);
+    td->vhist = gf_calloc((size_t)(td->nmem + 1) * 6, sizeof(double), err);
+    return td->vhist ? GF_OK : GF_ENOMEM;
+}
+
+/* The excitation of the sea w on the grid of half steps: the six modes' forces and the elevation
+ * at the origin (struct gf_td, exc). */
+static int set_excitation(gf_td *td, const gf_waves *w, gf_error *err)
+{
+    int n = w->n;
+    td->nw = n;
+    double complex *c6 = gf_malloc((size_t)n * 6, sizeof(double complex), err);
+    double complex *c7 = gf_malloc((size_t)n * 7, sizeof(double complex), err);
+    if (!c6 || !c7 || gf_waves_excitation(w, td->h, c6, &td->outside, err)) {
+        free(c6);
+        free(c7);
+        return err ? err->code : GF_ENOMEM;
+    }
+    for (int k = 0; k < n; k++) {
+        for (int m = 0; m < 6; m++)
+            c7[(long)k * 7 + m] = c6[(long)k * 6 + m];
+        c7[(long)k * 7 + 6] = w->amplitude[k] * cexp(I * w->phase[k]); /* elevation at the origin */
+    }
+    td->exc = gf_wave_series_alloc(n, w->omega, 7, c7, 0.5 * td->p.dt, err);
+    free(c6);
+    free(c7);
+    if (td->exc == NULL) {
+        gf_error_prefix(err, "wave excitation");
+        return err ? err->code : GF_ENOMEM;
+    }
+    return GF_OK;
+}
+
+/* The attachments' state offsets in y and their controllers' sample intervals (whole steps). */
+static int set_attachments(gf_td *td, gf_error *err)
+{
+    const int natt = td->natt;
+    const gf_td_attachment *att = td->att;
+    td->att_off = gf_calloc((size_t)(natt > 0 ? natt : 1), sizeof(int), err);
+    td->att_sample = gf_calloc((size_t)(natt > 0 ? natt : 1), sizeof(long), err);
+    td->att_count = gf_calloc((size_t)(natt > 0 ? natt : 1), sizeof(long), err);
+    if (!td->att_off || !td->att_sample || !td->att_count)
+        return GF_ENOMEM;
+    int off = 12;
+    for (int a = 0; a < natt; a++) {
+        td->att_off[a] = off;
+        off += att[a].ops->nstates(att[a].self);
+        double rate = att[a].ops->rate ? att[a].ops->rate(att[a].self) : 0.0;
+        if (rate > 0.0) {
+            double period = 1.0 / rate, k = period / td->p.dt;
+            if (k < 1.0 - 1e-9 || fabs(k - floor(k + 0.5)) > 1e-6 * k)
+                return GF_ERROR(err, GF_EINVAL,
+                                "sim.dt = %g s must divide the controller period %g s (rate %g Hz) of attachment %d",
+                                td->p.dt, period, rate, a + 1);
+            td->att_sample[a] = (long)floor(k + 0.5);
+        } else {
+            td->att_sample[a] = 0;
+        }
+    }
+    td->ny = off;
+    return GF_OK;
+}
+
+/* The recorded series, one slot every output_every steps. */
+static int alloc_results(gf_td *td, gf_error *err)
+{
+    long nsteps = (long)floor(td->p.duration / td->p.dt + 0.5);
+    long nt = nsteps / td->p.output_every + 1;
+    td->res.nt = (int)nt;
+    td->res.natt = td->natt;
+    double **series[TD_NSERIES];
+    size_t len[TD_NSERIES];
+    results_series(&td->res, series, len);
+    for (int k = 0; k < TD_NSERIES; k++)
+        if ((*series[k] = series_alloc(len[k], err)) == NULL)
+            return GF_ENOMEM;
+    return GF_OK;
+}
+
 gf_td *gf_td_alloc(const gf_td_params *pin, const gf_hydro *h, const gf_waves *w, const gf_td_attachment *att,
                    int natt, gf_error *err)
 {
-    if (pin == NULL || h == NULL) {
-        GF_ERROR(err, GF_EINVAL, "time domain needs parameters and a hydro table");
+    if (check_params(pin, h, att, natt, err))
         return NULL;
-    }
     gf_td_params p = *pin;
-    if (!(p.dt > 0.0) || !isfinite(p.dt)) {
-        GF_ERROR(err, GF_EINVAL, "sim.dt must be > 0 s (got %g)", p.dt);
-        return NULL;
-    }
-    if (!(p.duration >= p.dt) || !isfinite(p.duration)) {
-        GF_ERROR(err, GF_EINVAL, "sim.duration must be >= sim.dt (got %g s, dt %g s)", p.duration, p.dt);
-        return NULL;
-    }
-    if (natt < 0 || (natt > 0 && att == NULL)) {
-        GF_ERROR(err, GF_EINVAL, "attachment list is inconsistent (%d given)", natt);
-        return NULL;
-    }
     if (p.modes == 0)
         p.modes = 63;
     if (p.memory_s <= 0.0)
@@ -583,221 +844,27 @@ gf_td *gf_td_alloc(const gf_td_params *pin, const gf_hydro *h, const gf_waves *w
     for (int i = 0; i < 6; i++)
         if (p.modes & (1 << i))
             td->sel[td->nsel++] = i;
-    /* A_inf: the table's when it has the w = inf solution; otherwise (e.g. a BEMIO file
-     * without it) estimated from A(w) and K(t) by Ogilvie's relation (radiation_memory.h). */
-    memcpy(td->ainf, h->added_mass_inf, sizeof td->ainf);
-    if (!h->has_limits && p.radiation != GF_TD_RADIATION_NONE) {
-        gf_retardation *r = NULL;
-        if (gf_retardation_compute(h, p.memory_s, 0.05, &r, err)) {
-            gf_error_prefix(err, "estimating A_inf (the hydro table has no w = inf solution)");
-            gf_td_free(&td);
-            return NULL;
-        }
-        memcpy(td->ainf, r->added_mass_inf, sizeof td->ainf);
-        td->ainf_estimated = 1;
-        gf_retardation_free(&r);
+    int rc = set_added_mass_inf(td, err);
+    if (rc == GF_OK)
+        rc = set_matrices(td, err);
+    if (rc == GF_OK) {
+        if (p.radiation == GF_TD_RADIATION_STATE_SPACE)
+            rc = set_state_space(td, err);
+        else if (p.radiation == GF_TD_RADIATION_CONVOLUTION)
+            rc = set_convolution(td, err);
+        else if (p.radiation != GF_TD_RADIATION_NONE)
+            rc = GF_ERROR(err, GF_EINVAL, "unknown radiation model %d", p.radiation);
     }
-    /* Matrices: finite, and the selected mass block positive on its diagonal. */
-    for (int q = 0; q < 36; q++) {
-        td->mfull[q] = h->mass[q] + td->ainf[q];
-        td->C[q] = h->restoring[q];
-        td->Blin[q] = p.linear_damping[q];
-        if (!isfinite(td->mfull[q]) || !isfinite(td->C[q]) || !isfinite(td->Blin[q])) {
-            GF_ERROR(err, GF_EINVAL, "mass, A_inf, restoring or damping entry (%d, %d) is not finite", q / 6 + 1,
-                     q % 6 + 1);
-            gf_td_free(&td);
-            return NULL;
-        }
-    }
-    for (int a = 0; a < td->nsel && p.radiation != GF_TD_RADIATION_NONE; a++) {
-        /* A mode the BEM did not solve has no A_inf, no B(w) and no excitation in the table. */
-        int i = td->sel[a];
-        double any = fabs(td->ainf[i * 7]);
-        for (int f = 0; f < h->nfreq; f++)
-            any += fabs(h->damping[gf_hydro_ij(f, i, i)]) + fabs(h->added_mass[gf_hydro_ij(f, i, i)]);
-        if (any == 0.0) {
-            GF_ERROR(err, GF_EINVAL,
-                     "mode %d (%s) is selected (sim.modes) but the hydro table has no added mass or damping for it "
-                     "(missing from hydro.h5?)",
-                     i + 1, mode_name[i]);
-            gf_td_free(&td);
-            return NULL;
-        }
-    }
-    for (int a = 0; a < td->nsel; a++) {
-        int i = td->sel[a];
-        if (!(td->mfull[i * 7] > 0.0)) {
-            GF_ERROR(err, GF_EINVAL, "mode %d (%s) is selected but M + A_inf is %g there (missing from the hydro table?)",
-                     i + 1, mode_name[i], td->mfull[i * 7]);
-            gf_td_free(&td);
-            return NULL;
-        }
-        for (int b = 0; b < td->nsel; b++)
-            td->mass[b * td->nsel + a] = td->mfull[i * 6 + td->sel[b]]; /* column-major for dgetrf */
-    }
-    for (int i = 0; i < 6; i++) {
-        td->Bq[i] = p.quadratic_damping[i];
-        if (td->Bq[i] != 0.0 && (p.modes & (1 << i)))
-            td->bq_i[td->nbq++] = i;
-    }
-    for (int i = 0; i < 6; i++)
-        for (int j = 0; j < 6; j++) {
-            if (!(p.modes & (1 << j)))
-                continue; /* x_j = x_j' = 0 throughout */
-            if (td->C[i * 6 + j] != 0.0) {
-                td->kc_i[td->nkc] = i;
-                td->kc_j[td->nkc] = j;
-                td->kc[td->nkc++] = td->C[i * 6 + j];
-                td->kcn[j * 6 + i] = -td->C[i * 6 + j];
-            }
-            if (p.modes & (1 << i)) {
-                td->emd[i * 6 + j] = td->mfull[i * 6 + j];
-                td->ecd[i * 6 + j] = td->C[i * 6 + j];
-            }
-            if (td->Blin[i * 6 + j] != 0.0) {
-                td->kb_i[td->nkb] = i;
-                td->kb_j[td->nkb] = j;
-                td->kb[td->nkb++] = td->Blin[i * 6 + j];
-            }
-        }
-    td->kc_dense = td->nkc > 12;
-    if (td->nsel > 0) {
-        const int n = td->nsel;
-        int info;
-        dgetrf_(&n, &n, td->mass, &n, td->piv, &info);
-        if (info != 0) {
-            GF_ERROR(err, GF_ENUMERIC, "M + A_inf of the selected modes is singular");
-            gf_td_free(&td);
-            return NULL;
-        }
-    }
-
-    /* Radiation memory. */
-    if (p.radiation == GF_TD_RADIATION_STATE_SPACE) {
-        if (p.ss) {
-            td->ss = p.ss;
-        } else {
-            if (gf_radiation_ss_identify_modes(h, td->ainf, p.ss_tolerance, p.ss_max_order, p.modes, &td->ss_own,
-                                               err)) {
-                gf_error_prefix(err, "radiation state space");
-                gf_td_free(&td);
-                return NULL;
-            }
-            td->ss = td->ss_own;
-        }
-        /* RK4's stability on the fastest pole. */
-        double lmax = 0.0;
-        for (int q = 0; q < 36; q++) {
-            int n = td->ss->order[q];
-            const double *A = td->ss->A + td->ss->a_offset[q];
-            for (int k = 0; k < n; k++) {
-                double re = A[k * n + k], im = k + 1 < n ? A[k * n + k + 1] : 0.0;
-                lmax = fmax(lmax, hypot(re, im));
-            }
-        }
-        if (lmax * p.dt > 2.5) {
-            GF_ERROR(err, GF_EINVAL,
-                     "sim.dt = %g s is too large for the fastest radiation pole (|lambda| = %g rad/s): need dt < %g s",
-                     p.dt, lmax, 2.5 / lmax);
-            gf_td_free(&td);
-            return NULL;
-        }
-        if (rad_prepare(td, err)) {
-            gf_td_free(&td);
-            return NULL;
-        }
-        td->rad.quads = rad_quads_v4;
-#if defined(TD_HAVE_CLONES)
-        if (__builtin_cpu_supports("avx512f"))
-            td->rad.quads = rad_quads_v8;
-#endif
-    } else if (p.radiation == GF_TD_RADIATION_CONVOLUTION) {
-        if (gf_retardation_compute(h, p.memory_s + p.dt, 0.5 * p.dt, &td->ret, err)) {
-            gf_error_prefix(err, "radiation convolution");
-            gf_td_free(&td);
-            return NULL;
-        }
-        td->nmem = (int)floor(p.memory_s / p.dt);
-        td->vhist = gf_calloc((size_t)(td->nmem + 1) * 6, sizeof(double), err);
-        if (td->vhist == NULL) {
-            gf_td_free(&td);
-            return NULL;
-        }
-    } else if (p.radiation != GF_TD_RADIATION_NONE) {
-        GF_ERROR(err, GF_EINVAL, "unknown radiation model %d", p.radiation);
+    if (rc == GF_OK && w && w->n > 0)
+        rc = set_excitation(td, w, err);
+    if (rc == GF_OK)
+        rc = set_attachments(td, err);
+    if (rc == GF_OK)
+        rc = alloc_results(td, err);
+    if (rc) {
         gf_td_free(&td);
         return NULL;
     }
-
-    /* Excitation. */
-    if (w && w->n > 0) {
-        int n = w->n;
-        td->nw = n;
-        double complex *c6 = gf_malloc((size_t)n * 6, sizeof(double complex), err);
-        double complex *c7 = gf_malloc((size_t)n * 7, sizeof(double complex), err);
-        if (!c6 || !c7 || gf_waves_excitation(w, h, c6, &td->outside, err)) {
-            free(c6);
-            free(c7);
-            gf_td_free(&td);
-            return NULL;
-        }
-        for (int k = 0; k < n; k++) {
-            for (int m = 0; m < 6; m++)
-                c7[(long)k * 7 + m] = c6[(long)k * 6 + m];
-            c7[(long)k * 7 + 6] = w->amplitude[k] * cexp(I * w->phase[k]); /* elevation at the origin */
-        }
-        td->exc = gf_wave_series_alloc(n, w->omega, 7, c7, 0.5 * p.dt, err);
-        free(c6);
-        free(c7);
-        if (td->exc == NULL) {
-            gf_error_prefix(err, "wave excitation");
-            gf_td_free(&td);
-            return NULL;
-        }
-    }
-
-    /* Attachments and controller rates. */
-    td->att_off = gf_calloc((size_t)(natt > 0 ? natt : 1), sizeof(int), err);
-    td->att_sample = gf_calloc((size_t)(natt > 0 ? natt : 1), sizeof(long), err);
-    td->att_count = gf_calloc((size_t)(natt > 0 ? natt : 1), sizeof(long), err);
-    if (!td->att_off || !td->att_sample || !td->att_count) {
-        gf_td_free(&td);
-        return NULL;
-    }
-    int off = 12;
-    for (int a = 0; a < natt; a++) {
-        td->att_off[a] = off;
-        off += att[a].ops->nstates(att[a].self);
-        double rate = att[a].ops->rate ? att[a].ops->rate(att[a].self) : 0.0;
-        if (rate > 0.0) {
-            double period = 1.0 / rate, k = period / p.dt;
-            if (k < 1.0 - 1e-9 || fabs(k - floor(k + 0.5)) > 1e-6 * k) {
-                GF_ERROR(err, GF_EINVAL,
-                         "sim.dt = %g s must divide the controller period %g s (rate %g Hz) of attachment %d",
-                         p.dt, period, rate, a + 1);
-                gf_td_free(&td);
-                return NULL;
-            }
-            td->att_sample[a] = (long)floor(k + 0.5);
-        } else {
-            td->att_sample[a] = 0;
-        }
-    }
-    td->ny = off;
-
-    /* Results. */
-    long nsteps = (long)floor(p.duration / p.dt + 0.5);
-    long nt = nsteps / p.output_every + 1;
-    td->res.nt = (int)nt;
-    td->res.natt = natt;
-    double **series[TD_NSERIES];
-    size_t len[TD_NSERIES];
-    results_series(&td->res, series, len);
-    for (int k = 0; k < TD_NSERIES; k++)
-        if ((*series[k] = series_alloc(len[k], err)) == NULL) {
-            gf_td_free(&td);
-            return NULL;
-        }
     return td;
 }
 
