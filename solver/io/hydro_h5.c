@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include "solver/base/version.h"
+#include "solver/io/h5_util.h"
 
 /* ---------------------------------------------------------------- writing helpers */
 
@@ -23,23 +24,14 @@ typedef struct h5w {
     int failed;
 } h5w;
 
-static void set_string_attr(h5w *w, hid_t obj, const char *name, const char *value)
+/* The h5w's error for a failed gf_h5_write_dataset or gf_h5_write_string (rc < 0) of name. */
+static void write_failed(h5w *w, int rc, const char *what, const char *name)
 {
-    if (w->failed)
-        return;
-    hid_t t = H5Tcopy(H5T_C_S1);
-    H5Tset_size(t, strlen(value) + 1);
-    H5Tset_strpad(t, H5T_STR_NULLTERM);
-    hid_t s = H5Screate(H5S_SCALAR);
-    hid_t a = H5Acreate2(obj, name, t, s, H5P_DEFAULT, H5P_DEFAULT);
-    if (a < 0 || H5Awrite(a, t, value) < 0) {
-        GF_ERROR(w->err, GF_ELIB, "%s: cannot write attribute '%s'", w->path, name);
-        w->failed = 1;
-    }
-    if (a >= 0)
-        H5Aclose(a);
-    H5Sclose(s);
-    H5Tclose(t);
+    if (rc == GF_H5_EATTRIBUTE)
+        GF_ERROR(w->err, GF_ELIB, "%s: cannot write the attributes of '%s'", w->path, name);
+    else
+        GF_ERROR(w->err, GF_ELIB, "%s: cannot write %s '%s'", w->path, what, name);
+    w->failed = 1;
 }
 
 /* A dataset of rank dims of the given memory type, with units and description. */
@@ -48,27 +40,9 @@ static void write_array(h5w *w, const char *name, hid_t type, int rank, const hs
 {
     if (w->failed)
         return;
-    hsize_t one = 1;
-    hid_t s = rank == 0 ? H5Screate(H5S_SCALAR) : H5Screate_simple(rank, rank ? dims : &one, NULL);
-    hid_t d = H5Dcreate2(w->file, name, type, s, w->lcpl, H5P_DEFAULT, H5P_DEFAULT);
-    int bad = d < 0;
-    hsize_t n = 1;
-    for (int k = 0; k < rank; k++)
-        n *= dims[k];
-    if (!bad && n > 0 && H5Dwrite(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0)
-        bad = 1;
-    if (bad) {
-        GF_ERROR(w->err, GF_ELIB, "%s: cannot write dataset '%s'", w->path, name);
-        w->failed = 1;
-    } else {
-        if (units)
-            set_string_attr(w, d, "units", units);
-        if (description)
-            set_string_attr(w, d, "description", description);
-    }
-    if (d >= 0)
-        H5Dclose(d);
-    H5Sclose(s);
+    int rc = gf_h5_write_dataset(w->file, name, type, rank, dims, data, w->lcpl, units, description);
+    if (rc)
+        write_failed(w, rc, "dataset", name);
 }
 
 static void write_doubles(h5w *w, const char *name, int rank, const hsize_t *dims, const double *data,
@@ -86,21 +60,9 @@ static void write_string(h5w *w, const char *name, const char *value, const char
 {
     if (w->failed)
         return;
-    hid_t t = H5Tcopy(H5T_C_S1);
-    H5Tset_size(t, strlen(value) + 1);
-    H5Tset_strpad(t, H5T_STR_NULLTERM);
-    hid_t s = H5Screate(H5S_SCALAR);
-    hid_t d = H5Dcreate2(w->file, name, t, s, w->lcpl, H5P_DEFAULT, H5P_DEFAULT);
-    if (d < 0 || H5Dwrite(d, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, value) < 0) {
-        GF_ERROR(w->err, GF_ELIB, "%s: cannot write string dataset '%s'", w->path, name);
-        w->failed = 1;
-    } else if (description) {
-        set_string_attr(w, d, "description", description);
-    }
-    if (d >= 0)
-        H5Dclose(d);
-    H5Sclose(s);
-    H5Tclose(t);
+    int rc = gf_h5_write_string(w->file, name, value, w->lcpl, description);
+    if (rc)
+        write_failed(w, rc, "string dataset", name);
 }
 
 /* [6][6][Nf] (C order) from [Nf][6][6]. */
@@ -359,10 +321,8 @@ int gf_hydro_write_h5(const char *path, const gf_hydro *hydro, const gf_hydro_h5
         return err->code;
     snprintf(tmp, n, "%s.tmp%ld", path, (long)getpid());
     /* HDF5 prints its error stack by default; this library never prints. */
-    H5E_auto2_t old_func;
-    void *old_data;
-    H5Eget_auto2(H5E_DEFAULT, &old_func, &old_data);
-    H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
+    gf_h5_errors quiet;
+    gf_h5_quiet(&quiet);
     h5w w = {.path = path, .err = err};
     w.file = H5Fcreate(tmp, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
     int rc;
@@ -384,7 +344,7 @@ int gf_hydro_write_h5(const char *path, const gf_hydro *hydro, const gf_hydro_h5
         if (rc != GF_OK)
             remove(tmp);
     }
-    H5Eset_auto2(H5E_DEFAULT, old_func, old_data);
+    gf_h5_restore(&quiet);
     free(tmp);
     return rc;
 }
@@ -397,28 +357,10 @@ typedef struct h5r {
     gf_error *err;
 } h5r;
 
-static int exists(hid_t file, const char *name)
-{
-    /* H5Lexists fails on a missing intermediate group, so walk the path. */
-    char buf[512];
-    snprintf(buf, sizeof buf, "%s", name);
-    for (char *p = buf + 1;; p++) {
-        if (*p == '/' || *p == '\0') {
-            char c = *p;
-            *p = '\0';
-            if (H5Lexists(file, buf, H5P_DEFAULT) <= 0)
-                return 0;
-            if (c == '\0')
-                return 1;
-            *p = c;
-        }
-    }
-}
-
 /* Read a double dataset of exactly n elements (in file order). */
 static int read_doubles(h5r *r, const char *name, double *out, long n, int required)
 {
-    if (!exists(r->file, name)) {
+    if (!gf_h5_exists(r->file, name)) {
         if (required)
             return GF_ERROR(r->err, GF_EPARSE, "%s: dataset '%s' is missing (not a BEMIO hydro file?)", r->path, name);
         return -1;
@@ -439,7 +381,7 @@ static int read_doubles(h5r *r, const char *name, double *out, long n, int requi
 
 static long dataset_size(h5r *r, const char *name)
 {
-    if (!exists(r->file, name))
+    if (!gf_h5_exists(r->file, name))
         return -1;
     hid_t d = H5Dopen2(r->file, name, H5P_DEFAULT);
     hid_t s = H5Dget_space(d);
@@ -515,7 +457,7 @@ static int read_all(h5r *r, gf_hydro **out)
         rc = r->err->code;
     if (!rc) {
         const char *wd = "/simulation_parameters/water_depth";
-        if (!exists(r->file, wd)) {
+        if (!gf_h5_exists(r->file, wd)) {
             rc = GF_ERROR(r->err, GF_EPARSE, "%s: dataset '%s' is missing", r->path, wd);
         } else {
             hid_t d = H5Dopen2(r->file, wd, H5P_DEFAULT);
@@ -569,7 +511,7 @@ static int read_all(h5r *r, gf_hydro **out)
             rc = q;
         h->has_limits = q == 0 && lim != 0;
     }
-    if (!rc && exists(r->file, "/gyroflume/body1/rao")) {
+    if (!rc && gf_h5_exists(r->file, "/gyroflume/body1/rao")) {
         h->rao = gf_malloc((size_t)(6 * nh * nf), sizeof(double complex), r->err);
         if (!h->rao) {
             rc = GF_ENOMEM;
@@ -609,10 +551,8 @@ int gf_hydro_read_h5(const char *path, gf_hydro **hydro, gf_error *err)
     if (!path || !hydro)
         return GF_ERROR(err, GF_EINVAL, "gf_hydro_read_h5: need a path and an output pointer");
     *hydro = NULL;
-    H5E_auto2_t old_func;
-    void *old_data;
-    H5Eget_auto2(H5E_DEFAULT, &old_func, &old_data);
-    H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
+    gf_h5_errors quiet;
+    gf_h5_quiet(&quiet);
     int rc;
     if (access(path, R_OK) != 0) {
         rc = GF_ERROR(err, GF_EIO, "%s: cannot open: %s", path, strerror(errno));
@@ -626,7 +566,7 @@ int gf_hydro_read_h5(const char *path, gf_hydro **hydro, gf_error *err)
             H5Fclose(f);
         }
     }
-    H5Eset_auto2(H5E_DEFAULT, old_func, old_data);
+    gf_h5_restore(&quiet);
     return rc;
 }
 

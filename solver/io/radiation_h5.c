@@ -6,32 +6,15 @@
 
 #include <hdf5.h>
 
+#include "solver/io/h5_util.h"
+
+/* A double dataset with its units and description, replacing one of the same name. */
 static int write_dataset(hid_t loc, const char *name, int rank, const hsize_t *dims, const double *data,
                          const char *units, const char *desc)
 {
     if (H5Lexists(loc, name, H5P_DEFAULT) > 0)
         H5Ldelete(loc, name, H5P_DEFAULT);
-    hid_t sp = H5Screate_simple(rank, dims, NULL);
-    hid_t ds = H5Dcreate2(loc, name, H5T_NATIVE_DOUBLE, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-    if (ds < 0) {
-        H5Sclose(sp);
-        return -1;
-    }
-    herr_t st = H5Dwrite(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, data);
-    const char *names[2] = {"units", "description"}, *vals[2] = {units, desc};
-    for (int a = 0; a < 2; a++) {
-        hid_t ty = H5Tcopy(H5T_C_S1);
-        H5Tset_size(ty, strlen(vals[a]) + 1);
-        hid_t as = H5Screate(H5S_SCALAR);
-        hid_t at = H5Acreate2(ds, names[a], ty, as, H5P_DEFAULT, H5P_DEFAULT);
-        H5Awrite(at, ty, vals[a]);
-        H5Aclose(at);
-        H5Sclose(as);
-        H5Tclose(ty);
-    }
-    H5Dclose(ds);
-    H5Sclose(sp);
-    return st < 0 ? -1 : 0;
+    return gf_h5_write_dataset(loc, name, H5T_NATIVE_DOUBLE, rank, dims, data, H5P_DEFAULT, units, desc) ? -1 : 0;
 }
 
 static hid_t open_or_create_group(hid_t loc, const char *path)
@@ -51,10 +34,8 @@ static hid_t open_or_create_group(hid_t loc, const char *path)
 int gf_radiation_write_h5(const char *path, const gf_hydro *h, const gf_retardation *r,
                           const gf_radiation_ss *ss, gf_error *err)
 {
-    H5E_auto2_t func;
-    void *data;
-    H5Eget_auto2(H5E_DEFAULT, &func, &data);
-    H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
+    gf_h5_errors quiet;
+    gf_h5_quiet(&quiet);
     int rc = GF_OK;
     hid_t file = H5Fopen(path, H5F_ACC_RDWR, H5P_DEFAULT);
     if (file < 0) {
@@ -154,6 +135,6 @@ close:
     if (H5Fclose(file) < 0 && rc == GF_OK)
         rc = GF_ERROR(err, GF_EIO, "closing %s failed", path);
 out:
-    H5Eset_auto2(H5E_DEFAULT, func, data);
+    gf_h5_restore(&quiet);
     return rc;
 }

@@ -9,62 +9,28 @@
 #include <hdf5.h>
 
 #include "solver/base/version.h"
+#include "solver/io/h5_util.h"
 
-static int attr_string(hid_t loc, const char *name, const char *value)
-{
-    hid_t ty = H5Tcopy(H5T_C_S1);
-    H5Tset_size(ty, strlen(value) + 1);
-    hid_t sp = H5Screate(H5S_SCALAR);
-    hid_t at = H5Acreate2(loc, name, ty, sp, H5P_DEFAULT, H5P_DEFAULT);
-    herr_t st = at >= 0 ? H5Awrite(at, ty, value) : -1;
-    if (at >= 0)
-        H5Aclose(at);
-    H5Sclose(sp);
-    H5Tclose(ty);
-    return st < 0;
-}
-
-static int attr_double(hid_t loc, const char *name, double value)
-{
-    hid_t sp = H5Screate(H5S_SCALAR);
-    hid_t at = H5Acreate2(loc, name, H5T_NATIVE_DOUBLE, sp, H5P_DEFAULT, H5P_DEFAULT);
-    herr_t st = at >= 0 ? H5Awrite(at, H5T_NATIVE_DOUBLE, &value) : -1;
-    if (at >= 0)
-        H5Aclose(at);
-    H5Sclose(sp);
-    return st < 0;
-}
-
+/* A double dataset [d0] (rank 1) or [d0][d1] (rank 2) with its units and description. */
 static int dataset(hid_t loc, const char *name, int rank, hsize_t d0, hsize_t d1, const double *data,
                    const char *units, const char *desc)
 {
     hsize_t dims[2] = {d0, d1};
-    hid_t sp = H5Screate_simple(rank, dims, NULL);
-    hid_t ds = H5Dcreate2(loc, name, H5T_NATIVE_DOUBLE, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-    int bad = ds < 0;
-    if (!bad) {
-        if (d0 * (rank > 1 ? d1 : 1) > 0)
-            bad |= H5Dwrite(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0;
-        bad |= attr_string(ds, "units", units);
-        bad |= attr_string(ds, "description", desc);
-        H5Dclose(ds);
-    }
-    H5Sclose(sp);
-    return bad;
+    return gf_h5_write_dataset(loc, name, H5T_NATIVE_DOUBLE, rank, dims, data, H5P_DEFAULT, units, desc) != 0;
 }
 
 static int write_all(hid_t f, const gf_td_results *r, const gf_waves *w, const gf_run_meta *m)
 {
     int bad = 0, nt = r->nt, ng = r->natt;
-    bad |= attr_string(f, "software", "gyroflume");
+    bad |= gf_h5_attr_string(f, "software", "gyroflume");
     char version[160];
     snprintf(version, sizeof version, "%s (%s)", gf_version(), gf_source_revision());
-    bad |= attr_string(f, "version", version);
-    bad |= attr_string(f, "case_text", m && m->case_text ? m->case_text : "");
-    bad |= attr_string(f, "case_hash", m && m->case_hash ? m->case_hash : "");
-    bad |= attr_string(f, "radiation", m && m->radiation ? m->radiation : "");
-    bad |= attr_double(f, "dt", m ? m->dt : NAN);
-    bad |= attr_string(f, "conventions",
+    bad |= gf_h5_attr_string(f, "version", version);
+    bad |= gf_h5_attr_string(f, "case_text", m && m->case_text ? m->case_text : "");
+    bad |= gf_h5_attr_string(f, "case_hash", m && m->case_hash ? m->case_hash : "");
+    bad |= gf_h5_attr_string(f, "radiation", m && m->radiation ? m->radiation : "");
+    bad |= gf_h5_attr_double(f, "dt", m ? m->dt : NAN);
+    bad |= gf_h5_attr_string(f, "conventions",
                        "SI units; x forward, y port, z up; origin at the design waterplane centre; modes 1..6 "
                        "surge, sway, heave, roll, pitch, yaw about the reference point; time factor exp(+i w t); "
                        "heading = direction the waves travel from +x counter-clockwise");
@@ -105,10 +71,10 @@ static int write_all(hid_t f, const gf_td_results *r, const gf_waves *w, const g
     bad |= dataset(c, "wavenumber", 1, (hsize_t)nc, 0, w ? w->wavenumber : &zero, "rad/m", "component wavenumbers");
     bad |= dataset(c, "phase", 1, (hsize_t)nc, 0, w ? w->phase : &zero, "rad",
                    "phases: eta = sum a cos(w t - k (x cos b + y sin b) + phase)");
-    bad |= attr_double(c, "heading", w ? w->heading : NAN);
-    bad |= attr_string(c, "spectrum", w ? w->spectrum : "none");
-    bad |= attr_double(c, "hs_target", w ? w->hs_target : NAN);
-    bad |= attr_double(c, "tp", w ? w->tp : NAN);
+    bad |= gf_h5_attr_double(c, "heading", w ? w->heading : NAN);
+    bad |= gf_h5_attr_string(c, "spectrum", w ? w->spectrum : "none");
+    bad |= gf_h5_attr_double(c, "hs_target", w ? w->hs_target : NAN);
+    bad |= gf_h5_attr_double(c, "tp", w ? w->tp : NAN);
     H5Gclose(c);
     H5Gclose(wv);
 
@@ -142,16 +108,9 @@ static int write_all(hid_t f, const gf_td_results *r, const gf_waves *w, const g
         bad |= dataset(fg, "y", 1, (hsize_t)ny, 0, y, "m", "grid y (to port)");
         bad |= dataset(fg, "time", 1, (hsize_t)nf, 0, tt, "s", "time of the frames");
         hsize_t d3[3] = {(hsize_t)nf, (hsize_t)ny, (hsize_t)nx};
-        hid_t sp = H5Screate_simple(3, d3, NULL);
-        hid_t ds = H5Dcreate2(fg, "elevation", H5T_NATIVE_DOUBLE, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-        bad |= ds < 0 || H5Dwrite(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, e) < 0;
-        if (ds >= 0) {
-            bad |= attr_string(ds, "units", "m");
-            bad |= attr_string(ds, "description",
-                               "incident-wave elevation [Nf][ny][nx] (approximation: no diffracted or radiated waves)");
-            H5Dclose(ds);
-        }
-        H5Sclose(sp);
+        bad |= gf_h5_write_dataset(fg, "elevation", H5T_NATIVE_DOUBLE, 3, d3, e, H5P_DEFAULT, "m",
+                                   "incident-wave elevation [Nf][ny][nx] (approximation: no diffracted or radiated "
+                                   "waves)") != 0;
         H5Gclose(fg);
         free(x);
         free(y);
@@ -178,16 +137,16 @@ static int write_all(hid_t f, const gf_td_results *r, const gf_waves *w, const g
 
     hid_t s = H5Gcreate2(f, "summary", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
     const gf_td_summary *u = &r->summary;
-    bad |= attr_double(s, "roll_mean_amplitude_deg", u->roll_mean_amplitude_deg);
-    bad |= attr_double(s, "roll_significant_amplitude_deg", u->roll_significant_amplitude_deg);
-    bad |= attr_double(s, "roll_rms_deg", u->roll_rms_deg);
-    bad |= attr_double(s, "precession_max_deg", u->precession_max_deg);
-    bad |= attr_double(s, "gimbal_torque_rms", u->gimbal_torque_rms);
-    bad |= attr_double(s, "wave_hs_measured", u->wave_hs_measured);
-    bad |= attr_double(s, "npeaks", u->npeaks);
-    bad |= attr_double(s, "wall_s", u->wall_s);
-    bad |= attr_double(s, "anti_roll_rate", m ? m->anti_roll_rate : NAN);
-    bad |= attr_string(s, "definitions",
+    bad |= gf_h5_attr_double(s, "roll_mean_amplitude_deg", u->roll_mean_amplitude_deg);
+    bad |= gf_h5_attr_double(s, "roll_significant_amplitude_deg", u->roll_significant_amplitude_deg);
+    bad |= gf_h5_attr_double(s, "roll_rms_deg", u->roll_rms_deg);
+    bad |= gf_h5_attr_double(s, "precession_max_deg", u->precession_max_deg);
+    bad |= gf_h5_attr_double(s, "gimbal_torque_rms", u->gimbal_torque_rms);
+    bad |= gf_h5_attr_double(s, "wave_hs_measured", u->wave_hs_measured);
+    bad |= gf_h5_attr_double(s, "npeaks", u->npeaks);
+    bad |= gf_h5_attr_double(s, "wall_s", u->wall_s);
+    bad |= gf_h5_attr_double(s, "anti_roll_rate", m ? m->anti_roll_rate : NAN);
+    bad |= gf_h5_attr_string(s, "definitions",
                        "mean amplitude: mean of |roll| peaks of the half cycles between zero crossings (the paper's "
                        "average amplitude); significant: mean of the highest third; rms about zero; statistics "
                        "after the transient");
@@ -254,10 +213,8 @@ int gf_run_h5_write(const char *path, const gf_td_results *r, const gf_waves *w,
     char tmp[4096];
     if (snprintf(tmp, sizeof tmp, "%s.tmp.%ld", path, (long)getpid()) >= (int)sizeof tmp)
         return GF_ERROR(err, GF_EINVAL, "output path too long: %s", path);
-    H5E_auto2_t func;
-    void *data;
-    H5Eget_auto2(H5E_DEFAULT, &func, &data);
-    H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
+    gf_h5_errors quiet;
+    gf_h5_quiet(&quiet);
     int rc = GF_OK;
     hid_t f = H5Fcreate(tmp, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
     if (f < 0) {
@@ -276,6 +233,6 @@ int gf_run_h5_write(const char *path, const gf_td_results *r, const gf_waves *w,
             rc = write_xmf(path, meta, (int)floor(r->t[r->nt - 1] / meta->field_dt + 1e-9) + 1, err);
         }
     }
-    H5Eset_auto2(H5E_DEFAULT, func, data);
+    gf_h5_restore(&quiet);
     return rc;
 }

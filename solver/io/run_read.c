@@ -6,30 +6,14 @@
 
 #include <hdf5.h>
 
-static int exists(hid_t f, const char *name)
-{
-    /* H5Lexists on each component, so that a missing group is not an HDF5 error */
-    char buf[256];
-    size_t n = strlen(name);
-    if (n >= sizeof buf)
-        return 0;
-    for (size_t k = 1; k <= n; k++) {
-        if (name[k] == '/' || name[k] == '\0') {
-            memcpy(buf, name, k);
-            buf[k] = '\0';
-            if (H5Lexists(f, buf, H5P_DEFAULT) <= 0)
-                return 0;
-        }
-    }
-    return 1;
-}
+#include "solver/io/h5_util.h"
 
 /* Read a 1-D or 2-D double dataset; *rows, *cols from its shape (cols 1 for 1-D). */
 static int read_dataset(hid_t f, const char *path, const char *name, double **out, long *rows, long *cols,
                         int required, gf_error *err)
 {
     *out = NULL;
-    if (!exists(f, name))
+    if (!gf_h5_exists(f, name))
         return required ? GF_ERROR(err, GF_EPARSE, "%s: no dataset %s (not a gyroflume run.h5?)", path, name) : GF_OK;
     hid_t ds = H5Dopen2(f, name, H5P_DEFAULT);
     if (ds < 0)
@@ -61,45 +45,6 @@ static int read_dataset(hid_t f, const char *path, const char *name, double **ou
     *rows = (long)dims[0];
     *cols = (long)dims[1];
     return GF_OK;
-}
-
-static double attr_double(hid_t loc, const char *obj, const char *name)
-{
-    double v = NAN;
-    if (H5Aexists_by_name(loc, obj, name, H5P_DEFAULT) > 0) {
-        hid_t a = H5Aopen_by_name(loc, obj, name, H5P_DEFAULT, H5P_DEFAULT);
-        if (a >= 0) {
-            if (H5Aread(a, H5T_NATIVE_DOUBLE, &v) < 0)
-                v = NAN;
-            H5Aclose(a);
-        }
-    }
-    return v;
-}
-
-static char *attr_string(hid_t loc, const char *name)
-{
-    if (H5Aexists(loc, name) <= 0)
-        return NULL;
-    hid_t a = H5Aopen(loc, name, H5P_DEFAULT);
-    if (a < 0)
-        return NULL;
-    hid_t ty = H5Aget_type(a);
-    char *s = NULL;
-    if (H5Tget_class(ty) == H5T_STRING && !H5Tis_variable_str(ty)) {
-        size_t n = H5Tget_size(ty);
-        s = calloc(n + 1, 1);
-        hid_t mt = H5Tcopy(H5T_C_S1);
-        H5Tset_size(mt, n);
-        if (s && H5Aread(a, mt, s) < 0) {
-            free(s);
-            s = NULL;
-        }
-        H5Tclose(mt);
-    }
-    H5Tclose(ty);
-    H5Aclose(a);
-    return s;
 }
 
 static int read_all(hid_t f, const char *path, gf_run_data *r, gf_error *err)
@@ -152,16 +97,16 @@ static int read_all(hid_t f, const char *path, gf_run_data *r, gf_error *err)
                           "precession_max_deg", "gimbal_torque_rms", "wave_hs_measured", "anti_roll_rate"};
     double *dst[] = {&r->roll_mean_amplitude_deg, &r->roll_significant_amplitude_deg, &r->roll_rms_deg,
                      &r->precession_max_deg, &r->gimbal_torque_rms, &r->wave_hs_measured, &r->anti_roll_rate};
-    int have_summary = exists(f, "/summary");
+    int have_summary = gf_h5_exists(f, "/summary");
     for (int k = 0; k < 7; k++)
-        *dst[k] = have_summary ? attr_double(f, "/summary", keys[k]) : NAN;
-    char *s = attr_string(f, "case_hash");
+        *dst[k] = have_summary ? gf_h5_read_attr_double(f, "/summary", keys[k]) : NAN;
+    char *s = gf_h5_read_attr_string(f, "case_hash");
     snprintf(r->case_hash, sizeof r->case_hash, "%s", s ? s : "");
     free(s);
-    s = attr_string(f, "radiation");
+    s = gf_h5_read_attr_string(f, "radiation");
     snprintf(r->radiation, sizeof r->radiation, "%s", s ? s : "");
     free(s);
-    r->case_text = attr_string(f, "case_text");
+    r->case_text = gf_h5_read_attr_string(f, "case_text");
     if (r->case_text == NULL)
         r->case_text = calloc(1, 1);
     return GF_OK;
@@ -170,10 +115,8 @@ static int read_all(hid_t f, const char *path, gf_run_data *r, gf_error *err)
 int gf_run_read(const char *path, gf_run_data *r, gf_error *err)
 {
     memset(r, 0, sizeof *r);
-    H5E_auto2_t func;
-    void *data;
-    H5Eget_auto2(H5E_DEFAULT, &func, &data);
-    H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
+    gf_h5_errors quiet;
+    gf_h5_quiet(&quiet);
     int rc;
     hid_t f = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
     if (f < 0) {
@@ -182,7 +125,7 @@ int gf_run_read(const char *path, gf_run_data *r, gf_error *err)
         rc = read_all(f, path, r, err);
         H5Fclose(f);
     }
-    H5Eset_auto2(H5E_DEFAULT, func, data);
+    gf_h5_restore(&quiet);
     if (rc)
         gf_run_data_release(r);
     return rc;
@@ -208,21 +151,19 @@ int gf_run_gyro_active(const gf_run_data *r)
 
 int gf_h5_file_kind(const char *path)
 {
-    H5E_auto2_t func;
-    void *data;
-    H5Eget_auto2(H5E_DEFAULT, &func, &data);
-    H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
+    gf_h5_errors quiet;
+    gf_h5_quiet(&quiet);
     int kind = GF_H5_UNREADABLE;
     hid_t f = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
     if (f >= 0) {
-        if (exists(f, "/time") && exists(f, "/body1/motions"))
+        if (gf_h5_exists(f, "/time") && gf_h5_exists(f, "/body1/motions"))
             kind = GF_H5_RUN;
-        else if (exists(f, "/simulation_parameters") && exists(f, "/body1/hydro_coeffs"))
+        else if (gf_h5_exists(f, "/simulation_parameters") && gf_h5_exists(f, "/body1/hydro_coeffs"))
             kind = GF_H5_HYDRO;
         else
             kind = GF_H5_UNKNOWN;
         H5Fclose(f);
     }
-    H5Eset_auto2(H5E_DEFAULT, func, data);
+    gf_h5_restore(&quiet);
     return kind;
 }

@@ -1,0 +1,142 @@
+#include "solver/io/h5_util.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+void gf_h5_quiet(gf_h5_errors *saved)
+{
+    H5Eget_auto2(H5E_DEFAULT, &saved->func, &saved->data);
+    H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
+}
+
+void gf_h5_restore(const gf_h5_errors *saved) { H5Eset_auto2(H5E_DEFAULT, saved->func, saved->data); }
+
+int gf_h5_attr_string(hid_t obj, const char *name, const char *value)
+{
+    hid_t t = H5Tcopy(H5T_C_S1);
+    H5Tset_size(t, strlen(value) + 1);
+    H5Tset_strpad(t, H5T_STR_NULLTERM);
+    hid_t s = H5Screate(H5S_SCALAR);
+    hid_t a = H5Acreate2(obj, name, t, s, H5P_DEFAULT, H5P_DEFAULT);
+    int bad = a < 0 || H5Awrite(a, t, value) < 0;
+    if (a >= 0)
+        H5Aclose(a);
+    H5Sclose(s);
+    H5Tclose(t);
+    return bad ? -1 : 0;
+}
+
+int gf_h5_attr_double(hid_t obj, const char *name, double value)
+{
+    hid_t s = H5Screate(H5S_SCALAR);
+    hid_t a = H5Acreate2(obj, name, H5T_NATIVE_DOUBLE, s, H5P_DEFAULT, H5P_DEFAULT);
+    int bad = a < 0 || H5Awrite(a, H5T_NATIVE_DOUBLE, &value) < 0;
+    if (a >= 0)
+        H5Aclose(a);
+    H5Sclose(s);
+    return bad ? -1 : 0;
+}
+
+/* The attributes units and description of a new dataset d (either may be NULL). */
+static int dataset_attributes(hid_t d, const char *units, const char *description)
+{
+    int bad = 0;
+    if (units)
+        bad |= gf_h5_attr_string(d, "units", units) != 0;
+    if (description)
+        bad |= gf_h5_attr_string(d, "description", description) != 0;
+    return bad ? GF_H5_EATTRIBUTE : 0;
+}
+
+int gf_h5_write_dataset(hid_t loc, const char *name, hid_t type, int rank, const hsize_t *dims, const void *data,
+                        hid_t lcpl, const char *units, const char *description)
+{
+    hid_t s = rank == 0 ? H5Screate(H5S_SCALAR) : H5Screate_simple(rank, dims, NULL);
+    hid_t d = H5Dcreate2(loc, name, type, s, lcpl, H5P_DEFAULT, H5P_DEFAULT);
+    int rc = d < 0 ? GF_H5_EDATASET : 0;
+    hsize_t n = 1;
+    for (int k = 0; k < rank; k++)
+        n *= dims[k];
+    if (rc == 0 && n > 0 && H5Dwrite(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0)
+        rc = GF_H5_EDATASET;
+    if (rc == 0)
+        rc = dataset_attributes(d, units, description);
+    if (d >= 0)
+        H5Dclose(d);
+    H5Sclose(s);
+    return rc;
+}
+
+int gf_h5_write_string(hid_t loc, const char *name, const char *value, hid_t lcpl, const char *description)
+{
+    hid_t t = H5Tcopy(H5T_C_S1);
+    H5Tset_size(t, strlen(value) + 1);
+    H5Tset_strpad(t, H5T_STR_NULLTERM);
+    hid_t s = H5Screate(H5S_SCALAR);
+    hid_t d = H5Dcreate2(loc, name, t, s, lcpl, H5P_DEFAULT, H5P_DEFAULT);
+    int rc = d < 0 || H5Dwrite(d, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, value) < 0 ? GF_H5_EDATASET : 0;
+    if (rc == 0)
+        rc = dataset_attributes(d, NULL, description);
+    if (d >= 0)
+        H5Dclose(d);
+    H5Sclose(s);
+    H5Tclose(t);
+    return rc;
+}
+
+int gf_h5_exists(hid_t loc, const char *path)
+{
+    /* H5Lexists on each prefix: it fails (not 0) on a missing intermediate group */
+    char buf[512];
+    size_t n = strlen(path);
+    if (n == 0 || n >= sizeof buf)
+        return 0;
+    for (size_t k = 1; k <= n; k++)
+        if (path[k] == '/' || path[k] == '\0') {
+            memcpy(buf, path, k);
+            buf[k] = '\0';
+            if (H5Lexists(loc, buf, H5P_DEFAULT) <= 0)
+                return 0;
+        }
+    return 1;
+}
+
+double gf_h5_read_attr_double(hid_t loc, const char *obj, const char *name)
+{
+    double v = NAN;
+    if (H5Aexists_by_name(loc, obj, name, H5P_DEFAULT) > 0) {
+        hid_t a = H5Aopen_by_name(loc, obj, name, H5P_DEFAULT, H5P_DEFAULT);
+        if (a >= 0) {
+            if (H5Aread(a, H5T_NATIVE_DOUBLE, &v) < 0)
+                v = NAN;
+            H5Aclose(a);
+        }
+    }
+    return v;
+}
+
+char *gf_h5_read_attr_string(hid_t loc, const char *name)
+{
+    if (H5Aexists(loc, name) <= 0)
+        return NULL;
+    hid_t a = H5Aopen(loc, name, H5P_DEFAULT);
+    if (a < 0)
+        return NULL;
+    hid_t ty = H5Aget_type(a);
+    char *s = NULL;
+    if (H5Tget_class(ty) == H5T_STRING && !H5Tis_variable_str(ty)) {
+        size_t n = H5Tget_size(ty);
+        s = calloc(n + 1, 1);
+        hid_t mt = H5Tcopy(H5T_C_S1);
+        H5Tset_size(mt, n);
+        if (s && H5Aread(a, mt, s) < 0) {
+            free(s);
+            s = NULL;
+        }
+        H5Tclose(mt);
+    }
+    H5Tclose(ty);
+    H5Aclose(a);
+    return s;
+}
