@@ -10,6 +10,7 @@
 
 #include "solver/base/version.h"
 #include "solver/io/h5_util.h"
+#include "solver/io/run_layout.h"
 
 /* A double dataset [d0] (rank 1) or [d0][d1] (rank 2) with its units and description. */
 static int dataset(hid_t loc, const char *name, int rank, hsize_t d0, hsize_t d1, const double *data,
@@ -22,29 +23,28 @@ static int dataset(hid_t loc, const char *name, int rank, hsize_t d0, hsize_t d1
 static int write_all(hid_t f, const gf_td_results *r, const gf_waves *w, const gf_run_meta *m)
 {
     int bad = 0, nt = r->nt, ng = r->natt;
-    bad |= gf_h5_attr_string(f, "software", "gyroflume");
+    bad |= gf_h5_attr_string(f, GF_RUN_ATTR_SOFTWARE, "gyroflume");
     char version[160];
     snprintf(version, sizeof version, "%s (%s)", gf_version(), gf_source_revision());
-    bad |= gf_h5_attr_string(f, "version", version);
-    bad |= gf_h5_attr_string(f, "case_text", m && m->case_text ? m->case_text : "");
-    bad |= gf_h5_attr_string(f, "case_hash", m && m->case_hash ? m->case_hash : "");
-    bad |= gf_h5_attr_string(f, "radiation", m && m->radiation ? m->radiation : "");
-    bad |= gf_h5_attr_double(f, "dt", m ? m->dt : NAN);
-    bad |= gf_h5_attr_string(f, "conventions",
-                       "SI units; x forward, y port, z up; origin at the design waterplane centre; modes 1..6 "
-                       "surge, sway, heave, roll, pitch, yaw about the reference point; time factor exp(+i w t); "
-                       "heading = direction the waves travel from +x counter-clockwise");
-    bad |= dataset(f, "time", 1, (hsize_t)nt, 0, r->t, "s", "time of the recorded samples");
-    hid_t b = H5Gcreate2(f, "body1", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-    bad |= dataset(b, "motions", 2, (hsize_t)nt, 6, r->x, "m, rad", "displacements [Nt][6]: surge..yaw");
-    bad |= dataset(b, "velocities", 2, (hsize_t)nt, 6, r->v, "m/s, rad/s", "velocities [Nt][6]");
-    bad |= dataset(b, "energy", 1, (hsize_t)nt, 0, r->energy, "J",
+    bad |= gf_h5_attr_string(f, GF_RUN_ATTR_VERSION, version);
+    bad |= gf_h5_attr_string(f, GF_RUN_ATTR_CASE_TEXT, m && m->case_text ? m->case_text : "");
+    bad |= gf_h5_attr_string(f, GF_RUN_ATTR_CASE_HASH, m && m->case_hash ? m->case_hash : "");
+    bad |= gf_h5_attr_string(f, GF_RUN_ATTR_RADIATION, m && m->radiation ? m->radiation : "");
+    bad |= gf_h5_attr_double(f, GF_RUN_ATTR_DT, m ? m->dt : NAN);
+    bad |= gf_h5_attr_string(f, GF_RUN_ATTR_CONVENTIONS,
+                             "SI units; x forward, y port, z up; origin at the design waterplane centre; modes 1..6 "
+                             "surge, sway, heave, roll, pitch, yaw about the reference point; time factor "
+                             "exp(+i w t); heading = direction the waves travel from +x counter-clockwise");
+    bad |= dataset(f, GF_RUN_TIME, 1, (hsize_t)nt, 0, r->t, GF_RUN_TIME_UNITS, "time of the recorded samples");
+    hid_t b = H5Gcreate2(f, GF_RUN_BODY, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    bad |= dataset(f, GF_RUN_MOTIONS, 2, (hsize_t)nt, 6, r->x, GF_RUN_MOTIONS_UNITS,
+                   "displacements [Nt][6]: surge..yaw");
+    bad |= dataset(f, GF_RUN_VELOCITIES, 2, (hsize_t)nt, 6, r->v, GF_RUN_VELOCITIES_UNITS, "velocities [Nt][6]");
+    bad |= dataset(f, GF_RUN_ENERGY, 1, (hsize_t)nt, 0, r->energy, GF_RUN_ENERGY_UNITS,
                    "mechanical energy 1/2 v'(M+A_inf)v + 1/2 x'Cx + gyro kinetic energy");
     H5Gclose(b);
 
-    hid_t g = H5Gcreate2(f, "gyro", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-    const char *names[GF_TD_ATT_NOUT] = {"angle", "rate", "spin", "gimbal_torque", "gain_level"};
-    const char *units[GF_TD_ATT_NOUT] = {"rad", "rad/s", "rad/s", "N m", ""};
+    hid_t g = H5Gcreate2(f, GF_RUN_GYRO, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
     const char *descs[GF_TD_ATT_NOUT] = {"precession (gimbal) angle [Nt][Ngyro]", "precession rate [Nt][Ngyro]",
                                          "flywheel spin rate [Nt][Ngyro]",
                                          "gimbal torque: damper + brake + stops + actuator [Nt][Ngyro]",
@@ -56,25 +56,29 @@ static int write_all(hid_t f, const gf_td_results *r, const gf_waves *w, const g
         for (int k = 0; k < nt; k++)
             for (int j = 0; j < ng; j++)
                 a[(long)k * ng + j] = r->att[((long)k * ng + j) * GF_TD_ATT_NOUT + q];
-        bad |= dataset(g, names[q], 2, (hsize_t)nt, (hsize_t)ng, a, units[q], descs[q]);
+        bad |= dataset(f, gf_run_gyro_path[q], 2, (hsize_t)nt, (hsize_t)ng, a, gf_run_gyro_units[q], descs[q]);
         free(a);
     }
     H5Gclose(g);
 
-    hid_t wv = H5Gcreate2(f, "waves", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-    bad |= dataset(wv, "elevation_origin", 1, (hsize_t)nt, 0, r->eta, "m", "wave elevation at the origin (with the ramp)");
-    hid_t c = H5Gcreate2(wv, "components", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    hid_t wv = H5Gcreate2(f, GF_RUN_WAVES, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    bad |= dataset(f, GF_RUN_ETA, 1, (hsize_t)nt, 0, r->eta, GF_RUN_ETA_UNITS,
+                   "wave elevation at the origin (with the ramp)");
+    hid_t c = H5Gcreate2(f, GF_RUN_COMPONENTS, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
     int nc = w ? w->n : 0;
     double zero = 0.0;
-    bad |= dataset(c, "amplitude", 1, (hsize_t)nc, 0, w ? w->amplitude : &zero, "m", "component amplitudes a_k");
-    bad |= dataset(c, "omega", 1, (hsize_t)nc, 0, w ? w->omega : &zero, "rad/s", "component frequencies");
-    bad |= dataset(c, "wavenumber", 1, (hsize_t)nc, 0, w ? w->wavenumber : &zero, "rad/m", "component wavenumbers");
-    bad |= dataset(c, "phase", 1, (hsize_t)nc, 0, w ? w->phase : &zero, "rad",
+    bad |= dataset(f, GF_RUN_COMP_AMPLITUDE, 1, (hsize_t)nc, 0, w ? w->amplitude : &zero,
+                   GF_RUN_COMP_AMPLITUDE_UNITS, "component amplitudes a_k");
+    bad |= dataset(f, GF_RUN_COMP_OMEGA, 1, (hsize_t)nc, 0, w ? w->omega : &zero, GF_RUN_COMP_OMEGA_UNITS,
+                   "component frequencies");
+    bad |= dataset(f, GF_RUN_COMP_WAVENUMBER, 1, (hsize_t)nc, 0, w ? w->wavenumber : &zero,
+                   GF_RUN_COMP_WAVENUMBER_UNITS, "component wavenumbers");
+    bad |= dataset(f, GF_RUN_COMP_PHASE, 1, (hsize_t)nc, 0, w ? w->phase : &zero, GF_RUN_COMP_PHASE_UNITS,
                    "phases: eta = sum a cos(w t - k (x cos b + y sin b) + phase)");
-    bad |= gf_h5_attr_double(c, "heading", w ? w->heading : NAN);
-    bad |= gf_h5_attr_string(c, "spectrum", w ? w->spectrum : "none");
-    bad |= gf_h5_attr_double(c, "hs_target", w ? w->hs_target : NAN);
-    bad |= gf_h5_attr_double(c, "tp", w ? w->tp : NAN);
+    bad |= gf_h5_attr_double(c, GF_RUN_COMP_HEADING, w ? w->heading : NAN);
+    bad |= gf_h5_attr_string(c, GF_RUN_COMP_SPECTRUM, w ? w->spectrum : "none");
+    bad |= gf_h5_attr_double(c, GF_RUN_COMP_HS_TARGET, w ? w->hs_target : NAN);
+    bad |= gf_h5_attr_double(c, GF_RUN_COMP_TP, w ? w->tp : NAN);
     H5Gclose(c);
     H5Gclose(wv);
 
@@ -103,14 +107,15 @@ static int write_all(hid_t f, const gf_td_results *r, const gf_waves *w, const g
             for (long q = 0; q < (long)nx * ny; q++)
                 fr[q] *= rmp;
         }
-        hid_t fg = H5Gcreate2(f, "field", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-        bad |= dataset(fg, "x", 1, (hsize_t)nx, 0, x, "m", "grid x (forward)");
-        bad |= dataset(fg, "y", 1, (hsize_t)ny, 0, y, "m", "grid y (to port)");
-        bad |= dataset(fg, "time", 1, (hsize_t)nf, 0, tt, "s", "time of the frames");
+        hid_t fg = H5Gcreate2(f, GF_RUN_FIELD, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+        bad |= dataset(f, GF_RUN_FIELD_X, 1, (hsize_t)nx, 0, x, GF_RUN_FIELD_UNITS, "grid x (forward)");
+        bad |= dataset(f, GF_RUN_FIELD_Y, 1, (hsize_t)ny, 0, y, GF_RUN_FIELD_UNITS, "grid y (to port)");
+        bad |= dataset(f, GF_RUN_FIELD_TIME, 1, (hsize_t)nf, 0, tt, GF_RUN_TIME_UNITS, "time of the frames");
         hsize_t d3[3] = {(hsize_t)nf, (hsize_t)ny, (hsize_t)nx};
-        bad |= gf_h5_write_dataset(fg, "elevation", H5T_NATIVE_DOUBLE, 3, d3, e, H5P_DEFAULT, "m",
-                                   "incident-wave elevation [Nf][ny][nx] (approximation: no diffracted or radiated "
-                                   "waves)") != 0;
+        bad |= gf_h5_write_dataset(f, GF_RUN_FIELD_ELEVATION, H5T_NATIVE_DOUBLE, 3, d3, e, H5P_DEFAULT,
+                                   GF_RUN_FIELD_UNITS,
+                                   "incident-wave elevation [Nf][ny][nx] (approximation: no diffracted or "
+                                   "radiated waves)") != 0;
         H5Gclose(fg);
         free(x);
         free(y);
@@ -118,9 +123,8 @@ static int write_all(hid_t f, const gf_td_results *r, const gf_waves *w, const g
         free(e);
     }
 
-    hid_t fo = H5Gcreate2(f, "forces", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-    const char *fn[5] = {"excitation", "radiation", "restoring", "viscous", "gyro"};
-    for (int q = 0; q < 5; q++) {
+    hid_t fo = H5Gcreate2(f, GF_RUN_FORCES, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    for (int q = 0; q < GF_RUN_NFORCE; q++) {
         double *a = malloc(sizeof(double) * (size_t)(nt > 0 ? nt : 1) * 6);
         if (a == NULL)
             return 1;
@@ -128,25 +132,25 @@ static int write_all(hid_t f, const gf_td_results *r, const gf_waves *w, const g
             for (int i = 0; i < 6; i++)
                 a[(long)k * 6 + i] = r->force[(long)k * 30 + q * 6 + i];
         char d[160];
-        snprintf(d, sizeof d, "%s force on the ship [Nt][6]%s", fn[q],
+        snprintf(d, sizeof d, "%s force on the ship [Nt][6]%s", strrchr(gf_run_force_path[q], '/') + 1,
                  q == 1 ? " (memory + -A_inf x'')" : "");
-        bad |= dataset(fo, fn[q], 2, (hsize_t)nt, 6, a, "N, N m", d);
+        bad |= dataset(f, gf_run_force_path[q], 2, (hsize_t)nt, 6, a, GF_RUN_FORCE_UNITS, d);
         free(a);
     }
     H5Gclose(fo);
 
-    hid_t s = H5Gcreate2(f, "summary", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    hid_t s = H5Gcreate2(f, GF_RUN_SUMMARY, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
     const gf_td_summary *u = &r->summary;
-    bad |= gf_h5_attr_double(s, "roll_mean_amplitude_deg", u->roll_mean_amplitude_deg);
-    bad |= gf_h5_attr_double(s, "roll_significant_amplitude_deg", u->roll_significant_amplitude_deg);
-    bad |= gf_h5_attr_double(s, "roll_rms_deg", u->roll_rms_deg);
-    bad |= gf_h5_attr_double(s, "precession_max_deg", u->precession_max_deg);
-    bad |= gf_h5_attr_double(s, "gimbal_torque_rms", u->gimbal_torque_rms);
-    bad |= gf_h5_attr_double(s, "wave_hs_measured", u->wave_hs_measured);
-    bad |= gf_h5_attr_double(s, "npeaks", u->npeaks);
-    bad |= gf_h5_attr_double(s, "wall_s", u->wall_s);
-    bad |= gf_h5_attr_double(s, "anti_roll_rate", m ? m->anti_roll_rate : NAN);
-    bad |= gf_h5_attr_string(s, "definitions",
+    bad |= gf_h5_attr_double(s, gf_run_summary_key[0], u->roll_mean_amplitude_deg);
+    bad |= gf_h5_attr_double(s, gf_run_summary_key[1], u->roll_significant_amplitude_deg);
+    bad |= gf_h5_attr_double(s, gf_run_summary_key[2], u->roll_rms_deg);
+    bad |= gf_h5_attr_double(s, gf_run_summary_key[3], u->precession_max_deg);
+    bad |= gf_h5_attr_double(s, gf_run_summary_key[4], u->gimbal_torque_rms);
+    bad |= gf_h5_attr_double(s, gf_run_summary_key[5], u->wave_hs_measured);
+    bad |= gf_h5_attr_double(s, GF_RUN_SUMMARY_NPEAKS, u->npeaks);
+    bad |= gf_h5_attr_double(s, GF_RUN_SUMMARY_WALL, u->wall_s);
+    bad |= gf_h5_attr_double(s, gf_run_summary_key[6], m ? m->anti_roll_rate : NAN);
+    bad |= gf_h5_attr_string(s, GF_RUN_SUMMARY_DEFINITIONS,
                        "mean amplitude: mean of |roll| peaks of the half cycles between zero crossings (the paper's "
                        "average amplitude); significant: mean of the highest third; rms about zero; statistics "
                        "after the transient");

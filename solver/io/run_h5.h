@@ -1,24 +1,9 @@
-/* run.h5: the results of one time-domain run (../shared/DESIGN.md "run.h5"). Written to a
- * temporary file in the same folder and renamed on success; on failure nothing is left.
- *
- * Layout (arrays in C order, every dataset with "units" and "description" attributes):
- *   /time[Nt]                                   s
- *   /body1/motions[Nt][6], /body1/velocities[Nt][6]   m, rad; m/s, rad/s (modes surge..yaw)
- *   /body1/energy[Nt]                           J (1/2 v'(M+A_inf)v + 1/2 x'Cx + gyros)
- *   /gyro/{angle, rate, spin, gimbal_torque, gain_level}[Nt][Ngyro]
- *   /waves/elevation_origin[Nt]                 m
- *   /waves/components/{amplitude, omega, wavenumber, phase}[Nc], attribute heading (deg)
- *   /forces/{excitation, radiation, restoring, viscous, gyro}[Nt][6]   N, N m
- *   /summary: attributes roll_mean_amplitude_deg, roll_significant_amplitude_deg, roll_rms_deg,
- *             precession_max_deg, gimbal_torque_rms, wave_hs_measured, npeaks, wall_s,
- *             and anti_roll_rate when known (NaN otherwise)
- *   /field/{x[nx], y[ny], time[Nf], elevation[Nf][ny][nx]}  incident-wave elevation on a grid
- *             (an approximation: the diffracted and radiated waves are not included), when
- *             meta.field_dt > 0
- *   / attributes: software, version, case_text, case_hash, conventions, radiation, dt
- * With the field, run.xmf (XDMF 2, a temporal collection of a 3DCoRectMesh with nz = 1 and
- * the elevation as a point attribute, hyperslabs of /field/elevation) is written next to
- * run.h5 (same name, .xmf) for ParaView. */
+/* run.h5: the results of one time-domain run, in the layout of solver/io/run_layout.h
+ * (../shared/DESIGN.md "run.h5"). Written to a temporary file in the same folder and renamed
+ * on success; on failure nothing is left. The /field group is written when meta.field_dt > 0,
+ * and with it run.xmf (XDMF 2, a temporal collection of a 3DCoRectMesh with nz = 1 and the
+ * elevation as a point attribute, hyperslabs of /field/elevation) next to run.h5 (same name,
+ * .xmf) for ParaView. */
 #ifndef GF_RUN_H5_H
 #define GF_RUN_H5_H
 

@@ -7,6 +7,7 @@
 #include <hdf5.h>
 
 #include "solver/io/h5_util.h"
+#include "solver/io/run_layout.h"
 
 /* Read a 1-D or 2-D double dataset; *rows, *cols from its shape (cols 1 for 1-D). */
 static int read_dataset(hid_t f, const char *path, const char *name, double **out, long *rows, long *cols,
@@ -50,7 +51,7 @@ static int read_dataset(hid_t f, const char *path, const char *name, double **ou
 static int read_all(hid_t f, const char *path, gf_run_data *r, gf_error *err)
 {
     long rows, cols, nt;
-    int rc = read_dataset(f, path, "/time", &r->t, &nt, &cols, 1, err);
+    int rc = read_dataset(f, path, GF_RUN_TIME, &r->t, &nt, &cols, 1, err);
     if (rc)
         return rc;
     r->nt = (int)nt;
@@ -60,14 +61,14 @@ static int read_all(hid_t f, const char *path, gf_run_data *r, gf_error *err)
         long want_cols; /* 0: the number of gyros */
         int required;
     } sets[] = {
-        {"/body1/motions", &r->motions, 6, 1},
-        {"/body1/velocities", &r->velocities, 6, 1},
-        {"/waves/elevation_origin", &r->eta, 1, 1},
-        {"/gyro/angle", &r->gyro_angle, 0, 0},
-        {"/gyro/rate", &r->gyro_rate, 0, 0},
-        {"/gyro/spin", &r->gyro_spin, 0, 0},
-        {"/gyro/gimbal_torque", &r->gimbal_torque, 0, 0},
-        {"/forces/gyro", &r->gyro_moment, 6, 0},
+        {GF_RUN_MOTIONS, &r->motions, 6, 1},
+        {GF_RUN_VELOCITIES, &r->velocities, 6, 1},
+        {GF_RUN_ETA, &r->eta, 1, 1},
+        {gf_run_gyro_path[GF_TD_ATT_ANGLE], &r->gyro_angle, 0, 0},
+        {gf_run_gyro_path[GF_TD_ATT_RATE], &r->gyro_rate, 0, 0},
+        {gf_run_gyro_path[GF_TD_ATT_SPIN], &r->gyro_spin, 0, 0},
+        {gf_run_gyro_path[GF_TD_ATT_TORQUE], &r->gimbal_torque, 0, 0},
+        {gf_run_force_path[GF_RUN_FORCE_GYRO], &r->gyro_moment, 6, 0},
     };
     r->ngyro = -1;
     for (size_t k = 0; k < sizeof sets / sizeof sets[0]; k++) {
@@ -93,20 +94,18 @@ static int read_all(hid_t f, const char *path, gf_run_data *r, gf_error *err)
         free(r->gyro_angle), free(r->gyro_rate), free(r->gyro_spin), free(r->gimbal_torque);
         r->gyro_angle = r->gyro_rate = r->gyro_spin = r->gimbal_torque = NULL;
     }
-    const char *keys[] = {"roll_mean_amplitude_deg", "roll_significant_amplitude_deg", "roll_rms_deg",
-                          "precession_max_deg", "gimbal_torque_rms", "wave_hs_measured", "anti_roll_rate"};
-    double *dst[] = {&r->roll_mean_amplitude_deg, &r->roll_significant_amplitude_deg, &r->roll_rms_deg,
+    double *dst[GF_RUN_NSUMMARY] = {&r->roll_mean_amplitude_deg, &r->roll_significant_amplitude_deg, &r->roll_rms_deg,
                      &r->precession_max_deg, &r->gimbal_torque_rms, &r->wave_hs_measured, &r->anti_roll_rate};
-    int have_summary = gf_h5_exists(f, "/summary");
-    for (int k = 0; k < 7; k++)
-        *dst[k] = have_summary ? gf_h5_read_attr_double(f, "/summary", keys[k]) : NAN;
-    char *s = gf_h5_read_attr_string(f, "case_hash");
+    int have_summary = gf_h5_exists(f, GF_RUN_SUMMARY);
+    for (int k = 0; k < GF_RUN_NSUMMARY; k++)
+        *dst[k] = have_summary ? gf_h5_read_attr_double(f, GF_RUN_SUMMARY, gf_run_summary_key[k]) : NAN;
+    char *s = gf_h5_read_attr_string(f, GF_RUN_ATTR_CASE_HASH);
     snprintf(r->case_hash, sizeof r->case_hash, "%s", s ? s : "");
     free(s);
-    s = gf_h5_read_attr_string(f, "radiation");
+    s = gf_h5_read_attr_string(f, GF_RUN_ATTR_RADIATION);
     snprintf(r->radiation, sizeof r->radiation, "%s", s ? s : "");
     free(s);
-    r->case_text = gf_h5_read_attr_string(f, "case_text");
+    r->case_text = gf_h5_read_attr_string(f, GF_RUN_ATTR_CASE_TEXT);
     if (r->case_text == NULL)
         r->case_text = calloc(1, 1);
     return GF_OK;
@@ -156,7 +155,7 @@ int gf_h5_file_kind(const char *path)
     int kind = GF_H5_UNREADABLE;
     hid_t f = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
     if (f >= 0) {
-        if (gf_h5_exists(f, "/time") && gf_h5_exists(f, "/body1/motions"))
+        if (gf_h5_exists(f, GF_RUN_TIME) && gf_h5_exists(f, GF_RUN_MOTIONS))
             kind = GF_H5_RUN;
         else if (gf_h5_exists(f, "/simulation_parameters") && gf_h5_exists(f, "/body1/hydro_coeffs"))
             kind = GF_H5_HYDRO;

@@ -1,6 +1,5 @@
-/* Reader of run.h5 (the layout of solver/run_h5.h, written by `gyroflume sim` and `run`),
- * for plots and reports. The time-domain helper owns the writer; this reader follows its
- * layout and fails with the dataset's name when one is missing. Edge code (HDF5 I/O). */
+/* Reader of run.h5 (the layout of solver/io/run_layout.h, written by `gyroflume sim` and
+ * `run`), for plots and reports; it fails with the dataset's name when one is missing. */
 #ifndef GF_RUN_READ_H
 #define GF_RUN_READ_H
 
