@@ -37,6 +37,7 @@
 #include "solver/td/td.h"
 #include "solver/td/td_analytic.h"
 #include "solver/td/td_gyro.h"
+#include "tests/support/td_defaults.h"
 
 /* Add to the analytic table a coupling term between modes i and j:
  *   K^(s) += k [[a_i^2, rho a_i a_j], [rho a_i a_j, a_j^2]] s / (s^2 + 2 zeta w0 s + w0^2)
@@ -101,7 +102,7 @@ static int run_case(char label, const char *what, const gf_hydro *h, const gf_wa
     }
     tg.controller = ctl;
     gf_td_attachment att = {&gf_td_gyro_ops, &tg};
-    gf_td_params p = {0};
+    gf_td_params p = gf_test_td_defaults();
     p.dt = dt;
     p.duration = duration;
     p.radiation = GF_TD_RADIATION_STATE_SPACE;

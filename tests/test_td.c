@@ -10,6 +10,7 @@
 
 #include "solver/td/td.h"
 #include "solver/td/td_analytic.h"
+#include "tests/support/td_defaults.h"
 
 /* A gyro written here from ../shared/DESIGN.md "Gyro physics" (independent of bodies/):
  * state (b, b'); moment on the ship about x -H (b' + q) cos b, about z +H (b' + q) sin b,
@@ -115,7 +116,7 @@ static void test_rao_regular_waves(void **state)
         gf_wave_params wp = {"regular", H, 2 * M_PI / w, GF_PERIOD_PEAK, 0, 90.0, 0, 1, 0, 0, INFINITY, 9.81};
         gf_waves *waves = NULL;
         assert_int_equal(gf_waves_synthesise(&wp, &waves, &err), 0);
-        gf_td_params p = {0};
+        gf_td_params p = gf_test_td_defaults();
         p.dt = 0.02;
         p.duration = 260.0;
         p.modes = (1 << 2) | (1 << 3) | (1 << 4);
@@ -169,7 +170,7 @@ static void test_state_space_vs_convolution(void **state)
         const gf_td_results *r[2];
         gf_td *td[2];
         for (int m = 0; m < 2; m++) {
-            gf_td_params p = {0};
+            gf_td_params p = gf_test_td_defaults();
             p.dt = 0.02;
             p.duration = sea ? 200.0 : 60.0;
             p.modes = (1 << 1) | (1 << 2) | (1 << 3) | (1 << 4);
@@ -212,7 +213,7 @@ static void test_energy_gyro(void **state)
     for (int damped = 0; damped < 2; damped++) {
         test_gyro g = {1275.0 * 2000 * M_PI / 30, 700.0, damped ? 2.0e4 : 0.0, 0.0, 0};
         gf_td_attachment att = {&tg_ops, &g};
-        gf_td_params p = {0};
+        gf_td_params p = gf_test_td_defaults();
         p.dt = 0.005;
         p.duration = 200.0;
         p.modes = (1 << 3) | (1 << 4) | (1 << 5);
@@ -265,7 +266,7 @@ static void test_time_step_convergence(void **state)
     for (int k = 0; k < 2; k++) {
         test_gyro g = {1275.0 * 2000 * M_PI / 30, 700.0, 3.0e4, 10.0, 0};
         gf_td_attachment att = {&tg_ops, &g};
-        gf_td_params p = {0};
+        gf_td_params p = gf_test_td_defaults();
         p.dt = k ? 0.025 : 0.05;
         p.duration = 300.0;
         p.radiation = GF_TD_RADIATION_STATE_SPACE;
@@ -300,7 +301,7 @@ static void test_estimated_inf(void **state)
 {
     (void)state;
     gf_error err = {0};
-    gf_td_params p = {0};
+    gf_td_params p = gf_test_td_defaults();
     p.dt = 0.02;
     p.duration = 60.0;
     p.modes = (1 << 2) | (1 << 3);
@@ -331,7 +332,7 @@ static void test_checks(void **state)
     gf_error err = {0};
     test_gyro g = {1e5, 700.0, 0.0, 10.0, 0};
     gf_td_attachment att = {&tg_ops, &g};
-    gf_td_params p = {0};
+    gf_td_params p = gf_test_td_defaults();
     p.dt = 0.03;
     p.duration = 10.0;
     p.radiation = GF_TD_RADIATION_NONE;
@@ -363,7 +364,16 @@ static void test_checks(void **state)
     p.radiation = GF_TD_RADIATION_NONE;
     gf_hydro_free(&h);
 
-    p.modes = 0;
+    p.modes = 0; /* no mode: refused, as is a non-positive recording interval */
+    assert_null(gf_td_alloc(&p, hydro, NULL, NULL, 0, &err));
+    assert_non_null(strstr(err.message, "sim.modes"));
+    gf_error_clear(&err);
+    p.modes = 63;
+    p.output_every = 0;
+    assert_null(gf_td_alloc(&p, hydro, NULL, NULL, 0, &err));
+    assert_non_null(strstr(err.message, "sim.output_every"));
+    gf_error_clear(&err);
+    p.output_every = 1;
     p.dt = 5.0;
     p.duration = 100.0;
     p.radiation = GF_TD_RADIATION_STATE_SPACE;

@@ -10,6 +10,7 @@
 #include "solver/td/td.h"
 #include "solver/td/td_analytic.h"
 #include "solver/td/td_gyro.h"
+#include "tests/support/td_defaults.h"
 
 static gf_hydro *ship_without_memory(void)
 {
@@ -36,7 +37,7 @@ static const gf_td_results *run(gf_hydro *h, const char *controller, double roll
         g->controller = *ctl;
     }
     gf_td_attachment att = {&gf_td_gyro_ops, g};
-    gf_td_params p = {0};
+    gf_td_params p = gf_test_td_defaults();
     p.dt = 0.005;
     p.duration = 200.0;
     p.modes = (1 << 3) | (1 << 4) | (1 << 5);

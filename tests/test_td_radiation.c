@@ -10,6 +10,7 @@
 
 #include "solver/td/td.h"
 #include "solver/td/td_analytic.h"
+#include "tests/support/td_defaults.h"
 
 #define SWAY 1
 #define ROLL 3
@@ -157,7 +158,7 @@ static void test_state_space_closed_form(void **state)
     const double dt = 0.01, T = 60.0;
     for (int dense = 0; dense < 2; dense++) {
         gf_radiation_ss *ss = build(dense);
-        gf_td_params p = {0};
+        gf_td_params p = gf_test_td_defaults();
         p.dt = dt;
         p.duration = T;
         p.modes = (1 << SWAY) | (1 << ROLL);

@@ -14,6 +14,7 @@
 #include <string.h>
 
 #include "solver/td/td.h"
+#include "tests/support/td_defaults.h"
 
 #define G 9.81
 #define VOLUME 0.241762
@@ -104,7 +105,7 @@ static void test_heave_rao(void **state)
         }
     }
     print_message("heave resonance of the WAMIT cylinder: w = %.3f rad/s, |RAO| = %.3f m/m\n", h->omega[fpk], best);
-    gf_td_params p = {0};
+    gf_td_params p = gf_test_td_defaults();
     p.dt = 0.01;
     p.modes = 1 << 2;
     p.radiation = GF_TD_RADIATION_STATE_SPACE;
@@ -154,7 +155,7 @@ static void test_heave_decay_ss_vs_convolution(void **state)
     const gf_td_results *r[2];
     gf_td *td[2];
     for (int m = 0; m < 2; m++) {
-        gf_td_params p = {0};
+        gf_td_params p = gf_test_td_defaults();
         p.dt = 0.01;
         p.duration = 20.0;
         p.modes = 1 << 2;

@@ -585,7 +585,8 @@ TD_SIMD_CLONES static void rad_advance(td_rad *r, double h, const double u[4][6]
     r->sn = t;
 }
 
-/* The parameters gf_td_alloc accepts. */
+/* The parameters gf_td_alloc accepts (it takes them as given: the defaults are the case
+ * schema's, cases/case_schema.c; ss_tolerance and ss_max_order are checked by the fit). */
 static int check_params(const gf_td_params *p, const gf_hydro *h, const gf_td_attachment *att, int natt,
                         gf_error *err)
 {
@@ -597,6 +598,14 @@ static int check_params(const gf_td_params *p, const gf_hydro *h, const gf_td_at
         return GF_ERROR(err, GF_EINVAL, "sim.duration must be >= sim.dt (got %g s, dt %g s)", p->duration, p->dt);
     if (natt < 0 || (natt > 0 && att == NULL))
         return GF_ERROR(err, GF_EINVAL, "attachment list is inconsistent (%d given)", natt);
+    if ((p->modes & 63) == 0 || (p->modes & ~63) != 0)
+        return GF_ERROR(err, GF_EINVAL, "sim.modes must select some of the modes 1..6 (bit mask %d)", p->modes);
+    if (p->output_every < 1)
+        return GF_ERROR(err, GF_EINVAL, "sim.output_every must be >= 1 (got %d)", p->output_every);
+    int memory = p->radiation == GF_TD_RADIATION_CONVOLUTION ||
+                 (!h->has_limits && p->radiation != GF_TD_RADIATION_NONE); /* K(t) is computed */
+    if (memory && !(p->memory_s > 0.0))
+        return GF_ERROR(err, GF_EINVAL, "sim.memory must be > 0 s (got %g)", p->memory_s);
     return GF_OK;
 }
 
@@ -822,17 +831,7 @@ gf_td *gf_td_alloc(const gf_td_params *pin, const gf_hydro *h, const gf_waves *w
 {
     if (check_params(pin, h, att, natt, err))
         return NULL;
-    gf_td_params p = *pin;
-    if (p.modes == 0)
-        p.modes = 63;
-    if (p.memory_s <= 0.0)
-        p.memory_s = 40.0;
-    if (p.ss_tolerance <= 0.0)
-        p.ss_tolerance = 0.002;
-    if (p.ss_max_order <= 0)
-        p.ss_max_order = 16;
-    if (p.output_every <= 0)
-        p.output_every = 1;
+    const gf_td_params p = *pin;
     gf_td *td = gf_calloc(1, sizeof *td, err);
     if (td == NULL)
         return NULL;

@@ -83,11 +83,11 @@ enum { GF_TD_RADIATION_STATE_SPACE = 0, GF_TD_RADIATION_CONVOLUTION = 1, GF_TD_R
 typedef struct gf_td_params {
     double dt;                 /* time step (s) */
     double duration;           /* simulated time (s) */
-    int modes;                 /* bit mask of the modes solved (bit 0 surge .. bit 5 yaw); 0 = all six */
+    int modes;                 /* bit mask of the modes solved (bit 0 surge .. bit 5 yaw), at least one */
     int radiation;             /* GF_TD_RADIATION_* */
-    double memory_s;           /* convolution memory length (s); <= 0: 40 s */
-    double ss_tolerance;       /* state-space fit tolerance (relative RMS); <= 0: 0.002 */
-    int ss_max_order;          /* state-space max order per pair; <= 0: 16 */
+    double memory_s;           /* convolution memory length (s), > 0 (also the K(t) of the A_inf estimate) */
+    double ss_tolerance;       /* state-space fit tolerance (relative RMS), in (0, 1) */
+    int ss_max_order;          /* state-space max order per pair, 2..20 */
     const gf_radiation_ss *ss; /* a state space identified already, or NULL to identify here */
     double linear_damping[36]; /* [6][6] extra linear damping B_lin (N s/m .. N m s/rad) */
     double quadratic_damping[6]; /* B_q per mode (N s^2/m^2 .. N m s^2/rad^2) */
@@ -95,7 +95,7 @@ typedef struct gf_td_params {
     double x0[6], v0[6];       /* initial displacement and velocity */
     double ramp_s;             /* excitation ramp 0.5 (1 - cos(pi t / ramp)) for t < ramp (s); 0: none */
     double transient_s;        /* statistics skip t < transient (s) */
-    int output_every;          /* record every n-th step; <= 0: 1 */
+    int output_every;          /* record every n-th step, >= 1 */
 } gf_td_params;
 
 /* Statistics of a run (what `gyroflume sim --json` prints and run.h5's /summary holds). */
