@@ -1,5 +1,5 @@
 /* hydro.h5 reader and writer (BEMIO layout) and the WAMIT .1/.3/.hst writers.
- * See solver/hydro_h5.h for the layout. */
+ * See solver/io/hydro_h5.h for the layout. */
 #include "solver/io/hydro_h5.h"
 
 #include <errno.h>

@@ -46,8 +46,9 @@ static double min_eig(const double *S, int nm, double *u)
  * residues c of the block's pairs change as little as possible in the samples' norm,
  * sum_pairs ||R (c - c0)||^2, subject to u_v^T S(x_v; c) u_v = 1e-6 at every check
  * point x_v where the smallest eigenvalue of S (block_matrix) is negative, u_v its
- * eigenvector (rows linear in c, scaled to unit norm before their weight); a point still violating on the next pass gets twice its weight (at most WMAX); K^(0) = 0 is
- * kept by a heavy row per pair. The least violating residues of at most NPASS passes are
+ * eigenvector (rows linear in c, scaled to unit norm before their weight); a point still
+ * violating on the next pass gets twice its weight (at most WMAX); K^(0) = 0 is kept by a
+ * heavy row per pair. The least violating residues of at most NPASS passes are
  * kept. Returns the smallest eigenvalue on the grid (>= -1e-9: done). Used on one-mode
  * blocks (the diagonal condition Re K^_ii >= 0) in the order selection, where it is robust and
  * fast; the matrix of coupled modes is done by gf_rm_enforce_block_passivity below. */

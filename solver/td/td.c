@@ -26,7 +26,7 @@
  *    outputs are summed per pair in two partial sums (its even and odd states), and the pairs'
  *    sums into the modes' outputs in the pairs' order (so the grouping does not change a bit);
  *  - any other pair (dense P) is stepped two states at a time (td_rad_chunk) after them. */
-/* As in solver/waves.c: where GCC/Clang and the C library support it (x86-64 Linux, ifunc), the
+/* As in solver/td/waves.c: where GCC/Clang and the C library support it (x86-64 Linux, ifunc), the
  * step of the states is compiled again for AVX-512 and for AVX2 and picked at run time;
  * element-wise arithmetic in the same order and no FMA (neither -mavx512f nor -mavx2 enables
  * it; ISO C mode does not contract), so all three give the same numbers. */
@@ -170,9 +170,9 @@ void gf_td_free(gf_td **ptd)
 
 /* A recorded series of n doubles (every slot the run reports is written by it; the
  * short ones are zero-filled). Long series (an hour at 0.01 s is 144 MB in all) are asked for
- * in transparent huge pages where Linux offers them: touching 4 KiB pages one by one during
- * the run cost about as much as the whole simulation (36,000 page faults, 0.4 s of the
- * 3600 s benchmark). The run populates them at its start (gf_prefault_pages), not here. */
+ * in transparent huge pages where Linux offers them, so that they take a few large pages
+ * rather than some 36,000 of 4 KiB, each a page fault on first touch. The run populates them
+ * at its start (gf_prefault_pages), not here. */
 static double *series_alloc(size_t n, gf_error *err)
 {
     double *q = gf_alloc_huge_pages(n, sizeof(double));
@@ -1098,7 +1098,7 @@ int gf_td_run(gf_td *td, void (*progress)(void *user, long done, long total), vo
     }
     /* The recorded series are written once each, slot by slot: their pages are faulted in
        here, in one call per series, not store by store in the loop (gf_prefault_pages: an hour
-       at every step is 144 MB; this is part of the run's time, as the faults were). */
+       at every step is 144 MB); this is counted in the run's wall time. */
     {
         double **series[TD_NSERIES];
         size_t len[TD_NSERIES];

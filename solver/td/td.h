@@ -1,10 +1,10 @@
 /* The time-domain integrator: Cummins' equation for the selected rigid-body modes,
  *   (M + A_inf) x'' + int_0^t K(t - s) x'(s) ds + C x
  *        = F_exc(t) + F_visc(x') + F_att(x', y) + F_ext                           (Cummins 1962)
- * with the radiation memory either as the state space of solver/radiation_memory.h
+ * with the radiation memory either as the state space of solver/td/radiation_memory.h
  * (default) or as the direct convolution (the reference: trapezoid rule on the step-point
  * velocities, K sampled at dt/2, memory truncated at memory_s), the wave excitation as the
- * sum of the components of solver/waves.h (evaluated on the half-step grid by gf_wave_series:
+ * sum of the components of solver/td/waves.h (evaluated on the half-step grid by gf_wave_series:
  * exact phasors per block and Chebyshev interpolation inside it, error below the unit
  * round-off times sum |c|), linear + quadratic viscous damping F_visc = -B_lin x' - B_q |x'| x'
  * (per mode; bodies/roll_damping.h gives the roll coefficients), and attachments (gyros) with

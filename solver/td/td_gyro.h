@@ -1,5 +1,5 @@
 /* A gyro of bodies/gyro.h with its controller of bodies/controller.h as an attachment of
- * the time-domain integrator (solver/td.h). The ship moment comes from gf_gyro_derivative
+ * the time-domain integrator (solver/td/td.h). The ship moment comes from gf_gyro_derivative
  * with the ship's angular velocity (p, q, r) = (x4', x5', x6') and the held command; the
  * gimbal equation gets the ship's pitch acceleration q' = x5'' of the same stage. The
  * controller is sampled by the integrator at its rate (gf_controller_update, zero-order hold)
