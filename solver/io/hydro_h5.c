@@ -1,5 +1,5 @@
 /* hydro.h5 reader and writer (BEMIO layout) and the WAMIT .1/.3/.hst writers.
- * See solver/hydro_h5.h for the layout. */
+ * See solver/io/hydro_h5.h for the layout. */
 #include "solver/io/hydro_h5.h"
 
 #include <errno.h>
@@ -11,7 +11,7 @@
 #include <unistd.h>
 
 #include "solver/base/version.h"
-
+#include "solver/io/h5_util.h"
 
 /* ---------------------------------------------------------------- writing helpers */
 
@@ -24,23 +24,14 @@ typedef struct h5w {
     int failed;
 } h5w;
 
-static void set_string_attr(h5w *w, hid_t obj, const char *name, const char *value)
+/* The h5w's error for a failed gf_h5_write_dataset or gf_h5_write_string (rc < 0) of name. */
+static void write_failed(h5w *w, int rc, const char *what, const char *name)
 {
-    if (w->failed)
-        return;
-    hid_t t = H5Tcopy(H5T_C_S1);
-    H5Tset_size(t, strlen(value) + 1);
-    H5Tset_strpad(t, H5T_STR_NULLTERM);
-    hid_t s = H5Screate(H5S_SCALAR);
-    hid_t a = H5Acreate2(obj, name, t, s, H5P_DEFAULT, H5P_DEFAULT);
-    if (a < 0 || H5Awrite(a, t, value) < 0) {
-        GF_ERROR(w->err, GF_ELIB, "%s: cannot write attribute '%s'", w->path, name);
-        w->failed = 1;
-    }
-    if (a >= 0)
-        H5Aclose(a);
-    H5Sclose(s);
-    H5Tclose(t);
+    if (rc == GF_H5_EATTRIBUTE)
+        GF_ERROR(w->err, GF_ELIB, "%s: cannot write the attributes of '%s'", w->path, name);
+    else
+        GF_ERROR(w->err, GF_ELIB, "%s: cannot write %s '%s'", w->path, what, name);
+    w->failed = 1;
 }
 
 /* A dataset of rank dims of the given memory type, with units and description. */
@@ -49,27 +40,9 @@ static void write_array(h5w *w, const char *name, hid_t type, int rank, const hs
 {
     if (w->failed)
         return;
-    hsize_t one = 1;
-    hid_t s = rank == 0 ? H5Screate(H5S_SCALAR) : H5Screate_simple(rank, rank ? dims : &one, NULL);
-    hid_t d = H5Dcreate2(w->file, name, type, s, w->lcpl, H5P_DEFAULT, H5P_DEFAULT);
-    int bad = d < 0;
-    hsize_t n = 1;
-    for (int k = 0; k < rank; k++)
-        n *= dims[k];
-    if (!bad && n > 0 && H5Dwrite(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0)
-        bad = 1;
-    if (bad) {
-        GF_ERROR(w->err, GF_ELIB, "%s: cannot write dataset '%s'", w->path, name);
-        w->failed = 1;
-    } else {
-        if (units)
-            set_string_attr(w, d, "units", units);
-        if (description)
-            set_string_attr(w, d, "description", description);
-    }
-    if (d >= 0)
-        H5Dclose(d);
-    H5Sclose(s);
+    int rc = gf_h5_write_dataset(w->file, name, type, rank, dims, data, w->lcpl, units, description);
+    if (rc)
+        write_failed(w, rc, "dataset", name);
 }
 
 static void write_doubles(h5w *w, const char *name, int rank, const hsize_t *dims, const double *data,
@@ -87,21 +60,9 @@ static void write_string(h5w *w, const char *name, const char *value, const char
 {
     if (w->failed)
         return;
-    hid_t t = H5Tcopy(H5T_C_S1);
-    H5Tset_size(t, strlen(value) + 1);
-    H5Tset_strpad(t, H5T_STR_NULLTERM);
-    hid_t s = H5Screate(H5S_SCALAR);
-    hid_t d = H5Dcreate2(w->file, name, t, s, w->lcpl, H5P_DEFAULT, H5P_DEFAULT);
-    if (d < 0 || H5Dwrite(d, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, value) < 0) {
-        GF_ERROR(w->err, GF_ELIB, "%s: cannot write string dataset '%s'", w->path, name);
-        w->failed = 1;
-    } else if (description) {
-        set_string_attr(w, d, "description", description);
-    }
-    if (d >= 0)
-        H5Dclose(d);
-    H5Sclose(s);
-    H5Tclose(t);
+    int rc = gf_h5_write_string(w->file, name, value, w->lcpl, description);
+    if (rc)
+        write_failed(w, rc, "string dataset", name);
 }
 
 /* [6][6][Nf] (C order) from [Nf][6][6]. */
@@ -146,20 +107,11 @@ static void write_complex(h5w *w, const char *name, int rank, const hsize_t *dim
     write_array(w, name, w->ctype, rank, dims, data, units, description);
 }
 
-static int do_write(h5w *w, const gf_hydro *h, const gf_hydro_h5_extras *ex)
+/* /simulation_parameters and /bem_data: g, rho, frequencies, periods, headings, depth, code. */
+static void write_parameters(h5w *w, const gf_hydro *h, const gf_hydro_h5_extras *ex, double *buf)
 {
     int nf = h->nfreq, nh = h->nheading;
-    long nbuf = (long)36 * (nf > 0 ? nf : 1);
-    if ((long)6 * nh * nf > nbuf)
-        nbuf = (long)6 * nh * nf;
-    if (ex && ex->mesh && (long)ex->mesh->npanel * 4 > nbuf)
-        nbuf = (long)ex->mesh->npanel * 4;
-    double *buf = gf_malloc((size_t)nbuf, sizeof(double), w->err);
-    if (!buf)
-        return w->err->code;
-    hsize_t d1[1], d2[2], d3[3];
-
-    /* Simulation parameters */
+    hsize_t d1[1];
     write_scalar(w, "/simulation_parameters/scaled", 0.0, "", "0: all values dimensional (not normalised by rho, g)");
     write_scalar(w, "/simulation_parameters/g", h->g, "m/s^2", "gravitational acceleration");
     write_scalar(w, "/simulation_parameters/rho", h->rho, "kg/m^3", "water density");
@@ -178,8 +130,12 @@ static int do_write(h5w *w, const gf_hydro *h, const gf_hydro_h5_extras *ex)
     char code[128];
     snprintf(code, sizeof code, "gyroflume %s", ex && ex->version ? ex->version : gf_version());
     write_string(w, "/bem_data/code", code, "BEM code that produced the file");
+}
 
-    /* Body properties */
+/* /body1/properties: name, centres of gravity and buoyancy, volume, degrees of freedom. */
+static void write_body(h5w *w, const gf_hydro *h, const gf_hydro_h5_extras *ex)
+{
+    hsize_t d1[1];
     write_string(w, "/body1/properties/name", ex && ex->body_name ? ex->body_name : "body", "body name");
     write_scalar(w, "/body1/properties/body_number", 1.0, "", "body number");
     d1[0] = 3;
@@ -189,8 +145,13 @@ static int do_write(h5w *w, const gf_hydro *h, const gf_hydro_h5_extras *ex)
     write_scalar(w, "/body1/properties/dof", 6.0, "", "degrees of freedom");
     write_scalar(w, "/body1/properties/dof_start", 1.0, "", "first degree of freedom (1-based)");
     write_scalar(w, "/body1/properties/dof_end", 6.0, "", "last degree of freedom (1-based)");
+}
 
-    /* Hydrodynamic coefficients */
+/* /body1/hydro_coeffs: restoring, added mass, radiation damping and the excitations. */
+static void write_coefficients(h5w *w, const gf_hydro *h, double *buf)
+{
+    int nf = h->nfreq;
+    hsize_t d2[2], d3[3];
     d2[0] = d2[1] = 6;
     write_doubles(w, "/body1/hydro_coeffs/linear_restoring_stiffness", 2, d2, h->restoring,
                   "N/m, N, N m/rad by mode pair",
@@ -214,8 +175,13 @@ static int do_write(h5w *w, const gf_hydro *h, const gf_hydro_h5_extras *ex)
                      "Froude-Krylov excitation (incident-wave pressure)", buf);
     write_excitation(w, h, h->scattering, "/body1/hydro_coeffs/excitation/scattering",
                      "scattering (diffraction) excitation", buf);
+}
 
-    /* gyroflume extras */
+/* /gyroflume/body1: reference point, mass matrix, external damping, A(0), the RAOs. */
+static void write_body_extras(h5w *w, const gf_hydro *h)
+{
+    int nf = h->nfreq, nh = h->nheading;
+    hsize_t d1[1], d2[2] = {6, 6}, d3[3];
     d1[0] = 3;
     write_doubles(w, "/gyroflume/body1/reference_point", 1, d1, h->ref, "m",
                   "point about which rotational modes 4-6 and moments are taken");
@@ -235,42 +201,52 @@ static int do_write(h5w *w, const gf_hydro *h, const gf_hydro_h5_extras *ex)
         write_complex(w, "/gyroflume/body1/rao", 3, d3, h->rao, "m/m (modes 1-3), rad/m (modes 4-6)",
                       "motion response amplitude operators [frequency][heading][mode], complex {r, i}, exp(+i w t)");
     }
-    if (ex && ex->mesh) {
-        const gf_mesh *m = ex->mesh;
-        hsize_t dv[2] = {(hsize_t)m->nvertex, 3}, dp[2] = {(hsize_t)m->npanel, 4}, dn[1] = {(hsize_t)m->npanel};
-        hsize_t dc[2] = {(hsize_t)m->npanel, 3};
-        write_doubles(w, "/gyroflume/mesh/vertices", 2, dv, m->vertex, "m", "mesh vertices x, y, z");
-        write_array(w, "/gyroflume/mesh/panels", H5T_NATIVE_INT, 2, dp, m->panel, "",
-                    "panel vertex indices (0-based), counter-clockwise seen from the water; -1 = triangle");
-        char parts[512] = "part tags: ";
-        for (int p = 0; p < GF_PART_COUNT; p++) {
-            char one[48];
-            snprintf(one, sizeof one, "%s%d = %s", p ? ", " : "", p, gf_part_name(p));
-            strncat(parts, one, sizeof parts - strlen(parts) - 1);
-        }
-        write_array(w, "/gyroflume/mesh/part", H5T_NATIVE_INT, 1, dn, m->part, "", parts);
-        write_doubles(w, "/gyroflume/mesh/normals", 2, dc, m->normal, "", "unit normals out of the body into the water");
-        write_doubles(w, "/gyroflume/mesh/centroids", 2, dc, m->centroid, "m", "panel centroids (collocation points)");
-        write_doubles(w, "/gyroflume/mesh/areas", 1, dn, m->area, "m^2", "panel areas");
-        write_string(w, "/gyroflume/mesh/symmetry", gf_symmetry_name(m->symmetry),
-                     "symmetry of the stored mesh (the solution arrays refer to the stored panels)");
-        hsize_t dr[3] = {(hsize_t)nf, 6, (hsize_t)m->npanel}, dd[3] = {(hsize_t)nf, (hsize_t)nh, (hsize_t)m->npanel};
-        if (ex->radiation_potential)
-            write_complex(w, "/gyroflume/solution/radiation_potential", 3, dr, ex->radiation_potential,
-                          "m^2/s per m/s (modes 1-3), m^2/s per rad/s (modes 4-6)",
-                          "radiation velocity potential at panel centroids per unit body velocity [frequency][mode][panel]; "
-                          "pressure p = -i w rho phi");
-        if (ex->radiation_source)
-            write_complex(w, "/gyroflume/solution/radiation_source", 3, dr, ex->radiation_source,
-                          "m/s per unit velocity", "radiation source strength sigma [frequency][mode][panel]");
-        if (ex->diffraction_potential)
-            write_complex(w, "/gyroflume/solution/diffraction_potential", 3, dd, ex->diffraction_potential,
-                          "m^2/s per m", "scattered potential at panel centroids per unit wave amplitude "
-                                         "[frequency][heading][panel] (add the incident potential for the total)");
-        if (ex->diffraction_source)
-            write_complex(w, "/gyroflume/solution/diffraction_source", 3, dd, ex->diffraction_source,
-                          "m/s per m", "scattering source strength sigma [frequency][heading][panel]");
+}
+
+/* /gyroflume/mesh and /gyroflume/solution: the stored panels and the potentials and sources on them. */
+static void write_mesh_solution(h5w *w, const gf_hydro *h, const gf_hydro_h5_extras *ex)
+{
+    int nf = h->nfreq, nh = h->nheading;
+    const gf_mesh *m = ex->mesh;
+    hsize_t dv[2] = {(hsize_t)m->nvertex, 3}, dp[2] = {(hsize_t)m->npanel, 4}, dn[1] = {(hsize_t)m->npanel};
+    hsize_t dc[2] = {(hsize_t)m->npanel, 3};
+    write_doubles(w, "/gyroflume/mesh/vertices", 2, dv, m->vertex, "m", "mesh vertices x, y, z");
+    write_array(w, "/gyroflume/mesh/panels", H5T_NATIVE_INT, 2, dp, m->panel, "",
+                "panel vertex indices (0-based), counter-clockwise seen from the water; -1 = triangle");
+    char parts[512] = "part tags: ";
+    for (int p = 0; p < GF_PART_COUNT; p++) {
+        char one[48];
+        snprintf(one, sizeof one, "%s%d = %s", p ? ", " : "", p, gf_part_name(p));
+        strncat(parts, one, sizeof parts - strlen(parts) - 1);
     }
+    write_array(w, "/gyroflume/mesh/part", H5T_NATIVE_INT, 1, dn, m->part, "", parts);
+    write_doubles(w, "/gyroflume/mesh/normals", 2, dc, m->normal, "", "unit normals out of the body into the water");
+    write_doubles(w, "/gyroflume/mesh/centroids", 2, dc, m->centroid, "m", "panel centroids (collocation points)");
+    write_doubles(w, "/gyroflume/mesh/areas", 1, dn, m->area, "m^2", "panel areas");
+    write_string(w, "/gyroflume/mesh/symmetry", gf_symmetry_name(m->symmetry),
+                 "symmetry of the stored mesh (the solution arrays refer to the stored panels)");
+    hsize_t dr[3] = {(hsize_t)nf, 6, (hsize_t)m->npanel}, dd[3] = {(hsize_t)nf, (hsize_t)nh, (hsize_t)m->npanel};
+    if (ex->radiation_potential)
+        write_complex(w, "/gyroflume/solution/radiation_potential", 3, dr, ex->radiation_potential,
+                      "m^2/s per m/s (modes 1-3), m^2/s per rad/s (modes 4-6)",
+                      "radiation velocity potential at panel centroids per unit body velocity [frequency][mode][panel]; "
+                      "pressure p = -i w rho phi");
+    if (ex->radiation_source)
+        write_complex(w, "/gyroflume/solution/radiation_source", 3, dr, ex->radiation_source,
+                      "m/s per unit velocity", "radiation source strength sigma [frequency][mode][panel]");
+    if (ex->diffraction_potential)
+        write_complex(w, "/gyroflume/solution/diffraction_potential", 3, dd, ex->diffraction_potential,
+                      "m^2/s per m", "scattered potential at panel centroids per unit wave amplitude "
+                                     "[frequency][heading][panel] (add the incident potential for the total)");
+    if (ex->diffraction_source)
+        write_complex(w, "/gyroflume/solution/diffraction_source", 3, dd, ex->diffraction_source,
+                      "m/s per m", "scattering source strength sigma [frequency][heading][panel]");
+}
+
+/* Solver options, timings, provenance and the conventions. */
+static void write_provenance(h5w *w, const gf_hydro_h5_extras *ex)
+{
+    hsize_t d1[1];
     if (ex && ex->solver_options)
         write_string(w, "/gyroflume/solver_options", ex->solver_options, "solver options used (JSON)");
     if (ex && ex->ntiming > 0) {
@@ -304,6 +280,26 @@ static int do_write(h5w *w, const gf_hydro *h, const gf_hydro_h5_extras *ex)
                  "modes 1..6 surge, sway, heave, roll, pitch, yaw about reference_point; time factor exp(+i w t); "
                  "heading = direction waves travel from +x counter-clockwise (deg)",
                  "conventions of every dataset in this file");
+}
+
+static int do_write(h5w *w, const gf_hydro *h, const gf_hydro_h5_extras *ex)
+{
+    int nf = h->nfreq, nh = h->nheading;
+    long nbuf = (long)36 * (nf > 0 ? nf : 1);
+    if ((long)6 * nh * nf > nbuf)
+        nbuf = (long)6 * nh * nf;
+    if (ex && ex->mesh && (long)ex->mesh->npanel * 4 > nbuf)
+        nbuf = (long)ex->mesh->npanel * 4;
+    double *buf = gf_malloc((size_t)nbuf, sizeof(double), w->err);
+    if (!buf)
+        return w->err->code;
+    write_parameters(w, h, ex, buf);
+    write_body(w, h, ex);
+    write_coefficients(w, h, buf);
+    write_body_extras(w, h);
+    if (ex && ex->mesh)
+        write_mesh_solution(w, h, ex);
+    write_provenance(w, ex);
     free(buf);
     return w->failed ? (w->err->code ? w->err->code : GF_ELIB) : GF_OK;
 }
@@ -325,10 +321,8 @@ int gf_hydro_write_h5(const char *path, const gf_hydro *hydro, const gf_hydro_h5
         return err->code;
     snprintf(tmp, n, "%s.tmp%ld", path, (long)getpid());
     /* HDF5 prints its error stack by default; this library never prints. */
-    H5E_auto2_t old_func;
-    void *old_data;
-    H5Eget_auto2(H5E_DEFAULT, &old_func, &old_data);
-    H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
+    gf_h5_errors quiet;
+    gf_h5_quiet(&quiet);
     h5w w = {.path = path, .err = err};
     w.file = H5Fcreate(tmp, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
     int rc;
@@ -350,7 +344,7 @@ int gf_hydro_write_h5(const char *path, const gf_hydro *hydro, const gf_hydro_h5
         if (rc != GF_OK)
             remove(tmp);
     }
-    H5Eset_auto2(H5E_DEFAULT, old_func, old_data);
+    gf_h5_restore(&quiet);
     free(tmp);
     return rc;
 }
@@ -363,28 +357,10 @@ typedef struct h5r {
     gf_error *err;
 } h5r;
 
-static int exists(hid_t file, const char *name)
-{
-    /* H5Lexists fails on a missing intermediate group, so walk the path. */
-    char buf[512];
-    snprintf(buf, sizeof buf, "%s", name);
-    for (char *p = buf + 1;; p++) {
-        if (*p == '/' || *p == '\0') {
-            char c = *p;
-            *p = '\0';
-            if (H5Lexists(file, buf, H5P_DEFAULT) <= 0)
-                return 0;
-            if (c == '\0')
-                return 1;
-            *p = c;
-        }
-    }
-}
-
 /* Read a double dataset of exactly n elements (in file order). */
 static int read_doubles(h5r *r, const char *name, double *out, long n, int required)
 {
-    if (!exists(r->file, name)) {
+    if (!gf_h5_exists(r->file, name)) {
         if (required)
             return GF_ERROR(r->err, GF_EPARSE, "%s: dataset '%s' is missing (not a BEMIO hydro file?)", r->path, name);
         return -1;
@@ -405,7 +381,7 @@ static int read_doubles(h5r *r, const char *name, double *out, long n, int requi
 
 static long dataset_size(h5r *r, const char *name)
 {
-    if (!exists(r->file, name))
+    if (!gf_h5_exists(r->file, name))
         return -1;
     hid_t d = H5Dopen2(r->file, name, H5P_DEFAULT);
     hid_t s = H5Dget_space(d);
@@ -481,7 +457,7 @@ static int read_all(h5r *r, gf_hydro **out)
         rc = r->err->code;
     if (!rc) {
         const char *wd = "/simulation_parameters/water_depth";
-        if (!exists(r->file, wd)) {
+        if (!gf_h5_exists(r->file, wd)) {
             rc = GF_ERROR(r->err, GF_EPARSE, "%s: dataset '%s' is missing", r->path, wd);
         } else {
             hid_t d = H5Dopen2(r->file, wd, H5P_DEFAULT);
@@ -535,7 +511,7 @@ static int read_all(h5r *r, gf_hydro **out)
             rc = q;
         h->has_limits = q == 0 && lim != 0;
     }
-    if (!rc && exists(r->file, "/gyroflume/body1/rao")) {
+    if (!rc && gf_h5_exists(r->file, "/gyroflume/body1/rao")) {
         h->rao = gf_malloc((size_t)(6 * nh * nf), sizeof(double complex), r->err);
         if (!h->rao) {
             rc = GF_ENOMEM;
@@ -575,10 +551,8 @@ int gf_hydro_read_h5(const char *path, gf_hydro **hydro, gf_error *err)
     if (!path || !hydro)
         return GF_ERROR(err, GF_EINVAL, "gf_hydro_read_h5: need a path and an output pointer");
     *hydro = NULL;
-    H5E_auto2_t old_func;
-    void *old_data;
-    H5Eget_auto2(H5E_DEFAULT, &old_func, &old_data);
-    H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
+    gf_h5_errors quiet;
+    gf_h5_quiet(&quiet);
     int rc;
     if (access(path, R_OK) != 0) {
         rc = GF_ERROR(err, GF_EIO, "%s: cannot open: %s", path, strerror(errno));
@@ -592,7 +566,7 @@ int gf_hydro_read_h5(const char *path, gf_hydro **hydro, gf_error *err)
             H5Fclose(f);
         }
     }
-    H5Eset_auto2(H5E_DEFAULT, old_func, old_data);
+    gf_h5_restore(&quiet);
     return rc;
 }
 
