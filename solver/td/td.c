@@ -89,7 +89,7 @@ struct gf_td {
     int natt;
     int nsel, sel[6];           /* selected modes */
     double mass[36];            /* M + A_inf of the selected modes (nsel x nsel): its LU factors (dgetrf,
-                                   column-major), formed once; every stage solves with them (dgetrs) */
+                                   column-major), formed once; every stage solves with them */
     int piv[6];
     double mfull[36];           /* M + A_inf (full, for the energy) */
     double ainf[36];            /* A_inf used: the table's, or Ogilvie's estimate (ainf_estimated) */
@@ -922,6 +922,30 @@ static void convolution_force(const gf_td *td, int c2, const double vs[6], doubl
         }
 }
 
+/* Solve A x = b in place with the LU factors of dgetrf (A = P L U, column-major n x n, n <= 6, ipiv
+ * 1-based): the row interchanges in LAPACK's order, then L y = P b (unit diagonal) and U x = y. This
+ * is what dgetrs does; written out because it runs at every stage of every step, where a LAPACK call
+ * on a 6 x 6 system costs more than its arithmetic. */
+static inline void lu_solve_small(int n, const double *lu, const int *ipiv, double *b)
+{
+    for (int i = 0; i < n; i++) {
+        int p = ipiv[i] - 1;
+        if (p != i) {
+            double s = b[i];
+            b[i] = b[p];
+            b[p] = s;
+        }
+    }
+    for (int i = 1; i < n; i++)
+        for (int j = 0; j < i; j++)
+            b[i] -= lu[j * n + i] * b[j];
+    for (int i = n - 1; i >= 0; i--) {
+        for (int j = i + 1; j < n; j++)
+            b[i] -= lu[j * n + i] * b[j];
+        b[i] /= lu[i * n + i];
+    }
+}
+
 /* Right-hand side of the ship and attachment states y = [x, x', attachment states] at stage
  * time t. exc: excitation (6) at this stage (before the ramp); Fr: radiation memory force (6);
  * forces (may be NULL): [5][6] by origin. */
@@ -966,11 +990,7 @@ static void rhs(const gf_td *td, double t, const double *y, const double exc[6],
         int i = td->sel[a];
         b[a] = Fe[i] + Fr[i] + Fc[i] + Fv[i] + Fa[i];
     }
-    if (td->nsel > 0) {
-        const int n = td->nsel, one = 1;
-        int info;
-        dgetrs_("N", &n, &one, td->mass, &n, td->piv, b, &n, &info, 1);
-    }
+    lu_solve_small(td->nsel, td->mass, td->piv, b);
     memset(dy, 0, sizeof(double) * 12);
     for (int a = 0; a < td->nsel; a++) {
         int i = td->sel[a];
