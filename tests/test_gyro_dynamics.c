@@ -8,11 +8,10 @@
 
 #include "bodies/gyro.h"
 #include "bodies/roll_model.h"
+#include "solver/base/lapack.h"
 
 #define PI 3.14159265358979323846
 
-void dgeev_(const char *jobvl, const char *jobvr, const int *n, double *a, const int *lda, double *wr, double *wi,
-            double *vl, const int *ldvl, double *vr, const int *ldvr, double *work, const int *lwork, int *info);
 
 /* Ship roll data of the paper's tug (Table 2, C from D = 5.04 MN, GM 1.052 m). */
 static const double I44 = 2370000.0, C44 = 5.30e6;
@@ -180,7 +179,7 @@ static void test_linearised_eigenvalues(void **state)
     }
     int n = 4, lda = 4, ld1 = 1, lwork = 64, info;
     double wr[4], wi[4], work[64], dummy[1];
-    dgeev_("N", "N", &n, J, &lda, wr, wi, dummy, &ld1, dummy, &ld1, work, &lwork, &info);
+    dgeev_("N", "N", &n, J, &lda, wr, wi, dummy, &ld1, dummy, &ld1, work, &lwork, &info, 1, 1);
     assert_int_equal(info, 0);
     /* Roots of the cubic by Durand-Kerner (independent of LAPACK). */
     double a3 = I44 * Ig, a2 = I44 * c + B * Ig, a1 = C44 * Ig + B * c + H * H, a0 = C44 * c;
