@@ -874,155 +874,165 @@ size_t gf_bem_memory_plan(const gf_mesh *mesh, const gf_bem_options *opt, int nl
     return memory_plan(mesh, opt, nlid_stored, memory_budget(opt));
 }
 
-int gf_bem_solve(const gf_mesh *mesh, const gf_bem_options *opt, gf_bem_result **out, gf_error *err)
+/* ---------------------------------------------------------------- the run */
+
+/* Frequency-parallel mode: at most this many threads, one work space each. */
+enum { MAX_JOB_THREADS = 64 };
+
+/* The working stored mesh: a copy of mesh with its wetted panels first, then its lid panels
+ * if they are used (use_mesh_lid), else none. */
+static int working_mesh(const gf_mesh *mesh, int use_mesh_lid, gf_mesh **out, gf_error *err)
 {
-    gf_error local = {0};
-    if (!err)
-        err = &local;
-    if (!out)
-        return GF_ERROR(err, GF_EINVAL, "bem: no output pointer");
-    *out = NULL;
-    int rc = gf_bem_check(mesh, opt, err);
-    if (rc)
-        return rc;
-    double t_start = gf_wall_time();
-    problem P = {.opt = opt, .symmetry = mesh->symmetry, .nimg = nimages(mesh->symmetry)};
-    P.kernel = opt->kernel ? opt->kernel : gf_bem_default_kernel();
-    gf_mesh *work = NULL, *wet = NULL, *fullwet = NULL, *gen = NULL;
-    gf_bem_result *R = NULL;
-    /* The working stored mesh: wetted panels, then the lid panels (mesh's, generated or none). */
-    int nlid_mesh = count_lid(mesh);
-    int use_mesh_lid = (opt->lid == GF_BEM_LID_DEFAULT && nlid_mesh > 0) || opt->lid == GF_BEM_LID_MESH;
-    if (opt->lid == GF_BEM_LID_MESH && nlid_mesh == 0)
-        return GF_ERROR(err, GF_EINVAL, "bem: --lid mesh asked for but mesh '%s' has no lid panels", mesh->name);
-    int generate = (opt->lid == GF_BEM_LID_DEFAULT && nlid_mesh == 0) || opt->lid == GF_BEM_LID_AUTO;
-    {
-        /* copy with the chosen panels only, lids last */
-        gf_mesh *m1 = gf_mesh_copy(mesh, err);
-        if (!m1)
-            return err->code;
-        int np = 0;
-        for (int pass = 0; pass < 2; pass++)
-            for (int p = 0; p < mesh->npanel; p++) {
-                int lid = mesh->part[p] == GF_PART_LID;
-                if (lid != pass || (lid && !use_mesh_lid))
-                    continue;
-                memcpy(m1->panel + 4 * np, mesh->panel + 4 * p, sizeof(int) * 4);
-                m1->part[np++] = mesh->part[p];
-            }
-        m1->npanel = np;
-        if ((rc = gf_mesh_update_geometry(m1, err))) {
-            gf_mesh_free(&m1);
-            return rc;
-        }
-        work = m1;
-    }
-    if (generate) {
-        /* whole-body wetted surface, lid generated on it, the stored sector kept */
-        fullwet = whole_body(work, err);
-        if (!fullwet) {
-            rc = err->code;
-            goto fail;
-        }
-        if ((rc = gf_bem_lid_generate(fullwet, opt->lid_size, &gen, err)))
-            goto fail;
-        /* append the generated lid panels in the stored sector (centroid x > 0 / y > 0) */
-        int nadd = 0;
-        int nwetgen = gen->npanel - count_lid(gen);
-        gf_mesh *m2 = gf_mesh_alloc(work->nvertex + gen->nvertex, work->npanel + count_lid(gen), err);
-        if (!m2) {
-            rc = err->code;
-            goto fail;
-        }
-        memcpy(m2->vertex, work->vertex, sizeof(double) * 3 * work->nvertex);
-        memcpy(m2->vertex + 3 * work->nvertex, gen->vertex, sizeof(double) * 3 * gen->nvertex);
-        memcpy(m2->panel, work->panel, sizeof(int) * 4 * work->npanel);
-        memcpy(m2->part, work->part, sizeof(int) * work->npanel);
-        for (int p = nwetgen; p < gen->npanel; p++) {
-            const double *c = gen->centroid + 3 * p;
-            int keep = 1;
-            if (P.symmetry == GF_SYM_Y || P.symmetry == GF_SYM_XY)
-                keep &= c[1] > 0;
-            if (P.symmetry == GF_SYM_X || P.symmetry == GF_SYM_XY)
-                keep &= c[0] > 0;
-            if (!keep)
+    gf_mesh *m1 = gf_mesh_copy(mesh, err);
+    if (!m1)
+        return err->code;
+    int np = 0;
+    for (int pass = 0; pass < 2; pass++)
+        for (int p = 0; p < mesh->npanel; p++) {
+            int lid = mesh->part[p] == GF_PART_LID;
+            if (lid != pass || (lid && !use_mesh_lid))
                 continue;
-            int q = work->npanel + nadd++;
-            for (int a = 0; a < 4; a++)
-                m2->panel[4 * q + a] = gen->panel[4 * p + a] < 0 ? -1 : gen->panel[4 * p + a] + work->nvertex;
-            m2->part[q] = GF_PART_LID;
+            memcpy(m1->panel + 4 * np, mesh->panel + 4 * p, sizeof(int) * 4);
+            m1->part[np++] = mesh->part[p];
         }
-        m2->npanel = work->npanel + nadd;
-        m2->symmetry = work->symmetry;
-        snprintf(m2->name, sizeof m2->name, "%s", work->name);
-        gf_mesh_free(&work);
-        work = m2;
-        if ((rc = gf_mesh_update_geometry(work, err)))
-            goto fail;
+    m1->npanel = np;
+    int rc = gf_mesh_update_geometry(m1, err);
+    if (rc) {
+        gf_mesh_free(&m1);
+        return rc;
     }
-    double gap_used = 0;
-    int ndropped = 0;
-    if (count_lid(work) > 0 && opt->lid_gap >= 0) {
-        /* the waterline of the whole body */
-        gf_mesh *whole = whole_body(work, err);
-        double *seg = NULL;
-        int nseg = 0;
-        if (!whole || (rc = gf_bem_waterline(whole, &seg, &nseg, err))) {
-            gf_mesh_free(&whole);
-            rc = rc ? rc : err->code;
-            goto fail;
-        }
+    *out = m1;
+    return GF_OK;
+}
+
+/* A lid generated on the whole-body wetted surface (gf_bem_lid_generate) appended to the
+ * working mesh *work, of which the lid panels in the stored sector are kept (centroid y > 0
+ * for the y symmetry, x > 0 for the x symmetry, both for xy). */
+static int generate_lid(gf_mesh **work, double lid_size, int symmetry, gf_error *err)
+{
+    gf_mesh *w = *work, *gen = NULL;
+    gf_mesh *fullwet = whole_body(w, err);
+    if (!fullwet)
+        return err->code;
+    int rc = gf_bem_lid_generate(fullwet, lid_size, &gen, err);
+    gf_mesh_free(&fullwet);
+    if (rc) {
+        gf_mesh_free(&gen);
+        return rc;
+    }
+    int nadd = 0;
+    int nwetgen = gen->npanel - count_lid(gen);
+    gf_mesh *m2 = gf_mesh_alloc(w->nvertex + gen->nvertex, w->npanel + count_lid(gen), err);
+    if (!m2) {
+        gf_mesh_free(&gen);
+        return err->code;
+    }
+    memcpy(m2->vertex, w->vertex, sizeof(double) * 3 * w->nvertex);
+    memcpy(m2->vertex + 3 * w->nvertex, gen->vertex, sizeof(double) * 3 * gen->nvertex);
+    memcpy(m2->panel, w->panel, sizeof(int) * 4 * w->npanel);
+    memcpy(m2->part, w->part, sizeof(int) * w->npanel);
+    for (int p = nwetgen; p < gen->npanel; p++) {
+        const double *c = gen->centroid + 3 * p;
+        int keep = 1;
+        if (symmetry == GF_SYM_Y || symmetry == GF_SYM_XY)
+            keep &= c[1] > 0;
+        if (symmetry == GF_SYM_X || symmetry == GF_SYM_XY)
+            keep &= c[0] > 0;
+        if (!keep)
+            continue;
+        int q = w->npanel + nadd++;
+        for (int a = 0; a < 4; a++)
+            m2->panel[4 * q + a] = gen->panel[4 * p + a] < 0 ? -1 : gen->panel[4 * p + a] + w->nvertex;
+        m2->part[q] = GF_PART_LID;
+    }
+    m2->npanel = w->npanel + nadd;
+    m2->symmetry = w->symmetry;
+    snprintf(m2->name, sizeof m2->name, "%s", w->name);
+    gf_mesh_free(&gen);
+    gf_mesh_free(work);
+    *work = m2;
+    return gf_mesh_update_geometry(m2, err);
+}
+
+/* The lid panels of work whose centroid lies within the gap of the whole body's waterline are
+ * dropped: *gap_used the gap (lid_gap, or the default below if 0), *ndropped the stored lid
+ * panels dropped. */
+static int apply_lid_gap(gf_mesh *work, double lid_gap, double *gap_used, int *ndropped, gf_error *err)
+{
+    int rc = GF_OK;
+    gf_mesh *whole = whole_body(work, err);
+    double *seg = NULL;
+    int nseg = 0;
+    if (!whole || (rc = gf_bem_waterline(whole, &seg, &nseg, err))) {
         gf_mesh_free(&whole);
-        double mean = 0;
-        for (int s = 0; s < nseg; s++)
-            mean += hypot(seg[4 * s + 2] - seg[4 * s], seg[4 * s + 3] - seg[4 * s + 1]);
-        mean = nseg ? mean / nseg : 0;
-        /* Default gap: 2.5 waterline edges, but never more than half the largest distance of a
-         * lid centroid to the waterline (about the waterplane's half-breadth), so that the inner
-         * half of the lid is always kept: on a coarse mesh of a slender waterplane the edge rule
-         * alone drops nearly everything (the tug at 2 m panels: mean waterline edge about 2 m,
-         * half-breadth 4.55 m; it would keep 4 of 122 lid panels and leave the irregular
-         * frequency near 2 rad/s). The kept middle pushes the remaining sloshing modes of the
-         * ring above sqrt(g pi / gap). */
-        double dmax = 0;
-        for (int p = 0; p < work->npanel; p++)
-            if (work->part[p] == GF_PART_LID) {
-                const double *c = work->centroid + 3 * p;
-                double d = waterline_distance(seg, nseg, c);
-                if (isfinite(d))
-                    dmax = fmax(dmax, d);
-            }
-        gap_used = opt->lid_gap > 0 ? opt->lid_gap : fmin(2.5 * mean, 0.5 * dmax);
-        int q = 0;
-        for (int p = 0; p < work->npanel; p++) {
-            if (work->part[p] == GF_PART_LID) {
-                const double *c = work->centroid + 3 * p;
-                double d = waterline_distance(seg, nseg, c);
-                if (d < gap_used) {
-                    ndropped++;
-                    continue;
-                }
-            }
-            memcpy(work->panel + 4 * q, work->panel + 4 * p, sizeof(int) * 4);
-            work->part[q++] = work->part[p];
-        }
-        work->npanel = q;
-        free(seg);
-        if ((rc = gf_mesh_update_geometry(work, err)))
-            goto fail;
+        return rc ? rc : err->code;
     }
-    P.nl = count_lid(work);
-    P.nw = work->npanel - P.nl;
-    /* Memory plan before the big allocations */
+    gf_mesh_free(&whole);
+    double mean = 0;
+    for (int s = 0; s < nseg; s++)
+        mean += hypot(seg[4 * s + 2] - seg[4 * s], seg[4 * s + 3] - seg[4 * s + 1]);
+    mean = nseg ? mean / nseg : 0;
+    /* Default gap: 2.5 waterline edges, but never more than half the largest distance of a
+     * lid centroid to the waterline (about the waterplane's half-breadth), so that the inner
+     * half of the lid is always kept: on a coarse mesh of a slender waterplane the edge rule
+     * alone drops nearly everything (the tug at 2 m panels: mean waterline edge about 2 m,
+     * half-breadth 4.55 m; it would keep 4 of 122 lid panels and leave the irregular
+     * frequency near 2 rad/s). The kept middle pushes the remaining sloshing modes of the
+     * ring above sqrt(g pi / gap). */
+    double dmax = 0;
+    for (int p = 0; p < work->npanel; p++)
+        if (work->part[p] == GF_PART_LID) {
+            const double *c = work->centroid + 3 * p;
+            double d = waterline_distance(seg, nseg, c);
+            if (isfinite(d))
+                dmax = fmax(dmax, d);
+        }
+    double gap = lid_gap > 0 ? lid_gap : fmin(2.5 * mean, 0.5 * dmax);
+    int q = 0, nd = 0;
+    for (int p = 0; p < work->npanel; p++) {
+        if (work->part[p] == GF_PART_LID) {
+            const double *c = work->centroid + 3 * p;
+            double d = waterline_distance(seg, nseg, c);
+            if (d < gap) {
+                nd++;
+                continue;
+            }
+        }
+        memcpy(work->panel + 4 * q, work->panel + 4 * p, sizeof(int) * 4);
+        work->part[q++] = work->part[p];
+    }
+    work->npanel = q;
+    free(seg);
+    *gap_used = gap;
+    *ndropped = nd;
+    return gf_mesh_update_geometry(work, err);
+}
+
+/* What a run will use, decided before the big allocations. */
+typedef struct run_plan {
+    int threads;              /* OpenMP threads */
+    int freq_par;             /* 1: frequencies in parallel, one thread each (no BLAS threads) */
+    int ncache;               /* Rankine groups cached (0: none) */
+    size_t cache_bytes;       /* bytes of that cache */
+    size_t planned;           /* bytes of the matrices and work spaces (the cache apart) */
+    gf_linear_options lmain;  /* the linear solver's options of the frequencies */
+} run_plan;
+
+/* The memory plan of the working mesh (P->nw, P->nl set): threads, frequency-parallel mode if
+ * it fits, the Rankine cache if it fits next to the rest; GF_ENOMEM if the problem does not fit
+ * the budget at all. */
+static int plan_memory(problem *P, const gf_mesh *work, run_plan *pl, gf_error *err)
+{
+    const gf_bem_options *opt = P->opt;
     int threads = opt->threads > 0 ? opt->threads : omp_get_max_threads();
-    if (threads > 64) /* the work spaces of the frequency-parallel mode */
-        threads = 64;
+    if (threads > MAX_JOB_THREADS)
+        threads = MAX_JOB_THREADS;
     /* (memory_plan counts the wetted panels of work and adds the stored lid panels it is told of:
-     * P.nl, those kept after the gap) */
+     * P->nl, those kept after the gap) */
     size_t avail = memory_budget(opt);
-    P.memory_avail = avail;
-    size_t need = memory_plan(work, opt, P.nl, avail);
-    int na = P.nw + P.nl;
+    P->memory_avail = avail;
+    size_t need = memory_plan(work, opt, P->nl, avail);
+    int na = P->nw + P->nl;
     /* the solver of the frequencies (the limits, radiation only on the wetted panels, may choose
      * otherwise by the same rule) */
     gf_linear_options lmain = linear_options(opt, 6 + opt->nheading, avail);
@@ -1030,17 +1040,17 @@ int gf_bem_solve(const gf_mesh *mesh, const gf_bem_options *opt, gf_bem_result *
     /* Small problems: frequencies in parallel, one thread each (no BLAS threads) */
     int freq_par = threads > 1 && na <= 1500 && nslot >= 2 * threads;
     size_t per_job = need - (opt->keep_solution ? 2 * (size_t)opt->nfreq * (6 + (size_t)opt->nheading) *
-                                                      (size_t)P.nimg * (size_t)na * 16
+                                                      (size_t)P->nimg * (size_t)na * 16
                                                 : 0);
     size_t planned = freq_par ? need + (size_t)(threads - 1) * per_job : need;
     /* The frequency-independent Rankine integrals, kept when they fit next to the rest */
     int ncache = 0;
     size_t cache_bytes = 0;
-    if (opt->rankine_cache >= 0 && P.kernel->rankine_count && P.kernel->rankine && P.kernel->rankine_coef &&
-        P.kernel->wave) {
-        ncache = P.kernel->rankine_count(P.kernel->user, opt->depth);
+    if (opt->rankine_cache >= 0 && P->kernel->rankine_count && P->kernel->rankine && P->kernel->rankine_coef &&
+        P->kernel->wave) {
+        ncache = P->kernel->rankine_count(P->kernel->user, opt->depth);
         ncache = ncache < 0 ? 0 : ncache > GF_BEM_MAX_RANKINE ? GF_BEM_MAX_RANKINE : ncache;
-        cache_bytes = (size_t)ncache * (size_t)P.nimg * (size_t)na * ((size_t)na + (size_t)P.nw) * sizeof(double);
+        cache_bytes = (size_t)ncache * (size_t)P->nimg * (size_t)na * ((size_t)na + (size_t)P->nw) * sizeof(double);
         if (avail && planned + cache_bytes > avail)
             ncache = 0, cache_bytes = 0;
     }
@@ -1049,83 +1059,93 @@ int gf_bem_solve(const gf_mesh *mesh, const gf_bem_options *opt, gf_bem_result *
             freq_par = 0;
             planned = need;
         } else {
-            rc = GF_ERROR(err, GF_ENOMEM,
-                          "bem: the problem needs %.2f GiB (%d unknowns per block x %d block%s, %s) but only %.2f GiB "
-                          "is available; use a coarser mesh (--size), symmetry, or --solver gmres",
-                          planned / 1073741824.0, na, P.nimg, P.nimg > 1 ? "s" : "",
-                          gf_linear_method_name(gf_linear_choose(na, &lmain)), avail / 1073741824.0);
-            goto fail;
+            return GF_ERROR(err, GF_ENOMEM,
+                            "bem: the problem needs %.2f GiB (%d unknowns per block x %d block%s, %s) but only %.2f GiB "
+                            "is available; use a coarser mesh (--size), symmetry, or --solver gmres",
+                            planned / 1073741824.0, na, P->nimg, P->nimg > 1 ? "s" : "",
+                            gf_linear_method_name(gf_linear_choose(na, &lmain)), avail / 1073741824.0);
         }
     }
-    /* The whole body: the stored panels and their images */
-    if (!(P.full = whole_body(work, err))) {
-        rc = err->code;
-        goto fail;
+    *pl = (run_plan){.threads = threads,
+                     .freq_par = freq_par,
+                     .ncache = ncache,
+                     .cache_bytes = cache_bytes,
+                     .planned = planned,
+                     .lmain = lmain};
+    return GF_OK;
+}
+
+/* The whole body of the working mesh and its images' panels: P->full; the images' gf_panel and
+ * gf_panel_brief one image after another in one block (the row pass takes them in one call);
+ * the centroids, normals and areas of the whole wetted body, and its generalised normals
+ * (n, r x n) with r from the reference point. name: the caller's mesh, for the messages. */
+static int prepare_images(problem *P, const gf_mesh *work, const char *name, gf_error *err)
+{
+    const double *ref = P->opt->ref;
+    if (!(P->full = whole_body(work, err)))
+        return err->code;
+    P->nfull_w = P->nimg * P->nw;
+    P->gnormal = gf_malloc((size_t)P->nfull_w, sizeof *P->gnormal, err);
+    P->fc = P->gnormal ? gf_malloc((size_t)P->nfull_w, sizeof *P->fc, err) : NULL;
+    P->fn = P->fc ? gf_malloc((size_t)P->nfull_w, sizeof *P->fn, err) : NULL;
+    P->fa = P->fn ? gf_malloc((size_t)P->nfull_w, sizeof *P->fa, err) : NULL;
+    if (!P->fa)
+        return err->code;
+    if (!(P->pan[0] = gf_malloc((size_t)P->nimg * (size_t)work->npanel, sizeof(gf_panel), err)) ||
+        !(P->brief[0] = gf_malloc((size_t)P->nimg * (size_t)work->npanel, sizeof(gf_panel_brief), err)))
+        return err->code;
+    for (int g = 1; g < P->nimg; g++) {
+        P->pan[g] = P->pan[0] + (size_t)g * (size_t)work->npanel;
+        P->brief[g] = P->brief[0] + (size_t)g * (size_t)work->npanel;
     }
-    P.nfull_w = P.nimg * P.nw;
-    P.gnormal = gf_malloc((size_t)P.nfull_w, sizeof *P.gnormal, err);
-    R = gf_calloc(1, sizeof *R, err);
-    if (!P.gnormal || !R) {
-        rc = err->code;
-        goto fail;
-    }
-    P.res = R;
-    P.fc = gf_malloc((size_t)P.nfull_w, sizeof *P.fc, err);
-    P.fn = gf_malloc((size_t)P.nfull_w, sizeof *P.fn, err);
-    P.fa = gf_malloc((size_t)P.nfull_w, sizeof *P.fa, err);
-    if (!P.fc || !P.fn || !P.fa) {
-        rc = err->code;
-        goto fail;
-    }
-    /* the images' panels one after another in one block (the row pass takes them in one call) */
-    if (!(P.pan[0] = gf_malloc((size_t)P.nimg * (size_t)work->npanel, sizeof(gf_panel), err)) ||
-        !(P.brief[0] = gf_malloc((size_t)P.nimg * (size_t)work->npanel, sizeof(gf_panel_brief), err))) {
-        rc = err->code;
-        goto fail;
-    }
-    for (int g = 1; g < P.nimg; g++) {
-        P.pan[g] = P.pan[0] + (size_t)g * (size_t)work->npanel;
-        P.brief[g] = P.brief[0] + (size_t)g * (size_t)work->npanel;
-    }
-    for (int g = 0; g < P.nimg; g++) {
-        for (int j = 0; j < work->npanel; j++)
-            if ((rc = gf_panel_from_mesh(&P.pan[g][j], P.full, full_index(&P, g, j), err))) {
-                gf_error_prefix(err, "bem: mesh '%s' panel %d", mesh->name, j + 1);
-                goto fail;
+    for (int g = 0; g < P->nimg; g++) {
+        for (int j = 0; j < work->npanel; j++) {
+            int rc = gf_panel_from_mesh(&P->pan[g][j], P->full, full_index(P, g, j), err);
+            if (rc) {
+                gf_error_prefix(err, "bem: mesh '%s' panel %d", name, j + 1);
+                return rc;
             }
+        }
         for (int j = 0; j < work->npanel; j++)
-            gf_panel_brief_init(&P.pan[g][j], &P.brief[g][j]);
-        for (int j = 0; j < P.nw; j++) {
-            int q = full_index(&P, g, j);
-            memcpy(P.fc[q], P.pan[g][j].centroid, sizeof P.fc[q]);
-            memcpy(P.fn[q], P.pan[g][j].normal, sizeof P.fn[q]);
-            P.fa[q] = P.pan[g][j].area;
+            gf_panel_brief_init(&P->pan[g][j], &P->brief[g][j]);
+        for (int j = 0; j < P->nw; j++) {
+            int q = full_index(P, g, j);
+            memcpy(P->fc[q], P->pan[g][j].centroid, sizeof P->fc[q]);
+            memcpy(P->fn[q], P->pan[g][j].normal, sizeof P->fn[q]);
+            P->fa[q] = P->pan[g][j].area;
         }
     }
-    for (int q = 0; q < P.nfull_w; q++) {
-        const double *n = P.fn[q], *c = P.fc[q];
-        double r[3] = {c[0] - opt->ref[0], c[1] - opt->ref[1], c[2] - opt->ref[2]};
-        P.gnormal[q][0] = n[0];
-        P.gnormal[q][1] = n[1];
-        P.gnormal[q][2] = n[2];
-        P.gnormal[q][3] = r[1] * n[2] - r[2] * n[1];
-        P.gnormal[q][4] = r[2] * n[0] - r[0] * n[2];
-        P.gnormal[q][5] = r[0] * n[1] - r[1] * n[0];
+    for (int q = 0; q < P->nfull_w; q++) {
+        const double *n = P->fn[q], *c = P->fc[q];
+        double r[3] = {c[0] - ref[0], c[1] - ref[1], c[2] - ref[2]};
+        P->gnormal[q][0] = n[0];
+        P->gnormal[q][1] = n[1];
+        P->gnormal[q][2] = n[2];
+        P->gnormal[q][3] = r[1] * n[2] - r[2] * n[1];
+        P->gnormal[q][4] = r[2] * n[0] - r[0] * n[2];
+        P->gnormal[q][5] = r[0] * n[1] - r[1] * n[0];
     }
-    int nf = opt->nfreq, nh = opt->nheading, nfull = P.full->npanel;
+    return GF_OK;
+}
+
+/* The result P->res: its arrays, and what is known before the jobs run (sizes, the lid and its
+ * gap, the plan, the solver of the frequencies). */
+static int result_alloc(problem *P, const run_plan *pl, double gap_used, int ndropped, gf_error *err)
+{
+    const gf_bem_options *opt = P->opt;
+    int nf = opt->nfreq, nh = opt->nheading, nfull = P->full->npanel, na = P->nw + P->nl;
+    gf_bem_result *R = P->res = gf_calloc(1, sizeof *R, err);
+    if (!R)
+        return err->code;
     R->hydro = gf_hydro_alloc(nf, nh, err);
     R->haskind = gf_calloc((size_t)nf * (size_t)nh * 6 + 1, sizeof *R->haskind, err);
-    if (!R->hydro || !R->haskind) {
-        rc = err->code;
-        goto fail;
-    }
+    if (!R->hydro || !R->haskind)
+        return err->code;
     if (opt->keep_solution) {
         R->radiation_potential = gf_calloc((size_t)nf * 6 * (size_t)nfull + 1, sizeof(double complex), err);
         R->diffraction_potential = gf_calloc((size_t)nf * (size_t)nh * (size_t)nfull + 1, sizeof(double complex), err);
-        if (!R->radiation_potential || !R->diffraction_potential) {
-            rc = err->code;
-            goto fail;
-        }
+        if (!R->radiation_potential || !R->diffraction_potential)
+            return err->code;
     }
     gf_hydro *h = R->hydro;
     if (nf)
@@ -1137,37 +1157,45 @@ int gf_bem_solve(const gf_mesh *mesh, const gf_bem_options *opt, gf_bem_result *
     h->depth = opt->depth;
     memcpy(h->ref, opt->ref, sizeof h->ref);
     memcpy(h->cg, opt->ref, sizeof h->cg);
-    R->nblock = P.nimg;
+    R->nblock = P->nimg;
     R->nunknown = na;
-    R->nlid = P.nimg * P.nl;
-    R->nlid_dropped = P.nimg * ndropped;
+    R->nlid = P->nimg * P->nl;
+    R->nlid_dropped = P->nimg * ndropped;
     R->lid_gap = gap_used;
-    R->omega_irregular = P.nl == 0 ? 0 : gap_used > 0 ? sqrt(opt->g * M_PI / gap_used) : INFINITY;
-    R->npanel_wetted = P.nfull_w;
-    R->threads = threads;
-    R->freq_parallel = freq_par;
-    R->memory_planned = planned;
-    R->solver = gf_linear_method_name(gf_linear_choose(na, &lmain));
-    P.ncache = ncache;
-    for (int t = 0; t < ncache; t++) {
-        P.cache_S[t] = alloc_big((size_t)P.nimg * (size_t)na * (size_t)na, sizeof(double), err);
-        P.cache_D[t] = alloc_big((size_t)P.nimg * (size_t)na * (size_t)P.nw, sizeof(double), err);
-        if (!P.cache_S[t] || !P.cache_D[t]) {
-            rc = err->code;
-            goto fail;
-        }
-    }
-    R->rankine_cached = ncache > 0;
-    R->memory_rankine = cache_bytes;
-    R->memory_planned += cache_bytes;
+    R->omega_irregular = P->nl == 0 ? 0 : gap_used > 0 ? sqrt(opt->g * M_PI / gap_used) : INFINITY;
+    R->npanel_wetted = P->nfull_w;
+    R->threads = pl->threads;
+    R->freq_parallel = pl->freq_par;
+    R->memory_planned = pl->planned;
+    R->solver = gf_linear_method_name(gf_linear_choose(na, &pl->lmain));
+    return GF_OK;
+}
 
-    /* Jobs: the limits first (they are cheaper: no lid, radiation only), then frequencies */
-    int njob = nf + (opt->limits ? 2 : 0);
-    job *jobs = gf_malloc((size_t)njob + 1, sizeof *jobs, err);
-    if (!jobs) {
-        rc = err->code;
-        goto fail;
+/* The arrays of the planned Rankine cache (P->ncache groups), counted in the result's plan. */
+static int rankine_cache_alloc(problem *P, const run_plan *pl, gf_error *err)
+{
+    size_t na = (size_t)(P->nw + P->nl);
+    P->ncache = pl->ncache;
+    for (int t = 0; t < P->ncache; t++) {
+        P->cache_S[t] = alloc_big((size_t)P->nimg * na * na, sizeof(double), err);
+        P->cache_D[t] = alloc_big((size_t)P->nimg * na * (size_t)P->nw, sizeof(double), err);
+        if (!P->cache_S[t] || !P->cache_D[t])
+            return err->code;
     }
+    P->res->rankine_cached = P->ncache > 0;
+    P->res->memory_rankine = pl->cache_bytes;
+    P->res->memory_planned += pl->cache_bytes;
+    return GF_OK;
+}
+
+/* The jobs of a run: the limits first (they are cheaper: no lid, radiation only), then the
+ * frequencies. */
+static job *job_list(const gf_bem_options *opt, int *njob, gf_error *err)
+{
+    int nf = opt->nfreq;
+    job *jobs = gf_malloc((size_t)(nf + (opt->limits ? 2 : 0)) + 1, sizeof *jobs, err);
+    if (!jobs)
+        return NULL;
     int nj = 0;
     if (opt->limits) {
         jobs[nj++] = (job){.omega = 0, .K = 0, .slot = -1};
@@ -1175,25 +1203,48 @@ int gf_bem_solve(const gf_mesh *mesh, const gf_bem_options *opt, gf_bem_result *
     }
     for (int f = 0; f < nf; f++)
         jobs[nj++] = (job){.omega = opt->omega[f], .K = opt->omega[f] * opt->omega[f] / opt->g, .slot = f};
-    double t_asm = 0, t_sol = 0, c_asm = 0, c_sol = 0, flops = 0;
-    P.cpu_clock = freq_par ? CLOCK_THREAD_CPUTIME_ID : CLOCK_PROCESS_CPUTIME_ID;
-    if (P.ncache) {
-        double c0 = cpu_time(CLOCK_PROCESS_CPUTIME_ID), t0 = gf_wall_time();
-        if ((rc = rankine_cache_build(&P, threads, err))) {
-            free(jobs);
-            goto fail;
-        }
-        R->cpu_rankine = cpu_time(CLOCK_PROCESS_CPUTIME_ID) - c0;
-        c_asm += R->cpu_rankine;
-        t_asm += gf_wall_time() - t0;
-    }
-    int iters = 0;
+    *njob = nj;
+    return jobs;
+}
+
+/* Timings and counts summed over the jobs of a run. */
+typedef struct run_totals {
+    double t_asm, t_sol;  /* wall time of the assemblies (with the Rankine cache) and of the solves (s) */
+    double c_asm, c_sol;  /* their CPU time (s) */
+    double flops;         /* flops of the first frequency's factorisations */
+    int iters;            /* largest GMRES iteration count */
+    const char *solver;   /* the linear solver's name */
+} run_totals;
+
+/* The Rankine cache (if planned) built, its time counted in the assembly's. */
+static int rankine_cache_timed(problem *P, int threads, run_totals *tot, gf_error *err)
+{
+    if (!P->ncache)
+        return GF_OK;
+    double c0 = cpu_time(CLOCK_PROCESS_CPUTIME_ID), t0 = gf_wall_time();
+    int rc = rankine_cache_build(P, threads, err);
+    if (rc)
+        return rc;
+    P->res->cpu_rankine = cpu_time(CLOCK_PROCESS_CPUTIME_ID) - c0;
+    tot->c_asm += P->res->cpu_rankine;
+    tot->t_asm += gf_wall_time() - t0;
+    return GF_OK;
+}
+
+/* Every job solved, in parallel over the jobs with one thread each (frequency-parallel mode,
+ * one work space per thread), else one after another with all threads in each. */
+static int run_jobs(problem *P, const run_plan *pl, const job *jobs, int nj, run_totals *tot, gf_error *err)
+{
+    const gf_bem_options *opt = P->opt;
+    int rc = GF_OK, threads = pl->threads, nf = opt->nfreq;
+    double t_asm = tot->t_asm, t_sol = tot->t_sol, c_asm = tot->c_asm, c_sol = tot->c_sol, flops = tot->flops;
+    int iters = tot->iters;
     long done = 0;
-    const char *sname = R->solver;
+    const char *sname = tot->solver;
     int blas_old = openblas_get_num_threads();
-    workspace wsp[64];
+    workspace wsp[MAX_JOB_THREADS];
     memset(wsp, 0, sizeof wsp);
-    if (freq_par) {
+    if (pl->freq_par) {
         openblas_set_num_threads(1);
         int fail = 0;
         gf_error first = {0};
@@ -1206,7 +1257,7 @@ int gf_bem_solve(const gf_mesh *mesh, const gf_bem_options *opt, gf_bem_result *
             int it = 0;
             const char *nm = NULL;
             double ca = 0, cs = 0;
-            int r = solve_job(&P, &jobs[q], &wsp[omp_get_thread_num()], 1, &ta, &ts, &ca, &cs, &it, &fl, &nm, &e);
+            int r = solve_job(P, &jobs[q], &wsp[omp_get_thread_num()], 1, &ta, &ts, &ca, &cs, &it, &fl, &nm, &e);
             t_asm += ta;
             t_sol += ts;
             c_asm += ca;
@@ -1231,7 +1282,7 @@ int gf_bem_solve(const gf_mesh *mesh, const gf_bem_options *opt, gf_bem_result *
     } else {
         for (int q = 0; q < nj && !rc; q++) {
             double fl = 0;
-            rc = solve_job(&P, &jobs[q], &wsp[0], threads, &t_asm, &t_sol, &c_asm, &c_sol, &iters, &fl, &sname, err);
+            rc = solve_job(P, &jobs[q], &wsp[0], threads, &t_asm, &t_sol, &c_asm, &c_sol, &iters, &fl, &sname, err);
             if (jobs[q].slot == 0 || (nf == 0 && q == 0))
                 flops = fl;
             if (opt->progress)
@@ -1239,42 +1290,105 @@ int gf_bem_solve(const gf_mesh *mesh, const gf_bem_options *opt, gf_bem_result *
         }
     }
     openblas_set_num_threads(blas_old);
-    for (int t = 0; t < 64; t++) {
+    for (int t = 0; t < MAX_JOB_THREADS; t++)
         free(wsp[t].A);
-    }
-    free(jobs);
-    if (rc)
-        goto fail;
-    h->has_limits = opt->limits;
-    R->solver = sname;
-    R->time_assembly = t_asm;
-    R->time_solve = t_sol;
-    R->cpu_assembly = c_asm;
-    R->cpu_solve = c_sol;
-    R->factor_flops = flops;
-    R->gmres_iterations = iters;
-    R->mesh = P.full;
-    P.full = NULL;
+    *tot = (run_totals){.t_asm = t_asm,
+                        .t_sol = t_sol,
+                        .c_asm = c_asm,
+                        .c_sol = c_sol,
+                        .flops = flops,
+                        .iters = iters,
+                        .solver = sname};
+    return rc;
+}
+
+/* The run's totals into the result, which takes the whole body. */
+static void result_finish(problem *P, const run_totals *tot, double t_start)
+{
+    gf_bem_result *R = P->res;
+    R->hydro->has_limits = P->opt->limits;
+    R->solver = tot->solver;
+    R->time_assembly = tot->t_asm;
+    R->time_solve = tot->t_sol;
+    R->cpu_assembly = tot->c_asm;
+    R->cpu_solve = tot->c_sol;
+    R->factor_flops = tot->flops;
+    R->gmres_iterations = tot->iters;
+    R->mesh = P->full;
+    P->full = NULL;
     R->time_total = gf_wall_time() - t_start;
-    *out = R;
-    R = NULL;
-fail:
-    gf_bem_result_free(&R);
-    free(P.pan[0]);
-    free(P.brief[0]);
+}
+
+static void problem_free(problem *P)
+{
+    gf_bem_result_free(&P->res);
+    free(P->pan[0]);
+    free(P->brief[0]);
     for (int t = 0; t < GF_BEM_MAX_RANKINE; t++) {
-        free(P.cache_S[t]);
-        free(P.cache_D[t]);
+        free(P->cache_S[t]);
+        free(P->cache_D[t]);
     }
-    free(P.fc);
-    free(P.fn);
-    free(P.fa);
-    gf_mesh_free(&P.full);
-    free(P.gnormal);
+    free(P->fc);
+    free(P->fn);
+    free(P->fa);
+    gf_mesh_free(&P->full);
+    free(P->gnormal);
+}
+
+int gf_bem_solve(const gf_mesh *mesh, const gf_bem_options *opt, gf_bem_result **out, gf_error *err)
+{
+    gf_error local = {0};
+    if (!err)
+        err = &local;
+    if (!out)
+        return GF_ERROR(err, GF_EINVAL, "bem: no output pointer");
+    *out = NULL;
+    int rc = gf_bem_check(mesh, opt, err);
+    if (rc)
+        return rc;
+    double t_start = gf_wall_time();
+    problem P = {.opt = opt, .symmetry = mesh->symmetry, .nimg = nimages(mesh->symmetry)};
+    P.kernel = opt->kernel ? opt->kernel : gf_bem_default_kernel();
+    /* The working stored mesh: wetted panels, then the lid panels (mesh's, generated or none). */
+    int nlid_mesh = count_lid(mesh);
+    int use_mesh_lid = (opt->lid == GF_BEM_LID_DEFAULT && nlid_mesh > 0) || opt->lid == GF_BEM_LID_MESH;
+    if (opt->lid == GF_BEM_LID_MESH && nlid_mesh == 0)
+        return GF_ERROR(err, GF_EINVAL, "bem: --lid mesh asked for but mesh '%s' has no lid panels", mesh->name);
+    int generate = (opt->lid == GF_BEM_LID_DEFAULT && nlid_mesh == 0) || opt->lid == GF_BEM_LID_AUTO;
+    gf_mesh *work = NULL;
+    if ((rc = working_mesh(mesh, use_mesh_lid, &work, err)))
+        return rc;
+    double gap_used = 0;
+    int ndropped = 0, nj = 0;
+    run_plan pl = {0};
+    run_totals tot = {0};
+    job *jobs = NULL;
+    if (generate && (rc = generate_lid(&work, opt->lid_size, P.symmetry, err)))
+        goto fail;
+    if (count_lid(work) > 0 && opt->lid_gap >= 0 && (rc = apply_lid_gap(work, opt->lid_gap, &gap_used, &ndropped, err)))
+        goto fail;
+    P.nl = count_lid(work);
+    P.nw = work->npanel - P.nl;
+    if ((rc = plan_memory(&P, work, &pl, err)) || (rc = prepare_images(&P, work, mesh->name, err)) ||
+        (rc = result_alloc(&P, &pl, gap_used, ndropped, err)) || (rc = rankine_cache_alloc(&P, &pl, err)))
+        goto fail;
+    if (!(jobs = job_list(opt, &nj, err))) {
+        rc = err->code;
+        goto fail;
+    }
+    P.cpu_clock = pl.freq_par ? CLOCK_THREAD_CPUTIME_ID : CLOCK_PROCESS_CPUTIME_ID;
+    if ((rc = rankine_cache_timed(&P, pl.threads, &tot, err)))
+        goto fail;
+    tot.solver = P.res->solver;
+    if ((rc = run_jobs(&P, &pl, jobs, nj, &tot, err)))
+        goto fail;
+    result_finish(&P, &tot, t_start);
+    *out = P.res;
+    P.res = NULL;
+fail:
+    free(jobs);
+    problem_free(&P);
     gf_mesh_free(&work);
-    gf_mesh_free(&wet);
-    gf_mesh_free(&fullwet);
-    gf_mesh_free(&gen);
     return rc;
 }
 
