@@ -412,426 +412,567 @@ static gf_linear_options linear_options(const gf_bem_options *opt, int nrhs, siz
     return lo;
 }
 
-/* Solve one job: assemble, factor, solve, fill the coefficients of its slot. */
 /* Work space of one thread of jobs: the system matrix. */
 typedef struct workspace {
     double complex *A;
     size_t capA; /* elements allocated */
 } workspace;
 
-static int solve_job(problem *P, const job *J, workspace *ws, int inner_threads, double *t_asm, double *t_sol, double *c_asm,
-                     double *c_sol, int *iters, double *flops, const char **solver_name, gf_error *err)
+/* What the steps of one job share. */
+typedef struct job_state {
+    problem *P;
+    const job *J;
+    int limit;                      /* w = 0 or w = inf: no lid, radiation only */
+    int nw, na;                     /* body unknowns (phi on S_B) and all unknowns (and mu on S_L) per block */
+    int nimg, npar;                 /* images and parities (equal) */
+    int nh, nrhs;                   /* headings, right-hand sides (6 modes + headings) */
+    int nfw;                        /* wetted panels of the whole body */
+    size_t NA, NW;
+    size_t NAC;                     /* row stride of the Rankine cache: stored panels per image */
+    double k;                       /* wavenumber */
+    void *state;                    /* the kernel's state at this frequency */
+    double complex *A;              /* [p][na][na] the system matrices (the work space's) */
+    double complex *vn;             /* [p][rhs][nw] parity-projected normal velocities */
+    double complex *vt;             /* [p][nw][nrhs] those of the active right-hand sides, first nact[p] used */
+    int *act, nact[4];              /* [p][nrhs]: the right-hand sides each parity has */
+    double complex *x;              /* [p][rhs][na] right-hand sides, then solutions */
+    double complex *vfull;          /* [rhs][full wetted] v_n */
+    double complex *phif;           /* [rhs][full wetted] phi */
+    double complex *phiI;           /* [heading][full wetted] incident potential */
+    int nt;                         /* Rankine groups cached */
+    double coef[GF_BEM_MAX_RANKINE]; /* their coefficients at this frequency */
+    double chit[4][4];              /* chi_p(g) */
+    int by_row;                     /* the wave part a whole row at a time (kernel's wave_row) */
+    int nrk;                        /* Rankine groups integrated in the assembly (by_row without the cache) */
+    double rcoef[GF_BEM_MAX_RANKINE]; /* their coefficients */
+} job_state;
+
+/* The arrays of a job. The system matrix is kept from one job to the next (no page faults per
+ * frequency), and made at once for the largest job of the run (the frequencies with their lid
+ * rows): the limits go first with fewer unknowns, and growing it afterwards would touch fresh
+ * pages a second time. */
+static int job_alloc(job_state *S, workspace *ws, gf_error *err)
 {
-    const gf_bem_options *o = P->opt;
-    int limit = J->slot < 0;
-    int nw = P->nw, na = limit ? nw : nw + P->nl; /* unknowns per block: phi on S_B, mu on S_L */
-    int nimg = P->nimg, npar = nimg;
-    int nh = limit ? 0 : o->nheading, nrhs = 6 + nh;
-    size_t NA = (size_t)na, NW = (size_t)nw;
-    double k = limit ? 0 : gf_wavenumber(J->omega, o->depth, o->g);
-    void *state = NULL;
-    int rc = P->kernel->setup(P->kernel->user, o->depth, J->K, &state, err);
-    if (rc)
-        return rc;
-    int nfw = P->nfull_w;
-    /* the system matrix is kept from one job to the next (no page faults per frequency), and
-     * made at once for the largest job of the run (the frequencies with their lid rows): the
-     * limits go first with fewer unknowns, and growing it afterwards would touch fresh pages
-     * a second time */
-    size_t needA = (size_t)npar * NA * NA;
+    const problem *P = S->P;
+    size_t needA = (size_t)S->npar * S->NA * S->NA;
     if (ws->capA < needA) {
-        size_t na_most = (size_t)P->nw + (o->nfreq > 0 ? (size_t)P->nl : 0); /* unknowns per block of the largest job */
-        size_t most = (size_t)npar * na_most * na_most;
+        size_t na_most = (size_t)P->nw + (P->opt->nfreq > 0 ? (size_t)P->nl : 0); /* unknowns per block of the largest job */
+        size_t most = (size_t)S->npar * na_most * na_most;
         most = most > needA ? most : needA;
         free(ws->A);
         ws->A = alloc_big(most, sizeof *ws->A, err);
         ws->capA = ws->A ? most : 0;
     }
-    double complex *A = ws->A; /* [p][na][na] */
-    double complex *vn = gf_calloc((size_t)npar * NW * (size_t)nrhs, sizeof *vn, err); /* [p][rhs][nw] */
-    double complex *vt = NULL;
-    int *act = NULL, nact[4] = {0, 0, 0, 0}; /* [p][nrhs]: the right-hand sides each parity has (below) */
-    double complex *x = gf_calloc((size_t)npar * NA * (size_t)nrhs, sizeof *x, err);   /* [p][rhs][na] */
-    double complex *vfull = gf_malloc((size_t)nfw * (size_t)nrhs, sizeof *vfull, err); /* [rhs][full wetted] v_n */
-    double complex *phif = gf_malloc((size_t)nfw * (size_t)nrhs, sizeof *phif, err);  /* [rhs][full wetted] phi */
-    double complex *phiI = nh ? gf_malloc((size_t)nfw * (size_t)nh, sizeof *phiI, err) : NULL;
-    gf_linear_solver *ls = NULL;
-    if (!A || !vn || !x || !vfull || !phif || (nh && !phiI)) {
-        rc = err->code;
-        goto out;
-    }
-    /* Normal velocities on the whole wetted body: radiation n_j, diffraction -dphi_I/dn */
-    const gf_mesh *F = P->full;
+    S->A = ws->A;
+    size_t nfw = (size_t)S->nfw, nrhs = (size_t)S->nrhs;
+    S->vn = gf_calloc((size_t)S->npar * S->NW * nrhs, sizeof *S->vn, err);
+    S->x = gf_calloc((size_t)S->npar * S->NA * nrhs, sizeof *S->x, err);
+    S->vfull = gf_malloc(nfw * nrhs, sizeof *S->vfull, err);
+    S->phif = gf_malloc(nfw * nrhs, sizeof *S->phif, err);
+    S->phiI = S->nh ? gf_malloc(nfw * (size_t)S->nh, sizeof *S->phiI, err) : NULL;
+    if (!S->A || !S->vn || !S->x || !S->vfull || !S->phif || (S->nh && !S->phiI))
+        return err->code;
+    return GF_OK;
+}
+
+static void job_free(job_state *S)
+{
+    S->P->kernel->release(S->P->kernel->user, S->state);
+    free(S->vn);
+    free(S->vt);
+    free(S->act);
+    free(S->x);
+    free(S->vfull);
+    free(S->phif);
+    free(S->phiI);
+}
+
+/* Normal velocities on the whole wetted body: radiation n_j, diffraction -dphi_I/dn (and the
+ * incident potential phi_I), then projected on the parities: v_p(j) = 1/nimg sum_g chi_p(g) v(g(j)). */
+static void normal_velocities(job_state *S)
+{
+    const problem *P = S->P;
+    const gf_bem_options *o = P->opt;
+    int nfw = S->nfw, nh = S->nh, nrhs = S->nrhs, nimg = S->nimg, nw = S->nw;
     for (int q = 0; q < nfw; q++) {
         const double *n = P->fn[q];
         for (int m = 0; m < 6; m++)
-            vfull[(size_t)m * nfw + q] = P->gnormal[q][m];
+            S->vfull[(size_t)m * nfw + q] = P->gnormal[q][m];
         for (int b = 0; b < nh; b++) {
             double complex ph, dph[3];
-            incident(J->omega, k, o->depth, o->g, o->heading[b], P->fc[q], &ph, dph);
-            vfull[(size_t)(6 + b) * nfw + q] = -(n[0] * dph[0] + n[1] * dph[1] + n[2] * dph[2]);
-            phiI[(size_t)b * nfw + q] = ph;
+            incident(S->J->omega, S->k, o->depth, o->g, o->heading[b], P->fc[q], &ph, dph);
+            S->vfull[(size_t)(6 + b) * nfw + q] = -(n[0] * dph[0] + n[1] * dph[1] + n[2] * dph[2]);
+            S->phiI[(size_t)b * nfw + q] = ph;
         }
     }
-    /* project on the parities: v_p(j) = 1/nimg sum_g chi_p(g) v(g(j)) */
-    for (int p = 0; p < npar; p++)
+    for (int p = 0; p < S->npar; p++)
         for (int r = 0; r < nrhs; r++)
             for (int j = 0; j < nw; j++) {
                 double complex acc = 0;
                 for (int g = 0; g < nimg; g++)
-                    acc += chi(P->symmetry, p, g) * vfull[(size_t)r * nfw + (size_t)full_index(P, g, j)];
-                vn[((size_t)p * nrhs + r) * NW + j] = acc / nimg;
+                    acc += chi(P->symmetry, p, g) * S->vfull[(size_t)r * nfw + (size_t)full_index(P, g, j)];
+                S->vn[((size_t)p * nrhs + r) * S->NW + j] = acc / nimg;
             }
-    /* The right-hand sides a parity has: with a symmetry plane, half the radiation modes vanish
-     * identically in each parity (e.g. sway, roll and yaw in the y-symmetric one: their normal
-     * velocities are odd, so the projection above is exactly zero), and the row loop below skips
-     * them (their solutions stay zero). act[p][0 .. nact[p] - 1]: the modes and headings kept. */
-    act = gf_malloc((size_t)npar * (size_t)nrhs, sizeof *act, err);
-    /* the kept ones contiguous per column, [p][nw][nrhs] with the first nact[p] used (the row loop's order) */
-    vt = act ? gf_malloc((size_t)npar * NW * (size_t)nrhs, sizeof *vt, err) : NULL;
-    if (!vt) {
-        rc = err->code;
-        goto out;
-    }
+}
+
+/* The right-hand sides a parity has: with a symmetry plane, half the radiation modes vanish
+ * identically in each parity (e.g. sway, roll and yaw in the y-symmetric one: their normal
+ * velocities are odd, so the projection is exactly zero), and the row assembly skips them
+ * (their solutions stay zero). act[p][0 .. nact[p] - 1]: the modes and headings kept; vt: their
+ * normal velocities contiguous per column, [p][nw][nrhs] with the first nact[p] used (the order
+ * of the row assembly). */
+static int active_rhs(job_state *S, gf_error *err)
+{
+    int npar = S->npar, nrhs = S->nrhs, nw = S->nw;
+    size_t NW = S->NW;
+    S->act = gf_malloc((size_t)npar * (size_t)nrhs, sizeof *S->act, err);
+    S->vt = S->act ? gf_malloc((size_t)npar * NW * (size_t)nrhs, sizeof *S->vt, err) : NULL;
+    if (!S->vt)
+        return err->code;
     for (int p = 0; p < npar; p++)
         for (int r = 0; r < nrhs; r++) {
-            const double complex *v = vn + ((size_t)p * nrhs + r) * NW;
+            const double complex *v = S->vn + ((size_t)p * nrhs + r) * NW;
             int nonzero = 0;
             for (int j = 0; j < nw && !nonzero; j++)
                 nonzero = v[j] != 0;
             if (nonzero)
-                act[(size_t)p * nrhs + nact[p]++] = r;
+                S->act[(size_t)p * nrhs + S->nact[p]++] = r;
         }
     for (int p = 0; p < npar; p++)
-        for (int q = 0; q < nact[p]; q++)
+        for (int q = 0; q < S->nact[p]; q++)
             for (int j = 0; j < nw; j++)
-                vt[((size_t)p * NW + j) * nrhs + q] = vn[((size_t)p * nrhs + act[(size_t)p * nrhs + q]) * NW + j];
-    double t0 = gf_wall_time(), c0 = cpu_time(P->cpu_clock);
-    int fail = 0;
-    gf_error kerr = {0};
-    /* Coefficients of the cached Rankine groups at this frequency (the wave part is added below) */
-    int nt = P->ncache;
-    double coef[GF_BEM_MAX_RANKINE] = {0};
-    for (int t = 0; t < nt && !rc; t++)
-        rc = P->kernel->rankine_coef(state, t, &coef[t], err);
+                S->vt[((size_t)p * NW + j) * nrhs + q] = S->vn[((size_t)p * nrhs + S->act[(size_t)p * nrhs + q]) * NW + j];
+    return GF_OK;
+}
+
+/* What the rows share at this frequency: the coefficients of the cached Rankine groups (the
+ * wave part is added per entry), the characters chi_p(g), the row path, and for the row path
+ * without the cache the coefficients of the Rankine groups integrated per chunk of rows and the
+ * kernel's shared row data (the row tables' mapped depths of the panels). */
+static int assembly_coefficients(job_state *S, gf_error *err)
+{
+    const problem *P = S->P;
+    const gf_bem_kernel *K = P->kernel;
+    int rc = GF_OK;
+    S->nt = P->ncache;
+    for (int t = 0; t < S->nt && !rc; t++)
+        rc = K->rankine_coef(S->state, t, &S->coef[t], err);
     if (rc)
-        goto out;
-    size_t NAC = (size_t)(P->nw + P->nl); /* row stride of the cache */
-    const size_t NP = NAC;                /* stored panels per image */
-    double chit[4][4]; /* chi_p(g) */
-    for (int p = 0; p < npar; p++)
-        for (int g = 0; g < nimg; g++)
-            chit[p][g] = chi(P->symmetry, p, g);
+        return rc;
+    for (int p = 0; p < S->npar; p++)
+        for (int g = 0; g < S->nimg; g++)
+            S->chit[p][g] = chi(P->symmetry, p, g);
     /* the wave part a whole row at a time where the kernel can (fast path of the one-point rule);
      * without the Rankine cache, the Rankine groups per entry through the kernel's rankine() */
-    int by_row = P->kernel->wave_row && P->kernel->wave && P->kernel->rankine && P->kernel->rankine_coef &&
-                 P->kernel->rankine_count;
-    int nrk = 0;
-    double rcoef[GF_BEM_MAX_RANKINE] = {0};
-    if (by_row && nt == 0) {
-        nrk = P->kernel->rankine_count(P->kernel->user, o->depth);
-        nrk = nrk < 0 ? 0 : nrk > GF_BEM_MAX_RANKINE ? GF_BEM_MAX_RANKINE : nrk;
-        for (int t = 0; t < nrk && !rc; t++)
-            rc = P->kernel->rankine_coef(state, t, &rcoef[t], err);
+    S->by_row = K->wave_row && K->wave && K->rankine && K->rankine_coef && K->rankine_count;
+    if (S->by_row && S->nt == 0) {
+        int nrk = K->rankine_count(K->user, P->opt->depth);
+        S->nrk = nrk < 0 ? 0 : nrk > GF_BEM_MAX_RANKINE ? GF_BEM_MAX_RANKINE : nrk;
+        for (int t = 0; t < S->nrk && !rc; t++)
+            rc = K->rankine_coef(S->state, t, &S->rcoef[t], err);
         if (rc)
-            goto out;
+            return rc;
     }
-    /* what the rows share at this frequency (the row tables' mapped depths of the panels) */
-    if (by_row && P->kernel->wave_row_prepare)
-        rc = P->kernel->wave_row_prepare(state, P->pan[0], P->brief[0], nimg * (int)NP, err);
-    if (rc)
-        goto out;
-    /* Assembly, parallel over rows (collocation points of the stored panels), dynamic: rows near
-     * the free surface cost more (the log singularity of the wave part) */
-    /* Without the cache the Rankine groups are integrated here, for a chunk of RCHUNK rows at a
-     * time column by column (each image panel reflected once per chunk, not once per entry) */
-    enum { RCHUNK = 32 };
+    if (S->by_row && K->wave_row_prepare)
+        rc = K->wave_row_prepare(S->state, P->pan[0], P->brief[0], S->nimg * (int)S->NAC, err);
+    return rc;
+}
+
+/* Without the cache the Rankine groups are integrated in the assembly, for a chunk of RCHUNK rows
+ * at a time column by column (each image panel reflected once per chunk, not once per entry). */
+enum { RCHUNK = 32 };
+
+/* Work space of one assembly thread. */
+typedef struct row_work {
+    int chunk;            /* rows per chunk */
+    double complex *Sw;   /* [g][j] S of the row's wave part (row path) */
+    double complex *Dw;   /* [g][j] D */
+    double *Rb, *RbD;     /* [t][g][row in chunk][j] S then D of the Rankine groups of the chunk */
+    double *rs, *rd;      /* [row in chunk] one column's Rankine S, D */
+} row_work;
+
+/* The Rankine groups of rows i0 .. i1 - 1 for every image column, into w->Rb and w->RbD. */
+static void rankine_chunk(const job_state *S, int i0, int i1, row_work *w)
+{
+    const problem *P = S->P;
+    int nimg = S->nimg, na = S->na, chunk = w->chunk;
+    size_t NA = S->NA;
+    double xs[RCHUNK][3];
+    for (int i = i0; i < i1; i++)
+        memcpy(xs[i - i0], P->pan[0][i].centroid, sizeof xs[0]);
+    for (int t = 0; t < S->nrk; t++)
+        for (int g = 0; g < nimg; g++)
+            for (int j = 0; j < na; j++) {
+                P->kernel->rankine(P->kernel->user, P->opt->depth, t, &P->pan[g][j], i1 - i0, (const double(*)[3])xs,
+                                   w->rs, w->rd);
+                for (int b = 0; b < i1 - i0; b++) {
+                    size_t q = (((size_t)t * nimg + g) * chunk + b) * NA + j;
+                    w->Rb[q] = w->rs[b];
+                    w->RbD[q] = w->rd[b];
+                }
+            }
+}
+
+/* Row i (row b of its chunk) by the kernel's row pass: every image's panels in one call (stride
+ * NAC, all stored panels; the limits, which have no lid, ignore the lid columns), so that the
+ * row's decisions and its wave-part table are those of the whole body and a symmetric mesh gives
+ * the numbers of the full one (the table serves all images). Then per parity over contiguous
+ * columns in real arithmetic (re, im apart): S and D of the row combined from the images and the
+ * Rankine groups (cached or just integrated), written to A, and the right-hand sides
+ * -sum_j S(i, j) v_n(j) summed in column order. */
+static void assemble_row_table(const job_state *S, int i, int b, row_work *w, int *fail, gf_error *kerr)
+{
+    const problem *P = S->P;
+    const double *xi = P->pan[0][i].centroid; /* in the panel's (mean) plane */
+    int body_row = i < S->nw;
+    int nw = S->nw, na = S->na, nimg = S->nimg, npar = S->npar, nrhs = S->nrhs, nt = S->nt, nrk = S->nrk;
+    int chunk = w->chunk;
+    size_t NA = S->NA, NW = S->NW, NAC = S->NAC, NP = S->NAC;
+    {
+        gf_error e = {0};
+        if (P->kernel->wave_row(S->state, P->pan[0], P->brief[0], nimg * (int)NP, xi, w->Sw, w->Dw, &e)) {
+            first_error(fail, kerr, &e, i, 0, S->J->omega);
+            return;
+        }
+    }
+    const double *sw = (const double *)w->Sw, *dw = (const double *)w->Dw;
+    const double *Rb = w->Rb, *RbD = w->RbD;
+    for (int p = 0; p < npar; p++) {
+        bem_v2d accs[4 * GF_BEM_MAX_RHS_ROW]; /* (re, im) of each right-hand side */
+        bem_v2d *acc = nrhs <= 4 * GF_BEM_MAX_RHS_ROW ? accs : malloc(sizeof(bem_v2d) * (size_t)nrhs);
+        if (!acc) {
+            gf_error e = {0};
+            GF_ERROR(&e, GF_ENOMEM, "bem: out of memory for the right-hand sides of row %d", i + 1);
+            first_error(fail, kerr, &e, i, 0, S->J->omega);
+            return;
+        }
+        int nact = S->nact[p];
+        for (int q = 0; q < nact; q++)
+            acc[q] = (bem_v2d){0.0, 0.0};
+        double complex *Arow = S->A + (size_t)p * NA * NA + (size_t)i * NA;
+        double *arow = (double *)Arow;
+        const double *cs[GF_BEM_MAX_RANKINE], *cd[GF_BEM_MAX_RANKINE];
+        for (int t = 0; t < nt; t++) {
+            cs[t] = P->cache_S[t] + ((size_t)p * NAC + (size_t)i) * NAC;
+            cd[t] = P->cache_D[t] + ((size_t)p * NAC + (size_t)i) * (size_t)P->nw;
+        }
+        const double *vr = (const double *)(S->vt + (size_t)p * nrhs * NW);
+        double check = 0.0;
+        for (int j = 0; j < na; j++) {
+            double sr = 0, si = 0, dr = 0, di = 0;
+            for (int g = 0; g < nimg; g++) {
+                double c = S->chit[p][g];
+                size_t q = 2 * ((size_t)g * NP + (size_t)j);
+                double rsr = sw[q], rsi = sw[q + 1], rdr = dw[q], rdi = dw[q + 1];
+                for (int t = 0; t < nrk; t++) {
+                    size_t qr = (((size_t)t * nimg + g) * chunk + (size_t)b) * NA + (size_t)j;
+                    rsr += S->rcoef[t] * Rb[qr];
+                    rdr += S->rcoef[t] * RbD[qr];
+                }
+                sr += c * rsr;
+                si += c * rsi;
+                dr += c * rdr;
+                di += c * rdi;
+            }
+            for (int t = 0; t < nt; t++) {
+                sr += S->coef[t] * cs[t][j];
+                if (j < nw)
+                    dr += S->coef[t] * cd[t][j];
+            }
+            check += sr + si + dr + di;
+            if (j < nw) {
+                arow[2 * j] = (body_row && i == j ? 2 * M_PI : 0.0) - dr;
+                arow[2 * j + 1] = -di;
+                /* rhs_r -= s v_r(j) */
+                const bem_v2d *vj = (const bem_v2d *)(vr + 2 * (size_t)j * nrhs);
+                rhs_sub(acc, vj, sr, si, nact);
+            } else {
+                arow[2 * j] = sr; /* lid column: auxiliary source mu */
+                arow[2 * j + 1] = si;
+            }
+        }
+        for (int q = 0; q < nact; q++)
+            S->x[((size_t)p * nrhs + S->act[(size_t)p * nrhs + q]) * NA + (size_t)i] = acc[q][0] + I * acc[q][1];
+        if (acc != accs)
+            free(acc);
+        if (!isfinite(check)) {
+            /* find the entry for the message */
+            int jb = 0;
+            for (int j = 0; j < na; j++) {
+                double complex v = Arow[j];
+                if (!isfinite(creal(v)) || !isfinite(cimag(v))) {
+                    jb = j;
+                    break;
+                }
+            }
+            gf_error e = {0};
+            first_error(fail, kerr, &e, i, jb, S->J->omega);
+            return;
+        }
+    }
+}
+
+/* Row i entry by entry, for kernels without a row pass: the wave part (with the cache) or the
+ * whole influence through one kernel call per image panel. The right-hand sides of this row,
+ * -sum_j S(i, j) v_n(j) over the body columns, are summed here (in column order, so independent
+ * of the threads) instead of storing the body columns of S for a product afterwards: half the
+ * memory of the assembly. */
+static void assemble_row_entries(const job_state *S, int i, int *fail, gf_error *kerr)
+{
+    const problem *P = S->P;
+    const double *xi = P->pan[0][i].centroid; /* in the panel's (mean) plane */
+    int body_row = i < S->nw;
+    int nw = S->nw, na = S->na, nimg = S->nimg, npar = S->npar, nrhs = S->nrhs, nt = S->nt;
+    size_t NA = S->NA, NW = S->NW, NAC = S->NAC;
+    double complex *A = S->A;
+    double complex rhs[4 * nrhs];
+    for (int k = 0; k < npar * nrhs; k++)
+        rhs[k] = 0;
+    for (int j = 0; j < na; j++) {
+        double complex d[4] = {0, 0, 0, 0}, s[4] = {0, 0, 0, 0};
+        for (int g = 0; g < nimg; g++) {
+            double complex Sv = 0, Dv = 0;
+            gf_error e = {0};
+            int r = nt ? P->kernel->wave(S->state, &P->pan[g][j], xi, &Sv, &Dv, &e)
+                       : P->kernel->influence(S->state, &P->pan[g][j], xi, g == 0 && i == j, &Sv, &Dv, &e);
+            if (r != GF_OK || !isfinite(creal(Sv)) || !isfinite(cimag(Sv)) || !isfinite(creal(Dv)) ||
+                !isfinite(cimag(Dv))) {
+                first_error(fail, kerr, &e, i, j, S->J->omega);
+                break;
+            }
+            for (int p = 0; p < npar; p++) {
+                double c = S->chit[p][g];
+                d[p] += c * Dv;
+                s[p] += c * Sv;
+            }
+        }
+        for (int p = 0; p < npar; p++) {
+            size_t qs = ((size_t)p * NAC + (size_t)i) * NAC + (size_t)j;
+            size_t qd = ((size_t)p * NAC + (size_t)i) * (size_t)P->nw + (size_t)j;
+            for (int t = 0; t < nt; t++) {
+                s[p] += S->coef[t] * P->cache_S[t][qs];
+                if (j < nw)
+                    d[p] += S->coef[t] * P->cache_D[t][qd];
+            }
+            size_t q = (size_t)p * NA * NA + (size_t)i * NA + (size_t)j;
+            if (j < nw) {
+                A[q] = (body_row && i == j ? 2 * M_PI : 0.0) - d[p];
+                const double complex *v = S->vn + (size_t)p * nrhs * NW + (size_t)j;
+                for (int r = 0; r < nrhs; r++)
+                    rhs[p * nrhs + r] -= s[p] * v[(size_t)r * NW];
+            } else {
+                A[q] = s[p]; /* lid column: auxiliary source mu */
+            }
+        }
+    }
+    for (int p = 0; p < npar; p++)
+        for (int r = 0; r < nrhs; r++)
+            S->x[((size_t)p * nrhs + r) * NA + (size_t)i] = rhs[p * nrhs + r];
+}
+
+/* Assembly of the system matrices and right-hand sides, parallel over chunks of rows
+ * (collocation points of the stored panels), dynamic: rows near the free surface cost more (the
+ * log singularity of the wave part). */
+static int assemble(job_state *S, int inner_threads, gf_error *err)
+{
+    int na = S->na, nimg = S->nimg, nrk = S->nrk, by_row = S->by_row;
+    size_t NA = S->NA, NP = S->NAC;
+    int fail = 0;
+    gf_error kerr = {0};
     const int chunk = nrk ? RCHUNK : 4;
     const int nchunk = (na + chunk - 1) / chunk;
 #pragma omp parallel num_threads(inner_threads)
     {
-        double complex *Sw = by_row ? malloc(sizeof(double complex) * 2 * (size_t)nimg * NP) : NULL;
-        double complex *Dw = Sw ? Sw + (size_t)nimg * NP : NULL;
-        /* [t][g][row in chunk][j] S then D of the Rankine groups */
+        row_work w = {.chunk = chunk};
+        w.Sw = by_row ? malloc(sizeof(double complex) * 2 * (size_t)nimg * NP) : NULL;
+        w.Dw = w.Sw ? w.Sw + (size_t)nimg * NP : NULL;
         size_t nrb = (size_t)nrk * (size_t)nimg * (size_t)chunk * NA;
-        double *Rb = nrk ? malloc(sizeof(double) * 2 * nrb) : NULL, *RbD = Rb ? Rb + nrb : NULL;
-        double *rs = nrk ? malloc(sizeof(double) * 2 * (size_t)chunk) : NULL, *rd = rs ? rs + chunk : NULL;
-        if ((by_row && !Sw) || (nrk && (!Rb || !rs))) {
+        w.Rb = nrk ? malloc(sizeof(double) * 2 * nrb) : NULL;
+        w.RbD = w.Rb ? w.Rb + nrb : NULL;
+        w.rs = nrk ? malloc(sizeof(double) * 2 * (size_t)chunk) : NULL;
+        w.rd = w.rs ? w.rs + chunk : NULL;
+        if ((by_row && !w.Sw) || (nrk && (!w.Rb || !w.rs))) {
             gf_error e = {0};
             GF_ERROR(&e, GF_ENOMEM, "bem: out of memory for the assembly work space");
-            first_error(&fail, &kerr, &e, 0, 0, J->omega);
+            first_error(&fail, &kerr, &e, 0, 0, S->J->omega);
         }
 #pragma omp for schedule(dynamic, 1)
         for (int ic = 0; ic < nchunk; ic++) {
-          if (fail)
-              continue;
-          int i0 = ic * chunk, i1 = i0 + chunk < na ? i0 + chunk : na;
-          if (nrk) {
-              double xs[RCHUNK][3];
-              for (int i = i0; i < i1; i++)
-                  memcpy(xs[i - i0], P->pan[0][i].centroid, sizeof xs[0]);
-              for (int t = 0; t < nrk; t++)
-                  for (int g = 0; g < nimg; g++)
-                      for (int j = 0; j < na; j++) {
-                          P->kernel->rankine(P->kernel->user, o->depth, t, &P->pan[g][j], i1 - i0,
-                                             (const double(*)[3])xs, rs, rd);
-                          for (int b = 0; b < i1 - i0; b++) {
-                              size_t q = (((size_t)t * nimg + g) * chunk + b) * NA + j;
-                              Rb[q] = rs[b];
-                              RbD[q] = rd[b];
-                          }
-                      }
-          }
-          for (int i = i0; i < i1; i++) {
             if (fail)
                 continue;
-            const double *xi = P->pan[0][i].centroid; /* in the panel's (mean) plane */
-            int body_row = i < nw;
-            if (by_row) {
-                /* every image's panels in one call (stride NP, all stored panels; the limits, which
-                 * have no lid, ignore the lid columns): the row's decisions and its wave-part table
-                 * are then those of the whole body, so that a symmetric mesh gives the numbers of
-                 * the full one (and the table serves all images) */
-                gf_error e = {0};
-                if (P->kernel->wave_row(state, P->pan[0], P->brief[0], nimg * (int)NP, xi, Sw, Dw, &e)) {
-                    first_error(&fail, &kerr, &e, i, 0, J->omega);
+            int i0 = ic * chunk, i1 = i0 + chunk < na ? i0 + chunk : na;
+            if (nrk)
+                rankine_chunk(S, i0, i1, &w);
+            for (int i = i0; i < i1; i++) {
+                if (fail)
                     continue;
-                }
+                if (by_row)
+                    assemble_row_table(S, i, i - i0, &w, &fail, &kerr);
+                else
+                    assemble_row_entries(S, i, &fail, &kerr);
             }
-            if (by_row) {
-                /* The same sums as the general loop below, per parity over contiguous columns in
-                 * real arithmetic (re, im apart): S and D of the row combined from the images and
-                 * the Rankine groups (cached or just integrated), written to A, and the
-                 * right-hand sides -sum_j S(i, j) v_n(j) summed in column order. */
-                const double *sw = (const double *)Sw, *dw = (const double *)Dw;
-                int bad = 0;
-                for (int p = 0; p < npar && !bad; p++) {
-                    bem_v2d accs[4 * GF_BEM_MAX_RHS_ROW]; /* (re, im) of each right-hand side */
-                    bem_v2d *acc = nrhs <= 4 * GF_BEM_MAX_RHS_ROW ? accs : malloc(sizeof(bem_v2d) * (size_t)nrhs);
-                    if (!acc) {
-                        gf_error e = {0};
-                        GF_ERROR(&e, GF_ENOMEM, "bem: out of memory for the right-hand sides of row %d", i + 1);
-                        first_error(&fail, &kerr, &e, i, 0, J->omega);
-                        bad = 1;
-                        break;
-                    }
-                    for (int q = 0; q < nact[p]; q++)
-                        acc[q] = (bem_v2d){0.0, 0.0};
-                    double complex *Arow = A + (size_t)p * NA * NA + (size_t)i * NA;
-                    double *arow = (double *)Arow;
-                    const double *cs[GF_BEM_MAX_RANKINE], *cd[GF_BEM_MAX_RANKINE];
-                    for (int t = 0; t < nt; t++) {
-                        cs[t] = P->cache_S[t] + ((size_t)p * NAC + (size_t)i) * NAC;
-                        cd[t] = P->cache_D[t] + ((size_t)p * NAC + (size_t)i) * (size_t)P->nw;
-                    }
-                    const double *vr = (const double *)(vt + (size_t)p * nrhs * NW);
-                    double check = 0.0;
-                    for (int j = 0; j < na; j++) {
-                        double sr = 0, si = 0, dr = 0, di = 0;
-                        for (int g = 0; g < nimg; g++) {
-                            double c = chit[p][g];
-                            size_t q = 2 * ((size_t)g * NP + (size_t)j);
-                            double rsr = sw[q], rsi = sw[q + 1], rdr = dw[q], rdi = dw[q + 1];
-                            for (int t = 0; t < nrk; t++) {
-                                size_t qr = (((size_t)t * nimg + g) * chunk + (size_t)(i - i0)) * NA + (size_t)j;
-                                rsr += rcoef[t] * Rb[qr];
-                                rdr += rcoef[t] * RbD[qr];
-                            }
-                            sr += c * rsr;
-                            si += c * rsi;
-                            dr += c * rdr;
-                            di += c * rdi;
-                        }
-                        for (int t = 0; t < nt; t++) {
-                            sr += coef[t] * cs[t][j];
-                            if (j < nw)
-                                dr += coef[t] * cd[t][j];
-                        }
-                        check += sr + si + dr + di;
-                        if (j < nw) {
-                            arow[2 * j] = (body_row && i == j ? 2 * M_PI : 0.0) - dr;
-                            arow[2 * j + 1] = -di;
-                            /* rhs_r -= s v_r(j) */
-                            const bem_v2d *vj = (const bem_v2d *)(vr + 2 * (size_t)j * nrhs);
-                            rhs_sub(acc, vj, sr, si, nact[p]);
-                        } else {
-                            arow[2 * j] = sr; /* lid column: auxiliary source mu */
-                            arow[2 * j + 1] = si;
-                        }
-                    }
-                    for (int q = 0; q < nact[p]; q++)
-                        x[((size_t)p * nrhs + act[(size_t)p * nrhs + q]) * NA + (size_t)i] = acc[q][0] + I * acc[q][1];
-                    if (acc != accs)
-                        free(acc);
-                    if (!isfinite(check)) {
-                        /* find the entry for the message */
-                        int jb = 0;
-                        for (int j = 0; j < na; j++) {
-                            double complex v = Arow[j];
-                            if (!isfinite(creal(v)) || !isfinite(cimag(v))) {
-                                jb = j;
-                                break;
-                            }
-                        }
-                        gf_error e = {0};
-                        first_error(&fail, &kerr, &e, i, jb, J->omega);
-                        bad = 1;
-                    }
-                }
-                continue;
-            }
-            /* the right-hand sides of this row, -sum_j S(i, j) v_n(j) over the body columns, are
-             * summed here (in column order, so independent of the threads) instead of storing the
-             * body columns of S for a product afterwards: half the memory of the assembly */
-            double complex rhs[4 * nrhs];
-            for (int k = 0; k < npar * nrhs; k++)
-                rhs[k] = 0;
-            for (int j = 0; j < na; j++) {
-                double complex d[4] = {0, 0, 0, 0}, s[4] = {0, 0, 0, 0};
-                for (int g = 0; g < nimg; g++) {
-                    double complex Sv = 0, Dv = 0;
-                    gf_error e = {0};
-                    int r = GF_OK;
-                    /* (kernels without a row pass: one call per entry) */
-                    r = nt ? P->kernel->wave(state, &P->pan[g][j], xi, &Sv, &Dv, &e)
-                           : P->kernel->influence(state, &P->pan[g][j], xi, g == 0 && i == j, &Sv, &Dv, &e);
-                    if (r != GF_OK || !isfinite(creal(Sv)) || !isfinite(cimag(Sv)) || !isfinite(creal(Dv)) ||
-                        !isfinite(cimag(Dv))) {
-                        first_error(&fail, &kerr, &e, i, j, J->omega);
-                        break;
-                    }
-                    for (int p = 0; p < npar; p++) {
-                        double c = chit[p][g];
-                        d[p] += c * Dv;
-                        s[p] += c * Sv;
-                    }
-                }
-                for (int p = 0; p < npar; p++) {
-                    size_t qs = ((size_t)p * NAC + (size_t)i) * NAC + (size_t)j;
-                    size_t qd = ((size_t)p * NAC + (size_t)i) * (size_t)P->nw + (size_t)j;
-                    for (int t = 0; t < nt; t++) {
-                        s[p] += coef[t] * P->cache_S[t][qs];
-                        if (j < nw)
-                            d[p] += coef[t] * P->cache_D[t][qd];
-                    }
-                    size_t q = (size_t)p * NA * NA + (size_t)i * NA + (size_t)j;
-                    if (j < nw) {
-                        A[q] = (body_row && i == j ? 2 * M_PI : 0.0) - d[p];
-                        const double complex *v = vn + (size_t)p * nrhs * NW + (size_t)j;
-                        for (int r = 0; r < nrhs; r++)
-                            rhs[p * nrhs + r] -= s[p] * v[(size_t)r * NW];
-                    } else {
-                        A[q] = s[p]; /* lid column: auxiliary source mu */
-                    }
-                }
-            }
-            for (int p = 0; p < npar; p++)
-                for (int r = 0; r < nrhs; r++)
-                    x[((size_t)p * nrhs + r) * NA + (size_t)i] = rhs[p * nrhs + r];
-          }
         }
-        free(Sw);
-        free(Rb);
-        free(rs);
+        free(w.Sw);
+        free(w.Rb);
+        free(w.rs);
     }
-    if (fail) {
-        rc = GF_ERROR(err, kerr.code ? kerr.code : GF_ENUMERIC, "%s", kerr.message);
-        goto out;
-    }
-    *t_asm += gf_wall_time() - t0;
-    *c_asm += cpu_time(P->cpu_clock) - c0;
-    t0 = gf_wall_time();
-    c0 = cpu_time(P->cpu_clock);
-    gf_linear_options lo = linear_options(o, nrhs, P->memory_avail);
+    if (fail)
+        return GF_ERROR(err, kerr.code ? kerr.code : GF_ENUMERIC, "%s", kerr.message);
+    return GF_OK;
+}
+
+/* Factor and solve the system of every parity (x: right-hand sides in, solutions out). */
+static int solve_parities(job_state *S, int inner_threads, int *iters, double *flops, const char **solver_name,
+                          gf_error *err)
+{
+    int rc = GF_OK, nrhs = S->nrhs;
+    size_t NA = S->NA;
+    gf_linear_options lo = linear_options(S->P->opt, nrhs, S->P->memory_avail);
     lo.threads = inner_threads;
-    ls = gf_linear_solver_alloc(na, &lo, err);
-    if (!ls) {
-        rc = err->code;
-        goto out;
-    }
+    gf_linear_solver *ls = gf_linear_solver_alloc(S->na, &lo, err);
+    if (!ls)
+        return err->code;
     *solver_name = gf_linear_solver_name(ls);
-    for (int p = 0; p < npar; p++) {
-        if ((rc = gf_linear_solver_factor(ls, A + (size_t)p * NA * NA, NULL, NULL, err)))
-            goto out;
-        if ((rc = gf_linear_solver_solve(ls, x + (size_t)p * nrhs * NA, nrhs, err)))
-            goto out;
+    for (int p = 0; p < S->npar; p++) {
+        if ((rc = gf_linear_solver_factor(ls, S->A + (size_t)p * NA * NA, NULL, NULL, err)))
+            break;
+        if ((rc = gf_linear_solver_solve(ls, S->x + (size_t)p * nrhs * NA, nrhs, err)))
+            break;
         gf_linear_stats st = gf_linear_solver_stats(ls);
         *flops += st.factor_flops;
         if (st.iterations > *iters)
             *iters = st.iterations;
     }
+    gf_linear_solver_free(&ls);
+    return rc;
+}
+
+/* The potential on the whole wetted body from the parities: phi(g(j)) = sum_p chi_p(g) x_p(j). */
+static void recombine(job_state *S)
+{
+    const problem *P = S->P;
+    int nfw = S->nfw;
+    for (int r = 0; r < S->nrhs; r++)
+        for (int g = 0; g < S->nimg; g++)
+            for (int j = 0; j < S->nw; j++) {
+                double complex acc = 0;
+                for (int p = 0; p < S->npar; p++)
+                    acc += chi(P->symmetry, p, g) * S->x[((size_t)p * S->nrhs + r) * S->NA + j];
+                S->phif[(size_t)r * nfw + (size_t)full_index(P, g, j)] = acc;
+            }
+}
+
+/* Added mass and damping of the slot from the radiation pressures: -rho int phi_j n_i dS =
+ * A_ij - i B_ij / w (into the limits' added mass for w = 0 and w = inf). */
+static void radiation_coefficients(job_state *S)
+{
+    const problem *P = S->P;
+    const gf_bem_options *o = P->opt;
+    gf_hydro *h = P->res->hydro;
+    int f = S->J->slot, nfw = S->nfw;
+    double *coef = S->limit ? (f == -1 ? h->added_mass_zero : h->added_mass_inf) : NULL;
+    for (int i = 0; i < 6; i++)
+        for (int jm = 0; jm < 6; jm++) {
+            double complex acc = 0;
+            for (int q = 0; q < nfw; q++)
+                acc += S->phif[(size_t)jm * nfw + q] * P->gnormal[q][i] * P->fa[q];
+            if (S->limit) {
+                coef[i * 6 + jm] = -o->rho * creal(acc);
+            } else {
+                h->added_mass[gf_hydro_ij(f, i, jm)] = -o->rho * creal(acc);
+                h->damping[gf_hydro_ij(f, i, jm)] = S->J->omega * o->rho * cimag(acc);
+            }
+        }
+}
+
+/* Froude-Krylov, scattering and excitation forces i w rho int phi n_i dS of every heading, and
+ * the excitation by the Haskind relation. */
+static void wave_forces(job_state *S)
+{
+    const problem *P = S->P;
+    gf_hydro *h = P->res->hydro;
+    int f = S->J->slot, nfw = S->nfw;
+    double complex iwr = I * S->J->omega * P->opt->rho;
+    for (int b = 0; b < S->nh; b++)
+        for (int i = 0; i < 6; i++) {
+            double complex fk = 0, sc = 0, hk = 0;
+            for (int q = 0; q < nfw; q++) {
+                double w = P->gnormal[q][i] * P->fa[q];
+                double complex pI = S->phiI[(size_t)b * nfw + q];
+                fk += pI * w;
+                sc += S->phif[(size_t)(6 + b) * nfw + q] * w;
+                /* Haskind: phi_I n_i - phi_i dphi_I/dn, and dphi_I/dn = -v_n of the diffraction problem */
+                hk += pI * w + S->phif[(size_t)i * nfw + q] * S->vfull[(size_t)(6 + b) * nfw + q] * P->fa[q];
+            }
+            h->froude_krylov[gf_hydro_fhm(h, f, b, i)] = iwr * fk;
+            h->scattering[gf_hydro_fhm(h, f, b, i)] = iwr * sc;
+            h->excitation[gf_hydro_fhm(h, f, b, i)] = iwr * (fk + sc);
+            P->res->haskind[gf_hydro_fhm(h, f, b, i)] = iwr * hk;
+        }
+}
+
+/* The potentials of the slot kept on the whole body (keep_solution): phi on the wetted panels,
+ * the auxiliary density mu recombined on the lid panels. */
+static void keep_potentials(job_state *S)
+{
+    const problem *P = S->P;
+    gf_bem_result *R = P->res;
+    int f = S->J->slot, nfw = S->nfw, nh = S->nh, nfull = P->full->npanel;
+    for (int r = 0; r < S->nrhs; r++) {
+        double complex *pot = r < 6 ? R->radiation_potential + ((size_t)f * 6 + r) * nfull
+                                    : R->diffraction_potential + ((size_t)f * nh + (r - 6)) * nfull;
+        for (int q = 0; q < nfw; q++)
+            pot[q] = S->phif[(size_t)r * nfw + q];
+        for (int g = 0; g < S->nimg; g++)
+            for (int j = S->nw; j < S->na; j++) {
+                double complex acc = 0;
+                for (int p = 0; p < S->npar; p++)
+                    acc += chi(P->symmetry, p, g) * S->x[((size_t)p * S->nrhs + r) * S->NA + j];
+                pot[full_index(P, g, j)] = acc;
+            }
+    }
+}
+
+/* Solve one job: assemble, factor, solve, fill the coefficients of its slot. */
+static int solve_job(problem *P, const job *J, workspace *ws, int inner_threads, double *t_asm, double *t_sol, double *c_asm,
+                     double *c_sol, int *iters, double *flops, const char **solver_name, gf_error *err)
+{
+    const gf_bem_options *o = P->opt;
+    job_state S = {.P = P, .J = J, .limit = J->slot < 0, .nw = P->nw, .nimg = P->nimg, .npar = P->nimg,
+                   .nfw = P->nfull_w, .NAC = (size_t)(P->nw + P->nl)};
+    S.na = S.limit ? S.nw : S.nw + P->nl;
+    S.nh = S.limit ? 0 : o->nheading;
+    S.nrhs = 6 + S.nh;
+    S.NA = (size_t)S.na;
+    S.NW = (size_t)S.nw;
+    S.k = S.limit ? 0 : gf_wavenumber(J->omega, o->depth, o->g);
+    int rc = P->kernel->setup(P->kernel->user, o->depth, J->K, &S.state, err);
+    if (rc)
+        return rc;
+    if ((rc = job_alloc(&S, ws, err)))
+        goto out;
+    normal_velocities(&S);
+    if ((rc = active_rhs(&S, err)))
+        goto out;
+    double t0 = gf_wall_time(), c0 = cpu_time(P->cpu_clock);
+    if ((rc = assembly_coefficients(&S, err)) || (rc = assemble(&S, inner_threads, err)))
+        goto out;
+    *t_asm += gf_wall_time() - t0;
+    *c_asm += cpu_time(P->cpu_clock) - c0;
+    t0 = gf_wall_time();
+    c0 = cpu_time(P->cpu_clock);
+    if ((rc = solve_parities(&S, inner_threads, iters, flops, solver_name, err)))
+        goto out;
     *t_sol += gf_wall_time() - t0;
     *c_sol += cpu_time(P->cpu_clock) - c0;
     /* Recombine on the whole body and integrate the pressures */
-    {
-        gf_bem_result *R = P->res;
-        gf_hydro *h = R->hydro;
-        int f = J->slot;
-        for (int r = 0; r < nrhs; r++)
-            for (int g = 0; g < nimg; g++)
-                for (int j = 0; j < nw; j++) {
-                    double complex acc = 0;
-                    for (int p = 0; p < npar; p++)
-                        acc += chi(P->symmetry, p, g) * x[((size_t)p * nrhs + r) * NA + j];
-                    phif[(size_t)r * nfw + (size_t)full_index(P, g, j)] = acc;
-                }
-        double *coef = limit ? (f == -1 ? h->added_mass_zero : h->added_mass_inf) : NULL;
-        for (int i = 0; i < 6; i++)
-            for (int jm = 0; jm < 6; jm++) {
-                double complex acc = 0;
-                for (int q = 0; q < nfw; q++)
-                    acc += phif[(size_t)jm * nfw + q] * P->gnormal[q][i] * P->fa[q];
-                if (limit) {
-                    coef[i * 6 + jm] = -o->rho * creal(acc);
-                } else {
-                    h->added_mass[gf_hydro_ij(f, i, jm)] = -o->rho * creal(acc);
-                    h->damping[gf_hydro_ij(f, i, jm)] = J->omega * o->rho * cimag(acc);
-                }
-            }
-        double complex iwr = I * J->omega * o->rho;
-        for (int b = 0; b < nh; b++)
-            for (int i = 0; i < 6; i++) {
-                double complex fk = 0, sc = 0, hk = 0;
-                for (int q = 0; q < nfw; q++) {
-                    double w = P->gnormal[q][i] * P->fa[q];
-                    double complex pI = phiI[(size_t)b * nfw + q];
-                    fk += pI * w;
-                    sc += phif[(size_t)(6 + b) * nfw + q] * w;
-                    /* Haskind: phi_I n_i - phi_i dphi_I/dn, and dphi_I/dn = -v_n of the diffraction problem */
-                    hk += pI * w + phif[(size_t)i * nfw + q] * vfull[(size_t)(6 + b) * nfw + q] * P->fa[q];
-                }
-                h->froude_krylov[gf_hydro_fhm(h, f, b, i)] = iwr * fk;
-                h->scattering[gf_hydro_fhm(h, f, b, i)] = iwr * sc;
-                h->excitation[gf_hydro_fhm(h, f, b, i)] = iwr * (fk + sc);
-                R->haskind[gf_hydro_fhm(h, f, b, i)] = iwr * hk;
-            }
-        if (o->keep_solution && !limit) {
-            int nfull = F->npanel;
-            for (int r = 0; r < nrhs; r++) {
-                double complex *pot = r < 6 ? R->radiation_potential + ((size_t)f * 6 + r) * nfull
-                                            : R->diffraction_potential + ((size_t)f * nh + (r - 6)) * nfull;
-                for (int q = 0; q < nfw; q++)
-                    pot[q] = phif[(size_t)r * nfw + q];
-                for (int g = 0; g < nimg; g++)
-                    for (int j = nw; j < na; j++) {
-                        double complex acc = 0;
-                        for (int p = 0; p < npar; p++)
-                            acc += chi(P->symmetry, p, g) * x[((size_t)p * nrhs + r) * NA + j];
-                        pot[full_index(P, g, j)] = acc;
-                    }
-            }
-        }
-    }
+    recombine(&S);
+    radiation_coefficients(&S);
+    wave_forces(&S);
+    if (o->keep_solution && !S.limit)
+        keep_potentials(&S);
 out:
-    gf_linear_solver_free(&ls);
-    P->kernel->release(P->kernel->user, state);
-    free(vn);
-    free(vt);
-    free(act);
-    free(x);
-    free(vfull);
-    free(phif);
-    free(phiI);
+    job_free(&S);
     return rc;
 }
 
