@@ -365,180 +365,276 @@ static double norm2(const double complex *x, int n)
     return sqrt(s);
 }
 
+/* Work arrays of a GMRES solve: nrhs right-hand sides of n unknowns, restart m. */
+typedef struct gmres_work {
+    int n, m, nrhs;
+    size_t N;
+    double complex *V;       /* [k][m + 1][n] the Krylov bases */
+    double complex *H;       /* [k][m + 1][m] the Hessenberg matrices, rotated to upper triangular */
+    double complex *G;       /* [k][m + 1] the rotated |r| e_1 */
+    double complex *CS, *SN; /* [k][m] the Givens rotations (CS real) */
+    double complex *X;       /* [k][n] solutions */
+    double complex *Z, *W;   /* [k][n] work blocks */
+    double *bnorm, *res;     /* [k] |b| and the relative residual */
+    int *done, *act, *iters; /* [k] converged, the right-hand sides of a cycle, iterations */
+} gmres_work;
+
+static void gmres_work_free(gmres_work *w)
+{
+    free(w->V);
+    free(w->H);
+    free(w->G);
+    free(w->CS);
+    free(w->SN);
+    free(w->X);
+    free(w->Z);
+    free(w->W);
+    free(w->bnorm);
+    free(w->res);
+    free(w->done);
+    free(w->act);
+    free(w->iters);
+}
+
+static int gmres_work_alloc(gmres_work *w, int n, int m, int nrhs, gf_error *err)
+{
+    size_t N = (size_t)n;
+    *w = (gmres_work){.n = n, .m = m, .nrhs = nrhs, .N = N};
+    w->V = gf_malloc((size_t)nrhs * (size_t)(m + 1) * N, sizeof *w->V, err);
+    w->H = gf_calloc((size_t)nrhs * (size_t)(m + 1) * (size_t)m, sizeof *w->H, err);
+    w->G = gf_malloc((size_t)nrhs * (size_t)(m + 1), sizeof *w->G, err);
+    w->CS = gf_malloc((size_t)nrhs * (size_t)m, sizeof *w->CS, err);
+    w->SN = gf_malloc((size_t)nrhs * (size_t)m, sizeof *w->SN, err);
+    w->X = gf_calloc((size_t)nrhs * N, sizeof *w->X, err);
+    w->Z = gf_malloc((size_t)nrhs * N, sizeof *w->Z, err);
+    w->W = gf_malloc((size_t)nrhs * N, sizeof *w->W, err);
+    w->bnorm = gf_malloc((size_t)nrhs, sizeof *w->bnorm, err);
+    w->res = gf_malloc((size_t)nrhs, sizeof *w->res, err);
+    w->done = gf_calloc((size_t)nrhs, sizeof *w->done, err);
+    w->act = gf_malloc((size_t)nrhs, sizeof *w->act, err);
+    w->iters = gf_calloc((size_t)nrhs, sizeof *w->iters, err);
+    if (!w->V || !w->H || !w->G || !w->CS || !w->SN || !w->X || !w->Z || !w->W || !w->bnorm || !w->res || !w->done ||
+        !w->act || !w->iters)
+        return err->code;
+    return GF_OK;
+}
+
+/* The residuals r = b - A x of the unconverged right-hand sides into W (b itself on the first
+ * cycle, x = 0), their indices in act[0 .. na); returns na. */
+static int cycle_residuals(const gf_linear_solver *s, gmres_work *w, const double complex *b, int first)
+{
+    int n = w->n, na = 0;
+    size_t N = w->N;
+    for (int k = 0; k < w->nrhs; k++)
+        if (!w->done[k])
+            w->act[na++] = k;
+    if (na == 0)
+        return 0;
+    if (first) {
+        for (int a = 0; a < na; a++)
+            memcpy(w->W + a * N, b + w->act[a] * N, N * sizeof *w->W);
+    } else {
+        for (int a = 0; a < na; a++)
+            memcpy(w->Z + a * N, w->X + w->act[a] * N, N * sizeof *w->Z);
+        matvec(s, w->Z, w->W, na);
+        for (int a = 0; a < na; a++)
+            for (int i = 0; i < n; i++)
+                w->W[a * N + i] = b[w->act[a] * N + i] - w->W[a * N + i];
+    }
+    return na;
+}
+
+/* The start of a cycle for the na residuals of cycle_residuals: those within the tolerance are
+ * done; the others get v_0 = r / |r| and g = |r| e_1, their indices in act[0 .. nin). Returns nin. */
+static int cycle_start(gmres_work *w, int na, double tol)
+{
+    int n = w->n, m = w->m, nin = 0;
+    size_t N = w->N;
+    for (int a = 0; a < na; a++) {
+        int k = w->act[a];
+        double beta = norm2(w->W + a * N, n);
+        w->res[k] = beta / w->bnorm[k];
+        if (w->res[k] <= tol) {
+            w->done[k] = 1;
+            continue;
+        }
+        double complex *v0 = w->V + (size_t)k * (size_t)(m + 1) * N;
+        for (int i = 0; i < n; i++)
+            v0[i] = w->W[a * N + i] / beta;
+        for (int j = 0; j <= m; j++)
+            w->G[k * (m + 1) + j] = 0;
+        w->G[k * (m + 1)] = beta;
+        w->act[nin++] = k;
+    }
+    return nin;
+}
+
+/* Arnoldi step j of right-hand side k, with wv = A P^{-1} v_j: modified Gram-Schmidt against
+ * v_0 .. v_j (h_ij = v_i^H w), v_{j+1} = w / h_{j+1,j}, then the previous Givens rotations on
+ * column j of H and a new one zeroing h_{j+1,j}, which updates the residual |g_{j+1}| / |b|.
+ * Returns 0 when right-hand side k stops in this cycle (converged, or breakdown h_{j+1,j} = 0). */
+static int arnoldi_step(gmres_work *w, int k, int j, double complex *wv, double tol)
+{
+    int n = w->n, m = w->m;
+    size_t N = w->N;
+    double complex *Vk = w->V + (size_t)k * (size_t)(m + 1) * N;
+    double complex *Hk = w->H + (size_t)k * (size_t)(m + 1) * (size_t)m;
+    for (int i = 0; i <= j; i++) {
+        double complex h = 0;
+        const double complex *vi = Vk + (size_t)i * N;
+        for (int t = 0; t < n; t++)
+            h += conj(vi[t]) * wv[t];
+        for (int t = 0; t < n; t++)
+            wv[t] -= h * vi[t];
+        Hk[i * m + j] = h;
+    }
+    double hn = norm2(wv, n);
+    Hk[(j + 1) * m + j] = hn;
+    double complex *vn = Vk + (size_t)(j + 1) * N;
+    for (int t = 0; t < n; t++)
+        vn[t] = hn > 0 ? wv[t] / hn : 0;
+    double complex *cs = w->CS + k * m, *sn = w->SN + k * m, *g = w->G + k * (m + 1);
+    for (int i = 0; i < j; i++) {
+        double complex x = Hk[i * m + j], y = Hk[(i + 1) * m + j];
+        Hk[i * m + j] = cs[i] * x + sn[i] * y;
+        Hk[(i + 1) * m + j] = -conj(sn[i]) * x + cs[i] * y;
+    }
+    double complex x = Hk[j * m + j];
+    double y = hn, ax = cabs(x), t = hypot(ax, y);
+    if (ax == 0) {
+        cs[j] = 0;
+        sn[j] = 1;
+    } else {
+        cs[j] = ax / t;
+        sn[j] = (x / ax) * y / t;
+    }
+    Hk[j * m + j] = cs[j] * x + sn[j] * y;
+    Hk[(j + 1) * m + j] = 0;
+    g[j + 1] = -conj(sn[j]) * g[j];
+    g[j] = cs[j] * g[j];
+    w->res[k] = cabs(g[j + 1]) / w->bnorm[k];
+    w->iters[k]++;
+    return !(w->res[k] <= tol || hn == 0);
+}
+
+/* The end of a cycle for right-hand side k after J steps: x += P^{-1} V y with H y = g (upper
+ * triangular, back substitution). */
+static int cycle_update(gf_linear_solver *s, gmres_work *w, int k, int J, gf_error *err)
+{
+    int n = w->n, m = w->m;
+    size_t N = w->N;
+    double complex *Hk = w->H + (size_t)k * (size_t)(m + 1) * (size_t)m, *g = w->G + k * (m + 1);
+    double complex y[J > 0 ? J : 1];
+    for (int i = J - 1; i >= 0; i--) {
+        double complex acc = g[i];
+        for (int c = i + 1; c < J; c++)
+            acc -= Hk[i * m + c] * y[c];
+        y[i] = acc / Hk[i * m + i];
+    }
+    double complex *u = w->W, *Vk = w->V + (size_t)k * (size_t)(m + 1) * N;
+    for (int i = 0; i < n; i++)
+        u[i] = 0;
+    for (int c = 0; c < J; c++)
+        for (int i = 0; i < n; i++)
+            u[i] += y[c] * Vk[(size_t)c * N + i];
+    int rc = precond(s, u, w->Z, err);
+    if (rc)
+        return rc;
+    for (int i = 0; i < n; i++)
+        w->X[k * N + i] += w->Z[i];
+    return GF_OK;
+}
+
+/* One restart cycle over the right-hand sides act[0 .. nin): up to m Arnoldi steps of all of
+ * them together (one block product with A per step), each stopping on its own, then their
+ * solutions updated. *total counts the steps against max_iter. */
+static int gmres_cycle(gf_linear_solver *s, gmres_work *w, int nin, int *total, gf_error *err)
+{
+    int m = w->m, rc = GF_OK;
+    size_t N = w->N;
+    double tol = s->opt.tol;
+    int jlen[nin]; /* inner steps taken per right-hand side */
+    int live[nin]; /* still iterating in this cycle */
+    for (int a = 0; a < nin; a++) {
+        jlen[a] = 0;
+        live[a] = 1;
+    }
+    for (int j = 0; j < m && *total < s->opt.max_iter; j++) {
+        int nl = 0, map[nin];
+        for (int a = 0; a < nin; a++)
+            if (live[a])
+                map[nl++] = a;
+        if (nl == 0)
+            break;
+        (*total)++;
+        for (int q = 0; q < nl; q++) {
+            int k = w->act[map[q]];
+            if ((rc = precond(s, w->V + ((size_t)k * (size_t)(m + 1) + (size_t)j) * N, w->Z + q * N, err)))
+                return rc;
+        }
+        matvec(s, w->Z, w->W, nl);
+#pragma omp parallel for schedule(static) num_threads(s->opt.threads)
+        for (int q = 0; q < nl; q++) {
+            int a = map[q];
+            jlen[a] = j + 1;
+            live[a] = arnoldi_step(w, w->act[a], j, w->W + q * N, tol);
+        }
+    }
+    for (int a = 0; a < nin; a++)
+        if ((rc = cycle_update(s, w, w->act[a], jlen[a], err)))
+            return rc;
+    return GF_OK;
+}
+
+/* True residuals of every right-hand side, so the reported numbers are not the recurrence's:
+ * one pass of A for all right-hand sides (a pass per right-hand side would read A nrhs times). */
+static void true_residuals(const gf_linear_solver *s, gmres_work *w, const double complex *b)
+{
+    int n = w->n, nrhs = w->nrhs;
+    size_t N = w->N;
+    memcpy(w->Z, w->X, (size_t)nrhs * N * sizeof *w->Z);
+    matvec(s, w->Z, w->W, nrhs);
+    for (int k0 = 0; k0 < nrhs; k0++) {
+        for (int i = 0; i < n; i++)
+            w->W[k0 * N + i] = b[k0 * N + i] - w->W[k0 * N + i];
+        w->res[k0] = w->bnorm[k0] > 0 ? norm2(w->W + k0 * N, n) / w->bnorm[k0] : 0;
+    }
+}
+
 static int gmres_solve(gf_linear_solver *s, double complex *b, int nrhs, gf_error *err)
 {
     int n = s->n, m = s->opt.restart < n ? s->opt.restart : n;
     size_t N = (size_t)n;
-    double complex *V = gf_malloc((size_t)nrhs * (size_t)(m + 1) * N, sizeof *V, err);  /* bases */
-    double complex *H = gf_calloc((size_t)nrhs * (size_t)(m + 1) * (size_t)m, sizeof *H, err); /* [k][i][j] */
-    double complex *G = gf_malloc((size_t)nrhs * (size_t)(m + 1), sizeof *G, err);
-    double complex *CS = gf_malloc((size_t)nrhs * (size_t)m, sizeof *CS, err); /* cos (real) */
-    double complex *SN = gf_malloc((size_t)nrhs * (size_t)m, sizeof *SN, err);
-    double complex *X = gf_calloc((size_t)nrhs * N, sizeof *X, err);  /* solutions */
-    double complex *Z = gf_malloc((size_t)nrhs * N, sizeof *Z, err);  /* work block */
-    double complex *W = gf_malloc((size_t)nrhs * N, sizeof *W, err);  /* work block */
-    double *bnorm = gf_malloc((size_t)nrhs, sizeof *bnorm, err);
-    double *res = gf_malloc((size_t)nrhs, sizeof *res, err);
-    int *done = gf_calloc((size_t)nrhs, sizeof *done, err), *act = gf_malloc((size_t)nrhs, sizeof *act, err);
-    int *iters = gf_calloc((size_t)nrhs, sizeof *iters, err);
-    int rc = GF_OK;
-    if (!V || !H || !G || !CS || !SN || !X || !Z || !W || !bnorm || !res || !done || !act || !iters) {
-        rc = err->code;
+    gmres_work w;
+    int rc = gmres_work_alloc(&w, n, m, nrhs, err);
+    if (rc)
         goto out;
-    }
     double tol = s->opt.tol;
     for (int k = 0; k < nrhs; k++) {
-        bnorm[k] = norm2(b + k * N, n);
-        done[k] = bnorm[k] == 0;
-        res[k] = 0;
+        w.bnorm[k] = norm2(b + k * N, n);
+        w.done[k] = w.bnorm[k] == 0;
+        w.res[k] = 0;
     }
     int total = 0, first = 1;
     while (total < s->opt.max_iter) {
-        /* residuals r = b - A x of the unconverged right-hand sides */
-        int na = 0;
-        for (int k = 0; k < nrhs; k++)
-            if (!done[k])
-                act[na++] = k;
+        int na = cycle_residuals(s, &w, b, first);
         if (na == 0)
             break;
-        if (first) {
-            for (int a = 0; a < na; a++)
-                memcpy(W + a * N, b + act[a] * N, N * sizeof *W);
-        } else {
-            for (int a = 0; a < na; a++)
-                memcpy(Z + a * N, X + act[a] * N, N * sizeof *Z);
-            matvec(s, Z, W, na);
-            for (int a = 0; a < na; a++)
-                for (int i = 0; i < n; i++)
-                    W[a * N + i] = b[act[a] * N + i] - W[a * N + i];
-        }
         first = 0;
-        int nin = 0; /* right-hand sides in this cycle, in act[0..nin) */
-        for (int a = 0; a < na; a++) {
-            int k = act[a];
-            double beta = norm2(W + a * N, n);
-            res[k] = beta / bnorm[k];
-            if (res[k] <= tol) {
-                done[k] = 1;
-                continue;
-            }
-            double complex *v0 = V + (size_t)k * (size_t)(m + 1) * N;
-            for (int i = 0; i < n; i++)
-                v0[i] = W[a * N + i] / beta;
-            for (int j = 0; j <= m; j++)
-                G[k * (m + 1) + j] = 0;
-            G[k * (m + 1)] = beta;
-            act[nin++] = k;
-        }
+        int nin = cycle_start(&w, na, tol);
         if (nin == 0)
             break;
-        int jlen[nin]; /* inner steps taken per right-hand side */
-        int live[nin]; /* still iterating in this cycle */
-        for (int a = 0; a < nin; a++) {
-            jlen[a] = 0;
-            live[a] = 1;
-        }
-        for (int j = 0; j < m && total < s->opt.max_iter; j++) {
-            int nl = 0, map[nin];
-            for (int a = 0; a < nin; a++)
-                if (live[a])
-                    map[nl++] = a;
-            if (nl == 0)
-                break;
-            total++;
-            for (int q = 0; q < nl; q++) {
-                int k = act[map[q]];
-                if ((rc = precond(s, V + ((size_t)k * (size_t)(m + 1) + (size_t)j) * N, Z + q * N, err)))
-                    goto out;
-            }
-            matvec(s, Z, W, nl);
-#pragma omp parallel for schedule(static) num_threads(s->opt.threads)
-            for (int q = 0; q < nl; q++) {
-                int a = map[q], k = act[a];
-                double complex *Vk = V + (size_t)k * (size_t)(m + 1) * N, *w = W + q * N;
-                double complex *Hk = H + (size_t)k * (size_t)(m + 1) * (size_t)m;
-                /* modified Gram-Schmidt, h_ij = v_i^H w */
-                for (int i = 0; i <= j; i++) {
-                    double complex h = 0;
-                    const double complex *vi = Vk + (size_t)i * N;
-                    for (int t = 0; t < n; t++)
-                        h += conj(vi[t]) * w[t];
-                    for (int t = 0; t < n; t++)
-                        w[t] -= h * vi[t];
-                    Hk[i * m + j] = h;
-                }
-                double hn = norm2(w, n);
-                Hk[(j + 1) * m + j] = hn;
-                double complex *vn = Vk + (size_t)(j + 1) * N;
-                for (int t = 0; t < n; t++)
-                    vn[t] = hn > 0 ? w[t] / hn : 0;
-                /* previous Givens rotations, then a new one zeroing h_{j+1,j} */
-                double complex *cs = CS + k * m, *sn = SN + k * m, *g = G + k * (m + 1);
-                for (int i = 0; i < j; i++) {
-                    double complex x = Hk[i * m + j], y = Hk[(i + 1) * m + j];
-                    Hk[i * m + j] = cs[i] * x + sn[i] * y;
-                    Hk[(i + 1) * m + j] = -conj(sn[i]) * x + cs[i] * y;
-                }
-                double complex x = Hk[j * m + j];
-                double y = hn, ax = cabs(x), t = hypot(ax, y);
-                if (ax == 0) {
-                    cs[j] = 0;
-                    sn[j] = 1;
-                } else {
-                    cs[j] = ax / t;
-                    sn[j] = (x / ax) * y / t;
-                }
-                Hk[j * m + j] = cs[j] * x + sn[j] * y;
-                Hk[(j + 1) * m + j] = 0;
-                g[j + 1] = -conj(sn[j]) * g[j];
-                g[j] = cs[j] * g[j];
-                jlen[a] = j + 1;
-                res[k] = cabs(g[j + 1]) / bnorm[k];
-                iters[k]++;
-                if (res[k] <= tol || hn == 0)
-                    live[a] = 0;
-            }
-        }
-        /* x += P^{-1} V y with H y = g (upper triangular) */
-        for (int a = 0; a < nin; a++) {
-            int k = act[a], J = jlen[a];
-            double complex *Hk = H + (size_t)k * (size_t)(m + 1) * (size_t)m, *g = G + k * (m + 1);
-            double complex y[J > 0 ? J : 1];
-            for (int i = J - 1; i >= 0; i--) {
-                double complex acc = g[i];
-                for (int c = i + 1; c < J; c++)
-                    acc -= Hk[i * m + c] * y[c];
-                y[i] = acc / Hk[i * m + i];
-            }
-            double complex *u = W, *Vk = V + (size_t)k * (size_t)(m + 1) * N;
-            for (int i = 0; i < n; i++)
-                u[i] = 0;
-            for (int c = 0; c < J; c++)
-                for (int i = 0; i < n; i++)
-                    u[i] += y[c] * Vk[(size_t)c * N + i];
-            if ((rc = precond(s, u, Z, err)))
-                goto out;
-            for (int i = 0; i < n; i++)
-                X[k * N + i] += Z[i];
-        }
+        if ((rc = gmres_cycle(s, &w, nin, &total, err)))
+            goto out;
     }
-    /* true residuals of everything, so the reported numbers are not the recurrence's: one pass
-     * of A for all right-hand sides (a pass per right-hand side read A nrhs times, 42 x 0.55 s
-     * at n = 16398) */
-    memcpy(Z, X, (size_t)nrhs * N * sizeof *Z);
-    matvec(s, Z, W, nrhs);
-    for (int k0 = 0; k0 < nrhs; k0++) {
-        for (int i = 0; i < n; i++)
-            W[k0 * N + i] = b[k0 * N + i] - W[k0 * N + i];
-        res[k0] = bnorm[k0] > 0 ? norm2(W + k0 * N, n) / bnorm[k0] : 0;
-    }
+    true_residuals(s, &w, b);
     double worst = 0;
     int itmax = 0;
     for (int k = 0; k < nrhs; k++) {
-        if (res[k] > worst)
-            worst = res[k];
-        if (iters[k] > itmax)
-            itmax = iters[k];
+        if (w.res[k] > worst)
+            worst = w.res[k];
+        if (w.iters[k] > itmax)
+            itmax = w.iters[k];
     }
     s->stats.iterations = itmax;
     s->stats.residual = worst;
@@ -549,21 +645,9 @@ static int gmres_solve(gf_linear_solver *s, double complex *b, int nrhs, gf_erro
                       worst, total, tol, m);
         goto out;
     }
-    memcpy(b, X, (size_t)nrhs * N * sizeof *X);
+    memcpy(b, w.X, (size_t)nrhs * N * sizeof *w.X);
 out:
-    free(V);
-    free(H);
-    free(G);
-    free(CS);
-    free(SN);
-    free(X);
-    free(Z);
-    free(W);
-    free(bnorm);
-    free(res);
-    free(done);
-    free(act);
-    free(iters);
+    gmres_work_free(&w);
     return rc;
 }
 
