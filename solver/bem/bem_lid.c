@@ -225,12 +225,188 @@ int gf_bem_waterline(const gf_mesh *mesh, double **seg, int *nseg, gf_error *err
     return GF_OK;
 }
 
+/* The successor of every waterline vertex (next[v], -1 if none) from the nb directed boundary
+ * edges pairs, and *elen their total length; GF_EINVAL where the waterline branches. */
+static int link_waterline(const gf_mesh *mesh, const int *pairs, int nb, int *next, double *elen, gf_error *err)
+{
+    for (int v = 0; v < mesh->nvertex; v++)
+        next[v] = -1;
+    double len = 0;
+    for (int k = 0; k < nb; k++) {
+        int a = pairs[2 * k], b = pairs[2 * k + 1];
+        if (next[a] >= 0)
+            return GF_ERROR(err, GF_EINVAL,
+                            "lid: the waterline of mesh '%s' branches at (%g, %g) (non-manifold edges); give the lid "
+                            "in the mesh",
+                            mesh->name, mesh->vertex[3 * a], mesh->vertex[3 * a + 1]);
+        next[a] = b;
+        len += hypot(mesh->vertex[3 * a] - mesh->vertex[3 * b], mesh->vertex[3 * a + 1] - mesh->vertex[3 * b + 1]);
+    }
+    *elen = len;
+    return GF_OK;
+}
+
+/* The waterline loop through vertex s into poly[0 .. *n), counter-clockwise from above, its
+ * vertices marked used; GF_EINVAL if it does not close. */
+static int trace_loop(const gf_mesh *mesh, const int *next, int *used, int s, double (*poly)[2], int *n_out,
+                      gf_error *err)
+{
+    int n = 0, v = s;
+    while (v >= 0 && !used[v]) {
+        used[v] = 1;
+        poly[n][0] = mesh->vertex[3 * v];
+        poly[n][1] = mesh->vertex[3 * v + 1];
+        n++;
+        v = next[v];
+    }
+    if (v != s)
+        return GF_ERROR(err, GF_EINVAL, "lid: a waterline loop of mesh '%s' does not close (open at (%g, %g))",
+                        mesh->name, poly[n - 1][0], poly[n - 1][1]);
+    double area = poly_area((const double(*)[2])poly, n);
+    if (area < 0) /* should be counter-clockwise from above; accept either */
+        for (int a = 0, b = n - 1; a < b; a++, b--) {
+            double t0 = poly[a][0], t1 = poly[a][1];
+            poly[a][0] = poly[b][0];
+            poly[a][1] = poly[b][1];
+            poly[b][0] = t0;
+            poly[b][1] = t1;
+        }
+    *n_out = n;
+    return GF_OK;
+}
+
+/* Clipping buffers of a loop's cells (cap points each). */
+typedef struct clip_buf {
+    double (*w1)[2], (*w2)[2];
+    int cap;
+} clip_buf;
+
+/* Grid cell (i, j) of size h clipped to the loop poly[0 .. n) into B->w2, with repeated points
+ * (within 1e-9 h) dropped; returns the points left, or -1 if the buffers overflow. */
+static int clip_cell(const double (*poly)[2], int n, long i, long j, double h, clip_buf *B)
+{
+    double x0 = i * h, x1 = (i + 1) * h, y0 = j * h, y1 = (j + 1) * h;
+    double (*w1)[2] = B->w1, (*w2)[2] = B->w2;
+    int cap = B->cap;
+    int m = clip(poly, n, w1, cap, 0, x1, 1);
+    m = clip((const double(*)[2])w1, m, w2, cap, 0, x0, -1);
+    m = clip((const double(*)[2])w2, m, w1, cap, 1, y1, 1);
+    m = clip((const double(*)[2])w1, m, w2, cap, 1, y0, -1);
+    if (m < 0)
+        return -1;
+    int u = 0;
+    for (int k = 0; k < m; k++) {
+        const double *pp = w2[k], *qq = u ? w2[u - 1] : NULL;
+        if (qq && fabs(pp[0] - qq[0]) <= 1e-9 * h && fabs(pp[1] - qq[1]) <= 1e-9 * h)
+            continue;
+        w2[u][0] = pp[0];
+        w2[u][1] = pp[1];
+        u++;
+    }
+    while (u > 1 && fabs(w2[0][0] - w2[u - 1][0]) <= 1e-9 * h && fabs(w2[0][1] - w2[u - 1][1]) <= 1e-9 * h)
+        u--;
+    return u;
+}
+
+/* The piece w[0 .. u) of a cell as lid panels: itself if it has 3 or 4 corners and is convex,
+ * else a fan of triangles from its area centroid (slivers below 1e-6 h^2 left out). */
+static int piece_panels(lidbuf *L, const double (*w)[2], int u, double h, gf_error *err)
+{
+    if (u <= 4 && convex(w, u))
+        return push_panel(L, w, u, err);
+    double c[2] = {0, 0}, A = 0;
+    for (int k = 0; k < u; k++) {
+        const double *a = w[k], *b = w[(k + 1) % u];
+        double cr = a[0] * b[1] - b[0] * a[1];
+        A += cr;
+        c[0] += (a[0] + b[0]) * cr;
+        c[1] += (a[1] + b[1]) * cr;
+    }
+    c[0] /= 3 * A;
+    c[1] /= 3 * A;
+    for (int k = 0; k < u; k++) {
+        double tri[3][2] = {{c[0], c[1]}, {w[k][0], w[k][1]}, {w[(k + 1) % u][0], w[(k + 1) % u][1]}};
+        if (poly_area((const double(*)[2])tri, 3) < 1e-6 * h * h)
+            continue;
+        int rc = push_panel(L, (const double(*)[2])tri, 3, err);
+        if (rc)
+            return rc;
+    }
+    return GF_OK;
+}
+
+/* The loop poly[0 .. n) paved with the cells of the grid of size h over its bounding box, each
+ * clipped to the loop (pieces below 1e-6 h^2 left out). */
+static int pave_loop(lidbuf *L, const double (*poly)[2], int n, double h, clip_buf *B, gf_error *err)
+{
+    double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY};
+    for (int k = 0; k < n; k++)
+        for (int d = 0; d < 2; d++) {
+            lo[d] = fmin(lo[d], poly[k][d]);
+            hi[d] = fmax(hi[d], poly[k][d]);
+        }
+    long i0 = (long)floor(lo[0] / h), i1 = (long)ceil(hi[0] / h);
+    long j0 = (long)floor(lo[1] / h), j1 = (long)ceil(hi[1] / h);
+    for (long i = i0; i < i1; i++)
+        for (long j = j0; j < j1; j++) {
+            int u = clip_cell(poly, n, i, j, h, B);
+            if (u < 0)
+                return GF_ERROR(err, GF_EINTERNAL, "lid: clipping buffer overflow in cell (%ld, %ld)", i, j);
+            if (u < 3 || poly_area((const double(*)[2])B->w2, u) < 1e-6 * h * h)
+                continue;
+            int rc = piece_panels(L, (const double(*)[2])B->w2, u, h, err);
+            if (rc)
+                return rc;
+        }
+    return GF_OK;
+}
+
+/* The output mesh: the wetted panels of mesh (its lid panels dropped), then the lid panels of L
+ * on z = 0. */
+static int lid_mesh(const gf_mesh *mesh, const lidbuf *L, gf_mesh **out, gf_error *err)
+{
+    int nv = mesh->nvertex, nwet = 0;
+    for (int p = 0; p < mesh->npanel; p++)
+        nwet += mesh->part[p] != GF_PART_LID;
+    gf_mesh *m = gf_mesh_alloc(nv + L->nv, nwet + L->np, err);
+    if (!m)
+        return err->code;
+    memcpy(m->vertex, mesh->vertex, sizeof(double) * 3 * (size_t)nv);
+    for (int k = 0; k < L->nv; k++) {
+        m->vertex[3 * (nv + k)] = L->v[2 * k];
+        m->vertex[3 * (nv + k) + 1] = L->v[2 * k + 1];
+        m->vertex[3 * (nv + k) + 2] = 0;
+    }
+    int q = 0;
+    for (int p = 0; p < mesh->npanel; p++) {
+        if (mesh->part[p] == GF_PART_LID)
+            continue;
+        memcpy(m->panel + 4 * q, mesh->panel + 4 * p, sizeof(int) * 4);
+        m->part[q++] = mesh->part[p];
+    }
+    for (int p = 0; p < L->np; p++, q++) {
+        for (int k = 0; k < 4; k++)
+            m->panel[4 * q + k] = L->p[4 * p + k] < 0 ? -1 : L->p[4 * p + k] + nv;
+        m->part[q] = GF_PART_LID;
+    }
+    m->symmetry = mesh->symmetry;
+    snprintf(m->name, sizeof m->name, "%s", mesh->name);
+    int rc = gf_mesh_update_geometry(m, err);
+    if (rc) {
+        gf_mesh_free(&m);
+        return rc;
+    }
+    *out = m;
+    return GF_OK;
+}
+
 int gf_bem_lid_generate(const gf_mesh *mesh, double size, gf_mesh **out, gf_error *err)
 {
     *out = NULL;
     int nv = mesh->nvertex;
     int *pairs = NULL, *next = NULL, *used = NULL;
-    double (*poly)[2] = NULL, (*w1)[2] = NULL, (*w2)[2] = NULL;
+    double (*poly)[2] = NULL;
+    clip_buf B = {0};
     lidbuf L = {0};
     int nb = 0;
     int rc = find_waterline(mesh, &pairs, &nb, err);
@@ -242,21 +418,9 @@ int gf_bem_lid_generate(const gf_mesh *mesh, double size, gf_mesh **out, gf_erro
         rc = err->code;
         goto out;
     }
-    for (int v = 0; v < nv; v++)
-        next[v] = -1;
     double elen = 0;
-    for (int k = 0; k < nb; k++) {
-        int a = pairs[2 * k], b = pairs[2 * k + 1];
-        if (next[a] >= 0) {
-            rc = GF_ERROR(err, GF_EINVAL,
-                          "lid: the waterline of mesh '%s' branches at (%g, %g) (non-manifold edges); give the lid "
-                          "in the mesh",
-                          mesh->name, mesh->vertex[3 * a], mesh->vertex[3 * a + 1]);
-            goto out;
-        }
-        next[a] = b;
-        elen += hypot(mesh->vertex[3 * a] - mesh->vertex[3 * b], mesh->vertex[3 * a + 1] - mesh->vertex[3 * b + 1]);
-    }
+    if ((rc = link_waterline(mesh, pairs, nb, next, &elen, err)))
+        goto out;
     if (nb < 3) {
         rc = GF_ERROR(err, GF_EINVAL,
                       "lid: mesh '%s' has no waterline (no open edges at z = 0): a fully submerged body needs no "
@@ -266,142 +430,33 @@ int gf_bem_lid_generate(const gf_mesh *mesh, double size, gf_mesh **out, gf_erro
     }
     double h = size > 0 ? size : elen / nb;
     poly = gf_malloc((size_t)nb + 1, sizeof *poly, err);
-    int cap = 8 * nb + 64;
-    w1 = gf_malloc((size_t)cap, sizeof *w1, err);
-    w2 = gf_malloc((size_t)cap, sizeof *w2, err);
-    if (!poly || !w1 || !w2) {
+    B.cap = 8 * nb + 64;
+    B.w1 = gf_malloc((size_t)B.cap, sizeof *B.w1, err);
+    B.w2 = gf_malloc((size_t)B.cap, sizeof *B.w2, err);
+    if (!poly || !B.w1 || !B.w2) {
         rc = err->code;
         goto out;
     }
     for (int s = 0; s < nv; s++) {
         if (next[s] < 0 || used[s])
             continue;
-        int n = 0, v = s;
-        while (v >= 0 && !used[v]) {
-            used[v] = 1;
-            poly[n][0] = mesh->vertex[3 * v];
-            poly[n][1] = mesh->vertex[3 * v + 1];
-            n++;
-            v = next[v];
-        }
-        if (v != s) {
-            rc = GF_ERROR(err, GF_EINVAL, "lid: a waterline loop of mesh '%s' does not close (open at (%g, %g))",
-                          mesh->name, poly[n - 1][0], poly[n - 1][1]);
+        int n = 0;
+        if ((rc = trace_loop(mesh, next, used, s, poly, &n, err)) ||
+            (rc = pave_loop(&L, (const double(*)[2])poly, n, h, &B, err)))
             goto out;
-        }
-        double area = poly_area((const double(*)[2])poly, n);
-        if (area < 0) /* should be counter-clockwise from above; accept either */
-            for (int a = 0, b = n - 1; a < b; a++, b--) {
-                double t0 = poly[a][0], t1 = poly[a][1];
-                poly[a][0] = poly[b][0];
-                poly[a][1] = poly[b][1];
-                poly[b][0] = t0;
-                poly[b][1] = t1;
-            }
-        double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY};
-        for (int k = 0; k < n; k++)
-            for (int d = 0; d < 2; d++) {
-                lo[d] = fmin(lo[d], poly[k][d]);
-                hi[d] = fmax(hi[d], poly[k][d]);
-            }
-        long i0 = (long)floor(lo[0] / h), i1 = (long)ceil(hi[0] / h);
-        long j0 = (long)floor(lo[1] / h), j1 = (long)ceil(hi[1] / h);
-        for (long i = i0; i < i1; i++)
-            for (long j = j0; j < j1; j++) {
-                double x0 = i * h, x1 = (i + 1) * h, y0 = j * h, y1 = (j + 1) * h;
-                int m = clip((const double(*)[2])poly, n, w1, cap, 0, x1, 1);
-                m = clip((const double(*)[2])w1, m, w2, cap, 0, x0, -1);
-                m = clip((const double(*)[2])w2, m, w1, cap, 1, y1, 1);
-                m = clip((const double(*)[2])w1, m, w2, cap, 1, y0, -1);
-                if (m < 0) {
-                    rc = GF_ERROR(err, GF_EINTERNAL, "lid: clipping buffer overflow in cell (%ld, %ld)", i, j);
-                    goto out;
-                }
-                /* drop repeated points */
-                int u = 0;
-                for (int k = 0; k < m; k++) {
-                    const double *pp = w2[k], *qq = u ? w2[u - 1] : NULL;
-                    if (qq && fabs(pp[0] - qq[0]) <= 1e-9 * h && fabs(pp[1] - qq[1]) <= 1e-9 * h)
-                        continue;
-                    w2[u][0] = pp[0];
-                    w2[u][1] = pp[1];
-                    u++;
-                }
-                while (u > 1 && fabs(w2[0][0] - w2[u - 1][0]) <= 1e-9 * h && fabs(w2[0][1] - w2[u - 1][1]) <= 1e-9 * h)
-                    u--;
-                if (u < 3 || poly_area((const double(*)[2])w2, u) < 1e-6 * h * h)
-                    continue;
-                if (u <= 4 && convex((const double(*)[2])w2, u)) {
-                    if ((rc = push_panel(&L, (const double(*)[2])w2, u, err)))
-                        goto out;
-                    continue;
-                }
-                /* fan from the area centroid */
-                double c[2] = {0, 0}, A = 0;
-                for (int k = 0; k < u; k++) {
-                    const double *a = w2[k], *b = w2[(k + 1) % u];
-                    double cr = a[0] * b[1] - b[0] * a[1];
-                    A += cr;
-                    c[0] += (a[0] + b[0]) * cr;
-                    c[1] += (a[1] + b[1]) * cr;
-                }
-                c[0] /= 3 * A;
-                c[1] /= 3 * A;
-                for (int k = 0; k < u; k++) {
-                    double tri[3][2] = {{c[0], c[1]}, {w2[k][0], w2[k][1]}, {w2[(k + 1) % u][0], w2[(k + 1) % u][1]}};
-                    if (poly_area((const double(*)[2])tri, 3) < 1e-6 * h * h)
-                        continue;
-                    if ((rc = push_panel(&L, (const double(*)[2])tri, 3, err)))
-                        goto out;
-                }
-            }
     }
     if (L.np == 0) {
         rc = GF_ERROR(err, GF_EINVAL, "lid: no lid panels could be made for mesh '%s' at size %g m", mesh->name, h);
         goto out;
     }
-    {
-        int nwet = 0;
-        for (int p = 0; p < mesh->npanel; p++)
-            nwet += mesh->part[p] != GF_PART_LID;
-        gf_mesh *m = gf_mesh_alloc(nv + L.nv, nwet + L.np, err);
-        if (!m) {
-            rc = err->code;
-            goto out;
-        }
-        memcpy(m->vertex, mesh->vertex, sizeof(double) * 3 * (size_t)nv);
-        for (int k = 0; k < L.nv; k++) {
-            m->vertex[3 * (nv + k)] = L.v[2 * k];
-            m->vertex[3 * (nv + k) + 1] = L.v[2 * k + 1];
-            m->vertex[3 * (nv + k) + 2] = 0;
-        }
-        int q = 0;
-        for (int p = 0; p < mesh->npanel; p++) {
-            if (mesh->part[p] == GF_PART_LID)
-                continue;
-            memcpy(m->panel + 4 * q, mesh->panel + 4 * p, sizeof(int) * 4);
-            m->part[q++] = mesh->part[p];
-        }
-        for (int p = 0; p < L.np; p++, q++) {
-            for (int k = 0; k < 4; k++)
-                m->panel[4 * q + k] = L.p[4 * p + k] < 0 ? -1 : L.p[4 * p + k] + nv;
-            m->part[q] = GF_PART_LID;
-        }
-        m->symmetry = mesh->symmetry;
-        snprintf(m->name, sizeof m->name, "%s", mesh->name);
-        if ((rc = gf_mesh_update_geometry(m, err))) {
-            gf_mesh_free(&m);
-            goto out;
-        }
-        *out = m;
-    }
+    rc = lid_mesh(mesh, &L, out, err);
 out:
     free(pairs);
     free(next);
     free(used);
     free(poly);
-    free(w1);
-    free(w2);
+    free(B.w1);
+    free(B.w2);
     free(L.v);
     free(L.p);
     return rc;
