@@ -743,6 +743,195 @@ static inline __attribute__((always_inline)) int one_point_ok(const gf_panel_gre
     return 0;
 }
 
+/* What the steps of one row pass share: the field point, the panels, the flags of the one-point
+ * test, the rule of every pair, the row table and the plan's data. */
+typedef struct row_pass {
+    const gf_panel_green *pg;
+    const gf_panel *panel;
+    const gf_panel_brief *brief; /* or NULL: made per pair */
+    int n;
+    const double *x;             /* the field point */
+    double xc[3];                /* x below the surface (below_surface) */
+    double sx, sy, sz;           /* the singular point: x reflected in z = 0 */
+    int has_len, has_log, has_kd, finite_depth;
+    unsigned char *rule;         /* [n] 255: the one-point rule; ng > 0: the whole-panel n x n Gauss rule; 0: the general path */
+    row_table *tab;              /* the row table, or NULL */
+    const double *ut, *g2;       /* the plan's mapped depths at the table's level and packed 2 x 2 Gauss points, or NULL */
+    long calls;                  /* Green-function evaluations outside the table */
+} row_pass;
+
+/* Columns per block of the row pass, and the largest whole-panel Gauss rule whose points are
+ * mapped to the table's coordinates with the block. */
+enum { ROW_BLOCK = 64, ROW_GAUSS_MAPPED = 3 };
+
+/* The rule of every pair (rp->rule), and the points the row's pairs need (*points, for the
+ * table's budget) and the reach of the panels from the field point (*R2 the largest squared
+ * horizontal distance of a centroid, *tmax the deepest centroid, *rmax the largest radius) when
+ * the table is wanted. */
+static inline __attribute__((always_inline)) void row_rules(row_pass *rp, int want_table, long *points, double *R2,
+                                                            double *tmax, double *rmax)
+{
+    const gf_panel_green *pg = rp->pg;
+    for (int j = 0; j < rp->n; j++) {
+        gf_panel_brief bj;
+        if (!rp->brief) gf_panel_brief_init(rp->panel + j, &bj);
+        const gf_panel_brief *p = rp->brief ? rp->brief + j : &bj;
+        int one = one_point_ok(pg, p, rp->x, rp->sx, rp->sy, rp->sz, rp->has_len, rp->has_log, rp->has_kd,
+                               rp->finite_depth);
+        int ng = one ? 0 : gauss_order(pg, p, rp->x, pg->tol);
+        rp->rule[j] = one ? 255 : (unsigned char)ng;
+        *points += one ? 1 : ng * ng;
+        if (want_table) {
+            const double *c = p->centroid;
+            double ex = c[0] - rp->xc[0], ey = c[1] - rp->xc[1];
+            double r2 = ex * ex + ey * ey, tj = -below_surface(c[2]), rj = p->radius;
+            *R2 = r2 > *R2 ? r2 : *R2;
+            *tmax = tj > *tmax ? tj : *tmax;
+            *rmax = rj > *rmax ? rj : *rmax;
+        }
+    }
+}
+
+/* The mapped table coordinates of the points of columns j0 .. j1 - 1 (straight-line code whose
+ * square roots and logarithms overlap from one column to the next): each point's t (the plan's,
+ * else mapped here) and horizontal offset, then R and its mapped u four points at a time; into
+ * mapb (centroids of the one-point pairs) and mapg (the Gauss points of the others). */
+static inline __attribute__((always_inline)) void row_block_map(const row_pass *rp, int j0, int j1,
+                                                                double (*mapb)[5],
+                                                                double (*mapg)[ROW_GAUSS_MAPPED * ROW_GAUSS_MAPPED][5])
+{
+    const row_table *tab = rp->tab;
+    const double *ut = rp->ut, *g2 = rp->g2;
+    enum { MAXP = ROW_BLOCK * (1 + ROW_GAUSS_MAPPED * ROW_GAUSS_MAPPED) };
+    double pex[MAXP + 3], pey[MAXP + 3], pR[MAXP + 3], pu[MAXP + 3], *dst[MAXP];
+    int np = 0;
+    for (int j = j0; j < j1; j++) {
+        const int ng = rp->rule[j];
+        if (ng == 255) {
+            const double *c = rp->brief ? rp->brief[j].centroid : rp->panel[j].centroid;
+            double *m = mapb[j - j0];
+            m[1] = ut ? ut[(size_t)j * PLAN_POINTS] : axis_map(&tab->at, -below_surface(c[2]));
+            pex[np] = m[2] = c[0] - tab->xc[0];
+            pey[np] = m[3] = c[1] - tab->xc[1];
+            dst[np++] = m;
+        } else if (ng == 2 && ut) {
+            /* the 2 x 2 Gauss points, from the plan */
+            const double *q2 = g2 + 12 * (size_t)j;
+            for (int k = 0; k < 4; k++) {
+                double *m = mapg[j - j0][k];
+                m[1] = ut[(size_t)j * PLAN_POINTS + 1 + (size_t)k];
+                pex[np] = m[2] = q2[3 * k] - tab->xc[0];
+                pey[np] = m[3] = q2[3 * k + 1] - tab->xc[1];
+                dst[np++] = m;
+            }
+        } else if (ng >= 1 && ng <= ROW_GAUSS_MAPPED) {
+            /* the whole-panel Gauss points (2 x 2 without a plan, 1 x 1, 3 x 3) */
+            const double(*pt)[4] = gf_panel_gauss_points(rp->panel + j, ng);
+            for (int k = 0; k < ng * ng; k++) {
+                double *m = mapg[j - j0][k];
+                m[1] = axis_map(&tab->at, -below_surface(pt[k][2]));
+                pex[np] = m[2] = pt[k][0] - tab->xc[0];
+                pey[np] = m[3] = pt[k][1] - tab->xc[1];
+                dst[np++] = m;
+            }
+        }
+    }
+    for (int q = np; q < ((np + 3) & ~3); q++) pex[q] = pey[q] = 0.0;
+    for (int q = 0; q < np; q += 4) axis_map4(&tab->ar, pex + q, pey + q, pR + q, pu + q);
+    for (int q = 0; q < np; q++) {
+        dst[q][0] = pu[q] + 2.0;
+        dst[q][4] = pR[q];
+    }
+}
+
+/* A one-point pair (column j, panel p): S = A G(x, c), D = A n . grad_xi G at the centroid c,
+ * from the table (m: c's mapped coordinates), else one Green-function call with the roles
+ * swapped (outside the table or too near the image point). */
+static inline __attribute__((always_inline)) int row_one_point(row_pass *rp, int j, const gf_panel_brief *p,
+                                                               const double m[5], double complex *S,
+                                                               double complex *D, gf_error *err)
+{
+    const double *c = p->centroid;
+    if (rp->tab && row_table_panel(rp->tab, (const double(*)[5])m, 1, &p->area, p->normal, S + j, D + j))
+        return GF_OK;
+    double complex g, dg[3] = {0, 0, 0};
+    double xi[3] = {c[0], c[1], below_surface(c[2])};
+    const double *xc = rp->xc;
+    int rc = gf_green_eval(rp->pg->green, xi, xc, GF_GREEN_WAVE, &g, dg);
+    if (rc)
+        return GF_ERROR(err, rc, "panel integrals: Green function failed at x (%g, %g, %g), xi (%g, %g, %g)", xc[0],
+                        xc[1], xc[2], xi[0], xi[1], xi[2]);
+    rp->calls++;
+    S[j] = p->area * g;
+    D[j] = p->area * (p->normal[0] * dg[0] + p->normal[1] * dg[1] + p->normal[2] * dg[2]);
+    return GF_OK;
+}
+
+/* A pair (column j, panel p) on gf_panel_quadrature's next choice, the whole panel's ng x ng
+ * Gauss rule, chosen from the brief's prepared shape by the same function and its points
+ * evaluated here as quad_point_global does with the kernel influence_wave_with would pass (the
+ * table, else wave_kernel): the same numbers without the general path's per-pair set-up.
+ * mg: the points' mapped coordinates (ng <= ROW_GAUSS_MAPPED). */
+static inline __attribute__((always_inline)) int row_gauss(row_pass *rp, int j, const gf_panel_brief *p, int ng,
+                                                           const double (*mg)[5], double complex *S,
+                                                           double complex *D, gf_error *err)
+{
+    const gf_panel *pj = rp->panel + j;
+    row_table *tab = rp->tab;
+    int rc = GF_OK;
+    if (tab && ng <= ROW_GAUSS_MAPPED) {
+        double w[ROW_GAUSS_MAPPED * ROW_GAUSS_MAPPED];
+        if (ng == 2 && rp->ut)
+            for (int k = 0; k < 4; k++) w[k] = rp->g2[12 * (size_t)j + 3 * k + 2];
+        else {
+            const double(*pt)[4] = gf_panel_gauss_points(pj, ng);
+            for (int k = 0; k < ng * ng; k++) w[k] = pt[k][3];
+        }
+        if (row_table_panel(tab, mg, ng * ng, w, p->normal, S + j, D + j))
+            return GF_OK;
+    }
+    const double(*pt)[4] = gf_panel_gauss_points(pj, ng);
+    double complex sacc = 0, dacc = 0;
+    for (int k = 0; k < ng * ng; k++) {
+        double complex g = 0, dgx[3] = {0, 0, 0}, dg[3] = {0, 0, 0};
+        int got = 0;
+        if (tab && ng <= ROW_GAUSS_MAPPED) {
+            got = row_table_lookup_mapped(tab, mg[k], &g, dg);
+        } else if (tab) {
+            const double xi[3] = {pt[k][0], pt[k][1], below_surface(pt[k][2])};
+            got = row_table_lookup(tab, xi, &g, dg);
+        }
+        if (!got) {
+            rc = wave_kernel((void *)rp->pg, rp->x, pt[k], GF_PANEL_NEED_S | GF_PANEL_NEED_D, &g, dgx, dg, err);
+            if (rc) break;
+            if (tab) tab->calls++;
+        }
+        const double w = pt[k][3];
+        sacc += w * g;
+        dacc += w * (pj->normal[0] * dg[0] + pj->normal[1] * dg[1] + pj->normal[2] * dg[2]);
+    }
+    if (!tab) rp->calls += ng * ng;
+    S[j] = sacc;
+    D[j] = dacc;
+    return rc;
+}
+
+/* A pair (column j) on the general path: gf_panel_influence_wave, with the table's kernel when
+ * there is a table. */
+static inline __attribute__((always_inline)) int row_general(row_pass *rp, int j, double complex *S, double complex *D,
+                                                             gf_error *err)
+{
+    gf_panel_influence_result r;
+    const int need = GF_PANEL_NEED_S | GF_PANEL_NEED_D;
+    int rc = rp->tab ? influence_wave_with(rp->pg, rp->panel + j, rp->x, need, table_kernel, rp->tab, &r, err)
+                     : gf_panel_influence_wave(rp->pg, rp->panel + j, rp->x, need, &r, err);
+    if (rc) return rc;
+    if (!rp->tab) rp->calls += r.npoint;
+    S[j] = r.S;
+    D[j] = r.D;
+    return GF_OK;
+}
+
 /* gf_panel_influence_wave for one field point and n panels: the same numbers, without the
  * per-pair overhead of the general path where it can be avoided. Most pairs of a ship mesh
  * take the one-point rule at the area centroid (gf_panel_quadrature's first test); for those
@@ -756,8 +945,8 @@ static inline __attribute__((always_inline)) int one_point_ok(const gf_panel_gre
  * the general path's quadrature points come from the row table where it is valid; a plan
  * (gf_panel_row_plan_alloc of the same pg and panels, else NULL) gives the same numbers sooner. */
 /* (built twice, for x86-64-v3 (AVX2) and the baseline, the loader picking the one the CPU
- * runs: the four-lane lookups above. No FMA contraction in ISO C mode (-std=c11), so both
- * give the same numbers.) */
+ * runs: the four-lane lookups above, and the steps above always inlined so that each build
+ * has its own. No FMA contraction in ISO C mode (-std=c11), so both give the same numbers.) */
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(GF_NO_TARGET_CLONES)
 __attribute__((target_clones("arch=x86-64-v3", "default")))
 #endif
@@ -765,190 +954,66 @@ int gf_panel_influence_wave_row(const gf_panel_green *pg, const gf_panel *panel,
                                 const gf_panel_row_plan *plan, const double x[3], double complex *S,
                                 double complex *D, long *npoint, gf_error *err)
 {
-    long calls = 0;
     if (!isfinite(pg->depth) && !(pg->K > 0.0 && isfinite(pg->K))) {
         for (int j = 0; j < n; j++) S[j] = D[j] = 0;
         if (npoint) *npoint = 0;
         return GF_OK;
     }
-    const int has_log = pg->K > 0.0 && isfinite(pg->K);
-    const int has_kd = has_log && pg->k0 > 0.0 && isfinite(pg->k0);
-    const double L = pg->length, tol = pg->tol;
-    const int has_len = isfinite(L) && L > 0.0;
-    const double sx = x[0], sy = x[1], sz = -x[2]; /* the singular point: x reflected in z = 0 */
-    const double xc[3] = {x[0], x[1], below_surface(x[2])};
-    const int finite_depth = isfinite(pg->depth);
-    const int want_table = pg->row_table && has_kd && n >= 64;
-    /* First the rule of every pair: 0 the whole-panel Gauss order ng (> 0) or the general path
-     * (0) for the pairs the one-point rule does not take (rule[j] = 255 for those it takes), and
-     * the points the row's pairs need (for the table's budget) */
-    unsigned char *rule = gf_malloc((size_t)(n > 0 ? n : 1), 1, err);
-    if (!rule) return err->code;
+    row_pass rp = {.pg = pg, .panel = panel, .brief = brief, .n = n, .x = x};
+    rp.has_log = pg->K > 0.0 && isfinite(pg->K);
+    rp.has_kd = rp.has_log && pg->k0 > 0.0 && isfinite(pg->k0);
+    rp.has_len = isfinite(pg->length) && pg->length > 0.0;
+    rp.sx = x[0], rp.sy = x[1], rp.sz = -x[2];
+    rp.xc[0] = x[0], rp.xc[1] = x[1], rp.xc[2] = below_surface(x[2]);
+    rp.finite_depth = isfinite(pg->depth);
+    const int want_table = pg->row_table && rp.has_kd && n >= 64;
+    /* First the rule of every pair, and the points the row's pairs need */
+    rp.rule = gf_malloc((size_t)(n > 0 ? n : 1), 1, err);
+    if (!rp.rule) return err->code;
     double R2 = 0.0, tmax = 0.0, rmax = 0.0;
     long points = 0;
-    for (int j = 0; j < n; j++) {
-        gf_panel_brief bj;
-        if (!brief) gf_panel_brief_init(panel + j, &bj);
-        const gf_panel_brief *p = brief ? brief + j : &bj;
-        int one = one_point_ok(pg, p, x, sx, sy, sz, has_len, has_log, has_kd, finite_depth);
-        int ng = one ? 0 : gauss_order(pg, p, x, tol);
-        rule[j] = one ? 255 : (unsigned char)ng;
-        points += one ? 1 : ng * ng;
-        if (want_table) {
-            const double *c = p->centroid;
-            double ex = c[0] - xc[0], ey = c[1] - xc[1];
-            double r2 = ex * ex + ey * ey, tj = -below_surface(c[2]), rj = p->radius;
-            R2 = r2 > R2 ? r2 : R2;
-            tmax = tj > tmax ? tj : tmax;
-            rmax = rj > rmax ? rj : rmax;
-        }
-    }
+    row_rules(&rp, want_table, &points, &R2, &tmax, &rmax);
     /* the row table, when it needs at most half as many nodes as the row's pairs have points
      * (quadrature points lie within a panel radius of the centroid) */
-    row_table tb, *tab = NULL;
+    row_table tb;
     if (want_table) {
-        int ok = row_table_build(&tb, pg, xc, sqrt(R2) + rmax, tmax + rmax, points / 2, err);
+        int ok = row_table_build(&tb, pg, rp.xc, sqrt(R2) + rmax, tmax + rmax, points / 2, err);
         if (ok < 0) {
-            free(rule);
+            free(rp.rule);
             return err->code;
         }
-        if (ok) tab = &tb;
+        if (ok) rp.tab = &tb;
     }
     /* the plan's mapped depths, when it was made for these panels at this frequency */
-    const double *ut = NULL, *g2 = NULL;
-    if (tab && plan && plan->panel == panel && plan->n == n && plan->k0 == pg->k0 && tab->level < plan->nlevel) {
-        ut = plan->ut + (size_t)tab->level * (size_t)n * PLAN_POINTS;
-        g2 = plan->gauss2;
+    if (rp.tab && plan && plan->panel == panel && plan->n == n && plan->k0 == pg->k0 && rp.tab->level < plan->nlevel) {
+        rp.ut = plan->ut + (size_t)rp.tab->level * (size_t)n * PLAN_POINTS;
+        rp.g2 = plan->gauss2;
     }
-    /* By blocks of columns: first the mapped table coordinates of the block (straight-line code
-     * whose square roots and logarithms overlap from one column to the next), then the table
+    /* By blocks of columns: first the mapped table coordinates of the block, then the table
      * stencils and the other paths. */
-    enum { BLOCK = 64, GAUSS_MAPPED = 3 };
     int rc = GF_OK;
-    for (int j0 = 0; j0 < n && !rc; j0 += BLOCK) {
-        const int j1 = j0 + BLOCK < n ? j0 + BLOCK : n;
-        double mapb[BLOCK][5], mapg[BLOCK][GAUSS_MAPPED * GAUSS_MAPPED][5];
-        if (tab) {
-            /* each point's t (the plan's, else mapped here) and horizontal offset, then R and its
-             * mapped u four points at a time */
-            enum { MAXP = BLOCK * (1 + GAUSS_MAPPED * GAUSS_MAPPED) };
-            double pex[MAXP + 3], pey[MAXP + 3], pR[MAXP + 3], pu[MAXP + 3], *dst[MAXP];
-            int np = 0;
-            for (int j = j0; j < j1; j++) {
-                const int ng = rule[j];
-                if (ng == 255) {
-                    const double *c = brief ? brief[j].centroid : panel[j].centroid;
-                    double *m = mapb[j - j0];
-                    m[1] = ut ? ut[(size_t)j * PLAN_POINTS] : axis_map(&tab->at, -below_surface(c[2]));
-                    pex[np] = m[2] = c[0] - tab->xc[0];
-                    pey[np] = m[3] = c[1] - tab->xc[1];
-                    dst[np++] = m;
-                } else if (ng == 2 && ut) {
-                    /* the 2 x 2 Gauss points, from the plan */
-                    const double *q2 = g2 + 12 * (size_t)j;
-                    for (int k = 0; k < 4; k++) {
-                        double *m = mapg[j - j0][k];
-                        m[1] = ut[(size_t)j * PLAN_POINTS + 1 + (size_t)k];
-                        pex[np] = m[2] = q2[3 * k] - tab->xc[0];
-                        pey[np] = m[3] = q2[3 * k + 1] - tab->xc[1];
-                        dst[np++] = m;
-                    }
-                } else if (ng >= 1 && ng <= GAUSS_MAPPED) {
-                    /* the whole-panel Gauss points (2 x 2 without a plan, 1 x 1, 3 x 3) */
-                    const double(*pt)[4] = gf_panel_gauss_points(panel + j, ng);
-                    for (int k = 0; k < ng * ng; k++) {
-                        double *m = mapg[j - j0][k];
-                        m[1] = axis_map(&tab->at, -below_surface(pt[k][2]));
-                        pex[np] = m[2] = pt[k][0] - tab->xc[0];
-                        pey[np] = m[3] = pt[k][1] - tab->xc[1];
-                        dst[np++] = m;
-                    }
-                }
-            }
-            for (int q = np; q < ((np + 3) & ~3); q++) pex[q] = pey[q] = 0.0;
-            for (int q = 0; q < np; q += 4) axis_map4(&tab->ar, pex + q, pey + q, pR + q, pu + q);
-            for (int q = 0; q < np; q++) {
-                dst[q][0] = pu[q] + 2.0;
-                dst[q][4] = pR[q];
-            }
-        }
+    for (int j0 = 0; j0 < n && !rc; j0 += ROW_BLOCK) {
+        const int j1 = j0 + ROW_BLOCK < n ? j0 + ROW_BLOCK : n;
+        double mapb[ROW_BLOCK][5], mapg[ROW_BLOCK][ROW_GAUSS_MAPPED * ROW_GAUSS_MAPPED][5];
+        if (rp.tab) row_block_map(&rp, j0, j1, mapb, mapg);
         for (int j = j0; j < j1 && !rc; j++) {
             gf_panel_brief bj;
             if (!brief) gf_panel_brief_init(panel + j, &bj);
             const gf_panel_brief *p = brief ? brief + j : &bj;
-            const double *c = p->centroid;
-            const int ng = rule[j];
-            if (ng == 255) {
-                if (tab && row_table_panel(tab, (const double(*)[5])mapb[j - j0], 1, &p->area, p->normal, S + j, D + j))
-                    continue;
-                /* (outside the table or too near the image point: evaluated directly) */
-                double complex g, dg[3] = {0, 0, 0};
-                double xi[3] = {c[0], c[1], below_surface(c[2])};
-                rc = gf_green_eval(pg->green, xi, xc, GF_GREEN_WAVE, &g, dg);
-                if (rc) {
-                    GF_ERROR(err, rc, "panel integrals: Green function failed at x (%g, %g, %g), xi (%g, %g, %g)",
-                             xc[0], xc[1], xc[2], xi[0], xi[1], xi[2]);
-                    break;
-                }
-                calls++;
-                S[j] = p->area * g;
-                D[j] = p->area * (p->normal[0] * dg[0] + p->normal[1] * dg[1] + p->normal[2] * dg[2]);
-            } else if (ng > 0) {
-                /* gf_panel_quadrature's next choice, the whole panel's n x n Gauss rule, chosen from
-                 * the brief's prepared shape by the same function and its points evaluated here as
-                 * quad_point_global does with the kernel influence_wave_with would pass (the table,
-                 * else wave_kernel): the same numbers without the general path's per-pair set-up */
-                const gf_panel *pj = panel + j;
-                if (tab && ng <= GAUSS_MAPPED) {
-                    double w[GAUSS_MAPPED * GAUSS_MAPPED];
-                    if (ng == 2 && ut)
-                        for (int k = 0; k < 4; k++) w[k] = g2[12 * (size_t)j + 3 * k + 2];
-                    else {
-                        const double(*pt)[4] = gf_panel_gauss_points(pj, ng);
-                        for (int k = 0; k < ng * ng; k++) w[k] = pt[k][3];
-                    }
-                    if (row_table_panel(tab, (const double(*)[5])mapg[j - j0], ng * ng, w, p->normal, S + j, D + j))
-                        continue;
-                }
-                const double(*pt)[4] = gf_panel_gauss_points(pj, ng);
-                double complex sacc = 0, dacc = 0;
-                for (int k = 0; k < ng * ng; k++) {
-                    double complex g = 0, dgx[3] = {0, 0, 0}, dg[3] = {0, 0, 0};
-                    int got = 0;
-                    if (tab && ng <= GAUSS_MAPPED) {
-                        got = row_table_lookup_mapped(tab, mapg[j - j0][k], &g, dg);
-                    } else if (tab) {
-                        const double xi[3] = {pt[k][0], pt[k][1], below_surface(pt[k][2])};
-                        got = row_table_lookup(tab, xi, &g, dg);
-                    }
-                    if (!got) {
-                        rc = wave_kernel((void *)pg, x, pt[k], GF_PANEL_NEED_S | GF_PANEL_NEED_D, &g, dgx, dg, err);
-                        if (rc) break;
-                        if (tab) tab->calls++;
-                    }
-                    const double w = pt[k][3];
-                    sacc += w * g;
-                    dacc += w * (pj->normal[0] * dg[0] + pj->normal[1] * dg[1] + pj->normal[2] * dg[2]);
-                }
-                if (!tab) calls += ng * ng;
-                S[j] = sacc;
-                D[j] = dacc;
-            } else {
-                gf_panel_influence_result r;
-                const int need = GF_PANEL_NEED_S | GF_PANEL_NEED_D;
-                rc = tab ? influence_wave_with(pg, panel + j, x, need, table_kernel, tab, &r, err)
-                         : gf_panel_influence_wave(pg, panel + j, x, need, &r, err);
-                if (rc) break;
-                if (!tab) calls += r.npoint;
-                S[j] = r.S;
-                D[j] = r.D;
-            }
+            const int ng = rp.rule[j];
+            if (ng == 255)
+                rc = row_one_point(&rp, j, p, mapb[j - j0], S, D, err);
+            else if (ng > 0)
+                rc = row_gauss(&rp, j, p, ng, (const double(*)[5])mapg[j - j0], S, D, err);
+            else
+                rc = row_general(&rp, j, S, D, err);
         }
     }
-    free(rule);
-    if (tab) {
-        calls += tab->calls;
-        row_table_free(tab);
+    free(rp.rule);
+    long calls = rp.calls;
+    if (rp.tab) {
+        calls += rp.tab->calls;
+        row_table_free(rp.tab);
     }
     if (rc) return rc;
     if (npoint) *npoint = calls;
