@@ -412,426 +412,567 @@ static gf_linear_options linear_options(const gf_bem_options *opt, int nrhs, siz
     return lo;
 }
 
-/* Solve one job: assemble, factor, solve, fill the coefficients of its slot. */
 /* Work space of one thread of jobs: the system matrix. */
 typedef struct workspace {
     double complex *A;
     size_t capA; /* elements allocated */
 } workspace;
 
-static int solve_job(problem *P, const job *J, workspace *ws, int inner_threads, double *t_asm, double *t_sol, double *c_asm,
-                     double *c_sol, int *iters, double *flops, const char **solver_name, gf_error *err)
+/* What the steps of one job share. */
+typedef struct job_state {
+    problem *P;
+    const job *J;
+    int limit;                      /* w = 0 or w = inf: no lid, radiation only */
+    int nw, na;                     /* body unknowns (phi on S_B) and all unknowns (and mu on S_L) per block */
+    int nimg, npar;                 /* images and parities (equal) */
+    int nh, nrhs;                   /* headings, right-hand sides (6 modes + headings) */
+    int nfw;                        /* wetted panels of the whole body */
+    size_t NA, NW;
+    size_t NAC;                     /* row stride of the Rankine cache: stored panels per image */
+    double k;                       /* wavenumber */
+    void *state;                    /* the kernel's state at this frequency */
+    double complex *A;              /* [p][na][na] the system matrices (the work space's) */
+    double complex *vn;             /* [p][rhs][nw] parity-projected normal velocities */
+    double complex *vt;             /* [p][nw][nrhs] those of the active right-hand sides, first nact[p] used */
+    int *act, nact[4];              /* [p][nrhs]: the right-hand sides each parity has */
+    double complex *x;              /* [p][rhs][na] right-hand sides, then solutions */
+    double complex *vfull;          /* [rhs][full wetted] v_n */
+    double complex *phif;           /* [rhs][full wetted] phi */
+    double complex *phiI;           /* [heading][full wetted] incident potential */
+    int nt;                         /* Rankine groups cached */
+    double coef[GF_BEM_MAX_RANKINE]; /* their coefficients at this frequency */
+    double chit[4][4];              /* chi_p(g) */
+    int by_row;                     /* the wave part a whole row at a time (kernel's wave_row) */
+    int nrk;                        /* Rankine groups integrated in the assembly (by_row without the cache) */
+    double rcoef[GF_BEM_MAX_RANKINE]; /* their coefficients */
+} job_state;
+
+/* The arrays of a job. The system matrix is kept from one job to the next (no page faults per
+ * frequency), and made at once for the largest job of the run (the frequencies with their lid
+ * rows): the limits go first with fewer unknowns, and growing it afterwards would touch fresh
+ * pages a second time. */
+static int job_alloc(job_state *S, workspace *ws, gf_error *err)
 {
-    const gf_bem_options *o = P->opt;
-    int limit = J->slot < 0;
-    int nw = P->nw, na = limit ? nw : nw + P->nl; /* unknowns per block: phi on S_B, mu on S_L */
-    int nimg = P->nimg, npar = nimg;
-    int nh = limit ? 0 : o->nheading, nrhs = 6 + nh;
-    size_t NA = (size_t)na, NW = (size_t)nw;
-    double k = limit ? 0 : gf_wavenumber(J->omega, o->depth, o->g);
-    void *state = NULL;
-    int rc = P->kernel->setup(P->kernel->user, o->depth, J->K, &state, err);
-    if (rc)
-        return rc;
-    int nfw = P->nfull_w;
-    /* the system matrix is kept from one job to the next (no page faults per frequency), and
-     * made at once for the largest job of the run (the frequencies with their lid rows): the
-     * limits go first with fewer unknowns, and growing it afterwards would touch fresh pages
-     * a second time */
-    size_t needA = (size_t)npar * NA * NA;
+    const problem *P = S->P;
+    size_t needA = (size_t)S->npar * S->NA * S->NA;
     if (ws->capA < needA) {
-        size_t na_most = (size_t)P->nw + (o->nfreq > 0 ? (size_t)P->nl : 0); /* unknowns per block of the largest job */
-        size_t most = (size_t)npar * na_most * na_most;
+        size_t na_most = (size_t)P->nw + (P->opt->nfreq > 0 ? (size_t)P->nl : 0); /* unknowns per block of the largest job */
+        size_t most = (size_t)S->npar * na_most * na_most;
         most = most > needA ? most : needA;
         free(ws->A);
         ws->A = alloc_big(most, sizeof *ws->A, err);
         ws->capA = ws->A ? most : 0;
     }
-    double complex *A = ws->A; /* [p][na][na] */
-    double complex *vn = gf_calloc((size_t)npar * NW * (size_t)nrhs, sizeof *vn, err); /* [p][rhs][nw] */
-    double complex *vt = NULL;
-    int *act = NULL, nact[4] = {0, 0, 0, 0}; /* [p][nrhs]: the right-hand sides each parity has (below) */
-    double complex *x = gf_calloc((size_t)npar * NA * (size_t)nrhs, sizeof *x, err);   /* [p][rhs][na] */
-    double complex *vfull = gf_malloc((size_t)nfw * (size_t)nrhs, sizeof *vfull, err); /* [rhs][full wetted] v_n */
-    double complex *phif = gf_malloc((size_t)nfw * (size_t)nrhs, sizeof *phif, err);  /* [rhs][full wetted] phi */
-    double complex *phiI = nh ? gf_malloc((size_t)nfw * (size_t)nh, sizeof *phiI, err) : NULL;
-    gf_linear_solver *ls = NULL;
-    if (!A || !vn || !x || !vfull || !phif || (nh && !phiI)) {
-        rc = err->code;
-        goto out;
-    }
-    /* Normal velocities on the whole wetted body: radiation n_j, diffraction -dphi_I/dn */
-    const gf_mesh *F = P->full;
+    S->A = ws->A;
+    size_t nfw = (size_t)S->nfw, nrhs = (size_t)S->nrhs;
+    S->vn = gf_calloc((size_t)S->npar * S->NW * nrhs, sizeof *S->vn, err);
+    S->x = gf_calloc((size_t)S->npar * S->NA * nrhs, sizeof *S->x, err);
+    S->vfull = gf_malloc(nfw * nrhs, sizeof *S->vfull, err);
+    S->phif = gf_malloc(nfw * nrhs, sizeof *S->phif, err);
+    S->phiI = S->nh ? gf_malloc(nfw * (size_t)S->nh, sizeof *S->phiI, err) : NULL;
+    if (!S->A || !S->vn || !S->x || !S->vfull || !S->phif || (S->nh && !S->phiI))
+        return err->code;
+    return GF_OK;
+}
+
+static void job_free(job_state *S)
+{
+    S->P->kernel->release(S->P->kernel->user, S->state);
+    free(S->vn);
+    free(S->vt);
+    free(S->act);
+    free(S->x);
+    free(S->vfull);
+    free(S->phif);
+    free(S->phiI);
+}
+
+/* Normal velocities on the whole wetted body: radiation n_j, diffraction -dphi_I/dn (and the
+ * incident potential phi_I), then projected on the parities: v_p(j) = 1/nimg sum_g chi_p(g) v(g(j)). */
+static void normal_velocities(job_state *S)
+{
+    const problem *P = S->P;
+    const gf_bem_options *o = P->opt;
+    int nfw = S->nfw, nh = S->nh, nrhs = S->nrhs, nimg = S->nimg, nw = S->nw;
     for (int q = 0; q < nfw; q++) {
         const double *n = P->fn[q];
         for (int m = 0; m < 6; m++)
-            vfull[(size_t)m * nfw + q] = P->gnormal[q][m];
+            S->vfull[(size_t)m * nfw + q] = P->gnormal[q][m];
         for (int b = 0; b < nh; b++) {
             double complex ph, dph[3];
-            incident(J->omega, k, o->depth, o->g, o->heading[b], P->fc[q], &ph, dph);
-            vfull[(size_t)(6 + b) * nfw + q] = -(n[0] * dph[0] + n[1] * dph[1] + n[2] * dph[2]);
-            phiI[(size_t)b * nfw + q] = ph;
+            incident(S->J->omega, S->k, o->depth, o->g, o->heading[b], P->fc[q], &ph, dph);
+            S->vfull[(size_t)(6 + b) * nfw + q] = -(n[0] * dph[0] + n[1] * dph[1] + n[2] * dph[2]);
+            S->phiI[(size_t)b * nfw + q] = ph;
         }
     }
-    /* project on the parities: v_p(j) = 1/nimg sum_g chi_p(g) v(g(j)) */
-    for (int p = 0; p < npar; p++)
+    for (int p = 0; p < S->npar; p++)
         for (int r = 0; r < nrhs; r++)
             for (int j = 0; j < nw; j++) {
                 double complex acc = 0;
                 for (int g = 0; g < nimg; g++)
-                    acc += chi(P->symmetry, p, g) * vfull[(size_t)r * nfw + (size_t)full_index(P, g, j)];
-                vn[((size_t)p * nrhs + r) * NW + j] = acc / nimg;
+                    acc += chi(P->symmetry, p, g) * S->vfull[(size_t)r * nfw + (size_t)full_index(P, g, j)];
+                S->vn[((size_t)p * nrhs + r) * S->NW + j] = acc / nimg;
             }
-    /* The right-hand sides a parity has: with a symmetry plane, half the radiation modes vanish
-     * identically in each parity (e.g. sway, roll and yaw in the y-symmetric one: their normal
-     * velocities are odd, so the projection above is exactly zero), and the row loop below skips
-     * them (their solutions stay zero). act[p][0 .. nact[p] - 1]: the modes and headings kept. */
-    act = gf_malloc((size_t)npar * (size_t)nrhs, sizeof *act, err);
-    /* the kept ones contiguous per column, [p][nw][nrhs] with the first nact[p] used (the row loop's order) */
-    vt = act ? gf_malloc((size_t)npar * NW * (size_t)nrhs, sizeof *vt, err) : NULL;
-    if (!vt) {
-        rc = err->code;
-        goto out;
-    }
+}
+
+/* The right-hand sides a parity has: with a symmetry plane, half the radiation modes vanish
+ * identically in each parity (e.g. sway, roll and yaw in the y-symmetric one: their normal
+ * velocities are odd, so the projection is exactly zero), and the row assembly skips them
+ * (their solutions stay zero). act[p][0 .. nact[p] - 1]: the modes and headings kept; vt: their
+ * normal velocities contiguous per column, [p][nw][nrhs] with the first nact[p] used (the order
+ * of the row assembly). */
+static int active_rhs(job_state *S, gf_error *err)
+{
+    int npar = S->npar, nrhs = S->nrhs, nw = S->nw;
+    size_t NW = S->NW;
+    S->act = gf_malloc((size_t)npar * (size_t)nrhs, sizeof *S->act, err);
+    S->vt = S->act ? gf_malloc((size_t)npar * NW * (size_t)nrhs, sizeof *S->vt, err) : NULL;
+    if (!S->vt)
+        return err->code;
     for (int p = 0; p < npar; p++)
         for (int r = 0; r < nrhs; r++) {
-            const double complex *v = vn + ((size_t)p * nrhs + r) * NW;
+            const double complex *v = S->vn + ((size_t)p * nrhs + r) * NW;
             int nonzero = 0;
             for (int j = 0; j < nw && !nonzero; j++)
                 nonzero = v[j] != 0;
             if (nonzero)
-                act[(size_t)p * nrhs + nact[p]++] = r;
+                S->act[(size_t)p * nrhs + S->nact[p]++] = r;
         }
     for (int p = 0; p < npar; p++)
-        for (int q = 0; q < nact[p]; q++)
+        for (int q = 0; q < S->nact[p]; q++)
             for (int j = 0; j < nw; j++)
-                vt[((size_t)p * NW + j) * nrhs + q] = vn[((size_t)p * nrhs + act[(size_t)p * nrhs + q]) * NW + j];
-    double t0 = gf_wall_time(), c0 = cpu_time(P->cpu_clock);
-    int fail = 0;
-    gf_error kerr = {0};
-    /* Coefficients of the cached Rankine groups at this frequency (the wave part is added below) */
-    int nt = P->ncache;
-    double coef[GF_BEM_MAX_RANKINE] = {0};
-    for (int t = 0; t < nt && !rc; t++)
-        rc = P->kernel->rankine_coef(state, t, &coef[t], err);
+                S->vt[((size_t)p * NW + j) * nrhs + q] = S->vn[((size_t)p * nrhs + S->act[(size_t)p * nrhs + q]) * NW + j];
+    return GF_OK;
+}
+
+/* What the rows share at this frequency: the coefficients of the cached Rankine groups (the
+ * wave part is added per entry), the characters chi_p(g), the row path, and for the row path
+ * without the cache the coefficients of the Rankine groups integrated per chunk of rows and the
+ * kernel's shared row data (the row tables' mapped depths of the panels). */
+static int assembly_coefficients(job_state *S, gf_error *err)
+{
+    const problem *P = S->P;
+    const gf_bem_kernel *K = P->kernel;
+    int rc = GF_OK;
+    S->nt = P->ncache;
+    for (int t = 0; t < S->nt && !rc; t++)
+        rc = K->rankine_coef(S->state, t, &S->coef[t], err);
     if (rc)
-        goto out;
-    size_t NAC = (size_t)(P->nw + P->nl); /* row stride of the cache */
-    const size_t NP = NAC;                /* stored panels per image */
-    double chit[4][4]; /* chi_p(g) */
-    for (int p = 0; p < npar; p++)
-        for (int g = 0; g < nimg; g++)
-            chit[p][g] = chi(P->symmetry, p, g);
+        return rc;
+    for (int p = 0; p < S->npar; p++)
+        for (int g = 0; g < S->nimg; g++)
+            S->chit[p][g] = chi(P->symmetry, p, g);
     /* the wave part a whole row at a time where the kernel can (fast path of the one-point rule);
      * without the Rankine cache, the Rankine groups per entry through the kernel's rankine() */
-    int by_row = P->kernel->wave_row && P->kernel->wave && P->kernel->rankine && P->kernel->rankine_coef &&
-                 P->kernel->rankine_count;
-    int nrk = 0;
-    double rcoef[GF_BEM_MAX_RANKINE] = {0};
-    if (by_row && nt == 0) {
-        nrk = P->kernel->rankine_count(P->kernel->user, o->depth);
-        nrk = nrk < 0 ? 0 : nrk > GF_BEM_MAX_RANKINE ? GF_BEM_MAX_RANKINE : nrk;
-        for (int t = 0; t < nrk && !rc; t++)
-            rc = P->kernel->rankine_coef(state, t, &rcoef[t], err);
+    S->by_row = K->wave_row && K->wave && K->rankine && K->rankine_coef && K->rankine_count;
+    if (S->by_row && S->nt == 0) {
+        int nrk = K->rankine_count(K->user, P->opt->depth);
+        S->nrk = nrk < 0 ? 0 : nrk > GF_BEM_MAX_RANKINE ? GF_BEM_MAX_RANKINE : nrk;
+        for (int t = 0; t < S->nrk && !rc; t++)
+            rc = K->rankine_coef(S->state, t, &S->rcoef[t], err);
         if (rc)
-            goto out;
+            return rc;
     }
-    /* what the rows share at this frequency (the row tables' mapped depths of the panels) */
-    if (by_row && P->kernel->wave_row_prepare)
-        rc = P->kernel->wave_row_prepare(state, P->pan[0], P->brief[0], nimg * (int)NP, err);
-    if (rc)
-        goto out;
-    /* Assembly, parallel over rows (collocation points of the stored panels), dynamic: rows near
-     * the free surface cost more (the log singularity of the wave part) */
-    /* Without the cache the Rankine groups are integrated here, for a chunk of RCHUNK rows at a
-     * time column by column (each image panel reflected once per chunk, not once per entry) */
-    enum { RCHUNK = 32 };
+    if (S->by_row && K->wave_row_prepare)
+        rc = K->wave_row_prepare(S->state, P->pan[0], P->brief[0], S->nimg * (int)S->NAC, err);
+    return rc;
+}
+
+/* Without the cache the Rankine groups are integrated in the assembly, for a chunk of RCHUNK rows
+ * at a time column by column (each image panel reflected once per chunk, not once per entry). */
+enum { RCHUNK = 32 };
+
+/* Work space of one assembly thread. */
+typedef struct row_work {
+    int chunk;            /* rows per chunk */
+    double complex *Sw;   /* [g][j] S of the row's wave part (row path) */
+    double complex *Dw;   /* [g][j] D */
+    double *Rb, *RbD;     /* [t][g][row in chunk][j] S then D of the Rankine groups of the chunk */
+    double *rs, *rd;      /* [row in chunk] one column's Rankine S, D */
+} row_work;
+
+/* The Rankine groups of rows i0 .. i1 - 1 for every image column, into w->Rb and w->RbD. */
+static void rankine_chunk(const job_state *S, int i0, int i1, row_work *w)
+{
+    const problem *P = S->P;
+    int nimg = S->nimg, na = S->na, chunk = w->chunk;
+    size_t NA = S->NA;
+    double xs[RCHUNK][3];
+    for (int i = i0; i < i1; i++)
+        memcpy(xs[i - i0], P->pan[0][i].centroid, sizeof xs[0]);
+    for (int t = 0; t < S->nrk; t++)
+        for (int g = 0; g < nimg; g++)
+            for (int j = 0; j < na; j++) {
+                P->kernel->rankine(P->kernel->user, P->opt->depth, t, &P->pan[g][j], i1 - i0, (const double(*)[3])xs,
+                                   w->rs, w->rd);
+                for (int b = 0; b < i1 - i0; b++) {
+                    size_t q = (((size_t)t * nimg + g) * chunk + b) * NA + j;
+                    w->Rb[q] = w->rs[b];
+                    w->RbD[q] = w->rd[b];
+                }
+            }
+}
+
+/* Row i (row b of its chunk) by the kernel's row pass: every image's panels in one call (stride
+ * NAC, all stored panels; the limits, which have no lid, ignore the lid columns), so that the
+ * row's decisions and its wave-part table are those of the whole body and a symmetric mesh gives
+ * the numbers of the full one (the table serves all images). Then per parity over contiguous
+ * columns in real arithmetic (re, im apart): S and D of the row combined from the images and the
+ * Rankine groups (cached or just integrated), written to A, and the right-hand sides
+ * -sum_j S(i, j) v_n(j) summed in column order. */
+static void assemble_row_table(const job_state *S, int i, int b, row_work *w, int *fail, gf_error *kerr)
+{
+    const problem *P = S->P;
+    const double *xi = P->pan[0][i].centroid; /* in the panel's (mean) plane */
+    int body_row = i < S->nw;
+    int nw = S->nw, na = S->na, nimg = S->nimg, npar = S->npar, nrhs = S->nrhs, nt = S->nt, nrk = S->nrk;
+    int chunk = w->chunk;
+    size_t NA = S->NA, NW = S->NW, NAC = S->NAC, NP = S->NAC;
+    {
+        gf_error e = {0};
+        if (P->kernel->wave_row(S->state, P->pan[0], P->brief[0], nimg * (int)NP, xi, w->Sw, w->Dw, &e)) {
+            first_error(fail, kerr, &e, i, 0, S->J->omega);
+            return;
+        }
+    }
+    const double *sw = (const double *)w->Sw, *dw = (const double *)w->Dw;
+    const double *Rb = w->Rb, *RbD = w->RbD;
+    for (int p = 0; p < npar; p++) {
+        bem_v2d accs[4 * GF_BEM_MAX_RHS_ROW]; /* (re, im) of each right-hand side */
+        bem_v2d *acc = nrhs <= 4 * GF_BEM_MAX_RHS_ROW ? accs : malloc(sizeof(bem_v2d) * (size_t)nrhs);
+        if (!acc) {
+            gf_error e = {0};
+            GF_ERROR(&e, GF_ENOMEM, "bem: out of memory for the right-hand sides of row %d", i + 1);
+            first_error(fail, kerr, &e, i, 0, S->J->omega);
+            return;
+        }
+        int nact = S->nact[p];
+        for (int q = 0; q < nact; q++)
+            acc[q] = (bem_v2d){0.0, 0.0};
+        double complex *Arow = S->A + (size_t)p * NA * NA + (size_t)i * NA;
+        double *arow = (double *)Arow;
+        const double *cs[GF_BEM_MAX_RANKINE], *cd[GF_BEM_MAX_RANKINE];
+        for (int t = 0; t < nt; t++) {
+            cs[t] = P->cache_S[t] + ((size_t)p * NAC + (size_t)i) * NAC;
+            cd[t] = P->cache_D[t] + ((size_t)p * NAC + (size_t)i) * (size_t)P->nw;
+        }
+        const double *vr = (const double *)(S->vt + (size_t)p * nrhs * NW);
+        double check = 0.0;
+        for (int j = 0; j < na; j++) {
+            double sr = 0, si = 0, dr = 0, di = 0;
+            for (int g = 0; g < nimg; g++) {
+                double c = S->chit[p][g];
+                size_t q = 2 * ((size_t)g * NP + (size_t)j);
+                double rsr = sw[q], rsi = sw[q + 1], rdr = dw[q], rdi = dw[q + 1];
+                for (int t = 0; t < nrk; t++) {
+                    size_t qr = (((size_t)t * nimg + g) * chunk + (size_t)b) * NA + (size_t)j;
+                    rsr += S->rcoef[t] * Rb[qr];
+                    rdr += S->rcoef[t] * RbD[qr];
+                }
+                sr += c * rsr;
+                si += c * rsi;
+                dr += c * rdr;
+                di += c * rdi;
+            }
+            for (int t = 0; t < nt; t++) {
+                sr += S->coef[t] * cs[t][j];
+                if (j < nw)
+                    dr += S->coef[t] * cd[t][j];
+            }
+            check += sr + si + dr + di;
+            if (j < nw) {
+                arow[2 * j] = (body_row && i == j ? 2 * M_PI : 0.0) - dr;
+                arow[2 * j + 1] = -di;
+                /* rhs_r -= s v_r(j) */
+                const bem_v2d *vj = (const bem_v2d *)(vr + 2 * (size_t)j * nrhs);
+                rhs_sub(acc, vj, sr, si, nact);
+            } else {
+                arow[2 * j] = sr; /* lid column: auxiliary source mu */
+                arow[2 * j + 1] = si;
+            }
+        }
+        for (int q = 0; q < nact; q++)
+            S->x[((size_t)p * nrhs + S->act[(size_t)p * nrhs + q]) * NA + (size_t)i] = acc[q][0] + I * acc[q][1];
+        if (acc != accs)
+            free(acc);
+        if (!isfinite(check)) {
+            /* find the entry for the message */
+            int jb = 0;
+            for (int j = 0; j < na; j++) {
+                double complex v = Arow[j];
+                if (!isfinite(creal(v)) || !isfinite(cimag(v))) {
+                    jb = j;
+                    break;
+                }
+            }
+            gf_error e = {0};
+            first_error(fail, kerr, &e, i, jb, S->J->omega);
+            return;
+        }
+    }
+}
+
+/* Row i entry by entry, for kernels without a row pass: the wave part (with the cache) or the
+ * whole influence through one kernel call per image panel. The right-hand sides of this row,
+ * -sum_j S(i, j) v_n(j) over the body columns, are summed here (in column order, so independent
+ * of the threads) instead of storing the body columns of S for a product afterwards: half the
+ * memory of the assembly. */
+static void assemble_row_entries(const job_state *S, int i, int *fail, gf_error *kerr)
+{
+    const problem *P = S->P;
+    const double *xi = P->pan[0][i].centroid; /* in the panel's (mean) plane */
+    int body_row = i < S->nw;
+    int nw = S->nw, na = S->na, nimg = S->nimg, npar = S->npar, nrhs = S->nrhs, nt = S->nt;
+    size_t NA = S->NA, NW = S->NW, NAC = S->NAC;
+    double complex *A = S->A;
+    double complex rhs[4 * nrhs];
+    for (int k = 0; k < npar * nrhs; k++)
+        rhs[k] = 0;
+    for (int j = 0; j < na; j++) {
+        double complex d[4] = {0, 0, 0, 0}, s[4] = {0, 0, 0, 0};
+        for (int g = 0; g < nimg; g++) {
+            double complex Sv = 0, Dv = 0;
+            gf_error e = {0};
+            int r = nt ? P->kernel->wave(S->state, &P->pan[g][j], xi, &Sv, &Dv, &e)
+                       : P->kernel->influence(S->state, &P->pan[g][j], xi, g == 0 && i == j, &Sv, &Dv, &e);
+            if (r != GF_OK || !isfinite(creal(Sv)) || !isfinite(cimag(Sv)) || !isfinite(creal(Dv)) ||
+                !isfinite(cimag(Dv))) {
+                first_error(fail, kerr, &e, i, j, S->J->omega);
+                break;
+            }
+            for (int p = 0; p < npar; p++) {
+                double c = S->chit[p][g];
+                d[p] += c * Dv;
+                s[p] += c * Sv;
+            }
+        }
+        for (int p = 0; p < npar; p++) {
+            size_t qs = ((size_t)p * NAC + (size_t)i) * NAC + (size_t)j;
+            size_t qd = ((size_t)p * NAC + (size_t)i) * (size_t)P->nw + (size_t)j;
+            for (int t = 0; t < nt; t++) {
+                s[p] += S->coef[t] * P->cache_S[t][qs];
+                if (j < nw)
+                    d[p] += S->coef[t] * P->cache_D[t][qd];
+            }
+            size_t q = (size_t)p * NA * NA + (size_t)i * NA + (size_t)j;
+            if (j < nw) {
+                A[q] = (body_row && i == j ? 2 * M_PI : 0.0) - d[p];
+                const double complex *v = S->vn + (size_t)p * nrhs * NW + (size_t)j;
+                for (int r = 0; r < nrhs; r++)
+                    rhs[p * nrhs + r] -= s[p] * v[(size_t)r * NW];
+            } else {
+                A[q] = s[p]; /* lid column: auxiliary source mu */
+            }
+        }
+    }
+    for (int p = 0; p < npar; p++)
+        for (int r = 0; r < nrhs; r++)
+            S->x[((size_t)p * nrhs + r) * NA + (size_t)i] = rhs[p * nrhs + r];
+}
+
+/* Assembly of the system matrices and right-hand sides, parallel over chunks of rows
+ * (collocation points of the stored panels), dynamic: rows near the free surface cost more (the
+ * log singularity of the wave part). */
+static int assemble(job_state *S, int inner_threads, gf_error *err)
+{
+    int na = S->na, nimg = S->nimg, nrk = S->nrk, by_row = S->by_row;
+    size_t NA = S->NA, NP = S->NAC;
+    int fail = 0;
+    gf_error kerr = {0};
     const int chunk = nrk ? RCHUNK : 4;
     const int nchunk = (na + chunk - 1) / chunk;
 #pragma omp parallel num_threads(inner_threads)
     {
-        double complex *Sw = by_row ? malloc(sizeof(double complex) * 2 * (size_t)nimg * NP) : NULL;
-        double complex *Dw = Sw ? Sw + (size_t)nimg * NP : NULL;
-        /* [t][g][row in chunk][j] S then D of the Rankine groups */
+        row_work w = {.chunk = chunk};
+        w.Sw = by_row ? malloc(sizeof(double complex) * 2 * (size_t)nimg * NP) : NULL;
+        w.Dw = w.Sw ? w.Sw + (size_t)nimg * NP : NULL;
         size_t nrb = (size_t)nrk * (size_t)nimg * (size_t)chunk * NA;
-        double *Rb = nrk ? malloc(sizeof(double) * 2 * nrb) : NULL, *RbD = Rb ? Rb + nrb : NULL;
-        double *rs = nrk ? malloc(sizeof(double) * 2 * (size_t)chunk) : NULL, *rd = rs ? rs + chunk : NULL;
-        if ((by_row && !Sw) || (nrk && (!Rb || !rs))) {
+        w.Rb = nrk ? malloc(sizeof(double) * 2 * nrb) : NULL;
+        w.RbD = w.Rb ? w.Rb + nrb : NULL;
+        w.rs = nrk ? malloc(sizeof(double) * 2 * (size_t)chunk) : NULL;
+        w.rd = w.rs ? w.rs + chunk : NULL;
+        if ((by_row && !w.Sw) || (nrk && (!w.Rb || !w.rs))) {
             gf_error e = {0};
             GF_ERROR(&e, GF_ENOMEM, "bem: out of memory for the assembly work space");
-            first_error(&fail, &kerr, &e, 0, 0, J->omega);
+            first_error(&fail, &kerr, &e, 0, 0, S->J->omega);
         }
 #pragma omp for schedule(dynamic, 1)
         for (int ic = 0; ic < nchunk; ic++) {
-          if (fail)
-              continue;
-          int i0 = ic * chunk, i1 = i0 + chunk < na ? i0 + chunk : na;
-          if (nrk) {
-              double xs[RCHUNK][3];
-              for (int i = i0; i < i1; i++)
-                  memcpy(xs[i - i0], P->pan[0][i].centroid, sizeof xs[0]);
-              for (int t = 0; t < nrk; t++)
-                  for (int g = 0; g < nimg; g++)
-                      for (int j = 0; j < na; j++) {
-                          P->kernel->rankine(P->kernel->user, o->depth, t, &P->pan[g][j], i1 - i0,
-                                             (const double(*)[3])xs, rs, rd);
-                          for (int b = 0; b < i1 - i0; b++) {
-                              size_t q = (((size_t)t * nimg + g) * chunk + b) * NA + j;
-                              Rb[q] = rs[b];
-                              RbD[q] = rd[b];
-                          }
-                      }
-          }
-          for (int i = i0; i < i1; i++) {
             if (fail)
                 continue;
-            const double *xi = P->pan[0][i].centroid; /* in the panel's (mean) plane */
-            int body_row = i < nw;
-            if (by_row) {
-                /* every image's panels in one call (stride NP, all stored panels; the limits, which
-                 * have no lid, ignore the lid columns): the row's decisions and its wave-part table
-                 * are then those of the whole body, so that a symmetric mesh gives the numbers of
-                 * the full one (and the table serves all images) */
-                gf_error e = {0};
-                if (P->kernel->wave_row(state, P->pan[0], P->brief[0], nimg * (int)NP, xi, Sw, Dw, &e)) {
-                    first_error(&fail, &kerr, &e, i, 0, J->omega);
+            int i0 = ic * chunk, i1 = i0 + chunk < na ? i0 + chunk : na;
+            if (nrk)
+                rankine_chunk(S, i0, i1, &w);
+            for (int i = i0; i < i1; i++) {
+                if (fail)
                     continue;
-                }
+                if (by_row)
+                    assemble_row_table(S, i, i - i0, &w, &fail, &kerr);
+                else
+                    assemble_row_entries(S, i, &fail, &kerr);
             }
-            if (by_row) {
-                /* The same sums as the general loop below, per parity over contiguous columns in
-                 * real arithmetic (re, im apart): S and D of the row combined from the images and
-                 * the Rankine groups (cached or just integrated), written to A, and the
-                 * right-hand sides -sum_j S(i, j) v_n(j) summed in column order. */
-                const double *sw = (const double *)Sw, *dw = (const double *)Dw;
-                int bad = 0;
-                for (int p = 0; p < npar && !bad; p++) {
-                    bem_v2d accs[4 * GF_BEM_MAX_RHS_ROW]; /* (re, im) of each right-hand side */
-                    bem_v2d *acc = nrhs <= 4 * GF_BEM_MAX_RHS_ROW ? accs : malloc(sizeof(bem_v2d) * (size_t)nrhs);
-                    if (!acc) {
-                        gf_error e = {0};
-                        GF_ERROR(&e, GF_ENOMEM, "bem: out of memory for the right-hand sides of row %d", i + 1);
-                        first_error(&fail, &kerr, &e, i, 0, J->omega);
-                        bad = 1;
-                        break;
-                    }
-                    for (int q = 0; q < nact[p]; q++)
-                        acc[q] = (bem_v2d){0.0, 0.0};
-                    double complex *Arow = A + (size_t)p * NA * NA + (size_t)i * NA;
-                    double *arow = (double *)Arow;
-                    const double *cs[GF_BEM_MAX_RANKINE], *cd[GF_BEM_MAX_RANKINE];
-                    for (int t = 0; t < nt; t++) {
-                        cs[t] = P->cache_S[t] + ((size_t)p * NAC + (size_t)i) * NAC;
-                        cd[t] = P->cache_D[t] + ((size_t)p * NAC + (size_t)i) * (size_t)P->nw;
-                    }
-                    const double *vr = (const double *)(vt + (size_t)p * nrhs * NW);
-                    double check = 0.0;
-                    for (int j = 0; j < na; j++) {
-                        double sr = 0, si = 0, dr = 0, di = 0;
-                        for (int g = 0; g < nimg; g++) {
-                            double c = chit[p][g];
-                            size_t q = 2 * ((size_t)g * NP + (size_t)j);
-                            double rsr = sw[q], rsi = sw[q + 1], rdr = dw[q], rdi = dw[q + 1];
-                            for (int t = 0; t < nrk; t++) {
-                                size_t qr = (((size_t)t * nimg + g) * chunk + (size_t)(i - i0)) * NA + (size_t)j;
-                                rsr += rcoef[t] * Rb[qr];
-                                rdr += rcoef[t] * RbD[qr];
-                            }
-                            sr += c * rsr;
-                            si += c * rsi;
-                            dr += c * rdr;
-                            di += c * rdi;
-                        }
-                        for (int t = 0; t < nt; t++) {
-                            sr += coef[t] * cs[t][j];
-                            if (j < nw)
-                                dr += coef[t] * cd[t][j];
-                        }
-                        check += sr + si + dr + di;
-                        if (j < nw) {
-                            arow[2 * j] = (body_row && i == j ? 2 * M_PI : 0.0) - dr;
-                            arow[2 * j + 1] = -di;
-                            /* rhs_r -= s v_r(j) */
-                            const bem_v2d *vj = (const bem_v2d *)(vr + 2 * (size_t)j * nrhs);
-                            rhs_sub(acc, vj, sr, si, nact[p]);
-                        } else {
-                            arow[2 * j] = sr; /* lid column: auxiliary source mu */
-                            arow[2 * j + 1] = si;
-                        }
-                    }
-                    for (int q = 0; q < nact[p]; q++)
-                        x[((size_t)p * nrhs + act[(size_t)p * nrhs + q]) * NA + (size_t)i] = acc[q][0] + I * acc[q][1];
-                    if (acc != accs)
-                        free(acc);
-                    if (!isfinite(check)) {
-                        /* find the entry for the message */
-                        int jb = 0;
-                        for (int j = 0; j < na; j++) {
-                            double complex v = Arow[j];
-                            if (!isfinite(creal(v)) || !isfinite(cimag(v))) {
-                                jb = j;
-                                break;
-                            }
-                        }
-                        gf_error e = {0};
-                        first_error(&fail, &kerr, &e, i, jb, J->omega);
-                        bad = 1;
-                    }
-                }
-                continue;
-            }
-            /* the right-hand sides of this row, -sum_j S(i, j) v_n(j) over the body columns, are
-             * summed here (in column order, so independent of the threads) instead of storing the
-             * body columns of S for a product afterwards: half the memory of the assembly */
-            double complex rhs[4 * nrhs];
-            for (int k = 0; k < npar * nrhs; k++)
-                rhs[k] = 0;
-            for (int j = 0; j < na; j++) {
-                double complex d[4] = {0, 0, 0, 0}, s[4] = {0, 0, 0, 0};
-                for (int g = 0; g < nimg; g++) {
-                    double complex Sv = 0, Dv = 0;
-                    gf_error e = {0};
-                    int r = GF_OK;
-                    /* (kernels without a row pass: one call per entry) */
-                    r = nt ? P->kernel->wave(state, &P->pan[g][j], xi, &Sv, &Dv, &e)
-                           : P->kernel->influence(state, &P->pan[g][j], xi, g == 0 && i == j, &Sv, &Dv, &e);
-                    if (r != GF_OK || !isfinite(creal(Sv)) || !isfinite(cimag(Sv)) || !isfinite(creal(Dv)) ||
-                        !isfinite(cimag(Dv))) {
-                        first_error(&fail, &kerr, &e, i, j, J->omega);
-                        break;
-                    }
-                    for (int p = 0; p < npar; p++) {
-                        double c = chit[p][g];
-                        d[p] += c * Dv;
-                        s[p] += c * Sv;
-                    }
-                }
-                for (int p = 0; p < npar; p++) {
-                    size_t qs = ((size_t)p * NAC + (size_t)i) * NAC + (size_t)j;
-                    size_t qd = ((size_t)p * NAC + (size_t)i) * (size_t)P->nw + (size_t)j;
-                    for (int t = 0; t < nt; t++) {
-                        s[p] += coef[t] * P->cache_S[t][qs];
-                        if (j < nw)
-                            d[p] += coef[t] * P->cache_D[t][qd];
-                    }
-                    size_t q = (size_t)p * NA * NA + (size_t)i * NA + (size_t)j;
-                    if (j < nw) {
-                        A[q] = (body_row && i == j ? 2 * M_PI : 0.0) - d[p];
-                        const double complex *v = vn + (size_t)p * nrhs * NW + (size_t)j;
-                        for (int r = 0; r < nrhs; r++)
-                            rhs[p * nrhs + r] -= s[p] * v[(size_t)r * NW];
-                    } else {
-                        A[q] = s[p]; /* lid column: auxiliary source mu */
-                    }
-                }
-            }
-            for (int p = 0; p < npar; p++)
-                for (int r = 0; r < nrhs; r++)
-                    x[((size_t)p * nrhs + r) * NA + (size_t)i] = rhs[p * nrhs + r];
-          }
         }
-        free(Sw);
-        free(Rb);
-        free(rs);
+        free(w.Sw);
+        free(w.Rb);
+        free(w.rs);
     }
-    if (fail) {
-        rc = GF_ERROR(err, kerr.code ? kerr.code : GF_ENUMERIC, "%s", kerr.message);
-        goto out;
-    }
-    *t_asm += gf_wall_time() - t0;
-    *c_asm += cpu_time(P->cpu_clock) - c0;
-    t0 = gf_wall_time();
-    c0 = cpu_time(P->cpu_clock);
-    gf_linear_options lo = linear_options(o, nrhs, P->memory_avail);
+    if (fail)
+        return GF_ERROR(err, kerr.code ? kerr.code : GF_ENUMERIC, "%s", kerr.message);
+    return GF_OK;
+}
+
+/* Factor and solve the system of every parity (x: right-hand sides in, solutions out). */
+static int solve_parities(job_state *S, int inner_threads, int *iters, double *flops, const char **solver_name,
+                          gf_error *err)
+{
+    int rc = GF_OK, nrhs = S->nrhs;
+    size_t NA = S->NA;
+    gf_linear_options lo = linear_options(S->P->opt, nrhs, S->P->memory_avail);
     lo.threads = inner_threads;
-    ls = gf_linear_solver_alloc(na, &lo, err);
-    if (!ls) {
-        rc = err->code;
-        goto out;
-    }
+    gf_linear_solver *ls = gf_linear_solver_alloc(S->na, &lo, err);
+    if (!ls)
+        return err->code;
     *solver_name = gf_linear_solver_name(ls);
-    for (int p = 0; p < npar; p++) {
-        if ((rc = gf_linear_solver_factor(ls, A + (size_t)p * NA * NA, NULL, NULL, err)))
-            goto out;
-        if ((rc = gf_linear_solver_solve(ls, x + (size_t)p * nrhs * NA, nrhs, err)))
-            goto out;
+    for (int p = 0; p < S->npar; p++) {
+        if ((rc = gf_linear_solver_factor(ls, S->A + (size_t)p * NA * NA, NULL, NULL, err)))
+            break;
+        if ((rc = gf_linear_solver_solve(ls, S->x + (size_t)p * nrhs * NA, nrhs, err)))
+            break;
         gf_linear_stats st = gf_linear_solver_stats(ls);
         *flops += st.factor_flops;
         if (st.iterations > *iters)
             *iters = st.iterations;
     }
+    gf_linear_solver_free(&ls);
+    return rc;
+}
+
+/* The potential on the whole wetted body from the parities: phi(g(j)) = sum_p chi_p(g) x_p(j). */
+static void recombine(job_state *S)
+{
+    const problem *P = S->P;
+    int nfw = S->nfw;
+    for (int r = 0; r < S->nrhs; r++)
+        for (int g = 0; g < S->nimg; g++)
+            for (int j = 0; j < S->nw; j++) {
+                double complex acc = 0;
+                for (int p = 0; p < S->npar; p++)
+                    acc += chi(P->symmetry, p, g) * S->x[((size_t)p * S->nrhs + r) * S->NA + j];
+                S->phif[(size_t)r * nfw + (size_t)full_index(P, g, j)] = acc;
+            }
+}
+
+/* Added mass and damping of the slot from the radiation pressures: -rho int phi_j n_i dS =
+ * A_ij - i B_ij / w (into the limits' added mass for w = 0 and w = inf). */
+static void radiation_coefficients(job_state *S)
+{
+    const problem *P = S->P;
+    const gf_bem_options *o = P->opt;
+    gf_hydro *h = P->res->hydro;
+    int f = S->J->slot, nfw = S->nfw;
+    double *coef = S->limit ? (f == -1 ? h->added_mass_zero : h->added_mass_inf) : NULL;
+    for (int i = 0; i < 6; i++)
+        for (int jm = 0; jm < 6; jm++) {
+            double complex acc = 0;
+            for (int q = 0; q < nfw; q++)
+                acc += S->phif[(size_t)jm * nfw + q] * P->gnormal[q][i] * P->fa[q];
+            if (S->limit) {
+                coef[i * 6 + jm] = -o->rho * creal(acc);
+            } else {
+                h->added_mass[gf_hydro_ij(f, i, jm)] = -o->rho * creal(acc);
+                h->damping[gf_hydro_ij(f, i, jm)] = S->J->omega * o->rho * cimag(acc);
+            }
+        }
+}
+
+/* Froude-Krylov, scattering and excitation forces i w rho int phi n_i dS of every heading, and
+ * the excitation by the Haskind relation. */
+static void wave_forces(job_state *S)
+{
+    const problem *P = S->P;
+    gf_hydro *h = P->res->hydro;
+    int f = S->J->slot, nfw = S->nfw;
+    double complex iwr = I * S->J->omega * P->opt->rho;
+    for (int b = 0; b < S->nh; b++)
+        for (int i = 0; i < 6; i++) {
+            double complex fk = 0, sc = 0, hk = 0;
+            for (int q = 0; q < nfw; q++) {
+                double w = P->gnormal[q][i] * P->fa[q];
+                double complex pI = S->phiI[(size_t)b * nfw + q];
+                fk += pI * w;
+                sc += S->phif[(size_t)(6 + b) * nfw + q] * w;
+                /* Haskind: phi_I n_i - phi_i dphi_I/dn, and dphi_I/dn = -v_n of the diffraction problem */
+                hk += pI * w + S->phif[(size_t)i * nfw + q] * S->vfull[(size_t)(6 + b) * nfw + q] * P->fa[q];
+            }
+            h->froude_krylov[gf_hydro_fhm(h, f, b, i)] = iwr * fk;
+            h->scattering[gf_hydro_fhm(h, f, b, i)] = iwr * sc;
+            h->excitation[gf_hydro_fhm(h, f, b, i)] = iwr * (fk + sc);
+            P->res->haskind[gf_hydro_fhm(h, f, b, i)] = iwr * hk;
+        }
+}
+
+/* The potentials of the slot kept on the whole body (keep_solution): phi on the wetted panels,
+ * the auxiliary density mu recombined on the lid panels. */
+static void keep_potentials(job_state *S)
+{
+    const problem *P = S->P;
+    gf_bem_result *R = P->res;
+    int f = S->J->slot, nfw = S->nfw, nh = S->nh, nfull = P->full->npanel;
+    for (int r = 0; r < S->nrhs; r++) {
+        double complex *pot = r < 6 ? R->radiation_potential + ((size_t)f * 6 + r) * nfull
+                                    : R->diffraction_potential + ((size_t)f * nh + (r - 6)) * nfull;
+        for (int q = 0; q < nfw; q++)
+            pot[q] = S->phif[(size_t)r * nfw + q];
+        for (int g = 0; g < S->nimg; g++)
+            for (int j = S->nw; j < S->na; j++) {
+                double complex acc = 0;
+                for (int p = 0; p < S->npar; p++)
+                    acc += chi(P->symmetry, p, g) * S->x[((size_t)p * S->nrhs + r) * S->NA + j];
+                pot[full_index(P, g, j)] = acc;
+            }
+    }
+}
+
+/* Solve one job: assemble, factor, solve, fill the coefficients of its slot. */
+static int solve_job(problem *P, const job *J, workspace *ws, int inner_threads, double *t_asm, double *t_sol, double *c_asm,
+                     double *c_sol, int *iters, double *flops, const char **solver_name, gf_error *err)
+{
+    const gf_bem_options *o = P->opt;
+    job_state S = {.P = P, .J = J, .limit = J->slot < 0, .nw = P->nw, .nimg = P->nimg, .npar = P->nimg,
+                   .nfw = P->nfull_w, .NAC = (size_t)(P->nw + P->nl)};
+    S.na = S.limit ? S.nw : S.nw + P->nl;
+    S.nh = S.limit ? 0 : o->nheading;
+    S.nrhs = 6 + S.nh;
+    S.NA = (size_t)S.na;
+    S.NW = (size_t)S.nw;
+    S.k = S.limit ? 0 : gf_wavenumber(J->omega, o->depth, o->g);
+    int rc = P->kernel->setup(P->kernel->user, o->depth, J->K, &S.state, err);
+    if (rc)
+        return rc;
+    if ((rc = job_alloc(&S, ws, err)))
+        goto out;
+    normal_velocities(&S);
+    if ((rc = active_rhs(&S, err)))
+        goto out;
+    double t0 = gf_wall_time(), c0 = cpu_time(P->cpu_clock);
+    if ((rc = assembly_coefficients(&S, err)) || (rc = assemble(&S, inner_threads, err)))
+        goto out;
+    *t_asm += gf_wall_time() - t0;
+    *c_asm += cpu_time(P->cpu_clock) - c0;
+    t0 = gf_wall_time();
+    c0 = cpu_time(P->cpu_clock);
+    if ((rc = solve_parities(&S, inner_threads, iters, flops, solver_name, err)))
+        goto out;
     *t_sol += gf_wall_time() - t0;
     *c_sol += cpu_time(P->cpu_clock) - c0;
     /* Recombine on the whole body and integrate the pressures */
-    {
-        gf_bem_result *R = P->res;
-        gf_hydro *h = R->hydro;
-        int f = J->slot;
-        for (int r = 0; r < nrhs; r++)
-            for (int g = 0; g < nimg; g++)
-                for (int j = 0; j < nw; j++) {
-                    double complex acc = 0;
-                    for (int p = 0; p < npar; p++)
-                        acc += chi(P->symmetry, p, g) * x[((size_t)p * nrhs + r) * NA + j];
-                    phif[(size_t)r * nfw + (size_t)full_index(P, g, j)] = acc;
-                }
-        double *coef = limit ? (f == -1 ? h->added_mass_zero : h->added_mass_inf) : NULL;
-        for (int i = 0; i < 6; i++)
-            for (int jm = 0; jm < 6; jm++) {
-                double complex acc = 0;
-                for (int q = 0; q < nfw; q++)
-                    acc += phif[(size_t)jm * nfw + q] * P->gnormal[q][i] * P->fa[q];
-                if (limit) {
-                    coef[i * 6 + jm] = -o->rho * creal(acc);
-                } else {
-                    h->added_mass[gf_hydro_ij(f, i, jm)] = -o->rho * creal(acc);
-                    h->damping[gf_hydro_ij(f, i, jm)] = J->omega * o->rho * cimag(acc);
-                }
-            }
-        double complex iwr = I * J->omega * o->rho;
-        for (int b = 0; b < nh; b++)
-            for (int i = 0; i < 6; i++) {
-                double complex fk = 0, sc = 0, hk = 0;
-                for (int q = 0; q < nfw; q++) {
-                    double w = P->gnormal[q][i] * P->fa[q];
-                    double complex pI = phiI[(size_t)b * nfw + q];
-                    fk += pI * w;
-                    sc += phif[(size_t)(6 + b) * nfw + q] * w;
-                    /* Haskind: phi_I n_i - phi_i dphi_I/dn, and dphi_I/dn = -v_n of the diffraction problem */
-                    hk += pI * w + phif[(size_t)i * nfw + q] * vfull[(size_t)(6 + b) * nfw + q] * P->fa[q];
-                }
-                h->froude_krylov[gf_hydro_fhm(h, f, b, i)] = iwr * fk;
-                h->scattering[gf_hydro_fhm(h, f, b, i)] = iwr * sc;
-                h->excitation[gf_hydro_fhm(h, f, b, i)] = iwr * (fk + sc);
-                R->haskind[gf_hydro_fhm(h, f, b, i)] = iwr * hk;
-            }
-        if (o->keep_solution && !limit) {
-            int nfull = F->npanel;
-            for (int r = 0; r < nrhs; r++) {
-                double complex *pot = r < 6 ? R->radiation_potential + ((size_t)f * 6 + r) * nfull
-                                            : R->diffraction_potential + ((size_t)f * nh + (r - 6)) * nfull;
-                for (int q = 0; q < nfw; q++)
-                    pot[q] = phif[(size_t)r * nfw + q];
-                for (int g = 0; g < nimg; g++)
-                    for (int j = nw; j < na; j++) {
-                        double complex acc = 0;
-                        for (int p = 0; p < npar; p++)
-                            acc += chi(P->symmetry, p, g) * x[((size_t)p * nrhs + r) * NA + j];
-                        pot[full_index(P, g, j)] = acc;
-                    }
-            }
-        }
-    }
+    recombine(&S);
+    radiation_coefficients(&S);
+    wave_forces(&S);
+    if (o->keep_solution && !S.limit)
+        keep_potentials(&S);
 out:
-    gf_linear_solver_free(&ls);
-    P->kernel->release(P->kernel->user, state);
-    free(vn);
-    free(vt);
-    free(act);
-    free(x);
-    free(vfull);
-    free(phif);
-    free(phiI);
+    job_free(&S);
     return rc;
 }
 
@@ -874,155 +1015,165 @@ size_t gf_bem_memory_plan(const gf_mesh *mesh, const gf_bem_options *opt, int nl
     return memory_plan(mesh, opt, nlid_stored, memory_budget(opt));
 }
 
-int gf_bem_solve(const gf_mesh *mesh, const gf_bem_options *opt, gf_bem_result **out, gf_error *err)
+/* ---------------------------------------------------------------- the run */
+
+/* Frequency-parallel mode: at most this many threads, one work space each. */
+enum { MAX_JOB_THREADS = 64 };
+
+/* The working stored mesh: a copy of mesh with its wetted panels first, then its lid panels
+ * if they are used (use_mesh_lid), else none. */
+static int working_mesh(const gf_mesh *mesh, int use_mesh_lid, gf_mesh **out, gf_error *err)
 {
-    gf_error local = {0};
-    if (!err)
-        err = &local;
-    if (!out)
-        return GF_ERROR(err, GF_EINVAL, "bem: no output pointer");
-    *out = NULL;
-    int rc = gf_bem_check(mesh, opt, err);
-    if (rc)
-        return rc;
-    double t_start = gf_wall_time();
-    problem P = {.opt = opt, .symmetry = mesh->symmetry, .nimg = nimages(mesh->symmetry)};
-    P.kernel = opt->kernel ? opt->kernel : gf_bem_default_kernel();
-    gf_mesh *work = NULL, *wet = NULL, *fullwet = NULL, *gen = NULL;
-    gf_bem_result *R = NULL;
-    /* The working stored mesh: wetted panels, then the lid panels (mesh's, generated or none). */
-    int nlid_mesh = count_lid(mesh);
-    int use_mesh_lid = (opt->lid == GF_BEM_LID_DEFAULT && nlid_mesh > 0) || opt->lid == GF_BEM_LID_MESH;
-    if (opt->lid == GF_BEM_LID_MESH && nlid_mesh == 0)
-        return GF_ERROR(err, GF_EINVAL, "bem: --lid mesh asked for but mesh '%s' has no lid panels", mesh->name);
-    int generate = (opt->lid == GF_BEM_LID_DEFAULT && nlid_mesh == 0) || opt->lid == GF_BEM_LID_AUTO;
-    {
-        /* copy with the chosen panels only, lids last */
-        gf_mesh *m1 = gf_mesh_copy(mesh, err);
-        if (!m1)
-            return err->code;
-        int np = 0;
-        for (int pass = 0; pass < 2; pass++)
-            for (int p = 0; p < mesh->npanel; p++) {
-                int lid = mesh->part[p] == GF_PART_LID;
-                if (lid != pass || (lid && !use_mesh_lid))
-                    continue;
-                memcpy(m1->panel + 4 * np, mesh->panel + 4 * p, sizeof(int) * 4);
-                m1->part[np++] = mesh->part[p];
-            }
-        m1->npanel = np;
-        if ((rc = gf_mesh_update_geometry(m1, err))) {
-            gf_mesh_free(&m1);
-            return rc;
-        }
-        work = m1;
-    }
-    if (generate) {
-        /* whole-body wetted surface, lid generated on it, the stored sector kept */
-        fullwet = whole_body(work, err);
-        if (!fullwet) {
-            rc = err->code;
-            goto fail;
-        }
-        if ((rc = gf_bem_lid_generate(fullwet, opt->lid_size, &gen, err)))
-            goto fail;
-        /* append the generated lid panels in the stored sector (centroid x > 0 / y > 0) */
-        int nadd = 0;
-        int nwetgen = gen->npanel - count_lid(gen);
-        gf_mesh *m2 = gf_mesh_alloc(work->nvertex + gen->nvertex, work->npanel + count_lid(gen), err);
-        if (!m2) {
-            rc = err->code;
-            goto fail;
-        }
-        memcpy(m2->vertex, work->vertex, sizeof(double) * 3 * work->nvertex);
-        memcpy(m2->vertex + 3 * work->nvertex, gen->vertex, sizeof(double) * 3 * gen->nvertex);
-        memcpy(m2->panel, work->panel, sizeof(int) * 4 * work->npanel);
-        memcpy(m2->part, work->part, sizeof(int) * work->npanel);
-        for (int p = nwetgen; p < gen->npanel; p++) {
-            const double *c = gen->centroid + 3 * p;
-            int keep = 1;
-            if (P.symmetry == GF_SYM_Y || P.symmetry == GF_SYM_XY)
-                keep &= c[1] > 0;
-            if (P.symmetry == GF_SYM_X || P.symmetry == GF_SYM_XY)
-                keep &= c[0] > 0;
-            if (!keep)
+    gf_mesh *m1 = gf_mesh_copy(mesh, err);
+    if (!m1)
+        return err->code;
+    int np = 0;
+    for (int pass = 0; pass < 2; pass++)
+        for (int p = 0; p < mesh->npanel; p++) {
+            int lid = mesh->part[p] == GF_PART_LID;
+            if (lid != pass || (lid && !use_mesh_lid))
                 continue;
-            int q = work->npanel + nadd++;
-            for (int a = 0; a < 4; a++)
-                m2->panel[4 * q + a] = gen->panel[4 * p + a] < 0 ? -1 : gen->panel[4 * p + a] + work->nvertex;
-            m2->part[q] = GF_PART_LID;
+            memcpy(m1->panel + 4 * np, mesh->panel + 4 * p, sizeof(int) * 4);
+            m1->part[np++] = mesh->part[p];
         }
-        m2->npanel = work->npanel + nadd;
-        m2->symmetry = work->symmetry;
-        snprintf(m2->name, sizeof m2->name, "%s", work->name);
-        gf_mesh_free(&work);
-        work = m2;
-        if ((rc = gf_mesh_update_geometry(work, err)))
-            goto fail;
+    m1->npanel = np;
+    int rc = gf_mesh_update_geometry(m1, err);
+    if (rc) {
+        gf_mesh_free(&m1);
+        return rc;
     }
-    double gap_used = 0;
-    int ndropped = 0;
-    if (count_lid(work) > 0 && opt->lid_gap >= 0) {
-        /* the waterline of the whole body */
-        gf_mesh *whole = whole_body(work, err);
-        double *seg = NULL;
-        int nseg = 0;
-        if (!whole || (rc = gf_bem_waterline(whole, &seg, &nseg, err))) {
-            gf_mesh_free(&whole);
-            rc = rc ? rc : err->code;
-            goto fail;
-        }
+    *out = m1;
+    return GF_OK;
+}
+
+/* A lid generated on the whole-body wetted surface (gf_bem_lid_generate) appended to the
+ * working mesh *work, of which the lid panels in the stored sector are kept (centroid y > 0
+ * for the y symmetry, x > 0 for the x symmetry, both for xy). */
+static int generate_lid(gf_mesh **work, double lid_size, int symmetry, gf_error *err)
+{
+    gf_mesh *w = *work, *gen = NULL;
+    gf_mesh *fullwet = whole_body(w, err);
+    if (!fullwet)
+        return err->code;
+    int rc = gf_bem_lid_generate(fullwet, lid_size, &gen, err);
+    gf_mesh_free(&fullwet);
+    if (rc) {
+        gf_mesh_free(&gen);
+        return rc;
+    }
+    int nadd = 0;
+    int nwetgen = gen->npanel - count_lid(gen);
+    gf_mesh *m2 = gf_mesh_alloc(w->nvertex + gen->nvertex, w->npanel + count_lid(gen), err);
+    if (!m2) {
+        gf_mesh_free(&gen);
+        return err->code;
+    }
+    memcpy(m2->vertex, w->vertex, sizeof(double) * 3 * w->nvertex);
+    memcpy(m2->vertex + 3 * w->nvertex, gen->vertex, sizeof(double) * 3 * gen->nvertex);
+    memcpy(m2->panel, w->panel, sizeof(int) * 4 * w->npanel);
+    memcpy(m2->part, w->part, sizeof(int) * w->npanel);
+    for (int p = nwetgen; p < gen->npanel; p++) {
+        const double *c = gen->centroid + 3 * p;
+        int keep = 1;
+        if (symmetry == GF_SYM_Y || symmetry == GF_SYM_XY)
+            keep &= c[1] > 0;
+        if (symmetry == GF_SYM_X || symmetry == GF_SYM_XY)
+            keep &= c[0] > 0;
+        if (!keep)
+            continue;
+        int q = w->npanel + nadd++;
+        for (int a = 0; a < 4; a++)
+            m2->panel[4 * q + a] = gen->panel[4 * p + a] < 0 ? -1 : gen->panel[4 * p + a] + w->nvertex;
+        m2->part[q] = GF_PART_LID;
+    }
+    m2->npanel = w->npanel + nadd;
+    m2->symmetry = w->symmetry;
+    snprintf(m2->name, sizeof m2->name, "%s", w->name);
+    gf_mesh_free(&gen);
+    gf_mesh_free(work);
+    *work = m2;
+    return gf_mesh_update_geometry(m2, err);
+}
+
+/* The lid panels of work whose centroid lies within the gap of the whole body's waterline are
+ * dropped: *gap_used the gap (lid_gap, or the default below if 0), *ndropped the stored lid
+ * panels dropped. */
+static int apply_lid_gap(gf_mesh *work, double lid_gap, double *gap_used, int *ndropped, gf_error *err)
+{
+    int rc = GF_OK;
+    gf_mesh *whole = whole_body(work, err);
+    double *seg = NULL;
+    int nseg = 0;
+    if (!whole || (rc = gf_bem_waterline(whole, &seg, &nseg, err))) {
         gf_mesh_free(&whole);
-        double mean = 0;
-        for (int s = 0; s < nseg; s++)
-            mean += hypot(seg[4 * s + 2] - seg[4 * s], seg[4 * s + 3] - seg[4 * s + 1]);
-        mean = nseg ? mean / nseg : 0;
-        /* Default gap: 2.5 waterline edges, but never more than half the largest distance of a
-         * lid centroid to the waterline (about the waterplane's half-breadth), so that the inner
-         * half of the lid is always kept: on a coarse mesh of a slender waterplane the edge rule
-         * alone drops nearly everything (the tug at 2 m panels: mean waterline edge about 2 m,
-         * half-breadth 4.55 m; it would keep 4 of 122 lid panels and leave the irregular
-         * frequency near 2 rad/s). The kept middle pushes the remaining sloshing modes of the
-         * ring above sqrt(g pi / gap). */
-        double dmax = 0;
-        for (int p = 0; p < work->npanel; p++)
-            if (work->part[p] == GF_PART_LID) {
-                const double *c = work->centroid + 3 * p;
-                double d = waterline_distance(seg, nseg, c);
-                if (isfinite(d))
-                    dmax = fmax(dmax, d);
-            }
-        gap_used = opt->lid_gap > 0 ? opt->lid_gap : fmin(2.5 * mean, 0.5 * dmax);
-        int q = 0;
-        for (int p = 0; p < work->npanel; p++) {
-            if (work->part[p] == GF_PART_LID) {
-                const double *c = work->centroid + 3 * p;
-                double d = waterline_distance(seg, nseg, c);
-                if (d < gap_used) {
-                    ndropped++;
-                    continue;
-                }
-            }
-            memcpy(work->panel + 4 * q, work->panel + 4 * p, sizeof(int) * 4);
-            work->part[q++] = work->part[p];
-        }
-        work->npanel = q;
-        free(seg);
-        if ((rc = gf_mesh_update_geometry(work, err)))
-            goto fail;
+        return rc ? rc : err->code;
     }
-    P.nl = count_lid(work);
-    P.nw = work->npanel - P.nl;
-    /* Memory plan before the big allocations */
+    gf_mesh_free(&whole);
+    double mean = 0;
+    for (int s = 0; s < nseg; s++)
+        mean += hypot(seg[4 * s + 2] - seg[4 * s], seg[4 * s + 3] - seg[4 * s + 1]);
+    mean = nseg ? mean / nseg : 0;
+    /* Default gap: 2.5 waterline edges, but never more than half the largest distance of a
+     * lid centroid to the waterline (about the waterplane's half-breadth), so that the inner
+     * half of the lid is always kept: on a coarse mesh of a slender waterplane the edge rule
+     * alone drops nearly everything (the tug at 2 m panels: mean waterline edge about 2 m,
+     * half-breadth 4.55 m; it would keep 4 of 122 lid panels and leave the irregular
+     * frequency near 2 rad/s). The kept middle pushes the remaining sloshing modes of the
+     * ring above sqrt(g pi / gap). */
+    double dmax = 0;
+    for (int p = 0; p < work->npanel; p++)
+        if (work->part[p] == GF_PART_LID) {
+            const double *c = work->centroid + 3 * p;
+            double d = waterline_distance(seg, nseg, c);
+            if (isfinite(d))
+                dmax = fmax(dmax, d);
+        }
+    double gap = lid_gap > 0 ? lid_gap : fmin(2.5 * mean, 0.5 * dmax);
+    int q = 0, nd = 0;
+    for (int p = 0; p < work->npanel; p++) {
+        if (work->part[p] == GF_PART_LID) {
+            const double *c = work->centroid + 3 * p;
+            double d = waterline_distance(seg, nseg, c);
+            if (d < gap) {
+                nd++;
+                continue;
+            }
+        }
+        memcpy(work->panel + 4 * q, work->panel + 4 * p, sizeof(int) * 4);
+        work->part[q++] = work->part[p];
+    }
+    work->npanel = q;
+    free(seg);
+    *gap_used = gap;
+    *ndropped = nd;
+    return gf_mesh_update_geometry(work, err);
+}
+
+/* What a run will use, decided before the big allocations. */
+typedef struct run_plan {
+    int threads;              /* OpenMP threads */
+    int freq_par;             /* 1: frequencies in parallel, one thread each (no BLAS threads) */
+    int ncache;               /* Rankine groups cached (0: none) */
+    size_t cache_bytes;       /* bytes of that cache */
+    size_t planned;           /* bytes of the matrices and work spaces (the cache apart) */
+    gf_linear_options lmain;  /* the linear solver's options of the frequencies */
+} run_plan;
+
+/* The memory plan of the working mesh (P->nw, P->nl set): threads, frequency-parallel mode if
+ * it fits, the Rankine cache if it fits next to the rest; GF_ENOMEM if the problem does not fit
+ * the budget at all. */
+static int plan_memory(problem *P, const gf_mesh *work, run_plan *pl, gf_error *err)
+{
+    const gf_bem_options *opt = P->opt;
     int threads = opt->threads > 0 ? opt->threads : omp_get_max_threads();
-    if (threads > 64) /* the work spaces of the frequency-parallel mode */
-        threads = 64;
+    if (threads > MAX_JOB_THREADS)
+        threads = MAX_JOB_THREADS;
     /* (memory_plan counts the wetted panels of work and adds the stored lid panels it is told of:
-     * P.nl, those kept after the gap) */
+     * P->nl, those kept after the gap) */
     size_t avail = memory_budget(opt);
-    P.memory_avail = avail;
-    size_t need = memory_plan(work, opt, P.nl, avail);
-    int na = P.nw + P.nl;
+    P->memory_avail = avail;
+    size_t need = memory_plan(work, opt, P->nl, avail);
+    int na = P->nw + P->nl;
     /* the solver of the frequencies (the limits, radiation only on the wetted panels, may choose
      * otherwise by the same rule) */
     gf_linear_options lmain = linear_options(opt, 6 + opt->nheading, avail);
@@ -1030,17 +1181,17 @@ int gf_bem_solve(const gf_mesh *mesh, const gf_bem_options *opt, gf_bem_result *
     /* Small problems: frequencies in parallel, one thread each (no BLAS threads) */
     int freq_par = threads > 1 && na <= 1500 && nslot >= 2 * threads;
     size_t per_job = need - (opt->keep_solution ? 2 * (size_t)opt->nfreq * (6 + (size_t)opt->nheading) *
-                                                      (size_t)P.nimg * (size_t)na * 16
+                                                      (size_t)P->nimg * (size_t)na * 16
                                                 : 0);
     size_t planned = freq_par ? need + (size_t)(threads - 1) * per_job : need;
     /* The frequency-independent Rankine integrals, kept when they fit next to the rest */
     int ncache = 0;
     size_t cache_bytes = 0;
-    if (opt->rankine_cache >= 0 && P.kernel->rankine_count && P.kernel->rankine && P.kernel->rankine_coef &&
-        P.kernel->wave) {
-        ncache = P.kernel->rankine_count(P.kernel->user, opt->depth);
+    if (opt->rankine_cache >= 0 && P->kernel->rankine_count && P->kernel->rankine && P->kernel->rankine_coef &&
+        P->kernel->wave) {
+        ncache = P->kernel->rankine_count(P->kernel->user, opt->depth);
         ncache = ncache < 0 ? 0 : ncache > GF_BEM_MAX_RANKINE ? GF_BEM_MAX_RANKINE : ncache;
-        cache_bytes = (size_t)ncache * (size_t)P.nimg * (size_t)na * ((size_t)na + (size_t)P.nw) * sizeof(double);
+        cache_bytes = (size_t)ncache * (size_t)P->nimg * (size_t)na * ((size_t)na + (size_t)P->nw) * sizeof(double);
         if (avail && planned + cache_bytes > avail)
             ncache = 0, cache_bytes = 0;
     }
@@ -1049,83 +1200,93 @@ int gf_bem_solve(const gf_mesh *mesh, const gf_bem_options *opt, gf_bem_result *
             freq_par = 0;
             planned = need;
         } else {
-            rc = GF_ERROR(err, GF_ENOMEM,
-                          "bem: the problem needs %.2f GiB (%d unknowns per block x %d block%s, %s) but only %.2f GiB "
-                          "is available; use a coarser mesh (--size), symmetry, or --solver gmres",
-                          planned / 1073741824.0, na, P.nimg, P.nimg > 1 ? "s" : "",
-                          gf_linear_method_name(gf_linear_choose(na, &lmain)), avail / 1073741824.0);
-            goto fail;
+            return GF_ERROR(err, GF_ENOMEM,
+                            "bem: the problem needs %.2f GiB (%d unknowns per block x %d block%s, %s) but only %.2f GiB "
+                            "is available; use a coarser mesh (--size), symmetry, or --solver gmres",
+                            planned / 1073741824.0, na, P->nimg, P->nimg > 1 ? "s" : "",
+                            gf_linear_method_name(gf_linear_choose(na, &lmain)), avail / 1073741824.0);
         }
     }
-    /* The whole body: the stored panels and their images */
-    if (!(P.full = whole_body(work, err))) {
-        rc = err->code;
-        goto fail;
+    *pl = (run_plan){.threads = threads,
+                     .freq_par = freq_par,
+                     .ncache = ncache,
+                     .cache_bytes = cache_bytes,
+                     .planned = planned,
+                     .lmain = lmain};
+    return GF_OK;
+}
+
+/* The whole body of the working mesh and its images' panels: P->full; the images' gf_panel and
+ * gf_panel_brief one image after another in one block (the row pass takes them in one call);
+ * the centroids, normals and areas of the whole wetted body, and its generalised normals
+ * (n, r x n) with r from the reference point. name: the caller's mesh, for the messages. */
+static int prepare_images(problem *P, const gf_mesh *work, const char *name, gf_error *err)
+{
+    const double *ref = P->opt->ref;
+    if (!(P->full = whole_body(work, err)))
+        return err->code;
+    P->nfull_w = P->nimg * P->nw;
+    P->gnormal = gf_malloc((size_t)P->nfull_w, sizeof *P->gnormal, err);
+    P->fc = P->gnormal ? gf_malloc((size_t)P->nfull_w, sizeof *P->fc, err) : NULL;
+    P->fn = P->fc ? gf_malloc((size_t)P->nfull_w, sizeof *P->fn, err) : NULL;
+    P->fa = P->fn ? gf_malloc((size_t)P->nfull_w, sizeof *P->fa, err) : NULL;
+    if (!P->fa)
+        return err->code;
+    if (!(P->pan[0] = gf_malloc((size_t)P->nimg * (size_t)work->npanel, sizeof(gf_panel), err)) ||
+        !(P->brief[0] = gf_malloc((size_t)P->nimg * (size_t)work->npanel, sizeof(gf_panel_brief), err)))
+        return err->code;
+    for (int g = 1; g < P->nimg; g++) {
+        P->pan[g] = P->pan[0] + (size_t)g * (size_t)work->npanel;
+        P->brief[g] = P->brief[0] + (size_t)g * (size_t)work->npanel;
     }
-    P.nfull_w = P.nimg * P.nw;
-    P.gnormal = gf_malloc((size_t)P.nfull_w, sizeof *P.gnormal, err);
-    R = gf_calloc(1, sizeof *R, err);
-    if (!P.gnormal || !R) {
-        rc = err->code;
-        goto fail;
-    }
-    P.res = R;
-    P.fc = gf_malloc((size_t)P.nfull_w, sizeof *P.fc, err);
-    P.fn = gf_malloc((size_t)P.nfull_w, sizeof *P.fn, err);
-    P.fa = gf_malloc((size_t)P.nfull_w, sizeof *P.fa, err);
-    if (!P.fc || !P.fn || !P.fa) {
-        rc = err->code;
-        goto fail;
-    }
-    /* the images' panels one after another in one block (the row pass takes them in one call) */
-    if (!(P.pan[0] = gf_malloc((size_t)P.nimg * (size_t)work->npanel, sizeof(gf_panel), err)) ||
-        !(P.brief[0] = gf_malloc((size_t)P.nimg * (size_t)work->npanel, sizeof(gf_panel_brief), err))) {
-        rc = err->code;
-        goto fail;
-    }
-    for (int g = 1; g < P.nimg; g++) {
-        P.pan[g] = P.pan[0] + (size_t)g * (size_t)work->npanel;
-        P.brief[g] = P.brief[0] + (size_t)g * (size_t)work->npanel;
-    }
-    for (int g = 0; g < P.nimg; g++) {
-        for (int j = 0; j < work->npanel; j++)
-            if ((rc = gf_panel_from_mesh(&P.pan[g][j], P.full, full_index(&P, g, j), err))) {
-                gf_error_prefix(err, "bem: mesh '%s' panel %d", mesh->name, j + 1);
-                goto fail;
+    for (int g = 0; g < P->nimg; g++) {
+        for (int j = 0; j < work->npanel; j++) {
+            int rc = gf_panel_from_mesh(&P->pan[g][j], P->full, full_index(P, g, j), err);
+            if (rc) {
+                gf_error_prefix(err, "bem: mesh '%s' panel %d", name, j + 1);
+                return rc;
             }
+        }
         for (int j = 0; j < work->npanel; j++)
-            gf_panel_brief_init(&P.pan[g][j], &P.brief[g][j]);
-        for (int j = 0; j < P.nw; j++) {
-            int q = full_index(&P, g, j);
-            memcpy(P.fc[q], P.pan[g][j].centroid, sizeof P.fc[q]);
-            memcpy(P.fn[q], P.pan[g][j].normal, sizeof P.fn[q]);
-            P.fa[q] = P.pan[g][j].area;
+            gf_panel_brief_init(&P->pan[g][j], &P->brief[g][j]);
+        for (int j = 0; j < P->nw; j++) {
+            int q = full_index(P, g, j);
+            memcpy(P->fc[q], P->pan[g][j].centroid, sizeof P->fc[q]);
+            memcpy(P->fn[q], P->pan[g][j].normal, sizeof P->fn[q]);
+            P->fa[q] = P->pan[g][j].area;
         }
     }
-    for (int q = 0; q < P.nfull_w; q++) {
-        const double *n = P.fn[q], *c = P.fc[q];
-        double r[3] = {c[0] - opt->ref[0], c[1] - opt->ref[1], c[2] - opt->ref[2]};
-        P.gnormal[q][0] = n[0];
-        P.gnormal[q][1] = n[1];
-        P.gnormal[q][2] = n[2];
-        P.gnormal[q][3] = r[1] * n[2] - r[2] * n[1];
-        P.gnormal[q][4] = r[2] * n[0] - r[0] * n[2];
-        P.gnormal[q][5] = r[0] * n[1] - r[1] * n[0];
+    for (int q = 0; q < P->nfull_w; q++) {
+        const double *n = P->fn[q], *c = P->fc[q];
+        double r[3] = {c[0] - ref[0], c[1] - ref[1], c[2] - ref[2]};
+        P->gnormal[q][0] = n[0];
+        P->gnormal[q][1] = n[1];
+        P->gnormal[q][2] = n[2];
+        P->gnormal[q][3] = r[1] * n[2] - r[2] * n[1];
+        P->gnormal[q][4] = r[2] * n[0] - r[0] * n[2];
+        P->gnormal[q][5] = r[0] * n[1] - r[1] * n[0];
     }
-    int nf = opt->nfreq, nh = opt->nheading, nfull = P.full->npanel;
+    return GF_OK;
+}
+
+/* The result P->res: its arrays, and what is known before the jobs run (sizes, the lid and its
+ * gap, the plan, the solver of the frequencies). */
+static int result_alloc(problem *P, const run_plan *pl, double gap_used, int ndropped, gf_error *err)
+{
+    const gf_bem_options *opt = P->opt;
+    int nf = opt->nfreq, nh = opt->nheading, nfull = P->full->npanel, na = P->nw + P->nl;
+    gf_bem_result *R = P->res = gf_calloc(1, sizeof *R, err);
+    if (!R)
+        return err->code;
     R->hydro = gf_hydro_alloc(nf, nh, err);
     R->haskind = gf_calloc((size_t)nf * (size_t)nh * 6 + 1, sizeof *R->haskind, err);
-    if (!R->hydro || !R->haskind) {
-        rc = err->code;
-        goto fail;
-    }
+    if (!R->hydro || !R->haskind)
+        return err->code;
     if (opt->keep_solution) {
         R->radiation_potential = gf_calloc((size_t)nf * 6 * (size_t)nfull + 1, sizeof(double complex), err);
         R->diffraction_potential = gf_calloc((size_t)nf * (size_t)nh * (size_t)nfull + 1, sizeof(double complex), err);
-        if (!R->radiation_potential || !R->diffraction_potential) {
-            rc = err->code;
-            goto fail;
-        }
+        if (!R->radiation_potential || !R->diffraction_potential)
+            return err->code;
     }
     gf_hydro *h = R->hydro;
     if (nf)
@@ -1137,37 +1298,45 @@ int gf_bem_solve(const gf_mesh *mesh, const gf_bem_options *opt, gf_bem_result *
     h->depth = opt->depth;
     memcpy(h->ref, opt->ref, sizeof h->ref);
     memcpy(h->cg, opt->ref, sizeof h->cg);
-    R->nblock = P.nimg;
+    R->nblock = P->nimg;
     R->nunknown = na;
-    R->nlid = P.nimg * P.nl;
-    R->nlid_dropped = P.nimg * ndropped;
+    R->nlid = P->nimg * P->nl;
+    R->nlid_dropped = P->nimg * ndropped;
     R->lid_gap = gap_used;
-    R->omega_irregular = P.nl == 0 ? 0 : gap_used > 0 ? sqrt(opt->g * M_PI / gap_used) : INFINITY;
-    R->npanel_wetted = P.nfull_w;
-    R->threads = threads;
-    R->freq_parallel = freq_par;
-    R->memory_planned = planned;
-    R->solver = gf_linear_method_name(gf_linear_choose(na, &lmain));
-    P.ncache = ncache;
-    for (int t = 0; t < ncache; t++) {
-        P.cache_S[t] = alloc_big((size_t)P.nimg * (size_t)na * (size_t)na, sizeof(double), err);
-        P.cache_D[t] = alloc_big((size_t)P.nimg * (size_t)na * (size_t)P.nw, sizeof(double), err);
-        if (!P.cache_S[t] || !P.cache_D[t]) {
-            rc = err->code;
-            goto fail;
-        }
-    }
-    R->rankine_cached = ncache > 0;
-    R->memory_rankine = cache_bytes;
-    R->memory_planned += cache_bytes;
+    R->omega_irregular = P->nl == 0 ? 0 : gap_used > 0 ? sqrt(opt->g * M_PI / gap_used) : INFINITY;
+    R->npanel_wetted = P->nfull_w;
+    R->threads = pl->threads;
+    R->freq_parallel = pl->freq_par;
+    R->memory_planned = pl->planned;
+    R->solver = gf_linear_method_name(gf_linear_choose(na, &pl->lmain));
+    return GF_OK;
+}
 
-    /* Jobs: the limits first (they are cheaper: no lid, radiation only), then frequencies */
-    int njob = nf + (opt->limits ? 2 : 0);
-    job *jobs = gf_malloc((size_t)njob + 1, sizeof *jobs, err);
-    if (!jobs) {
-        rc = err->code;
-        goto fail;
+/* The arrays of the planned Rankine cache (P->ncache groups), counted in the result's plan. */
+static int rankine_cache_alloc(problem *P, const run_plan *pl, gf_error *err)
+{
+    size_t na = (size_t)(P->nw + P->nl);
+    P->ncache = pl->ncache;
+    for (int t = 0; t < P->ncache; t++) {
+        P->cache_S[t] = alloc_big((size_t)P->nimg * na * na, sizeof(double), err);
+        P->cache_D[t] = alloc_big((size_t)P->nimg * na * (size_t)P->nw, sizeof(double), err);
+        if (!P->cache_S[t] || !P->cache_D[t])
+            return err->code;
     }
+    P->res->rankine_cached = P->ncache > 0;
+    P->res->memory_rankine = pl->cache_bytes;
+    P->res->memory_planned += pl->cache_bytes;
+    return GF_OK;
+}
+
+/* The jobs of a run: the limits first (they are cheaper: no lid, radiation only), then the
+ * frequencies. */
+static job *job_list(const gf_bem_options *opt, int *njob, gf_error *err)
+{
+    int nf = opt->nfreq;
+    job *jobs = gf_malloc((size_t)(nf + (opt->limits ? 2 : 0)) + 1, sizeof *jobs, err);
+    if (!jobs)
+        return NULL;
     int nj = 0;
     if (opt->limits) {
         jobs[nj++] = (job){.omega = 0, .K = 0, .slot = -1};
@@ -1175,25 +1344,48 @@ int gf_bem_solve(const gf_mesh *mesh, const gf_bem_options *opt, gf_bem_result *
     }
     for (int f = 0; f < nf; f++)
         jobs[nj++] = (job){.omega = opt->omega[f], .K = opt->omega[f] * opt->omega[f] / opt->g, .slot = f};
-    double t_asm = 0, t_sol = 0, c_asm = 0, c_sol = 0, flops = 0;
-    P.cpu_clock = freq_par ? CLOCK_THREAD_CPUTIME_ID : CLOCK_PROCESS_CPUTIME_ID;
-    if (P.ncache) {
-        double c0 = cpu_time(CLOCK_PROCESS_CPUTIME_ID), t0 = gf_wall_time();
-        if ((rc = rankine_cache_build(&P, threads, err))) {
-            free(jobs);
-            goto fail;
-        }
-        R->cpu_rankine = cpu_time(CLOCK_PROCESS_CPUTIME_ID) - c0;
-        c_asm += R->cpu_rankine;
-        t_asm += gf_wall_time() - t0;
-    }
-    int iters = 0;
+    *njob = nj;
+    return jobs;
+}
+
+/* Timings and counts summed over the jobs of a run. */
+typedef struct run_totals {
+    double t_asm, t_sol;  /* wall time of the assemblies (with the Rankine cache) and of the solves (s) */
+    double c_asm, c_sol;  /* their CPU time (s) */
+    double flops;         /* flops of the first frequency's factorisations */
+    int iters;            /* largest GMRES iteration count */
+    const char *solver;   /* the linear solver's name */
+} run_totals;
+
+/* The Rankine cache (if planned) built, its time counted in the assembly's. */
+static int rankine_cache_timed(problem *P, int threads, run_totals *tot, gf_error *err)
+{
+    if (!P->ncache)
+        return GF_OK;
+    double c0 = cpu_time(CLOCK_PROCESS_CPUTIME_ID), t0 = gf_wall_time();
+    int rc = rankine_cache_build(P, threads, err);
+    if (rc)
+        return rc;
+    P->res->cpu_rankine = cpu_time(CLOCK_PROCESS_CPUTIME_ID) - c0;
+    tot->c_asm += P->res->cpu_rankine;
+    tot->t_asm += gf_wall_time() - t0;
+    return GF_OK;
+}
+
+/* Every job solved, in parallel over the jobs with one thread each (frequency-parallel mode,
+ * one work space per thread), else one after another with all threads in each. */
+static int run_jobs(problem *P, const run_plan *pl, const job *jobs, int nj, run_totals *tot, gf_error *err)
+{
+    const gf_bem_options *opt = P->opt;
+    int rc = GF_OK, threads = pl->threads, nf = opt->nfreq;
+    double t_asm = tot->t_asm, t_sol = tot->t_sol, c_asm = tot->c_asm, c_sol = tot->c_sol, flops = tot->flops;
+    int iters = tot->iters;
     long done = 0;
-    const char *sname = R->solver;
+    const char *sname = tot->solver;
     int blas_old = openblas_get_num_threads();
-    workspace wsp[64];
+    workspace wsp[MAX_JOB_THREADS];
     memset(wsp, 0, sizeof wsp);
-    if (freq_par) {
+    if (pl->freq_par) {
         openblas_set_num_threads(1);
         int fail = 0;
         gf_error first = {0};
@@ -1206,7 +1398,7 @@ int gf_bem_solve(const gf_mesh *mesh, const gf_bem_options *opt, gf_bem_result *
             int it = 0;
             const char *nm = NULL;
             double ca = 0, cs = 0;
-            int r = solve_job(&P, &jobs[q], &wsp[omp_get_thread_num()], 1, &ta, &ts, &ca, &cs, &it, &fl, &nm, &e);
+            int r = solve_job(P, &jobs[q], &wsp[omp_get_thread_num()], 1, &ta, &ts, &ca, &cs, &it, &fl, &nm, &e);
             t_asm += ta;
             t_sol += ts;
             c_asm += ca;
@@ -1231,7 +1423,7 @@ int gf_bem_solve(const gf_mesh *mesh, const gf_bem_options *opt, gf_bem_result *
     } else {
         for (int q = 0; q < nj && !rc; q++) {
             double fl = 0;
-            rc = solve_job(&P, &jobs[q], &wsp[0], threads, &t_asm, &t_sol, &c_asm, &c_sol, &iters, &fl, &sname, err);
+            rc = solve_job(P, &jobs[q], &wsp[0], threads, &t_asm, &t_sol, &c_asm, &c_sol, &iters, &fl, &sname, err);
             if (jobs[q].slot == 0 || (nf == 0 && q == 0))
                 flops = fl;
             if (opt->progress)
@@ -1239,42 +1431,105 @@ int gf_bem_solve(const gf_mesh *mesh, const gf_bem_options *opt, gf_bem_result *
         }
     }
     openblas_set_num_threads(blas_old);
-    for (int t = 0; t < 64; t++) {
+    for (int t = 0; t < MAX_JOB_THREADS; t++)
         free(wsp[t].A);
-    }
-    free(jobs);
-    if (rc)
-        goto fail;
-    h->has_limits = opt->limits;
-    R->solver = sname;
-    R->time_assembly = t_asm;
-    R->time_solve = t_sol;
-    R->cpu_assembly = c_asm;
-    R->cpu_solve = c_sol;
-    R->factor_flops = flops;
-    R->gmres_iterations = iters;
-    R->mesh = P.full;
-    P.full = NULL;
+    *tot = (run_totals){.t_asm = t_asm,
+                        .t_sol = t_sol,
+                        .c_asm = c_asm,
+                        .c_sol = c_sol,
+                        .flops = flops,
+                        .iters = iters,
+                        .solver = sname};
+    return rc;
+}
+
+/* The run's totals into the result, which takes the whole body. */
+static void result_finish(problem *P, const run_totals *tot, double t_start)
+{
+    gf_bem_result *R = P->res;
+    R->hydro->has_limits = P->opt->limits;
+    R->solver = tot->solver;
+    R->time_assembly = tot->t_asm;
+    R->time_solve = tot->t_sol;
+    R->cpu_assembly = tot->c_asm;
+    R->cpu_solve = tot->c_sol;
+    R->factor_flops = tot->flops;
+    R->gmres_iterations = tot->iters;
+    R->mesh = P->full;
+    P->full = NULL;
     R->time_total = gf_wall_time() - t_start;
-    *out = R;
-    R = NULL;
-fail:
-    gf_bem_result_free(&R);
-    free(P.pan[0]);
-    free(P.brief[0]);
+}
+
+static void problem_free(problem *P)
+{
+    gf_bem_result_free(&P->res);
+    free(P->pan[0]);
+    free(P->brief[0]);
     for (int t = 0; t < GF_BEM_MAX_RANKINE; t++) {
-        free(P.cache_S[t]);
-        free(P.cache_D[t]);
+        free(P->cache_S[t]);
+        free(P->cache_D[t]);
     }
-    free(P.fc);
-    free(P.fn);
-    free(P.fa);
-    gf_mesh_free(&P.full);
-    free(P.gnormal);
+    free(P->fc);
+    free(P->fn);
+    free(P->fa);
+    gf_mesh_free(&P->full);
+    free(P->gnormal);
+}
+
+int gf_bem_solve(const gf_mesh *mesh, const gf_bem_options *opt, gf_bem_result **out, gf_error *err)
+{
+    gf_error local = {0};
+    if (!err)
+        err = &local;
+    if (!out)
+        return GF_ERROR(err, GF_EINVAL, "bem: no output pointer");
+    *out = NULL;
+    int rc = gf_bem_check(mesh, opt, err);
+    if (rc)
+        return rc;
+    double t_start = gf_wall_time();
+    problem P = {.opt = opt, .symmetry = mesh->symmetry, .nimg = nimages(mesh->symmetry)};
+    P.kernel = opt->kernel ? opt->kernel : gf_bem_default_kernel();
+    /* The working stored mesh: wetted panels, then the lid panels (mesh's, generated or none). */
+    int nlid_mesh = count_lid(mesh);
+    int use_mesh_lid = (opt->lid == GF_BEM_LID_DEFAULT && nlid_mesh > 0) || opt->lid == GF_BEM_LID_MESH;
+    if (opt->lid == GF_BEM_LID_MESH && nlid_mesh == 0)
+        return GF_ERROR(err, GF_EINVAL, "bem: --lid mesh asked for but mesh '%s' has no lid panels", mesh->name);
+    int generate = (opt->lid == GF_BEM_LID_DEFAULT && nlid_mesh == 0) || opt->lid == GF_BEM_LID_AUTO;
+    gf_mesh *work = NULL;
+    if ((rc = working_mesh(mesh, use_mesh_lid, &work, err)))
+        return rc;
+    double gap_used = 0;
+    int ndropped = 0, nj = 0;
+    run_plan pl = {0};
+    run_totals tot = {0};
+    job *jobs = NULL;
+    if (generate && (rc = generate_lid(&work, opt->lid_size, P.symmetry, err)))
+        goto fail;
+    if (count_lid(work) > 0 && opt->lid_gap >= 0 && (rc = apply_lid_gap(work, opt->lid_gap, &gap_used, &ndropped, err)))
+        goto fail;
+    P.nl = count_lid(work);
+    P.nw = work->npanel - P.nl;
+    if ((rc = plan_memory(&P, work, &pl, err)) || (rc = prepare_images(&P, work, mesh->name, err)) ||
+        (rc = result_alloc(&P, &pl, gap_used, ndropped, err)) || (rc = rankine_cache_alloc(&P, &pl, err)))
+        goto fail;
+    if (!(jobs = job_list(opt, &nj, err))) {
+        rc = err->code;
+        goto fail;
+    }
+    P.cpu_clock = pl.freq_par ? CLOCK_THREAD_CPUTIME_ID : CLOCK_PROCESS_CPUTIME_ID;
+    if ((rc = rankine_cache_timed(&P, pl.threads, &tot, err)))
+        goto fail;
+    tot.solver = P.res->solver;
+    if ((rc = run_jobs(&P, &pl, jobs, nj, &tot, err)))
+        goto fail;
+    result_finish(&P, &tot, t_start);
+    *out = P.res;
+    P.res = NULL;
+fail:
+    free(jobs);
+    problem_free(&P);
     gf_mesh_free(&work);
-    gf_mesh_free(&wet);
-    gf_mesh_free(&fullwet);
-    gf_mesh_free(&gen);
     return rc;
 }
 
