@@ -180,23 +180,57 @@ static int ends_with(const char *s, const char *suffix)
     return n >= m && strcasecmp(s + n - m, suffix) == 0;
 }
 
+int gf_cli_data_file(const char *rel, char *out, size_t n)
+{
+    /* PREFIX of an installed PREFIX/bin/gyroflume: the running executable's path without its
+     * last two components (/proc/self/exe has the symbolic links resolved). */
+    char share[4096];
+    ssize_t len = readlink("/proc/self/exe", share, sizeof share - 1);
+    share[len > 0 ? len : 0] = '\0';
+    for (int up = 0; up < 2; up++) {
+        char *slash = strrchr(share, '/');
+        if (slash == NULL) {
+            share[0] = '\0';
+            break;
+        }
+        *slash = '\0';
+    }
+    if (len > 0 && strlen(share) + sizeof "/share/gyroflume" <= sizeof share)
+        strcat(share, "/share/gyroflume");
+    else
+        share[0] = '\0';
+    const char *env = getenv("GYROFLUME_DATA");
+    const char *roots[] = {NULL, env && *env ? env : NULL, *share ? share : NULL, GF_SOURCE_DIR};
+    for (size_t i = 0; i < sizeof roots / sizeof *roots; i++) {
+        if (i > 0 && roots[i] == NULL)
+            continue;
+        if (i == 0)
+            snprintf(out, n, "%s", rel);
+        else
+            snprintf(out, n, "%s/%s", roots[i], rel);
+        if (access(out, R_OK) == 0)
+            return 0;
+    }
+    snprintf(out, n, "the working directory, $GYROFLUME_DATA (%s), %s, %s", env && *env ? env : "unset",
+             *share ? share : "(no executable path)", GF_SOURCE_DIR);
+    return -1;
+}
+
 gf_case *gf_cli_load_case(const gf_cli *cli, const char *input, gf_error *err)
 {
     gf_case *c = gf_case_alloc(err);
     if (c == NULL)
         return NULL;
     int rc = GF_OK;
+    char path[8192];
     if (input == NULL) {
-        const char *candidates[] = {"cases/tug.cfg", GF_SOURCE_DIR "/cases/tug.cfg",
-                                    "/usr/local/share/gyroflume/cases/tug.cfg", NULL};
-        const char *found = NULL;
-        for (int i = 0; candidates[i] && !found; i++)
-            if (access(candidates[i], R_OK) == 0)
-                found = candidates[i];
-        if (found == NULL)
-            rc = GF_ERROR(err, GF_EIO, "no case given and the default cases/tug.cfg was not found");
+        if (gf_cli_data_file("cases/tug.cfg", path, sizeof path) != 0)
+            rc = GF_ERROR(err, GF_EIO, "no case given and the default cases/tug.cfg was not found in %s", path);
         else
-            rc = gf_case_load_file(c, found, err);
+            rc = gf_case_load_file(c, path, err);
+    } else if (ends_with(input, ".cfg") && input[0] != '/' && access(input, F_OK) != 0 &&
+               gf_cli_data_file(input, path, sizeof path) == 0) {
+        rc = gf_case_load_file(c, path, err);
     } else if (ends_with(input, ".cfg")) {
         rc = gf_case_load_file(c, input, err);
     } else {

@@ -16,6 +16,8 @@
 #include "cases/case.h"
 #include "solver/base/status.h"
 
+#include <stddef.h>
+
 #define GF_CLI_SET_MAX 64
 
 typedef struct gf_cli {
@@ -65,9 +67,22 @@ int gf_cli_parse(gf_cli *cli, int argc, char **argv, const gf_cli_option *option
 /* Parse "a,b,c" into up to max doubles; returns the count or -1 (message in err). */
 int gf_cli_parse_doubles(const char *text, double *out, int max, gf_error *err);
 
-/* Load the case named on the command line: a .cfg file is a case file; any other path is
- * taken as a mesh file (mesh.source = "file"); NULL is the default case cases/tug.cfg
- * searched in the current folder and the install prefix. Then apply --set overrides. */
+/* A data file the program ships, named relative to the data folder ("cases/tug.cfg"): the
+ * first readable one of
+ *   1. rel itself, from the working directory;
+ *   2. $GYROFLUME_DATA/rel;
+ *   3. PREFIX/share/gyroflume/rel, where PREFIX is the folder above the one holding the running
+ *      executable, so an installed PREFIX/bin/gyroflume finds PREFIX/share/gyroflume wherever
+ *      it was installed (make install PREFIX=..., DESTDIR staging included);
+ *   4. GF_SOURCE_DIR/rel, the source tree the program was built from.
+ * Returns 0 with the path in out[n], or -1 with the list of places searched in out[n]. */
+int gf_cli_data_file(const char *rel, char *out, size_t n);
+
+/* Load the case named on the command line: a .cfg file is a case file (a relative path that
+ * does not exist from the working directory is looked up with gf_cli_data_file, so the
+ * installed cases/studies/spin_rate.cfg runs from any folder); any other path is taken as a
+ * mesh file (mesh.source = "file"); NULL is the default case cases/tug.cfg found by
+ * gf_cli_data_file. Then apply --set overrides. gf_case_source() names the file read. */
 gf_case *gf_cli_load_case(const gf_cli *cli, const char *input, gf_error *err);
 
 /* The usual case argument: at most one positional (the case or mesh file, else the default
