@@ -4,7 +4,9 @@
 #   make test       build and run the whole test suite (cmocka; the benchmarks are built, not run)
 #   make test SANITIZE=1   the same under AddressSanitizer + UndefinedBehaviorSanitizer
 #   make bench      speed and memory figures (never part of the tests)
-#   make install PREFIX=/usr/local
+#   make install PREFIX=/usr/local [DESTDIR=...]   the binary, its data, docs, man page, bash
+#                   completion, the static library with its headers and pkg-config file
+#   make uninstall PREFIX=/usr/local [DESTDIR=...]
 # Sources are found by wildcard: every .c under mesh/ bodies/ solver/*/ cases/ postproc/
 # goes into the library; tests/test_*.c are cmocka programs; tests/bench_*.c benchmarks.
 
@@ -41,7 +43,7 @@ BENCH_SRC := $(wildcard tests/bench_*.c)
 BENCH_BIN := $(BENCH_SRC:tests/%.c=$(BUILD)/tests/%)
 DEPS_OK   := $(BUILD)/.deps-ok
 
-.PHONY: all deps run test bench install clean
+.PHONY: all deps run test bench install uninstall clean FORCE
 all: $(DEPS_OK)
 	@$(MAKE) --no-print-directory $(BUILD)/gyroflume
 
@@ -90,11 +92,60 @@ bench: $(DEPS_OK)
 	@$(MAKE) --no-print-directory $(BUILD)/gyroflume $(BENCH_BIN)
 	@sh tests/run_bench.sh $(BUILD)
 
+# The install tree. The installed binary finds its data in PREFIX/share/gyroflume from its own
+# location (PREFIX/bin/..; solver/cli/cli.h, gf_cli_data_file), so no path is compiled in and one
+# build installs under any PREFIX or DESTDIR. The man page and the bash completion are made
+# from the program's help texts (.ci/gen-man.sh, .ci/gen-completion.sh). The library's headers
+# (all but the command line's, solver/cli/) keep the source folders, so that their own includes
+# ("solver/base/status.h") resolve with -I PREFIX/include/gyroflume (the pkg-config Cflags;
+# solver/io/h5_util.h needs hdf5.h, hence the HDF5 flags there). The library is static only: the
+# libraries it needs are in Libs (not Libs.private), so `pkg-config --libs gyroflume` links.
+INST      = $(DESTDIR)$(PREFIX)
+INST_DATA = $(INST)/share/gyroflume
+INST_DOC  = $(INST)/share/doc/gyroflume
+INST_INC  = $(INST)/include/gyroflume
+LIB_HDR   := $(filter-out solver/cli/%,$(wildcard mesh/*.h bodies/*.h solver/*/*.h cases/*.h postproc/*.h))
+HDF5_CFLAGS := $(shell pkg-config --cflags hdf5-serial 2>/dev/null)
+
+$(BUILD)/gyroflume.1: $(BUILD)/gyroflume .ci/gen-man.sh
+	sh .ci/gen-man.sh $(BUILD)/gyroflume > $@.tmp && mv $@.tmp $@
+
+$(BUILD)/gyroflume.bash: $(BUILD)/gyroflume .ci/gen-completion.sh
+	sh .ci/gen-completion.sh $(BUILD)/gyroflume > $@.tmp && mv $@.tmp $@
+
+# Rewritten on every install (PREFIX is only known then).
+$(BUILD)/gyroflume.pc: FORCE
+	@mkdir -p $(BUILD)
+	@{ echo 'prefix=$(PREFIX)'; echo 'libdir=$${prefix}/lib'; echo 'includedir=$${prefix}/include/gyroflume'; echo; \
+	   echo 'Name: gyroflume'; \
+	   echo 'Description: numerical wave flume for ships with gyrostabilisers (static library)'; \
+	   echo 'Version: $(VERSION)'; \
+	   echo 'Cflags: $(strip -I$${includedir} $(HDF5_CFLAGS))'; \
+	   echo 'Libs: $(strip -L$${libdir} -lgyroflume $(LDLIBS) -fopenmp $(filter -fsanitize%,$(OPT)))'; } > $@
+
 install: $(DEPS_OK)
-	@$(MAKE) --no-print-directory $(BUILD)/gyroflume
-	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/share/gyroflume/cases
-	install -m 755 $(BUILD)/gyroflume $(DESTDIR)$(PREFIX)/bin/gyroflume
-	install -m 644 cases/*.cfg $(DESTDIR)$(PREFIX)/share/gyroflume/cases/
+	@$(MAKE) --no-print-directory $(BUILD)/gyroflume $(BUILD)/libgyroflume.a $(BUILD)/gyroflume.1 \
+	    $(BUILD)/gyroflume.bash $(BUILD)/gyroflume.pc
+	install -d $(INST)/bin $(INST)/lib/pkgconfig $(INST)/share/man/man1 \
+	    $(INST)/share/bash-completion/completions $(INST_DATA)/cases/studies $(INST_DOC)
+	install -m 755 $(BUILD)/gyroflume $(INST)/bin/gyroflume
+	install -m 644 cases/*.cfg cases/README.md $(INST_DATA)/cases/
+	install -m 644 cases/studies/*.cfg cases/studies/*.tsv cases/studies/README.md $(INST_DATA)/cases/studies/
+	install -m 755 cases/studies/run_paper_studies.sh $(INST_DATA)/cases/studies/
+	install -m 644 README.md docs/VALIDATION.md LICENSE $(INST_DOC)/
+	install -m 644 $(BUILD)/gyroflume.1 $(INST)/share/man/man1/gyroflume.1
+	install -m 644 $(BUILD)/gyroflume.bash $(INST)/share/bash-completion/completions/gyroflume
+	install -m 644 $(BUILD)/libgyroflume.a $(INST)/lib/libgyroflume.a
+	install -m 644 $(BUILD)/gyroflume.pc $(INST)/lib/pkgconfig/gyroflume.pc
+	@for h in $(LIB_HDR); do install -D -m 644 $$h $(INST_INC)/$$h || exit 1; done
+	@echo "installed into $(INST) ($(words $(LIB_HDR)) headers under include/gyroflume)"
+
+uninstall:
+	rm -f $(INST)/bin/gyroflume $(INST)/lib/libgyroflume.a $(INST)/lib/pkgconfig/gyroflume.pc \
+	    $(INST)/share/man/man1/gyroflume.1 $(INST)/share/bash-completion/completions/gyroflume
+	rm -rf $(INST_DATA) $(INST_DOC) $(INST_INC)
+
+FORCE:
 
 clean:
 	rm -rf build build-san
