@@ -1,6 +1,7 @@
 # gyroflume: numerical wave flume for ships with gyrostabilisers.
 #   make            build build/gyroflume (installs missing Debian packages when root)
-#   make run        build and run the default tug case (cases/tug.cfg)
+#   make run        build and run the default tug case (cases/tug.cfg) into out/tug/
+#                   (run.h5, run_gyro_off.h5 and the hydro.h5 cache out/tug/cache/)
 #   make test       build and run the whole test suite (cmocka; the benchmarks are built, not run)
 #   make test SANITIZE=1   the same under AddressSanitizer + UndefinedBehaviorSanitizer
 #   make bench      speed and memory figures (never part of the tests)
@@ -81,7 +82,8 @@ $(BUILD)/tests/%: $(BUILD)/obj/tests/%.o $(TEST_HOBJ) $(BUILD)/libgyroflume.a
 
 run: $(DEPS_OK)
 	@$(MAKE) --no-print-directory $(BUILD)/gyroflume
-	$(BUILD)/gyroflume run cases/tug.cfg
+	@mkdir -p out/tug
+	$(BUILD)/gyroflume run cases/tug.cfg -o out/tug/run.h5 --cache out/tug/cache
 
 test: $(DEPS_OK)
 	@sh tests/check_includes.sh
