@@ -25,6 +25,7 @@ esac
 san=0; case "$build" in *-san) san=1 ;; esac
 tmp=$(mktemp -d /tmp/gf_install.XXXXXX) || exit 1
 trap 'rm -rf "$tmp"' EXIT
+trap 'exit 1' HUP INT TERM PIPE
 fail() { echo "cli_install: $*"; exit 1; }
 # make from the top of the tree, not as a sub-make of the `make test` running this script.
 mk() { (cd "$top" && env -u MAKEFLAGS -u MFLAGS -u MAKELEVEL make --no-print-directory -s BUILD="$build" SANITIZE=$san "$@"); }
