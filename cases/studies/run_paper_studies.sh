@@ -11,7 +11,7 @@
 #                hull: its numbers test the pipeline, not the tug).
 #   GF_DURATION  simulated time per run (s; default the case's 600)
 #   GF_EXTRA     more --set options for every run, e.g. "--set waves.seed=2"
-#   GF_CACHE     the hydro.h5 cache folder every study shares (default gyroflume-cache, the one
+#   GF_CACHE     the hydro.h5 cache folder every study shares (default out/tug/cache, the one
 #                `make run` and `gyroflume run` fill): the studies sweep waves.* and gyro.* only,
 #                so one BEM of the tug serves them all (and the Section 4 slope below)
 # Resumable: a study whose members are done is skipped member by member (batch --resume).
@@ -28,14 +28,14 @@ case "$mode" in
   analytic) hydro_set='--set sim.hydro="analytic"'
             hydro_note='sim.hydro = "analytic": the closed-form stand-in of solver/td/td_analytic.h (tug-sized numbers, roll period about 3.8 s, NOT the hull of the paper). These numbers exercise the pipeline; they are not a prediction for the tug.' ;;
   bem)      hydro_set=''
-            hydro_note='the tug mesh (mesh.source = "tug", mesh.size of the case) and the BEM (gyroflume bem), one hydro.h5 in the shared cache (GF_CACHE, default gyroflume-cache) that each study folder links as cache/.' ;;
+            hydro_note='the tug mesh (mesh.source = "tug", mesh.size of the case) and the BEM (gyroflume bem), one hydro.h5 in the shared cache (GF_CACHE, default out/tug/cache) that each study folder links as cache/.' ;;
   *) echo "run_paper_studies: GF_HYDRO=$mode: expected bem or analytic" >&2; exit 2 ;;
 esac
 dur_set=''
 [ -n "${GF_DURATION:-}" ] && dur_set="--set sim.duration=$GF_DURATION"
 
-mkdir -p "${GF_CACHE:-gyroflume-cache}" || exit 3
-cache_root=$(cd "${GF_CACHE:-gyroflume-cache}" && pwd)
+mkdir -p "${GF_CACHE:-out/tug/cache}" || exit 3
+cache_root=$(cd "${GF_CACHE:-out/tug/cache}" && pwd)
 status=0
 for study in spin_rate wave_height wave_period encounter_angle; do
   echo "== $study ($mode)" >&2
