@@ -2,6 +2,7 @@
 
 #include <errno.h>
 #include <fcntl.h>
+#include <math.h>
 #include <spawn.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -91,7 +92,9 @@ int gf_plot_write(const gf_plot_figure *fig, const char *path, const char *forma
                 height);
     fprintf(gp, "set output ");
     quoted(gp, tmpout);
-    fprintf(gp, "\nset encoding utf8\nset grid lc rgb '#dddddd'\nset key top right box opaque\n"
+    /* the legend below the plot area (outside the data), wrapped into as many columns as fit */
+    fprintf(gp, "\nset encoding utf8\nset grid lc rgb '#dddddd'\n"
+                "set key outside below center horizontal Left reverse noopaque nobox spacing 1.1 samplen 2.5\n"
                 "set datafile missing 'nan'\nset tics nomirror\n");
     if (fig->title[0]) {
         fprintf(gp, "set multiplot layout %d,%d title ", rows, cols);
@@ -109,8 +112,28 @@ int gf_plot_write(const gf_plot_figure *fig, const char *path, const char *forma
         fprintf(gp, "\nset ylabel ");
         quoted(gp, pn->ylabel);
         fprintf(gp, "\n%s\n", pn->logy ? "set logscale y" : "unset logscale y");
+        fprintf(gp, "%s\n", pn->xzero ? "set xrange [0:*]" : "set xrange [*:*]");
+        if (pn->yfixed)
+            fprintf(gp, "set yrange [%.9g:%.9g]\n", pn->ymin, pn->ymax);
+        else
+            fprintf(gp, "set yrange [*:*]\n");
+        /* the note on up to two lines (split at its first newline) */
+        fprintf(gp, "unset label 2\nunset label 3\n");
+        if (pn->note[0]) {
+            char line[2][sizeof pn->note];
+            const char *nl = strchr(pn->note, '\n');
+            snprintf(line[0], sizeof line[0], "%.*s", nl ? (int)(nl - pn->note) : (int)strlen(pn->note), pn->note);
+            snprintf(line[1], sizeof line[1], "%s", nl ? nl + 1 : "");
+            for (int l = 0; l < 2 && line[l][0]; l++) {
+                fprintf(gp, "set label %d ", 2 + l);
+                quoted(gp, line[l]);
+                fprintf(gp, " at graph 0.5, graph %.2f center front textcolor rgb '#aa0000' noenhanced\n",
+                        0.70 - 0.08 * l);
+            }
+        }
         if (pn->nseries == 0) {
-            fprintf(gp, "set label 1 'no data' at graph 0.5, graph 0.5 center\nplot [0:1][-1:1] 0 lc rgb 'white' notitle\nunset label 1\n");
+            fprintf(gp, "set label 1 'no data' at graph 0.5, graph 0.5 center\nplot [0:1][-1:1] 0 lc rgb 'white' notitle\n"
+                        "unset label 1\n");
             continue;
         }
         fprintf(gp, "plot ");
@@ -123,14 +146,26 @@ int gf_plot_write(const gf_plot_figure *fig, const char *path, const char *forma
                 break;
             }
             long xs = se->xstride > 0 ? se->xstride : 1, ys = se->ystride > 0 ? se->ystride : 1;
-            for (long k = 0; k < se->n; k++)
-                fprintf(d, "%.9g %.9g\n", se->x[k * xs], se->y[k * ys]);
+            long y2s = se->y2stride > 0 ? se->y2stride : 1;
+            for (long k = 0; k < se->n; k++) {
+                fprintf(d, "%.9g %.9g", se->x[k * xs], se->y[k * ys]);
+                if (se->y2)
+                    fprintf(d, " %.9g", se->y2[k * y2s]);
+                fputc('\n', d);
+            }
             if (fclose(d) != 0)
                 rc = GF_ERROR(err, GF_EIO, "writing %s failed", file);
             if (s)
                 fprintf(gp, ", \\\n     ");
             quoted(gp, file);
-            fprintf(gp, " using 1:2 with %s lw 1.5 ", se->points ? "linespoints pt 7 ps 1.2" : "lines");
+            int lc = se->color > 0 ? se->color : s + 1;
+            if (se->y2)
+                fprintf(gp, " using 1:2:3 with filledcurves lc %d fs transparent solid 0.18 noborder ", lc);
+            else if (se->marks)
+                fprintf(gp, " using 1:2 with points pt 13 ps 2.0 lc %d ", lc);
+            else
+                fprintf(gp, " using 1:2 with %s lw 1.5 lc %d dt %d ", se->points ? "linespoints pt 7 ps 1.0" : "lines",
+                        lc, se->dashed ? 2 : 1);
             if (se->title[0]) {
                 fprintf(gp, "title ");
                 quoted(gp, se->title);
@@ -180,4 +215,75 @@ int gf_plot_write(const gf_plot_figure *fig, const char *path, const char *forma
         remove(tmpout);
     remove_tree(dir, nfiles);
     return rc;
+}
+
+/* One CSV cell of text: quoted (quotes doubled) when it holds a comma, a quote or a newline. */
+static void csv_text(FILE *f, const char *s)
+{
+    if (strpbrk(s, ",\"\n") == NULL) {
+        fputs(s, f);
+        return;
+    }
+    fputc('"', f);
+    for (; *s; s++) {
+        if (*s == '"')
+            fputc('"', f);
+        fputc(*s, f);
+    }
+    fputc('"', f);
+}
+
+static void csv_number(FILE *f, double v)
+{
+    if (isnan(v))
+        fputs("nan", f);
+    else if (isinf(v))
+        fputs(v > 0 ? "inf" : "-inf", f);
+    else
+        fprintf(f, "%.17g", v);
+}
+
+int gf_plot_write_csv(const char *path, int ncol, const char *const *names, long nrow, const double *const *col,
+                      const long *stride, const char *text_name, const char *const *text, gf_error *err)
+{
+    char tmp[4300];
+    snprintf(tmp, sizeof tmp, "%s.tmp.%ld", path, (long)getpid());
+    FILE *f = fopen(tmp, "w");
+    if (f == NULL)
+        return GF_ERROR(err, GF_EIO, "cannot write %s: %s", path, strerror(errno));
+    if (text) {
+        csv_text(f, text_name ? text_name : "source");
+        if (ncol)
+            fputc(',', f);
+    }
+    for (int c = 0; c < ncol; c++) {
+        csv_text(f, names[c]);
+        fputc(c + 1 < ncol ? ',' : '\n', f);
+    }
+    if (ncol == 0)
+        fputc('\n', f);
+    for (long r = 0; r < nrow; r++) {
+        if (text) {
+            csv_text(f, text[r]);
+            if (ncol)
+                fputc(',', f);
+        }
+        for (int c = 0; c < ncol; c++) {
+            csv_number(f, col[c][r * (stride && stride[c] > 0 ? stride[c] : 1)]);
+            fputc(c + 1 < ncol ? ',' : '\n', f);
+        }
+        if (ncol == 0)
+            fputc('\n', f);
+    }
+    int bad = ferror(f);
+    if (fclose(f) != 0 || bad) {
+        remove(tmp);
+        return GF_ERROR(err, GF_EIO, "writing %s failed", path);
+    }
+    if (rename(tmp, path) != 0) {
+        int e = errno;
+        remove(tmp);
+        return GF_ERROR(err, GF_EIO, "cannot rename %s to %s: %s", tmp, path, strerror(e));
+    }
+    return GF_OK;
 }

@@ -2,7 +2,12 @@
  * the edge: the data and a script go to a private temporary folder, gnuplot runs as a child
  * process (posix_spawnp, no shell), and the figure is written to a temporary name beside the
  * target and renamed on success, so a failed plot leaves nothing behind. The plot content
- * (which series, labels) is plain data built by the caller. */
+ * (which series, labels) is plain data built by the caller.
+ *
+ * Legends sit below each panel's plot area (gnuplot's `key outside below`), never on the
+ * data; a panel with a note (e.g. "negligible") prints it in the middle of its frame over a
+ * fixed y range, so that a curve that is zero to round-off is not autoscaled into noise.
+ * Tables: gf_plot_write_csv writes the numbers of a figure beside it, atomically as well. */
 #ifndef GF_PLOT_H
 #define GF_PLOT_H
 
@@ -19,6 +24,11 @@ typedef struct gf_plot_series {
     long xstride;     /* step between consecutive x values in the array; <= 0: 1 */
     long ystride;     /* step between consecutive y values in the array; <= 0: 1 */
     int points;       /* 1: points with lines (sweeps), 0: lines (time series) */
+    int marks;        /* 1: points only, no line (e.g. A(0) at w = 0); overrides points */
+    int dashed;       /* 1: dashed line (limits, Richardson extrapolation) */
+    int color;        /* gnuplot line colour index (1..); 0: the series' position in the panel */
+    const double *y2; /* [n] upper edge of a band filled between y and y2 (borrowed), or NULL */
+    long y2stride;    /* step between consecutive y2 values; <= 0: 1 */
 } gf_plot_series;
 
 typedef struct gf_plot_panel {
@@ -26,6 +36,10 @@ typedef struct gf_plot_panel {
     char xlabel[96];  /* x axis label with unit */
     char ylabel[96];  /* y axis label with unit */
     int logy;         /* 1: logarithmic y axis */
+    int xzero;        /* 1: the x axis starts at 0 (panel sizes, frequencies with their w = 0 limit) */
+    char note[200];   /* text in the middle of the frame ("" for none), e.g. "negligible: ..." */
+    int yfixed;       /* 1: y range [ymin, ymax] instead of autoscaling */
+    double ymin, ymax;
     int nseries;      /* number of series */
     gf_plot_series series[GF_PLOT_SERIES_MAX];
 } gf_plot_panel;
@@ -42,5 +56,13 @@ typedef struct gf_plot_figure {
 int gf_plot_available(void);
 /* Write fig to path as png (pngcairo) or svg. */
 int gf_plot_write(const gf_plot_figure *fig, const char *path, const char *format, gf_error *err);
+
+/* A CSV table: ncol named columns of nrow numbers, column c's value in row r at
+ * col[c][r * stride[c]] (stride NULL: all 1), written with %.17g (so that it reads back to the
+ * same doubles); NaN as "nan", infinities as "inf"/"-inf". With text != NULL a first column
+ * named text_name holds text[r] (quoted when it holds a comma or a quote). Written to a
+ * temporary name and renamed, like the figures. */
+int gf_plot_write_csv(const char *path, int ncol, const char *const *names, long nrow, const double *const *col,
+                      const long *stride, const char *text_name, const char *const *text, gf_error *err);
 
 #endif

@@ -36,10 +36,14 @@ static const char usage[] =
     "effective panel size sqrt(wetted area / panels) of each mesh; solving\n"
     "(f_c - f_m)/(f_m - f_f) = (h_c^p - h_m^p)/(h_m^p - h_f^p)), the extrapolated value, Roache's\n"
     "GCI of the finest value, and the relative change |f_f - f_m|/|f_f| between the two finest.\n"
+    "With gnuplot, figures DIR/converge_mesh.png (and with bem converge_added_mass, _damping,\n"
+    "_excitation.png at the middle frequency) draw each quantity against the effective panel\n"
+    "size with its Richardson limit (dashed), f0 + C h^p through the three finest (dotted) and\n"
+    "the GCI band of the finest value (shaded); DIR/converge.csv holds every quantity.\n"
     "\n"
     "  --sizes LIST   panel sizes (m), at least two (three for an order)\n"
     "  --what W       mesh (default) or bem\n"
-    "  -o DIR         folder for the bem files and figures (default ./converge)\n"
+    "  -o DIR         folder for the bem files, figures and tables (default ./converge)\n"
     "  --set k=v      override a case key (repeatable)\n"
     "  --json         print {\"sizes\", \"quantities\": [{name, unit, values, order, ...}]}\n"
     "  --quiet        no progress bar, no table\n"
@@ -285,6 +289,60 @@ static void estimate_all(study *s)
     q[0].rich.order = q[0].rich.extrapolated = q[0].rich.gci_fine = q[0].rich.rel_change = NAN;
 }
 
+/* Figures DIR/converge_*.png (and .csv): every mesh quantity against the effective panel size
+ * with its Richardson limit and GCI band, and with --what bem the A_ii, B_ii and |X_i| of
+ * each mode at the middle frequency of the table (every frequency is in DIR/converge.csv). */
+static void convergence_figures(const study *s)
+{
+    if (!gf_plot_available())
+        return;
+    gf_error perr = {0};
+    int rc = GF_OK;
+    if (mkdir(s->dir, 0777) != 0 && errno != EEXIST)
+        rc = GF_ERROR(&perr, GF_EIO, "cannot create folder %s: %s", s->dir, strerror(errno));
+    gf_fig_converged fq[6];
+    int nf = 0;
+    for (int k = 1; k < NQ_MESH && rc == GF_OK; k++) {
+        const quantity *q = &s->q[k];
+        if (!isfinite(q->value[s->n - 1]))
+            continue; /* gm_t without a centre of gravity */
+        fq[nf++] = (gf_fig_converged){q->name, q->unit, NAN, q->value, q->rich, q->negligible};
+    }
+    if (rc == GF_OK && nf)
+        rc = gf_fig_convergence(fq, nf, s->heff, s->n, 3, "Mesh convergence: hydrostatics", s->dir, "converge_mesh",
+                                "png", NULL, &perr);
+    if (rc == GF_OK && s->bem && s->nf_bem > 0) {
+        const char *name[3] = {"converge_added_mass", "converge_damping", "converge_excitation"};
+        const char *title[3] = {"Mesh convergence: added mass A_{ii}", "Mesh convergence: radiation damping B_{ii}",
+                                "Mesh convergence: excitation |X_i|, first heading"};
+        int f = s->nf_bem / 2;
+        for (int kind = 0; kind < 3 && rc == GF_OK; kind++) {
+            for (int i = 0; i < 6; i++) {
+                const quantity *q = &s->q[NQ_MESH + (kind * 6 + i) * s->nf_bem + f];
+                fq[i] = (gf_fig_converged){q->name, q->unit, q->omega, q->value, q->rich, q->negligible};
+            }
+            rc = gf_fig_convergence(fq, 6, s->heff, s->n, 3, title[kind], s->dir, name[kind], "png", NULL, &perr);
+        }
+    }
+    if (rc == GF_OK) {
+        gf_fig_converged *all = malloc(sizeof *all * (size_t)s->nq);
+        char path[4200];
+        snprintf(path, sizeof path, "%s/converge.csv", s->dir);
+        if (all == NULL) {
+            rc = GF_ERROR(&perr, GF_ENOMEM, "no memory");
+        } else {
+            for (int k = 0; k < s->nq; k++) {
+                const quantity *q = &s->q[k];
+                all[k] = (gf_fig_converged){q->name, q->unit, q->omega, q->value, q->rich, q->negligible};
+            }
+            rc = gf_fig_convergence_csv(all, s->nq, s->heff, s->n, path, &perr);
+        }
+        free(all);
+    }
+    if (rc != GF_OK && !s->cli->quiet)
+        fprintf(stderr, "gyroflume converge: figures not written: %s\n", perr.message);
+}
+
 static const char *status_text(const study *s, int k)
 {
     const quantity *q = &s->q[k];
@@ -399,6 +457,7 @@ int gf_cmd_converge(int argc, char **argv)
     gf_progress_end(&prog);
     if (rc == GF_OK) {
         estimate_all(&s);
+        convergence_figures(&s);
         if (cli.json)
             print_json(&s, what);
         else if (!cli.quiet)

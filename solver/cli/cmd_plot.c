@@ -1,36 +1,55 @@
 /* gyroflume plot: figures of run.h5 and hydro.h5 files through gnuplot (postproc/figures.h). */
 #include <errno.h>
 #include <libgen.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
 
+#include "cases/case.h"
 #include "postproc/figures.h"
 #include "postproc/plot.h"
 #include "solver/io/run_read.h"
 #include "solver/cli/cli.h"
 #include "solver/cli/commands.h"
 #include "solver/io/hydro_h5.h"
+#include "solver/io/hydro_irf.h"
 #include "solver/base/json.h"
+#include "solver/td/waves.h"
 
 static const char usage[] =
     "usage: gyroflume plot FILE.h5 [FILE2.h5 ...] [-o DIR] [--what roll|precession|waves|spectrum|all]\n"
     "                      [--format png|svg] [--t0 S] [--json] [--quiet]\n"
     "\n"
-    "Figures through gnuplot. run.h5 files (from sim, run or batch; several are overlaid, e.g.\n"
-    "run_gyro_off.h5 and run.h5): roll.png (roll angle against time, with each run's mean\n"
-    "amplitude), precession.png (precession angle and gimbal torque of the first gyro),\n"
-    "waves.png (wave elevation at the origin), spectrum.png (roll and wave spectral densities).\n"
-    "hydro.h5 files (BEMIO, from bem; several overlaid, e.g. mesh sizes): hydro_added_mass.png,\n"
-    "hydro_damping.png, hydro_excitation.png: A_ii, B_ii and |X_i| against frequency per mode.\n"
-    "Each figure is written to a temporary name and renamed when gnuplot succeeded.\n"
+    "Figures through gnuplot, each with a CSV table of the numbers it draws beside it (same name,\n"
+    ".csv; with several files a first column \"source\" names the file of each row).\n"
+    "run.h5 files (from sim, run or batch; several are overlaid, e.g. run_gyro_off.h5 and run.h5):\n"
+    "  roll        roll angle against time, with each run's mean amplitude\n"
+    "  precession  precession angle and gimbal torque of the first gyro\n"
+    "  waves       wave elevation at the origin\n"
+    "  spectrum    roll and wave spectral densities of the record after --t0, with the target\n"
+    "              spectrum of the sea (waves.spectrum, H_s and T_p recorded in run.h5) dashed\n"
+    "              over the measured one (spectrum_target.csv)\n"
+    "hydro.h5 files (BEMIO, from bem; several overlaid, e.g. mesh sizes), 2 x 3 panels per mode:\n"
+    "  hydro_added_mass           A_ii(w), A_ii(inf) dashed, A_ii(0) a mark at w = 0 (rows w = 0\n"
+    "                             and w = inf of the CSV)\n"
+    "  hydro_damping              B_ii(w)\n"
+    "  hydro_coupling_added_mass  A_ij and A_ji of sway-roll-yaw (24, 26, 46) and surge-heave-\n"
+    "  hydro_coupling_damping     pitch (13, 15, 35); B_ij, B_ji the same\n"
+    "  hydro_excitation           |X_i(w)| per heading\n"
+    "  hydro_rao_amplitude        |RAO_i(w)| per heading (m/m, deg/m), when the file has RAOs\n"
+    "  hydro_rao_phase            RAO phase (deg, unwrapped along w)\n"
+    "  hydro_irf, hydro_irf_coupling  radiation impulse response K_ij(t), when the file has it\n"
+    "A coefficient below 1e-9 of the largest of its kind (rotations scaled by V^(1/3)) is drawn\n"
+    "as zero and labelled negligible; its CSV column keeps the file's values.\n"
+    "Each file is written to a temporary name and renamed when it is complete.\n"
     "\n"
     "  -o DIR        folder of the figures (default: the folder of the first file); created if missing\n"
     "  --what W      run figures to draw, a comma list (default all)\n"
     "  --format F    png (default) or svg\n"
     "  --t0 S        start of the spectra (s; default 50, or the record start if shorter)\n"
-    "  --json        print {\"figures\": [paths]}\n"
+    "  --json        print {\"figures\": [paths of the figures and tables]}\n"
     "  --quiet       print nothing on success\n"
     "\n"
     "exit codes: 0 success, 1 bad input, 2 usage error, 3 I/O error, 6 no gnuplot, 7 gnuplot failed\n";
@@ -49,6 +68,34 @@ static void make_label(const char *path, char *out, size_t n, int with_dir)
         snprintf(out, n, "%s/%s", dir, base);
     else
         snprintf(out, n, "%s", base);
+}
+
+/* The target spectrum of run r's sea on a grid up to 4 rad/s (the spectra's range), from the
+ * spectrum, H_s and T_p recorded in run.h5 and the JONSWAP gamma of its case text. No target
+ * (t->n = 0) for a regular wave or a run without its sea. */
+enum { TARGET_N = 400 };
+static void run_target(const gf_run_data *r, gf_fig_target *t, double *omega, double *S)
+{
+    memset(t, 0, sizeof *t);
+    const gf_wave_spectrum *sp = gf_wave_spectrum_find(r->wave_spectrum);
+    if (sp == NULL || !(r->wave_hs_target > 0) || !(r->wave_tp > 0))
+        return;
+    gf_spectrum_params p = {.hs = r->wave_hs_target, .tp = r->wave_tp, .gamma = 3.3};
+    gf_error e = {0};
+    gf_case *c = gf_case_alloc(&e);
+    if (c && gf_case_load_string(c, r->case_text, "run.h5 case_text", &e) == GF_OK)
+        p.gamma = gf_case_double(c, "waves.gamma");
+    gf_case_free(&c);
+    gf_spectrum_prepare(sp, &p);
+    for (int k = 0; k < TARGET_N; k++) {
+        omega[k] = 4.0 * (k + 1) / TARGET_N;
+        S[k] = sp->density(&p, omega[k]);
+    }
+    t->n = TARGET_N, t->omega = omega, t->S = S;
+    if (strcmp(sp->name, "jonswap") == 0)
+        snprintf(t->label, sizeof t->label, "target JONSWAP H_s %g m, T_p %g s, γ %g", p.hs, p.tp, p.gamma);
+    else
+        snprintf(t->label, sizeof t->label, "target %s H_s %g m, T_p %g s", sp->name, p.hs, p.tp);
 }
 
 static int mkdir_one(const char *dir, gf_error *err)
@@ -75,6 +122,8 @@ int gf_cmd_plot(int argc, char **argv)
         return gf_cli_usage_error(&cli, "plot takes result files, not case keys (--set)");
     if (cli.npositional < 1)
         return gf_cli_usage_error(&cli, "give at least one run.h5 or hydro.h5");
+    if (cli.npositional > 8)
+        return gf_cli_usage_error(&cli, "at most 8 files are overlaid (%d given)", cli.npositional);
     gf_error err = {0};
     int what = 0;
     if (gf_fig_parse_what(what_text, &what, &err))
@@ -133,18 +182,34 @@ int gf_cmd_plot(int argc, char **argv)
                          gf_run_gyro_active(&runs[k]) ? "on" : "off");
             }
         }
+        gf_fig_target targets[8];
+        double *grid = malloc(sizeof(double) * 2 * TARGET_N * (size_t)n);
+        if (rc == GF_OK && grid == NULL)
+            rc = GF_ERROR(&err, GF_ENOMEM, "no memory");
+        for (int k = 0; k < n && rc == GF_OK; k++)
+            run_target(&runs[k], &targets[k], grid + 2L * TARGET_N * k, grid + 2L * TARGET_N * k + TARGET_N);
         if (rc == GF_OK)
-            rc = gf_fig_runs(runs, lp, n, dir, what, format, t0, &written, &err);
+            rc = gf_fig_runs_target(runs, lp, targets, n, dir, what, format, t0, &written, &err);
+        free(grid);
         for (int k = 0; k < nread; k++)
             gf_run_data_release(&runs[k]);
     } else if (rc == GF_OK) {
         gf_hydro *h[8] = {0};
-        for (int k = 0; k < n && rc == GF_OK; k++)
+        gf_hydro_irf irf[8];
+        const gf_hydro_irf *ip[8];
+        memset(irf, 0, sizeof irf);
+        for (int k = 0; k < n && rc == GF_OK; k++) {
             rc = gf_hydro_read_h5(cli.positional[k], &h[k], &err);
+            if (rc == GF_OK)
+                rc = gf_hydro_irf_read(cli.positional[k], h[k], &irf[k], &err);
+            ip[k] = &irf[k];
+        }
         if (rc == GF_OK)
-            rc = gf_fig_hydro((const gf_hydro *const *)h, lp, n, dir, format, &written, &err);
-        for (int k = 0; k < n; k++)
+            rc = gf_fig_hydro_irf((const gf_hydro *const *)h, ip, lp, n, dir, format, &written, &err);
+        for (int k = 0; k < n; k++) {
             gf_hydro_free(&h[k]);
+            gf_hydro_irf_release(&irf[k]);
+        }
     }
     if (rc)
         return gf_cli_fail(&cli, &err);

@@ -99,7 +99,21 @@ static int read_all(hid_t f, const char *path, gf_run_data *r, gf_error *err)
     int have_summary = gf_h5_exists(f, GF_RUN_SUMMARY);
     for (int k = 0; k < GF_RUN_NSUMMARY; k++)
         *dst[k] = have_summary ? gf_h5_read_attr_double(f, GF_RUN_SUMMARY, gf_run_summary_key[k]) : NAN;
-    char *s = gf_h5_read_attr_string(f, GF_RUN_ATTR_CASE_HASH);
+    int have_waves = gf_h5_exists(f, GF_RUN_COMPONENTS);
+    r->wave_hs_target = have_waves ? gf_h5_read_attr_double(f, GF_RUN_COMPONENTS, GF_RUN_COMP_HS_TARGET) : NAN;
+    r->wave_tp = have_waves ? gf_h5_read_attr_double(f, GF_RUN_COMPONENTS, GF_RUN_COMP_TP) : NAN;
+    r->wave_heading = have_waves ? gf_h5_read_attr_double(f, GF_RUN_COMPONENTS, GF_RUN_COMP_HEADING) : NAN;
+    char *s = NULL;
+    if (have_waves) {
+        hid_t g = H5Gopen2(f, GF_RUN_COMPONENTS, H5P_DEFAULT);
+        if (g >= 0) {
+            s = gf_h5_read_attr_string(g, GF_RUN_COMP_SPECTRUM);
+            H5Gclose(g);
+        }
+    }
+    snprintf(r->wave_spectrum, sizeof r->wave_spectrum, "%s", s ? s : "");
+    free(s);
+    s = gf_h5_read_attr_string(f, GF_RUN_ATTR_CASE_HASH);
     snprintf(r->case_hash, sizeof r->case_hash, "%s", s ? s : "");
     free(s);
     s = gf_h5_read_attr_string(f, GF_RUN_ATTR_RADIATION);

@@ -20,6 +20,11 @@ typedef struct gf_run_data {
     /* /summary attributes (NaN when absent) */
     double roll_mean_amplitude_deg, roll_significant_amplitude_deg, roll_rms_deg;
     double precession_max_deg, gimbal_torque_rms, wave_hs_measured, anti_roll_rate;
+    /* /waves/components attributes: the target sea (NaN / "" when absent) */
+    char wave_spectrum[16]; /* "regular" | "pm" | "jonswap" | "none" */
+    double wave_hs_target;  /* significant height of the target (m); for regular the height H */
+    double wave_tp;         /* peak period of the target (s); for regular the period */
+    double wave_heading;    /* direction the waves travel (deg) */
     char case_hash[72];     /* root attribute case_hash ("" if absent) */
     char radiation[64];     /* root attribute radiation */
     char *case_text;        /* root attribute case_text (owned; "" if absent) */
