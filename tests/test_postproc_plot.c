@@ -1,8 +1,14 @@
 /* run.h5 reader (solver/io/run_read.h) against the writer of solver/io/run_h5.h on a synthetic
  * record, and figures through gnuplot (postproc/plot.h, figures.h, gyroflume plot): non-empty
- * PNG files for a small run and for a hydro table; nothing left behind on failure. */
+ * PNG files for a small run and for a hydro table, each with its CSV table equal to the data
+ * drawn; the negligible rule (a coefficient below 1e-9 of the largest of its kind drawn as
+ * zero) on a hemisphere's A66 and not on its A33; K(t) read back at its dimensional scale from
+ * a dimensional and a BEMIO-normalised (K / rho) file; the convergence figure with its
+ * Richardson limit; the target spectrum beside the measured one; units on the axis labels
+ * (the SVG text); nothing left behind on failure. */
 #include "tests/support/test_support.h"
 
+#include <complex.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -15,7 +21,10 @@
 #include "solver/io/run_read.h"
 #include "solver/cli/commands.h"
 #include "solver/io/hydro_h5.h"
+#include "solver/io/hydro_irf.h"
+#include "solver/io/radiation_h5.h"
 #include "solver/io/run_h5.h"
+#include "solver/td/radiation_memory.h"
 #include "solver/td/td_analytic.h"
 
 enum { NT = 1201 };
@@ -166,6 +175,315 @@ static void hydro_figures(void **state)
     }
 }
 
+/* A CSV file read back: the header's column count and the numbers of every row (text cells,
+ * e.g. the source column, are skipped by strtod and counted as NaN). */
+typedef struct csv {
+    int ncol;
+    long nrow;
+    double v[4096][80];
+    char header[4096];
+} csv;
+
+static int csv_read(const char *path, csv *c)
+{
+    memset(c, 0, sizeof *c);
+    FILE *f = fopen(path, "r");
+    if (f == NULL)
+        return -1;
+    char line[65536];
+    if (!fgets(line, sizeof line, f)) {
+        fclose(f);
+        return -1;
+    }
+    snprintf(c->header, sizeof c->header, "%s", line);
+    c->ncol = 1;
+    for (char *p = line; *p; p++)
+        c->ncol += *p == ',';
+    while (fgets(line, sizeof line, f) && c->nrow < 4096) {
+        char *p = line;
+        for (int k = 0; k < c->ncol && k < 80; k++) {
+            char *end;
+            c->v[c->nrow][k] = strtod(p, &end);
+            if (end == p)
+                c->v[c->nrow][k] = NAN;
+            p = strchr(p, ',');
+            if (p == NULL)
+                break;
+            p++;
+        }
+        c->nrow++;
+    }
+    fclose(f);
+    return 0;
+}
+
+static int file_has(const char *path, const char *text)
+{
+    FILE *f = fopen(path, "r");
+    if (f == NULL)
+        return 0;
+    static char buf[4 << 20];
+    size_t n = fread(buf, 1, sizeof buf - 1, f);
+    buf[n] = '\0';
+    fclose(f);
+    return strstr(buf, text) != NULL;
+}
+
+/* The analytic ship's table with RAOs (yaw's negligible: 1e-20 of the others) and the
+ * hemisphere's A66 (2.66e-29 kg m^2 from the BEM) in place of its own. */
+static gf_hydro *table_with_rao(void)
+{
+    gf_analytic_ship s;
+    gf_analytic_ship_default(&s);
+    s.nfreq = 20;
+    gf_hydro *h = NULL;
+    gf_error err = {0};
+    assert_int_equal(gf_analytic_hydro(&s, &h, &err), GF_OK);
+    h->rao = calloc((size_t)h->nfreq * h->nheading * 6, sizeof(double complex));
+    assert_non_null(h->rao);
+    for (int f = 0; f < h->nfreq; f++)
+        for (int m = 0; m < 6; m++)
+            h->rao[gf_hydro_fhm(h, f, 0, m)] = (m == 5 ? 1e-20 : 0.1 * (m + 1)) * cexp(I * 0.4 * f) / (1 + f);
+    for (int f = 0; f < h->nfreq; f++)
+        h->added_mass[gf_hydro_ij(f, 5, 5)] = 2.66e-29 * (1 + 0.01 * f);
+    return h;
+}
+
+static void hydro_tables_equal_data(void **state)
+{
+    (void)state;
+    if (!gf_plot_available())
+        fail_msg("gnuplot is not on PATH (the figures are drawn by it)");
+    const char *dir = gf_test_tmpdir();
+    gf_hydro *h = table_with_rao();
+    gf_error err = {0};
+    char path[512];
+    snprintf(path, sizeof path, "%s/hydro.h5", dir);
+    assert_int_equal(gf_hydro_write_h5(path, h, NULL, &err), GF_OK);
+    gf_hydro *r = NULL;
+    assert_int_equal(gf_hydro_read_h5(path, &r, &err), GF_OK);
+    char figs[600];
+    snprintf(figs, sizeof figs, "%s/figs", dir);
+    char *argv[] = {"plot", path, "-o", figs, "--quiet", "--format", "svg", NULL};
+    assert_int_equal(gf_cmd_plot(7, argv), 0);
+    const char *names[] = {"hydro_added_mass", "hydro_damping", "hydro_coupling_added_mass", "hydro_coupling_damping",
+                           "hydro_excitation", "hydro_rao_amplitude", "hydro_rao_phase"};
+    char p[700];
+    for (int k = 0; k < 7; k++) {
+        snprintf(p, sizeof p, "%s/%s.svg", figs, names[k]);
+        assert_true(file_has(p, "<svg"));
+        snprintf(p, sizeof p, "%s/%s.csv", figs, names[k]);
+        assert_int_equal(access(p, F_OK), 0);
+    }
+    /* no impulse response in the file: no K(t) figure */
+    snprintf(p, sizeof p, "%s/hydro_irf.svg", figs);
+    assert_int_equal(access(p, F_OK), -1);
+    int nf = r->nfreq;
+    static csv c;
+    /* added mass: omega + 6 diagonals; rows w = 0 (A(0)), the table, w = inf (A(inf)) */
+    snprintf(p, sizeof p, "%s/hydro_added_mass.csv", figs);
+    assert_int_equal(csv_read(p, &c), 0);
+    assert_int_equal(c.ncol, 7);
+    assert_int_equal(c.nrow, nf + 2);
+    assert_non_null(strstr(c.header, "A44 (kg m^2)"));
+    assert_true(c.v[0][0] == 0 && isinf(c.v[nf + 1][0]));
+    for (int i = 0; i < 6; i++) {
+        assert_true(c.v[0][1 + i] == r->added_mass_zero[i * 7]);
+        assert_true(c.v[nf + 1][1 + i] == r->added_mass_inf[i * 7]);
+        for (int f = 0; f < nf; f++) {
+            assert_true(c.v[1 + f][0] == r->omega[f]);
+            assert_true(c.v[1 + f][1 + i] == r->added_mass[gf_hydro_ij(f, i, i)]);
+        }
+    }
+    /* couplings: omega + 12 (ij and ji of six pairs), B24 in the first pair */
+    snprintf(p, sizeof p, "%s/hydro_coupling_damping.csv", figs);
+    assert_int_equal(csv_read(p, &c), 0);
+    assert_int_equal(c.ncol, 13);
+    assert_int_equal(c.nrow, nf);
+    assert_non_null(strstr(c.header, "B24 (N s),B42 (N s)"));
+    for (int f = 0; f < nf; f++)
+        assert_true(c.v[f][1] == r->damping[gf_hydro_ij(f, 1, 3)] && c.v[f][2] == r->damping[gf_hydro_ij(f, 3, 1)]);
+    /* RAO amplitude (m/m, deg/m for rotations) and phase (deg, unwrapped: equal modulo 360) */
+    snprintf(p, sizeof p, "%s/hydro_rao_amplitude.csv", figs);
+    assert_int_equal(csv_read(p, &c), 0);
+    assert_int_equal(c.ncol, 1 + 6 * r->nheading);
+    assert_int_equal(c.nrow, nf);
+    for (int f = 0; f < nf; f++)
+        for (int m = 0; m < 6; m++)
+            assert_true(c.v[f][1 + m] == cabs(r->rao[gf_hydro_fhm(r, f, 0, m)]) * (m >= 3 ? 180.0 / M_PI : 1));
+    snprintf(p, sizeof p, "%s/hydro_rao_phase.csv", figs);
+    assert_int_equal(csv_read(p, &c), 0);
+    for (int f = 0; f < nf; f++)
+        for (int m = 0; m < 6; m++) {
+            double d = c.v[f][1 + m] - carg(r->rao[gf_hydro_fhm(r, f, 0, m)]) * 180.0 / M_PI;
+            assert_true(fabs(d - 360.0 * round(d / 360.0)) < 1e-9);
+        }
+    /* the negligible rule: A66 and the yaw RAO drawn as zero with the note, A33 not */
+    double mx;
+    assert_true(gf_fig_negligible(r, GF_FIG_KIND_ADDED_MASS, 5, 5, &mx));
+    gf_assert_close(mx, 2.66e-29 * 1.19, 1e-12);
+    assert_false(gf_fig_negligible(r, GF_FIG_KIND_ADDED_MASS, 2, 2, NULL));
+    assert_false(gf_fig_negligible(r, GF_FIG_KIND_ADDED_MASS, 3, 3, NULL));
+    assert_true(gf_fig_negligible(r, GF_FIG_KIND_RAO, 5, 0, NULL));
+    assert_false(gf_fig_negligible(r, GF_FIG_KIND_RAO, 3, 0, NULL));
+    snprintf(p, sizeof p, "%s/hydro_added_mass.svg", figs);
+    assert_true(file_has(p, "max |A66|"));
+    assert_false(file_has(p, "max |A33|"));
+    snprintf(p, sizeof p, "%s/hydro_rao_amplitude.svg", figs);
+    assert_true(file_has(p, "max |RAO6|"));
+    assert_false(file_has(p, "max |RAO4|"));
+    /* units on the axes (the SVG text of the labels) */
+    snprintf(p, sizeof p, "%s/hydro_added_mass.svg", figs);
+    assert_true(file_has(p, "frequency ω (rad/s)"));
+    assert_true(file_has(p, "(kg m²)"));
+    snprintf(p, sizeof p, "%s/hydro_rao_amplitude.svg", figs);
+    assert_true(file_has(p, "(deg/m)"));
+    assert_true(file_has(p, "(m/m)"));
+    gf_hydro_free(&r);
+    gf_hydro_free(&h);
+}
+
+static void irf_read_and_drawn(void **state)
+{
+    (void)state;
+    if (!gf_plot_available())
+        fail_msg("gnuplot is not on PATH (the figures are drawn by it)");
+    const char *dir = gf_test_tmpdir();
+    gf_analytic_ship s;
+    gf_analytic_ship_default(&s);
+    gf_hydro *h = NULL;
+    gf_error err = {0};
+    assert_int_equal(gf_analytic_hydro(&s, &h, &err), GF_OK);
+    gf_retardation *ret = NULL;
+    assert_int_equal(gf_retardation_compute(h, 20.0, 0.1, &ret, &err), GF_OK);
+    char path[512];
+    for (int normalised = 0; normalised < 2; normalised++) {
+        snprintf(path, sizeof path, "%s/hydro%d.h5", dir, normalised);
+        assert_int_equal(gf_hydro_write_h5(path, h, NULL, &err), GF_OK);
+        gf_hydro_irf irf;
+        assert_int_equal(gf_hydro_irf_read(path, h, &irf, &err), GF_OK);
+        assert_int_equal(irf.nt, 0); /* a fresh file without K(t) */
+        /* BEMIO's K is K / rho */
+        double *K = malloc(sizeof(double) * 36 * (size_t)ret->nt);
+        memcpy(K, ret->K, sizeof(double) * 36 * (size_t)ret->nt);
+        for (long k = 0; k < 36L * ret->nt && normalised; k++)
+            ret->K[k] /= h->rho;
+        assert_int_equal(gf_radiation_write_h5(path, h, ret, NULL, &err), GF_OK);
+        memcpy(ret->K, K, sizeof(double) * 36 * (size_t)ret->nt);
+        assert_int_equal(gf_hydro_irf_read(path, h, &irf, &err), GF_OK);
+        assert_int_equal(irf.nt, ret->nt);
+        assert_int_equal(irf.normalised, normalised);
+        for (int t = 0; t < ret->nt; t += 7)
+            for (int q = 0; q < 36; q++)
+                gf_assert_close(irf.K[(long)q * irf.nt + t], K[(long)t * 36 + q], 1e-14 * fabs(K[q]) + 1e-300);
+        gf_hydro_irf_release(&irf);
+        free(K);
+        char figs[600];
+        snprintf(figs, sizeof figs, "%s/figs%d", dir, normalised);
+        char *argv[] = {"plot", path, "-o", figs, "--quiet", NULL};
+        assert_int_equal(gf_cmd_plot(5, argv), 0);
+        char p[700];
+        snprintf(p, sizeof p, "%s/hydro_irf.png", figs);
+        assert_true(png_ok(p));
+        snprintf(p, sizeof p, "%s/hydro_irf_coupling.png", figs);
+        assert_true(png_ok(p));
+        static csv c;
+        snprintf(p, sizeof p, "%s/hydro_irf.csv", figs);
+        assert_int_equal(csv_read(p, &c), 0);
+        assert_int_equal(c.ncol, 7);
+        assert_int_equal(c.nrow, ret->nt);
+        for (int i = 0; i < 6; i++)
+            gf_assert_close(c.v[3][1 + i], ret->K[3 * 36 + i * 7], 1e-14 * fabs(ret->K[i * 7]) + 1e-300);
+    }
+    /* a K of neither scale is refused */
+    for (long k = 0; k < 36L * ret->nt; k++)
+        ret->K[k] *= 1e6;
+    assert_int_equal(gf_radiation_write_h5(path, h, ret, NULL, &err), GF_OK);
+    gf_hydro_irf irf;
+    gf_error e2 = {0};
+    assert_int_equal(gf_hydro_irf_read(path, h, &irf, &e2), GF_EPARSE);
+    assert_non_null(strstr(e2.message, "unknown scale"));
+    gf_retardation_free(&ret);
+    gf_hydro_free(&h);
+}
+
+static void convergence_figure(void **state)
+{
+    (void)state;
+    if (!gf_plot_available())
+        fail_msg("gnuplot is not on PATH (the figures are drawn by it)");
+    const char *dir = gf_test_tmpdir();
+    /* f = 2 + 0.5 h^2 on h = 0.4, 0.2, 0.1: order 2, limit 2 */
+    double h[3] = {0.4, 0.2, 0.1}, f[3], z[3] = {1e-30, -2e-30, 1e-30};
+    for (int k = 0; k < 3; k++)
+        f[k] = 2 + 0.5 * h[k] * h[k];
+    gf_fig_converged q[2] = {{"volume", "m^3", NAN, f, {0}, 0}, {"A66", "kg m^2", 1.2, z, {0}, 1}};
+    gf_richardson_estimate(h, f, &q[0].rich);
+    gf_richardson_estimate(h, z, &q[1].rich);
+    gf_fig_written out = {0};
+    gf_error err = {0};
+    assert_int_equal(gf_fig_convergence(q, 2, h, 3, 2, "test", dir, "conv", "svg", &out, &err), GF_OK);
+    assert_int_equal(out.n, 2);
+    char p[700];
+    snprintf(p, sizeof p, "%s/conv.svg", dir);
+    assert_true(file_has(p, "Richardson limit 2 (order p = 2.00)"));
+    assert_true(file_has(p, "GCI band"));
+    assert_true(file_has(p, "effective panel size h (m)"));
+    assert_true(file_has(p, "(m³)"));
+    assert_true(file_has(p, "max |A66|"));
+    static csv c;
+    snprintf(p, sizeof p, "%s/conv.csv", dir);
+    assert_int_equal(csv_read(p, &c), 0);
+    assert_int_equal(c.ncol, 1 + 1 + 3 + 6);
+    assert_int_equal(c.nrow, 2);
+    for (int k = 0; k < 3; k++)
+        assert_true(c.v[0][2 + k] == f[k]);
+    gf_assert_close(c.v[0][6], 2.0, 1e-9);     /* extrapolated */
+    gf_assert_close(c.v[0][5], 2.0, 1e-6);     /* order */
+    assert_true(c.v[1][10] == 1);              /* negligible */
+}
+
+static void spectrum_with_target(void **state)
+{
+    (void)state;
+    if (!gf_plot_available())
+        fail_msg("gnuplot is not on PATH (the figures are drawn by it)");
+    const char *dir = gf_test_tmpdir();
+    char path[512];
+    snprintf(path, sizeof path, "%s/run.h5", dir);
+    gf_td_results r;
+    synthetic(&r);
+    gf_error err = {0};
+    assert_int_equal(gf_run_h5_write(path, &r, NULL, NULL, &err), GF_OK);
+    release(&r);
+    gf_run_data d;
+    assert_int_equal(gf_run_read(path, &d, &err), GF_OK);
+    double w[50], S[50];
+    for (int k = 0; k < 50; k++)
+        w[k] = 0.08 * (k + 1), S[k] = exp(-(w[k] - 1.5) * (w[k] - 1.5));
+    gf_fig_target t = {50, w, S, "target test"};
+    const char *labels[1] = {"run"};
+    gf_fig_written out = {0};
+    assert_int_equal(gf_fig_runs_target(&d, labels, &t, 1, dir, GF_FIG_SPECTRUM, "svg", 5.0, &out, &err), GF_OK);
+    gf_run_data_release(&d);
+    assert_int_equal(out.n, 3); /* spectrum.svg, spectrum.csv, spectrum_target.csv */
+    char p[700];
+    snprintf(p, sizeof p, "%s/spectrum.svg", dir);
+    assert_true(file_has(p, "run: target test"));
+    assert_true(file_has(p, "(m² s/rad)"));
+    static csv c;
+    snprintf(p, sizeof p, "%s/spectrum_target.csv", dir);
+    assert_int_equal(csv_read(p, &c), 0);
+    assert_int_equal(c.ncol, 2);
+    assert_int_equal(c.nrow, 50);
+    for (int k = 0; k < 50; k++)
+        assert_true(c.v[k][0] == w[k] && c.v[k][1] == S[k]);
+    snprintf(p, sizeof p, "%s/spectrum.csv", dir);
+    assert_int_equal(csv_read(p, &c), 0);
+    assert_int_equal(c.ncol, 3);
+    assert_true(c.nrow > 10);
+}
+
 static void failed_plot_leaves_nothing(void **state)
 {
     (void)state;
@@ -200,6 +518,10 @@ int main(void)
         cmocka_unit_test(run_round_trip),
         cmocka_unit_test(run_figures),
         cmocka_unit_test(hydro_figures),
+        cmocka_unit_test(hydro_tables_equal_data),
+        cmocka_unit_test(irf_read_and_drawn),
+        cmocka_unit_test(convergence_figure),
+        cmocka_unit_test(spectrum_with_target),
         cmocka_unit_test(failed_plot_leaves_nothing),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -95,7 +95,7 @@ static void run_target(const gf_run_data *r, gf_fig_target *t, double *omega, do
     if (strcmp(sp->name, "jonswap") == 0)
         snprintf(t->label, sizeof t->label, "target JONSWAP H_s %g m, T_p %g s, γ %g", p.hs, p.tp, p.gamma);
     else
-        snprintf(t->label, sizeof t->label, "target %s H_s %g m, T_p %g s", sp->name, p.hs, p.tp);
+        snprintf(t->label, sizeof t->label, "target Pierson-Moskowitz H_s %g m, T_p %g s", p.hs, p.tp);
 }
 
 static int mkdir_one(const char *dir, gf_error *err)
@@ -186,8 +186,13 @@ int gf_cmd_plot(int argc, char **argv)
         double *grid = malloc(sizeof(double) * 2 * TARGET_N * (size_t)n);
         if (rc == GF_OK && grid == NULL)
             rc = GF_ERROR(&err, GF_ENOMEM, "no memory");
-        for (int k = 0; k < n && rc == GF_OK; k++)
+        for (int k = 0; k < n && rc == GF_OK; k++) {
             run_target(&runs[k], &targets[k], grid + 2L * TARGET_N * k, grid + 2L * TARGET_N * k + TARGET_N);
+            /* runs in the same sea (gyro off and on) draw its target once */
+            for (int q = 0; q < k && targets[k].n; q++)
+                if (targets[q].n && strcmp(targets[q].label, targets[k].label) == 0)
+                    targets[k].n = 0;
+        }
         if (rc == GF_OK)
             rc = gf_fig_runs_target(runs, lp, targets, n, dir, what, format, t0, &written, &err);
         free(grid);

@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include "postproc/figures.h"
+#include "cases/case.h"
 #include "postproc/plot.h"
 #include "postproc/report.h"
 #include "solver/io/run_read.h"
@@ -74,11 +75,15 @@ static int sweep_figures(const gf_report *r, const char *dir, const char *format
         char ek[256];
         enh(r->key[k], ek, sizeof ek);
         snprintf(f.panel[0].title, sizeof f.panel[0].title, "Mean roll amplitude against %s", ek);
-        snprintf(f.panel[0].xlabel, sizeof f.panel[0].xlabel, "%s", ek);
+        /* the key's unit from the case schema ("r/min" for gyro.spin_rpm) */
+        const gf_case_key *sk = gf_case_find_key(r->key[k]);
+        char xl[300];
+        snprintf(xl, sizeof xl, "%s (%s)", ek, sk && sk->unit && sk->unit[0] ? sk->unit : "-");
+        snprintf(f.panel[0].xlabel, sizeof f.panel[0].xlabel, "%s", xl);
         snprintf(f.panel[0].ylabel, sizeof f.panel[0].ylabel, "mean roll amplitude (deg)");
         if (ca >= 0) {
             snprintf(f.panel[1].title, sizeof f.panel[1].title, "Anti-roll rate against %s", ek);
-            snprintf(f.panel[1].xlabel, sizeof f.panel[1].xlabel, "%s", ek);
+            snprintf(f.panel[1].xlabel, sizeof f.panel[1].xlabel, "%s", xl);
             snprintf(f.panel[1].ylabel, sizeof f.panel[1].ylabel, "anti-roll rate (%%)");
         }
         /* groups: distinct combinations of the other keys */
