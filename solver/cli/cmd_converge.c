@@ -36,7 +36,8 @@ static const char usage[] =
     "effective panel size sqrt(wetted area / panels) of each mesh; solving\n"
     "(f_c - f_m)/(f_m - f_f) = (h_c^p - h_m^p)/(h_m^p - h_f^p)), the extrapolated value, Roache's\n"
     "GCI of the finest value, and the relative change |f_f - f_m|/|f_f| between the two finest.\n"
-    "With gnuplot, figures DIR/converge_mesh.png (and with bem converge_added_mass, _damping,\n"
+    "With gnuplot (and for mesh only with -o), figures DIR/converge_mesh.png (with bem also\n"
+    "converge_added_mass, _damping,\n"
     "_excitation.png at the middle frequency) draw each quantity against the effective panel\n"
     "size with its Richardson limit (dashed), f0 + C h^p through the three finest (dotted) and\n"
     "the GCI band of the finest value (shaded); DIR/converge.csv holds every quantity.\n"
@@ -294,7 +295,8 @@ static void estimate_all(study *s)
  * each mode at the middle frequency of the table (every frequency is in DIR/converge.csv). */
 static void convergence_figures(const study *s)
 {
-    if (!gf_plot_available())
+    /* the mesh study writes nothing unless a folder is asked for (-o); the BEM one writes there anyway */
+    if (!gf_plot_available() || (!s->bem && s->cli->output == NULL))
         return;
     gf_error perr = {0};
     int rc = GF_OK;
