@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include "solver/io/hydro_h5.h"
+#include "solver/io/wamit.h"
 
 static double frand(unsigned *s)
 {

@@ -12,6 +12,7 @@
 #include "mesh/mesh_io.h"
 #include "solver/base/clock.h"
 #include "solver/io/hydro_h5.h"
+#include "solver/io/wamit.h"
 #include "solver/io/run_h5.h"
 #include "solver/setup/mesh_case.h"
 #include "solver/setup/td_case.h"
