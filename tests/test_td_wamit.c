@@ -13,74 +13,22 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "solver/io/wamit.h"
 #include "solver/td/td.h"
 #include "tests/support/td_defaults.h"
 
 #define G 9.81
 #define VOLUME 0.241762
 
+/* WAMIT's cylinder through the library reader (solver/io/wamit.h), rho = 1 and floating freely
+ * (m = rho V): the prefix form, without the .out, so g, depth and the mass come from here. */
 static gf_hydro *read_wamit(void)
 {
-    FILE *f = fopen(gf_test_path("tests/reference/wamit_v72_cylinder_h3m_wecsim/cyl.1"), "r");
-    if (f == NULL)
-        return NULL;
-    char line[256];
-    double per, a, b, pers[1000];
-    int i, j, nf = 0;
-    while (fgets(line, sizeof line, f))
-        if (sscanf(line, "%lf %d %d %lf %lf", &per, &i, &j, &a, &b) == 5 && i == 1 && j == 1)
-            pers[nf++] = per;
+    gf_wamit_defaults d = {.rho = 1.0, .g = G, .depth = 3.0, .mass = VOLUME};
+    gf_hydro *h = NULL;
     gf_error err = {0};
-    gf_hydro *h = gf_hydro_alloc(nf, 1, &err);
-    for (int q = 0; q < nf; q++)
-        h->omega[q] = 2 * M_PI / pers[q]; /* periods decrease down the file */
-    rewind(f);
-    int row = -1;
-    double last = NAN;
-    while (fgets(line, sizeof line, f)) {
-        int n = sscanf(line, "%lf %d %d %lf %lf", &per, &i, &j, &a, &b);
-        if (n == 4 && per == 0.0)
-            h->added_mass_inf[(i - 1) * 6 + (j - 1)] = a;
-        else if (n == 5) {
-            if (per != last) {
-                row++;
-                last = per;
-            }
-            h->added_mass[gf_hydro_ij(row, i - 1, j - 1)] = a;
-            h->damping[gf_hydro_ij(row, i - 1, j - 1)] = b * h->omega[row];
-        }
-    }
-    fclose(f);
-    f = fopen(gf_test_path("tests/reference/wamit_v72_cylinder_h3m_wecsim/cyl.3"), "r");
-    if (f == NULL)
-        return NULL;
-    row = -1;
-    last = NAN;
-    double beta, mod, pha, re, im;
-    while (fgets(line, sizeof line, f)) {
-        if (sscanf(line, "%lf %lf %d %lf %lf %lf %lf", &per, &beta, &i, &mod, &pha, &re, &im) != 7)
-            continue;
-        if (per != last) {
-            row++;
-            last = per;
-        }
-        /* WAMIT's exp(+i w t) convention, phase relative to the crest at the origin: as ours */
-        h->excitation[gf_hydro_fhm(h, row, 0, i - 1)] = G * (re + I * im);
-    }
-    fclose(f);
-    f = fopen(gf_test_path("tests/reference/wamit_v72_cylinder_h3m_wecsim/cyl.hst"), "r");
-    while (f && fgets(line, sizeof line, f))
-        if (sscanf(line, "%d %d %lf", &i, &j, &a) == 3)
-            h->restoring[(i - 1) * 6 + (j - 1)] = G * a;
-    if (f)
-        fclose(f);
-    h->heading[0] = 0.0;
-    h->has_limits = 1;
-    h->rho = 1.0;
-    h->g = G;
-    h->depth = 3.0;
-    for (int k = 0; k < 3; k++)
-        h->mass[k * 7] = VOLUME;
+    if (gf_hydro_read_wamit(gf_test_path("tests/reference/wamit_v72_cylinder_h3m_wecsim/cyl"), &d, &h, &err))
+        print_error("%s\n", err.message);
     return h;
 }
 

@@ -9,6 +9,7 @@
 #include "bodies/roll_damping.h"
 #include "solver/io/hydro_h5.h"
 #include "solver/io/radiation_h5.h"
+#include "solver/io/wamit.h"
 #include "solver/base/sha256.h"
 #include "solver/base/version.h"
 #include "solver/td/td_analytic.h"
@@ -49,6 +50,22 @@ static int roll_damping(const gf_case *c, gf_sim *s, gf_td_params *p, gf_error *
     return GF_OK;
 }
 
+/* A WAMIT result set as sim.hydro (solver/io/wamit.h): what its files do not hold (rho; g,
+ * depth and the CG without a .out; mass and inertia without radii of gyration) from the case. */
+static int read_wamit_hydro(const gf_case *c, const char *path, gf_hydro **h, gf_error *err)
+{
+    double L = gf_case_double(c, "ship.length");
+    gf_wamit_defaults d = {.rho = gf_case_double(c, "environment.rho"),
+                           .g = gf_case_double(c, "environment.g"),
+                           .depth = gf_case_double(c, "environment.depth"),
+                           .mass = gf_case_double(c, "ship.mass"),
+                           .inertia = {gf_case_double(c, "ship.roll_inertia"), 0.0, 0.0},
+                           .gyradius = {0.0, gf_case_double(c, "ship.pitch_gyradius") * L,
+                                        gf_case_double(c, "ship.yaw_gyradius") * L}};
+    gf_case_doubles(c, "ship.cog", d.cg, 3);
+    return gf_hydro_read_wamit(path, &d, h, err);
+}
+
 int gf_sim_setup(const gf_case *c, const char *hydro_path, int gyro_on, gf_sim *s, gf_error *err)
 {
     memset(s, 0, sizeof *s);
@@ -64,7 +81,7 @@ int gf_sim_setup(const gf_case *c, const char *hydro_path, int gyro_on, gf_sim *
         return GF_ERROR(err, GF_EINVAL,
                         "sim.hydro is empty: give a hydro.h5 (or \"analytic\"), or use `gyroflume run` which computes it");
     } else {
-        rc = gf_hydro_read_h5(hp, &s->hydro, err);
+        rc = gf_wamit_is_result(hp) ? read_wamit_hydro(c, hp, &s->hydro, err) : gf_hydro_read_h5(hp, &s->hydro, err);
         if (rc) {
             gf_error_prefix(err, "sim.hydro");
             return rc;
@@ -159,7 +176,7 @@ int gf_sim_setup(const gf_case *c, const char *hydro_path, int gyro_on, gf_sim *
     }
     /* The radiation memory goes into the hydro.h5 it came from (BEMIO's impulse_response_fun
      * and state_space groups), so WEC-Sim users and later runs see what was used. */
-    if (strcmp(hp, "analytic") != 0 && gf_case_bool(c, "sim.store_radiation")) {
+    if (strcmp(hp, "analytic") != 0 && !gf_wamit_is_result(hp) && gf_case_bool(c, "sim.store_radiation")) {
         gf_retardation *ret = NULL;
         rc = gf_retardation_compute(s->hydro, p->memory_s, fmax(p->dt, 0.01), &ret, err);
         if (rc == GF_OK)
