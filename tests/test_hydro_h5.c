@@ -1,5 +1,7 @@
-/* hydro.h5 round trip, the BEMIO datasets WEC-Sim's readBEMIOH5 requires, and the WAMIT
- * writers checked against WAMIT's own files (non-dimensionalisation of .1 and .3). */
+/* hydro.h5 round trip, the BEMIO datasets WEC-Sim's readBEMIOH5 requires with BEMIO's
+ * normalisation, a file written as BEMIO writes it (by another code) read back dimensional,
+ * the files whose normalisation cannot be told refused, the radiation memory stored by bem read
+ * back exactly, and the WAMIT writers checked against WAMIT's own files. */
 #include "tests/support/test_support.h"
 
 #include <hdf5.h>
@@ -9,6 +11,8 @@
 #include <unistd.h>
 
 #include "solver/io/hydro_h5.h"
+#include "solver/io/radiation_h5.h"
+#include "solver/td/td_analytic.h"
 
 static double frand(unsigned *s)
 {
@@ -112,19 +116,34 @@ static void test_round_trip(void **state)
                              "/gyroflume/solution/radiation_potential", "/simulation_parameters/water_depth"};
     for (size_t k = 0; k < sizeof numeric / sizeof *numeric; k++)
         check_attrs(file, numeric[k]);
-    /* C-order layout: added_mass/all is [6][6][Nf]; check one element by hand */
+    /* C-order layout: added_mass/all is [6][6][Nf]; one element by hand, normalised by rho in
+     * /body1 (BEMIO) and dimensional, exactly, in /gyroflume/dimensional */
     double *am = malloc(sizeof(double) * 36 * nf);
     hid_t d = H5Dopen2(file, "/body1/hydro_coeffs/added_mass/all", H5P_DEFAULT);
     H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, am);
     H5Dclose(d);
+    gf_assert_rel(am[(2 * 6 + 4) * nf + 3], h->added_mass[gf_hydro_ij(3, 2, 4)] / h->rho, 1e-15);
+    d = H5Dopen2(file, GF_HYDRO_H5_DIMENSIONAL "/added_mass/all", H5P_DEFAULT);
+    H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, am);
+    H5Dclose(d);
     assert_true(am[(2 * 6 + 4) * nf + 3] == h->added_mass[gf_hydro_ij(3, 2, 4)]);
+    d = H5Dopen2(file, "/body1/hydro_coeffs/radiation_damping/all", H5P_DEFAULT);
+    H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, am);
+    H5Dclose(d);
+    gf_assert_rel(am[(1 * 6 + 5) * nf + 2], h->damping[gf_hydro_ij(2, 1, 5)] / (h->rho * h->omega[2]), 1e-15);
     free(am);
     double *ex_im = malloc(sizeof(double) * 6 * nh * nf);
     d = H5Dopen2(file, "/body1/hydro_coeffs/excitation/im", H5P_DEFAULT);
     H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, ex_im);
     H5Dclose(d);
-    assert_true(ex_im[(4L * nh + 2) * nf + 1] == cimag(h->excitation[gf_hydro_fhm(h, 1, 2, 4)]));
+    gf_assert_rel(ex_im[(4L * nh + 2) * nf + 1], cimag(h->excitation[gf_hydro_fhm(h, 1, 2, 4)]) / (h->rho * h->g),
+                  1e-15);
     free(ex_im);
+    double sc = -1;
+    d = H5Dopen2(file, "/simulation_parameters/scaled", H5P_DEFAULT);
+    H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, &sc);
+    H5Dclose(d);
+    assert_true(sc == 0.0); /* as writeBEMIOH5 writes it */
     H5Fclose(file);
 
     gf_hydro *r = NULL;
@@ -264,10 +283,330 @@ static void test_wamit_format(void **state)
     gf_hydro_free(&h);
 }
 
+/* ---- a file as WEC-Sim's BEMIO writes it (writeBEMIOH5 after normalizeBEM) ---- */
+
+static void put_doubles(hid_t f, const char *name, int rank, const hsize_t *dims, const double *v,
+                        const char *desc)
+{
+    hid_t lcpl = H5Pcreate(H5P_LINK_CREATE);
+    H5Pset_create_intermediate_group(lcpl, 1);
+    hid_t s = rank ? H5Screate_simple(rank, dims, NULL) : H5Screate(H5S_SCALAR);
+    hid_t d = H5Dcreate2(f, name, H5T_NATIVE_DOUBLE, s, lcpl, H5P_DEFAULT, H5P_DEFAULT);
+    assert_true(d >= 0);
+    assert_true(H5Dwrite(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v) >= 0);
+    if (desc && *desc) {
+        hid_t t = H5Tcopy(H5T_C_S1);
+        H5Tset_size(t, strlen(desc));
+        hid_t as = H5Screate(H5S_SCALAR);
+        hid_t a = H5Acreate2(d, "description", t, as, H5P_DEFAULT, H5P_DEFAULT);
+        H5Awrite(a, t, desc);
+        H5Aclose(a);
+        H5Sclose(as);
+        H5Tclose(t);
+    }
+    H5Dclose(d);
+    H5Sclose(s);
+    H5Pclose(lcpl);
+}
+
+static void put_text(hid_t f, const char *name, const char *text)
+{
+    hid_t lcpl = H5Pcreate(H5P_LINK_CREATE);
+    H5Pset_create_intermediate_group(lcpl, 1);
+    hid_t t = H5Tcopy(H5T_C_S1);
+    H5Tset_size(t, strlen(text)); /* MATLAB's H5T.set_size(numel(data)): no terminating NUL */
+    hid_t s = H5Screate(H5S_SCALAR);
+    hid_t d = H5Dcreate2(f, name, t, s, lcpl, H5P_DEFAULT, H5P_DEFAULT);
+    H5Dwrite(d, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, text);
+    H5Dclose(d);
+    H5Sclose(s);
+    H5Tclose(t);
+    H5Pclose(lcpl);
+}
+
+enum { BEMIO_PLAIN = 0, BEMIO_NO_SCALED = 1, BEMIO_SCALED_2 = 2, BEMIO_NO_RHO = 4, BEMIO_DIMENSIONAL = 8,
+       BEMIO_CODE_GYROFLUME = 16, BEMIO_SCALED_1_NORMALIZED = 32 };
+
+/* h written as writeBEMIOH5 writes a normalised hydro struct (A/rho, B/(rho w), X/(rho g),
+ * C/(rho g); scaled = 0; depth "infinite"; no /gyroflume), with the defects of flags. */
+static void write_bemio(const char *path, const gf_hydro *h, int flags)
+{
+    int nf = h->nfreq, nh = h->nheading;
+    int dim = (flags & BEMIO_DIMENSIONAL) != 0;
+    double rho = h->rho, rg = h->rho * h->g;
+    hid_t f = H5Fcreate(path, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    assert_true(f >= 0);
+    put_text(f, "/bem_data/code", flags & BEMIO_CODE_GYROFLUME ? "gyroflume 0.3.0" : "WAMIT");
+    put_text(f, "/body1/properties/name", "cylinder");
+    put_text(f, "/simulation_parameters/water_depth", "infinite");
+    double scaled = flags & BEMIO_SCALED_2 ? 2.0 : flags & BEMIO_SCALED_1_NORMALIZED ? 1.0 : 0.0;
+    if (!(flags & BEMIO_NO_SCALED))
+        put_doubles(f, "/simulation_parameters/scaled", 0, NULL, &scaled, "");
+    if (!(flags & BEMIO_NO_RHO)) {
+        put_doubles(f, "/simulation_parameters/g", 0, NULL, &h->g, "Gravitational acceleration");
+        put_doubles(f, "/simulation_parameters/rho", 0, NULL, &h->rho, "Water density");
+    }
+    hsize_t d1 = (hsize_t)nf, dh = (hsize_t)nh, d3 = 3, d66[2] = {6, 6};
+    double T[64];
+    for (int k = 0; k < nf; k++)
+        T[k] = 2 * M_PI / h->omega[k];
+    put_doubles(f, "/simulation_parameters/T", 1, &d1, T, "Wave periods");
+    put_doubles(f, "/simulation_parameters/w", 1, &d1, h->omega, "Wave frequencies");
+    put_doubles(f, "/simulation_parameters/wave_dir", 1, &dh, h->heading, "Wave direction");
+    double one = 1, six = 6;
+    put_doubles(f, "/body1/properties/body_number", 0, NULL, &one, "Number of rigid body");
+    put_doubles(f, "/body1/properties/cb", 1, &d3, h->cb, "Center of buoyancy");
+    put_doubles(f, "/body1/properties/cg", 1, &d3, h->cg, "Center of gravity");
+    put_doubles(f, "/body1/properties/disp_vol", 0, NULL, &h->volume, "Displaced volume");
+    put_doubles(f, "/body1/properties/dof", 0, NULL, &six, "Degrees of freedom");
+    put_doubles(f, "/body1/properties/dof_start", 0, NULL, &one, "Degrees of freedom");
+    put_doubles(f, "/body1/properties/dof_end", 0, NULL, &six, "Degrees of freedom");
+    double C[36], Ai[36];
+    for (int q = 0; q < 36; q++) {
+        C[q] = h->restoring[q] / (dim ? 1 : rg);
+        Ai[q] = h->added_mass_inf[q] / (dim ? 1 : rho);
+    }
+    put_doubles(f, "/body1/hydro_coeffs/linear_restoring_stiffness", 2, d66, C,
+                "Hydrostatic stiffness matrix (normalized by rho*g)");
+    put_doubles(f, "/body1/hydro_coeffs/added_mass/inf_freq", 2, d66, Ai, "Infinite frequency added mass");
+    double *A = malloc(sizeof(double) * 36 * nf), *B = malloc(sizeof(double) * 36 * nf);
+    for (int k = 0; k < nf; k++)
+        for (int q = 0; q < 36; q++) {
+            A[(long)q * nf + k] = h->added_mass[(long)k * 36 + q] / (dim ? 1 : rho);
+            B[(long)q * nf + k] = h->damping[(long)k * 36 + q] / (dim ? 1 : rho * h->omega[k]);
+        }
+    hsize_t d6[3] = {6, 6, (hsize_t)nf}, dx[3] = {6, (hsize_t)nh, (hsize_t)nf};
+    put_doubles(f, "/body1/hydro_coeffs/added_mass/all", 3, d6, A,
+                flags & (BEMIO_SCALED_1_NORMALIZED | BEMIO_CODE_GYROFLUME) || !dim ? "Added mass (normalized by rho)"
+                                                                                    : "Added mass");
+    put_doubles(f, "/body1/hydro_coeffs/radiation_damping/all", 3, d6, B, "Radiation damping (normalized by rho*w)");
+    const double complex *src[3] = {h->excitation, h->froude_krylov, h->scattering};
+    const char *grp[3] = {"", "/froude-krylov", "/scattering"};
+    double *re = malloc(sizeof(double) * 6 * nh * nf), *im = malloc(sizeof(double) * 6 * nh * nf);
+    for (int g = 0; g < 3; g++) {
+        for (int m = 0; m < 6; m++)
+            for (int b = 0; b < nh; b++)
+                for (int k = 0; k < nf; k++) {
+                    double complex v = src[g][gf_hydro_fhm(h, k, b, m)] / (dim ? 1 : rg);
+                    re[((long)m * nh + b) * nf + k] = creal(v);
+                    im[((long)m * nh + b) * nf + k] = cimag(v);
+                }
+        char name[128];
+        snprintf(name, sizeof name, "/body1/hydro_coeffs/excitation%s/re", grp[g]);
+        put_doubles(f, name, 3, dx, re, "Real component of excitation force (normalized by rho*g)");
+        snprintf(name, sizeof name, "/body1/hydro_coeffs/excitation%s/im", grp[g]);
+        put_doubles(f, name, 3, dx, im, "Imaginary component of excitation force (normalized by rho*g)");
+    }
+    free(re);
+    free(im);
+    free(A);
+    free(B);
+    H5Fclose(f);
+}
+
+/* The table of a body: the analytic ship (a hydro of physical magnitudes). */
+static gf_hydro *physical_hydro(void)
+{
+    gf_analytic_ship ship;
+    gf_analytic_ship_default(&ship);
+    gf_error err = {0};
+    gf_hydro *h = NULL;
+    assert_int_equal(gf_analytic_hydro(&ship, &h, &err), GF_OK);
+    h->depth = INFINITY;
+    h->volume = h->mass[2 * 6 + 2] / h->rho; /* floating: displacement = mass */
+    return h;
+}
+
+static void assert_same_dimensional(const gf_hydro *r, const gf_hydro *h, double tol)
+{
+    int nf = h->nfreq;
+    long nx = 6L * h->nheading * nf;
+    for (long k = 0; k < 36L * nf; k++) {
+        gf_assert_close(r->added_mass[k], h->added_mass[k], tol * (fabs(h->added_mass[k]) + 1e-300));
+        gf_assert_close(r->damping[k], h->damping[k], tol * (fabs(h->damping[k]) + 1e-300));
+    }
+    for (int q = 0; q < 36; q++) {
+        gf_assert_close(r->restoring[q], h->restoring[q], tol * fabs(h->restoring[q]));
+        gf_assert_close(r->added_mass_inf[q], h->added_mass_inf[q], tol * fabs(h->added_mass_inf[q]));
+    }
+    for (long k = 0; k < nx; k++) {
+        gf_assert_close(cabs(r->excitation[k] - h->excitation[k]), 0.0, tol * cabs(h->excitation[k]));
+        gf_assert_close(cabs(r->froude_krylov[k] - h->froude_krylov[k]), 0.0, tol * cabs(h->froude_krylov[k]));
+        gf_assert_close(cabs(r->scattering[k] - h->scattering[k]), 0.0, tol * cabs(h->scattering[k]));
+    }
+}
+
+/* A normalised file written by another code (WAMIT through BEMIO) comes back dimensional. */
+static void test_bemio_by_others(void **state)
+{
+    (void)state;
+    gf_hydro *h = physical_hydro();
+    char path[512];
+    snprintf(path, sizeof path, "%s/bemio.h5", gf_test_tmpdir());
+    write_bemio(path, h, BEMIO_PLAIN);
+    gf_error err = {0};
+    gf_hydro *r = NULL;
+    assert_int_equal(gf_hydro_read_h5(path, &r, &err), GF_OK);
+    assert_true(isinf(r->depth) && r->rho == h->rho && r->g == h->g);
+    assert_same_dimensional(r, h, 4e-16 * 4);
+    /* A33 is kilograms again (not m^3), X3 newtons per metre */
+    gf_assert_rel(r->added_mass[gf_hydro_ij(0, 2, 2)], h->added_mass[gf_hydro_ij(0, 2, 2)], 1e-15);
+    gf_hydro_free(&r);
+    gf_hydro_free(&h);
+}
+
+/* Files whose normalisation cannot be told are refused, with the reason. */
+static void test_refused(void **state)
+{
+    (void)state;
+    gf_hydro *h = physical_hydro();
+    char path[512];
+    snprintf(path, sizeof path, "%s/bad.h5", gf_test_tmpdir());
+    struct {
+        int flags;
+        const char *says;
+    } cases[] = {{BEMIO_NO_SCALED, "scaled is missing"},
+                 {BEMIO_SCALED_2, "neither 0"},
+                 {BEMIO_NO_RHO, "no positive /simulation_parameters/rho"},
+                 {BEMIO_DIMENSIONAL, "look dimensional"},
+                 {BEMIO_CODE_GYROFLUME, "a gyroflume hydro.h5 without"},
+                 {BEMIO_SCALED_1_NORMALIZED | BEMIO_DIMENSIONAL, "says its values are normalized"}};
+    for (size_t k = 0; k < sizeof cases / sizeof *cases; k++) {
+        write_bemio(path, h, cases[k].flags);
+        gf_error err = {0};
+        gf_hydro *r = NULL;
+        int rc = gf_hydro_read_h5(path, &r, &err);
+        if (rc != GF_EPARSE)
+            fail_msg("case %zu (flags %d) not refused (%d): %s", k, cases[k].flags, rc, err.message);
+        assert_null(r);
+        if (!strstr(err.message, cases[k].says) || !strstr(err.message, path))
+            fail_msg("case %zu: message \"%s\" lacks \"%s\"", k, err.message, cases[k].says);
+    }
+    /* our own file with /body1 changed by hand: /body1 and /gyroflume/dimensional disagree */
+    gf_error err = {0};
+    assert_int_equal(gf_hydro_write_h5(path, h, NULL, &err), GF_OK);
+    hid_t f = H5Fopen(path, H5F_ACC_RDWR, H5P_DEFAULT);
+    hid_t d = H5Dopen2(f, "/body1/hydro_coeffs/added_mass/all", H5P_DEFAULT);
+    double *a = malloc(sizeof(double) * 36 * h->nfreq);
+    H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, a);
+    for (long k = 0; k < 36L * h->nfreq; k++)
+        a[k] *= h->rho; /* dimensional values put under scaled = 0 */
+    H5Dwrite(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, a);
+    free(a);
+    H5Dclose(d);
+    H5Fclose(f);
+    gf_hydro *r = NULL;
+    assert_int_equal(gf_hydro_read_h5(path, &r, &err), GF_EPARSE);
+    assert_non_null(strstr(err.message, "inconsistent"));
+    gf_hydro_free(&h);
+}
+
+/* K(t), the state space and the excitation impulse response: normalised in /body1, dimensional
+ * in /gyroflume/dimensional; the state space read back is the one written, bit for bit. */
+static void test_radiation_memory_stored(void **state)
+{
+    (void)state;
+    gf_hydro *h = physical_hydro();
+    gf_error err = {0};
+    gf_retardation *ret = NULL;
+    gf_radiation_ss *ss = NULL;
+    gf_excitation_irf *exc = NULL;
+    assert_int_equal(gf_retardation_compute(h, 100.0, 0.1, &ret, &err), GF_OK);
+    assert_int_equal(gf_radiation_ss_identify(h, h->added_mass_inf, 0.01, 8, &ss, &err), GF_OK);
+    assert_int_equal(gf_excitation_irf_compute(h, 100.0, 1001, 1001, &exc, &err), GF_OK);
+    gf_radiation_fit_settings fit = {0.01, 8, 63};
+    gf_hydro_h5_extras ex = {.retardation = ret, .state_space = ss, .state_space_fit = &fit, .excitation_irf = exc};
+    char path[512];
+    snprintf(path, sizeof path, "%s/memory.h5", gf_test_tmpdir());
+    assert_int_equal(gf_hydro_write_h5(path, h, &ex, &err), GF_OK);
+    hid_t f = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
+    const char *rd = "/body1/hydro_coeffs/radiation_damping/", *xd = "/body1/hydro_coeffs/excitation/";
+    const char *need[] = {"impulse_response_fun/K", "impulse_response_fun/t", "state_space/A/all",
+                          "state_space/B/all", "state_space/C/all", "state_space/D/all", "state_space/it"};
+    char name[256];
+    for (size_t k = 0; k < sizeof need / sizeof *need; k++) {
+        snprintf(name, sizeof name, "%s%s", rd, need[k]);
+        check_attrs(f, name);
+    }
+    snprintf(name, sizeof name, "%simpulse_response_fun/f", xd);
+    check_attrs(f, name);
+    /* K/rho at t = 0.7 s of pair (4, 4); the time grid reaches 100 s */
+    double *K = malloc(sizeof(double) * 36 * ret->nt), t[1001];
+    snprintf(name, sizeof name, "%simpulse_response_fun/K", rd);
+    hid_t d = H5Dopen2(f, name, H5P_DEFAULT);
+    H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, K);
+    H5Dclose(d);
+    gf_assert_rel(K[(long)21 * ret->nt + 7], ret->K[7 * 36 + 21] / h->rho, 1e-15);
+    snprintf(name, sizeof name, "%simpulse_response_fun/t", rd);
+    d = H5Dopen2(f, name, H5P_DEFAULT);
+    H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, t);
+    H5Dclose(d);
+    assert_int_equal(ret->nt, 1001);
+    gf_assert_close(t[1000], 100.0, 1e-12);
+    free(K);
+    H5Fclose(f);
+    /* the dimensional state space, as identified */
+    gf_radiation_ss *back = NULL;
+    gf_radiation_fit_settings fb;
+    assert_int_equal(gf_radiation_read_h5(path, GF_RADIATION_H5_DIMENSIONAL, &back, &fb, &err), GF_OK);
+    assert_non_null(back);
+    assert_true(fb.tolerance == 0.01 && fb.max_order == 8 && fb.modes == 63);
+    assert_memory_equal(back->order, ss->order, sizeof ss->order);
+    assert_memory_equal(back->offset, ss->offset, sizeof ss->offset);
+    assert_int_equal(back->nstates, ss->nstates);
+    int na = 0;
+    for (int q = 0; q < 36; q++)
+        na += ss->order[q] * ss->order[q];
+    assert_memory_equal(back->A, ss->A, sizeof(double) * na);
+    assert_memory_equal(back->B, ss->B, sizeof(double) * ss->nstates);
+    assert_memory_equal(back->C, ss->C, sizeof(double) * ss->nstates);
+    assert_memory_equal(back->fit_error, ss->fit_error, sizeof ss->fit_error);
+    gf_radiation_ss_free(&back);
+    /* a file without a stored state space gives none, not an error */
+    assert_int_equal(gf_hydro_write_h5(path, h, NULL, &err), GF_OK);
+    assert_int_equal(gf_radiation_read_h5(path, GF_RADIATION_H5_DIMENSIONAL, &back, &fb, &err), GF_OK);
+    assert_null(back);
+    gf_retardation_free(&ret);
+    gf_radiation_ss_free(&ss);
+    gf_excitation_irf_free(&exc);
+    gf_hydro_free(&h);
+}
+
+/* The excitation impulse response of a single-frequency-band X = 1 (real, constant) is
+ * (1/pi) sin(w t)/t between the band's ends: (sin(w1 t) - sin(w0 t)) / (pi t). */
+static void test_excitation_irf(void **state)
+{
+    (void)state;
+    gf_error err = {0};
+    gf_hydro *h = gf_hydro_alloc(3, 1, &err);
+    h->omega[0] = 0.5;
+    h->omega[1] = 1.0;
+    h->omega[2] = 2.0;
+    for (int f = 0; f < 3; f++)
+        for (int m = 0; m < 6; m++)
+            h->excitation[gf_hydro_fhm(h, f, 0, m)] = m == 2 ? 1.0 : 0.0;
+    gf_excitation_irf *e = NULL;
+    assert_int_equal(gf_excitation_irf_compute(h, 10.0, 201, 4001, &e, &err), GF_OK);
+    for (int k = 0; k < 201; k += 17) {
+        double t = e->t[k];
+        double want = fabs(t) < 1e-12 ? 1.5 / M_PI : (sin(2.0 * t) - sin(0.5 * t)) / (M_PI * t);
+        gf_assert_close(e->f[(long)2 * 201 + k], want, 2e-6);
+        gf_assert_close(e->f[(long)3 * 201 + k], 0.0, 0.0);
+    }
+    gf_assert_close(e->t[0], -10.0, 1e-14);
+    gf_assert_close(e->t[200], 10.0, 1e-14);
+    gf_excitation_irf_free(&e);
+    gf_hydro_free(&h);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_round_trip),
+        cmocka_unit_test(test_bemio_by_others),
+        cmocka_unit_test(test_refused),
+        cmocka_unit_test(test_radiation_memory_stored),
+        cmocka_unit_test(test_excitation_irf),
         cmocka_unit_test(test_wamit_format),
     };
     return cmocka_run_group_tests_name("hydro_h5", tests, NULL, NULL);

@@ -371,9 +371,9 @@ static void test_write_h5(void **state)
     snprintf(path, sizeof path, "%s/hydro.h5", gf_test_tmpdir());
     hid_t f = H5Fcreate(path, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
     H5Fclose(f);
-    assert_int_equal(gf_radiation_write_h5(path, h, r, ss, &err), 0);
+    assert_int_equal(gf_radiation_write_h5(path, "/body1/hydro_coeffs/radiation_damping", h, r, ss, NULL, &err), 0);
     /* twice: replaces */
-    assert_int_equal(gf_radiation_write_h5(path, h, r, ss, &err), 0);
+    assert_int_equal(gf_radiation_write_h5(path, "/body1/hydro_coeffs/radiation_damping", h, r, ss, NULL, &err), 0);
     f = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
     hid_t d = H5Dopen2(f, "/body1/hydro_coeffs/radiation_damping/impulse_response_fun/K", H5P_DEFAULT);
     assert_true(d >= 0);
@@ -394,7 +394,7 @@ static void test_write_h5(void **state)
     H5Dclose(d);
     H5Fclose(f);
     /* A missing file is an I/O error, not a crash. */
-    assert_int_equal(gf_radiation_write_h5("/nonexistent/x.h5", h, r, ss, &err), GF_EIO);
+    assert_int_equal(gf_radiation_write_h5("/nonexistent/x.h5", "/radiation", h, r, ss, NULL, &err), GF_EIO);
     gf_retardation_free(&r);
     gf_radiation_ss_free(&ss);
     gf_hydro_free(&h);

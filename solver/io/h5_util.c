@@ -18,6 +18,8 @@ int gf_h5_attr_string(hid_t obj, const char *name, const char *value)
     H5Tset_size(t, strlen(value) + 1);
     H5Tset_strpad(t, H5T_STR_NULLTERM);
     hid_t s = H5Screate(H5S_SCALAR);
+    if (H5Aexists(obj, name) > 0)
+        H5Adelete(obj, name);
     hid_t a = H5Acreate2(obj, name, t, s, H5P_DEFAULT, H5P_DEFAULT);
     int bad = a < 0 || H5Awrite(a, t, value) < 0;
     if (a >= 0)
@@ -30,6 +32,8 @@ int gf_h5_attr_string(hid_t obj, const char *name, const char *value)
 int gf_h5_attr_double(hid_t obj, const char *name, double value)
 {
     hid_t s = H5Screate(H5S_SCALAR);
+    if (H5Aexists(obj, name) > 0)
+        H5Adelete(obj, name);
     hid_t a = H5Acreate2(obj, name, H5T_NATIVE_DOUBLE, s, H5P_DEFAULT, H5P_DEFAULT);
     int bad = a < 0 || H5Awrite(a, H5T_NATIVE_DOUBLE, &value) < 0;
     if (a >= 0)

@@ -16,7 +16,7 @@ typedef struct gf_h5_errors {
 void gf_h5_quiet(gf_h5_errors *saved);
 void gf_h5_restore(const gf_h5_errors *saved);
 
-/* Scalar attributes on the object obj. */
+/* Scalar attributes on the object obj (replacing one of the same name). */
 int gf_h5_attr_string(hid_t obj, const char *name, const char *value);
 int gf_h5_attr_double(hid_t obj, const char *name, double value);
 

@@ -8,10 +8,12 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 #include <unistd.h>
 
 #include "solver/base/version.h"
 #include "solver/io/h5_util.h"
+#include "solver/io/radiation_groups.h"
 
 /* ---------------------------------------------------------------- writing helpers */
 
@@ -65,39 +67,46 @@ static void write_string(h5w *w, const char *name, const char *value, const char
         write_failed(w, rc, "string dataset", name);
 }
 
-/* [6][6][Nf] (C order) from [Nf][6][6]. */
-static void transpose_f66(const double *src, double *dst, int nf)
+/* [6][6][Nf] (C order) from [Nf][6][6], each frequency's matrix times scale[f] (NULL: 1). */
+static void transpose_f66(const double *src, const double *scale, double *dst, int nf)
 {
     for (int f = 0; f < nf; f++)
         for (int i = 0; i < 6; i++)
             for (int j = 0; j < 6; j++)
-                dst[((long)i * 6 + j) * nf + f] = src[gf_hydro_ij(f, i, j)];
+                dst[((long)i * 6 + j) * nf + f] = src[gf_hydro_ij(f, i, j)] * (scale ? scale[f] : 1.0);
 }
 
-/* Write {re, im, mag, phase}[6][Nh][Nf] of x[Nf][Nh][6] under group. */
-static void write_excitation(h5w *w, const gf_hydro *h, const double complex *x, const char *group,
+/* Write {re, im, mag, phase}[6][Nh][Nf] of scale x[Nf][Nh][6] under group. */
+static void write_excitation(h5w *w, const gf_hydro *h, const double complex *x, double scale, const char *group,
                              const char *what, double *buf)
 {
     int nf = h->nfreq, nh = h->nheading;
-    long n = (long)6 * nh * nf;
     hsize_t dims[3] = {6, (hsize_t)nh, (hsize_t)nf};
     const char *part[4] = {"re", "im", "mag", "phase"};
+    int normalised = scale != 1.0;
     for (int p = 0; p < 4; p++) {
         for (int m = 0; m < 6; m++)
             for (int b = 0; b < nh; b++)
                 for (int f = 0; f < nf; f++) {
-                    double complex v = x[gf_hydro_fhm(h, f, b, m)];
+                    double complex v = x[gf_hydro_fhm(h, f, b, m)] * scale;
                     double out = p == 0 ? creal(v) : p == 1 ? cimag(v) : p == 2 ? cabs(v) : carg(v);
                     buf[((long)m * nh + b) * nf + f] = out;
                 }
-        (void)n;
-        char name[256], desc[512];
+        char name[256], desc[640];
         snprintf(name, sizeof name, "%s/%s", group, part[p]);
         snprintf(desc, sizeof desc,
-                 "%s per unit wave amplitude, %s, [mode 1..6][heading][frequency]; exp(+i w t), phase relative "
-                 "to the incident crest at the origin; forces N/m, moments N m/m",
-                 what, p == 0 ? "real part" : p == 1 ? "imaginary part" : p == 2 ? "magnitude" : "phase atan2(im, re)");
-        write_doubles(w, name, 3, dims, buf, p == 3 ? "rad" : "N/m (modes 1-3), N m/m (modes 4-6)", desc);
+                 "%s per unit wave amplitude%s, %s, [mode 1..6][heading][frequency]; exp(+i w t), phase relative to "
+                 "the incident crest at the origin",
+                 what,
+                 p == 3        ? ""
+                 : normalised ? " (normalized by rho g: X/(rho g), as BEMIO's normalizeBEM)"
+                              : " (dimensional)",
+                 p == 0 ? "real part" : p == 1 ? "imaginary part" : p == 2 ? "magnitude" : "phase atan2(im, re)");
+        write_doubles(w, name, 3, dims, buf,
+                      p == 3       ? "rad"
+                      : normalised ? "m^2/m (modes 1-3), m^3/m (modes 4-6): X/(rho g)"
+                                   : "N/m (modes 1-3), N m/m (modes 4-6)",
+                      desc);
     }
 }
 
@@ -112,7 +121,12 @@ static void write_parameters(h5w *w, const gf_hydro *h, const gf_hydro_h5_extras
 {
     int nf = h->nfreq, nh = h->nheading;
     hsize_t d1[1];
-    write_scalar(w, "/simulation_parameters/scaled", 0.0, "", "0: all values dimensional (not normalised by rho, g)");
+    write_scalar(w, "/simulation_parameters/scaled", 0.0, "1",
+                 "0, as WEC-Sim's writeBEMIOH5 writes it: the coefficients of /body1 are not multiplied by rho and "
+                 "g but normalized (added mass / rho, radiation damping / (rho w), excitation / (rho g), restoring / "
+                 "(rho g), radiation impulse response and state-space C, D / rho, excitation impulse response / "
+                 "(rho g)), and WEC-Sim's bodyClass multiplies them back; the dimensional values are under "
+                 "/gyroflume/dimensional");
     write_scalar(w, "/simulation_parameters/g", h->g, "m/s^2", "gravitational acceleration");
     write_scalar(w, "/simulation_parameters/rho", h->rho, "kg/m^3", "water density");
     d1[0] = (hsize_t)nf;
@@ -137,44 +151,89 @@ static void write_body(h5w *w, const gf_hydro *h, const gf_hydro_h5_extras *ex)
 {
     hsize_t d1[1];
     write_string(w, "/body1/properties/name", ex && ex->body_name ? ex->body_name : "body", "body name");
-    write_scalar(w, "/body1/properties/body_number", 1.0, "", "body number");
+    write_scalar(w, "/body1/properties/body_number", 1.0, "1", "body number");
     d1[0] = 3;
     write_doubles(w, "/body1/properties/cg", 1, d1, h->cg, "m", "centre of gravity (x forward, y port, z up)");
     write_doubles(w, "/body1/properties/cb", 1, d1, h->cb, "m", "centre of buoyancy");
     write_scalar(w, "/body1/properties/disp_vol", h->volume, "m^3", "displaced volume");
-    write_scalar(w, "/body1/properties/dof", 6.0, "", "degrees of freedom");
-    write_scalar(w, "/body1/properties/dof_start", 1.0, "", "first degree of freedom (1-based)");
-    write_scalar(w, "/body1/properties/dof_end", 6.0, "", "last degree of freedom (1-based)");
+    write_scalar(w, "/body1/properties/dof", 6.0, "1", "degrees of freedom");
+    write_scalar(w, "/body1/properties/dof_start", 1.0, "1", "first degree of freedom (1-based)");
+    write_scalar(w, "/body1/properties/dof_end", 6.0, "1", "last degree of freedom (1-based)");
 }
 
-/* /body1/hydro_coeffs: restoring, added mass, radiation damping and the excitations. */
-static void write_coefficients(h5w *w, const gf_hydro *h, double *buf)
+/* group (/body1/hydro_coeffs normalised as BEMIO, or its dimensional copy under
+ * /gyroflume/dimensional): restoring, added mass, radiation damping, the excitations and, when
+ * given, the radiation and excitation impulse responses and the radiation state space. */
+static void write_coefficients(h5w *w, const gf_hydro *h, const gf_hydro_h5_extras *ex, const char *group,
+                               int normalised, double *buf)
 {
     int nf = h->nfreq;
     hsize_t d2[2], d3[3];
+    char name[256];
+    double rho = h->rho, rg = h->rho * h->g;
+    double sa = normalised ? 1.0 / rho : 1.0, sx = normalised ? 1.0 / rg : 1.0;
+    double *sb = buf + 36L * nf; /* per-frequency factors of B: 1 / (rho w) */
+    for (int f = 0; f < nf; f++)
+        sb[f] = normalised ? 1.0 / (rho * h->omega[f]) : 1.0;
+    const char *mass_units = normalised ? "m^3, m^4, m^5 by mode pair: A/rho" : "kg, kg m, kg m^2 by mode pair";
+    const char *norm_a = normalised ? " (normalized by rho: A/rho, as BEMIO's normalizeBEM)" : " (dimensional)";
     d2[0] = d2[1] = 6;
-    write_doubles(w, "/body1/hydro_coeffs/linear_restoring_stiffness", 2, d2, h->restoring,
-                  "N/m, N, N m/rad by mode pair",
-                  "hydrostatic and gravity restoring matrix C[i][j] about the reference point");
+    double Cs[36], Ai[36];
+    for (int q = 0; q < 36; q++)
+        Cs[q] = h->restoring[q] / (normalised ? rg : 1.0);
+    snprintf(name, sizeof name, "%s/linear_restoring_stiffness", group);
+    char desc[512];
+    snprintf(desc, sizeof desc, "hydrostatic and gravity restoring matrix C[i][j] about the reference point%s",
+             normalised ? " (normalized by rho g: C/(rho g), as BEMIO's normalizeBEM)" : " (dimensional)");
+    write_doubles(w, name, 2, d2, Cs, normalised ? "m^2, m^3, m^4 by mode pair: C/(rho g)" : "N/m, N, N m/rad by mode pair",
+                  desc);
     d3[0] = d3[1] = 6;
     d3[2] = (hsize_t)nf;
-    transpose_f66(h->added_mass, buf, nf);
-    write_doubles(w, "/body1/hydro_coeffs/added_mass/all", 3, d3, buf, "kg, kg m, kg m^2 by mode pair",
-                  "added mass A[i][j][frequency]: force in mode i per unit acceleration in mode j");
-    write_doubles(w, "/body1/hydro_coeffs/added_mass/inf_freq", 2, d2,
-                  h->has_limits ? h->added_mass_inf : h->added_mass + (nf > 0 ? (long)(nf - 1) * 36 : 0),
-                  "kg, kg m, kg m^2 by mode pair",
-                  h->has_limits ? "infinite-frequency added mass A(w = inf), solved with phi = 0 on z = 0"
-                                : "APPROXIMATION: infinite-frequency limit not computed; the added mass at the "
-                                  "highest frequency is stored");
-    transpose_f66(h->damping, buf, nf);
-    write_doubles(w, "/body1/hydro_coeffs/radiation_damping/all", 3, d3, buf, "N s/m, N s, N m s/rad by mode pair",
-                  "radiation damping B[i][j][frequency]");
-    write_excitation(w, h, h->excitation, "/body1/hydro_coeffs/excitation", "total excitation (Froude-Krylov + scattering)", buf);
-    write_excitation(w, h, h->froude_krylov, "/body1/hydro_coeffs/excitation/froude-krylov",
-                     "Froude-Krylov excitation (incident-wave pressure)", buf);
-    write_excitation(w, h, h->scattering, "/body1/hydro_coeffs/excitation/scattering",
-                     "scattering (diffraction) excitation", buf);
+    transpose_f66(h->added_mass, NULL, buf, nf);
+    for (long k = 0; k < 36L * nf; k++)
+        buf[k] *= sa;
+    snprintf(name, sizeof name, "%s/added_mass/all", group);
+    snprintf(desc, sizeof desc, "added mass A[i][j][frequency]%s: force in mode i per unit acceleration in mode j",
+             norm_a);
+    write_doubles(w, name, 3, d3, buf, mass_units, desc);
+    const double *ainf = h->has_limits ? h->added_mass_inf : h->added_mass + (nf > 0 ? (long)(nf - 1) * 36 : 0);
+    for (int q = 0; q < 36; q++)
+        Ai[q] = ainf[q] * sa;
+    snprintf(name, sizeof name, "%s/added_mass/inf_freq", group);
+    snprintf(desc, sizeof desc, "%s%s",
+             h->has_limits ? "infinite-frequency added mass A(w = inf), solved with phi = 0 on z = 0"
+                           : "APPROXIMATION: infinite-frequency limit not computed; the added mass at the highest "
+                             "frequency is stored",
+             norm_a);
+    write_doubles(w, name, 2, d2, Ai, mass_units, desc);
+    transpose_f66(h->damping, sb, buf, nf);
+    snprintf(name, sizeof name, "%s/radiation_damping/all", group);
+    snprintf(desc, sizeof desc, "radiation damping B[i][j][frequency]%s",
+             normalised ? " (normalized by rho w: B/(rho w), as BEMIO's normalizeBEM)" : " (dimensional)");
+    write_doubles(w, name, 3, d3, buf,
+                  normalised ? "m^3, m^4, m^5 by mode pair: B/(rho w)" : "N s/m, N s, N m s/rad by mode pair", desc);
+    snprintf(name, sizeof name, "%s/excitation", group);
+    write_excitation(w, h, h->excitation, sx, name, "total excitation (Froude-Krylov + scattering)", buf);
+    snprintf(name, sizeof name, "%s/excitation/froude-krylov", group);
+    write_excitation(w, h, h->froude_krylov, sx, name, "Froude-Krylov excitation (incident-wave pressure)", buf);
+    snprintf(name, sizeof name, "%s/excitation/scattering", group);
+    write_excitation(w, h, h->scattering, sx, name, "scattering (diffraction) excitation", buf);
+    if (w->failed || !ex)
+        return;
+    gf_h5_scaling sc = {normalised ? 1.0 / rho : 1.0, sx, normalised};
+    snprintf(name, sizeof name, "%s/radiation_damping", group);
+    if ((ex->retardation || ex->state_space) &&
+        gf_radiation_groups_put(w->file, w->lcpl, name, h, ex->retardation, ex->state_space, ex->state_space_fit, &sc,
+                                !normalised) != 0) {
+        GF_ERROR(w->err, GF_ELIB, "%s: cannot write the radiation memory under %s", w->path, name);
+        w->failed = 1;
+        return;
+    }
+    snprintf(name, sizeof name, "%s/excitation", group);
+    if (ex->excitation_irf && gf_excitation_irf_groups_put(w->file, w->lcpl, name, ex->excitation_irf, &sc) != 0) {
+        GF_ERROR(w->err, GF_ELIB, "%s: cannot write the excitation impulse response under %s", w->path, name);
+        w->failed = 1;
+    }
 }
 
 /* /gyroflume/body1: reference point, mass matrix, external damping, A(0), the RAOs. */
@@ -285,7 +344,7 @@ static void write_provenance(h5w *w, const gf_hydro_h5_extras *ex)
 static int do_write(h5w *w, const gf_hydro *h, const gf_hydro_h5_extras *ex)
 {
     int nf = h->nfreq, nh = h->nheading;
-    long nbuf = (long)36 * (nf > 0 ? nf : 1);
+    long nbuf = (long)37 * (nf > 0 ? nf : 1);
     if ((long)6 * nh * nf > nbuf)
         nbuf = (long)6 * nh * nf;
     if (ex && ex->mesh && (long)ex->mesh->npanel * 4 > nbuf)
@@ -295,7 +354,8 @@ static int do_write(h5w *w, const gf_hydro *h, const gf_hydro_h5_extras *ex)
         return w->err->code;
     write_parameters(w, h, ex, buf);
     write_body(w, h, ex);
-    write_coefficients(w, h, buf);
+    write_coefficients(w, h, ex, "/body1/hydro_coeffs", 1, buf);
+    write_coefficients(w, h, ex, GF_HYDRO_H5_DIMENSIONAL, 0, buf);
     write_body_extras(w, h);
     if (ex && ex->mesh)
         write_mesh_solution(w, h, ex);
@@ -425,6 +485,194 @@ static int read_excitation(h5r *r, const gf_hydro *h, const char *group, double 
     return GF_OK;
 }
 
+/* A scalar string dataset, allocated (free it), or NULL. */
+static char *read_string(h5r *r, const char *name)
+{
+    if (!gf_h5_exists(r->file, name))
+        return NULL;
+    hid_t d = H5Dopen2(r->file, name, H5P_DEFAULT);
+    hid_t t = d >= 0 ? H5Dget_type(d) : -1;
+    char *s = NULL;
+    if (t >= 0 && H5Tget_class(t) == H5T_STRING && !H5Tis_variable_str(t)) {
+        size_t n = H5Tget_size(t);
+        s = calloc(n + 1, 1);
+        hid_t mt = H5Tcopy(H5T_C_S1);
+        H5Tset_size(mt, n);
+        if (s && H5Dread(d, mt, H5S_ALL, H5S_ALL, H5P_DEFAULT, s) < 0) {
+            free(s);
+            s = NULL;
+        }
+        H5Tclose(mt);
+    }
+    if (t >= 0)
+        H5Tclose(t);
+    if (d >= 0)
+        H5Dclose(d);
+    return s;
+}
+
+/* The description attribute of dataset name, allocated, or NULL. */
+static char *read_description(h5r *r, const char *name)
+{
+    if (!gf_h5_exists(r->file, name))
+        return NULL;
+    hid_t d = H5Dopen2(r->file, name, H5P_DEFAULT);
+    if (d < 0)
+        return NULL;
+    char *s = gf_h5_read_attr_string(d, "description");
+    H5Dclose(d);
+    return s;
+}
+
+/* 1 if s contains "normali" (normalised, normalized), case-insensitive. */
+static int says_normalised(const char *s)
+{
+    for (; s && *s; s++)
+        if (strncasecmp(s, "normali", 7) == 0)
+            return 1;
+    return 0;
+}
+
+/* The coefficients under group H (restoring, A(w), A_inf, B(w), the excitations) as stored. */
+static int read_coefficients(h5r *r, gf_hydro *h, const char *H, double *b1, double *b2)
+{
+    char name[256];
+    int nf = h->nfreq, rc;
+    snprintf(name, sizeof name, "%s/linear_restoring_stiffness", H);
+    if ((rc = read_doubles(r, name, h->restoring, 36, 1)))
+        return rc;
+    snprintf(name, sizeof name, "%s/added_mass/all", H);
+    if ((rc = read_f66(r, name, h->added_mass, nf, b1)))
+        return rc;
+    snprintf(name, sizeof name, "%s/added_mass/inf_freq", H);
+    if ((rc = read_doubles(r, name, h->added_mass_inf, 36, 1)))
+        return rc;
+    snprintf(name, sizeof name, "%s/radiation_damping/all", H);
+    if ((rc = read_f66(r, name, h->damping, nf, b1)))
+        return rc;
+    snprintf(name, sizeof name, "%s/excitation", H);
+    if ((rc = read_excitation(r, h, name, h->excitation, b1, b2, 1)))
+        return rc;
+    snprintf(name, sizeof name, "%s/excitation/froude-krylov", H);
+    int a = read_excitation(r, h, name, h->froude_krylov, b1, b2, 0);
+    snprintf(name, sizeof name, "%s/excitation/scattering", H);
+    int c = a > 0 ? a : read_excitation(r, h, name, h->scattering, b1, b2, 0);
+    return a > 0 || c > 0 ? r->err->code : GF_OK;
+}
+
+/* BEMIO's normalisation undone: A rho, B rho w, X rho g, C rho g. */
+static void denormalise(gf_hydro *h)
+{
+    double rho = h->rho, rg = h->rho * h->g;
+    for (int q = 0; q < 36; q++) {
+        h->restoring[q] *= rg;
+        h->added_mass_inf[q] *= rho;
+    }
+    for (int f = 0; f < h->nfreq; f++)
+        for (int q = 0; q < 36; q++) {
+            h->added_mass[(long)f * 36 + q] *= rho;
+            h->damping[(long)f * 36 + q] *= rho * h->omega[f];
+        }
+    for (long k = 0; k < 6L * h->nheading * h->nfreq; k++) {
+        h->excitation[k] *= rg;
+        h->froude_krylov[k] *= rg;
+        h->scattering[k] *= rg;
+    }
+}
+
+/* max |a - b| <= 1e-9 max |b| over n doubles. */
+static int agree(const double *a, const double *b, long n)
+{
+    double d = 0.0, m = 0.0;
+    for (long k = 0; k < n; k++) {
+        d = fmax(d, fabs(a[k] - b[k]));
+        m = fmax(m, fabs(b[k]));
+    }
+    return d <= 1e-9 * m;
+}
+
+/* Is the normalisation of the file the one its scaled says (see gf_hydro_read_h5)? h holds the
+ * /body1 values as stored. */
+static int check_normalisation(h5r *r, const gf_hydro *h, int normalised)
+{
+    const char *hc = "/body1/hydro_coeffs/added_mass/all";
+    char *desc = read_description(r, hc);
+    int claims = says_normalised(desc);
+    free(desc);
+    if (!normalised && claims)
+        return GF_ERROR(r->err, GF_EPARSE,
+                        "%s: /simulation_parameters/scaled = 1 (dimensional) but %s says its values are normalized: "
+                        "cannot tell which holds, refusing the file",
+                        r->path, hc);
+    char *code = read_string(r, "/bem_data/code");
+    int ours = code && strncmp(code, "gyroflume", 9) == 0;
+    free(code);
+    if (ours && !gf_h5_exists(r->file, GF_HYDRO_H5_DIMENSIONAL))
+        return GF_ERROR(r->err, GF_EPARSE,
+                        "%s: a gyroflume hydro.h5 without %s: such files hold dimensional values under "
+                        "/simulation_parameters/scaled = 0, which BEMIO reads as normalized; its normalisation "
+                        "cannot be told: compute it again with `gyroflume bem`",
+                        r->path, GF_HYDRO_H5_DIMENSIONAL);
+    if (!(h->volume > 0.0))
+        return GF_OK;
+    double a33 = 0.0;
+    for (int f = 0; f < h->nfreq; f++)
+        a33 = fmax(a33, fabs(h->added_mass[gf_hydro_ij(f, 2, 2)]));
+    double ra = a33 / h->volume, rc = fabs(h->restoring[2 * 6 + 2]) / pow(h->volume, 2.0 / 3.0);
+    if (normalised && ra > 200.0 && rc > 200.0)
+        return GF_ERROR(r->err, GF_EPARSE,
+                        "%s: /simulation_parameters/scaled = 0 (BEMIO's normalisation: A/rho, C/(rho g)) but the "
+                        "values look dimensional (max A33 / disp_vol = %.3g, C33 / disp_vol^(2/3) = %.3g, both "
+                        "> 200): cannot tell the normalisation, refusing the file",
+                        r->path, ra, rc);
+    if (!normalised && ra > 0.0 && rc > 0.0 && ra < 5.0 && rc < 50.0)
+        return GF_ERROR(r->err, GF_EPARSE,
+                        "%s: /simulation_parameters/scaled = 1 (dimensional) but the values look normalized (max "
+                        "A33 / disp_vol = %.3g < 5, C33 / disp_vol^(2/3) = %.3g < 50): cannot tell the "
+                        "normalisation, refusing the file",
+                        r->path, ra, rc);
+    return GF_OK;
+}
+
+/* The dimensional copy under /gyroflume/dimensional, checked against /body1 (already made
+ * dimensional in h) and then taken as the values. */
+static int take_dimensional(h5r *r, gf_hydro *h, double *b1, double *b2)
+{
+    gf_hydro *d = gf_hydro_alloc(h->nfreq, h->nheading, r->err);
+    if (!d)
+        return r->err->code;
+    memcpy(d->omega, h->omega, sizeof(double) * (size_t)h->nfreq);
+    int rc = read_coefficients(r, d, GF_HYDRO_H5_DIMENSIONAL, b1, b2);
+    long nx = 12L * h->nheading * h->nfreq;
+    if (rc == GF_OK) {
+        const char *bad = !agree(h->restoring, d->restoring, 36)                         ? "linear_restoring_stiffness"
+                          : !agree(h->added_mass, d->added_mass, 36L * h->nfreq)         ? "added_mass/all"
+                          : !agree(h->added_mass_inf, d->added_mass_inf, 36)             ? "added_mass/inf_freq"
+                          : !agree(h->damping, d->damping, 36L * h->nfreq)               ? "radiation_damping/all"
+                          : !agree((double *)h->excitation, (double *)d->excitation, nx) ? "excitation"
+                          : !agree((double *)h->froude_krylov, (double *)d->froude_krylov, nx)
+                              ? "excitation/froude-krylov"
+                          : !agree((double *)h->scattering, (double *)d->scattering, nx) ? "excitation/scattering"
+                                                                                         : NULL;
+        if (bad)
+            rc = GF_ERROR(r->err, GF_EPARSE,
+                          "%s: /body1/hydro_coeffs/%s times its normalisation disagrees with %s/%s (beyond 1e-9 of its "
+                          "largest value): the file is inconsistent, refusing it",
+                          r->path, bad, GF_HYDRO_H5_DIMENSIONAL, bad);
+    }
+    if (rc == GF_OK) {
+        memcpy(h->restoring, d->restoring, sizeof h->restoring);
+        memcpy(h->added_mass_inf, d->added_mass_inf, sizeof h->added_mass_inf);
+        memcpy(h->added_mass, d->added_mass, sizeof(double) * 36 * (size_t)h->nfreq);
+        memcpy(h->damping, d->damping, sizeof(double) * 36 * (size_t)h->nfreq);
+        memcpy(h->excitation, d->excitation, sizeof(double complex) * (size_t)(nx / 2));
+        memcpy(h->froude_krylov, d->froude_krylov, sizeof(double complex) * (size_t)(nx / 2));
+        memcpy(h->scattering, d->scattering, sizeof(double complex) * (size_t)(nx / 2));
+    }
+    gf_hydro_free(&d);
+    return rc;
+}
+
 static int read_all(h5r *r, gf_hydro **out)
 {
     long nf = dataset_size(r, "/simulation_parameters/w");
@@ -442,19 +690,34 @@ static int read_all(h5r *r, gf_hydro **out)
     double *b2 = gf_malloc((size_t)nbuf, sizeof(double), r->err);
     int rc = (!b1 || !b2) ? GF_ENOMEM : GF_OK;
     double scaled = 0;
+    if (!rc && !gf_h5_exists(r->file, "/simulation_parameters/scaled"))
+        rc = GF_ERROR(r->err, GF_EPARSE,
+                      "%s: /simulation_parameters/scaled is missing: cannot tell whether the values are normalized "
+                      "(BEMIO: scaled = 0) or dimensional (scaled = 1), refusing the file",
+                      r->path);
     if (!rc)
         rc = read_doubles(r, "/simulation_parameters/scaled", &scaled, 1, 1);
-    if (!rc && scaled != 0)
-        rc = GF_ERROR(r->err, GF_EUNSUPPORTED, "%s: scaled = %g; only dimensional files (scaled = 0) are read", r->path,
-                      scaled);
+    if (!rc && scaled != 0 && scaled != 1)
+        rc = GF_ERROR(r->err, GF_EPARSE,
+                      "%s: /simulation_parameters/scaled = %g: neither 0 (BEMIO's normalized values) nor 1 "
+                      "(dimensional), refusing the file",
+                      r->path, scaled);
+    int normalised = scaled == 0;
     if (!rc)
         rc = read_doubles(r, "/simulation_parameters/w", h->omega, nf, 1);
     if (!rc)
         rc = read_doubles(r, "/simulation_parameters/wave_dir", h->heading, nh, 1);
-    if (!rc && read_doubles(r, "/simulation_parameters/rho", &h->rho, 1, 0) > 0)
-        rc = r->err->code;
-    if (!rc && read_doubles(r, "/simulation_parameters/g", &h->g, 1, 0) > 0)
-        rc = r->err->code;
+    if (!rc) {
+        int a = read_doubles(r, "/simulation_parameters/rho", &h->rho, 1, 0);
+        int b = a > 0 ? a : read_doubles(r, "/simulation_parameters/g", &h->g, 1, 0);
+        if (a > 0 || b > 0)
+            rc = r->err->code;
+        else if (normalised && (a < 0 || b < 0 || !(h->rho > 0) || !(h->g > 0)))
+            rc = GF_ERROR(r->err, GF_EPARSE,
+                          "%s: normalized values (scaled = 0) but no positive /simulation_parameters/rho and g to "
+                          "multiply them back by",
+                          r->path);
+    }
     if (!rc) {
         const char *wd = "/simulation_parameters/water_depth";
         if (!gf_h5_exists(r->file, wd)) {
@@ -478,22 +741,18 @@ static int read_all(h5r *r, gf_hydro **out)
         rc = read_doubles(r, "/body1/properties/cb", h->cb, 3, 1);
     if (!rc)
         rc = read_doubles(r, "/body1/properties/disp_vol", &h->volume, 1, 1);
+    for (long f = 0; !rc && f < nf; f++)
+        if (!(h->omega[f] > 0) || (f > 0 && !(h->omega[f] > h->omega[f - 1])))
+            rc = GF_ERROR(r->err, GF_EPARSE, "%s: frequencies must be positive and increasing (w[%ld] = %g)", r->path, f,
+                          h->omega[f]);
     if (!rc)
-        rc = read_doubles(r, "/body1/hydro_coeffs/linear_restoring_stiffness", h->restoring, 36, 1);
+        rc = read_coefficients(r, h, "/body1/hydro_coeffs", b1, b2);
     if (!rc)
-        rc = read_f66(r, "/body1/hydro_coeffs/added_mass/all", h->added_mass, (int)nf, b1);
-    if (!rc)
-        rc = read_doubles(r, "/body1/hydro_coeffs/added_mass/inf_freq", h->added_mass_inf, 36, 1);
-    if (!rc)
-        rc = read_f66(r, "/body1/hydro_coeffs/radiation_damping/all", h->damping, (int)nf, b1);
-    if (!rc)
-        rc = read_excitation(r, h, "/body1/hydro_coeffs/excitation", h->excitation, b1, b2, 1);
-    if (!rc) {
-        int a = read_excitation(r, h, "/body1/hydro_coeffs/excitation/froude-krylov", h->froude_krylov, b1, b2, 0);
-        int c = a > 0 ? a : read_excitation(r, h, "/body1/hydro_coeffs/excitation/scattering", h->scattering, b1, b2, 0);
-        if (a > 0 || c > 0)
-            rc = r->err->code;
-    }
+        rc = check_normalisation(r, h, normalised);
+    if (!rc && normalised)
+        denormalise(h);
+    if (!rc && gf_h5_exists(r->file, GF_HYDRO_H5_DIMENSIONAL))
+        rc = take_dimensional(r, h, b1, b2);
     /* gyroflume extras; other codes' files hold the reference point at the CoG */
     memcpy(h->ref, h->cg, sizeof h->ref);
     if (!rc && read_doubles(r, "/gyroflume/body1/reference_point", h->ref, 3, 0) > 0)
@@ -529,10 +788,6 @@ static int read_all(h5r *r, gf_hydro **out)
             H5Tclose(ct);
         }
     }
-    for (long f = 0; !rc && f < nf; f++)
-        if (!(h->omega[f] > 0) || (f > 0 && !(h->omega[f] > h->omega[f - 1])))
-            rc = GF_ERROR(r->err, GF_EPARSE, "%s: frequencies must be positive and increasing (w[%ld] = %g)", r->path, f,
-                          h->omega[f]);
     free(b1);
     free(b2);
     if (rc) {

@@ -1,18 +1,32 @@
-/* hydro.h5: frequency-domain results in the WEC-Sim BEMIO layout (../shared/DESIGN.md),
- * so that WEC-Sim's readBEMIOH5 and BEMRosetta load them, plus gyroflume's extras.
+/* hydro.h5: frequency-domain results in the layout of WEC-Sim's BEMIO (writeBEMIOH5.m), so
+ * that WEC-Sim's readBEMIOH5 + bodyClass and BEMRosetta load them, plus gyroflume's extras.
  *
- * Layout written (arrays in C order, the slowest index first; scaled = 0, so every value
- * is dimensional; every numeric dataset has `units` and `description` attributes):
+ * Normalisation as BEMIO's (normalizeBEM.m, radiationIRF.m, radiationIRFSS.m, excitationIRF.m):
+ * /body1 holds A/rho, B/(rho w), X/(rho g) (total, Froude-Krylov, scattering: re, im, mag; the
+ * phase is unchanged), C/(rho g), K(t)/rho, the state space's C and D / rho (A and B as they
+ * are) and the excitation impulse response / (rho g); /simulation_parameters/scaled = 0 as
+ * writeBEMIOH5 sets it (python bemio's meaning: not multiplied by rho and g). The same
+ * quantities, dimensional, are under /gyroflume/dimensional/body1/hydro_coeffs (the time domain
+ * reads those, exactly). Every numeric dataset has `units` and `description` attributes; a
+ * normalised one says so in both.
+ *
+ * Layout written (arrays in C order, the slowest index first):
  *   /simulation_parameters/{scaled, g, rho, w[Nf], T[Nf], wave_dir[Nh] (deg),
  *                           water_depth ("infinite" or a number, m)}
  *   /bem_data/code                                        "gyroflume <version>"
  *   /body1/properties/{name, body_number, cg[3], cb[3], disp_vol, dof, dof_start, dof_end}
- *   /body1/hydro_coeffs/linear_restoring_stiffness[6][6]
- *   /body1/hydro_coeffs/added_mass/{all[6][6][Nf], inf_freq[6][6]}
- *   /body1/hydro_coeffs/radiation_damping/all[6][6][Nf]
- *   /body1/hydro_coeffs/excitation/{re, im, mag, phase}[6][Nh][Nf]
- *   /body1/hydro_coeffs/excitation/froude-krylov/{re, im, mag, phase}[6][Nh][Nf]
- *   /body1/hydro_coeffs/excitation/scattering/{re, im, mag, phase}[6][Nh][Nf]
+ *   H = /body1/hydro_coeffs (normalised) and /gyroflume/dimensional/body1/hydro_coeffs:
+ *   H/linear_restoring_stiffness[6][6]
+ *   H/added_mass/{all[6][6][Nf], inf_freq[6][6]}
+ *   H/radiation_damping/all[6][6][Nf]
+ *   H/radiation_damping/impulse_response_fun/{K[6][6][Nt], t[Nt], w[Nf]}   (when given)
+ *   H/radiation_damping/state_space/{A,B,C,D}/all, K/all, it, r2t, conv     (when given;
+ *        solver/io/radiation_h5.h; the dimensional copy adds fit_error, table_error, min_real
+ *        and the fit settings as attributes)
+ *   H/excitation/{re, im, mag, phase}[6][Nh][Nf]
+ *   H/excitation/froude-krylov/{re, im, mag, phase}[6][Nh][Nf]
+ *   H/excitation/scattering/{re, im, mag, phase}[6][Nh][Nf]
+ *   H/excitation/impulse_response_fun/{f[6][Nh][Nt], t[Nt], w[Nw]}        (when given)
  *   /gyroflume/body1/{reference_point[3], mass_matrix[6][6], external_damping[6][6],
  *                     added_mass_zero[6][6], rao[Nf][Nh][6] (complex, if computed)}
  *   /gyroflume/mesh/{vertices[Nv][3], panels[Np][4] (-1: triangle), part[Np], normals[Np][3],
@@ -22,8 +36,7 @@
  *   /gyroflume/solver_options (text), /gyroflume/timings/{name[], seconds[]},
  *   /gyroflume/provenance/{version, git_rev, case_text, case_hash}
  * Complex datasets of /gyroflume use the compound {r, i} of two doubles (what h5py reads as
- * complex). The time-domain stage adds radiation_damping/impulse_response_fun and
- * state_space into an existing file with its own writer.
+ * complex).
  *
  * Sign and time conventions: exp(+i w t) throughout; excitation phase relative to the
  * incident wave crest at the origin; phase = atan2(im, re) in radians (BEMIO). */
@@ -35,6 +48,13 @@
 #include "mesh/mesh.h"
 #include "solver/base/hydro.h"
 #include "solver/base/status.h"
+#include "solver/io/radiation_h5.h"
+#include "solver/td/radiation_memory.h"
+
+/* The layout's name (part of the hydro.h5 cache key, solver/setup/td_case.h). */
+#define GF_HYDRO_H5_LAYOUT "BEMIO normalized, /gyroflume/dimensional, radiation and excitation IRF"
+/* The dimensional copy of /body1/hydro_coeffs. */
+#define GF_HYDRO_H5_DIMENSIONAL "/gyroflume/dimensional/body1/hydro_coeffs"
 
 /* Everything beyond gf_hydro that goes under /gyroflume. Every field may be NULL / 0. */
 typedef struct gf_hydro_h5_extras {
@@ -56,6 +76,12 @@ typedef struct gf_hydro_h5_extras {
     const char *version;                        /* program version (gf_version() if NULL) */
     const char *case_text;                      /* the effective case text, or NULL */
     const char *case_hash;                      /* SHA-256 of case_text (64 hex), or NULL */
+    /* The radiation memory and the excitation impulse response of the table (solver/td), each
+     * written normalised under /body1 and dimensional under /gyroflume/dimensional; NULL: none. */
+    const gf_retardation *retardation;          /* K(t) */
+    const gf_radiation_ss *state_space;         /* the state space of all 36 pairs */
+    const gf_radiation_fit_settings *state_space_fit; /* what it was fitted with */
+    const gf_excitation_irf *excitation_irf;    /* f(t) */
 } gf_hydro_h5_extras;
 
 /* Write hydro (and extras, may be NULL) to path: first to a temporary file in the same
@@ -63,9 +89,18 @@ typedef struct gf_hydro_h5_extras {
 int gf_hydro_write_h5(const char *path, const gf_hydro *hydro, const gf_hydro_h5_extras *extras,
                       gf_error *err);
 
-/* Read the BEMIO part of path (any BEMIO file: WEC-Sim's own, or ours) into a new gf_hydro;
- * the /gyroflume/body1 extras (reference point, mass, external damping, A(0), RAOs) when
- * present. has_limits is 1 when /gyroflume says A(0) and A(inf) were computed. */
+/* Read path into a new gf_hydro with dimensional values: a BEMIO file (WEC-Sim's own, one of
+ * another code, or ours), the /gyroflume/body1 extras (reference point, mass, external damping,
+ * A(0), RAOs) when present. has_limits is 1 when /gyroflume says A(0) and A(inf) were computed.
+ * The normalisation comes from /simulation_parameters/scaled: 0 = BEMIO's (the values are
+ * multiplied back by rho, rho w, rho g), 1 = dimensional as they are (python bemio's "scaled by
+ * rho g"). Refused (GF_EPARSE, the message says why): no scaled; scaled neither 0 nor 1; no rho
+ * or g to undo a normalisation; a file whose own descriptions, or magnitudes (A33 / V and
+ * C33 / V^(2/3) both beyond 200 under scaled = 0, both below 5 and 50 under scaled = 1) contradict
+ * its scaled; a gyroflume file without /gyroflume/dimensional (an older layout that stored
+ * dimensional values under scaled = 0); and /body1 that disagrees with /gyroflume/dimensional
+ * (beyond 1e-9 of the largest value of a quantity). With /gyroflume/dimensional the values
+ * are taken from there (bit for bit what the BEM computed). */
 int gf_hydro_read_h5(const char *path, gf_hydro **hydro, gf_error *err);
 
 /* WAMIT numeric output files (WAMIT v7 manual, ch. 4) with ULEN = 1, non-dimensionalised

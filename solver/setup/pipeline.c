@@ -12,6 +12,7 @@
 #include "mesh/mesh_io.h"
 #include "solver/base/clock.h"
 #include "solver/io/hydro_h5.h"
+#include "solver/io/radiation_h5.h"
 #include "solver/io/run_h5.h"
 #include "solver/setup/mesh_case.h"
 #include "solver/setup/td_case.h"
@@ -245,9 +246,56 @@ static int bem_body(const gf_case *c, const gf_hydrostatics *hs, const gf_stabil
     return nf > 0 && nh > 0 ? gf_bem_rao(h, err) : GF_OK;
 }
 
-/* hydro.h5 with the solver options, timings and provenance under /gyroflume. */
-static int bem_write(const gf_case *c, const gf_bem_options *o, const gf_bem_result *res, const char *path,
-                     gf_error *err)
+/* The time-domain inputs every hydro.h5 carries (WEC-Sim reads them from the file): the radiation
+ * impulse response K(t) on BEMIO's default grid (radiationIRF: 0 .. 100 s in 1001 samples, past
+ * WEC-Sim's default cicEndTime of 60 s), the state space of all 36 pairs as `sim` fits it
+ * (sim.ss_tolerance, sim.ss_max_order; all six modes, so a run of all six takes it as it is) and
+ * the excitation impulse response on BEMIO's default grid (excitationIRF: -100 .. 100 s in 1001
+ * times, 1001 frequencies over the table's band). Nothing with fewer than two frequencies. */
+#define BEM_IRF_T_END 100.0
+#define BEM_IRF_NT 1001
+#define BEM_IRF_NW 1001
+
+typedef struct bem_memory {
+    gf_retardation *ret;
+    gf_radiation_ss *ss;
+    gf_radiation_fit_settings fit;
+    gf_excitation_irf *exc;
+} bem_memory;
+
+static void bem_memory_free(bem_memory *m)
+{
+    gf_retardation_free(&m->ret);
+    gf_radiation_ss_free(&m->ss);
+    gf_excitation_irf_free(&m->exc);
+}
+
+static int bem_memory_compute(const gf_case *c, const gf_hydro *h, bem_memory *m, gf_error *err)
+{
+    memset(m, 0, sizeof *m);
+    if (h->nfreq < 2)
+        return GF_OK;
+    m->fit.tolerance = gf_case_double(c, "sim.ss_tolerance");
+    m->fit.max_order = gf_case_int(c, "sim.ss_max_order");
+    m->fit.modes = 63;
+    int rc = gf_retardation_compute(h, BEM_IRF_T_END, BEM_IRF_T_END / (BEM_IRF_NT - 1), &m->ret, err);
+    if (rc == GF_OK) {
+        /* A_inf enters only the fit's diagnostics (table_error): the table's, or the estimate */
+        const double *ainf = h->has_limits ? h->added_mass_inf : m->ret->added_mass_inf;
+        rc = gf_radiation_ss_identify(h, ainf, m->fit.tolerance, m->fit.max_order, &m->ss, err);
+    }
+    if (rc == GF_OK)
+        rc = gf_excitation_irf_compute(h, BEM_IRF_T_END, BEM_IRF_NT, BEM_IRF_NW, &m->exc, err);
+    if (rc) {
+        gf_error_prefix(err, "the radiation memory and excitation impulse response of hydro.h5");
+        bem_memory_free(m);
+    }
+    return rc;
+}
+
+/* hydro.h5 with the time-domain inputs, the solver options, timings and provenance. */
+static int bem_write(const gf_case *c, const gf_bem_options *o, const gf_bem_result *res, const bem_memory *mem,
+                     const char *path, gf_error *err)
 {
     const char *tnames[3] = {"assembly", "solve", "total"};
     double tsec[3] = {res->time_assembly, res->time_solve, res->time_total};
@@ -266,7 +314,11 @@ static int bem_write(const gf_case *c, const gf_bem_options *o, const gf_bem_res
                              .timing_name = tnames,
                              .timing_seconds = tsec,
                              .case_text = gf_case_text(c),
-                             .case_hash = gf_case_hash(c)};
+                             .case_hash = gf_case_hash(c),
+                             .retardation = mem->ret,
+                             .state_space = mem->ss,
+                             .state_space_fit = mem->ss ? &mem->fit : NULL,
+                             .excitation_irf = mem->exc};
     return gf_hydro_write_h5(path, res->hydro, &ex, err);
 }
 
@@ -311,8 +363,12 @@ int gf_pipeline_bem(const gf_case *c, const gf_pipeline_bem_options *o, gf_pipel
     }
     if (rc == GF_OK)
         rc = bem_body(c, &r->hs, &st, r->nfreq, r->nheading, r->bem->hydro, err);
+    bem_memory mem = {0};
     if (rc == GF_OK)
-        rc = bem_write(c, &bo, r->bem, o->output, err);
+        rc = bem_memory_compute(c, r->bem->hydro, &mem, err);
+    if (rc == GF_OK)
+        rc = bem_write(c, &bo, r->bem, &mem, o->output, err);
+    bem_memory_free(&mem);
     if (rc == GF_OK && o->wamit)
         rc = gf_hydro_write_wamit(o->wamit, r->bem->hydro, err);
     gf_mesh_free(&mesh);
@@ -469,6 +525,8 @@ static int sim_cummins(const gf_case *c, const gf_pipeline_sim_options *o, gf_pi
         }
         if (o->output)
             rc = gf_run_h5_write(o->output, gf_td_get_results(s.td), s.waves, &meta, err);
+        if (rc == GF_OK && o->output && (rc = gf_sim_store_radiation(c, &s, o->output, err)) != GF_OK)
+            unlink(o->output); /* no run.h5 without the memory it was asked to hold */
     }
     gf_sim_release(&s);
     return rc;

@@ -152,26 +152,47 @@ int gf_sim_setup(const gf_case *c, const char *hydro_path, int gyro_on, gf_sim *
         return rc;
     }
     s->gyro_modelled = s->ngyro > 0;
+    s->memory_source = p->radiation == GF_TD_RADIATION_STATE_SPACE ? "fitted" : "none";
+    if (p->radiation == GF_TD_RADIATION_STATE_SPACE && strcmp(hp, "analytic") != 0) {
+        gf_radiation_fit_settings fit;
+        rc = gf_radiation_read_h5(hp, GF_RADIATION_H5_DIMENSIONAL, &s->ss_stored, &fit, err);
+        if (rc) {
+            gf_error_prefix(err, "sim.hydro");
+            gf_sim_release(s);
+            return rc;
+        }
+        if (s->ss_stored && fit.tolerance == p->ss_tolerance && fit.max_order == p->ss_max_order &&
+            fit.modes == p->modes) {
+            p->ss = s->ss_stored;
+            s->memory_source = "hydro.h5";
+        } else {
+            gf_radiation_ss_free(&s->ss_stored);
+        }
+    }
     s->td = gf_td_alloc(p, s->hydro, s->waves, s->attachments, s->ngyro, err);
     if (s->td == NULL) {
         gf_sim_release(s);
         return err ? err->code : GF_EINVAL;
     }
-    /* The radiation memory goes into the hydro.h5 it came from (BEMIO's impulse_response_fun
-     * and state_space groups), so WEC-Sim users and later runs see what was used. */
-    if (strcmp(hp, "analytic") != 0 && gf_case_bool(c, "sim.store_radiation")) {
-        gf_retardation *ret = NULL;
-        rc = gf_retardation_compute(s->hydro, p->memory_s, fmax(p->dt, 0.01), &ret, err);
-        if (rc == GF_OK)
-            rc = gf_radiation_write_h5(hp, s->hydro, ret, gf_td_state_space(s->td), err);
-        gf_retardation_free(&ret);
-        if (rc) {
-            gf_error_prefix(err, "storing the radiation memory in %s", hp);
-            gf_sim_release(s);
-            return rc;
-        }
-    }
     return GF_OK;
+}
+
+int gf_sim_store_radiation(const gf_case *c, const gf_sim *s, const char *run_path, gf_error *err)
+{
+    if (!gf_case_bool(c, "sim.store_radiation") || s->params.radiation == GF_TD_RADIATION_NONE ||
+        s->hydro->nfreq < 2)
+        return GF_OK;
+    gf_retardation *ret = NULL;
+    int rc = gf_retardation_compute(s->hydro, s->params.memory_s, 0.1, &ret, err);
+    if (rc == GF_OK) {
+        gf_radiation_fit_settings fit = {s->params.ss_tolerance, s->params.ss_max_order, s->params.modes};
+        const gf_radiation_ss *ss = gf_td_state_space(s->td);
+        rc = gf_radiation_write_h5(run_path, "/radiation", s->hydro, ret, ss, ss ? &fit : NULL, err);
+    }
+    gf_retardation_free(&ret);
+    if (rc)
+        gf_error_prefix(err, "sim.store_radiation");
+    return rc;
 }
 
 int gf_sim_run(gf_sim *s, void (*progress)(void *, long, long), void *user, gf_error *err)
@@ -184,6 +205,7 @@ void gf_sim_release(gf_sim *s)
     for (int k = 0; k < GF_GYRO_CASE_MAX; k++)
         gf_controller_free(&s->controllers[k]);
     gf_td_free(&s->td);
+    gf_radiation_ss_free(&s->ss_stored);
     gf_waves_free(&s->waves);
     gf_hydro_free(&s->hydro);
 }
@@ -199,7 +221,8 @@ int gf_hydro_cache_key(const gf_case *c, char hex[65], gf_error *err)
     gf_sha256 h;
     gf_sha256_init(&h);
     char v[96];
-    int vl = snprintf(v, sizeof v, "gyroflume %s\n", gf_version());
+    /* the layout of the file enters too: a file of another layout is computed again */
+    int vl = snprintf(v, sizeof v, "gyroflume %s\nhydro.h5 %s\n", gf_version(), GF_HYDRO_H5_LAYOUT);
     gf_sha256_update(&h, v, (size_t)vl);
     int n;
     const gf_case_key *k = gf_case_schema(&n);

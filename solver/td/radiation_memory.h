@@ -100,4 +100,24 @@ double _Complex gf_radiation_ss_eval(const gf_radiation_ss *ss, int i, int j, do
 /* K_ij(t) of the fitted model (its impulse response C exp(A t) B, by the pole expansion). */
 double gf_radiation_ss_impulse(const gf_radiation_ss *ss, int i, int j, double t);
 
+/* Excitation impulse response (BEMIO's excitationIRF): for each mode i and heading b
+ *     f_ib(t) = (1/pi) int_{w_min}^{w_max} (Re X_ib(w) cos(w t) - Im X_ib(w) sin(w t)) dw
+ * the inverse Fourier transform of X(w) (exp(+i w t), X(-w) = conj X(w)) over the table's band,
+ * so that F_i(t) = int f_ib(t - s) eta(s) ds for the elevation eta at the origin. As BEMIO
+ * computes it: X interpolated linearly onto nw equally spaced frequencies from the table's
+ * first to its last, the trapezoid rule over them, t on nt equally spaced times from -t_end to
+ * t_end (non-causal: the wave reaches the body before it reaches the origin, or after). */
+typedef struct gf_excitation_irf {
+    int nt;             /* number of times */
+    int nw;             /* number of frequencies of the quadrature */
+    int nheading;       /* headings of the table */
+    double *t;          /* [nt] -t_end .. t_end (s) */
+    double *w;          /* [nw] w_min .. w_max (rad/s) */
+    double *f;          /* [6][nheading][nt] f_ib(t) (N/m/s for forces, N m/m/s for moments) */
+} gf_excitation_irf;
+
+int gf_excitation_irf_compute(const gf_hydro *h, double t_end, int nt, int nw, gf_excitation_irf **out,
+                              gf_error *err);
+void gf_excitation_irf_free(gf_excitation_irf **e);
+
 #endif

@@ -389,3 +389,84 @@ int gf_retardation_ogilvie(const gf_retardation *r, const gf_hydro *h, double *A
     free(tc);
     return GF_OK;
 }
+
+/* ---- excitation impulse response (radiation_memory.h) ------------------------------------- */
+
+void gf_excitation_irf_free(gf_excitation_irf **pe)
+{
+    if (pe == NULL || *pe == NULL)
+        return;
+    free((*pe)->t);
+    free((*pe)->w);
+    free((*pe)->f);
+    free(*pe);
+    *pe = NULL;
+}
+
+int gf_excitation_irf_compute(const gf_hydro *h, double t_end, int nt, int nw, gf_excitation_irf **out,
+                              gf_error *err)
+{
+    *out = NULL;
+    int rc = gf_rm_check_table(h, err);
+    if (rc)
+        return rc;
+    if (!(t_end > 0.0) || nt < 2 || nw < 2)
+        return GF_ERROR(err, GF_EINVAL, "excitation impulse response needs t_end > 0 and >= 2 times and frequencies "
+                                        "(got %g s, %d, %d)", t_end, nt, nw);
+    int nh = h->nheading;
+    gf_excitation_irf *e = gf_calloc(1, sizeof *e, err);
+    if (e == NULL)
+        return GF_ENOMEM;
+    e->nt = nt;
+    e->nw = nw;
+    e->nheading = nh;
+    e->t = gf_malloc((size_t)nt, sizeof(double), err);
+    e->w = gf_malloc((size_t)nw, sizeof(double), err);
+    e->f = gf_calloc((size_t)6 * (nh > 0 ? nh : 1) * nt, sizeof(double), err);
+    /* X on the quadrature grid (linear between the table's frequencies), [nw][nh][6] */
+    double complex *x = gf_malloc((size_t)nw * 6 * (nh > 0 ? nh : 1), sizeof(double complex), err);
+    double *cs = gf_malloc((size_t)nw * 2, sizeof(double), err);
+    if (!e->t || !e->w || !e->f || !x || !cs) {
+        free(x);
+        free(cs);
+        gf_excitation_irf_free(&e);
+        return GF_ENOMEM;
+    }
+    double w0 = h->omega[0], w1 = h->omega[h->nfreq - 1];
+    for (int k = 0; k < nt; k++)
+        e->t[k] = -t_end + 2.0 * t_end * k / (nt - 1);
+    int seg = 0;
+    for (int q = 0; q < nw; q++) {
+        double w = q == nw - 1 ? w1 : w0 + (w1 - w0) * q / (nw - 1);
+        e->w[q] = w;
+        while (seg + 2 < h->nfreq && w > h->omega[seg + 1])
+            seg++;
+        double a = h->omega[seg], b = h->omega[seg + 1], s = (w - a) / (b - a);
+        for (int bh = 0; bh < nh; bh++)
+            for (int m = 0; m < 6; m++)
+                x[((long)q * nh + bh) * 6 + m] = (1.0 - s) * h->excitation[gf_hydro_fhm(h, seg, bh, m)] +
+                                                 s * h->excitation[gf_hydro_fhm(h, seg + 1, bh, m)];
+    }
+    for (int k = 0; k < nt; k++) {
+        double t = e->t[k];
+        for (int q = 0; q < nw; q++) {
+            cs[2 * q] = cos(e->w[q] * t);
+            cs[2 * q + 1] = sin(e->w[q] * t);
+        }
+        for (int bh = 0; bh < nh; bh++)
+            for (int m = 0; m < 6; m++) {
+                /* trapezoid rule on the (uniform) grid */
+                double sum = 0.0;
+                for (int q = 0; q < nw; q++) {
+                    double complex v = x[((long)q * nh + bh) * 6 + m];
+                    double g = creal(v) * cs[2 * q] - cimag(v) * cs[2 * q + 1];
+                    sum += (q == 0 || q == nw - 1) ? 0.5 * g : g;
+                }
+                e->f[((long)m * nh + bh) * nt + k] = sum * (w1 - w0) / (nw - 1) / M_PI;
+            }
+    }
+    free(x);
+    free(cs);
+    *out = e;
+    return GF_OK;
+}
