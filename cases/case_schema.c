@@ -240,7 +240,8 @@ static const gf_case_key schema[] = {
     {"sim.field_grid", GF_KEY_DOUBLES, "[-100.0, 100.0, 81.0, -50.0, 50.0, 41.0]", 6, 6, NULL, "m",
      "free-surface grid x_min, x_max, nx, y_min, y_max, ny (the paper's 200 m x 100 m flume)"},
     {"sim.store_radiation", GF_KEY_BOOL, "true", 0, 0, NULL, "",
-     "write the retardation functions and the state space into the hydro.h5 read (BEMIO groups)"},
+     "write the run's radiation memory (K(t) over sim.memory, the state space used) into run.h5 /radiation; the "
+     "hydro.h5 read is never written"},
     {"sim.roll_damping", GF_KEY_STRING, "\"linear\"", 0, 0, "linear|quadratic|ikeda", "",
      "viscous roll damping: ship.roll_damping_linear; plus sim.roll_damping_quadratic; or Ikeda's components "
      "(friction linear, eddy + bilge keel as quadratic at the spectral peak and sim.ikeda_amplitude)"},

@@ -30,6 +30,20 @@ static gf_case *load(const char *hydro)
     return c;
 }
 
+/* 1 if every link of path exists. */
+static int gf_h5_test_exists(hid_t file, const char *path)
+{
+    char buf[256];
+    for (const char *p = strchr(path + 1, '/');; p = strchr(p + 1, '/')) {
+        size_t n = p ? (size_t)(p - path) : strlen(path);
+        snprintf(buf, sizeof buf, "%.*s", (int)n, path);
+        if (H5Lexists(file, buf, H5P_DEFAULT) <= 0)
+            return 0;
+        if (!p)
+            return 1;
+    }
+}
+
 static void test_hydro_h5_round_trip_run(void **state)
 {
     (void)state;
@@ -65,17 +79,22 @@ static void test_hydro_h5_round_trip_run(void **state)
     assert_true(xmax > 0.01);
     assert_true(dmax < 1e-6 * xmax);
 
-    /* The state space went into the hydro.h5's BEMIO group. */
+    /* The input was only read: no radiation memory went into it (it had none). */
     hid_t file = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
     assert_true(file >= 0);
-    assert_true(H5Lexists(file, "/body1/hydro_coeffs/radiation_damping/state_space/it", H5P_DEFAULT) > 0);
-    assert_true(H5Lexists(file, "/body1/hydro_coeffs/radiation_damping/impulse_response_fun/K", H5P_DEFAULT) > 0);
+    assert_true(H5Lexists(file, "/body1/hydro_coeffs/radiation_damping/state_space", H5P_DEFAULT) <= 0);
+    assert_true(H5Lexists(file, "/body1/hydro_coeffs/radiation_damping/impulse_response_fun", H5P_DEFAULT) <= 0);
     H5Fclose(file);
+    assert_string_equal(f.memory_source, "fitted");
 
-    /* run.h5 keeps the summary. */
+    /* run.h5 keeps the summary and, with sim.store_radiation, the state space the run used. */
     gf_run_meta meta = {gf_case_text(cf), gf_case_hash(cf), "state_space", 0.01, NAN, 0.0, {0}, 0.0};
     assert_int_equal(gf_run_h5_write(out, rf, f.waves, &meta, &err), 0);
+    assert_int_equal(gf_sim_store_radiation(cf, &f, out, &err), 0);
     file = H5Fopen(out, H5F_ACC_RDONLY, H5P_DEFAULT);
+    assert_true(H5Lexists(file, "/radiation", H5P_DEFAULT) > 0);
+    assert_true(gf_h5_test_exists(file, "/radiation/state_space/it"));
+    assert_true(gf_h5_test_exists(file, "/radiation/impulse_response_fun/K"));
     hid_t g = H5Gopen2(file, "/summary", H5P_DEFAULT);
     hid_t at = H5Aopen(g, "roll_rms_deg", H5P_DEFAULT);
     double v = 0.0;
