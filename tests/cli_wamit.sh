@@ -29,7 +29,7 @@ f = h5py.File(sys.argv[1], 'r')
 w = f['/simulation_parameters/w'][()]
 beta = f['/simulation_parameters/wave_dir'][()]
 rho, g = f['/simulation_parameters/rho'][()], f['/simulation_parameters/g'][()]
-hc = '/body1/hydro_coeffs/'
+hc = '/gyroflume/dimensional/body1/hydro_coeffs/'  # the dimensional copy (/body1 is normalised as BEMIO)
 A = f[hc + 'added_mass/all'][()]; B = f[hc + 'radiation_damping/all'][()]
 Ainf = f[hc + 'added_mass/inf_freq'][()]; A0 = f['/gyroflume/body1/added_mass_zero'][()]
 C = f[hc + 'linear_restoring_stiffness'][()]
