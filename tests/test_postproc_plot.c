@@ -368,7 +368,9 @@ static void irf_read_and_drawn(void **state)
         memcpy(K, ret->K, sizeof(double) * 36 * (size_t)ret->nt);
         for (long k = 0; k < 36L * ret->nt && normalised; k++)
             ret->K[k] /= h->rho;
-        assert_int_equal(gf_radiation_write_h5(path, h, ret, NULL, &err), GF_OK);
+        /* dimensional in gyroflume's own group, or K / rho in BEMIO's (scaled = 0) */
+        const char *group = normalised ? "/body1/hydro_coeffs/radiation_damping" : GF_RADIATION_H5_DIMENSIONAL;
+        assert_int_equal(gf_radiation_write_h5(path, group, h, ret, NULL, NULL, &err), GF_OK);
         memcpy(ret->K, K, sizeof(double) * 36 * (size_t)ret->nt);
         assert_int_equal(gf_hydro_irf_read(path, h, &irf, &err), GF_OK);
         assert_int_equal(irf.nt, ret->nt);
@@ -395,14 +397,14 @@ static void irf_read_and_drawn(void **state)
         for (int i = 0; i < 6; i++)
             gf_assert_close(c.v[3][1 + i], ret->K[3 * 36 + i * 7], 1e-14 * fabs(ret->K[i * 7]) + 1e-300);
     }
-    /* a K of neither scale is refused */
+    /* a K that does not belong to the table's B is refused */
     for (long k = 0; k < 36L * ret->nt; k++)
-        ret->K[k] *= 1e6;
-    assert_int_equal(gf_radiation_write_h5(path, h, ret, NULL, &err), GF_OK);
+        ret->K[k] *= 1e3;
+    assert_int_equal(gf_radiation_write_h5(path, GF_RADIATION_H5_DIMENSIONAL, h, ret, NULL, NULL, &err), GF_OK);
     gf_hydro_irf irf;
     gf_error e2 = {0};
     assert_int_equal(gf_hydro_irf_read(path, h, &irf, &e2), GF_EPARSE);
-    assert_non_null(strstr(e2.message, "unknown scale"));
+    assert_non_null(strstr(e2.message, "do not belong together"));
     gf_retardation_free(&ret);
     gf_hydro_free(&h);
 }
