@@ -238,6 +238,34 @@ int gf_part_from_file_name(const char *name)
     return p >= 0 ? p : GF_PART_OTHER;
 }
 
+const char *gf_format_exact(double x, char buf[32])
+{
+    x += 0.0; /* -0 -> +0 */
+    for (int digits = 15; digits <= 17; digits++) {
+        snprintf(buf, 32, "%.*g", digits, x);
+        if (digits == 17 || strtod(buf, NULL) == x)
+            break;
+    }
+    return buf;
+}
+
+int gf_mesh_unfold(const gf_mesh *m, int keep, gf_mesh **out, gf_error *err)
+{
+    *out = NULL;
+    const int drop = m->symmetry & ~keep;
+    if (drop == 0)
+        return GF_OK;
+    gf_mesh *c = gf_mesh_copy(m, err);
+    if (c == NULL)
+        return err ? err->code : GF_ENOMEM;
+    c->symmetry = drop;
+    int rc = gf_mesh_expand_symmetry(c, 1e-9 * gf_mesh_length_scale(m), out, err);
+    gf_mesh_free(&c);
+    if (rc == GF_OK)
+        (*out)->symmetry = m->symmetry & keep;
+    return rc;
+}
+
 int gf_mesh_finish_read(gf_mesh *m, const char *path, int tag_lid, double merge_tol, gf_error *err)
 {
     snprintf(m->name, sizeof m->name, "%s", path);
@@ -504,16 +532,18 @@ fail:
     return rc;
 }
 
-int gf_mesh_write_nemoh(const gf_mesh *m, const char *path, gf_error *err)
+int gf_mesh_write_nemoh(const gf_mesh *mesh, const char *path, gf_error *err)
 {
-    if (m->symmetry & GF_SYM_X)
-        return GF_ERROR(err, GF_EUNSUPPORTED,
-                        "writing %s: NEMOH meshes hold only the y = 0 symmetry; this mesh is symmetric about x = 0",
-                        path);
-    gf_atomic_file a;
-    int rc = gf_atomic_open(&a, path, err);
+    gf_mesh *whole = NULL; /* NEMOH has the y = 0 plane only: an x = 0 symmetry is mirrored out */
+    int rc = gf_mesh_unfold(mesh, GF_SYM_Y, &whole, err);
     if (rc != GF_OK)
         return rc;
+    const gf_mesh *m = whole ? whole : mesh;
+    gf_atomic_file a;
+    if ((rc = gf_atomic_open(&a, path, err)) != GF_OK) {
+        gf_mesh_free(&whole);
+        return rc;
+    }
     fprintf(a.f, "2 %d\n", (m->symmetry & GF_SYM_Y) ? 1 : 0);
     for (int v = 0; v < m->nvertex; v++)
         fprintf(a.f, "%d %.17g %.17g %.17g\n", v + 1, m->vertex[3 * (size_t)v], m->vertex[3 * (size_t)v + 1],
@@ -524,5 +554,36 @@ int gf_mesh_write_nemoh(const gf_mesh *m, const char *path, gf_error *err)
         fprintf(a.f, "%d %d %d %d\n", p[0] + 1, p[1] + 1, p[2] + 1, (p[3] >= 0 ? p[3] : p[2]) + 1);
     }
     fprintf(a.f, "0 0 0 0\n");
+    gf_mesh_free(&whole);
     return gf_atomic_commit(&a, err);
+}
+
+/* ---------------------------------------------------------------- exchange set */
+
+int gf_mesh_write_exchange(const gf_mesh *m, const char *dir, gf_error *err)
+{
+    char dat[4096], pnl[4096], wpl[4096];
+    if (snprintf(dat, sizeof dat, "%s/mesh.dat", dir) >= (int)sizeof dat ||
+        snprintf(pnl, sizeof pnl, "%s/mesh.pnl", dir) >= (int)sizeof pnl ||
+        snprintf(wpl, sizeof wpl, "%s/mesh_waterplane.pnl", dir) >= (int)sizeof wpl)
+        return GF_ERROR(err, GF_EIO, "folder name too long: %s", dir);
+    int nlid = 0;
+    for (int i = 0; i < m->npanel; i++)
+        nlid += m->part[i] == GF_PART_LID;
+    int rc = gf_mesh_write_nemoh(m, dat, err);
+    if (rc != GF_OK)
+        return rc;
+    if ((rc = gf_mesh_write_pnl(m, pnl, 0, err)) != GF_OK) {
+        unlink(dat);
+        return rc;
+    }
+    if (nlid == 0) {
+        unlink(wpl);
+        return GF_OK;
+    }
+    if ((rc = gf_mesh_write_pnl(m, wpl, 1, err)) != GF_OK) {
+        unlink(dat);
+        unlink(pnl);
+    }
+    return rc;
 }

@@ -8,7 +8,7 @@
  * groups, VTU "part" array, STL solid names). Orientation is taken as stored: every format here
  * stores vertices counter-clockwise seen from the fluid (normal out of the body).
  *
- * Writers: GDF, NEMOH, VTU (ASCII or base64). Each writes to a temporary file in the
+ * Writers: GDF, NEMOH, HAMS .pnl, VTU (ASCII or base64). Each writes to a temporary file in the
  * target folder and renames it on success, so a failed write leaves nothing behind. */
 #ifndef GF_MESH_IO_H
 #define GF_MESH_IO_H
@@ -45,14 +45,30 @@ int gf_mesh_read_nemoh(const char *path, gf_mesh **out, gf_error *err);
 int gf_mesh_read_stl(const char *path, double tol, gf_mesh **out, gf_error *err);
 int gf_mesh_read_msh(const char *path, gf_mesh **out, gf_error *err);
 int gf_mesh_read_vtu(const char *path, gf_mesh **out, gf_error *err);
-/* HAMS .pnl (hull or waterplane file; whole body only). */
+/* HAMS .pnl (hull or waterplane file); ISX or ISY = 1 read as GF_SYM_X or GF_SYM_Y (both
+ * set: GF_EUNSUPPORTED, as HAMS refuses them). */
 int gf_mesh_read_pnl(const char *path, gf_mesh **out, gf_error *err);
 
 /* GDF low order: ULEN 1, the given GRAV, ISX/ISY from mesh->symmetry; triangles repeat
  * their last vertex. Parts other than the lid are not representable in GDF. */
 int gf_mesh_write_gdf(const gf_mesh *mesh, const char *path, double grav, gf_error *err);
-/* NEMOH .dat; only the y = 0 symmetry exists there (GF_EUNSUPPORTED for x symmetry). */
+/* NEMOH .dat ("2 ISYM" header, ISYM = 1 for the y = 0 symmetry, coordinates exact to the
+ * double). NEMOH has no x = 0 symmetry: a mesh symmetric about x = 0 is written mirrored about
+ * it (a quarter mesh becomes the half y >= 0 with ISYM = 1). Every panel is written, lid
+ * panels too (readers here tag them again by z = 0). */
 int gf_mesh_write_nemoh(const gf_mesh *mesh, const char *path, gf_error *err);
+/* HAMS .pnl as HAMS writes its HullMesh.pnl (waterplane = 0: every panel but the lid) or
+ * WaterplaneMesh.pnl (waterplane = 1: the lid panels, for HAMS's irregular-frequency
+ * removal); nodes are the vertices those panels use, numbered in mesh order, coordinates
+ * exact to the double. ISY = 1 for a half mesh (GF_SYM_Y), ISX = 1 for GF_SYM_X; HAMS holds
+ * one plane at most, so a quarter mesh is written as its half y >= 0 (mirrored about x = 0)
+ * with ISY = 1. GF_EINVAL when there are no such panels. */
+int gf_mesh_write_pnl(const gf_mesh *mesh, const char *path, int waterplane, gf_error *err);
+/* The exchange formats in dir (which must exist): dir/mesh.dat (NEMOH), dir/mesh.pnl (HAMS
+ * hull) and, when the mesh has lid panels, dir/mesh_waterplane.pnl (HAMS waterplane; a stale
+ * one is removed when there is no lid). All or none: on failure the files already written
+ * are removed. */
+int gf_mesh_write_exchange(const gf_mesh *mesh, const char *dir, gf_error *err);
 /* VTK XML UnstructuredGrid with cell data "part" (Int32, gf_part), "normal" (3 x Float64)
  * and "area" (Float64); binary = 1 writes base64-encoded arrays, 0 ASCII. */
 int gf_mesh_write_vtu(const gf_mesh *mesh, const char *path, int binary, gf_error *err);

@@ -56,4 +56,13 @@ int gf_panel_from_indices(const int in[4], const double *vertex, double tol, int
  * "lid", "hull", ... ; unknown names map to GF_PART_OTHER. */
 int gf_part_from_file_name(const char *name);
 
+/* x as the shortest decimal text that reads back as the same double (%.15g, %.16g or
+ * %.17g, whichever is first exact); -0 is written as 0. buf holds at least 32 chars. */
+const char *gf_format_exact(double x, char buf[32]);
+
+/* For a format that holds only the symmetries in keep (a gf_symmetry mask): *out = NULL if
+ * mesh needs nothing else, otherwise the mesh mirrored about the other planes (vertices on a
+ * mirror plane shared), its symmetry mesh->symmetry & keep. */
+int gf_mesh_unfold(const gf_mesh *mesh, int keep, gf_mesh **out, gf_error *err);
+
 #endif

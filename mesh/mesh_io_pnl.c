@@ -11,8 +11,15 @@
  *     #End Definition of Node Relations
  *
  * Lines whose first word is not a number are titles and comments. Vertices run counter-
- * clockwise seen from the fluid (normal out of the body), as in GDF. HAMS's symmetry flags
- * (only a half or quarter stored) are not read: a file that sets them is refused. */
+ * clockwise seen from the fluid (normal out of the body), as in GDF. The flags are WAMIT's:
+ * ISY = 1, the body is symmetric about y = 0 and only y >= 0 is stored (HAMS's HywindSpar
+ * cert test); ISX = 1, about x = 0 with x >= 0 stored. HAMS stops when both are 1, so a file
+ * holds one plane at most (HAMS_Prog.f90); the reader refuses both as HAMS does.
+ *
+ * HAMS reads the file with list-directed READs after skipping fixed line counts: 3 lines
+ * before the counts, 2 before the first node, 3 between the last node and the first panel
+ * (HAMS_Prog.f90, ReadPanelMesh.f90). The writer keeps those lines, and HAMS's own column
+ * layout, so HAMS reads it as it reads its cert-test meshes. */
 #include <stdlib.h>
 #include <string.h>
 
@@ -60,10 +67,11 @@ int gf_mesh_read_pnl(const char *path, gf_mesh **out, gf_error *err)
         (rc = next_int(&lx, &isx, 0, 1, "the X-symmetry flag", err)) ||
         (rc = next_int(&lx, &isy, 0, 1, "the Y-symmetry flag", err)))
         goto done;
-    if (isx || isy) {
+    if (isx && isy) {
         rc = GF_ERROR(err, GF_EUNSUPPORTED,
-                      "%s:%d: symmetry flags %ld %ld: HAMS half or quarter meshes are not read (give the whole body)",
-                      path, lx.tok_line, isx, isy);
+                      "%s:%d: symmetry flags ISX ISY = 1 1: HAMS holds one symmetry plane at most (a half mesh, "
+                      "ISX or ISY)",
+                      path, lx.tok_line);
         goto done;
     }
     m = gf_mesh_alloc((int)nnode, (int)npanel, err);
@@ -102,6 +110,7 @@ int gf_mesh_read_pnl(const char *path, gf_mesh **out, gf_error *err)
             goto done;
         }
     }
+    m->symmetry = (isy ? GF_SYM_Y : 0) | (isx ? GF_SYM_X : 0);
     rc = gf_mesh_finish_read(m, path, 1, 0.0, err);
 done:
     gf_lexer_close(&lx);
@@ -109,4 +118,76 @@ done:
         gf_mesh_free(&m);
     *out = m;
     return rc;
+}
+
+int gf_mesh_write_pnl(const gf_mesh *mesh, const char *path, int waterplane, gf_error *err)
+{
+    /* HAMS holds one symmetry plane: a quarter mesh is written as the half y >= 0 (mirrored
+     * about x = 0), which HAMS solves with its y = 0 symmetry. */
+    gf_mesh *half = NULL;
+    int rc = gf_mesh_unfold(mesh, mesh->symmetry == GF_SYM_XY ? GF_SYM_Y : GF_SYM_XY, &half, err);
+    if (rc != GF_OK)
+        return rc;
+    const gf_mesh *m = half ? half : mesh;
+    int *node = gf_malloc((size_t)m->nvertex + 1, sizeof(int), err); /* vertex -> node number, 0 unused */
+    if (node == NULL) {
+        gf_mesh_free(&half);
+        return err ? err->code : GF_ENOMEM;
+    }
+    memset(node, 0, sizeof(int) * ((size_t)m->nvertex + 1));
+    int npanel = 0, nnode = 0;
+    for (int i = 0; i < m->npanel; i++) {
+        if ((m->part[i] == GF_PART_LID) != (waterplane != 0))
+            continue;
+        npanel++;
+        for (int k = 0; k < gf_mesh_panel_nvertex(m, i); k++)
+            node[m->panel[4 * (size_t)i + k]] = 1;
+    }
+    for (int v = 0; v < m->nvertex; v++)
+        node[v] = node[v] ? ++nnode : 0;
+    const char *kind = waterplane ? "Waterplane" : "Hull";
+    if (npanel == 0) {
+        free(node);
+        gf_mesh_free(&half);
+        return GF_ERROR(err, GF_EINVAL, "writing %s: the mesh has no %s panels", path,
+                        waterplane ? "lid (waterplane)" : "hull");
+    }
+    gf_atomic_file a;
+    if ((rc = gf_atomic_open(&a, path, err)) != GF_OK) {
+        free(node);
+        gf_mesh_free(&half);
+        return rc;
+    }
+    FILE *f = a.f;
+    fprintf(f, "    --------------%s Mesh File---------------\n \n", kind);
+    fprintf(f, "    # Number of Panels, Nodes, X-Symmetry and Y-Symmetry\n");
+    fprintf(f, " %11d %11d %11d %11d\n \n", npanel, nnode, m->symmetry == GF_SYM_X ? 1 : 0,
+            m->symmetry == GF_SYM_Y ? 1 : 0);
+    fprintf(f, "    #Start Definition of Node Coordinates     ! node_number   x   y   z\n");
+    char b[3][32];
+    for (int v = 0; v < m->nvertex; v++) {
+        if (node[v] == 0)
+            continue;
+        const double *x = m->vertex + 3 * (size_t)v;
+        fprintf(f, "%5d %17s %17s %17s\n", node[v], gf_format_exact(x[0], b[0]), gf_format_exact(x[1], b[1]),
+                gf_format_exact(x[2], b[2]));
+    }
+    fprintf(f, "   #End Definition of Node Coordinates\n \n");
+    fprintf(f, "   #Start Definition of Node Relations   ! panel_number number_of_vertices   Vertex1_ID   "
+               "Vertex2_ID   Vertex3_ID   (Vertex4_ID)\n");
+    int id = 0;
+    for (int i = 0; i < m->npanel; i++) {
+        if ((m->part[i] == GF_PART_LID) != (waterplane != 0))
+            continue;
+        const int n = gf_mesh_panel_nvertex(m, i);
+        fprintf(f, "%5d %4d", ++id, n);
+        for (int k = 0; k < n; k++)
+            fprintf(f, " %9d", node[m->panel[4 * (size_t)i + k]]);
+        fprintf(f, "\n");
+    }
+    fprintf(f, "   #End Definition of Node Relations\n \n");
+    fprintf(f, "    --------------End %s Mesh File---------------\n", kind);
+    free(node);
+    gf_mesh_free(&half);
+    return gf_atomic_commit(&a, err);
 }

@@ -4,6 +4,7 @@
 #include "tests/support/test_support.h"
 
 #include <gmshc.h>
+#include <math.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -12,6 +13,7 @@
 
 #include "mesh/hydrostatics.h"
 #include "mesh/mesh_io.h"
+#include "mesh/mesh_io_internal.h"
 #include "mesh/mesh_ops.h"
 #include "mesh/primitives.h"
 
@@ -205,9 +207,159 @@ static void test_round_trips(void **state)
     assert_int_equal(gf_hydrostatics_compute(r, &b, &err), GF_OK);
     gf_assert_rel(b.volume, a.volume, 1e-14);
     gf_mesh_free(&r);
-    assert_int_equal(gf_mesh_write_nemoh(m, dat, &err), GF_EUNSUPPORTED); /* NEMOH has no x = 0 symmetry */
-    assert_int_equal(access(dat, F_OK), 0);                               /* the earlier file is untouched */
     gf_mesh_free(&m);
+}
+
+/* The stored panels of a whose lid-ness is lid (-1: all of them), in order, equal b's panels:
+ * same count, the same vertices (exact: the writers print each double exactly), b's parts lid
+ * or hull as a's. */
+static void assert_same_panels(const gf_mesh *a, int lid, const gf_mesh *b)
+{
+    int j = 0;
+    for (int i = 0; i < a->npanel; i++) {
+        const int is_lid = a->part[i] == GF_PART_LID;
+        if (lid >= 0 && is_lid != lid)
+            continue;
+        assert_true(j < b->npanel);
+        assert_int_equal(gf_mesh_panel_nvertex(a, i), gf_mesh_panel_nvertex(b, j));
+        assert_int_equal(b->part[j], is_lid ? GF_PART_LID : GF_PART_HULL);
+        for (int k = 0; k < gf_mesh_panel_nvertex(a, i); k++)
+            for (int c = 0; c < 3; c++)
+                assert_true(a->vertex[3 * a->panel[4 * i + k] + c] == b->vertex[3 * b->panel[4 * j + k] + c]);
+        j++;
+    }
+    assert_int_equal(j, b->npanel);
+}
+
+static void assert_same_hydrostatics(const gf_mesh *a, const gf_mesh *b)
+{
+    gf_error err = {0};
+    gf_hydrostatics ha, hb;
+    assert_int_equal(gf_hydrostatics_compute(a, &ha, &err), GF_OK);
+    assert_int_equal(gf_hydrostatics_compute(b, &hb, &err), GF_OK);
+    const double L = gf_mesh_length_scale(a);
+    gf_assert_rel(hb.volume, ha.volume, 1e-6);
+    gf_assert_rel(hb.waterplane_area, ha.waterplane_area, 1e-6);
+    for (int c = 0; c < 3; c++) /* components that vanish by symmetry: relative to the body size */
+        assert_true(fabs(hb.cob[c] - ha.cob[c]) <= 1e-6 * fmax(fabs(ha.cob[c]), L));
+    for (int c = 0; c < 2; c++)
+        assert_true(fabs(hb.waterplane_centroid[c] - ha.waterplane_centroid[c]) <=
+                    1e-6 * fmax(fabs(ha.waterplane_centroid[c]), L));
+    assert_int_equal(hb.npanel_wetted, ha.npanel_wetted);
+}
+
+/* NEMOH .dat and HAMS .pnl written and read back: whole, half (y), x-symmetric and quarter
+ * meshes, with and without a lid. A symmetry the format holds is kept as its flag (NEMOH
+ * ISYM for y; HAMS ISY or ISX); one it cannot hold is mirrored out (NEMOH: x; HAMS: the x of a
+ * quarter), and the read-back equals the mesh so unfolded. Hydrostatics agree to 1e-6. */
+static void test_exchange_round_trips(void **state)
+{
+    (void)state;
+    gf_error err = {0};
+    const int syms[4] = {GF_SYM_NONE, GF_SYM_Y, GF_SYM_X, GF_SYM_XY};
+    const char *dat = tmpfile_path("ex.dat"), *pnl = tmpfile_path("ex.pnl"), *wpl = tmpfile_path("ex_wpl.pnl");
+    for (int s = 0; s < 4; s++)
+        for (int lid = 0; lid < 2; lid++) {
+            gf_primitive_options opt = {syms[s], lid};
+            gf_mesh *m = NULL, *r = NULL, *w = NULL, *u = NULL;
+            if (s % 2)
+                assert_int_equal(gf_mesh_hemisphere(1.3, 0.35, &opt, &m, &err), GF_OK);
+            else
+                assert_int_equal(gf_mesh_cylinder(1.0, 0.7, 0.3, &opt, &m, &err), GF_OK);
+            /* NEMOH: the y flag kept, x mirrored out; every panel in one file. */
+            assert_int_equal(gf_mesh_write_nemoh(m, dat, &err), GF_OK);
+            assert_int_equal(gf_mesh_read(dat, &r, &err), GF_OK);
+            assert_int_equal(gf_mesh_unfold(m, GF_SYM_Y, &u, &err), GF_OK);
+            const gf_mesh *mn = u ? u : m;
+            assert_int_equal(r->symmetry, syms[s] & GF_SYM_Y);
+            assert_same_panels(mn, -1, r);
+            assert_same_hydrostatics(m, r);
+            gf_mesh_free(&r);
+            gf_mesh_free(&u);
+            /* HAMS: hull and waterplane files, one symmetry flag at most. */
+            assert_int_equal(gf_mesh_write_pnl(m, pnl, 0, &err), GF_OK);
+            assert_int_equal(gf_mesh_read(pnl, &r, &err), GF_OK);
+            assert_int_equal(gf_mesh_unfold(m, syms[s] == GF_SYM_XY ? GF_SYM_Y : GF_SYM_XY, &u, &err), GF_OK);
+            const gf_mesh *mh = u ? u : m;
+            assert_int_equal(r->symmetry, syms[s] == GF_SYM_XY ? GF_SYM_Y : syms[s]);
+            assert_same_panels(mh, 0, r);
+            if (lid) {
+                assert_int_equal(gf_mesh_write_pnl(m, wpl, 1, &err), GF_OK);
+                assert_int_equal(gf_mesh_read(wpl, &w, &err), GF_OK);
+                assert_same_panels(mh, 1, w);
+                gf_mesh *both = gf_mesh_concat(r, w, &err);
+                assert_non_null(both);
+                assert_int_equal(both->npanel, mh->npanel);
+                assert_same_hydrostatics(m, both);
+                gf_mesh_free(&both);
+                gf_mesh_free(&w);
+            } else {
+                assert_int_equal(r->npanel, mh->npanel);
+                assert_int_equal(gf_mesh_write_pnl(m, wpl, 1, &err), GF_EINVAL); /* no lid panels */
+                assert_non_null(strstr(err.message, "no lid"));
+                gf_error_clear(&err);
+            }
+            assert_same_hydrostatics(m, r);
+            gf_mesh_free(&r);
+            gf_mesh_free(&u);
+            gf_mesh_free(&m);
+        }
+}
+
+/* Whitespace-separated tokens of a file, at most max, into one buffer. */
+static int file_tokens(const char *path, char (*tok)[64], int max)
+{
+    FILE *f = fopen(path, "r");
+    assert_non_null(f);
+    int n = 0;
+    while (n < max && fscanf(f, "%63s", tok[n]) == 1)
+        n++;
+    fclose(f);
+    return n;
+}
+
+/* HAMS's cert-test cylinder (HullMesh.pnl, WaterplaneMesh.pnl) read and written again: the same
+ * file, token for token: the same titles and comments, and every number equal (as a double:
+ * HAMS prints -0.600000, the writer the shortest exact -0.6). */
+static void test_pnl_rewrites_hams_cylinder(void **state)
+{
+    (void)state;
+    gf_error err = {0};
+    const char *names[2] = {"HullMesh.pnl", "WaterplaneMesh.pnl"};
+    enum { MAXTOK = 8000 };
+    char (*ta)[64] = malloc(sizeof(char[64]) * MAXTOK), (*tb)[64] = malloc(sizeof(char[64]) * MAXTOK);
+    assert_non_null(ta);
+    assert_non_null(tb);
+    for (int k = 0; k < 2; k++) {
+        char ref[512];
+        snprintf(ref, sizeof ref, "tests/reference/hams_certtest_cylinder_h10m/%s", names[k]);
+        gf_mesh *m = NULL;
+        assert_int_equal(gf_mesh_read(gf_test_path(ref), &m, &err), GF_OK);
+        const char *out = tmpfile_path(names[k]);
+        assert_int_equal(gf_mesh_write_pnl(m, out, k, &err), GF_OK);
+        const int na = file_tokens(gf_test_path(ref), ta, MAXTOK), nb = file_tokens(out, tb, MAXTOK);
+        assert_true(na > 1000 && na < MAXTOK);
+        assert_int_equal(na, nb);
+        int nnum = 0;
+        for (int i = 0; i < na; i++) {
+            char *ea, *eb;
+            const double a = strtod(ta[i], &ea), b = strtod(tb[i], &eb);
+            if (*ea == '\0' && ea != ta[i]) {
+                assert_true(*eb == '\0' && eb != tb[i]);
+                if (a != b)
+                    fail_msg("%s token %d: reference %s, written %s", names[k], i + 1, ta[i], tb[i]);
+                nnum++;
+            } else
+                assert_string_equal(ta[i], tb[i]);
+        }
+        int expect = 4 + 4 * m->nvertex; /* counts and flags, then node number and x y z */
+        for (int i = 0; i < m->npanel; i++)
+            expect += 2 + gf_mesh_panel_nvertex(m, i);
+        assert_int_equal(nnum, expect);
+        gf_mesh_free(&m);
+    }
+    free(ta);
+    free(tb);
 }
 
 /* A hand-written half box (x in [-1, 1], y in [0, 1], z in [-1, 0], ISY = 1): numbers spread
@@ -591,10 +743,10 @@ static void test_hams_pnl(void **state)
     assert_int_equal(gf_mesh_read(p, &m, &err), GF_EPARSE);
     assert_non_null(strstr(err.message, "bad.pnl:7: expected vertex 3 of panel 1 (a node number)"));
     gf_error_clear(&err);
-    snprintf(text, sizeof text, "%s  1 3 0 1\n", head);
+    snprintf(text, sizeof text, "%s  1 3 1 1\n", head); /* HAMS holds one symmetry plane at most */
     write_text(p, text);
     assert_int_equal(gf_mesh_read(p, &m, &err), GF_EUNSUPPORTED);
-    assert_non_null(strstr(err.message, "symmetry"));
+    assert_non_null(strstr(err.message, "one symmetry plane at most"));
     assert_null(m);
 }
 
@@ -613,7 +765,8 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_wamit_cylinder_gdf), cmocka_unit_test(test_wamit_cylinder_quarter),
-        cmocka_unit_test(test_round_trips),
+        cmocka_unit_test(test_round_trips),        cmocka_unit_test(test_exchange_round_trips),
+        cmocka_unit_test(test_pnl_rewrites_hams_cylinder),
         cmocka_unit_test(test_gdf_hand_written),   cmocka_unit_test(test_gdf_errors),
         cmocka_unit_test(test_nemoh),              cmocka_unit_test(test_stl),
         cmocka_unit_test(test_msh_hand_written),   cmocka_unit_test(test_msh_from_gmsh),
