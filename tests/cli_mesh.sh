@@ -36,7 +36,8 @@ assert d['waterline_length']==20 and d['waterline_breadth']==6 and d['draft']==2
 $g mesh "$tmp/box.cfg" --size 0.5 --set ship.gm_t=0.8 --json > "$tmp/box2.json" || fail "box --size"
 py "$tmp/box2.json" "assert abs(d['gm_t']-0.8)<1e-12 and d['panels']>$(python3 -c "import json; print(json.load(open('$tmp/box.json'))['panels'])")" "--size/gm_t"
 
-# -o writes mesh.vtu (XML with part/normal/area) and mesh.gdf; the GDF reads back the same.
+# -o writes mesh.vtu (XML with part/normal/area) and mesh.gdf (and the NEMOH and HAMS files,
+# below); the GDF reads back the same.
 $g mesh "$tmp/box.cfg" -o "$tmp/out" --quiet || fail "-o"
 [ -f "$tmp/out/mesh.vtu" ] && [ -f "$tmp/out/mesh.gdf" ] || fail "outputs missing"
 ls "$tmp/out" | grep -q tmp && fail "temporary files left in $tmp/out"
@@ -81,6 +82,41 @@ $g mesh "$tmp/out/mesh.gdf" --json > "$tmp/back.json" || fail "read back mesh.gd
 py "$tmp/back.json" "assert abs(d['volume']-240.0)<1e-9 and d['symmetry']=='y'" "GDF round trip"
 $g mesh "$tmp/out/mesh.vtu" --json > "$tmp/backv.json" || fail "read back mesh.vtu"
 py "$tmp/backv.json" "assert abs(d['volume']-240.0)<1e-9 and d['parts']['lid']>0" "VTU round trip"
+
+# -o writes NEMOH and HAMS meshes too, keeping the y = 0 symmetry as each format's flag
+# (NEMOH "2 1", HAMS ISX ISY = 0 1) and the lid in HAMS's separate waterplane file; each reads
+# back as the same body. The text output names every file.
+out=$($g mesh "$tmp/box.cfg" -o "$tmp/out") || fail "-o (text)"
+echo "$out" | grep -q "^wrote .*/mesh.vtu .*/mesh.gdf .*/mesh.dat .*/mesh.pnl .*/mesh_waterplane.pnl$" || fail "wrote line: $out"
+[ "$(head -n 1 "$tmp/out/mesh.dat")" = "2 1" ] || fail "mesh.dat header: $(head -n 1 "$tmp/out/mesh.dat")"
+[ "$(sed -n 4p "$tmp/out/mesh.pnl" | awk '{print $3, $4}')" = "0 1" ] || fail "mesh.pnl flags: $(sed -n 4p "$tmp/out/mesh.pnl")"
+ls "$tmp/out" | grep -q tmp && fail "temporary files left in $tmp/out"
+$g mesh "$tmp/out/mesh.dat" --json > "$tmp/backd.json" || fail "read back mesh.dat"
+$g mesh "$tmp/out/mesh.pnl" --set "mesh.lid_file=\"$tmp/out/mesh_waterplane.pnl\"" --json > "$tmp/backp.json" || fail "read back mesh.pnl"
+for f in backd backp; do
+  py "$tmp/$f.json" "b=json.load(open('$tmp/box.json')); \
+assert d['panels']==b['panels'] and d['parts']==b['parts'] and d['symmetry']=='y', (d['panels'], d['parts'], d['symmetry']); \
+assert all(abs(d[k]-b[k])<=1e-9*abs(b[k]) for k in ('volume','waterplane_area')); \
+assert all(abs(x-y)<=1e-9 for x, y in zip(d['cob'], b['cob']))" "$f round trip"
+done
+# A quarter mesh: NEMOH and HAMS hold only the y = 0 plane, so it is written as its half
+# y >= 0 (mirrored about x = 0, twice the panels) with the y flag; the body is the same.
+$g mesh --set mesh.source=hemisphere --set mesh.symmetry='"xy"' --set mesh.size=0.3 -o "$tmp/q" --json > "$tmp/q.json" || fail "quarter -o"
+[ "$(head -n 1 "$tmp/q/mesh.dat")" = "2 1" ] || fail "quarter mesh.dat header"
+[ "$(sed -n 4p "$tmp/q/mesh.pnl" | awk '{print $3, $4}')" = "0 1" ] || fail "quarter mesh.pnl flags"
+[ -e "$tmp/q/mesh_waterplane.pnl" ] && fail "waterplane file without a lid"
+for f in mesh.dat mesh.pnl; do
+  $g mesh "$tmp/q/$f" --json > "$tmp/q_$f.json" || fail "read back quarter $f"
+  py "$tmp/q_$f.json" "b=json.load(open('$tmp/q.json')); \
+assert d['symmetry']=='y' and d['panels']==2*b['panels'] and b['symmetry']=='xy', (d['symmetry'], d['panels'], b['panels']); \
+assert abs(d['volume']-b['volume'])<=1e-9*b['volume'] and abs(d['waterplane_area']-b['waterplane_area'])<=1e-9*b['waterplane_area']" "quarter $f"
+done
+# All or none: when one of them cannot be written, none is left.
+mkdir -p "$tmp/blocked/mesh.pnl"
+$g mesh "$tmp/box.cfg" -o "$tmp/blocked" --quiet 2> "$tmp/blocked.err"; rc=$?
+[ $rc -eq 3 ] || fail "blocked mesh.pnl: exit $rc: $(cat "$tmp/blocked.err")"
+grep -q "mesh.pnl" "$tmp/blocked.err" || fail "blocked message: $(cat "$tmp/blocked.err")"
+[ "$(ls "$tmp/blocked")" = "mesh.pnl" ] || fail "files left after a failed write: $(ls "$tmp/blocked")"
 
 # A file without a lid gets one from Gmsh with mesh.lid = true; the body stays closed.
 $g mesh --set mesh.source=hemisphere --set mesh.size=0.2 -o "$tmp/hemi" --quiet || fail "hemisphere -o"
@@ -130,7 +166,9 @@ bad() { # expected-rc pattern args...
   [ "$(wc -l < "$tmp/bad.err")" -eq 1 ] || fail "$*: not one line: $(cat "$tmp/bad.err")"
   grep -q "^gyroflume mesh: .*$pat" "$tmp/bad.err" || fail "$*: message '$(cat "$tmp/bad.err")' lacks '$pat'"
   [ -s "$tmp/bad.out" ] && fail "$*: stdout not empty"
-  [ -e "$tmp/bad/mesh.vtu" ] || [ -e "$tmp/bad/mesh.gdf" ] && fail "$*: output files left behind"
+  for f in mesh.vtu mesh.gdf mesh.dat mesh.pnl mesh_waterplane.pnl; do
+    [ -e "$tmp/bad/$f" ] && fail "$*: output file $f left behind"
+  done
   return 0
 }
 head -n 100 "$cyl" > "$tmp/trunc.gdf"

@@ -1,4 +1,4 @@
-/* gyroflume mesh: make or read a mesh, check it, print its hydrostatics, write mesh.vtu and mesh.gdf. */
+/* gyroflume mesh: make or read a mesh, check it, print its hydrostatics, write it (VTU, GDF, NEMOH, HAMS). */
 #include <stdio.h>
 #include <string.h>
 #include <strings.h>
@@ -33,7 +33,8 @@ static const char usage[] =
     "  --check       run the mesh checks (orientation, closure, degenerate, warped, aspect,\n"
     "                intersections, panels above z = 0, panel size against mesh.wavelength_min);\n"
     "                list the panels that fail and exit 1 on any error (then nothing is written)\n"
-    "  -o DIR        write DIR/mesh.vtu (ParaView: cell data part, normal, area) and DIR/mesh.gdf\n"
+    "  -o DIR        write DIR/mesh.vtu (ParaView: cell data part, normal, area), DIR/mesh.gdf (WAMIT),\n"
+    "                DIR/mesh.dat (NEMOH) and DIR/mesh.pnl (HAMS; lid panels in DIR/mesh_waterplane.pnl)\n"
     "  --set k=v     override a case key (repeatable)\n"
     "  --json        print one JSON object on stdout\n"
     "  --quiet       print nothing on success\n"
@@ -151,6 +152,14 @@ int gf_cmd_mesh(int argc, char **argv)
     int rc = gf_pipeline_mesh(c, &mo, &r, &err);
     if (rc != GF_OK)
         goto done;
+    if (r->wrote && (rc = gf_mesh_write_exchange(r->mesh, cli.output, &err)) != GF_OK) {
+        char p[4096]; /* all or none: take back the VTU and GDF the pipeline wrote */
+        snprintf(p, sizeof p, "%s/mesh.vtu", cli.output);
+        remove(p);
+        snprintf(p, sizeof p, "%s/mesh.gdf", cli.output);
+        remove(p);
+        goto done;
+    }
     const gf_mesh *m = r->mesh;
     const gf_check_report *cr = &r->check;
     const int check_failed = r->check_failed;
@@ -167,8 +176,16 @@ int gf_cmd_mesh(int argc, char **argv)
                    cr->warp_max);
             print_issues(stdout, m, cr);
         }
-        if (cli.output && !check_failed)
-            printf("wrote       %s/mesh.vtu %s/mesh.gdf\n", cli.output, cli.output);
+        if (cli.output && !check_failed) {
+            int nlid = 0;
+            for (int i = 0; i < m->npanel; i++)
+                nlid += m->part[i] == GF_PART_LID;
+            printf("wrote       %s/mesh.vtu %s/mesh.gdf %s/mesh.dat %s/mesh.pnl", cli.output, cli.output, cli.output,
+                   cli.output);
+            if (nlid)
+                printf(" %s/mesh_waterplane.pnl", cli.output);
+            printf("\n");
+        }
     }
     if (check_failed) {
         char first[512];
