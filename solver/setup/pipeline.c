@@ -423,7 +423,7 @@ static int sim_paper(const gf_case *c, const gf_pipeline_sim_options *o, gf_pipe
             a[GF_TD_ATT_GAIN] = pr.level[k];
             r.force[(long)k * 30 + 4 * 6 + 3] = pr.moment[k];
         }
-        gf_td_statistics(&r, gf_case_double(c, "sim.transient"), &r.summary);
+        rc = gf_td_statistics(&r, gf_case_double(c, "sim.transient"), &r.summary, err);
         r.summary.wall_s = wall;
         out->summary = r.summary;
         out->phi_b = pr.phi_b;
@@ -431,7 +431,7 @@ static int sim_paper(const gf_case *c, const gf_pipeline_sim_options *o, gf_pipe
         out->anti_roll = pr.anti_roll;
         out->beta_max = pr.beta_max;
         gf_run_meta meta = {gf_case_text(c), gf_case_hash(c), "paper model (roll only)", pp.dt, pr.anti_roll, 0.0, {0}, 0.0};
-        if (o->output)
+        if (rc == GF_OK && o->output)
             rc = gf_run_h5_write(o->output, &r, NULL, &meta, err);
     }
     r.t = NULL;

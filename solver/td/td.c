@@ -1227,79 +1227,8 @@ int gf_td_run(gf_td *td, void (*progress)(void *user, long done, long total), vo
         progress(user, nsteps, nsteps);
     free(y);
     td->res.nt = (int)slot;
-    gf_td_statistics(&td->res, p->transient_s, &td->res.summary);
+    if (rc == GF_OK)
+        rc = gf_td_statistics(&td->res, p->transient_s, &td->res.summary, err);
     td->res.summary.wall_s = gf_wall_time() - wall0;
     return rc;
-}
-
-static int cmp_desc(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x < y) - (x > y);
-}
-
-void gf_td_statistics(const gf_td_results *r, double transient_s, gf_td_summary *s)
-{
-    double wall = s->wall_s;
-    memset(s, 0, sizeof *s);
-    s->wall_s = wall;
-    int i0 = 0;
-    while (i0 < r->nt && r->t[i0] < transient_s)
-        i0++;
-    int n = r->nt - i0;
-    if (n <= 1)
-        return;
-    /* Roll peaks: the largest |phi| between successive sign changes of phi (half cycles);
-     * the incomplete half cycles at both ends are dropped. */
-    double *peaks = malloc(sizeof(double) * (size_t)n);
-    int np = 0, started = 0;
-    double cur = 0.0, sum2 = 0.0;
-    for (int i = i0; i < r->nt; i++) {
-        double phi = r->x[(long)i * 6 + 3];
-        sum2 += phi * phi;
-        if (i > i0) {
-            double prev = r->x[(long)(i - 1) * 6 + 3];
-            if ((prev < 0.0 && phi >= 0.0) || (prev >= 0.0 && phi < 0.0)) {
-                if (started && peaks)
-                    peaks[np++] = cur;
-                started = 1;
-                cur = 0.0;
-            }
-        }
-        cur = fmax(cur, fabs(phi));
-    }
-    const double deg = 180.0 / M_PI;
-    s->roll_rms_deg = sqrt(sum2 / n) * deg;
-    if (np > 0 && peaks) {
-        double sum = 0.0;
-        for (int k = 0; k < np; k++)
-            sum += peaks[k];
-        s->roll_mean_amplitude_deg = sum / np * deg;
-        qsort(peaks, (size_t)np, sizeof(double), cmp_desc);
-        int nthird = np / 3 > 0 ? np / 3 : 1;
-        double st = 0.0;
-        for (int k = 0; k < nthird; k++)
-            st += peaks[k];
-        s->roll_significant_amplitude_deg = st / nthird * deg;
-    }
-    s->npeaks = np;
-    free(peaks);
-    if (r->natt > 0) {
-        double bmax = 0.0, tq = 0.0;
-        for (int i = 0; i < r->nt; i++)
-            for (int a = 0; a < r->natt; a++)
-                bmax = fmax(bmax, fabs(r->att[((long)i * r->natt + a) * GF_TD_ATT_NOUT + GF_TD_ATT_ANGLE]));
-        for (int i = i0; i < r->nt; i++) {
-            double q = r->att[((long)i * r->natt) * GF_TD_ATT_NOUT + GF_TD_ATT_TORQUE];
-            tq += q * q;
-        }
-        s->precession_max_deg = bmax * deg;
-        s->gimbal_torque_rms = sqrt(tq / n);
-    }
-    double m = 0.0, v = 0.0;
-    for (int i = i0; i < r->nt; i++)
-        m += r->eta[i] / n;
-    for (int i = i0; i < r->nt; i++)
-        v += (r->eta[i] - m) * (r->eta[i] - m) / n;
-    s->wave_hs_measured = 4.0 * sqrt(v);
 }

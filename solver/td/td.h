@@ -41,6 +41,7 @@
 #include "solver/td/radiation_memory.h"
 #include "solver/base/status.h"
 #include "solver/td/waves.h"
+#include "solver/td/statistics.h"
 
 /* Recorded outputs per attachment and time. */
 enum {
@@ -98,17 +99,7 @@ typedef struct gf_td_params {
     int output_every;          /* record every n-th step, >= 1 */
 } gf_td_params;
 
-/* Statistics of a run (what `gyroflume sim --json` prints and run.h5's /summary holds). */
-typedef struct gf_td_summary {
-    double roll_mean_amplitude_deg;        /* mean of the roll peaks |phi| of each half cycle (deg) */
-    double roll_significant_amplitude_deg; /* mean of the highest third of those peaks (deg) */
-    double roll_rms_deg;                   /* RMS roll about zero (deg) */
-    double precession_max_deg;             /* max |gimbal angle| over attachments and the whole run (deg) */
-    double gimbal_torque_rms;              /* RMS gimbal torque of the first attachment (N m) */
-    double wave_hs_measured;               /* 4 std(eta at the origin) (m) */
-    int npeaks;                            /* number of roll half-cycle peaks used */
-    double wall_s;                         /* wall time of gf_td_run (s) */
-} gf_td_summary;
+/* gf_td_summary: solver/td/statistics.h */
 
 typedef struct gf_td_results {
     int nt;          /* number of recorded times */
@@ -142,7 +133,10 @@ double gf_td_excitation_outside_fraction(const gf_td *td);
 int gf_td_added_mass_inf(const gf_td *td, double ainf[36]);
 void gf_td_free(gf_td **td);
 
-/* Summary statistics of recorded series (used by gf_td_run; public for the paper model and tests). */
-void gf_td_statistics(const gf_td_results *r, double transient_s, gf_td_summary *s);
+/* Summary statistics of recorded series over t >= transient_s (solver/td/statistics.h: the
+ * roll amplitudes with their intervals, cycles and flag, RMS gimbal torque and measured Hs;
+ * the precession over the whole run), wall_s kept. Used by gf_td_run; public for the paper
+ * model and tests. GF_ENOMEM only. */
+int gf_td_statistics(const gf_td_results *r, double transient_s, gf_td_summary *s, gf_error *err);
 
 #endif
