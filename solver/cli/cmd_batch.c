@@ -28,7 +28,9 @@ static const char usage[] =
     "from --sweep and from the case key study.sweep (\"key=a,b; key2=c,d\"). Each member writes\n"
     "DIR/<member>/run.h5 (run also run_gyro_off.h5; bem hydro.h5; mesh mesh.vtu and mesh.gdf) and\n"
     "one JSON line in DIR/batch.jsonl: member, name, command, overrides, case_hash, ok,\n"
-    "exit_code, status, status_code, output, wall_s and the command's --json result. A member\n"
+    "exit_code, status, status_code, output, wall_s, statistics (sim and run: \"ok\", or the flag\n"
+    "of a run whose statistics rest on fewer than 50 cycles or are missing) and the command's\n"
+    "--json result (for sim and run with its files, hydro.h5, sea and duration). A member\n"
     "that fails is recorded (ok false, its status and the error message) and the batch goes on.\n"
     "`gyroflume report DIR` turns the results into report.md.\n"
     "\n"
@@ -103,7 +105,7 @@ static int member_command(const batch_ctx *b, const gf_case *c, const char *mdir
         o.output = path;
         gf_pipeline_run_result r;
         if ((rc = gf_pipeline_run(c, &o, &r, err)) == GF_OK)
-            gf_cli_json_run(j, &r, 0);
+            gf_cli_json_run(j, c, &r, path, 0);
     } else if (strcmp(b->command, "bem") == 0) {
         double t0 = gf_wall_time();
         gf_pipeline_bem_options o;
@@ -122,14 +124,18 @@ static int member_command(const batch_ctx *b, const gf_case *c, const char *mdir
             gf_cli_json_mesh(j, r, 0, mdir);
         gf_pipeline_mesh_result_free(&r);
     } else {
-        /* sim: run.h5 without the free-surface frames */
+        /* sim: run.h5 without the free-surface frames; without sim.hydro the case's hydro.h5
+         * in DIR/cache, as for run */
+        char cache[4200];
+        snprintf(cache, sizeof cache, "%s/cache", b->dir);
         gf_pipeline_sim_options o;
         gf_pipeline_sim_options_init(&o);
         o.output = path;
         o.fields = 0;
+        o.cache_dir = cache;
         gf_pipeline_sim_result r;
         if ((rc = gf_pipeline_sim(c, &o, &r, err)) == GF_OK)
-            gf_cli_json_summary(j, NULL, &r.summary);
+            gf_cli_json_sim(j, c, &r, path);
     }
     return rc;
 }
@@ -187,7 +193,7 @@ static gf_case *member_case(const gf_cli *cli, const char *input, const gf_batch
 
 static void write_line(FILE *f, const batch_ctx *b, const gf_batch_plan *p, long m, const char *name,
                        const char *hash, int status, const char *output, double wall, const char *json,
-                       const char *message)
+                       const char *statistics, const char *message)
 {
     gf_json j;
     gf_json_init(&j, f, 0);
@@ -208,6 +214,8 @@ static void write_line(FILE *f, const batch_ctx *b, const gf_batch_plan *p, long
     gf_json_int(&j, "status_code", status);
     gf_json_string(&j, "output", output);
     gf_json_number(&j, "wall_s", wall);
+    if (statistics)
+        gf_json_string(&j, "statistics", statistics);
     if (message && *message)
         gf_json_string(&j, "error", message);
     /* the command's own JSON object, verbatim (it was checked to parse) */
@@ -344,6 +352,7 @@ static void run_members(const batch_ctx *b, const gf_batch_plan *plan, char *con
         int status = c ? run_member(b, c, names[m], &json, output, sizeof output, &merr)
                        : (merr.code ? merr.code : GF_EINVAL);
         double wall = gf_wall_time() - t0;
+        char statistics[40] = "";
         if (json) {
             gf_jv *v = NULL;
             gf_error perr = {0};
@@ -352,9 +361,15 @@ static void run_members(const batch_ctx *b, const gf_batch_plan *plan, char *con
                 free(json);
                 json = NULL;
             }
+            const char *flag = v ? gf_batch_result_statistics(v) : NULL;
+            if (flag)
+                snprintf(statistics, sizeof statistics, "%s", flag);
             gf_jv_free(&v);
         }
-        write_line(out, b, plan, m, names[m], hashes[m], status, output, wall, json, status ? merr.message : NULL);
+        write_line(out, b, plan, m, names[m], hashes[m], status, output, wall, json,
+                   statistics[0] ? statistics : NULL, status ? merr.message : NULL);
+        if (!b->cli->quiet && statistics[0] && strcmp(statistics, "ok") != 0)
+            fprintf(stderr, "gyroflume batch: member %s: note: statistics %s\n", names[m], statistics);
         if (status) {
             n->failed++;
             if (!n->first_fail)

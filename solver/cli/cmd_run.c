@@ -18,14 +18,18 @@ static const char usage[] =
     "every key that feeds them, so a sweep over waves.*, gyro.* or sim.* reuses it), then the\n"
     "time domain twice in the same sea (same seed): with the gyro off (zero spin, the paper's\n"
     "reference) and on. Prints both summaries and the anti-roll rate\n"
-    "(Phi_off - Phi_on) / Phi_off on the mean roll amplitude, beside the paper's figures.\n"
-    "Writes run.h5 (gyro on) and run_gyro_off.h5.\n"
+    "(Phi_off - Phi_on) / Phi_off on the mean roll amplitude, beside the paper's figures, then\n"
+    "what ours rest on: the 95 % confidence intervals of the roll amplitudes, the roll cycles\n"
+    "after sim.transient (a note on stderr below 50), the sea, the durations and the hydro.h5.\n"
+    "Writes run.h5 (gyro on) and run_gyro_off.h5 (and their .xmf with sim.field_every).\n"
     "\n"
     "  -o PATH          output of the gyro-on run (default run.h5)\n"
     "  --cache DIR      folder of the cached hydro.h5 files (default gyroflume-cache)\n"
     "  --gyro-on-only   skip the gyro-off run (no anti-roll rate)\n"
     "  --set k=v        override a case key (repeatable)\n"
-    "  --json           print {\"gyro_off\": {...}, \"gyro_on\": {...}, \"anti_roll_rate\"}\n"
+    "  --json           print {\"gyro_off\": {...}, \"gyro_on\": {...}, \"anti_roll_rate\", \"files\" (every\n"
+    "                   file read and written, the hydro.h5 with its cache key), \"sea\", \"duration_s\",\n"
+    "                   \"notes\"}\n"
     "  --quiet          no progress, no notes\n";
 
 /* One cell of the side-by-side table: the number, or "-" for a run that was not made. */
@@ -59,6 +63,28 @@ static void print_table(const gf_pipeline_run_result *r, int on_only)
     else
         printf("anti-roll rate              %9s                 |  64.2 %%\n", "-");
     printf("(the paper's figures: Li et al. 2022, PM Hs 1.5 m, T 4.0 s, beam seas, 2000 r/min)\n");
+    /* what our figures rest on: their intervals, the cycles, the sea, the durations, the hydro.h5 */
+    const gf_td_summary *run[2] = {off_ran ? &r->off : NULL, &r->on};
+    const char *name[2] = {"gyro off", "gyro on"};
+    const char *what[2] = {"mean roll amplitude", "significant roll"};
+    for (int q = 0; q < 2; q++) {
+        printf("95 %% CI of the %s (deg):", what[q]);
+        for (int k = 0; k < 2; k++) {
+            if (!run[k])
+                continue;
+            const double *ci = q ? run[k]->roll_significant_amplitude_ci_deg : run[k]->roll_mean_amplitude_ci_deg;
+            printf("%s %.2f to %.2f (%s)", k && run[0] ? "," : "", ci[0], ci[1], name[k]);
+        }
+        printf("\n");
+    }
+    printf("roll cycles in the window:");
+    for (int k = 0; k < 2; k++)
+        if (run[k])
+            printf("%s %d (%s)", k && run[0] ? "," : "", run[k]->ncycles, name[k]);
+    printf(", in the %.6g s after the %.6g s transient of %.6g s runs\n", r->on.record_s, r->on.transient_s,
+           r->duration_s);
+    printf("our sea: %s Hs %.6g m, Tp %.6g s, heading %.6g deg; hydro.h5 %s (%s)\n", r->sea.spectrum, r->sea.hs,
+           r->sea.tp, r->sea.heading, r->hydro.path, gf_pipeline_hydro_source_name(r->hydro.source));
 }
 
 /* The bars of the two runs, and a note on stderr when the hydro.h5 comes from the cache or is
@@ -104,10 +130,15 @@ int gf_cmd_run(int argc, char **argv)
     gf_pipeline_run_result r;
     int rc = gf_pipeline_run(c, &o, &r, &err);
     gf_progress_stages_end(&mon.bars);
+    if (rc == GF_OK && !cli.quiet) {
+        gf_cli_notes notes;
+        gf_cli_notes_run(&r, o.gyro_on_only, &notes);
+        gf_cli_notes_print(&notes, "run");
+    }
     if (rc == GF_OK && cli.json) {
         gf_json j;
         gf_json_init(&j, stdout, 1);
-        gf_cli_json_run(&j, &r, o.gyro_on_only);
+        gf_cli_json_run(&j, c, &r, o.output, o.gyro_on_only);
         gf_json_finish(&j);
     } else if (rc == GF_OK && !cli.quiet) {
         print_table(&r, o.gyro_on_only);

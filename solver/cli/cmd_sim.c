@@ -11,18 +11,25 @@
 #include "solver/setup/pipeline.h"
 
 static const char usage[] =
-    "usage: gyroflume sim [CASE.cfg] [-o run.h5] [--set key=value]... [--json] [--quiet]\n"
+    "usage: gyroflume sim [CASE.cfg] [-o run.h5] [--cache DIR] [--set key=value]... [--json] [--quiet]\n"
     "\n"
     "Integrates Cummins' equation for the ship (and its gyros) in the case's sea (waves.*)\n"
     "for sim.duration seconds with step sim.dt, writes the time series and the summary to\n"
     "run.h5 (default ./run.h5) and prints the statistics. The hydrodynamic coefficients come\n"
-    "from sim.hydro (a hydro.h5, or \"analytic\" for the closed-form test model).\n"
+    "from sim.hydro (a hydro.h5, or \"analytic\" for the closed-form test model); without it,\n"
+    "from the case's hydro.h5 in the cache, as `gyroflume run` finds it (computed there by the\n"
+    "mesh and the BEM when missing). The statistics are over t >= sim.transient, with their\n"
+    "95 % confidence intervals and the roll cycles they rest on (a note on stderr below 50).\n"
     "\n"
     "  -o PATH      output file (written to a temporary name and renamed on success)\n"
+    "  --cache DIR  folder of the cached hydro.h5 files (default gyroflume-cache, as run's)\n"
     "  --set k=v    override a case key (repeatable), e.g. --set sim.duration=100\n"
     "  --json       print {\"roll_mean_amplitude_deg\", \"roll_significant_amplitude_deg\",\n"
     "               \"roll_rms_deg\", \"precession_max_deg\", \"gimbal_torque_rms\",\n"
-    "               \"wave_hs_measured\", \"wall_s\"} as one JSON object\n"
+    "               \"wave_hs_measured\", \"wall_s\", \"transient_s\", \"record_s\", \"roll_cycles\",\n"
+    "               \"npeaks\", \"roll_mean_amplitude_ci95_deg\", ..., \"statistics\", \"files\" (every\n"
+    "               file read and written, the hydro.h5 with its cache key), \"sea\", \"duration_s\",\n"
+    "               \"notes\"} as one JSON object\n"
     "  --quiet      no progress bar, no notes on stderr\n"
     "\n"
     "exit codes: 0 success, 1 bad input, 2 usage error, 3 I/O error, 4 numerical failure,\n"
@@ -50,13 +57,40 @@ static void print_result(const gf_pipeline_sim_result *r)
            u->gimbal_torque_rms);
     printf("waves: measured Hs %.3f m (target %.3f m); wall %.3f s\n", u->wave_hs_measured, r->hs_target,
            u->wall_s);
+    printf("95 %% CI: mean amplitude %.3f to %.3f deg, significant %.3f to %.3f deg; %d roll cycles in the %.6g s "
+           "after the %.6g s transient\n",
+           u->roll_mean_amplitude_ci_deg[0], u->roll_mean_amplitude_ci_deg[1], u->roll_significant_amplitude_ci_deg[0],
+           u->roll_significant_amplitude_ci_deg[1], u->ncycles, u->record_s, u->transient_s);
+    printf("sea: %s Hs %.6g m, Tp %.6g s, heading %.6g deg; %.6g s run; hydro.h5 %s (%s)\n", r->sea.spectrum,
+           r->sea.hs, r->sea.tp, r->sea.heading, r->duration_s, r->hydro.path,
+           gf_pipeline_hydro_source_name(r->hydro.source));
+}
+
+/* The bars of the run (and of a BEM into the cache), and a note on stderr when the hydro.h5
+ * comes from the cache or is computed into it (unless quiet). */
+typedef struct sim_monitor {
+    gf_progress_stages bars; /* first: gf_progress_stage takes this struct as its user */
+    int quiet;
+} sim_monitor;
+
+static void sim_stage(void *user, gf_pipeline_stage stage, long total, const char *detail)
+{
+    sim_monitor *m = user;
+    if (!m->quiet && stage == GF_PIPELINE_HYDRO_CACHED)
+        fprintf(stderr, "gyroflume sim: hydro.h5 reused (cache %s)\n", detail);
+    if (!m->quiet && stage == GF_PIPELINE_HYDRO_COMPUTE)
+        fprintf(stderr, "gyroflume sim: BEM for this hull (cache %s)\n", detail);
+    gf_progress_stage(&m->bars, stage, total, detail);
 }
 
 int gf_cmd_sim(int argc, char **argv)
 {
     gf_cli cli;
     gf_cli_init(&cli, "sim", usage);
-    int rc_parse = gf_cli_parse(&cli, argc, argv, NULL); /* the common options only */
+    gf_pipeline_sim_options o;
+    gf_pipeline_sim_options_init(&o);
+    const gf_cli_option options[] = {GF_CLI_OPT_TEXT("--cache", &o.cache_dir, NULL), GF_CLI_OPT_END};
+    int rc_parse = gf_cli_parse(&cli, argc, argv, options);
     if (rc_parse || cli.help)
         return rc_parse;
     if (cli.npositional > 1)
@@ -65,23 +99,23 @@ int gf_cmd_sim(int argc, char **argv)
     gf_case *c = gf_cli_load_case(&cli, cli.npositional ? cli.positional[0] : NULL, &err);
     if (c == NULL)
         return gf_cli_fail(&cli, &err);
-    gf_progress_stages bars;
-    gf_progress_stages_init(&bars, cli.quiet);
-    bars.label[GF_PIPELINE_SIM_GYRO_ON] = "sim";
-    gf_pipeline_sim_options o;
-    gf_pipeline_sim_options_init(&o);
+    sim_monitor mon = {.quiet = cli.quiet || cli.json};
+    gf_progress_stages_init(&mon.bars, cli.quiet);
+    mon.bars.label[GF_PIPELINE_SIM_GYRO_ON] = "sim";
     o.output = cli.output ? cli.output : "run.h5";
-    o.monitor = gf_progress_stages_monitor(&bars);
+    o.monitor = (gf_pipeline_monitor){sim_stage, gf_progress_stage_update, &mon};
     gf_pipeline_sim_result r;
     int rc = gf_pipeline_sim(c, &o, &r, &err);
-    gf_progress_stages_end(&bars);
-    if (!r.paper && r.excitation_outside > 0.01 && !cli.quiet)
-        fprintf(stderr, "gyroflume sim: note: %.1f %% of the wave variance lies outside the hydro table's "
-                        "frequencies (excitation held at the end values there)\n", 100 * r.excitation_outside);
+    gf_progress_stages_end(&mon.bars);
+    if (rc == GF_OK && !cli.quiet) {
+        gf_cli_notes notes;
+        gf_cli_notes_sim(&r, &notes);
+        gf_cli_notes_print(&notes, "sim");
+    }
     if (rc == GF_OK && cli.json) {
         gf_json j;
         gf_json_init(&j, stdout, 1);
-        gf_cli_json_summary(&j, NULL, &r.summary);
+        gf_cli_json_sim(&j, c, &r, o.output);
         gf_json_finish(&j);
     } else if (rc == GF_OK && !cli.quiet) {
         print_result(&r);

@@ -1,15 +1,16 @@
 #include "solver/cli/results.h"
 
 #include <stdio.h>
+#include <string.h>
 
 #include "mesh/mesh_check.h"
 #include "mesh/mesh_ops.h"
 #include "solver/bem/bem_checks.h"
 #include "solver/bem/linear_solver.h"
 
-void gf_cli_json_summary(gf_json *j, const char *key, const gf_td_summary *s)
+/* The members of a summary object. */
+static void summary_members(gf_json *j, const gf_td_summary *s)
 {
-    gf_json_object_begin(j, key);
     gf_json_number(j, "roll_mean_amplitude_deg", s->roll_mean_amplitude_deg);
     gf_json_number(j, "roll_significant_amplitude_deg", s->roll_significant_amplitude_deg);
     gf_json_number(j, "roll_rms_deg", s->roll_rms_deg);
@@ -17,16 +18,182 @@ void gf_cli_json_summary(gf_json *j, const char *key, const gf_td_summary *s)
     gf_json_number(j, "gimbal_torque_rms", s->gimbal_torque_rms);
     gf_json_number(j, "wave_hs_measured", s->wave_hs_measured);
     gf_json_number(j, "wall_s", s->wall_s);
+    gf_json_number(j, "transient_s", s->transient_s);
+    gf_json_number(j, "record_s", s->record_s);
+    gf_json_int(j, "roll_cycles", s->ncycles);
+    gf_json_int(j, "npeaks", s->npeaks);
+    gf_json_numbers(j, "roll_mean_amplitude_ci95_deg", s->roll_mean_amplitude_ci_deg, 2);
+    gf_json_numbers(j, "roll_significant_amplitude_ci95_deg", s->roll_significant_amplitude_ci_deg, 2);
+    gf_json_number(j, "roll_mean_amplitude_se_deg", s->roll_mean_amplitude_se_deg);
+    gf_json_number(j, "roll_significant_amplitude_se_deg", s->roll_significant_amplitude_se_deg);
+    gf_json_number(j, "peaks_effective", s->peaks_effective);
+    gf_json_string(j, "statistics", gf_td_stats_flag_name(s->flag));
+}
+
+void gf_cli_json_summary(gf_json *j, const char *key, const gf_td_summary *s)
+{
+    gf_json_object_begin(j, key);
+    summary_members(j, s);
     gf_json_object_end(j);
 }
 
-void gf_cli_json_run(gf_json *j, const gf_pipeline_run_result *r, int gyro_on_only)
+static void notes_add(gf_cli_notes *notes, const char *prefix, const char *text)
+{
+    if (notes->n < GF_CLI_NOTES_MAX)
+        snprintf(notes->text[notes->n++], sizeof notes->text[0], "%s%s", prefix, text);
+}
+
+static void notes_summary(gf_cli_notes *notes, const char *prefix, const gf_td_summary *s)
+{
+    char t[512];
+    if (gf_td_summary_note(s, t, sizeof t))
+        notes_add(notes, prefix, t);
+}
+
+void gf_cli_notes_sim(const gf_pipeline_sim_result *r, gf_cli_notes *notes)
+{
+    notes->n = 0;
+    notes_summary(notes, "", &r->summary);
+    if (!r->paper && r->excitation_outside > 0.01) {
+        char t[256];
+        snprintf(t, sizeof t, "%.1f %% of the wave variance lies outside the hydro table's frequencies (excitation "
+                              "held at the end values there)", 100 * r->excitation_outside);
+        notes_add(notes, "", t);
+    }
+}
+
+void gf_cli_notes_run(const gf_pipeline_run_result *r, int gyro_on_only, gf_cli_notes *notes)
+{
+    notes->n = 0;
+    if (!gyro_on_only)
+        notes_summary(notes, "gyro off: ", &r->off);
+    notes_summary(notes, gyro_on_only ? "" : "gyro on: ", &r->on);
+}
+
+void gf_cli_notes_print(const gf_cli_notes *notes, const char *command)
+{
+    for (int k = 0; k < notes->n; k++)
+        fprintf(stderr, "gyroflume %s: note: %s\n", command, notes->text[k]);
+}
+
+static void json_notes(gf_json *j, const gf_cli_notes *notes)
+{
+    gf_json_array_begin(j, "notes");
+    for (int k = 0; k < notes->n; k++)
+        gf_json_string(j, NULL, notes->text[k]);
+    gf_json_array_end(j);
+}
+
+static void json_sea(gf_json *j, const gf_pipeline_sea *sea)
+{
+    gf_json_object_begin(j, "sea");
+    gf_json_string(j, "spectrum", sea->spectrum);
+    gf_json_number(j, "hs", sea->hs);
+    gf_json_number(j, "tp", sea->tp);
+    gf_json_number(j, "heading", sea->heading);
+    gf_json_object_end(j);
+}
+
+/* The files a run read and wrote: named, then as the lists "read" and "written". */
+typedef struct run_files {
+    const gf_case *c;
+    const gf_pipeline_hydro_result *hydro; /* NULL: none (the paper model) */
+    const char *h5[2], *xmf[2];            /* gyro off (or NULL), main run */
+} run_files;
+
+static int is_file(const char *hydro_path)
+{
+    return *hydro_path && strcmp(hydro_path, "analytic") != 0;
+}
+
+static void json_files(gf_json *j, const run_files *f)
+{
+    static const char *h5_key[2] = {"run_gyro_off_h5", "run_h5"}, *xmf_key[2] = {"run_gyro_off_xmf", "run_xmf"};
+    const char *case_file = gf_case_source(f->c);
+    const gf_pipeline_hydro_result *h = f->hydro;
+    const int computed = h && h->source == GF_PIPELINE_HYDRO_COMPUTED;
+    /* the mesh files a BEM of the case read (mesh.source file or cad) */
+    const char *mesh_src = gf_case_string(f->c, "mesh.source");
+    const int mesh_files = computed && (!strcmp(mesh_src, "file") || !strcmp(mesh_src, "cad"));
+    const char *mesh_file = gf_case_string(f->c, "mesh.file"), *lid_file = gf_case_string(f->c, "mesh.lid_file");
+    gf_json_object_begin(j, "files");
+    if (*case_file)
+        gf_json_string(j, "case", case_file);
+    else
+        gf_json_null(j, "case");
+    gf_json_string(j, "case_hash", gf_case_hash(f->c));
+    if (h) {
+        gf_json_object_begin(j, "hydro");
+        gf_json_string(j, "path", h->path);
+        gf_json_string(j, "source", gf_pipeline_hydro_source_name(h->source));
+        if (h->cache_key[0])
+            gf_json_string(j, "cache_key", h->cache_key);
+        else
+            gf_json_null(j, "cache_key");
+        gf_json_object_end(j);
+    }
+    for (int k = 0; k < 2; k++) {
+        if (f->h5[k])
+            gf_json_string(j, h5_key[k], f->h5[k]);
+        if (f->xmf[k] && *f->xmf[k])
+            gf_json_string(j, xmf_key[k], f->xmf[k]);
+    }
+    gf_json_array_begin(j, "read");
+    if (*case_file)
+        gf_json_string(j, NULL, case_file);
+    if (mesh_files && *mesh_file)
+        gf_json_string(j, NULL, mesh_file);
+    if (mesh_files && *lid_file)
+        gf_json_string(j, NULL, lid_file);
+    if (h && is_file(h->path))
+        gf_json_string(j, NULL, h->path);
+    gf_json_array_end(j);
+    gf_json_array_begin(j, "written");
+    if (computed)
+        gf_json_string(j, NULL, h->path);
+    for (int k = 0; k < 2; k++) {
+        if (f->h5[k])
+            gf_json_string(j, NULL, f->h5[k]);
+        if (f->xmf[k] && *f->xmf[k])
+            gf_json_string(j, NULL, f->xmf[k]);
+    }
+    gf_json_array_end(j);
+    gf_json_object_end(j);
+}
+
+void gf_cli_json_sim(gf_json *j, const gf_case *c, const gf_pipeline_sim_result *r, const char *output)
+{
+    const gf_td_summary *s = &r->summary;
+    gf_json_object_begin(j, NULL);
+    summary_members(j, s); /* at the top level, as `sim --json` has always printed them */
+    run_files f = {.c = c, .hydro = r->paper ? NULL : &r->hydro, .h5 = {NULL, output}, .xmf = {NULL, r->output_xmf}};
+    json_files(j, &f);
+    json_sea(j, &r->sea);
+    gf_json_number(j, "duration_s", r->duration_s);
+    gf_cli_notes notes;
+    gf_cli_notes_sim(r, &notes);
+    json_notes(j, &notes);
+    gf_json_object_end(j);
+}
+
+void gf_cli_json_run(gf_json *j, const gf_case *c, const gf_pipeline_run_result *r, const char *output,
+                     int gyro_on_only)
 {
     gf_json_object_begin(j, NULL);
     if (!gyro_on_only)
         gf_cli_json_summary(j, "gyro_off", &r->off);
     gf_cli_json_summary(j, "gyro_on", &r->on);
     gf_json_number(j, "anti_roll_rate", r->anti_roll_rate);
+    run_files f = {.c = c,
+                   .hydro = &r->hydro,
+                   .h5 = {gyro_on_only ? NULL : r->output_off, output},
+                   .xmf = {gyro_on_only ? NULL : r->output_off_xmf, r->output_xmf}};
+    json_files(j, &f);
+    json_sea(j, &r->sea);
+    gf_json_number(j, "duration_s", r->duration_s);
+    gf_cli_notes notes;
+    gf_cli_notes_run(r, gyro_on_only, &notes);
+    json_notes(j, &notes);
     gf_json_object_end(j);
 }
 

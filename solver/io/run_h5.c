@@ -154,19 +154,44 @@ static int write_all(hid_t f, const gf_td_results *r, const gf_waves *w, const g
                        "mean amplitude: mean of |roll| peaks of the half cycles between zero crossings (the paper's "
                        "average amplitude); significant: mean of the highest third; rms about zero; statistics "
                        "after the transient");
+    bad |= gf_h5_attr_double(s, GF_RUN_SUMMARY_TRANSIENT, u->transient_s);
+    bad |= gf_h5_attr_double(s, GF_RUN_SUMMARY_RECORD, u->record_s);
+    bad |= gf_h5_attr_double(s, GF_RUN_SUMMARY_CYCLES, u->ncycles);
+    bad |= gf_h5_attr_double(s, GF_RUN_SUMMARY_MEAN_CI_LOW, u->roll_mean_amplitude_ci_deg[0]);
+    bad |= gf_h5_attr_double(s, GF_RUN_SUMMARY_MEAN_CI_HIGH, u->roll_mean_amplitude_ci_deg[1]);
+    bad |= gf_h5_attr_double(s, GF_RUN_SUMMARY_SIG_CI_LOW, u->roll_significant_amplitude_ci_deg[0]);
+    bad |= gf_h5_attr_double(s, GF_RUN_SUMMARY_SIG_CI_HIGH, u->roll_significant_amplitude_ci_deg[1]);
+    bad |= gf_h5_attr_double(s, GF_RUN_SUMMARY_MEAN_SE, u->roll_mean_amplitude_se_deg);
+    bad |= gf_h5_attr_double(s, GF_RUN_SUMMARY_SIG_SE, u->roll_significant_amplitude_se_deg);
+    bad |= gf_h5_attr_double(s, GF_RUN_SUMMARY_PEAKS_EFFECTIVE, u->peaks_effective);
+    bad |= gf_h5_attr_string(s, GF_RUN_SUMMARY_FLAG, gf_td_stats_flag_name(u->flag));
+    char note[512];
+    gf_td_summary_note(u, note, sizeof note);
+    bad |= gf_h5_attr_string(s, GF_RUN_SUMMARY_NOTE, note);
+    bad |= gf_h5_attr_string(s, GF_RUN_SUMMARY_CI_METHOD, gf_td_stats_ci_method());
     H5Gclose(s);
     return bad;
+}
+
+void gf_run_xmf_path(const char *path, char *buf, size_t size)
+{
+    size_t len = strlen(path);
+    if (len > 3 && strcmp(path + len - 3, ".h5") == 0)
+        snprintf(buf, size, "%.*s.xmf", (int)(len - 3), path);
+    else
+        snprintf(buf, size, "%s.xmf", path);
+}
+
+int gf_run_h5_writes_xmf(const gf_td_results *r, const gf_waves *w, const gf_run_meta *meta)
+{
+    return meta && meta->field_dt > 0.0 && w && r && r->nt > 0;
 }
 
 /* run.xmf next to path: a temporal collection over /field/elevation (XDMF 2). */
 static int write_xmf(const char *path, const gf_run_meta *m, int nf, gf_error *err)
 {
     char xmf[4096], tmp[4200];
-    size_t len = strlen(path);
-    if (len > 3 && strcmp(path + len - 3, ".h5") == 0)
-        snprintf(xmf, sizeof xmf, "%.*s.xmf", (int)(len - 3), path);
-    else
-        snprintf(xmf, sizeof xmf, "%s.xmf", path);
+    gf_run_xmf_path(path, xmf, sizeof xmf);
     snprintf(tmp, sizeof tmp, "%s.tmp.%ld", xmf, (long)getpid());
     const char *base = strrchr(path, '/');
     base = base ? base + 1 : path;
@@ -233,7 +258,7 @@ int gf_run_h5_write(const char *path, const gf_td_results *r, const gf_waves *w,
         } else if (rename(tmp, path) != 0) {
             rc = GF_ERROR(err, GF_EIO, "cannot rename %s to %s", tmp, path);
             remove(tmp);
-        } else if (meta && meta->field_dt > 0.0 && w && r->nt > 0) {
+        } else if (gf_run_h5_writes_xmf(r, w, meta)) {
             rc = write_xmf(path, meta, (int)floor(r->t[r->nt - 1] / meta->field_dt + 1e-9) + 1, err);
         }
     }

@@ -7,6 +7,8 @@
 #ifndef GF_RUN_H5_H
 #define GF_RUN_H5_H
 
+#include <stddef.h>
+
 #include "solver/base/status.h"
 #include "solver/td/td.h"
 #include "solver/td/waves.h"
@@ -24,5 +26,9 @@ typedef struct gf_run_meta {
 
 int gf_run_h5_write(const char *path, const gf_td_results *r, const gf_waves *w, const gf_run_meta *meta,
                     gf_error *err);
+/* The run.xmf that goes with the run.h5 path (.h5 replaced by .xmf, else .xmf appended). */
+void gf_run_xmf_path(const char *path, char *buf, size_t size);
+/* 1 if gf_run_h5_write writes that run.xmf for these arguments (a field interval, waves, samples). */
+int gf_run_h5_writes_xmf(const gf_td_results *r, const gf_waves *w, const gf_run_meta *meta);
 
 #endif

@@ -11,7 +11,12 @@
  *   /forces/{excitation, radiation, restoring, viscous, gyro}[Nt][6]   N, N m
  *   /summary: attributes roll_mean_amplitude_deg, roll_significant_amplitude_deg, roll_rms_deg,
  *             precession_max_deg, gimbal_torque_rms, wave_hs_measured, npeaks, wall_s,
- *             anti_roll_rate (NaN when not known), definitions
+ *             anti_roll_rate (NaN when not known), definitions; what the statistics rest on
+ *             (solver/td/statistics.h): transient_s, record_s, roll_cycles, the 95 % intervals
+ *             roll_mean_amplitude_ci95_{low,high}_deg and roll_significant_amplitude_ci95_{low,
+ *             high}_deg, the standard errors roll_{mean,significant}_amplitude_se_deg,
+ *             peaks_effective, statistics_flag ("ok", "few_cycles", ...), note (one line, ""
+ *             when none), ci_method
  *   /field/{x[nx], y[ny], time[Nf], elevation[Nf][ny][nx]}  incident-wave elevation on a grid
  *             (an approximation: the diffracted and radiated waves are not included), when
  *             the run has a field interval
@@ -83,6 +88,19 @@ static const char *const gf_run_summary_key[GF_RUN_NSUMMARY] = {
 #define GF_RUN_SUMMARY_NPEAKS "npeaks"
 #define GF_RUN_SUMMARY_WALL "wall_s"
 #define GF_RUN_SUMMARY_DEFINITIONS "definitions"
+#define GF_RUN_SUMMARY_TRANSIENT "transient_s"
+#define GF_RUN_SUMMARY_RECORD "record_s"
+#define GF_RUN_SUMMARY_CYCLES "roll_cycles"
+#define GF_RUN_SUMMARY_MEAN_CI_LOW "roll_mean_amplitude_ci95_low_deg"
+#define GF_RUN_SUMMARY_MEAN_CI_HIGH "roll_mean_amplitude_ci95_high_deg"
+#define GF_RUN_SUMMARY_SIG_CI_LOW "roll_significant_amplitude_ci95_low_deg"
+#define GF_RUN_SUMMARY_SIG_CI_HIGH "roll_significant_amplitude_ci95_high_deg"
+#define GF_RUN_SUMMARY_MEAN_SE "roll_mean_amplitude_se_deg"
+#define GF_RUN_SUMMARY_SIG_SE "roll_significant_amplitude_se_deg"
+#define GF_RUN_SUMMARY_PEAKS_EFFECTIVE "peaks_effective"
+#define GF_RUN_SUMMARY_FLAG "statistics_flag"
+#define GF_RUN_SUMMARY_NOTE "note"
+#define GF_RUN_SUMMARY_CI_METHOD "ci_method"
 
 /* root attributes */
 #define GF_RUN_ATTR_SOFTWARE "software"

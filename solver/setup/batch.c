@@ -164,3 +164,19 @@ int gf_batch_done(const char *const *lines, int nlines, const char *name, const 
     }
     return 0;
 }
+
+const char *gf_batch_result_statistics(const gf_jv *result)
+{
+    /* sim: "statistics" at the top; run: in "gyro_off" and "gyro_on" */
+    const char *flags[3] = {gf_jv_string_at(result, "statistics"), gf_jv_string_at(result, "gyro_off.statistics"),
+                            gf_jv_string_at(result, "gyro_on.statistics")};
+    const char *found = NULL;
+    for (int k = 0; k < 3; k++) {
+        if (flags[k] == NULL)
+            continue;
+        if (strcmp(flags[k], "ok") != 0)
+            return flags[k];
+        found = flags[k];
+    }
+    return found;
+}

@@ -11,6 +11,7 @@
 #ifndef GF_BATCH_H
 #define GF_BATCH_H
 
+#include "solver/base/json_read.h"
 #include "solver/base/status.h"
 
 #define GF_BATCH_SWEEP_MAX 8   /* sweeps per batch */
@@ -48,10 +49,20 @@ void gf_batch_member_name(const gf_batch_plan *p, long m, char *buf, size_t size
  *   {"member": m, "name": "...", "command": "sim", "overrides": {"key": "value", ...},
  *    "case_hash": "<64 hex>", "ok": true|false, "exit_code": n, "status": "ok" | the
  *    gf_status_name of the member's failure, "status_code": its gf_status number,
- *    "output": "NAME/run.h5", "wall_s": s, "error": "message" (failures only),
+ *    "output": "NAME/run.h5", "wall_s": s, "statistics": the flag of gf_batch_result_statistics
+ *    (sim and run only), "error": "message" (failures only),
  *    "result": {...the command's --json object...} or null}
+ * The result of sim and run holds, besides the statistics, "files" (the case, the hydro.h5 used
+ * with its source and cache key, the files written), "sea" (spectrum, hs, tp, heading) and
+ * "duration_s", which `gyroflume report` states beside its comparisons.
  * Lines that do not parse (a crash in the middle of writing one) are ignored.
  * gf_batch_done: 1 if lines hold one with ok = true for this name and case hash. */
 int gf_batch_done(const char *const *lines, int nlines, const char *name, const char *case_hash);
+
+/* The statistics flag of a member's result (the --json object of sim or run): "ok" when every
+ * run's "statistics" is "ok", else the first other flag ("few_cycles",
+ * "record_shorter_than_transient", "fewer_than_2_peaks"; solver/td/statistics.h); NULL when
+ * the result has none (bem, mesh). */
+const char *gf_batch_result_statistics(const gf_jv *result);
 
 #endif

@@ -326,6 +326,11 @@ int gf_pipeline_bem(const gf_case *c, const gf_pipeline_bem_options *o, gf_pipel
     return GF_OK;
 }
 
+const char *gf_pipeline_hydro_source_name(gf_pipeline_hydro_source source)
+{
+    return source == GF_PIPELINE_HYDRO_REUSED ? "reused" : source == GF_PIPELINE_HYDRO_COMPUTED ? "computed" : "given";
+}
+
 int gf_pipeline_hydro(const gf_case *c, const char *cache_dir, const gf_pipeline_monitor *monitor,
                       gf_pipeline_hydro_result *out, gf_error *err)
 {
@@ -344,6 +349,7 @@ int gf_pipeline_hydro(const gf_case *c, const char *cache_dir, const gf_pipeline
     if (mkdir(cache_dir, 0777) != 0 && errno != EEXIST)
         return GF_ERROR(err, GF_EIO, "cannot create the cache folder %s", cache_dir);
     snprintf(out->path, sizeof out->path, "%s/hydro-%.16s.h5", cache_dir, key);
+    memcpy(out->cache_key, key, sizeof out->cache_key);
     if (access(out->path, R_OK) == 0) {
         out->source = GF_PIPELINE_HYDRO_REUSED;
         announce(monitor, GF_PIPELINE_HYDRO_CACHED, 0, out->path);
@@ -372,6 +378,7 @@ void gf_pipeline_sim_options_init(gf_pipeline_sim_options *o)
     o->gyro_on = 1;
     o->fields = 1;
     o->anti_roll_rate = NAN;
+    o->cache_dir = "gyroflume-cache";
 }
 
 /* sim.model = "paper": the seed paper's roll-only model (bodies/paper_model.h), its series
@@ -389,6 +396,8 @@ static int sim_paper(const gf_case *c, const gf_pipeline_sim_options *o, gf_pipe
     if (rc)
         return rc;
     out->wave_period = pp.wave_period;
+    out->sea = (gf_pipeline_sea){.spectrum = "regular", .hs = pp.wave_height, .tp = pp.wave_period, .heading = NAN};
+    out->duration_s = pp.duration;
     gf_paper_result pr;
     memset(&pr, 0, sizeof pr);
     double wall0 = gf_wall_time();
@@ -455,6 +464,11 @@ static int sim_cummins(const gf_case *c, const gf_pipeline_sim_options *o, gf_pi
         return rc;
     out->excitation_outside = gf_td_excitation_outside_fraction(s.td);
     out->hs_target = s.waves->hs_target;
+    snprintf(out->sea.spectrum, sizeof out->sea.spectrum, "%s", s.waves->spectrum);
+    out->sea.hs = s.waves->hs_target;
+    out->sea.tp = s.waves->tp;
+    out->sea.heading = s.waves->heading;
+    out->duration_s = s.params.duration;
     announce(&o->monitor, o->gyro_on ? GF_PIPELINE_SIM_GYRO_ON : GF_PIPELINE_SIM_GYRO_OFF,
              (long)(s.params.duration / s.params.dt + 0.5), NULL);
     rc = gf_sim_run(&s, o->monitor.progress, o->monitor.user, err);
@@ -469,6 +483,8 @@ static int sim_cummins(const gf_case *c, const gf_pipeline_sim_options *o, gf_pi
         }
         if (o->output)
             rc = gf_run_h5_write(o->output, gf_td_get_results(s.td), s.waves, &meta, err);
+        if (rc == GF_OK && o->output && gf_run_h5_writes_xmf(gf_td_get_results(s.td), s.waves, &meta))
+            gf_run_xmf_path(o->output, out->output_xmf, sizeof out->output_xmf);
     }
     gf_sim_release(&s);
     return rc;
@@ -479,7 +495,21 @@ int gf_pipeline_sim(const gf_case *c, const gf_pipeline_sim_options *o, gf_pipel
 {
     memset(out, 0, sizeof *out);
     out->paper = strcmp(gf_case_string(c, "sim.model"), "paper") == 0;
-    return out->paper ? sim_paper(c, o, out, err) : sim_cummins(c, o, out, err);
+    if (out->paper)
+        return sim_paper(c, o, out, err);
+    /* the hydro.h5: the option, else sim.hydro, else the case's in the cache (as `run` finds it) */
+    const char *given = o->hydro ? o->hydro : gf_case_string(c, "sim.hydro");
+    if (*given) {
+        snprintf(out->hydro.path, sizeof out->hydro.path, "%s", given);
+        out->hydro.source = GF_PIPELINE_HYDRO_GIVEN;
+        return sim_cummins(c, o, out, err);
+    }
+    int rc = gf_pipeline_hydro(c, o->cache_dir ? o->cache_dir : "gyroflume-cache", &o->monitor, &out->hydro, err);
+    if (rc)
+        return rc;
+    gf_pipeline_sim_options so = *o;
+    so.hydro = out->hydro.path;
+    return sim_cummins(c, &so, out, err);
 }
 
 /* ---- case -> hydro.h5 -> run.h5 with the gyros off and on ---- */
@@ -516,6 +546,7 @@ int gf_pipeline_run(const gf_case *c, const gf_pipeline_run_options *o, gf_pipel
         if ((rc = sim_cummins(c, &so, &sr, err)) != GF_OK)
             return rc;
         out->off = sr.summary;
+        memcpy(out->output_off_xmf, sr.output_xmf, sizeof sr.output_xmf);
     }
     so.gyro_on = 1;
     so.output = o->output;
@@ -523,6 +554,9 @@ int gf_pipeline_run(const gf_case *c, const gf_pipeline_run_options *o, gf_pipel
     if ((rc = sim_cummins(c, &so, &sr, err)) != GF_OK)
         return rc;
     out->on = sr.summary;
+    memcpy(out->output_xmf, sr.output_xmf, sizeof sr.output_xmf);
+    out->sea = sr.sea;
+    out->duration_s = sr.duration_s;
     if (!o->gyro_on_only && out->off.roll_mean_amplitude_deg > 0.0)
         out->anti_roll_rate =
             (out->off.roll_mean_amplitude_deg - out->on.roll_mean_amplitude_deg) / out->off.roll_mean_amplitude_deg;

@@ -117,7 +117,11 @@ typedef enum gf_pipeline_hydro_source {
 typedef struct gf_pipeline_hydro_result {
     char path[GF_PIPELINE_PATH_MAX];   /* the hydro.h5 to run with (or "analytic") */
     gf_pipeline_hydro_source source;   /* where it came from */
+    char cache_key[65];                /* gf_hydro_cache_key (64 hex) of a cached file; "" when given */
 } gf_pipeline_hydro_result;
+
+/* "given", "reused", "computed". */
+const char *gf_pipeline_hydro_source_name(gf_pipeline_hydro_source source);
 
 /* The case's sim.hydro when set; else cache_dir/hydro-<first 16 hex of gf_hydro_cache_key>.h5
  * (cache_dir created), computed by gf_pipeline_bem when it is not there yet. */
@@ -128,6 +132,8 @@ int gf_pipeline_hydro(const gf_case *c, const char *cache_dir, const gf_pipeline
 
 typedef struct gf_pipeline_sim_options {
     const char *hydro;      /* hydro.h5 (or "analytic") instead of sim.hydro, or NULL */
+    const char *cache_dir;  /* with neither hydro nor sim.hydro: the cache of gf_pipeline_hydro
+                               (the case's cached hydro.h5, computed there when missing) */
     int gyro_on;            /* 1: the gyros as the case gives them; 0: zero spin, gimbal locked */
     const char *output;     /* the run.h5 to write, or NULL for none */
     int fields;             /* 1: run.h5 holds the free-surface frames of sim.field_every and
@@ -136,9 +142,22 @@ typedef struct gf_pipeline_sim_options {
     gf_pipeline_monitor monitor;
 } gf_pipeline_sim_options;
 
+/* The sea a run was made in (from the synthesised waves). */
+typedef struct gf_pipeline_sea {
+    char spectrum[16];      /* "pm" | "jonswap" | "regular" */
+    double hs;              /* target significant height (m); for regular the wave height */
+    double tp;              /* peak period of the target (s); for regular the period */
+    double heading;         /* direction the waves travel, from +x counter-clockwise (deg);
+                               NaN for the paper model (roll only) */
+} gf_pipeline_sea;
+
 typedef struct gf_pipeline_sim_result {
     int paper;              /* 1: sim.model = "paper" (the seed paper's roll-only model) */
     gf_td_summary summary;  /* the statistics after sim.transient */
+    gf_pipeline_hydro_result hydro; /* the hydro.h5 used (path "" for the paper model) */
+    char output_xmf[GF_PIPELINE_PATH_MAX + 8]; /* the run.xmf written beside the output ("" for none) */
+    gf_pipeline_sea sea;    /* the sea of the run */
+    double duration_s;      /* simulated time (s) */
     double hs_target;       /* the sea's target significant height (m; Cummins) */
     double excitation_outside; /* fraction of the wave variance outside the hydro table's
                                   frequencies, where the excitation is held at the end values */
@@ -151,9 +170,11 @@ typedef struct gf_pipeline_sim_result {
     double beta_max;        /* max |precession| (rad) */
 } gf_pipeline_sim_result;
 
-/* gyro_on = 1, fields = 1, anti_roll_rate = NaN, the rest NULL. */
+/* gyro_on = 1, fields = 1, anti_roll_rate = NaN, cache_dir "gyroflume-cache", the rest NULL. */
 void gf_pipeline_sim_options_init(gf_pipeline_sim_options *o);
-/* One time-domain run of the case (sim.model: cummins, or paper), written to o->output. */
+/* One time-domain run of the case (sim.model: cummins, or paper), written to o->output. The
+ * Cummins run takes o->hydro, else sim.hydro, else the case's hydro.h5 in o->cache_dir as
+ * gf_pipeline_hydro finds or computes it (o->monitor sees those stages). */
 int gf_pipeline_sim(const gf_case *c, const gf_pipeline_sim_options *o, gf_pipeline_sim_result *out,
                     gf_error *err);
 
@@ -170,6 +191,10 @@ typedef struct gf_pipeline_run_options {
 typedef struct gf_pipeline_run_result {
     gf_pipeline_hydro_result hydro;      /* the hydro.h5 used */
     char output_off[GF_PIPELINE_PATH_MAX + 16]; /* the gyro-off run.h5 ("" with gyro_on_only) */
+    char output_xmf[GF_PIPELINE_PATH_MAX + 8];      /* run.xmf of the gyro-on run ("" for none) */
+    char output_off_xmf[GF_PIPELINE_PATH_MAX + 24]; /* run.xmf of the gyro-off run ("" for none) */
+    gf_pipeline_sea sea;                 /* the sea of both runs */
+    double duration_s;                   /* simulated time of each run (s) */
     gf_td_summary off;                   /* gyro off (zero with gyro_on_only) */
     gf_td_summary on;                    /* gyro on */
     double anti_roll_rate;               /* (Phi_off - Phi_on) / Phi_off on the mean roll amplitude
