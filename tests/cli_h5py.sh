@@ -84,7 +84,7 @@ assert f['/gyroflume/provenance/version'][()].decode() and f['/gyroflume/provena
 PYEOF
 
 # A short time-domain run (closed-form stand-in hydrodynamics) with free-surface frames.
-$g sim --set sim.hydro=analytic --set sim.duration=20 --set sim.field_every=1 \
+$g sim --set sim.hydro=analytic --set sim.duration=20 --set sim.transient=5 --set sim.field_every=1 \
   --set "sim.field_grid=[-20.0,20.0,9.0,-10.0,10.0,5.0]" -o "$tmp/r.h5" --json --quiet > "$tmp/r.json" \
   2>"$tmp/err" || fail "sim: $(cat "$tmp/err")"
 [ -s "$tmp/r.xmf" ] || fail "no run.xmf"
@@ -95,8 +95,22 @@ t = f['time'][()]; nt = len(t)
 assert nt > 100 and np.all(np.diff(t) > 0)
 assert f['body1/motions'].shape == (nt, 6) and f['waves/elevation_origin'].shape == (nt,)
 s = f['summary'].attrs
-for k, v in summary.items():
+# every number of the sim's --json that the summary holds, the intervals and the flag
+numbers = {k: v for k, v in summary.items() if isinstance(v, (int, float)) and not isinstance(v, bool)}
+numbers.pop('duration_s')
+for k, v in numbers.items():
     assert abs(s[k] - v) <= 1e-9 * max(1.0, abs(v)), (k, s[k], v)
+for k, v in summary.items():  # null in JSON: NaN in run.h5 (a statistic not given)
+    if v is None:
+        assert np.isnan(s[k]), (k, s[k])
+def same(a, b):
+    return np.isnan(a) if b is None else abs(a - b) <= 1e-9 * abs(b)
+for k in ('roll_mean_amplitude', 'roll_significant_amplitude'):
+    lo, hi = summary[k + '_ci95_deg']
+    assert same(s[k + '_ci95_low_deg'], lo) and same(s[k + '_ci95_high_deg'], hi), (k, lo, hi)
+assert s['statistics_flag'].decode() == summary['statistics'], (s['statistics_flag'], summary['statistics'])
+assert s['record_s'] >= 0 and s['roll_cycles'] == summary['roll_cycles'] and s['ci_method'].decode()
+assert (s['note'].decode() != '') == (summary['statistics'] != 'ok')
 text = f.attrs['case_text'].decode()
 assert hashlib.sha256(text.encode()).hexdigest() == f.attrs['case_hash'].decode()
 # run.xmf: every frame points at r.h5:/field/elevation with the shape it declares

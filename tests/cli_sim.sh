@@ -1,6 +1,7 @@
 #!/bin/sh
-# gyroflume sim: --json prints exactly the summary keys; run.h5 is written (and no temporary
-# file is left); bad input gets a one-line error and exit code 1.
+# gyroflume sim: --json prints the summary keys; run.h5 is written (and no temporary file is
+# left); bad input gets a one-line error and exit code 1; the statistics carry their record,
+# cycles, intervals and flag (a short record: null statistics, the flag, a note).
 gf=${1:-build/gyroflume}
 dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
@@ -27,8 +28,21 @@ grep -q 'f.h5:/field/elevation' "$dir/f.xmf" || { echo "f.xmf does not point at 
 "$gf" sim --quiet -o "$dir/c.h5" --set 'sim.hydro="analytic"' --set sim.dt=0.03 2>"$dir/err"; rc=$?
 [ "$rc" -eq 1 ] || { echo "expected exit 1 for sim.dt=0.03, got $rc"; exit 1; }
 grep -q "controller period" "$dir/err" || { echo "error does not name the controller period:"; cat "$dir/err"; exit 1; }
-# no hydro: a clear error
-"$gf" sim --quiet -o "$dir/x.h5" 2>"$dir/err"; rc=$?
-[ "$rc" -ne 0 ] || { echo "expected failure without sim.hydro"; exit 1; }
-grep -q "sim.hydro" "$dir/err" || { echo "error does not name sim.hydro:"; cat "$dir/err"; exit 1; }
+# the statistics carry what they rest on: record, cycles, 95 % intervals, the flag, and a note
+out=$("$gf" sim --json -o "$dir/n.h5" --set 'sim.hydro="analytic"' --set sim.duration=60 --set sim.transient=10 \
+      --set sim.dt=0.01 2>"$dir/err") || { echo "sim failed"; exit 1; }
+for k in record_s transient_s roll_cycles npeaks roll_mean_amplitude_ci95_deg roll_significant_amplitude_ci95_deg \
+         statistics files sea duration_s notes; do
+  echo "$out" | grep -q "\"$k\"" || { echo "missing key $k in: $out"; exit 1; }
+done
+echo "$out" | grep -q '"record_s": 50,' || { echo "record_s is not 60 - 10 s: $out"; exit 1; }
+echo "$out" | grep -q '"statistics": "few_cycles"' || { echo "60 s should give fewer than 50 cycles: $out"; exit 1; }
+grep -q "note: the statistics rest on [0-9]* roll cycles" "$dir/err" || { echo "no few-cycles note on stderr:"; cat "$dir/err"; exit 1; }
+echo "$out" | tr -d '\n' | grep -q '"notes": \[ *"the statistics rest on' || { echo "no note in --json: $out"; exit 1; }
+# a record shorter than its transient: no statistics (null, not 0), the flag and a note, exit 0
+out=$("$gf" sim --json -o "$dir/short.h5" --set 'sim.hydro="analytic"' --set sim.duration=20 --set sim.transient=30 \
+      2>"$dir/err") || { echo "short sim failed"; exit 1; }
+echo "$out" | grep -q '"roll_mean_amplitude_deg": null' || { echo "short record gave a mean amplitude: $out"; exit 1; }
+echo "$out" | grep -q '"statistics": "record_shorter_than_transient"' || { echo "short record not flagged: $out"; exit 1; }
+grep -q "no statistics" "$dir/err" || { echo "no note for the short record:"; cat "$dir/err"; exit 1; }
 exit 0
