@@ -19,6 +19,10 @@ static const coldef run_cols[] = {
     {"precession_max_deg", "result.gyro_on.precession_max_deg", 1},
     {"gimbal_torque_rms_knm", "result.gyro_on.gimbal_torque_rms", 1e-3},
     {"hs_measured_m", "result.gyro_on.wave_hs_measured", 1},
+    {"roll_off_se_deg", "result.gyro_off.roll_mean_amplitude_se_deg", 1},
+    {"roll_on_se_deg", "result.gyro_on.roll_mean_amplitude_se_deg", 1},
+    {"cycles", NULL, 1}, /* the fewer of gyro_off.roll_cycles and gyro_on.roll_cycles */
+    {NULL, NULL, 0},
 };
 static const coldef sim_cols[] = {
     {"roll_mean_deg", "result.roll_mean_amplitude_deg", 1},
@@ -27,7 +31,47 @@ static const coldef sim_cols[] = {
     {"precession_max_deg", "result.precession_max_deg", 1},
     {"gimbal_torque_rms_knm", "result.gimbal_torque_rms", 1e-3},
     {"hs_measured_m", "result.wave_hs_measured", 1},
+    {"roll_mean_se_deg", "result.roll_mean_amplitude_se_deg", 1},
+    {"cycles", NULL, 1},
+    {NULL, NULL, 0},
 };
+
+/* The conditions of a run or sim member's line: sea, durations, cycles, flag, hydro.h5. */
+static void parse_conditions(const gf_jv *v, int run, gf_report_row *row)
+{
+    const char *sp = gf_jv_string_at(v, "result.sea.spectrum"), *h = gf_jv_string_at(v, "result.files.hydro.path");
+    snprintf(row->spectrum, sizeof row->spectrum, "%s", sp ? sp : "");
+    snprintf(row->hydro, sizeof row->hydro, "%s", h ? h : "");
+    row->hs = gf_jv_number_at(v, "result.sea.hs");
+    row->tp = gf_jv_number_at(v, "result.sea.tp");
+    row->heading = gf_jv_number_at(v, "result.sea.heading");
+    row->duration_s = gf_jv_number_at(v, "result.duration_s");
+    const char *on = run ? "result.gyro_on." : "result.";
+    char path[64];
+    snprintf(path, sizeof path, "%stransient_s", on);
+    row->transient_s = gf_jv_number_at(v, path);
+    snprintf(path, sizeof path, "%srecord_s", on);
+    row->record_s = gf_jv_number_at(v, path);
+    snprintf(path, sizeof path, "%sroll_cycles", on);
+    double cyc = gf_jv_number_at(v, path);
+    if (run) {
+        double off = gf_jv_number_at(v, "result.gyro_off.roll_cycles");
+        if (isfinite(off) && (!isfinite(cyc) || off < cyc))
+            cyc = off;
+    }
+    row->cycles = isfinite(cyc) ? (int)cyc : -1;
+    /* the batch line's flag, else the runs' own */
+    const char *st = gf_jv_string_at(v, "statistics");
+    const char *runs[2] = {run ? "result.gyro_off.statistics" : "result.statistics", "result.gyro_on.statistics"};
+    for (int k = 0; st == NULL && k < 1 + run; k++)
+        st = gf_jv_string_at(v, runs[k]);
+    for (int k = 0; run && k < 2; k++) { /* a flag other than ok wins */
+        const char *f = gf_jv_string_at(v, runs[k]);
+        if (f && strcmp(f, "ok") != 0 && (st == NULL || strcmp(st, "ok") == 0))
+            st = f;
+    }
+    snprintf(row->statistics, sizeof row->statistics, "%s", st ? st : "");
+}
 
 static double to_number(const char *s)
 {
@@ -159,12 +203,18 @@ int gf_report_parse(const char *text, gf_report *r, gf_error *err)
         }
         for (int c = 0; c < GF_REPORT_COL_MAX; c++)
             row->col[c] = NAN;
-        const coldef *defs = strcmp(r->command, "run") == 0 ? run_cols : strcmp(r->command, "sim") == 0 ? sim_cols : NULL;
+        const int is_run = strcmp(r->command, "run") == 0;
+        const coldef *defs = is_run ? run_cols : strcmp(r->command, "sim") == 0 ? sim_cols : NULL;
+        row->cycles = -1;
+        row->hs = row->tp = row->heading = row->duration_s = row->transient_s = row->record_s = NAN;
         if (defs) {
-            r->ncol = 6;
-            for (int c = 0; c < 6; c++) {
+            parse_conditions(v, is_run, row);
+            r->ncol = 0;
+            for (int c = 0; defs[c].name; c++) {
                 snprintf(r->col[c], sizeof r->col[c], "%s", defs[c].name);
-                row->col[c] = gf_jv_number_at(v, defs[c].path) * defs[c].scale;
+                row->col[c] = defs[c].path ? gf_jv_number_at(v, defs[c].path) * defs[c].scale
+                            : row->cycles >= 0 ? row->cycles : NAN;
+                r->ncol++;
             }
         } else {
             const gf_jv *res = gf_jv_get(v, "result");
@@ -209,11 +259,123 @@ static void cell(FILE *out, double v)
         fprintf(out, " – |");
 }
 
-/* The reference section: one table row per reference line that matches members. */
+static const char *spectrum_name(const char *s)
+{
+    return !strcmp(s, "pm") ? "PM" : !strcmp(s, "jonswap") ? "JONSWAP" : !strcmp(s, "regular") ? "regular wave" : s;
+}
+
+/* The sea, the durations and the hydro.h5 of a member ("" when its line says none). */
+static void conditions_common(const gf_report_row *row, char *buf, size_t n)
+{
+    buf[0] = '\0';
+    if (!row->spectrum[0] && !isfinite(row->duration_s) && !row->hydro[0])
+        return;
+    size_t u = 0;
+#define PUT(...) (u += (size_t)snprintf(buf + u, u < n ? n - u : 0, __VA_ARGS__))
+    if (row->spectrum[0]) {
+        PUT("%s %s %.4g m, T%s %.4g s", spectrum_name(row->spectrum), strcmp(row->spectrum, "regular") ? "Hs" : "H",
+            row->hs, strcmp(row->spectrum, "regular") ? "p" : "", row->tp);
+        if (isfinite(row->heading))
+            PUT(", heading %.4g deg", row->heading);
+        PUT("; ");
+    }
+    if (isfinite(row->duration_s))
+        PUT("%.6g s, transient %.6g s; ", row->duration_s, row->transient_s);
+    PUT("hydro.h5 `%s`", row->hydro[0] ? row->hydro : "?");
+#undef PUT
+}
+
+/* The conditions of one member: the common part and its roll cycles (and a flag other than ok). */
+static void conditions_text(const gf_report_row *row, char *buf, size_t n)
+{
+    char common[900];
+    conditions_common(row, common, sizeof common);
+    if (!common[0]) {
+        snprintf(buf, n, "–");
+        return;
+    }
+    size_t u = (size_t)snprintf(buf, n, "%s", common);
+    if (row->cycles >= 0 && u < n)
+        u += (size_t)snprintf(buf + u, n - u, "; %d roll cycles", row->cycles);
+    if (row->statistics[0] && strcmp(row->statistics, "ok") != 0 && u < n)
+        snprintf(buf + u, n - u, " (**%s**)", row->statistics);
+}
+
+/* The conditions the successful members share (into buf, "" when they differ), the fewest cycles. */
+static void conditions_shared(const gf_report *r, char *buf, size_t n, int *min_cycles)
+{
+    buf[0] = '\0';
+    *min_cycles = -1;
+    int first = 1;
+    char t[900];
+    for (int i = 0; i < r->nrow; i++) {
+        if (!r->row[i].ok)
+            continue;
+        conditions_common(&r->row[i], t, sizeof t);
+        if (first)
+            snprintf(buf, n, "%s", t);
+        else if (strcmp(buf, t) != 0)
+            buf[0] = '\0';
+        first = 0;
+        if (r->row[i].cycles >= 0 && (*min_cycles < 0 || r->row[i].cycles < *min_cycles))
+            *min_cycles = r->row[i].cycles;
+    }
+    if (first || !buf[0])
+        buf[0] = '\0';
+}
+
+/* The conditions of every run or sim member. */
+static void write_conditions(FILE *out, const gf_report *r)
+{
+    fprintf(out, "\n## Conditions\n\nWhat each member's figures rest on: the sea, the simulated time and the "
+                 "transient the statistics skip, the record after it and the roll cycles in it (the statistics flag "
+                 "says when there are fewer than 50, or none), and the hydro.h5.\n\n"
+                 "| member | sea | duration (s) | transient (s) | record (s) | roll cycles | statistics | hydro.h5 |\n"
+                 "|---|---|---:|---:|---:|---:|---|---|\n");
+    for (int i = 0; i < r->nrow; i++) {
+        const gf_report_row *row = &r->row[i];
+        if (!row->ok) {
+            fprintf(out, "| %s | failed | – | – | – | – | – | – |\n", row->name);
+            continue;
+        }
+        fprintf(out, "| %s |", row->name);
+        if (row->spectrum[0]) {
+            fprintf(out, " %s %s %.4g m, T%s %.4g s", spectrum_name(row->spectrum),
+                    strcmp(row->spectrum, "regular") ? "Hs" : "H", row->hs, strcmp(row->spectrum, "regular") ? "p" : "",
+                    row->tp);
+            if (isfinite(row->heading))
+                fprintf(out, ", %.4g deg", row->heading);
+            fprintf(out, " |");
+        } else {
+            fprintf(out, " – |");
+        }
+        cell(out, row->duration_s);
+        cell(out, row->transient_s);
+        cell(out, row->record_s);
+        if (row->cycles >= 0)
+            fprintf(out, " %d |", row->cycles);
+        else
+            fprintf(out, " – |");
+        fprintf(out, " %s | %s%s%s |\n", row->statistics[0] ? row->statistics : "–", row->hydro[0] ? "`" : "",
+                row->hydro[0] ? row->hydro : "–", row->hydro[0] ? "`" : "");
+    }
+}
+
+/* The reference section: one table row per reference line that matches members, each with the
+ * conditions of ours. */
 static void write_reference(FILE *out, const gf_report *r, const char *ref)
 {
-    fprintf(out, "\n## Against the reference\n\n| key | value | quantity | ours | reference | difference | note |\n"
-                 "|---|---|---|---|---|---|---|\n");
+    char shared[900];
+    int min_cycles = -1;
+    conditions_shared(r, shared, sizeof shared, &min_cycles);
+    fprintf(out, "\n## Against the reference\n\n");
+    if (shared[0])
+        fprintf(out, "Ours: %s; at least %d roll cycles per run (section Conditions).\n\n", shared, min_cycles);
+    else
+        fprintf(out, "Ours: the conditions of each member are in the last column (sea, duration, transient, roll "
+                     "cycles, hydro.h5; section Conditions).\n\n");
+    fprintf(out, "| key | value | quantity | ours | reference | difference | note | our conditions |\n"
+                 "|---|---|---|---|---|---|---|---|\n");
     const char *s = ref;
     char line[1024];
     int any = 0;
@@ -270,8 +432,9 @@ static void write_reference(FILE *out, const gf_report *r, const char *ref)
                                          npts > 1 ? " → " : "", v);
             }
             const char *got = npts < 2 ? "too few points" : inc ? "increasing" : dec ? "decreasing" : "not monotone";
-            fprintf(out, "| %s | all | %s | %s (%s) | %s | %s | %s |\n", f[0], f[2], npts ? ours : "–", got, f[3],
-                    npts < 2 ? "–" : strcmp(got, f[3]) == 0 ? "same trend" : "**different trend**", note);
+            fprintf(out, "| %s | all | %s | %s (%s) | %s | %s | %s | %s |\n", f[0], f[2], npts ? ours : "–", got, f[3],
+                    npts < 2 ? "–" : strcmp(got, f[3]) == 0 ? "same trend" : "**different trend**", note,
+                    shared[0] ? "as above" : "per member (section Conditions)");
             any = 1;
             continue;
         }
@@ -288,12 +451,14 @@ static void write_reference(FILE *out, const gf_report *r, const char *ref)
                 fprintf(out, " %+.1f %% |", 100 * (row->col[c] - ref_v) / fabs(ref_v));
             else
                 fprintf(out, " – |");
-            fprintf(out, " %s%s%s |\n", note, r->nkey > 1 ? "; member " : "", r->nkey > 1 ? row->name : "");
+            char cond[1200];
+            conditions_text(row, cond, sizeof cond);
+            fprintf(out, " %s%s%s | %s |\n", note, r->nkey > 1 ? "; member " : "", r->nkey > 1 ? row->name : "", cond);
             any = 1;
         }
     }
     if (!any)
-        fprintf(out, "| – | – | – | – | – | – | no reference line matches this batch |\n");
+        fprintf(out, "| – | – | – | – | – | – | no reference line matches this batch | – |\n");
 }
 
 int gf_report_write_markdown(FILE *out, const gf_report *r, const char *title, const char *reference_text,
@@ -309,7 +474,10 @@ int gf_report_write_markdown(FILE *out, const gf_report *r, const char *title, c
     fprintf(out, ".\n\n");
     if (strcmp(r->command, "run") == 0 || strcmp(r->command, "sim") == 0)
         fprintf(out, "Roll amplitudes are the mean of the roll peaks of each half cycle after the transient (the "
-                     "paper's average amplitude); anti-roll rate = 100 (off - on) / off (its Eq. 14).\n\n");
+                     "paper's average amplitude), with their standard errors (`_se_deg`, from the spread and the "
+                     "correlation of successive peaks) and the roll cycles they rest on; anti-roll rate = 100 "
+                     "(off - on) / off (its Eq. 14). The sea, durations and hydro.h5 of each member are under "
+                     "Conditions.\n\n");
     fprintf(out, "## Results\n\n| member |");
     for (int k = 0; k < r->nkey; k++)
         fprintf(out, " %s |", r->key[k]);
@@ -338,6 +506,8 @@ int gf_report_write_markdown(FILE *out, const gf_report *r, const char *title, c
             if (!r->row[i].ok)
                 fprintf(out, "- `%s`: %s\n", r->row[i].name, r->row[i].error[0] ? r->row[i].error : "(no message)");
     }
+    if (strcmp(r->command, "run") == 0 || strcmp(r->command, "sim") == 0)
+        write_conditions(out, r);
     if (reference_text)
         write_reference(out, r, reference_text);
     if (nfigures > 0) {

@@ -5,10 +5,16 @@
  *
  * Columns by command:
  *   run: roll_off_deg, roll_on_deg (mean roll amplitude, gyro off / on), anti_roll_pct
- *        (100 (off - on) / off), precession_max_deg, gimbal_torque_rms_knm, hs_measured_m
+ *        (100 (off - on) / off), precession_max_deg, gimbal_torque_rms_knm, hs_measured_m,
+ *        roll_off_se_deg, roll_on_se_deg (standard errors of the mean amplitudes), cycles (the
+ *        fewer roll cycles of the two runs)
  *   sim: roll_mean_deg, roll_sig_deg, roll_rms_deg, precession_max_deg, gimbal_torque_rms_knm,
- *        hs_measured_m, and anti_roll_pct when gyro.spin_rpm is swept and includes 0: the
- *        member's mean amplitude against the spin-0 member with the same other values
+ *        hs_measured_m, roll_mean_se_deg, cycles, and anti_roll_pct when gyro.spin_rpm is swept
+ *        and includes 0: the member's mean amplitude against the spin-0 member with the same
+ *        other values
+ * Conditions of each run and sim member (what its figures rest on, stated beside every
+ * comparison): the sea (result.sea), the duration, the transient and the record after it, the
+ * roll cycles, the statistics flag and the hydro.h5 (result.files.hydro.path).
  *   bem, mesh: the numeric top-level members of the command's JSON (at most 10)
  * Reference file (tab-separated, '#' comments): key, value, column, reference, note; a value
  * "*" with reference "increasing" or "decreasing" checks the trend of the column along key. */
@@ -32,6 +38,13 @@ typedef struct gf_report_row {
     double col[GF_REPORT_COL_MAX];     /* column values (NaN when missing) */
     char output[512];                  /* the member's output file, relative to the batch folder */
     char case_hash[72];                /* its case hash */
+    /* conditions (run and sim; NaN or "" when the line does not say) */
+    char spectrum[16];                 /* sea: "pm", "jonswap", "regular" */
+    double hs, tp, heading;            /* m, s, deg */
+    double duration_s, transient_s, record_s; /* the run, its transient, the record after it (s) */
+    int cycles;                        /* roll cycles in the record (the fewer of run's two; -1: unknown) */
+    char statistics[40];               /* the statistics flag ("ok", "few_cycles", ...) */
+    char hydro[512];                   /* the hydro.h5 used */
 } gf_report_row;
 
 typedef struct gf_report {

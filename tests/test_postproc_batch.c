@@ -241,6 +241,11 @@ static void failing_member_recorded(void **state)
         assert_non_null(strstr(line[k], "\"ok\":true"));
         assert_non_null(strstr(line[k], "\"status\":\"ok\",\"status_code\":0"));
         assert_non_null(strstr(line[k], "\"roll_mean_amplitude_deg\""));
+        /* 10 s of record: the statistics flag on the line; the duration and hydro.h5 in its result */
+        assert_non_null(strstr(line[k], "\"wall_s\":"));
+        assert_non_null(strstr(line[k], "\"statistics\":\"few_cycles\""));
+        assert_non_null(strstr(line[k], "\"duration_s\":12"));
+        assert_non_null(strstr(line[k], "\"hydro\":{\"path\":\"analytic\""));
     }
     assert_int_equal(code, gf_status_exit_code(status)); /* the first failure's exit code */
     /* the members after the failures wrote their run.h5 */
@@ -255,6 +260,28 @@ static void failing_member_recorded(void **state)
     free(text);
 }
 
+/* The statistics flag of a result: sim's own, the worse of run's two, none for bem. */
+static void result_statistics_flag(void **state)
+{
+    (void)state;
+    const char *text[4] = {"{\"roll_mean_amplitude_deg\": 1, \"statistics\": \"ok\"}",
+                           "{\"gyro_off\": {\"statistics\": \"ok\"}, \"gyro_on\": {\"statistics\": \"few_cycles\"}}",
+                           "{\"gyro_on\": {\"statistics\": \"record_shorter_than_transient\"}}",
+                           "{\"panels\": 12}"};
+    const char *want[4] = {"ok", "few_cycles", "record_shorter_than_transient", NULL};
+    for (int k = 0; k < 4; k++) {
+        gf_jv *v = NULL;
+        gf_error err = {0};
+        assert_int_equal(gf_jv_parse(text[k], &v, &err), GF_OK);
+        const char *got = gf_batch_result_statistics(v);
+        if (want[k])
+            assert_string_equal(got, want[k]);
+        else
+            assert_null(got);
+        gf_jv_free(&v);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -263,6 +290,7 @@ int main(void)
         cmocka_unit_test(resume_skips_done_members),
         cmocka_unit_test(bad_sweep_key_from_the_command),
         cmocka_unit_test(failing_member_recorded),
+        cmocka_unit_test(result_statistics_flag),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -83,6 +83,47 @@ static void sim_spin_sweep_anti_roll(void **state)
     gf_report_release(&r);
 }
 
+/* The conditions of each member (sea, durations, cycles, flag, hydro.h5) in their own section
+ * and beside every comparison with the reference. */
+#define RUN_LINE_FULL(m, hs, cycles, flag)                                                                     \
+    "{\"member\":" #m ",\"name\":\"m" #m "\",\"command\":\"run\",\"overrides\":{\"waves.hs\":\"" #hs "\"},"        \
+    "\"case_hash\":\"h\",\"ok\":true,\"exit_code\":0,\"output\":\"m/run.h5\",\"wall_s\":1,\"statistics\":\"" flag   \
+    "\",\"result\":{\"gyro_off\":{\"roll_mean_amplitude_deg\":8,\"roll_mean_amplitude_se_deg\":0.5,"                \
+    "\"roll_cycles\":" #cycles ",\"transient_s\":50,\"record_s\":550,\"statistics\":\"" flag "\"},"                 \
+    "\"gyro_on\":{\"roll_mean_amplitude_deg\":3,\"roll_cycles\":130,\"transient_s\":50,\"record_s\":550,"          \
+    "\"statistics\":\"ok\"},\"anti_roll_rate\":0.625,\"files\":{\"hydro\":{\"path\":\"cache/hydro-ab.h5\","           \
+    "\"source\":\"reused\"}},\"sea\":{\"spectrum\":\"pm\",\"hs\":" #hs ",\"tp\":4,\"heading\":90},"              \
+    "\"duration_s\":600}}\n"
+
+static void conditions(void **state)
+{
+    (void)state;
+    const char *jsonl = RUN_LINE_FULL(0, 1.5, 121, "ok") RUN_LINE_FULL(1, 2.5, 40, "few_cycles");
+    const char *ref = "waves.hs\t1.5\troll_on_deg\t2.9\tSec. 5.3.1\n"
+                      "waves.hs\t*\troll_on_deg\tdecreasing\ttrend\n";
+    gf_report r;
+    gf_error err = {0};
+    assert_int_equal(gf_report_parse(jsonl, &r, &err), GF_OK);
+    assert_int_equal(r.row[0].cycles, 121);
+    assert_int_equal(r.row[1].cycles, 40);
+    assert_string_equal(r.row[1].statistics, "few_cycles");
+    assert_string_equal(r.row[0].hydro, "cache/hydro-ab.h5");
+    gf_assert_close(r.row[1].hs, 2.5, 0);
+    gf_assert_close(r.row[0].duration_s, 600, 0);
+    gf_assert_close(r.row[0].col[gf_report_column(&r, "roll_off_se_deg")], 0.5, 0);
+    gf_assert_close(r.row[1].col[gf_report_column(&r, "cycles")], 40, 0);
+    gf_report_release(&r);
+    char *md = render(jsonl, ref);
+    assert_non_null(strstr(md, "## Conditions"));
+    assert_non_null(strstr(md, "| m0 | PM Hs 1.5 m, Tp 4 s, 90 deg | 600 | 50 | 550 | 121 | ok | `cache/hydro-ab.h5` |"));
+    assert_non_null(strstr(md, "| m1 | PM Hs 2.5 m, Tp 4 s, 90 deg | 600 | 50 | 550 | 40 | few_cycles |"));
+    /* beside the comparison: the member's sea, durations, cycles and hydro.h5 */
+    assert_non_null(strstr(md, "| waves.hs | 1.5 | roll_on_deg | 3 | 2.9 | +3.4 % | Sec. 5.3.1 | PM Hs 1.5 m, Tp 4 s, "
+                               "heading 90 deg; 600 s, transient 50 s; hydro.h5 `cache/hydro-ab.h5`; 121 roll cycles |"));
+    assert_non_null(strstr(md, "| trend | per member (section Conditions) |"));
+    free(md);
+}
+
 static void not_a_batch(void **state)
 {
     (void)state;
@@ -97,6 +138,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(run_table),
         cmocka_unit_test(sim_spin_sweep_anti_roll),
+        cmocka_unit_test(conditions),
         cmocka_unit_test(not_a_batch),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
