@@ -34,7 +34,8 @@
  * equivalent degrees of freedom of a truncated lag-window estimate at zero frequency,
  * nu = n / (2 M + 1) for the last lag M summed (Priestley 1981, "Spectral Analysis and Time
  * Series", Sec. 6.2.4), at most n_eff - 1. tests/test_td_statistics.c checks the coverage on
- * synthetic narrow-band Gaussian records (93-95 % of 200 seeds).
+ * synthetic narrow-band Gaussian records (189 and 185 of 200 seeds for the mean and the
+ * significant amplitude).
  *
  * Flags: fewer than GF_TD_STATS_CYCLES_FEW cycles in the window give the statistics with a
  * note (gf_td_summary_note); a record that ends before its transient, or a window with fewer
