@@ -8,6 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "solver/base/format.h"
 #include "solver/base/sha256.h"
 
 #define GF_CASE_ARRAY_MAX 64
@@ -419,7 +420,8 @@ int gf_case_is_set(const gf_case *c, const char *key)
 const char *gf_case_source(const gf_case *c) { return c->source; }
 
 /* Canonical text: every explicitly set key, sorted by name, as nested libconfig groups,
- * numbers with 17 significant digits, so that the same case always hashes the same. */
+ * numbers in their shortest exact form (gf_format_double: 4.4, not 4.4000000000000004; the
+ * text reads back to the same doubles), so that the same case always hashes the same. */
 typedef struct text_buffer {
     char *data;
     size_t len, cap;
@@ -446,7 +448,7 @@ static void format_number(char *out, size_t size, double x, int integer)
     else if (integer)
         snprintf(out, size, "%lld", (long long)x);
     else {
-        snprintf(out, size, "%.17g", x);
+        gf_format_double(out, size, x);
         if (!strpbrk(out, ".eEn"))
             strncat(out, ".0", size - strlen(out) - 1);
     }

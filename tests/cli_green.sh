@@ -22,9 +22,24 @@ sed -n 3p "$tmp/out" | awk '{
   # ours = conj(theirs); source at x = 0.8, field at 0: dG/dx = -dG/dR = -gr + i gi
   eg = sqrt(($3 + gr)^2 + ($4 - gi)^2) / sqrt(gr^2 + gi^2);
   if (e > 1e-6 || eg > 1e-5) { print "rel errors", e, eg; exit 1 } }' || fail "G differs from FinGreen3D Test01"
-# deep water, K = 0: G = 1/r + 1/r1 = 1/2 + 1/4 exactly, 15 significant digits printed
+# deep water, K = 0: G = 1/r + 1/r1 = 1/2 + 1/4 exactly, printed in its shortest exact form
 sed -n 4p "$tmp/out" | awk '{ if ($1 != 0.75 || $2 != 0) { print $1, $2; exit 1 } }' || fail "K = 0 deep G wrong"
-sed -n 4p "$tmp/out" | grep -q "0.75 0 0 0 0 0 " || fail "format: $(sed -n 4p "$tmp/out")"
+[ "$(sed -n 4p "$tmp/out")" = "0.75 0 0 0 0 0 -0.1875 0" ] || fail "format: $(sed -n 4p "$tmp/out")"
+# no negative zero (dG/dy vanishes on y = 0, with either sign from round-off), and each number
+# is exact with no more significant digits than Python's repr, the shortest that reads back
+# (deep water, K = 0, r = 1, r1 = 3: G = 1 + 1/3 to within an ulp, which 15 digits miss by 3e-15)
+printf '16 0.5 0 0 -1 2 0 -1\n1 5 0 0 0 0.8 0 0\ninf 0 0 0 -1 0 0 -2\n' | "$bin" green > "$tmp/out" || fail "exit code $?"
+tr ' ' '\n' < "$tmp/out" | grep -qx -- '-0' && fail "negative zero printed: $(cat "$tmp/out")"
+python3 - "$tmp/out" <<'PY' || fail "numbers not in their shortest exact form: $(cat "$tmp/out")"
+import sys
+def digits(t):  # significant digits of a decimal text
+    return len(t.lower().split('e')[0].lstrip('-').replace('.', '').strip('0'))
+for line in open(sys.argv[1]):
+    for t in line.split():
+        assert digits(t) <= digits(repr(float(t))), (t, repr(float(t)))
+g = float(open(sys.argv[1]).read().splitlines()[2].split()[0])
+assert abs(g - 4.0 / 3.0) <= 4.5e-16, repr(g)
+PY
 
 # a bad line names its number and exits non-zero
 printf '16 0.5 0 0 -1 2 0 -1\n16 0.5 0 0 -1 2 0\n' | "$bin" green > "$tmp/out" 2> "$tmp/err"

@@ -2,6 +2,8 @@
 
 #include <math.h>
 
+#include "solver/base/format.h"
+
 void gf_json_init(gf_json *j, FILE *out, int pretty)
 {
     j->out = out;
@@ -78,12 +80,16 @@ void gf_json_object_end(gf_json *j) { close_container(j, '}'); }
 void gf_json_array_begin(gf_json *j, const char *key) { open_container(j, key, '['); }
 void gf_json_array_end(gf_json *j) { close_container(j, ']'); }
 
+/* The shortest text that reads back as v (gf_format_double: exact, no negative zero). */
 static void raw_number(FILE *out, double v)
 {
-    if (isfinite(v))
-        fprintf(out, "%.15g", v);
-    else
+    if (isfinite(v)) {
+        char s[GF_FORMAT_DOUBLE_MAX];
+        gf_format_double(s, sizeof s, v);
+        fputs(s, out);
+    } else {
         fputs("null", out);
+    }
 }
 
 void gf_json_number(gf_json *j, const char *key, double value)

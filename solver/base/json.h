@@ -1,7 +1,9 @@
 /* A small streaming JSON writer for the --json output of every command.
  * Keys and values are written in call order; commas and nesting are tracked here,
- * so callers only say what they mean. Non-finite numbers are written as null
- * (JSON has no NaN), which a reader then sees as missing rather than as garbage. */
+ * so callers only say what they mean. Numbers are written in their shortest exact form
+ * (gf_format_double: 0.1 as 0.1, every double read back unchanged, no -0). Non-finite
+ * numbers are written as null (JSON has no NaN), which a reader then sees as missing
+ * rather than as garbage. */
 #ifndef GF_JSON_H
 #define GF_JSON_H
 
@@ -21,7 +23,7 @@ void gf_json_object_begin(gf_json *j, const char *key); /* key NULL inside an ar
 void gf_json_object_end(gf_json *j);
 void gf_json_array_begin(gf_json *j, const char *key);
 void gf_json_array_end(gf_json *j);
-void gf_json_number(gf_json *j, const char *key, double value);     /* %.15g */
+void gf_json_number(gf_json *j, const char *key, double value);     /* shortest exact, null if not finite */
 void gf_json_int(gf_json *j, const char *key, long long value);
 void gf_json_bool(gf_json *j, const char *key, int value);
 void gf_json_string(gf_json *j, const char *key, const char *value); /* escaped */

@@ -1,7 +1,8 @@
 /* gyroflume green: evaluate the free-surface Green function for lines of stdin.
  * Input lines `h K x y z xi eta zeta` (h = inf for deep water); output per line the eight
- * numbers Re, Im of G, dG/dx, dG/dy, dG/dz (15 significant digits). Blank lines and lines
- * starting with # are copied through. One gf_green is kept while h and K do not change. */
+ * numbers Re, Im of G, dG/dx, dG/dy, dG/dz, each in its shortest exact form (gf_format_double:
+ * the digits that read back as the same double, never -0). Blank lines and lines starting with
+ * # are copied through. One gf_green is kept while h and K do not change. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -10,25 +11,35 @@
 #include "solver/cli/cli.h"
 #include "solver/cli/commands.h"
 #include "solver/green/green.h"
+#include "solver/base/format.h"
 #include "solver/base/status.h"
 
 static const char usage[] =
-    "usage: gyroflume green [--wave] [--quiet] < points\n"
+    "usage: gyroflume green [--wave] [--quiet] < points > values\n"
     "\n"
-    "Reads lines `h K x y z xi eta zeta` (SI units; h = inf for deep water, K = w^2/g in 1/m,\n"
-    "K = 0 and K = inf for the w = 0 and w = inf problems; field point (x, y, z), source\n"
-    "(xi, eta, zeta), z up, free surface z = 0, bed z = -h) and prints for each line\n"
+    "Reads lines `h K x y z xi eta zeta` on stdin (SI units; h = inf for deep water, K = w^2/g\n"
+    "in 1/m, K = 0 and K = inf for the w = 0 and w = inf problems; field point (x, y, z),\n"
+    "source (xi, eta, zeta), z up, free surface z = 0, bed z = -h) and writes for each line,\n"
+    "on stdout,\n"
     "  Re G  Im G  Re dG/dx  Im dG/dx  Re dG/dy  Im dG/dy  Re dG/dz  Im dG/dz\n"
-    "with 15 significant digits; gradients with respect to the field point. Time factor\n"
-    "exp(+i w t), no 1/(4 pi) factor (definitions: solver/green/green.h). Blank lines and\n"
-    "lines starting with # are copied to stdout unchanged.\n"
+    "each number in the shortest form that reads back exactly (at most 17 significant digits,\n"
+    "never -0); gradients with respect to the field point. Time factor exp(+i w t), no\n"
+    "1/(4 pi) factor (definitions: solver/green/green.h). Blank lines and lines starting with\n"
+    "# are copied to stdout unchanged. No files are read or written, so green takes no file,\n"
+    "-o, --set or --json (a usage error).\n"
     "\n"
     "options:\n"
     "  --wave    print the wave part (G minus its Rankine terms) instead of G\n"
-    "  --quiet   no messages except errors\n"
+    "  --quiet   accepted for symmetry with the other commands: green prints nothing but the\n"
+    "            values and its errors\n"
     "  --help    this text\n"
     "\n"
-    "A line that cannot be read is an error naming its line number (exit code 1).\n";
+    "A line that cannot be read stops the command with an error naming its line number; the\n"
+    "lines before it have been written.\n"
+    "\n"
+    "exit codes: 0 success, 1 bad input (a line that is not 8 numbers, a point outside the\n"
+    "            fluid or at the singularity), 2 usage error, 3 I/O error (stdout not writable),\n"
+    "            5 out of memory\n";
 
 int gf_cmd_green(int argc, char **argv)
 {
@@ -120,8 +131,13 @@ int gf_cmd_green(int argc, char **argv)
             rc = 1;
             break;
         }
-        printf("%.15g %.15g %.15g %.15g %.15g %.15g %.15g %.15g\n", creal(G), cimag(G), creal(dG[0]),
-               cimag(dG[0]), creal(dG[1]), cimag(dG[1]), creal(dG[2]), cimag(dG[2]));
+        const double out[8] = {creal(G), cimag(G), creal(dG[0]), cimag(dG[0]),
+                               creal(dG[1]), cimag(dG[1]), creal(dG[2]), cimag(dG[2])};
+        for (int i = 0; i < 8; i++) {
+            char num[GF_FORMAT_DOUBLE_MAX];
+            gf_format_double(num, sizeof num, out[i]);
+            printf("%s%c", num, i < 7 ? ' ' : '\n');
+        }
     }
     gf_green_free(&g);
     if (fflush(stdout) != 0) {
