@@ -27,6 +27,47 @@ out=$($g case "$tmp/bad.cfg" 2>&1); rc=$?
 echo "$out" | grep -q "bad.cfg:3: unknown key 'mesh.colour'" || fail "message: $out"
 out=$($g case cases/tug.cfg --set waves.hs=abc 2>&1); [ $? -eq 1 ] || fail "bad --set accepted"
 $g case --keys | grep -q "^mesh.size" || fail "--keys"
+# --keys --json: the same keys as the text table, each with key, type, default (typed, equal to
+# the Markdown table's default), range, unit and description
+$g case --keys --json > "$tmp/keys.json" || fail "--keys --json exit code"
+$g case --keys --markdown > "$tmp/keys.md" || fail "--keys --markdown"
+python3 - "$tmp/keys.json" "$tmp/keys.md" <<'PY' || fail "--keys --json"
+import json, sys
+keys = json.load(open(sys.argv[1]))["keys"]
+md = {}
+for line in open(sys.argv[2]):
+    cells = [c.strip() for c in line.strip().strip('|').split('|')]
+    if line.startswith('| `'):
+        md[cells[0].strip('`')] = cells[2].strip('`')
+assert [k["key"] for k in keys] == list(md), "keys differ from the Markdown table"
+def libconfig(text, ty):  # the schema default as the case file writes it
+    text = text.strip()
+    if ty == "numbers":
+        return [float(x) for x in text.strip('[]').split(',') if x.strip()]
+    if ty == "bool":
+        return text == "true"
+    if ty == "string":
+        return text.strip('"')
+    if text.strip('"') in ("inf", "-inf"):
+        return text.strip('"')
+    return float(text)
+for k in keys:
+    assert set(k) >= {"key", "type", "default", "range", "unit", "description"}, k
+    assert k["description"], k["key"]
+    want = libconfig(md[k["key"]], k["type"])
+    got = k["default"]
+    if k["type"] == "numbers":
+        assert [float(x) for x in got] == want, (k["key"], got, want)
+    else:
+        assert got == want, (k["key"], got, want)
+    if k["type"] in ("number", "integer"):
+        assert set(k["range"]) == {"min", "max"}, k
+    if k["type"] == "string" and k["range"] is not None:
+        assert k["default"] in k["range"]["choices"], k
+size = [k for k in keys if k["key"] == "mesh.size"][0]
+assert size["default"] == 0.5 and size["unit"] == "m" and size["range"]["min"] == 0.005, size
+PY
+$g case --keys --markdown --json > /dev/null 2>&1; [ $? -eq 2 ] || fail "--keys --markdown --json is not a usage error"
 $g case --bogus 2>/dev/null; [ $? -eq 2 ] || fail "usage error exit code"
 $g case cases/tug.cfg --json | python3 -c 'import json,sys; d=json.load(sys.stdin); assert len(d["hash"])==64' || fail "--json"
 exit 0
