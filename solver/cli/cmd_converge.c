@@ -22,30 +22,50 @@
 #include "solver/setup/pipeline.h"
 
 static const char usage[] =
-    "usage: gyroflume converge [CASE.cfg] --sizes s1,s2,s3[,...] [--what mesh|bem] [-o DIR]\n"
-    "                          [--set key=value]... [--json] [--quiet]\n"
+    "usage: gyroflume converge [FILE_OR_CASE] --sizes s1,s2,s3[,...] [--what mesh|bem] [-o DIR]\n"
+    "                          [bem's case options] [--set key=value]... [--json] [--quiet]\n"
     "\n"
     "Mesh convergence: the case's mesh at each panel size (mesh.size), coarse to fine.\n"
     "  mesh: wetted panels, volume, waterplane area, KB, BM_T and GM_T. GM_T uses one centre of\n"
-    "        gravity for every size (ship.cog, or KG placed by ship.gm_t on the FINEST mesh), so\n"
-    "        that it measures the mesh and not the GM_T target.\n"
-    "  bem:  also the BEM (gyroflume bem per size into DIR/hydro_<size>.h5) and the diagonal\n"
+    "        gravity for every size (--cog as given, else ship.cog with its height placed by\n"
+    "        ship.gm_t on the FINEST mesh), so that it measures the mesh and not the GM_T target.\n"
+    "  bem:  also the BEM (as gyroflume bem) per size into DIR/hydro_<size>.h5 and the diagonal\n"
     "        added mass A_ii, damping B_ii and excitation |X_i| (first heading) at the case's\n"
-    "        frequencies (bem.omega / bem.periods); figures DIR/hydro_*.png overlay the sizes.\n"
+    "        frequencies (bem.omega / bem.periods); with gnuplot, figures DIR/hydro_*.png\n"
+    "        overlay the sizes.\n"
     "For every quantity: the observed order p from the three finest sizes (Richardson, on the\n"
     "effective panel size sqrt(wetted area / panels) of each mesh; solving\n"
     "(f_c - f_m)/(f_m - f_f) = (h_c^p - h_m^p)/(h_m^p - h_f^p)), the extrapolated value, Roache's\n"
     "GCI of the finest value, and the relative change |f_f - f_m|/|f_f| between the two finest.\n"
+    "The table goes to stdout; the mesh study writes no file. Without FILE_OR_CASE, the default\n"
+    "case cases/tug.cfg.\n"
     "\n"
-    "  --sizes LIST   panel sizes (m), at least two (three for an order)\n"
-    "  --what W       mesh (default) or bem\n"
-    "  -o DIR         folder for the bem files and figures (default ./converge)\n"
-    "  --set k=v      override a case key (repeatable)\n"
-    "  --json         print {\"sizes\", \"quantities\": [{name, unit, values, order, ...}]}\n"
-    "  --quiet        no progress bar, no table\n"
+    "  --sizes LIST          panel sizes (m), at least two (three for an order) [mesh.size]\n"
+    "  --what W              mesh (default) or bem\n"
+    "options of gyroflume bem, with the same meaning (each the --set of the key in brackets):\n"
+    "  --depth H|inf         water depth (m) [environment.depth]\n"
+    "  --omega a:b:step      circular frequencies (rad/s) [bem.omega, and bem.periods = []\n"
+    "                        so that the case's periods do not win over it]\n"
+    "  --periods T1,T2,...   wave periods (s) instead of --omega [bem.periods]\n"
+    "  --headings b1,b2,...  wave headings (deg), direction the waves travel [bem.headings]\n"
+    "  --cog x,y,z           centre of gravity (m), taken as given, also the reference point\n"
+    "                        unless ship.reference_point is set [ship.cog]\n"
+    "  --rho R  --g G        water density (kg/m^3), gravity (m/s^2) [environment.rho, .g]\n"
+    "  --lid auto|mesh|none|default\n"
+    "                        irregular-frequency lid [bem.lid]\n"
+    "  --solver auto|lu|gmres  linear solver [bem.solver]\n"
+    "other options:\n"
+    "  -o, --output DIR      folder for the bem files and figures (default ./converge)\n"
+    "  --set key=value       override a case key (repeatable)\n"
+    "  --json                print {\"what\", \"sizes\", \"effective_sizes\", \"zg_fixed\", \"quantities\":\n"
+    "                        [{name, unit, omega, values, status, order, extrapolated, gci_fine,\n"
+    "                        rel_change_finest}]} as one JSON object on stdout\n"
+    "  -q, --quiet           no progress bar, no table\n"
+    "  -h, --help            print this text and exit (0)\n"
     "\n"
     "exit codes: 0 success, 1 bad input, 2 usage error, 3 I/O error, 4 numerical failure,\n"
-    "            6 unsupported (a mesh file variant that is not read, e.g. binary .msh)\n";
+    "            5 out of memory, 6 unsupported (a mesh file variant that is not read, e.g.\n"
+    "            binary .msh), 7 library failure, 70 internal error\n";
 
 #define SIZES_MAX 8
 
@@ -104,6 +124,7 @@ typedef struct study {
     double h[SIZES_MAX];         /* mesh.size, coarse to fine */
     double heff[SIZES_MAX];      /* effective panel sizes sqrt(wetted area / panels) */
     gf_hydrostatics hs[SIZES_MAX];
+    const double *cog;           /* --cog as given, or NULL: the case's rule (ship.cog, ship.gm_t) */
     double zg;                   /* the CoG height from the finest mesh (NaN: none) */
     gf_hydro *hy[SIZES_MAX];     /* the BEM per size (bem) */
     int nf_bem;                  /* BEM frequencies */
@@ -148,7 +169,7 @@ static int mesh_quantities(study *s, gf_error *err)
             int have_cog = 0;
             gf_stability st;
             double rho, g;
-            rc = gf_mesh_case_stability(c, &s->hs[k], NULL, 0, 0, &have_cog, &st, &rho, &g, err);
+            rc = gf_mesh_case_stability(c, &s->hs[k], s->cog, 0, 0, &have_cog, &st, &rho, &g, err);
             if (rc == GF_OK && have_cog)
                 s->zg = st.cog[2];
         }
@@ -192,6 +213,7 @@ static int bem_sizes(study *s, gf_progress *prog, gf_error *err)
         gf_pipeline_bem_options o;
         gf_pipeline_bem_options_init(&o);
         o.output = out;
+        o.cog = s->cog;
         gf_pipeline_bem_result *r = NULL;
         if (rc == GF_OK && (rc = gf_pipeline_bem(c, &o, &r, err)) != GF_OK)
             gf_error_prefix(err, "the BEM at mesh size %g m", s->h[k]);
@@ -351,24 +373,130 @@ static void print_table(const study *s)
         printf("(gm_t: no centre of gravity in the case: set ship.cog or ship.gm_t)\n");
 }
 
+/* The options converge shares with gyroflume bem, with the same meaning: each is the --set of
+ * its case key, placed before the user's own --set ones (which come later and so win); --cog
+ * is also kept as given in cog (not moved by ship.gm_t) with *have_cog = 1; --omega also
+ * clears bem.periods, which would otherwise win over it. */
+typedef struct key_options {
+    const char *depth, *rho, *g, *lid, *solver, *headings, *periods, *cog, *omega;
+} key_options;
+
+enum { NKEY = 9, SET_LEN = 16384 };
+
+/* One option's "key=value" text: a number or string as given, a range a:b:step as three
+ * numbers, a list re-printed as numbers (libconfig arrays hold one element type). Returns 0,
+ * or the exit code after a usage error. */
+static int key_option_set(const gf_cli *cli, const char *option, const char *key, const char *form,
+                          const char *v, char *set, double cog[3], int *have_cog)
+{
+    if (!strcmp(form, "number") || !strcmp(form, "string")) {
+        snprintf(set, SET_LEN, !strcmp(form, "string") ? "%s=\"%s\"" : "%s=%s", key, v);
+        return 0;
+    }
+    double x[360];
+    int n;
+    if (!strcmp(form, "range")) {
+        char tail;
+        n = sscanf(v, "%lf:%lf:%lf%c", &x[0], &x[1], &x[2], &tail);
+        if (n != 3)
+            return gf_cli_usage_error(cli, "%s needs first:last:step (rad/s), got '%s'", option, v);
+    } else {
+        gf_error e = {0};
+        n = gf_cli_parse_doubles(v, x, 360, &e);
+        if (n < 0)
+            return gf_cli_usage_error(cli, "%s: %s", option, e.message);
+    }
+    if (!strcmp(key, "ship.cog")) {
+        if (n != 3)
+            return gf_cli_usage_error(cli, "%s needs x,y,z (got %d numbers)", option, n);
+        *have_cog = 1;
+        memcpy(cog, x, sizeof(double) * 3);
+    }
+    int len = snprintf(set, SET_LEN, "%s=[", key);
+    for (int m = 0; m < n && len < SET_LEN; m++)
+        len += snprintf(set + len, (size_t)(SET_LEN - len), "%s%.17e", m ? ", " : "", x[m]);
+    if (len < SET_LEN)
+        snprintf(set + len, (size_t)(SET_LEN - len), "]");
+    return 0;
+}
+
+static int key_options_to_sets(gf_cli *cli, const key_options *k, char setbuf[NKEY][SET_LEN], double cog[3],
+                               int *have_cog)
+{
+    const struct {
+        const char *text, *option, *key, *form; /* form: number or string as given, list, range a:b:step */
+    } to_key[NKEY] = {{k->depth, "--depth", "environment.depth", "number"},
+                      {k->rho, "--rho", "environment.rho", "number"},
+                      {k->g, "--g", "environment.g", "number"},
+                      {k->lid, "--lid", "bem.lid", "string"},
+                      {k->solver, "--solver", "bem.solver", "string"},
+                      {k->headings, "--headings", "bem.headings", "list"},
+                      {k->periods, "--periods", "bem.periods", "list"},
+                      {k->cog, "--cog", "ship.cog", "list"},
+                      {k->omega, "--omega", "bem.omega", "range"}};
+    const char *user_set[GF_CLI_SET_MAX];
+    int nuser = cli->nset;
+    memcpy(user_set, cli->set, sizeof(const char *) * (size_t)nuser);
+    cli->nset = 0;
+    *have_cog = 0;
+    for (int i = 0; i < NKEY; i++) {
+        if (!to_key[i].text)
+            continue;
+        int code = key_option_set(cli, to_key[i].option, to_key[i].key, to_key[i].form, to_key[i].text, setbuf[i],
+                                  cog, have_cog);
+        if (code)
+            return code;
+        cli->set[cli->nset++] = setbuf[i];
+    }
+    /* bem.periods, when set, wins over bem.omega in the case: --omega clears it (as it would
+     * be told to with --set bem.periods=[]) so that the frequencies asked for are computed */
+    if (k->omega && k->periods)
+        return gf_cli_usage_error(cli, "--omega and --periods both give the frequencies: give one");
+    if (k->omega)
+        cli->set[cli->nset++] = "bem.periods=[]";
+    if (cli->nset + nuser > GF_CLI_SET_MAX)
+        return gf_cli_usage_error(cli, "too many options (at most %d --set and key options)", GF_CLI_SET_MAX);
+    memcpy(cli->set + cli->nset, user_set, sizeof(const char *) * (size_t)nuser);
+    cli->nset += nuser;
+    return 0;
+}
+
 int gf_cmd_converge(int argc, char **argv)
 {
     gf_cli cli;
     gf_cli_init(&cli, "converge", usage);
     const char *sizes_text = NULL, *what = "mesh";
-    const gf_cli_option options[] = {
-        GF_CLI_OPT_TEXT("--sizes", &sizes_text, NULL), GF_CLI_OPT_TEXT("--what", &what, "mesh|bem"), GF_CLI_OPT_END};
+    key_options k = {0};
+    const gf_cli_option options[] = {GF_CLI_OPT_TEXT("--sizes", &sizes_text, NULL),
+                                     GF_CLI_OPT_TEXT("--what", &what, "mesh|bem"),
+                                     GF_CLI_OPT_TEXT("--depth", &k.depth, NULL),
+                                     GF_CLI_OPT_TEXT("--rho", &k.rho, NULL),
+                                     GF_CLI_OPT_TEXT("--g", &k.g, NULL),
+                                     GF_CLI_OPT_TEXT("--lid", &k.lid, "auto|mesh|none|default"),
+                                     GF_CLI_OPT_TEXT("--solver", &k.solver, "auto|lu|gmres"),
+                                     GF_CLI_OPT_TEXT("--headings", &k.headings, NULL),
+                                     GF_CLI_OPT_TEXT("--periods", &k.periods, NULL),
+                                     GF_CLI_OPT_TEXT("--cog", &k.cog, NULL),
+                                     GF_CLI_OPT_TEXT("--omega", &k.omega, NULL),
+                                     GF_CLI_OPT_END};
     int rc_parse = gf_cli_parse(&cli, argc, argv, options);
     if (rc_parse || cli.help)
         return rc_parse;
+    char setbuf[NKEY][SET_LEN]; /* the "key=value" texts of the options, pointed to by cli.set */
+    double cog[3] = {0.0, 0.0, 0.0};
+    int have_cog = 0;
+    int code = key_options_to_sets(&cli, &k, setbuf, cog, &have_cog);
+    if (code)
+        return code;
     if (cli.npositional > 1)
         return gf_cli_usage_error(&cli, "one case file at most");
     study s;
     memset(&s, 0, sizeof s);
-    int code = parse_sizes(&cli, sizes_text, &s);
+    code = parse_sizes(&cli, sizes_text, &s);
     if (code)
         return code;
     s.cli = &cli;
+    s.cog = have_cog ? cog : NULL;
     s.input = cli.npositional ? cli.positional[0] : NULL;
     s.dir = cli.output ? cli.output : "converge";
     s.bem = strcmp(what, "bem") == 0;
