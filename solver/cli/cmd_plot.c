@@ -24,16 +24,23 @@ static const char usage[] =
     "waves.png (wave elevation at the origin), spectrum.png (roll and wave spectral densities).\n"
     "hydro.h5 files (BEMIO, from bem; several overlaid, e.g. mesh sizes): hydro_added_mass.png,\n"
     "hydro_damping.png, hydro_excitation.png: A_ii, B_ii and |X_i| against frequency per mode.\n"
-    "Each figure is written to a temporary name and renamed when gnuplot succeeded.\n"
+    "Each figure is written to a temporary name and renamed when gnuplot succeeded; the paths\n"
+    "written are printed on stdout.\n"
     "\n"
-    "  -o DIR        folder of the figures (default: the folder of the first file); created if missing\n"
-    "  --what W      run figures to draw, a comma list (default all)\n"
-    "  --format F    png (default) or svg\n"
-    "  --t0 S        start of the spectra (s; default 50, or the record start if shorter)\n"
-    "  --json        print {\"figures\": [paths]}\n"
-    "  --quiet       print nothing on success\n"
+    "  -o, --output DIR      folder of the figures (default: the folder of the first file);\n"
+    "                        created if missing\n"
+    "  --what W              run figures to draw, a comma list of roll, precession, waves,\n"
+    "                        spectrum, all (default all)\n"
+    "  --format F            png (default) or svg\n"
+    "  --t0 S                start of the spectra (s; default 50, or the record start if shorter)\n"
+    "  --json                print {\"figures\": [paths]} as one JSON object on stdout\n"
+    "  -q, --quiet           print nothing on success\n"
+    "  -h, --help            print this text and exit (0)\n"
+    "  --set                 not taken: plot reads result files, not cases (a usage error)\n"
     "\n"
-    "exit codes: 0 success, 1 bad input, 2 usage error, 3 I/O error, 6 no gnuplot, 7 gnuplot failed\n";
+    "exit codes: 0 success, 1 bad input (a file that is neither run.h5 nor hydro.h5, or both\n"
+    "            kinds mixed), 2 usage error, 3 I/O error, 5 out of memory, 6 unsupported\n"
+    "            (gnuplot not on PATH), 7 library failure (HDF5, or gnuplot failed)\n";
 
 /* Legend label: the file name without .h5, with the folder when names repeat. */
 static void make_label(const char *path, char *out, size_t n, int with_dir)

@@ -26,17 +26,24 @@ static const char usage[] =
     "torque, measured Hs; sim: the roll statistics, and the anti-roll rate against the spin-0\n"
     "member when gyro.spin_rpm is swept with 0), failed members with their messages, and with\n"
     "gnuplot the sweep figures DIR/figures/sweep_<key>.png (results against each numeric key).\n"
+    "Writes DIR/report.md (or -o) and the figures; prints the report's path on stdout.\n"
     "\n"
-    "  -o PATH          report file (default DIR/report.md; written to a temporary name, renamed)\n"
-    "  --reference F    tab-separated reference figures: key, value, column, reference, note\n"
-    "                   (value \"*\" with reference increasing|decreasing compares the trend)\n"
-    "  --title TEXT     report title\n"
-    "  --plots          also draw each member's roll and precession figures (DIR/<member>/figures)\n"
-    "  --format F       png (default) or svg\n"
-    "  --json           print {\"report\", \"members\", \"failed\", \"figures\"}\n"
-    "  --quiet          print nothing on success\n"
+    "  -o, --output PATH     report file (default DIR/report.md; written to a temporary name,\n"
+    "                        renamed)\n"
+    "  --reference FILE      tab-separated reference figures: key, value, column, reference, note\n"
+    "                        (value \"*\" with reference increasing|decreasing compares the trend)\n"
+    "  --title TEXT          report title\n"
+    "  --plots               also draw each member's roll and precession figures\n"
+    "                        (DIR/<member>/figures)\n"
+    "  --format F            png (default) or svg\n"
+    "  --json                print {\"report\", \"members\", \"failed\", \"figures\"} as one JSON object\n"
+    "                        on stdout\n"
+    "  -q, --quiet           print nothing on success\n"
+    "  -h, --help            print this text and exit (0)\n"
+    "  --set                 has no effect: a report reads results, not cases\n"
     "\n"
-    "exit codes: 0 success, 1 bad input, 2 usage error, 3 I/O error\n";
+    "exit codes: 0 success, 1 bad input (a batch.jsonl that does not parse), 2 usage error,\n"
+    "            3 I/O error, 5 out of memory, 6 unsupported, 7 library failure (HDF5, gnuplot)\n";
 
 /* A key name for gnuplot's enhanced text: '_' would start a subscript. */
 static const char *enh(const char *key, char *buf, size_t n)

@@ -17,16 +17,24 @@ static const char usage[] =
     "The whole flume for one case: the mesh and the BEM (hydro.h5, cached in DIR under a hash of\n"
     "every key that feeds them, so a sweep over waves.*, gyro.* or sim.* reuses it), then the\n"
     "time domain twice in the same sea (same seed): with the gyro off (zero spin, the paper's\n"
-    "reference) and on. Prints both summaries and the anti-roll rate\n"
+    "reference) and on. Prints on stdout both summaries and the anti-roll rate\n"
     "(Phi_off - Phi_on) / Phi_off on the mean roll amplitude, beside the paper's figures.\n"
-    "Writes run.h5 (gyro on) and run_gyro_off.h5.\n"
+    "Writes run.h5 (gyro on) and run_gyro_off.h5 beside it (-o NAME.h5: NAME_gyro_off.h5), and\n"
+    "DIR/hydro-<hash>.h5 when the cache has no hydro.h5 for the hull yet. Without CASE, the\n"
+    "default case cases/tug.cfg. Progress and the cache note go to stderr.\n"
     "\n"
-    "  -o PATH          output of the gyro-on run (default run.h5)\n"
-    "  --cache DIR      folder of the cached hydro.h5 files (default gyroflume-cache)\n"
-    "  --gyro-on-only   skip the gyro-off run (no anti-roll rate)\n"
-    "  --set k=v        override a case key (repeatable)\n"
-    "  --json           print {\"gyro_off\": {...}, \"gyro_on\": {...}, \"anti_roll_rate\"}\n"
-    "  --quiet          no progress, no notes\n";
+    "  -o, --output PATH     output of the gyro-on run (default ./run.h5)\n"
+    "  --cache DIR           folder of the cached hydro.h5 files (default ./gyroflume-cache)\n"
+    "  --gyro-on-only        skip the gyro-off run (no anti-roll rate, no run_gyro_off.h5)\n"
+    "  --set key=value       override a case key (repeatable)\n"
+    "  --json                print {\"gyro_off\": {...}, \"gyro_on\": {...}, \"anti_roll_rate\"} as one\n"
+    "                        JSON object on stdout\n"
+    "  -q, --quiet           no progress, no notes\n"
+    "  -h, --help            print this text and exit (0)\n"
+    "\n"
+    "exit codes: 0 success, 1 bad input, 2 usage error, 3 I/O error, 4 numerical failure,\n"
+    "            5 out of memory, 6 unsupported, 7 library failure (HDF5, Gmsh, UMFPACK, LAPACK),\n"
+    "            70 internal error\n";
 
 /* One cell of the side-by-side table: the number, or "-" for a run that was not made. */
 static const char *table_cell(char buf[32], int ran, const char *format, double value)

@@ -13,20 +13,24 @@
 static const char usage[] =
     "usage: gyroflume sim [CASE.cfg] [-o run.h5] [--set key=value]... [--json] [--quiet]\n"
     "\n"
-    "Integrates Cummins' equation for the ship (and its gyros) in the case's sea (waves.*)\n"
-    "for sim.duration seconds with step sim.dt, writes the time series and the summary to\n"
-    "run.h5 (default ./run.h5) and prints the statistics. The hydrodynamic coefficients come\n"
-    "from sim.hydro (a hydro.h5, or \"analytic\" for the closed-form test model).\n"
+    "Integrates Cummins' equation for the ship (and its gyros) in the case's sea (waves.*) for\n"
+    "sim.duration seconds with step sim.dt, writes the time series and the summary to run.h5\n"
+    "(default ./run.h5; run.xmf beside it when sim.field_every > 0) and prints the statistics on\n"
+    "stdout. The hydrodynamic coefficients come from sim.hydro (a hydro.h5, or \"analytic\" for the\n"
+    "closed-form test model). Without CASE, the default case cases/tug.cfg. A progress bar and\n"
+    "notes go to stderr.\n"
     "\n"
-    "  -o PATH      output file (written to a temporary name and renamed on success)\n"
-    "  --set k=v    override a case key (repeatable), e.g. --set sim.duration=100\n"
-    "  --json       print {\"roll_mean_amplitude_deg\", \"roll_significant_amplitude_deg\",\n"
-    "               \"roll_rms_deg\", \"precession_max_deg\", \"gimbal_torque_rms\",\n"
-    "               \"wave_hs_measured\", \"wall_s\"} as one JSON object\n"
-    "  --quiet      no progress bar, no notes on stderr\n"
+    "  -o, --output PATH     output file (written to a temporary name and renamed on success)\n"
+    "  --set key=value       override a case key (repeatable), e.g. --set sim.duration=100\n"
+    "  --json                print {\"roll_mean_amplitude_deg\", \"roll_significant_amplitude_deg\",\n"
+    "                        \"roll_rms_deg\", \"precession_max_deg\", \"gimbal_torque_rms\",\n"
+    "                        \"wave_hs_measured\", \"wall_s\"} as one JSON object on stdout\n"
+    "  -q, --quiet           no progress bar, no notes on stderr\n"
+    "  -h, --help            print this text and exit (0)\n"
     "\n"
     "exit codes: 0 success, 1 bad input, 2 usage error, 3 I/O error, 4 numerical failure,\n"
-    "            6 unsupported (e.g. a hydro.h5 with scaled = 1)\n";
+    "            5 out of memory, 6 unsupported (e.g. a hydro.h5 with scaled = 1), 7 library\n"
+    "            failure (HDF5, LAPACK), 70 internal error\n";
 
 /* The statistics as text: the paper model's figures, or the Cummins run's roll, gyro and waves. */
 static void print_result(const gf_pipeline_sim_result *r)
