@@ -43,16 +43,24 @@ static const char usage[] =
     "  hydro_irf, hydro_irf_coupling  radiation impulse response K_ij(t), when the file has it\n"
     "A coefficient below 1e-9 of the largest of its kind (rotations scaled by V^(1/3)) is drawn\n"
     "as zero and labelled negligible; its CSV column keeps the file's values.\n"
-    "Each file is written to a temporary name and renamed when it is complete.\n"
+    "Each file is written to a temporary name and renamed when it is complete; the paths written\n"
+    "are printed on stdout.\n"
     "\n"
-    "  -o DIR        folder of the figures (default: the folder of the first file); created if missing\n"
-    "  --what W      run figures to draw, a comma list (default all)\n"
-    "  --format F    png (default) or svg\n"
-    "  --t0 S        start of the spectra (s; default 50, or the record start if shorter)\n"
-    "  --json        print {\"figures\": [paths of the figures and tables]}\n"
-    "  --quiet       print nothing on success\n"
+    "  -o, --output DIR      folder of the figures (default: the folder of the first file);\n"
+    "                        created if missing\n"
+    "  --what W              run figures to draw, a comma list of roll, precession, waves,\n"
+    "                        spectrum, all (default all)\n"
+    "  --format F            png (default) or svg\n"
+    "  --t0 S                start of the spectra (s; default 50, or the record start if shorter)\n"
+    "  --json                print {\"figures\": [paths of the figures and tables]} as one JSON\n"
+    "                        object on stdout\n"
+    "  -q, --quiet           print nothing on success\n"
+    "  -h, --help            print this text and exit (0)\n"
+    "  --set                 not taken: plot reads result files, not cases (a usage error)\n"
     "\n"
-    "exit codes: 0 success, 1 bad input, 2 usage error, 3 I/O error, 6 no gnuplot, 7 gnuplot failed\n";
+    "exit codes: 0 success, 1 bad input (a file that is neither run.h5 nor hydro.h5, or both\n"
+    "            kinds mixed), 2 usage error, 3 I/O error, 5 out of memory, 6 unsupported\n"
+    "            (gnuplot not on PATH), 7 library failure (HDF5, or gnuplot failed)\n";
 
 /* Legend label: the file name without .h5, with the folder when names repeat. */
 static void make_label(const char *path, char *out, size_t n, int with_dir)
