@@ -160,14 +160,6 @@ int gf_cmd_mesh(int argc, char **argv)
     int rc = gf_pipeline_mesh(c, &mo, &r, &err);
     if (rc != GF_OK)
         goto done;
-    if (r->wrote && (rc = gf_mesh_write_exchange(r->mesh, cli.output, &err)) != GF_OK) {
-        char p[4096]; /* all or none: take back the VTU and GDF the pipeline wrote */
-        snprintf(p, sizeof p, "%s/mesh.vtu", cli.output);
-        remove(p);
-        snprintf(p, sizeof p, "%s/mesh.gdf", cli.output);
-        remove(p);
-        goto done;
-    }
     const gf_mesh *m = r->mesh;
     const gf_check_report *cr = &r->check;
     const int check_failed = r->check_failed;

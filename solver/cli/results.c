@@ -317,6 +317,17 @@ void gf_cli_json_mesh(gf_json *j, const gf_pipeline_mesh_result *r, int check, c
         gf_json_string(j, "vtu", p);
         snprintf(p, sizeof p, "%s/mesh.gdf", outdir);
         gf_json_string(j, "gdf", p);
+        snprintf(p, sizeof p, "%s/mesh.dat", outdir);
+        gf_json_string(j, "nemoh", p);
+        snprintf(p, sizeof p, "%s/mesh.pnl", outdir);
+        gf_json_string(j, "hams", p);
+        int nlid = 0;
+        for (int i = 0; i < m->npanel; i++)
+            nlid += m->part[i] == GF_PART_LID;
+        if (nlid) {
+            snprintf(p, sizeof p, "%s/mesh_waterplane.pnl", outdir);
+            gf_json_string(j, "hams_waterplane", p);
+        }
         gf_json_object_end(j);
     }
     gf_json_object_end(j);

@@ -52,11 +52,13 @@ static int write_mesh_files(const gf_mesh *m, const char *dir, double g, gf_erro
     char vtu[GF_PIPELINE_PATH_MAX + 16], gdf[GF_PIPELINE_PATH_MAX + 16];
     snprintf(vtu, sizeof vtu, "%s/mesh.vtu", dir);
     snprintf(gdf, sizeof gdf, "%s/mesh.gdf", dir);
+    /* all or none: ParaView's VTU, then WAMIT's GDF, NEMOH's .dat and HAMS's .pnl */
     int rc = gf_mesh_write_vtu(m, vtu, 1, err);
-    if (rc == GF_OK) {
-        rc = gf_mesh_write_gdf(m, gdf, g, err);
-        if (rc != GF_OK)
-            unlink(vtu);
+    if (rc == GF_OK && (rc = gf_mesh_write_gdf(m, gdf, g, err)) != GF_OK)
+        unlink(vtu);
+    if (rc == GF_OK && (rc = gf_mesh_write_exchange(m, dir, err)) != GF_OK) {
+        unlink(vtu);
+        unlink(gdf);
     }
     return rc;
 }
