@@ -16,11 +16,12 @@ static const gf_case_key schema[] = {
     /* --- environment --- */
     {"environment.rho", GF_KEY_DOUBLE, "1025.0", 500, 2000, NULL, "kg/m^3", "water density"},
     {"environment.g", GF_KEY_DOUBLE, "9.81", 1, 20, NULL, "m/s^2", "acceleration of gravity"},
-    {"environment.depth", GF_KEY_DOUBLE, "16.0", 0.01, INF, NULL, "m",
-     "water depth; \"inf\" for deep water (the paper's flume: 16 m)"},
+    {"environment.depth", GF_KEY_DOUBLE, "\"inf\"", 0.01, INF, NULL, "m",
+     "water depth; \"inf\" (the default) for deep water"},
 
-    /* --- ship: mass properties and the reference vessel of the seed paper (Table 2) --- */
-    {"ship.name", GF_KEY_STRING, "\"tug\"", 0, 0, NULL, "", "vessel name"},
+    /* --- ship: mass properties (neutral defaults: a body is given its own in its case file;
+     * the tug's are in cases/tug.cfg) and the principal dimensions of the parametric tug --- */
+    {"ship.name", GF_KEY_STRING, "\"body\"", 0, 0, NULL, "", "name of the body (hydro.h5 /body1/properties/name)"},
     {"ship.length", GF_KEY_DOUBLE, "32.2", 0.1, 500, NULL, "m", "length overall"},
     {"ship.breadth", GF_KEY_DOUBLE, "9.1", 0.1, 100, NULL, "m", "moulded breadth"},
     {"ship.depth", GF_KEY_DOUBLE, "4.5", 0.1, 50, NULL, "m", "moulded depth (keel to main deck)"},
@@ -32,12 +33,21 @@ static const gf_case_key schema[] = {
     {"ship.cog", GF_KEY_DOUBLES, "[0.0, 0.0, 0.0]", 3, 3, NULL, "m", "centre of gravity (x, y, z)"},
     {"ship.reference_point", GF_KEY_DOUBLES, "[]", 0, 3, NULL, "m",
      "reference point of the rotational modes; [] = the centre of gravity"},
-    {"ship.roll_inertia", GF_KEY_DOUBLE, "2370000.0", 0, 1e13, NULL, "kg m^2",
-     "roll moment of inertia about the CoG (the paper's 'total roll rotational inertia')"},
-    {"ship.pitch_gyradius", GF_KEY_DOUBLE, "0.25", 0.01, 1, NULL, "1/L", "pitch radius of gyration / length"},
-    {"ship.yaw_gyradius", GF_KEY_DOUBLE, "0.25", 0.01, 1, NULL, "1/L", "yaw radius of gyration / length"},
-    {"ship.roll_damping_linear", GF_KEY_DOUBLE, "53360.0", 0, 1e12, NULL, "N m s/rad",
-     "linear viscous roll damping (the paper's 53,360)"},
+    {"ship.radii_of_gyration", GF_KEY_DOUBLES, "[]", 0, 3, NULL, "m",
+     "radii of gyration [kxx, kyy, kzz] about the reference point: inertia m k^2 (m the mass); [] = not given "
+     "(one of the inertia forms is needed for the RAOs and the time domain)"},
+    {"ship.inertia", GF_KEY_DOUBLES, "[]", 0, 9, NULL, "kg m^2",
+     "inertia tensor about the reference point, [Ixx, Iyy, Izz, Ixy, Ixz, Iyz] or its 9 entries row by row "
+     "(as in the mass matrix: Ixy = -integral of x y dm); [] = not given"},
+    {"ship.roll_inertia", GF_KEY_DOUBLE, "0.0", 0, 1e13, NULL, "kg m^2",
+     "roll moment of inertia about the CoG, with ship.pitch_gyradius and ship.yaw_gyradius (the form of the seed "
+     "paper's Table 2, cases/tug.cfg: 2,370,000); 0 = not given"},
+    {"ship.pitch_gyradius", GF_KEY_DOUBLE, "0.0", 0, 1, NULL, "1/L",
+     "pitch radius of gyration about the CoG / ship.length (beside ship.roll_inertia); 0 = not given"},
+    {"ship.yaw_gyradius", GF_KEY_DOUBLE, "0.0", 0, 1, NULL, "1/L",
+     "yaw radius of gyration about the CoG / ship.length (beside ship.roll_inertia); 0 = not given"},
+    {"ship.roll_damping_linear", GF_KEY_DOUBLE, "0.0", 0, 1e12, NULL, "N m s/rad",
+     "external linear viscous roll damping (the tug's: 53,360, cases/tug.cfg); 0 = none"},
 
     /* --- mesh --- */
     {"mesh.source", GF_KEY_STRING, "\"tug\"", 0, 0, "tug|hemisphere|sphere|cylinder|compound_cylinder|box|file|cad", "",

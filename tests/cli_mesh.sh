@@ -127,7 +127,7 @@ bad() { # expected-rc pattern args...
   want=$1; pat=$2; shift 2
   $g mesh "$@" --json -o "$tmp/bad" > "$tmp/bad.out" 2> "$tmp/bad.err"; rc=$?
   [ $rc -eq "$want" ] || fail "$*: exit $rc, expected $want: $(cat "$tmp/bad.err")"
-  [ "$(wc -l < "$tmp/bad.err")" -eq 1 ] || fail "$*: not one line: $(cat "$tmp/bad.err")"
+  [ "$(grep -vc ": note: " "$tmp/bad.err")" -eq 1 ] || fail "$*: not one line (besides the notes): $(cat "$tmp/bad.err")"
   grep -q "^gyroflume mesh: .*$pat" "$tmp/bad.err" || fail "$*: message '$(cat "$tmp/bad.err")' lacks '$pat'"
   [ -s "$tmp/bad.out" ] && fail "$*: stdout not empty"
   [ -e "$tmp/bad/mesh.vtu" ] || [ -e "$tmp/bad/mesh.gdf" ] && fail "$*: output files left behind"

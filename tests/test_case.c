@@ -1,6 +1,7 @@
 /* Case files: schema checks, errors with file/line/key, overrides, canonical text and hash. */
 #include "tests/support/test_support.h"
 
+#include <math.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -161,6 +162,33 @@ static void test_sha256_vectors(void **state)
     assert_string_equal(hex, "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1");
 }
 
+/* The schema's defaults are neutral (a body from a file is not the tug); the tug's values
+ * live in cases/tug.cfg. */
+static void test_neutral_defaults_and_tug(void **state)
+{
+    (void)state;
+    gf_error err = {0};
+    gf_case *c = gf_case_alloc(&err);
+    assert_non_null(c);
+    assert_true(isinf(gf_case_double(c, "environment.depth")));
+    gf_assert_close(gf_case_double(c, "ship.roll_inertia"), 0.0, 0);
+    gf_assert_close(gf_case_double(c, "ship.pitch_gyradius"), 0.0, 0);
+    gf_assert_close(gf_case_double(c, "ship.yaw_gyradius"), 0.0, 0);
+    gf_assert_close(gf_case_double(c, "ship.roll_damping_linear"), 0.0, 0);
+    gf_assert_close(gf_case_double(c, "ship.mass"), 0.0, 0);
+    double x[9];
+    assert_int_equal(gf_case_doubles(c, "ship.radii_of_gyration", x, 9), 0);
+    assert_int_equal(gf_case_doubles(c, "ship.inertia", x, 9), 0);
+    assert_string_equal(gf_case_string(c, "ship.name"), "body");
+    assert_int_equal(gf_case_load_file(c, gf_test_path("cases/tug.cfg"), &err), GF_OK);
+    gf_assert_close(gf_case_double(c, "environment.depth"), 16.0, 0);
+    gf_assert_close(gf_case_double(c, "ship.roll_inertia"), 2370000.0, 0);
+    gf_assert_close(gf_case_double(c, "ship.pitch_gyradius"), 0.25, 0);
+    gf_assert_close(gf_case_double(c, "ship.yaw_gyradius"), 0.25, 0);
+    gf_assert_close(gf_case_double(c, "ship.roll_damping_linear"), 53360.0, 0);
+    gf_case_free(&c);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -168,6 +196,7 @@ int main(void)
         cmocka_unit_test(test_errors_name_file_line_key), cmocka_unit_test(test_file_errors),
         cmocka_unit_test(test_overrides), cmocka_unit_test(test_text_and_hash),
         cmocka_unit_test(test_sha256_vectors),
+        cmocka_unit_test(test_neutral_defaults_and_tug),
     };
     return cmocka_run_group_tests_name("case", tests, NULL, NULL);
 }

@@ -7,11 +7,99 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "solver/setup/mesh_case.h"
+
 void gf_cli_init(gf_cli *cli, const char *command, const char *usage)
 {
     memset(cli, 0, sizeof *cli);
     cli->command = command;
     cli->usage = usage;
+    cli->notes = &cli->notes_store;
+}
+
+void gf_cli_note(const gf_cli *cli, const char *format, ...)
+{
+    char text[GF_CLI_NOTE_LEN];
+    va_list ap;
+    va_start(ap, format);
+    vsnprintf(text, sizeof text, format, ap);
+    va_end(ap);
+    gf_cli_notes *n = cli->notes;
+    for (int i = 0; n && i < n->count; i++)
+        if (strcmp(n->text[i], text) == 0)
+            return;
+    if (n && n->count < GF_CLI_NOTE_MAX)
+        memcpy(n->text[n->count++], text, sizeof text);
+    if (!cli->quiet)
+        fprintf(stderr, "gyroflume %s: note: %s\n", cli->command, text);
+}
+
+void gf_cli_json_begin(const gf_cli *cli, gf_json *j)
+{
+    gf_cli_notes *n = cli->notes;
+    n->json_text = NULL;
+    n->json_length = 0;
+    n->json_buffer = open_memstream(&n->json_text, &n->json_length);
+    gf_json_init(j, n->json_buffer ? n->json_buffer : stdout, 1);
+}
+
+void gf_cli_json_end(const gf_cli *cli, gf_json *j)
+{
+    gf_cli_notes *n = cli->notes;
+    if (n->json_buffer == NULL) { /* no memory stream: the object as it is, without the notes */
+        gf_json_finish(j);
+        return;
+    }
+    gf_json_finish(j);
+    fclose(n->json_buffer);
+    n->json_buffer = NULL;
+    /* the notes as the last member: written by the same writer inside an object of their own,
+     * whose members are then moved into the command's object before its closing brace */
+    char *frag = NULL;
+    size_t flen = 0;
+    FILE *f = open_memstream(&frag, &flen);
+    char *close = n->json_text ? strrchr(n->json_text, '}') : NULL;
+    if (f == NULL || close == NULL) {
+        if (f)
+            fclose(f);
+        free(frag);
+        fputs(n->json_text ? n->json_text : "", stdout);
+        free(n->json_text);
+        n->json_text = NULL;
+        return;
+    }
+    gf_json k;
+    gf_json_init(&k, f, 1);
+    gf_json_object_begin(&k, NULL);
+    gf_json_array_begin(&k, "notes");
+    for (int i = 0; i < n->count; i++)
+        gf_json_string(&k, NULL, n->text[i]);
+    gf_json_array_end(&k);
+    gf_json_object_end(&k);
+    fclose(f);
+    char *open = strchr(frag, '{'), *end = strrchr(frag, '}');
+    char *body_end = close;
+    while (body_end > n->json_text && (body_end[-1] == '\n' || body_end[-1] == ' '))
+        body_end--;
+    const int empty = body_end > n->json_text && body_end[-1] == '{';
+    fwrite(n->json_text, 1, (size_t)(body_end - n->json_text), stdout);
+    if (!empty)
+        fputc(',', stdout);
+    if (open && end && end > open)
+        fwrite(open + 1, 1, (size_t)(end - open - 1), stdout);
+    fputs(close, stdout);
+    free(frag);
+    free(n->json_text);
+    n->json_text = NULL;
+}
+
+int gf_cli_option_set(gf_cli *cli, const char *from, const char *assignment)
+{
+    if (cli->noption_set + cli->nset >= GF_CLI_SET_MAX)
+        return gf_cli_usage_error(cli, "too many options (at most %d --set and key options)", GF_CLI_SET_MAX);
+    snprintf(cli->option_from[cli->noption_set], sizeof cli->option_from[0], "%s", from);
+    cli->option_set[cli->noption_set++] = assignment;
+    return 0;
 }
 
 int gf_cli_usage_error(const gf_cli *cli, const char *format, ...)
@@ -180,12 +268,177 @@ static int ends_with(const char *s, const char *suffix)
     return n >= m && strcasecmp(s + n - m, suffix) == 0;
 }
 
+/* The value of a key as text for a note: numbers at their shortest, lists in brackets (cut
+ * after a few values). */
+static void value_text(const gf_case *c, const char *key, char *out, size_t size)
+{
+    const gf_case_key *k = gf_case_find_key(key);
+    out[0] = '\0';
+    if (k == NULL)
+        return;
+    switch (k->type) {
+    case GF_KEY_DOUBLE: snprintf(out, size, "%.15g", gf_case_double(c, key)); break;
+    case GF_KEY_INT: snprintf(out, size, "%d", gf_case_int(c, key)); break;
+    case GF_KEY_BOOL: snprintf(out, size, "%s", gf_case_bool(c, key) ? "true" : "false"); break;
+    case GF_KEY_STRING: snprintf(out, size, "\"%s\"", gf_case_string(c, key)); break;
+    default: {
+        double x[64];
+        int n = gf_case_doubles(c, key, x, 64);
+        size_t len = (size_t)snprintf(out, size, "[");
+        for (int i = 0; i < n && i < 4 && len < size; i++)
+            len += (size_t)snprintf(out + len, size - len, "%s%.15g", i ? ", " : "", x[i]);
+        if (n > 4 && len < size)
+            len += (size_t)snprintf(out + len, size - len, ", ... (%d values)", n);
+        if (len < size)
+            snprintf(out + len, size - len, "]");
+    }
+    }
+}
+
+/* The key of an assignment "key=value" into key[size]. */
+static void assignment_key(const char *a, char *key, size_t size)
+{
+    const char *eq = strchr(a, '=');
+    size_t n = eq ? (size_t)(eq - a) : strlen(a);
+    snprintf(key, size, "%.*s", (int)(n < size ? n : size - 1), a);
+}
+
+/* Keys a key named on the command line takes precedence over: a case file's key of the right
+ * column that would otherwise win is reset to its default. */
+static const struct {
+    const char *named, *shadowed;
+} precedence[] = {
+    {"bem.omega", "bem.periods"},              /* bem.periods is used whenever it is set */
+    {"ship.cog", "ship.gm_t"},                 /* ship.gm_t > 0 moves the CoG's height */
+    {"ship.inertia", "ship.radii_of_gyration"}, {"ship.inertia", "ship.roll_inertia"},
+    {"ship.inertia", "ship.pitch_gyradius"},   {"ship.inertia", "ship.yaw_gyradius"},
+    {"ship.radii_of_gyration", "ship.inertia"}, {"ship.radii_of_gyration", "ship.roll_inertia"},
+    {"ship.radii_of_gyration", "ship.pitch_gyradius"}, {"ship.radii_of_gyration", "ship.yaw_gyradius"},
+    {"ship.roll_inertia", "ship.inertia"},     {"ship.roll_inertia", "ship.radii_of_gyration"},
+    {"ship.pitch_gyradius", "ship.inertia"},   {"ship.pitch_gyradius", "ship.radii_of_gyration"},
+    {"ship.yaw_gyradius", "ship.inertia"},     {"ship.yaw_gyradius", "ship.radii_of_gyration"},
+};
+
+/* The command-line assignments in the order they apply: the options', then the --set ones. */
+typedef struct cli_assignment {
+    const char *text; /* "key=value" */
+    char from[160];   /* "--depth 20" or "--set key=value" */
+    char key[128];
+} cli_assignment;
+
+static int apply_command_line(const gf_cli *cli, gf_case *c, const char *source, gf_error *err)
+{
+    cli_assignment a[GF_CLI_SET_MAX];
+    int n = 0;
+    for (int i = 0; i < cli->noption_set && n < GF_CLI_SET_MAX; i++, n++) {
+        a[n].text = cli->option_set[i];
+        snprintf(a[n].from, sizeof a[n].from, "%s", cli->option_from[i]);
+    }
+    for (int i = 0; i < cli->nset && n < GF_CLI_SET_MAX; i++, n++) {
+        a[n].text = cli->set[i];
+        snprintf(a[n].from, sizeof a[n].from, "--set %s", cli->set[i]);
+    }
+    for (int i = 0; i < n; i++)
+        assignment_key(a[i].text, a[i].key, sizeof a[i].key);
+    char before[400], after[400];
+    for (int i = 0; i < n; i++) {
+        int earlier = -1;
+        for (int q = 0; q < i; q++)
+            if (strcmp(a[q].key, a[i].key) == 0)
+                earlier = q;
+        const int from_file = earlier < 0 && gf_case_find_key(a[i].key) && gf_case_is_set(c, a[i].key);
+        if (from_file || earlier >= 0)
+            value_text(c, a[i].key, before, sizeof before);
+        int rc = gf_case_set(c, a[i].text, err);
+        if (rc)
+            return rc;
+        value_text(c, a[i].key, after, sizeof after);
+        if (earlier >= 0)
+            gf_cli_note(cli, "%s overridden by %s", a[earlier].from, a[i].from);
+        else if (from_file && strcmp(before, after) != 0)
+            gf_cli_note(cli, "%s = %s (%s) overridden by %s", a[i].key, before, source, a[i].from);
+    }
+    /* a case key that would take precedence over one named on the command line */
+    for (size_t p = 0; p < sizeof precedence / sizeof precedence[0]; p++) {
+        int named = -1, shadow_named = 0;
+        for (int i = 0; i < n; i++) {
+            if (strcmp(a[i].key, precedence[p].named) == 0)
+                named = i;
+            shadow_named |= strcmp(a[i].key, precedence[p].shadowed) == 0;
+        }
+        if (named < 0 || shadow_named || !gf_case_is_set(c, precedence[p].shadowed))
+            continue;
+        const gf_case_key *k = gf_case_find_key(precedence[p].shadowed);
+        char reset[512];
+        value_text(c, k->name, before, sizeof before);
+        snprintf(reset, sizeof reset, "%s=%s", k->name, k->fallback ? k->fallback : "0");
+        if (strcmp(before, "[]") == 0 || strcmp(before, "0") == 0)
+            continue; /* set to its neutral value already */
+        int rc = gf_case_set(c, reset, err);
+        if (rc)
+            return rc;
+        gf_cli_note(cli, "%s = %s (%s) not used: %s takes its place", k->name, before, source, a[named].from);
+    }
+    return GF_OK;
+}
+
+/* Keys that have no effect: bem.omega beside bem.periods, and keys that do not apply to the
+ * mesh source (named one by one when given on the command line, in one note when the case
+ * file has them). */
+static void note_unused(const gf_cli *cli, const gf_case *c, const char *source)
+{
+    double x[1];
+    if (gf_case_is_set(c, "bem.omega") && gf_case_doubles(c, "bem.periods", x, 1) > 0)
+        gf_cli_note(cli, "bem.omega has no effect: bem.periods is set (give bem.periods = [] to use bem.omega)");
+    char from_command[GF_CLI_SET_MAX][128];
+    int ncommand = 0;
+    for (int i = 0; i < cli->noption_set + cli->nset && ncommand < GF_CLI_SET_MAX; i++) {
+        const char *t = i < cli->noption_set ? cli->option_set[i] : cli->set[i - cli->noption_set];
+        assignment_key(t, from_command[ncommand++], sizeof from_command[0]);
+    }
+    char listed[GF_CLI_NOTE_LEN] = "";
+    int nlisted = 0;
+    int nkey;
+    const gf_case_key *keys = gf_case_schema(&nkey);
+    const char *mesh_source = gf_case_string(c, "mesh.source");
+    for (int k = 0; k < nkey; k++) {
+        const char *key = keys[k].name;
+        if (!gf_case_is_set(c, key) || gf_mesh_case_key_applies(c, key))
+            continue;
+        int given = 0;
+        for (int q = 0; q < ncommand; q++) {
+            if (strcmp(from_command[q], key) == 0)
+                given = 1;
+        }
+        if (given) {
+            const char *opt = NULL;
+            for (int q = 0; q < cli->noption_set; q++) {
+                char kq[128];
+                assignment_key(cli->option_set[q], kq, sizeof kq);
+                if (strcmp(kq, key) == 0)
+                    opt = cli->option_from[q];
+            }
+            gf_cli_note(cli, "%s has no effect: %s does not apply to mesh.source = \"%s\"", opt ? opt : key, key,
+                        mesh_source);
+        } else {
+            size_t len = strlen(listed);
+            if (len + strlen(key) + 3 < sizeof listed - 40)
+                snprintf(listed + len, sizeof listed - len, "%s%s", nlisted ? ", " : "", key);
+            nlisted++;
+        }
+    }
+    if (nlisted)
+        gf_cli_note(cli, "%d key%s of %s do%s not apply to mesh.source = \"%s\": %s", nlisted, nlisted > 1 ? "s" : "",
+                    source, nlisted > 1 ? "" : "es", mesh_source, listed);
+}
+
 gf_case *gf_cli_load_case(const gf_cli *cli, const char *input, gf_error *err)
 {
     gf_case *c = gf_case_alloc(err);
     if (c == NULL)
         return NULL;
     int rc = GF_OK;
+    const char *source = input ? input : "the default case";
     if (input == NULL) {
         const char *candidates[] = {"cases/tug.cfg", GF_SOURCE_DIR "/cases/tug.cfg",
                                     "/usr/local/share/gyroflume/cases/tug.cfg", NULL};
@@ -197,6 +450,7 @@ gf_case *gf_cli_load_case(const gf_cli *cli, const char *input, gf_error *err)
             rc = GF_ERROR(err, GF_EIO, "no case given and the default cases/tug.cfg was not found");
         else
             rc = gf_case_load_file(c, found, err);
+        source = found ? found : source;
     } else if (ends_with(input, ".cfg")) {
         rc = gf_case_load_file(c, input, err);
     } else {
@@ -206,8 +460,10 @@ gf_case *gf_cli_load_case(const gf_cli *cli, const char *input, gf_error *err)
         if (rc == GF_OK)
             rc = gf_case_set(c, set, err);
     }
-    for (int i = 0; rc == GF_OK && i < cli->nset; i++)
-        rc = gf_case_set(c, cli->set[i], err);
+    if (rc == GF_OK)
+        rc = apply_command_line(cli, c, source, err);
+    if (rc == GF_OK)
+        note_unused(cli, c, source);
     if (rc != GF_OK)
         gf_case_free(&c);
     return c;

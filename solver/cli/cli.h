@@ -13,10 +13,26 @@
 #ifndef GF_CLI_H
 #define GF_CLI_H
 
+#include <stdio.h>
+
 #include "cases/case.h"
+#include "solver/base/json.h"
 #include "solver/base/status.h"
 
 #define GF_CLI_SET_MAX 64
+#define GF_CLI_NOTE_MAX 32
+#define GF_CLI_NOTE_LEN 512
+
+/* The notes of one command: an option or key that was overridden or has no effect, and
+ * similar remarks that do not stop the command. Printed on stderr as they come (unless
+ * --quiet) and listed in --json's "notes" array. */
+typedef struct gf_cli_notes {
+    int count;                               /* notes stored (at most GF_CLI_NOTE_MAX; the rest are printed only) */
+    char text[GF_CLI_NOTE_MAX][GF_CLI_NOTE_LEN];
+    FILE *json_buffer;                       /* gf_cli_json_begin's memory stream, or NULL */
+    char *json_text;                         /* its text */
+    size_t json_length;
+} gf_cli_notes;
 
 typedef struct gf_cli {
     const char *command;             /* subcommand name for messages */
@@ -29,6 +45,13 @@ typedef struct gf_cli {
     const char *set[GF_CLI_SET_MAX]; /* "key=value" overrides, applied in order after the case file */
     const char *positional[8];       /* non-option arguments in order */
     int npositional;                 /* their number */
+    /* Assignments of the command's own options (--omega, --depth, ...), applied after the
+     * case file and before the --set ones, each with the option as typed (for the notes). */
+    int noption_set;
+    const char *option_set[GF_CLI_SET_MAX];       /* "key=value" (the caller keeps the text) */
+    char option_from[GF_CLI_SET_MAX][128];        /* "--omega 0.5:1.0:0.5" */
+    gf_cli_notes *notes;                          /* &notes_store (reached through a const gf_cli too) */
+    gf_cli_notes notes_store;
 } gf_cli;
 
 /* What a command-specific option takes, and where its value goes. */
@@ -65,10 +88,31 @@ int gf_cli_parse(gf_cli *cli, int argc, char **argv, const gf_cli_option *option
 /* Parse "a,b,c" into up to max doubles; returns the count or -1 (message in err). */
 int gf_cli_parse_doubles(const char *text, double *out, int max, gf_error *err);
 
+/* Add the assignment "key=value" of one of the command's options (from: the option as typed,
+ * e.g. "--depth 20"). Returns 0, or the exit code after a usage error (too many). */
+int gf_cli_option_set(gf_cli *cli, const char *from, const char *assignment);
+
 /* Load the case named on the command line: a .cfg file is a case file; any other path is
  * taken as a mesh file (mesh.source = "file"); NULL is the default case cases/tug.cfg
- * searched in the current folder and the install prefix. Then apply --set overrides. */
+ * searched in the current folder and the install prefix. Then the command-line assignments,
+ * which win over the case file: the options' (gf_cli_option_set), then the --set ones, in
+ * order (a later one wins over an earlier one of the same key). A key of the case file that
+ * would take precedence over a key named on the command line is reset to its default
+ * (bem.periods when bem.omega is given; ship.gm_t when ship.cog is; the other forms of the
+ * inertia when one is given, gf_mesh_case_inertia). Every key so overridden or reset, and
+ * every key that has no effect (bem.omega beside bem.periods, a key that does not apply to
+ * mesh.source, gf_mesh_case_key_unused), gets a note (gf_cli_note). */
 gf_case *gf_cli_load_case(const gf_cli *cli, const char *input, gf_error *err);
+
+/* A note: stored for --json and printed "gyroflume CMD: note: ..." on stderr unless --quiet;
+ * a note already given is not repeated. */
+void gf_cli_note(const gf_cli *cli, const char *format, ...) __attribute__((format(printf, 2, 3)));
+
+/* --json: gf_cli_json_begin opens j on a memory buffer; the command writes its one object;
+ * gf_cli_json_end adds the notes as the object's last member ("notes": [...], empty when
+ * none) and prints the whole on stdout. */
+void gf_cli_json_begin(const gf_cli *cli, gf_json *j);
+void gf_cli_json_end(const gf_cli *cli, gf_json *j);
 
 /* The usual case argument: at most one positional (the case or mesh file, else the default
  * case) loaded with --set applied. Returns 0 with *out set, or the exit code after printing

@@ -9,6 +9,7 @@
 #include "solver/cli/commands.h"
 #include "solver/cli/progress.h"
 #include "solver/cli/results.h"
+#include "solver/setup/mesh_case.h"
 #include "solver/setup/pipeline.h"
 
 static const char usage[] =
@@ -38,10 +39,11 @@ static const char usage[] =
     "exit codes: 0 success, 1 bad input, 2 usage error, 3 I/O error, 4 numerical failure,\n"
     "            5 out of memory, 6 unsupported, 7 library failure\n";
 
-/* The command's options, each the --set of its case key, placed before the user's own --set
- * ones (which therefore win, as they come later); --cog is also kept as given in cog (taken
- * as it is, not moved by ship.gm_t) with *have_cog = 1. setbuf holds the texts. Returns 0, or
- * the exit code after a usage error. */
+/* The command's options, each the assignment of its case key (gf_cli_option_set: applied after
+ * the case file, before the user's --set ones, so that both win over the file and a later
+ * --set wins over an option); --cog is also kept as given in cog (taken as it is, not moved
+ * by ship.gm_t) with *have_cog = 1. setbuf holds the texts. Returns 0, or the exit code after
+ * a usage error. */
 typedef struct bem_key_options {
     const char *size, *depth, *rho, *g, *lid, *solver, *headings, *periods, *cog, *omega;
 } bem_key_options;
@@ -91,29 +93,29 @@ static int key_options_to_sets(gf_cli *cli, const bem_key_options *k, char setbu
                                double cog[3], int *have_cog)
 {
     const struct {
-        const char *text, *key, *form; /* form: "number" as given, "string", "list" of numbers, "range" a:b:step */
-    } to_key[BEM_NKEY] = {{k->size, "mesh.size", "number"},        {k->depth, "environment.depth", "number"},
-                          {k->rho, "environment.rho", "number"},   {k->g, "environment.g", "number"},
-                          {k->lid, "bem.lid", "string"},           {k->solver, "bem.solver", "string"},
-                          {k->headings, "bem.headings", "list"},   {k->periods, "bem.periods", "list"},
-                          {k->cog, "ship.cog", "list"},            {k->omega, "bem.omega", "range"}};
-    const char *user_set[GF_CLI_SET_MAX];
-    int nuser = cli->nset;
-    memcpy(user_set, cli->set, sizeof(const char *) * (size_t)nuser);
-    cli->nset = 0;
+        const char *text, *option, *key, *form; /* form: "number" as given, "string", "list" of numbers, "range" a:b:step */
+    } to_key[BEM_NKEY] = {{k->size, "--size", "mesh.size", "number"},
+                          {k->depth, "--depth", "environment.depth", "number"},
+                          {k->rho, "--rho", "environment.rho", "number"},
+                          {k->g, "--g", "environment.g", "number"},
+                          {k->lid, "--lid", "bem.lid", "string"},
+                          {k->solver, "--solver", "bem.solver", "string"},
+                          {k->headings, "--headings", "bem.headings", "list"},
+                          {k->periods, "--periods", "bem.periods", "list"},
+                          {k->cog, "--cog", "ship.cog", "list"},
+                          {k->omega, "--omega", "bem.omega", "range"}};
     *have_cog = 0;
     for (int i = 0; i < BEM_NKEY; i++) {
         if (!to_key[i].text)
             continue;
         int code = key_option_set(cli, to_key[i].key, to_key[i].form, to_key[i].text, setbuf[i], cog, have_cog);
+        char from[128];
+        snprintf(from, sizeof from, "%s %s", to_key[i].option, to_key[i].text);
+        if (code == 0)
+            code = gf_cli_option_set(cli, from, setbuf[i]);
         if (code)
             return code;
-        cli->set[cli->nset++] = setbuf[i];
     }
-    if (cli->nset + nuser > GF_CLI_SET_MAX)
-        return gf_cli_usage_error(cli, "too many options (at most %d --set and key options)", GF_CLI_SET_MAX);
-    memcpy(cli->set + cli->nset, user_set, sizeof(const char *) * (size_t)nuser);
-    cli->nset += nuser;
     return 0;
 }
 
@@ -163,11 +165,16 @@ int gf_cmd_bem(int argc, char **argv)
     gf_pipeline_bem_result *r = NULL;
     int rc = gf_pipeline_bem(c, &o, &r, &err);
     gf_progress_stages_end(&bars);
+    if (rc == GF_OK && r->bem->hydro->rao == NULL && r->nfreq > 0 && r->nheading > 0) {
+        char missing[400];
+        gf_mesh_case_inertia_form(c, missing, sizeof missing);
+        gf_cli_note(&cli, "RAOs left out (A, B and X are written): the body's inertia is not given; set %s", missing);
+    }
     if (rc == GF_OK && cli.json) {
         gf_json j;
-        gf_json_init(&j, stdout, 1);
+        gf_cli_json_begin(&cli, &j);
         gf_cli_json_bem(&j, r, o.output, gf_wall_time() - t_start);
-        gf_json_finish(&j);
+        gf_cli_json_end(&cli, &j);
     }
     gf_pipeline_bem_result_free(&r);
     gf_case_free(&c);

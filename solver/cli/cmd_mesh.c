@@ -128,17 +128,20 @@ int gf_cmd_mesh(int argc, char **argv)
                  input);
         return gf_cli_fail(&cli, &err);
     }
+    char size_set[128], size_from[128];
+    if (size) {
+        snprintf(size_set, sizeof size_set, "mesh.size=%s", size);
+        snprintf(size_from, sizeof size_from, "--size %s", size);
+        int code = gf_cli_option_set(&cli, size_from, size_set);
+        if (code)
+            return code;
+    }
     gf_case *c = gf_cli_load_case(&cli, input, &err);
     if (c == NULL)
         return gf_cli_fail(&cli, &err);
-    if (size) {
-        char set[128];
-        snprintf(set, sizeof set, "mesh.size=%s", size);
-        if (gf_case_set(c, set, &err) != GF_OK) {
-            gf_case_free(&c);
-            return gf_cli_fail(&cli, &err);
-        }
-    }
+    if (cog_text && gf_case_double(c, "ship.gm_t") > 0)
+        gf_cli_note(&cli, "ship.gm_t = %g has no effect: --cog %s gives the centre of gravity", gf_case_double(c, "ship.gm_t"),
+                    cog_text);
     gf_pipeline_mesh_options mo;
     gf_pipeline_mesh_options_init(&mo);
     mo.cog = cog_text ? cog : NULL;
@@ -156,9 +159,9 @@ int gf_cmd_mesh(int argc, char **argv)
     const int check_failed = r->check_failed;
     if (cli.json) {
         gf_json j;
-        gf_json_init(&j, stdout, 1);
+        gf_cli_json_begin(&cli, &j);
         gf_cli_json_mesh(&j, r, check, check_failed ? NULL : cli.output);
-        gf_json_finish(&j);
+        gf_cli_json_end(&cli, &j);
     } else if (!cli.quiet) {
         print_text(m, &r->hs, r->have_cog, &r->st, cr, r->rho, r->g);
         if (check) {

@@ -106,9 +106,9 @@ int gf_cmd_run(int argc, char **argv)
     gf_progress_stages_end(&mon.bars);
     if (rc == GF_OK && cli.json) {
         gf_json j;
-        gf_json_init(&j, stdout, 1);
+        gf_cli_json_begin(&cli, &j);
         gf_cli_json_run(&j, &r, o.gyro_on_only);
-        gf_json_finish(&j);
+        gf_cli_json_end(&cli, &j);
     } else if (rc == GF_OK && !cli.quiet) {
         print_table(&r, o.gyro_on_only);
     }

@@ -75,14 +75,14 @@ int gf_cmd_sim(int argc, char **argv)
     gf_pipeline_sim_result r;
     int rc = gf_pipeline_sim(c, &o, &r, &err);
     gf_progress_stages_end(&bars);
-    if (!r.paper && r.excitation_outside > 0.01 && !cli.quiet)
-        fprintf(stderr, "gyroflume sim: note: %.1f %% of the wave variance lies outside the hydro table's "
-                        "frequencies (excitation held at the end values there)\n", 100 * r.excitation_outside);
+    if (!r.paper && r.excitation_outside > 0.01)
+        gf_cli_note(&cli, "%.1f %% of the wave variance lies outside the hydro table's frequencies (excitation held "
+                          "at the end values there)", 100 * r.excitation_outside);
     if (rc == GF_OK && cli.json) {
         gf_json j;
-        gf_json_init(&j, stdout, 1);
+        gf_cli_json_begin(&cli, &j);
         gf_cli_json_summary(&j, NULL, &r.summary);
-        gf_json_finish(&j);
+        gf_cli_json_end(&cli, &j);
     } else if (rc == GF_OK && !cli.quiet) {
         print_result(&r);
     }

@@ -118,25 +118,22 @@ static int cmp_double(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
-/* Rigid-body mass matrix about ref from mass m, CoG and inertias about the CoG (diagonal). */
-static void mass_matrix(double m, const double cog[3], const double ref[3], const double inertia[3], double M[36])
+/* Rigid-body mass matrix about ref of mass m with its CoG at cog and the inertia tensor I_ref
+ * about ref (3 x 3, row-major): [[m 1, -m [r]x], [m [r]x, I_ref]] with r = cog - ref (force
+ * = m (a + alpha x r)). A NaN tensor (inertia not given) leaves the rotational block NaN. */
+static void mass_matrix(double m, const double cog[3], const double ref[3], const double inertia_ref[9], double M[36])
 {
     memset(M, 0, sizeof(double) * 36);
     double r[3] = {cog[0] - ref[0], cog[1] - ref[1], cog[2] - ref[2]};
     for (int k = 0; k < 3; k++)
         M[k * 6 + k] = m;
-    /* translation-rotation coupling m [r]x^T and its transpose (force = m (a + alpha x r)) */
     double X[9] = {0, -r[2], r[1], r[2], 0, -r[0], -r[1], r[0], 0}; /* [r]x */
     for (int i = 0; i < 3; i++)
         for (int j = 0; j < 3; j++) {
             M[i * 6 + 3 + j] = -m * X[i * 3 + j];
             M[(3 + i) * 6 + j] = m * X[i * 3 + j];
+            M[(3 + i) * 6 + 3 + j] = inertia_ref[i * 3 + j];
         }
-    /* rotation: I_cog + m (|r|^2 1 - r r^T) */
-    double r2 = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
-    for (int i = 0; i < 3; i++)
-        for (int j = 0; j < 3; j++)
-            M[(3 + i) * 6 + 3 + j] = (i == j ? inertia[i] + m * r2 : 0) - m * r[i] * r[j];
 }
 
 /* The circular frequencies of bem.periods (sorted ascending) or else of the range bem.omega,
@@ -226,8 +223,10 @@ static void bem_options_from_case(const gf_case *c, double rho, double g, const 
     o->keep_solution = gf_case_bool(c, "bem.keep_solution");
 }
 
-/* Body properties, restoring, the rigid-body mass matrix (inertias from ship.roll_inertia and
- * the pitch and yaw gyradii as fractions of ship.length), the linear roll damping and the RAOs. */
+/* Body properties, restoring, the rigid-body mass matrix (the inertia of the case's form,
+ * gf_mesh_case_inertia), the external linear roll damping ship.roll_damping_linear (0 unless
+ * the case gives it) and the RAOs. Without an inertia the mass matrix's rotational block is
+ * NaN (unknown) and the RAOs are left out: A, B and X do not depend on the mass. */
 static int bem_body(const gf_case *c, const gf_hydrostatics *hs, const gf_stability *st, int nf, int nh, gf_hydro *h,
                     gf_error *err)
 {
@@ -235,14 +234,15 @@ static int bem_body(const gf_case *c, const gf_hydrostatics *hs, const gf_stabil
     memcpy(h->cb, hs->cob, sizeof h->cb);
     h->volume = hs->volume;
     memcpy(h->restoring, st->restoring, sizeof h->restoring);
-    double L = gf_case_double(c, "ship.length");
-    double inertia[3] = {gf_case_double(c, "ship.roll_inertia"),
-                         st->mass * pow(gf_case_double(c, "ship.pitch_gyradius") * L, 2),
-                         st->mass * pow(gf_case_double(c, "ship.yaw_gyradius") * L, 2)};
+    double inertia[9];
+    int given = 0;
+    int rc = gf_mesh_case_inertia(c, st, inertia, &given, err);
+    if (rc)
+        return rc;
     mass_matrix(st->mass, st->cog, st->ref, inertia, h->mass);
     memset(h->external_damping, 0, sizeof h->external_damping);
     h->external_damping[3 * 6 + 3] = gf_case_double(c, "ship.roll_damping_linear");
-    return nf > 0 && nh > 0 ? gf_bem_rao(h, err) : GF_OK;
+    return given && nf > 0 && nh > 0 ? gf_bem_rao(h, err) : GF_OK;
 }
 
 /* hydro.h5 with the solver options, timings and provenance under /gyroflume. */
@@ -293,6 +293,11 @@ int gf_pipeline_bem(const gf_case *c, const gf_pipeline_bem_options *o, gf_pipel
     double rho = 0.0, g = 0.0;
     if (rc == GF_OK)
         rc = bem_stability(c, &r->hs, o->cog, &st, &rho, &g, err);
+    if (rc == GF_OK) { /* the inertia's keys checked before the solve (bem_body uses them) */
+        double inertia[9];
+        int given;
+        rc = gf_mesh_case_inertia(c, &st, inertia, &given, err);
+    }
     gf_bem_options bo;
     if (rc == GF_OK) {
         bem_options_from_case(c, rho, g, st.ref, threads_at_start, &bo);

@@ -69,6 +69,15 @@ int gf_sim_setup(const gf_case *c, const char *hydro_path, int gyro_on, gf_sim *
             gf_error_prefix(err, "sim.hydro");
             return rc;
         }
+        /* a body whose case gave no inertia has a NaN rotational block (pipeline.c, bem_body) */
+        for (int k = 3; k < 6; k++)
+            if (!isfinite(s->hydro->mass[k * 7])) {
+                gf_sim_release(s);
+                return GF_ERROR(err, GF_EINVAL,
+                                "sim.hydro %s: the body's inertia is not given (NaN in /gyroflume/body1/mass_matrix): "
+                                "set ship.radii_of_gyration = [kxx, kyy, kzz] (m) or ship.inertia = [Ixx, Iyy, Izz, Ixy, "
+                                "Ixz, Iyz] (kg m^2) in its case and compute it again (gyroflume bem)", hp);
+            }
     }
     gf_wave_params wp = {0};
     wp.spectrum = gf_case_string(c, "waves.spectrum");
