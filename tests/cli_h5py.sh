@@ -96,6 +96,8 @@ assert nt > 100 and np.all(np.diff(t) > 0)
 assert f['body1/motions'].shape == (nt, 6) and f['waves/elevation_origin'].shape == (nt,)
 s = f['summary'].attrs
 for k, v in summary.items():
+    if k == 'notes':  # the command's notes, not a statistic
+        continue
     assert abs(s[k] - v) <= 1e-9 * max(1.0, abs(v)), (k, s[k], v)
 text = f.attrs['case_text'].decode()
 assert hashlib.sha256(text.encode()).hexdigest() == f.attrs['case_hash'].decode()

@@ -119,7 +119,8 @@ static void test_slope_case(void **state)
     gf_hydro_free(&h);
     snprintf(text, sizeof text,
              "waves = { spectrum = \"regular\"; hs = 1.5; period = 3.1415926535897931; heading = 90.0; };\n"
-             "paper = { slope_hydro = \"%s\"; slope_factor = 0.9; };\n",
+             "paper = { slope_hydro = \"%s\"; slope_factor = 0.9; };\n"
+             "ship = { roll_inertia = 2370000.0; };\n",
              path);
     gf_case *c = gf_case_alloc(&err);
     assert_int_equal(gf_case_load_string(c, text, "slope", &err), 0);
@@ -141,8 +142,9 @@ static void test_slope_case(void **state)
     assert_non_null(f);
     fputs("mesh = { source = \"cylinder\"; radius = 2.0; draft = 1.5; size = 1.0; };\n", f);
     fclose(f);
-    snprintf(text, sizeof text, "paper = { slope_hydro = \"%s\"; slope_cache = \"%s/no-cache\"; };\n", cfg,
-             gf_test_tmpdir());
+    snprintf(text, sizeof text,
+             "paper = { slope_hydro = \"%s\"; slope_cache = \"%s/no-cache\"; };\nship = { roll_inertia = 2370000.0; };\n",
+             cfg, gf_test_tmpdir());
     c = gf_case_alloc(&err);
     assert_int_equal(gf_case_load_string(c, text, "slope", &err), 0);
     assert_int_equal(gf_paper_model_params_from_case(c, &p, &err), 0);
