@@ -112,7 +112,7 @@ static int member_command(const batch_ctx *b, const gf_case *c, const char *mdir
         o.output = path;
         gf_pipeline_run_result r;
         if ((rc = gf_pipeline_run(c, &o, &r, err)) == GF_OK)
-            gf_cli_json_run(j, c, &r, path, 0);
+            gf_cli_json_run(j, c, &r, path, 0, 1);
     } else if (strcmp(b->command, "bem") == 0) {
         double t0 = gf_wall_time();
         gf_pipeline_bem_options o;
@@ -142,7 +142,7 @@ static int member_command(const batch_ctx *b, const gf_case *c, const char *mdir
         o.cache_dir = cache;
         gf_pipeline_sim_result r;
         if ((rc = gf_pipeline_sim(c, &o, &r, err)) == GF_OK)
-            gf_cli_json_sim(j, c, &r, path);
+            gf_cli_json_sim(j, c, &r, path, 1);
     }
     return rc;
 }

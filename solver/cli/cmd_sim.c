@@ -110,16 +110,17 @@ int gf_cmd_sim(int argc, char **argv)
     gf_pipeline_sim_result r;
     int rc = gf_pipeline_sim(c, &o, &r, &err);
     gf_progress_stages_end(&mon.bars);
-    if (rc == GF_OK && !cli.quiet) {
-        gf_cli_notes notes;
-        gf_cli_notes_sim(&r, &notes);
-        gf_cli_notes_print(&notes, "sim");
+    if (rc == GF_OK) {
+        gf_result_notes notes;
+        gf_result_notes_sim(&r, &notes);
+        for (int k = 0; k < notes.n; k++)
+            gf_cli_note(&cli, "%s", notes.text[k]);
     }
     if (rc == GF_OK && cli.json) {
         gf_json j;
-        gf_json_init(&j, stdout, 1);
-        gf_cli_json_sim(&j, c, &r, o.output);
-        gf_json_finish(&j);
+        gf_cli_json_begin(&cli, &j);
+        gf_cli_json_sim(&j, c, &r, o.output, 0);
+        gf_cli_json_end(&cli, &j);
     } else if (rc == GF_OK && !cli.quiet) {
         print_result(&r);
     }

@@ -37,20 +37,20 @@ void gf_cli_json_summary(gf_json *j, const char *key, const gf_td_summary *s)
     gf_json_object_end(j);
 }
 
-static void notes_add(gf_cli_notes *notes, const char *prefix, const char *text)
+static void notes_add(gf_result_notes *notes, const char *prefix, const char *text)
 {
-    if (notes->n < GF_CLI_NOTES_MAX)
+    if (notes->n < GF_RESULT_NOTES_MAX)
         snprintf(notes->text[notes->n++], sizeof notes->text[0], "%s%s", prefix, text);
 }
 
-static void notes_summary(gf_cli_notes *notes, const char *prefix, const gf_td_summary *s)
+static void notes_summary(gf_result_notes *notes, const char *prefix, const gf_td_summary *s)
 {
     char t[512];
     if (gf_td_summary_note(s, t, sizeof t))
         notes_add(notes, prefix, t);
 }
 
-void gf_cli_notes_sim(const gf_pipeline_sim_result *r, gf_cli_notes *notes)
+void gf_result_notes_sim(const gf_pipeline_sim_result *r, gf_result_notes *notes)
 {
     notes->n = 0;
     notes_summary(notes, "", &r->summary);
@@ -62,7 +62,7 @@ void gf_cli_notes_sim(const gf_pipeline_sim_result *r, gf_cli_notes *notes)
     }
 }
 
-void gf_cli_notes_run(const gf_pipeline_run_result *r, int gyro_on_only, gf_cli_notes *notes)
+void gf_result_notes_run(const gf_pipeline_run_result *r, int gyro_on_only, gf_result_notes *notes)
 {
     notes->n = 0;
     if (!gyro_on_only)
@@ -70,13 +70,7 @@ void gf_cli_notes_run(const gf_pipeline_run_result *r, int gyro_on_only, gf_cli_
     notes_summary(notes, gyro_on_only ? "" : "gyro on: ", &r->on);
 }
 
-void gf_cli_notes_print(const gf_cli_notes *notes, const char *command)
-{
-    for (int k = 0; k < notes->n; k++)
-        fprintf(stderr, "gyroflume %s: note: %s\n", command, notes->text[k]);
-}
-
-static void json_notes(gf_json *j, const gf_cli_notes *notes)
+static void json_notes(gf_json *j, const gf_result_notes *notes)
 {
     gf_json_array_begin(j, "notes");
     for (int k = 0; k < notes->n; k++)
@@ -161,7 +155,8 @@ static void json_files(gf_json *j, const run_files *f)
     gf_json_object_end(j);
 }
 
-void gf_cli_json_sim(gf_json *j, const gf_case *c, const gf_pipeline_sim_result *r, const char *output)
+void gf_cli_json_sim(gf_json *j, const gf_case *c, const gf_pipeline_sim_result *r, const char *output,
+                     int with_notes)
 {
     const gf_td_summary *s = &r->summary;
     gf_json_object_begin(j, NULL);
@@ -170,14 +165,16 @@ void gf_cli_json_sim(gf_json *j, const gf_case *c, const gf_pipeline_sim_result 
     json_files(j, &f);
     json_sea(j, &r->sea);
     gf_json_number(j, "duration_s", r->duration_s);
-    gf_cli_notes notes;
-    gf_cli_notes_sim(r, &notes);
-    json_notes(j, &notes);
+    if (with_notes) {
+        gf_result_notes notes;
+        gf_result_notes_sim(r, &notes);
+        json_notes(j, &notes);
+    }
     gf_json_object_end(j);
 }
 
 void gf_cli_json_run(gf_json *j, const gf_case *c, const gf_pipeline_run_result *r, const char *output,
-                     int gyro_on_only)
+                     int gyro_on_only, int with_notes)
 {
     gf_json_object_begin(j, NULL);
     if (!gyro_on_only)
@@ -191,9 +188,11 @@ void gf_cli_json_run(gf_json *j, const gf_case *c, const gf_pipeline_run_result 
     json_files(j, &f);
     json_sea(j, &r->sea);
     gf_json_number(j, "duration_s", r->duration_s);
-    gf_cli_notes notes;
-    gf_cli_notes_run(r, gyro_on_only, &notes);
-    json_notes(j, &notes);
+    if (with_notes) {
+        gf_result_notes notes;
+        gf_result_notes_run(r, gyro_on_only, &notes);
+        json_notes(j, &notes);
+    }
     gf_json_object_end(j);
 }
 
