@@ -27,10 +27,10 @@ py=""; for p in /usr/bin/python3 python3; do "$p" -c 'import h5py' 2>/dev/null &
 [ -n "$py" ] || fail "no python3 with h5py"
 printf 'environment = { rho = 1000.0; g = 10.0; depth = "inf"; };\nship = { gm_t = 0.8; };\nmesh = { source = "box"; length = 4.0; breadth = 2.0; draft = 1.0; size = 0.5; symmetry = "xy"; };\nbem = { omega = [1.0, 1.0, 1.0]; headings = [0.0]; limits = false; lid = "none"; };\n' > "$tmp/gm.cfg"
 $g bem "$tmp/gm.cfg" --quiet -o "$tmp/gm.h5" || fail "gm_t case"
-"$py" -c "import h5py,sys; f=h5py.File(sys.argv[1]); C=f['/body1/hydro_coeffs/linear_restoring_stiffness'][()]; cg=f['/body1/properties/cg'][()]; \
+"$py" -c "import h5py,sys; f=h5py.File(sys.argv[1]); C=f['/gyroflume/dimensional/body1/hydro_coeffs/linear_restoring_stiffness'][()]; cg=f['/body1/properties/cg'][()]; \
 assert abs(C[3,3]-1e4*8.0*0.8)<1e-6*C[3,3], C[3,3]; zg=-0.5+(2.0**2/12)/1.0-0.8; assert abs(cg[2]-zg)<1e-12, cg" "$tmp/gm.h5" || fail "CoG from ship.gm_t"
 $g bem "$tmp/gm.cfg" --cog 0,0,0 --quiet -o "$tmp/gm0.h5" || fail "gm_t case with --cog"
-"$py" -c "import h5py,sys; f=h5py.File(sys.argv[1]); C=f['/body1/hydro_coeffs/linear_restoring_stiffness'][()]; \
+"$py" -c "import h5py,sys; f=h5py.File(sys.argv[1]); C=f['/gyroflume/dimensional/body1/hydro_coeffs/linear_restoring_stiffness'][()]; \
 assert abs(C[3,3]-1e4*8.0*(-0.5+1.0/3.0))<1e-6*abs(C[3,3]), C[3,3]" "$tmp/gm0.h5" || fail "--cog 0,0,0 not taken as given"
 # a small deep-water run (only if the build has the Green function): a quarter hemisphere,
 # 144 panels, generated lid, two frequencies, WAMIT files too

@@ -38,7 +38,7 @@ done
 echo "$out" | grep -q '"record_s": 50,' || { echo "record_s is not 60 - 10 s: $out"; exit 1; }
 echo "$out" | grep -q '"statistics": "few_cycles"' || { echo "60 s should give fewer than 50 cycles: $out"; exit 1; }
 grep -q "note: the statistics rest on [0-9]* roll cycles" "$dir/err" || { echo "no few-cycles note on stderr:"; cat "$dir/err"; exit 1; }
-echo "$out" | tr -d '\n' | grep -q '"notes": \[ *"the statistics rest on' || { echo "no note in --json: $out"; exit 1; }
+echo "$out" | tr -d '\n' | grep -q '"notes": \[[^]]*"the statistics rest on' || { echo "no note in --json: $out"; exit 1; }
 # a record shorter than its transient: no statistics (null, not 0), the flag and a note, exit 0
 out=$("$gf" sim --json -o "$dir/short.h5" --set 'sim.hydro="analytic"' --set sim.duration=20 --set sim.transient=30 \
       2>"$dir/err") || { echo "short sim failed"; exit 1; }

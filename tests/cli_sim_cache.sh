@@ -9,7 +9,7 @@ dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
 cat > "$dir/cyl.cfg" <<'CFG'
 environment = { depth = "inf"; };
-ship = { gm_t = 0.3; roll_inertia = 40000.0; roll_damping_linear = 2000.0; };
+ship = { gm_t = 0.3; radii_of_gyration = [1.44, 1.44, 1.2]; roll_damping_linear = 2000.0; };
 mesh = { source = "cylinder"; radius = 2.0; draft = 1.5; size = 1.0; };
 bem = { periods = [6.0, 4.0, 3.0]; headings = [90.0]; limits = false; };
 waves = { spectrum = "pm"; hs = 0.5; period = 4.0; heading = 90.0; seed = 1; };
