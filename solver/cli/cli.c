@@ -102,6 +102,66 @@ int gf_cli_option_set(gf_cli *cli, const char *from, const char *assignment)
     return 0;
 }
 
+/* One key option's assignment into set[GF_CLI_KEY_SET_LEN] (lists printed at 17 digits, so
+ * that the key receives the number typed). */
+static int key_option_text(const gf_cli *cli, const gf_cli_key_option *o, char *set, double cog[3], int *have_cog)
+{
+    if (o->form == GF_CLI_KEY_NUMBER || o->form == GF_CLI_KEY_STRING) {
+        snprintf(set, GF_CLI_KEY_SET_LEN, o->form == GF_CLI_KEY_STRING ? "%s=\"%s\"" : "%s=%s", o->key, o->text);
+        return 0;
+    }
+    double x[360];
+    int n;
+    if (o->form == GF_CLI_KEY_RANGE) {
+        char tail;
+        n = sscanf(o->text, "%lf:%lf:%lf%c", &x[0], &x[1], &x[2], &tail);
+        if (n != 3)
+            return gf_cli_usage_error(cli, "%s needs first:last:step (rad/s), got '%s'", o->option, o->text);
+    } else {
+        gf_error e = {0};
+        n = gf_cli_parse_doubles(o->text, x, 360, &e);
+        if (n < 0)
+            return gf_cli_usage_error(cli, "%s: %s", o->option, e.message);
+    }
+    if (strcmp(o->key, "ship.cog") == 0) {
+        if (n != 3)
+            return gf_cli_usage_error(cli, "%s needs x,y,z (got %d numbers)", o->option, n);
+        *have_cog = 1;
+        memcpy(cog, x, sizeof(double) * 3);
+    }
+    int len = snprintf(set, GF_CLI_KEY_SET_LEN, "%s=[", o->key);
+    for (int m = 0; m < n && len < GF_CLI_KEY_SET_LEN; m++)
+        len += snprintf(set + len, (size_t)(GF_CLI_KEY_SET_LEN - len), "%s%.17e", m ? ", " : "", x[m]);
+    if (len < GF_CLI_KEY_SET_LEN)
+        snprintf(set + len, (size_t)(GF_CLI_KEY_SET_LEN - len), "]");
+    return 0;
+}
+
+int gf_cli_key_options(gf_cli *cli, const gf_cli_key_option *opt, int n, char (*setbuf)[GF_CLI_KEY_SET_LEN],
+                       double cog[3], int *have_cog)
+{
+    *have_cog = 0;
+    const char *omega = NULL, *periods = NULL;
+    for (int i = 0; i < n; i++) {
+        if (!opt[i].text)
+            continue;
+        if (strcmp(opt[i].key, "bem.omega") == 0)
+            omega = opt[i].text;
+        if (strcmp(opt[i].key, "bem.periods") == 0)
+            periods = opt[i].text;
+        int code = key_option_text(cli, &opt[i], setbuf[i], cog, have_cog);
+        char from[128];
+        snprintf(from, sizeof from, "%s %s", opt[i].option, opt[i].text);
+        if (code == 0)
+            code = gf_cli_option_set(cli, from, setbuf[i]);
+        if (code)
+            return code;
+    }
+    if (omega && periods)
+        return gf_cli_usage_error(cli, "--omega and --periods both give the frequencies: give one");
+    return 0;
+}
+
 int gf_cli_usage_error(const gf_cli *cli, const char *format, ...)
 {
     fprintf(stderr, "gyroflume %s: ", cli->command);

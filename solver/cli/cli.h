@@ -105,6 +105,27 @@ int gf_cli_data_file(const char *rel, char *out, size_t n);
  * e.g. "--depth 20"). Returns 0, or the exit code after a usage error (too many). */
 int gf_cli_option_set(gf_cli *cli, const char *from, const char *assignment);
 
+/* A command option that stands for a case key (--depth for environment.depth, ...). */
+typedef enum gf_cli_key_form {
+    GF_CLI_KEY_NUMBER, /* a number, as typed */
+    GF_CLI_KEY_STRING, /* a string, quoted for libconfig */
+    GF_CLI_KEY_LIST,   /* numbers separated by commas, as a list */
+    GF_CLI_KEY_RANGE   /* first:last:step, as a list of the three */
+} gf_cli_key_form;
+typedef struct gf_cli_key_option {
+    const char *text;     /* the value given, or NULL when the option was not given */
+    const char *option;   /* "--depth" */
+    const char *key;      /* "environment.depth" */
+    gf_cli_key_form form; /* how the text becomes the key's value */
+} gf_cli_key_option;
+#define GF_CLI_KEY_SET_LEN 16384
+/* The given key options as assignments of their keys (gf_cli_option_set), with the texts in
+ * setbuf[n]; ship.cog (--cog) is also returned as given in cog with *have_cog = 1, so that
+ * ship.gm_t does not move it; --omega with --periods is a usage error. Returns 0, or the exit
+ * code after a usage error. */
+int gf_cli_key_options(gf_cli *cli, const gf_cli_key_option *opt, int n, char (*setbuf)[GF_CLI_KEY_SET_LEN],
+                       double cog[3], int *have_cog);
+
 /* Load the case named on the command line: a .cfg file is a case file (a relative path that
  * does not exist from the working directory is looked up with gf_cli_data_file, so the
  * installed cases/studies/spin_rate.cfg runs from any folder); any other path is taken as a

@@ -45,85 +45,10 @@ static const char usage[] =
     "            5 out of memory, 6 unsupported, 7 library failure (HDF5, Gmsh, UMFPACK, LAPACK),\n"
     "            70 internal error\n";
 
-/* The command's options, each the assignment of its case key (gf_cli_option_set: applied after
- * the case file, before the user's --set ones, so that both win over the file and a later
- * --set wins over an option); --cog is also kept as given in cog (taken as it is, not moved
- * by ship.gm_t) with *have_cog = 1. setbuf holds the texts. Returns 0, or the exit code after
- * a usage error. */
+/* The options that stand for case keys (gf_cli_key_options). */
 typedef struct bem_key_options {
     const char *size, *depth, *rho, *g, *lid, *solver, *headings, *periods, *cog, *omega;
 } bem_key_options;
-
-enum { BEM_NKEY = 10, BEM_SET_LEN = 16384 };
-
-/* One option's "key=value" text: numbers and strings as given, a range a:b:step as three
- * floats, a list re-printed as floats (libconfig arrays hold one element type). */
-static int key_option_set(gf_cli *cli, const char *key, const char *form, const char *v, char *set, double cog[3],
-                          int *have_cog)
-{
-    if (!strcmp(form, "number") || !strcmp(form, "string")) {
-        snprintf(set, BEM_SET_LEN, !strcmp(form, "string") ? "%s=\"%s\"" : "%s=%s", key, v);
-        return 0;
-    }
-    if (!strcmp(form, "range")) {
-        double x[3];
-        char tail;
-        if (sscanf(v, "%lf:%lf:%lf%c", &x[0], &x[1], &x[2], &tail) != 3)
-            return gf_cli_usage_error(cli, "--omega needs first:last:step (rad/s), got '%s'", v);
-        snprintf(set, BEM_SET_LEN, "%s=[%.17e, %.17e, %.17e]", key, x[0], x[1], x[2]);
-        return 0;
-    }
-    double x[360];
-    gf_error e = {0};
-    int n = gf_cli_parse_doubles(v, x, 360, &e);
-    if (n < 0)
-        return gf_cli_usage_error(cli, "%s: %s", key, e.message);
-    if (!strcmp(key, "ship.cog")) {
-        if (n != 3)
-            return gf_cli_usage_error(cli, "--cog needs x,y,z (got %d numbers)", n);
-        *have_cog = 1;
-        memcpy(cog, x, sizeof(double) * 3);
-    }
-    char val[16000];
-    val[0] = '\0';
-    for (int m = 0; m < n; m++) {
-        char one[40];
-        snprintf(one, sizeof one, "%s%.17e", m ? ", " : "", x[m]);
-        strncat(val, one, sizeof val - strlen(val) - 1);
-    }
-    snprintf(set, BEM_SET_LEN, "%s=[%s]", key, val);
-    return 0;
-}
-
-static int key_options_to_sets(gf_cli *cli, const bem_key_options *k, char setbuf[BEM_NKEY][BEM_SET_LEN],
-                               double cog[3], int *have_cog)
-{
-    const struct {
-        const char *text, *option, *key, *form; /* form: "number" as given, "string", "list" of numbers, "range" a:b:step */
-    } to_key[BEM_NKEY] = {{k->size, "--size", "mesh.size", "number"},
-                          {k->depth, "--depth", "environment.depth", "number"},
-                          {k->rho, "--rho", "environment.rho", "number"},
-                          {k->g, "--g", "environment.g", "number"},
-                          {k->lid, "--lid", "bem.lid", "string"},
-                          {k->solver, "--solver", "bem.solver", "string"},
-                          {k->headings, "--headings", "bem.headings", "list"},
-                          {k->periods, "--periods", "bem.periods", "list"},
-                          {k->cog, "--cog", "ship.cog", "list"},
-                          {k->omega, "--omega", "bem.omega", "range"}};
-    *have_cog = 0;
-    for (int i = 0; i < BEM_NKEY; i++) {
-        if (!to_key[i].text)
-            continue;
-        int code = key_option_set(cli, to_key[i].key, to_key[i].form, to_key[i].text, setbuf[i], cog, have_cog);
-        char from[128];
-        snprintf(from, sizeof from, "%s %s", to_key[i].option, to_key[i].text);
-        if (code == 0)
-            code = gf_cli_option_set(cli, from, setbuf[i]);
-        if (code)
-            return code;
-    }
-    return 0;
-}
 
 int gf_cmd_bem(int argc, char **argv)
 {
@@ -146,10 +71,21 @@ int gf_cmd_bem(int argc, char **argv)
     int rc_parse = gf_cli_parse(&cli, argc, argv, options);
     if (rc_parse || cli.help)
         return rc_parse;
-    char setbuf[BEM_NKEY][BEM_SET_LEN];
+    const gf_cli_key_option to_key[] = {{k.size, "--size", "mesh.size", GF_CLI_KEY_NUMBER},
+                                        {k.depth, "--depth", "environment.depth", GF_CLI_KEY_NUMBER},
+                                        {k.rho, "--rho", "environment.rho", GF_CLI_KEY_NUMBER},
+                                        {k.g, "--g", "environment.g", GF_CLI_KEY_NUMBER},
+                                        {k.lid, "--lid", "bem.lid", GF_CLI_KEY_STRING},
+                                        {k.solver, "--solver", "bem.solver", GF_CLI_KEY_STRING},
+                                        {k.headings, "--headings", "bem.headings", GF_CLI_KEY_LIST},
+                                        {k.periods, "--periods", "bem.periods", GF_CLI_KEY_LIST},
+                                        {k.cog, "--cog", "ship.cog", GF_CLI_KEY_LIST},
+                                        {k.omega, "--omega", "bem.omega", GF_CLI_KEY_RANGE}};
+    enum { NKEY = sizeof to_key / sizeof to_key[0] };
+    char setbuf[NKEY][GF_CLI_KEY_SET_LEN]; /* the assignments' texts, pointed to by cli */
     double cog[3] = {0.0, 0.0, 0.0};
     int have_cog = 0;
-    int code = key_options_to_sets(&cli, &k, setbuf, cog, &have_cog);
+    int code = gf_cli_key_options(&cli, to_key, NKEY, setbuf, cog, &have_cog);
     if (code)
         return code;
     if (cli.npositional > 1)

@@ -431,93 +431,10 @@ static void print_table(const study *s)
         printf("(gm_t: no centre of gravity in the case: set ship.cog or ship.gm_t)\n");
 }
 
-/* The options converge shares with gyroflume bem, with the same meaning: each is the --set of
- * its case key, placed before the user's own --set ones (which come later and so win); --cog
- * is also kept as given in cog (not moved by ship.gm_t) with *have_cog = 1; --omega also
- * clears bem.periods, which would otherwise win over it. */
+/* The options converge shares with gyroflume bem, with the same meaning (gf_cli_key_options). */
 typedef struct key_options {
     const char *depth, *rho, *g, *lid, *solver, *headings, *periods, *cog, *omega;
 } key_options;
-
-enum { NKEY = 9, SET_LEN = 16384 };
-
-/* One option's "key=value" text: a number or string as given, a range a:b:step as three
- * numbers, a list re-printed as numbers (libconfig arrays hold one element type). Returns 0,
- * or the exit code after a usage error. */
-static int key_option_set(const gf_cli *cli, const char *option, const char *key, const char *form,
-                          const char *v, char *set, double cog[3], int *have_cog)
-{
-    if (!strcmp(form, "number") || !strcmp(form, "string")) {
-        snprintf(set, SET_LEN, !strcmp(form, "string") ? "%s=\"%s\"" : "%s=%s", key, v);
-        return 0;
-    }
-    double x[360];
-    int n;
-    if (!strcmp(form, "range")) {
-        char tail;
-        n = sscanf(v, "%lf:%lf:%lf%c", &x[0], &x[1], &x[2], &tail);
-        if (n != 3)
-            return gf_cli_usage_error(cli, "%s needs first:last:step (rad/s), got '%s'", option, v);
-    } else {
-        gf_error e = {0};
-        n = gf_cli_parse_doubles(v, x, 360, &e);
-        if (n < 0)
-            return gf_cli_usage_error(cli, "%s: %s", option, e.message);
-    }
-    if (!strcmp(key, "ship.cog")) {
-        if (n != 3)
-            return gf_cli_usage_error(cli, "%s needs x,y,z (got %d numbers)", option, n);
-        *have_cog = 1;
-        memcpy(cog, x, sizeof(double) * 3);
-    }
-    int len = snprintf(set, SET_LEN, "%s=[", key);
-    for (int m = 0; m < n && len < SET_LEN; m++)
-        len += snprintf(set + len, (size_t)(SET_LEN - len), "%s%.17e", m ? ", " : "", x[m]);
-    if (len < SET_LEN)
-        snprintf(set + len, (size_t)(SET_LEN - len), "]");
-    return 0;
-}
-
-static int key_options_to_sets(gf_cli *cli, const key_options *k, char setbuf[NKEY][SET_LEN], double cog[3],
-                               int *have_cog)
-{
-    const struct {
-        const char *text, *option, *key, *form; /* form: number or string as given, list, range a:b:step */
-    } to_key[NKEY] = {{k->depth, "--depth", "environment.depth", "number"},
-                      {k->rho, "--rho", "environment.rho", "number"},
-                      {k->g, "--g", "environment.g", "number"},
-                      {k->lid, "--lid", "bem.lid", "string"},
-                      {k->solver, "--solver", "bem.solver", "string"},
-                      {k->headings, "--headings", "bem.headings", "list"},
-                      {k->periods, "--periods", "bem.periods", "list"},
-                      {k->cog, "--cog", "ship.cog", "list"},
-                      {k->omega, "--omega", "bem.omega", "range"}};
-    const char *user_set[GF_CLI_SET_MAX];
-    int nuser = cli->nset;
-    memcpy(user_set, cli->set, sizeof(const char *) * (size_t)nuser);
-    cli->nset = 0;
-    *have_cog = 0;
-    for (int i = 0; i < NKEY; i++) {
-        if (!to_key[i].text)
-            continue;
-        int code = key_option_set(cli, to_key[i].option, to_key[i].key, to_key[i].form, to_key[i].text, setbuf[i],
-                                  cog, have_cog);
-        if (code)
-            return code;
-        cli->set[cli->nset++] = setbuf[i];
-    }
-    /* bem.periods, when set, wins over bem.omega in the case: --omega clears it (as it would
-     * be told to with --set bem.periods=[]) so that the frequencies asked for are computed */
-    if (k->omega && k->periods)
-        return gf_cli_usage_error(cli, "--omega and --periods both give the frequencies: give one");
-    if (k->omega)
-        cli->set[cli->nset++] = "bem.periods=[]";
-    if (cli->nset + nuser > GF_CLI_SET_MAX)
-        return gf_cli_usage_error(cli, "too many options (at most %d --set and key options)", GF_CLI_SET_MAX);
-    memcpy(cli->set + cli->nset, user_set, sizeof(const char *) * (size_t)nuser);
-    cli->nset += nuser;
-    return 0;
-}
 
 int gf_cmd_converge(int argc, char **argv)
 {
@@ -540,10 +457,20 @@ int gf_cmd_converge(int argc, char **argv)
     int rc_parse = gf_cli_parse(&cli, argc, argv, options);
     if (rc_parse || cli.help)
         return rc_parse;
-    char setbuf[NKEY][SET_LEN]; /* the "key=value" texts of the options, pointed to by cli.set */
+    const gf_cli_key_option to_key[] = {{k.depth, "--depth", "environment.depth", GF_CLI_KEY_NUMBER},
+                                        {k.rho, "--rho", "environment.rho", GF_CLI_KEY_NUMBER},
+                                        {k.g, "--g", "environment.g", GF_CLI_KEY_NUMBER},
+                                        {k.lid, "--lid", "bem.lid", GF_CLI_KEY_STRING},
+                                        {k.solver, "--solver", "bem.solver", GF_CLI_KEY_STRING},
+                                        {k.headings, "--headings", "bem.headings", GF_CLI_KEY_LIST},
+                                        {k.periods, "--periods", "bem.periods", GF_CLI_KEY_LIST},
+                                        {k.cog, "--cog", "ship.cog", GF_CLI_KEY_LIST},
+                                        {k.omega, "--omega", "bem.omega", GF_CLI_KEY_RANGE}};
+    enum { NKEY = sizeof to_key / sizeof to_key[0] };
+    char setbuf[NKEY][GF_CLI_KEY_SET_LEN]; /* the assignments' texts, pointed to by cli */
     double cog[3] = {0.0, 0.0, 0.0};
     int have_cog = 0;
-    int code = key_options_to_sets(&cli, &k, setbuf, cog, &have_cog);
+    int code = gf_cli_key_options(&cli, to_key, NKEY, setbuf, cog, &have_cog);
     if (code)
         return code;
     if (cli.npositional > 1)
