@@ -216,7 +216,7 @@ int gf_hydro_write_wamit(const char *prefix, const gf_hydro *hydro, gf_error *er
     memset(&w, 0, sizeof w);
     for (int k = 0; k < W_N; k++) {
         snprintf(w.path[k], sizeof w.path[k], "%s.%s", prefix, wamit_ext[k]);
-        snprintf(w.tmp[k], sizeof w.tmp[k], "%s.tmp%ld", w.path[k], (long)getpid());
+        snprintf(w.tmp[k], sizeof w.tmp[k], "%s.%s.tmp%ld", prefix, wamit_ext[k], (long)getpid());
         w.f[k] = fopen(w.tmp[k], "w");
         if (!w.f[k]) {
             int e = errno;
