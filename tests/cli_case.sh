@@ -70,4 +70,8 @@ PY
 $g case --keys --markdown --json > /dev/null 2>&1; [ $? -eq 2 ] || fail "--keys --markdown --json is not a usage error"
 $g case --bogus 2>/dev/null; [ $? -eq 2 ] || fail "usage error exit code"
 $g case cases/tug.cfg --json | python3 -c 'import json,sys; d=json.load(sys.stdin); assert len(d["hash"])==64' || fail "--json"
+# cases/README.md carries the key table as the schema prints it (the one home of the defaults)
+sed -n '/^<!-- keys -->$/,$p' cases/README.md | tail -n +2 > "$tmp/readme_keys.md"
+$g case --keys --markdown > "$tmp/schema_keys.md" || fail "--keys --markdown"
+cmp -s "$tmp/readme_keys.md" "$tmp/schema_keys.md" || fail "cases/README.md's key table differs from gyroflume case --keys --markdown (regenerate it as the README says)"
 exit 0

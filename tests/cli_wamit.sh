@@ -18,7 +18,7 @@ done
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 
 # A quarter hemisphere in deep water: 2 frequencies, 3 headings, A(0) and A(inf).
-printf 'mesh = { source = "hemisphere"; radius = 1.0; symmetry = "xy"; size = 0.3; };\nship = { radii_of_gyration = [0.6, 0.6, 0.6]; };\ngyro = { spin_rpm = 2000.0; controller = "damper"; spin_inertia = 0.2; mass = 10.0; gimbal_inertia = 0.5; transverse_inertia = 0.5; };\nenvironment = { depth = "inf"; };\nbem = { omega = [1.0, 2.0, 1.0]; headings = [0.0, 45.0, 90.0]; limits = true; };\n' > "$tmp/h.cfg"
+printf 'mesh = { source = "hemisphere"; radius = 1.0; symmetry = "xy"; size = 0.3; };\nship = { radii_of_gyration = [0.6, 0.6, 0.6]; };\ngyro = { count = 1; positions = [0.0, 0.0, 0.5]; spin_rpm = 2000.0; controller = "damper"; spin_inertia = 0.2; mass = 10.0; gimbal_inertia = 0.5; transverse_inertia = 0.5; };\nenvironment = { depth = "inf"; };\nbem = { omega = [1.0, 2.0, 1.0]; headings = [0.0, 45.0, 90.0]; limits = true; };\n' > "$tmp/h.cfg"
 $g bem "$tmp/h.cfg" --quiet -o "$tmp/h.h5" --wamit "$tmp/w" > /dev/null 2>"$tmp/err" || fail "bem: $(cat "$tmp/err")"
 for e in 1 3 3fk 3sc hst out; do [ -s "$tmp/w.$e" ] || fail "no w.$e"; done
 ls "$tmp" | grep -q tmp && fail "temporary files left: $(ls "$tmp")"

@@ -49,18 +49,25 @@ static void test_impossible_gyros(void **state)
     gf_gyro_params g[GF_GYRO_CASE_MAX];
     int n;
     gf_error err = {0};
-    gf_case *c = load("gyro = { gimbal_inertia = 0.0; };");
+    /* a gyro without its own values */
+    gf_case *c = load("gyro = { count = 1; };");
+    assert_int_equal(gf_gyro_params_from_case(c, g, GF_GYRO_CASE_MAX, &n, &err), GF_EINVAL);
+    assert_non_null(strstr(err.message, "gyro.spin_inertia"));
+    gf_case_free(&c);
+    gf_error_clear(&err);
+    c = load("gyro = { count = 1; positions = [0.0, 0.0, 1.0]; spin_inertia = 1275.0; gimbal_inertia = 0.0; };");
     assert_int_equal(gf_gyro_params_from_case(c, g, GF_GYRO_CASE_MAX, &n, &err), GF_EINVAL);
     assert_non_null(strstr(err.message, "gimbal inertia"));
     gf_case_free(&c);
     /* two gyros need 3 or 6 position numbers */
-    c = load("gyro = { count = 2; positions = [0.0, 1.0, 1.0, 0.0, -1.0]; };");
+    c = load("gyro = { count = 2; positions = [0.0, 1.0, 1.0, 0.0, -1.0]; spin_inertia = 1275.0; gimbal_inertia = 700.0; };");
     gf_error e2 = {0};
     assert_int_equal(gf_gyro_params_from_case(c, g, GF_GYRO_CASE_MAX, &n, &e2), GF_EINVAL);
     assert_non_null(strstr(e2.message, "positions"));
     gf_case_free(&c);
     /* a servo too fast for its controller rate */
-    c = load("gyro = { controller = \"adaptive\"; controller_rate = 10.0; servo_bandwidth = 20.0; };");
+    c = load("gyro = { count = 1; positions = [0.0, 0.0, 1.0]; spin_inertia = 1275.0; gimbal_inertia = 700.0;"
+             " controller = \"adaptive\"; controller_rate = 10.0; servo_bandwidth = 20.0; };");
     gf_error e3 = {0};
     assert_int_equal(gf_gyro_params_from_case(c, g, GF_GYRO_CASE_MAX, &n, &e3), GF_OK);
     gf_controller_params p;

@@ -22,7 +22,8 @@ static gf_case *load(const char *hydro)
     snprintf(text, sizeof text,
              "sim = { hydro = \"%s\"; duration = 80.0; dt = 0.01; transient = 10.0; ramp = 10.0; };\n"
              "waves = { spectrum = \"pm\"; hs = 1.5; period = 4.0; heading = 90.0; seed = 5; components = 80; };\n"
-             "gyro = { spin_rpm = 2000.0; controller = \"damper\"; };\n",
+             "gyro = { count = 1; positions = [-3.9, 0.0, 1.45]; spin_inertia = 1275.0; gimbal_inertia = 700.0;\n"
+             "         mass = 5000.0; transverse_inertia = 700.0; spin_rpm = 2000.0; controller = \"damper\"; };\n",
              hydro);
     if (gf_case_load_string(c, text, "test", &err)) {
         fail_msg("case: %s", err.message);

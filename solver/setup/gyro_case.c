@@ -16,6 +16,12 @@ int gf_gyro_params_from_case(const gf_case *c, gf_gyro_params *g, int max, int *
         return GF_ERROR(err, GF_EINVAL, "gyro.count = %d: at most %d gyros", count, max);
     double pos[3 * GF_GYRO_CASE_MAX];
     int npos = gf_case_doubles(c, "gyro.positions", pos, 3 * GF_GYRO_CASE_MAX);
+    if (count > 0 && (npos == 0 || !(gf_case_double(c, "gyro.spin_inertia") > 0)))
+        return GF_ERROR(err, GF_EINVAL,
+                        "gyro.count = %d needs the gyro unit's own values: gyro.positions, gyro.spin_inertia, "
+                        "gyro.gimbal_inertia, gyro.mass, gyro.transverse_inertia (cases/tug.cfg gives the paper's "
+                        "Table 1 flywheel)",
+                        count);
     if (count > 0 && npos != 3 * count && npos != 3)
         return GF_ERROR(err, GF_EINVAL,
                         "gyro.positions holds %d numbers: expected 3 (all gyros at one place) or 3 x gyro.count = %d",
