@@ -54,18 +54,17 @@ int gf_status_exit_code(int code);
 void *gf_malloc(size_t n, size_t size, gf_error *err);
 void *gf_calloc(size_t n, size_t size, gf_error *err);
 /* Memory for a big array (bytes >= 2 MiB, one huge page), aligned to 2 MiB, rounded up to whole
- * 2 MiB pages and advised for transparent huge pages (Linux madvise): first-touch faults of 4 KiB
- * pages and TLB misses fall (measured: 0.1-0.17 s per 35 MB of Green-function tables, about 1 s
- * of the tug's 0.5 m assembly, 0.4 s of an hour of recorded series). Contents undefined; free()
- * releases it. Returns NULL, recording nothing, where it does not apply (smaller arrays, no
- * madvise, allocation refused): the caller then takes gf_malloc or gf_calloc. */
+ * 2 MiB pages and advised for transparent huge pages (Linux madvise), so that first-touch faults
+ * of 4 KiB pages and TLB misses fall (the Green-function tables, the influence matrices, the
+ * recorded series). Contents undefined; free() releases it. Returns NULL, recording nothing,
+ * where it does not apply (smaller arrays, no madvise, allocation refused): the caller then
+ * takes gf_malloc or gf_calloc. */
 void *gf_alloc_huge_pages(size_t n, size_t size);
 /* Prefault the pages of [p, p + bytes) for writing in one call (Linux >= 5.14
- * madvise(MADV_POPULATE_WRITE)), so that the array's first writes take no page faults. On
- * this project's virtual machine (Firecracker, PVM) a fault costs far more than the kernel's
- * own work: writing 144 MB of fresh huge pages store by store took 0.30-0.35 s of CPU time,
- * populating them first and then writing 0.017-0.021 s. Advice only: nothing happens where
- * it does not apply (other systems, older kernels, p not page-aligned, e.g. a small calloc). */
+ * madvise(MADV_POPULATE_WRITE)), so that the array's first writes take no page faults: one
+ * call replaces a fault per page, which on virtual machines costs far more than the kernel's
+ * own work. Advice only: nothing happens where it does not apply (other systems, older
+ * kernels, p not page-aligned, e.g. a small calloc). */
 void gf_prefault_pages(void *p, size_t bytes);
 /* free(*p) and set *p = NULL (CHOLMOD style). */
 void gf_free_ptr(void *pp);
