@@ -10,8 +10,7 @@ for b in "$build"/tests/bench_*; do
 done
 
 # The real-time factor on the tug's own hydro.h5 (case (d) of bench_td), the one
-# `make run` uses (from the cache, computed there first if missing: about 2-3 min), on a copy
-# (the state-space fit is written into the file).
+# `gyroflume run` uses (from the cache, computed there first if missing: about 1-3 min).
 echo "== bench_td (d): the default tug's hydro.h5"
 dir=$(mktemp -d)
 hydro=$("$build"/gyroflume run cases/tug.cfg --gyro-on-only -o "$dir/run.h5" 2>&1 >/dev/null |
