@@ -11,7 +11,7 @@
 # Sources are found by wildcard: every .c under mesh/ bodies/ solver/*/ cases/ postproc/
 # goes into the library; tests/test_*.c are cmocka programs; tests/bench_*.c benchmarks.
 
-VERSION  := 0.3.1
+VERSION  := 0.4.0
 GIT_REV  := $(shell git describe --always --dirty --abbrev=7 2>/dev/null || echo unknown)
 PREFIX   ?= /usr/local
 SANITIZE ?= 0
