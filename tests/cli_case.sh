@@ -70,6 +70,10 @@ PY
 $g case --keys --markdown --json > /dev/null 2>&1; [ $? -eq 2 ] || fail "--keys --markdown --json is not a usage error"
 $g case --bogus 2>/dev/null; [ $? -eq 2 ] || fail "usage error exit code"
 $g case cases/tug.cfg --json | python3 -c 'import json,sys; d=json.load(sys.stdin); assert len(d["hash"])==64' || fail "--json"
+# an argument that is neither a case nor a readable mesh file is an error, not an empty case
+$g case /nonexistent/x 2>/dev/null; [ $? -eq 1 ] || fail "a path without a case or mesh extension was taken"
+: > "$tmp/a.conf"; $g case "$tmp/a.conf" 2>/dev/null; [ $? -eq 1 ] || fail "a .conf file was taken as a mesh"
+$g case /nonexistent/x.gdf 2>/dev/null; [ $? -eq 3 ] || fail "a missing mesh file was not an I/O error"
 # cases/README.md carries the key table as the schema prints it (the one home of the defaults)
 sed -n '/^<!-- keys -->$/,$p' cases/README.md | tail -n +2 > "$tmp/readme_keys.md"
 $g case --keys --markdown > "$tmp/schema_keys.md" || fail "--keys --markdown"

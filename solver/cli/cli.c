@@ -1,5 +1,6 @@
 #include "solver/cli/cli.h"
 
+#include <errno.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -7,6 +8,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "mesh/mesh_io.h"
 #include "solver/setup/mesh_case.h"
 
 void gf_cli_init(gf_cli *cli, const char *command, const char *usage)
@@ -549,6 +551,11 @@ gf_case *gf_cli_load_case(const gf_cli *cli, const char *input, gf_error *err)
         source = path;
     } else if (ends_with(input, ".cfg")) {
         rc = gf_case_load_file(c, input, err);
+    } else if (gf_mesh_format_from_path(input) == GF_MESH_FORMAT_UNKNOWN) {
+        rc = GF_ERROR(err, GF_EINVAL,
+                      "%s: neither a case file (.cfg) nor a mesh file (.gdf, .dat/.nemoh, .pnl, .stl, .msh, .vtu)", input);
+    } else if (access(input, R_OK) != 0) {
+        rc = GF_ERROR(err, GF_EIO, "cannot open mesh file %s: %s", input, strerror(errno));
     } else {
         char set[4200];
         snprintf(set, sizeof set, "mesh.file=\"%s\"", input);
