@@ -125,9 +125,12 @@ static int store_setting(const gf_case_key *k, const config_setting_t *s, case_v
         double x;
         if (type == CONFIG_TYPE_INT || type == CONFIG_TYPE_INT64)
             x = (double)config_setting_get_int64(s);
-        else if (type == CONFIG_TYPE_FLOAT && k->type == GF_KEY_DOUBLE)
+        else if (type == CONFIG_TYPE_FLOAT && k->type == GF_KEY_DOUBLE) {
             x = config_setting_get_float(s);
-        else if (type == CONFIG_TYPE_STRING && k->type == GF_KEY_DOUBLE && isinf(k->max) &&
+            if (!isfinite(x)) /* a literal beyond the double range, e.g. 1e999 */
+                return GF_ERROR(err, GF_EINVAL, "%s: key '%s' is not a finite number%s", where, k->name,
+                                isinf(k->max) ? " (write \"inf\" for no limit)" : "");
+        } else if (type == CONFIG_TYPE_STRING && k->type == GF_KEY_DOUBLE && isinf(k->max) &&
                  (strcmp(config_setting_get_string(s), "inf") == 0 ||
                   strcmp(config_setting_get_string(s), "infinite") == 0))
             x = INFINITY;

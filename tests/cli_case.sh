@@ -74,6 +74,9 @@ $g case cases/tug.cfg --json | python3 -c 'import json,sys; d=json.load(sys.stdi
 $g case /nonexistent/x 2>/dev/null; [ $? -eq 1 ] || fail "a path without a case or mesh extension was taken"
 : > "$tmp/a.conf"; $g case "$tmp/a.conf" 2>/dev/null; [ $? -eq 1 ] || fail "a .conf file was taken as a mesh"
 $g case /nonexistent/x.gdf 2>/dev/null; [ $? -eq 3 ] || fail "a missing mesh file was not an I/O error"
+# a number beyond the double range is refused, not taken as "inf"
+$g case cases/tug.cfg --set environment.depth=1e999 2>"$tmp/err" >/dev/null; [ $? -eq 1 ] || fail "depth 1e999 accepted"
+grep -q "not a finite number" "$tmp/err" || fail "depth 1e999: $(cat "$tmp/err")"
 # cases/README.md carries the key table as the schema prints it (the one home of the defaults)
 sed -n '/^<!-- keys -->$/,$p' cases/README.md | tail -n +2 > "$tmp/readme_keys.md"
 $g case --keys --markdown > "$tmp/schema_keys.md" || fail "--keys --markdown"
