@@ -104,17 +104,31 @@ int gf_cli_option_set(gf_cli *cli, const char *from, const char *assignment)
     return 0;
 }
 
+/* How an option's text becomes its key's value. */
+typedef enum key_form {
+    KEY_NUMBER, /* a number, as typed */
+    KEY_STRING, /* a string, quoted for libconfig */
+    KEY_LIST,   /* numbers separated by commas, as a list */
+    KEY_RANGE   /* first:last:step, as a list of the three */
+} key_form;
+typedef struct key_option {
+    const char *text;   /* the value given, or NULL when the option was not given */
+    const char *option; /* "--depth" */
+    const char *key;    /* "environment.depth" */
+    key_form form;
+} key_option;
+
 /* One key option's assignment into set[GF_CLI_KEY_SET_LEN] (lists printed at 17 digits, so
  * that the key receives the number typed). */
-static int key_option_text(const gf_cli *cli, const gf_cli_key_option *o, char *set, double cog[3], int *have_cog)
+static int key_option_text(const gf_cli *cli, const key_option *o, char *set, double cog[3], int *have_cog)
 {
-    if (o->form == GF_CLI_KEY_NUMBER || o->form == GF_CLI_KEY_STRING) {
-        snprintf(set, GF_CLI_KEY_SET_LEN, o->form == GF_CLI_KEY_STRING ? "%s=\"%s\"" : "%s=%s", o->key, o->text);
+    if (o->form == KEY_NUMBER || o->form == KEY_STRING) {
+        snprintf(set, GF_CLI_KEY_SET_LEN, o->form == KEY_STRING ? "%s=\"%s\"" : "%s=%s", o->key, o->text);
         return 0;
     }
     double x[360];
     int n;
-    if (o->form == GF_CLI_KEY_RANGE) {
+    if (o->form == KEY_RANGE) {
         char tail;
         n = sscanf(o->text, "%lf:%lf:%lf%c", &x[0], &x[1], &x[2], &tail);
         if (n != 3)
@@ -139,28 +153,32 @@ static int key_option_text(const gf_cli *cli, const gf_cli_key_option *o, char *
     return 0;
 }
 
-int gf_cli_key_options(gf_cli *cli, const gf_cli_key_option *opt, int n, char (*setbuf)[GF_CLI_KEY_SET_LEN],
-                       double cog[3], int *have_cog)
+int gf_cli_bem_keys_apply(gf_cli *cli, gf_cli_bem_keys *k)
 {
-    *have_cog = 0;
-    const char *omega = NULL, *periods = NULL;
-    for (int i = 0; i < n; i++) {
+    const key_option opt[GF_CLI_BEM_NKEY] = {{k->size, "--size", "mesh.size", KEY_NUMBER},
+                                            {k->depth, "--depth", "environment.depth", KEY_NUMBER},
+                                            {k->rho, "--rho", "environment.rho", KEY_NUMBER},
+                                            {k->g, "--g", "environment.g", KEY_NUMBER},
+                                            {k->lid, "--lid", "bem.lid", KEY_STRING},
+                                            {k->solver, "--solver", "bem.solver", KEY_STRING},
+                                            {k->headings, "--headings", "bem.headings", KEY_LIST},
+                                            {k->periods, "--periods", "bem.periods", KEY_LIST},
+                                            {k->cog, "--cog", "ship.cog", KEY_LIST},
+                                            {k->omega, "--omega", "bem.omega", KEY_RANGE}};
+    k->have_cog = 0;
+    if (k->omega && k->periods)
+        return gf_cli_usage_error(cli, "--omega and --periods both give the frequencies: give one");
+    for (int i = 0; i < GF_CLI_BEM_NKEY; i++) {
         if (!opt[i].text)
             continue;
-        if (strcmp(opt[i].key, "bem.omega") == 0)
-            omega = opt[i].text;
-        if (strcmp(opt[i].key, "bem.periods") == 0)
-            periods = opt[i].text;
-        int code = key_option_text(cli, &opt[i], setbuf[i], cog, have_cog);
+        int code = key_option_text(cli, &opt[i], k->set[i], k->cog_value, &k->have_cog);
         char from[128];
         snprintf(from, sizeof from, "%s %s", opt[i].option, opt[i].text);
         if (code == 0)
-            code = gf_cli_option_set(cli, from, setbuf[i]);
+            code = gf_cli_option_set(cli, from, k->set[i]);
         if (code)
             return code;
     }
-    if (omega && periods)
-        return gf_cli_usage_error(cli, "--omega and --periods both give the frequencies: give one");
     return 0;
 }
 

@@ -105,26 +105,21 @@ int gf_cli_data_file(const char *rel, char *out, size_t n);
  * e.g. "--depth 20"). Returns 0, or the exit code after a usage error (too many). */
 int gf_cli_option_set(gf_cli *cli, const char *from, const char *assignment);
 
-/* A command option that stands for a case key (--depth for environment.depth, ...). */
-typedef enum gf_cli_key_form {
-    GF_CLI_KEY_NUMBER, /* a number, as typed */
-    GF_CLI_KEY_STRING, /* a string, quoted for libconfig */
-    GF_CLI_KEY_LIST,   /* numbers separated by commas, as a list */
-    GF_CLI_KEY_RANGE   /* first:last:step, as a list of the three */
-} gf_cli_key_form;
-typedef struct gf_cli_key_option {
-    const char *text;     /* the value given, or NULL when the option was not given */
-    const char *option;   /* "--depth" */
-    const char *key;      /* "environment.depth" */
-    gf_cli_key_form form; /* how the text becomes the key's value */
-} gf_cli_key_option;
+/* The options of bem (and converge, which takes them with the same meaning) that stand for case
+ * keys: --size mesh.size, --depth environment.depth, --rho, --g environment.rho, .g, --lid
+ * bem.lid, --solver bem.solver, --headings bem.headings, --periods bem.periods, --cog ship.cog,
+ * --omega bem.omega (first:last:step). */
+#define GF_CLI_BEM_NKEY 10
 #define GF_CLI_KEY_SET_LEN 16384
-/* The given key options as assignments of their keys (gf_cli_option_set), with the texts in
- * setbuf[n]; ship.cog (--cog) is also returned as given in cog with *have_cog = 1, so that
- * ship.gm_t does not move it; --omega with --periods is a usage error. Returns 0, or the exit
- * code after a usage error. */
-int gf_cli_key_options(gf_cli *cli, const gf_cli_key_option *opt, int n, char (*setbuf)[GF_CLI_KEY_SET_LEN],
-                       double cog[3], int *have_cog);
+typedef struct gf_cli_bem_keys {
+    const char *size, *depth, *rho, *g, *lid, *solver, *headings, *periods, *cog, *omega; /* as typed, or NULL */
+    double cog_value[3];                           /* --cog as given (ship.gm_t does not move it) */
+    int have_cog;                                  /* 1 when --cog was given */
+    char set[GF_CLI_BEM_NKEY][GF_CLI_KEY_SET_LEN]; /* the assignments' texts, which cli points to */
+} gf_cli_bem_keys;
+/* The given options as assignments of their keys (gf_cli_option_set); --omega with --periods is
+ * a usage error. k must outlive the case loading. Returns 0, or the exit code after a usage error. */
+int gf_cli_bem_keys_apply(gf_cli *cli, gf_cli_bem_keys *k);
 
 /* Load the case named on the command line: a .cfg file is a case file (a relative path that
  * does not exist from the working directory is looked up with gf_cli_data_file, so the

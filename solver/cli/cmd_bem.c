@@ -45,16 +45,11 @@ static const char usage[] =
     "            5 out of memory, 6 unsupported, 7 library failure (HDF5, Gmsh, UMFPACK, LAPACK),\n"
     "            70 internal error\n";
 
-/* The options that stand for case keys (gf_cli_key_options). */
-typedef struct bem_key_options {
-    const char *size, *depth, *rho, *g, *lid, *solver, *headings, *periods, *cog, *omega;
-} bem_key_options;
-
 int gf_cmd_bem(int argc, char **argv)
 {
     gf_cli cli;
     gf_cli_init(&cli, "bem", usage);
-    bem_key_options k = {0};
+    gf_cli_bem_keys k = {0}; /* the options that stand for case keys */
     const char *wamit = NULL;
     const gf_cli_option options[] = {GF_CLI_OPT_TEXT("--size", &k.size, NULL),
                                      GF_CLI_OPT_TEXT("--depth", &k.depth, NULL),
@@ -71,21 +66,7 @@ int gf_cmd_bem(int argc, char **argv)
     int rc_parse = gf_cli_parse(&cli, argc, argv, options);
     if (rc_parse || cli.help)
         return rc_parse;
-    const gf_cli_key_option to_key[] = {{k.size, "--size", "mesh.size", GF_CLI_KEY_NUMBER},
-                                        {k.depth, "--depth", "environment.depth", GF_CLI_KEY_NUMBER},
-                                        {k.rho, "--rho", "environment.rho", GF_CLI_KEY_NUMBER},
-                                        {k.g, "--g", "environment.g", GF_CLI_KEY_NUMBER},
-                                        {k.lid, "--lid", "bem.lid", GF_CLI_KEY_STRING},
-                                        {k.solver, "--solver", "bem.solver", GF_CLI_KEY_STRING},
-                                        {k.headings, "--headings", "bem.headings", GF_CLI_KEY_LIST},
-                                        {k.periods, "--periods", "bem.periods", GF_CLI_KEY_LIST},
-                                        {k.cog, "--cog", "ship.cog", GF_CLI_KEY_LIST},
-                                        {k.omega, "--omega", "bem.omega", GF_CLI_KEY_RANGE}};
-    enum { NKEY = sizeof to_key / sizeof to_key[0] };
-    char setbuf[NKEY][GF_CLI_KEY_SET_LEN]; /* the assignments' texts, pointed to by cli */
-    double cog[3] = {0.0, 0.0, 0.0};
-    int have_cog = 0;
-    int code = gf_cli_key_options(&cli, to_key, NKEY, setbuf, cog, &have_cog);
+    int code = gf_cli_bem_keys_apply(&cli, &k);
     if (code)
         return code;
     if (cli.npositional > 1)
@@ -102,7 +83,7 @@ int gf_cmd_bem(int argc, char **argv)
     gf_pipeline_bem_options_init(&o);
     o.output = cli.output ? cli.output : "hydro.h5";
     o.wamit = wamit;
-    o.cog = have_cog ? cog : NULL;
+    o.cog = k.have_cog ? k.cog_value : NULL;
     o.monitor = gf_progress_stages_monitor(&bars);
     gf_pipeline_bem_result *r = NULL;
     int rc = gf_pipeline_bem(c, &o, &r, &err);

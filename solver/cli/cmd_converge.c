@@ -431,17 +431,12 @@ static void print_table(const study *s)
         printf("(gm_t: no centre of gravity in the case: set ship.cog or ship.gm_t)\n");
 }
 
-/* The options converge shares with gyroflume bem, with the same meaning (gf_cli_key_options). */
-typedef struct key_options {
-    const char *depth, *rho, *g, *lid, *solver, *headings, *periods, *cog, *omega;
-} key_options;
-
 int gf_cmd_converge(int argc, char **argv)
 {
     gf_cli cli;
     gf_cli_init(&cli, "converge", usage);
     const char *sizes_text = NULL, *what = "mesh";
-    key_options k = {0};
+    gf_cli_bem_keys k = {0}; /* the options of bem, with the same meaning (no --size: --sizes) */
     const gf_cli_option options[] = {GF_CLI_OPT_TEXT("--sizes", &sizes_text, NULL),
                                      GF_CLI_OPT_TEXT("--what", &what, "mesh|bem"),
                                      GF_CLI_OPT_TEXT("--depth", &k.depth, NULL),
@@ -457,20 +452,7 @@ int gf_cmd_converge(int argc, char **argv)
     int rc_parse = gf_cli_parse(&cli, argc, argv, options);
     if (rc_parse || cli.help)
         return rc_parse;
-    const gf_cli_key_option to_key[] = {{k.depth, "--depth", "environment.depth", GF_CLI_KEY_NUMBER},
-                                        {k.rho, "--rho", "environment.rho", GF_CLI_KEY_NUMBER},
-                                        {k.g, "--g", "environment.g", GF_CLI_KEY_NUMBER},
-                                        {k.lid, "--lid", "bem.lid", GF_CLI_KEY_STRING},
-                                        {k.solver, "--solver", "bem.solver", GF_CLI_KEY_STRING},
-                                        {k.headings, "--headings", "bem.headings", GF_CLI_KEY_LIST},
-                                        {k.periods, "--periods", "bem.periods", GF_CLI_KEY_LIST},
-                                        {k.cog, "--cog", "ship.cog", GF_CLI_KEY_LIST},
-                                        {k.omega, "--omega", "bem.omega", GF_CLI_KEY_RANGE}};
-    enum { NKEY = sizeof to_key / sizeof to_key[0] };
-    char setbuf[NKEY][GF_CLI_KEY_SET_LEN]; /* the assignments' texts, pointed to by cli */
-    double cog[3] = {0.0, 0.0, 0.0};
-    int have_cog = 0;
-    int code = gf_cli_key_options(&cli, to_key, NKEY, setbuf, cog, &have_cog);
+    int code = gf_cli_bem_keys_apply(&cli, &k);
     if (code)
         return code;
     if (cli.npositional > 1)
@@ -481,7 +463,7 @@ int gf_cmd_converge(int argc, char **argv)
     if (code)
         return code;
     s.cli = &cli;
-    s.cog = have_cog ? cog : NULL;
+    s.cog = k.have_cog ? k.cog_value : NULL;
     s.input = cli.npositional ? cli.positional[0] : NULL;
     s.dir = cli.output ? cli.output : "converge";
     s.bem = strcmp(what, "bem") == 0;
