@@ -89,6 +89,31 @@ int gf_h5_write_string(hid_t loc, const char *name, const char *value, hid_t lcp
     return rc;
 }
 
+long gf_h5_dataset_size(hid_t loc, const char *name)
+{
+    if (!gf_h5_exists(loc, name))
+        return -1;
+    hid_t d = H5Dopen2(loc, name, H5P_DEFAULT);
+    if (d < 0)
+        return -1;
+    hid_t s = H5Dget_space(d);
+    long n = s < 0 ? -1 : (long)H5Sget_simple_extent_npoints(s);
+    if (s >= 0)
+        H5Sclose(s);
+    H5Dclose(d);
+    return n;
+}
+
+int gf_h5_read_doubles(hid_t loc, const char *name, double *out)
+{
+    hid_t d = H5Dopen2(loc, name, H5P_DEFAULT);
+    if (d < 0)
+        return -1;
+    herr_t st = H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, out);
+    H5Dclose(d);
+    return st < 0 ? -1 : 0;
+}
+
 int gf_h5_exists(hid_t loc, const char *path)
 {
     /* H5Lexists on each prefix: it fails (not 0) on a missing intermediate group */

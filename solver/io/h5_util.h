@@ -33,6 +33,11 @@ int gf_h5_write_string(hid_t loc, const char *name, const char *value, hid_t lcp
 
 /* 1 if every link of the absolute or relative path exists (no HDF5 error on a missing group). */
 int gf_h5_exists(hid_t loc, const char *path);
+/* Number of elements of the dataset name under loc, or -1 when it is missing or cannot be opened. */
+long gf_h5_dataset_size(hid_t loc, const char *name);
+/* The whole dataset name as doubles into out, sized by the caller (gf_h5_dataset_size): 0, or a
+ * negative value when it cannot be read. */
+int gf_h5_read_doubles(hid_t loc, const char *name, double *out);
 /* Scalar attribute name of obj under loc (obj "." for loc itself): the value, or NaN when missing. */
 double gf_h5_read_attr_double(hid_t loc, const char *obj, const char *name);
 /* Fixed-length string attribute name of loc, allocated (free it), or NULL when missing. */

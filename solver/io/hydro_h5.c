@@ -425,30 +425,12 @@ static int read_doubles(h5r *r, const char *name, double *out, long n, int requi
             return GF_ERROR(r->err, GF_EPARSE, "%s: dataset '%s' is missing (not a BEMIO hydro file?)", r->path, name);
         return -1;
     }
-    hid_t d = H5Dopen2(r->file, name, H5P_DEFAULT);
-    hid_t s = H5Dget_space(d);
-    hssize_t have = H5Sget_simple_extent_npoints(s);
-    int rc = GF_OK;
+    long have = gf_h5_dataset_size(r->file, name);
     if (have != n)
-        rc = GF_ERROR(r->err, GF_EPARSE, "%s: dataset '%s' has %lld values, expected %ld", r->path, name,
-                      (long long)have, n);
-    else if (n > 0 && H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, out) < 0)
-        rc = GF_ERROR(r->err, GF_EPARSE, "%s: cannot read dataset '%s' as numbers", r->path, name);
-    H5Sclose(s);
-    H5Dclose(d);
-    return rc;
-}
-
-static long dataset_size(h5r *r, const char *name)
-{
-    if (!gf_h5_exists(r->file, name))
-        return -1;
-    hid_t d = H5Dopen2(r->file, name, H5P_DEFAULT);
-    hid_t s = H5Dget_space(d);
-    long n = (long)H5Sget_simple_extent_npoints(s);
-    H5Sclose(s);
-    H5Dclose(d);
-    return n;
+        return GF_ERROR(r->err, GF_EPARSE, "%s: dataset '%s' has %ld values, expected %ld", r->path, name, have, n);
+    if (n > 0 && gf_h5_read_doubles(r->file, name, out) < 0)
+        return GF_ERROR(r->err, GF_EPARSE, "%s: cannot read dataset '%s' as numbers", r->path, name);
+    return GF_OK;
 }
 
 static int read_f66(h5r *r, const char *name, double *dst, int nf, double *buf)
@@ -675,8 +657,8 @@ static int take_dimensional(h5r *r, gf_hydro *h, double *b1, double *b2)
 
 static int read_all(h5r *r, gf_hydro **out)
 {
-    long nf = dataset_size(r, "/simulation_parameters/w");
-    long nh = dataset_size(r, "/simulation_parameters/wave_dir");
+    long nf = gf_h5_dataset_size(r->file, "/simulation_parameters/w");
+    long nh = gf_h5_dataset_size(r->file, "/simulation_parameters/wave_dir");
     if (nf < 0 || nh < 0)
         return GF_ERROR(r->err, GF_EPARSE, "%s: /simulation_parameters/w or wave_dir is missing (not a BEMIO hydro file?)",
                         r->path);

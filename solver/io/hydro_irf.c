@@ -16,20 +16,15 @@
 /* Dataset name of path as doubles, with its number of values. */
 static int read_all_doubles(hid_t f, const char *path, const char *name, double **out, long *n, gf_error *err)
 {
-    hid_t d = H5Dopen2(f, name, H5P_DEFAULT);
-    if (d < 0)
+    *n = gf_h5_dataset_size(f, name);
+    if (*n < 0)
         return GF_ERROR(err, GF_EIO, "%s: cannot open %s", path, name);
-    hid_t s = H5Dget_space(d);
-    *n = (long)H5Sget_simple_extent_npoints(s);
-    H5Sclose(s);
-    int rc = GF_OK;
     *out = malloc(sizeof(double) * (size_t)(*n > 0 ? *n : 1));
     if (*out == NULL)
-        rc = GF_ERROR(err, GF_ENOMEM, "%s: no memory for %s", path, name);
-    else if (*n > 0 && H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, *out) < 0)
-        rc = GF_ERROR(err, GF_EPARSE, "%s: cannot read %s as numbers", path, name);
-    H5Dclose(d);
-    return rc;
+        return GF_ERROR(err, GF_ENOMEM, "%s: no memory for %s", path, name);
+    if (*n > 0 && gf_h5_read_doubles(f, name, *out) < 0)
+        return GF_ERROR(err, GF_EPARSE, "%s: cannot read %s as numbers", path, name);
+    return GF_OK;
 }
 
 /* (2/pi) int B_qq dw by the trapezoid rule over the table (dimensional). */

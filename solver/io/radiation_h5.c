@@ -240,17 +240,7 @@ static int get(hid_t file, const char *name, double *out, long n)
 {
     if (!gf_h5_exists(file, name))
         return 1;
-    hid_t d = H5Dopen2(file, name, H5P_DEFAULT);
-    hid_t s = d >= 0 ? H5Dget_space(d) : -1;
-    int rc = s < 0 || H5Sget_simple_extent_npoints(s) != n ||
-                     H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, out) < 0
-                 ? -1
-                 : 0;
-    if (s >= 0)
-        H5Sclose(s);
-    if (d >= 0)
-        H5Dclose(d);
-    return rc;
+    return gf_h5_dataset_size(file, name) != n || gf_h5_read_doubles(file, name, out) < 0 ? -1 : 0;
 }
 
 static int read_ss(hid_t file, const char *path, const char *group, gf_radiation_ss **out,
