@@ -23,8 +23,7 @@ out=$($g bem "$tmp/flip.gdf" --depth 3 --omega 1:2:0.5 -o "$tmp/x.h5" 2>&1); rc=
 [ $rc -eq 1 ] || fail "inside-out exit code $rc ($out)"; echo "$out" | grep -q "inside-out" || fail "inside-out message: $out"
 [ ! -e "$tmp/x.h5" ] || fail "output left behind after an error"
 # ship.gm_t places the CoG as in gyroflume mesh (KG = KB + BM_T - GM_T), and --cog overrides it
-py=""; for p in /usr/bin/python3 python3; do "$p" -c 'import h5py' 2>/dev/null && { py=$p; break; }; done
-[ -n "$py" ] || fail "no python3 with h5py"
+py=$(sh "$(dirname "$0")/support/find_h5py.sh") || fail "no python3 with h5py and numpy (Debian: apt-get install python3-h5py python3-numpy)"
 printf 'environment = { rho = 1000.0; g = 10.0; depth = "inf"; };\nship = { gm_t = 0.8; };\nmesh = { source = "box"; length = 4.0; breadth = 2.0; draft = 1.0; size = 0.5; symmetry = "xy"; };\nbem = { omega = [1.0, 1.0, 1.0]; headings = [0.0]; limits = false; lid = "none"; };\n' > "$tmp/gm.cfg"
 $g bem "$tmp/gm.cfg" --quiet -o "$tmp/gm.h5" || fail "gm_t case"
 "$py" -c "import h5py,sys; f=h5py.File(sys.argv[1]); C=f['/gyroflume/dimensional/body1/hydro_coeffs/linear_restoring_stiffness'][()]; cg=f['/body1/properties/cg'][()]; \

@@ -7,8 +7,7 @@ set -u
 g=${1:-build/gyroflume}
 fail() { echo "FAIL: $*"; exit 1; }
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
-py=""; for p in /usr/bin/python3 python3; do "$p" -c 'import h5py' 2>/dev/null && { py=$p; break; }; done
-[ -n "$py" ] || fail "no python3 with h5py"
+py=$(sh "$(dirname "$0")/support/find_h5py.sh") || fail "no python3 with h5py and numpy (Debian: apt-get install python3-h5py python3-numpy)"
 $g mesh --set mesh.source='"hemisphere"' --set mesh.size=0.5 -o "$tmp/m" --quiet || fail "mesh -o"
 gdf="$tmp/m/mesh.gdf"
 out=$($g bem "$gdf" --cog 0,0,-0.3 --omega 1:2:1 --headings 0,90 -o "$tmp/h.h5" --json 2>"$tmp/err"); rc=$?

@@ -17,11 +17,7 @@ nice -n 10 "$g" converge $base -o "$tmp/set" --set environment.depth=3 --set 'be
     --set environment.rho=1000 --set environment.g=9.8 --set bem.lid=none --set bem.solver=lu \
     > "$tmp/set.json" || fail "with --set: exit code $?"
 cmp -s "$tmp/opt.json" "$tmp/set.json" || fail "the options and their --set keys give different studies: $(diff "$tmp/opt.json" "$tmp/set.json" | head -5)"
-py=""
-for p in /usr/bin/python3 python3; do
-  if "$p" -c 'import h5py' 2>/dev/null; then py=$p; break; fi
-done
-[ -n "$py" ] || fail "no python3 with h5py (Debian: apt-get install python3-h5py)"
+py=$(sh "$(dirname "$0")/support/find_h5py.sh") || fail "no python3 with h5py and numpy (Debian: apt-get install python3-h5py python3-numpy)"
 "$py" - "$tmp/opt.json" "$tmp/opt" <<'PY' || fail "the study is not the one asked for"
 import json, sys, h5py
 d = json.load(open(sys.argv[1]))

@@ -15,11 +15,7 @@
 set -u
 g=${1:-build/gyroflume}
 fail() { echo "FAIL: $*"; exit 1; }
-py=""
-for p in /usr/bin/python3 python3; do
-  if "$p" -c 'import h5py, numpy' 2>/dev/null; then py=$p; break; fi
-done
-[ -n "$py" ] || fail "no python3 with h5py and numpy (Debian: apt-get install python3-h5py python3-numpy)"
+py=$(sh "$(dirname "$0")/support/find_h5py.sh") || fail "no python3 with h5py and numpy (Debian: apt-get install python3-h5py python3-numpy)"
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 
 # A quarter hemisphere in deep water: 2 frequencies, 3 headings, WAMIT files too.

@@ -9,8 +9,7 @@ set -u
 g=${1:-build/gyroflume}
 fail() { echo "FAIL: $*"; exit 1; }
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
-py=""; for p in /usr/bin/python3 python3; do "$p" -c 'import h5py' 2>/dev/null && { py=$p; break; }; done
-[ -n "$py" ] || fail "no python3 with h5py"
+py=$(sh "$(dirname "$0")/support/find_h5py.sh") || fail "no python3 with h5py and numpy (Debian: apt-get install python3-h5py python3-numpy)"
 cat > "$tmp/h.cfg" <<'CFG'
 environment = { depth = 10.0; };
 ship = { gm_t = 0.2; radii_of_gyration = [0.4, 0.4, 0.4]; };
