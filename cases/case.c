@@ -20,17 +20,37 @@ typedef struct case_value {
     double *array;  /* GF_KEY_DOUBLES values [count] (owned) */
 } case_value;
 
+/* The canonical text and its hash, built when first asked for after a load or a set (the
+ * getters gf_case_text and gf_case_hash take a const case: the cache is what they change). */
+typedef struct case_canon {
+    int stale;  /* 1: the values changed since text was built */
+    char *text; /* canonical text */
+    char hash[65]; /* SHA-256 of text */
+} case_canon;
+
 struct gf_case {
     int nkeys;           /* rows of the schema */
     case_value *values;  /* [nkeys] explicit values */
     case_value *fallback;/* [nkeys] parsed schema defaults */
+    int *slot;           /* [nslot] open-addressing index of the key names: schema row, or -1 */
+    unsigned nslot;      /* a power of two, at least 2 nkeys */
     char source[1024];   /* file the case came from, "" for a string */
-    char *text;          /* canonical text, rebuilt on demand */
-    char hash[65];       /* SHA-256 of text (rebuilt after every load and set) */
+    case_canon *canon;   /* (owned) */
 };
 
-static void rebuild_text(gf_case *c);
+/* The canonical text is out of date (after a load or a set): built again when asked for. */
+static void rebuild_text(gf_case *c) { c->canon->stale = 1; }
 
+/* FNV-1a of a key name, for the index of struct gf_case. */
+static unsigned name_hash(const char *s)
+{
+    unsigned h = 2166136261u;
+    for (; *s; s++)
+        h = (h ^ (unsigned char)*s) * 16777619u;
+    return h;
+}
+
+/* The schema row of name by a linear search (lookups without a case, and building the index). */
 static int key_index(const char *name)
 {
     int n;
@@ -39,6 +59,37 @@ static int key_index(const char *name)
         if (strcmp(keys[i].name, name) == 0)
             return i;
     return -1;
+}
+
+/* The schema row of name through the case's index (linear probing), or -1. */
+static int case_key_index(const gf_case *c, const char *name)
+{
+    const gf_case_key *keys = gf_case_schema(NULL);
+    for (unsigned i = name_hash(name) & (c->nslot - 1);; i = (i + 1) & (c->nslot - 1)) {
+        const int k = c->slot[i];
+        if (k < 0 || strcmp(keys[k].name, name) == 0)
+            return k;
+    }
+}
+
+static int build_index(gf_case *c, gf_error *err)
+{
+    const gf_case_key *keys = gf_case_schema(NULL);
+    c->nslot = 16;
+    while (c->nslot < 2u * (unsigned)c->nkeys)
+        c->nslot *= 2;
+    c->slot = gf_calloc(c->nslot, sizeof(int), err);
+    if (c->slot == NULL)
+        return err->code;
+    for (unsigned i = 0; i < c->nslot; i++)
+        c->slot[i] = -1;
+    for (int k = 0; k < c->nkeys; k++) {
+        unsigned i = name_hash(keys[k].name) & (c->nslot - 1);
+        while (c->slot[i] >= 0)
+            i = (i + 1) & (c->nslot - 1);
+        c->slot[i] = k;
+    }
+    return GF_OK;
 }
 
 const gf_case_key *gf_case_find_key(const char *name)
@@ -548,7 +599,7 @@ static int walk(gf_case *c, const config_setting_t *group, const char *prefix, c
         const char *file = config_setting_source_file(s);
         char where[1200];
         snprintf(where, sizeof where, "%s:%u", file ? file : fallback_file, config_setting_source_line(s));
-        int k = key_index(path);
+        int k = case_key_index(c, path);
         if (k < 0 && config_setting_type(s) == CONFIG_TYPE_GROUP) {
             int rc = walk(c, s, path, fallback_file, x, err);
             if (rc)
@@ -568,31 +619,93 @@ static int walk(gf_case *c, const config_setting_t *group, const char *prefix, c
     return GF_OK;
 }
 
+typedef struct text_buffer {
+    char *data;
+    size_t len, cap;
+} text_buffer;
+
+static void append(text_buffer *b, const char *s)
+{
+    size_t n = strlen(s);
+    if (b->len + n + 1 > b->cap) {
+        size_t cap = (b->cap ? 2 * b->cap : 1024) + n;
+        char *d = realloc(b->data, cap);
+        if (d == NULL)
+            return;
+        b->data = d, b->cap = cap;
+    }
+    memcpy(b->data + b->len, s, n + 1);
+    b->len += n;
+}
+
+/* The default of schema row i parsed alone (its text "v = DEFAULT;"): the messages of a default
+ * that does not parse or does not fit its key. */
+static int parse_fallback(gf_case *c, int i, gf_error *err)
+{
+    const gf_case_key *k = gf_case_schema(NULL) + i;
+    config_t cfg;
+    config_init(&cfg);
+    char text[512];
+    snprintf(text, sizeof text, "v = %s;", k->fallback);
+    int rc = GF_OK;
+    if (config_read_string(&cfg, text) != CONFIG_TRUE)
+        rc = GF_ERROR(err, GF_EINTERNAL, "schema default of '%s' (%s) does not parse: %s", k->name, k->fallback,
+                      config_error_text(&cfg));
+    else {
+        parse_ctx x;
+        ctx_init(&x, text);
+        rc = store_setting(k, config_lookup(&cfg, "v"), &c->fallback[i], "schema default", &x, err);
+        ctx_free(&x);
+    }
+    config_destroy(&cfg);
+    return rc;
+}
+
+/* Every schema default, parsed as one text "k0 = DEFAULT0;\nk1 = DEFAULT1; ..." (one libconfig
+ * parse a case instead of one a key: a case is allocated for every file read). Its settings
+ * reach store_setting in the order of their literals, as one key's text does. Should the whole
+ * not parse or a default not fit, the defaults are parsed one by one for the message naming it. */
 static int parse_fallbacks(gf_case *c, gf_error *err)
 {
     int n;
     const gf_case_key *keys = gf_case_schema(&n);
+    text_buffer b = {0};
     for (int i = 0; i < n; i++) {
         if (keys[i].fallback == NULL)
             continue;
+        char name[32];
+        snprintf(name, sizeof name, "k%d = ", i);
+        append(&b, name);
+        append(&b, keys[i].fallback);
+        append(&b, ";\n");
+    }
+    int rc = GF_OK;
+    if (b.data) {
         config_t cfg;
         config_init(&cfg);
-        char text[512];
-        snprintf(text, sizeof text, "v = %s;", keys[i].fallback);
-        int rc = GF_OK;
-        if (config_read_string(&cfg, text) != CONFIG_TRUE)
-            rc = GF_ERROR(err, GF_EINTERNAL, "schema default of '%s' (%s) does not parse: %s", keys[i].name,
-                          keys[i].fallback, config_error_text(&cfg));
-        else {
+        if (config_read_string(&cfg, b.data) == CONFIG_TRUE) {
             parse_ctx x;
-            ctx_init(&x, text);
-            rc = store_setting(&keys[i], config_lookup(&cfg, "v"), &c->fallback[i], "schema default", &x, err);
+            ctx_init(&x, b.data);
+            gf_error quiet = {0};
+            for (int i = 0; i < n && rc == GF_OK; i++) {
+                if (keys[i].fallback == NULL)
+                    continue;
+                char name[32];
+                snprintf(name, sizeof name, "k%d", i);
+                const config_setting_t *s = config_lookup(&cfg, name);
+                rc = s ? store_setting(&keys[i], s, &c->fallback[i], "schema default", &x, &quiet) : GF_EINTERNAL;
+            }
             ctx_free(&x);
-        }
+        } else
+            rc = GF_EINTERNAL;
         config_destroy(&cfg);
-        if (rc)
-            return rc;
+        free(b.data);
+        if (rc == GF_OK)
+            return GF_OK;
     }
+    for (int i = 0; i < n; i++) /* (out of memory for the text, or a default that is wrong) */
+        if (keys[i].fallback != NULL && (rc = parse_fallback(c, i, err)) != GF_OK)
+            return rc;
     return GF_OK;
 }
 
@@ -604,7 +717,8 @@ gf_case *gf_case_alloc(gf_error *err)
     gf_case_schema(&c->nkeys);
     c->values = gf_calloc((size_t)c->nkeys, sizeof(case_value), err);
     c->fallback = gf_calloc((size_t)c->nkeys, sizeof(case_value), err);
-    if (!c->values || !c->fallback || parse_fallbacks(c, err) != GF_OK) {
+    c->canon = gf_calloc(1, sizeof *c->canon, err);
+    if (!c->values || !c->fallback || !c->canon || build_index(c, err) != GF_OK || parse_fallbacks(c, err) != GF_OK) {
         gf_case_free(&c);
         return NULL;
     }
@@ -623,7 +737,10 @@ void gf_case_free(gf_case **pc)
         free(c->fallback[i].text), free(c->fallback[i].array);
     free(c->values);
     free(c->fallback);
-    free(c->text);
+    free(c->slot);
+    if (c->canon)
+        free(c->canon->text);
+    free(c->canon);
     free(c);
     *pc = NULL;
 }
@@ -704,9 +821,9 @@ int gf_case_load_string(gf_case *c, const char *text, const char *name, gf_error
 }
 
 /* The schema row of key for an override (from: "--set key=..." for the messages). */
-static int override_key(const char *key, const char *from, gf_error *err)
+static int override_key(const gf_case *c, const char *key, const char *from, gf_error *err)
 {
-    int k = key_index(key);
+    int k = case_key_index(c, key);
     if (k < 0) {
         const char *hint = suggest(key);
         char shown[96];
@@ -721,7 +838,7 @@ int gf_case_set_string(gf_case *c, const char *key, const char *value, gf_error 
 {
     char where[300];
     snprintf(where, sizeof where, "--set %s", key);
-    int k = override_key(key, where, err);
+    int k = override_key(c, key, where, err);
     if (k < 0)
         return err->code;
     const gf_case_key *spec = gf_case_schema(NULL) + k;
@@ -755,7 +872,7 @@ int gf_case_set(gf_case *c, const char *assignment, gf_error *err)
     key[klen] = '\0';
     char from[400];
     snprintf(from, sizeof from, "--set %s", quote_text(assignment, strlen(assignment), shown, sizeof shown));
-    int k = override_key(key, from, err);
+    int k = override_key(c, key, from, err);
     if (k < 0)
         return err->code;
     const gf_case_key *spec = gf_case_schema(NULL) + k;
@@ -797,7 +914,7 @@ int gf_case_set(gf_case *c, const char *assignment, gf_error *err)
 
 static const case_value *value_of(const gf_case *c, const char *key, int type)
 {
-    int k = key_index(key);
+    int k = case_key_index(c, key);
     if (k < 0)
         return NULL;
     int n;
@@ -844,7 +961,7 @@ int gf_case_doubles(const gf_case *c, const char *key, double *out, int max)
 
 int gf_case_is_set(const gf_case *c, const char *key)
 {
-    int k = key_index(key);
+    int k = case_key_index(c, key);
     return k >= 0 && c->values[k].set;
 }
 
@@ -853,25 +970,6 @@ const char *gf_case_source(const gf_case *c) { return c->source; }
 /* Canonical text: every explicitly set key, sorted by name, as nested libconfig groups,
  * numbers in their shortest exact form (gf_format_double: 4.4, not 4.4000000000000004; the
  * text reads back to the same doubles), so that the same case always hashes the same. */
-typedef struct text_buffer {
-    char *data;
-    size_t len, cap;
-} text_buffer;
-
-static void append(text_buffer *b, const char *s)
-{
-    size_t n = strlen(s);
-    if (b->len + n + 1 > b->cap) {
-        size_t cap = (b->cap ? 2 * b->cap : 1024) + n;
-        char *d = realloc(b->data, cap);
-        if (d == NULL)
-            return;
-        b->data = d, b->cap = cap;
-    }
-    memcpy(b->data + b->len, s, n + 1);
-    b->len += n;
-}
-
 static void format_number(char *out, size_t size, double x, int integer)
 {
     if (isinf(x))
@@ -892,7 +990,8 @@ static int compare_names(const void *a, const void *b)
     return strcmp(keys[*(const int *)a].name, keys[*(const int *)b].name);
 }
 
-static void rebuild_text(gf_case *c)
+/* Canonical text and hash of the case's values into its cache. */
+static void build_text(const gf_case *c)
 {
     int n;
     const gf_case_key *keys = gf_case_schema(&n);
@@ -962,12 +1061,24 @@ static void rebuild_text(gf_case *c)
     if (*open)
         append(&b, "};\n");
     free(order);
-    free(c->text);
-    c->text = b.data;
-    if (c->text)
-        gf_sha256_hex(c->text, strlen(c->text), c->hash);
+    case_canon *t = c->canon;
+    free(t->text);
+    t->text = b.data;
+    if (t->text)
+        gf_sha256_hex(t->text, strlen(t->text), t->hash);
+    t->stale = 0;
 }
 
-const char *gf_case_text(const gf_case *c) { return c->text ? c->text : ""; }
+const char *gf_case_text(const gf_case *c)
+{
+    if (c->canon->stale)
+        build_text(c);
+    return c->canon->text ? c->canon->text : "";
+}
 
-const char *gf_case_hash(const gf_case *c) { return c->hash; }
+const char *gf_case_hash(const gf_case *c)
+{
+    if (c->canon->stale)
+        build_text(c);
+    return c->canon->hash;
+}
