@@ -43,6 +43,14 @@ CFLAGS   += -std=c11 -D_GNU_SOURCE $(OPT) -fopenmp -Wall -Wextra -Wno-format-tru
             -DGF_SOURCE_DIR='"$(CURDIR)"'
 LDLIBS   += $(PKG_LIBS) -lgmsh -lumfpack -lklu -lamd -lsuitesparseconfig -lopenblas -lz -lm
 LDFLAGS  += -fopenmp $(filter -fsanitize%,$(OPT))
+ifeq ($(FUZZ),1)
+# The Green function's tables and series (all of solver/green but the line reader) without
+# libFuzzer's comparison tracing: their integer comparisons are loop bounds and table indices,
+# not the input's bytes, and tracing them was half of a finite-depth set-up's time. Their edges
+# are still counted and ASan + UBSan still check them.
+$(patsubst %.c,$(BUILD)/obj/%.o,$(filter-out solver/green/green_line.c,$(wildcard solver/green/*.c))): \
+  CFLAGS += -fno-sanitize-coverage=trace-cmp
+endif
 
 LIB_SRC   := $(filter-out solver/cli/main.c,$(wildcard mesh/*.c bodies/*.c solver/*/*.c cases/*.c postproc/*.c))
 LIB_OBJ   := $(LIB_SRC:%.c=$(BUILD)/obj/%.o)
@@ -102,10 +110,13 @@ $(BUILD)/fuzz-replay/%: $(BUILD)/obj/tests/fuzz/fuzz_%.o $(BUILD)/obj/tests/fuzz
 	$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS)
 
 # The libFuzzer binaries (FUZZ=1 builds: the library and the harness instrumented, linked with
-# the fuzzer's main).
+# the fuzzer's main). --as-needed: a harness loads only the shared libraries its reader calls
+# (the case reader libconfig, not gmsh and its 130 dependencies), and LeakSanitizer, which
+# libFuzzer runs after every input that leaves a block unfreed (libconfig's parser does on some
+# syntax errors, tests/lsan.supp), scans the writable data of every library loaded.
 $(BUILD)/fuzz/%: $(BUILD)/obj/tests/fuzz/fuzz_%.o $(BUILD)/libgyroflume.a
 	@mkdir -p $(dir $@)
-	$(CC) $(subst fuzzer-no-link,fuzzer,$(LDFLAGS)) -o $@ $^ $(LDLIBS)
+	$(CC) $(subst fuzzer-no-link,fuzzer,$(LDFLAGS)) -Wl,--as-needed -o $@ $^ $(LDLIBS)
 
 # Every harness for FUZZ_RUNS executions or FUZZ_TIME seconds, whichever first, two at a time
 # (tests/fuzz/run_fuzz.sh; docs/FUZZING.md).

@@ -131,8 +131,10 @@ int gf_mesh_merge_vertices(gf_mesh *m, double tol, gf_error *err)
     if (!(tol > 0))
         tol = 1e-12 * gf_mesh_length_scale(m);
     /* Grid of cells of size 2 tol: two vertices within tol lie in the same or neighbouring
-     * cells. Sorting by cell then checking the 27 neighbours by binary search keeps it
-     * O(n log n) and deterministic (the lowest index survives). */
+     * cells. Sorting by cell then finding the 27 neighbours by binary search keeps it
+     * O(n log n) and deterministic (the lowest index of a group survives, whatever the order
+     * of the unions). The cells (x + dx, y + dy, z - 1 .. z + 1) are consecutive in the sorted
+     * keys: one search for each of the 9 (dx, dy) finds the first, a scan the other two. */
     vkey *keys = gf_malloc((size_t)n, sizeof *keys, err);
     int *parent = gf_malloc((size_t)n, sizeof(int), err);
     int *newid = gf_malloc((size_t)n, sizeof(int), err);
@@ -152,34 +154,35 @@ int gf_mesh_merge_vertices(gf_mesh *m, double tol, gf_error *err)
         const int i = keys[k].index;
         const double *pi = m->vertex + 3 * (size_t)i;
         for (int dx = -1; dx <= 1; dx++)
-            for (int dy = -1; dy <= 1; dy++)
-                for (int dz = -1; dz <= 1; dz++) {
-                    vkey probe = {{keys[k].cell[0] + dx, keys[k].cell[1] + dy, keys[k].cell[2] + dz}, -1};
-                    /* lower bound of the cell in the sorted keys */
-                    int lo = 0, hi = n;
-                    while (lo < hi) {
-                        int mid = (lo + hi) / 2;
-                        if (vkey_cmp(&keys[mid], &probe) < 0)
-                            lo = mid + 1;
-                        else
-                            hi = mid;
-                    }
-                    for (int q = lo; q < n && keys[q].cell[0] == probe.cell[0] && keys[q].cell[1] == probe.cell[1] &&
-                                     keys[q].cell[2] == probe.cell[2];
-                         q++) {
-                        const int j = keys[q].index;
-                        if (j <= i)
-                            continue;
-                        const double *pj = m->vertex + 3 * (size_t)j;
-                        if (fabs(pi[0] - pj[0]) <= tol && fabs(pi[1] - pj[1]) <= tol && fabs(pi[2] - pj[2]) <= tol) {
-                            int ri = find_root(parent, i), rj = find_root(parent, j);
-                            if (ri < rj)
-                                parent[rj] = ri;
-                            else if (rj < ri)
-                                parent[ri] = rj;
-                        }
+            for (int dy = -1; dy <= 1; dy++) {
+                /* (cells are clamped to +-2^62: the offsets cannot overflow) */
+                const vkey probe = {{keys[k].cell[0] + dx, keys[k].cell[1] + dy, keys[k].cell[2] - 1}, -1};
+                const long long zlast = keys[k].cell[2] + 1;
+                /* lower bound of cell (x + dx, y + dy, z - 1) in the sorted keys */
+                int lo = 0, hi = n;
+                while (lo < hi) {
+                    int mid = (lo + hi) / 2;
+                    if (vkey_cmp(&keys[mid], &probe) < 0)
+                        lo = mid + 1;
+                    else
+                        hi = mid;
+                }
+                for (int q = lo; q < n && keys[q].cell[0] == probe.cell[0] && keys[q].cell[1] == probe.cell[1] &&
+                                 keys[q].cell[2] <= zlast;
+                     q++) {
+                    const int j = keys[q].index;
+                    if (j <= i)
+                        continue;
+                    const double *pj = m->vertex + 3 * (size_t)j;
+                    if (fabs(pi[0] - pj[0]) <= tol && fabs(pi[1] - pj[1]) <= tol && fabs(pi[2] - pj[2]) <= tol) {
+                        int ri = find_root(parent, i), rj = find_root(parent, j);
+                        if (ri < rj)
+                            parent[rj] = ri;
+                        else if (rj < ri)
+                            parent[ri] = rj;
                     }
                 }
+            }
     }
     free(keys);
     /* Keep the roots that some panel uses, in index order. */
