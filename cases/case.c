@@ -661,40 +661,40 @@ static int parse_fallback(gf_case *c, int i, gf_error *err)
     return rc;
 }
 
-/* Every schema default, parsed as one text "k0 = DEFAULT0;\nk1 = DEFAULT1; ..." (one libconfig
- * parse a case instead of one a key: a case is allocated for every file read). Its settings
- * reach store_setting in the order of their literals, as one key's text does. Should the whole
- * not parse or a default not fit, the defaults are parsed one by one for the message naming it. */
+/* Every schema default, parsed as one text, the list "v = (DEFAULT0, DEFAULT1, ...);" (one
+ * libconfig parse a case instead of one a key: a case is allocated for every file read; a list,
+ * not a group of named settings, because libconfig finds a group's members by a linear search at
+ * each one it adds). Its elements reach store_setting in the order of their literals, as one
+ * key's text does. Should the whole not parse or a default not fit, the defaults are parsed one
+ * by one for the message naming it. */
 static int parse_fallbacks(gf_case *c, gf_error *err)
 {
     int n;
     const gf_case_key *keys = gf_case_schema(&n);
     text_buffer b = {0};
+    append(&b, "v = (");
+    int m = 0;
     for (int i = 0; i < n; i++) {
         if (keys[i].fallback == NULL)
             continue;
-        char name[32];
-        snprintf(name, sizeof name, "k%d = ", i);
-        append(&b, name);
+        append(&b, m++ ? ",\n" : "\n");
         append(&b, keys[i].fallback);
-        append(&b, ";\n");
     }
+    append(&b, ");\n");
     int rc = GF_OK;
     if (b.data) {
         config_t cfg;
         config_init(&cfg);
-        if (config_read_string(&cfg, b.data) == CONFIG_TRUE) {
+        const config_setting_t *list = NULL;
+        if (config_read_string(&cfg, b.data) == CONFIG_TRUE && (list = config_lookup(&cfg, "v")) != NULL &&
+            config_setting_length(list) == m) {
             parse_ctx x;
             ctx_init(&x, b.data);
             gf_error quiet = {0};
-            for (int i = 0; i < n && rc == GF_OK; i++) {
-                if (keys[i].fallback == NULL)
-                    continue;
-                char name[32];
-                snprintf(name, sizeof name, "k%d", i);
-                const config_setting_t *s = config_lookup(&cfg, name);
-                rc = s ? store_setting(&keys[i], s, &c->fallback[i], "schema default", &x, &quiet) : GF_EINTERNAL;
-            }
+            for (int i = 0, j = 0; i < n && rc == GF_OK; i++)
+                if (keys[i].fallback != NULL)
+                    rc = store_setting(&keys[i], config_setting_get_elem(list, (unsigned)j++), &c->fallback[i],
+                                       "schema default", &x, &quiet);
             ctx_free(&x);
         } else
             rc = GF_EINTERNAL;
