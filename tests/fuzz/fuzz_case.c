@@ -47,8 +47,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         }
     }
     /* the same bytes as an override value (the first line, at most 200 bytes) of one key of each
-     * kind, chosen by the input's length: each gf_case_set rebuilds the case's canonical text, so
-     * one a run keeps the harness fast, and the fuzzer's inputs of every length cover them all */
+     * kind, chosen by the input's length: one a run, and the fuzzer's inputs of every length cover
+     * them all */
     if (c && size > 0) {
         char set[256];
         size_t m = 0;

@@ -5,8 +5,8 @@
 #   sh tests/fuzz/run_fuzz.sh [BUILD]          (BUILD defaults to build-fuzz)
 # Environment:
 #   FUZZ_RUNS   executions per harness, the target (default 10000000)
-#   FUZZ_TIME   seconds per harness at most (default 600; the harnesses run at 30000-100000
-#               exec/s on one core under the sanitizers, so 10000000 executions take 100-330 s)
+#   FUZZ_TIME   seconds per harness at most (default 600: 10000000 executions need 16700
+#               exec/s; the harnesses' rates on one core are in docs/FUZZING.md)
 #   FUZZ_JOBS   harnesses run at once (default 2, the machine's cores)
 #   FUZZ_ONLY   space-separated harness names to run (default: all)
 #   FUZZ_OUT    work folder (default ${TMPDIR:-/tmp}/gyroflume-fuzz), outside the source tree:
