@@ -165,8 +165,28 @@ static void test_far_field(void **state)
         gf_assert_close(cabs(q / qh), 1, 1e-3);
         gf_assert_close(carg(q / qh), 0, 1e-3);
     }
-    /* Kochin far field of the scattered wave (heading 0, right-hand side 6) */
+    /* the velocity (central differences of the representation): for an m = 0 outgoing wave
+     * phi ~ H0(k r), so u_r / phi = -k H1(k r) / H0(k r) and u_theta = 0 */
     gf_error err = {0};
+    {
+        unsigned char cls[3];
+        double complex pr[6 * 3], vel[6 * 3 * 3];
+        assert_int_equal(gf_field_classify(s.field, 3, (const double(*)[3])x, cls, &err), GF_OK);
+        gf_field_values v = {.radiation_pressure = pr, .radiation_velocity = vel};
+        assert_int_equal(gf_field_frequency(s.field, 0, 3, (const double(*)[3])x, cls, &v, &err), GF_OK);
+        for (int i = 0; i < 3; i++) {
+            double complex phi = pr[2 * 3 + i] / (-I * s.omega * 1025);
+            const double complex *u = vel + (2 * 3 + i) * 3;
+            double complex ur = u[0] * cos(theta) + u[1] * sin(theta), ut = -u[0] * sin(theta) + u[1] * cos(theta);
+            double kr = s.k * R[i];
+            double complex expect = -s.k * (j1(kr) - I * y1(kr)) / (j0(kr) - I * y0(kr));
+            printf("R %g: u_r / phi = %.6f%+.6fi 1/m, -k H1 / H0 = %.6f%+.6fi; |u_theta / u_r| = %.1e\n", R[i],
+                   creal(ur / phi), cimag(ur / phi), creal(expect), cimag(expect), cabs(ut / ur));
+            gf_assert_close(cabs(ur / phi - expect), 0, 2e-3 * cabs(expect));
+            assert_true(cabs(ut / ur) < 2e-3);
+        }
+    }
+    /* Kochin far field of the scattered wave (heading 0, right-hand side 6) */
     double complex H[7];
     double th = theta;
     assert_int_equal(gf_field_kochin(s.field, 0, 1, &th, H, &err), GF_OK);

@@ -13,14 +13,19 @@
 #include "solver/panel/panel_integrals.h"
 
 /* Relative step of the velocity's central differences (of the distance to the nearest panel and
- * of the wavelength over 2 pi): truncation error about step^2 / 6, rounding about 1e-16 / step. */
-#define FIELD_DIFF_STEP 1e-3
+ * of the wavelength over 2 pi): truncation error about step^2 / 6 (2e-5), and a change of the
+ * Rankine far-field rule (1e-7, below) between the two points costs about 1e-7 / step (1e-5). */
+#define FIELD_DIFF_STEP 1e-2
 
 struct gf_field {
     gf_field_input in;
     gf_field_options opt;
     int npanel, nwetted, nfreq, nheading;
     gf_panel *panel;      /* [npanel] */
+    gf_panel_brief *brief; /* [npanel] what the wave part's row evaluation needs */
+    gf_panel *image_fs;   /* [npanel] the panels reflected in z = 0 (the free-surface image term) */
+    gf_panel *image_bed;  /* [npanel] reflected in z = -h (the bed image), or NULL in deep water */
+    gf_panel_rankine_rule rule; /* far-field rules of the Rankine integrals */
     unsigned char *lid;   /* [npanel] 1 for lid panels */
     double (*gnormal)[6]; /* [npanel] generalised normals n_j (0 on lid panels) */
     double *seg;          /* [nseg][4] the waterline (x0, y0, x1, y1) */
@@ -65,6 +70,9 @@ void gf_field_free(gf_field **field)
         return;
     gf_field *f = *field;
     free(f->panel);
+    free(f->brief);
+    free(f->image_fs);
+    free(f->image_bed);
     free(f->lid);
     free(f->gnormal);
     free(f->seg);
@@ -127,7 +135,11 @@ int gf_field_alloc(const gf_field_input *in, const gf_field_options *opt, gf_fie
     f->panel = gf_malloc((size_t)m->npanel, sizeof *f->panel, err);
     f->lid = f->panel ? gf_calloc((size_t)m->npanel, 1, err) : NULL;
     f->gnormal = f->lid ? gf_malloc((size_t)m->npanel, sizeof *f->gnormal, err) : NULL;
-    if (!f->gnormal) {
+    f->brief = f->gnormal ? gf_malloc((size_t)m->npanel, sizeof *f->brief, err) : NULL;
+    f->image_fs = f->brief ? gf_malloc((size_t)m->npanel, sizeof *f->image_fs, err) : NULL;
+    int finite = isfinite(in->hydro->depth);
+    f->image_bed = f->image_fs && finite ? gf_malloc((size_t)m->npanel, sizeof *f->image_bed, err) : NULL;
+    if (!f->image_fs || (finite && !f->image_bed)) {
         gf_field_free(&f);
         return err->code;
     }
@@ -143,6 +155,10 @@ int gf_field_alloc(const gf_field_input *in, const gf_field_options *opt, gf_fie
             return rc;
         }
         const gf_panel *P = &f->panel[p];
+        gf_panel_brief_init(P, &f->brief[p]);
+        gf_panel_reflect(P, -1, 0, &f->image_fs[p]);
+        if (finite)
+            gf_panel_reflect(P, -1, -2 * in->hydro->depth, &f->image_bed[p]);
         f->lid[p] = m->part[p] == GF_PART_LID;
         f->rmax = fmax(f->rmax, P->radius);
         if (f->lid[p]) {
@@ -175,6 +191,9 @@ int gf_field_alloc(const gf_field_input *in, const gf_field_options *opt, gf_fie
         gf_field_free(&f);
         return rc;
     }
+    /* Rankine integrals to an estimated 1e-7 relative, the BEM's far-field rules
+     * (solver/bem/bem_kernel.c) */
+    gf_panel_rankine_rule_init(&f->rule, 1e-7);
     *out = f;
     return GF_OK;
 }
@@ -284,29 +303,65 @@ typedef struct freq_setup {
     int nr;                /* 6 + nheading right-hand sides */
     double complex *dip;   /* [npanel][nr] dipole strength: phi on wetted panels, 0 on the lid */
     double complex *src;   /* [npanel][nr] source strength: -v_n on wetted panels, -mu on the lid */
+    double coef_self, coef_fs, coef_bed; /* coefficients of the Rankine terms 1/r, 1/r1, 1/r2 of the set-up */
 } freq_setup;
 
-/* 4 pi phi(x) = sum_j dip_j D_j(x) + src_j S_j(x) for every right-hand side; *dmin gets the
- * smallest distance from x to a panel's bounding sphere (m, >= 0). */
-static int potential_at(const freq_setup *F, const double x[3], double complex *phi, double *dmin, gf_error *err)
+/* The Rankine terms of the set-up as coefficients of the panel, its free-surface image and its bed
+ * image (solver/green/green.h: 1/r, +-1/r1, 1/r2). */
+static int rankine_terms(freq_setup *F, gf_error *err)
+{
+    const gf_panel_green *pg = &F->pg;
+    double depth = F->f->in.hydro->depth;
+    F->coef_self = F->coef_fs = F->coef_bed = 0;
+    for (int k = 0; k < pg->nterm; k++) {
+        if (pg->zsign[k] > 0 && pg->zshift[k] == 0)
+            F->coef_self += pg->coef[k];
+        else if (pg->zsign[k] < 0 && pg->zshift[k] == 0)
+            F->coef_fs += pg->coef[k];
+        else if (pg->zsign[k] < 0 && isfinite(depth) && fabs(pg->zshift[k] + 2 * depth) <= 1e-12 * depth)
+            F->coef_bed += pg->coef[k];
+        else
+            return GF_ERROR(err, GF_EUNSUPPORTED, "field: unexpected Rankine term (zsign %g, zshift %g)", pg->zsign[k],
+                            pg->zshift[k]);
+    }
+    return GF_OK;
+}
+
+/* 4 pi phi(x) = sum_j dip_j D_j(x) + src_j S_j(x) for every right-hand side, the wave part of S
+ * and D by the row evaluation of the BEM's assembly (gf_panel_influence_wave_row: the numbers of
+ * gf_panel_influence_wave) and the Rankine terms on the panel and its images; *dmin (may be
+ * NULL) gets the smallest distance from x to a panel's bounding sphere (m, >= 0). work: 2 npanel. */
+static int potential_at(const freq_setup *F, const double x[3], double complex *phi, double *dmin,
+                        double complex *work, gf_error *err)
 {
     const gf_field *f = F->f;
-    int nr = F->nr;
+    int nr = F->nr, np = f->npanel;
+    double complex *Sw = work, *Dw = work + np;
+    int rc = gf_panel_influence_wave_row(&F->pg, f->panel, f->brief, np, NULL, x, Sw, Dw, NULL, err);
+    if (rc) {
+        gf_error_prefix(err, "field: at the point (%g, %g, %g)", x[0], x[1], x[2]);
+        return rc;
+    }
     for (int r = 0; r < nr; r++)
         phi[r] = 0;
     double dm = INFINITY;
-    for (int p = 0; p < f->npanel; p++) {
+    for (int p = 0; p < np; p++) {
         const gf_panel *P = &f->panel[p];
-        gf_panel_influence_result res;
         int need = f->lid[p] ? GF_PANEL_NEED_S : GF_PANEL_NEED_S | GF_PANEL_NEED_D;
-        int rc = gf_panel_influence(&F->pg, P, x, need, 1, &res, err);
-        if (rc) {
-            gf_error_prefix(err, "field: panel %d at the point (%g, %g, %g)", p + 1, x[0], x[1], x[2]);
-            return rc;
-        }
+        gf_panel_rankine r0, r1, r2 = {0};
+        gf_panel_rankine_eval_rule(P, x, need, 1, &f->rule, &r0);
+        gf_panel_rankine_eval_rule(&f->image_fs[p], x, need, 1, &f->rule, &r1);
+        if (F->coef_bed != 0)
+            gf_panel_rankine_eval_rule(&f->image_bed[p], x, need, 1, &f->rule, &r2);
+        double complex S = Sw[p] + F->coef_self * r0.S + F->coef_fs * r1.S + F->coef_bed * r2.S;
+        double complex D = Dw[p] + F->coef_self * r0.D + F->coef_fs * r1.D + F->coef_bed * r2.D;
         const double complex *a = F->dip + (size_t)p * nr, *b = F->src + (size_t)p * nr;
-        for (int r = 0; r < nr; r++)
-            phi[r] += a[r] * res.D + b[r] * res.S;
+        if (f->lid[p])
+            for (int r = 0; r < nr; r++)
+                phi[r] += b[r] * S;
+        else
+            for (int r = 0; r < nr; r++)
+                phi[r] += a[r] * D + b[r] * S;
         double d = hypot(hypot(x[0] - P->centroid[0], x[1] - P->centroid[1]), x[2] - P->centroid[2]) - P->radius;
         dm = fmin(dm, d);
     }
@@ -317,13 +372,14 @@ static int potential_at(const freq_setup *F, const double x[3], double complex *
     return GF_OK;
 }
 
-/* phi and grad phi of every right-hand side at x (work: 3 nr values). */
+/* phi and grad phi of every right-hand side at x (work: 2 nr + 2 npanel values). */
 static int potential_gradient(const freq_setup *F, const double x[3], double complex *phi, double complex (*grad)[3],
                               double complex *work, gf_error *err)
 {
     int nr = F->nr;
     double dmin;
-    int rc = potential_at(F, x, phi, &dmin, err);
+    double complex *pw = work + 2 * nr;
+    int rc = potential_at(F, x, phi, &dmin, pw, err);
     if (rc || !grad)
         return rc;
     double h = F->f->in.hydro->depth;
@@ -350,7 +406,7 @@ static int potential_gradient(const freq_setup *F, const double x[3], double com
         double xp[3] = {x[0], x[1], x[2]}, xm[3] = {x[0], x[1], x[2]};
         xp[c] += s;
         xm[c] -= s;
-        if ((rc = potential_at(F, xp, pp, NULL, err)) || (rc = potential_at(F, xm, pm, NULL, err)))
+        if ((rc = potential_at(F, xp, pp, NULL, pw, err)) || (rc = potential_at(F, xm, pm, NULL, pw, err)))
             return rc;
         for (int r = 0; r < nr; r++)
             grad[r][c] = (pp[r] - pm[r]) / (2 * s);
@@ -413,7 +469,8 @@ size_t gf_field_work_bytes(const gf_field *field, long n)
     (void)n;
     size_t nr = 6 + (size_t)field->nheading;
     int nt = field->opt.threads > 0 ? field->opt.threads : omp_get_max_threads();
-    return 2 * (size_t)field->npanel * nr * sizeof(double complex) + (size_t)nt * nr * 7 * sizeof(double complex);
+    return 2 * (size_t)field->npanel * nr * sizeof(double complex) +
+           (size_t)nt * (nr * 8 + 2 * (size_t)field->npanel) * sizeof(double complex);
 }
 
 static void put_nan(const gf_field_values *o, long n, long i, int nh)
@@ -510,6 +567,11 @@ int gf_field_frequency(const gf_field *field, int ifreq, long n, const double (*
         return rc;
     }
     F.pg.tol = field->opt.tol;
+    if ((rc = rankine_terms(&F, err))) {
+        gf_green_free(&green);
+        setup_free(&F);
+        return rc;
+    }
     int want_diff = out->diffraction_elevation || out->diffraction_pressure || out->diffraction_velocity ||
                     out->radiation_elevation || out->radiation_pressure || out->radiation_velocity;
     int want_grad = out->diffraction_velocity || out->radiation_velocity;
@@ -522,7 +584,7 @@ int gf_field_frequency(const gf_field *field, int ifreq, long n, const double (*
     {
         double complex *buf = malloc((size_t)nr * 6 * sizeof *buf);
         double complex *phi = buf, (*grad)[3] = buf ? (double complex(*)[3])(buf + nr) : NULL;
-        double complex *work = malloc((size_t)nr * 2 * sizeof *work);
+        double complex *work = malloc(((size_t)nr * 2 + 2 * (size_t)field->npanel) * sizeof *work);
         if (!buf || !work) {
 #pragma omp critical(gf_field_error)
             if (!failed) {

@@ -22,8 +22,8 @@
  * The panel integrals are those of the BEM (gf_panel_influence: Rankine parts exact, the wave
  * part by adaptive quadrature), one Green-function set-up per frequency shared by all points.
  * The velocity of the scattered and radiated waves is the central difference of the same
- * representation over a step of 1e-3 of the distance to the nearest panel (relative error
- * about 1e-7), with dphi/dz = K phi at z = 0 and dphi/dz = 0 on the bed (conditions every term
+ * representation over a step of 1e-2 of the distance to the nearest panel (relative error
+ * about 1e-5), with dphi/dz = K phi at z = 0 and dphi/dz = 0 on the bed (conditions every term
  * of the representation satisfies exactly); the incident wave's is analytic.
  *
  * Points that are not in the water are marked, not computed: inside the hull (below z = 0,

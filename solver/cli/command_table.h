@@ -5,6 +5,7 @@
     {"mesh", "make or read a mesh, check it, print its hydrostatics, write mesh.vtu and mesh.gdf", gf_cmd_mesh},
     {"bem", "frequency-domain radiation and diffraction: A, B, excitation, RAOs -> hydro.h5", gf_cmd_bem},
     {"sim", "time-domain run: Cummins equation, waves, gyro; writes run.h5", gf_cmd_sim},
+    {"field", "frequency-domain wave fields (incident, diffracted, radiated) on a grid from hydro.h5 -> field.h5", gf_cmd_field},
     {"green", "free-surface Green function G and its gradient for points on stdin", gf_cmd_green},
     {"run", "mesh, BEM (cached hydro.h5) and sim with the gyro off and on; anti-roll rate", gf_cmd_run},
     {"batch", "run the cartesian product of sweeps over case keys; batch.jsonl, resumable", gf_cmd_batch},

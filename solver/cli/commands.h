@@ -16,6 +16,7 @@ int gf_cmd_case(int argc, char **argv);     /* check a case, print its keys and 
 int gf_cmd_mesh(int argc, char **argv);     /* mesh, checks, hydrostatics, mesh.vtu and mesh.gdf */
 int gf_cmd_bem(int argc, char **argv);      /* radiation and diffraction -> hydro.h5 */
 int gf_cmd_sim(int argc, char **argv);      /* one time-domain run -> run.h5 */
+int gf_cmd_field(int argc, char **argv);    /* wave fields from the stored panel solution -> field.h5 */
 int gf_cmd_green(int argc, char **argv);    /* free-surface Green function of lines of stdin */
 int gf_cmd_run(int argc, char **argv);      /* mesh, cached BEM, sim with the gyro off and on */
 int gf_cmd_batch(int argc, char **argv);    /* sweeps, batch.jsonl */
