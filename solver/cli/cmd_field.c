@@ -342,24 +342,46 @@ int gf_cmd_field(int argc, char **argv)
                              .diffraction_potential = J.dif};
         rc = gf_field_alloc(&in, NULL, &J.field, &err);
     }
-    /* the points */
-    if (!rc) {
-        if (points_path) {
-            rc = read_points(&J.sets[0], points_path, &err);
-        } else {
-            rc = make_grid(&J.sets[0], g, &err);
-            if (!rc && slice_text) {
-                double bottom = J.hydro->depth;
-                if (isinf(bottom)) /* deep water: one longest wavelength of the table */
-                    bottom = 2 * M_PI * J.hydro->g / (J.hydro->omega[0] * J.hydro->omega[0]);
-                int nz = nz_value ? (int)nz_value : (int)fmax(2, floor(bottom) + 1);
-                rc = make_slice(&J.sets[1], g, along_y, at, nz, bottom, &err);
-                J.nset = 2;
-            }
-        }
-        if (J.nset == 0)
-            J.nset = 1;
+    /* the points: counted first, so that the memory plan sees them before anything is allocated */
+    double bottom = J.hydro ? J.hydro->depth : 0;
+    int nz = 0;
+    long ngrid = (long)g[2] * (long)g[5], nslice = 0;
+    if (!rc && slice_text) {
+        if (isinf(bottom)) /* deep water: one longest wavelength of the table */
+            bottom = 2 * M_PI * J.hydro->g / (J.hydro->omega[0] * J.hydro->omega[0]);
+        nz = nz_value ? (int)nz_value : (int)fmax(2, floor(bottom) + 1);
+        nslice = (long)(along_y ? g[5] : g[2]) * nz;
     }
+    if (!rc && points_path) {
+        rc = read_points(&J.sets[0], points_path, &err);
+        ngrid = J.sets[0].set.n;
+    }
+    if (!rc) {
+        size_t need = 0, nh = (size_t)J.hydro->nheading, nf = (size_t)J.hydro->nfreq;
+        long counts[2] = {ngrid, nslice};
+        for (int s = 0; s < 2; s++) {
+            size_t n = (size_t)counts[s];
+            /* the file image, one frequency's values, the points and the field's work */
+            need += nf * n * (2 * nh + 6) * 5 * 2 * sizeof(double) + values_count(counts[s], (int)nh, 1) *
+                    sizeof(double complex) + n * (3 * sizeof(double) + 1);
+        }
+        need += gf_field_work_bytes(J.field, 0);
+        size_t avail = gf_memory_available();
+        if (avail && need > avail)
+            rc = GF_ERROR(&err, GF_ENOMEM,
+                          "the fields of %ld points x %d frequencies x (%d headings x 2 + 6 modes) need %.3g GB in "
+                          "memory; %.3g GB are available: fewer points or a hydro.h5 with fewer frequencies",
+                          ngrid + nslice, J.hydro->nfreq, J.hydro->nheading, need / 1e9, avail / 1e9);
+    }
+    if (!rc && !points_path) {
+        rc = make_grid(&J.sets[0], g, &err);
+        if (!rc && slice_text) {
+            rc = make_slice(&J.sets[1], g, along_y, at, nz, bottom, &err);
+            J.nset = 2;
+        }
+    }
+    if (J.nset == 0)
+        J.nset = 1;
     for (int s = 0; !rc && s < J.nset; s++) {
         J.sets[s].set.xyz = (const double(*)[3])J.sets[s].xyz;
         J.sets[s].set.cls = J.sets[s].cls;
@@ -374,7 +396,7 @@ int gf_cmd_field(int argc, char **argv)
     if (!rc && nwater == 0)
         rc = GF_ERROR(&err, GF_EINVAL, "no point of the %s is in the water (all inside or under the hull)",
                       points_path ? "points file" : "grid");
-    /* the memory plan: the file image, one frequency's values and the field's work */
+    /* the provenance of field.h5 */
     char hydro_hash[65] = "", case_hash[65] = "", command[512];
     gf_field_set sets[2];
     gf_field_h5_info info = {0};
@@ -390,16 +412,6 @@ int gf_cmd_field(int argc, char **argv)
         info = (gf_field_h5_info){.hydro = J.hydro, .nset = J.nset, .set = sets, .hydro_path = hydro_path,
                                   .hydro_sha256 = hydro_hash, .case_hash = have_case ? case_hash : NULL,
                                   .command = command};
-        size_t need = gf_field_h5_bytes(&info);
-        for (int s = 0; s < J.nset; s++)
-            need += values_count(sets[s].n, J.hydro->nheading, 1) * sizeof(double complex) +
-                    gf_field_work_bytes(J.field, sets[s].n);
-        size_t avail = gf_memory_available();
-        if (!rc && avail && need > avail)
-            rc = GF_ERROR(&err, GF_ENOMEM,
-                          "the fields of %ld points x %d frequencies x (%d headings x 2 + 6 modes) need %.3g GB in "
-                          "memory; %.3g GB are available: fewer points or a hydro.h5 with fewer frequencies",
-                          ntotal, J.hydro->nfreq, J.hydro->nheading, need / 1e9, avail / 1e9);
     }
     for (int s = 0; !rc && s < J.nset; s++)
         rc = values_alloc(&J.val[s], sets[s].n, J.hydro->nheading, sets[s].kind != GF_FIELD_SET_SLICE, &err);
