@@ -54,6 +54,31 @@ else
   echo "  (no tug hydro.h5)"
 fi
 
+# gyroflume field on the same hydro.h5: the whole table (11 frequencies x 7 headings + 6 modes)
+# on a 41 x 21 grid of the flume (5 m spacing), extrapolated per point to the default 201 x 101
+# grid at 1 m (target under 60 s on 2 cores; the per-frequency Green-function set-up is paid
+# once per frequency whatever the grid, so the extrapolation is an upper bound).
+echo "== field: default tug table on a 41 x 21 grid, extrapolated to 201 x 101 (target < 60 s on 2 cores)"
+if [ -n "$hydro" ] && [ -r "$hydro" ]; then
+  dir=$(mktemp -d)
+  if OMP_NUM_THREADS=2 "$build"/gyroflume field "$hydro" --grid -100,100,41,-50,50,21 --json -o "$dir/field.h5" \
+       > "$dir/field.json"; then
+    /usr/bin/python3 - "$dir/field.json" <<'PY'
+import json, sys
+o = json.load(open(sys.argv[1]))
+per = o["seconds"] / o["points"]
+full = per * 201 * 101
+print("  %d points (%d in the water), %d frequencies, %d headings, %d panels: %.1f s wall, %.3f s per point" % (o["points"], o["points_water"], o["frequencies"], o["headings"], o["panels"], o["seconds"], per))
+print("  201 x 101 grid extrapolated: %.0f s; target 60 s: ratio %.1f" % (full, full / 60.0))
+PY
+  else
+    echo "  (gyroflume field failed)"
+  fi
+  rm -rf "$dir"
+else
+  echo "  (no tug hydro.h5)"
+fi
+
 # The largest tug mesh by the iterative path. The default tug (port half, hub only) at
 # 0.145 m panels has about 20,500 unknowns per symmetry block; target under 10 min per frequency
 # on 2 cores within 16 GiB. Needs about 14 GiB; the memory plan refuses the run, with a message,
