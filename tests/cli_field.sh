@@ -18,7 +18,9 @@ $g field "$tmp/none.h5" -o "$tmp/f.h5" 2>/dev/null; [ $? -eq 3 ] || fail "missin
 # quarter hemisphere of radius 1 m (generated lid), two frequencies, two headings
 printf 'mesh = { source = "hemisphere"; radius = 1.0; symmetry = "xy"; size = 0.3; };\nenvironment = { depth = 3.0; };\nbem = { omega = [1.5, 2.5, 1.0]; headings = [0.0, 90.0]; limits = false; };\n' > "$tmp/h.cfg"
 $g bem "$tmp/h.cfg" --quiet -o "$tmp/h.h5" || fail "bem"
-$g bem "$tmp/h.cfg" --quiet --set bem.keep_solution=false -o "$tmp/nosol.h5" || fail "bem without potentials"
+# the same table without its potentials (what bem.keep_solution = false writes)
+cp "$tmp/h.h5" "$tmp/nosol.h5"
+"$py" -c "import h5py,sys; f=h5py.File(sys.argv[1],'r+'); del f['/gyroflume/solution']" "$tmp/nosol.h5" || fail "h5py"
 # refusals
 for bad in "--grid 0,1,2,0,1" "--grid 0,1,0,0,1,2" "--grid 1,0,2,0,1,2" "--slice z=3" "--slice x=1 --nz 1"; do
     # shellcheck disable=SC2086

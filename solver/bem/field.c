@@ -587,14 +587,21 @@ int gf_field_frequency(const gf_field *field, int ifreq, long n, const double (*
         double complex *work = malloc(((size_t)nr * 2 + 2 * (size_t)field->npanel) * sizeof *work);
         if (!buf || !work) {
 #pragma omp critical(gf_field_error)
-            if (!failed) {
+            {
+                if (first_i < 0) {
+                    GF_ERROR(&first, GF_ENOMEM, "field: no memory for the work of a thread");
+                    first_i = 0;
+                }
+#pragma omp atomic write
                 failed = 1;
-                GF_ERROR(&first, GF_ENOMEM, "field: no memory for the work of a thread");
             }
         }
 #pragma omp for schedule(dynamic, 8)
         for (long i = 0; i < n; i++) {
-            if (failed || !buf || !work)
+            int stop;
+#pragma omp atomic read
+            stop = failed;
+            if (stop || !buf || !work)
                 continue;
             if (cls[i] != GF_FIELD_WATER) {
                 put_nan(out, n, i, field->nheading);
@@ -610,9 +617,12 @@ int gf_field_frequency(const gf_field *field, int ifreq, long n, const double (*
                     phi[q] = 0, grad[q][0] = grad[q][1] = grad[q][2] = 0;
             if (r) {
 #pragma omp critical(gf_field_error)
-                if (first_i < 0 || i < first_i) {
-                    first = e;
-                    first_i = i;
+                {
+                    if (first_i < 0 || i < first_i) {
+                        first = e;
+                        first_i = i;
+                    }
+#pragma omp atomic write
                     failed = 1;
                 }
                 continue;
