@@ -20,7 +20,7 @@
 
 static const char usage[] =
     "usage: gyroflume field HYDRO.h5 [--grid x0,x1,nx,y0,y1,ny] [--slice x=X0|y=Y0 [--nz N]]\n"
-    "                       [--points FILE] [-o field.h5] [--json] [--quiet]\n"
+    "                       [--points FILE] [--no-velocity] [-o field.h5] [--json] [--quiet]\n"
     "\n"
     "Frequency-domain wave fields at every frequency of HYDRO.h5, from the panel potentials it\n"
     "stores (bem with bem.keep_solution = true, the default): the complex free-surface elevation,\n"
@@ -37,6 +37,8 @@ static const char usage[] =
     "  --nz N                rows of the slice (default: 1 m spacing, at least 2)\n"
     "  --points FILE         instead of the grid, the points of FILE: lines `x y z` (m), blank\n"
     "                        lines and lines starting with # skipped\n"
+    "  --no-velocity         elevation and pressure only: the velocity of the scattered and\n"
+    "                        radiated waves takes four (z = 0) or six more evaluations per point\n"
     "  -o, --output PATH     output file (default ./field.h5)\n"
     "  --json                print a summary as one JSON object on stdout\n"
     "  -q, --quiet           print nothing on success\n"
@@ -239,7 +241,7 @@ static size_t values_count(long n, int nh, int elevation)
     return (size_t)n * ((size_t)(2 * nh + 6) * (elevation ? 5 : 4));
 }
 
-static int values_alloc(set_values *s, long n, int nh, int elevation, gf_error *err)
+static int values_alloc(set_values *s, long n, int nh, int elevation, int velocity, gf_error *err)
 {
     memset(s, 0, sizeof *s);
     s->block = gf_malloc(values_count(n, nh, elevation), sizeof *s->block, err);
@@ -255,9 +257,11 @@ static int values_alloc(set_values *s, long n, int nh, int elevation, gf_error *
     s->v.incident_pressure = q, q += hn;
     s->v.diffraction_pressure = q, q += hn;
     s->v.radiation_pressure = q, q += mn;
-    s->v.incident_velocity = q, q += 3 * hn;
-    s->v.diffraction_velocity = q, q += 3 * hn;
-    s->v.radiation_velocity = q;
+    if (velocity) {
+        s->v.incident_velocity = q, q += 3 * hn;
+        s->v.diffraction_velocity = q, q += 3 * hn;
+        s->v.radiation_velocity = q;
+    }
     return GF_OK;
 }
 
@@ -292,10 +296,12 @@ int gf_cmd_field(int argc, char **argv)
     gf_cli_init(&cli, "field", usage);
     const char *grid_text = NULL, *slice_text = NULL, *points_path = NULL;
     double nz_value = 0;
+    int no_velocity = 0;
     const gf_cli_option options[] = {GF_CLI_OPT_TEXT("--grid", &grid_text, NULL),
                                      GF_CLI_OPT_TEXT("--slice", &slice_text, NULL),
                                      GF_CLI_OPT_NUMBER("--nz", &nz_value),
-                                     GF_CLI_OPT_TEXT("--points", &points_path, NULL), GF_CLI_OPT_END};
+                                     GF_CLI_OPT_TEXT("--points", &points_path, NULL),
+                                     GF_CLI_OPT_FLAG("--no-velocity", &no_velocity), GF_CLI_OPT_END};
     int rc_parse = gf_cli_parse(&cli, argc, argv, options);
     if (rc_parse || cli.help)
         return rc_parse;
@@ -406,15 +412,20 @@ int gf_cmd_field(int argc, char **argv)
         if (file_sha256(hydro_path, hydro_hash))
             rc = GF_ERROR(&err, GF_EIO, "%s: cannot read it to hash it", hydro_path);
         int have_case = gf_field_read_case_hash_h5(hydro_path, case_hash);
-        snprintf(command, sizeof command, "%s%s%s%s%s", points_path ? "--points " : "--grid ",
+        char nzt[32] = "";
+        if (slice_text)
+            snprintf(nzt, sizeof nzt, " --nz %d", nz);
+        snprintf(command, sizeof command, "%s%s%s%s%s%s", points_path ? "--points " : "--grid ",
                  points_path ? points_path : grid_text ? grid_text : "-100,100,201,-50,50,101",
-                 slice_text ? " --slice " : "", slice_text ? slice_text : "", "");
+                 slice_text ? " --slice " : "", slice_text ? slice_text : "", nzt,
+                 no_velocity ? " --no-velocity" : "");
         info = (gf_field_h5_info){.hydro = J.hydro, .nset = J.nset, .set = sets, .hydro_path = hydro_path,
                                   .hydro_sha256 = hydro_hash, .case_hash = have_case ? case_hash : NULL,
-                                  .command = command};
+                                  .command = command, .no_velocity = no_velocity};
     }
     for (int s = 0; !rc && s < J.nset; s++)
-        rc = values_alloc(&J.val[s], sets[s].n, J.hydro->nheading, sets[s].kind != GF_FIELD_SET_SLICE, &err);
+        rc = values_alloc(&J.val[s], sets[s].n, J.hydro->nheading, sets[s].kind != GF_FIELD_SET_SLICE, !no_velocity,
+                          &err);
     if (!rc)
         rc = gf_field_h5_begin(out_path, &info, &J.w, &err);
     for (int f = 0; !rc && f < J.hydro->nfreq; f++) {

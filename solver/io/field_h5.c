@@ -154,6 +154,8 @@ static int create_fields(gf_field_h5 *w, int s, const char *prefix)
         for (int q = 0; q < NQTY; q++) {
             if (q == 0 && set->kind == GF_FIELD_SET_SLICE)
                 continue; /* no free surface on a vertical slice below it */
+            if (q == 2 && w->info.no_velocity)
+                continue;
             hsize_t dims[6];
             int rank = 0;
             dims[rank++] = (hsize_t)nf;

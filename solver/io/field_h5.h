@@ -17,6 +17,7 @@
  *   S/diffraction/...    the same for the scattered wave
  *   S/radiation/{elevation, pressure}/{re, im}[Nf][6][points], velocity [Nf][6][points][3]
  *                        per unit velocity amplitude of each mode
+ * (the velocity datasets are left out when the fields were computed without it, `field --no-velocity`);
  * elevation (m per m of wave amplitude; radiation m per m/s or per rad/s) only where z = 0: the
  * slice has none, a point of a file below z = 0 has NaN there; pressure in Pa per unit, velocity
  * in m/s per unit. Conventions of hydro.h5: exp(+i w t), heading, reference point.
@@ -72,6 +73,7 @@ typedef struct gf_field_h5_info {
     const char *hydro_sha256; /* 64 hex of its bytes */
     const char *case_hash;    /* its case's hash, or NULL */
     const char *command;      /* the request as text */
+    int no_velocity;          /* 1: no velocity datasets (the fields computed without it) */
 } gf_field_h5_info;
 
 typedef struct gf_field_h5 gf_field_h5;
