@@ -104,4 +104,14 @@ assert np.all(np.isfinite(e[:, :, 0])) and np.all(np.isnan(e[:, :, 1:]))   # ele
 v = f['radiation/velocity/im'][()]
 assert v.shape == (2, 6, 4, 3) and np.all(np.isfinite(v[:, :, :3])) and np.all(np.isnan(v[:, :, 3]))
 EOF
+# --no-velocity: the same elevation and pressure, no velocity datasets
+$g field "$tmp/h.h5" --points "$tmp/p.txt" --no-velocity --quiet -o "$tmp/pn.h5" || fail "--no-velocity run"
+"$py" - "$tmp/p.h5" "$tmp/pn.h5" <<'EOF' || fail "--no-velocity file"
+import sys, h5py, numpy as np
+a = h5py.File(sys.argv[1], 'r'); b = h5py.File(sys.argv[2], 'r')
+assert 'velocity' not in b['radiation'] and 'velocity' not in b['incident']
+for k in ('radiation/pressure/re', 'diffraction/elevation/im', 'incident/pressure/im'):
+    x = a[k][()]; y = b[k][()]
+    assert np.array_equal(np.isnan(x), np.isnan(y)) and np.array_equal(x[~np.isnan(x)], y[~np.isnan(y)]), k
+EOF
 echo "cli_field: ok"
