@@ -15,6 +15,7 @@
 #include "solver/base/clock.h"
 #include "solver/base/dispersion.h"
 #include "solver/base/lapack.h"
+#include "solver/bem/field.h"
 #include "solver/green/green.h"
 
 #define FOUR_PI (4.0 * M_PI)
@@ -333,28 +334,6 @@ static int full_index(const problem *P, int g, int j)
     return j < P->nw ? g * P->nw + j : P->nimg * P->nw + g * P->nl + (j - P->nw);
 }
 
-/* Incident potential (unit amplitude) and its gradient at x. */
-static void incident(double omega, double k, double depth, double g, double beta_deg, const double x[3],
-                     double complex *phi, double complex dphi[3])
-{
-    double b = beta_deg * M_PI / 180, cb = cos(b), sb = sin(b);
-    double complex e = cexp(-I * k * (x[0] * cb + x[1] * sb));
-    double vz, dz; /* cosh k(z+h)/cosh kh and its z-derivative, overflow-free */
-    if (isinf(depth) || k * depth > 350) {
-        vz = exp(k * x[2]);
-        dz = k * vz;
-    } else {
-        double h = depth, z = x[2];
-        vz = exp(k * z) * (1 + exp(-2 * k * (z + h))) / (1 + exp(-2 * k * h));
-        dz = k * exp(k * z) * (1 - exp(-2 * k * (z + h))) / (1 + exp(-2 * k * h));
-    }
-    double complex a = I * g / omega * e;
-    *phi = a * vz;
-    dphi[0] = -I * k * cb * a * vz;
-    dphi[1] = -I * k * sb * a * vz;
-    dphi[2] = a * dz;
-}
-
 static double cpu_time(int clock)
 {
     struct timespec ts;
@@ -573,7 +552,7 @@ static void normal_velocities(job_state *S)
             S->vfull[(size_t)m * nfw + q] = P->gnormal[q][m];
         for (int b = 0; b < nh; b++) {
             double complex ph, dph[3];
-            incident(S->J->omega, S->k, o->depth, o->g, o->heading[b], P->fc[q], &ph, dph);
+            gf_incident_wave(S->J->omega, S->k, o->depth, o->g, o->heading[b], P->fc[q], &ph, dph);
             S->vfull[(size_t)(6 + b) * nfw + q] = -(n[0] * dph[0] + n[1] * dph[1] + n[2] * dph[2]);
             S->phiI[(size_t)b * nfw + q] = ph;
         }
