@@ -256,13 +256,18 @@ static void test_table_short(void **state)
 }
 
 /* A, B and X of the half mesh and the whole one (two frequencies, two headings) agree to 1e-9. */
-static void assert_half_equals_whole(const gf_mesh *half, const gf_mesh *whole)
+/* The symmetric mesh sym (nblock parity blocks) against its whole: A, B and the excitation
+ * (with its Froude-Krylov and scattering parts, and the Haskind excitation) to 1e-9 of their
+ * largest, at two frequencies and the headings 90 and 150 degrees, or 30 and 150 degrees when
+ * oblique (a quarter's every parity block then has a diffraction right-hand side). */
+static void assert_symmetric_equals_whole(const gf_mesh *sym, const gf_mesh *whole, double depth, int nblock,
+                                          int oblique)
 {
     gf_error err = {0};
     gf_bem_options o;
     gf_bem_options_init(&o);
-    double w[2] = {2 * M_PI / 6.0, 2 * M_PI / 3.0}, heading[2] = {90, 150};
-    o.depth = 16;
+    double w[2] = {2 * M_PI / 6.0, 2 * M_PI / 3.0}, heading[2] = {oblique ? 30 : 90, 150};
+    o.depth = depth;
     o.nfreq = 2;
     o.omega = w;
     o.nheading = 2;
@@ -270,25 +275,45 @@ static void assert_half_equals_whole(const gf_mesh *half, const gf_mesh *whole)
     o.limits = 0;
     o.ref[2] = -0.3;
     gf_bem_result *rh = NULL, *rw = NULL;
-    assert_int_equal(gf_bem_solve(half, &o, &rh, &err), GF_OK);
+    assert_int_equal(gf_bem_solve(sym, &o, &rh, &err), GF_OK);
     assert_int_equal(gf_bem_solve(whole, &o, &rw, &err), GF_OK);
-    assert_int_equal(rh->nblock, 2);
-    double dA = 0, mA = 0, dB = 0, mB = 0, dX = 0, mX = 0;
+    assert_int_equal(rh->nblock, nblock);
+    assert_int_equal(rw->nblock, 1);
+    assert_int_equal(rh->nunknown * nblock, rw->nunknown);
+    double dA = 0, mA = 0, dB = 0, mB = 0;
     for (int k = 0; k < 2 * 36; k++) {
         dA = fmax(dA, fabs(rh->hydro->added_mass[k] - rw->hydro->added_mass[k]));
         mA = fmax(mA, fabs(rw->hydro->added_mass[k]));
         dB = fmax(dB, fabs(rh->hydro->damping[k] - rw->hydro->damping[k]));
         mB = fmax(mB, fabs(rw->hydro->damping[k]));
     }
-    for (int k = 0; k < 2 * 2 * 6; k++) {
-        dX = fmax(dX, cabs(rh->hydro->excitation[k] - rw->hydro->excitation[k]));
-        mX = fmax(mX, cabs(rw->hydro->excitation[k]));
-    }
+    const double complex *xs[4] = {rh->hydro->excitation, rh->hydro->froude_krylov, rh->hydro->scattering,
+                                   rh->haskind},
+                         *xw[4] = {rw->hydro->excitation, rw->hydro->froude_krylov, rw->hydro->scattering,
+                                   rw->haskind};
+    double dX[4] = {0}, mX[4] = {0};
+    for (int a = 0; a < 4; a++)
+        for (int k = 0; k < 2 * 2 * 6; k++) {
+            dX[a] = fmax(dX[a], cabs(xs[a][k] - xw[a][k]));
+            mX[a] = fmax(mX[a], cabs(xw[a][k]));
+        }
+    print_message("%s, h %g, headings %g %g: dA %.1e dB %.1e dX %.1e dFK %.1e dXs %.1e dXh %.1e (relative)\n",
+                  gf_symmetry_name(sym->symmetry), depth, heading[0], heading[1], dA / mA, dB / mB, dX[0] / mX[0],
+                  dX[1] / mX[1], dX[2] / mX[2], dX[3] / mX[3]);
+    assert_true(mA > 0 && mB > 0);
     assert_true(dA <= 1e-9 * mA);
     assert_true(dB <= 1e-9 * mB);
-    assert_true(dX <= 1e-9 * mX);
+    for (int a = 0; a < 4; a++) {
+        assert_true(mX[a] > 0);
+        assert_true(dX[a] <= 1e-9 * mX[a]);
+    }
     gf_bem_result_free(&rh);
     gf_bem_result_free(&rw);
+}
+
+static void assert_half_equals_whole(const gf_mesh *half, const gf_mesh *whole)
+{
+    assert_symmetric_equals_whole(half, whole, 16, 2, 0);
 }
 
 /* The memory plan's size of the row plan: per panel, 5 mapped depths on each t-axis level
@@ -321,6 +346,28 @@ static void test_symmetric_equals_full(void **state)
     assert_half_equals_whole(half, whole);
     gf_mesh_free(&half);
     gf_mesh_free(&whole);
+}
+
+/* The quarter box (x >= 0, y >= 0: four parity blocks) and the half against the whole, in
+ * finite depth and deep water, with the diffraction at an oblique heading. */
+static void test_quarter_equals_full(void **state)
+{
+    (void)state;
+    const double depths[2] = {16, INFINITY};
+    for (int d = 0; d < 2; d++) {
+        gf_error err = {0};
+        gf_mesh *quarter = NULL, *half = NULL, *whole = NULL;
+        gf_primitive_options pq = {.symmetry = GF_SYM_XY, .lid = 1}, ph = {.symmetry = GF_SYM_Y, .lid = 1},
+                             pw = {.symmetry = GF_SYM_NONE, .lid = 1};
+        assert_int_equal(gf_mesh_box(12, 4, 1.6, 0.5, &pq, &quarter, &err), GF_OK);
+        assert_int_equal(gf_mesh_box(12, 4, 1.6, 0.5, &ph, &half, &err), GF_OK);
+        assert_int_equal(gf_mesh_box(12, 4, 1.6, 0.5, &pw, &whole, &err), GF_OK);
+        assert_symmetric_equals_whole(quarter, whole, depths[d], 4, 1);
+        assert_symmetric_equals_whole(half, whole, depths[d], 2, 1);
+        gf_mesh_free(&quarter);
+        gf_mesh_free(&half);
+        gf_mesh_free(&whole);
+    }
 }
 
 static void test_symmetric_warped_equals_mirrored(void **state)
@@ -380,6 +427,7 @@ int main(void)
         cmocka_unit_test(test_table_short),
         cmocka_unit_test(test_row_plan_bytes),
         cmocka_unit_test(test_symmetric_equals_full),
+        cmocka_unit_test(test_quarter_equals_full),
         cmocka_unit_test(test_symmetric_warped_equals_mirrored),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
