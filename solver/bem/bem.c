@@ -1013,7 +1013,7 @@ static void keep_potentials(job_state *S)
 
 /* Solve one job: assemble, factor, solve, fill the coefficients of its slot. */
 static int solve_job(problem *P, const job *J, workspace *ws, int inner_threads, double *t_asm, double *t_sol, double *c_asm,
-                     double *c_sol, int *iters, double *flops, const char **solver_name, gf_error *err)
+                     double *c_sol, double *c_set, int *iters, double *flops, const char **solver_name, gf_error *err)
 {
     const gf_bem_options *o = P->opt;
     job_state S = {.P = P, .J = J, .limit = J->slot < 0, .nw = P->nw, .nimg = P->nimg, .npar = P->nimg,
@@ -1024,7 +1024,9 @@ static int solve_job(problem *P, const job *J, workspace *ws, int inner_threads,
     S.NA = (size_t)S.na;
     S.NW = (size_t)S.nw;
     S.k = S.limit ? 0 : gf_wavenumber(J->omega, o->depth, o->g);
+    double cs0 = cpu_time(P->cpu_clock);
     int rc = P->kernel->setup(P->kernel->user, o->depth, J->K, &S.state, err);
+    *c_set += cpu_time(P->cpu_clock) - cs0;
     if (rc)
         return rc;
     if ((rc = job_alloc(&S, ws, err)))
@@ -1475,6 +1477,7 @@ static job *job_list(const gf_bem_options *opt, int *njob, gf_error *err)
 typedef struct run_totals {
     double t_asm, t_sol;  /* wall time of the assemblies (with the Rankine cache) and of the solves (s) */
     double c_asm, c_sol;  /* their CPU time (s) */
+    double c_set;         /* CPU time of the kernel's per-frequency set-ups (s) */
     double flops;         /* flops of the first frequency's factorisations */
     int iters;            /* largest GMRES iteration count */
     const char *solver;   /* the linear solver's name */
@@ -1504,7 +1507,8 @@ static int run_jobs(problem *P, const run_plan *pl, const job *jobs, int nj, run
 {
     const gf_bem_options *opt = P->opt;
     int rc = GF_OK, threads = pl->threads, nf = opt->nfreq;
-    double t_asm = tot->t_asm, t_sol = tot->t_sol, c_asm = tot->c_asm, c_sol = tot->c_sol, flops = tot->flops;
+    double t_asm = tot->t_asm, t_sol = tot->t_sol, c_asm = tot->c_asm, c_sol = tot->c_sol, c_set = tot->c_set,
+           flops = tot->flops;
     int iters = tot->iters;
     long done = 0;
     const char *sname = tot->solver;
@@ -1515,7 +1519,7 @@ static int run_jobs(problem *P, const run_plan *pl, const job *jobs, int nj, run
         openblas_set_num_threads(1);
         int fail = 0;
         gf_error first = {0};
-#pragma omp parallel for schedule(dynamic, 1) num_threads(threads) reduction(+ : t_asm, t_sol, c_asm, c_sol)
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads) reduction(+ : t_asm, t_sol, c_asm, c_sol, c_set)
         for (int q = 0; q < nj; q++) {
             if (fail)
                 continue;
@@ -1523,12 +1527,13 @@ static int run_jobs(problem *P, const run_plan *pl, const job *jobs, int nj, run
             double ta = 0, ts = 0, fl = 0;
             int it = 0;
             const char *nm = NULL;
-            double ca = 0, cs = 0;
-            int r = solve_job(P, &jobs[q], &wsp[omp_get_thread_num()], 1, &ta, &ts, &ca, &cs, &it, &fl, &nm, &e);
+            double ca = 0, cs = 0, ce = 0;
+            int r = solve_job(P, &jobs[q], &wsp[omp_get_thread_num()], 1, &ta, &ts, &ca, &cs, &ce, &it, &fl, &nm, &e);
             t_asm += ta;
             t_sol += ts;
             c_asm += ca;
             c_sol += cs;
+            c_set += ce;
 #pragma omp critical(gf_bem_progress)
             {
                 if (r && !fail) {
@@ -1549,7 +1554,8 @@ static int run_jobs(problem *P, const run_plan *pl, const job *jobs, int nj, run
     } else {
         for (int q = 0; q < nj && !rc; q++) {
             double fl = 0;
-            rc = solve_job(P, &jobs[q], &wsp[0], threads, &t_asm, &t_sol, &c_asm, &c_sol, &iters, &fl, &sname, err);
+            rc = solve_job(P, &jobs[q], &wsp[0], threads, &t_asm, &t_sol, &c_asm, &c_sol, &c_set, &iters, &fl,
+                           &sname, err);
             if (jobs[q].slot == 0 || (nf == 0 && q == 0))
                 flops = fl;
             P->prog_base += PROGRESS_STEPS;
@@ -1564,6 +1570,7 @@ static int run_jobs(problem *P, const run_plan *pl, const job *jobs, int nj, run
                         .t_sol = t_sol,
                         .c_asm = c_asm,
                         .c_sol = c_sol,
+                        .c_set = c_set,
                         .flops = flops,
                         .iters = iters,
                         .solver = sname};
@@ -1580,6 +1587,7 @@ static void result_finish(problem *P, const run_totals *tot, double t_start)
     R->time_solve = tot->t_sol;
     R->cpu_assembly = tot->c_asm;
     R->cpu_solve = tot->c_sol;
+    R->cpu_setup = tot->c_set;
     R->factor_flops = tot->flops;
     R->gmres_iterations = tot->iters;
     R->mesh = P->full;
