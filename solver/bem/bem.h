@@ -47,7 +47,12 @@
  * mirrors each panel's derived geometry (a warped quad's centroid and mean plane) and its
  * quadrature points. Per frequency, the assembly costs half (two blocks) or a quarter (four) of
  * the whole mesh's (each row evaluates the direct and the mirror panels once for all parities),
- * the LU a quarter or a sixteenth.
+ * the LU a quarter or a sixteenth, and the right-hand sides of a block are only the modes and
+ * headings of its parity. The kernel's per-frequency set-up (the Green function's tables) is made
+ * once per frequency for all blocks and costs what it costs for the whole mesh, so the speed-up
+ * over the whole mesh is at most (asm + lu + setup) / (asm / 4 + lu / 16 + setup) with the whole
+ * mesh's split: where the assembly dominates (a few hundred panels) nearer 4 than 16
+ * (tests/bench_bem_symmetry.c prints both).
  *
  * Cost: the Rankine parts of the influence (1/r, the bed image 1/r2 and the free-surface image
  * 1/r1, integrated exactly) do not depend on the frequency except for the sign of 1/r1 at
