@@ -191,8 +191,9 @@ static void table_close_to_direct(double depth, double period)
     double complex *S = malloc(sizeof *S * (size_t)n), *D = malloc(sizeof *D * (size_t)n);
     double complex *S2 = malloc(sizeof *S2 * (size_t)n), *D2 = malloc(sizeof *D2 * (size_t)n);
     double complex *S3 = malloc(sizeof *S3 * (size_t)n), *D3 = malloc(sizeof *D3 * (size_t)n);
-    double worst_s = 0, worst_d = 0;
-    long direct_calls = 0, table_calls = 0;
+    double worst_s = 0, worst_d = 0, worst_sp = 0, worst_dp = 0;
+    long direct_calls = 0, table_calls = 0, plan_calls = 0;
+    const int deep = !isfinite(depth);
     /* the rows' shared mapped depths: the same numbers with and without them */
     gf_panel_row_plan *plan = NULL;
     pg.row_table = 1;
@@ -205,11 +206,15 @@ static void table_close_to_direct(double depth, double period)
         pg.row_table = 1;
         assert_int_equal(gf_panel_influence_wave_row(&pg, P, B, n, NULL, P[i].centroid, S2, D2, &c2, &err), GF_OK);
         assert_int_equal(gf_panel_influence_wave_row(&pg, P, B, n, plan, P[i].centroid, S3, D3, &c3, &err), GF_OK);
-        assert_memory_equal(S2, S3, sizeof *S2 * (size_t)n);
-        assert_memory_equal(D2, D3, sizeof *D2 * (size_t)n);
-        assert_int_equal(c2, c3);
+        if (!deep) {
+            /* finite depth: the plan holds the rows' mapped depths, the same numbers sooner */
+            assert_memory_equal(S2, S3, sizeof *S2 * (size_t)n);
+            assert_memory_equal(D2, D3, sizeof *D2 * (size_t)n);
+            assert_int_equal(c2, c3);
+        }
         direct_calls += c1;
         table_calls += c2;
+        plan_calls += c3;
         double ms = 0, md = 0;
         for (int j = 0; j < n; j++) {
             ms = fmax(ms, cabs(S[j]) / P[j].area);
@@ -218,6 +223,8 @@ static void table_close_to_direct(double depth, double period)
         for (int j = 0; j < n; j++) {
             worst_s = fmax(worst_s, cabs(S2[j] - S[j]) / (ms * P[j].area));
             worst_d = fmax(worst_d, cabs(D2[j] - D[j]) / (md * P[j].area));
+            worst_sp = fmax(worst_sp, cabs(S3[j] - S[j]) / (ms * P[j].area));
+            worst_dp = fmax(worst_dp, cabs(D3[j] - D[j]) / (md * P[j].area));
         }
     }
     printf("    box 20 x 6 x 2.5 m, 0.5 m panels, h %g m, T %g s: table vs direct, worst S %.2e, D %.2e of the row's "
@@ -227,6 +234,16 @@ static void table_close_to_direct(double depth, double period)
     assert_true(worst_d < 1e-4);
     assert_true(worst_s > 0);             /* the table was used */
     assert_true(table_calls < direct_calls); /* and saved Green-function calls */
+    if (deep) {
+        /* deep water: with the plan, the one table of the frequency shared by all rows */
+        printf("    the same, the rows' shared deep-water table: worst S %.2e, D %.2e; Green-function calls of the rows "
+               "%ld (the table's nodes apart)\n",
+               worst_sp, worst_dp, plan_calls);
+        assert_true(worst_sp < 1e-4);
+        assert_true(worst_dp < 1e-4);
+        assert_true(worst_sp > 0);
+        assert_true(plan_calls < table_calls); /* the rows build no tables of their own */
+    }
     gf_panel_row_plan_free(&plan);
     assert_null(plan);
     free(S3);
@@ -245,6 +262,14 @@ static void test_table_long(void **state)
 {
     (void)state;
     table_close_to_direct(16.0, 6.0);
+}
+
+static void test_table_deep(void **state)
+{
+    (void)state;
+    table_close_to_direct(INFINITY, 6.0);
+    table_close_to_direct(INFINITY, 3.0);
+    table_close_to_direct(INFINITY, 1.9);
 }
 
 static void test_table_short(void **state)
@@ -374,6 +399,7 @@ int main(void)
         cmocka_unit_test(test_row_finite_long),
         cmocka_unit_test(test_row_finite_short),
         cmocka_unit_test(test_row_deep),
+        cmocka_unit_test(test_table_deep),
         cmocka_unit_test(test_row_limits),
         cmocka_unit_test(test_rankine_rule),
         cmocka_unit_test(test_table_long),

@@ -1071,7 +1071,7 @@ static size_t memory_plan(const gf_mesh *mesh, const gf_bem_options *opt, int nl
                  3 * (size_t)nimg * (size_t)nw * nrhs * 16;
     gf_linear_options lo = linear_options(opt, (int)nrhs, avail);
     per += gf_linear_memory((int)na, (int)nrhs, gf_linear_choose((int)na, &lo), &lo);
-    /* the row tables' shared data (gf_panel_row_plan, finite depth only) at the largest
+    /* the row tables' shared data (gf_panel_row_plan) at the largest
      * wavenumber of the run, which has the most t-axis levels */
     if (isfinite(opt->depth)) {
         double zmax = 0.0, kmax = 0.0;
@@ -1082,6 +1082,18 @@ static size_t memory_plan(const gf_mesh *mesh, const gf_bem_options *opt, int nl
             kmax = k > kmax ? k : kmax;
         }
         per += gf_panel_row_plan_bytes(kmax, zmax, nimg * (int)na);
+    } else {
+        /* deep water: the rows' shared table over the whole body's reach (2 max |x|, 2 max |y| bound
+         * its box also when a symmetric part is stored) */
+        double ax = 0.0, ay = 0.0, zmax = 0.0, kmax = 0.0;
+        for (int v = 0; v < mesh->nvertex; v++) {
+            ax = fmax(ax, fabs(mesh->vertex[3 * v]));
+            ay = fmax(ay, fabs(mesh->vertex[3 * v + 1]));
+            zmax = fmax(zmax, -mesh->vertex[3 * v + 2]);
+        }
+        for (int f = 0; f < opt->nfreq; f++)
+            kmax = fmax(kmax, opt->omega[f] * opt->omega[f] / opt->g);
+        per += gf_panel_row_plan_bytes_deep(kmax, 2.0 * hypot(ax, ay), 2.0 * zmax, nimg * (int)na);
     }
     size_t nfull = (size_t)nimg * na, nf = (size_t)opt->nfreq;
     size_t keep = opt->keep_solution ? 2 * nf * nrhs * nfull * 16 : 0;

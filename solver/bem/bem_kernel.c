@@ -6,6 +6,7 @@
 #include "solver/bem/bem.h"
 
 #include <math.h>
+#include <stdatomic.h>
 #include <stdlib.h>
 
 #include "solver/green/green.h"
@@ -14,7 +15,50 @@ typedef struct kernel_state {
     gf_green *green;
     gf_panel_green pg;
     gf_panel_row_plan *plan; /* the rows' shared data (wave_row_prepare), or NULL */
+    double depth, K;
+    double tol;              /* the wave part's quadrature tolerance */
+    atomic_int ready;        /* 0: deep water whose tables wait for the panels' reach (see k_setup) */
 } kernel_state;
+
+/* s->green (and s->pg) from a set-up over the reach (reach_R, reach_t) (m; INFINITY: the full
+ * tables); the previous one freed */
+static int set_green(kernel_state *s, double reach_R, double reach_t, gf_error *err)
+{
+    gf_green *g = isfinite(reach_R) || isfinite(reach_t) ? gf_green_alloc_reach(s->depth, s->K, reach_R, reach_t, err)
+                                                         : gf_green_alloc(s->depth, s->K, err);
+    if (!g)
+        return err->code;
+    gf_panel_green pg;
+    int rc = gf_panel_green_init(&pg, g, s->depth, s->K, err);
+    if (rc) {
+        gf_green_free(&g);
+        return rc;
+    }
+    pg.tol = s->tol;
+    pg.row_table = 1;
+    gf_green_free(&s->green);
+    s->green = g;
+    s->pg = pg;
+    return GF_OK;
+}
+
+/* The per-entry calls' guard: a deep-water set-up whose tables were not yet built by
+ * wave_row_prepare gets the full tables on the first call (once, whichever thread comes first). */
+static int ensure_green(kernel_state *s, gf_error *err)
+{
+    if (atomic_load_explicit(&s->ready, memory_order_acquire))
+        return GF_OK;
+    int rc = GF_OK;
+#pragma omp critical(gf_bem_kernel_green)
+    {
+        if (!atomic_load_explicit(&s->ready, memory_order_relaxed)) {
+            rc = set_green(s, INFINITY, INFINITY, err);
+            if (!rc)
+                atomic_store_explicit(&s->ready, 1, memory_order_release);
+        }
+    }
+    return rc;
+}
 
 static int k_setup(void *user, double depth, double K, void **state, gf_error *err)
 {
@@ -22,13 +66,8 @@ static int k_setup(void *user, double depth, double K, void **state, gf_error *e
     kernel_state *s = gf_calloc(1, sizeof *s, err);
     if (!s)
         return err->code;
-    s->green = gf_green_alloc(depth, K, err);
-    int rc = s->green ? gf_panel_green_init(&s->pg, s->green, depth, K, err) : err->code;
-    if (rc) {
-        gf_green_free(&s->green);
-        free(s);
-        return rc;
-    }
+    s->depth = depth;
+    s->K = K;
     /* Wave-part quadrature to an estimated 1e-3 relative per panel integral. Why that suffices:
      * constant flat panels carry a discretisation error of 0.3 - 3 % in A and B (the Hulme
      * hemisphere at 1024 panels: up to 0.8 % / 3 %), and the quadrature error of the wave part
@@ -38,13 +77,25 @@ static int k_setup(void *user, double depth, double K, void **state, gf_error *e
      * digits). The one-point rule's estimate of the smooth part, k^2 mu_max / 2 (mu_max the larger
      * principal second moment over the area; panel_integrals.c, centroid_rule_ok), is the rule's
      * exact worst error for a plane wave, (k s)^2 / 24 for a square of side s. */
-    s->pg.tol = 1e-3;
-    /* In finite depth the one-point pairs of a row (and the general path's quadrature points)
-     * are interpolated from the row's table of the wave part in (R, depth) (panel_influence.c;
-     * error below 1e-4 of the row's largest entry, a tenth of the tolerance above, asserted in
+    s->tol = 1e-3;
+    /* The one-point pairs of a row (and the general path's quadrature points) are interpolated
+     * from a table of the wave part (panel_influence.c): in finite depth the row's own table in
+     * (R, depth), in deep water one table in (R, -(z + zeta)) per frequency shared by all rows
+     * (error below 1e-4 of the row's largest entry, a tenth of the tolerance above, asserted in
      * tests/test_bem_fastpath.c), which replaces most Green-function calls of a row by table
-     * lookups. Not in deep water, where a Green-function call costs no more than the lookups. */
-    s->pg.row_table = isfinite(depth);
+     * lookups. */
+    /* Deep water at 0 < K < inf: the Green function's tables are built by wave_row_prepare over the
+     * panels' reach (their full extent, 60 x 40 wavelengths, costs as much as a small body's whole
+     * assembly), or with that full extent by the first per-entry call that comes without it. */
+    /* Until then a set-up of a hundredth of a wavelength's reach (a few nodes) stands in: it gives
+     * k_coef the Rankine terms and is never evaluated. */
+    int lazy = !isfinite(depth) && K > 0.0 && isfinite(K);
+    int rc = lazy ? set_green(s, 0.01 / K, 0.01 / K, err) : set_green(s, INFINITY, INFINITY, err);
+    if (rc) {
+        free(s);
+        return rc;
+    }
+    atomic_init(&s->ready, !lazy);
     *state = s;
     return GF_OK;
 }
@@ -66,7 +117,10 @@ static int k_influence(void *state, const gf_panel *panel, const double x[3], in
     (void)self;
     kernel_state *s = state;
     gf_panel_influence_result r;
-    int rc = gf_panel_influence(&s->pg, panel, x, GF_PANEL_NEED_S | GF_PANEL_NEED_D, 0, &r, err);
+    int rc = ensure_green(s, err);
+    if (rc)
+        return rc;
+    rc = gf_panel_influence(&s->pg, panel, x, GF_PANEL_NEED_S | GF_PANEL_NEED_D, 0, &r, err);
     if (rc)
         return rc;
     *S = r.S;
@@ -150,7 +204,10 @@ static int k_wave(void *state, const gf_panel *panel, const double x[3], double 
 {
     kernel_state *s = state;
     gf_panel_influence_result r;
-    int rc = gf_panel_influence_wave(&s->pg, panel, x, GF_PANEL_NEED_S | GF_PANEL_NEED_D, &r, err);
+    int rc = ensure_green(s, err);
+    if (rc)
+        return rc;
+    rc = gf_panel_influence_wave(&s->pg, panel, x, GF_PANEL_NEED_S | GF_PANEL_NEED_D, &r, err);
     if (rc)
         return rc;
     *S = r.S;
@@ -162,6 +219,9 @@ static int k_wave_row(void *state, const gf_panel *panel, const gf_panel_brief *
                       double complex *S, double complex *D, gf_error *err)
 {
     kernel_state *s = state;
+    int rc = ensure_green(s, err);
+    if (rc)
+        return rc;
     return gf_panel_influence_wave_row(&s->pg, panel, brief, n, s->plan, x, S, D, NULL, err);
 }
 
@@ -169,6 +229,26 @@ static int k_wave_row_prepare(void *state, const gf_panel *panel, const gf_panel
 {
     kernel_state *s = state;
     gf_panel_row_plan_free(&s->plan);
+    if (!atomic_load_explicit(&s->ready, memory_order_acquire) && n > 0) {
+        /* the reach of the rows: every pair's horizontal distance and -(z + zeta) lie within the
+         * panels' box (centroids widened by their radii), with 1 % to spare */
+        double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+        for (int j = 0; j < n; j++) {
+            const double *c = brief ? brief[j].centroid : panel[j].centroid;
+            double r = brief ? brief[j].radius : panel[j].radius;
+            for (int a = 0; a < 3; a++) {
+                lo[a] = fmin(lo[a], c[a] - r);
+                hi[a] = fmax(hi[a], c[a] + r);
+            }
+        }
+        double reach_R = 1.01 * hypot(hi[0] - lo[0], hi[1] - lo[1]), reach_t = 1.01 * 2.0 * fmax(-lo[2], 0.0);
+        if (!(reach_R > 0.0) || !isfinite(reach_R) || !(reach_t > 0.0) || !isfinite(reach_t))
+            reach_R = reach_t = INFINITY;
+        int rc = set_green(s, reach_R, reach_t, err);
+        if (rc)
+            return rc;
+        atomic_store_explicit(&s->ready, 1, memory_order_release);
+    }
     return gf_panel_row_plan_alloc(&s->pg, panel, brief, n, &s->plan, err);
 }
 

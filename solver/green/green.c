@@ -119,6 +119,7 @@ struct gf_green {
     double zero_const; /* K = 0 only: constant -(2/h) ln 2 of the regularised integral (1/m) */
     int use_tables;    /* per-frequency tables built (else the k rule and L are evaluated directly) */
     double R_tab;      /* tables cover R <= R_tab (m) */
+    double reach_R, reach_t; /* deep water: the caller's reach (gf_green_alloc_reach; INFINITY: none) (m) */
     double t_tab;      /* deep water: the L table covers -(z + zeta) <= t_tab (m) */
     gf_green_table tS; /* finite depth: S(R, t), t = -(z+zeta) in [0, 2h] (real; 1/m) */
     gf_green_table tF; /* finite depth: F(R, s) - 2 pi i P(s) J0(k0 R), s = |z - zeta| in [0, h] (complex; 1/m) */
@@ -940,9 +941,12 @@ static int build_tables(gf_green *g, gf_error *err)
     if (g->deep) {
         if (g->kind != KIND_FINITE) return GF_OK;
         double K = g->K, d = 0.08 / K, dn = 0.02 / K;
-        g->R_tab = L_TABLE_X / K;
-        g->t_tab = GF_GREEN_L_FAR_RHO / K;
-        g->RN = g->tN_ = DEEP_NEAR_RHO / K;
+        /* the tables span what L's expansion does not serve cheaply, or only the caller's reach
+         * (gf_green_alloc_reach): beyond it the same L is evaluated directly */
+        g->R_tab = fmin(L_TABLE_X / K, g->reach_R);
+        g->t_tab = fmin(GF_GREEN_L_FAR_RHO / K, g->reach_t);
+        g->RN = fmin(DEEP_NEAR_RHO / K, g->R_tab);
+        g->tN_ = fmin(DEEP_NEAR_RHO / K, g->t_tab);
         g->RL = g->R_tab; /* the far table is all of the table region (beyond it: gf_green_deep_L_far) */
         g->TL = g->t_tab;
         rc = gf_green_grid_build_bp(&g->tL.gx, 0.0, g->R_tab, d, 0.0, d, INFINITY, d, g->RN, TABLE_MAX_NODES, err);
@@ -1243,7 +1247,14 @@ static int finite_tables(const gf_green *g, double R, double z, double zeta, int
 /* ---------- alloc / free ---------- */
 
 /* tables = 0: no per-frequency tables (direct evaluation; gf_green_alloc_direct) */
+static gf_green *green_alloc_reach(double depth, double K, int tables, double reach_R, double reach_t, gf_error *err);
+
 static gf_green *green_alloc(double depth, double K, int tables, gf_error *err)
+{
+    return green_alloc_reach(depth, K, tables, INFINITY, INFINITY, err);
+}
+
+static gf_green *green_alloc_reach(double depth, double K, int tables, double reach_R, double reach_t, gf_error *err)
 {
     if (!(depth > 0.0) || isnan(depth)) {
         GF_ERROR(err, GF_EINVAL, "green: depth %g m must be > 0 (or inf for deep water)", depth);
@@ -1268,6 +1279,8 @@ static gf_green *green_alloc(double depth, double K, int tables, gf_error *err)
     g->h = depth;
     g->K = K;
     g->deep = isinf(depth);
+    g->reach_R = reach_R;
+    g->reach_t = reach_t;
     g->kind = K == 0.0 ? KIND_ZERO : (isinf(K) ? KIND_INF : KIND_FINITE);
     gf_green_gauss_legendre(GL_N, g->gl_x, g->gl_w);
     gf_green_kfit_build(&g->kfit);
@@ -1370,6 +1383,16 @@ static gf_green *green_alloc(double depth, double K, int tables, gf_error *err)
 gf_green *gf_green_alloc(double depth, double K, gf_error *err) { return green_alloc(depth, K, 1, err); }
 
 gf_green *gf_green_alloc_direct(double depth, double K, gf_error *err) { return green_alloc(depth, K, 0, err); }
+
+gf_green *gf_green_alloc_reach(double depth, double K, double reach_R, double reach_t, gf_error *err)
+{
+    if (!(reach_R > 0.0) || !(reach_t > 0.0)) {
+        GF_ERROR(err, GF_EINVAL, "green: reach R %g m, t %g m (expected > 0, or inf)", reach_R, reach_t);
+        return NULL;
+    }
+    /* (finite depth: its tables span R <= 4 h and the layer whatever the reach) */
+    return green_alloc_reach(depth, K, 1, reach_R, reach_t, err);
+}
 
 /* width of the cell of grid gr holding v (v inside the grid) */
 static double cell_width(const gf_green_grid *gr, double v)

@@ -76,6 +76,12 @@ typedef struct gf_green gf_green; /* per (depth, K) set-up; read-only after allo
  * Builds the per-frequency tables (the set-up cost; see tests/bench_green.c). */
 gf_green *gf_green_alloc(double depth, double K, gf_error *err);
 void gf_green_free(gf_green **g);
+/* The same set-up for a caller that evaluates only pairs with horizontal distance R <= reach_R and
+ * -(z + zeta) <= reach_t (m; > 0, INFINITY for no bound): in deep water the tables then span no
+ * more than that (their set-up cost scales with the body in wavelengths instead of being that of
+ * 60 x 40 wavelengths); points beyond the reach are evaluated directly, to the same accuracy,
+ * slower. Finite depth: the tables of gf_green_alloc (R <= 4 h, the whole layer). */
+gf_green *gf_green_alloc_reach(double depth, double K, double reach_R, double reach_t, gf_error *err);
 
 enum { GF_GREEN_FULL = 0, GF_GREEN_WAVE = 1 };
 

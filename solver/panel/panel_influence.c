@@ -368,6 +368,9 @@ typedef struct row_table {
     double ts;            /* mapped t of the image point (t = -|z|) */
     int level;            /* the t axis's grading level (row_level) */
     long lookups, calls;  /* interpolated points, Green-function calls of the direct fallbacks */
+    int deep;             /* 1: deep water's shared table (deep_table_build): the t axis is
+                             T = -(z + zeta) = tz + t, with the field point's tz = -z; 0: the row's own */
+    double tz;            /* deep: -z of the field point (m) */
 } row_table;
 
 static void row_table_free(row_table *tb)
@@ -451,6 +454,80 @@ static int row_table_build(row_table *tb, const gf_panel_green *pg, const double
     return 1;
 }
 
+/* Deep water's shared table. In deep water the wave part depends on the source and field points
+ * only through R and T = -(z + zeta) (green.h), so one table of G, G_R and G_zeta over (R, T) serves
+ * every row of a frequency; nodes as row_table_build's (one Green-function call each, the field
+ * point on z = 0 and the source at depth T), the same mapped axes with the grading length a0
+ * (row_grading_a0) on both: the singular point (the free-surface image) is the table's corner
+ * R = T = 0 for every row. Near it the wave part is -2K log r1 + smooth, r1 = sqrt(R^2 + T^2): in the
+ * mapped coordinates, for R, T >> a0, log r1 = (1/2) log(e^{2 hm uR} + e^{2 hm uT}) + const, smooth
+ * with its nearest complex singularities pi / (2 hm) = 6.3 cells away, so cubic interpolation errs
+ * by the same O(hm^4) of the log coefficient as in the row's table; the smooth part on the scale 1/K
+ * by 0.047 (K Ds)^4 as there. Stencils within ROW_TABLE_KEEP mapped cells of the corner are
+ * evaluated directly (tests/test_bem_fastpath.c measures the table against direct rows). Covers
+ * R <= Rmax, T <= Tmax (m); 0 if it would need more than budget nodes. */
+static int deep_table_build(row_table *tb, const gf_panel_green *pg, double Rmax, double Tmax, long budget,
+                            gf_error *err)
+{
+    memset(tb, 0, sizeof *tb);
+    const double hm = ROW_TABLE_HM, Ds = ROW_TABLE_DS / pg->k0, a0 = row_grading_a0(pg->k0);
+    tb->pg = pg;
+    tb->Ds = Ds;
+    tb->deep = 1;
+    axis_init(&tb->ar, a0, Ds, hm);
+    axis_init(&tb->at, a0, Ds, hm);
+    int nr = (int)ceil(axis_map(&tb->ar, Rmax)) + 4, nt = (int)ceil(axis_map(&tb->at, Tmax)) + 3;
+    if (nt < 4) nt = 4;
+    long nodes = (long)(nr - 2) * nt;
+    if (nodes > budget) return 0;
+    tb->nr = nr;
+    tb->nt = nt;
+    tb->T = malloc(sizeof(double) * 6 * (size_t)nr * (size_t)nt);
+    tb->bad = calloc((size_t)nr * (size_t)nt, 1);
+    double *Rn = malloc(sizeof(double) * (size_t)nr);
+    if (!tb->T || !tb->bad || !Rn) {
+        free(Rn);
+        row_table_free(tb);
+        GF_ERROR(err, GF_ENOMEM, "panel integrals: out of memory for a deep-water table of %d x %d nodes", nr, nt);
+        return -1;
+    }
+    const double x0[3] = {0.0, 0.0, 0.0};
+    for (int ir = 2; ir < nr; ir++) Rn[ir] = axis_unmap(&tb->ar, ir - 2);
+    for (int it = 0; it < nt; it++) {
+        double t = axis_unmap(&tb->at, it);
+        for (int ir = 2; ir < nr; ir++) {
+            double xi[3] = {Rn[ir], 0.0, -t}, *v = tb->T + 6 * ((size_t)it * nr + ir);
+            double complex g = 0, dg[3] = {0, 0, 0};
+            /* (roles swapped as in wave_kernel: the gradient is grad_xi) */
+            if (gf_green_eval(pg->green, xi, x0, GF_GREEN_WAVE, &g, dg) != GF_OK || !isfinite(creal(g)) ||
+                !isfinite(cimag(g)) || !isfinite(creal(dg[0])) || !isfinite(cimag(dg[0])) ||
+                !isfinite(creal(dg[2])) || !isfinite(cimag(dg[2])))
+                tb->bad[(size_t)it * nr + ir] = 1;
+            v[0] = creal(g);
+            v[1] = cimag(g);
+            v[2] = creal(dg[0]);
+            v[3] = cimag(dg[0]);
+            v[4] = creal(dg[2]);
+            v[5] = cimag(dg[2]);
+        }
+        for (int m = 0; m < 2; m++) { /* R = -(m + 1) cells: G even, G_R odd */
+            double *dst = tb->T + 6 * ((size_t)it * nr + (1 - m)), *src = tb->T + 6 * ((size_t)it * nr + (3 + m));
+            dst[0] = src[0];
+            dst[1] = src[1];
+            dst[2] = -src[2];
+            dst[3] = -src[3];
+            dst[4] = src[4];
+            dst[5] = src[5];
+            tb->bad[(size_t)it * nr + (1 - m)] = tb->bad[(size_t)it * nr + (3 + m)];
+        }
+    }
+    free(Rn);
+    for (size_t q = 0; q < (size_t)nr * (size_t)nt; q++) tb->nbad += tb->bad[q];
+    tb->calls = nodes;
+    tb->ts = 0.0; /* the singular point: T = 0 */
+    return 1;
+}
+
 /* G and grad_xi G of the source point xi (z clamped) from the table: 1, or 0 if xi is outside
  * it or too near the image point (then the caller evaluates directly). */
 /* The mapped coordinates of a source point: ur (the R node index, + 2 for the mirrored
@@ -467,7 +544,7 @@ static inline void row_table_map_R(const row_table *tb, const double xi[3], doub
 static inline void row_table_map(const row_table *tb, const double xi[3], double m[5])
 {
     row_table_map_R(tb, xi, m);
-    m[1] = axis_map(&tb->at, -below_surface(xi[2]));
+    m[1] = tb->deep ? axis_map(&tb->at, tb->tz - below_surface(xi[2])) : axis_map(&tb->at, -below_surface(xi[2]));
 }
 
 /* The stencil of the mapped point (ur, ut): its first node (kr, kt), 1; or 0 if the point is
@@ -637,6 +714,8 @@ struct gf_panel_row_plan {
     double *gauss2;        /* [n][4][3] x, y (m) and weight (m^2) of each panel's 2 x 2 Gauss points, packed
                             * (the row pass reads them for every 2 x 2 pair: 96 bytes a panel instead of the
                             * panels' two cache lines at a 1.2 kB stride) */
+    double *gz2;           /* deep water: [n][4] z (m) of those points (the shared table maps -(z + zeta) per row) */
+    row_table deep;        /* deep water: the table shared by all rows (deep_table_build; T NULL: none) */
 };
 
 /* The t-axis levels a plan holds for field points down to zmax (m) at wavenumber k0 (1/m). */
@@ -653,12 +732,87 @@ size_t gf_panel_row_plan_bytes(double k0, double zmax, int n)
            sizeof(double) * (size_t)n * ((size_t)plan_levels(k0, zmax) * PLAN_POINTS + 12);
 }
 
+/* Deep water's plan: the packed 2 x 2 Gauss points (with their depths) and the shared table over the
+ * reach of the panel set's pairs: R up to the diagonal of the panels' horizontal box, T = -(z + zeta)
+ * up to twice the deepest point (both widened by the radii; a pair beyond is evaluated directly).
+ * The table's nodes are one Green-function call each, like the direct evaluations it replaces: it is
+ * built when it has fewer nodes than a quarter of the centroid pairs n^2 (its lookups cost a small
+ * fraction of a call) and than DEEP_TABLE_MAX_NODES, else the rows keep their own tables. */
+/* The most nodes of the shared table (48 MB): beyond (very short waves on a long body) the rows'
+ * own tables serve. */
+#define DEEP_TABLE_MAX_NODES 1000000L
+
+/* the nodes deep_table_build takes for the reach (Rmax, Tmax) at wavenumber k0 */
+static long deep_table_nodes(double k0, double Rmax, double Tmax)
+{
+    row_axis ax;
+    axis_init(&ax, row_grading_a0(k0), ROW_TABLE_DS / k0, ROW_TABLE_HM);
+    double nr = ceil(axis_map(&ax, Rmax)) + 4, nt = fmax(4.0, ceil(axis_map(&ax, Tmax)) + 3);
+    double nodes = (nr - 2) * nt;
+    return nodes < 1e18 ? (long)nodes : (long)1e18;
+}
+
+size_t gf_panel_row_plan_bytes_deep(double K, double Rmax, double Tmax, int n)
+{
+    if (!(K > 0.0) || !isfinite(K) || !(Rmax >= 0.0) || !isfinite(Rmax) || !(Tmax >= 0.0) || !isfinite(Tmax) || n <= 0)
+        return 0;
+    long nodes = deep_table_nodes(K, Rmax, Tmax), budget = (long)n * n / 4;
+    /* (a table beyond either bound is not built at this K but may be at a smaller one: the bound) */
+    if (nodes > budget) nodes = budget;
+    if (nodes > DEEP_TABLE_MAX_NODES) nodes = DEEP_TABLE_MAX_NODES;
+    return sizeof(gf_panel_row_plan) + sizeof(double) * (size_t)n * 16 + (size_t)nodes * (6 * sizeof(double) + 1);
+}
+
+static int deep_plan_alloc(const gf_panel_green *pg, const gf_panel *panel, const gf_panel_brief *brief, int n,
+                           gf_panel_row_plan **out, gf_error *err)
+{
+    gf_panel_row_plan *pl = gf_calloc(1, sizeof *pl, err);
+    if (!pl) return err->code;
+    pl->gauss2 = gf_malloc((size_t)n * 12, sizeof *pl->gauss2, err);
+    pl->gz2 = pl->gauss2 ? gf_malloc((size_t)n * 4, sizeof *pl->gz2, err) : NULL;
+    if (!pl->gz2) {
+        gf_panel_row_plan_free(&pl);
+        return err->code;
+    }
+    double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+    for (int j = 0; j < n; j++) {
+        const double(*pt)[4] = gf_panel_gauss_points(panel + j, 2);
+        for (int k = 0; k < 4; k++) {
+            pl->gauss2[12 * (size_t)j + 3 * k] = pt[k][0];
+            pl->gauss2[12 * (size_t)j + 3 * k + 1] = pt[k][1];
+            pl->gauss2[12 * (size_t)j + 3 * k + 2] = pt[k][3];
+            pl->gz2[4 * (size_t)j + k] = pt[k][2];
+        }
+        const double *c = brief ? brief[j].centroid : panel[j].centroid;
+        const double r = brief ? brief[j].radius : panel[j].radius;
+        for (int a = 0; a < 3; a++) {
+            lo[a] = c[a] - r < lo[a] ? c[a] - r : lo[a];
+            hi[a] = c[a] + r > hi[a] ? c[a] + r : hi[a];
+        }
+    }
+    pl->panel = panel;
+    pl->n = n;
+    pl->k0 = pg->k0;
+    double Rmax = hypot(hi[0] - lo[0], hi[1] - lo[1]), Tmax = 2.0 * (lo[2] < 0.0 ? -lo[2] : 0.0);
+    if (isfinite(Rmax) && isfinite(Tmax)) {
+        long budget = (long)n * n / 4;
+        int rc = deep_table_build(&pl->deep, pg, Rmax, Tmax, budget < DEEP_TABLE_MAX_NODES ? budget : DEEP_TABLE_MAX_NODES, err);
+        if (rc < 0) {
+            gf_panel_row_plan_free(&pl);
+            return err->code;
+        }
+    }
+    *out = pl;
+    return GF_OK;
+}
+
 int gf_panel_row_plan_alloc(const gf_panel_green *pg, const gf_panel *panel, const gf_panel_brief *brief, int n,
                             gf_panel_row_plan **out, gf_error *err)
 {
     *out = NULL;
     const int has_kd = pg->K > 0.0 && isfinite(pg->K) && pg->k0 > 0.0 && isfinite(pg->k0);
     if (!pg->row_table || !has_kd || n <= 0) return GF_OK; /* no row tables: nothing to share */
+    if (!isfinite(pg->depth)) return deep_plan_alloc(pg, panel, brief, n, out, err);
     const double a0 = row_grading_a0(pg->k0), Ds = ROW_TABLE_DS / pg->k0;
     /* the deepest field point a row of this panel set can have is a centroid */
     double zmax = 0.0;
@@ -709,6 +863,8 @@ void gf_panel_row_plan_free(gf_panel_row_plan **plan)
     if (!plan || !*plan) return;
     free((*plan)->ut);
     free((*plan)->gauss2);
+    free((*plan)->gz2);
+    row_table_free(&(*plan)->deep);
     free(*plan);
     *plan = NULL;
 }
@@ -762,6 +918,7 @@ typedef struct row_pass {
     unsigned char *rule;         /* [n] 255: the one-point rule; ng > 0: the whole-panel n x n Gauss rule; 0: the general path */
     row_table *tab;              /* the row table, or NULL */
     const double *ut, *g2;       /* the plan's mapped depths at the table's level and packed 2 x 2 Gauss points, or NULL */
+    const double *gz2;           /* deep water's shared table: the plan's depths of the 2 x 2 Gauss points, or NULL */
     long calls;                  /* Green-function evaluations outside the table */
 } row_pass;
 
@@ -806,25 +963,31 @@ static inline __attribute__((always_inline)) void row_block_map(const row_pass *
                                                                 double (*mapg)[ROW_GAUSS_MAPPED * ROW_GAUSS_MAPPED][5])
 {
     const row_table *tab = rp->tab;
-    const double *ut = rp->ut, *g2 = rp->g2;
+    const double *ut = rp->ut, *g2 = rp->g2, *gz2 = rp->gz2;
     enum { MAXP = ROW_BLOCK * (1 + ROW_GAUSS_MAPPED * ROW_GAUSS_MAPPED) };
     double pex[MAXP + 3], pey[MAXP + 3], pR[MAXP + 3], pu[MAXP + 3], *dst[MAXP];
+    /* deep water's shared table: T = tz + t of every point, mapped four at a time below */
+    double pT[MAXP + 3], pT0[MAXP + 3], pTR[MAXP + 3], pTu[MAXP + 3];
+    const int deep = tab->deep;
+    const double tz = tab->tz;
     int np = 0;
     for (int j = j0; j < j1; j++) {
         const int ng = rp->rule[j];
         if (ng == 255) {
             const double *c = rp->brief ? rp->brief[j].centroid : rp->panel[j].centroid;
             double *m = mapb[j - j0];
-            m[1] = ut ? ut[(size_t)j * PLAN_POINTS] : axis_map(&tab->at, -below_surface(c[2]));
+            if (deep) pT[np] = tz - below_surface(c[2]);
+            else m[1] = ut ? ut[(size_t)j * PLAN_POINTS] : axis_map(&tab->at, -below_surface(c[2]));
             pex[np] = m[2] = c[0] - tab->xc[0];
             pey[np] = m[3] = c[1] - tab->xc[1];
             dst[np++] = m;
-        } else if (ng == 2 && ut) {
+        } else if (ng == 2 && (ut || (deep && gz2))) {
             /* the 2 x 2 Gauss points, from the plan */
             const double *q2 = g2 + 12 * (size_t)j;
             for (int k = 0; k < 4; k++) {
                 double *m = mapg[j - j0][k];
-                m[1] = ut[(size_t)j * PLAN_POINTS + 1 + (size_t)k];
+                if (deep) pT[np] = tz - below_surface(gz2[4 * (size_t)j + (size_t)k]);
+                else m[1] = ut[(size_t)j * PLAN_POINTS + 1 + (size_t)k];
                 pex[np] = m[2] = q2[3 * k] - tab->xc[0];
                 pey[np] = m[3] = q2[3 * k + 1] - tab->xc[1];
                 dst[np++] = m;
@@ -834,15 +997,22 @@ static inline __attribute__((always_inline)) void row_block_map(const row_pass *
             const double(*pt)[4] = gf_panel_gauss_points(rp->panel + j, ng);
             for (int k = 0; k < ng * ng; k++) {
                 double *m = mapg[j - j0][k];
-                m[1] = axis_map(&tab->at, -below_surface(pt[k][2]));
+                if (deep) pT[np] = tz - below_surface(pt[k][2]);
+                else m[1] = axis_map(&tab->at, -below_surface(pt[k][2]));
                 pex[np] = m[2] = pt[k][0] - tab->xc[0];
                 pey[np] = m[3] = pt[k][1] - tab->xc[1];
                 dst[np++] = m;
             }
         }
     }
-    for (int q = np; q < ((np + 3) & ~3); q++) pex[q] = pey[q] = 0.0;
+    for (int q = np; q < ((np + 3) & ~3); q++) pex[q] = pey[q] = pT[q] = 0.0;
     for (int q = 0; q < np; q += 4) axis_map4(&tab->ar, pex + q, pey + q, pR + q, pu + q);
+    if (deep) {
+        /* (T >= 0, so sqrt(T^2 + 0) is T itself: axis_map4 maps it as a distance) */
+        for (int q = 0; q < ((np + 3) & ~3); q++) pT0[q] = 0.0;
+        for (int q = 0; q < np; q += 4) axis_map4(&tab->at, pT + q, pT0 + q, pTR + q, pTu + q);
+        for (int q = 0; q < np; q++) dst[q][1] = pTu[q];
+    }
     for (int q = 0; q < np; q++) {
         dst[q][0] = pu[q] + 2.0;
         dst[q][4] = pR[q];
@@ -886,7 +1056,7 @@ static inline __attribute__((always_inline)) int row_gauss(row_pass *rp, int j, 
     int rc = GF_OK;
     if (tab && ng <= ROW_GAUSS_MAPPED) {
         double w[ROW_GAUSS_MAPPED * ROW_GAUSS_MAPPED];
-        if (ng == 2 && rp->ut)
+        if (ng == 2 && (rp->ut || rp->gz2))
             for (int k = 0; k < 4; k++) w[k] = rp->g2[12 * (size_t)j + 3 * k + 2];
         else {
             const double(*pt)[4] = gf_panel_gauss_points(pj, ng);
@@ -981,7 +1151,17 @@ int gf_panel_influence_wave_row(const gf_panel_green *pg, const gf_panel *panel,
     /* the row table, when it needs at most half as many nodes as the row's pairs have points
      * (quadrature points lie within a panel radius of the centroid) */
     row_table tb;
-    if (want_table) {
+    const int shared = want_table && plan && plan->deep.T && plan->panel == panel && plan->n == n && plan->k0 == pg->k0;
+    if (shared) {
+        /* deep water: the plan's table, seen from this row's field point */
+        tb = plan->deep;
+        memcpy(tb.xc, rp.xc, sizeof tb.xc);
+        tb.tz = -rp.xc[2];
+        tb.lookups = tb.calls = 0;
+        rp.tab = &tb;
+        rp.g2 = plan->gauss2;
+        rp.gz2 = plan->gz2;
+    } else if (want_table) {
         int ok = row_table_build(&tb, pg, rp.xc, sqrt(R2) + rmax, tmax + rmax, points / 2, err);
         if (ok < 0) {
             free(rp.rule);
@@ -1018,7 +1198,7 @@ int gf_panel_influence_wave_row(const gf_panel_green *pg, const gf_panel *panel,
     long calls = rp.calls;
     if (rp.tab) {
         calls += rp.tab->calls;
-        row_table_free(rp.tab);
+        if (!shared) row_table_free(rp.tab);
     }
     if (rc) return rc;
     if (npoint) *npoint = calls;

@@ -294,6 +294,9 @@ void gf_panel_row_plan_free(gf_panel_row_plan **plan); /* sets *plan = NULL */
 /* The bytes gf_panel_row_plan_alloc takes for n panels whose deepest centroid is zmax (m) below
  * z = 0, at wavenumber k0 (1/m): the memory plan's figure (0 for arguments out of range). */
 size_t gf_panel_row_plan_bytes(double k0, double zmax, int n);
+/* The same for deep water, whose plan holds the rows' shared table: n panels whose pairs lie within
+ * the horizontal distance Rmax and -(z + zeta) <= Tmax (m), at K (1/m). */
+size_t gf_panel_row_plan_bytes_deep(double K, double Rmax, double Tmax, int n);
 
 /* The same (S and D only, identical numbers) for one field point x and the n panels
  * panel[0..n), into S[n] and D[n]: the assembly loop of a BEM row, with the test of the
