@@ -10,9 +10,11 @@
  *   small / large mesh per frequency, each depth: target <= 0.2 ((784 / 1936)^2 = 0.16 is the
  *      ratio of the number of influence pairs, so 0.2 leaves 25 % for the costs that do not grow
  *      with the pairs: per-frequency set-up that is not proportional to the work it saves).
- * Usage: bench_bem_scaling [symmetry]: "none" (default, the whole mesh) or "xy" (quarter
- * stored, four blocks). Times are from within one run, so their ratios hold on a loaded machine;
- * the absolute figures do not. */
+ * Usage: bench_bem_scaling [symmetry]: "xy" (default: the quarter stored, four blocks) or "none"
+ * (the whole mesh). Times are from within one run: wall time, and the CPU time of the whole solve
+ * (every thread, the kernel's per-frequency set-up included) less the once-per-mesh Rankine
+ * integrals, which on a loaded machine is the steadier figure; ratios of either hold there, the
+ * absolute figures do not. */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -56,7 +58,7 @@ static run_time run(double size, int symmetry, double depth)
     clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &c0);
     int rc = gf_bem_solve(m, &o, &r, &err);
     clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &c1);
-    if (rc!= GF_OK) {
+    if (rc != GF_OK) {
         printf("  bem failed: %s\n", err.message);
         gf_mesh_free(&m);
         return t;
@@ -81,8 +83,8 @@ static run_time run(double size, int symmetry, double depth)
 
 int main(int argc, char **argv)
 {
-    int symmetry = GF_SYM_NONE;
-    if (argc > 1 && strcmp(argv[1], "xy") == 0) symmetry = GF_SYM_XY;
+    int symmetry = GF_SYM_XY;
+    if (argc > 1 && strcmp(argv[1], "none") == 0) symmetry = GF_SYM_NONE;
     printf("-- hemisphere a = 1 m, %d frequencies w = 1 .. 5 rad/s, one heading, no lid, LU, %s mesh\n", NW,
            symmetry == GF_SYM_XY ? "quarter" : "whole");
     run_time s3 = run(0.115, symmetry, 3.0), l3 = run(0.073, symmetry, 3.0);

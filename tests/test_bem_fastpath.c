@@ -15,7 +15,10 @@
  *
  * The row table (pg.row_table = 1, an approximation): S and D of every panel of a row within
  * 1e-4 of the row's largest |S| / area and |D| / area times the panel's area, against the
- * direct row, on the box with its lid in 16 m of water at 6 s and 3 s waves.
+ * direct row, on the box with its lid in 16 m of water and in deep water at 6, 3 and 1.9 s waves;
+ * in deep water also the table of the row plan that all rows share (one per frequency in
+ * (R, -(z + zeta))), within the same 1e-4 (measured 2.4-3.1e-5 in S, 4.3-6.4e-5 in D; a table
+ * twice as coarse in both mapped steps gives 3.7e-4 / 7.9e-4 and fails).
  *
  * The whole BEM with the library kernel (row pass and table) on a y-symmetric box stored as a
  * half and as a whole mesh: A, B and X agree to 1e-9 (the target is 1e-6; the row pass sees

@@ -768,6 +768,56 @@ static void test_green_extremes(void **state)
     }
 }
 
+/* gf_green_alloc_reach: the tables over a reach (R <= 2.5 m, -(z + zeta) <= 3 m) give the numbers of
+ * the full tables, inside the reach (their own interpolants) and beyond it (direct evaluation in deep
+ * water, John's series in finite depth): G within 3e-6 |G| and grad G within 3e-5 |grad G| (the
+ * tables' targets, 1e-6 and 1e-5, for each of the two), plus 1e-9 of the Rankine terms' size where
+ * the wave part nearly vanishes, at 4000 points per set-up with R <= 6 m. */
+static void test_green_reach(void **state)
+{
+    (void)state;
+    const double set[5][2] = {{INFINITY, 0.3}, {INFINITY, 4.0}, {3.0, 1.0}, {3.0, 0.05}, {16.0, 0.3}};
+    unsigned long long seed = 977;
+    for (int c = 0; c < 5; c++) {
+        gf_error err = {0};
+        double h = set[c][0], K = set[c][1];
+        gf_green *full = gf_green_alloc(h, K, &err), *part = gf_green_alloc_reach(h, K, 2.5, 3.0, &err);
+        assert_non_null(full);
+        assert_non_null(part);
+        double worst_g = 0, worst_d = 0;
+        int beyond = 0;
+        for (int k = 0; k < 4000; k++) {
+            double u[4];
+            for (int a = 0; a < 4; a++) {
+                seed = seed * 6364136223846793005ULL + 1442695040888963407ULL;
+                u[a] = (double)(seed >> 11) / 9007199254740992.0;
+            }
+            double zmax = fmin(isfinite(h) ? 0.99 * h : 3.0, 3.0);
+            double x[3] = {0, 0, -zmax * u[0]}, xi[3] = {6.0 * u[1] * cos(7 * u[3]), 6.0 * u[1] * sin(7 * u[3]), -zmax * u[2]};
+            double R = hypot(xi[0], xi[1]), r1 = hypot(R, x[2] + xi[2]);
+            if (r1 < 1e-3) continue;
+            beyond += R > 2.5 || -(x[2] + xi[2]) > 3.0;
+            double complex gf, gp, df[3], dp[3];
+            assert_int_equal(gf_green_eval(full, x, xi, GF_GREEN_WAVE, &gf, df), GF_OK);
+            assert_int_equal(gf_green_eval(part, x, xi, GF_GREEN_WAVE, &gp, dp), GF_OK);
+            double nf = 0, nd = 0;
+            for (int a = 0; a < 3; a++) {
+                nf += cabs(df[a]) * cabs(df[a]);
+                nd += cabs(dp[a] - df[a]) * cabs(dp[a] - df[a]);
+            }
+            worst_g = fmax(worst_g, cabs(gp - gf) / (cabs(gf) + 1e-9 * 2.0 / r1));
+            worst_d = fmax(worst_d, sqrt(nd) / (sqrt(nf) + 1e-7 * 2.0 / (r1 * r1)));
+        }
+        printf("    h %g, K %g: reach against full tables, worst G %.2e, grad %.2e (%d points beyond the reach)\n", h, K,
+               worst_g, worst_d, beyond);
+        assert_true(beyond > 100);
+        assert_true(worst_g < 3e-6);
+        assert_true(worst_d < 3e-5);
+        gf_green_free(&full);
+        gf_green_free(&part);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -776,6 +826,7 @@ int main(void)
         cmocka_unit_test(test_green_tug_case), cmocka_unit_test(test_green_tug_table_periods), cmocka_unit_test(test_green_handover_scans),         cmocka_unit_test(test_green_tug_limits),
         cmocka_unit_test(test_green_source_gradient),
         cmocka_unit_test(test_green_extremes),
+        cmocka_unit_test(test_green_reach),
         cmocka_unit_test(test_green_special_functions), cmocka_unit_test(test_green_deep_random),
         cmocka_unit_test(test_green_finite_low_random), cmocka_unit_test(test_green_finite_mid_random),
         cmocka_unit_test(test_green_finite_high_random), cmocka_unit_test(test_green_finite_limits_random),

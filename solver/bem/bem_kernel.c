@@ -24,7 +24,7 @@ typedef struct kernel_state {
  * tables); the previous one freed */
 static int set_green(kernel_state *s, double reach_R, double reach_t, gf_error *err)
 {
-    gf_green *g = isfinite(reach_R) || isfinite(reach_t) ? gf_green_alloc_reach(s->depth, s->K, reach_R, reach_t, err)
+    gf_green *g = isfinite(reach_R) && isfinite(reach_t) ? gf_green_alloc_reach(s->depth, s->K, reach_R, reach_t, err)
                                                          : gf_green_alloc(s->depth, s->K, err);
     if (!g)
         return err->code;
@@ -84,13 +84,13 @@ static int k_setup(void *user, double depth, double K, void **state, gf_error *e
      * (error below 1e-4 of the row's largest entry, a tenth of the tolerance above, asserted in
      * tests/test_bem_fastpath.c), which replaces most Green-function calls of a row by table
      * lookups. */
-    /* Deep water at 0 < K < inf: the Green function's tables are built by wave_row_prepare over the
-     * panels' reach (their full extent, 60 x 40 wavelengths, costs as much as a small body's whole
-     * assembly), or with that full extent by the first per-entry call that comes without it. */
-    /* Until then a set-up of a hundredth of a wavelength's reach (a few nodes) stands in: it gives
-     * k_coef the Rankine terms and is never evaluated. */
-    int lazy = !isfinite(depth) && K > 0.0 && isfinite(K);
-    int rc = lazy ? set_green(s, 0.01 / K, 0.01 / K, err) : set_green(s, INFINITY, INFINITY, err);
+    /* At 0 < K < inf the Green function's tables are built by wave_row_prepare over the panels'
+     * reach (their full extent, 60 x 40 wavelengths in deep water and 4 h in finite depth, costs as
+     * much as a small body's whole assembly), or with that full extent by the first per-entry call
+     * that comes without it. Until then a set-up without tables stands in: it gives k_coef the
+     * Rankine terms and is never evaluated. */
+    int lazy = K > 0.0 && isfinite(K);
+    int rc = lazy ? set_green(s, 0.0, 0.0, err) : set_green(s, INFINITY, INFINITY, err);
     if (rc) {
         free(s);
         return rc;
@@ -231,7 +231,8 @@ static int k_wave_row_prepare(void *state, const gf_panel *panel, const gf_panel
     gf_panel_row_plan_free(&s->plan);
     if (!atomic_load_explicit(&s->ready, memory_order_acquire) && n > 0) {
         /* the reach of the rows: every pair's horizontal distance and -(z + zeta) lie within the
-         * panels' box (centroids widened by their radii), with 1 % to spare */
+         * panels' box (centroids widened by their radii), with 1 % to spare, and the row tables'
+         * nodes (panel_influence.c) up to four cells of 0.3 / k0 beyond their points */
         double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
         for (int j = 0; j < n; j++) {
             const double *c = brief ? brief[j].centroid : panel[j].centroid;
@@ -241,7 +242,9 @@ static int k_wave_row_prepare(void *state, const gf_panel *panel, const gf_panel
                 hi[a] = fmax(hi[a], c[a] + r);
             }
         }
-        double reach_R = 1.01 * hypot(hi[0] - lo[0], hi[1] - lo[1]), reach_t = 1.01 * 2.0 * fmax(-lo[2], 0.0);
+        double cells = 1.2 / s->pg.k0;
+        double reach_R = 1.01 * hypot(hi[0] - lo[0], hi[1] - lo[1]) + cells,
+               reach_t = 1.01 * 2.0 * fmax(-lo[2], 0.0) + cells;
         if (!(reach_R > 0.0) || !isfinite(reach_R) || !(reach_t > 0.0) || !isfinite(reach_t))
             reach_R = reach_t = INFINITY;
         int rc = set_green(s, reach_R, reach_t, err);

@@ -964,7 +964,7 @@ static int build_tables(gf_green *g, gf_error *err)
     }
     /* K = 0 and K = inf (the w = 0 and w = inf problems) use the same tables with the limits of the integrands */
     double h = g->h, k0 = g->k0, cP = g->cP, cD = g->cD;
-    double Rt = JOHN_R_H * h;
+    double Rt = g->R_john; /* 4 h, or less for a caller's reach (a whole number of h: of S cells too) */
     g->R_tab = Rt;
     /* S and F: smooth on the scale of h, and of the wavelength while the poles k0, K matter */
     /* short waves: finer, for the near-bed gradients of the remainders (their images are K = inf ones
@@ -1317,6 +1317,14 @@ static gf_green *green_alloc_reach(double depth, double K, int tables, double re
     /* tables (and the k rule behind them) cover R <= R_tab; John's series beyond */
     g->R_tab = JOHN_R_H * h;
     g->R_john = g->R_tab;
+    if (tables && isfinite(reach_R) && reach_R < g->R_john) {
+        /* a caller's reach below 4 h: the tables end at it, rounded up to a whole number of h (their
+         * grids' cells divide h) and at least h, John's series beyond (from R = h on its modes fall by
+         * e^{-pi} each; the stored ones reach e^{-48} there, as for the direct evaluation below) */
+        g->R_john = fmax(h, h * ceil(reach_R / h - 1e-12));
+        if (g->R_john > JOHN_R_H * h) g->R_john = JOHN_R_H * h;
+        g->R_tab = g->R_john;
+    }
     /* evanescent modes: K0(k_n R) ~ e^{-k_n R} below 1e-17 for k_n R_john > JOHN_MODES_X */
     int nmax = (int)ceil(JOHN_MODES_X / M_PI) + 3; /* enough for R_john >= h */
     g->kn = gf_malloc(nmax, sizeof *g->kn, err);
@@ -1386,11 +1394,11 @@ gf_green *gf_green_alloc_direct(double depth, double K, gf_error *err) { return 
 
 gf_green *gf_green_alloc_reach(double depth, double K, double reach_R, double reach_t, gf_error *err)
 {
-    if (!(reach_R > 0.0) || !(reach_t > 0.0)) {
-        GF_ERROR(err, GF_EINVAL, "green: reach R %g m, t %g m (expected > 0, or inf)", reach_R, reach_t);
+    if (!(reach_R >= 0.0) || !(reach_t >= 0.0)) {
+        GF_ERROR(err, GF_EINVAL, "green: reach R %g m, t %g m (expected >= 0, or inf)", reach_R, reach_t);
         return NULL;
     }
-    /* (finite depth: its tables span R <= 4 h and the layer whatever the reach) */
+    if (reach_R == 0.0 || reach_t == 0.0) return green_alloc(depth, K, 0, err); /* no tables at all */
     return green_alloc_reach(depth, K, 1, reach_R, reach_t, err);
 }
 

@@ -77,10 +77,12 @@ typedef struct gf_green gf_green; /* per (depth, K) set-up; read-only after allo
 gf_green *gf_green_alloc(double depth, double K, gf_error *err);
 void gf_green_free(gf_green **g);
 /* The same set-up for a caller that evaluates only pairs with horizontal distance R <= reach_R and
- * -(z + zeta) <= reach_t (m; > 0, INFINITY for no bound): in deep water the tables then span no
- * more than that (their set-up cost scales with the body in wavelengths instead of being that of
- * 60 x 40 wavelengths); points beyond the reach are evaluated directly, to the same accuracy,
- * slower. Finite depth: the tables of gf_green_alloc (R <= 4 h, the whole layer). */
+ * -(z + zeta) <= reach_t (m; INFINITY for no bound): the tables then span no more than that, so that
+ * their set-up cost scales with the body in wavelengths (deep water: instead of 60 x 40 wavelengths)
+ * or in depths (finite depth: R <= reach_R rounded up to a whole number of h, at least h, instead of
+ * 4 h; John's series beyond; the layer's whole depth still). Points beyond the reach are evaluated
+ * directly (deep water) or by John's series, to the same accuracy, slower. reach_R or reach_t = 0:
+ * no tables at all (every evaluation direct, about 1000x slower; a set-up of microseconds). */
 gf_green *gf_green_alloc_reach(double depth, double K, double reach_R, double reach_t, gf_error *err);
 
 enum { GF_GREEN_FULL = 0, GF_GREEN_WAVE = 1 };

@@ -243,8 +243,9 @@ typedef struct gf_panel_green {
     double tol;            /* target relative error of the wave-part quadrature (default 1e-8) */
     int max_level;         /* most subdivision levels of the wave-part quadrature (default 14) */
     int row_table;         /* 1: gf_panel_influence_wave_row interpolates the one-point pairs of a row from a
-                              table of the wave part in (R, depth) (an approximation, see panel_influence.c);
-                              0 (default): one Green-function call each */
+                              table of the wave part in (R, depth) (an approximation, see panel_influence.c;
+                              in deep water with a row plan, one table in (R, -(z + zeta)) shared by all
+                              rows); 0 (default): one Green-function call each */
     int nterm;             /* number of Rankine terms (from gf_green_rankine_terms) */
     double coef[GF_PANEL_MAX_TERMS];   /* [nterm] coefficient of each 1/r term */
     double zsign[GF_PANEL_MAX_TERMS];  /* [nterm] +1 or -1 */
