@@ -17,7 +17,7 @@ typedef struct kernel_state {
     gf_panel_row_plan *plan; /* the rows' shared data (wave_row_prepare), or NULL */
     double depth, K;
     double tol;              /* the wave part's quadrature tolerance */
-    atomic_int ready;        /* 0: deep water whose tables wait for the panels' reach (see k_setup) */
+    atomic_int ready;        /* 0: the Green function's tables wait for the panels' reach (see k_setup) */
 } kernel_state;
 
 /* s->green (and s->pg) from a set-up over the reach (reach_R, reach_t) (m; INFINITY: the full
@@ -42,8 +42,9 @@ static int set_green(kernel_state *s, double reach_R, double reach_t, gf_error *
     return GF_OK;
 }
 
-/* The per-entry calls' guard: a deep-water set-up whose tables were not yet built by
- * wave_row_prepare gets the full tables on the first call (once, whichever thread comes first). */
+/* The per-entry calls' guard: a set-up whose tables were not yet built by wave_row_prepare gets the
+ * full tables on the first call (once, whichever thread comes first). A later wave_row_prepare keeps
+ * the tables it finds (pairs beyond their reach are still exact, by slower paths). */
 static int ensure_green(kernel_state *s, gf_error *err)
 {
     if (atomic_load_explicit(&s->ready, memory_order_acquire))
