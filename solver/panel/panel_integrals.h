@@ -243,8 +243,9 @@ typedef struct gf_panel_green {
     double tol;            /* target relative error of the wave-part quadrature (default 1e-8) */
     int max_level;         /* most subdivision levels of the wave-part quadrature (default 14) */
     int row_table;         /* 1: gf_panel_influence_wave_row interpolates the one-point pairs of a row from a
-                              table of the wave part in (R, depth) (an approximation, see panel_influence.c);
-                              0 (default): one Green-function call each */
+                              table of the wave part in (R, depth) (an approximation, see panel_influence.c;
+                              in deep water with a row plan, one table in (R, -(z + zeta)) shared by all
+                              rows); 0 (default): one Green-function call each */
     int nterm;             /* number of Rankine terms (from gf_green_rankine_terms) */
     double coef[GF_PANEL_MAX_TERMS];   /* [nterm] coefficient of each 1/r term */
     double zsign[GF_PANEL_MAX_TERMS];  /* [nterm] +1 or -1 */
@@ -294,6 +295,9 @@ void gf_panel_row_plan_free(gf_panel_row_plan **plan); /* sets *plan = NULL */
 /* The bytes gf_panel_row_plan_alloc takes for n panels whose deepest centroid is zmax (m) below
  * z = 0, at wavenumber k0 (1/m): the memory plan's figure (0 for arguments out of range). */
 size_t gf_panel_row_plan_bytes(double k0, double zmax, int n);
+/* The same for deep water, whose plan holds the rows' shared table: n panels whose pairs lie within
+ * the horizontal distance Rmax and -(z + zeta) <= Tmax (m), at K (1/m). */
+size_t gf_panel_row_plan_bytes_deep(double K, double Rmax, double Tmax, int n);
 
 /* The same (S and D only, identical numbers) for one field point x and the n panels
  * panel[0..n), into S[n] and D[n]: the assembly loop of a BEM row, with the test of the
