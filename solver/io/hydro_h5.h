@@ -119,5 +119,11 @@ int gf_hydro_read_h5(const char *path, gf_hydro **hydro, gf_error *err);
  * their geometry formed again (gf_mesh_update_geometry). *mesh = NULL and GF_OK when the file
  * holds no mesh (a BEMIO file from elsewhere); GF_EPARSE when the stored mesh is inconsistent. */
 int gf_hydro_read_mesh_h5(const char *path, gf_mesh **mesh, gf_error *err);
+/* The per-panel potentials of a hydro.h5 (/gyroflume/solution, on the panels of
+ * gf_hydro_read_mesh_h5): *radiation [nfreq][6][npanel] and *diffraction [nfreq][nheading][npanel]
+ * (the caller frees them). Each NULL and GF_OK when the file does not hold it (solved without
+ * bem.keep_solution, or a BEMIO file from elsewhere); GF_EPARSE when its shape is not that. */
+int gf_hydro_read_solution_h5(const char *path, int nfreq, int nheading, int npanel, double complex **radiation,
+                              double complex **diffraction, gf_error *err);
 
 #endif

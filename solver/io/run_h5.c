@@ -130,6 +130,59 @@ static int put_series(const run_writer *rw, const gf_run_packer *pk, const gf_td
     }
     return rc ? dataset_failed(rw, rc, name) : 0;
 }
+/* The vertices of the hull moved by pose x[6]: p = ref + (x1, x2, x3) + Rz(x6) Ry(x5) Rx(x4) (v - ref). */
+static void move_vertices(const gf_run_hull *hl, const double x[6], double *out)
+{
+    double c4 = cos(x[3]), s4 = sin(x[3]), c5 = cos(x[4]), s5 = sin(x[4]), c6 = cos(x[5]), s6 = sin(x[5]);
+    double R[9] = {c6 * c5, c6 * s5 * s4 - s6 * c4, c6 * s5 * c4 + s6 * s4,
+                   s6 * c5, s6 * s5 * s4 + c6 * c4, s6 * s5 * c4 - c6 * s4,
+                   -s5,     c5 * s4,                c5 * c4};
+    for (int v = 0; v < hl->nvertex; v++) {
+        double d[3] = {hl->vertex[3 * v] - hl->ref[0], hl->vertex[3 * v + 1] - hl->ref[1], hl->vertex[3 * v + 2] - hl->ref[2]};
+        for (int i = 0; i < 3; i++)
+            out[3 * v + i] = hl->ref[i] + x[i] + R[3 * i] * d[0] + R[3 * i + 1] * d[1] + R[3 * i + 2] * d[2];
+    }
+}
+
+/* /field/hull (run_layout.h) of nf frames; 1 on failure. */
+static int write_hull(const run_writer *rw, hid_t f, const gf_run_hull *hl, int nf)
+{
+    if (hl->nframe != nf) {
+        GF_ERROR(rw->err, GF_EINTERNAL, "%s: the hull has %d frames, the field %d", rw->path, hl->nframe, nf);
+        return 1;
+    }
+    double *pts = gf_malloc((size_t)nf * hl->nvertex * 3 + 1, sizeof *pts, rw->err);
+    if (pts == NULL)
+        return 1;
+    for (int k = 0; k < nf; k++)
+        move_vertices(hl, hl->pose + 6L * k, pts + (long)k * hl->nvertex * 3);
+    hid_t g = H5Gcreate2(f, GF_RUN_HULL, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    int bad = g < 0;
+    hsize_t nv = (hsize_t)hl->nvertex, np = (hsize_t)hl->npanel, n3[3] = {(hsize_t)nf, nv, 3};
+    bad |= put(rw, f, GF_RUN_HULL_VERTICES, 2, nv, 3, hl->vertex, GF_RUN_FIELD_UNITS, "hull vertices at rest [Nv][3]");
+    hsize_t d2[2] = {np, 4};
+    int rc = gf_h5_write_dataset(f, GF_RUN_HULL_PANELS, H5T_NATIVE_INT, 2, d2, hl->panel, H5P_DEFAULT, "",
+                                 "wetted panels [Np][4]: vertex indices (0-based), a triangle repeats its third");
+    bad |= rc ? dataset_failed(rw, rc, GF_RUN_HULL_PANELS) : 0;
+    bad |= put(rw, f, GF_RUN_HULL_CENTROIDS, 2, np, 3, hl->centroid, GF_RUN_FIELD_UNITS, "panel centroids at rest [Np][3]");
+    bad |= put(rw, f, GF_RUN_HULL_NORMALS, 2, np, 3, hl->normal, "", "unit panel normals out of the body [Np][3]");
+    bad |= put(rw, f, GF_RUN_HULL_AREAS, 1, np, 0, hl->area, "m^2", "panel areas [Np]");
+    bad |= put(rw, f, GF_RUN_HULL_POSE, 2, (hsize_t)nf, 6, hl->pose, GF_RUN_MOTIONS_UNITS,
+               "body displacement at the frame times [Nf][6]: surge..yaw");
+    rc = gf_h5_write_dataset(f, GF_RUN_HULL_POINTS, H5T_NATIVE_DOUBLE, 3, n3, pts, H5P_DEFAULT, GF_RUN_FIELD_UNITS,
+                             "hull vertices moved by the pose [Nf][Nv][3]: ref + (x1, x2, x3) + Rz(x6) Ry(x5) Rx(x4) (v - ref)");
+    bad |= rc ? dataset_failed(rw, rc, GF_RUN_HULL_POINTS) : 0;
+    bad |= put(rw, f, GF_RUN_HULL_PRESSURE, 2, (hsize_t)nf, np, hl->pressure, GF_RUN_HULL_PRESSURE_UNITS,
+               hl->pressure_description ? hl->pressure_description : "panel pressure [Nf][Np]");
+    if (g >= 0)
+        bad |= gf_h5_attr_double(g, "reference_point_x", hl->ref[0]) | gf_h5_attr_double(g, "reference_point_y", hl->ref[1]) |
+               gf_h5_attr_double(g, "reference_point_z", hl->ref[2]);
+    if (g >= 0)
+        H5Gclose(g);
+    free(pts);
+    return bad;
+}
+
 /* write_all's datasets, each through put or put_series with its writer rw */
 #define dataset(loc, ...) put(rw, loc, __VA_ARGS__)
 #define series(loc, name, units, desc) put_series(rw, m ? m->packer : NULL, r, loc, name, units, desc)
@@ -223,6 +276,8 @@ static int write_all(const run_writer *rw, hid_t f, const gf_td_results *r, cons
                                       "incident-wave elevation [Nf][ny][nx] (approximation: no diffracted or "
                                       "radiated waves)");
         bad |= erc ? dataset_failed(rw, erc, GF_RUN_FIELD_ELEVATION) : 0;
+        if (m->hull)
+            bad |= write_hull(rw, f, m->hull, nf);
         H5Gclose(fg);
         free(x);
         free(y);
@@ -305,6 +360,28 @@ int gf_run_h5_writes_xmf(const gf_td_results *r, const gf_waves *w, const gf_run
     return meta && meta->field_dt > 0.0 && w && r && r->nt > 0;
 }
 
+/* The hull of frame k of nf in run.xmf: the panels on the moved vertices, the pressure per cell. */
+static void write_xmf_hull(FILE *f, const gf_run_hull *hl, const char *base, int k, int nf)
+{
+    int nv = hl->nvertex, np = hl->npanel;
+    fprintf(f, "    <Grid Name=\"hull\" GridType=\"Uniform\">\n");
+    fprintf(f, "     <Topology TopologyType=\"Quadrilateral\" NumberOfElements=\"%d\">\n", np);
+    fprintf(f, "      <DataItem Dimensions=\"%d 4\" NumberType=\"Int\" Precision=\"4\" Format=\"HDF\">%s:%s</DataItem>\n", np,
+            base, GF_RUN_HULL_PANELS);
+    fprintf(f, "     </Topology>\n     <Geometry GeometryType=\"XYZ\">\n");
+    fprintf(f, "      <DataItem ItemType=\"HyperSlab\" Dimensions=\"1 %d 3\" Type=\"HyperSlab\">\n", nv);
+    fprintf(f, "       <DataItem Dimensions=\"3 3\" Format=\"XML\">%d 0 0 1 1 1 1 %d 3</DataItem>\n", k, nv);
+    fprintf(f, "       <DataItem Dimensions=\"%d %d 3\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">%s:%s</DataItem>\n", nf,
+            nv, base, GF_RUN_HULL_POINTS);
+    fprintf(f, "      </DataItem>\n     </Geometry>\n");
+    fprintf(f, "     <Attribute Name=\"pressure\" AttributeType=\"Scalar\" Center=\"Cell\">\n");
+    fprintf(f, "      <DataItem ItemType=\"HyperSlab\" Dimensions=\"1 %d\" Type=\"HyperSlab\">\n", np);
+    fprintf(f, "       <DataItem Dimensions=\"3 2\" Format=\"XML\">%d 0 1 1 1 %d</DataItem>\n", k, np);
+    fprintf(f, "       <DataItem Dimensions=\"%d %d\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">%s:%s</DataItem>\n", nf,
+            np, base, GF_RUN_HULL_PRESSURE);
+    fprintf(f, "      </DataItem>\n     </Attribute>\n    </Grid>\n");
+}
+
 /* run.xmf (XDMF 2): a temporal collection over /field/elevation of the run.h5 path, into tmp. */
 static int write_xmf(const char *path, const char *xmf, const char *tmp, const gf_run_meta *m, int nf, gf_error *err)
 {
@@ -319,8 +396,17 @@ static int write_xmf(const char *path, const char *xmf, const char *tmp, const g
     fprintf(f, "<?xml version=\"1.0\" ?>\n<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n<Xdmf Version=\"2.0\">\n <Domain>\n");
     fprintf(f, "  <Grid Name=\"free_surface\" GridType=\"Collection\" CollectionType=\"Temporal\">\n");
     for (int k = 0; k < nf; k++) {
-        fprintf(f, "   <Grid Name=\"frame%d\" GridType=\"Uniform\">\n", k);
-        fprintf(f, "    <Time Value=\"%.9g\"/>\n", k * m->field_dt);
+        if (m->hull) {
+            fprintf(f, "   <Grid Name=\"frame%d\" GridType=\"Collection\" CollectionType=\"Spatial\">\n", k);
+            fprintf(f, "    <Time Value=\"%.9g\"/>\n", k * m->field_dt);
+            write_xmf_hull(f, m->hull, base, k, nf);
+        }
+        if (m->hull)
+            fprintf(f, "   <Grid Name=\"free_surface\" GridType=\"Uniform\">\n");
+        else
+            fprintf(f, "   <Grid Name=\"frame%d\" GridType=\"Uniform\">\n", k);
+        if (!m->hull)
+            fprintf(f, "    <Time Value=\"%.9g\"/>\n", k * m->field_dt);
         fprintf(f, "    <Topology TopologyType=\"3DCoRectMesh\" Dimensions=\"1 %d %d\"/>\n", ny, nx);
         fprintf(f, "    <Geometry GeometryType=\"ORIGIN_DXDYDZ\">\n");
         fprintf(f, "     <DataItem Dimensions=\"3\" NumberType=\"Float\" Format=\"XML\">0 %.9g %.9g</DataItem>\n",
@@ -333,6 +419,8 @@ static int write_xmf(const char *path, const char *xmf, const char *tmp, const g
         fprintf(f, "      <DataItem Dimensions=\"%d %d %d\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">%s:/field/elevation</DataItem>\n",
                 nf, ny, nx, base);
         fprintf(f, "     </DataItem>\n    </Attribute>\n   </Grid>\n");
+        if (m->hull)
+            fprintf(f, "   </Grid>\n");
     }
     fprintf(f, "  </Grid>\n </Domain>\n</Xdmf>\n");
     int bad = ferror(f);

@@ -3,7 +3,11 @@
  * on success; on failure nothing is left. The /field group is written when meta.field_dt > 0,
  * and with it run.xmf (XDMF 2, a temporal collection of a 3DCoRectMesh with nz = 1 and the
  * elevation as a point attribute, hyperslabs of /field/elevation) next to run.h5 (same name,
- * .xmf) for ParaView. */
+ * .xmf) for ParaView. With meta.hull, each time step of run.xmf is a spatial collection of the
+ * free surface and the hull: its panels (quadrilaterals; a triangle a quadrilateral with a
+ * repeated vertex) at the vertices moved by the frame's pose (/field/hull/points[Nf][Nv][3]:
+ * p = ref + (x1, x2, x3) + Rz(x6) Ry(x5) Rx(x4) (v - ref), the finite rotation of the
+ * displacement's angles, for the picture) with the panel pressure as a cell attribute. */
 #ifndef GF_RUN_H5_H
 #define GF_RUN_H5_H
 
@@ -18,6 +22,22 @@
  * gf_run_h5_write_reserved to store: the compression off the integrator's thread. */
 typedef struct gf_run_packer gf_run_packer;
 
+/* The hull in the frames of the field (written with them under /field/hull): its wetted panels
+ * at rest, the body's displacement and the panel pressure at each frame time. */
+typedef struct gf_run_hull {
+    int nvertex, npanel;    /* vertices and wetted panels */
+    const double *vertex;   /* [nvertex][3] at rest (m) */
+    const int *panel;       /* [npanel][4] vertex indices (a triangle repeats its third vertex) */
+    const double *centroid; /* [npanel][3] (m) */
+    const double *normal;   /* [npanel][3] unit normals out of the body */
+    const double *area;     /* [npanel] (m^2) */
+    double ref[3];          /* the reference point the rotations are about (m) */
+    int nframe;             /* frames (those of /field/time) */
+    const double *pose;     /* [nframe][6] displacement x1..x6 at the frame times (m, rad) */
+    const double *pressure; /* [nframe][npanel] panel pressure (Pa) */
+    const char *pressure_description; /* what the pressure holds */
+} gf_run_hull;
+
 typedef struct gf_run_meta {
     const char *case_text;  /* effective case text (libconfig) */
     const char *case_hash;  /* its SHA-256 (hex) */
@@ -27,6 +47,7 @@ typedef struct gf_run_meta {
     double field_dt;        /* interval of the free-surface frames (s); 0 = no field */
     double field_grid[6];   /* x_min, x_max, nx, y_min, y_max, ny of the field grid (m, m, -, m, m, -) */
     double ramp_s;          /* the excitation ramp, applied to the field as to the excitation (s) */
+    const gf_run_hull *hull; /* the hull in the field's frames, or NULL */
     /* called with the complete run.h5 temporary file before it is published, to add to it (the
      * radiation memory: gf_sim_store_radiation); a failure drops the run.h5. NULL for none. */
     int (*before_publish)(const char *tmp_path, void *user, gf_error *err);

@@ -20,6 +20,10 @@
  *   /field/{x[nx], y[ny], time[Nf], elevation[Nf][ny][nx]}  incident-wave elevation on a grid
  *             (an approximation: the diffracted and radiated waves are not included), when
  *             the run has a field interval
+ *   /field/hull/{vertices[Nv][3], panels[Np][4], centroids[Np][3], normals[Np][3], areas[Np],
+ *             pose[Nf][6], points[Nf][Nv][3], pressure[Nf][Np]}  the wetted hull at rest, its
+ *             displacement and moved vertices at the frame times, the panel pressure (Pa),
+ *             when the hydro.h5 holds the panels and their diffraction potentials
  *   / attributes: software, version, case_text, case_hash, radiation, dt, conventions */
 #ifndef GF_RUN_LAYOUT_H
 #define GF_RUN_LAYOUT_H
@@ -51,6 +55,16 @@
 #define GF_RUN_FIELD_TIME GF_RUN_FIELD "/time"
 #define GF_RUN_FIELD_ELEVATION GF_RUN_FIELD "/elevation"
 #define GF_RUN_FIELD_UNITS "m" /* x, y and the elevation; time in s */
+#define GF_RUN_HULL GF_RUN_FIELD "/hull"
+#define GF_RUN_HULL_VERTICES GF_RUN_HULL "/vertices"
+#define GF_RUN_HULL_PANELS GF_RUN_HULL "/panels"
+#define GF_RUN_HULL_CENTROIDS GF_RUN_HULL "/centroids"
+#define GF_RUN_HULL_NORMALS GF_RUN_HULL "/normals"
+#define GF_RUN_HULL_AREAS GF_RUN_HULL "/areas"
+#define GF_RUN_HULL_POSE GF_RUN_HULL "/pose"
+#define GF_RUN_HULL_POINTS GF_RUN_HULL "/points"
+#define GF_RUN_HULL_PRESSURE GF_RUN_HULL "/pressure"
+#define GF_RUN_HULL_PRESSURE_UNITS "Pa"
 #define GF_RUN_FORCE_UNITS "N, N m"
 
 /* /gyro/<name>[Nt][Ngyro] of each attachment output (td.h, GF_TD_ATT_*) */

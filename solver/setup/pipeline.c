@@ -19,6 +19,7 @@
 #include "solver/base/output_file.h"
 #include "solver/io/radiation_h5.h"
 #include "solver/io/run_h5.h"
+#include "solver/setup/hull_frames.h"
 #include "solver/setup/mesh_case.h"
 #include "solver/setup/td_case.h"
 
@@ -659,6 +660,17 @@ static int sim_cummins(const gf_case *c, const gf_pipeline_sim_options *o, gf_pi
         }
         meta.packer = sp.packer;
     }
+    gf_hull_frames hull = {0};
+    if (rc == GF_OK && o->output && gf_run_h5_writes_xmf(gf_td_get_results(s.td), s.waves, &meta) && o->hydro &&
+        strcmp(o->hydro, "analytic") != 0 && !gf_wamit_is_result(o->hydro)) {
+        /* the hull in the frames when the hydro.h5 holds its panels and diffraction potentials */
+        const gf_td_results *r = gf_td_get_results(s.td);
+        int nframe = (int)floor(r->t[r->nt - 1] / meta.field_dt + 1e-9) + 1, have = 0;
+        rc = gf_hull_frames_build(o->hydro, s.hydro, s.waves, s.params.ramp_s, r, meta.field_dt, nframe, &hull, &have,
+                                  err);
+        if (rc == GF_OK && have)
+            meta.hull = &hull.hull;
+    }
     if (rc == GF_OK) {
         out->summary = gf_td_get_results(s.td)->summary;
         if (o->output)
@@ -669,6 +681,7 @@ static int sim_cummins(const gf_case *c, const gf_pipeline_sim_options *o, gf_pi
     gf_output_abort(&outs[0]);
     gf_output_abort(&outs[1]);
     gf_run_packer_free(&meta.packer);
+    gf_hull_frames_release(&hull);
     gf_sim_release(&s);
     return rc;
 }

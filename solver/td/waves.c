@@ -362,11 +362,11 @@ static double complex interp_magphase(double complex a, double complex b, double
     return m * cexp(I * ph);
 }
 
-/* Where heading b (deg) falls in the table: X = (1 - t) X[i0] + t X[i1] (magnitude/phase).
+/* gf_hydro_heading_weights (waves.h): X = (1 - t) X[i0] + t X[i1] (magnitude/phase).
  * Headings are matched modulo 360; a table that closes the circle (its gap from the last
  * heading to the first + 360 no wider than its widest interior step) interpolates across
  * 360. A heading outside the table is an error, not the nearest one. */
-static int heading_weights(const gf_hydro *h, double b, int *i0, int *i1, double *t, gf_error *err)
+int gf_hydro_heading_weights(const gf_hydro *h, double b, int *i0, int *i1, double *t, gf_error *err)
 {
     int nh = h->nheading;
     const double eps = 1e-6;
@@ -425,7 +425,7 @@ int gf_hydro_excitation_at(const gf_hydro *h, double omega, double heading_deg, 
         return GF_ERROR(err, GF_EINVAL, "hydro table has no frequencies or headings for the excitation");
     int i0, i1;
     double tb;
-    int rc = heading_weights(h, heading_deg, &i0, &i1, &tb, err);
+    int rc = gf_hydro_heading_weights(h, heading_deg, &i0, &i1, &tb, err);
     if (rc)
         return rc;
     int nf = h->nfreq;

@@ -143,6 +143,11 @@ int gf_waves_excitation(const gf_waves *w, const gf_hydro *h, double complex *c,
 /* X(w, beta) for one frequency and heading by the interpolation above: out[6]. */
 int gf_hydro_excitation_at(const gf_hydro *h, double omega, double heading_deg, double complex out[6],
                            gf_error *err);
+/* Where heading b (deg) falls in h's headings: a quantity of the table at b is interpolated
+ * between headings i0 and i1 with weight t of i1. Headings are matched modulo 360; a table that
+ * closes the circle (its gap from the last heading to the first + 360 no wider than its widest
+ * interior step) interpolates across 360. A heading outside the table is GF_EINVAL. */
+int gf_hydro_heading_weights(const gf_hydro *h, double b, int *i0, int *i1, double *t, gf_error *err);
 
 /* Fast evaluation of sums of sinusoids on a uniform time grid, for the excitation in the
  * time domain:
