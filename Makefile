@@ -64,7 +64,7 @@ all: $(DEPS_OK)
 	@$(MAKE) --no-print-directory $(BUILD)/gyroflume
 
 deps: $(DEPS_OK)
-$(DEPS_OK): .ci/packages.txt .ci/install-deps.sh
+$(DEPS_OK): .ci/packages.txt .ci/install-deps.sh .ci/install-paraview-python.sh
 	@sh .ci/install-deps.sh
 	@mkdir -p $(BUILD) && touch $@
 

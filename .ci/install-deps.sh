@@ -12,11 +12,13 @@ for p in $(grep -v '^#' "$list" | grep -v '^$'); do
     missing="$missing $p"
   fi
 done
-[ -z "$missing" ] && exit 0
+# ParaView's Python modules beside the default list's paraview (.ci/install-paraview-python.sh)
+extra() { [ -n "${1:-}" ] || sh "$here/install-paraview-python.sh"; }
+[ -z "$missing" ] && { extra "${1:-}"; exit $?; }
 if [ "$(id -u)" = "0" ] && command -v apt-get >/dev/null 2>&1; then
   echo "gyroflume: installing missing Debian packages:$missing" >&2
   export DEBIAN_FRONTEND=noninteractive
-  apt-get update -qq >&2 && apt-get install -y -qq $missing >&2 && exit 0
+  apt-get update -qq >&2 && apt-get install -y -qq $missing >&2 && { extra "${1:-}"; exit $?; }
   echo "gyroflume: apt-get failed; install by hand: apt-get install$missing" >&2
   exit 1
 fi
