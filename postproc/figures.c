@@ -109,8 +109,11 @@ int gf_fig_parse_what(const char *text, int *what, gf_error *err)
             *what |= GF_FIG_SPECTRUM;
         else if (n == 3 && strncmp(p, "all", 3) == 0)
             *what |= GF_FIG_ALL;
+        else if (n == 5 && strncmp(p, "field", 5) == 0)
+            *what |= GF_FIG_FIELD;
         else
-            return GF_ERROR(err, GF_EINVAL, "--what '%s': expected roll, precession, waves, spectrum or all", text);
+            return GF_ERROR(err, GF_EINVAL, "--what '%s': expected roll, precession, waves, spectrum, all or field",
+                            text);
         p += n + (c ? 1 : 0);
     }
     if (*what == 0)
@@ -1018,5 +1021,108 @@ int gf_fig_convergence(const gf_fig_converged *q, int nq, const double *h, int n
             record(out, path);
     }
     free(f), free(buf);
+    return rc;
+}
+
+/* The hull's waterline of frame pts[nvertex][3]: the panel edges whose both ends lie at z = 0
+ * at rest, as segments (x0, y0, x1, y1) into seg (room for 4 per panel); their number. */
+static long waterline(const gf_run_field *f, const double *pts, double *seg)
+{
+    double zmax = 0.0;
+    for (int v = 0; v < f->nvertex; v++)
+        zmax = fmax(zmax, fabs(f->vertex[3 * v + 2]));
+    double tol = 1e-9 * fmax(zmax, 1.0);
+    long n = 0;
+    for (int q = 0; q < f->npanel; q++) {
+        const int *pv = f->panel + 4 * q;
+        for (int e = 0; e < 4; e++) {
+            int a = pv[e], b = pv[(e + 1) % 4];
+            if (a == b || fabs(f->vertex[3 * a + 2]) > tol || fabs(f->vertex[3 * b + 2]) > tol)
+                continue;
+            seg[4 * n] = pts[3 * a], seg[4 * n + 1] = pts[3 * a + 1];
+            seg[4 * n + 2] = pts[3 * b], seg[4 * n + 3] = pts[3 * b + 1];
+            n++;
+        }
+    }
+    return n;
+}
+
+/* One frame k as the map name (.png or .svg) in dir, with the colour limit zlim (<= 0: its own). */
+static int field_map(const char *path, const gf_run_field *f, int k, const char *dir, const char *name,
+                     const char *format, double zlim, double *elev, double *pts, double *seg, gf_fig_written *out,
+                     gf_error *err)
+{
+    int rc = gf_run_field_frame(path, f, k, elev, f->npanel ? pts : NULL, NULL, err);
+    if (rc)
+        return rc;
+    gf_plot_map m = {.nx = f->nx, .ny = f->ny, .x = f->x, .y = f->y, .z = elev, .zlim = zlim};
+    m.nseg = f->npanel ? waterline(f, pts, seg) : 0;
+    m.seg = seg;
+    snprintf(m.title, sizeof m.title, "free-surface elevation at t = %.2f s%s", f->time[k],
+             f->npanel ? ", hull waterline" : "");
+    snprintf(m.xlabel, sizeof m.xlabel, "x (m)");
+    snprintf(m.ylabel, sizeof m.ylabel, "y (m)");
+    snprintf(m.cblabel, sizeof m.cblabel, "elevation (m)");
+    char file[4200];
+    snprintf(file, sizeof file, "%s/%s.%s", dir, name, format && strcmp(format, "svg") == 0 ? "svg" : "png");
+    rc = gf_plot_write_map(&m, file, format, err);
+    if (rc == GF_OK)
+        record(out, file);
+    return rc;
+}
+
+int gf_fig_field(const char *path, const char *dir, const char *format, double t, int animate,
+                 gf_fig_written *out, gf_error *err)
+{
+    gf_run_field f;
+    int rc = gf_run_field_read(path, &f, err);
+    if (rc)
+        return rc;
+    long ng = (long)f.nx * f.ny;
+    double *elev = gf_malloc((size_t)ng, sizeof *elev, err);
+    double *pts = gf_malloc((size_t)f.nvertex * 3 + 1, sizeof *pts, err);
+    double *seg = gf_malloc((size_t)f.npanel * 16 + 1, sizeof *seg, err);
+    double *xs = gf_malloc((size_t)ng, sizeof *xs, err), *ys = gf_malloc((size_t)ng, sizeof *ys, err);
+    if (!elev || !pts || !seg || !xs || !ys)
+        rc = GF_ENOMEM;
+    int k = f.nframe - 1;
+    if (rc == GF_OK && !isnan(t))
+        for (int q = 0; q < f.nframe; q++)
+            if (fabs(f.time[q] - t) < fabs(f.time[k] - t))
+                k = q;
+    if (rc == GF_OK)
+        rc = field_map(path, &f, k, dir, "field", format, 0.0, elev, pts, seg, out, err);
+    if (rc == GF_OK) {
+        for (long q = 0; q < ng; q++) {
+            xs[q] = f.x[q % f.nx];
+            ys[q] = f.y[q / f.nx];
+        }
+        char file[4200];
+        snprintf(file, sizeof file, "%s/field.csv", dir);
+        const char *names[3] = {"x_m", "y_m", "elevation_m"};
+        const double *cols[3] = {xs, ys, elev};
+        rc = gf_plot_write_csv(file, 3, names, ng, cols, NULL, NULL, NULL, err);
+        if (rc == GF_OK)
+            record(out, file);
+    }
+    if (rc == GF_OK && animate) {
+        double zlim = 0.0;
+        for (int q = 0; q < f.nframe && rc == GF_OK; q++) {
+            rc = gf_run_field_frame(path, &f, q, elev, NULL, NULL, err);
+            for (long i = 0; rc == GF_OK && i < ng; i++)
+                zlim = fmax(zlim, fabs(elev[i]));
+        }
+        for (int q = 0; q < f.nframe && rc == GF_OK; q++) {
+            char name[32];
+            snprintf(name, sizeof name, "field_%04d", q);
+            rc = field_map(path, &f, q, dir, name, format, zlim, elev, pts, seg, out, err);
+        }
+    }
+    free(elev);
+    free(pts);
+    free(seg);
+    free(xs);
+    free(ys);
+    gf_run_field_release(&f);
     return rc;
 }

@@ -37,7 +37,9 @@
 #include "solver/io/hydro_irf.h"
 #include "solver/io/run_read.h"
 
-enum { GF_FIG_ROLL = 1, GF_FIG_PRECESSION = 2, GF_FIG_WAVES = 4, GF_FIG_SPECTRUM = 8, GF_FIG_ALL = 15 };
+/* GF_FIG_FIELD (the free-surface map, gf_fig_field) is not part of GF_FIG_ALL: it needs a run with
+ * sim.field_every. */
+enum { GF_FIG_ROLL = 1, GF_FIG_PRECESSION = 2, GF_FIG_WAVES = 4, GF_FIG_SPECTRUM = 8, GF_FIG_ALL = 15, GF_FIG_FIELD = 16 };
 
 #define GF_FIG_WRITTEN_MAX 48
 #define GF_FIG_NEGLIGIBLE 1e-9 /* relative to the largest coefficient of the same kind */
@@ -47,7 +49,7 @@ typedef struct gf_fig_written {
     char path[GF_FIG_WRITTEN_MAX][4200]; /* their paths */
 } gf_fig_written;
 
-/* Parse "roll", "precession", "waves", "spectrum", "all" or a comma list into GF_FIG_* bits. */
+/* Parse "roll", "precession", "waves", "spectrum", "all", "field" or a comma list into GF_FIG_* bits. */
 int gf_fig_parse_what(const char *text, int *what, gf_error *err);
 
 /* The target spectrum of a run's sea, S(w) (m^2 s/rad) at n frequencies (borrowed). */
@@ -66,6 +68,15 @@ int gf_fig_runs(const gf_run_data *runs, const char *const *labels, int n, const
 int gf_fig_runs_target(const gf_run_data *runs, const char *const *labels, const gf_fig_target *targets, int n,
                        const char *dir, int what, const char *format, double t0, gf_fig_written *out,
                        gf_error *err);
+/* The free-surface field of one run.h5 (its /field): field.png, the elevation of the frame nearest
+ * to time t (NaN: the last frame) as a colour map with the hull's waterline at that frame (the
+ * edges of its panels at z = 0 at rest, on the vertices moved by the frame's pose) when the run
+ * has /field/hull, and field.csv (x, y, elevation of that frame); with animate also every frame
+ * as field_NNNN.png (NNNN the frame's index) on the colour scale of the largest |elevation| of
+ * all frames. */
+int gf_fig_field(const char *path, const char *dir, const char *format, double t, int animate,
+                 gf_fig_written *out, gf_error *err);
+
 /* Figures of n hydro tables with legend labels. */
 int gf_fig_hydro(const gf_hydro *const *h, const char *const *labels, int n, const char *dir, const char *format,
                  gf_fig_written *out, gf_error *err);

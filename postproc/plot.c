@@ -63,6 +63,44 @@ static void remove_tree(const char *dir, int nfiles)
     rmdir(dir);
 }
 
+/* gnuplot on script (its messages into errfile); out committed when it wrote a figure. */
+static int run_gnuplot(const char *script, const char *errfile, gf_output *out, const char *path, gf_error *err)
+{
+    int rc = GF_OK;
+    const char *tmpout = out->tmp;
+    posix_spawn_file_actions_t fa;
+    posix_spawn_file_actions_init(&fa);
+    posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
+    posix_spawn_file_actions_addopen(&fa, STDERR_FILENO, errfile, O_WRONLY | O_CREAT | O_TRUNC, 0600);
+    char *args[] = {"gnuplot", (char *)script, NULL};
+    pid_t pid;
+    int st = posix_spawnp(&pid, "gnuplot", &fa, NULL, args, environ);
+    posix_spawn_file_actions_destroy(&fa);
+    int status = 0;
+    if (st != 0) {
+        rc = GF_ERROR(err, GF_EUNSUPPORTED, "cannot run gnuplot (%s): install gnuplot-nox", strerror(st));
+    } else if (waitpid(pid, &status, 0) < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+        char msg[400] = "";
+        FILE *e = fopen(errfile, "r");
+        if (e) {
+            size_t n = fread(msg, 1, sizeof msg - 1, e);
+            msg[n] = '\0';
+            fclose(e);
+            for (char *c = msg; *c; c++)
+                if (*c == '\n')
+                    *c = ' ';
+        }
+        rc = GF_ERROR(err, GF_ELIB, "gnuplot failed on %s: %s", path, msg);
+    } else {
+        struct stat sb;
+        if (stat(tmpout, &sb) != 0 || sb.st_size == 0)
+            rc = GF_ERROR(err, GF_ELIB, "gnuplot wrote no figure for %s", path);
+        else
+            rc = gf_output_commit(out, err);
+    }
+    return rc;
+}
+
 int gf_plot_write(const gf_plot_figure *fig, const char *path, const char *format, gf_error *err)
 {
     int svg = format && strcmp(format, "svg") == 0;
@@ -189,41 +227,94 @@ int gf_plot_write(const gf_plot_figure *fig, const char *path, const char *forma
     fprintf(gp, "unset multiplot\nset output\n");
     if (fclose(gp) != 0 && rc == GF_OK)
         rc = GF_ERROR(err, GF_EIO, "writing %s failed", script);
-    if (rc == GF_OK) {
-        posix_spawn_file_actions_t fa;
-        posix_spawn_file_actions_init(&fa);
-        posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
-        posix_spawn_file_actions_addopen(&fa, STDERR_FILENO, errfile, O_WRONLY | O_CREAT | O_TRUNC, 0600);
-        char *args[] = {"gnuplot", script, NULL};
-        pid_t pid;
-        int st = posix_spawnp(&pid, "gnuplot", &fa, NULL, args, environ);
-        posix_spawn_file_actions_destroy(&fa);
-        int status = 0;
-        if (st != 0) {
-            rc = GF_ERROR(err, GF_EUNSUPPORTED, "cannot run gnuplot (%s): install gnuplot-nox", strerror(st));
-        } else if (waitpid(pid, &status, 0) < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-            char msg[400] = "";
-            FILE *e = fopen(errfile, "r");
-            if (e) {
-                size_t n = fread(msg, 1, sizeof msg - 1, e);
-                msg[n] = '\0';
-                fclose(e);
-                for (char *c = msg; *c; c++)
-                    if (*c == '\n')
-                        *c = ' ';
-            }
-            rc = GF_ERROR(err, GF_ELIB, "gnuplot failed on %s: %s", path, msg);
-        } else {
-            struct stat sb;
-            if (stat(tmpout, &sb) != 0 || sb.st_size == 0)
-                rc = GF_ERROR(err, GF_ELIB, "gnuplot wrote no figure for %s", path);
-            else
-                rc = gf_output_commit(&out, err);
-        }
-    }
+    if (rc == GF_OK)
+        rc = run_gnuplot(script, errfile, &out, path, err);
     if (rc)
         gf_output_abort(&out);
     remove_tree(dir, nfiles);
+    return rc;
+}
+
+int gf_plot_write_map(const gf_plot_map *m, const char *path, const char *format, gf_error *err)
+{
+    int svg = format && strcmp(format, "svg") == 0;
+    if (format && !svg && strcmp(format, "png") != 0)
+        return GF_ERROR(err, GF_EINVAL, "plot format '%s': expected png or svg", format);
+    if (m->nx < 2 || m->ny < 2)
+        return GF_ERROR(err, GF_EINVAL, "map %s: a grid of %d x %d points (at least 2 x 2)", path, m->nx, m->ny);
+    const char *tmproot = getenv("TMPDIR");
+    char dir[4096];
+    snprintf(dir, sizeof dir, "%s/gyroflume-plot.XXXXXX", tmproot && *tmproot ? tmproot : "/tmp");
+    if (mkdtemp(dir) == NULL)
+        return GF_ERROR(err, GF_EIO, "cannot create a temporary folder %s: %s", dir, strerror(errno));
+    gf_output out;
+    int rc = gf_output_begin(path, &out, err);
+    if (rc) {
+        remove_tree(dir, 0);
+        return rc;
+    }
+    char grid[4300], lines[4300], script[4300], errfile[4300];
+    snprintf(grid, sizeof grid, "%s/s0.dat", dir);
+    snprintf(lines, sizeof lines, "%s/s1.dat", dir);
+    snprintf(script, sizeof script, "%s/plot.gp", dir);
+    snprintf(errfile, sizeof errfile, "%s/gnuplot.err", dir);
+    FILE *d = fopen(grid, "w"), *l = fopen(lines, "w"), *gp = fopen(script, "w");
+    if (!d || !l || !gp)
+        rc = GF_ERROR(err, GF_EIO, "cannot write the temporary files of %s in %s", path, dir);
+    double zmax = 0.0;
+    for (long q = 0; rc == GF_OK && q < (long)m->nx * m->ny; q++)
+        zmax = fmax(zmax, fabs(m->z[q]));
+    double zl = m->zlim > 0.0 ? m->zlim : (zmax > 0.0 ? zmax : 1.0);
+    for (int j = 0; rc == GF_OK && j < m->ny; j++) {
+        for (int i = 0; i < m->nx; i++)
+            fprintf(d, "%.9g %.9g %.9g\n", m->x[i], m->y[j], m->z[(long)j * m->nx + i]);
+        fputc('\n', d);
+    }
+    for (long s = 0; rc == GF_OK && s < m->nseg; s++)
+        fprintf(l, "%.9g %.9g\n%.9g %.9g\n\n", m->seg[4 * s], m->seg[4 * s + 1], m->seg[4 * s + 2], m->seg[4 * s + 3]);
+    if (d && fclose(d) != 0 && rc == GF_OK)
+        rc = GF_ERROR(err, GF_EIO, "writing %s failed", grid);
+    if (l && fclose(l) != 0 && rc == GF_OK)
+        rc = GF_ERROR(err, GF_EIO, "writing %s failed", lines);
+    if (gp && rc == GF_OK) {
+        int width = m->width > 0 ? m->width : 1000, height = m->height > 0 ? m->height : 600;
+        if (svg)
+            fprintf(gp, "set terminal svg size %d,%d dynamic enhanced font 'Sans,11' background rgb 'white'\n", width,
+                    height);
+        else
+            fprintf(gp, "set terminal pngcairo size %d,%d enhanced font 'Sans,10' background rgb 'white'\n", width,
+                    height);
+        fprintf(gp, "set output ");
+        quoted(gp, out.tmp);
+        fprintf(gp, "\nset encoding utf8\nset view map\nset size ratio -1\nset tics nomirror out\n"
+                    "set palette defined (-1 '#2166ac', 0 '#f7f7f7', 1 '#b2182b')\nset cbrange [%.9g:%.9g]\n"
+                    "set xrange [%.9g:%.9g]\nset yrange [%.9g:%.9g]\n",
+                -zl, zl, m->x[0], m->x[m->nx - 1], m->y[0], m->y[m->ny - 1]);
+        fprintf(gp, "set title ");
+        quoted(gp, m->title);
+        fprintf(gp, " noenhanced\nset xlabel ");
+        quoted(gp, m->xlabel);
+        fprintf(gp, "\nset ylabel ");
+        quoted(gp, m->ylabel);
+        fprintf(gp, "\nset cblabel ");
+        quoted(gp, m->cblabel);
+        fprintf(gp, "\nplot ");
+        quoted(gp, grid);
+        fprintf(gp, " using 1:2:3 with image notitle");
+        if (m->nseg > 0) {
+            fprintf(gp, ", ");
+            quoted(gp, lines);
+            fprintf(gp, " using 1:2 with lines lw 2 lc rgb 'black' notitle");
+        }
+        fprintf(gp, "\nset output\n");
+    }
+    if (gp && fclose(gp) != 0 && rc == GF_OK)
+        rc = GF_ERROR(err, GF_EIO, "writing %s failed", script);
+    if (rc == GF_OK)
+        rc = run_gnuplot(script, errfile, &out, path, err);
+    if (rc)
+        gf_output_abort(&out);
+    remove_tree(dir, 2);
     return rc;
 }
 

@@ -57,6 +57,20 @@ int gf_plot_available(void);
 /* Write fig to path as png (pngcairo) or svg. */
 int gf_plot_write(const gf_plot_figure *fig, const char *path, const char *format, gf_error *err);
 
+/* A colour map of z[ny][nx] on the uniform grid x[nx], y[ny] (gnuplot `with image`, equal axis
+ * scales, a diverging palette symmetric about 0 over [-zlim, zlim], zlim <= 0: max |z|) with
+ * nseg line segments seg[nseg][4] = (x0, y0, x1, y1) drawn over it (e.g. the hull's waterline). */
+typedef struct gf_plot_map {
+    char title[200], xlabel[96], ylabel[96], cblabel[96];
+    int nx, ny;
+    const double *x, *y, *z; /* borrowed */
+    double zlim;
+    long nseg;
+    const double *seg;       /* borrowed */
+    int width, height;       /* <= 0: 1000 x 600 */
+} gf_plot_map;
+int gf_plot_write_map(const gf_plot_map *m, const char *path, const char *format, gf_error *err);
+
 /* A CSV table: ncol named columns of nrow numbers, column c's value in row r at
  * col[c][r * stride[c]] (stride NULL: all 1), written with %.17g (so that it reads back to the
  * same doubles); NaN as "nan", infinities as "inf"/"-inf". With text != NULL a first column

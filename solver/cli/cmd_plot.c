@@ -19,8 +19,8 @@
 #include "solver/td/waves.h"
 
 static const char usage[] =
-    "usage: gyroflume plot FILE.h5 [FILE2.h5 ...] [-o DIR] [--what roll|precession|waves|spectrum|all]\n"
-    "                      [--format png|svg] [--t0 S] [--json] [--quiet]\n"
+    "usage: gyroflume plot FILE.h5 [FILE2.h5 ...] [-o DIR] [--what roll|precession|waves|spectrum|all|field]\n"
+    "                      [--format png|svg] [--t0 S] [--frame T] [--animate] [--json] [--quiet]\n"
     "\n"
     "Figures through gnuplot, each with a CSV table of the numbers it draws beside it (same name,\n"
     ".csv; with several files a first column \"source\" names the file of each row).\n"
@@ -31,6 +31,12 @@ static const char usage[] =
     "  spectrum    roll and wave spectral densities of the record after --t0, with the target\n"
     "              spectrum of the sea (waves.spectrum, H_s and T_p recorded in run.h5) dashed\n"
     "              over the measured one (spectrum_target.csv)\n"
+    "  field       (not part of all; one run.h5 written with sim.field_every > 0) field.png: the\n"
+    "              free-surface elevation of the frame nearest --frame T (default the last) as\n"
+    "              a colour map with the hull's waterline moved by the frame's pose (when the\n"
+    "              run has /field/hull), field.csv its x, y, elevation; with --animate also every\n"
+    "              frame as field_NNNN.png on one colour scale (NNNN the frame index; the paths\n"
+    "              printed and in --json are the first 48 files written)\n"
     "hydro.h5 files (BEMIO, from bem; several overlaid, e.g. mesh sizes), 2 x 3 panels per mode:\n"
     "  hydro_added_mass           A_ii(w), A_ii(inf) dashed, A_ii(0) a mark at w = 0 (rows w = 0\n"
     "                             and w = inf of the CSV)\n"
@@ -52,6 +58,8 @@ static const char usage[] =
     "                        spectrum, all (default all)\n"
     "  --format F            png (default) or svg\n"
     "  --t0 S                start of the spectra (s; default 50, or the record start if shorter)\n"
+    "  --frame T             time of the field snapshot (s; default the last frame)\n"
+    "  --animate             with --what field: every frame of the field as well\n"
     "  --json                print {\"figures\": [paths of the figures and tables]} as one JSON\n"
     "                        object on stdout\n"
     "  -q, --quiet           print nothing on success\n"
@@ -118,10 +126,13 @@ int gf_cmd_plot(int argc, char **argv)
     gf_cli cli;
     gf_cli_init(&cli, "plot", usage);
     const char *what_text = "all", *format = "png";
-    double t0 = 50.0;
+    double t0 = 50.0, frame = NAN;
+    int animate = 0;
     const gf_cli_option options[] = {GF_CLI_OPT_TEXT("--what", &what_text, NULL),
                                      GF_CLI_OPT_TEXT("--format", &format, "png|svg"),
                                      GF_CLI_OPT_NUMBER("--t0", &t0),
+                                     GF_CLI_OPT_NUMBER("--frame", &frame),
+                                     GF_CLI_OPT_FLAG("--animate", &animate),
                                      GF_CLI_OPT_END};
     int rc_parse = gf_cli_parse(&cli, argc, argv, options);
     if (rc_parse || cli.help)
@@ -136,6 +147,10 @@ int gf_cmd_plot(int argc, char **argv)
     int what = 0;
     if (gf_fig_parse_what(what_text, &what, &err))
         return gf_cli_value_error(&cli, "%s", err.message);
+    if (animate && !(what & GF_FIG_FIELD))
+        return gf_cli_usage_error(&cli, "--animate draws the field's frames: give --what field");
+    if ((what & GF_FIG_FIELD) && cli.npositional != 1)
+        return gf_cli_usage_error(&cli, "--what field draws one run.h5 (%d given)", cli.npositional);
     if (!gf_plot_available()) {
         GF_ERROR(&err, GF_EUNSUPPORTED, "gnuplot is not on PATH (install gnuplot-nox)");
         return gf_cli_fail(&cli, &err);
@@ -201,11 +216,15 @@ int gf_cmd_plot(int argc, char **argv)
                 if (targets[q].n && strcmp(targets[q].label, targets[k].label) == 0)
                     targets[k].n = 0;
         }
-        if (rc == GF_OK)
-            rc = gf_fig_runs_target(runs, lp, targets, n, dir, what, format, t0, &written, &err);
+        if (rc == GF_OK && (what & GF_FIG_ALL))
+            rc = gf_fig_runs_target(runs, lp, targets, n, dir, what & GF_FIG_ALL, format, t0, &written, &err);
+        if (rc == GF_OK && (what & GF_FIG_FIELD))
+            rc = gf_fig_field(cli.positional[0], dir, format, frame, animate, &written, &err);
         free(grid);
         for (int k = 0; k < nread; k++)
             gf_run_data_release(&runs[k]);
+    } else if (rc == GF_OK && (what & GF_FIG_FIELD)) {
+        rc = GF_ERROR(&err, GF_EINVAL, "%s: --what field draws a run.h5, not a hydro.h5", cli.positional[0]);
     } else if (rc == GF_OK) {
         gf_hydro *h[8] = {0};
         gf_hydro_irf irf[8];

@@ -180,3 +180,134 @@ int gf_h5_file_kind(const char *path)
     gf_h5_restore(&quiet);
     return kind;
 }
+
+void gf_run_field_release(gf_run_field *f)
+{
+    free(f->x);
+    free(f->y);
+    free(f->time);
+    free(f->vertex);
+    free(f->panel);
+    memset(f, 0, sizeof *f);
+}
+
+/* The length of the 1-D dataset name, or -1. */
+static long field_length(hid_t f, const char *name)
+{
+    return gf_h5_exists(f, name) ? gf_h5_dataset_size(f, name) : -1;
+}
+
+int gf_run_field_read(const char *path, gf_run_field *fd, gf_error *err)
+{
+    memset(fd, 0, sizeof *fd);
+    gf_h5_errors quiet;
+    gf_h5_quiet(&quiet);
+    hid_t f = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
+    int rc = GF_OK;
+    if (f < 0) {
+        gf_h5_restore(&quiet);
+        return GF_ERROR(err, GF_EIO, "%s: cannot open as HDF5", path);
+    }
+    long nx = field_length(f, GF_RUN_FIELD_X), ny = field_length(f, GF_RUN_FIELD_Y), nt = field_length(f, GF_RUN_FIELD_TIME);
+    if (nx < 1 || ny < 1 || nt < 1 || field_length(f, GF_RUN_FIELD_ELEVATION) != nx * ny * nt) {
+        rc = GF_ERROR(err, GF_EPARSE, "%s: no free-surface field (%s with x, y, time and elevation[time][y][x]; "
+                                      "sim.field_every > 0 writes it)", path, GF_RUN_FIELD);
+        goto out;
+    }
+    fd->nx = (int)nx, fd->ny = (int)ny, fd->nframe = (int)nt;
+    fd->x = gf_malloc((size_t)nx, sizeof(double), err);
+    fd->y = gf_malloc((size_t)ny, sizeof(double), err);
+    fd->time = gf_malloc((size_t)nt, sizeof(double), err);
+    if (!fd->x || !fd->y || !fd->time) {
+        rc = GF_ENOMEM;
+        goto out;
+    }
+    if (gf_h5_read_doubles(f, GF_RUN_FIELD_X, fd->x) || gf_h5_read_doubles(f, GF_RUN_FIELD_Y, fd->y) ||
+        gf_h5_read_doubles(f, GF_RUN_FIELD_TIME, fd->time)) {
+        rc = GF_ERROR(err, GF_EPARSE, "%s: cannot read the grid of %s", path, GF_RUN_FIELD);
+        goto out;
+    }
+    if (gf_h5_exists(f, GF_RUN_HULL_PANELS)) {
+        long nv3 = field_length(f, GF_RUN_HULL_VERTICES), np4 = field_length(f, GF_RUN_HULL_PANELS);
+        if (nv3 < 3 || nv3 % 3 || np4 < 4 || np4 % 4 || field_length(f, GF_RUN_HULL_POINTS) != nv3 * nt ||
+            field_length(f, GF_RUN_HULL_PRESSURE) != np4 / 4 * nt) {
+            rc = GF_ERROR(err, GF_EPARSE, "%s: %s is inconsistent (vertices, panels, points[frame], pressure[frame])",
+                          path, GF_RUN_HULL);
+            goto out;
+        }
+        fd->nvertex = (int)(nv3 / 3), fd->npanel = (int)(np4 / 4);
+        fd->vertex = gf_malloc((size_t)nv3, sizeof(double), err);
+        fd->panel = gf_malloc((size_t)np4, sizeof(int), err);
+        if (!fd->vertex || !fd->panel) {
+            rc = GF_ENOMEM;
+            goto out;
+        }
+        if (gf_h5_read_doubles(f, GF_RUN_HULL_VERTICES, fd->vertex) || gf_h5_read_ints(f, GF_RUN_HULL_PANELS, fd->panel)) {
+            rc = GF_ERROR(err, GF_EPARSE, "%s: cannot read %s", path, GF_RUN_HULL);
+            goto out;
+        }
+        for (long q = 0; q < np4; q++)
+            if (fd->panel[q] < 0 || fd->panel[q] >= fd->nvertex) {
+                rc = GF_ERROR(err, GF_EPARSE, "%s: %s panel %ld has vertex %d outside 0..%d", path, GF_RUN_HULL_PANELS,
+                              q / 4 + 1, fd->panel[q], fd->nvertex - 1);
+                goto out;
+            }
+    }
+out:
+    H5Fclose(f);
+    gf_h5_restore(&quiet);
+    if (rc)
+        gf_run_field_release(fd);
+    return rc;
+}
+
+/* Row k of the dataset name seen as [n0][row] doubles into out; 0 or -1. */
+static int read_row(hid_t f, const char *name, int k, hsize_t row, double *out)
+{
+    hid_t d = H5Dopen2(f, name, H5P_DEFAULT);
+    if (d < 0)
+        return -1;
+    hid_t s = H5Dget_space(d);
+    int rank = H5Sget_simple_extent_ndims(s), bad = rank < 1 || rank > 3;
+    hsize_t start[3] = {(hsize_t)k, 0, 0}, count[3] = {1, 1, 1}, dims[3] = {0, 0, 0};
+    if (!bad) {
+        H5Sget_simple_extent_dims(s, dims, NULL);
+        hsize_t n = 1;
+        for (int i = 1; i < rank; i++)
+            n *= (count[i] = dims[i]);
+        bad = n != row || (hsize_t)k >= dims[0];
+    }
+    hid_t m = bad ? -1 : H5Screate_simple(1, &row, NULL);
+    if (!bad)
+        bad = H5Sselect_hyperslab(s, H5S_SELECT_SET, start, NULL, count, NULL) < 0 ||
+              H5Dread(d, H5T_NATIVE_DOUBLE, m, s, H5P_DEFAULT, out) < 0;
+    if (m >= 0)
+        H5Sclose(m);
+    H5Sclose(s);
+    H5Dclose(d);
+    return bad ? -1 : 0;
+}
+
+int gf_run_field_frame(const char *path, const gf_run_field *fd, int k, double *elevation, double *points,
+                       double *pressure, gf_error *err)
+{
+    if (k < 0 || k >= fd->nframe)
+        return GF_ERROR(err, GF_EINVAL, "%s: frame %d of 0..%d", path, k, fd->nframe - 1);
+    gf_h5_errors quiet;
+    gf_h5_quiet(&quiet);
+    hid_t f = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
+    int rc = GF_OK;
+    if (f < 0) {
+        rc = GF_ERROR(err, GF_EIO, "%s: cannot open as HDF5", path);
+    } else {
+        if (read_row(f, GF_RUN_FIELD_ELEVATION, k, (hsize_t)fd->nx * fd->ny, elevation))
+            rc = GF_ERROR(err, GF_EPARSE, "%s: cannot read frame %d of %s", path, k, GF_RUN_FIELD_ELEVATION);
+        if (rc == GF_OK && points && fd->npanel && read_row(f, GF_RUN_HULL_POINTS, k, (hsize_t)fd->nvertex * 3, points))
+            rc = GF_ERROR(err, GF_EPARSE, "%s: cannot read frame %d of %s", path, k, GF_RUN_HULL_POINTS);
+        if (rc == GF_OK && pressure && fd->npanel && read_row(f, GF_RUN_HULL_PRESSURE, k, (hsize_t)fd->npanel, pressure))
+            rc = GF_ERROR(err, GF_EPARSE, "%s: cannot read frame %d of %s", path, k, GF_RUN_HULL_PRESSURE);
+        H5Fclose(f);
+    }
+    gf_h5_restore(&quiet);
+    return rc;
+}

@@ -35,6 +35,25 @@ void gf_run_data_release(gf_run_data *r);
 /* 1 if any gyro spins (|spin| > 0 at some sample), else 0. */
 int gf_run_gyro_active(const gf_run_data *r);
 
+/* The free-surface field of a run.h5 (/field, run_layout.h): its grid and frame times, and the
+ * hull's panels when /field/hull is there. The frames are read one at a time
+ * (gf_run_field_frame): a long run's /field/elevation is large. */
+typedef struct gf_run_field {
+    int nx, ny, nframe;
+    double *x, *y, *time;  /* [nx], [ny], [nframe] (m, m, s) */
+    int nvertex, npanel;   /* the hull's vertices and panels; 0 when the run has no /field/hull */
+    double *vertex;        /* [nvertex][3] at rest (m) */
+    int *panel;            /* [npanel][4] vertex indices */
+} gf_run_field;
+
+/* GF_EPARSE naming the dataset when the file has no /field or an inconsistent one. */
+int gf_run_field_read(const char *path, gf_run_field *f, gf_error *err);
+/* Frame k: elevation[ny][nx] (m) and, with a hull, points[nvertex][3] (the vertices moved by the
+ * frame's pose; may be NULL) and pressure[npanel] (Pa; may be NULL). */
+int gf_run_field_frame(const char *path, const gf_run_field *f, int k, double *elevation, double *points,
+                       double *pressure, gf_error *err);
+void gf_run_field_release(gf_run_field *f);
+
 /* What an HDF5 file holds: GF_H5_RUN (/time and /body1/motions), GF_H5_HYDRO (BEMIO:
  * /simulation_parameters and /body1/hydro_coeffs), GF_H5_UNKNOWN, or GF_H5_UNREADABLE. */
 enum { GF_H5_UNREADABLE = -1, GF_H5_UNKNOWN = 0, GF_H5_RUN = 1, GF_H5_HYDRO = 2 };
