@@ -8,7 +8,8 @@
 #  2. run.xmf read by ParaView's own XDMF reader (pvbatch, paraview.simple.XDMFReader): its time
 #     steps are /field/time, and at three of them the free surface has the grid's points and the
 #     frame's elevation, the hull its panels as cells on the vertices moved by the frame's pose
-#     and the frame's pressure as a cell array.
+#     and the frame's pressure as a cell array;
+#  3. gyroflume plot --what field (the snapshot, its table and the animation's frames).
 # pvbatch comes with Debian's paraview (.ci/packages.txt), ParaView's Python modules from
 # .ci/install-paraview-python.sh (both run by `make`); without pvbatch the ParaView part says so
 # and is skipped.
@@ -52,6 +53,22 @@ assert scale > 100.0, 'no force to compare'
 assert (err <= 1e-9 * scale).all(), err / scale
 assert np.abs(pose[:, 2]).max() > 1e-3, 'the box does not heave'
 PYEOF
+# 3. gyroflume plot --what field: the snapshot at --frame with its table, and the animation
+$g plot "$tmp/run.h5" --what field --frame 10 --animate -o "$tmp/fig" --quiet || fail "plot --what field --animate"
+[ -s "$tmp/fig/field.png" ] && [ -s "$tmp/fig/field.csv" ] || fail "field.png, field.csv not written"
+[ "$(ls "$tmp/fig" | grep -c '^field_[0-9]*\.png$')" -eq 41 ] || fail "expected 41 frames field_NNNN.png"
+"$py" - "$tmp/run.h5" "$tmp/fig/field.csv" <<'PYEOF' || fail "field.csv is not the frame at t = 10 s"
+import sys
+import h5py, numpy as np
+f = h5py.File(sys.argv[1], 'r')
+k = int(np.argmin(np.abs(f['field/time'][()] - 10.0)))
+tab = np.genfromtxt(sys.argv[2], delimiter=',', names=True)
+x, y = np.meshgrid(f['field/x'][()], f['field/y'][()])
+assert np.array_equal(tab['x_m'], x.ravel()) and np.array_equal(tab['y_m'], y.ravel())
+assert np.array_equal(tab['elevation_m'], f['field/elevation'][k].ravel())
+PYEOF
+$g plot "$tmp/run.h5" --animate -o "$tmp/fig" 2>/dev/null; [ $? -eq 2 ] || fail "--animate without --what field is not a usage error"
+$g plot "$tmp/cache"/hydro-*.h5 --what field -o "$tmp/fig" 2>/dev/null; [ $? -eq 1 ] || fail "--what field of a hydro.h5 is not bad input"
 if ! command -v pvbatch >/dev/null 2>&1; then
   echo "SKIP: the ParaView check of run.xmf: no pvbatch (Debian: apt-get install paraview; make installs it)"
   exit 0
