@@ -919,57 +919,15 @@ int gf_hydro_read_mesh_h5(const char *path, gf_mesh **mesh, gf_error *err)
     return rc;
 }
 
-/* One complex dataset of /gyroflume/solution of n values into a new array; NULL when absent. */
-static int read_solution(hid_t f, const char *path, const char *name, long n, double complex **out, gf_error *err)
+int gf_hydro_has_solution_h5(const char *path)
 {
-    *out = NULL;
-    if (!gf_h5_exists(f, name))
-        return GF_OK;
-    double complex *a = gf_malloc((size_t)n + 1, sizeof *a, err);
-    if (a == NULL)
-        return GF_ENOMEM;
-    hid_t ct = H5Tcreate(H5T_COMPOUND, sizeof(double complex));
-    H5Tinsert(ct, "r", 0, H5T_NATIVE_DOUBLE);
-    H5Tinsert(ct, "i", sizeof(double), H5T_NATIVE_DOUBLE);
-    hid_t d = H5Dopen2(f, name, H5P_DEFAULT);
-    hid_t s = d < 0 ? -1 : H5Dget_space(d);
-    int rc = GF_OK;
-    if (s < 0 || H5Sget_simple_extent_npoints(s) != n || (n > 0 && H5Dread(d, ct, H5S_ALL, H5S_ALL, H5P_DEFAULT, a) < 0))
-        rc = GF_ERROR(err, GF_EPARSE, "%s: %s is not %ld complex values (the table's frequencies x modes or headings x panels)",
-                      path, name, n);
-    if (s >= 0)
-        H5Sclose(s);
-    if (d >= 0)
-        H5Dclose(d);
-    H5Tclose(ct);
-    if (rc)
-        free(a);
-    else
-        *out = a;
-    return rc;
-}
-
-int gf_hydro_read_solution_h5(const char *path, int nfreq, int nheading, int npanel, double complex **radiation,
-                              double complex **diffraction, gf_error *err)
-{
-    *radiation = *diffraction = NULL;
     gf_h5_errors quiet;
     gf_h5_quiet(&quiet);
-    int rc = GF_OK;
     hid_t f = access(path, R_OK) == 0 ? H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT) : -1;
-    if (f < 0) {
-        rc = GF_ERROR(err, GF_EIO, "%s: cannot open as HDF5", path);
-    } else {
-        rc = read_solution(f, path, "/gyroflume/solution/radiation_potential", (long)nfreq * 6 * npanel, radiation, err);
-        if (rc == GF_OK)
-            rc = read_solution(f, path, "/gyroflume/solution/diffraction_potential", (long)nfreq * nheading * npanel,
-                               diffraction, err);
-        if (rc) {
-            free(*radiation);
-            *radiation = NULL;
-        }
+    int has = f >= 0 && gf_h5_exists(f, "/gyroflume/solution/radiation_potential") &&
+              gf_h5_exists(f, "/gyroflume/solution/diffraction_potential");
+    if (f >= 0)
         H5Fclose(f);
-    }
     gf_h5_restore(&quiet);
-    return rc;
+    return has;
 }

@@ -119,11 +119,9 @@ int gf_hydro_read_h5(const char *path, gf_hydro **hydro, gf_error *err);
  * their geometry formed again (gf_mesh_update_geometry). *mesh = NULL and GF_OK when the file
  * holds no mesh (a BEMIO file from elsewhere); GF_EPARSE when the stored mesh is inconsistent. */
 int gf_hydro_read_mesh_h5(const char *path, gf_mesh **mesh, gf_error *err);
-/* The per-panel potentials of a hydro.h5 (/gyroflume/solution, on the panels of
- * gf_hydro_read_mesh_h5): *radiation [nfreq][6][npanel] and *diffraction [nfreq][nheading][npanel]
- * (the caller frees them). Each NULL and GF_OK when the file does not hold it (solved without
- * bem.keep_solution, or a BEMIO file from elsewhere); GF_EPARSE when its shape is not that. */
-int gf_hydro_read_solution_h5(const char *path, int nfreq, int nheading, int npanel, double complex **radiation,
-                              double complex **diffraction, gf_error *err);
+/* 1 when the hydro.h5 holds the per-panel radiation and diffraction potentials
+ * (/gyroflume/solution, read by gf_field_read_solution_h5 of solver/io/field_h5.h): it was solved
+ * with bem.keep_solution; 0 otherwise (or when it cannot be opened). */
+int gf_hydro_has_solution_h5(const char *path);
 
 #endif

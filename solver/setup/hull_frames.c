@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "mesh/mesh.h"
+#include "solver/io/field_h5.h"
 #include "solver/io/hydro_h5.h"
 #include "solver/td/hull_pressure.h"
 
@@ -52,9 +53,11 @@ int gf_hull_frames_build(const char *hydro_path, const gf_hydro *h, const gf_wav
     *available = 0;
     gf_mesh *mesh = NULL;
     double complex *rad = NULL, *dif = NULL;
+    if (!gf_hydro_has_solution_h5(hydro_path))
+        return GF_OK;
     int rc = gf_hydro_read_mesh_h5(hydro_path, &mesh, err);
     if (rc == GF_OK && mesh)
-        rc = gf_hydro_read_solution_h5(hydro_path, h->nfreq, h->nheading, mesh->npanel, &rad, &dif, err);
+        rc = gf_field_read_solution_h5(hydro_path, mesh, h, &rad, &dif, err);
     if (rc || mesh == NULL || dif == NULL) {
         gf_mesh_free(&mesh);
         free(rad);
