@@ -26,6 +26,25 @@ else
 fi
 rm -rf "$dir"
 
+# The free-surface frames of sim.field_every (incident elevation on the grid, the hull's pose and
+# panel pressure) on the same hydro.h5: a 600 s run with frames every 0.5 s on a 201 x 101 grid
+# against the same run without frames (target: at most 2x the run's wall time).
+echo "== sim: 600 s with sim.field_every = 0.5 on a 201 x 101 grid (target: at most 2x the run without frames)"
+if [ -n "$hydro" ] && [ -r "$hydro" ]; then
+  dir=$(mktemp -d)
+  s0=$(date +%s.%N)
+  "$build"/gyroflume sim cases/tug.cfg --set sim.hydro="\"$hydro\"" --set sim.duration=600 -o "$dir/plain.h5" --quiet
+  s1=$(date +%s.%N)
+  "$build"/gyroflume sim cases/tug.cfg --set sim.hydro="\"$hydro\"" --set sim.duration=600 --set sim.field_every=0.5 \
+    --set 'sim.field_grid=[-100.0, 100.0, 201.0, -50.0, 50.0, 101.0]' -o "$dir/field.h5" --quiet
+  s2=$(date +%s.%N)
+  awk -v a="$s0" -v b="$s1" -v c="$s2" 'BEGIN { printf "  without frames %.2f s, with frames %.2f s: ratio %.2f\n", b - a, c - b, (c - b) / (b - a) }'
+  ls -l "$dir/field.h5" | awk '{ printf "  run.h5 with frames: %.0f MB\n", $5 / 1e6 }'
+  rm -rf "$dir"
+else
+  echo "  (no tug hydro.h5)"
+fi
+
 # gyroflume operability on the same hydro.h5: 10 Hs x 10 Tp x 3 headings x 3 gyro sizes (900
 # gyro-on and 300 gyro-off runs of 600 s; target under 15 min on 2 cores). The diagram is a
 # uniform 10 x 10 grid made here for the timing (not a sea area's statistics).

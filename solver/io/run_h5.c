@@ -258,14 +258,23 @@ static int write_all(const run_writer *rw, hid_t f, const gf_td_results *r, cons
             x[i] = m->field_grid[0] + (nx > 1 ? (m->field_grid[1] - m->field_grid[0]) * i / (nx - 1) : 0.0);
         for (int i = 0; i < ny; i++)
             y[i] = m->field_grid[3] + (ny > 1 ? (m->field_grid[4] - m->field_grid[3]) * i / (ny - 1) : 0.0);
+        gf_waves_grid *wg = gf_waves_grid_alloc(w, x, nx, y, ny, rw->err);
+        if (wg == NULL) {
+            free(x);
+            free(y);
+            free(tt);
+            free(e);
+            return 1;
+        }
         for (int k = 0; k < nf; k++) {
             tt[k] = k * m->field_dt;
             double *fr = e + (long)k * nx * ny;
-            gf_waves_elevation_grid(w, tt[k], x, nx, y, ny, fr);
+            gf_waves_grid_eval(wg, tt[k], fr);
             double rmp = (m->ramp_s > 0.0 && tt[k] < m->ramp_s) ? 0.5 * (1.0 - cos(M_PI * tt[k] / m->ramp_s)) : 1.0;
             for (long q = 0; q < (long)nx * ny; q++)
                 fr[q] *= rmp;
         }
+        gf_waves_grid_free(&wg);
         hid_t fg = H5Gcreate2(f, GF_RUN_FIELD, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
         bad |= dataset(f, GF_RUN_FIELD_X, 1, (hsize_t)nx, 0, x, GF_RUN_FIELD_UNITS, "grid x (forward)");
         bad |= dataset(f, GF_RUN_FIELD_Y, 1, (hsize_t)ny, 0, y, GF_RUN_FIELD_UNITS, "grid y (to port)");

@@ -320,27 +320,93 @@ double gf_waves_elevation(const gf_waves *w, double x, double y, double t)
     return eta;
 }
 
+struct gf_waves_grid {
+    int n, nx, ny;
+    double *amp, *omega, *phase; /* [n] */
+    double *xr, *xi;             /* [n][nx] exp(-i k x cos b), real and imaginary parts */
+    double *yr, *yi;             /* [n][ny] exp(-i k y sin b) */
+    double *er, *ei;             /* [nx] work: a_k(t) times the x phasors */
+};
+
+gf_waves_grid *gf_waves_grid_alloc(const gf_waves *w, const double *x, int nx, const double *y, int ny, gf_error *err)
+{
+    gf_waves_grid *g = gf_calloc(1, sizeof *g, err);
+    if (g == NULL)
+        return NULL;
+    int n = w->n;
+    g->n = n, g->nx = nx, g->ny = ny;
+    size_t nn = (size_t)(n > 0 ? n : 1), sx = nn * (size_t)(nx > 0 ? nx : 1), sy = nn * (size_t)(ny > 0 ? ny : 1);
+    g->amp = gf_malloc(3 * nn, sizeof(double), err);
+    g->xr = gf_malloc(2 * sx, sizeof(double), err);
+    g->yr = gf_malloc(2 * sy, sizeof(double), err);
+    g->er = gf_malloc(2 * (size_t)(nx > 0 ? nx : 1), sizeof(double), err);
+    if (!g->amp || !g->xr || !g->yr || !g->er) {
+        gf_waves_grid_free(&g);
+        return NULL;
+    }
+    g->omega = g->amp + nn, g->phase = g->amp + 2 * nn;
+    g->xi = g->xr + sx, g->yi = g->yr + sy, g->ei = g->er + (nx > 0 ? nx : 1);
+    double b = w->heading * M_PI / 180.0, cb = cos(b), sb = sin(b);
+    for (int k = 0; k < n; k++) {
+        g->amp[k] = w->amplitude[k], g->omega[k] = w->omega[k], g->phase[k] = w->phase[k];
+        for (int ix = 0; ix < nx; ix++) {
+            double complex e = cexp(-I * w->wavenumber[k] * x[ix] * cb);
+            g->xr[(long)k * nx + ix] = creal(e), g->xi[(long)k * nx + ix] = cimag(e);
+        }
+        for (int iy = 0; iy < ny; iy++) {
+            double complex e = cexp(-I * w->wavenumber[k] * y[iy] * sb);
+            g->yr[(long)k * ny + iy] = creal(e), g->yi[(long)k * ny + iy] = cimag(e);
+        }
+    }
+    return g;
+}
+
+void gf_waves_grid_eval(gf_waves_grid *g, double t, double *out)
+{
+    const int nx = g->nx, ny = g->ny;
+    for (long q = 0; q < (long)nx * ny; q++)
+        out[q] = 0.0;
+    for (int k = 0; k < g->n; k++) {
+        double complex a = g->amp[k] * cexp(I * (g->omega[k] * t + g->phase[k]));
+        double ar = creal(a), ai = cimag(a);
+        const double *xr = g->xr + (long)k * nx, *xi = g->xi + (long)k * nx;
+        for (int ix = 0; ix < nx; ix++) {
+            g->er[ix] = ar * xr[ix] - ai * xi[ix];
+            g->ei[ix] = ar * xi[ix] + ai * xr[ix];
+        }
+        /* Re(e_x e_y) = Re e_x Re e_y - Im e_x Im e_y: a plain multiply-add the compiler vectorises */
+        for (int iy = 0; iy < ny; iy++) {
+            double yr = g->yr[(long)k * ny + iy], yi = g->yi[(long)k * ny + iy];
+            double *row = out + (long)iy * nx;
+            for (int ix = 0; ix < nx; ix++)
+                row[ix] += g->er[ix] * yr - g->ei[ix] * yi;
+        }
+    }
+}
+
+void gf_waves_grid_free(gf_waves_grid **pg)
+{
+    if (pg == NULL || *pg == NULL)
+        return;
+    free((*pg)->amp);
+    free((*pg)->xr);
+    free((*pg)->yr);
+    free((*pg)->er);
+    free(*pg);
+    *pg = NULL;
+}
+
 void gf_waves_elevation_grid(const gf_waves *w, double t, const double *x, int nx, const double *y, int ny,
                              double *out)
 {
-    double b = w->heading * M_PI / 180.0, cb = cos(b), sb = sin(b);
-    for (long q = 0; q < (long)nx * ny; q++)
-        out[q] = 0.0;
-    double complex *ex = malloc(sizeof(double complex) * (size_t)(nx > 0 ? nx : 1));
-    if (ex == NULL)
+    gf_waves_grid *g = gf_waves_grid_alloc(w, x, nx, y, ny, NULL);
+    if (g == NULL) {
+        for (long q = 0; q < (long)nx * ny; q++)
+            out[q] = NAN;
         return;
-    for (int k = 0; k < w->n; k++) {
-        double complex a = w->amplitude[k] * cexp(I * (w->omega[k] * t + w->phase[k]));
-        for (int ix = 0; ix < nx; ix++)
-            ex[ix] = a * cexp(-I * w->wavenumber[k] * x[ix] * cb);
-        for (int iy = 0; iy < ny; iy++) {
-            double complex ey = cexp(-I * w->wavenumber[k] * y[iy] * sb);
-            double *row = out + (long)iy * nx;
-            for (int ix = 0; ix < nx; ix++)
-                row[ix] += creal(ex[ix] * ey);
-        }
     }
-    free(ex);
+    gf_waves_grid_eval(g, t, out);
+    gf_waves_grid_free(&g);
 }
 
 /* ---- excitation interpolation ---------------------------------------------------------- */

@@ -134,6 +134,14 @@ double gf_waves_elevation(const gf_waves *w, double x, double y, double t);
  * and point, no trigonometry in the loop). */
 void gf_waves_elevation_grid(const gf_waves *w, double t, const double *x, int nx, const double *y, int ny,
                              double *out);
+/* The same grid at many times: the phasors of x and y computed once (gf_waves_grid_alloc, the
+ * arrays copied), each time one complex product per component and column and a real
+ * multiply-add per component and point (gf_waves_grid_eval; one thread at a time on a grid).
+ * gf_waves_elevation_grid is one evaluation of a grid of its own (NaN on a failure of memory). */
+typedef struct gf_waves_grid gf_waves_grid;
+gf_waves_grid *gf_waves_grid_alloc(const gf_waves *w, const double *x, int nx, const double *y, int ny, gf_error *err);
+void gf_waves_grid_eval(gf_waves_grid *g, double t, double *out);
+void gf_waves_grid_free(gf_waves_grid **g);
 
 /* Complex excitation coefficients c[k][m] = a_k X_m(w_k, beta) exp(i phi_k) (N, N m) for the
  * 6 modes, so that F_m(t) = Re sum_k c[k][m] exp(i w_k t). outside_fraction (may be NULL)
