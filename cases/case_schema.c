@@ -255,7 +255,8 @@ static const gf_case_key schema[] = {
     {"sim.output_every", GF_KEY_INT, "0", 0, 1000000, NULL, "",
      "record every n-th step in run.h5 instead (1 = every step); 0 = every sim.output_dt"},
     {"sim.field_every", GF_KEY_DOUBLE, "0.0", 0, 1e6, NULL, "s",
-     "interval of the free-surface frames in run.h5 and run.xmf (incident waves only); 0 = none"},
+     "interval of the free-surface frames in run.h5 and run.xmf (the incident elevation on the grid; the hull's "
+     "pose and panel pressure when the hydro.h5 keeps its panel potentials: docs/field_frames.md); 0 = none"},
     {"sim.field_grid", GF_KEY_DOUBLES, "[-100.0, 100.0, 81.0, -50.0, 50.0, 41.0]", 6, 6, NULL, "m",
      "free-surface grid x_min, x_max, nx, y_min, y_max, ny (the paper's 200 m x 100 m flume)"},
     {"sim.store_radiation", GF_KEY_BOOL, "true", 0, 0, NULL, "",
