@@ -240,6 +240,18 @@ static void test_dispersion_and_regular(void **state)
     for (int iy = 0; iy < 2; iy++)
         for (int ix = 0; ix < 3; ix++)
             gf_assert_close(grid[iy * 3 + ix], gf_waves_elevation(w, xs[ix], ys[iy], 12.3), 1e-12);
+    /* ... and a prepared grid at several times (its phasors reused) */
+    gf_waves_grid *wg = gf_waves_grid_alloc(w, xs, 3, ys, 2, &err);
+    assert_non_null(wg);
+    for (int k = 0; k < 3; k++) {
+        double t = 5.0 + 17.25 * k;
+        gf_waves_grid_eval(wg, t, grid);
+        for (int iy = 0; iy < 2; iy++)
+            for (int ix = 0; ix < 3; ix++)
+                gf_assert_close(grid[iy * 3 + ix], gf_waves_elevation(w, xs[ix], ys[iy], t), 1e-12);
+    }
+    gf_waves_grid_free(&wg);
+    assert_null(wg);
     gf_waves_free(&w);
     /* Bad input gets an error. */
     p.period = -1.0;
