@@ -918,3 +918,16 @@ int gf_hydro_read_mesh_h5(const char *path, gf_mesh **mesh, gf_error *err)
     gf_h5_restore(&quiet);
     return rc;
 }
+
+int gf_hydro_has_solution_h5(const char *path)
+{
+    gf_h5_errors quiet;
+    gf_h5_quiet(&quiet);
+    hid_t f = access(path, R_OK) == 0 ? H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT) : -1;
+    int has = f >= 0 && gf_h5_exists(f, "/gyroflume/solution/radiation_potential") &&
+              gf_h5_exists(f, "/gyroflume/solution/diffraction_potential");
+    if (f >= 0)
+        H5Fclose(f);
+    gf_h5_restore(&quiet);
+    return has;
+}

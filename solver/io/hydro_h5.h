@@ -119,5 +119,9 @@ int gf_hydro_read_h5(const char *path, gf_hydro **hydro, gf_error *err);
  * their geometry formed again (gf_mesh_update_geometry). *mesh = NULL and GF_OK when the file
  * holds no mesh (a BEMIO file from elsewhere); GF_EPARSE when the stored mesh is inconsistent. */
 int gf_hydro_read_mesh_h5(const char *path, gf_mesh **mesh, gf_error *err);
+/* 1 when the hydro.h5 holds the per-panel radiation and diffraction potentials
+ * (/gyroflume/solution, read by gf_field_read_solution_h5 of solver/io/field_h5.h): it was solved
+ * with bem.keep_solution; 0 otherwise (or when it cannot be opened). */
+int gf_hydro_has_solution_h5(const char *path);
 
 #endif
