@@ -36,12 +36,28 @@ BUILD    ?= build
 OPT      := -O2 -g -march=x86-64-v2
 endif
 
+# MPI + ScaLAPACK (solver/mpi/; docs/MPI.md): on when Open MPI and ScaLAPACK for it are
+# installed (.ci/packages.txt lists them, so `make` installs them as root); `make MPI=0` builds
+# without (into build-nompi/): the binary then refuses more than one rank (exit 6).
+MPI_FOUND := $(shell pkg-config --exists ompi-c 2>/dev/null && [ -e /usr/lib/x86_64-linux-gnu/libscalapack-openmpi.so ] && echo 1 || echo 0)
+MPI      ?= $(MPI_FOUND)
+ifeq ($(MPI),1)
+MPI_CFLAGS := -DGF_HAVE_MPI=1 $(shell pkg-config --cflags ompi-c 2>/dev/null)
+MPI_LIBS   := -lscalapack-openmpi $(shell pkg-config --libs ompi-c 2>/dev/null)
+else
+MPI_CFLAGS := -DGF_HAVE_MPI=0
+MPI_LIBS   :=
+ifeq ($(BUILD),build)
+BUILD    := build-nompi
+endif
+endif
+
 PKG_CFLAGS := $(shell pkg-config --cflags hdf5-serial libconfig cmocka 2>/dev/null)
 PKG_LIBS   := $(shell pkg-config --libs hdf5-serial libconfig 2>/dev/null)
 CFLAGS   += -std=c11 -D_GNU_SOURCE $(OPT) -fopenmp -Wall -Wextra -Wno-format-truncation $(if $(filter 1,$(WERROR)),-Werror) \
             -I. -I/usr/include/suitesparse -I/usr/include/x86_64-linux-gnu/openblas-openmp $(PKG_CFLAGS) \
             -DGF_SOURCE_DIR='"$(CURDIR)"'
-LDLIBS   += $(PKG_LIBS) -lgmsh -lumfpack -lklu -lamd -lsuitesparseconfig -lopenblas -lz -lm
+LDLIBS   += $(PKG_LIBS) $(MPI_LIBS) -lgmsh -lumfpack -lklu -lamd -lsuitesparseconfig -lopenblas -lz -lm
 LDFLAGS  += -fopenmp $(filter -fsanitize%,$(OPT))
 
 LIB_SRC   := $(filter-out solver/cli/main.c,$(wildcard mesh/*.c bodies/*.c solver/*/*.c cases/*.c postproc/*.c))
@@ -74,6 +90,9 @@ $(DEPS_OK): .ci/packages.txt .ci/install-deps.sh
 $(BUILD)/obj/%.o: %.c $(DEPS_OK)
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS) -MMD -MP -c $< -o $@
+
+# Only the objects of solver/mpi/ see mpi.h and the MPI switch.
+$(BUILD)/obj/solver/mpi/%.o: CFLAGS += $(MPI_CFLAGS)
 
 # The version and the source revision go into solver/base/version.o alone (everything else asks
 # gf_version() and gf_source_revision()); the stamp file is rewritten only when one of them
@@ -186,7 +205,7 @@ uninstall:
 FORCE:
 
 clean:
-	rm -rf build build-san build-fuzz
+	rm -rf build build-san build-fuzz build-nompi
 
 # Header dependencies of every object, the tests' and benches' too, so that a changed struct
 # layout rebuilds everything that uses it.

@@ -16,6 +16,7 @@
 #include "solver/base/dispersion.h"
 #include "solver/base/lapack.h"
 #include "solver/green/green.h"
+#include "solver/mpi/dist_lu.h"
 
 #define FOUR_PI (4.0 * M_PI)
 /* right-hand sides per row kept on the stack in the row loop (more are allocated) */
@@ -40,6 +41,7 @@ void gf_bem_result_free(gf_bem_result **r)
     free((*r)->haskind);
     free((*r)->radiation_potential);
     free((*r)->diffraction_potential);
+    free((*r)->rank_memory_peak);
     free(*r);
     *r = NULL;
 }
@@ -311,7 +313,22 @@ typedef struct problem {
     double *amat;                 /* [nslot][36] complex force coefficients re part bookkeeping */
     long prog_base;               /* progress steps done before the current step (PROGRESS_STEPS per frequency) */
     long prog_total;              /* steps of the run (0: progress per frequency only, frequency-parallel mode) */
+    /* The distributed run (nrank > 1): this rank holds the rows of block-cyclic blocks of nb rows
+     * (solver/mpi/dist_lu.h) of every system matrix and of the Rankine cache */
+    const gf_comm *comm;
+    int nrank, nb;
+    int *row_local;               /* [nw + nl] index of row i among this rank's rows, -1 if another rank's;
+                                     NULL: this process holds every row */
+    int nrow_cache;               /* rows of the Rankine cache held (nw + nl serial) */
 } problem;
+
+/* Index of row i among the rows this process holds (-1: another rank's). */
+static int local_row(const problem *P, int i) { return P->row_local ? P->row_local[i] : i; }
+/* Rows of an n-row system this process holds. */
+static int held_rows(const problem *P, int n)
+{
+    return P->nrank > 1 ? gf_dist_rows(n, P->nb, gf_comm_rank(P->comm), P->nrank) : n;
+}
 
 /* Progress steps per frequency (and for the Rankine cache): the assembly, which is most of a large
  * problem's time, reports its rows in PROGRESS_STEPS - 1 of them, the solve the last. */
@@ -400,7 +417,7 @@ static void first_error(int *fail, gf_error *kerr, const gf_error *e, int i, int
 static int rankine_cache_build(problem *P, int threads, gf_error *err)
 {
     int nw = P->nw, na = nw + P->nl, nimg = P->nimg, nt = P->ncache;
-    size_t NA = (size_t)na, NW = (size_t)nw;
+    size_t NA = (size_t)na, NW = (size_t)nw, MR = (size_t)P->nrow_cache;
     double depth = P->opt->depth;
     double(*xc)[3] = gf_malloc(NA, sizeof *xc, err);
     if (!xc)
@@ -412,7 +429,7 @@ static int rankine_cache_build(problem *P, int threads, gf_error *err)
     /* By chunks of CHUNK rows, each column's image panels prepared once per chunk (the kernel's
      * batch call): the cache is written row by row in cache-sized pieces (writing whole columns
      * at once would touch one cache line per entry, costing several times the integrals) */
-    enum { CHUNK = 32 };
+    enum { CHUNK = 32 }; /* divides GF_DIST_LU_NB */
     const int nchunk = (na + CHUNK - 1) / CHUNK;
     long ndone = 0;
 #pragma omp parallel num_threads(threads)
@@ -427,6 +444,8 @@ static int rankine_cache_build(problem *P, int threads, gf_error *err)
             nd = ++ndone;
             progress_within(P, nd - 1, nchunk);
             int i0 = ic * CHUNK, i1 = i0 + CHUNK < na ? i0 + CHUNK : na, nb = i1 - i0;
+            if (local_row(P, i0) < 0) /* another rank's rows (a chunk lies within one block) */
+                continue;
             for (int t = 0; t < nt; t++)
                 for (int j = 0; j < na; j++)
                     for (int g = 0; g < nimg; g++) {
@@ -440,11 +459,11 @@ static int rankine_cache_build(problem *P, int threads, gf_error *err)
                         for (int p = 0; p < nimg; p++) {
                             double c = chi(P->symmetry, p, g);
                             for (int b = 0; b < nb; b++) {
-                                size_t i = (size_t)(i0 + b);
-                                double *cs = P->cache_S[t] + ((size_t)p * NA + i) * NA + (size_t)j;
+                                size_t i = (size_t)local_row(P, i0 + b);
+                                double *cs = P->cache_S[t] + ((size_t)p * MR + i) * NA + (size_t)j;
                                 *cs = (g ? *cs : 0.0) + c * Sv[b];
                                 if (j < nw) {
-                                    double *cd = P->cache_D[t] + ((size_t)p * NA + i) * NW + (size_t)j;
+                                    double *cd = P->cache_D[t] + ((size_t)p * MR + i) * NW + (size_t)j;
                                     *cd = (g ? *cd : 0.0) + c * Dv[b];
                                 }
                             }
@@ -502,6 +521,7 @@ typedef struct job_state {
     int nfw;                        /* wetted panels of the whole body */
     size_t NA, NW;
     size_t NAC;                     /* row stride of the Rankine cache: stored panels per image */
+    size_t MR;                      /* rows of each system matrix held (NA unless distributed) */
     double k;                       /* wavenumber */
     void *state;                    /* the kernel's state at this frequency */
     double complex *A;              /* [p][na][na] the system matrices (the work space's) */
@@ -527,10 +547,10 @@ typedef struct job_state {
 static int job_alloc(job_state *S, workspace *ws, gf_error *err)
 {
     const problem *P = S->P;
-    size_t needA = (size_t)S->npar * S->NA * S->NA;
+    size_t needA = (size_t)S->npar * S->MR * S->NA;
     if (ws->capA < needA) {
         size_t na_most = (size_t)P->nw + (P->opt->nfreq > 0 ? (size_t)P->nl : 0); /* unknowns per block of the largest job */
-        size_t most = (size_t)S->npar * na_most * na_most;
+        size_t most = (size_t)S->npar * (size_t)held_rows(P, (int)na_most) * na_most;
         most = most > needA ? most : needA;
         free(ws->A);
         ws->A = alloc_big(most, sizeof *ws->A, err);
@@ -722,12 +742,13 @@ static void assemble_row_table(const job_state *S, int i, int b, row_work *w, in
         int nact = S->nact[p];
         for (int q = 0; q < nact; q++)
             acc[q] = (bem_v2d){0.0, 0.0};
-        double complex *Arow = S->A + (size_t)p * NA * NA + (size_t)i * NA;
+        size_t il = (size_t)local_row(P, i), MRC = (size_t)P->nrow_cache;
+        double complex *Arow = S->A + ((size_t)p * S->MR + il) * NA;
         double *arow = (double *)Arow;
         const double *cs[GF_BEM_MAX_RANKINE], *cd[GF_BEM_MAX_RANKINE];
         for (int t = 0; t < nt; t++) {
-            cs[t] = P->cache_S[t] + ((size_t)p * NAC + (size_t)i) * NAC;
-            cd[t] = P->cache_D[t] + ((size_t)p * NAC + (size_t)i) * (size_t)P->nw;
+            cs[t] = P->cache_S[t] + ((size_t)p * MRC + il) * NAC;
+            cd[t] = P->cache_D[t] + ((size_t)p * MRC + il) * (size_t)P->nw;
         }
         const double *vr = (const double *)(S->vt + (size_t)p * nrhs * NW);
         double check = 0.0;
@@ -796,7 +817,7 @@ static void assemble_row_entries(const job_state *S, int i, int *fail, gf_error 
     const double *xi = P->pan[0][i].centroid; /* in the panel's (mean) plane */
     int body_row = i < S->nw;
     int nw = S->nw, na = S->na, nimg = S->nimg, npar = S->npar, nrhs = S->nrhs, nt = S->nt;
-    size_t NA = S->NA, NW = S->NW, NAC = S->NAC;
+    size_t NA = S->NA, NW = S->NW, NAC = S->NAC, il = (size_t)local_row(P, i), MRC = (size_t)P->nrow_cache;
     double complex *A = S->A;
     double complex rhs[4 * nrhs];
     for (int k = 0; k < npar * nrhs; k++)
@@ -820,14 +841,14 @@ static void assemble_row_entries(const job_state *S, int i, int *fail, gf_error 
             }
         }
         for (int p = 0; p < npar; p++) {
-            size_t qs = ((size_t)p * NAC + (size_t)i) * NAC + (size_t)j;
-            size_t qd = ((size_t)p * NAC + (size_t)i) * (size_t)P->nw + (size_t)j;
+            size_t qs = ((size_t)p * MRC + il) * NAC + (size_t)j;
+            size_t qd = ((size_t)p * MRC + il) * (size_t)P->nw + (size_t)j;
             for (int t = 0; t < nt; t++) {
                 s[p] += S->coef[t] * P->cache_S[t][qs];
                 if (j < nw)
                     d[p] += S->coef[t] * P->cache_D[t][qd];
             }
-            size_t q = (size_t)p * NA * NA + (size_t)i * NA + (size_t)j;
+            size_t q = ((size_t)p * S->MR + il) * NA + (size_t)j;
             if (j < nw) {
                 A[q] = (body_row && i == j ? 2 * M_PI : 0.0) - d[p];
                 const double complex *v = S->vn + (size_t)p * nrhs * NW + (size_t)j;
@@ -852,8 +873,9 @@ static int assemble(job_state *S, int inner_threads, gf_error *err)
     size_t NA = S->NA, NP = S->NAC;
     int fail = 0;
     gf_error kerr = {0};
-    const int chunk = nrk ? RCHUNK : 4;
+    const int chunk = nrk ? RCHUNK : 4; /* both divide GF_DIST_LU_NB */
     const int nchunk = (na + chunk - 1) / chunk;
+    const int nheld = (held_rows(S->P, na) + chunk - 1) / chunk; /* chunks of this process's rows */
     long ndone = 0;
 #pragma omp parallel num_threads(inner_threads)
     {
@@ -872,13 +894,13 @@ static int assemble(job_state *S, int inner_threads, gf_error *err)
         }
 #pragma omp for schedule(dynamic, 1)
         for (int ic = 0; ic < nchunk; ic++) {
-            if (fail)
+            int i0 = ic * chunk, i1 = i0 + chunk < na ? i0 + chunk : na;
+            if (fail || local_row(S->P, i0) < 0) /* another rank's rows */
                 continue;
             long nd;
 #pragma omp atomic capture
             nd = ++ndone;
-            progress_within(S->P, nd - 1, nchunk);
-            int i0 = ic * chunk, i1 = i0 + chunk < na ? i0 + chunk : na;
+            progress_within(S->P, nd - 1, nheld);
             if (nrk)
                 rankine_chunk(S, i0, i1, &w);
             for (int i = i0; i < i1; i++) {
@@ -897,6 +919,31 @@ static int assemble(job_state *S, int inner_threads, gf_error *err)
     if (fail)
         return GF_ERROR(err, kerr.code ? kerr.code : GF_ENUMERIC, "%s", kerr.message);
     return GF_OK;
+}
+
+/* Distributed: factor and solve the system of every parity with ScaLAPACK, each rank holding
+ * its rows (x: right-hand sides in on every rank, solutions out on every rank). */
+static int solve_parities_distributed(job_state *S, int inner_threads, double *flops, const char **solver_name,
+                                      gf_error *err)
+{
+    const problem *P = S->P;
+    int rc = GF_OK, nrhs = S->nrhs;
+    size_t NA = S->NA;
+    gf_dist_lu *lu = gf_dist_lu_alloc(P->comm, S->na, P->nb, err);
+    if (!lu)
+        return err->code;
+    *solver_name = "lu-scalapack";
+    int blas_old = openblas_get_num_threads();
+    openblas_set_num_threads(inner_threads);
+    for (int p = 0; p < S->npar && !rc; p++) {
+        double complex *Ap = S->A + (size_t)p * S->MR * NA;
+        if (!(rc = gf_dist_lu_factor(lu, Ap, err)))
+            rc = gf_dist_lu_solve(lu, Ap, S->x + (size_t)p * nrhs * NA, nrhs, err);
+        *flops += gf_dist_lu_flops(S->na);
+    }
+    openblas_set_num_threads(blas_old);
+    gf_dist_lu_free(&lu);
+    return rc;
 }
 
 /* Factor and solve the system of every parity (x: right-hand sides in, solutions out). */
@@ -1011,7 +1058,10 @@ static void keep_potentials(job_state *S)
     }
 }
 
-/* Solve one job: assemble, factor, solve, fill the coefficients of its slot. */
+/* Solve one job: assemble, factor, solve, fill the coefficients of its slot. Distributed, every
+ * rank assembles its rows and its part of the right-hand sides (zero elsewhere, so that their sum
+ * over the ranks is the whole), and a failure on any rank stops every rank at the next
+ * collective step with that rank's message. */
 static int solve_job(problem *P, const job *J, workspace *ws, int inner_threads, double *t_asm, double *t_sol, double *c_asm,
                      double *c_sol, int *iters, double *flops, const char **solver_name, gf_error *err)
 {
@@ -1023,23 +1073,31 @@ static int solve_job(problem *P, const job *J, workspace *ws, int inner_threads,
     S.nrhs = 6 + S.nh;
     S.NA = (size_t)S.na;
     S.NW = (size_t)S.nw;
+    S.MR = (size_t)held_rows(P, S.na);
     S.k = S.limit ? 0 : gf_wavenumber(J->omega, o->depth, o->g);
     int rc = P->kernel->setup(P->kernel->user, o->depth, J->K, &S.state, err);
-    if (rc)
-        return rc;
-    if ((rc = job_alloc(&S, ws, err)))
-        goto out;
-    normal_velocities(&S);
-    if ((rc = active_rhs(&S, err)))
-        goto out;
+    int have_state = rc == GF_OK;
     double t0 = gf_wall_time(), c0 = cpu_time(P->cpu_clock);
-    if ((rc = assembly_coefficients(&S, err)) || (rc = assemble(&S, inner_threads, err)))
+    if (rc == GF_OK && (rc = job_alloc(&S, ws, err)) == GF_OK) {
+        normal_velocities(&S);
+        if ((rc = active_rhs(&S, err)) == GF_OK && (rc = assembly_coefficients(&S, err)) == GF_OK)
+            rc = assemble(&S, inner_threads, err);
+    }
+    if (P->nrank > 1) {
+        rc = gf_comm_join_status(P->comm, rc, err);
+        if (rc == GF_OK)
+            rc = gf_comm_allreduce_double(P->comm, (double *)S.x, 2 * (size_t)S.npar * (size_t)S.nrhs * S.NA, GF_COMM_SUM,
+                                          err);
+    }
+    if (rc)
         goto out;
     *t_asm += gf_wall_time() - t0;
     *c_asm += cpu_time(P->cpu_clock) - c0;
     t0 = gf_wall_time();
     c0 = cpu_time(P->cpu_clock);
-    if ((rc = solve_parities(&S, inner_threads, iters, flops, solver_name, err)))
+    rc = P->nrank > 1 ? solve_parities_distributed(&S, inner_threads, flops, solver_name, err)
+                      : solve_parities(&S, inner_threads, iters, flops, solver_name, err);
+    if (rc)
         goto out;
     *t_sol += gf_wall_time() - t0;
     *c_sol += cpu_time(P->cpu_clock) - c0;
@@ -1050,7 +1108,8 @@ static int solve_job(problem *P, const job *J, workspace *ws, int inner_threads,
     if (o->keep_solution && !S.limit)
         keep_potentials(&S);
 out:
-    job_free(&S);
+    if (have_state)
+        job_free(&S);
     return rc;
 }
 
@@ -1060,17 +1119,22 @@ static size_t memory_budget(const gf_bem_options *opt)
     return opt->memory_limit ? opt->memory_limit : gf_memory_available();
 }
 
-static size_t memory_plan(const gf_mesh *mesh, const gf_bem_options *opt, int nlid_stored, size_t avail)
+/* Bytes one process needs: with nrank > 1 the rank holding the most rows (rank 0) of the
+ * block-cyclic distribution (a share of each system matrix and ScaLAPACK's work in place of the
+ * dense solver's); the right-hand sides, potentials and results stay whole on every rank. */
+static size_t memory_plan(const gf_mesh *mesh, const gf_bem_options *opt, int nlid_stored, size_t avail, int nrank)
 {
     int nw = 0;
     for (int p = 0; p < mesh->npanel; p++)
         nw += mesh->part[p] != GF_PART_LID;
     int nimg = nimages(mesh->symmetry);
     size_t na = (size_t)nw + (size_t)nlid_stored, nrhs = 6 + (size_t)opt->nheading;
-    size_t per = (size_t)nimg * na * na * 16 + 2 * (size_t)nimg * na * nrhs * 16 +
+    size_t rows = nrank > 1 ? (size_t)gf_dist_rows((int)na, GF_DIST_LU_NB, 0, nrank) : na;
+    size_t per = (size_t)nimg * rows * na * 16 + 2 * (size_t)nimg * na * nrhs * 16 +
                  3 * (size_t)nimg * (size_t)nw * nrhs * 16;
     gf_linear_options lo = linear_options(opt, (int)nrhs, avail);
-    per += gf_linear_memory((int)na, (int)nrhs, gf_linear_choose((int)na, &lo), &lo);
+    per += nrank > 1 ? gf_dist_lu_work_bytes((int)na, GF_DIST_LU_NB, (int)nrhs)
+                     : gf_linear_memory((int)na, (int)nrhs, gf_linear_choose((int)na, &lo), &lo);
     /* the row tables' shared data (gf_panel_row_plan, finite depth only) at the largest
      * wavenumber of the run, which has the most t-axis levels */
     if (isfinite(opt->depth)) {
@@ -1090,7 +1154,7 @@ static size_t memory_plan(const gf_mesh *mesh, const gf_bem_options *opt, int nl
 
 size_t gf_bem_memory_plan(const gf_mesh *mesh, const gf_bem_options *opt, int nlid_stored)
 {
-    return memory_plan(mesh, opt, nlid_stored, memory_budget(opt));
+    return memory_plan(mesh, opt, nlid_stored, memory_budget(opt), gf_comm_size(opt->comm));
 }
 
 /* ---------------------------------------------------------------- the run */
@@ -1203,12 +1267,14 @@ static int lid_plan_check(problem *P, const gf_mesh *work, double lid_size, gf_e
     for (int p = 0; p < work->npanel; p++)
         nw += work->part[p] != GF_PART_LID;
     size_t avail = memory_budget(P->opt);
+    if (P->nrank > 1 && !P->opt->memory_limit)
+        avail /= (size_t)gf_comm_node_size(P->comm); /* (the node's, shared by its ranks) */
     if (!(nlid < 0.25 * INT32_MAX - nw))
         return GF_ERROR(err, GF_ENOMEM,
                         "bem: a lid of %g m panels over the waterplane (%.4g m^2) would have about %.3g panels, more than "
                         "a mesh indexes; give bem.lid_size near the waterline panels' size (%.3g m)",
                         h, area, nlid * P->nimg, len / nseg);
-    size_t need = memory_plan(work, P->opt, (int)nlid, avail);
+    size_t need = memory_plan(work, P->opt, (int)nlid, avail, P->nrank);
     if (avail && need > avail)
         return GF_ERROR(err, GF_ENOMEM,
                         "bem: a lid of %g m panels (about %.0f over the waterplane of %.4g m^2) makes the problem need "
@@ -1294,15 +1360,25 @@ static int plan_memory(problem *P, const gf_mesh *work, run_plan *pl, gf_error *
     /* (memory_plan counts the wetted panels of work and adds the stored lid panels it is told of:
      * P->nl, those kept after the gap) */
     size_t avail = memory_budget(opt);
+    if (P->nrank > 1 && !opt->memory_limit) {
+        /* MemAvailable is the node's, shared by its ranks; the smallest share decides for all
+         * (every rank then makes the same plan) */
+        avail /= (size_t)gf_comm_node_size(P->comm);
+        double a = (double)avail;
+        gf_error e = {0};
+        if (gf_comm_allreduce_double(P->comm, &a, 1, GF_COMM_MIN, &e))
+            return GF_ERROR(err, e.code, "%s", e.message);
+        avail = (size_t)a;
+    }
     P->memory_avail = avail;
-    size_t need = memory_plan(work, opt, P->nl, avail);
+    size_t need = memory_plan(work, opt, P->nl, avail, P->nrank);
     int na = P->nw + P->nl;
     /* the solver of the frequencies (the limits, radiation only on the wetted panels, may choose
      * otherwise by the same rule) */
     gf_linear_options lmain = linear_options(opt, 6 + opt->nheading, avail);
     int nslot = opt->nfreq;
     /* Small problems: frequencies in parallel, one thread each (no BLAS threads) */
-    int freq_par = threads > 1 && na <= 1500 && nslot >= 2 * threads;
+    int freq_par = P->nrank == 1 && threads > 1 && na <= 1500 && nslot >= 2 * threads;
     size_t per_job = need - (opt->keep_solution ? 2 * (size_t)opt->nfreq * (6 + (size_t)opt->nheading) *
                                                       (size_t)P->nimg * (size_t)na * 16
                                                 : 0);
@@ -1314,7 +1390,8 @@ static int plan_memory(problem *P, const gf_mesh *work, run_plan *pl, gf_error *
         P->kernel->wave) {
         ncache = P->kernel->rankine_count(P->kernel->user, opt->depth);
         ncache = ncache < 0 ? 0 : ncache > GF_BEM_MAX_RANKINE ? GF_BEM_MAX_RANKINE : ncache;
-        cache_bytes = (size_t)ncache * (size_t)P->nimg * (size_t)na * ((size_t)na + (size_t)P->nw) * sizeof(double);
+        cache_bytes = (size_t)ncache * (size_t)P->nimg * (size_t)P->nrow_cache * ((size_t)na + (size_t)P->nw) *
+                      sizeof(double);
         if (avail && planned + cache_bytes > avail)
             ncache = 0, cache_bytes = 0;
     }
@@ -1324,10 +1401,13 @@ static int plan_memory(problem *P, const gf_mesh *work, run_plan *pl, gf_error *
             planned = need;
         } else {
             return GF_ERROR(err, GF_ENOMEM,
-                            "bem: the problem needs %.2f GiB (%d unknowns per block x %d block%s, %s) but only %.2f GiB "
-                            "is available; use a coarser mesh (--size), symmetry, or --solver gmres",
-                            planned / 1073741824.0, na, P->nimg, P->nimg > 1 ? "s" : "",
-                            gf_linear_method_name(gf_linear_choose(na, &lmain)), avail / 1073741824.0);
+                            "bem: the problem needs %.2f GiB%s (%d unknowns per block x %d block%s, %s) but only %.2f "
+                            "GiB is available%s; use a coarser mesh (--size), symmetry, %s",
+                            planned / 1073741824.0, P->nrank > 1 ? " per rank" : "", na, P->nimg,
+                            P->nimg > 1 ? "s" : "",
+                            P->nrank > 1 ? "lu-scalapack" : gf_linear_method_name(gf_linear_choose(na, &lmain)),
+                            avail / 1073741824.0, P->nrank > 1 ? " to each rank" : "",
+                            P->nrank > 1 ? "or more ranks on more nodes" : "--solver gmres, or more MPI ranks");
         }
     }
     *pl = (run_plan){.threads = threads,
@@ -1431,8 +1511,10 @@ static int result_alloc(problem *P, const run_plan *pl, double gap_used, int ndr
     R->threads = pl->threads;
     R->freq_parallel = pl->freq_par;
     R->memory_planned = pl->planned;
-    R->solver = gf_linear_method_name(gf_linear_choose(na, &pl->lmain));
-    return GF_OK;
+    R->solver = P->nrank > 1 ? "lu-scalapack" : gf_linear_method_name(gf_linear_choose(na, &pl->lmain));
+    R->nrank = P->nrank;
+    R->rank_memory_peak = gf_calloc((size_t)P->nrank, sizeof *R->rank_memory_peak, err);
+    return R->rank_memory_peak ? GF_OK : err->code;
 }
 
 /* The arrays of the planned Rankine cache (P->ncache groups), counted in the result's plan. */
@@ -1441,8 +1523,9 @@ static int rankine_cache_alloc(problem *P, const run_plan *pl, gf_error *err)
     size_t na = (size_t)(P->nw + P->nl);
     P->ncache = pl->ncache;
     for (int t = 0; t < P->ncache; t++) {
-        P->cache_S[t] = alloc_big((size_t)P->nimg * na * na, sizeof(double), err);
-        P->cache_D[t] = alloc_big((size_t)P->nimg * na * (size_t)P->nw, sizeof(double), err);
+        size_t rows = (size_t)P->nrow_cache;
+        P->cache_S[t] = alloc_big((size_t)P->nimg * rows * na, sizeof(double), err);
+        P->cache_D[t] = alloc_big((size_t)P->nimg * rows * (size_t)P->nw, sizeof(double), err);
         if (!P->cache_S[t] || !P->cache_D[t])
             return err->code;
     }
@@ -1601,6 +1684,56 @@ static void problem_free(problem *P)
     free(P->fa);
     gf_mesh_free(&P->full);
     free(P->gnormal);
+    free(P->row_local);
+}
+
+/* Distributed: every rank must have been given the same problem (the row blocks of different
+ * matrices would make no system at all); checked first, so that every later step, which
+ * depends on these inputs only, succeeds or fails on all ranks alike. */
+static int ranks_agree(const gf_mesh *mesh, const gf_bem_options *opt, gf_error *err)
+{
+    const gf_comm *c = opt->comm;
+    struct {
+        double rho, g, depth, ref[3], lid_size, lid_gap, tol;
+        int nvertex, npanel, symmetry, nfreq, nheading, limits, lid, method, keep, rankine_cache;
+    } key;
+    memset(&key, 0, sizeof key); /* (padding bytes too: they are compared) */
+    key.rho = opt->rho, key.g = opt->g, key.depth = opt->depth;
+    memcpy(key.ref, opt->ref, sizeof key.ref);
+    key.lid_size = opt->lid_size, key.lid_gap = opt->lid_gap, key.tol = opt->linear.tol;
+    key.nvertex = mesh->nvertex, key.npanel = mesh->npanel, key.symmetry = mesh->symmetry;
+    key.nfreq = opt->nfreq, key.nheading = opt->nheading, key.limits = opt->limits, key.lid = opt->lid;
+    key.method = opt->linear.method, key.keep = opt->keep_solution, key.rankine_cache = opt->rankine_cache;
+    int rc = gf_comm_agree(c, &key, sizeof key, "BEM options and mesh size", err);
+    if (!rc)
+        rc = gf_comm_agree(c, mesh->vertex, sizeof(double) * 3 * (size_t)mesh->nvertex, "mesh vertices", err);
+    if (!rc)
+        rc = gf_comm_agree(c, mesh->panel, sizeof(int) * 4 * (size_t)mesh->npanel, "mesh panels", err);
+    if (!rc)
+        rc = gf_comm_agree(c, mesh->part, sizeof(int) * (size_t)mesh->npanel, "mesh panel parts", err);
+    if (!rc)
+        rc = gf_comm_agree(c, opt->omega, sizeof(double) * (size_t)opt->nfreq, "frequencies", err);
+    if (!rc)
+        rc = gf_comm_agree(c, opt->heading, sizeof(double) * (size_t)opt->nheading, "headings", err);
+    return rc;
+}
+
+/* The rows this process holds (P->nw, P->nl set): all of them serially; distributed, the
+ * block-cyclic share of solver/mpi/dist_lu.h, the same for the system matrices of every job
+ * (a row's owner and local index depend on its index only) and for the Rankine cache. */
+static int distribute_rows(problem *P, gf_error *err)
+{
+    int na = P->nw + P->nl;
+    P->nrow_cache = na;
+    if (P->nrank == 1)
+        return GF_OK;
+    int rank = gf_comm_rank(P->comm);
+    if (!(P->row_local = gf_malloc((size_t)na + 1, sizeof *P->row_local, err)))
+        return err->code;
+    for (int i = 0; i < na; i++)
+        P->row_local[i] = gf_dist_owner(i, P->nb, P->nrank) == rank ? gf_dist_local_row(i, P->nb, P->nrank) : -1;
+    P->nrow_cache = gf_dist_rows(na, P->nb, rank, P->nrank);
+    return GF_OK;
 }
 
 int gf_bem_solve(const gf_mesh *mesh, const gf_bem_options *opt, gf_bem_result **out, gf_error *err)
@@ -1611,11 +1744,19 @@ int gf_bem_solve(const gf_mesh *mesh, const gf_bem_options *opt, gf_bem_result *
     if (!out)
         return GF_ERROR(err, GF_EINVAL, "bem: no output pointer");
     *out = NULL;
-    int rc = gf_bem_check(mesh, opt, err);
+    int nrank = gf_comm_size(opt->comm);
+    if (nrank > 1 && opt->linear.method == GF_LINEAR_GMRES)
+        return GF_ERROR(err, GF_EUNSUPPORTED,
+                        "bem: --solver gmres does not run across MPI ranks (%d here); use lu or auto (ScaLAPACK's LU), "
+                        "or run without mpirun", nrank);
+    int rc = nrank > 1 ? ranks_agree(mesh, opt, err) : GF_OK;
+    if (!rc)
+        rc = gf_bem_check(mesh, opt, err);
     if (rc)
         return rc;
     double t_start = gf_wall_time();
-    problem P = {.opt = opt, .symmetry = mesh->symmetry, .nimg = nimages(mesh->symmetry)};
+    problem P = {.opt = opt, .symmetry = mesh->symmetry, .nimg = nimages(mesh->symmetry), .comm = opt->comm,
+                 .nrank = nrank, .nb = GF_DIST_LU_NB};
     P.kernel = opt->kernel ? opt->kernel : gf_bem_default_kernel();
     /* The working stored mesh: wetted panels, then the lid panels (mesh's, generated or none). */
     int nlid_mesh = count_lid(mesh);
@@ -1638,23 +1779,31 @@ int gf_bem_solve(const gf_mesh *mesh, const gf_bem_options *opt, gf_bem_result *
         goto fail;
     P.nl = count_lid(work);
     P.nw = work->npanel - P.nl;
-    if ((rc = plan_memory(&P, work, &pl, err)) || (rc = prepare_images(&P, work, mesh->name, err)) ||
-        (rc = result_alloc(&P, &pl, gap_used, ndropped, err)) || (rc = rankine_cache_alloc(&P, &pl, err)))
+    if ((rc = distribute_rows(&P, err)) || (rc = plan_memory(&P, work, &pl, err)))
         goto fail;
-    if (!(jobs = job_list(opt, &nj, err))) {
+    if ((rc = prepare_images(&P, work, mesh->name, err)) || (rc = result_alloc(&P, &pl, gap_used, ndropped, err)) ||
+        (rc = rankine_cache_alloc(&P, &pl, err)))
+        ;
+    else if (!(jobs = job_list(opt, &nj, err)))
         rc = err->code;
+    /* (an allocation that failed on one rank stops all of them) */
+    if ((rc = gf_comm_join_status(P.comm, rc, err)))
         goto fail;
-    }
     P.cpu_clock = pl.freq_par ? CLOCK_THREAD_CPUTIME_ID : CLOCK_PROCESS_CPUTIME_ID;
     /* progress in steps within each frequency when they run one after another (PROGRESS_STEPS) */
     P.prog_base = 0;
     P.prog_total = pl.freq_par ? 0 : ((long)nj + (pl.ncache > 0)) * PROGRESS_STEPS;
-    if ((rc = rankine_cache_timed(&P, pl.threads, &tot, err)))
+    rc = rankine_cache_timed(&P, pl.threads, &tot, err);
+    if ((rc = gf_comm_join_status(P.comm, rc, err)))
         goto fail;
     tot.solver = P.res->solver;
     if ((rc = run_jobs(&P, &pl, jobs, nj, &tot, err)))
         goto fail;
     result_finish(&P, &tot, t_start);
+    /* every rank's peak memory, for the report of the plan against what was used */
+    double peak = gf_memory_peak();
+    if ((rc = gf_comm_allgather_double(P.comm, &peak, 1, P.res->rank_memory_peak, err)))
+        goto fail;
     *out = P.res;
     P.res = NULL;
 fail:

@@ -77,6 +77,7 @@
 #include "solver/panel/panel_integrals.h"
 #include "solver/bem/linear_solver.h"
 #include "solver/base/status.h"
+#include "solver/mpi/comm.h"
 
 /* Panel influence strategy: per (depth, K) set-up, then for a flat panel and a field point
  * x, S = int_panel G(x, xi) dS_xi and D = int_panel dG/dn_xi dS_xi (n of the panel). When x
@@ -148,6 +149,11 @@ typedef struct gf_bem_options {
                                   reuse them for every frequency when the memory plan allows (default);
                                   -1: never (recompute them per frequency) */
     const gf_bem_kernel *kernel; /* NULL: gf_bem_default_kernel() */
+    const gf_comm *comm;       /* NULL or one rank: this process alone. More: every rank calls gf_bem_solve
+                                  with the same input; each assembles only its rows of the system matrices
+                                  (block-cyclic, solver/mpi/dist_lu.h, the same per-row code), the LU is
+                                  ScaLAPACK's (the solver must be lu or auto), the memory plan is per rank,
+                                  and every rank returns the same result */
     void (*progress)(void *user, long done, long total); /* optional: done of total steps, 64 per frequency (and 64
                                                             for the once-per-mesh Rankine integrals), the assembly's
                                                             rows reported within them; from one thread at a time */
@@ -188,7 +194,10 @@ typedef struct gf_bem_result {
     size_t memory_rankine;                 /* bytes of that cache (0 without) */
     double factor_flops;                   /* flops of one frequency's factorisations */
     int gmres_iterations;                  /* largest GMRES iteration count (0 for LU) */
-    size_t memory_planned;                 /* bytes planned (matrices and work) */
+    size_t memory_planned;                 /* bytes planned (matrices and work), per rank when distributed */
+    int nrank;                             /* ranks that shared the solve (1: this process alone) */
+    double *rank_memory_peak;              /* [nrank] each rank's peak resident memory at the end (bytes; NAN
+                                              unknown) */
 } gf_bem_result;
 
 void gf_bem_result_free(gf_bem_result **r);

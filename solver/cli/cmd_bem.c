@@ -9,6 +9,7 @@
 #include "solver/cli/commands.h"
 #include "solver/cli/progress.h"
 #include "solver/cli/results.h"
+#include "solver/mpi/comm.h"
 #include "solver/setup/mesh_case.h"
 #include "solver/setup/pipeline.h"
 
@@ -89,9 +90,21 @@ int gf_cmd_bem(int argc, char **argv)
         return gf_cli_usage_error(&cli, "one case or mesh file at most");
     double t_start = gf_wall_time();
     gf_error err = {0};
-    gf_case *c = gf_cli_load_case(&cli, cli.npositional ? cli.positional[0] : NULL, &err);
-    if (!c)
+    /* under mpirun the ranks share the solve; rank 0 alone writes, prints and reports */
+    gf_comm *comm = NULL;
+    if (gf_comm_launched() && gf_comm_world_alloc(&comm, &err))
         return gf_cli_fail(&cli, &err);
+    if (gf_comm_rank(comm) != 0) {
+        cli.quiet = 1;
+        cli.json = 0;
+    }
+    gf_case *c = gf_cli_load_case(&cli, cli.npositional ? cli.positional[0] : NULL, &err);
+    int rc_case = gf_comm_join_status(comm, c ? GF_OK : (err.code ? err.code : GF_EINVAL), &err);
+    if (rc_case) {
+        gf_case_free(&c);
+        gf_comm_world_free(&comm);
+        return gf_cli_fail(&cli, &err);
+    }
     gf_progress_stages bars;
     gf_progress_stages_init(&bars, cli.quiet || cli.json);
     bars.label[GF_PIPELINE_BEM] = "bem";
@@ -101,6 +114,7 @@ int gf_cmd_bem(int argc, char **argv)
     o.wamit = wamit;
     o.cog = k.have_cog ? k.cog_value : NULL;
     o.monitor = gf_progress_stages_monitor(&bars);
+    o.comm = comm;
     gf_pipeline_bem_result *r = NULL;
     int rc = gf_pipeline_bem(c, &o, &r, &err);
     gf_progress_stages_end(&bars);
@@ -119,5 +133,6 @@ int gf_cmd_bem(int argc, char **argv)
     }
     gf_pipeline_bem_result_free(&r);
     gf_case_free(&c);
+    gf_comm_world_free(&comm);
     return rc ? gf_cli_fail(&cli, &err) : 0;
 }

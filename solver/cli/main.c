@@ -7,6 +7,7 @@
 #include "solver/base/output_file.h"
 #include "solver/base/status.h"
 #include "solver/base/version.h"
+#include "solver/mpi/comm.h"
 
 static const gf_command commands[] = {
 #include "solver/cli/command_table.h"
@@ -46,6 +47,14 @@ int main(int argc, char **argv)
     }
     /* SIGINT, SIGTERM, SIGHUP: remove the temporary files of the outputs being written */
     gf_output_install_signal_cleanup();
+    /* Across MPI ranks only bem (one solve shared) and batch (members dealt out) make sense; any
+     * other command would run N times over the same files */
+    int nrank = gf_comm_launched();
+    if (nrank > 1 && strcmp(argv[1], "bem") != 0 && strcmp(argv[1], "batch") != 0) {
+        fprintf(stderr, "gyroflume %s: started as %d MPI ranks, but only bem and batch run across ranks; run it "
+                        "without mpirun\n", argv[1], nrank);
+        return gf_status_exit_code(GF_EUNSUPPORTED);
+    }
     for (const gf_command *c = commands; c->name; c++)
         if (strcmp(argv[1], c->name) == 0)
             return c->run(argc - 1, argv + 1);

@@ -246,6 +246,17 @@ void gf_cli_json_bem(gf_json *j, const gf_pipeline_bem_result *r, const char *ou
     gf_json_number(j, "time_per_frequency_s", nj ? res->time_total / nj : 0);
     gf_json_number(j, "memory_planned_bytes", (double)res->memory_planned);
     gf_json_number(j, "peak_memory_bytes", gf_memory_peak());
+    /* the ranks of an MPI run: each one's plan (the rank with the most rows) and measured peak */
+    gf_json_int(j, "ranks", res->nrank);
+    gf_json_array_begin(j, "rank_memory");
+    for (int q = 0; q < res->nrank && res->rank_memory_peak; q++) {
+        gf_json_object_begin(j, NULL);
+        gf_json_int(j, "rank", q);
+        gf_json_number(j, "planned_bytes", (double)res->memory_planned);
+        gf_json_number(j, "peak_bytes", res->rank_memory_peak[q]);
+        gf_json_object_end(j);
+    }
+    gf_json_array_end(j);
     gf_json_number(j, "volume_m3", r->hs.volume);
     const gf_bem_resolution *rs = &r->resolution; /* panels per wavelength (solver/bem/bem_checks.h) */
     if (rs->panels_per_wavelength) {

@@ -343,20 +343,23 @@ int gf_pipeline_bem(const gf_case *c, const gf_pipeline_bem_options *o, gf_pipel
     int threads_at_start = omp_get_max_threads();
     *out = NULL;
     /* the outputs checked before the work: a device or a folder there fails at once */
-    if (o->output && gf_output_check(o->output, NULL, err) != GF_OK)
-        return err->code;
-    for (int k = 0; o->wamit && k < 2; k++) {
+    int writer = gf_comm_rank(o->comm) == 0; /* the rank that writes the files */
+    int rc = GF_OK;
+    if (writer && o->output)
+        rc = gf_output_check(o->output, NULL, err);
+    for (int k = 0; writer && rc == GF_OK && o->wamit && k < 2; k++) {
         char p[GF_PIPELINE_PATH_MAX + 8];
         snprintf(p, sizeof p, "%s.%s", o->wamit, k == 0 ? "1" : "hst");
-        if (gf_output_check(p, NULL, err) != GF_OK)
-            return err->code;
+        rc = gf_output_check(p, NULL, err);
     }
+    if ((rc = gf_comm_join_status(o->comm, rc, err)))
+        return rc;
     gf_pipeline_bem_result *r = calloc(1, sizeof *r);
     if (r == NULL)
         return GF_ERROR(err, GF_ENOMEM, "no memory for the BEM result");
     gf_mesh *mesh = NULL;
     double *omega = NULL, *heading = NULL;
-    int rc = bem_frequencies(c, &omega, &r->nfreq, &heading, &r->nheading, err);
+    rc = bem_frequencies(c, &omega, &r->nfreq, &heading, &r->nheading, err);
     if (rc == GF_OK) {
         announce(&o->monitor, GF_PIPELINE_MESH, 0, NULL);
         rc = gf_mesh_from_case(c, &mesh, err);
@@ -386,6 +389,7 @@ int gf_pipeline_bem(const gf_case *c, const gf_pipeline_bem_options *o, gf_pipel
         announce(&o->monitor, GF_PIPELINE_BEM, r->nfreq + (bo.limits ? 2 : 0), NULL);
         bo.progress = o->monitor.progress;
         bo.progress_user = o->monitor.user;
+        bo.comm = o->comm;
         rc = gf_bem_solve(mesh, &bo, &r->bem, err);
     }
     if (rc == GF_OK)
@@ -402,13 +406,15 @@ int gf_pipeline_bem(const gf_case *c, const gf_pipeline_bem_options *o, gf_pipel
     gf_output outs[1 + GF_WAMIT_NFILES];
     for (int k = 0; k < 1 + GF_WAMIT_NFILES; k++)
         gf_output_init(&outs[k]);
-    if (rc == GF_OK)
+    if (rc == GF_OK && writer)
         rc = bem_write(c, &bo, r->bem, &mem, &r->resolution, o->output, &outs[0], err);
     bem_memory_free(&mem);
-    if (rc == GF_OK && o->wamit)
+    if (rc == GF_OK && writer && o->wamit)
         rc = gf_hydro_write_wamit_begin(o->wamit, r->bem->hydro, outs + 1, err);
-    if (rc == GF_OK)
+    if (rc == GF_OK && writer)
         rc = gf_output_publish(outs, o->wamit ? 1 + GF_WAMIT_NFILES : 1, err);
+    /* every rank returns the writer's status (a failed write fails the whole run) */
+    rc = gf_comm_join_status(o->comm, rc, err);
     for (int k = 0; k < 1 + GF_WAMIT_NFILES; k++)
         gf_output_abort(&outs[k]);
     gf_mesh_free(&mesh);

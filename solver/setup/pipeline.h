@@ -88,6 +88,9 @@ typedef struct gf_pipeline_bem_options {
     const char *output;     /* the hydro.h5 to write (BEMIO layout + /gyroflume extras) */
     const char *wamit;      /* also WAMIT PREFIX.1, .3, .3fk, .3sc, .hst, or NULL */
     const double *cog;      /* centre of gravity (m) taken as given, or NULL: the case's rule */
+    const gf_comm *comm;    /* NULL: this process alone; more ranks: the BEM solve shared by them
+                               (gf_bem_options.comm), every rank calling with the same case, rank 0
+                               writing the files (the others write nothing) */
     gf_pipeline_monitor monitor;
 } gf_pipeline_bem_options;
 
