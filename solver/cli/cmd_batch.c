@@ -1,7 +1,9 @@
 /* gyroflume batch: the cartesian product of sweeps over case keys, each member run in this
  * process in sequence through the pipeline (solver/setup/pipeline.h), one JSON result line per
- * member in DIR/batch.jsonl, resumable. */
+ * member in DIR/batch.jsonl, resumable. Under mpirun the ranks take the members from one work
+ * queue (gf_batch_queue), each member on one rank, and append their lines to the same file. */
 #include <errno.h>
+#include <sys/file.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -17,6 +19,7 @@
 #include "solver/cli/commands.h"
 #include "solver/cli/progress.h"
 #include "solver/cli/results.h"
+#include "solver/mpi/comm.h"
 #include "solver/setup/batch.h"
 #include "solver/setup/pipeline.h"
 
@@ -34,7 +37,8 @@ static const char usage[] =
     "--json result (for sim and run with its files, hydro.h5, sea and duration). A member\n"
     "that fails is recorded (ok false, its status and the error message, also on stderr) and the\n"
     "batch goes on. `gyroflume report DIR` turns the results into report.md. Without CASE, the\n"
-    "default case cases/tug.cfg.\n"
+    "default case cases/tug.cfg. Under mpirun -np N the N ranks take the members from one queue\n"
+    "(each member runs once, on the first rank free) and rank 0 prints the summary.\n"
     "\n"
     "  --sweep key=v1,v2,..  a key of the case schema and its values (repeatable)\n"
     "  -o, --output DIR      results folder (default ./batch); created if missing\n"
@@ -203,6 +207,10 @@ static void write_line(FILE *f, const batch_ctx *b, const gf_batch_plan *p, long
                        const char *hash, int status, const char *output, double wall, const char *json,
                        const char *statistics, const char *message)
 {
+    /* one line at a time in the file that the ranks of an MPI batch share (a long line is more
+     * than one write) */
+    fflush(f);
+    flock(fileno(f), LOCK_EX);
     gf_json j;
     gf_json_init(&j, f, 0);
     gf_json_object_begin(&j, NULL);
@@ -230,6 +238,7 @@ static void write_line(FILE *f, const batch_ctx *b, const gf_batch_plan *p, long
     fprintf(f, ",\"result\":%s}\n", json && *json ? json : "null");
     fflush(f);
     fsync(fileno(f));
+    flock(fileno(f), LOCK_UN);
 }
 
 /* The options of the command line: the sweeps (study.sweep of the case, then --sweep) and the
@@ -332,22 +341,23 @@ static int resume_results(const char *results, int resume, const gf_batch_plan *
 /* Counts of a batch's members. */
 typedef struct batch_counts {
     long ran, skipped, failed;
-    int first_fail; /* exit code of the first member that failed (0: none) */
+    long first_fail_member; /* the first member that failed (nmember: none) */
+    int first_fail;         /* its exit code (0: none) */
 } batch_counts;
 
 /* Run every member not done, appending its line to out; a member that fails is recorded with
  * its status and message, and the next one runs. */
 static void run_members(const batch_ctx *b, const gf_batch_plan *plan, char *const *names, char *const *hashes,
-                        const unsigned char *done, FILE *out, batch_counts *n)
+                        const unsigned char *done, gf_batch_queue *queue, FILE *out, batch_counts *n)
 {
     gf_progress prog;
     gf_progress_begin(&prog, "batch", plan->nmember, b->cli->quiet);
-    for (long m = 0; m < plan->nmember; m++) {
-        if (done[m]) {
-            n->skipped++;
-            gf_progress_update(&prog, m + 1);
-            continue;
-        }
+    long finished = 0;
+    for (long m = 0; m < plan->nmember; m++)
+        finished += done[m];
+    n->skipped = finished;
+    gf_progress_update(&prog, finished);
+    for (long m; (m = gf_batch_queue_next(queue)) >= 0;) {
         gf_error merr = {0};
         gf_case *c = member_case(b->cli, b->input, plan, m, &merr);
         char *json = NULL, output[4400] = "";
@@ -375,17 +385,41 @@ static void run_members(const batch_ctx *b, const gf_batch_plan *plan, char *con
             fprintf(stderr, "gyroflume batch: member %s: note: statistics %s\n", names[m], statistics);
         if (status) {
             n->failed++;
-            if (!n->first_fail)
+            if (m < n->first_fail_member) {
+                n->first_fail_member = m;
                 n->first_fail = gf_status_exit_code(status);
+            }
             if (!b->cli->quiet && merr.message[0])
                 fprintf(stderr, "gyroflume batch: member %s: %s\n", names[m], merr.message);
         }
         n->ran++;
         free(json);
         gf_case_free(&c);
-        gf_progress_update(&prog, m + 1);
+        gf_progress_update(&prog, ++finished);
     }
     gf_progress_end(&prog);
+}
+
+/* The counts of every rank summed on every rank (the skipped members counted once), and the
+ * exit code of the first member that failed in member order. */
+static int join_counts(const gf_comm *comm, batch_counts *n, gf_error *err)
+{
+    long v[3] = {n->ran, n->failed, n->first_fail_member};
+    long sum[2] = {v[0], v[1]};
+    int rc = gf_comm_allreduce_long(comm, sum, 2, GF_COMM_SUM, err);
+    long first = v[2];
+    if (rc == GF_OK)
+        rc = gf_comm_allreduce_long(comm, &first, 1, GF_COMM_MIN, err);
+    long code = first == n->first_fail_member ? n->first_fail : 0; /* the rank that ran it */
+    if (rc == GF_OK)
+        rc = gf_comm_allreduce_long(comm, &code, 1, GF_COMM_MAX, err);
+    if (rc == GF_OK) {
+        n->ran = sum[0];
+        n->failed = sum[1];
+        n->first_fail_member = first;
+        n->first_fail = (int)code;
+    }
+    return rc;
 }
 
 int gf_cmd_batch(int argc, char **argv)
@@ -402,11 +436,24 @@ int gf_cmd_batch(int argc, char **argv)
     int rc_parse = gf_cli_parse(&cli, argc, argv, options);
     if (rc_parse || cli.help)
         return rc_parse;
+    gf_comm *comm = NULL; /* under mpirun: the ranks share the queue; rank 0 reports */
+    {
+        gf_error cerr = {0};
+        if (gf_comm_launched() && gf_comm_world_alloc(&comm, &cerr))
+            return gf_cli_fail(&cli, &cerr);
+    }
+    int rank = gf_comm_rank(comm);
+    if (rank != 0) {
+        cli.quiet = 1;
+        cli.json = 0;
+    }
     gf_batch_plan plan;
     char command_buf[16];
     int code = batch_plan(&cli, nsweep, sweeps, &command, command_buf, &plan);
-    if (code)
+    if (code) {
+        gf_comm_world_free(&comm);
         return code;
+    }
     const char *input = cli.npositional ? cli.positional[0] : NULL; /* the case as given, for members */
     batch_ctx b = {&cli, input, cli.output ? cli.output : "batch", command};
     gf_error err = {0};
@@ -419,17 +466,30 @@ int gf_cmd_batch(int argc, char **argv)
     unsigned char *done = calloc((size_t)plan.nmember + 1, 1);
     if (rc == GF_OK && done == NULL)
         rc = GF_ERROR(&err, GF_ENOMEM, "no memory for %ld members", plan.nmember);
-    if (rc == GF_OK)
+    /* rank 0 alone reads and rewrites the results file; the others take its done[] */
+    if (rc == GF_OK && rank == 0)
         rc = resume_results(results, resume, &plan, names, hashes, done, &err);
+    if ((rc = gf_comm_join_status(comm, rc, &err)) == GF_OK)
+        rc = gf_comm_bcast(comm, done, (size_t)plan.nmember, 0, &err);
     FILE *out = NULL;
     if (rc == GF_OK && (out = fopen(results, "a")) == NULL)
         rc = GF_ERROR(&err, GF_EIO, "cannot open %s for appending: %s", results, strerror(errno));
-    batch_counts n = {0};
-    if (rc == GF_OK) {
-        run_members(&b, &plan, names, hashes, done, out, &n);
+    gf_batch_queue *queue = NULL;
+    if ((rc = gf_comm_join_status(comm, rc, &err)) == GF_OK && !(queue = gf_batch_queue_alloc(comm, done, plan.nmember, &err)))
+        rc = err.code;
+    batch_counts n = {.first_fail_member = plan.nmember};
+    if ((rc = gf_comm_join_status(comm, rc, &err)) == GF_OK) {
+        run_members(&b, &plan, names, hashes, done, queue, out, &n);
         if (fclose(out) != 0)
             rc = GF_ERROR(&err, GF_EIO, "closing %s failed", results);
+        out = NULL;
+        rc = gf_comm_join_status(comm, rc, &err);
+        if (rc == GF_OK)
+            rc = join_counts(comm, &n, &err);
     }
+    if (out)
+        fclose(out);
+    gf_batch_queue_free(&queue);
     if (rc == GF_OK && cli.json) {
         gf_json j;
         gf_json_init(&j, stdout, 1);
@@ -454,6 +514,7 @@ int gf_cmd_batch(int argc, char **argv)
     free(hashes);
     free(done);
     gf_batch_plan_release(&plan);
+    gf_comm_world_free(&comm);
     if (rc)
         return gf_cli_fail(&cli, &err);
     return n.first_fail;

@@ -180,3 +180,43 @@ const char *gf_batch_result_statistics(const gf_jv *result)
     }
     return found;
 }
+
+struct gf_batch_queue {
+    long ntodo;           /* members not done */
+    long *todo;           /* [ntodo] their indices, ascending */
+    gf_comm_counter *ctr; /* position in todo of the next member handed out (shared by the ranks) */
+};
+
+gf_batch_queue *gf_batch_queue_alloc(const gf_comm *comm, const unsigned char *done, long nmember, gf_error *err)
+{
+    gf_batch_queue *q = gf_calloc(1, sizeof *q, err);
+    if (!q)
+        return NULL;
+    q->todo = gf_malloc((size_t)nmember + 1, sizeof *q->todo, err);
+    q->ctr = q->todo ? gf_comm_counter_alloc(comm, err) : NULL;
+    if (!q->ctr) {
+        free(q->todo);
+        free(q);
+        return NULL;
+    }
+    for (long m = 0; m < nmember; m++)
+        if (!done[m])
+            q->todo[q->ntodo++] = m;
+    return q;
+}
+
+long gf_batch_queue_next(gf_batch_queue *q)
+{
+    long k = gf_comm_counter_next(q->ctr);
+    return k >= 0 && k < q->ntodo ? q->todo[k] : -1;
+}
+
+void gf_batch_queue_free(gf_batch_queue **q)
+{
+    if (!q || !*q)
+        return;
+    gf_comm_counter_free(&(*q)->ctr);
+    free((*q)->todo);
+    free(*q);
+    *q = NULL;
+}

@@ -13,6 +13,7 @@
 
 #include "solver/base/json_read.h"
 #include "solver/base/status.h"
+#include "solver/mpi/comm.h"
 
 #define GF_BATCH_SWEEP_MAX 8   /* sweeps per batch */
 #define GF_BATCH_VALUE_MAX 256 /* values per sweep */
@@ -58,6 +59,17 @@ void gf_batch_member_name(const gf_batch_plan *p, long m, char *buf, size_t size
  * Lines that do not parse (a crash in the middle of writing one) are ignored.
  * gf_batch_done: 1 if lines hold one with ok = true for this name and case hash. */
 int gf_batch_done(const char *const *lines, int nlines, const char *name, const char *case_hash);
+
+/* The work queue of a batch: the members not done, dealt out one at a time to whoever asks
+ * next. With a communicator of several ranks (mpirun -np N gyroflume batch) the queue is one
+ * for all of them (a shared counter, solver/mpi/comm.h): each member goes to exactly one rank,
+ * the first to be free, so that long and short members balance. Every rank must give the same
+ * done[] (rank 0's, broadcast). alloc and free are collective. */
+typedef struct gf_batch_queue gf_batch_queue; /* opaque */
+gf_batch_queue *gf_batch_queue_alloc(const gf_comm *comm, const unsigned char *done, long nmember, gf_error *err);
+/* The next member to run (ascending member order as handed out), -1 when none is left. */
+long gf_batch_queue_next(gf_batch_queue *q);
+void gf_batch_queue_free(gf_batch_queue **q);
 
 /* The statistics flag of a member's result (the --json object of sim or run): "ok" when every
  * run's "statistics" is "ok", else the first other flag ("few_cycles",
