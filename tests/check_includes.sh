@@ -1,7 +1,7 @@
 #!/bin/sh
 # The include rules of the source tree (README "Architecture"), checked file by file.
 # Each library folder may include the project headers of the folders listed for it, and
-# only solver/io/ may include HDF5. Prints every forbidden include as FILE:LINE and the rule;
+# only solver/io/ may include HDF5, only solver/mpi/ MPI. Prints every forbidden include as FILE:LINE and the rule;
 # exit 0 when there is none, 1 otherwise. Run from the top of the tree (make test does).
 #
 #   folder          may include (besides itself and the C library)
@@ -11,7 +11,8 @@
 #   cases           solver/base
 #   solver/green    solver/base
 #   solver/panel    solver/base mesh solver/green
-#   solver/bem      solver/base mesh bodies solver/green solver/panel
+#   solver/mpi      solver/base   (and mpi.h)
+#   solver/bem      solver/base mesh bodies solver/green solver/panel solver/mpi
 #   solver/td       solver/base bodies
 #   solver/io       solver/base mesh bodies solver/bem solver/td   (and hdf5.h)
 #   postproc        solver/base solver/io
@@ -26,11 +27,12 @@ allowed() {
         cases) echo "solver/base cases" ;;
         solver/green) echo "solver/base solver/green" ;;
         solver/panel) echo "solver/base mesh solver/green solver/panel" ;;
-        solver/bem) echo "solver/base mesh bodies solver/green solver/panel solver/bem" ;;
+        solver/mpi) echo "solver/base solver/mpi" ;;
+        solver/bem) echo "solver/base mesh bodies solver/green solver/panel solver/mpi solver/bem" ;;
         solver/td) echo "solver/base bodies solver/td" ;;
         solver/io) echo "solver/base mesh bodies solver/bem solver/td solver/io" ;;
         postproc) echo "solver/base solver/io postproc" ;;
-        solver/setup) echo "solver/base mesh bodies cases solver/green solver/panel solver/bem solver/td solver/io postproc solver/setup" ;;
+        solver/setup) echo "solver/base mesh bodies cases solver/green solver/panel solver/mpi solver/bem solver/td solver/io postproc solver/setup" ;;
         solver/cli) echo "*" ;;
         *) echo "?" ;;
     esac
@@ -48,6 +50,8 @@ for f in $(find solver mesh bodies cases postproc -name '*.[ch]' | sort); do
         case "$inc" in
             hdf5.h|hdf5_hl.h|H5*.h)
                 [ "$dir" = solver/io ] || echo "$f:$n: includes <$inc>: only solver/io/ touches HDF5" ;;
+            mpi.h|mpi_*.h|pmpi.h)
+                [ "$dir" = solver/mpi ] || echo "$f:$n: includes <$inc>: only solver/mpi/ touches MPI" ;;
         esac
         case "$line" in *'"'*) ;; *) continue ;; esac
         case "$inc" in tests/*) echo "$f:$n: includes $inc: library code never includes tests/"; continue ;; esac

@@ -71,3 +71,7 @@ print("  per frequency: assembly %.0f s CPU, solve %.0f s CPU; %.1f min per core
 print("  memory planned %.2f GiB, peak %.2f GiB (target 16 GiB)" % (s["memory_planned_bytes"] / 2**30, s["peak_memory_bytes"] / 2**30))
 PY
 rm -rf "$dir"
+
+# The BEM across 2 MPI ranks against the serial run on the same matrix and cores.
+echo "== bem on 2 MPI ranks against serial (tests/bench_mpi.sh)"
+sh tests/bench_mpi.sh "$build"
