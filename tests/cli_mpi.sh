@@ -52,6 +52,14 @@ out=$(mpi $g mesh "$tmp/h.cfg" -o "$tmp/m" 2>&1); rc=$?
 [ $rc -eq 6 ] || fail "mesh under mpirun: exit $rc ($out)"
 echo "$out" | grep -q "only bem and batch run across ranks" || fail "mesh message: $out"
 
+# ---- a problem that does not fit even shared by the ranks: refused before any work (exit 5)
+printf 'mesh = { source = "hemisphere"; radius = 1.0; symmetry = "none"; size = 0.01; };\nenvironment = { depth = "inf"; };\nbem = { omega = [1.5, 1.5, 1.0]; headings = [0.0]; limits = false; lid = "none"; };\n' > "$tmp/huge.cfg"
+out=$(mpi $g bem "$tmp/huge.cfg" --quiet -o "$tmp/x.h5" 2>&1); rc=$?
+[ $rc -eq 5 ] || fail "a problem beyond memory: exit $rc ($out)"
+echo "$out" | grep -q "GiB per rank" || fail "memory message: $out"
+[ "$(echo "$out" | grep -c "GiB per rank")" -eq 1 ] || fail "the error printed by more than rank 0: $out"
+[ ! -e "$tmp/x.h5" ] || fail "hydro.h5 written by a refused run"
+
 # ---- a killed bem: no hydro.h5 (nor its temporary file) left
 printf 'mesh = { source = "hemisphere"; radius = 1.0; symmetry = "none"; size = 0.1; };\nenvironment = { depth = 3.0; };\nbem = { periods = [2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0]; headings = [0.0]; };\n' > "$tmp/big.cfg"
 mkdir "$tmp/kill"

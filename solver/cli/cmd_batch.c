@@ -515,7 +515,7 @@ int gf_cmd_batch(int argc, char **argv)
     free(done);
     gf_batch_plan_release(&plan);
     gf_comm_world_free(&comm);
-    if (rc)
-        return gf_cli_fail(&cli, &err);
+    if (rc) /* (joined: every rank holds the same error; rank 0 prints it) */
+        return rank == 0 ? gf_cli_fail(&cli, &err) : gf_status_exit_code(err.code ? err.code : GF_EINTERNAL);
     return n.first_fail;
 }

@@ -62,6 +62,15 @@ static void warn_unresolved(const gf_cli *cli, const gf_bem_resolution *rs, cons
                    rs->nunresolved, rs->nfreq, rs->panels_per_wavelength_min, rs->panel_size, list);
 }
 
+/* The error of a run, printed once: by rank 0 (every rank holds the same error, joined by
+ * gf_comm_join_status); every rank exits with its code. */
+static int fail_ranks(gf_cli *cli, gf_comm **comm, gf_error *err)
+{
+    int rank = gf_comm_rank(*comm);
+    gf_comm_world_free(comm);
+    return rank == 0 ? gf_cli_fail(cli, err) : gf_status_exit_code(err->code ? err->code : GF_EINTERNAL);
+}
+
 int gf_cmd_bem(int argc, char **argv)
 {
     gf_cli cli;
@@ -102,8 +111,7 @@ int gf_cmd_bem(int argc, char **argv)
     int rc_case = gf_comm_join_status(comm, c ? GF_OK : (err.code ? err.code : GF_EINVAL), &err);
     if (rc_case) {
         gf_case_free(&c);
-        gf_comm_world_free(&comm);
-        return gf_cli_fail(&cli, &err);
+        return fail_ranks(&cli, &comm, &err);
     }
     gf_progress_stages bars;
     gf_progress_stages_init(&bars, cli.quiet || cli.json);
@@ -133,6 +141,8 @@ int gf_cmd_bem(int argc, char **argv)
     }
     gf_pipeline_bem_result_free(&r);
     gf_case_free(&c);
+    if (rc)
+        return fail_ranks(&cli, &comm, &err);
     gf_comm_world_free(&comm);
-    return rc ? gf_cli_fail(&cli, &err) : 0;
+    return 0;
 }
