@@ -20,7 +20,9 @@ static const char usage[] =
     "restoring, RAOs) of the body of a case file (.cfg) or of a mesh file (.gdf .dat .pnl .stl\n"
     ".msh .vtu), written as hydro.h5 in the WEC-Sim BEMIO layout (plus /gyroflume extras).\n"
     "Without FILE_OR_CASE, the default case cases/tug.cfg. A progress bar goes to stderr; stdout\n"
-    "stays empty unless --json.\n"
+    "stays empty unless --json. Under mpirun -np N the ranks share each solve (each assembles its\n"
+    "rows of the matrices, ScaLAPACK factorises them; lu only) and rank 0 writes and reports\n"
+    "(docs/MPI.md); --json then has ranks and each rank's planned and peak memory.\n"
     "\n"
     "options (each is the same as --set on the case key in brackets):\n"
     "  --size S              panel size (m) of a generated mesh [mesh.size]\n"
@@ -43,8 +45,9 @@ static const char usage[] =
     "  -h, --help            print this text and exit (0)\n"
     "\n"
     "exit codes: 0 success, 1 bad input, 2 usage error, 3 I/O error, 4 numerical failure,\n"
-    "            5 out of memory, 6 unsupported, 7 library failure (HDF5, Gmsh, UMFPACK, LAPACK),\n"
-    "            70 internal error\n";
+    "            5 out of memory (also: will not fit even shared by the MPI ranks), 6 unsupported\n"
+    "            (also: MPI ranks with a build without MPI, or --solver gmres across ranks),\n"
+    "            7 library failure (HDF5, Gmsh, UMFPACK, LAPACK, MPI), 70 internal error\n";
 
 /* One line naming the frequencies beyond what the mesh resolves. */
 static void warn_unresolved(const gf_cli *cli, const gf_bem_resolution *rs, const double *omega)
