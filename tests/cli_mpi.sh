@@ -17,6 +17,9 @@ tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 # the test machine runs as root in CI; one thread per rank (two ranks on the cores there are)
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMP_NUM_THREADS=1
 export OMPI_MCA_rmaps_base_oversubscribe=1
+# under the sanitizers: whole stacks for the leak report, so that tests/lsan.supp can name Open
+# MPI's own allocations kept past MPI_Finalize (the fast unwinder stops in its frames)
+export ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}fast_unwind_on_malloc=0"
 mpi() { mpirun -np 2 --oversubscribe "$@"; }
 # the pid of rank 1 of the run started with GF_MPI_TEST_TAG=$1 (empty if none yet)
 rank1_of() {
