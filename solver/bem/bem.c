@@ -1390,8 +1390,9 @@ static int plan_memory(problem *P, const gf_mesh *work, run_plan *pl, gf_error *
         P->kernel->wave) {
         ncache = P->kernel->rankine_count(P->kernel->user, opt->depth);
         ncache = ncache < 0 ? 0 : ncache > GF_BEM_MAX_RANKINE ? GF_BEM_MAX_RANKINE : ncache;
-        cache_bytes = (size_t)ncache * (size_t)P->nimg * (size_t)P->nrow_cache * ((size_t)na + (size_t)P->nw) *
-                      sizeof(double);
+        /* (the rows of the rank holding the most, so that every rank makes the same choice) */
+        size_t rows = P->nrank > 1 ? (size_t)gf_dist_rows(na, P->nb, 0, P->nrank) : (size_t)na;
+        cache_bytes = (size_t)ncache * (size_t)P->nimg * rows * ((size_t)na + (size_t)P->nw) * sizeof(double);
         if (avail && planned + cache_bytes > avail)
             ncache = 0, cache_bytes = 0;
     }
