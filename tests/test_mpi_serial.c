@@ -20,7 +20,6 @@ static void clear_launcher(void)
     unsetenv("OMPI_COMM_WORLD_SIZE");
     unsetenv("PMI_SIZE");
     unsetenv("PMIX_SIZE");
-    unsetenv("SLURM_PROCID");
 }
 
 static void test_refuses_ranks_without_mpi(void **state)

@@ -42,10 +42,8 @@ int gf_comm_launched(void)
         if (n > 0)
             return n;
     }
-    /* srun starts every task with SLURM_PROCID; SLURM_NTASKS alone is also set inside an
-     * sbatch script, where the process was not launched as a task */
-    if (getenv("SLURM_PROCID") && env_int("SLURM_NTASKS") > 0 && getenv("SLURM_STEP_ID"))
-        return env_int("SLURM_NTASKS");
+    /* (Slurm's own variables are not read: SLURM_NTASKS is also set in an sbatch script that
+     * runs the plain binary; srun with PMI-2 or PMIx sets PMI_SIZE or PMIX_SIZE) */
     return 0;
 }
 

@@ -21,9 +21,9 @@ typedef struct gf_comm gf_comm; /* opaque */
 
 /* 1 if this build has MPI and ScaLAPACK. */
 int gf_comm_built(void);
-/* Ranks the launcher asked for, read from its environment (OMPI_COMM_WORLD_SIZE, PMI_SIZE,
- * PMIX_SIZE or SLURM_NTASKS with SLURM_PROCID); 0 when no launcher started the process. No MPI
- * call: usable before any initialisation and in a build without MPI. */
+/* Ranks the launcher asked for, read from its environment (OMPI_COMM_WORLD_SIZE of mpirun,
+ * PMI_SIZE or PMIX_SIZE of srun); 0 when no launcher started the process. No MPI call: usable
+ * before any initialisation and in a build without MPI. */
 int gf_comm_launched(void);
 /* MPI_COMM_WORLD: initialises MPI (once per process). GF_EUNSUPPORTED in a build without MPI
  * when the launcher asked for more than one rank; with one rank, *c = NULL (the serial run). */
