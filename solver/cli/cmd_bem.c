@@ -9,6 +9,7 @@
 #include "solver/cli/commands.h"
 #include "solver/cli/progress.h"
 #include "solver/cli/results.h"
+#include "solver/mpi/comm.h"
 #include "solver/setup/mesh_case.h"
 #include "solver/setup/pipeline.h"
 
@@ -19,7 +20,9 @@ static const char usage[] =
     "restoring, RAOs) of the body of a case file (.cfg) or of a mesh file (.gdf .dat .pnl .stl\n"
     ".msh .vtu), written as hydro.h5 in the WEC-Sim BEMIO layout (plus /gyroflume extras).\n"
     "Without FILE_OR_CASE, the default case cases/tug.cfg. A progress bar goes to stderr; stdout\n"
-    "stays empty unless --json.\n"
+    "stays empty unless --json. Under mpirun -np N the ranks share each solve (each assembles its\n"
+    "rows of the matrices, ScaLAPACK factorises them; lu only) and rank 0 writes and reports\n"
+    "(docs/MPI.md); --json then has ranks and each rank's planned and peak memory.\n"
     "\n"
     "options (each is the same as --set on the case key in brackets):\n"
     "  --size S              panel size (m) of a generated mesh [mesh.size]\n"
@@ -42,8 +45,9 @@ static const char usage[] =
     "  -h, --help            print this text and exit (0)\n"
     "\n"
     "exit codes: 0 success, 1 bad input, 2 usage error, 3 I/O error, 4 numerical failure,\n"
-    "            5 out of memory, 6 unsupported, 7 library failure (HDF5, Gmsh, UMFPACK, LAPACK),\n"
-    "            70 internal error\n";
+    "            5 out of memory (also: will not fit even shared by the MPI ranks), 6 unsupported\n"
+    "            (also: MPI ranks with a build without MPI, or --solver gmres across ranks),\n"
+    "            7 library failure (HDF5, Gmsh, UMFPACK, LAPACK, MPI), 70 internal error\n";
 
 /* One line naming the frequencies beyond what the mesh resolves. */
 static void warn_unresolved(const gf_cli *cli, const gf_bem_resolution *rs, const double *omega)
@@ -59,6 +63,15 @@ static void warn_unresolved(const gf_cli *cli, const gf_bem_resolution *rs, cons
                    "bem.panels_per_wavelength_min), w in rad/s (panels a wavelength): %s; refine mesh.size or "
                    "leave them out",
                    rs->nunresolved, rs->nfreq, rs->panels_per_wavelength_min, rs->panel_size, list);
+}
+
+/* The error of a run, printed once: by rank 0 (every rank holds the same error, joined by
+ * gf_comm_join_status); every rank exits with its code. */
+static int fail_ranks(gf_cli *cli, gf_comm **comm, gf_error *err)
+{
+    int rank = gf_comm_rank(*comm);
+    gf_comm_world_free(comm);
+    return rank == 0 ? gf_cli_fail(cli, err) : gf_status_exit_code(err->code ? err->code : GF_EINTERNAL);
 }
 
 int gf_cmd_bem(int argc, char **argv)
@@ -89,9 +102,20 @@ int gf_cmd_bem(int argc, char **argv)
         return gf_cli_usage_error(&cli, "one case or mesh file at most");
     double t_start = gf_wall_time();
     gf_error err = {0};
-    gf_case *c = gf_cli_load_case(&cli, cli.npositional ? cli.positional[0] : NULL, &err);
-    if (!c)
+    /* under mpirun the ranks share the solve; rank 0 alone writes, prints and reports */
+    gf_comm *comm = NULL;
+    if (gf_comm_launched() && gf_comm_world_alloc(&comm, &err))
         return gf_cli_fail(&cli, &err);
+    if (gf_comm_rank(comm) != 0) {
+        cli.quiet = 1;
+        cli.json = 0;
+    }
+    gf_case *c = gf_cli_load_case(&cli, cli.npositional ? cli.positional[0] : NULL, &err);
+    int rc_case = gf_comm_join_status(comm, c ? GF_OK : (err.code ? err.code : GF_EINVAL), &err);
+    if (rc_case) {
+        gf_case_free(&c);
+        return fail_ranks(&cli, &comm, &err);
+    }
     gf_progress_stages bars;
     gf_progress_stages_init(&bars, cli.quiet || cli.json);
     bars.label[GF_PIPELINE_BEM] = "bem";
@@ -101,6 +125,7 @@ int gf_cmd_bem(int argc, char **argv)
     o.wamit = wamit;
     o.cog = k.have_cog ? k.cog_value : NULL;
     o.monitor = gf_progress_stages_monitor(&bars);
+    o.comm = comm;
     gf_pipeline_bem_result *r = NULL;
     int rc = gf_pipeline_bem(c, &o, &r, &err);
     gf_progress_stages_end(&bars);
@@ -119,5 +144,8 @@ int gf_cmd_bem(int argc, char **argv)
     }
     gf_pipeline_bem_result_free(&r);
     gf_case_free(&c);
-    return rc ? gf_cli_fail(&cli, &err) : 0;
+    if (rc)
+        return fail_ranks(&cli, &comm, &err);
+    gf_comm_world_free(&comm);
+    return 0;
 }
