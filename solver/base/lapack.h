@@ -34,6 +34,17 @@ void dtrtrs_(const char *uplo, const char *trans, const char *diag, const int *n
 void dtrsv_(const char *uplo, const char *trans, const char *diag, const int *n, const double *a, const int *lda,
             double *x, const int *incx, size_t uplo_len, size_t trans_len, size_t diag_len);
 
+/* A = Q R of a complex m x n matrix (as dgeqrf). */
+void zgeqrf_(const int *m, const int *n, double complex *a, const int *lda, double complex *tau, double complex *work,
+             const int *lwork, int *info);
+/* The first n columns of Q from the reflectors of zgeqrf (k reflectors), in place of a. */
+void zungqr_(const int *m, const int *n, const int *k, double complex *a, const int *lda, const double complex *tau,
+             double complex *work, const int *lwork, int *info);
+/* Singular values (descending, in s) and, with jobu / jobvt "A", U and V^H of a complex m x n matrix. */
+void zgesvd_(const char *jobu, const char *jobvt, const int *m, const int *n, double complex *a, const int *lda,
+             double *s, double complex *u, const int *ldu, double complex *vt, const int *ldvt, double complex *work,
+             const int *lwork, double *rwork, int *info, size_t jobu_len, size_t jobvt_len);
+
 /* ---- eigenvalues ---- */
 /* Eigenvalues (ascending, in w) and, with jobz "V", orthonormal eigenvectors (the columns of a)
    of a symmetric matrix. */

@@ -1,6 +1,7 @@
 /* Frequency-domain BEM: direct (Green's identity) formulation, extended BIE with an interior
  * lid, symmetry blocks, LU or GMRES. Equations and conventions are in solver/bem/bem.h. */
 #include "solver/bem/bem.h"
+#include "solver/bem/bem_hmatrix.h"
 
 #include <cblas.h>
 #include <math.h>
@@ -29,7 +30,13 @@ void gf_bem_options_init(gf_bem_options *opt)
     opt->depth = INFINITY;
     opt->limits = 1;
     opt->lid = GF_BEM_LID_DEFAULT;
+    opt->compressed.tol = 1e-5;
+    opt->compressed.eta = 1.0;
+    opt->compressed.leaf = 64;
+    opt->compressed.max_rank = 128;
 }
+
+static int is_compressed(const gf_bem_options *opt) { return opt->linear.method == GF_LINEAR_COMPRESSED; }
 
 void gf_bem_result_free(gf_bem_result **r)
 {
@@ -527,8 +534,8 @@ typedef struct job_state {
 static int job_alloc(job_state *S, workspace *ws, gf_error *err)
 {
     const problem *P = S->P;
-    size_t needA = (size_t)S->npar * S->NA * S->NA;
-    if (ws->capA < needA) {
+    size_t needA = is_compressed(P->opt) ? 0 : (size_t)S->npar * S->NA * S->NA; /* (compressed: no dense matrix) */
+    if (needA && ws->capA < needA) {
         size_t na_most = (size_t)P->nw + (P->opt->nfreq > 0 ? (size_t)P->nl : 0); /* unknowns per block of the largest job */
         size_t most = (size_t)S->npar * na_most * na_most;
         most = most > needA ? most : needA;
@@ -538,6 +545,14 @@ static int job_alloc(job_state *S, workspace *ws, gf_error *err)
     }
     S->A = ws->A;
     size_t nfw = (size_t)S->nfw, nrhs = (size_t)S->nrhs;
+    if (!needA) {
+        S->vn = gf_calloc((size_t)S->npar * S->NW * nrhs, sizeof *S->vn, err);
+        S->x = gf_calloc((size_t)S->npar * S->NA * nrhs, sizeof *S->x, err);
+        S->vfull = gf_malloc(nfw * nrhs, sizeof *S->vfull, err);
+        S->phif = gf_malloc(nfw * nrhs, sizeof *S->phif, err);
+        S->phiI = S->nh ? gf_malloc(nfw * (size_t)S->nh, sizeof *S->phiI, err) : NULL;
+        return !S->vn || !S->x || !S->vfull || !S->phif || (S->nh && !S->phiI) ? err->code : GF_OK;
+    }
     S->vn = gf_calloc((size_t)S->npar * S->NW * nrhs, sizeof *S->vn, err);
     S->x = gf_calloc((size_t)S->npar * S->NA * nrhs, sizeof *S->x, err);
     S->vfull = gf_malloc(nfw * nrhs, sizeof *S->vfull, err);
@@ -1011,6 +1026,33 @@ static void keep_potentials(job_state *S)
     }
 }
 
+/* The compressed solve of a job (solver/bem/bem_compressed.c; one block: the mesh is solved whole),
+ * its block statistics kept in the result (the largest over the jobs). */
+static int compressed_job(job_state *S, int threads, double *t_asm, double *t_sol, int *iters, const char **solver_name,
+                          gf_error *err)
+{
+    problem *P = S->P;
+    if (S->npar != 1)
+        return GF_ERROR(err, GF_EINTERNAL, "bem compressed: expected the whole body (one block), got %d", S->npar);
+    gf_bem_compressed_job J = {.kernel = P->kernel, .state = S->state, .panel = P->pan[0], .nw = S->nw, .na = S->na,
+                               .nrhs = S->nrhs, .vn = S->vn, .x = S->x, .opt = P->opt, .threads = threads,
+                               .memory_avail = P->memory_avail, .omega = S->J->omega};
+    int rc = gf_bem_compressed_solve(&J, err);
+    if (rc)
+        return rc;
+    *t_asm += J.time_fill;
+    *t_sol += J.time_solve;
+    *iters = J.iterations > *iters ? J.iterations : *iters;
+    *solver_name = "compressed";
+    gf_bem_result *R = P->res;
+    double dense = 32.0 * (double)S->na * (double)S->na;
+    double ratio = (double)(J.stats.near_bytes + J.stats.far_bytes) / dense;
+    R->memory_far = J.stats.far_bytes > R->memory_far ? J.stats.far_bytes : R->memory_far;
+    R->compressed_rank_max = J.stats.rank_max > R->compressed_rank_max ? J.stats.rank_max : R->compressed_rank_max;
+    R->compressed_ratio = ratio > R->compressed_ratio ? ratio : R->compressed_ratio;
+    return GF_OK;
+}
+
 /* Solve one job: assemble, factor, solve, fill the coefficients of its slot. */
 static int solve_job(problem *P, const job *J, workspace *ws, int inner_threads, double *t_asm, double *t_sol, double *c_asm,
                      double *c_sol, int *iters, double *flops, const char **solver_name, gf_error *err)
@@ -1033,6 +1075,12 @@ static int solve_job(problem *P, const job *J, workspace *ws, int inner_threads,
     if ((rc = active_rhs(&S, err)))
         goto out;
     double t0 = gf_wall_time(), c0 = cpu_time(P->cpu_clock);
+    if (is_compressed(o)) {
+        if ((rc = compressed_job(&S, inner_threads, t_asm, t_sol, iters, solver_name, err)))
+            goto out;
+        *c_asm += cpu_time(P->cpu_clock) - c0;
+        goto solved;
+    }
     if ((rc = assembly_coefficients(&S, err)) || (rc = assemble(&S, inner_threads, err)))
         goto out;
     *t_asm += gf_wall_time() - t0;
@@ -1043,6 +1091,7 @@ static int solve_job(problem *P, const job *J, workspace *ws, int inner_threads,
         goto out;
     *t_sol += gf_wall_time() - t0;
     *c_sol += cpu_time(P->cpu_clock) - c0;
+solved:
     /* Recombine on the whole body and integrate the pressures */
     recombine(&S);
     radiation_coefficients(&S);
@@ -1060,8 +1109,60 @@ static size_t memory_budget(const gf_bem_options *opt)
     return opt->memory_limit ? opt->memory_limit : gf_memory_available();
 }
 
+/* The compressed solver's plan: the blocks of the whole body's panels (the mesh expanded if it is
+ * stored in part), exact for the near blocks and at the rank bound for the far ones
+ * (gf_bem_compressed_plan), plus the right-hand sides and results as the dense plan counts them.
+ * Before a generated lid exists (nlid_stored lid panels the mesh does not hold yet), the plan of
+ * the wetted panels scaled by (na / nw)^2. SIZE_MAX if it cannot be made. */
+static size_t compressed_memory_plan(const gf_mesh *mesh, const gf_bem_options *opt, int nlid_stored,
+                                     gf_hmatrix_stats *st_out)
+{
+    gf_error e = {0};
+    int nimg = nimages(mesh->symmetry);
+    gf_mesh *whole = nimg > 1 ? whole_body(mesh, &e) : NULL;
+    const gf_mesh *m = nimg > 1 ? whole : mesh;
+    if (!m)
+        return SIZE_MAX;
+    int nw = 0, nl = 0;
+    for (int p = 0; p < m->npanel; p++)
+        nw += m->part[p] != GF_PART_LID, nl += m->part[p] == GF_PART_LID;
+    int nl_plan = nimg * nlid_stored, have_lid = nl == nl_plan && nl_plan > 0;
+    int na = nw + (have_lid ? nl : 0);
+    double(*xc)[3] = gf_malloc((size_t)(na > 0 ? na : 1), sizeof *xc, &e);
+    size_t bytes = SIZE_MAX;
+    gf_hmatrix_stats st = {0};
+    int threads = opt->threads > 0 ? opt->threads : omp_get_max_threads();
+    if (xc && na > 0) {
+        int q = 0;
+        for (int lid = 0; lid < 2; lid++)
+            for (int p = 0; p < m->npanel; p++)
+                if ((m->part[p] == GF_PART_LID) == lid && (!lid || have_lid))
+                    memcpy(xc[q++], m->centroid + 3 * (size_t)p, sizeof xc[0]);
+        size_t nrhs = 6 + (size_t)opt->nheading;
+        if (!gf_bem_compressed_plan(nw, na, (const double(*)[3])xc, (int)nrhs, opt, threads, &bytes, &st, &e)) {
+            size_t NA = (size_t)(nw + nl_plan);
+            if (!have_lid && nl_plan > 0) {
+                double s = ((double)NA / nw) * ((double)NA / nw);
+                bytes = (size_t)(bytes * s);
+                st.near_bytes = (size_t)(st.near_bytes * s);
+                st.far_bytes = (size_t)(st.far_bytes * s);
+            }
+            size_t nf = (size_t)opt->nfreq, NW = (size_t)nw;
+            bytes += 2 * NA * nrhs * 16 + 3 * NW * nrhs * 16 + (opt->keep_solution ? 2 * nf * nrhs * NA * 16 : 0) +
+                     nf * (nrhs * 6 * 16 + 2 * 36 * 8);
+        }
+    }
+    free(xc);
+    gf_mesh_free(&whole);
+    if (st_out)
+        *st_out = st;
+    return bytes;
+}
+
 static size_t memory_plan(const gf_mesh *mesh, const gf_bem_options *opt, int nlid_stored, size_t avail)
 {
+    if (is_compressed(opt))
+        return compressed_memory_plan(mesh, opt, nlid_stored, NULL);
     int nw = 0;
     for (int p = 0; p < mesh->npanel; p++)
         nw += mesh->part[p] != GF_PART_LID;
@@ -1280,6 +1381,7 @@ typedef struct run_plan {
     size_t cache_bytes;       /* bytes of that cache */
     size_t planned;           /* bytes of the matrices and work spaces (the cache apart) */
     gf_linear_options lmain;  /* the linear solver's options of the frequencies */
+    gf_hmatrix_stats blocks;  /* compressed: the planned blocks */
 } run_plan;
 
 /* The memory plan of the working mesh (P->nw, P->nl set): threads, frequency-parallel mode if
@@ -1302,7 +1404,7 @@ static int plan_memory(problem *P, const gf_mesh *work, run_plan *pl, gf_error *
     gf_linear_options lmain = linear_options(opt, 6 + opt->nheading, avail);
     int nslot = opt->nfreq;
     /* Small problems: frequencies in parallel, one thread each (no BLAS threads) */
-    int freq_par = threads > 1 && na <= 1500 && nslot >= 2 * threads;
+    int freq_par = threads > 1 && na <= 1500 && nslot >= 2 * threads && !is_compressed(opt);
     size_t per_job = need - (opt->keep_solution ? 2 * (size_t)opt->nfreq * (6 + (size_t)opt->nheading) *
                                                       (size_t)P->nimg * (size_t)na * 16
                                                 : 0);
@@ -1310,7 +1412,7 @@ static int plan_memory(problem *P, const gf_mesh *work, run_plan *pl, gf_error *
     /* The frequency-independent Rankine integrals, kept when they fit next to the rest */
     int ncache = 0;
     size_t cache_bytes = 0;
-    if (opt->rankine_cache >= 0 && P->kernel->rankine_count && P->kernel->rankine && P->kernel->rankine_coef &&
+    if (!is_compressed(opt) && opt->rankine_cache >= 0 && P->kernel->rankine_count && P->kernel->rankine && P->kernel->rankine_coef &&
         P->kernel->wave) {
         ncache = P->kernel->rankine_count(P->kernel->user, opt->depth);
         ncache = ncache < 0 ? 0 : ncache > GF_BEM_MAX_RANKINE ? GF_BEM_MAX_RANKINE : ncache;
@@ -1325,12 +1427,15 @@ static int plan_memory(problem *P, const gf_mesh *work, run_plan *pl, gf_error *
         } else {
             return GF_ERROR(err, GF_ENOMEM,
                             "bem: the problem needs %.2f GiB (%d unknowns per block x %d block%s, %s) but only %.2f GiB "
-                            "is available; use a coarser mesh (--size), symmetry, or --solver gmres",
+                            "is available; use a coarser mesh (--size), symmetry, or --solver gmres or compressed",
                             planned / 1073741824.0, na, P->nimg, P->nimg > 1 ? "s" : "",
                             gf_linear_method_name(gf_linear_choose(na, &lmain)), avail / 1073741824.0);
         }
     }
-    *pl = (run_plan){.threads = threads,
+    if (is_compressed(opt))
+        compressed_memory_plan(work, opt, P->nl, &pl->blocks);
+    *pl = (run_plan){.blocks = pl->blocks,
+                     .threads = threads,
                      .freq_par = freq_par,
                      .ncache = ncache,
                      .cache_bytes = cache_bytes,
@@ -1431,6 +1536,10 @@ static int result_alloc(problem *P, const run_plan *pl, double gap_used, int ndr
     R->threads = pl->threads;
     R->freq_parallel = pl->freq_par;
     R->memory_planned = pl->planned;
+    R->memory_near_planned = pl->blocks.near_bytes;
+    R->memory_far_planned = pl->blocks.far_bytes;
+    R->compressed_near_blocks = pl->blocks.nnear;
+    R->compressed_far_blocks = pl->blocks.nfar;
     R->solver = gf_linear_method_name(gf_linear_choose(na, &pl->lmain));
     return GF_OK;
 }
@@ -1615,6 +1724,14 @@ int gf_bem_solve(const gf_mesh *mesh, const gf_bem_options *opt, gf_bem_result *
     if (rc)
         return rc;
     double t_start = gf_wall_time();
+    /* The compressed solver takes the whole body (one block): its far blocks already exploit what
+     * the symmetry blocks would, and one tree over the body keeps the block structure simple. */
+    gf_mesh *expanded = NULL;
+    if (is_compressed(opt) && nimages(mesh->symmetry) > 1) {
+        if (!(expanded = whole_body(mesh, err)))
+            return err->code;
+        mesh = expanded;
+    }
     problem P = {.opt = opt, .symmetry = mesh->symmetry, .nimg = nimages(mesh->symmetry)};
     P.kernel = opt->kernel ? opt->kernel : gf_bem_default_kernel();
     /* The working stored mesh: wetted panels, then the lid panels (mesh's, generated or none). */
@@ -1624,8 +1741,10 @@ int gf_bem_solve(const gf_mesh *mesh, const gf_bem_options *opt, gf_bem_result *
         return GF_ERROR(err, GF_EINVAL, "bem: --lid mesh asked for but mesh '%s' has no lid panels", mesh->name);
     int generate = (opt->lid == GF_BEM_LID_DEFAULT && nlid_mesh == 0) || opt->lid == GF_BEM_LID_AUTO;
     gf_mesh *work = NULL;
-    if ((rc = working_mesh(mesh, use_mesh_lid, &work, err)))
+    if ((rc = working_mesh(mesh, use_mesh_lid, &work, err))) {
+        gf_mesh_free(&expanded);
         return rc;
+    }
     double gap_used = 0;
     int ndropped = 0, nj = 0;
     run_plan pl = {0};
@@ -1661,6 +1780,7 @@ fail:
     free(jobs);
     problem_free(&P);
     gf_mesh_free(&work);
+    gf_mesh_free(&expanded);
     return rc;
 }
 

@@ -141,6 +141,12 @@ typedef struct gf_bem_options {
                                   of the extended equations (m); 0: 2.5 x the mean waterline edge, at most half
                                   the largest centroid-to-waterline distance of the lid; < 0: none */
     gf_linear_options linear;  /* solver choice and GMRES settings */
+    struct {                   /* linear.method GF_LINEAR_COMPRESSED (solver/bem/bem_hmatrix.h): */
+        double tol;            /* relative tolerance of the low-rank far blocks (default 1e-5) */
+        double eta;            /* admissibility min(diam) <= eta dist (default 1) */
+        int leaf;              /* panels in a leaf cluster (default 64) */
+        int max_rank;          /* most ACA terms of a far block (default 128) */
+    } compressed;
     int threads;               /* OpenMP threads (0: omp_get_max_threads()) */
     size_t memory_limit;       /* bytes allowed (0: MemAvailable of /proc/meminfo) */
     int keep_solution;         /* 1: keep per-panel potentials */
@@ -189,6 +195,13 @@ typedef struct gf_bem_result {
     double factor_flops;                   /* flops of one frequency's factorisations */
     int gmres_iterations;                  /* largest GMRES iteration count (0 for LU) */
     size_t memory_planned;                 /* bytes planned (matrices and work) */
+    /* compressed solver only (0 otherwise): the blocks of the largest frequency's matrices */
+    size_t memory_near_planned;            /* dense near blocks, S and D (bytes; planned = used) */
+    size_t memory_far_planned;             /* low-rank far blocks at the rank bound (bytes) */
+    size_t memory_far;                     /* low-rank far blocks as computed, largest over the frequencies */
+    int compressed_near_blocks, compressed_far_blocks;
+    int compressed_rank_max;               /* largest rank of a far block over the frequencies */
+    double compressed_ratio;               /* (near + far bytes) / the dense S and D (32 n^2 bytes), largest */
 } gf_bem_result;
 
 void gf_bem_result_free(gf_bem_result **r);

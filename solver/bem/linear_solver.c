@@ -33,6 +33,7 @@ struct gf_linear_solver {
     SuiteSparse_long *Pi;           /* [nnz] column indices */
     double complex *Px;             /* [nnz] values */
     void *numeric;                  /* UMFPACK numeric factorisation */
+    const gf_linear_operator *op;   /* compressed: the operator in place of A (else NULL) */
     gf_linear_stats stats;
 };
 
@@ -56,7 +57,10 @@ static gf_linear_options with_defaults(const gf_linear_options *o)
 
 const char *gf_linear_method_name(int method)
 {
-    return method == GF_LINEAR_LU ? "lu" : method == GF_LINEAR_GMRES ? "gmres" : "auto";
+    return method == GF_LINEAR_LU            ? "lu"
+           : method == GF_LINEAR_GMRES       ? "gmres"
+           : method == GF_LINEAR_COMPRESSED ? "compressed"
+                                             : "auto";
 }
 
 /* The automatic choice, for n unknowns and o.nrhs right-hand sides per factorisation.
@@ -88,7 +92,7 @@ const char *gf_linear_method_name(int method)
 int gf_linear_choose(int n, const gf_linear_options *opt)
 {
     gf_linear_options o = with_defaults(opt);
-    if (o.method == GF_LINEAR_LU || o.method == GF_LINEAR_GMRES)
+    if (o.method == GF_LINEAR_LU || o.method == GF_LINEAR_GMRES || o.method == GF_LINEAR_COMPRESSED)
         return o.method;
     const double ns_flop_lu = 0.0189, ns_entry = 2.1, ns_entry_column = 0.15, ns_precond_unknown = 300;
     double N = n, k = o.nrhs;
@@ -108,7 +112,8 @@ size_t gf_linear_memory(int n, int nrhs, int method, const gf_linear_options *op
     gf_linear_options o = with_defaults(opt);
     o.method = method;
     o.nrhs = nrhs;
-    int m = method == GF_LINEAR_LU || method == GF_LINEAR_GMRES ? method : gf_linear_choose(n, &o);
+    int m = method == GF_LINEAR_LU || method == GF_LINEAR_GMRES || method == GF_LINEAR_COMPRESSED ? method
+                                                                                               : gf_linear_choose(n, &o);
     size_t N = (size_t)n;
     if (m == GF_LINEAR_LU)
         return N * sizeof(int);
@@ -231,9 +236,41 @@ static int select_row(const double complex *row, int n, int i, int k, double *ma
     return cnt;
 }
 
+/* The preconditioner's entries of an operator (compressed): its CSR copied as it is. */
+static int operator_pattern(gf_linear_solver *s, gf_error *err)
+{
+    const gf_linear_operator *op = s->op;
+    int n = s->n;
+    size_t nnz = (size_t)op->near_rowptr[n];
+    s->Pp = gf_malloc((size_t)n + 1, sizeof *s->Pp, err);
+    s->Pi = gf_malloc(nnz ? nnz : 1, sizeof *s->Pi, err);
+    s->Px = gf_malloc(nnz ? nnz : 1, sizeof *s->Px, err);
+    if (!s->Pp || !s->Pi || !s->Px)
+        return err->code;
+    for (int i = 0; i <= n; i++)
+        s->Pp[i] = op->near_rowptr[i];
+    for (size_t q = 0; q < nnz; q++) {
+        if (op->near_col[q] < 0 || op->near_col[q] >= n)
+            return GF_ERROR(err, GF_EINVAL, "GMRES preconditioner: operator's near-field column %d out of 0..%d",
+                            op->near_col[q], n - 1);
+        s->Pi[q] = op->near_col[q];
+        s->Px[q] = op->near_val[q];
+    }
+    return GF_OK;
+}
+
 static int gmres_factor(gf_linear_solver *s, const int *rowptr, const int *col, gf_error *err)
 {
     int n = s->n;
+    if (s->op) {
+        gf_free_ptr(&s->Pp);
+        gf_free_ptr(&s->Pi);
+        gf_free_ptr(&s->Px);
+        int rc = operator_pattern(s, err);
+        if (rc)
+            return rc;
+        goto factorise;
+    }
     int k = s->opt.near_per_row < n ? s->opt.near_per_row : n;
     size_t nnz_max = rowptr ? (size_t)rowptr[n] + (size_t)n : (size_t)n * (size_t)(k + 1);
     gf_free_ptr(&s->Pp);
@@ -313,6 +350,7 @@ static int gmres_factor(gf_linear_solver *s, const int *rowptr, const int *col, 
     for (int i = 0; i < n; i++)
         for (SuiteSparse_long q = s->Pp[i]; q < s->Pp[i + 1]; q++)
             s->Px[q] = s->A[(size_t)i * n + (size_t)s->Pi[q]];
+factorise:;
     /* The CSR arrays of P are the compressed columns of P^T; UMFPACK factorises P^T and
      * solves with UMFPACK_Aat, i.e. (P^T)^T x = P x = b. Packed complex: Az = NULL. */
     double control[UMFPACK_CONTROL], info[UMFPACK_INFO];
@@ -353,6 +391,10 @@ static int precond(gf_linear_solver *s, const double complex *b, double complex 
 /* Y[k] = A X[k] for k < cnt (one zgemm over the row-major A, i.e. column-major A^T). */
 static void matvec(const gf_linear_solver *s, const double complex *X, double complex *Y, int cnt)
 {
+    if (s->op) {
+        s->op->apply(s->op->user, X, Y, cnt);
+        return;
+    }
     const double complex one = 1, zero = 0;
     cblas_zgemm(CblasColMajor, CblasTrans, CblasNoTrans, s->n, cnt, s->n, &one, s->A, s->n, X, s->n, &zero, Y, s->n);
 }
@@ -663,6 +705,7 @@ static void gmres_release(gf_linear_solver *s)
 static const gf_linear_method methods[] = {
     [GF_LINEAR_LU] = {"lu", lu_factor, lu_solve, lu_release},
     [GF_LINEAR_GMRES] = {"gmres", gmres_factor, gmres_solve, gmres_release},
+    [GF_LINEAR_COMPRESSED] = {"compressed", gmres_factor, gmres_solve, gmres_release},
 };
 
 /* ---------------------------------------------------------------- interface */
@@ -673,8 +716,9 @@ gf_linear_solver *gf_linear_solver_alloc(int n, const gf_linear_options *opt, gf
         GF_ERROR(err, GF_EINVAL, "linear solver: need n > 0 unknowns (got %d)", n);
         return NULL;
     }
-    if (opt && (opt->method < GF_LINEAR_AUTO || opt->method > GF_LINEAR_GMRES)) {
-        GF_ERROR(err, GF_EINVAL, "linear solver: unknown method %d (expected auto, lu or gmres)", opt->method);
+    if (opt && (opt->method < GF_LINEAR_AUTO || opt->method > GF_LINEAR_COMPRESSED)) {
+        GF_ERROR(err, GF_EINVAL, "linear solver: unknown method %d (expected auto, lu, gmres or compressed)",
+                 opt->method);
         return NULL;
     }
     gf_linear_solver *s = gf_calloc(1, sizeof *s, err);
@@ -683,7 +727,7 @@ gf_linear_solver *gf_linear_solver_alloc(int n, const gf_linear_options *opt, gf
     s->n = n;
     s->opt = with_defaults(opt);
     s->method = gf_linear_choose(n, &s->opt);
-    if (s->method == GF_LINEAR_GMRES && !(s->opt.tol > 0)) {
+    if ((s->method == GF_LINEAR_GMRES || s->method == GF_LINEAR_COMPRESSED) && !(s->opt.tol > 0)) {
         GF_ERROR(err, GF_EINVAL, "linear solver: GMRES needs a residual tolerance > 0 (got %g)", s->opt.tol);
         free(s);
         return NULL;
@@ -712,7 +756,11 @@ int gf_linear_solver_factor(gf_linear_solver *s, double complex *A, const int *n
     if (!s || !A)
         return GF_ERROR(err, GF_EINVAL, "linear solver: factor needs a solver and a matrix");
     double t0 = gf_wall_time();
+    if (s->method == GF_LINEAR_COMPRESSED)
+        return GF_ERROR(err, GF_EINVAL, "linear solver: the compressed method takes an operator "
+                                        "(gf_linear_solver_factor_operator), not a dense matrix");
     s->A = A;
+    s->op = NULL;
     s->factored = 0;
     /* the BLAS thread count is process-wide: only set it outside parallel regions (inside one,
      * the OpenMP build of OpenBLAS runs single-threaded by itself) */
@@ -745,6 +793,26 @@ int gf_linear_solver_solve(gf_linear_solver *s, double complex *b, int nrhs, gf_
     if (!inpar)
         openblas_set_num_threads(old);
     s->stats.solve_time += gf_wall_time() - t0;
+    return rc;
+}
+
+int gf_linear_solver_factor_operator(gf_linear_solver *s, const gf_linear_operator *op, gf_error *err)
+{
+    gf_error local = {0};
+    if (!err)
+        err = &local;
+    if (!s || !op || !op->apply || !op->near_rowptr || !op->near_col || !op->near_val)
+        return GF_ERROR(err, GF_EINVAL, "linear solver: factor_operator needs a solver, a product and near entries");
+    if (s->method != GF_LINEAR_GMRES && s->method != GF_LINEAR_COMPRESSED)
+        return GF_ERROR(err, GF_EINVAL, "linear solver: an operator needs GMRES (the method is %s)", s->m->name);
+    double t0 = gf_wall_time();
+    s->A = NULL;
+    s->op = op;
+    s->factored = 0;
+    int rc = s->m->factor(s, NULL, NULL, err);
+    s->factored = rc == GF_OK;
+    s->stats.factor_time = gf_wall_time() - t0;
+    s->stats.solve_time = 0;
     return rc;
 }
 

@@ -30,7 +30,8 @@
 typedef enum gf_linear_method_id {
     GF_LINEAR_AUTO = 0,
     GF_LINEAR_LU = 1,
-    GF_LINEAR_GMRES = 2
+    GF_LINEAR_GMRES = 2,
+    GF_LINEAR_COMPRESSED = 3 /* GMRES on an operator given by its product (gf_linear_solver_factor_operator) */
 } gf_linear_method_id;
 
 typedef struct gf_linear_options {
@@ -89,5 +90,20 @@ int gf_linear_solver_factor(gf_linear_solver *s, double complex *A, const int *n
 /* Solve for nrhs right-hand sides stored [nrhs][n] in b; overwritten with the solutions. */
 int gf_linear_solver_solve(gf_linear_solver *s, double complex *b, int nrhs, gf_error *err);
 gf_linear_stats gf_linear_solver_stats(const gf_linear_solver *s);
+
+/* A matrix known by its product and by a sparse approximation of its near field (the
+ * "compressed" method: GMRES with the same near-field preconditioner, UMFPACK on the given
+ * entries, and apply() in place of the dense product). apply: Y[k] = A X[k] for k < cnt, vectors
+ * [cnt][n]; called outside parallel regions, it may use OpenMP itself. near_rowptr[n + 1],
+ * near_col[], near_val[]: CSR of the preconditioner's entries (each row's diagonal included). The
+ * operator and its arrays must outlive the solves. */
+typedef struct gf_linear_operator {
+    void (*apply)(void *user, const double complex *X, double complex *Y, int cnt);
+    void *user;
+    const int *near_rowptr, *near_col;
+    const double complex *near_val;
+} gf_linear_operator;
+/* Prepare for solves with the operator (method GMRES or compressed). */
+int gf_linear_solver_factor_operator(gf_linear_solver *s, const gf_linear_operator *op, gf_error *err);
 
 #endif

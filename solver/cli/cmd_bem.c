@@ -32,7 +32,7 @@ static const char usage[] =
     "  --rho R  --g G        water density (kg/m^3), gravity (m/s^2) [environment.rho, .g]\n"
     "  --lid auto|mesh|none|default\n"
     "                        irregular-frequency lid (default: the mesh's, else auto) [bem.lid]\n"
-    "  --solver auto|lu|gmres  linear solver [bem.solver]\n"
+    "  --solver auto|lu|gmres|compressed  linear solver [bem.solver]\n"
     "other options:\n"
     "  -o, --output PATH     output file (default ./hydro.h5)\n"
     "  --wamit PREFIX        also write WAMIT PREFIX.1, .3, .3fk, .3sc, .hst\n"
@@ -72,7 +72,7 @@ int gf_cmd_bem(int argc, char **argv)
                                      GF_CLI_OPT_TEXT("--rho", &k.rho, NULL),
                                      GF_CLI_OPT_TEXT("--g", &k.g, NULL),
                                      GF_CLI_OPT_TEXT("--lid", &k.lid, "auto|mesh|none|default"),
-                                     GF_CLI_OPT_TEXT("--solver", &k.solver, "auto|lu|gmres"),
+                                     GF_CLI_OPT_TEXT("--solver", &k.solver, "auto|lu|gmres|compressed"),
                                      GF_CLI_OPT_TEXT("--headings", &k.headings, NULL),
                                      GF_CLI_OPT_TEXT("--periods", &k.periods, NULL),
                                      GF_CLI_OPT_TEXT("--cog", &k.cog, NULL),

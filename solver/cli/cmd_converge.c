@@ -56,7 +56,7 @@ static const char usage[] =
     "  --rho R  --g G        water density (kg/m^3), gravity (m/s^2) [environment.rho, .g]\n"
     "  --lid auto|mesh|none|default\n"
     "                        irregular-frequency lid [bem.lid]\n"
-    "  --solver auto|lu|gmres  linear solver [bem.solver]\n"
+    "  --solver auto|lu|gmres|compressed  linear solver [bem.solver]\n"
     "other options:\n"
     "  -o, --output DIR      folder for the bem files, figures and tables (default ./converge)\n"
     "  --set key=value       override a case key (repeatable)\n"
@@ -443,7 +443,7 @@ int gf_cmd_converge(int argc, char **argv)
                                      GF_CLI_OPT_TEXT("--rho", &k.rho, NULL),
                                      GF_CLI_OPT_TEXT("--g", &k.g, NULL),
                                      GF_CLI_OPT_TEXT("--lid", &k.lid, "auto|mesh|none|default"),
-                                     GF_CLI_OPT_TEXT("--solver", &k.solver, "auto|lu|gmres"),
+                                     GF_CLI_OPT_TEXT("--solver", &k.solver, "auto|lu|gmres|compressed"),
                                      GF_CLI_OPT_TEXT("--headings", &k.headings, NULL),
                                      GF_CLI_OPT_TEXT("--periods", &k.periods, NULL),
                                      GF_CLI_OPT_TEXT("--cog", &k.cog, NULL),

@@ -245,6 +245,17 @@ void gf_cli_json_bem(gf_json *j, const gf_pipeline_bem_result *r, const char *ou
     int nj = r->nfreq + (r->limits ? 2 : 0);
     gf_json_number(j, "time_per_frequency_s", nj ? res->time_total / nj : 0);
     gf_json_number(j, "memory_planned_bytes", (double)res->memory_planned);
+    if (res->compressed_near_blocks) { /* the compressed solver's blocks by type */
+        gf_json_object_begin(j, "compressed");
+        gf_json_int(j, "near_blocks", res->compressed_near_blocks);
+        gf_json_int(j, "far_blocks", res->compressed_far_blocks);
+        gf_json_number(j, "near_bytes", (double)res->memory_near_planned);
+        gf_json_number(j, "far_bytes_planned", (double)res->memory_far_planned);
+        gf_json_number(j, "far_bytes", (double)res->memory_far);
+        gf_json_int(j, "rank_max", res->compressed_rank_max);
+        gf_json_number(j, "ratio_to_dense", res->compressed_ratio);
+        gf_json_object_end(j);
+    }
     gf_json_number(j, "peak_memory_bytes", gf_memory_peak());
     gf_json_number(j, "volume_m3", r->hs.volume);
     const gf_bem_resolution *rs = &r->resolution; /* panels per wavelength (solver/bem/bem_checks.h) */

@@ -227,7 +227,13 @@ static void bem_options_from_case(const gf_case *c, double rho, double g, const 
     o->lid_size = gf_case_double(c, "bem.lid_size");
     o->lid_gap = gf_case_double(c, "bem.lid_gap");
     const char *sol = gf_case_string(c, "bem.solver");
-    o->linear.method = !strcmp(sol, "lu") ? GF_LINEAR_LU : !strcmp(sol, "gmres") ? GF_LINEAR_GMRES : GF_LINEAR_AUTO;
+    o->linear.method = !strcmp(sol, "lu")           ? GF_LINEAR_LU
+                       : !strcmp(sol, "gmres")      ? GF_LINEAR_GMRES
+                       : !strcmp(sol, "compressed") ? GF_LINEAR_COMPRESSED
+                                                    : GF_LINEAR_AUTO;
+    o->compressed.tol = gf_case_double(c, "bem.compressed_tol");
+    o->compressed.eta = gf_case_double(c, "bem.compressed_eta");
+    o->compressed.max_rank = gf_case_int(c, "bem.compressed_max_rank");
     o->linear.tol = gf_case_double(c, "bem.gmres_tol");
     o->threads = gf_case_int(c, "bem.threads");
     if (o->threads <= 0)
@@ -311,12 +317,20 @@ static int bem_write(const gf_case *c, const gf_bem_options *o, const gf_bem_res
 {
     const char *tnames[3] = {"assembly", "solve", "total"};
     double tsec[3] = {res->time_assembly, res->time_solve, res->time_total};
-    char opts[512];
+    char opts[1024], comp[400] = "";
+    if (res->compressed_near_blocks) /* the compressed solver's settings and blocks by type */
+        snprintf(comp, sizeof comp,
+                 ",\"compressed\":{\"tol\":%g,\"eta\":%g,\"leaf\":%d,\"max_rank\":%d,\"near_blocks\":%d,"
+                 "\"far_blocks\":%d,\"near_bytes\":%zu,\"far_bytes_planned\":%zu,\"far_bytes\":%zu,\"rank_max\":%d,"
+                 "\"ratio_to_dense\":%.4g}",
+                 o->compressed.tol, o->compressed.eta, o->compressed.leaf, o->compressed.max_rank,
+                 res->compressed_near_blocks, res->compressed_far_blocks, res->memory_near_planned,
+                 res->memory_far_planned, res->memory_far, res->compressed_rank_max, res->compressed_ratio);
     snprintf(opts, sizeof opts,
              "{\"formulation\":\"direct, constant panels\",\"solver\":\"%s\",\"gmres_tol\":%g,\"lid\":\"%s\","
-             "\"lid_panels\":%d,\"lid_gap\":%g,\"blocks\":%d,\"unknowns_per_block\":%d,\"threads\":%d,\"limits\":%s}",
+             "\"lid_panels\":%d,\"lid_gap\":%g,\"blocks\":%d,\"unknowns_per_block\":%d,\"threads\":%d,\"limits\":%s%s}",
              res->solver, o->linear.tol, gf_case_string(c, "bem.lid"), res->nlid, res->lid_gap, res->nblock,
-             res->nunknown, res->threads, o->limits ? "true" : "false");
+             res->nunknown, res->threads, o->limits ? "true" : "false", comp);
     gf_hydro_h5_extras ex = {.body_name = gf_case_string(c, "ship.name"),
                              .mesh = res->mesh,
                              .radiation_potential = res->radiation_potential,

@@ -1,0 +1,114 @@
+/* The compressed solver (bem.solver = "compressed", solver/bem/bem_hmatrix.h) against the dense
+ * one on the same mesh: A, B and X within 1e-4 of their largest entry. The meshes are small so
+ * the test is quick, with leaves small enough that most of the matrix lies in far (low-rank)
+ * blocks; a loose tolerance must give a measurably larger error (the comparison can fail). */
+#include "tests/support/test_support.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "mesh/primitives.h"
+#include "solver/bem/bem.h"
+
+/* max |a - b| / max |a| over A, B (6 x 6 per frequency) and X (per frequency, heading, mode) */
+typedef struct compare {
+    double added_mass, damping, excitation;
+} compare;
+
+static double worst_real(const double *a, const double *b, size_t n)
+{
+    double d = 0, s = 0;
+    for (size_t q = 0; q < n; q++) {
+        d = fmax(d, fabs(a[q] - b[q]));
+        s = fmax(s, fabs(a[q]));
+    }
+    return s > 0 ? d / s : d;
+}
+
+static double worst_complex(const double complex *a, const double complex *b, size_t n)
+{
+    double d = 0, s = 0;
+    for (size_t q = 0; q < n; q++) {
+        d = fmax(d, cabs(a[q] - b[q]));
+        s = fmax(s, cabs(a[q]));
+    }
+    return s > 0 ? d / s : d;
+}
+
+static compare compare_results(const gf_bem_result *dense, const gf_bem_result *comp)
+{
+    const gf_hydro *a = dense->hydro, *b = comp->hydro;
+    size_t n36 = (size_t)a->nfreq * 36, nx = (size_t)a->nfreq * (size_t)a->nheading * 6;
+    return (compare){worst_real(a->added_mass, b->added_mass, n36), worst_real(a->damping, b->damping, n36),
+                     worst_complex(a->excitation, b->excitation, nx)};
+}
+
+static gf_bem_result *solve(const gf_mesh *m, int method, double tol, int leaf, const double *omega, int nf)
+{
+    gf_bem_options o;
+    gf_bem_options_init(&o);
+    static const double heading[2] = {0, 60};
+    o.nfreq = nf;
+    o.omega = omega;
+    o.nheading = 2;
+    o.heading = heading;
+    o.limits = 0;
+    o.linear.method = method;
+    o.linear.tol = 1e-10;
+    o.compressed.tol = tol;
+    o.compressed.leaf = leaf;
+    gf_error err = {0};
+    gf_bem_result *r = NULL;
+    if (gf_bem_solve(m, &o, &r, &err) != GF_OK)
+        fail_msg("%s", err.message);
+    return r;
+}
+
+static void report(const char *what, const gf_bem_result *r, compare c)
+{
+    print_message("%s: %d unknowns, blocks %d near / %d far, near %.2f MB, far %.2f MB (planned %.2f MB), rank max %d, "
+                  "ratio to dense %.3f, GMRES %d iterations; A %.2e B %.2e X %.2e of the largest entry\n",
+                  what, r->nunknown, r->compressed_near_blocks, r->compressed_far_blocks, r->memory_near_planned / 1e6,
+                  r->memory_far / 1e6, r->memory_far_planned / 1e6, r->compressed_rank_max, r->compressed_ratio,
+                  r->gmres_iterations, c.added_mass, c.damping, c.excitation);
+}
+
+static void test_hemisphere(void **state)
+{
+    (void)state;
+    gf_error err = {0};
+    gf_mesh *m = NULL;
+    /* the whole body (748 wetted panels, graded to the waterline) and its lid */
+    gf_primitive_options po = {.symmetry = GF_SYM_NONE, .lid = 1};
+    assert_int_equal(gf_mesh_hemisphere_graded(1.0, 0.15, 0.25, &po, &m, &err), GF_OK);
+    const double omega[2] = {sqrt(0.5 * 9.81), sqrt(2.0 * 9.81)}; /* ka = 0.5, 2 */
+    gf_bem_result *dense = solve(m, GF_LINEAR_LU, 0, 0, omega, 2);
+    gf_bem_result *comp = solve(m, GF_LINEAR_COMPRESSED, 1e-5, 16, omega, 2);
+    compare c = compare_results(dense, comp);
+    report("hemisphere, tol 1e-5", comp, c);
+    assert_string_equal(comp->solver, "compressed");
+    assert_true(comp->compressed_far_blocks > 0);
+    assert_true(comp->compressed_ratio < 0.8); /* it does compress */
+    assert_true(comp->memory_far <= comp->memory_far_planned);
+    assert_true(c.added_mass <= 1e-4 && c.damping <= 1e-4 && c.excitation <= 1e-4);
+    /* a loose tolerance: measurably worse, so the comparison above can fail */
+    gf_bem_result *loose = solve(m, GF_LINEAR_COMPRESSED, 3e-2, 16, omega, 2);
+    compare cl = compare_results(dense, loose);
+    report("hemisphere, tol 3e-2", loose, cl);
+    double worst = fmax(c.added_mass, fmax(c.damping, c.excitation));
+    double worst_loose = fmax(cl.added_mass, fmax(cl.damping, cl.excitation));
+    assert_true(worst_loose > 1e-4 && worst_loose > 10 * worst);
+    gf_bem_result_free(&dense);
+    gf_bem_result_free(&comp);
+    gf_bem_result_free(&loose);
+    gf_mesh_free(&m);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_hemisphere),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
