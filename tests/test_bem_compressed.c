@@ -9,6 +9,8 @@
 #include <string.h>
 
 #include "mesh/primitives.h"
+#include "mesh/tug.h"
+#include "solver/setup/tug_case.h"
 #include "solver/bem/bem.h"
 
 /* max |a - b| / max |a| over A, B (6 x 6 per frequency) and X (per frequency, heading, mode) */
@@ -44,7 +46,7 @@ static compare compare_results(const gf_bem_result *dense, const gf_bem_result *
                      worst_complex(a->excitation, b->excitation, nx)};
 }
 
-static gf_bem_result *solve(const gf_mesh *m, int method, double tol, int leaf, const double *omega, int nf)
+static gf_bem_result *solve(const gf_mesh *m, int method, double tol, int leaf, const double *omega, int nf, double depth)
 {
     gf_bem_options o;
     gf_bem_options_init(&o);
@@ -54,6 +56,7 @@ static gf_bem_result *solve(const gf_mesh *m, int method, double tol, int leaf, 
     o.nheading = 2;
     o.heading = heading;
     o.limits = 0;
+    o.depth = depth;
     o.linear.method = method;
     o.linear.tol = 1e-10;
     o.compressed.tol = tol;
@@ -83,8 +86,8 @@ static void test_hemisphere(void **state)
     gf_primitive_options po = {.symmetry = GF_SYM_NONE, .lid = 1};
     assert_int_equal(gf_mesh_hemisphere_graded(1.0, 0.15, 0.25, &po, &m, &err), GF_OK);
     const double omega[2] = {sqrt(0.5 * 9.81), sqrt(2.0 * 9.81)}; /* ka = 0.5, 2 */
-    gf_bem_result *dense = solve(m, GF_LINEAR_LU, 0, 0, omega, 2);
-    gf_bem_result *comp = solve(m, GF_LINEAR_COMPRESSED, 1e-5, 16, omega, 2);
+    gf_bem_result *dense = solve(m, GF_LINEAR_LU, 0, 0, omega, 2, INFINITY);
+    gf_bem_result *comp = solve(m, GF_LINEAR_COMPRESSED, 1e-5, 16, omega, 2, INFINITY);
     compare c = compare_results(dense, comp);
     report("hemisphere, tol 1e-5", comp, c);
     assert_string_equal(comp->solver, "compressed");
@@ -93,7 +96,7 @@ static void test_hemisphere(void **state)
     assert_true(comp->memory_far <= comp->memory_far_planned);
     assert_true(c.added_mass <= 1e-4 && c.damping <= 1e-4 && c.excitation <= 1e-4);
     /* a loose tolerance: measurably worse, so the comparison above can fail */
-    gf_bem_result *loose = solve(m, GF_LINEAR_COMPRESSED, 3e-2, 16, omega, 2);
+    gf_bem_result *loose = solve(m, GF_LINEAR_COMPRESSED, 3e-2, 16, omega, 2, INFINITY);
     compare cl = compare_results(dense, loose);
     report("hemisphere, tol 3e-2", loose, cl);
     double worst = fmax(c.added_mass, fmax(c.damping, c.excitation));
@@ -105,10 +108,33 @@ static void test_hemisphere(void **state)
     gf_mesh_free(&m);
 }
 
+/* The tug with its appendages (mesh/tug.h, coarse 2.5 m panels) in 16 m of water: the
+ * finite-depth Green function, a hull with thin appendages, the generated lid. */
+static void test_tug(void **state)
+{
+    (void)state;
+    gf_error err = {0};
+    gf_tug_geometry g;
+    gf_mesh *m = NULL;
+    if (gf_tug_geometry_default(&g, &err) || gf_tug_mesh(&g, 2.5, &m, &err))
+        fail_msg("%s", err.message);
+    const double omega[2] = {2 * M_PI / 8.0, 2 * M_PI / 4.0};
+    gf_bem_result *dense = solve(m, GF_LINEAR_LU, 0, 0, omega, 2, 16.0);
+    gf_bem_result *comp = solve(m, GF_LINEAR_COMPRESSED, 1e-5, 16, omega, 2, 16.0);
+    compare c = compare_results(dense, comp);
+    report("tug 2.5 m, tol 1e-5", comp, c);
+    assert_true(comp->compressed_far_blocks > 0);
+    assert_true(c.added_mass <= 1e-4 && c.damping <= 1e-4 && c.excitation <= 1e-4);
+    gf_bem_result_free(&dense);
+    gf_bem_result_free(&comp);
+    gf_mesh_free(&m);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_hemisphere),
+        cmocka_unit_test(test_tug),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
