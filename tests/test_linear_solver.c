@@ -149,6 +149,81 @@ static void test_gmres_bem_like(void **state)
     free(x2);
 }
 
+/* The compressed method: GMRES on an operator known by its product (here a dense product) and
+ * by given near-field entries (the diagonal and its neighbours), against LU; it refuses a dense
+ * matrix. */
+typedef struct dense_op {
+    const double complex *A;
+    int n;
+} dense_op;
+
+static void dense_apply(void *user, const double complex *X, double complex *Y, int cnt)
+{
+    const dense_op *o = user;
+    for (int c = 0; c < cnt; c++)
+        for (int i = 0; i < o->n; i++) {
+            double complex s = 0;
+            for (int j = 0; j < o->n; j++)
+                s += o->A[(size_t)i * o->n + j] * X[(size_t)c * o->n + j];
+            Y[(size_t)c * o->n + i] = s;
+        }
+}
+
+static void test_operator_gmres(void **state)
+{
+    (void)state;
+    unsigned long long seed = 7;
+    int n = 200, nrhs = 3;
+    double complex *A = malloc(sizeof *A * (size_t)n * n), *b = malloc(sizeof *b * (size_t)n * nrhs);
+    double complex *x1 = malloc(sizeof *b * (size_t)n * nrhs), *x2 = malloc(sizeof *b * (size_t)n * nrhs);
+    for (int i = 0; i < n; i++)
+        for (int j = 0; j < n; j++)
+            A[(size_t)i * n + j] = (urand(&seed) - 0.5 + I * (urand(&seed) - 0.5)) / sqrt(n) +
+                                   (i == j ? 2.0 : abs(i - j) == 1 ? 0.7 : 0.0);
+    for (int k = 0; k < n * nrhs; k++)
+        b[k] = urand(&seed) - 0.5 + I * (urand(&seed) - 0.5);
+    solve_with(GF_LINEAR_LU, A, b, x1, n, nrhs, NULL, NULL, NULL);
+    int *rowptr = malloc(sizeof(int) * (n + 1)), *col = malloc(sizeof(int) * 3 * n);
+    double complex *val = malloc(sizeof *val * 3 * n);
+    rowptr[0] = 0;
+    for (int i = 0; i < n; i++) {
+        int q = rowptr[i];
+        for (int j = i - 1; j <= i + 1; j++)
+            if (j >= 0 && j < n) {
+                col[q] = j;
+                val[q++] = A[(size_t)i * n + j];
+            }
+        rowptr[i + 1] = q;
+    }
+    dense_op d = {A, n};
+    gf_linear_operator op = {.apply = dense_apply, .user = &d, .near_rowptr = rowptr, .near_col = col, .near_val = val};
+    gf_error err = {0};
+    gf_linear_options o = {.method = GF_LINEAR_COMPRESSED, .tol = 1e-12, .threads = 2};
+    gf_linear_solver *s = gf_linear_solver_alloc(n, &o, &err);
+    assert_non_null(s);
+    assert_string_equal(gf_linear_solver_name(s), "compressed");
+    assert_int_equal(gf_linear_solver_factor(s, A, NULL, NULL, &err), GF_EINVAL); /* needs an operator */
+    memcpy(x2, b, sizeof *b * (size_t)n * nrhs);
+    if (gf_linear_solver_factor_operator(s, &op, &err) != GF_OK || gf_linear_solver_solve(s, x2, nrhs, &err) != GF_OK)
+        fail_msg("%s", err.message);
+    assert_true(gf_linear_solver_stats(s).iterations > 0);
+    gf_linear_solver_free(&s);
+    double dmax = 0, xmax = 0;
+    for (int k = 0; k < n * nrhs; k++) {
+        dmax = fmax(dmax, cabs(x1[k] - x2[k]));
+        xmax = fmax(xmax, cabs(x1[k]));
+    }
+    if (!(dmax <= 1e-10 * xmax))
+        fail_msg("LU and operator GMRES differ by %.3g (max |x| %.3g)", dmax, xmax);
+    free(A);
+    free(b);
+    free(x1);
+    free(x2);
+    free(rowptr);
+    free(col);
+    free(val);
+}
+
 static void test_choice_and_errors(void **state)
 {
     (void)state;
@@ -209,6 +284,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_random_systems_agree),
         cmocka_unit_test(test_gmres_bem_like),
+        cmocka_unit_test(test_operator_gmres),
         cmocka_unit_test(test_choice_and_errors),
     };
     return cmocka_run_group_tests_name("linear_solver", tests, NULL, NULL);

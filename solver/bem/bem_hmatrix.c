@@ -628,6 +628,7 @@ void gf_hmatrix_apply(const gf_hmatrix *h, const double complex *XD, const doubl
         free(acc);
         return;
     }
+    int lost = 0; /* a thread without its work vector: the product is reported as NaN */
     for (int c = 0; c < cnt; c++)
         for (int k = 0; k < n; k++) {
             xd[(size_t)c * N + k] = XD ? XD[(size_t)c * N + h->perm[k]] : 0;
@@ -640,6 +641,10 @@ void gf_hmatrix_apply(const gf_hmatrix *h, const double complex *XD, const doubl
         int rmax = h->opt.max_rank;
         double complex *tmp = malloc(sizeof *tmp * (size_t)(rmax > 0 ? rmax : 1));
         const double complex one = 1, zero = 0;
+        if (!tmp) {
+#pragma omp atomic write
+            lost = 1;
+        }
 #pragma omp for schedule(static)
         for (int q = 0; q < h->nbl; q++) {
             const block *B = &h->bl[q];
@@ -667,7 +672,7 @@ void gf_hmatrix_apply(const gf_hmatrix *h, const double complex *XD, const doubl
             double complex s = 0;
             for (int t = 0; t < nt; t++)
                 s += acc[((size_t)t * (size_t)cnt + (size_t)c) * N + (size_t)k];
-            Y[(size_t)c * N + h->perm[k]] = s;
+            Y[(size_t)c * N + h->perm[k]] = lost ? NAN : s;
         }
     free(xd);
     free(acc);
