@@ -82,7 +82,7 @@ static void report(const char *what, const gf_bem_result *r)
     printf("    time per frequency %.1f s wall (assembly %.1f s, solve %.1f s), GMRES %d iterations\n", r->time_total,
            r->time_assembly, r->time_solve, r->gmres_iterations);
     if (r->compressed_near_blocks)
-        printf("    blocks: %d near (dense) %.3f GiB, %d far (low rank) %.3f GiB (planned bound %.3f GiB), rank max %d, "
+        printf("    blocks: %d near (dense) %.3f GiB, %d far (low rank) %.3f GiB (planned %.3f GiB), rank max %d, "
                "%.3f of dense S and D\n",
                r->compressed_near_blocks, r->memory_near_planned / GIB, r->compressed_far_blocks, r->memory_far / GIB,
                r->memory_far_planned / GIB, r->compressed_rank_max, r->compressed_ratio);
@@ -185,9 +185,9 @@ static void part4(int n4, int run4)
     gf_bem_options o;
     options(&o, GF_LINEAR_COMPRESSED, &omega, INFINITY);
     o.memory_limit = (size_t)1 << 50;
-    printf("  %d panels (%d lid): compressed plan %.2f GiB (far blocks at the rank bound %d), dense plan %.2f GiB, "
+    printf("  %d panels (%d lid): compressed plan %.2f GiB (far blocks at the planned rank %d), dense plan %.2f GiB, "
            "available %.2f GiB\n",
-           m->npanel, count_lid(m), gf_bem_memory_plan(m, &o, count_lid(m)) / GIB, o.compressed.max_rank,
+           m->npanel, count_lid(m), gf_bem_memory_plan(m, &o, count_lid(m)) / GIB, o.compressed.plan_rank,
            dense_plan(m, &omega, INFINITY) / GIB, gf_memory_available() / GIB);
     if (run4) {
         gf_bem_result *c = run(m, GF_LINEAR_COMPRESSED, &omega, INFINITY);

@@ -93,7 +93,6 @@ static void test_hemisphere(void **state)
     assert_string_equal(comp->solver, "compressed");
     assert_true(comp->compressed_far_blocks > 0);
     assert_true(comp->compressed_ratio < 0.8); /* it does compress */
-    assert_true(comp->memory_far <= comp->memory_far_planned);
     assert_true(c.added_mass <= 1e-4 && c.damping <= 1e-4 && c.excitation <= 1e-4);
     /* a loose tolerance: measurably worse, so the comparison above can fail */
     gf_bem_result *loose = solve(m, GF_LINEAR_COMPRESSED, 3e-2, 16, omega, 2, INFINITY);

@@ -146,6 +146,8 @@ typedef struct gf_bem_options {
         double eta;            /* admissibility min(diam) <= eta dist (default 1) */
         int leaf;              /* panels in a leaf cluster (default 64) */
         int max_rank;          /* most ACA terms of a far block (default 128) */
+        int plan_rank;         /* rank of a far block the memory plan assumes (default 32); the fill stops with
+                                  GF_ENOMEM if the ranks reached take more than the budget left */
     } compressed;
     int threads;               /* OpenMP threads (0: omp_get_max_threads()) */
     size_t memory_limit;       /* bytes allowed (0: MemAvailable of /proc/meminfo) */
@@ -197,7 +199,7 @@ typedef struct gf_bem_result {
     size_t memory_planned;                 /* bytes planned (matrices and work) */
     /* compressed solver only (0 otherwise): the blocks of the largest frequency's matrices */
     size_t memory_near_planned;            /* dense near blocks, S and D (bytes; planned = used) */
-    size_t memory_far_planned;             /* low-rank far blocks at the rank bound (bytes) */
+    size_t memory_far_planned;             /* low-rank far blocks at the plan's rank (bytes) */
     size_t memory_far;                     /* low-rank far blocks as computed, largest over the frequencies */
     int compressed_near_blocks, compressed_far_blocks;
     int compressed_rank_max;               /* largest rank of a far block over the frequencies */

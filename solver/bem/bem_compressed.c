@@ -14,6 +14,9 @@ static gf_hmatrix_options hm_options(const gf_bem_options *opt, int threads)
                                 .tol = opt->compressed.tol,
                                 .leaf = opt->compressed.leaf,
                                 .max_rank = opt->compressed.max_rank,
+                                .plan_rank = opt->compressed.plan_rank < opt->compressed.max_rank
+                                                 ? opt->compressed.plan_rank
+                                                 : opt->compressed.max_rank,
                                 .threads = threads > 0 ? threads : 1};
 }
 
@@ -75,6 +78,18 @@ static void system_apply(void *user, const double complex *X, double complex *Y,
 
 static int keep_of(const gf_bem_options *opt) { return opt->linear.near_per_row > 0 ? opt->linear.near_per_row : 32; }
 
+/* Bytes of the solve with the blocks of hm: the blocks (far at the plan's rank); GMRES's bases and
+ * sparse factors; the near-field CSR and its selection; the products' copies (2 + threads
+ * accumulators inside gf_hmatrix_apply, 2 in system_apply). */
+static size_t solve_bytes(const gf_hmatrix *hm, int na, int nrhs, const gf_bem_options *opt, int threads)
+{
+    size_t N = (size_t)na, K = (size_t)keep_of(opt) + 1, T = (size_t)(threads > 0 ? threads : 1);
+    gf_linear_options lo = opt->linear;
+    lo.method = GF_LINEAR_COMPRESSED;
+    return gf_hmatrix_plan_bytes(hm) + gf_linear_memory(na, nrhs, GF_LINEAR_COMPRESSED, &lo) +
+           N * K * (sizeof(int) + sizeof(double complex) + 32) + (4 + T) * N * (size_t)nrhs * sizeof(double complex);
+}
+
 int gf_bem_compressed_plan(int nw, int na, const double (*centroid)[3], int nrhs, const gf_bem_options *opt,
                            int threads, size_t *bytes, gf_hmatrix_stats *st, gf_error *err)
 {
@@ -82,13 +97,7 @@ int gf_bem_compressed_plan(int nw, int na, const double (*centroid)[3], int nrhs
     gf_hmatrix *hm = gf_hmatrix_alloc(na, nw, centroid, &ho, err);
     if (!hm)
         return err->code;
-    size_t N = (size_t)na, K = (size_t)keep_of(opt) + 1, T = (size_t)ho.threads;
-    gf_linear_options lo = opt->linear;
-    lo.method = GF_LINEAR_COMPRESSED;
-    /* blocks; GMRES's bases and sparse factors; the near-field CSR and its selection; the products'
-     * copies (2 + threads accumulators inside gf_hmatrix_apply, 2 in system_apply) */
-    *bytes = gf_hmatrix_plan_bytes(hm) + gf_linear_memory(na, nrhs, GF_LINEAR_COMPRESSED, &lo) +
-             N * K * (sizeof(int) + sizeof(double complex) + 32) + (4 + T) * N * (size_t)nrhs * sizeof(double complex);
+    *bytes = solve_bytes(hm, na, nrhs, opt, ho.threads);
     *st = gf_hmatrix_plan(hm);
     gf_hmatrix_free(&hm);
     return GF_OK;
@@ -108,6 +117,20 @@ int gf_bem_compressed_solve(gf_bem_compressed_job *J, gf_error *err)
     free(xc);
     if (!hm)
         return err->code;
+    /* what the far blocks may take: the budget less everything else of the plan */
+    if (J->memory_avail) {
+        size_t other = solve_bytes(hm, na, nrhs, J->opt, ho.threads) - gf_hmatrix_plan(hm).far_bytes;
+        gf_hmatrix_free(&hm);
+        ho.far_budget = J->memory_avail > other ? J->memory_avail - other : 1;
+        if (!(xc = gf_malloc(NA, sizeof *xc, err)))
+            return err->code;
+        for (int i = 0; i < na; i++)
+            memcpy(xc[i], J->panel[i].centroid, sizeof xc[i]);
+        hm = gf_hmatrix_alloc(na, nw, (const double(*)[3])xc, &ho, err);
+        free(xc);
+        if (!hm)
+            return err->code;
+    }
     int *rowptr = NULL, *col = NULL;
     double complex *val = NULL, *v = NULL;
     gf_linear_solver *ls = NULL;

@@ -34,6 +34,7 @@ struct gf_hmatrix {
     block *bl;
     int nbl, capbl;
     int filled;
+    size_t far_used;       /* bytes of the far blocks computed so far */
 };
 
 /* ---------------------------------------------------------------- trees */
@@ -185,7 +186,7 @@ gf_hmatrix *gf_hmatrix_alloc(int n, int nbody, const double (*centroid)[3], cons
                              gf_error *err)
 {
     if (n <= 0 || nbody < 0 || nbody > n || !opt || !(opt->eta > 0) || !(opt->tol > 0 && opt->tol < 1) ||
-        opt->leaf < 1 || opt->max_rank < 1 || opt->threads < 1) {
+        opt->leaf < 1 || opt->max_rank < 1 || opt->plan_rank < 1 || opt->threads < 1) {
         GF_ERROR(err, GF_EINVAL,
                  "bem compressed: need n > 0 panels, eta > 0, 0 < tol < 1, leaf >= 1, max_rank >= 1, threads >= 1 "
                  "(got n %d, eta %g, tol %g, leaf %d, max_rank %d)",
@@ -248,13 +249,13 @@ static size_t fill_work_bytes(size_t m, size_t n, size_t r)
 static gf_hmatrix_stats plan_stats(const gf_hmatrix *h, size_t *work)
 {
     gf_hmatrix_stats st = {0};
-    size_t R = (size_t)h->opt.max_rank, wmax = 0;
+    size_t R = (size_t)h->opt.max_rank, RP = (size_t)h->opt.plan_rank, wmax = 0;
     for (int b = 0; b < h->nbl; b++) {
         size_t m = (size_t)size_of(h, h->bl[b].s), n = (size_t)size_of(h, h->bl[b].t);
         if (h->bl[b].far) {
             st.nfar++;
             st.far_entries += m * n;
-            size_t r = R < (m < n ? m : n) ? R : (m < n ? m : n);
+            size_t r = RP < (m < n ? m : n) ? RP : (m < n ? m : n);
             st.far_bytes += far_bytes(m, n, r);
             size_t w = fill_work_bytes(m, n, R);
             wmax = w > wmax ? w : wmax;
@@ -538,6 +539,16 @@ static int far_fill(gf_hmatrix *h, block *B, gf_hmatrix_entries entries, void *u
         for (int c = 0; c < r; c++)
             for (int j = n; j < N; j++)
                 V[(size_t)c * NN + (size_t)j] /= sigma;
+        size_t used, add = far_bytes(M, (size_t)n, (size_t)r);
+#pragma omp atomic capture
+        used = h->far_used += add;
+        if (h->opt.far_budget && used > h->opt.far_budget) {
+            rc = GF_ERROR(err, GF_ENOMEM,
+                          "bem compressed: the far blocks need more than the %.2f GiB left for them (ranks above the "
+                          "plan's %d; raise bem.compressed_plan_rank to plan for them, or use a coarser mesh)",
+                          h->opt.far_budget / 1073741824.0, h->opt.plan_rank);
+            goto out;
+        }
         B->rank = r;
         /* shrink to the rank kept (a failed shrink keeps the larger arrays) */
         double complex *u2 = realloc(U, sizeof *U * M * (size_t)(r ? r : 1));

@@ -39,6 +39,9 @@ typedef struct gf_hmatrix_options {
     double tol;   /* relative tolerance of the far blocks (-), in (0, 1) */
     int leaf;     /* most panels in a leaf cluster (>= 1) */
     int max_rank; /* most terms of a far block's ACA; a block that does not reach tol within it is an error */
+    int plan_rank; /* rank the memory plan assumes for a far block (<= max_rank) */
+    size_t far_budget; /* bytes the far blocks may take in all (0: not limited); beyond it the fill stops with
+                          GF_ENOMEM */
     int threads;  /* OpenMP threads (>= 1) */
 } gf_hmatrix_options;
 
@@ -63,8 +66,10 @@ gf_hmatrix *gf_hmatrix_alloc(int n, int nbody, const double (*centroid)[3], cons
                              gf_error *err);
 void gf_hmatrix_free(gf_hmatrix **h);
 
-/* The memory plan before any entry is computed: near blocks exactly, far blocks at the bound
- * max_rank (m + 2n) per block of m x n (or dense, 2 m n, if smaller), plus the fill's work space. */
+/* The memory plan before any entry is computed: near blocks exactly, far blocks at the assumed
+ * rank plan_rank, plan_rank (m + 2n) per block of m x n (or at min(m, n) if smaller), plus the
+ * fill's work space at max_rank. The far blocks' ranks are only known once computed: the fill
+ * checks what they take against far_budget as it goes. */
 gf_hmatrix_stats gf_hmatrix_plan(const gf_hmatrix *h);
 size_t gf_hmatrix_plan_bytes(const gf_hmatrix *h);
 

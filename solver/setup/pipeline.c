@@ -234,6 +234,7 @@ static void bem_options_from_case(const gf_case *c, double rho, double g, const 
     o->compressed.tol = gf_case_double(c, "bem.compressed_tol");
     o->compressed.eta = gf_case_double(c, "bem.compressed_eta");
     o->compressed.max_rank = gf_case_int(c, "bem.compressed_max_rank");
+    o->compressed.plan_rank = gf_case_int(c, "bem.compressed_plan_rank");
     o->linear.tol = gf_case_double(c, "bem.gmres_tol");
     o->threads = gf_case_int(c, "bem.threads");
     if (o->threads <= 0)
