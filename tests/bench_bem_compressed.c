@@ -9,9 +9,10 @@
  *     the dense solve's peak from the plan (gf_bem_memory_plan with LU, plus the Rankine cache the
  *     dense run keeps when it fits; the dense run itself is not made); target < 0.3.
  *  3. The whole tug with blades (mesh/tug.h default geometry) at tug_size m (default 0: plan only
- *     at 0.25 m), 16 m of water, T = 6 s: the plan, and the run if tug_size > 0; target < 6 GiB.
- *  4. A hemisphere of about n4 panels (default 100,000): the plan by block type (and the run only
- *     with run4 = 1).
+ *     at 0.25 m; < 0 skips), 16 m of water, T = 6 s: the plan, and the run if tug_size > 0; target
+ *     < 6 GiB.
+ *  4. A hemisphere of about n4 wetted panels (default 100,000), no lid (ka = 1 is below its first
+ *     irregular frequency, ka ~ 2.5): the plan by block type (and the run only with run4 = 1).
  * Usage: bench_bem_compressed [n1 [n2 [tug_size [n4 [run4]]]]]; 0 skips a part. */
 #include <complex.h>
 #include <math.h>
@@ -22,16 +23,17 @@
 #include "mesh/primitives.h"
 #include "mesh/tug.h"
 #include "solver/bem/bem.h"
+#include "solver/bem/bem_hmatrix.h"
 #include "solver/bem/linear_solver.h"
 #include "solver/setup/tug_case.h"
 
 #define GIB 1073741824.0
 
-static gf_mesh *hemisphere(int npanel)
+static gf_mesh *hemisphere_lid(int npanel, int lid)
 {
     /* 748 wetted panels at size 0.15 (tests/test_bem_hemisphere.c); the count goes as 1 / size^2 */
     double size = 0.15 * sqrt(748.0 / npanel);
-    gf_primitive_options po = {.symmetry = GF_SYM_NONE, .lid = 1};
+    gf_primitive_options po = {.symmetry = GF_SYM_NONE, .lid = lid};
     gf_mesh *m = NULL;
     gf_error err = {0};
     if (gf_mesh_hemisphere_graded(1.0, size, 0.25, &po, &m, &err)) {
@@ -40,6 +42,8 @@ static gf_mesh *hemisphere(int npanel)
     }
     return m;
 }
+
+static gf_mesh *hemisphere(int npanel) { return hemisphere_lid(npanel, 1); }
 
 static void options(gf_bem_options *o, int method, const double *omega, double depth)
 {
@@ -89,10 +93,11 @@ static void report(const char *what, const gf_bem_result *r)
     printf("    memory planned %.2f GiB, peak RSS so far %.2f GiB\n", r->memory_planned / GIB, gf_memory_peak() / GIB);
 }
 
-static gf_bem_result *run(const gf_mesh *m, int method, const double *omega, double depth)
+static gf_bem_result *run_lid(const gf_mesh *m, int method, const double *omega, double depth, int lid)
 {
     gf_bem_options o;
     options(&o, method, omega, depth);
+    o.lid = lid;
     gf_error err = {0};
     gf_bem_result *r = NULL;
     if (gf_bem_solve(m, &o, &r, &err)) {
@@ -100,6 +105,11 @@ static gf_bem_result *run(const gf_mesh *m, int method, const double *omega, dou
         return NULL;
     }
     return r;
+}
+
+static gf_bem_result *run(const gf_mesh *m, int method, const double *omega, double depth)
+{
+    return run_lid(m, method, omega, depth, GF_BEM_LID_DEFAULT);
 }
 
 static void part1(int n1)
@@ -177,20 +187,28 @@ static void part3(double size)
 
 static void part4(int n4, int run4)
 {
-    printf("-- 4. hemisphere of about %d panels, ka = 1, deep water: compressed%s\n", n4, run4 ? "" : " (plan only)");
-    gf_mesh *m = hemisphere(n4);
+    printf("-- 4. hemisphere of about %d panels, no lid, ka = 1, deep water: compressed%s\n", n4,
+           run4 ? "" : " (plan only)");
+    gf_mesh *m = hemisphere_lid(n4, 0);
     if (!m)
         return;
     const double omega = sqrt(9.81);
     gf_bem_options o;
     options(&o, GF_LINEAR_COMPRESSED, &omega, INFINITY);
+    o.lid = GF_BEM_LID_NONE;
     o.memory_limit = (size_t)1 << 50;
-    printf("  %d panels (%d lid): compressed plan %.2f GiB (far blocks at the planned rank %d), dense plan %.2f GiB, "
-           "available %.2f GiB\n",
-           m->npanel, count_lid(m), gf_bem_memory_plan(m, &o, count_lid(m)) / GIB, o.compressed.plan_rank,
+    size_t bytes = 0;
+    gf_hmatrix_stats st = {0};
+    gf_error err = {0};
+    if (gf_bem_compressed_plan(m->npanel, m->npanel, (const double(*)[3])m->centroid, 7, &o, 2, &bytes, &st, &err))
+        printf("  plan failed: %s\n", err.message);
+    printf("  %d panels: compressed plan %.2f GiB: near %d blocks %.2f GiB (%.0f entries a row), far %d blocks %.2f GiB at "
+           "the planned rank %d; dense plan %.2f GiB; available %.2f GiB\n",
+           m->npanel, gf_bem_memory_plan(m, &o, 0) / GIB, st.nnear, st.near_bytes / GIB,
+           (double)st.near_entries / m->npanel, st.nfar, st.far_bytes / GIB, o.compressed.plan_rank,
            dense_plan(m, &omega, INFINITY) / GIB, gf_memory_available() / GIB);
     if (run4) {
-        gf_bem_result *c = run(m, GF_LINEAR_COMPRESSED, &omega, INFINITY);
+        gf_bem_result *c = run_lid(m, GF_LINEAR_COMPRESSED, &omega, INFINITY, GF_BEM_LID_NONE);
         if (c)
             report("compressed", c);
         gf_bem_result_free(&c);
@@ -207,7 +225,8 @@ int main(int argc, char **argv)
         part1(n1);
     if (n2 > 0)
         part2(n2);
-    part3(tug);
+    if (tug >= 0)
+        part3(tug);
     if (n4 > 0)
         part4(n4, run4);
     return 0;
