@@ -650,7 +650,8 @@ void gf_hmatrix_apply(const gf_hmatrix *h, const double complex *XD, const doubl
         int t = omp_get_thread_num();
         double complex *y = acc + (size_t)t * N * (size_t)cnt;
         int rmax = h->opt.max_rank;
-        double complex *tmp = malloc(sizeof *tmp * (size_t)(rmax > 0 ? rmax : 1));
+        /* [rank][cnt] V^T x of a far block for all vectors at once (one pass over each block) */
+        double complex *tmp = malloc(sizeof *tmp * (size_t)(rmax > 0 ? rmax : 1) * (size_t)cnt);
         const double complex one = 1, zero = 0;
         if (!tmp) {
 #pragma omp atomic write
@@ -660,20 +661,20 @@ void gf_hmatrix_apply(const gf_hmatrix *h, const double complex *XD, const doubl
         for (int q = 0; q < h->nbl; q++) {
             const block *B = &h->bl[q];
             const cluster *a = &h->cl[B->s], *b = &h->cl[B->t];
-            int m = a->end - a->begin, nb = b->end - b->begin;
-            for (int c = 0; c < cnt; c++) {
-                const double complex *vd = xd + (size_t)c * N + b->begin, *vs = xs + (size_t)c * N + b->begin;
-                double complex *yo = y + (size_t)c * N + a->begin;
-                if (!B->far) {
-                    cblas_zgemv(CblasRowMajor, CblasNoTrans, m, nb, &one, B->V, nb, vd, 1, &one, yo, 1);
-                    cblas_zgemv(CblasRowMajor, CblasNoTrans, m, nb, &one, B->U, nb, vs, 1, &one, yo, 1);
-                } else if (B->rank > 0 && tmp) {
-                    int r = B->rank, N2 = 2 * nb;
-                    /* tmp = V^T [vd; vs] (V column-major N2 x r), then yo += U tmp */
-                    cblas_zgemv(CblasColMajor, CblasTrans, nb, r, &one, B->V, N2, vd, 1, &zero, tmp, 1);
-                    cblas_zgemv(CblasColMajor, CblasTrans, nb, r, &one, B->V + nb, N2, vs, 1, &one, tmp, 1);
-                    cblas_zgemv(CblasColMajor, CblasNoTrans, m, r, &one, B->U, m, tmp, 1, &one, yo, 1);
-                }
+            int m = a->end - a->begin, nb = b->end - b->begin, ld = n;
+            /* the vectors' rows of the block as column-major matrices (rows x cnt, leading dimension n) */
+            const double complex *vd = xd + b->begin, *vs = xs + b->begin;
+            double complex *yo = y + a->begin;
+            if (!B->far) {
+                /* near blocks are row-major m x nb, i.e. column-major nb x m: Y += B^T-view X */
+                cblas_zgemm(CblasColMajor, CblasTrans, CblasNoTrans, m, cnt, nb, &one, B->V, nb, vd, ld, &one, yo, ld);
+                cblas_zgemm(CblasColMajor, CblasTrans, CblasNoTrans, m, cnt, nb, &one, B->U, nb, vs, ld, &one, yo, ld);
+            } else if (B->rank > 0 && tmp) {
+                int r = B->rank, N2 = 2 * nb;
+                /* tmp = V_D^T XD + V_S^T XS (V column-major 2nb x r), then Y += U tmp */
+                cblas_zgemm(CblasColMajor, CblasTrans, CblasNoTrans, r, cnt, nb, &one, B->V, N2, vd, ld, &zero, tmp, r);
+                cblas_zgemm(CblasColMajor, CblasTrans, CblasNoTrans, r, cnt, nb, &one, B->V + nb, N2, vs, ld, &one, tmp, r);
+                cblas_zgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, m, cnt, r, &one, B->U, m, tmp, r, &one, yo, ld);
             }
         }
         free(tmp);
