@@ -218,6 +218,7 @@ static void part4(int n4, int run4)
 
 int main(int argc, char **argv)
 {
+    setvbuf(stdout, NULL, _IOLBF, 0); /* line by line into a log */
     int n1 = argc > 1 ? atoi(argv[1]) : 3000, n2 = argc > 2 ? atoi(argv[2]) : 12000;
     double tug = argc > 3 ? atof(argv[3]) : 0;
     int n4 = argc > 4 ? atoi(argv[4]) : 100000, run4 = argc > 5 ? atoi(argv[5]) : 0;

@@ -129,9 +129,44 @@ static void test_tug(void **state)
     gf_mesh_free(&m);
 }
 
+/* A budget below the plan is refused before any work, with GF_ENOMEM (exit 5 in the CLI). */
+static void test_memory_refused(void **state)
+{
+    (void)state;
+    gf_error err = {0};
+    gf_mesh *m = NULL;
+    gf_primitive_options po = {.symmetry = GF_SYM_NONE, .lid = 1};
+    assert_int_equal(gf_mesh_hemisphere_graded(1.0, 0.15, 0.25, &po, &m, &err), GF_OK);
+    gf_bem_options o;
+    gf_bem_options_init(&o);
+    double w = 2.0;
+    o.nfreq = 1;
+    o.omega = &w;
+    o.limits = 0;
+    o.linear.method = GF_LINEAR_COMPRESSED;
+    o.linear.tol = 1e-10;
+    o.memory_limit = (size_t)1 << 40;
+    int nl = 0;
+    for (int p = 0; p < m->npanel; p++)
+        nl += m->part[p] == GF_PART_LID;
+    size_t plan = gf_bem_memory_plan(m, &o, nl);
+    o.linear.method = GF_LINEAR_LU;
+    size_t dense = gf_bem_memory_plan(m, &o, nl);
+    print_message("plan: compressed %.1f MB, dense %.1f MB\n", plan / 1e6, dense / 1e6);
+    assert_true(plan > 0 && dense > 0);
+    o.linear.method = GF_LINEAR_COMPRESSED;
+    o.memory_limit = plan / 2;
+    gf_bem_result *r = NULL;
+    assert_int_equal(gf_bem_solve(m, &o, &r, &err), GF_ENOMEM);
+    assert_null(r);
+    print_message("refused: %s\n", err.message);
+    gf_mesh_free(&m);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_memory_refused),
         cmocka_unit_test(test_hemisphere),
         cmocka_unit_test(test_tug),
     };
