@@ -107,15 +107,22 @@ static void test_hemisphere(void **state)
     gf_mesh_free(&m);
 }
 
-/* The tug with its appendages (mesh/tug.h, coarse 2.5 m panels) in 16 m of water: the
- * finite-depth Green function, a hull with thin appendages, the generated lid. */
+/* The tug (mesh/tug.h) with skeg, rudder and bilge keels, without the propeller and nozzle (their
+ * fine tip-clearance panels make the mesh too large for a quick test), coarse 2.5 m panels, port
+ * half stored: in 16 m of water, the finite-depth Green function, thin appendages, the generated
+ * lid; the dense solve takes the two symmetry blocks, the compressed one the whole body. */
 static void test_tug(void **state)
 {
     (void)state;
     gf_error err = {0};
     gf_tug_geometry g;
     gf_mesh *m = NULL;
-    if (gf_tug_geometry_default(&g, &err) || gf_tug_mesh(&g, 2.5, &m, &err))
+    if (gf_tug_geometry_default(&g, &err))
+        fail_msg("%s", err.message);
+    g.with_propeller = 0;
+    g.with_nozzle = 0;
+    g.half = 1;
+    if (gf_tug_mesh(&g, 2.5, &m, &err))
         fail_msg("%s", err.message);
     const double omega[2] = {2 * M_PI / 8.0, 2 * M_PI / 4.0};
     gf_bem_result *dense = solve(m, GF_LINEAR_LU, 0, 0, omega, 2, 16.0);

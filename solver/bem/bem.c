@@ -1428,9 +1428,13 @@ static int plan_memory(problem *P, const gf_mesh *work, run_plan *pl, gf_error *
         } else {
             return GF_ERROR(err, GF_ENOMEM,
                             "bem: the problem needs %.2f GiB (%d unknowns per block x %d block%s, %s) but only %.2f GiB "
-                            "is available; use a coarser mesh (--size), symmetry, or --solver gmres or compressed",
+                            "is available; %s",
                             planned / 1073741824.0, na, P->nimg, P->nimg > 1 ? "s" : "",
-                            gf_linear_method_name(gf_linear_choose(na, &lmain)), avail / 1073741824.0);
+                            gf_linear_method_name(gf_linear_choose(na, &lmain)), avail / 1073741824.0,
+                            is_compressed(opt) ? "use a coarser mesh (--size), or plan a lower far-block rank "
+                                                 "(bem.compressed_plan_rank) with a looser bem.compressed_tol"
+                                               : "use a coarser mesh (--size), symmetry, or --solver gmres or "
+                                                 "compressed");
         }
     }
     if (is_compressed(opt))
