@@ -103,7 +103,7 @@ static const gf_case_key schema[] = {
      "compressed solver: blocks with min(diameter) <= eta x distance are far (low rank)"},
     {"bem.compressed_max_rank", GF_KEY_INT, "128", 1, 100000, NULL, "",
      "compressed solver: most terms of a far block (a block needing more is an error)"},
-    {"bem.compressed_plan_rank", GF_KEY_INT, "32", 1, 100000, NULL, "",
+    {"bem.compressed_plan_rank", GF_KEY_INT, "16", 1, 100000, NULL, "",
      "compressed solver: far-block rank the memory plan assumes (the fill stops if the ranks reached do not fit)"},
     {"bem.gmres_tol", GF_KEY_DOUBLE, "1e-10", 1e-15, 1e-2, NULL, "", "GMRES relative residual tolerance"},
     {"bem.threads", GF_KEY_INT, "0", 0, 4096, NULL, "", "OpenMP threads; 0 = all"},

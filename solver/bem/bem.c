@@ -34,7 +34,7 @@ void gf_bem_options_init(gf_bem_options *opt)
     opt->compressed.eta = 1.0;
     opt->compressed.leaf = 64;
     opt->compressed.max_rank = 128;
-    opt->compressed.plan_rank = 32;
+    opt->compressed.plan_rank = 16;
 }
 
 static int is_compressed(const gf_bem_options *opt) { return opt->linear.method == GF_LINEAR_COMPRESSED; }

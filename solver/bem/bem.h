@@ -146,8 +146,10 @@ typedef struct gf_bem_options {
         double eta;            /* admissibility min(diam) <= eta dist (default 1) */
         int leaf;              /* panels in a leaf cluster (default 64) */
         int max_rank;          /* most ACA terms of a far block (default 128) */
-        int plan_rank;         /* rank of a far block the memory plan assumes (default 32); the fill stops with
-                                  GF_ENOMEM if the ranks reached take more than the budget left */
+        int plan_rank;         /* rank of a far block the memory plan assumes (default 16: at tol 1e-5 the far
+                                  blocks of a 2880-unknown hemisphere took 0.22 of a rank-32 plan, the largest
+                                  rank 21); the fill stops with GF_ENOMEM if the ranks reached take more than the
+                                  budget left */
     } compressed;
     int threads;               /* OpenMP threads (0: omp_get_max_threads()) */
     size_t memory_limit;       /* bytes allowed (0: MemAvailable of /proc/meminfo) */
