@@ -1114,7 +1114,8 @@ static size_t memory_budget(const gf_bem_options *opt)
  * stored in part), exact for the near blocks and at the rank bound for the far ones
  * (gf_bem_compressed_plan), plus the right-hand sides and results as the dense plan counts them.
  * Before a generated lid exists (nlid_stored lid panels the mesh does not hold yet), the plan of
- * the wetted panels scaled by (na / nw)^2. SIZE_MAX if it cannot be made. */
+ * the wetted panels scaled by (na log na) / (nw log nw), the growth of the blocks' storage with
+ * the panel count at a fixed rank. SIZE_MAX if it cannot be made. */
 static size_t compressed_memory_plan(const gf_mesh *mesh, const gf_bem_options *opt, int nlid_stored,
                                      gf_hmatrix_stats *st_out)
 {
@@ -1143,7 +1144,7 @@ static size_t compressed_memory_plan(const gf_mesh *mesh, const gf_bem_options *
         if (!gf_bem_compressed_plan(nw, na, (const double(*)[3])xc, (int)nrhs, opt, threads, &bytes, &st, &e)) {
             size_t NA = (size_t)(nw + nl_plan);
             if (!have_lid && nl_plan > 0) {
-                double s = ((double)NA / nw) * ((double)NA / nw);
+                double s = ((double)NA * log((double)NA + 1)) / ((double)nw * log((double)nw + 1));
                 bytes = (size_t)(bytes * s);
                 st.near_bytes = (size_t)(st.near_bytes * s);
                 st.far_bytes = (size_t)(st.far_bytes * s);
