@@ -43,4 +43,10 @@ if [ $rc -eq 6 ]; then echo "$out" | grep -q "no panel-influence kernel\|mesh_ca
 echo "$out" | python3 -c 'import json,sys; d=json.load(sys.stdin); assert d["frequencies"]==2 and d["headings"]==2 and d["panels"]==144 and d["blocks"]==4 and d["unknowns"]>=36, d' || fail "json: $out"
 [ -s "$tmp/h.h5" ] || fail "no hydro.h5"
 [ -s "$tmp/w.1" ] && [ -s "$tmp/w.3" ] && [ -s "$tmp/w.hst" ] || fail "no WAMIT files"
+# the compressed solver on the same quarter hemisphere (expanded to the whole body): --json and
+# hydro.h5's solver_options report its blocks by type
+printf 'mesh = { source = "hemisphere"; radius = 1.0; symmetry = "xy"; size = 0.3; };\nenvironment = { depth = "inf"; };\nbem = { omega = [1.0, 1.0, 1.0]; headings = [0.0]; limits = false; };\n' > "$tmp/c.cfg"
+out=$($g bem "$tmp/c.cfg" --solver compressed --json --quiet -o "$tmp/c.h5" 2>&1) || fail "compressed run: $out"
+echo "$out" | python3 -c 'import json,sys; d=json.load(sys.stdin); c=d["compressed"]; assert d["solver"]=="compressed" and d["blocks"]==1 and c["near_blocks"]>0 and c["near_bytes"]>0, d' || fail "compressed json: $out"
+"$py" -c "import h5py,sys,json; o=json.loads(h5py.File(sys.argv[1])['/gyroflume/solver_options'][()]); assert o['solver']=='compressed' and o['compressed']['near_blocks']>0, o" "$tmp/c.h5" || fail "compressed solver_options"
 exit 0
