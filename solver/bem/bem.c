@@ -546,20 +546,12 @@ static int job_alloc(job_state *S, workspace *ws, gf_error *err)
     }
     S->A = ws->A;
     size_t nfw = (size_t)S->nfw, nrhs = (size_t)S->nrhs;
-    if (!needA) {
-        S->vn = gf_calloc((size_t)S->npar * S->NW * nrhs, sizeof *S->vn, err);
-        S->x = gf_calloc((size_t)S->npar * S->NA * nrhs, sizeof *S->x, err);
-        S->vfull = gf_malloc(nfw * nrhs, sizeof *S->vfull, err);
-        S->phif = gf_malloc(nfw * nrhs, sizeof *S->phif, err);
-        S->phiI = S->nh ? gf_malloc(nfw * (size_t)S->nh, sizeof *S->phiI, err) : NULL;
-        return !S->vn || !S->x || !S->vfull || !S->phif || (S->nh && !S->phiI) ? err->code : GF_OK;
-    }
     S->vn = gf_calloc((size_t)S->npar * S->NW * nrhs, sizeof *S->vn, err);
     S->x = gf_calloc((size_t)S->npar * S->NA * nrhs, sizeof *S->x, err);
     S->vfull = gf_malloc(nfw * nrhs, sizeof *S->vfull, err);
     S->phif = gf_malloc(nfw * nrhs, sizeof *S->phif, err);
     S->phiI = S->nh ? gf_malloc(nfw * (size_t)S->nh, sizeof *S->phiI, err) : NULL;
-    if (!S->A || !S->vn || !S->x || !S->vfull || !S->phif || (S->nh && !S->phiI))
+    if ((needA && !S->A) || !S->vn || !S->x || !S->vfull || !S->phif || (S->nh && !S->phiI))
         return err->code;
     return GF_OK;
 }
