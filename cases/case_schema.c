@@ -145,7 +145,7 @@ static const gf_case_key schema[] = {
     {"tug.rudder", GF_KEY_BOOL, "true", 0, 0, NULL, "", "build the rudder"},
     {"tug.bilge_keels", GF_KEY_BOOL, "true", 0, 0, NULL, "", "build the two bilge keels"},
     {"tug.panels_across", GF_KEY_INT, "3", 3, 50, NULL, "", "minimum panels across the span of a thin appendage (bilge keel, blade, rudder, nozzle)"},
-    {"tug.panels_across_size", GF_KEY_DOUBLE, "0.0", 0, 1000, NULL, "m", "0: tug.panels_across at every mesh.size; > 0: below this mesh.size the panels across grow as panels_across * panels_across_size / mesh.size (refines the appendages with the hull)"},
+    {"tug.panels_across_size", GF_KEY_DOUBLE, "0.5", 0, 1000, NULL, "m", "0: tug.panels_across at every mesh.size; > 0: below this mesh.size the panels across grow as panels_across * panels_across_size / mesh.size, so that the appendages refine with the hull (the default: the default mesh.size, whose mesh it leaves as it is; above it the appendages keep tug.panels_across, the fewest Gmsh meshes)"},
     {"tug.tip_panel_ratio", GF_KEY_DOUBLE, "1.0", 0, 10, NULL, "", "panel size at the blade tips and on the nozzle bore facing them / tug.tip_clearance, graded to the blade and nozzle sizes (0: no local refinement; used with blades and nozzle only)"},
     {"cad.waterplane_z", GF_KEY_DOUBLE, "0.0", -1e4, 1e4, NULL, "m",
      "mesh.source = cad: height of the design waterplane in the CAD file's axes (moved to z = 0, cut there)"},

@@ -63,7 +63,7 @@ static void test_tug_case_model_keys(void **state)
     assert_true(g.with_skeg && g.with_propeller && g.with_nozzle && g.with_rudder && g.with_bilge_keels);
     assert_int_equal(g.half, 1);
     assert_int_equal(g.propeller_blades, 0);
-    gf_assert_close(g.panels_across_size, 0.0, 0);
+    gf_assert_close(g.panels_across_size, 0.5, 0); /* the appendages refine with the hull below 0.5 m */
     assert_int_equal(gf_case_set(c, "tug.propeller_blades=4", &err), GF_OK);
     assert_int_equal(gf_tug_geometry_from_case(c, &g, &err), GF_EINVAL); /* 4 blades on a half mesh */
     assert_non_null(strstr(err.message, "propeller_blades"));

@@ -2,6 +2,7 @@
  * process in sequence through the pipeline (solver/setup/pipeline.h), one JSON result line per
  * member in DIR/batch.jsonl, resumable. */
 #include <errno.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -13,6 +14,7 @@
 #include "solver/base/json.h"
 #include "solver/base/json_read.h"
 #include "solver/base/output_file.h"
+#include "solver/cli/batch_slurm.h"
 #include "solver/cli/cli.h"
 #include "solver/cli/commands.h"
 #include "solver/cli/progress.h"
@@ -23,6 +25,8 @@
 static const char usage[] =
     "usage: gyroflume batch [CASE.cfg] --sweep key=v1,v2,... [--sweep key2=...]... [-o DIR]\n"
     "                       [--command sim|run|bem|mesh] [--resume] [--set key=value]... [--json] [--quiet]\n"
+    "                       [--slurm [--partition P] [--time T] [--cpus C]] [--member M]\n"
+    "       gyroflume batch --collect DIR [--json] [--quiet]\n"
     "\n"
     "Runs the cartesian product of the sweeps (the last sweep varies fastest), each member the\n"
     "case with its values as --set overrides, one after another in this process. Sweeps come\n"
@@ -45,15 +49,30 @@ static const char usage[] =
     "                        case hash) and run the others; without it an existing batch.jsonl\n"
     "                        is an error\n"
     "  --set key=value       override a case key for every member (before the sweep values)\n"
+    "  --slurm               run nothing: write DIR/batch.sbatch, a Slurm job array of one task per\n"
+    "                        member (task M runs this command line with --member M, in this folder),\n"
+    "                        and DIR/members.txt (index, name, case hash per member); submit it with\n"
+    "                        sbatch (Slurm's MaxArraySize, 1001 by default, bounds the members)\n"
+    "  --partition P  --time T  --cpus C\n"
+    "                        the job's #SBATCH --partition, --time (Slurm's syntax: 30, 2:00:00, 1-00)\n"
+    "                        and --cpus-per-task (each member's OpenMP threads); Slurm's defaults else\n"
+    "  --member M            run member M alone (0-based) and write its result line into\n"
+    "                        DIR/<member>/member.jsonl; a member whose file holds an ok result for the\n"
+    "                        same case hash returns at once (what a resubmitted array task does)\n"
+    "  --collect DIR         merge the member.jsonl files of the members in DIR/members.txt into\n"
+    "                        DIR/batch.jsonl (member order), for `gyroflume report DIR`; members with\n"
+    "                        no result are counted as missing\n"
     "  --json                print {\"members\", \"ran\", \"skipped\", \"failed\", \"command\", \"results\"}\n"
-    "                        as one JSON object on stdout\n"
+    "                        as one JSON object on stdout (--slurm: {\"members\", \"script\"};\n"
+    "                        --collect: {\"members\", \"ok\", \"failed\", \"missing\", \"results\"})\n"
     "  -q, --quiet           no progress bar, no notes\n"
     "  -h, --help            print this text and exit (0)\n"
     "\n"
     "exit codes: 0 success (every member succeeded), 1 bad input, 2 usage error, 3 I/O error,\n"
     "            4 numerical failure, 5 out of memory, 6 unsupported, 7 library failure,\n"
     "            70 internal error; when members fail, the exit code is that of the first member\n"
-    "            that failed (batch.jsonl holds each member's)\n";
+    "            that failed (batch.jsonl holds each member's); --collect with members missing: 1\n"
+    "            (unless one failed)\n";
 
 #define MAX_LINES 100000
 
@@ -335,6 +354,37 @@ typedef struct batch_counts {
     int first_fail; /* exit code of the first member that failed (0: none) */
 } batch_counts;
 
+/* Run member m and append its result line to out. Returns the member's gf_status (its message
+ * in merr); *statistics its statistics flag ("" when none). */
+static int member_line(const batch_ctx *b, const gf_batch_plan *plan, long m, const char *name, const char *hash,
+                       FILE *out, char statistics[40], gf_error *merr)
+{
+    gf_case *c = member_case(b->cli, b->input, plan, m, merr);
+    char *json = NULL, output[4400] = "";
+    double t0 = gf_wall_time();
+    int status = c ? run_member(b, c, name, &json, output, sizeof output, merr) : (merr->code ? merr->code : GF_EINVAL);
+    double wall = gf_wall_time() - t0;
+    statistics[0] = '\0';
+    if (json) {
+        gf_jv *v = NULL;
+        gf_error perr = {0};
+        if (*json && gf_jv_parse(json, &v, &perr) != GF_OK) {
+            status = GF_ERROR(merr, GF_EINTERNAL, "the member's output is not JSON: %s", perr.message);
+            free(json);
+            json = NULL;
+        }
+        const char *flag = v ? gf_batch_result_statistics(v) : NULL;
+        if (flag)
+            snprintf(statistics, 40, "%s", flag);
+        gf_jv_free(&v);
+    }
+    write_line(out, b, plan, m, name, hash, status, output, wall, json, statistics[0] ? statistics : NULL,
+               status ? merr->message : NULL);
+    free(json);
+    gf_case_free(&c);
+    return status;
+}
+
 /* Run every member not done, appending its line to out; a member that fails is recorded with
  * its status and message, and the next one runs. */
 static void run_members(const batch_ctx *b, const gf_batch_plan *plan, char *const *names, char *const *hashes,
@@ -349,28 +399,8 @@ static void run_members(const batch_ctx *b, const gf_batch_plan *plan, char *con
             continue;
         }
         gf_error merr = {0};
-        gf_case *c = member_case(b->cli, b->input, plan, m, &merr);
-        char *json = NULL, output[4400] = "";
-        double t0 = gf_wall_time();
-        int status = c ? run_member(b, c, names[m], &json, output, sizeof output, &merr)
-                       : (merr.code ? merr.code : GF_EINVAL);
-        double wall = gf_wall_time() - t0;
-        char statistics[40] = "";
-        if (json) {
-            gf_jv *v = NULL;
-            gf_error perr = {0};
-            if (*json && gf_jv_parse(json, &v, &perr) != GF_OK) {
-                status = GF_ERROR(&merr, GF_EINTERNAL, "the member's output is not JSON: %s", perr.message);
-                free(json);
-                json = NULL;
-            }
-            const char *flag = v ? gf_batch_result_statistics(v) : NULL;
-            if (flag)
-                snprintf(statistics, sizeof statistics, "%s", flag);
-            gf_jv_free(&v);
-        }
-        write_line(out, b, plan, m, names[m], hashes[m], status, output, wall, json,
-                   statistics[0] ? statistics : NULL, status ? merr.message : NULL);
+        char statistics[40];
+        int status = member_line(b, plan, m, names[m], hashes[m], out, statistics, &merr);
         if (!b->cli->quiet && statistics[0] && strcmp(statistics, "ok") != 0)
             fprintf(stderr, "gyroflume batch: member %s: note: statistics %s\n", names[m], statistics);
         if (status) {
@@ -381,11 +411,110 @@ static void run_members(const batch_ctx *b, const gf_batch_plan *plan, char *con
                 fprintf(stderr, "gyroflume batch: member %s: %s\n", names[m], merr.message);
         }
         n->ran++;
-        free(json);
-        gf_case_free(&c);
         gf_progress_update(&prog, m + 1);
     }
     gf_progress_end(&prog);
+}
+
+/* --member M (a Slurm array task): member M alone, its line into DIR/<name>/member.jsonl
+ * (batch_slurm.h), unless that holds an ok result for the same case. Returns the exit code. */
+static int run_array_task(const batch_ctx *b, const gf_batch_plan *plan, long m, char *const *names,
+                          char *const *hashes)
+{
+    char path[4400];
+    gf_batch_member_result_path(b->dir, names[m], path, sizeof path);
+    char *old = gf_cli_read_text(path);
+    const char *one[1] = {old};
+    int done = old && gf_batch_done(one, 1, names[m], hashes[m]);
+    free(old);
+    if (done) {
+        if (!b->cli->quiet)
+            printf("batch: member %s done already (%s)\n", names[m], path);
+        return 0;
+    }
+    gf_error err = {0}, merr = {0};
+    char mdir[4200];
+    snprintf(mdir, sizeof mdir, "%s/%s", b->dir, names[m]);
+    int rc = mkdir_p(mdir, &err);
+    gf_output out;
+    FILE *f = rc ? NULL : gf_output_fopen(path, &out, &err);
+    if (rc == GF_OK && f == NULL)
+        rc = err.code;
+    if (rc)
+        return gf_cli_fail(b->cli, &err);
+    char statistics[40];
+    int status = member_line(b, plan, m, names[m], hashes[m], f, statistics, &merr);
+    if ((rc = gf_output_fclose(&out, f, &err)) != GF_OK)
+        return gf_cli_fail(b->cli, &err);
+    if (status) {
+        fprintf(stderr, "gyroflume batch: member %s: %s\n", names[m], merr.message);
+        return gf_status_exit_code(status);
+    }
+    if (!b->cli->quiet)
+        printf("batch: member %s ran; result in %s\n", names[m], path);
+    return 0;
+}
+
+/* --collect DIR: the members' results of a Slurm batch into DIR/batch.jsonl. */
+static int collect(const gf_cli *cli, const char *dir)
+{
+    gf_error err = {0};
+    gf_batch_collected n;
+    int rc = gf_batch_collect(dir, &n, &err);
+    if (rc)
+        return gf_cli_fail(cli, &err);
+    if (cli->json) {
+        gf_json j;
+        gf_json_init(&j, stdout, 1);
+        gf_json_object_begin(&j, NULL);
+        gf_json_int(&j, "members", n.members);
+        gf_json_int(&j, "ok", n.ok);
+        gf_json_int(&j, "failed", n.failed);
+        gf_json_int(&j, "missing", n.missing);
+        gf_json_string(&j, "results", dir);
+        gf_json_object_end(&j);
+        gf_json_finish(&j);
+    } else if (!cli->quiet) {
+        printf("batch: collected %ld members (%ld ok, %ld failed, %ld missing) into %s/batch.jsonl\n", n.members,
+               n.ok, n.failed, n.missing, dir);
+    }
+    if (n.missing) {
+        fprintf(stderr, "gyroflume batch: %ld member(s) without a result, first %s (%s/%s/member.jsonl): its array "
+                        "task has not run or did not finish (see %s/slurm-*.out; submitting the script again runs "
+                        "only those)\n",
+                n.missing, n.first_missing, dir, n.first_missing, dir);
+        return n.first_fail ? n.first_fail : gf_status_exit_code(GF_EINVAL);
+    }
+    return n.first_fail;
+}
+
+/* --slurm: DIR/batch.sbatch and DIR/members.txt. */
+static int write_slurm(const batch_ctx *b, const gf_batch_slurm *o, int argc, char **argv, long nmember,
+                       char *const *names, char *const *hashes, gf_error *err)
+{
+    char exe[4096], cwd[4096];
+    ssize_t len = readlink("/proc/self/exe", exe, sizeof exe - 1);
+    if (len <= 0)
+        return GF_ERROR(err, GF_EIO, "cannot find the running program (/proc/self/exe): %s", strerror(errno));
+    exe[len] = '\0';
+    if (getcwd(cwd, sizeof cwd) == NULL)
+        return GF_ERROR(err, GF_EIO, "cannot read the working folder: %s", strerror(errno));
+    int rc = gf_batch_slurm_write(b->dir, o, exe, cwd, argc, argv, nmember, names, hashes, err);
+    if (rc == GF_OK && b->cli->json) {
+        gf_json j;
+        gf_json_init(&j, stdout, 1);
+        gf_json_object_begin(&j, NULL);
+        gf_json_int(&j, "members", nmember);
+        char script[4200];
+        snprintf(script, sizeof script, "%s/batch.sbatch", b->dir);
+        gf_json_string(&j, "script", script);
+        gf_json_object_end(&j);
+        gf_json_finish(&j);
+    } else if (rc == GF_OK && !b->cli->quiet) {
+        printf("batch: %ld members as a Slurm job array: sbatch %s/batch.sbatch, then gyroflume batch --collect %s\n",
+               nmember, b->dir, b->dir);
+    }
+    return rc;
 }
 
 int gf_cmd_batch(int argc, char **argv)
@@ -394,14 +523,38 @@ int gf_cmd_batch(int argc, char **argv)
     gf_cli_init(&cli, "batch", usage);
     const char *sweeps[GF_BATCH_SWEEP_MAX + 1];
     int nsweep = 0, resume = 0;
-    const char *command = NULL;
+    const char *command = NULL, *collect_dir = NULL;
+    int slurm = 0;
+    double member = NAN, cpus = 0;
+    gf_batch_slurm so = {0};
     const gf_cli_option options[] = {GF_CLI_OPT_REPEAT("--sweep", sweeps, &nsweep, GF_BATCH_SWEEP_MAX),
                                      GF_CLI_OPT_TEXT("--command", &command, "sim|run|bem|mesh"),
                                      GF_CLI_OPT_FLAG("--resume", &resume),
+                                     GF_CLI_OPT_FLAG("--slurm", &slurm),
+                                     GF_CLI_OPT_TEXT("--partition", &so.partition, NULL),
+                                     GF_CLI_OPT_TEXT("--time", &so.time, NULL),
+                                     GF_CLI_OPT_NUMBER("--cpus", &cpus),
+                                     GF_CLI_OPT_NUMBER("--member", &member),
+                                     GF_CLI_OPT_TEXT("--collect", &collect_dir, NULL),
                                      GF_CLI_OPT_END};
     int rc_parse = gf_cli_parse(&cli, argc, argv, options);
     if (rc_parse || cli.help)
         return rc_parse;
+    if (collect_dir) {
+        if (nsweep || slurm || cli.npositional || isfinite(member))
+            return gf_cli_usage_error(&cli, "--collect DIR takes no case, sweep, --slurm or --member");
+        return collect(&cli, collect_dir);
+    }
+    if (!slurm && (so.partition || so.time || cpus != 0))
+        return gf_cli_usage_error(&cli, "--partition, --time and --cpus go with --slurm");
+    if (slurm && isfinite(member))
+        return gf_cli_usage_error(&cli, "--member runs one array task of a --slurm batch; give one of them");
+    if (!(cpus == 0 || (cpus >= 1 && cpus <= 4096 && cpus == floor(cpus))))
+        return gf_cli_value_error(&cli, "--cpus %g: expected a whole number of cpus per task, 1 .. 4096", cpus);
+    so.cpus = (int)cpus;
+    gf_error serr = {0};
+    if (gf_batch_slurm_check(&so, &serr) != GF_OK)
+        return gf_cli_value_error(&cli, "%s", serr.message);
     gf_batch_plan plan;
     char command_buf[16];
     int code = batch_plan(&cli, nsweep, sweeps, &command, command_buf, &plan);
@@ -414,6 +567,22 @@ int gf_cmd_batch(int argc, char **argv)
     int rc = member_names(&b, &plan, &names, &hashes, &err);
     if (rc == GF_OK)
         rc = mkdir_p(b.dir, &err);
+    if (rc == GF_OK && isfinite(member) && !(member >= 0 && member < plan.nmember && member == floor(member)))
+        rc = GF_ERROR(&err, GF_EINVAL, "--member %g: the batch has members 0 .. %ld", member, plan.nmember - 1);
+    if (rc == GF_OK && (slurm || isfinite(member))) {
+        code = slurm ? (write_slurm(&b, &so, argc, argv, plan.nmember, names, hashes, &err) ? -1 : 0)
+                     : run_array_task(&b, &plan, (long)member, names, hashes);
+        if (code < 0)
+            rc = err.code;
+        else {
+            for (long m = 0; m < plan.nmember; m++)
+                free(names[m]), free(hashes[m]);
+            free(names);
+            free(hashes);
+            gf_batch_plan_release(&plan);
+            return code;
+        }
+    }
     char results[4200];
     snprintf(results, sizeof results, "%s/batch.jsonl", b.dir);
     unsigned char *done = calloc((size_t)plan.nmember + 1, 1);
