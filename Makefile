@@ -6,6 +6,7 @@
 #   make test SANITIZE=1   the same under AddressSanitizer + UndefinedBehaviorSanitizer, less
 #                   the tests of tests/heavy.txt (each says why; they run in the plain pass)
 #   make bench      speed and memory figures (never part of the tests)
+#   make test-slurm  gyroflume batch --slurm on a one-node Slurm it starts (root; tests/slurm_batch.sh)
 #   make fuzz [FUZZ_RUNS=n] [FUZZ_TIME=s]   every reader's fuzz harness (tests/fuzz/fuzz_*.c) under
 #                   libFuzzer with ASan + UBSan (clang), FUZZ_RUNS executions (10000000) or
 #                   FUZZ_TIME seconds (600) each, whichever first; docs/FUZZING.md
@@ -59,7 +60,7 @@ FUZZ_TIME ?= 600
 FUZZ_RUNS ?= 10000000
 DEPS_OK   := $(BUILD)/.deps-ok
 
-.PHONY: all deps run test bench fuzz install uninstall clean FORCE
+.PHONY: all deps run test bench fuzz test-slurm install uninstall clean FORCE
 all: $(DEPS_OK)
 	@$(MAKE) --no-print-directory $(BUILD)/gyroflume
 
@@ -124,6 +125,12 @@ test: $(DEPS_OK)
 	@sh tests/check_includes.sh
 	@$(MAKE) --no-print-directory $(BUILD)/gyroflume $(TEST_BIN) $(BENCH_BIN) $(REPLAY_BIN)
 	@sh tests/run_tests.sh $(BUILD) $(if $(filter 1,$(SANITIZE)),--light)
+
+# gyroflume batch --slurm on a one-node Slurm started in a temporary folder (root; installs
+# .ci/packages-slurm.txt; about a minute)
+test-slurm: $(DEPS_OK)
+	@$(MAKE) --no-print-directory $(BUILD)/gyroflume
+	@sh tests/slurm_batch.sh $(BUILD)/gyroflume
 
 bench: $(DEPS_OK)
 	@$(MAKE) --no-print-directory $(BUILD)/gyroflume $(BENCH_BIN)

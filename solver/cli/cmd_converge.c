@@ -14,6 +14,7 @@
 #include "postproc/figures.h"
 #include "postproc/plot.h"
 #include "solver/base/json.h"
+#include "solver/base/json_read.h"
 #include "solver/cli/cli.h"
 #include "solver/cli/commands.h"
 #include "solver/cli/progress.h"
@@ -122,7 +123,8 @@ typedef struct study {
     const gf_cli *cli;
     const char *input;           /* case file or NULL */
     const char *dir;             /* folder of the BEM files and figures */
-    int bem;                     /* --what bem */
+    int bem;                     /* --what bem or run: the BEM coefficients */
+    int run;                     /* --what run: also the time-domain headline figures */
     int n;                       /* sizes */
     double h[SIZES_MAX];         /* mesh.size, coarse to fine */
     double heff[SIZES_MAX];      /* effective panel sizes sqrt(wetted area / panels) */
@@ -131,6 +133,8 @@ typedef struct study {
     double zg;                   /* the CoG height from the finest mesh (NaN: none) */
     gf_hydro *hy[SIZES_MAX];     /* the BEM per size (bem) */
     int nf_bem;                  /* BEM frequencies */
+    quantity td[3];              /* --what run: mean roll amplitude gyro off, on; anti-roll rate */
+    int ntd;                     /* 3 with --what run, else 0 (appended to q after the BEM's) */
     int nq;                      /* quantities */
     quantity *q;                 /* [nq] */
 } study;
@@ -231,6 +235,91 @@ static int bem_sizes(study *s, gf_progress *prog, gf_error *err)
     return rc;
 }
 
+/* --what run: the sizes as one batch through `gyroflume batch` (a sweep of mesh.size, command
+ * run: mesh, BEM cached in DIR/batch/cache, and the case's sea with the gyro off and on) in
+ * DIR/batch, resumed, so that finished sizes and cached hydro.h5 files are not computed again,
+ * and a batch run elsewhere with the same command line (--slurm, then --collect) is only read.
+ * Then each size's hydro.h5 (from its result's files) is read for the BEM quantities. */
+static int run_sizes(study *s, gf_progress *prog, gf_error *err)
+{
+    char bdir[4200], sweep[64 * SIZES_MAX + 16], path[4300];
+    snprintf(bdir, sizeof bdir, "%s/batch", s->dir);
+    if (mkdir(s->dir, 0777) != 0 && errno != EEXIST)
+        return GF_ERROR(err, GF_EIO, "cannot create folder %s: %s", s->dir, strerror(errno));
+    size_t len = (size_t)snprintf(sweep, sizeof sweep, "mesh.size=");
+    for (int k = 0; k < s->n; k++)
+        len += (size_t)snprintf(sweep + len, sizeof sweep - len, "%s%.15g", k ? "," : "", s->h[k]);
+    enum { ARGS_MAX = 16 + 4 * GF_CLI_SET_MAX };
+    char *argv[ARGS_MAX];
+    int argc = 0;
+    argv[argc++] = "batch";
+    if (s->input)
+        argv[argc++] = (char *)s->input;
+    argv[argc++] = "--sweep", argv[argc++] = sweep;
+    argv[argc++] = "--command", argv[argc++] = "run";
+    argv[argc++] = "-o", argv[argc++] = bdir;
+    argv[argc++] = "--resume";
+    argv[argc++] = "--quiet";
+    for (int i = 0; i < s->cli->noption_set && argc + 2 < ARGS_MAX; i++)
+        argv[argc++] = "--set", argv[argc++] = (char *)s->cli->option_set[i];
+    for (int i = 0; i < s->cli->nset && argc + 2 < ARGS_MAX; i++)
+        argv[argc++] = "--set", argv[argc++] = (char *)s->cli->set[i];
+    argv[argc] = NULL;
+    int code = gf_cmd_batch(argc, argv);
+    gf_progress_update(prog, s->n);
+    snprintf(path, sizeof path, "%s/batch.jsonl", bdir);
+    char *text = gf_cli_read_text(path);
+    if (text == NULL)
+        return GF_ERROR(err, GF_EIO, "the batch of the sizes wrote no %s (exit code %d)", path, code);
+    double v[3][SIZES_MAX];
+    int found[SIZES_MAX] = {0}, rc = GF_OK;
+    for (int k = 0; k < 3; k++)
+        for (int i = 0; i < SIZES_MAX; i++)
+            v[k][i] = NAN;
+    for (char *l = text, *nl; rc == GF_OK && l && *l; l = nl ? nl + 1 : NULL) {
+        nl = strchr(l, '\n');
+        if (nl)
+            *nl = '\0';
+        gf_jv *j = NULL;
+        gf_error e = {0};
+        if (gf_jv_parse(l, &j, &e) != GF_OK)
+            continue;
+        const gf_jv *ok = gf_jv_get(j, "ok");
+        double m = gf_jv_number_at(j, "member");
+        const char *hydro = gf_jv_string_at(j, "result.files.hydro.path");
+        int k = isfinite(m) && m >= 0 && m < s->n ? (int)m : -1;
+        if (k >= 0 && ok && ok->type == GF_JV_BOOL && ok->number == 1 && hydro && s->hy[k] == NULL) {
+            v[0][k] = gf_jv_number_at(j, "result.gyro_off.roll_mean_amplitude_deg");
+            v[1][k] = gf_jv_number_at(j, "result.gyro_on.roll_mean_amplitude_deg");
+            v[2][k] = 100 * gf_jv_number_at(j, "result.anti_roll_rate");
+            found[k] = 1;
+            rc = gf_hydro_read_h5(hydro, &s->hy[k], err);
+            if (rc == GF_OK && (s->hy[k]->nfreq != s->hy[0]->nfreq || s->hy[k]->nheading != s->hy[0]->nheading))
+                rc = GF_ERROR(err, GF_EINTERNAL, "%s: frequencies or headings differ from the first size", hydro);
+        }
+        gf_jv_free(&j);
+    }
+    free(text);
+    for (int k = 0; k < s->n && rc == GF_OK; k++)
+        if (!found[k])
+            rc = GF_ERROR(err, GF_ENUMERIC, "mesh size %g m: its run failed or is missing (%s; exit code %d)",
+                          s->h[k], path, code);
+    if (rc)
+        return rc;
+    s->ntd = 3;
+    const char *name[3] = {"roll_mean_off", "roll_mean_on", "anti_roll_rate"};
+    const char *unit[3] = {"deg", "deg", "%"};
+    for (int q = 0; q < 3; q++) {
+        quantity *x = &s->td[q];
+        memset(x, 0, sizeof *x);
+        snprintf(x->name, sizeof x->name, "%s", name[q]);
+        snprintf(x->unit, sizeof x->unit, "%s", unit[q]);
+        x->omega = NAN;
+        memcpy(x->value, v[q], sizeof x->value);
+    }
+    return GF_OK;
+}
+
 /* The diagonal added mass A_ii, damping B_ii and first-heading |X_i| at every frequency, after
  * the mesh quantities. */
 static int bem_quantities(study *s, gf_error *err)
@@ -262,6 +351,20 @@ static int bem_quantities(study *s, gf_error *err)
     return GF_OK;
 }
 
+/* The time-domain figures after the BEM quantities. */
+static int append_td(study *s, gf_error *err)
+{
+    if (s->ntd == 0)
+        return GF_OK;
+    quantity *qq = realloc(s->q, sizeof *s->q * (size_t)(s->nq + s->ntd));
+    if (qq == NULL)
+        return GF_ERROR(err, GF_ENOMEM, "no memory");
+    s->q = qq;
+    memcpy(s->q + s->nq, s->td, sizeof *s->q * (size_t)s->ntd);
+    s->nq += s->ntd;
+    return GF_OK;
+}
+
 /* Figures DIR/hydro_*.png overlaying the sizes, when gnuplot is there; a failure is a note. */
 static void bem_figures(const study *s)
 {
@@ -289,8 +392,8 @@ static void estimate_all(study *s)
     quantity *q = s->q;
     for (int k = 0; k < s->nq; k++) {
         estimate(&q[k], s->heff, n);
-        if (k < NQ_MESH)
-            continue;
+        if (k < NQ_MESH || k >= NQ_MESH + 18 * nf)
+            continue; /* the mesh and the time-domain figures */
         int kind = (k - NQ_MESH) / (6 * nf), f = (k - NQ_MESH) % nf;
         double big = 0, awp = s->hs[n - 1].waterplane_area;
         for (int i = 0; i < 6; i++) {
@@ -345,6 +448,14 @@ static void convergence_figures(const study *s)
             }
             rc = gf_fig_convergence(fq, 6, s->heff, s->n, 3, title[kind], s->dir, name[kind], "png", NULL, &perr);
         }
+    }
+    if (rc == GF_OK && s->ntd) {
+        for (int i = 0; i < s->ntd; i++) {
+            const quantity *q = &s->q[s->nq - s->ntd + i];
+            fq[i] = (gf_fig_converged){q->name, q->unit, NAN, q->value, q->rich, q->negligible};
+        }
+        rc = gf_fig_convergence(fq, s->ntd, s->heff, s->n, 3, "Mesh convergence: time domain, the case's sea",
+                                s->dir, "converge_run", "png", NULL, &perr);
     }
     if (rc == GF_OK) {
         gf_fig_converged *all = malloc(sizeof *all * (size_t)s->nq);
@@ -438,7 +549,7 @@ int gf_cmd_converge(int argc, char **argv)
     const char *sizes_text = NULL, *what = "mesh";
     gf_cli_bem_keys k = {0}; /* the options of bem, with the same meaning (no --size: --sizes) */
     const gf_cli_option options[] = {GF_CLI_OPT_TEXT("--sizes", &sizes_text, NULL),
-                                     GF_CLI_OPT_TEXT("--what", &what, "mesh|bem"),
+                                     GF_CLI_OPT_TEXT("--what", &what, "mesh|bem|run"),
                                      GF_CLI_OPT_TEXT("--depth", &k.depth, NULL),
                                      GF_CLI_OPT_TEXT("--rho", &k.rho, NULL),
                                      GF_CLI_OPT_TEXT("--g", &k.g, NULL),
@@ -466,7 +577,8 @@ int gf_cmd_converge(int argc, char **argv)
     s.cog = k.have_cog ? k.cog_value : NULL;
     s.input = cli.npositional ? cli.positional[0] : NULL;
     s.dir = cli.output ? cli.output : "converge";
-    s.bem = strcmp(what, "bem") == 0;
+    s.run = strcmp(what, "run") == 0;
+    s.bem = s.run || strcmp(what, "bem") == 0;
     gf_error err = {0};
     s.nq = NQ_MESH;
     s.q = calloc(NQ_MESH, sizeof *s.q);
@@ -482,12 +594,14 @@ int gf_cmd_converge(int argc, char **argv)
         s.q[k].omega = NAN;
     }
     gf_progress prog;
-    gf_progress_begin(&prog, s.bem ? "converge (mesh + bem)" : "converge (mesh)", s.n, cli.quiet || cli.json);
+    gf_progress_begin(&prog, s.run ? "converge (mesh + run)" : s.bem ? "converge (mesh + bem)" : "converge (mesh)", s.n, cli.quiet || cli.json);
     int rc = mesh_quantities(&s, &err);
     if (rc == GF_OK && s.bem) {
-        rc = bem_sizes(&s, &prog, &err);
+        rc = s.run ? run_sizes(&s, &prog, &err) : bem_sizes(&s, &prog, &err);
         if (rc == GF_OK)
             rc = bem_quantities(&s, &err);
+        if (rc == GF_OK)
+            rc = append_td(&s, &err);
         if (rc == GF_OK)
             bem_figures(&s);
     }
