@@ -71,3 +71,32 @@ print("  per frequency: assembly %.0f s CPU, solve %.0f s CPU; %.1f min per core
 print("  memory planned %.2f GiB, peak %.2f GiB (target 16 GiB)" % (s["memory_planned_bytes"] / 2**30, s["peak_memory_bytes"] / 2**30))
 PY
 rm -rf "$dir"
+
+# Whole-model convergence of the default tug: 5 panel sizes from 2 to 0.35 m (ratio about 1.55)
+# at the default frequency table, each a `gyroflume run` in the case's sea through the batch
+# (target under 30 min on 2 cores). Prints the wall time, the finest level's share of it and
+# the time-domain figures' orders, limits and GCIs.
+echo "== converge --what run: default tug, sizes 2,1.3,0.85,0.55,0.35 m (target < 30 min on 2 cores)"
+dir=$(mktemp -d)
+t0=$(date +%s)
+if OMP_NUM_THREADS=2 "$build"/gyroflume converge cases/tug.cfg --what run --sizes 2,1.3,0.85,0.55,0.35 -o "$dir/c" \
+     --json --quiet > "$dir/c.json"; then
+  t1=$(date +%s)
+  /usr/bin/python3 - "$dir/c.json" "$dir/c/batch/batch.jsonl" "$((t1 - t0))" <<'PY'
+import json, sys
+c = json.load(open(sys.argv[1])); lines = [json.loads(l) for l in open(sys.argv[2])]; wall = float(sys.argv[3])
+members = sum(l["wall_s"] for l in lines); finest = max(lines, key=lambda l: l["member"])
+print("  %.0f s wall (target 1800 s: ratio %.2f); the finest size's run %.0f s, %.0f %% of the members' %.0f s"
+      % (wall, wall / 1800.0, finest["wall_s"], 100 * finest["wall_s"] / members, members))
+print("  panels per size: %s" % [int(v) for v in c["quantities"][0]["values"]])
+f = lambda spec, x: spec % x if isinstance(x, (int, float)) else "n/a"
+for q in c["quantities"]:
+    if q["name"] in ("roll_mean_off", "roll_mean_on", "anti_roll_rate"):
+        gci = 100 * q["gci_fine"] if isinstance(q["gci_fine"], (int, float)) else None
+        print("  %-15s %s  order %s  limit %s  GCI %s %%  (%s)" % (q["name"], [f("%.4g", v) for v in q["values"]],
+              f("%.2f", q["order"]), f("%.4g", q["extrapolated"]), f("%.2f", gci), q["status"]))
+PY
+else
+  echo "  (gyroflume converge --what run failed)"
+fi
+rm -rf "$dir"
