@@ -7,10 +7,10 @@
  *   - with three sizes or more: A44, B44 and |X4| in beam seas (heading 90) per frequency,
  *     the observed order (Richardson, postproc/convergence.h) on the NOMINAL panel size
  *     mesh.size, the extrapolated value and the change between the finest two.
- * The default tug keeps tug.panels_across panels across its thin appendages at every size
- * (their panels do not refine, and the hull around them is graded from their size), so a
- * size sequence refines the hull only; --set tug.panels_across_size=1 refines the appendages
- * with the hull below 1 m. --set tug.propeller_blades=0 --set mesh.symmetry=y: the tug
+ * The default tug keeps tug.panels_across panels across its thin appendages at sizes from
+ * tug.panels_across_size (0.5 m) up (their panels do not refine there, and the hull around
+ * them is graded from their size), so a size sequence above 0.5 m refines the hull only;
+ * below it the appendages refine with the hull (--set tug.panels_across_size=1: below 1 m). --set tug.propeller_blades=0 --set mesh.symmetry=y: the tug
  * without blades as a port half (two symmetry blocks; A_ij = 0 exactly between modes of
  * opposite symmetry). --set tug.bilge_keels=false etc. leaves an appendage out;
  * --set tug.tip_panel_ratio=R sets the panels across the blades' tip clearance (R times

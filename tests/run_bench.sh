@@ -60,7 +60,7 @@ fi
 # where that is not available.
 echo "== tug, 0.145 m panels, GMRES (target: 20,000 unknowns per block, < 10 min on 2 cores, 16 GiB)"
 dir=$(mktemp -d)
-"$build"/gyroflume bem cases/tug.cfg --size 0.145 --periods 6 --headings 90 --set bem.limits=false \
+"$build"/gyroflume bem cases/tug.cfg --size 0.145 --periods 6 --headings 90 --set bem.limits=false --set tug.panels_across_size=0 \
   --solver gmres --quiet --json -o "$dir/hydro.h5" >"$dir/summary.json" 2>"$dir/stderr" &&
   /usr/bin/python3 - "$dir/summary.json" <<'PY' || cat "$dir/stderr"
 import json, sys
