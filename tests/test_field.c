@@ -279,6 +279,108 @@ static void test_points(void **state)
     solved_free(&s1);
 }
 
+/* Largest difference of the pressure (over the largest |p| of each right-hand side) and of the velocity
+ * (over the largest |u|) between two fields at n points. */
+static void field_difference(gf_field *a, gf_field *b, long n, const double (*x)[3], int nr, double *dp,
+                             double *du)
+{
+    gf_error err = {0};
+    unsigned char *cls = malloc((size_t)n);
+    assert_int_equal(gf_field_classify(a, n, x, cls, &err), GF_OK);
+    for (long i = 0; i < n; i++)
+        assert_int_equal(cls[i], GF_FIELD_WATER);
+    size_t nv = (size_t)nr * (size_t)n;
+    double complex *p[2], *u[2];
+    gf_field *f[2] = {a, b};
+    for (int j = 0; j < 2; j++) {
+        p[j] = malloc(nv * sizeof *p[j]);
+        u[j] = malloc(3 * nv * sizeof *u[j]);
+        gf_field_values v = {.radiation_pressure = p[j],
+                             .radiation_velocity = u[j],
+                             .diffraction_pressure = p[j] + 6 * (size_t)n,
+                             .diffraction_velocity = u[j] + 18 * (size_t)n};
+        if (gf_field_frequency(f[j], 0, n, x, cls, &v, &err) != GF_OK)
+            fail_msg("%s", err.message);
+    }
+    *dp = *du = 0;
+    for (int r = 0; r < nr; r++) {
+        double sp = 0, su = 0, ep = 0, eu = 0;
+        for (long i = 0; i < n; i++) {
+            size_t k = (size_t)r * n + i;
+            sp = fmax(sp, cabs(p[1][k]));
+            ep = fmax(ep, cabs(p[0][k] - p[1][k]));
+            for (int c = 0; c < 3; c++) {
+                su = fmax(su, cabs(u[1][3 * k + c]));
+                eu = fmax(eu, cabs(u[0][3 * k + c] - u[1][3 * k + c]));
+            }
+        }
+        if (sp > 0)
+            *dp = fmax(*dp, ep / sp);
+        if (su > 0)
+            *du = fmax(*du, eu / su);
+    }
+    for (int j = 0; j < 2; j++) {
+        free(p[j]);
+        free(u[j]);
+    }
+    free(cls);
+}
+
+/* The multipole expansion of the far points (solver/bem/field_expansion.h) against the panel-by-panel
+ * representation at points beyond the expansion radius (1.25 R_b), finite depth 3 a: pressure to
+ * 1e-5 of its largest value (the direct path's own quadrature: 1e-6 per panel integral), velocity to
+ * 1e-4 (the direct path's central differences: 2e-5); and the check is sharp: an expansion truncated
+ * at 1e-2 of the field scale misses by more than the check admits. */
+static void check_expansion(double depth)
+{
+    solved s;
+    solve_hemisphere(depth, 0, &s);
+    gf_error err = {0};
+    gf_field_input in = {.mesh = s.r->mesh,
+                         .hydro = s.r->hydro,
+                         .radiation_potential = s.r->radiation_potential,
+                         .diffraction_potential = s.r->diffraction_potential};
+    gf_field_options o;
+    gf_field_options_init(&o);
+    o.expansion = 0;
+    gf_field *direct = NULL, *coarse = NULL;
+    assert_int_equal(gf_field_alloc(&in, &o, &direct, &err), GF_OK);
+    gf_field_options_init(&o);
+    o.expansion_tol = 1e-2;
+    assert_int_equal(gf_field_alloc(&in, &o, &coarse, &err), GF_OK);
+    const double R[4] = {1.3, 1.6, 3, 8}, Z[3] = {0, -0.5, -0.95 * depth};
+    long n = 4 * 3 * 12;
+    double(*x)[3] = malloc((size_t)n * sizeof *x);
+    long i = 0;
+    for (int a = 0; a < 4; a++)
+        for (int b = 0; b < 3; b++)
+            for (int t = 0; t < 12; t++, i++) {
+                double th = 2 * M_PI * (t + 0.3) / 12;
+                x[i][0] = R[a] * cos(th);
+                x[i][1] = R[a] * sin(th);
+                x[i][2] = Z[b];
+            }
+    double dp, du, cp, cu;
+    field_difference(s.field, direct, n, (const double(*)[3])x, 7, &dp, &du);
+    field_difference(coarse, direct, n, (const double(*)[3])x, 7, &cp, &cu);
+    printf("depth %g: expansion against the panel integrals at r = 1.3 .. 8 a: pressure %.2e, velocity %.2e of "
+           "their largest; truncated at 1e-2: %.2e, %.2e\n",
+           depth, dp, du, cp, cu);
+    assert_true(dp < 1e-5);
+    assert_true(du < 1e-4);
+    assert_true(cp > 1e-5 || cu > 1e-4);
+    free(x);
+    gf_field_free(&direct);
+    gf_field_free(&coarse);
+    solved_free(&s);
+}
+
+static void test_expansion_finite(void **state)
+{
+    (void)state;
+    check_expansion(3.0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -286,6 +388,7 @@ int main(void)
         cmocka_unit_test(test_energy_finite),
         cmocka_unit_test(test_far_field),
         cmocka_unit_test(test_points),
+        cmocka_unit_test(test_expansion_finite),
     };
     return cmocka_run_group_tests_name("field", tests, NULL, NULL);
 }

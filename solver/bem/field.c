@@ -8,6 +8,7 @@
 
 #include "solver/base/dispersion.h"
 #include "solver/bem/bem.h"
+#include "solver/bem/field_expansion.h"
 #include "solver/bem/linear_solver.h"
 #include "solver/green/green.h"
 #include "solver/panel/panel_integrals.h"
@@ -38,6 +39,8 @@ void gf_field_options_init(gf_field_options *opt)
 {
     memset(opt, 0, sizeof *opt);
     opt->tol = 1e-6;
+    opt->expansion = 1;
+    opt->expansion_radius = 1.25;
 }
 
 void gf_incident_wave(double omega, double k, double depth, double g, double heading_deg, const double x[3],
@@ -128,6 +131,15 @@ int gf_field_alloc(const gf_field_input *in, const gf_field_options *opt, gf_fie
         gf_field_options_init(&f->opt);
     if (!(f->opt.tol > 0))
         f->opt.tol = 1e-6;
+    if (!(f->opt.expansion_tol > 0))
+        f->opt.expansion_tol = f->opt.tol;
+    if (f->opt.expansion_radius == 0)
+        f->opt.expansion_radius = 1.25;
+    if (!(f->opt.expansion_radius > 1) || !isfinite(f->opt.expansion_radius)) {
+        double r = f->opt.expansion_radius;
+        free(f);
+        return GF_ERROR(err, GF_EINVAL, "field: expansion radius %g R_b; expected a finite factor > 1", r);
+    }
     const gf_mesh *m = in->mesh;
     f->npanel = m->npanel;
     f->nfreq = in->hydro->nfreq;
@@ -572,6 +584,22 @@ int gf_field_frequency(const gf_field *field, int ifreq, long n, const double (*
         setup_free(&F);
         return rc;
     }
+    /* the far points' multipole expansion (finite depth; deep water keeps the panel integrals) */
+    gf_field_expansion *fx = NULL;
+    if (field->opt.expansion && isfinite(h->depth)) {
+        rc = gf_field_expansion_alloc(field->panel, field->npanel, F.dip, F.src, F.nr, h->depth, F.K, F.k,
+                                      field->opt.expansion_tol, field->opt.expansion_radius, &fx, err);
+        if (rc == GF_EUNSUPPORTED) {
+            fx = NULL;
+            *err = (gf_error){0};
+        } else if (rc) {
+            gf_green_free(&green);
+            setup_free(&F);
+            gf_error_prefix(err, "field: w = %g rad/s", F.omega);
+            return rc;
+        }
+    }
+    size_t fxw = fx ? gf_field_expansion_work(fx) : 0;
     int want_diff = out->diffraction_elevation || out->diffraction_pressure || out->diffraction_velocity ||
                     out->radiation_elevation || out->radiation_pressure || out->radiation_velocity;
     int want_grad = out->diffraction_velocity || out->radiation_velocity;
@@ -584,7 +612,7 @@ int gf_field_frequency(const gf_field *field, int ifreq, long n, const double (*
     {
         double complex *buf = malloc((size_t)nr * 6 * sizeof *buf);
         double complex *phi = buf, (*grad)[3] = buf ? (double complex(*)[3])(buf + nr) : NULL;
-        double complex *work = malloc(((size_t)nr * 2 + 2 * (size_t)field->npanel) * sizeof *work);
+        double complex *work = malloc(((size_t)nr * 2 + 2 * (size_t)field->npanel + fxw) * sizeof *work);
         if (!buf || !work) {
 #pragma omp critical(gf_field_error)
             {
@@ -610,7 +638,9 @@ int gf_field_frequency(const gf_field *field, int ifreq, long n, const double (*
             double x[3] = {xyz[i][0], xyz[i][1], fmin(0, fmax(zmin, xyz[i][2]))};
             gf_error e = {0};
             int r = GF_OK;
-            if (want_diff)
+            if (want_diff && fx && gf_field_expansion_covers(fx, x))
+                gf_field_expansion_eval(fx, x, phi, want_grad ? grad : NULL, work);
+            else if (want_diff)
                 r = potential_gradient(&F, x, phi, want_grad ? grad : NULL, work, &e);
             else
                 for (int q = 0; q < nr; q++)
@@ -635,6 +665,7 @@ int gf_field_frequency(const gf_field *field, int ifreq, long n, const double (*
         free(buf);
         free(work);
     }
+    gf_field_expansion_free(&fx);
     gf_green_free(&green);
     setup_free(&F);
     if (failed) {

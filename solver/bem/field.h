@@ -77,6 +77,10 @@ typedef struct gf_field_options {
     int threads;         /* OpenMP threads (0: omp_get_max_threads()) */
     double tol;          /* target relative error of the wave-part panel quadrature (default 1e-6) */
     size_t memory_limit; /* bytes allowed for the work arrays (0: MemAvailable) */
+    int expansion;       /* 1 (default): points beyond expansion_radius R_b take the multipole expansion
+                            (finite depth; solver/bem/field_expansion.h); 0: every point panel by panel */
+    double expansion_radius; /* r_e / R_b, > 1 (default 1.25) */
+    double expansion_tol;    /* relative truncation of the expansion, of the field scale (default: tol) */
 } gf_field_options;
 
 void gf_field_options_init(gf_field_options *opt);

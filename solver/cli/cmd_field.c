@@ -20,7 +20,8 @@
 
 static const char usage[] =
     "usage: gyroflume field HYDRO.h5 [--grid x0,x1,nx,y0,y1,ny] [--slice x=X0|y=Y0 [--nz N]]\n"
-    "                       [--points FILE] [--no-velocity] [-o field.h5] [--json] [--quiet]\n"
+    "                       [--points FILE] [--no-velocity] [--direct] [-o field.h5] [--json]\n"
+    "                       [--quiet]\n"
     "\n"
     "Frequency-domain wave fields at every frequency of HYDRO.h5, from the panel potentials it\n"
     "stores (bem with bem.keep_solution = true, the default): the complex free-surface elevation,\n"
@@ -39,6 +40,9 @@ static const char usage[] =
     "                        lines and lines starting with # skipped\n"
     "  --no-velocity         elevation and pressure only: the velocity of the scattered and\n"
     "                        radiated waves takes four (z = 0) or six more evaluations per point\n"
+    "  --direct              every point by the sum over the panels (finite depth: the points\n"
+    "                        beyond 1.25 radii of the hull take its multipole expansion, to 1e-6\n"
+    "                        of the field; docs/FIELDS.md)\n"
     "  -o, --output PATH     output file (default ./field.h5)\n"
     "  --json                print a summary as one JSON object on stdout\n"
     "  -q, --quiet           print nothing on success\n"
@@ -296,12 +300,13 @@ int gf_cmd_field(int argc, char **argv)
     gf_cli_init(&cli, "field", usage);
     const char *grid_text = NULL, *slice_text = NULL, *points_path = NULL;
     double nz_value = 0;
-    int no_velocity = 0;
+    int no_velocity = 0, direct = 0;
     const gf_cli_option options[] = {GF_CLI_OPT_TEXT("--grid", &grid_text, NULL),
                                      GF_CLI_OPT_TEXT("--slice", &slice_text, NULL),
                                      GF_CLI_OPT_NUMBER("--nz", &nz_value),
                                      GF_CLI_OPT_TEXT("--points", &points_path, NULL),
-                                     GF_CLI_OPT_FLAG("--no-velocity", &no_velocity), GF_CLI_OPT_END};
+                                     GF_CLI_OPT_FLAG("--no-velocity", &no_velocity),
+                                     GF_CLI_OPT_FLAG("--direct", &direct), GF_CLI_OPT_END};
     int rc_parse = gf_cli_parse(&cli, argc, argv, options);
     if (rc_parse || cli.help)
         return rc_parse;
@@ -346,7 +351,10 @@ int gf_cmd_field(int argc, char **argv)
     if (!rc) {
         gf_field_input in = {.mesh = J.mesh, .hydro = J.hydro, .radiation_potential = J.rad,
                              .diffraction_potential = J.dif};
-        rc = gf_field_alloc(&in, NULL, &J.field, &err);
+        gf_field_options fo;
+        gf_field_options_init(&fo);
+        fo.expansion = !direct;
+        rc = gf_field_alloc(&in, &fo, &J.field, &err);
     }
     /* the points: counted first, so that the memory plan sees them before anything is allocated */
     double bottom = J.hydro ? J.hydro->depth : 0;
@@ -415,10 +423,10 @@ int gf_cmd_field(int argc, char **argv)
         char nzt[32] = "";
         if (slice_text)
             snprintf(nzt, sizeof nzt, " --nz %d", nz);
-        snprintf(command, sizeof command, "%s%s%s%s%s%s", points_path ? "--points " : "--grid ",
+        snprintf(command, sizeof command, "%s%s%s%s%s%s%s", points_path ? "--points " : "--grid ",
                  points_path ? points_path : grid_text ? grid_text : "-100,100,201,-50,50,101",
                  slice_text ? " --slice " : "", slice_text ? slice_text : "", nzt,
-                 no_velocity ? " --no-velocity" : "");
+                 no_velocity ? " --no-velocity" : "", direct ? " --direct" : "");
         info = (gf_field_h5_info){.hydro = J.hydro, .nset = J.nset, .set = sets, .hydro_path = hydro_path,
                                   .hydro_sha256 = hydro_hash, .case_hash = have_case ? case_hash : NULL,
                                   .command = command, .no_velocity = no_velocity};
