@@ -327,7 +327,8 @@ static void field_difference(gf_field *a, gf_field *b, long n, const double (*x)
 }
 
 /* The multipole expansion of the far points (solver/bem/field_expansion.h) against the panel-by-panel
- * representation at points beyond the expansion radius (1.25 R_b), finite depth 3 a: pressure to
+ * representation at points near the hull (inside the expansion radius 1.25 R_b: the panel sum) and
+ * beyond it, at z = 0, mid-depth and near the bed, finite depth 3 a: pressure to
  * 1e-5 of its largest value (the direct path's own quadrature: 1e-6 per panel integral), velocity to
  * 1e-4 (the direct path's central differences: 2e-5); and the check is sharp: an expansion truncated
  * at 1e-2 of the field scale misses by more than the check admits. */
@@ -348,11 +349,18 @@ static void check_expansion(double depth)
     gf_field_options_init(&o);
     o.expansion_tol = 1e-2;
     assert_int_equal(gf_field_alloc(&in, &o, &coarse, &err), GF_OK);
-    const double R[4] = {1.3, 1.6, 3, 8}, Z[3] = {0, -0.5, -0.95 * depth};
-    long n = 4 * 3 * 12;
+    /* the circle of the expansion: the hemisphere's waterline vertices are at R_b = a = 1 */
+    double cen[2], re;
+    gf_field_expansion_region(s.field, cen, &re);
+    assert_true(hypot(cen[0], cen[1]) < 1e-9 && fabs(re - 1.25) < 1e-6);
+    gf_field_expansion_region(direct, cen, &re);
+    assert_true(isinf(re));
+    /* near the hull (1.05 a, 1.2 a: the panel sum), just beyond r_e and far */
+    const double R[6] = {1.05, 1.2, 1.3, 1.6, 3, 8}, Z[3] = {0, -0.5, -0.95 * depth};
+    long n = 6 * 3 * 12;
     double(*x)[3] = malloc((size_t)n * sizeof *x);
     long i = 0;
-    for (int a = 0; a < 4; a++)
+    for (int a = 0; a < 6; a++)
         for (int b = 0; b < 3; b++)
             for (int t = 0; t < 12; t++, i++) {
                 double th = 2 * M_PI * (t + 0.3) / 12;
@@ -363,7 +371,7 @@ static void check_expansion(double depth)
     double dp, du, cp, cu;
     field_difference(s.field, direct, n, (const double(*)[3])x, 7, &dp, &du);
     field_difference(coarse, direct, n, (const double(*)[3])x, 7, &cp, &cu);
-    printf("depth %g: expansion against the panel integrals at r = 1.3 .. 8 a: pressure %.2e, velocity %.2e of "
+    printf("depth %g: expansion against the panel integrals at r = 1.05 .. 8 a: pressure %.2e, velocity %.2e of "
            "their largest; truncated at 1e-2: %.2e, %.2e\n",
            depth, dp, du, cp, cu);
     assert_true(dp < 1e-5);

@@ -43,6 +43,13 @@ void gf_field_options_init(gf_field_options *opt)
     opt->expansion_radius = 1.25;
 }
 
+void gf_field_expansion_region(const gf_field *field, double centre[2], double *radius)
+{
+    double Rb;
+    gf_field_expansion_circle(field->panel, field->npanel, centre, &Rb);
+    *radius = field->opt.expansion && isfinite(field->in.hydro->depth) ? field->opt.expansion_radius * Rb : INFINITY;
+}
+
 void gf_incident_wave(double omega, double k, double depth, double g, double heading_deg, const double x[3],
                       double complex *phi, double complex dphi[3])
 {
@@ -588,7 +595,8 @@ int gf_field_frequency(const gf_field *field, int ifreq, long n, const double (*
     gf_field_expansion *fx = NULL;
     if (field->opt.expansion && isfinite(h->depth)) {
         rc = gf_field_expansion_alloc(field->panel, field->npanel, F.dip, F.src, F.nr, h->depth, F.K, F.k,
-                                      field->opt.expansion_tol, field->opt.expansion_radius, &fx, err);
+                                      field->opt.expansion_tol, field->opt.expansion_radius, field->opt.threads, &fx,
+                                      err);
         if (rc == GF_EUNSUPPORTED) {
             fx = NULL;
             *err = (gf_error){0};

@@ -122,6 +122,11 @@ int gf_field_frequency(const gf_field *field, int ifreq, long n, const double (*
 /* Bytes of work gf_field_frequency allocates for n points (beyond the caller's arrays). */
 size_t gf_field_work_bytes(const gf_field *field, long n);
 
+/* The circle beyond which gf_field_frequency takes the multipole expansion (finite depth with
+ * opt.expansion; otherwise every point is summed panel by panel and *radius is INFINITY):
+ * centre c (m) and radius r_e = expansion_radius R_b (m). */
+void gf_field_expansion_region(const gf_field *field, double centre[2], double *radius);
+
 /* The Kochin function H(theta) (above) of frequency ifreq at ntheta directions theta[] (rad):
  * kochin[(6 + nheading)][ntheta], the six radiation modes first, then the scattered wave of
  * each heading. */

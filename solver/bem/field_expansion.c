@@ -305,8 +305,25 @@ static void mode_coefficients(const gf_panel *panel, int np, const double comple
     }
 }
 
+void gf_field_expansion_circle(const gf_panel *panel, int np, double c[2], double *R_b)
+{
+    double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY};
+    for (int p = 0; p < np; p++)
+        for (int v = 0; v < panel[p].nvertex; v++)
+            for (int i = 0; i < 2; i++) {
+                lo[i] = fmin(lo[i], panel[p].vertex[v][i]);
+                hi[i] = fmax(hi[i], panel[p].vertex[v][i]);
+            }
+    c[0] = 0.5 * (lo[0] + hi[0]);
+    c[1] = 0.5 * (lo[1] + hi[1]);
+    *R_b = 0;
+    for (int p = 0; p < np; p++)
+        for (int v = 0; v < panel[p].nvertex; v++)
+            *R_b = fmax(*R_b, hypot(panel[p].vertex[v][0] - c[0], panel[p].vertex[v][1] - c[1]));
+}
+
 int gf_field_expansion_alloc(const gf_panel *panel, int np, const double complex *dip, const double complex *src,
-                             int nr, double depth, double K, double k0, double tol, double factor,
+                             int nr, double depth, double K, double k0, double tol, double factor, int threads,
                              gf_field_expansion **out, gf_error *err)
 {
     *out = NULL;
@@ -320,19 +337,7 @@ int gf_field_expansion_alloc(const gf_panel *panel, int np, const double complex
         return err->code;
     e->nr = nr;
     e->h = depth;
-    /* centre: the middle of the panels' horizontal extent; R_b the farthest vertex from it */
-    double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY};
-    for (int p = 0; p < np; p++)
-        for (int v = 0; v < panel[p].nvertex; v++)
-            for (int i = 0; i < 2; i++) {
-                lo[i] = fmin(lo[i], panel[p].vertex[v][i]);
-                hi[i] = fmax(hi[i], panel[p].vertex[v][i]);
-            }
-    e->c[0] = 0.5 * (lo[0] + hi[0]);
-    e->c[1] = 0.5 * (lo[1] + hi[1]);
-    for (int p = 0; p < np; p++)
-        for (int v = 0; v < panel[p].nvertex; v++)
-            e->Rb = fmax(e->Rb, hypot(panel[p].vertex[v][0] - e->c[0], panel[p].vertex[v][1] - e->c[1]));
+    gf_field_expansion_circle(panel, np, e->c, &e->Rb);
     e->re = factor * e->Rb;
     double q = 1 / factor, d = e->re - e->Rb;
     /* a-priori modes: e^{-k_n (r_e - R_b)} >= 1e-3 tol */
@@ -402,7 +407,7 @@ int gf_field_expansion_alloc(const gf_panel *panel, int np, const double complex
         return err->code;
     }
     int failed = 0;
-#pragma omp parallel for schedule(dynamic, 1)
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads > 0 ? threads : omp_get_max_threads())
     for (int n = 0; n < nmax; n++) {
         int M = Mp[n];
         double *bw = malloc(3 * (size_t)(M + 2) * sizeof *bw);

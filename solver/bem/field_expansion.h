@@ -42,11 +42,16 @@ typedef struct gf_field_expansion gf_field_expansion;
 
 /* Coefficients of nr right-hand sides: dip[p][nr] and src[p][nr] the dipole and source strengths
  * of panel p (as 4 pi phi = sum dip D + src S), finite depth h, K = w^2/g, k0 the wavenumber.
+ * threads: OpenMP threads of the coefficients (over the modes; the same numbers with any count).
  * GF_EUNSUPPORTED for deep water (the caller then keeps panel-by-panel integration). */
 int gf_field_expansion_alloc(const gf_panel *panel, int np, const double complex *dip, const double complex *src,
-                             int nr, double depth, double K, double k0, double tol, double factor,
+                             int nr, double depth, double K, double k0, double tol, double factor, int threads,
                              gf_field_expansion **out, gf_error *err);
 void gf_field_expansion_free(gf_field_expansion **e);
+
+/* The circle of the expansion for the panels: centre c (the middle of their horizontal extent),
+ * R_b the largest horizontal distance of a vertex from c (m); r_e = factor R_b. */
+void gf_field_expansion_circle(const gf_panel *panel, int np, double c[2], double *R_b);
 
 /* 1 when x is at r >= r_e from the centre (the expansion serves it). */
 int gf_field_expansion_covers(const gf_field_expansion *e, const double x[3]);
