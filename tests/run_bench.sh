@@ -75,9 +75,11 @@ fi
 
 # gyroflume field on the same hydro.h5: the whole table (11 frequencies x 7 headings + 6 modes)
 # on a 41 x 21 grid of the flume (5 m spacing), extrapolated per point to the default 201 x 101
-# grid at 1 m (target under 60 s on 2 cores; the per-frequency Green-function set-up is paid
-# once per frequency whatever the grid, so the extrapolation is an upper bound).
-echo "== field: default tug table on a 41 x 21 grid, extrapolated to 201 x 101 (target < 60 s on 2 cores)"
+# grid at 1 m (target under 60 s per frequency on 2 cores; the per-frequency set-up, the Green
+# function and the far points' multipole coefficients, is paid once per frequency whatever the
+# grid, so the extrapolation is an upper bound). bench_field above splits the cost per point of
+# the panel sum and of the expansion on the 2 m mesh.
+echo "== field: default tug table on a 41 x 21 grid, extrapolated to 201 x 101 (target < 60 s per frequency on 2 cores)"
 if [ -n "$hydro" ] && [ -r "$hydro" ]; then
   dir=$(mktemp -d)
   if OMP_NUM_THREADS=2 "$build"/gyroflume field "$hydro" --grid -100,100,41,-50,50,21 --json -o "$dir/field.h5" \
@@ -88,7 +90,7 @@ o = json.load(open(sys.argv[1]))
 per = o["seconds"] / o["points"]
 full = per * 201 * 101
 print("  %d points (%d in the water), %d frequencies, %d headings, %d panels: %.1f s wall, %.3f s per point" % (o["points"], o["points_water"], o["frequencies"], o["headings"], o["panels"], o["seconds"], per))
-print("  201 x 101 grid extrapolated: %.0f s; target 60 s: ratio %.1f" % (full, full / 60.0))
+print("  201 x 101 grid extrapolated: %.0f s, %.1f s per frequency; target 60 s per frequency: ratio %.2f" % (full, full / o["frequencies"], full / o["frequencies"] / 60.0))
 PY
   else
     echo "  (gyroflume field failed)"

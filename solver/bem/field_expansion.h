@@ -8,7 +8,8 @@
  *     P_n = 4 (k_n^2 + K^2) / (h (k_n^2 + K^2) - K),  Z_n(z) = cos k_n(z + h),  k_n tan k_n h = -K,
  * H0 = H0^(2) (outgoing for exp(+i w t)). About a centre c, with the field point at polar (r, theta)
  * and the source at (rho, alpha), rho < r, Graf's addition theorem (Abramowitz & Stegun 9.1.79,
- * DLMF 10.44.E? for the modified functions) gives
+ * DLMF 10.23(ii); DLMF 10.44(ii) for the modified functions; both checked against the panel sum
+ * in tests/test_field.c) gives
  *     H0(k R) = sum_m H_|m|(k r) e^{i m theta} J_|m|(k rho) e^{-i m alpha},
  *     K0(k R) = sum_m K_|m|(k r) e^{i m theta} I_|m|(k rho) e^{-i m alpha},
  * so that 4 pi phi(x) = sum_q [s_q G(x, xi_q) + d_q dG/dn_xi(x, xi_q)] over the panels separates:
