@@ -114,4 +114,17 @@ for k in ('radiation/pressure/re', 'diffraction/elevation/im', 'incident/pressur
     x = a[k][()]; y = b[k][()]
     assert np.array_equal(np.isnan(x), np.isnan(y)) and np.array_equal(x[~np.isnan(x)], y[~np.isnan(y)]), k
 EOF
+# --direct: every point by the panel sum; the default's expansion (these points are beyond
+# 1.25 hull radii, depth 3 m) agrees to its tolerance (docs/FIELDS.md)
+$g field "$tmp/h.h5" --points "$tmp/p.txt" --direct --quiet -o "$tmp/pd.h5" || fail "--direct run"
+"$py" - "$tmp/p.h5" "$tmp/pd.h5" <<'EOF' || fail "--direct file"
+import sys, h5py, numpy as np
+a = h5py.File(sys.argv[1], 'r'); b = h5py.File(sys.argv[2], 'r')
+for k, tol in (('radiation/pressure', 1e-5), ('diffraction/pressure', 1e-5), ('radiation/velocity', 1e-4)):
+    x = a[k + '/re'][()] + 1j * a[k + '/im'][()]; y = b[k + '/re'][()] + 1j * b[k + '/im'][()]
+    w = np.isfinite(y)
+    assert np.array_equal(w, np.isfinite(x)), k
+    d = np.abs(x[w] - y[w]).max() / np.abs(y[w]).max()
+    assert 0 < d < tol, (k, d)
+EOF
 echo "cli_field: ok"
