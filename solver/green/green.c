@@ -117,12 +117,16 @@ struct gf_green {
     double *wq;        /* [nk] weights (1/m) */
     unsigned char *mq; /* [nk] MASK_F | MASK_D */
     double zero_const; /* K = 0 only: constant -(2/h) ln 2 of the regularised integral (1/m) */
+    double zero_tab;   /* K = 0 with tables: zero_const plus the k rule's R-independent regularisation,
+                          which the tables' nodes leave out (1/m) */
     int use_tables;    /* per-frequency tables built (else the k rule and L are evaluated directly) */
     double R_tab;      /* tables cover R <= R_tab (m) */
     double reach_R, reach_t; /* deep water: the caller's reach (gf_green_alloc_reach; INFINITY: none) (m) */
     double t_tab;      /* deep water: the L table covers -(z + zeta) <= t_tab (m) */
-    gf_green_table tS; /* finite depth: S(R, t), t = -(z+zeta) in [0, 2h] (real; 1/m) */
-    gf_green_table tF; /* finite depth: F(R, s) - 2 pi i P(s) J0(k0 R), s = |z - zeta| in [0, h] (complex; 1/m) */
+    double T_tab;      /* finite depth: the tables cover t = -(z + zeta) <= T_tab (2 h, or less for a caller's
+                          reach; s = |z - zeta| <= t within the layer, so F's s <= min(h, T_tab)) (m) */
+    gf_green_table tS; /* finite depth: S(R, t), t = -(z+zeta) in [0, T_tab] (real; 1/m) */
+    gf_green_table tF; /* finite depth: F(R, s) - 2 pi i P(s) J0(k0 R), s = |z - zeta| in [0, min(h, T_tab)] (complex; 1/m) */
     gf_green_table tL; /* far from the free-surface image. Deep water: cD L(cP R, cP t) - 2 pi i P(2h - t) J0(k0 R)
                           (complex); finite depth: S + cD (L + 1/rho) + 2 pi P(s1) Yt(k0 R) (real; 1/m) */
     gf_green_table tN; /* near it (R < RN, t < tN): cD (L + e^{-Y} Lambda)(cP R, cP t) - 2 pi i P J0 (complex; 1/m) */
@@ -988,10 +992,19 @@ static int build_tables(gf_green *g, gf_error *err)
         nS = best;
     }
     double dS = h / nS;
+    /* the depth direction: t = -(z + zeta) up to the caller's reach (the body's depths: 2 x its draft),
+     * rounded up to a whole number of S cells, else the layer's 2 h; s = |z - zeta| <= t for points in
+     * the layer, so F needs s <= min(h, T_tab). The nodes are those of the whole layer's grids (a whole
+     * number of the same cells from 0), so the values there are the same; beyond T_tab the k rule is
+     * evaluated directly (wave_part). */
+    double Tt = 2.0 * h;
+    if (isfinite(g->reach_t) && g->reach_t < 2.0 * h) Tt = fmin(2.0 * h, fmax(1.0, ceil(g->reach_t / dS - 1e-9)) * dS);
+    double Ts = fmin(h, Tt);
+    g->T_tab = Tt;
     rc = grid_pw(&g->tS.gx, 0.0, Rt, dS, Rt, dS, err);
-    if (!rc) rc = grid_pw(&g->tS.gy, 0.0, 2.0 * h, dS, 2.0 * h, dS, err);
+    if (!rc) rc = grid_pw(&g->tS.gy, 0.0, Tt, dS, Tt, dS, err);
     if (!rc) rc = grid_pw(&g->tF.gx, 0.0, Rt, dS, Rt, dS, err);
-    if (!rc) rc = grid_pw(&g->tF.gy, 0.0, h, dS, h, dS, err);
+    if (!rc) rc = grid_pw(&g->tF.gy, 0.0, Ts, dS, Ts, dS, err);
     if (g->kind == KIND_FINITE && !rc) {
         /* The L tables cover cP R <= L_TABLE_X and cP t <= GF_GREEN_L_FAR_RHO (short waves: a box smaller
          * than the layer);
@@ -1004,7 +1017,7 @@ static int build_tables(gf_green *g, gf_error *err)
         int m1 = (int)ceil(dS / dfine - 1e-9);
         double dA = dS / m1;
         g->RL = fmin(Rt, ceil(L_TABLE_X / cP / dS - 1e-9) * dS);
-        g->TL = fmin(2.0 * h, ceil(GF_GREEN_L_FAR_RHO / cP / dS - 1e-9) * dS);
+        g->TL = fmin(Tt, ceil(GF_GREEN_L_FAR_RHO / cP / dS - 1e-9) * dS);
         /* fine in t while the oscillating part e^{-cP t} matters (below e^{-10} beyond), then
          * growing slowly to min(h/32, 0.3/cP) */
         double T1 = fmin(g->TL, ceil(10.0 / cP / dS - 1e-9) * dS);
@@ -1076,7 +1089,8 @@ static int build_tables(gf_green *g, gf_error *err)
     }
     if (g->kind == KIND_ZERO) {
         /* the R-independent regularisation of the k rule */
-        for (int i = 0; i < g->nk; i++) g->zero_const -= g->wq[i] * 2.0 * exp(-g->kq[i] * h) / (g->kq[i] * h);
+        g->zero_tab = g->zero_const;
+        for (int i = 0; i < g->nk; i++) g->zero_tab -= g->wq[i] * 2.0 * exp(-g->kq[i] * h) / (g->kq[i] * h);
     }
     g->use_tables = 1;
     return GF_OK;
@@ -1211,7 +1225,7 @@ static int finite_tables(const gf_green *g, double R, double z, double zeta, int
         fFR -= R * cir3;
         fFs -= m[2] * a * cir3;
     }
-    wr += fF + g->zero_const;
+    wr += fF + g->zero_tab;
     wRr += fFR;
     if (c1 != 0.0) {
         double cir3 = c1 * ir1 * ir1 * ir1;
@@ -1446,9 +1460,11 @@ int gf_green_edges(const gf_green *g, gf_green_edge *e, int max)
         }
         if (g->RL < g->R_john)
             n = edge_push(e, n, max, 0, g->RL, 0.0, g->TL, fmax(cell_width(&L->gx, g->RL), cell_width(&S->gx, g->RL)), "far L table end, R = RL");
-        if (g->TL < 2.0 * g->h)
+        if (g->TL < g->T_tab)
             n = edge_push(e, n, max, 1, g->TL, 0.0, g->RL, fmax(cell_width(&L->gy, g->TL), cell_width(&S->gy, g->TL)), "far L table end, t = TL");
     }
+    if (g->T_tab < 2.0 * g->h)
+        n = edge_push(e, n, max, 1, g->T_tab, 0.0, g->R_john, cell_width(&S->gy, g->T_tab), "tables end (reach), t = T_tab");
     n = edge_push(e, n, max, 0, g->R_john, 0.0, 2.0 * g->h, cell_width(&S->gx, g->R_john), "John's series, R = R_john");
     return n;
 }
@@ -1672,7 +1688,7 @@ static int wave_part(const gf_green *g, double R, double z, double zeta, int par
         *Wz = wz;
         return 0;
     }
-    if (g->use_tables) { /* (gf_green_eval calls finite_tables itself) */
+    if (g->use_tables && -Z <= g->T_tab) { /* (gf_green_eval calls finite_tables itself) */
         finite_tables(g, R, z, zeta, 0, W, WR, Wz, NULL);
         return 0;
     }
@@ -1714,7 +1730,9 @@ __attribute__((always_inline)) static inline int eval_common(const gf_green *g, 
           fabs(fdy) < 1e150))
         return -1;
     double R2 = fdx * fdx + fdy * fdy, R = sqrt(R2), Z = fz + fzeta;
-    if (!(R < g->R_john) || (g->kind == KIND_FINITE && R2 + Z * Z < GF_GREEN_COINCIDENT * GF_GREEN_COINCIDENT)) return -1;
+    if (!(R < g->R_john) || !(-Z <= g->T_tab) ||
+        (g->kind == KIND_FINITE && R2 + Z * Z < GF_GREEN_COINCIDENT * GF_GREEN_COINCIDENT))
+        return -1;
     double complex W, WR, Wz, Wq;
     if (finite_tables(g, R, fz, fzeta, part == GF_GREEN_FULL, &W, &WR, &Wz, dGxi ? &Wq : NULL)) {
         *G = 0.0;
@@ -1802,7 +1820,7 @@ int gf_green_eval(const gf_green *g, const double x[3], const double xi[3], int 
     double complex W = 0.0, WR = 0.0, Wz = 0.0;
     if (singular_log) return GF_EINVAL;
     int is_full = 0;
-    if (!g->deep && g->use_tables && R < g->R_john) {
+    if (!g->deep && g->use_tables && R < g->R_john && -Z <= g->T_tab) {
         if (finite_tables(g, R, z, zeta, part == GF_GREEN_FULL, &W, &WR, &Wz, NULL)) return GF_EINVAL;
         is_full = 1;
     } else {

@@ -80,8 +80,9 @@ void gf_green_free(gf_green **g);
  * -(z + zeta) <= reach_t (m; INFINITY for no bound): the tables then span no more than that, so that
  * their set-up cost scales with the body in wavelengths (deep water: instead of 60 x 40 wavelengths)
  * or in depths (finite depth: R <= reach_R rounded up to a whole number of h, at least h, instead of
- * 4 h; John's series beyond; the layer's whole depth still). Points beyond the reach are evaluated
- * directly (deep water) or by John's series, to the same accuracy, slower. reach_R or reach_t = 0:
+ * 4 h, John's series beyond; -(z + zeta) <= reach_t rounded up to a whole number of the tables'
+ * cells instead of 2 h, the k rule beyond). Points beyond the reach are evaluated directly (deep
+ * water, or the k rule) or by John's series, to the same accuracy, slower. reach_R or reach_t = 0:
  * no tables at all (every evaluation direct, about 1000x slower; a set-up of microseconds). */
 gf_green *gf_green_alloc_reach(double depth, double K, double reach_R, double reach_t, gf_error *err);
 
