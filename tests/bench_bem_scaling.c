@@ -4,7 +4,8 @@
  * sizes 0.115 and 0.073 m), no lid, no limits, one heading, the six radiation problems, dense
  * LU, 20 frequencies w = 1 .. 5 rad/s (ka 0.1 .. 2.5), deep water and h = 3 m. Printed per
  * run: the wall and CPU time per frequency (assembly and solve apart; the once-per-mesh
- * Rankine integrals counted apart), and the ratios against their targets:
+ * Rankine integrals counted apart; the kernel's set-up, the Green function's tables over the
+ * panels' reach, and its share of the CPU time), and the ratios against their targets:
  *   deep / finite depth on the large mesh, per frequency: target <= 1 (deep water is the simpler
  *      Green function and should cost no more);
  *   small / large mesh per frequency, each depth: target <= 0.2 ((784 / 1936)^2 = 0.16 is the
@@ -28,6 +29,7 @@ enum { NW = 20 };
 
 typedef struct run_time {
     double wall, assembly, solve, rankine_cpu, cpu; /* per frequency (s), but rankine_cpu (once per mesh) */
+    double setup_cpu;                               /* the kernel's set-up (the Green function's tables), CPU per frequency (s) */
     int npanel, ok;
 } run_time;
 
@@ -71,11 +73,13 @@ static run_time run(double size, int symmetry, double depth)
     /* the whole solve's CPU time (the kernel's per-frequency set-up included) less the Rankine integrals */
     t.cpu = ((c1.tv_sec - c0.tv_sec) + 1e-9 * (c1.tv_nsec - c0.tv_nsec) - r->cpu_rankine) / NW;
     t.rankine_cpu = r->cpu_rankine;
+    t.setup_cpu = r->cpu_setup / NW;
     t.npanel = r->npanel_wetted;
     t.ok = 1;
     printf("  %4d panels (%d unknowns x %d blocks), depth %-4g: %.3f s per frequency wall (assembly %.3f, solve "
-           "%.3f), %.3f s CPU; Rankine once per mesh %.2f s CPU; %d threads\n",
-           t.npanel, r->nunknown, r->nblock, depth, t.wall, t.assembly, t.solve, t.cpu, t.rankine_cpu, r->threads);
+           "%.3f), %.3f s CPU (set-up %.3f, %.0f %%); Rankine once per mesh %.2f s CPU; %d threads\n",
+           t.npanel, r->nunknown, r->nblock, depth, t.wall, t.assembly, t.solve, t.cpu, t.setup_cpu,
+           t.cpu > 0.0 ? 100.0 * t.setup_cpu / t.cpu : 0.0, t.rankine_cpu, r->threads);
     gf_bem_result_free(&r);
     gf_mesh_free(&m);
     return t;

@@ -511,6 +511,8 @@ typedef struct job_state {
     size_t MR;                      /* rows of each system matrix held (NA unless distributed) */
     double k;                       /* wavenumber */
     void *state;                    /* the kernel's state at this frequency */
+    double c_prepare;               /* CPU time of the kernel's wave_row_prepare (its per-frequency set-up
+                                       over the panels' reach: the Green function's tables) (s) */
     double complex *A;              /* [p][na][na] the system matrices (the work space's) */
     double complex *vn;             /* [p][rhs][nw] parity-projected normal velocities */
     double complex *vt;             /* [p][nw][nrhs] those of the active right-hand sides, first nact[p] used */
@@ -653,8 +655,11 @@ static int assembly_coefficients(job_state *S, gf_error *err)
         if (rc)
             return rc;
     }
-    if (S->by_row && K->wave_row_prepare)
+    if (S->by_row && K->wave_row_prepare) {
+        double c0 = cpu_time(P->cpu_clock);
         rc = K->wave_row_prepare(S->state, P->pan[0], P->brief[0], S->nimg * (int)S->NAC, err);
+        S->c_prepare += cpu_time(P->cpu_clock) - c0;
+    }
     return rc;
 }
 
@@ -1113,7 +1118,9 @@ static int solve_job(problem *P, const job *J, workspace *ws, int inner_threads,
     if (rc)
         goto out;
     *t_asm += gf_wall_time() - t0;
-    *c_asm += cpu_time(P->cpu_clock) - c0;
+    /* the kernel's set-up over the panels' reach counts as set-up, not assembly */
+    *c_asm += cpu_time(P->cpu_clock) - c0 - S.c_prepare;
+    *c_set += S.c_prepare;
     t0 = gf_wall_time();
     c0 = cpu_time(P->cpu_clock);
     rc = P->nrank > 1 ? solve_parities_distributed(&S, inner_threads, flops, solver_name, err)

@@ -205,8 +205,9 @@ typedef struct gf_bem_result {
                                               time_rankine_cpu */
     double cpu_solve;                      /* CPU time of the factorisations and solves, all threads (s) */
     double cpu_rankine;                    /* CPU time of the once-per-mesh Rankine integrals (s; 0 without cache) */
-    double cpu_setup;                      /* CPU time of the kernel's per-frequency set-ups (the Green function's
-                                              tables), all frequencies and limits (s); once per frequency for all
+    double cpu_setup;                      /* CPU time of the kernel's per-frequency set-ups (setup and
+                                              wave_row_prepare: the Green function's tables), all frequencies and
+                                              limits (s), not in cpu_assembly; once per frequency for all
                                               symmetry blocks, so the same for a whole and a symmetric mesh */
     int rankine_cached;                    /* 1 if the Rankine integrals were computed once and reused */
     size_t memory_rankine;                 /* bytes of that cache (0 without) */

@@ -246,6 +246,9 @@ static int k_wave_row_prepare(void *state, const gf_panel *panel, const gf_panel
         double cells = 1.2 / s->pg.k0;
         double reach_R = 1.01 * hypot(hi[0] - lo[0], hi[1] - lo[1]) + cells,
                reach_t = 1.01 * 2.0 * fmax(-lo[2], 0.0) + cells;
+        /* finite depth: a row table's node lies in the layer (z >= -h; deeper ones are refused and
+         * evaluated directly), so with the other point on a panel -(z + zeta) <= h + the panels' depth */
+        if (isfinite(s->depth)) reach_t = fmin(reach_t, s->depth + 1.01 * fmax(-lo[2], 0.0));
         if (!(reach_R > 0.0) || !isfinite(reach_R) || !(reach_t > 0.0) || !isfinite(reach_t))
             reach_R = reach_t = INFINITY;
         int rc = set_green(s, reach_R, reach_t, err);

@@ -968,8 +968,6 @@ static int build_tables(gf_green *g, gf_error *err)
     }
     /* K = 0 and K = inf (the w = 0 and w = inf problems) use the same tables with the limits of the integrands */
     double h = g->h, k0 = g->k0, cP = g->cP, cD = g->cD;
-    double Rt = g->R_john; /* 4 h, or less for a caller's reach (a whole number of h: of S cells too) */
-    g->R_tab = Rt;
     /* S and F: smooth on the scale of h, and of the wavelength while the poles k0, K matter */
     /* short waves: finer, for the near-bed gradients of the remainders (their images are K = inf ones
      * only to O(k/K)) */
@@ -992,6 +990,16 @@ static int build_tables(gf_green *g, gf_error *err)
         nS = best;
     }
     double dS = h / nS;
+    /* the horizontal direction: a caller's reach below 4 h, rounded up to a whole number of h by the
+     * set-up, is rounded here to a whole number of S cells instead (at least h, for John's series
+     * beyond): the same nodes from 0 as the whole layer's grids. (The k rule does not change: it
+     * resolves J0(kR) up to 4 h whatever R_john <= 4 h.) */
+    if (isfinite(g->reach_R) && g->reach_R < g->R_john) {
+        double Rc = fmax(h, ceil(g->reach_R / dS - 1e-9) * dS);
+        if (Rc < g->R_john) g->R_john = g->R_tab = Rc;
+    }
+    double Rt = g->R_john; /* 4 h, or less for a caller's reach (a whole number of S cells) */
+    g->R_tab = Rt;
     /* the depth direction: t = -(z + zeta) up to the caller's reach (the body's depths: 2 x its draft),
      * rounded up to a whole number of S cells, else the layer's 2 h; s = |z - zeta| <= t for points in
      * the layer, so F needs s <= min(h, T_tab). The nodes are those of the whole layer's grids (a whole
@@ -1016,11 +1024,16 @@ static int build_tables(gf_green *g, gf_error *err)
         if (!(dS / dfine < TABLE_MAX_NODES && dS * cP / 0.2 < TABLE_MAX_NODES)) return GF_OK;
         int m1 = (int)ceil(dS / dfine - 1e-9);
         double dA = dS / m1;
-        g->RL = fmin(Rt, ceil(L_TABLE_X / cP / dS - 1e-9) * dS);
-        g->TL = fmin(Tt, ceil(GF_GREEN_L_FAR_RHO / cP / dS - 1e-9) * dS);
+        /* The boxes and grids are decided for the whole layer (RL0, TL0, T10, R <= 4 h, t <= 2 h) and
+         * then cut at a caller's reach (Rt, Tt: whole numbers of S cells), so that a reach changes
+         * where the tables end, not their nodes or their form (lmid) */
+        double RL0 = fmin(JOHN_R_H * h, ceil(L_TABLE_X / cP / dS - 1e-9) * dS),
+               TL0 = fmin(2.0 * h, ceil(GF_GREEN_L_FAR_RHO / cP / dS - 1e-9) * dS);
+        g->RL = fmin(Rt, RL0);
+        g->TL = fmin(Tt, TL0);
         /* fine in t while the oscillating part e^{-cP t} matters (below e^{-10} beyond), then
          * growing slowly to min(h/32, 0.3/cP) */
-        double T1 = fmin(g->TL, ceil(10.0 / cP / dS - 1e-9) * dS);
+        double T10 = fmin(TL0, ceil(10.0 / cP / dS - 1e-9) * dS), T1 = fmin(g->TL, T10);
         /* the near box (where L's logarithm is taken out) ends on nodes of the far grid: rho < FINITE_NEAR_RHO / cP,
          * or, for long waves where 2/cP spans the whole table, rho < rho_min, from where on the fine
          * grid dA interpolates L with its logarithm cD e^{-Y} ln rho well enough: cubic Hermite errors with
@@ -1029,7 +1042,7 @@ static int build_tables(gf_green *g, gf_error *err)
          * rho^3 >= 7.8e6 cD dA^4 and rho^2 >= 2.4e5 cD dA^3 (and rho >= 8 dA) */
         double rho_min = fmax(8.0 * dA, fmax(cbrt(7.8e6 * cD * dA * dA * dA * dA), sqrt(2.4e5 * cD * dA * dA * dA)));
         double nbox = FINITE_NEAR_RHO / cP;
-        if (nbox >= g->RL && nbox >= T1 && rho_min < nbox) {
+        if (nbox >= RL0 && nbox >= T10 && rho_min < nbox) {
             /* the box rho < 2/cP would be the whole table: the far table holds S + cD L itself (lmid;
              * its form L + 1/rho would be singular for cP rho << 1), and the near box shrinks to
              * rho_min. In the table cP rho <= 2 sqrt(2), where L is its logarithm plus terms smooth
@@ -1037,9 +1050,10 @@ static int build_tables(gf_green *g, gf_error *err)
             g->lmid = 1;
             nbox = rho_min;
         }
-        g->RN = fmin(fmax(dA, round(nbox / dA) * dA), g->RL);
-        g->tN_ = fmin(fmax(dA, round(nbox / dA) * dA), T1);
-        double dn0 = fmin(fmin(0.02 / cP, 0.05 / k0), fmin(g->RN, g->tN_) / 8.0);
+        double RN0 = fmin(fmax(dA, round(nbox / dA) * dA), RL0), tN0 = fmin(fmax(dA, round(nbox / dA) * dA), T10);
+        g->RN = fmin(RN0, g->RL);
+        g->tN_ = fmin(tN0, T1);
+        double dn0 = fmin(fmin(0.02 / cP, 0.05 / k0), fmin(RN0, tN0) / 8.0);
         if (!(dA / dn0 < TABLE_MAX_NODES)) return GF_OK;
         int m2 = (int)ceil(dA / dn0 - 1e-9);
         double dn = dA / m2;
@@ -1332,9 +1346,10 @@ static gf_green *green_alloc_reach(double depth, double K, int tables, double re
     g->R_tab = JOHN_R_H * h;
     g->R_john = g->R_tab;
     if (tables && isfinite(reach_R) && reach_R < g->R_john) {
-        /* a caller's reach below 4 h: the tables end at it, rounded up to a whole number of h (their
-         * grids' cells divide h) and at least h, John's series beyond (from R = h on its modes fall by
-         * e^{-pi} each; the stored ones reach e^{-48} there, as for the direct evaluation below) */
+        /* a caller's reach below 4 h: the tables end at it, rounded up to a whole number of h here (their
+         * grids' cells divide h; build_tables, which knows the cells, rounds to a whole number of them)
+         * and at least h, John's series beyond (from R = h on its modes fall by e^{-pi} each; the stored
+         * ones reach e^{-48} there, as for the direct evaluation below) */
         g->R_john = fmax(h, h * ceil(reach_R / h - 1e-12));
         if (g->R_john > JOHN_R_H * h) g->R_john = JOHN_R_H * h;
         g->R_tab = g->R_john;

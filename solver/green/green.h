@@ -79,9 +79,10 @@ void gf_green_free(gf_green **g);
 /* The same set-up for a caller that evaluates only pairs with horizontal distance R <= reach_R and
  * -(z + zeta) <= reach_t (m; INFINITY for no bound): the tables then span no more than that, so that
  * their set-up cost scales with the body in wavelengths (deep water: instead of 60 x 40 wavelengths)
- * or in depths (finite depth: R <= reach_R rounded up to a whole number of h, at least h, instead of
- * 4 h, John's series beyond; -(z + zeta) <= reach_t rounded up to a whole number of the tables'
- * cells instead of 2 h, the k rule beyond). Points beyond the reach are evaluated directly (deep
+ * or in depths (finite depth: R <= reach_R and -(z + zeta) <= reach_t, each rounded up to a whole
+ * number of the tables' cells (h / 64 or finer), instead of 4 h (R at least h; John's series beyond)
+ * and 2 h (the k rule beyond); the nodes are the whole tables' own, so within the reach the values
+ * are those of gf_green_alloc to rounding). Points beyond the reach are evaluated directly (deep
  * water, or the k rule) or by John's series, to the same accuracy, slower. reach_R or reach_t = 0:
  * no tables at all (every evaluation direct, about 1000x slower; a set-up of microseconds). */
 gf_green *gf_green_alloc_reach(double depth, double K, double reach_R, double reach_t, gf_error *err);
