@@ -95,8 +95,12 @@ static gf_bem_result *solve(const gf_mesh *m, double period, int method, double 
     return solve_periods(m, &period, 1, method, depth, ref);
 }
 
-/* CPU seconds of the per-frequency work (assembly without the once-per-mesh Rankine part, and the solve). */
-static double per_freq(const gf_bem_result *r) { return r->cpu_assembly - r->cpu_rankine + r->cpu_solve; }
+/* CPU seconds of the wave-part assembly: the assembly without the once-per-mesh Rankine part, with the
+ * kernel's per-frequency set-up (the Green function's tables over the panels' reach). */
+static double wave_assembly(const gf_bem_result *r) { return r->cpu_assembly + r->cpu_setup - r->cpu_rankine; }
+
+/* CPU seconds of the per-frequency work (the wave-part assembly and the solve). */
+static double per_freq(const gf_bem_result *r) { return wave_assembly(r) + r->cpu_solve; }
 
 static void report(const char *what, const gf_bem_result *r)
 {
@@ -105,7 +109,7 @@ static void report(const char *what, const gf_bem_result *r)
     printf("    Rankine integrals once per mesh: %.1f s CPU (%.2f GiB kept)\n", r->cpu_rankine,
            r->memory_rankine / 1073741824.0);
     printf("    %s: assembly %.1f s CPU, solve %.1f s CPU (wall %.1f / %.1f s)\n",
-           r->hydro->nfreq > 1 ? "all frequencies" : "per frequency", r->cpu_assembly - r->cpu_rankine, r->cpu_solve,
+           r->hydro->nfreq > 1 ? "all frequencies" : "per frequency", wave_assembly(r), r->cpu_solve,
            r->time_assembly, r->time_solve);
     if (r->gmres_iterations)
         printf("    GMRES: %d iterations\n", r->gmres_iterations);
@@ -184,7 +188,7 @@ static void bench_tug_lu(double size)
     if (r) {
         report("tug, 1 period (6 s)", r1);
         report("tug, 3 periods (8, 7, 6 s), totals", r);
-        double asm1 = r1->cpu_assembly - r1->cpu_rankine, asm3 = r->cpu_assembly - r->cpu_rankine;
+        double asm1 = wave_assembly(r1), asm3 = wave_assembly(r);
         printf("    wave-part assembly / factorisation: 1 period %.2f, over 3 periods %.2f, per added period %.2f "
                "(target < 0.33)\n",
                asm1 / r1->cpu_solve, asm3 / r->cpu_solve, (asm3 - asm1) / (r->cpu_solve - r1->cpu_solve));
@@ -235,7 +239,7 @@ static void bench_symmetry(double size)
         report("whole", rw);
         printf("  speed-up per frequency (Rankine part reused): %.2fx (target >= 3); one frequency including the "
                "Rankine part: %.2fx\n",
-               per_freq(rw) / per_freq(rh), (rw->cpu_assembly + rw->cpu_solve) / (rh->cpu_assembly + rh->cpu_solve));
+               per_freq(rw) / per_freq(rh), (rw->cpu_assembly + rw->cpu_setup + rw->cpu_solve) / (rh->cpu_assembly + rh->cpu_setup + rh->cpu_solve));
         printf("  half vs whole: max |dA| / max|A| = %.2e, max |dB| / max|B| = %.2e (target 1e-6)\n",
                gf_max_rel_diff(rh->hydro->added_mass, rw->hydro->added_mass, 36),
                gf_max_rel_diff(rh->hydro->damping, rw->hydro->damping, 36));
@@ -320,7 +324,7 @@ static void rel_diffs(const double *a, const double *b, int n, double *whole, do
 static void per_freq_parts(const gf_bem_result *r, double *asmb, double *lu)
 {
     int nf = r->hydro->nfreq;
-    *asmb = (r->cpu_assembly - r->cpu_rankine) / nf;
+    *asmb = wave_assembly(r) / nf;
     *lu = r->cpu_solve / nf;
 }
 

@@ -109,9 +109,9 @@ dir=$(mktemp -d)
   /usr/bin/python3 - "$dir/summary.json" <<'PY' || cat "$dir/stderr"
 import json, sys
 s = json.load(open(sys.argv[1]))
-cpu = s["assembly_cpu_s"] + s["rankine_cpu_s"] + s["solve_cpu_s"]
+cpu = s["assembly_cpu_s"] + s["setup_cpu_s"] + s["rankine_cpu_s"] + s["solve_cpu_s"]
 print("  %d unknowns x %d blocks, %s (%d iterations), %d threads" % (s["unknowns"], s["blocks"], s["solver"], s["gmres_iterations"], s["threads"]))
-print("  per frequency: assembly %.0f s CPU, solve %.0f s CPU; %.1f min per core, wall %.1f min (target < 10 min on 2 cores)" % (s["assembly_cpu_s"] + s["rankine_cpu_s"], s["solve_cpu_s"], cpu / s["threads"] / 60, s["time_per_frequency_s"] / 60))
+print("  per frequency: assembly %.0f s CPU, solve %.0f s CPU; %.1f min per core, wall %.1f min (target < 10 min on 2 cores)" % (s["assembly_cpu_s"] + s["setup_cpu_s"] + s["rankine_cpu_s"], s["solve_cpu_s"], cpu / s["threads"] / 60, s["time_per_frequency_s"] / 60))
 print("  memory planned %.2f GiB, peak %.2f GiB (target 16 GiB)" % (s["memory_planned_bytes"] / 2**30, s["peak_memory_bytes"] / 2**30))
 PY
 rm -rf "$dir"

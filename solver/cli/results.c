@@ -240,6 +240,7 @@ void gf_cli_json_bem(gf_json *j, const gf_pipeline_bem_result *r, const char *ou
     gf_json_number(j, "assembly_cpu_s", res->cpu_assembly);
     gf_json_number(j, "rankine_cpu_s", res->cpu_rankine);
     gf_json_number(j, "solve_cpu_s", res->cpu_solve);
+    gf_json_number(j, "setup_cpu_s", res->cpu_setup);
     gf_json_bool(j, "rankine_cached", res->rankine_cached);
     gf_json_number(j, "rankine_cache_bytes", (double)res->memory_rankine);
     int nj = r->nfreq + (r->limits ? 2 : 0);
