@@ -7,6 +7,12 @@
  * Each frequency's loop is timed GF_BENCH_REPS times (default 5) on the same set-up: the columns give
  * the mean, the minimum and the median of those runs per period and the means of each over the
  * periods 2-20 s (the minimum is the figure least sensitive to other work on the machine).
+ * Then the set-up over a body's reach (gf_green_alloc_reach, as the BEM's kernel asks for it,
+ * solver/bem/bem_kernel.c: the panels' horizontal extent and twice their depth, 1 % more, plus the
+ * row tables' margin 1.2 / k0, the depth capped at h + the panels' depth) against the whole tables
+ * (gf_green_alloc): CPU seconds per frequency, mean over 20 frequencies, for the hemisphere of
+ * bench_bem_scaling (radius 1 m, h = 3 m, w = 1 .. 5 rad/s) and a tug-like body (32.2 x 9.1 m,
+ * 4.2 m deep with its appendages, h = 16 m, periods 8 .. 1.6 s).
  * Figures only: no pass/fail. GF_BENCH_N sets the evaluations per frequency and run (default 200000). */
 #include <math.h>
 #include <stdio.h>
@@ -14,6 +20,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "solver/base/dispersion.h"
 #include "solver/green/green.h"
 #include "solver/cli/progress.h"
 
@@ -24,6 +31,31 @@ static double urand(void)
     rng ^= rng >> 7;
     rng ^= rng << 17;
     return (double)(rng >> 11) * (1.0 / 9007199254740992.0);
+}
+
+/* Mean CPU seconds per frequency of the whole tables and of those over a body's reach (horizontal
+ * extent Lx x Ly, depth d) in depth h, at 20 frequencies w0 .. w1 (rad/s) */
+static void reach_setup(const char *what, double h, double Lx, double Ly, double d, double w0, double w1)
+{
+    double sum[2] = {0.0, 0.0};
+    enum { NW = 20 };
+    for (int k = 0; k < NW; k++) {
+        double w = w0 + (w1 - w0) * k / (NW - 1), K = w * w / 9.81, k0 = gf_wavenumber(w, h, 9.81);
+        double reach_R = 1.01 * hypot(Lx, Ly) + 1.2 / k0, reach_t = fmin(1.01 * 2.0 * d + 1.2 / k0, h + 1.01 * d);
+        for (int m = 0; m < 2; m++) {
+            gf_error err = {0};
+            double t0 = gf_cpu_time();
+            gf_green *g = m ? gf_green_alloc_reach(h, K, reach_R, reach_t, &err) : gf_green_alloc(h, K, &err);
+            sum[m] += gf_cpu_time() - t0;
+            if (!g) {
+                printf("  alloc failed: %s\n", err.message);
+                return;
+            }
+            gf_green_free(&g);
+        }
+    }
+    printf("  %s: set-up CPU per frequency, whole tables %.4f s, over the body's reach %.4f s (ratio %.2f)\n", what,
+           sum[0] / NW, sum[1] / NW, sum[1] / sum[0]);
 }
 
 static int cmp_double(const void *a, const void *b)
@@ -107,5 +139,9 @@ int main(void)
         printf("  mean set-up %.4f s (worst %.4f), ratio to the 0.2 s target %.2f (worst %.2f)\n", sum_setup / nper, worst_setup,
                sum_setup / nper / 0.2, worst_setup / 0.2);
     }
+    printf("set-up over a body's reach (gf_green_alloc_reach, as the BEM asks for it)\n");
+    reach_setup("hemisphere a = 1 m, h = 3 m, w = 1 .. 5 rad/s", 3.0, 2.0, 2.0, 1.0, 1.0, 5.0);
+    reach_setup("hemisphere a = 1 m, deep water, w = 1 .. 5 rad/s", INFINITY, 2.0, 2.0, 1.0, 1.0, 5.0);
+    reach_setup("tug-like 32.2 x 9.1 x 4.2 m, h = 16 m, T = 8 .. 1.6 s", 16.0, 32.2, 9.1, 4.2, 2.0 * M_PI / 8.0, 2.0 * M_PI / 1.6);
     return 0;
 }
