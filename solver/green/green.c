@@ -117,12 +117,16 @@ struct gf_green {
     double *wq;        /* [nk] weights (1/m) */
     unsigned char *mq; /* [nk] MASK_F | MASK_D */
     double zero_const; /* K = 0 only: constant -(2/h) ln 2 of the regularised integral (1/m) */
+    double zero_tab;   /* K = 0 with tables: zero_const plus the k rule's R-independent regularisation,
+                          which the tables' nodes leave out (1/m) */
     int use_tables;    /* per-frequency tables built (else the k rule and L are evaluated directly) */
     double R_tab;      /* tables cover R <= R_tab (m) */
     double reach_R, reach_t; /* deep water: the caller's reach (gf_green_alloc_reach; INFINITY: none) (m) */
     double t_tab;      /* deep water: the L table covers -(z + zeta) <= t_tab (m) */
-    gf_green_table tS; /* finite depth: S(R, t), t = -(z+zeta) in [0, 2h] (real; 1/m) */
-    gf_green_table tF; /* finite depth: F(R, s) - 2 pi i P(s) J0(k0 R), s = |z - zeta| in [0, h] (complex; 1/m) */
+    double T_tab;      /* finite depth: the tables cover t = -(z + zeta) <= T_tab (2 h, or less for a caller's
+                          reach; s = |z - zeta| <= t within the layer, so F's s <= min(h, T_tab)) (m) */
+    gf_green_table tS; /* finite depth: S(R, t), t = -(z+zeta) in [0, T_tab] (real; 1/m) */
+    gf_green_table tF; /* finite depth: F(R, s) - 2 pi i P(s) J0(k0 R), s = |z - zeta| in [0, min(h, T_tab)] (complex; 1/m) */
     gf_green_table tL; /* far from the free-surface image. Deep water: cD L(cP R, cP t) - 2 pi i P(2h - t) J0(k0 R)
                           (complex); finite depth: S + cD (L + 1/rho) + 2 pi P(s1) Yt(k0 R) (real; 1/m) */
     gf_green_table tN; /* near it (R < RN, t < tN): cD (L + e^{-Y} Lambda)(cP R, cP t) - 2 pi i P J0 (complex; 1/m) */
@@ -964,8 +968,6 @@ static int build_tables(gf_green *g, gf_error *err)
     }
     /* K = 0 and K = inf (the w = 0 and w = inf problems) use the same tables with the limits of the integrands */
     double h = g->h, k0 = g->k0, cP = g->cP, cD = g->cD;
-    double Rt = g->R_john; /* 4 h, or less for a caller's reach (a whole number of h: of S cells too) */
-    g->R_tab = Rt;
     /* S and F: smooth on the scale of h, and of the wavelength while the poles k0, K matter */
     /* short waves: finer, for the near-bed gradients of the remainders (their images are K = inf ones
      * only to O(k/K)) */
@@ -988,10 +990,29 @@ static int build_tables(gf_green *g, gf_error *err)
         nS = best;
     }
     double dS = h / nS;
+    /* the horizontal direction: a caller's reach below 4 h, rounded up to a whole number of h by the
+     * set-up, is rounded here to a whole number of S cells instead (at least h, for John's series
+     * beyond): the same nodes from 0 as the whole layer's grids. (The k rule does not change: it
+     * resolves J0(kR) up to 4 h whatever R_john <= 4 h.) */
+    if (isfinite(g->reach_R) && g->reach_R < g->R_john) {
+        double Rc = fmax(h, ceil(g->reach_R / dS - 1e-9) * dS);
+        if (Rc < g->R_john) g->R_john = g->R_tab = Rc;
+    }
+    double Rt = g->R_john; /* 4 h, or less for a caller's reach (a whole number of S cells) */
+    g->R_tab = Rt;
+    /* the depth direction: t = -(z + zeta) up to the caller's reach (the body's depths: 2 x its draft),
+     * rounded up to a whole number of S cells, else the layer's 2 h; s = |z - zeta| <= t for points in
+     * the layer, so F needs s <= min(h, T_tab). The nodes are those of the whole layer's grids (a whole
+     * number of the same cells from 0), so the values there are the same; beyond T_tab the k rule is
+     * evaluated directly (wave_part). */
+    double Tt = 2.0 * h;
+    if (isfinite(g->reach_t) && g->reach_t < 2.0 * h) Tt = fmin(2.0 * h, fmax(1.0, ceil(g->reach_t / dS - 1e-9)) * dS);
+    double Ts = fmin(h, Tt);
+    g->T_tab = Tt;
     rc = grid_pw(&g->tS.gx, 0.0, Rt, dS, Rt, dS, err);
-    if (!rc) rc = grid_pw(&g->tS.gy, 0.0, 2.0 * h, dS, 2.0 * h, dS, err);
+    if (!rc) rc = grid_pw(&g->tS.gy, 0.0, Tt, dS, Tt, dS, err);
     if (!rc) rc = grid_pw(&g->tF.gx, 0.0, Rt, dS, Rt, dS, err);
-    if (!rc) rc = grid_pw(&g->tF.gy, 0.0, h, dS, h, dS, err);
+    if (!rc) rc = grid_pw(&g->tF.gy, 0.0, Ts, dS, Ts, dS, err);
     if (g->kind == KIND_FINITE && !rc) {
         /* The L tables cover cP R <= L_TABLE_X and cP t <= GF_GREEN_L_FAR_RHO (short waves: a box smaller
          * than the layer);
@@ -1003,11 +1024,16 @@ static int build_tables(gf_green *g, gf_error *err)
         if (!(dS / dfine < TABLE_MAX_NODES && dS * cP / 0.2 < TABLE_MAX_NODES)) return GF_OK;
         int m1 = (int)ceil(dS / dfine - 1e-9);
         double dA = dS / m1;
-        g->RL = fmin(Rt, ceil(L_TABLE_X / cP / dS - 1e-9) * dS);
-        g->TL = fmin(2.0 * h, ceil(GF_GREEN_L_FAR_RHO / cP / dS - 1e-9) * dS);
+        /* The boxes and grids are decided for the whole layer (RL0, TL0, T10, R <= 4 h, t <= 2 h) and
+         * then cut at a caller's reach (Rt, Tt: whole numbers of S cells), so that a reach changes
+         * where the tables end, not their nodes or their form (lmid) */
+        double RL0 = fmin(JOHN_R_H * h, ceil(L_TABLE_X / cP / dS - 1e-9) * dS),
+               TL0 = fmin(2.0 * h, ceil(GF_GREEN_L_FAR_RHO / cP / dS - 1e-9) * dS);
+        g->RL = fmin(Rt, RL0);
+        g->TL = fmin(Tt, TL0);
         /* fine in t while the oscillating part e^{-cP t} matters (below e^{-10} beyond), then
          * growing slowly to min(h/32, 0.3/cP) */
-        double T1 = fmin(g->TL, ceil(10.0 / cP / dS - 1e-9) * dS);
+        double T10 = fmin(TL0, ceil(10.0 / cP / dS - 1e-9) * dS), T1 = fmin(g->TL, T10);
         /* the near box (where L's logarithm is taken out) ends on nodes of the far grid: rho < FINITE_NEAR_RHO / cP,
          * or, for long waves where 2/cP spans the whole table, rho < rho_min, from where on the fine
          * grid dA interpolates L with its logarithm cD e^{-Y} ln rho well enough: cubic Hermite errors with
@@ -1016,7 +1042,7 @@ static int build_tables(gf_green *g, gf_error *err)
          * rho^3 >= 7.8e6 cD dA^4 and rho^2 >= 2.4e5 cD dA^3 (and rho >= 8 dA) */
         double rho_min = fmax(8.0 * dA, fmax(cbrt(7.8e6 * cD * dA * dA * dA * dA), sqrt(2.4e5 * cD * dA * dA * dA)));
         double nbox = FINITE_NEAR_RHO / cP;
-        if (nbox >= g->RL && nbox >= T1 && rho_min < nbox) {
+        if (nbox >= RL0 && nbox >= T10 && rho_min < nbox) {
             /* the box rho < 2/cP would be the whole table: the far table holds S + cD L itself (lmid;
              * its form L + 1/rho would be singular for cP rho << 1), and the near box shrinks to
              * rho_min. In the table cP rho <= 2 sqrt(2), where L is its logarithm plus terms smooth
@@ -1024,9 +1050,10 @@ static int build_tables(gf_green *g, gf_error *err)
             g->lmid = 1;
             nbox = rho_min;
         }
-        g->RN = fmin(fmax(dA, round(nbox / dA) * dA), g->RL);
-        g->tN_ = fmin(fmax(dA, round(nbox / dA) * dA), T1);
-        double dn0 = fmin(fmin(0.02 / cP, 0.05 / k0), fmin(g->RN, g->tN_) / 8.0);
+        double RN0 = fmin(fmax(dA, round(nbox / dA) * dA), RL0), tN0 = fmin(fmax(dA, round(nbox / dA) * dA), T10);
+        g->RN = fmin(RN0, g->RL);
+        g->tN_ = fmin(tN0, T1);
+        double dn0 = fmin(fmin(0.02 / cP, 0.05 / k0), fmin(RN0, tN0) / 8.0);
         if (!(dA / dn0 < TABLE_MAX_NODES)) return GF_OK;
         int m2 = (int)ceil(dA / dn0 - 1e-9);
         double dn = dA / m2;
@@ -1076,7 +1103,8 @@ static int build_tables(gf_green *g, gf_error *err)
     }
     if (g->kind == KIND_ZERO) {
         /* the R-independent regularisation of the k rule */
-        for (int i = 0; i < g->nk; i++) g->zero_const -= g->wq[i] * 2.0 * exp(-g->kq[i] * h) / (g->kq[i] * h);
+        g->zero_tab = g->zero_const;
+        for (int i = 0; i < g->nk; i++) g->zero_tab -= g->wq[i] * 2.0 * exp(-g->kq[i] * h) / (g->kq[i] * h);
     }
     g->use_tables = 1;
     return GF_OK;
@@ -1211,7 +1239,7 @@ static int finite_tables(const gf_green *g, double R, double z, double zeta, int
         fFR -= R * cir3;
         fFs -= m[2] * a * cir3;
     }
-    wr += fF + g->zero_const;
+    wr += fF + g->zero_tab;
     wRr += fFR;
     if (c1 != 0.0) {
         double cir3 = c1 * ir1 * ir1 * ir1;
@@ -1318,9 +1346,10 @@ static gf_green *green_alloc_reach(double depth, double K, int tables, double re
     g->R_tab = JOHN_R_H * h;
     g->R_john = g->R_tab;
     if (tables && isfinite(reach_R) && reach_R < g->R_john) {
-        /* a caller's reach below 4 h: the tables end at it, rounded up to a whole number of h (their
-         * grids' cells divide h) and at least h, John's series beyond (from R = h on its modes fall by
-         * e^{-pi} each; the stored ones reach e^{-48} there, as for the direct evaluation below) */
+        /* a caller's reach below 4 h: the tables end at it, rounded up to a whole number of h here (their
+         * grids' cells divide h; build_tables, which knows the cells, rounds to a whole number of them)
+         * and at least h, John's series beyond (from R = h on its modes fall by e^{-pi} each; the stored
+         * ones reach e^{-48} there, as for the direct evaluation below) */
         g->R_john = fmax(h, h * ceil(reach_R / h - 1e-12));
         if (g->R_john > JOHN_R_H * h) g->R_john = JOHN_R_H * h;
         g->R_tab = g->R_john;
@@ -1446,9 +1475,11 @@ int gf_green_edges(const gf_green *g, gf_green_edge *e, int max)
         }
         if (g->RL < g->R_john)
             n = edge_push(e, n, max, 0, g->RL, 0.0, g->TL, fmax(cell_width(&L->gx, g->RL), cell_width(&S->gx, g->RL)), "far L table end, R = RL");
-        if (g->TL < 2.0 * g->h)
+        if (g->TL < g->T_tab)
             n = edge_push(e, n, max, 1, g->TL, 0.0, g->RL, fmax(cell_width(&L->gy, g->TL), cell_width(&S->gy, g->TL)), "far L table end, t = TL");
     }
+    if (g->T_tab < 2.0 * g->h)
+        n = edge_push(e, n, max, 1, g->T_tab, 0.0, g->R_john, cell_width(&S->gy, g->T_tab), "tables end (reach), t = T_tab");
     n = edge_push(e, n, max, 0, g->R_john, 0.0, 2.0 * g->h, cell_width(&S->gx, g->R_john), "John's series, R = R_john");
     return n;
 }
@@ -1672,7 +1703,7 @@ static int wave_part(const gf_green *g, double R, double z, double zeta, int par
         *Wz = wz;
         return 0;
     }
-    if (g->use_tables) { /* (gf_green_eval calls finite_tables itself) */
+    if (g->use_tables && -Z <= g->T_tab) { /* (gf_green_eval calls finite_tables itself) */
         finite_tables(g, R, z, zeta, 0, W, WR, Wz, NULL);
         return 0;
     }
@@ -1714,7 +1745,9 @@ __attribute__((always_inline)) static inline int eval_common(const gf_green *g, 
           fabs(fdy) < 1e150))
         return -1;
     double R2 = fdx * fdx + fdy * fdy, R = sqrt(R2), Z = fz + fzeta;
-    if (!(R < g->R_john) || (g->kind == KIND_FINITE && R2 + Z * Z < GF_GREEN_COINCIDENT * GF_GREEN_COINCIDENT)) return -1;
+    if (!(R < g->R_john) || !(-Z <= g->T_tab) ||
+        (g->kind == KIND_FINITE && R2 + Z * Z < GF_GREEN_COINCIDENT * GF_GREEN_COINCIDENT))
+        return -1;
     double complex W, WR, Wz, Wq;
     if (finite_tables(g, R, fz, fzeta, part == GF_GREEN_FULL, &W, &WR, &Wz, dGxi ? &Wq : NULL)) {
         *G = 0.0;
@@ -1802,7 +1835,7 @@ int gf_green_eval(const gf_green *g, const double x[3], const double xi[3], int 
     double complex W = 0.0, WR = 0.0, Wz = 0.0;
     if (singular_log) return GF_EINVAL;
     int is_full = 0;
-    if (!g->deep && g->use_tables && R < g->R_john) {
+    if (!g->deep && g->use_tables && R < g->R_john && -Z <= g->T_tab) {
         if (finite_tables(g, R, z, zeta, part == GF_GREEN_FULL, &W, &WR, &Wz, NULL)) return GF_EINVAL;
         is_full = 1;
     } else {
