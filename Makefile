@@ -84,9 +84,13 @@ FUZZ_TIME ?= 600
 FUZZ_RUNS ?= 10000000
 DEPS_OK   := $(BUILD)/.deps-ok
 
-.PHONY: all deps run test bench fuzz test-slurm install uninstall clean FORCE
+.PHONY: all deps run test bench fuzz test-slurm install uninstall clean FORCE _all _run _test _bench _test-slurm _install
+# Each goal checks the packages first, then hands over to a second make (its name with a leading
+# underscore), which reads the pkg-config flags and the MPI switch (hence the build folder) of
+# what is installed by then: on a fresh machine the first make started before they were.
 all: $(DEPS_OK)
-	@$(MAKE) --no-print-directory $(BUILD)/gyroflume
+	@$(MAKE) --no-print-directory _all
+_all: $(BUILD)/gyroflume
 
 deps: $(DEPS_OK)
 $(DEPS_OK): .ci/packages.txt .ci/install-deps.sh .ci/install-paraview-python.sh
@@ -147,23 +151,27 @@ fuzz: $(DEPS_OK)
 	@FUZZ_TIME=$(FUZZ_TIME) FUZZ_RUNS=$(FUZZ_RUNS) sh tests/fuzz/run_fuzz.sh build-fuzz
 
 run: $(DEPS_OK)
-	@$(MAKE) --no-print-directory $(BUILD)/gyroflume
+	@$(MAKE) --no-print-directory _run
+_run: $(BUILD)/gyroflume
 	@mkdir -p out/tug
 	$(BUILD)/gyroflume run cases/tug.cfg -o out/tug/run.h5 --cache out/tug/cache
 
 test: $(DEPS_OK)
 	@sh tests/check_includes.sh
-	@$(MAKE) --no-print-directory $(BUILD)/gyroflume $(TEST_BIN) $(BENCH_BIN) $(REPLAY_BIN)
+	@$(MAKE) --no-print-directory _test
+_test: $(BUILD)/gyroflume $(TEST_BIN) $(BENCH_BIN) $(REPLAY_BIN)
 	@sh tests/run_tests.sh $(BUILD) $(if $(filter 1,$(SANITIZE)),--light)
 
 # gyroflume batch --slurm on a one-node Slurm started in a temporary folder (root; installs
 # .ci/packages-slurm.txt; about a minute)
 test-slurm: $(DEPS_OK)
-	@$(MAKE) --no-print-directory $(BUILD)/gyroflume
+	@$(MAKE) --no-print-directory _test-slurm
+_test-slurm: $(BUILD)/gyroflume
 	@sh tests/slurm_batch.sh $(BUILD)/gyroflume
 
 bench: $(DEPS_OK)
-	@$(MAKE) --no-print-directory $(BUILD)/gyroflume $(BENCH_BIN)
+	@$(MAKE) --no-print-directory _bench
+_bench: $(BUILD)/gyroflume $(BENCH_BIN)
 	@sh tests/run_bench.sh $(BUILD)
 
 # The install tree. The installed binary finds its data in PREFIX/share/gyroflume from its own
@@ -198,8 +206,8 @@ $(BUILD)/gyroflume.pc: FORCE
 	   echo 'Libs: $(strip -L$${libdir} -lgyroflume $(LDLIBS) -fopenmp $(filter -fsanitize%,$(OPT)))'; } > $@
 
 install: $(DEPS_OK)
-	@$(MAKE) --no-print-directory $(BUILD)/gyroflume $(BUILD)/libgyroflume.a $(BUILD)/gyroflume.1 \
-	    $(BUILD)/gyroflume.bash $(BUILD)/gyroflume.pc
+	@$(MAKE) --no-print-directory _install
+_install: $(BUILD)/gyroflume $(BUILD)/libgyroflume.a $(BUILD)/gyroflume.1 $(BUILD)/gyroflume.bash $(BUILD)/gyroflume.pc
 	install -d $(INST)/bin $(INST)/lib/pkgconfig $(INST)/share/man/man1 \
 	    $(INST)/share/bash-completion/completions $(INST_DATA)/cases/studies $(INST_DATA)/cases/scatter $(INST_DOC)
 	install -m 755 $(BUILD)/gyroflume $(INST)/bin/gyroflume
