@@ -64,8 +64,10 @@ ifeq ($(FUZZ),1)
 # The Green function's tables and series (all of solver/green but the line reader) without
 # libFuzzer's comparison tracing: their integer comparisons are loop bounds and table indices,
 # not the input's bytes, and tracing them was half of a finite-depth set-up's time. Their edges
-# are still counted and ASan + UBSan still check them.
-$(patsubst %.c,$(BUILD)/obj/%.o,$(filter-out solver/green/green_line.c,$(wildcard solver/green/*.c))): \
+# are still counted and ASan + UBSan still check them. The same for SHA-256 (the case harness
+# hashes every canonical text twice): its comparisons are block counts and loop bounds; no
+# input can steer a hash.
+$(patsubst %.c,$(BUILD)/obj/%.o,$(filter-out solver/green/green_line.c,$(wildcard solver/green/*.c)) solver/base/sha256.c): \
   CFLAGS += -fno-sanitize-coverage=trace-cmp
 endif
 

@@ -28,12 +28,20 @@ typedef struct case_canon {
     char hash[65]; /* SHA-256 of text */
 } case_canon;
 
-struct gf_case {
+/* The schema's defaults, parsed once, and the index of the key names: read-only once built, so
+ * that any number of cases (gf_case_alloc_with_defaults) look their defaults up in one. */
+struct gf_case_defaults {
     int nkeys;           /* rows of the schema */
-    case_value *values;  /* [nkeys] explicit values */
     case_value *fallback;/* [nkeys] parsed schema defaults */
     int *slot;           /* [nslot] open-addressing index of the key names: schema row, or -1 */
     unsigned nslot;      /* a power of two, at least 2 nkeys */
+};
+
+struct gf_case {
+    const gf_case_defaults *defaults; /* the defaults and the index (outlive the case) */
+    gf_case_defaults *own_defaults;   /* the defaults gf_case_alloc built for this case alone, or NULL */
+    int nkeys;           /* rows of the schema */
+    case_value *values;  /* [nkeys] explicit values */
     char source[1024];   /* file the case came from, "" for a string */
     case_canon *canon;   /* (owned) */
 };
@@ -65,14 +73,15 @@ static int key_index(const char *name)
 static int case_key_index(const gf_case *c, const char *name)
 {
     const gf_case_key *keys = gf_case_schema(NULL);
-    for (unsigned i = name_hash(name) & (c->nslot - 1);; i = (i + 1) & (c->nslot - 1)) {
-        const int k = c->slot[i];
+    const gf_case_defaults *d = c->defaults;
+    for (unsigned i = name_hash(name) & (d->nslot - 1);; i = (i + 1) & (d->nslot - 1)) {
+        const int k = d->slot[i];
         if (k < 0 || strcmp(keys[k].name, name) == 0)
             return k;
     }
 }
 
-static int build_index(gf_case *c, gf_error *err)
+static int build_index(gf_case_defaults *c, gf_error *err)
 {
     const gf_case_key *keys = gf_case_schema(NULL);
     c->nslot = 16;
@@ -99,18 +108,25 @@ const gf_case_key *gf_case_find_key(const char *name)
     return i < 0 ? NULL : gf_case_schema(&n) + i;
 }
 
-/* Edit distance (Levenshtein), for "did you mean" hints; strings are short. */
-static int edit_distance(const char *a, const char *b)
+/* Edit distance (Levenshtein), for "did you mean" hints; strings are short. Exact when below
+ * limit; otherwise some value of at least limit: the distance is at least the difference of
+ * the lengths, and at least the smallest entry of any row of the table, so the table is not
+ * filled for a key that cannot come closer than limit (an unknown key is compared with every
+ * key of the schema). */
+static int edit_distance(const char *a, const char *b, int limit)
 {
     size_t na = strlen(a), nb = strlen(b);
     if (na > 127 || nb > 127)
         return 1000;
+    if ((na > nb ? na - nb : nb - na) >= (size_t)limit)
+        return limit;
     int row[128];
     for (size_t j = 0; j <= nb; j++)
         row[j] = (int)j;
     for (size_t i = 1; i <= na; i++) {
         int diag = row[0];
         row[0] = (int)i;
+        int low = row[0]; /* the row's smallest entry */
         for (size_t j = 1; j <= nb; j++) {
             int up = row[j];
             int best = diag + (a[i - 1] != b[j - 1]);
@@ -120,7 +136,11 @@ static int edit_distance(const char *a, const char *b)
                 best = row[j - 1] + 1;
             row[j] = best;
             diag = up;
+            if (best < low)
+                low = best;
         }
+        if (low >= limit)
+            return limit;
     }
     return row[nb];
 }
@@ -133,7 +153,7 @@ static const char *suggest(const char *name)
     const char *best = NULL;
     int best_d = 4;
     for (int i = 0; i < n; i++) {
-        int d = edit_distance(name, keys[i].name);
+        int d = edit_distance(name, keys[i].name, best_d);
         if (d < best_d)
             best_d = d, best = keys[i].name;
     }
@@ -624,9 +644,9 @@ typedef struct text_buffer {
     size_t len, cap;
 } text_buffer;
 
-static void append(text_buffer *b, const char *s)
+/* n bytes of s at the end of b (kept NUL-terminated); on no memory b stays as it was */
+static void append_n(text_buffer *b, const char *s, size_t n)
 {
-    size_t n = strlen(s);
     if (b->len + n + 1 > b->cap) {
         size_t cap = (b->cap ? 2 * b->cap : 1024) + n;
         char *d = realloc(b->data, cap);
@@ -634,13 +654,16 @@ static void append(text_buffer *b, const char *s)
             return;
         b->data = d, b->cap = cap;
     }
-    memcpy(b->data + b->len, s, n + 1);
+    memcpy(b->data + b->len, s, n);
     b->len += n;
+    b->data[b->len] = '\0';
 }
+
+static void append(text_buffer *b, const char *s) { append_n(b, s, strlen(s)); }
 
 /* The default of schema row i parsed alone (its text "v = DEFAULT;"): the messages of a default
  * that does not parse or does not fit its key. */
-static int parse_fallback(gf_case *c, int i, gf_error *err)
+static int parse_fallback(gf_case_defaults *c, int i, gf_error *err)
 {
     const gf_case_key *k = gf_case_schema(NULL) + i;
     config_t cfg;
@@ -667,7 +690,7 @@ static int parse_fallback(gf_case *c, int i, gf_error *err)
  * each one it adds). Its elements reach store_setting in the order of their literals, as one
  * key's text does. Should the whole not parse or a default not fit, the defaults are parsed one
  * by one for the message naming it. */
-static int parse_fallbacks(gf_case *c, gf_error *err)
+static int parse_fallbacks(gf_case_defaults *c, gf_error *err)
 {
     int n;
     const gf_case_key *keys = gf_case_schema(&n);
@@ -709,20 +732,65 @@ static int parse_fallbacks(gf_case *c, gf_error *err)
     return GF_OK;
 }
 
-gf_case *gf_case_alloc(gf_error *err)
+gf_case_defaults *gf_case_schema_defaults_alloc(gf_error *err)
 {
+    gf_case_defaults *d = gf_calloc(1, sizeof *d, err);
+    if (d == NULL)
+        return NULL;
+    gf_case_schema(&d->nkeys);
+    d->fallback = gf_calloc((size_t)d->nkeys, sizeof(case_value), err);
+    if (!d->fallback || build_index(d, err) != GF_OK || parse_fallbacks(d, err) != GF_OK) {
+        gf_case_defaults_free(&d);
+        return NULL;
+    }
+    return d;
+}
+
+void gf_case_defaults_free(gf_case_defaults **pd)
+{
+    if (pd == NULL || *pd == NULL)
+        return;
+    gf_case_defaults *d = *pd;
+    for (int i = 0; d->fallback && i < d->nkeys; i++)
+        free(d->fallback[i].text), free(d->fallback[i].array);
+    free(d->fallback);
+    free(d->slot);
+    free(d);
+    *pd = NULL;
+}
+
+gf_case *gf_case_alloc_with_defaults(const gf_case_defaults *defaults, gf_error *err)
+{
+    if (defaults == NULL) {
+        GF_ERROR(err, GF_EINVAL, "gf_case_alloc_with_defaults: no defaults (gf_case_schema_defaults_alloc)");
+        return NULL;
+    }
     gf_case *c = gf_calloc(1, sizeof *c, err);
     if (c == NULL)
         return NULL;
-    gf_case_schema(&c->nkeys);
+    c->defaults = defaults;
+    c->nkeys = defaults->nkeys;
     c->values = gf_calloc((size_t)c->nkeys, sizeof(case_value), err);
-    c->fallback = gf_calloc((size_t)c->nkeys, sizeof(case_value), err);
     c->canon = gf_calloc(1, sizeof *c->canon, err);
-    if (!c->values || !c->fallback || !c->canon || build_index(c, err) != GF_OK || parse_fallbacks(c, err) != GF_OK) {
+    if (!c->values || !c->canon) {
         gf_case_free(&c);
         return NULL;
     }
     rebuild_text(c);
+    return c;
+}
+
+gf_case *gf_case_alloc(gf_error *err)
+{
+    gf_case_defaults *d = gf_case_schema_defaults_alloc(err);
+    if (d == NULL)
+        return NULL;
+    gf_case *c = gf_case_alloc_with_defaults(d, err);
+    if (c == NULL) {
+        gf_case_defaults_free(&d);
+        return NULL;
+    }
+    c->own_defaults = d;
     return c;
 }
 
@@ -732,15 +800,13 @@ void gf_case_free(gf_case **pc)
         return;
     gf_case *c = *pc;
     for (int i = 0; c->values && i < c->nkeys; i++)
-        free(c->values[i].text), free(c->values[i].array);
-    for (int i = 0; c->fallback && i < c->nkeys; i++)
-        free(c->fallback[i].text), free(c->fallback[i].array);
+        if (c->values[i].set) /* only a key that was set owns a text or an array */
+            free(c->values[i].text), free(c->values[i].array);
     free(c->values);
-    free(c->fallback);
-    free(c->slot);
     if (c->canon)
         free(c->canon->text);
     free(c->canon);
+    gf_case_defaults_free(&c->own_defaults);
     free(c);
     *pc = NULL;
 }
@@ -922,7 +988,7 @@ static const case_value *value_of(const gf_case *c, const char *key, int type)
         return NULL;
     if (c->values[k].set)
         return &c->values[k];
-    return &c->fallback[k];
+    return &c->defaults->fallback[k];
 }
 
 double gf_case_double(const gf_case *c, const char *key)
@@ -993,6 +1059,9 @@ static int compare_names(const void *a, const void *b)
 /* Canonical text and hash of the case's values into its cache. */
 static void build_text(const gf_case *c)
 {
+    /* the bytes a string's text escapes: the quote, the backslash, the control bytes */
+    static const char escaped[] = "\"\\\x01\x02\x03\x04\x05\x06\x07\x08\x09\x0a\x0b\x0c\x0d\x0e\x0f\x10"
+                                  "\x11\x12\x13\x14\x15\x16\x17\x18\x19\x1a\x1b\x1c\x1d\x1e\x1f\x7f";
     int n;
     const gf_case_key *keys = gf_case_schema(&n);
     int *order = malloc(sizeof(int) * (size_t)n);
@@ -1035,14 +1104,19 @@ static void build_text(const gf_case *c)
         case GF_KEY_BOOL: append(&b, v->number ? "true" : "false"); break;
         case GF_KEY_STRING:
             append(&b, "\"");
-            /* escaped as libconfig reads them back: \" \\ and \xNN for control bytes */
-            for (const char *p = v->text ? v->text : ""; *p; p++) {
-                char ch[8] = {*p, 0};
-                if (*p == '"' || *p == '\\')
-                    ch[0] = '\\', ch[1] = *p;
-                else if ((unsigned char)*p < 0x20 || *p == 0x7f)
+            /* escaped as libconfig reads them back: \" \\ and \xNN for control bytes; the runs
+             * between them copied whole */
+            for (const char *p = v->text ? v->text : ""; *p;) {
+                const size_t run = strcspn(p, escaped);
+                append_n(&b, p, run);
+                p += run;
+                if (*p == '\0')
+                    break;
+                char ch[8] = {'\\', *p, 0};
+                if (*p != '"' && *p != '\\')
                     snprintf(ch, sizeof ch, "\\x%02x", (unsigned char)*p);
                 append(&b, ch);
+                p++;
             }
             append(&b, "\"");
             break;

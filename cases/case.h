@@ -9,7 +9,9 @@
  * which return the default for keys the file did not set.
  *
  * Usage:
- *   gf_case *c = gf_case_alloc(&err);
+ *   gf_case *c = gf_case_alloc(&err);                 // or, for many cases, one
+ *                                                     // gf_case_schema_defaults_alloc and
+ *                                                     // gf_case_alloc_with_defaults(defaults, &err)
  *   gf_case_load_file(c, "cases/tug.cfg", &err);      // or gf_case_load_string
  *   gf_case_set(c, "mesh.size=0.5", &err);            // from --set
  *   double s = gf_case_double(c, "mesh.size");
@@ -53,7 +55,18 @@ typedef struct gf_case_items {
 
 typedef struct gf_case gf_case; /* opaque */
 
+/* The schema's defaults, parsed once (about 140 keys as libconfig text), read-only: a program
+ * or a test that allocates many cases builds them once and passes them to
+ * gf_case_alloc_with_defaults; they must outlive every case allocated with them. */
+typedef struct gf_case_defaults gf_case_defaults; /* opaque */
+
+gf_case_defaults *gf_case_schema_defaults_alloc(gf_error *err);
+void gf_case_defaults_free(gf_case_defaults **d);
+
+/* A case with its own defaults (parses them: gf_case_schema_defaults_alloc). */
 gf_case *gf_case_alloc(gf_error *err);
+/* A case that looks its defaults up in defaults (shared, not copied: no parsing). */
+gf_case *gf_case_alloc_with_defaults(const gf_case_defaults *defaults, gf_error *err);
 void gf_case_free(gf_case **c);
 
 /* Load a case file (libconfig, with @include relative to the file). */

@@ -25,8 +25,11 @@ gf_mesh *gf_mesh_alloc(int nvertex, int npanel, gf_error *err)
         gf_mesh_free(&m);
         return NULL;
     }
-    for (int i = 0; i < 4 * npanel; i++)
-        m->panel[i] = (i % 4 == 3) ? -1 : 0;
+    for (size_t i = 0; i < (size_t)npanel; i++) { /* triangles until a reader sets a 4th vertex */
+        int *p = m->panel + 4 * i;
+        p[0] = p[1] = p[2] = 0;
+        p[3] = -1;
+    }
     return m;
 }
 

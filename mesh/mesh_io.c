@@ -74,50 +74,56 @@ void gf_lexer_close(gf_lexer *lx)
     lx->text = NULL;
 }
 
+/* White space: isspace's in the "C" locale, the one the program runs in (it never calls
+ * setlocale). */
+#define LEXER_SPACE " \t\n\v\f\r"
+
+/* The scans below rely on text[len] being '\0' (both openers put it there): strspn and strcspn
+ * stop there, and a NUL byte inside the text is told from the end by its position only where a
+ * scan stops at one. They scan in the C library rather than byte by byte in a loop of their
+ * own: under the fuzzer's instrumentation every comparison of such a loop was a call, and a
+ * reader's time went mostly to the lexer. */
 int gf_lexer_next(gf_lexer *lx)
 {
-    const char *s = lx->text;
-    while (lx->pos < lx->len && isspace((unsigned char)s[lx->pos])) {
-        if (s[lx->pos] == '\n')
-            lx->line++;
-        lx->pos++;
-    }
+    const char *s = lx->text, *end = s + lx->len, *p = s + lx->pos;
+    const size_t blank = strspn(p, LEXER_SPACE);
+    for (const char *nl = p; (nl = memchr(nl, '\n', (size_t)(p + blank - nl))) != NULL; nl++)
+        lx->line++;
+    p += blank;
     lx->tok[0] = '\0';
-    if (lx->pos >= lx->len) {
+    lx->pos = (size_t)(p - s);
+    if (p >= end) {
         if (lx->tok_line == 0)
             lx->tok_line = 1; /* at end of file tok_line stays the line of the last token */
         return 0;
     }
     lx->tok_line = lx->line;
-    size_t k = 0;
-    if (s[lx->pos] == '"') {
-        lx->pos++;
-        while (lx->pos < lx->len && s[lx->pos] != '"' && s[lx->pos] != '\n') {
-            if (k + 1 < sizeof lx->tok)
-                lx->tok[k++] = s[lx->pos];
-            lx->pos++;
-        }
-        if (lx->pos < lx->len && s[lx->pos] == '"')
-            lx->pos++;
-    } else {
-        while (lx->pos < lx->len && !isspace((unsigned char)s[lx->pos])) {
-            if (k + 1 < sizeof lx->tok)
-                lx->tok[k++] = s[lx->pos];
-            lx->pos++;
-        }
-    }
+    /* a quoted token runs to its closing quote or the end of its line, any other to white
+     * space; a NUL byte before the end belongs to the token */
+    const int quoted = *p == '"';
+    const char *stops = quoted ? "\"\n" : LEXER_SPACE;
+    const char *start = p + quoted, *stop = start + strcspn(start, stops);
+    while (*stop == '\0' && stop < end)
+        stop++, stop += strcspn(stop, stops);
+    p = stop + (quoted && *stop == '"');
+    /* the token's first sizeof tok - 1 bytes */
+    size_t k = (size_t)(stop - start);
+    if (k > sizeof lx->tok - 1)
+        k = sizeof lx->tok - 1;
+    memcpy(lx->tok, start, k);
     lx->tok[k] = '\0';
+    lx->pos = (size_t)(p - s);
     return 1;
 }
 
 void gf_lexer_skip_line(gf_lexer *lx)
 {
-    while (lx->pos < lx->len && lx->text[lx->pos] != '\n')
-        lx->pos++;
-    if (lx->pos < lx->len) {
-        lx->pos++;
+    const char *nl = lx->pos < lx->len ? memchr(lx->text + lx->pos, '\n', lx->len - lx->pos) : NULL;
+    if (nl) {
+        lx->pos = (size_t)(nl - lx->text) + 1;
         lx->line++;
-    }
+    } else
+        lx->pos = lx->len;
 }
 
 int gf_parse_double(const char *s, double *v)
@@ -126,12 +132,17 @@ int gf_parse_double(const char *s, double *v)
     size_t n = strlen(s);
     if (n == 0 || n >= sizeof buf)
         return 0;
-    for (size_t i = 0; i <= n; i++)
-        buf[i] = (s[i] == 'd' || s[i] == 'D') ? 'e' : s[i];
+    /* Fortran's exponent letter (1.5D+03) as C's: on a copy, only when there is one */
+    const char *t = s;
+    if (strpbrk(s, "dD")) {
+        for (size_t i = 0; i <= n; i++)
+            buf[i] = (s[i] == 'd' || s[i] == 'D') ? 'e' : s[i];
+        t = buf;
+    }
     char *end;
     errno = 0;
-    *v = strtod(buf, &end);
-    return *end == '\0' && end != buf;
+    *v = strtod(t, &end);
+    return *end == '\0' && end != t;
 }
 
 /* The next token as a finite number: 0, or what is wrong (1 end of file, 2 not a number, 3 not

@@ -134,7 +134,10 @@ int gf_mesh_merge_vertices(gf_mesh *m, double tol, gf_error *err)
      * cells. Sorting by cell then finding the 27 neighbours by binary search keeps it
      * O(n log n) and deterministic (the lowest index of a group survives, whatever the order
      * of the unions). The cells (x + dx, y + dy, z - 1 .. z + 1) are consecutive in the sorted
-     * keys: one search for each of the 9 (dx, dy) finds the first, a scan the other two. */
+     * keys: the first is found for each of the 9 (dx, dy), a scan finds the other two. The
+     * first key of cell (x + dx, y + dy, z - 1) never comes before the one of the key before in
+     * the sorted order (the probes rise with the keys), so each of the 9 searches goes on from
+     * where it stopped for the key before: 9 passes over the keys in all. */
     vkey *keys = gf_malloc((size_t)n, sizeof *keys, err);
     int *parent = gf_malloc((size_t)n, sizeof(int), err);
     int *newid = gf_malloc((size_t)n, sizeof(int), err);
@@ -150,6 +153,7 @@ int gf_mesh_merge_vertices(gf_mesh *m, double tol, gf_error *err)
         parent[i] = i;
     }
     qsort(keys, (size_t)n, sizeof *keys, vkey_cmp);
+    int first[9] = {0}; /* for each (dx, dy): the lower bound of the last probe */
     for (int k = 0; k < n; k++) {
         const int i = keys[k].index;
         const double *pi = m->vertex + 3 * (size_t)i;
@@ -159,15 +163,10 @@ int gf_mesh_merge_vertices(gf_mesh *m, double tol, gf_error *err)
                 const vkey probe = {{keys[k].cell[0] + dx, keys[k].cell[1] + dy, keys[k].cell[2] - 1}, -1};
                 const long long zlast = keys[k].cell[2] + 1;
                 /* lower bound of cell (x + dx, y + dy, z - 1) in the sorted keys */
-                int lo = 0, hi = n;
-                while (lo < hi) {
-                    int mid = (lo + hi) / 2;
-                    if (vkey_cmp(&keys[mid], &probe) < 0)
-                        lo = mid + 1;
-                    else
-                        hi = mid;
-                }
-                for (int q = lo; q < n && keys[q].cell[0] == probe.cell[0] && keys[q].cell[1] == probe.cell[1] &&
+                int *lo = &first[3 * (dx + 1) + dy + 1];
+                while (*lo < n && vkey_cmp(&keys[*lo], &probe) < 0)
+                    ++*lo;
+                for (int q = *lo; q < n && keys[q].cell[0] == probe.cell[0] && keys[q].cell[1] == probe.cell[1] &&
                                  keys[q].cell[2] <= zlast;
                      q++) {
                     const int j = keys[q].index;

@@ -1,7 +1,9 @@
 /* Fuzz target: bytes as a case file, read through the public API (gf_case_load_string, the
  * parser gf_case_load_file runs on a file's text, with no file written) and checked against the
  * schema; then the canonical text is read back and must give the same hash, and an override of
- * one kind is applied. Everything is freed. An input with a NUL byte is not loaded: the file
+ * one kind is applied. Everything is freed but the schema's defaults, parsed on the first input
+ * and shared by every case after it (gf_case_alloc_with_defaults: a case holds only what was
+ * loaded or set). An input with a NUL byte is not loaded: the file
  * reader refuses it before parsing ("a NUL byte: a case file is text", tests/test_case_limits.c);
  * its first line is still an override value. Seeds in tests/fuzz/corpus/case/, inputs once
  * found wrong in tests/fuzz/regress/case/, the tokens and key names in tests/fuzz/case.dict. By
@@ -19,6 +21,15 @@
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
+    /* read-only once built, kept for the life of the process (reachable: no leak) */
+    static gf_case_defaults *defaults;
+    if (defaults == NULL) {
+        gf_error derr = {0};
+        if ((defaults = gf_case_schema_defaults_alloc(&derr)) == NULL) {
+            fprintf(stderr, "fuzz_case: %s\n", derr.message);
+            abort();
+        }
+    }
     /* the text NUL-terminated, as the file reader holds it */
     char *text = memchr(data, '\0', size) ? NULL : malloc(size + 1);
     if (text) {
@@ -26,10 +37,10 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         text[size] = '\0';
     }
     gf_error err = {0};
-    gf_case *c = gf_case_alloc(&err);
+    gf_case *c = gf_case_alloc_with_defaults(defaults, &err);
     if (c && text && gf_case_load_string(c, text, "input.cfg", &err) == GF_OK) {
         /* the canonical text is a case of its own, with the same hash */
-        gf_case *again = gf_case_alloc(&err);
+        gf_case *again = gf_case_alloc_with_defaults(defaults, &err);
         if (again) {
             if (gf_case_load_string(again, gf_case_text(c), "canonical", &err) != GF_OK ||
                 strcmp(gf_case_hash(again), gf_case_hash(c)) != 0)
