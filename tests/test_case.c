@@ -148,6 +148,58 @@ static void test_text_and_hash(void **state)
     gf_case_free(&b);
 }
 
+/* Cases on shared defaults (gf_case_alloc_with_defaults) read, print, hash and refuse exactly as
+ * cases with their own: every getter on every key of cases/tug.cfg, the canonical text, and the
+ * message of an unknown key with its suggestion. */
+static void test_shared_defaults(void **state)
+{
+    (void)state;
+    gf_error err = {0};
+    gf_case_defaults *d = gf_case_schema_defaults_alloc(&err);
+    assert_non_null(d);
+    assert_null(gf_case_alloc_with_defaults(NULL, &err));
+    assert_int_equal(err.code, GF_EINVAL);
+    gf_error_clear(&err);
+    gf_case *own = gf_case_alloc(&err), *shared = gf_case_alloc_with_defaults(d, &err),
+            *other = gf_case_alloc_with_defaults(d, &err);
+    assert_non_null(own);
+    assert_non_null(shared);
+    assert_non_null(other);
+    assert_int_equal(gf_case_load_file(own, GF_SOURCE_DIR "/cases/tug.cfg", &err), GF_OK);
+    assert_int_equal(gf_case_load_file(shared, GF_SOURCE_DIR "/cases/tug.cfg", &err), GF_OK);
+    assert_int_equal(gf_case_set(other, "mesh.size=0.25", &err), GF_OK); /* the defaults stay shared */
+    int n;
+    const gf_case_key *k = gf_case_schema(&n);
+    for (int i = 0; i < n; i++) {
+        double a[64], b[64];
+        const double x = gf_case_double(own, k[i].name), y = gf_case_double(shared, k[i].name);
+        if (!(x == y || (x != x && y != y)) || gf_case_int(own, k[i].name) != gf_case_int(shared, k[i].name) ||
+            gf_case_bool(own, k[i].name) != gf_case_bool(shared, k[i].name) ||
+            strcmp(gf_case_string(own, k[i].name), gf_case_string(shared, k[i].name)) != 0)
+            fail_msg("key '%s' reads differently on shared defaults", k[i].name);
+        const int na = gf_case_doubles(own, k[i].name, a, 64), nb = gf_case_doubles(shared, k[i].name, b, 64);
+        assert_int_equal(na, nb);
+        for (int j = 0; j < na && j < 64; j++)
+            gf_assert_close(a[j], b[j], 0);
+    }
+    assert_string_equal(gf_case_text(own), gf_case_text(shared));
+    assert_string_equal(gf_case_hash(own), gf_case_hash(shared));
+    gf_assert_close(gf_case_double(other, "mesh.size"), 0.25, 0);
+    char m1[sizeof err.message];
+    gf_error_clear(&err);
+    assert_int_not_equal(gf_case_load_string(own, "mesh = { sise = 1.0; };", "x.cfg", &err), GF_OK);
+    snprintf(m1, sizeof m1, "%s", err.message);
+    gf_error_clear(&err);
+    assert_int_not_equal(gf_case_load_string(shared, "mesh = { sise = 1.0; };", "x.cfg", &err), GF_OK);
+    assert_string_equal(m1, err.message);
+    assert_non_null(strstr(m1, "did you mean 'mesh.size'"));
+    gf_case_free(&own);
+    gf_case_free(&shared);
+    gf_case_free(&other);
+    gf_case_defaults_free(&d);
+    assert_null(d);
+}
+
 /* FIPS 180-4 test vectors. */
 static void test_sha256_vectors(void **state)
 {
@@ -196,7 +248,7 @@ int main(void)
         cmocka_unit_test(test_errors_name_file_line_key), cmocka_unit_test(test_file_errors),
         cmocka_unit_test(test_overrides), cmocka_unit_test(test_text_and_hash),
         cmocka_unit_test(test_sha256_vectors),
-        cmocka_unit_test(test_neutral_defaults_and_tug),
+        cmocka_unit_test(test_neutral_defaults_and_tug), cmocka_unit_test(test_shared_defaults),
     };
     return cmocka_run_group_tests_name("case", tests, NULL, NULL);
 }
