@@ -134,6 +134,7 @@ int gf_cmd_run(int argc, char **argv)
     gf_progress_stages_init(&mon.bars, cli.quiet || cli.json);
     mon.bars.label[GF_PIPELINE_SIM_GYRO_OFF] = "sim (gyro off)";
     mon.bars.label[GF_PIPELINE_SIM_GYRO_ON] = "sim (gyro on)";
+    mon.bars.label[GF_PIPELINE_FIELD_FRAMES] = "field frames";
     o.monitor = (gf_pipeline_monitor){run_stage, gf_progress_stage_update, &mon};
     gf_pipeline_run_result r;
     int rc = gf_pipeline_run(c, &o, &r, &err);

@@ -110,6 +110,7 @@ int gf_cmd_sim(int argc, char **argv)
     sim_monitor mon = {.quiet = cli.quiet || cli.json};
     gf_progress_stages_init(&mon.bars, cli.quiet);
     mon.bars.label[GF_PIPELINE_SIM_GYRO_ON] = "sim";
+    mon.bars.label[GF_PIPELINE_FIELD_FRAMES] = "field frames";
     o.output = cli.output ? cli.output : "run.h5";
     o.monitor = (gf_pipeline_monitor){sim_stage, gf_progress_stage_update, &mon};
     gf_pipeline_sim_result r;

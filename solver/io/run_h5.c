@@ -271,8 +271,9 @@ static int write_all(const run_writer *rw, hid_t f, const gf_td_results *r, cons
             double *fr = e + (long)k * nx * ny;
             gf_waves_grid_eval(wg, tt[k], fr);
             double rmp = (m->ramp_s > 0.0 && tt[k] < m->ramp_s) ? 0.5 * (1.0 - cos(M_PI * tt[k] / m->ramp_s)) : 1.0;
+            const double *sc = m->field_scattered ? m->field_scattered + (long)k * nx * ny : NULL;
             for (long q = 0; q < (long)nx * ny; q++)
-                fr[q] *= rmp;
+                fr[q] = fr[q] * rmp + (sc ? sc[q] : 0.0);
         }
         gf_waves_grid_free(&wg);
         hid_t fg = H5Gcreate2(f, GF_RUN_FIELD, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
@@ -280,10 +281,17 @@ static int write_all(const run_writer *rw, hid_t f, const gf_td_results *r, cons
         bad |= dataset(f, GF_RUN_FIELD_Y, 1, (hsize_t)ny, 0, y, GF_RUN_FIELD_UNITS, "grid y (to port)");
         bad |= dataset(f, GF_RUN_FIELD_TIME, 1, (hsize_t)nf, 0, tt, GF_RUN_TIME_UNITS, "time of the frames");
         hsize_t d3[3] = {(hsize_t)nf, (hsize_t)ny, (hsize_t)nx};
-        int erc = gf_h5_write_dataset(f, GF_RUN_FIELD_ELEVATION, H5T_NATIVE_DOUBLE, 3, d3, e, H5P_DEFAULT,
-                                      GF_RUN_FIELD_UNITS,
-                                      "incident-wave elevation [Nf][ny][nx] (approximation: no diffracted or "
-                                      "radiated waves)");
+        int erc = m->field_scattered
+                      ? gf_h5_write_doubles_unknown(f, GF_RUN_FIELD_ELEVATION, 3, d3, e, H5P_DEFAULT,
+                                                    GF_RUN_FIELD_UNITS,
+                                                    m->field_description
+                                                        ? m->field_description
+                                                        : "incident + diffracted + radiated elevation [Nf][ny][nx] "
+                                                          "(NaN: not in the water)")
+                      : gf_h5_write_dataset(f, GF_RUN_FIELD_ELEVATION, H5T_NATIVE_DOUBLE, 3, d3, e, H5P_DEFAULT,
+                                            GF_RUN_FIELD_UNITS,
+                                            "incident-wave elevation [Nf][ny][nx] (the hydro.h5 holds no panel "
+                                            "solution: no diffracted or radiated waves)");
         bad |= erc ? dataset_failed(rw, erc, GF_RUN_FIELD_ELEVATION) : 0;
         if (m->hull)
             bad |= write_hull(rw, f, m->hull, nf);

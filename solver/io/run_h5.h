@@ -48,6 +48,11 @@ typedef struct gf_run_meta {
     double field_grid[6];   /* x_min, x_max, nx, y_min, y_max, ny of the field grid (m, m, -, m, m, -) */
     double ramp_s;          /* the excitation ramp, applied to the field as to the excitation (s) */
     const gf_run_hull *hull; /* the hull in the field's frames, or NULL */
+    /* [Nf][ny][nx] the diffracted + radiated elevation at the frames (m), added to the incident
+     * wave in /field/elevation (NaN at the points not in the water: solver/setup/field_frames.h),
+     * or NULL: the frames hold the incident wave only */
+    const double *field_scattered;
+    const char *field_description; /* /field/elevation's description with field_scattered */
     /* called with the complete run.h5 temporary file before it is published, to add to it (the
      * radiation memory: gf_sim_store_radiation); a failure drops the run.h5. NULL for none. */
     int (*before_publish)(const char *tmp_path, void *user, gf_error *err);

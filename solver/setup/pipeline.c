@@ -19,6 +19,7 @@
 #include "solver/base/output_file.h"
 #include "solver/io/radiation_h5.h"
 #include "solver/io/run_h5.h"
+#include "solver/setup/field_frames.h"
 #include "solver/setup/hull_frames.h"
 #include "solver/setup/mesh_case.h"
 #include "solver/setup/td_case.h"
@@ -682,6 +683,8 @@ static int sim_cummins(const gf_case *c, const gf_pipeline_sim_options *o, gf_pi
         meta.packer = sp.packer;
     }
     gf_hull_frames hull = {0};
+    double *scattered = NULL;
+    char field_desc[400];
     if (rc == GF_OK && o->output && gf_run_h5_writes_xmf(gf_td_get_results(s.td), s.waves, &meta) && o->hydro &&
         strcmp(o->hydro, "analytic") != 0 && !gf_wamit_is_result(o->hydro)) {
         /* the hull in the frames when the hydro.h5 holds its panels and diffraction potentials */
@@ -691,6 +694,23 @@ static int sim_cummins(const gf_case *c, const gf_pipeline_sim_options *o, gf_pi
                                   err);
         if (rc == GF_OK && have)
             meta.hull = &hull.hull;
+        /* the diffracted and radiated waves in the frames, from the same panel solution */
+        gf_field_frames_options fo = {.memory_s = s.params.memory_s, .radiated = 1, .user = o->monitor.user};
+        fo.progress = o->monitor.progress;
+        if (rc == GF_OK && gf_hydro_has_solution_h5(o->hydro))
+            announce(&o->monitor, GF_PIPELINE_FIELD_FRAMES, s.hydro->nfreq, NULL);
+        if (rc == GF_OK)
+            rc = gf_field_frames_build(o->hydro, s.hydro, s.waves, s.params.ramp_s, r, meta.field_dt, nframe,
+                                       meta.field_grid, &fo, &scattered, &have, &out->field, err);
+        if (rc == GF_OK && have) {
+            meta.field_scattered = scattered;
+            snprintf(field_desc, sizeof field_desc,
+                     "incident + diffracted + radiated elevation [Nf][ny][nx] (NaN: not in the water; radiated "
+                     "from the velocity of modes (bits) %d through impulse responses of %.4g s at steps of %.4g s: "
+                     "solver/setup/field_frames.h)",
+                     out->field.radiated_modes, out->field.memory_s, out->field.dtau);
+            meta.field_description = field_desc;
+        }
     }
     if (rc == GF_OK) {
         out->summary = gf_td_get_results(s.td)->summary;
@@ -703,6 +723,7 @@ static int sim_cummins(const gf_case *c, const gf_pipeline_sim_options *o, gf_pi
     gf_output_abort(&outs[1]);
     gf_run_packer_free(&meta.packer);
     gf_hull_frames_release(&hull);
+    free(scattered);
     gf_sim_release(&s);
     return rc;
 }

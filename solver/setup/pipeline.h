@@ -25,6 +25,7 @@
 #include "solver/base/status.h"
 #include "solver/bem/bem.h"
 #include "solver/bem/bem_checks.h"
+#include "solver/setup/field_frames.h"
 #include "solver/setup/td_paper.h"
 #include "solver/td/td.h"
 
@@ -38,6 +39,7 @@ typedef enum gf_pipeline_stage {
     GF_PIPELINE_HYDRO_COMPUTE, /* hydro.h5 not in the cache (detail: its path): mesh and BEM follow */
     GF_PIPELINE_SIM_GYRO_OFF,  /* the time domain with the gyros off; total = time steps */
     GF_PIPELINE_SIM_GYRO_ON,   /* the time domain with the gyros on; total = time steps */
+    GF_PIPELINE_FIELD_FRAMES,  /* the frequency-domain fields on the frame grid; total = table frequencies */
     GF_PIPELINE_STAGE_COUNT
 } gf_pipeline_stage;
 
@@ -170,6 +172,7 @@ typedef struct gf_pipeline_sim_result {
     double table_min_eig;   /* smallest eigenvalue of the table's unit-free B(w) (gf_radiation_ss; < 0: not
                                passive, the memory uses its passive projection); 0 without a state space */
     double table_min_eig_omega; /* its frequency (rad/s) */
+    gf_field_frames_info field; /* the diffracted and radiated waves of the frames (nwater 0: none) */
     /* sim.model = "paper" */
     int slope_from_bem;     /* 1 if paper.slope_hydro set the effective wave slope (slope) */
     gf_paper_slope slope;   /* that slope */

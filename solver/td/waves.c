@@ -411,9 +411,7 @@ void gf_waves_elevation_grid(const gf_waves *w, double t, const double *x, int n
 
 /* ---- excitation interpolation ---------------------------------------------------------- */
 
-/* Magnitude and phase interpolation between two complex values with weight t in [0, 1];
- * the phase difference is taken in (-pi, pi] (unwrapping between neighbouring table points). */
-static double complex interp_magphase(double complex a, double complex b, double t)
+double complex gf_interp_magphase(double complex a, double complex b, double t)
 {
     double ma = cabs(a), mb = cabs(b);
     if (ma == 0.0 && mb == 0.0)
@@ -481,7 +479,7 @@ int gf_hydro_heading_weights(const gf_hydro *h, double b, int *i0, int *i1, doub
 static void excitation_heading(const gf_hydro *h, int f, int i0, int i1, double t, double complex out[6])
 {
     for (int m = 0; m < 6; m++)
-        out[m] = interp_magphase(h->excitation[gf_hydro_fhm(h, f, i0, m)], h->excitation[gf_hydro_fhm(h, f, i1, m)], t);
+        out[m] = gf_interp_magphase(h->excitation[gf_hydro_fhm(h, f, i0, m)], h->excitation[gf_hydro_fhm(h, f, i1, m)], t);
 }
 
 int gf_hydro_excitation_at(const gf_hydro *h, double omega, double heading_deg, double complex out[6],
@@ -516,7 +514,7 @@ int gf_hydro_excitation_at(const gf_hydro *h, double omega, double heading_deg, 
     excitation_heading(h, lo, i0, i1, tb, a);
     excitation_heading(h, hi, i0, i1, tb, c);
     for (int m = 0; m < 6; m++)
-        out[m] = interp_magphase(a[m], c[m], t);
+        out[m] = gf_interp_magphase(a[m], c[m], t);
     return GF_OK;
 }
 

@@ -151,6 +151,10 @@ int gf_waves_excitation(const gf_waves *w, const gf_hydro *h, double complex *c,
 /* X(w, beta) for one frequency and heading by the interpolation above: out[6]. */
 int gf_hydro_excitation_at(const gf_hydro *h, double omega, double heading_deg, double complex out[6],
                            gf_error *err);
+/* The interpolation of X above between two complex values with weight t in [0, 1] of b:
+ * magnitude linear, the phase linear with the difference taken in (-pi, pi] (unwrapping between
+ * neighbouring table points). */
+double complex gf_interp_magphase(double complex a, double complex b, double t);
 /* Where heading b (deg) falls in h's headings: a quantity of the table at b is interpolated
  * between headings i0 and i1 with weight t of i1. Headings are matched modulo 360; a table that
  * closes the circle (its gap from the last heading to the first + 360 no wider than its widest
