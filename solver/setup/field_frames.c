@@ -12,6 +12,9 @@
 #include "solver/io/field_h5.h"
 #include "solver/io/hydro_h5.h"
 
+/* The radiated elevation's tail i Im R~(w_N) w_N / w is sampled up to this multiple of w_N. */
+#define GF_FIELD_FRAMES_TAIL 4.0
+
 /* The excitation's interpolation in w and heading (waves.h), of one point's values
  * v(f, i) = base[(f * nh + i) * stride]: heading first between i0 and i1 (weight tb of i1),
  * then frequency, on magnitude and phase, held at the table's ends. */
@@ -38,20 +41,32 @@ static double complex interp_table(const gf_hydro *h, const double complex *base
 #undef AT
 }
 
-/* int_a^b (fa + (fb - fa)(w - a)/(b - a)) exp(i w tau) dw, exact for the linear piece:
- * (fb E_b - fa E_a) / (i tau) + s (E_b - E_a) / tau^2, s the slope, E = exp(i w tau); a short
- * interval in phase by 2-point Gauss (error O((tau (b - a))^4)). */
-static double complex lin_exp(double a, double b, double complex fa, double complex fb, double tau,
-                              double complex Ea, double complex Eb)
+/* In place x_j = sum_q x_q exp(+2 pi i q j / n), n a power of 2 (iterative radix 2). */
+static void fft_inverse(double complex *x, int n)
 {
-    if (fabs(tau) * (b - a) < 1e-4) {
-        double hw = 0.5 * (b - a), m = 0.5 * (a + b), d = hw / sqrt(3.0);
-        double w1 = m - d, w2 = m + d;
-        double complex f1 = fa + (fb - fa) * (w1 - a) / (b - a), f2 = fa + (fb - fa) * (w2 - a) / (b - a);
-        return hw * (f1 * cexp(I * w1 * tau) + f2 * cexp(I * w2 * tau));
+    for (int i = 1, j = 0; i < n; i++) {
+        int bit = n >> 1;
+        for (; j & bit; bit >>= 1)
+            j ^= bit;
+        j ^= bit;
+        if (i < j) {
+            double complex t = x[i];
+            x[i] = x[j];
+            x[j] = t;
+        }
     }
-    double complex s = (fb - fa) / (b - a);
-    return (fb * Eb - fa * Ea) / (I * tau) + s * (Eb - Ea) / (tau * tau);
+    for (int len = 2; len <= n; len <<= 1) {
+        double complex wl = cexp(I * 2.0 * M_PI / len);
+        for (int i = 0; i < n; i += len) {
+            double complex wk = 1.0;
+            for (int k = 0; k < len / 2; k++) {
+                double complex u = x[i + k], v = x[i + k + len / 2] * wk;
+                x[i + k] = u + v;
+                x[i + k + len / 2] = u - v;
+                wk *= wl;
+            }
+        }
+    }
 }
 
 /* The recorded velocity of mode m at time t: linear between records, zero before the first
@@ -106,7 +121,7 @@ int gf_field_frames_build(const char *hydro_path, const gf_hydro *h, const gf_wa
     gf_field *field = NULL;
     double complex *rad = NULL, *dif = NULL, *D = NULL, *R = NULL, *cd = NULL;
     double(*xyz)[3] = NULL, *kern = NULL, *out = NULL, *ctab = NULL;
-    double complex *E = NULL;
+    double *kt = NULL, *rho = NULL, *kq = NULL;
     unsigned char *cls = NULL, *wcls = NULL;
     long *widx = NULL;
     rc = gf_hydro_read_mesh_h5(hydro_path, &mesh, err);
@@ -166,6 +181,11 @@ int gf_field_frames_build(const char *hydro_path, const gf_hydro *h, const gf_wa
     for (int f = 0; f < nf; f++)
         cg_min = fmin(cg_min, gf_group_velocity(h->omega[f], gf_wavenumber(h->omega[f], h->depth, h->g), h->depth, h->g));
     double T = rho_max / cg_min + opt->memory_s;
+    /* the fine grid's step: a phase change of at most 0.3 rad per step of exp(i w tau) over
+     * [0, T] and of the travel phase k(w) rho up to the tail's end (group delay rho / C_g) */
+    double wt = GF_FIELD_FRAMES_TAIL * wN;
+    double delay = rho_max / gf_group_velocity(wt, gf_wavenumber(wt, h->depth, h->g), h->depth, h->g);
+    double dw_max = 0.3 / fmax(T, delay);
     int ntau = nm ? (int)ceil(T / dtau) + 1 : 0;
     info->radiated_modes = mask;
     info->memory_s = nm ? (ntau - 1) * dtau : 0.0;
@@ -202,64 +222,111 @@ int gf_field_frames_build(const char *hydro_path, const gf_hydro *h, const gf_wa
         progress(opt, f + 1, nf);
     }
 
-    /* (1): c[k][p] = a_k exp(i phi_k) D(x_p; w_k, beta) */
-    cd = gf_malloc((size_t)w->n * nw + 1, sizeof *cd, err);
-    if (!cd) {
+    /* the travel phase exp(-i k rho) of each table frequency, taken out of D and R before they
+     * are interpolated in w (field_frames.h) */
+    kt = gf_malloc((size_t)nf, sizeof *kt, err);
+    rho = gf_malloc((size_t)nw + 1, sizeof *rho, err);
+    if (!kt || !rho) {
         rc = GF_ENOMEM;
         goto done;
     }
-    for (int k = 0; k < w->n; k++) {
-        double complex amp = w->amplitude[k] * cexp(I * w->phase[k]);
-        for (long p = 0; p < nw; p++)
-            cd[(long)k * nw + p] = amp * interp_table(h, D + p, nw, i0, i1, tb, w->omega[k]);
-    }
+    for (int f = 0; f < nf; f++)
+        kt[f] = gf_wavenumber(h->omega[f], h->depth, h->g);
+    for (long p = 0; p < nw; p++)
+        rho[p] = hypot(xyz[p][0] - h->ref[0], xyz[p][1] - h->ref[1]);
 
-    /* (2): kernels kern[a][j][p] of the moving modes a, from R linear between 0 (R = 0) and the
-     * table's frequencies */
+    /* (1): c[k][p] = a_k exp(i phi_k) D(x_p; w_k, beta) */
+    cd = gf_malloc((size_t)w->n * nw + 1, sizeof *cd, err);
+    double complex *dt_ = gf_malloc((size_t)nf * nh, sizeof *dt_, err);
+    if (!cd || !dt_) {
+        free(dt_);
+        rc = GF_ENOMEM;
+        goto done;
+    }
+    for (long p = 0; p < nw; p++) {
+        for (int f = 0; f < nf; f++)
+            for (int i = 0; i < nh; i++)
+                dt_[(long)f * nh + i] = D[((long)f * nh + i) * nw + p] * cexp(I * kt[f] * rho[p]);
+        for (int k = 0; k < w->n; k++)
+            cd[(long)k * nw + p] = w->amplitude[k] * cexp(I * (w->phase[k] - w->wavenumber[k] * rho[p])) *
+                                   interp_table(h, dt_, 1, i0, i1, tb, w->omega[k]);
+    }
+    free(dt_);
+
+    /* (2): kernels kern[a][j][p] of the moving modes a by the discrete transform of (2) on the
+     * fine grid w_q = q dw, q < N, tau_j = j dtau, dw dtau = 2 pi / N (an inverse FFT) */
     if (nm) {
+        int N = 1;
+        while (2.0 * M_PI / (N * dtau) > dw_max)
+            N *= 2;
+        const double dw = 2.0 * M_PI / (N * dtau);
+        const int Q = (int)floor(GF_FIELD_FRAMES_TAIL * wN / dw);
+        info->nfine = N;
         kern = gf_malloc((size_t)nm * ntau * nw + 1, sizeof *kern, err);
-        E = gf_malloc((size_t)(nf + 1) * 2 * ntau, sizeof *E, err);
+        kq = gf_malloc((size_t)Q + 1, sizeof *kq, err);
         ctab = gf_calloc((size_t)nw * 2 + 1, sizeof *ctab, err); /* per point: max |k(tau < 0)|, max |k(tau >= 0)| */
-        if (!kern || !E || !ctab) {
+        if (!kern || !kq || !ctab) {
             rc = GF_ENOMEM;
             goto done;
         }
-        /* E[j][q][0/1] = exp(+/- i w_q tau_j), w_0 = 0 */
-        for (int j = 0; j < ntau; j++)
-            for (int q = 0; q <= nf; q++) {
-                double wq = q ? h->omega[q - 1] : 0.0, tj = j * dtau;
-                E[((long)j * (nf + 1) + q) * 2] = cexp(I * wq * tj);
-                E[((long)j * (nf + 1) + q) * 2 + 1] = cexp(-I * wq * tj);
+        for (int q = 0; q <= Q; q++)
+            kq[q] = gf_wavenumber(q * dw, h->depth, h->g);
+        int fail = 0;
+#pragma omp parallel
+        {
+            double complex *buf = malloc(sizeof *buf * (size_t)N), *rt = malloc(sizeof *rt * (size_t)(nf + 1));
+            if (!buf || !rt) {
+#pragma omp atomic write
+                fail = 1;
             }
-        double causal = 0.0;
-        for (int a = 0; a < nm; a++) {
-            int m = modes[a];
-#pragma omp parallel for schedule(static)
+#pragma omp for schedule(dynamic, 8)
             for (long p = 0; p < nw; p++) {
+                if (!buf || !rt)
+                    continue;
                 double neg = 0.0, pos = 0.0;
-                for (int j = 0; j < ntau; j++) {
-                    double tj = j * dtau;
-                    double complex sp = 0.0, sn = 0.0, fa = 0.0;
-                    double wa = 0.0;
-                    for (int q = 1; q <= nf; q++) {
-                        double wb = h->omega[q - 1];
-                        double complex fb = R[((long)(q - 1) * 6 + m) * nw + p];
-                        const double complex *Ea = E + ((long)j * (nf + 1) + q - 1) * 2, *Eb = Ea + 2;
-                        sp += lin_exp(wa, wb, fa, fb, tj, Ea[0], Eb[0]);
-                        sn += lin_exp(wa, wb, fa, fb, -tj, Ea[1], Eb[1]);
-                        wa = wb;
-                        fa = fb;
+                for (int a = 0; a < nm; a++) {
+                    int m = modes[a];
+                    rt[0] = 0.0; /* R = 0 at w = 0 */
+                    for (int f = 0; f < nf; f++)
+                        rt[f + 1] = R[((long)f * 6 + m) * nw + p] * cexp(I * kt[f] * rho[p]);
+                    double rn = cimag(rt[nf]) * wN; /* the tail i Im R~(w_N) w_N / w */
+                    int seg = 0;
+                    for (int q = 0; q < N; q++) {
+                        double wq = q * dw;
+                        double complex v = 0.0, ph = cexp(-I * kq[q < Q ? q : Q] * rho[p]);
+                        if (q > Q || q == 0) {
+                            v = 0.0;
+                        } else if (wq >= wN) {
+                            v = I * rn / wq;
+                        } else {
+                            while (seg < nf - 1 && h->omega[seg] <= wq)
+                                seg++; /* wq in [w_seg-1, w_seg) of the nodes 0, w_1 .. w_N */
+                            double wa = seg ? h->omega[seg - 1] : 0.0, wb = h->omega[seg];
+                            double t = (wq - wa) / (wb - wa);
+                            v = (1.0 - t) * rt[seg] + t * rt[seg + 1];
+                        }
+                        buf[q] = q > 0 && q <= Q ? v * ph * dw : 0.0;
                     }
-                    double kp = creal(sp) / M_PI, kn = creal(sn) / M_PI;
-                    kern[((long)a * ntau + j) * nw + p] = kp;
-                    pos = fmax(pos, fabs(kp));
-                    if (j > 0)
-                        neg = fmax(neg, fabs(kn));
+                    fft_inverse(buf, N);
+                    for (int j = 0; j < ntau; j++) {
+                        double kp = creal(buf[j]) / M_PI;
+                        kern[((long)a * ntau + j) * nw + p] = kp;
+                        pos = fmax(pos, fabs(kp));
+                        if (j > 0)
+                            neg = fmax(neg, fabs(creal(buf[N - j]) / M_PI));
+                    }
                 }
-                ctab[2 * p] = fmax(ctab[2 * p], neg);
-                ctab[2 * p + 1] = fmax(ctab[2 * p + 1], pos);
+                ctab[2 * p] = neg;
+                ctab[2 * p + 1] = pos;
             }
+            free(buf);
+            free(rt);
         }
+        if (fail) {
+            rc = GF_ERROR(err, GF_ENOMEM, "field frames: no memory for the transforms of %d samples", N);
+            goto done;
+        }
+        double causal = 0.0;
         for (long p = 0; p < nw; p++)
             if (ctab[2 * p + 1] > 0.0)
                 causal = fmax(causal, ctab[2 * p] / ctab[2 * p + 1]);
@@ -330,7 +397,9 @@ done:
     free(kern);
     free(out);
     free(ctab);
-    free(E);
+    free(kt);
+    free(rho);
+    free(kq);
     free(cls);
     free(wcls);
     free(widx);

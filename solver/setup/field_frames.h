@@ -67,6 +67,7 @@ typedef struct gf_field_frames_info {
     double memory_s;       /* T of (3) (s) */
     double dtau;           /* step of (3) (s) */
     int ntau;              /* kernel samples, tau = 0 .. (ntau - 1) dtau */
+    int nfine;             /* samples N of the transform of (2) (a power of 2) */
     double causality;      /* max over points and modes of max_{tau<0} |k| / max_{tau>=0} |k| on the kernel
                               grid mirrored to tau < 0 (0 for a causal table) */
     size_t bytes;          /* memory of the transfer functions and kernels */
