@@ -65,7 +65,7 @@ k = int(np.argmin(np.abs(f['field/time'][()] - 10.0)))
 tab = np.genfromtxt(sys.argv[2], delimiter=',', names=True)
 x, y = np.meshgrid(f['field/x'][()], f['field/y'][()])
 assert np.array_equal(tab['x_m'], x.ravel()) and np.array_equal(tab['y_m'], y.ravel())
-assert np.array_equal(tab['elevation_m'], f['field/elevation'][k].ravel())
+assert np.array_equal(tab['elevation_m'], f['field/elevation'][k].ravel(), equal_nan=True)
 PYEOF
 $g plot "$tmp/run.h5" --animate -o "$tmp/fig" 2>/dev/null; [ $? -eq 2 ] || fail "--animate without --what field is not a usage error"
 $g plot "$tmp/cache"/hydro-*.h5 --what field -o "$tmp/fig" 2>/dev/null; [ $? -eq 1 ] || fail "--what field of a hydro.h5 is not bad input"
@@ -98,7 +98,7 @@ for k in (1, len(tf) // 2, len(tf) - 1):
     fs, hull = blocks['free_surface'], blocks['hull']
     assert fs.GetNumberOfPoints() == nx * ny, fs.GetNumberOfPoints()
     e = vtk_to_numpy(fs.GetPointData().GetArray('elevation'))
-    assert np.array_equal(e, elev[k].ravel()), 'elevation of frame %d' % k
+    assert np.array_equal(e, elev[k].ravel(), equal_nan=True), 'elevation of frame %d' % k
     x0 = np.array([fs.GetPoint(i) for i in (0, nx - 1, nx * ny - 1)])
     assert np.allclose(x0[:, :2], [[f['field/x'][0], f['field/y'][0]], [f['field/x'][-1], f['field/y'][0]],
                                    [f['field/x'][-1], f['field/y'][-1]]]), x0
