@@ -12,7 +12,8 @@
 #  2. causality: the free roll decay from 5 deg with no waves radiates an outgoing ring along
 #     +y: the frame at t = 0 is zero, the envelope's peak arrives later at each farther point,
 #     and before rho / (10 m/s) (the fastest group velocity of the table's waves in 10 m of water
-#     is 9.9 m/s) a point 12 m or more away holds less than 3 % of its peak.
+#     is 9.9 m/s) a point 12 m or more away holds less than 3 % of its peak;
+#  3. a 1000 x 1000 grid is refused (exit 5) with the sizes it would need.
 set -u
 g=${1:-build/gyroflume}
 fail() { echo "FAIL: $*"; exit 1; }
@@ -88,4 +89,11 @@ assert peak.min() > 1e-3, peak
 assert (np.diff(tpeak) > 0).all(), tpeak
 assert (early[y >= 12.0] < 0.03).all(), early
 PYEOF
+# 3. a grid whose transfer functions and kernels do not fit is refused before the fields, naming the sizes
+$g sim "$tmp/wave.cfg" -o "$tmp/big.h5" --cache "$tmp/cache" --quiet --set sim.duration=2 \
+  --set 'sim.field_grid=[-100.0, 100.0, 1000.0, -50.0, 50.0, 1000.0]' 2> "$tmp/big.err"
+rc=$?
+[ $rc -eq 5 ] || fail "a 1000 x 1000 field grid: exit $rc, expected 5 (out of memory)"
+grep -q "field frames: .* need .* GB" "$tmp/big.err" || { cat "$tmp/big.err"; fail "the refusal does not name the sizes"; }
+[ ! -e "$tmp/big.h5" ] || fail "a refused run left big.h5"
 echo "PASS: cli_td_field_frames"

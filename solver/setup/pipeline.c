@@ -704,11 +704,15 @@ static int sim_cummins(const gf_case *c, const gf_pipeline_sim_options *o, gf_pi
                                        meta.field_grid, &fo, &scattered, &have, &out->field, err);
         if (rc == GF_OK && have) {
             meta.field_scattered = scattered;
+            char modes[16] = "";
+            for (int m = 0, k = 0; m < 6; m++)
+                if (out->field.radiated_modes & (1 << m))
+                    k += snprintf(modes + k, sizeof modes - (size_t)k, "%s%d", k ? "," : "", m + 1);
             snprintf(field_desc, sizeof field_desc,
                      "incident + diffracted + radiated elevation [Nf][ny][nx] (NaN: not in the water; radiated "
-                     "from the velocity of modes (bits) %d through impulse responses of %.4g s at steps of %.4g s: "
+                     "from the velocity of modes [%s] through impulse responses of %.4g s at steps of %.4g s: "
                      "solver/setup/field_frames.h)",
-                     out->field.radiated_modes, out->field.memory_s, out->field.dtau);
+                     modes, out->field.memory_s, out->field.dtau);
             meta.field_description = field_desc;
         }
     }
