@@ -26,8 +26,9 @@ else
 fi
 rm -rf "$dir"
 
-# The free-surface frames of sim.field_every (incident elevation on the grid, the hull's pose and
-# panel pressure) on the same hydro.h5: a 600 s run with frames every 0.5 s on a 201 x 101 grid
+# The free-surface frames of sim.field_every (incident + diffracted + radiated elevation on the
+# grid, with the frequency-domain fields of the grid x table computed at set-up; the hull's pose
+# and panel pressure) on the same hydro.h5: a 600 s run with frames every 0.5 s on a 201 x 101 grid
 # against the same run without frames (target: at most 2x the run's wall time).
 echo "== sim: 600 s with sim.field_every = 0.5 on a 201 x 101 grid (target: at most 2x the run without frames)"
 if [ -n "$hydro" ] && [ -r "$hydro" ]; then

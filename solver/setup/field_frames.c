@@ -289,7 +289,8 @@ int gf_field_frames_build(const char *hydro_path, const gf_hydro *h, const gf_wa
                     rt[0] = 0.0; /* R = 0 at w = 0 */
                     for (int f = 0; f < nf; f++)
                         rt[f + 1] = R[((long)f * 6 + m) * nw + p] * cexp(I * kt[f] * rho[p]);
-                    double rn = cimag(rt[nf]) * wN; /* the tail i Im R~(w_N) w_N / w */
+                    /* the tail Re R~(w_N) (w_N / w)^2 + i Im R~(w_N) w_N / w (continuous at w_N) */
+                    double rn = cimag(rt[nf]) * wN, rr = creal(rt[nf]) * wN * wN;
                     int seg = 0;
                     for (int q = 0; q < N; q++) {
                         double wq = q * dw;
@@ -297,7 +298,7 @@ int gf_field_frames_build(const char *hydro_path, const gf_hydro *h, const gf_wa
                         if (q > Q || q == 0) {
                             v = 0.0;
                         } else if (wq >= wN) {
-                            v = I * rn / wq;
+                            v = rr / (wq * wq) + I * rn / wq;
                         } else {
                             while (seg < nf - 1 && h->omega[seg] <= wq)
                                 seg++; /* wq in [w_seg-1, w_seg) of the nodes 0, w_1 .. w_N */

@@ -11,7 +11,8 @@
  * D the diffraction elevation per unit amplitude of field.h at the table's frequencies and
  * headings, interpolated to w_k and beta as the excitation X is (waves.h: linearly in heading,
  * then in w, on magnitude and phase; held at the table's end values outside its frequencies),
- * so that the diffracted wave and the excitation the run applied are the same interpolation.
+ * so that the diffracted wave and the excitation the run applied are the same interpolation, of
+ * D exp(+i k rho) (the scattered wave's travel phase taken out, put back at w_k).
  *
  * Radiated (Cummins 1962; Ogilvie 1964: the body's velocity history through causal impulse
  * responses, as the radiation force of solver/td/radiation_memory.h). R_m(x; w), the radiated
@@ -26,8 +27,12 @@
  * table's departure from causality (the interpolation of a phase that turns between table
  * points), reported as causality. R_m is taken as radiation_memory.h takes B(w): linear (re, im)
  * between the table's frequencies, zero at w = 0 and linear from there to the first frequency,
- * and zero beyond the last frequency w_N; (2) is integrated exactly on those linear pieces
- * (Filon-type). Then
+ * with the travel phase exp(-i k rho) (rho the horizontal distance from the reference point)
+ * taken out before the interpolation and put back on a fine grid w_q = q dw, beyond the last
+ * frequency w_N the tail Re R~(w_N) (w_N / w)^2 + i Im R~(w_N) w_N / w (R~ = R exp(+i k rho);
+ * continuous at w_N, the 1/w of the rigid-lid limit) up to 4 w_N; (2) is the trapezoid sum on
+ * that grid, an inverse FFT (dw dtau = 2 pi / N, dw at most 0.3 rad of phase per step over the
+ * kernel's length and the travel delay). Then
  *   eta_R(x, t) = sum_m int_0^T k_m(x, tau) v_m(t - tau) dtau                              (3)
  * (trapezoid rule on a step dtau), v_m the recorded velocity (linear between records, zero
  * before t = 0). There is no instantaneous (infinite-frequency) term: the free-surface elevation

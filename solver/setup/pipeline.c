@@ -710,9 +710,9 @@ static int sim_cummins(const gf_case *c, const gf_pipeline_sim_options *o, gf_pi
                     k += snprintf(modes + k, sizeof modes - (size_t)k, "%s%d", k ? "," : "", m + 1);
             snprintf(field_desc, sizeof field_desc,
                      "incident + diffracted + radiated elevation [Nf][ny][nx] (NaN: not in the water; radiated "
-                     "from the velocity of modes [%s] through impulse responses of %.4g s at steps of %.4g s: "
-                     "solver/setup/field_frames.h)",
-                     modes, out->field.memory_s, out->field.dtau);
+                     "from the velocity of modes [%s] through impulse responses of %.4g s at steps of %.4g s, their "
+                     "largest part at negative times %.2g of their peak: solver/setup/field_frames.h)",
+                     modes, out->field.memory_s, out->field.dtau, out->field.causality);
             meta.field_description = field_desc;
         }
     }
