@@ -2,7 +2,9 @@
  * Input lines `h K x y z xi eta zeta` (h = inf for deep water); output per line the eight
  * numbers Re, Im of G, dG/dx, dG/dy, dG/dz, each in its shortest exact form (gf_format_double:
  * the digits that read back as the same double, never -0). Blank lines and lines starting with
- * # are copied through. One gf_green is kept while h and K do not change. */
+ * # are copied through. One gf_green is kept while h and K do not change: by default the direct
+ * set-up (gf_green_alloc_points for a few points; the integrals evaluated directly, exact to
+ * rounding), with --tables the per-frequency tables of the BEM (gf_green_alloc). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -16,7 +18,7 @@
 #include "solver/base/status.h"
 
 static const char usage[] =
-    "usage: gyroflume green [--wave] [--quiet] < points > values\n"
+    "usage: gyroflume green [--wave] [--tables] [--quiet] < points > values\n"
     "\n"
     "Reads lines `h K x y z xi eta zeta` on stdin (SI units; h = inf for deep water, K = w^2/g\n"
     "in 1/m, K = 0 and K = inf for the w = 0 and w = inf problems; field point (x, y, z),\n"
@@ -31,6 +33,10 @@ static const char usage[] =
     "\n"
     "options:\n"
     "  --wave        print the wave part (G minus its Rankine terms) instead of G\n"
+    "  --tables      evaluate from the per-frequency tables the BEM uses (0.01 to 0.2 s to\n"
+    "                build per (h, K) pair, then about 0.1 us a line; within 1e-6 of G and\n"
+    "                1e-5 of its gradient) instead of the default direct evaluation of the\n"
+    "                integrals (no set-up to speak of, 10 to 50 us a line, exact to rounding)\n"
     "  -q, --quiet   accepted as by the other commands: green prints nothing but the values\n"
     "                and its errors\n"
     "  -h, --help    print this text and exit (0)\n"
@@ -48,21 +54,21 @@ static const char usage[] =
 
 int gf_cmd_green(int argc, char **argv)
 {
-    int part = GF_GREEN_FULL, wave = 0;
+    int part = GF_GREEN_FULL, wave = 0, tables = 0;
     gf_cli cli;
     gf_cli_init(&cli, "green", usage);
-    const gf_cli_option options[] = {GF_CLI_OPT_FLAG("--wave", &wave), GF_CLI_OPT_END};
+    const gf_cli_option options[] = {GF_CLI_OPT_FLAG("--wave", &wave), GF_CLI_OPT_FLAG("--tables", &tables), GF_CLI_OPT_END};
     int rc_parse = gf_cli_parse(&cli, argc, argv, options);
     if (rc_parse || cli.help)
         return rc_parse;
-    /* nothing but --wave and --quiet applies: the points come on stdin, the values go to stdout */
+    /* nothing but --wave, --tables and --quiet applies: the points come on stdin, the values go to stdout */
     if (cli.npositional || cli.nset || cli.output || cli.json)
         return gf_cli_usage_error(&cli, "takes no files, --set, -o or --json: points on stdin, values on stdout");
     if (wave)
         part = GF_GREEN_WAVE;
     char line[4096];
     long lineno = 0;
-    gf_green_lines st = {0};
+    gf_green_lines st = {.tables = tables};
     int rc = 0;
     while (fgets(line, sizeof line, stdin)) {
         lineno++;

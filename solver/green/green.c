@@ -1402,6 +1402,15 @@ gf_green *gf_green_alloc_reach(double depth, double K, double reach_R, double re
     return green_alloc_reach(depth, K, 1, reach_R, reach_t, err);
 }
 
+gf_green *gf_green_alloc_points(double depth, double K, double points, gf_error *err)
+{
+    if (!(points >= 0.0)) {
+        GF_ERROR(err, GF_EINVAL, "green: %g points expected (expected >= 0)", points);
+        return NULL;
+    }
+    return green_alloc(depth, K, points >= GF_GREEN_TABLE_POINTS, err);
+}
+
 /* width of the cell of grid gr holding v (v inside the grid) */
 static double cell_width(const gf_green_grid *gr, double v)
 {

@@ -84,6 +84,13 @@ void gf_green_free(gf_green **g);
  * directly (deep water) or by John's series, to the same accuracy, slower. reach_R or reach_t = 0:
  * no tables at all (every evaluation direct, about 1000x slower; a set-up of microseconds). */
 gf_green *gf_green_alloc_reach(double depth, double K, double reach_R, double reach_t, gf_error *err);
+/* The set-up for a caller that expects to evaluate about `points` pairs (the line protocol of
+ * `gyroflume green`, a spot check). The tables cost 0.01 to 0.2 s to build (bench_green) and then
+ * about 0.1 us a pair; without them a pair costs 10 to 50 us (the k rule and L evaluated directly,
+ * exact to rounding) after a set-up of about 0.1 ms. Below GF_GREEN_TABLE_POINTS expected pairs the
+ * set-up is the direct one (as gf_green_alloc_reach with a zero reach), from it on gf_green_alloc's. */
+#define GF_GREEN_TABLE_POINTS 4096.0
+gf_green *gf_green_alloc_points(double depth, double K, double points, gf_error *err);
 
 enum { GF_GREEN_FULL = 0, GF_GREEN_WAVE = 1 };
 

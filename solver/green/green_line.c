@@ -38,7 +38,8 @@ int gf_green_line_eval(gf_green_lines *st, const char *line, int part, double ou
         if (!isfinite(v[i])) return GF_ERROR(err, GF_EINVAL, "coordinates must be finite");
     if (!st->g || v[0] != st->h || v[1] != st->K) {
         gf_green_free(&st->g);
-        if (!(st->g = gf_green_alloc(v[0], v[1], err))) return err->code;
+        st->g = st->tables ? gf_green_alloc(v[0], v[1], err) : gf_green_alloc_points(v[0], v[1], 1.0, err);
+        if (!st->g) return err->code;
         st->h = v[0];
         st->K = v[1];
     }
@@ -63,5 +64,5 @@ int gf_green_line_eval(gf_green_lines *st, const char *line, int part, double ou
 void gf_green_lines_free(gf_green_lines *st)
 {
     gf_green_free(&st->g);
-    st->h = st->K = 0.0;
+    st->h = st->K = 0.0; /* (tables, the caller's choice, is kept) */
 }

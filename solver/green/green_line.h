@@ -5,10 +5,14 @@
 
 #include "solver/base/status.h"
 
-/* The set-up kept while h and K do not change from line to line. */
+/* The set-up kept while h and K do not change from line to line. tables = 0 (a zeroed struct): each
+ * (h, K) gets the direct set-up (gf_green_alloc_points for a few points: microseconds, each line
+ * 10 to 50 us, exact to rounding); tables = 1: gf_green_alloc's per-frequency tables, as the BEM
+ * uses them (0.01 to 0.2 s a pair, then about 0.1 us a line, within green.h's accuracy target). */
 typedef struct gf_green_lines {
     struct gf_green *g;
     double h, K;
+    int tables;
 } gf_green_lines;
 
 #define GF_GREEN_LINE_COPY (-1) /* a blank line or a # comment: copied through, nothing evaluated */

@@ -1,12 +1,18 @@
 /* libFuzzer harness for the `gyroflume green` line protocol: the bytes are split into lines and each
- * is read and evaluated by gf_green_line_eval (solver/green/green_line.c), as cmd_green does, with
- * the set-up kept while h and K repeat. Every line must end in finite numbers or an error. A set-up
- * (the per-frequency tables) is the expensive step, so an input gets at most MAX_SETUPS new ones:
- * lines with further (h, K) pairs are skipped (they test nothing the next input cannot). The
- * set-ups of the last CACHED (h, K) pairs are kept from input to input (a gf_green is read-only
- * after gf_green_alloc and a function of h and K alone, solver/green/green.h, so an input gives the
- * same values with or without them): the fuzzer's mutations mostly keep h and K, and then cost one
- * evaluation a line. A set-up is timed when it is made, so a slow one is still a hang. */
+ * is read and evaluated by gf_green_line_eval (solver/green/green_line.c), as cmd_green does. Every
+ * line must end in finite numbers or an error. As the command by default, each (h, K) pair gets the
+ * direct set-up (gf_green_alloc_points for a few points: about 0.1 ms under the sanitizers, each
+ * line 10 to 50 us); an input whose first line is `--tables` is evaluated as
+ * `gyroflume green --tables`, from the per-frequency tables the BEM uses (0.03 to 0.15 s of set-up a
+ * pair under the sanitizers, the time of a few thousand direct inputs). So that the table set-ups do
+ * not take the run's time, a new one is made for at most one input in TABLE_PERIOD (the first input
+ * of a process always may: a finding replays), at most MAX_TABLE_SETUPS in that input; the other
+ * lines of a --tables input that need a new table set-up are skipped, those on a kept one are
+ * evaluated. At most MAX_LINES lines of an input are evaluated (the direct integrals at extreme K h
+ * take up to a few ms a line). The set-ups of the last CACHED (h, K) pairs of either kind are kept
+ * from input to input (a gf_green is read-only after its alloc and a function of h, K and the choice
+ * of tables alone, solver/green/green.h, so a line gives the same values with or without them): the
+ * fuzzer's mutations mostly keep h and K. */
 #include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
@@ -15,18 +21,26 @@
 #include "solver/green/green.h"
 #include "solver/green/green_line.h"
 
-#define MAX_SETUPS 2
+#define MAX_TABLE_SETUPS 2
+#define TABLE_PERIOD 8192
+#define MAX_LINES 64
 #define CACHED 8
 
-static gf_green_lines cache[CACHED]; /* reachable to the end: not a leak */
-static int next_slot;
+static gf_green_lines cache[2][CACHED]; /* [tables][slot]; reachable to the end: not a leak */
+static int next_slot[2];
+static unsigned long since_table_setup = TABLE_PERIOD; /* inputs since the last new table set-up */
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
     char line[4096];
     size_t i = 0;
-    int setups = 0;
-    while (i < size) {
+    int table_setups = 0, lines = 0, tables = 0;
+    if (size >= 9 && !memcmp(data, "--tables", 8) && data[8] == '\n') {
+        tables = 1;
+        i = 9;
+    }
+    int table_budget = ++since_table_setup > TABLE_PERIOD ? MAX_TABLE_SETUPS : 0;
+    while (i < size && lines < MAX_LINES) {
         size_t n = 0;
         while (i < size && data[i] != '\n' && n < sizeof line - 1) line[n++] = (char)data[i++];
         if (i < size && data[i] == '\n') i++;
@@ -38,17 +52,25 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         K = strtod(e, NULL);
         gf_green_lines *st = NULL;
         for (int k = 0; k < CACHED && !st; k++)
-            if (cache[k].g && h == cache[k].h && K == cache[k].K) st = &cache[k];
+            if (cache[tables][k].g && h == cache[tables][k].h && K == cache[tables][k].K) st = &cache[tables][k];
         int miss = !st;
         if (miss) { /* a new set-up (or a line refused before one) replaces the oldest */
-            if (setups++ >= MAX_SETUPS) continue;
-            st = &cache[next_slot];
+            if (tables && table_setups >= table_budget) continue;
+            st = &cache[tables][next_slot[tables]];
+            st->tables = tables;
         }
+        lines++;
         const struct gf_green *before = st->g;
         double out[8];
         gf_error err = {0};
         int rc = gf_green_line_eval(st, line, GF_GREEN_FULL, out, &err);
-        if (miss && st->g != before) next_slot = (next_slot + 1) % CACHED;
+        if (miss && st->g != before) {
+            next_slot[tables] = (next_slot[tables] + 1) % CACHED;
+            if (tables && st->g) {
+                table_setups++;
+                since_table_setup = 0;
+            }
+        }
         if (rc == GF_OK)
             for (int k = 0; k < 8; k++)
                 if (!isfinite(out[k])) abort();
