@@ -67,6 +67,9 @@ ifeq ($(FUZZ),1)
 # are still counted and ASan + UBSan still check them.
 $(patsubst %.c,$(BUILD)/obj/%.o,$(filter-out solver/green/green_line.c,$(wildcard solver/green/*.c))): \
   CFLAGS += -fno-sanitize-coverage=trace-cmp
+# The same for the mesh operations after a read (mesh/mesh_ops.c: vertex merging's sort and binary
+# searches compare computed cell keys and indices, most of a mesh harness's comparisons).
+$(BUILD)/obj/mesh/mesh_ops.o: CFLAGS += -fno-sanitize-coverage=trace-cmp
 endif
 
 LIB_SRC   := $(filter-out solver/cli/main.c,$(wildcard mesh/*.c bodies/*.c solver/*/*.c cases/*.c postproc/*.c))

@@ -74,39 +74,45 @@ void gf_lexer_close(gf_lexer *lx)
     lx->text = NULL;
 }
 
+/* (The scans run on pointers, not on the size_t pos: libFuzzer's comparison tracing records every
+ * integer comparison, and the position against the length is no byte of the input to learn from.) */
 int gf_lexer_next(gf_lexer *lx)
 {
-    const char *s = lx->text;
-    while (lx->pos < lx->len && isspace((unsigned char)s[lx->pos])) {
-        if (s[lx->pos] == '\n')
-            lx->line++;
-        lx->pos++;
+    const char *p = lx->text + lx->pos, *end = lx->text + lx->len;
+    int line = lx->line;
+    while (p < end && isspace((unsigned char)*p)) {
+        if (*p == '\n')
+            line++;
+        p++;
     }
+    lx->line = line;
     lx->tok[0] = '\0';
-    if (lx->pos >= lx->len) {
+    if (p >= end) {
+        lx->pos = lx->len;
         if (lx->tok_line == 0)
             lx->tok_line = 1; /* at end of file tok_line stays the line of the last token */
         return 0;
     }
-    lx->tok_line = lx->line;
-    size_t k = 0;
-    if (s[lx->pos] == '"') {
-        lx->pos++;
-        while (lx->pos < lx->len && s[lx->pos] != '"' && s[lx->pos] != '\n') {
-            if (k + 1 < sizeof lx->tok)
-                lx->tok[k++] = s[lx->pos];
-            lx->pos++;
+    lx->tok_line = line;
+    char *t = lx->tok, *tend = lx->tok + sizeof lx->tok - 1; /* (room for the NUL) */
+    if (*p == '"') {
+        p++;
+        while (p < end && *p != '"' && *p != '\n') {
+            if (t < tend)
+                *t++ = *p;
+            p++;
         }
-        if (lx->pos < lx->len && s[lx->pos] == '"')
-            lx->pos++;
+        if (p < end && *p == '"')
+            p++;
     } else {
-        while (lx->pos < lx->len && !isspace((unsigned char)s[lx->pos])) {
-            if (k + 1 < sizeof lx->tok)
-                lx->tok[k++] = s[lx->pos];
-            lx->pos++;
+        while (p < end && !isspace((unsigned char)*p)) {
+            if (t < tend)
+                *t++ = *p;
+            p++;
         }
     }
-    lx->tok[k] = '\0';
+    *t = '\0';
+    lx->pos = (size_t)(p - lx->text);
     return 1;
 }
 

@@ -2,33 +2,36 @@
  * is read and evaluated by gf_green_line_eval (solver/green/green_line.c), as cmd_green does. Every
  * line must end in finite numbers or an error. As the command by default, each (h, K) pair gets the
  * direct set-up (gf_green_alloc_points for a few points: about 0.1 ms under the sanitizers, each
- * line 10 to 50 us); an input whose first line is `--tables` is evaluated as
- * `gyroflume green --tables`, from the per-frequency tables the BEM uses (0.03 to 0.15 s of set-up a
- * pair under the sanitizers, the time of a few thousand direct inputs). So that the table set-ups do
- * not take the run's time, a new one is made for at most one input in TABLE_PERIOD (the first input
- * of a process always may: a finding replays), at most MAX_TABLE_SETUPS in that input; the other
- * lines of a --tables input that need a new table set-up are skipped, those on a kept one are
- * evaluated. At most MAX_LINES lines of an input are evaluated (the direct integrals at extreme K h
- * take up to a few ms a line). The set-ups of the last CACHED (h, K) pairs of either kind are kept
- * from input to input (a gf_green is read-only after its alloc and a function of h, K and the choice
- * of tables alone, solver/green/green.h, so a line gives the same values with or without them): the
- * fuzzer's mutations mostly keep h and K. */
+ * line 10 to 70 us); an input whose first line is `--tables` is evaluated as
+ * `gyroflume green --tables`, from the per-frequency tables the BEM uses (0.02 to 0.15 s of set-up
+ * a pair under the sanitizers, the time of a few thousand direct inputs). So that the table set-ups
+ * do not take the run's time, a new one is made only while the table set-ups so far have taken at
+ * most TABLE_SHARE of the process's CPU time (the first always: a finding replays), at most
+ * MAX_TABLE_SETUPS in an input; the other lines of a --tables input that need a new table set-up
+ * are skipped, those on a kept one are evaluated. At most MAX_LINES lines of an input are evaluated
+ * (the direct integrals at extreme K h take up to a few ms a line). The set-ups of the last CACHED
+ * (h, K) pairs of either kind are kept from input to input (a gf_green is read-only after its alloc
+ * and a function of h, K and the choice of tables alone, solver/green/green.h, so a line gives the
+ * same values with or without them): the fuzzer's mutations mostly keep h and K. */
 #include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include "solver/green/green.h"
 #include "solver/green/green_line.h"
 
 #define MAX_TABLE_SETUPS 2
-#define TABLE_PERIOD 8192
+#define TABLE_SHARE 0.1
 #define MAX_LINES 64
 #define CACHED 8
 
 static gf_green_lines cache[2][CACHED]; /* [tables][slot]; reachable to the end: not a leak */
 static int next_slot[2];
-static unsigned long since_table_setup = TABLE_PERIOD; /* inputs since the last new table set-up */
+static double t_start = -1.0, t_tables; /* CPU s: the first table set-up's start; the table set-ups' total */
+
+static double cpu_seconds(void) { return (double)clock() / CLOCKS_PER_SEC; }
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
@@ -39,7 +42,6 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         tables = 1;
         i = 9;
     }
-    int table_budget = ++since_table_setup > TABLE_PERIOD ? MAX_TABLE_SETUPS : 0;
     while (i < size && lines < MAX_LINES) {
         size_t n = 0;
         while (i < size && data[i] != '\n' && n < sizeof line - 1) line[n++] = (char)data[i++];
@@ -54,8 +56,13 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         for (int k = 0; k < CACHED && !st; k++)
             if (cache[tables][k].g && h == cache[tables][k].h && K == cache[tables][k].K) st = &cache[tables][k];
         int miss = !st;
+        double t0 = 0.0;
         if (miss) { /* a new set-up (or a line refused before one) replaces the oldest */
-            if (tables && table_setups >= table_budget) continue;
+            if (tables) {
+                t0 = cpu_seconds();
+                if (t_start < 0.0) t_start = t0;
+                if (table_setups >= MAX_TABLE_SETUPS || t_tables > TABLE_SHARE * (t0 - t_start)) continue;
+            }
             st = &cache[tables][next_slot[tables]];
             st->tables = tables;
         }
@@ -64,12 +71,10 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         double out[8];
         gf_error err = {0};
         int rc = gf_green_line_eval(st, line, GF_GREEN_FULL, out, &err);
-        if (miss && st->g != before) {
-            next_slot[tables] = (next_slot[tables] + 1) % CACHED;
-            if (tables && st->g) {
-                table_setups++;
-                since_table_setup = 0;
-            }
+        if (miss && st->g != before) next_slot[tables] = (next_slot[tables] + 1) % CACHED;
+        if (miss && tables) {
+            table_setups += st->g != before && st->g;
+            t_tables += cpu_seconds() - t0;
         }
         if (rc == GF_OK)
             for (int k = 0; k < 8; k++)
