@@ -6,7 +6,7 @@
  * `gyroflume green --tables`, from the per-frequency tables the BEM uses (0.02 to 0.15 s of set-up
  * a pair under the sanitizers, the time of a few thousand direct inputs). So that the table set-ups
  * do not take the run's time, a new one is made only while the table set-ups so far have taken at
- * most TABLE_SHARE of the process's CPU time (the first always: a finding replays), at most
+ * most TABLE_SHARE (a fifth) of the process's CPU time (the first always: a finding replays), at most
  * MAX_TABLE_SETUPS in an input; the other lines of a --tables input that need a new table set-up
  * are skipped, those on a kept one are evaluated. At most MAX_LINES lines of an input are evaluated
  * (the direct integrals at extreme K h take up to a few ms a line). The set-ups of the last CACHED
@@ -23,7 +23,7 @@
 #include "solver/green/green_line.h"
 
 #define MAX_TABLE_SETUPS 2
-#define TABLE_SHARE 0.1
+#define TABLE_SHARE 0.2
 #define MAX_LINES 64
 #define CACHED 8
 
