@@ -5,10 +5,11 @@
  * line 10 to 70 us); an input whose first line is `--tables` is evaluated as
  * `gyroflume green --tables`, from the per-frequency tables the BEM uses (0.02 to 0.15 s of set-up
  * a pair under the sanitizers, the time of a few thousand direct inputs). So that the table set-ups
- * do not take the run's time, a new one is made only while the table set-ups so far have taken at
- * most TABLE_SHARE (a fifth) of the process's CPU time (the first always: a finding replays), at most
- * MAX_TABLE_SETUPS in an input; the other lines of a --tables input that need a new table set-up
- * are skipped, those on a kept one are evaluated. At most MAX_LINES lines of an input are evaluated
+ * do not take the run's time, a --tables input may make a new one (at most MAX_TABLE_SETUPS) only
+ * when the table set-ups so far have taken at most TABLE_SHARE (a fifth) of the CPU time since the
+ * process's first --tables input; the first --tables input of a process always may, so a finding
+ * replays as it was found. The other lines of a --tables input that need a new table set-up are
+ * skipped, those on a kept one are evaluated. At most MAX_LINES lines of an input are evaluated
  * (the direct integrals at extreme K h take up to a few ms a line). The set-ups of the last CACHED
  * (h, K) pairs of either kind are kept from input to input (a gf_green is read-only after its alloc
  * and a function of h, K and the choice of tables alone, solver/green/green.h, so a line gives the
@@ -22,14 +23,14 @@
 #include "solver/green/green.h"
 #include "solver/green/green_line.h"
 
-#define MAX_TABLE_SETUPS 2
+#define MAX_TABLE_SETUPS 1
 #define TABLE_SHARE 0.2
 #define MAX_LINES 64
 #define CACHED 8
 
 static gf_green_lines cache[2][CACHED]; /* [tables][slot]; reachable to the end: not a leak */
 static int next_slot[2];
-static double t_start = -1.0, t_tables; /* CPU s: the first table set-up's start; the table set-ups' total */
+static double t_start = -1.0, t_tables; /* CPU s: at the first --tables input; the table set-ups' total */
 
 static double cpu_seconds(void) { return (double)clock() / CLOCKS_PER_SEC; }
 
@@ -41,6 +42,12 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     if (size >= 9 && !memcmp(data, "--tables", 8) && data[8] == '\n') {
         tables = 1;
         i = 9;
+    }
+    int table_budget = 0;
+    if (tables) {
+        double now = cpu_seconds();
+        if (t_start < 0.0) t_start = now;
+        table_budget = t_tables <= TABLE_SHARE * (now - t_start) ? MAX_TABLE_SETUPS : 0;
     }
     while (i < size && lines < MAX_LINES) {
         size_t n = 0;
@@ -59,9 +66,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         double t0 = 0.0;
         if (miss) { /* a new set-up (or a line refused before one) replaces the oldest */
             if (tables) {
+                if (table_setups >= table_budget) continue;
                 t0 = cpu_seconds();
-                if (t_start < 0.0) t_start = t0;
-                if (table_setups >= MAX_TABLE_SETUPS || t_tables > TABLE_SHARE * (t0 - t_start)) continue;
             }
             st = &cache[tables][next_slot[tables]];
             st->tables = tables;
