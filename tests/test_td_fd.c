@@ -5,7 +5,10 @@
  *    reproduce the table's complex K^(jw) = B(w) + j w (A(w) - A_inf) at its frequencies;
  *  - the steady response to a small regular wave at every table frequency and both headings
  *    equals the frequency-domain RAO from the same table's A, B, X and the same M, C and
- *    linear damping, within 2 % in every excited mode;
+ *    linear damping, within 0.5 % in every excited mode, and the frequency-domain RAO solved
+ *    with the state space's own K^ in place of the table's within 1e-4 (what is left of the
+ *    difference is the memory's misfit of the table, not the integrator, its step, the
+ *    transient or the amplitude's extraction);
  *  - a table whose B(w) is not positive semi-definite at one frequency is reported
  *    (table_min_eig < 0 at that frequency) and the memory is still passive.
  * The damping and the mooring are set here (not taken from any case default). */
@@ -131,7 +134,8 @@ static double diag_scale(const gf_hydro *h, int i)
  * (diagonal pairs and the couplings sway-roll and surge-pitch): the convolution's B(w) model
  * (gf_radiation_response: B and its Kramers-Kronig A) within 2 % (surge, heave, pitch, yaw to
  * 1e-5; sway 1 %: the passive projection of the corrected sway-roll B between the table's
- * frequencies), the state space within 2.5 % (found: 2.0 % at most, pitch-surge). */
+ * frequencies), the state space within 1.5 % (found: 1.3 % at most, the imaginary part of
+ * heave, restoring-dominated; the rest 0.5 % or less). */
 static void test_memory_response_at_table(void **state)
 {
     (void)state;
@@ -155,21 +159,24 @@ static void test_memory_response_at_table(void **state)
         print_message("pair %d-%d: order %d, max |Re K^_ss - B| %.2e, |Im K^_ss - w (A - A_inf)| %.2e, "
                       "|K^_conv - K^_table| %.2e of the scale\n",
                       i + 1, j + 1, ss->order[i * 6 + j], eb / ref, ea / ref, ec / ref);
-        assert_true(eb <= 0.025 * ref);
-        assert_true(ea <= 0.025 * ref);
+        assert_true(eb <= 0.015 * ref);
+        assert_true(ea <= 0.015 * ref);
         assert_true(ec <= 0.02 * ref);
     }
     gf_radiation_ss_free(&ss);
 }
 
-/* The frequency-domain RAO per unit amplitude: [-w^2 (M + A) + i w (B + B_lin) + C] x = X. */
-static void rao(const gf_hydro *h, int f, int b, double complex x[6])
+/* The frequency-domain RAO per unit amplitude: [-w^2 (M + A) + i w (B + B_lin) + C] x = X,
+ * i.e. [-w^2 (M + A_inf) + i w (K^ + B_lin) + C] x = X with K^ = B + i w (A - A_inf) the
+ * table's (ss NULL) or the state space's own (gf_radiation_ss_eval). */
+static void rao(const gf_hydro *h, const gf_radiation_ss *ss, int f, int b, double complex x[6])
 {
     double complex Z[36];
     double w = h->omega[f];
-    for (int p = 0; p < 36; p++)
-        Z[p] = -w * w * (h->mass[p] + h->added_mass[gf_hydro_ij(f, 0, 0) + p]) +
-               I * w * (h->damping[gf_hydro_ij(f, 0, 0) + p] + damping[p]) + h->restoring[p];
+    for (int p = 0; p < 36; p++) {
+        double complex K = ss ? gf_radiation_ss_eval(ss, p / 6, p % 6, w) : table_K(h, f, p / 6, p % 6);
+        Z[p] = -w * w * (h->mass[p] + h->added_mass_inf[p]) + I * w * (K + damping[p]) + h->restoring[p];
+    }
     for (int i = 0; i < 6; i++)
         x[i] = h->excitation[gf_hydro_fhm(h, f, b, i)];
     for (int k = 0; k < 6; k++) { /* Gaussian elimination with partial pivoting */
@@ -200,12 +207,14 @@ static void rao(const gf_hydro *h, int f, int b, double complex x[6])
 }
 
 /* (2) steady state in a regular wave of 0.05 m amplitude at every table frequency, both
- * headings: |x_td - x_fd| <= 2 % |x_fd| in every excited mode: a mode whose largest response
+ * headings: |x_td - x_fd| <= 0.5 % |x_fd| in every excited mode: a mode whose largest response
  * over the table is at least 1 % of the largest mode's (rotations as L x angle), at the
  * frequencies where its response is at least 10 % of that largest (roll at 2.2 .. 3.3 rad/s,
- * near a zero of its excitation, 2 .. 4 % of its peak, is not). Found: 0.5 % or better in most modes and frequencies;
- * sway and roll at 0.5 and 0.8 rad/s 0.5 .. 1.8 %, surge at 2.2 rad/s (45 deg) 1.4 %: the state
- * space's misfit of the table there (the tug's 11-period table meets 0.5 % in roll). */
+ * near a zero of its excitation, 2 .. 4 % of its peak, is not). Found: 0.24 % at most (heave
+ * at 2.2 rad/s), roll 0.15 % at 0.5 rad/s. And |x_td - x_ss| <= 1e-4 |x_ss|, x_ss the RAO
+ * with the state space's own K^ (found: 7e-7 at most): the time step, the transient, the
+ * extraction over whole periods and the excitation at the table's own frequency add nothing
+ * at this level, so what the first bound measures is the memory's misfit of the table. */
 static void test_regular_wave_rao(void **state)
 {
     (void)state;
@@ -219,12 +228,16 @@ static void test_regular_wave_rao(void **state)
     p.ss = ss;
     p.ramp_s = 10.0;
     memcpy(p.linear_damping, damping, sizeof damping);
-    double worst = 0.0;
+    double worst = 0.0, worst_ss = 0.0, slow = INFINITY;
+    for (int q = 0; q < 36; q++)
+        for (int k = 0; k < ss->order[q]; k++)
+            slow = fmin(slow, -ss->A[ss->a_offset[q] + k * ss->order[q] + k]);
+    print_message("slowest state-space pole: Re = -%.3g 1/s (decay time %.0f s)\n", slow, 1.0 / slow);
     for (int b = 0; b < NH; b++) {
         double peak[6] = {0}; /* each mode's largest response over the table (L x angle for rotations) */
         for (int f = 0; f < NF; f++) {
             double complex xf[6];
-            rao(hydro, f, b, xf);
+            rao(hydro, NULL, f, b, xf);
             for (int i = 0; i < 6; i++)
                 peak[i] = fmax(peak[i], cabs(xf[i]) * (i < 3 ? 1.0 : LEN));
         }
@@ -241,30 +254,36 @@ static void test_regular_wave_rao(void **state)
             wv.phase = &ph;
             wv.heading = heading[b];
             wv.regular = 1;
-            /* the slowest decay: the moorings (30 % of critical at 0.31 rad/s, 1 / (zeta w) = 11 s) and
-               roll (5 % + radiation at about 1.2 rad/s, under 17 s): 160 s leaves < 1e-4 */
-            p.duration = 160.0 + 10 * 2 * M_PI / w;
+            /* the slowest decay: the state space's slowest pole (printed: Re p = -0.034 1/s, 29 s;
+               160 s left 1.8e-3 of the surge at 2.2 rad/s, 45 deg), the moorings (30 % of
+               critical at 0.31 rad/s, 11 s) and roll (under 17 s): 360 s leaves < 1e-6 */
+            p.duration = 360.0 + 10 * 2 * M_PI / w;
             gf_td *td = gf_td_alloc(&p, hydro, &wv, NULL, 0, &err);
             if (td == NULL)
                 fail_msg("%s", err.message);
             assert_int_equal(gf_td_run(td, NULL, NULL, &err), 0);
-            double complex xf[6], xt[6];
-            rao(hydro, f, b, xf);
+            double complex xf[6], xs[6], xt[6];
+            rao(hydro, NULL, f, b, xf);
+            rao(hydro, ss, f, b, xs);
             for (int i = 0; i < 6; i++) {
                 xt[i] = gf_test_steady_amplitude(gf_td_get_results(td), i, w, 10.0);
                 if (peak[i] < 1e-2 * top || cabs(xf[i]) * (i < 3 ? 1.0 : LEN) < 0.1 * peak[i])
                     continue;
                 xf[i] *= amp;
-                double e = cabs(xt[i] - xf[i]) / cabs(xf[i]);
+                xs[i] *= amp;
+                double e = cabs(xt[i] - xf[i]) / cabs(xf[i]), es = cabs(xt[i] - xs[i]) / cabs(xs[i]);
                 worst = fmax(worst, e);
-                print_message("heading %3.0f w %.2f mode %d: |x_fd| %.4e |x_td| %.4e rel diff %.2e\n", heading[b], w,
-                              i + 1, cabs(xf[i]), cabs(xt[i]), e);
-                assert_true(e <= 0.02);
+                worst_ss = fmax(worst_ss, es);
+                print_message("heading %3.0f w %.2f mode %d: |x_fd| %.4e |x_td| %.4e rel diff %.2e (FD with the "
+                              "state space's K^: %.1e)\n", heading[b], w, i + 1, cabs(xf[i]), cabs(xt[i]), e, es);
+                assert_true(es <= 1e-4);
+                assert_true(e <= 0.005);
             }
             gf_td_free(&td);
         }
     }
-    print_message("largest relative difference TD - FD: %.2e\n", worst);
+    print_message("largest relative difference TD - FD: %.2e (FD with the state space's K^: %.2e)\n", worst,
+                  worst_ss);
     gf_radiation_ss_free(&ss);
 }
 
