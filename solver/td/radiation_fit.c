@@ -448,7 +448,7 @@ static int ident_alloc(ident *id, const gf_hydro *h, int modes, gf_error *err)
  * does not bound at the low frequencies where K^ is small (the box barge of
  * tests/test_td_fd.c: the sway memory 1.4 % off its K^ at 0.5 rad/s, 0.35 % of its scale, and
  * the roll RAO 1.8 % off the frequency domain's there). */
-#define LOCAL_GAIN 1e4 /* a table frequency's weight at most this factor up: local scale >= 1 % of the largest */
+#define LOCAL_GAIN 100.0 /* a table frequency's weight at most this factor up (a local scale of 10 % of the largest) */
 static const double *pair_weights(ident *id, int pair)
 {
     const int nd = id->nd, nf = id->h->nfreq, sub = (FIT_POINTS + nf - 1) / nf, i = pair / 6, j = pair % 6;
@@ -481,11 +481,12 @@ static int fit_pair(ident *id, int pair, double tolerance, int max_order, gf_err
     const double *wp = pair_weights(id, pair);
     for (int k = 0; k < nd; k++) {
         id->f[k] = id->F[(long)pair * nd + k] / scale[pair];
-        own2 += wp[k] * creal(id->f[k] * conj(id->f[k]));
-        ref2 += wp[k] * cabs(id->F[(long)(i * 7) * nd + k]) * cabs(id->F[(long)(j * 7) * nd + k]) /
+        own2 += id->wt[k] * creal(id->f[k] * conj(id->f[k]));
+        ref2 += id->wt[k] * cabs(id->F[(long)(i * 7) * nd + k]) * cabs(id->F[(long)(j * 7) * nd + k]) /
                 (scale[pair] * scale[pair]);
     }
-    fit_data d = {nd, id->x, id->f, wp};
+    /* fitted with the pair's weights (pair_weights), judged with the common ones */
+    fit_data d = {nd, id->x, id->f, wp}, d0 = {nd, id->x, id->f, id->wt};
     /* order 0 when the pair itself is within the tolerance of the matrix */
     if (sqrt(own2 / ref2) <= tolerance)
         return GF_OK;
@@ -508,7 +509,7 @@ static int fit_pair(ident *id, int pair, double tolerance, int max_order, gf_err
             if (prc)
                 continue;
         }
-        double e = fit_rms(&d, &cand, ref2);
+        double e = fit_rms(&d0, &cand, ref2);
         /* the smallest order within the tolerance (passive); else the best one seen */
         if (best.n == 0 || (passive && !best_passive) || (passive == best_passive && e < best_e)) {
             best = cand;
