@@ -335,17 +335,13 @@ int gf_radiation_ss_identify(const gf_hydro *h, const double *added_mass_inf, do
  * interval cut into sub = ceil(FIT_POINTS / nf) equal parts (so the grid is dense where the table
  * is), then FIT_LOG log-spaced points on (1, FIT_FAR], where B is the tail. At the table's
  * frequencies the samples are the table's own K^ = B + j w (A - A_inf), weighted TABLE_WEIGHT x
- * sub (as much as TABLE_WEIGHT intervals of the others) and scaled to the local size of the
- * matrix there (pair_weights), elsewhere the Kramers-Kronig
+ * sub (as much as TABLE_WEIGHT intervals of the others), elsewhere the Kramers-Kronig
  * completion of B (ident_alloc): the fit goes through the table, the completion shapes it
- * between the table's points (that completion misses the table's A by up to a few per cent, so
- * the table's points must outweigh it: with TABLE_WEIGHT 3 the box barge's state space was
- * 1 .. 3.5 % of the local K^ off the table, with 10 .. 100 within 0.2 .. 0.7 %, the RAO within
- * 0.5 %; 300 leaves the passivity step too little room). */
+ * between the table's points. */
 #define FIT_POINTS 160
 #define FIT_LOG 30
 #define FIT_FAR 20.0
-#define TABLE_WEIGHT 30.0 /* weight of a table frequency: this many intervals' worth of the grid's points */
+#define TABLE_WEIGHT 3.0 /* weight of a table frequency: this many intervals' worth of the grid's points */
 #define FIT_BAND 2.0 /* starting poles of the vector fitting spread over (0, FIT_BAND] */
 
 /* What the identification's steps share: the fit grid, every selected pair's K^ on it and its
@@ -359,7 +355,6 @@ typedef struct ident {
     double complex *F;       /* [36][nd] K^ of each selected pair (physical units) */
     double complex *f;       /* [nd] one pair's K^ / scale (fit_data's samples) */
     double *wt;              /* [nd] weights of the samples: TABLE_WEIGHT x sub at the table's frequencies, else 1 */
-    double *wp;              /* [nd] one pair's weights (pair_weights) */
     double scale[36];
     b_model bm;
     pair_fit *fits;          /* [36] */
@@ -387,7 +382,6 @@ static void ident_free(ident *id)
     free(id->F);
     free(id->f);
     free(id->wt);
-    free(id->wp);
     free(id->fits);
     gf_rm_b_model_free(&id->bm);
 }
@@ -427,40 +421,13 @@ static int ident_alloc(ident *id, const gf_hydro *h, int modes, gf_error *err)
     }
     id->f = gf_malloc((size_t)nd, sizeof(double complex), err);
     id->wt = gf_malloc((size_t)nd, sizeof(double), err);
-    id->wp = gf_malloc((size_t)nd, sizeof(double), err);
-    if (id->f == NULL || id->wt == NULL || id->wp == NULL) {
+    if (id->f == NULL || id->wt == NULL) {
         ident_free(id);
         return GF_ENOMEM;
     }
     for (int k = 0; k < nd; k++)
         id->wt[k] = k % sub == 0 && k / sub >= 1 && k / sub <= nf ? TABLE_WEIGHT * sub : 1.0;
     return GF_OK;
-}
-
-/* One pair's weights into id->wp: id->wt, with each table frequency's weight multiplied by
- *     (s_ii s_jj) / (|K^_ii(w_f)| |K^_jj(w_f)|),   s_ii = max_w |K^_ii|   (at most LOCAL_GAIN)
- * so that the least squares (normalised by the pair's scale) weighs the misfit at a table
- * frequency relative to the local size of the matrix there, sqrt(|K^_ii(w_f)| |K^_jj(w_f)|),
- * not to its largest over the table. The steady response at w_f depends on the memory
- * through w_f K^(w_f) x against the impedance Z(w_f) x, |Z| >= w_f |K^_ii| of the same mode:
- * a misfit e sqrt(|K^_ii| |K^_jj|) moves it by about e (and by less where the mass, the
- * restoring or the moorings dominate), which a misfit relative to the table's largest |K^|
- * does not bound at the low frequencies where K^ is small (the box barge of
- * tests/test_td_fd.c: the sway memory 1.4 % off its K^ at 0.5 rad/s, 0.35 % of its scale, and
- * the roll RAO 1.8 % off the frequency domain's there). */
-#define LOCAL_GAIN 100.0 /* a table frequency's weight at most this factor up (a local scale of 10 % of the largest) */
-static const double *pair_weights(ident *id, int pair)
-{
-    const int nd = id->nd, nf = id->h->nfreq, sub = (FIT_POINTS + nf - 1) / nf, i = pair / 6, j = pair % 6;
-    const double s2 = id->scale[i * 7] * id->scale[j * 7];
-    for (int k = 0; k < nd; k++) {
-        id->wp[k] = id->wt[k];
-        if (k % sub == 0 && k / sub >= 1 && k / sub <= nf) {
-            double loc2 = cabs(id->F[(long)(i * 7) * nd + k]) * cabs(id->F[(long)(j * 7) * nd + k]);
-            id->wp[k] *= loc2 * LOCAL_GAIN > s2 ? s2 / loc2 : LOCAL_GAIN;
-        }
-    }
-    return id->wp;
 }
 
 /* The order of one pair and its fit (id->fits[pair], order 0 when there is no memory or the
@@ -478,15 +445,13 @@ static int fit_pair(ident *id, int pair, double tolerance, int max_order, gf_err
      * scale): for a diagonal pair its own RMS, for a coupling the geometric mean of its two
      * diagonal responses, i.e. relative to what it adds to the 6x6 matrix. */
     double ref2 = 0.0, own2 = 0.0;
-    const double *wp = pair_weights(id, pair);
     for (int k = 0; k < nd; k++) {
         id->f[k] = id->F[(long)pair * nd + k] / scale[pair];
         own2 += id->wt[k] * creal(id->f[k] * conj(id->f[k]));
         ref2 += id->wt[k] * cabs(id->F[(long)(i * 7) * nd + k]) * cabs(id->F[(long)(j * 7) * nd + k]) /
                 (scale[pair] * scale[pair]);
     }
-    /* fitted with the pair's weights (pair_weights), judged with the common ones */
-    fit_data d = {nd, id->x, id->f, wp}, d0 = {nd, id->x, id->f, id->wt};
+    fit_data d = {nd, id->x, id->f, id->wt};
     /* order 0 when the pair itself is within the tolerance of the matrix */
     if (sqrt(own2 / ref2) <= tolerance)
         return GF_OK;
@@ -509,7 +474,7 @@ static int fit_pair(ident *id, int pair, double tolerance, int max_order, gf_err
             if (prc)
                 continue;
         }
-        double e = fit_rms(&d0, &cand, ref2);
+        double e = fit_rms(&d, &cand, ref2);
         /* the smallest order within the tolerance (passive); else the best one seen */
         if (best.n == 0 || (passive && !best_passive) || (passive == best_passive && e < best_e)) {
             best = cand;
@@ -567,7 +532,7 @@ static int block_passivity(ident *id, gf_radiation_ss *ss, gf_error *err)
                     continue;
                 for (int k = 0; k < nd; k++)
                     id->f[k] = id->F[(long)p * nd + k] / id->scale[p];
-                fit_data d = {nd, id->x, id->f, pair_weights(id, p)};
+                fit_data d = {nd, id->x, id->f, id->wt};
                 prc = gf_rm_block_pair_init(&bp[npair], a, b, &id->fits[p],
                                             id->scale[p] / sqrt(id->scale[idx[a] * 7] * id->scale[idx[b] * 7]), &d);
                 npair++;
