@@ -381,48 +381,30 @@ static void row_table_free(row_table *tb)
     tb->bad = NULL;
 }
 
-/* Build the table of the field point xc for sources with R <= Rmax, t <= tmax; 0 if it would
- * need more than `budget` nodes (then nothing is allocated). */
-static int row_table_build(row_table *tb, const gf_panel_green *pg, const double xc[3], double Rmax, double tmax,
-                           long budget, gf_error *err)
+/* The nodes of a table on its axes (tb->ar, tb->at set, nr x nt nodes with the two mirrored
+ * columns R < 0): G, G_R and G_zeta of the wave part for sources at xi = (xc_x + R, xc_y, -t) and
+ * the field point xc (roles swapped as in wave_kernel: the gradient is grad_xi), one Green-function
+ * call a node; a node whose value is not finite is marked bad. `what` names the table in the
+ * out-of-memory message. */
+static int row_table_fill(row_table *tb, const gf_panel_green *pg, const double xc[3], int nr, int nt, long nodes,
+                          const char *what, gf_error *err)
 {
-    memset(tb, 0, sizeof *tb);
-    const double hm = ROW_TABLE_HM, Ds = ROW_TABLE_DS / pg->k0;
-    const double a0 = row_grading_a0(pg->k0), a = fabs(xc[2]) + a0;
-    tb->pg = pg;
-    memcpy(tb->xc, xc, sizeof tb->xc);
-    tb->Ds = Ds;
-    tb->level = row_level(a0, a);
-    axis_init(&tb->ar, a, Ds, hm);
-    axis_init(&tb->at, row_level_length(a0, tb->level), Ds, hm);
-    int nr = (int)ceil(axis_map(&tb->ar, Rmax)) + 4, nt = (int)ceil(axis_map(&tb->at, tmax)) + 3;
-    if (nt < 4) nt = 4;
-    long nodes = (long)(nr - 2) * nt;
-    if (nodes > budget) return 0;
     tb->nr = nr;
     tb->nt = nt;
     tb->T = malloc(sizeof(double) * 6 * (size_t)nr * (size_t)nt);
     tb->bad = calloc((size_t)nr * (size_t)nt, 1);
-    if (!tb->T || !tb->bad) {
-        free(tb->T);
-        free(tb->bad);
-        tb->T = NULL;
-        tb->bad = NULL;
-        GF_ERROR(err, GF_ENOMEM, "panel integrals: out of memory for a row table of %d x %d nodes", nr, nt);
-        return -1;
-    }
     double *Rn = malloc(sizeof(double) * (size_t)nr);
-    if (!Rn) {
+    if (!tb->T || !tb->bad || !Rn) {
+        free(Rn);
         row_table_free(tb);
-        GF_ERROR(err, GF_ENOMEM, "panel integrals: out of memory for a row table of %d x %d nodes", nr, nt);
+        GF_ERROR(err, GF_ENOMEM, "panel integrals: out of memory for a %s of %d x %d nodes", what, nr, nt);
         return -1;
     }
     for (int ir = 2; ir < nr; ir++) Rn[ir] = axis_unmap(&tb->ar, ir - 2);
     for (int it = 0; it < nt; it++) {
         double t = axis_unmap(&tb->at, it);
         for (int ir = 2; ir < nr; ir++) {
-            double R = Rn[ir];
-            double xi[3] = {xc[0] + R, xc[1], -t}, *v = tb->T + 6 * ((size_t)it * nr + ir);
+            double xi[3] = {xc[0] + Rn[ir], xc[1], -t}, *v = tb->T + 6 * ((size_t)it * nr + ir);
             double complex g = 0, dg[3] = {0, 0, 0};
             if (gf_green_eval(pg->green, xi, xc, GF_GREEN_WAVE, &g, dg) != GF_OK || !isfinite(creal(g)) ||
                 !isfinite(cimag(g)) || !isfinite(creal(dg[0])) || !isfinite(cimag(dg[0])) ||
@@ -449,6 +431,28 @@ static int row_table_build(row_table *tb, const gf_panel_green *pg, const double
     free(Rn);
     for (size_t q = 0; q < (size_t)nr * (size_t)nt; q++) tb->nbad += tb->bad[q];
     tb->calls = nodes;
+    return 0;
+}
+
+/* Build the table of the field point xc for sources with R <= Rmax, t <= tmax; 0 if it would
+ * need more than `budget` nodes (then nothing is allocated). */
+static int row_table_build(row_table *tb, const gf_panel_green *pg, const double xc[3], double Rmax, double tmax,
+                           long budget, gf_error *err)
+{
+    memset(tb, 0, sizeof *tb);
+    const double hm = ROW_TABLE_HM, Ds = ROW_TABLE_DS / pg->k0;
+    const double a0 = row_grading_a0(pg->k0), a = fabs(xc[2]) + a0;
+    tb->pg = pg;
+    memcpy(tb->xc, xc, sizeof tb->xc);
+    tb->Ds = Ds;
+    tb->level = row_level(a0, a);
+    axis_init(&tb->ar, a, Ds, hm);
+    axis_init(&tb->at, row_level_length(a0, tb->level), Ds, hm);
+    int nr = (int)ceil(axis_map(&tb->ar, Rmax)) + 4, nt = (int)ceil(axis_map(&tb->at, tmax)) + 3;
+    if (nt < 4) nt = 4;
+    long nodes = (long)(nr - 2) * nt;
+    if (nodes > budget) return 0;
+    if (row_table_fill(tb, pg, xc, nr, nt, nodes, "row table", err)) return -1;
     /* the image point in mapped coordinates: R = 0, t = -|z| (u is odd) */
     tb->ts = -axis_map(&tb->at, fabs(xc[2]));
     return 1;
@@ -480,50 +484,8 @@ static int deep_table_build(row_table *tb, const gf_panel_green *pg, double Rmax
     if (nt < 4) nt = 4;
     long nodes = (long)(nr - 2) * nt;
     if (nodes > budget) return 0;
-    tb->nr = nr;
-    tb->nt = nt;
-    tb->T = malloc(sizeof(double) * 6 * (size_t)nr * (size_t)nt);
-    tb->bad = calloc((size_t)nr * (size_t)nt, 1);
-    double *Rn = malloc(sizeof(double) * (size_t)nr);
-    if (!tb->T || !tb->bad || !Rn) {
-        free(Rn);
-        row_table_free(tb);
-        GF_ERROR(err, GF_ENOMEM, "panel integrals: out of memory for a deep-water table of %d x %d nodes", nr, nt);
-        return -1;
-    }
     const double x0[3] = {0.0, 0.0, 0.0};
-    for (int ir = 2; ir < nr; ir++) Rn[ir] = axis_unmap(&tb->ar, ir - 2);
-    for (int it = 0; it < nt; it++) {
-        double t = axis_unmap(&tb->at, it);
-        for (int ir = 2; ir < nr; ir++) {
-            double xi[3] = {Rn[ir], 0.0, -t}, *v = tb->T + 6 * ((size_t)it * nr + ir);
-            double complex g = 0, dg[3] = {0, 0, 0};
-            /* (roles swapped as in wave_kernel: the gradient is grad_xi) */
-            if (gf_green_eval(pg->green, xi, x0, GF_GREEN_WAVE, &g, dg) != GF_OK || !isfinite(creal(g)) ||
-                !isfinite(cimag(g)) || !isfinite(creal(dg[0])) || !isfinite(cimag(dg[0])) ||
-                !isfinite(creal(dg[2])) || !isfinite(cimag(dg[2])))
-                tb->bad[(size_t)it * nr + ir] = 1;
-            v[0] = creal(g);
-            v[1] = cimag(g);
-            v[2] = creal(dg[0]);
-            v[3] = cimag(dg[0]);
-            v[4] = creal(dg[2]);
-            v[5] = cimag(dg[2]);
-        }
-        for (int m = 0; m < 2; m++) { /* R = -(m + 1) cells: G even, G_R odd */
-            double *dst = tb->T + 6 * ((size_t)it * nr + (1 - m)), *src = tb->T + 6 * ((size_t)it * nr + (3 + m));
-            dst[0] = src[0];
-            dst[1] = src[1];
-            dst[2] = -src[2];
-            dst[3] = -src[3];
-            dst[4] = src[4];
-            dst[5] = src[5];
-            tb->bad[(size_t)it * nr + (1 - m)] = tb->bad[(size_t)it * nr + (3 + m)];
-        }
-    }
-    free(Rn);
-    for (size_t q = 0; q < (size_t)nr * (size_t)nt; q++) tb->nbad += tb->bad[q];
-    tb->calls = nodes;
+    if (row_table_fill(tb, pg, x0, nr, nt, nodes, "deep-water table", err)) return -1;
     tb->ts = 0.0; /* the singular point: T = 0 */
     return 1;
 }

@@ -8,6 +8,7 @@
 
 #include "mesh/mesh.h"
 #include "solver/base/dispersion.h"
+#include "solver/base/table_search.h"
 #include "solver/bem/field.h"
 #include "solver/io/field_h5.h"
 #include "solver/io/hydro_h5.h"
@@ -27,14 +28,7 @@ static double complex interp_table(const gf_hydro *h, const double complex *base
         return gf_interp_magphase(AT(0, i0), AT(0, i1), tb);
     if (w >= h->omega[nf - 1])
         return gf_interp_magphase(AT(nf - 1, i0), AT(nf - 1, i1), tb);
-    int lo = 0, hi = nf - 1;
-    while (hi - lo > 1) {
-        int mid = (lo + hi) / 2;
-        if (h->omega[mid] <= w)
-            lo = mid;
-        else
-            hi = mid;
-    }
+    int lo = gf_table_interval(h->omega, nf, w), hi = lo + 1;
     double t = (w - h->omega[lo]) / (h->omega[hi] - h->omega[lo]);
     return gf_interp_magphase(gf_interp_magphase(AT(lo, i0), AT(lo, i1), tb),
                               gf_interp_magphase(AT(hi, i0), AT(hi, i1), tb), t);
@@ -78,13 +72,8 @@ static double velocity_at(const gf_td_results *r, int m, double t)
     int lo = 0, hi = r->nt - 1;
     if (r->nt == 1 || t >= r->t[hi])
         return r->v[6L * hi + m];
-    while (hi - lo > 1) {
-        int mid = (lo + hi) / 2;
-        if (r->t[mid] <= t)
-            lo = mid;
-        else
-            hi = mid;
-    }
+    lo = gf_table_interval(r->t, hi + 1, t);
+    hi = lo + 1;
     double s = (t - r->t[lo]) / (r->t[hi] - r->t[lo]);
     return (1.0 - s) * r->v[6L * lo + m] + s * r->v[6L * hi + m];
 }

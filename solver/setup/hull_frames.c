@@ -1,4 +1,5 @@
 #include "solver/setup/hull_frames.h"
+#include "solver/base/table_search.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -33,13 +34,8 @@ static void pose_at(const gf_td_results *r, double t, double x[6])
         memcpy(x, r->x + 6L * hi, 6 * sizeof *x);
         return;
     }
-    while (hi - lo > 1) {
-        int mid = (lo + hi) / 2;
-        if (r->t[mid] <= t)
-            lo = mid;
-        else
-            hi = mid;
-    }
+    lo = gf_table_interval(r->t, hi + 1, t);
+    hi = lo + 1;
     double s = (t - r->t[lo]) / (r->t[hi] - r->t[lo]);
     for (int j = 0; j < 6; j++)
         x[j] = (1.0 - s) * r->x[6L * lo + j] + s * r->x[6L * hi + j];

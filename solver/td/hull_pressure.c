@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "solver/base/dispersion.h"
+#include "solver/base/table_search.h"
 
 struct gf_hull_pressure {
     int np, nc;
@@ -38,14 +39,7 @@ static void frequency_weights(const gf_hydro *h, double w, int *f0, int *f1, dou
         *t = 0.0;
         return;
     }
-    int lo = 0, hi = nf - 1;
-    while (hi - lo > 1) {
-        int mid = (lo + hi) / 2;
-        if (h->omega[mid] <= w)
-            lo = mid;
-        else
-            hi = mid;
-    }
+    int lo = gf_table_interval(h->omega, nf, w), hi = lo + 1;
     *f0 = lo;
     *f1 = hi;
     *t = (w - h->omega[lo]) / (h->omega[hi] - h->omega[lo]);

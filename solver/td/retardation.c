@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "solver/base/lapack.h"
+#include "solver/base/table_search.h"
 #include "solver/td/radiation_internal.h"
 #include "solver/td/radiation_memory.h"
 
@@ -455,14 +456,7 @@ double complex gf_rm_b_model_response(const b_model *m, int p, double w)
     const double *u = m->w;
     double re = 0.0;
     if (w <= u[L]) {
-        int lo = 0, hi = L;
-        while (hi - lo > 1) {
-            int mid = (lo + hi) / 2;
-            if (u[mid] <= w)
-                lo = mid;
-            else
-                hi = mid;
-        }
+        const int lo = gf_table_interval(u, L + 1, w);
         re = m->B[(long)lo * 36 + p] + m->slope[(long)lo * 36 + p] * (w - u[lo]);
     }
     if (w == 0.0)

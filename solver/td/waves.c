@@ -1,4 +1,5 @@
 #include "solver/td/waves.h"
+#include "solver/base/table_search.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -501,14 +502,7 @@ int gf_hydro_excitation_at(const gf_hydro *h, double omega, double heading_deg, 
         excitation_heading(h, nf - 1, i0, i1, tb, out);
         return GF_OK;
     }
-    int lo = 0, hi = nf - 1;
-    while (hi - lo > 1) {
-        int mid = (lo + hi) / 2;
-        if (h->omega[mid] <= omega)
-            lo = mid;
-        else
-            hi = mid;
-    }
+    int lo = gf_table_interval(h->omega, nf, omega), hi = lo + 1;
     double t = (omega - h->omega[lo]) / (h->omega[hi] - h->omega[lo]);
     double complex a[6], c[6];
     excitation_heading(h, lo, i0, i1, tb, a);
