@@ -1126,3 +1126,130 @@ int gf_fig_field(const char *path, const char *dir, const char *format, double t
     gf_run_field_release(&f);
     return rc;
 }
+
+/* ---- maps of a field.h5 ------------------------------------------------------------------------ */
+
+static const char *fieldmap_wave[3] = {"total", "diffraction", "radiation"};
+
+int gf_fig_fieldmap_values(const char *path, const gf_field_file *f, const char *quantity, int wave, int ifreq,
+                           int index, double *amp, double *phase, gf_error *err)
+{
+    if (wave < GF_FIG_WAVE_TOTAL || wave > GF_FIG_WAVE_RADIATION)
+        return GF_ERROR(err, GF_EINVAL, "field map: wave %d", wave);
+    long n = f->npoint;
+    double *re = gf_malloc((size_t)(2 * n), sizeof *re, err);
+    if (re == NULL)
+        return GF_ENOMEM;
+    double *im = re + n;
+    const char *src = wave == GF_FIG_WAVE_RADIATION ? "radiation" : "diffraction";
+    int rc = gf_field_file_values(path, f, src, quantity, ifreq, index, re, im, err);
+    for (long q = 0; rc == GF_OK && q < n; q++)
+        amp[q] = re[q], phase[q] = im[q];
+    if (rc == GF_OK && wave == GF_FIG_WAVE_TOTAL) { /* v = v_I + v_D */
+        rc = gf_field_file_values(path, f, "incident", quantity, ifreq, index, re, im, err);
+        for (long q = 0; rc == GF_OK && q < n; q++)
+            amp[q] += re[q], phase[q] += im[q];
+    }
+    for (long q = 0; rc == GF_OK && q < n; q++) {
+        double complex v = amp[q] + I * phase[q];
+        amp[q] = cabs(v);
+        phase[q] = carg(v) * RAD2DEG;
+    }
+    free(re);
+    return rc;
+}
+
+void gf_fig_fieldmap_name(const gf_field_file *f, const char *quantity, int wave, int ifreq, int index, char *name,
+                          size_t n)
+{
+    if (wave == GF_FIG_WAVE_RADIATION)
+        snprintf(name, n, "field_%s_radiation_%s_w%g", quantity, mode_name[index % 6], f->w[ifreq]);
+    else
+        snprintf(name, n, "field_%s_%s_w%g_h%g", quantity, fieldmap_wave[wave % 3], f->w[ifreq], f->wave_dir[index]);
+}
+
+int gf_fig_fieldmap(const char *path, const gf_field_file *f, const char *quantity, int wave, int ifreq, int index,
+                    const char *dir, const char *format, gf_fig_written *out, gf_error *err)
+{
+    int pressure = strcmp(quantity, "pressure") == 0;
+    if (!pressure && strcmp(quantity, "elevation") != 0)
+        return GF_ERROR(err, GF_EINVAL, "field map: quantity '%s' (elevation or pressure)", quantity);
+    if (f->kind != GF_FIELD_SET_GRID)
+        return GF_ERROR(err, GF_EINVAL, "%s: the maps draw a z = 0 grid (this field.h5 holds points of a file)", path);
+    long n = f->npoint;
+    double *amp = gf_malloc((size_t)(2 * n), sizeof *amp, err);
+    if (amp == NULL)
+        return GF_ENOMEM;
+    int rc = gf_fig_fieldmap_values(path, f, quantity, wave, ifreq, index, amp, amp + n, err);
+    /* units: per m of wave amplitude, or per unit velocity amplitude of the mode */
+    const char *num = pressure ? "Pa" : "m";
+    const char *per = wave != GF_FIG_WAVE_RADIATION ? "m" : index < 3 ? "(m/s)" : "(rad/s)";
+    const char *sym = pressure ? "p" : "η";
+    char what[160];
+    double w = f->w[ifreq];
+    if (wave == GF_FIG_WAVE_RADIATION)
+        snprintf(what, sizeof what, "radiated %s, %s (mode %d), ω = %g rad/s (T = %.3g s)", quantity,
+                 mode_name[index], index + 1, w, 2.0 * M_PI / w);
+    else
+        snprintf(what, sizeof what, "%s %s, ω = %g rad/s (T = %.3g s), heading %g°",
+                 wave == GF_FIG_WAVE_TOTAL ? "incident + diffracted" : "diffracted", quantity, w, 2.0 * M_PI / w,
+                 f->wave_dir[index]);
+    gf_plot_map m[2];
+    memset(m, 0, sizeof m);
+    for (int k = 0; k < 2; k++) {
+        m[k].nx = f->nx, m[k].ny = f->ny, m[k].x = f->x, m[k].y = f->y, m[k].z = amp + k * n;
+        m[k].width = 1000, m[k].height = 520;
+        snprintf(m[k].xlabel, sizeof m[k].xlabel, "x (m)");
+        snprintf(m[k].ylabel, sizeof m[k].ylabel, "y (m)");
+    }
+    m[0].palette = GF_PLOT_PALETTE_SEQUENTIAL;
+    snprintf(m[0].title, sizeof m[0].title, "amplitude |%s|: %s", sym, what);
+    snprintf(m[0].cblabel, sizeof m[0].cblabel, "|%s| (%s/%s)", sym, num, per);
+    m[1].palette = GF_PLOT_PALETTE_CYCLIC;
+    m[1].zlim = 180.0;
+    snprintf(m[1].title, sizeof m[1].title, "phase arg %s (exp(+iωt)): %s", sym, what);
+    snprintf(m[1].cblabel, sizeof m[1].cblabel, "arg %s (deg)", sym);
+    char name[256], file[4200];
+    gf_fig_fieldmap_name(f, quantity, wave, ifreq, index, name, sizeof name);
+    snprintf(file, sizeof file, "%s/%s.%s", dir, name, format && strcmp(format, "svg") == 0 ? "svg" : "png");
+    if (rc == GF_OK)
+        rc = gf_plot_write_maps(m, 2, "", file, format, err);
+    if (rc == GF_OK)
+        record(out, file);
+    free(amp);
+    return rc;
+}
+
+int gf_fig_field_omega(const gf_field_file *f, double w, int *ifreq, gf_error *err)
+{
+    double lo = INFINITY, hi = -INFINITY;
+    int best = 0;
+    for (int k = 0; k < f->nf; k++) {
+        lo = fmin(lo, f->w[k]), hi = fmax(hi, f->w[k]);
+        if (fabs(f->w[k] - w) < fabs(f->w[best] - w))
+            best = k;
+    }
+    double tol = 1e-9 * fmax(fabs(hi), 1.0);
+    if (!(w >= lo - tol && w <= hi + tol))
+        return GF_ERROR(err, GF_EINVAL, "--omega %g rad/s is outside the field's frequencies %g .. %g rad/s", w, lo,
+                        hi);
+    *ifreq = best;
+    return GF_OK;
+}
+
+int gf_fig_field_heading(const gf_field_file *f, double b, int *ih, gf_error *err)
+{
+    for (int k = 0; k < f->nh; k++) {
+        double d = fmod(fabs(f->wave_dir[k] - b), 360.0);
+        if (fmin(d, 360.0 - d) < 1e-6) {
+            *ih = k;
+            return GF_OK;
+        }
+    }
+    char list[256] = "";
+    for (int k = 0; k < f->nh; k++) {
+        size_t len = strlen(list);
+        snprintf(list + len, sizeof list - len, "%s%g", k ? ", " : "", f->wave_dir[k]);
+    }
+    return GF_ERROR(err, GF_EINVAL, "--heading %g deg is not a heading of the field (%s deg)", b, list);
+}

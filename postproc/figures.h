@@ -34,6 +34,7 @@
 #include "postproc/convergence.h"
 #include "solver/base/hydro.h"
 #include "solver/base/status.h"
+#include "solver/io/field_h5.h"
 #include "solver/io/hydro_irf.h"
 #include "solver/io/run_read.h"
 
@@ -76,6 +77,33 @@ int gf_fig_runs_target(const gf_run_data *runs, const char *const *labels, const
  * all frames. */
 int gf_fig_field(const char *path, const char *dir, const char *format, double t, int animate,
                  gf_fig_written *out, gf_error *err);
+
+/* Maps of a field.h5 grid (`gyroflume field`; gf_field_file_read): one figure per quantity
+ * ("elevation" or "pressure"), frequency and wave, the amplitude |v| (viridis, from 0) over
+ * the phase arg v (deg in (-180, 180], a cyclic palette; exp(+i w t) as in field.h5) on the
+ * grid, points not in the water (NaN) left grey, so the hull's waterline shows as the edge of
+ * the grey region. Waves: GF_FIG_WAVE_TOTAL the incident + diffracted wave of a heading (the
+ * total wave about a fixed body), GF_FIG_WAVE_DIFFRACTION the diffracted wave of a heading,
+ * GF_FIG_WAVE_RADIATION the radiated wave of a mode (per unit velocity amplitude). */
+enum { GF_FIG_WAVE_TOTAL = 0, GF_FIG_WAVE_DIFFRACTION = 1, GF_FIG_WAVE_RADIATION = 2 };
+/* The numbers such a map draws: amp[npoint] and phase[npoint] (deg) of wave at frequency
+ * ifreq, heading or mode index (0..5), NaN where the file has NaN. */
+int gf_fig_fieldmap_values(const char *path, const gf_field_file *f, const char *quantity, int wave, int ifreq,
+                           int index, double *amp, double *phase, gf_error *err);
+/* The figure's file name without folder and extension:
+ *   field_Q_total_wW_hH, field_Q_diffraction_wW_hH, field_Q_radiation_MODE_wW
+ * (Q the quantity, W the frequency in rad/s and H the heading in deg as %g, MODE surge .. yaw). */
+void gf_fig_fieldmap_name(const gf_field_file *f, const char *quantity, int wave, int ifreq, int index, char *name,
+                          size_t n);
+/* Draw that figure as dir/NAME.format (png or svg); its path goes to out (may be NULL). */
+int gf_fig_fieldmap(const char *path, const gf_field_file *f, const char *quantity, int wave, int ifreq, int index,
+                    const char *dir, const char *format, gf_fig_written *out, gf_error *err);
+/* The table frequency nearest to w (rad/s) into *ifreq; GF_EINVAL naming the table's range when
+ * w lies outside [w_min, w_max] (beyond 1e-9 relative). */
+int gf_fig_field_omega(const gf_field_file *f, double w, int *ifreq, gf_error *err);
+/* The table heading equal to b (deg, modulo 360, to 1e-6 deg) into *ih; GF_EINVAL listing the
+ * table's headings otherwise. */
+int gf_fig_field_heading(const gf_field_file *f, double b, int *ih, gf_error *err);
 
 /* Figures of n hydro tables with legend labels. */
 int gf_fig_hydro(const gf_hydro *const *h, const char *const *labels, int n, const char *dir, const char *format,

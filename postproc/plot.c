@@ -237,11 +237,35 @@ int gf_plot_write(const gf_plot_figure *fig, const char *path, const char *forma
 
 int gf_plot_write_map(const gf_plot_map *m, const char *path, const char *format, gf_error *err)
 {
+    return gf_plot_write_maps(m, 1, "", path, format, err);
+}
+
+/* The palette, colour range and NaN background of map m over [lo, hi]. */
+static void map_palette(FILE *gp, const gf_plot_map *m, double zl)
+{
+    double lo = m->palette == GF_PLOT_PALETTE_SEQUENTIAL ? 0.0 : -zl;
+    if (m->palette == GF_PLOT_PALETTE_SEQUENTIAL) /* viridis at five stops */
+        fprintf(gp, "set palette defined (0 '#440154', 0.25 '#3b528b', 0.5 '#21918c', 0.75 '#5ec962', 1 '#fde725')\n");
+    else if (m->palette == GF_PLOT_PALETTE_CYCLIC) /* red, yellow, blue, purple, red: the ends meet */
+        fprintf(gp, "set palette defined (0 '#b2182b', 0.25 '#f1c232', 0.5 '#2166ac', 0.75 '#8e44ad', 1 '#b2182b')\n");
+    else
+        fprintf(gp, "set palette defined (-1 '#2166ac', 0 '#f7f7f7', 1 '#b2182b')\n");
+    fprintf(gp, "set cbrange [%.9g:%.9g]\n", lo, zl);
+    fprintf(gp, "set object 1 rectangle from graph 0,0 to graph 1,1 behind fc rgb 'gray70' fs solid noborder\n");
+}
+
+int gf_plot_write_maps(const gf_plot_map *maps, int n, const char *title, const char *path, const char *format,
+                       gf_error *err)
+{
     int svg = format && strcmp(format, "svg") == 0;
     if (format && !svg && strcmp(format, "png") != 0)
         return GF_ERROR(err, GF_EINVAL, "plot format '%s': expected png or svg", format);
-    if (m->nx < 2 || m->ny < 2)
-        return GF_ERROR(err, GF_EINVAL, "map %s: a grid of %d x %d points (at least 2 x 2)", path, m->nx, m->ny);
+    if (n < 1 || n > GF_PLOT_PANEL_MAX)
+        return GF_ERROR(err, GF_EINVAL, "map %s: %d maps (1..%d)", path, n, GF_PLOT_PANEL_MAX);
+    for (int k = 0; k < n; k++)
+        if (maps[k].nx < 2 || maps[k].ny < 2)
+            return GF_ERROR(err, GF_EINVAL, "map %s: a grid of %d x %d points (at least 2 x 2)", path, maps[k].nx,
+                            maps[k].ny);
     const char *tmproot = getenv("TMPDIR");
     char dir[4096];
     snprintf(dir, sizeof dir, "%s/gyroflume-plot.XXXXXX", tmproot && *tmproot ? tmproot : "/tmp");
@@ -253,43 +277,64 @@ int gf_plot_write_map(const gf_plot_map *m, const char *path, const char *format
         remove_tree(dir, 0);
         return rc;
     }
-    char grid[4300], lines[4300], script[4300], errfile[4300];
-    snprintf(grid, sizeof grid, "%s/s0.dat", dir);
-    snprintf(lines, sizeof lines, "%s/s1.dat", dir);
+    char script[4300], errfile[4300];
     snprintf(script, sizeof script, "%s/plot.gp", dir);
     snprintf(errfile, sizeof errfile, "%s/gnuplot.err", dir);
-    FILE *d = fopen(grid, "w"), *l = fopen(lines, "w"), *gp = fopen(script, "w");
-    if (!d || !l || !gp)
+    FILE *gp = fopen(script, "w");
+    if (!gp)
         rc = GF_ERROR(err, GF_EIO, "cannot write the temporary files of %s in %s", path, dir);
-    double zmax = 0.0;
-    for (long q = 0; rc == GF_OK && q < (long)m->nx * m->ny; q++)
-        zmax = fmax(zmax, fabs(m->z[q]));
-    double zl = m->zlim > 0.0 ? m->zlim : (zmax > 0.0 ? zmax : 1.0);
-    for (int j = 0; rc == GF_OK && j < m->ny; j++) {
-        for (int i = 0; i < m->nx; i++)
-            fprintf(d, "%.9g %.9g %.9g\n", m->x[i], m->y[j], m->z[(long)j * m->nx + i]);
-        fputc('\n', d);
-    }
-    for (long s = 0; rc == GF_OK && s < m->nseg; s++)
-        fprintf(l, "%.9g %.9g\n%.9g %.9g\n\n", m->seg[4 * s], m->seg[4 * s + 1], m->seg[4 * s + 2], m->seg[4 * s + 3]);
-    if (d && fclose(d) != 0 && rc == GF_OK)
-        rc = GF_ERROR(err, GF_EIO, "writing %s failed", grid);
-    if (l && fclose(l) != 0 && rc == GF_OK)
-        rc = GF_ERROR(err, GF_EIO, "writing %s failed", lines);
-    if (gp && rc == GF_OK) {
-        int width = m->width > 0 ? m->width : 1000, height = m->height > 0 ? m->height : 600;
+    int nfiles = 0; /* data files written in dir: s0.dat .. */
+    if (rc == GF_OK) {
+        int width = maps[0].width > 0 ? maps[0].width : 1000, height = maps[0].height > 0 ? maps[0].height : 600;
         if (svg)
             fprintf(gp, "set terminal svg size %d,%d dynamic enhanced font 'Sans,11' background rgb 'white'\n", width,
-                    height);
+                    height * n);
         else
             fprintf(gp, "set terminal pngcairo size %d,%d enhanced font 'Sans,10' background rgb 'white'\n", width,
-                    height);
+                    height * n);
         fprintf(gp, "set output ");
         quoted(gp, out.tmp);
-        fprintf(gp, "\nset encoding utf8\nset view map\nset size ratio -1\nset tics nomirror out\n"
-                    "set palette defined (-1 '#2166ac', 0 '#f7f7f7', 1 '#b2182b')\nset cbrange [%.9g:%.9g]\n"
-                    "set xrange [%.9g:%.9g]\nset yrange [%.9g:%.9g]\n",
-                -zl, zl, m->x[0], m->x[m->nx - 1], m->y[0], m->y[m->ny - 1]);
+        fprintf(gp, "\nset encoding utf8\nset view map\nset size ratio -1\nset tics nomirror out\n");
+        if (n > 1 || (title && *title)) {
+            fprintf(gp, "set multiplot layout %d,1", n);
+            if (title && *title) {
+                fprintf(gp, " title ");
+                quoted(gp, title);
+                fprintf(gp, " noenhanced");
+            }
+            fprintf(gp, "\n");
+        }
+    }
+    for (int k = 0; k < n && rc == GF_OK; k++) {
+        const gf_plot_map *m = &maps[k];
+        char grid[4300], lines[4300];
+        snprintf(grid, sizeof grid, "%s/s%d.dat", dir, nfiles++);
+        snprintf(lines, sizeof lines, "%s/s%d.dat", dir, nfiles++);
+        FILE *d = fopen(grid, "w"), *l = fopen(lines, "w");
+        if (!d || !l)
+            rc = GF_ERROR(err, GF_EIO, "cannot write the temporary files of %s in %s", path, dir);
+        double zmax = 0.0;
+        for (long q = 0; rc == GF_OK && q < (long)m->nx * m->ny; q++)
+            if (!isnan(m->z[q]))
+                zmax = fmax(zmax, fabs(m->z[q]));
+        double zl = m->zlim > 0.0 ? m->zlim : (zmax > 0.0 ? zmax : 1.0);
+        for (int j = 0; rc == GF_OK && j < m->ny; j++) {
+            for (int i = 0; i < m->nx; i++)
+                fprintf(d, "%.9g %.9g %.9g\n", m->x[i], m->y[j], m->z[(long)j * m->nx + i]);
+            fputc('\n', d);
+        }
+        for (long s = 0; rc == GF_OK && s < m->nseg; s++)
+            fprintf(l, "%.9g %.9g\n%.9g %.9g\n\n", m->seg[4 * s], m->seg[4 * s + 1], m->seg[4 * s + 2],
+                    m->seg[4 * s + 3]);
+        if (d && fclose(d) != 0 && rc == GF_OK)
+            rc = GF_ERROR(err, GF_EIO, "writing %s failed", grid);
+        if (l && fclose(l) != 0 && rc == GF_OK)
+            rc = GF_ERROR(err, GF_EIO, "writing %s failed", lines);
+        if (rc)
+            break;
+        map_palette(gp, m, zl);
+        fprintf(gp, "set xrange [%.9g:%.9g]\nset yrange [%.9g:%.9g]\n", m->x[0], m->x[m->nx - 1], m->y[0],
+                m->y[m->ny - 1]);
         fprintf(gp, "set title ");
         quoted(gp, m->title);
         fprintf(gp, " noenhanced\nset xlabel ");
@@ -306,15 +351,17 @@ int gf_plot_write_map(const gf_plot_map *m, const char *path, const char *format
             quoted(gp, lines);
             fprintf(gp, " using 1:2 with lines lw 2 lc rgb 'black' notitle");
         }
-        fprintf(gp, "\nset output\n");
+        fprintf(gp, "\n");
     }
+    if (gp && rc == GF_OK)
+        fprintf(gp, "%sset output\n", n > 1 || (title && *title) ? "unset multiplot\n" : "");
     if (gp && fclose(gp) != 0 && rc == GF_OK)
         rc = GF_ERROR(err, GF_EIO, "writing %s failed", script);
     if (rc == GF_OK)
         rc = run_gnuplot(script, errfile, &out, path, err);
     if (rc)
         gf_output_abort(&out);
-    remove_tree(dir, 2);
+    remove_tree(dir, nfiles);
     return rc;
 }
 

@@ -57,19 +57,30 @@ int gf_plot_available(void);
 /* Write fig to path as png (pngcairo) or svg. */
 int gf_plot_write(const gf_plot_figure *fig, const char *path, const char *format, gf_error *err);
 
+/* Palettes of a map: diverging about 0 over [-zlim, zlim] (blue, white, red), sequential over
+ * [0, zlim] (viridis, for amplitudes), cyclic over [-zlim, zlim] (the ends the same colour, for
+ * phases in deg with zlim = 180). */
+enum { GF_PLOT_PALETTE_DIVERGING = 0, GF_PLOT_PALETTE_SEQUENTIAL = 1, GF_PLOT_PALETTE_CYCLIC = 2 };
+
 /* A colour map of z[ny][nx] on the uniform grid x[nx], y[ny] (gnuplot `with image`, equal axis
- * scales, a diverging palette symmetric about 0 over [-zlim, zlim], zlim <= 0: max |z|) with
- * nseg line segments seg[nseg][4] = (x0, y0, x1, y1) drawn over it (e.g. the hull's waterline). */
+ * scales, over the palette's range, zlim <= 0: max |z|) with nseg line segments
+ * seg[nseg][4] = (x0, y0, x1, y1) drawn over it (e.g. the hull's waterline). NaN values are not
+ * drawn: the grey behind the map shows through. */
 typedef struct gf_plot_map {
     char title[200], xlabel[96], ylabel[96], cblabel[96];
     int nx, ny;
     const double *x, *y, *z; /* borrowed */
     double zlim;
+    int palette;             /* GF_PLOT_PALETTE_* */
     long nseg;
     const double *seg;       /* borrowed */
-    int width, height;       /* <= 0: 1000 x 600 */
+    int width, height;       /* <= 0: 1000 x 600 (gf_plot_write_maps: of each map) */
 } gf_plot_map;
 int gf_plot_write_map(const gf_plot_map *m, const char *path, const char *format, gf_error *err);
+/* n maps (1..GF_PLOT_PANEL_MAX) stacked top to bottom in one figure under title ("" for none);
+ * the size is the first map's width and n times its height. */
+int gf_plot_write_maps(const gf_plot_map *m, int n, const char *title, const char *path, const char *format,
+                       gf_error *err);
 
 /* A CSV table: ncol named columns of nrow numbers, column c's value in row r at
  * col[c][r * stride[c]] (stride NULL: all 1), written with %.17g (so that it reads back to the

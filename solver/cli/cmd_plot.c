@@ -1,4 +1,4 @@
-/* gyroflume plot: figures of run.h5 and hydro.h5 files through gnuplot (postproc/figures.h). */
+/* gyroflume plot: figures of run.h5, hydro.h5 and field.h5 files through gnuplot (postproc/figures.h). */
 #include <errno.h>
 #include <libgen.h>
 #include <math.h>
@@ -13,6 +13,7 @@
 #include "solver/io/run_read.h"
 #include "solver/cli/cli.h"
 #include "solver/cli/commands.h"
+#include "solver/io/field_h5.h"
 #include "solver/io/hydro_h5.h"
 #include "solver/io/hydro_irf.h"
 #include "solver/base/json.h"
@@ -21,6 +22,8 @@
 static const char usage[] =
     "usage: gyroflume plot FILE.h5 [FILE2.h5 ...] [-o DIR] [--what roll|precession|waves|spectrum|all|field]\n"
     "                      [--format png|svg] [--t0 S] [--frame T] [--animate] [--json] [--quiet]\n"
+    "       gyroflume plot FIELD.h5 [-o DIR] [--quantity elevation|pressure] [--omega W[,W...]]\n"
+    "                      [--heading B[,B...]] [--format png|svg] [--json] [--quiet]\n"
     "\n"
     "Figures through gnuplot, each with a CSV table of the numbers it draws beside it (same name,\n"
     ".csv; with several files a first column \"source\" names the file of each row).\n"
@@ -47,6 +50,14 @@ static const char usage[] =
     "  hydro_rao_amplitude        |RAO_i(w)| per heading (m/m, deg/m), when the file has RAOs\n"
     "  hydro_rao_phase            RAO phase (deg, unwrapped along w)\n"
     "  hydro_irf, hydro_irf_coupling  radiation impulse response K_ij(t), when the file has it\n"
+    "field.h5 files (from gyroflume field, a z = 0 grid), one figure per frequency and wave, the\n"
+    "amplitude (m per m of wave amplitude, per m/s or rad/s of the mode; Pa per ... for pressure)\n"
+    "over the phase (deg, exp(+i w t)) on the grid, points not in the water (the hull) grey:\n"
+    "  field_Q_total_wW_hH.png        incident + diffracted wave of heading H (deg)\n"
+    "  field_Q_diffraction_wW_hH.png  diffracted wave of heading H\n"
+    "  field_Q_radiation_MODE_wW.png  radiated wave of MODE (surge, sway, heave, roll, pitch, yaw)\n"
+    "  (Q the quantity, W the frequency in rad/s, both as %g). A field.h5 of --points is refused\n"
+    "  (1; its values are in the file), a --slice in it is not drawn.\n"
     "A coefficient below 1e-9 of the largest of its kind (rotations scaled by V^(1/3)) is drawn\n"
     "as zero and labelled negligible; its CSV column keeps the file's values.\n"
     "Each file is written to a temporary name and renamed when it is complete; the paths written\n"
@@ -60,15 +71,21 @@ static const char usage[] =
     "  --t0 S                start of the spectra (s; default 50, or the record start if shorter)\n"
     "  --frame T             time of the field snapshot (s; default the last frame)\n"
     "  --animate             with --what field: every frame of the field as well\n"
+    "  --quantity Q          field.h5: elevation (default) or pressure\n"
+    "  --omega W[,W...]      field.h5: the table frequencies nearest to W (rad/s; default all);\n"
+    "                        a W outside the table's range is refused (1)\n"
+    "  --heading B[,B...]    field.h5: headings of the table (deg; default all); another is\n"
+    "                        refused (1)\n"
     "  --json                print {\"figures\": [paths of the figures and tables]} as one JSON\n"
     "                        object on stdout\n"
     "  -q, --quiet           print nothing on success\n"
     "  -h, --help            print this text and exit (0)\n"
     "  --set                 not taken: plot reads result files, not cases (a usage error)\n"
     "\n"
-    "exit codes: 0 success, 1 bad input (a file that is neither run.h5 nor hydro.h5, or both\n"
-    "            kinds mixed), 2 usage error, 3 I/O error, 5 out of memory, 6 unsupported\n"
-    "            (gnuplot not on PATH), 7 library failure (HDF5, or gnuplot failed)\n";
+    "exit codes: 0 success, 1 bad input (a file that is neither run.h5, hydro.h5 nor field.h5,\n"
+    "            kinds mixed, a field.h5 of points, --omega or --heading not in the table),\n"
+    "            2 usage error, 3 I/O error, 5 out of memory, 6 unsupported (gnuplot not on\n"
+    "            PATH), 7 library failure (HDF5, or gnuplot failed)\n";
 
 /* Legend label: the file name without .h5, with the folder when names repeat. */
 static void make_label(const char *path, char *out, size_t n, int with_dir)
@@ -121,6 +138,117 @@ static int mkdir_one(const char *dir, gf_error *err)
     return GF_OK;
 }
 
+/* A comma list of numbers into v[cap]; their count, or -1 when an item is not a finite number. */
+static int number_list(const char *text, double *v, int cap)
+{
+    int n = 0;
+    const char *p = text;
+    while (*p) {
+        char *end;
+        errno = 0;
+        double x = strtod(p, &end);
+        if (end == p || errno || !isfinite(x) || (*end && *end != ',') || n == cap)
+            return -1;
+        v[n++] = x;
+        p = *end ? end + 1 : end;
+    }
+    return n;
+}
+
+/* The paths written, without the cap of gf_fig_written. */
+typedef struct path_list {
+    int n, cap;
+    char **path; /* [n] */
+} path_list;
+
+static int path_list_add(path_list *l, const gf_fig_written *w, gf_error *err)
+{
+    for (int k = 0; k < w->n; k++) {
+        if (l->n == l->cap) {
+            int cap = l->cap ? 2 * l->cap : 64;
+            char **p = realloc(l->path, sizeof *p * (size_t)cap);
+            if (p == NULL)
+                return GF_ERROR(err, GF_ENOMEM, "no memory");
+            l->path = p, l->cap = cap;
+        }
+        if ((l->path[l->n] = strdup(w->path[k])) == NULL)
+            return GF_ERROR(err, GF_ENOMEM, "no memory");
+        l->n++;
+    }
+    return GF_OK;
+}
+
+static void path_list_free(path_list *l)
+{
+    for (int k = 0; k < l->n; k++)
+        free(l->path[k]);
+    free(l->path);
+    memset(l, 0, sizeof *l);
+}
+
+enum { FIELD_PICK_MAX = 256 };
+
+/* The maps of one field.h5 (postproc/figures.h gf_fig_fieldmap): every choice is checked before
+ * the first figure is drawn. */
+static int plot_field(const char *path, const char *dir, const char *format, const char *quantity,
+                      const char *omega_text, const char *heading_text, path_list *list, gf_error *err)
+{
+    gf_field_file f;
+    int rc = gf_field_file_read(path, &f, err);
+    if (rc)
+        return rc;
+    int fsel[FIELD_PICK_MAX], hsel[FIELD_PICK_MAX], nfs = 0, nhs = 0;
+    double v[FIELD_PICK_MAX];
+    if (f.kind != GF_FIELD_SET_GRID)
+        rc = GF_ERROR(err, GF_EINVAL,
+                      "%s holds the points of a file (/points/xyz), not a z = 0 grid: plot draws the maps of a "
+                      "grid (gyroflume field --grid); the points' values are in the file",
+                      path);
+    if (rc == GF_OK && omega_text) {
+        nfs = number_list(omega_text, v, FIELD_PICK_MAX);
+        if (nfs < 1)
+            rc = GF_ERROR(err, GF_EINVAL, "--omega '%s': expected a comma list of frequencies (rad/s)", omega_text);
+        for (int k = 0; rc == GF_OK && k < nfs; k++)
+            rc = gf_fig_field_omega(&f, v[k], &fsel[k], err);
+    } else if (rc == GF_OK) {
+        for (int k = 0; k < f.nf && k < FIELD_PICK_MAX; k++)
+            fsel[nfs++] = k;
+    }
+    if (rc == GF_OK && heading_text) {
+        nhs = number_list(heading_text, v, FIELD_PICK_MAX);
+        if (nhs < 1)
+            rc = GF_ERROR(err, GF_EINVAL, "--heading '%s': expected a comma list of headings (deg)", heading_text);
+        for (int k = 0; rc == GF_OK && k < nhs; k++)
+            rc = gf_fig_field_heading(&f, v[k], &hsel[k], err);
+    } else if (rc == GF_OK) {
+        for (int k = 0; k < f.nh && k < FIELD_PICK_MAX; k++)
+            hsel[nhs++] = k;
+    }
+    /* a frequency asked twice (two W nearest to the same table value) is drawn once */
+    for (int a = 0; rc == GF_OK && a < nfs; a++)
+        for (int b = 0; b < a; b++)
+            if (fsel[b] == fsel[a]) {
+                fsel[a--] = fsel[--nfs];
+                break;
+            }
+    if (rc == GF_OK)
+        rc = mkdir_one(dir, err);
+    for (int a = 0; a < nfs && rc == GF_OK; a++) {
+        for (int wave = GF_FIG_WAVE_TOTAL; wave <= GF_FIG_WAVE_RADIATION && rc == GF_OK; wave++) {
+            int nidx = wave == GF_FIG_WAVE_RADIATION ? 6 : nhs;
+            for (int q = 0; q < nidx && rc == GF_OK; q++) {
+                gf_fig_written one = {0};
+                rc = gf_fig_fieldmap(path, &f, quantity, wave, fsel[a], wave == GF_FIG_WAVE_RADIATION ? q : hsel[q],
+                                     dir, format, &one, err);
+                if (rc == GF_OK)
+                    rc = path_list_add(list, &one, err);
+            }
+        }
+    }
+    gf_field_file_release(&f);
+    return rc;
+}
+
 int gf_cmd_plot(int argc, char **argv)
 {
     gf_cli cli;
@@ -128,7 +256,11 @@ int gf_cmd_plot(int argc, char **argv)
     const char *what_text = "all", *format = "png";
     double t0 = 50.0, frame = NAN;
     int animate = 0;
+    const char *quantity = NULL, *omega_text = NULL, *heading_text = NULL;
     const gf_cli_option options[] = {GF_CLI_OPT_TEXT("--what", &what_text, NULL),
+                                     GF_CLI_OPT_TEXT("--quantity", &quantity, "elevation|pressure"),
+                                     GF_CLI_OPT_TEXT("--omega", &omega_text, NULL),
+                                     GF_CLI_OPT_TEXT("--heading", &heading_text, NULL),
                                      GF_CLI_OPT_TEXT("--format", &format, "png|svg"),
                                      GF_CLI_OPT_NUMBER("--t0", &t0),
                                      GF_CLI_OPT_NUMBER("--frame", &frame),
@@ -140,7 +272,7 @@ int gf_cmd_plot(int argc, char **argv)
     if (cli.nset)
         return gf_cli_usage_error(&cli, "plot takes result files, not case keys (--set)");
     if (cli.npositional < 1)
-        return gf_cli_usage_error(&cli, "give at least one run.h5 or hydro.h5");
+        return gf_cli_usage_error(&cli, "give at least one run.h5, hydro.h5 or field.h5");
     if (cli.npositional > 8)
         return gf_cli_usage_error(&cli, "at most 8 files are overlaid (%d given)", cli.npositional);
     gf_error err = {0};
@@ -161,13 +293,22 @@ int gf_cmd_plot(int argc, char **argv)
         if (kind == GF_H5_UNREADABLE)
             rc = GF_ERROR(&err, GF_EIO, "cannot open %s as HDF5 (missing or not an HDF5 file)", cli.positional[k]);
         else if (kind == GF_H5_UNKNOWN)
-            rc = GF_ERROR(&err, GF_EPARSE, "%s is neither a run.h5 (/time, /body1/motions) nor a hydro.h5 (BEMIO)",
+            rc = GF_ERROR(&err, GF_EPARSE,
+                          "%s is neither a run.h5 (/time, /body1/motions), a hydro.h5 (BEMIO) nor a field.h5 "
+                          "(/w, /wave_dir, /class, /provenance/hydro_sha256)",
                           cli.positional[k]);
         else if (kind0 != -2 && kind != kind0)
-            rc = GF_ERROR(&err, GF_EINVAL, "%s: give either run.h5 files or hydro.h5 files, not both",
+            rc = GF_ERROR(&err, GF_EINVAL, "%s: give files of one kind (run.h5, hydro.h5 or field.h5), not a mix",
                           cli.positional[k]);
         kind0 = kind;
     }
+    int field_opts = quantity || omega_text || heading_text;
+    if (rc == GF_OK && kind0 == GF_H5_FIELD && n != 1)
+        return gf_cli_usage_error(&cli, "plot draws one field.h5 at a time (%d files given)", n);
+    if (rc == GF_OK && kind0 == GF_H5_FIELD && (animate || !isnan(frame) || strcmp(what_text, "all") != 0))
+        return gf_cli_usage_error(&cli, "--what, --frame and --animate draw run.h5 files, not a field.h5");
+    if (rc == GF_OK && kind0 != GF_H5_FIELD && field_opts)
+        return gf_cli_usage_error(&cli, "--quantity, --omega and --heading draw a field.h5 (from gyroflume field)");
     char dir[4096];
     if (cli.output) {
         snprintf(dir, sizeof dir, "%s", cli.output);
@@ -176,7 +317,7 @@ int gf_cmd_plot(int argc, char **argv)
         snprintf(tmp, sizeof tmp, "%s", cli.positional[0]);
         snprintf(dir, sizeof dir, "%s", dirname(tmp));
     }
-    if (rc == GF_OK)
+    if (rc == GF_OK && kind0 != GF_H5_FIELD) /* plot_field checks its choices first */
         rc = mkdir_one(dir, &err);
     /* labels: file names, with their folder when two inputs share a file name */
     char labels[8][256];
@@ -193,7 +334,11 @@ int gf_cmd_plot(int argc, char **argv)
         lp[k] = labels[k];
     }
     gf_fig_written written = {0};
-    if (rc == GF_OK && kind0 == GF_H5_RUN) {
+    path_list list = {0};
+    if (rc == GF_OK && kind0 == GF_H5_FIELD) {
+        rc = plot_field(cli.positional[0], dir, format, quantity ? quantity : "elevation", omega_text, heading_text,
+                        &list, &err);
+    } else if (rc == GF_OK && kind0 == GF_H5_RUN) {
         gf_run_data runs[8];
         int nread = 0;
         for (int k = 0; k < n && rc == GF_OK; k++) {
@@ -243,21 +388,26 @@ int gf_cmd_plot(int argc, char **argv)
             gf_hydro_irf_release(&irf[k]);
         }
     }
-    if (rc)
+    if (rc == GF_OK && kind0 != GF_H5_FIELD)
+        rc = path_list_add(&list, &written, &err);
+    if (rc) {
+        path_list_free(&list);
         return gf_cli_fail(&cli, &err);
+    }
     if (cli.json) {
         gf_json j;
         gf_json_init(&j, stdout, 1);
         gf_json_object_begin(&j, NULL);
         gf_json_array_begin(&j, "figures");
-        for (int k = 0; k < written.n; k++)
-            gf_json_string(&j, NULL, written.path[k]);
+        for (int k = 0; k < list.n; k++)
+            gf_json_string(&j, NULL, list.path[k]);
         gf_json_array_end(&j);
         gf_json_object_end(&j);
         gf_json_finish(&j);
     } else if (!cli.quiet) {
-        for (int k = 0; k < written.n; k++)
-            printf("wrote %s\n", written.path[k]);
+        for (int k = 0; k < list.n; k++)
+            printf("wrote %s\n", list.path[k]);
     }
+    path_list_free(&list);
     return 0;
 }

@@ -474,3 +474,135 @@ int gf_field_h5_commit(gf_field_h5 **wp, gf_error *err)
     gf_field_h5_abort(wp);
     return rc;
 }
+
+/* ---- reading a field.h5 ----------------------------------------------------------------------- */
+
+void gf_field_file_release(gf_field_file *f)
+{
+    free(f->w);
+    free(f->wave_dir);
+    free(f->x);
+    free(f->y);
+    memset(f, 0, sizeof *f);
+}
+
+/* A 1-D dataset of doubles read whole into a new array of *n values; NULL when missing or empty. */
+static double *read_axis(hid_t f, const char *name, long *n, gf_error *err)
+{
+    *n = gf_h5_dataset_size(f, name);
+    if (*n < 1)
+        return NULL;
+    double *a = gf_malloc((size_t)*n, sizeof *a, err);
+    if (a && gf_h5_read_doubles(f, name, a)) {
+        free(a);
+        a = NULL;
+    }
+    return a;
+}
+
+int gf_field_file_read(const char *path, gf_field_file *fd, gf_error *err)
+{
+    memset(fd, 0, sizeof *fd);
+    gf_h5_errors quiet;
+    gf_h5_quiet(&quiet);
+    hid_t f = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
+    if (f < 0) {
+        gf_h5_restore(&quiet);
+        return GF_ERROR(err, GF_EIO, "%s: cannot open as HDF5", path);
+    }
+    int rc = GF_OK;
+    long nf = 0, nh = 0, nx = 0, ny = 0;
+    fd->w = read_axis(f, "/w", &nf, err);
+    fd->wave_dir = read_axis(f, "/wave_dir", &nh, err);
+    if (!fd->w || !fd->wave_dir || !gf_h5_exists(f, "/class")) {
+        rc = GF_ERROR(err, GF_EPARSE, "%s: not a field.h5 (no /w, /wave_dir or /class)", path);
+        goto out;
+    }
+    fd->nf = (int)nf, fd->nh = (int)nh;
+    fd->has_slice = gf_h5_exists(f, "/slice/class");
+    if (gf_h5_exists(f, "/grid/x")) {
+        fd->kind = GF_FIELD_SET_GRID;
+        fd->x = read_axis(f, "/grid/x", &nx, err);
+        fd->y = read_axis(f, "/grid/y", &ny, err);
+        if (!fd->x || !fd->y) {
+            rc = GF_ERROR(err, GF_EPARSE, "%s: cannot read /grid/x and /grid/y", path);
+            goto out;
+        }
+        fd->nx = (int)nx, fd->ny = (int)ny;
+    } else if (gf_h5_exists(f, "/points/xyz")) {
+        fd->kind = GF_FIELD_SET_POINTS;
+        long n3 = gf_h5_dataset_size(f, "/points/xyz");
+        fd->nx = (int)(n3 / 3), fd->ny = 1;
+    } else {
+        rc = GF_ERROR(err, GF_EPARSE, "%s: a field.h5 without /grid/x or /points/xyz", path);
+        goto out;
+    }
+    fd->npoint = (long)fd->nx * fd->ny;
+    if (gf_h5_dataset_size(f, "/class") != fd->npoint)
+        rc = GF_ERROR(err, GF_EPARSE, "%s: /class has %ld values, the points are %ld", path,
+                      gf_h5_dataset_size(f, "/class"), fd->npoint);
+out:
+    H5Fclose(f);
+    gf_h5_restore(&quiet);
+    if (rc)
+        gf_field_file_release(fd);
+    return rc;
+}
+
+/* Block [ifreq][index][points] of the 3-D view [nf][n1][npoint] of dataset name into out. */
+static int read_block(hid_t f, const char *name, hsize_t nf, hsize_t n1, hsize_t np, int ifreq, int index,
+                      double *out)
+{
+    hid_t d = H5Dopen2(f, name, H5P_DEFAULT);
+    if (d < 0)
+        return -1;
+    hid_t s = H5Dget_space(d);
+    int rank = H5Sget_simple_extent_ndims(s), bad = rank < 3 || rank > 4;
+    hsize_t dims[4] = {0, 0, 0, 0}, start[4] = {(hsize_t)ifreq, (hsize_t)index, 0, 0}, count[4] = {1, 1, 1, 1};
+    if (!bad) {
+        H5Sget_simple_extent_dims(s, dims, NULL);
+        hsize_t n = 1;
+        for (int i = 2; i < rank; i++)
+            n *= (count[i] = dims[i]);
+        bad = dims[0] != nf || dims[1] != n1 || n != np;
+    }
+    hid_t m = bad ? -1 : H5Screate_simple(1, &np, NULL);
+    if (!bad)
+        bad = H5Sselect_hyperslab(s, H5S_SELECT_SET, start, NULL, count, NULL) < 0 ||
+              H5Dread(d, H5T_NATIVE_DOUBLE, m, s, H5P_DEFAULT, out) < 0;
+    if (m >= 0)
+        H5Sclose(m);
+    H5Sclose(s);
+    H5Dclose(d);
+    return bad ? -1 : 0;
+}
+
+int gf_field_file_values(const char *path, const gf_field_file *fd, const char *wave, const char *quantity, int ifreq,
+                         int index, double *re, double *im, gf_error *err)
+{
+    int radiation = strcmp(wave, "radiation") == 0;
+    int n1 = radiation ? 6 : fd->nh;
+    if (ifreq < 0 || ifreq >= fd->nf || index < 0 || index >= n1)
+        return GF_ERROR(err, GF_EINVAL, "%s: %s %s: frequency %d of 0..%d, %s %d of 0..%d", path, wave, quantity, ifreq,
+                        fd->nf - 1, radiation ? "mode" : "heading", index, n1 - 1);
+    gf_h5_errors quiet;
+    gf_h5_quiet(&quiet);
+    hid_t f = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
+    int rc = GF_OK;
+    if (f < 0) {
+        rc = GF_ERROR(err, GF_EIO, "%s: cannot open as HDF5", path);
+    } else {
+        char nre[128], nim[128];
+        snprintf(nre, sizeof nre, "/%s/%s/re", wave, quantity);
+        snprintf(nim, sizeof nim, "/%s/%s/im", wave, quantity);
+        if (!gf_h5_exists(f, nre) || !gf_h5_exists(f, nim))
+            rc = GF_ERROR(err, GF_EPARSE, "%s: no /%s/%s", path, wave, quantity);
+        else if (read_block(f, nre, (hsize_t)fd->nf, (hsize_t)n1, (hsize_t)fd->npoint, ifreq, index, re) ||
+                 read_block(f, nim, (hsize_t)fd->nf, (hsize_t)n1, (hsize_t)fd->npoint, ifreq, index, im))
+            rc = GF_ERROR(err, GF_EPARSE, "%s: cannot read /%s/%s [%d][%d] (expected [%d][%d][%ld points])", path,
+                          wave, quantity, ifreq, index, fd->nf, n1, fd->npoint);
+        H5Fclose(f);
+    }
+    gf_h5_restore(&quiet);
+    return rc;
+}

@@ -91,4 +91,30 @@ int gf_field_h5_commit(gf_field_h5 **w, gf_error *err);
 /* Drop the file and free w (NULL is fine). */
 void gf_field_h5_abort(gf_field_h5 **w);
 
+/* ---- reading a field.h5 (what `gyroflume plot` draws) ----------------------------------------- */
+
+/* The axes of a field.h5's root set (the z = 0 grid or the points of a file), read whole; the
+ * fields themselves are read one (frequency, heading or mode) at a time. */
+typedef struct gf_field_file {
+    int kind;           /* GF_FIELD_SET_GRID or GF_FIELD_SET_POINTS */
+    int nf, nh;         /* frequencies, headings */
+    double *w;          /* [nf] rad/s */
+    double *wave_dir;   /* [nh] deg */
+    int nx, ny;         /* grid: its axes' lengths; points: npoint, 1 */
+    double *x, *y;      /* grid: x[nx], y[ny] (m); points: NULL */
+    long npoint;        /* points of the set: nx * ny */
+    int has_slice;      /* 1: the file has a /slice too (not read) */
+} gf_field_file;
+
+/* Read the axes of path. GF_EIO when it cannot be opened, GF_EPARSE naming what is missing when
+ * it is not a field.h5 (/w, /wave_dir, /class and /grid/{x,y} or /points/xyz). */
+int gf_field_file_read(const char *path, gf_field_file *f, gf_error *err);
+/* One field of the root set: wave "incident", "diffraction" or "radiation", quantity "elevation"
+ * or "pressure", frequency ifreq, heading (incident, diffraction) or mode (radiation, 0..5)
+ * index, into re[npoint] and im[npoint] (NaN where the point is not in the water). GF_EPARSE
+ * when the file has no such dataset or its shape is not [nf][nh or 6][points]. */
+int gf_field_file_values(const char *path, const gf_field_file *f, const char *wave, const char *quantity, int ifreq,
+                         int index, double *re, double *im, gf_error *err);
+void gf_field_file_release(gf_field_file *f);
+
 #endif

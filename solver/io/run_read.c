@@ -173,6 +173,9 @@ int gf_h5_file_kind(const char *path)
             kind = GF_H5_RUN;
         else if (gf_h5_exists(f, "/simulation_parameters") && gf_h5_exists(f, "/body1/hydro_coeffs"))
             kind = GF_H5_HYDRO;
+        else if (gf_h5_exists(f, "/w") && gf_h5_exists(f, "/wave_dir") && gf_h5_exists(f, "/class") &&
+                 gf_h5_exists(f, "/provenance/hydro_sha256"))
+            kind = GF_H5_FIELD;
         else
             kind = GF_H5_UNKNOWN;
         H5Fclose(f);

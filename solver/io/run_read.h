@@ -55,8 +55,9 @@ int gf_run_field_frame(const char *path, const gf_run_field *f, int k, double *e
 void gf_run_field_release(gf_run_field *f);
 
 /* What an HDF5 file holds: GF_H5_RUN (/time and /body1/motions), GF_H5_HYDRO (BEMIO:
- * /simulation_parameters and /body1/hydro_coeffs), GF_H5_UNKNOWN, or GF_H5_UNREADABLE. */
-enum { GF_H5_UNREADABLE = -1, GF_H5_UNKNOWN = 0, GF_H5_RUN = 1, GF_H5_HYDRO = 2 };
+ * /simulation_parameters and /body1/hydro_coeffs), GF_H5_FIELD (`gyroflume field`'s field.h5:
+ * /w, /wave_dir, /class and /provenance/hydro_sha256), GF_H5_UNKNOWN, or GF_H5_UNREADABLE. */
+enum { GF_H5_UNREADABLE = -1, GF_H5_UNKNOWN = 0, GF_H5_RUN = 1, GF_H5_HYDRO = 2, GF_H5_FIELD = 3 };
 int gf_h5_file_kind(const char *path);
 
 #endif
