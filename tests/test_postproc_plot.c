@@ -5,7 +5,10 @@
  * zero) on a hemisphere's A66 and not on its A33; K(t) read back at its dimensional scale from
  * a dimensional and a BEMIO-normalised (K / rho) file; the convergence figure with its
  * Richardson limit; the target spectrum beside the measured one; units on the axis labels
- * (the SVG text); nothing left behind on failure. */
+ * (the SVG text); nothing left behind on failure; the maps of a synthetic field.h5 (written by
+ * solver/io/field_h5.h's writer): the amplitude and phase they draw equal |v| and arg v of the
+ * file's values (incident + diffracted for the total wave), NaN off the water, the frequency and
+ * heading choices and their refusals, and a points file refused. */
 #include "tests/support/test_support.h"
 
 #include <complex.h>
@@ -20,6 +23,7 @@
 #include "postproc/plot.h"
 #include "solver/io/run_read.h"
 #include "solver/cli/commands.h"
+#include "solver/io/field_h5.h"
 #include "solver/io/hydro_h5.h"
 #include "solver/io/hydro_irf.h"
 #include "solver/io/radiation_h5.h"
@@ -514,6 +518,137 @@ static void failed_plot_leaves_nothing(void **state)
     assert_int_equal(system(cmd), 0);
 }
 
+/* A synthetic field value of wave (0 incident, 1 diffraction, 2 radiation), quantity (0
+ * elevation, 1 pressure), frequency, heading or mode and point: distinct everywhere, every
+ * quadrant of the phase. */
+static double complex field_value(int wave, int q, int f, int r, long i)
+{
+    double a = 0.1 + 0.37 * wave + 0.05 * q + 0.21 * f + 0.13 * r + 0.011 * (double)i;
+    return (1.0 + 1e3 * q) * a * cexp(I * (0.7 * (double)i + 1.3 * r - 2.1 * f + wave));
+}
+
+enum { FNX = 4, FNY = 3, FNP = FNX * FNY };
+
+/* field.h5 at path on the FNX x FNY grid (kind GRID) or its points (POINTS), point 5 inside the
+ * hull; 2 frequencies, 2 headings. */
+static void write_field(const char *path, int kind)
+{
+    gf_error err = {0};
+    gf_hydro *h = gf_hydro_alloc(2, 2, &err);
+    assert_non_null(h);
+    h->omega[0] = 0.8, h->omega[1] = 1.2, h->heading[0] = 0.0, h->heading[1] = 90.0;
+    h->rho = 1025.0, h->g = 9.81, h->depth = INFINITY;
+    static double xyz[FNP][3], gx[FNX] = {-3, -1, 1, 3}, gy[FNY] = {-2, 0, 2};
+    static unsigned char cls[FNP];
+    for (long i = 0; i < FNP; i++)
+        xyz[i][0] = gx[i % FNX], xyz[i][1] = gy[i / FNX], xyz[i][2] = 0.0, cls[i] = i == 5 ? 1 : 0;
+    gf_field_set set = {.kind = kind, .n = FNP, .xyz = (const double(*)[3])xyz, .cls = cls,
+                        .n0 = kind == GF_FIELD_SET_GRID ? FNX : FNP, .n1 = kind == GF_FIELD_SET_GRID ? FNY : 1,
+                        .axis0 = gx, .axis1 = gy};
+    gf_field_h5_info info = {.hydro = h, .nset = 1, .set = &set, .hydro_path = "synthetic.h5",
+                             .hydro_sha256 = "0000000000000000000000000000000000000000000000000000000000000000",
+                             .command = "--grid synthetic", .no_velocity = 1};
+    static double complex v[2][3][6 * FNP];
+    gf_field_h5 *w = NULL;
+    assert_int_equal(gf_field_h5_begin(path, &info, &w, &err), GF_OK);
+    for (int f = 0; f < 2; f++) {
+        for (int wave = 0; wave < 3; wave++)
+            for (int q = 0; q < 2; q++)
+                for (int r = 0; r < (wave == 2 ? 6 : 2); r++)
+                    for (long i = 0; i < FNP; i++)
+                        v[q][wave][r * FNP + i] = cls[i] ? NAN : field_value(wave, q, f, r, i);
+        gf_field_values fv = {.incident_elevation = v[0][0], .incident_pressure = v[1][0],
+                              .diffraction_elevation = v[0][1], .diffraction_pressure = v[1][1],
+                              .radiation_elevation = v[0][2], .radiation_pressure = v[1][2]};
+        assert_int_equal(gf_field_h5_write(w, 0, f, &fv, &err), GF_OK);
+    }
+    assert_int_equal(gf_field_h5_commit(&w, &err), GF_OK);
+    gf_hydro_free(&h);
+}
+
+static void field_maps(void **state)
+{
+    (void)state;
+    if (!gf_plot_available())
+        fail_msg("gnuplot is not on PATH (the figures are drawn by it)");
+    const char *dir = gf_test_tmpdir();
+    char path[512], ppath[512];
+    snprintf(path, sizeof path, "%s/field.h5", dir);
+    snprintf(ppath, sizeof ppath, "%s/points_field.h5", dir);
+    write_field(path, GF_FIELD_SET_GRID);
+    write_field(ppath, GF_FIELD_SET_POINTS);
+    assert_int_equal(gf_h5_file_kind(path), GF_H5_FIELD);
+    assert_int_equal(gf_h5_file_kind(ppath), GF_H5_FIELD);
+    gf_error err = {0};
+    gf_field_file f;
+    assert_int_equal(gf_field_file_read(path, &f, &err), GF_OK);
+    assert_int_equal(f.kind, GF_FIELD_SET_GRID);
+    assert_int_equal(f.nx, FNX);
+    assert_int_equal(f.ny, FNY);
+    assert_int_equal(f.nf, 2);
+    assert_int_equal(f.nh, 2);
+    assert_true(f.y[2] == 2.0 && f.w[1] == 1.2 && f.wave_dir[1] == 90.0);
+    double amp[FNP], ph[FNP];
+    const char *qn[2] = {"elevation", "pressure"};
+    for (int q = 0; q < 2; q++)
+        for (int wave = GF_FIG_WAVE_TOTAL; wave <= GF_FIG_WAVE_RADIATION; wave++)
+            for (int fr = 0; fr < 2; fr++)
+                for (int r = 0; r < (wave == GF_FIG_WAVE_RADIATION ? 6 : 2); r++) {
+                    assert_int_equal(gf_fig_fieldmap_values(path, &f, qn[q], wave, fr, r, amp, ph, &err), GF_OK);
+                    for (long i = 0; i < FNP; i++) {
+                        double complex v = wave == GF_FIG_WAVE_TOTAL ? field_value(0, q, fr, r, i) + field_value(1, q, fr, r, i)
+                                           : field_value(wave == GF_FIG_WAVE_DIFFRACTION ? 1 : 2, q, fr, r, i);
+                        if (i == 5) {
+                            assert_true(isnan(amp[i]) && isnan(ph[i]));
+                            continue;
+                        }
+                        gf_assert_close(amp[i], cabs(v), 1e-13 * cabs(v));
+                        gf_assert_close(ph[i], carg(v) * 180.0 / M_PI, 1e-11);
+                    }
+                }
+    /* the choices: nearest table frequency inside the table, exact headings */
+    int k = -1;
+    assert_int_equal(gf_fig_field_omega(&f, 1.1, &k, &err), GF_OK);
+    assert_int_equal(k, 1);
+    assert_int_equal(gf_fig_field_omega(&f, 0.8, &k, &err), GF_OK);
+    assert_int_equal(k, 0);
+    gf_error e2 = {0};
+    assert_int_equal(gf_fig_field_omega(&f, 1.3, &k, &e2), GF_EINVAL);
+    assert_non_null(strstr(e2.message, "outside the field's frequencies 0.8 .. 1.2 rad/s"));
+    e2 = (gf_error){0};
+    assert_int_equal(gf_fig_field_omega(&f, 0.7, &k, &e2), GF_EINVAL);
+    assert_int_equal(gf_fig_field_heading(&f, 450.0, &k, &err), GF_OK);
+    assert_int_equal(k, 1);
+    e2 = (gf_error){0};
+    assert_int_equal(gf_fig_field_heading(&f, 45.0, &k, &e2), GF_EINVAL);
+    assert_non_null(strstr(e2.message, "(0, 90 deg)"));
+    /* one figure: its name and a PNG of two stacked maps */
+    char name[256], png[800];
+    gf_fig_fieldmap_name(&f, "elevation", GF_FIG_WAVE_RADIATION, 1, 3, name, sizeof name);
+    assert_string_equal(name, "field_elevation_radiation_roll_w1.2");
+    gf_fig_fieldmap_name(&f, "pressure", GF_FIG_WAVE_TOTAL, 0, 1, name, sizeof name);
+    assert_string_equal(name, "field_pressure_total_w0.8_h90");
+    gf_fig_written out = {0};
+    assert_int_equal(gf_fig_fieldmap(path, &f, "pressure", GF_FIG_WAVE_TOTAL, 0, 1, dir, "png", &out, &err), GF_OK);
+    assert_int_equal(out.n, 1);
+    snprintf(png, sizeof png, "%s/field_pressure_total_w0.8_h90.png", dir);
+    assert_string_equal(out.path[0], png);
+    assert_true(png_ok(png));
+    assert_int_equal(gf_fig_fieldmap(path, &f, "velocity", GF_FIG_WAVE_TOTAL, 0, 1, dir, "png", &out, &e2), GF_EINVAL);
+    gf_field_file_release(&f);
+    /* a field.h5 of points is read, but not drawn as a map */
+    assert_int_equal(gf_field_file_read(ppath, &f, &err), GF_OK);
+    assert_int_equal(f.kind, GF_FIELD_SET_POINTS);
+    assert_int_equal(f.npoint, FNP);
+    assert_int_equal(gf_fig_fieldmap_values(ppath, &f, "elevation", GF_FIG_WAVE_DIFFRACTION, 1, 0, amp, ph, &err), GF_OK);
+    gf_assert_close(amp[7], cabs(field_value(1, 0, 1, 0, 7)), 1e-13);
+    assert_int_equal(gf_fig_fieldmap(ppath, &f, "elevation", GF_FIG_WAVE_TOTAL, 0, 0, dir, "png", &out, &e2), GF_EINVAL);
+    assert_int_equal(out.n, 1);
+    gf_field_file_release(&f);
+    /* a run.h5 is not a field.h5 */
+    assert_int_equal(gf_field_file_read(png, &f, &e2), GF_EIO);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -525,6 +660,7 @@ int main(void)
         cmocka_unit_test(convergence_figure),
         cmocka_unit_test(spectrum_with_target),
         cmocka_unit_test(failed_plot_leaves_nothing),
+        cmocka_unit_test(field_maps),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
