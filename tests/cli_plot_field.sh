@@ -68,7 +68,7 @@ refuse() { # expected-code message-pattern args...
 refuse 1 "outside the field's frequencies 1.5 .. 2.5 rad/s" "$tmp/f.h5" -o "$tmp/bad" --omega 1.5,3
 refuse 1 "outside the field's frequencies" "$tmp/f.h5" -o "$tmp/bad" --omega 1.4
 refuse 1 "not a heading of the field (0, 90 deg)" "$tmp/f.h5" -o "$tmp/bad" --heading 45
-refuse 1 "expected a comma list of frequencies" "$tmp/f.h5" -o "$tmp/bad" --omega 2,x
+refuse 1 "expected a comma list of at most 256 frequencies" "$tmp/f.h5" -o "$tmp/bad" --omega 2,x
 refuse 1 "holds the points of a file" "$tmp/p.h5" -o "$tmp/bad"
 refuse 2 "draw a field.h5" "$tmp/h.h5" -o "$tmp/bad" --omega 1.5
 refuse 2 "not a field.h5" "$tmp/f.h5" -o "$tmp/bad" --what roll

@@ -198,9 +198,14 @@ static int plot_field(const char *path, const char *dir, const char *format, con
     int rc = gf_field_file_read(path, &f, err);
     if (rc)
         return rc;
-    int fsel[FIELD_PICK_MAX], hsel[FIELD_PICK_MAX], nfs = 0, nhs = 0;
+    /* the chosen frequency and heading indices: all of the file's, or at most FIELD_PICK_MAX asked */
+    int nfs = 0, nhs = 0;
+    int *fsel = malloc(sizeof *fsel * (size_t)(f.nf + FIELD_PICK_MAX));
+    int *hsel = malloc(sizeof *hsel * (size_t)(f.nh + FIELD_PICK_MAX));
     double v[FIELD_PICK_MAX];
-    if (f.kind != GF_FIELD_SET_GRID)
+    if (!fsel || !hsel)
+        rc = GF_ERROR(err, GF_ENOMEM, "no memory");
+    if (rc == GF_OK && f.kind != GF_FIELD_SET_GRID)
         rc = GF_ERROR(err, GF_EINVAL,
                       "%s holds the points of a file (/points/xyz), not a z = 0 grid: plot draws the maps of a "
                       "grid (gyroflume field --grid); the points' values are in the file",
@@ -208,21 +213,23 @@ static int plot_field(const char *path, const char *dir, const char *format, con
     if (rc == GF_OK && omega_text) {
         nfs = number_list(omega_text, v, FIELD_PICK_MAX);
         if (nfs < 1)
-            rc = GF_ERROR(err, GF_EINVAL, "--omega '%s': expected a comma list of frequencies (rad/s)", omega_text);
+            rc = GF_ERROR(err, GF_EINVAL, "--omega '%s': expected a comma list of at most %d frequencies (rad/s)",
+                          omega_text, FIELD_PICK_MAX);
         for (int k = 0; rc == GF_OK && k < nfs; k++)
             rc = gf_fig_field_omega(&f, v[k], &fsel[k], err);
     } else if (rc == GF_OK) {
-        for (int k = 0; k < f.nf && k < FIELD_PICK_MAX; k++)
+        for (int k = 0; k < f.nf; k++)
             fsel[nfs++] = k;
     }
     if (rc == GF_OK && heading_text) {
         nhs = number_list(heading_text, v, FIELD_PICK_MAX);
         if (nhs < 1)
-            rc = GF_ERROR(err, GF_EINVAL, "--heading '%s': expected a comma list of headings (deg)", heading_text);
+            rc = GF_ERROR(err, GF_EINVAL, "--heading '%s': expected a comma list of at most %d headings (deg)",
+                          heading_text, FIELD_PICK_MAX);
         for (int k = 0; rc == GF_OK && k < nhs; k++)
             rc = gf_fig_field_heading(&f, v[k], &hsel[k], err);
     } else if (rc == GF_OK) {
-        for (int k = 0; k < f.nh && k < FIELD_PICK_MAX; k++)
+        for (int k = 0; k < f.nh; k++)
             hsel[nhs++] = k;
     }
     /* a frequency asked twice (two W nearest to the same table value) is drawn once */
@@ -246,6 +253,8 @@ static int plot_field(const char *path, const char *dir, const char *format, con
             }
         }
     }
+    free(fsel);
+    free(hsel);
     gf_field_file_release(&f);
     return rc;
 }
