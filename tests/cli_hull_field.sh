@@ -1,10 +1,13 @@
 #!/bin/sh
 # The hull in the free-surface frames of `gyroflume sim` (run.h5 /field/hull, run.xmf):
-#  1. on a box in a regular wave at one of the table's frequencies and headings, heave free:
-#     the panel pressure integrated over the wetted panels, -sum p n_i a with the generalised
-#     normals (n, r x n), equals at every frame the excitation the time domain applied in all six
-#     modes plus, in heave, the restoring force (1e-9 of the largest force: round-off of the
-#     integration), and the pose is the recorded displacement;
+#  1. on a box in a regular wave at one of the table's frequencies and headings, surge and heave
+#     free: the panel pressure (incident + diffracted + radiated + hydrostatic change) integrated
+#     over the wetted panels, -sum p n_i a with the generalised normals (n, r x n), equals at
+#     every frame the excitation plus the radiation force the time domain applied in all six
+#     modes plus, in heave, the restoring force (1e-12 of the largest force: round-off of the
+#     integration and of the radiated part's 6 x 6 solve), the radiation force is at least 1e-3
+#     of the largest force in surge and heave (without the radiated pressure the check fails by
+#     nine orders), and the pose is the recorded displacement;
 #  2. run.xmf read by ParaView's own XDMF reader (pvbatch, paraview.simple.XDMFReader): its time
 #     steps are /field/time, and at three of them the free surface has the grid's points and the
 #     frame's elevation, the hull its panels as cells on the vertices moved by the frame's pose
@@ -24,7 +27,7 @@ ship = { gm_t = 0.8; radii_of_gyration = [0.8, 1.2, 1.2]; };
 mesh = { source = "box"; length = 4.0; breadth = 2.0; draft = 1.0; size = 0.5; symmetry = "xy"; };
 bem = { omega = [1.0, 4.0, 0.5]; headings = [0.0, 45.0]; limits = true; };
 waves = { spectrum = "regular"; hs = 0.2; period = 2.0943951023931953; heading = 45.0; };
-sim = { duration = 20.0; dt = 0.01; ramp = 5.0; modes = [3]; field_every = 0.5;
+sim = { duration = 20.0; dt = 0.01; ramp = 5.0; modes = [1, 3]; field_every = 0.5;
         field_grid = [-10.0, 10.0, 21.0, -5.0, 5.0, 11.0]; };
 EOF
 $g sim "$tmp/box.cfg" -o "$tmp/run.h5" --cache "$tmp/cache" --quiet || fail "sim of the box"
@@ -44,14 +47,18 @@ assert p.shape == (len(tf), len(a)) and pose.shape == (len(tf), 6), (p.shape, po
 idx = np.searchsorted(t, tf - 1e-9)
 assert np.allclose(t[idx], tf, atol=1e-9), 'the frames are not at recorded times'
 assert np.array_equal(pose, f['body1/motions'][()][idx]), 'pose is not the recorded displacement'
-applied = f['forces/excitation'][()][idx]
+rad = f['forces/radiation'][()][idx]
+applied = f['forces/excitation'][()][idx] + rad
 applied[:, 2] += f['forces/restoring'][()][idx, 2]
 scale = np.abs(applied).max()
 err = np.abs(F - applied).max(axis=0)
-print('hull pressure integral - applied force, per mode, relative:', err / scale)
+print('hull pressure integral - (excitation + radiation + restoring) applied, per mode, relative:', err / scale)
+print('radiation force, per mode, relative:', np.abs(rad).max(axis=0) / scale)
 assert scale > 100.0, 'no force to compare'
-assert (err <= 1e-9 * scale).all(), err / scale
+assert (np.abs(rad[:, [0, 2]]).max(axis=0) >= 1e-3 * scale).all(), 'no radiation force to check in surge and heave'
+assert (err <= 1e-12 * scale).all(), err / scale
 assert np.abs(pose[:, 2]).max() > 1e-3, 'the box does not heave'
+assert np.abs(pose[:, 0]).max() > 1e-3, 'the box does not surge'
 PYEOF
 # 3. gyroflume plot --what field: the snapshot at --frame with its table, and the animation
 $g plot "$tmp/run.h5" --what field --frame 10 --animate -o "$tmp/fig" --quiet || fail "plot --what field --animate"

@@ -19,8 +19,8 @@
  * pitch of the body (small rotations); its integral is the buoyancy part of the restoring force
  * (the weight's part of C, - m g z_g in roll and pitch, is not a pressure).
  *
- * Not included: the radiated pressure (the potentials' response to the body's velocity): the
- * radiation force is applied by the integrator, the pressure of (1) + (2) does not hold it. */
+ * Not included: the radiated pressure (the potentials' response to the body's velocity), added
+ * to the frames by solver/setup/hull_frames.h from the radiation force the integrator applied. */
 #ifndef GF_HULL_PRESSURE_H
 #define GF_HULL_PRESSURE_H
 
