@@ -56,6 +56,18 @@ typedef struct radiation_shapes {
     int prow[6], pcol[6], rank;
 } radiation_shapes;
 
+/* The generalised normal (n, (c - ref) x n) of a panel with centroid c and normal n. */
+static void generalised_normal(const double ref[3], const double *c, const double *n, double gn[6])
+{
+    double r[3] = {c[0] - ref[0], c[1] - ref[1], c[2] - ref[2]};
+    gn[0] = n[0];
+    gn[1] = n[1];
+    gn[2] = n[2];
+    gn[3] = r[1] * n[2] - r[2] * n[1];
+    gn[4] = r[2] * n[0] - r[0] * n[2];
+    gn[5] = r[0] * n[1] - r[1] * n[0];
+}
+
 static void radiation_shapes_build(radiation_shapes *rs, const gf_hydro *h, int np, const double *centroid,
                                    const double *normal, const double *area)
 {
@@ -64,10 +76,8 @@ static void radiation_shapes_build(radiation_shapes *rs, const gf_hydro *h, int 
         for (int j = 0; j < 6; j++) {
             double s = 0.0;
             for (int q = 0; q < np; q++) {
-                const double *c = centroid + 3 * q, *n = normal + 3 * q;
-                double r[3] = {c[0] - h->ref[0], c[1] - h->ref[1], c[2] - h->ref[2]};
-                double gn[6] = {n[0], n[1], n[2], r[1] * n[2] - r[2] * n[1], r[2] * n[0] - r[0] * n[2],
-                                r[0] * n[1] - r[1] * n[0]};
+                double gn[6];
+                generalised_normal(h->ref, centroid + 3 * q, normal + 3 * q, gn);
                 s += rs->P[(long)j * np + q] * gn[i] * area[q];
             }
             G[i * 6 + j] = -s;
@@ -112,6 +122,58 @@ static void radiation_shapes_build(radiation_shapes *rs, const gf_hydro *h, int 
     }
 }
 
+/* int_a^b f(w) cos(w tau) dw of f linear from fa at a to fb at b (exact, Filon-type). */
+static double linear_cos(double a, double b, double fa, double fb, double tau)
+{
+    if (tau * (b - a) < 1e-4) /* the trapezoid is exact to O((tau (b - a))^2) of the cosines */
+        return 0.5 * (b - a) * (fa * cos(a * tau) + fb * cos(b * tau));
+    double sl = (fb - fa) / (b - a);
+    return (fb * sin(b * tau) - fa * sin(a * tau)) / tau + sl * (cos(b * tau) - cos(a * tau)) / (tau * tau);
+}
+
+/* The panels' memory kernels kern[a][j][q] = k_q,m(j dtau) of the moving modes m = modes[a]
+ * (hull_frames.h, (M)): f = rho w Im phi_q,m linear between 0 (f = 0) and the table's
+ * frequencies, the tail f(w_N) (w_N / w)^2 on a geometric grid (ratio 1.05) to 20 w_N. */
+static void memory_kernels(const gf_hydro *h, const double complex *rad, long stride, const int *wet, int np,
+                           int nm, const int *modes, int ntau, double dtau, double *kern)
+{
+    const int nf = h->nfreq;
+    const double wN = h->omega[nf - 1];
+#pragma omp parallel for schedule(dynamic, 4)
+    for (int q = 0; q < np; q++)
+        for (int a = 0; a < nm; a++) {
+            int m = modes[a];
+            for (int j = 0; j < ntau; j++) {
+                double tau = j * dtau, sum = 0.0, wa = 0.0, fa = 0.0;
+                for (int f = 0; f < nf; f++) {
+                    double wb = h->omega[f], fb = h->rho * wb * cimag(rad[((long)f * 6 + m) * stride + wet[q]]);
+                    if (wb > wa)
+                        sum += linear_cos(wa, wb, fa, fb, tau);
+                    wa = wb;
+                    fa = fb;
+                }
+                for (double wb = wN * 1.05, fN = fa; wa < 20.0 * wN; wb *= 1.05) {
+                    double fb = fN * (wN / wb) * (wN / wb);
+                    sum += linear_cos(wa, wb, fa, fb, tau);
+                    wa = wb;
+                    fa = fb;
+                }
+                kern[((long)a * ntau + j) * np + q] = 2.0 / M_PI * sum;
+            }
+        }
+}
+
+/* The recorded velocity of mode m at time t: linear between records, zero before the first
+ * record's time and held after the last. */
+static double velocity_at(const gf_td_results *r, int m, double t)
+{
+    if (t < r->t[0])
+        return 0.0;
+    double x[6];
+    series_at(r, r->v, 6, 0, t, x);
+    return x[m];
+}
+
 /* The shape factors s of G s = F (the pivoted modes; the others zero). */
 static void radiation_factors(const radiation_shapes *rs, const double F[6], double s[6])
 {
@@ -135,8 +197,8 @@ static void radiation_factors(const radiation_shapes *rs, const double F[6], dou
 }
 
 int gf_hull_frames_build(const char *hydro_path, const gf_hydro *h, const gf_waves *w, double ramp_s,
-                         const gf_td_results *r, double field_dt, int nframe, gf_hull_frames *hf, int *available,
-                         gf_error *err)
+                         double memory_s, const gf_td_results *r, double field_dt, int nframe, gf_hull_frames *hf,
+                         int *available, gf_error *err)
 {
     memset(hf, 0, sizeof *hf);
     *available = 0;
@@ -168,8 +230,30 @@ int gf_hull_frames_build(const char *hydro_path, const gf_hydro *h, const gf_wav
     double complex *d = gf_malloc((size_t)h->nfreq * h->nheading * np + 1, sizeof *d, err);
     radiation_shapes rs = {.P = gf_malloc((size_t)6 * np, sizeof(double), err)};
     gf_hull_pressure *hp = NULL;
+    /* (M): the moving modes, the kernels' step (the largest multiple of the record interval at
+     * or below pi / (4 w_N)) and length (the run's memory) */
+    int nm = 0, modes[6], ntau = 0;
+    for (int m = 0; m < 6; m++) {
+        double vmax = 0.0;
+        for (long k = 0; k < r->nt; k++)
+            vmax = fmax(vmax, fabs(r->v[6 * k + m]));
+        if (vmax > 0.0)
+            modes[nm++] = m;
+    }
+    const double wN = h->omega[h->nfreq - 1];
+    double trec = r->nt > 1 ? (r->t[r->nt - 1] - r->t[0]) / (r->nt - 1) : field_dt;
+    int sub = (int)floor(M_PI / (4.0 * wN) / trec + 1e-9);
+    double dtau = (sub < 1 ? 1 : sub) * trec;
+    if (nm && memory_s > 0.0)
+        ntau = (int)ceil(memory_s / dtau) + 1;
+    else
+        nm = 0;
+    int *wet = gf_malloc((size_t)np + 1, sizeof *wet, err);
+    double *kern = gf_malloc((size_t)nm * ntau * np + 1, sizeof *kern, err);
+    double *vv = gf_malloc((size_t)nm * ntau + 1, sizeof *vv, err);
+    double *gnw = gf_malloc((size_t)np * 6 + 1, sizeof *gnw, err); /* n_i a per panel */
     if (!hf->vertex || !hf->panel || !hf->centroid || !hf->normal || !hf->area || !hf->pose || !hf->pressure || !d ||
-        !rs.P) {
+        !rs.P || !wet || !kern || !vv || !gnw) {
         rc = GF_ENOMEM;
         goto out;
     }
@@ -188,6 +272,10 @@ int gf_hull_frames_build(const char *hydro_path, const gf_hydro *h, const gf_wav
         /* (R): -rho Re phi_j at the table's highest frequency */
         for (int j = 0; j < 6; j++)
             rs.P[(long)j * np + k] = -h->rho * creal(rad[((long)(h->nfreq - 1) * 6 + j) * mesh->npanel + q]);
+        generalised_normal(h->ref, hf->centroid + 3 * k, hf->normal + 3 * k, gnw + 6 * k);
+        for (int i = 0; i < 6; i++)
+            gnw[6 * k + i] *= hf->area[k];
+        wet[k] = q;
         k++;
     }
     hp = gf_hull_pressure_alloc(h, w, ramp_s, np, hf->centroid, d, err);
@@ -196,12 +284,29 @@ int gf_hull_frames_build(const char *hydro_path, const gf_hydro *h, const gf_wav
         goto out;
     }
     radiation_shapes_build(&rs, h, np, hf->centroid, hf->normal, hf->area);
+    if (nm)
+        memory_kernels(h, rad, mesh->npanel, wet, np, nm, modes, ntau, dtau, kern);
     for (long k = 0; k < nf; k++) {
         double t = k * field_dt, F[6], sf[6];
         double *pk = hf->pressure + k * np;
         series_at(r, r->x, 6, 0, t, hf->pose + 6 * k);
         gf_hull_pressure_eval(hp, t, hf->pose + 6 * k, pk);
         series_at(r, r->force, 30, 6, t, F); /* the radiation slot of gf_td_results.force */
+        /* (M) by the trapezoid rule over tau in [0, T], v = 0 before the records; F - its integral */
+        for (int a = 0; a < nm; a++)
+            for (int j = 0; j < ntau; j++) {
+                double wt = (j == 0 || j == ntau - 1) ? 0.5 * dtau : dtau;
+                vv[(long)a * ntau + j] = wt * velocity_at(r, modes[a], t - j * dtau);
+            }
+        for (int q = 0; q < np; q++) {
+            double pm = 0.0;
+            for (int a = 0; a < nm; a++)
+                for (int j = 0; j < ntau; j++)
+                    pm += kern[((long)a * ntau + j) * np + q] * vv[(long)a * ntau + j];
+            pk[q] += pm;
+            for (int i = 0; i < 6; i++)
+                F[i] += pm * gnw[6 * q + i];
+        }
         radiation_factors(&rs, F, sf);
         for (int j = 0; j < 6; j++)
             if (sf[j] != 0.0)
@@ -222,12 +327,17 @@ int gf_hull_frames_build(const char *hydro_path, const gf_hydro *h, const gf_wav
                              .pressure_description =
                                  "panel pressure [Nf][Np] (Pa): incident + diffracted waves of the components (with "
                                  "the ramp) + hydrostatic change -rho g (x3 + x4 (y - y_ref) - x5 (x - x_ref)) + radiated: "
-                                 "the radiation force the time domain applied, distributed on the shapes -rho Re "
-                                 "phi_j of the table's highest frequency (solver/setup/hull_frames.h)"};
+                                 "the panels' memory of the recorded velocity plus the rest of the radiation force "
+                                 "the time domain applied on the shapes -rho Re phi_j of the table's highest "
+                                 "frequency, integral = that force (solver/setup/hull_frames.h)"};
     *available = 1;
 out:
     gf_hull_pressure_free(&hp);
     free(rs.P);
+    free(wet);
+    free(kern);
+    free(vv);
+    free(gnw);
     free(rad);
     free(d);
     free(dif);

@@ -43,13 +43,14 @@ typedef struct gf_hull_frames {
 } gf_hull_frames;
 
 /* The frames t_k = k field_dt, k = 0 .. nframe - 1 (nframe as run.h5's /field/time) of the
- * results r of a run on hydro h (read from hydro_path) in waves w with the excitation ramp ramp_s:
+ * results r of a run on hydro h (read from hydro_path) in waves w with the excitation ramp ramp_s
+ * and the radiation memory memory_s (the length T of (M)):
  * the pose interpolated linearly between the records around t_k. *available = 0 and GF_OK (hf
  * empty) when the hydro.h5 holds no panels or no diffraction potentials: the run then has no hull
  * in its field. */
 int gf_hull_frames_build(const char *hydro_path, const gf_hydro *h, const gf_waves *w, double ramp_s,
-                         const gf_td_results *r, double field_dt, int nframe, gf_hull_frames *hf, int *available,
-                         gf_error *err);
+                         double memory_s, const gf_td_results *r, double field_dt, int nframe, gf_hull_frames *hf,
+                         int *available, gf_error *err);
 void gf_hull_frames_release(gf_hull_frames *hf);
 
 #endif

@@ -690,7 +690,7 @@ static int sim_cummins(const gf_case *c, const gf_pipeline_sim_options *o, gf_pi
         /* the hull in the frames when the hydro.h5 holds its panels and diffraction potentials */
         const gf_td_results *r = gf_td_get_results(s.td);
         int nframe = (int)floor(r->t[r->nt - 1] / meta.field_dt + 1e-9) + 1, have = 0;
-        rc = gf_hull_frames_build(o->hydro, s.hydro, s.waves, s.params.ramp_s, r, meta.field_dt, nframe, &hull, &have,
+        rc = gf_hull_frames_build(o->hydro, s.hydro, s.waves, s.params.ramp_s, s.params.memory_s, r, meta.field_dt, nframe, &hull, &have,
                                   err);
         if (rc == GF_OK && have)
             meta.hull = &hull.hull;
