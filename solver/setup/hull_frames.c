@@ -134,33 +134,98 @@ static double linear_cos(double a, double b, double fa, double fb, double tau)
 /* The panels' memory kernels kern[a][j][q] = k_q,m(j dtau) of the moving modes m = modes[a]
  * (hull_frames.h, (M)): f = rho w Im phi_q,m linear between 0 (f = 0) and the table's
  * frequencies, the tail f(w_N) (w_N / w)^2 on a geometric grid (ratio 1.05) to 20 w_N. */
-static void memory_kernels(const gf_hydro *h, const double complex *rad, long stride, const int *wet, int np,
-                           int nm, const int *modes, int ntau, double dtau, double *kern)
+/* f(u) = rho u Im phi of one panel and mode on (M)'s pieces: the nodes u[0 .. n - 1] (0, the
+ * table's frequencies, the tail's geometric grid to 20 w_N) and f there; returns n. */
+static int memory_pieces(const gf_hydro *h, const double complex *rad, long stride, long q, int m, double *u,
+                         double *f)
 {
     const int nf = h->nfreq;
     const double wN = h->omega[nf - 1];
-#pragma omp parallel for schedule(dynamic, 4)
-    for (int q = 0; q < np; q++)
-        for (int a = 0; a < nm; a++) {
-            int m = modes[a];
-            for (int j = 0; j < ntau; j++) {
-                double tau = j * dtau, sum = 0.0, wa = 0.0, fa = 0.0;
-                for (int f = 0; f < nf; f++) {
-                    double wb = h->omega[f], fb = h->rho * wb * cimag(rad[((long)f * 6 + m) * stride + wet[q]]);
-                    if (wb > wa)
-                        sum += linear_cos(wa, wb, fa, fb, tau);
-                    wa = wb;
-                    fa = fb;
-                }
-                for (double wb = wN * 1.05, fN = fa; wa < 20.0 * wN; wb *= 1.05) {
-                    double fb = fN * (wN / wb) * (wN / wb);
-                    sum += linear_cos(wa, wb, fa, fb, tau);
-                    wa = wb;
-                    fa = fb;
-                }
-                kern[((long)a * ntau + j) * np + q] = 2.0 / M_PI * sum;
-            }
+    int n = 0;
+    u[n] = 0.0;
+    f[n++] = 0.0;
+    for (int k = 0; k < nf; k++) {
+        if (!(h->omega[k] > u[n - 1]))
+            continue;
+        u[n] = h->omega[k];
+        f[n++] = h->rho * h->omega[k] * cimag(rad[((long)k * 6 + m) * stride + q]);
+    }
+    for (double wb = wN * 1.05, fN = f[n - 1]; u[n - 1] < 20.0 * wN; wb *= 1.05) {
+        u[n] = wb;
+        f[n++] = fN * (wN / wb) * (wN / wb);
+    }
+    return n;
+}
+
+/* The most pieces of memory_pieces. */
+static int memory_pieces_max(const gf_hydro *h)
+{
+    return h->nfreq + 1 + (int)ceil(log(20.0) / log(1.05)) + 2;
+}
+
+/* (2/pi) PV int f(u) / (u^2 - w^2) du of the pieces (Kramers-Kronig, as radiation_memory.h's
+ * A(w) - A_inf), w a node or outside every piece: per piece f = al + be u,
+ * int = f(w) / (2 w) ln|u - w| + (be w - al) / (2 w) ln(u + w), the ln|u - w| terms at u = w of
+ * the two pieces that meet there cancel (f continuous) and are left out. */
+static double kramers_kronig(const double *u, const double *f, int n, double w)
+{
+    double sum = 0.0;
+    for (int k = 0; k + 1 < n; k++) {
+        double a = u[k], b = u[k + 1], be = (f[k + 1] - f[k]) / (b - a), al = f[k] - be * a;
+        double fw = al + be * w, c = (be * w - al) / (2.0 * w);
+        double gb = c * log(b + w) + (b != w ? fw / (2.0 * w) * log(fabs(b - w)) : 0.0);
+        double ga = c * log(a + w) + (a != w ? fw / (2.0 * w) * log(fabs(a - w)) : 0.0);
+        sum += gb - ga;
+    }
+    return 2.0 / M_PI * sum;
+}
+
+static int memory_kernels(const gf_hydro *h, const double complex *rad, long stride, const int *wet, int np,
+                          int nm, const int *modes, int ntau, double dtau, double *kern)
+{
+    int fail = 0, nmax = memory_pieces_max(h);
+#pragma omp parallel
+    {
+        double *u = malloc(sizeof *u * (size_t)nmax * 2), *f = u ? u + nmax : NULL;
+        if (u == NULL) {
+#pragma omp atomic write
+            fail = 1;
         }
+#pragma omp for schedule(dynamic, 4)
+        for (int q = 0; q < np; q++)
+            for (int a = 0; a < nm && u; a++) {
+                int n = memory_pieces(h, rad, stride, wet[q], modes[a], u, f);
+                for (int j = 0; j < ntau; j++) {
+                    double sum = 0.0;
+                    for (int k = 0; k + 1 < n; k++)
+                        sum += linear_cos(u[k], u[k + 1], f[k], f[k + 1], j * dtau);
+                    kern[((long)a * ntau + j) * np + q] = 2.0 / M_PI * sum;
+                }
+            }
+        free(u);
+    }
+    return fail;
+}
+
+/* (R)'s shapes P[j][q] = m_inf,q,j of all six modes: the mean over the upper half of the table
+ * (k = nf / 2 .. nf - 1) of m_q,j(w_k) - (2/pi) PV int f / (u^2 - w_k^2) du, m = -rho Re phi. */
+static int infinite_frequency_shapes(const gf_hydro *h, const double complex *rad, long stride, const int *wet,
+                                     int np, double *P)
+{
+    const int nf = h->nfreq, nmax = memory_pieces_max(h);
+    double *u = malloc(sizeof *u * (size_t)nmax * 2), *f = u ? u + nmax : NULL;
+    if (u == NULL)
+        return 1;
+    for (int q = 0; q < np; q++)
+        for (int j = 0; j < 6; j++) {
+            int n = memory_pieces(h, rad, stride, wet[q], j, u, f);
+            double sum = 0.0;
+            for (int k = nf / 2; k < nf; k++)
+                sum += -h->rho * creal(rad[((long)k * 6 + j) * stride + wet[q]]) - kramers_kronig(u, f, n, h->omega[k]);
+            P[(long)j * np + q] = sum / (nf - nf / 2);
+        }
+    free(u);
+    return 0;
 }
 
 /* The recorded velocity of mode m at time t: linear between records, zero before the first
@@ -269,9 +334,6 @@ int gf_hull_frames_build(const char *hydro_path, const gf_hydro *h, const gf_wav
         hf->area[k] = mesh->area[q];
         for (long fb = 0; fb < (long)h->nfreq * h->nheading; fb++)
             d[fb * np + k] = dif[fb * mesh->npanel + q];
-        /* (R): -rho Re phi_j at the table's highest frequency */
-        for (int j = 0; j < 6; j++)
-            rs.P[(long)j * np + k] = -h->rho * creal(rad[((long)(h->nfreq - 1) * 6 + j) * mesh->npanel + q]);
         generalised_normal(h->ref, hf->centroid + 3 * k, hf->normal + 3 * k, gnw + 6 * k);
         for (int i = 0; i < 6; i++)
             gnw[6 * k + i] *= hf->area[k];
@@ -283,9 +345,12 @@ int gf_hull_frames_build(const char *hydro_path, const gf_hydro *h, const gf_wav
         rc = err->code ? err->code : GF_ENOMEM;
         goto out;
     }
+    if (infinite_frequency_shapes(h, rad, mesh->npanel, wet, np, rs.P) ||
+        (nm && memory_kernels(h, rad, mesh->npanel, wet, np, nm, modes, ntau, dtau, kern))) {
+        rc = GF_ERROR(err, GF_ENOMEM, "hull frames: no memory for the radiated pressure's kernels");
+        goto out;
+    }
     radiation_shapes_build(&rs, h, np, hf->centroid, hf->normal, hf->area);
-    if (nm)
-        memory_kernels(h, rad, mesh->npanel, wet, np, nm, modes, ntau, dtau, kern);
     for (long k = 0; k < nf; k++) {
         double t = k * field_dt, F[6], sf[6];
         double *pk = hf->pressure + k * np;
