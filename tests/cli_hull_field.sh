@@ -60,6 +60,49 @@ assert (err <= 1e-12 * scale).all(), err / scale
 assert np.abs(pose[:, 2]).max() > 1e-3, 'the box does not heave'
 assert np.abs(pose[:, 0]).max() > 1e-3, 'the box does not surge'
 PYEOF
+# 1b. the radiated pressure's distribution: in the steady state at the wave's frequency w0 (a
+#     table frequency) the frames' pressure minus the wave and hydrostatic parts, one harmonic
+#     fitted over the last three periods, against the exact linear radiated pressure at w0,
+#     Re(-i w0 rho sum_m phi_m(w0) V_m e^{i w0 t}), V the recorded velocity's harmonic: the L2
+#     misfit over the panels is printed and must be below 0.5 (the per-panel memory and
+#     infinite-frequency shapes give 0.25 on this table; the shapes -rho Re phi(w_N) alone 0.6)
+"$py" - "$tmp/run.h5" "$tmp/cache"/hydro-*.h5 <<'PYEOF' || fail "radiated panel pressure against the linear one at the wave's frequency"
+import sys
+import h5py, numpy as np
+f, hy = h5py.File(sys.argv[1], 'r'), h5py.File(sys.argv[2], 'r')
+h = f['field/hull']
+c, n, a, p, pose = h['centroids'][()], h['normals'][()], h['areas'][()], h['pressure'][()], h['pose'][()]
+ref = np.array([h.attrs['reference_point_' + k] for k in 'xyz'])
+gn = np.hstack([n, np.cross(c - ref, n)])
+wet = hy['gyroflume/mesh/part'][()] != 6  # GF_PART_LID
+assert np.array_equal(hy['gyroflume/mesh/centroids'][()][wet], c)
+w = hy['simulation_parameters/w'][()]
+rho, g, amp, beta = 1025.0, 9.81, 0.1, np.pi / 4
+w0 = 2 * np.pi / 2.0943951023931953
+k0 = int(np.argmin(np.abs(w - w0)))
+assert abs(w[k0] - w0) < 1e-9
+phi = hy['gyroflume/solution/radiation_potential'][()][k0][:, wet]
+phid = hy['gyroflume/solution/diffraction_potential'][()][k0, 1, wet]
+def harmonic(t, y):  # Y of Re(Y e^{i w0 t}) + c0 + c1 t, least squares over the last three periods
+    s = t >= t[-1] - 3 * 2 * np.pi / w0
+    B = np.column_stack([np.cos(w0 * t[s]), np.sin(w0 * t[s]), np.ones(s.sum()), t[s]])
+    cf = np.linalg.lstsq(B, y[s], rcond=None)[0]
+    return cf[0] - 1j * cf[1]
+t, tf = f['time'][()], f['field/time'][()]
+V = np.array([harmonic(t, col) for col in f['body1/velocities'][()].T])
+k = w0 * w0 / g
+pw = amp * (rho * g * np.exp(k * c[:, 2]) * np.exp(-1j * k * (c[:, 0] * np.cos(beta) + c[:, 1] * np.sin(beta)))
+            - 1j * w0 * rho * phid)
+fe = np.array([harmonic(t, col) for col in f['forces/excitation'][()].T])
+assert np.abs(-(pw * a) @ gn - fe).max() <= 1e-9 * np.abs(fe).max(), 'the wave part is not the applied excitation'
+phs = -rho * g * (pose[:, 2:3] + pose[:, 3:4] * (c[:, 1] - ref[1]) - pose[:, 4:5] * (c[:, 0] - ref[0]))
+pr = np.array([harmonic(tf, col) for col in (p - phs).T]) - pw
+px = (-1j * w0 * rho * phi.T) @ V
+mis = np.linalg.norm(pr - px) / np.linalg.norm(px)
+print('radiated panel pressure at %.3f rad/s against the linear one: L2 misfit %.3g, largest panel %.3g' %
+      (w0, mis, np.abs(pr - px).max() / np.abs(px).max()))
+assert mis < 0.5, mis
+PYEOF
 # 3. gyroflume plot --what field: the snapshot at --frame with its table, and the animation
 $g plot "$tmp/run.h5" --what field --frame 10 --animate -o "$tmp/fig" --quiet || fail "plot --what field --animate"
 [ -s "$tmp/fig/field.png" ] && [ -s "$tmp/fig/field.csv" ] || fail "field.png, field.csv not written"

@@ -47,9 +47,8 @@ static void series_at(const gf_td_results *r, const double *y, long stride, long
 }
 
 /* The radiated pressure's shapes P[6][np] and the factors that make its integral the applied
- * force (hull_frames.h, (R)): P_j(q) = -rho Re phi_j,q(w_N), G_ij = -sum_q P_j(q) n_i,q a_q
- * (= A_ij(w_N), the BEM's own integral), LU of G with full pivoting: perm_r, perm_c, the pivots
- * below 1e-12 of the largest taken as zero (rank, the modes of the others' span only). */
+ * force (hull_frames.h, (R)): P_j(q) = m_inf,q,j, G_ij = -sum_q P_j(q) n_i,q a_q, LU of G with
+ * full pivoting (prow, pcol), the pivots below 1e-12 of the largest taken as zero (rank). */
 typedef struct radiation_shapes {
     double *P;          /* [6][np] pressure per unit shape factor (Pa) */
     double lu[36];      /* G's LU (row-major, unit lower) with the permutations below */
@@ -392,9 +391,9 @@ int gf_hull_frames_build(const char *hydro_path, const gf_hydro *h, const gf_wav
                              .pressure_description =
                                  "panel pressure [Nf][Np] (Pa): incident + diffracted waves of the components (with "
                                  "the ramp) + hydrostatic change -rho g (x3 + x4 (y - y_ref) - x5 (x - x_ref)) + radiated: "
-                                 "the panels' memory of the recorded velocity plus the rest of the radiation force "
-                                 "the time domain applied on the shapes -rho Re phi_j of the table's highest "
-                                 "frequency, integral = that force (solver/setup/hull_frames.h)"};
+                                 "each panel's memory of the recorded velocity plus the rest of the radiation force "
+                                 "the time domain applied on the panels' infinite-frequency shapes, its integral "
+                                 "that force (solver/setup/hull_frames.h)"};
     *available = 1;
 out:
     gf_hull_pressure_free(&hp);

@@ -5,27 +5,39 @@
  *     p(q, t) = p_wave(q, t) + p_hs(q, t) + p_R(q, t)
  *
  * p_wave + p_hs of solver/td/hull_pressure.h (incident + diffracted, hydrostatic change), and
- * p_R the radiated pressure, built so that its integral is the radiation force F_R(t) the time
- * domain applied (gf_td_results.force, slot radiation: -A_inf x'' - mu, mu the state space's or
- * the convolution's memory force):
+ * p_R the radiated pressure, whose integral is the radiation force F_R(t) the time domain
+ * applied (gf_td_results.force, slot radiation: -A_inf x'' - mu, mu the memory force of the
+ * state space or of the convolution), exactly, in all six modes at every frame:
  *
- *     p_R(q, t) = sum_j s_j(t) P_j(q),   P_j(q) = -rho Re phi_j,q(w_N)                  (R)
- *     G s(t) = F_R(t),   G_ij = -sum_q P_j(q) n_i,q a_q   (= A_ij(w_N))
+ *     p_R(q, t) = p_M(q, t) + sum_j s_j(t) P_j(q)                                        (R)
+ *     G s(t) = F_R(t) + sum_q p_M(q, t) n_q a_q,   G_ij = -sum_q P_j(q) n_i,q a_q
  *
- * phi_j,q(w_N) the radiation potential of panel q per unit velocity of mode j at the table's
- * highest frequency (hydro.h5 /gyroflume/solution), n_i the generalised normal about ref and
- * a_q the panel area (the BEM's own centroid integration, so that G is the table's A(w_N) to
- * round-off). -rho phi_j a_j is the pressure in phase with the acceleration of mode j (p =
- * -i w rho phi v, a = i w v); at w_N it is the shape closest to the w = inf one of the
- * -A_inf x'' term that the table holds (the BEM solves w = inf for A_inf but keeps no panel
- * potentials of it). Exact: -sum_q p_R n_i a_q = F_R,i in all six modes at every frame (G is
- * solved by LU with full pivoting; a mode whose pivot is below 1e-12 of the largest, a shape
- * with no force of its own, gets s_j = 0 and its force is then not reproduced). Approximated:
- * the distribution over the panels, one shape per mode for the whole of F_R (the memory part
- * mu has the shape of -rho Re phi(w_N) instead of its own frequency content, which the
- * transforms of the panel pressures p_m(w) = -i w rho phi_m would give per panel, as
- * field_frames.h does for the elevation, but whose panel integral would then be the
- * table's K(t) convolution and not the applied state space to round-off). */
+ * n_i the generalised normal (n, (x - ref) x n) and a_q the panel area. p_M is the memory part of
+ * the linear radiated pressure of each panel (Cummins 1962, per panel as radiation_memory.h is
+ * for the force): with the radiation potential phi_q,m(w) per unit velocity of mode m at the
+ * table's frequencies (hydro.h5 /gyroflume/solution), p = -i w rho phi v = f v + i w m v,
+ * f = rho w Im phi, m = -rho Re phi (time factor exp(+i w t)), and
+ *
+ *     p_M(q, t) = sum_m int_0^T k_q,m(tau) v_m(t - tau) dtau,
+ *     k_q,m(tau) = (2/pi) int_0^inf f_q,m(w) cos(w tau) dw                                (M)
+ *
+ * f linear between 0 (f = 0 at w = 0) and the table's frequencies, beyond the last one w_N the
+ * tail f(w_N) (w_N / w)^2 on a geometric grid (ratio 1.05) to 20 w_N, integrated exactly on the
+ * linear pieces (Filon-type); T the run's memory (sim.memory), tau on the largest multiple of the
+ * record interval at or below pi / (4 w_N), the trapezoid rule on the recorded velocity (linear
+ * between records, zero before them). P_j is the panel's infinite-frequency pressure per unit
+ * acceleration m_inf,q,j (the -A_inf x'' part): the hydro.h5 keeps no panel potentials at
+ * w = inf (the BEM solves it for A_inf only), so it is Ogilvie's relation per panel,
+ * m_inf = m(w) - (2/pi) PV int f(u) / (u^2 - w^2) du (exact on the linear pieces), averaged
+ * over the upper half of the table's frequencies as radiation_memory.h estimates A_inf. G is
+ * then near -A_inf, and s near the acceleration x''.
+ *
+ * Exact (round-off of the sums and of the 6 x 6 solve): -sum_q p_R n_i a_q = F_R,i. G is solved by
+ * LU with full pivoting; a mode whose pivot is below 1e-12 of the largest (a shape with no force
+ * of its own) gets s_j = 0, and its force is then not reproduced. Approximated: the distribution
+ * over the panels. p_M is the table's linear memory of each panel; s carries -A_inf x'' and the
+ * difference between the force the time domain applied (its state space fit, or the
+ * convolution of the corrected K(t)) and the integral of p_M, on the shapes m_inf. */
 #ifndef GF_HULL_FRAMES_H
 #define GF_HULL_FRAMES_H
 
