@@ -219,9 +219,14 @@ static int infinite_frequency_shapes(const gf_hydro *h, const double complex *ra
         for (int j = 0; j < 6; j++) {
             int n = memory_pieces(h, rad, stride, wet[q], j, u, f);
             double sum = 0.0;
+            int cnt = 0;
             for (int k = nf / 2; k < nf; k++)
-                sum += -h->rho * creal(rad[((long)k * 6 + j) * stride + wet[q]]) - kramers_kronig(u, f, n, h->omega[k]);
-            P[(long)j * np + q] = sum / (nf - nf / 2);
+                if (h->omega[k] > 0.0) {
+                    sum += -h->rho * creal(rad[((long)k * 6 + j) * stride + wet[q]]) -
+                           kramers_kronig(u, f, n, h->omega[k]);
+                    cnt++;
+                }
+            P[(long)j * np + q] = cnt ? sum / cnt : 0.0;
         }
     free(u);
     return 0;
