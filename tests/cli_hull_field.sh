@@ -64,8 +64,9 @@ PYEOF
 #     table frequency) the frames' pressure minus the wave and hydrostatic parts, one harmonic
 #     fitted over the last three periods, against the exact linear radiated pressure at w0,
 #     Re(-i w0 rho sum_m phi_m(w0) V_m e^{i w0 t}), V the recorded velocity's harmonic: the L2
-#     misfit over the panels is printed and must be below 0.5 (the per-panel memory and
-#     infinite-frequency shapes give 0.25 on this table; the shapes -rho Re phi(w_N) alone 0.6)
+#     misfit over the panels is printed and must be below 0.35 (the per-panel memory and
+#     infinite-frequency shapes give 0.25 on this table; without the per-panel memory, the
+#     whole force on the shapes m_inf, 0.48; on the shapes -rho Re phi(w_N), 0.6)
 "$py" - "$tmp/run.h5" "$tmp/cache"/hydro-*.h5 <<'PYEOF' || fail "radiated panel pressure against the linear one at the wave's frequency"
 import sys
 import h5py, numpy as np
@@ -101,7 +102,7 @@ px = (-1j * w0 * rho * phi.T) @ V
 mis = np.linalg.norm(pr - px) / np.linalg.norm(px)
 print('radiated panel pressure at %.3f rad/s against the linear one: L2 misfit %.3g, largest panel %.3g' %
       (w0, mis, np.abs(pr - px).max() / np.abs(px).max()))
-assert mis < 0.5, mis
+assert mis < 0.35, mis
 PYEOF
 # 3. gyroflume plot --what field: the snapshot at --frame with its table, and the animation
 $g plot "$tmp/run.h5" --what field --frame 10 --animate -o "$tmp/fig" --quiet || fail "plot --what field --animate"
