@@ -10,7 +10,8 @@
  * largest difference of the two on that sample (pressure and velocity, relative to the largest
  * value of each right-hand side on the sample), the measured time of the whole grid with the
  * velocity and the projected time of the grid per frequency on 2 cores (CPU / 2) for both paths,
- * against issue 16's target of 60 s. CPU time is process CPU time (all threads).
+ * against the target of 60 s for the whole table (docs/FIELDS.md, Cost). CPU time is process CPU
+ * time (all threads).
  * Usage: bench_field [--size S] [--period T] [--no-full]   (default: 2 m panels, T = 4 s) */
 #include <complex.h>
 #include <math.h>

@@ -37,7 +37,7 @@ sim = { duration = 40.0; dt = 0.01; ramp = 0.0; modes = [4]; memory = 30.0; init
 CFG
 $g sim "$tmp/wave.cfg" -o "$tmp/run.h5" --cache "$tmp/cache" --quiet || fail "sim of the box in a regular wave"
 hydro=$(ls "$tmp/cache"/hydro-*.h5)
-$g field "$hydro" --grid -8,8,9,-6,6,7 --no-velocity -o "$tmp/field.h5" --quiet || fail "gyroflume field"
+$g field "$hydro" --grid -8,8,9,-6,6,7 --no-velocity --direct -o "$tmp/field.h5" --quiet || fail "gyroflume field"
 "$py" - "$tmp/run.h5" "$tmp/field.h5" "$hydro" <<'PYEOF' || fail "TD frame elevation against the FD total"
 import sys
 import h5py, numpy as np

@@ -593,7 +593,19 @@ int gf_field_frequency(const gf_field *field, int ifreq, long n, const double (*
     }
     /* the far points' multipole expansion (finite depth; deep water keeps the panel integrals) */
     gf_field_expansion *fx = NULL;
-    if (field->opt.expansion && isfinite(h->depth)) {
+    int use_expansion = field->opt.expansion && isfinite(h->depth);
+    if (use_expansion && field->opt.expansion == GF_FIELD_EXPANSION_AUTO) {
+        double c[2], Rb;
+        gf_field_expansion_circle(field->panel, field->npanel, c, &Rb);
+        const double re = field->opt.expansion_radius * Rb;
+        long nfar = 0;
+        for (long i = 0; i < n; i++)
+            nfar += cls[i] == GF_FIELD_WATER && hypot(xyz[i][0] - c[0], xyz[i][1] - c[1]) >= re;
+        long terms = gf_field_expansion_terms(field->panel, field->npanel, h->depth, F.K, F.k,
+                                              field->opt.expansion_tol, field->opt.expansion_radius);
+        use_expansion = terms >= 0 && nfar > terms;
+    }
+    if (use_expansion) {
         rc = gf_field_expansion_alloc(field->panel, field->npanel, F.dip, F.src, F.nr, h->depth, F.K, F.k,
                                       field->opt.expansion_tol, field->opt.expansion_radius, field->opt.threads, &fx,
                                       err);

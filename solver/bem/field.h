@@ -73,12 +73,19 @@ typedef struct gf_field_input {
     const double complex *diffraction_potential; /* [nfreq][nheading][npanel] scattered phi per unit amplitude */
 } gf_field_input;
 
+/* gf_field_options.expansion: the expansion where it pays (see there) */
+#define GF_FIELD_EXPANSION_AUTO 2
+
 typedef struct gf_field_options {
     int threads;         /* OpenMP threads (0: omp_get_max_threads()) */
     double tol;          /* target relative error of the wave-part panel quadrature (default 1e-6) */
     size_t memory_limit; /* bytes allowed for the work arrays (0: MemAvailable) */
     int expansion;       /* 1 (default): points beyond expansion_radius R_b take the multipole expansion
-                            (finite depth; solver/bem/field_expansion.h); 0: every point panel by panel */
+                            (finite depth; solver/bem/field_expansion.h); 0: every point panel by panel;
+                            GF_FIELD_EXPANSION_AUTO: the expansion at a frequency only where the points
+                            beyond the radius outnumber its a-priori terms (gf_field_expansion_terms:
+                            its set-up costs about a panel pass a term, a point summed panel by panel
+                            one), so that a few points never pay a set-up larger than their sum */
     double expansion_radius; /* r_e / R_b, > 1 (default 1.25) */
     double expansion_tol;    /* relative truncation of the expansion, of the field scale (default: tol) */
 } gf_field_options;

@@ -322,24 +322,15 @@ void gf_field_expansion_circle(const gf_panel *panel, int np, double c[2], doubl
             *R_b = fmax(*R_b, hypot(panel[p].vertex[v][0] - c[0], panel[p].vertex[v][1] - c[1]));
 }
 
-int gf_field_expansion_alloc(const gf_panel *panel, int np, const double complex *dip, const double complex *src,
-                             int nr, double depth, double K, double k0, double tol, double factor, int threads,
-                             gf_field_expansion **out, gf_error *err)
+/* The a-priori truncation of the expansion about e's circle (e->h, e->c, e->Rb, e->re set): the
+ * modes (e->nmode, e->k; e->M and e->off allocated) and the orders Mp[nmode] of each (header,
+ * "Orders are first taken ..."); *tbuf the work of 4 (EXP_MTRY + 8) doubles the caller frees. */
+static int expansion_apriori(gf_field_expansion *e, double K, double depth, double k0, double tol, double **tbuf,
+                             int **Mp_out, gf_error *err)
 {
-    *out = NULL;
-    if (!isfinite(depth) || !(K > 0) || !isfinite(K))
-        return GF_ERROR(err, GF_EUNSUPPORTED, "field expansion: finite depth and 0 < K < inf only");
-    if (!(factor > 1) || !(tol > 0))
-        return GF_ERROR(err, GF_EINVAL, "field expansion: radius factor %g (expected > 1), tolerance %g (> 0)", factor,
-                        tol);
-    gf_field_expansion *e = gf_calloc(1, sizeof *e, err);
-    if (!e)
-        return err->code;
-    e->nr = nr;
-    e->h = depth;
-    gf_field_expansion_circle(panel, np, e->c, &e->Rb);
-    e->re = factor * e->Rb;
-    double q = 1 / factor, d = e->re - e->Rb;
+    *tbuf = NULL;
+    *Mp_out = NULL;
+    double d = e->re - e->Rb;
     /* a-priori modes: e^{-k_n (r_e - R_b)} >= 1e-3 tol */
     int nmax = 1;
     while (exp(-evanescent_root(nmax, K, depth) * d) >= 1e-3 * tol && nmax < 100000)
@@ -348,10 +339,8 @@ int gf_field_expansion_alloc(const gf_panel *panel, int np, const double complex
     e->M = e->k ? gf_calloc((size_t)nmax, sizeof *e->M, err) : NULL;
     e->off = e->M ? gf_calloc((size_t)nmax, sizeof *e->off, err) : NULL;
     double *t1 = e->off ? gf_malloc(4 * (size_t)(EXP_MTRY + 8), sizeof *t1, err) : NULL;
-    if (!t1) {
-        gf_field_expansion_free(&e);
+    if (!t1)
         return err->code;
-    }
     double *t2 = t1 + (EXP_MTRY + 8), *t3 = t2 + (EXP_MTRY + 8), *t4 = t3 + (EXP_MTRY + 8);
     e->nmode = nmax;
     e->k[0] = k0;
@@ -362,7 +351,6 @@ int gf_field_expansion_alloc(const gf_panel *panel, int np, const double complex
     int *Mp = malloc((size_t)nmax * sizeof *Mp);
     if (!Mp) {
         free(t1);
-        gf_field_expansion_free(&e);
         return GF_ERROR(err, GF_ENOMEM, "field expansion: no memory");
     }
     double ref = 0;
@@ -385,6 +373,64 @@ int gf_field_expansion_alloc(const gf_panel *panel, int np, const double complex
         }
         Mp[n] = M;
     }
+    *tbuf = t1;
+    *Mp_out = Mp;
+    return GF_OK;
+}
+
+long gf_field_expansion_terms(const gf_panel *panel, int np, double depth, double K, double k0, double tol,
+                              double factor)
+{
+    if (!isfinite(depth) || !(K > 0) || !isfinite(K) || !(factor > 1) || !(tol > 0))
+        return -1;
+    gf_error err = {0};
+    gf_field_expansion *e = gf_calloc(1, sizeof *e, &err);
+    if (!e)
+        return -1;
+    e->h = depth;
+    gf_field_expansion_circle(panel, np, e->c, &e->Rb);
+    e->re = factor * e->Rb;
+    double *t1 = NULL;
+    int *Mp = NULL;
+    long terms = -1;
+    if (expansion_apriori(e, K, depth, k0, tol, &t1, &Mp, &err) == GF_OK) {
+        terms = 0;
+        for (int n = 0; n < e->nmode; n++)
+            terms += 2L * Mp[n] + 1;
+    }
+    free(Mp);
+    free(t1);
+    gf_field_expansion_free(&e);
+    return terms;
+}
+
+int gf_field_expansion_alloc(const gf_panel *panel, int np, const double complex *dip, const double complex *src,
+                             int nr, double depth, double K, double k0, double tol, double factor, int threads,
+                             gf_field_expansion **out, gf_error *err)
+{
+    *out = NULL;
+    if (!isfinite(depth) || !(K > 0) || !isfinite(K))
+        return GF_ERROR(err, GF_EUNSUPPORTED, "field expansion: finite depth and 0 < K < inf only");
+    if (!(factor > 1) || !(tol > 0))
+        return GF_ERROR(err, GF_EINVAL, "field expansion: radius factor %g (expected > 1), tolerance %g (> 0)", factor,
+                        tol);
+    gf_field_expansion *e = gf_calloc(1, sizeof *e, err);
+    if (!e)
+        return err->code;
+    e->nr = nr;
+    e->h = depth;
+    gf_field_expansion_circle(panel, np, e->c, &e->Rb);
+    e->re = factor * e->Rb;
+    double q = 1 / factor;
+    double *t1 = NULL;
+    int *Mp = NULL;
+    int rc = expansion_apriori(e, K, depth, k0, tol, &t1, &Mp, err);
+    if (rc) {
+        gf_field_expansion_free(&e);
+        return rc;
+    }
+    const int nmax = e->nmode;
+    double *t2 = t1 + (EXP_MTRY + 8), *t3 = t2 + (EXP_MTRY + 8);
     /* coefficients, modes on threads (each mode summed in panel order by one thread) */
     size_t tot = 0;
     size_t *aoff = malloc((size_t)nmax * sizeof *aoff);

@@ -54,6 +54,14 @@ void gf_field_expansion_free(gf_field_expansion **e);
  * R_b the largest horizontal distance of a vertex from c (m); r_e = factor R_b. */
 void gf_field_expansion_circle(const gf_panel *panel, int np, double c[2], double *R_b);
 
+/* The number of terms (modes and orders, sum_n (2 M_n + 1)) of the a-priori truncation that
+ * gf_field_expansion_alloc would start from with these arguments, without its coefficients: its
+ * set-up integrates every term over every panel, about one panel pass a term for one right-hand
+ * side, where a point summed panel by panel is one panel pass. -1 where the expansion does not
+ * apply (deep water, K out of (0, inf), a bad factor or tolerance) or memory ran out. */
+long gf_field_expansion_terms(const gf_panel *panel, int np, double depth, double K, double k0, double tol,
+                              double factor);
+
 /* 1 when x is at r >= r_e from the centre (the expansion serves it). */
 int gf_field_expansion_covers(const gf_field_expansion *e, const double x[3]);
 

@@ -119,7 +119,12 @@ int gf_field_frames_build(const char *hydro_path, const gf_hydro *h, const gf_wa
     if (rc || mesh == NULL || dif == NULL || rad == NULL)
         goto done;
     gf_field_input in = {.mesh = mesh, .hydro = h, .radiation_potential = rad, .diffraction_potential = dif};
-    if ((rc = gf_field_alloc(&in, NULL, &field, err)) != GF_OK)
+    /* the expansion only at the frequencies where it pays: a frame grid of a few points with a fine
+     * table would otherwise pay its set-up at every table frequency */
+    gf_field_options fopt;
+    gf_field_options_init(&fopt);
+    fopt.expansion = GF_FIELD_EXPANSION_AUTO;
+    if ((rc = gf_field_alloc(&in, &fopt, &field, err)) != GF_OK)
         goto done;
 
     /* the grid points at z = 0 and those in the water */
