@@ -25,6 +25,7 @@
 #include "mesh/primitives.h"
 #include "solver/base/clock.h"
 #include "solver/bem/bem.h"
+#include "tests/support/test_support.h"
 
 typedef struct run {
     gf_bem_result *r;
@@ -53,27 +54,6 @@ static int solve(const gf_mesh *m, double depth, int nf, const double *w, run *o
     out->wall = gf_wall_time() - t0;
     out->cpu = gf_cpu_time() - c0;
     return 0;
-}
-
-/* max |a - b| / max |b| of n reals or complex numbers */
-static double rel_diff(const double *a, const double *b, int n)
-{
-    double d = 0, s = 0;
-    for (int k = 0; k < n; k++) {
-        d = fmax(d, fabs(a[k] - b[k]));
-        s = fmax(s, fabs(b[k]));
-    }
-    return s > 0 ? d / s : d;
-}
-
-static double rel_diff_c(const double complex *a, const double complex *b, int n)
-{
-    double d = 0, s = 0;
-    for (int k = 0; k < n; k++) {
-        d = fmax(d, cabs(a[k] - b[k]));
-        s = fmax(s, cabs(b[k]));
-    }
-    return s > 0 ? d / s : d;
 }
 
 /* The quarter hemisphere (x, y >= 0) of about npanel panels on the whole body: the graded
@@ -155,8 +135,8 @@ static void bench_size(int npanel, double depth, int nf, const double *w)
         for (int s = 1; s < 3; s++) {
             const gf_hydro *a = x[s].r->hydro, *b = f->hydro;
             printf("  %s vs whole: A %.1e, B %.1e, X %.1e (max relative difference)\n", s == 1 ? "half" : "quarter",
-                   rel_diff(a->added_mass, b->added_mass, 36 * nf), rel_diff(a->damping, b->damping, 36 * nf),
-                   rel_diff_c(a->excitation, b->excitation, 6 * nf));
+                   gf_max_rel_diff(a->added_mass, b->added_mass, 36 * nf), gf_max_rel_diff(a->damping, b->damping, 36 * nf),
+                   gf_max_rel_diff_complex(a->excitation, b->excitation, 6 * nf));
         }
     }
     for (int s = 0; s < 3; s++) {

@@ -18,32 +18,14 @@ typedef struct compare {
     double added_mass, damping, excitation;
 } compare;
 
-static double worst_real(const double *a, const double *b, size_t n)
-{
-    double d = 0, s = 0;
-    for (size_t q = 0; q < n; q++) {
-        d = fmax(d, fabs(a[q] - b[q]));
-        s = fmax(s, fabs(a[q]));
-    }
-    return s > 0 ? d / s : d;
-}
-
-static double worst_complex(const double complex *a, const double complex *b, size_t n)
-{
-    double d = 0, s = 0;
-    for (size_t q = 0; q < n; q++) {
-        d = fmax(d, cabs(a[q] - b[q]));
-        s = fmax(s, cabs(a[q]));
-    }
-    return s > 0 ? d / s : d;
-}
-
 static compare compare_results(const gf_bem_result *dense, const gf_bem_result *comp)
 {
     const gf_hydro *a = dense->hydro, *b = comp->hydro;
     size_t n36 = (size_t)a->nfreq * 36, nx = (size_t)a->nfreq * (size_t)a->nheading * 6;
-    return (compare){worst_real(a->added_mass, b->added_mass, n36), worst_real(a->damping, b->damping, n36),
-                     worst_complex(a->excitation, b->excitation, nx)};
+    /* relative to a's largest entry */
+    return (compare){gf_max_rel_diff(b->added_mass, a->added_mass, (int)n36),
+                     gf_max_rel_diff(b->damping, a->damping, (int)n36),
+                     gf_max_rel_diff_complex(b->excitation, a->excitation, (int)nx)};
 }
 
 static gf_bem_result *solve(const gf_mesh *m, int method, double tol, int leaf, const double *omega, int nf, double depth)

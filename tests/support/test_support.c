@@ -1,5 +1,7 @@
 #include "tests/support/test_support.h"
 
+#include <complex.h>
+
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -30,6 +32,16 @@ double gf_max_rel_diff(const double *a, const double *b, int n)
     for (int k = 0; k < n; k++) {
         d = fmax(d, fabs(a[k] - b[k]));
         s = fmax(s, fabs(b[k]));
+    }
+    return d / s;
+}
+
+double gf_max_rel_diff_complex(const double complex *a, const double complex *b, int n)
+{
+    double d = 0, s = 0;
+    for (int k = 0; k < n; k++) {
+        d = fmax(d, cabs(a[k] - b[k]));
+        s = fmax(s, cabs(b[k]));
     }
     return d / s;
 }

@@ -16,6 +16,8 @@ const char *gf_test_path(const char *relative);
 const char *gf_test_tmpdir(void);
 /* max_k |a_k - b_k| / max_k |b_k|: the difference of two coefficient arrays relative to b's largest entry. */
 double gf_max_rel_diff(const double *a, const double *b, int n);
+/* The same for complex arrays: max_k |a_k - b_k| / max_k |b_k|. */
+double gf_max_rel_diff_complex(const double _Complex *a, const double _Complex *b, int n);
 
 /* assert |a - b| <= tol, printing both on failure. */
 #define gf_assert_close(a, b, tol)                                                                     \
