@@ -101,6 +101,56 @@ static int run_gnuplot(const char *script, const char *errfile, gf_output *out, 
     return rc;
 }
 
+/* One gnuplot run: a temporary folder with the script, gnuplot's errors and the data files
+ * s0.dat, s1.dat ..., and the figure written to a temporary file published at the end. */
+typedef struct plot_job {
+    char dir[4096];     /* the temporary folder */
+    char script[4300];  /* dir/plot.gp, open as gp */
+    char errfile[4300]; /* dir/gnuplot.err */
+    gf_output out;      /* the figure: gnuplot writes out.tmp, run_gnuplot publishes it */
+    FILE *gp;           /* the script being written */
+    int nfiles;         /* data files written in dir: s0.dat .. s<nfiles-1>.dat */
+} plot_job;
+
+/* The folder, the output and the open script for a figure at path; nothing left on failure. */
+static int plot_job_begin(plot_job *j, const char *path, gf_error *err)
+{
+    const char *tmproot = getenv("TMPDIR");
+    snprintf(j->dir, sizeof j->dir, "%s/gyroflume-plot.XXXXXX", tmproot && *tmproot ? tmproot : "/tmp");
+    j->nfiles = 0;
+    j->gp = NULL;
+    if (mkdtemp(j->dir) == NULL)
+        return GF_ERROR(err, GF_EIO, "cannot create a temporary folder %s: %s", j->dir, strerror(errno));
+    int rc = gf_output_begin(path, &j->out, err);
+    if (rc) {
+        remove_tree(j->dir, 0);
+        return rc;
+    }
+    snprintf(j->script, sizeof j->script, "%s/plot.gp", j->dir);
+    snprintf(j->errfile, sizeof j->errfile, "%s/gnuplot.err", j->dir);
+    j->gp = fopen(j->script, "w");
+    if (j->gp == NULL) {
+        remove_tree(j->dir, 0);
+        gf_output_abort(&j->out);
+        return GF_ERROR(err, GF_EIO, "cannot write %s", j->script);
+    }
+    return GF_OK;
+}
+
+/* Close the script and, when rc is GF_OK, run it and publish the figure; else (or when gnuplot
+ * fails) the output is abandoned. The folder is removed either way. Returns the final status. */
+static int plot_job_finish(plot_job *j, int rc, const char *path, gf_error *err)
+{
+    if (fclose(j->gp) != 0 && rc == GF_OK)
+        rc = GF_ERROR(err, GF_EIO, "writing %s failed", j->script);
+    if (rc == GF_OK)
+        rc = run_gnuplot(j->script, j->errfile, &j->out, path, err);
+    if (rc)
+        gf_output_abort(&j->out);
+    remove_tree(j->dir, j->nfiles);
+    return rc;
+}
+
 int gf_plot_write(const gf_plot_figure *fig, const char *path, const char *format, gf_error *err)
 {
     int svg = format && strcmp(format, "svg") == 0;
@@ -108,30 +158,16 @@ int gf_plot_write(const gf_plot_figure *fig, const char *path, const char *forma
         return GF_ERROR(err, GF_EINVAL, "plot format '%s': expected png or svg", format);
     if (fig->npanel < 1 || fig->npanel > GF_PLOT_PANEL_MAX)
         return GF_ERROR(err, GF_EINVAL, "plot %s: %d panels (1..%d)", path, fig->npanel, GF_PLOT_PANEL_MAX);
-    const char *tmproot = getenv("TMPDIR");
-    char dir[4096];
-    snprintf(dir, sizeof dir, "%s/gyroflume-plot.XXXXXX", tmproot && *tmproot ? tmproot : "/tmp");
-    if (mkdtemp(dir) == NULL)
-        return GF_ERROR(err, GF_EIO, "cannot create a temporary folder %s: %s", dir, strerror(errno));
-    gf_output out;
-    int rc = gf_output_begin(path, &out, err), nfiles = 0;
-    if (rc) {
-        remove_tree(dir, 0);
+    plot_job job;
+    int rc = plot_job_begin(&job, path, err);
+    if (rc)
         return rc;
-    }
-    const char *tmpout = out.tmp;
-    char file[4300], script[4300], errfile[4300];
+    FILE *gp = job.gp;
+    const char *dir = job.dir, *tmpout = job.out.tmp;
+    char file[4300];
     int rows = fig->rows > 0 ? fig->rows : fig->npanel, cols = fig->cols > 0 ? fig->cols : 1;
     int width = fig->width > 0 ? fig->width : 1000 * (cols > 1 ? 1 : 1);
     int height = fig->height > 0 ? fig->height : 320 * rows + (fig->title[0] ? 40 : 0);
-    snprintf(script, sizeof script, "%s/plot.gp", dir);
-    snprintf(errfile, sizeof errfile, "%s/gnuplot.err", dir);
-    FILE *gp = fopen(script, "w");
-    if (gp == NULL) {
-        remove_tree(dir, 0);
-        gf_output_abort(&out);
-        return GF_ERROR(err, GF_EIO, "cannot write %s", script);
-    }
     if (svg)
         fprintf(gp, "set terminal svg size %d,%d dynamic enhanced font 'Sans,11' background rgb 'white'\n", width,
                 height);
@@ -187,7 +223,7 @@ int gf_plot_write(const gf_plot_figure *fig, const char *path, const char *forma
         fprintf(gp, "plot ");
         for (int s = 0; s < pn->nseries && rc == GF_OK; s++) {
             const gf_plot_series *se = &pn->series[s];
-            snprintf(file, sizeof file, "%s/s%d.dat", dir, nfiles++);
+            snprintf(file, sizeof file, "%s/s%d.dat", dir, job.nfiles++);
             FILE *d = fopen(file, "w");
             if (d == NULL) {
                 rc = GF_ERROR(err, GF_EIO, "cannot write %s", file);
@@ -225,14 +261,7 @@ int gf_plot_write(const gf_plot_figure *fig, const char *path, const char *forma
         fprintf(gp, "\n");
     }
     fprintf(gp, "unset multiplot\nset output\n");
-    if (fclose(gp) != 0 && rc == GF_OK)
-        rc = GF_ERROR(err, GF_EIO, "writing %s failed", script);
-    if (rc == GF_OK)
-        rc = run_gnuplot(script, errfile, &out, path, err);
-    if (rc)
-        gf_output_abort(&out);
-    remove_tree(dir, nfiles);
-    return rc;
+    return plot_job_finish(&job, rc, path, err);
 }
 
 int gf_plot_write_map(const gf_plot_map *m, const char *path, const char *format, gf_error *err)
@@ -266,50 +295,36 @@ int gf_plot_write_maps(const gf_plot_map *maps, int n, const char *title, const 
         if (maps[k].nx < 2 || maps[k].ny < 2)
             return GF_ERROR(err, GF_EINVAL, "map %s: a grid of %d x %d points (at least 2 x 2)", path, maps[k].nx,
                             maps[k].ny);
-    const char *tmproot = getenv("TMPDIR");
-    char dir[4096];
-    snprintf(dir, sizeof dir, "%s/gyroflume-plot.XXXXXX", tmproot && *tmproot ? tmproot : "/tmp");
-    if (mkdtemp(dir) == NULL)
-        return GF_ERROR(err, GF_EIO, "cannot create a temporary folder %s: %s", dir, strerror(errno));
-    gf_output out;
-    int rc = gf_output_begin(path, &out, err);
-    if (rc) {
-        remove_tree(dir, 0);
+    plot_job job;
+    int rc = plot_job_begin(&job, path, err);
+    if (rc)
         return rc;
-    }
-    char script[4300], errfile[4300];
-    snprintf(script, sizeof script, "%s/plot.gp", dir);
-    snprintf(errfile, sizeof errfile, "%s/gnuplot.err", dir);
-    FILE *gp = fopen(script, "w");
-    if (!gp)
-        rc = GF_ERROR(err, GF_EIO, "cannot write the temporary files of %s in %s", path, dir);
-    int nfiles = 0; /* data files written in dir: s0.dat .. */
-    if (rc == GF_OK) {
-        int width = maps[0].width > 0 ? maps[0].width : 1000, height = maps[0].height > 0 ? maps[0].height : 600;
-        if (svg)
-            fprintf(gp, "set terminal svg size %d,%d dynamic enhanced font 'Sans,11' background rgb 'white'\n", width,
-                    height * n);
-        else
-            fprintf(gp, "set terminal pngcairo size %d,%d enhanced font 'Sans,10' background rgb 'white'\n", width,
-                    height * n);
-        fprintf(gp, "set output ");
-        quoted(gp, out.tmp);
-        fprintf(gp, "\nset encoding utf8\nset view map\nset size ratio -1\nset tics nomirror out\n");
-        if (n > 1 || (title && *title)) {
-            fprintf(gp, "set multiplot layout %d,1", n);
-            if (title && *title) {
-                fprintf(gp, " title ");
-                quoted(gp, title);
-                fprintf(gp, " noenhanced");
-            }
-            fprintf(gp, "\n");
+    FILE *gp = job.gp;
+    const char *dir = job.dir;
+    int width = maps[0].width > 0 ? maps[0].width : 1000, height = maps[0].height > 0 ? maps[0].height : 600;
+    if (svg)
+        fprintf(gp, "set terminal svg size %d,%d dynamic enhanced font 'Sans,11' background rgb 'white'\n", width,
+                height * n);
+    else
+        fprintf(gp, "set terminal pngcairo size %d,%d enhanced font 'Sans,10' background rgb 'white'\n", width,
+                height * n);
+    fprintf(gp, "set output ");
+    quoted(gp, job.out.tmp);
+    fprintf(gp, "\nset encoding utf8\nset view map\nset size ratio -1\nset tics nomirror out\n");
+    if (n > 1 || (title && *title)) {
+        fprintf(gp, "set multiplot layout %d,1", n);
+        if (title && *title) {
+            fprintf(gp, " title ");
+            quoted(gp, title);
+            fprintf(gp, " noenhanced");
         }
+        fprintf(gp, "\n");
     }
     for (int k = 0; k < n && rc == GF_OK; k++) {
         const gf_plot_map *m = &maps[k];
         char grid[4300], lines[4300];
-        snprintf(grid, sizeof grid, "%s/s%d.dat", dir, nfiles++);
-        snprintf(lines, sizeof lines, "%s/s%d.dat", dir, nfiles++);
+        snprintf(grid, sizeof grid, "%s/s%d.dat", dir, job.nfiles++);
+        snprintf(lines, sizeof lines, "%s/s%d.dat", dir, job.nfiles++);
         FILE *d = fopen(grid, "w"), *l = fopen(lines, "w");
         if (!d || !l)
             rc = GF_ERROR(err, GF_EIO, "cannot write the temporary files of %s in %s", path, dir);
@@ -353,16 +368,9 @@ int gf_plot_write_maps(const gf_plot_map *maps, int n, const char *title, const 
         }
         fprintf(gp, "\n");
     }
-    if (gp && rc == GF_OK)
-        fprintf(gp, "%sset output\n", n > 1 || (title && *title) ? "unset multiplot\n" : "");
-    if (gp && fclose(gp) != 0 && rc == GF_OK)
-        rc = GF_ERROR(err, GF_EIO, "writing %s failed", script);
     if (rc == GF_OK)
-        rc = run_gnuplot(script, errfile, &out, path, err);
-    if (rc)
-        gf_output_abort(&out);
-    remove_tree(dir, nfiles);
-    return rc;
+        fprintf(gp, "%sset output\n", n > 1 || (title && *title) ? "unset multiplot\n" : "");
+    return plot_job_finish(&job, rc, path, err);
 }
 
 /* One CSV cell of text: quoted (quotes doubled) when it holds a comma, a quote or a newline. */
